@@ -1,0 +1,301 @@
+//! Command-line interface. Thin: parse, call the library, print. Bad input exits 2 with one
+//! line on stderr that names what is wrong and where.
+
+use crate::model::flywheel::FlywheelDesign;
+use crate::model::metrics::{MetricSettings, SignalMetrics};
+use crate::model::ode::Tolerances;
+use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
+use crate::model::road::Road;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::fmt::Write as _;
+use std::path::Path;
+
+#[derive(Parser)]
+#[command(name = "inerterlab", version, about = "Variable-inertia inerter and quarter-car studies")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum Format {
+    Json,
+    Csv,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Inertance of one flywheel over a list or grid of speeds (Eqs 2-8).
+    Inertance {
+        /// A preset (table2, table4) or a YAML file of flywheel parameters.
+        #[arg(long)]
+        flywheel: String,
+        /// Override a parameter, e.g. --set density=8000 (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Speeds [rad/s]: `v1,v2,...` or `from:to:step`.
+        #[arg(long)]
+        omega: String,
+        #[arg(long, value_enum, default_value = "json")]
+        format: Format,
+    },
+    /// One quarter-car simulation (Eqs 9-10).
+    Simulate {
+        /// A preset (table3) or a YAML file of vehicle parameters.
+        #[arg(long, default_value = "table3")]
+        vehicle: String,
+        /// none | passive:<b kg> | variable:<preset or file.yaml>
+        #[arg(long, default_value = "none")]
+        inerter: String,
+        /// Override a parameter of the variable inerter's flywheel (repeatable).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// step:<height m>
+        #[arg(long, default_value = "step:0.1")]
+        road: String,
+        /// [s]
+        #[arg(long, default_value_t = quarter_car::DEFAULT_DURATION)]
+        duration: f64,
+        /// [Hz]
+        #[arg(long = "sample-rate", default_value_t = quarter_car::DEFAULT_SAMPLE_RATE)]
+        sample_rate: f64,
+        /// Solver relative tolerance.
+        #[arg(long, default_value_t = Tolerances::default().rtol)]
+        rtol: f64,
+        /// Solver absolute tolerance.
+        #[arg(long, default_value_t = Tolerances::default().atol)]
+        atol: f64,
+        #[arg(long, value_enum, default_value = "json")]
+        format: Format,
+    },
+}
+
+/// A user-input error: printed as one line, exit code 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    match run(cli) {
+        Ok(out) => {
+            print!("{out}");
+            0
+        }
+        Err(UsageError(msg)) => {
+            eprintln!("error: {msg}");
+            2
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<String, UsageError> {
+    match cli.command {
+        Command::Inertance { flywheel, set, omega, format } => {
+            let design = load_flywheel(&flywheel, &set)?;
+            let warnings = design.check().map_err(|e| UsageError(format!("--flywheel {flywheel}: {e}")))?;
+            let omegas = parse_omega(&omega)?;
+            let rows: Vec<_> = omegas.iter().map(|&w| design.state_at(w)).collect();
+            let warnings: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
+            Ok(match format {
+                Format::Json => {
+                    let rows: Vec<_> = rows
+                        .iter()
+                        .map(|s| {
+                            serde_json::json!({
+                                "omega": s.omega,
+                                "slider_position": s.slider_position,
+                                "moment_of_inertia": s.moment_of_inertia,
+                                "inertance": s.inertance,
+                            })
+                        })
+                        .collect();
+                    serde_json::to_string_pretty(&serde_json::json!({"rows": rows, "warnings": warnings}))
+                        .unwrap()
+                        + "\n"
+                }
+                Format::Csv => {
+                    let mut s = String::from("omega,slider_position,moment_of_inertia,inertance\n");
+                    for r in rows {
+                        let _ = writeln!(
+                            s,
+                            "{},{},{},{}",
+                            r.omega, r.slider_position, r.moment_of_inertia, r.inertance
+                        );
+                    }
+                    for w in warnings {
+                        eprintln!("warning: {w}");
+                    }
+                    s
+                }
+            })
+        }
+        Command::Simulate { vehicle, inerter, set, road, duration, sample_rate, rtol, atol, format } => {
+            let vehicle_params = load_vehicle(&vehicle)?;
+            let inerter = parse_inerter(&inerter, &set)?;
+            let road = parse_road(&road)?;
+            let sim = Simulation {
+                vehicle: vehicle_params,
+                inerter,
+                road,
+                duration,
+                sample_rate,
+                tolerances: Tolerances { rtol, atol, max_step: 0.0 },
+            };
+            let r = quarter_car::simulate(&sim).map_err(|e| UsageError(e.to_string()))?;
+            let warnings: Vec<String> = r.warnings.iter().map(|w| w.to_string()).collect();
+            Ok(match format {
+                Format::Json => {
+                    let m = MetricSettings::default();
+                    let metric = |x: &[f64]| SignalMetrics::of(&r.time, x, &m);
+                    serde_json::to_string_pretty(&serde_json::json!({
+                        "metrics": {
+                            "body_acceleration": metric(&r.body_acceleration),
+                            "dynamic_tire_load": metric(&r.dynamic_tire_load),
+                            "suspension_travel": metric(&r.suspension_travel),
+                        },
+                        "warnings": warnings,
+                    }))
+                    .unwrap()
+                        + "\n"
+                }
+                Format::Csv => {
+                    for w in warnings {
+                        eprintln!("warning: {w}");
+                    }
+                    let mut s = String::from(
+                        "time,body_acceleration,dynamic_tire_load,suspension_travel,inertance,flywheel_speed\n",
+                    );
+                    for i in 0..r.time.len() {
+                        let _ = writeln!(
+                            s,
+                            "{},{},{},{},{},{}",
+                            r.time[i],
+                            r.body_acceleration[i],
+                            r.dynamic_tire_load[i],
+                            r.suspension_travel[i],
+                            r.inertance[i],
+                            r.flywheel_speed[i]
+                        );
+                    }
+                    s
+                }
+            })
+        }
+    }
+}
+
+fn parse_number(text: &str, what: &str) -> Result<f64, UsageError> {
+    let v: f64 = text.trim().parse().map_err(|_| UsageError(format!("{what}: `{text}` is not a number")))?;
+    if !v.is_finite() {
+        return Err(UsageError(format!("{what}: `{text}` is not finite")));
+    }
+    Ok(v)
+}
+
+/// `v1,v2,...` or `from:to:step` (both ends included when the step lands on `to`).
+fn parse_omega(text: &str) -> Result<Vec<f64>, UsageError> {
+    if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err(UsageError(format!("--omega: `{text}` must be from:to:step")));
+        }
+        let from = parse_number(parts[0], "--omega from")?;
+        let to = parse_number(parts[1], "--omega to")?;
+        let step = parse_number(parts[2], "--omega step")?;
+        crate::grid::range(from, to, step).map_err(|e| UsageError(format!("--omega: {e}")))
+    } else {
+        let v: Vec<f64> = text.split(',').map(|p| parse_number(p, "--omega")).collect::<Result<_, _>>()?;
+        if let Some(bad) = v.iter().find(|w| **w < 0.0) {
+            return Err(UsageError(format!("--omega: speeds must be >= 0 rad/s, got {bad}")));
+        }
+        Ok(v)
+    }
+}
+
+fn load_yaml_map<T: serde::de::DeserializeOwned>(path: &str, what: &str) -> Result<T, UsageError> {
+    let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("{what} {path}: {e}")))?;
+    serde_yaml::from_str(&text).map_err(|e| {
+        let at = e.location().map(|l| format!(":{}:{}", l.line(), l.column())).unwrap_or_default();
+        UsageError(format!("{path}{at}: {e}"))
+    })
+}
+
+fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageError> {
+    let mut design = match name {
+        "table2" => FlywheelDesign::TABLE2,
+        "table4" => FlywheelDesign::TABLE4,
+        path if Path::new(path).extension().is_some_and(|e| e == "yaml" || e == "yml") => {
+            load_yaml_map(path, "--flywheel")?
+        }
+        other => {
+            return Err(UsageError(format!(
+                "--flywheel: unknown preset `{other}` (presets: table2, table4; or give a .yaml file)"
+            )))
+        }
+    };
+    for s in set {
+        let (k, v) =
+            s.split_once('=').ok_or_else(|| UsageError(format!("--set `{s}`: expected NAME=VALUE")))?;
+        let value = parse_number(v, &format!("--set {k}"))?;
+        design.set(k.trim(), value).map_err(|e| UsageError(format!("--set {s}: {e}")))?;
+    }
+    Ok(design)
+}
+
+fn load_vehicle(name: &str) -> Result<Vehicle, UsageError> {
+    match name {
+        "table3" => Ok(Vehicle::TABLE3),
+        path if Path::new(path).extension().is_some_and(|e| e == "yaml" || e == "yml") => {
+            load_yaml_map(path, "--vehicle")
+        }
+        other => Err(UsageError(format!(
+            "--vehicle: unknown preset `{other}` (presets: table3; or give a .yaml file)"
+        ))),
+    }
+}
+
+fn parse_inerter(text: &str, set: &[String]) -> Result<Inerter, UsageError> {
+    let (kind, arg) = text.split_once(':').unwrap_or((text, ""));
+    let inerter = match kind {
+        "none" if arg.is_empty() => Inerter::None,
+        "passive" => {
+            let b = parse_number(arg, "--inerter passive:<b>")?;
+            if b < 0.0 {
+                return Err(UsageError(format!("--inerter passive:{arg}: inertance must be >= 0 kg")));
+            }
+            Inerter::Passive { inertance: b }
+        }
+        "variable" => {
+            let design = load_flywheel(if arg.is_empty() { "table4" } else { arg }, set)?;
+            design.check().map_err(|e| UsageError(format!("--inerter {text}: {e}")))?;
+            Inerter::Variable { flywheel: design }
+        }
+        _ => {
+            return Err(UsageError(format!(
+                "--inerter: `{text}` must be none, passive:<b> or variable:<flywheel>"
+            )))
+        }
+    };
+    if !set.is_empty() && !matches!(inerter, Inerter::Variable { .. }) {
+        return Err(UsageError("--set applies to a variable inerter's flywheel only".into()));
+    }
+    Ok(inerter)
+}
+
+fn parse_road(text: &str) -> Result<Road, UsageError> {
+    match text.split_once(':') {
+        Some(("step", h)) => {
+            let road = Road::Step { height: parse_number(h, "--road step:<height>")? };
+            road.check().map_err(|e| UsageError(format!("--road: {e}")))?;
+            Ok(road)
+        }
+        _ => Err(UsageError(format!("--road: `{text}` must be step:<height m>"))),
+    }
+}

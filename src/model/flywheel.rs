@@ -1,0 +1,371 @@
+//! The variable-inertia flywheel of paper section 2 (Eqs 2-8).
+//!
+//! A solid annular disc (Eq 4) has `n` radial cuboid slots cut into it (Eq 5); in each slot a
+//! spherical slider of diameter `t` rides on a spring (Eq 6). Spinning the flywheel pushes the
+//! sliders outwards until centrifugal force balances the spring (Eq 7), up to the end of the slot
+//! (Eq 8). The ball-screw turns the flywheel's moment of inertia into an inertance (Eq 2).
+//!
+//! Everything here follows the equations *as printed*; where they disagree with the paper's own
+//! numbers the report says so instead of this module bending to match.
+
+use std::f64::consts::PI;
+use std::fmt;
+
+/// The design parameters of Table 1/Table 2, in SI units.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlywheelDesign {
+    /// rho [kg/m^3], shared by disc and sliders (the paper uses one material).
+    pub density: f64,
+    /// d_o [m].
+    pub outer_diameter: f64,
+    /// d_i [m], the centre hole.
+    pub inner_diameter: f64,
+    /// a [m], from the rim of the centre hole to the inner end of a slot.
+    pub slot_offset: f64,
+    /// L [m], radial length of a slot.
+    pub slot_length: f64,
+    /// t [m], flywheel thickness; also the slot's square cross-section and the slider diameter.
+    pub thickness: f64,
+    /// p [m/rev], ball-screw pitch (lead).
+    pub pitch: f64,
+    /// k [N/m], the spring holding each slider.
+    pub spring_constant: f64,
+    /// n, slots (and sliders). Zero gives a plain annular disc.
+    pub slot_count: u32,
+}
+
+impl FlywheelDesign {
+    /// Table 2: the paper's reference flywheel (aluminium).
+    pub const TABLE2: FlywheelDesign = FlywheelDesign {
+        density: 2700.0,
+        outer_diameter: 0.15,
+        inner_diameter: 0.02,
+        slot_offset: 0.005,
+        slot_length: 0.05,
+        thickness: 0.04,
+        pitch: 0.025,
+        spring_constant: 1030.0,
+        slot_count: 4,
+    };
+
+    /// Table 4: the PLA flywheel the paper puts in the quarter car. Its slots run past the rim.
+    pub const TABLE4: FlywheelDesign = FlywheelDesign {
+        density: 1240.0,
+        outer_diameter: 0.10,
+        inner_diameter: 0.02,
+        slot_offset: 0.005,
+        slot_length: 0.04,
+        thickness: 0.03,
+        pitch: 0.05,
+        spring_constant: 1030.0,
+        slot_count: 4,
+    };
+
+    /// The names of the real-valued parameters, in declaration order (`slot_count` last).
+    pub const PARAMETERS: [&'static str; 9] = [
+        "density",
+        "outer_diameter",
+        "inner_diameter",
+        "slot_offset",
+        "slot_length",
+        "thickness",
+        "pitch",
+        "spring_constant",
+        "slot_count",
+    ];
+
+    /// Reads a parameter by name (`slot_count` as a float).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "density" => self.density,
+            "outer_diameter" => self.outer_diameter,
+            "inner_diameter" => self.inner_diameter,
+            "slot_offset" => self.slot_offset,
+            "slot_length" => self.slot_length,
+            "thickness" => self.thickness,
+            "pitch" => self.pitch,
+            "spring_constant" => self.spring_constant,
+            "slot_count" => self.slot_count as f64,
+            _ => return None,
+        })
+    }
+
+    /// Sets a parameter by name. `slot_count` must be a whole, non-negative number.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), DesignError> {
+        let slot = match name {
+            "density" => &mut self.density,
+            "outer_diameter" => &mut self.outer_diameter,
+            "inner_diameter" => &mut self.inner_diameter,
+            "slot_offset" => &mut self.slot_offset,
+            "slot_length" => &mut self.slot_length,
+            "thickness" => &mut self.thickness,
+            "pitch" => &mut self.pitch,
+            "spring_constant" => &mut self.spring_constant,
+            "slot_count" => {
+                if !(value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= 1e6) {
+                    return Err(DesignError::Invalid {
+                        field: "slot_count",
+                        reason: format!("must be a whole number of slots, got {value}"),
+                    });
+                }
+                self.slot_count = value as u32;
+                return Ok(());
+            }
+            _ => return Err(DesignError::UnknownParameter(name.to_string())),
+        };
+        *slot = value;
+        Ok(())
+    }
+
+    /// Mass of one spherical slider of diameter t: rho pi t^3 / 6 (the factor of Eqs 6-7).
+    pub fn slider_mass(&self) -> f64 {
+        self.density * PI * self.thickness.powi(3) / 6.0
+    }
+
+    /// L_o = d_i/2 + a: radius of a slot's inner end (Eq 5).
+    pub fn slot_inner_radius(&self) -> f64 {
+        self.inner_diameter / 2.0 + self.slot_offset
+    }
+
+    /// r_0 = d_i/2 + a + t/2: radius of a slider's centre at rest (Eqs 6-7).
+    pub fn slider_rest_radius(&self) -> f64 {
+        self.slot_inner_radius() + self.thickness / 2.0
+    }
+
+    /// e_max = L - t/2: the slider's travel to its stop (Eq 8, third case).
+    pub fn slider_travel(&self) -> f64 {
+        self.slot_length - self.thickness / 2.0
+    }
+
+    /// (2 pi / p)^2: turns moment of inertia into inertance (Eq 2).
+    pub fn ball_screw_gain(&self) -> f64 {
+        (2.0 * PI / self.pitch).powi(2)
+    }
+
+    /// J_flywheel = rho pi t (d_o^4 - d_i^4) / 32 (Eq 4).
+    pub fn disc_inertia(&self) -> f64 {
+        self.density * PI * self.thickness / 32.0
+            * (self.outer_diameter.powi(4) - self.inner_diameter.powi(4))
+    }
+
+    /// J_hollow_slot = rho L t^2 [ (L^2 + t^2)/12 + (L_o + L/2)^2 ] for one slot (Eq 5).
+    pub fn slot_inertia(&self) -> f64 {
+        let (l, t) = (self.slot_length, self.thickness);
+        self.density * l * t * t * ((l * l + t * t) / 12.0 + (self.slot_inner_radius() + l / 2.0).powi(2))
+    }
+
+    /// J_slider = rho pi t^3 / 6 [ t^2/10 + (d_i/2 + a + e + t/2)^2 ] for one slider at e (Eq 6).
+    pub fn slider_inertia(&self, slider_position: f64) -> f64 {
+        let t = self.thickness;
+        self.slider_mass() * (t * t / 10.0 + (self.slider_rest_radius() + slider_position).powi(2))
+    }
+
+    /// Eq 7 without the clamp of Eq 8: the quasi-static balance m w^2 (r_0 + e) = k e solved
+    /// for e. Infinite at and past the critical speed sqrt(k/m), where no balance exists.
+    pub fn free_slider_position(&self, omega: f64) -> f64 {
+        let centrifugal = self.density * PI * self.thickness.powi(3) * omega * omega;
+        let denominator = 6.0 * self.spring_constant - centrifugal;
+        if denominator <= 0.0 {
+            return f64::INFINITY;
+        }
+        centrifugal / denominator * self.slider_rest_radius()
+    }
+
+    /// e(omega), Eq 8: Eq 7 held to [0, L - t/2].
+    ///
+    /// Eq 8's first case (e = 0 while F_c < F_k) never applies as printed: the spring has no
+    /// preload, so any speed above zero moves the slider a little.
+    pub fn slider_position(&self, omega: f64) -> f64 {
+        self.free_slider_position(omega).clamp(0.0, self.slider_travel().max(0.0))
+    }
+
+    /// The speed at which the slider reaches its stop: m w^2 (r_0 + e_max) = k e_max.
+    pub fn stop_speed(&self) -> f64 {
+        let travel = self.slider_travel().max(0.0);
+        (self.spring_constant * travel / (self.slider_mass() * (self.slider_rest_radius() + travel))).sqrt()
+    }
+
+    /// sqrt(k/m): where Eq 7's denominator vanishes.
+    pub fn critical_speed(&self) -> f64 {
+        (self.spring_constant / self.slider_mass()).sqrt()
+    }
+
+    /// Every part of Eqs 2-8 at one flywheel speed.
+    pub fn state_at(&self, omega: f64) -> FlywheelState {
+        let e = self.slider_position(omega);
+        let n = self.slot_count as f64;
+        let disc = self.disc_inertia();
+        let slots = n * self.slot_inertia();
+        let sliders = n * self.slider_inertia(e);
+        let j = disc - slots + sliders; // Eq 3
+        FlywheelState {
+            omega,
+            slider_position: e,
+            disc_inertia: disc,
+            slot_inertia: slots,
+            slider_inertia: sliders,
+            moment_of_inertia: j,
+            inertance: self.ball_screw_gain() * j, // Eq 2
+        }
+    }
+
+    /// Inertance b(omega) [kg] (Eqs 2, 3, 8).
+    pub fn inertance(&self, omega: f64) -> f64 {
+        self.state_at(omega).inertance
+    }
+
+    /// b at rest (sliders at e = 0) and with the sliders at their stop.
+    pub fn inertance_range(&self) -> (f64, f64) {
+        (self.inertance(0.0), self.inertance_at_position(self.slider_travel().max(0.0)))
+    }
+
+    /// b with the sliders held at a given position.
+    pub fn inertance_at_position(&self, slider_position: f64) -> f64 {
+        let n = self.slot_count as f64;
+        self.ball_screw_gain()
+            * (self.disc_inertia() - n * self.slot_inertia() + n * self.slider_inertia(slider_position))
+    }
+
+    /// Checks a design. Errors for values no equation can use; warnings for designs that the
+    /// printed equations accept but that could not be built.
+    pub fn check(&self) -> Result<Vec<GeometryWarning>, DesignError> {
+        let positive = [
+            ("density", self.density),
+            ("outer_diameter", self.outer_diameter),
+            ("inner_diameter", self.inner_diameter),
+            ("slot_length", self.slot_length),
+            ("thickness", self.thickness),
+            ("pitch", self.pitch),
+            ("spring_constant", self.spring_constant),
+        ];
+        for (field, value) in positive.into_iter().chain([("slot_offset", self.slot_offset)]) {
+            if !value.is_finite() {
+                return Err(DesignError::Invalid { field, reason: format!("must be finite, got {value}") });
+            }
+        }
+        for (field, value) in positive {
+            if value <= 0.0 {
+                return Err(DesignError::Invalid { field, reason: format!("must be positive, got {value}") });
+            }
+        }
+        if self.slot_offset < 0.0 {
+            return Err(DesignError::Invalid {
+                field: "slot_offset",
+                reason: format!("must be zero or positive, got {}", self.slot_offset),
+            });
+        }
+        if self.inner_diameter >= self.outer_diameter {
+            return Err(DesignError::Invalid {
+                field: "inner_diameter",
+                reason: format!(
+                    "must be smaller than outer_diameter ({} m), got {} m",
+                    self.outer_diameter, self.inner_diameter
+                ),
+            });
+        }
+        if self.slot_count > 0 && self.slider_travel() < 0.0 {
+            return Err(DesignError::Invalid {
+                field: "slot_length",
+                reason: format!(
+                    "a slot of {} m cannot hold a slider of diameter {} m: the travel L - t/2 of Eq 8 is {:.4} m",
+                    self.slot_length,
+                    self.thickness,
+                    self.slider_travel()
+                ),
+            });
+        }
+        let j_min = self.inertance_range().0 / self.ball_screw_gain();
+        if !(j_min > 0.0) {
+            return Err(DesignError::Invalid {
+                field: "slot_length",
+                reason: format!(
+                    "the slots remove more inertia than the disc has: J_overall at rest is {j_min:.3e} kg m^2 (Eq 3)"
+                ),
+            });
+        }
+        let mut warnings = Vec::new();
+        if self.slot_count == 0 {
+            return Ok(warnings);
+        }
+        let rim = self.outer_diameter / 2.0;
+        let slot_end = self.slot_inner_radius() + self.slot_length;
+        if slot_end > rim {
+            warnings.push(GeometryWarning::SlotPastRim { slot_end, rim });
+        }
+        let slider_edge = self.slider_rest_radius() + self.slider_travel() + self.thickness / 2.0;
+        if slider_edge > slot_end.min(rim) + 1e-12 {
+            warnings.push(GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end: slot_end.min(rim) });
+        }
+        if self.slot_count >= 2 {
+            // Square slots of width t meet near the hub when t/2 > L_o tan(pi/n).
+            let half_angle = PI / self.slot_count as f64;
+            let clear = if self.slot_count == 2 {
+                f64::INFINITY
+            } else {
+                self.slot_inner_radius() * half_angle.tan()
+            };
+            if self.thickness / 2.0 > clear {
+                warnings.push(GeometryWarning::SlotsOverlap {
+                    half_width: self.thickness / 2.0,
+                    clearance: clear,
+                });
+            }
+        }
+        Ok(warnings)
+    }
+}
+
+/// All of Eqs 2-8 at one speed. Inertias are totals over the `n` slots and sliders.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FlywheelState {
+    pub omega: f64,
+    pub slider_position: f64,
+    pub disc_inertia: f64,
+    pub slot_inertia: f64,
+    pub slider_inertia: f64,
+    pub moment_of_inertia: f64,
+    pub inertance: f64,
+}
+
+/// A flywheel design no equation can use.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    #[error("flywheel `{field}` {reason}")]
+    Invalid { field: &'static str, reason: String },
+    #[error("unknown flywheel parameter `{0}`; known: {list}", list = FlywheelDesign::PARAMETERS.join(", "))]
+    UnknownParameter(String),
+}
+
+/// A design the equations accept but that could not be built as drawn in Fig 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GeometryWarning {
+    SlotPastRim { slot_end: f64, rim: f64 },
+    SliderPastSlotEnd { slider_edge: f64, slot_end: f64 },
+    SlotsOverlap { half_width: f64, clearance: f64 },
+}
+
+impl fmt::Display for GeometryWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            GeometryWarning::SlotPastRim { slot_end, rim } => write!(
+                f,
+                "slots run past the rim: they end at r = {:.1} mm, the rim is at {:.1} mm (Eq 5 still removes their full volume)",
+                slot_end * 1e3,
+                rim * 1e3
+            ),
+            GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end } => write!(
+                f,
+                "at its stop (e = L - t/2, Eq 8) a slider's outer edge is at r = {:.1} mm, past the slot's end at {:.1} mm",
+                slider_edge * 1e3,
+                slot_end * 1e3
+            ),
+            GeometryWarning::SlotsOverlap { half_width, clearance } => write!(
+                f,
+                "slots overlap near the hub: half-width {:.1} mm exceeds L_o tan(pi/n) = {:.1} mm (Eqs 3, 5 count the shared volume twice)",
+                half_width * 1e3,
+                clearance * 1e3
+            ),
+        }
+    }
+}

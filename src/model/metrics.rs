@@ -1,0 +1,134 @@
+//! Performance measures of a sampled response. Each definition lives here once; the report's
+//! glossary quotes these doc comments.
+//!
+//! The paper does not define Table 5's metrics. The signals it measures (body acceleration,
+//! dynamic tyre load) start and end at zero, so the textbook step-response measures, which are
+//! relative to a final value, are taken relative to the signal's *peak* instead. Thresholds are
+//! parameters (`MetricSettings`); README "Table 5 metric definitions" records which choice comes
+//! closest to the paper.
+
+/// Thresholds of the transient measures.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MetricSettings {
+    /// Rise time starts when |x| first reaches this fraction of its peak.
+    pub rise_low: f64,
+    /// ... and ends when |x| first reaches this fraction of its peak.
+    pub rise_high: f64,
+    /// Settling band, a fraction of the peak |x|.
+    pub settling_band: f64,
+}
+
+impl Default for MetricSettings {
+    fn default() -> Self {
+        MetricSettings { rise_low: 0.1, rise_high: 0.9, settling_band: 0.02 }
+    }
+}
+
+/// The five measures of one signal.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SignalMetrics {
+    pub rms: f64,
+    pub peak: f64,
+    pub rise_time: f64,
+    pub settling_time: f64,
+    pub overshoot: f64,
+}
+
+impl SignalMetrics {
+    pub fn of(time: &[f64], x: &[f64], settings: &MetricSettings) -> SignalMetrics {
+        SignalMetrics {
+            rms: rms(x),
+            peak: peak(x),
+            rise_time: rise_time(time, x, settings.rise_low, settings.rise_high),
+            settling_time: settling_time(time, x, settings.settling_band),
+            overshoot: overshoot(x),
+        }
+    }
+}
+
+/// RMS: sqrt(mean of x_i^2) over the samples, as a logged signal's RMS is computed.
+pub fn rms(x: &[f64]) -> f64 {
+    if x.is_empty() {
+        return 0.0;
+    }
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
+/// Peak: the largest |x_i|.
+pub fn peak(x: &[f64]) -> f64 {
+    x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+/// Index of the sample with the largest |x|.
+fn peak_index(x: &[f64]) -> Option<usize> {
+    let mut best = None;
+    let mut best_abs = -1.0;
+    for (i, v) in x.iter().enumerate() {
+        if v.abs() > best_abs {
+            best_abs = v.abs();
+            best = Some(i);
+        }
+    }
+    best
+}
+
+/// First time at which x (taken with the sign of its peak) reaches `level`, interpolating
+/// linearly between samples; searched up to the peak.
+fn first_crossing(time: &[f64], x: &[f64], sign: f64, level: f64, until: usize) -> f64 {
+    for i in 0..=until {
+        let v = sign * x[i];
+        if v >= level {
+            if i == 0 {
+                return time[0];
+            }
+            let u = sign * x[i - 1];
+            return time[i - 1] + (level - u) / (v - u) * (time[i] - time[i - 1]);
+        }
+    }
+    time[until]
+}
+
+/// Rise time: from the first time |x| reaches `low` x peak to the first time it reaches
+/// `high` x peak (sign of the peak, linear interpolation between samples). Zero for an empty or
+/// all-zero signal.
+pub fn rise_time(time: &[f64], x: &[f64], low: f64, high: f64) -> f64 {
+    let Some(p) = peak_index(x) else { return 0.0 };
+    let sign = x[p].signum();
+    let pk = x[p].abs();
+    if pk == 0.0 {
+        return 0.0;
+    }
+    first_crossing(time, x, sign, high * pk, p) - first_crossing(time, x, sign, low * pk, p)
+}
+
+/// Settling time: the last time |x - x_final| exceeds `band` x peak |x|, measured from the first
+/// sample (interpolated to the band crossing); x_final is the last sample.
+pub fn settling_time(time: &[f64], x: &[f64], band: f64) -> f64 {
+    let (Some(&last), Some(&t0)) = (x.last(), time.first()) else { return 0.0 };
+    let tol = band * peak(x);
+    for i in (0..x.len()).rev() {
+        let d = (x[i] - last).abs();
+        if d > tol {
+            if i + 1 >= x.len() {
+                return time[i] - t0;
+            }
+            let dn = (x[i + 1] - last).abs();
+            let frac = if d == dn { 0.0 } else { (d - tol) / (d - dn) };
+            return time[i] + frac * (time[i + 1] - time[i]) - t0;
+        }
+    }
+    0.0
+}
+
+/// Overshoot [%]: how far the signal swings past zero after its peak, as a percentage of the
+/// peak: 100 x (largest excursion of opposite sign after the peak) / |peak|.
+pub fn overshoot(x: &[f64]) -> f64 {
+    let Some(p) = peak_index(x) else { return 0.0 };
+    let pk = x[p];
+    if pk == 0.0 {
+        return 0.0;
+    }
+    let opposite = x[p..].iter().fold(0.0_f64, |m, v| m.max(-v * pk.signum()));
+    100.0 * opposite / pk.abs()
+}

@@ -1,0 +1,327 @@
+//! The 2-DOF quarter car with an inerter in parallel with the spring and damper (Eqs 9-10).
+//!
+//! State `[z_s, dz_s/dt, z_u, dz_u/dt]`. With inertance b the accelerations come from the 2x2
+//! mass matrix
+//!
+//! ```text
+//! [ m_s + b    -b    ] [z_s'']   [ F_s         ]      F_s = k (z_u - z_s) + c (z_u' - z_s')
+//! [   -b     m_u + b ] [z_u''] = [ F_t - F_s   ]      F_t = k_t (z_g - z_u)
+//! ```
+//!
+//! For the variable inerter b is the flywheel's inertance at the ball-screw speed
+//! omega = (2 pi / p) |z_u' - z_s'| at that instant (quasi-static sliders, Eq 7). The sliders'
+//! stop makes b(omega) kink; the solver treats "free" and "at stop" as two smooth modes and
+//! locates the switch between them. The state is a fixed-size array sized by the model, so
+//! sliders with their own dynamics (two more states) or a series inerter (one more) are new
+//! `HybridSystem`s, not changes to the solver.
+
+use super::flywheel::{FlywheelDesign, GeometryWarning};
+use super::ode::{self, HybridSystem, SolverError, SolverStats, Tolerances};
+use super::road::Road;
+use std::f64::consts::PI;
+
+/// Quarter-vehicle parameters (Table 3), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// m_s [kg]
+    pub sprung_mass: f64,
+    /// m_u [kg]
+    pub unsprung_mass: f64,
+    /// k [N/m]
+    pub suspension_stiffness: f64,
+    /// c [N s/m]
+    pub suspension_damping: f64,
+    /// k_t [N/m]
+    pub tire_stiffness: f64,
+}
+
+impl Vehicle {
+    /// Table 3: a passenger car (after Soong [5]).
+    pub const TABLE3: Vehicle = Vehicle {
+        sprung_mass: 317.5,
+        unsprung_mass: 45.4,
+        suspension_stiffness: 22000.0,
+        suspension_damping: 1500.0,
+        tire_stiffness: 192000.0,
+    };
+
+    pub const PARAMETERS: [&'static str; 5] =
+        ["sprung_mass", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tire_stiffness"];
+
+    pub fn get(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "sprung_mass" => self.sprung_mass,
+            "unsprung_mass" => self.unsprung_mass,
+            "suspension_stiffness" => self.suspension_stiffness,
+            "suspension_damping" => self.suspension_damping,
+            "tire_stiffness" => self.tire_stiffness,
+            _ => return None,
+        })
+    }
+
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let slot = match name {
+            "sprung_mass" => &mut self.sprung_mass,
+            "unsprung_mass" => &mut self.unsprung_mass,
+            "suspension_stiffness" => &mut self.suspension_stiffness,
+            "suspension_damping" => &mut self.suspension_damping,
+            "tire_stiffness" => &mut self.tire_stiffness,
+            _ => {
+                return Err(format!(
+                    "unknown vehicle parameter `{name}`; known: {}",
+                    Self::PARAMETERS.join(", ")
+                ))
+            }
+        };
+        *slot = value;
+        Ok(())
+    }
+
+    /// Masses and stiffnesses must be positive; damping may be zero.
+    pub fn check(&self) -> Result<(), String> {
+        for name in Self::PARAMETERS {
+            let v = self.get(name).unwrap_or(f64::NAN);
+            if !v.is_finite() {
+                return Err(format!("vehicle `{name}` must be finite, got {v}"));
+            }
+            let ok = if name == "suspension_damping" { v >= 0.0 } else { v > 0.0 };
+            if !ok {
+                return Err(format!("vehicle `{name}` must be positive, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The inerter in parallel with the suspension spring and damper.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Inerter {
+    None,
+    /// Constant inertance b [kg].
+    Passive {
+        inertance: f64,
+    },
+    /// b(omega) from a flywheel (Eqs 2-8) driven by its ball-screw.
+    Variable {
+        flywheel: FlywheelDesign,
+    },
+}
+
+/// Everything one simulation needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Simulation {
+    pub vehicle: Vehicle,
+    pub inerter: Inerter,
+    pub road: Road,
+    /// [s]; samples run over [0, duration], both ends included.
+    pub duration: f64,
+    /// [Hz]
+    pub sample_rate: f64,
+    pub tolerances: Tolerances,
+}
+
+/// The paper's Table 6 is reproduced with 5 s sampled at 1 kHz (see README, "Reproducing Table 6").
+pub const DEFAULT_DURATION: f64 = 5.0;
+pub const DEFAULT_SAMPLE_RATE: f64 = 1000.0;
+
+impl Simulation {
+    /// The paper's setting: Table 3 car, 0.1 m step, default duration and sampling.
+    pub fn paper(inerter: Inerter) -> Simulation {
+        Simulation {
+            vehicle: Vehicle::TABLE3,
+            inerter,
+            road: Road::Step { height: 0.1 },
+            duration: DEFAULT_DURATION,
+            sample_rate: DEFAULT_SAMPLE_RATE,
+            tolerances: Tolerances::default(),
+        }
+    }
+
+    /// Number of samples: duration * sample_rate intervals, both ends included.
+    pub fn sample_count(&self) -> usize {
+        (self.duration * self.sample_rate).round() as usize + 1
+    }
+}
+
+/// Sampled outputs of one simulation.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Response {
+    /// t [s]
+    pub time: Vec<f64>,
+    /// z_s'' [m/s^2]
+    pub body_acceleration: Vec<f64>,
+    /// k_t (z_g - z_u) [N]
+    pub dynamic_tire_load: Vec<f64>,
+    /// z_s - z_u [m]
+    pub suspension_travel: Vec<f64>,
+    /// b(t) [kg]
+    pub inertance: Vec<f64>,
+    /// omega(t) [rad/s], the flywheel's speed
+    pub flywheel_speed: Vec<f64>,
+    pub stats: SolverStats,
+    pub warnings: Vec<GeometryWarning>,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimulationError {
+    #[error("invalid input: {0}")]
+    Invalid(String),
+    #[error("solver failed: {0}")]
+    Solver(#[from] SolverError),
+}
+
+/// Whether the sliders are free on their springs or held at the end of the slot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SliderMode {
+    Free,
+    AtStop,
+}
+
+/// The quarter car as an ODE system (crate-visible so tests and benches can drive it).
+pub struct QuarterCar {
+    vehicle: Vehicle,
+    road: Road,
+    inerter: InerterModel,
+}
+
+enum InerterModel {
+    Constant(f64),
+    Flywheel { design: FlywheelDesign, screw: f64, stop_speed: f64, max_inertance: f64, travel: f64 },
+}
+
+impl QuarterCar {
+    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Road) -> QuarterCar {
+        let inerter = match inerter {
+            Inerter::None => InerterModel::Constant(0.0),
+            Inerter::Passive { inertance } => InerterModel::Constant(inertance),
+            Inerter::Variable { flywheel } => InerterModel::Flywheel {
+                screw: 2.0 * PI / flywheel.pitch,
+                stop_speed: flywheel.stop_speed(),
+                max_inertance: flywheel.inertance_range().1,
+                travel: flywheel.slider_travel(),
+                design: flywheel,
+            },
+        };
+        QuarterCar { vehicle, road, inerter }
+    }
+
+    /// Flywheel speed omega = (2 pi / p) |z_u' - z_s'| driven by the ball-screw.
+    pub fn flywheel_speed(&self, y: &[f64; 4]) -> f64 {
+        match self.inerter {
+            InerterModel::Constant(_) => 0.0,
+            InerterModel::Flywheel { screw, .. } => screw * (y[3] - y[1]).abs(),
+        }
+    }
+
+    /// b in a given mode. In `Free` mode past the stop, Eq 7 is continued smoothly (capped far
+    /// beyond the stop) so the solver's stages see a smooth function up to the located switch.
+    pub fn inertance(&self, y: &[f64; 4], mode: SliderMode) -> f64 {
+        match self.inerter {
+            InerterModel::Constant(b) => b,
+            InerterModel::Flywheel { ref design, max_inertance, travel, .. } => match mode {
+                SliderMode::AtStop => max_inertance,
+                SliderMode::Free => {
+                    let e = design.free_slider_position(self.flywheel_speed(y)).min(4.0 * travel);
+                    design.inertance_at_position(e)
+                }
+            },
+        }
+    }
+
+    /// Eqs 9-10 solved for (z_s'', z_u'').
+    pub fn accelerations(&self, t: f64, y: &[f64; 4], mode: SliderMode) -> (f64, f64) {
+        let v = &self.vehicle;
+        let b = self.inertance(y, mode);
+        let suspension = v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]);
+        let tire = v.tire_stiffness * (self.road.displacement(t) - y[2]);
+        let det = v.sprung_mass * v.unsprung_mass + b * (v.sprung_mass + v.unsprung_mass);
+        let body = (v.unsprung_mass * suspension + b * tire) / det;
+        let wheel = (v.sprung_mass * (tire - suspension) + b * tire) / det;
+        (body, wheel)
+    }
+
+    pub fn dynamic_tire_load(&self, t: f64, y: &[f64; 4]) -> f64 {
+        self.vehicle.tire_stiffness * (self.road.displacement(t) - y[2])
+    }
+}
+
+impl HybridSystem<4> for QuarterCar {
+    type Mode = SliderMode;
+
+    fn mode(&self, _t: f64, y: &[f64; 4]) -> SliderMode {
+        match self.inerter {
+            InerterModel::Flywheel { stop_speed, .. } if self.flywheel_speed(y) >= stop_speed => {
+                SliderMode::AtStop
+            }
+            _ => SliderMode::Free,
+        }
+    }
+
+    fn derivative(&self, t: f64, y: &[f64; 4], mode: SliderMode) -> [f64; 4] {
+        let (body, wheel) = self.accelerations(t, y, mode);
+        [y[1], body, y[3], wheel]
+    }
+
+    fn switching(&self, _t: f64, y: &[f64; 4], _mode: SliderMode) -> f64 {
+        match self.inerter {
+            InerterModel::Constant(_) => 1.0,
+            InerterModel::Flywheel { stop_speed, .. } => self.flywheel_speed(y) - stop_speed,
+        }
+    }
+}
+
+/// Runs one simulation from rest (all states zero, the road stepping up at t = 0).
+pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
+    sim.vehicle.check().map_err(SimulationError::Invalid)?;
+    sim.road.check().map_err(SimulationError::Invalid)?;
+    if !(sim.duration.is_finite() && sim.duration > 0.0 && sim.duration <= 1e4) {
+        return Err(SimulationError::Invalid(format!(
+            "duration must be in (0, 10000] s, got {}",
+            sim.duration
+        )));
+    }
+    if !(sim.sample_rate.is_finite() && sim.sample_rate > 0.0) || sim.duration * sim.sample_rate > 1e8 {
+        return Err(SimulationError::Invalid(format!(
+            "sample_rate must be positive and give at most 1e8 samples, got {} Hz",
+            sim.sample_rate
+        )));
+    }
+    let warnings = match sim.inerter {
+        Inerter::None => Vec::new(),
+        Inerter::Passive { inertance } => {
+            if !(inertance.is_finite() && inertance >= 0.0) {
+                return Err(SimulationError::Invalid(format!(
+                    "passive inertance must be >= 0 kg, got {inertance}"
+                )));
+            }
+            Vec::new()
+        }
+        Inerter::Variable { flywheel } => {
+            flywheel.check().map_err(|e| SimulationError::Invalid(e.to_string()))?
+        }
+    };
+    let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
+    let n = sim.sample_count();
+    let times: Vec<f64> = (0..n).map(|i| i as f64 / sim.sample_rate).collect();
+    let mut out = Response {
+        time: Vec::with_capacity(n),
+        body_acceleration: Vec::with_capacity(n),
+        dynamic_tire_load: Vec::with_capacity(n),
+        suspension_travel: Vec::with_capacity(n),
+        inertance: Vec::with_capacity(n),
+        flywheel_speed: Vec::with_capacity(n),
+        stats: SolverStats::default(),
+        warnings,
+    };
+    let stats = ode::integrate(&car, 0.0, [0.0; 4], &times, &sim.tolerances, |t, y, mode| {
+        out.time.push(t);
+        out.body_acceleration.push(car.accelerations(t, y, mode).0);
+        out.dynamic_tire_load.push(car.dynamic_tire_load(t, y));
+        out.suspension_travel.push(y[0] - y[2]);
+        out.inertance.push(car.inertance(y, mode));
+        out.flywheel_speed.push(car.flywheel_speed(y));
+    })?;
+    out.stats = stats;
+    Ok(out)
+}
