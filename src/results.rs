@@ -10,6 +10,22 @@
 //! - `suspension-study`, one series per varied parameter, one row per value: `value`,
 //!   `rms_body_acceleration`, `rms_dynamic_tire_load`, `peak_suspension_travel`,
 //!   `min_inertance`, `max_inertance`.
+//!
+//! `StudyOutput::inputs` shapes (JSON; every design fully resolved, SI units):
+//! - `inertance-sweep`: `{"flywheel": {<FlywheelDesign fields>}, "flywheel_preset": "table2" | null,
+//!   "omega": [..every speed..], "vary": {"<param>": [values...]}}`
+//! - `quarter-car`: `{"vehicle": {<Vehicle fields>}, "vehicle_preset": "table3" | null,
+//!   "road": {"step": {"height": 0.1}}, "duration": 5.0, "sample_rate": 1000.0,
+//!   "solver": {"rtol", "atol", "max_step"}, "metrics": {"rise_low", "rise_high", "settling_band"},
+//!   "configurations": {"<label>": {"inerter": "none"} | {"inerter": "passive", "inertance": 6.0}
+//!   | {"inerter": "variable", "flywheel": {...}, "flywheel_preset": "table4" | null}}}`
+//! - `suspension-study`: `{"vehicle", "vehicle_preset", "road", "duration", "sample_rate", "solver",
+//!   "flywheel": {...}, "flywheel_preset", "parameters": {"<param>": [values...]}}`
+//!
+//! Series labels: a labelled `vary` map gives its keys ("PLA"); a list or range gives
+//! `"<param> = <value>"` (e.g. "slot_length = 0.045"); a grid over several parameters joins
+//! them with ", ". Quarter-car series are labelled by configuration name; suspension-study
+//! series by parameter name.
 
 use polars::prelude::DataFrame;
 use std::collections::BTreeMap;
