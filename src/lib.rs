@@ -5,3 +5,4 @@ pub mod cli;
 pub mod grid;
 pub mod model;
 pub mod results;
+pub mod spec;

@@ -1,0 +1,163 @@
+//! Every key a spec or preset file may hold, grouped by the map it appears in. The parser
+//! accepts exactly these keys (anything else is an error with a did-you-mean), takes units for
+//! its messages from here, and `experiments/REFERENCE.md` is checked against this table by a
+//! test, so the documentation cannot drift from what is parsed.
+
+/// One key of one kind of map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Key {
+    /// The map the key belongs to (a heading in REFERENCE.md).
+    pub group: &'static str,
+    pub key: &'static str,
+    pub ty: &'static str,
+    /// SI unit, or "-" for none.
+    pub unit: &'static str,
+    pub default: &'static str,
+}
+
+const fn k(
+    group: &'static str,
+    key: &'static str,
+    ty: &'static str,
+    unit: &'static str,
+    default: &'static str,
+) -> Key {
+    Key { group, key, ty, unit, default }
+}
+
+const NUM: &str = "number";
+const REQ: &str = "required";
+const FROM_PRESET: &str = "from `preset`, else required";
+
+/// The whole schema, in REFERENCE.md's order.
+pub const KEYS: &[Key] = &[
+    // Keys of every study.
+    k("study", "name", "slug ([a-z0-9_-]+)", "-", REQ),
+    k("study", "title", "string", "-", "the name"),
+    k("study", "study", "`inertance-sweep` | `quarter-car` | `suspension-study`", "-", REQ),
+    k("study", "report", "slug ([a-z0-9_-]+)", "-", "the name"),
+    k("study", "figure", "whole number", "-", "none"),
+    k("study", "note", "string", "-", "none"),
+    k("study", "paper", "any YAML", "-", "none"),
+    // study: inertance-sweep
+    k("inertance-sweep", "flywheel", "preset name | flywheel map", "-", REQ),
+    k("inertance-sweep", "vary", "map: flywheel parameter -> values", "-", "none (one design)"),
+    k("inertance-sweep", "omega", "range map | list of numbers", "rad/s", REQ),
+    // study: quarter-car
+    k("quarter-car", "vehicle", "preset name | vehicle map", "-", "table3"),
+    k("quarter-car", "road", "road map", "-", "step of 0.1 m"),
+    k("quarter-car", "duration", NUM, "s", "5"),
+    k("quarter-car", "sample_rate", NUM, "Hz", "1000"),
+    k("quarter-car", "solver", "solver map", "-", "solver defaults"),
+    k("quarter-car", "metrics", "metrics map", "-", "metrics defaults"),
+    k("quarter-car", "configurations", "map: label -> configuration map", "-", REQ),
+    // study: suspension-study
+    k("suspension-study", "vehicle", "preset name | vehicle map", "-", "table3"),
+    k("suspension-study", "road", "road map", "-", "step of 0.1 m"),
+    k("suspension-study", "duration", NUM, "s", "5"),
+    k("suspension-study", "sample_rate", NUM, "Hz", "1000"),
+    k("suspension-study", "solver", "solver map", "-", "solver defaults"),
+    k("suspension-study", "flywheel", "preset name | flywheel map", "-", REQ),
+    k("suspension-study", "parameters", "map: flywheel parameter -> values", "-", REQ),
+    // A flywheel: presets/flywheels.yaml entries and inline maps.
+    k("flywheel", "preset", "preset name", "-", "none"),
+    k("flywheel", "density", NUM, "kg/m^3", FROM_PRESET),
+    k("flywheel", "outer_diameter", NUM, "m", FROM_PRESET),
+    k("flywheel", "inner_diameter", NUM, "m", FROM_PRESET),
+    k("flywheel", "slot_offset", NUM, "m", FROM_PRESET),
+    k("flywheel", "slot_length", NUM, "m", FROM_PRESET),
+    k("flywheel", "thickness", NUM, "m", FROM_PRESET),
+    k("flywheel", "pitch", NUM, "m/rev", FROM_PRESET),
+    k("flywheel", "spring_constant", NUM, "N/m", FROM_PRESET),
+    k("flywheel", "slot_count", "whole number", "slots", FROM_PRESET),
+    // A vehicle: presets/vehicles.yaml entries and inline maps.
+    k("vehicle", "preset", "preset name", "-", "none"),
+    k("vehicle", "sprung_mass", NUM, "kg", FROM_PRESET),
+    k("vehicle", "unsprung_mass", NUM, "kg", FROM_PRESET),
+    k("vehicle", "suspension_stiffness", NUM, "N/m", FROM_PRESET),
+    k("vehicle", "suspension_damping", NUM, "N s/m", FROM_PRESET),
+    k("vehicle", "tire_stiffness", NUM, "N/m", FROM_PRESET),
+    // Values of a `vary` or `parameters` entry, or `omega`: a list, a labelled map, or a range.
+    k("range", "from", NUM, "of the parameter", REQ),
+    k("range", "to", NUM, "of the parameter", REQ),
+    k("range", "step", NUM, "of the parameter", REQ),
+    k("road", "step", "step map", "-", REQ),
+    k("step", "height", NUM, "m", REQ),
+    k("solver", "rtol", NUM, "-", "1e-9"),
+    k("solver", "atol", NUM, "state units", "1e-12"),
+    k("solver", "max_step", NUM, "s", "0 (no limit)"),
+    k("metrics", "rise_low", NUM, "fraction of peak", "0.1"),
+    k("metrics", "rise_high", NUM, "fraction of peak", "0.9"),
+    k("metrics", "settling_band", NUM, "fraction of peak", "0.02"),
+    k("configuration", "inerter", "`none` | inerter map", "-", REQ),
+    k("inerter", "passive", "passive map", "-", "one of passive, variable"),
+    k("inerter", "variable", "variable map", "-", "one of passive, variable"),
+    k("passive", "inertance", NUM, "kg", REQ),
+    k("variable", "flywheel", "preset name | flywheel map", "-", REQ),
+];
+
+/// The keys of one group, in schema order.
+pub fn keys_of(group: &str) -> impl Iterator<Item = &'static Key> + '_ {
+    KEYS.iter().filter(move |k| k.group == group)
+}
+
+/// The schema entry of `group.key`.
+pub fn key(group: &str, key: &str) -> Option<&'static Key> {
+    KEYS.iter().find(|k| k.group == group && k.key == key)
+}
+
+/// The unit to print after a value of `group.key` ("" when it has none).
+pub fn unit(group: &str, key: &str) -> &'static str {
+    match self::key(group, key).map(|k| k.unit) {
+        None | Some("-") | Some("state units") | Some("of the parameter") => "",
+        Some(u) => u,
+    }
+}
+
+/// Levenshtein distance, for did-you-mean suggestions.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (row[j + 1] + 1).min(row[j] + 1).min(diagonal + usize::from(ca != *cb));
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+/// The closest candidate to a misspelt `word`, if any is close enough to be a plausible typo
+/// (at most a third of the word's letters changed, and at least 1 letter allowed).
+pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = (word.chars().count() / 3).max(1);
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(word, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggests_close_keys_only() {
+        assert_eq!(did_you_mean("densty", ["density", "pitch"]), Some("density"));
+        assert_eq!(did_you_mean("sample_rte", ["sample_rate", "duration"]), Some("sample_rate"));
+        assert_eq!(did_you_mean("colour", ["density", "pitch"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn keys_are_unique_within_their_group() {
+        for (i, a) in KEYS.iter().enumerate() {
+            assert!(!KEYS[i + 1..].iter().any(|b| b.group == a.group && b.key == a.key), "{a:?}");
+        }
+    }
+}
