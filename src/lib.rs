@@ -1,6 +1,7 @@
 //! inerterlab: the variable-inertia inerter of "Design and Characterization of a Non-Linear
 //! Variable Inerter in Vehicle Suspension System", from YAML specs to cached results and reports.
 
+pub mod cache;
 pub mod cli;
 pub mod grid;
 pub mod model;
