@@ -65,6 +65,13 @@ fn valid_key(key: &str) -> bool {
         && key.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
 }
 
+/// Index names are slugs.
+fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 100
+        && name.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-' || b == b'_')
+}
+
 /// blake3 over every column's name and its values' exact bits. Only non-null f64 columns
 /// are stored (all result frames are), so the checksum sees every bit that matters.
 pub fn content_checksum(frame: &DataFrame) -> Result<String, String> {
@@ -187,21 +194,11 @@ impl Cache {
             return Err(unstorable("a key must be lowercase hex".into()));
         }
         let checksum = content_checksum(frame).map_err(unstorable)?;
-        let frame_path = self.frame_path(key);
-        let tmp = self.temp_path(key, "parquet");
-        let written = (|| -> Result<(), CacheError> {
-            let mut file = File::create(&tmp).map_err(io(&tmp))?;
-            ParquetWriter::new(&mut file)
-                .with_compression(ParquetCompression::Uncompressed)
-                .finish(&mut frame.clone())
-                .map_err(|e| unstorable(e.to_string()))?;
-            file.sync_all().map_err(io(&tmp))?;
-            fs::rename(&tmp, &frame_path).map_err(io(&frame_path))
-        })();
-        if written.is_err() {
-            let _ = fs::remove_file(&tmp);
-        }
-        written?;
+        let mut bytes = Vec::new();
+        ParquetWriter::new(&mut bytes)
+            .with_compression(ParquetCompression::Uncompressed)
+            .finish(&mut frame.clone())
+            .map_err(|e| unstorable(e.to_string()))?;
         let columns: Vec<String> = frame.get_column_names().iter().map(|c| c.to_string()).collect();
         let sidecar = serde_json::json!({
             "format": SIDECAR_FORMAT,
@@ -212,18 +209,9 @@ impl Cache {
             "meta": meta,
         });
         let text = serde_json::to_string_pretty(&sidecar).map_err(|e| unstorable(e.to_string()))?;
-        let sidecar_path = self.sidecar_path(key);
-        let tmp = self.temp_path(key, "json");
-        let written = (|| -> Result<(), CacheError> {
-            let mut file = File::create(&tmp).map_err(io(&tmp))?;
-            file.write_all(text.as_bytes()).map_err(io(&tmp))?;
-            file.sync_all().map_err(io(&tmp))?;
-            fs::rename(&tmp, &sidecar_path).map_err(io(&sidecar_path))
-        })();
-        if written.is_err() {
-            let _ = fs::remove_file(&tmp);
-        }
-        written?;
+        // Frame first: a reader that finds a new sidecar finds the frame it describes.
+        self.write_atomic(&self.frame_path(key), &bytes)?;
+        self.write_atomic(&self.sidecar_path(key), text.as_bytes())?;
         match self.get(key) {
             Lookup::Hit(f) => Ok(f),
             Lookup::Missing => Err(unstorable("the entry vanished right after it was written".into())),
@@ -233,11 +221,55 @@ impl Cache {
         }
     }
 
-    /// A temp name no other process or thread uses at the same time.
-    fn temp_path(&self, key: &str, ext: &str) -> PathBuf {
+    /// Writes `bytes` to a temp file in the cache dir (a name no other process or thread uses
+    /// at the same time), syncs it and renames it over `path`.
+    fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), CacheError> {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        self.dir.join(format!("{TEMP_PREFIX}{key}-{}-{n}.{ext}", std::process::id()))
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let tmp = self.dir.join(format!("{TEMP_PREFIX}{}-{n}-{name}", std::process::id()));
+        let written = (|| {
+            let mut file = File::create(&tmp).map_err(io(&tmp))?;
+            file.write_all(bytes).map_err(io(&tmp))?;
+            file.sync_all().map_err(io(&tmp))?;
+            fs::rename(&tmp, path).map_err(io(path))
+        })();
+        if written.is_err() {
+            let _ = fs::remove_file(&tmp);
+        }
+        written
+    }
+
+    /// Opens a cache directory only if it exists (readers must not create it).
+    pub fn open_existing(dir: &Path) -> Option<Cache> {
+        dir.is_dir().then(|| Cache { dir: dir.to_path_buf() })
+    }
+
+    /// Stores a small named JSON document beside the entries (`index/<name>.json`).
+    pub fn put_index(&self, name: &str, doc: &serde_json::Value) -> Result<(), CacheError> {
+        if !valid_name(name) {
+            return Err(CacheError::Unstorable {
+                key: name.to_string(),
+                reason: "not a safe index name".into(),
+            });
+        }
+        let dir = self.dir.join("index");
+        fs::create_dir_all(&dir).map_err(io(&dir))?;
+        let text = serde_json::to_string_pretty(doc)
+            .map_err(|e| CacheError::Unstorable { key: name.to_string(), reason: e.to_string() })?;
+        self.write_atomic(&dir.join(format!("{name}.json")), text.as_bytes())
+    }
+
+    /// A document stored by `put_index`, if it is there and readable.
+    pub fn index(&self, name: &str) -> Option<serde_json::Map<String, serde_json::Value>> {
+        if !valid_name(name) {
+            return None;
+        }
+        let text = fs::read_to_string(self.dir.join("index").join(format!("{name}.json"))).ok()?;
+        match serde_json::from_str(&text).ok()? {
+            serde_json::Value::Object(m) => Some(m),
+            _ => None,
+        }
     }
 
     /// Every key with a frame or a sidecar, sorted.

@@ -6,9 +6,10 @@ use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
+use crate::run::{self as pipeline, RunError, Status};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
 #[command(name = "inerterlab", version, about = "Variable-inertia inerter and quarter-car studies")]
@@ -68,6 +69,73 @@ enum Command {
         #[arg(long, value_enum, default_value = "json")]
         format: Format,
     },
+    /// Each task of the specs, cached or not, and why an uncached one must be computed.
+    Plan {
+        /// Spec files (default: every experiments/*.yaml).
+        specs: Vec<PathBuf>,
+        #[command(flatten)]
+        dirs: Dirs,
+    },
+    /// Compute the missing tasks of the specs in parallel, then render the reports.
+    Run {
+        /// Spec files (default: every experiments/*.yaml).
+        specs: Vec<PathBuf>,
+        #[command(flatten)]
+        dirs: Dirs,
+    },
+    /// Inspect or clean the result cache.
+    Cache {
+        #[command(subcommand)]
+        action: CacheAction,
+        #[command(flatten)]
+        dirs: Dirs,
+    },
+}
+
+#[derive(Subcommand)]
+enum CacheAction {
+    /// Every entry: key, kind, study, label, rows, size.
+    Ls,
+    /// Re-read every entry and check it against its checksum; exit 1 if any is corrupt.
+    Verify,
+    /// Drop the entries that no current spec references.
+    Gc {
+        /// Spec files (default: every experiments/*.yaml).
+        specs: Vec<PathBuf>,
+    },
+}
+
+/// Where the pipeline reads and writes (tests point these at temp dirs).
+#[derive(clap::Args)]
+struct Dirs {
+    /// Project root holding experiments/, cache/ and reports/.
+    #[arg(long, default_value = ".", global = true)]
+    root: PathBuf,
+    /// Study specs and presets/ [default: ROOT/experiments].
+    #[arg(long, global = true)]
+    experiments_dir: Option<PathBuf>,
+    /// [default: ROOT/cache]
+    #[arg(long, global = true)]
+    cache_dir: Option<PathBuf>,
+    /// [default: ROOT/reports]
+    #[arg(long, global = true)]
+    reports_dir: Option<PathBuf>,
+}
+
+impl Dirs {
+    fn paths(self) -> pipeline::Paths {
+        let mut paths = pipeline::Paths::at(&self.root);
+        if let Some(d) = self.experiments_dir {
+            paths.experiments = d;
+        }
+        if let Some(d) = self.cache_dir {
+            paths.cache = d;
+        }
+        if let Some(d) = self.reports_dir {
+            paths.reports = d;
+        }
+        paths
+    }
 }
 
 /// A user-input error: printed as one line, exit code 2.
@@ -83,7 +151,13 @@ pub fn main() -> i32 {
             return code;
         }
     };
-    match run(cli) {
+    let result = match cli.command {
+        Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
+        Command::Run { specs, dirs } => pipeline_command(run_specs(&dirs.paths(), &specs)),
+        Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
+        command => run(command),
+    };
+    match result {
         Ok(out) => {
             print!("{out}");
             0
@@ -95,8 +169,97 @@ pub fn main() -> i32 {
     }
 }
 
-fn run(cli: Cli) -> Result<String, UsageError> {
-    match cli.command {
+/// Pipeline failures: spec errors are the user's to fix (exit 2), the rest exit 1.
+enum Outcome {
+    Done(String),
+    Failed(String, i32),
+}
+
+fn pipeline_command(r: Result<Outcome, RunError>) -> Result<String, UsageError> {
+    match r {
+        Ok(Outcome::Done(out)) => Ok(out),
+        Ok(Outcome::Failed(out, code)) => {
+            print!("{out}");
+            std::process::exit(code)
+        }
+        Err(e @ RunError::Spec(_)) => Err(UsageError(e.to_string())),
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(e.exit_code())
+        }
+    }
+}
+
+fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
+    let items = pipeline::plan(paths, specs)?;
+    let mut out = String::new();
+    let mut uncached = 0;
+    for item in &items {
+        let t = &item.task;
+        let status = match &item.status {
+            Status::Cached => format!("cached {}", &t.key[..12]),
+            Status::New => "new".to_string(),
+            Status::Changed(changes) => {
+                let list: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
+                format!("changed: {}", list.join(", "))
+            }
+            Status::Corrupt(reason) => format!("corrupt entry, recompute: {reason}"),
+        };
+        uncached += usize::from(item.status != Status::Cached);
+        let _ = writeln!(out, "{} / {} [{}]: {status}", t.study, t.label, t.kind.as_str());
+    }
+    let _ = writeln!(out, "{} tasks: {} cached, {uncached} to compute", items.len(), items.len() - uncached);
+    Ok(Outcome::Done(out))
+}
+
+fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
+    let summary = pipeline::run(paths, specs, true)?;
+    for (key, reason) in &summary.corrupt {
+        eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
+    }
+    let mut out = String::new();
+    for report in &summary.reports {
+        let _ = writeln!(out, "wrote {}", report.display());
+    }
+    let _ = writeln!(out, "computed {}, reused {}", summary.computed, summary.reused);
+    Ok(Outcome::Done(out))
+}
+
+fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunError> {
+    let mut out = String::new();
+    match action {
+        CacheAction::Ls => {
+            for e in pipeline::cache_ls(paths)? {
+                let _ = writeln!(
+                    out,
+                    "{}  {:<16} {:>7} rows {:>9} B  {} / {}",
+                    e.key, e.kind, e.rows, e.bytes, e.study, e.label
+                );
+            }
+        }
+        CacheAction::Verify => {
+            let (count, bad) = pipeline::cache_verify(paths)?;
+            for (key, reason) in &bad {
+                let _ = writeln!(out, "corrupt {key}: {reason}");
+            }
+            let _ = writeln!(out, "{count} entries, {} corrupt", bad.len());
+            if !bad.is_empty() {
+                return Ok(Outcome::Failed(out, 1));
+            }
+        }
+        CacheAction::Gc { specs } => {
+            let removed = pipeline::cache_gc(paths, &specs)?;
+            for key in &removed {
+                let _ = writeln!(out, "removed {key}");
+            }
+            let _ = writeln!(out, "removed {} entries", removed.len());
+        }
+    }
+    Ok(Outcome::Done(out))
+}
+
+fn run(command: Command) -> Result<String, UsageError> {
+    match command {
         Command::Inertance { flywheel, set, omega, format } => {
             let design = load_flywheel(&flywheel, &set)?;
             let warnings = design.check().map_err(|e| UsageError(format!("--flywheel {flywheel}: {e}")))?;
@@ -187,6 +350,9 @@ fn run(cli: Cli) -> Result<String, UsageError> {
                     s
                 }
             })
+        }
+        Command::Plan { .. } | Command::Run { .. } | Command::Cache { .. } => {
+            Err(UsageError("internal: pipeline commands are dispatched in main".into()))
         }
     }
 }

@@ -5,5 +5,7 @@ pub mod cache;
 pub mod cli;
 pub mod grid;
 pub mod model;
+pub mod plan;
 pub mod results;
+pub mod run;
 pub mod spec;

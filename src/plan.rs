@@ -1,0 +1,346 @@
+//! Studies become tasks, the unit of computing and caching: one flywheel design's whole
+//! omega sweep, one quarter-car configuration's simulation, or one suspension-study point.
+//!
+//! A task's key is blake3 over a canonical encoding of its kind, `MODEL_VERSION` and every
+//! resolved input as (field path, value) pairs sorted by path, floats as their exact bits, so
+//! `0.05` and `5e-2` hash alike while labels, titles and file names never enter (like cargo's
+//! fingerprints). The fields are kept beside the cache entry so a later plan can say which of
+//! them changed.
+
+use crate::model::flywheel::FlywheelDesign;
+use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::road::Road;
+use crate::model::MODEL_VERSION;
+use crate::spec::{format_value, Study, StudyKind};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// What a task computes, and so the shape of its frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TaskKind {
+    /// b(omega) of one design: `omega, slider_position, moment_of_inertia, inertance`.
+    InertanceSweep,
+    /// One time response: the quarter-car frame of `results.rs`.
+    Simulation,
+    /// One simulation reduced to a row of suspension metrics.
+    SuspensionPoint,
+}
+
+impl TaskKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TaskKind::InertanceSweep => "inertance-sweep",
+            TaskKind::Simulation => "simulation",
+            TaskKind::SuspensionPoint => "suspension-point",
+        }
+    }
+}
+
+/// The inputs a task computes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskInput {
+    Sweep { design: FlywheelDesign, omega: Vec<f64> },
+    Simulation(Simulation),
+}
+
+/// One resolved input value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Field {
+    Num(f64),
+    Int(u64),
+    Text(String),
+    Nums(Vec<f64>),
+}
+
+impl Field {
+    /// Equal as the key sees it: floats by their bits.
+    fn same(&self, other: &Field) -> bool {
+        match (self, other) {
+            (Field::Num(a), Field::Num(b)) => a.to_bits() == b.to_bits(),
+            (Field::Nums(a), Field::Nums(b)) => {
+                a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+            }
+            _ => self == other,
+        }
+    }
+
+    /// JSON for the sidecar. Floats are written as their shortest round-trip text and read
+    /// back with Rust's correctly rounded parser, so the bits survive.
+    pub fn to_json(&self) -> serde_json::Value {
+        match self {
+            Field::Num(x) => serde_json::json!({ "f64": format_value(*x) }),
+            Field::Int(n) => serde_json::json!({ "u64": n }),
+            Field::Text(s) => serde_json::json!({ "text": s }),
+            Field::Nums(xs) => {
+                serde_json::json!({ "f64s": xs.iter().map(|x| format_value(*x)).collect::<Vec<_>>() })
+            }
+        }
+    }
+
+    pub fn from_json(v: &serde_json::Value) -> Option<Field> {
+        let num = |v: &serde_json::Value| v.as_str().and_then(|s| s.parse::<f64>().ok());
+        if let Some(x) = v.get("f64") {
+            return num(x).map(Field::Num);
+        }
+        if let Some(n) = v.get("u64") {
+            return n.as_u64().map(Field::Int);
+        }
+        if let Some(s) = v.get("text") {
+            return s.as_str().map(|s| Field::Text(s.to_string()));
+        }
+        let xs = v.get("f64s")?.as_array()?;
+        xs.iter().map(num).collect::<Option<Vec<f64>>>().map(Field::Nums)
+    }
+}
+
+impl fmt::Display for Field {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Field::Num(x) => write!(f, "{}", format_value(*x)),
+            Field::Int(n) => write!(f, "{n}"),
+            Field::Text(s) => write!(f, "{s}"),
+            Field::Nums(xs) => match (xs.first(), xs.last()) {
+                (Some(a), Some(b)) => {
+                    write!(f, "[{} values, {} .. {}]", xs.len(), format_value(*a), format_value(*b))
+                }
+                _ => write!(f, "[]"),
+            },
+        }
+    }
+}
+
+/// The resolved inputs of a task, sorted by path.
+pub type Fields = BTreeMap<String, Field>;
+
+/// One unit of work of one study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Task {
+    /// The study's name and the label of the series (or point) this task feeds; neither is
+    /// part of the key.
+    pub study: String,
+    pub label: String,
+    /// Which series of the study the task feeds (its index).
+    pub series: usize,
+    pub kind: TaskKind,
+    pub input: TaskInput,
+    pub fields: Fields,
+    pub key: String,
+}
+
+/// The bytes the key hashes: a tag, the kind, MODEL_VERSION, then each field as
+/// (path, type tag, value) with lengths before variable-size parts so no two inputs collide.
+pub fn canonical_bytes(kind: TaskKind, fields: &Fields) -> Vec<u8> {
+    fn text(out: &mut Vec<u8>, s: &str) {
+        out.extend((s.len() as u64).to_le_bytes());
+        out.extend(s.as_bytes());
+    }
+    let mut out = Vec::new();
+    text(&mut out, "inerterlab-task");
+    text(&mut out, kind.as_str());
+    out.extend(MODEL_VERSION.to_le_bytes());
+    out.extend((fields.len() as u64).to_le_bytes());
+    for (path, field) in fields {
+        text(&mut out, path);
+        match field {
+            Field::Num(x) => {
+                out.push(b'f');
+                out.extend(x.to_bits().to_le_bytes());
+            }
+            Field::Int(n) => {
+                out.push(b'u');
+                out.extend(n.to_le_bytes());
+            }
+            Field::Text(s) => {
+                out.push(b's');
+                text(&mut out, s);
+            }
+            Field::Nums(xs) => {
+                out.push(b'F');
+                out.extend((xs.len() as u64).to_le_bytes());
+                for x in xs {
+                    out.extend(x.to_bits().to_le_bytes());
+                }
+            }
+        }
+    }
+    out
+}
+
+pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
+    blake3::hash(&canonical_bytes(kind, fields)).to_hex().to_string()
+}
+
+fn flywheel_fields(out: &mut Fields, prefix: &str, d: &FlywheelDesign) {
+    for name in FlywheelDesign::PARAMETERS {
+        let field = match name {
+            "slot_count" => Field::Int(d.slot_count as u64),
+            _ => Field::Num(d.get(name).unwrap_or(f64::NAN)),
+        };
+        out.insert(format!("{prefix}{name}"), field);
+    }
+}
+
+/// Every input of one simulation.
+pub fn simulation_fields(sim: &Simulation) -> Fields {
+    let mut out = Fields::new();
+    for name in crate::model::quarter_car::Vehicle::PARAMETERS {
+        out.insert(format!("vehicle.{name}"), Field::Num(sim.vehicle.get(name).unwrap_or(f64::NAN)));
+    }
+    match sim.road {
+        Road::Step { height } => out.insert("road.step.height".into(), Field::Num(height)),
+    };
+    out.insert("duration".into(), Field::Num(sim.duration));
+    out.insert("sample_rate".into(), Field::Num(sim.sample_rate));
+    out.insert("solver.rtol".into(), Field::Num(sim.tolerances.rtol));
+    out.insert("solver.atol".into(), Field::Num(sim.tolerances.atol));
+    out.insert("solver.max_step".into(), Field::Num(sim.tolerances.max_step));
+    match sim.inerter {
+        Inerter::None => {
+            out.insert("inerter".into(), Field::Text("none".into()));
+        }
+        Inerter::Passive { inertance } => {
+            out.insert("inerter".into(), Field::Text("passive".into()));
+            out.insert("inerter.inertance".into(), Field::Num(inertance));
+        }
+        Inerter::Variable { flywheel } => {
+            out.insert("inerter".into(), Field::Text("variable".into()));
+            flywheel_fields(&mut out, "inerter.flywheel.", &flywheel);
+        }
+    }
+    out
+}
+
+fn task(study: &Study, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
+    let fields = match &input {
+        TaskInput::Sweep { design, omega } => {
+            let mut f = Fields::new();
+            flywheel_fields(&mut f, "flywheel.", design);
+            f.insert("omega".into(), Field::Nums(omega.clone()));
+            f
+        }
+        TaskInput::Simulation(sim) => simulation_fields(sim),
+    };
+    let key = key_of(kind, &fields);
+    Task { study: study.name.clone(), label, series, kind, input, fields, key }
+}
+
+/// The tasks of a study, in series order (and, within a suspension-study series, value order).
+pub fn tasks(study: &Study) -> Vec<Task> {
+    match &study.kind {
+        StudyKind::InertanceSweep(s) => s
+            .designs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                let input = TaskInput::Sweep { design: d.design, omega: s.omega.clone() };
+                task(study, d.label.clone(), i, TaskKind::InertanceSweep, input)
+            })
+            .collect(),
+        StudyKind::QuarterCar(q) => q
+            .configurations
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let input = TaskInput::Simulation(q.sim.simulation(c.inerter));
+                task(study, c.label.clone(), i, TaskKind::Simulation, input)
+            })
+            .collect(),
+        StudyKind::SuspensionStudy(s) => s
+            .parameters
+            .iter()
+            .enumerate()
+            .flat_map(|(i, sweep)| {
+                sweep.points.iter().map(move |pt| {
+                    let inerter = Inerter::Variable { flywheel: pt.design };
+                    let input = TaskInput::Simulation(s.sim.simulation(inerter));
+                    task(study, pt.label.clone(), i, TaskKind::SuspensionPoint, input)
+                })
+            })
+            .collect(),
+    }
+}
+
+/// One input that differs from an earlier computation of the same study and label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Change {
+    pub path: String,
+    pub before: Option<Field>,
+    pub after: Option<Field>,
+}
+
+impl fmt::Display for Change {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let show = |v: &Option<Field>| v.as_ref().map_or_else(|| "(absent)".to_string(), |v| v.to_string());
+        write!(f, "{} {} -> {}", self.path, show(&self.before), show(&self.after))
+    }
+}
+
+/// Fields that differ between an earlier entry's inputs and a task's.
+pub fn changes(before: &Fields, after: &Fields) -> Vec<Change> {
+    let mut out = Vec::new();
+    for (path, b) in before {
+        match after.get(path) {
+            Some(a) if a.same(b) => {}
+            a => out.push(Change { path: path.clone(), before: Some(b.clone()), after: a.cloned() }),
+        }
+    }
+    for (path, a) in after {
+        if !before.contains_key(path) {
+            out.push(Change { path: path.clone(), before: None, after: Some(a.clone()) });
+        }
+    }
+    out
+}
+
+/// The sidecar metadata of a task's entry: who wrote it and from what.
+pub fn entry_meta(task: &Task) -> serde_json::Value {
+    let fields: serde_json::Map<String, serde_json::Value> =
+        task.fields.iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
+    serde_json::json!({
+        "kind": task.kind.as_str(),
+        "model_version": MODEL_VERSION,
+        "study": task.study,
+        "label": task.label,
+        "fields": fields,
+    })
+}
+
+/// What a sidecar says of the task that wrote it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PastTask {
+    pub key: String,
+    pub kind: String,
+    pub study: String,
+    pub label: String,
+    pub fields: Fields,
+}
+
+impl PastTask {
+    pub fn from_meta(key: &str, meta: &serde_json::Value) -> Option<PastTask> {
+        let text = |k: &str| meta.get(k).and_then(|v| v.as_str()).map(str::to_string);
+        let fields = meta
+            .get("fields")?
+            .as_object()?
+            .iter()
+            .map(|(k, v)| Field::from_json(v).map(|f| (k.clone(), f)))
+            .collect::<Option<Fields>>()?;
+        Some(PastTask {
+            key: key.to_string(),
+            kind: text("kind")?,
+            study: text("study")?,
+            label: text("label")?,
+            fields,
+        })
+    }
+}
+
+/// Why an uncached task must be computed: nothing like it was computed before, or an earlier
+/// entry of the same study, label and kind differs in these fields (the closest such entry).
+pub fn why_uncached(task: &Task, past: &[PastTask]) -> Vec<Change> {
+    past.iter()
+        .filter(|p| p.kind == task.kind.as_str() && p.study == task.study && p.label == task.label)
+        .map(|p| changes(&p.fields, &task.fields))
+        .filter(|c| !c.is_empty())
+        .min_by_key(|c| c.len())
+        .unwrap_or_default()
+}

@@ -1,0 +1,517 @@
+//! Executes plans: validates every spec first (a bad spec touches nothing), looks each task
+//! up in the cache, computes the missing ones in parallel (rayon, with an indicatif bar),
+//! assembles one `StudyOutput` per study and hands them to the reports.
+//!
+//! Every frame a study sees has been read back through the cache, whether it was computed
+//! now or long ago, so the two cases cannot differ by a bit.
+
+use crate::cache::{Cache, CacheError, Lookup};
+use crate::model::metrics;
+use crate::model::quarter_car::{self, Inerter, SimulationError};
+use crate::plan::{self, Change, PastTask, Task, TaskInput, TaskKind};
+use crate::results::{Series, StudyOutput};
+use crate::spec::{self, SimSettings, SpecError, Study, StudyKind};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use polars::prelude::{Column, DataFrame};
+use rayon::prelude::*;
+use std::collections::{BTreeMap, HashMap, HashSet};
+use std::io::IsTerminal as _;
+use std::path::{Path, PathBuf};
+
+/// Where a run reads and writes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Paths {
+    /// The project root; spec files are named relative to it.
+    pub root: PathBuf,
+    /// Holds the study specs and `presets/`.
+    pub experiments: PathBuf,
+    pub cache: PathBuf,
+    pub reports: PathBuf,
+}
+
+impl Paths {
+    /// `experiments/`, `cache/` and `reports/` under `root`.
+    pub fn at(root: &Path) -> Paths {
+        Paths {
+            root: root.to_path_buf(),
+            experiments: root.join("experiments"),
+            cache: root.join("cache"),
+            reports: root.join("reports"),
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    #[error("cache: {0}")]
+    Cache(#[from] CacheError),
+    #[error("{study} / {label}: {message}")]
+    Compute { study: String, label: String, message: String },
+    #[error("reports: {0}")]
+    Report(String),
+}
+
+impl RunError {
+    /// 2 for input the user must fix, 1 for everything else.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            RunError::Spec(_) => 2,
+            _ => 1,
+        }
+    }
+}
+
+/// Loads and validates the given specs, or every `experiments/*.yaml` when none are given.
+pub fn load(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<Study>, SpecError> {
+    let files = if specs.is_empty() { spec::default_spec_files(&paths.experiments)? } else { specs.to_vec() };
+    spec::load_studies(&paths.experiments, &files, &paths.root)
+}
+
+/// The columns of a task's frame, in order.
+pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
+    match kind {
+        TaskKind::InertanceSweep => &["omega", "slider_position", "moment_of_inertia", "inertance"],
+        TaskKind::Simulation => &[
+            "time",
+            "body_acceleration",
+            "dynamic_tire_load",
+            "suspension_travel",
+            "inertance",
+            "flywheel_speed",
+        ],
+        TaskKind::SuspensionPoint => &POINT_COLUMNS,
+    }
+}
+
+const POINT_COLUMNS: [&str; 5] = [
+    "rms_body_acceleration",
+    "rms_dynamic_tire_load",
+    "peak_suspension_travel",
+    "min_inertance",
+    "max_inertance",
+];
+
+fn expected_rows(task: &Task) -> usize {
+    match (&task.input, task.kind) {
+        (TaskInput::Sweep { omega, .. }, _) => omega.len(),
+        (TaskInput::Simulation(_), TaskKind::SuspensionPoint) => 1,
+        (TaskInput::Simulation(sim), _) => sim.sample_count(),
+    }
+}
+
+/// Whether a frame from the cache has the shape its task produces.
+fn fits(task: &Task, frame: &DataFrame) -> bool {
+    let names: Vec<&str> = frame.get_column_names().iter().map(|c| c.as_str()).collect();
+    names == frame_columns(task.kind) && frame.height() == expected_rows(task)
+}
+
+fn frame_of(columns: Vec<(&str, Vec<f64>)>) -> Result<DataFrame, String> {
+    let height = columns.first().map_or(0, |c| c.1.len());
+    let columns = columns.into_iter().map(|(name, v)| Column::new(name.into(), v)).collect();
+    DataFrame::new(height, columns).map_err(|e| e.to_string())
+}
+
+/// Computes one task's frame with the model (no cache involved).
+pub fn compute(task: &Task) -> Result<DataFrame, String> {
+    let simulate = |sim| quarter_car::simulate(sim).map_err(|e: SimulationError| e.to_string());
+    let names = frame_columns(task.kind);
+    match (&task.input, task.kind) {
+        (TaskInput::Sweep { design, omega }, _) => {
+            let states: Vec<_> = omega.iter().map(|&w| design.state_at(w)).collect();
+            let col = |f: fn(&crate::model::flywheel::FlywheelState) -> f64| states.iter().map(f).collect();
+            frame_of(vec![
+                (names[0], col(|s| s.omega)),
+                (names[1], col(|s| s.slider_position)),
+                (names[2], col(|s| s.moment_of_inertia)),
+                (names[3], col(|s| s.inertance)),
+            ])
+        }
+        (TaskInput::Simulation(sim), TaskKind::SuspensionPoint) => {
+            let r = simulate(sim)?;
+            let min_b = r.inertance.iter().copied().fold(f64::INFINITY, f64::min);
+            let max_b = r.inertance.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            frame_of(vec![
+                (names[0], vec![metrics::rms(&r.body_acceleration)]),
+                (names[1], vec![metrics::rms(&r.dynamic_tire_load)]),
+                (names[2], vec![metrics::peak(&r.suspension_travel)]),
+                (names[3], vec![min_b]),
+                (names[4], vec![max_b]),
+            ])
+        }
+        (TaskInput::Simulation(sim), _) => {
+            let r = simulate(sim)?;
+            frame_of(vec![
+                (names[0], r.time),
+                (names[1], r.body_acceleration),
+                (names[2], r.dynamic_tire_load),
+                (names[3], r.suspension_travel),
+                (names[4], r.inertance),
+                (names[5], r.flywheel_speed),
+            ])
+        }
+    }
+}
+
+/// What `run` did.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    /// Distinct tasks computed now (including corrupt entries recomputed) and reused.
+    pub computed: usize,
+    pub reused: usize,
+    /// Keys whose entries were corrupt, and why.
+    pub corrupt: Vec<(String, String)>,
+    pub outputs: Vec<StudyOutput>,
+    pub reports: Vec<PathBuf>,
+}
+
+/// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
+pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummary, RunError> {
+    let studies = load(paths, specs)?;
+    let plans: Vec<Vec<Task>> = studies.iter().map(plan::tasks).collect();
+    let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
+    for task in plans.iter().flatten() {
+        unique.entry(task.key.as_str()).or_insert(task);
+    }
+    let cache = Cache::open(&paths.cache)?;
+    let looked_up: Vec<(&Task, Lookup)> =
+        unique.values().par_bridge().map(|t| (*t, lookup(&cache, t))).collect();
+    let mut frames: HashMap<String, DataFrame> = HashMap::new();
+    let mut missing = Vec::new();
+    let mut corrupt = Vec::new();
+    for (task, found) in looked_up {
+        match found {
+            Lookup::Hit(frame) => {
+                frames.insert(task.key.clone(), frame);
+            }
+            Lookup::Missing => missing.push(task),
+            Lookup::Corrupt(reason) => {
+                corrupt.push((task.key.clone(), reason));
+                missing.push(task);
+            }
+        }
+    }
+    let reused = frames.len();
+    let bar = progress_bar(missing.len(), progress);
+    let computed: Vec<(String, DataFrame)> = missing
+        .par_iter()
+        .map(|task| {
+            let fail = |message: String| RunError::Compute {
+                study: task.study.clone(),
+                label: task.label.clone(),
+                message,
+            };
+            let frame = compute(task).map_err(fail)?;
+            let stored = cache.put(&task.key, &frame, plan::entry_meta(task))?;
+            bar.inc(1);
+            Ok((task.key.clone(), stored))
+        })
+        .collect::<Result<_, RunError>>()?;
+    bar.finish_and_clear();
+    let computed_count = computed.len();
+    frames.extend(computed);
+    let outputs = studies
+        .iter()
+        .zip(&plans)
+        .map(|(study, tasks)| assemble(study, tasks, &frames))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (study, tasks) in studies.iter().zip(&plans) {
+        write_index(&cache, study, tasks)?;
+    }
+    let reports = render_reports(&outputs, &paths.reports)?;
+    Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports })
+}
+
+/// A cache read that also checks the frame has its task's columns and row count.
+fn lookup(cache: &Cache, task: &Task) -> Lookup {
+    match cache.get(&task.key) {
+        Lookup::Hit(frame) if !fits(task, &frame) => Lookup::Corrupt(format!(
+            "a frame of {} rows and columns {:?} does not fit a {} task",
+            frame.height(),
+            frame.get_column_names(),
+            task.kind.as_str()
+        )),
+        other => other,
+    }
+}
+
+fn progress_bar(len: usize, wanted: bool) -> ProgressBar {
+    let target = if wanted && std::io::stderr().is_terminal() {
+        ProgressDrawTarget::stderr()
+    } else {
+        ProgressDrawTarget::hidden()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len as u64), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} tasks, {elapsed} elapsed, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Renders the reports of a run. Wired at merge: the report module's
+/// `crate::report::render_reports(outputs, reports_dir)` replaces this body.
+pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, RunError> {
+    let _ = (outputs, reports_dir); // wired at merge
+    Ok(Vec::new())
+}
+
+/// The per-study index (`cache/index/<study>.json`: kind -> label -> key) that `plan` compares
+/// against to say which inputs of a label changed since the last run.
+fn write_index(cache: &Cache, study: &Study, tasks: &[Task]) -> Result<(), RunError> {
+    let mut doc = serde_json::json!({});
+    for t in tasks {
+        doc[t.kind.as_str()][&t.label] = t.key.clone().into();
+    }
+    cache.put_index(&study.name, &doc)?;
+    Ok(())
+}
+
+fn parameter_json(s: &SimSettings) -> serde_json::Value {
+    serde_json::json!({
+        "vehicle": s.vehicle,
+        "vehicle_preset": s.vehicle_preset,
+        "road": s.road,
+        "duration": s.duration,
+        "sample_rate": s.sample_rate,
+        "solver": s.solver,
+    })
+}
+
+fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value {
+    match inerter {
+        Inerter::None => serde_json::json!({ "inerter": "none" }),
+        Inerter::Passive { inertance } => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
+        Inerter::Variable { flywheel } => {
+            serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": preset })
+        }
+    }
+}
+
+/// One study's output from its tasks' frames (shapes and inputs as `results.rs` documents).
+fn assemble(
+    study: &Study,
+    tasks: &[Task],
+    frames: &HashMap<String, DataFrame>,
+) -> Result<StudyOutput, RunError> {
+    let frame = |t: &Task| {
+        frames.get(&t.key).cloned().ok_or_else(|| RunError::Compute {
+            study: study.name.clone(),
+            label: t.label.clone(),
+            message: "no result".into(),
+        })
+    };
+    let (inputs, series) = match &study.kind {
+        StudyKind::InertanceSweep(s) => {
+            let vary: serde_json::Map<String, serde_json::Value> =
+                s.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+            let inputs = serde_json::json!({
+                "flywheel": s.flywheel,
+                "flywheel_preset": s.flywheel_preset,
+                "omega": s.omega,
+                "vary": vary,
+            });
+            let series = s
+                .designs
+                .iter()
+                .zip(tasks)
+                .map(|(d, t)| {
+                    Ok(Series {
+                        label: d.label.clone(),
+                        parameters: d.parameters.clone(),
+                        keys: vec![t.key.clone()],
+                        warnings: d.warnings.clone(),
+                        frame: frame(t)?,
+                    })
+                })
+                .collect::<Result<Vec<_>, RunError>>()?;
+            (inputs, series)
+        }
+        StudyKind::QuarterCar(q) => {
+            let mut inputs = parameter_json(&q.sim);
+            let configurations: serde_json::Map<String, serde_json::Value> = q
+                .configurations
+                .iter()
+                .map(|c| (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)))
+                .collect();
+            inputs["metrics"] = serde_json::json!(q.metrics);
+            inputs["configurations"] = configurations.into();
+            let series = q
+                .configurations
+                .iter()
+                .zip(tasks)
+                .map(|(c, t)| {
+                    Ok(Series {
+                        label: c.label.clone(),
+                        parameters: BTreeMap::new(),
+                        keys: vec![t.key.clone()],
+                        warnings: c.warnings.clone(),
+                        frame: frame(t)?,
+                    })
+                })
+                .collect::<Result<Vec<_>, RunError>>()?;
+            (inputs, series)
+        }
+        StudyKind::SuspensionStudy(s) => {
+            let mut inputs = parameter_json(&s.sim);
+            let parameters: serde_json::Map<String, serde_json::Value> =
+                s.parameters.iter().map(|p| (p.parameter.clone(), serde_json::json!(p.values))).collect();
+            inputs["flywheel"] = serde_json::json!(s.flywheel);
+            inputs["flywheel_preset"] = serde_json::json!(s.flywheel_preset);
+            inputs["parameters"] = parameters.into();
+            let mut series = Vec::new();
+            for (i, sweep) in s.parameters.iter().enumerate() {
+                let point_tasks: Vec<&Task> = tasks.iter().filter(|t| t.series == i).collect();
+                let mut columns: Vec<(&str, Vec<f64>)> = vec![("value", sweep.values.clone())];
+                columns.extend(POINT_COLUMNS.iter().map(|c| (*c, Vec::with_capacity(sweep.values.len()))));
+                for t in &point_tasks {
+                    let row = frame(t)?;
+                    for (name, values) in columns.iter_mut().skip(1) {
+                        let v = row.column(name).ok().and_then(|c| c.f64().ok()).and_then(|c| c.get(0));
+                        values.push(v.unwrap_or(f64::NAN));
+                    }
+                }
+                let mut warnings: Vec<String> = Vec::new();
+                for pt in &sweep.points {
+                    for w in &pt.warnings {
+                        let w = format!("{}: {w}", pt.label);
+                        if !warnings.contains(&w) {
+                            warnings.push(w);
+                        }
+                    }
+                }
+                let frame = frame_of(columns).map_err(|message| RunError::Compute {
+                    study: study.name.clone(),
+                    label: sweep.parameter.clone(),
+                    message,
+                })?;
+                series.push(Series {
+                    label: sweep.parameter.clone(),
+                    parameters: BTreeMap::new(),
+                    keys: point_tasks.iter().map(|t| t.key.clone()).collect(),
+                    warnings,
+                    frame,
+                });
+            }
+            (inputs, series)
+        }
+    };
+    Ok(StudyOutput {
+        name: study.name.clone(),
+        title: study.title.clone(),
+        kind: study.kind.name().to_string(),
+        report: study.report.clone(),
+        figure: study.figure,
+        note: study.note.clone(),
+        spec_file: study.spec_file.clone(),
+        spec_hash: study.spec_hash.clone(),
+        inputs,
+        paper: study.paper.clone(),
+        series,
+    })
+}
+
+/// Where a planned task stands.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    Cached,
+    /// Never computed for this study and label.
+    New,
+    /// Computed before with these inputs different.
+    Changed(Vec<Change>),
+    /// Its entry exists but cannot be trusted.
+    Corrupt(String),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanItem {
+    pub task: Task,
+    pub status: Status,
+}
+
+/// Each task of the specs, cached or not, and for each uncached one why. Reads only.
+pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError> {
+    let studies = load(paths, specs)?;
+    let tasks: Vec<Task> = studies.iter().flat_map(plan::tasks).collect();
+    let cache = Cache::open_existing(&paths.cache);
+    let statuses: Vec<Status> = tasks
+        .par_iter()
+        .map(|task| match &cache {
+            None => Status::New,
+            Some(cache) => match lookup(cache, task) {
+                Lookup::Hit(_) => Status::Cached,
+                Lookup::Corrupt(reason) => Status::Corrupt(reason),
+                Lookup::Missing => match previous(cache, task) {
+                    Some(past) => Status::Changed(plan::why_uncached(task, &[past])),
+                    None => Status::New,
+                },
+            },
+        })
+        .collect();
+    Ok(tasks.into_iter().zip(statuses).map(|(task, status)| PlanItem { task, status }).collect())
+}
+
+/// The entry that the last run of this task's study used for its label, if any.
+fn previous(cache: &Cache, task: &Task) -> Option<PastTask> {
+    let index = cache.index(&task.study)?;
+    let key = index.get(task.kind.as_str())?.get(&task.label)?.as_str()?;
+    let entry = cache.entry(key).ok()??;
+    let past = PastTask::from_meta(key, &entry.meta)?;
+    (!plan::why_uncached(task, std::slice::from_ref(&past)).is_empty()).then_some(past)
+}
+
+/// One line of `cache ls`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Listed {
+    pub key: String,
+    pub kind: String,
+    pub study: String,
+    pub label: String,
+    pub rows: usize,
+    pub bytes: u64,
+}
+
+pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
+    let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok(Vec::new()) };
+    let mut out = Vec::new();
+    for key in cache.keys()? {
+        let entry = cache.entry(&key).ok().flatten();
+        let meta = entry.as_ref().map(|e| &e.meta);
+        let text = |k: &str| meta.and_then(|m| m.get(k)).and_then(|v| v.as_str()).unwrap_or("?").to_string();
+        out.push(Listed {
+            kind: text("kind"),
+            study: text("study"),
+            label: text("label"),
+            rows: entry.as_ref().map_or(0, |e| e.rows),
+            bytes: std::fs::metadata(cache.frame_path(&key)).map_or(0, |m| m.len()),
+            key,
+        });
+    }
+    Ok(out)
+}
+
+/// Every entry checked; the corrupt ones with their reasons.
+pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), RunError> {
+    let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok((0, Vec::new())) };
+    let keys = cache.keys()?;
+    let bad = keys
+        .par_iter()
+        .filter_map(|k| match cache.get(k) {
+            Lookup::Hit(_) => None,
+            Lookup::Missing => Some((k.clone(), "missing".to_string())),
+            Lookup::Corrupt(reason) => Some((k.clone(), reason)),
+        })
+        .collect();
+    Ok((keys.len(), bad))
+}
+
+/// Drops the entries no current spec references (every spec of `experiments/` when none are
+/// given). Refuses to run when a spec is invalid, so a typo cannot empty the cache.
+pub fn cache_gc(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<String>, RunError> {
+    let studies = load(paths, specs)?;
+    let keep: HashSet<String> = studies.iter().flat_map(plan::tasks).map(|t| t.key).collect();
+    let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok(Vec::new()) };
+    Ok(cache.gc(&keep)?)
+}
