@@ -336,7 +336,7 @@ fn join(path: &[String], segment: &str) -> Vec<String> {
 fn unknown<'a>(what: &str, word: &str, known: impl IntoIterator<Item = &'a str> + Clone) -> String {
     let list: Vec<&str> = known.clone().into_iter().collect();
     match schema::did_you_mean(word, known) {
-        Some(s) => format!("unknown {what} `{word}`; did you mean `{s}`?"),
+        Some(s) => format!("unknown {what} `{word}`; did you mean `{s}`? (known: {})", list.join(", ")),
         None => format!("unknown {what} `{word}`; known: {}", list.join(", ")),
     }
 }

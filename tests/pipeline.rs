@@ -1,0 +1,482 @@
+//! The declarative pipeline end to end, in temp projects with small specs: what is computed,
+//! what is reused, what a bad spec or a damaged cache does.
+
+use inerterlab::cache::Cache;
+use inerterlab::plan;
+use inerterlab::results::StudyOutput;
+use inerterlab::run::{self, Paths, RunError, Status};
+use inerterlab::spec;
+use polars::prelude::DataFrame;
+use std::fs;
+use std::path::{Path, PathBuf};
+use tempfile::TempDir;
+
+const SWEEP: &str = "name: sweep
+title: Two materials
+study: inertance-sweep
+flywheel: table2
+vary:
+  density: { PLA: 1240, Steel: 8000 }   # kg/m^3
+omega: { from: 0, to: 150, step: 5 }
+";
+
+const CAR: &str = "name: car
+study: quarter-car
+vehicle: table3
+road: { step: { height: 0.1 } }
+duration: 0.5
+sample_rate: 200
+configurations:
+  Without inerter: { inerter: none }
+  Passive inerter: { inerter: { passive: { inertance: 6 } } }
+  Variable inerter: { inerter: { variable: { flywheel: table4 } } }
+";
+
+const STUDY: &str = "name: study
+study: suspension-study
+duration: 0.5
+sample_rate: 200
+flywheel: table4
+parameters:
+  density: [1000, 2000, 3000]
+  pitch: { from: 0.04, to: 0.06, step: 0.01 }
+";
+
+/// Tasks of the three specs: 2 designs + 3 configurations + 6 suspension points.
+const TASKS: usize = 11;
+
+struct Project {
+    dir: TempDir,
+}
+
+impl Project {
+    fn new() -> Project {
+        let dir = tempfile::tempdir().unwrap();
+        let presets = dir.path().join("experiments/presets");
+        fs::create_dir_all(&presets).unwrap();
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/presets");
+        for name in ["flywheels.yaml", "vehicles.yaml"] {
+            fs::copy(repo.join(name), presets.join(name)).unwrap();
+        }
+        let p = Project { dir };
+        p.write("sweep.yaml", SWEEP);
+        p.write("car.yaml", CAR);
+        p.write("study.yaml", STUDY);
+        p
+    }
+
+    fn root(&self) -> &Path {
+        self.dir.path()
+    }
+
+    fn paths(&self) -> Paths {
+        Paths::at(self.root())
+    }
+
+    fn spec_path(&self, name: &str) -> PathBuf {
+        self.root().join("experiments").join(name)
+    }
+
+    fn write(&self, name: &str, text: &str) {
+        fs::write(self.spec_path(name), text).unwrap();
+    }
+
+    fn edit(&self, name: &str, from: &str, to: &str) {
+        let text = fs::read_to_string(self.spec_path(name)).unwrap();
+        assert!(text.contains(from), "{name} lacks {from:?}");
+        self.write(name, &text.replacen(from, to, 1));
+    }
+
+    fn run(&self) -> run::RunSummary {
+        run::run(&self.paths(), &[], false).unwrap()
+    }
+
+    fn counts(&self) -> (usize, usize) {
+        let s = self.run();
+        (s.computed, s.reused)
+    }
+}
+
+fn bits(frame: &DataFrame) -> Vec<(String, Vec<u64>)> {
+    frame
+        .columns()
+        .iter()
+        .map(|c| (c.name().to_string(), c.f64().unwrap().into_no_null_iter().map(f64::to_bits).collect()))
+        .collect()
+}
+
+fn series_bits(outputs: &[StudyOutput]) -> Vec<(String, String, Vec<(String, Vec<u64>)>)> {
+    outputs
+        .iter()
+        .flat_map(|o| o.series.iter().map(move |s| (o.name.clone(), s.label.clone(), bits(&s.frame))))
+        .collect()
+}
+
+#[test]
+fn a_second_run_computes_nothing() {
+    let p = Project::new();
+    assert_eq!(p.counts(), (TASKS, 0));
+    assert_eq!(p.counts(), (0, TASKS));
+}
+
+#[test]
+fn changing_one_configuration_recomputes_only_its_task_and_plan_says_why() {
+    let p = Project::new();
+    p.run();
+    p.edit("car.yaml", "inertance: 6 }", "inertance: 7 }");
+    let items = run::plan(&p.paths(), &[]).unwrap();
+    let uncached: Vec<_> = items.iter().filter(|i| i.status != Status::Cached).collect();
+    assert_eq!(uncached.len(), 1);
+    assert_eq!(uncached[0].task.label, "Passive inerter");
+    match &uncached[0].status {
+        Status::Changed(changes) => {
+            let text: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
+            assert_eq!(text, ["inerter.inertance 6 -> 7"]);
+        }
+        other => panic!("expected a change, got {other:?}"),
+    }
+    assert_eq!(p.counts(), (1, TASKS - 1));
+}
+
+#[test]
+fn changing_a_preset_recomputes_exactly_the_tasks_that_use_it() {
+    let p = Project::new();
+    p.run();
+    let presets = p.root().join("experiments/presets/flywheels.yaml");
+    let text = fs::read_to_string(&presets).unwrap();
+    // Table 4's spring: the variable configuration and all six suspension points use it.
+    let edited = text.replacen(
+        "spring_constant: 1030\n  slot_count: 4\n",
+        "spring_constant: 1100\n  slot_count: 4\n",
+        2,
+    );
+    let table4_only = edited.replacen("spring_constant: 1100", "spring_constant: 1030", 1);
+    fs::write(&presets, table4_only).unwrap();
+    assert_eq!(p.counts(), (1 + 6, TASKS - 7));
+    // Table 4's density: the density points override it, so only the pitch points and the
+    // variable configuration depend on it.
+    let text = fs::read_to_string(&presets).unwrap();
+    fs::write(&presets, text.replacen("density: 1240", "density: 1300", 1)).unwrap();
+    assert_eq!(p.counts(), (1 + 3, TASKS - 4));
+    let items = run::plan(&p.paths(), &[]).unwrap();
+    assert!(items.iter().all(|i| i.status == Status::Cached));
+}
+
+#[test]
+fn renaming_labels_and_titles_or_rewriting_numbers_recomputes_nothing() {
+    let p = Project::new();
+    let before = p.run();
+    p.edit("car.yaml", "Passive inerter:", "Soong's passive inerter:");
+    p.edit("sweep.yaml", "PLA:", "Polylactide:");
+    p.edit("sweep.yaml", "title: Two materials", "title: Two flywheel materials");
+    p.edit("study.yaml", "density: [1000, 2000, 3000]", "density: [1.0e3, 2000.0, 3e3]");
+    p.edit("sweep.yaml", "step: 5 }", "step: 5.0 }");
+    let after = p.run();
+    assert_eq!((after.computed, after.reused), (0, TASKS));
+    let car = after.outputs.iter().find(|o| o.name == "car").unwrap();
+    assert_eq!(car.series[1].label, "Soong's passive inerter");
+    let car_before = before.outputs.iter().find(|o| o.name == "car").unwrap();
+    assert_eq!(bits(&car.series[1].frame), bits(&car_before.series[1].frame));
+}
+
+#[test]
+fn a_truncated_entry_is_recomputed_and_equals_the_original() {
+    let p = Project::new();
+    let first = p.run();
+    let car = first.outputs.iter().find(|o| o.name == "car").unwrap();
+    let key = car.series[2].keys[0].clone();
+    let cache = Cache::open(&p.paths().cache).unwrap();
+    let path = cache.frame_path(&key);
+    let bytes = fs::read(&path).unwrap();
+    fs::write(&path, &bytes[..bytes.len() / 3]).unwrap();
+    let second = p.run();
+    assert_eq!((second.computed, second.reused), (1, TASKS - 1));
+    assert_eq!(second.corrupt.len(), 1);
+    assert_eq!(second.corrupt[0].0, key);
+    assert_eq!(series_bits(&second.outputs), series_bits(&first.outputs));
+    assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
+}
+
+#[test]
+fn an_entry_of_the_wrong_shape_is_not_trusted() {
+    let p = Project::new();
+    let first = p.run();
+    let sweep = &first.outputs.iter().find(|o| o.name == "sweep").unwrap().series;
+    // A self-consistent entry (frame and checksum agree) that is not the frame its task
+    // makes: three rows of a time series where a 31-speed sweep belongs.
+    let cache = Cache::open(&p.paths().cache).unwrap();
+    let car = &first.outputs.iter().find(|o| o.name == "car").unwrap().series;
+    let short = car[0].frame.head(Some(3));
+    cache.put(&sweep[0].keys[0], &short, serde_json::Value::Null).unwrap();
+    let second = p.run();
+    assert_eq!(second.computed, 1);
+    assert_eq!(series_bits(&second.outputs), series_bits(&first.outputs));
+}
+
+#[test]
+fn results_read_back_from_the_cache_are_bit_identical_to_fresh_ones() {
+    let p = Project::new();
+    let cold = p.run();
+    let warm = p.run();
+    assert_eq!(series_bits(&cold.outputs), series_bits(&warm.outputs));
+    let studies = run::load(&p.paths(), &[]).unwrap();
+    let cache = Cache::open(&p.paths().cache).unwrap();
+    for task in studies.iter().flat_map(plan::tasks) {
+        let fresh = run::compute(&task).unwrap();
+        match cache.get(&task.key) {
+            inerterlab::cache::Lookup::Hit(cached) => {
+                assert_eq!(bits(&cached), bits(&fresh), "{}", task.label)
+            }
+            other => panic!("{}: {other:?}", task.label),
+        }
+    }
+}
+
+#[test]
+fn outputs_follow_the_documented_shapes() {
+    let p = Project::new();
+    p.write("lengths.yaml", "name: lengths\nstudy: inertance-sweep\nflywheel: table2\nvary:\n  slot_length: [0.045, 0.05]\n  pitch: [0.02]\nomega: [0, 50, 100]\n");
+    let out = p.run().outputs;
+    let get = |name: &str| out.iter().find(|o| o.name == name).unwrap();
+    let sweep = get("sweep");
+    assert_eq!(sweep.kind, "inertance-sweep");
+    assert_eq!(sweep.report, "sweep");
+    let labels: Vec<&str> = sweep.series.iter().map(|s| s.label.as_str()).collect();
+    assert_eq!(labels, ["PLA", "Steel"]);
+    assert_eq!(sweep.series[1].parameters["density"], 8000.0);
+    assert_eq!(sweep.series[0].frame.height(), 31);
+    assert_eq!(sweep.inputs["flywheel_preset"], "table2");
+    assert_eq!(sweep.inputs["vary"]["density"], serde_json::json!([1240.0, 8000.0]));
+    assert_eq!(sweep.inputs["omega"].as_array().unwrap().len(), 31);
+    let lengths = get("lengths");
+    let labels: Vec<&str> = lengths.series.iter().map(|s| s.label.as_str()).collect();
+    assert_eq!(labels, ["slot_length = 0.045, pitch = 0.02", "slot_length = 0.05, pitch = 0.02"]);
+    let car = get("car");
+    let cols: Vec<String> = car.series[0].frame.get_column_names().iter().map(|c| c.to_string()).collect();
+    assert_eq!(
+        cols,
+        [
+            "time",
+            "body_acceleration",
+            "dynamic_tire_load",
+            "suspension_travel",
+            "inertance",
+            "flywheel_speed"
+        ]
+    );
+    assert_eq!(car.series[0].frame.height(), 101);
+    assert_eq!(
+        car.inputs["configurations"]["Passive inerter"],
+        serde_json::json!({"inerter": "passive", "inertance": 6.0})
+    );
+    assert_eq!(car.inputs["configurations"]["Variable inerter"]["flywheel_preset"], "table4");
+    assert_eq!(car.inputs["road"], serde_json::json!({"step": {"height": 0.1}}));
+    assert_eq!(car.inputs["vehicle_preset"], "table3");
+    // Table 4's slots run past the rim: the warning travels with the series.
+    assert!(
+        car.series[2].warnings.iter().any(|w| w.contains("past the rim")),
+        "{:?}",
+        car.series[2].warnings
+    );
+    let study = get("study");
+    let labels: Vec<&str> = study.series.iter().map(|s| s.label.as_str()).collect();
+    assert_eq!(labels, ["density", "pitch"]);
+    let cols: Vec<String> = study.series[1].frame.get_column_names().iter().map(|c| c.to_string()).collect();
+    assert_eq!(
+        cols,
+        [
+            "value",
+            "rms_body_acceleration",
+            "rms_dynamic_tire_load",
+            "peak_suspension_travel",
+            "min_inertance",
+            "max_inertance"
+        ]
+    );
+    let values: Vec<f64> =
+        study.series[1].frame.column("value").unwrap().f64().unwrap().into_no_null_iter().collect();
+    assert_eq!(values.len(), 3);
+    assert!((values[2] - 0.06).abs() < 1e-12);
+    assert_eq!(study.series[1].keys.len(), 3);
+    let rms: Vec<f64> = study.series[0]
+        .frame
+        .column("rms_body_acceleration")
+        .unwrap()
+        .f64()
+        .unwrap()
+        .into_no_null_iter()
+        .collect();
+    assert!(rms.iter().all(|v| v.is_finite() && *v > 0.0));
+    // A heavier flywheel has more inertance at rest.
+    let min_b: Vec<f64> =
+        study.series[0].frame.column("min_inertance").unwrap().f64().unwrap().into_no_null_iter().collect();
+    assert!(min_b[0] < min_b[1] && min_b[1] < min_b[2], "{min_b:?}");
+}
+
+#[test]
+fn a_bad_spec_is_reported_with_its_place_and_touches_nothing() {
+    let p = Project::new();
+    p.write("bad.yaml", "name: bad\nstudy: quarter-car\nconfigurations:\n  Passive inerter: { inerter: { passive: { inertance: -6 } } }\n");
+    let err = run::run(&p.paths(), &[], false).unwrap_err();
+    assert!(matches!(err, RunError::Spec(_)));
+    assert_eq!(err.exit_code(), 2);
+    let file = Path::new("experiments").join("bad.yaml").display().to_string();
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "{file}:4:55: configurations.Passive inerter.inerter.passive.inertance: must be >= 0 kg, got -6"
+        )
+    );
+    assert!(!p.paths().cache.exists(), "a bad spec must not create the cache");
+    assert!(run::cache_gc(&p.paths(), &[]).is_err(), "gc must refuse to run on a bad spec");
+}
+
+fn parse_error(src: &str) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let presets = spec::Presets::load(&root.join("experiments"), root).unwrap();
+    spec::parse_study("s.yaml", src, &presets).unwrap_err().to_string()
+}
+
+#[test]
+fn spec_errors_name_file_line_column_and_field() {
+    let cases = [
+        (
+            "name: x\nstudy: inertance-sweep\nflywheel: { preset: table2, densty: 3 }\nomega: [1]\n",
+            "s.yaml:3:29: flywheel.densty: unknown key `densty`; did you mean `density`?",
+        ),
+        ("name: x\nstudy: quarter-car\nsample_rte: 3\n", "s.yaml:3:1: sample_rte: unknown key `sample_rte`; did you mean `sample_rate`?"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table9\nomega: [1]\n", "s.yaml:3:11: flywheel: unknown flywheel preset `table9`"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table2\nvary: { density: [] }\nomega: [1]\n", "s.yaml:4:18: vary.density: no values"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table2\nomega: { from: 0, to: 10, step: 0 }\n", "s.yaml:4:33: omega.step: must be > 0 rad/s, got 0"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table2\nomega: { from: 5, to: 1, step: 1 }\n", "s.yaml:4:23: omega.to: must not be below `from` (5), got 1"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table2\nomega: [-1]\n", "s.yaml:4:9: omega.0: must be >= 0 rad/s, got -1"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: { preset: table2, density: -2700 }\nomega: [1]\n", "s.yaml:3:38: flywheel.density: must be > 0 kg/m^3, got -2700"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table2\nvary: { pitch: [0.02, 0.02] }\nomega: [1]\n", "s.yaml:4:23: vary.pitch.1: value 0.02 appears twice"),
+        ("name: x\nstudy: inertance-sweep\nflywheel: table2\nvary: { pich: [0.02] }\nomega: [1]\n", "s.yaml:4:9: vary.pich: unknown flywheel parameter `pich`; did you mean `pitch`?"),
+        ("name: x\nstudy: quarter-car\nduration: 0\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:11: duration: must be > 0 s, got 0"),
+        ("name: x\nstudy: quarter-car\nsample_rate: -5\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:14: sample_rate: must be > 0 Hz, got -5"),
+        ("name: x\nstudy: quarter-car\nconfigurations: {}\n", "s.yaml:3:17: configurations: no configurations"),
+        ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: passiv } }\n", "s.yaml:3:33: configurations.a.inerter: `passiv` is not an inerter"),
+        ("name: x\nstudy: quarter-car\nvehicle: { preset: table3, sprung_mass: 0 }\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:41: vehicle.sprung_mass: must be > 0 kg, got 0"),
+        ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: none }, a: { inerter: none } }\n", "s.yaml:3:17: configurations: duplicate entry"),
+        (
+            "name: x\nstudy: inertance-sweep\nflywheel: table2\nvary: { slot_length: [0.001] }\nomega: [1]\n",
+            "s.yaml:4:23: vary.slot_length.0: a slot of 0.001 m cannot hold a slider",
+        ),
+        ("name: ../x\nstudy: quarter-car\n", "s.yaml:1:7: name: must be a slug"),
+        ("name: x\nstudy: quater-car\n", "s.yaml:2:8: study: unknown study kind `quater-car`; did you mean `quarter-car`?"),
+        ("name: x\nstudy: quarter-car\n", "s.yaml:1:1: missing required key `configurations`"),
+        ("name: [x\n", "s.yaml:2:1: did not find expected"),
+        ("- just a list\n", "s.yaml:1:1: expected a study map, got a list"),
+    ];
+    for (src, want) in cases {
+        let got = parse_error(src);
+        assert!(got.starts_with(want), "spec:\n{src}\nwant: {want}\ngot:  {got}");
+    }
+}
+
+#[test]
+fn missing_presets_name_the_known_ones() {
+    let got = parse_error(
+        "name: x\nstudy: quarter-car\nvehicle: sedan\nconfigurations: { a: { inerter: none } }\n",
+    );
+    assert_eq!(got, "s.yaml:3:10: vehicle: unknown vehicle preset `sedan`; known: table3");
+}
+
+#[test]
+fn a_bad_spec_exits_2_with_one_line_on_stderr() {
+    let p = Project::new();
+    p.edit("car.yaml", "duration: 0.5", "duration: -0.5");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .args(["run", "--root"])
+        .arg(p.root())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("car.yaml:5:11: duration: must be > 0 s, got -0.5"), "{stderr}");
+}
+
+#[test]
+fn two_processes_running_the_same_specs_both_succeed_and_leave_a_valid_cache() {
+    let p = Project::new();
+    let spawn = || {
+        std::process::Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+            .args(["run", "--root"])
+            .arg(p.root())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    for child in [a, b] {
+        let out = child.wait_with_output().unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
+        let last = stdout.lines().last().unwrap_or_default().to_string();
+        assert!(last.starts_with("computed ") && last.contains(", reused "), "{last}");
+    }
+    assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
+    assert_eq!(p.counts(), (0, TASKS));
+    let leftovers: Vec<_> = fs::read_dir(&p.paths().cache)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn the_binary_prints_computed_and_reused() {
+    let p = Project::new();
+    let run = || {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+            .args(["run", "--root"])
+            .arg(p.root())
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        String::from_utf8(out.stdout).unwrap().lines().last().unwrap().to_string()
+    };
+    assert_eq!(run(), format!("computed {TASKS}, reused 0"));
+    assert_eq!(run(), format!("computed 0, reused {TASKS}"));
+}
+
+#[test]
+fn gc_drops_only_unreferenced_entries() {
+    let p = Project::new();
+    p.run();
+    p.edit("car.yaml", "inertance: 6 }", "inertance: 7 }");
+    assert_eq!(p.counts(), (1, TASKS - 1));
+    let removed = run::cache_gc(&p.paths(), &[]).unwrap();
+    assert_eq!(removed.len(), 1);
+    assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
+    assert_eq!(p.counts(), (0, TASKS));
+}
+
+#[test]
+fn the_experiments_folder_is_valid() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let studies = run::load(&Paths::at(root), &[]).unwrap();
+    let names: Vec<&str> = studies.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "fig2-inertance",
+            "fig3-density",
+            "fig4-slot-length",
+            "fig5-thickness",
+            "fig6-pitch",
+            "fig7-spring",
+            "step-response",
+            "suspension-study"
+        ]
+    );
+    let tasks: Vec<plan::Task> = studies.iter().flat_map(plan::tasks).collect();
+    assert_eq!(tasks.len(), 1 + 3 * 5 + 3 + (15 + 13 + 9 + 17 + 15));
+    // Table 2 itself appears in Figs 2-7; its sweep is one task.
+    let table2 = &tasks[0].key;
+    assert_eq!(tasks.iter().filter(|t| &t.key == table2).count(), 6);
+}
