@@ -54,16 +54,16 @@ enum Command {
         #[arg(long, default_value = "step:0.1")]
         road: String,
         /// [s]
-        #[arg(long, default_value_t = quarter_car::DEFAULT_DURATION)]
+        #[arg(long, default_value_t = quarter_car::DEFAULT_DURATION, allow_negative_numbers = true)]
         duration: f64,
         /// [Hz]
-        #[arg(long = "sample-rate", default_value_t = quarter_car::DEFAULT_SAMPLE_RATE)]
+        #[arg(long = "sample-rate", default_value_t = quarter_car::DEFAULT_SAMPLE_RATE, allow_negative_numbers = true)]
         sample_rate: f64,
         /// Solver relative tolerance.
-        #[arg(long, default_value_t = Tolerances::default().rtol)]
+        #[arg(long, default_value_t = Tolerances::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
         /// Solver absolute tolerance.
-        #[arg(long, default_value_t = Tolerances::default().atol)]
+        #[arg(long, default_value_t = Tolerances::default().atol, allow_negative_numbers = true)]
         atol: f64,
         #[arg(long, value_enum, default_value = "json")]
         format: Format,
@@ -77,10 +77,16 @@ pub struct UsageError(pub String);
 pub fn main() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
+        Err(e) if !e.use_stderr() => {
+            let _ = e.print(); // --help, --version
+            return 0;
+        }
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
-            return code;
+            // clap's message is several lines (tip, usage); the contract is one line.
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: bad arguments");
+            eprintln!("{first} (see --help)");
+            return 2;
         }
     };
     match run(cli) {

@@ -340,6 +340,7 @@ fn dense_output<const N: usize>(
     Dense { t0: t, h, r }
 }
 
+#[allow(clippy::too_many_arguments)] // the solver's state, passed rather than bundled for one call
 fn initial_step<const N: usize, S: HybridSystem<N>>(
     system: &S,
     t: f64,

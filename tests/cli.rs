@@ -1,0 +1,131 @@
+//! The one-shot CLI contract: field names, formats, and exit code 2 with one line on bad input.
+
+use std::process::Command;
+
+fn inerterlab(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_inerterlab")).args(args).output().expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(text: &str) -> serde_json::Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
+}
+
+#[test]
+fn inertance_json_has_the_contract_fields() {
+    let (code, out, err) = inerterlab(&["inertance", "--flywheel", "table2", "--omega", "0,50,100"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for key in ["omega", "slider_position", "moment_of_inertia", "inertance"] {
+        assert!(rows[0][key].is_f64() || rows[0][key].is_i64(), "missing {key}");
+    }
+    // At rest the sliders sit at e = 0; at 100 rad/s (past the 72.5 rad/s stop) at L - t/2.
+    assert_eq!(rows[0]["slider_position"].as_f64().unwrap(), 0.0);
+    assert!((rows[2]["slider_position"].as_f64().unwrap() - 0.03).abs() < 1e-15);
+    assert!((rows[0]["inertance"].as_f64().unwrap() - 264.64).abs() < 0.01);
+    assert!(v["warnings"].is_array());
+}
+
+#[test]
+fn inertance_grid_and_overrides_and_csv() {
+    let (code, out, err) = inerterlab(&[
+        "inertance",
+        "--flywheel",
+        "table2",
+        "--set",
+        "density=8000",
+        "--omega",
+        "0:150:0.25",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "omega,slider_position,moment_of_inertia,inertance");
+    assert_eq!(lines.len(), 1 + 601);
+    let last: Vec<f64> = lines[601].split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(last[0], 150.0);
+    // Steel: 8000 / 2700 times the aluminium maximum of 333.22 kg (the equations are linear in rho).
+    assert!((last[3] - 333.223 * 8000.0 / 2700.0).abs() < 0.01, "{}", last[3]);
+}
+
+#[test]
+fn simulate_json_metrics_reproduce_table6() {
+    let (code, out, err) = inerterlab(&["simulate", "--vehicle", "table3", "--inerter", "passive:6"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    for signal in ["body_acceleration", "dynamic_tire_load", "suspension_travel"] {
+        for m in ["rms", "peak", "rise_time", "settling_time", "overshoot"] {
+            assert!(v["metrics"][signal][m].is_number(), "{signal}.{m}");
+        }
+    }
+    let ba = v["metrics"]["body_acceleration"]["rms"].as_f64().unwrap();
+    let dtl = v["metrics"]["dynamic_tire_load"]["rms"].as_f64().unwrap();
+    assert!((ba / 1.9644 - 1.0).abs() < 1e-3, "{ba}");
+    assert!((dtl / 1240.26 - 1.0).abs() < 1e-3, "{dtl}");
+}
+
+#[test]
+fn simulate_variable_table4_warns_and_csv_has_all_outputs() {
+    let (code, out, err) = inerterlab(&["simulate", "--inerter", "variable:table4", "--duration", "0.5"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let warnings: Vec<&str> = v["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert!(warnings.iter().any(|w| w.contains("past the rim")), "{warnings:?}");
+
+    let (code, out, err) =
+        inerterlab(&["simulate", "--inerter", "variable:table4", "--duration", "0.5", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        lines[0],
+        "time,body_acceleration,dynamic_tire_load,suspension_travel,inertance,flywheel_speed"
+    );
+    assert_eq!(lines.len(), 1 + 501);
+    assert!(err.contains("warning:"));
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    let cases: &[&[&str]] = &[
+        &["inertance", "--flywheel", "table9", "--omega", "0,1"],
+        &["inertance", "--flywheel", "table2", "--omega", "10:0:1"],
+        &["inertance", "--flywheel", "table2", "--omega", "0:10:0"],
+        &["inertance", "--flywheel", "table2", "--omega", "a,b"],
+        &["inertance", "--flywheel", "table2", "--set", "density=-1", "--omega", "0"],
+        &["inertance", "--flywheel", "table2", "--set", "densty=1", "--omega", "0"],
+        &["inertance", "--flywheel", "table2", "--set", "slot_length=0.01", "--omega", "0"],
+        &["inertance", "--flywheel", "missing.yaml", "--omega", "0"],
+        &["simulate", "--inerter", "passive:-6"],
+        &["simulate", "--inerter", "passive:nan"],
+        &["simulate", "--inerter", "magic"],
+        &["simulate", "--duration", "0"],
+        &["simulate", "--sample-rate", "-5"],
+        &["simulate", "--road", "bump:0.1"],
+        &["simulate", "--inerter", "none", "--set", "density=1"],
+    ];
+    for args in cases {
+        let (code, out, err) = inerterlab(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("error: "), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn flywheel_yaml_file_errors_name_file_line_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fly.yaml");
+    std::fs::write(&path, "density: 2700\nouter_diameter: 0.15\nthicknes: 0.04\n").unwrap();
+    let (code, _, err) = inerterlab(&["inertance", "--flywheel", path.to_str().unwrap(), "--omega", "0"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("fly.yaml:3"), "{err}");
+    assert!(err.contains("thicknes"), "{err}");
+}
