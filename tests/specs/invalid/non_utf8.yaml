@@ -1,0 +1,4 @@
+# expect-field: syntax
+name: bad-bytes
+title: "ÿþ not UTF-8"
+study: inertance-sweep

@@ -1,0 +1,3 @@
+# expect-field: syntax
+- name: bad-list
+- study: inertance-sweep
