@@ -257,7 +257,12 @@ impl Cache {
         fs::create_dir_all(&dir).map_err(io(&dir))?;
         let text = serde_json::to_string_pretty(doc)
             .map_err(|e| CacheError::Unstorable { key: name.to_string(), reason: e.to_string() })?;
-        self.write_atomic(&dir.join(format!("{name}.json")), text.as_bytes())
+        let path = dir.join(format!("{name}.json"));
+        // Warm runs rewrite the same index; leave it alone (no fsync) when nothing changed.
+        if fs::read(&path).is_ok_and(|old| old == text.as_bytes()) {
+            return Ok(());
+        }
+        self.write_atomic(&path, text.as_bytes())
     }
 
     /// A document stored by `put_index`, if it is there and readable.
