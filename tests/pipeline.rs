@@ -97,7 +97,10 @@ impl Project {
     }
 }
 
-fn bits(frame: &DataFrame) -> Vec<(String, Vec<u64>)> {
+/// A frame as (column, value bits) pairs, to compare bit for bit.
+type FrameBits = Vec<(String, Vec<u64>)>;
+
+fn bits(frame: &DataFrame) -> FrameBits {
     frame
         .columns()
         .iter()
@@ -105,7 +108,7 @@ fn bits(frame: &DataFrame) -> Vec<(String, Vec<u64>)> {
         .collect()
 }
 
-fn series_bits(outputs: &[StudyOutput]) -> Vec<(String, String, Vec<(String, Vec<u64>)>)> {
+fn series_bits(outputs: &[StudyOutput]) -> Vec<(String, String, FrameBits)> {
     outputs
         .iter()
         .flat_map(|o| o.series.iter().map(move |s| (o.name.clone(), s.label.clone(), bits(&s.frame))))
@@ -358,7 +361,7 @@ fn spec_errors_name_file_line_column_and_field() {
         ("name: x\nstudy: quarter-car\nconfigurations: {}\n", "s.yaml:3:17: configurations: no configurations"),
         ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: passiv } }\n", "s.yaml:3:33: configurations.a.inerter: `passiv` is not an inerter"),
         ("name: x\nstudy: quarter-car\nvehicle: { preset: table3, sprung_mass: 0 }\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:41: vehicle.sprung_mass: must be > 0 kg, got 0"),
-        ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: none }, a: { inerter: none } }\n", "s.yaml:3:17: configurations: duplicate entry"),
+        ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: none }, a: { inerter: none } }\n", "s.yaml:3:17: configurations.a: `a` appears twice"),
         (
             "name: x\nstudy: inertance-sweep\nflywheel: table2\nvary: { slot_length: [0.001] }\nomega: [1]\n",
             "s.yaml:4:23: vary.slot_length.0: a slot of 0.001 m cannot hold a slider",

@@ -203,12 +203,41 @@ pub fn display_path(file: &Path, root: &Path) -> String {
 }
 
 fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
-    std::fs::read_to_string(file).map_err(|e| SpecError {
+    let error = |location, message| SpecError {
         file: display_path(file, root),
-        location: None,
+        location,
         path: String::new(),
-        message: e.to_string(),
+        message,
+    };
+    let bytes = std::fs::read(file).map_err(|e| error(None, e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        // Point at the first bad byte.
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = good.iter().filter(|b| **b == b'\n').count() + 1;
+        let column = good.iter().rev().take_while(|b| **b != b'\n').count() + 1;
+        error(Some((line, column)), "not UTF-8 text".into())
     })
+}
+
+/// A YAML syntax error. serde_yaml's message ends with its own "at line L column C" (we put
+/// the location in front) and starts with its path; a duplicate key's path gets the key.
+fn syntax_error(file: &str, e: &serde_yaml::Error) -> SpecError {
+    let location = e.location().map(|l| (l.line(), l.column()));
+    let mut message = e.to_string();
+    if let Some(at) = message.rfind(" at line ") {
+        if message[at..].contains(" column ") && !message[at..].contains(',') {
+            message.truncate(at);
+        }
+    }
+    let mut path = String::new();
+    const DUPLICATE: &str = "duplicate entry with key \"";
+    if let Some(i) = message.find(DUPLICATE) {
+        let parent = message[..i].trim_end_matches(": ").to_string();
+        let key = message[i + DUPLICATE.len()..].trim_end_matches('"').to_string();
+        path = if parent.is_empty() || parent == "." { key.clone() } else { format!("{parent}.{key}") };
+        message = format!("`{key}` appears twice; keys and labels must be unique");
+    }
+    SpecError { file: file.to_string(), location, path, message }
 }
 
 impl Presets {
@@ -234,7 +263,7 @@ impl Presets {
             let file = display_path(&vehicles, root);
             let doc = Doc::parse(&file, &src)?;
             for (name, v) in doc.entries(&doc.root, &[], "a map of vehicle presets")? {
-                let vehicle = doc.vehicle_map(v, &[name.clone()], None)?;
+                let vehicle = doc.vehicle_map(v, std::slice::from_ref(&name), None)?;
                 presets.vehicles.insert(name, vehicle);
             }
         }
@@ -384,6 +413,9 @@ pub fn format_value(v: f64) -> String {
     format!("{v}")
 }
 
+/// One design of a `vary` grid: each varied parameter's value and the path it came from.
+type GridPoint = BTreeMap<String, (f64, Vec<String>)>;
+
 /// One parsed document and its text, to locate errors in.
 struct Doc<'a> {
     file: &'a str,
@@ -400,12 +432,7 @@ struct Point {
 
 impl<'a> Doc<'a> {
     fn parse(file: &'a str, src: &'a str) -> Result<Doc<'a>, SpecError> {
-        let root: Value = serde_yaml::from_str(src).map_err(|e| SpecError {
-            file: file.to_string(),
-            location: e.location().map(|l| (l.line(), l.column())),
-            path: String::new(),
-            message: e.to_string(),
-        })?;
+        let root: Value = serde_yaml::from_str(src).map_err(|e| syntax_error(file, &e))?;
         Ok(Doc { file, src, root })
     }
 
@@ -777,8 +804,7 @@ impl<'a> Doc<'a> {
         }
         // The grid of every vary value, built up one parameter at a time.
         let mut vary = Vec::new();
-        let mut grid: Vec<(Vec<String>, BTreeMap<String, (f64, Vec<String>)>)> =
-            vec![(Vec::new(), BTreeMap::new())];
+        let mut grid: Vec<(Vec<String>, GridPoint)> = vec![(Vec::new(), BTreeMap::new())];
         if let Some(v) = f.get("vary") {
             let vpath = p(&["vary"]);
             let entries = self.entries(v, &vpath, "a map of flywheel parameters to values")?;
@@ -888,32 +914,24 @@ impl<'a> Doc<'a> {
         };
         let duration = match f.get("duration") {
             None => quarter_car::DEFAULT_DURATION,
-            Some(v) => {
-                let d = self.quantity(v, &p(&["duration"]), Rule::Positive, "s")?;
-                if d > 1e4 {
-                    return Err(self.error(
-                        &p(&["duration"]),
-                        false,
-                        format!("must be at most 10000 s, got {}", format_value(d)),
-                    ));
-                }
-                d
-            }
+            Some(v) => self.quantity(v, &p(&["duration"]), Rule::Positive, "s")?,
         };
         let sample_rate = match f.get("sample_rate") {
             None => quarter_car::DEFAULT_SAMPLE_RATE,
             Some(v) => self.quantity(v, &p(&["sample_rate"]), Rule::Positive, "Hz")?,
         };
+        // The sample count first: with a huge rate it is the rate that is wrong.
         if duration * sample_rate > 1e8 {
+            let (d, r) = (format_value(duration), format_value(sample_rate));
             return Err(self.error(
                 &p(&["sample_rate"]),
                 false,
-                format!(
-                    "{} s at {} Hz is more than 1e8 samples",
-                    format_value(duration),
-                    format_value(sample_rate)
-                ),
+                format!("{d} s at {r} Hz is more than 1e8 samples"),
             ));
+        }
+        if duration > 1e4 {
+            let d = format_value(duration);
+            return Err(self.error(&p(&["duration"]), false, format!("must be at most 10000 s, got {d}")));
         }
         let mut solver = Tolerances::default();
         if let Some(v) = f.get("solver") {
