@@ -305,42 +305,62 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
     })
 }
 
-/// What a sidecar says of the task that wrote it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PastTask {
-    pub key: String,
-    pub kind: String,
-    pub study: String,
-    pub label: String,
-    pub fields: Fields,
-}
-
-impl PastTask {
-    pub fn from_meta(key: &str, meta: &serde_json::Value) -> Option<PastTask> {
-        let text = |k: &str| meta.get(k).and_then(|v| v.as_str()).map(str::to_string);
-        let fields = meta
-            .get("fields")?
-            .as_object()?
-            .iter()
-            .map(|(k, v)| Field::from_json(v).map(|f| (k.clone(), f)))
-            .collect::<Option<Fields>>()?;
-        Some(PastTask {
-            key: key.to_string(),
-            kind: text("kind")?,
-            study: text("study")?,
-            label: text("label")?,
-            fields,
-        })
+/// Why a task whose last computation (for its study and label) had `meta` as sidecar
+/// metadata now has another key: the inputs that differ, and the model version if it moved.
+/// `None` when the metadata is unreadable.
+pub fn changes_since(meta: &serde_json::Value, task: &Task) -> Option<Vec<Change>> {
+    let fields = meta
+        .get("fields")?
+        .as_object()?
+        .iter()
+        .map(|(k, v)| Field::from_json(v).map(|f| (k.clone(), f)))
+        .collect::<Option<Fields>>()?;
+    let mut out = changes(&fields, &task.fields);
+    let version = meta.get("model_version").and_then(|v| v.as_u64());
+    if version != Some(u64::from(MODEL_VERSION)) {
+        out.push(Change {
+            path: "MODEL_VERSION".into(),
+            before: version.map(Field::Int),
+            after: Some(Field::Int(u64::from(MODEL_VERSION))),
+        });
     }
+    Some(out)
 }
 
-/// Why an uncached task must be computed: nothing like it was computed before, or an earlier
-/// entry of the same study, label and kind differs in these fields (the closest such entry).
-pub fn why_uncached(task: &Task, past: &[PastTask]) -> Vec<Change> {
-    past.iter()
-        .filter(|p| p.kind == task.kind.as_str() && p.study == task.study && p.label == task.label)
-        .map(|p| changes(&p.fields, &task.fields))
-        .filter(|c| !c.is_empty())
-        .min_by_key(|c| c.len())
-        .unwrap_or_default()
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sidecar_fields_keep_every_bit() {
+        for x in [0.1 + 0.2, 1e-300, 5e-324, -0.0, 1030.0, 2.0f64.sqrt(), 1e22, f64::MAX] {
+            let back = Field::from_json(&Field::Num(x).to_json()).unwrap();
+            assert!(back.same(&Field::Num(x)), "{x:e} came back as {back:?}");
+        }
+        let xs = Field::Nums(vec![0.0, 0.25, 1.0 / 3.0]);
+        assert!(Field::from_json(&xs.to_json()).unwrap().same(&xs));
+    }
+
+    #[test]
+    fn keys_separate_kinds_values_and_paths() {
+        let fields = |path: &str, x: f64| Fields::from([(path.to_string(), Field::Num(x))]);
+        let a = key_of(TaskKind::Simulation, &fields("duration", 0.5));
+        assert_eq!(a, key_of(TaskKind::Simulation, &fields("duration", 5e-1)));
+        assert_ne!(a, key_of(TaskKind::SuspensionPoint, &fields("duration", 0.5)));
+        assert_ne!(a, key_of(TaskKind::Simulation, &fields("duration", 0.5000000000000001)));
+        assert_ne!(a, key_of(TaskKind::Simulation, &fields("sample_rate", 0.5)));
+        let text = |s: &str| Fields::from([("inerter".to_string(), Field::Text(s.into()))]);
+        assert_ne!(
+            key_of(TaskKind::Simulation, &text("none")),
+            key_of(TaskKind::Simulation, &text("passive"))
+        );
+    }
+
+    #[test]
+    fn changes_name_added_removed_and_altered_fields() {
+        let before = Fields::from([("a".into(), Field::Num(1.0)), ("b".into(), Field::Int(4))]);
+        let after = Fields::from([("a".into(), Field::Num(2.0)), ("c".into(), Field::Text("x".into()))]);
+        let text: Vec<String> = changes(&before, &after).iter().map(|c| c.to_string()).collect();
+        assert_eq!(text, ["a 1 -> 2", "b 4 -> (absent)", "c (absent) -> x"]);
+    }
 }

@@ -8,7 +8,7 @@
 use crate::cache::{Cache, CacheError, Lookup};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, Inerter, SimulationError};
-use crate::plan::{self, Change, PastTask, Task, TaskInput, TaskKind};
+use crate::plan::{self, Change, Task, TaskInput, TaskKind};
 use crate::results::{Series, StudyOutput};
 use crate::spec::{self, SimSettings, SpecError, Study, StudyKind};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -444,7 +444,7 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
                 Lookup::Hit(_) => Status::Cached,
                 Lookup::Corrupt(reason) => Status::Corrupt(reason),
                 Lookup::Missing => match previous(cache, task) {
-                    Some(past) => Status::Changed(plan::why_uncached(task, &[past])),
+                    Some(changes) => Status::Changed(changes),
                     None => Status::New,
                 },
             },
@@ -453,13 +453,13 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
     Ok(tasks.into_iter().zip(statuses).map(|(task, status)| PlanItem { task, status }).collect())
 }
 
-/// The entry that the last run of this task's study used for its label, if any.
-fn previous(cache: &Cache, task: &Task) -> Option<PastTask> {
+/// What changed since the last run of this task's study computed its label, if that run's
+/// entry is still there to compare with.
+fn previous(cache: &Cache, task: &Task) -> Option<Vec<Change>> {
     let index = cache.index(&task.study)?;
     let key = index.get(task.kind.as_str())?.get(&task.label)?.as_str()?;
     let entry = cache.entry(key).ok()??;
-    let past = PastTask::from_meta(key, &entry.meta)?;
-    (!plan::why_uncached(task, std::slice::from_ref(&past)).is_empty()).then_some(past)
+    plan::changes_since(&entry.meta, task).filter(|c| !c.is_empty())
 }
 
 /// One line of `cache ls`.

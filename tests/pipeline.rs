@@ -483,3 +483,37 @@ fn the_experiments_folder_is_valid() {
     let table2 = &tasks[0].key;
     assert_eq!(tasks.iter().filter(|t| &t.key == table2).count(), 6);
 }
+
+#[test]
+fn plan_says_new_or_names_the_changed_inputs_and_writes_nothing() {
+    let p = Project::new();
+    let items = run::plan(&p.paths(), &[]).unwrap();
+    assert_eq!(items.len(), TASKS);
+    assert!(items.iter().all(|i| i.status == Status::New));
+    assert!(!p.paths().cache.exists(), "plan only reads");
+    p.run();
+    p.edit(
+        "car.yaml",
+        "  Without inerter: { inerter: none }\n",
+        "  Without inerter: { inerter: none }\n  Heavy: { inerter: { passive: { inertance: 60 } } }\n",
+    );
+    // Aluminium is Table 2 itself, a task that another label's entry may share.
+    p.edit("sweep.yaml", "PLA: 1240, Steel: 8000", "PLA: 1300, Steel: 8000, Aluminium: 2700");
+    p.edit("study.yaml", "step: 0.01 }", "step: 0.01 }\nsolver: { rtol: 1.0e-8 }");
+    let items = run::plan(&p.paths(), &[]).unwrap();
+    let status = |study: &str, label: &str| {
+        let item = items.iter().find(|i| i.task.study == study && i.task.label == label).unwrap();
+        match &item.status {
+            Status::Changed(c) => {
+                format!("changed: {}", c.iter().map(|c| c.to_string()).collect::<Vec<_>>().join(", "))
+            }
+            other => format!("{other:?}"),
+        }
+    };
+    assert_eq!(status("car", "Heavy"), "New");
+    assert_eq!(status("car", "Passive inerter"), "Cached");
+    assert_eq!(status("sweep", "PLA"), "changed: flywheel.density 1240 -> 1300");
+    assert_eq!(status("sweep", "Aluminium"), "New");
+    assert_eq!(status("study", "pitch = 0.05"), "changed: solver.rtol 1e-9 -> 1e-8");
+    assert_eq!(p.counts(), (1 + 2 + 6, 3 + 1));
+}

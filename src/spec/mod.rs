@@ -408,9 +408,15 @@ fn flywheel_rule(name: &str) -> Rule {
     }
 }
 
-/// `700.0` prints as `700`, `0.045` as `0.045`: Rust's shortest round-trip form.
+/// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
+/// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
 pub fn format_value(v: f64) -> String {
-    format!("{v}")
+    let magnitude = v.abs();
+    if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// One design of a `vary` grid: each varied parameter's value and the path it came from.
