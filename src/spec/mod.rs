@@ -1029,7 +1029,8 @@ impl<'a> Doc<'a> {
                         (Inerter::Passive { inertance }, None, Vec::new())
                     } else {
                         let vpath = join(&ipath, "variable");
-                        let vf = self.strict(inf["variable"], &vpath, &["variable"])?;
+                        let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
+                        let vf = self.strict(variable, &vpath, &["variable"])?;
                         let fpath = join(&vpath, "flywheel");
                         let fv = vf.get("flywheel").ok_or_else(|| self.error(&vpath, false, "missing `flywheel`"))?;
                         let fw = self.flywheel(fv, &fpath, presets)?;
