@@ -276,7 +276,7 @@ impl FlywheelDesign {
             });
         }
         let j_min = self.inertance_range().0 / self.ball_screw_gain();
-        if !(j_min > 0.0) {
+        if j_min.is_nan() || j_min <= 0.0 {
             return Err(DesignError::Invalid {
                 field: "slot_length",
                 reason: format!(

@@ -178,12 +178,18 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
     let mut h = initial_step(system, t, &y, &k1, mode, tol, max_step, &mut stats);
     let mut err_prev: f64 = 1e-4;
     let mut last_rejected = false;
-    // A step cut at a switch or restarted in a new mode must not be cut again at its own start.
     while t < t_end {
         if stats.accepted + stats.rejected > MAX_STEPS {
             return Err(SolverError::TooManySteps(MAX_STEPS));
         }
-        h = h.min(max_step).min(t_end - t);
+        h = h.min(max_step);
+        // A step that would end within 1 % of t_end is stretched to end exactly there (as in
+        // Hairer's DOPRI5), so rounding in t never leaves a sliver of a last step.
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        let t_new = if last { t_end } else { t + h };
         if h < 1e-14 * t.abs().max(1.0) {
             return Err(SolverError::StepSizeUnderflow { t, h });
         }
@@ -209,48 +215,45 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
         // Accepted. Build dense output, then look for a switch inside the step.
         let dense = dense_output(t, h, &y, &y_new, &ks, &k7);
         let g0 = system.switching(t, &y, mode);
-        let g1 = system.switching(t + h, &y_new, mode);
+        let g1 = system.switching(t_new, &y_new, mode);
         if g0 != 0.0 && g1.signum() != g0.signum() && g1 != 0.0 {
-            let t_switch = locate_switch(system, &dense, mode, t, t + h, g0);
-            if t_switch > t + 1e-12 * h.max(1e-300) && t_switch < t + h {
-                // Redo the step exactly to the switch so no stage straddles it beyond the
-                // smooth extension of the mode, then restart in the new mode.
-                let hs = t_switch - t;
-                let (ys, _, _, ks2) = step(system, t, &y, &k1, hs, mode);
-                stats.evaluations += 6;
-                let k7s = system.derivative(t_switch, &ys, mode);
-                let dense_s = dense_output(t, hs, &y, &ys, &ks2, &k7s);
-                while next_sample < sample_times.len() && sample_times[next_sample] <= t_switch {
-                    let ts = sample_times[next_sample];
-                    sample(ts, &dense_s.at(ts), mode);
-                    next_sample += 1;
-                }
-                stats.accepted += 1;
-                stats.switches += 1;
-                t = t_switch;
-                y = ys;
-                let new_mode = system.mode(t, &y);
-                mode = if new_mode == mode { flip_hint(system, t, &y, mode, &dense) } else { new_mode };
-                k1 = system.derivative(t, &y, mode);
-                stats.evaluations += 1;
-                h = hs.max(h * 0.5);
-                last_rejected = false;
-                continue;
+            // Restart from the dense output at the located switch: `locate_switch` returns the
+            // end on the new mode's side, so the restart state really lies in the new mode and
+            // the next step's g0 has the new sign (re-integrating to the switch would land a
+            // local error away, possibly still on the old side).
+            let t_switch = locate_switch(system, &dense, mode, t, t_new, g0);
+            let ys = if t_switch >= t_new { y_new } else { dense.at(t_switch) };
+            while next_sample < sample_times.len() && sample_times[next_sample] <= t_switch {
+                let ts = sample_times[next_sample];
+                sample(ts, &if ts >= t_switch { ys } else { dense.at(ts) }, mode);
+                next_sample += 1;
             }
+            stats.accepted += 1;
+            stats.switches += 1;
+            let hs = t_switch - t;
+            t = t_switch;
+            y = ys;
+            let new_mode = system.mode(t, &y);
+            mode = if new_mode == mode { flip_hint(system, t, &y, mode, &dense) } else { new_mode };
+            k1 = system.derivative(t, &y, mode);
+            stats.evaluations += 1;
+            h = hs.max(h * 0.5);
+            last_rejected = false;
+            continue;
         }
-        while next_sample < sample_times.len() && sample_times[next_sample] <= t + h {
+        while next_sample < sample_times.len() && sample_times[next_sample] <= t_new {
             let ts = sample_times[next_sample];
-            let ys = if ts == t + h { y_new } else { dense.at(ts) };
+            let ys = if ts >= t_new { y_new } else { dense.at(ts) };
             sample(ts, &ys, mode);
             next_sample += 1;
         }
         stats.accepted += 1;
         for v in &y_new {
             if !v.is_finite() {
-                return Err(SolverError::NonFinite { t: t + h });
+                return Err(SolverError::NonFinite { t: t_new });
             }
         }
-        t += h;
+        t = t_new;
         y = y_new;
         k1 = k7;
         // PI step-size controller (Hairer & Wanner, beta = 0.04).
@@ -340,6 +343,7 @@ fn dense_output<const N: usize>(
     Dense { t0: t, h, r }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn initial_step<const N: usize, S: HybridSystem<N>>(
     system: &S,
     t: f64,
