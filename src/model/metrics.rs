@@ -3,9 +3,13 @@
 //!
 //! The paper does not define Table 5's metrics. The signals it measures (body acceleration,
 //! dynamic tyre load) start and end at zero, so the textbook step-response measures, which are
-//! relative to a final value, are taken relative to the signal's *peak* instead. Thresholds are
-//! parameters (`MetricSettings`); README "Table 5 metric definitions" records which choice comes
-//! closest to the paper.
+//! relative to a final value (MATLAB `stepinfo`: levels of |y_final - y_0|), are taken relative
+//! to the signal's *peak* instead (as `stepinfo` does for settling with its "peak error"
+//! reference, which for a signal ending at zero is the peak). Thresholds are parameters
+//! (`MetricSettings`); README "Table 5 metric definitions" records which choice comes closest to
+//! the paper: 10-90 % rise with the step just after the first sample gives the paper's ~0.79 ms
+//! dynamic-tyre-load rise (0.800 ms); a 0.2 % settling band gives its 2.43 s settling of the body
+//! acceleration without inerter; no standard overshoot definition gives its ~0.7 %.
 
 /// Thresholds of the transient measures.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -17,11 +21,20 @@ pub struct MetricSettings {
     pub rise_high: f64,
     /// Settling band, a fraction of the peak |x|.
     pub settling_band: f64,
+    /// Whether the transient measures (rise time, settling time, overshoot) see the first
+    /// sample as the rest value 0 from before the step, i.e. the step arriving just *after* the
+    /// first sample, as a logger that samples the input at t = 0- records it. The simulation's
+    /// own first sample already sees the step (`Road::displacement`), so by default (false) a
+    /// signal that jumps at t = 0, like the dynamic tyre load, has a rise time of 0. RMS and
+    /// peak always use the samples as they are.
+    #[serde(default)]
+    pub step_after_first_sample: bool,
 }
 
+/// Defaults: MATLAB `stepinfo`'s 10-90 % rise and 2 % settling thresholds, samples as simulated.
 impl Default for MetricSettings {
     fn default() -> Self {
-        MetricSettings { rise_low: 0.1, rise_high: 0.9, settling_band: 0.02 }
+        MetricSettings { rise_low: 0.1, rise_high: 0.9, settling_band: 0.02, step_after_first_sample: false }
     }
 }
 
@@ -37,12 +50,19 @@ pub struct SignalMetrics {
 
 impl SignalMetrics {
     pub fn of(time: &[f64], x: &[f64], settings: &MetricSettings) -> SignalMetrics {
+        let from_rest;
+        let transient = if settings.step_after_first_sample && !x.is_empty() {
+            from_rest = std::iter::once(0.0).chain(x[1..].iter().copied()).collect::<Vec<f64>>();
+            &from_rest[..]
+        } else {
+            x
+        };
         SignalMetrics {
             rms: rms(x),
             peak: peak(x),
-            rise_time: rise_time(time, x, settings.rise_low, settings.rise_high),
-            settling_time: settling_time(time, x, settings.settling_band),
-            overshoot: overshoot(x),
+            rise_time: rise_time(time, transient, settings.rise_low, settings.rise_high),
+            settling_time: settling_time(time, transient, settings.settling_band),
+            overshoot: overshoot(transient),
         }
     }
 }

@@ -8,4 +8,4 @@ pub mod road;
 
 /// Bumped whenever a formula, the solver or a metric definition changes, so cached results
 /// computed by an older model are never reused (it is part of every cache key).
-pub const MODEL_VERSION: u32 = 1;
+pub const MODEL_VERSION: u32 = 2;
