@@ -148,10 +148,7 @@ fn check_slider_balance(d: &FlywheelDesign) {
     // The balance holds at the stop itself with e = L - t/2.
     let balance_at_stop = m * stop * stop * (r0 + travel) / (d.spring_constant * travel);
     assert!((balance_at_stop - 1.0).abs() <= 1e-12, "balance at stop: {balance_at_stop}");
-    // At the stop itself the clamp holds to rounding (stop_speed() is a square root) ...
-    assert!((travel - d.slider_position(stop)).abs() <= 1e-14 * travel, "e at the stop");
-    // ... and past it e is exactly L - t/2.
-    for factor in [1.0 + 1e-9, 1.5, 10.0, 1e3] {
+    for factor in [1.0, 1.0 + 1e-12, 1.5, 10.0, 1e3] {
         assert_eq!(d.slider_position(stop * factor), travel, "clamped at {factor} x stop");
     }
     // Continuity: e approaches the travel from below; |de/domega| near the stop is
@@ -172,6 +169,18 @@ fn check_slider_balance(d: &FlywheelDesign) {
         previous = b;
     }
     assert_rel(previous, d.inertance_range().1, 1e-15, "max inertance");
+}
+
+/// Table 2's square slots overlap near the hub (t/2 = 20 mm > L_o = 15 mm); Table 4's just
+/// touch (t/2 = L_o = 15 mm), which is no overlap.
+#[test]
+fn slot_overlap_warning_only_for_real_overlap() {
+    use inerterlab::model::flywheel::GeometryWarning;
+    let overlaps = |d: FlywheelDesign| {
+        d.check().unwrap().iter().any(|w| matches!(w, GeometryWarning::SlotsOverlap { .. }))
+    };
+    assert!(overlaps(FlywheelDesign::TABLE2));
+    assert!(!overlaps(FlywheelDesign::TABLE4));
 }
 
 #[test]

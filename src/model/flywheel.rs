@@ -176,8 +176,14 @@ impl FlywheelDesign {
     ///
     /// Eq 8's first case (e = 0 while F_c < F_k) never applies as printed: the spring has no
     /// preload, so any speed above zero moves the slider a little.
+    /// From `stop_speed()` on, e is exactly L - t/2 (Eq 7 there is L - t/2 only to rounding),
+    /// so b(omega) agrees with the quarter car's "at stop" mode, which starts at the same speed.
     pub fn slider_position(&self, omega: f64) -> f64 {
-        self.free_slider_position(omega).clamp(0.0, self.slider_travel().max(0.0))
+        let travel = self.slider_travel().max(0.0);
+        if omega.abs() >= self.stop_speed() {
+            return travel;
+        }
+        self.free_slider_position(omega).clamp(0.0, travel)
     }
 
     /// The speed at which the slider reaches its stop: m w^2 (r_0 + e_max) = k e_max.
@@ -305,7 +311,8 @@ impl FlywheelDesign {
             } else {
                 self.slot_inner_radius() * half_angle.tan()
             };
-            if self.thickness / 2.0 > clear {
+            // Slots that just touch (Table 4: t/2 = L_o, n = 4) do not overlap; allow rounding.
+            if self.thickness / 2.0 > clear * (1.0 + 1e-12) {
                 warnings.push(GeometryWarning::SlotsOverlap {
                     half_width: self.thickness / 2.0,
                     clearance: clear,
