@@ -394,7 +394,8 @@ fn passive_results_converge_with_tolerance() {
 fn variable_results_converge_with_tolerance() {
     let table4 = Inerter::Variable { flywheel: FlywheelDesign::TABLE4 };
     let reference = paper_run(table4, 1e-13);
-    assert!(reference.stats.switches > 0, "Table 4 reaches its stop in the step response");
+    // The flywheel passes its stop speed (163 rad/s) twice in the first 0.1 s: in and out twice.
+    assert_eq!(reference.stats.switches, 4, "Table 4 enters and leaves its stop twice");
     let mut previous = f64::INFINITY;
     for rtol in [1e-5, 1e-7, 1e-9, 1e-11] {
         let r = paper_run(table4, rtol);
