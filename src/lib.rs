@@ -4,4 +4,5 @@
 pub mod cli;
 pub mod grid;
 pub mod model;
+pub mod report;
 pub mod results;

@@ -1,0 +1,979 @@
+//! The report data: what the templates receive. Built from `StudyOutput`s; plain, serializable,
+//! every number already a string at its printed precision. Templates lay this out and compute
+//! nothing, so a copied template can change the look but never the numbers.
+
+use super::explain;
+use super::figures::{Chart, Curve, Panel};
+use super::format::{fixed, input, signed, slug};
+use super::glossary;
+use super::ReportError;
+use crate::model::flywheel::FlywheelDesign;
+use crate::model::metrics::{MetricSettings, SignalMetrics};
+use crate::results::{Series, StudyOutput};
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// Everything one report prints.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReportData {
+    /// The report's name: its files are `<name>.html`, `<name>.md` and `<name>/*.svg`.
+    pub name: String,
+    /// Which template renders it: `paper` or `study` (`<template>.html.j2`, `<template>.md.j2`).
+    pub template: String,
+    pub title: String,
+    /// The paper's own sections; only in the `paper` report.
+    pub paper: Option<PaperSections>,
+    /// One section per study (in the paper report: the studies the paper sections do not cover).
+    pub studies: Vec<StudySection>,
+    pub provenance: Provenance,
+    pub glossary: Vec<glossary::Entry>,
+}
+
+/// The reproduction of the paper, section by section.
+#[derive(Debug, Clone, Serialize)]
+pub struct PaperSections {
+    pub paper_title: String,
+    /// Tables 2, 3 and 4 (and any other design the specs use), from the resolved inputs.
+    pub inputs: Vec<Table>,
+    /// Figs 2-7: inertance against speed.
+    pub flywheel: Vec<StudySection>,
+    /// The effect of each design parameter on suspension performance.
+    pub suspension: Option<StudySection>,
+    /// Figs 8-9 and Tables 5-6.
+    pub step_response: Option<StudySection>,
+    /// Every number the paper states, ours, and the deviation.
+    pub comparison: Vec<ComparisonRow>,
+    pub explanations: Vec<Explanation>,
+}
+
+/// A table of preformatted cells.
+#[derive(Debug, Clone, Serialize)]
+pub struct Table {
+    /// HTML anchor.
+    pub id: String,
+    /// "Table 5" for the paper's tables, empty otherwise.
+    pub number: String,
+    pub caption: String,
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+    pub notes: Vec<String>,
+}
+
+/// A figure: the SVG inline (HTML) and as a file beside the Markdown.
+#[derive(Debug, Clone, Serialize)]
+pub struct Figure {
+    pub id: String,
+    /// "Fig. 2" for the paper's figures, empty otherwise.
+    pub number: String,
+    pub caption: String,
+    /// Path of the SVG file relative to the report's directory.
+    pub file: String,
+    pub svg: String,
+    pub notes: Vec<String>,
+}
+
+/// One study: its inputs, figures and tables.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudySection {
+    pub id: String,
+    pub name: String,
+    pub title: String,
+    pub kind: String,
+    pub spec_file: String,
+    pub note: Option<String>,
+    pub warnings: Vec<String>,
+    pub inputs: Table,
+    pub figures: Vec<Figure>,
+    pub tables: Vec<Table>,
+}
+
+/// One number the paper states, set beside ours.
+#[derive(Debug, Clone, Serialize)]
+pub struct ComparisonRow {
+    pub quantity: String,
+    /// Where the paper states it ("Fig 2 text", "Table 6").
+    pub source: String,
+    pub unit: String,
+    pub paper: String,
+    pub computed: String,
+    pub deviation: String,
+    /// True when |deviation| exceeds 1 %.
+    pub exceeds: bool,
+    /// Id of the explanation (`E1` ...), when one applies.
+    pub explanation: Option<String>,
+}
+
+/// Why a computed value differs from the paper's, worked out from the model.
+#[derive(Debug, Clone, Serialize)]
+pub struct Explanation {
+    pub id: String,
+    pub anchor: String,
+    pub title: String,
+    pub paragraphs: Vec<String>,
+}
+
+/// How the report was made.
+#[derive(Debug, Clone, Serialize)]
+pub struct Provenance {
+    pub tool: String,
+    pub model_version: String,
+    pub specs: Table,
+    pub solver: Option<Table>,
+}
+
+impl ReportData {
+    /// Every figure, in page order (the SVG files written beside the Markdown).
+    pub fn figures(&self) -> Vec<&Figure> {
+        let mut sections: Vec<&StudySection> = Vec::new();
+        if let Some(p) = &self.paper {
+            sections.extend(&p.flywheel);
+            sections.extend(&p.suspension);
+            sections.extend(&p.step_response);
+        }
+        sections.extend(&self.studies);
+        sections.iter().flat_map(|s| s.figures.iter()).collect()
+    }
+}
+
+/// Display metadata of a design parameter.
+pub(crate) struct Param {
+    pub name: &'static str,
+    pub label: &'static str,
+    pub symbol: &'static str,
+    /// SI unit, as the specs and the paper's tables give it.
+    pub unit: &'static str,
+    /// Unit on plot axes and in study tables, and the factor from SI.
+    pub display_unit: &'static str,
+    pub display_scale: f64,
+    pub display_decimals: usize,
+}
+
+const fn param(
+    name: &'static str,
+    label: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    display: (&'static str, f64, usize),
+) -> Param {
+    Param {
+        name,
+        label,
+        symbol,
+        unit,
+        display_unit: display.0,
+        display_scale: display.1,
+        display_decimals: display.2,
+    }
+}
+
+const PARAMS: [Param; 14] = [
+    param("density", "Density", "ρ", "kg/m³", ("kg/m³", 1.0, 0)),
+    param("outer_diameter", "Outer diameter", "d_o", "m", ("mm", 1e3, 1)),
+    param("inner_diameter", "Inner diameter", "d_i", "m", ("mm", 1e3, 1)),
+    param("slot_offset", "Distance between centre hole and slots", "a", "m", ("mm", 1e3, 1)),
+    param("slot_length", "Length of slots", "L", "m", ("mm", 1e3, 1)),
+    param("thickness", "Thickness", "t", "m", ("mm", 1e3, 1)),
+    param("pitch", "Ball-screw pitch", "p", "m", ("mm", 1e3, 1)),
+    param("spring_constant", "Spring constant", "k", "N/m", ("N/m", 1.0, 0)),
+    param("slot_count", "Number of slots", "n", "", ("", 1.0, 0)),
+    param("sprung_mass", "Sprung mass", "m_s", "kg", ("kg", 1.0, 1)),
+    param("unsprung_mass", "Unsprung mass", "m_u", "kg", ("kg", 1.0, 1)),
+    param("suspension_stiffness", "Suspension stiffness", "k", "N/m", ("N/m", 1.0, 0)),
+    param("suspension_damping", "Suspension damping", "c", "N s/m", ("N s/m", 1.0, 0)),
+    param("tire_stiffness", "Tire stiffness", "k_t", "N/m", ("N/m", 1.0, 0)),
+];
+
+/// Metadata for a parameter name; unknown names are shown as they are, in SI.
+pub(crate) fn param_info(name: &str) -> Param {
+    PARAMS.iter().find(|p| p.name == name).map_or(
+        Param {
+            name: "",
+            label: "",
+            symbol: "",
+            unit: "",
+            display_unit: "",
+            display_scale: 1.0,
+            display_decimals: 4,
+        },
+        |p| param(p.name, p.label, p.symbol, p.unit, (p.display_unit, p.display_scale, p.display_decimals)),
+    )
+}
+
+/// "Density ρ (kg/m³)" in display units, for axes and column headers.
+fn param_axis(name: &str) -> String {
+    let p = param_info(name);
+    if p.label.is_empty() {
+        return name.to_string();
+    }
+    if p.display_unit.is_empty() {
+        format!("{} {}", p.label, p.symbol)
+    } else {
+        format!("{} {} ({})", p.label, p.symbol, p.display_unit)
+    }
+}
+
+fn param_display(name: &str, si: f64) -> String {
+    let p = param_info(name);
+    fixed(si * p.display_scale, p.display_decimals)
+}
+
+pub(crate) fn data_err(o: &StudyOutput, reason: impl Into<String>) -> ReportError {
+    ReportError::Data { study: o.name.clone(), reason: reason.into() }
+}
+
+/// A frame column as f64 values (nulls as NaN).
+pub(crate) fn column(o: &StudyOutput, s: &Series, name: &str) -> Result<Vec<f64>, ReportError> {
+    let col = s
+        .frame
+        .column(name)
+        .map_err(|e| data_err(o, format!("series `{}`: missing column `{name}`: {e}", s.label)))?;
+    let values = col.f64().map_err(|e| data_err(o, format!("series `{}`: column `{name}`: {e}", s.label)))?;
+    Ok(values.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+fn points(
+    o: &StudyOutput,
+    s: &Series,
+    x: &str,
+    y: &str,
+    x_scale: f64,
+    y_scale: f64,
+) -> Result<Vec<(f64, f64)>, ReportError> {
+    let xs = column(o, s, x)?;
+    let ys = column(o, s, y)?;
+    Ok(xs.into_iter().zip(ys).map(|(x, y)| (x * x_scale, y * y_scale)).collect())
+}
+
+/// A resolved flywheel from the inputs JSON.
+pub(crate) fn flywheel(o: &StudyOutput, value: Option<&Value>) -> Result<FlywheelDesign, ReportError> {
+    let value = value.ok_or_else(|| data_err(o, "inputs have no `flywheel`"))?;
+    serde_json::from_value(value.clone()).map_err(|e| data_err(o, format!("inputs.flywheel: {e}")))
+}
+
+/// The base flywheel of a sweep with one series' parameters applied.
+pub(crate) fn series_design(o: &StudyOutput, s: &Series) -> Result<FlywheelDesign, ReportError> {
+    let mut design = flywheel(o, o.inputs.get("flywheel"))?;
+    for (name, value) in &s.parameters {
+        design.set(name, *value).map_err(|e| data_err(o, format!("series `{}`: {e}", s.label)))?;
+    }
+    Ok(design)
+}
+
+pub(crate) fn metric_settings(o: &StudyOutput) -> Result<MetricSettings, ReportError> {
+    match o.inputs.get("metrics") {
+        None | Some(Value::Null) => Ok(MetricSettings::default()),
+        Some(v) => serde_json::from_value(v.clone()).map_err(|e| data_err(o, format!("inputs.metrics: {e}"))),
+    }
+}
+
+/// A number from JSON, also when written as an integer.
+pub(crate) fn number(v: Option<&Value>) -> Option<f64> {
+    v.and_then(Value::as_f64)
+}
+
+fn figure(
+    report: &str,
+    id: &str,
+    number: &str,
+    caption: String,
+    chart: Chart,
+) -> Result<Figure, ReportError> {
+    Ok(Figure {
+        id: id.to_string(),
+        number: number.to_string(),
+        caption,
+        file: format!("{report}/{id}.svg"),
+        svg: chart.to_svg()?,
+        notes: Vec::new(),
+    })
+}
+
+fn table(
+    id: &str,
+    number: &str,
+    caption: impl Into<String>,
+    header: &[&str],
+    rows: Vec<Vec<String>>,
+) -> Table {
+    Table {
+        id: id.to_string(),
+        number: number.to_string(),
+        caption: caption.into(),
+        header: header.iter().map(|h| h.to_string()).collect(),
+        rows,
+        notes: Vec::new(),
+    }
+}
+
+fn warnings(o: &StudyOutput) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let single = o.series.len() == 1;
+    for s in &o.series {
+        for w in &s.warnings {
+            let line = if single { w.clone() } else { format!("{}: {w}", s.label) };
+            if !out.contains(&line) {
+                out.push(line);
+            }
+        }
+    }
+    out
+}
+
+fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
+    StudySection {
+        id: slug(&o.name),
+        name: o.name.clone(),
+        title: o.title.clone(),
+        kind: o.kind.clone(),
+        spec_file: o.spec_file.clone(),
+        note: o.note.clone(),
+        warnings: warnings(o),
+        inputs,
+        figures,
+        tables,
+    }
+}
+
+/// Rows "name (symbol) | value unit" of a design map.
+fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>> {
+    let Some(Value::Object(map)) = map else { return Vec::new() };
+    map.iter()
+        .map(|(name, v)| {
+            let p = param_info(name);
+            let label = if p.label.is_empty() { name.clone() } else { format!("{}, {}", p.label, p.symbol) };
+            let value = v.as_f64().map_or_else(|| v.to_string(), input);
+            let value = if p.unit.is_empty() { value } else { format!("{value} {}", p.unit) };
+            vec![format!("{prefix}{label}"), value]
+        })
+        .collect()
+}
+
+/// A list or grid of values, shortened: "0, 0.25, ... 150 (601 values)".
+fn values_summary(v: &Value) -> String {
+    let Some(values) = v.as_array() else { return v.to_string() };
+    let nums: Vec<String> = values.iter().map(|x| x.as_f64().map_or_else(|| x.to_string(), input)).collect();
+    if nums.len() <= 6 {
+        nums.join(", ")
+    } else {
+        format!("{}, {}, ... {} ({} values)", nums[0], nums[1], nums[nums.len() - 1], nums.len())
+    }
+}
+
+/// The inputs table of any study kind: every resolved input, flattened.
+fn inputs_table(o: &StudyOutput) -> Table {
+    let mut rows = Vec::new();
+    let Value::Object(map) = &o.inputs else {
+        return table(&format!("{}-inputs", slug(&o.name)), "", "Inputs", &["Input", "Value"], rows);
+    };
+    for (key, v) in map {
+        match (key.as_str(), v) {
+            ("flywheel" | "vehicle", _) => rows.extend(design_rows(Some(v), &format!("{key}: "))),
+            (_, Value::Null) => {}
+            ("omega", _) => rows.push(vec!["Speeds ω (rad/s)".into(), values_summary(v)]),
+            ("vary" | "parameters", Value::Object(params)) => {
+                for (name, values) in params {
+                    rows.push(vec![format!("{key}: {}", param_axis_si(name)), values_summary(values)]);
+                }
+            }
+            ("configurations", Value::Object(configs)) => {
+                for (label, c) in configs {
+                    rows.push(vec![format!("configuration: {label}"), inerter_summary(c)]);
+                }
+            }
+            (_, Value::Object(inner)) => {
+                for (k, x) in inner {
+                    let value = x.as_f64().map_or_else(|| compact(x), input);
+                    rows.push(vec![format!("{key}: {k}"), value]);
+                }
+            }
+            (_, x) => rows.push(vec![key.clone(), x.as_f64().map_or_else(|| compact(x), input)]),
+        }
+    }
+    table(&format!("{}-inputs", slug(&o.name)), "", "Inputs (resolved, SI units)", &["Input", "Value"], rows)
+}
+
+fn param_axis_si(name: &str) -> String {
+    let p = param_info(name);
+    if p.label.is_empty() || p.unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} ({})", p.unit)
+    }
+}
+
+fn compact(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn inerter_summary(c: &Value) -> String {
+    match c.get("inerter").and_then(Value::as_str) {
+        Some("none") => "no inerter".into(),
+        Some("passive") => format!(
+            "passive inerter, b = {} kg",
+            number(c.get("inertance")).map_or_else(|| "?".into(), input)
+        ),
+        Some("variable") => match c.get("flywheel_preset").and_then(Value::as_str) {
+            Some(preset) => format!("variable inerter, flywheel {}", preset_title(preset)),
+            None => "variable inerter, inline flywheel".into(),
+        },
+        _ => compact(c),
+    }
+}
+
+/// "table4" -> "Table 4"; any other preset name as it is.
+pub(crate) fn preset_title(preset: &str) -> String {
+    match preset.strip_prefix("table") {
+        Some(n) if !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) => format!("Table {n}"),
+        _ => format!("preset `{preset}`"),
+    }
+}
+
+// ---------------------------------------------------------------- inertance sweep
+
+/// Paper value for one series: a number (applies when the study has one series) or a map by label.
+fn paper_for(o: &StudyOutput, key: &str, label: &str) -> Option<f64> {
+    match o.paper.get(key)? {
+        Value::Object(map) => number(map.get(label)),
+        v if o.series.len() == 1 => v.as_f64(),
+        _ => None,
+    }
+}
+
+fn inertance_sweep(
+    o: &StudyOutput,
+    report: &str,
+    paper_numbering: bool,
+) -> Result<StudySection, ReportError> {
+    let mut curves = Vec::new();
+    let mut rows = Vec::new();
+    let with_paper = ["min_inertance", "max_inertance"].iter().any(|k| o.paper.get(k).is_some());
+    for s in &o.series {
+        curves.push(Curve { label: s.label.clone(), points: points(o, s, "omega", "inertance", 1.0, 1.0)? });
+        let b = column(o, s, "inertance")?;
+        let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
+        let b_max = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let design = series_design(o, s)?;
+        let mut row = vec![s.label.clone(), fixed(b_min, 2), fixed(b_max, 2), fixed(design.stop_speed(), 2)];
+        if with_paper {
+            let cell = |k| paper_for(o, k, &s.label).map_or_else(|| "-".into(), |v| input(v));
+            row.extend([cell("min_inertance"), cell("max_inertance")]);
+        }
+        rows.push(row);
+    }
+    let (id, number) = match (paper_numbering, o.figure) {
+        (true, Some(n)) => (format!("fig{n}"), format!("Fig. {n}")),
+        _ => (slug(&o.name), String::new()),
+    };
+    let chart = Chart {
+        id: id.clone(),
+        x_label: "Rotational speed ω (rad/s)".into(),
+        panels: vec![Panel { y_label: "Inertance b (kg)".into(), curves }],
+    };
+    let fig = figure(report, &id, &number, o.title.clone(), chart)?;
+    let mut header = vec!["Series", "b, lowest (kg)", "b, highest (kg)", "Sliders at stop from ω (rad/s)"];
+    if with_paper {
+        header.extend(["Paper: b lowest (kg)", "Paper: b highest (kg)"]);
+    }
+    let mut summary =
+        table(&format!("{id}-summary"), "", format!("{}: inertance range", o.title), &header, rows);
+    summary.notes.push(
+        "Lowest and highest b are taken over the sweep; the stop speed solves m ω² (r₀ + e_max) = k e_max \
+         (Eqs 7-8 with e = L - t/2)."
+            .into(),
+    );
+    Ok(section(o, inputs_table(o), vec![fig], vec![summary]))
+}
+
+// ---------------------------------------------------------------- quarter car
+
+/// The two signals the paper measures.
+pub(crate) const SIGNALS: [(&str, &str, &str); 2] =
+    [("body_acceleration", "Body acceleration", "m/s²"), ("dynamic_tire_load", "Dynamic tire load", "N")];
+
+/// Metrics of both signals of every configuration, in series order.
+pub(crate) fn quarter_car_metrics(o: &StudyOutput) -> Result<Vec<(String, [SignalMetrics; 2])>, ReportError> {
+    let settings = metric_settings(o)?;
+    o.series
+        .iter()
+        .map(|s| {
+            let t = column(o, s, "time")?;
+            let m = |name| -> Result<SignalMetrics, ReportError> {
+                Ok(SignalMetrics::of(&t, &column(o, s, name)?, &settings))
+            };
+            Ok((s.label.clone(), [m(SIGNALS[0].0)?, m(SIGNALS[1].0)?]))
+        })
+        .collect()
+}
+
+fn paper_cell(v: Option<&Value>, scale: f64, decimals: usize) -> String {
+    number(v).map_or_else(|| "-".into(), |x| fixed(x * scale, decimals))
+}
+
+fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<StudySection, ReportError> {
+    let base = slug(&o.name);
+    let mut figures = Vec::new();
+    let plots = [
+        ("body_acceleration", "Body acceleration z̈_s (m/s²)", "Vertical body acceleration against time"),
+        ("dynamic_tire_load", "Dynamic tire load k_t (z_g - z_u) (N)", "Dynamic tire load against time"),
+        ("inertance", "Inertance b (kg)", "Inertance of the inerter against time (not in the paper)"),
+    ];
+    let first_figure = o.figure.filter(|_| paper_numbering);
+    for (i, (col, y_label, caption)) in plots.iter().enumerate() {
+        let curves = o
+            .series
+            .iter()
+            .map(|s| Ok(Curve { label: s.label.clone(), points: points(o, s, "time", col, 1.0, 1.0)? }))
+            .collect::<Result<Vec<_>, ReportError>>()?;
+        let (id, number) = match first_figure {
+            Some(n) if i < 2 => (format!("fig{}", n + i as u32), format!("Fig. {}", n + i as u32)),
+            _ => (format!("{base}-{}", slug(col)), String::new()),
+        };
+        let chart = Chart {
+            id: id.clone(),
+            x_label: "Time t (s)".into(),
+            panels: vec![Panel { y_label: y_label.to_string(), curves }],
+        };
+        figures.push(figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?);
+    }
+    let metrics = quarter_car_metrics(o)?;
+    let settings = metric_settings(o)?;
+    let t5 = o.paper.get("table5");
+    let with5 = t5.is_some();
+    let mut rows5 = Vec::new();
+    for (si, (signal, name, _)) in SIGNALS.iter().enumerate() {
+        for (label, m) in &metrics {
+            let p = t5.and_then(|t| t.get(signal)).and_then(|t| t.get(label));
+            let get = |k: &str| p.and_then(|p| p.get(k));
+            let mut row = vec![name.to_string(), label.clone(), fixed(m[si].rise_time * 1e3, 3)];
+            if with5 {
+                row.push(paper_cell(get("rise_time"), 1e3, 4));
+            }
+            row.push(fixed(m[si].overshoot, 3));
+            if with5 {
+                row.push(paper_cell(get("overshoot"), 1.0, 3));
+            }
+            row.push(fixed(m[si].settling_time, 2));
+            if with5 {
+                row.push(paper_cell(get("settling_time"), 1.0, 2));
+            }
+            rows5.push(row);
+        }
+    }
+    let header5: &[&str] = if with5 {
+        &[
+            "Signal",
+            "Configuration",
+            "Rise time (ms)",
+            "Paper",
+            "Overshoot (%)",
+            "Paper",
+            "Settling time (s)",
+            "Paper",
+        ]
+    } else {
+        &["Signal", "Configuration", "Rise time (ms)", "Overshoot (%)", "Settling time (s)"]
+    };
+    let (n5, n6) = if paper_numbering && with5 { ("Table 5", "Table 6") } else { ("", "") };
+    let mut table5 =
+        table(&format!("{base}-transient"), n5, "Rise time, overshoot and settling time", header5, rows5);
+    table5.notes.push(format!(
+        "Rise time from {} % to {} % of the peak; settling band {} % of the peak (see the glossary).",
+        input(settings.rise_low * 100.0),
+        input(settings.rise_high * 100.0),
+        input(settings.settling_band * 100.0)
+    ));
+    let t6 = o.paper.get("table6");
+    let with6 = t6.is_some();
+    let reference = metrics.first().map(|(l, m)| (l.clone(), m[0].rms, m[1].rms));
+    let mut rows6 = Vec::new();
+    for (i, (label, m)) in metrics.iter().enumerate() {
+        let p = t6.and_then(|t| t.get(label));
+        let get = |k: &str| p.and_then(|p| p.get(k));
+        let improvement = |si: usize, rms: f64| match (&reference, i) {
+            (_, 0) => "Reference".to_string(),
+            (Some((_, ba, dtl)), _) => {
+                let r = if si == 0 { *ba } else { *dtl };
+                fixed(100.0 * (r - rms) / r, 2)
+            }
+            (None, _) => "-".into(),
+        };
+        let paper_improvement =
+            |k: &str| if i == 0 { "Reference".to_string() } else { paper_cell(get(k), 1.0, 1) };
+        let mut row = vec![label.clone(), fixed(m[0].rms, 4)];
+        if with6 {
+            row.push(paper_cell(get("rms_body_acceleration"), 1.0, 4));
+        }
+        row.push(improvement(0, m[0].rms));
+        if with6 {
+            row.push(paper_improvement("improvement_body_acceleration"));
+        }
+        row.push(fixed(m[1].rms, 2));
+        if with6 {
+            row.push(paper_cell(get("rms_dynamic_tire_load"), 1.0, 2));
+        }
+        row.push(improvement(1, m[1].rms));
+        if with6 {
+            row.push(paper_improvement("improvement_dynamic_tire_load"));
+        }
+        rows6.push(row);
+    }
+    let header6: &[&str] = if with6 {
+        &[
+            "Configuration",
+            "RMS BA (m/s²)",
+            "Paper",
+            "Improvement in BA (%)",
+            "Paper",
+            "RMS DTL (N)",
+            "Paper",
+            "Improvement in DTL (%)",
+            "Paper",
+        ]
+    } else {
+        &["Configuration", "RMS BA (m/s²)", "Improvement in BA (%)", "RMS DTL (N)", "Improvement in DTL (%)"]
+    };
+    let mut table6 = table(
+        &format!("{base}-rms"),
+        n6,
+        "RMS body acceleration (BA) and dynamic tire load (DTL)",
+        header6,
+        rows6,
+    );
+    if let Some((label, _, _)) = &reference {
+        table6.notes.push(format!("Improvements are relative to \"{label}\"."));
+    }
+    Ok(section(o, inputs_table(o), figures, vec![table5, table6]))
+}
+
+// ---------------------------------------------------------------- suspension study
+
+fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+    let base = slug(&o.name);
+    let mut figures = Vec::new();
+    let mut tables = Vec::new();
+    let mut summary = Vec::new();
+    for s in &o.series {
+        let p = param_info(&s.label);
+        let value = column(o, s, "value")?;
+        let cols: BTreeMap<&str, Vec<f64>> = [
+            "rms_body_acceleration",
+            "rms_dynamic_tire_load",
+            "peak_suspension_travel",
+            "min_inertance",
+            "max_inertance",
+        ]
+        .into_iter()
+        .map(|c| Ok((c, column(o, s, c)?)))
+        .collect::<Result<_, ReportError>>()?;
+        let x: Vec<f64> = value.iter().map(|v| v * p.display_scale).collect();
+        let curve = |c: &str| Curve {
+            label: String::new(),
+            points: x.iter().copied().zip(cols[c].iter().copied()).collect(),
+        };
+        let id = format!("{base}-{}", slug(&s.label));
+        let chart = Chart {
+            id: id.clone(),
+            x_label: param_axis(&s.label),
+            panels: vec![
+                Panel {
+                    y_label: "RMS body acceleration (m/s²)".into(),
+                    curves: vec![curve("rms_body_acceleration")],
+                },
+                Panel {
+                    y_label: "RMS dynamic tire load (N)".into(),
+                    curves: vec![curve("rms_dynamic_tire_load")],
+                },
+            ],
+        };
+        let caption = format!("RMS body acceleration and dynamic tire load against {}", param_axis(&s.label));
+        figures.push(figure(report, &id, "", caption, chart)?);
+        let rows = (0..value.len())
+            .map(|i| {
+                vec![
+                    param_display(&s.label, value[i]),
+                    fixed(cols["min_inertance"][i], 2),
+                    fixed(cols["max_inertance"][i], 2),
+                    fixed(cols["rms_body_acceleration"][i], 4),
+                    fixed(cols["rms_dynamic_tire_load"][i], 2),
+                    fixed(cols["peak_suspension_travel"][i] * 1e3, 2),
+                ]
+            })
+            .collect();
+        let header = [param_axis(&s.label)];
+        let mut t = table(
+            &format!("{id}-table"),
+            "",
+            format!("Varying {}", param_axis(&s.label)),
+            &[
+                header[0].as_str(),
+                "b, lowest (kg)",
+                "b, highest (kg)",
+                "RMS BA (m/s²)",
+                "RMS DTL (N)",
+                "Peak suspension travel (mm)",
+            ],
+            rows,
+        );
+        t.notes.extend(s.warnings.iter().cloned());
+        tables.push(t);
+        let best = |c: &str| {
+            let v = &cols[c];
+            let (i, lo) =
+                v.iter()
+                    .copied()
+                    .enumerate()
+                    .fold((0, f64::INFINITY), |b, (i, x)| if x < b.1 { (i, x) } else { b });
+            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi, value.get(i).copied().unwrap_or(f64::NAN))
+        };
+        let (ba_lo, ba_hi, ba_at) = best("rms_body_acceleration");
+        let (dtl_lo, dtl_hi, dtl_at) = best("rms_dynamic_tire_load");
+        let range = match (value.first(), value.last()) {
+            (Some(a), Some(b)) => {
+                format!("{} to {}", param_display(&s.label, *a), param_display(&s.label, *b))
+            }
+            _ => "-".into(),
+        };
+        summary.push(vec![
+            param_axis(&s.label),
+            range,
+            format!("{} to {}", fixed(ba_lo, 4), fixed(ba_hi, 4)),
+            param_display(&s.label, ba_at),
+            format!("{} to {}", fixed(dtl_lo, 2), fixed(dtl_hi, 2)),
+            param_display(&s.label, dtl_at),
+        ]);
+    }
+    let summary = table(
+        &format!("{base}-summary"),
+        "",
+        "Effect of each design parameter (the others held at the base flywheel's values)",
+        &["Parameter", "Range", "RMS BA (m/s²)", "Lowest RMS BA at", "RMS DTL (N)", "Lowest RMS DTL at"],
+        summary,
+    );
+    tables.insert(0, summary);
+    Ok(section(o, inputs_table(o), figures, tables))
+}
+
+/// The section of any study, by kind.
+pub fn study_section(
+    o: &StudyOutput,
+    report: &str,
+    paper_numbering: bool,
+) -> Result<StudySection, ReportError> {
+    match o.kind.as_str() {
+        "inertance-sweep" => inertance_sweep(o, report, paper_numbering),
+        "quarter-car" => quarter_car(o, report, paper_numbering),
+        "suspension-study" => suspension_study(o, report),
+        other => Err(data_err(o, format!("unknown study kind `{other}`"))),
+    }
+}
+
+// ---------------------------------------------------------------- reports
+
+fn provenance(group: &[&StudyOutput]) -> Provenance {
+    let specs = group
+        .iter()
+        .map(|o| vec![o.spec_file.clone(), o.name.clone(), o.kind.clone(), o.spec_hash.clone()])
+        .collect();
+    let specs = table(
+        "provenance-specs",
+        "",
+        "Spec files",
+        &["Spec file", "Study", "Kind", "blake3 of the file"],
+        specs,
+    );
+    let solver_rows: Vec<Vec<String>> = group
+        .iter()
+        .filter_map(|o| {
+            let solver = o.inputs.get("solver")?;
+            let get = |k| number(solver.get(k)).map_or_else(|| "-".into(), input);
+            let max_step = match number(solver.get("max_step")) {
+                Some(0.0) | None => "none".to_string(),
+                Some(h) => input(h),
+            };
+            let metrics = o.inputs.get("metrics").filter(|m| !m.is_null()).map_or_else(
+                || "-".into(),
+                |m| {
+                    let g = |k| number(m.get(k)).map_or_else(|| "?".into(), input);
+                    format!(
+                        "rise {} to {}, settling band {}",
+                        g("rise_low"),
+                        g("rise_high"),
+                        g("settling_band")
+                    )
+                },
+            );
+            let g = |k| number(o.inputs.get(k)).map_or_else(|| "-".into(), input);
+            Some(vec![
+                o.name.clone(),
+                get("rtol"),
+                get("atol"),
+                max_step,
+                g("duration"),
+                g("sample_rate"),
+                metrics,
+            ])
+        })
+        .collect();
+    let solver = (!solver_rows.is_empty()).then(|| {
+        let mut t = table(
+            "provenance-solver",
+            "",
+            "Solver and sampling (Dormand-Prince 5(4), adaptive steps, dense output at the sample times)",
+            &[
+                "Study",
+                "rtol",
+                "atol",
+                "Largest step (s)",
+                "Duration (s)",
+                "Sample rate (Hz)",
+                "Metric thresholds (fraction of peak)",
+            ],
+            solver_rows,
+        );
+        t.notes.push("Samples run from t = 0 to the end of the run, both included.".into());
+        t
+    });
+    Provenance {
+        tool: format!("inerterlab {}", env!("CARGO_PKG_VERSION")),
+        model_version: crate::model::MODEL_VERSION.to_string(),
+        specs,
+        solver,
+    }
+}
+
+/// The report of a group that is not the paper: one generic section per study.
+pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
+    let studies = group.iter().map(|o| study_section(o, name, false)).collect::<Result<Vec<_>, _>>()?;
+    let title = match group {
+        [only] => only.title.clone(),
+        _ => name.to_string(),
+    };
+    Ok(ReportData {
+        name: name.to_string(),
+        template: "study".into(),
+        title,
+        paper: None,
+        studies,
+        provenance: provenance(group),
+        glossary: glossary::entries(),
+    })
+}
+
+pub const PAPER_TITLE: &str =
+    "Design and Characterization of a Non-Linear Variable Inerter in Vehicle Suspension System";
+
+/// The designs (flywheels, vehicles) the paper's studies use, one table each, keyed by preset.
+fn input_tables(group: &[&StudyOutput]) -> Vec<Table> {
+    // (preset or inline, kind) -> (resolved values, spec files using it)
+    let mut designs: BTreeMap<(String, &str), (Value, Vec<String>)> = BTreeMap::new();
+    let mut add = |preset: Option<&Value>, value: Option<&Value>, kind: &'static str, file: &str| {
+        let Some(value) = value.filter(|v| v.is_object()) else { return };
+        let key =
+            preset.and_then(Value::as_str).map_or_else(|| format!("inline {kind}: {value}"), str::to_string);
+        let entry = designs.entry((key, kind)).or_insert_with(|| (value.clone(), Vec::new()));
+        if !entry.1.iter().any(|f| f == file) {
+            entry.1.push(file.to_string());
+        }
+    };
+    for o in group {
+        let i = &o.inputs;
+        add(i.get("flywheel_preset"), i.get("flywheel"), "flywheel", &o.spec_file);
+        add(i.get("vehicle_preset"), i.get("vehicle"), "vehicle", &o.spec_file);
+        if let Some(Value::Object(configs)) = i.get("configurations") {
+            for c in configs.values() {
+                add(c.get("flywheel_preset"), c.get("flywheel"), "flywheel", &o.spec_file);
+            }
+        }
+    }
+    let mut tables: Vec<(String, Table)> = designs
+        .into_iter()
+        .map(|((preset, kind), (value, files))| {
+            let named = !preset.starts_with("inline ");
+            let number = if named { preset_title(&preset) } else { String::new() };
+            let number = if number.starts_with("Table ") { number } else { String::new() };
+            let what = match (kind, preset.as_str()) {
+                ("flywheel", "table2") => "Reference design parameters of the variable inertia flywheel".to_string(),
+                ("flywheel", "table4") => "Flywheel design parameters for the quarter car".to_string(),
+                ("vehicle", "table3") => "Quarter vehicle parameters of a passenger car".to_string(),
+                (k, p) if named => format!("{} {k}", preset_title(p)),
+                (k, _) => format!("Inline {k}"),
+            };
+            let rows = design_rows(Some(&value), "");
+            let mut t = table(&format!("input-{}", slug(&preset)), &number, what, &["Parameter", "Value"], rows);
+            t.notes.push(format!("Used by {}.", files.join(", ")));
+            if kind == "flywheel" {
+                if let Ok(design) = serde_json::from_value::<FlywheelDesign>(value.clone()) {
+                    let (lo, hi) = design.inertance_range();
+                    t.notes.push(format!(
+                        "Eqs 2-8 give b = {} kg at rest and {} kg with the sliders at their stop, reached at ω = {} rad/s.",
+                        fixed(lo, 2),
+                        fixed(hi, 2),
+                        fixed(design.stop_speed(), 2)
+                    ));
+                    if let Ok(ws) = design.check() {
+                        t.notes.extend(ws.iter().map(|w| format!("Geometry warning: {w}.")));
+                    }
+                }
+            }
+            (number, t)
+        })
+        .collect();
+    // Paper tables in their numbering, then anything else.
+    tables.sort_by(|a, b| (a.0.is_empty(), a.0.len(), &a.0).cmp(&(b.0.is_empty(), b.0.len(), &b.0)));
+    tables.into_iter().map(|(_, t)| t).collect()
+}
+
+/// The paper report: Tables 2-4, Figs 2-9, Tables 5-6, the comparison with the paper.
+pub fn build_paper(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
+    let mut flywheel = Vec::new();
+    let mut suspension = None;
+    let mut step_response = None;
+    let mut studies = Vec::new();
+    let mut sweeps = Vec::new();
+    let mut step = None;
+    for o in group {
+        match o.kind.as_str() {
+            "inertance-sweep" if o.figure.is_some() => {
+                flywheel.push(study_section(o, name, true)?);
+                sweeps.push(*o);
+            }
+            "suspension-study" if suspension.is_none() => suspension = Some(study_section(o, name, true)?),
+            "quarter-car" if step_response.is_none() && o.paper.get("table6").is_some() => {
+                step_response = Some(study_section(o, name, true)?);
+                step = Some(*o);
+            }
+            _ => studies.push(study_section(o, name, false)?),
+        }
+    }
+    let (comparison, explanations) = explain::compare(&sweeps, step)?;
+    Ok(ReportData {
+        name: name.to_string(),
+        template: "paper".into(),
+        title: format!("Reproduction: {PAPER_TITLE}"),
+        paper: Some(PaperSections {
+            paper_title: PAPER_TITLE.to_string(),
+            inputs: input_tables(group),
+            flywheel,
+            suspension,
+            step_response,
+            comparison,
+            explanations,
+        }),
+        studies,
+        provenance: provenance(group),
+        glossary: glossary::entries(),
+    })
+}
+
+/// Signed deviation text "+1.23 %", or "-" when the paper value is zero.
+pub(crate) fn deviation_text(ours: f64, paper: f64) -> (String, bool) {
+    match super::format::deviation_percent(ours, paper) {
+        Some(d) => (format!("{} %", signed(d, 2)), d.abs() > super::format::EXPLAIN_ABOVE_PERCENT),
+        None => ("-".into(), ours != paper),
+    }
+}

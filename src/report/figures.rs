@@ -1,0 +1,249 @@
+//! Line charts as SVG strings (plotters' SVG backend).
+//!
+//! No font feature is needed: the SVG backend writes `<text>` elements and leaves the glyphs
+//! to the browser; plotters only estimates text extents to size the label areas. The legend is
+//! drawn in a strip below the plot so it can never hide a curve.
+
+use super::ReportError;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// One curve.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One panel: a y axis and its curves (panels share the x axis label).
+#[derive(Debug, Clone)]
+pub struct Panel {
+    pub y_label: String,
+    pub curves: Vec<Curve>,
+}
+
+/// A figure of one or more stacked panels.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    /// Names the figure in error messages.
+    pub id: String,
+    pub x_label: String,
+    pub panels: Vec<Panel>,
+}
+
+/// Report width in CSS pixels; the SVG scales down with the page (viewBox).
+const WIDTH: u32 = 860;
+const PANEL_HEIGHT: u32 = 400;
+const FONT: &str = "sans-serif";
+/// Okabe-Ito: distinguishable with the common colour-vision deficiencies.
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+];
+/// Above this many points a curve is thinned (per-bucket min and max kept, so peaks survive).
+const MAX_POINTS: usize = 2400;
+
+impl Chart {
+    /// Draws the chart and returns the SVG document.
+    pub fn to_svg(&self) -> Result<String, ReportError> {
+        let labels: Vec<&str> = self
+            .panels
+            .iter()
+            .flat_map(|p| p.curves.iter().map(|c| c.label.as_str()))
+            .fold(Vec::new(), |mut seen, l| {
+                if !seen.contains(&l) {
+                    seen.push(l);
+                }
+                seen
+            });
+        let legend_rows = legend_layout(&labels).last().map_or(0, |(row, _)| row + 1);
+        let legend_height = if labels.len() > 1 || labels.iter().any(|l| !l.is_empty()) {
+            12 + 24 * legend_rows as u32
+        } else {
+            0
+        };
+        let height = PANEL_HEIGHT * self.panels.len().max(1) as u32 + legend_height;
+        let mut svg = String::new();
+        self.draw(&mut svg, height, legend_height, &labels)
+            .map_err(|reason| ReportError::Plot { figure: self.id.clone(), reason })?;
+        Ok(svg)
+    }
+
+    fn draw(&self, svg: &mut String, height: u32, legend_height: u32, labels: &[&str]) -> Result<(), String> {
+        let err = |e: &dyn std::fmt::Display| e.to_string();
+        let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let (plots, legend) = root.split_vertically(height - legend_height);
+        let areas = plots.split_evenly((self.panels.len().max(1), 1));
+        for (area, panel) in areas.iter().zip(&self.panels) {
+            let (x_range, y_range) = ranges(panel)?;
+            let mut chart = ChartBuilder::on(area)
+                .margin_top(12)
+                .margin_right(24)
+                .margin_left(8)
+                .x_label_area_size(52)
+                .y_label_area_size(84)
+                .build_cartesian_2d(x_range, y_range)
+                .map_err(|e| err(&e))?;
+            chart
+                .configure_mesh()
+                .x_desc(self.x_label.as_str())
+                .y_desc(panel.y_label.as_str())
+                .label_style((FONT, 15))
+                .axis_desc_style((FONT, 17))
+                .light_line_style(RGBColor(235, 235, 235))
+                .bold_line_style(RGBColor(215, 215, 215))
+                .x_labels(10)
+                .y_labels(8)
+                .draw()
+                .map_err(|e| err(&e))?;
+            for curve in &panel.curves {
+                let index = labels.iter().position(|l| *l == curve.label).unwrap_or(0);
+                let style = PALETTE[index % PALETTE.len()].stroke_width(2);
+                chart.draw_series(LineSeries::new(thin(&curve.points), style)).map_err(|e| err(&e))?;
+            }
+        }
+        if legend_height > 0 {
+            for (i, (row, x)) in legend_layout(labels).into_iter().enumerate() {
+                let y = 14 + 24 * row as i32;
+                let style = PALETTE[i % PALETTE.len()].stroke_width(3);
+                legend.draw(&PathElement::new(vec![(x, y), (x + 28, y)], style)).map_err(|e| err(&e))?;
+                legend
+                    .draw(&Text::new(
+                        labels[i].to_string(),
+                        (x + 36, y),
+                        (FONT, 16).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center)),
+                    ))
+                    .map_err(|e| err(&e))?;
+            }
+        }
+        root.present().map_err(|e| err(&e))?;
+        Ok(())
+    }
+}
+
+/// (row, x) of each legend entry: entries flow left to right and wrap at the figure width.
+fn legend_layout(labels: &[&str]) -> Vec<(usize, i32)> {
+    let mut out = Vec::with_capacity(labels.len());
+    let (mut row, mut x) = (0, 92);
+    for label in labels {
+        // ~8 px per character at 16 px sans-serif, plus the swatch and a gap.
+        let width = 36 + 8 * label.chars().count() as i32 + 28;
+        if x + width > WIDTH as i32 && x > 92 {
+            row += 1;
+            x = 92;
+        }
+        out.push((row, x));
+        x += width;
+    }
+    out
+}
+
+/// The data's extent with a little room, never empty.
+fn ranges(panel: &Panel) -> Result<(std::ops::Range<f64>, std::ops::Range<f64>), String> {
+    let points =
+        || panel.curves.iter().flat_map(|c| c.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite());
+    let (mut x0, mut x1, mut y0, mut y1) =
+        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in points() {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x0.is_finite() && y0.is_finite()) {
+        return Err(format!("panel `{}` has no finite points", panel.y_label));
+    }
+    let widen = |lo: f64, hi: f64, pad: f64| {
+        if hi > lo {
+            let d = hi - lo;
+            (lo - pad * d, hi + pad * d)
+        } else {
+            let d = if lo == 0.0 { 1.0 } else { lo.abs() * 0.05 };
+            (lo - d, hi + d)
+        }
+    };
+    let (x0, x1) = widen(x0, x1, 0.0);
+    let (y0, y1) = widen(y0, y1, 0.05);
+    Ok((x0..x1, y0..y1))
+}
+
+/// Keeps at most about MAX_POINTS points: each bucket contributes its minimum and maximum in
+/// their original order, so spikes (the step's first peak) are drawn at full height.
+fn thin(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let finite = points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite());
+    if points.len() <= MAX_POINTS {
+        return finite.collect();
+    }
+    let finite: Vec<(f64, f64)> = finite.collect();
+    let bucket = finite.len().div_ceil(MAX_POINTS / 2);
+    let mut out = Vec::with_capacity(MAX_POINTS + 2);
+    for chunk in finite.chunks(bucket) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = i;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = i;
+            }
+        }
+        out.push(chunk[lo.min(hi)]);
+        if lo != hi {
+            out.push(chunk[lo.max(hi)]);
+        }
+    }
+    if let (Some(last), Some(&end)) = (out.last(), finite.last()) {
+        if *last != end {
+            out.push(end);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_keeps_spikes_and_ends() {
+        let mut points: Vec<(f64, f64)> = (0..10_000).map(|i| (i as f64, 0.0)).collect();
+        points[5_001].1 = 7.0;
+        let thinned = thin(&points);
+        assert!(thinned.len() <= MAX_POINTS + 1, "{}", thinned.len());
+        assert!(thinned.contains(&(5_001.0, 7.0)));
+        assert_eq!(thinned.first(), Some(&(0.0, 0.0)));
+        assert_eq!(thinned.last(), Some(&(9_999.0, 0.0)));
+    }
+
+    #[test]
+    fn chart_escapes_labels_and_has_a_viewbox() {
+        let chart = Chart {
+            id: "t".into(),
+            x_label: "x <m>".into(),
+            panels: vec![Panel {
+                y_label: "y".into(),
+                curves: vec![Curve { label: "<script>".into(), points: vec![(0.0, 1.0), (1.0, 2.0)] }],
+            }],
+        };
+        let svg = chart.to_svg().unwrap();
+        assert!(svg.contains("viewBox"));
+        assert!(svg.contains("&lt;script&gt;"));
+        assert!(!svg.contains("<script>"));
+    }
+
+    #[test]
+    fn empty_panel_is_an_error() {
+        let chart = Chart {
+            id: "t".into(),
+            x_label: "x".into(),
+            panels: vec![Panel { y_label: "y".into(), curves: vec![] }],
+        };
+        assert!(matches!(chart.to_svg(), Err(ReportError::Plot { .. })));
+    }
+}

@@ -1,0 +1,154 @@
+//! Number formatting at printed precision, deviations, and Markdown escaping.
+//!
+//! Every number a report prints goes through here, so the snapshot tests of the report data
+//! see exactly the digits a reader sees.
+
+/// `x` with `decimals` digits after the point; "n/a" for NaN or infinity. Never prints "-0.0".
+pub fn fixed(x: f64, decimals: usize) -> String {
+    if !x.is_finite() {
+        return "n/a".to_string();
+    }
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// As [`fixed`], with an explicit sign ("+1.23", "-1.23", "0.00").
+pub fn signed(x: f64, decimals: usize) -> String {
+    let s = fixed(x, decimals);
+    if s.starts_with('-') || s == "n/a" || s.chars().all(|c| c == '0' || c == '.') {
+        s
+    } else {
+        format!("+{s}")
+    }
+}
+
+/// An input value as written in a spec: the shortest decimal that reads back as the same f64.
+pub fn input(x: f64) -> String {
+    format!("{x}")
+}
+
+/// Relative deviation of `ours` from `paper`, in percent of |paper|. None when paper is zero.
+pub fn deviation_percent(ours: f64, paper: f64) -> Option<f64> {
+    if paper == 0.0 || !paper.is_finite() || !ours.is_finite() {
+        return None;
+    }
+    Some(100.0 * (ours - paper) / paper.abs())
+}
+
+/// Deviations above this (in percent) get an explanation in the report.
+pub const EXPLAIN_ABOVE_PERCENT: f64 = 1.0;
+
+/// Escapes text for Markdown (CommonMark / GitHub): characters that start emphasis, code,
+/// links, raw HTML, table cells, strikethrough, math or an entity are backslash-escaped
+/// everywhere; those that only start a block (headings, lists, quotes) where a line begins.
+/// Braces are escaped too, so `{{ }}` in a label never reaches a later template pass
+/// (mdBook, Jekyll).
+pub fn markdown_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 8);
+    let chars: Vec<char> = text.chars().collect();
+    let mut line_start = true;
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        match c {
+            '\\' | '`' | '*' | '_' | '{' | '}' | '[' | ']' | '<' | '>' | '|' | '~' | '$' | '&' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '#' | '-' | '+' | '=' if line_start => {
+                out.push('\\');
+                out.push(c);
+            }
+            // An ordered-list marker: up to 9 digits, then '.' or ')', then a space or the end.
+            d if d.is_ascii_digit() && line_start => {
+                let end = (i..chars.len()).find(|&j| !chars[j].is_ascii_digit()).unwrap_or(chars.len());
+                out.extend(&chars[i..end]);
+                let marker = end - i <= 9
+                    && matches!(chars.get(end), Some('.' | ')'))
+                    && chars.get(end + 1).is_none_or(|n| n.is_whitespace());
+                if marker {
+                    out.push('\\');
+                }
+                line_start = false;
+                i = end;
+                continue;
+            }
+            _ => out.push(c),
+        }
+        line_start = c == '\n' || (line_start && c == ' ');
+        i += 1;
+    }
+    out
+}
+
+/// [`markdown_escape`] for a table cell: line breaks become spaces so the row stays one line.
+pub fn markdown_cell(text: &str) -> String {
+    let one_line: String = text.chars().map(|c| if c == '\n' || c == '\r' { ' ' } else { c }).collect();
+    markdown_escape(&one_line)
+}
+
+/// A file-name-safe slug: lowercase ASCII letters and digits, other runs become one '-'.
+pub fn slug(text: &str) -> String {
+    let mut out = String::new();
+    for c in text.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') && !out.is_empty() {
+            out.push('-');
+        }
+    }
+    while out.ends_with('-') {
+        out.pop();
+    }
+    if out.is_empty() {
+        out.push_str("study");
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_rounds_and_drops_negative_zero() {
+        assert_eq!(fixed(2.004_43, 4), "2.0044");
+        assert_eq!(fixed(-0.000_01, 2), "0.00");
+        assert_eq!(fixed(f64::NAN, 2), "n/a");
+        assert_eq!(signed(1.5, 1), "+1.5");
+        assert_eq!(signed(-1.5, 1), "-1.5");
+        assert_eq!(signed(0.0, 1), "0.0");
+    }
+
+    #[test]
+    fn deviation_is_relative_to_the_paper() {
+        assert_eq!(deviation_percent(110.0, 100.0), Some(10.0));
+        assert_eq!(deviation_percent(-90.0, -100.0), Some(10.0));
+        assert_eq!(deviation_percent(1.0, 0.0), None);
+    }
+
+    #[test]
+    fn markdown_escape_neutralises_control_characters() {
+        assert_eq!(markdown_escape("a*b*_c_ | `d`"), r"a\*b\*\_c\_ \| \`d\`");
+        assert_eq!(markdown_escape("<script>x</script>"), r"\<script\>x\</script\>");
+        assert_eq!(markdown_escape("[l](u) & $x$ ~~s~~"), r"\[l\](u) \& \$x\$ \~\~s\~\~");
+        assert_eq!(markdown_escape("{{ x }}"), r"\{\{ x \}\}");
+        assert_eq!(
+            markdown_escape("# h\n- item\n1. one\n2) two\n264.64"),
+            "\\# h\n\\- item\n1\\. one\n2\\) two\n264.64"
+        );
+        assert_eq!(markdown_escape("> quote"), "\\> quote");
+        assert_eq!(markdown_escape("slot_length = 0.045"), r"slot\_length = 0.045");
+        assert_eq!(markdown_escape("a - b, 2. x"), "a - b, 2. x");
+        assert_eq!(markdown_cell("two\nlines"), "two lines");
+    }
+
+    #[test]
+    fn slug_is_file_safe() {
+        assert_eq!(slug("Fig 3: Density!"), "fig-3-density");
+        assert_eq!(slug("***"), "study");
+    }
+}

@@ -1,0 +1,93 @@
+//! The report layer: turns the `StudyOutput`s of a run into HTML and Markdown reports.
+//!
+//! Like mdBook, data and rendering are kept apart. [`data`] builds a serializable
+//! [`data::ReportData`] from the outputs (every number already formatted at its printed
+//! precision, figures as SVG strings, the paper's values and our deviations from them);
+//! [`render`] hands it to minijinja templates read at run time from a directory
+//! (`templates/` by default), which only lay it out. Outputs are grouped by
+//! `StudyOutput::report`: the group `paper` gets the paper template, any other group the generic
+//! study template, so a user's own study gets a report without writing Rust.
+//!
+//! Output is deterministic: the same outputs give byte-identical files (no timestamps, sorted
+//! groups, fixed number formatting).
+
+pub mod data;
+mod explain;
+pub mod figures;
+#[doc(hidden)]
+pub mod fixtures;
+pub mod format;
+pub mod glossary;
+pub mod render;
+
+use crate::results::StudyOutput;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Where templates are looked for when no directory is given (relative to the working directory).
+pub const DEFAULT_TEMPLATES_DIR: &str = "templates";
+
+/// The group name that selects the paper template.
+pub const PAPER_REPORT: &str = "paper";
+
+/// Why a report could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A study's data does not have the shape `results.rs` documents.
+    #[error("study `{study}`: {reason}")]
+    Data { study: String, reason: String },
+    /// plotters could not draw a figure.
+    #[error("figure `{figure}`: {reason}")]
+    Plot { figure: String, reason: String },
+    /// The templates directory could not be read.
+    #[error("templates directory `{}`: {source}", path.display())]
+    TemplatesDir { path: PathBuf, source: std::io::Error },
+    /// A template failed to parse or render (the message names the template and line).
+    #[error("template `{name}`: {source:#}")]
+    Template { name: String, source: minijinja::Error },
+    /// A report file could not be written.
+    #[error("writing `{}`: {source}", path.display())]
+    Write { path: PathBuf, source: std::io::Error },
+}
+
+/// Renders every report of a run with the templates in `templates/` (relative to the working
+/// directory). Returns the files written, in a stable order.
+pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    render_reports_with(outputs, reports_dir, Path::new(DEFAULT_TEMPLATES_DIR))
+}
+
+/// As [`render_reports`], with templates read from `templates_dir`.
+pub fn render_reports_with(
+    outputs: &[StudyOutput],
+    reports_dir: &Path,
+    templates_dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
+    let env = render::environment(templates_dir)?;
+    let mut written = Vec::new();
+    for (name, group) in group_by_report(outputs) {
+        // The name becomes file names: keep it to a slug.
+        let stem = format::slug(&name);
+        let report = if name == PAPER_REPORT {
+            data::build_paper(&stem, &group)?
+        } else {
+            data::build_study_report(&stem, &group)?
+        };
+        written.extend(render::write_report(&env, &report, reports_dir)?);
+    }
+    Ok(written)
+}
+
+/// Outputs by report name (sorted), each group in figure then name order so that the page does
+/// not depend on the order the pipeline finished its studies in.
+pub fn group_by_report(outputs: &[StudyOutput]) -> BTreeMap<String, Vec<&StudyOutput>> {
+    let mut groups: BTreeMap<String, Vec<&StudyOutput>> = BTreeMap::new();
+    for output in outputs {
+        groups.entry(output.report.clone()).or_default().push(output);
+    }
+    for group in groups.values_mut() {
+        group.sort_by(|a, b| {
+            (a.figure.unwrap_or(u32::MAX), &a.name).cmp(&(b.figure.unwrap_or(u32::MAX), &b.name))
+        });
+    }
+    groups
+}

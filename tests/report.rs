@@ -1,0 +1,256 @@
+//! The report layer end to end: outputs built from the project's specs by calling the model
+//! (`report::fixtures`), rendered with the templates in `templates/`.
+
+use inerterlab::report::{self, data, fixtures, render, ReportError};
+use inerterlab::results::{Series, StudyOutput};
+use polars::prelude::{Column, DataFrame};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn templates() -> PathBuf {
+    root().join("templates")
+}
+
+/// The outputs of every spec in experiments/, computed once per test binary.
+fn outputs() -> &'static [StudyOutput] {
+    static OUTPUTS: OnceLock<Vec<StudyOutput>> = OnceLock::new();
+    OUTPUTS.get_or_init(|| fixtures::outputs_from_specs(&root().join("experiments")).expect("specs compute"))
+}
+
+fn paper_data() -> data::ReportData {
+    let groups = report::group_by_report(outputs());
+    data::build_paper("paper", &groups["paper"]).expect("paper report data")
+}
+
+/// The report data without the SVG documents: every number the report prints, as printed.
+fn without_svg(mut v: Value) -> Value {
+    match &mut v {
+        Value::Object(map) => {
+            map.remove("svg");
+            for x in map.values_mut() {
+                *x = without_svg(x.take());
+            }
+        }
+        Value::Array(items) => {
+            for x in items.iter_mut() {
+                *x = without_svg(x.take());
+            }
+        }
+        _ => {}
+    }
+    v
+}
+
+#[test]
+fn paper_report_numbers() {
+    let value = without_svg(serde_json::to_value(paper_data()).unwrap());
+    insta::assert_json_snapshot!("paper_report_numbers", value);
+}
+
+#[test]
+fn paper_markdown() {
+    let env = render::environment(&templates()).unwrap();
+    let md = render::render(&env, &paper_data(), "md").unwrap();
+    insta::assert_snapshot!("paper_markdown", md);
+}
+
+#[test]
+fn paper_comparison_covers_every_stated_number() {
+    let data = paper_data();
+    let paper = data.paper.as_ref().unwrap();
+    // Fig 2: 349, 383, 75, 80; Fig 3: three maxima; Table 5: 18 cells; Table 6: 6 RMS + 4 improvements.
+    assert_eq!(paper.comparison.len(), 4 + 3 + 18 + 10);
+    for row in &paper.comparison {
+        if row.exceeds {
+            let id =
+                row.explanation.as_ref().unwrap_or_else(|| panic!("{} has no explanation", row.quantity));
+            assert!(paper.explanations.iter().any(|e| &e.id == id), "{id} missing");
+        }
+    }
+    let find = |q: &str| paper.comparison.iter().find(|r| r.quantity == q).unwrap();
+    assert_eq!(find("Lowest inertance").computed, "264.64");
+    assert_eq!(find("Highest inertance").computed, "333.22");
+    assert_eq!(find("RMS body acceleration, Without inerter").computed, "2.00443");
+    assert!(!find("RMS body acceleration, Without inerter").exceeds);
+}
+
+#[test]
+fn writes_self_contained_html_and_markdown_with_svg_files() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report");
+    let _ = std::fs::remove_dir_all(&dir);
+    let written = report::render_reports_with(outputs(), &dir, &templates()).unwrap();
+    let html_path = dir.join("paper.html");
+    let md_path = dir.join("paper.md");
+    assert_eq!(written[..2], [html_path.clone(), md_path.clone()]);
+    let html = std::fs::read_to_string(&html_path).unwrap();
+    for banned in ["<script", "<link", " src=", "@import", "url("] {
+        assert!(!html.contains(banned), "paper.html contains {banned}");
+    }
+    let without_xmlns = html.replace("xmlns=\"http://www.w3.org/2000/svg\"", "");
+    assert!(!without_xmlns.contains("http://") && !without_xmlns.contains("https://"));
+    for n in 2..=9 {
+        assert!(html.contains(&format!("id=\"fig{n}\"")), "Fig {n} missing from the HTML");
+        assert!(dir.join(format!("paper/fig{n}.svg")).is_file(), "fig{n}.svg missing");
+    }
+    let md = std::fs::read_to_string(&md_path).unwrap();
+    let mut linked = 0;
+    for line in md.lines().filter(|l| l.starts_with("![")) {
+        let file = line.rsplit_once("](").unwrap().1.trim_end_matches(')');
+        assert!(dir.join(file).is_file(), "{file} linked but not written");
+        linked += 1;
+    }
+    assert_eq!(linked, written.iter().filter(|p| p.extension().is_some_and(|e| e == "svg")).count());
+}
+
+#[test]
+fn output_is_byte_identical_across_runs() {
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    let wa = report::render_reports_with(outputs(), a.path(), &templates()).unwrap();
+    let wb = report::render_reports_with(outputs(), b.path(), &templates()).unwrap();
+    assert_eq!(wa.len(), wb.len());
+    for (pa, pb) in wa.iter().zip(&wb) {
+        assert_eq!(pa.strip_prefix(a.path()).unwrap(), pb.strip_prefix(b.path()).unwrap());
+        assert!(std::fs::read(pa).unwrap() == std::fs::read(pb).unwrap(), "{} differs", pa.display());
+    }
+}
+
+const HOSTILE: &str = "<script>alert(\"x\")</script> {{ 1111*3 }} | *bold* _u_ [l](http://e) 'q'";
+
+/// A user's quarter-car-free study with hostile text everywhere text can go.
+fn hostile_output() -> StudyOutput {
+    let omega: Vec<f64> = (0..50).map(|i| i as f64).collect();
+    let b: Vec<f64> = omega.iter().map(|w| 100.0 + w).collect();
+    let frame = DataFrame::new(
+        omega.len(),
+        vec![
+            Column::new("omega".into(), omega.clone()),
+            Column::new("slider_position".into(), vec![0.0; omega.len()]),
+            Column::new("moment_of_inertia".into(), vec![0.001; omega.len()]),
+            Column::new("inertance".into(), b),
+        ],
+    )
+    .unwrap();
+    let flywheel = serde_json::to_value(inerterlab::model::flywheel::FlywheelDesign::TABLE2).unwrap();
+    StudyOutput {
+        name: "mine".into(),
+        title: HOSTILE.into(),
+        kind: "inertance-sweep".into(),
+        report: "mine".into(),
+        figure: None,
+        note: Some(HOSTILE.into()),
+        spec_file: "experiments/mine.yaml".into(),
+        spec_hash: "00".into(),
+        inputs: json!({"flywheel": flywheel, "flywheel_preset": null, "omega": omega, "vary": {}}),
+        paper: Value::Null,
+        series: vec![Series {
+            label: HOSTILE.into(),
+            parameters: BTreeMap::new(),
+            keys: vec![],
+            warnings: vec![HOSTILE.into()],
+            frame,
+        }],
+    }
+}
+
+#[test]
+fn hostile_text_is_escaped_in_html_and_markdown() {
+    let dir = tempfile::tempdir().unwrap();
+    let written = report::render_reports_with(&[hostile_output()], dir.path(), &templates()).unwrap();
+    assert!(written.contains(&dir.path().join("mine.html")));
+    let html = std::fs::read_to_string(dir.path().join("mine.html")).unwrap();
+    assert!(!html.contains("<script>"), "unescaped script in HTML");
+    assert!(html.contains("&lt;script&gt;alert(&quot;x&quot;)&lt;&#x2f;script&gt;"));
+    assert!(
+        html.contains("{{ 1111*3 }}") && !html.contains("3333"),
+        "template syntax in data must stay text"
+    );
+    let md = std::fs::read_to_string(dir.path().join("mine.md")).unwrap();
+    assert!(!md.contains("<script>"));
+    assert!(md.contains(r"\<script\>alert("));
+    assert!(md.contains(r"\{\{ 1111\*3 \}\} \| \*bold\* \_u\_ \[l\](http://e)"));
+    let svg = std::fs::read_to_string(dir.path().join("mine/mine.svg")).unwrap();
+    assert!(!svg.contains("<script>") && svg.contains("&lt;script&gt;"));
+}
+
+#[test]
+fn other_groups_get_the_generic_study_template() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut step = outputs().iter().find(|o| o.name == "step-response").unwrap().clone();
+    step.report = "my-study".into();
+    step.paper = Value::Null;
+    let written = report::render_reports_with(&[step], dir.path(), &templates()).unwrap();
+    let names: Vec<String> =
+        written.iter().map(|p| p.strip_prefix(dir.path()).unwrap().display().to_string()).collect();
+    assert_eq!(
+        names,
+        [
+            "my-study.html",
+            "my-study.md",
+            "my-study/step-response-body-acceleration.svg",
+            "my-study/step-response-dynamic-tire-load.svg",
+            "my-study/step-response-inertance.svg"
+        ]
+    );
+    let md = std::fs::read_to_string(dir.path().join("my-study.md")).unwrap();
+    assert!(md.contains("Rise time, overshoot and settling time"));
+    assert!(!md.contains("| Paper |"), "no paper columns without a paper block");
+}
+
+#[test]
+fn a_copied_template_changes_the_layout_not_the_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let tpl = dir.path().join("templates");
+    std::fs::create_dir(&tpl).unwrap();
+    for entry in std::fs::read_dir(templates()).unwrap() {
+        let p = entry.unwrap().path();
+        std::fs::copy(&p, tpl.join(p.file_name().unwrap())).unwrap();
+    }
+    std::fs::write(
+        tpl.join("study.md.j2"),
+        "# {{ report.title }}\n{% for s in report.studies %}{% for t in s.tables %}{{ t.rows[0][1] }}\n{% endfor %}{% endfor %}",
+    )
+    .unwrap();
+    let mut sweep = outputs().iter().find(|o| o.name == "fig2-inertance").unwrap().clone();
+    sweep.report = "mine".into();
+    report::render_reports_with(&[sweep], &dir.path().join("out"), &tpl).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("out/mine.md")).unwrap();
+    assert_eq!(
+        md,
+        "# Inertance against rotational speed of the variable inertia flywheel (Table 2)\n264.64\n"
+    );
+}
+
+#[test]
+fn template_errors_name_the_template() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = report::render_reports_with(outputs(), dir.path(), &dir.path().join("nowhere"));
+    assert!(matches!(missing, Err(ReportError::TemplatesDir { .. })));
+    std::fs::write(dir.path().join("study.md.j2"), "{% for x in %}").unwrap();
+    std::fs::write(dir.path().join("study.html.j2"), "ok").unwrap();
+    let err =
+        report::render_reports_with(&[hostile_output()], &dir.path().join("out"), dir.path()).unwrap_err();
+    assert!(matches!(&err, ReportError::Template { name, .. } if name == "study.md.j2"), "{err}");
+    std::fs::write(dir.path().join("study.md.j2"), "{{ report.no_such_field }}").unwrap();
+    let err =
+        report::render_reports_with(&[hostile_output()], &dir.path().join("out"), dir.path()).unwrap_err();
+    assert!(err.to_string().contains("study.md.j2"), "{err}");
+}
+
+#[test]
+fn malformed_outputs_are_data_errors() {
+    let mut broken = hostile_output();
+    broken.series[0].frame = DataFrame::new(1, vec![Column::new("omega".into(), vec![0.0])]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let err = report::render_reports_with(&[broken], dir.path(), &templates()).unwrap_err();
+    assert!(
+        matches!(&err, ReportError::Data { study, reason } if study == "mine" && reason.contains("inertance")),
+        "{err}"
+    );
+}
