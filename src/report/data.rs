@@ -83,6 +83,8 @@ pub struct StudySection {
     pub spec_file: String,
     pub note: Option<String>,
     pub warnings: Vec<String>,
+    /// False when the warnings are many enough to be shown folded.
+    pub warnings_open: bool,
     pub inputs: Table,
     pub figures: Vec<Figure>,
     pub tables: Vec<Table>,
@@ -306,21 +308,33 @@ fn table(
     }
 }
 
+/// The study's geometry warnings, each sentence once, followed by the series it applies to
+/// unless it applies to all of them.
 fn warnings(o: &StudyOutput) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    let single = o.series.len() == 1;
+    let mut grouped: Vec<(String, Vec<String>)> = Vec::new();
     for s in &o.series {
         for w in &s.warnings {
-            let line = if single { w.clone() } else { format!("{}: {w}", s.label) };
-            if !out.contains(&line) {
-                out.push(line);
+            match grouped.iter_mut().find(|(text, _)| text == w) {
+                Some((_, who)) => who.push(s.label.clone()),
+                None => grouped.push((w.clone(), vec![s.label.clone()])),
             }
         }
     }
-    out
+    grouped
+        .into_iter()
+        .map(|(text, who)| {
+            // Said once for all series, or when the sentence already names its series.
+            if who.len() == o.series.len() || who.iter().all(|w| text.contains(w.as_str())) {
+                text
+            } else {
+                format!("{text} ({})", who.join(", "))
+            }
+        })
+        .collect()
 }
 
 fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
+    let warnings = warnings(o);
     StudySection {
         id: slug(&o.name),
         name: o.name.clone(),
@@ -328,7 +342,8 @@ fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Tab
         kind: o.kind.clone(),
         spec_file: o.spec_file.clone(),
         note: o.note.clone(),
-        warnings: warnings(o),
+        warnings_open: warnings.len() <= 3,
+        warnings,
         inputs,
         figures,
         tables,
@@ -338,7 +353,12 @@ fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Tab
 /// Rows "name (symbol) | value unit" of a design map.
 fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>> {
     let Some(Value::Object(map)) = map else { return Vec::new() };
-    map.iter()
+    // The paper's order (Table 1), not the JSON map's alphabetical one; unknown names last.
+    let mut entries: Vec<(&String, &Value)> = map.iter().collect();
+    entries
+        .sort_by_key(|(name, _)| PARAMS.iter().position(|p| p.name == name.as_str()).unwrap_or(PARAMS.len()));
+    entries
+        .into_iter()
         .map(|(name, v)| {
             let p = param_info(name);
             let label = if p.label.is_empty() { name.clone() } else { format!("{}, {}", p.label, p.symbol) };
@@ -381,16 +401,23 @@ fn inputs_table(o: &StudyOutput) -> Table {
                     rows.push(vec![format!("configuration: {label}"), inerter_summary(c)]);
                 }
             }
-            (_, Value::Object(inner)) => {
-                for (k, x) in inner {
-                    let value = x.as_f64().map_or_else(|| compact(x), input);
-                    rows.push(vec![format!("{key}: {k}"), value]);
-                }
-            }
+            (_, Value::Object(_)) => flatten(key, v, &mut rows),
             (_, x) => rows.push(vec![key.clone(), x.as_f64().map_or_else(|| compact(x), input)]),
         }
     }
     table(&format!("{}-inputs", slug(&o.name)), "", "Inputs (resolved, SI units)", &["Input", "Value"], rows)
+}
+
+/// Nested maps as "road: step: height | 0.1" rows.
+fn flatten(prefix: &str, v: &Value, rows: &mut Vec<Vec<String>>) {
+    match v {
+        Value::Object(map) => {
+            for (k, x) in map {
+                flatten(&format!("{prefix}: {k}"), x, rows);
+            }
+        }
+        x => rows.push(vec![prefix.to_string(), x.as_f64().map_or_else(|| compact(x), input)]),
+    }
 }
 
 fn param_axis_si(name: &str) -> String {
@@ -434,6 +461,14 @@ pub(crate) fn preset_title(preset: &str) -> String {
 
 // ---------------------------------------------------------------- inertance sweep
 
+/// "Table 2 flywheel" for a study's base flywheel, from its preset name.
+fn design_name(o: &StudyOutput) -> String {
+    match o.inputs.get("flywheel_preset").and_then(Value::as_str) {
+        Some(p) => format!("{} flywheel", preset_title(p)),
+        None => "Flywheel".into(),
+    }
+}
+
 /// Paper value for one series: a number (applies when the study has one series) or a map by label.
 fn paper_for(o: &StudyOutput, key: &str, label: &str) -> Option<f64> {
     match o.paper.get(key)? {
@@ -450,17 +485,19 @@ fn inertance_sweep(
 ) -> Result<StudySection, ReportError> {
     let mut curves = Vec::new();
     let mut rows = Vec::new();
-    let with_paper = ["min_inertance", "max_inertance"].iter().any(|k| o.paper.get(k).is_some());
+    // Paper columns only for the quantities the paper states for this figure.
+    let paper_keys: Vec<&str> =
+        ["min_inertance", "max_inertance"].into_iter().filter(|k| o.paper.get(k).is_some()).collect();
     for s in &o.series {
         curves.push(Curve { label: s.label.clone(), points: points(o, s, "omega", "inertance", 1.0, 1.0)? });
         let b = column(o, s, "inertance")?;
         let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
         let b_max = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let design = series_design(o, s)?;
-        let mut row = vec![s.label.clone(), fixed(b_min, 2), fixed(b_max, 2), fixed(design.stop_speed(), 2)];
-        if with_paper {
-            let cell = |k| paper_for(o, k, &s.label).map_or_else(|| "-".into(), |v| input(v));
-            row.extend([cell("min_inertance"), cell("max_inertance")]);
+        let label = if s.label.is_empty() { design_name(o) } else { s.label.clone() };
+        let mut row = vec![label, fixed(b_min, 2), fixed(b_max, 2), fixed(design.stop_speed(), 2)];
+        for k in &paper_keys {
+            row.push(paper_for(o, k, &s.label).map_or_else(|| "-".into(), |v| fixed(v, 0)));
         }
         rows.push(row);
     }
@@ -471,12 +508,17 @@ fn inertance_sweep(
     let chart = Chart {
         id: id.clone(),
         x_label: "Rotational speed ω (rad/s)".into(),
-        panels: vec![Panel { y_label: "Inertance b (kg)".into(), curves }],
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: "Inertance b (kg)".into(),
+            curves,
+            markers: false,
+        }],
     };
     let fig = figure(report, &id, &number, o.title.clone(), chart)?;
-    let mut header = vec!["Series", "b, lowest (kg)", "b, highest (kg)", "Sliders at stop from ω (rad/s)"];
-    if with_paper {
-        header.extend(["Paper: b lowest (kg)", "Paper: b highest (kg)"]);
+    let mut header = vec!["Design", "b, lowest (kg)", "b, highest (kg)", "Sliders at stop from ω (rad/s)"];
+    for k in &paper_keys {
+        header.push(if *k == "min_inertance" { "Paper: b lowest (kg)" } else { "Paper: b highest (kg)" });
     }
     let mut summary =
         table(&format!("{id}-summary"), "", format!("{}: inertance range", o.title), &header, rows);
@@ -493,6 +535,9 @@ fn inertance_sweep(
 /// The two signals the paper measures.
 pub(crate) const SIGNALS: [(&str, &str, &str); 2] =
     [("body_acceleration", "Body acceleration", "m/s²"), ("dynamic_tire_load", "Dynamic tire load", "N")];
+
+/// Decimals of rise times in ms, per signal, as Table 5 prints them.
+pub(crate) const RISE_DECIMALS: [usize; 2] = [3, 4];
 
 /// Metrics of both signals of every configuration, in series order.
 pub(crate) fn quarter_car_metrics(o: &StudyOutput) -> Result<Vec<(String, [SignalMetrics; 2])>, ReportError> {
@@ -513,6 +558,9 @@ fn paper_cell(v: Option<&Value>, scale: f64, decimals: usize) -> String {
     number(v).map_or_else(|| "-".into(), |x| fixed(x * scale, decimals))
 }
 
+/// Length of the close-up panel of the time plots [s].
+const ZOOM_SECONDS: f64 = 0.3;
+
 fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<StudySection, ReportError> {
     let base = slug(&o.name);
     let mut figures = Vec::new();
@@ -532,11 +580,28 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
             Some(n) if i < 2 => (format!("fig{}", n + i as u32), format!("Fig. {}", n + i as u32)),
             _ => (format!("{base}-{}", slug(col)), String::new()),
         };
-        let chart = Chart {
-            id: id.clone(),
-            x_label: "Time t (s)".into(),
-            panels: vec![Panel { y_label: y_label.to_string(), curves }],
-        };
+        // The step's transient is over in a fraction of a second: a second panel shows it close up.
+        let zoom: Vec<Curve> = curves
+            .iter()
+            .map(|c| Curve {
+                label: c.label.clone(),
+                points: c.points.iter().copied().filter(|(t, _)| *t <= ZOOM_SECONDS).collect(),
+            })
+            .collect();
+        let duration = curves.iter().flat_map(|c| c.points.last()).map(|p| p.0).fold(0.0, f64::max);
+        let mut panels =
+            vec![Panel { title: "Whole run".into(), y_label: y_label.to_string(), curves, markers: false }];
+        if duration > 2.0 * ZOOM_SECONDS {
+            panels.push(Panel {
+                title: format!("First {} s", input(ZOOM_SECONDS)),
+                y_label: y_label.to_string(),
+                curves: zoom,
+                markers: false,
+            });
+        } else {
+            panels[0].title.clear();
+        }
+        let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels };
         figures.push(figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?);
     }
     let metrics = quarter_car_metrics(o)?;
@@ -548,9 +613,11 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
         for (label, m) in &metrics {
             let p = t5.and_then(|t| t.get(signal)).and_then(|t| t.get(label));
             let get = |k: &str| p.and_then(|p| p.get(k));
-            let mut row = vec![name.to_string(), label.clone(), fixed(m[si].rise_time * 1e3, 3)];
+            // The paper prints body-acceleration rise times to 3 decimals (ms), tire-load ones to 4.
+            let rise_decimals = RISE_DECIMALS[si];
+            let mut row = vec![name.to_string(), label.clone(), fixed(m[si].rise_time * 1e3, rise_decimals)];
             if with5 {
-                row.push(paper_cell(get("rise_time"), 1e3, 4));
+                row.push(paper_cell(get("rise_time"), 1e3, rise_decimals));
             }
             row.push(fixed(m[si].overshoot, 3));
             if with5 {
@@ -680,12 +747,16 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
             x_label: param_axis(&s.label),
             panels: vec![
                 Panel {
+                    title: String::new(),
                     y_label: "RMS body acceleration (m/s²)".into(),
                     curves: vec![curve("rms_body_acceleration")],
+                    markers: true,
                 },
                 Panel {
+                    title: String::new(),
                     y_label: "RMS dynamic tire load (N)".into(),
                     curves: vec![curve("rms_dynamic_tire_load")],
+                    markers: true,
                 },
             ],
         };
@@ -703,13 +774,13 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
                 ]
             })
             .collect();
-        let header = [param_axis(&s.label)];
-        let mut t = table(
+        let axis = param_axis(&s.label);
+        let t = table(
             &format!("{id}-table"),
             "",
-            format!("Varying {}", param_axis(&s.label)),
+            format!("Varying {axis}"),
             &[
-                header[0].as_str(),
+                axis.as_str(),
                 "b, lowest (kg)",
                 "b, highest (kg)",
                 "RMS BA (m/s²)",
@@ -718,7 +789,6 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
             ],
             rows,
         );
-        t.notes.extend(s.warnings.iter().cloned());
         tables.push(t);
         let best = |c: &str| {
             let v = &cols[c];

@@ -5,7 +5,7 @@
 
 use super::data::{
     column, data_err, deviation_text, metric_settings, number, quarter_car_metrics, series_design,
-    ComparisonRow, Explanation, SIGNALS,
+    ComparisonRow, Explanation, RISE_DECIMALS, SIGNALS,
 };
 use super::format::{fixed, input};
 use super::ReportError;
@@ -36,7 +36,7 @@ impl Book {
         id
     }
 
-    /// Adds a row; returns whether it exceeds the threshold (so the caller explains it).
+    /// Adds a row and returns its index. `decimals`: (the paper's, ours) as printed.
     fn row(
         &mut self,
         quantity: String,
@@ -44,14 +44,15 @@ impl Book {
         unit: &str,
         paper: f64,
         ours: f64,
-        decimals: usize,
+        decimals: (usize, usize),
     ) -> usize {
         let (deviation, exceeds) = deviation_text(ours, paper);
+        let (paper_decimals, decimals) = decimals;
         self.rows.push(ComparisonRow {
             quantity,
             source: source.to_string(),
             unit: unit.to_string(),
-            paper: input(paper),
+            paper: fixed(paper, paper_decimals),
             computed: fixed(ours, decimals),
             deviation,
             exceeds,
@@ -148,10 +149,10 @@ fn sweep_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
         let name =
             |what: &str| if o.series.len() == 1 { what.to_string() } else { format!("{what}, {}", s.label) };
         if let Some(p) = paper_value(o, "min_inertance", &s.label) {
-            rest_rows.push((book.row(name("Lowest inertance"), &source, "kg", p, b_min, 2), design, p));
+            rest_rows.push((book.row(name("Lowest inertance"), &source, "kg", p, b_min, (0, 2)), design, p));
         }
         if let Some(p) = paper_value(o, "max_inertance", &s.label) {
-            stop_rows.push((book.row(name("Highest inertance"), &source, "kg", p, b_max, 2), design, p));
+            stop_rows.push((book.row(name("Highest inertance"), &source, "kg", p, b_max, (0, 2)), design, p));
             stops.push((s.label.clone(), design, p, b_max));
         }
     }
@@ -198,7 +199,7 @@ fn sweep_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                     "rad/s",
                     p,
                     leaves_rest,
-                    2,
+                    (0, 2),
                 ));
             }
             if let Some(p) = end {
@@ -208,7 +209,7 @@ fn sweep_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                     "rad/s",
                     p,
                     design.stop_speed(),
-                    2,
+                    (0, 2),
                 ));
             }
             if book.any_exceeds(&rows) {
@@ -439,7 +440,9 @@ fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
     for (label, m) in &metrics {
         let Some(p) = t6.get(label) else { continue };
         for (si, (key, unit, decimals)) in
-            [("rms_body_acceleration", "m/s²", 5), ("rms_dynamic_tire_load", "N", 2)].into_iter().enumerate()
+            [("rms_body_acceleration", "m/s²", (4, 5)), ("rms_dynamic_tire_load", "N", (2, 2))]
+                .into_iter()
+                .enumerate()
         {
             if let Some(pv) = number(p.get(key)) {
                 rms_rows.push(book.row(
@@ -460,7 +463,7 @@ fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                     "%",
                     pv,
                     ours,
-                    2,
+                    (1, 2),
                 );
                 improvement_rows.push((row, label.clone(), si, pv));
             }
@@ -561,16 +564,15 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
     for (si, (signal, name, _)) in SIGNALS.iter().enumerate() {
         for (label, m) in &metrics {
             let Some(p) = t5.get(signal).and_then(|t| t.get(label)) else { continue };
+            let rise = RISE_DECIMALS[si];
             let measures = [
-                ("rise_time", "Rise time", "ms", 1e3, m[si].rise_time, 3),
-                ("overshoot", "Overshoot", "%", 1.0, m[si].overshoot, 3),
-                ("settling_time", "Settling time", "s", 1.0, m[si].settling_time, 2),
+                ("rise_time", "Rise time", "ms", 1e3, m[si].rise_time, (rise, rise)),
+                ("overshoot", "Overshoot", "%", 1.0, m[si].overshoot, (3, 3)),
+                ("settling_time", "Settling time", "s", 1.0, m[si].settling_time, (2, 2)),
             ];
             for (mi, (key, what, unit, scale, ours, decimals)) in measures.into_iter().enumerate() {
                 if let Some(pv) = number(p.get(key)) {
                     let pv = pv * scale;
-                    // Printing the paper's value in the row's unit: ms values like 13.721 read back exactly.
-                    let pv = (pv * 1e9).round() / 1e9;
                     rows[si][mi].push(book.row(
                         format!("{what}, {}, {label}", name.to_lowercase()),
                         "Table 5",
@@ -642,19 +644,58 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                 v.sort_by(|a, b| a.1.total_cmp(&b.1));
                 v.into_iter().map(|(l, _)| l).collect::<Vec<_>>().join(" < ")
             };
-            let paper_order = order(
-                metrics
-                    .iter()
-                    .filter_map(|(l, _)| Some((l.clone(), number(t5.get(signal)?.get(l)?.get("rise_time"))?)))
-                    .collect(),
-            );
+            let paper_rise: Vec<(String, f64)> = metrics
+                .iter()
+                .filter_map(|(l, _)| Some((l.clone(), number(t5.get(signal)?.get(l)?.get("rise_time"))?)))
+                .collect();
+            let largest_gap = paper_rise
+                .iter()
+                .filter_map(|(l, p)| {
+                    metrics.iter().find(|(ml, _)| ml == l).map(|(_, m)| (m[si].rise_time - p).abs())
+                })
+                .fold(0.0, f64::max);
+            let dt = 1.0 / number(o.inputs.get("sample_rate")).unwrap_or(f64::NAN);
+            let paper_order = order(paper_rise);
             let our_order = order(metrics.iter().map(|(l, m)| (l.clone(), m[si].rise_time)).collect());
+            // The inertance each configuration has during the rise (up to its peak).
+            let mut during = Vec::new();
+            let mut mean_b = Vec::new();
+            for (label, _) in &metrics {
+                let (t, x) = series_signal(label, signal)?;
+                let s = o
+                    .series
+                    .iter()
+                    .find(|s| &s.label == label)
+                    .ok_or_else(|| data_err(o, "series vanished"))?;
+                let b = column(o, s, "inertance")?;
+                let peak = x
+                    .iter()
+                    .enumerate()
+                    .fold((0, -1.0), |m, (i, v)| if v.abs() > m.1 { (i, v.abs()) } else { m })
+                    .0;
+                let rise = &b[..=peak];
+                let lo = rise.iter().copied().fold(f64::INFINITY, f64::min);
+                let hi = rise.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                let range = if hi - lo < 1e-9 { kg(lo) } else { format!("{} to {}", kg(lo), kg(hi)) };
+                during.push(format!("{label} {range} (peak at {} ms)", fixed(t[peak] * 1e3, 0)));
+                mean_b.push((label.clone(), -rise.iter().sum::<f64>() / rise.len() as f64));
+            }
             paragraphs.push(format!(
-                "Ours and the paper's differ by less than half a sample interval, within what the unstated definition and \
-                 interpolation can change. The order differs: paper {paper_order}; ours {our_order}. In our model the variable \
-                 inerter's inertance stays below the passive 6 kg during the rise, so its rise time lies between those of no \
-                 inerter and the passive inerter."
+                "Ours and the paper's differ by at most {} ms, {} of the {} ms sample interval: within what an unstated \
+                 definition and its interpolation can change. Order, fastest first: paper {paper_order}; ours {our_order}.",
+                fixed(largest_gap * 1e3, 3),
+                fixed(largest_gap / dt, 2),
+                fixed(dt * 1e3, 0),
             ));
+            let mut text = format!("The inertance up to the peak: {}.", during.join("; "));
+            if order(mean_b) == our_order {
+                text.push_str(
+                    " Our rise times are in the order of these inertances (more inertance, faster rise), so for the \
+                     variable inerter to rise fastest, as in the paper, it would need more inertance during the rise than \
+                     the passive inerter.",
+                );
+            }
+            paragraphs.push(text);
         }
         let id = book.explain(&format!("Table 5: rise time of the {}", name.to_lowercase()), paragraphs);
         book.attach(&rows[si][0], &id);
@@ -671,25 +712,61 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                     .map(move |(l, m)| format!("{} {l} {} %", name.to_lowercase(), fixed(m[si].overshoot, 1)))
             })
             .collect();
-        let id = book.explain(
-            "Table 5: overshoot",
-            vec![
-                "The paper does not define overshoot, and its values (0.658 to 0.704 %) are below 1 % for signals that swing well past \
-                 zero after their first peak. Ours is the largest swing of opposite sign after the peak, in % of the peak (glossary)."
-                    .to_string(),
-                format!("Ours: {}.", ours.join(", ")),
-                "The paper gives the same overshoot (0.658 %) for the body acceleration and the tire load without an inerter, two \
-                 signals of different shape; no definition relative to each signal's own peak or final value gives equal values \
-                 for both. We could not find a definition that reproduces them, and report ours with the definition stated."
-                    .to_string(),
-            ],
-        );
+        let paper_os: Vec<(usize, String, f64)> = SIGNALS
+            .iter()
+            .enumerate()
+            .flat_map(|(si, (signal, _, _))| {
+                metrics.iter().filter_map(move |(l, _)| {
+                    Some((si, l.clone(), number(t5.get(signal)?.get(l)?.get("overshoot"))?))
+                })
+            })
+            .collect();
+        let lo = paper_os.iter().map(|p| p.2).fold(f64::INFINITY, f64::min);
+        let hi = paper_os.iter().map(|p| p.2).fold(f64::NEG_INFINITY, f64::max);
+        let ours_lo =
+            metrics.iter().flat_map(|(_, m)| m.iter().map(|x| x.overshoot)).fold(f64::INFINITY, f64::min);
+        let mut paragraphs = vec![
+            format!(
+                "The paper does not define overshoot. Its values run from {} to {} %; ours, the largest swing of opposite \
+                 sign after the peak in % of the peak (glossary), are at least {} %: both signals swing well past zero \
+                 after their first peak (Figs 8 and 9).",
+                input(lo),
+                input(hi),
+                fixed(ours_lo, 1)
+            ),
+            format!("Ours: {}.", ours.join(", ")),
+        ];
+        // Same paper value for both signals of one configuration: no per-signal definition explains that.
+        let same: Vec<String> = metrics
+            .iter()
+            .filter_map(|(l, _)| {
+                let v: Vec<f64> = paper_os.iter().filter(|p| &p.1 == l).map(|p| p.2).collect();
+                (v.len() == 2 && v[0] == v[1]).then(|| format!("{l} ({} %)", input(v[0])))
+            })
+            .collect();
+        if !same.is_empty() {
+            let ours_same: Vec<String> = metrics
+                .iter()
+                .map(|(l, m)| {
+                    format!("{l} {} % and {} %", fixed(m[0].overshoot, 1), fixed(m[1].overshoot, 1))
+                })
+                .collect();
+            paragraphs.push(format!(
+                "The paper gives the body acceleration and the tire load the same overshoot for {}, although the two \
+                 signals have different shapes (ours: {}). We found no definition that reproduces the paper's column, so we \
+                 report ours with its definition stated.",
+                same.join(", "),
+                ours_same.join("; ")
+            ));
+        }
+        let id = book.explain("Table 5: overshoot", paragraphs);
         book.attach(&overshoot_rows, &id);
     }
     // Settling time.
     let settling_rows: Vec<usize> = rows.iter().flat_map(|r| r[2].iter().copied()).collect();
     if book.any_exceeds(&settling_rows) {
         let mut needed = Vec::new();
+        let mut bands = Vec::new();
         for (signal, name, _) in SIGNALS {
             for (label, _) in &metrics {
                 let Some(pv) =
@@ -703,6 +780,7 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                     "no band gives it".to_string()
                 } else {
                     let band = bisect(1e-6, 0.999, |b| settle(b) - pv);
+                    bands.push(band);
                     format!("a band of {} % of the peak", fixed(band * 100.0, 3))
                 };
                 needed.push(format!("{} {label} {} s: {text}", name.to_lowercase(), input(pv)));
@@ -717,8 +795,18 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
                     input(settings.settling_band * 100.0)
                 ),
                 format!("{}.", needed.join("; ")),
-                "The bands differ from row to row, so no single band (the usual 2 % or 5 %) reproduces the paper's column."
-                    .to_string(),
+                if bands.is_empty() {
+                    "No band reproduces the paper's values with our signals.".to_string()
+                } else {
+                    let lo = bands.iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = bands.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    format!(
+                        "The bands run from {} % to {} % of the peak: far tighter than the usual 2 % or 5 %, and not one band \
+                         for the whole column.",
+                        fixed(lo * 100.0, 3),
+                        fixed(hi * 100.0, 3)
+                    )
+                },
             ],
         );
         book.attach(&settling_rows, &id);

@@ -18,8 +18,12 @@ pub struct Curve {
 /// One panel: a y axis and its curves (panels share the x axis label).
 #[derive(Debug, Clone)]
 pub struct Panel {
+    /// Drawn above the panel when not empty (e.g. "First 0.3 s").
+    pub title: String,
     pub y_label: String,
     pub curves: Vec<Curve>,
+    /// Marks each point: for sweeps over a few discrete values.
+    pub markers: bool,
 }
 
 /// A figure of one or more stacked panels.
@@ -82,7 +86,12 @@ impl Chart {
         let areas = plots.split_evenly((self.panels.len().max(1), 1));
         for (area, panel) in areas.iter().zip(&self.panels) {
             let (x_range, y_range) = ranges(panel)?;
-            let mut chart = ChartBuilder::on(area)
+            let (x_decimals, y_decimals) = (tick_decimals(&x_range), tick_decimals(&y_range));
+            let mut builder = ChartBuilder::on(area);
+            if !panel.title.is_empty() {
+                builder.caption(panel.title.as_str(), (FONT, 17));
+            }
+            let mut chart = builder
                 .margin_top(12)
                 .margin_right(24)
                 .margin_left(8)
@@ -96,22 +105,31 @@ impl Chart {
                 .y_desc(panel.y_label.as_str())
                 .label_style((FONT, 15))
                 .axis_desc_style((FONT, 17))
-                .light_line_style(RGBColor(235, 235, 235))
-                .bold_line_style(RGBColor(215, 215, 215))
+                .light_line_style(RGBColor(244, 244, 244))
+                .bold_line_style(RGBColor(220, 220, 220))
+                .max_light_lines(4)
                 .x_labels(10)
                 .y_labels(8)
+                .x_label_formatter(&|v| tick(*v, x_decimals))
+                .y_label_formatter(&|v| tick(*v, y_decimals))
                 .draw()
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
                 let index = labels.iter().position(|l| *l == curve.label).unwrap_or(0);
-                let style = PALETTE[index % PALETTE.len()].stroke_width(2);
+                let style = PALETTE[index % PALETTE.len()].stroke_width(stroke(index, labels.len()));
                 chart.draw_series(LineSeries::new(thin(&curve.points), style)).map_err(|e| err(&e))?;
+                if panel.markers {
+                    let color = PALETTE[index % PALETTE.len()];
+                    chart
+                        .draw_series(curve.points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                        .map_err(|e| err(&e))?;
+                }
             }
         }
         if legend_height > 0 {
             for (i, (row, x)) in legend_layout(labels).into_iter().enumerate() {
                 let y = 14 + 24 * row as i32;
-                let style = PALETTE[i % PALETTE.len()].stroke_width(3);
+                let style = PALETTE[i % PALETTE.len()].stroke_width(stroke(i, labels.len()) + 1);
                 legend.draw(&PathElement::new(vec![(x, y), (x + 28, y)], style)).map_err(|e| err(&e))?;
                 legend
                     .draw(&Text::new(
@@ -124,6 +142,35 @@ impl Chart {
         }
         root.present().map_err(|e| err(&e))?;
         Ok(())
+    }
+}
+
+/// Line width of curve `index` of `count`: later curves are drawn thinner, on top, so curves
+/// that coincide (Fig 8's three configurations near t = 1 s) all stay visible.
+fn stroke(index: usize, count: usize) -> u32 {
+    if count <= 1 {
+        2
+    } else {
+        (4 - index.min(2)) as u32
+    }
+}
+
+/// Decimals that tell ticks about a tenth of the axis apart: 0 for a 70 kg span, 2 for 0.3 s.
+fn tick_decimals(range: &std::ops::Range<f64>) -> usize {
+    let step = (range.end - range.start).abs() / 10.0;
+    if !(step.is_finite() && step > 0.0) {
+        return 0;
+    }
+    (-step.log10()).ceil().clamp(0.0, 9.0) as usize
+}
+
+/// A tick label: fixed decimals, then trailing zeros dropped ("20", "0.05", "1.965").
+fn tick(v: f64, decimals: usize) -> String {
+    let s = super::format::fixed(v, decimals);
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -227,8 +274,10 @@ mod tests {
             id: "t".into(),
             x_label: "x <m>".into(),
             panels: vec![Panel {
+                title: String::new(),
                 y_label: "y".into(),
                 curves: vec![Curve { label: "<script>".into(), points: vec![(0.0, 1.0), (1.0, 2.0)] }],
+                markers: true,
             }],
         };
         let svg = chart.to_svg().unwrap();
@@ -238,11 +287,19 @@ mod tests {
     }
 
     #[test]
+    fn ticks_have_as_many_decimals_as_the_span_needs() {
+        assert_eq!(tick(270.0, tick_decimals(&(260.0..335.0))), "270");
+        assert_eq!(tick(0.05, tick_decimals(&(0.0..0.3))), "0.05");
+        assert_eq!(tick(1.965, tick_decimals(&(1.96..1.98))), "1.965");
+        assert_eq!(tick(-0.0, 2), "0");
+    }
+
+    #[test]
     fn empty_panel_is_an_error() {
         let chart = Chart {
             id: "t".into(),
             x_label: "x".into(),
-            panels: vec![Panel { y_label: "y".into(), curves: vec![] }],
+            panels: vec![Panel { title: String::new(), y_label: "y".into(), curves: vec![], markers: false }],
         };
         assert!(matches!(chart.to_svg(), Err(ReportError::Plot { .. })));
     }

@@ -70,7 +70,8 @@ fn resolve(v: &Yaml, presets: &Yaml) -> Result<(Value, Option<String>)> {
 
 /// A range map, a list, or a labelled map -> [(label, value)].
 fn values(param: &str, v: &Yaml) -> Result<Vec<(String, f64)>> {
-    let labelled = |x: f64| (format!("{param} = {x}"), x);
+    // Grid points carry rounding noise (0.037500000000000006): labels show 12 significant digits.
+    let labelled = |x: f64| (format!("{param} = {}", round12(x)), x);
     match v {
         Yaml::Sequence(items) => {
             items.iter().map(|i| i.as_f64().map(labelled).ok_or("not a number".into())).collect()
@@ -87,6 +88,10 @@ fn values(param: &str, v: &Yaml) -> Result<Vec<(String, f64)>> {
             .collect(),
         _ => Err(format!("`{param}`: expected a list, a range or a labelled map")),
     }
+}
+
+fn round12(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
 }
 
 fn frame(columns: Vec<(&str, Vec<f64>)>) -> Result<DataFrame> {
@@ -279,16 +284,17 @@ fn suspension(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOut
         let param = param.as_str().ok_or("parameter names must be text")?;
         let vals: Vec<f64> = values(param, v)?.into_iter().map(|v| v.1).collect();
         let mut cols: [Vec<f64>; 6] = Default::default();
-        let mut warnings: Vec<String> = Vec::new();
+        // sentence -> the values whose designs it applies to
+        let mut warned: Vec<(String, Vec<String>)> = Vec::new();
         for &x in &vals {
             let mut d = base;
             d.set(param, x).map_err(|e| e.to_string())?;
             let r = simulate(&c.simulation(Inerter::Variable { flywheel: d }))
                 .map_err(|e| format!("{param} = {x}: {e}"))?;
-            for w in &r.warnings {
-                let w = format!("{param} = {x}: {w}");
-                if !warnings.contains(&w) {
-                    warnings.push(w);
+            for w in r.warnings.iter().map(|w| w.to_string()) {
+                match warned.iter_mut().find(|(text, _)| *text == w) {
+                    Some((_, at)) => at.push(round12(x).to_string()),
+                    None => warned.push((w, vec![round12(x).to_string()])),
                 }
             }
             let fold = |f: fn(f64, f64) -> f64, init| r.inertance.iter().copied().fold(init, f);
@@ -313,6 +319,8 @@ fn suspension(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOut
             ("min_inertance", b_min),
             ("max_inertance", b_max),
         ])?;
+        let warnings =
+            warned.into_iter().map(|(w, at)| format!("{w} ({param} = {})", at.join(", "))).collect();
         listed.insert(param.to_string(), json!(vals));
         out.series.push(Series {
             label: param.to_string(),

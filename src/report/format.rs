@@ -25,9 +25,14 @@ pub fn signed(x: f64, decimals: usize) -> String {
     }
 }
 
-/// An input value as written in a spec: the shortest decimal that reads back as the same f64.
+/// An input value as written in a spec: the shortest decimal that reads back as the same f64
+/// (small magnitudes such as solver tolerances in exponent form, "1e-9").
 pub fn input(x: f64) -> String {
-    format!("{x}")
+    if x != 0.0 && x.abs() < 1e-3 {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 /// Relative deviation of `ours` from `paper`, in percent of |paper|. None when paper is zero.
@@ -121,6 +126,9 @@ mod tests {
         assert_eq!(signed(1.5, 1), "+1.5");
         assert_eq!(signed(-1.5, 1), "-1.5");
         assert_eq!(signed(0.0, 1), "0.0");
+        assert_eq!(input(1e-9), "1e-9");
+        assert_eq!(input(0.025), "0.025");
+        assert_eq!(input(2700.0), "2700");
     }
 
     #[test]
