@@ -508,6 +508,7 @@ fn inertance_sweep(
     let chart = Chart {
         id: id.clone(),
         x_label: "Rotational speed ω (rad/s)".into(),
+        layered: false,
         panels: vec![Panel {
             title: String::new(),
             y_label: "Inertance b (kg)".into(),
@@ -601,7 +602,7 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
         } else {
             panels[0].title.clear();
         }
-        let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels };
+        let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true };
         figures.push(figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?);
     }
     let metrics = quarter_car_metrics(o)?;
@@ -745,6 +746,7 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
         let chart = Chart {
             id: id.clone(),
             x_label: param_axis(&s.label),
+            layered: false,
             panels: vec![
                 Panel {
                     title: String::new(),

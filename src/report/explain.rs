@@ -4,7 +4,7 @@
 //! model; it only evaluates it.
 
 use super::data::{
-    column, data_err, deviation_text, metric_settings, number, quarter_car_metrics, series_design,
+    column, data_err, deviation_text, flywheel, metric_settings, number, quarter_car_metrics, series_design,
     ComparisonRow, Explanation, RISE_DECIMALS, SIGNALS,
 };
 use super::format::{fixed, input};
@@ -140,7 +140,7 @@ fn sweep_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
     let source = o.figure.map_or_else(|| o.name.clone(), |n| format!("Fig {n}"));
     let mut rest_rows = Vec::new();
     let mut stop_rows = Vec::new();
-    let mut stops = Vec::new(); // (label, design, paper max, ours max)
+    let mut stops = Vec::new();
     for s in &o.series {
         let b = column(o, s, "inertance")?;
         let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
@@ -153,7 +153,7 @@ fn sweep_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
         }
         if let Some(p) = paper_value(o, "max_inertance", &s.label) {
             stop_rows.push((book.row(name("Highest inertance"), &source, "kg", p, b_max, (0, 2)), design, p));
-            stops.push((s.label.clone(), design, p, b_max));
+            stops.push(Stop { label: s.label.clone(), density: design.density, paper: p, ours: b_max });
         }
     }
     for (row, design, paper) in &rest_rows {
@@ -166,8 +166,10 @@ fn sweep_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
         o.series.len() > 1 && o.series.iter().all(|s| s.parameters.keys().all(|k| k == "density"));
     let stop_indices: Vec<usize> = stop_rows.iter().map(|r| r.0).collect();
     if varies_density && book.any_exceeds(&stop_indices) {
-        let id =
-            book.explain(&format!("{source}: highest inertance against density"), density_paragraphs(&stops));
+        let id = book.explain(
+            &format!("{source}: highest inertance against density"),
+            density_paragraphs(&stops, flywheel(o, o.inputs.get("flywheel"))?.density),
+        );
         book.attach(&stop_indices, &id);
     } else {
         for (row, design, paper) in &stop_rows {
@@ -349,28 +351,45 @@ fn speed_paragraphs(d: &FlywheelDesign, start: Option<f64>, end: Option<f64>) ->
     out
 }
 
-fn density_paragraphs(stops: &[(String, FlywheelDesign, f64, f64)]) -> Vec<String> {
-    let Some(reference) = stops.iter().find(|s| s.1.density == 2700.0).or(stops.first()) else {
+/// One series' highest inertance, the paper's and ours.
+struct Stop {
+    label: String,
+    density: f64,
+    paper: f64,
+    ours: f64,
+}
+
+/// The ratios are taken against the series with the base flywheel's density (Table 2's).
+fn density_paragraphs(stops: &[Stop], base_density: f64) -> Vec<String> {
+    let Some(reference) = stops.iter().find(|s| s.density == base_density).or(stops.first()) else {
         return Vec::new();
     };
-    let list = |f: &dyn Fn(&(String, FlywheelDesign, f64, f64)) -> String| {
-        stops.iter().map(|s| format!("{} {}", s.0, f(s))).collect::<Vec<_>>().join(", ")
+    let list = |f: &dyn Fn(&Stop) -> String| {
+        stops.iter().map(|s| format!("{} {}", s.label, f(s))).collect::<Vec<_>>().join(", ")
+    };
+    let factors: Vec<f64> = stops.iter().map(|s| s.paper / s.ours).collect();
+    let spread = factors.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        / factors.iter().copied().fold(f64::INFINITY, f64::min);
+    let verdict = if spread > 1.01 {
+        "One error in the printed equations that keeps one material for disc and sliders would scale every material by \
+         the same factor; the paper's factors differ, so its curves cannot all come from Eqs 2-8 with only ρ changed."
+    } else {
+        "The factors agree, so one common difference (a term or a constant of Eqs 2-6) would explain all three."
     };
     vec![
         format!(
             "Every term of Eqs 4-6 is proportional to ρ, and the stop position e = L - t/2 does not depend on ρ, so the highest \
-             inertance is proportional to density: {}, exactly in the ratio of the densities ({} against {}).",
-            list(&|s| kg(s.3)),
-            list(&|s| fixed(s.1.density / reference.1.density, 3)),
-            reference.0,
+             inertance is proportional to density: {}, in the ratio {} against {} (the densities' ratio: {}).",
+            list(&|s| kg(s.ours)),
+            list(&|s| fixed(s.ours / reference.ours, 3)),
+            reference.label,
+            list(&|s| fixed(s.density / reference.density, 3)),
         ),
         format!(
-            "The paper's maxima are in the ratio {} against {}; the factor paper/ours is {}. One error in the printed equations \
-             that keeps one material for disc and sliders would scale every material by the same factor; the paper's factors \
-             differ, so its curves cannot all come from Eqs 2-8 with only ρ changed.",
-            list(&|s| fixed(s.2 / reference.2, 3)),
-            reference.0,
-            list(&|s| fixed(s.2 / s.3, 3)),
+            "The paper's maxima are in the ratio {} against {}; the factor paper/ours is {}. {verdict}",
+            list(&|s| fixed(s.paper / reference.paper, 3)),
+            reference.label,
+            list(&|s| fixed(s.paper / s.ours, 3)),
         ),
     ]
 }

@@ -33,11 +33,18 @@ pub struct Chart {
     pub id: String,
     pub x_label: String,
     pub panels: Vec<Panel>,
+    /// Curves lie on top of each other (time responses): draw them in decreasing widths.
+    pub layered: bool,
 }
 
-/// Report width in CSS pixels; the SVG scales down with the page (viewBox).
-const WIDTH: u32 = 860;
-const PANEL_HEIGHT: u32 = 400;
+/// Drawing units per CSS pixel. plotters' SVG backend rounds coordinates to whole units, so
+/// drawing at twice the size (the viewBox scales it to the page) halves the staircase of
+/// nearly flat curves.
+const S: u32 = 2;
+/// Report width in CSS pixels times S; the SVG scales with the page (viewBox).
+const WIDTH: u32 = 860 * S;
+const PANEL_HEIGHT: u32 = 400 * S;
+const SI: i32 = S as i32;
 const FONT: &str = "sans-serif";
 /// Okabe-Ito: distinguishable with the common colour-vision deficiencies.
 const PALETTE: [RGBColor; 7] = [
@@ -67,7 +74,7 @@ impl Chart {
             });
         let legend_rows = legend_layout(&labels).last().map_or(0, |(row, _)| row + 1);
         let legend_height = if labels.len() > 1 || labels.iter().any(|l| !l.is_empty()) {
-            12 + 24 * legend_rows as u32
+            (12 + 24 * legend_rows as u32) * S
         } else {
             0
         };
@@ -89,22 +96,22 @@ impl Chart {
             let (x_decimals, y_decimals) = (tick_decimals(&x_range), tick_decimals(&y_range));
             let mut builder = ChartBuilder::on(area);
             if !panel.title.is_empty() {
-                builder.caption(panel.title.as_str(), (FONT, 17));
+                builder.caption(panel.title.as_str(), (FONT, 17 * S));
             }
             let mut chart = builder
-                .margin_top(12)
-                .margin_right(24)
-                .margin_left(8)
-                .x_label_area_size(52)
-                .y_label_area_size(84)
+                .margin_top(12 * S)
+                .margin_right(24 * S)
+                .margin_left(8 * S)
+                .x_label_area_size(52 * S)
+                .y_label_area_size(84 * S)
                 .build_cartesian_2d(x_range, y_range)
                 .map_err(|e| err(&e))?;
             chart
                 .configure_mesh()
                 .x_desc(self.x_label.as_str())
                 .y_desc(panel.y_label.as_str())
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 17))
+                .label_style((FONT, 15 * S))
+                .axis_desc_style((FONT, 17 * S))
                 .light_line_style(RGBColor(244, 244, 244))
                 .bold_line_style(RGBColor(220, 220, 220))
                 .max_light_lines(4)
@@ -116,26 +123,28 @@ impl Chart {
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
                 let index = labels.iter().position(|l| *l == curve.label).unwrap_or(0);
-                let style = PALETTE[index % PALETTE.len()].stroke_width(stroke(index, labels.len()));
+                let style =
+                    PALETTE[index % PALETTE.len()].stroke_width(stroke(index, labels.len(), self.layered));
                 chart.draw_series(LineSeries::new(thin(&curve.points), style)).map_err(|e| err(&e))?;
                 if panel.markers {
                     let color = PALETTE[index % PALETTE.len()];
                     chart
-                        .draw_series(curve.points.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                        .draw_series(curve.points.iter().map(|&p| Circle::new(p, 4 * S, color.filled())))
                         .map_err(|e| err(&e))?;
                 }
             }
         }
         if legend_height > 0 {
             for (i, (row, x)) in legend_layout(labels).into_iter().enumerate() {
-                let y = 14 + 24 * row as i32;
-                let style = PALETTE[i % PALETTE.len()].stroke_width(stroke(i, labels.len()) + 1);
-                legend.draw(&PathElement::new(vec![(x, y), (x + 28, y)], style)).map_err(|e| err(&e))?;
+                let y = (14 + 24 * row as i32) * SI;
+                let style =
+                    PALETTE[i % PALETTE.len()].stroke_width(stroke(i, labels.len(), self.layered) + S);
+                legend.draw(&PathElement::new(vec![(x, y), (x + 28 * SI, y)], style)).map_err(|e| err(&e))?;
                 legend
                     .draw(&Text::new(
                         labels[i].to_string(),
-                        (x + 36, y),
-                        (FONT, 16).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center)),
+                        (x + 36 * SI, y),
+                        (FONT, 16 * S).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center)),
                     ))
                     .map_err(|e| err(&e))?;
             }
@@ -145,14 +154,10 @@ impl Chart {
     }
 }
 
-/// Line width of curve `index` of `count`: later curves are drawn thinner, on top, so curves
-/// that coincide (Fig 8's three configurations near t = 1 s) all stay visible.
-fn stroke(index: usize, count: usize) -> u32 {
-    if count <= 1 {
-        2
-    } else {
-        (4 - index.min(2)) as u32
-    }
+/// Line width of curve `index` of `count`. In a layered chart later curves are drawn thinner,
+/// on top, so curves that coincide (Fig 8's three configurations near t = 1 s) stay visible.
+fn stroke(index: usize, count: usize, layered: bool) -> u32 {
+    S * if layered && count > 1 { (4 - index.min(2)) as u32 } else { 2 }
 }
 
 /// Decimals that tell ticks about a tenth of the axis apart: 0 for a 70 kg span, 2 for 0.3 s.
@@ -177,13 +182,14 @@ fn tick(v: f64, decimals: usize) -> String {
 /// (row, x) of each legend entry: entries flow left to right and wrap at the figure width.
 fn legend_layout(labels: &[&str]) -> Vec<(usize, i32)> {
     let mut out = Vec::with_capacity(labels.len());
-    let (mut row, mut x) = (0, 92);
+    let left = 92 * SI;
+    let (mut row, mut x) = (0, left);
     for label in labels {
         // ~8 px per character at 16 px sans-serif, plus the swatch and a gap.
-        let width = 36 + 8 * label.chars().count() as i32 + 28;
-        if x + width > WIDTH as i32 && x > 92 {
+        let width = (36 + 8 * label.chars().count() as i32 + 28) * SI;
+        if x + width > WIDTH as i32 && x > left {
             row += 1;
-            x = 92;
+            x = left;
         }
         out.push((row, x));
         x += width;
@@ -273,6 +279,7 @@ mod tests {
         let chart = Chart {
             id: "t".into(),
             x_label: "x <m>".into(),
+            layered: false,
             panels: vec![Panel {
                 title: String::new(),
                 y_label: "y".into(),
@@ -299,6 +306,7 @@ mod tests {
         let chart = Chart {
             id: "t".into(),
             x_label: "x".into(),
+            layered: false,
             panels: vec![Panel { title: String::new(), y_label: "y".into(), curves: vec![], markers: false }],
         };
         assert!(matches!(chart.to_svg(), Err(ReportError::Plot { .. })));
