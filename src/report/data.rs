@@ -56,6 +56,8 @@ pub struct Table {
     pub number: String,
     pub caption: String,
     pub header: Vec<String>,
+    /// Per column: true when every cell is a number (or a placeholder), so it is right-aligned.
+    pub numeric: Vec<bool>,
     pub rows: Vec<Vec<String>>,
     pub notes: Vec<String>,
 }
@@ -298,11 +300,23 @@ fn table(
     header: &[&str],
     rows: Vec<Vec<String>>,
 ) -> Table {
+    let numeric = (0..header.len())
+        .map(|c| {
+            let cells = || rows.iter().filter_map(|r| r.get(c));
+            // A number, optionally followed by its unit ("317.5 kg", "1500 N s/m", "+0.31 %").
+            let is_number = |cell: &&String| {
+                cell.split_whitespace().next().unwrap_or("").trim_start_matches('+').parse::<f64>().is_ok()
+            };
+            let placeholder = |cell: &&String| matches!(cell.as_str(), "-" | "n/a" | "Reference" | "none");
+            cells().any(|c| is_number(&c)) && cells().all(|c| is_number(&c) || placeholder(&c))
+        })
+        .collect();
     Table {
         id: id.to_string(),
         number: number.to_string(),
         caption: caption.into(),
         header: header.iter().map(|h| h.to_string()).collect(),
+        numeric,
         rows,
         notes: Vec::new(),
     }
@@ -847,17 +861,10 @@ pub fn study_section(
 // ---------------------------------------------------------------- reports
 
 fn provenance(group: &[&StudyOutput]) -> Provenance {
-    let specs = group
-        .iter()
-        .map(|o| vec![o.spec_file.clone(), o.name.clone(), o.kind.clone(), o.spec_hash.clone()])
-        .collect();
-    let specs = table(
-        "provenance-specs",
-        "",
-        "Spec files",
-        &["Spec file", "Study", "Kind", "blake3 of the file"],
-        specs,
-    );
+    let specs =
+        group.iter().map(|o| vec![o.spec_file.clone(), o.name.clone(), o.spec_hash.clone()]).collect();
+    let specs =
+        table("provenance-specs", "", "Spec files", &["Spec file", "Study", "blake3 of the file"], specs);
     let solver_rows: Vec<Vec<String>> = group
         .iter()
         .filter_map(|o| {
