@@ -205,6 +205,7 @@ fn other_groups_get_the_generic_study_template() {
 
 #[test]
 fn a_copied_template_changes_the_layout_not_the_numbers() {
+    // The README's recipe: copy study.md.j2 to <report name>.md.j2 and edit it.
     let dir = tempfile::tempdir().unwrap();
     let tpl = dir.path().join("templates");
     std::fs::create_dir(&tpl).unwrap();
@@ -213,18 +214,34 @@ fn a_copied_template_changes_the_layout_not_the_numbers() {
         std::fs::copy(&p, tpl.join(p.file_name().unwrap())).unwrap();
     }
     std::fs::write(
-        tpl.join("study.md.j2"),
+        tpl.join("mine.md.j2"),
         "# {{ report.title }}\n{% for s in report.studies %}{% for t in s.tables %}{{ t.rows[0][1] }}\n{% endfor %}{% endfor %}",
     )
     .unwrap();
     let mut sweep = outputs().iter().find(|o| o.name == "fig2-inertance").unwrap().clone();
     sweep.report = "mine".into();
-    report::render_reports_with(&[sweep], &dir.path().join("out"), &tpl).unwrap();
+    let mut other = sweep.clone();
+    other.report = "other".into();
+    report::render_reports_with(&[sweep, other], &dir.path().join("out"), &tpl).unwrap();
     let md = std::fs::read_to_string(dir.path().join("out/mine.md")).unwrap();
     assert_eq!(
         md,
         "# Inertance against rotational speed of the variable inertia flywheel (Table 2)\n264.64\n"
     );
+    let other_md = std::fs::read_to_string(dir.path().join("out/other.md")).unwrap();
+    assert!(other_md.contains("## Studies"), "other reports keep the generic template");
+}
+
+#[test]
+fn stale_figures_of_an_earlier_run_are_removed() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("mine")).unwrap();
+    std::fs::write(dir.path().join("mine/old-figure.svg"), "<svg/>").unwrap();
+    std::fs::write(dir.path().join("mine/notes.txt"), "mine").unwrap();
+    report::render_reports_with(&[hostile_output()], dir.path(), &templates()).unwrap();
+    assert!(!dir.path().join("mine/old-figure.svg").exists());
+    assert!(dir.path().join("mine/mine.svg").exists());
+    assert!(dir.path().join("mine/notes.txt").exists(), "only SVG files are ours to remove");
 }
 
 #[test]

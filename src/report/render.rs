@@ -74,9 +74,11 @@ pub fn environment(dir: &Path) -> Result<Environment<'static>, ReportError> {
     Ok(env)
 }
 
-/// Renders `<template>.<ext>.j2` with the report data.
+/// Renders the report with `<report name>.<ext>.j2` when the directory has one (a user's copy
+/// made for this report), else with `<template>.<ext>.j2` (`paper` or `study`).
 pub fn render(env: &Environment<'_>, report: &ReportData, ext: &str) -> Result<String, ReportError> {
-    let name = format!("{}.{ext}.j2", report.template);
+    let own = format!("{}.{ext}.j2", report.name);
+    let name = if env.get_template(&own).is_ok() { own } else { format!("{}.{ext}.j2", report.template) };
     let template =
         env.get_template(&name).map_err(|source| ReportError::Template { name: name.clone(), source })?;
     template
@@ -84,7 +86,9 @@ pub fn render(env: &Environment<'_>, report: &ReportData, ext: &str) -> Result<S
         .map_err(|source| ReportError::Template { name, source })
 }
 
-/// Writes `<name>.html`, `<name>.md` and the SVG files under `<name>/`; returns them in that order.
+/// Writes `<name>.html`, `<name>.md` and the SVG files under `<name>/`; returns them in that
+/// order. SVG files left in `<name>/` by an earlier run that this one did not write are removed,
+/// so the directory always matches the report.
 pub fn write_report(
     env: &Environment<'_>,
     report: &ReportData,
@@ -99,7 +103,9 @@ pub fn write_report(
                 .map_err(|source| ReportError::Write { path: parent.to_path_buf(), source })?;
         }
         // Temp file then rename, so a reader never sees half a report.
-        let tmp = path.with_extension("tmp");
+        let mut tmp = path.clone().into_os_string();
+        tmp.push(".tmp");
+        let tmp = PathBuf::from(tmp);
         std::fs::write(&tmp, text).map_err(|source| ReportError::Write { path: tmp.clone(), source })?;
         std::fs::rename(&tmp, &path).map_err(|source| ReportError::Write { path: path.clone(), source })?;
         Ok(path)
@@ -109,5 +115,18 @@ pub fn write_report(
     for figure in report.figures() {
         written.push(write(reports_dir.join(&figure.file), &figure.svg)?);
     }
+    remove_stale_svgs(&reports_dir.join(&report.name), &written)?;
     Ok(written)
+}
+
+fn remove_stale_svgs(dir: &Path, written: &[PathBuf]) -> Result<(), ReportError> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(()) };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.extension().is_some_and(|e| e == "svg") && !written.contains(&path) {
+            std::fs::remove_file(&path)
+                .map_err(|source| ReportError::Write { path: path.clone(), source })?;
+        }
+    }
+    Ok(())
 }
