@@ -271,3 +271,38 @@ fn malformed_outputs_are_data_errors() {
         "{err}"
     );
 }
+
+/// The doc comment of `pub fn <name>` in a source file (or the module's `//!` doc for None),
+/// joined into one line, emphasis marks dropped.
+fn doc_comment(source: &str, item: Option<&str>) -> String {
+    let lines: Vec<&str> = source.lines().map(str::trim).collect();
+    let doc: Vec<&str> = match item {
+        None => lines.iter().filter_map(|l| l.strip_prefix("//!")).collect(),
+        Some(name) => {
+            let at = lines.iter().position(|l| l.starts_with(&format!("pub fn {name}("))).expect(name);
+            let mut doc: Vec<&str> = lines[..at].iter().rev().map_while(|l| l.strip_prefix("///")).collect();
+            doc.reverse();
+            doc
+        }
+    };
+    doc.iter().map(|l| l.trim()).collect::<Vec<_>>().join(" ").replace('*', "")
+}
+
+#[test]
+fn glossary_quotes_the_metric_definitions_word_for_word() {
+    let source = std::fs::read_to_string(root().join("src/model/metrics.rs")).unwrap();
+    let mut quoted = 0;
+    for entry in inerterlab::report::glossary::entries() {
+        let Some(from) = entry.source else { continue };
+        let item = from.strip_prefix("model::metrics").unwrap().strip_prefix("::");
+        let doc = doc_comment(&source, item);
+        let words = |s: &str| s.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(
+            words(&doc).contains(&words(&entry.definition)),
+            "glossary `{}` no longer matches {from}:\n{doc}",
+            entry.term
+        );
+        quoted += 1;
+    }
+    assert_eq!(quoted, 6);
+}
