@@ -82,7 +82,14 @@ impl Chart {
         let mut svg = String::new();
         self.draw(&mut svg, height, legend_height, &labels)
             .map_err(|reason| ReportError::Plot { figure: self.id.clone(), reason })?;
-        Ok(svg)
+        // Drawn at S units per pixel: the root element gets the size in CSS pixels, the viewBox
+        // keeps the drawing units, so viewers that honour width/height show it at report width.
+        let opening = format!("<svg width=\"{WIDTH}\" height=\"{height}\" ");
+        let sized = format!("<svg width=\"{}\" height=\"{}\" ", WIDTH / S, height / S);
+        match svg.strip_prefix(&opening) {
+            Some(rest) => Ok(sized + rest),
+            None => Err(ReportError::Plot { figure: self.id.clone(), reason: "unexpected SVG header".into() }),
+        }
     }
 
     fn draw(&self, svg: &mut String, height: u32, legend_height: u32, labels: &[&str]) -> Result<(), String> {
@@ -288,7 +295,7 @@ mod tests {
             }],
         };
         let svg = chart.to_svg().unwrap();
-        assert!(svg.contains("viewBox"));
+        assert!(svg.starts_with(&format!("<svg width=\"{}\" height=\"{}\" viewBox=\"0 0 {WIDTH} {}\"", WIDTH / S, (PANEL_HEIGHT + 36 * S) / S, PANEL_HEIGHT + 36 * S)), "{}", &svg[..120]);
         assert!(svg.contains("&lt;script&gt;"));
         assert!(!svg.contains("<script>"));
     }
