@@ -502,18 +502,39 @@ fn inertance_sweep(
     // Paper columns only for the quantities the paper states for this figure.
     let paper_keys: Vec<&str> =
         ["min_inertance", "max_inertance"].into_iter().filter(|k| o.paper.get(k).is_some()).collect();
+    let mut omega_span = (f64::INFINITY, f64::NEG_INFINITY);
     for s in &o.series {
-        curves.push(Curve { label: s.label.clone(), points: points(o, s, "omega", "inertance", 1.0, 1.0)? });
+        let label = if s.label.is_empty() { design_name(o) } else { s.label.clone() };
+        let curve = points(o, s, "omega", "inertance", 1.0, 1.0)?;
+        for (w, _) in &curve {
+            omega_span = (omega_span.0.min(*w), omega_span.1.max(*w));
+        }
+        curves.push(Curve { label: label.clone(), points: curve, reference: false });
         let b = column(o, s, "inertance")?;
         let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
         let b_max = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let design = series_design(o, s)?;
-        let label = if s.label.is_empty() { design_name(o) } else { s.label.clone() };
         let mut row = vec![label, fixed(b_min, 2), fixed(b_max, 2), fixed(design.stop_speed(), 2)];
         for k in &paper_keys {
             row.push(paper_for(o, k, &s.label).map_or_else(|| "-".into(), |v| fixed(v, 0)));
         }
         rows.push(row);
+    }
+    // The curve the paper's text describes (flat, a rise between two speeds, flat), to read ours against.
+    let stated = ["min_inertance", "rise_start_speed", "rise_end_speed", "max_inertance"]
+        .map(|k| number(o.paper.get(k)).filter(|_| o.series.len() == 1));
+    if let [Some(lo), Some(w1), Some(w2), Some(hi)] = stated {
+        curves.push(Curve {
+            label: format!(
+                "Paper, as its text describes it: {} kg below {} rad/s, {} kg above {} rad/s",
+                input(lo),
+                input(w1),
+                input(hi),
+                input(w2)
+            ),
+            points: vec![(omega_span.0, lo), (w1, lo), (w2, hi), (omega_span.1, hi)],
+            reference: true,
+        });
     }
     let (id, number) = match (paper_numbering, o.figure) {
         (true, Some(n)) => (format!("fig{n}"), format!("Fig. {n}")),
@@ -589,7 +610,13 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
         let curves = o
             .series
             .iter()
-            .map(|s| Ok(Curve { label: s.label.clone(), points: points(o, s, "time", col, 1.0, 1.0)? }))
+            .map(|s| {
+                Ok(Curve {
+                    label: s.label.clone(),
+                    points: points(o, s, "time", col, 1.0, 1.0)?,
+                    reference: false,
+                })
+            })
             .collect::<Result<Vec<_>, ReportError>>()?;
         let (id, number) = match first_figure {
             Some(n) if i < 2 => (format!("fig{}", n + i as u32), format!("Fig. {}", n + i as u32)),
@@ -601,6 +628,7 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
             .map(|c| Curve {
                 label: c.label.clone(),
                 points: c.points.iter().copied().filter(|(t, _)| *t <= ZOOM_SECONDS).collect(),
+                reference: false,
             })
             .collect();
         let duration = curves.iter().flat_map(|c| c.points.last()).map(|p| p.0).fold(0.0, f64::max);
@@ -755,6 +783,7 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
         let curve = |c: &str| Curve {
             label: String::new(),
             points: x.iter().copied().zip(cols[c].iter().copied()).collect(),
+            reference: false,
         };
         let id = format!("{base}-{}", slug(&s.label));
         let chart = Chart {

@@ -13,6 +13,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 pub struct Curve {
     pub label: String,
     pub points: Vec<(f64, f64)>,
+    /// Drawn dashed in black: a reference (the paper's values), not a result.
+    pub reference: bool,
 }
 
 /// One panel: a y axis and its curves (panels share the x axis label).
@@ -88,12 +90,21 @@ impl Chart {
         let sized = format!("<svg width=\"{}\" height=\"{}\" ", WIDTH / S, height / S);
         match svg.strip_prefix(&opening) {
             Some(rest) => Ok(sized + rest),
-            None => Err(ReportError::Plot { figure: self.id.clone(), reason: "unexpected SVG header".into() }),
+            None => {
+                Err(ReportError::Plot { figure: self.id.clone(), reason: "unexpected SVG header".into() })
+            }
         }
     }
 
     fn draw(&self, svg: &mut String, height: u32, legend_height: u32, labels: &[&str]) -> Result<(), String> {
         let err = |e: &dyn std::fmt::Display| e.to_string();
+        let references: Vec<&str> = self
+            .panels
+            .iter()
+            .flat_map(|p| &p.curves)
+            .filter(|c| c.reference)
+            .map(|c| c.label.as_str())
+            .collect();
         let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let (plots, legend) = root.split_vertically(height - legend_height);
@@ -130,6 +141,16 @@ impl Chart {
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
                 let index = labels.iter().position(|l| *l == curve.label).unwrap_or(0);
+                if curve.reference {
+                    let dash = DashedLineSeries::new(
+                        curve.points.iter().copied(),
+                        8 * SI,
+                        6 * SI,
+                        reference_style(),
+                    );
+                    chart.draw_series(dash).map_err(|e| err(&e))?;
+                    continue;
+                }
                 let style =
                     PALETTE[index % PALETTE.len()].stroke_width(stroke(index, labels.len(), self.layered));
                 chart.draw_series(LineSeries::new(thin(&curve.points), style)).map_err(|e| err(&e))?;
@@ -144,9 +165,18 @@ impl Chart {
         if legend_height > 0 {
             for (i, (row, x)) in legend_layout(labels).into_iter().enumerate() {
                 let y = (14 + 24 * row as i32) * SI;
-                let style =
-                    PALETTE[i % PALETTE.len()].stroke_width(stroke(i, labels.len(), self.layered) + S);
-                legend.draw(&PathElement::new(vec![(x, y), (x + 28 * SI, y)], style)).map_err(|e| err(&e))?;
+                if references.contains(&labels[i]) {
+                    for (x0, x1) in [(x, x + 10 * SI), (x + 16 * SI, x + 26 * SI)] {
+                        let dash = PathElement::new(vec![(x0, y), (x1, y)], reference_style());
+                        legend.draw(&dash).map_err(|e| err(&e))?;
+                    }
+                } else {
+                    let style =
+                        PALETTE[i % PALETTE.len()].stroke_width(stroke(i, labels.len(), self.layered) + S);
+                    legend
+                        .draw(&PathElement::new(vec![(x, y), (x + 28 * SI, y)], style))
+                        .map_err(|e| err(&e))?;
+                }
                 legend
                     .draw(&Text::new(
                         labels[i].to_string(),
@@ -159,6 +189,10 @@ impl Chart {
         root.present().map_err(|e| err(&e))?;
         Ok(())
     }
+}
+
+fn reference_style() -> ShapeStyle {
+    BLACK.stroke_width(2 * S)
 }
 
 /// Line width of curve `index` of `count`. In a layered chart later curves are drawn thinner,
@@ -290,12 +324,25 @@ mod tests {
             panels: vec![Panel {
                 title: String::new(),
                 y_label: "y".into(),
-                curves: vec![Curve { label: "<script>".into(), points: vec![(0.0, 1.0), (1.0, 2.0)] }],
+                curves: vec![Curve {
+                    label: "<script>".into(),
+                    points: vec![(0.0, 1.0), (1.0, 2.0)],
+                    reference: false,
+                }],
                 markers: true,
             }],
         };
         let svg = chart.to_svg().unwrap();
-        assert!(svg.starts_with(&format!("<svg width=\"{}\" height=\"{}\" viewBox=\"0 0 {WIDTH} {}\"", WIDTH / S, (PANEL_HEIGHT + 36 * S) / S, PANEL_HEIGHT + 36 * S)), "{}", &svg[..120]);
+        assert!(
+            svg.starts_with(&format!(
+                "<svg width=\"{}\" height=\"{}\" viewBox=\"0 0 {WIDTH} {}\"",
+                WIDTH / S,
+                (PANEL_HEIGHT + 36 * S) / S,
+                PANEL_HEIGHT + 36 * S
+            )),
+            "{}",
+            &svg[..120]
+        );
         assert!(svg.contains("&lt;script&gt;"));
         assert!(!svg.contains("<script>"));
     }
