@@ -306,3 +306,33 @@ fn glossary_quotes_the_metric_definitions_word_for_word() {
     }
     assert_eq!(quoted, 6);
 }
+
+#[test]
+fn builtin_templates_are_the_files_of_templates_dir() {
+    let mut names: Vec<String> = std::fs::read_dir(templates())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".j2"))
+        .collect();
+    names.sort();
+    let builtin: Vec<String> = render::BUILTIN.iter().map(|(n, _)| n.to_string()).collect();
+    assert_eq!(names, builtin, "add new templates to render::BUILTIN");
+    for (name, text) in render::BUILTIN {
+        assert_eq!(std::fs::read_to_string(templates().join(name)).unwrap(), text);
+    }
+    let env = render::builtin_environment().unwrap();
+    let from_dir = render::environment(&templates()).unwrap();
+    let data = paper_data();
+    assert_eq!(render::render(&env, &data, "md").unwrap(), render::render(&from_dir, &data, "md").unwrap());
+}
+
+#[test]
+fn a_partial_paper_run_renders_what_it_has() {
+    let fig2: Vec<StudyOutput> = outputs().iter().filter(|o| o.name == "fig2-inertance").cloned().collect();
+    let dir = tempfile::tempdir().unwrap();
+    report::render_reports_with(&fig2, dir.path(), &templates()).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("paper.md")).unwrap();
+    assert!(md.contains("No step-response study in this run."));
+    assert!(md.contains("**Fig. 2**"));
+    assert!(!md.contains("**Table 5**"));
+}

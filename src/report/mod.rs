@@ -52,8 +52,16 @@ pub enum ReportError {
 
 /// Renders every report of a run with the templates in `templates/` (relative to the working
 /// directory). Returns the files written, in a stable order.
+///
+/// Without a `templates/` directory the built-in copies of the same templates are used, so a
+/// run from any directory still gets its reports.
 pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
-    render_reports_with(outputs, reports_dir, Path::new(DEFAULT_TEMPLATES_DIR))
+    let dir = Path::new(DEFAULT_TEMPLATES_DIR);
+    if dir.is_dir() {
+        render_reports_with(outputs, reports_dir, dir)
+    } else {
+        render_with_env(&render::builtin_environment()?, outputs, reports_dir)
+    }
 }
 
 /// As [`render_reports`], with templates read from `templates_dir`.
@@ -62,7 +70,14 @@ pub fn render_reports_with(
     reports_dir: &Path,
     templates_dir: &Path,
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let env = render::environment(templates_dir)?;
+    render_with_env(&render::environment(templates_dir)?, outputs, reports_dir)
+}
+
+fn render_with_env(
+    env: &minijinja::Environment<'_>,
+    outputs: &[StudyOutput],
+    reports_dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
     let mut written = Vec::new();
     for (name, group) in group_by_report(outputs) {
         // The name becomes file names: keep it to a slug.
@@ -72,7 +87,7 @@ pub fn render_reports_with(
         } else {
             data::build_study_report(&stem, &group)?
         };
-        written.extend(render::write_report(&env, &report, reports_dir)?);
+        written.extend(render::write_report(env, &report, reports_dir)?);
     }
     Ok(written)
 }

@@ -15,6 +15,24 @@ use std::path::{Path, PathBuf};
 
 const MARKDOWN: &str = "markdown";
 
+/// The templates shipped with inerterlab (the files of `templates/`, compiled in), used when
+/// the working directory has no `templates/` folder.
+pub const BUILTIN: [(&str, &str); 13] = [
+    ("_figure.html.j2", include_str!("../../templates/_figure.html.j2")),
+    ("_figure.md.j2", include_str!("../../templates/_figure.md.j2")),
+    ("_provenance.html.j2", include_str!("../../templates/_provenance.html.j2")),
+    ("_provenance.md.j2", include_str!("../../templates/_provenance.md.j2")),
+    ("_section.html.j2", include_str!("../../templates/_section.html.j2")),
+    ("_section.md.j2", include_str!("../../templates/_section.md.j2")),
+    ("_style.html.j2", include_str!("../../templates/_style.html.j2")),
+    ("_table.html.j2", include_str!("../../templates/_table.html.j2")),
+    ("_table.md.j2", include_str!("../../templates/_table.md.j2")),
+    ("paper.html.j2", include_str!("../../templates/paper.html.j2")),
+    ("paper.md.j2", include_str!("../../templates/paper.md.j2")),
+    ("study.html.j2", include_str!("../../templates/study.html.j2")),
+    ("study.md.j2", include_str!("../../templates/study.md.j2")),
+];
+
 /// An environment holding every `*.j2` template of `dir`.
 pub fn environment(dir: &Path) -> Result<Environment<'static>, ReportError> {
     let dir_err = |source| ReportError::TemplatesDir { path: dir.to_path_buf(), source };
@@ -25,6 +43,25 @@ pub fn environment(dir: &Path) -> Result<Environment<'static>, ReportError> {
         .map_err(dir_err)?;
     files.retain(|p| p.extension().is_some_and(|e| e == "j2"));
     files.sort();
+    let mut sources = Vec::with_capacity(files.len());
+    for path in files {
+        let name = path.file_name().and_then(|n| n.to_str()).map(str::to_string).ok_or_else(|| {
+            dir_err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("{} is not UTF-8", path.display()),
+            ))
+        })?;
+        sources.push((name, std::fs::read_to_string(&path).map_err(dir_err)?));
+    }
+    configured(sources)
+}
+
+/// An environment holding the built-in templates.
+pub fn builtin_environment() -> Result<Environment<'static>, ReportError> {
+    configured(BUILTIN.iter().map(|(n, s)| (n.to_string(), s.to_string())).collect())
+}
+
+fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, ReportError> {
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);
     // Block tags on their own lines leave no blank lines behind (Jinja's trim/lstrip blocks).
@@ -60,14 +97,7 @@ pub fn environment(dir: &Path) -> Result<Environment<'static>, ReportError> {
             Value::from_safe_string(markdown_cell(&value.to_string()))
         }
     });
-    for path in files {
-        let name = path.file_name().and_then(|n| n.to_str()).map(str::to_string).ok_or_else(|| {
-            dir_err(std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                format!("{} is not UTF-8", path.display()),
-            ))
-        })?;
-        let source = std::fs::read_to_string(&path).map_err(dir_err)?;
+    for (name, source) in sources {
         env.add_template_owned(name.clone(), source)
             .map_err(|source| ReportError::Template { name, source })?;
     }
