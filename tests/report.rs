@@ -181,13 +181,16 @@ fn hostile_text_is_escaped_in_html_and_markdown() {
 
 #[test]
 fn other_groups_get_the_generic_study_template() {
-    let dir = tempfile::tempdir().unwrap();
+    // Kept under target/tmp so the page can be opened and looked at.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("study");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
     let mut step = outputs().iter().find(|o| o.name == "step-response").unwrap().clone();
     step.report = "my-study".into();
     step.paper = Value::Null;
-    let written = report::render_reports_with(&[step], dir.path(), &templates()).unwrap();
+    let written = report::render_reports_with(&[step], &dir, &templates()).unwrap();
     let names: Vec<String> =
-        written.iter().map(|p| p.strip_prefix(dir.path()).unwrap().display().to_string()).collect();
+        written.iter().map(|p| p.strip_prefix(&dir).unwrap().display().to_string()).collect();
     assert_eq!(
         names,
         [
@@ -198,7 +201,7 @@ fn other_groups_get_the_generic_study_template() {
             "my-study/step-response-inertance.svg"
         ]
     );
-    let md = std::fs::read_to_string(dir.path().join("my-study.md")).unwrap();
+    let md = std::fs::read_to_string(dir.join("my-study.md")).unwrap();
     assert!(md.contains("Rise time, overshoot and settling time"));
     assert!(!md.contains("| Paper |"), "no paper columns without a paper block");
 }
