@@ -44,7 +44,9 @@ const ENTRIES: [(&str, &str, Option<&str>); 11] = [
         "Why relative to the peak",
         "The paper does not define Table 5's metrics. The signals it measures (body acceleration, \
          dynamic tyre load) start and end at zero, so the textbook step-response measures, which are \
-         relative to a final value, are taken relative to the signal's peak instead.",
+         relative to a final value (MATLAB `stepinfo`: levels of |y_final - y_0|), are taken relative \
+         to the signal's peak instead (as `stepinfo` does for settling with its \"peak error\" \
+         reference, which for a signal ending at zero is the peak).",
         Some("model::metrics"),
     ),
     (
