@@ -251,11 +251,10 @@ fn progress_bar(len: usize, wanted: bool) -> ProgressBar {
     bar
 }
 
-/// Renders the reports of a run. Wired at merge: the report module's
-/// `crate::report::render_reports(outputs, reports_dir)` replaces this body.
+/// Renders the reports of a run (the report module's entry point; the only place `run`
+/// knows of it).
 pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, RunError> {
-    let _ = (outputs, reports_dir); // wired at merge
-    Ok(Vec::new())
+    crate::report::render_reports(outputs, reports_dir).map_err(|e| RunError::Report(e.to_string()))
 }
 
 /// The per-study index (`cache/index/<study>.json`: kind -> label -> key) that `plan` compares

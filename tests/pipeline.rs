@@ -517,3 +517,23 @@ fn plan_says_new_or_names_the_changed_inputs_and_writes_nothing() {
     assert_eq!(status("study", "pitch = 0.05"), "changed: solver.rtol 1e-9 -> 1e-8");
     assert_eq!(p.counts(), (1 + 2 + 6, 3 + 1));
 }
+
+#[test]
+fn every_run_renders_the_reports_inside_the_reports_dir() {
+    let p = Project::new();
+    for _ in 0..2 {
+        let summary = p.run();
+        assert!(!summary.reports.is_empty());
+        for path in &summary.reports {
+            assert!(path.starts_with(&p.paths().reports), "{} is outside reports/", path.display());
+            assert!(path.is_file(), "{}", path.display());
+        }
+        let names: Vec<String> = summary.outputs.iter().map(|o| o.report.clone()).collect();
+        for name in names {
+            assert!(
+                summary.reports.iter().any(|r| r.file_stem().is_some_and(|s| s == name.as_str())),
+                "{name}"
+            );
+        }
+    }
+}
