@@ -359,6 +359,10 @@ fn spec_errors_name_file_line_column_and_field() {
         ("name: x\nstudy: quarter-car\nduration: 0\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:11: duration: must be > 0 s, got 0"),
         ("name: x\nstudy: quarter-car\nsample_rate: -5\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:14: sample_rate: must be > 0 Hz, got -5"),
         ("name: x\nstudy: quarter-car\nconfigurations: {}\n", "s.yaml:3:17: configurations: no configurations"),
+        (
+            "name: x\nstudy: quarter-car\nmetrics: { step_after_first_sample: 1 }\nconfigurations: { a: { inerter: none } }\n",
+            "s.yaml:3:37: metrics.step_after_first_sample: expected true or false, got 1",
+        ),
         ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: passiv } }\n", "s.yaml:3:33: configurations.a.inerter: `passiv` is not an inerter"),
         ("name: x\nstudy: quarter-car\nvehicle: { preset: table3, sprung_mass: 0 }\nconfigurations: { a: { inerter: none } }\n", "s.yaml:3:41: vehicle.sprung_mass: must be > 0 kg, got 0"),
         ("name: x\nstudy: quarter-car\nconfigurations: { a: { inerter: none }, a: { inerter: none } }\n", "s.yaml:3:17: configurations.a: `a` appears twice"),

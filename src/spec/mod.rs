@@ -984,6 +984,19 @@ impl<'a> Doc<'a> {
                     *slot = x;
                 }
             }
+            if let Some(v) = mf.get("step_after_first_sample") {
+                metrics.step_after_first_sample = match v {
+                    Value::Bool(b) => *b,
+                    other => {
+                        let path = join(&mpath, "step_after_first_sample");
+                        return Err(self.error(
+                            &path,
+                            false,
+                            format!("expected true or false, got {}", describe(other)),
+                        ));
+                    }
+                };
+            }
             if metrics.rise_low >= metrics.rise_high {
                 return Err(self.error(
                     &join(&mpath, "rise_high"),

@@ -89,6 +89,7 @@ pub const KEYS: &[Key] = &[
     k("metrics", "rise_low", NUM, "fraction of peak", "0.1"),
     k("metrics", "rise_high", NUM, "fraction of peak", "0.9"),
     k("metrics", "settling_band", NUM, "fraction of peak", "0.02"),
+    k("metrics", "step_after_first_sample", "true or false", "-", "false"),
     k("configuration", "inerter", "`none` or inerter map", "-", REQ),
     k("inerter", "passive", "passive map", "-", "one of passive, variable"),
     k("inerter", "variable", "variable map", "-", "one of passive, variable"),
