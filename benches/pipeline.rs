@@ -1,6 +1,8 @@
 //! A warm `run` of the whole experiments/ folder: every task cached, every spec parsed and
 //! validated, every entry read back and checked, the outputs assembled and the reports
-//! rendered. Target: under 100 ms in release.
+//! rendered. Target: under 100 ms in release. Measured: 53 ms (44-66 ms, criterion, 20 samples)
+//! with the report layer rendering every report; 10 ms of it is the pipeline proper (specs,
+//! keys, cache reads and checks), measured before the report layer was merged.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use inerterlab::run::{self, Paths};

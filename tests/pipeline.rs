@@ -192,10 +192,18 @@ fn a_truncated_entry_is_recomputed_and_equals_the_original() {
     let path = cache.frame_path(&key);
     let bytes = fs::read(&path).unwrap();
     fs::write(&path, &bytes[..bytes.len() / 3]).unwrap();
+    // And a sidecar cut short, of another entry.
+    let other = car.series[0].keys[0].clone();
+    let sidecar = cache.sidecar_path(&other);
+    let text = fs::read(&sidecar).unwrap();
+    fs::write(&sidecar, &text[..text.len() / 2]).unwrap();
     let second = p.run();
-    assert_eq!((second.computed, second.reused), (1, TASKS - 1));
-    assert_eq!(second.corrupt.len(), 1);
-    assert_eq!(second.corrupt[0].0, key);
+    assert_eq!((second.computed, second.reused), (2, TASKS - 2));
+    let mut corrupt: Vec<&str> = second.corrupt.iter().map(|(k, _)| k.as_str()).collect();
+    corrupt.sort();
+    let mut want = [key.as_str(), other.as_str()];
+    want.sort();
+    assert_eq!(corrupt, want);
     assert_eq!(series_bits(&second.outputs), series_bits(&first.outputs));
     assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
 }
