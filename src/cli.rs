@@ -157,42 +157,34 @@ pub fn main() -> i32 {
             return 2;
         }
     };
-    let result = match cli.command {
+    let (out, error, code) = match cli.command {
         Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
         Command::Run { specs, dirs } => pipeline_command(run_specs(&dirs.paths(), &specs)),
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        command => run(command),
+        command => match run(command) {
+            Ok(out) => (out, None, 0),
+            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+        },
     };
-    match result {
-        Ok(out) => {
-            print!("{out}");
-            0
-        }
-        Err(UsageError(msg)) => {
-            eprintln!("error: {msg}");
-            2
-        }
+    print!("{out}");
+    if let Some(msg) = error {
+        eprintln!("error: {msg}");
     }
+    code
 }
 
-/// Pipeline failures: spec errors are the user's to fix (exit 2), the rest exit 1.
+/// What a pipeline command printed, and its exit code when it did not fail outright.
 enum Outcome {
     Done(String),
     Failed(String, i32),
 }
 
-fn pipeline_command(r: Result<Outcome, RunError>) -> Result<String, UsageError> {
+/// (stdout, one-line error, exit code): spec errors are the user's to fix (2), the rest 1.
+fn pipeline_command(r: Result<Outcome, RunError>) -> (String, Option<String>, i32) {
     match r {
-        Ok(Outcome::Done(out)) => Ok(out),
-        Ok(Outcome::Failed(out, code)) => {
-            print!("{out}");
-            std::process::exit(code)
-        }
-        Err(e @ RunError::Spec(_)) => Err(UsageError(e.to_string())),
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(e.exit_code())
-        }
+        Ok(Outcome::Done(out)) => (out, None, 0),
+        Ok(Outcome::Failed(out, code)) => (out, None, code),
+        Err(e) => (String::new(), Some(e.to_string()), e.exit_code()),
     }
 }
 

@@ -549,3 +549,43 @@ fn every_run_renders_the_reports_inside_the_reports_dir() {
         }
     }
 }
+
+fn cli(p: &Project, args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .args(args)
+        .arg("--root")
+        .arg(p.root())
+        .output()
+        .unwrap();
+    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
+    (out.status.code().unwrap_or(-1), text(out.stdout), text(out.stderr))
+}
+
+#[test]
+fn the_cache_commands_list_verify_and_collect() {
+    let p = Project::new();
+    assert_eq!(cli(&p, &["cache", "ls"]), (0, String::new(), String::new()));
+    p.run();
+    let (code, out, _) = cli(&p, &["cache", "ls"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.lines().count(), TASKS);
+    assert!(out.lines().any(|l| l.contains("car / Passive inerter")), "{out}");
+    let (code, out, _) = cli(&p, &["cache", "verify"]);
+    assert_eq!((code, out.lines().last()), (0, Some(format!("{TASKS} entries, 0 corrupt").as_str())));
+    let key = &p.run().outputs[0].series[0].keys[0].clone();
+    let cache = Cache::open(&p.paths().cache).unwrap();
+    fs::write(cache.frame_path(key), b"PAR1 not really").unwrap();
+    let (code, out, _) = cli(&p, &["cache", "verify"]);
+    assert_eq!(code, 1);
+    assert!(out.contains(&format!("corrupt {key}")), "{out}");
+    let (code, out, _) = cli(&p, &["plan"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("corrupt entry, recompute"), "{out}");
+    assert_eq!(
+        out.lines().last(),
+        Some(format!("{TASKS} tasks: {} cached, 1 to compute", TASKS - 1).as_str())
+    );
+    p.edit("car.yaml", "  Without inerter: { inerter: none }\n", "");
+    let (code, out, _) = cli(&p, &["cache", "gc"]);
+    assert_eq!((code, out.lines().last()), (0, Some("removed 1 entries")));
+}
