@@ -39,3 +39,26 @@ fn every_malformed_spec_is_refused_with_its_field_named() {
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
+
+/// Every example spec with one line removed, or cut off mid-line, parses or is refused,
+/// never panics; and a refusal is always located.
+#[test]
+fn damaged_example_specs_never_panic() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let presets = spec::Presets::load(&root.join("experiments"), root).unwrap();
+    for file in spec::default_spec_files(&root.join("experiments")).unwrap() {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for i in 0..lines.len() {
+            let mut without = lines.clone();
+            without.remove(i);
+            let half: String = lines[i].chars().take(lines[i].chars().count() / 2).collect();
+            let cut = format!("{}\n{half}", lines[..i].join("\n"));
+            for damaged in [without.join("\n"), cut] {
+                if let Err(e) = spec::parse_study("d.yaml", &damaged, &presets) {
+                    assert!(e.location.is_some(), "{e}\n{damaged}");
+                }
+            }
+        }
+    }
+}
