@@ -46,6 +46,7 @@ fn every_malformed_spec_is_refused_with_its_field_named() {
 fn damaged_example_specs_never_panic() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let presets = spec::Presets::load(&root.join("experiments"), root).unwrap();
+    let (mut tried, mut refused) = (0, 0);
     for file in spec::default_spec_files(&root.join("experiments")).unwrap() {
         let text = std::fs::read_to_string(&file).unwrap();
         let lines: Vec<&str> = text.lines().collect();
@@ -55,10 +56,13 @@ fn damaged_example_specs_never_panic() {
             let half: String = lines[i].chars().take(lines[i].chars().count() / 2).collect();
             let cut = format!("{}\n{half}", lines[..i].join("\n"));
             for damaged in [without.join("\n"), cut] {
+                tried += 1;
                 if let Err(e) = spec::parse_study("d.yaml", &damaged, &presets) {
+                    refused += 1;
                     assert!(e.location.is_some(), "{e}\n{damaged}");
                 }
             }
         }
     }
+    assert!(tried > 200 && refused > tried / 4, "{refused} of {tried} refused");
 }
