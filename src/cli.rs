@@ -7,6 +7,7 @@ use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
 use crate::run::{self as pipeline, RunError, Status};
+use crate::spec::Presets;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -391,18 +392,39 @@ fn load_yaml_map<T: serde::de::DeserializeOwned>(path: &str, what: &str) -> Resu
     })
 }
 
+/// The presets a one-shot command can name: the built-in paper tables, overridden and extended by
+/// `experiments/presets/*.yaml` when run from a project folder (the same files the specs use).
+fn presets() -> Result<Presets, UsageError> {
+    let mut presets = Presets::default();
+    presets.flywheels.insert("table2".into(), FlywheelDesign::TABLE2);
+    presets.flywheels.insert("table4".into(), FlywheelDesign::TABLE4);
+    presets.vehicles.insert("table3".into(), Vehicle::TABLE3);
+    let from_files =
+        Presets::load(Path::new("experiments"), Path::new(".")).map_err(|e| UsageError(e.to_string()))?;
+    presets.flywheels.extend(from_files.flywheels);
+    presets.vehicles.extend(from_files.vehicles);
+    Ok(presets)
+}
+
+fn is_yaml_path(name: &str) -> bool {
+    Path::new(name).extension().is_some_and(|e| e == "yaml" || e == "yml")
+}
+
+fn known(names: impl Iterator<Item = String>) -> String {
+    names.collect::<Vec<_>>().join(", ")
+}
+
 fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageError> {
-    let mut design = match name {
-        "table2" => FlywheelDesign::TABLE2,
-        "table4" => FlywheelDesign::TABLE4,
-        path if Path::new(path).extension().is_some_and(|e| e == "yaml" || e == "yml") => {
-            load_yaml_map(path, "--flywheel")?
-        }
-        other => {
-            return Err(UsageError(format!(
-                "--flywheel: unknown preset `{other}` (presets: table2, table4; or give a .yaml file)"
-            )))
-        }
+    let mut design = if is_yaml_path(name) {
+        load_yaml_map(name, "--flywheel")?
+    } else {
+        let presets = presets()?;
+        *presets.flywheels.get(name).ok_or_else(|| {
+            UsageError(format!(
+                "--flywheel: unknown preset `{name}` (presets: {}; or give a .yaml file)",
+                known(presets.flywheels.keys().cloned())
+            ))
+        })?
     };
     for s in set {
         let (k, v) =
@@ -414,15 +436,16 @@ fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageErro
 }
 
 fn load_vehicle(name: &str) -> Result<Vehicle, UsageError> {
-    match name {
-        "table3" => Ok(Vehicle::TABLE3),
-        path if Path::new(path).extension().is_some_and(|e| e == "yaml" || e == "yml") => {
-            load_yaml_map(path, "--vehicle")
-        }
-        other => Err(UsageError(format!(
-            "--vehicle: unknown preset `{other}` (presets: table3; or give a .yaml file)"
-        ))),
+    if is_yaml_path(name) {
+        return load_yaml_map(name, "--vehicle");
     }
+    let presets = presets()?;
+    presets.vehicles.get(name).copied().ok_or_else(|| {
+        UsageError(format!(
+            "--vehicle: unknown preset `{name}` (presets: {}; or give a .yaml file)",
+            known(presets.vehicles.keys().cloned())
+        ))
+    })
 }
 
 fn parse_inerter(text: &str, set: &[String]) -> Result<Inerter, UsageError> {

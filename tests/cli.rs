@@ -129,3 +129,37 @@ fn flywheel_yaml_file_errors_name_file_line_and_field() {
     assert!(err.contains("fly.yaml:3"), "{err}");
     assert!(err.contains("thicknes"), "{err}");
 }
+
+#[test]
+fn yaml_presets_equal_the_paper_tables_in_rust() {
+    use inerterlab::model::{flywheel::FlywheelDesign, quarter_car::Vehicle};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let presets = inerterlab::spec::Presets::load(&root.join("experiments"), root).unwrap();
+    assert_eq!(presets.flywheels["table2"], FlywheelDesign::TABLE2);
+    assert_eq!(presets.flywheels["table4"], FlywheelDesign::TABLE4);
+    assert_eq!(presets.vehicles["table3"], Vehicle::TABLE3);
+}
+
+#[test]
+fn one_shot_commands_see_the_projects_own_presets() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("experiments/presets")).unwrap();
+    std::fs::write(
+        dir.path().join("experiments/presets/flywheels.yaml"),
+        "steel:\n  density: 8000\n  outer_diameter: 0.15\n  inner_diameter: 0.02\n  slot_offset: 0.005\n  \
+         slot_length: 0.05\n  thickness: 0.04\n  pitch: 0.025\n  spring_constant: 1030\n  slot_count: 4\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .current_dir(dir.path())
+        .args(["inertance", "--flywheel", "steel", "--omega", "150"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&String::from_utf8_lossy(&out.stdout));
+    let b = v["rows"][0]["inertance"].as_f64().unwrap();
+    assert!((b - 333.223 * 8000.0 / 2700.0).abs() < 0.01, "{b}");
+    let (code, _, err) = inerterlab(&["inertance", "--flywheel", "steel", "--omega", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("table2, table4"), "{err}");
+}
