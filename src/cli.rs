@@ -167,10 +167,40 @@ pub fn main() -> i32 {
         },
     };
     print!("{out}");
-    if let Some(msg) = error {
-        eprintln!("error: {msg}");
+    match error {
+        // An interrupt is not a failure of the run's input or machinery: say what was kept.
+        Some(msg) if code == INTERRUPTED => eprintln!("{msg}"),
+        Some(msg) => eprintln!("error: {msg}"),
+        None => {}
     }
     code
+}
+
+/// The exit code of a run stopped by Ctrl-C (128 + SIGINT, as shells report it).
+const INTERRUPTED: i32 = 130;
+
+/// First Ctrl-C: the run finishes its in-flight tasks, keeps them and stops. A second one
+/// leaves at once (cache writes are temp file + rename, so even that leaves nothing
+/// half-written that a later run would trust). Only async-signal-safe calls in here.
+#[cfg(unix)]
+extern "C" fn on_sigint(_: libc::c_int) {
+    if pipeline::request_stop() {
+        // SAFETY: _exit is async-signal-safe.
+        unsafe { libc::_exit(INTERRUPTED) }
+    }
+}
+
+fn install_sigint_handler() {
+    #[cfg(unix)]
+    // SAFETY: a zeroed sigaction is a valid "no flags, empty mask" value; the handler only
+    // touches an atomic and `_exit`.
+    unsafe {
+        let mut action: libc::sigaction = std::mem::zeroed();
+        action.sa_sigaction = on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t;
+        action.sa_flags = libc::SA_RESTART;
+        libc::sigemptyset(&mut action.sa_mask);
+        libc::sigaction(libc::SIGINT, &action, std::ptr::null_mut());
+    }
 }
 
 /// What a pipeline command printed, and its exit code when it did not fail outright.
@@ -211,6 +241,7 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
 }
 
 fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
+    install_sigint_handler();
     let summary = pipeline::run(paths, specs, true)?;
     for (key, reason) in &summary.corrupt {
         eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");

@@ -1,5 +1,6 @@
 //! Executes plans: validates every spec first (a bad spec touches nothing), looks each task
-//! up in the cache, computes the missing ones in parallel (rayon, with an indicatif bar),
+//! up in the cache, computes the missing ones in parallel (one plain thread a core, with an
+//! indicatif bar),
 //! assembles one `StudyOutput` per study and hands them to the reports.
 //!
 //! Every frame a study sees has been read back through the cache, whether it was computed
@@ -13,10 +14,25 @@ use crate::results::{Series, StudyOutput};
 use crate::spec::{self, SimSettings, SpecError, Study, StudyKind};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use polars::prelude::{Column, DataFrame};
-use rayon::prelude::*;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Set by [`request_stop`] (the CLI's Ctrl-C handler): workers take no new task, the ones
+/// in flight finish and store their result, and `run` returns [`RunError::Interrupted`].
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Asks a `run` in progress to stop after its in-flight tasks. Returns whether a stop had
+/// already been asked for (a second Ctrl-C).
+pub fn request_stop() -> bool {
+    STOP.swap(true, Ordering::SeqCst)
+}
+
+fn stop_requested() -> bool {
+    STOP.load(Ordering::SeqCst)
+}
 
 /// Where a run reads and writes.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,15 +67,70 @@ pub enum RunError {
     Compute { study: String, label: String, message: String },
     #[error("reports: {0}")]
     Report(String),
+    /// Stopped by [`request_stop`]; every task finished before it is in the cache.
+    #[error("interrupted: computed {computed} tasks, kept in cache")]
+    Interrupted { computed: usize },
 }
 
 impl RunError {
-    /// 2 for input the user must fix, 1 for everything else.
+    /// 2 for input the user must fix, 130 for an interrupt (as shells report SIGINT), 1 for
+    /// everything else.
     pub fn exit_code(&self) -> i32 {
         match self {
             RunError::Spec(_) => 2,
+            RunError::Interrupted { .. } => 130,
             _ => 1,
         }
+    }
+}
+
+/// `f` over `items` on one plain thread a core, results in order; the first error stops
+/// every thread from taking another item. Not rayon: polars runs its own rayon pool, and a
+/// rayon worker blocked on it steals our next task onto the same stack, nesting one task per
+/// frame chain until a study of a few hundred tasks overflows the stack.
+fn parallel_map<T: Sync, R: Send, E: Send>(
+    items: &[T],
+    f: impl Fn(&T) -> Result<R, E> + Sync,
+) -> Result<Vec<R>, E> {
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let first_error: Mutex<Option<E>> = Mutex::new(None);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len()).max(1);
+    let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut out = Vec::new();
+                    while !failed.load(Ordering::SeqCst) {
+                        let i = next.fetch_add(1, Ordering::SeqCst);
+                        let Some(item) = items.get(i) else { break };
+                        match f(item) {
+                            Ok(r) => out.push((i, r)),
+                            Err(e) => {
+                                failed.store(true, Ordering::SeqCst);
+                                first_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                            }
+                        }
+                    }
+                    out
+                })
+            })
+            .collect();
+        // A worker that panicked has a bug to show: pass its panic on.
+        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+    });
+    if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    done.sort_by_key(|(i, _)| *i);
+    Ok(done.into_iter().map(|(_, r)| r).collect())
+}
+
+/// [`parallel_map`] of work that cannot fail.
+fn parallel_each<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    match parallel_map(items, |t| Ok::<R, std::convert::Infallible>(f(t))) {
+        Ok(v) => v,
+        Err(never) => match never {},
     }
 }
 
@@ -175,8 +246,8 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         unique.entry(task.key.as_str()).or_insert(task);
     }
     let cache = Cache::open(&paths.cache)?;
-    let looked_up: Vec<(&Task, Lookup)> =
-        unique.values().par_bridge().map(|t| (*t, lookup(&cache, t))).collect();
+    let unique: Vec<&Task> = unique.into_values().collect();
+    let looked_up: Vec<(&Task, Lookup)> = parallel_each(&unique, |t| (*t, lookup(&cache, t)));
     let mut frames: HashMap<String, DataFrame> = HashMap::new();
     let mut missing = Vec::new();
     let mut corrupt = Vec::new();
@@ -194,21 +265,25 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     }
     let reused = frames.len();
     let bar = progress_bar(missing.len(), progress);
-    let computed: Vec<(String, DataFrame)> = missing
-        .par_iter()
-        .map(|task| {
-            let fail = |message: String| RunError::Compute {
-                study: task.study.clone(),
-                label: task.label.clone(),
-                message,
-            };
-            let frame = compute(task).map_err(fail)?;
-            let stored = cache.put(&task.key, &frame, plan::entry_meta(task))?;
-            bar.inc(1);
-            Ok((task.key.clone(), stored))
-        })
-        .collect::<Result<_, RunError>>()?;
+    let stored = AtomicUsize::new(0);
+    let computed: Result<Vec<(String, DataFrame)>, RunError> = parallel_map(&missing, |task| {
+        if stop_requested() {
+            return Err(RunError::Interrupted { computed: 0 });
+        }
+        let frame = compute(task).map_err(|message| compute_error(task, message))?;
+        let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
+        stored.fetch_add(1, Ordering::SeqCst);
+        bar.inc(1);
+        Ok((task.key.clone(), frame))
+    });
     bar.finish_and_clear();
+    let computed = match computed {
+        // Whichever error came first; the count is what reached the cache.
+        Err(RunError::Interrupted { .. }) => {
+            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) })
+        }
+        other => other?,
+    };
     let computed_count = computed.len();
     frames.extend(computed);
     let outputs = studies
@@ -221,6 +296,22 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     }
     let reports = render_reports(&outputs, &paths.reports)?;
     Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports })
+}
+
+/// A task that could not be computed, named by study, label and every canonical input, so
+/// the failing point of a sweep can be found and rerun alone.
+fn compute_error(task: &Task, message: String) -> RunError {
+    let inputs: Vec<String> = task.fields.iter().map(|(path, value)| format!("{path}={value}")).collect();
+    RunError::Compute {
+        study: task.study.clone(),
+        label: task.label.clone(),
+        message: format!(
+            "{message} [{} task {}: {}]",
+            task.kind.as_str(),
+            &task.key[..12],
+            inputs.join(", ")
+        ),
+    }
 }
 
 /// A cache read that also checks the frame has its task's columns and row count.
@@ -435,20 +526,17 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
     let studies = load(paths, specs)?;
     let tasks: Vec<Task> = studies.iter().flat_map(plan::tasks).collect();
     let cache = Cache::open_existing(&paths.cache);
-    let statuses: Vec<Status> = tasks
-        .par_iter()
-        .map(|task| match &cache {
-            None => Status::New,
-            Some(cache) => match lookup(cache, task) {
-                Lookup::Hit(_) => Status::Cached,
-                Lookup::Corrupt(reason) => Status::Corrupt(reason),
-                Lookup::Missing => match previous(cache, task) {
-                    Some(changes) => Status::Changed(changes),
-                    None => Status::New,
-                },
+    let statuses: Vec<Status> = parallel_each(&tasks, |task| match &cache {
+        None => Status::New,
+        Some(cache) => match lookup(cache, task) {
+            Lookup::Hit(_) => Status::Cached,
+            Lookup::Corrupt(reason) => Status::Corrupt(reason),
+            Lookup::Missing => match previous(cache, task) {
+                Some(changes) => Status::Changed(changes),
+                None => Status::New,
             },
-        })
-        .collect();
+        },
+    });
     Ok(tasks.into_iter().zip(statuses).map(|(task, status)| PlanItem { task, status }).collect())
 }
 
@@ -495,14 +583,14 @@ pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
 pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), RunError> {
     let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok((0, Vec::new())) };
     let keys = cache.keys()?;
-    let bad = keys
-        .par_iter()
-        .filter_map(|k| match cache.get(k) {
-            Lookup::Hit(_) => None,
-            Lookup::Missing => Some((k.clone(), "missing".to_string())),
-            Lookup::Corrupt(reason) => Some((k.clone(), reason)),
-        })
-        .collect();
+    let bad = parallel_each(&keys, |k| match cache.get(k) {
+        Lookup::Hit(_) => None,
+        Lookup::Missing => Some((k.clone(), "missing".to_string())),
+        Lookup::Corrupt(reason) => Some((k.clone(), reason)),
+    })
+    .into_iter()
+    .flatten()
+    .collect();
     Ok((keys.len(), bad))
 }
 

@@ -1,6 +1,8 @@
 //! The declarative pipeline end to end, in temp projects with small specs: what is computed,
 //! what is reused, what a bad spec or a damaged cache does.
 
+mod support;
+
 use inerterlab::cache::Cache;
 use inerterlab::plan;
 use inerterlab::results::StudyOutput;
@@ -9,38 +11,8 @@ use inerterlab::spec;
 use polars::prelude::DataFrame;
 use std::fs;
 use std::path::{Path, PathBuf};
+use support::{CAR, STUDY, SWEEP};
 use tempfile::TempDir;
-
-const SWEEP: &str = "name: sweep
-title: Two materials
-study: inertance-sweep
-flywheel: table2
-vary:
-  density: { PLA: 1240, Steel: 8000 }   # kg/m^3
-omega: { from: 0, to: 150, step: 5 }
-";
-
-const CAR: &str = "name: car
-study: quarter-car
-vehicle: table3
-road: { step: { height: 0.1 } }
-duration: 0.5
-sample_rate: 200
-configurations:
-  Without inerter: { inerter: none }
-  Passive inerter: { inerter: { passive: { inertance: 6 } } }
-  Variable inerter: { inerter: { variable: { flywheel: table4 } } }
-";
-
-const STUDY: &str = "name: study
-study: suspension-study
-duration: 0.5
-sample_rate: 200
-flywheel: table4
-parameters:
-  density: [1000, 2000, 3000]
-  pitch: { from: 0.04, to: 0.06, step: 0.01 }
-";
 
 /// Tasks of the three specs: 2 designs + 3 configurations + 6 suspension points.
 const TASKS: usize = 11;

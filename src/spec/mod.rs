@@ -203,26 +203,47 @@ pub fn display_path(file: &Path, root: &Path) -> String {
 }
 
 fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
-    let error = |location, message| SpecError {
-        file: display_path(file, root),
-        location,
+    let name = display_path(file, root);
+    let bytes = std::fs::read(file).map_err(|e| SpecError {
+        file: name.clone(),
+        location: None,
         path: String::new(),
-        message,
-    };
-    let bytes = std::fs::read(file).map_err(|e| error(None, e.to_string()))?;
+        message: e.to_string(),
+    })?;
+    decode(&name, bytes)
+}
+
+/// A spec file's bytes as text; a non-UTF-8 file is an error at its first bad byte.
+fn decode(file: &str, bytes: Vec<u8>) -> Result<String, SpecError> {
     String::from_utf8(bytes).map_err(|e| {
-        // Point at the first bad byte.
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|b| **b == b'\n').count() + 1;
         let column = good.iter().rev().take_while(|b| **b != b'\n').count() + 1;
-        error(Some((line, column)), "not UTF-8 text".into())
+        SpecError {
+            file: file.to_string(),
+            location: Some((line, column)),
+            path: String::new(),
+            message: "not UTF-8 text".into(),
+        }
     })
+}
+
+/// Everything `run` does to one spec file before computing: decode, parse, validate, expand
+/// to tasks and key them. Returns the task count. No physics runs, so the fuzz target
+/// (`tests/fuzz/`) and its replay test can call it on arbitrary bytes.
+pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize, SpecError> {
+    let src = decode(file, bytes.to_vec())?;
+    let study = parse_study(file, &src, presets)?;
+    let tasks = crate::plan::tasks(&study);
+    // Keys are 64 hex digits of blake3; anything else would break the cache's file names.
+    debug_assert!(tasks.iter().all(|t| t.key.len() == 64 && t.key.bytes().all(|b| b.is_ascii_hexdigit())));
+    Ok(tasks.len())
 }
 
 /// A YAML syntax error. serde_yaml's message ends with its own "at line L column C" (we put
 /// the location in front) and starts with its path; a duplicate key's path gets the key.
-fn syntax_error(file: &str, e: &serde_yaml::Error) -> SpecError {
-    let location = e.location().map(|l| (l.line(), l.column()));
+fn syntax_error(file: &str, src: &str, e: &serde_yaml::Error) -> SpecError {
+    let mut location = e.location().map(|l| (l.line(), l.column()));
     let mut message = e.to_string();
     if let Some(at) = message.rfind(" at line ") {
         if message[at..].contains(" column ") && !message[at..].contains(',') {
@@ -236,8 +257,28 @@ fn syntax_error(file: &str, e: &serde_yaml::Error) -> SpecError {
         let key = message[i + DUPLICATE.len()..].trim_end_matches('"').to_string();
         path = if parent.is_empty() || parent == "." { key.clone() } else { format!("{parent}.{key}") };
         message = format!("`{key}` appears twice; keys and labels must be unique");
+        location = location.map(|at| second_key_line(src, at, &key).unwrap_or(at));
     }
     SpecError { file: file.to_string(), location, path, message }
+}
+
+/// Where a block-style key is written the second time, looking from the map's position
+/// `at` on (serde_yaml points at the map, and the first time is not the mistake).
+fn second_key_line(src: &str, at: (usize, usize), key: &str) -> Option<(usize, usize)> {
+    let mut seen = 0;
+    for (i, line) in src.lines().enumerate().skip(at.0.saturating_sub(1)) {
+        let body = line.trim_start();
+        let unquoted = body.strip_prefix(key);
+        let quoted =
+            body.strip_prefix(&format!("\"{key}\"")).or_else(|| body.strip_prefix(&format!("'{key}'")));
+        if unquoted.or(quoted).is_some_and(|rest| rest.trim_start().starts_with(':')) {
+            seen += 1;
+            if seen == 2 {
+                return Some((i + 1, line.len() - body.len() + 1));
+            }
+        }
+    }
+    None
 }
 
 impl Presets {
@@ -419,6 +460,18 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
+/// The most tasks one study may plan (designs of a sweep, points of a suspension study): far
+/// past any study of the paper, and few enough that planning never exhausts memory.
+pub const MAX_TASKS: usize = 100_000;
+
+/// The most b(omega) values one inertance sweep may compute (designs x speeds): a few hundred
+/// MB of frames.
+pub const MAX_SWEEP_VALUES: usize = 20_000_000;
+
+fn too_many(what: &str, n: usize, max: usize) -> String {
+    format!("{n} {what} is too many (at most {max})")
+}
+
 /// One design of a `vary` grid: each varied parameter's value and the path it came from.
 type GridPoint = BTreeMap<String, (f64, Vec<String>)>;
 
@@ -438,7 +491,7 @@ struct Point {
 
 impl<'a> Doc<'a> {
     fn parse(file: &'a str, src: &'a str) -> Result<Doc<'a>, SpecError> {
-        let root: Value = serde_yaml::from_str(src).map_err(|e| syntax_error(file, &e))?;
+        let root: Value = serde_yaml::from_str(src).map_err(|e| syntax_error(file, src, &e))?;
         Ok(Doc { file, src, root })
     }
 
@@ -698,11 +751,14 @@ impl<'a> Doc<'a> {
                     Ok(Point { label: None, value: self.number(item, &ipath)?, path: ipath })
                 })
                 .collect::<Result<_, SpecError>>()?,
-            Value::Mapping(m) if m.keys().any(|k| matches!(k.as_str(), Some("from" | "to" | "step"))) => self
-                .range(v, path, unit)?
-                .into_iter()
-                .map(|value| Point { label: None, value, path: path.to_vec() })
-                .collect(),
+            Value::Mapping(m) if m.keys().any(|k| matches!(k.as_str(), Some("from" | "to" | "step"))) => {
+                let values = self.range(v, path, unit)?;
+                // Each value becomes a task: refuse before building a point for each.
+                if values.len() > MAX_TASKS {
+                    return Err(self.error(path, false, too_many("values", values.len(), MAX_TASKS)));
+                }
+                values.into_iter().map(|value| Point { label: None, value, path: path.to_vec() }).collect()
+            }
             Value::Mapping(_) => self
                 .entries(v, path, "a labelled map")?
                 .into_iter()
@@ -828,6 +884,15 @@ impl<'a> Doc<'a> {
                 }
                 let points = self.points(values, &ppath, schema::unit("flywheel", &param))?;
                 vary.push((param.clone(), points.iter().map(|pt| pt.value).collect()));
+                let designs = grid.len().saturating_mul(points.len());
+                if designs > MAX_TASKS {
+                    return Err(self.error(&ppath, false, too_many("designs", designs, MAX_TASKS)));
+                }
+                let values = designs.saturating_mul(omega.len());
+                if values > MAX_SWEEP_VALUES {
+                    let what = format!("values ({designs} designs x {} speeds)", omega.len());
+                    return Err(self.error(&opath, false, too_many(&what, values, MAX_SWEEP_VALUES)));
+                }
                 let mut next = Vec::with_capacity(grid.len() * points.len());
                 for (labels, params) in &grid {
                     for pt in &points {
@@ -1072,6 +1137,7 @@ impl<'a> Doc<'a> {
             return Err(self.error(&ppath, false, "no parameters: give at least one"));
         }
         let mut parameters = Vec::new();
+        let mut tasks = 0usize;
         for (param, v) in entries {
             let path = join(&ppath, &param);
             if !FlywheelDesign::PARAMETERS.contains(&param.as_str()) {
@@ -1083,7 +1149,12 @@ impl<'a> Doc<'a> {
             }
             let unit = schema::unit("flywheel", &param);
             let mut points = Vec::new();
-            for pt in self.points(v, &path, unit)? {
+            let values = self.points(v, &path, unit)?;
+            tasks += values.len();
+            if tasks > MAX_TASKS {
+                return Err(self.error(&path, false, too_many("points in all", tasks, MAX_TASKS)));
+            }
+            for pt in values {
                 let mut design = base.design;
                 self.quantity(&Value::from(pt.value), &pt.path, flywheel_rule(&param), unit)?;
                 design.set(&param, pt.value).map_err(|e| self.design_error(e, |_| pt.path.clone()))?;

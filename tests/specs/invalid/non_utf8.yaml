@@ -1,4 +1,4 @@
 # expect-field: syntax
 name: bad-bytes
-title: "ÿþ not UTF-8"
+title: "ÿþ not UTF-8"   # <-- error
 study: inertance-sweep

@@ -1,0 +1,150 @@
+//! Shared by the hardening tests: a temp project (the repo's presets plus given specs), the
+//! real binary run on it, and byte-level snapshots of directory trees.
+
+#![allow(dead_code)] // each test file uses a different part
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use tempfile::TempDir;
+
+// A small inertance sweep, quarter car and suspension study: every task kind, ~1 s in debug.
+pub const SWEEP: &str = "name: sweep
+title: Two materials
+study: inertance-sweep
+flywheel: table2
+vary:
+  density: { PLA: 1240, Steel: 8000 }   # kg/m^3
+omega: { from: 0, to: 150, step: 5 }
+";
+
+pub const CAR: &str = "name: car
+study: quarter-car
+vehicle: table3
+road: { step: { height: 0.1 } }
+duration: 0.5
+sample_rate: 200
+configurations:
+  Without inerter: { inerter: none }
+  Passive inerter: { inerter: { passive: { inertance: 6 } } }
+  Variable inerter: { inerter: { variable: { flywheel: table4 } } }
+";
+
+pub const STUDY: &str = "name: study
+study: suspension-study
+duration: 0.5
+sample_rate: 200
+flywheel: table4
+parameters:
+  density: [1000, 2000, 3000]
+  pitch: { from: 0.04, to: 0.06, step: 0.01 }
+";
+
+pub const SPECS: [(&str, &str); 3] = [("sweep.yaml", SWEEP), ("car.yaml", CAR), ("study.yaml", STUDY)];
+
+pub struct Project {
+    pub dir: TempDir,
+}
+
+impl Project {
+    /// The repo's presets and the given `(file name, text)` specs under `experiments/`.
+    pub fn with(specs: &[(&str, &str)]) -> Project {
+        let dir = tempfile::tempdir().unwrap();
+        let presets = dir.path().join("experiments/presets");
+        fs::create_dir_all(&presets).unwrap();
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/presets");
+        for name in ["flywheels.yaml", "vehicles.yaml"] {
+            fs::copy(repo.join(name), presets.join(name)).unwrap();
+        }
+        let p = Project { dir };
+        for (name, text) in specs {
+            p.write(name, text);
+        }
+        p
+    }
+
+    pub fn new() -> Project {
+        Project::with(&SPECS)
+    }
+
+    pub fn root(&self) -> &Path {
+        self.dir.path()
+    }
+
+    pub fn path(&self, rel: &str) -> PathBuf {
+        self.root().join(rel)
+    }
+
+    pub fn write(&self, name: &str, text: &str) {
+        fs::write(self.root().join("experiments").join(name), text).unwrap();
+    }
+
+    fn command(&self, args: &[&str]) -> Command {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_inerterlab"));
+        cmd.args(args).arg("--root").arg(self.root());
+        cmd
+    }
+
+    /// Runs the binary to completion: (exit code, stdout, stderr).
+    pub fn cli(&self, args: &[&str]) -> (i32, String, String) {
+        let out: Output = self.command(args).output().unwrap();
+        let text = |b: Vec<u8>| String::from_utf8_lossy(&b).into_owned();
+        (out.status.code().unwrap_or(-1), text(out.stdout), text(out.stderr))
+    }
+
+    /// Starts `run` without waiting.
+    pub fn spawn_run(&self) -> Child {
+        self.command(&["run"]).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
+    }
+
+    /// `run` must succeed; its stdout.
+    pub fn run_ok(&self) -> String {
+        let (code, out, err) = self.cli(&["run"]);
+        assert_eq!(code, 0, "run failed:\n{out}{err}");
+        out
+    }
+}
+
+/// Every file under `dir` (relative path -> bytes), so two trees compare byte for byte.
+pub fn tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    fn walk(base: &Path, dir: &Path, out: &mut BTreeMap<String, Vec<u8>>) {
+        let Ok(entries) = fs::read_dir(dir) else { return };
+        for entry in entries {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(base, &path, out);
+            } else {
+                let rel = path.strip_prefix(base).unwrap().display().to_string();
+                out.insert(rel, fs::read(&path).unwrap());
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+/// The names of files differing between two trees (added, removed or changed).
+pub fn differences(a: &BTreeMap<String, Vec<u8>>, b: &BTreeMap<String, Vec<u8>>) -> Vec<String> {
+    let mut names: Vec<&String> = a.keys().chain(b.keys()).collect();
+    names.sort();
+    names.dedup();
+    names.into_iter().filter(|n| a.get(*n) != b.get(*n)).cloned().collect()
+}
+
+/// Report text must never show a number that failed to compute.
+pub fn assert_no_non_finite_text(reports: &BTreeMap<String, Vec<u8>>) {
+    for (name, bytes) in reports {
+        let text = String::from_utf8_lossy(bytes);
+        for bad in ["NaN", "inf"] {
+            // "inf" as a word: not inside e.g. "information" or "infinite".
+            let hit = text.match_indices(bad).any(|(i, _)| {
+                let before = text[..i].chars().next_back().is_some_and(|c| c.is_alphanumeric());
+                let after = text[i + bad.len()..].chars().next().is_some_and(|c| c.is_alphanumeric());
+                !before && !after
+            });
+            assert!(!hit, "{name} shows `{bad}`");
+        }
+    }
+}
