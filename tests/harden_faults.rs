@@ -158,7 +158,7 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(status.code(), Some(130), "{stderr}");
     let kept = entry_keys(&cache).len();
-    assert!(kept >= 1 && kept < LONG_TASKS, "{kept} of {LONG_TASKS} kept");
+    assert!((1..LONG_TASKS).contains(&kept), "{kept} of {LONG_TASKS} kept");
     assert_eq!(stderr.trim_end(), format!("interrupted: computed {kept} tasks, kept in cache"));
     assert!(!stderr.contains("panicked"));
     let leftovers: Vec<String> = tree(&cache).into_keys().filter(|n| n.contains(".tmp")).collect();
