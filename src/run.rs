@@ -25,7 +25,8 @@ use std::sync::Mutex;
 static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Asks a `run` in progress to stop after its in-flight tasks. Returns whether a stop had
-/// already been asked for (a second Ctrl-C).
+/// already been asked for (a second Ctrl-C). It holds for the rest of the process: the CLI
+/// does one run per process, and a Ctrl-C that lands while specs load must not be lost.
 pub fn request_stop() -> bool {
     STOP.swap(true, Ordering::SeqCst)
 }
