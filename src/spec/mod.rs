@@ -265,16 +265,19 @@ fn syntax_error(file: &str, src: &str, e: &serde_yaml::Error) -> SpecError {
 /// Where a block-style key is written the second time, looking from the map's position
 /// `at` on (serde_yaml points at the map, and the first time is not the mistake).
 fn second_key_line(src: &str, at: (usize, usize), key: &str) -> Option<(usize, usize)> {
-    let mut seen = 0;
+    // The first time fixes the indentation: the same key nested deeper is another map's.
+    let mut first_indent = None;
     for (i, line) in src.lines().enumerate().skip(at.0.saturating_sub(1)) {
         let body = line.trim_start();
+        let indent = line.len() - body.len();
         let unquoted = body.strip_prefix(key);
         let quoted =
             body.strip_prefix(&format!("\"{key}\"")).or_else(|| body.strip_prefix(&format!("'{key}'")));
         if unquoted.or(quoted).is_some_and(|rest| rest.trim_start().starts_with(':')) {
-            seen += 1;
-            if seen == 2 {
-                return Some((i + 1, line.len() - body.len() + 1));
+            match first_indent {
+                None => first_indent = Some(indent),
+                Some(first) if first == indent => return Some((i + 1, indent + 1)),
+                Some(_) => {}
             }
         }
     }
