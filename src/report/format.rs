@@ -160,3 +160,44 @@ mod tests {
         assert_eq!(slug("***"), "study");
     }
 }
+
+/// HTML-escapes `text` and turns Markdown-style `code` spans into `<code>` elements, so prose
+/// quoted from doc comments (the glossary) reads the same in HTML as in Markdown. An unpaired
+/// backtick stays a backtick.
+pub fn html_code_spans(text: &str) -> String {
+    let escaped = text
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace('\'', "&#x27;");
+    let parts: Vec<&str> = escaped.split('`').collect();
+    let mut out = String::with_capacity(escaped.len() + 16);
+    for (i, part) in parts.iter().enumerate() {
+        let inside = i % 2 == 1;
+        let unpaired = inside && i == parts.len() - 1;
+        if unpaired {
+            out.push('`');
+            out.push_str(part);
+        } else if inside {
+            out.push_str("<code>");
+            out.push_str(part);
+            out.push_str("</code>");
+        } else {
+            out.push_str(part);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod code_span_tests {
+    use super::html_code_spans;
+
+    #[test]
+    fn code_spans_are_escaped_and_wrapped() {
+        assert_eq!(html_code_spans("a `low` b"), "a <code>low</code> b");
+        assert_eq!(html_code_spans("`<script>` & `x"), "<code>&lt;script&gt;</code> &amp; `x");
+        assert_eq!(html_code_spans("no spans"), "no spans");
+    }
+}

@@ -7,7 +7,7 @@
 //! for a Markdown table cell (no line breaks).
 
 use super::data::ReportData;
-use super::format::{markdown_cell, markdown_escape};
+use super::format::{html_code_spans, markdown_cell, markdown_escape};
 use super::ReportError;
 use minijinja::value::Value;
 use minijinja::{AutoEscape, Environment, UndefinedBehavior};
@@ -88,6 +88,9 @@ fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, Re
             return out.write_str(&markdown_escape(&text)).map_err(minijinja::Error::from);
         }
         minijinja::escape_formatter(out, state, value)
+    });
+    env.add_filter("code_spans", |value: Value| -> Value {
+        Value::from_safe_string(html_code_spans(&value.to_string()))
     });
     env.add_filter("cell", |value: Value| -> Value {
         if value.is_safe() {
