@@ -295,7 +295,8 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     for (study, tasks) in studies.iter().zip(&plans) {
         write_index(&cache, study, tasks)?;
     }
-    let reports = render_reports(&outputs, &paths.reports)?;
+    let reports =
+        render_reports(&outputs, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
     Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports })
 }
 
@@ -343,10 +344,15 @@ fn progress_bar(len: usize, wanted: bool) -> ProgressBar {
     bar
 }
 
-/// Renders the reports of a run (the report module's entry point; the only place `run`
-/// knows of it).
-pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, RunError> {
-    crate::report::render_reports(outputs, reports_dir).map_err(|e| RunError::Report(e.to_string()))
+/// Renders the reports of a run with the project's `templates/` (under `--root`), or the
+/// built-in copies (the report module's entry point; the only place `run` knows of it).
+pub fn render_reports(
+    outputs: &[StudyOutput],
+    reports_dir: &Path,
+    templates_dir: &Path,
+) -> Result<Vec<PathBuf>, RunError> {
+    crate::report::render_reports_or_builtin(outputs, reports_dir, templates_dir)
+        .map_err(|e| RunError::Report(e.to_string()))
 }
 
 /// The per-study index (`cache/index/<study>.json`: kind -> label -> key) that `plan` compares

@@ -163,3 +163,38 @@ fn one_shot_commands_see_the_projects_own_presets() {
     assert_eq!(code, 2);
     assert!(err.contains("table2, table4"), "{err}");
 }
+
+#[test]
+fn run_with_root_uses_that_projects_templates_wherever_it_is_started() {
+    let root = tempfile::tempdir().unwrap();
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::create_dir_all(root.path().join("experiments/presets")).unwrap();
+    std::fs::create_dir_all(root.path().join("templates")).unwrap();
+    for preset in ["flywheels.yaml", "vehicles.yaml"] {
+        std::fs::copy(
+            repo.join("experiments/presets").join(preset),
+            root.path().join("experiments/presets").join(preset),
+        )
+        .unwrap();
+    }
+    for entry in std::fs::read_dir(repo.join("templates")).unwrap() {
+        let path = entry.unwrap().path();
+        std::fs::copy(&path, root.path().join("templates").join(path.file_name().unwrap())).unwrap();
+    }
+    std::fs::write(root.path().join("templates/mine.md.j2"), "MY LAYOUT: {{ report.title }}\n").unwrap();
+    std::fs::write(
+        root.path().join("experiments/mine.yaml"),
+        "name: mine\ntitle: My sweep\nreport: mine\nstudy: inertance-sweep\nflywheel: table2\nomega: { from: 0, to: 10, step: 5 }\n",
+    )
+    .unwrap();
+    let elsewhere = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .current_dir(elsewhere.path())
+        .args(["run", "--root", root.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let md = std::fs::read_to_string(root.path().join("reports/mine.md")).unwrap();
+    assert!(md.starts_with("MY LAYOUT: "), "{md}");
+    assert!(root.path().join("reports/mine.html").exists());
+}

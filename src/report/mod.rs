@@ -56,9 +56,18 @@ pub enum ReportError {
 /// Without a `templates/` directory the built-in copies of the same templates are used, so a
 /// run from any directory still gets its reports.
 pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
-    let dir = Path::new(DEFAULT_TEMPLATES_DIR);
-    if dir.is_dir() {
-        render_reports_with(outputs, reports_dir, dir)
+    render_reports_or_builtin(outputs, reports_dir, Path::new(DEFAULT_TEMPLATES_DIR))
+}
+
+/// As [`render_reports`], with the templates of `templates_dir` when it exists (a project's own
+/// `templates/`, wherever the run was started) and the built-in copies otherwise.
+pub fn render_reports_or_builtin(
+    outputs: &[StudyOutput],
+    reports_dir: &Path,
+    templates_dir: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
+    if templates_dir.is_dir() {
+        render_reports_with(outputs, reports_dir, templates_dir)
     } else {
         render_with_env(&render::builtin_environment()?, outputs, reports_dir)
     }
