@@ -11,46 +11,28 @@ use inerterlab::spec;
 use polars::prelude::DataFrame;
 use std::fs;
 use std::path::{Path, PathBuf};
-use support::{CAR, STUDY, SWEEP};
-use tempfile::TempDir;
+use support::Project;
 
 /// Tasks of the three specs: 2 designs + 3 configurations + 6 suspension points.
 const TASKS: usize = 11;
 
-struct Project {
-    dir: TempDir,
+/// What these library-level tests add to the shared temp project (support::Project: the
+/// repo's presets plus the three small specs).
+trait LibraryRuns {
+    fn paths(&self) -> Paths;
+    fn spec_path(&self, name: &str) -> PathBuf;
+    fn edit(&self, name: &str, from: &str, to: &str);
+    fn run(&self) -> run::RunSummary;
+    fn counts(&self) -> (usize, usize);
 }
 
-impl Project {
-    fn new() -> Project {
-        let dir = tempfile::tempdir().unwrap();
-        let presets = dir.path().join("experiments/presets");
-        fs::create_dir_all(&presets).unwrap();
-        let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/presets");
-        for name in ["flywheels.yaml", "vehicles.yaml"] {
-            fs::copy(repo.join(name), presets.join(name)).unwrap();
-        }
-        let p = Project { dir };
-        p.write("sweep.yaml", SWEEP);
-        p.write("car.yaml", CAR);
-        p.write("study.yaml", STUDY);
-        p
-    }
-
-    fn root(&self) -> &Path {
-        self.dir.path()
-    }
-
+impl LibraryRuns for Project {
     fn paths(&self) -> Paths {
         Paths::at(self.root())
     }
 
     fn spec_path(&self, name: &str) -> PathBuf {
         self.root().join("experiments").join(name)
-    }
-
-    fn write(&self, name: &str, text: &str) {
-        fs::write(self.spec_path(name), text).unwrap();
     }
 
     fn edit(&self, name: &str, from: &str, to: &str) {

@@ -228,9 +228,19 @@ impl FlywheelDesign {
 
     /// b with the sliders held at a given position.
     pub fn inertance_at_position(&self, slider_position: f64) -> f64 {
+        self.inertance_with_fixed_part(self.fixed_inertia(), slider_position)
+    }
+
+    /// J_flywheel - n J_hollow_slot: the part of Eq 3 that does not move with the sliders.
+    pub fn fixed_inertia(&self) -> f64 {
+        self.disc_inertia() - self.slot_count as f64 * self.slot_inertia()
+    }
+
+    /// b = (2 pi / p)^2 (fixed + n J_slider(e)) (Eqs 2-3), given `fixed_inertia()` computed once,
+    /// so the solver's inner loop does not re-evaluate Eqs 4-5 at every step stage.
+    pub fn inertance_with_fixed_part(&self, fixed_inertia: f64, slider_position: f64) -> f64 {
         let n = self.slot_count as f64;
-        self.ball_screw_gain()
-            * (self.disc_inertia() - n * self.slot_inertia() + n * self.slider_inertia(slider_position))
+        self.ball_screw_gain() * (fixed_inertia + n * self.slider_inertia(slider_position))
     }
 
     /// Checks a design. Errors for values no equation can use; warnings for designs that the

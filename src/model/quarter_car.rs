@@ -187,7 +187,14 @@ pub struct QuarterCar {
 
 enum InerterModel {
     Constant(f64),
-    Flywheel { design: FlywheelDesign, screw: f64, stop_speed: f64, max_inertance: f64, travel: f64 },
+    Flywheel {
+        design: FlywheelDesign,
+        screw: f64,
+        stop_speed: f64,
+        fixed_inertia: f64,
+        max_inertance: f64,
+        travel: f64,
+    },
 }
 
 impl QuarterCar {
@@ -198,6 +205,7 @@ impl QuarterCar {
             Inerter::Variable { flywheel } => InerterModel::Flywheel {
                 screw: 2.0 * PI / flywheel.pitch,
                 stop_speed: flywheel.stop_speed(),
+                fixed_inertia: flywheel.fixed_inertia(),
                 max_inertance: flywheel.inertance_range().1,
                 travel: flywheel.slider_travel(),
                 design: flywheel,
@@ -219,11 +227,11 @@ impl QuarterCar {
     pub fn inertance(&self, y: &[f64; 4], mode: SliderMode) -> f64 {
         match self.inerter {
             InerterModel::Constant(b) => b,
-            InerterModel::Flywheel { ref design, max_inertance, travel, .. } => match mode {
+            InerterModel::Flywheel { ref design, fixed_inertia, max_inertance, travel, .. } => match mode {
                 SliderMode::AtStop => max_inertance,
                 SliderMode::Free => {
                     let e = design.free_slider_position(self.flywheel_speed(y)).min(4.0 * travel);
-                    design.inertance_at_position(e)
+                    design.inertance_with_fixed_part(fixed_inertia, e)
                 }
             },
         }

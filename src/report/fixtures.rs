@@ -7,9 +7,10 @@ use crate::grid;
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics;
 use crate::model::ode::Tolerances;
-use crate::model::quarter_car::{simulate, Inerter, Simulation, Vehicle};
+use crate::model::quarter_car::{simulate, Inerter, Vehicle};
 use crate::model::road::Road;
 use crate::results::{Series, StudyOutput};
+use crate::spec::SimSettings;
 use polars::prelude::{Column, DataFrame};
 use serde_json::{json, Map, Value};
 use serde_yaml::Value as Yaml;
@@ -172,11 +173,7 @@ fn sweep(spec: &Yaml, flywheels: &Yaml, out: &mut StudyOutput) -> Result<()> {
 }
 
 struct Common {
-    vehicle: Vehicle,
-    road: Road,
-    duration: f64,
-    sample_rate: f64,
-    tolerances: Tolerances,
+    sim: SimSettings,
     inputs: Map<String, Value>,
 }
 
@@ -192,26 +189,15 @@ fn common(spec: &Yaml, vehicles: &Yaml) -> Result<Common> {
     }
     let mut inputs = Map::new();
     inputs.insert("vehicle".into(), veh.clone());
-    inputs.insert("vehicle_preset".into(), json!(preset));
+    inputs.insert("vehicle_preset".into(), json!(preset.clone()));
     inputs.insert("road".into(), road_json);
     inputs.insert("duration".into(), json!(duration));
     inputs.insert("sample_rate".into(), json!(sample_rate));
     inputs.insert("solver".into(), serde_json::to_value(tolerances).map_err(|e| e.to_string())?);
-    let vehicle = serde_json::from_value(veh).map_err(|e| e.to_string())?;
-    Ok(Common { vehicle, road, duration, sample_rate, tolerances, inputs })
-}
-
-impl Common {
-    fn simulation(&self, inerter: Inerter) -> Simulation {
-        Simulation {
-            vehicle: self.vehicle,
-            inerter,
-            road: self.road,
-            duration: self.duration,
-            sample_rate: self.sample_rate,
-            tolerances: self.tolerances,
-        }
-    }
+    let vehicle: Vehicle = serde_json::from_value(veh).map_err(|e| e.to_string())?;
+    let sim =
+        SimSettings { vehicle, vehicle_preset: preset, road, duration, sample_rate, solver: tolerances };
+    Ok(Common { sim, inputs })
 }
 
 fn quarter_car(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOutput) -> Result<()> {
@@ -250,7 +236,7 @@ fn quarter_car(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOu
             }
             _ => return Err(format!("configuration `{label}`: unknown inerter")),
         };
-        let r = simulate(&c.simulation(model)).map_err(|e| e.to_string())?;
+        let r = simulate(&c.sim.simulation(model)).map_err(|e| e.to_string())?;
         let frame = frame(vec![
             ("time", r.time),
             ("body_acceleration", r.body_acceleration),
@@ -289,7 +275,7 @@ fn suspension(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOut
         for &x in &vals {
             let mut d = base;
             d.set(param, x).map_err(|e| e.to_string())?;
-            let r = simulate(&c.simulation(Inerter::Variable { flywheel: d }))
+            let r = simulate(&c.sim.simulation(Inerter::Variable { flywheel: d }))
                 .map_err(|e| format!("{param} = {x}: {e}"))?;
             for w in r.warnings.iter().map(|w| w.to_string()) {
                 match warned.iter_mut().find(|(text, _)| *text == w) {
