@@ -25,6 +25,13 @@ enum Format {
     Csv,
 }
 
+#[derive(Clone, Copy, ValueEnum, PartialEq)]
+enum TableFormat {
+    Csv,
+    Json,
+    Parquet,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Inertance of one flywheel over a list or grid of speeds (Eqs 2-8).
@@ -81,6 +88,21 @@ enum Command {
     Run {
         /// Spec files (default: every experiments/*.yaml).
         specs: Vec<PathBuf>,
+        #[command(flatten)]
+        dirs: Dirs,
+    },
+    /// A study's results as a tidy table (one row per simulation), read from the cache.
+    Results {
+        /// The study's `name`.
+        study: String,
+        #[arg(long, value_enum, default_value = "csv")]
+        format: TableFormat,
+        /// Write to this file instead of standard output (required for parquet).
+        #[arg(long)]
+        output: Option<PathBuf>,
+        /// One simulation's time series (its label, as `plan` lists it) instead of the summary.
+        #[arg(long)]
+        series: Option<String>,
         #[command(flatten)]
         dirs: Dirs,
     },
@@ -162,6 +184,9 @@ pub fn main() -> i32 {
         Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
         Command::Run { specs, dirs } => pipeline_command(run_specs(&dirs.paths(), &specs)),
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
+        Command::Results { study, format, output, series, dirs } => {
+            pipeline_command(results(&dirs.paths(), &study, format, output.as_deref(), series.as_deref()))
+        }
         command => match run(command) {
             Ok(out) => (out, None, 0),
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
@@ -253,6 +278,49 @@ fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunE
     }
     let _ = writeln!(out, "computed {}, reused {}", summary.computed, summary.reused);
     Ok(Outcome::Done(out))
+}
+
+fn results(
+    paths: &pipeline::Paths,
+    study: &str,
+    format: TableFormat,
+    output: Option<&Path>,
+    series: Option<&str>,
+) -> Result<Outcome, RunError> {
+    if format == TableFormat::Parquet && output.is_none() {
+        return Err(RunError::Usage("parquet is binary: give --output FILE".into()));
+    }
+    let out = pipeline::cached_output(paths, study)?;
+    let mut frame = match series {
+        None => out.summary,
+        Some(label) => match out.series.into_iter().find(|s| s.label == label) {
+            Some(s) => s.frame,
+            None => {
+                return Err(RunError::Usage(format!(
+                    "study `{study}` has no series `{label}` (`inerterlab plan` lists them)"
+                )))
+            }
+        },
+    };
+    let write_err =
+        |path: &Path, e: &dyn std::fmt::Display| RunError::Usage(format!("writing {}: {e}", path.display()));
+    let text = match format {
+        TableFormat::Csv => crate::results::tidy::to_csv(&frame),
+        TableFormat::Json => crate::results::tidy::to_json(&frame),
+        TableFormat::Parquet => {
+            let path = output.unwrap_or(Path::new("-"));
+            let file = std::fs::File::create(path).map_err(|e| write_err(path, &e))?;
+            polars::prelude::ParquetWriter::new(file).finish(&mut frame).map_err(|e| write_err(path, &e))?;
+            return Ok(Outcome::Done(format!("wrote {} ({} rows)\n", path.display(), frame.height())));
+        }
+    };
+    match output {
+        None => Ok(Outcome::Done(text)),
+        Some(path) => {
+            std::fs::write(path, text).map_err(|e| write_err(path, &e))?;
+            Ok(Outcome::Done(format!("wrote {} ({} rows)\n", path.display(), frame.height())))
+        }
+    }
 }
 
 fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunError> {
@@ -381,7 +449,7 @@ fn run(command: Command) -> Result<String, UsageError> {
                 }
             })
         }
-        Command::Plan { .. } | Command::Run { .. } | Command::Cache { .. } => {
+        Command::Plan { .. } | Command::Run { .. } | Command::Cache { .. } | Command::Results { .. } => {
             Err(UsageError("internal: pipeline commands are dispatched in main".into()))
         }
     }

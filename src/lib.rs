@@ -4,8 +4,10 @@
 pub mod cache;
 pub mod cli;
 pub mod grid;
+pub mod inputs;
 pub mod model;
 pub mod plan;
+pub mod quantity;
 pub mod report;
 pub mod results;
 pub mod run;

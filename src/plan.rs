@@ -237,12 +237,11 @@ pub fn tasks(study: &Study) -> Vec<Task> {
             })
             .collect(),
         StudyKind::QuarterCar(q) => q
-            .configurations
+            .runs
             .iter()
             .enumerate()
-            .map(|(i, c)| {
-                let input = TaskInput::Simulation(q.sim.simulation(c.inerter));
-                task(study, c.label.clone(), i, TaskKind::Simulation, input)
+            .map(|(i, r)| {
+                task(study, r.label.clone(), i, TaskKind::Simulation, TaskInput::Simulation(r.simulation))
             })
             .collect(),
         StudyKind::SuspensionStudy(s) => s

@@ -54,12 +54,25 @@ pub struct StudyOutput {
     /// The spec's `paper:` block, verbatim (JSON null when absent).
     pub paper: serde_json::Value,
     pub series: Vec<Series>,
+    /// The study as one tidy table (what `inerterlab results` prints): one row per simulation
+    /// (per design and speed in an inertance sweep); columns `study`, `configuration`, each
+    /// varied input under its dotted path (null where it does not apply), then the metrics
+    /// (`quantity::metric_names`, those the kind has) or, for an inertance sweep, `omega`,
+    /// `slider_position`, `moment_of_inertia`, `inertance`.
+    pub summary: DataFrame,
+    /// The `vary:` input paths, in file order (quarter-car studies; empty otherwise).
+    pub varied: Vec<String>,
+    /// The spec's `figures:` choices as (x path, metric names); empty for the defaults.
+    pub figures: Vec<(String, Vec<String>)>,
 }
 
 /// One curve / configuration / parameter of a study.
 #[derive(Debug, Clone)]
 pub struct Series {
     pub label: String,
+    /// The configuration (quarter car), design (sweep) or parameter (suspension study) the
+    /// series belongs to: its label without the varied values.
+    pub configuration: String,
     /// The design parameters that distinguish this series (empty when nothing varies).
     pub parameters: BTreeMap<String, f64>,
     /// Cache keys of the tasks behind the series.
@@ -67,4 +80,87 @@ pub struct Series {
     /// Geometry warnings of the designs behind the series, as sentences.
     pub warnings: Vec<String>,
     pub frame: DataFrame,
+}
+
+/// Tidy tables as text: CSV (RFC 4180 quoting, numbers in shortest round-trip form, nulls
+/// empty) and JSON (an array of objects keyed by column name). Written here rather than with
+/// polars' `csv`/`json` features, which would add their own compile time for a few lines.
+pub mod tidy {
+    use polars::prelude::{AnyValue, DataFrame};
+
+    fn cell(v: &AnyValue<'_>) -> serde_json::Value {
+        match v {
+            AnyValue::Null => serde_json::Value::Null,
+            AnyValue::String(s) => serde_json::Value::String(s.to_string()),
+            AnyValue::StringOwned(s) => serde_json::Value::String(s.to_string()),
+            other => other
+                .extract::<f64>()
+                .and_then(|x| serde_json::Number::from_f64(x).map(serde_json::Value::Number))
+                .unwrap_or(serde_json::Value::Null),
+        }
+    }
+
+    /// The rows of `frame`, each cell as JSON (numbers, text or null), in column order.
+    pub fn rows(frame: &DataFrame) -> Vec<Vec<serde_json::Value>> {
+        (0..frame.height())
+            .map(|i| {
+                frame
+                    .columns()
+                    .iter()
+                    .map(|col| col.get(i).map_or(serde_json::Value::Null, |v| cell(&v)))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// An array of objects, keys in column order (serde_json's map would sort them).
+    pub fn to_json(frame: &DataFrame) -> String {
+        let names: Vec<String> = frame
+            .get_column_names()
+            .iter()
+            .map(|n| serde_json::Value::String(n.to_string()).to_string())
+            .collect();
+        let objects: Vec<String> = rows(frame)
+            .iter()
+            .map(|row| {
+                let fields: Vec<String> = names.iter().zip(row).map(|(k, v)| format!("{k}: {v}")).collect();
+                format!("  {{{}}}", fields.join(", "))
+            })
+            .collect();
+        if objects.is_empty() {
+            "[]\n".into()
+        } else {
+            format!("[\n{}\n]\n", objects.join(",\n"))
+        }
+    }
+
+    fn quote(text: &str) -> String {
+        if text.contains([',', '"', '\n', '\r']) {
+            format!("\"{}\"", text.replace('"', "\"\""))
+        } else {
+            text.to_string()
+        }
+    }
+
+    pub fn to_csv(frame: &DataFrame) -> String {
+        let mut out: Vec<String> =
+            vec![frame.get_column_names().iter().map(|n| quote(n)).collect::<Vec<_>>().join(",")];
+        for row in rows(frame) {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|v| match v {
+                    serde_json::Value::Null => String::new(),
+                    serde_json::Value::String(s) => quote(s),
+                    serde_json::Value::Number(n) => {
+                        n.as_f64().map_or_else(String::new, crate::spec::format_value)
+                    }
+                    other => quote(&other.to_string()),
+                })
+                .collect();
+            out.push(cells.join(","));
+        }
+        let mut text = out.join("\n");
+        text.push('\n');
+        text
+    }
 }

@@ -68,6 +68,11 @@ pub enum RunError {
     Compute { study: String, label: String, message: String },
     #[error("reports: {0}")]
     Report(String),
+    /// A command asked for something the specs do not have (a study or series name).
+    #[error("{0}")]
+    Usage(String),
+    #[error("{missing} of the {total} tasks of `{study}` are not cached: run `inerterlab run` first")]
+    NotCached { study: String, missing: usize, total: usize },
     /// Stopped by [`request_stop`]; every task finished before it is in the cache.
     #[error("interrupted: computed {computed} tasks, kept in cache")]
     Interrupted { computed: usize },
@@ -78,7 +83,7 @@ impl RunError {
     /// everything else.
     pub fn exit_code(&self) -> i32 {
         match self {
-            RunError::Spec(_) => 2,
+            RunError::Spec(_) | RunError::Usage(_) => 2,
             RunError::Interrupted { .. } => 130,
             _ => 1,
         }
@@ -417,6 +422,7 @@ fn assemble(
                 .map(|(d, t)| {
                     Ok(Series {
                         label: d.label.clone(),
+                        configuration: d.label.clone(),
                         parameters: d.parameters.clone(),
                         keys: vec![t.key.clone()],
                         warnings: d.warnings.clone(),
@@ -435,16 +441,25 @@ fn assemble(
                 .collect();
             inputs["metrics"] = serde_json::json!(q.metrics);
             inputs["configurations"] = configurations.into();
+            if !q.vary.is_empty() {
+                let vary: serde_json::Map<String, serde_json::Value> =
+                    q.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+                inputs["vary"] = vary.into();
+                if q.zip {
+                    inputs["zip"] = true.into();
+                }
+            }
             let series = q
-                .configurations
+                .runs
                 .iter()
                 .zip(tasks)
-                .map(|(c, t)| {
+                .map(|(r, t)| {
                     Ok(Series {
-                        label: c.label.clone(),
-                        parameters: BTreeMap::new(),
+                        label: r.label.clone(),
+                        configuration: q.configurations[r.configuration].label.clone(),
+                        parameters: r.inputs.clone(),
                         keys: vec![t.key.clone()],
-                        warnings: c.warnings.clone(),
+                        warnings: r.warnings.clone(),
                         frame: frame(t)?,
                     })
                 })
@@ -486,6 +501,7 @@ fn assemble(
                 })?;
                 series.push(Series {
                     label: sweep.parameter.clone(),
+                    configuration: sweep.parameter.clone(),
                     parameters: BTreeMap::new(),
                     keys: point_tasks.iter().map(|t| t.key.clone()).collect(),
                     warnings,
@@ -495,7 +511,22 @@ fn assemble(
             (inputs, series)
         }
     };
+    let summary = summary(study, &series).map_err(|message| RunError::Compute {
+        study: study.name.clone(),
+        label: "summary".into(),
+        message,
+    })?;
+    let (varied, figures) = match &study.kind {
+        StudyKind::QuarterCar(q) => (
+            q.vary.iter().map(|(path, _)| path.clone()).collect(),
+            q.figures.iter().map(|f| (f.x.clone(), f.y.clone())).collect(),
+        ),
+        _ => (Vec::new(), Vec::new()),
+    };
     Ok(StudyOutput {
+        summary,
+        varied,
+        figures,
         name: study.name.clone(),
         title: study.title.clone(),
         kind: study.kind.name().to_string(),
@@ -508,6 +539,157 @@ fn assemble(
         paper: study.paper.clone(),
         series,
     })
+}
+
+/// The number columns of a tidy table, filled row by row; a column a row does not set is null
+/// there (an input that does not apply to that simulation).
+#[derive(Default)]
+struct NumberColumns(Vec<(String, Vec<Option<f64>>)>);
+
+impl NumberColumns {
+    /// Fixes a column's place before any row sets it.
+    fn declare(&mut self, name: &str) {
+        if !self.0.iter().any(|(n, _)| n == name) {
+            self.0.push((name.to_string(), Vec::new()));
+        }
+    }
+
+    fn set(&mut self, row: usize, name: &str, value: Option<f64>) {
+        self.declare(name);
+        if let Some((_, column)) = self.0.iter_mut().find(|(n, _)| n == name) {
+            column.resize(row, None);
+            column.push(value);
+        }
+    }
+}
+
+/// A study's tidy table (`StudyOutput::summary`) from its assembled series.
+fn summary(study: &Study, series: &[Series]) -> Result<DataFrame, String> {
+    let f64s = |s: &Series, name: &str| -> Result<Vec<f64>, String> {
+        let col =
+            s.frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| format!("{}: {e}", s.label))?;
+        Ok(col.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+    };
+    let mut configuration: Vec<String> = Vec::new();
+    let mut numbers = NumberColumns::default();
+    match &study.kind {
+        StudyKind::InertanceSweep(s) => {
+            let varied: Vec<&str> = s.vary.iter().map(|(p, _)| p.as_str()).collect();
+            for p in &varied {
+                numbers.declare(&format!("flywheel.{p}"));
+            }
+            for sr in series {
+                let columns: Vec<Vec<f64>> = frame_columns(TaskKind::InertanceSweep)
+                    .iter()
+                    .map(|c| f64s(sr, c))
+                    .collect::<Result<_, _>>()?;
+                for i in 0..columns[0].len() {
+                    let row = configuration.len();
+                    configuration.push(sr.configuration.clone());
+                    for p in &varied {
+                        numbers.set(row, &format!("flywheel.{p}"), sr.parameters.get(*p).copied());
+                    }
+                    for (name, values) in frame_columns(TaskKind::InertanceSweep).iter().zip(&columns) {
+                        numbers.set(row, name, Some(values[i]));
+                    }
+                }
+            }
+        }
+        StudyKind::QuarterCar(q) => {
+            for (path, _) in &q.vary {
+                numbers.declare(path);
+            }
+            for (row, sr) in series.iter().enumerate() {
+                configuration.push(sr.configuration.clone());
+                for (path, _) in &q.vary {
+                    numbers.set(row, path, sr.parameters.get(path).copied());
+                }
+                let time = f64s(sr, "time")?;
+                for (signal, _, _) in crate::quantity::SIGNALS {
+                    let m = metrics::SignalMetrics::of(&time, &f64s(sr, signal)?, &q.metrics);
+                    for (measure, value) in crate::quantity::METRICS.iter().zip([
+                        m.rms,
+                        m.peak,
+                        m.rise_time,
+                        m.settling_time,
+                        m.overshoot,
+                    ]) {
+                        numbers.set(row, &format!("{signal}.{measure}"), Some(value));
+                    }
+                }
+                let b = f64s(sr, "inertance")?;
+                numbers.set(row, "inertance.min", Some(b.iter().copied().fold(f64::INFINITY, f64::min)));
+                numbers.set(row, "inertance.max", Some(b.iter().copied().fold(f64::NEG_INFINITY, f64::max)));
+            }
+        }
+        StudyKind::SuspensionStudy(s) => {
+            let paths: Vec<String> =
+                s.parameters.iter().map(|p| format!("inerter.variable.flywheel.{}", p.parameter)).collect();
+            for path in &paths {
+                numbers.declare(path);
+            }
+            let names = [
+                ("rms_body_acceleration", "body_acceleration.rms"),
+                ("rms_dynamic_tire_load", "dynamic_tire_load.rms"),
+                ("peak_suspension_travel", "suspension_travel.peak"),
+                ("min_inertance", "inertance.min"),
+                ("max_inertance", "inertance.max"),
+            ];
+            for (sr, path) in series.iter().zip(&paths) {
+                let values = f64s(sr, "value")?;
+                let columns: Vec<Vec<f64>> =
+                    names.iter().map(|(c, _)| f64s(sr, c)).collect::<Result<_, _>>()?;
+                for (i, value) in values.iter().enumerate() {
+                    let row = configuration.len();
+                    configuration.push(sr.configuration.clone());
+                    numbers.set(row, path, Some(*value));
+                    for ((_, name), column) in names.iter().zip(&columns) {
+                        numbers.set(row, name, Some(column[i]));
+                    }
+                }
+            }
+        }
+    }
+    let height = configuration.len();
+    let mut columns = vec![
+        Column::new("study".into(), vec![study.name.clone(); height]),
+        Column::new("configuration".into(), configuration),
+    ];
+    for (name, mut values) in numbers.0 {
+        values.resize(height, None);
+        columns.push(Column::new(name.into(), values));
+    }
+    DataFrame::new(height, columns).map_err(|e| e.to_string())
+}
+
+/// One study's output read back from the cache, computing nothing: the numbers `results`
+/// prints are the ones the report shows. The study is looked up by name among the specs of
+/// `experiments/`; every task must already be cached (`run` first).
+pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError> {
+    let studies = load(paths, &[])?;
+    let Some(study) = studies.iter().find(|s| s.name == name) else {
+        let known: Vec<&str> = studies.iter().map(|s| s.name.as_str()).collect();
+        let hint = crate::spec::schema::did_you_mean(name, known.iter().copied())
+            .map_or_else(String::new, |s| format!("did you mean `{s}`? "));
+        return Err(RunError::Usage(format!(
+            "no study `{name}` in the specs; {hint}(known: {})",
+            known.join(", ")
+        )));
+    };
+    let tasks = plan::tasks(study);
+    let cache = Cache::open_existing(&paths.cache);
+    let found: Vec<Option<DataFrame>> =
+        parallel_each(&tasks, |t| match cache.as_ref().map(|c| lookup(c, t)) {
+            Some(Lookup::Hit(frame)) => Some(frame),
+            _ => None,
+        });
+    let missing = found.iter().filter(|f| f.is_none()).count();
+    if missing > 0 {
+        return Err(RunError::NotCached { study: name.to_string(), missing, total: tasks.len() });
+    }
+    let frames: HashMap<String, DataFrame> =
+        tasks.iter().zip(found).filter_map(|(t, f)| Some((t.key.clone(), f?))).collect();
+    assemble(study, &tasks, &frames)
 }
 
 /// Where a planned task stands.

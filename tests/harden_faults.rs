@@ -15,7 +15,9 @@ fn real_project() -> Project {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     for entry in fs::read_dir(&repo).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "yaml") {
+        // The paper's studies (81 tasks): the example sweeps beyond it would only slow the kills.
+        let paper = fs::read_to_string(&path).is_ok_and(|t| t.contains("\nreport: paper\n"));
+        if path.extension().is_some_and(|e| e == "yaml") && paper {
             fs::copy(&path, p.path("experiments").join(path.file_name().unwrap())).unwrap();
         }
     }

@@ -76,7 +76,8 @@ fn every_malformed_spec_exits_2_with_one_located_line_and_leaves_the_cache_alone
             }
         }
         if let Some(field) = field.as_deref().filter(|_| !syntax) {
-            if !field_path(&err, &name).split('.').any(|segment| segment == field) {
+            // Whole segments of the path (a vary path is itself dotted: `vary.vehicle.sprung_mass`).
+            if !format!(".{}.", field_path(&err, &name)).contains(&format!(".{field}.")) {
                 problems.push(format!("field `{field}` not named"));
             }
         }

@@ -433,20 +433,23 @@ fn the_experiments_folder_is_valid() {
     assert_eq!(
         names,
         [
+            "damping-sweep",
             "fig2-inertance",
             "fig3-density",
             "fig4-slot-length",
             "fig5-thickness",
             "fig6-pitch",
             "fig7-spring",
+            "passive-inertance-sweep",
             "step-response",
             "suspension-study"
         ]
     );
     let tasks: Vec<plan::Task> = studies.iter().flat_map(plan::tasks).collect();
-    assert_eq!(tasks.len(), 1 + 3 * 5 + 3 + (15 + 13 + 9 + 17 + 15));
+    // The paper's studies, then the damping sweep (15 x 3) and the passive-inertance grid (11 x 3).
+    assert_eq!(tasks.len(), 1 + 3 * 5 + 3 + (15 + 13 + 9 + 17 + 15) + 45 + 33);
     // Table 2 itself appears in Figs 2-7; its sweep is one task.
-    let table2 = &tasks[0].key;
+    let table2 = &tasks.iter().find(|t| t.study == "fig2-inertance").unwrap().key;
     assert_eq!(tasks.iter().filter(|t| &t.key == table2).count(), 6);
 }
 

@@ -149,7 +149,11 @@ fn hostile_output() -> StudyOutput {
         spec_hash: "00".into(),
         inputs: json!({"flywheel": flywheel, "flywheel_preset": null, "omega": omega, "vary": {}}),
         paper: Value::Null,
+        summary: DataFrame::default(),
+        varied: Vec::new(),
+        figures: Vec::new(),
         series: vec![Series {
+            configuration: HOSTILE.into(),
             label: HOSTILE.into(),
             parameters: BTreeMap::new(),
             keys: vec![],

@@ -171,7 +171,7 @@ const fn param(
     }
 }
 
-const PARAMS: [Param; 14] = [
+const PARAMS: [Param; 21] = [
     param("density", "Density", "ρ", "kg/m³", ("kg/m³", 1.0, 0)),
     param("outer_diameter", "Outer diameter", "d_o", "m", ("mm", 1e3, 1)),
     param("inner_diameter", "Inner diameter", "d_i", "m", ("mm", 1e3, 1)),
@@ -186,6 +186,14 @@ const PARAMS: [Param; 14] = [
     param("suspension_stiffness", "Suspension stiffness", "k", "N/m", ("N/m", 1.0, 0)),
     param("suspension_damping", "Suspension damping", "c", "N s/m", ("N s/m", 1.0, 0)),
     param("tire_stiffness", "Tire stiffness", "k_t", "N/m", ("N/m", 1.0, 0)),
+    // Inputs a quarter-car study may vary besides the designs'.
+    param("inertance", "Passive inertance", "b", "kg", ("kg", 1.0, 2)),
+    param("height", "Road step height", "h", "m", ("mm", 1e3, 1)),
+    param("duration", "Duration", "T", "s", ("s", 1.0, 3)),
+    param("sample_rate", "Sample rate", "f_s", "Hz", ("Hz", 1.0, 0)),
+    param("rtol", "Solver rtol", "", "", ("", 1.0, 12)),
+    param("atol", "Solver atol", "", "", ("", 1.0, 15)),
+    param("max_step", "Largest solver step", "", "s", ("s", 1.0, 6)),
 ];
 
 /// Metadata for a parameter name; unknown names are shown as they are, in SI.
@@ -597,18 +605,195 @@ fn paper_cell(v: Option<&Value>, scale: f64, decimals: usize) -> String {
 /// Length of the close-up panel of the time plots [s].
 const ZOOM_SECONDS: f64 = 0.3;
 
+/// Above this many simulations a quarter-car study's time plots show only the extremes of each
+/// configuration's grid (its first and last point): more curves than this cannot be told apart.
+const MAX_TIME_SERIES: usize = 6;
+
+/// A summary column as f64 values (nulls, where an input does not apply, as None).
+fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
+    let col =
+        o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
+    let values = col.f64().map_err(|e| data_err(o, format!("summary: column `{name}`: {e}")))?;
+    Ok(values.iter().collect())
+}
+
+/// The axis label of a varied input path: its parameter's reading name and display unit.
+fn input_axis(path: &str) -> String {
+    param_axis(crate::inputs::leaf(path))
+}
+
+fn input_display(path: &str, si: f64) -> String {
+    param_display(crate::inputs::leaf(path), si)
+}
+
+/// "Passive 6 kg, c = 1500 N s/m": a configuration with the values of the varied inputs
+/// other than the figure's x.
+fn curve_label(configuration: &str, others: &[(&String, Option<f64>)]) -> String {
+    let mut label = configuration.to_string();
+    for (path, value) in others {
+        if let Some(v) = value {
+            let p = param_info(crate::inputs::leaf(path));
+            let symbol = if p.symbol.is_empty() { crate::inputs::leaf(path) } else { p.symbol };
+            label.push_str(&format!(", {symbol} = {} {}", input_display(path, *v), p.display_unit));
+        }
+    }
+    label.trim_end().to_string()
+}
+
+/// The figures and table of a quarter-car study with `vary:`: each chosen metric against each
+/// varied input (the spec's `figures:`, else one figure per varied input), one curve per
+/// configuration and value of the other varied inputs; and the summary table of every run.
+fn varied_quarter_car(o: &StudyOutput, report: &str) -> Result<(Vec<Figure>, Vec<Table>), ReportError> {
+    let base = slug(&o.name);
+    let configs: Vec<String> = o
+        .summary
+        .column("configuration")
+        .and_then(|c| c.str().cloned())
+        .map_err(|e| data_err(o, format!("summary: configuration: {e}")))?
+        .iter()
+        .map(|v| v.unwrap_or("").to_string())
+        .collect();
+    // Each varied input's column, in `vary:` order.
+    let inputs: Vec<(&String, Vec<Option<f64>>)> =
+        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+    let input = |path: &String| inputs.iter().find(|(p, _)| *p == path).map_or(&[][..], |(_, v)| &v[..]);
+    let default_y = ["body_acceleration.rms", "dynamic_tire_load.rms"].map(String::from).to_vec();
+    let choices: Vec<(String, Vec<String>)> = if o.figures.is_empty() {
+        o.varied.iter().map(|x| (x.clone(), default_y.clone())).collect()
+    } else {
+        o.figures.clone()
+    };
+    let mut figures = Vec::new();
+    for (x, ys) in &choices {
+        let xs = input(x);
+        // Rows grouped into curves by configuration and the other inputs' values, first seen first.
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        for (row, config) in configs.iter().enumerate() {
+            if xs[row].is_none() {
+                continue;
+            }
+            let others: Vec<(&String, Option<f64>)> = o
+                .varied
+                .iter()
+                .filter(|p| *p != x)
+                .map(|p| (p, input(p).get(row).copied().flatten()))
+                .collect();
+            let label = curve_label(config, &others);
+            match groups.iter_mut().find(|(l, _)| *l == label) {
+                Some((_, rows)) => rows.push(row),
+                None => groups.push((label, vec![row])),
+            }
+        }
+        let x_scale = param_info(crate::inputs::leaf(x)).display_scale;
+        let mut panels = Vec::new();
+        let mut labels = Vec::new();
+        for y in ys {
+            let q = crate::quantity::metric(y).ok_or_else(|| data_err(o, format!("unknown metric `{y}`")))?;
+            let values = summary_numbers(o, y)?;
+            let curves = groups
+                .iter()
+                .map(|(label, rows)| {
+                    let mut points: Vec<(f64, f64)> =
+                        rows.iter().filter_map(|&r| Some((xs[r]? * x_scale, values[r]? * q.scale))).collect();
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    Curve { label: label.clone(), points, reference: false }
+                })
+                .collect();
+            panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
+            labels.push(q.label.clone());
+        }
+        let id = format!("{base}-{}", slug(&format!("{}-{x}", ys.join("-"))));
+        let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false };
+        let caption = format!("{} against {}", labels.join(", "), input_axis(x));
+        figures.push(figure(report, &id, "", caption, chart)?);
+    }
+    let shown = [
+        "body_acceleration.rms",
+        "body_acceleration.peak",
+        "dynamic_tire_load.rms",
+        "dynamic_tire_load.peak",
+        "suspension_travel.peak",
+        "inertance.min",
+        "inertance.max",
+    ];
+    let quantities: Vec<crate::quantity::Quantity> =
+        shown.iter().filter_map(|name| crate::quantity::metric(name)).collect();
+    let metric_values: Vec<Vec<Option<f64>>> =
+        shown.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
+    let rows = configs
+        .iter()
+        .enumerate()
+        .map(|(row, config)| {
+            let mut cells = vec![config.clone()];
+            for (path, values) in &inputs {
+                cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(path, v)));
+            }
+            for (q, values) in quantities.iter().zip(&metric_values) {
+                cells.push(values[row].map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
+            }
+            cells
+        })
+        .collect();
+    let mut header: Vec<String> = vec!["Configuration".into()];
+    header.extend(inputs.iter().map(|(p, _)| input_axis(p)));
+    header.extend(quantities.iter().map(|q| q.axis()));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let caption = format!("Every simulation ({} in all): summary metrics", configs.len());
+    let mut t = table(&format!("{base}-summary"), "", caption, &header, rows);
+    t.notes.push(format!(
+        "The same numbers, unrounded: `inerterlab results {}` (CSV, JSON or Parquet).",
+        o.name
+    ));
+    Ok((figures, vec![t]))
+}
+
 fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<StudySection, ReportError> {
+    if !o.varied.is_empty() {
+        let (mut figures, tables) = varied_quarter_car(o, report)?;
+        figures.extend(time_figures(o, report, None)?);
+        return Ok(section(o, inputs_table(o), figures, tables));
+    }
+    let figures = time_figures(o, report, o.figure.filter(|_| paper_numbering))?;
+    transient_and_rms_tables(o, paper_numbering, figures)
+}
+
+/// Time plots of body acceleration, tyre load and inertance: every series when they are few,
+/// else each configuration's first and last run.
+fn time_figures(
+    o: &StudyOutput,
+    report: &str,
+    first_figure: Option<u32>,
+) -> Result<Vec<Figure>, ReportError> {
     let base = slug(&o.name);
     let mut figures = Vec::new();
+    let shown: Vec<&Series> = if o.series.len() <= MAX_TIME_SERIES {
+        o.series.iter().collect()
+    } else {
+        let mut picked: Vec<&Series> = Vec::new();
+        for s in &o.series {
+            let same: Vec<&Series> = o.series.iter().filter(|x| x.configuration == s.configuration).collect();
+            for extreme in [same.first(), same.last()].into_iter().flatten() {
+                if !picked.iter().any(|p| std::ptr::eq(*p, *extreme)) {
+                    picked.push(extreme);
+                }
+            }
+        }
+        picked
+    };
+    let extremes_note = (shown.len() < o.series.len()).then(|| {
+        format!(
+            "{} of the {} simulations: the first and last grid point of each configuration.",
+            shown.len(),
+            o.series.len()
+        )
+    });
     let plots = [
         ("body_acceleration", "Body acceleration z̈_s (m/s²)", "Vertical body acceleration against time"),
         ("dynamic_tire_load", "Dynamic tire load k_t (z_g - z_u) (N)", "Dynamic tire load against time"),
         ("inertance", "Inertance b (kg)", "Inertance of the inerter against time (not in the paper)"),
     ];
-    let first_figure = o.figure.filter(|_| paper_numbering);
     for (i, (col, y_label, caption)) in plots.iter().enumerate() {
-        let curves = o
-            .series
+        let curves = shown
             .iter()
             .map(|s| {
                 Ok(Curve {
@@ -645,8 +830,21 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
             panels[0].title.clear();
         }
         let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true };
-        figures.push(figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?);
+        let mut fig = figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?;
+        fig.notes.extend(extremes_note.clone());
+        figures.push(fig);
     }
+    Ok(figures)
+}
+
+/// Table 5 (transient measures) and Table 6 (RMS and improvements) of named configurations,
+/// with the paper's columns when the spec's `paper:` block has them.
+fn transient_and_rms_tables(
+    o: &StudyOutput,
+    paper_numbering: bool,
+    figures: Vec<Figure>,
+) -> Result<StudySection, ReportError> {
+    let base = slug(&o.name);
     let metrics = quarter_car_metrics(o)?;
     let settings = metric_settings(o)?;
     let t5 = o.paper.get("table5");

@@ -39,9 +39,15 @@ pub fn outputs_from_specs(experiments_dir: &Path) -> Result<Vec<StudyOutput>> {
             let spec: Yaml =
                 serde_yaml::from_slice(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
             let rel = path.strip_prefix(root).unwrap_or(path).to_string_lossy().replace('\\', "/");
+            // Only the paper's studies: the fixture knows nothing of `vary:` in a quarter car.
+            if text(&spec, "report").as_deref() != Some("paper") {
+                return Ok(None);
+            }
             study(&spec, &rel, blake3::hash(&bytes).to_hex().to_string(), &flywheels, &vehicles)
+                .map(Some)
                 .map_err(|e| format!("{rel}: {e}"))
         })
+        .filter_map(|r| r.transpose())
         .collect()
 }
 
@@ -120,6 +126,9 @@ fn study(
         inputs: Value::Null,
         paper: spec.get("paper").map(to_json).transpose()?.unwrap_or(Value::Null),
         series: Vec::new(),
+        summary: DataFrame::default(),
+        varied: Vec::new(),
+        figures: Vec::new(),
         name,
         kind: kind.clone(),
     };
@@ -166,7 +175,14 @@ fn sweep(spec: &Yaml, flywheels: &Yaml, out: &mut StudyOutput) -> Result<()> {
             ("moment_of_inertia", col(|s| s.moment_of_inertia)),
             ("inertance", col(|s| s.inertance)),
         ])?;
-        out.series.push(Series { label, parameters, keys: Vec::new(), warnings, frame });
+        out.series.push(Series {
+            configuration: label.clone(),
+            label,
+            parameters,
+            keys: Vec::new(),
+            warnings,
+            frame,
+        });
     }
     out.inputs = json!({"flywheel": fly, "flywheel_preset": preset, "omega": omega, "vary": vary});
     Ok(())
@@ -247,6 +263,7 @@ fn quarter_car(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOu
         ])?;
         let warnings = r.warnings.iter().map(|w| w.to_string()).collect();
         out.series.push(Series {
+            configuration: label.clone(),
             label: label.clone(),
             parameters: BTreeMap::new(),
             keys: Vec::new(),
@@ -309,6 +326,7 @@ fn suspension(spec: &Yaml, flywheels: &Yaml, vehicles: &Yaml, out: &mut StudyOut
             warned.into_iter().map(|(w, at)| format!("{w} ({param} = {})", at.join(", "))).collect();
         listed.insert(param.to_string(), json!(vals));
         out.series.push(Series {
+            configuration: param.to_string(),
             label: param.to_string(),
             parameters: BTreeMap::new(),
             keys: Vec::new(),

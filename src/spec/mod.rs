@@ -143,12 +143,45 @@ impl SimSettings {
     }
 }
 
-/// Time responses of named inerter configurations (paper Fig 8, Tables 5-6).
+/// Time responses of named inerter configurations (paper Fig 8, Tables 5-6), optionally over
+/// a grid of varied inputs (`vary:`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuarterCarStudy {
     pub sim: SimSettings,
     pub metrics: MetricSettings,
     pub configurations: Vec<Configuration>,
+    /// Each `vary:` input path with its values, in file order (empty when nothing varies).
+    pub vary: Vec<(String, Vec<f64>)>,
+    /// `zip: true`: the i-th values of every path go together instead of forming a grid.
+    pub zip: bool,
+    /// Every simulation, configuration by configuration, each at every point of the grid of
+    /// the varied inputs that apply to it. Without `vary:`, one run per configuration.
+    pub runs: Vec<Run>,
+    /// `figures:`, the metric-against-input figures the spec chose (empty: the report's defaults).
+    pub figures: Vec<FigureChoice>,
+}
+
+/// One entry of a quarter-car study's `figures:`: metrics (`quantity::metric_names`) against a
+/// varied input path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureChoice {
+    pub x: String,
+    pub y: Vec<String>,
+}
+
+/// One simulation of a quarter-car study: a configuration at one point of its `vary:` grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// The configuration's label, then each varied value ("Passive 6 kg, vehicle.suspension_damping
+    /// = 1500"); the configuration's label alone when nothing varies.
+    pub label: String,
+    /// Index into `configurations`.
+    pub configuration: usize,
+    /// The varied inputs that apply to this run, by path (empty when nothing varies).
+    pub inputs: BTreeMap<String, f64>,
+    pub simulation: Simulation,
+    /// Geometry warnings of the run's flywheel, as sentences.
+    pub warnings: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -442,6 +475,8 @@ fn key_text(k: &Value) -> Option<String> {
 enum Rule {
     Positive,
     NonNegative,
+    /// Any finite number (a road may step down).
+    Any,
 }
 
 /// The sign rule of each flywheel parameter (`slot_count`'s wholeness is the model's rule).
@@ -460,6 +495,35 @@ pub fn format_value(v: f64) -> String {
         format!("{v:e}")
     } else {
         format!("{v}")
+    }
+}
+
+/// Whether a run of `duration` s at `sample_rate` Hz is too long to store: the field at fault
+/// and why. The sample count first: with a huge rate it is the rate that is wrong.
+fn sampling_error(duration: f64, sample_rate: f64) -> Option<(&'static str, String)> {
+    let (d, r) = (format_value(duration), format_value(sample_rate));
+    if duration * sample_rate > 1e8 {
+        return Some(("sample_rate", format!("{d} s at {r} Hz is more than 1e8 samples")));
+    }
+    if duration > 1e4 {
+        return Some(("duration", format!("must be at most 10000 s, got {d}")));
+    }
+    None
+}
+
+/// The sign rule and unit of a `vary:` input path of a quarter-car study.
+fn vary_rule(path: &str) -> (Rule, &'static str) {
+    let leaf = crate::inputs::leaf(path);
+    match path.split('.').next().unwrap_or("") {
+        "vehicle" if leaf == "suspension_damping" => (Rule::NonNegative, schema::unit("vehicle", leaf)),
+        "vehicle" => (Rule::Positive, schema::unit("vehicle", leaf)),
+        "road" => (Rule::Any, "m"),
+        "inerter" if path.starts_with("inerter.passive.") => (Rule::NonNegative, "kg"),
+        "inerter" => (flywheel_rule(leaf), schema::unit("flywheel", leaf)),
+        "solver" if leaf == "max_step" => (Rule::NonNegative, "s"),
+        "solver" => (Rule::Positive, schema::unit("solver", leaf)),
+        "duration" => (Rule::Positive, "s"),
+        _ => (Rule::Positive, "Hz"),
     }
 }
 
@@ -483,6 +547,14 @@ struct Doc<'a> {
     file: &'a str,
     src: &'a str,
     root: Value,
+}
+
+/// One entry of a quarter-car `vary:`: the input path, whether it applies to each
+/// configuration, and its values.
+struct VaryAxis {
+    path: String,
+    applies: Vec<bool>,
+    points: Vec<Point>,
 }
 
 /// A value of a `vary`/`parameters` entry with its label (labelled maps) and its path.
@@ -560,6 +632,7 @@ impl<'a> Doc<'a> {
         let (ok, bound) = match rule {
             Rule::Positive => (x > 0.0, "> 0"),
             Rule::NonNegative => (x >= 0.0, ">= 0"),
+            Rule::Any => (true, ""),
         };
         if ok {
             return Ok(x);
@@ -994,18 +1067,8 @@ impl<'a> Doc<'a> {
             None => quarter_car::DEFAULT_SAMPLE_RATE,
             Some(v) => self.quantity(v, &p(&["sample_rate"]), Rule::Positive, "Hz")?,
         };
-        // The sample count first: with a huge rate it is the rate that is wrong.
-        if duration * sample_rate > 1e8 {
-            let (d, r) = (format_value(duration), format_value(sample_rate));
-            return Err(self.error(
-                &p(&["sample_rate"]),
-                false,
-                format!("{d} s at {r} Hz is more than 1e8 samples"),
-            ));
-        }
-        if duration > 1e4 {
-            let d = format_value(duration);
-            return Err(self.error(&p(&["duration"]), false, format!("must be at most 10000 s, got {d}")));
+        if let Some((field, message)) = sampling_error(duration, sample_rate) {
+            return Err(self.error(&p(&[field]), false, message));
         }
         let mut solver = Tolerances::default();
         if let Some(v) = f.get("solver") {
@@ -1122,7 +1185,258 @@ impl<'a> Doc<'a> {
             };
             configurations.push(Configuration { label, inerter, flywheel_preset, warnings });
         }
-        Ok(QuarterCarStudy { sim, metrics, configurations })
+        let zip = match f.get("zip") {
+            None => false,
+            Some(Value::Bool(b)) => *b,
+            Some(other) => {
+                return Err(self.error(
+                    &p(&["zip"]),
+                    false,
+                    format!("expected true or false, got {}", describe(other)),
+                ))
+            }
+        };
+        let axes = match f.get("vary") {
+            Some(v) => self.vary_axes(v, &configurations, &sim)?,
+            None if zip => {
+                return Err(self.error(
+                    &p(&["zip"]),
+                    true,
+                    "`zip` pairs the values of `vary`, which is missing",
+                ))
+            }
+            None => Vec::new(),
+        };
+        if zip {
+            let first = axes.first().map_or(0, |a| a.points.len());
+            if let Some(other) = axes.iter().find(|a| a.points.len() != first) {
+                return Err(self.error(
+                    &join(&p(&["vary"]), &other.path),
+                    true,
+                    format!(
+                        "`zip: true` pairs values one to one, but `{}` has {first} values and `{}` has {}",
+                        axes[0].path,
+                        other.path,
+                        other.points.len()
+                    ),
+                ));
+            }
+        }
+        let runs = self.runs(&sim, &configurations, &axes, zip)?;
+        let vary: Vec<(String, Vec<f64>)> =
+            axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
+        let figures = match f.get("figures") {
+            Some(v) => self.figure_choices(v, &vary)?,
+            None => Vec::new(),
+        };
+        Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures })
+    }
+
+    /// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.
+    fn figure_choices(&self, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<Vec<FigureChoice>, SpecError> {
+        let fpath = p(&["figures"]);
+        let Value::Sequence(items) = v else {
+            return Err(self.error(
+                &fpath,
+                false,
+                format!("expected a list of figure maps, got {}", describe(v)),
+            ));
+        };
+        let varied: Vec<&str> = vary.iter().map(|(path, _)| path.as_str()).collect();
+        let metrics = crate::quantity::metric_names();
+        let mut out = Vec::new();
+        for (i, item) in items.iter().enumerate() {
+            let ipath = join(&fpath, &i.to_string());
+            let ff = self.strict(item, &ipath, &["figure"])?;
+            let xpath = join(&ipath, "x");
+            let xv =
+                ff.get("x").ok_or_else(|| self.error(&ipath, false, "missing `x` (a varied input path)"))?;
+            let x = self.string(xv, &xpath)?;
+            if !varied.contains(&x.as_str()) {
+                let message = if varied.is_empty() {
+                    format!("`{x}` is not varied: the study has no `vary`")
+                } else {
+                    unknown("varied input", &x, varied.iter().copied())
+                };
+                return Err(self.error(&xpath, false, message));
+            }
+            let y = match ff.get("y") {
+                None => vec!["body_acceleration.rms".to_string(), "dynamic_tire_load.rms".to_string()],
+                Some(Value::Sequence(names)) if !names.is_empty() => names
+                    .iter()
+                    .enumerate()
+                    .map(|(j, n)| {
+                        let npath = join(&join(&ipath, "y"), &j.to_string());
+                        let name = self.string(n, &npath)?;
+                        if metrics.contains(&name) {
+                            Ok(name)
+                        } else {
+                            Err(self.error(
+                                &npath,
+                                false,
+                                unknown("metric", &name, metrics.iter().map(String::as_str)),
+                            ))
+                        }
+                    })
+                    .collect::<Result<_, SpecError>>()?,
+                Some(other) => {
+                    return Err(self.error(
+                        &join(&ipath, "y"),
+                        false,
+                        format!("expected a list of metric names, got {}", describe(other)),
+                    ))
+                }
+            };
+            out.push(FigureChoice { x, y });
+        }
+        Ok(out)
+    }
+
+    /// The entries of a quarter-car `vary:` map: (input path, whether it applies to each
+    /// configuration, its values). Every value is checked against its input's sign rule here.
+    fn vary_axes(
+        &self,
+        v: &Value,
+        configurations: &[Configuration],
+        sim: &SimSettings,
+    ) -> Result<Vec<VaryAxis>, SpecError> {
+        let vpath = p(&["vary"]);
+        let entries = self.entries(v, &vpath, "a map of input paths to values")?;
+        if entries.is_empty() {
+            return Err(self.error(&vpath, false, "nothing to vary: give at least one input path"));
+        }
+        let known = crate::inputs::simulation_paths();
+        let mut axes = Vec::new();
+        for (path, values) in entries {
+            let epath = join(&vpath, &path);
+            if !known.contains(&path) {
+                return Err(self.error(
+                    &epath,
+                    true,
+                    unknown("input path", &path, known.iter().map(String::as_str)),
+                ));
+            }
+            let applies: Vec<bool> = configurations
+                .iter()
+                .map(|c| crate::inputs::get(&sim.simulation(c.inerter), &path).is_some())
+                .collect();
+            if !applies.contains(&true) {
+                let what = if path.starts_with("inerter.passive.") { "passive" } else { "variable" };
+                return Err(self.error(
+                    &epath,
+                    true,
+                    format!("`{path}` applies to no configuration: none has a {what} inerter"),
+                ));
+            }
+            let (rule, unit) = vary_rule(&path);
+            let points = self.points(values, &epath, unit)?;
+            for pt in &points {
+                self.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
+            }
+            axes.push(VaryAxis { path, applies, points });
+        }
+        Ok(axes)
+    }
+
+    /// Every run of a quarter-car study: each configuration at each point of the grid (or the
+    /// zipped list) of the `vary` entries that apply to it, in configuration then grid order.
+    fn runs(
+        &self,
+        sim: &SimSettings,
+        configurations: &[Configuration],
+        axes: &[VaryAxis],
+        zip: bool,
+    ) -> Result<Vec<Run>, SpecError> {
+        // Grid points as one value index per axis: the full product, or the zipped list.
+        let count = if zip {
+            axes.first().map_or(1, |a| a.points.len())
+        } else {
+            axes.iter().fold(1usize, |n, a| n.saturating_mul(a.points.len()))
+        };
+        if count.saturating_mul(configurations.len()) > MAX_TASKS {
+            let n = count.saturating_mul(configurations.len());
+            return Err(self.error(&p(&["vary"]), false, too_many("simulations", n, MAX_TASKS)));
+        }
+        let grid: Vec<Vec<usize>> = (0..count)
+            .map(|mut i| {
+                if zip {
+                    return vec![i; axes.len()];
+                }
+                // The last axis varies fastest, as in a nested loop written in file order.
+                let mut at = vec![0; axes.len()];
+                for (a, axis) in axes.iter().enumerate().rev() {
+                    at[a] = i % axis.points.len();
+                    i /= axis.points.len();
+                }
+                at
+            })
+            .collect();
+        let mut runs = Vec::new();
+        let mut labels = BTreeSet::new();
+        for (ci, c) in configurations.iter().enumerate() {
+            let applying: Vec<usize> = (0..axes.len()).filter(|&a| axes[a].applies[ci]).collect();
+            // A configuration sees only the axes that apply to it: the same projected point
+            // from several grid points is one run.
+            let mut seen = BTreeSet::new();
+            for at in &grid {
+                let point: Vec<usize> = applying.iter().map(|&a| at[a]).collect();
+                if !seen.insert(point.clone()) {
+                    continue;
+                }
+                let mut simulation = sim.simulation(c.inerter);
+                let mut inputs = BTreeMap::new();
+                let mut parts = Vec::new();
+                for (&a, &i) in applying.iter().zip(&point) {
+                    let (path, pt) = (&axes[a].path, &axes[a].points[i]);
+                    crate::inputs::set(&mut simulation, path, pt.value)
+                        .map_err(|e| self.error(&pt.path, false, e))?;
+                    inputs.insert(path.clone(), pt.value);
+                    parts.push(
+                        pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))),
+                    );
+                }
+                let at_path = |prefix: &str| {
+                    applying
+                        .iter()
+                        .zip(&point)
+                        .find(|(&a, _)| axes[a].path.starts_with(prefix))
+                        .map(|(&a, &i)| axes[a].points[i].path.clone())
+                };
+                simulation
+                    .road
+                    .check()
+                    .map_err(|e| self.error(&at_path("road.").unwrap_or_else(|| p(&["road"])), false, e))?;
+                if let Some((field, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
+                    let path = at_path(field).or_else(|| at_path("duration")).unwrap_or_else(|| p(&[field]));
+                    return Err(self.error(&path, false, message));
+                }
+                let warnings = match &simulation.inerter {
+                    Inerter::Variable { flywheel } => {
+                        let fallback =
+                            at_path("inerter.variable.").unwrap_or_else(|| p(&["configurations", &c.label]));
+                        self.check_design(flywheel, |field| {
+                            at_path(&format!("inerter.variable.flywheel.{field}"))
+                                .unwrap_or_else(|| fallback.clone())
+                        })?
+                    }
+                    _ => Vec::new(),
+                };
+                let label = if parts.is_empty() {
+                    c.label.clone()
+                } else {
+                    format!("{}, {}", c.label, parts.join(", "))
+                };
+                if !labels.insert(label.clone()) {
+                    return Err(self.error(
+                        &p(&["vary"]),
+                        false,
+                        format!("two simulations would both be labelled \"{label}\"; give the values distinct labels"),
+                    ));
+                }
+                runs.push(Run { label, configuration: ci, inputs, simulation, warnings });
+            }
+        }
+        Ok(runs)
     }
 
     fn suspension_study(

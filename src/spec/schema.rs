@@ -51,6 +51,11 @@ pub const KEYS: &[Key] = &[
     k("quarter-car", "solver", "solver map", "-", "solver defaults"),
     k("quarter-car", "metrics", "metrics map", "-", "metrics defaults"),
     k("quarter-car", "configurations", "map: label to configuration map", "-", REQ),
+    k("quarter-car", "vary", "map: input path to values", "-", "none (one run per configuration)"),
+    k("quarter-car", "zip", "true or false", "-", "false (full grid)"),
+    k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
+    k("figure", "x", "input path", "-", REQ),
+    k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
     // study: suspension-study
     k("suspension-study", "vehicle", "preset name or vehicle map", "-", "table3"),
     k("suspension-study", "road", "road map", "-", "step of 0.1 m"),

@@ -1,0 +1,99 @@
+//! The summary metrics of a simulation, by name (`body_acceleration.rms`, `inertance.max`):
+//! what `inerterlab results` calls its columns, what a spec's `figures:` names, and how the
+//! report prints each (unit, scale from SI, decimals). One list, so the three agree.
+
+/// The sampled signals whose metrics are summarised, with their reading names and SI units.
+pub const SIGNALS: [(&str, &str, &str); 3] = [
+    ("body_acceleration", "Body acceleration", "m/s²"),
+    ("dynamic_tire_load", "Dynamic tire load", "N"),
+    ("suspension_travel", "Suspension travel", "m"),
+];
+
+/// The measures of each signal (`model::metrics::SignalMetrics`' fields).
+pub const METRICS: [&str; 5] = ["rms", "peak", "rise_time", "settling_time", "overshoot"];
+
+/// How a summary metric is printed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quantity {
+    /// `body_acceleration.rms`
+    pub name: String,
+    /// "RMS body acceleration"
+    pub label: String,
+    /// Printed unit ("m/s²", "ms", "%"), after `scale`.
+    pub unit: &'static str,
+    /// Factor from the SI value to the printed one.
+    pub scale: f64,
+    pub decimals: usize,
+}
+
+impl Quantity {
+    /// "RMS body acceleration (m/s²)", for axes and column headers.
+    pub fn axis(&self) -> String {
+        if self.unit.is_empty() {
+            self.label.clone()
+        } else {
+            format!("{} ({})", self.label, self.unit)
+        }
+    }
+}
+
+/// Every summary metric's name, in column order: each signal's five measures, then the
+/// inerter's lowest and highest inertance over the run.
+pub fn metric_names() -> Vec<String> {
+    let mut out: Vec<String> =
+        SIGNALS.iter().flat_map(|(s, _, _)| METRICS.iter().map(move |m| format!("{s}.{m}"))).collect();
+    out.extend(["inertance.min".to_string(), "inertance.max".to_string()]);
+    out
+}
+
+/// The printing of a summary metric, or `None` for a name that is not one.
+pub fn metric(name: &str) -> Option<Quantity> {
+    let (signal, measure) = name.split_once('.')?;
+    let q = |label: String, unit, scale, decimals| Quantity {
+        name: name.to_string(),
+        label,
+        unit,
+        scale,
+        decimals,
+    };
+    if signal == "inertance" {
+        return match measure {
+            "min" => Some(q("Lowest inertance".into(), "kg", 1.0, 2)),
+            "max" => Some(q("Highest inertance".into(), "kg", 1.0, 2)),
+            _ => None,
+        };
+    }
+    let &(_, reading, unit) = SIGNALS.iter().find(|(s, _, _)| *s == signal)?;
+    let lower = reading.to_lowercase();
+    // Amplitudes print as the paper's Table 6 does (4 decimals of m/s², 2 of N); travel in mm.
+    let (unit, scale, decimals) = match unit {
+        "m" => ("mm", 1e3, 2),
+        "N" => ("N", 1.0, 2),
+        u => (u, 1.0, 4),
+    };
+    match measure {
+        "rms" => Some(q(format!("RMS {lower}"), unit, scale, decimals)),
+        "peak" => Some(q(format!("Peak {lower}"), unit, scale, decimals)),
+        "rise_time" => Some(q(format!("Rise time of {lower}"), "ms", 1e3, 3)),
+        "settling_time" => Some(q(format!("Settling time of {lower}"), "s", 1.0, 3)),
+        "overshoot" => Some(q(format!("Overshoot of {lower}"), "%", 1.0, 3)),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_metric_has_a_printing() {
+        let names = metric_names();
+        assert_eq!(names.len(), 17);
+        for name in &names {
+            assert!(metric(name).is_some(), "{name}");
+        }
+        assert_eq!(metric("body_acceleration.rms").unwrap().axis(), "RMS body acceleration (m/s²)");
+        assert_eq!(metric("suspension_travel.peak").unwrap().unit, "mm");
+        assert!(metric("body_acceleration.mean").is_none());
+    }
+}

@@ -1,0 +1,225 @@
+//! Studies beyond the paper, from YAML alone: a quarter-car study varies any input (`vary:`,
+//! full grid or `zip`), and `inerterlab results` gives its tidy table, whose numbers equal a
+//! `simulate` of the same inputs.
+
+mod support;
+
+use inerterlab::spec::{self, Presets, StudyKind};
+use serde_json::Value;
+use std::path::Path;
+use support::Project;
+
+fn repo() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn presets() -> Presets {
+    Presets::load(&repo().join("experiments"), repo()).unwrap()
+}
+
+fn parse(text: &str) -> Result<spec::Study, spec::SpecError> {
+    spec::parse_study("x.yaml", text, &presets())
+}
+
+#[test]
+fn the_example_sweeps_plan_45_and_33_simulations() {
+    for (file, runs) in [("damping_sweep.yaml", 45), ("passive_inertance_sweep.yaml", 33)] {
+        let text = std::fs::read_to_string(repo().join("experiments").join(file)).unwrap();
+        let study = parse(&text).unwrap();
+        assert_eq!(inerterlab::plan::tasks(&study).len(), runs, "{file}");
+    }
+}
+
+const BASE: &str = "name: s
+study: quarter-car
+configurations:
+  Without inerter: { inerter: none }
+  Passive: { inerter: { passive: { inertance: 6 } } }
+";
+
+fn runs(vary: &str) -> Vec<(String, Vec<(String, f64)>)> {
+    let study = parse(&format!("{BASE}{vary}")).unwrap();
+    let StudyKind::QuarterCar(q) = study.kind else { panic!("not a quarter car") };
+    q.runs.into_iter().map(|r| (r.label, r.inputs.into_iter().collect())).collect()
+}
+
+#[test]
+fn a_path_applies_only_to_configurations_that_have_it() {
+    let r = runs("vary:\n  inerter.passive.inertance: [2, 4]\n  vehicle.sprung_mass: [300, 350]\n");
+    let labels: Vec<&str> = r.iter().map(|(l, _)| l.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "Without inerter, vehicle.sprung_mass = 300",
+            "Without inerter, vehicle.sprung_mass = 350",
+            "Passive, inerter.passive.inertance = 2, vehicle.sprung_mass = 300",
+            "Passive, inerter.passive.inertance = 2, vehicle.sprung_mass = 350",
+            "Passive, inerter.passive.inertance = 4, vehicle.sprung_mass = 300",
+            "Passive, inerter.passive.inertance = 4, vehicle.sprung_mass = 350",
+        ]
+    );
+    assert_eq!(r[0].1, [("vehicle.sprung_mass".to_string(), 300.0)]);
+}
+
+#[test]
+fn zip_pairs_values_and_labelled_maps_name_them() {
+    let r = runs("zip: true\nvary:\n  vehicle.sprung_mass: { light: 300, heavy: 400 }\n  vehicle.suspension_damping: [1000, 2000]\n");
+    let labels: Vec<&str> = r.iter().map(|(l, _)| l.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "Without inerter, light, vehicle.suspension_damping = 1000",
+            "Without inerter, heavy, vehicle.suspension_damping = 2000",
+            "Passive, light, vehicle.suspension_damping = 1000",
+            "Passive, heavy, vehicle.suspension_damping = 2000",
+        ]
+    );
+}
+
+#[test]
+fn varied_values_reach_the_simulation_and_its_key() {
+    let study = parse(&format!("{BASE}vary:\n  inerter.passive.inertance: [0, 20]\n")).unwrap();
+    let StudyKind::QuarterCar(q) = &study.kind else { panic!() };
+    let passive: Vec<_> = q.runs.iter().filter(|r| r.configuration == 1).collect();
+    assert_eq!(inerterlab::inputs::get(&passive[1].simulation, "inerter.passive.inertance"), Some(20.0));
+    let tasks = inerterlab::plan::tasks(&study);
+    assert_eq!(tasks.len(), 3);
+    assert_ne!(tasks[1].key, tasks[2].key);
+}
+
+/// (message fragment, line, column) of each refusal.
+#[test]
+fn vary_errors_are_located_and_suggest() {
+    let cases = [
+        ("vary:\n  vehicle.suspension_dampng: [1000]\n", "did you mean `vehicle.suspension_damping`?", 7, 3),
+        ("vary:\n  inerter.variable.flywheel.pitch: [0.04]\n", "applies to no configuration", 7, 3),
+        (
+            "zip: true\nvary:\n  vehicle.sprung_mass: [300, 350]\n  vehicle.suspension_damping: [1, 2, 3]\n",
+            "`vehicle.sprung_mass` has 2 values and `vehicle.suspension_damping` has 3",
+            9,
+            3,
+        ),
+        ("vary:\n  vehicle.sprung_mass: [300, -1]\n", "must be > 0 kg", 7, 30),
+        ("zip: true\n", "`vary`, which is missing", 6, 1),
+        ("vary:\n  duration: [1, 20000]\n", "must be at most 10000 s", 7, 17),
+        (
+            "vary:\n  vehicle.sprung_mass: [300]\nfigures:\n  - { x: vehicle.sprung_mas }\n",
+            "did you mean `vehicle.sprung_mass`?",
+            9,
+            10,
+        ),
+    ];
+    for (vary, message, line, column) in cases {
+        let e = parse(&format!("{BASE}{vary}")).expect_err(vary);
+        assert!(e.message.contains(message), "{vary}: {e}");
+        assert_eq!(e.location, Some((line, column)), "{vary}: {e}");
+    }
+}
+
+const SWEEP: &str = "name: damping
+study: quarter-car
+duration: 0.5
+sample_rate: 200
+vary:
+  vehicle.suspension_damping: [1000, 2000]
+configurations:
+  Without inerter: { inerter: none }
+  Passive 6 kg: { inerter: { passive: { inertance: 6 } } }
+";
+
+#[test]
+fn results_are_tidy_rows_equal_to_simulate() {
+    let p = Project::with(&[("damping.yaml", SWEEP)]);
+    let (code, _, err) = p.cli(&["results", "damping"]);
+    assert_eq!(code, 1, "not yet run: {err}");
+    assert!(err.contains("4 of the 4 tasks of `damping` are not cached"), "{err}");
+    p.run_ok();
+    let (code, json, err) = p.cli(&["results", "damping", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let rows: Vec<serde_json::Map<String, Value>> = serde_json::from_str(&json).unwrap();
+    assert_eq!(rows.len(), 4);
+    let mut names: Vec<String> =
+        vec!["study", "configuration", "vehicle.suspension_damping"].into_iter().map(String::from).collect();
+    names.extend(inerterlab::quantity::metric_names());
+    assert_eq!(
+        rows[0].keys().cloned().collect::<std::collections::BTreeSet<_>>(),
+        names.iter().cloned().collect()
+    );
+    assert_eq!(rows[3]["configuration"], "Passive 6 kg");
+    assert_eq!(rows[3]["vehicle.suspension_damping"], 2000.0);
+
+    // The same inputs through `simulate`: equal to the bit.
+    std::fs::write(
+        p.path("car.yaml"),
+        "sprung_mass: 317.5\nunsprung_mass: 45.4\nsuspension_stiffness: 22000\nsuspension_damping: 2000\ntire_stiffness: 192000\n",
+    )
+    .unwrap();
+    let car = p.path("car.yaml");
+    let sim = std::process::Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .args([
+            "simulate",
+            "--inerter",
+            "passive:6",
+            "--duration",
+            "0.5",
+            "--sample-rate",
+            "200",
+            "--vehicle",
+        ])
+        .arg(&car)
+        .output()
+        .unwrap();
+    assert!(sim.status.success(), "{}", String::from_utf8_lossy(&sim.stderr));
+    let sim: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    for signal in ["body_acceleration", "dynamic_tire_load", "suspension_travel"] {
+        for metric in ["rms", "peak", "rise_time", "settling_time", "overshoot"] {
+            let ours = rows[3][&format!("{signal}.{metric}")].as_f64().unwrap();
+            assert_eq!(ours, sim["metrics"][signal][metric].as_f64().unwrap(), "{signal}.{metric}");
+        }
+    }
+
+    let (code, csv, _) = p.cli(&["results", "damping"]);
+    assert_eq!(code, 0);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 5);
+    assert!(lines[0].starts_with("study,configuration,vehicle.suspension_damping,body_acceleration.rms,"));
+    assert!(lines[1].starts_with("damping,Without inerter,1000,"), "{}", lines[1]);
+
+    let file = p.path("damping.parquet");
+    let (code, out, err) =
+        p.cli(&["results", "damping", "--format", "parquet", "--output", file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("4 rows"));
+    use polars::prelude::SerReader as _;
+    let back = polars::prelude::ParquetReader::new(std::fs::File::open(&file).unwrap()).finish().unwrap();
+    assert_eq!(back.height(), 4);
+    assert_eq!(back.width(), 3 + 17);
+
+    let (code, series, err) =
+        p.cli(&["results", "damping", "--series", "Passive 6 kg, vehicle.suspension_damping = 2000"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(series.lines().count(), 1 + 101);
+    assert!(series.starts_with(
+        "time,body_acceleration,dynamic_tire_load,suspension_travel,inertance,flywheel_speed\n"
+    ));
+
+    let (code, _, err) = p.cli(&["results", "dampin"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("did you mean `damping`?"), "{err}");
+}
+
+#[test]
+fn a_varied_study_gets_metric_figures_and_a_summary_table() {
+    let p = Project::with(&[("damping.yaml", SWEEP)]);
+    p.run_ok();
+    let md = std::fs::read_to_string(p.path("reports/damping.md")).unwrap();
+    assert!(
+        md.contains("RMS body acceleration, RMS dynamic tire load against Suspension damping c (N s/m)"),
+        "{md}"
+    );
+    assert!(md.contains("Every simulation (4 in all)"));
+    let svg = p.path(
+        "reports/damping/damping-body-acceleration-rms-dynamic-tire-load-rms-vehicle-suspension-damping.svg",
+    );
+    assert!(svg.is_file(), "{}", svg.display());
+}
