@@ -9,7 +9,6 @@
 
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::quarter_car::{Inerter, Simulation};
-use crate::model::road::Road;
 use crate::model::MODEL_VERSION;
 use crate::spec::{format_value, Study, StudyKind};
 use std::collections::BTreeMap;
@@ -170,54 +169,62 @@ pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
     blake3::hash(&canonical_bytes(kind, fields)).to_hex().to_string()
 }
 
-fn flywheel_fields(out: &mut Fields, prefix: &str, d: &FlywheelDesign) {
-    for name in FlywheelDesign::PARAMETERS {
-        let field = match name {
-            "slot_count" => Field::Int(d.slot_count as u64),
-            _ => Field::Num(d.get(name).unwrap_or(f64::NAN)),
-        };
-        out.insert(format!("{prefix}{name}"), field);
+/// The resolved inputs of a task as (dotted path, value) fields, from their serde form: maps
+/// nest paths (`vehicle.sprung_mass`), a unit variant is text at its path (`inerter: none`),
+/// integers stay whole (`slot_count`), lists of numbers are one field (`omega`). So a new road
+/// or inerter kind never touches the key code: its serde form is its key.
+pub fn fields_of(inputs: &impl serde::Serialize) -> Fields {
+    fn walk(out: &mut Fields, path: &str, v: &serde_json::Value) {
+        let at = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
+        match v {
+            serde_json::Value::Object(map) => map.iter().for_each(|(k, x)| walk(out, &at(k), x)),
+            serde_json::Value::String(s) => {
+                out.insert(path.to_string(), Field::Text(s.clone()));
+            }
+            serde_json::Value::Number(n) => {
+                let field = match n.as_u64() {
+                    Some(u) if !n.is_f64() => Field::Int(u),
+                    _ => Field::Num(n.as_f64().unwrap_or(f64::NAN)),
+                };
+                out.insert(path.to_string(), field);
+            }
+            serde_json::Value::Array(items) => {
+                out.insert(
+                    path.to_string(),
+                    Field::Nums(items.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect()),
+                );
+            }
+            serde_json::Value::Bool(b) => {
+                out.insert(path.to_string(), Field::Text(b.to_string()));
+            }
+            // serde_json writes a non-finite float as null; the spec refuses those before here.
+            serde_json::Value::Null => {
+                out.insert(path.to_string(), Field::Num(f64::NAN));
+            }
+        }
     }
-}
-
-/// Every input of one simulation.
-pub fn simulation_fields(sim: &Simulation) -> Fields {
     let mut out = Fields::new();
-    for name in crate::model::quarter_car::Vehicle::PARAMETERS {
-        out.insert(format!("vehicle.{name}"), Field::Num(sim.vehicle.get(name).unwrap_or(f64::NAN)));
-    }
-    match sim.road {
-        Road::Step { height } => out.insert("road.step.height".into(), Field::Num(height)),
-    };
-    out.insert("duration".into(), Field::Num(sim.duration));
-    out.insert("sample_rate".into(), Field::Num(sim.sample_rate));
-    out.insert("solver.rtol".into(), Field::Num(sim.tolerances.rtol));
-    out.insert("solver.atol".into(), Field::Num(sim.tolerances.atol));
-    out.insert("solver.max_step".into(), Field::Num(sim.tolerances.max_step));
-    match sim.inerter {
-        Inerter::None => {
-            out.insert("inerter".into(), Field::Text("none".into()));
-        }
-        Inerter::Passive { inertance } => {
-            out.insert("inerter".into(), Field::Text("passive".into()));
-            out.insert("inerter.inertance".into(), Field::Num(inertance));
-        }
-        Inerter::Variable { flywheel } => {
-            out.insert("inerter".into(), Field::Text("variable".into()));
-            flywheel_fields(&mut out, "inerter.flywheel.", &flywheel);
-        }
+    if let Ok(v) = serde_json::to_value(inputs) {
+        walk(&mut out, "", &v);
     }
     out
 }
 
+/// Every input of one simulation.
+pub fn simulation_fields(sim: &Simulation) -> Fields {
+    fields_of(sim)
+}
+
+/// The inputs of one design's b(omega) sweep.
+#[derive(serde::Serialize)]
+struct SweepInputs<'a> {
+    flywheel: &'a FlywheelDesign,
+    omega: &'a [f64],
+}
+
 fn task(study: &Study, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     let fields = match &input {
-        TaskInput::Sweep { design, omega } => {
-            let mut f = Fields::new();
-            flywheel_fields(&mut f, "flywheel.", design);
-            f.insert("omega".into(), Field::Nums(omega.clone()));
-            f
-        }
+        TaskInput::Sweep { design, omega } => fields_of(&SweepInputs { flywheel: design, omega }),
         TaskInput::Simulation(sim) => simulation_fields(sim),
     };
     let key = key_of(kind, &fields);
@@ -353,6 +360,27 @@ mod tests {
             key_of(TaskKind::Simulation, &text("none")),
             key_of(TaskKind::Simulation, &text("passive"))
         );
+    }
+
+    #[test]
+    fn key_fields_are_named_by_the_vary_paths() {
+        use crate::model::quarter_car::Inerter;
+        let flywheel = FlywheelDesign::TABLE4;
+        for inerter in [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::Variable { flywheel }] {
+            let sim = Simulation::paper(inerter);
+            let fields = simulation_fields(&sim);
+            for path in crate::inputs::simulation_paths() {
+                match crate::inputs::get(&sim, &path) {
+                    Some(v) if path.ends_with("slot_count") => {
+                        assert_eq!(fields[&path], Field::Int(v as u64))
+                    }
+                    Some(v) => assert!(fields[&path].same(&Field::Num(v)), "{path}"),
+                    None => assert!(!fields.contains_key(&path), "{path}"),
+                }
+            }
+        }
+        let none = simulation_fields(&Simulation::paper(Inerter::None));
+        assert_eq!(none["inerter"], Field::Text("none".into()));
     }
 
     #[test]

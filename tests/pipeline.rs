@@ -88,7 +88,7 @@ fn changing_one_configuration_recomputes_only_its_task_and_plan_says_why() {
     match &uncached[0].status {
         Status::Changed(changes) => {
             let text: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
-            assert_eq!(text, ["inerter.inertance 6 -> 7"]);
+            assert_eq!(text, ["inerter.passive.inertance 6 -> 7"]);
         }
         other => panic!("expected a change, got {other:?}"),
     }

@@ -94,8 +94,11 @@ impl Vehicle {
     }
 }
 
-/// The inerter in parallel with the suspension spring and damper.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The inerter in parallel with the suspension spring and damper. Its serde form (`"none"`,
+/// `{"passive": {"inertance": 6}}`, `{"variable": {"flywheel": {...}}}`) is the spec's and
+/// names its inputs in cache keys (`inerter.passive.inertance`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Inerter {
     None,
     /// Constant inertance b [kg].
@@ -108,8 +111,9 @@ pub enum Inerter {
     },
 }
 
-/// Everything one simulation needs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Everything one simulation needs. Its serde form, flattened to dotted paths, is the
+/// simulation's cache key (`plan::fields_of`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Simulation {
     pub vehicle: Vehicle,
     pub inerter: Inerter,
@@ -118,6 +122,7 @@ pub struct Simulation {
     pub duration: f64,
     /// [Hz]
     pub sample_rate: f64,
+    #[serde(rename = "solver")]
     pub tolerances: Tolerances,
 }
 
