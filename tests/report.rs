@@ -1,8 +1,9 @@
-//! The report layer end to end: outputs built from the project's specs by calling the model
-//! (`report::fixtures`), rendered with the templates in `templates/`.
+//! The report layer end to end: the real pipeline (`run::run`) on a copy of the project's
+//! experiments/ and templates/, its outputs and the reports it wrote.
 
-use inerterlab::report::{self, data, fixtures, render, ReportError};
+use inerterlab::report::{self, data, render, ReportError};
 use inerterlab::results::{Series, StudyOutput};
+use inerterlab::run::{self, Paths, RunSummary};
 use polars::prelude::{Column, DataFrame};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -17,10 +18,36 @@ fn templates() -> PathBuf {
     root().join("templates")
 }
 
-/// The outputs of every spec in experiments/, computed once per test binary.
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_dir(&path, &target);
+        } else {
+            std::fs::copy(&path, &target).unwrap();
+        }
+    }
+}
+
+/// A copy of the project (experiments/, templates/) run through the whole pipeline once per
+/// test binary. Kept under target/tmp so its reports can be opened and looked at.
+fn pipeline() -> &'static (PathBuf, RunSummary) {
+    static RUN: OnceLock<(PathBuf, RunSummary)> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-pipeline");
+        let _ = std::fs::remove_dir_all(&dir);
+        copy_dir(&root().join("experiments"), &dir.join("experiments"));
+        copy_dir(&templates(), &dir.join("templates"));
+        let summary = run::run(&Paths::at(&dir), &[], false).expect("the project's specs run");
+        (dir, summary)
+    })
+}
+
+/// The outputs of every spec in experiments/, as the pipeline hands them to the reports.
 fn outputs() -> &'static [StudyOutput] {
-    static OUTPUTS: OnceLock<Vec<StudyOutput>> = OnceLock::new();
-    OUTPUTS.get_or_init(|| fixtures::outputs_from_specs(&root().join("experiments")).expect("specs compute"))
+    &pipeline().1.outputs
 }
 
 fn paper_data() -> data::ReportData {
@@ -55,9 +82,38 @@ fn paper_report_numbers() {
 
 #[test]
 fn paper_markdown() {
+    // What `run` shipped, not a render of our own.
+    let (dir, summary) = pipeline();
+    let path = dir.join("reports/paper.md");
+    assert!(summary.reports.contains(&path), "run did not report writing {}", path.display());
+    let md = std::fs::read_to_string(&path).unwrap();
+    insta::assert_snapshot!("paper_markdown", md);
+}
+
+#[test]
+fn the_shipped_markdown_is_the_render_of_the_snapshotted_data() {
+    // Ties the two snapshots together: paper.md is exactly the numbers snapshot laid out.
     let env = render::environment(&templates()).unwrap();
     let md = render::render(&env, &paper_data(), "md").unwrap();
-    insta::assert_snapshot!("paper_markdown", md);
+    let shipped = std::fs::read_to_string(pipeline().0.join("reports/paper.md")).unwrap();
+    assert!(md == shipped, "reports/paper.md differs from the render of the report data");
+}
+
+#[test]
+fn shared_geometry_warnings_are_said_once_with_their_points() {
+    let data = paper_data();
+    let section = data.paper.as_ref().unwrap().suspension.as_ref().unwrap();
+    let w = &section.warnings;
+    let distinct: std::collections::HashSet<&String> = w.iter().collect();
+    assert_eq!(distinct.len(), w.len(), "a warning is listed twice");
+    assert!(w.iter().all(|w| !w.starts_with("density = ")), "point labels must not lead: {w:?}");
+    let rim = w.iter().find(|w| w.starts_with("slots run past the rim: they end at r = 55.0 mm")).unwrap();
+    assert!(
+        rim.ends_with(
+            "(every density; slot_length = 0.04; every thickness; every pitch; every spring_constant)"
+        ),
+        "{rim}"
+    );
 }
 
 #[test]

@@ -322,29 +322,86 @@ fn table(
     }
 }
 
-/// The study's geometry warnings, each sentence once, followed by the series it applies to
-/// unless it applies to all of them.
+/// The study's geometry warnings, each sentence once, followed by the series (and points) it
+/// applies to unless it applies to all of them.
+///
+/// A series of several points (a suspension study's parameter) carries each point's warnings
+/// as `<label> = <value>: <sentence>`; the point is split off here so that a sentence shared by
+/// many points is said once with the list of its points, rather than once per point.
 fn warnings(o: &StudyOutput) -> Vec<String> {
-    let mut grouped: Vec<(String, Vec<String>)> = Vec::new();
+    // sentence -> [(series, its points with that sentence; empty when the series has no points)]
+    let mut grouped: Vec<(String, Vec<(&Series, Vec<String>)>)> = Vec::new();
     for s in &o.series {
         for w in &s.warnings {
-            match grouped.iter_mut().find(|(text, _)| text == w) {
-                Some((_, who)) => who.push(s.label.clone()),
-                None => grouped.push((w.clone(), vec![s.label.clone()])),
+            let (point, text) = split_point(&s.label, w);
+            let at = match grouped.iter_mut().find(|(t, _)| t == text) {
+                Some((_, at)) => at,
+                None => {
+                    grouped.push((text.to_string(), Vec::new()));
+                    &mut grouped.last_mut().expect("just pushed").1
+                }
+            };
+            let entry = match at.iter_mut().position(|(series, _)| std::ptr::eq(*series, s)) {
+                Some(i) => &mut at[i],
+                None => {
+                    at.push((s, Vec::new()));
+                    at.last_mut().expect("just pushed")
+                }
+            };
+            if let Some(p) = point.map(tidy_point) {
+                if !entry.1.contains(&p) {
+                    entry.1.push(p);
+                }
             }
         }
     }
     grouped
         .into_iter()
-        .map(|(text, who)| {
+        .map(|(text, at)| {
+            // A series' points all share the sentence when it was said at each row of its frame.
+            let whole = |s: &Series, points: &[String]| points.is_empty() || points.len() == s.frame.height();
+            let everywhere = at.len() == o.series.len() && at.iter().all(|(s, p)| whole(s, p));
             // Said once for all series, or when the sentence already names its series.
-            if who.len() == o.series.len() || who.iter().all(|w| text.contains(w.as_str())) {
-                text
-            } else {
-                format!("{text} ({})", who.join(", "))
+            let named = at.iter().all(|(s, p)| p.is_empty() && text.contains(s.label.as_str()));
+            if everywhere || named {
+                return text;
             }
+            let parts: Vec<String> = at
+                .iter()
+                .map(|(s, points)| match points.len() {
+                    0 => s.label.clone(),
+                    n if n == s.frame.height() && n > 1 => format!("every {}", s.label),
+                    _ => format!("{} = {}", s.label, points.join(", ")),
+                })
+                .collect();
+            format!("{text} ({})", parts.join("; "))
         })
         .collect()
+}
+
+/// A point's value as a reader wants it: grid points carry rounding noise
+/// (`0.037500000000000006`), shown to 12 significant digits (`0.0375`).
+fn tidy_point(value: &str) -> String {
+    match value.parse::<f64>() {
+        Ok(x) if x.is_finite() => {
+            format!("{x:.11e}").parse::<f64>().map_or_else(|_| value.to_string(), |x| x.to_string())
+        }
+        _ => value.to_string(),
+    }
+}
+
+/// `("1000", "slots run past ...")` from `"density = 1000: slots run past ..."` in series
+/// `density`; `(None, warning)` for a warning that does not name a point of its series.
+fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str>, &'a str) {
+    let point = warning
+        .strip_prefix(series)
+        .and_then(|rest| rest.strip_prefix(" = "))
+        .and_then(|rest| rest.split_once(": "))
+        .filter(|(value, _)| !value.is_empty() && !value.contains(' '));
+    match point {
+        Some((value, text)) => (Some(value), text),
+        None => (None, warning),
+    }
 }
 
 fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
@@ -355,7 +412,8 @@ fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Tab
         title: o.title.clone(),
         kind: o.kind.clone(),
         spec_file: o.spec_file.clone(),
-        note: o.note.clone(),
+        // A folded YAML scalar (`note: >`) ends in a newline that is not part of the text.
+        note: o.note.as_deref().map(|n| n.trim().to_string()),
         warnings_open: warnings.len() <= 3,
         warnings,
         inputs,
@@ -504,7 +562,11 @@ fn inertance_sweep(
         ["min_inertance", "max_inertance"].into_iter().filter(|k| o.paper.get(k).is_some()).collect();
     let mut omega_span = (f64::INFINITY, f64::NEG_INFINITY);
     for s in &o.series {
-        let label = if s.label.is_empty() { design_name(o) } else { s.label.clone() };
+        // A series varying nothing is the base design, which the pipeline labels by its preset's
+        // key (or `flywheel`): named here by the preset's table instead.
+        let preset = o.inputs.get("flywheel_preset").and_then(Value::as_str);
+        let base = s.parameters.is_empty() && (Some(s.label.as_str()) == preset || s.label == "flywheel");
+        let label = if s.label.is_empty() || base { design_name(o) } else { s.label.clone() };
         let curve = points(o, s, "omega", "inertance", 1.0, 1.0)?;
         for (w, _) in &curve {
             omega_span = (omega_span.0.min(*w), omega_span.1.max(*w));

@@ -14,8 +14,6 @@
 pub mod data;
 mod explain;
 pub mod figures;
-#[doc(hidden)]
-pub mod fixtures;
 pub mod format;
 pub mod glossary;
 pub mod render;
@@ -88,17 +86,27 @@ fn render_with_env(
     reports_dir: &Path,
 ) -> Result<Vec<PathBuf>, ReportError> {
     let mut written = Vec::new();
-    for (name, group) in group_by_report(outputs) {
-        // The name becomes file names: keep it to a slug.
-        let stem = format::slug(&name);
-        let report = if name == PAPER_REPORT {
-            data::build_paper(&stem, &group)?
-        } else {
-            data::build_study_report(&stem, &group)?
-        };
+    for report in build_reports(outputs)? {
         written.extend(render::write_report(env, &report, reports_dir)?);
     }
     Ok(written)
+}
+
+/// The data of every report of a run, in report-name order: what the templates receive, and
+/// what `snapshot` files the printed numbers of.
+pub fn build_reports(outputs: &[StudyOutput]) -> Result<Vec<data::ReportData>, ReportError> {
+    group_by_report(outputs)
+        .into_iter()
+        .map(|(name, group)| {
+            // The name becomes file names: keep it to a slug.
+            let stem = format::slug(&name);
+            if name == PAPER_REPORT {
+                data::build_paper(&stem, &group)
+            } else {
+                data::build_study_report(&stem, &group)
+            }
+        })
+        .collect()
 }
 
 /// Outputs by report name (sorted), each group in figure then name order so that the page does
