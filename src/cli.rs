@@ -91,6 +91,34 @@ enum Command {
         #[command(flatten)]
         dirs: Dirs,
     },
+    /// Lay out a project in DIR: experiments/ (presets, reference, an example study),
+    /// templates/ and a .gitignore. Never overwrites a file.
+    Init {
+        /// The project folder (created if missing).
+        dir: PathBuf,
+    },
+    /// Run every spec, then write reports/<report>.numbers.json: every number the report
+    /// prints, as printed, by a stable id. Meant to be committed.
+    Snapshot {
+        /// Only this report (default: every report).
+        report: Option<String>,
+        #[command(flatten)]
+        dirs: Dirs,
+    },
+    /// Recompute the numbers (computing what is not cached; no report is written) and compare
+    /// them with reports/<report>.numbers.json: exit 0 when equal, 1 with the differences.
+    Check {
+        /// Only this report (default: every reports/*.numbers.json).
+        report: Option<String>,
+        /// Relative tolerance on each printed number: |after - before| <= atol + rtol |before|.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        rtol: f64,
+        /// Absolute tolerance on each printed number.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        atol: f64,
+        #[command(flatten)]
+        dirs: Dirs,
+    },
 }
 
 #[derive(Subcommand)]
@@ -162,6 +190,9 @@ pub fn main() -> i32 {
         Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
         Command::Run { specs, dirs } => pipeline_command(run_specs(&dirs.paths(), &specs)),
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
+        Command::Init { dir } => init(&dir),
+        Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
+        Command::Check { report, rtol, atol, dirs } => check(&dirs.paths(), report.as_deref(), rtol, atol),
         command => match run(command) {
             Ok(out) => (out, None, 0),
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
@@ -288,6 +319,84 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
     Ok(Outcome::Done(out))
 }
 
+fn init(dir: &Path) -> (String, Option<String>, i32) {
+    match crate::project::init(dir) {
+        Ok(written) => {
+            let mut out = String::new();
+            for path in &written {
+                let _ = writeln!(out, "created {}", path.display());
+            }
+            let _ = writeln!(
+                out,
+                "next: cd {} && inerterlab run   (then edit {})",
+                dir.display(),
+                crate::project::EXAMPLE_SPEC
+            );
+            (out, None, 0)
+        }
+        Err(e) => (String::new(), Some(e.to_string()), e.exit_code()),
+    }
+}
+
+fn snapshot(paths: &pipeline::Paths, report: Option<&str>) -> (String, Option<String>, i32) {
+    install_sigint_handler();
+    match crate::snapshot::snapshot(paths, report, true) {
+        Ok(written) => {
+            let mut out = String::new();
+            for (path, count) in &written {
+                let _ = writeln!(out, "wrote {} ({count} numbers)", path.display());
+            }
+            (out, None, 0)
+        }
+        Err(e) => (String::new(), Some(e.to_string()), e.exit_code()),
+    }
+}
+
+/// Exit 0 when every report's numbers equal its snapshot (within the tolerances), 1 otherwise.
+fn check(
+    paths: &pipeline::Paths,
+    report: Option<&str>,
+    rtol: f64,
+    atol: f64,
+) -> (String, Option<String>, i32) {
+    use crate::snapshot::{self, Difference};
+    let checked = snapshot::Tolerance::new(rtol, atol).and_then(|tol| {
+        install_sigint_handler();
+        snapshot::check(paths, report, &tol, true)
+    });
+    let checked = match checked {
+        Ok(c) => c,
+        Err(e) => return (String::new(), Some(e.to_string()), e.exit_code()),
+    };
+    let mut out = String::new();
+    let mut failed = false;
+    for c in &checked {
+        let count = |f: fn(&Difference) -> bool| c.differences.iter().filter(|d| f(d)).count();
+        if c.differences.is_empty() {
+            let _ = writeln!(out, "{}: {} numbers match {}", c.report, c.count, c.path.display());
+            continue;
+        }
+        failed = true;
+        let _ = writeln!(
+            out,
+            "{}: {} changed, {} new, {} removed (of {} numbers in {})",
+            c.report,
+            count(|d| matches!(d, Difference::Changed { .. })),
+            count(|d| matches!(d, Difference::Added { .. })),
+            count(|d| matches!(d, Difference::Removed { .. })),
+            c.count,
+            c.path.display()
+        );
+        for d in &c.differences {
+            let _ = writeln!(out, "  {d}");
+        }
+    }
+    if failed {
+        let _ = writeln!(out, "numbers moved: rerun `inerterlab snapshot` to accept them");
+    }
+    (out, None, if failed { 1 } else { 0 })
+}
+
 fn run(command: Command) -> Result<String, UsageError> {
     match command {
         Command::Inertance { flywheel, set, omega, format } => {
@@ -381,7 +490,12 @@ fn run(command: Command) -> Result<String, UsageError> {
                 }
             })
         }
-        Command::Plan { .. } | Command::Run { .. } | Command::Cache { .. } => {
+        Command::Plan { .. }
+        | Command::Run { .. }
+        | Command::Cache { .. }
+        | Command::Init { .. }
+        | Command::Snapshot { .. }
+        | Command::Check { .. } => {
             Err(UsageError("internal: pipeline commands are dispatched in main".into()))
         }
     }

@@ -329,8 +329,10 @@ fn table(
 /// as `<label> = <value>: <sentence>`; the point is split off here so that a sentence shared by
 /// many points is said once with the list of its points, rather than once per point.
 fn warnings(o: &StudyOutput) -> Vec<String> {
-    // sentence -> [(series, its points with that sentence; empty when the series has no points)]
-    let mut grouped: Vec<(String, Vec<(&Series, Vec<String>)>)> = Vec::new();
+    /// A series and its points with one sentence (empty when the series has no points).
+    type Where<'a> = (&'a Series, Vec<String>);
+    // sentence -> where it is said, in first-seen order
+    let mut grouped: Vec<(String, Vec<Where>)> = Vec::new();
     for s in &o.series {
         for w in &s.warnings {
             let (point, text) = split_point(&s.label, w);

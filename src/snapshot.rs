@@ -1,0 +1,457 @@
+//! Snapshot tests of a user's own numbers: `inerterlab snapshot` writes every number a report
+//! prints to `reports/<report>.numbers.json` (meant to be committed), and `inerterlab check`
+//! recomputes them and lists what moved, the way `dvc metrics diff` or insta do, so a CI job
+//! catches a model or input change that moves a published number.
+//!
+//! The numbers are the cells of the report data's tables, which are already strings at their
+//! printed precision, so a snapshot holds exactly what a reader sees. Each is filed under an id
+//! `<section>/<table>/<row>/<column>`: the study section (the report's name for tables outside
+//! any study), the table's id without the section's prefix, the row's identifying cells (its
+//! leading text cells, else its first cell) and the column's header. The report data is read
+//! through its serde form and only tables (`header` + `rows`) are looked at, so a change in how
+//! sections are laid out does not change the ids. Provenance (spec hashes, tool version) and the
+//! glossary are left out: they are not results, and a comment edited in a spec must not fail a
+//! check.
+//!
+//! `check` runs the pipeline as `run` does, computing whatever is not cached (a fresh CI
+//! checkout has no cache, and a model change gives new cache keys, which is exactly what a check
+//! must see), but writes no reports.
+
+use crate::report::{self, data::ReportData, ReportError};
+use crate::run::{self, Paths, RunError};
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Id -> printed text.
+pub type Numbers = BTreeMap<String, String>;
+
+/// The suffix of a snapshot file beside the report's other files.
+pub const SUFFIX: &str = ".numbers.json";
+
+#[derive(Debug, thiserror::Error)]
+pub enum SnapshotError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error("reports: {0}")]
+    Report(#[from] ReportError),
+    #[error("no report `{name}` in this run (reports: {known})")]
+    UnknownReport { name: String, known: String },
+    #[error("no snapshot to check against: `{}` does not exist (write one with `inerterlab snapshot`)", path.display())]
+    NoSnapshot { path: PathBuf },
+    #[error("`{}`: {reason}", path.display())]
+    Malformed { path: PathBuf, reason: String },
+    #[error("`{}`: {source}", path.display())]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("--{name}: must be a finite number >= 0, got {value}")]
+    Tolerance { name: &'static str, value: f64 },
+}
+
+impl SnapshotError {
+    /// As `run`: 2 for what the user must fix (specs, names, the snapshot file), 1 otherwise.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            SnapshotError::Run(e) => e.exit_code(),
+            SnapshotError::UnknownReport { .. }
+            | SnapshotError::NoSnapshot { .. }
+            | SnapshotError::Malformed { .. }
+            | SnapshotError::Tolerance { .. } => 2,
+            SnapshotError::Report(_) | SnapshotError::Io { .. } => 1,
+        }
+    }
+}
+
+/// Every number a report prints, by id, from the report data's serde form.
+pub fn numbers(report: &Value) -> Numbers {
+    let name = report.get("name").and_then(Value::as_str).unwrap_or("report");
+    let mut out = Numbers::new();
+    collect(report, name, &mut out);
+    out
+}
+
+/// [`numbers`] of the report data itself.
+pub fn numbers_of(report: &ReportData) -> Numbers {
+    // The report data is plain strings, lists and maps: serializing it cannot fail.
+    serde_json::to_value(report).map(|v| numbers(&v)).unwrap_or_default()
+}
+
+/// Sub-trees that are not results.
+const SKIPPED: [&str; 3] = ["provenance", "glossary", "svg"];
+
+fn collect(v: &Value, section: &str, out: &mut Numbers) {
+    match v {
+        Value::Object(map) => {
+            if let (Some(Value::Array(header)), Some(Value::Array(rows))) =
+                (map.get("header"), map.get("rows"))
+            {
+                table(map, header, rows, section, out);
+                return;
+            }
+            // A study section (anything with a name) scopes the tables inside it.
+            let section = map.get("name").and_then(Value::as_str).unwrap_or(section);
+            for (key, x) in map {
+                if !SKIPPED.contains(&key.as_str()) {
+                    collect(x, section, out);
+                }
+            }
+        }
+        Value::Array(items) => items.iter().for_each(|x| collect(x, section, out)),
+        _ => {}
+    }
+}
+
+fn text(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn table(
+    map: &serde_json::Map<String, Value>,
+    header: &[Value],
+    rows: &[Value],
+    section: &str,
+    out: &mut Numbers,
+) {
+    let header: Vec<String> = header.iter().map(text).collect();
+    let numeric: Vec<bool> = match map.get("numeric") {
+        Some(Value::Array(flags)) => flags.iter().map(|f| f.as_bool().unwrap_or(false)).collect(),
+        _ => Vec::new(),
+    };
+    // The leading text columns name a row (a label, a parameter); at least the first does, and
+    // never all of them: an all-text table (inputs, "317.5 kg" beside "passive, b = 6 kg") still
+    // prints numbers in its last column.
+    let keys = numeric.iter().take_while(|n| !**n).count().clamp(1, header.len().saturating_sub(1).max(1));
+    let id = map.get("id").and_then(Value::as_str).unwrap_or("table");
+    let id =
+        id.strip_prefix(section).and_then(|s| s.strip_prefix('-')).filter(|s| !s.is_empty()).unwrap_or(id);
+    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+    for row in rows {
+        let Value::Array(cells) = row else { continue };
+        let cells: Vec<String> = cells.iter().map(text).collect();
+        let mut row_id = cells.iter().take(keys).cloned().collect::<Vec<_>>().join("/");
+        // Two rows named alike stay apart, in page order.
+        let n = seen.entry(row_id.clone()).or_insert(0);
+        *n += 1;
+        if *n > 1 {
+            row_id = format!("{row_id}#{n}");
+        }
+        for (c, cell) in cells.iter().enumerate().skip(keys) {
+            if !cell.chars().any(|ch| ch.is_ascii_digit()) {
+                continue;
+            }
+            let column = header.get(c).cloned().unwrap_or_else(|| format!("column {}", c + 1));
+            out.insert(format!("{section}/{id}/{row_id}/{column}"), cell.clone());
+        }
+    }
+}
+
+/// When two printed numbers count as equal: |after - before| <= atol + rtol * |before|.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Tolerance {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+impl Tolerance {
+    pub fn new(rtol: f64, atol: f64) -> Result<Tolerance, SnapshotError> {
+        for (name, value) in [("rtol", rtol), ("atol", atol)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(SnapshotError::Tolerance { name, value });
+            }
+        }
+        Ok(Tolerance { rtol, atol })
+    }
+
+    fn close(&self, before: f64, after: f64) -> bool {
+        (after - before).abs() <= self.atol + self.rtol * before.abs()
+    }
+}
+
+/// One id that differs between a snapshot and the current numbers.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Difference {
+    Changed { id: String, before: String, after: String, relative: Option<f64> },
+    Added { id: String, value: String },
+    Removed { id: String, value: String },
+}
+
+impl fmt::Display for Difference {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Difference::Changed { id, before, after, relative } => {
+                write!(f, "changed  {id}: {before} -> {after}")?;
+                match relative {
+                    Some(r) => write!(f, " ({:+.3} %)", r * 100.0),
+                    None => Ok(()),
+                }
+            }
+            Difference::Added { id, value } => write!(f, "new      {id}: {value}"),
+            Difference::Removed { id, value } => write!(f, "removed  {id}: {value}"),
+        }
+    }
+}
+
+/// A printed cell as its text with the numbers taken out (`"# to # kg"`) and the numbers.
+fn split_numbers(cell: &str) -> (String, Vec<f64>) {
+    let chars: Vec<char> = cell.chars().collect();
+    let mut skeleton = String::new();
+    let mut values = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let starts_sign = matches!(chars[i], '+' | '-')
+            && chars.get(i + 1).is_some_and(char::is_ascii_digit)
+            && (i == 0 || !chars[i - 1].is_alphanumeric());
+        if chars[i].is_ascii_digit() || starts_sign {
+            let start = i;
+            i += 1;
+            while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
+                i += 1;
+            }
+            // An exponent only when digits follow it (`1e-9`, not `1 e`).
+            if i < chars.len() && matches!(chars[i], 'e' | 'E') {
+                let mut j = i + 1;
+                if j < chars.len() && matches!(chars[j], '+' | '-') {
+                    j += 1;
+                }
+                if chars.get(j).is_some_and(char::is_ascii_digit) {
+                    i = j;
+                    while i < chars.len() && chars[i].is_ascii_digit() {
+                        i += 1;
+                    }
+                }
+            }
+            let token: String = chars[start..i].iter().collect();
+            match token.parse::<f64>() {
+                Ok(v) => {
+                    values.push(v);
+                    skeleton.push('#');
+                }
+                Err(_) => skeleton.push_str(&token),
+            }
+        } else {
+            skeleton.push(chars[i]);
+            i += 1;
+        }
+    }
+    (skeleton, values)
+}
+
+/// Whether two printed cells are equal within `tol`, and the largest relative change of their
+/// numbers (None when the text around the numbers differs, or a number moved from 0).
+fn cell_change(before: &str, after: &str, tol: &Tolerance) -> (bool, Option<f64>) {
+    if before == after {
+        return (true, Some(0.0));
+    }
+    let (sb, vb) = split_numbers(before);
+    let (sa, va) = split_numbers(after);
+    if sb != sa || vb.len() != va.len() {
+        return (false, None);
+    }
+    let close = vb.iter().zip(&va).all(|(b, a)| tol.close(*b, *a));
+    let mut relative: Option<f64> = Some(0.0);
+    for (b, a) in vb.iter().zip(&va) {
+        if a == b {
+            continue;
+        }
+        let r = if *b == 0.0 { None } else { Some((a - b) / b.abs()) };
+        relative = match (relative, r) {
+            (Some(x), Some(y)) => Some(if y.abs() > x.abs() { y } else { x }),
+            _ => None,
+        };
+    }
+    (close, relative)
+}
+
+/// What differs between a snapshot (`before`) and the current numbers, in id order.
+pub fn compare(before: &Numbers, after: &Numbers, tol: &Tolerance) -> Vec<Difference> {
+    let mut out = Vec::new();
+    for (id, b) in before {
+        match after.get(id) {
+            None => out.push(Difference::Removed { id: id.clone(), value: b.clone() }),
+            Some(a) => {
+                let (close, relative) = cell_change(b, a, tol);
+                if !close {
+                    out.push(Difference::Changed {
+                        id: id.clone(),
+                        before: b.clone(),
+                        after: a.clone(),
+                        relative,
+                    });
+                }
+            }
+        }
+    }
+    for (id, a) in after {
+        if !before.contains_key(id) {
+            out.push(Difference::Added { id: id.clone(), value: a.clone() });
+        }
+    }
+    out.sort_by(|x, y| id_of(x).cmp(id_of(y)));
+    out
+}
+
+fn id_of(d: &Difference) -> &str {
+    match d {
+        Difference::Changed { id, .. } | Difference::Added { id, .. } | Difference::Removed { id, .. } => id,
+    }
+}
+
+/// `reports/<report>.numbers.json`.
+pub fn path_of(reports_dir: &Path, report: &str) -> PathBuf {
+    reports_dir.join(format!("{report}{SUFFIX}"))
+}
+
+/// Reads a snapshot file: one JSON object of id -> printed text.
+pub fn read(path: &Path) -> Result<Numbers, SnapshotError> {
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(SnapshotError::NoSnapshot { path: path.to_path_buf() })
+        }
+        Err(source) => return Err(SnapshotError::Io { path: path.to_path_buf(), source }),
+    };
+    serde_json::from_slice(&bytes).map_err(|e| SnapshotError::Malformed {
+        path: path.to_path_buf(),
+        reason: format!("{e} (expected one JSON object of id -> printed number)"),
+    })
+}
+
+/// Writes a snapshot file: sorted, one id a line, so that its diff in review is readable.
+pub fn write(path: &Path, numbers: &Numbers) -> Result<(), SnapshotError> {
+    let io = |source| SnapshotError::Io { path: path.to_path_buf(), source };
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(io)?;
+    }
+    let mut text = serde_json::to_string_pretty(numbers).unwrap_or_default();
+    text.push('\n');
+    // Temp file and rename: a snapshot is never left half-written.
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, text).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// The numbers of each report of a run, by report name; only `only` when given.
+fn current(
+    outputs: &[crate::results::StudyOutput],
+    only: Option<&str>,
+) -> Result<BTreeMap<String, Numbers>, SnapshotError> {
+    let reports = report::build_reports(outputs)?;
+    if let Some(name) = only {
+        if !reports.iter().any(|r| r.name == name) {
+            let known: Vec<&str> = reports.iter().map(|r| r.name.as_str()).collect();
+            return Err(SnapshotError::UnknownReport { name: name.to_string(), known: known.join(", ") });
+        }
+    }
+    Ok(reports
+        .iter()
+        .filter(|r| only.is_none_or(|name| r.name == name))
+        .map(|r| (r.name.clone(), numbers_of(r)))
+        .collect())
+}
+
+/// `inerterlab snapshot`: a full run (reports rendered as by `run`), then
+/// `reports/<report>.numbers.json` for each report (or just `only`). Returns (file, count).
+pub fn snapshot(
+    paths: &Paths,
+    only: Option<&str>,
+    progress: bool,
+) -> Result<Vec<(PathBuf, usize)>, SnapshotError> {
+    let summary = run::run(paths, &[], progress)?;
+    let mut written = Vec::new();
+    for (name, numbers) in current(&summary.outputs, only)? {
+        let path = path_of(&paths.reports, &name);
+        write(&path, &numbers)?;
+        written.push((path, numbers.len()));
+    }
+    Ok(written)
+}
+
+/// One report's check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked {
+    pub report: String,
+    /// The snapshot file compared with.
+    pub path: PathBuf,
+    /// Ids compared.
+    pub count: usize,
+    pub differences: Vec<Difference>,
+}
+
+/// `inerterlab check`: recomputes (computing what is not cached) and compares each report with
+/// its `reports/<report>.numbers.json`. Without `only`, every snapshot file in `reports/` is
+/// checked, and there must be at least one. Writes no report.
+pub fn check(
+    paths: &Paths,
+    only: Option<&str>,
+    tol: &Tolerance,
+    progress: bool,
+) -> Result<Vec<Checked>, SnapshotError> {
+    let names: Vec<String> = match only {
+        Some(name) => vec![name.to_string()],
+        None => snapshot_names(&paths.reports)?,
+    };
+    if names.is_empty() {
+        return Err(SnapshotError::NoSnapshot { path: path_of(&paths.reports, "<report>") });
+    }
+    // Read first: a missing or malformed snapshot is said before anything is computed.
+    let before: Vec<(String, PathBuf, Numbers)> = names
+        .into_iter()
+        .map(|name| {
+            let path = path_of(&paths.reports, &name);
+            read(&path).map(|numbers| (name, path, numbers))
+        })
+        .collect::<Result<_, _>>()?;
+    let scratch = Scratch::new()?;
+    let mut scratch_paths = paths.clone();
+    scratch_paths.reports = scratch.0.clone();
+    let summary = run::run(&scratch_paths, &[], progress)?;
+    // A report the specs no longer make has every id removed, rather than an error.
+    let current = current(&summary.outputs, None)?;
+    Ok(before
+        .into_iter()
+        .map(|(report, path, before)| {
+            let after = current.get(&report).cloned().unwrap_or_default();
+            let differences = compare(&before, &after, tol);
+            Checked { report, path, count: before.len().max(after.len()), differences }
+        })
+        .collect())
+}
+
+/// Report names of the `*.numbers.json` files in `dir`, sorted.
+fn snapshot_names(dir: &Path) -> Result<Vec<String>, SnapshotError> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(source) => return Err(SnapshotError::Io { path: dir.to_path_buf(), source }),
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| n.strip_suffix(SUFFIX).map(str::to_string))
+        .collect();
+    names.sort();
+    Ok(names)
+}
+
+/// A directory for the reports `check` renders and throws away (the pipeline always renders).
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new() -> Result<Scratch, SnapshotError> {
+        // Unique per process and call: two checks may run at once (tests, two terminals).
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+        let dir = std::env::temp_dir().join(format!("inerterlab-check-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).map_err(|source| SnapshotError::Io { path: dir.clone(), source })?;
+        Ok(Scratch(dir))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
