@@ -4,6 +4,7 @@
 use inerterlab::report::{self, data, render, ReportError};
 use inerterlab::results::{Series, StudyOutput};
 use inerterlab::run::{self, Paths, RunSummary};
+use inerterlab::snapshot::{self, Tolerance};
 use polars::prelude::{Column, DataFrame};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
@@ -97,6 +98,29 @@ fn the_shipped_markdown_is_the_render_of_the_snapshotted_data() {
     let md = render::render(&env, &paper_data(), "md").unwrap();
     let shipped = std::fs::read_to_string(pipeline().0.join("reports/paper.md")).unwrap();
     assert!(md == shipped, "reports/paper.md differs from the render of the report data");
+}
+
+#[test]
+fn the_committed_paper_numbers_pass_check() {
+    // The project's own use of `snapshot` / `check`: reports/paper.numbers.json is committed,
+    // and `check` of the pipeline's outputs finds every number as printed there.
+    let committed = root().join("reports/paper.numbers.json");
+    let (dir, _) = pipeline();
+    std::fs::copy(&committed, snapshot::path_of(&dir.join("reports"), "paper")).unwrap();
+    let checked = snapshot::check(&Paths::at(dir), Some("paper"), &Tolerance::default(), false).unwrap();
+    assert_eq!(checked.len(), 1);
+    let lines: Vec<String> = checked[0].differences.iter().map(|d| d.to_string()).collect();
+    assert!(
+        lines.is_empty(),
+        "{} is out of date (`inerterlab snapshot paper`):\n{}",
+        committed.display(),
+        lines.join("\n")
+    );
+    // The same numbers as the insta snapshot's tables, by id.
+    let numbers = snapshot::numbers_of(&paper_data());
+    assert_eq!(checked[0].count, numbers.len());
+    assert_eq!(numbers["step-response/rms/Passive inerter/RMS BA (m/s²)"], "1.9642");
+    assert_eq!(numbers["fig2-inertance/fig2-summary/Table 2 flywheel/b, lowest (kg)"], "264.64");
 }
 
 #[test]
