@@ -36,6 +36,8 @@ pub enum InitError {
     /// The files that would have been overwritten; none was written.
     #[error("{} already exist{}; init never overwrites, nothing was written", list(.paths), if .paths.len() == 1 { "s" } else { "" })]
     Exists { paths: Vec<PathBuf> },
+    #[error("`{}` is not a directory", path.display())]
+    NotADirectory { path: PathBuf },
     #[error("writing `{}`: {source}", path.display())]
     Write { path: PathBuf, source: std::io::Error },
 }
@@ -44,7 +46,7 @@ impl InitError {
     /// 2 when the user must choose another folder, 1 when the file system failed.
     pub fn exit_code(&self) -> i32 {
         match self {
-            InitError::Exists { .. } => 2,
+            InitError::Exists { .. } | InitError::NotADirectory { .. } => 2,
             InitError::Write { .. } => 1,
         }
     }
@@ -72,6 +74,9 @@ pub fn files() -> Vec<(String, &'static str)> {
 /// Lays out a project in `dir` (created if missing; it may hold other files). Returns the
 /// files written.
 pub fn init(dir: &Path) -> Result<Vec<PathBuf>, InitError> {
+    if dir.symlink_metadata().is_ok() && !dir.is_dir() {
+        return Err(InitError::NotADirectory { path: dir.to_path_buf() });
+    }
     let files = files();
     // Checked all at once first, so a refusal leaves the folder exactly as it was.
     let existing: Vec<PathBuf> =

@@ -375,7 +375,7 @@ pub struct Checked {
     pub report: String,
     /// The snapshot file compared with.
     pub path: PathBuf,
-    /// Ids compared.
+    /// Numbers in the snapshot or now, whichever has more.
     pub count: usize,
     pub differences: Vec<Difference>,
 }

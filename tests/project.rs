@@ -78,6 +78,7 @@ fn init_lays_out_a_project_in_which_every_command_works_without_root() {
     assert!(md.contains("Passive 6 kg"), "{md}");
     assert!(ok(&dir, &["plan"]).ends_with("2 tasks: 2 cached, 0 to compute\n"));
     assert_eq!(ok(&dir, &["cache", "ls"]).lines().count(), 2);
+    assert!(ok(&dir, &["cache", "verify"]).starts_with("2 entries, 0 corrupt"));
     // The one-shot commands read the project's presets too.
     assert!(ok(&dir, &["simulate", "--vehicle", "table3", "--inerter", "passive:6"])
         .contains("body_acceleration"));
@@ -104,6 +105,8 @@ fn init_never_overwrites() {
     assert_eq!(fs::read_to_string(tmp.path().join("notes.txt")).unwrap(), "mine");
     let (code, _, err) = inerterlab_in(tmp.path(), &["init", "."]);
     assert!(code == 2 && err.contains("and ") && err.contains("more"), "{err}");
+    let (code, _, err) = inerterlab_in(tmp.path(), &["init", "notes.txt"]);
+    assert_eq!((code, err.as_str()), (2, "error: `notes.txt` is not a directory\n"));
 }
 
 #[test]
@@ -156,6 +159,14 @@ fn check_without_a_snapshot_or_of_an_unknown_report_is_an_input_error() {
     let (code, _, err) = inerterlab_in(&dir, &["check"]);
     assert_eq!(code, 2);
     assert!(err.starts_with("error: no snapshot") && err.contains("inerterlab snapshot"), "{err}");
+    fs::create_dir_all(dir.join("reports")).unwrap();
+    fs::write(dir.join("reports/my-study.numbers.json"), "[1, 2]").unwrap();
+    let (code, _, err) = inerterlab_in(&dir, &["check"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.starts_with("error: `./reports/my-study.numbers.json`: ") && err.lines().count() == 1,
+        "{err}"
+    );
     let (code, _, err) = inerterlab_in(&dir, &["snapshot", "nope"]);
     assert_eq!(code, 2);
     assert!(err.contains("no report `nope`") && err.contains("my-study"), "{err}");
