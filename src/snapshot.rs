@@ -7,9 +7,11 @@
 //! printed precision, so a snapshot holds exactly what a reader sees. Each is filed under an id
 //! `<section>/<table>/<row>/<column>`: the study section (the report's name for tables outside
 //! any study), the table's id without the section's prefix, the row's identifying cells (its
-//! leading text cells, else its first cell) and the column's header. The report data is read
-//! through its serde form and only tables (`header` + `rows`) are looked at, so a change in how
-//! sections are laid out does not change the ids. Provenance (spec hashes, tool version) and the
+//! leading text cells, else its first cell; a number among them as `<column>=<value>`; more
+//! cells when those do not tell the rows apart) and the column's id (its header text unless the
+//! table gives `column_ids`). The report data is read through its serde form and only tables
+//! (`header` + `rows`) are looked at, so a change in how sections are laid out does not change
+//! the ids. Provenance (spec hashes, tool version) and the
 //! glossary are left out: they are not results, and a comment edited in a spec must not fail a
 //! check.
 //!
@@ -116,34 +118,64 @@ fn table(
     out: &mut Numbers,
 ) {
     let header: Vec<String> = header.iter().map(text).collect();
-    let numeric: Vec<bool> = match map.get("numeric") {
-        Some(Value::Array(flags)) => flags.iter().map(|f| f.as_bool().unwrap_or(false)).collect(),
-        _ => Vec::new(),
+    let width = header.len();
+    // A table may name its columns by id (`column_ids`, e.g. `body_acceleration.rms`); else
+    // the header text is the column's id.
+    let columns: Vec<String> = match map.get("column_ids") {
+        Some(Value::Array(ids)) if ids.len() == width => ids.iter().map(text).collect(),
+        _ => header,
     };
+    let column = |c: usize| columns.get(c).cloned().unwrap_or_else(|| format!("column {}", c + 1));
+    let numeric =
+        |c: usize| map.get("numeric").and_then(|n| n.get(c)).and_then(Value::as_bool).unwrap_or(false);
+    let rows: Vec<Vec<String>> = rows
+        .iter()
+        .filter_map(|r| match r {
+            Value::Array(cells) => Some(cells.iter().map(text).collect()),
+            _ => None,
+        })
+        .collect();
     // The leading text columns name a row (a label, a parameter); at least the first does, and
     // never all of them: an all-text table (inputs, "317.5 kg" beside "passive, b = 6 kg") still
     // prints numbers in its last column.
-    let keys = numeric.iter().take_while(|n| !**n).count().clamp(1, header.len().saturating_sub(1).max(1));
+    let most = width.saturating_sub(1).max(1);
+    let mut keys = (0..width).take_while(|c| !numeric(*c)).count().clamp(1, most);
+    // A number among a row's names is said with its column (`vehicle.suspension_damping=1500`).
+    let row_name = |cells: &[String], keys: usize| -> String {
+        let name = |(c, cell): (usize, &String)| {
+            if numeric(c) {
+                format!("{}={cell}", column(c))
+            } else {
+                cell.clone()
+            }
+        };
+        cells.iter().take(keys).enumerate().map(name).collect::<Vec<_>>().join("/")
+    };
+    // Rows that the text columns do not tell apart (a configuration at each value of a swept
+    // input) are named by the next columns too, until they are told apart.
+    let distinct = |keys: usize| {
+        let names: std::collections::BTreeSet<String> = rows.iter().map(|r| row_name(r, keys)).collect();
+        names.len() == rows.len()
+    };
+    while keys < most && !distinct(keys) {
+        keys += 1;
+    }
     let id = map.get("id").and_then(Value::as_str).unwrap_or("table");
     let id =
         id.strip_prefix(section).and_then(|s| s.strip_prefix('-')).filter(|s| !s.is_empty()).unwrap_or(id);
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
-    for row in rows {
-        let Value::Array(cells) = row else { continue };
-        let cells: Vec<String> = cells.iter().map(text).collect();
-        let mut row_id = cells.iter().take(keys).cloned().collect::<Vec<_>>().join("/");
-        // Two rows named alike stay apart, in page order.
+    for cells in &rows {
+        let mut row_id = row_name(cells, keys);
+        // Rows still named alike stay apart, in page order.
         let n = seen.entry(row_id.clone()).or_insert(0);
         *n += 1;
         if *n > 1 {
             row_id = format!("{row_id}#{n}");
         }
         for (c, cell) in cells.iter().enumerate().skip(keys) {
-            if !cell.chars().any(|ch| ch.is_ascii_digit()) {
-                continue;
+            if cell.chars().any(|ch| ch.is_ascii_digit()) {
+                out.insert(format!("{section}/{id}/{row_id}/{}", column(c)), cell.clone());
             }
-            let column = header.get(c).cloned().unwrap_or_else(|| format!("column {}", c + 1));
-            out.insert(format!("{section}/{id}/{row_id}/{column}"), cell.clone());
         }
     }
 }

@@ -200,3 +200,36 @@ fn compare_lists_changed_new_and_removed_ids_with_their_relative_change() {
         1
     );
 }
+
+#[test]
+fn ids_name_the_study_the_row_and_the_column() {
+    // A configuration at each value of a swept input: the text cell alone does not tell the
+    // rows apart, so the swept value joins the row's name, with its column.
+    let report = serde_json::json!({
+        "name": "mine",
+        "studies": [{
+            "name": "damping-sweep",
+            "tables": [{
+                "id": "damping-sweep-summary",
+                "header": ["Configuration", "Damping (N s/m)", "RMS BA (m/s²)", "Note"],
+                "column_ids": ["configuration", "vehicle.suspension_damping", "body_acceleration.rms", "note"],
+                "numeric": [false, true, true, false],
+                "rows": [
+                    ["Passive 6 kg", "1000", "1.9876", "soft"],
+                    ["Passive 6 kg", "1500", "1.9642", "-"],
+                    ["Without inerter", "1500", "2.0044", "-"],
+                ],
+            }],
+        }],
+        "provenance": { "specs": { "id": "specs", "header": ["File", "blake3"], "rows": [["a.yaml", "00ff"]] } },
+    });
+    let ids = snapshot::numbers(&report);
+    assert_eq!(
+        ids.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>(),
+        [
+            "damping-sweep/summary/Passive 6 kg/vehicle.suspension_damping=1000/body_acceleration.rms = 1.9876",
+            "damping-sweep/summary/Passive 6 kg/vehicle.suspension_damping=1500/body_acceleration.rms = 1.9642",
+            "damping-sweep/summary/Without inerter/vehicle.suspension_damping=1500/body_acceleration.rms = 2.0044",
+        ]
+    );
+}
