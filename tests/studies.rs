@@ -223,3 +223,23 @@ fn a_varied_study_gets_metric_figures_and_a_summary_table() {
     );
     assert!(svg.is_file(), "{}", svg.display());
 }
+
+#[test]
+fn the_init_example_sweeps_once_its_vary_lines_are_uncommented() {
+    let text = std::fs::read_to_string(repo().join("src/project/example.yaml")).unwrap();
+    let uncommented: String = text
+        .lines()
+        .map(|l| match l.strip_prefix("# ") {
+            Some(rest)
+                if rest.starts_with("vary:") || rest.starts_with("figures:") || rest.starts_with("  ") =>
+            {
+                rest
+            }
+            _ => l,
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let study = parse(&uncommented).unwrap();
+    let StudyKind::QuarterCar(q) = &study.kind else { panic!() };
+    assert_eq!((q.runs.len(), q.figures.len()), (2 * 8, 1));
+}

@@ -15,7 +15,10 @@ configurations:
   Passive 6 kg: { inerter: { passive: { inertance: 6 } } }       # kg
   # A variable inerter uses a flywheel of presets/flywheels.yaml (or an inline map):
   # Variable (Table 4): { inerter: { variable: { flywheel: table4 } } }
-# To sweep an input across all configurations (coming with issue 8's `vary:` for quarter-car
-# studies; not parsed yet):
+# Any input can vary, by its dotted path (REFERENCE.md lists them): uncomment these lines and
+# each configuration is run at every value, the report draws the metrics against it, and
+# `inerterlab results my-study` prints the numbers as a table (CSV, JSON or Parquet).
 # vary:
-#   vehicle.suspension_damping: { from: 500, to: 4000, step: 250 }
+#   vehicle.suspension_damping: { from: 500, to: 4000, step: 500 }   # N s/m
+# figures:
+#   - { x: vehicle.suspension_damping, y: [body_acceleration.rms, dynamic_tire_load.rms, suspension_travel.peak] }
