@@ -214,10 +214,12 @@ fn a_varied_study_gets_metric_figures_and_a_summary_table() {
     p.run_ok();
     let md = std::fs::read_to_string(p.path("reports/damping.md")).unwrap();
     assert!(
-        md.contains("RMS body acceleration, RMS dynamic tire load against Suspension damping c (N s/m)"),
+        md.contains("RMS body acceleration and RMS dynamic tire load against suspension damping c (N s/m)"),
         "{md}"
     );
     assert!(md.contains("Every simulation (4 in all)"));
+    // A warning every run of a configuration shares is said once for the configuration.
+    assert!(!md.contains("Geometry warnings"), "no variable inerter here");
     let svg = p.path(
         "reports/damping/damping-body-acceleration-rms-dynamic-tire-load-rms-vehicle-suspension-damping.svg",
     );

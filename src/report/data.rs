@@ -376,14 +376,25 @@ fn warnings(o: &StudyOutput) -> Vec<String> {
             if everywhere || named {
                 return text;
             }
-            let parts: Vec<String> = at
-                .iter()
-                .map(|(s, points)| match points.len() {
+            let mut parts: Vec<String> = Vec::new();
+            for (s, points) in &at {
+                // Every run of a configuration of a `vary:` grid: said once for the configuration.
+                let runs = o.series.iter().filter(|x| x.configuration == s.configuration).count();
+                let here =
+                    at.iter().filter(|(x, p)| x.configuration == s.configuration && whole(x, p)).count();
+                if runs > 1 && here == runs {
+                    let part = format!("every run of {}", s.configuration);
+                    if !parts.contains(&part) {
+                        parts.push(part);
+                    }
+                    continue;
+                }
+                parts.push(match points.len() {
                     0 => s.label.clone(),
                     n if n == s.frame.height() && n > 1 => format!("every {}", s.label),
                     _ => format!("{} = {}", s.label, points.join(", ")),
-                })
-                .collect();
+                });
+            }
             format!("{text} ({})", parts.join("; "))
         })
         .collect()
@@ -768,14 +779,21 @@ fn varied_quarter_car(o: &StudyOutput, report: &str) -> Result<(Vec<Figure>, Vec
         }
         let id = format!("{base}-{}", slug(&format!("{}-{x}", ys.join("-"))));
         let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false };
-        let caption = format!("{} against {}", labels.join(", "), input_axis(x));
+        let axis = input_axis(x);
+        let lower = axis.chars().next().map_or(String::new(), |c| c.to_lowercase().collect())
+            + &axis[axis.chars().next().map_or(0, char::len_utf8)..];
+        let caption = match labels.split_last() {
+            Some((last, [])) => format!("{last} against {lower}"),
+            Some((last, rest)) => format!("{} and {last} against {lower}", rest.join(", ")),
+            None => String::new(),
+        };
         figures.push(figure(report, &id, "", caption, chart)?);
     }
+    // The tyre load's peak is k_t times the step at t = 0 whatever the suspension: not shown.
     let shown = [
         "body_acceleration.rms",
         "body_acceleration.peak",
         "dynamic_tire_load.rms",
-        "dynamic_tire_load.peak",
         "suspension_travel.peak",
         "inertance.min",
         "inertance.max",
