@@ -14,3 +14,4 @@ pub mod results;
 pub mod run;
 pub mod snapshot;
 pub mod spec;
+pub mod study;

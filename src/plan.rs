@@ -8,9 +8,10 @@
 //! them changed.
 
 use crate::model::flywheel::FlywheelDesign;
-use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::quarter_car::Simulation;
 use crate::model::MODEL_VERSION;
-use crate::spec::{format_value, Study, StudyKind};
+use crate::quantity::format_value;
+use polars::prelude::{Column, DataFrame};
 use std::collections::BTreeMap;
 use std::fmt;
 
@@ -106,6 +107,36 @@ impl fmt::Display for Field {
             },
         }
     }
+}
+
+/// The columns of a task's frame, in order.
+pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
+    match kind {
+        TaskKind::InertanceSweep => &["omega", "slider_position", "moment_of_inertia", "inertance"],
+        TaskKind::Simulation => &[
+            "time",
+            "body_acceleration",
+            "dynamic_tire_load",
+            "suspension_travel",
+            "inertance",
+            "flywheel_speed",
+        ],
+        TaskKind::SuspensionPoint => &POINT_COLUMNS,
+    }
+}
+
+pub const POINT_COLUMNS: [&str; 5] = [
+    "rms_body_acceleration",
+    "rms_dynamic_tire_load",
+    "peak_suspension_travel",
+    "min_inertance",
+    "max_inertance",
+];
+
+pub fn frame_of(columns: Vec<(&str, Vec<f64>)>) -> Result<DataFrame, String> {
+    let height = columns.first().map_or(0, |c| c.1.len());
+    let columns = columns.into_iter().map(|(name, v)| Column::new(name.into(), v)).collect();
+    DataFrame::new(height, columns).map_err(|e| e.to_string())
 }
 
 /// The resolved inputs of a task, sorted by path.
@@ -222,48 +253,14 @@ struct SweepInputs<'a> {
     omega: &'a [f64],
 }
 
-fn task(study: &Study, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
+/// A task of study `study` with its key, from what the study's kind planned.
+pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     let fields = match &input {
         TaskInput::Sweep { design, omega } => fields_of(&SweepInputs { flywheel: design, omega }),
         TaskInput::Simulation(sim) => simulation_fields(sim),
     };
     let key = key_of(kind, &fields);
-    Task { study: study.name.clone(), label, series, kind, input, fields, key }
-}
-
-/// The tasks of a study, in series order (and, within a suspension-study series, value order).
-pub fn tasks(study: &Study) -> Vec<Task> {
-    match &study.kind {
-        StudyKind::InertanceSweep(s) => s
-            .designs
-            .iter()
-            .enumerate()
-            .map(|(i, d)| {
-                let input = TaskInput::Sweep { design: d.design, omega: s.omega.clone() };
-                task(study, d.label.clone(), i, TaskKind::InertanceSweep, input)
-            })
-            .collect(),
-        StudyKind::QuarterCar(q) => q
-            .runs
-            .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                task(study, r.label.clone(), i, TaskKind::Simulation, TaskInput::Simulation(r.simulation))
-            })
-            .collect(),
-        StudyKind::SuspensionStudy(s) => s
-            .parameters
-            .iter()
-            .enumerate()
-            .flat_map(|(i, sweep)| {
-                sweep.points.iter().map(move |pt| {
-                    let inerter = Inerter::Variable { flywheel: pt.design };
-                    let input = TaskInput::Simulation(s.sim.simulation(inerter));
-                    task(study, pt.label.clone(), i, TaskKind::SuspensionPoint, input)
-                })
-            })
-            .collect(),
-    }
+    Task { study: study.to_string(), label, series, kind, input, fields, key }
 }
 
 /// One input that differs from an earlier computation of the same study and label.

@@ -2,6 +2,17 @@
 //! what `inerterlab results` calls its columns, what a spec's `figures:` names, and how the
 //! report prints each (unit, scale from SI, decimals). One list, so the three agree.
 
+/// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
+/// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
+pub fn format_value(v: f64) -> String {
+    let magnitude = v.abs();
+    if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// The sampled signals whose metrics are summarised, with their reading names and SI units.
 pub const SIGNALS: [(&str, &str, &str); 3] = [
     ("body_acceleration", "Body acceleration", "m/s²"),

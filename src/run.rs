@@ -8,12 +8,13 @@
 
 use crate::cache::{Cache, CacheError, Lookup};
 use crate::model::metrics;
-use crate::model::quarter_car::{self, Inerter, SimulationError};
-use crate::plan::{self, Change, Task, TaskInput, TaskKind};
-use crate::results::{Series, StudyOutput};
-use crate::spec::{self, SimSettings, SpecError, Study, StudyKind};
+use crate::model::quarter_car::{self, SimulationError};
+use crate::plan::{self, frame_columns, frame_of, Change, Task, TaskInput, TaskKind};
+use crate::results::StudyOutput;
+use crate::spec::{self, SpecError};
+use crate::study::{self, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use polars::prelude::{Column, DataFrame};
+use polars::prelude::DataFrame;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
@@ -143,32 +144,8 @@ fn parallel_each<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> V
 /// Loads and validates the given specs, or every `experiments/*.yaml` when none are given.
 pub fn load(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<Study>, SpecError> {
     let files = if specs.is_empty() { spec::default_spec_files(&paths.experiments)? } else { specs.to_vec() };
-    spec::load_studies(&paths.experiments, &files, &paths.root)
+    study::load_studies(&paths.experiments, &files, &paths.root)
 }
-
-/// The columns of a task's frame, in order.
-pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
-    match kind {
-        TaskKind::InertanceSweep => &["omega", "slider_position", "moment_of_inertia", "inertance"],
-        TaskKind::Simulation => &[
-            "time",
-            "body_acceleration",
-            "dynamic_tire_load",
-            "suspension_travel",
-            "inertance",
-            "flywheel_speed",
-        ],
-        TaskKind::SuspensionPoint => &POINT_COLUMNS,
-    }
-}
-
-const POINT_COLUMNS: [&str; 5] = [
-    "rms_body_acceleration",
-    "rms_dynamic_tire_load",
-    "peak_suspension_travel",
-    "min_inertance",
-    "max_inertance",
-];
 
 fn expected_rows(task: &Task) -> usize {
     match (&task.input, task.kind) {
@@ -182,12 +159,6 @@ fn expected_rows(task: &Task) -> usize {
 fn fits(task: &Task, frame: &DataFrame) -> bool {
     let names: Vec<&str> = frame.get_column_names().iter().map(|c| c.as_str()).collect();
     names == frame_columns(task.kind) && frame.height() == expected_rows(task)
-}
-
-fn frame_of(columns: Vec<(&str, Vec<f64>)>) -> Result<DataFrame, String> {
-    let height = columns.first().map_or(0, |c| c.1.len());
-    let columns = columns.into_iter().map(|(name, v)| Column::new(name.into(), v)).collect();
-    DataFrame::new(height, columns).map_err(|e| e.to_string())
 }
 
 /// Computes one task's frame with the model (no cache involved).
@@ -246,7 +217,7 @@ pub struct RunSummary {
 /// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
 pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummary, RunError> {
     let studies = load(paths, specs)?;
-    let plans: Vec<Vec<Task>> = studies.iter().map(plan::tasks).collect();
+    let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
     for task in plans.iter().flatten() {
         unique.entry(task.key.as_str()).or_insert(task);
@@ -371,297 +342,6 @@ fn write_index(cache: &Cache, study: &Study, tasks: &[Task]) -> Result<(), RunEr
     Ok(())
 }
 
-fn parameter_json(s: &SimSettings) -> serde_json::Value {
-    serde_json::json!({
-        "vehicle": s.vehicle,
-        "vehicle_preset": s.vehicle_preset,
-        "road": s.road,
-        "duration": s.duration,
-        "sample_rate": s.sample_rate,
-        "solver": s.solver,
-    })
-}
-
-fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value {
-    match inerter {
-        Inerter::None => serde_json::json!({ "inerter": "none" }),
-        Inerter::Passive { inertance } => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
-        Inerter::Variable { flywheel } => {
-            serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": preset })
-        }
-    }
-}
-
-/// One study's output from its tasks' frames (shapes and inputs as `results.rs` documents).
-fn assemble(
-    study: &Study,
-    tasks: &[Task],
-    frames: &HashMap<String, DataFrame>,
-) -> Result<StudyOutput, RunError> {
-    let frame = |t: &Task| {
-        frames.get(&t.key).cloned().ok_or_else(|| RunError::Compute {
-            study: study.name.clone(),
-            label: t.label.clone(),
-            message: "no result".into(),
-        })
-    };
-    let (inputs, series) = match &study.kind {
-        StudyKind::InertanceSweep(s) => {
-            let vary: serde_json::Map<String, serde_json::Value> =
-                s.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
-            let inputs = serde_json::json!({
-                "flywheel": s.flywheel,
-                "flywheel_preset": s.flywheel_preset,
-                "omega": s.omega,
-                "vary": vary,
-            });
-            let series = s
-                .designs
-                .iter()
-                .zip(tasks)
-                .map(|(d, t)| {
-                    Ok(Series {
-                        label: d.label.clone(),
-                        configuration: d.label.clone(),
-                        parameters: d.parameters.clone(),
-                        keys: vec![t.key.clone()],
-                        warnings: d.warnings.clone(),
-                        frame: frame(t)?,
-                    })
-                })
-                .collect::<Result<Vec<_>, RunError>>()?;
-            (inputs, series)
-        }
-        StudyKind::QuarterCar(q) => {
-            let mut inputs = parameter_json(&q.sim);
-            let configurations: serde_json::Map<String, serde_json::Value> = q
-                .configurations
-                .iter()
-                .map(|c| (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)))
-                .collect();
-            inputs["metrics"] = serde_json::json!(q.metrics);
-            inputs["configurations"] = configurations.into();
-            if !q.vary.is_empty() {
-                let vary: serde_json::Map<String, serde_json::Value> =
-                    q.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
-                inputs["vary"] = vary.into();
-                if q.zip {
-                    inputs["zip"] = true.into();
-                }
-            }
-            let series = q
-                .runs
-                .iter()
-                .zip(tasks)
-                .map(|(r, t)| {
-                    Ok(Series {
-                        label: r.label.clone(),
-                        configuration: q.configurations[r.configuration].label.clone(),
-                        parameters: r.inputs.clone(),
-                        keys: vec![t.key.clone()],
-                        warnings: r.warnings.clone(),
-                        frame: frame(t)?,
-                    })
-                })
-                .collect::<Result<Vec<_>, RunError>>()?;
-            (inputs, series)
-        }
-        StudyKind::SuspensionStudy(s) => {
-            let mut inputs = parameter_json(&s.sim);
-            let parameters: serde_json::Map<String, serde_json::Value> =
-                s.parameters.iter().map(|p| (p.parameter.clone(), serde_json::json!(p.values))).collect();
-            inputs["flywheel"] = serde_json::json!(s.flywheel);
-            inputs["flywheel_preset"] = serde_json::json!(s.flywheel_preset);
-            inputs["parameters"] = parameters.into();
-            let mut series = Vec::new();
-            for (i, sweep) in s.parameters.iter().enumerate() {
-                let point_tasks: Vec<&Task> = tasks.iter().filter(|t| t.series == i).collect();
-                let mut columns: Vec<(&str, Vec<f64>)> = vec![("value", sweep.values.clone())];
-                columns.extend(POINT_COLUMNS.iter().map(|c| (*c, Vec::with_capacity(sweep.values.len()))));
-                for t in &point_tasks {
-                    let row = frame(t)?;
-                    for (name, values) in columns.iter_mut().skip(1) {
-                        let v = row.column(name).ok().and_then(|c| c.f64().ok()).and_then(|c| c.get(0));
-                        values.push(v.unwrap_or(f64::NAN));
-                    }
-                }
-                let mut warnings: Vec<String> = Vec::new();
-                for pt in &sweep.points {
-                    for w in &pt.warnings {
-                        let w = format!("{}: {w}", pt.label);
-                        if !warnings.contains(&w) {
-                            warnings.push(w);
-                        }
-                    }
-                }
-                let frame = frame_of(columns).map_err(|message| RunError::Compute {
-                    study: study.name.clone(),
-                    label: sweep.parameter.clone(),
-                    message,
-                })?;
-                series.push(Series {
-                    label: sweep.parameter.clone(),
-                    configuration: sweep.parameter.clone(),
-                    parameters: BTreeMap::new(),
-                    keys: point_tasks.iter().map(|t| t.key.clone()).collect(),
-                    warnings,
-                    frame,
-                });
-            }
-            (inputs, series)
-        }
-    };
-    let summary = summary(study, &series).map_err(|message| RunError::Compute {
-        study: study.name.clone(),
-        label: "summary".into(),
-        message,
-    })?;
-    let (varied, figures) = match &study.kind {
-        StudyKind::QuarterCar(q) => (
-            q.vary.iter().map(|(path, _)| path.clone()).collect(),
-            q.figures.iter().map(|f| (f.x.clone(), f.y.clone())).collect(),
-        ),
-        _ => (Vec::new(), Vec::new()),
-    };
-    Ok(StudyOutput {
-        summary,
-        varied,
-        figures,
-        name: study.name.clone(),
-        title: study.title.clone(),
-        kind: study.kind.name().to_string(),
-        report: study.report.clone(),
-        figure: study.figure,
-        note: study.note.clone(),
-        spec_file: study.spec_file.clone(),
-        spec_hash: study.spec_hash.clone(),
-        inputs,
-        paper: study.paper.clone(),
-        series,
-    })
-}
-
-/// The number columns of a tidy table, filled row by row; a column a row does not set is null
-/// there (an input that does not apply to that simulation).
-#[derive(Default)]
-struct NumberColumns(Vec<(String, Vec<Option<f64>>)>);
-
-impl NumberColumns {
-    /// Fixes a column's place before any row sets it.
-    fn declare(&mut self, name: &str) {
-        if !self.0.iter().any(|(n, _)| n == name) {
-            self.0.push((name.to_string(), Vec::new()));
-        }
-    }
-
-    fn set(&mut self, row: usize, name: &str, value: Option<f64>) {
-        self.declare(name);
-        if let Some((_, column)) = self.0.iter_mut().find(|(n, _)| n == name) {
-            column.resize(row, None);
-            column.push(value);
-        }
-    }
-}
-
-/// A study's tidy table (`StudyOutput::summary`) from its assembled series.
-fn summary(study: &Study, series: &[Series]) -> Result<DataFrame, String> {
-    let f64s = |s: &Series, name: &str| -> Result<Vec<f64>, String> {
-        let col =
-            s.frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| format!("{}: {e}", s.label))?;
-        Ok(col.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
-    };
-    let mut configuration: Vec<String> = Vec::new();
-    let mut numbers = NumberColumns::default();
-    match &study.kind {
-        StudyKind::InertanceSweep(s) => {
-            let varied: Vec<&str> = s.vary.iter().map(|(p, _)| p.as_str()).collect();
-            for p in &varied {
-                numbers.declare(&format!("flywheel.{p}"));
-            }
-            for sr in series {
-                let columns: Vec<Vec<f64>> = frame_columns(TaskKind::InertanceSweep)
-                    .iter()
-                    .map(|c| f64s(sr, c))
-                    .collect::<Result<_, _>>()?;
-                for i in 0..columns[0].len() {
-                    let row = configuration.len();
-                    configuration.push(sr.configuration.clone());
-                    for p in &varied {
-                        numbers.set(row, &format!("flywheel.{p}"), sr.parameters.get(*p).copied());
-                    }
-                    for (name, values) in frame_columns(TaskKind::InertanceSweep).iter().zip(&columns) {
-                        numbers.set(row, name, Some(values[i]));
-                    }
-                }
-            }
-        }
-        StudyKind::QuarterCar(q) => {
-            for (path, _) in &q.vary {
-                numbers.declare(path);
-            }
-            for (row, sr) in series.iter().enumerate() {
-                configuration.push(sr.configuration.clone());
-                for (path, _) in &q.vary {
-                    numbers.set(row, path, sr.parameters.get(path).copied());
-                }
-                let time = f64s(sr, "time")?;
-                for (signal, _, _) in crate::quantity::SIGNALS {
-                    let m = metrics::SignalMetrics::of(&time, &f64s(sr, signal)?, &q.metrics);
-                    for (measure, value) in crate::quantity::METRICS.iter().zip([
-                        m.rms,
-                        m.peak,
-                        m.rise_time,
-                        m.settling_time,
-                        m.overshoot,
-                    ]) {
-                        numbers.set(row, &format!("{signal}.{measure}"), Some(value));
-                    }
-                }
-                let b = f64s(sr, "inertance")?;
-                numbers.set(row, "inertance.min", Some(b.iter().copied().fold(f64::INFINITY, f64::min)));
-                numbers.set(row, "inertance.max", Some(b.iter().copied().fold(f64::NEG_INFINITY, f64::max)));
-            }
-        }
-        StudyKind::SuspensionStudy(s) => {
-            let paths: Vec<String> =
-                s.parameters.iter().map(|p| format!("inerter.variable.flywheel.{}", p.parameter)).collect();
-            for path in &paths {
-                numbers.declare(path);
-            }
-            let names = [
-                ("rms_body_acceleration", "body_acceleration.rms"),
-                ("rms_dynamic_tire_load", "dynamic_tire_load.rms"),
-                ("peak_suspension_travel", "suspension_travel.peak"),
-                ("min_inertance", "inertance.min"),
-                ("max_inertance", "inertance.max"),
-            ];
-            for (sr, path) in series.iter().zip(&paths) {
-                let values = f64s(sr, "value")?;
-                let columns: Vec<Vec<f64>> =
-                    names.iter().map(|(c, _)| f64s(sr, c)).collect::<Result<_, _>>()?;
-                for (i, value) in values.iter().enumerate() {
-                    let row = configuration.len();
-                    configuration.push(sr.configuration.clone());
-                    numbers.set(row, path, Some(*value));
-                    for ((_, name), column) in names.iter().zip(&columns) {
-                        numbers.set(row, name, Some(column[i]));
-                    }
-                }
-            }
-        }
-    }
-    let height = configuration.len();
-    let mut columns = vec![
-        Column::new("study".into(), vec![study.name.clone(); height]),
-        Column::new("configuration".into(), configuration),
-    ];
-    for (name, mut values) in numbers.0 {
-        values.resize(height, None);
-        columns.push(Column::new(name.into(), values));
-    }
-    DataFrame::new(height, columns).map_err(|e| e.to_string())
-}
-
 /// One study's output read back from the cache, computing nothing: the numbers `results`
 /// prints are the ones the report shows. The study is looked up by name among the specs of
 /// `experiments/`; every task must already be cached (`run` first).
@@ -676,7 +356,7 @@ pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError>
             known.join(", ")
         )));
     };
-    let tasks = plan::tasks(study);
+    let tasks = study::tasks(study);
     let cache = Cache::open_existing(&paths.cache);
     let found: Vec<Option<DataFrame>> =
         parallel_each(&tasks, |t| match cache.as_ref().map(|c| lookup(c, t)) {
@@ -690,6 +370,37 @@ pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError>
     let frames: HashMap<String, DataFrame> =
         tasks.iter().zip(found).filter_map(|(t, f)| Some((t.key.clone(), f?))).collect();
     assemble(study, &tasks, &frames)
+}
+
+/// One study's output from its tasks' frames (shapes and inputs as `results.rs` documents);
+/// the study's kind assembles them.
+fn assemble(
+    study: &Study,
+    tasks: &[Task],
+    frames: &HashMap<String, DataFrame>,
+) -> Result<StudyOutput, RunError> {
+    let frame = |t: &Task| frames.get(&t.key).cloned().ok_or_else(|| format!("{}: no result", t.label));
+    let a = study.kind.assemble(&study.name, tasks, &frame).map_err(|message| RunError::Compute {
+        study: study.name.clone(),
+        label: "assembling its results".into(),
+        message,
+    })?;
+    Ok(StudyOutput {
+        name: study.name.clone(),
+        title: study.title.clone(),
+        kind: study.kind.name().to_string(),
+        report: study.report.clone(),
+        figure: study.figure,
+        note: study.note.clone(),
+        spec_file: study.spec_file.clone(),
+        spec_hash: study.spec_hash.clone(),
+        inputs: a.inputs,
+        paper: study.paper.clone(),
+        series: a.series,
+        summary: a.summary,
+        varied: a.varied,
+        figures: a.figures,
+    })
 }
 
 /// Where a planned task stands.
@@ -713,7 +424,7 @@ pub struct PlanItem {
 /// Each task of the specs, cached or not, and for each uncached one why. Reads only.
 pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError> {
     let studies = load(paths, specs)?;
-    let tasks: Vec<Task> = studies.iter().flat_map(plan::tasks).collect();
+    let tasks: Vec<Task> = studies.iter().flat_map(study::tasks).collect();
     let cache = Cache::open_existing(&paths.cache);
     let statuses: Vec<Status> = parallel_each(&tasks, |task| match &cache {
         None => Status::New,
@@ -787,7 +498,7 @@ pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), Run
 /// given). Refuses to run when a spec is invalid, so a typo cannot empty the cache.
 pub fn cache_gc(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<String>, RunError> {
     let studies = load(paths, specs)?;
-    let keep: HashSet<String> = studies.iter().flat_map(plan::tasks).map(|t| t.key).collect();
+    let keep: HashSet<String> = studies.iter().flat_map(study::tasks).map(|t| t.key).collect();
     let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok(Vec::new()) };
     Ok(cache.gc(&keep)?)
 }

@@ -1,9 +1,10 @@
 //! Replays the fuzz corpus kept in the repo (`tests/fuzz/corpus/spec/`, minimized from runs
-//! of the `spec` target in `tests/fuzz/`) through `spec::check_bytes`, the function the fuzz
+//! of the `spec` target in `tests/fuzz/`) through `study::check_bytes`, the function the fuzz
 //! target calls: CI never runs the fuzzer, but every input it once found interesting must
 //! still be parsed, validated and planned, or refused, without a panic.
 
 use inerterlab::spec::{self, Presets};
+use inerterlab::study;
 use std::path::Path;
 
 fn presets(root: &Path) -> Presets {
@@ -21,7 +22,7 @@ fn every_fuzz_corpus_input_is_planned_or_refused_without_panicking() {
     let (mut planned, mut refused) = (0, 0);
     for file in &files {
         let bytes = std::fs::read(file).unwrap();
-        let outcome = std::panic::catch_unwind(|| spec::check_bytes("corpus.yaml", &bytes, &presets));
+        let outcome = std::panic::catch_unwind(|| study::check_bytes("corpus.yaml", &bytes, &presets));
         match outcome {
             Ok(Ok(_)) => planned += 1,
             Ok(Err(_)) => refused += 1,
@@ -38,12 +39,12 @@ fn check_bytes_counts_the_tasks_a_run_computes() {
     let presets = presets(root);
     let mut total = 0;
     for file in spec::default_spec_files(&root.join("experiments")).unwrap() {
-        total += spec::check_bytes("x.yaml", &std::fs::read(&file).unwrap(), &presets).unwrap();
+        total += study::check_bytes("x.yaml", &std::fs::read(&file).unwrap(), &presets).unwrap();
     }
     // The tasks `plan` lists for the same specs (a task shared by two studies counts twice).
     let planned = inerterlab::run::plan(&inerterlab::run::Paths::at(root), &[]).unwrap();
     assert_eq!(total, planned.len());
     assert!(total > 50);
-    let err = spec::check_bytes("bad.yaml", b"name: x\nstudy: \xff\n", &presets).unwrap_err();
+    let err = study::check_bytes("bad.yaml", b"name: x\nstudy: \xff\n", &presets).unwrap_err();
     assert_eq!((err.file.as_str(), err.location), ("bad.yaml", Some((2, 8))));
 }

@@ -192,8 +192,7 @@ configurations:
     assert!(!err.contains("panicked"), "{err}");
     for part in [
         "stiff / Impossible tolerance: solver failed: step size underflow",
-        "inerter=passive",
-        "inertance=6",
+        "inerter.passive.inertance=6",
         "solver.rtol=1e-300",
         "vehicle.sprung_mass=317.5",
     ] {

@@ -8,6 +8,7 @@ use inerterlab::plan;
 use inerterlab::results::StudyOutput;
 use inerterlab::run::{self, Paths, RunError, Status};
 use inerterlab::spec;
+use inerterlab::study;
 use polars::prelude::DataFrame;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -186,7 +187,7 @@ fn results_read_back_from_the_cache_are_bit_identical_to_fresh_ones() {
     assert_eq!(series_bits(&cold.outputs), series_bits(&warm.outputs));
     let studies = run::load(&p.paths(), &[]).unwrap();
     let cache = Cache::open(&p.paths().cache).unwrap();
-    for task in studies.iter().flat_map(plan::tasks) {
+    for task in studies.iter().flat_map(study::tasks) {
         let fresh = run::compute(&task).unwrap();
         match cache.get(&task.key) {
             inerterlab::cache::Lookup::Hit(cached) => {
@@ -299,7 +300,7 @@ fn a_bad_spec_is_reported_with_its_place_and_touches_nothing() {
 fn parse_error(src: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let presets = spec::Presets::load(&root.join("experiments"), root).unwrap();
-    spec::parse_study("s.yaml", src, &presets).unwrap_err().to_string()
+    study::parse_study("s.yaml", src, &presets).unwrap_err().to_string()
 }
 
 #[test]
@@ -445,7 +446,7 @@ fn the_experiments_folder_is_valid() {
             "suspension-study"
         ]
     );
-    let tasks: Vec<plan::Task> = studies.iter().flat_map(plan::tasks).collect();
+    let tasks: Vec<plan::Task> = studies.iter().flat_map(study::tasks).collect();
     // The paper's studies, then the damping sweep (15 x 3) and the passive-inertance grid (11 x 3).
     assert_eq!(tasks.len(), 1 + 3 * 5 + 3 + (15 + 13 + 9 + 17 + 15) + 45 + 33);
     // Table 2 itself appears in Figs 2-7; its sweep is one task.

@@ -1,7 +1,7 @@
 //! Every spec of the malformed corpus (`tests/specs/invalid/`) is refused with a located
 //! error naming its field (its `# expect-field:` line), without panicking.
 
-use inerterlab::spec;
+use inerterlab::{spec, study};
 use std::path::Path;
 
 #[test]
@@ -21,7 +21,7 @@ fn every_malformed_spec_is_refused_with_its_field_named() {
         let expect = text.lines().find_map(|l| l.strip_prefix("# expect-field:")).map(str::trim);
         let name = spec::display_path(file, root);
         // The loader reads the file itself (non-UTF-8 bytes included).
-        let result = spec::load_studies(&root.join("experiments"), std::slice::from_ref(file), root);
+        let result = study::load_studies(&root.join("experiments"), std::slice::from_ref(file), root);
         match (result, expect) {
             (Ok(_), _) => failures.push(format!("{name}: accepted")),
             (Err(e), Some("syntax")) | (Err(e), None) => {
@@ -57,7 +57,7 @@ fn damaged_example_specs_never_panic() {
             let cut = format!("{}\n{half}", lines[..i].join("\n"));
             for damaged in [without.join("\n"), cut] {
                 tried += 1;
-                if let Err(e) = spec::parse_study("d.yaml", &damaged, &presets) {
+                if let Err(e) = study::parse_study("d.yaml", &damaged, &presets) {
                     refused += 1;
                     assert!(e.location.is_some(), "{e}\n{damaged}");
                 }

@@ -4,7 +4,8 @@
 
 mod support;
 
-use inerterlab::spec::{self, Presets, StudyKind};
+use inerterlab::spec::{self, Presets};
+use inerterlab::study::{self, StudyKind};
 use serde_json::Value;
 use std::path::Path;
 use support::Project;
@@ -17,8 +18,8 @@ fn presets() -> Presets {
     Presets::load(&repo().join("experiments"), repo()).unwrap()
 }
 
-fn parse(text: &str) -> Result<spec::Study, spec::SpecError> {
-    spec::parse_study("x.yaml", text, &presets())
+fn parse(text: &str) -> Result<study::Study, spec::SpecError> {
+    study::parse_study("x.yaml", text, &presets())
 }
 
 #[test]
@@ -26,7 +27,7 @@ fn the_example_sweeps_plan_45_and_33_simulations() {
     for (file, runs) in [("damping_sweep.yaml", 45), ("passive_inertance_sweep.yaml", 33)] {
         let text = std::fs::read_to_string(repo().join("experiments").join(file)).unwrap();
         let study = parse(&text).unwrap();
-        assert_eq!(inerterlab::plan::tasks(&study).len(), runs, "{file}");
+        assert_eq!(study::tasks(&study).len(), runs, "{file}");
     }
 }
 
@@ -82,7 +83,7 @@ fn varied_values_reach_the_simulation_and_its_key() {
     let StudyKind::QuarterCar(q) = &study.kind else { panic!() };
     let passive: Vec<_> = q.runs.iter().filter(|r| r.configuration == 1).collect();
     assert_eq!(inerterlab::inputs::get(&passive[1].simulation, "inerter.passive.inertance"), Some(20.0));
-    let tasks = inerterlab::plan::tasks(&study);
+    let tasks = study::tasks(&study);
     assert_eq!(tasks.len(), 3);
     assert_ne!(tasks[1].key, tasks[2].key);
 }

@@ -11,10 +11,10 @@ pub mod locate;
 pub mod schema;
 
 use crate::model::flywheel::{DesignError, FlywheelDesign};
-use crate::model::metrics::MetricSettings;
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
+pub use crate::quantity::format_value;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -59,53 +59,6 @@ pub struct NamedFlywheel<'p> {
     pub preset: Option<&'p str>,
 }
 
-/// One fully resolved study of one spec file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Study {
-    pub name: String,
-    pub title: String,
-    pub report: String,
-    pub figure: Option<u32>,
-    pub note: Option<String>,
-    /// The `paper:` block, verbatim (JSON null when absent).
-    pub paper: serde_json::Value,
-    pub spec_file: String,
-    /// blake3 of the spec file's bytes (hex).
-    pub spec_hash: String,
-    pub kind: StudyKind,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum StudyKind {
-    InertanceSweep(InertanceSweep),
-    QuarterCar(QuarterCarStudy),
-    SuspensionStudy(SuspensionStudy),
-}
-
-impl StudyKind {
-    /// The `study:` value.
-    pub fn name(&self) -> &'static str {
-        match self {
-            StudyKind::InertanceSweep(_) => "inertance-sweep",
-            StudyKind::QuarterCar(_) => "quarter-car",
-            StudyKind::SuspensionStudy(_) => "suspension-study",
-        }
-    }
-}
-
-/// Inertance b(omega) of one or more flywheel designs (paper Figs 2-7).
-#[derive(Debug, Clone, PartialEq)]
-pub struct InertanceSweep {
-    pub flywheel: FlywheelDesign,
-    pub flywheel_preset: Option<String>,
-    /// Every speed [rad/s].
-    pub omega: Vec<f64>,
-    /// Each `vary` parameter with its values, in file order.
-    pub vary: Vec<(String, Vec<f64>)>,
-    /// The full grid of the `vary` values (one design when nothing varies).
-    pub designs: Vec<Design>,
-}
-
 /// One flywheel design of a sweep or of a suspension study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
@@ -143,72 +96,6 @@ impl SimSettings {
     }
 }
 
-/// Time responses of named inerter configurations (paper Fig 8, Tables 5-6), optionally over
-/// a grid of varied inputs (`vary:`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct QuarterCarStudy {
-    pub sim: SimSettings,
-    pub metrics: MetricSettings,
-    pub configurations: Vec<Configuration>,
-    /// Each `vary:` input path with its values, in file order (empty when nothing varies).
-    pub vary: Vec<(String, Vec<f64>)>,
-    /// `zip: true`: the i-th values of every path go together instead of forming a grid.
-    pub zip: bool,
-    /// Every simulation, configuration by configuration, each at every point of the grid of
-    /// the varied inputs that apply to it. Without `vary:`, one run per configuration.
-    pub runs: Vec<Run>,
-    /// `figures:`, the metric-against-input figures the spec chose (empty: the report's defaults).
-    pub figures: Vec<FigureChoice>,
-}
-
-/// One entry of a quarter-car study's `figures:`: metrics (`quantity::metric_names`) against a
-/// varied input path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FigureChoice {
-    pub x: String,
-    pub y: Vec<String>,
-}
-
-/// One simulation of a quarter-car study: a configuration at one point of its `vary:` grid.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Run {
-    /// The configuration's label, then each varied value ("Passive 6 kg, vehicle.suspension_damping
-    /// = 1500"); the configuration's label alone when nothing varies.
-    pub label: String,
-    /// Index into `configurations`.
-    pub configuration: usize,
-    /// The varied inputs that apply to this run, by path (empty when nothing varies).
-    pub inputs: BTreeMap<String, f64>,
-    pub simulation: Simulation,
-    /// Geometry warnings of the run's flywheel, as sentences.
-    pub warnings: Vec<String>,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct Configuration {
-    pub label: String,
-    pub inerter: Inerter,
-    pub flywheel_preset: Option<String>,
-    pub warnings: Vec<String>,
-}
-
-/// Suspension metrics against each flywheel parameter, varied one at a time.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SuspensionStudy {
-    pub sim: SimSettings,
-    pub flywheel: FlywheelDesign,
-    pub flywheel_preset: Option<String>,
-    pub parameters: Vec<ParameterSweep>,
-}
-
-/// One varied parameter of a suspension study: a design per value.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ParameterSweep {
-    pub parameter: String,
-    pub values: Vec<f64>,
-    pub points: Vec<Design>,
-}
-
 /// The study files of `experiments_dir`: its `*.yaml` files, sorted, not recursing (so
 /// `presets/` is not taken for a study).
 pub fn default_spec_files(experiments_dir: &Path) -> Result<Vec<PathBuf>, SpecError> {
@@ -235,7 +122,7 @@ pub fn display_path(file: &Path, root: &Path) -> String {
     file.strip_prefix(root).unwrap_or(file).display().to_string()
 }
 
-fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
+pub(crate) fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
     let name = display_path(file, root);
     let bytes = std::fs::read(file).map_err(|e| SpecError {
         file: name.clone(),
@@ -247,7 +134,7 @@ fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
 }
 
 /// A spec file's bytes as text; a non-UTF-8 file is an error at its first bad byte.
-fn decode(file: &str, bytes: Vec<u8>) -> Result<String, SpecError> {
+pub(crate) fn decode(file: &str, bytes: Vec<u8>) -> Result<String, SpecError> {
     String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|b| **b == b'\n').count() + 1;
@@ -259,18 +146,6 @@ fn decode(file: &str, bytes: Vec<u8>) -> Result<String, SpecError> {
             message: "not UTF-8 text".into(),
         }
     })
-}
-
-/// Everything `run` does to one spec file before computing: decode, parse, validate, expand
-/// to tasks and key them. Returns the task count. No physics runs, so the fuzz target
-/// (`tests/fuzz/`) and its replay test can call it on arbitrary bytes.
-pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize, SpecError> {
-    let src = decode(file, bytes.to_vec())?;
-    let study = parse_study(file, &src, presets)?;
-    let tasks = crate::plan::tasks(&study);
-    // Keys are 64 hex digits of blake3; anything else would break the cache's file names.
-    debug_assert!(tasks.iter().all(|t| t.key.len() == 64 && t.key.bytes().all(|b| b.is_ascii_hexdigit())));
-    Ok(tasks.len())
 }
 
 /// A YAML syntax error. serde_yaml's message ends with its own "at line L column C" (we put
@@ -348,98 +223,21 @@ impl Presets {
     }
 }
 
-/// Loads the presets of `experiments_dir` and every spec of `files`, validating all of them
-/// before anything is computed. Study names must be unique (they name cache rows and reports).
-pub fn load_studies(experiments_dir: &Path, files: &[PathBuf], root: &Path) -> Result<Vec<Study>, SpecError> {
-    let presets = Presets::load(experiments_dir, root)?;
-    let mut studies: Vec<Study> = Vec::new();
-    for file in files {
-        let src = read(file, root)?;
-        let study = parse_study(&display_path(file, root), &src, &presets)?;
-        if let Some(first) = studies.iter().find(|s| s.name == study.name) {
-            let doc = Doc::parse(&study.spec_file, &src)?;
-            return Err(doc.error(
-                &["name".into()],
-                false,
-                format!("study `{}` is already defined in {}", study.name, first.spec_file),
-            ));
-        }
-        studies.push(study);
-    }
-    Ok(studies)
-}
-
-/// Parses one spec file's text. `file` is only for messages.
-pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, SpecError> {
-    let doc = Doc::parse(file, src)?;
-    let top = doc.entries(&doc.root, &[], "a study map")?;
-    let get = |key: &str| top.iter().find(|(k, _)| k == key).map(|(_, v)| *v);
-    let kind_name = match get("study") {
-        Some(v) => doc.string(v, &p(&["study"]))?,
-        None => return Err(doc.error(&[], false, "missing required key `study`")),
-    };
-    let kinds = ["inertance-sweep", "quarter-car", "suspension-study"];
-    if !kinds.contains(&kind_name.as_str()) {
-        return Err(doc.error(&p(&["study"]), false, unknown("study kind", &kind_name, kinds)));
-    }
-    let fields = doc.strict(&doc.root, &[], &["study", &kind_name])?;
-    let required = |key: &str| -> Result<&Value, SpecError> {
-        fields.get(key).copied().ok_or_else(|| doc.error(&[], false, format!("missing required key `{key}`")))
-    };
-    let name = doc.slug(required("name")?, &p(&["name"]))?;
-    let report = match fields.get("report") {
-        Some(v) => doc.slug(v, &p(&["report"]))?,
-        None => name.clone(),
-    };
-    let title = match fields.get("title") {
-        Some(v) => doc.string(v, &p(&["title"]))?,
-        None => name.clone(),
-    };
-    let figure = match fields.get("figure") {
-        Some(v) => {
-            let f = doc.number(v, &p(&["figure"]))?;
-            if !(f >= 0.0 && f.fract() == 0.0 && f <= u32::MAX as f64) {
-                return Err(doc.error(&p(&["figure"]), false, format!("must be a whole number, got {f}")));
-            }
-            Some(f as u32)
-        }
-        None => None,
-    };
-    let note = fields.get("note").map(|v| doc.string(v, &p(&["note"]))).transpose()?;
-    let paper = match fields.get("paper") {
-        Some(v) => serde_json::to_value(v)
-            .map_err(|e| doc.error(&p(&["paper"]), false, format!("cannot be read as data: {e}")))?,
-        None => serde_json::Value::Null,
-    };
-    let kind = match kind_name.as_str() {
-        "inertance-sweep" => StudyKind::InertanceSweep(doc.inertance_sweep(&fields, presets)?),
-        "quarter-car" => StudyKind::QuarterCar(doc.quarter_car(&fields, presets)?),
-        _ => StudyKind::SuspensionStudy(doc.suspension_study(&fields, presets)?),
-    };
-    Ok(Study {
-        name,
-        title,
-        report,
-        figure,
-        note,
-        paper,
-        spec_file: file.to_string(),
-        spec_hash: blake3::hash(src.as_bytes()).to_hex().to_string(),
-        kind,
-    })
-}
-
-fn p(segments: &[&str]) -> Vec<String> {
+pub(crate) fn p(segments: &[&str]) -> Vec<String> {
     segments.iter().map(|s| s.to_string()).collect()
 }
 
-fn join(path: &[String], segment: &str) -> Vec<String> {
+pub(crate) fn join(path: &[String], segment: &str) -> Vec<String> {
     let mut out = path.to_vec();
     out.push(segment.to_string());
     out
 }
 
-fn unknown<'a>(what: &str, word: &str, known: impl IntoIterator<Item = &'a str> + Clone) -> String {
+pub(crate) fn unknown<'a>(
+    what: &str,
+    word: &str,
+    known: impl IntoIterator<Item = &'a str> + Clone,
+) -> String {
     let list: Vec<&str> = known.clone().into_iter().collect();
     match schema::did_you_mean(word, known) {
         Some(s) => format!("unknown {what} `{word}`; did you mean `{s}`? (known: {})", list.join(", ")),
@@ -448,7 +246,7 @@ fn unknown<'a>(what: &str, word: &str, known: impl IntoIterator<Item = &'a str> 
 }
 
 /// What a YAML node is, for "expected X, got Y" messages.
-fn describe(v: &Value) -> String {
+pub(crate) fn describe(v: &Value) -> String {
     match v {
         Value::Null => "nothing (null)".into(),
         Value::Bool(b) => format!("`{b}`"),
@@ -472,7 +270,7 @@ fn key_text(k: &Value) -> Option<String> {
 
 /// Sign rules of quantities.
 #[derive(Clone, Copy)]
-enum Rule {
+pub(crate) enum Rule {
     Positive,
     NonNegative,
     /// Any finite number (a road may step down).
@@ -480,27 +278,16 @@ enum Rule {
 }
 
 /// The sign rule of each flywheel parameter (`slot_count`'s wholeness is the model's rule).
-fn flywheel_rule(name: &str) -> Rule {
+pub(crate) fn flywheel_rule(name: &str) -> Rule {
     match name {
         "slot_offset" | "slot_count" => Rule::NonNegative,
         _ => Rule::Positive,
     }
 }
 
-/// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
-/// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
-pub fn format_value(v: f64) -> String {
-    let magnitude = v.abs();
-    if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
-}
-
 /// Whether a run of `duration` s at `sample_rate` Hz is too long to store: the field at fault
 /// and why. The sample count first: with a huge rate it is the rate that is wrong.
-fn sampling_error(duration: f64, sample_rate: f64) -> Option<(&'static str, String)> {
+pub(crate) fn sampling_error(duration: f64, sample_rate: f64) -> Option<(&'static str, String)> {
     let (d, r) = (format_value(duration), format_value(sample_rate));
     if duration * sample_rate > 1e8 {
         return Some(("sample_rate", format!("{d} s at {r} Hz is more than 1e8 samples")));
@@ -511,22 +298,6 @@ fn sampling_error(duration: f64, sample_rate: f64) -> Option<(&'static str, Stri
     None
 }
 
-/// The sign rule and unit of a `vary:` input path of a quarter-car study.
-fn vary_rule(path: &str) -> (Rule, &'static str) {
-    let leaf = crate::inputs::leaf(path);
-    match path.split('.').next().unwrap_or("") {
-        "vehicle" if leaf == "suspension_damping" => (Rule::NonNegative, schema::unit("vehicle", leaf)),
-        "vehicle" => (Rule::Positive, schema::unit("vehicle", leaf)),
-        "road" => (Rule::Any, "m"),
-        "inerter" if path.starts_with("inerter.passive.") => (Rule::NonNegative, "kg"),
-        "inerter" => (flywheel_rule(leaf), schema::unit("flywheel", leaf)),
-        "solver" if leaf == "max_step" => (Rule::NonNegative, "s"),
-        "solver" => (Rule::Positive, schema::unit("solver", leaf)),
-        "duration" => (Rule::Positive, "s"),
-        _ => (Rule::Positive, "Hz"),
-    }
-}
-
 /// The most tasks one study may plan (designs of a sweep, points of a suspension study): far
 /// past any study of the paper, and few enough that planning never exhausts memory.
 pub const MAX_TASKS: usize = 100_000;
@@ -535,44 +306,33 @@ pub const MAX_TASKS: usize = 100_000;
 /// MB of frames.
 pub const MAX_SWEEP_VALUES: usize = 20_000_000;
 
-fn too_many(what: &str, n: usize, max: usize) -> String {
+pub(crate) fn too_many(what: &str, n: usize, max: usize) -> String {
     format!("{n} {what} is too many (at most {max})")
 }
 
-/// One design of a `vary` grid: each varied parameter's value and the path it came from.
-type GridPoint = BTreeMap<String, (f64, Vec<String>)>;
-
 /// One parsed document and its text, to locate errors in.
-struct Doc<'a> {
+pub(crate) struct Doc<'a> {
     file: &'a str,
     src: &'a str,
-    root: Value,
-}
-
-/// One entry of a quarter-car `vary:`: the input path, whether it applies to each
-/// configuration, and its values.
-struct VaryAxis {
-    path: String,
-    applies: Vec<bool>,
-    points: Vec<Point>,
+    pub(crate) root: Value,
 }
 
 /// A value of a `vary`/`parameters` entry with its label (labelled maps) and its path.
-struct Point {
-    label: Option<String>,
-    value: f64,
-    path: Vec<String>,
+pub(crate) struct Point {
+    pub(crate) label: Option<String>,
+    pub(crate) value: f64,
+    pub(crate) path: Vec<String>,
 }
 
 impl<'a> Doc<'a> {
-    fn parse(file: &'a str, src: &'a str) -> Result<Doc<'a>, SpecError> {
+    pub(crate) fn parse(file: &'a str, src: &'a str) -> Result<Doc<'a>, SpecError> {
         let root: Value = serde_yaml::from_str(src).map_err(|e| syntax_error(file, src, &e))?;
         Ok(Doc { file, src, root })
     }
 
     /// An error at `path` (at its key when `at_key`), located at the deepest part of the path
     /// present in the document (a missing key is reported at the map that lacks it).
-    fn error(&self, path: &[String], at_key: bool, message: impl Into<String>) -> SpecError {
+    pub(crate) fn error(&self, path: &[String], at_key: bool, message: impl Into<String>) -> SpecError {
         let mut location = locate::locate(self.src, path, at_key);
         let mut n = path.len();
         while location.is_none() && n > 0 {
@@ -582,7 +342,7 @@ impl<'a> Doc<'a> {
         SpecError { file: self.file.to_string(), location, path: path.join("."), message: message.into() }
     }
 
-    fn entries<'v>(
+    pub(crate) fn entries<'v>(
         &self,
         v: &'v Value,
         path: &[String],
@@ -600,7 +360,7 @@ impl<'a> Doc<'a> {
     }
 
     /// A map whose keys must all belong to `groups` of the schema.
-    fn strict<'v>(
+    pub(crate) fn strict<'v>(
         &self,
         v: &'v Value,
         path: &[String],
@@ -619,7 +379,7 @@ impl<'a> Doc<'a> {
         Ok(out)
     }
 
-    fn number(&self, v: &Value, path: &[String]) -> Result<f64, SpecError> {
+    pub(crate) fn number(&self, v: &Value, path: &[String]) -> Result<f64, SpecError> {
         match v.as_f64() {
             Some(x) if x.is_finite() => Ok(x),
             _ => Err(self.error(path, false, format!("expected a number, got {}", describe(v)))),
@@ -627,7 +387,13 @@ impl<'a> Doc<'a> {
     }
 
     /// A number obeying `rule`, in `unit` (for the message).
-    fn quantity(&self, v: &Value, path: &[String], rule: Rule, unit: &str) -> Result<f64, SpecError> {
+    pub(crate) fn quantity(
+        &self,
+        v: &Value,
+        path: &[String],
+        rule: Rule,
+        unit: &str,
+    ) -> Result<f64, SpecError> {
         let x = self.number(v, path)?;
         let (ok, bound) = match rule {
             Rule::Positive => (x > 0.0, "> 0"),
@@ -641,7 +407,7 @@ impl<'a> Doc<'a> {
         Err(self.error(path, false, format!("must be {bound}{unit}, got {}", format_value(x))))
     }
 
-    fn string(&self, v: &Value, path: &[String]) -> Result<String, SpecError> {
+    pub(crate) fn string(&self, v: &Value, path: &[String]) -> Result<String, SpecError> {
         match v {
             Value::String(s) => Ok(s.clone()),
             _ => Err(self.error(path, false, format!("expected text, got {}", describe(v)))),
@@ -649,7 +415,7 @@ impl<'a> Doc<'a> {
     }
 
     /// Names that become file names: nothing that could leave cache/ or reports/.
-    fn slug(&self, v: &Value, path: &[String]) -> Result<String, SpecError> {
+    pub(crate) fn slug(&self, v: &Value, path: &[String]) -> Result<String, SpecError> {
         let s = self.string(v, path)?;
         let ok = !s.is_empty()
             && s.len() <= 100
@@ -665,7 +431,7 @@ impl<'a> Doc<'a> {
         }
     }
 
-    fn flywheel_preset<'p>(
+    pub(crate) fn flywheel_preset<'p>(
         &self,
         name: &str,
         path: &[String],
@@ -681,7 +447,7 @@ impl<'a> Doc<'a> {
     }
 
     /// A flywheel map: every parameter, or a `preset` (when `presets` is given) and overrides.
-    fn flywheel_map(
+    pub(crate) fn flywheel_map(
         &self,
         v: &Value,
         path: &[String],
@@ -723,7 +489,7 @@ impl<'a> Doc<'a> {
         Ok(design)
     }
 
-    fn design_error(&self, e: DesignError, field_path: impl Fn(&str) -> Vec<String>) -> SpecError {
+    pub(crate) fn design_error(&self, e: DesignError, field_path: impl Fn(&str) -> Vec<String>) -> SpecError {
         match e {
             DesignError::Invalid { field, reason } => self.error(&field_path(field), false, reason),
             other => self.error(&field_path(""), false, other.to_string()),
@@ -731,7 +497,7 @@ impl<'a> Doc<'a> {
     }
 
     /// `FlywheelDesign::check`, its errors located at the offending field.
-    fn check_design(
+    pub(crate) fn check_design(
         &self,
         d: &FlywheelDesign,
         field_path: impl Fn(&str) -> Vec<String>,
@@ -742,7 +508,7 @@ impl<'a> Doc<'a> {
     }
 
     /// A flywheel given by preset name or inline map.
-    fn flywheel<'p>(
+    pub(crate) fn flywheel<'p>(
         &self,
         v: &Value,
         path: &[String],
@@ -766,7 +532,7 @@ impl<'a> Doc<'a> {
         Ok(NamedFlywheel { design, preset })
     }
 
-    fn vehicle_map(
+    pub(crate) fn vehicle_map(
         &self,
         v: &Value,
         path: &[String],
@@ -817,7 +583,7 @@ impl<'a> Doc<'a> {
     }
 
     /// Values of one `vary`/`parameters` entry: a list, a labelled map, or a from/to/step range.
-    fn points(&self, v: &Value, path: &[String], unit: &str) -> Result<Vec<Point>, SpecError> {
+    pub(crate) fn points(&self, v: &Value, path: &[String], unit: &str) -> Result<Vec<Point>, SpecError> {
         let points: Vec<Point> = match v {
             Value::Sequence(items) => items
                 .iter()
@@ -871,7 +637,7 @@ impl<'a> Doc<'a> {
     }
 
     /// A `{from, to, step}` map expanded with `grid::range` (both ends included).
-    fn range(&self, v: &Value, path: &[String], unit: &str) -> Result<Vec<f64>, SpecError> {
+    pub(crate) fn range(&self, v: &Value, path: &[String], unit: &str) -> Result<Vec<f64>, SpecError> {
         let fields = self.strict(v, path, &["range"])?;
         let get = |key: &str| -> Result<f64, SpecError> {
             match fields.get(key) {
@@ -902,127 +668,15 @@ impl<'a> Doc<'a> {
         crate::grid::range(from, to, step).map_err(|e| self.error(path, false, e))
     }
 
-    fn inertance_sweep(
+    pub(crate) fn required<'v>(
         &self,
-        f: &BTreeMap<String, &Value>,
-        presets: &Presets,
-    ) -> Result<InertanceSweep, SpecError> {
-        let base = self.flywheel(self.required(f, "flywheel")?, &p(&["flywheel"]), presets)?;
-        let base_warnings = self.check_design(&base.design, |field| p(&["flywheel", field]))?;
-        let opath = p(&["omega"]);
-        let omega = match self.required(f, "omega")? {
-            Value::Sequence(items) => items
-                .iter()
-                .enumerate()
-                .map(|(i, item)| {
-                    self.quantity(item, &join(&opath, &i.to_string()), Rule::NonNegative, "rad/s")
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            v @ Value::Mapping(_) => {
-                let w = self.range(v, &opath, "rad/s")?;
-                if w[0] < 0.0 {
-                    return Err(self.error(
-                        &join(&opath, "from"),
-                        false,
-                        format!("must be >= 0 rad/s, got {}", format_value(w[0])),
-                    ));
-                }
-                w
-            }
-            other => {
-                return Err(self.error(
-                    &opath,
-                    false,
-                    format!("expected a range map or a list of speeds, got {}", describe(other)),
-                ))
-            }
-        };
-        if omega.is_empty() {
-            return Err(self.error(&opath, false, "no speeds: give at least one"));
-        }
-        // The grid of every vary value, built up one parameter at a time.
-        let mut vary = Vec::new();
-        let mut grid: Vec<(Vec<String>, GridPoint)> = vec![(Vec::new(), BTreeMap::new())];
-        if let Some(v) = f.get("vary") {
-            let vpath = p(&["vary"]);
-            let entries = self.entries(v, &vpath, "a map of flywheel parameters to values")?;
-            if entries.is_empty() {
-                return Err(self.error(&vpath, false, "nothing to vary: give at least one parameter"));
-            }
-            for (param, values) in entries {
-                let ppath = join(&vpath, &param);
-                if !FlywheelDesign::PARAMETERS.contains(&param.as_str()) {
-                    return Err(self.error(
-                        &ppath,
-                        true,
-                        unknown("flywheel parameter", &param, FlywheelDesign::PARAMETERS),
-                    ));
-                }
-                let points = self.points(values, &ppath, schema::unit("flywheel", &param))?;
-                vary.push((param.clone(), points.iter().map(|pt| pt.value).collect()));
-                let designs = grid.len().saturating_mul(points.len());
-                if designs > MAX_TASKS {
-                    return Err(self.error(&ppath, false, too_many("designs", designs, MAX_TASKS)));
-                }
-                let values = designs.saturating_mul(omega.len());
-                if values > MAX_SWEEP_VALUES {
-                    let what = format!("values ({designs} designs x {} speeds)", omega.len());
-                    return Err(self.error(&opath, false, too_many(&what, values, MAX_SWEEP_VALUES)));
-                }
-                let mut next = Vec::with_capacity(grid.len() * points.len());
-                for (labels, params) in &grid {
-                    for pt in &points {
-                        let mut labels = labels.clone();
-                        labels.push(
-                            pt.label
-                                .clone()
-                                .unwrap_or_else(|| format!("{param} = {}", format_value(pt.value))),
-                        );
-                        let mut params = params.clone();
-                        params.insert(param.clone(), (pt.value, pt.path.clone()));
-                        next.push((labels, params));
-                    }
-                }
-                grid = next;
-            }
-        }
-        let mut designs = Vec::with_capacity(grid.len());
-        for (labels, params) in grid {
-            let mut design = base.design;
-            for (param, (value, vpath)) in &params {
-                let unit = schema::unit("flywheel", param);
-                self.quantity(&Value::from(*value), vpath, flywheel_rule(param), unit)?;
-                design.set(param, *value).map_err(|e| self.design_error(e, |_| vpath.clone()))?;
-            }
-            let warnings = self.check_design(&design, |field| match params.get(field) {
-                Some((_, vpath)) => vpath.clone(),
-                None => p(&["flywheel"]),
-            })?;
-            let label = if labels.is_empty() {
-                base.preset.map_or_else(|| "flywheel".to_string(), str::to_string)
-            } else {
-                labels.join(", ")
-            };
-            let parameters = params.into_iter().map(|(k, (v, _))| (k, v)).collect();
-            designs.push(Design { label, parameters, design, warnings });
-        }
-        if designs.len() == 1 && designs[0].parameters.is_empty() {
-            designs[0].warnings = base_warnings;
-        }
-        Ok(InertanceSweep {
-            flywheel: base.design,
-            flywheel_preset: base.preset.map(str::to_string),
-            omega,
-            vary,
-            designs,
-        })
-    }
-
-    fn required<'v>(&self, f: &BTreeMap<String, &'v Value>, key: &str) -> Result<&'v Value, SpecError> {
+        f: &BTreeMap<String, &'v Value>,
+        key: &str,
+    ) -> Result<&'v Value, SpecError> {
         f.get(key).copied().ok_or_else(|| self.error(&[], false, format!("missing required key `{key}`")))
     }
 
-    fn sim_settings(
+    pub(crate) fn sim_settings(
         &self,
         f: &BTreeMap<String, &Value>,
         presets: &Presets,
@@ -1085,418 +739,5 @@ impl<'a> Doc<'a> {
             }
         }
         Ok(SimSettings { vehicle, vehicle_preset, road, duration, sample_rate, solver })
-    }
-
-    fn quarter_car(
-        &self,
-        f: &BTreeMap<String, &Value>,
-        presets: &Presets,
-    ) -> Result<QuarterCarStudy, SpecError> {
-        let sim = self.sim_settings(f, presets)?;
-        let mut metrics = MetricSettings::default();
-        if let Some(v) = f.get("metrics") {
-            let mpath = p(&["metrics"]);
-            let mf = self.strict(v, &mpath, &["metrics"])?;
-            for (key, slot) in [
-                ("rise_low", &mut metrics.rise_low),
-                ("rise_high", &mut metrics.rise_high),
-                ("settling_band", &mut metrics.settling_band),
-            ] {
-                if let Some(x) = mf.get(key) {
-                    let kpath = join(&mpath, key);
-                    let x = self.number(x, &kpath)?;
-                    if !(x > 0.0 && x < 1.0) {
-                        return Err(self.error(
-                            &kpath,
-                            false,
-                            format!("must be a fraction of the peak in (0, 1), got {}", format_value(x)),
-                        ));
-                    }
-                    *slot = x;
-                }
-            }
-            if let Some(v) = mf.get("step_after_first_sample") {
-                metrics.step_after_first_sample = match v {
-                    Value::Bool(b) => *b,
-                    other => {
-                        let path = join(&mpath, "step_after_first_sample");
-                        return Err(self.error(
-                            &path,
-                            false,
-                            format!("expected true or false, got {}", describe(other)),
-                        ));
-                    }
-                };
-            }
-            if metrics.rise_low >= metrics.rise_high {
-                return Err(self.error(
-                    &join(&mpath, "rise_high"),
-                    false,
-                    format!(
-                        "must exceed rise_low ({}), got {}",
-                        format_value(metrics.rise_low),
-                        format_value(metrics.rise_high)
-                    ),
-                ));
-            }
-        }
-        let cpath = p(&["configurations"]);
-        let entries =
-            self.entries(self.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
-        if entries.is_empty() {
-            return Err(self.error(&cpath, false, "no configurations: give at least one"));
-        }
-        let mut configurations = Vec::new();
-        for (label, v) in entries {
-            let lpath = join(&cpath, &label);
-            let cf = self.strict(v, &lpath, &["configuration"])?;
-            let ipath = join(&lpath, "inerter");
-            let iv = cf
-                .get("inerter")
-                .ok_or_else(|| self.error(&lpath, false, "missing `inerter` (none, passive or variable)"))?;
-            let (inerter, flywheel_preset, warnings) = match iv {
-                Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
-                Value::String(s) => {
-                    return Err(self.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
-                }
-                other => {
-                    let inf = self.strict(other, &ipath, &["inerter"])?;
-                    if inf.len() != 1 {
-                        return Err(self.error(&ipath, false, "give exactly one of `passive`, `variable`"));
-                    }
-                    if let Some(pv) = inf.get("passive") {
-                        let ppath = join(&ipath, "passive");
-                        let pf = self.strict(pv, &ppath, &["passive"])?;
-                        let bpath = join(&ppath, "inertance");
-                        let b = pf.get("inertance").ok_or_else(|| self.error(&ppath, false, "missing `inertance`"))?;
-                        let inertance = self.quantity(b, &bpath, Rule::NonNegative, "kg")?;
-                        (Inerter::Passive { inertance }, None, Vec::new())
-                    } else {
-                        let vpath = join(&ipath, "variable");
-                        let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
-                        let vf = self.strict(variable, &vpath, &["variable"])?;
-                        let fpath = join(&vpath, "flywheel");
-                        let fv = vf.get("flywheel").ok_or_else(|| self.error(&vpath, false, "missing `flywheel`"))?;
-                        let fw = self.flywheel(fv, &fpath, presets)?;
-                        let warnings = self.check_design(&fw.design, |field| join(&fpath, field))?;
-                        (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
-                    }
-                }
-            };
-            configurations.push(Configuration { label, inerter, flywheel_preset, warnings });
-        }
-        let zip = match f.get("zip") {
-            None => false,
-            Some(Value::Bool(b)) => *b,
-            Some(other) => {
-                return Err(self.error(
-                    &p(&["zip"]),
-                    false,
-                    format!("expected true or false, got {}", describe(other)),
-                ))
-            }
-        };
-        let axes = match f.get("vary") {
-            Some(v) => self.vary_axes(v, &configurations, &sim)?,
-            None if zip => {
-                return Err(self.error(
-                    &p(&["zip"]),
-                    true,
-                    "`zip` pairs the values of `vary`, which is missing",
-                ))
-            }
-            None => Vec::new(),
-        };
-        if zip {
-            let first = axes.first().map_or(0, |a| a.points.len());
-            if let Some(other) = axes.iter().find(|a| a.points.len() != first) {
-                return Err(self.error(
-                    &join(&p(&["vary"]), &other.path),
-                    true,
-                    format!(
-                        "`zip: true` pairs values one to one, but `{}` has {first} values and `{}` has {}",
-                        axes[0].path,
-                        other.path,
-                        other.points.len()
-                    ),
-                ));
-            }
-        }
-        let runs = self.runs(&sim, &configurations, &axes, zip)?;
-        let vary: Vec<(String, Vec<f64>)> =
-            axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
-        let figures = match f.get("figures") {
-            Some(v) => self.figure_choices(v, &vary)?,
-            None => Vec::new(),
-        };
-        Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures })
-    }
-
-    /// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.
-    fn figure_choices(&self, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<Vec<FigureChoice>, SpecError> {
-        let fpath = p(&["figures"]);
-        let Value::Sequence(items) = v else {
-            return Err(self.error(
-                &fpath,
-                false,
-                format!("expected a list of figure maps, got {}", describe(v)),
-            ));
-        };
-        let varied: Vec<&str> = vary.iter().map(|(path, _)| path.as_str()).collect();
-        let metrics = crate::quantity::metric_names();
-        let mut out = Vec::new();
-        for (i, item) in items.iter().enumerate() {
-            let ipath = join(&fpath, &i.to_string());
-            let ff = self.strict(item, &ipath, &["figure"])?;
-            let xpath = join(&ipath, "x");
-            let xv =
-                ff.get("x").ok_or_else(|| self.error(&ipath, false, "missing `x` (a varied input path)"))?;
-            let x = self.string(xv, &xpath)?;
-            if !varied.contains(&x.as_str()) {
-                let message = if varied.is_empty() {
-                    format!("`{x}` is not varied: the study has no `vary`")
-                } else {
-                    unknown("varied input", &x, varied.iter().copied())
-                };
-                return Err(self.error(&xpath, false, message));
-            }
-            let y = match ff.get("y") {
-                None => vec!["body_acceleration.rms".to_string(), "dynamic_tire_load.rms".to_string()],
-                Some(Value::Sequence(names)) if !names.is_empty() => names
-                    .iter()
-                    .enumerate()
-                    .map(|(j, n)| {
-                        let npath = join(&join(&ipath, "y"), &j.to_string());
-                        let name = self.string(n, &npath)?;
-                        if metrics.contains(&name) {
-                            Ok(name)
-                        } else {
-                            Err(self.error(
-                                &npath,
-                                false,
-                                unknown("metric", &name, metrics.iter().map(String::as_str)),
-                            ))
-                        }
-                    })
-                    .collect::<Result<_, SpecError>>()?,
-                Some(other) => {
-                    return Err(self.error(
-                        &join(&ipath, "y"),
-                        false,
-                        format!("expected a list of metric names, got {}", describe(other)),
-                    ))
-                }
-            };
-            out.push(FigureChoice { x, y });
-        }
-        Ok(out)
-    }
-
-    /// The entries of a quarter-car `vary:` map: (input path, whether it applies to each
-    /// configuration, its values). Every value is checked against its input's sign rule here.
-    fn vary_axes(
-        &self,
-        v: &Value,
-        configurations: &[Configuration],
-        sim: &SimSettings,
-    ) -> Result<Vec<VaryAxis>, SpecError> {
-        let vpath = p(&["vary"]);
-        let entries = self.entries(v, &vpath, "a map of input paths to values")?;
-        if entries.is_empty() {
-            return Err(self.error(&vpath, false, "nothing to vary: give at least one input path"));
-        }
-        let known = crate::inputs::simulation_paths();
-        let mut axes = Vec::new();
-        for (path, values) in entries {
-            let epath = join(&vpath, &path);
-            if !known.contains(&path) {
-                return Err(self.error(
-                    &epath,
-                    true,
-                    unknown("input path", &path, known.iter().map(String::as_str)),
-                ));
-            }
-            let applies: Vec<bool> = configurations
-                .iter()
-                .map(|c| crate::inputs::get(&sim.simulation(c.inerter), &path).is_some())
-                .collect();
-            if !applies.contains(&true) {
-                let what = if path.starts_with("inerter.passive.") { "passive" } else { "variable" };
-                return Err(self.error(
-                    &epath,
-                    true,
-                    format!("`{path}` applies to no configuration: none has a {what} inerter"),
-                ));
-            }
-            let (rule, unit) = vary_rule(&path);
-            let points = self.points(values, &epath, unit)?;
-            for pt in &points {
-                self.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
-            }
-            axes.push(VaryAxis { path, applies, points });
-        }
-        Ok(axes)
-    }
-
-    /// Every run of a quarter-car study: each configuration at each point of the grid (or the
-    /// zipped list) of the `vary` entries that apply to it, in configuration then grid order.
-    fn runs(
-        &self,
-        sim: &SimSettings,
-        configurations: &[Configuration],
-        axes: &[VaryAxis],
-        zip: bool,
-    ) -> Result<Vec<Run>, SpecError> {
-        // Grid points as one value index per axis: the full product, or the zipped list.
-        let count = if zip {
-            axes.first().map_or(1, |a| a.points.len())
-        } else {
-            axes.iter().fold(1usize, |n, a| n.saturating_mul(a.points.len()))
-        };
-        if count.saturating_mul(configurations.len()) > MAX_TASKS {
-            let n = count.saturating_mul(configurations.len());
-            return Err(self.error(&p(&["vary"]), false, too_many("simulations", n, MAX_TASKS)));
-        }
-        let grid: Vec<Vec<usize>> = (0..count)
-            .map(|mut i| {
-                if zip {
-                    return vec![i; axes.len()];
-                }
-                // The last axis varies fastest, as in a nested loop written in file order.
-                let mut at = vec![0; axes.len()];
-                for (a, axis) in axes.iter().enumerate().rev() {
-                    at[a] = i % axis.points.len();
-                    i /= axis.points.len();
-                }
-                at
-            })
-            .collect();
-        let mut runs = Vec::new();
-        let mut labels = BTreeSet::new();
-        for (ci, c) in configurations.iter().enumerate() {
-            let applying: Vec<usize> = (0..axes.len()).filter(|&a| axes[a].applies[ci]).collect();
-            // A configuration sees only the axes that apply to it: the same projected point
-            // from several grid points is one run.
-            let mut seen = BTreeSet::new();
-            for at in &grid {
-                let point: Vec<usize> = applying.iter().map(|&a| at[a]).collect();
-                if !seen.insert(point.clone()) {
-                    continue;
-                }
-                let mut simulation = sim.simulation(c.inerter);
-                let mut inputs = BTreeMap::new();
-                let mut parts = Vec::new();
-                for (&a, &i) in applying.iter().zip(&point) {
-                    let (path, pt) = (&axes[a].path, &axes[a].points[i]);
-                    crate::inputs::set(&mut simulation, path, pt.value)
-                        .map_err(|e| self.error(&pt.path, false, e))?;
-                    inputs.insert(path.clone(), pt.value);
-                    parts.push(
-                        pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))),
-                    );
-                }
-                let at_path = |prefix: &str| {
-                    applying
-                        .iter()
-                        .zip(&point)
-                        .find(|(&a, _)| axes[a].path.starts_with(prefix))
-                        .map(|(&a, &i)| axes[a].points[i].path.clone())
-                };
-                simulation
-                    .road
-                    .check()
-                    .map_err(|e| self.error(&at_path("road.").unwrap_or_else(|| p(&["road"])), false, e))?;
-                if let Some((field, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
-                    let path = at_path(field).or_else(|| at_path("duration")).unwrap_or_else(|| p(&[field]));
-                    return Err(self.error(&path, false, message));
-                }
-                let warnings = match &simulation.inerter {
-                    Inerter::Variable { flywheel } => {
-                        let fallback =
-                            at_path("inerter.variable.").unwrap_or_else(|| p(&["configurations", &c.label]));
-                        self.check_design(flywheel, |field| {
-                            at_path(&format!("inerter.variable.flywheel.{field}"))
-                                .unwrap_or_else(|| fallback.clone())
-                        })?
-                    }
-                    _ => Vec::new(),
-                };
-                let label = if parts.is_empty() {
-                    c.label.clone()
-                } else {
-                    format!("{}, {}", c.label, parts.join(", "))
-                };
-                if !labels.insert(label.clone()) {
-                    return Err(self.error(
-                        &p(&["vary"]),
-                        false,
-                        format!("two simulations would both be labelled \"{label}\"; give the values distinct labels"),
-                    ));
-                }
-                runs.push(Run { label, configuration: ci, inputs, simulation, warnings });
-            }
-        }
-        Ok(runs)
-    }
-
-    fn suspension_study(
-        &self,
-        f: &BTreeMap<String, &Value>,
-        presets: &Presets,
-    ) -> Result<SuspensionStudy, SpecError> {
-        let sim = self.sim_settings(f, presets)?;
-        let base = self.flywheel(self.required(f, "flywheel")?, &p(&["flywheel"]), presets)?;
-        self.check_design(&base.design, |field| p(&["flywheel", field]))?;
-        let ppath = p(&["parameters"]);
-        let entries =
-            self.entries(self.required(f, "parameters")?, &ppath, "a map of flywheel parameters to values")?;
-        if entries.is_empty() {
-            return Err(self.error(&ppath, false, "no parameters: give at least one"));
-        }
-        let mut parameters = Vec::new();
-        let mut tasks = 0usize;
-        for (param, v) in entries {
-            let path = join(&ppath, &param);
-            if !FlywheelDesign::PARAMETERS.contains(&param.as_str()) {
-                return Err(self.error(
-                    &path,
-                    true,
-                    unknown("flywheel parameter", &param, FlywheelDesign::PARAMETERS),
-                ));
-            }
-            let unit = schema::unit("flywheel", &param);
-            let mut points = Vec::new();
-            let values = self.points(v, &path, unit)?;
-            tasks += values.len();
-            if tasks > MAX_TASKS {
-                return Err(self.error(&path, false, too_many("points in all", tasks, MAX_TASKS)));
-            }
-            for pt in values {
-                let mut design = base.design;
-                self.quantity(&Value::from(pt.value), &pt.path, flywheel_rule(&param), unit)?;
-                design.set(&param, pt.value).map_err(|e| self.design_error(e, |_| pt.path.clone()))?;
-                let warnings = self.check_design(&design, |field| {
-                    if field == param {
-                        pt.path.clone()
-                    } else {
-                        p(&["flywheel"])
-                    }
-                })?;
-                points.push(Design {
-                    label: format!("{param} = {}", format_value(pt.value)),
-                    parameters: BTreeMap::from([(param.clone(), pt.value)]),
-                    design,
-                    warnings,
-                });
-            }
-            let values = points.iter().map(|d| d.parameters[&param]).collect();
-            parameters.push(ParameterSweep { parameter: param, values, points });
-        }
-        Ok(SuspensionStudy {
-            sim,
-            flywheel: base.design,
-            flywheel_preset: base.preset.map(str::to_string),
-            parameters,
-        })
     }
 }

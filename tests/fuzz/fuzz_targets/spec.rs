@@ -1,9 +1,10 @@
 //! Arbitrary bytes as a spec file: decode, parse, validate, expand to tasks and key them
-//! (`spec::check_bytes`, the same call `tests/fuzz_replay.rs` makes). Refusals are fine;
+//! (`study::check_bytes`, the same call `tests/fuzz_replay.rs` makes). Refusals are fine;
 //! a panic, hang or overflow is a bug.
 #![no_main]
 
 use inerterlab::spec::{self, Presets};
+use inerterlab::study;
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
@@ -17,5 +18,5 @@ fn presets() -> &'static Presets {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let _ = spec::check_bytes("fuzz.yaml", data, presets());
+    let _ = study::check_bytes("fuzz.yaml", data, presets());
 });

@@ -1,0 +1,271 @@
+//! Study kinds, the unit of extension: each kind is one module here that owns its spec keys'
+//! parsing, its task planning and the assembly of its results, and one variant of
+//! [`StudyKind`] (the registry the compiler checks: a kind left out of a `match` does not build).
+//! Adding a kind is a new file beside these and a line in each of `StudyKind`, [`KINDS`] and
+//! the dispatch below.
+
+pub mod inertance_sweep;
+pub mod quarter_car;
+pub mod suspension_study;
+
+pub use inertance_sweep::InertanceSweep;
+pub use quarter_car::{Configuration, FigureChoice, QuarterCarStudy, Run};
+pub use suspension_study::{ParameterSweep, SuspensionStudy};
+
+use crate::plan::{self, Task, TaskInput, TaskKind};
+use crate::results::Series;
+use crate::spec::{decode, display_path, p, read, unknown, Doc, Presets, SpecError};
+use polars::prelude::{Column, DataFrame};
+use serde_yaml::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One fully resolved study of one spec file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Study {
+    pub name: String,
+    pub title: String,
+    pub report: String,
+    pub figure: Option<u32>,
+    pub note: Option<String>,
+    /// The `paper:` block, verbatim (JSON null when absent).
+    pub paper: serde_json::Value,
+    pub spec_file: String,
+    /// blake3 of the spec file's bytes (hex).
+    pub spec_hash: String,
+    pub kind: StudyKind,
+}
+
+/// A parsed study of one kind.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StudyKind {
+    InertanceSweep(InertanceSweep),
+    QuarterCar(QuarterCarStudy),
+    SuspensionStudy(SuspensionStudy),
+}
+
+/// Every kind's `study:` value, in the order the reference lists them.
+pub const KINDS: [&str; 3] = ["inertance-sweep", "quarter-car", "suspension-study"];
+
+impl StudyKind {
+    /// The `study:` value.
+    pub fn name(&self) -> &'static str {
+        match self {
+            StudyKind::InertanceSweep(_) => "inertance-sweep",
+            StudyKind::QuarterCar(_) => "quarter-car",
+            StudyKind::SuspensionStudy(_) => "suspension-study",
+        }
+    }
+}
+
+impl StudyKind {
+    /// What the kind computes, task by task, in series order.
+    pub fn planned(&self) -> Vec<Planned> {
+        match self {
+            StudyKind::InertanceSweep(s) => s.tasks(),
+            StudyKind::QuarterCar(s) => s.tasks(),
+            StudyKind::SuspensionStudy(s) => s.tasks(),
+        }
+    }
+
+    /// The study's results from its tasks' frames (`frame` gives a task's, read back from the cache).
+    pub fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+    ) -> Result<Assembled, String> {
+        match self {
+            StudyKind::InertanceSweep(s) => s.assemble(name, tasks, frame),
+            StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame),
+            StudyKind::SuspensionStudy(s) => s.assemble(name, tasks, frame),
+        }
+    }
+}
+
+/// One task as a kind plans it: the label of the series or point it feeds, the series' index,
+/// what it computes and from what. [`tasks`] keys it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planned {
+    pub label: String,
+    pub series: usize,
+    pub kind: TaskKind,
+    pub input: TaskInput,
+}
+
+/// What a kind makes of its tasks' frames, for `results::StudyOutput`.
+#[derive(Debug, Clone)]
+pub struct Assembled {
+    /// The resolved inputs (JSON; shapes as `results.rs` documents).
+    pub inputs: serde_json::Value,
+    pub series: Vec<Series>,
+    /// The tidy table (`StudyOutput::summary`).
+    pub summary: DataFrame,
+    /// The varied input paths and the spec's `figures:` choices (quarter-car studies).
+    pub varied: Vec<String>,
+    pub figures: Vec<(String, Vec<String>)>,
+}
+
+/// The tasks of a study, keyed, in series order (within a series, point order).
+pub fn tasks(study: &Study) -> Vec<Task> {
+    study
+        .kind
+        .planned()
+        .into_iter()
+        .map(|t| plan::task(&study.name, t.label, t.series, t.kind, t.input))
+        .collect()
+}
+
+/// A tidy table built row by row: `study`, `configuration`, then number columns in the order
+/// they were first declared or set; a column a row does not set is null there (an input that
+/// does not apply to that simulation).
+#[derive(Default)]
+pub struct Tidy {
+    configuration: Vec<String>,
+    numbers: Vec<(String, Vec<Option<f64>>)>,
+}
+
+impl Tidy {
+    /// Fixes a column's place before any row sets it.
+    pub fn declare(&mut self, name: &str) {
+        if !self.numbers.iter().any(|(n, _)| n == name) {
+            self.numbers.push((name.to_string(), Vec::new()));
+        }
+    }
+
+    /// Starts a row of `configuration`; returns its index for [`Tidy::set`].
+    pub fn row(&mut self, configuration: &str) -> usize {
+        self.configuration.push(configuration.to_string());
+        self.configuration.len() - 1
+    }
+
+    pub fn set(&mut self, row: usize, name: &str, value: Option<f64>) {
+        self.declare(name);
+        if let Some((_, column)) = self.numbers.iter_mut().find(|(n, _)| n == name) {
+            column.resize(row, None);
+            column.push(value);
+        }
+    }
+
+    pub fn finish(self, study: &str) -> Result<DataFrame, String> {
+        let height = self.configuration.len();
+        let mut columns = vec![
+            Column::new("study".into(), vec![study.to_string(); height]),
+            Column::new("configuration".into(), self.configuration),
+        ];
+        for (name, mut values) in self.numbers {
+            values.resize(height, None);
+            columns.push(Column::new(name.into(), values));
+        }
+        DataFrame::new(height, columns).map_err(|e| e.to_string())
+    }
+}
+
+/// A frame column as f64 values (nulls as NaN).
+pub fn column(frame: &DataFrame, name: &str) -> Result<Vec<f64>, String> {
+    let col = frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| e.to_string())?;
+    Ok(col.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+/// Parses the keys of a study of kind `name` (one of [`KINDS`]; the caller has checked it).
+pub(crate) fn parse(
+    name: &str,
+    doc: &Doc,
+    fields: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<StudyKind, SpecError> {
+    Ok(match name {
+        "inertance-sweep" => StudyKind::InertanceSweep(inertance_sweep::parse(doc, fields, presets)?),
+        "quarter-car" => StudyKind::QuarterCar(quarter_car::parse(doc, fields, presets)?),
+        _ => StudyKind::SuspensionStudy(suspension_study::parse(doc, fields, presets)?),
+    })
+}
+
+/// Everything `run` does to one spec file before computing: decode, parse, validate, expand
+/// to tasks and key them. Returns the task count. No physics runs, so the fuzz target
+/// (`tests/fuzz/`) and its replay test can call it on arbitrary bytes.
+pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize, SpecError> {
+    let src = decode(file, bytes.to_vec())?;
+    let study = parse_study(file, &src, presets)?;
+    let tasks = tasks(&study);
+    // Keys are 64 hex digits of blake3; anything else would break the cache's file names.
+    debug_assert!(tasks.iter().all(|t| t.key.len() == 64 && t.key.bytes().all(|b| b.is_ascii_hexdigit())));
+    Ok(tasks.len())
+}
+
+/// Loads the presets of `experiments_dir` and every spec of `files`, validating all of them
+/// before anything is computed. Study names must be unique (they name cache rows and reports).
+pub fn load_studies(experiments_dir: &Path, files: &[PathBuf], root: &Path) -> Result<Vec<Study>, SpecError> {
+    let presets = Presets::load(experiments_dir, root)?;
+    let mut studies: Vec<Study> = Vec::new();
+    for file in files {
+        let src = read(file, root)?;
+        let study = parse_study(&display_path(file, root), &src, &presets)?;
+        if let Some(first) = studies.iter().find(|s| s.name == study.name) {
+            let doc = Doc::parse(&study.spec_file, &src)?;
+            return Err(doc.error(
+                &["name".into()],
+                false,
+                format!("study `{}` is already defined in {}", study.name, first.spec_file),
+            ));
+        }
+        studies.push(study);
+    }
+    Ok(studies)
+}
+
+/// Parses one spec file's text. `file` is only for messages.
+pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, SpecError> {
+    let doc = Doc::parse(file, src)?;
+    let top = doc.entries(&doc.root, &[], "a study map")?;
+    let get = |key: &str| top.iter().find(|(k, _)| k == key).map(|(_, v)| *v);
+    let kind_name = match get("study") {
+        Some(v) => doc.string(v, &p(&["study"]))?,
+        None => return Err(doc.error(&[], false, "missing required key `study`")),
+    };
+    let kinds = KINDS;
+    if !kinds.contains(&kind_name.as_str()) {
+        return Err(doc.error(&p(&["study"]), false, unknown("study kind", &kind_name, kinds)));
+    }
+    let fields = doc.strict(&doc.root, &[], &["study", &kind_name])?;
+    let required = |key: &str| -> Result<&Value, SpecError> {
+        fields.get(key).copied().ok_or_else(|| doc.error(&[], false, format!("missing required key `{key}`")))
+    };
+    let name = doc.slug(required("name")?, &p(&["name"]))?;
+    let report = match fields.get("report") {
+        Some(v) => doc.slug(v, &p(&["report"]))?,
+        None => name.clone(),
+    };
+    let title = match fields.get("title") {
+        Some(v) => doc.string(v, &p(&["title"]))?,
+        None => name.clone(),
+    };
+    let figure = match fields.get("figure") {
+        Some(v) => {
+            let f = doc.number(v, &p(&["figure"]))?;
+            if !(f >= 0.0 && f.fract() == 0.0 && f <= u32::MAX as f64) {
+                return Err(doc.error(&p(&["figure"]), false, format!("must be a whole number, got {f}")));
+            }
+            Some(f as u32)
+        }
+        None => None,
+    };
+    let note = fields.get("note").map(|v| doc.string(v, &p(&["note"]))).transpose()?;
+    let paper = match fields.get("paper") {
+        Some(v) => serde_json::to_value(v)
+            .map_err(|e| doc.error(&p(&["paper"]), false, format!("cannot be read as data: {e}")))?,
+        None => serde_json::Value::Null,
+    };
+    let kind = parse(&kind_name, &doc, &fields, presets)?;
+    Ok(Study {
+        name,
+        title,
+        report,
+        figure,
+        note,
+        paper,
+        spec_file: file.to_string(),
+        spec_hash: blake3::hash(src.as_bytes()).to_hex().to_string(),
+        kind,
+    })
+}

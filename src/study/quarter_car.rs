@@ -1,0 +1,534 @@
+//! `study: quarter-car`: time responses of the quarter car (Eqs 9-10) with named inerter
+//! configurations (paper Fig 8, Tables 5-6), each at every point of a grid of varied inputs
+//! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run.
+
+use super::{column, Assembled, Planned, Tidy};
+use crate::model::metrics::{MetricSettings, SignalMetrics};
+use crate::model::quarter_car::{Inerter, Simulation};
+use crate::plan::{Task, TaskInput, TaskKind};
+use crate::results::Series;
+use crate::spec::{
+    describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
+};
+use crate::spec::{sampling_error, Point, Rule, SimSettings, MAX_TASKS};
+use polars::prelude::DataFrame;
+use serde_yaml::Value;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// Time responses of named inerter configurations (paper Fig 8, Tables 5-6), optionally over
+/// a grid of varied inputs (`vary:`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuarterCarStudy {
+    pub sim: SimSettings,
+    pub metrics: MetricSettings,
+    pub configurations: Vec<Configuration>,
+    /// Each `vary:` input path with its values, in file order (empty when nothing varies).
+    pub vary: Vec<(String, Vec<f64>)>,
+    /// `zip: true`: the i-th values of every path go together instead of forming a grid.
+    pub zip: bool,
+    /// Every simulation, configuration by configuration, each at every point of the grid of
+    /// the varied inputs that apply to it. Without `vary:`, one run per configuration.
+    pub runs: Vec<Run>,
+    /// `figures:`, the metric-against-input figures the spec chose (empty: the report's defaults).
+    pub figures: Vec<FigureChoice>,
+}
+
+/// One simulation of a quarter-car study: a configuration at one point of its `vary:` grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// The configuration's label, then each varied value ("Passive 6 kg, vehicle.suspension_damping
+    /// = 1500"); the configuration's label alone when nothing varies.
+    pub label: String,
+    /// Index into `configurations`.
+    pub configuration: usize,
+    /// The varied inputs that apply to this run, by path (empty when nothing varies).
+    pub inputs: BTreeMap<String, f64>,
+    pub simulation: Simulation,
+    /// Geometry warnings of the run's flywheel, as sentences.
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Configuration {
+    pub label: String,
+    pub inerter: Inerter,
+    pub flywheel_preset: Option<String>,
+    pub warnings: Vec<String>,
+}
+
+/// One entry of a quarter-car study's `figures:`: metrics (`quantity::metric_names`) against a
+/// varied input path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureChoice {
+    pub x: String,
+    pub y: Vec<String>,
+}
+
+/// One entry of a quarter-car `vary:`: the input path, whether it applies to each
+/// configuration, and its values.
+struct VaryAxis {
+    path: String,
+    applies: Vec<bool>,
+    points: Vec<Point>,
+}
+
+/// The sign rule and unit of a `vary:` input path of a quarter-car study.
+fn vary_rule(path: &str) -> (Rule, &'static str) {
+    let leaf = crate::inputs::leaf(path);
+    match path.split('.').next().unwrap_or("") {
+        "vehicle" if leaf == "suspension_damping" => (Rule::NonNegative, schema::unit("vehicle", leaf)),
+        "vehicle" => (Rule::Positive, schema::unit("vehicle", leaf)),
+        "road" => (Rule::Any, "m"),
+        "inerter" if path.starts_with("inerter.passive.") => (Rule::NonNegative, "kg"),
+        "inerter" => (flywheel_rule(leaf), schema::unit("flywheel", leaf)),
+        "solver" if leaf == "max_step" => (Rule::NonNegative, "s"),
+        "solver" => (Rule::Positive, schema::unit("solver", leaf)),
+        "duration" => (Rule::Positive, "s"),
+        _ => (Rule::Positive, "Hz"),
+    }
+}
+
+pub(crate) fn parse(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<QuarterCarStudy, SpecError> {
+    let sim = doc.sim_settings(f, presets)?;
+    let mut metrics = MetricSettings::default();
+    if let Some(v) = f.get("metrics") {
+        let mpath = p(&["metrics"]);
+        let mf = doc.strict(v, &mpath, &["metrics"])?;
+        for (key, slot) in [
+            ("rise_low", &mut metrics.rise_low),
+            ("rise_high", &mut metrics.rise_high),
+            ("settling_band", &mut metrics.settling_band),
+        ] {
+            if let Some(x) = mf.get(key) {
+                let kpath = join(&mpath, key);
+                let x = doc.number(x, &kpath)?;
+                if !(x > 0.0 && x < 1.0) {
+                    return Err(doc.error(
+                        &kpath,
+                        false,
+                        format!("must be a fraction of the peak in (0, 1), got {}", format_value(x)),
+                    ));
+                }
+                *slot = x;
+            }
+        }
+        if let Some(v) = mf.get("step_after_first_sample") {
+            metrics.step_after_first_sample = match v {
+                Value::Bool(b) => *b,
+                other => {
+                    let path = join(&mpath, "step_after_first_sample");
+                    return Err(doc.error(
+                        &path,
+                        false,
+                        format!("expected true or false, got {}", describe(other)),
+                    ));
+                }
+            };
+        }
+        if metrics.rise_low >= metrics.rise_high {
+            return Err(doc.error(
+                &join(&mpath, "rise_high"),
+                false,
+                format!(
+                    "must exceed rise_low ({}), got {}",
+                    format_value(metrics.rise_low),
+                    format_value(metrics.rise_high)
+                ),
+            ));
+        }
+    }
+    let cpath = p(&["configurations"]);
+    let entries =
+        doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
+    if entries.is_empty() {
+        return Err(doc.error(&cpath, false, "no configurations: give at least one"));
+    }
+    let mut configurations = Vec::new();
+    for (label, v) in entries {
+        let lpath = join(&cpath, &label);
+        let cf = doc.strict(v, &lpath, &["configuration"])?;
+        let ipath = join(&lpath, "inerter");
+        let iv = cf
+            .get("inerter")
+            .ok_or_else(|| doc.error(&lpath, false, "missing `inerter` (none, passive or variable)"))?;
+        let (inerter, flywheel_preset, warnings) = match iv {
+            Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
+            Value::String(s) => {
+                return Err(doc.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
+            }
+            other => {
+                let inf = doc.strict(other, &ipath, &["inerter"])?;
+                if inf.len() != 1 {
+                    return Err(doc.error(&ipath, false, "give exactly one of `passive`, `variable`"));
+                }
+                if let Some(pv) = inf.get("passive") {
+                    let ppath = join(&ipath, "passive");
+                    let pf = doc.strict(pv, &ppath, &["passive"])?;
+                    let bpath = join(&ppath, "inertance");
+                    let b = pf.get("inertance").ok_or_else(|| doc.error(&ppath, false, "missing `inertance`"))?;
+                    let inertance = doc.quantity(b, &bpath, Rule::NonNegative, "kg")?;
+                    (Inerter::Passive { inertance }, None, Vec::new())
+                } else {
+                    let vpath = join(&ipath, "variable");
+                    let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
+                    let vf = doc.strict(variable, &vpath, &["variable"])?;
+                    let fpath = join(&vpath, "flywheel");
+                    let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
+                    let fw = doc.flywheel(fv, &fpath, presets)?;
+                    let warnings = doc.check_design(&fw.design, |field| join(&fpath, field))?;
+                    (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
+                }
+            }
+        };
+        configurations.push(Configuration { label, inerter, flywheel_preset, warnings });
+    }
+    let zip = match f.get("zip") {
+        None => false,
+        Some(Value::Bool(b)) => *b,
+        Some(other) => {
+            return Err(doc.error(
+                &p(&["zip"]),
+                false,
+                format!("expected true or false, got {}", describe(other)),
+            ))
+        }
+    };
+    let axes = match f.get("vary") {
+        Some(v) => vary_axes(doc, v, &configurations, &sim)?,
+        None if zip => {
+            return Err(doc.error(&p(&["zip"]), true, "`zip` pairs the values of `vary`, which is missing"))
+        }
+        None => Vec::new(),
+    };
+    if zip {
+        let first = axes.first().map_or(0, |a| a.points.len());
+        if let Some(other) = axes.iter().find(|a| a.points.len() != first) {
+            return Err(doc.error(
+                &join(&p(&["vary"]), &other.path),
+                true,
+                format!(
+                    "`zip: true` pairs values one to one, but `{}` has {first} values and `{}` has {}",
+                    axes[0].path,
+                    other.path,
+                    other.points.len()
+                ),
+            ));
+        }
+    }
+    let runs = runs(doc, &sim, &configurations, &axes, zip)?;
+    let vary: Vec<(String, Vec<f64>)> =
+        axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
+    let figures = match f.get("figures") {
+        Some(v) => figure_choices(doc, v, &vary)?,
+        None => Vec::new(),
+    };
+    Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures })
+}
+
+/// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.
+fn figure_choices(doc: &Doc, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<Vec<FigureChoice>, SpecError> {
+    let fpath = p(&["figures"]);
+    let Value::Sequence(items) = v else {
+        return Err(doc.error(&fpath, false, format!("expected a list of figure maps, got {}", describe(v))));
+    };
+    let varied: Vec<&str> = vary.iter().map(|(path, _)| path.as_str()).collect();
+    let metrics = crate::quantity::metric_names();
+    let mut out = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let ipath = join(&fpath, &i.to_string());
+        let ff = doc.strict(item, &ipath, &["figure"])?;
+        let xpath = join(&ipath, "x");
+        let xv = ff.get("x").ok_or_else(|| doc.error(&ipath, false, "missing `x` (a varied input path)"))?;
+        let x = doc.string(xv, &xpath)?;
+        if !varied.contains(&x.as_str()) {
+            let message = if varied.is_empty() {
+                format!("`{x}` is not varied: the study has no `vary`")
+            } else {
+                unknown("varied input", &x, varied.iter().copied())
+            };
+            return Err(doc.error(&xpath, false, message));
+        }
+        let y = match ff.get("y") {
+            None => vec!["body_acceleration.rms".to_string(), "dynamic_tire_load.rms".to_string()],
+            Some(Value::Sequence(names)) if !names.is_empty() => names
+                .iter()
+                .enumerate()
+                .map(|(j, n)| {
+                    let npath = join(&join(&ipath, "y"), &j.to_string());
+                    let name = doc.string(n, &npath)?;
+                    if metrics.contains(&name) {
+                        Ok(name)
+                    } else {
+                        Err(doc.error(
+                            &npath,
+                            false,
+                            unknown("metric", &name, metrics.iter().map(String::as_str)),
+                        ))
+                    }
+                })
+                .collect::<Result<_, SpecError>>()?,
+            Some(other) => {
+                return Err(doc.error(
+                    &join(&ipath, "y"),
+                    false,
+                    format!("expected a list of metric names, got {}", describe(other)),
+                ))
+            }
+        };
+        out.push(FigureChoice { x, y });
+    }
+    Ok(out)
+}
+
+/// The entries of a quarter-car `vary:` map: (input path, whether it applies to each
+/// configuration, its values). Every value is checked against its input's sign rule here.
+fn vary_axes(
+    doc: &Doc,
+    v: &Value,
+    configurations: &[Configuration],
+    sim: &SimSettings,
+) -> Result<Vec<VaryAxis>, SpecError> {
+    let vpath = p(&["vary"]);
+    let entries = doc.entries(v, &vpath, "a map of input paths to values")?;
+    if entries.is_empty() {
+        return Err(doc.error(&vpath, false, "nothing to vary: give at least one input path"));
+    }
+    let known = crate::inputs::simulation_paths();
+    let mut axes = Vec::new();
+    for (path, values) in entries {
+        let epath = join(&vpath, &path);
+        if !known.contains(&path) {
+            return Err(doc.error(
+                &epath,
+                true,
+                unknown("input path", &path, known.iter().map(String::as_str)),
+            ));
+        }
+        let applies: Vec<bool> = configurations
+            .iter()
+            .map(|c| crate::inputs::get(&sim.simulation(c.inerter), &path).is_some())
+            .collect();
+        if !applies.contains(&true) {
+            let what = if path.starts_with("inerter.passive.") { "passive" } else { "variable" };
+            return Err(doc.error(
+                &epath,
+                true,
+                format!("`{path}` applies to no configuration: none has a {what} inerter"),
+            ));
+        }
+        let (rule, unit) = vary_rule(&path);
+        let points = doc.points(values, &epath, unit)?;
+        for pt in &points {
+            doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
+        }
+        axes.push(VaryAxis { path, applies, points });
+    }
+    Ok(axes)
+}
+
+/// Every run of a quarter-car study: each configuration at each point of the grid (or the
+/// zipped list) of the `vary` entries that apply to it, in configuration then grid order.
+fn runs(
+    doc: &Doc,
+    sim: &SimSettings,
+    configurations: &[Configuration],
+    axes: &[VaryAxis],
+    zip: bool,
+) -> Result<Vec<Run>, SpecError> {
+    // Grid points as one value index per axis: the full product, or the zipped list.
+    let count = if zip {
+        axes.first().map_or(1, |a| a.points.len())
+    } else {
+        axes.iter().fold(1usize, |n, a| n.saturating_mul(a.points.len()))
+    };
+    if count.saturating_mul(configurations.len()) > MAX_TASKS {
+        let n = count.saturating_mul(configurations.len());
+        return Err(doc.error(&p(&["vary"]), false, too_many("simulations", n, MAX_TASKS)));
+    }
+    let grid: Vec<Vec<usize>> = (0..count)
+        .map(|mut i| {
+            if zip {
+                return vec![i; axes.len()];
+            }
+            // The last axis varies fastest, as in a nested loop written in file order.
+            let mut at = vec![0; axes.len()];
+            for (a, axis) in axes.iter().enumerate().rev() {
+                at[a] = i % axis.points.len();
+                i /= axis.points.len();
+            }
+            at
+        })
+        .collect();
+    let mut runs = Vec::new();
+    let mut labels = BTreeSet::new();
+    for (ci, c) in configurations.iter().enumerate() {
+        let applying: Vec<usize> = (0..axes.len()).filter(|&a| axes[a].applies[ci]).collect();
+        // A configuration sees only the axes that apply to it: the same projected point
+        // from several grid points is one run.
+        let mut seen = BTreeSet::new();
+        for at in &grid {
+            let point: Vec<usize> = applying.iter().map(|&a| at[a]).collect();
+            if !seen.insert(point.clone()) {
+                continue;
+            }
+            let mut simulation = sim.simulation(c.inerter);
+            let mut inputs = BTreeMap::new();
+            let mut parts = Vec::new();
+            for (&a, &i) in applying.iter().zip(&point) {
+                let (path, pt) = (&axes[a].path, &axes[a].points[i]);
+                crate::inputs::set(&mut simulation, path, pt.value)
+                    .map_err(|e| doc.error(&pt.path, false, e))?;
+                inputs.insert(path.clone(), pt.value);
+                parts
+                    .push(pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))));
+            }
+            let at_path = |prefix: &str| {
+                applying
+                    .iter()
+                    .zip(&point)
+                    .find(|(&a, _)| axes[a].path.starts_with(prefix))
+                    .map(|(&a, &i)| axes[a].points[i].path.clone())
+            };
+            simulation
+                .road
+                .check()
+                .map_err(|e| doc.error(&at_path("road.").unwrap_or_else(|| p(&["road"])), false, e))?;
+            if let Some((field, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
+                let path = at_path(field).or_else(|| at_path("duration")).unwrap_or_else(|| p(&[field]));
+                return Err(doc.error(&path, false, message));
+            }
+            let warnings = match &simulation.inerter {
+                Inerter::Variable { flywheel } => {
+                    let fallback =
+                        at_path("inerter.variable.").unwrap_or_else(|| p(&["configurations", &c.label]));
+                    doc.check_design(flywheel, |field| {
+                        at_path(&format!("inerter.variable.flywheel.{field}"))
+                            .unwrap_or_else(|| fallback.clone())
+                    })?
+                }
+                _ => Vec::new(),
+            };
+            let label =
+                if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
+            if !labels.insert(label.clone()) {
+                return Err(doc.error(
+                    &p(&["vary"]),
+                    false,
+                    format!(
+                        "two simulations would both be labelled \"{label}\"; give the values distinct labels"
+                    ),
+                ));
+            }
+            runs.push(Run { label, configuration: ci, inputs, simulation, warnings });
+        }
+    }
+    Ok(runs)
+}
+
+/// The resolved inputs of a study's simulations, as `results.rs` documents them.
+pub(crate) fn settings_json(s: &SimSettings) -> serde_json::Value {
+    serde_json::json!({
+        "vehicle": s.vehicle,
+        "vehicle_preset": s.vehicle_preset,
+        "road": s.road,
+        "duration": s.duration,
+        "sample_rate": s.sample_rate,
+        "solver": s.solver,
+    })
+}
+
+fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value {
+    match inerter {
+        Inerter::None => serde_json::json!({ "inerter": "none" }),
+        Inerter::Passive { inertance } => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
+        Inerter::Variable { flywheel } => {
+            serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": preset })
+        }
+    }
+}
+
+impl QuarterCarStudy {
+    /// One simulation per run.
+    pub fn tasks(&self) -> Vec<Planned> {
+        let planned = |(i, r): (usize, &Run)| Planned {
+            label: r.label.clone(),
+            series: i,
+            kind: TaskKind::Simulation,
+            input: TaskInput::Simulation(r.simulation),
+        };
+        self.runs.iter().enumerate().map(planned).collect()
+    }
+
+    /// A series per run; the tidy table has a row per run: its varied inputs, then every
+    /// summary metric (`quantity::metric_names`) of its time series.
+    pub fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+    ) -> Result<Assembled, String> {
+        let mut inputs = settings_json(&self.sim);
+        let configurations: serde_json::Map<String, serde_json::Value> = self
+            .configurations
+            .iter()
+            .map(|c| (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)))
+            .collect();
+        inputs["metrics"] = serde_json::json!(self.metrics);
+        inputs["configurations"] = configurations.into();
+        if !self.vary.is_empty() {
+            let vary: serde_json::Map<String, serde_json::Value> =
+                self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+            inputs["vary"] = vary.into();
+            if self.zip {
+                inputs["zip"] = true.into();
+            }
+        }
+        let series = self
+            .runs
+            .iter()
+            .zip(tasks)
+            .map(|(r, t)| {
+                Ok(Series {
+                    label: r.label.clone(),
+                    configuration: self.configurations[r.configuration].label.clone(),
+                    parameters: r.inputs.clone(),
+                    keys: vec![t.key.clone()],
+                    warnings: r.warnings.clone(),
+                    frame: frame(t)?,
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let mut tidy = Tidy::default();
+        for (path, _) in &self.vary {
+            tidy.declare(path);
+        }
+        for s in &series {
+            let row = tidy.row(&s.configuration);
+            for (path, _) in &self.vary {
+                tidy.set(row, path, s.parameters.get(path).copied());
+            }
+            let time = column(&s.frame, "time")?;
+            for (signal, _, _) in crate::quantity::SIGNALS {
+                let m = SignalMetrics::of(&time, &column(&s.frame, signal)?, &self.metrics);
+                let values = [m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot];
+                for (measure, value) in crate::quantity::METRICS.iter().zip(values) {
+                    tidy.set(row, &format!("{signal}.{measure}"), Some(value));
+                }
+            }
+            let b = column(&s.frame, "inertance")?;
+            tidy.set(row, "inertance.min", Some(b.iter().copied().fold(f64::INFINITY, f64::min)));
+            tidy.set(row, "inertance.max", Some(b.iter().copied().fold(f64::NEG_INFINITY, f64::max)));
+        }
+        Ok(Assembled {
+            inputs,
+            series,
+            summary: tidy.finish(name)?,
+            varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
+            figures: self.figures.iter().map(|f| (f.x.clone(), f.y.clone())).collect(),
+        })
+    }
+}
