@@ -152,7 +152,7 @@ pub mod tidy {
                     serde_json::Value::Null => String::new(),
                     serde_json::Value::String(s) => quote(s),
                     serde_json::Value::Number(n) => {
-                        n.as_f64().map_or_else(String::new, crate::spec::format_value)
+                        n.as_f64().map_or_else(String::new, crate::quantity::format_value)
                     }
                     other => quote(&other.to_string()),
                 })
