@@ -64,6 +64,9 @@ pub struct StudyOutput {
     pub varied: Vec<String>,
     /// The spec's `figures:` choices as (x path, metric names); empty for the defaults.
     pub figures: Vec<(String, Vec<String>)>,
+    /// Simulations the paper add-on asked for (constant inertances beside a variable inerter,
+    /// `study::paper`), read back from the cache like the series; not drawn as the study's own.
+    pub companions: Vec<Series>,
 }
 
 /// One curve / configuration / parameter of a study.

@@ -400,6 +400,7 @@ fn assemble(
         summary: a.summary,
         varied: a.varied,
         figures: a.figures,
+        companions: a.companions,
     })
 }
 

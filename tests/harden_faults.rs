@@ -15,7 +15,7 @@ fn real_project() -> Project {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     for entry in fs::read_dir(&repo).unwrap() {
         let path = entry.unwrap().path();
-        // The paper's studies (81 tasks): the example sweeps beyond it would only slow the kills.
+        // The paper's studies (163 distinct tasks): the example sweeps would only slow the kills.
         let paper = fs::read_to_string(&path).is_ok_and(|t| t.contains("\nreport: paper\n"));
         if path.extension().is_some_and(|e| e == "yaml") && paper {
             fs::copy(&path, p.path("experiments").join(path.file_name().unwrap())).unwrap();
@@ -98,7 +98,7 @@ fn runs_killed_at_random_moments_leave_nothing_a_later_run_trusts_wrongly() {
     let out = p.run_ok();
     let last = out.lines().last().unwrap_or_default();
     assert!(
-        last.starts_with("computed ") && last.ends_with(&format!("reused {}", 81 - count(last))),
+        last.starts_with("computed ") && last.ends_with(&format!("reused {}", 163 - count(last))),
         "{last}"
     );
     let got = tree(&p.path("reports"));

@@ -233,6 +233,7 @@ fn hostile_output() -> StudyOutput {
         summary: DataFrame::default(),
         varied: Vec::new(),
         figures: Vec::new(),
+        companions: Vec::new(),
         series: vec![Series {
             configuration: HOSTILE.into(),
             label: HOSTILE.into(),

@@ -284,8 +284,17 @@ impl HybridSystem<4> for QuarterCar {
     }
 }
 
+/// How many simulations this process has started: every one belongs to a planned task, so a
+/// run whose tasks are all cached starts none, whatever its reports need.
+static SIMULATIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+pub fn simulations_started() -> u64 {
+    SIMULATIONS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Runs one simulation from rest (all states zero, the road stepping up at t = 0).
 pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
+    SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     sim.vehicle.check().map_err(SimulationError::Invalid)?;
     sim.road.check().map_err(SimulationError::Invalid)?;
     if !(sim.duration.is_finite() && sim.duration > 0.0 && sim.duration <= 1e4) {

@@ -11,9 +11,6 @@ use super::format::{fixed, input};
 use super::ReportError;
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::{self, SignalMetrics};
-use crate::model::ode::Tolerances;
-use crate::model::quarter_car::{simulate, Inerter, Simulation, Vehicle};
-use crate::model::road::Road;
 use crate::results::StudyOutput;
 use serde_json::Value;
 
@@ -410,35 +407,15 @@ fn bisect(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
 
 // ---------------------------------------------------------------- quarter car
 
-/// The simulation of a quarter-car study with another inerter (for what-if runs).
-fn simulation(o: &StudyOutput, inerter: Inerter) -> Result<Simulation, ReportError> {
-    let get = |k: &str| o.inputs.get(k).cloned().ok_or_else(|| data_err(o, format!("inputs have no `{k}`")));
-    let parse = |k: &str| -> Result<Value, ReportError> { get(k) };
-    let vehicle: Vehicle =
-        serde_json::from_value(parse("vehicle")?).map_err(|e| data_err(o, format!("inputs.vehicle: {e}")))?;
-    let road: Road =
-        serde_json::from_value(parse("road")?).map_err(|e| data_err(o, format!("inputs.road: {e}")))?;
-    let tolerances: Tolerances = match o.inputs.get("solver") {
-        Some(v) if !v.is_null() => {
-            serde_json::from_value(v.clone()).map_err(|e| data_err(o, format!("inputs.solver: {e}")))?
-        }
-        _ => Tolerances::default(),
-    };
-    Ok(Simulation {
-        vehicle,
-        inerter,
-        road,
-        duration: number(o.inputs.get("duration")).ok_or_else(|| data_err(o, "inputs have no `duration`"))?,
-        sample_rate: number(o.inputs.get("sample_rate"))
-            .ok_or_else(|| data_err(o, "inputs have no `sample_rate`"))?,
-        tolerances,
-    })
-}
-
+/// RMS body acceleration and dynamic tire load with a constant inertance `b`, from the
+/// companion simulation the plan made for it (`study::paper`): the report simulates nothing.
 fn passive_rms(o: &StudyOutput, b: f64) -> Result<(f64, f64), ReportError> {
-    let r = simulate(&simulation(o, Inerter::Passive { inertance: b })?)
-        .map_err(|e| data_err(o, e.to_string()))?;
-    Ok((metrics::rms(&r.body_acceleration), metrics::rms(&r.dynamic_tire_load)))
+    let s = o
+        .companions
+        .iter()
+        .find(|s| s.parameters.get("inerter.passive.inertance").is_some_and(|x| x.to_bits() == b.to_bits()))
+        .ok_or_else(|| data_err(o, format!("no companion simulation with a constant inertance of {b} kg")))?;
+    Ok((metrics::rms(&column(o, s, "body_acceleration")?), metrics::rms(&column(o, s, "dynamic_tire_load")?)))
 }
 
 /// The variable configuration's flywheel, if the study has one.
@@ -528,8 +505,7 @@ fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
         let (ba_hi, dtl_hi) = passive_rms(o, b_hi)?;
         // The lowest RMS body acceleration any constant inertance gives (0 to 20 kg in 0.25 kg steps).
         let mut best = (f64::INFINITY, 0.0);
-        for i in 0..=80 {
-            let b = 0.25 * i as f64;
+        for b in crate::study::paper::scan() {
             let (ba, _) = passive_rms(o, b)?;
             if ba < best.0 {
                 best = (ba, b);

@@ -202,6 +202,13 @@ impl InertanceSweep {
                 }
             }
         }
-        Ok(Assembled { inputs, series, summary: tidy.finish(name)?, varied: Vec::new(), figures: Vec::new() })
+        Ok(Assembled {
+            inputs,
+            series,
+            summary: tidy.finish(name)?,
+            varied: Vec::new(),
+            figures: Vec::new(),
+            companions: Vec::new(),
+        })
     }
 }

@@ -5,6 +5,7 @@
 //! the dispatch below.
 
 pub mod inertance_sweep;
+pub mod paper;
 pub mod quarter_car;
 pub mod suspension_study;
 
@@ -104,6 +105,8 @@ pub struct Assembled {
     /// The varied input paths and the spec's `figures:` choices (quarter-car studies).
     pub varied: Vec<String>,
     pub figures: Vec<(String, Vec<String>)>,
+    /// Simulations planned for the paper add-on (`paper`), not part of the study's own views.
+    pub companions: Vec<Series>,
 }
 
 /// The tasks of a study, keyed, in series order (within a series, point order).
@@ -256,7 +259,10 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
             .map_err(|e| doc.error(&p(&["paper"]), false, format!("cannot be read as data: {e}")))?,
         None => serde_json::Value::Null,
     };
-    let kind = parse(&kind_name, &doc, &fields, presets)?;
+    let mut kind = parse(&kind_name, &doc, &fields, presets)?;
+    if let StudyKind::QuarterCar(q) = &mut kind {
+        q.companions = paper::companion_inertances(&paper, q);
+    }
     Ok(Study {
         name,
         title,

@@ -31,6 +31,9 @@ pub struct QuarterCarStudy {
     pub runs: Vec<Run>,
     /// `figures:`, the metric-against-input figures the spec chose (empty: the report's defaults).
     pub figures: Vec<FigureChoice>,
+    /// Constant inertances [kg] simulated for the paper add-on besides the runs
+    /// (`study::paper`); empty for a study without a `paper.table6`.
+    pub companions: Vec<f64>,
 }
 
 /// One simulation of a quarter-car study: a configuration at one point of its `vary:` grid.
@@ -226,7 +229,7 @@ pub(crate) fn parse(
         Some(v) => figure_choices(doc, v, &vary)?,
         None => Vec::new(),
     };
-    Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures })
+    Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, companions: Vec::new() })
 }
 
 /// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.
@@ -451,6 +454,13 @@ fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value
     }
 }
 
+/// The configuration name of the paper add-on's constant-inertance companions.
+const COMPANION: &str = "Passive what-if";
+
+fn companion_label(b: f64) -> String {
+    format!("{COMPANION}, inerter.passive.inertance = {}", format_value(b))
+}
+
 impl QuarterCarStudy {
     /// One simulation per run.
     pub fn tasks(&self) -> Vec<Planned> {
@@ -460,7 +470,16 @@ impl QuarterCarStudy {
             kind: TaskKind::Simulation,
             input: TaskInput::Simulation(r.simulation),
         };
-        self.runs.iter().enumerate().map(planned).collect()
+        let mut out: Vec<Planned> = self.runs.iter().enumerate().map(planned).collect();
+        for (i, &b) in self.companions.iter().enumerate() {
+            out.push(Planned {
+                label: companion_label(b),
+                series: self.runs.len() + i,
+                kind: TaskKind::Simulation,
+                input: TaskInput::Simulation(super::paper::companion(self, b)),
+            });
+        }
+        out
     }
 
     /// A series per run; the tidy table has a row per run: its varied inputs, then every
@@ -487,10 +506,26 @@ impl QuarterCarStudy {
                 inputs["zip"] = true.into();
             }
         }
+        let (run_tasks, companion_tasks) = tasks.split_at(self.runs.len().min(tasks.len()));
+        let companions = self
+            .companions
+            .iter()
+            .zip(companion_tasks)
+            .map(|(&b, t)| {
+                Ok(Series {
+                    label: companion_label(b),
+                    configuration: COMPANION.to_string(),
+                    parameters: BTreeMap::from([("inerter.passive.inertance".to_string(), b)]),
+                    keys: vec![t.key.clone()],
+                    warnings: Vec::new(),
+                    frame: frame(t)?,
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?;
         let series = self
             .runs
             .iter()
-            .zip(tasks)
+            .zip(run_tasks)
             .map(|(r, t)| {
                 Ok(Series {
                     label: r.label.clone(),
@@ -529,6 +564,7 @@ impl QuarterCarStudy {
             summary: tidy.finish(name)?,
             varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
             figures: self.figures.iter().map(|f| (f.x.clone(), f.y.clone())).collect(),
+            companions,
         })
     }
 }

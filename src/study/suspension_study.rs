@@ -183,6 +183,13 @@ impl SuspensionStudy {
                 }
             }
         }
-        Ok(Assembled { inputs, series, summary: tidy.finish(name)?, varied: Vec::new(), figures: Vec::new() })
+        Ok(Assembled {
+            inputs,
+            series,
+            summary: tidy.finish(name)?,
+            varied: Vec::new(),
+            figures: Vec::new(),
+            companions: Vec::new(),
+        })
     }
 }
