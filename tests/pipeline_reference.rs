@@ -1,7 +1,7 @@
 //! `experiments/REFERENCE.md` lists exactly the keys the parser accepts, with the schema's
 //! type, unit and default, and a meaning for each.
 
-use inerterlab::spec::schema::{Key, KEYS};
+use inerterlab::spec::schema::Key;
 use std::collections::BTreeSet;
 
 /// (group, key, type, unit, default, meaning) of every table row, under `## `group`` headings.
@@ -35,14 +35,15 @@ fn the_reference_lists_exactly_the_schema() {
     let doc = documented();
     let documented: BTreeSet<[String; 5]> =
         doc.iter().map(|r| [r[0].clone(), r[1].clone(), r[2].clone(), r[3].clone(), r[4].clone()]).collect();
-    let schema: BTreeSet<[String; 5]> = KEYS.iter().map(schema_row).collect();
+    let keys = inerterlab::study::all_keys();
+    let schema: BTreeSet<[String; 5]> = keys.iter().map(schema_row).collect();
     let missing: Vec<_> = schema.difference(&documented).collect();
     let extra: Vec<_> = documented.difference(&schema).collect();
     assert!(
         missing.is_empty() && extra.is_empty(),
         "not documented: {missing:?}\nnot in the schema: {extra:?}"
     );
-    assert_eq!(doc.len(), KEYS.len(), "a key is documented twice");
+    assert_eq!(doc.len(), keys.len(), "a key is documented twice");
     for row in &doc {
         assert!(row[5].len() > 3, "`{}.{}` has no meaning", row[0], row[1]);
     }

@@ -359,20 +359,31 @@ impl<'a> Doc<'a> {
             .collect()
     }
 
-    /// A map whose keys must all belong to `groups` of the schema.
+    /// A map whose keys must all belong to `groups` of the shared schema.
     pub(crate) fn strict<'v>(
         &self,
         v: &'v Value,
         path: &[String],
         groups: &[&str],
     ) -> Result<BTreeMap<String, &'v Value>, SpecError> {
-        let what = format!("a {} map", groups.last().copied().unwrap_or("study"));
+        let keys: Vec<&schema::Key> = groups.iter().flat_map(|g| schema::keys_of(g)).collect();
+        self.strict_in(v, path, groups.last().copied().unwrap_or("study"), &keys)
+    }
+
+    /// A map whose keys must all be among `keys` (a study kind's own rows, say); `what` names
+    /// the map in messages.
+    pub(crate) fn strict_in<'v>(
+        &self,
+        v: &'v Value,
+        path: &[String],
+        what: &str,
+        keys: &[&schema::Key],
+    ) -> Result<BTreeMap<String, &'v Value>, SpecError> {
         let mut out = BTreeMap::new();
-        for (key, value) in self.entries(v, path, &what)? {
-            if !groups.iter().any(|g| schema::key(g, &key).is_some()) {
-                let known: Vec<&str> =
-                    groups.iter().flat_map(|g| schema::keys_of(g)).map(|k| k.key).collect();
-                return Err(self.error(&join(path, &key), true, unknown("key", &key, known.iter().copied())));
+        for (key, value) in self.entries(v, path, &format!("a {what} map"))? {
+            if !keys.iter().any(|k| k.key == key) {
+                let known = keys.iter().map(|k| k.key);
+                return Err(self.error(&join(path, &key), true, unknown("key", &key, known)));
             }
             out.insert(key, value);
         }

@@ -15,7 +15,7 @@ pub struct Key {
     pub default: &'static str,
 }
 
-const fn k(
+pub const fn k(
     group: &'static str,
     key: &'static str,
     ty: &'static str,
@@ -25,11 +25,12 @@ const fn k(
     Key { group, key, ty, unit, default }
 }
 
-const NUM: &str = "number";
-const REQ: &str = "required";
-const FROM_PRESET: &str = "from `preset`, else required";
+pub const NUM: &str = "number";
+pub const REQ: &str = "required";
+pub const FROM_PRESET: &str = "from `preset`, else required";
 
-/// The whole schema, in REFERENCE.md's order.
+/// The keys every study shares and the maps several kinds use (flywheel, vehicle, road, ...),
+/// in REFERENCE.md's order; each study kind lists its own (`study::all_keys` joins them).
 pub const KEYS: &[Key] = &[
     // Keys of every study.
     k("study", "name", "slug ([a-z0-9_-]+)", "-", REQ),
@@ -39,31 +40,6 @@ pub const KEYS: &[Key] = &[
     k("study", "figure", "whole number", "-", "none"),
     k("study", "note", "string", "-", "none"),
     k("study", "paper", "any YAML", "-", "none"),
-    // study: inertance-sweep
-    k("inertance-sweep", "flywheel", "preset name or flywheel map", "-", REQ),
-    k("inertance-sweep", "vary", "map: flywheel parameter to values", "-", "none (one design)"),
-    k("inertance-sweep", "omega", "range map or list of numbers", "rad/s", REQ),
-    // study: quarter-car
-    k("quarter-car", "vehicle", "preset name or vehicle map", "-", "table3"),
-    k("quarter-car", "road", "road map", "-", "step of 0.1 m"),
-    k("quarter-car", "duration", NUM, "s", "5"),
-    k("quarter-car", "sample_rate", NUM, "Hz", "1000"),
-    k("quarter-car", "solver", "solver map", "-", "solver defaults"),
-    k("quarter-car", "metrics", "metrics map", "-", "metrics defaults"),
-    k("quarter-car", "configurations", "map: label to configuration map", "-", REQ),
-    k("quarter-car", "vary", "map: input path to values", "-", "none (one run per configuration)"),
-    k("quarter-car", "zip", "true or false", "-", "false (full grid)"),
-    k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
-    k("figure", "x", "input path", "-", REQ),
-    k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
-    // study: suspension-study
-    k("suspension-study", "vehicle", "preset name or vehicle map", "-", "table3"),
-    k("suspension-study", "road", "road map", "-", "step of 0.1 m"),
-    k("suspension-study", "duration", NUM, "s", "5"),
-    k("suspension-study", "sample_rate", NUM, "Hz", "1000"),
-    k("suspension-study", "solver", "solver map", "-", "solver defaults"),
-    k("suspension-study", "flywheel", "preset name or flywheel map", "-", REQ),
-    k("suspension-study", "parameters", "map: flywheel parameter to values", "-", REQ),
     // A flywheel: presets/flywheels.yaml entries and inline maps.
     k("flywheel", "preset", "preset name", "-", "none"),
     k("flywheel", "density", NUM, "kg/m^3", FROM_PRESET),
@@ -95,11 +71,6 @@ pub const KEYS: &[Key] = &[
     k("metrics", "rise_high", NUM, "fraction of peak", "0.9"),
     k("metrics", "settling_band", NUM, "fraction of peak", "0.02"),
     k("metrics", "step_after_first_sample", "true or false", "-", "false"),
-    k("configuration", "inerter", "`none` or inerter map", "-", REQ),
-    k("inerter", "passive", "passive map", "-", "one of passive, variable"),
-    k("inerter", "variable", "variable map", "-", "one of passive, variable"),
-    k("passive", "inertance", NUM, "kg", REQ),
-    k("variable", "flywheel", "preset name or flywheel map", "-", REQ),
 ];
 
 /// The keys of one group, in schema order.
@@ -158,12 +129,5 @@ mod tests {
         assert_eq!(did_you_mean("sample_rte", ["sample_rate", "duration"]), Some("sample_rate"));
         assert_eq!(did_you_mean("colour", ["density", "pitch"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
-    }
-
-    #[test]
-    fn keys_are_unique_within_their_group() {
-        for (i, a) in KEYS.iter().enumerate() {
-            assert!(!KEYS[i + 1..].iter().any(|b| b.group == a.group && b.key == a.key), "{a:?}");
-        }
     }
 }

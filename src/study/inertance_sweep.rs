@@ -5,6 +5,7 @@ use super::{column, Assembled, Planned, Tidy};
 use crate::model::flywheel::FlywheelDesign;
 use crate::plan::{frame_columns, Task, TaskInput, TaskKind};
 use crate::results::Series;
+use crate::spec::schema::{k, Key, REQ};
 use crate::spec::{
     describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
 };
@@ -12,6 +13,13 @@ use crate::spec::{Design, Rule, MAX_SWEEP_VALUES, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::BTreeMap;
+
+/// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
+pub const KEYS: &[Key] = &[
+    k("inertance-sweep", "flywheel", "preset name or flywheel map", "-", REQ),
+    k("inertance-sweep", "vary", "map: flywheel parameter to values", "-", "none (one design)"),
+    k("inertance-sweep", "omega", "range map or list of numbers", "rad/s", REQ),
+];
 
 /// Inertance b(omega) of one or more flywheel designs (paper Figs 2-7).
 #[derive(Debug, Clone, PartialEq)]

@@ -15,6 +15,7 @@ pub use suspension_study::{ParameterSweep, SuspensionStudy};
 
 use crate::plan::{self, Task, TaskInput, TaskKind};
 use crate::results::Series;
+use crate::spec::schema::{self, Key};
 use crate::spec::{decode, display_path, p, read, unknown, Doc, Presets, SpecError};
 use polars::prelude::{Column, DataFrame};
 use serde_yaml::Value;
@@ -47,6 +48,30 @@ pub enum StudyKind {
 
 /// Every kind's `study:` value, in the order the reference lists them.
 pub const KINDS: [&str; 3] = ["inertance-sweep", "quarter-car", "suspension-study"];
+
+/// The spec keys of kind `name` (its own rows of the reference).
+pub fn kind_keys(name: &str) -> &'static [Key] {
+    match name {
+        "inertance-sweep" => inertance_sweep::KEYS,
+        "quarter-car" => quarter_car::KEYS,
+        "suspension-study" => suspension_study::KEYS,
+        _ => &[],
+    }
+}
+
+/// Every key a spec or preset may hold: the shared schema's, then each kind's.
+pub fn all_keys() -> Vec<Key> {
+    let mut out = schema::KEYS.to_vec();
+    for name in KINDS {
+        out.extend_from_slice(kind_keys(name));
+    }
+    out
+}
+
+/// The rows of one map (`group`) among a kind's keys.
+pub(crate) fn group<'k>(keys: &'k [Key], group: &str) -> Vec<&'k Key> {
+    keys.iter().filter(|k| k.group == group).collect()
+}
 
 impl StudyKind {
     /// The `study:` value.
@@ -230,7 +255,9 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
     if !kinds.contains(&kind_name.as_str()) {
         return Err(doc.error(&p(&["study"]), false, unknown("study kind", &kind_name, kinds)));
     }
-    let fields = doc.strict(&doc.root, &[], &["study", &kind_name])?;
+    let mut keys: Vec<&Key> = schema::keys_of("study").collect();
+    keys.extend(group(kind_keys(&kind_name), &kind_name));
+    let fields = doc.strict_in(&doc.root, &[], "study", &keys)?;
     let required = |key: &str| -> Result<&Value, SpecError> {
         fields.get(key).copied().ok_or_else(|| doc.error(&[], false, format!("missing required key `{key}`")))
     };
@@ -274,4 +301,24 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         spec_hash: blake3::hash(src.as_bytes()).to_hex().to_string(),
         kind,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_are_unique_within_their_group() {
+        let keys = all_keys();
+        for (i, a) in keys.iter().enumerate() {
+            assert!(!keys[i + 1..].iter().any(|b| b.group == a.group && b.key == a.key), "{a:?}");
+        }
+    }
+
+    #[test]
+    fn every_kind_lists_its_own_keys() {
+        for name in KINDS {
+            assert!(!group(kind_keys(name), name).is_empty(), "{name}");
+        }
+    }
 }

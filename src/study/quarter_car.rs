@@ -2,11 +2,12 @@
 //! configurations (paper Fig 8, Tables 5-6), each at every point of a grid of varied inputs
 //! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run.
 
-use super::{column, Assembled, Planned, Tidy};
+use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::results::Series;
+use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{
     describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
 };
@@ -14,6 +15,27 @@ use crate::spec::{sampling_error, Point, Rule, SimSettings, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
+
+/// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
+pub const KEYS: &[Key] = &[
+    k("quarter-car", "vehicle", "preset name or vehicle map", "-", "table3"),
+    k("quarter-car", "road", "road map", "-", "step of 0.1 m"),
+    k("quarter-car", "duration", NUM, "s", "5"),
+    k("quarter-car", "sample_rate", NUM, "Hz", "1000"),
+    k("quarter-car", "solver", "solver map", "-", "solver defaults"),
+    k("quarter-car", "metrics", "metrics map", "-", "metrics defaults"),
+    k("quarter-car", "configurations", "map: label to configuration map", "-", REQ),
+    k("quarter-car", "vary", "map: input path to values", "-", "none (one run per configuration)"),
+    k("quarter-car", "zip", "true or false", "-", "false (full grid)"),
+    k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
+    k("figure", "x", "input path", "-", REQ),
+    k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
+    k("configuration", "inerter", "`none` or inerter map", "-", REQ),
+    k("inerter", "passive", "passive map", "-", "one of passive, variable"),
+    k("inerter", "variable", "variable map", "-", "one of passive, variable"),
+    k("passive", "inertance", NUM, "kg", REQ),
+    k("variable", "flywheel", "preset name or flywheel map", "-", REQ),
+];
 
 /// Time responses of named inerter configurations (paper Fig 8, Tables 5-6), optionally over
 /// a grid of varied inputs (`vary:`).
@@ -153,7 +175,7 @@ pub(crate) fn parse(
     let mut configurations = Vec::new();
     for (label, v) in entries {
         let lpath = join(&cpath, &label);
-        let cf = doc.strict(v, &lpath, &["configuration"])?;
+        let cf = doc.strict_in(v, &lpath, "configuration", &group(KEYS, "configuration"))?;
         let ipath = join(&lpath, "inerter");
         let iv = cf
             .get("inerter")
@@ -164,13 +186,13 @@ pub(crate) fn parse(
                 return Err(doc.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
             }
             other => {
-                let inf = doc.strict(other, &ipath, &["inerter"])?;
+                let inf = doc.strict_in(other, &ipath, "inerter", &group(KEYS, "inerter"))?;
                 if inf.len() != 1 {
                     return Err(doc.error(&ipath, false, "give exactly one of `passive`, `variable`"));
                 }
                 if let Some(pv) = inf.get("passive") {
                     let ppath = join(&ipath, "passive");
-                    let pf = doc.strict(pv, &ppath, &["passive"])?;
+                    let pf = doc.strict_in(pv, &ppath, "passive", &group(KEYS, "passive"))?;
                     let bpath = join(&ppath, "inertance");
                     let b = pf.get("inertance").ok_or_else(|| doc.error(&ppath, false, "missing `inertance`"))?;
                     let inertance = doc.quantity(b, &bpath, Rule::NonNegative, "kg")?;
@@ -178,7 +200,7 @@ pub(crate) fn parse(
                 } else {
                     let vpath = join(&ipath, "variable");
                     let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
-                    let vf = doc.strict(variable, &vpath, &["variable"])?;
+                    let vf = doc.strict_in(variable, &vpath, "variable", &group(KEYS, "variable"))?;
                     let fpath = join(&vpath, "flywheel");
                     let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
                     let fw = doc.flywheel(fv, &fpath, presets)?;
@@ -243,7 +265,7 @@ fn figure_choices(doc: &Doc, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<V
     let mut out = Vec::new();
     for (i, item) in items.iter().enumerate() {
         let ipath = join(&fpath, &i.to_string());
-        let ff = doc.strict(item, &ipath, &["figure"])?;
+        let ff = doc.strict_in(item, &ipath, "figure", &group(KEYS, "figure"))?;
         let xpath = join(&ipath, "x");
         let xv = ff.get("x").ok_or_else(|| doc.error(&ipath, false, "missing `x` (a varied input path)"))?;
         let x = doc.string(xv, &xpath)?;

@@ -8,11 +8,23 @@ use crate::model::flywheel::FlywheelDesign;
 use crate::model::quarter_car::Inerter;
 use crate::plan::{frame_of, Task, TaskInput, TaskKind, POINT_COLUMNS};
 use crate::results::Series;
+use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError};
 use crate::spec::{Design, SimSettings, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::BTreeMap;
+
+/// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
+pub const KEYS: &[Key] = &[
+    k("suspension-study", "vehicle", "preset name or vehicle map", "-", "table3"),
+    k("suspension-study", "road", "road map", "-", "step of 0.1 m"),
+    k("suspension-study", "duration", NUM, "s", "5"),
+    k("suspension-study", "sample_rate", NUM, "Hz", "1000"),
+    k("suspension-study", "solver", "solver map", "-", "solver defaults"),
+    k("suspension-study", "flywheel", "preset name or flywheel map", "-", REQ),
+    k("suspension-study", "parameters", "map: flywheel parameter to values", "-", REQ),
+];
 
 /// Suspension metrics against each flywheel parameter, varied one at a time.
 #[derive(Debug, Clone, PartialEq)]
