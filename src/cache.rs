@@ -8,22 +8,51 @@
 //! key write identical bytes, so whichever rename lands last is as good as the other. Every
 //! read checks the Parquet decodes, has the recorded columns and rows, and hashes to the
 //! recorded checksum; anything else is reported as corrupt, never trusted.
+//!
+//! An entry must also prove it is the one asked for: its sidecar names the key it was
+//! written under, and (for task entries, the default [`Proof`]) the kind and canonical fields
+//! it records hash to that key, so files swapped or copied between keys are corrupt. Entry
+//! files are opened without following symlinks, and the Parquet footer's row count and
+//! columns are checked against the sidecar before a single value is decoded.
 
+use crate::safe_fs::{self, Links};
 use polars::prelude::*;
 use std::collections::HashSet;
-use std::fs::{self, File};
-use std::io::Write as _;
+use std::fs;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, SystemTime};
 
 /// Version of the sidecar layout.
 const SIDECAR_FORMAT: u64 = 1;
 const TEMP_PREFIX: &str = ".tmp-";
 
+/// Sidecars and index documents are small (a 20-million-speed sweep's fields are about
+/// 0.5 GB of text at most); anything larger is not ours and is not read.
+const SIDECAR_CAP: u64 = 1 << 30;
+
+/// How an entry proves it is the one its key names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Proof {
+    /// The sidecar names the key, and its `meta` holds a task's `kind` and canonical `fields`
+    /// that hash to it (`plan::key_of`). What `Cache::open` uses.
+    TaskFields,
+    /// Only the sidecar's own key must match: for frames that are not plan tasks.
+    SidecarKey,
+}
+
 /// A cache directory.
 #[derive(Debug, Clone)]
 pub struct Cache {
     dir: PathBuf,
+    proof: Proof,
+}
+
+/// The shape a reader expects of an entry, checked against the sidecar and the Parquet footer
+/// before anything is decoded (a forged entry of a billion rows is refused unread).
+#[derive(Debug, Clone, Copy)]
+pub struct Shape<'a> {
+    pub rows: usize,
+    pub columns: &'a [&'a str],
 }
 
 /// The outcome of reading one key.
@@ -31,7 +60,8 @@ pub struct Cache {
 pub enum Lookup {
     Hit(DataFrame),
     Missing,
-    /// Present but unusable: truncated, unreadable, wrong shape or checksum.
+    /// Present but unusable: truncated, unreadable, wrong shape or checksum, a symlink, or
+    /// an entry that cannot prove it is the one asked for.
     Corrupt(String),
 }
 
@@ -93,11 +123,104 @@ pub fn content_checksum(frame: &DataFrame) -> Result<String, String> {
     Ok(h.finalize().to_hex().to_string())
 }
 
+/// The first NaN or infinity of a frame, named by column and row: results must be finite
+/// (a non-finite value is an error where it is computed, never a stored result).
+pub fn first_non_finite(frame: &DataFrame) -> Option<String> {
+    for column in frame.columns() {
+        let Ok(values) = column.f64() else { continue };
+        if values.null_count() > 0 {
+            return Some(format!("column `{}` has nulls", column.name()));
+        }
+        if let Some((row, v)) = values.into_no_null_iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Some(format!("column `{}` is {v} at row {row}", column.name()));
+        }
+    }
+    None
+}
+
+/// The key a task entry's sidecar metadata hashes to: its kind and canonical fields through
+/// `plan::key_of`, exactly as the plan keyed the task.
+fn task_key(meta: &serde_json::Value) -> Result<String, String> {
+    use crate::plan::{key_of, Field, Fields, TaskKind};
+    let kind = meta.get("kind").and_then(|k| k.as_str()).ok_or("its sidecar names no task kind")?;
+    // Exhaustive, so a new kind does not compile until it is listed here.
+    let kind_of = |k: TaskKind| match k {
+        TaskKind::InertanceSweep | TaskKind::Simulation | TaskKind::SuspensionPoint => k,
+    };
+    let kind = [TaskKind::InertanceSweep, TaskKind::Simulation, TaskKind::SuspensionPoint]
+        .into_iter()
+        .map(kind_of)
+        .find(|k| k.as_str() == kind)
+        .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
+    let version = meta.get("model_version").and_then(|v| v.as_u64());
+    if version != Some(u64::from(crate::model::MODEL_VERSION)) {
+        return Err(format!(
+            "it was written by model version {}, not the current {}",
+            version.map_or("?".to_string(), |v| v.to_string()),
+            crate::model::MODEL_VERSION
+        ));
+    }
+    let fields = meta
+        .get("fields")
+        .and_then(|f| f.as_object())
+        .ok_or("its sidecar records no input fields")?
+        .iter()
+        .map(|(k, v)| Field::from_json(v).map(|f| (k.clone(), f)))
+        .collect::<Option<Fields>>()
+        .ok_or("its sidecar's input fields are unreadable")?;
+    Ok(key_of(kind, &fields))
+}
+
+/// The Parquet footer agrees with the sidecar (rows, columns) and the file is what `put`
+/// writes (uncompressed, so at least 8 bytes a value on disk), read from the metadata alone:
+/// a small compressed file claiming a billion rows is refused before any page is decoded.
+fn footer_fits(
+    reader: &mut ParquetReader<std::fs::File>,
+    entry: &Entry,
+    file_len: u64,
+) -> Result<(), String> {
+    let unreadable = |e: PolarsError| format!("unreadable Parquet footer: {e}");
+    let metadata = reader.get_metadata().map_err(unreadable)?.clone();
+    if metadata.num_rows != entry.rows {
+        return Err(format!(
+            "its Parquet footer says {} rows, its sidecar {}",
+            metadata.num_rows, entry.rows
+        ));
+    }
+    let compressed = metadata
+        .row_groups
+        .iter()
+        .flat_map(|g| g.parquet_columns())
+        .any(|c| c.compressed_size() != c.uncompressed_size());
+    if compressed {
+        return Err("its Parquet file is compressed, which the cache never writes".into());
+    }
+    let values = (entry.rows as u64).saturating_mul(entry.columns.len() as u64);
+    if values.saturating_mul(8) > file_len {
+        return Err(format!("its Parquet file of {file_len} bytes is too small for {values} values"));
+    }
+    let schema = reader.schema().map_err(unreadable)?;
+    let names: Vec<&str> = schema.iter_names().map(|n| n.as_str()).collect();
+    if names != entry.columns {
+        return Err(format!("its Parquet columns {names:?} differ from the recorded {:?}", entry.columns));
+    }
+    Ok(())
+}
+
+fn short(key: &str) -> &str {
+    key.get(..12).unwrap_or(key)
+}
+
 impl Cache {
     /// Opens (creating) a cache directory.
     pub fn open(dir: &Path) -> Result<Cache, CacheError> {
         fs::create_dir_all(dir).map_err(io(dir))?;
-        Ok(Cache { dir: dir.to_path_buf() })
+        Ok(Cache { dir: dir.to_path_buf(), proof: Proof::TaskFields })
+    }
+
+    /// The same directory with another rule for what an entry must prove.
+    pub fn proving(self, proof: Proof) -> Cache {
+        Cache { proof, ..self }
     }
 
     pub fn dir(&self) -> &Path {
@@ -114,25 +237,48 @@ impl Cache {
 
     /// Reads an entry and checks it against its sidecar.
     pub fn get(&self, key: &str) -> Lookup {
+        self.get_expecting(key, None)
+    }
+
+    /// As [`Cache::get`], and the entry must have `shape` (checked before decoding).
+    pub fn get_expecting(&self, key: &str, shape: Option<Shape<'_>>) -> Lookup {
         if !valid_key(key) {
             return Lookup::Missing;
         }
         let frame_path = self.frame_path(key);
         let entry = match self.entry(key) {
             Ok(Some(e)) => e,
-            Ok(None) if frame_path.exists() => return Lookup::Corrupt("its sidecar is missing".into()),
+            Ok(None) if fs::symlink_metadata(&frame_path).is_ok() => {
+                return Lookup::Corrupt("its sidecar is missing".into())
+            }
             Ok(None) => return Lookup::Missing,
             Err(reason) => return Lookup::Corrupt(reason),
         };
-        let file = match File::open(&frame_path) {
+        if let Err(reason) = self.prove(key, &entry) {
+            return Lookup::Corrupt(reason);
+        }
+        if let Some(want) = shape {
+            if entry.rows != want.rows || entry.columns != want.columns {
+                return Lookup::Corrupt(format!(
+                    "its sidecar records {} rows of {:?} where {} rows of {:?} belong",
+                    entry.rows, entry.columns, want.rows, want.columns
+                ));
+            }
+        }
+        let file = match safe_fs::open_regular(&frame_path, Links::Refuse) {
             Ok(f) => f,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 return Lookup::Corrupt("its Parquet file is missing".into())
             }
             Err(e) => return Lookup::Corrupt(e.to_string()),
         };
+        let file_len = file.metadata().map_or(0, |m| m.len());
+        let mut reader = ParquetReader::new(file);
+        if let Err(reason) = footer_fits(&mut reader, &entry, file_len) {
+            return Lookup::Corrupt(reason);
+        }
         // Single-threaded decode: the run already reads many entries in parallel.
-        let frame = match ParquetReader::new(file).read_parallel(ParallelStrategy::None).finish() {
+        let frame = match reader.read_parallel(ParallelStrategy::None).finish() {
             Ok(f) => f,
             Err(e) => return Lookup::Corrupt(format!("unreadable Parquet: {e}")),
         };
@@ -147,21 +293,41 @@ impl Cache {
             ));
         }
         match content_checksum(&frame) {
-            Ok(sum) if sum == entry.checksum => Lookup::Hit(frame),
-            Ok(_) => Lookup::Corrupt("content does not match its checksum".into()),
+            Ok(sum) if sum != entry.checksum => Lookup::Corrupt("content does not match its checksum".into()),
+            Ok(_) => match first_non_finite(&frame) {
+                Some(bad) => Lookup::Corrupt(format!("it holds a non-finite value: {bad}")),
+                None => Lookup::Hit(frame),
+            },
             Err(reason) => Lookup::Corrupt(reason),
         }
     }
 
+    /// Whether a sidecar is the one written for `key` (see [`Proof`]).
+    fn prove(&self, key: &str, entry: &Entry) -> Result<(), String> {
+        if entry.key != key {
+            return Err(format!("its sidecar was written for key {}", short(&entry.key)));
+        }
+        if self.proof == Proof::TaskFields {
+            let recomputed = task_key(&entry.meta)?;
+            if recomputed != key {
+                return Err(format!(
+                    "its recorded inputs hash to {}, not to its key (files copied or swapped between entries)",
+                    short(&recomputed)
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Reads a sidecar: `Ok(None)` when there is none, `Err` when it is unreadable.
     pub fn entry(&self, key: &str) -> Result<Option<Entry>, String> {
-        let text = match fs::read_to_string(self.sidecar_path(key)) {
-            Ok(t) => t,
+        let bytes = match safe_fs::read_capped(&self.sidecar_path(key), Links::Refuse, SIDECAR_CAP) {
+            Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(e.to_string()),
         };
         let v: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| format!("unreadable sidecar: {e}"))?;
+            serde_json::from_slice(&bytes).map_err(|e| format!("unreadable sidecar: {e}"))?;
         let bad = || "sidecar lacks a field".to_string();
         if v.get("format").and_then(|f| f.as_u64()) != Some(SIDECAR_FORMAT) {
             return Err("sidecar of an unknown format".into());
@@ -193,6 +359,9 @@ impl Cache {
         if !valid_key(key) {
             return Err(unstorable("a key must be lowercase hex".into()));
         }
+        if let Some(bad) = first_non_finite(frame) {
+            return Err(unstorable(format!("a result must be finite: {bad}")));
+        }
         let checksum = content_checksum(frame).map_err(unstorable)?;
         let mut bytes = Vec::new();
         ParquetWriter::new(&mut bytes)
@@ -221,19 +390,17 @@ impl Cache {
         }
     }
 
-    /// Writes `bytes` to a temp file in the cache dir (a name no other process or thread uses
-    /// at the same time), syncs it and renames it over `path`.
+    /// Writes `bytes` to a new temp file in `path`'s directory (created exclusively under a
+    /// name unique to the process, so no planted file or link is written through), syncs it
+    /// and renames it over `path` (a rename replaces a symlink there rather than following it).
     fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), CacheError> {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let tmp = self.dir.join(format!("{TEMP_PREFIX}{}-{n}-{name}", std::process::id()));
-        let written = (|| {
-            let mut file = File::create(&tmp).map_err(io(&tmp))?;
-            file.write_all(bytes).map_err(io(&tmp))?;
-            file.sync_all().map_err(io(&tmp))?;
-            fs::rename(&tmp, path).map_err(io(path))
-        })();
+        let dir = path.parent().unwrap_or(&self.dir);
+        // `.tmp-` first: the names gc knows and `keys` skips.
+        let tmp = dir.join(format!("{TEMP_PREFIX}{}-{name}", safe_fs::unique()));
+        let written = safe_fs::create_new(&tmp, bytes)
+            .map_err(io(&tmp))
+            .and_then(|()| fs::rename(&tmp, path).map_err(io(path)));
         if written.is_err() {
             let _ = fs::remove_file(&tmp);
         }
@@ -241,8 +408,17 @@ impl Cache {
     }
 
     /// Opens a cache directory only if it exists (readers must not create it).
-    pub fn open_existing(dir: &Path) -> Option<Cache> {
-        dir.is_dir().then(|| Cache { dir: dir.to_path_buf() })
+    /// A file where the directory should be is an error, not an empty cache.
+    pub fn open_existing(dir: &Path) -> Result<Option<Cache>, CacheError> {
+        match fs::metadata(dir) {
+            Ok(m) if m.is_dir() => Ok(Some(Cache { dir: dir.to_path_buf(), proof: Proof::TaskFields })),
+            Ok(_) => Err(io(dir)(std::io::Error::new(
+                std::io::ErrorKind::NotADirectory,
+                "not a directory (the cache must be one)",
+            ))),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(io(dir)(e)),
+        }
     }
 
     /// Stores a small named JSON document beside the entries (`index/<name>.json`).
@@ -254,12 +430,12 @@ impl Cache {
             });
         }
         let dir = self.dir.join("index");
-        fs::create_dir_all(&dir).map_err(io(&dir))?;
+        safe_fs::real_dir(&dir).map_err(io(&dir))?;
         let text = serde_json::to_string_pretty(doc)
             .map_err(|e| CacheError::Unstorable { key: name.to_string(), reason: e.to_string() })?;
         let path = dir.join(format!("{name}.json"));
         // Warm runs rewrite the same index; leave it alone (no fsync) when nothing changed.
-        if fs::read(&path).is_ok_and(|old| old == text.as_bytes()) {
+        if safe_fs::read_capped(&path, Links::Refuse, SIDECAR_CAP).is_ok_and(|old| old == text.as_bytes()) {
             return Ok(());
         }
         self.write_atomic(&path, text.as_bytes())
@@ -270,8 +446,9 @@ impl Cache {
         if !valid_name(name) {
             return None;
         }
-        let text = fs::read_to_string(self.dir.join("index").join(format!("{name}.json"))).ok()?;
-        match serde_json::from_str(&text).ok()? {
+        let path = self.dir.join("index").join(format!("{name}.json"));
+        let bytes = safe_fs::read_capped(&path, Links::Refuse, SIDECAR_CAP).ok()?;
+        match serde_json::from_slice(&bytes).ok()? {
             serde_json::Value::Object(m) => Some(m),
             _ => None,
         }
@@ -304,13 +481,31 @@ impl Cache {
         Ok(())
     }
 
-    /// Removes every entry whose key is not in `keep`, and temp files left by interrupted
-    /// writes more than an hour ago (younger ones may belong to a run in progress).
-    /// Returns the removed keys.
-    pub fn gc(&self, keep: &HashSet<String>) -> Result<Vec<String>, CacheError> {
-        let removed: Vec<String> = self.keys()?.into_iter().filter(|k| !keep.contains(k)).collect();
-        for key in &removed {
-            self.remove(key)?;
+    /// A lease on this cache for a run: while it is held, `gc` keeps what the run writes.
+    pub fn lease(&self) -> Result<crate::lock::Lease, CacheError> {
+        crate::lock::Lease::take(&self.dir).map_err(io(&self.dir))
+    }
+
+    /// Removes every entry whose key is not in `keep`, except those written since the oldest
+    /// live run began (or since this gc began: a run starting now writes only newer files),
+    /// and temp files left by interrupted writes more than an hour ago (younger ones may
+    /// belong to a run in progress).
+    pub fn gc(&self, keep: &HashSet<String>) -> Result<GcReport, CacheError> {
+        let started = SystemTime::now();
+        let (oldest, live_runs) = crate::lock::oldest_live_lease(&self.dir).map_err(io(&self.dir))?;
+        // Slack for file-system timestamps, which lag the clock by up to a kernel tick.
+        let cutoff = oldest.map_or(started, |t| t.min(started)) - Duration::from_millis(100);
+        let mut report = GcReport { live_runs, ..GcReport::default() };
+        for key in self.keys()?.into_iter().filter(|k| !keep.contains(k)) {
+            let young = [self.frame_path(&key), self.sidecar_path(&key)]
+                .iter()
+                .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
+            if young {
+                report.kept_young.push(key);
+            } else {
+                self.remove(&key)?;
+                report.removed.push(key);
+            }
         }
         for item in fs::read_dir(&self.dir).map_err(io(&self.dir))? {
             let item = item.map_err(io(&self.dir))?;
@@ -320,17 +515,32 @@ impl Cache {
                 .ok()
                 .and_then(|t| t.elapsed().ok())
                 .is_some_and(|age| age.as_secs() > 3600);
-            if item.file_name().to_string_lossy().starts_with(TEMP_PREFIX) && stale {
+            let name = item.file_name().to_string_lossy().into_owned();
+            // Leases are judged by their locks (`oldest_live_lease`), never by age.
+            let lease = name.starts_with(crate::lock::LEASE_PREFIX);
+            if name.starts_with(TEMP_PREFIX) && !lease && stale {
                 let _ = fs::remove_file(item.path());
             }
         }
-        Ok(removed)
+        Ok(report)
     }
+}
+
+/// What `gc` did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct GcReport {
+    /// Unreferenced entries removed.
+    pub removed: Vec<String>,
+    /// Unreferenced entries kept because a live run (or one starting) may be using them.
+    pub kept_young: Vec<String>,
+    /// Runs holding a lease on the cache while gc ran.
+    pub live_runs: usize,
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::fs::File;
 
     fn frame() -> DataFrame {
         let a = Column::new("a".into(), vec![0.1, 0.2, f64::MIN_POSITIVE, -0.0]);
@@ -345,7 +555,7 @@ mod tests {
     #[test]
     fn round_trip_is_bit_identical_and_truncation_is_detected() {
         let dir = tempfile::tempdir().unwrap();
-        let cache = Cache::open(dir.path()).unwrap();
+        let cache = Cache::open(dir.path()).unwrap().proving(Proof::SidecarKey);
         assert!(matches!(cache.get(&key()), Lookup::Missing));
         let back = cache.put(&key(), &frame(), serde_json::json!({"x": 1})).unwrap();
         assert_eq!(content_checksum(&back), content_checksum(&frame()));
@@ -364,20 +574,79 @@ mod tests {
     #[test]
     fn a_flipped_value_fails_the_checksum() {
         let dir = tempfile::tempdir().unwrap();
-        let cache = Cache::open(dir.path()).unwrap();
+        let cache = Cache::open(dir.path()).unwrap().proving(Proof::SidecarKey);
         cache.put(&key(), &frame(), serde_json::Value::Null).unwrap();
         // A frame of the same shape written over the entry, behind the sidecar's back.
         let mut other = frame();
         other.replace("b", Column::new("b".into(), vec![1e300, 3.0, 5e-2, 8.0])).unwrap();
         let mut file = File::create(cache.frame_path(&key())).unwrap();
-        ParquetWriter::new(&mut file).finish(&mut other).unwrap();
+        ParquetWriter::new(&mut file)
+            .with_compression(ParquetCompression::Uncompressed)
+            .finish(&mut other)
+            .unwrap();
         assert!(matches!(cache.get(&key()), Lookup::Corrupt(r) if r.contains("checksum")));
+    }
+
+    /// Task metadata as the plan writes it, and the key its fields hash to.
+    fn task_meta(duration: f64) -> (String, serde_json::Value) {
+        use crate::plan::{key_of, Field, Fields, TaskKind};
+        let fields = Fields::from([("duration".to_string(), Field::Num(duration))]);
+        let json: serde_json::Map<String, serde_json::Value> =
+            fields.iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
+        let meta = serde_json::json!({
+            "kind": "simulation",
+            "model_version": crate::model::MODEL_VERSION,
+            "fields": json,
+        });
+        (key_of(TaskKind::Simulation, &fields), meta)
+    }
+
+    #[test]
+    fn an_entry_must_prove_its_key() {
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::open(dir.path()).unwrap();
+        let ((a, meta_a), (b, meta_b)) = (task_meta(0.5), task_meta(0.25));
+        cache.put(&a, &frame(), meta_a.clone()).unwrap();
+        cache.put(&b, &frame(), meta_b).unwrap();
+        assert!(matches!(cache.get(&a), Lookup::Hit(_)));
+        // A's metadata cannot be stored under another key, nor no metadata at all.
+        assert!(cache.put(&b, &frame(), meta_a).is_err());
+        assert!(cache.put(&key(), &frame(), serde_json::Value::Null).is_err());
+        // A's files copied over B's.
+        for path in [cache.frame_path(&a), cache.sidecar_path(&a)] {
+            let name = path.file_name().unwrap().to_string_lossy().replace(&a, &b);
+            fs::copy(&path, dir.path().join(name)).unwrap();
+        }
+        assert!(matches!(cache.get(&b), Lookup::Corrupt(r) if r.contains("written for key")));
+        // And with the sidecar's key edited to B's: its fields still hash to A's.
+        let text = fs::read_to_string(cache.sidecar_path(&b)).unwrap().replace(&a, &b);
+        fs::write(cache.sidecar_path(&b), text).unwrap();
+        assert!(matches!(cache.get(&b), Lookup::Corrupt(r) if r.contains("hash to")));
+        // B's files as links to A's are not followed.
+        for (from, to) in
+            [(cache.frame_path(&a), cache.frame_path(&b)), (cache.sidecar_path(&a), cache.sidecar_path(&b))]
+        {
+            fs::remove_file(&to).unwrap();
+            std::os::unix::fs::symlink(&from, &to).unwrap();
+        }
+        assert!(matches!(cache.get(&b), Lookup::Corrupt(r) if r.contains("symbolic link")));
+    }
+
+    #[test]
+    fn non_finite_values_are_never_stored() {
+        let dir = tempfile::tempdir().unwrap();
+        let cache = Cache::open(dir.path()).unwrap().proving(Proof::SidecarKey);
+        let mut bad = frame();
+        bad.replace("b", Column::new("b".into(), vec![1.0, f64::NAN, 2.0, 3.0])).unwrap();
+        let err = cache.put(&key(), &bad, serde_json::Value::Null).unwrap_err().to_string();
+        assert!(err.contains("column `b` is NaN at row 1"), "{err}");
+        assert!(matches!(cache.get(&key()), Lookup::Missing));
     }
 
     #[test]
     fn keys_that_are_not_hex_are_refused() {
         let dir = tempfile::tempdir().unwrap();
-        let cache = Cache::open(dir.path()).unwrap();
+        let cache = Cache::open(dir.path()).unwrap().proving(Proof::SidecarKey);
         assert!(cache.put("../escape", &frame(), serde_json::Value::Null).is_err());
     }
 }

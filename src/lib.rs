@@ -1,12 +1,15 @@
 //! inerterlab: the variable-inertia inerter of "Design and Characterization of a Non-Linear
 //! Variable Inerter in Vehicle Suspension System", from YAML specs to cached results and reports.
 
+pub mod budget;
 pub mod cache;
 pub mod cli;
 pub mod grid;
+pub mod lock;
 pub mod model;
 pub mod plan;
 pub mod report;
 pub mod results;
 pub mod run;
+pub mod safe_fs;
 pub mod spec;

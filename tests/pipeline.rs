@@ -169,7 +169,8 @@ fn an_entry_of_the_wrong_shape_is_not_trusted() {
     let sweep = &first.outputs.iter().find(|o| o.name == "sweep").unwrap().series;
     // A self-consistent entry (frame and checksum agree) that is not the frame its task
     // makes: three rows of a time series where a 31-speed sweep belongs.
-    let cache = Cache::open(&p.paths().cache).unwrap();
+    // (Stored as a frame that is no task's, so the cache lets it in at all.)
+    let cache = Cache::open(&p.paths().cache).unwrap().proving(inerterlab::cache::Proof::SidecarKey);
     let car = &first.outputs.iter().find(|o| o.name == "car").unwrap().series;
     let short = car[0].frame.head(Some(3));
     cache.put(&sweep[0].keys[0], &short, serde_json::Value::Null).unwrap();

@@ -148,3 +148,67 @@ pub fn assert_no_non_finite_text(reports: &BTreeMap<String, Vec<u8>>) {
         }
     }
 }
+
+impl Project {
+    /// Runs the binary with `args` (and `--root`), killing it if it is still going after
+    /// `limit`: a hang fails the test instead of stalling the suite. (exit code, stdout, stderr)
+    pub fn cli_within(&self, args: &[&str], limit: std::time::Duration) -> (i32, String, String) {
+        let child = self.command(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        finish_within(child, limit, &format!("{args:?}"))
+    }
+
+    /// As `cli_within`, for the one-shot commands (no `--root`), started in the project root.
+    pub fn oneshot_within(&self, args: &[&str], limit: std::time::Duration) -> (i32, String, String) {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_inerterlab"));
+        cmd.args(args).current_dir(self.root());
+        let child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        finish_within(child, limit, &format!("{args:?}"))
+    }
+
+    /// Starts the binary with `args` (and `--root`) without waiting.
+    pub fn spawn(&self, args: &[&str]) -> Child {
+        self.command(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
+    }
+}
+
+/// Waits for a child with piped output, killing it (and failing) after `limit`.
+pub fn finish_within(mut child: Child, limit: std::time::Duration, what: &str) -> (i32, String, String) {
+    let read = |pipe: Option<Box<dyn std::io::Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut text = Vec::new();
+            if let Some(mut p) = pipe {
+                let _ = p.read_to_end(&mut text);
+            }
+            String::from_utf8_lossy(&text).into_owned()
+        })
+    };
+    let out = read(child.stdout.take().map(|p| Box::new(p) as Box<dyn std::io::Read + Send>));
+    let err = read(child.stderr.take().map(|p| Box::new(p) as Box<dyn std::io::Read + Send>));
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("{what} was still running after {limit:?} (a hang); killed");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    };
+    (status.code().unwrap_or(-1), out.join().unwrap(), err.join().unwrap())
+}
+
+/// Sidecars of the cache by their `meta.label`: label -> key.
+pub fn keys_by_label(cache: &Path) -> BTreeMap<String, String> {
+    let mut out = BTreeMap::new();
+    for entry in fs::read_dir(cache).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let v: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
+            let label = v["meta"]["label"].as_str().unwrap_or_default().to_string();
+            out.insert(label, path.file_stem().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    out
+}

@@ -1,0 +1,155 @@
+//! File operations for the places a user or an attacker may have left links: `cache/`,
+//! `reports/`, `templates/` and spec files. Opens never block on a FIFO (`O_NONBLOCK`, then the
+//! opened file must be a regular file), reads are capped, and the cache and reports open with
+//! `O_NOFOLLOW` so a symlink planted there is refused rather than followed. New files are
+//! created with `O_CREAT | O_EXCL` under a name unique to the process, so nothing that was
+//! already at that name (a symlink to elsewhere above all) is written through.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read as _, Write as _};
+use std::os::unix::fs::OpenOptionsExt as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Whether the last component of a path may be a symlink to follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Links {
+    /// Refuse a symlink (ELOOP): cache entries, report files.
+    Refuse,
+    /// Follow it, but the target must still be a regular file: a spec or preset a user
+    /// linked on purpose.
+    Follow,
+}
+
+fn not_regular(path: &Path, what: &str) -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidInput, format!("{} is {what}, not a regular file", path.display()))
+}
+
+/// Opens a regular file for reading. A symlink (with [`Links::Refuse`]), a FIFO, a device or
+/// a directory is an error, and opening never blocks.
+pub fn open_regular(path: &Path, links: Links) -> io::Result<File> {
+    let mut flags = libc::O_NONBLOCK | libc::O_CLOEXEC;
+    if links == Links::Refuse {
+        flags |= libc::O_NOFOLLOW;
+    }
+    let file = match OpenOptions::new().read(true).custom_flags(flags).open(path) {
+        Ok(f) => f,
+        // ELOOP is how O_NOFOLLOW reports a symlink: say so in words.
+        Err(e) if e.raw_os_error() == Some(libc::ELOOP) && links == Links::Refuse => {
+            return Err(not_regular(path, "a symbolic link (not followed)"))
+        }
+        Err(e) => return Err(e),
+    };
+    let kind = file.metadata()?.file_type();
+    if !kind.is_file() {
+        let what = if kind.is_dir() { "a directory" } else { "a device, FIFO or socket" };
+        return Err(not_regular(path, what));
+    }
+    Ok(file)
+}
+
+/// The whole of a regular file, refusing one longer than `cap` bytes without reading past it.
+pub fn read_capped(path: &Path, links: Links, cap: u64) -> io::Result<Vec<u8>> {
+    let file = open_regular(path, links)?;
+    let mut bytes = Vec::new();
+    file.take(cap.saturating_add(1)).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > cap {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!("{} is larger than the limit of {cap} bytes", path.display()),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// `<pid>-<n>`: text no other process or thread of this one gets at the same time.
+pub fn unique() -> String {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    format!("{}-{n}", std::process::id())
+}
+
+/// A name in `dir` no other process or thread is using: `.<stem>.tmp-<pid>-<n>`. It does not
+/// end in the target's extension, so a directory scan by extension never takes it for one.
+pub fn temp_name(dir: &Path, stem: &str) -> PathBuf {
+    dir.join(format!(".{stem}.tmp-{}", unique()))
+}
+
+/// Creates `path` (which must not exist: `O_EXCL`, and `O_NOFOLLOW` for a dangling link),
+/// writes `bytes` and syncs them.
+pub fn create_new(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut file = OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .custom_flags(libc::O_NOFOLLOW | libc::O_CLOEXEC)
+        .mode(0o644)
+        .open(path)?;
+    file.write_all(bytes)?;
+    file.sync_all()
+}
+
+/// A directory that must be a real directory: created when missing; a symlink in its place
+/// is replaced by a directory (removing a link deletes nothing it points to), so nothing is
+/// ever written or deleted through it.
+pub fn real_dir(path: &Path) -> io::Result<()> {
+    match fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => {
+            // Another process may be replacing the same link: either of us may remove it and
+            // create the directory.
+            match fs::remove_file(path) {
+                Err(e) if e.kind() != io::ErrorKind::NotFound => return Err(e),
+                _ => {}
+            }
+            match fs::create_dir(path) {
+                Err(e) if e.kind() == io::ErrorKind::AlreadyExists && path.is_dir() => Ok(()),
+                r => r,
+            }
+        }
+        Ok(m) if m.is_dir() => Ok(()),
+        Ok(_) => Err(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            format!("{} is a file where a directory should be", path.display()),
+        )),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => fs::create_dir_all(path),
+        Err(e) => Err(e),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn links_fifos_and_devices_are_refused_without_blocking() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target");
+        fs::write(&target, "x").unwrap();
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        assert!(open_regular(&link, Links::Refuse).is_err());
+        assert!(open_regular(&link, Links::Follow).is_ok());
+        let fifo = dir.path().join("fifo");
+        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        assert!(open_regular(&fifo, Links::Follow).is_err());
+        assert!(open_regular(Path::new("/dev/zero"), Links::Follow).is_err());
+        assert!(read_capped(&target, Links::Follow, 0).is_err());
+        assert_eq!(read_capped(&target, Links::Follow, 1).unwrap(), b"x");
+    }
+
+    #[test]
+    fn create_new_never_writes_through_a_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let outside = dir.path().join("outside");
+        fs::write(&outside, "keep").unwrap();
+        let planted = dir.path().join("planted");
+        std::os::unix::fs::symlink(&outside, &planted).unwrap();
+        assert!(create_new(&planted, b"evil").is_err());
+        let dangling = dir.path().join("dangling");
+        std::os::unix::fs::symlink(dir.path().join("nowhere"), &dangling).unwrap();
+        assert!(create_new(&dangling, b"evil").is_err());
+        assert!(!dir.path().join("nowhere").exists());
+        assert_eq!(fs::read_to_string(&outside).unwrap(), "keep");
+    }
+}
