@@ -68,6 +68,9 @@ pub enum RunError {
     Compute { study: String, label: String, message: String },
     #[error("reports: {0}")]
     Report(String),
+    /// Over the memory budget or the time limit, found before anything was computed.
+    #[error(transparent)]
+    Budget(#[from] crate::budget::BudgetError),
     /// Stopped by [`request_stop`]; every task finished before it is in the cache.
     #[error("interrupted: computed {computed} tasks, kept in cache")]
     Interrupted { computed: usize },
@@ -78,7 +81,7 @@ impl RunError {
     /// everything else.
     pub fn exit_code(&self) -> i32 {
         match self {
-            RunError::Spec(_) => 2,
+            RunError::Spec(_) | RunError::Budget(_) => 2,
             RunError::Interrupted { .. } => 130,
             _ => 1,
         }
@@ -247,6 +250,8 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         unique.entry(task.key.as_str()).or_insert(task);
     }
     let cache = Cache::open(&paths.cache)?;
+    // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
+    let _lease = cache.lease()?;
     let unique: Vec<&Task> = unique.into_values().collect();
     let looked_up: Vec<(&Task, Lookup)> = parallel_each(&unique, |t| (*t, lookup(&cache, t)));
     let mut frames: HashMap<String, DataFrame> = HashMap::new();
@@ -265,13 +270,22 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         }
     }
     let reused = frames.len();
+    // Refused whole before anything is computed when over budget; then tasks start only
+    // while their estimated memory fits beside those in flight.
+    let estimate = crate::budget::check(unique.iter().copied(), &missing)?;
+    let gate = crate::budget::Gate::new(estimate.held);
     let bar = progress_bar(missing.len(), progress);
     let stored = AtomicUsize::new(0);
     let computed: Result<Vec<(String, DataFrame)>, RunError> = parallel_map(&missing, |task| {
         if stop_requested() {
             return Err(RunError::Interrupted { computed: 0 });
         }
+        let _memory = gate.enter(task);
         let frame = compute(task).map_err(|message| compute_error(task, message))?;
+        // A NaN or infinity is this task's error, never a stored result.
+        if let Some(bad) = crate::cache::first_non_finite(&frame) {
+            return Err(compute_error(task, format!("non-finite result: {bad}")));
+        }
         let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
         stored.fetch_add(1, Ordering::SeqCst);
         bar.inc(1);
@@ -318,7 +332,8 @@ fn compute_error(task: &Task, message: String) -> RunError {
 
 /// A cache read that also checks the frame has its task's columns and row count.
 fn lookup(cache: &Cache, task: &Task) -> Lookup {
-    match cache.get(&task.key) {
+    let shape = crate::cache::Shape { rows: expected_rows(task), columns: frame_columns(task.kind) };
+    match cache.get_expecting(&task.key, Some(shape)) {
         Lookup::Hit(frame) if !fits(task, &frame) => Lookup::Corrupt(format!(
             "a frame of {} rows and columns {:?} does not fit a {} task",
             frame.height(),
@@ -532,7 +547,7 @@ pub struct PlanItem {
 pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError> {
     let studies = load(paths, specs)?;
     let tasks: Vec<Task> = studies.iter().flat_map(plan::tasks).collect();
-    let cache = Cache::open_existing(&paths.cache);
+    let cache = Cache::open_existing(&paths.cache)?;
     let statuses: Vec<Status> = parallel_each(&tasks, |task| match &cache {
         None => Status::New,
         Some(cache) => match lookup(cache, task) {
@@ -568,7 +583,7 @@ pub struct Listed {
 }
 
 pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
-    let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok(Vec::new()) };
+    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Vec::new()) };
     let mut out = Vec::new();
     for key in cache.keys()? {
         let entry = cache.entry(&key).ok().flatten();
@@ -588,7 +603,7 @@ pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
 
 /// Every entry checked; the corrupt ones with their reasons.
 pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), RunError> {
-    let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok((0, Vec::new())) };
+    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok((0, Vec::new())) };
     let keys = cache.keys()?;
     let bad = parallel_each(&keys, |k| match cache.get(k) {
         Lookup::Hit(_) => None,
@@ -601,11 +616,25 @@ pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), Run
     Ok((keys.len(), bad))
 }
 
-/// Drops the entries no current spec references (every spec of `experiments/` when none are
-/// given). Refuses to run when a spec is invalid, so a typo cannot empty the cache.
+/// Drops the entries no current spec references: those of `experiments/` and of `specs`
+/// (only those of `specs` when `only_these`, the old meaning of `gc FILE`). Refuses to run
+/// when a spec is invalid, so a typo cannot empty the cache; entries a live run may be using
+/// are kept (see `Cache::gc`).
 pub fn cache_gc(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<String>, RunError> {
-    let studies = load(paths, specs)?;
+    Ok(cache_gc_report(paths, specs, false)?.removed)
+}
+
+/// [`cache_gc`], `only_these` or not, with what was kept for a live run.
+pub fn cache_gc_report(
+    paths: &Paths,
+    specs: &[PathBuf],
+    only_these: bool,
+) -> Result<crate::cache::GcReport, RunError> {
+    let mut studies = load(paths, specs)?;
+    if !specs.is_empty() && !only_these && paths.experiments.is_dir() {
+        studies.extend(load(paths, &[])?);
+    }
     let keep: HashSet<String> = studies.iter().flat_map(plan::tasks).map(|t| t.key).collect();
-    let Some(cache) = Cache::open_existing(&paths.cache) else { return Ok(Vec::new()) };
+    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Default::default()) };
     Ok(cache.gc(&keep)?)
 }
