@@ -45,6 +45,9 @@ pub enum ReportError {
     /// A template failed to parse or render (the message names the template and line).
     #[error("template `{name}`: {source:#}")]
     Template { name: String, source: minijinja::Error },
+    /// A template ran out of fuel: an endless or runaway loop.
+    #[error("template `{name}` took more than {fuel} steps to render (an endless or runaway loop?)")]
+    TooMuchWork { name: String, fuel: u64 },
     /// A report file could not be written.
     #[error("writing `{}`: {source}", path.display())]
     Write { path: PathBuf, source: std::io::Error },

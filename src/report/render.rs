@@ -9,11 +9,17 @@
 use super::data::ReportData;
 use super::format::{html_code_spans, markdown_cell, markdown_escape};
 use super::ReportError;
+use crate::lock::FileLock;
+use crate::safe_fs::{self, Links};
 use minijinja::value::Value;
 use minijinja::{AutoEscape, Environment, UndefinedBehavior};
 use std::path::{Path, PathBuf};
 
 const MARKDOWN: &str = "markdown";
+
+/// Steps (minijinja's fuel: about one a template instruction) one render may take. The paper
+/// report takes about 0.5 million (measured); a hundred times that is still a second or two.
+pub const TEMPLATE_FUEL: u64 = 50_000_000;
 
 /// The templates shipped with inerterlab (the files of `templates/`, compiled in), used when
 /// the working directory has no `templates/` folder.
@@ -51,9 +57,30 @@ pub fn environment(dir: &Path) -> Result<Environment<'static>, ReportError> {
                 format!("{} is not UTF-8", path.display()),
             ))
         })?;
-        sources.push((name, std::fs::read_to_string(&path).map_err(dir_err)?));
+        sources.push((name, read_template(dir, &path).map_err(dir_err)?));
     }
     configured(sources)
+}
+
+/// Templates are small; a larger file is not a template.
+const TEMPLATE_CAP: u64 = 1 << 20;
+
+/// A template's text. A symlink may point within the templates directory (a shared partial
+/// under two names) but not out of it, so no file elsewhere is pulled into a report.
+fn read_template(dir: &Path, path: &Path) -> std::io::Result<String> {
+    let refuse = |why: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, why);
+    if std::fs::symlink_metadata(path)?.file_type().is_symlink() {
+        let target = std::fs::canonicalize(path)?;
+        if !target.starts_with(std::fs::canonicalize(dir)?) {
+            return Err(refuse(format!(
+                "{} is a symbolic link to {}, outside the templates directory",
+                path.display(),
+                target.display()
+            )));
+        }
+    }
+    let bytes = safe_fs::read_capped(path, Links::Follow, TEMPLATE_CAP)?;
+    String::from_utf8(bytes).map_err(|_| refuse(format!("{} is not UTF-8 text", path.display())))
 }
 
 /// An environment holding the built-in templates.
@@ -64,6 +91,8 @@ pub fn builtin_environment() -> Result<Environment<'static>, ReportError> {
 fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, ReportError> {
     let mut env = Environment::new();
     env.set_undefined_behavior(UndefinedBehavior::Strict);
+    // A user's template may loop for ever (or for 10^12 steps): give each render a budget.
+    env.set_fuel(Some(TEMPLATE_FUEL));
     // Block tags on their own lines leave no blank lines behind (Jinja's trim/lstrip blocks).
     let syntax = minijinja::syntax::SyntaxConfig::builder()
         .trim_blocks(true)
@@ -114,14 +143,22 @@ pub fn render(env: &Environment<'_>, report: &ReportData, ext: &str) -> Result<S
     let name = if env.get_template(&own).is_ok() { own } else { format!("{}.{ext}.j2", report.template) };
     let template =
         env.get_template(&name).map_err(|source| ReportError::Template { name: name.clone(), source })?;
-    template
-        .render(minijinja::context! { report => Value::from(minijinja::value::Serde(report)) })
-        .map_err(|source| ReportError::Template { name, source })
+    template.render(minijinja::context! { report => Value::from(minijinja::value::Serde(report)) }).map_err(
+        |source| match source.kind() {
+            minijinja::ErrorKind::OutOfFuel => ReportError::TooMuchWork { name, fuel: TEMPLATE_FUEL },
+            _ => ReportError::Template { name, source },
+        },
+    )
 }
 
 /// Writes `<name>.html`, `<name>.md` and the SVG files under `<name>/`; returns them in that
 /// order. SVG files left in `<name>/` by an earlier run that this one did not write are removed,
 /// so the directory always matches the report.
+///
+/// Every file is first written to a new temp file (created exclusively, under a name unique
+/// to the process), then all are renamed into place together under the report's lock, so a
+/// concurrent run's files are never mixed with these and a failure leaves the old report
+/// whole. A symlink at `<name>/` is replaced by a directory, never written or deleted through.
 pub fn write_report(
     env: &Environment<'_>,
     report: &ReportData,
@@ -129,36 +166,75 @@ pub fn write_report(
 ) -> Result<Vec<PathBuf>, ReportError> {
     let html = render(env, report, "html")?;
     let md = render(env, report, "md")?;
-    let mut written = Vec::new();
-    let write = |path: PathBuf, text: &str| -> Result<PathBuf, ReportError> {
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent)
-                .map_err(|source| ReportError::Write { path: parent.to_path_buf(), source })?;
-        }
-        // Temp file then rename, so a reader never sees half a report.
-        let mut tmp = path.clone().into_os_string();
-        tmp.push(".tmp");
-        let tmp = PathBuf::from(tmp);
-        std::fs::write(&tmp, text).map_err(|source| ReportError::Write { path: tmp.clone(), source })?;
-        std::fs::rename(&tmp, &path).map_err(|source| ReportError::Write { path: path.clone(), source })?;
-        Ok(path)
+    let write_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| ReportError::Write { path, source }
     };
-    written.push(write(reports_dir.join(format!("{}.html", report.name)), &html)?);
-    written.push(write(reports_dir.join(format!("{}.md", report.name)), &md)?);
+    std::fs::create_dir_all(reports_dir).map_err(write_err(reports_dir))?;
+    let figures_dir = reports_dir.join(&report.name);
+    let mut files: Vec<(PathBuf, &str)> = vec![
+        (reports_dir.join(format!("{}.html", report.name)), html.as_str()),
+        (reports_dir.join(format!("{}.md", report.name)), md.as_str()),
+    ];
     for figure in report.figures() {
-        written.push(write(reports_dir.join(&figure.file), &figure.svg)?);
+        let path = reports_dir.join(&figure.file);
+        // Figure files are `<report>/<id>.svg`; anything else would write elsewhere.
+        if path.parent() != Some(figures_dir.as_path()) {
+            return Err(write_err(&path)(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "a figure file must lie in the report's own directory",
+            )));
+        }
+        files.push((path, figure.svg.as_str()));
     }
-    remove_stale_svgs(&reports_dir.join(&report.name), &written)?;
-    Ok(written)
+    // A link at <name>/ (even with no figures now: stale ones are removed from it) is replaced.
+    if files.len() > 2 || std::fs::symlink_metadata(&figures_dir).is_ok() {
+        safe_fs::real_dir(&figures_dir).map_err(write_err(&figures_dir))?;
+    }
+    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
+    let staged = files.iter().try_for_each(|(path, text)| -> Result<(), ReportError> {
+        let dir = path.parent().unwrap_or(reports_dir);
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let tmp = safe_fs::temp_name(dir, &name);
+        safe_fs::create_new(&tmp, text.as_bytes()).map_err(write_err(&tmp))?;
+        temps.push(tmp);
+        Ok(())
+    });
+    let swapped = staged.and_then(|()| {
+        let _lock = FileLock::directory(reports_dir).map_err(write_err(reports_dir))?;
+        for (tmp, (path, _)) in temps.iter().zip(&files) {
+            // rename(2) replaces whatever is at `path`, a symlink included, without following it.
+            std::fs::rename(tmp, path).map_err(write_err(path))?;
+        }
+        let written: Vec<PathBuf> = files.iter().map(|(p, _)| p.clone()).collect();
+        remove_stale_svgs(&figures_dir, &written)?;
+        Ok(written)
+    });
+    if swapped.is_err() {
+        for tmp in &temps {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+    swapped
 }
 
+/// Removes the `.svg` entries of `dir` not in `written` (a symlink named `*.svg` is removed
+/// as a link; `dir` itself is never followed if it is one).
 fn remove_stale_svgs(dir: &Path, written: &[PathBuf]) -> Result<(), ReportError> {
+    let is_real_dir = std::fs::symlink_metadata(dir).is_ok_and(|m| m.is_dir());
+    if !is_real_dir {
+        return Ok(());
+    }
     let Ok(entries) = std::fs::read_dir(dir) else { return Ok(()) };
     for entry in entries.flatten() {
         let path = entry.path();
-        if path.extension().is_some_and(|e| e == "svg") && !written.contains(&path) {
-            std::fs::remove_file(&path)
-                .map_err(|source| ReportError::Write { path: path.clone(), source })?;
+        let is_dir = entry.file_type().is_ok_and(|t| t.is_dir());
+        if !is_dir && path.extension().is_some_and(|e| e == "svg") && !written.contains(&path) {
+            match std::fs::remove_file(&path) {
+                // Another run's stale-file removal got there first.
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                r => r.map_err(|source| ReportError::Write { path: path.clone(), source })?,
+            }
         }
     }
     Ok(())
