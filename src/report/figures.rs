@@ -111,6 +111,7 @@ impl Chart {
         let areas = plots.split_evenly((self.panels.len().max(1), 1));
         for (area, panel) in areas.iter().zip(&self.panels) {
             let (x_range, y_range) = ranges(panel)?;
+            let (xr, yr) = (x_range.clone(), y_range.clone());
             let (x_decimals, y_decimals) = (tick_decimals(&x_range), tick_decimals(&y_range));
             let mut builder = ChartBuilder::on(area);
             if !panel.title.is_empty() {
@@ -143,7 +144,7 @@ impl Chart {
                 let index = labels.iter().position(|l| *l == curve.label).unwrap_or(0);
                 if curve.reference {
                     let dash = DashedLineSeries::new(
-                        curve.points.iter().copied(),
+                        visible(&curve.points, &xr, &yr),
                         8 * SI,
                         6 * SI,
                         reference_style(),
@@ -153,11 +154,12 @@ impl Chart {
                 }
                 let style =
                     PALETTE[index % PALETTE.len()].stroke_width(stroke(index, labels.len(), self.layered));
-                chart.draw_series(LineSeries::new(thin(&curve.points), style)).map_err(|e| err(&e))?;
+                let points = visible(&curve.points, &xr, &yr);
+                chart.draw_series(LineSeries::new(thin(&points), style)).map_err(|e| err(&e))?;
                 if panel.markers {
                     let color = PALETTE[index % PALETTE.len()];
                     chart
-                        .draw_series(curve.points.iter().map(|&p| Circle::new(p, 4 * S, color.filled())))
+                        .draw_series(points.iter().map(|&p| Circle::new(p, 4 * S, color.filled())))
                         .map_err(|e| err(&e))?;
                 }
             }
@@ -253,18 +255,43 @@ fn ranges(panel: &Panel) -> Result<(std::ops::Range<f64>, std::ops::Range<f64>),
     if !(x0.is_finite() && y0.is_finite()) {
         return Err(format!("panel `{}` has no finite points", panel.y_label));
     }
-    let widen = |lo: f64, hi: f64, pad: f64| {
-        if hi > lo {
-            let d = hi - lo;
-            (lo - pad * d, hi + pad * d)
-        } else {
-            let d = if lo == 0.0 { 1.0 } else { lo.abs() * 0.05 };
-            (lo - d, hi + d)
-        }
-    };
-    let (x0, x1) = widen(x0, x1, 0.0);
-    let (y0, y1) = widen(y0, y1, 0.05);
+    let (x0, x1) = axis(x0, x1, 0.0);
+    let (y0, y1) = axis(y0, y1, 0.05);
     Ok((x0..x1, y0..y1))
+}
+
+/// The largest magnitude an axis reaches; a value beyond it is drawn at the edge. Far enough
+/// from f64::MAX that the span, the padding and plotters' tick search cannot overflow (an
+/// infinite span sends that search into an endless loop).
+const AXIS_LIMIT: f64 = 1e300;
+/// The smallest span an axis has: plotters divides its tick scale by ten until the ticks are
+/// dense enough, and a span near the subnormal range divides it to zero (another endless
+/// loop). No quantity the reports plot comes near it.
+const MIN_SPAN: f64 = 1e-200;
+
+/// An axis from the data's extent `lo..=hi` (finite) with `pad` of room each side: finite,
+/// clamped to +-AXIS_LIMIT, and at least MIN_SPAN (and a billionth of its magnitude, below
+/// which ticks would not differ) wide, centred on a flat line.
+fn axis(lo: f64, hi: f64, pad: f64) -> (f64, f64) {
+    let (lo, hi) = (lo.clamp(-AXIS_LIMIT, AXIS_LIMIT), hi.clamp(-AXIS_LIMIT, AXIS_LIMIT));
+    let magnitude = lo.abs().max(hi.abs());
+    let span = hi - lo;
+    if span > MIN_SPAN && span > magnitude * 1e-9 {
+        return (lo - pad * span, hi + pad * span);
+    }
+    let mid = lo / 2.0 + hi / 2.0;
+    let half = (mid.abs() * 0.05).max(MIN_SPAN);
+    (mid - half, mid + half)
+}
+
+/// The points of a curve that can be drawn, each held inside the panel's ranges (a value
+/// clamped off the axis is drawn at its edge, not outside the plot).
+fn visible(points: &[(f64, f64)], x: &std::ops::Range<f64>, y: &std::ops::Range<f64>) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .filter(|(px, py)| px.is_finite() && py.is_finite())
+        .map(|&(px, py)| (px.clamp(x.start, x.end), py.clamp(y.start, y.end)))
+        .collect()
 }
 
 /// Keeps at most about MAX_POINTS points: each bucket contributes its minimum and maximum in
@@ -353,6 +380,59 @@ mod tests {
         assert_eq!(tick(0.05, tick_decimals(&(0.0..0.3))), "0.05");
         assert_eq!(tick(1.965, tick_decimals(&(1.96..1.98))), "1.965");
         assert_eq!(tick(-0.0, 2), "0");
+    }
+
+    #[test]
+    fn extreme_ranges_on_both_axes_draw_quickly() {
+        let extremes: [&[f64]; 9] = [
+            &[f64::MAX, f64::MAX],
+            &[-f64::MAX, f64::MAX],
+            &[1.79e308, 1.0],
+            &[5e-324, 5e-324],
+            &[0.0, 5e-324],
+            &[1e-300, 2e-300],
+            &[1e20, 1e20 + 16384.0],
+            &[0.0, 0.0],
+            &[f64::NAN, 1.0, f64::INFINITY],
+        ];
+        let charts: Vec<Chart> = extremes
+            .iter()
+            .flat_map(|xs| {
+                extremes.iter().map(move |ys| Chart {
+                    id: "extreme".into(),
+                    x_label: "x".into(),
+                    layered: false,
+                    panels: vec![Panel {
+                        title: String::new(),
+                        y_label: "y".into(),
+                        markers: true,
+                        curves: vec![Curve {
+                            label: String::new(),
+                            points: xs.iter().zip(ys.iter()).map(|(&x, &y)| (x, y)).collect(),
+                            reference: false,
+                        }],
+                    }],
+                })
+            })
+            .collect();
+        // On a thread, so an endless tick search fails the test instead of hanging it.
+        let (done, finished) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            for chart in &charts {
+                let (x, y) = match ranges(&chart.panels[0]) {
+                    Ok(r) => r,
+                    Err(_) => continue, // no finite point at all: an error, not a hang
+                };
+                for r in [&x, &y] {
+                    assert!(r.start.is_finite() && r.end.is_finite() && r.end > r.start, "{r:?}");
+                    assert!((r.end - r.start).is_finite(), "{r:?}");
+                }
+                assert!(chart.to_svg().is_ok(), "{:?}", chart.panels[0].curves[0].points);
+            }
+            done.send(()).unwrap();
+        });
+        let waited = finished.recv_timeout(std::time::Duration::from_secs(60));
+        assert!(waited.is_ok(), "drawing extreme ranges hung or panicked");
     }
 
     #[test]
