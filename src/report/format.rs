@@ -8,11 +8,43 @@ pub fn fixed(x: f64, decimals: usize) -> String {
     if !x.is_finite() {
         return "n/a".to_string();
     }
+    if x.abs() >= HUGE {
+        return huge(x);
+    }
     let s = format!("{x:.decimals$}");
     match s.strip_prefix('-') {
         Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
         _ => s,
     }
+}
+
+/// From this magnitude on, numbers are printed in exponent form: `1e300` in fixed notation
+/// is 301 digits.
+const HUGE: f64 = 1e15;
+
+/// A huge magnitude in exponent form, five significant digits at most ("1.7977e308", "1e300").
+fn huge(x: f64) -> String {
+    let s = format!("{x:.4e}");
+    match s.split_once('e') {
+        Some((mantissa, exponent)) if mantissa.contains('.') => {
+            format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => s,
+    }
+}
+
+/// Text safe to print on a terminal: control characters (ESC starts a terminal command) and
+/// the bidirectional overrides and isolates (which make text read other than it is) become
+/// visible `\u{..}` escapes; everything else is kept.
+pub fn terminal_safe(text: &str) -> String {
+    let hidden = |c: char| {
+        c.is_control()
+            || matches!(c, '\u{200e}' | '\u{200f}' | '\u{061c}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+    };
+    if !text.chars().any(hidden) {
+        return text.to_string();
+    }
+    text.chars().map(|c| if hidden(c) { c.escape_unicode().to_string() } else { c.to_string() }).collect()
 }
 
 /// As [`fixed`], with an explicit sign ("+1.23", "-1.23", "0.00").
@@ -28,7 +60,7 @@ pub fn signed(x: f64, decimals: usize) -> String {
 /// An input value as written in a spec: the shortest decimal that reads back as the same f64
 /// (small magnitudes such as solver tolerances in exponent form, "1e-9").
 pub fn input(x: f64) -> String {
-    if x != 0.0 && x.abs() < 1e-3 {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= HUGE) {
         format!("{x:e}")
     } else {
         format!("{x}")
@@ -117,6 +149,22 @@ pub fn slug(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn terminal_safe_shows_escapes_and_bidi_overrides() {
+        assert_eq!(terminal_safe("Steel"), "Steel");
+        assert_eq!(terminal_safe("a\u{1b}[2Jb"), "a\\u{1b}[2Jb");
+        assert_eq!(terminal_safe("x\u{202e}y\n"), "x\\u{202e}y\\u{a}");
+    }
+
+    #[test]
+    fn huge_numbers_are_printed_in_exponent_form() {
+        assert_eq!(fixed(1e300, 2), "1e300");
+        assert_eq!(fixed(-f64::MAX, 0), "-1.7977e308");
+        assert_eq!(input(1e300), "1e300");
+        assert_eq!(input(f64::MAX), "1.7976931348623157e308");
+        assert_eq!(fixed(123456.0, 1), "123456.0");
+    }
 
     #[test]
     fn fixed_rounds_and_drops_negative_zero() {
