@@ -7,6 +7,7 @@
 //! [`locate`]). Nothing here computes physics; designs are checked with the model's own
 //! `check()` so the rules live in one place.
 
+pub mod guard;
 pub mod locate;
 pub mod schema;
 
@@ -204,7 +205,7 @@ pub fn display_path(file: &Path, root: &Path) -> String {
 
 fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
     let name = display_path(file, root);
-    let bytes = std::fs::read(file).map_err(|e| SpecError {
+    let bytes = guard::read_spec(file).map_err(|e| SpecError {
         file: name.clone(),
         location: None,
         path: String::new(),
@@ -213,8 +214,32 @@ fn read(file: &Path, root: &Path) -> Result<String, SpecError> {
     decode(&name, bytes)
 }
 
-/// A spec file's bytes as text; a non-UTF-8 file is an error at its first bad byte.
+/// A spec file's bytes as text; a non-UTF-8 file is an error at its first bad byte, and one
+/// too large or nested too deep for the YAML parser an error at once (see [`guard`]).
 fn decode(file: &str, bytes: Vec<u8>) -> Result<String, SpecError> {
+    let error = |location, message: String| SpecError {
+        file: file.to_string(),
+        location,
+        path: String::new(),
+        message,
+    };
+    if bytes.len() as u64 > guard::MAX_SPEC_BYTES {
+        return Err(error(
+            None,
+            format!("larger than {} bytes; specs are limited to 1 MiB", guard::MAX_SPEC_BYTES),
+        ));
+    }
+    let text = decode_utf8(file, bytes)?;
+    if let Some(at) = guard::too_deep(&text) {
+        return Err(error(
+            Some(at),
+            format!("nested more than {} levels deep; specs are limited to that", guard::MAX_DEPTH),
+        ));
+    }
+    Ok(text)
+}
+
+fn decode_utf8(file: &str, bytes: Vec<u8>) -> Result<String, SpecError> {
     String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|b| **b == b'\n').count() + 1;
