@@ -1,0 +1,343 @@
+//! Memory and time budgets, estimated before anything is computed.
+//!
+//! Each task's memory is estimated from its shape (samples or speeds times the bytes each
+//! one costs while it is computed, stored and read back, measured with `/usr/bin/time -v` on
+//! the release build and rounded up), and so is its work (solver steps and samples, at
+//! measured nanoseconds each). `run` refuses a run whose estimated peak exceeds the memory
+//! budget (by default half the machine's memory, `--memory` to change it) and one whose
+//! estimated time exceeds the time limit unless told `--yes`; while it runs, tasks start only
+//! when their estimates fit in the budget beside those in flight, so the concurrent sum stays
+//! within it.
+//!
+//! The limits are process-wide (the CLI sets them from its flags before a run, as it does the
+//! Ctrl-C flag), so library callers and tests get the defaults.
+
+use crate::plan::{Task, TaskInput, TaskKind};
+use std::sync::{Condvar, Mutex};
+
+/// Bytes a simulated sample costs at the peak of its task: six f64 columns held as the
+/// model's vectors, the frame, the Parquet bytes, the page buffers and the frame read back
+/// (about 4.5 copies; measured 190 B at 2e6 samples, release).
+pub const SIMULATION_BYTES_PER_SAMPLE: u64 = 240;
+/// Bytes a simulated sample costs once its frame is kept for the reports: the read-back
+/// frame, and the curves the figures are drawn from.
+pub const HELD_BYTES_PER_SAMPLE: u64 = 6 * 8 * 2;
+/// Bytes one speed of an inertance sweep costs at its peak: four f64 columns as states,
+/// frame, Parquet and read-back, and the speed's text in the sidecar's JSON (about 120 B).
+pub const SWEEP_BYTES_PER_VALUE: u64 = 400;
+/// Bytes one speed costs while held: the frame, the task's copy of the grid, its curves.
+pub const HELD_BYTES_PER_VALUE: u64 = 4 * 8 + 16 + 2 * 16;
+/// Fixed cost of any task (solver state, small frames, sidecar).
+pub const TASK_OVERHEAD_BYTES: u64 = 64 * 1024;
+/// Nanoseconds one solver step and one output sample cost (release build, one core).
+const NS_PER_STEP: f64 = 150.0;
+const NS_PER_SAMPLE: f64 = 60.0;
+/// Solver steps a simulation takes at least per simulated second without a `max_step`
+/// (the adaptive steps of the paper's step response).
+const STEPS_PER_SECOND: f64 = 200.0;
+
+/// How much a run may use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Bytes the concurrent tasks and the kept frames may use together.
+    pub memory: u64,
+    /// Seconds of estimated work (on the machine's cores) a run may take without `--yes`.
+    pub seconds: f64,
+    /// `--yes`: the time limit is waived (the memory budget never is; raise it instead).
+    pub accept_long: bool,
+}
+
+/// One hour: anything longer is more likely a typo in `max_step` or a grid than a plan.
+pub const DEFAULT_SECONDS: f64 = 3600.0;
+
+impl Default for Limits {
+    fn default() -> Limits {
+        Limits { memory: default_memory(), seconds: DEFAULT_SECONDS, accept_long: false }
+    }
+}
+
+/// Half the machine's memory (`MemTotal` of /proc/meminfo), or 4 GiB when it cannot be read.
+pub fn default_memory() -> u64 {
+    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|text| {
+        let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+        let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kib * 1024)
+    });
+    total.map_or(4 << 30, |t| t / 2)
+}
+
+static LIMITS: Mutex<Option<Limits>> = Mutex::new(None);
+
+/// Sets the limits of this process's runs (the CLI's `--memory` and `--yes`).
+pub fn set_limits(limits: Limits) {
+    *LIMITS.lock().unwrap_or_else(|p| p.into_inner()) = Some(limits);
+}
+
+/// The limits in force.
+pub fn limits() -> Limits {
+    LIMITS.lock().unwrap_or_else(|p| p.into_inner()).unwrap_or_default()
+}
+
+/// What one task is estimated to cost.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cost {
+    /// Bytes at its peak while computed, stored and read back.
+    pub peak: u64,
+    /// Bytes of its result kept until the reports are written.
+    pub held: u64,
+    /// Solver steps (0 for an inertance sweep) and output rows.
+    pub steps: f64,
+    pub rows: u64,
+}
+
+impl Cost {
+    /// Estimated seconds on one core.
+    pub fn seconds(&self) -> f64 {
+        (self.steps * NS_PER_STEP + self.rows as f64 * NS_PER_SAMPLE) * 1e-9
+    }
+}
+
+/// The estimate of one task, from its inputs alone.
+pub fn cost(task: &Task) -> Cost {
+    match &task.input {
+        TaskInput::Sweep { omega, .. } => {
+            let n = omega.len() as u64;
+            Cost {
+                peak: TASK_OVERHEAD_BYTES + n * SWEEP_BYTES_PER_VALUE,
+                held: n * HELD_BYTES_PER_VALUE,
+                steps: 0.0,
+                rows: n,
+            }
+        }
+        TaskInput::Simulation(sim) => {
+            let n = sim.sample_count() as u64;
+            let max_step = sim.tolerances.max_step;
+            let steps = if max_step > 0.0 { sim.duration / max_step } else { 0.0 };
+            let steps = steps.max(sim.duration * STEPS_PER_SECOND);
+            // A suspension point keeps one row of metrics, but computes the whole response.
+            let held = if task.kind == TaskKind::SuspensionPoint { 0 } else { n * HELD_BYTES_PER_SAMPLE };
+            Cost { peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE, held, steps, rows: n }
+        }
+    }
+}
+
+/// The estimate of a run: every task's result kept, plus the largest tasks in flight at once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    pub tasks: usize,
+    /// Bytes at the run's peak, and of it the results kept for the reports.
+    pub memory: u64,
+    pub held: u64,
+    /// Solver steps of the tasks to compute.
+    pub steps: f64,
+    /// Seconds on `threads` cores.
+    pub seconds: f64,
+    pub threads: usize,
+}
+
+/// The cores a run computes on (one worker thread each).
+pub fn threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Estimates a run that computes `missing` and keeps the results of `all` (cached included).
+pub fn estimate<'a>(all: impl IntoIterator<Item = &'a Task>, missing: &[&Task]) -> Estimate {
+    let threads = threads().min(missing.len()).max(1);
+    let held: u64 = all.into_iter().map(|t| cost(t).held).sum();
+    let mut peaks: Vec<u64> = missing.iter().map(|t| cost(t).peak).collect();
+    peaks.sort_unstable_by(|a, b| b.cmp(a));
+    let in_flight: u64 = peaks.iter().take(threads).sum();
+    let costs = missing.iter().map(|t| cost(t));
+    let (steps, seconds) = costs.fold((0.0, 0.0), |(s, t), c| (s + c.steps, t + c.seconds()));
+    Estimate {
+        tasks: missing.len(),
+        memory: held + in_flight,
+        held,
+        steps,
+        seconds: seconds / threads as f64,
+        threads,
+    }
+}
+
+/// Why a run was refused before it started.
+#[derive(Debug, thiserror::Error)]
+pub enum BudgetError {
+    #[error(
+        "{study} / {label}: this run needs about {} of memory ({what}), over the budget of {}; \
+         shorten or thin it, or raise the budget with --memory",
+        bytes(*.needed), bytes(*.budget)
+    )]
+    Memory { study: String, label: String, what: String, needed: u64, budget: u64 },
+    #[error(
+        "{study} / {label}: this run would take about {} on {threads} cores ({tasks} tasks, {steps:.3e} solver steps), \
+         over the limit of {}; pass --yes to run it anyway",
+        duration(*.seconds), duration(*.limit)
+    )]
+    Time { study: String, label: String, tasks: usize, steps: f64, seconds: f64, limit: f64, threads: usize },
+}
+
+/// Refuses a run over the limits in force; names its costliest task.
+pub fn check<'a>(
+    all: impl IntoIterator<Item = &'a Task>,
+    missing: &[&Task],
+) -> Result<Estimate, BudgetError> {
+    let limits = limits();
+    let estimate = estimate(all, missing);
+    let costliest = |key: fn(&Cost) -> f64| {
+        missing.iter().max_by(|a, b| key(&cost(a)).total_cmp(&key(&cost(b)))).copied()
+    };
+    let name =
+        |t: Option<&Task>| t.map_or((String::new(), String::new()), |t| (t.study.clone(), t.label.clone()));
+    if estimate.memory > limits.memory {
+        let big = costliest(|c| c.peak as f64);
+        let (study, label) = name(big);
+        let what = big.map_or_else(String::new, |t| {
+            let c = cost(t);
+            format!("its largest task {} rows at about {} at its peak", c.rows, bytes(c.peak))
+        });
+        return Err(BudgetError::Memory {
+            study,
+            label,
+            what,
+            needed: estimate.memory,
+            budget: limits.memory,
+        });
+    }
+    if estimate.seconds > limits.seconds && !limits.accept_long {
+        let (study, label) = name(costliest(|c| c.seconds()));
+        return Err(BudgetError::Time {
+            study,
+            label,
+            tasks: estimate.tasks,
+            steps: estimate.steps,
+            seconds: estimate.seconds,
+            limit: limits.seconds,
+            threads: estimate.threads,
+        });
+    }
+    Ok(estimate)
+}
+
+/// Lets tasks start only while the estimated peaks of those in flight fit in the budget
+/// beside the results already kept. A task larger than what is free waits for the others;
+/// one alone always runs (`check` has already refused a run that cannot fit at all).
+#[derive(Debug)]
+pub struct Gate {
+    free: Mutex<u64>,
+    changed: Condvar,
+    budget: u64,
+}
+
+/// Memory a task holds in a [`Gate`], given back when dropped.
+#[derive(Debug)]
+pub struct Permit<'a> {
+    gate: &'a Gate,
+    bytes: u64,
+}
+
+impl Gate {
+    /// A gate over the budget in force, less `reserved` bytes (the kept results).
+    pub fn new(reserved: u64) -> Gate {
+        let budget = limits().memory.saturating_sub(reserved);
+        Gate { free: Mutex::new(budget), changed: Condvar::new(), budget }
+    }
+
+    /// Waits until `task`'s estimated peak fits, and holds it.
+    pub fn enter(&self, task: &Task) -> Permit<'_> {
+        let bytes = cost(task).peak.min(self.budget);
+        let mut free = self.free.lock().unwrap_or_else(|p| p.into_inner());
+        while *free < bytes {
+            free = self.changed.wait(free).unwrap_or_else(|p| p.into_inner());
+        }
+        *free -= bytes;
+        Permit { gate: self, bytes }
+    }
+}
+
+impl Drop for Permit<'_> {
+    fn drop(&mut self) {
+        *self.gate.free.lock().unwrap_or_else(|p| p.into_inner()) += self.bytes;
+        self.gate.changed.notify_all();
+    }
+}
+
+/// Bytes a row of `simulate` costs: its six samples, and their CSV text.
+pub const SIMULATE_BYTES_PER_ROW: u64 = 6 * 8 + 160;
+/// Bytes a row of `inertance` costs: its state, the JSON value and its pretty text.
+pub const INERTANCE_BYTES_PER_ROW: u64 = 4 * 8 + 600;
+
+/// Refuses a one-shot command of `rows` rows at `per_row` bytes each over the memory budget.
+pub fn check_rows(rows: usize, per_row: u64) -> Result<(), String> {
+    let needed = (rows as u64).saturating_mul(per_row).saturating_add(TASK_OVERHEAD_BYTES);
+    let budget = limits().memory;
+    if needed > budget {
+        return Err(format!(
+            "{rows} rows need about {}, over the memory budget of {} (half the machine's memory)",
+            bytes(needed),
+            bytes(budget)
+        ));
+    }
+    Ok(())
+}
+
+/// Parses a `--memory` size: bytes, or with a K, M, G or T suffix (powers of 1024).
+pub fn parse_size(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let (number, unit) = match t.char_indices().find(|(_, c)| c.is_ascii_alphabetic()) {
+        Some((i, _)) => (&t[..i], t[i..].to_ascii_uppercase()),
+        None => (t, String::new()),
+    };
+    let scale: u64 = match unit.trim_end_matches("IB").trim_end_matches('B') {
+        "" => 1,
+        "K" => 1 << 10,
+        "M" => 1 << 20,
+        "G" => 1 << 30,
+        "T" => 1 << 40,
+        _ => return Err(format!("`{text}`: the unit must be K, M, G or T")),
+    };
+    let value: f64 = number.trim().parse().map_err(|_| format!("`{text}` is not a size such as 8G"))?;
+    let bytes = value * scale as f64;
+    if !(bytes.is_finite() && bytes >= 1.0 && bytes < 2f64.powi(63)) {
+        return Err(format!("`{text}` is not a usable size"));
+    }
+    Ok(bytes as u64)
+}
+
+/// `1.5 GiB`, `300 MiB`, `12 KiB`.
+pub fn bytes(n: u64) -> String {
+    let units = [("TiB", 1u64 << 40), ("GiB", 1 << 30), ("MiB", 1 << 20), ("KiB", 1 << 10)];
+    for (unit, size) in units {
+        if n >= size {
+            return format!("{:.1} {unit}", n as f64 / size as f64);
+        }
+    }
+    format!("{n} B")
+}
+
+/// `45 s`, `12 min`, `31.0 h`.
+pub fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_with_units() {
+        assert_eq!(parse_size("8G"), Ok(8 << 30));
+        assert_eq!(parse_size("512MiB"), Ok(512 << 20));
+        assert_eq!(parse_size("1.5k"), Ok(1536));
+        assert_eq!(parse_size("1000"), Ok(1000));
+        assert!(parse_size("lots").is_err());
+        assert!(parse_size("0").is_err());
+        assert!(parse_size("1e300G").is_err());
+        assert_eq!(bytes(3 << 29), "1.5 GiB");
+    }
+}
