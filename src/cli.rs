@@ -83,6 +83,12 @@ enum Command {
         specs: Vec<PathBuf>,
         #[command(flatten)]
         dirs: Dirs,
+        /// Memory budget, e.g. 8G [default: half the machine's memory].
+        #[arg(long, value_name = "SIZE")]
+        memory: Option<String>,
+        /// Run even if the estimated time exceeds an hour.
+        #[arg(long)]
+        yes: bool,
     },
     /// Inspect or clean the result cache.
     Cache {
@@ -99,10 +105,13 @@ enum CacheAction {
     Ls,
     /// Re-read every entry and check it against its checksum; exit 1 if any is corrupt.
     Verify,
-    /// Drop the entries that no current spec references.
+    /// Drop the entries that no spec of experiments/ (nor a given spec file) references.
     Gc {
-        /// Spec files (default: every experiments/*.yaml).
+        /// Spec files whose entries are kept too (default: only experiments/*.yaml).
         specs: Vec<PathBuf>,
+        /// Keep only the entries of the given spec files, dropping the rest of experiments/'s.
+        #[arg(long)]
+        only_these: bool,
     },
 }
 
@@ -160,7 +169,10 @@ pub fn main() -> i32 {
     };
     let (out, error, code) = match cli.command {
         Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
-        Command::Run { specs, dirs } => pipeline_command(run_specs(&dirs.paths(), &specs)),
+        Command::Run { specs, dirs, memory, yes } => match set_limits(memory.as_deref(), yes) {
+            Ok(()) => pipeline_command(run_specs(&dirs.paths(), &specs)),
+            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+        },
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
         command => match run(command) {
             Ok(out) => (out, None, 0),
@@ -168,27 +180,39 @@ pub fn main() -> i32 {
         },
     };
     print!("{out}");
-    match error {
+    // Labels and file names reach messages: no terminal escapes from them.
+    match error.map(|m| safe(&m)) {
         // An interrupt is not a failure of the run's input or machinery: say what was kept.
-        Some(msg) if code == INTERRUPTED => eprintln!("{msg}"),
+        Some(msg) if code == INTERRUPTED => {
+            eprintln!("{msg}");
+            // 128 + the signal that stopped the run, as shells report it (130, 143 or 129).
+            return 128 + STOP_SIGNAL.load(std::sync::atomic::Ordering::SeqCst);
+        }
         Some(msg) => eprintln!("error: {msg}"),
         None => {}
     }
     code
 }
 
+use crate::report::format::terminal_safe as safe;
+
+/// The signal that asked the run to stop (SIGINT unless SIGTERM or SIGHUP came first).
+static STOP_SIGNAL: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(libc::SIGINT);
+
 /// The exit code of a run stopped by Ctrl-C (128 + SIGINT, as shells report it).
 const INTERRUPTED: i32 = 130;
 
-/// First Ctrl-C: the run finishes its in-flight tasks, keeps them and stops. A second one
-/// leaves at once (cache writes are temp file + rename, so even that leaves nothing
-/// half-written that a later run would trust). Only async-signal-safe calls in here.
+/// First Ctrl-C (or SIGTERM, SIGHUP): the run finishes its in-flight tasks, keeps them and
+/// stops. A second one leaves at once (cache writes are temp file + rename, so even that
+/// leaves nothing half-written that a later run would trust). Only async-signal-safe calls
+/// in here.
 #[cfg(unix)]
-extern "C" fn on_sigint(_: libc::c_int) {
+extern "C" fn on_sigint(signal: libc::c_int) {
     if pipeline::request_stop() {
         // SAFETY: _exit is async-signal-safe.
-        unsafe { libc::_exit(INTERRUPTED) }
+        unsafe { libc::_exit(128 + signal) }
     }
+    STOP_SIGNAL.store(signal, std::sync::atomic::Ordering::SeqCst);
 }
 
 fn install_sigint_handler() {
@@ -200,8 +224,21 @@ fn install_sigint_handler() {
         action.sa_sigaction = on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t;
         action.sa_flags = libc::SA_RESTART;
         libc::sigemptyset(&mut action.sa_mask);
-        libc::sigaction(libc::SIGINT, &action, std::ptr::null_mut());
+        // A service manager's stop (SIGTERM) and a closed terminal (SIGHUP) mean what Ctrl-C does.
+        for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+            libc::sigaction(signal, &action, std::ptr::null_mut());
+        }
     }
+}
+
+/// The budgets of this process's run: `--memory` (or the default) and `--yes`.
+fn set_limits(memory: Option<&str>, yes: bool) -> Result<(), UsageError> {
+    let mut limits = crate::budget::Limits { accept_long: yes, ..Default::default() };
+    if let Some(text) = memory {
+        limits.memory = crate::budget::parse_size(text).map_err(|e| UsageError(format!("--memory: {e}")))?;
+    }
+    crate::budget::set_limits(limits);
+    Ok(())
 }
 
 /// What a pipeline command printed, and its exit code when it did not fail outright.
@@ -235,8 +272,20 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
             Status::Corrupt(reason) => format!("corrupt entry, recompute: {reason}"),
         };
         uncached += usize::from(item.status != Status::Cached);
-        let _ = writeln!(out, "{} / {} [{}]: {status}", t.study, t.label, t.kind.as_str());
+        let _ = writeln!(out, "{} / {} [{}]: {status}", safe(&t.study), safe(&t.label), t.kind.as_str());
     }
+    let missing: Vec<&crate::plan::Task> =
+        items.iter().filter(|i| i.status != Status::Cached).map(|i| &i.task).collect();
+    let e = crate::budget::estimate(items.iter().map(|i| &i.task), &missing);
+    let _ = writeln!(
+        out,
+        "estimate: {:.3e} solver steps, about {} on {} cores, peak memory about {} (budget {})",
+        e.steps,
+        crate::budget::duration(e.seconds),
+        e.threads,
+        crate::budget::bytes(e.memory),
+        crate::budget::bytes(crate::budget::limits().memory)
+    );
     let _ = writeln!(out, "{} tasks: {} cached, {uncached} to compute", items.len(), items.len() - uncached);
     Ok(Outcome::Done(out))
 }
@@ -263,7 +312,12 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
                 let _ = writeln!(
                     out,
                     "{}  {:<16} {:>7} rows {:>9} B  {} / {}",
-                    e.key, e.kind, e.rows, e.bytes, e.study, e.label
+                    e.key,
+                    safe(&e.kind),
+                    e.rows,
+                    e.bytes,
+                    safe(&e.study),
+                    safe(&e.label)
                 );
             }
         }
@@ -277,12 +331,23 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
                 return Ok(Outcome::Failed(out, 1));
             }
         }
-        CacheAction::Gc { specs } => {
-            let removed = pipeline::cache_gc(paths, &specs)?;
-            for key in &removed {
+        CacheAction::Gc { specs, only_these } => {
+            let gc = pipeline::cache_gc_report(paths, &specs, only_these)?;
+            for key in &gc.removed {
                 let _ = writeln!(out, "removed {key}");
             }
-            let _ = writeln!(out, "removed {} entries", removed.len());
+            for key in &gc.kept_young {
+                let _ = writeln!(out, "kept {key}: written since the oldest live run began");
+            }
+            if !gc.kept_young.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "kept {} unreferenced entries a live run may be using ({} runs live); run gc again later",
+                    gc.kept_young.len(),
+                    gc.live_runs
+                );
+            }
+            let _ = writeln!(out, "removed {} entries", gc.removed.len());
         }
     }
     Ok(Outcome::Done(out))
@@ -294,7 +359,20 @@ fn run(command: Command) -> Result<String, UsageError> {
             let design = load_flywheel(&flywheel, &set)?;
             let warnings = design.check().map_err(|e| UsageError(format!("--flywheel {flywheel}: {e}")))?;
             let omegas = parse_omega(&omega)?;
+            crate::budget::check_rows(omegas.len(), crate::budget::INERTANCE_BYTES_PER_ROW)
+                .map_err(|e| UsageError(format!("--omega: {e}")))?;
             let rows: Vec<_> = omegas.iter().map(|&w| design.state_at(w)).collect();
+            // JSON would print a NaN or infinity as `null`: a located error instead.
+            let finite = |s: &&crate::model::flywheel::FlywheelState| {
+                [s.slider_position, s.moment_of_inertia, s.inertance].iter().all(|v| v.is_finite())
+            };
+            if let Some(bad) = rows.iter().find(|s| !finite(s)) {
+                return Err(UsageError(format!(
+                    "--flywheel {flywheel}: the result is not finite at omega = {} rad/s \
+                     (slider position {}, moment of inertia {}, inertance {}); an input is out of range",
+                    bad.omega, bad.slider_position, bad.moment_of_inertia, bad.inertance
+                )));
+            }
             let warnings: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
             Ok(match format {
                 Format::Json => {
@@ -341,7 +419,17 @@ fn run(command: Command) -> Result<String, UsageError> {
                 sample_rate,
                 tolerances: Tolerances { rtol, atol, max_step: 0.0 },
             };
+            // The model allocates every sample up front: the size is checked first.
+            crate::budget::check_rows(sim.sample_count(), crate::budget::SIMULATE_BYTES_PER_ROW)
+                .map_err(|e| UsageError(format!("--duration {duration} --sample-rate {sample_rate}: {e}")))?;
             let r = quarter_car::simulate(&sim).map_err(|e| UsageError(e.to_string()))?;
+            let series = [&r.body_acceleration, &r.dynamic_tire_load, &r.suspension_travel, &r.inertance];
+            if let Some(i) = series.iter().find_map(|s| s.iter().position(|v| !v.is_finite())) {
+                return Err(UsageError(format!(
+                    "the simulation's result is not finite at t = {} s; an input is out of range",
+                    r.time.get(i).copied().unwrap_or(f64::NAN)
+                )));
+            }
             let warnings: Vec<String> = r.warnings.iter().map(|w| w.to_string()).collect();
             Ok(match format {
                 Format::Json => {
@@ -416,7 +504,13 @@ fn parse_omega(text: &str) -> Result<Vec<f64>, UsageError> {
 }
 
 fn load_yaml_map<T: serde::de::DeserializeOwned>(path: &str, what: &str) -> Result<T, UsageError> {
-    let text = std::fs::read_to_string(path).map_err(|e| UsageError(format!("{what} {path}: {e}")))?;
+    // The same limits as spec files: a regular file, at most 1 MiB, not nested too deep.
+    let bytes = crate::spec::guard::read_spec(Path::new(path))
+        .map_err(|e| UsageError(format!("{what} {path}: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|_| UsageError(format!("{what} {path}: not UTF-8 text")))?;
+    if let Some((line, column)) = crate::spec::guard::too_deep(&text) {
+        return Err(UsageError(format!("{path}:{line}:{column}: nested too deep")));
+    }
     serde_yaml::from_str(&text).map_err(|e| {
         let at = e.location().map(|l| format!(":{}:{}", l.line(), l.column())).unwrap_or_default();
         UsageError(format!("{path}{at}: {e}"))
