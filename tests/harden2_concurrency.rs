@@ -79,12 +79,12 @@ fn concurrent_runs(runs: usize, iterations: usize) {
 
 #[test]
 fn two_concurrent_runs_of_different_spec_sets_leave_consistent_reports() {
-    concurrent_runs(2, 25);
+    concurrent_runs(2, 100);
 }
 
 #[test]
 fn three_concurrent_runs_of_different_spec_sets_leave_consistent_reports() {
-    concurrent_runs(3, 20);
+    concurrent_runs(3, 100);
 }
 
 /// gc of experiments/ while a spec outside it runs: the run's entries are unreferenced, so

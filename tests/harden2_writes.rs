@@ -95,6 +95,17 @@ fn a_runaway_template_runs_out_of_fuel_with_a_clear_error() {
 /// either render or fail with a located error.
 #[test]
 fn extreme_values_on_every_figure_axis_finish() {
+    // b = 1.75e308 kg, flat: padding its range by 5 % overflowed to infinity and hung plotters'
+    // tick search (reproduced: the run never finished). The second speed makes b infinite.
+    let flat_huge = "name: sweep
+study: inertance-sweep
+flywheel: table2
+vary:
+  density: { Dense: 1.786e303 }
+  pitch: { Fine: 2.5e-5 }
+omega: [0]
+";
+    let overflowing = flat_huge.replace("omega: [0]", "omega: [0, 0.001]");
     // A passive inertance of 1e300 solves (a flat b(t) of 1e300 to plot); 1.79e308 makes the
     // solver's state non-finite (a located error).
     let huge_car = CAR.replace("inertance: 6", "inertance: 1.0e300");
@@ -108,7 +119,8 @@ fn extreme_values_on_every_figure_axis_finish() {
         SWEEP.replace("omega: { from: 0, to: 150, step: 5 }", "omega: [1.0e20, 1.0000000000000002e20]"),
     ];
     let mut outcomes = Vec::new();
-    for (i, spec) in [huge_car, huger_car, tiny_car].iter().chain(&sweeps).enumerate() {
+    let specs = [flat_huge.to_string(), overflowing, huge_car, huger_car, tiny_car];
+    for (i, spec) in specs.iter().chain(&sweeps).enumerate() {
         let p = Project::with(&[("x.yaml", spec.as_str())]);
         let (code, out, err) = p.cli_within(&["run"], LIMIT);
         assert!(code == 0 || code == 1 || code == 2, "spec {i}: exit {code}: {out}{err}");
@@ -118,8 +130,8 @@ fn extreme_values_on_every_figure_axis_finish() {
         }
         outcomes.push(code);
     }
-    // The huge passive inertance used to hang the report stage; it must now render, as must
-    // the tiny step and the extreme densities and speeds the model computes.
-    assert_eq!(outcomes[0], 0, "{outcomes:?}");
+    // The flat huge inertance used to hang the report stage: it must now render; its
+    // overflowing neighbour is a located error, as is the solver's non-finite state.
+    assert_eq!(&outcomes[..5], &[0, 1, 0, 1, 0], "{outcomes:?}");
     eprintln!("exit codes: {outcomes:?}");
 }
