@@ -272,7 +272,7 @@ pub fn check_rows(rows: usize, per_row: u64) -> Result<(), String> {
     let budget = limits().memory;
     if needed > budget {
         return Err(format!(
-            "{rows} rows need about {}, over the memory budget of {} (half the machine's memory)",
+            "{rows} rows need about {}, over the memory budget of {} (--memory to change it)",
             bytes(needed),
             bytes(budget)
         ));
@@ -328,6 +328,38 @@ pub fn duration(seconds: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_gate_keeps_tasks_in_flight_within_the_budget() {
+        use crate::model::quarter_car::Simulation;
+        let sim =
+            Simulation { duration: 10.0, ..Simulation::paper(crate::model::quarter_car::Inerter::None) };
+        let task = crate::plan::Task {
+            study: "s".into(),
+            label: "l".into(),
+            series: 0,
+            kind: TaskKind::Simulation,
+            input: TaskInput::Simulation(sim),
+            fields: Default::default(),
+            key: String::new(),
+        };
+        let peak = cost(&task).peak;
+        // Room for one task and a half: the second waits for the first.
+        let gate = Gate { free: Mutex::new(peak * 3 / 2), changed: Condvar::new(), budget: peak * 3 / 2 };
+        let first = gate.enter(&task);
+        let entered = std::sync::atomic::AtomicBool::new(false);
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                let _second = gate.enter(&task);
+                entered.store(true, std::sync::atomic::Ordering::SeqCst);
+            });
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            assert!(!entered.load(std::sync::atomic::Ordering::SeqCst), "two tasks over budget ran at once");
+            drop(first);
+        });
+        assert!(entered.load(std::sync::atomic::Ordering::SeqCst));
+        assert_eq!(*gate.free.lock().unwrap(), peak * 3 / 2);
+    }
 
     #[test]
     fn sizes_parse_with_units() {

@@ -40,6 +40,9 @@ enum Command {
         omega: String,
         #[arg(long, value_enum, default_value = "json")]
         format: Format,
+        /// Memory budget, e.g. 8G [default: half the machine's memory].
+        #[arg(long, value_name = "SIZE")]
+        memory: Option<String>,
     },
     /// One quarter-car simulation (Eqs 9-10).
     Simulate {
@@ -69,6 +72,9 @@ enum Command {
         atol: f64,
         #[arg(long, value_enum, default_value = "json")]
         format: Format,
+        /// Memory budget, e.g. 8G [default: half the machine's memory].
+        #[arg(long, value_name = "SIZE")]
+        memory: Option<String>,
     },
     /// Each task of the specs, cached or not, and why an uncached one must be computed.
     Plan {
@@ -355,7 +361,8 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
 
 fn run(command: Command) -> Result<String, UsageError> {
     match command {
-        Command::Inertance { flywheel, set, omega, format } => {
+        Command::Inertance { flywheel, set, omega, format, memory } => {
+            set_limits(memory.as_deref(), false)?;
             let design = load_flywheel(&flywheel, &set)?;
             let warnings = design.check().map_err(|e| UsageError(format!("--flywheel {flywheel}: {e}")))?;
             let omegas = parse_omega(&omega)?;
@@ -407,7 +414,19 @@ fn run(command: Command) -> Result<String, UsageError> {
                 }
             })
         }
-        Command::Simulate { vehicle, inerter, set, road, duration, sample_rate, rtol, atol, format } => {
+        Command::Simulate {
+            vehicle,
+            inerter,
+            set,
+            road,
+            duration,
+            sample_rate,
+            rtol,
+            atol,
+            format,
+            memory,
+        } => {
+            set_limits(memory.as_deref(), false)?;
             let vehicle_params = load_vehicle(&vehicle)?;
             let inerter = parse_inerter(&inerter, &set)?;
             let road = parse_road(&road)?;
