@@ -487,19 +487,22 @@ impl Cache {
     }
 
     /// Removes every entry whose key is not in `keep`, except those written since the oldest
-    /// live run began (or since this gc began: a run starting now writes only newer files),
-    /// and temp files left by interrupted writes more than an hour ago (younger ones may
-    /// belong to a run in progress).
+    /// live run began, and temp files left by interrupted writes more than an hour ago
+    /// (younger ones may belong to a run in progress). Runs cannot start meanwhile (their
+    /// leases wait for the directory lock held here).
     pub fn gc(&self, keep: &HashSet<String>) -> Result<GcReport, CacheError> {
-        let started = SystemTime::now();
+        let _no_new_runs = crate::lock::FileLock::directory(&self.dir).map_err(io(&self.dir))?;
         let (oldest, live_runs) = crate::lock::oldest_live_lease(&self.dir).map_err(io(&self.dir))?;
-        // Slack for file-system timestamps, which lag the clock by up to a kernel tick.
-        let cutoff = oldest.map_or(started, |t| t.min(started)) - Duration::from_millis(100);
+        // A second of slack: the lease's and the entries' times are both the file system's,
+        // but its clock may be stepped.
+        let cutoff: Option<SystemTime> = oldest.map(|t| t - Duration::from_secs(1));
         let mut report = GcReport { live_runs, ..GcReport::default() };
         for key in self.keys()?.into_iter().filter(|k| !keep.contains(k)) {
-            let young = [self.frame_path(&key), self.sidecar_path(&key)]
-                .iter()
-                .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
+            let young = cutoff.is_some_and(|cutoff| {
+                [self.frame_path(&key), self.sidecar_path(&key)]
+                    .iter()
+                    .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff))
+            });
             if young {
                 report.kept_young.push(key);
             } else {

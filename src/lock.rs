@@ -8,7 +8,9 @@
 //! - Each `run` holds a lease, `cache/.tmp-lease-<pid>-<n>`, for as long as it may read or
 //!   write entries; `cache gc` keeps every entry written since the oldest live lease began (a
 //!   lease whose lock can be taken belongs to a dead process and is removed). The `.tmp-`
-//!   prefix marks it as one of the files the cache never reads as an entry.
+//!   prefix marks it as one of the files the cache never reads as an entry. gc holds the
+//!   cache directory's exclusive lock while it works, and a lease is taken under its shared
+//!   lock, so no run can start unseen in the middle of a gc.
 
 use crate::safe_fs;
 use std::fs::{self, File, OpenOptions};
@@ -38,13 +40,16 @@ fn flock(file: &File, operation: libc::c_int) -> io::Result<()> {
     }
 }
 
+fn lock_directory(dir: &Path, operation: libc::c_int) -> io::Result<FileLock> {
+    let file = OpenOptions::new().read(true).custom_flags(libc::O_DIRECTORY | libc::O_CLOEXEC).open(dir)?;
+    flock(&file, operation)?;
+    Ok(FileLock { _file: file })
+}
+
 impl FileLock {
     /// Waits for an exclusive lock on the directory `dir` (which must exist).
     pub fn directory(dir: &Path) -> io::Result<FileLock> {
-        let file =
-            OpenOptions::new().read(true).custom_flags(libc::O_DIRECTORY | libc::O_CLOEXEC).open(dir)?;
-        flock(&file, libc::LOCK_EX)?;
-        Ok(FileLock { _file: file })
+        lock_directory(dir, libc::LOCK_EX)
     }
 }
 
@@ -59,8 +64,11 @@ pub struct Lease {
 pub const LEASE_PREFIX: &str = ".tmp-lease-";
 
 impl Lease {
-    /// Takes a lease on `cache_dir` (which must exist), held until dropped.
+    /// Takes a lease on `cache_dir` (which must exist), held until dropped. Waits while a
+    /// `cache gc` holds the directory's exclusive lock, so a gc never misses a run that
+    /// started after it looked for leases.
     pub fn take(cache_dir: &Path) -> io::Result<Lease> {
+        let _no_gc = lock_directory(cache_dir, libc::LOCK_SH)?;
         let path = cache_dir.join(format!("{LEASE_PREFIX}{}", safe_fs::unique()));
         let file = OpenOptions::new()
             .read(true)

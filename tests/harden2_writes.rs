@@ -135,3 +135,18 @@ omega: [0]
     assert_eq!(&outcomes[..5], &[0, 1, 0, 1, 0], "{outcomes:?}");
     eprintln!("exit codes: {outcomes:?}");
 }
+
+/// Two `report: paper` studies with `figure: 2` both wrote reports/paper/fig2.svg, so the
+/// Markdown showed one of them twice: now an error naming the file, and no report written.
+#[test]
+fn two_figures_with_one_file_name_are_an_error() {
+    let fig2 =
+        fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/fig2_inertance.yaml"))
+            .unwrap();
+    let twin = fig2.replace("name: fig2-inertance", "name: fig2-twin");
+    let p = Project::with(&[("fig2_inertance.yaml", fig2.as_str()), ("twin.yaml", twin.as_str())]);
+    let (code, out, err) = p.cli_within(&["run"], LIMIT);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(err.contains("two figures of the report are both paper/fig2.svg"), "{err}");
+    assert!(!p.path("reports/paper.md").exists());
+}

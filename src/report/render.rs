@@ -185,6 +185,16 @@ pub fn write_report(
                 "a figure file must lie in the report's own directory",
             )));
         }
+        // Two figures under one name would show one plot twice (`figure: 2` in two studies).
+        if files.iter().any(|(p, _)| *p == path) {
+            return Err(ReportError::Data {
+                study: report.name.clone(),
+                reason: format!(
+                    "two figures of the report are both {}; give each study its own figure number",
+                    figure.file
+                ),
+            });
+        }
         files.push((path, figure.svg.as_str()));
     }
     // A link at <name>/ (even with no figures now: stale ones are removed from it) is replaced.
