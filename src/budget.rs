@@ -17,14 +17,16 @@ use std::sync::{Condvar, Mutex};
 
 /// Bytes a simulated sample costs at the peak of its task: six f64 columns held as the
 /// model's vectors, the frame, the Parquet bytes, the page buffers and the frame read back
-/// (about 4.5 copies; measured 190 B at 2e6 samples, release).
+/// (about four copies: a whole run of one 2e6-sample configuration peaked at 198 B a
+/// sample, kept frame and report included).
 pub const SIMULATION_BYTES_PER_SAMPLE: u64 = 240;
 /// Bytes a simulated sample costs once its frame is kept for the reports: the read-back
 /// frame, and the curves the figures are drawn from.
 pub const HELD_BYTES_PER_SAMPLE: u64 = 6 * 8 * 2;
 /// Bytes one speed of an inertance sweep costs at its peak: four f64 columns as states,
-/// frame, Parquet and read-back, and the speed's text in the sidecar's JSON (about 120 B).
-pub const SWEEP_BYTES_PER_VALUE: u64 = 400;
+/// frame, Parquet and read-back, the plan's copies of the grid, and the speed's text in the
+/// sidecar's JSON (a whole run of one 2e6-speed sweep peaked at 400 B a speed).
+pub const SWEEP_BYTES_PER_VALUE: u64 = 480;
 /// Bytes one speed costs while held: the frame, the task's copy of the grid, its curves.
 pub const HELD_BYTES_PER_VALUE: u64 = 4 * 8 + 16 + 2 * 16;
 /// Fixed cost of any task (solver state, small frames, sidecar).
