@@ -17,8 +17,9 @@ use std::path::{Path, PathBuf};
 
 const MARKDOWN: &str = "markdown";
 
-/// Steps (minijinja's fuel: about one a template instruction) one render may take. The paper
-/// report takes about 0.5 million (measured); a hundred times that is still a second or two.
+/// Steps (minijinja's fuel: about one a template instruction) one render may take: far more
+/// than the built-in reports need (every report test renders under it), and still only a
+/// few seconds of a runaway loop.
 pub const TEMPLATE_FUEL: u64 = 50_000_000;
 
 /// The templates shipped with inerterlab (the files of `templates/`, compiled in), used when
