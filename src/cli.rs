@@ -6,6 +6,7 @@ use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
+use crate::report::format::terminal_safe as safe;
 use crate::run::{self as pipeline, RunError, Status};
 use crate::spec::Presets;
 use clap::{Parser, Subcommand, ValueEnum};
@@ -199,8 +200,6 @@ pub fn main() -> i32 {
     }
     code
 }
-
-use crate::report::format::terminal_safe as safe;
 
 /// The signal that asked the run to stop (SIGINT unless SIGTERM or SIGHUP came first).
 static STOP_SIGNAL: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(libc::SIGINT);
