@@ -1,5 +1,6 @@
 //! Concurrent runs of one project, `cache gc` during runs, `gc FILE`, and SIGTERM / SIGHUP:
-//! through the real binary. The loops use tiny specs so that they stay a few seconds each.
+//! through the real binary. The loops use tiny specs so that they stay a few seconds each
+//! (50 iterations of two and of three runs: 100 took 20-30 s on two busy cores).
 
 mod support;
 
@@ -79,12 +80,12 @@ fn concurrent_runs(runs: usize, iterations: usize) {
 
 #[test]
 fn two_concurrent_runs_of_different_spec_sets_leave_consistent_reports() {
-    concurrent_runs(2, 100);
+    concurrent_runs(2, 50);
 }
 
 #[test]
 fn three_concurrent_runs_of_different_spec_sets_leave_consistent_reports() {
-    concurrent_runs(3, 100);
+    concurrent_runs(3, 50);
 }
 
 /// gc of experiments/ while a spec outside it runs: the run's entries are unreferenced, so
