@@ -114,7 +114,7 @@ fn runs_killed_at_random_moments_leave_nothing_a_later_run_trusts_wrongly() {
         let known = file.starts_with(".tmp-") || file.ends_with(".json") || file.ends_with(".parquet");
         assert!(known, "stray file cache/{name}");
     }
-    assert!(!got.keys().any(|k| k.ends_with(".tmp")), "a report temp file survived a full run");
+    assert!(!got.keys().any(|k| k.contains(".tmp")), "a report temp file survived a full run");
     eprintln!("kills survived: {kills} ({finished} runs finished before their kill)");
 }
 
