@@ -358,6 +358,12 @@ fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunE
         eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
     }
     let mut out = String::new();
+    for (report, studies) in &summary.skipped_reports {
+        eprintln!(
+            "warning: reports/{report} left as it was: its studies {} are not computed (run them, or `inerterlab run`, to render it whole)",
+            studies.join(", ")
+        );
+    }
     for report in &summary.reports {
         let _ = writeln!(out, "wrote {}", report.display());
     }

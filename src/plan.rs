@@ -56,9 +56,9 @@ impl Field {
     /// Equal as the key sees it: floats by their bits.
     fn same(&self, other: &Field) -> bool {
         match (self, other) {
-            (Field::Num(a), Field::Num(b)) => a.to_bits() == b.to_bits(),
+            (Field::Num(a), Field::Num(b)) => key_bits(*a) == key_bits(*b),
             (Field::Nums(a), Field::Nums(b)) => {
-                a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+                a.len() == b.len() && a.iter().zip(b).all(|(x, y)| key_bits(*x) == key_bits(*y))
             }
             _ => self == other,
         }
@@ -174,7 +174,7 @@ pub fn canonical_bytes(kind: TaskKind, fields: &Fields) -> Vec<u8> {
         match field {
             Field::Num(x) => {
                 out.push(b'f');
-                out.extend(x.to_bits().to_le_bytes());
+                out.extend(key_bits(*x).to_le_bytes());
             }
             Field::Int(n) => {
                 out.push(b'u');
@@ -188,12 +188,18 @@ pub fn canonical_bytes(kind: TaskKind, fields: &Fields) -> Vec<u8> {
                 out.push(b'F');
                 out.extend((xs.len() as u64).to_le_bytes());
                 for x in xs {
-                    out.extend(x.to_bits().to_le_bytes());
+                    out.extend(key_bits(*x).to_le_bytes());
                 }
             }
         }
     }
     out
+}
+
+/// A number's bits as the key sees them: exact, except that -0 is 0 (they are the same input
+/// to every formula here, and `-0.0` in a spec must not make a second entry).
+fn key_bits(x: f64) -> u64 {
+    (x + 0.0).to_bits()
 }
 
 pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
@@ -352,6 +358,8 @@ mod tests {
         assert_ne!(a, key_of(TaskKind::SuspensionPoint, &fields("duration", 0.5)));
         assert_ne!(a, key_of(TaskKind::Simulation, &fields("duration", 0.5000000000000001)));
         assert_ne!(a, key_of(TaskKind::Simulation, &fields("sample_rate", 0.5)));
+        let zero = key_of(TaskKind::Simulation, &fields("road.step.height", 0.0));
+        assert_eq!(zero, key_of(TaskKind::Simulation, &fields("road.step.height", -0.0)));
         let text = |s: &str| Fields::from([("inerter".to_string(), Field::Text(s.into()))]);
         assert_ne!(
             key_of(TaskKind::Simulation, &text("none")),

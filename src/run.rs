@@ -215,6 +215,9 @@ pub struct RunSummary {
     pub corrupt: Vec<(String, String)>,
     pub outputs: Vec<StudyOutput>,
     pub reports: Vec<PathBuf>,
+    /// Reports left as they were because a study of theirs outside the specs run is not cached
+    /// (rendering them would drop its sections): (report, studies missing).
+    pub skipped_reports: Vec<(String, Vec<String>)>,
 }
 
 /// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
@@ -285,9 +288,52 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     for (study, tasks) in studies.iter().zip(&plans) {
         write_index(&cache, study, tasks)?;
     }
+    // A report is rendered from all its studies: those of experiments/ that share it are read
+    // back from the cache when only some specs were run, or the report is left alone.
+    let (companions, skipped_reports) =
+        if specs.is_empty() { (Vec::new(), Vec::new()) } else { report_companions(paths, &cache, &studies)? };
+    let skipped: HashSet<&str> = skipped_reports.iter().map(|(r, _)| r.as_str()).collect();
+    let rendered: Vec<StudyOutput> =
+        outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
     let reports =
-        render_reports(&outputs, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
-    Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports })
+        render_reports(&rendered, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
+    Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports, skipped_reports })
+}
+
+/// The other studies of `experiments/` in the reports `studies` belong to, read back from the
+/// cache; and the reports with a study not cached, which are then not rendered.
+#[allow(clippy::type_complexity)]
+fn report_companions(
+    paths: &Paths,
+    cache: &Cache,
+    studies: &[Study],
+) -> Result<(Vec<StudyOutput>, Vec<(String, Vec<String>)>), RunError> {
+    if !paths.experiments.is_dir() {
+        return Ok((Vec::new(), Vec::new()));
+    }
+    let touched: HashSet<&str> = studies.iter().map(|s| s.report.as_str()).collect();
+    let ran: HashSet<&str> = studies.iter().map(|s| s.name.as_str()).collect();
+    let mut outputs = Vec::new();
+    let mut missing: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for other in load(paths, &[])? {
+        if !touched.contains(other.report.as_str()) || ran.contains(other.name.as_str()) {
+            continue;
+        }
+        let tasks = study::tasks(&other);
+        let frames: HashMap<String, DataFrame> = tasks
+            .iter()
+            .filter_map(|t| match lookup(cache, t) {
+                Lookup::Hit(frame) => Some((t.key.clone(), frame)),
+                _ => None,
+            })
+            .collect();
+        if tasks.iter().all(|t| frames.contains_key(&t.key)) {
+            outputs.push(assemble(&other, &tasks, &frames)?);
+        } else {
+            missing.entry(other.report.clone()).or_default().push(other.name.clone());
+        }
+    }
+    Ok((outputs, missing.into_iter().collect()))
 }
 
 /// A task that could not be computed, named by study, label and every canonical input, so

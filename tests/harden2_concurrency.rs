@@ -54,7 +54,10 @@ fn references(sets: &[&[&str]]) -> Vec<BTreeMap<String, Vec<u8>>> {
 
 fn concurrent_runs(runs: usize, iterations: usize) {
     let sets = &SETS[..runs];
-    let want = references(sets);
+    // A run of some specs renders their report whole from the cache, or leaves it alone while a
+    // study of it is not computed yet: the full report, or (before every study is cached) none.
+    let mut want = references(&[&[]]);
+    want.push(BTreeMap::new());
     let p = project();
     for i in 0..iterations {
         let children: Vec<_> = sets
@@ -71,7 +74,7 @@ fn concurrent_runs(runs: usize, iterations: usize) {
         }
         let got = tree(&p.path("reports"));
         assert!(
-            want.contains(&got),
+            want[..if i == 0 { 2 } else { 1 }].contains(&got),
             "iteration {i}: reports/ is no single run's output (files {:?})",
             got.keys().collect::<Vec<_>>()
         );
