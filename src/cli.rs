@@ -338,15 +338,17 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
     let missing: Vec<&crate::plan::Task> =
         items.iter().filter(|i| i.status != Status::Cached).map(|i| &i.task).collect();
     let e = crate::budget::estimate(items.iter().map(|i| &i.task), &missing);
-    let _ = writeln!(
-        out,
-        "estimate: {:.3e} solver steps, about {} on {} cores, peak memory about {} (budget {})",
-        e.steps,
-        crate::budget::duration(e.seconds),
-        e.threads,
-        crate::budget::bytes(e.memory),
-        crate::budget::bytes(crate::budget::limits().memory)
-    );
+    if !missing.is_empty() {
+        let _ = writeln!(
+            out,
+            "estimate: {} solver steps, about {} on {} cores, peak memory about {} (budget {})",
+            crate::quantity::format_value(e.steps.round()),
+            crate::budget::duration(e.seconds),
+            e.threads,
+            crate::budget::bytes(e.memory),
+            crate::budget::bytes(crate::budget::limits().memory)
+        );
+    }
     let _ = writeln!(out, "{} tasks: {} cached, {uncached} to compute", items.len(), items.len() - uncached);
     Ok(Outcome::Done(out))
 }
