@@ -103,10 +103,16 @@ impl FlywheelDesign {
             "pitch" => &mut self.pitch,
             "spring_constant" => &mut self.spring_constant,
             "slot_count" => {
-                if !(value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= 1e6) {
+                if !(value.is_finite() && value >= 0.0 && value.fract() == 0.0) {
                     return Err(DesignError::Invalid {
                         field: "slot_count",
                         reason: format!("must be a whole number of slots, got {value}"),
+                    });
+                }
+                if value > 1e6 {
+                    return Err(DesignError::Invalid {
+                        field: "slot_count",
+                        reason: format!("must be at most 1000000 slots, got {value:e}"),
                     });
                 }
                 self.slot_count = value as u32;
@@ -288,6 +294,17 @@ impl FlywheelDesign {
                     self.slot_length,
                     self.thickness,
                     self.slider_travel()
+                ),
+            });
+        }
+        // (2 pi / p)^2 of Eq 2 overflows for a pitch near zero: the pitch is at fault, not the
+        // slots the division below would otherwise blame.
+        if !self.ball_screw_gain().is_finite() {
+            return Err(DesignError::Invalid {
+                field: "pitch",
+                reason: format!(
+                    "{:e} m/rev is too fine: the ball-screw gain (2 pi / p)^2 of Eq 2 overflows",
+                    self.pitch
                 ),
             });
         }
