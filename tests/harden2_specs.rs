@@ -70,7 +70,8 @@ fn large_and_deeply_nested_specs_are_refused_before_parsing() {
 fn errors_name_the_field_and_cause_at_fault() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let presets = inerterlab::spec::Presets::load(&root.join("experiments"), root).unwrap();
-    let spec = |flywheel: &str| format!("name: x\nstudy: inertance-sweep\nflywheel: {flywheel}\nomega: [0, 10]\n");
+    let spec =
+        |flywheel: &str| format!("name: x\nstudy: inertance-sweep\nflywheel: {flywheel}\nomega: [0, 10]\n");
     for (flywheel, path, message) in [
         ("{ preset: table2, pitch: 1e-300 }", "flywheel.pitch", "too fine"),
         ("{ preset: table2, slot_count: 1e15 }", "flywheel.slot_count", "at most 1000000 slots, got 1e15"),
