@@ -659,17 +659,29 @@ pub(crate) const SIGNALS: [(&str, &str, &str); 2] =
 pub(crate) const RISE_DECIMALS: [usize; 2] = [3, 4];
 
 /// Metrics of both signals of every configuration, in series order.
+/// Read from the study's tidy table, where the pipeline measured them once (row i is series i).
 pub(crate) fn quarter_car_metrics(o: &StudyOutput) -> Result<Vec<(String, [SignalMetrics; 2])>, ReportError> {
-    let settings = metric_settings(o)?;
+    let measure = |signal: &str, row: usize| -> Result<SignalMetrics, ReportError> {
+        let get = |metric: &str| -> Result<f64, ReportError> {
+            let name = format!("{signal}.{metric}");
+            summary_numbers(o, &name)?
+                .get(row)
+                .copied()
+                .flatten()
+                .ok_or_else(|| data_err(o, format!("summary: no `{name}` in row {row}")))
+        };
+        Ok(SignalMetrics {
+            rms: get("rms")?,
+            peak: get("peak")?,
+            rise_time: get("rise_time")?,
+            settling_time: get("settling_time")?,
+            overshoot: get("overshoot")?,
+        })
+    };
     o.series
         .iter()
-        .map(|s| {
-            let t = column(o, s, "time")?;
-            let m = |name| -> Result<SignalMetrics, ReportError> {
-                Ok(SignalMetrics::of(&t, &column(o, s, name)?, &settings))
-            };
-            Ok((s.label.clone(), [m(SIGNALS[0].0)?, m(SIGNALS[1].0)?]))
-        })
+        .enumerate()
+        .map(|(row, s)| Ok((s.label.clone(), [measure(SIGNALS[0].0, row)?, measure(SIGNALS[1].0, row)?])))
         .collect()
 }
 
