@@ -661,27 +661,35 @@ pub(crate) const RISE_DECIMALS: [usize; 2] = [3, 4];
 /// Metrics of both signals of every configuration, in series order.
 /// Read from the study's tidy table, where the pipeline measured them once (row i is series i).
 pub(crate) fn quarter_car_metrics(o: &StudyOutput) -> Result<Vec<(String, [SignalMetrics; 2])>, ReportError> {
-    let measure = |signal: &str, row: usize| -> Result<SignalMetrics, ReportError> {
-        let get = |metric: &str| -> Result<f64, ReportError> {
-            let name = format!("{signal}.{metric}");
-            summary_numbers(o, &name)?
-                .get(row)
-                .copied()
-                .flatten()
-                .ok_or_else(|| data_err(o, format!("summary: no `{name}` in row {row}")))
-        };
+    // Each signal's five columns (`quantity::METRICS` order), read once: [signal][metric][row].
+    let columns = SIGNALS[..2]
+        .iter()
+        .map(|(signal, _, _)| {
+            crate::quantity::METRICS
+                .iter()
+                .map(|metric| summary_numbers(o, &format!("{signal}.{metric}")))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let measure = |si: usize, row: usize| -> Result<SignalMetrics, ReportError> {
+        let get =
+            |m: usize| {
+                columns[si][m].get(row).copied().flatten().ok_or_else(|| {
+                    data_err(o, format!("summary: no `{}` metrics in row {row}", SIGNALS[si].0))
+                })
+            };
         Ok(SignalMetrics {
-            rms: get("rms")?,
-            peak: get("peak")?,
-            rise_time: get("rise_time")?,
-            settling_time: get("settling_time")?,
-            overshoot: get("overshoot")?,
+            rms: get(0)?,
+            peak: get(1)?,
+            rise_time: get(2)?,
+            settling_time: get(3)?,
+            overshoot: get(4)?,
         })
     };
     o.series
         .iter()
         .enumerate()
-        .map(|(row, s)| Ok((s.label.clone(), [measure(SIGNALS[0].0, row)?, measure(SIGNALS[1].0, row)?])))
+        .map(|(row, s)| Ok((s.label.clone(), [measure(0, row)?, measure(1, row)?])))
         .collect()
 }
 
