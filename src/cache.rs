@@ -15,6 +15,10 @@
 //! files are opened without following symlinks, and the Parquet footer's row count and
 //! columns are checked against the sidecar before a single value is decoded.
 
+mod pack;
+
+pub use pack::{packable, PACK_PREFIX};
+
 use crate::safe_fs::{self, Links};
 use polars::prelude::*;
 use std::collections::HashSet;
@@ -45,6 +49,8 @@ pub enum Proof {
 pub struct Cache {
     dir: PathBuf,
     proof: Proof,
+    /// The packs of summary-sized entries (`pack.rs`), indexed at first use.
+    packs: std::sync::Arc<pack::Packs>,
 }
 
 /// The shape a reader expects of an entry, checked against the sidecar and the Parquet footer
@@ -105,22 +111,36 @@ fn valid_name(name: &str) -> bool {
 /// blake3 over every column's name and its values' exact bits. Only non-null f64 columns
 /// are stored (all result frames are), so the checksum sees every bit that matters.
 pub fn content_checksum(frame: &DataFrame) -> Result<String, String> {
-    let mut h = blake3::Hasher::new();
-    h.update(&(frame.width() as u64).to_le_bytes());
-    h.update(&(frame.height() as u64).to_le_bytes());
+    let mut names = Vec::new();
+    let mut columns = Vec::new();
     for column in frame.columns() {
         let name = column.name().as_str();
-        h.update(&(name.len() as u64).to_le_bytes());
-        h.update(name.as_bytes());
         let values = column.f64().map_err(|_| format!("column `{name}` is {}, not f64", column.dtype()))?;
         if values.null_count() > 0 {
             return Err(format!("column `{name}` has nulls"));
         }
-        for v in values.into_no_null_iter() {
-            h.update(&v.to_bits().to_le_bytes());
-        }
+        names.push(name.to_string());
+        columns.push(values.into_no_null_iter().collect::<Vec<f64>>());
     }
-    Ok(h.finalize().to_hex().to_string())
+    let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    Ok(content_checksum_of(&names, &slices))
+}
+
+/// [`content_checksum`] of columns given as (name, values) slices of equal length.
+pub(crate) fn content_checksum_of(names: &[String], columns: &[&[f64]]) -> String {
+    let mut h = blake3::Hasher::new();
+    h.update(&(columns.len() as u64).to_le_bytes());
+    h.update(&(columns.first().map_or(0, |c| c.len()) as u64).to_le_bytes());
+    for (name, values) in names.iter().zip(columns) {
+        h.update(&(name.len() as u64).to_le_bytes());
+        h.update(name.as_bytes());
+        let mut bytes = Vec::with_capacity(values.len() * 8);
+        for v in *values {
+            bytes.extend_from_slice(&v.to_bits().to_le_bytes());
+        }
+        h.update(&bytes);
+    }
+    h.finalize().to_hex().to_string()
 }
 
 /// The first NaN or infinity of a frame, named by column and row: results must be finite
@@ -215,7 +235,7 @@ impl Cache {
     /// Opens (creating) a cache directory.
     pub fn open(dir: &Path) -> Result<Cache, CacheError> {
         fs::create_dir_all(dir).map_err(io(dir))?;
-        Ok(Cache { dir: dir.to_path_buf(), proof: Proof::TaskFields })
+        Ok(Cache { dir: dir.to_path_buf(), proof: Proof::TaskFields, packs: Default::default() })
     }
 
     /// The same directory with another rule for what an entry must prove.
@@ -246,7 +266,23 @@ impl Cache {
             return Lookup::Missing;
         }
         let frame_path = self.frame_path(key);
-        let entry = match self.entry(key) {
+        let packed_reason = match self.packed(key) {
+            pack::Found::Hit(entry, frame) => {
+                return match shape {
+                    Some(want) if entry.rows != want.rows || entry.columns != want.columns => {
+                        Lookup::Corrupt(format!(
+                            "its pack records {} rows of {:?} where {} rows of {:?} belong",
+                            entry.rows, entry.columns, want.rows, want.columns
+                        ))
+                    }
+                    _ => Lookup::Hit(frame),
+                }
+            }
+            pack::Found::Corrupt(reason) => Some(reason),
+            pack::Found::NotPacked => None,
+        };
+        let entry = match self.loose_entry(key) {
+            Ok(None) if packed_reason.is_some() => return Lookup::Corrupt(packed_reason.unwrap_or_default()),
             Ok(Some(e)) => e,
             Ok(None) if fs::symlink_metadata(&frame_path).is_ok() => {
                 return Lookup::Corrupt("its sidecar is missing".into())
@@ -319,8 +355,17 @@ impl Cache {
         Ok(())
     }
 
-    /// Reads a sidecar: `Ok(None)` when there is none, `Err` when it is unreadable.
+    /// An entry's record: its sidecar, or its place in a pack. `Ok(None)` when there is
+    /// neither, `Err` when the sidecar is unreadable.
     pub fn entry(&self, key: &str) -> Result<Option<Entry>, String> {
+        match self.loose_entry(key) {
+            Ok(None) => Ok(self.packed_entry(key)),
+            other => other,
+        }
+    }
+
+    /// Reads a sidecar: `Ok(None)` when there is none, `Err` when it is unreadable.
+    fn loose_entry(&self, key: &str) -> Result<Option<Entry>, String> {
         let bytes = match safe_fs::read_capped(&self.sidecar_path(key), Links::Refuse, SIDECAR_CAP) {
             Ok(b) => b,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -391,14 +436,17 @@ impl Cache {
     }
 
     /// Writes `bytes` to a new temp file in `path`'s directory (created exclusively under a
-    /// name unique to the process, so no planted file or link is written through), syncs it
-    /// and renames it over `path` (a rename replaces a symlink there rather than following it).
+    /// name unique to the process, so no planted file or link is written through) and
+    /// renames it over `path` (a rename replaces a symlink there rather than following it).
     fn write_atomic(&self, path: &Path, bytes: &[u8]) -> Result<(), CacheError> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let dir = path.parent().unwrap_or(&self.dir);
         // `.tmp-` first: the names gc knows and `keys` skips.
         let tmp = dir.join(format!("{TEMP_PREFIX}{}-{name}", safe_fs::unique()));
-        let written = safe_fs::create_new(&tmp, bytes)
+        // Not synced: every read checks the whole entry against its checksum, so a file a
+        // power cut left torn after its rename reads as corrupt and is recomputed, and an
+        // fsync a file (two a task) cost more wall time than the task's solve.
+        let written = safe_fs::create_new_unsynced(&tmp, bytes)
             .map_err(io(&tmp))
             .and_then(|()| fs::rename(&tmp, path).map_err(io(path)));
         if written.is_err() {
@@ -411,7 +459,11 @@ impl Cache {
     /// A file where the directory should be is an error, not an empty cache.
     pub fn open_existing(dir: &Path) -> Result<Option<Cache>, CacheError> {
         match fs::metadata(dir) {
-            Ok(m) if m.is_dir() => Ok(Some(Cache { dir: dir.to_path_buf(), proof: Proof::TaskFields })),
+            Ok(m) if m.is_dir() => Ok(Some(Cache {
+                dir: dir.to_path_buf(),
+                proof: Proof::TaskFields,
+                packs: Default::default(),
+            })),
             Ok(_) => Err(io(dir)(std::io::Error::new(
                 std::io::ErrorKind::NotADirectory,
                 "not a directory (the cache must be one)",
@@ -454,8 +506,17 @@ impl Cache {
         }
     }
 
-    /// Every key with a frame or a sidecar, sorted.
+    /// Every key with a frame or a sidecar, or in a pack, sorted.
     pub fn keys(&self) -> Result<Vec<String>, CacheError> {
+        let mut keys = self.loose_keys()?;
+        keys.extend(self.packs.keys(&self.dir));
+        keys.sort();
+        keys.dedup();
+        Ok(keys)
+    }
+
+    /// The keys with a frame or a sidecar of their own, sorted.
+    fn loose_keys(&self) -> Result<Vec<String>, CacheError> {
         let mut keys = HashSet::new();
         for item in fs::read_dir(&self.dir).map_err(io(&self.dir))? {
             let name = item.map_err(io(&self.dir))?.file_name();
@@ -491,18 +552,20 @@ impl Cache {
     /// (younger ones may belong to a run in progress). Runs cannot start meanwhile (their
     /// leases wait for the directory lock held here).
     pub fn gc(&self, keep: &HashSet<String>) -> Result<GcReport, CacheError> {
-        let _no_new_runs = crate::lock::FileLock::directory(&self.dir).map_err(io(&self.dir))?;
+        let _no_new_runs = crate::lock::exclude_new_leases(&self.dir).map_err(io(&self.dir))?;
+        // Whatever was written since gc began is kept too: a run starting meanwhile (where
+        // flock does not hold it off) writes only such entries.
+        let began = crate::lock::file_system_now(&self.dir).map_err(io(&self.dir))?;
         let (oldest, live_runs) = crate::lock::oldest_live_lease(&self.dir).map_err(io(&self.dir))?;
         // A second of slack: the lease's and the entries' times are both the file system's,
         // but its clock may be stepped.
-        let cutoff: Option<SystemTime> = oldest.map(|t| t - Duration::from_secs(1));
+        let cutoff: SystemTime =
+            oldest.map_or(began, |t| t.min(began + Duration::from_secs(1)) - Duration::from_secs(1));
         let mut report = GcReport { live_runs, ..GcReport::default() };
-        for key in self.keys()?.into_iter().filter(|k| !keep.contains(k)) {
-            let young = cutoff.is_some_and(|cutoff| {
-                [self.frame_path(&key), self.sidecar_path(&key)]
-                    .iter()
-                    .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff))
-            });
+        for key in self.loose_keys()?.into_iter().filter(|k| !keep.contains(k)) {
+            let young = [self.frame_path(&key), self.sidecar_path(&key)]
+                .iter()
+                .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
             if young {
                 report.kept_young.push(key);
             } else {
@@ -510,6 +573,9 @@ impl Cache {
                 report.removed.push(key);
             }
         }
+        let (removed, young) = self.gc_packs(keep, cutoff)?;
+        report.removed.extend(removed);
+        report.kept_young.extend(young);
         for item in fs::read_dir(&self.dir).map_err(io(&self.dir))? {
             let item = item.map_err(io(&self.dir))?;
             let stale = item
@@ -519,7 +585,7 @@ impl Cache {
                 .and_then(|t| t.elapsed().ok())
                 .is_some_and(|age| age.as_secs() > 3600);
             let name = item.file_name().to_string_lossy().into_owned();
-            // Leases are judged by their locks (`oldest_live_lease`), never by age.
+            // Leases are judged by `oldest_live_lease` (heartbeat, host and pid), never here.
             let lease = name.starts_with(crate::lock::LEASE_PREFIX);
             if name.starts_with(TEMP_PREFIX) && !lease && stale {
                 let _ = fs::remove_file(item.path());

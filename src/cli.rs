@@ -103,6 +103,33 @@ enum Command {
         /// Run even if the estimated time exceeds an hour.
         #[arg(long)]
         yes: bool,
+        /// Compute only the K-th of N slices (by key) of the missing tasks, render nothing:
+        /// `K/N` (1 <= K <= N), or `slurm` for $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
+        #[arg(long, value_name = "K/N|slurm")]
+        shard: Option<String>,
+    },
+    /// Write a Slurm job array (one array task per shard) and a report job that depends on it;
+    /// with --submit, submit both, wait, and report progress and failed array tasks.
+    Slurm {
+        /// Spec files (default: every experiments/*.yaml).
+        specs: Vec<PathBuf>,
+        /// Array tasks (shards).
+        #[arg(long)]
+        jobs: u64,
+        /// Slurm partition (sbatch --partition).
+        #[arg(long)]
+        partition: Option<String>,
+        /// Time limit of each job (sbatch --time), e.g. 1:00:00.
+        #[arg(long)]
+        time: Option<String>,
+        /// CPUs of each array task (sbatch --cpus-per-task).
+        #[arg(long)]
+        cpus: Option<u32>,
+        /// Submit with `sbatch --parsable` and wait for the jobs.
+        #[arg(long)]
+        submit: bool,
+        #[command(flatten)]
+        dirs: Dirs,
     },
     /// A study's results as a tidy table (one row per simulation), read from the cache.
     Results {
@@ -226,10 +253,17 @@ pub fn main() -> i32 {
     };
     let (out, error, code) = match cli.command {
         Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
-        Command::Run { specs, dirs, memory, yes } => match set_limits(memory.as_deref(), yes) {
-            Ok(()) => pipeline_command(run_specs(&dirs.paths(), &specs)),
+        Command::Run { specs, dirs, memory, yes, shard } => match set_limits(memory.as_deref(), yes) {
+            Ok(()) => match shard {
+                None => pipeline_command(run_specs(&dirs.paths(), &specs)),
+                Some(shard) => pipeline_command(run_shard(&dirs.paths(), &specs, &shard)),
+            },
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
         },
+        Command::Slurm { specs, jobs, partition, time, cpus, submit, dirs } => {
+            let options = crate::slurm::Options { jobs, partition, time, cpus };
+            slurm(&dirs.paths(), &specs, &options, submit)
+        }
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
         Command::Results { study, format, output, series, dirs } => {
             pipeline_command(results(&dirs.paths(), &study, format, output.as_deref(), series.as_deref()))
@@ -371,6 +405,47 @@ fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunE
     }
     let _ = writeln!(out, "computed {}, reused {}", summary.computed, summary.reused);
     Ok(Outcome::Done(out))
+}
+
+fn run_shard(paths: &pipeline::Paths, specs: &[PathBuf], shard: &str) -> Result<Outcome, RunError> {
+    let shard = crate::shard::Shard::parse(shard, |name| std::env::var(name).ok())
+        .map_err(|e| RunError::Usage(e.to_string()))?;
+    install_sigint_handler();
+    let s = pipeline::run_shard(paths, specs, shard, true)?;
+    for (key, reason) in &s.corrupt {
+        eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
+    }
+    Ok(Outcome::Done(format!(
+        "shard {}: {} of {} tasks are this shard's: computed {}, reused {} (reports: a plain `inerterlab run` after the last shard)\n",
+        s.shard, s.owned, s.tasks, s.computed, s.reused
+    )))
+}
+
+/// `slurm`: the scripts printed (and written); with `--submit`, submitted and waited for.
+fn slurm(
+    paths: &pipeline::Paths,
+    specs: &[PathBuf],
+    options: &crate::slurm::Options,
+    submit: bool,
+) -> (String, Option<String>, i32) {
+    let scripts = match crate::slurm::write_scripts(paths, specs, options) {
+        Ok(s) => s,
+        Err(e) => return (String::new(), Some(e.to_string()), e.exit_code()),
+    };
+    let mut out = scripts.describe();
+    if !submit {
+        return (out, None, 0);
+    }
+    print!("{out}");
+    out.clear();
+    install_sigint_handler();
+    match crate::slurm::submit_and_wait(&scripts) {
+        Ok(outcome) => {
+            let code = if outcome.failed.is_empty() && outcome.report_ok { 0 } else { 1 };
+            (outcome.describe(&scripts), None, code)
+        }
+        Err(e) => (String::new(), Some(e.to_string()), e.exit_code()),
+    }
 }
 
 fn results(
@@ -674,6 +749,7 @@ fn run(command: Command) -> Result<String, UsageError> {
         }
         Command::Plan { .. }
         | Command::Run { .. }
+        | Command::Slurm { .. }
         | Command::Cache { .. }
         | Command::Results { .. }
         | Command::Init { .. }

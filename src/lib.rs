@@ -15,6 +15,8 @@ pub mod report;
 pub mod results;
 pub mod run;
 pub mod safe_fs;
+pub mod shard;
+pub mod slurm;
 pub mod snapshot;
 pub mod spec;
 pub mod study;

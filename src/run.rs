@@ -11,6 +11,7 @@ use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
 use crate::plan::{self, frame_columns, frame_of, Change, Task, TaskInput, TaskKind};
 use crate::results::StudyOutput;
+use crate::shard::Shard;
 use crate::spec::{self, SpecError};
 use crate::study::{self, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -20,6 +21,7 @@ use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 /// Set by [`request_stop`] (the CLI's Ctrl-C handler): workers take no new task, the ones
 /// in flight finish and store their result, and `run` returns [`RunError::Interrupted`].
@@ -32,7 +34,8 @@ pub fn request_stop() -> bool {
     STOP.swap(true, Ordering::SeqCst)
 }
 
-fn stop_requested() -> bool {
+/// Whether a stop was asked for (Ctrl-C, SIGTERM, SIGHUP).
+pub fn stop_requested() -> bool {
     STOP.load(Ordering::SeqCst)
 }
 
@@ -220,19 +223,40 @@ pub struct RunSummary {
     pub skipped_reports: Vec<(String, Vec<String>)>,
 }
 
-/// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
-pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummary, RunError> {
-    let studies = load(paths, specs)?;
-    let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
+/// What [`evaluate`] found and did: every task's frame, read back through the cache.
+#[derive(Debug, Clone, Default)]
+pub struct Evaluated {
+    pub frames: HashMap<String, DataFrame>,
+    /// Distinct tasks computed now (including corrupt entries recomputed) and reused.
+    pub computed: usize,
+    pub reused: usize,
+    /// Keys whose entries were corrupt, and why.
+    pub corrupt: Vec<(String, String)>,
+}
+
+/// How [`evaluate`] shows its progress.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Progress {
+    /// Nothing.
+    Quiet,
+    /// An indicatif bar on a terminal, nothing otherwise (an interactive `run`).
+    Bar,
+    /// The bar on a terminal; otherwise a plain line on stderr now and then, prefixed (a
+    /// batch job's log).
+    Lines(String),
+}
+
+/// Looks every task up in `cache` and computes the missing ones (in parallel, within the
+/// memory budget, stopping at Ctrl-C), storing each: the frames of all of them, keyed by task
+/// key. Duplicated keys are computed once. The batch entry point of the pipeline, for `run`,
+/// its shards and studies that compute in rounds.
+pub fn evaluate(cache: &Cache, tasks: &[&Task], progress: Progress) -> Result<Evaluated, RunError> {
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
-    for task in plans.iter().flatten() {
+    for &task in tasks {
         unique.entry(task.key.as_str()).or_insert(task);
     }
-    let cache = Cache::open(&paths.cache)?;
-    // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
-    let _lease = cache.lease()?;
     let unique: Vec<&Task> = unique.into_values().collect();
-    let looked_up: Vec<(&Task, Lookup)> = parallel_each(&unique, |t| (*t, lookup(&cache, t)));
+    let looked_up: Vec<(&Task, Lookup)> = parallel_each(&unique, |t| (*t, lookup(cache, t)));
     let mut frames: HashMap<String, DataFrame> = HashMap::new();
     let mut missing = Vec::new();
     let mut corrupt = Vec::new();
@@ -253,9 +277,10 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     // while their estimated memory fits beside those in flight.
     let estimate = crate::budget::check(unique.iter().copied(), &missing)?;
     let gate = crate::budget::Gate::new(estimate.held);
-    let bar = progress_bar(missing.len(), progress);
+    let bar = Ticker::new(missing.len(), progress);
     let stored = AtomicUsize::new(0);
-    let computed: Result<Vec<(String, DataFrame)>, RunError> = parallel_map(&missing, |task| {
+    let packer = Packer::new(cache);
+    let computed: Result<Vec<Option<(String, DataFrame)>>, RunError> = parallel_map(&missing, |task| {
         if stop_requested() {
             return Err(RunError::Interrupted { computed: 0 });
         }
@@ -265,21 +290,92 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         if let Some(bad) = crate::cache::first_non_finite(&frame) {
             return Err(compute_error(task, format!("non-finite result: {bad}")));
         }
+        bar.tick();
+        if crate::cache::packable(&frame) {
+            // Counted when the run ends (`flush_all` returns every packed result).
+            packer.push(task, frame)?;
+            return Ok(None);
+        }
         let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
         stored.fetch_add(1, Ordering::SeqCst);
-        bar.inc(1);
-        Ok((task.key.clone(), frame))
+        Ok(Some((task.key.clone(), frame)))
     });
-    bar.finish_and_clear();
-    let computed = match computed {
+    // What was computed is kept whatever stopped the run.
+    let flushed = packer.flush_all();
+    bar.finish();
+    let computed = match (computed, flushed) {
         // Whichever error came first; the count is what reached the cache.
-        Err(RunError::Interrupted { .. }) => {
-            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) })
+        (Err(RunError::Interrupted { .. }), flushed) => {
+            let packed = flushed.map_or(0, |f| f.len());
+            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed });
         }
-        other => other?,
+        (Err(e), _) | (_, Err(e)) => return Err(e),
+        (Ok(loose), Ok(packed)) => loose.into_iter().flatten().chain(packed).collect::<Vec<_>>(),
     };
     let computed_count = computed.len();
     frames.extend(computed);
+    Ok(Evaluated { frames, computed: computed_count, reused, corrupt })
+}
+
+/// Gathers summary-sized results and stores them a pack at a time: every [`PACK_BATCH`]
+/// results or [`PACK_EVERY`], so a killed run loses at most that much. The frames come back
+/// read from the packs, as every frame a study sees.
+struct Packer<'c> {
+    cache: &'c Cache,
+    pending: Mutex<(Vec<(String, DataFrame, serde_json::Value)>, Instant)>,
+    done: Mutex<Vec<(String, DataFrame)>>,
+}
+
+const PACK_BATCH: usize = 4096;
+const PACK_EVERY: Duration = Duration::from_secs(2);
+
+impl<'c> Packer<'c> {
+    fn new(cache: &'c Cache) -> Packer<'c> {
+        Packer { cache, pending: Mutex::new((Vec::new(), Instant::now())), done: Mutex::new(Vec::new()) }
+    }
+
+    /// Queues one result; stores the queue when it is due.
+    fn push(&self, task: &Task, frame: DataFrame) -> Result<(), RunError> {
+        let batch = {
+            let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
+            pending.0.push((task.key.clone(), frame, plan::entry_meta(task)));
+            if pending.0.len() < PACK_BATCH && pending.1.elapsed() < PACK_EVERY {
+                return Ok(());
+            }
+            pending.1 = Instant::now();
+            std::mem::take(&mut pending.0)
+        };
+        self.store(batch)
+    }
+
+    fn store(&self, batch: Vec<(String, DataFrame, serde_json::Value)>) -> Result<(), RunError> {
+        if batch.is_empty() {
+            return Ok(());
+        }
+        let frames = self.cache.put_many(&batch)?;
+        let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
+        done.extend(batch.into_iter().map(|(key, _, _)| key).zip(frames));
+        Ok(())
+    }
+
+    /// Stores what is queued; every result stored by this packer, as read back.
+    fn flush_all(self) -> Result<Vec<(String, DataFrame)>, RunError> {
+        let batch = std::mem::take(&mut self.pending.lock().unwrap_or_else(|p| p.into_inner()).0);
+        self.store(batch)?;
+        Ok(self.done.into_inner().unwrap_or_else(|p| p.into_inner()))
+    }
+}
+
+/// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
+pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummary, RunError> {
+    let studies = load(paths, specs)?;
+    let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
+    let cache = Cache::open(&paths.cache)?;
+    // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
+    let _lease = cache.lease()?;
+    let all: Vec<&Task> = plans.iter().flatten().collect();
+    let Evaluated { frames, computed: computed_count, reused, corrupt } =
+        evaluate(&cache, &all, if progress { Progress::Bar } else { Progress::Quiet })?;
     let outputs = studies
         .iter()
         .zip(&plans)
@@ -298,6 +394,50 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     let reports =
         render_reports(&rendered, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
     Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports, skipped_reports })
+}
+
+/// What one shard of a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShardSummary {
+    pub shard: Shard,
+    /// Distinct tasks of the specs, and how many of them are this shard's.
+    pub tasks: usize,
+    pub owned: usize,
+    /// Of this shard's: computed now (including corrupt entries recomputed) and found cached.
+    pub computed: usize,
+    pub reused: usize,
+    pub corrupt: Vec<(String, String)>,
+}
+
+/// One shard of a run: validates every spec, then computes the missing tasks of this shard's
+/// slice (by key, see [`Shard`]) into the cache, and renders nothing (a plain [`run`] after
+/// the last shard renders the reports from the cache). Only the shard's own slice is looked
+/// up, so its start-up is the specs and the plan, and a 1/N part of the cache's checks.
+pub fn run_shard(
+    paths: &Paths,
+    specs: &[PathBuf],
+    shard: Shard,
+    progress: bool,
+) -> Result<ShardSummary, RunError> {
+    let studies = load(paths, specs)?;
+    let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
+    let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
+    for task in plans.iter().flatten() {
+        unique.entry(task.key.as_str()).or_insert(task);
+    }
+    let owned: Vec<&Task> = unique.values().copied().filter(|t| shard.owns(&t.key)).collect();
+    let cache = Cache::open(&paths.cache)?;
+    let _lease = cache.lease()?;
+    let progress = if progress { Progress::Lines(format!("shard {shard}: ")) } else { Progress::Quiet };
+    let done = evaluate(&cache, &owned, progress)?;
+    Ok(ShardSummary {
+        shard,
+        tasks: unique.len(),
+        owned: owned.len(),
+        computed: done.computed,
+        reused: done.reused,
+        corrupt: done.corrupt,
+    })
 }
 
 /// The other studies of `experiments/` in the reports `studies` belong to, read back from the
@@ -366,19 +506,56 @@ fn lookup(cache: &Cache, task: &Task) -> Lookup {
     }
 }
 
-fn progress_bar(len: usize, wanted: bool) -> ProgressBar {
-    let target = if wanted && std::io::stderr().is_terminal() {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let bar = ProgressBar::with_draw_target(Some(len as u64), target);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} tasks, {elapsed} elapsed, ETA {eta}")
-    {
-        bar.set_style(style);
+/// Counts finished tasks: an indicatif bar on a terminal; in a batch job's log (no terminal,
+/// [`Progress::Lines`]) a plain line at every tenth of the work or every 10 s, whichever is later.
+struct Ticker {
+    bar: ProgressBar,
+    lines: Option<(String, Mutex<Instant>)>,
+}
+
+impl Ticker {
+    fn new(len: usize, progress: Progress) -> Ticker {
+        let terminal = std::io::stderr().is_terminal();
+        let target = if progress != Progress::Quiet && terminal {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        };
+        let bar = ProgressBar::with_draw_target(Some(len as u64), target);
+        if let Ok(style) =
+            ProgressStyle::with_template("{prefix}{bar:40} {pos}/{len} tasks, {elapsed} elapsed, ETA {eta}")
+        {
+            bar.set_style(style);
+        }
+        let lines = match progress {
+            Progress::Lines(prefix) if !terminal => {
+                eprintln!("{prefix}{len} tasks to compute");
+                Some((prefix, Mutex::new(Instant::now())))
+            }
+            Progress::Lines(prefix) => {
+                bar.set_prefix(prefix);
+                None
+            }
+            _ => None,
+        };
+        Ticker { bar, lines }
     }
-    bar
+
+    fn tick(&self) {
+        self.bar.inc(1);
+        let Some((prefix, last)) = &self.lines else { return };
+        let (done, len) = (self.bar.position(), self.bar.length().unwrap_or(0));
+        let mut last = last.lock().unwrap_or_else(|p| p.into_inner());
+        let step = (len / 10).max(1);
+        if done == len || (done % step == 0 && last.elapsed() >= Duration::from_secs(10)) {
+            *last = Instant::now();
+            eprintln!("{prefix}{done}/{len} tasks, {} s", self.bar.elapsed().as_secs());
+        }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }
 
 /// Renders the reports of a run with the project's `templates/` (under `--root`), or the
@@ -488,15 +665,22 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
     let studies = load(paths, specs)?;
     let tasks: Vec<Task> = studies.iter().flat_map(study::tasks).collect();
     let cache = Cache::open_existing(&paths.cache)?;
+    // Each study's index read once, not once a task.
+    let indexes: HashMap<&str, Option<serde_json::Map<String, serde_json::Value>>> = match &cache {
+        None => HashMap::new(),
+        Some(cache) => studies.iter().map(|s| (s.name.as_str(), cache.index(&s.name))).collect(),
+    };
     let statuses: Vec<Status> = parallel_each(&tasks, |task| match &cache {
         None => Status::New,
         Some(cache) => match lookup(cache, task) {
             Lookup::Hit(_) => Status::Cached,
             Lookup::Corrupt(reason) => Status::Corrupt(reason),
-            Lookup::Missing => match previous(cache, task) {
-                Some(changes) => Status::Changed(changes),
-                None => Status::New,
-            },
+            Lookup::Missing => {
+                match previous(cache, indexes.get(task.study.as_str()).and_then(Option::as_ref), task) {
+                    Some(changes) => Status::Changed(changes),
+                    None => Status::New,
+                }
+            }
         },
     });
     Ok(tasks.into_iter().zip(statuses).map(|(task, status)| PlanItem { task, status }).collect())
@@ -504,8 +688,12 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
 
 /// What changed since the last run of this task's study computed its label, if that run's
 /// entry is still there to compare with.
-fn previous(cache: &Cache, task: &Task) -> Option<Vec<Change>> {
-    let index = cache.index(&task.study)?;
+fn previous(
+    cache: &Cache,
+    index: Option<&serde_json::Map<String, serde_json::Value>>,
+    task: &Task,
+) -> Option<Vec<Change>> {
+    let index = index?;
     let key = index.get(task.kind.as_str())?.get(&task.label)?.as_str()?;
     let entry = cache.entry(key).ok()??;
     plan::changes_since(&entry.meta, task).filter(|c| !c.is_empty())

@@ -103,6 +103,16 @@ pub fn remove_orphan_temps(dir: &Path) {
 /// Creates `path` (which must not exist: `O_EXCL`, and `O_NOFOLLOW` for a dangling link),
 /// writes `bytes` and syncs them.
 pub fn create_new(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    create_new_file(path, bytes)?.sync_all()
+}
+
+/// [`create_new`] without the sync: for files whose readers check them whole (a checksum),
+/// so a crash's torn file is caught, never trusted.
+pub fn create_new_unsynced(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    create_new_file(path, bytes).map(drop)
+}
+
+fn create_new_file(path: &Path, bytes: &[u8]) -> io::Result<File> {
     let mut file = OpenOptions::new()
         .write(true)
         .create_new(true)
@@ -110,7 +120,7 @@ pub fn create_new(path: &Path, bytes: &[u8]) -> io::Result<()> {
         .mode(0o644)
         .open(path)?;
     file.write_all(bytes)?;
-    file.sync_all()
+    Ok(file)
 }
 
 /// A directory that must be a real directory: created when missing; a symlink in its place

@@ -4,10 +4,12 @@
 //! with the report layer rendering every report; 10 ms of it is the pipeline proper (specs,
 //! keys, cache reads and checks), measured before the report layer was merged.
 
+use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, Criterion};
 use inerterlab::model::quarter_car::{simulate, Inerter, Simulation};
 use inerterlab::run::{self, Paths};
 use std::path::Path;
+use std::time::Duration;
 
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
@@ -40,30 +42,86 @@ fn warm_run(c: &mut Criterion) {
     group.finish();
 }
 
-/// Cost per task, side by side: a cold run of a 200-simulation quarter-car sweep (specs, keys,
-/// compute, Parquet entries written and read back, tidy table, report) against the same 200
-/// simulations solved bare. Issue 8's target is the first within 1.3x of the second.
-fn cold_sweep(c: &mut Criterion) {
-    const N: usize = 200;
+/// CPU time of the whole process (every thread: user + system), so a parallel run and a
+/// sequential loop are compared by the work they do, not by the cores they spread it over.
+struct CpuTime;
+
+fn cpu_now() -> Duration {
+    // SAFETY: getrusage fills the struct it is given.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) };
+    let time = |t: libc::timeval| Duration::new(t.tv_sec as u64, t.tv_usec as u32 * 1000);
+    time(usage.ru_utime) + time(usage.ru_stime)
+}
+
+impl Measurement for CpuTime {
+    type Intermediate = Duration;
+    type Value = Duration;
+    fn start(&self) -> Duration {
+        cpu_now()
+    }
+    fn end(&self, started: Duration) -> Duration {
+        cpu_now().saturating_sub(started)
+    }
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+    fn to_f64(&self, value: &Duration) -> f64 {
+        value.as_nanos() as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuFormatter
+    }
+}
+
+struct CpuFormatter;
+
+impl ValueFormatter for CpuFormatter {
+    fn scale_values(&self, _typical: f64, values: &mut [f64]) -> &'static str {
+        values.iter_mut().for_each(|v| *v /= 1e6);
+        "ms CPU"
+    }
+    fn scale_throughputs(
+        &self,
+        _typical: f64,
+        _t: &criterion::Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        values.iter_mut().for_each(|v| *v /= 1e6);
+        "ms CPU"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns CPU"
+    }
+}
+
+/// Cost per task, side by side in CPU time: a cold run of a 1,000-simulation quarter-car sweep
+/// (specs, keys, compute, Parquet entries written and read back, tidy table, report) against the
+/// same 1,000 simulations solved bare. Issue 8's target is the first within 1.3x of the second.
+fn cold_sweep(c: &mut Criterion<CpuTime>) {
+    const N: usize = 1000;
     let root = tempfile::tempdir().unwrap();
     copy_dir(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/presets"),
         &root.path().join("experiments/presets"),
     );
     let spec = format!(
-        "name: sweep\nstudy: quarter-car\nvary:\n  inerter.passive.inertance: {{ from: 0.1, to: {}, step: 0.1 }}\nconfigurations:\n  Passive: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}\n",
-        N as f64 * 0.1
+        "name: sweep\nstudy: quarter-car\nvary:\n  inerter.passive.inertance: {{ from: 0.01, to: {}, step: 0.01 }}\nconfigurations:\n  Passive: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}\n",
+        N as f64 * 0.01
     );
     std::fs::write(root.path().join("experiments/sweep.yaml"), spec).unwrap();
     let paths = Paths::at(root.path());
     let sims: Vec<Simulation> =
-        (1..=N).map(|i| Simulation::paper(Inerter::Passive { inertance: 0.1 * i as f64 })).collect();
+        (1..=N).map(|i| Simulation::paper(Inerter::Passive { inertance: 0.01 * i as f64 })).collect();
     let mut group = c.benchmark_group("cost per simulation");
     group.sample_size(10);
-    group.bench_function("200 bare solves", |b| {
+    group.bench_function("1000 bare solves", |b| {
         b.iter(|| sims.iter().map(|s| simulate(s).unwrap().body_acceleration.len()).sum::<usize>())
     });
-    group.bench_function("cold run of a 200-simulation sweep", |b| {
+    group.bench_function("cold run of a 1000-simulation sweep", |b| {
         b.iter_batched(
             || {
                 let _ = std::fs::remove_dir_all(&paths.cache);
@@ -79,5 +137,10 @@ fn cold_sweep(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, warm_run, cold_sweep);
-criterion_main!(benches);
+criterion_group!(benches, warm_run);
+criterion_group! {
+    name = cost;
+    config = Criterion::default().with_measurement(CpuTime);
+    targets = cold_sweep
+}
+criterion_main!(benches, cost);

@@ -1,0 +1,506 @@
+//! Packs: summary-sized entries (a row of metrics, a few values) stored many to one Parquet
+//! file, so 100,000 small results are a few dozen files, not 200,000. A pack is
+//! `cache/pack-<id>.parquet` (the entries' rows one after another, uncompressed f64 as every
+//! entry) and `cache/pack-<id>.json`, its index: the columns, each entry's key, rows and
+//! checksum, and the entries' metadata (what the packed entries share stored once, each
+//! entry's own part beside its key). `<id>` is the start of a blake3 over the pack's content
+//! and its keys, so the same results packed twice land under one name, and a file renamed
+//! to another pack's name reads as corrupt.
+//!
+//! Written as loose entries are: the Parquet first, then the index, each to a temp name in
+//! the cache directory and renamed. A reader trusts an entry only once the whole pack decodes,
+//! agrees with its index (footer, shape, pack checksum) and the entry's own rows hash to its
+//! checksum; a pack that fails is corrupt for every entry in it (they are recomputed).
+
+use super::{content_checksum_of, first_non_finite, footer_fits, io, valid_key, Cache, CacheError, Entry};
+use crate::safe_fs::{self, Links};
+use polars::prelude::*;
+use std::collections::{BTreeMap, HashMap};
+use std::fs;
+use std::path::Path;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Whether a result is summary-sized, so packed: one row (a point's metrics, an evaluation's
+/// objectives) of at most 64 columns. Anything longer is a series and stays a loose entry.
+pub fn packable(frame: &DataFrame) -> bool {
+    frame.height() == 1 && frame.width() <= 64
+}
+pub const PACK_PREFIX: &str = "pack-";
+const PACK_FORMAT: u64 = 1;
+
+/// One entry's place in its pack.
+#[derive(Debug)]
+struct Slot {
+    key: String,
+    rows: usize,
+    offset: usize,
+    checksum: String,
+    /// The entry's own metadata: what it does not share with the pack's `common`.
+    meta: serde_json::Value,
+}
+
+/// A pack's index, and its columns once read and checked.
+#[derive(Debug)]
+pub(super) struct Pack {
+    id: String,
+    columns: Vec<String>,
+    rows: usize,
+    common: serde_json::Value,
+    slots: Vec<Slot>,
+    values: OnceLock<Result<Vec<Vec<f64>>, String>>,
+}
+
+/// Every pack of a cache directory by key, read at first use (packs written later by other
+/// processes are not seen: their keys read as missing, and computing one again is harmless).
+#[derive(Debug, Default)]
+pub(super) struct Packs {
+    by_key: OnceLock<Mutex<HashMap<String, Vec<(Arc<Pack>, usize)>>>>,
+}
+
+/// The checksum binding a pack's values to its keys: blake3 over the values' checksum and
+/// every (key, rows, entry checksum).
+fn pack_checksum(values: &str, slots: &[Slot]) -> String {
+    let mut h = blake3::Hasher::new();
+    h.update(values.as_bytes());
+    for s in slots {
+        for part in [s.key.as_bytes(), &(s.rows as u64).to_le_bytes(), s.checksum.as_bytes()] {
+            h.update(&(part.len() as u64).to_le_bytes());
+            h.update(part);
+        }
+    }
+    h.finalize().to_hex().to_string()
+}
+
+/// Splits metadata documents into what all share and what each has of its own (objects are
+/// split key by key, recursively), so a pack of one study's points stores its common inputs
+/// once. [`merge`] puts them back together exactly.
+fn split_common(metas: &[&serde_json::Value]) -> (serde_json::Value, Vec<serde_json::Value>) {
+    use serde_json::{Map, Value};
+    let objects: Option<Vec<&Map<String, Value>>> = metas.iter().map(|m| m.as_object()).collect();
+    let Some(objects) = objects.filter(|o| o.len() > 1) else {
+        return (Value::Null, metas.iter().map(|m| (*m).clone()).collect());
+    };
+    let mut common = Map::new();
+    let mut own: Vec<Map<String, Value>> = vec![Map::new(); objects.len()];
+    let mut names: Vec<&String> = objects.iter().flat_map(|o| o.keys()).collect();
+    names.sort();
+    names.dedup();
+    for name in names {
+        let values: Option<Vec<&Value>> = objects.iter().map(|o| o.get(name)).collect();
+        match values {
+            Some(v) if v.iter().all(|x| *x == v[0]) => {
+                common.insert(name.clone(), v[0].clone());
+            }
+            Some(v) if v.iter().all(|x| x.is_object()) => {
+                let (c, parts) = split_common(&v);
+                common.insert(name.clone(), c);
+                for (o, p) in own.iter_mut().zip(parts) {
+                    if p.as_object().is_some_and(|p| !p.is_empty()) {
+                        o.insert(name.clone(), p);
+                    }
+                }
+            }
+            _ => {
+                for (o, m) in own.iter_mut().zip(&objects) {
+                    if let Some(v) = m.get(name) {
+                        o.insert(name.clone(), v.clone());
+                    }
+                }
+            }
+        }
+    }
+    (Value::Object(common), own.into_iter().map(Value::Object).collect())
+}
+
+/// `common` with `own` laid over it (the inverse of [`split_common`]).
+fn merge(common: &serde_json::Value, own: &serde_json::Value) -> serde_json::Value {
+    match (common, own) {
+        (serde_json::Value::Object(c), serde_json::Value::Object(o)) => {
+            let mut out = c.clone();
+            for (k, v) in o {
+                let merged = match out.get(k) {
+                    Some(base) => merge(base, v),
+                    None => v.clone(),
+                };
+                out.insert(k.clone(), merged);
+            }
+            serde_json::Value::Object(out)
+        }
+        (_, o) => o.clone(),
+    }
+}
+
+impl Pack {
+    fn parquet_path(&self, dir: &Path) -> std::path::PathBuf {
+        dir.join(format!("{PACK_PREFIX}{}.parquet", self.id))
+    }
+
+    /// Reads a pack's index; `None` for a file that is not a readable pack index.
+    fn read_index(dir: &Path, id: &str) -> Option<Pack> {
+        let bytes = safe_fs::read_capped(
+            &dir.join(format!("{PACK_PREFIX}{id}.json")),
+            Links::Refuse,
+            super::SIDECAR_CAP,
+        )
+        .ok()?;
+        let v: serde_json::Value = serde_json::from_slice(&bytes).ok()?;
+        if v.get("format")?.as_u64()? != PACK_FORMAT || v.get("id")?.as_str()? != id {
+            return None;
+        }
+        let columns: Vec<String> = v
+            .get("columns")?
+            .as_array()?
+            .iter()
+            .map(|c| c.as_str().map(str::to_string))
+            .collect::<Option<_>>()?;
+        let mut offset = 0;
+        let mut slots = Vec::new();
+        for e in v.get("entries")?.as_array()? {
+            let rows = e.get("rows")?.as_u64()? as usize;
+            let key = e.get("key")?.as_str()?.to_string();
+            if !valid_key(&key) {
+                return None;
+            }
+            let checksum = e.get("checksum")?.as_str()?.to_string();
+            let meta = e.get("meta").cloned().unwrap_or(serde_json::Value::Null);
+            slots.push(Slot { key, rows, offset, checksum, meta });
+            offset += rows;
+        }
+        let values = v.get("checksum")?.as_str()?;
+        // The index's own keys and checksums must hash to the name it is stored under.
+        if !pack_checksum(values, &slots).starts_with(id) {
+            return None;
+        }
+        Some(Pack {
+            id: id.to_string(),
+            columns,
+            rows: offset,
+            common: v.get("common").cloned().unwrap_or(serde_json::Value::Null),
+            slots,
+            values: OnceLock::new(),
+        })
+    }
+
+    /// The pack's columns, decoded and checked against the index once.
+    fn values(&self, dir: &Path) -> Result<&[Vec<f64>], String> {
+        let loaded = self.values.get_or_init(|| {
+            let path = self.parquet_path(dir);
+            let file = safe_fs::open_regular(&path, Links::Refuse).map_err(|e| format!("its pack: {e}"))?;
+            let file_len = file.metadata().map_or(0, |m| m.len());
+            let mut reader = ParquetReader::new(file);
+            let shape = Entry {
+                key: String::new(),
+                rows: self.rows,
+                columns: self.columns.clone(),
+                checksum: String::new(),
+                meta: serde_json::Value::Null,
+            };
+            footer_fits(&mut reader, &shape, file_len).map_err(|r| format!("its pack: {r}"))?;
+            let frame = reader
+                .read_parallel(ParallelStrategy::None)
+                .finish()
+                .map_err(|e| format!("its pack is unreadable: {e}"))?;
+            let mut columns = Vec::new();
+            for name in &self.columns {
+                let c = frame
+                    .column(name)
+                    .and_then(|c| c.f64().cloned())
+                    .map_err(|e| format!("its pack: {e}"))?;
+                if c.null_count() > 0 || c.len() != self.rows {
+                    return Err("its pack has nulls or the wrong length".into());
+                }
+                columns.push(c.into_no_null_iter().collect::<Vec<f64>>());
+            }
+            let slices: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+            let values = content_checksum_of(&self.columns, &slices);
+            if !pack_checksum(&values, &self.slots).starts_with(&self.id) {
+                return Err("its pack does not match its checksum".into());
+            }
+            Ok(columns)
+        });
+        loaded.as_ref().map(Vec::as_slice).map_err(Clone::clone)
+    }
+
+    /// One entry's frame, checked against its own checksum.
+    fn frame(&self, dir: &Path, slot: usize) -> Result<DataFrame, String> {
+        let values = self.values(dir)?;
+        let s = &self.slots[slot];
+        let parts: Vec<&[f64]> = values.iter().map(|c| &c[s.offset..s.offset + s.rows]).collect();
+        if content_checksum_of(&self.columns, &parts) != s.checksum {
+            return Err("its packed rows do not match its checksum".into());
+        }
+        let columns = self
+            .columns
+            .iter()
+            .zip(&parts)
+            .map(|(n, v)| Column::new(n.as_str().into(), v.to_vec()))
+            .collect();
+        let frame = DataFrame::new(s.rows, columns).map_err(|e| e.to_string())?;
+        match first_non_finite(&frame) {
+            Some(bad) => Err(format!("it holds a non-finite value: {bad}")),
+            None => Ok(frame),
+        }
+    }
+
+    fn entry(&self, slot: usize) -> Entry {
+        let s = &self.slots[slot];
+        Entry {
+            key: s.key.clone(),
+            rows: s.rows,
+            columns: self.columns.clone(),
+            checksum: s.checksum.clone(),
+            meta: if s.meta.is_null() { self.common.clone() } else { merge(&self.common, &s.meta) },
+        }
+    }
+}
+
+impl Packs {
+    fn map(&self, dir: &Path) -> &Mutex<HashMap<String, Vec<(Arc<Pack>, usize)>>> {
+        self.by_key.get_or_init(|| {
+            let mut map: HashMap<String, Vec<(Arc<Pack>, usize)>> = HashMap::new();
+            for pack in pack_ids(dir).iter().filter_map(|id| Pack::read_index(dir, id)) {
+                add(&mut map, Arc::new(pack));
+            }
+            Mutex::new(map)
+        })
+    }
+
+    fn slots(&self, dir: &Path, key: &str) -> Vec<(Arc<Pack>, usize)> {
+        self.map(dir).lock().unwrap_or_else(|p| p.into_inner()).get(key).cloned().unwrap_or_default()
+    }
+
+    pub(super) fn keys(&self, dir: &Path) -> Vec<String> {
+        self.map(dir).lock().unwrap_or_else(|p| p.into_inner()).keys().cloned().collect()
+    }
+}
+
+fn add(map: &mut HashMap<String, Vec<(Arc<Pack>, usize)>>, pack: Arc<Pack>) {
+    for (i, s) in pack.slots.iter().enumerate() {
+        map.entry(s.key.clone()).or_default().push((pack.clone(), i));
+    }
+}
+
+/// The ids of the pack indexes in `dir`, sorted.
+fn pack_ids(dir: &Path) -> Vec<String> {
+    let mut ids: Vec<String> = fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .filter_map(|e| {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    let id = name.strip_prefix(PACK_PREFIX)?.strip_suffix(".json")?.to_string();
+                    valid_key(&id).then_some(id)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    ids.sort();
+    ids
+}
+
+/// What a packed key reads as.
+pub(super) enum Found {
+    NotPacked,
+    Hit(Entry, DataFrame),
+    Corrupt(String),
+}
+
+impl Cache {
+    /// A packed entry of `key`: the first of its copies that reads whole.
+    pub(super) fn packed(&self, key: &str) -> Found {
+        let mut reason = None;
+        for (pack, slot) in self.packs.slots(&self.dir, key) {
+            match pack.frame(&self.dir, slot) {
+                Ok(frame) => return Found::Hit(pack.entry(slot), frame),
+                Err(r) => reason = Some(r),
+            }
+        }
+        reason.map_or(Found::NotPacked, Found::Corrupt)
+    }
+
+    /// The metadata of a packed entry, without reading its values.
+    pub(super) fn packed_entry(&self, key: &str) -> Option<Entry> {
+        self.packs.slots(&self.dir, key).first().map(|(pack, slot)| pack.entry(*slot))
+    }
+
+    /// Stores many results, packing the [`packable`] ones (one pack
+    /// per set of columns) and putting the rest as loose entries; returns each as read back.
+    pub fn put_many(
+        &self,
+        items: &[(String, DataFrame, serde_json::Value)],
+    ) -> Result<Vec<DataFrame>, CacheError> {
+        let mut out: Vec<Option<DataFrame>> = vec![None; items.len()];
+        let mut groups: BTreeMap<Vec<String>, Vec<usize>> = BTreeMap::new();
+        for (i, (key, frame, meta)) in items.iter().enumerate() {
+            if !packable(frame) {
+                out[i] = Some(self.put(key, frame, meta.clone())?);
+            } else {
+                let columns = frame.get_column_names().iter().map(|c| c.to_string()).collect();
+                groups.entry(columns).or_default().push(i);
+            }
+        }
+        for (columns, members) in groups {
+            let pack = self.write_pack(&columns, members.iter().map(|&i| &items[i]))?;
+            for (slot, &i) in members.iter().enumerate() {
+                let frame = pack.frame(&self.dir, slot).map_err(|reason| CacheError::Unstorable {
+                    key: items[i].0.clone(),
+                    reason: format!("the pack just written reads back corrupt: {reason}"),
+                })?;
+                out[i] = Some(frame);
+            }
+        }
+        Ok(out.into_iter().flatten().collect())
+    }
+
+    /// Writes one pack of frames that share `columns`, and makes it known to this cache.
+    fn write_pack<'a>(
+        &self,
+        columns: &[String],
+        items: impl Iterator<Item = &'a (String, DataFrame, serde_json::Value)>,
+    ) -> Result<Arc<Pack>, CacheError> {
+        let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
+        let mut slots = Vec::new();
+        let mut metas = Vec::new();
+        for (key, frame, meta) in items {
+            let unstorable = |reason: String| CacheError::Unstorable { key: key.clone(), reason };
+            if !valid_key(key) {
+                return Err(unstorable("a key must be lowercase hex".into()));
+            }
+            if let Some(bad) = first_non_finite(frame) {
+                return Err(unstorable(format!("a result must be finite: {bad}")));
+            }
+            let mut parts = Vec::new();
+            for (name, into) in columns.iter().zip(values.iter_mut()) {
+                let c = frame
+                    .column(name)
+                    .and_then(|c| c.f64().cloned())
+                    .map_err(|e| unstorable(e.to_string()))?;
+                let part: Vec<f64> = c.into_no_null_iter().collect();
+                into.extend_from_slice(&part);
+                parts.push(part);
+            }
+            let slices: Vec<&[f64]> = parts.iter().map(Vec::as_slice).collect();
+            let offset = slots.iter().map(|s: &Slot| s.rows).sum();
+            slots.push(Slot {
+                key: key.clone(),
+                rows: frame.height(),
+                offset,
+                checksum: content_checksum_of(columns, &slices),
+                meta: serde_json::Value::Null,
+            });
+            metas.push(meta);
+        }
+        let (common, own) = split_common(&metas);
+        for (slot, meta) in slots.iter_mut().zip(own) {
+            slot.meta = meta;
+        }
+        let slices: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
+        let values_sum = content_checksum_of(columns, &slices);
+        let id = pack_checksum(&values_sum, &slots)[..32].to_string();
+        let rows = slots.iter().map(|s| s.rows).sum();
+        let entries: Vec<serde_json::Value> = slots
+            .iter()
+            .map(
+                |s| serde_json::json!({"key": s.key, "rows": s.rows, "checksum": s.checksum, "meta": s.meta}),
+            )
+            .collect();
+        let index = serde_json::json!({
+            "format": PACK_FORMAT, "id": id, "columns": columns, "checksum": values_sum,
+            "common": common, "entries": entries,
+        });
+        let unstorable =
+            |reason: String| CacheError::Unstorable { key: format!("{PACK_PREFIX}{id}"), reason };
+        let mut frame = DataFrame::new(
+            rows,
+            columns.iter().zip(values).map(|(n, v)| Column::new(n.as_str().into(), v)).collect(),
+        )
+        .map_err(|e| unstorable(e.to_string()))?;
+        let mut bytes = Vec::new();
+        ParquetWriter::new(&mut bytes)
+            .with_compression(ParquetCompression::Uncompressed)
+            .finish(&mut frame)
+            .map_err(|e| unstorable(e.to_string()))?;
+        let text = serde_json::to_string(&index).map_err(|e| unstorable(e.to_string()))?;
+        let pack = Arc::new(Pack {
+            id: id.clone(),
+            columns: columns.to_vec(),
+            rows,
+            common,
+            slots,
+            values: OnceLock::new(),
+        });
+        // Parquet first: an index that is there has its values there.
+        self.write_atomic(&pack.parquet_path(&self.dir), &bytes)?;
+        self.write_atomic(&self.dir.join(format!("{PACK_PREFIX}{id}.json")), text.as_bytes())?;
+        add(&mut self.packs.map(&self.dir).lock().unwrap_or_else(|p| p.into_inner()), pack.clone());
+        Ok(pack)
+    }
+
+    /// gc of the packs: a pack with no entry to keep is removed, one with some is rewritten
+    /// with only those; packs written since `cutoff` are left whole. (removed, kept young) keys.
+    pub(super) fn gc_packs(
+        &self,
+        keep: &std::collections::HashSet<String>,
+        cutoff: std::time::SystemTime,
+    ) -> Result<(Vec<String>, Vec<String>), CacheError> {
+        let (mut removed, mut young) = (Vec::new(), Vec::new());
+        for id in pack_ids(&self.dir) {
+            let index = self.dir.join(format!("{PACK_PREFIX}{id}.json"));
+            let parquet = self.dir.join(format!("{PACK_PREFIX}{id}.parquet"));
+            let Some(pack) = Pack::read_index(&self.dir, &id) else { continue };
+            let dropped: Vec<String> =
+                pack.slots.iter().filter(|s| !keep.contains(&s.key)).map(|s| s.key.clone()).collect();
+            if dropped.is_empty() {
+                continue;
+            }
+            let is_young = [&index, &parquet]
+                .iter()
+                .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
+            if is_young {
+                young.extend(dropped);
+                continue;
+            }
+            let kept: Vec<(String, DataFrame, serde_json::Value)> = (0..pack.slots.len())
+                .filter(|&i| keep.contains(&pack.slots[i].key))
+                .filter_map(|i| {
+                    Some((pack.slots[i].key.clone(), pack.frame(&self.dir, i).ok()?, pack.entry(i).meta))
+                })
+                .collect();
+            if !kept.is_empty() {
+                self.write_pack(&pack.columns, kept.iter())?;
+            }
+            for path in [&index, &parquet] {
+                match fs::remove_file(path) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(io(path)(e)),
+                    _ => {}
+                }
+            }
+            removed.extend(dropped);
+        }
+        Ok((removed, young))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_metadata_is_stored_once_and_comes_back_whole() {
+        let metas = [
+            serde_json::json!({"kind": "p", "fields": {"a": 1, "b": 2, "c": {"d": 3}}, "label": "x"}),
+            serde_json::json!({"kind": "p", "fields": {"a": 1, "b": 5, "c": {"d": 3}}, "label": "y"}),
+            serde_json::json!({"kind": "p", "fields": {"a": 1, "c": {"d": 4}}, "label": "z", "extra": true}),
+        ];
+        let refs: Vec<&serde_json::Value> = metas.iter().collect();
+        let (common, own) = split_common(&refs);
+        assert_eq!(common["kind"], "p");
+        assert_eq!(common["fields"]["a"], 1);
+        assert!(own[0].get("kind").is_none() && own[0]["fields"].get("a").is_none());
+        for (m, o) in metas.iter().zip(&own) {
+            assert_eq!(&merge(&common, o), m);
+        }
+        let (one, own) = split_common(&refs[..1]);
+        assert!(one.is_null());
+        assert_eq!(own[0], metas[0]);
+    }
+}
