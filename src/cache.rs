@@ -576,6 +576,11 @@ impl Cache {
         let (removed, young) = self.gc_packs(keep, cutoff)?;
         report.removed.extend(removed);
         report.kept_young.extend(young);
+        // A key may have had copies in several packs.
+        for keys in [&mut report.removed, &mut report.kept_young] {
+            keys.sort();
+            keys.dedup();
+        }
         for item in fs::read_dir(&self.dir).map_err(io(&self.dir))? {
             let item = item.map_err(io(&self.dir))?;
             let stale = item

@@ -159,7 +159,10 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(status.code(), Some(130), "{stderr}");
-    let kept = entry_keys(&cache).len();
+    // Entries as the cache lists them (summary-sized ones share pack files).
+    let (code, listed, err) = p.cli(&["cache", "ls"]);
+    assert_eq!(code, 0, "{err}");
+    let kept = listed.lines().count();
     assert!((1..LONG_TASKS).contains(&kept), "{kept} of {LONG_TASKS} kept");
     assert_eq!(stderr.trim_end(), format!("interrupted: computed {kept} tasks, kept in cache"));
     assert!(!stderr.contains("panicked"));
