@@ -322,9 +322,13 @@ pub fn evaluate(cache: &Cache, tasks: &[&Task], progress: Progress) -> Result<Ev
 /// read from the packs, as every frame a study sees.
 struct Packer<'c> {
     cache: &'c Cache,
-    pending: Mutex<(Vec<(String, DataFrame, serde_json::Value)>, Instant)>,
+    /// Results not stored yet, and when the last pack was stored.
+    pending: Mutex<(Vec<Pending>, Instant)>,
     done: Mutex<Vec<(String, DataFrame)>>,
 }
+
+/// A result waiting for its pack: key, frame, sidecar metadata.
+type Pending = (String, DataFrame, serde_json::Value);
 
 const PACK_BATCH: usize = 4096;
 const PACK_EVERY: Duration = Duration::from_secs(2);
@@ -348,7 +352,7 @@ impl<'c> Packer<'c> {
         self.store(batch)
     }
 
-    fn store(&self, batch: Vec<(String, DataFrame, serde_json::Value)>) -> Result<(), RunError> {
+    fn store(&self, batch: Vec<Pending>) -> Result<(), RunError> {
         if batch.is_empty() {
             return Ok(());
         }

@@ -50,11 +50,14 @@ pub(super) struct Pack {
     values: OnceLock<Result<Vec<Vec<f64>>, String>>,
 }
 
+/// Each key's copies in the packs: (pack, slot).
+type ByKey = HashMap<String, Vec<(Arc<Pack>, usize)>>;
+
 /// Every pack of a cache directory by key, read at first use (packs written later by other
 /// processes are not seen: their keys read as missing, and computing one again is harmless).
 #[derive(Debug, Default)]
 pub(super) struct Packs {
-    by_key: OnceLock<Mutex<HashMap<String, Vec<(Arc<Pack>, usize)>>>>,
+    by_key: OnceLock<Mutex<ByKey>>,
 }
 
 /// The checksum binding a pack's values to its keys: blake3 over the values' checksum and
@@ -255,9 +258,9 @@ impl Pack {
 }
 
 impl Packs {
-    fn map(&self, dir: &Path) -> &Mutex<HashMap<String, Vec<(Arc<Pack>, usize)>>> {
+    fn map(&self, dir: &Path) -> &Mutex<ByKey> {
         self.by_key.get_or_init(|| {
-            let mut map: HashMap<String, Vec<(Arc<Pack>, usize)>> = HashMap::new();
+            let mut map = ByKey::new();
             for pack in pack_ids(dir).iter().filter_map(|id| Pack::read_index(dir, id)) {
                 add(&mut map, Arc::new(pack));
             }
@@ -274,7 +277,7 @@ impl Packs {
     }
 }
 
-fn add(map: &mut HashMap<String, Vec<(Arc<Pack>, usize)>>, pack: Arc<Pack>) {
+fn add(map: &mut ByKey, pack: Arc<Pack>) {
     for (i, s) in pack.slots.iter().enumerate() {
         map.entry(s.key.clone()).or_default().push((pack.clone(), i));
     }
