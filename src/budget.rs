@@ -13,6 +13,7 @@
 //! Ctrl-C flag), so library callers and tests get the defaults.
 
 use crate::plan::{Task, TaskInput, TaskKind};
+use std::collections::BTreeMap;
 use std::sync::{Condvar, Mutex};
 
 /// Bytes a simulated sample costs at the peak of its task: six f64 columns held as the
@@ -172,19 +173,46 @@ pub enum BudgetError {
     Memory { study: String, label: String, what: String, needed: u64, budget: u64 },
     #[error(
         "{study} / {label}: this run would take about {} on {threads} cores ({tasks} tasks, {steps:.3e} solver steps), \
-         over the limit of {}; pass --yes to run it anyway",
+         over the limit of {}; pass --yes, or give the study a `budget:` in seconds, to run it anyway",
         duration(*.seconds), duration(*.limit)
     )]
     Time { study: String, label: String, tasks: usize, steps: f64, seconds: f64, limit: f64, threads: usize },
 }
 
-/// Refuses a run over the limits in force; names its costliest task.
+/// Refuses a run over the limits in force; names its costliest task. A study named in
+/// `budgets` (its spec's `budget:`, seconds) is held to that budget instead of the run's time
+/// limit, and its tasks do not count against the run's.
 pub fn check<'a>(
     all: impl IntoIterator<Item = &'a Task>,
     missing: &[&Task],
+    budgets: &BTreeMap<String, f64>,
 ) -> Result<Estimate, BudgetError> {
     let limits = limits();
     let estimate = estimate(all, missing);
+    if !limits.accept_long {
+        for (study, &budget) in budgets {
+            let own: Vec<&Task> = missing.iter().copied().filter(|t| &t.study == study).collect();
+            let e = self::estimate(own.iter().copied(), &own);
+            if e.seconds > budget {
+                let label = own
+                    .iter()
+                    .max_by(|a, b| cost(a).seconds().total_cmp(&cost(b).seconds()))
+                    .map_or_else(String::new, |t| t.label.clone());
+                return Err(BudgetError::Time {
+                    study: study.clone(),
+                    label,
+                    tasks: e.tasks,
+                    steps: e.steps,
+                    seconds: e.seconds,
+                    limit: budget,
+                    threads: e.threads,
+                });
+            }
+        }
+    }
+    let unbudgeted: Vec<&Task> =
+        missing.iter().copied().filter(|t| !budgets.contains_key(&t.study)).collect();
+    let timed = self::estimate(std::iter::empty(), &unbudgeted);
     let costliest = |key: fn(&Cost) -> f64| {
         missing.iter().max_by(|a, b| key(&cost(a)).total_cmp(&key(&cost(b)))).copied()
     };
@@ -205,16 +233,18 @@ pub fn check<'a>(
             budget: limits.memory,
         });
     }
-    if estimate.seconds > limits.seconds && !limits.accept_long {
-        let (study, label) = name(costliest(|c| c.seconds()));
+    if timed.seconds > limits.seconds && !limits.accept_long {
+        let longest =
+            unbudgeted.iter().max_by(|a, b| cost(a).seconds().total_cmp(&cost(b).seconds())).copied();
+        let (study, label) = name(longest);
         return Err(BudgetError::Time {
             study,
             label,
-            tasks: estimate.tasks,
-            steps: estimate.steps,
-            seconds: estimate.seconds,
+            tasks: timed.tasks,
+            steps: timed.steps,
+            seconds: timed.seconds,
             limit: limits.seconds,
-            threads: estimate.threads,
+            threads: timed.threads,
         });
     }
     Ok(estimate)

@@ -251,7 +251,9 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     let reused = frames.len();
     // Refused whole before anything is computed when over budget; then tasks start only
     // while their estimated memory fits beside those in flight.
-    let estimate = crate::budget::check(unique.iter().copied(), &missing)?;
+    let budgets: BTreeMap<String, f64> =
+        studies.iter().filter_map(|s| Some((s.name.clone(), s.budget?))).collect();
+    let estimate = crate::budget::check(unique.iter().copied(), &missing, &budgets)?;
     let gate = crate::budget::Gate::new(estimate.held);
     let bar = progress_bar(missing.len(), progress);
     let stored = AtomicUsize::new(0);

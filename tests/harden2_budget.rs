@@ -70,3 +70,32 @@ fn a_run_over_the_time_limit_needs_yes_and_plan_shows_the_estimate() {
     }
     assert!(!p.path("reports").exists());
 }
+
+/// A spec's `budget:` holds its study to its own limit instead of the run's: the 1e12-step
+/// study passes with a budget above its estimate, and a small study fails with a budget below.
+#[test]
+fn a_spec_budget_replaces_the_run_limit_for_its_study() {
+    use inerterlab::{budget, study};
+    use std::collections::BTreeMap;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let presets = inerterlab::spec::Presets::load(&root.join("experiments"), root).unwrap();
+    let slow = study::parse_study("slow.yaml", &format!("{SLOW}budget: 1e9\n"), &presets).unwrap();
+    assert_eq!(slow.budget, Some(1e9));
+    let tasks = study::tasks(&slow);
+    let missing: Vec<_> = tasks.iter().collect();
+    let none = BTreeMap::new();
+    let err = budget::check(&tasks, &missing, &none).unwrap_err().to_string();
+    assert!(err.contains("over the limit of 60 min"), "{err}");
+    let own = BTreeMap::from([("slow".to_string(), 1e9)]);
+    let estimate = budget::check(&tasks, &missing, &own).unwrap();
+    assert!(estimate.seconds > 3600.0, "{estimate:?}");
+    let tight = BTreeMap::from([("slow".to_string(), 60.0)]);
+    let err = budget::check(&tasks, &missing, &tight).unwrap_err().to_string();
+    assert!(err.starts_with("slow / "), "{err}");
+    assert!(err.contains("over the limit of 60 s"), "{err}");
+
+    let spec = "name: x\nstudy: quarter-car\nbudget: -1\nconfigurations:\n  A: { inerter: none }\n";
+    let e = study::parse_study("x.yaml", spec, &presets).unwrap_err();
+    assert_eq!((e.path.as_str(), e.location.map(|l| l.0)), ("budget", Some(3)), "{e}");
+    assert!(e.message.contains("positive number of seconds"), "{e}");
+}

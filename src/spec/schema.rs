@@ -39,6 +39,7 @@ pub const KEYS: &[Key] = &[
     k("study", "report", "slug ([a-z0-9_-]+)", "-", "the name"),
     k("study", "figure", "whole number", "-", "none"),
     k("study", "note", "string", "-", "none"),
+    k("study", "budget", NUM, "s", "none: the run's limit (1 h, or `--yes`)"),
     k("study", "paper", "any YAML", "-", "none"),
     // A flywheel: presets/flywheels.yaml entries and inline maps.
     k("flywheel", "preset", "preset name", "-", "none"),

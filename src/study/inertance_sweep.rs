@@ -118,6 +118,7 @@ pub(crate) fn parse(
         }
     }
     let mut designs = Vec::with_capacity(grid.len());
+    let mut seen = std::collections::BTreeSet::new();
     for (labels, params) in grid {
         let mut design = base.design;
         for (param, (value, vpath)) in &params {
@@ -134,6 +135,16 @@ pub(crate) fn parse(
         } else {
             labels.join(", ")
         };
+        // Two values that print alike (1000 and 1000.00001) would draw two curves under one
+        // legend entry and one series label; the value that repeats a label is the one named.
+        if !seen.insert(label.clone()) {
+            let last = params.values().last().map_or_else(|| p(&["vary"]), |(_, vpath)| vpath.clone());
+            return Err(doc.error(
+                &last,
+                false,
+                format!("two designs would both be labelled \"{label}\"; give the values distinct labels"),
+            ));
+        }
         let parameters = params.into_iter().map(|(k, (v, _))| (k, v)).collect();
         designs.push(Design { label, parameters, design, warnings });
     }

@@ -30,6 +30,8 @@ pub struct Study {
     pub report: String,
     pub figure: Option<u32>,
     pub note: Option<String>,
+    /// `budget:`: seconds of estimated work this study may take, above the run's limit.
+    pub budget: Option<f64>,
     /// The `paper:` block, verbatim (JSON null when absent).
     pub paper: serde_json::Value,
     pub spec_file: String,
@@ -281,6 +283,23 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         None => None,
     };
     let note = fields.get("note").map(|v| doc.string(v, &p(&["note"]))).transpose()?;
+    let budget = match fields.get("budget") {
+        Some(v) => {
+            let seconds = doc.number(v, &p(&["budget"]))?;
+            if !(seconds.is_finite() && seconds > 0.0) {
+                return Err(doc.error(
+                    &p(&["budget"]),
+                    false,
+                    format!(
+                        "must be a positive number of seconds, got {}",
+                        crate::quantity::format_value(seconds)
+                    ),
+                ));
+            }
+            Some(seconds)
+        }
+        None => None,
+    };
     let paper = match fields.get("paper") {
         Some(v) => serde_json::to_value(v)
             .map_err(|e| doc.error(&p(&["paper"]), false, format!("cannot be read as data: {e}")))?,
@@ -296,6 +315,7 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         report,
         figure,
         note,
+        budget,
         paper,
         spec_file: file.to_string(),
         spec_hash: blake3::hash(src.as_bytes()).to_hex().to_string(),
