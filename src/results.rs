@@ -62,11 +62,25 @@ pub struct StudyOutput {
     pub summary: DataFrame,
     /// The `vary:` input paths, in file order (quarter-car studies; empty otherwise).
     pub varied: Vec<String>,
-    /// The spec's `figures:` choices as (x path, metric names); empty for the defaults.
-    pub figures: Vec<(String, Vec<String>)>,
+    /// How the report shows the study, as its kind offers (or the spec's `figures:` chose);
+    /// empty for the kinds whose sections the report still lays out itself.
+    pub views: Vec<View>,
     /// Simulations the paper add-on asked for (constant inertances beside a variable inerter,
     /// `study::paper`), read back from the cache like the series; not drawn as the study's own.
     pub companions: Vec<Series>,
+}
+
+/// One way of showing a study's tidy table: plain data the report interprets without knowing
+/// the study's kind (quantities by name, `quantity::metric` gives their units and precision).
+#[derive(Debug, Clone, PartialEq)]
+pub enum View {
+    /// Summary metrics `y` against the input column `x`: a panel per metric, a curve per
+    /// configuration and value of the other varied inputs.
+    Against { x: String, y: Vec<String> },
+    /// Every row of the table: its configuration, each varied input, then these metrics.
+    Summary { metrics: Vec<String> },
+    /// Time plots of the series (every series when few, else each configuration's extremes).
+    TimePlots,
 }
 
 /// One curve / configuration / parameter of a study.

@@ -462,7 +462,7 @@ fn assemble(
         series: a.series,
         summary: a.summary,
         varied: a.varied,
-        figures: a.figures,
+        views: a.views,
         companions: a.companions,
     })
 }

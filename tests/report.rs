@@ -232,7 +232,7 @@ fn hostile_output() -> StudyOutput {
         paper: Value::Null,
         summary: DataFrame::default(),
         varied: Vec::new(),
-        figures: Vec::new(),
+        views: Vec::new(),
         companions: Vec::new(),
         series: vec![Series {
             configuration: HOSTILE.into(),

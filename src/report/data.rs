@@ -9,7 +9,7 @@ use super::glossary;
 use super::ReportError;
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::{MetricSettings, SignalMetrics};
-use crate::results::{Series, StudyOutput};
+use crate::results::{Series, StudyOutput, View};
 use serde::Serialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -735,11 +735,9 @@ fn curve_label(configuration: &str, others: &[(&String, Option<f64>)]) -> String
     label.trim_end().to_string()
 }
 
-/// The figures and table of a quarter-car study with `vary:`: each chosen metric against each
-/// varied input (the spec's `figures:`, else one figure per varied input), one curve per
-/// configuration and value of the other varied inputs; and the summary table of every run.
-fn varied_quarter_car(o: &StudyOutput, report: &str) -> Result<(Vec<Figure>, Vec<Table>), ReportError> {
-    let base = slug(&o.name);
+/// The section of a study that offers views (`results::View`): each interpreted over its tidy
+/// table and series, whatever the study's kind.
+fn view_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
     let configs: Vec<String> = o
         .summary
         .column("configuration")
@@ -751,83 +749,103 @@ fn varied_quarter_car(o: &StudyOutput, report: &str) -> Result<(Vec<Figure>, Vec
     // Each varied input's column, in `vary:` order.
     let inputs: Vec<(&String, Vec<Option<f64>>)> =
         o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
-    let input = |path: &String| inputs.iter().find(|(p, _)| *p == path).map_or(&[][..], |(_, v)| &v[..]);
-    let default_y = ["body_acceleration.rms", "dynamic_tire_load.rms"].map(String::from).to_vec();
-    let choices: Vec<(String, Vec<String>)> = if o.figures.is_empty() {
-        o.varied.iter().map(|x| (x.clone(), default_y.clone())).collect()
-    } else {
-        o.figures.clone()
-    };
-    let mut figures = Vec::new();
-    for (x, ys) in &choices {
-        let xs = input(x);
-        // Rows grouped into curves by configuration and the other inputs' values, first seen first.
-        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-        for (row, config) in configs.iter().enumerate() {
-            if xs[row].is_none() {
-                continue;
-            }
-            let others: Vec<(&String, Option<f64>)> = o
-                .varied
-                .iter()
-                .filter(|p| *p != x)
-                .map(|p| (p, input(p).get(row).copied().flatten()))
-                .collect();
-            let label = curve_label(config, &others);
-            match groups.iter_mut().find(|(l, _)| *l == label) {
-                Some((_, rows)) => rows.push(row),
-                None => groups.push((label, vec![row])),
-            }
+    let (mut figures, mut tables) = (Vec::new(), Vec::new());
+    for view in &o.views {
+        match view {
+            View::Against { x, y } => figures.push(against_figure(o, report, &configs, &inputs, x, y)?),
+            View::Summary { metrics } => tables.push(summary_table(o, &configs, &inputs, metrics)?),
+            View::TimePlots => figures.extend(time_figures(o, report, None)?),
         }
-        let x_scale = param_info(crate::inputs::leaf(x)).display_scale;
-        let mut panels = Vec::new();
-        let mut labels = Vec::new();
-        for y in ys {
-            let q = crate::quantity::metric(y).ok_or_else(|| data_err(o, format!("unknown metric `{y}`")))?;
-            let values = summary_numbers(o, y)?;
-            let curves = groups
-                .iter()
-                .map(|(label, rows)| {
-                    let mut points: Vec<(f64, f64)> =
-                        rows.iter().filter_map(|&r| Some((xs[r]? * x_scale, values[r]? * q.scale))).collect();
-                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    Curve { label: label.clone(), points, reference: false }
-                })
-                .collect();
-            panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
-            labels.push(q.label.clone());
-        }
-        let id = format!("{base}-{}", slug(&format!("{}-{x}", ys.join("-"))));
-        let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false };
-        let axis = input_axis(x);
-        let lower = axis.chars().next().map_or(String::new(), |c| c.to_lowercase().collect())
-            + &axis[axis.chars().next().map_or(0, char::len_utf8)..];
-        let caption = match labels.split_last() {
-            Some((last, [])) => format!("{last} against {lower}"),
-            Some((last, rest)) => format!("{} and {last} against {lower}", rest.join(", ")),
-            None => String::new(),
-        };
-        figures.push(figure(report, &id, "", caption, chart)?);
     }
-    // The tyre load's peak is k_t times the step at t = 0 whatever the suspension: not shown.
-    let shown = [
-        "body_acceleration.rms",
-        "body_acceleration.peak",
-        "dynamic_tire_load.rms",
-        "suspension_travel.peak",
-        "inertance.min",
-        "inertance.max",
-    ];
-    let quantities: Vec<crate::quantity::Quantity> =
-        shown.iter().filter_map(|name| crate::quantity::metric(name)).collect();
+    Ok(section(o, inputs_table(o), figures, tables))
+}
+
+/// Metrics `ys` against the input `x`, one panel per metric, one curve per configuration and
+/// value of the other varied inputs (rows grouped first seen first).
+fn against_figure(
+    o: &StudyOutput,
+    report: &str,
+    configs: &[String],
+    inputs: &[(&String, Vec<Option<f64>>)],
+    x: &String,
+    ys: &[String],
+) -> Result<Figure, ReportError> {
+    let input = |path: &String| inputs.iter().find(|(p, _)| *p == path).map_or(&[][..], |(_, v)| &v[..]);
+    // A varied input, or any other column of the table.
+    let own;
+    let xs = match inputs.iter().find(|(p, _)| *p == x) {
+        Some((_, v)) => &v[..],
+        None => {
+            own = summary_numbers(o, x)?;
+            &own[..]
+        }
+    };
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    for (row, config) in configs.iter().enumerate() {
+        if xs.get(row).copied().flatten().is_none() {
+            continue;
+        }
+        let others: Vec<(&String, Option<f64>)> =
+            o.varied.iter().filter(|p| *p != x).map(|p| (p, input(p).get(row).copied().flatten())).collect();
+        let label = curve_label(config, &others);
+        match groups.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, rows)) => rows.push(row),
+            None => groups.push((label, vec![row])),
+        }
+    }
+    let x_scale = param_info(crate::inputs::leaf(x)).display_scale;
+    let mut panels = Vec::new();
+    let mut labels = Vec::new();
+    for y in ys {
+        let q = crate::quantity::metric(y).ok_or_else(|| data_err(o, format!("unknown metric `{y}`")))?;
+        let values = summary_numbers(o, y)?;
+        let curves = groups
+            .iter()
+            .map(|(label, rows)| {
+                let mut points: Vec<(f64, f64)> =
+                    rows.iter().filter_map(|&r| Some((xs[r]? * x_scale, values[r]? * q.scale))).collect();
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Curve { label: label.clone(), points, reference: false }
+            })
+            .collect();
+        panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
+        labels.push(q.label.clone());
+    }
+    let id = format!("{}-{}", slug(&o.name), slug(&format!("{}-{x}", ys.join("-"))));
+    let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false };
+    let axis = input_axis(x);
+    let lower = axis.chars().next().map_or(String::new(), |c| c.to_lowercase().collect())
+        + &axis[axis.chars().next().map_or(0, char::len_utf8)..];
+    let caption = match labels.split_last() {
+        Some((last, [])) => format!("{last} against {lower}"),
+        Some((last, rest)) => format!("{} and {last} against {lower}", rest.join(", ")),
+        None => String::new(),
+    };
+    figure(report, &id, "", caption, chart)
+}
+
+/// Every row of the tidy table: configuration, varied inputs, then `metrics` at their printed
+/// precision.
+fn summary_table(
+    o: &StudyOutput,
+    configs: &[String],
+    inputs: &[(&String, Vec<Option<f64>>)],
+    metrics: &[String],
+) -> Result<Table, ReportError> {
+    let quantities: Vec<crate::quantity::Quantity> = metrics
+        .iter()
+        .map(|name| {
+            crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
+        })
+        .collect::<Result<_, _>>()?;
     let metric_values: Vec<Vec<Option<f64>>> =
-        shown.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
+        metrics.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
     let rows = configs
         .iter()
         .enumerate()
         .map(|(row, config)| {
             let mut cells = vec![config.clone()];
-            for (path, values) in &inputs {
+            for (path, values) in inputs {
                 cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(path, v)));
             }
             for (q, values) in quantities.iter().zip(&metric_values) {
@@ -841,20 +859,15 @@ fn varied_quarter_car(o: &StudyOutput, report: &str) -> Result<(Vec<Figure>, Vec
     header.extend(quantities.iter().map(|q| q.axis()));
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let caption = format!("Every simulation ({} in all): summary metrics", configs.len());
-    let mut t = table(&format!("{base}-summary"), "", caption, &header, rows);
+    let mut t = table(&format!("{}-summary", slug(&o.name)), "", caption, &header, rows);
     t.notes.push(format!(
         "The same numbers, unrounded: `inerterlab results {}` (CSV, JSON or Parquet).",
         o.name
     ));
-    Ok((figures, vec![t]))
+    Ok(t)
 }
 
 fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<StudySection, ReportError> {
-    if !o.varied.is_empty() {
-        let (mut figures, tables) = varied_quarter_car(o, report)?;
-        figures.extend(time_figures(o, report, None)?);
-        return Ok(section(o, inputs_table(o), figures, tables));
-    }
     let figures = time_figures(o, report, o.figure.filter(|_| paper_numbering))?;
     transient_and_rms_tables(o, paper_numbering, figures)
 }
@@ -1179,6 +1192,9 @@ pub fn study_section(
     report: &str,
     paper_numbering: bool,
 ) -> Result<StudySection, ReportError> {
+    if !o.views.is_empty() {
+        return view_section(o, report);
+    }
     match o.kind.as_str() {
         "inertance-sweep" => inertance_sweep(o, report, paper_numbering),
         "quarter-car" => quarter_car(o, report, paper_numbering),

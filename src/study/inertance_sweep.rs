@@ -226,7 +226,7 @@ impl InertanceSweep {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            figures: Vec::new(),
+            views: Vec::new(),
             companions: Vec::new(),
         })
     }

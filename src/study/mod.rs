@@ -14,7 +14,7 @@ pub use quarter_car::{Configuration, FigureChoice, QuarterCarStudy, Run};
 pub use suspension_study::{ParameterSweep, SuspensionStudy};
 
 use crate::plan::{self, Task, TaskInput, TaskKind};
-use crate::results::Series;
+use crate::results::{Series, View};
 use crate::spec::schema::{self, Key};
 use crate::spec::{decode, display_path, p, read, unknown, Doc, Presets, SpecError};
 use polars::prelude::{Column, DataFrame};
@@ -129,9 +129,9 @@ pub struct Assembled {
     pub series: Vec<Series>,
     /// The tidy table (`StudyOutput::summary`).
     pub summary: DataFrame,
-    /// The varied input paths and the spec's `figures:` choices (quarter-car studies).
+    /// The varied input paths (quarter-car studies) and the views the kind offers.
     pub varied: Vec<String>,
-    pub figures: Vec<(String, Vec<String>)>,
+    pub views: Vec<View>,
     /// Simulations planned for the paper add-on (`paper`), not part of the study's own views.
     pub companions: Vec<Series>,
 }

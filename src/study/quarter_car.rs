@@ -6,7 +6,7 @@ use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::plan::{Task, TaskInput, TaskKind};
-use crate::results::Series;
+use crate::results::{Series, View};
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{
     describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
@@ -483,7 +483,38 @@ fn companion_label(b: f64) -> String {
     format!("{COMPANION}, inerter.passive.inertance = {}", format_value(b))
 }
 
+/// The metrics a varied study draws against each varied input unless `figures:` says otherwise.
+const DEFAULT_AGAINST: [&str; 2] = ["body_acceleration.rms", "dynamic_tire_load.rms"];
+/// The summary table's metrics. The tyre load's peak is k_t times the step at t = 0 whatever
+/// the suspension: not shown.
+const SUMMARY_METRICS: [&str; 6] = [
+    "body_acceleration.rms",
+    "body_acceleration.peak",
+    "dynamic_tire_load.rms",
+    "suspension_travel.peak",
+    "inertance.min",
+    "inertance.max",
+];
+
 impl QuarterCarStudy {
+    /// With `vary:`, the metrics against each varied input (or the spec's `figures:`), the
+    /// table of every run, and the time plots. Without, none: the report lays out the paper's
+    /// Figs 8-9 and Tables 5-6 for named configurations.
+    fn views(&self) -> Vec<View> {
+        if self.vary.is_empty() {
+            return Vec::new();
+        }
+        let default_y = || DEFAULT_AGAINST.map(String::from).to_vec();
+        let mut views: Vec<View> = if self.figures.is_empty() {
+            self.vary.iter().map(|(x, _)| View::Against { x: x.clone(), y: default_y() }).collect()
+        } else {
+            self.figures.iter().map(|f| View::Against { x: f.x.clone(), y: f.y.clone() }).collect()
+        };
+        views.push(View::Summary { metrics: SUMMARY_METRICS.map(String::from).to_vec() });
+        views.push(View::TimePlots);
+        views
+    }
+
     /// One simulation per run.
     pub fn tasks(&self) -> Vec<Planned> {
         let planned = |(i, r): (usize, &Run)| Planned {
@@ -585,7 +616,7 @@ impl QuarterCarStudy {
             series,
             summary: tidy.finish(name)?,
             varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
-            figures: self.figures.iter().map(|f| (f.x.clone(), f.y.clone())).collect(),
+            views: self.views(),
             companions,
         })
     }

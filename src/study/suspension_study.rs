@@ -200,7 +200,7 @@ impl SuspensionStudy {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            figures: Vec::new(),
+            views: Vec::new(),
             companions: Vec::new(),
         })
     }
