@@ -246,3 +246,24 @@ fn the_init_example_sweeps_once_its_vary_lines_are_uncommented() {
     let StudyKind::QuarterCar(q) = &study.kind else { panic!() };
     assert_eq!((q.runs.len(), q.figures.len()), (2 * 8, 1));
 }
+
+/// The example sweeps' reported numbers are pinned like the paper's: the committed
+/// `reports/<name>.numbers.json` (written by `inerterlab snapshot`) pass `check` against what
+/// the real pipeline prints now.
+#[test]
+fn the_example_sweeps_numbers_pass_check_against_their_committed_snapshots() {
+    let read = |f: &str| std::fs::read_to_string(repo().join("experiments").join(f)).unwrap();
+    let p = Project::with(&[
+        ("damping_sweep.yaml", &read("damping_sweep.yaml")),
+        ("passive_inertance_sweep.yaml", &read("passive_inertance_sweep.yaml")),
+    ]);
+    p.run_ok();
+    for name in ["damping-sweep", "passive-inertance-sweep"] {
+        let file = format!("reports/{name}.numbers.json");
+        std::fs::copy(repo().join(&file), p.path(&file)).unwrap();
+    }
+    let (code, out, err) = p.cli(&["check"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("damping-sweep: 288 numbers match"), "{out}");
+    assert!(out.contains("passive-inertance-sweep: 216 numbers match"), "{out}");
+}
