@@ -63,7 +63,7 @@ enum Command {
         /// Override a parameter of the variable inerter's flywheel (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
-        /// step:<height m>
+        /// step:<height m>, or a road map as YAML, e.g. `{ speed: 20, iso8608: { class: C, seed: 1 } }`
         #[arg(long, default_value = "step:0.1")]
         road: String,
         /// [s]
@@ -72,6 +72,9 @@ enum Command {
         /// [Hz]
         #[arg(long = "sample-rate", default_value_t = quarter_car::DEFAULT_SAMPLE_RATE, allow_negative_numbers = true)]
         sample_rate: f64,
+        /// Every metric over this time window only, FROM:TO [s] (JSON output).
+        #[arg(long, value_name = "FROM:TO")]
+        window: Option<String>,
         /// Solver relative tolerance.
         #[arg(long, default_value_t = Tolerances::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
@@ -605,6 +608,7 @@ fn run(command: Command) -> Result<String, UsageError> {
             road,
             duration,
             sample_rate,
+            window,
             rtol,
             atol,
             format,
@@ -613,7 +617,8 @@ fn run(command: Command) -> Result<String, UsageError> {
             set_limits(memory.as_deref(), false)?;
             let vehicle_params = load_vehicle(&vehicle)?;
             let inerter = parse_inerter(&inerter, &set)?;
-            let road = parse_road(&road)?;
+            let road = parse_road(&road, duration)?;
+            let window = window.as_deref().map(|w| parse_window(w, duration)).transpose()?;
             let sim = Simulation {
                 vehicle: vehicle_params,
                 inerter,
@@ -636,18 +641,36 @@ fn run(command: Command) -> Result<String, UsageError> {
             let warnings: Vec<String> = r.warnings.iter().map(|w| w.to_string()).collect();
             Ok(match format {
                 Format::Json => {
-                    let m = MetricSettings::default();
-                    let metric = |x: &[f64]| SignalMetrics::of(&r.time, x, &m);
-                    serde_json::to_string_pretty(&serde_json::json!({
+                    let m = MetricSettings { window, ..MetricSettings::default() };
+                    let metric = |x: &[f64]| serde_json::json!(SignalMetrics::of(&r.time, x, &m));
+                    let v = &sim.vehicle;
+                    let static_load = (v.sprung_mass + v.unsprung_mass) * crate::model::metrics::GRAVITY;
+                    let ride = crate::model::metrics::RideMetrics::of(
+                        &r.time,
+                        &r.body_acceleration,
+                        &r.dynamic_tire_load,
+                        static_load,
+                        &m,
+                    );
+                    let mut body = metric(&r.body_acceleration);
+                    body["weighted_rms"] = ride.weighted_rms.into();
+                    body["comfort"] = crate::model::comfort::comfort_band(ride.weighted_rms).into();
+                    body["vdv"] = ride.vdv.into();
+                    body["crest_factor"] = ride.crest_factor.into();
+                    let mut tire = metric(&r.dynamic_tire_load);
+                    tire["rms_ratio"] = ride.rms_ratio.into();
+                    let mut out = serde_json::json!({
                         "metrics": {
-                            "body_acceleration": metric(&r.body_acceleration),
-                            "dynamic_tire_load": metric(&r.dynamic_tire_load),
+                            "body_acceleration": body,
+                            "dynamic_tire_load": tire,
                             "suspension_travel": metric(&r.suspension_travel),
                         },
                         "warnings": warnings,
-                    }))
-                    .unwrap()
-                        + "\n"
+                    });
+                    if let Some(w) = window {
+                        out["window"] = serde_json::json!(w);
+                    }
+                    serde_json::to_string_pretty(&out).unwrap() + "\n"
                 }
                 Format::Csv => {
                     for w in warnings {
@@ -810,13 +833,31 @@ fn parse_inerter(text: &str, set: &[String]) -> Result<Inerter, UsageError> {
     Ok(inerter)
 }
 
-fn parse_road(text: &str) -> Result<Road, UsageError> {
-    match text.split_once(':') {
-        Some(("step", h)) => {
-            let road = Road::Step { height: parse_number(h, "--road step:<height>")? };
-            road.check().map_err(|e| UsageError(format!("--road: {e}")))?;
-            Ok(road)
-        }
-        _ => Err(UsageError(format!("--road: `{text}` must be step:<height m>"))),
+/// `FROM:TO` [s], a metrics window inside the run.
+fn parse_window(text: &str, duration: f64) -> Result<[f64; 2], UsageError> {
+    let Some((a, b)) = text.split_once(':') else {
+        return Err(UsageError(format!("--window: `{text}` must be FROM:TO in seconds")));
+    };
+    let w = [parse_number(a, "--window FROM")?, parse_number(b, "--window TO")?];
+    match crate::model::metrics::window_error(w, duration) {
+        Some(message) => Err(UsageError(format!("--window {message}"))),
+        None => Ok(w),
     }
+}
+
+/// `step:<height>` (the paper's road), or a spec's `road:` map as a YAML flow map, e.g.
+/// `{ speed: 20, iso8608: { class: C, seed: 1 } }`.
+fn parse_road(text: &str, duration: f64) -> Result<Road, UsageError> {
+    if let Some(h) = text.strip_prefix("step:") {
+        let road = Road::step(parse_number(h, "--road step:<height>")?);
+        road.check(duration).map_err(|e| UsageError(format!("--road: {e}")))?;
+        return Ok(road);
+    }
+    if !text.trim_start().starts_with('{') {
+        return Err(UsageError(format!(
+            "--road: `{text}` must be step:<height m> or a road map such as `{{ speed: 20, iso8608: {{ class: C, seed: 1 }} }}`"
+        )));
+    }
+    crate::spec::road_from_text("--road", text, std::path::Path::new("."), duration)
+        .map_err(|e| UsageError(e.to_string()))
 }

@@ -15,7 +15,7 @@ const FLYWHEEL: &str = "inerter.variable.flywheel.";
 /// Every path a quarter-car study may vary, in the order a reader meets them.
 pub fn simulation_paths() -> Vec<String> {
     let mut out: Vec<String> = Vehicle::PARAMETERS.iter().map(|p| format!("vehicle.{p}")).collect();
-    out.push("road.step.height".into());
+    out.extend(Road::paths().into_iter().map(|p| format!("road.{p}")));
     out.push("inerter.passive.inertance".into());
     out.extend(FlywheelDesign::PARAMETERS.iter().map(|p| format!("{FLYWHEEL}{p}")));
     out.extend(
@@ -35,9 +35,11 @@ pub fn get(sim: &Simulation, path: &str) -> Option<f64> {
             _ => None,
         };
     }
-    match (path, &sim.road, &sim.inerter) {
-        ("road.step.height", Road::Step { height }, _) => Some(*height),
-        ("inerter.passive.inertance", _, Inerter::Passive { inertance }) => Some(*inertance),
+    if let Some(p) = path.strip_prefix("road.") {
+        return sim.road.get(p);
+    }
+    match (path, &sim.inerter) {
+        ("inerter.passive.inertance", Inerter::Passive { inertance }) => Some(*inertance),
         ("duration", ..) => Some(sim.duration),
         ("sample_rate", ..) => Some(sim.sample_rate),
         ("solver.rtol", ..) => Some(sim.tolerances.rtol),
@@ -63,9 +65,11 @@ pub fn set(sim: &mut Simulation, path: &str, value: f64) -> Result<bool, String>
         }
         return Ok(true);
     }
-    let slot = match (path, &mut sim.road, &mut sim.inerter) {
-        ("road.step.height", Road::Step { height }, _) => height,
-        ("inerter.passive.inertance", _, Inerter::Passive { inertance }) => inertance,
+    if let Some(p) = path.strip_prefix("road.") {
+        return sim.road.set(p, value);
+    }
+    let slot = match (path, &mut sim.inerter) {
+        ("inerter.passive.inertance", Inerter::Passive { inertance }) => inertance,
         ("duration", ..) => &mut sim.duration,
         ("sample_rate", ..) => &mut sim.sample_rate,
         ("solver.rtol", ..) => &mut sim.tolerances.rtol,

@@ -23,6 +23,14 @@ pub const SIGNALS: [(&str, &str, &str); 3] = [
 /// The measures of each signal (`model::metrics::SignalMetrics`' fields).
 pub const METRICS: [&str; 5] = ["rms", "peak", "rise_time", "settling_time", "overshoot"];
 
+/// The ride measures (`model::metrics::RideMetrics`' fields) by their metric names.
+pub const RIDE_METRICS: [&str; 4] = [
+    "body_acceleration.weighted_rms",
+    "body_acceleration.vdv",
+    "body_acceleration.crest_factor",
+    "dynamic_tire_load.rms_ratio",
+];
+
 /// How a summary metric is printed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quantity {
@@ -48,11 +56,12 @@ impl Quantity {
     }
 }
 
-/// Every summary metric's name, in column order: each signal's five measures, then the
-/// inerter's lowest and highest inertance over the run.
+/// Every summary metric's name, in column order: each signal's five measures, the ride
+/// measures, then the inerter's lowest and highest inertance over the run.
 pub fn metric_names() -> Vec<String> {
     let mut out: Vec<String> =
         SIGNALS.iter().flat_map(|(s, _, _)| METRICS.iter().map(move |m| format!("{s}.{m}"))).collect();
+    out.extend(RIDE_METRICS.map(String::from));
     out.extend(["inertance.min".to_string(), "inertance.max".to_string()]);
     out
 }
@@ -73,6 +82,19 @@ pub fn metric(name: &str) -> Option<Quantity> {
             "max" => Some(q("Highest inertance".into(), "kg", 1.0, 2)),
             _ => None,
         };
+    }
+    match name {
+        "body_acceleration.weighted_rms" => {
+            return Some(q("Weighted RMS body acceleration (ISO 2631-1 Wk)".into(), "m/s²", 1.0, 4))
+        }
+        "body_acceleration.vdv" => return Some(q("Vibration dose value (Wk)".into(), "m/s^1.75", 1.0, 4)),
+        "body_acceleration.crest_factor" => {
+            return Some(q("Crest factor of weighted body acceleration".into(), "", 1.0, 2))
+        }
+        "dynamic_tire_load.rms_ratio" => {
+            return Some(q("RMS dynamic tire load / static load".into(), "", 1.0, 4))
+        }
+        _ => {}
     }
     let &(_, reading, unit) = SIGNALS.iter().find(|(s, _, _)| *s == signal)?;
     let lower = reading.to_lowercase();
@@ -99,7 +121,7 @@ mod tests {
     #[test]
     fn every_listed_metric_has_a_printing() {
         let names = metric_names();
-        assert_eq!(names.len(), 17);
+        assert_eq!(names.len(), 21);
         for name in &names {
             assert!(metric(name).is_some(), "{name}");
         }

@@ -109,6 +109,14 @@ fn bad_input_exits_2_with_one_line() {
         &["simulate", "--sample-rate", "-5"],
         &["simulate", "--road", "bump:0.1"],
         &["simulate", "--inerter", "none", "--set", "density=1"],
+        &["simulate", "--road", "{ speed: -10, bump: { height: 0.05, length: 1 } }"],
+        &["simulate", "--road", "{ speed: 20, iso8608: { class: Z, seed: 1 } }"],
+        &["simulate", "--road", "{ speed: 20, iso8608: { class: C, seed: 1, band: [2, 1] } }"],
+        &["simulate", "--road", "{ speed: 20, iso8608: { class: C, seed: 1, length: 0 } }"],
+        &["simulate", "--road", "{ speed: 20, profile: { file: no/such.csv } }"],
+        &["simulate", "--road", "{ bump: { height: 0.05, length: 1 } }"],
+        &["simulate", "--window", "3:1"],
+        &["simulate", "--window", "1:9"],
     ];
     for args in cases {
         let (code, out, err) = inerterlab(args);
@@ -197,4 +205,49 @@ fn run_with_root_uses_that_projects_templates_wherever_it_is_started() {
     let md = std::fs::read_to_string(root.path().join("reports/mine.md")).unwrap();
     assert!(md.starts_with("MY LAYOUT: "), "{md}");
     assert!(root.path().join("reports/mine.html").exists());
+}
+
+#[test]
+fn simulate_on_a_road_reports_ride_measures_over_the_window() {
+    let (code, out, err) = inerterlab(&[
+        "simulate",
+        "--inerter",
+        "passive:6",
+        "--duration",
+        "3",
+        "--window",
+        "1:3",
+        "--road",
+        "{ speed: 10, bump: { height: 0.05, length: 1, start: 0.5 } }",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let body = &v["metrics"]["body_acceleration"];
+    for key in ["rms", "weighted_rms", "vdv", "crest_factor", "comfort"] {
+        assert!(!body[key].is_null(), "{key}: {out}");
+    }
+    assert!(v["metrics"]["dynamic_tire_load"]["rms_ratio"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["window"], serde_json::json!([1.0, 3.0]));
+}
+
+#[test]
+fn a_bad_road_spec_exits_2_and_writes_nothing() {
+    let root = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(root.path().join("experiments")).unwrap();
+    std::fs::write(
+        root.path().join("experiments/bad.yaml"),
+        "name: bad\nstudy: quarter-car\nroad: { speed: 20, iso8608: { class: Z, seed: 1 } }\nconfigurations:\n  A: { inerter: none }\n",
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .args(["run", "--root", root.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("experiments/bad.yaml:3:") && err.contains("road.iso8608.class"), "{err}");
+    for dir in ["cache", "reports"] {
+        let entries = std::fs::read_dir(root.path().join(dir)).map(|d| d.count()).unwrap_or(0);
+        assert_eq!(entries, 0, "{dir} written");
+    }
 }

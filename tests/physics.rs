@@ -458,7 +458,8 @@ fn undamped_passive_quarter_car_conserves_energy() {
     let h = 0.1;
     for b in [0.0, 6.0, 50.0] {
         let vehicle = Vehicle { suspension_damping: 0.0, ..Vehicle::TABLE3 };
-        let car = QuarterCar::new(vehicle, Inerter::Passive { inertance: b }, Road::Step { height: h });
+        let car =
+            QuarterCar::new(vehicle, Inerter::Passive { inertance: b }, Road::step(h).track(5.0).unwrap());
         let e0 = 0.5 * vehicle.tire_stiffness * h * h;
         let times: Vec<f64> = (0..=500).map(|i| i as f64 / 100.0).collect();
         let mut worst: f64 = 0.0;

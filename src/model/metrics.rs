@@ -29,12 +29,22 @@ pub struct MetricSettings {
     /// peak always use the samples as they are.
     #[serde(default)]
     pub step_after_first_sample: bool,
+    /// `[from, to]` [s]: every metric over the samples in this window only (to leave out a
+    /// start-up transient); `None`: the whole run. The Wk filter still runs from t = 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<[f64; 2]>,
 }
 
 /// Defaults: MATLAB `stepinfo`'s 10-90 % rise and 2 % settling thresholds, samples as simulated.
 impl Default for MetricSettings {
     fn default() -> Self {
-        MetricSettings { rise_low: 0.1, rise_high: 0.9, settling_band: 0.02, step_after_first_sample: false }
+        MetricSettings {
+            rise_low: 0.1,
+            rise_high: 0.9,
+            settling_band: 0.02,
+            step_after_first_sample: false,
+            window: None,
+        }
     }
 }
 
@@ -50,6 +60,8 @@ pub struct SignalMetrics {
 
 impl SignalMetrics {
     pub fn of(time: &[f64], x: &[f64], settings: &MetricSettings) -> SignalMetrics {
+        let range = window_range(time, settings.window);
+        let (time, x) = (&time[range.clone()], &x[range]);
         let from_rest;
         let transient = if settings.step_after_first_sample && !x.is_empty() {
             from_rest = std::iter::once(0.0).chain(x[1..].iter().copied()).collect::<Vec<f64>>();
@@ -63,6 +75,73 @@ impl SignalMetrics {
             rise_time: rise_time(time, transient, settings.rise_low, settings.rise_high),
             settling_time: settling_time(time, transient, settings.settling_band),
             overshoot: overshoot(transient),
+        }
+    }
+}
+
+/// The indices of the samples whose times lie in `window` ([from, to], both included); all
+/// of them for `None`.
+pub fn window_range(time: &[f64], window: Option<[f64; 2]>) -> std::ops::Range<usize> {
+    match window {
+        None => 0..time.len(),
+        Some([from, to]) => {
+            let start = time.partition_point(|&t| t < from);
+            let end = time.partition_point(|&t| t <= to).max(start);
+            start..end
+        }
+    }
+}
+
+/// Why a metrics window cannot be used for a run of `duration` [s], if it cannot.
+pub fn window_error([from, to]: [f64; 2], duration: f64) -> Option<String> {
+    if !(from.is_finite() && to.is_finite() && from >= 0.0) {
+        return Some(format!("must be [from, to] with 0 <= from, got [{from}, {to}]"));
+    }
+    if from >= to {
+        return Some(format!("is reversed or empty: from {from} s must be below to {to} s"));
+    }
+    if to > duration {
+        return Some(format!("ends at {to} s, after the run's {duration} s"));
+    }
+    None
+}
+
+/// Ride measures of a run (ISO 2631-1 comfort and road holding), over the metrics window.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RideMetrics {
+    /// RMS of the Wk-weighted body acceleration [m/s^2] (ISO 2631-1 Eq 1).
+    pub weighted_rms: f64,
+    /// Vibration dose value of the weighted body acceleration [m/s^1.75] (ISO 2631-1 Eq 9).
+    pub vdv: f64,
+    /// Peak over RMS of the weighted body acceleration.
+    pub crest_factor: f64,
+    /// RMS dynamic tyre load over the static tyre load (m_s + m_u) g: road holding.
+    pub rms_ratio: f64,
+}
+
+/// Standard gravity [m/s^2].
+pub const GRAVITY: f64 = 9.80665;
+
+impl RideMetrics {
+    /// From uniformly sampled body acceleration and dynamic tyre load; `static_load` [N] is
+    /// (m_s + m_u) g. The Wk filter runs over the whole record from rest, then the window
+    /// selects samples.
+    pub fn of(
+        time: &[f64],
+        body_acceleration: &[f64],
+        dynamic_tire_load: &[f64],
+        static_load: f64,
+        settings: &MetricSettings,
+    ) -> RideMetrics {
+        let dt = if time.len() > 1 { time[1] - time[0] } else { 1.0 };
+        let weighted = super::comfort::weighted(body_acceleration, dt);
+        let range = window_range(time, settings.window);
+        let aw = &weighted[range.clone()];
+        RideMetrics {
+            weighted_rms: rms(aw),
+            vdv: super::comfort::vibration_dose_value(aw, dt),
+            crest_factor: super::comfort::crest_factor(aw),
+            rms_ratio: rms(&dynamic_tire_load[range]) / static_load,
         }
     }
 }

@@ -20,6 +20,12 @@ pub trait HybridSystem<const N: usize> {
     fn derivative(&self, t: f64, y: &[f64; N], mode: Self::Mode) -> [f64; N];
     /// Changes sign where the system leaves `mode`. Return a constant for "never".
     fn switching(&self, t: f64, y: &[f64; N], mode: Self::Mode) -> f64;
+    /// The first time after `t` at which the right-hand side has a kink known in advance (a
+    /// road's knot or a bump's end): steps end exactly there, so none straddles it. Infinity
+    /// for none. The right-hand side must stay continuous there (a kink, not a jump).
+    fn next_kink(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Error control and limits.
@@ -183,13 +189,27 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
             return Err(SolverError::TooManySteps(MAX_STEPS));
         }
         h = h.min(max_step);
+        // A step that would pass a known kink ends on it instead; the controller's proposal is
+        // kept for the step after.
+        let h_free = h;
+        let kink = system.next_kink(t);
+        let at_kink = kink < t_end && t + h >= kink;
+        if at_kink {
+            h = kink - t;
+        }
         // A step that would end within 1 % of t_end is stretched to end exactly there (as in
         // Hairer's DOPRI5), so rounding in t never leaves a sliver of a last step.
-        let last = t + 1.01 * h >= t_end;
+        let last = !at_kink && t + 1.01 * h >= t_end;
         if last {
             h = t_end - t;
         }
-        let t_new = if last { t_end } else { t + h };
+        let t_new = if last {
+            t_end
+        } else if at_kink {
+            kink
+        } else {
+            t + h
+        };
         if h < 1e-14 * t.abs().max(1.0) {
             return Err(SolverError::StepSizeUnderflow { t, h });
         }
@@ -263,6 +283,9 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
             fac = fac.min(1.0);
         }
         h *= fac;
+        if at_kink && !last_rejected {
+            h = h.max(h_free);
+        }
         err_prev = e.max(1e-4);
         last_rejected = false;
     }

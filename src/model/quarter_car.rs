@@ -17,7 +17,7 @@
 
 use super::flywheel::{FlywheelDesign, GeometryWarning};
 use super::ode::{self, HybridSystem, SolverError, SolverStats, Tolerances};
-use super::road::Road;
+use super::road::{Road, Track};
 use std::f64::consts::PI;
 
 /// Quarter-vehicle parameters (Table 3), SI units.
@@ -113,7 +113,7 @@ pub enum Inerter {
 
 /// Everything one simulation needs. Its serde form, flattened to dotted paths, is the
 /// simulation's cache key (`plan::fields_of`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Simulation {
     pub vehicle: Vehicle,
     pub inerter: Inerter,
@@ -136,7 +136,7 @@ impl Simulation {
         Simulation {
             vehicle: Vehicle::TABLE3,
             inerter,
-            road: Road::Step { height: 0.1 },
+            road: Road::step(0.1),
             duration: DEFAULT_DURATION,
             sample_rate: DEFAULT_SAMPLE_RATE,
             tolerances: Tolerances::default(),
@@ -186,7 +186,7 @@ pub enum SliderMode {
 /// The quarter car as an ODE system (crate-visible so tests and benches can drive it).
 pub struct QuarterCar {
     vehicle: Vehicle,
-    road: Road,
+    road: Track,
     inerter: InerterModel,
 }
 
@@ -203,7 +203,7 @@ enum InerterModel {
 }
 
 impl QuarterCar {
-    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Road) -> QuarterCar {
+    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Track) -> QuarterCar {
         let inerter = match inerter {
             Inerter::None => InerterModel::Constant(0.0),
             Inerter::Passive { inertance } => InerterModel::Constant(inertance),
@@ -282,6 +282,10 @@ impl HybridSystem<4> for QuarterCar {
             InerterModel::Flywheel { stop_speed, .. } => self.flywheel_speed(y) - stop_speed,
         }
     }
+
+    fn next_kink(&self, t: f64) -> f64 {
+        self.road.next_kink(t)
+    }
 }
 
 /// How many simulations this process has started: every one belongs to a planned task, so a
@@ -296,7 +300,6 @@ pub fn simulations_started() -> u64 {
 pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
     SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     sim.vehicle.check().map_err(SimulationError::Invalid)?;
-    sim.road.check().map_err(SimulationError::Invalid)?;
     if !(sim.duration.is_finite() && sim.duration > 0.0 && sim.duration <= 1e4) {
         return Err(SimulationError::Invalid(format!(
             "duration must be in (0, 10000] s, got {}",
@@ -323,7 +326,8 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
             flywheel.check().map_err(|e| SimulationError::Invalid(e.to_string()))?
         }
     };
-    let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
+    let track = sim.road.track(sim.duration).map_err(|e| SimulationError::Invalid(e.to_string()))?;
+    let car = QuarterCar::new(sim.vehicle, sim.inerter, track);
     let n = sim.sample_count();
     let times: Vec<f64> = (0..n).map(|i| i as f64 / sim.sample_rate).collect();
     let mut out = Response {

@@ -171,7 +171,7 @@ const fn param(
     }
 }
 
-const PARAMS: [Param; 21] = [
+const PARAMS: &[Param] = &[
     param("density", "Density", "ρ", "kg/m³", ("kg/m³", 1.0, 0)),
     param("outer_diameter", "Outer diameter", "d_o", "m", ("mm", 1e3, 1)),
     param("inner_diameter", "Inner diameter", "d_i", "m", ("mm", 1e3, 1)),
@@ -194,6 +194,15 @@ const PARAMS: [Param; 21] = [
     param("rtol", "Solver rtol", "", "", ("", 1.0, 12)),
     param("atol", "Solver atol", "", "", ("", 1.0, 15)),
     param("max_step", "Largest solver step", "", "s", ("s", 1.0, 6)),
+    // Roads (`road.<kind>.<parameter>`, `road.speed`).
+    param("speed", "Vehicle speed", "v", "m/s", ("m/s", 1.0, 1)),
+    param("roughness", "Road roughness", "Gd(n0)", "m³", ("1e-6 m³", 1e6, 0)),
+    param("waviness", "Road waviness", "w", "", ("", 1.0, 2)),
+    param("seed", "Road seed", "", "", ("", 1.0, 0)),
+    param("amplitude", "Road amplitude", "A", "m", ("mm", 1e3, 1)),
+    param("frequency", "Road frequency", "f", "Hz", ("Hz", 1.0, 2)),
+    param("length", "Road length", "L", "m", ("m", 1.0, 2)),
+    param("start", "Bump start", "", "s", ("s", 1.0, 3)),
 ];
 
 /// Metadata for a parameter name; unknown names are shown as they are, in SI.
@@ -284,7 +293,7 @@ pub(crate) fn number(v: Option<&Value>) -> Option<f64> {
     v.and_then(Value::as_f64)
 }
 
-fn figure(
+pub(crate) fn figure(
     report: &str,
     id: &str,
     number: &str,
@@ -301,7 +310,7 @@ fn figure(
     })
 }
 
-fn table(
+pub(crate) fn table(
     id: &str,
     number: &str,
     caption: impl Into<String>,
@@ -705,7 +714,7 @@ const ZOOM_SECONDS: f64 = 0.3;
 const MAX_TIME_SERIES: usize = 6;
 
 /// A summary column as f64 values (nulls, where an input does not apply, as None).
-fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
+pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
     let col =
         o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
     let values = col.f64().map_err(|e| data_err(o, format!("summary: column `{name}`: {e}")))?;
@@ -713,11 +722,11 @@ fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, Repo
 }
 
 /// The axis label of a varied input path: its parameter's reading name and display unit.
-fn input_axis(path: &str) -> String {
+pub(crate) fn input_axis(path: &str) -> String {
     param_axis(crate::inputs::leaf(path))
 }
 
-fn input_display(path: &str, si: f64) -> String {
+pub(crate) fn input_display(path: &str, si: f64) -> String {
     param_display(crate::inputs::leaf(path), si)
 }
 
@@ -853,9 +862,13 @@ fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<S
     if !o.varied.is_empty() {
         let (mut figures, tables) = varied_quarter_car(o, report)?;
         figures.extend(time_figures(o, report, None)?);
+        figures.extend(super::roads::road_figures(o, report)?);
+        let mut tables = tables;
+        tables.extend(super::roads::ride_table(o)?);
         return Ok(section(o, inputs_table(o), figures, tables));
     }
-    let figures = time_figures(o, report, o.figure.filter(|_| paper_numbering))?;
+    let mut figures = time_figures(o, report, o.figure.filter(|_| paper_numbering))?;
+    figures.extend(super::roads::road_figures(o, report)?);
     transient_and_rms_tables(o, paper_numbering, figures)
 }
 
@@ -1056,7 +1069,9 @@ fn transient_and_rms_tables(
     if let Some((label, _, _)) = &reference {
         table6.notes.push(format!("Improvements are relative to \"{label}\"."));
     }
-    Ok(section(o, inputs_table(o), figures, vec![table5, table6]))
+    let mut tables = vec![table5, table6];
+    tables.extend(super::roads::ride_table(o)?);
+    Ok(section(o, inputs_table(o), figures, tables))
 }
 
 // ---------------------------------------------------------------- suspension study

@@ -17,6 +17,7 @@ pub mod figures;
 pub mod format;
 pub mod glossary;
 pub mod render;
+mod roads;
 
 use crate::results::StudyOutput;
 use std::collections::BTreeMap;

@@ -9,6 +9,7 @@
 
 pub mod guard;
 pub mod locate;
+mod road;
 pub mod schema;
 
 use crate::model::flywheel::{DesignError, FlywheelDesign};
@@ -51,6 +52,8 @@ impl fmt::Display for SpecError {
 pub struct Presets {
     pub flywheels: BTreeMap<String, FlywheelDesign>,
     pub vehicles: BTreeMap<String, Vehicle>,
+    /// The project root, which files a spec names (a road's `profile.file`) are relative to.
+    pub root: PathBuf,
 }
 
 /// A flywheel after presets and overrides, with the preset it started from.
@@ -89,12 +92,19 @@ impl SimSettings {
         Simulation {
             vehicle: self.vehicle,
             inerter,
-            road: self.road,
+            road: self.road.clone(),
             duration: self.duration,
             sample_rate: self.sample_rate,
             tolerances: self.solver,
         }
     }
+}
+
+/// A road map given as text (`simulate --road`), `what` naming it in errors; files it names
+/// are relative to `root`.
+pub fn road_from_text(what: &str, text: &str, root: &Path, duration: f64) -> Result<Road, SpecError> {
+    let doc = Doc::parse(what, text)?;
+    doc.road_map(&doc.root, &[], root, duration)
 }
 
 /// The study files of `experiments_dir`: its `*.yaml` files, sorted, not recursing (so
@@ -220,7 +230,7 @@ fn second_key_line(src: &str, at: (usize, usize), key: &str) -> Option<(usize, u
 impl Presets {
     /// Loads `experiments_dir/presets/{flywheels,vehicles}.yaml`; a missing file is no presets.
     pub fn load(experiments_dir: &Path, root: &Path) -> Result<Presets, SpecError> {
-        let mut presets = Presets::default();
+        let mut presets = Presets { root: root.to_path_buf(), ..Presets::default() };
         let dir = experiments_dir.join("presets");
         let flywheels = dir.join("flywheels.yaml");
         if flywheels.exists() {
@@ -734,21 +744,6 @@ impl<'a> Doc<'a> {
                 (vehicle, v.get("preset").and_then(Value::as_str).map(str::to_string))
             }
         };
-        let road = match f.get("road") {
-            None => Road::Step { height: 0.1 },
-            Some(v) => {
-                let rf = self.strict(v, &p(&["road"]), &["road"])?;
-                let spath = p(&["road", "step"]);
-                let step =
-                    rf.get("step").ok_or_else(|| self.error(&p(&["road"]), false, "missing `step`"))?;
-                let sf = self.strict(step, &spath, &["step"])?;
-                let hpath = p(&["road", "step", "height"]);
-                let height = sf.get("height").ok_or_else(|| self.error(&spath, false, "missing `height`"))?;
-                let road = Road::Step { height: self.number(height, &hpath)? };
-                road.check().map_err(|e| self.error(&hpath, false, e))?;
-                road
-            }
-        };
         let duration = match f.get("duration") {
             None => quarter_car::DEFAULT_DURATION,
             Some(v) => self.quantity(v, &p(&["duration"]), Rule::Positive, "s")?,
@@ -760,6 +755,10 @@ impl<'a> Doc<'a> {
         if let Some((field, message)) = sampling_error(duration, sample_rate) {
             return Err(self.error(&p(&[field]), false, message));
         }
+        let road = match f.get("road") {
+            None => Road::step(0.1),
+            Some(v) => self.road_map(v, &p(&["road"]), &presets.root, duration)?,
+        };
         let mut solver = Tolerances::default();
         if let Some(v) = f.get("solver") {
             let spath = p(&["solver"]);

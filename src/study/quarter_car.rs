@@ -3,7 +3,7 @@
 //! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run.
 
 use super::{column, group, Assembled, Planned, Tidy};
-use crate::model::metrics::{MetricSettings, SignalMetrics};
+use crate::model::metrics::{MetricSettings, RideMetrics, SignalMetrics};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::results::Series;
@@ -103,7 +103,14 @@ fn vary_rule(path: &str) -> (Rule, &'static str) {
     match path.split('.').next().unwrap_or("") {
         "vehicle" if leaf == "suspension_damping" => (Rule::NonNegative, schema::unit("vehicle", leaf)),
         "vehicle" => (Rule::Positive, schema::unit("vehicle", leaf)),
-        "road" => (Rule::Any, "m"),
+        "road" => match leaf {
+            "speed" | "frequency" | "from" | "to" | "length" | "roughness" | "waviness" => {
+                let kind = path.split('.').nth(1).unwrap_or("road");
+                (Rule::Positive, schema::unit(if leaf == "speed" { "road" } else { kind }, leaf))
+            }
+            "seed" | "start" => (Rule::NonNegative, schema::unit("bump", leaf)),
+            _ => (Rule::Any, "m"),
+        },
         "inerter" if path.starts_with("inerter.passive.") => (Rule::NonNegative, "kg"),
         "inerter" => (flywheel_rule(leaf), schema::unit("flywheel", leaf)),
         "solver" if leaf == "max_step" => (Rule::NonNegative, "s"),
@@ -153,6 +160,29 @@ pub(crate) fn parse(
                     ));
                 }
             };
+        }
+        if let Some(v) = mf.get("window") {
+            let wpath = join(&mpath, "window");
+            let Value::Sequence(items) = v else {
+                return Err(doc.error(
+                    &wpath,
+                    false,
+                    format!("expected [from, to] in s, got {}", describe(v)),
+                ));
+            };
+            let [a, b] = &items[..] else {
+                return Err(doc.error(
+                    &wpath,
+                    false,
+                    format!("expected [from, to], got {} values", items.len()),
+                ));
+            };
+            let from = doc.quantity(a, &join(&wpath, "0"), Rule::NonNegative, "s")?;
+            let to = doc.quantity(b, &join(&wpath, "1"), Rule::NonNegative, "s")?;
+            if let Some(message) = crate::model::metrics::window_error([from, to], sim.duration) {
+                return Err(doc.error(&wpath, false, message));
+            }
+            metrics.window = Some([from, to]);
         }
         if metrics.rise_low >= metrics.rise_high {
             return Err(doc.error(
@@ -418,10 +448,12 @@ fn runs(
                     .find(|(&a, _)| axes[a].path.starts_with(prefix))
                     .map(|(&a, &i)| axes[a].points[i].path.clone())
             };
-            simulation
-                .road
-                .check()
-                .map_err(|e| doc.error(&at_path("road.").unwrap_or_else(|| p(&["road"])), false, e))?;
+            if let Err(e) = simulation.road.check(simulation.duration) {
+                return Err(match at_path("road.").or_else(|| at_path("duration")) {
+                    Some(path) => doc.error(&path, false, e.to_string()),
+                    None => doc.road_error(&p(&["road"]), &e),
+                });
+            }
             if let Some((field, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
                 let path = at_path(field).or_else(|| at_path("duration")).unwrap_or_else(|| p(&[field]));
                 return Err(doc.error(&path, false, message));
@@ -490,7 +522,7 @@ impl QuarterCarStudy {
             label: r.label.clone(),
             series: i,
             kind: TaskKind::Simulation,
-            input: TaskInput::Simulation(r.simulation),
+            input: TaskInput::Simulation(r.simulation.clone()),
         };
         let mut out: Vec<Planned> = self.runs.iter().enumerate().map(planned).collect();
         for (i, &b) in self.companions.iter().enumerate() {
@@ -563,7 +595,7 @@ impl QuarterCarStudy {
         for (path, _) in &self.vary {
             tidy.declare(path);
         }
-        for s in &series {
+        for (s, run) in series.iter().zip(&self.runs) {
             let row = tidy.row(&s.configuration);
             for (path, _) in &self.vary {
                 tidy.set(row, path, s.parameters.get(path).copied());
@@ -575,6 +607,19 @@ impl QuarterCarStudy {
                 for (measure, value) in crate::quantity::METRICS.iter().zip(values) {
                     tidy.set(row, &format!("{signal}.{measure}"), Some(value));
                 }
+            }
+            let v = &run.simulation.vehicle;
+            let static_load = (v.sprung_mass + v.unsprung_mass) * crate::model::metrics::GRAVITY;
+            let ride = RideMetrics::of(
+                &time,
+                &column(&s.frame, "body_acceleration")?,
+                &column(&s.frame, "dynamic_tire_load")?,
+                static_load,
+                &self.metrics,
+            );
+            let values = [ride.weighted_rms, ride.vdv, ride.crest_factor, ride.rms_ratio];
+            for (name, value) in crate::quantity::RIDE_METRICS.iter().zip(values) {
+                tidy.set(row, name, Some(value));
             }
             let b = column(&s.frame, "inertance")?;
             tidy.set(row, "inertance.min", Some(b.iter().copied().fold(f64::INFINITY, f64::min)));

@@ -1,11 +1,14 @@
 //! Physics benchmarks (issue 2): one 5 s step simulation (1 kHz output, rtol 1e-9) with the
 //! variable inerter, the same with the passive inerter for comparison, and a 1,000-point
-//! inertance sweep of the Table 2 flywheel.
+//! inertance sweep of the Table 2 flywheel; and 200 s on an ISO 8608 class C road at 20 m/s
+//! (1 kHz output, the profile generated inside the timed run) with the passive and the variable
+//! inerter, beside the same 200 s on the paper's step as the baseline.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::ode::Tolerances;
 use inerterlab::model::quarter_car::{simulate, Inerter, Simulation};
+use inerterlab::model::road::{iso8608, Profile, RandomRoad, Road};
 
 fn step_simulation(c: &mut Criterion) {
     for (name, inerter) in [
@@ -19,6 +22,38 @@ fn step_simulation(c: &mut Criterion) {
     }
 }
 
+fn iso_road_simulation(c: &mut Criterion) {
+    let iso = Road {
+        speed: Some(20.0),
+        profile: Profile::Iso8608(RandomRoad {
+            roughness: iso8608::class_roughness('C').unwrap(),
+            waviness: 2.0,
+            seed: 1,
+            band: iso8608::DEFAULT_BAND,
+            length: None,
+        }),
+    };
+    let mut group = c.benchmark_group("road_200s");
+    group.sample_size(10);
+    for rtol in [1e-7, 1e-9] {
+        for (name, inerter) in [
+            ("passive_6kg", Inerter::Passive { inertance: 6.0 }),
+            ("variable_table4", Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
+        ] {
+            for (road_name, road) in [("step", Road::step(0.1)), ("iso_c_20mps", iso.clone())] {
+                let mut sim = Simulation::paper(inerter);
+                sim.road = road;
+                sim.duration = 200.0;
+                sim.tolerances = Tolerances { rtol, atol: rtol * 1e-3, max_step: 0.0 };
+                group.bench_function(format!("{road_name}_{name}_rtol{rtol:e}"), |b| {
+                    b.iter(|| simulate(black_box(&sim)).unwrap())
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
 fn inertance_sweep(c: &mut Criterion) {
     let design = FlywheelDesign::TABLE2;
     let omegas: Vec<f64> = (0..1000).map(|i| i as f64 * 0.15).collect();
@@ -30,5 +65,5 @@ fn inertance_sweep(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, step_simulation, inertance_sweep);
+criterion_group!(benches, step_simulation, inertance_sweep, iso_road_simulation);
 criterion_main!(benches);

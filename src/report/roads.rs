@@ -1,0 +1,253 @@
+//! Figures of a study's road itself: the profile the tyre met (height against distance, or
+//! against time for roads defined in time), and for an ISO 8608 road the periodogram of the
+//! generated profile against its class line and the class boundaries, the picture by which a
+//! user checks the generator. Each run's road is rebuilt from the study's resolved `road` with
+//! the run's varied `road.*` inputs applied; nothing is simulated.
+
+use super::data::{data_err, figure};
+use super::figures::{Chart, Curve, Panel};
+use super::format::{input, slug};
+use super::ReportError;
+use crate::model::road::{iso8608, MeasuredProfile, Profile, Road};
+use crate::results::StudyOutput;
+
+/// Most roads drawn in one figure.
+const MAX_ROADS: usize = 6;
+/// Distance shown of a long profile [m].
+const SHOWN_DISTANCE: f64 = 100.0;
+
+/// The study's distinct roads (with a label of their varied inputs), at most `MAX_ROADS`.
+fn roads(o: &StudyOutput) -> Result<Vec<(String, Road)>, ReportError> {
+    let base: Road = serde_json::from_value(o.inputs["road"].clone())
+        .map_err(|e| data_err(o, format!("inputs: road: {e}")))?;
+    let base = match base.profile {
+        // The points are not in the inputs: read the file again (it matched its hash when run).
+        Profile::Profile(p) => {
+            let again = MeasuredProfile::load(std::path::Path::new("."), &p.file)
+                .map_err(|e| data_err(o, e.to_string()))?;
+            Road { profile: Profile::Profile(again), ..base }
+        }
+        _ => base,
+    };
+    let mut out: Vec<(String, Road)> = Vec::new();
+    for s in &o.series {
+        let mut road = base.clone();
+        let mut parts = Vec::new();
+        for (path, &value) in &s.parameters {
+            if let Some(p) = path.strip_prefix("road.") {
+                road.set(p, value).map_err(|e| data_err(o, e))?;
+                parts.push(format!("{path} = {}", crate::quantity::format_value(value)));
+            }
+        }
+        if !out.iter().any(|(_, r)| *r == road) {
+            let label = match road.profile {
+                Profile::Iso8608(ref r) if r.class().is_some() => {
+                    let class = r.class().map(String::from).unwrap_or_default();
+                    let speed = road.speed.map(|v| format!(", {} m/s", input(v))).unwrap_or_default();
+                    format!("class {class}{speed}")
+                }
+                _ if parts.is_empty() => "road".to_string(),
+                _ => parts.join(", "),
+            };
+            out.push((label, road));
+        }
+        if out.len() == MAX_ROADS {
+            break;
+        }
+    }
+    Ok(out)
+}
+
+/// The road figures of a quarter-car study on any road but the paper's step (none for it).
+pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<super::data::Figure>, ReportError> {
+    let Some(road) = o.inputs.get("road") else { return Ok(Vec::new()) };
+    if road.get("step").is_some() {
+        return Ok(Vec::new());
+    }
+    let duration = o.inputs["duration"].as_f64().unwrap_or(1.0);
+    let roads = roads(o)?;
+    let base = slug(&o.name);
+    let mut figures = Vec::new();
+    let in_space = roads
+        .iter()
+        .all(|(_, r)| r.speed.is_some() && !matches!(r.profile, Profile::Sine(_) | Profile::Sweep(_)));
+    let curves = roads
+        .iter()
+        .map(|(label, road)| {
+            let track = road.track(duration).map_err(|e| data_err(o, e.to_string()))?;
+            let speed = road.speed.unwrap_or(1.0);
+            let end = if in_space { duration.min(SHOWN_DISTANCE / speed) } else { duration };
+            let n = 4000;
+            let points = (0..=n)
+                .map(|i| {
+                    let t = end * i as f64 / n as f64;
+                    let x = if in_space { t * speed } else { t };
+                    (x, 1e3 * track.displacement(t))
+                })
+                .collect();
+            Ok(Curve { label: label.clone(), points, reference: false })
+        })
+        .collect::<Result<Vec<_>, ReportError>>()?;
+    let x_label = if in_space { "Distance along the road x (m)" } else { "Time t (s)" };
+    let id = format!("{base}-road");
+    let chart = Chart {
+        id: id.clone(),
+        x_label: x_label.into(),
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: "Road height z_g (mm)".into(),
+            curves,
+            markers: false,
+        }],
+        layered: true,
+    };
+    let what =
+        if in_space { format!("over its first {} m", input(SHOWN_DISTANCE)) } else { "over the run".into() };
+    figures.push(figure(report, &id, "", format!("The road under the tyre {what}: {}", o.title), chart)?);
+    if let Some(psd) = psd_figure(o, report, &roads, duration)? {
+        figures.push(psd);
+    }
+    Ok(figures)
+}
+
+/// The generated profile's periodogram of each ISO road against its class line and the class
+/// boundaries, log-log (as log10 of both).
+fn psd_figure(
+    o: &StudyOutput,
+    report: &str,
+    roads: &[(String, Road)],
+    duration: f64,
+) -> Result<Option<super::data::Figure>, ReportError> {
+    let mut curves = Vec::new();
+    let mut seen = Vec::new();
+    let mut band = iso8608::DEFAULT_BAND;
+    for (label, road) in roads {
+        let Profile::Iso8608(r) = &road.profile else { continue };
+        if seen.contains(&r.roughness) {
+            continue;
+        }
+        seen.push(r.roughness);
+        band = r.band;
+        let generated = r.generate(r.length_for(road.speed.unwrap_or(1.0), duration));
+        // Thinned to a few hundred log-spaced harmonics: every one lies on the line.
+        let all = generated.periodogram(r.band);
+        let step = (all.len() / 300).max(1);
+        let points = all.iter().step_by(step).map(|&(n, g)| (n.log10(), g.log10())).collect();
+        curves.push(Curve { label: format!("generated, {label}"), points, reference: false });
+    }
+    if curves.is_empty() {
+        return Ok(None);
+    }
+    let line = |g0: f64| -> Vec<(f64, f64)> {
+        [band[0], band[1]]
+            .iter()
+            .map(|&n| (n.log10(), iso8608::displacement_psd(g0, 2.0, n).log10()))
+            .collect()
+    };
+    for class in iso8608::CLASSES.iter().take(6) {
+        let (lo, _) = iso8608::class_bounds(*class).unwrap_or((1.0, 1.0));
+        curves.push(Curve { label: format!("class {class} lower bound"), points: line(lo), reference: true });
+    }
+    for &g in &seen {
+        let class = iso8608::class_of(g, 2.0).map(String::from).unwrap_or_else(|| "road".into());
+        curves.push(Curve { label: format!("class {class} mean"), points: line(g), reference: false });
+    }
+    let id = format!("{}-psd", slug(&o.name));
+    let chart = Chart {
+        id: id.clone(),
+        x_label: "log10 of spatial frequency n (cycles/m)".into(),
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: "log10 of displacement PSD Gd(n) (m³)".into(),
+            curves,
+            markers: false,
+        }],
+        layered: false,
+    };
+    let mut fig = figure(
+        report,
+        &id,
+        "",
+        format!(
+            "Periodogram of each generated road against its ISO 8608 class mean and the class boundaries (dashed, lower bound of A to F): {}",
+            o.title
+        ),
+        chart,
+    )?;
+    fig.notes.push(
+        "Each harmonic's amplitude is sqrt(2 Gd(n) dn), so every point of the generated road's periodogram lies on its class line; the phases are what the seed picks.".into(),
+    );
+    Ok(Some(fig))
+}
+
+/// Ride comfort and road holding of every run (ISO 2631-1 weighted RMS with its Annex C band,
+/// VDV, crest factor, tyre-load ratio), for studies on any road but the paper's step.
+pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<super::data::Table>, ReportError> {
+    use super::data::{input_axis, input_display, summary_numbers, table};
+    use super::format::fixed;
+    if o.inputs.get("road").is_none_or(|r| r.get("step").is_some()) {
+        return Ok(Vec::new());
+    }
+    let configs = summary_strings(o, "configuration")?;
+    let inputs: Vec<(&String, Vec<Option<f64>>)> =
+        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+    let quantities: Vec<crate::quantity::Quantity> =
+        crate::quantity::RIDE_METRICS.iter().filter_map(|n| crate::quantity::metric(n)).collect();
+    let values: Vec<Vec<Option<f64>>> =
+        crate::quantity::RIDE_METRICS.iter().map(|n| summary_numbers(o, n)).collect::<Result<_, _>>()?;
+    let rows = configs
+        .iter()
+        .enumerate()
+        .map(|(row, config)| {
+            let mut cells = vec![config.clone()];
+            for (path, v) in &inputs {
+                cells.push(v[row].map_or_else(|| "-".into(), |x| input_display(path, x)));
+            }
+            for (i, (q, v)) in quantities.iter().zip(&values).enumerate() {
+                cells.push(v[row].map_or_else(|| "-".into(), |x| fixed(x * q.scale, q.decimals)));
+                if i == 0 {
+                    cells.push(v[row].map_or_else(|| "-".into(), crate::model::comfort::comfort_band));
+                }
+            }
+            cells
+        })
+        .collect();
+    let mut header: Vec<String> = vec!["Configuration".into()];
+    header.extend(inputs.iter().map(|(p, _)| input_axis(p)));
+    for (i, q) in quantities.iter().enumerate() {
+        header.push(q.axis());
+        if i == 0 {
+            header.push("ISO 2631-1 comfort (Annex C)".into());
+        }
+    }
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let window = o.inputs["metrics"]["window"]
+        .as_array()
+        .map(|w| {
+            let at = |i: usize| w.get(i).and_then(|v| v.as_f64()).map_or("?".into(), input);
+            format!(" over t = {} to {} s", at(0), at(1))
+        })
+        .unwrap_or_default();
+    let mut t = table(
+        &format!("{}-ride", slug(&o.name)),
+        "",
+        format!("Ride comfort and road holding{window}"),
+        &header,
+        rows,
+    );
+    t.notes.push(
+        "Weighted RMS: the body acceleration through ISO 2631-1's Wk weighting (exact discretisation of Annex A's filter). Comfort: Annex C's likely reactions, below 0.315 m/s² not uncomfortable, 0.315-0.63 a little, 0.5-1 fairly, 0.8-1.6 uncomfortable, 1.25-2.5 very, above 2 extremely uncomfortable (the bands overlap). Tyre-load ratio: RMS dynamic tyre load over the static load (m_s + m_u) g."
+            .into(),
+    );
+    Ok(vec![t])
+}
+
+fn summary_strings(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportError> {
+    Ok(o.summary
+        .column(name)
+        .and_then(|c| c.str().cloned())
+        .map_err(|e| data_err(o, format!("summary: {name}: {e}")))?
+        .iter()
+        .map(|v| v.unwrap_or("").to_string())
+        .collect())
+}

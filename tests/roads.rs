@@ -1,0 +1,244 @@
+//! Roads against independent truths: a bump against a fixed-step RK4 integration written here,
+//! a sine road's steady state against the car's transfer function written here, an ISO 8608
+//! road's long-record RMS against the integral of |H|^2 times the class PSD, and the generated
+//! profile's PSD against the class line (ISO 8608's numbers written here, not imported).
+
+use inerterlab::model::metrics::{rms, window_range};
+use inerterlab::model::ode::Tolerances;
+use inerterlab::model::quarter_car::{simulate, Inerter, Simulation, Vehicle};
+use inerterlab::model::road::{Bump, BumpShape, Profile, RandomRoad, Road, Sine};
+use inerterlab::model::spectral::Complex;
+use std::f64::consts::PI;
+
+const B: f64 = 6.0;
+
+fn car(road: Road, duration: f64, sample_rate: f64) -> Simulation {
+    Simulation {
+        vehicle: Vehicle::TABLE3,
+        inerter: Inerter::Passive { inertance: B },
+        road,
+        duration,
+        sample_rate,
+        tolerances: Tolerances { rtol: 1e-9, atol: 1e-12, max_step: 0.0 },
+    }
+}
+
+/// Body acceleration over road displacement, s^2 Zs / Zg, of the linear quarter car with a
+/// parallel inerter b (Eqs 9-10 in the frequency domain), at f [Hz].
+fn body_acceleration_gain(v: &Vehicle, b: f64, f: f64) -> f64 {
+    let s = Complex::new(0.0, 2.0 * PI * f);
+    let link = s * v.suspension_damping + v.suspension_stiffness + s * s * b;
+    let a11 = s * s * v.sprung_mass + link;
+    let a22 = s * s * v.unsprung_mass + link + v.tire_stiffness;
+    // [a11 -link; -link a22] [Zs; Zu] = [0; kt Zg]
+    let zs = link * v.tire_stiffness / (a11 * a22 - link * link);
+    (s * s * zs).norm()
+}
+
+/// The body acceleration of the linear car by classic RK4 with step h, input z_g(t).
+fn rk4_body_acceleration(
+    v: &Vehicle,
+    b: f64,
+    zg: &dyn Fn(f64) -> f64,
+    h: f64,
+    steps: usize,
+    every: usize,
+) -> Vec<f64> {
+    let acc = |t: f64, y: [f64; 4]| -> [f64; 4] {
+        let fs = v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]);
+        let ft = v.tire_stiffness * (zg(t) - y[2]);
+        // (m_s + b) a_s - b a_u = fs; -b a_s + (m_u + b) a_u = ft - fs
+        let (m11, m22) = (v.sprung_mass + b, v.unsprung_mass + b);
+        let det = m11 * m22 - b * b;
+        let a_s = (m22 * fs + b * (ft - fs)) / det;
+        let a_u = (b * fs + m11 * (ft - fs)) / det;
+        [y[1], a_s, y[3], a_u]
+    };
+    let mut y = [0.0; 4];
+    let mut out = vec![acc(0.0, y)[1]];
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let k1 = acc(t, y);
+        let p = |k: &[f64; 4], c: f64| [y[0] + c * k[0], y[1] + c * k[1], y[2] + c * k[2], y[3] + c * k[3]];
+        let k2 = acc(t + h / 2.0, p(&k1, h / 2.0));
+        let k3 = acc(t + h / 2.0, p(&k2, h / 2.0));
+        let k4 = acc(t + h, p(&k3, h));
+        for i in 0..4 {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        if (k + 1) % every == 0 {
+            out.push(acc(t + h, y)[1]);
+        }
+    }
+    out
+}
+
+#[test]
+fn a_bump_matches_an_independent_rk4_integration() {
+    for shape in [BumpShape::Cosine, BumpShape::HalfSine] {
+        // 50 mm over 1 m at 10 m/s: the tyre is on the bump from 0.1 s to 0.2 s.
+        let bump = Bump { height: 0.05, length: 1.0, shape, start: 0.1 };
+        let road = Road { speed: Some(10.0), profile: Profile::Bump(bump) };
+        let r = simulate(&car(road, 1.0, 1000.0)).unwrap();
+        let zg = move |t: f64| {
+            let s = (t - 0.1) / 0.1;
+            if !(0.0..=1.0).contains(&s) {
+                0.0
+            } else if shape == BumpShape::Cosine {
+                0.025 * (1.0 - (2.0 * PI * s).cos())
+            } else {
+                0.05 * (PI * s).sin()
+            }
+        };
+        // h = 10 us puts both kinks on the RK4 grid; samples every 1 ms.
+        let truth = rk4_body_acceleration(&Vehicle::TABLE3, B, &zg, 1e-5, 100_000, 100);
+        assert_eq!(truth.len(), r.body_acceleration.len());
+        let peak = truth.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        let worst = truth.iter().zip(&r.body_acceleration).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(peak > 1.0, "{shape:?}: the bump must shake the body, peak {peak}");
+        assert!(worst < 1e-6 * peak, "{shape:?}: worst {worst:e} of peak {peak}");
+        // The bump's two ends are located kinks, not found by rejected steps.
+        assert!(r.stats.rejected < 20, "{shape:?}: {} rejected steps", r.stats.rejected);
+    }
+}
+
+#[test]
+fn a_sine_road_settles_to_the_transfer_function_amplitude() {
+    let (amplitude, duration, window) = (0.01, 10.0, [5.0, 10.0]);
+    for frequency in [1.2, 2.0, 9.0] {
+        let road = Road { speed: None, profile: Profile::Sine(Sine { amplitude, frequency }) };
+        let r = simulate(&car(road, duration, 1000.0)).unwrap();
+        let range = window_range(&r.time, Some(window));
+        let got = rms(&r.body_acceleration[range.clone()]);
+        let want = body_acceleration_gain(&Vehicle::TABLE3, B, frequency) * amplitude / 2f64.sqrt();
+        assert!((got / want - 1.0).abs() < 0.005, "{frequency} Hz: {got} vs {want}");
+        // Weighted: |H| |Wk| A / sqrt 2, Wk written out here (ISO 2631-1 Annex A).
+        let weighted = inerterlab::model::comfort::weighted(&r.body_acceleration, 1e-3);
+        let got_w = rms(&weighted[range]);
+        let want_w = want * wk_by_hand(frequency);
+        assert!((got_w / want_w - 1.0).abs() < 0.005, "{frequency} Hz weighted: {got_w} vs {want_w}");
+    }
+}
+
+/// |Wk(f)| from ISO 2631-1 Annex A, written independently of the library.
+pub fn wk_by_hand(f: f64) -> f64 {
+    let s = Complex::new(0.0, 2.0 * PI * f);
+    let w = |f: f64| 2.0 * PI * f;
+    let hh = s * s / (s * s + s * w(0.4) * 2f64.sqrt() + w(0.4).powi(2));
+    let hl = w(100.0).powi(2) / (s * s + s * w(100.0) * 2f64.sqrt() + w(100.0).powi(2));
+    let ht = (s / w(12.5) + 1.0) / (s * s / w(12.5).powi(2) + s / (0.63 * w(12.5)) + 1.0);
+    let hs = (s * s + s * w(2.37) / 0.91 + w(2.37).powi(2)) / (s * s + s * w(3.35) / 0.91 + w(3.35).powi(2));
+    (hh * hl * ht * hs).norm()
+}
+
+/// ISO 8608 class C, Gd(n) = 256e-6 (n / 0.1)^-2 m^3, written here.
+fn class_c(n: f64) -> f64 {
+    256e-6 * (n / 0.1).powi(-2)
+}
+
+/// Simpson's rule on a log grid of `f(n)` over [a, b].
+fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    let m = 20_000;
+    let (la, lb) = (a.ln(), b.ln());
+    let h = (lb - la) / m as f64;
+    let g = |i: usize| {
+        let n = (la + i as f64 * h).exp();
+        f(n) * n
+    };
+    let mut s = g(0) + g(m);
+    for i in 1..m {
+        s += g(i) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+#[test]
+fn an_iso_road_gives_the_rms_the_class_psd_predicts() {
+    // A 200 m road repeats every 10 s at 20 m/s; the window [5, 15] s is one whole period, long
+    // after the fade-in and the start-up transient.
+    let speed = 20.0;
+    let iso =
+        RandomRoad { roughness: 256e-6, waviness: 2.0, seed: 3, band: [0.011, 2.83], length: Some(200.0) };
+    let road = Road { speed: Some(speed), profile: Profile::Iso8608(iso) };
+    let mut sim = car(road, 15.0, 1000.0);
+    sim.tolerances.rtol = 1e-7;
+    let r = simulate(&sim).unwrap();
+    let range = window_range(&r.time, Some([5.0, 15.0]));
+    let got = rms(&r.body_acceleration[range.clone()]);
+    let v = Vehicle::TABLE3;
+    let h2 = |n: f64| body_acceleration_gain(&v, B, speed * n).powi(2);
+    let want = integrate(|n| h2(n) * class_c(n), 0.011, 2.83).sqrt();
+    assert!((got / want - 1.0).abs() < 0.02, "body acceleration RMS {got} vs {want}");
+    let weighted = inerterlab::model::comfort::weighted(&r.body_acceleration, 1e-3);
+    let got_w = rms(&weighted[range]);
+    let want_w = integrate(|n| h2(n) * wk_by_hand(speed * n).powi(2) * class_c(n), 0.011, 2.83).sqrt();
+    assert!((got_w / want_w - 1.0).abs() < 0.02, "weighted RMS {got_w} vs {want_w}");
+}
+
+#[test]
+fn the_generated_profile_has_the_class_psd() {
+    let length = 200.0;
+    for (k, class) in ['A', 'C', 'E'].into_iter().enumerate() {
+        let roughness = 16e-6 * 16f64.powi(k as i32); // A, C, E: 16, 256, 4096 x 1e-6 m^3
+        assert_eq!(inerterlab::model::road::iso8608::class_roughness(class), Some(roughness));
+        let iso =
+            RandomRoad { roughness, waviness: 2.0, seed: 11, band: [0.011, 2.83], length: Some(length) };
+        // At 1 m/s time is distance. Sample the second period (past the fade-in) on a grid
+        // of its own, 4096 points (5 cm), and estimate the PSD by a DFT written here.
+        let road = Road { speed: Some(1.0), profile: Profile::Iso8608(iso) };
+        let track = road.track(length).unwrap();
+        let m = 4096;
+        let z: Vec<f64> = (0..m).map(|j| track.displacement(length + j as f64 * length / m as f64)).collect();
+        let dn = 1.0 / length;
+        let periodogram = |i: usize| {
+            let c: Complex = z
+                .iter()
+                .enumerate()
+                .map(|(j, &v)| v * Complex::from_polar(1.0, -2.0 * PI * (i * j) as f64 / m as f64))
+                .sum();
+            2.0 * c.norm_sqr() / (m as f64 * m as f64 * dn)
+        };
+        // Octave bands from 0.0125 to 1.6 cycles/m: the band-mean periodogram against the line.
+        let mut lo = 0.0125;
+        while lo < 1.6 {
+            let bins: Vec<usize> =
+                (1..m / 2).filter(|&i| (i as f64 * dn) >= lo && (i as f64 * dn) < 2.0 * lo).collect();
+            let got: f64 = bins.iter().map(|&i| periodogram(i)).sum::<f64>() / bins.len() as f64;
+            let want: f64 = bins.iter().map(|&i| roughness * (i as f64 * dn / 0.1).powi(-2)).sum::<f64>()
+                / bins.len() as f64;
+            assert!((got / want - 1.0).abs() < 0.03, "class {class}, {lo} cycles/m: {got:e} vs {want:e}");
+            lo *= 2.0;
+        }
+        // Parseval: the variance is the sum of the cosines' variances G(n_i) dn, and that sum is
+        // the PSD's integral over the harmonics' cells [i - 1/2, i + 1/2] dn.
+        let var = z.iter().map(|v| v * v).sum::<f64>() / m as f64;
+        let cells: f64 = (3..=566).map(|i| roughness * (i as f64 * dn / 0.1).powi(-2) * dn).sum();
+        assert!((var / cells - 1.0).abs() < 1e-9, "class {class}: variance {var:e} vs {cells:e}");
+        let want = integrate(|n| roughness * (n / 0.1).powi(-2), 2.5 * dn, 566.5 * dn);
+        assert!((var / want - 1.0).abs() < 0.03, "class {class}: variance {var:e} vs {want:e}");
+    }
+}
+
+#[test]
+fn a_seed_is_one_road_everywhere_and_the_road_starts_at_zero() {
+    let iso = |seed| RandomRoad {
+        roughness: 256e-6,
+        waviness: 2.0,
+        seed,
+        band: [0.011, 2.83],
+        length: Some(100.0),
+    };
+    let track = |seed| Road { speed: Some(10.0), profile: Profile::Iso8608(iso(seed)) }.track(10.0).unwrap();
+    let (a, b, c) = (track(1), track(1), track(2));
+    let at = [0.0, 0.3, 1.7, 4.25, 9.9];
+    for &t in &at {
+        assert_eq!(a.displacement(t), b.displacement(t));
+    }
+    assert_eq!(a.displacement(0.0), 0.0);
+    assert!(at[1..].iter().any(|&t| a.displacement(t) != c.displacement(t)));
+    // The stream of seed 1 is part of the road's definition: pinned.
+    let pinned = a.displacement(4.25);
+    assert!((pinned - PINNED_SEED1_AT_42_5_M).abs() < 1e-12, "seed 1 at 42.5 m: {pinned:e}");
+}
+
+const PINNED_SEED1_AT_42_5_M: f64 = 7.822424894708478e-4;
