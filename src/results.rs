@@ -81,6 +81,10 @@ pub enum View {
     Summary { metrics: Vec<String> },
     /// Time plots of the series (every series when few, else each configuration's extremes).
     TimePlots,
+    /// The road each run met (and an ISO 8608 road's spectrum against its class).
+    Road,
+    /// Ride comfort (ISO 2631-1) and road holding of every run, on roads that call for them.
+    RideComfort,
 }
 
 /// One curve / configuration / parameter of a study.

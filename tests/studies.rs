@@ -194,7 +194,7 @@ fn results_are_tidy_rows_equal_to_simulate() {
     use polars::prelude::SerReader as _;
     let back = polars::prelude::ParquetReader::new(std::fs::File::open(&file).unwrap()).finish().unwrap();
     assert_eq!(back.height(), 4);
-    assert_eq!(back.width(), 3 + 17);
+    assert_eq!(back.width(), 3 + inerterlab::quantity::metric_names().len());
 
     let (code, series, err) =
         p.cli(&["results", "damping", "--series", "Passive 6 kg, vehicle.suspension_damping = 2000"]);
