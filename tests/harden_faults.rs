@@ -159,9 +159,15 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(status.code(), Some(130), "{stderr}");
-    let kept = entry_keys(&cache).len();
+    // Summary-sized results are packed many to a file, so the count is the run's own; the
+    // rerun below proves that many were kept.
+    let kept: usize = stderr
+        .trim_end()
+        .strip_prefix("interrupted: computed ")
+        .and_then(|r| r.strip_suffix(" tasks, kept in cache"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{stderr}"));
     assert!((1..LONG_TASKS).contains(&kept), "{kept} of {LONG_TASKS} kept");
-    assert_eq!(stderr.trim_end(), format!("interrupted: computed {kept} tasks, kept in cache"));
     assert!(!stderr.contains("panicked"));
     let leftovers: Vec<String> = tree(&cache).into_keys().filter(|n| n.contains(".tmp")).collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
