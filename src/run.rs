@@ -251,6 +251,22 @@ pub enum Progress {
 /// key. Duplicated keys are computed once. The batch entry point of the pipeline, for `run`,
 /// its shards and studies that compute in rounds.
 pub fn evaluate(cache: &Cache, tasks: &[&Task], progress: Progress) -> Result<Evaluated, RunError> {
+    evaluate_within(cache, tasks, progress, &BTreeMap::new())
+}
+
+/// Study names to their spec's `budget:` (seconds), for [`evaluate_within`].
+pub fn budgets(studies: &[Study]) -> BTreeMap<String, f64> {
+    studies.iter().filter_map(|s| Some((s.name.clone(), s.budget?))).collect()
+}
+
+/// [`evaluate`], holding the studies named in `budgets` to their own time budgets instead
+/// of the run's limit (`budget::check`).
+pub fn evaluate_within(
+    cache: &Cache,
+    tasks: &[&Task],
+    progress: Progress,
+    budgets: &BTreeMap<String, f64>,
+) -> Result<Evaluated, RunError> {
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
     for &task in tasks {
         unique.entry(task.key.as_str()).or_insert(task);
@@ -275,7 +291,7 @@ pub fn evaluate(cache: &Cache, tasks: &[&Task], progress: Progress) -> Result<Ev
     let reused = frames.len();
     // Refused whole before anything is computed when over budget; then tasks start only
     // while their estimated memory fits beside those in flight.
-    let estimate = crate::budget::check(unique.iter().copied(), &missing)?;
+    let estimate = crate::budget::check(unique.iter().copied(), &missing, budgets)?;
     let gate = crate::budget::Gate::new(estimate.held);
     let bar = Ticker::new(missing.len(), progress);
     let stored = AtomicUsize::new(0);
@@ -378,8 +394,12 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
     let _lease = cache.lease()?;
     let all: Vec<&Task> = plans.iter().flatten().collect();
-    let Evaluated { frames, computed: computed_count, reused, corrupt } =
-        evaluate(&cache, &all, if progress { Progress::Bar } else { Progress::Quiet })?;
+    let Evaluated { frames, computed: computed_count, reused, corrupt } = evaluate_within(
+        &cache,
+        &all,
+        if progress { Progress::Bar } else { Progress::Quiet },
+        &budgets(&studies),
+    )?;
     let outputs = studies
         .iter()
         .zip(&plans)
@@ -433,7 +453,7 @@ pub fn run_shard(
     let cache = Cache::open(&paths.cache)?;
     let _lease = cache.lease()?;
     let progress = if progress { Progress::Lines(format!("shard {shard}: ")) } else { Progress::Quiet };
-    let done = evaluate(&cache, &owned, progress)?;
+    let done = evaluate_within(&cache, &owned, progress, &budgets(&studies))?;
     Ok(ShardSummary {
         shard,
         tasks: unique.len(),
@@ -641,7 +661,7 @@ fn assemble(
         series: a.series,
         summary: a.summary,
         varied: a.varied,
-        figures: a.figures,
+        views: a.views,
         companions: a.companions,
     })
 }
