@@ -8,6 +8,7 @@ pub mod grid;
 pub mod inputs;
 pub mod lock;
 pub mod model;
+pub mod optimise;
 pub mod plan;
 pub mod project;
 pub mod quantity;
