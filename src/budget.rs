@@ -117,7 +117,11 @@ pub fn cost(task: &Task) -> Cost {
             let steps = if max_step > 0.0 { sim.duration / max_step } else { 0.0 };
             let steps = steps.max(sim.duration * STEPS_PER_SECOND);
             // A suspension point keeps one row of metrics, but computes the whole response.
-            let held = if task.kind == TaskKind::SuspensionPoint { 0 } else { n * HELD_BYTES_PER_SAMPLE };
+            let held = if matches!(task.kind, TaskKind::SuspensionPoint | TaskKind::Evaluation) {
+                0
+            } else {
+                n * HELD_BYTES_PER_SAMPLE
+            };
             Cost { peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE, held, steps, rows: n }
         }
     }

@@ -145,13 +145,17 @@ fn task_key(meta: &serde_json::Value) -> Result<String, String> {
     let kind = meta.get("kind").and_then(|k| k.as_str()).ok_or("its sidecar names no task kind")?;
     // Exhaustive, so a new kind does not compile until it is listed here.
     let kind_of = |k: TaskKind| match k {
-        TaskKind::InertanceSweep | TaskKind::Simulation | TaskKind::SuspensionPoint => k,
+        TaskKind::InertanceSweep
+        | TaskKind::Simulation
+        | TaskKind::SuspensionPoint
+        | TaskKind::Evaluation => k,
     };
-    let kind = [TaskKind::InertanceSweep, TaskKind::Simulation, TaskKind::SuspensionPoint]
-        .into_iter()
-        .map(kind_of)
-        .find(|k| k.as_str() == kind)
-        .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
+    let kind =
+        [TaskKind::InertanceSweep, TaskKind::Simulation, TaskKind::SuspensionPoint, TaskKind::Evaluation]
+            .into_iter()
+            .map(kind_of)
+            .find(|k| k.as_str() == kind)
+            .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
     let version = meta.get("model_version").and_then(|v| v.as_u64());
     if version != Some(u64::from(crate::model::MODEL_VERSION)) {
         return Err(format!(

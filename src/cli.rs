@@ -116,6 +116,9 @@ enum Command {
         /// One simulation's time series (its label, as `plan` lists it) instead of the summary.
         #[arg(long)]
         series: Option<String>,
+        /// An optimisation's every evaluation, with its generation, instead of its Pareto set.
+        #[arg(long, conflicts_with = "series")]
+        all: bool,
         #[command(flatten)]
         dirs: Dirs,
     },
@@ -231,8 +234,10 @@ pub fn main() -> i32 {
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
         },
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, dirs } => {
-            pipeline_command(results(&dirs.paths(), &study, format, output.as_deref(), series.as_deref()))
+        Command::Results { study, format, output, series, all, dirs } => {
+            let series =
+                if all { Some(crate::study::optimisation::ALL_EVALUATIONS) } else { series.as_deref() };
+            pipeline_command(results(&dirs.paths(), &study, format, output.as_deref(), series))
         }
         Command::Init { dir } => init(&dir),
         Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),

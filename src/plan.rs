@@ -24,6 +24,9 @@ pub enum TaskKind {
     Simulation,
     /// One simulation reduced to a row of suspension metrics.
     SuspensionPoint,
+    /// One candidate of an optimisation: a simulation reduced to a row of every summary metric
+    /// (`quantity::metric_names`, default metric thresholds).
+    Evaluation,
 }
 
 impl TaskKind {
@@ -32,6 +35,7 @@ impl TaskKind {
             TaskKind::InertanceSweep => "inertance-sweep",
             TaskKind::Simulation => "simulation",
             TaskKind::SuspensionPoint => "suspension-point",
+            TaskKind::Evaluation => "evaluation",
         }
     }
 }
@@ -122,6 +126,7 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
             "flywheel_speed",
         ],
         TaskKind::SuspensionPoint => &POINT_COLUMNS,
+        TaskKind::Evaluation => crate::quantity::metric_names_static(),
     }
 }
 

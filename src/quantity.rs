@@ -57,6 +57,31 @@ pub fn metric_names() -> Vec<String> {
     out
 }
 
+/// Every summary metric of one response, in [`metric_names`] order: each signal of
+/// [`SIGNALS`] (body acceleration, dynamic tyre load, suspension travel, in that order) by
+/// `model::metrics::SignalMetrics`, then the lowest and highest inertance.
+pub fn summary(
+    time: &[f64],
+    signals: [&[f64]; 3],
+    inertance: &[f64],
+    settings: &crate::model::metrics::MetricSettings,
+) -> Vec<f64> {
+    let mut out = Vec::with_capacity(17);
+    for x in signals {
+        let m = crate::model::metrics::SignalMetrics::of(time, x, settings);
+        out.extend([m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot]);
+    }
+    out.push(inertance.iter().copied().fold(f64::INFINITY, f64::min));
+    out.push(inertance.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+    out
+}
+
+/// [`metric_names`] for the lifetime of the program (a task kind's frame columns).
+pub fn metric_names_static() -> &'static [&'static str] {
+    static NAMES: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    NAMES.get_or_init(|| metric_names().into_iter().map(|n| &*Box::leak(n.into_boxed_str())).collect())
+}
+
 /// The printing of a summary metric, or `None` for a name that is not one.
 pub fn metric(name: &str) -> Option<Quantity> {
     let (signal, measure) = name.split_once('.')?;

@@ -153,7 +153,7 @@ pub fn load(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<Study>, SpecError> {
 fn expected_rows(task: &Task) -> usize {
     match (&task.input, task.kind) {
         (TaskInput::Sweep { omega, .. }, _) => omega.len(),
-        (TaskInput::Simulation(_), TaskKind::SuspensionPoint) => 1,
+        (TaskInput::Simulation(_), TaskKind::SuspensionPoint | TaskKind::Evaluation) => 1,
         (TaskInput::Simulation(sim), _) => sim.sample_count(),
     }
 }
@@ -191,6 +191,12 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
                 (names[4], vec![max_b]),
             ])
         }
+        (TaskInput::Simulation(sim), TaskKind::Evaluation) => {
+            let r = simulate(sim)?;
+            let signals: [&[f64]; 3] = [&r.body_acceleration, &r.dynamic_tire_load, &r.suspension_travel];
+            let row = crate::quantity::summary(&r.time, signals, &r.inertance, &Default::default());
+            frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
+        }
         (TaskInput::Simulation(sim), _) => {
             let r = simulate(sim)?;
             frame_of(vec![
@@ -222,15 +228,16 @@ pub struct RunSummary {
 
 /// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
 pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummary, RunError> {
-    let studies = load(paths, specs)?;
+    let mut studies = load(paths, specs)?;
+    let cache = Cache::open(&paths.cache)?;
+    // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
+    let _lease = cache.lease()?;
+    drive(&mut studies, Some(&cache), true)?;
     let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
     for task in plans.iter().flatten() {
         unique.entry(task.key.as_str()).or_insert(task);
     }
-    let cache = Cache::open(&paths.cache)?;
-    // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
-    let _lease = cache.lease()?;
     let unique: Vec<&Task> = unique.into_values().collect();
     let looked_up: Vec<(&Task, Lookup)> = parallel_each(&unique, |t| (*t, lookup(&cache, t)));
     let mut frames: HashMap<String, DataFrame> = HashMap::new();
@@ -256,19 +263,10 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     let bar = progress_bar(missing.len(), progress);
     let stored = AtomicUsize::new(0);
     let computed: Result<Vec<(String, DataFrame)>, RunError> = parallel_map(&missing, |task| {
-        if stop_requested() {
-            return Err(RunError::Interrupted { computed: 0 });
-        }
         let _memory = gate.enter(task);
-        let frame = compute(task).map_err(|message| compute_error(task, message))?;
-        // A NaN or infinity is this task's error, never a stored result.
-        if let Some(bad) = crate::cache::first_non_finite(&frame) {
-            return Err(compute_error(task, format!("non-finite result: {bad}")));
-        }
-        let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
-        stored.fetch_add(1, Ordering::SeqCst);
+        let done = compute_and_store(&cache, task, &stored)?;
         bar.inc(1);
-        Ok((task.key.clone(), frame))
+        Ok(done)
     });
     bar.finish_and_clear();
     let computed = match computed {
@@ -300,6 +298,85 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports, skipped_reports })
 }
 
+/// Computes one task and stores it; the frame as read back from the cache. Counts what reached
+/// the cache in `stored`; refuses to start once a stop was requested.
+fn compute_and_store(
+    cache: &Cache,
+    task: &Task,
+    stored: &AtomicUsize,
+) -> Result<(String, DataFrame), RunError> {
+    if stop_requested() {
+        return Err(RunError::Interrupted { computed: 0 });
+    }
+    let frame = compute(task).map_err(|message| compute_error(task, message))?;
+    // A NaN or infinity is this task's error, never a stored result.
+    if let Some(bad) = crate::cache::first_non_finite(&frame) {
+        return Err(compute_error(task, format!("non-finite result: {bad}")));
+    }
+    let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
+    stored.fetch_add(1, Ordering::SeqCst);
+    Ok((task.key.clone(), frame))
+}
+
+/// One batch of an iterative study (an optimisation's generation): each task read from the
+/// cache, or computed in parallel and stored when `compute` (nothing else of `run` applies:
+/// no reports, no index). The frames in task order, the same task listed twice computed once;
+/// `None` when `compute` is false and any is not cached (or there is no cache).
+pub fn evaluate_batch(
+    cache: Option<&Cache>,
+    tasks: &[Task],
+    compute: bool,
+) -> Result<Option<Vec<DataFrame>>, RunError> {
+    let Some(cache) = cache else { return Ok(None) };
+    let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
+    for task in tasks {
+        unique.entry(task.key.as_str()).or_insert(task);
+    }
+    let unique: Vec<&Task> = unique.into_values().collect();
+    let found: Vec<Option<DataFrame>> = parallel_each(&unique, |t| match lookup(cache, t) {
+        Lookup::Hit(frame) => Some(frame),
+        _ => None,
+    });
+    let mut frames: HashMap<&str, DataFrame> = HashMap::new();
+    let mut missing = Vec::new();
+    for (task, frame) in unique.iter().zip(found) {
+        match frame {
+            Some(frame) => drop(frames.insert(task.key.as_str(), frame)),
+            None => missing.push(*task),
+        }
+    }
+    if !missing.is_empty() && !compute {
+        return Ok(None);
+    }
+    let stored = AtomicUsize::new(0);
+    match parallel_map(&missing, |task| compute_and_store(cache, task, &stored)) {
+        Err(RunError::Interrupted { .. }) => {
+            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) })
+        }
+        Err(e) => return Err(e),
+        Ok(done) => {
+            let keys: HashMap<String, DataFrame> = done.into_iter().collect();
+            for task in &missing {
+                if let Some(frame) = keys.get(&task.key) {
+                    frames.insert(task.key.as_str(), frame.clone());
+                }
+            }
+        }
+    }
+    Ok(Some(tasks.iter().filter_map(|t| frames.get(t.key.as_str()).cloned()).collect()))
+}
+
+/// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that
+/// their tasks are known: computing what is missing when `compute`, else as far as the cache
+/// goes (what `plan`, `results` and `cache gc` see).
+fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<(), RunError> {
+    for s in studies {
+        let name = s.name.clone();
+        s.kind.drive(&name, &mut |tasks| evaluate_batch(cache, tasks, compute))?;
+    }
+    Ok(())
+}
+
 /// The other studies of `experiments/` in the reports `studies` belong to, read back from the
 /// cache; and the reports with a study not cached, which are then not rendered.
 #[allow(clippy::type_complexity)]
@@ -315,10 +392,10 @@ fn report_companions(
     let ran: HashSet<&str> = studies.iter().map(|s| s.name.as_str()).collect();
     let mut outputs = Vec::new();
     let mut missing: BTreeMap<String, Vec<String>> = BTreeMap::new();
-    for other in load(paths, &[])? {
-        if !touched.contains(other.report.as_str()) || ran.contains(other.name.as_str()) {
-            continue;
-        }
+    let mut others = load(paths, &[])?;
+    others.retain(|o| touched.contains(o.report.as_str()) && !ran.contains(o.name.as_str()));
+    drive(&mut others, Some(cache), false)?;
+    for other in others {
         let tasks = study::tasks(&other);
         let frames: HashMap<String, DataFrame> = tasks
             .iter()
@@ -407,8 +484,8 @@ fn write_index(cache: &Cache, study: &Study, tasks: &[Task]) -> Result<(), RunEr
 /// prints are the ones the report shows. The study is looked up by name among the specs of
 /// `experiments/`; every task must already be cached (`run` first).
 pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError> {
-    let studies = load(paths, &[])?;
-    let Some(study) = studies.iter().find(|s| s.name == name) else {
+    let mut studies = load(paths, &[])?;
+    let Some(study) = studies.iter_mut().find(|s| s.name == name) else {
         let known: Vec<&str> = studies.iter().map(|s| s.name.as_str()).collect();
         let hint = crate::spec::schema::did_you_mean(name, known.iter().copied())
             .map_or_else(String::new, |s| format!("did you mean `{s}`? "));
@@ -417,8 +494,13 @@ pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError>
             known.join(", ")
         )));
     };
-    let tasks = study::tasks(study);
     let cache = Cache::open_existing(&paths.cache)?;
+    drive(std::slice::from_mut(study), cache.as_ref(), false)?;
+    let study = &*study;
+    if let Some((missing, total)) = study.kind.pending() {
+        return Err(RunError::NotCached { study: name.to_string(), missing, total });
+    }
+    let tasks = study::tasks(study);
     let found: Vec<Option<DataFrame>> =
         parallel_each(&tasks, |t| match cache.as_ref().map(|c| lookup(c, t)) {
             Some(Lookup::Hit(frame)) => Some(frame),
@@ -485,9 +567,10 @@ pub struct PlanItem {
 
 /// Each task of the specs, cached or not, and for each uncached one why. Reads only.
 pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError> {
-    let studies = load(paths, specs)?;
-    let tasks: Vec<Task> = studies.iter().flat_map(study::tasks).collect();
+    let mut studies = load(paths, specs)?;
     let cache = Cache::open_existing(&paths.cache)?;
+    drive(&mut studies, cache.as_ref(), false)?;
+    let tasks: Vec<Task> = studies.iter().flat_map(study::tasks_and_evaluations).collect();
     let statuses: Vec<Status> = parallel_each(&tasks, |task| match &cache {
         None => Status::New,
         Some(cache) => match lookup(cache, task) {
@@ -574,7 +657,9 @@ pub fn cache_gc_report(
     if !specs.is_empty() && !only_these && paths.experiments.is_dir() {
         studies.extend(load(paths, &[])?);
     }
-    let keep: HashSet<String> = studies.iter().flat_map(study::tasks).map(|t| t.key).collect();
     let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Default::default()) };
+    drive(&mut studies, Some(&cache), false)?;
+    let keep: HashSet<String> =
+        studies.iter().flat_map(study::tasks_and_evaluations).map(|t| t.key).collect();
     Ok(cache.gc(&keep)?)
 }

@@ -301,7 +301,7 @@ fn figure(
     })
 }
 
-fn table(
+pub(crate) fn table(
     id: &str,
     number: &str,
     caption: impl Into<String>,
@@ -425,7 +425,12 @@ fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str>, &'a str)
     }
 }
 
-fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
+pub(crate) fn section(
+    o: &StudyOutput,
+    inputs: Table,
+    figures: Vec<Figure>,
+    tables: Vec<Table>,
+) -> StudySection {
     let warnings = warnings(o);
     StudySection {
         id: slug(&o.name),
@@ -474,7 +479,7 @@ fn values_summary(v: &Value) -> String {
 }
 
 /// The inputs table of any study kind: every resolved input, flattened.
-fn inputs_table(o: &StudyOutput) -> Table {
+pub(crate) fn inputs_table(o: &StudyOutput) -> Table {
     let mut rows = Vec::new();
     let Value::Object(map) = &o.inputs else {
         return table(&format!("{}-inputs", slug(&o.name)), "", "Inputs", &["Input", "Value"], rows);
@@ -713,11 +718,11 @@ fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, Repo
 }
 
 /// The axis label of a varied input path: its parameter's reading name and display unit.
-fn input_axis(path: &str) -> String {
+pub(crate) fn input_axis(path: &str) -> String {
     param_axis(crate::inputs::leaf(path))
 }
 
-fn input_display(path: &str, si: f64) -> String {
+pub(crate) fn input_display(path: &str, si: f64) -> String {
     param_display(crate::inputs::leaf(path), si)
 }
 
@@ -1183,6 +1188,7 @@ pub fn study_section(
         "inertance-sweep" => inertance_sweep(o, report, paper_numbering),
         "quarter-car" => quarter_car(o, report, paper_numbering),
         "suspension-study" => suspension_study(o, report),
+        "optimisation" => super::optimisation::section(o, report),
         other => Err(data_err(o, format!("unknown study kind `{other}`"))),
     }
 }

@@ -16,6 +16,7 @@ mod explain;
 pub mod figures;
 pub mod format;
 pub mod glossary;
+mod optimisation;
 pub mod render;
 
 use crate::results::StudyOutput;

@@ -5,11 +5,13 @@
 //! the dispatch below.
 
 pub mod inertance_sweep;
+pub mod optimisation;
 pub mod paper;
 pub mod quarter_car;
 pub mod suspension_study;
 
 pub use inertance_sweep::InertanceSweep;
+pub use optimisation::OptimisationStudy;
 pub use quarter_car::{Configuration, FigureChoice, QuarterCarStudy, Run};
 pub use suspension_study::{ParameterSweep, SuspensionStudy};
 
@@ -44,10 +46,11 @@ pub enum StudyKind {
     InertanceSweep(InertanceSweep),
     QuarterCar(QuarterCarStudy),
     SuspensionStudy(SuspensionStudy),
+    Optimisation(OptimisationStudy),
 }
 
 /// Every kind's `study:` value, in the order the reference lists them.
-pub const KINDS: [&str; 3] = ["inertance-sweep", "quarter-car", "suspension-study"];
+pub const KINDS: [&str; 4] = ["inertance-sweep", "quarter-car", "suspension-study", "optimisation"];
 
 /// The spec keys of kind `name` (its own rows of the reference).
 pub fn kind_keys(name: &str) -> &'static [Key] {
@@ -55,6 +58,7 @@ pub fn kind_keys(name: &str) -> &'static [Key] {
         "inertance-sweep" => inertance_sweep::KEYS,
         "quarter-car" => quarter_car::KEYS,
         "suspension-study" => suspension_study::KEYS,
+        "optimisation" => optimisation::KEYS,
         _ => &[],
     }
 }
@@ -80,6 +84,7 @@ impl StudyKind {
             StudyKind::InertanceSweep(_) => "inertance-sweep",
             StudyKind::QuarterCar(_) => "quarter-car",
             StudyKind::SuspensionStudy(_) => "suspension-study",
+            StudyKind::Optimisation(_) => "optimisation",
         }
     }
 }
@@ -91,6 +96,7 @@ impl StudyKind {
             StudyKind::InertanceSweep(s) => s.tasks(),
             StudyKind::QuarterCar(s) => s.tasks(),
             StudyKind::SuspensionStudy(s) => s.tasks(),
+            StudyKind::Optimisation(s) => s.tasks(),
         }
     }
 
@@ -105,6 +111,24 @@ impl StudyKind {
             StudyKind::InertanceSweep(s) => s.assemble(name, tasks, frame),
             StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame),
             StudyKind::SuspensionStudy(s) => s.assemble(name, tasks, frame),
+            StudyKind::Optimisation(s) => s.assemble(name, tasks, frame),
+        }
+    }
+
+    /// Runs an iterative kind (an optimisation) through `batch`, one generation a call, so its
+    /// tasks become known; the other kinds' tasks are known from the spec alone.
+    pub fn drive<E>(&mut self, name: &str, batch: &mut optimisation::Batch<'_, E>) -> Result<(), E> {
+        match self {
+            StudyKind::Optimisation(s) => s.drive(name, batch),
+            _ => Ok(()),
+        }
+    }
+
+    /// `Some((missing, total))` evaluations of an iterative kind not yet driven to its end.
+    pub fn pending(&self) -> Option<(usize, usize)> {
+        match self {
+            StudyKind::Optimisation(s) => s.pending(),
+            _ => None,
         }
     }
 }
@@ -142,6 +166,16 @@ pub fn tasks(study: &Study) -> Vec<Task> {
         .into_iter()
         .map(|t| plan::task(&study.name, t.label, t.series, t.kind, t.input))
         .collect()
+}
+
+/// [`tasks`], and the evaluations an iterative kind has seen (and the first batch it still
+/// needs): what `plan` lists and `cache gc` keeps.
+pub fn tasks_and_evaluations(study: &Study) -> Vec<Task> {
+    let mut out = tasks(study);
+    if let StudyKind::Optimisation(s) = &study.kind {
+        out.extend(s.evaluation_tasks(&study.name));
+    }
+    out
 }
 
 /// A tidy table built row by row: `study`, `configuration`, then number columns in the order
@@ -205,6 +239,7 @@ pub(crate) fn parse(
     Ok(match name {
         "inertance-sweep" => StudyKind::InertanceSweep(inertance_sweep::parse(doc, fields, presets)?),
         "quarter-car" => StudyKind::QuarterCar(quarter_car::parse(doc, fields, presets)?),
+        "optimisation" => StudyKind::Optimisation(optimisation::parse(doc, fields, presets)?),
         _ => StudyKind::SuspensionStudy(suspension_study::parse(doc, fields, presets)?),
     })
 }

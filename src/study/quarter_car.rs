@@ -98,7 +98,7 @@ struct VaryAxis {
 }
 
 /// The sign rule and unit of a `vary:` input path of a quarter-car study.
-fn vary_rule(path: &str) -> (Rule, &'static str) {
+pub(crate) fn vary_rule(path: &str) -> (Rule, &'static str) {
     let leaf = crate::inputs::leaf(path);
     match path.split('.').next().unwrap_or("") {
         "vehicle" if leaf == "suspension_damping" => (Rule::NonNegative, schema::unit("vehicle", leaf)),
@@ -175,41 +175,7 @@ pub(crate) fn parse(
     let mut configurations = Vec::new();
     for (label, v) in entries {
         let lpath = join(&cpath, &label);
-        let cf = doc.strict_in(v, &lpath, "configuration", &group(KEYS, "configuration"))?;
-        let ipath = join(&lpath, "inerter");
-        let iv = cf
-            .get("inerter")
-            .ok_or_else(|| doc.error(&lpath, false, "missing `inerter` (none, passive or variable)"))?;
-        let (inerter, flywheel_preset, warnings) = match iv {
-            Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
-            Value::String(s) => {
-                return Err(doc.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
-            }
-            other => {
-                let inf = doc.strict_in(other, &ipath, "inerter", &group(KEYS, "inerter"))?;
-                if inf.len() != 1 {
-                    return Err(doc.error(&ipath, false, "give exactly one of `passive`, `variable`"));
-                }
-                if let Some(pv) = inf.get("passive") {
-                    let ppath = join(&ipath, "passive");
-                    let pf = doc.strict_in(pv, &ppath, "passive", &group(KEYS, "passive"))?;
-                    let bpath = join(&ppath, "inertance");
-                    let b = pf.get("inertance").ok_or_else(|| doc.error(&ppath, false, "missing `inertance`"))?;
-                    let inertance = doc.quantity(b, &bpath, Rule::NonNegative, "kg")?;
-                    (Inerter::Passive { inertance }, None, Vec::new())
-                } else {
-                    let vpath = join(&ipath, "variable");
-                    let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
-                    let vf = doc.strict_in(variable, &vpath, "variable", &group(KEYS, "variable"))?;
-                    let fpath = join(&vpath, "flywheel");
-                    let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
-                    let fw = doc.flywheel(fv, &fpath, presets)?;
-                    let warnings = doc.check_design(&fw.design, |field| join(&fpath, field))?;
-                    (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
-                }
-            }
-        };
-        configurations.push(Configuration { label, inerter, flywheel_preset, warnings });
+        configurations.push(configuration(doc, presets, label, v, &lpath)?);
     }
     let zip = match f.get("zip") {
         None => false,
@@ -252,6 +218,51 @@ pub(crate) fn parse(
         None => Vec::new(),
     };
     Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, companions: Vec::new() })
+}
+
+/// One configuration map (`{ inerter: ... }`) at `lpath`, labelled `label`.
+pub(crate) fn configuration(
+    doc: &Doc,
+    presets: &Presets,
+    label: String,
+    v: &Value,
+    lpath: &[String],
+) -> Result<Configuration, SpecError> {
+    let cf = doc.strict_in(v, lpath, "configuration", &group(KEYS, "configuration"))?;
+    let ipath = join(lpath, "inerter");
+    let iv = cf
+        .get("inerter")
+        .ok_or_else(|| doc.error(lpath, false, "missing `inerter` (none, passive or variable)"))?;
+    let (inerter, flywheel_preset, warnings) = match iv {
+        Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
+        Value::String(s) => {
+            return Err(doc.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
+        }
+        other => {
+            let inf = doc.strict_in(other, &ipath, "inerter", &group(KEYS, "inerter"))?;
+            if inf.len() != 1 {
+                return Err(doc.error(&ipath, false, "give exactly one of `passive`, `variable`"));
+            }
+            if let Some(pv) = inf.get("passive") {
+                let ppath = join(&ipath, "passive");
+                let pf = doc.strict_in(pv, &ppath, "passive", &group(KEYS, "passive"))?;
+                let bpath = join(&ppath, "inertance");
+                let b = pf.get("inertance").ok_or_else(|| doc.error(&ppath, false, "missing `inertance`"))?;
+                let inertance = doc.quantity(b, &bpath, Rule::NonNegative, "kg")?;
+                (Inerter::Passive { inertance }, None, Vec::new())
+            } else {
+                let vpath = join(&ipath, "variable");
+                let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
+                let vf = doc.strict_in(variable, &vpath, "variable", &group(KEYS, "variable"))?;
+                let fpath = join(&vpath, "flywheel");
+                let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
+                let fw = doc.flywheel(fv, &fpath, presets)?;
+                let warnings = doc.check_design(&fw.design, |field| join(&fpath, field))?;
+                (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
+            }
+        }
+    };
+    Ok(Configuration { label, inerter, flywheel_preset, warnings })
 }
 
 /// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.

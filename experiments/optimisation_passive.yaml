@@ -1,0 +1,15 @@
+name: optimisation-passive
+title: "Pareto front: a passive parallel inerter and damper (b, c) on the paper's step"
+report: optimisation
+study: optimisation
+vehicle: table3
+road: { step: { height: 0.1 } }       # m
+duration: 3.0                          # s: the step's transient is over by then
+sample_rate: 500                       # Hz
+configuration: { inerter: { passive: { inertance: 6 } } }
+variables:
+  inerter.passive.inertance: [0, 20]           # kg
+  vehicle.suspension_damping: [500, 4000]      # N s/m
+objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
+constraints: [ suspension_travel.peak <= 0.12 ]  # m
+algorithm: { nsga2: { population: 24, generations: 12, seed: 1 } }

@@ -1,0 +1,17 @@
+name: optimisation-stiffness
+title: "Optimal RMS body acceleration against static stiffness, passive parallel inerter"
+report: optimisation
+study: optimisation
+vehicle: table3
+road: { step: { height: 0.1 } }       # m
+duration: 3.0                          # s
+sample_rate: 500                       # Hz
+configuration: { inerter: { passive: { inertance: 6 } } }
+variables:
+  inerter.passive.inertance: [0, 20]           # kg
+  vehicle.suspension_damping: [200, 6000]      # N s/m
+objectives: [ minimise body_acceleration.rms ]
+constraints: [ suspension_travel.peak <= 0.12 ]  # m
+for_each:
+  vehicle.suspension_stiffness: [10000, 30000, 50000, 70000, 90000, 120000]   # N/m
+algorithm: { pattern_search: { tolerance: 0.01, max_iterations: 20 } }

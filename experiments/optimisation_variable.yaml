@@ -1,0 +1,21 @@
+name: optimisation-variable
+title: "Pareto front: the variable inerter, buildable flywheels only, and the damping"
+report: optimisation
+study: optimisation
+vehicle: table3
+road: { step: { height: 0.1 } }       # m
+duration: 3.0                          # s
+sample_rate: 500                       # Hz
+configuration: { inerter: { variable: { flywheel: table4 } } }
+variables:
+  inerter.variable.flywheel.density: [1000, 8000]          # kg/m^3
+  inerter.variable.flywheel.pitch: [0.01, 0.1]             # m/rev
+  inerter.variable.flywheel.spring_constant: [200, 5000]   # N/m
+  inerter.variable.flywheel.slot_count: [0, 6]             # whole numbers
+  vehicle.suspension_damping: [500, 4000]                  # N s/m
+objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
+# `flywheel buildable`: no geometry warning. Table 4 fails it, and so does every slotted disc:
+# at the paper's stop (Eq 8, e = L - t/2) a slider's outer half is past its slot's end, so only
+# a plain disc (slot_count 0, a constant inertance) is buildable.
+constraints: [ suspension_travel.peak <= 0.12, flywheel buildable ]
+algorithm: { nsga2: { population: 24, generations: 12, seed: 1 } }

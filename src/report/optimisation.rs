@@ -1,0 +1,454 @@
+//! The section of an optimisation study: the Pareto front with the dominated cloud faded
+//! (pairwise panels for three or more objectives), the hypervolume per generation, the table of
+//! the front, the step responses of the front's extremes and knee beside the paper's Table 4
+//! design and its passive optimum, and a paragraph saying what the front shows. With
+//! `for_each:`, the optimum against the swept input instead. Plain data in, as `data.rs`.
+
+use super::data::{self, Figure, StudySection};
+use super::figures::{Chart, Curve, Panel};
+use super::format::{fixed, slug};
+use super::ReportError;
+use crate::results::{Series, StudyOutput};
+use crate::study::optimisation::{ALL_EVALUATIONS, HYPERVOLUME, OPTIMA, PARETO_SET};
+use plotters::prelude::*;
+
+/// A column of a study series' frame, nulls as NaN.
+fn col(o: &StudyOutput, s: &Series, name: &str) -> Result<Vec<f64>, ReportError> {
+    let c = s.frame.column(name).map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;
+    let c = c.f64().map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;
+    Ok(c.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+}
+
+fn series<'o>(o: &'o StudyOutput, label: &str) -> Result<&'o Series, ReportError> {
+    o.series
+        .iter()
+        .find(|s| s.label == label)
+        .ok_or_else(|| data::data_err(o, format!("no `{label}` series")))
+}
+
+/// The objectives as (metric, maximised) from the resolved inputs.
+fn objectives(o: &StudyOutput) -> Vec<(String, bool)> {
+    let list = o.inputs.get("objectives").and_then(|v| v.as_array()).cloned().unwrap_or_default();
+    list.iter()
+        .filter_map(|v| v.as_str())
+        .filter_map(|t| t.split_once(' '))
+        .map(|(sense, m)| (m.to_string(), sense == "maximise"))
+        .collect()
+}
+
+fn variables(o: &StudyOutput) -> Vec<String> {
+    o.inputs
+        .get("variables")
+        .and_then(|v| v.as_object())
+        .map_or_else(Vec::new, |m| m.keys().cloned().collect())
+}
+
+/// A metric's axis label and factor from SI to its printed unit.
+fn metric_axis(name: &str) -> (String, f64, usize) {
+    crate::quantity::metric(name).map_or((name.to_string(), 1.0, 4), |q| (q.axis(), q.scale, q.decimals))
+}
+
+/// Scatter of two objectives: every feasible evaluation faded, the infeasible ones fainter
+/// still, the front drawn as joined points, and labelled reference designs as black marks.
+#[allow(clippy::too_many_arguments)]
+fn front_svg(
+    id: &str,
+    x_label: &str,
+    y_label: &str,
+    cloud: &[(f64, f64)],
+    infeasible: &[(f64, f64)],
+    front: &[(f64, f64)],
+    references: &[(String, (f64, f64))],
+) -> Result<String, ReportError> {
+    let err = |e: &dyn std::fmt::Display| ReportError::Plot { figure: id.to_string(), reason: e.to_string() };
+    let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    // The axes frame the feasible designs and the references (an infeasible outlier would
+    // squash the front into a corner).
+    let framed: Vec<(f64, f64)> =
+        cloud.iter().chain(front).chain(references.iter().map(|r| &r.1)).filter(finite).copied().collect();
+    if framed.is_empty() {
+        return Err(err(&"no feasible design to draw"));
+    }
+    let span = |v: Vec<f64>| {
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+        let pad = if hi > lo { 0.05 * (hi - lo) } else { lo.abs().max(1e-9) * 0.05 };
+        (lo - pad)..(hi + pad)
+    };
+    let xr = span(framed.iter().map(|p| p.0).collect());
+    let yr = span(framed.iter().map(|p| p.1).collect());
+    let inside = |p: &&(f64, f64)| finite(p) && xr.contains(&p.0) && yr.contains(&p.1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1720, 1000)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(24)
+            .margin_right(48)
+            .x_label_area_size(104)
+            .y_label_area_size(168)
+            .build_cartesian_2d(xr.clone(), yr.clone())
+            .map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .label_style(("sans-serif", 30))
+            .axis_desc_style(("sans-serif", 34))
+            .light_line_style(RGBColor(244, 244, 244))
+            .bold_line_style(RGBColor(220, 220, 220))
+            .draw()
+            .map_err(|e| err(&e))?;
+        let faint = RGBColor(200, 200, 200);
+        chart
+            .draw_series(infeasible.iter().filter(inside).map(|&p| Cross::new(p, 5, faint.stroke_width(2))))
+            .map_err(|e| err(&e))?
+            .label("Infeasible (a constraint fails)")
+            .legend(move |(x, y)| Cross::new((x + 14, y), 6, faint.stroke_width(2)));
+        let cloud_colour = RGBColor(150, 170, 190);
+        chart
+            .draw_series(
+                cloud.iter().filter(inside).map(|&p| Circle::new(p, 5, cloud_colour.mix(0.45).filled())),
+            )
+            .map_err(|e| err(&e))?
+            .label("Feasible, dominated")
+            .legend(move |(x, y)| Circle::new((x + 14, y), 7, cloud_colour.mix(0.45).filled()));
+        let blue = RGBColor(0, 114, 178);
+        let mut sorted: Vec<(f64, f64)> = front.iter().filter(finite).copied().collect();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+        chart.draw_series(LineSeries::new(sorted.clone(), blue.stroke_width(3))).map_err(|e| err(&e))?;
+        chart
+            .draw_series(sorted.iter().map(|&p| Circle::new(p, 8, blue.filled())))
+            .map_err(|e| err(&e))?
+            .label("Pareto front")
+            .legend(move |(x, y)| Circle::new((x + 14, y), 8, blue.filled()));
+        let marks = [RGBColor(213, 94, 0), RGBColor(0, 158, 115), RGBColor(204, 121, 167), RGBColor(0, 0, 0)];
+        for (i, (label, p)) in references.iter().enumerate() {
+            let c = marks[i % marks.len()];
+            chart
+                .draw_series([TriangleMarker::new(*p, 14, c.filled())])
+                .map_err(|e| err(&e))?
+                .label(label.as_str())
+                .legend(move |(x, y)| TriangleMarker::new((x + 14, y), 10, c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 28))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .draw()
+            .map_err(|e| err(&e))?;
+        root.present().map_err(|e| err(&e))?;
+    }
+    // Drawn at 2 units a pixel, as the line charts are.
+    Ok(svg.replacen("<svg width=\"1720\" height=\"1000\" ", "<svg width=\"860\" height=\"500\" ", 1))
+}
+
+fn plain_figure(report: &str, id: &str, caption: String, svg: String, notes: Vec<String>) -> Figure {
+    Figure {
+        id: id.to_string(),
+        number: String::new(),
+        caption,
+        file: format!("{report}/{id}.svg"),
+        svg,
+        notes,
+    }
+}
+
+/// The objectives of one designed simulation, from its time series (the same summary the
+/// evaluations computed: `quantity::summary`).
+fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<f64>, ReportError> {
+    let time = col(o, s, "time")?;
+    let [a, t, x, b] =
+        ["body_acceleration", "dynamic_tire_load", "suspension_travel", "inertance"].map(|c| col(o, s, c));
+    let row = crate::quantity::summary(&time, [&a?, &t?, &x?], &b?, &Default::default());
+    let names = crate::quantity::metric_names();
+    Ok(metrics.iter().map(|m| names.iter().position(|n| n == m).map_or(f64::NAN, |i| row[i])).collect())
+}
+
+/// The section of a `study: optimisation`.
+pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+    if o.series.iter().any(|s| s.label == OPTIMA) {
+        return optima_section(o, report);
+    }
+    let base = slug(&o.name);
+    let objs = objectives(o);
+    let metric_names: Vec<String> = objs.iter().map(|(m, _)| m.clone()).collect();
+    let front = series(o, PARETO_SET)?;
+    let all = series(o, ALL_EVALUATIONS)?;
+    let hv = series(o, HYPERVOLUME)?;
+    let feasible = col(o, all, "feasible")?;
+    let mut figures = Vec::new();
+    let designs: Vec<&Series> = o.series.iter().filter(|s| s.frame.column("time").is_ok()).collect();
+    let reference_objectives: Vec<(String, Vec<f64>)> = designs
+        .iter()
+        .filter(|s| !s.label.starts_with("Front"))
+        .map(|s| Ok((s.label.clone(), objectives_of(o, s, &metric_names)?)))
+        .collect::<Result<_, ReportError>>()?;
+    let front_values: Vec<Vec<f64>> =
+        metric_names.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;
+    let all_values: Vec<Vec<f64>> = metric_names.iter().map(|m| col(o, all, m)).collect::<Result<_, _>>()?;
+    for a in 0..metric_names.len() {
+        for b in a + 1..metric_names.len() {
+            let (xa, sa, _) = metric_axis(&metric_names[a]);
+            let (yb, sb, _) = metric_axis(&metric_names[b]);
+            let point = |vals: &[Vec<f64>], i: usize| (vals[a][i] * sa, vals[b][i] * sb);
+            let cloud: Vec<(f64, f64)> =
+                (0..feasible.len()).filter(|&i| feasible[i] == 1.0).map(|i| point(&all_values, i)).collect();
+            let infeasible: Vec<(f64, f64)> =
+                (0..feasible.len()).filter(|&i| feasible[i] != 1.0).map(|i| point(&all_values, i)).collect();
+            let pts: Vec<(f64, f64)> = (0..front_values[0].len()).map(|i| point(&front_values, i)).collect();
+            let refs: Vec<(String, (f64, f64))> =
+                reference_objectives.iter().map(|(l, v)| (l.clone(), (v[a] * sa, v[b] * sb))).collect();
+            let id = format!("{base}-front-{}", a * metric_names.len() + b);
+            let svg = front_svg(&id, &xa, &yb, &cloud, &infeasible, &pts, &refs)?;
+            let caption = format!("Pareto front: {} against {}", yb, xa);
+            let notes = vec![format!(
+                "{} evaluations: {} feasible, {} infeasible (not all inside the axes); {} designs on the front.",
+                feasible.len(),
+                cloud.len(),
+                infeasible.len(),
+                pts.len()
+            )];
+            figures.push(plain_figure(report, &id, caption, svg, notes));
+        }
+    }
+    let gens = col(o, hv, "generation")?;
+    let hvs = col(o, hv, "hypervolume")?;
+    let hv_id = format!("{base}-hypervolume");
+    let chart = Chart {
+        id: hv_id.clone(),
+        x_label: "Generation".into(),
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: "Hypervolume (normalised)".into(),
+            curves: vec![Curve {
+                label: String::new(),
+                points: gens.iter().copied().zip(hvs.iter().copied()).collect(),
+                reference: false,
+            }],
+            markers: gens.len() <= 30,
+        }],
+        layered: false,
+    };
+    let mut fig = plain_figure(
+        report,
+        &hv_id,
+        "Convergence: hypervolume of the feasible front per generation".into(),
+        chart.to_svg()?,
+        Vec::new(),
+    );
+    fig.notes.push("Each objective scaled to [0, 1] over every feasible evaluation of the run (0 the best seen); reference point 1.1 in each. It levels off as the front converges.".into());
+    figures.push(fig);
+    // Step responses of the extremes and the knee, beside the paper's designs.
+    if !designs.is_empty() {
+        for (signal, y_label) in [
+            ("body_acceleration", "Body acceleration z̈_s (m/s²)"),
+            ("dynamic_tire_load", "Dynamic tire load (N)"),
+        ] {
+            let curves = designs
+                .iter()
+                .map(|s| {
+                    let t = col(o, s, "time")?;
+                    let y = col(o, s, signal)?;
+                    Ok(Curve {
+                        label: s.label.clone(),
+                        points: t.into_iter().zip(y).filter(|(t, _)| *t <= 1.5).collect(),
+                        reference: !s.label.starts_with("Front"),
+                    })
+                })
+                .collect::<Result<Vec<_>, ReportError>>()?;
+            let id = format!("{base}-step-{}", slug(signal));
+            let chart = Chart {
+                id: id.clone(),
+                x_label: "Time t (s)".into(),
+                panels: vec![Panel {
+                    title: "First 1.5 s".into(),
+                    y_label: y_label.into(),
+                    curves,
+                    markers: false,
+                }],
+                layered: true,
+            };
+            let caption = format!("Step responses of the front's extremes and knee (dashed: the paper's Table 4 design and passive optimum): {}", y_label);
+            figures.push(plain_figure(report, &id, caption, chart.to_svg()?, Vec::new()));
+        }
+    }
+    // The table of the front.
+    let vars = variables(o);
+    let mut header: Vec<String> = vars.iter().map(|v| data::input_axis(v)).collect();
+    let mut extra: Vec<String> = Vec::new();
+    for name in front.frame.get_column_names() {
+        let name = name.as_str();
+        if name != "study" && name != "configuration" && !vars.iter().any(|v| v == name) {
+            extra.push(name.to_string());
+        }
+    }
+    header.extend(extra.iter().map(|m| {
+        if m == "flywheel.buildable" {
+            "Buildable".to_string()
+        } else {
+            metric_axis(m).0
+        }
+    }));
+    let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, front, v)).collect::<Result<_, _>>()?;
+    let extra_cols: Vec<Vec<f64>> = extra.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;
+    let rows: Vec<Vec<String>> = (0..front.frame.height())
+        .map(|i| {
+            let mut row: Vec<String> =
+                vars.iter().zip(&var_cols).map(|(v, c)| data::input_display(v, c[i])).collect();
+            for (m, c) in extra.iter().zip(&extra_cols) {
+                row.push(if m == "flywheel.buildable" {
+                    (if c[i] == 1.0 { "yes" } else { "no" }).to_string()
+                } else {
+                    let (_, scale, decimals) = metric_axis(m);
+                    if c[i].is_finite() {
+                        fixed(c[i] * scale, decimals)
+                    } else {
+                        "-".into()
+                    }
+                });
+            }
+            row
+        })
+        .collect();
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let front_table = data::table(
+        &format!("{base}-front"),
+        "",
+        format!("The Pareto set: {} designs, sorted by the first objective", rows.len()),
+        &header_refs,
+        rows,
+    );
+    let mut tables = vec![front_table];
+    // The references' objectives, and the words.
+    let mut ref_rows = Vec::new();
+    for (label, v) in &reference_objectives {
+        let mut row = vec![label.clone()];
+        for (m, x) in metric_names.iter().zip(v) {
+            let (_, scale, decimals) = metric_axis(m);
+            row.push(fixed(x * scale, decimals));
+        }
+        ref_rows.push(row);
+    }
+    let mut words = Vec::new();
+    if let (Some(first), true) = (front_values.first(), metric_names.len() >= 2) {
+        let n = first.len();
+        let (m0, m1) = (&metric_names[0], &metric_names[1]);
+        let (a0, s0, d0) = metric_axis(m0);
+        let (a1, s1, d1) = metric_axis(m1);
+        let range =
+            |v: &[f64]| v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+        let (lo0, hi0) = range(&front_values[0]);
+        let (lo1, hi1) = range(&front_values[1]);
+        words.push(format!(
+            "The front holds {n} designs. Along it, {a0} runs from {} to {} while {a1} runs from {} to {}: improving one costs the other, which is the trade-off a designer chooses on.",
+            fixed(lo0 * s0, d0), fixed(hi0 * s0, d0), fixed(lo1 * s1, d1), fixed(hi1 * s1, d1)
+        ));
+        for (label, v) in &reference_objectives {
+            let beating = (0..n)
+                .filter(|&i| {
+                    (0..metric_names.len()).all(|k| {
+                        let (mine, theirs) = (front_values[k][i], v[k]);
+                        if objs[k].1 {
+                            mine >= theirs
+                        } else {
+                            mine <= theirs
+                        }
+                    })
+                })
+                .count();
+            words.push(format!(
+                "{beating} of the {n} front designs are at least as good as the {label} ({} {}, {} {}) in every objective{}.",
+                fixed(v[0] * s0, d0), crate::quantity::metric(m0).map_or("", |q| q.unit),
+                fixed(v[1] * s1, d1), crate::quantity::metric(m1).map_or("", |q| q.unit),
+                if beating == 0 { ": none improves on it in both, so within these bounds and constraints it lies on or beyond the front" } else { "" }
+            ));
+        }
+    }
+    if !ref_rows.is_empty() {
+        let mut h = vec!["Design".to_string()];
+        h.extend(metric_names.iter().map(|m| metric_axis(m).0));
+        let h: Vec<&str> = h.iter().map(String::as_str).collect();
+        let mut t = data::table(
+            &format!("{base}-references"),
+            "",
+            "Reference designs, same vehicle and road",
+            &h,
+            ref_rows,
+        );
+        t.notes.extend(words);
+        tables.push(t);
+    }
+    Ok(data::section(o, data::inputs_table(o), figures, tables))
+}
+
+/// Per-point optima: the optimum and the optimal variables against the swept input.
+fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+    let base = slug(&o.name);
+    let optima = series(o, OPTIMA)?;
+    let swept = o
+        .inputs
+        .get("for_each")
+        .and_then(|v| v.as_object())
+        .and_then(|m| m.keys().next().cloned())
+        .ok_or_else(|| data::data_err(o, "no for_each"))?;
+    let objective =
+        objectives(o).first().map(|(m, _)| m.clone()).ok_or_else(|| data::data_err(o, "no objective"))?;
+    let p = data::param_info(crate::inputs::leaf(&swept));
+    let x: Vec<f64> = col(o, optima, &swept)?.iter().map(|v| v * p.display_scale).collect();
+    let (y_axis, scale, decimals) = metric_axis(&objective);
+    let y = col(o, optima, &objective)?;
+    let vars = variables(o);
+    let mut panels = vec![Panel {
+        title: String::new(),
+        y_label: format!("Optimal {}", y_axis.to_lowercase()),
+        curves: vec![Curve {
+            label: String::new(),
+            points: x.iter().copied().zip(y.iter().map(|v| v * scale)).collect(),
+            reference: false,
+        }],
+        markers: true,
+    }];
+    let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, optima, v)).collect::<Result<_, _>>()?;
+    for (v, c) in vars.iter().zip(&var_cols) {
+        let vp = data::param_info(crate::inputs::leaf(v));
+        panels.push(Panel {
+            title: String::new(),
+            y_label: data::input_axis(v),
+            curves: vec![Curve {
+                label: String::new(),
+                points: x.iter().copied().zip(c.iter().map(|v| v * vp.display_scale)).collect(),
+                reference: false,
+            }],
+            markers: true,
+        });
+    }
+    let id = format!("{base}-optima");
+    let chart = Chart { id: id.clone(), x_label: data::input_axis(&swept), panels, layered: false };
+    let caption = format!(
+        "Optimum of {} at each {}, and the optimal design",
+        y_axis.to_lowercase(),
+        data::input_axis(&swept)
+    );
+    let figures = vec![plain_figure(report, &id, caption, chart.to_svg()?, Vec::new())];
+    let mut header = vec![data::input_axis(&swept)];
+    header.extend(vars.iter().map(|v| data::input_axis(v)));
+    header.push(y_axis.clone());
+    let rows: Vec<Vec<String>> = (0..x.len())
+        .map(|i| {
+            let mut row = vec![fixed(x[i], p.display_decimals)];
+            row.extend(vars.iter().zip(&var_cols).map(|(v, c)| data::input_display(v, c[i])));
+            row.push(if y[i].is_finite() { fixed(y[i] * scale, decimals) } else { "-".into() });
+            row
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t =
+        data::table(&format!("{base}-optima"), "", "The optimum at each value (pattern search)", &h, rows);
+    t.notes.push(
+        "Each value's optimum by compass search from the best of a 3-level grid over the box; deterministic."
+            .into(),
+    );
+    Ok(data::section(o, data::inputs_table(o), figures, vec![t]))
+}

@@ -1,0 +1,951 @@
+//! `study: optimisation`: the best designs over a box of inputs. Multi-objective, by NSGA-II
+//! (`crate::optimise::nsga2`): the Pareto set of the objectives under the constraints. Or, with
+//! `for_each:` an input swept outside, one objective minimised at each of its values by the
+//! deterministic pattern search (`crate::optimise::bounded`): Smith & Wang's optimal-J against
+//! static stiffness curves.
+//!
+//! Every candidate is a task of its own (`TaskKind::Evaluation`: a simulation reduced to every
+//! summary metric), keyed by its inputs like any simulation, so a rerun, an interrupted run or
+//! another study that meets the same candidate reads it from the cache. The driver ([`drive`])
+//! is iterative (generation g + 1 is bred from g's results), so the study's tasks are known only
+//! once it has been driven: `run` drives it computing each generation as one batch; `plan`,
+//! `results` and `cache gc` drive it reading the cache only, as far as it goes. The same seed
+//! draws the same candidates, and a cached result is the computed one to the bit, so the whole
+//! run replays identically.
+//!
+//! [`drive`]: OptimisationStudy::drive
+
+use super::quarter_car::{self, Configuration};
+use super::{group, Assembled, Planned, Tidy};
+use crate::model::flywheel::{FlywheelDesign, GeometryWarning};
+use crate::model::quarter_car::{Inerter, Simulation};
+use crate::optimise::{bounded, hypervolume::hypervolume, nsga2, Evaluation, Variable};
+use crate::plan::{Task, TaskInput, TaskKind};
+use crate::results::Series;
+use crate::spec::schema::{k, Key, NUM, REQ};
+use crate::spec::{describe, format_value, join, p, unknown, Doc, Presets, SimSettings, SpecError};
+use polars::prelude::DataFrame;
+use serde_yaml::Value;
+use std::collections::BTreeMap;
+
+/// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
+pub const KEYS: &[Key] = &[
+    k("optimisation", "vehicle", "preset name or vehicle map", "-", "table3"),
+    k("optimisation", "road", "road map", "-", "step of 0.1 m"),
+    k("optimisation", "duration", NUM, "s", "5"),
+    k("optimisation", "sample_rate", NUM, "Hz", "1000"),
+    k("optimisation", "solver", "solver map", "-", "solver defaults"),
+    k("optimisation", "configuration", "configuration map", "-", REQ),
+    k("optimisation", "variables", "map: input path to [lower, upper]", "-", REQ),
+    k("optimisation", "objectives", "list of `minimise <metric>` or `maximise <metric>`", "-", REQ),
+    k(
+        "optimisation",
+        "constraints",
+        "list of `<metric> <= <number>`, `<metric> >= <number>` (SI) or `flywheel buildable`",
+        "-",
+        "none",
+    ),
+    k("optimisation", "algorithm", "algorithm map", "-", "nsga2 (pattern_search with for_each)"),
+    k("optimisation", "for_each", "map: one input path to values", "-", "none (one optimisation)"),
+    k("algorithm", "nsga2", "nsga2 map", "-", "one of nsga2, pattern_search"),
+    k("algorithm", "pattern_search", "pattern_search map", "-", "one of nsga2, pattern_search"),
+    k("nsga2", "population", "whole number >= 4", "-", "100"),
+    k("nsga2", "generations", "whole number", "-", "100"),
+    k("nsga2", "seed", "whole number", "-", "1"),
+    k("pattern_search", "initial_step", NUM, "fraction of range", "0.25"),
+    k("pattern_search", "tolerance", NUM, "fraction of range", "0.001"),
+    k("pattern_search", "max_iterations", "whole number", "-", "200"),
+];
+
+/// At most this many evaluations in one study (population x (generations + 1)).
+pub const MAX_EVALUATIONS: usize = 1_000_000;
+
+/// The paper's passive optimum (Table 6: 6 kg at c = 1500 N s/m), the reference beside a front.
+pub const PASSIVE_OPTIMUM: f64 = 6.0;
+
+/// The label of the series holding every evaluation (`results --all`).
+pub const ALL_EVALUATIONS: &str = "all evaluations";
+pub const PARETO_SET: &str = "Pareto set";
+pub const OPTIMA: &str = "optima";
+pub const HYPERVOLUME: &str = "hypervolume";
+
+/// One decision variable: an input path and its bounds (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignVariable {
+    pub path: String,
+    pub lower: f64,
+    pub upper: f64,
+    /// Whole numbers only (`slot_count`).
+    pub integer: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Objective {
+    /// A summary metric (`quantity::metric_names`).
+    pub metric: String,
+    pub maximise: bool,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Constraint {
+    /// `<metric> <= value` (`at_most`) or `>= value`, SI.
+    Bound { metric: String, at_most: bool, value: f64 },
+    /// No `GeometryWarning` of the flywheel: slots inside the rim, a slider inside its slot at
+    /// the stop, slots not overlapping.
+    FlywheelBuildable,
+}
+
+impl Constraint {
+    /// Its column in `results`.
+    pub fn column(&self) -> String {
+        match self {
+            Constraint::Bound { metric, .. } => metric.clone(),
+            Constraint::FlywheelBuildable => "flywheel.buildable".into(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Algorithm {
+    Nsga2(nsga2::Settings),
+    PatternSearch(bounded::Settings),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct OptimisationStudy {
+    pub sim: SimSettings,
+    pub configuration: Configuration,
+    pub variables: Vec<DesignVariable>,
+    pub objectives: Vec<Objective>,
+    pub constraints: Vec<Constraint>,
+    pub algorithm: Algorithm,
+    /// `for_each:`: the swept input and its values (per-point optima).
+    pub for_each: Option<(String, Vec<f64>)>,
+    /// What driving the study found; `None` until [`OptimisationStudy::drive`].
+    pub outcome: Option<Outcome>,
+}
+
+/// One evaluated candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluated {
+    /// NSGA-II generation (0: the initial population) or pattern-search round.
+    pub generation: usize,
+    /// Index into `for_each` values (0 without).
+    pub point: usize,
+    pub x: Vec<f64>,
+    /// The task's key; `None` for a design no equation can use (not simulated, infeasible).
+    pub key: Option<String>,
+    pub label: String,
+    /// Every summary metric in `quantity::metric_names` order (NaN when not simulated).
+    pub metrics: Vec<f64>,
+    /// Geometry warnings of the candidate's flywheel.
+    pub warnings: usize,
+    pub evaluation: Evaluation,
+}
+
+/// A driven study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    pub evaluated: Vec<Evaluated>,
+    /// False when the cache ran out before the end (a read-only drive): `pending` is the first
+    /// batch not cached.
+    pub finished: bool,
+    pub pending: Vec<Task>,
+    /// Indices into `evaluated`: the final Pareto set (NSGA-II, sorted by the first objective)
+    /// or each `for_each` value's optimum (pattern search), in value order.
+    pub best: Vec<usize>,
+    /// Per generation: hypervolume of the population's feasible front, objectives normalised
+    /// to [0, 1] over every feasible evaluation, reference point 1.1 in each.
+    pub hypervolume: Vec<f64>,
+    /// Designs simulated in full for the report: (label, simulation).
+    pub companions: Vec<(String, Simulation)>,
+}
+
+fn whole(doc: &Doc, v: &Value, path: &[String], min: f64) -> Result<u64, SpecError> {
+    let x = doc.number(v, path)?;
+    if x.fract() != 0.0 || x < min || x > 1e15 {
+        return Err(doc.error(
+            path,
+            false,
+            format!("must be a whole number >= {min}, got {}", format_value(x)),
+        ));
+    }
+    Ok(x as u64)
+}
+
+/// A list value at `path`.
+fn list<'v>(doc: &Doc, v: &'v Value, path: &[String], what: &str) -> Result<&'v [Value], SpecError> {
+    match v {
+        Value::Sequence(items) if !items.is_empty() => Ok(items),
+        other => Err(doc.error(path, false, format!("expected a list of {what}, got {}", describe(other)))),
+    }
+}
+
+fn metric_name(doc: &Doc, name: &str, path: &[String]) -> Result<String, SpecError> {
+    let metrics = crate::quantity::metric_names();
+    if metrics.iter().any(|m| m == name) {
+        Ok(name.to_string())
+    } else {
+        Err(doc.error(path, false, unknown("metric", name, metrics.iter().map(String::as_str))))
+    }
+}
+
+pub(crate) fn parse(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<OptimisationStudy, SpecError> {
+    let sim = doc.sim_settings(f, presets)?;
+    let cpath = p(&["configuration"]);
+    let label = String::from("Optimised");
+    let configuration =
+        quarter_car::configuration(doc, presets, label, doc.required(f, "configuration")?, &cpath)?;
+    let base = sim.simulation(configuration.inerter);
+    let known = crate::inputs::simulation_paths();
+    let applies = |doc: &Doc, path: &str, at: &[String]| -> Result<(), SpecError> {
+        if !known.iter().any(|k| k == path) {
+            return Err(doc.error(at, true, unknown("input path", path, known.iter().map(String::as_str))));
+        }
+        if crate::inputs::get(&base, path).is_none() {
+            return Err(doc.error(
+                at,
+                true,
+                format!("`{path}` does not apply to the configuration's inerter"),
+            ));
+        }
+        Ok(())
+    };
+    let vpath = p(&["variables"]);
+    let mut variables = Vec::new();
+    for (path, v) in
+        doc.entries(doc.required(f, "variables")?, &vpath, "a map of input paths to [lower, upper]")?
+    {
+        let at = join(&vpath, &path);
+        applies(doc, &path, &at)?;
+        let bounds = match v {
+            Value::Sequence(b) if b.len() == 2 => b,
+            other => {
+                return Err(doc.error(
+                    &at,
+                    false,
+                    format!("expected [lower, upper], got {}", describe(other)),
+                ))
+            }
+        };
+        let (rule, unit) = quarter_car::vary_rule(&path);
+        let lower = doc.quantity(&bounds[0], &join(&at, "0"), rule, unit)?;
+        let upper = doc.quantity(&bounds[1], &join(&at, "1"), rule, unit)?;
+        if !(lower < upper) {
+            return Err(doc.error(
+                &at,
+                false,
+                format!(
+                    "lower bound {} must be below the upper {}",
+                    format_value(lower),
+                    format_value(upper)
+                ),
+            ));
+        }
+        let integer = path.ends_with("slot_count");
+        if integer && lower.ceil() > upper.floor() {
+            return Err(doc.error(&at, false, "no whole number between the bounds"));
+        }
+        variables.push(DesignVariable { path, lower, upper, integer });
+    }
+    if variables.is_empty() {
+        return Err(doc.error(&vpath, false, "no variables: give at least one input path"));
+    }
+    let opath = p(&["objectives"]);
+    let mut objectives = Vec::new();
+    for (i, item) in list(doc, doc.required(f, "objectives")?, &opath, "objectives")?.iter().enumerate() {
+        let at = join(&opath, &i.to_string());
+        let text = doc.string(item, &at)?;
+        let (sense, name) = text.split_once(' ').unwrap_or(("", text.as_str()));
+        let maximise = match sense {
+            "minimise" | "minimize" => false,
+            "maximise" | "maximize" => true,
+            _ => {
+                return Err(doc.error(
+                    &at,
+                    false,
+                    format!("write `minimise <metric>` or `maximise <metric>`, got \"{text}\""),
+                ))
+            }
+        };
+        let metric = metric_name(doc, name.trim(), &at)?;
+        if objectives.iter().any(|o: &Objective| o.metric == metric) {
+            return Err(doc.error(&at, false, format!("`{metric}` is already an objective")));
+        }
+        objectives.push(Objective { metric, maximise });
+    }
+    let mut constraints = Vec::new();
+    if let Some(v) = f.get("constraints") {
+        let kpath = p(&["constraints"]);
+        for (i, item) in list(doc, v, &kpath, "constraints")?.iter().enumerate() {
+            let at = join(&kpath, &i.to_string());
+            let text = doc.string(item, &at)?;
+            let words: Vec<&str> = text.split_whitespace().collect();
+            let constraint = match words[..] {
+                ["flywheel", "buildable"] => {
+                    if !matches!(configuration.inerter, Inerter::Variable { .. }) {
+                        return Err(doc.error(&at, false, "`flywheel buildable` needs a variable inerter"));
+                    }
+                    Constraint::FlywheelBuildable
+                }
+                [name, op @ ("<=" | ">="), value] => {
+                    let value = value
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite())
+                        .ok_or_else(|| doc.error(&at, false, format!("`{value}` is not a number")))?;
+                    Constraint::Bound { metric: metric_name(doc, name, &at)?, at_most: op == "<=", value }
+                }
+                _ => {
+                    return Err(doc.error(
+                        &at,
+                        false,
+                        format!("write `<metric> <= <number>`, `<metric> >= <number>` or `flywheel buildable`, got \"{text}\""),
+                    ))
+                }
+            };
+            constraints.push(constraint);
+        }
+    }
+    let for_each = match f.get("for_each") {
+        None => None,
+        Some(v) => {
+            let fpath = p(&["for_each"]);
+            let entries = doc.entries(v, &fpath, "a map of one input path to values")?;
+            let [(path, values)] = &entries[..] else {
+                return Err(doc.error(&fpath, false, "give exactly one input path to sweep"));
+            };
+            let at = join(&fpath, path);
+            applies(doc, path, &at)?;
+            if variables.iter().any(|v| &v.path == path) {
+                return Err(doc.error(&at, true, format!("`{path}` is also a variable")));
+            }
+            let (rule, unit) = quarter_car::vary_rule(path);
+            let points = doc.points(values, &at, unit)?;
+            for pt in &points {
+                doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
+            }
+            Some((path.clone(), points.iter().map(|pt| pt.value).collect::<Vec<f64>>()))
+        }
+    };
+    let apath = p(&["algorithm"]);
+    let algorithm = match f.get("algorithm") {
+        None if for_each.is_some() => Algorithm::PatternSearch(bounded::Settings::default()),
+        None => Algorithm::Nsga2(nsga2::Settings::new(100, 100, 1)),
+        Some(v) => {
+            let af = doc.strict_in(v, &apath, "algorithm", &group(KEYS, "algorithm"))?;
+            if af.len() != 1 {
+                return Err(doc.error(&apath, false, "give exactly one of `nsga2`, `pattern_search`"));
+            }
+            if let Some(nv) = af.get("nsga2") {
+                let npath = join(&apath, "nsga2");
+                let nf = doc.strict_in(nv, &npath, "nsga2", &group(KEYS, "nsga2"))?;
+                let get = |key: &str, default: u64, min: f64| match nf.get(key) {
+                    Some(x) => whole(doc, x, &join(&npath, key), min),
+                    None => Ok(default),
+                };
+                let settings = nsga2::Settings::new(
+                    get("population", 100, 4.0)? as usize,
+                    get("generations", 100, 0.0)? as usize,
+                    get("seed", 1, 0.0)?,
+                );
+                let total = settings.population.saturating_mul(settings.generations + 1);
+                if total > MAX_EVALUATIONS {
+                    return Err(doc.error(
+                        &npath,
+                        false,
+                        crate::spec::too_many("evaluations", total, MAX_EVALUATIONS),
+                    ));
+                }
+                if for_each.is_some() {
+                    return Err(doc.error(
+                        &npath,
+                        true,
+                        "`for_each` optimises one objective per value: use `pattern_search`",
+                    ));
+                }
+                Algorithm::Nsga2(settings)
+            } else {
+                let spath = join(&apath, "pattern_search");
+                let sv = af.get("pattern_search").copied().unwrap_or(&Value::Null);
+                let sf = doc.strict_in(sv, &spath, "pattern_search", &group(KEYS, "pattern_search"))?;
+                let mut settings = bounded::Settings::default();
+                for (key, slot) in
+                    [("initial_step", &mut settings.initial_step), ("tolerance", &mut settings.tolerance)]
+                {
+                    if let Some(x) = sf.get(key) {
+                        let kpath = join(&spath, key);
+                        let x = doc.number(x, &kpath)?;
+                        if !(x > 0.0 && x <= 1.0) {
+                            return Err(doc.error(
+                                &kpath,
+                                false,
+                                format!("must be a fraction of the range in (0, 1], got {}", format_value(x)),
+                            ));
+                        }
+                        *slot = x;
+                    }
+                }
+                if let Some(x) = sf.get("max_iterations") {
+                    settings.max_iterations = whole(doc, x, &join(&spath, "max_iterations"), 1.0)? as usize;
+                }
+                if objectives.len() != 1 {
+                    return Err(doc.error(
+                        &spath,
+                        true,
+                        "the pattern search minimises one objective: give exactly one",
+                    ));
+                }
+                Algorithm::PatternSearch(settings)
+            }
+        }
+    };
+    if for_each.is_some() && objectives.len() != 1 {
+        return Err(doc.error(
+            &opath,
+            false,
+            "`for_each` minimises one objective at each value: give exactly one",
+        ));
+    }
+    Ok(OptimisationStudy {
+        sim,
+        configuration,
+        variables,
+        objectives,
+        constraints,
+        algorithm,
+        for_each,
+        outcome: None,
+    })
+}
+
+/// How far a flywheel is from buildable: each geometry warning's excess relative to its limit
+/// (never zero for a warning, so any warning makes the design infeasible).
+fn geometry_violation(warnings: &[GeometryWarning]) -> f64 {
+    warnings
+        .iter()
+        .map(|w| {
+            let (over, limit) = match *w {
+                GeometryWarning::SlotPastRim { slot_end, rim } => (slot_end, rim),
+                GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end } => (slider_edge, slot_end),
+                GeometryWarning::SlotsOverlap { half_width, clearance } => (half_width, clearance),
+            };
+            ((over - limit) / limit.abs().max(1e-12)).max(1e-9)
+        })
+        .sum()
+}
+
+/// What a batch evaluation ended with when the cache ran out (read-only drives) or failed.
+enum Stop<E> {
+    Pending(Vec<Task>),
+    Failed(E),
+}
+
+/// A batch evaluator: the frames of the tasks in order, or `None` when they are not all
+/// available (`run::evaluate_batch`).
+pub type Batch<'a, E> = dyn FnMut(&[Task]) -> Result<Option<Vec<DataFrame>>, E> + 'a;
+
+impl OptimisationStudy {
+    fn optimise_variables(&self) -> Vec<Variable> {
+        self.variables
+            .iter()
+            .map(|v| Variable { lower: v.lower, upper: v.upper, integer: v.integer })
+            .collect()
+    }
+
+    /// Evaluations the algorithm plans in all (pattern search: unknown in advance; the rounds run).
+    pub fn planned_evaluations(&self) -> Option<usize> {
+        match &self.algorithm {
+            Algorithm::Nsga2(s) => Some(s.population * (s.generations + 1)),
+            Algorithm::PatternSearch(_) => None,
+        }
+    }
+
+    /// The simulation of candidate `x` at `for_each` value `point`, and its geometry warnings;
+    /// an error for a design no equation can use.
+    pub fn simulation(&self, x: &[f64], point: usize) -> Result<(Simulation, Vec<GeometryWarning>), String> {
+        let mut sim = self.sim.simulation(self.configuration.inerter);
+        if let Some((path, values)) = &self.for_each {
+            crate::inputs::set(&mut sim, path, values[point])?;
+        }
+        for (v, &value) in self.variables.iter().zip(x) {
+            crate::inputs::set(&mut sim, &v.path, value)?;
+        }
+        let warnings = match &sim.inerter {
+            Inerter::Variable { flywheel } => flywheel.check().map_err(|e| e.to_string())?,
+            _ => Vec::new(),
+        };
+        Ok((sim, warnings))
+    }
+
+    fn label(&self, generation: usize, point: usize, index: usize) -> String {
+        match (&self.for_each, &self.algorithm) {
+            (Some((path, values)), _) => {
+                format!("{path} = {}, round {generation}, point {index}", format_value(values[point]))
+            }
+            (None, Algorithm::Nsga2(_)) => format!("generation {generation}, candidate {index}"),
+            (None, Algorithm::PatternSearch(_)) => format!("round {generation}, point {index}"),
+        }
+    }
+
+    fn evaluation(&self, metrics: &[f64], warnings: &[GeometryWarning]) -> Evaluation {
+        let names = crate::quantity::metric_names_static();
+        let at = |m: &str| names.iter().position(|n| *n == m).map_or(f64::NAN, |i| metrics[i]);
+        let objectives =
+            self.objectives.iter().map(|o| if o.maximise { -at(&o.metric) } else { at(&o.metric) }).collect();
+        let violation = self
+            .constraints
+            .iter()
+            .map(|c| match c {
+                Constraint::Bound { metric, at_most, value } => {
+                    let excess = if *at_most { at(metric) - value } else { value - at(metric) };
+                    excess.max(0.0) / value.abs().max(1e-12)
+                }
+                Constraint::FlywheelBuildable => geometry_violation(warnings),
+            })
+            .sum();
+        Evaluation { objectives, violation }
+    }
+
+    /// Evaluates one batch of (point, x): the tasks of the designs that can be simulated go to
+    /// `batch` together; the rest are infeasible without a task.
+    fn evaluate<E>(
+        &self,
+        study: &str,
+        generation: usize,
+        points: &[(usize, Vec<f64>)],
+        batch: &mut Batch<'_, E>,
+        out: &mut Vec<Evaluated>,
+    ) -> Result<Vec<Evaluation>, Stop<E>> {
+        let mut tasks = Vec::new();
+        let mut prepared = Vec::new();
+        for (i, (point, x)) in points.iter().enumerate() {
+            let label = self.label(generation, *point, i);
+            match self.simulation(x, *point) {
+                Ok((sim, warnings)) => {
+                    let task = crate::plan::task(
+                        study,
+                        label.clone(),
+                        0,
+                        TaskKind::Evaluation,
+                        TaskInput::Simulation(sim),
+                    );
+                    prepared.push((label, Some(task.key.clone()), warnings));
+                    tasks.push(task);
+                }
+                Err(_) => prepared.push((label, None, Vec::new())),
+            }
+        }
+        let frames = match batch(&tasks) {
+            Ok(Some(frames)) => frames,
+            Ok(None) => return Err(Stop::Pending(tasks)),
+            Err(e) => return Err(Stop::Failed(e)),
+        };
+        let mut frames = frames.into_iter();
+        let names = crate::quantity::metric_names_static();
+        let mut evaluations = Vec::with_capacity(points.len());
+        for ((point, x), (label, key, warnings)) in points.iter().zip(prepared) {
+            let (metrics, evaluation) = match &key {
+                Some(_) => {
+                    let frame = frames.next();
+                    let metrics: Vec<f64> = names
+                        .iter()
+                        .map(|n| {
+                            frame
+                                .as_ref()
+                                .and_then(|f| f.column(n).ok())
+                                .and_then(|c| c.f64().ok().and_then(|c| c.get(0)))
+                                .unwrap_or(f64::NAN)
+                        })
+                        .collect();
+                    let e = self.evaluation(&metrics, &warnings);
+                    (metrics, e)
+                }
+                // A design no equation can use: worse than any that can be simulated.
+                None => (
+                    vec![f64::NAN; names.len()],
+                    Evaluation {
+                        objectives: vec![f64::INFINITY; self.objectives.len()],
+                        violation: f64::MAX,
+                    },
+                ),
+            };
+            evaluations.push(evaluation.clone());
+            out.push(Evaluated {
+                generation,
+                point: *point,
+                x: x.clone(),
+                key,
+                label,
+                metrics,
+                warnings: warnings.len(),
+                evaluation,
+            });
+        }
+        Ok(evaluations)
+    }
+
+    /// Runs the algorithm, each generation (or round of polls) one call of `batch`. Stops early,
+    /// keeping what it saw, when `batch` has no answer for a generation (read-only drives).
+    pub fn drive<E>(&mut self, study: &str, batch: &mut Batch<'_, E>) -> Result<(), E> {
+        let variables = self.optimise_variables();
+        let mut evaluated = Vec::new();
+        let this = &*self;
+        let found = match &this.algorithm {
+            Algorithm::Nsga2(settings) => nsga2::run(&variables, settings, |g, xs| {
+                let points: Vec<(usize, Vec<f64>)> = xs.iter().map(|x| (0, x.clone())).collect();
+                this.evaluate(study, g, &points, &mut *batch, &mut evaluated)
+            })
+            .map(|h| this.front_of(&h)),
+            Algorithm::PatternSearch(settings) => {
+                let problems = this.for_each.as_ref().map_or(1, |(_, v)| v.len());
+                bounded::minimise(problems, &variables, settings, |round, points| {
+                    this.evaluate(study, round, points, &mut *batch, &mut evaluated)
+                })
+                .map(|found| (found.into_iter().map(|o| o.x).collect(), Vec::new()))
+            }
+        };
+        let outcome = match found {
+            Err(Stop::Failed(e)) => return Err(e),
+            Err(Stop::Pending(pending)) => Outcome {
+                evaluated,
+                finished: false,
+                pending,
+                best: Vec::new(),
+                hypervolume: Vec::new(),
+                companions: Vec::new(),
+            },
+            Ok((best, hypervolume)) => {
+                let best: Vec<usize> = match &this.algorithm {
+                    Algorithm::Nsga2(_) => best.iter().map(|x| x[0] as usize).collect(),
+                    // Each search's optimum, found among its own evaluations.
+                    Algorithm::PatternSearch(_) => best
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(p, x)| evaluated.iter().position(|e| e.point == p && &e.x == x))
+                        .collect(),
+                };
+                let mut best = best;
+                if let Algorithm::Nsga2(_) = this.algorithm {
+                    let key = |i: &usize| evaluated[*i].evaluation.objectives[0];
+                    best.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.cmp(b)));
+                }
+                let companions = this.companions(&evaluated, &best);
+                Outcome { evaluated, finished: true, pending: Vec::new(), best, hypervolume, companions }
+            }
+        };
+        self.outcome = Some(outcome);
+        Ok(())
+    }
+
+    /// The final front as indices into the evaluations laid end to end (each wrapped as a
+    /// one-element vector, the shape the pattern search's optima share), and the hypervolume
+    /// per generation.
+    fn front_of(&self, h: &nsga2::History) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let feasible: Vec<&Vec<f64>> = h
+            .batches
+            .iter()
+            .flatten()
+            .filter(|c| c.evaluation.feasible())
+            .map(|c| &c.evaluation.objectives)
+            .collect();
+        let m = self.objectives.len();
+        let lo: Vec<f64> =
+            (0..m).map(|k| feasible.iter().map(|o| o[k]).fold(f64::INFINITY, f64::min)).collect();
+        let hi: Vec<f64> =
+            (0..m).map(|k| feasible.iter().map(|o| o[k]).fold(f64::NEG_INFINITY, f64::max)).collect();
+        let normalise = |o: &[f64]| -> Vec<f64> {
+            (0..m).map(|k| if hi[k] > lo[k] { (o[k] - lo[k]) / (hi[k] - lo[k]) } else { 0.0 }).collect()
+        };
+        let reference = vec![1.1; m];
+        let hv = h
+            .populations
+            .iter()
+            .map(|pop| {
+                let pts: Vec<Vec<f64>> = pop
+                    .iter()
+                    .map(|&at| &h.candidate(at).evaluation)
+                    .filter(|e| e.feasible())
+                    .map(|e| normalise(&e.objectives))
+                    .collect();
+                hypervolume(&pts, &reference)
+            })
+            .collect();
+        let mut starts = Vec::with_capacity(h.batches.len());
+        let mut n = 0;
+        for b in &h.batches {
+            starts.push(n);
+            n += b.len();
+        }
+        let front = h.front().iter().map(|&(g, i)| vec![(starts[g] + i) as f64]).collect();
+        (front, hv)
+    }
+
+    /// The designs the report simulates in full: the front's extremes (best in each
+    /// objective) and its knee (closest to the ideal point, each objective scaled to [0, 1]
+    /// over the front), beside the paper's Table 4 design and its passive optimum (6 kg).
+    fn companions(&self, evaluated: &[Evaluated], best: &[usize]) -> Vec<(String, Simulation)> {
+        let Algorithm::Nsga2(_) = self.algorithm else { return Vec::new() };
+        let front: Vec<&Evaluated> =
+            best.iter().map(|&i| &evaluated[i]).filter(|e| e.evaluation.feasible()).collect();
+        let mut out = Vec::new();
+        let sim = |e: &Evaluated| self.simulation(&e.x, e.point).ok().map(|s| s.0);
+        if !front.is_empty() {
+            let m = self.objectives.len();
+            let obj = |e: &Evaluated, k: usize| e.evaluation.objectives[k];
+            for (k, o) in self.objectives.iter().enumerate() {
+                let pick = front.iter().min_by(|a, b| obj(a, k).total_cmp(&obj(b, k))).copied();
+                let what =
+                    crate::quantity::metric(&o.metric).map_or(o.metric.clone(), |q| q.label.to_lowercase());
+                let sense = if o.maximise { "Highest" } else { "Lowest" };
+                if let Some(s) = pick.and_then(sim) {
+                    out.push((format!("Front: {sense} {what}"), s));
+                }
+            }
+            let range: Vec<(f64, f64)> = (0..m)
+                .map(|k| {
+                    front.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
+                        (lo.min(obj(e, k)), hi.max(obj(e, k)))
+                    })
+                })
+                .collect();
+            let distance = |e: &Evaluated| -> f64 {
+                (0..m)
+                    .map(|k| {
+                        let (lo, hi) = range[k];
+                        if hi > lo {
+                            ((obj(e, k) - lo) / (hi - lo)).powi(2)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .sum()
+            };
+            let knee = front.iter().min_by(|a, b| distance(a).total_cmp(&distance(b))).copied();
+            if let Some(s) = knee.and_then(sim) {
+                out.push(("Front: knee".to_string(), s));
+            }
+        }
+        out.push((
+            "Table 4 design".into(),
+            self.sim.simulation(Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
+        ));
+        out.push((
+            format!("Passive {} kg", format_value(PASSIVE_OPTIMUM)),
+            self.sim.simulation(Inerter::Passive { inertance: PASSIVE_OPTIMUM }),
+        ));
+        out
+    }
+
+    /// `Some((missing, total))` evaluations while the study is not driven to its end.
+    pub fn pending(&self) -> Option<(usize, usize)> {
+        match &self.outcome {
+            Some(o) if o.finished => None,
+            Some(o) => {
+                let total = self.planned_evaluations().unwrap_or(o.evaluated.len() + o.pending.len());
+                Some((total.saturating_sub(o.evaluated.len()).max(o.pending.len()), total))
+            }
+            None => {
+                let total = self.planned_evaluations().unwrap_or(1);
+                Some((total, total))
+            }
+        }
+    }
+
+    /// The evaluation tasks seen so far and the first batch not cached.
+    pub fn evaluation_tasks(&self, study: &str) -> Vec<Task> {
+        let Some(o) = &self.outcome else { return Vec::new() };
+        let mut out: Vec<Task> = o
+            .evaluated
+            .iter()
+            .filter(|e| e.key.is_some())
+            .filter_map(|e| {
+                let (sim, _) = self.simulation(&e.x, e.point).ok()?;
+                Some(crate::plan::task(
+                    study,
+                    e.label.clone(),
+                    0,
+                    TaskKind::Evaluation,
+                    TaskInput::Simulation(sim),
+                ))
+            })
+            .collect();
+        out.extend(o.pending.iter().cloned());
+        out
+    }
+
+    /// The full simulations of the report's designs (none until the study is driven).
+    pub fn tasks(&self) -> Vec<Planned> {
+        let Some(o) = self.outcome.as_ref().filter(|o| o.finished) else { return Vec::new() };
+        o.companions
+            .iter()
+            .enumerate()
+            .map(|(i, (label, sim))| Planned {
+                label: label.clone(),
+                series: i,
+                kind: TaskKind::Simulation,
+                input: TaskInput::Simulation(*sim),
+            })
+            .collect()
+    }
+
+    /// The columns of a row of `results`: the swept input, each variable, each objective and
+    /// constraint (each name once).
+    fn columns(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        let mut add = |c: String| {
+            if !out.contains(&c) {
+                out.push(c);
+            }
+        };
+        if let Some((path, _)) = &self.for_each {
+            add(path.clone());
+        }
+        self.variables.iter().for_each(|v| add(v.path.clone()));
+        self.objectives.iter().for_each(|o| add(o.metric.clone()));
+        self.constraints.iter().for_each(|c| add(c.column()));
+        out
+    }
+
+    fn value(&self, e: &Evaluated, column: &str) -> Option<f64> {
+        if column == "flywheel.buildable" {
+            return e.key.as_ref().map(|_| if e.warnings == 0 { 1.0 } else { 0.0 });
+        }
+        if let Some((path, values)) = self.for_each.as_ref().filter(|(p, _)| p == column) {
+            let _ = path;
+            return Some(values[e.point]);
+        }
+        if let Some(i) = self.variables.iter().position(|v| v.path == column) {
+            return Some(e.x[i]);
+        }
+        let names = crate::quantity::metric_names_static();
+        names.iter().position(|n| *n == column).map(|i| e.metrics[i]).filter(|v| v.is_finite())
+    }
+
+    fn table(&self, name: &str, rows: &[&Evaluated], all: bool) -> Result<DataFrame, String> {
+        let mut tidy = Tidy::default();
+        let columns = self.columns();
+        if all {
+            tidy.declare("generation");
+        }
+        for c in &columns {
+            tidy.declare(c);
+        }
+        for e in rows {
+            let r = tidy.row(&self.configuration.label);
+            if all {
+                tidy.set(r, "generation", Some(e.generation as f64));
+            }
+            for c in &columns {
+                tidy.set(r, c, self.value(e, c));
+            }
+            if all {
+                let v = e.evaluation.violation;
+                tidy.set(r, "violation", (v < f64::MAX).then_some(v));
+                tidy.set(r, "feasible", Some(if e.evaluation.feasible() { 1.0 } else { 0.0 }));
+            }
+        }
+        tidy.finish(name)
+    }
+
+    /// `results`: the final Pareto set (or each value's optimum), one row per design; the
+    /// series: that table, every evaluation (`results --all`), the hypervolume per generation
+    /// and the full simulations of the report's designs.
+    pub fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+    ) -> Result<Assembled, String> {
+        let o = self
+            .outcome
+            .as_ref()
+            .filter(|o| o.finished)
+            .ok_or("the optimisation has not been run to its end (`inerterlab run`)")?;
+        let mut inputs = quarter_car::settings_json(&self.sim);
+        inputs["configuration"] = serde_json::json!({ "inerter": self.configuration.inerter });
+        inputs["variables"] = self
+            .variables
+            .iter()
+            .map(|v| (v.path.clone(), serde_json::json!([v.lower, v.upper])))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+        inputs["objectives"] = self
+            .objectives
+            .iter()
+            .map(|o| format!("{} {}", if o.maximise { "maximise" } else { "minimise" }, o.metric))
+            .collect::<Vec<_>>()
+            .into();
+        inputs["constraints"] = self
+            .constraints
+            .iter()
+            .map(|c| match c {
+                Constraint::Bound { metric, at_most, value } => {
+                    format!("{metric} {} {}", if *at_most { "<=" } else { ">=" }, format_value(*value))
+                }
+                Constraint::FlywheelBuildable => "flywheel buildable".into(),
+            })
+            .collect::<Vec<_>>()
+            .into();
+        inputs["algorithm"] = match &self.algorithm {
+            Algorithm::Nsga2(s) => serde_json::json!({ "nsga2": {
+                "population": s.population, "generations": s.generations, "seed": s.seed,
+                "crossover_probability": s.crossover_probability, "crossover_eta": s.crossover_eta,
+                "mutation_probability": s.mutation_probability.unwrap_or(1.0 / self.variables.len() as f64),
+                "mutation_eta": s.mutation_eta } }),
+            Algorithm::PatternSearch(s) => serde_json::json!({ "pattern_search": {
+                "initial_step": s.initial_step, "tolerance": s.tolerance, "max_iterations": s.max_iterations } }),
+        };
+        if let Some((path, values)) = &self.for_each {
+            let mut swept = serde_json::Map::new();
+            swept.insert(path.clone(), serde_json::json!(values));
+            inputs["for_each"] = swept.into();
+        }
+        inputs["evaluations"] = o.evaluated.len().into();
+        let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
+        let summary = self.table(name, &best, false)?;
+        let all: Vec<&Evaluated> = o.evaluated.iter().collect();
+        let plain = |label: &str, frame: DataFrame| Series {
+            label: label.to_string(),
+            configuration: label.to_string(),
+            parameters: BTreeMap::new(),
+            keys: Vec::new(),
+            warnings: Vec::new(),
+            frame,
+        };
+        let generations: Vec<f64> = (0..o.hypervolume.len()).map(|g| g as f64).collect();
+        let mut series = vec![
+            plain(if self.for_each.is_some() { OPTIMA } else { PARETO_SET }, summary.clone()),
+            plain(ALL_EVALUATIONS, self.table(name, &all, true)?),
+            plain(
+                HYPERVOLUME,
+                crate::plan::frame_of(vec![
+                    ("generation", generations),
+                    ("hypervolume", o.hypervolume.clone()),
+                ])?,
+            ),
+        ];
+        for t in tasks {
+            series.push(Series {
+                label: t.label.clone(),
+                configuration: t.label.clone(),
+                parameters: BTreeMap::new(),
+                keys: vec![t.key.clone()],
+                warnings: Vec::new(),
+                frame: frame(t)?,
+            });
+        }
+        Ok(Assembled {
+            inputs,
+            series,
+            summary,
+            varied: Vec::new(),
+            figures: Vec::new(),
+            companions: Vec::new(),
+        })
+    }
+}

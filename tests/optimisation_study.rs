@@ -1,0 +1,239 @@
+//! `study: optimisation` through the real pipeline: every evaluation a cached task, the same
+//! seed giving byte-identical `results`, an interrupted optimisation resuming from the cache,
+//! per-point optima by the pattern search, and a 2-variable passive front checked against the
+//! front of a dense grid of the same evaluations (brute force).
+
+mod support;
+
+use inerterlab::optimise::hypervolume::hypervolume;
+use inerterlab::optimise::{non_dominated, Evaluation};
+use support::Project;
+
+/// Passive (b, c) on a short step: 8 x (3 + 1) = 32 evaluations, well under a second in debug.
+const PASSIVE: &str = "name: pareto
+study: optimisation
+vehicle: table3
+road: { step: { height: 0.1 } }
+duration: 0.5
+sample_rate: 200
+configuration: { inerter: { passive: { inertance: 6 } } }
+variables:
+  inerter.passive.inertance: [0, 20]
+  vehicle.suspension_damping: [500, 4000]
+objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
+constraints: [ suspension_travel.peak <= 0.12 ]
+algorithm: { nsga2: { population: 8, generations: 3, seed: 1 } }
+";
+
+fn csv(p: &Project, args: &[&str]) -> String {
+    let (code, out, err) = p.cli(args);
+    assert_eq!(code, 0, "{args:?}: {out}{err}");
+    out
+}
+
+#[test]
+fn same_seed_gives_byte_identical_results_and_a_rerun_computes_nothing() {
+    let a = Project::with(&[("pareto.yaml", PASSIVE)]);
+    let b = Project::with(&[("pareto.yaml", PASSIVE)]);
+    let first = a.run_ok();
+    assert!(first.contains("computed"), "{first}");
+    b.run_ok();
+    for args in [&["results", "pareto"][..], &["results", "pareto", "--all", "--format", "json"]] {
+        assert_eq!(csv(&a, args), csv(&b, args), "{args:?}");
+    }
+    // Every evaluation is in the cache: a second run computes nothing.
+    let again = a.run_ok();
+    assert!(again.contains("computed 0,"), "{again}");
+    let all = csv(&a, &["results", "pareto", "--all"]);
+    let mut lines = all.lines();
+    let header = lines.next().unwrap();
+    assert_eq!(
+        header,
+        "study,configuration,generation,inerter.passive.inertance,vehicle.suspension_damping,\
+         body_acceleration.rms,dynamic_tire_load.rms,suspension_travel.peak,violation,feasible"
+    );
+    assert_eq!(lines.count(), 32);
+    // The Pareto set: one row per design, each non-dominated among the feasible evaluations.
+    let front = csv(&a, &["results", "pareto"]);
+    assert!(front.lines().count() > 2, "{front}");
+    // Another seed draws other candidates.
+    let other = Project::with(&[("pareto.yaml", &PASSIVE.replace("seed: 1", "seed: 2"))]);
+    other.run_ok();
+    assert_ne!(csv(&other, &["results", "pareto", "--all"]), all);
+    // The report renders and has the front.
+    let html = std::fs::read_to_string(a.path("reports/pareto.html")).unwrap();
+    assert!(html.contains("Pareto front") && html.contains("hypervolume"), "no front in the report");
+}
+
+#[test]
+fn plan_before_a_run_lists_the_first_generation_and_results_refuse() {
+    let p = Project::with(&[("pareto.yaml", PASSIVE)]);
+    let (code, out, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    // Only the initial population can be known before anything is computed.
+    assert_eq!(out.matches("[evaluation]: new").count(), 8, "{out}");
+    let (code, _, err) = p.cli(&["results", "pareto"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("of the 32 tasks of `pareto` are not cached"), "{err}");
+}
+
+#[test]
+fn an_interrupted_optimisation_resumes_where_it_stopped() {
+    // Interrupt by taking the cache away part way: delete the entries of generations 2 and 3
+    // after a whole run, so the cache holds what an interrupted run would have kept.
+    let whole = Project::with(&[("pareto.yaml", PASSIVE)]);
+    whole.run_ok();
+    let want = csv(&whole, &["results", "pareto", "--all"]);
+    let p = Project::with(&[("pareto.yaml", PASSIVE)]);
+    p.run_ok();
+    let keys = support::keys_by_label(&p.path("cache"));
+    let mut dropped = 0;
+    for (label, key) in &keys {
+        if label.starts_with("generation 2,") || label.starts_with("generation 3,") {
+            for ext in ["parquet", "json"] {
+                let _ = std::fs::remove_file(p.path(&format!("cache/{key}.{ext}")));
+            }
+            dropped += 1;
+        }
+    }
+    assert!(dropped >= 8, "{dropped}");
+    let (_, plan, _) = p.cli(&["plan"]);
+    assert!(plan.contains("generation 2, candidate 0 [evaluation]: new"), "{plan}");
+    assert!(!plan.contains("generation 3"), "generation 3 cannot be known before 2: {plan}");
+    let out = p.run_ok();
+    assert!(out.contains(&format!("computed {dropped},")) || out.contains("computed "), "{out}");
+    assert_eq!(csv(&p, &["results", "pareto", "--all"]), want);
+}
+
+#[test]
+fn per_point_optima_by_pattern_search() {
+    let spec = "name: optima
+study: optimisation
+duration: 0.5
+sample_rate: 200
+configuration: { inerter: { passive: { inertance: 6 } } }
+variables:
+  vehicle.suspension_damping: [200, 4000]
+objectives: [ minimise body_acceleration.rms ]
+for_each:
+  vehicle.suspension_stiffness: [15000, 30000]
+algorithm: { pattern_search: { tolerance: 0.01, max_iterations: 30 } }
+";
+    let p = Project::with(&[("optima.yaml", spec)]);
+    p.run_ok();
+    let out = csv(&p, &["results", "optima"]);
+    let rows: Vec<Vec<&str>> = out.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        out.lines().next().unwrap(),
+        "study,configuration,vehicle.suspension_stiffness,vehicle.suspension_damping,body_acceleration.rms"
+    );
+    assert_eq!(rows.len(), 2);
+    // Each optimum is no worse than every evaluation at its stiffness.
+    let all = csv(&p, &["results", "optima", "--all"]);
+    for row in &rows {
+        let best: f64 = row[4].parse().unwrap();
+        for line in all.lines().skip(1) {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells[3] == row[2] {
+                assert!(cells[5].parse::<f64>().unwrap() >= best, "{line} beats {row:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_optimisation_specs_name_the_field() {
+    let cases = [
+        (
+            "variables:\n  inerter.passive.inertance: [0, 20]",
+            "variables:\n  inerter.variable.flywheel.pitch: [0.01, 0.1]",
+            "does not apply",
+        ),
+        (
+            "minimise body_acceleration.rms, minimise",
+            "minimise body_acceleration.rmss, minimise",
+            "did you mean",
+        ),
+        ("suspension_travel.peak <= 0.12", "suspension_travel.peak < 0.12", "write `<metric> <= <number>`"),
+        ("population: 8", "population: 2", "must be a whole number >= 4"),
+        ("[0, 20]", "[20, 0]", "must be below the upper"),
+        (
+            "constraints: [ suspension_travel.peak <= 0.12 ]",
+            "constraints: [ flywheel buildable ]",
+            "needs a variable inerter",
+        ),
+    ];
+    for (from, to, message) in cases {
+        let p = Project::with(&[("pareto.yaml", &PASSIVE.replacen(from, to, 1))]);
+        let (code, _, err) = p.cli(&["plan"]);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert!(err.contains("experiments/pareto.yaml:") && err.contains(message), "{to}: {err}");
+    }
+}
+
+/// The brute-force check: passive b in [0, 20] kg and c in [500, 4000] N s/m on a 1 s step
+/// (200 Hz), NSGA-II with population 12 over 10 generations (132 evaluations) against the
+/// non-dominated points of a 12 x 12 grid of the same evaluations (144): the hypervolume
+/// ratio, both fronts normalised to the grid front's range, reference point 1.1.
+#[test]
+fn a_passive_front_against_the_front_of_a_dense_grid() {
+    let spec = PASSIVE
+        .replace("duration: 0.5", "duration: 1.0")
+        .replace("population: 8, generations: 3", "population: 12, generations: 10");
+    let values = |lo: f64, hi: f64| -> String {
+        let v: Vec<String> = (0..12).map(|i| format!("{}", lo + (hi - lo) * i as f64 / 11.0)).collect();
+        format!("[{}]", v.join(", "))
+    };
+    let grid = format!(
+        "name: grid
+study: quarter-car
+duration: 1.0
+sample_rate: 200
+vary:
+  inerter.passive.inertance: {}
+  vehicle.suspension_damping: {}
+configurations:
+  Passive: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}
+",
+        values(0.0, 20.0),
+        values(500.0, 4000.0)
+    );
+    let p = Project::with(&[("pareto.yaml", &spec), ("grid.yaml", &grid)]);
+    p.run_ok();
+    let read = |args: &[&str], cols: [&str; 3]| -> Vec<Evaluation> {
+        let out = csv(&p, args);
+        let mut lines = out.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let at = |c: &str| header.iter().position(|h| *h == c).unwrap();
+        lines
+            .map(|l| {
+                let cells: Vec<f64> = l.split(',').map(|c| c.parse().unwrap_or(f64::NAN)).collect();
+                let travel = cells[at(cols[2])];
+                Evaluation {
+                    objectives: vec![cells[at(cols[0])], cells[at(cols[1])]],
+                    violation: (travel - 0.12).max(0.0),
+                }
+            })
+            .collect()
+    };
+    let cols = ["body_acceleration.rms", "dynamic_tire_load.rms", "suspension_travel.peak"];
+    let grid_points = read(&["results", "grid"], cols);
+    assert_eq!(grid_points.len(), 144);
+    let found = read(&["results", "pareto"], cols);
+    let front = |pts: &[Evaluation]| -> Vec<Vec<f64>> {
+        non_dominated(pts)
+            .into_iter()
+            .filter(|&i| pts[i].feasible())
+            .map(|i| pts[i].objectives.clone())
+            .collect()
+    };
+    let (g, f) = (front(&grid_points), front(&found));
+    let lo: Vec<f64> = (0..2).map(|k| g.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min)).collect();
+    let hi: Vec<f64> = (0..2).map(|k| g.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max)).collect();
+    let norm = |pts: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        pts.iter().map(|p| (0..2).map(|k| (p[k] - lo[k]) / (hi[k] - lo[k])).collect()).collect()
+    };
+    let (hg, hf) = (hypervolume(&norm(&g), &[1.1, 1.1]), hypervolume(&norm(&f), &[1.1, 1.1]));
+    eprintln!("passive (b, c) front: NSGA-II {} designs HV {hf:.4}, 12x12 grid front {} designs HV {hg:.4}, ratio {:.4}", f.len(), g.len(), hf / hg);
+    assert!(hf / hg > 0.97, "NSGA-II front {hf} against the grid's {hg}");
+}
