@@ -68,18 +68,22 @@ pub fn metric_names() -> Vec<String> {
 
 /// Every summary metric of one response, in [`metric_names`] order: each signal of
 /// [`SIGNALS`] (body acceleration, dynamic tyre load, suspension travel, in that order) by
-/// `model::metrics::SignalMetrics`, then the lowest and highest inertance.
+/// `model::metrics::SignalMetrics`, then the ride measures ([`RIDE_METRICS`], the tyre-load
+/// ratio against `static_load` [N]), then the lowest and highest inertance.
 pub fn summary(
     time: &[f64],
     signals: [&[f64]; 3],
     inertance: &[f64],
+    static_load: f64,
     settings: &crate::model::metrics::MetricSettings,
 ) -> Vec<f64> {
-    let mut out = Vec::with_capacity(17);
+    let mut out = Vec::with_capacity(21);
     for x in signals {
         let m = crate::model::metrics::SignalMetrics::of(time, x, settings);
         out.extend([m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot]);
     }
+    let ride = crate::model::metrics::RideMetrics::of(time, signals[0], signals[1], static_load, settings);
+    out.extend([ride.weighted_rms, ride.vdv, ride.crest_factor, ride.rms_ratio]);
     out.push(inertance.iter().copied().fold(f64::INFINITY, f64::min));
     out.push(inertance.iter().copied().fold(f64::NEG_INFINITY, f64::max));
     out

@@ -194,7 +194,10 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
         (TaskInput::Simulation(sim), TaskKind::Evaluation) => {
             let r = simulate(sim)?;
             let signals: [&[f64]; 3] = [&r.body_acceleration, &r.dynamic_tire_load, &r.suspension_travel];
-            let row = crate::quantity::summary(&r.time, signals, &r.inertance, &Default::default());
+            let v = &sim.vehicle;
+            let static_load = (v.sprung_mass + v.unsprung_mass) * metrics::GRAVITY;
+            let row =
+                crate::quantity::summary(&r.time, signals, &r.inertance, static_load, &Default::default());
             frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
         }
         (TaskInput::Simulation(sim), _) => {

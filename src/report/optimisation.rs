@@ -161,7 +161,10 @@ fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<
     let time = col(o, s, "time")?;
     let [a, t, x, b] =
         ["body_acceleration", "dynamic_tire_load", "suspension_travel", "inertance"].map(|c| col(o, s, c));
-    let row = crate::quantity::summary(&time, [&a?, &t?, &x?], &b?, &Default::default());
+    let v = o.inputs.get("vehicle");
+    let mass = |k: &str| v.and_then(|v| v.get(k)).and_then(|m| m.as_f64()).unwrap_or(f64::NAN);
+    let static_load = (mass("sprung_mass") + mass("unsprung_mass")) * crate::model::metrics::GRAVITY;
+    let row = crate::quantity::summary(&time, [&a?, &t?, &x?], &b?, static_load, &Default::default());
     let names = crate::quantity::metric_names();
     Ok(metrics.iter().map(|m| names.iter().position(|n| n == m).map_or(f64::NAN, |i| row[i])).collect())
 }

@@ -944,7 +944,7 @@ impl OptimisationStudy {
             series,
             summary,
             varied: Vec::new(),
-            figures: Vec::new(),
+            views: Vec::new(),
             companions: Vec::new(),
         })
     }
