@@ -788,7 +788,7 @@ impl OptimisationStudy {
                 label: label.clone(),
                 series: i,
                 kind: TaskKind::Simulation,
-                input: TaskInput::Simulation(*sim),
+                input: TaskInput::Simulation(sim.clone()),
             })
             .collect()
     }
