@@ -251,8 +251,14 @@ pub(crate) fn parse(
 /// (`tests/fuzz/`) and its replay test can call it on arbitrary bytes.
 pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize, SpecError> {
     let src = decode(file, bytes.to_vec())?;
-    let study = parse_study(file, &src, presets)?;
-    let tasks = tasks(&study);
+    let mut study = parse_study(file, &src, presets)?;
+    // Without a cache an iterative kind knows its first batch only, as `plan` lists it.
+    let name = study.name.clone();
+    let nothing_cached = study.kind.drive(&name, &mut |_| Ok::<_, std::convert::Infallible>(None));
+    if let Err(never) = nothing_cached {
+        match never {}
+    }
+    let tasks = tasks_and_evaluations(&study);
     // Keys are 64 hex digits of blake3; anything else would break the cache's file names.
     debug_assert!(tasks.iter().all(|t| t.key.len() == 64 && t.key.bytes().all(|b| b.is_ascii_hexdigit())));
     Ok(tasks.len())
