@@ -48,7 +48,7 @@ pub enum StudyKind {
     InertanceSweep(InertanceSweep),
     QuarterCar(QuarterCarStudy),
     SuspensionStudy(SuspensionStudy),
-    Optimisation(OptimisationStudy),
+    Optimisation(Box<OptimisationStudy>),
 }
 
 /// Every kind's `study:` value, in the order the reference lists them.
@@ -241,7 +241,7 @@ pub(crate) fn parse(
     Ok(match name {
         "inertance-sweep" => StudyKind::InertanceSweep(inertance_sweep::parse(doc, fields, presets)?),
         "quarter-car" => StudyKind::QuarterCar(quarter_car::parse(doc, fields, presets)?),
-        "optimisation" => StudyKind::Optimisation(optimisation::parse(doc, fields, presets)?),
+        "optimisation" => StudyKind::Optimisation(Box::new(optimisation::parse(doc, fields, presets)?)),
         _ => StudyKind::SuspensionStudy(suspension_study::parse(doc, fields, presets)?),
     })
 }

@@ -235,7 +235,7 @@ pub(crate) fn parse(
         let (rule, unit) = quarter_car::vary_rule(&path);
         let lower = doc.quantity(&bounds[0], &join(&at, "0"), rule, unit)?;
         let upper = doc.quantity(&bounds[1], &join(&at, "1"), rule, unit)?;
-        if !(lower < upper) {
+        if lower >= upper {
             return Err(doc.error(
                 &at,
                 false,
