@@ -145,7 +145,7 @@ duration: 20
 sample_rate: 100
 flywheel: table4
 parameters:
-  density: { from: 1000, to: 7000, step: 20 }
+  density: { from: 1000, to: 7000, step: 2 }
 ";
 
 #[test]

@@ -130,9 +130,9 @@ duration: 20
 sample_rate: 100
 flywheel: table4
 parameters:
-  density: { from: 1000, to: 7000, step: 20 }
+  density: { from: 1000, to: 7000, step: 2 }
 ";
-const LONG_TASKS: usize = 301;
+const LONG_TASKS: usize = 3001;
 
 #[test]
 fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {

@@ -434,7 +434,12 @@ fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str>, &'a str)
     }
 }
 
-fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
+pub(crate) fn section(
+    o: &StudyOutput,
+    inputs: Table,
+    figures: Vec<Figure>,
+    tables: Vec<Table>,
+) -> StudySection {
     let warnings = warnings(o);
     StudySection {
         id: slug(&o.name),
@@ -483,7 +488,7 @@ fn values_summary(v: &Value) -> String {
 }
 
 /// The inputs table of any study kind: every resolved input, flattened.
-fn inputs_table(o: &StudyOutput) -> Table {
+pub(crate) fn inputs_table(o: &StudyOutput) -> Table {
     let mut rows = Vec::new();
     let Value::Object(map) = &o.inputs else {
         return table(&format!("{}-inputs", slug(&o.name)), "", "Inputs", &["Input", "Value"], rows);
@@ -1213,6 +1218,7 @@ pub fn study_section(
         "inertance-sweep" => inertance_sweep(o, report, paper_numbering),
         "quarter-car" => quarter_car(o, report, paper_numbering),
         "suspension-study" => suspension_study(o, report),
+        "optimisation" => super::optimisation::section(o, report),
         other => Err(data_err(o, format!("unknown study kind `{other}`"))),
     }
 }
