@@ -39,7 +39,12 @@ fn roads(o: &StudyOutput) -> Result<Vec<(String, Road)>, ReportError> {
                 parts.push(format!("{path} = {}", crate::quantity::format_value(value)));
             }
         }
-        if !out.iter().any(|(_, r)| *r == road) {
+        // An ISO road per roughness is enough to see (its other speeds only stretch it).
+        let same = |r: &Road| match (&r.profile, &road.profile) {
+            (Profile::Iso8608(a), Profile::Iso8608(b)) => a.roughness == b.roughness,
+            _ => *r == road,
+        };
+        if !out.iter().any(|(_, r)| same(r)) {
             let label = match road.profile {
                 Profile::Iso8608(ref r) if r.class().is_some() => {
                     let class = r.class().map(String::from).unwrap_or_default();
