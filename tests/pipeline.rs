@@ -443,14 +443,18 @@ fn the_experiments_folder_is_valid() {
             "fig6-pitch",
             "fig7-spring",
             "passive-inertance-sweep",
+            "roads-bump",
+            "roads-iso",
+            "roads-sweep",
             "step-response",
             "suspension-study"
         ]
     );
     let tasks: Vec<plan::Task> = studies.iter().flat_map(study::tasks).collect();
     // The paper's studies (the step response with its 83 constant-inertance companions for the
-    // Table 6 explanation), then the damping sweep (15 x 3) and the passive-inertance grid (11 x 3).
-    assert_eq!(tasks.len(), 1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33);
+    // Table 6 explanation), then the damping sweep (15 x 3), the passive-inertance grid (11 x 3)
+    // and the roads: a bump at 5 speeds, ISO classes A-E at 3 speeds, a sweep (x 3 each).
+    assert_eq!(tasks.len(), 1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33 + 3 * (5 + 15 + 1));
     // Table 2 itself appears in Figs 2-7; its sweep is one task.
     let table2 = &tasks.iter().find(|t| t.study == "fig2-inertance").unwrap().key;
     assert_eq!(tasks.iter().filter(|t| &t.key == table2).count(), 6);

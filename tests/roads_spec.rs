@@ -45,10 +45,11 @@ fn editing_a_profile_file_changes_exactly_its_tasks_keys() {
     assert_eq!(before.len(), 3);
     let changed: Vec<&String> =
         before.iter().zip(&after).filter(|(a, b)| a.1 != b.1).map(|(a, _)| &a.0).collect();
+    // Files in name order: iso.yaml's two seeds, then measured.yaml's one run.
     assert_eq!(changed, vec!["A"], "{before:?} / {after:?}");
-    assert_eq!(before[1..], after[1..]);
+    assert_eq!(before[..2], after[..2]);
     // The two seeds are two roads.
-    assert_ne!(before[1].1, before[2].1);
+    assert_ne!(before[0].1, before[1].1);
 }
 
 #[test]
