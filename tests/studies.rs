@@ -178,6 +178,14 @@ fn results_are_tidy_rows_equal_to_simulate() {
             assert_eq!(ours, sim["metrics"][signal][metric].as_f64().unwrap(), "{signal}.{metric}");
         }
     }
+    for name in inerterlab::quantity::RIDE_METRICS {
+        let (signal, metric) = name.split_once('.').unwrap();
+        assert_eq!(
+            rows[3][name].as_f64().unwrap(),
+            sim["metrics"][signal][metric].as_f64().unwrap(),
+            "{name}"
+        );
+    }
 
     let (code, csv, _) = p.cli(&["results", "damping"]);
     assert_eq!(code, 0);
