@@ -63,8 +63,8 @@ fn rk4_body_acceleration(
         let k2 = acc(t + h / 2.0, p(&k1, h / 2.0));
         let k3 = acc(t + h / 2.0, p(&k2, h / 2.0));
         let k4 = acc(t + h, p(&k3, h));
-        for i in 0..4 {
-            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
         if (k + 1) % every == 0 {
             out.push(acc(t + h, y)[1]);
