@@ -120,6 +120,11 @@ pub fn cost(task: &Task) -> Cost {
             let held = if task.kind == TaskKind::SuspensionPoint { 0 } else { n * HELD_BYTES_PER_SAMPLE };
             Cost { peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE, held, steps, rows: n }
         }
+        // A few complex solves a frequency: no solver steps, a row of seven numbers each.
+        TaskInput::Frequency(sweep) => {
+            let n = sweep.frequency.len() as u64;
+            Cost { peak: TASK_OVERHEAD_BYTES + n * SWEEP_BYTES_PER_VALUE, held: n * HELD_BYTES_PER_VALUE, steps: 0.0, rows: n }
+        }
     }
 }
 

@@ -145,9 +145,9 @@ fn task_key(meta: &serde_json::Value) -> Result<String, String> {
     let kind = meta.get("kind").and_then(|k| k.as_str()).ok_or("its sidecar names no task kind")?;
     // Exhaustive, so a new kind does not compile until it is listed here.
     let kind_of = |k: TaskKind| match k {
-        TaskKind::InertanceSweep | TaskKind::Simulation | TaskKind::SuspensionPoint => k,
+        TaskKind::InertanceSweep | TaskKind::Simulation | TaskKind::SuspensionPoint | TaskKind::FrequencyResponse => k,
     };
-    let kind = [TaskKind::InertanceSweep, TaskKind::Simulation, TaskKind::SuspensionPoint]
+    let kind = [TaskKind::InertanceSweep, TaskKind::Simulation, TaskKind::SuspensionPoint, TaskKind::FrequencyResponse]
         .into_iter()
         .map(kind_of)
         .find(|k| k.as_str() == kind)

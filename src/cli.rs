@@ -60,6 +60,10 @@ enum Command {
         /// none | passive:<b kg> | variable:<preset or file.yaml>
         #[arg(long, default_value = "none")]
         inerter: String,
+        /// The whole suspension as a network instead (the vehicle's spring and damper unused),
+        /// e.g. '{parallel: [{spring: 22000}, {series: [{damper: 1500}, {inerter: 300}]}]}'.
+        #[arg(long)]
+        strut: Option<String>,
         /// Override a parameter of the variable inerter's flywheel (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
@@ -83,6 +87,29 @@ enum Command {
         /// Memory budget, e.g. 8G [default: half the machine's memory].
         #[arg(long, value_name = "SIZE")]
         memory: Option<String>,
+    },
+    /// Frequency response, modes and H2 measures (J1, J3, J5) of the linear quarter car.
+    Response {
+        /// A preset (table3) or a YAML file of vehicle parameters.
+        #[arg(long, default_value = "table3")]
+        vehicle: String,
+        /// none | passive:<b kg> (beside the vehicle's spring and damper).
+        #[arg(long)]
+        inerter: Option<String>,
+        /// The whole suspension as a network, e.g. '{parallel: [{spring: 22000}, {damper: 1500}]}'.
+        #[arg(long)]
+        strut: Option<String>,
+        /// Frequencies [Hz]: `f1,f2,...` or `from:to:points` (log-spaced).
+        #[arg(long, default_value = "0.1:30:200")]
+        frequency: String,
+        /// Road roughness of the H2 measures [m^3/cycle].
+        #[arg(long, default_value_t = crate::model::linear::DEFAULT_KAPPA, allow_negative_numbers = true)]
+        kappa: f64,
+        /// Vehicle speed of the H2 measures [m/s].
+        #[arg(long, default_value_t = crate::model::linear::DEFAULT_SPEED, allow_negative_numbers = true)]
+        speed: f64,
+        #[arg(long, value_enum, default_value = "json")]
+        format: Format,
     },
     /// Each task of the specs, cached or not, and why an uncached one must be computed.
     Plan {
@@ -116,6 +143,9 @@ enum Command {
         /// One simulation's time series (its label, as `plan` lists it) instead of the summary.
         #[arg(long)]
         series: Option<String>,
+        /// A frequency-response study's gains, a row per run and frequency, instead of the summary.
+        #[arg(long, conflicts_with = "series")]
+        frequencies: bool,
         #[command(flatten)]
         dirs: Dirs,
     },
@@ -231,9 +261,14 @@ pub fn main() -> i32 {
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
         },
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, dirs } => {
-            pipeline_command(results(&dirs.paths(), &study, format, output.as_deref(), series.as_deref()))
-        }
+        Command::Results { study, format, output, series, frequencies, dirs } => pipeline_command(results(
+            &dirs.paths(),
+            &study,
+            format,
+            output.as_deref(),
+            series.as_deref(),
+            frequencies,
+        )),
         Command::Init { dir } => init(&dir),
         Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
         Command::Check { report, rtol, atol, dirs } => check(&dirs.paths(), report.as_deref(), rtol, atol),
@@ -379,12 +414,20 @@ fn results(
     format: TableFormat,
     output: Option<&Path>,
     series: Option<&str>,
+    frequencies: bool,
 ) -> Result<Outcome, RunError> {
     if format == TableFormat::Parquet && output.is_none() {
         return Err(RunError::Usage("parquet is binary: give --output FILE".into()));
     }
     let out = pipeline::cached_output(paths, study)?;
+    if frequencies && out.kind != "frequency-response" {
+        return Err(RunError::Usage(format!(
+            "--frequencies: study `{study}` is a {} study; only frequency-response studies have gain rows",
+            out.kind
+        )));
+    }
     let mut frame = match series {
+        None if frequencies => crate::study::frequency_response::gain_rows(&out).map_err(RunError::Usage)?,
         None => out.summary,
         Some(label) => match out.series.into_iter().find(|s| s.label == label) {
             Some(s) => s.frame,
@@ -601,6 +644,7 @@ fn run(command: Command) -> Result<String, UsageError> {
         Command::Simulate {
             vehicle,
             inerter,
+            strut,
             set,
             road,
             duration,
@@ -612,11 +656,16 @@ fn run(command: Command) -> Result<String, UsageError> {
         } => {
             set_limits(memory.as_deref(), false)?;
             let vehicle_params = load_vehicle(&vehicle)?;
+            if strut.is_some() && (inerter != "none" || !set.is_empty()) {
+                return Err(UsageError("give --inerter (and --set) or --strut, not both: a strut is the whole suspension".into()));
+            }
             let inerter = parse_inerter(&inerter, &set)?;
+            let strut = strut.as_deref().map(parse_strut).transpose()?;
             let road = parse_road(&road)?;
             let sim = Simulation {
                 vehicle: vehicle_params,
                 inerter,
+                strut,
                 road,
                 duration,
                 sample_rate,
@@ -672,6 +721,9 @@ fn run(command: Command) -> Result<String, UsageError> {
                 }
             })
         }
+        Command::Response { vehicle, inerter, strut, frequency, kappa, speed, format } => {
+            response(&vehicle, inerter.as_deref(), strut.as_deref(), &frequency, kappa, speed, format)
+        }
         Command::Plan { .. }
         | Command::Run { .. }
         | Command::Cache { .. }
@@ -682,6 +734,101 @@ fn run(command: Command) -> Result<String, UsageError> {
             Err(UsageError("internal: pipeline commands are dispatched in main".into()))
         }
     }
+}
+
+/// `inerterlab response`: gains per unit road displacement, modes and H2 of one suspension.
+fn response(
+    vehicle: &str,
+    inerter: Option<&str>,
+    strut: Option<&str>,
+    frequency: &str,
+    kappa: f64,
+    speed: f64,
+    format: Format,
+) -> Result<String, UsageError> {
+    use crate::model::linear::LinearQuarterCar;
+    use crate::model::strut::Suspension;
+    let vehicle = load_vehicle(vehicle)?;
+    let suspension = match (inerter, strut) {
+        (Some(_), Some(_)) => {
+            return Err(UsageError("give --inerter or --strut, not both (a strut is the whole suspension)".into()))
+        }
+        (_, Some(text)) => Suspension::Strut(parse_strut(text)?),
+        (inerter, None) => Suspension::Inerter(parse_inerter(inerter.unwrap_or("none"), &[])?),
+    };
+    for (name, v) in [("--kappa", kappa), ("--speed", speed)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(UsageError(format!("{name}: must be > 0, got {v}")));
+        }
+    }
+    let frequencies = parse_frequencies(frequency)?;
+    let car = LinearQuarterCar::new(&vehicle, &suspension).map_err(|e| UsageError(e.to_string()))?;
+    let points: Vec<_> = frequencies.iter().map(|&f| car.response(f)).collect();
+    if let Some(bad) = points.iter().find(|p| !p.body_acceleration.norm().is_finite()) {
+        return Err(UsageError(format!("the response is not finite at {} Hz (an undamped resonance?)", bad.frequency)));
+    }
+    Ok(match format {
+        Format::Json => {
+            let h2 = car.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
+            let rows: Vec<_> = points
+                .iter()
+                .map(|p| {
+                    serde_json::json!({
+                        "frequency": p.frequency,
+                        "body_acceleration": p.body_acceleration.norm(),
+                        "suspension_travel": p.suspension_travel.norm(),
+                        "dynamic_tire_load": p.dynamic_tire_load.norm(),
+                    })
+                })
+                .collect();
+            let json = serde_json::json!({ "rows": rows, "modes": car.modes(), "h2": h2 });
+            serde_json::to_string_pretty(&json).unwrap() + "\n"
+        }
+        Format::Csv => {
+            let mut s = String::from("frequency,body_acceleration,suspension_travel,dynamic_tire_load\n");
+            for p in &points {
+                let (a, t, l) = (p.body_acceleration.norm(), p.suspension_travel.norm(), p.dynamic_tire_load.norm());
+                let _ = writeln!(s, "{},{a},{t},{l}", p.frequency);
+            }
+            s
+        }
+    })
+}
+
+/// `f1,f2,...` (rising, > 0) or `from:to:points`, log-spaced with both ends.
+fn parse_frequencies(text: &str) -> Result<Vec<f64>, UsageError> {
+    let out = if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err(UsageError(format!("--frequency: `{text}` must be from:to:points")));
+        }
+        let from = parse_number(parts[0], "--frequency from")?;
+        let to = parse_number(parts[1], "--frequency to")?;
+        let points: usize = parts[2]
+            .trim()
+            .parse()
+            .ok()
+            .filter(|n| (2..=100_000).contains(n))
+            .ok_or_else(|| UsageError(format!("--frequency: points must be a whole number from 2 to 100000, got `{}`", parts[2])))?;
+        if !(from > 0.0 && to > from) {
+            return Err(UsageError(format!("--frequency: need 0 < from < to, got {from}:{to}")));
+        }
+        crate::study::frequency_response::grid(from, to, points, true)
+    } else {
+        text.split(',').map(|p| parse_number(p, "--frequency")).collect::<Result<Vec<f64>, _>>()?
+    };
+    if let Some(bad) = out.iter().find(|f| **f <= 0.0) {
+        return Err(UsageError(format!("--frequency: frequencies must be > 0 Hz, got {bad}")));
+    }
+    if out.len() > 100_000 {
+        return Err(UsageError("--frequency: at most 100000 frequencies".into()));
+    }
+    Ok(out)
+}
+
+/// A strut written inline as YAML; errors name `--strut`, line and column.
+fn parse_strut(text: &str) -> Result<crate::model::strut::Strut, UsageError> {
+    crate::spec::strut::parse_text("--strut", text, &presets()?).map_err(|e| UsageError(e.to_string()))
 }
 
 fn parse_number(text: &str, what: &str) -> Result<f64, UsageError> {

@@ -1,6 +1,7 @@
 //! The inputs of a simulation as dotted paths: `vehicle.suspension_damping`,
 //! `road.step.height`, `inerter.passive.inertance`, `inerter.variable.flywheel.pitch`,
-//! `duration`, `sample_rate`, `solver.rtol`. The same path names an input in a spec's `vary:`,
+//! `duration`, `sample_rate`, `solver.rtol`, and a strut's element values `strut.<position or
+//! name>` (model::strut). The same path names an input in a spec's `vary:`,
 //! a column of `inerterlab results` and a figure's axis, so one list here serves all three.
 //!
 //! A path *applies* to a simulation when the simulation has that input: every simulation has a
@@ -26,7 +27,14 @@ pub fn simulation_paths() -> Vec<String> {
 
 /// The value of `path` in `sim`, or `None` when the path does not apply to it (or is unknown).
 pub fn get(sim: &Simulation, path: &str) -> Option<f64> {
+    if let Some(p) = path.strip_prefix("strut.") {
+        return sim.strut.as_ref()?.get(p);
+    }
     if let Some(p) = path.strip_prefix("vehicle.") {
+        // A strut replaces the vehicle's spring and damper.
+        if sim.strut.is_some() && p.starts_with("suspension_") {
+            return None;
+        }
         return sim.vehicle.get(p);
     }
     if let Some(p) = path.strip_prefix(FLYWHEEL) {
@@ -52,6 +60,9 @@ pub fn get(sim: &Simulation, path: &str) -> Option<f64> {
 pub fn set(sim: &mut Simulation, path: &str, value: f64) -> Result<bool, String> {
     if get(sim, path).is_none() {
         return Ok(false);
+    }
+    if let Some(p) = path.strip_prefix("strut.") {
+        return sim.strut.as_mut().map_or(Ok(false), |s| s.set(p, value));
     }
     if let Some(p) = path.strip_prefix("vehicle.") {
         sim.vehicle.set(p, value)?;

@@ -8,6 +8,7 @@
 //! them changed.
 
 use crate::model::flywheel::FlywheelDesign;
+use crate::model::linear::FrequencySweep;
 use crate::model::quarter_car::Simulation;
 use crate::model::MODEL_VERSION;
 use crate::quantity::format_value;
@@ -24,6 +25,8 @@ pub enum TaskKind {
     Simulation,
     /// One simulation reduced to a row of suspension metrics.
     SuspensionPoint,
+    /// Gains and phases of the linear quarter car, a row per frequency (`FREQUENCY_COLUMNS`).
+    FrequencyResponse,
 }
 
 impl TaskKind {
@@ -32,6 +35,7 @@ impl TaskKind {
             TaskKind::InertanceSweep => "inertance-sweep",
             TaskKind::Simulation => "simulation",
             TaskKind::SuspensionPoint => "suspension-point",
+            TaskKind::FrequencyResponse => "frequency-response",
         }
     }
 }
@@ -41,6 +45,7 @@ impl TaskKind {
 pub enum TaskInput {
     Sweep { design: FlywheelDesign, omega: Vec<f64> },
     Simulation(Simulation),
+    Frequency(FrequencySweep),
 }
 
 /// One resolved input value.
@@ -122,8 +127,20 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
             "flywheel_speed",
         ],
         TaskKind::SuspensionPoint => &POINT_COLUMNS,
+        TaskKind::FrequencyResponse => &FREQUENCY_COLUMNS,
     }
 }
+
+/// Gains per unit road displacement and their phases [degrees], `model::linear::OUTPUTS` order.
+pub const FREQUENCY_COLUMNS: [&str; 7] = [
+    "frequency",
+    "body_acceleration",
+    "body_acceleration_phase",
+    "dynamic_tire_load",
+    "dynamic_tire_load_phase",
+    "suspension_travel",
+    "suspension_travel_phase",
+];
 
 pub const POINT_COLUMNS: [&str; 5] = [
     "rms_body_acceleration",
@@ -264,6 +281,7 @@ pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: Ta
     let fields = match &input {
         TaskInput::Sweep { design, omega } => fields_of(&SweepInputs { flywheel: design, omega }),
         TaskInput::Simulation(sim) => simulation_fields(sim),
+        TaskInput::Frequency(sweep) => fields_of(sweep),
     };
     let key = key_of(kind, &fields);
     Task { study: study.to_string(), label, series, kind, input, fields, key }

@@ -67,6 +67,19 @@ pub fn metric(name: &str) -> Option<Quantity> {
         scale,
         decimals,
     };
+    // Smith & Wang's H2 measures and the modes of a frequency-response study.
+    match (signal, measure) {
+        ("h2", "J1") => return Some(q("J1, body acceleration".into(), "m/s²", 1.0, 4)),
+        ("h2", "J3") => return Some(q("J3, dynamic tire load".into(), "N", 1.0, 2)),
+        ("h2", "J5") => return Some(q("J5, suspension travel".into(), "mm", 1e3, 3)),
+        (m, "frequency") if mode_number(m).is_some() => {
+            return Some(q(format!("Mode {} frequency", mode_number(m)?), "Hz", 1.0, 3))
+        }
+        (m, "damping_ratio") if mode_number(m).is_some() => {
+            return Some(q(format!("Mode {} damping ratio", mode_number(m)?), "", 1.0, 3))
+        }
+        _ => {}
+    }
     if signal == "inertance" {
         return match measure {
             "min" => Some(q("Lowest inertance".into(), "kg", 1.0, 2)),
@@ -90,6 +103,11 @@ pub fn metric(name: &str) -> Option<Quantity> {
         "overshoot" => Some(q(format!("Overshoot of {lower}"), "%", 1.0, 3)),
         _ => None,
     }
+}
+
+/// `mode3` -> 3.
+fn mode_number(signal: &str) -> Option<usize> {
+    signal.strip_prefix("mode")?.parse().ok().filter(|n| *n > 0)
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 use crate::cache::{Cache, CacheError, Lookup};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
+use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::plan::{self, frame_columns, frame_of, Change, Task, TaskInput, TaskKind};
 use crate::results::StudyOutput;
 use crate::spec::{self, SpecError};
@@ -155,6 +156,7 @@ fn expected_rows(task: &Task) -> usize {
         (TaskInput::Sweep { omega, .. }, _) => omega.len(),
         (TaskInput::Simulation(_), TaskKind::SuspensionPoint) => 1,
         (TaskInput::Simulation(sim), _) => sim.sample_count(),
+        (TaskInput::Frequency(sweep), _) => sweep.frequency.len(),
     }
 }
 
@@ -201,6 +203,16 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
                 (names[4], r.inertance),
                 (names[5], r.flywheel_speed),
             ])
+        }
+        (TaskInput::Frequency(sweep), _) => {
+            let points = sweep.compute().map_err(|e| e.to_string())?;
+            let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
+            let signals = [|p: &FrequencyPoint| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
+            for (i, signal) in signals.iter().enumerate() {
+                columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
+                columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
+            }
+            frame_of(columns)
         }
     }
 }

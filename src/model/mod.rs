@@ -1,10 +1,13 @@
 //! The physics: pure functions of SI quantities, no I/O.
 
 pub mod flywheel;
+pub mod linear;
 pub mod metrics;
 pub mod ode;
 pub mod quarter_car;
 pub mod road;
+pub mod strut;
+pub mod strut_car;
 
 /// Bumped whenever a formula, the solver or a metric definition changes, so cached results
 /// computed by an older model are never reused (it is part of every cache key).

@@ -113,10 +113,15 @@ pub enum Inerter {
 
 /// Everything one simulation needs. Its serde form, flattened to dotted paths, is the
 /// simulation's cache key (`plan::fields_of`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Simulation {
     pub vehicle: Vehicle,
+    /// `Inerter::None` when `strut` is given.
     pub inerter: Inerter,
+    /// The whole suspension as a network (model::strut_car), replacing the vehicle's spring,
+    /// damper and `inerter`; absent from the key when not given, so no other key moved.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strut: Option<super::strut::Strut>,
     pub road: Road,
     /// [s]; samples run over [0, duration], both ends included.
     pub duration: f64,
@@ -136,6 +141,7 @@ impl Simulation {
         Simulation {
             vehicle: Vehicle::TABLE3,
             inerter,
+            strut: None,
             road: Road::Step { height: 0.1 },
             duration: DEFAULT_DURATION,
             sample_rate: DEFAULT_SAMPLE_RATE,
@@ -192,14 +198,50 @@ pub struct QuarterCar {
 
 enum InerterModel {
     Constant(f64),
-    Flywheel {
-        design: FlywheelDesign,
-        screw: f64,
-        stop_speed: f64,
-        fixed_inertia: f64,
-        max_inertance: f64,
-        travel: f64,
-    },
+    Flywheel(FlywheelInerter),
+}
+
+/// The variable inerter's b(omega) as the solver sees it: Eq 7 in the `Free` mode (continued
+/// smoothly past the stop, capped far beyond it), the stop's b in `AtStop`, with the parts that
+/// do not depend on omega computed once. Shared by every model that holds a flywheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlywheelInerter {
+    design: FlywheelDesign,
+    /// 2 pi / p [rad/m]
+    screw: f64,
+    pub stop_speed: f64,
+    fixed_inertia: f64,
+    max_inertance: f64,
+    travel: f64,
+}
+
+impl FlywheelInerter {
+    pub fn new(flywheel: FlywheelDesign) -> FlywheelInerter {
+        FlywheelInerter {
+            screw: 2.0 * PI / flywheel.pitch,
+            stop_speed: flywheel.stop_speed(),
+            fixed_inertia: flywheel.fixed_inertia(),
+            max_inertance: flywheel.inertance_range().1,
+            travel: flywheel.slider_travel(),
+            design: flywheel,
+        }
+    }
+
+    /// omega = (2 pi / p) |v| for a relative velocity v across the ball-screw.
+    pub fn speed(&self, relative_velocity: f64) -> f64 {
+        self.screw * relative_velocity.abs()
+    }
+
+    /// b at flywheel speed `omega` in `mode`.
+    pub fn inertance(&self, omega: f64, mode: SliderMode) -> f64 {
+        match mode {
+            SliderMode::AtStop => self.max_inertance,
+            SliderMode::Free => {
+                let e = self.design.free_slider_position(omega).min(4.0 * self.travel);
+                self.design.inertance_with_fixed_part(self.fixed_inertia, e)
+            }
+        }
+    }
 }
 
 impl QuarterCar {
@@ -207,14 +249,7 @@ impl QuarterCar {
         let inerter = match inerter {
             Inerter::None => InerterModel::Constant(0.0),
             Inerter::Passive { inertance } => InerterModel::Constant(inertance),
-            Inerter::Variable { flywheel } => InerterModel::Flywheel {
-                screw: 2.0 * PI / flywheel.pitch,
-                stop_speed: flywheel.stop_speed(),
-                fixed_inertia: flywheel.fixed_inertia(),
-                max_inertance: flywheel.inertance_range().1,
-                travel: flywheel.slider_travel(),
-                design: flywheel,
-            },
+            Inerter::Variable { flywheel } => InerterModel::Flywheel(FlywheelInerter::new(flywheel)),
         };
         QuarterCar { vehicle, road, inerter }
     }
@@ -223,7 +258,7 @@ impl QuarterCar {
     pub fn flywheel_speed(&self, y: &[f64; 4]) -> f64 {
         match self.inerter {
             InerterModel::Constant(_) => 0.0,
-            InerterModel::Flywheel { screw, .. } => screw * (y[3] - y[1]).abs(),
+            InerterModel::Flywheel(ref f) => f.speed(y[3] - y[1]),
         }
     }
 
@@ -232,13 +267,7 @@ impl QuarterCar {
     pub fn inertance(&self, y: &[f64; 4], mode: SliderMode) -> f64 {
         match self.inerter {
             InerterModel::Constant(b) => b,
-            InerterModel::Flywheel { ref design, fixed_inertia, max_inertance, travel, .. } => match mode {
-                SliderMode::AtStop => max_inertance,
-                SliderMode::Free => {
-                    let e = design.free_slider_position(self.flywheel_speed(y)).min(4.0 * travel);
-                    design.inertance_with_fixed_part(fixed_inertia, e)
-                }
-            },
+            InerterModel::Flywheel(ref f) => f.inertance(self.flywheel_speed(y), mode),
         }
     }
 
@@ -264,7 +293,7 @@ impl HybridSystem<4> for QuarterCar {
 
     fn mode(&self, _t: f64, y: &[f64; 4]) -> SliderMode {
         match self.inerter {
-            InerterModel::Flywheel { stop_speed, .. } if self.flywheel_speed(y) >= stop_speed => {
+            InerterModel::Flywheel(ref f) if self.flywheel_speed(y) >= f.stop_speed => {
                 SliderMode::AtStop
             }
             _ => SliderMode::Free,
@@ -279,7 +308,7 @@ impl HybridSystem<4> for QuarterCar {
     fn switching(&self, _t: f64, y: &[f64; 4], _mode: SliderMode) -> f64 {
         match self.inerter {
             InerterModel::Constant(_) => 1.0,
-            InerterModel::Flywheel { stop_speed, .. } => self.flywheel_speed(y) - stop_speed,
+            InerterModel::Flywheel(ref f) => self.flywheel_speed(y) - f.stop_speed,
         }
     }
 }
@@ -323,9 +352,43 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
             flywheel.check().map_err(|e| SimulationError::Invalid(e.to_string()))?
         }
     };
-    let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
     let n = sim.sample_count();
     let times: Vec<f64> = (0..n).map(|i| i as f64 / sim.sample_rate).collect();
+    if let Some(strut) = &sim.strut {
+        return simulate_strut(sim, strut, times, warnings);
+    }
+    let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
+    record(&car, times, &sim.tolerances, warnings, |car, t, y, mode| {
+        [car.accelerations(t, y, mode).0, car.dynamic_tire_load(t, y), y[0] - y[2], car.inertance(y, mode), car.flywheel_speed(y)]
+    })
+}
+
+/// [`simulate`] with a strut between the masses (model::strut_car).
+fn simulate_strut(
+    sim: &Simulation,
+    strut: &super::strut::Strut,
+    times: Vec<f64>,
+    warnings: Vec<GeometryWarning>,
+) -> Result<Response, SimulationError> {
+    use super::strut_car::StrutCar;
+    let road = sim.road;
+    let car = StrutCar::new(sim.vehicle, strut, move |t| road.displacement(t))
+        .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
+    record(&car, times, &sim.tolerances, warnings, |car, t, y, mode| {
+        [car.accelerations(t, y, mode).0, car.dynamic_tire_load(t, y), y[0] - y[2], car.inertance(y, mode), car.flywheel_speed(y)]
+    })
+}
+
+/// Integrates `car` from rest, keeping at each sample time what `signals` reads off the state:
+/// body acceleration, dynamic tyre load, suspension travel, inertance, flywheel speed.
+fn record<const N: usize, S: HybridSystem<N, Mode = SliderMode>>(
+    car: &S,
+    times: Vec<f64>,
+    tolerances: &Tolerances,
+    warnings: Vec<GeometryWarning>,
+    signals: impl Fn(&S, f64, &[f64; N], SliderMode) -> [f64; 5],
+) -> Result<Response, SimulationError> {
+    let n = times.len();
     let mut out = Response {
         time: Vec::with_capacity(n),
         body_acceleration: Vec::with_capacity(n),
@@ -336,13 +399,14 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
         stats: SolverStats::default(),
         warnings,
     };
-    let stats = ode::integrate(&car, 0.0, [0.0; 4], &times, &sim.tolerances, |t, y, mode| {
+    let stats = ode::integrate(car, 0.0, [0.0; N], &times, tolerances, |t, y, mode| {
+        let [body, tire, travel, b, omega] = signals(car, t, y, mode);
         out.time.push(t);
-        out.body_acceleration.push(car.accelerations(t, y, mode).0);
-        out.dynamic_tire_load.push(car.dynamic_tire_load(t, y));
-        out.suspension_travel.push(y[0] - y[2]);
-        out.inertance.push(car.inertance(y, mode));
-        out.flywheel_speed.push(car.flywheel_speed(y));
+        out.body_acceleration.push(body);
+        out.dynamic_tire_load.push(tire);
+        out.suspension_travel.push(travel);
+        out.inertance.push(b);
+        out.flywheel_speed.push(omega);
     })?;
     out.stats = stats;
     Ok(out)

@@ -284,7 +284,7 @@ pub(crate) fn number(v: Option<&Value>) -> Option<f64> {
     v.and_then(Value::as_f64)
 }
 
-fn figure(
+pub(crate) fn figure(
     report: &str,
     id: &str,
     number: &str,
@@ -301,7 +301,7 @@ fn figure(
     })
 }
 
-fn table(
+pub(crate) fn table(
     id: &str,
     number: &str,
     caption: impl Into<String>,
@@ -425,7 +425,7 @@ fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str>, &'a str)
     }
 }
 
-fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
+pub(crate) fn section(o: &StudyOutput, inputs: Table, figures: Vec<Figure>, tables: Vec<Table>) -> StudySection {
     let warnings = warnings(o);
     StudySection {
         id: slug(&o.name),
@@ -474,7 +474,7 @@ fn values_summary(v: &Value) -> String {
 }
 
 /// The inputs table of any study kind: every resolved input, flattened.
-fn inputs_table(o: &StudyOutput) -> Table {
+pub(crate) fn inputs_table(o: &StudyOutput) -> Table {
     let mut rows = Vec::new();
     let Value::Object(map) = &o.inputs else {
         return table(&format!("{}-inputs", slug(&o.name)), "", "Inputs", &["Input", "Value"], rows);
@@ -530,6 +530,9 @@ fn compact(v: &Value) -> String {
 }
 
 fn inerter_summary(c: &Value) -> String {
+    if let Some(strut) = c.get("strut").and_then(Value::as_str) {
+        return format!("strut {strut} (replaces the vehicle's spring and damper)");
+    }
     match c.get("inerter").and_then(Value::as_str) {
         Some("none") => "no inerter".into(),
         Some("passive") => format!(
@@ -627,6 +630,7 @@ fn inertance_sweep(
         id: id.clone(),
         x_label: "Rotational speed ω (rad/s)".into(),
         layered: false,
+            log_axes: false,
         panels: vec![Panel {
             title: String::new(),
             y_label: "Inertance b (kg)".into(),
@@ -705,7 +709,7 @@ const ZOOM_SECONDS: f64 = 0.3;
 const MAX_TIME_SERIES: usize = 6;
 
 /// A summary column as f64 values (nulls, where an input does not apply, as None).
-fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
+pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
     let col =
         o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
     let values = col.f64().map_err(|e| data_err(o, format!("summary: column `{name}`: {e}")))?;
@@ -798,7 +802,7 @@ fn varied_quarter_car(o: &StudyOutput, report: &str) -> Result<(Vec<Figure>, Vec
             labels.push(q.label.clone());
         }
         let id = format!("{base}-{}", slug(&format!("{}-{x}", ys.join("-"))));
-        let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false };
+        let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false, log_axes: false };
         let axis = input_axis(x);
         let lower = axis.chars().next().map_or(String::new(), |c| c.to_lowercase().collect())
             + &axis[axis.chars().next().map_or(0, char::len_utf8)..];
@@ -931,7 +935,7 @@ fn time_figures(
         } else {
             panels[0].title.clear();
         }
-        let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true };
+        let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true, log_axes: false };
         let mut fig = figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?;
         fig.notes.extend(extremes_note.clone());
         figures.push(fig);
@@ -1090,6 +1094,7 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
             id: id.clone(),
             x_label: param_axis(&s.label),
             layered: false,
+            log_axes: false,
             panels: vec![
                 Panel {
                     title: String::new(),
@@ -1183,6 +1188,7 @@ pub fn study_section(
         "inertance-sweep" => inertance_sweep(o, report, paper_numbering),
         "quarter-car" => quarter_car(o, report, paper_numbering),
         "suspension-study" => suspension_study(o, report),
+        "frequency-response" => super::frequency::frequency_response(o, report),
         other => Err(data_err(o, format!("unknown study kind `{other}`"))),
     }
 }

@@ -37,6 +37,8 @@ pub struct Chart {
     pub panels: Vec<Panel>,
     /// Curves lie on top of each other (time responses): draw them in decreasing widths.
     pub layered: bool,
+    /// Both axes logarithmic (gains against frequency): points with a coordinate <= 0 are left out.
+    pub log_axes: bool,
 }
 
 /// Drawing units per CSS pixel. plotters' SVG backend rounds coordinates to whole units, so
@@ -105,11 +107,19 @@ impl Chart {
             .filter(|c| c.reference)
             .map(|c| c.label.as_str())
             .collect();
+        // Log axes: the panels are drawn in log10 coordinates, ticks labelled with 10^v.
+        let logged: Vec<Panel>;
+        let panels = if self.log_axes {
+            logged = self.panels.iter().map(log10_panel).collect();
+            &logged
+        } else {
+            &self.panels
+        };
         let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let (plots, legend) = root.split_vertically(height - legend_height);
         let areas = plots.split_evenly((self.panels.len().max(1), 1));
-        for (area, panel) in areas.iter().zip(&self.panels) {
+        for (area, panel) in areas.iter().zip(panels) {
             let (x_range, y_range) = ranges(panel)?;
             let (xr, yr) = (x_range.clone(), y_range.clone());
             let (x_decimals, y_decimals) = (tick_decimals(&x_range), tick_decimals(&y_range));
@@ -136,8 +146,8 @@ impl Chart {
                 .max_light_lines(4)
                 .x_labels(10)
                 .y_labels(8)
-                .x_label_formatter(&|v| tick(*v, x_decimals))
-                .y_label_formatter(&|v| tick(*v, y_decimals))
+                .x_label_formatter(&|v| if self.log_axes { log_tick(*v) } else { tick(*v, x_decimals) })
+                .y_label_formatter(&|v| if self.log_axes { log_tick(*v) } else { tick(*v, y_decimals) })
                 .draw()
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
@@ -191,6 +201,26 @@ impl Chart {
         root.present().map_err(|e| err(&e))?;
         Ok(())
     }
+}
+
+/// A panel in log10 coordinates (points with x or y <= 0 have no place on it).
+fn log10_panel(panel: &Panel) -> Panel {
+    let curves = panel
+        .curves
+        .iter()
+        .map(|c| Curve {
+            points: c.points.iter().filter(|(x, y)| *x > 0.0 && *y > 0.0).map(|(x, y)| (x.log10(), y.log10())).collect(),
+            ..c.clone()
+        })
+        .collect();
+    Panel { curves, ..panel.clone() }
+}
+
+/// The label of a log axis tick at log10 value `v`: 10^v to three significant figures.
+fn log_tick(v: f64) -> String {
+    let x = 10f64.powf(v);
+    let decimals = (2.0 - x.log10().floor()).clamp(0.0, 12.0) as usize;
+    tick(x, decimals)
 }
 
 fn reference_style() -> ShapeStyle {
@@ -348,6 +378,7 @@ mod tests {
             id: "t".into(),
             x_label: "x <m>".into(),
             layered: false,
+            log_axes: false,
             panels: vec![Panel {
                 title: String::new(),
                 y_label: "y".into(),
@@ -402,6 +433,7 @@ mod tests {
                     id: "extreme".into(),
                     x_label: "x".into(),
                     layered: false,
+            log_axes: false,
                     panels: vec![Panel {
                         title: String::new(),
                         y_label: "y".into(),
@@ -441,6 +473,7 @@ mod tests {
             id: "t".into(),
             x_label: "x".into(),
             layered: false,
+            log_axes: false,
             panels: vec![Panel { title: String::new(), y_label: "y".into(), curves: vec![], markers: false }],
         };
         assert!(matches!(chart.to_svg(), Err(ReportError::Plot { .. })));

@@ -15,6 +15,7 @@ pub mod data;
 mod explain;
 pub mod figures;
 pub mod format;
+mod frequency;
 pub mod glossary;
 pub mod render;
 

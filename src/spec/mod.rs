@@ -10,6 +10,7 @@
 pub mod guard;
 pub mod locate;
 pub mod schema;
+pub mod strut;
 
 use crate::model::flywheel::{DesignError, FlywheelDesign};
 use crate::model::ode::Tolerances;
@@ -89,6 +90,7 @@ impl SimSettings {
         Simulation {
             vehicle: self.vehicle,
             inerter,
+            strut: None,
             road: self.road,
             duration: self.duration,
             sample_rate: self.sample_rate,

@@ -4,11 +4,13 @@
 //! Adding a kind is a new file beside these and a line in each of `StudyKind`, [`KINDS`] and
 //! the dispatch below.
 
+pub mod frequency_response;
 pub mod inertance_sweep;
 pub mod paper;
 pub mod quarter_car;
 pub mod suspension_study;
 
+pub use frequency_response::FrequencyResponseStudy;
 pub use inertance_sweep::InertanceSweep;
 pub use quarter_car::{Configuration, FigureChoice, QuarterCarStudy, Run};
 pub use suspension_study::{ParameterSweep, SuspensionStudy};
@@ -44,10 +46,11 @@ pub enum StudyKind {
     InertanceSweep(InertanceSweep),
     QuarterCar(QuarterCarStudy),
     SuspensionStudy(SuspensionStudy),
+    FrequencyResponse(FrequencyResponseStudy),
 }
 
 /// Every kind's `study:` value, in the order the reference lists them.
-pub const KINDS: [&str; 3] = ["inertance-sweep", "quarter-car", "suspension-study"];
+pub const KINDS: [&str; 4] = ["inertance-sweep", "quarter-car", "suspension-study", "frequency-response"];
 
 /// The spec keys of kind `name` (its own rows of the reference).
 pub fn kind_keys(name: &str) -> &'static [Key] {
@@ -55,6 +58,7 @@ pub fn kind_keys(name: &str) -> &'static [Key] {
         "inertance-sweep" => inertance_sweep::KEYS,
         "quarter-car" => quarter_car::KEYS,
         "suspension-study" => suspension_study::KEYS,
+        "frequency-response" => frequency_response::KEYS,
         _ => &[],
     }
 }
@@ -65,6 +69,7 @@ pub fn all_keys() -> Vec<Key> {
     for name in KINDS {
         out.extend_from_slice(kind_keys(name));
     }
+    out.extend_from_slice(crate::spec::strut::KEYS);
     out
 }
 
@@ -80,6 +85,7 @@ impl StudyKind {
             StudyKind::InertanceSweep(_) => "inertance-sweep",
             StudyKind::QuarterCar(_) => "quarter-car",
             StudyKind::SuspensionStudy(_) => "suspension-study",
+            StudyKind::FrequencyResponse(_) => "frequency-response",
         }
     }
 }
@@ -91,6 +97,7 @@ impl StudyKind {
             StudyKind::InertanceSweep(s) => s.tasks(),
             StudyKind::QuarterCar(s) => s.tasks(),
             StudyKind::SuspensionStudy(s) => s.tasks(),
+            StudyKind::FrequencyResponse(s) => s.tasks(),
         }
     }
 
@@ -105,6 +112,7 @@ impl StudyKind {
             StudyKind::InertanceSweep(s) => s.assemble(name, tasks, frame),
             StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame),
             StudyKind::SuspensionStudy(s) => s.assemble(name, tasks, frame),
+            StudyKind::FrequencyResponse(s) => s.assemble(name, tasks, frame),
         }
     }
 }
@@ -205,6 +213,7 @@ pub(crate) fn parse(
     Ok(match name {
         "inertance-sweep" => StudyKind::InertanceSweep(inertance_sweep::parse(doc, fields, presets)?),
         "quarter-car" => StudyKind::QuarterCar(quarter_car::parse(doc, fields, presets)?),
+        "frequency-response" => StudyKind::FrequencyResponse(frequency_response::parse(doc, fields, presets)?),
         _ => StudyKind::SuspensionStudy(suspension_study::parse(doc, fields, presets)?),
     })
 }

@@ -5,6 +5,7 @@
 use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
@@ -30,7 +31,8 @@ pub const KEYS: &[Key] = &[
     k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
     k("figure", "x", "input path", "-", REQ),
     k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
-    k("configuration", "inerter", "`none` or inerter map", "-", REQ),
+    k("configuration", "inerter", "`none` or inerter map", "-", "one of inerter, strut"),
+    k("configuration", "strut", "strut map", "-", "one of inerter, strut"),
     k("inerter", "passive", "passive map", "-", "one of passive, variable"),
     k("inerter", "variable", "variable map", "-", "one of passive, variable"),
     k("passive", "inertance", NUM, "kg", REQ),
@@ -76,7 +78,10 @@ pub struct Run {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Configuration {
     pub label: String,
+    /// `Inerter::None` when the configuration gives a strut.
     pub inerter: Inerter,
+    /// The whole suspension as a network (`strut:`), replacing the vehicle's spring and damper.
+    pub strut: Option<Strut>,
     pub flywheel_preset: Option<String>,
     pub warnings: Vec<String>,
 }
@@ -174,42 +179,13 @@ pub(crate) fn parse(
     }
     let mut configurations = Vec::new();
     for (label, v) in entries {
-        let lpath = join(&cpath, &label);
-        let cf = doc.strict_in(v, &lpath, "configuration", &group(KEYS, "configuration"))?;
-        let ipath = join(&lpath, "inerter");
-        let iv = cf
-            .get("inerter")
-            .ok_or_else(|| doc.error(&lpath, false, "missing `inerter` (none, passive or variable)"))?;
-        let (inerter, flywheel_preset, warnings) = match iv {
-            Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
-            Value::String(s) => {
-                return Err(doc.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
-            }
-            other => {
-                let inf = doc.strict_in(other, &ipath, "inerter", &group(KEYS, "inerter"))?;
-                if inf.len() != 1 {
-                    return Err(doc.error(&ipath, false, "give exactly one of `passive`, `variable`"));
-                }
-                if let Some(pv) = inf.get("passive") {
-                    let ppath = join(&ipath, "passive");
-                    let pf = doc.strict_in(pv, &ppath, "passive", &group(KEYS, "passive"))?;
-                    let bpath = join(&ppath, "inertance");
-                    let b = pf.get("inertance").ok_or_else(|| doc.error(&ppath, false, "missing `inertance`"))?;
-                    let inertance = doc.quantity(b, &bpath, Rule::NonNegative, "kg")?;
-                    (Inerter::Passive { inertance }, None, Vec::new())
-                } else {
-                    let vpath = join(&ipath, "variable");
-                    let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
-                    let vf = doc.strict_in(variable, &vpath, "variable", &group(KEYS, "variable"))?;
-                    let fpath = join(&vpath, "flywheel");
-                    let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
-                    let fw = doc.flywheel(fv, &fpath, presets)?;
-                    let warnings = doc.check_design(&fw.design, |field| join(&fpath, field))?;
-                    (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
-                }
-            }
-        };
-        configurations.push(Configuration { label, inerter, flywheel_preset, warnings });
+        let c = configuration(doc, &cpath, label, v, presets)?;
+        if let Some(strut) = &c.strut {
+            // Where the time model can place a variable inerter is narrower than the spec's.
+            crate::model::strut_car::supported(strut)
+                .map_err(|e| doc.error(&join(&join(&cpath, &c.label), "strut"), false, e.to_string()))?;
+        }
+        configurations.push(c);
     }
     let zip = match f.get("zip") {
         None => false,
@@ -252,6 +228,61 @@ pub(crate) fn parse(
         None => Vec::new(),
     };
     Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, companions: Vec::new() })
+}
+
+/// One entry of `configurations:`: `inerter:` (none, passive or variable, beside the vehicle's
+/// spring and damper) or `strut:` (the whole suspension as a network, `spec::strut`).
+pub(crate) fn configuration(
+    doc: &Doc,
+    cpath: &[String],
+    label: String,
+    v: &Value,
+    presets: &Presets,
+) -> Result<Configuration, SpecError> {
+    let lpath = join(cpath, &label);
+    let cf = doc.strict_in(v, &lpath, "configuration", &group(KEYS, "configuration"))?;
+    if let Some(sv) = cf.get("strut") {
+        if cf.contains_key("inerter") {
+            return Err(doc.error(&lpath, false, "give `inerter` or `strut`, not both (a strut is the whole suspension)"));
+        }
+        let strut = crate::spec::strut::parse(doc, sv, &join(&lpath, "strut"), presets)?;
+        let warnings = strut.check().unwrap_or_default();
+        return Ok(Configuration { label, inerter: Inerter::None, strut: Some(strut), flywheel_preset: None, warnings });
+    }
+    let ipath = join(&lpath, "inerter");
+    let iv = cf
+        .get("inerter")
+        .ok_or_else(|| doc.error(&lpath, false, "missing `inerter` (none, passive or variable) or `strut`"))?;
+    let (inerter, flywheel_preset, warnings) = match iv {
+        Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
+        Value::String(s) => {
+            return Err(doc.error(&ipath, false, format!("`{s}` is not an inerter: write `none`, `{{ passive: {{ inertance: .. }} }}` or `{{ variable: {{ flywheel: .. }} }}`")))
+        }
+        other => {
+            let inf = doc.strict_in(other, &ipath, "inerter", &group(KEYS, "inerter"))?;
+            if inf.len() != 1 {
+                return Err(doc.error(&ipath, false, "give exactly one of `passive`, `variable`"));
+            }
+            if let Some(pv) = inf.get("passive") {
+                let ppath = join(&ipath, "passive");
+                let pf = doc.strict_in(pv, &ppath, "passive", &group(KEYS, "passive"))?;
+                let bpath = join(&ppath, "inertance");
+                let b = pf.get("inertance").ok_or_else(|| doc.error(&ppath, false, "missing `inertance`"))?;
+                let inertance = doc.quantity(b, &bpath, Rule::NonNegative, "kg")?;
+                (Inerter::Passive { inertance }, None, Vec::new())
+            } else {
+                let vpath = join(&ipath, "variable");
+                let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
+                let vf = doc.strict_in(variable, &vpath, "variable", &group(KEYS, "variable"))?;
+                let fpath = join(&vpath, "flywheel");
+                let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
+                let fw = doc.flywheel(fv, &fpath, presets)?;
+                let warnings = doc.check_design(&fw.design, |field| join(&fpath, field))?;
+                (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
+            }
+        }
+    };
+    Ok(Configuration { label, inerter, strut: None, flywheel_preset, warnings })
 }
 
 /// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.
@@ -322,7 +353,11 @@ fn vary_axes(
     if entries.is_empty() {
         return Err(doc.error(&vpath, false, "nothing to vary: give at least one input path"));
     }
-    let known = crate::inputs::simulation_paths();
+    let mut known = crate::inputs::simulation_paths();
+    for c in configurations {
+        let paths = c.strut.iter().flat_map(|s| s.paths()).map(|p| format!("strut.{p}"));
+        known.extend(paths.collect::<Vec<_>>().into_iter().filter(|p| !known.contains(p)).collect::<Vec<_>>());
+    }
     let mut axes = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
@@ -335,17 +370,28 @@ fn vary_axes(
         }
         let applies: Vec<bool> = configurations
             .iter()
-            .map(|c| crate::inputs::get(&sim.simulation(c.inerter), &path).is_some())
+            .map(|c| crate::inputs::get(&simulation_of(sim, c), &path).is_some())
             .collect();
         if !applies.contains(&true) {
-            let what = if path.starts_with("inerter.passive.") { "passive" } else { "variable" };
+            let what = match path.split('.').next() {
+                Some("strut") => "strut with that element",
+                _ if path.starts_with("inerter.passive.") => "passive inerter",
+                _ if path.starts_with("inerter.") => "variable inerter",
+                // A strut replaces the vehicle's spring and damper.
+                _ => "spring and damper of the vehicle's own (every one has a strut)",
+            };
             return Err(doc.error(
                 &epath,
                 true,
                 format!("`{path}` applies to no configuration: none has a {what} inerter"),
             ));
         }
-        let (rule, unit) = vary_rule(&path);
+        let strut_rule = path.strip_prefix("strut.").and_then(|rest| {
+            let s = configurations.iter().filter_map(|c| c.strut.as_ref()).find(|s| s.get(rest).is_some())?;
+            let (unit, rule) = crate::spec::strut::unit_and_rule(s, rest);
+            Some((rule, unit))
+        });
+        let (rule, unit) = strut_rule.unwrap_or_else(|| vary_rule(&path));
         let points = doc.points(values, &epath, unit)?;
         for pt in &points {
             doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
@@ -400,7 +446,7 @@ fn runs(
             if !seen.insert(point.clone()) {
                 continue;
             }
-            let mut simulation = sim.simulation(c.inerter);
+            let mut simulation = simulation_of(sim, c);
             let mut inputs = BTreeMap::new();
             let mut parts = Vec::new();
             for (&a, &i) in applying.iter().zip(&point) {
@@ -435,7 +481,7 @@ fn runs(
                             .unwrap_or_else(|| fallback.clone())
                     })?
                 }
-                _ => Vec::new(),
+                _ => c.warnings.clone(),
             };
             let label =
                 if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
@@ -452,6 +498,11 @@ fn runs(
         }
     }
     Ok(runs)
+}
+
+/// The simulation of a configuration with the study's settings (its strut, when it has one).
+fn simulation_of(sim: &SimSettings, c: &Configuration) -> Simulation {
+    Simulation { strut: c.strut.clone(), ..sim.simulation(c.inerter) }
 }
 
 /// The resolved inputs of a study's simulations, as `results.rs` documents them.
@@ -490,7 +541,7 @@ impl QuarterCarStudy {
             label: r.label.clone(),
             series: i,
             kind: TaskKind::Simulation,
-            input: TaskInput::Simulation(r.simulation),
+            input: TaskInput::Simulation(r.simulation.clone()),
         };
         let mut out: Vec<Planned> = self.runs.iter().enumerate().map(planned).collect();
         for (i, &b) in self.companions.iter().enumerate() {
@@ -516,7 +567,10 @@ impl QuarterCarStudy {
         let configurations: serde_json::Map<String, serde_json::Value> = self
             .configurations
             .iter()
-            .map(|c| (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)))
+            .map(|c| match &c.strut {
+                Some(s) => (c.label.clone(), serde_json::json!({ "strut": s.to_string() })),
+                None => (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)),
+            })
             .collect();
         inputs["metrics"] = serde_json::json!(self.metrics);
         inputs["configurations"] = configurations.into();

@@ -1,0 +1,505 @@
+//! The quarter car with a linear strut as a state-space system: frequency responses, modes
+//! (eigenvalues) and the H2 measures J1, J3, J5 of Smith & Wang (2004).
+//!
+//! **The strut as an LTI map.** Each subnetwork is held as `F = e dv/dt + d v + c.x`,
+//! `x' = A x + b v` from its relative velocity v to its force F (an admittance), or the same
+//! shape from force to velocity (an impedance). Parallel nodes stack admittances, series nodes
+//! stack impedances, and one form turns into the other by inverting the map (three cases, by
+//! which term leads; a passive network's admittance has relative degree -1, 0 or 1, Smith 2002).
+//! Same-kind elements side by side are merged first (two parallel springs are one spring), so
+//! the realisation has one state per independent spring deflection and inerter velocity, and no
+//! spurious mode at rest. A network whose realisation is not asymptotically stable is refused.
+//!
+//! **The car** (Eqs 9-10 with the strut in place of k, c, b): states
+//! `[z_s - z_g, z_u - z_g, z_s', z_u', x]`, input the road velocity w = z_g'. The strut's `e`
+//! (an inerter straight across the masses) enters the mass matrix as the paper's b does:
+//!
+//! ```text
+//! [ m_s + e    -e    ] [z_s'']   [ F            ]      F = d (z_u' - z_s') + c.x
+//! [   -e     m_u + e ] [z_u''] = [ -F - k_t q_u ]      q_u = z_u - z_g
+//! ```
+//!
+//! Outputs: body acceleration z_s'', dynamic tyre load k_t (z_g - z_u), suspension travel
+//! z_s - z_u (the time model's signs). Relative coordinates keep every state decaying, so the
+//! H2 norm from road velocity is finite.
+//!
+//! **H2.** ||T||_2^2 = (1/2 pi) integral |T(j w)|^2 dw = tr(C P C^T) with A P + P A^T + B B^T = 0
+//! (the controllability Gramian), solved exactly as a Kronecker-form linear system (n <= 20).
+//! Smith & Wang's road: velocity white noise of two-sided spectral density 2 pi kappa V, and
+//! J = 2 pi sqrt(kappa V) ||T_{w -> y}||_2 for y = body acceleration (J1), dynamic tyre load (J3),
+//! suspension travel (J5).
+
+use super::quarter_car::{Inerter, Vehicle};
+use super::strut::{Element, Strut, StrutError, Suspension};
+use nalgebra::{Complex, DMatrix, DVector};
+use std::f64::consts::PI;
+
+/// Smith & Wang's road roughness default [m^3/cycle].
+pub const DEFAULT_KAPPA: f64 = 5e-7;
+/// Smith & Wang's speed default [m/s].
+pub const DEFAULT_SPEED: f64 = 25.0;
+
+/// The largest strut realisation accepted (internal states).
+pub const MAX_STRUT_STATES: usize = 16;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LinearError {
+    #[error(transparent)]
+    Strut(#[from] StrutError),
+    #[error("the variable inerter is non-linear: its frequency response is a describing function, found by simulation")]
+    NonLinear,
+    #[error("the strut needs {0} internal states; at most {MAX_STRUT_STATES} are supported")]
+    TooLarge(usize),
+    #[error("the strut's admittance has relative degree 2 or more, which no passive network has")]
+    Improper,
+    #[error("the coupled system is not asymptotically stable (a mode at {frequency} Hz has damping ratio {damping_ratio}): {why}")]
+    NotStable { frequency: f64, damping_ratio: f64, why: &'static str },
+    #[error("vehicle: {0}")]
+    Vehicle(String),
+}
+
+/// A subnetwork as an LTI map from in to out: out = e in' + d in + c.x, x' = a x + b in.
+#[derive(Debug, Clone)]
+struct Form {
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    c: DVector<f64>,
+    d: f64,
+    e: f64,
+}
+
+impl Form {
+    fn gain(d: f64, e: f64) -> Form {
+        Form { a: DMatrix::zeros(0, 0), b: DVector::zeros(0), c: DVector::zeros(0), d, e }
+    }
+
+    /// One state: out = c x, x' = b in (an integrator).
+    fn integrator(b: f64, c: f64) -> Form {
+        Form {
+            a: DMatrix::zeros(1, 1),
+            b: DVector::from_element(1, b),
+            c: DVector::from_element(1, c),
+            d: 0.0,
+            e: 0.0,
+        }
+    }
+
+    fn states(&self) -> usize {
+        self.b.len()
+    }
+
+    /// Maps driven by the same input whose outputs add.
+    fn sum(forms: Vec<Form>) -> Form {
+        let n: usize = forms.iter().map(Form::states).sum();
+        let mut out = Form { a: DMatrix::zeros(n, n), b: DVector::zeros(n), c: DVector::zeros(n), d: 0.0, e: 0.0 };
+        let mut at = 0;
+        for f in forms {
+            let m = f.states();
+            out.a.view_mut((at, at), (m, m)).copy_from(&f.a);
+            out.b.rows_mut(at, m).copy_from(&f.b);
+            out.c.rows_mut(at, m).copy_from(&f.c);
+            out.d += f.d;
+            out.e += f.e;
+            at += m;
+        }
+        out
+    }
+
+    /// The inverse map (in from out).
+    fn invert(&self) -> Result<Form, LinearError> {
+        let n = self.states();
+        if self.e != 0.0 {
+            // in' = (out - d in - c.x) / e: `in` becomes a state, the output.
+            let mut a = DMatrix::zeros(n + 1, n + 1);
+            a.view_mut((0, 0), (n, n)).copy_from(&self.a);
+            a.view_mut((0, n), (n, 1)).copy_from(&self.b);
+            for j in 0..n {
+                a[(n, j)] = -self.c[j] / self.e;
+            }
+            a[(n, n)] = -self.d / self.e;
+            let mut b = DVector::zeros(n + 1);
+            b[n] = 1.0 / self.e;
+            let mut c = DVector::zeros(n + 1);
+            c[n] = 1.0;
+            return Ok(Form { a, b, c, d: 0.0, e: 0.0 });
+        }
+        if self.d != 0.0 {
+            let d = self.d;
+            let a = &self.a - &self.b * self.c.transpose() / d;
+            return Ok(Form { a, b: &self.b / d, c: -&self.c / d, d: 1.0 / d, e: 0.0 });
+        }
+        // out = c.x, so out' = c.A x + (c.b) in: in = (out' - c.A x)/(c.b). The state keeps to the
+        // hyperplane c.z = 0 after the shift z = x - b out/(c.b); Q spans it (Householder).
+        let cb = self.c.dot(&self.b);
+        if n == 0 || cb == 0.0 {
+            return Err(LinearError::Improper);
+        }
+        let projector = DMatrix::identity(n, n) - &self.b * self.c.transpose() / cb;
+        let q = null_space_of_row(&self.c);
+        let pa = &projector * &self.a;
+        let ca = self.a.transpose() * &self.c;
+        let a = q.transpose() * &pa * &q;
+        let b = q.transpose() * (&pa * &self.b) / cb;
+        let c = -(q.transpose() * &ca) / cb;
+        let d = -ca.dot(&self.b) / (cb * cb);
+        Ok(Form { a, b, c, d, e: 1.0 / cb })
+    }
+}
+
+/// An orthonormal basis (n x (n-1)) of the vectors orthogonal to `row`.
+fn null_space_of_row(row: &DVector<f64>) -> DMatrix<f64> {
+    let n = row.len();
+    let norm = row.norm();
+    let mut u = row / norm;
+    // Reflect e_1 onto the row's direction; the other columns span its complement.
+    let sign = if u[0] >= 0.0 { 1.0 } else { -1.0 };
+    u[0] += sign;
+    let h = DMatrix::identity(n, n) - &u * u.transpose() * (2.0 / u.norm_squared());
+    h.columns(1, n - 1).into_owned()
+}
+
+/// A linear network reduced for realisation: zero elements open, same kinds merged, nested
+/// combinators of one kind flattened.
+#[derive(Debug, Clone, PartialEq)]
+enum Net {
+    Spring(f64),
+    Damper(f64),
+    Inerter(f64),
+    Parallel(Vec<Net>),
+    Series(Vec<Net>),
+}
+
+impl Net {
+    /// `None` for a node that passes no force.
+    fn of(strut: &Strut) -> Result<Option<Net>, LinearError> {
+        let leaf = |x: f64, f: fn(f64) -> Net| Ok((x != 0.0).then(|| f(x)));
+        match &strut.element {
+            Element::Spring(k) => leaf(*k, Net::Spring),
+            Element::Damper(c) => leaf(*c, Net::Damper),
+            Element::Inerter(b) => leaf(*b, Net::Inerter),
+            Element::VariableInerter(_) => Err(LinearError::NonLinear),
+            Element::Parallel(children) => {
+                let mut kept = Vec::new();
+                for child in children {
+                    match Net::of(child)? {
+                        Some(Net::Parallel(inner)) => kept.extend(inner),
+                        Some(n) => kept.push(n),
+                        None => {}
+                    }
+                }
+                Ok(Net::merged(kept, true))
+            }
+            Element::Series(children) => {
+                let mut kept = Vec::new();
+                for child in children {
+                    match Net::of(child)? {
+                        Some(Net::Series(inner)) => kept.extend(inner),
+                        Some(n) => kept.push(n),
+                        None => return Ok(None),
+                    }
+                }
+                Ok(Net::merged(kept, false))
+            }
+        }
+    }
+
+    /// Same-kind elements of a parallel (values add) or series (reciprocals add) node as one.
+    fn merged(nodes: Vec<Net>, parallel: bool) -> Option<Net> {
+        let combine = |a: f64, b: f64| if parallel { a + b } else { 1.0 / (1.0 / a + 1.0 / b) };
+        // A damper in parallel adds c, an inerter b, a spring k; in series reciprocals add.
+        let mut out: Vec<Net> = Vec::new();
+        for n in nodes {
+            let merged = out.iter_mut().find_map(|m| match (m, &n) {
+                (Net::Spring(a), Net::Spring(b)) | (Net::Damper(a), Net::Damper(b)) | (Net::Inerter(a), Net::Inerter(b)) => {
+                    *a = combine(*a, *b);
+                    Some(())
+                }
+                _ => None,
+            });
+            if merged.is_none() {
+                out.push(n);
+            }
+        }
+        match out.len() {
+            0 => None,
+            1 => out.pop(),
+            _ if parallel => Some(Net::Parallel(out)),
+            _ => Some(Net::Series(out)),
+        }
+    }
+
+    /// Force from relative velocity: spring k/s, damper c, inerter b s.
+    fn admittance(&self) -> Result<Form, LinearError> {
+        match self {
+            Net::Spring(k) => Ok(Form::integrator(1.0, *k)),
+            Net::Damper(c) => Ok(Form::gain(*c, 0.0)),
+            Net::Inerter(b) => Ok(Form::gain(0.0, *b)),
+            Net::Parallel(children) => Ok(Form::sum(children.iter().map(Net::admittance).collect::<Result<_, _>>()?)),
+            Net::Series(_) => self.impedance()?.invert(),
+        }
+    }
+
+    /// Relative velocity from force: spring s/k, damper 1/c, inerter 1/(b s) (state: its velocity).
+    fn impedance(&self) -> Result<Form, LinearError> {
+        match self {
+            Net::Spring(k) => Ok(Form::gain(0.0, 1.0 / k)),
+            Net::Damper(c) => Ok(Form::gain(1.0 / c, 0.0)),
+            Net::Inerter(b) => Ok(Form::integrator(1.0 / b, 1.0)),
+            Net::Series(children) => Ok(Form::sum(children.iter().map(Net::impedance).collect::<Result<_, _>>()?)),
+            Net::Parallel(_) => self.admittance()?.invert(),
+        }
+    }
+}
+
+/// The strut realised: F = e dv/dt + d v + c.x, x' = A x + b v, v = z_u' - z_s'.
+#[derive(Debug, Clone)]
+pub struct StrutRealisation {
+    pub a: DMatrix<f64>,
+    pub b: DVector<f64>,
+    pub c: DVector<f64>,
+    pub d: f64,
+    pub e: f64,
+}
+
+impl StrutRealisation {
+    /// Realises a linear strut (errors: a variable inerter, no static stiffness, decoupled).
+    pub fn of(strut: &Strut) -> Result<StrutRealisation, LinearError> {
+        strut.check()?;
+        let net = Net::of(strut)?.ok_or(StrutError::Decoupled)?;
+        let f = net.admittance()?;
+        if f.states() > MAX_STRUT_STATES {
+            return Err(LinearError::TooLarge(f.states()));
+        }
+        Ok(StrutRealisation { a: f.a, b: f.b, c: f.c, d: f.d, e: f.e })
+    }
+
+    pub fn states(&self) -> usize {
+        self.b.len()
+    }
+}
+
+/// One mode of the coupled system: an eigenvalue pair (or a real eigenvalue).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Mode {
+    /// Undamped natural frequency |lambda| / (2 pi) [Hz].
+    pub frequency: f64,
+    /// -Re(lambda) / |lambda|; 1 for a real eigenvalue (an overdamped, non-oscillating mode).
+    pub damping_ratio: f64,
+}
+
+/// Smith & Wang's H2 measures.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct H2 {
+    /// Body acceleration [m/s^2].
+    #[serde(rename = "J1")]
+    pub j1: f64,
+    /// Dynamic tyre load [N].
+    #[serde(rename = "J3")]
+    pub j3: f64,
+    /// Suspension travel [m].
+    #[serde(rename = "J5")]
+    pub j5: f64,
+}
+
+/// Gains of one frequency, per unit road displacement (complex: magnitude and phase).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrequencyPoint {
+    /// [Hz]
+    pub frequency: f64,
+    /// [m/s^2 per m]
+    pub body_acceleration: Complex<f64>,
+    /// [N per m]
+    pub dynamic_tire_load: Complex<f64>,
+    /// [m per m]
+    pub suspension_travel: Complex<f64>,
+}
+
+/// The signals, in the order of [`LinearQuarterCar::outputs`] (`quantity::SIGNALS` order).
+pub const OUTPUTS: [&str; 3] = ["body_acceleration", "dynamic_tire_load", "suspension_travel"];
+
+/// The linear quarter car: x' = A x + B w (w road velocity), y_i = C_i x.
+#[derive(Debug, Clone)]
+pub struct LinearQuarterCar {
+    pub a: DMatrix<f64>,
+    pub b: DVector<f64>,
+    /// Rows for body acceleration, dynamic tyre load, suspension travel.
+    pub outputs: [DVector<f64>; 3],
+}
+
+impl LinearQuarterCar {
+    /// The paper's layout with a constant inerter (none: b = 0) and the vehicle's k and c.
+    pub fn with_inerter(vehicle: &Vehicle, inerter: &Inerter) -> Result<LinearQuarterCar, LinearError> {
+        let b = match inerter {
+            Inerter::None => 0.0,
+            Inerter::Passive { inertance } => *inertance,
+            Inerter::Variable { .. } => return Err(LinearError::NonLinear),
+        };
+        let strut = Strut::parallel_layout(vehicle.suspension_stiffness, vehicle.suspension_damping, b);
+        LinearQuarterCar::with_strut(vehicle, &strut)
+    }
+
+    /// The car with `strut` between the masses (the vehicle's k and c are not used).
+    pub fn with_strut(vehicle: &Vehicle, strut: &Strut) -> Result<LinearQuarterCar, LinearError> {
+        vehicle.check().map_err(LinearError::Vehicle)?;
+        let s = StrutRealisation::of(strut)?;
+        let m = s.states();
+        let n = 4 + m;
+        let (ms, mu, kt) = (vehicle.sprung_mass, vehicle.unsprung_mass, vehicle.tire_stiffness);
+        // Indices: q_s, q_u, v_s, v_u, then the strut's states.
+        const QS: usize = 0;
+        const QU: usize = 1;
+        const VS: usize = 2;
+        const VU: usize = 3;
+        // F and the tyre force as rows over the state.
+        let mut force = DVector::zeros(n);
+        force[VU] = s.d;
+        force[VS] = -s.d;
+        force.rows_mut(4, m).copy_from(&s.c);
+        let mut tire = DVector::zeros(n);
+        tire[QU] = -kt;
+        // Inverse of the mass matrix [[ms+e, -e], [-e, mu+e]].
+        let det = ms * mu + s.e * (ms + mu);
+        let (i11, i12, i22) = ((mu + s.e) / det, s.e / det, (ms + s.e) / det);
+        let body = &force * i11 + (-&force + &tire) * i12;
+        let wheel = &force * i12 + (-&force + &tire) * i22;
+        let mut a = DMatrix::zeros(n, n);
+        a[(QS, VS)] = 1.0;
+        a[(QU, VU)] = 1.0;
+        a.row_mut(VS).copy_from(&body.transpose());
+        a.row_mut(VU).copy_from(&wheel.transpose());
+        a.view_mut((4, 4), (m, m)).copy_from(&s.a);
+        for i in 0..m {
+            a[(4 + i, VU)] += s.b[i];
+            a[(4 + i, VS)] -= s.b[i];
+        }
+        let mut b = DVector::zeros(n);
+        b[QS] = -1.0;
+        b[QU] = -1.0;
+        let mut travel = DVector::zeros(n);
+        travel[QS] = 1.0;
+        travel[QU] = -1.0;
+        // The tyre force row k_t (z_g - z_u) is the dynamic tyre load itself.
+        Ok(LinearQuarterCar { a, b, outputs: [body, tire, travel] })
+    }
+
+    pub fn states(&self) -> usize {
+        self.b.len()
+    }
+
+    /// Eigenvalues of A.
+    pub fn eigenvalues(&self) -> Vec<Complex<f64>> {
+        self.a.clone().complex_eigenvalues().iter().copied().collect()
+    }
+
+    /// The modes: oscillating ones (eigenvalue pairs) by rising frequency, then real eigenvalues
+    /// by rising |lambda|.
+    pub fn modes(&self) -> Vec<Mode> {
+        let mode = |l: Complex<f64>| {
+            let r = l.norm();
+            Mode { frequency: r / (2.0 * PI), damping_ratio: if r > 0.0 { -l.re / r } else { 0.0 } }
+        };
+        let eig = self.eigenvalues();
+        let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let tiny = 1e-9 * scale.max(1.0);
+        let mut oscillating: Vec<Mode> = eig.iter().filter(|l| l.im > tiny).map(|&l| mode(l)).collect();
+        let mut real: Vec<Mode> = eig
+            .iter()
+            .filter(|l| l.im.abs() <= tiny)
+            .map(|&l| Mode { damping_ratio: if l.re < 0.0 { 1.0 } else { -1.0 }, ..mode(l) })
+            .collect();
+        oscillating.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+        real.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+        oscillating.extend(real);
+        oscillating
+    }
+
+    /// Gains per unit road displacement at `frequency` [Hz]: j w C (j w I - A)^-1 B.
+    pub fn response(&self, frequency: f64) -> FrequencyPoint {
+        let n = self.states();
+        let jw = Complex::new(0.0, 2.0 * PI * frequency);
+        let m = DMatrix::from_fn(n, n, |i, j| {
+            let d = if i == j { jw } else { Complex::new(0.0, 0.0) };
+            d - Complex::new(self.a[(i, j)], 0.0)
+        });
+        let rhs = DVector::from_fn(n, |i, _| Complex::new(self.b[i], 0.0) * jw);
+        let x = m.lu().solve(&rhs).unwrap_or_else(|| DVector::from_element(n, Complex::new(f64::NAN, f64::NAN)));
+        let out = |row: &DVector<f64>| (0..n).map(|i| x[i] * row[i]).sum::<Complex<f64>>();
+        FrequencyPoint {
+            frequency,
+            body_acceleration: out(&self.outputs[0]),
+            dynamic_tire_load: out(&self.outputs[1]),
+            suspension_travel: out(&self.outputs[2]),
+        }
+    }
+
+    /// The controllability Gramian P: A P + P A^T + B B^T = 0 (Kronecker form, LU).
+    fn gramian(&self) -> Result<DMatrix<f64>, LinearError> {
+        let n = self.states();
+        for l in self.eigenvalues() {
+            let r = l.norm();
+            if !(l.re < -1e-9 * r.max(1.0)) {
+                let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
+                let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";
+                return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });
+            }
+        }
+        let id = DMatrix::<f64>::identity(n, n);
+        let k = id.kronecker(&self.a) + self.a.kronecker(&id);
+        let q = &self.b * self.b.transpose();
+        let rhs = DVector::from_iterator(n * n, q.iter().map(|v| -v));
+        let p = k.lu().solve(&rhs).ok_or(LinearError::NotStable {
+            frequency: f64::NAN,
+            damping_ratio: f64::NAN,
+            why: "the Lyapunov equation is singular",
+        })?;
+        Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
+    }
+
+    /// ||T_{w -> y}||_2 of each output (road velocity to body acceleration, dynamic tyre load,
+    /// suspension travel): sqrt(C P C^T).
+    pub fn h2_norms(&self) -> Result<[f64; 3], LinearError> {
+        let p = self.gramian()?;
+        Ok(self.outputs.clone().map(|c| (c.transpose() * &p * &c)[(0, 0)].max(0.0).sqrt()))
+    }
+
+    /// J1, J3, J5 for roughness `kappa` [m^3/cycle] at `speed` [m/s].
+    pub fn h2(&self, kappa: f64, speed: f64) -> Result<H2, LinearError> {
+        let [a, t, s] = self.h2_norms()?;
+        let scale = 2.0 * PI * (kappa * speed).sqrt();
+        Ok(H2 { j1: scale * a, j3: scale * t, j5: scale * s })
+    }
+}
+
+/// One frequency-response computation: its serde form is its cache key
+/// (`vehicle.*`, `inerter.*` or `strut.*`, `frequency`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FrequencySweep {
+    pub vehicle: Vehicle,
+    #[serde(flatten)]
+    pub suspension: Suspension,
+    /// [Hz]
+    pub frequency: Vec<f64>,
+}
+
+impl LinearQuarterCar {
+    /// The car with either kind of suspension.
+    pub fn new(vehicle: &Vehicle, suspension: &Suspension) -> Result<LinearQuarterCar, LinearError> {
+        match suspension {
+            Suspension::Inerter(i) => LinearQuarterCar::with_inerter(vehicle, i),
+            Suspension::Strut(s) => LinearQuarterCar::with_strut(vehicle, s),
+        }
+    }
+}
+
+impl FrequencySweep {
+    /// The gains at every frequency.
+    pub fn compute(&self) -> Result<Vec<FrequencyPoint>, LinearError> {
+        let car = LinearQuarterCar::new(&self.vehicle, &self.suspension)?;
+        Ok(self.frequency.iter().map(|&f| car.response(f)).collect())
+    }
+}
+
+/// Phase of a gain [degrees], in (-180, 180].
+pub fn phase_degrees(g: Complex<f64>) -> f64 {
+    g.arg().to_degrees()
+}

@@ -1,0 +1,204 @@
+//! The section of a frequency-response study: gains against frequency (log-log, a panel per
+//! signal, a curve per run), J1/J3/J5 against each varied input, the modes table and the H2
+//! table with each run's change from the first.
+
+use super::data::{column, data_err, figure, inputs_table, section, summary_numbers, table, Figure, StudySection, Table};
+use super::figures::{Chart, Curve, Panel};
+use super::format::{fixed, input, signed, slug};
+use super::ReportError;
+use crate::quantity::{metric, Quantity};
+use crate::results::StudyOutput;
+
+/// The gain panels: frame column, axis label, scale to the printed unit.
+const GAINS: [(&str, &str); 3] = [
+    ("body_acceleration", "Body acceleration per road displacement (m/s² per m)"),
+    ("dynamic_tire_load", "Dynamic tire load per road displacement (N per m)"),
+    ("suspension_travel", "Suspension travel per road displacement (m per m)"),
+];
+
+const H2: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
+
+/// Most curves in one gain figure; more runs get a figure per configuration.
+const MAX_CURVES: usize = 7;
+
+fn quantity(o: &StudyOutput, name: &str) -> Result<Quantity, ReportError> {
+    metric(name).ok_or_else(|| data_err(o, format!("unknown quantity `{name}`")))
+}
+
+/// "strut.b1 (kg)": a varied path with its SI unit (from the study's inputs).
+fn path_axis(o: &StudyOutput, path: &str) -> String {
+    match o.inputs.get("vary_units").and_then(|u| u.get(path)).and_then(|u| u.as_str()) {
+        Some(u) if !u.is_empty() => format!("{path} ({u})"),
+        _ => path.to_string(),
+    }
+}
+
+fn labels(o: &StudyOutput) -> Vec<String> {
+    o.series.iter().map(|s| s.label.clone()).collect()
+}
+
+fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
+    let base = slug(&o.name);
+    // Runs grouped into figures: all together, or by configuration when there are many.
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    if o.series.len() <= MAX_CURVES {
+        groups.push((String::new(), (0..o.series.len()).collect()));
+    } else {
+        for (i, s) in o.series.iter().enumerate() {
+            match groups.iter_mut().find(|(c, _)| *c == s.configuration) {
+                Some((_, runs)) => runs.push(i),
+                None => groups.push((s.configuration.clone(), vec![i])),
+            }
+        }
+    }
+    let mut figures = Vec::new();
+    for (configuration, runs) in groups {
+        let mut panels = Vec::new();
+        for (signal, axis) in GAINS {
+            let mut curves = Vec::new();
+            for &i in &runs {
+                let s = &o.series[i];
+                let f = column(o, s, "frequency")?;
+                let g = column(o, s, signal)?;
+                curves.push(Curve { label: s.label.clone(), points: f.into_iter().zip(g).collect(), reference: false });
+            }
+            panels.push(Panel { title: String::new(), y_label: axis.into(), curves, markers: false });
+        }
+        let id = if configuration.is_empty() { format!("{base}-gains") } else { format!("{base}-gains-{}", slug(&configuration)) };
+        let chart = Chart { id: id.clone(), x_label: "Frequency f (Hz)".into(), panels, layered: false, log_axes: true };
+        let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
+        let caption = format!(
+            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log)"
+        );
+        figures.push(figure(report, &id, "", caption, chart)?);
+    }
+    Ok(figures)
+}
+
+/// J1, J3, J5 against each varied input, a curve per configuration and value of the other inputs.
+fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
+    let base = slug(&o.name);
+    let mut figures = Vec::new();
+    for x in &o.varied {
+        let xs = summary_numbers(o, x)?;
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        for (row, s) in o.series.iter().enumerate() {
+            if xs.get(row).copied().flatten().is_none() {
+                continue;
+            }
+            let mut label = s.configuration.clone();
+            for (path, v) in &s.parameters {
+                if path != x {
+                    label.push_str(&format!(", {path} = {}", input(*v)));
+                }
+            }
+            match groups.iter_mut().find(|(l, _)| *l == label) {
+                Some((_, rows)) => rows.push(row),
+                None => groups.push((label, vec![row])),
+            }
+        }
+        let mut panels = Vec::new();
+        for name in H2 {
+            let q = quantity(o, name)?;
+            let ys = summary_numbers(o, name)?;
+            let curves = groups
+                .iter()
+                .map(|(label, rows)| {
+                    let mut points: Vec<(f64, f64)> =
+                        rows.iter().filter_map(|&r| Some((xs[r]?, ys[r]? * q.scale))).collect();
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    Curve { label: label.clone(), points, reference: false }
+                })
+                .collect();
+            panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
+        }
+        let id = format!("{base}-h2-{}", slug(x));
+        let chart = Chart { id: id.clone(), x_label: path_axis(o, x), panels, layered: false, log_axes: false };
+        let caption = format!("H2 measures J1, J3, J5 against {}", path_axis(o, x));
+        figures.push(figure(report, &id, "", caption, chart)?);
+    }
+    Ok(figures)
+}
+
+fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
+    let names: Vec<String> = o.summary.get_column_names().iter().map(|c| c.to_string()).collect();
+    let count = (1..).take_while(|i| names.contains(&format!("mode{i}.frequency"))).count();
+    let mut header = vec!["Run".to_string()];
+    let mut columns = Vec::new();
+    for i in 1..=count {
+        for measure in ["frequency", "damping_ratio"] {
+            let name = format!("mode{i}.{measure}");
+            let q = quantity(o, &name)?;
+            header.push(q.axis());
+            columns.push((q, summary_numbers(o, &name)?));
+        }
+    }
+    let rows = labels(o)
+        .into_iter()
+        .enumerate()
+        .map(|(r, label)| {
+            let mut cells = vec![label];
+            for (q, values) in &columns {
+                cells.push(values.get(r).copied().flatten().map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
+            }
+            cells
+        })
+        .collect();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = table(&format!("{}-modes", slug(&o.name)), "", "Modes: natural frequency and damping ratio of each eigenvalue pair", &header, rows);
+    t.notes.push(
+        "Oscillating modes by rising frequency, then any real eigenvalue (damping ratio 1, frequency |λ|/2π), from the eigenvalues of the coupled system."
+            .into(),
+    );
+    Ok(t)
+}
+
+fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
+    let mut header = vec!["Run".to_string()];
+    let mut columns = Vec::new();
+    for name in H2 {
+        let q = quantity(o, name)?;
+        header.push(q.axis());
+        header.push(format!("{} change (%)", name.trim_start_matches("h2.")));
+        columns.push((q, summary_numbers(o, name)?));
+    }
+    let rows = labels(o)
+        .into_iter()
+        .enumerate()
+        .map(|(r, label)| {
+            let mut cells = vec![label];
+            for (q, values) in &columns {
+                let v = values.get(r).copied().flatten();
+                let first = values.first().copied().flatten();
+                cells.push(v.map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
+                cells.push(match (v, first) {
+                    (_, _) if r == 0 => "Reference".into(),
+                    (Some(v), Some(f)) if f != 0.0 => signed(100.0 * (v - f) / f, 2),
+                    _ => "-".into(),
+                });
+            }
+            cells
+        })
+        .collect();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let kappa = o.inputs.get("kappa").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let speed = o.inputs.get("speed").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let caption = format!(
+        "H2 measures after Smith & Wang (2004), road velocity white noise of spectral density 2π κ V (κ = {} m³/cycle, V = {} m/s); change from the first run",
+        input(kappa),
+        input(speed)
+    );
+    let mut t = table(&format!("{}-h2", slug(&o.name)), "", caption, &header, rows);
+    t.notes.push(format!(
+        "J = 2π √(κV) ‖T‖₂ from road velocity to the signal, exact from a Lyapunov equation. Unrounded: `inerterlab results {}`; the gains: `inerterlab results {} --frequencies`.",
+        o.name, o.name
+    ));
+    Ok(t)
+}
+
+pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+    let mut figures = gain_figures(o, report)?;
+    figures.extend(h2_figures(o, report)?);
+    let tables = vec![h2_table(o)?, modes_table(o)?];
+    Ok(section(o, inputs_table(o), figures, tables))
+}

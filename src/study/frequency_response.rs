@@ -1,0 +1,419 @@
+//! `study: frequency-response`: the linear quarter car (model::linear) with named
+//! configurations (`inerter:` beside the vehicle's spring and damper, or a whole `strut:`),
+//! optionally over a grid of varied inputs: gains per unit road displacement against
+//! frequency, the modes, and Smith & Wang's H2 measures J1, J3, J5. One task per run, its
+//! gains at every frequency; modes and H2 are exact closed computations on the same model,
+//! done where the results are assembled.
+
+use super::quarter_car::{configuration, Configuration};
+use super::{column, group, Assembled, Planned, Tidy};
+use crate::model::linear::{FrequencySweep, LinearQuarterCar, DEFAULT_KAPPA, DEFAULT_SPEED};
+use crate::model::quarter_car::{Inerter, Vehicle};
+use crate::model::strut::Suspension;
+use crate::plan::{Task, TaskInput, TaskKind, FREQUENCY_COLUMNS};
+use crate::results::{Series, StudyOutput};
+use crate::spec::schema::{k, Key, NUM, REQ};
+use crate::spec::{describe, format_value, join, p, schema, too_many, unknown, Doc, Presets, Rule, SpecError};
+use crate::spec::MAX_TASKS;
+use polars::prelude::DataFrame;
+use serde_yaml::Value;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
+pub const KEYS: &[Key] = &[
+    k("frequency-response", "vehicle", "preset name or vehicle map", "-", "table3"),
+    k("frequency-response", "configurations", "map: label to configuration map", "-", REQ),
+    k("frequency-response", "frequency", "frequency map or list of numbers", "Hz", "0.1 to 30 Hz, 200 points, log"),
+    k("frequency-response", "kappa", NUM, "m^3/cycle", "5e-7"),
+    k("frequency-response", "speed", NUM, "m/s", "25"),
+    k("frequency-response", "vary", "map: input path to values", "-", "none (one run per configuration)"),
+    k("frequency", "from", NUM, "Hz", REQ),
+    k("frequency", "to", NUM, "Hz", REQ),
+    k("frequency", "points", "whole number", "-", REQ),
+    k("frequency", "scale", "`log` or `linear`", "-", "log"),
+];
+
+/// The most frequencies one run computes.
+const MAX_FREQUENCIES: usize = 100_000;
+
+/// Frequency responses, modes and H2 measures of named configurations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyResponseStudy {
+    pub vehicle: Vehicle,
+    pub vehicle_preset: Option<String>,
+    /// [Hz], rising.
+    pub frequency: Vec<f64>,
+    /// Road roughness [m^3/cycle] and speed [m/s] of the H2 measures.
+    pub kappa: f64,
+    pub speed: f64,
+    pub configurations: Vec<Configuration>,
+    /// Each `vary:` input path with its values, in file order.
+    pub vary: Vec<(String, Vec<f64>)>,
+    pub runs: Vec<FrequencyRun>,
+}
+
+/// One configuration at one point of the `vary:` grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyRun {
+    pub label: String,
+    pub configuration: usize,
+    pub inputs: BTreeMap<String, f64>,
+    pub sweep: FrequencySweep,
+}
+
+fn suspension(c: &Configuration) -> Suspension {
+    match &c.strut {
+        Some(s) => Suspension::Strut(s.clone()),
+        None => Suspension::Inerter(c.inerter),
+    }
+}
+
+/// The value of an input path in one run's inputs. A strut replaces the vehicle's spring and
+/// damper, so those two paths do not apply to it.
+pub fn input(sweep: &FrequencySweep, path: &str) -> Option<f64> {
+    match path.strip_prefix("vehicle.") {
+        Some("suspension_stiffness" | "suspension_damping") if matches!(sweep.suspension, Suspension::Strut(_)) => None,
+        Some(name) => sweep.vehicle.get(name),
+        None => sweep.suspension.get(path),
+    }
+}
+
+fn set_input(sweep: &mut FrequencySweep, path: &str, value: f64) -> Result<bool, String> {
+    if input(sweep, path).is_none() {
+        return Ok(false);
+    }
+    match path.strip_prefix("vehicle.") {
+        Some(name) => sweep.vehicle.set(name, value).map(|()| true),
+        None => sweep.suspension.set(path, value),
+    }
+}
+
+/// `frequency:`: a list, or `{ from, to, points, scale }`.
+fn frequencies(doc: &Doc, v: Option<&&Value>) -> Result<Vec<f64>, SpecError> {
+    let fpath = p(&["frequency"]);
+    let (from, to, points, log) = match v {
+        None => (0.1, 30.0, 200, true),
+        Some(Value::Sequence(items)) => {
+            let mut out = Vec::new();
+            for (i, item) in items.iter().enumerate() {
+                let ipath = join(&fpath, &i.to_string());
+                let f = doc.quantity(item, &ipath, Rule::Positive, "Hz")?;
+                if out.last().is_some_and(|&last| f <= last) {
+                    return Err(doc.error(&ipath, false, "frequencies must rise"));
+                }
+                out.push(f);
+            }
+            if out.is_empty() || out.len() > MAX_FREQUENCIES {
+                return Err(doc.error(&fpath, false, format!("give 1 to {MAX_FREQUENCIES} frequencies")));
+            }
+            return Ok(out);
+        }
+        Some(v) => {
+            let keys = group(KEYS, "frequency");
+            let ff = doc.strict_in(v, &fpath, "frequency", &keys)?;
+            let need = |key: &str| {
+                ff.get(key).copied().ok_or_else(|| doc.error(&fpath, false, format!("missing `{key}`")))
+            };
+            let from = doc.quantity(need("from")?, &join(&fpath, "from"), Rule::Positive, "Hz")?;
+            let to = doc.quantity(need("to")?, &join(&fpath, "to"), Rule::Positive, "Hz")?;
+            let ppath = join(&fpath, "points");
+            let n = doc.number(need("points")?, &ppath)?;
+            if !(n.fract() == 0.0 && (2.0..=MAX_FREQUENCIES as f64).contains(&n)) {
+                let message = format!("must be a whole number from 2 to {MAX_FREQUENCIES}, got {}", format_value(n));
+                return Err(doc.error(&ppath, false, message));
+            }
+            if to <= from {
+                let message = format!("must exceed `from` ({} Hz), got {}", format_value(from), format_value(to));
+                return Err(doc.error(&join(&fpath, "to"), false, message));
+            }
+            let log = match ff.get("scale") {
+                None => true,
+                Some(Value::String(s)) if s == "log" => true,
+                Some(Value::String(s)) if s == "linear" => false,
+                Some(other) => {
+                    let spath = join(&fpath, "scale");
+                    return Err(doc.error(&spath, false, format!("expected `log` or `linear`, got {}", describe(other))));
+                }
+            };
+            (from, to, n as usize, log)
+        }
+    };
+    Ok(grid(from, to, points, log))
+}
+
+/// `points` frequencies from `from` to `to`, both included, evenly spaced (in log when `log`).
+pub fn grid(from: f64, to: f64, points: usize, log: bool) -> Vec<f64> {
+    let at = |i: usize| i as f64 / (points - 1) as f64;
+    (0..points)
+        .map(|i| match (i, log) {
+            (0, _) => from,
+            (i, _) if i == points - 1 => to,
+            (i, true) => (from.ln() + (to.ln() - from.ln()) * at(i)).exp(),
+            (i, false) => from + (to - from) * at(i),
+        })
+        .collect()
+}
+
+pub(crate) fn parse(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<FrequencyResponseStudy, SpecError> {
+    let settings = doc.sim_settings(f, presets)?;
+    let frequency = frequencies(doc, f.get("frequency"))?;
+    let positive = |key: &str, default: f64, unit: &str| match f.get(key) {
+        None => Ok(default),
+        Some(v) => doc.quantity(v, &p(&[key]), Rule::Positive, unit),
+    };
+    let kappa = positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?;
+    let speed = positive("speed", DEFAULT_SPEED, "m/s")?;
+    let cpath = p(&["configurations"]);
+    let entries = doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
+    if entries.is_empty() {
+        return Err(doc.error(&cpath, false, "no configurations: give at least one"));
+    }
+    let configurations = entries
+        .into_iter()
+        .map(|(label, v)| configuration(doc, &cpath, label, v, presets))
+        .collect::<Result<Vec<_>, _>>()?;
+    let base: Vec<FrequencySweep> = configurations
+        .iter()
+        .map(|c| FrequencySweep { vehicle: settings.vehicle, suspension: suspension(c), frequency: frequency.clone() })
+        .collect();
+    let axes = match f.get("vary") {
+        Some(v) => vary_axes(doc, v, &base)?,
+        None => Vec::new(),
+    };
+    let count = axes.iter().fold(1usize, |n, a| n.saturating_mul(a.1.len()));
+    if count.saturating_mul(configurations.len()) > MAX_TASKS {
+        let n = count.saturating_mul(configurations.len());
+        return Err(doc.error(&p(&["vary"]), false, too_many("runs", n, MAX_TASKS)));
+    }
+    let mut runs = Vec::new();
+    let mut labels = BTreeSet::new();
+    for (ci, c) in configurations.iter().enumerate() {
+        let applying: Vec<usize> = (0..axes.len()).filter(|&a| input(&base[ci], &axes[a].0).is_some()).collect();
+        let mut seen = BTreeSet::new();
+        for mut i in 0..count {
+            // The last axis varies fastest, as in a nested loop written in file order.
+            let mut at = vec![0; axes.len()];
+            for (a, axis) in axes.iter().enumerate().rev() {
+                at[a] = i % axis.1.len();
+                i /= axis.1.len();
+            }
+            let point: Vec<usize> = applying.iter().map(|&a| at[a]).collect();
+            if !seen.insert(point.clone()) {
+                continue;
+            }
+            let mut sweep = base[ci].clone();
+            let mut inputs = BTreeMap::new();
+            let mut parts = Vec::new();
+            for (&a, &j) in applying.iter().zip(&point) {
+                let (path, pt) = (&axes[a].0, &axes[a].1[j]);
+                set_input(&mut sweep, path, pt.value).map_err(|e| doc.error(&pt.path, false, e))?;
+                inputs.insert(path.clone(), pt.value);
+                parts.push(pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))));
+            }
+            let label = if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
+            let at_run = || match applying.last().zip(point.last()) {
+                Some((&a, &j)) => axes[a].1[j].path.clone(),
+                None => join(&cpath, &c.label),
+            };
+            let car = LinearQuarterCar::new(&sweep.vehicle, &sweep.suspension)
+                .map_err(|e| doc.error(&at_run(), false, format!("{label}: {e}")))?;
+            car.h2(kappa, speed).map_err(|e| doc.error(&at_run(), false, format!("{label}: {e}")))?;
+            if !labels.insert(label.clone()) {
+                let message = format!("two runs would both be labelled \"{label}\"; give the values distinct labels");
+                return Err(doc.error(&p(&["vary"]), false, message));
+            }
+            runs.push(FrequencyRun { label, configuration: ci, inputs, sweep });
+        }
+    }
+    let vary = axes.into_iter().map(|(path, pts)| (path, pts.iter().map(|pt| pt.value).collect())).collect();
+    Ok(FrequencyResponseStudy {
+        vehicle: settings.vehicle,
+        vehicle_preset: settings.vehicle_preset,
+        frequency,
+        kappa,
+        speed,
+        configurations,
+        vary,
+        runs,
+    })
+}
+
+/// The `vary:` entries: each path with its values, checked against the first configuration
+/// that has the input (its sign rule and unit).
+fn vary_axes(doc: &Doc, v: &Value, base: &[FrequencySweep]) -> Result<Vec<(String, Vec<crate::spec::Point>)>, SpecError> {
+    let vpath = p(&["vary"]);
+    let entries = doc.entries(v, &vpath, "a map of input paths to values")?;
+    if entries.is_empty() {
+        return Err(doc.error(&vpath, false, "nothing to vary: give at least one input path"));
+    }
+    let mut known: Vec<String> = Vehicle::PARAMETERS.iter().map(|p| format!("vehicle.{p}")).collect();
+    known.push("inerter.passive.inertance".into());
+    for b in base {
+        if let Suspension::Strut(s) = &b.suspension {
+            known.extend(s.paths().into_iter().map(|p| format!("strut.{p}")).filter(|p| !known.contains(p)));
+        }
+    }
+    let mut axes = Vec::new();
+    for (path, values) in entries {
+        let epath = join(&vpath, &path);
+        let Some(first) = base.iter().find(|b| input(b, &path).is_some()) else {
+            let message = if known.contains(&path) {
+                format!("`{path}` applies to no configuration")
+            } else {
+                unknown("input path", &path, known.iter().map(String::as_str))
+            };
+            return Err(doc.error(&epath, true, message));
+        };
+        let (unit, rule) = match (&first.suspension, path.strip_prefix("strut.")) {
+            (Suspension::Strut(s), Some(rest)) => crate::spec::strut::unit_and_rule(s, rest),
+            _ if path.starts_with("inerter.") => ("kg", Rule::NonNegative),
+            _ if path == "vehicle.suspension_damping" => (schema::unit("vehicle", "suspension_damping"), Rule::NonNegative),
+            _ => (schema::unit("vehicle", crate::inputs::leaf(&path)), Rule::Positive),
+        };
+        let points = doc.points(values, &epath, unit)?;
+        for pt in &points {
+            doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
+        }
+        axes.push((path, points));
+    }
+    Ok(axes)
+}
+
+/// The configuration as `results.rs` documents it: `{"inerter": ..}` as a quarter car's, or
+/// `{"strut": "<the network in one line>"}`.
+fn configuration_json(c: &Configuration) -> serde_json::Value {
+    match (&c.strut, c.inerter) {
+        (Some(s), _) => serde_json::json!({ "strut": s.to_string() }),
+        (None, Inerter::None) => serde_json::json!({ "inerter": "none" }),
+        (None, Inerter::Passive { inertance }) => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
+        (None, Inerter::Variable { flywheel }) => {
+            serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": c.flywheel_preset })
+        }
+    }
+}
+
+/// The results columns of the H2 measures, in order.
+pub const H2_COLUMNS: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
+
+impl FrequencyResponseStudy {
+    /// The SI unit of a varied input path (for axes).
+    fn unit_of(&self, path: &str) -> &'static str {
+        let strut = self.runs.iter().find_map(|r| match (&r.sweep.suspension, path.strip_prefix("strut.")) {
+            (Suspension::Strut(s), Some(rest)) if s.get(rest).is_some() => Some(crate::spec::strut::unit_and_rule(s, rest).0),
+            _ => None,
+        });
+        match strut {
+            Some(u) => u,
+            None if path.starts_with("inerter.") => "kg",
+            None => schema::unit("vehicle", crate::inputs::leaf(path)),
+        }
+    }
+
+    /// One frequency sweep per run.
+    pub fn tasks(&self) -> Vec<Planned> {
+        self.runs
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Planned {
+                label: r.label.clone(),
+                series: i,
+                kind: TaskKind::FrequencyResponse,
+                input: TaskInput::Frequency(r.sweep.clone()),
+            })
+            .collect()
+    }
+
+    /// A series per run (its gains); the tidy table has a row per run: its varied inputs, J1,
+    /// J3, J5 and each mode's frequency and damping ratio.
+    pub fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+    ) -> Result<Assembled, String> {
+        let configurations: serde_json::Map<String, serde_json::Value> =
+            self.configurations.iter().map(|c| (c.label.clone(), configuration_json(c))).collect();
+        let mut inputs = serde_json::json!({
+            "vehicle": self.vehicle,
+            "vehicle_preset": self.vehicle_preset,
+            "frequency": self.frequency,
+            "kappa": self.kappa,
+            "speed": self.speed,
+            "configurations": configurations,
+        });
+        if !self.vary.is_empty() {
+            let vary: serde_json::Map<String, serde_json::Value> =
+                self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+            inputs["vary"] = vary.into();
+            let units: serde_json::Map<String, serde_json::Value> =
+                self.vary.iter().map(|(k, _)| (k.clone(), self.unit_of(k).into())).collect();
+            inputs["vary_units"] = units.into();
+        }
+        let mut tidy = Tidy::default();
+        for (path, _) in &self.vary {
+            tidy.declare(path);
+        }
+        for c in H2_COLUMNS {
+            tidy.declare(c);
+        }
+        let mut series = Vec::new();
+        for (r, t) in self.runs.iter().zip(tasks) {
+            let c = &self.configurations[r.configuration];
+            let car = LinearQuarterCar::new(&r.sweep.vehicle, &r.sweep.suspension).map_err(|e| format!("{}: {e}", r.label))?;
+            let h2 = car.h2(self.kappa, self.speed).map_err(|e| format!("{}: {e}", r.label))?;
+            let row = tidy.row(&c.label);
+            for (path, _) in &self.vary {
+                tidy.set(row, path, r.inputs.get(path).copied());
+            }
+            for (column, value) in H2_COLUMNS.iter().zip([h2.j1, h2.j3, h2.j5]) {
+                tidy.set(row, column, Some(value));
+            }
+            for (i, m) in car.modes().iter().enumerate() {
+                tidy.set(row, &format!("mode{}.frequency", i + 1), Some(m.frequency));
+                tidy.set(row, &format!("mode{}.damping_ratio", i + 1), Some(m.damping_ratio));
+            }
+            series.push(Series {
+                label: r.label.clone(),
+                configuration: c.label.clone(),
+                parameters: r.inputs.clone(),
+                keys: vec![t.key.clone()],
+                warnings: c.warnings.clone(),
+                frame: frame(t)?,
+            });
+        }
+        Ok(Assembled {
+            inputs,
+            series,
+            summary: tidy.finish(name)?,
+            varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
+            figures: Vec::new(),
+            companions: Vec::new(),
+        })
+    }
+}
+
+/// `results --frequencies`: a row per run and frequency: `study`, `configuration`, the varied
+/// inputs, then the gains and phases (`plan::FREQUENCY_COLUMNS`).
+pub fn gain_rows(out: &StudyOutput) -> Result<DataFrame, String> {
+    let mut tidy = Tidy::default();
+    for path in &out.varied {
+        tidy.declare(path);
+    }
+    for s in &out.series {
+        let columns: Vec<Vec<f64>> = FREQUENCY_COLUMNS.iter().map(|c| column(&s.frame, c)).collect::<Result<_, _>>()?;
+        for i in 0..s.frame.height() {
+            let row = tidy.row(&s.configuration);
+            for path in &out.varied {
+                tidy.set(row, path, s.parameters.get(path).copied());
+            }
+            for (name, values) in FREQUENCY_COLUMNS.iter().zip(&columns) {
+                tidy.set(row, name, Some(values[i]));
+            }
+        }
+    }
+    tidy.finish(&out.name)
+}

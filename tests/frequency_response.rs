@@ -1,0 +1,187 @@
+//! `study: frequency-response` and `inerterlab response`: the spec, the results columns the
+//! optimisation uses (h2.J1, h2.J3, h2.J5, mode<i>.frequency, mode<i>.damping_ratio), the
+//! gain rows, the JSON contract, and located errors.
+
+mod support;
+
+use inerterlab::model::linear::LinearQuarterCar;
+use inerterlab::model::quarter_car::{Inerter, Vehicle};
+use inerterlab::model::strut::{Element, Strut};
+use serde_json::Value;
+use support::Project;
+
+const NETWORKS: &str = "name: nets
+study: frequency-response
+vehicle: table3
+frequency: { from: 0.5, to: 20, points: 5 }
+configurations:
+  Conventional: { inerter: none }
+  Parallel 6 kg: { inerter: { passive: { inertance: 6 } } }
+  Series:
+    strut: { parallel: [ { spring: 22000 }, { series: [ { damper: 1500 }, { inerter: 100, name: b } ] } ] }
+vary:
+  strut.b: [50, 200]
+";
+
+/// A one-shot command (no `--root`) run in the project folder.
+fn oneshot(p: &Project, args: &[&str]) -> (i32, String, String) {
+    p.oneshot_within(args, std::time::Duration::from_secs(60))
+}
+
+fn json(text: &str) -> Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
+}
+
+fn series(b: f64) -> Strut {
+    let s = |e| Strut::new(e);
+    s(Element::Parallel(vec![
+        s(Element::Spring(22000.0)),
+        s(Element::Series(vec![s(Element::Damper(1500.0)), s(Element::Inerter(b))])),
+    ]))
+}
+
+#[test]
+fn results_rows_carry_h2_and_modes_equal_to_the_model() {
+    let p = Project::with(&[("nets.yaml", NETWORKS)]);
+    let (code, out, err) = p.cli(&["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(p.path("reports/nets.html").exists());
+    let (code, out, err) = p.cli(&["results", "nets", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let rows = json(&out);
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 4, "{rows:?}");
+    let configs: Vec<&str> = rows.iter().map(|r| r["configuration"].as_str().unwrap()).collect();
+    assert_eq!(configs, ["Conventional", "Parallel 6 kg", "Series", "Series"]);
+    for key in ["h2.J1", "h2.J3", "h2.J5", "mode1.frequency", "mode1.damping_ratio", "mode2.frequency"] {
+        assert!(rows.iter().all(|r| r[key].is_f64()), "{key}");
+    }
+    let v = Vehicle::TABLE3;
+    let check = |row: &Value, car: LinearQuarterCar| {
+        let h2 = car.h2(5e-7, 25.0).unwrap();
+        assert_eq!(row["h2.J1"].as_f64(), Some(h2.j1));
+        assert_eq!(row["h2.J3"].as_f64(), Some(h2.j3));
+        assert_eq!(row["h2.J5"].as_f64(), Some(h2.j5));
+        let m = car.modes();
+        assert_eq!(row["mode1.frequency"].as_f64(), Some(m[0].frequency));
+        assert_eq!(row["mode2.damping_ratio"].as_f64(), Some(m[1].damping_ratio));
+    };
+    check(&rows[1], LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: 6.0 }).unwrap());
+    assert_eq!(rows[3]["strut.b"].as_f64(), Some(200.0));
+    assert!(rows[0]["strut.b"].is_null());
+    check(&rows[3], LinearQuarterCar::with_strut(&v, &series(200.0)).unwrap());
+    // A series network has a real eigenvalue as well: a third mode, overdamped.
+    assert_eq!(rows[3]["mode3.damping_ratio"].as_f64(), Some(1.0));
+
+    let (code, out, err) = p.cli(&["results", "nets", "--frequencies"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        lines[0],
+        "study,configuration,strut.b,frequency,body_acceleration,body_acceleration_phase,dynamic_tire_load,dynamic_tire_load_phase,suspension_travel,suspension_travel_phase"
+    );
+    assert_eq!(lines.len(), 1 + 4 * 5);
+    let last: Vec<&str> = lines[20].split(',').collect();
+    assert_eq!(last[2], "200.0");
+    assert_eq!(last[3].parse::<f64>().unwrap(), 20.0);
+    let car = LinearQuarterCar::with_strut(&v, &series(200.0)).unwrap();
+    let want = car.response(20.0).body_acceleration.norm();
+    assert!((last[4].parse::<f64>().unwrap() - want).abs() <= 1e-12 * want);
+
+    let (code, _, err) = p.cli(&["results", "nets", "--frequencies", "--series", "Series, strut.b = 50"]);
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
+fn bad_networks_are_located_errors() {
+    let cases = [
+        ("configurations:\n  X: { strut: { parallel: [ { damper: 1500 }, { inerter: 3 } ] } }\n", "6:8", "no static stiffness"),
+        ("configurations:\n  X: { strut: { series: [ { spring: 1000 }, { damper: 0 } ] } }\n", "6:8", "decouples the masses"),
+        ("configurations:\n  X: { strut: { parallel: [ { spring: 1000, damper: 3 } ] } }\n", "6:27", "exactly one of"),
+        ("configurations:\n  X: { strut: { parallel: [ { sprin: 1000 } ] } }\n", "6:29", "did you mean `spring`"),
+        ("configurations:\n  X: { strut: { parallel: [ { spring: -5 } ] } }\n", "6:37", "must be >= 0 N/m"),
+        ("configurations:\n  X: { strut: { parallel: [] } }\n", "6:23", "empty"),
+        (
+            "configurations:\n  X: { strut: { parallel: [ { spring: 1, name: k }, { damper: 1, name: k } ] } }\n",
+            "6:65",
+            "already used",
+        ),
+        ("configurations:\n  X: { inerter: none }\nvary:\n  strut.b: [1]\n", "8:3", "unknown input path"),
+        ("configurations:\n  X: { inerter: none }\nfrequency: { from: 5, to: 1, points: 3 }\n", "7:27", "must exceed"),
+        (
+            "configurations:\n  X: { inerter: { variable: { flywheel: table4 } } }\n",
+            "6:6",
+            "non-linear",
+        ),
+    ];
+    for (body, at, message) in cases {
+        let text = format!("name: e\nstudy: frequency-response\nvehicle: table3\nkappa: 5e-7\n{body}");
+        let p = Project::with(&[("e.yaml", &text)]);
+        let (code, out, err) = p.cli(&["plan"]);
+        assert_eq!(code, 2, "{body}: {out}{err}");
+        assert!(err.contains(&format!("e.yaml:{at}:")) && err.contains(message), "{body}: {err}");
+    }
+}
+
+#[test]
+fn response_json_has_the_contract_fields() {
+    let p = Project::with(&[]);
+    let (code, out, err) = oneshot(&p, &["response", "--vehicle", "table3", "--inerter", "passive:6", "--frequency", "0.5,1,10", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for key in ["frequency", "body_acceleration", "suspension_travel", "dynamic_tire_load"] {
+        assert!(rows.iter().all(|r| r[key].is_f64()), "{key}");
+    }
+    let car = LinearQuarterCar::with_inerter(&Vehicle::TABLE3, &Inerter::Passive { inertance: 6.0 }).unwrap();
+    assert_eq!(rows[2]["suspension_travel"].as_f64(), Some(car.response(10.0).suspension_travel.norm()));
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 2);
+    assert!(modes[0]["frequency"].is_f64() && modes[0]["damping_ratio"].is_f64());
+    let h2 = car.h2(5e-7, 25.0).unwrap();
+    assert_eq!(v["h2"]["J1"].as_f64(), Some(h2.j1));
+    assert_eq!(v["h2"]["J5"].as_f64(), Some(h2.j5));
+
+    let strut = "{parallel: [{spring: 22000}, {series: [{damper: 1500}, {inerter: 300}]}]}";
+    let args = ["response", "--vehicle", "table3", "--strut", strut, "--frequency", "0.1:30:200", "--kappa", "5e-7", "--speed", "25", "--format", "json"];
+    let (code, out, err) = oneshot(&p, &args);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(v["rows"].as_array().unwrap().len(), 200);
+    assert_eq!(v["rows"][199]["frequency"].as_f64(), Some(30.0));
+    assert_eq!(v["modes"].as_array().unwrap().len(), 3);
+    let h2 = LinearQuarterCar::with_strut(&Vehicle::TABLE3, &series(300.0)).unwrap().h2(5e-7, 25.0).unwrap();
+    assert_eq!(v["h2"]["J3"].as_f64(), Some(h2.j3));
+
+    let (code, out, _) = oneshot(&p, &["response", "--inerter", "none", "--frequency", "1,2", "--format", "csv"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.lines().next(), Some("frequency,body_acceleration,suspension_travel,dynamic_tire_load"));
+    assert_eq!(out.lines().count(), 3);
+
+    for (args, message) in [
+        (vec!["response", "--strut", "{parallel: [{damper: 1}]}"], "no static stiffness"),
+        (vec!["response", "--strut", "{parallel: [{sprng: 1}]}"], "--strut:1:13: parallel.0.sprng"),
+        (vec!["response", "--inerter", "none", "--strut", "{spring: 1}"], "not both"),
+        (vec!["response", "--frequency", "0:1:3"], "0 < from < to"),
+        (vec!["response", "--kappa", "-1"], "--kappa"),
+    ] {
+        let (code, _, err) = oneshot(&p, &args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(message) && err.lines().count() == 1, "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn simulate_takes_a_strut() {
+    let p = Project::with(&[]);
+    let strut = "{parallel: [{spring: 22000}, {damper: 1500}, {inerter: 6}]}";
+    let (code, a, err) = oneshot(&p, &["simulate", "--strut", strut, "--duration", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, b, _) = oneshot(&p, &["simulate", "--inerter", "passive:6", "--duration", "1"]);
+    assert_eq!(code, 0);
+    let rms = |t: &str| json(t)["metrics"]["body_acceleration"]["rms"].as_f64().unwrap();
+    assert!((rms(&a) - rms(&b)).abs() < 1e-7 * rms(&b), "{a} vs {b}");
+    let (code, _, err) = oneshot(&p, &["simulate", "--strut", strut, "--inerter", "passive:6"]);
+    assert_eq!(code, 2, "{err}");
+}

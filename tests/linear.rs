@@ -1,0 +1,280 @@
+//! The linear quarter car (model::linear) against independent truths: transfer functions
+//! written out by hand here, a brute-force integral of |T(j w)|^2 for H2, the roots of the
+//! characteristic polynomial for the modes, and the J5 invariant of the parallel layout.
+
+use inerterlab::model::linear::{LinearError, LinearQuarterCar, StrutRealisation};
+use inerterlab::model::quarter_car::{Inerter, Vehicle};
+use inerterlab::model::strut::{Element, Strut, StrutError};
+use nalgebra::Complex;
+use std::f64::consts::PI;
+
+type C = Complex<f64>;
+
+fn spring(k: f64) -> Strut {
+    Strut::new(Element::Spring(k))
+}
+fn damper(c: f64) -> Strut {
+    Strut::new(Element::Damper(c))
+}
+fn inerter(b: f64) -> Strut {
+    Strut::new(Element::Inerter(b))
+}
+fn parallel(c: Vec<Strut>) -> Strut {
+    Strut::new(Element::Parallel(c))
+}
+fn series(c: Vec<Strut>) -> Strut {
+    Strut::new(Element::Series(c))
+}
+
+/// The admittance Y(s) (force per relative velocity) by the textbook rules, for comparison.
+fn admittance(strut: &Strut, s: C) -> C {
+    match &strut.element {
+        Element::Spring(k) => C::new(*k, 0.0) / s,
+        Element::Damper(c) => C::new(*c, 0.0),
+        Element::Inerter(b) => s * *b,
+        Element::Parallel(children) => children.iter().map(|c| admittance(c, s)).sum(),
+        Element::Series(children) => {
+            let ys: Vec<C> = children.iter().map(|c| admittance(c, s)).collect();
+            if ys.iter().any(|y| y.norm() == 0.0) {
+                C::new(0.0, 0.0)
+            } else {
+                C::new(1.0, 0.0) / ys.iter().map(|y| C::new(1.0, 0.0) / y).sum::<C>()
+            }
+        }
+        Element::VariableInerter(_) => unreachable!(),
+    }
+}
+
+/// The three gains per unit road displacement [body acceleration, tyre load, travel] of the
+/// quarter car whose strut force is S(s) (z_u - z_s) (S = s Y):
+/// Delta = (m_u s^2 + k_t)(m_s s^2 + S) + S m_s s^2, z_u/z_g = k_t (m_s s^2 + S)/Delta,
+/// z_s/z_g = k_t S / Delta.
+fn hand_gains(v: &Vehicle, stiffness_operator: C, s: C) -> [C; 3] {
+    let (ms, mu, kt, sop) = (v.sprung_mass, v.unsprung_mass, v.tire_stiffness, stiffness_operator);
+    let delta = (s * s * mu + kt) * (s * s * ms + sop) + sop * s * s * ms;
+    let zu = (s * s * ms + sop) * kt / delta;
+    let zs = sop * kt / delta;
+    [s * s * zs, (C::new(1.0, 0.0) - zu) * kt, zs - zu]
+}
+
+fn gains(car: &LinearQuarterCar, f: f64) -> [C; 3] {
+    let r = car.response(f);
+    [r.body_acceleration, r.dynamic_tire_load, r.suspension_travel]
+}
+
+fn close(a: C, b: C, rtol: f64) -> bool {
+    (a - b).norm() <= rtol * b.norm().max(1e-300)
+}
+
+fn frequencies() -> Vec<f64> {
+    (0..60).map(|i| 0.05 * 1.13f64.powi(i)).collect()
+}
+
+#[test]
+fn parallel_layout_matches_the_transfer_functions_by_hand() {
+    let v = Vehicle::TABLE3;
+    for b in [0.0, 6.0, 150.0] {
+        let car = LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: b }).unwrap();
+        for f in frequencies() {
+            let s = C::new(0.0, 2.0 * PI * f);
+            // S(s) = k + c s + b s^2, written out for the paper's layout.
+            let sop = s * s * b + s * v.suspension_damping + v.suspension_stiffness;
+            let hand = hand_gains(&v, sop, s);
+            for (got, want) in gains(&car, f).iter().zip(hand) {
+                assert!(close(*got, want, 1e-9), "b = {b}, f = {f}: {got} vs {want}");
+            }
+        }
+    }
+}
+
+fn networks() -> Vec<(&'static str, Strut, usize)> {
+    let k = 22000.0;
+    vec![
+        ("conventional", parallel(vec![spring(k), damper(1500.0)]), 1),
+        ("series damper-inerter", parallel(vec![spring(k), series(vec![damper(1500.0), inerter(300.0)])]), 2),
+        (
+            "spring across the inerter",
+            parallel(vec![spring(k), series(vec![damper(1500.0), parallel(vec![inerter(300.0), spring(8000.0)])])]),
+            3,
+        ),
+        (
+            "relaxation spring",
+            parallel(vec![spring(k), series(vec![spring(30000.0), damper(2000.0), inerter(50.0)])]),
+            3,
+        ),
+        (
+            "nested",
+            series(vec![
+                parallel(vec![spring(40000.0), damper(900.0)]),
+                parallel(vec![spring(50000.0), series(vec![damper(3000.0), inerter(80.0)]), damper(200.0)]),
+            ]),
+            3,
+        ),
+        // Same kinds merge: two springs and two dampers side by side need one state.
+        ("merged", parallel(vec![spring(10000.0), spring(12000.0), damper(700.0), damper(800.0)]), 1),
+    ]
+}
+
+#[test]
+fn strut_realisations_equal_the_textbook_admittance_with_minimal_states() {
+    for (name, strut, states) in networks() {
+        let r = StrutRealisation::of(&strut).unwrap();
+        assert_eq!(r.states(), states, "{name}");
+        for f in frequencies() {
+            let s = C::new(0.0, 2.0 * PI * f);
+            let n = r.states();
+            let m = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+                (if i == j { s } else { C::new(0.0, 0.0) }) - C::new(r.a[(i, j)], 0.0)
+            });
+            let bb = nalgebra::DVector::from_fn(n, |i, _| C::new(r.b[i], 0.0));
+            let x = m.lu().solve(&bb).unwrap();
+            let y = s * r.e + r.d + (0..n).map(|i| x[i] * r.c[i]).sum::<C>();
+            let want = admittance(&strut, s);
+            assert!(close(y, want, 1e-9), "{name} at {f} Hz: {y} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn any_network_matches_its_hand_transfer_functions() {
+    let v = Vehicle::TABLE3;
+    for (name, strut, _) in networks() {
+        let car = LinearQuarterCar::with_strut(&v, &strut).unwrap();
+        for f in frequencies() {
+            let s = C::new(0.0, 2.0 * PI * f);
+            let hand = hand_gains(&v, s * admittance(&strut, s), s);
+            for (got, want) in gains(&car, f).iter().zip(hand) {
+                assert!(close(*got, want, 1e-8), "{name}, f = {f}: {got} vs {want}");
+            }
+        }
+    }
+}
+
+#[test]
+fn modes_are_roots_of_the_characteristic_polynomial() {
+    let v = Vehicle::TABLE3;
+    for (name, strut, _) in networks() {
+        let car = LinearQuarterCar::with_strut(&v, &strut).unwrap();
+        let eig = car.eigenvalues();
+        assert_eq!(eig.len(), 4 + StrutRealisation::of(&strut).unwrap().states(), "{name}");
+        for l in eig {
+            // Delta(s) / (scale) with S = s Y(s): zero at every eigenvalue.
+            let (ms, mu, kt) = (v.sprung_mass, v.unsprung_mass, v.tire_stiffness);
+            let sop = l * admittance(&strut, l);
+            let delta = (l * l * mu + kt) * (l * l * ms + sop) + sop * l * l * ms;
+            let scale = (l.norm().powi(2) * mu + kt) * (l.norm().powi(2) * ms + sop.norm());
+            assert!(delta.norm() <= 1e-7 * scale, "{name}: Delta({l}) = {delta}");
+        }
+        let modes = car.modes();
+        // Body bounce near 1-1.5 Hz and wheel hop near 10-12 Hz are the oscillating pair.
+        assert!(modes[0].frequency > 0.5 && modes[0].frequency < 2.5, "{name}: {modes:?}");
+        assert!(modes[1].frequency > 8.0 && modes[1].frequency < 14.0, "{name}: {modes:?}");
+        assert!(modes.iter().all(|m| m.damping_ratio > 0.0 && m.damping_ratio <= 1.0), "{name}: {modes:?}");
+    }
+}
+
+/// (1/2 pi) integral over all w of |T_{w -> y}(j w)|^2 = (1/pi) integral over w > 0 of
+/// |T_disp(j w) / (j w)|^2, on a log grid by Simpson's rule (w from 1e-4 to 1e7 rad/s).
+fn brute_force_h2(car: &LinearQuarterCar) -> [f64; 3] {
+    let n = 40_000;
+    let (lo, hi) = (1e-4f64.ln(), 1e7f64.ln());
+    let h = (hi - lo) / n as f64;
+    let mut sums = [0.0; 3];
+    for i in 0..=n {
+        let w = (lo + h * i as f64).exp();
+        let weight = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        for (sum, g) in sums.iter_mut().zip(gains(car, w / (2.0 * PI))) {
+            *sum += weight * (g.norm_sqr() / (w * w)) * w;
+        }
+    }
+    sums.map(|s| (s * h / 3.0 / PI).sqrt())
+}
+
+#[test]
+fn h2_norms_equal_the_integral_of_the_squared_gain() {
+    let v = Vehicle::TABLE3;
+    for (name, strut, _) in networks().into_iter().take(3) {
+        let car = LinearQuarterCar::with_strut(&v, &strut).unwrap();
+        let exact = car.h2_norms().unwrap();
+        let brute = brute_force_h2(&car);
+        for (e, b) in exact.iter().zip(brute) {
+            assert!((e - b).abs() <= 1e-5 * e, "{name}: Lyapunov {e} vs integral {b}");
+        }
+    }
+}
+
+#[test]
+fn h2_measures_follow_smith_and_wang_scaling() {
+    let car = LinearQuarterCar::with_inerter(&Vehicle::TABLE3, &Inerter::None).unwrap();
+    let n = car.h2_norms().unwrap();
+    let j = car.h2(5e-7, 25.0).unwrap();
+    let scale = 2.0 * PI * (5e-7f64 * 25.0).sqrt();
+    assert!((j.j1 - scale * n[0]).abs() < 1e-12 * j.j1);
+    assert!((j.j3 - scale * n[1]).abs() < 1e-12 * j.j3);
+    assert!((j.j5 - scale * n[2]).abs() < 1e-12 * j.j5);
+    // J scales as sqrt(kappa V).
+    let j4 = car.h2(4.0 * 5e-7, 25.0).unwrap();
+    assert!((j4.j1 / j.j1 - 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn suspension_travel_j5_of_the_parallel_layout_is_independent_of_k_and_b() {
+    // A known invariant of the quarter car under white-noise road velocity: the suspension
+    // travel's variance depends on the masses and the damping alone.
+    let base = LinearQuarterCar::with_inerter(&Vehicle::TABLE3, &Inerter::None).unwrap().h2(5e-7, 25.0).unwrap();
+    for k in [8000.0, 22000.0, 60000.0] {
+        for b in [0.0, 5.0, 40.0, 300.0] {
+            let v = Vehicle { suspension_stiffness: k, ..Vehicle::TABLE3 };
+            let j = LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: b }).unwrap().h2(5e-7, 25.0).unwrap();
+            assert!((j.j5 - base.j5).abs() <= 1e-8 * base.j5, "k = {k}, b = {b}: J5 {} vs {}", j.j5, base.j5);
+        }
+    }
+    // ... but not of the damping (so the check can fail).
+    let v = Vehicle { suspension_damping: 3000.0, ..Vehicle::TABLE3 };
+    let j = LinearQuarterCar::with_inerter(&v, &Inerter::None).unwrap().h2(5e-7, 25.0).unwrap();
+    assert!((j.j5 - base.j5).abs() > 0.1 * base.j5);
+}
+
+#[test]
+fn networks_without_static_stiffness_or_coupling_are_refused() {
+    let v = Vehicle::TABLE3;
+    let no_spring = parallel(vec![damper(1500.0), inerter(300.0)]);
+    assert_eq!(
+        LinearQuarterCar::with_strut(&v, &no_spring).unwrap_err(),
+        LinearError::Strut(StrutError::NoStaticStiffness)
+    );
+    let spring_behind_damper = series(vec![spring(22000.0), damper(1500.0)]);
+    assert_eq!(
+        LinearQuarterCar::with_strut(&v, &spring_behind_damper).unwrap_err(),
+        LinearError::Strut(StrutError::NoStaticStiffness)
+    );
+    let open = series(vec![spring(22000.0), inerter(0.0)]);
+    assert_eq!(LinearQuarterCar::with_strut(&v, &open).unwrap_err(), LinearError::Strut(StrutError::Decoupled));
+    // A zero branch in parallel is just absent.
+    let with_zero = parallel(vec![spring(22000.0), damper(1500.0), series(vec![damper(1000.0), inerter(0.0)])]);
+    let a = LinearQuarterCar::with_strut(&v, &with_zero).unwrap().h2(5e-7, 25.0).unwrap();
+    let b = LinearQuarterCar::with_inerter(&v, &Inerter::None).unwrap().h2(5e-7, 25.0).unwrap();
+    assert!((a.j1 - b.j1).abs() < 1e-9 * b.j1);
+    // Zero damping: modes fine, H2 infinite, said so.
+    let undamped = parallel(vec![spring(22000.0)]);
+    let car = LinearQuarterCar::with_strut(&v, &undamped).unwrap();
+    assert!(matches!(car.h2(5e-7, 25.0), Err(LinearError::NotStable { .. })));
+}
+
+#[test]
+fn strut_paths_read_back_what_they_set() {
+    let mut s = parallel(vec![
+        spring(22000.0),
+        series(vec![damper(1500.0), Strut { name: Some("b1".into()), ..inerter(300.0) }]),
+    ]);
+    assert_eq!(s.paths(), ["parallel.0.spring", "parallel.1.series.0.damper", "parallel.1.series.1.inerter", "b1"]);
+    assert_eq!(s.get("parallel.1.series.1.inerter"), Some(300.0));
+    assert_eq!(s.get("b1"), Some(300.0));
+    assert_eq!(s.set("b1", 50.0), Ok(true));
+    assert_eq!(s.get("parallel.1.series.1.inerter"), Some(50.0));
+    assert_eq!(s.set("parallel.0.spring", 1.0), Ok(true));
+    assert_eq!(s.get("parallel.0.spring"), Some(1.0));
+    assert_eq!(s.get("parallel.0.damper"), None);
+    assert_eq!(s.get("parallel.2.spring"), None);
+    assert_eq!(s.set("nonsense", 1.0), Ok(false));
+}
