@@ -254,29 +254,27 @@ pub fn main() -> i32 {
             return 2;
         }
     };
-    let (out, error, code) = match cli.command {
-        Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
-        Command::Run { specs, dirs, memory, yes } => match set_limits(memory.as_deref(), yes) {
-            Ok(()) => pipeline_command(run_specs(&dirs.paths(), &specs)),
-            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
-        },
-        Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, frequencies, dirs } => pipeline_command(results(
-            &dirs.paths(),
-            &study,
-            format,
-            output.as_deref(),
-            series.as_deref(),
-            frequencies,
-        )),
-        Command::Init { dir } => init(&dir),
-        Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
-        Command::Check { report, rtol, atol, dirs } => check(&dirs.paths(), report.as_deref(), rtol, atol),
-        command => match run(command) {
-            Ok(out) => (out, None, 0),
-            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
-        },
-    };
+    let (out, error, code) =
+        match cli.command {
+            Command::Plan { specs, dirs } => pipeline_command(plan(&dirs.paths(), &specs)),
+            Command::Run { specs, dirs, memory, yes } => match set_limits(memory.as_deref(), yes) {
+                Ok(()) => pipeline_command(run_specs(&dirs.paths(), &specs)),
+                Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+            },
+            Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
+            Command::Results { study, format, output, series, frequencies, dirs } => pipeline_command(
+                results(&dirs.paths(), &study, format, output.as_deref(), series.as_deref(), frequencies),
+            ),
+            Command::Init { dir } => init(&dir),
+            Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
+            Command::Check { report, rtol, atol, dirs } => {
+                check(&dirs.paths(), report.as_deref(), rtol, atol)
+            }
+            command => match run(command) {
+                Ok(out) => (out, None, 0),
+                Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+            },
+        };
     print!("{out}");
     // Labels and file names reach messages: no terminal escapes from them.
     match error.map(|m| safe(&m)) {
@@ -657,7 +655,9 @@ fn run(command: Command) -> Result<String, UsageError> {
             set_limits(memory.as_deref(), false)?;
             let vehicle_params = load_vehicle(&vehicle)?;
             if strut.is_some() && (inerter != "none" || !set.is_empty()) {
-                return Err(UsageError("give --inerter (and --set) or --strut, not both: a strut is the whole suspension".into()));
+                return Err(UsageError(
+                    "give --inerter (and --set) or --strut, not both: a strut is the whole suspension".into(),
+                ));
             }
             let inerter = parse_inerter(&inerter, &set)?;
             let strut = strut.as_deref().map(parse_strut).transpose()?;
@@ -751,7 +751,9 @@ fn response(
     let vehicle = load_vehicle(vehicle)?;
     let suspension = match (inerter, strut) {
         (Some(_), Some(_)) => {
-            return Err(UsageError("give --inerter or --strut, not both (a strut is the whole suspension)".into()))
+            return Err(UsageError(
+                "give --inerter or --strut, not both (a strut is the whole suspension)".into(),
+            ))
         }
         (_, Some(text)) => Suspension::Strut(parse_strut(text)?),
         (inerter, None) => Suspension::Inerter(parse_inerter(inerter.unwrap_or("none"), &[])?),
@@ -765,7 +767,10 @@ fn response(
     let car = LinearQuarterCar::new(&vehicle, &suspension).map_err(|e| UsageError(e.to_string()))?;
     let points: Vec<_> = frequencies.iter().map(|&f| car.response(f)).collect();
     if let Some(bad) = points.iter().find(|p| !p.body_acceleration.norm().is_finite()) {
-        return Err(UsageError(format!("the response is not finite at {} Hz (an undamped resonance?)", bad.frequency)));
+        return Err(UsageError(format!(
+            "the response is not finite at {} Hz (an undamped resonance?)",
+            bad.frequency
+        )));
     }
     Ok(match format {
         Format::Json => {
@@ -787,7 +792,8 @@ fn response(
         Format::Csv => {
             let mut s = String::from("frequency,body_acceleration,suspension_travel,dynamic_tire_load\n");
             for p in &points {
-                let (a, t, l) = (p.body_acceleration.norm(), p.suspension_travel.norm(), p.dynamic_tire_load.norm());
+                let (a, t, l) =
+                    (p.body_acceleration.norm(), p.suspension_travel.norm(), p.dynamic_tire_load.norm());
                 let _ = writeln!(s, "{},{a},{t},{l}", p.frequency);
             }
             s
@@ -804,12 +810,13 @@ fn parse_frequencies(text: &str) -> Result<Vec<f64>, UsageError> {
         }
         let from = parse_number(parts[0], "--frequency from")?;
         let to = parse_number(parts[1], "--frequency to")?;
-        let points: usize = parts[2]
-            .trim()
-            .parse()
-            .ok()
-            .filter(|n| (2..=100_000).contains(n))
-            .ok_or_else(|| UsageError(format!("--frequency: points must be a whole number from 2 to 100000, got `{}`", parts[2])))?;
+        let points: usize =
+            parts[2].trim().parse().ok().filter(|n| (2..=100_000).contains(n)).ok_or_else(|| {
+                UsageError(format!(
+                    "--frequency: points must be a whole number from 2 to 100000, got `{}`",
+                    parts[2]
+                ))
+            })?;
         if !(from > 0.0 && to > from) {
             return Err(UsageError(format!("--frequency: need 0 < from < to, got {from}:{to}")));
         }

@@ -7,14 +7,15 @@
 //! now or long ago, so the two cases cannot differ by a bit.
 
 use crate::cache::{Cache, CacheError, Lookup};
+use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
-use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::plan::{self, frame_columns, frame_of, Change, Task, TaskInput, TaskKind};
 use crate::results::StudyOutput;
 use crate::spec::{self, SpecError};
 use crate::study::{self, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::Complex;
 use polars::prelude::DataFrame;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::IsTerminal as _;
@@ -207,7 +208,8 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
         (TaskInput::Frequency(sweep), _) => {
             let points = sweep.compute().map_err(|e| e.to_string())?;
             let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
-            let signals = [|p: &FrequencyPoint| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
+            let signals: [fn(&FrequencyPoint) -> Complex<f64>; 3] =
+                [|p| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
             for (i, signal) in signals.iter().enumerate() {
                 columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
                 columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
@@ -263,7 +265,9 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     let reused = frames.len();
     // Refused whole before anything is computed when over budget; then tasks start only
     // while their estimated memory fits beside those in flight.
-    let estimate = crate::budget::check(unique.iter().copied(), &missing)?;
+    let budgets: BTreeMap<String, f64> =
+        studies.iter().filter_map(|s| Some((s.name.clone(), s.budget?))).collect();
+    let estimate = crate::budget::check(unique.iter().copied(), &missing, &budgets)?;
     let gate = crate::budget::Gate::new(estimate.held);
     let bar = progress_bar(missing.len(), progress);
     let stored = AtomicUsize::new(0);
@@ -472,7 +476,7 @@ fn assemble(
         series: a.series,
         summary: a.summary,
         varied: a.varied,
-        figures: a.figures,
+        views: a.views,
         companions: a.companions,
     })
 }

@@ -126,7 +126,20 @@ fn bad_networks_are_located_errors() {
 #[test]
 fn response_json_has_the_contract_fields() {
     let p = Project::with(&[]);
-    let (code, out, err) = oneshot(&p, &["response", "--vehicle", "table3", "--inerter", "passive:6", "--frequency", "0.5,1,10", "--format", "json"]);
+    let (code, out, err) = oneshot(
+        &p,
+        &[
+            "response",
+            "--vehicle",
+            "table3",
+            "--inerter",
+            "passive:6",
+            "--frequency",
+            "0.5,1,10",
+            "--format",
+            "json",
+        ],
+    );
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
     let rows = v["rows"].as_array().unwrap();
@@ -144,7 +157,21 @@ fn response_json_has_the_contract_fields() {
     assert_eq!(v["h2"]["J5"].as_f64(), Some(h2.j5));
 
     let strut = "{parallel: [{spring: 22000}, {series: [{damper: 1500}, {inerter: 300}]}]}";
-    let args = ["response", "--vehicle", "table3", "--strut", strut, "--frequency", "0.1:30:200", "--kappa", "5e-7", "--speed", "25", "--format", "json"];
+    let args = [
+        "response",
+        "--vehicle",
+        "table3",
+        "--strut",
+        strut,
+        "--frequency",
+        "0.1:30:200",
+        "--kappa",
+        "5e-7",
+        "--speed",
+        "25",
+        "--format",
+        "json",
+    ];
     let (code, out, err) = oneshot(&p, &args);
     assert_eq!(code, 0, "{err}");
     let v = json(&out);
@@ -154,7 +181,8 @@ fn response_json_has_the_contract_fields() {
     let h2 = LinearQuarterCar::with_strut(&Vehicle::TABLE3, &series(300.0)).unwrap().h2(5e-7, 25.0).unwrap();
     assert_eq!(v["h2"]["J3"].as_f64(), Some(h2.j3));
 
-    let (code, out, _) = oneshot(&p, &["response", "--inerter", "none", "--frequency", "1,2", "--format", "csv"]);
+    let (code, out, _) =
+        oneshot(&p, &["response", "--inerter", "none", "--frequency", "1,2", "--format", "csv"]);
     assert_eq!(code, 0);
     assert_eq!(out.lines().next(), Some("frequency,body_acceleration,suspension_travel,dynamic_tire_load"));
     assert_eq!(out.lines().count(), 3);

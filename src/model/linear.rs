@@ -91,7 +91,8 @@ impl Form {
     /// Maps driven by the same input whose outputs add.
     fn sum(forms: Vec<Form>) -> Form {
         let n: usize = forms.iter().map(Form::states).sum();
-        let mut out = Form { a: DMatrix::zeros(n, n), b: DVector::zeros(n), c: DVector::zeros(n), d: 0.0, e: 0.0 };
+        let mut out =
+            Form { a: DMatrix::zeros(n, n), b: DVector::zeros(n), c: DVector::zeros(n), d: 0.0, e: 0.0 };
         let mut at = 0;
         for f in forms {
             let m = f.states();
@@ -210,7 +211,9 @@ impl Net {
         let mut out: Vec<Net> = Vec::new();
         for n in nodes {
             let merged = out.iter_mut().find_map(|m| match (m, &n) {
-                (Net::Spring(a), Net::Spring(b)) | (Net::Damper(a), Net::Damper(b)) | (Net::Inerter(a), Net::Inerter(b)) => {
+                (Net::Spring(a), Net::Spring(b))
+                | (Net::Damper(a), Net::Damper(b))
+                | (Net::Inerter(a), Net::Inerter(b)) => {
                     *a = combine(*a, *b);
                     Some(())
                 }
@@ -234,7 +237,9 @@ impl Net {
             Net::Spring(k) => Ok(Form::integrator(1.0, *k)),
             Net::Damper(c) => Ok(Form::gain(*c, 0.0)),
             Net::Inerter(b) => Ok(Form::gain(0.0, *b)),
-            Net::Parallel(children) => Ok(Form::sum(children.iter().map(Net::admittance).collect::<Result<_, _>>()?)),
+            Net::Parallel(children) => {
+                Ok(Form::sum(children.iter().map(Net::admittance).collect::<Result<_, _>>()?))
+            }
             Net::Series(_) => self.impedance()?.invert(),
         }
     }
@@ -245,7 +250,9 @@ impl Net {
             Net::Spring(k) => Ok(Form::gain(0.0, 1.0 / k)),
             Net::Damper(c) => Ok(Form::gain(1.0 / c, 0.0)),
             Net::Inerter(b) => Ok(Form::integrator(1.0 / b, 1.0)),
-            Net::Series(children) => Ok(Form::sum(children.iter().map(Net::impedance).collect::<Result<_, _>>()?)),
+            Net::Series(children) => {
+                Ok(Form::sum(children.iter().map(Net::impedance).collect::<Result<_, _>>()?))
+            }
             Net::Parallel(_) => self.admittance()?.invert(),
         }
     }
@@ -422,7 +429,8 @@ impl LinearQuarterCar {
             d - Complex::new(self.a[(i, j)], 0.0)
         });
         let rhs = DVector::from_fn(n, |i, _| Complex::new(self.b[i], 0.0) * jw);
-        let x = m.lu().solve(&rhs).unwrap_or_else(|| DVector::from_element(n, Complex::new(f64::NAN, f64::NAN)));
+        let x =
+            m.lu().solve(&rhs).unwrap_or_else(|| DVector::from_element(n, Complex::new(f64::NAN, f64::NAN)));
         let out = |row: &DVector<f64>| (0..n).map(|i| x[i] * row[i]).sum::<Complex<f64>>();
         FrequencyPoint {
             frequency,

@@ -293,9 +293,7 @@ impl HybridSystem<4> for QuarterCar {
 
     fn mode(&self, _t: f64, y: &[f64; 4]) -> SliderMode {
         match self.inerter {
-            InerterModel::Flywheel(ref f) if self.flywheel_speed(y) >= f.stop_speed => {
-                SliderMode::AtStop
-            }
+            InerterModel::Flywheel(ref f) if self.flywheel_speed(y) >= f.stop_speed => SliderMode::AtStop,
             _ => SliderMode::Free,
         }
     }
@@ -359,7 +357,13 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
     }
     let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
     record(&car, times, &sim.tolerances, warnings, |car, t, y, mode| {
-        [car.accelerations(t, y, mode).0, car.dynamic_tire_load(t, y), y[0] - y[2], car.inertance(y, mode), car.flywheel_speed(y)]
+        [
+            car.accelerations(t, y, mode).0,
+            car.dynamic_tire_load(t, y),
+            y[0] - y[2],
+            car.inertance(y, mode),
+            car.flywheel_speed(y),
+        ]
     })
 }
 
@@ -375,7 +379,13 @@ fn simulate_strut(
     let car = StrutCar::new(sim.vehicle, strut, move |t| road.displacement(t))
         .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
     record(&car, times, &sim.tolerances, warnings, |car, t, y, mode| {
-        [car.accelerations(t, y, mode).0, car.dynamic_tire_load(t, y), y[0] - y[2], car.inertance(y, mode), car.flywheel_speed(y)]
+        [
+            car.accelerations(t, y, mode).0,
+            car.dynamic_tire_load(t, y),
+            y[0] - y[2],
+            car.inertance(y, mode),
+            car.flywheel_speed(y),
+        ]
     })
 }
 

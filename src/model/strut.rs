@@ -214,7 +214,11 @@ impl Strut {
                     }
                 }
                 e => {
-                    out.push(if positional.is_empty() { e.keyword().to_string() } else { format!("{positional}.{}", e.keyword()) });
+                    out.push(if positional.is_empty() {
+                        e.keyword().to_string()
+                    } else {
+                        format!("{positional}.{}", e.keyword())
+                    });
                     named.extend(node.name.clone());
                 }
             }
@@ -306,7 +310,9 @@ impl Strut {
     /// The value at `path` (within the strut), or `None` when no element has it.
     pub fn get(&self, path: &str) -> Option<f64> {
         match self.element_at(path)? {
-            (Element::Spring(x) | Element::Damper(x) | Element::Inerter(x), rest) if rest.is_empty() => Some(*x),
+            (Element::Spring(x) | Element::Damper(x) | Element::Inerter(x), rest) if rest.is_empty() => {
+                Some(*x)
+            }
             (Element::VariableInerter(f), rest) => f.get(&rest),
             _ => None,
         }
@@ -386,9 +392,10 @@ impl Suspension {
             {
                 Some(*inertance)
             }
-            (Suspension::Inerter(super::quarter_car::Inerter::Variable { flywheel }), Some(("inerter", rest))) => {
-                flywheel.get(rest.strip_prefix("variable.flywheel.")?)
-            }
+            (
+                Suspension::Inerter(super::quarter_car::Inerter::Variable { flywheel }),
+                Some(("inerter", rest)),
+            ) => flywheel.get(rest.strip_prefix("variable.flywheel.")?),
             _ => None,
         }
     }

@@ -28,7 +28,11 @@ enum Variable {
     /// Across the masses.
     Parallel(FlywheelInerter),
     /// In series with a damper of this c; the state index of u.
-    Series { inerter: FlywheelInerter, damping: f64, state: usize },
+    Series {
+        inerter: FlywheelInerter,
+        damping: f64,
+        state: usize,
+    },
 }
 
 /// The quarter car with a strut, driven by `road` (z_g(t) [m]).
@@ -46,7 +50,9 @@ pub struct StrutCar<R: Fn(f64) -> f64> {
 
 /// Splits a strut into its linear part and at most one variable inerter (placed as the module
 /// says).
-fn split(strut: &Strut) -> Result<(Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>), LinearError> {
+fn split(
+    strut: &Strut,
+) -> Result<(Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>), LinearError> {
     let branches: Vec<&Strut> = match &strut.element {
         Element::Parallel(c) => c.iter().collect(),
         _ => vec![strut],
@@ -71,7 +77,8 @@ fn split(strut: &Strut) -> Result<(Option<Strut>, Option<(FlywheelInerterPlace, 
         variable = Some(match &branch.element {
             Element::VariableInerter(f) => (FlywheelInerterPlace::Parallel, FlywheelInerter::new(*f)),
             Element::Series(pair) if pair.len() == 2 => match (&pair[0].element, &pair[1].element) {
-                (Element::Damper(c), Element::VariableInerter(f)) | (Element::VariableInerter(f), Element::Damper(c))
+                (Element::Damper(c), Element::VariableInerter(f))
+                | (Element::VariableInerter(f), Element::Damper(c))
                     if *c > 0.0 =>
                 {
                     (FlywheelInerterPlace::Series(*c), FlywheelInerter::new(*f))
@@ -117,7 +124,9 @@ impl<R: Fn(f64) -> f64> StrutCar<R> {
         let variable = match variable {
             None => Variable::None,
             Some((FlywheelInerterPlace::Parallel, f)) => Variable::Parallel(f),
-            Some((FlywheelInerterPlace::Series(damping), f)) => Variable::Series { inerter: f, damping, state: 4 + m },
+            Some((FlywheelInerterPlace::Series(damping), f)) => {
+                Variable::Series { inerter: f, damping, state: 4 + m }
+            }
         };
         let used = 4 + m + usize::from(matches!(variable, Variable::Series { .. }));
         if used > STATES {
@@ -183,7 +192,9 @@ impl<R: Fn(f64) -> f64> HybridSystem<STATES> for StrutCar<R> {
 
     fn mode(&self, _t: f64, y: &[f64; STATES]) -> SliderMode {
         match self.variable {
-            Variable::Parallel(f) | Variable::Series { inerter: f, .. } if self.flywheel_speed(y) >= f.stop_speed => {
+            Variable::Parallel(f) | Variable::Series { inerter: f, .. }
+                if self.flywheel_speed(y) >= f.stop_speed =>
+            {
                 SliderMode::AtStop
             }
             _ => SliderMode::Free,
@@ -212,7 +223,9 @@ impl<R: Fn(f64) -> f64> HybridSystem<STATES> for StrutCar<R> {
     fn switching(&self, _t: f64, y: &[f64; STATES], _mode: SliderMode) -> f64 {
         match self.variable {
             Variable::None => 1.0,
-            Variable::Parallel(f) | Variable::Series { inerter: f, .. } => self.flywheel_speed(y) - f.stop_speed,
+            Variable::Parallel(f) | Variable::Series { inerter: f, .. } => {
+                self.flywheel_speed(y) - f.stop_speed
+            }
         }
     }
 }

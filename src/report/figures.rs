@@ -209,7 +209,12 @@ fn log10_panel(panel: &Panel) -> Panel {
         .curves
         .iter()
         .map(|c| Curve {
-            points: c.points.iter().filter(|(x, y)| *x > 0.0 && *y > 0.0).map(|(x, y)| (x.log10(), y.log10())).collect(),
+            points: c
+                .points
+                .iter()
+                .filter(|(x, y)| *x > 0.0 && *y > 0.0)
+                .map(|(x, y)| (x.log10(), y.log10()))
+                .collect(),
             ..c.clone()
         })
         .collect();
@@ -433,7 +438,7 @@ mod tests {
                     id: "extreme".into(),
                     x_label: "x".into(),
                     layered: false,
-            log_axes: false,
+                    log_axes: false,
                     panels: vec![Panel {
                         title: String::new(),
                         y_label: "y".into(),

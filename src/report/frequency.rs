@@ -2,7 +2,10 @@
 //! signal, a curve per run), J1/J3/J5 against each varied input, the modes table and the H2
 //! table with each run's change from the first.
 
-use super::data::{column, data_err, figure, inputs_table, section, summary_numbers, table, Figure, StudySection, Table};
+use super::data::{
+    against_figure, column, data_err, figure, inputs_table, section, summary_numbers, table, Figure,
+    StudySection, Table,
+};
 use super::figures::{Chart, Curve, Panel};
 use super::format::{fixed, input, signed, slug};
 use super::ReportError;
@@ -23,14 +26,6 @@ const MAX_CURVES: usize = 7;
 
 fn quantity(o: &StudyOutput, name: &str) -> Result<Quantity, ReportError> {
     metric(name).ok_or_else(|| data_err(o, format!("unknown quantity `{name}`")))
-}
-
-/// "strut.b1 (kg)": a varied path with its SI unit (from the study's inputs).
-fn path_axis(o: &StudyOutput, path: &str) -> String {
-    match o.inputs.get("vary_units").and_then(|u| u.get(path)).and_then(|u| u.as_str()) {
-        Some(u) if !u.is_empty() => format!("{path} ({u})"),
-        _ => path.to_string(),
-    }
 }
 
 fn labels(o: &StudyOutput) -> Vec<String> {
@@ -60,12 +55,26 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
                 let s = &o.series[i];
                 let f = column(o, s, "frequency")?;
                 let g = column(o, s, signal)?;
-                curves.push(Curve { label: s.label.clone(), points: f.into_iter().zip(g).collect(), reference: false });
+                curves.push(Curve {
+                    label: s.label.clone(),
+                    points: f.into_iter().zip(g).collect(),
+                    reference: false,
+                });
             }
             panels.push(Panel { title: String::new(), y_label: axis.into(), curves, markers: false });
         }
-        let id = if configuration.is_empty() { format!("{base}-gains") } else { format!("{base}-gains-{}", slug(&configuration)) };
-        let chart = Chart { id: id.clone(), x_label: "Frequency f (Hz)".into(), panels, layered: false, log_axes: true };
+        let id = if configuration.is_empty() {
+            format!("{base}-gains")
+        } else {
+            format!("{base}-gains-{}", slug(&configuration))
+        };
+        let chart = Chart {
+            id: id.clone(),
+            x_label: "Frequency f (Hz)".into(),
+            panels,
+            layered: false,
+            log_axes: true,
+        };
         let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
         let caption = format!(
             "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log)"
@@ -75,49 +84,13 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
     Ok(figures)
 }
 
-/// J1, J3, J5 against each varied input, a curve per configuration and value of the other inputs.
+/// J1, J3, J5 against each varied input, a curve per configuration and value of the others.
 fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
-    let base = slug(&o.name);
-    let mut figures = Vec::new();
-    for x in &o.varied {
-        let xs = summary_numbers(o, x)?;
-        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-        for (row, s) in o.series.iter().enumerate() {
-            if xs.get(row).copied().flatten().is_none() {
-                continue;
-            }
-            let mut label = s.configuration.clone();
-            for (path, v) in &s.parameters {
-                if path != x {
-                    label.push_str(&format!(", {path} = {}", input(*v)));
-                }
-            }
-            match groups.iter_mut().find(|(l, _)| *l == label) {
-                Some((_, rows)) => rows.push(row),
-                None => groups.push((label, vec![row])),
-            }
-        }
-        let mut panels = Vec::new();
-        for name in H2 {
-            let q = quantity(o, name)?;
-            let ys = summary_numbers(o, name)?;
-            let curves = groups
-                .iter()
-                .map(|(label, rows)| {
-                    let mut points: Vec<(f64, f64)> =
-                        rows.iter().filter_map(|&r| Some((xs[r]?, ys[r]? * q.scale))).collect();
-                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    Curve { label: label.clone(), points, reference: false }
-                })
-                .collect();
-            panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
-        }
-        let id = format!("{base}-h2-{}", slug(x));
-        let chart = Chart { id: id.clone(), x_label: path_axis(o, x), panels, layered: false, log_axes: false };
-        let caption = format!("H2 measures J1, J3, J5 against {}", path_axis(o, x));
-        figures.push(figure(report, &id, "", caption, chart)?);
-    }
-    Ok(figures)
+    let configs: Vec<String> = o.series.iter().map(|s| s.configuration.clone()).collect();
+    let inputs: Vec<(&String, Vec<Option<f64>>)> =
+        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+    let y: Vec<String> = H2.iter().map(|s| s.to_string()).collect();
+    o.varied.iter().map(|x| against_figure(o, report, &configs, &inputs, x, &y)).collect()
 }
 
 fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
@@ -139,13 +112,25 @@ fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
         .map(|(r, label)| {
             let mut cells = vec![label];
             for (q, values) in &columns {
-                cells.push(values.get(r).copied().flatten().map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
+                cells.push(
+                    values
+                        .get(r)
+                        .copied()
+                        .flatten()
+                        .map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)),
+                );
             }
             cells
         })
         .collect();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let mut t = table(&format!("{}-modes", slug(&o.name)), "", "Modes: natural frequency and damping ratio of each eigenvalue pair", &header, rows);
+    let mut t = table(
+        &format!("{}-modes", slug(&o.name)),
+        "",
+        "Modes: natural frequency and damping ratio of each eigenvalue pair",
+        &header,
+        rows,
+    );
     t.notes.push(
         "Oscillating modes by rising frequency, then any real eigenvalue (damping ratio 1, frequency |λ|/2π), from the eigenvalues of the coupled system."
             .into(),

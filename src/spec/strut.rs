@@ -3,7 +3,7 @@
 //! optional `name` that gives its value a short vary path (`strut.<name>`).
 
 use super::schema::{k, Key, NUM};
-use super::{describe, join, unknown, Doc, Presets, Rule, SpecError};
+use super::{describe, join, Doc, Presets, Rule, SpecError};
 use crate::model::strut::{self, Element, Strut};
 use serde_yaml::Value;
 
@@ -61,10 +61,18 @@ fn node(
                 ));
             }
             if names.contains(&name) {
-                return Err(doc.error(&npath, false, format!("the name `{name}` is already used in this strut")));
+                return Err(doc.error(
+                    &npath,
+                    false,
+                    format!("the name `{name}` is already used in this strut"),
+                ));
             }
             if matches!(keyword.as_str(), strut::PARALLEL | strut::SERIES) {
-                return Err(doc.error(&npath, true, "only an element (not parallel or series) can have a name"));
+                return Err(doc.error(
+                    &npath,
+                    true,
+                    "only an element (not parallel or series) can have a name",
+                ));
             }
             names.push(name.clone());
             Some(name)
@@ -86,10 +94,18 @@ fn node(
         }
         combinator => {
             let Value::Sequence(items) = value else {
-                return Err(doc.error(&vpath, false, format!("expected a list of strut maps, got {}", describe(value))));
+                return Err(doc.error(
+                    &vpath,
+                    false,
+                    format!("expected a list of strut maps, got {}", describe(value)),
+                ));
             };
             if items.is_empty() {
-                return Err(doc.error(&vpath, false, format!("an empty `{combinator}`: give at least one node")));
+                return Err(doc.error(
+                    &vpath,
+                    false,
+                    format!("an empty `{combinator}`: give at least one node"),
+                ));
             }
             let children = items
                 .iter()
@@ -113,14 +129,11 @@ pub(crate) fn unit_and_rule(strut: &Strut, path: &str) -> (&'static str, Rule) {
         Some((Element::Spring(_), _)) => ("N/m", Rule::NonNegative),
         Some((Element::Damper(_), _)) => ("N s/m", Rule::NonNegative),
         Some((Element::Inerter(_), _)) => ("kg", Rule::NonNegative),
-        Some((Element::VariableInerter(_), p)) => (super::schema::unit("flywheel", &p), super::flywheel_rule(&p)),
+        Some((Element::VariableInerter(_), p)) => {
+            (super::schema::unit("flywheel", &p), super::flywheel_rule(&p))
+        }
         _ => ("", Rule::NonNegative),
     }
-}
-
-/// A did-you-mean for a strut path that no configuration has.
-pub(crate) fn unknown_path(path: &str, known: &[String]) -> String {
-    unknown("strut path", path, known.iter().map(String::as_str))
 }
 
 /// A strut written inline (`--strut '{parallel: [..]}'`); `source` names it in messages.

@@ -13,8 +13,10 @@ use crate::model::strut::Suspension;
 use crate::plan::{Task, TaskInput, TaskKind, FREQUENCY_COLUMNS};
 use crate::results::{Series, StudyOutput};
 use crate::spec::schema::{k, Key, NUM, REQ};
-use crate::spec::{describe, format_value, join, p, schema, too_many, unknown, Doc, Presets, Rule, SpecError};
 use crate::spec::MAX_TASKS;
+use crate::spec::{
+    describe, format_value, join, p, schema, too_many, unknown, Doc, Presets, Rule, SpecError,
+};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -23,7 +25,13 @@ use std::collections::{BTreeMap, BTreeSet};
 pub const KEYS: &[Key] = &[
     k("frequency-response", "vehicle", "preset name or vehicle map", "-", "table3"),
     k("frequency-response", "configurations", "map: label to configuration map", "-", REQ),
-    k("frequency-response", "frequency", "frequency map or list of numbers", "Hz", "0.1 to 30 Hz, 200 points, log"),
+    k(
+        "frequency-response",
+        "frequency",
+        "frequency map or list of numbers",
+        "Hz",
+        "0.1 to 30 Hz, 200 points, log",
+    ),
     k("frequency-response", "kappa", NUM, "m^3/cycle", "5e-7"),
     k("frequency-response", "speed", NUM, "m/s", "25"),
     k("frequency-response", "vary", "map: input path to values", "-", "none (one run per configuration)"),
@@ -72,7 +80,11 @@ fn suspension(c: &Configuration) -> Suspension {
 /// damper, so those two paths do not apply to it.
 pub fn input(sweep: &FrequencySweep, path: &str) -> Option<f64> {
     match path.strip_prefix("vehicle.") {
-        Some("suspension_stiffness" | "suspension_damping") if matches!(sweep.suspension, Suspension::Strut(_)) => None,
+        Some("suspension_stiffness" | "suspension_damping")
+            if matches!(sweep.suspension, Suspension::Strut(_)) =>
+        {
+            None
+        }
         Some(name) => sweep.vehicle.get(name),
         None => sweep.suspension.get(path),
     }
@@ -119,11 +131,13 @@ fn frequencies(doc: &Doc, v: Option<&&Value>) -> Result<Vec<f64>, SpecError> {
             let ppath = join(&fpath, "points");
             let n = doc.number(need("points")?, &ppath)?;
             if !(n.fract() == 0.0 && (2.0..=MAX_FREQUENCIES as f64).contains(&n)) {
-                let message = format!("must be a whole number from 2 to {MAX_FREQUENCIES}, got {}", format_value(n));
+                let message =
+                    format!("must be a whole number from 2 to {MAX_FREQUENCIES}, got {}", format_value(n));
                 return Err(doc.error(&ppath, false, message));
             }
             if to <= from {
-                let message = format!("must exceed `from` ({} Hz), got {}", format_value(from), format_value(to));
+                let message =
+                    format!("must exceed `from` ({} Hz), got {}", format_value(from), format_value(to));
                 return Err(doc.error(&join(&fpath, "to"), false, message));
             }
             let log = match ff.get("scale") {
@@ -132,7 +146,11 @@ fn frequencies(doc: &Doc, v: Option<&&Value>) -> Result<Vec<f64>, SpecError> {
                 Some(Value::String(s)) if s == "linear" => false,
                 Some(other) => {
                     let spath = join(&fpath, "scale");
-                    return Err(doc.error(&spath, false, format!("expected `log` or `linear`, got {}", describe(other))));
+                    return Err(doc.error(
+                        &spath,
+                        false,
+                        format!("expected `log` or `linear`, got {}", describe(other)),
+                    ));
                 }
             };
             (from, to, n as usize, log)
@@ -168,7 +186,8 @@ pub(crate) fn parse(
     let kappa = positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?;
     let speed = positive("speed", DEFAULT_SPEED, "m/s")?;
     let cpath = p(&["configurations"]);
-    let entries = doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
+    let entries =
+        doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
     if entries.is_empty() {
         return Err(doc.error(&cpath, false, "no configurations: give at least one"));
     }
@@ -178,7 +197,11 @@ pub(crate) fn parse(
         .collect::<Result<Vec<_>, _>>()?;
     let base: Vec<FrequencySweep> = configurations
         .iter()
-        .map(|c| FrequencySweep { vehicle: settings.vehicle, suspension: suspension(c), frequency: frequency.clone() })
+        .map(|c| FrequencySweep {
+            vehicle: settings.vehicle,
+            suspension: suspension(c),
+            frequency: frequency.clone(),
+        })
         .collect();
     let axes = match f.get("vary") {
         Some(v) => vary_axes(doc, v, &base)?,
@@ -192,7 +215,8 @@ pub(crate) fn parse(
     let mut runs = Vec::new();
     let mut labels = BTreeSet::new();
     for (ci, c) in configurations.iter().enumerate() {
-        let applying: Vec<usize> = (0..axes.len()).filter(|&a| input(&base[ci], &axes[a].0).is_some()).collect();
+        let applying: Vec<usize> =
+            (0..axes.len()).filter(|&a| input(&base[ci], &axes[a].0).is_some()).collect();
         let mut seen = BTreeSet::new();
         for mut i in 0..count {
             // The last axis varies fastest, as in a nested loop written in file order.
@@ -212,9 +236,11 @@ pub(crate) fn parse(
                 let (path, pt) = (&axes[a].0, &axes[a].1[j]);
                 set_input(&mut sweep, path, pt.value).map_err(|e| doc.error(&pt.path, false, e))?;
                 inputs.insert(path.clone(), pt.value);
-                parts.push(pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))));
+                parts
+                    .push(pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))));
             }
-            let label = if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
+            let label =
+                if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
             let at_run = || match applying.last().zip(point.last()) {
                 Some((&a, &j)) => axes[a].1[j].path.clone(),
                 None => join(&cpath, &c.label),
@@ -223,7 +249,8 @@ pub(crate) fn parse(
                 .map_err(|e| doc.error(&at_run(), false, format!("{label}: {e}")))?;
             car.h2(kappa, speed).map_err(|e| doc.error(&at_run(), false, format!("{label}: {e}")))?;
             if !labels.insert(label.clone()) {
-                let message = format!("two runs would both be labelled \"{label}\"; give the values distinct labels");
+                let message =
+                    format!("two runs would both be labelled \"{label}\"; give the values distinct labels");
                 return Err(doc.error(&p(&["vary"]), false, message));
             }
             runs.push(FrequencyRun { label, configuration: ci, inputs, sweep });
@@ -244,7 +271,11 @@ pub(crate) fn parse(
 
 /// The `vary:` entries: each path with its values, checked against the first configuration
 /// that has the input (its sign rule and unit).
-fn vary_axes(doc: &Doc, v: &Value, base: &[FrequencySweep]) -> Result<Vec<(String, Vec<crate::spec::Point>)>, SpecError> {
+fn vary_axes(
+    doc: &Doc,
+    v: &Value,
+    base: &[FrequencySweep],
+) -> Result<Vec<(String, Vec<crate::spec::Point>)>, SpecError> {
     let vpath = p(&["vary"]);
     let entries = doc.entries(v, &vpath, "a map of input paths to values")?;
     if entries.is_empty() {
@@ -254,7 +285,12 @@ fn vary_axes(doc: &Doc, v: &Value, base: &[FrequencySweep]) -> Result<Vec<(Strin
     known.push("inerter.passive.inertance".into());
     for b in base {
         if let Suspension::Strut(s) = &b.suspension {
-            known.extend(s.paths().into_iter().map(|p| format!("strut.{p}")).filter(|p| !known.contains(p)));
+            for path in s.paths() {
+                let path = format!("strut.{path}");
+                if !known.contains(&path) {
+                    known.push(path);
+                }
+            }
         }
     }
     let mut axes = Vec::new();
@@ -271,7 +307,9 @@ fn vary_axes(doc: &Doc, v: &Value, base: &[FrequencySweep]) -> Result<Vec<(Strin
         let (unit, rule) = match (&first.suspension, path.strip_prefix("strut.")) {
             (Suspension::Strut(s), Some(rest)) => crate::spec::strut::unit_and_rule(s, rest),
             _ if path.starts_with("inerter.") => ("kg", Rule::NonNegative),
-            _ if path == "vehicle.suspension_damping" => (schema::unit("vehicle", "suspension_damping"), Rule::NonNegative),
+            _ if path == "vehicle.suspension_damping" => {
+                (schema::unit("vehicle", "suspension_damping"), Rule::NonNegative)
+            }
             _ => (schema::unit("vehicle", crate::inputs::leaf(&path)), Rule::Positive),
         };
         let points = doc.points(values, &epath, unit)?;
@@ -289,7 +327,9 @@ fn configuration_json(c: &Configuration) -> serde_json::Value {
     match (&c.strut, c.inerter) {
         (Some(s), _) => serde_json::json!({ "strut": s.to_string() }),
         (None, Inerter::None) => serde_json::json!({ "inerter": "none" }),
-        (None, Inerter::Passive { inertance }) => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
+        (None, Inerter::Passive { inertance }) => {
+            serde_json::json!({ "inerter": "passive", "inertance": inertance })
+        }
         (None, Inerter::Variable { flywheel }) => {
             serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": c.flywheel_preset })
         }
@@ -300,19 +340,6 @@ fn configuration_json(c: &Configuration) -> serde_json::Value {
 pub const H2_COLUMNS: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
 
 impl FrequencyResponseStudy {
-    /// The SI unit of a varied input path (for axes).
-    fn unit_of(&self, path: &str) -> &'static str {
-        let strut = self.runs.iter().find_map(|r| match (&r.sweep.suspension, path.strip_prefix("strut.")) {
-            (Suspension::Strut(s), Some(rest)) if s.get(rest).is_some() => Some(crate::spec::strut::unit_and_rule(s, rest).0),
-            _ => None,
-        });
-        match strut {
-            Some(u) => u,
-            None if path.starts_with("inerter.") => "kg",
-            None => schema::unit("vehicle", crate::inputs::leaf(path)),
-        }
-    }
-
     /// One frequency sweep per run.
     pub fn tasks(&self) -> Vec<Planned> {
         self.runs
@@ -349,9 +376,6 @@ impl FrequencyResponseStudy {
             let vary: serde_json::Map<String, serde_json::Value> =
                 self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
             inputs["vary"] = vary.into();
-            let units: serde_json::Map<String, serde_json::Value> =
-                self.vary.iter().map(|(k, _)| (k.clone(), self.unit_of(k).into())).collect();
-            inputs["vary_units"] = units.into();
         }
         let mut tidy = Tidy::default();
         for (path, _) in &self.vary {
@@ -363,7 +387,8 @@ impl FrequencyResponseStudy {
         let mut series = Vec::new();
         for (r, t) in self.runs.iter().zip(tasks) {
             let c = &self.configurations[r.configuration];
-            let car = LinearQuarterCar::new(&r.sweep.vehicle, &r.sweep.suspension).map_err(|e| format!("{}: {e}", r.label))?;
+            let car = LinearQuarterCar::new(&r.sweep.vehicle, &r.sweep.suspension)
+                .map_err(|e| format!("{}: {e}", r.label))?;
             let h2 = car.h2(self.kappa, self.speed).map_err(|e| format!("{}: {e}", r.label))?;
             let row = tidy.row(&c.label);
             for (path, _) in &self.vary {
@@ -390,7 +415,7 @@ impl FrequencyResponseStudy {
             series,
             summary: tidy.finish(name)?,
             varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
-            figures: Vec::new(),
+            views: Vec::new(),
             companions: Vec::new(),
         })
     }
@@ -404,7 +429,8 @@ pub fn gain_rows(out: &StudyOutput) -> Result<DataFrame, String> {
         tidy.declare(path);
     }
     for s in &out.series {
-        let columns: Vec<Vec<f64>> = FREQUENCY_COLUMNS.iter().map(|c| column(&s.frame, c)).collect::<Result<_, _>>()?;
+        let columns: Vec<Vec<f64>> =
+            FREQUENCY_COLUMNS.iter().map(|c| column(&s.frame, c)).collect::<Result<_, _>>()?;
         for i in 0..s.frame.height() {
             let row = tidy.row(&s.configuration);
             for path in &out.varied {

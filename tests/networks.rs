@@ -1,10 +1,17 @@
-//! The linear quarter car (model::linear) against independent truths: transfer functions
-//! written out by hand here, a brute-force integral of |T(j w)|^2 for H2, the roots of the
-//! characteristic polynomial for the modes, and the J5 invariant of the parallel layout.
+//! Suspension networks (model::strut) against independent truths. The linear quarter car
+//! (model::linear): transfer functions written out by hand here, a brute-force integral of
+//! |T(j w)|^2 for H2, the roots of the characteristic polynomial for the modes, and the J5
+//! invariant of the parallel layout. The time model (model::strut_car): a series network's
+//! steady state on a sine road against its frequency response, the paper's parallel layout as a
+//! strut against the quarter car of Eqs 9-10, and a variable inerter whose sliders cannot move
+//! against the constant inerter it then is.
 
+use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::linear::{LinearError, LinearQuarterCar, StrutRealisation};
-use inerterlab::model::quarter_car::{Inerter, Vehicle};
+use inerterlab::model::ode::{self, Tolerances};
+use inerterlab::model::quarter_car::{simulate, Inerter, Response, Simulation, Vehicle};
 use inerterlab::model::strut::{Element, Strut, StrutError};
+use inerterlab::model::strut_car::{StrutCar, STATES};
 use nalgebra::Complex;
 use std::f64::consts::PI;
 
@@ -94,7 +101,10 @@ fn networks() -> Vec<(&'static str, Strut, usize)> {
         ("series damper-inerter", parallel(vec![spring(k), series(vec![damper(1500.0), inerter(300.0)])]), 2),
         (
             "spring across the inerter",
-            parallel(vec![spring(k), series(vec![damper(1500.0), parallel(vec![inerter(300.0), spring(8000.0)])])]),
+            parallel(vec![
+                spring(k),
+                series(vec![damper(1500.0), parallel(vec![inerter(300.0), spring(8000.0)])]),
+            ]),
             3,
         ),
         (
@@ -182,7 +192,13 @@ fn brute_force_h2(car: &LinearQuarterCar) -> [f64; 3] {
     let mut sums = [0.0; 3];
     for i in 0..=n {
         let w = (lo + h * i as f64).exp();
-        let weight = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let weight = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         for (sum, g) in sums.iter_mut().zip(gains(car, w / (2.0 * PI))) {
             *sum += weight * (g.norm_sqr() / (w * w)) * w;
         }
@@ -221,11 +237,15 @@ fn h2_measures_follow_smith_and_wang_scaling() {
 fn suspension_travel_j5_of_the_parallel_layout_is_independent_of_k_and_b() {
     // A known invariant of the quarter car under white-noise road velocity: the suspension
     // travel's variance depends on the masses and the damping alone.
-    let base = LinearQuarterCar::with_inerter(&Vehicle::TABLE3, &Inerter::None).unwrap().h2(5e-7, 25.0).unwrap();
+    let base =
+        LinearQuarterCar::with_inerter(&Vehicle::TABLE3, &Inerter::None).unwrap().h2(5e-7, 25.0).unwrap();
     for k in [8000.0, 22000.0, 60000.0] {
         for b in [0.0, 5.0, 40.0, 300.0] {
             let v = Vehicle { suspension_stiffness: k, ..Vehicle::TABLE3 };
-            let j = LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: b }).unwrap().h2(5e-7, 25.0).unwrap();
+            let j = LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: b })
+                .unwrap()
+                .h2(5e-7, 25.0)
+                .unwrap();
             assert!((j.j5 - base.j5).abs() <= 1e-8 * base.j5, "k = {k}, b = {b}: J5 {} vs {}", j.j5, base.j5);
         }
     }
@@ -249,9 +269,13 @@ fn networks_without_static_stiffness_or_coupling_are_refused() {
         LinearError::Strut(StrutError::NoStaticStiffness)
     );
     let open = series(vec![spring(22000.0), inerter(0.0)]);
-    assert_eq!(LinearQuarterCar::with_strut(&v, &open).unwrap_err(), LinearError::Strut(StrutError::Decoupled));
+    assert_eq!(
+        LinearQuarterCar::with_strut(&v, &open).unwrap_err(),
+        LinearError::Strut(StrutError::Decoupled)
+    );
     // A zero branch in parallel is just absent.
-    let with_zero = parallel(vec![spring(22000.0), damper(1500.0), series(vec![damper(1000.0), inerter(0.0)])]);
+    let with_zero =
+        parallel(vec![spring(22000.0), damper(1500.0), series(vec![damper(1000.0), inerter(0.0)])]);
     let a = LinearQuarterCar::with_strut(&v, &with_zero).unwrap().h2(5e-7, 25.0).unwrap();
     let b = LinearQuarterCar::with_inerter(&v, &Inerter::None).unwrap().h2(5e-7, 25.0).unwrap();
     assert!((a.j1 - b.j1).abs() < 1e-9 * b.j1);
@@ -267,7 +291,10 @@ fn strut_paths_read_back_what_they_set() {
         spring(22000.0),
         series(vec![damper(1500.0), Strut { name: Some("b1".into()), ..inerter(300.0) }]),
     ]);
-    assert_eq!(s.paths(), ["parallel.0.spring", "parallel.1.series.0.damper", "parallel.1.series.1.inerter", "b1"]);
+    assert_eq!(
+        s.paths(),
+        ["parallel.0.spring", "parallel.1.series.0.damper", "parallel.1.series.1.inerter", "b1"]
+    );
     assert_eq!(s.get("parallel.1.series.1.inerter"), Some(300.0));
     assert_eq!(s.get("b1"), Some(300.0));
     assert_eq!(s.set("b1", 50.0), Ok(true));
@@ -277,4 +304,141 @@ fn strut_paths_read_back_what_they_set() {
     assert_eq!(s.get("parallel.0.damper"), None);
     assert_eq!(s.get("parallel.2.spring"), None);
     assert_eq!(s.set("nonsense", 1.0), Ok(false));
+}
+
+// ---------------------------------------------------------------- time domain
+
+/// The complex amplitude of x(t) at angular frequency w over whole periods (least squares on
+/// sin and cos, which are orthogonal there): x ~ Re(X e^{j w t}).
+fn phasor(t: &[f64], x: &[f64], w: f64) -> Complex<f64> {
+    let n = t.len() as f64;
+    let c: f64 = t.iter().zip(x).map(|(t, x)| x * (w * t).cos()).sum::<f64>() * 2.0 / n;
+    let s: f64 = t.iter().zip(x).map(|(t, x)| x * (w * t).sin()).sum::<f64>() * 2.0 / n;
+    Complex::new(c, -s)
+}
+
+#[test]
+fn series_networks_settle_to_their_frequency_response_on_a_sine_road() {
+    let v = Vehicle::TABLE3;
+    let networks = [
+        parallel(vec![spring(22000.0), series(vec![damper(1500.0), inerter(300.0)])]),
+        parallel(vec![
+            spring(22000.0),
+            series(vec![damper(1500.0), parallel(vec![inerter(100.0), spring(10000.0)])]),
+        ]),
+    ];
+    let amplitude = 0.01;
+    for strut in &networks {
+        let linear = LinearQuarterCar::with_strut(&v, strut).unwrap();
+        for f in [2.0, 7.0] {
+            let w = 2.0 * PI * f;
+            let car = StrutCar::new(v, strut, move |t: f64| amplitude * (w * t).sin()).unwrap();
+            // 12 s from rest: the slowest transient (body bounce, ~1.5 /s) is down by e^-15 over
+            // the last 2 s, which hold whole periods at both frequencies.
+            let rate = 200.0 * f;
+            let times: Vec<f64> = (0..=(12.0 * rate) as usize).map(|i| i as f64 / rate).collect();
+            let tol = Tolerances { rtol: 1e-10, atol: 1e-13, max_step: 0.0 };
+            let (mut t, mut body, mut tire, mut travel) = (vec![], vec![], vec![], vec![]);
+            ode::integrate(&car, 0.0, [0.0; STATES], &times, &tol, |ti, y, mode| {
+                if ti >= 10.0 - 1e-12 && ti < 12.0 - 1e-9 {
+                    t.push(ti);
+                    body.push(car.accelerations(ti, y, mode).0);
+                    tire.push(car.dynamic_tire_load(ti, y));
+                    travel.push(y[0] - y[2]);
+                }
+            })
+            .unwrap();
+            let fr = linear.response(f);
+            // The road is Im(A e^{jwt}): its phasor in the Re convention is -j A.
+            let road = Complex::new(0.0, -amplitude);
+            for (name, x, gain) in [
+                ("body acceleration", &body, fr.body_acceleration),
+                ("tyre load", &tire, fr.dynamic_tire_load),
+                ("travel", &travel, fr.suspension_travel),
+            ] {
+                let got = phasor(&t, x, w);
+                let want = gain * road;
+                assert!(
+                    (got - want).norm() <= 1e-5 * want.norm(),
+                    "{strut} at {f} Hz, {name}: {got} vs {want}"
+                );
+            }
+        }
+    }
+}
+
+fn step_run(strut: Option<Strut>, inerter: Inerter) -> Response {
+    let sim = Simulation { strut, duration: 2.0, ..Simulation::paper(inerter) };
+    simulate(&sim).unwrap()
+}
+
+fn assert_close(a: &Response, b: &Response, rtol: f64, what: &str) {
+    for (x, y, name) in [
+        (&a.body_acceleration, &b.body_acceleration, "body acceleration"),
+        (&a.dynamic_tire_load, &b.dynamic_tire_load, "tyre load"),
+        (&a.suspension_travel, &b.suspension_travel, "travel"),
+    ] {
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = x.iter().zip(y).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+        assert!(worst <= rtol * scale, "{what}, {name}: differs by {worst:e} of {scale:e}");
+    }
+}
+
+#[test]
+fn the_parallel_layout_as_a_strut_is_the_quarter_car_of_eqs_9_10() {
+    let v = Vehicle::TABLE3;
+    let strut = Strut::parallel_layout(v.suspension_stiffness, v.suspension_damping, 6.0);
+    let a = step_run(Some(strut), Inerter::None);
+    let b = step_run(None, Inerter::Passive { inertance: 6.0 });
+    assert_close(&a, &b, 1e-6, "passive 6 kg");
+    // The paper's variable inerter straight across the masses, as a strut node.
+    let flywheel = FlywheelDesign::TABLE4;
+    let strut = parallel(vec![
+        spring(v.suspension_stiffness),
+        damper(v.suspension_damping),
+        Strut::new(Element::VariableInerter(flywheel)),
+    ]);
+    let a = step_run(Some(strut), Inerter::None);
+    let b = step_run(None, Inerter::Variable { flywheel });
+    assert_close(&a, &b, 1e-6, "variable, Table 4");
+    let b_max = b.inertance.iter().copied().fold(0.0, f64::max);
+    assert!((a.inertance.iter().copied().fold(0.0, f64::max) - b_max).abs() < 1e-6 * b_max);
+}
+
+#[test]
+fn a_variable_inerter_in_series_with_a_damper_is_the_constant_one_when_its_sliders_cannot_move() {
+    let v = Vehicle::TABLE3;
+    // A spring this stiff holds the sliders at rest: b(omega) = b(0) to about 1e-9.
+    let flywheel = FlywheelDesign { spring_constant: 1e12, ..FlywheelDesign::TABLE2 };
+    let b0 = flywheel.inertance(0.0);
+    let variable = parallel(vec![
+        spring(22000.0),
+        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(flywheel))]),
+    ]);
+    let constant = parallel(vec![spring(22000.0), series(vec![damper(1500.0), inerter(b0)])]);
+    let a = step_run(Some(variable), Inerter::None);
+    let b = step_run(Some(constant), Inerter::None);
+    assert_close(&a, &b, 1e-6, "series, stiff sliders");
+    // ... and with the Table 2 springs the sliders move, so it differs (the check can fail).
+    let moving = parallel(vec![
+        spring(22000.0),
+        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(FlywheelDesign::TABLE2))]),
+    ]);
+    let c = step_run(Some(moving), Inerter::None);
+    let scale = b.body_acceleration.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst =
+        c.body_acceleration.iter().zip(&b.body_acceleration).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
+    assert!(worst > 1e-3 * scale, "moving sliders changed nothing");
+    assert!(c.flywheel_speed.iter().any(|w| *w > 0.0));
+}
+
+#[test]
+fn unsupported_places_of_the_variable_inerter_are_refused() {
+    let v = Vehicle::TABLE3;
+    let fw = || Strut::new(Element::VariableInerter(FlywheelDesign::TABLE4));
+    let odd = parallel(vec![spring(22000.0), series(vec![spring(5000.0), fw()])]);
+    assert!(StrutCar::new(v, &odd, |_| 0.0).is_err());
+    let two = parallel(vec![spring(22000.0), fw(), series(vec![damper(1000.0), fw()])]);
+    let e = StrutCar::new(v, &two, |_| 0.0).err().unwrap();
+    assert!(e.to_string().contains("more than one"), "{e}");
 }
