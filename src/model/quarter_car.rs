@@ -356,15 +356,7 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
         return simulate_strut(sim, strut, times, warnings);
     }
     let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
-    record(&car, times, &sim.tolerances, warnings, |car, t, y, mode| {
-        [
-            car.accelerations(t, y, mode).0,
-            car.dynamic_tire_load(t, y),
-            y[0] - y[2],
-            car.inertance(y, mode),
-            car.flywheel_speed(y),
-        ]
-    })
+    record(&car, times, &sim.tolerances, warnings)
 }
 
 /// [`simulate`] with a strut between the masses (model::strut_car).
@@ -378,25 +370,29 @@ fn simulate_strut(
     let road = sim.road;
     let car = StrutCar::new(sim.vehicle, strut, move |t| road.displacement(t))
         .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
-    record(&car, times, &sim.tolerances, warnings, |car, t, y, mode| {
-        [
-            car.accelerations(t, y, mode).0,
-            car.dynamic_tire_load(t, y),
-            y[0] - y[2],
-            car.inertance(y, mode),
-            car.flywheel_speed(y),
-        ]
-    })
+    record(&car, times, &sim.tolerances, warnings)
 }
 
-/// Integrates `car` from rest, keeping at each sample time what `signals` reads off the state:
-/// body acceleration, dynamic tyre load, suspension travel, inertance, flywheel speed.
-fn record<const N: usize, S: HybridSystem<N, Mode = SliderMode>>(
+/// What a quarter-car model reads off its state at a sample, in [`Response`]'s order: body
+/// acceleration, dynamic tyre load, suspension travel (z_s - z_u, states 0 and 2), inertance,
+/// flywheel speed.
+pub trait Signals<const N: usize>: HybridSystem<N, Mode = SliderMode> {
+    fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5];
+}
+
+impl Signals<4> for QuarterCar {
+    fn signals(&self, t: f64, y: &[f64; 4], mode: SliderMode) -> [f64; 5] {
+        let body = self.accelerations(t, y, mode).0;
+        [body, self.dynamic_tire_load(t, y), y[0] - y[2], self.inertance(y, mode), self.flywheel_speed(y)]
+    }
+}
+
+/// Integrates `car` from rest, keeping its signals at each sample time.
+fn record<const N: usize, S: Signals<N>>(
     car: &S,
     times: Vec<f64>,
     tolerances: &Tolerances,
     warnings: Vec<GeometryWarning>,
-    signals: impl Fn(&S, f64, &[f64; N], SliderMode) -> [f64; 5],
 ) -> Result<Response, SimulationError> {
     let n = times.len();
     let mut out = Response {
@@ -410,7 +406,7 @@ fn record<const N: usize, S: HybridSystem<N, Mode = SliderMode>>(
         warnings,
     };
     let stats = ode::integrate(car, 0.0, [0.0; N], &times, tolerances, |t, y, mode| {
-        let [body, tire, travel, b, omega] = signals(car, t, y, mode);
+        let [body, tire, travel, b, omega] = car.signals(t, y, mode);
         out.time.push(t);
         out.body_acceleration.push(body);
         out.dynamic_tire_load.push(tire);

@@ -15,7 +15,7 @@
 
 use super::linear::{LinearError, StrutRealisation};
 use super::ode::HybridSystem;
-use super::quarter_car::{FlywheelInerter, SliderMode, Vehicle};
+use super::quarter_car::{FlywheelInerter, Signals, SliderMode, Vehicle};
 use super::strut::{Element, Strut, StrutError};
 
 /// The solver's state size for struts: 4 for the masses, the rest for the strut.
@@ -184,6 +184,13 @@ impl<R: Fn(f64) -> f64> StrutCar<R> {
 
     pub fn dynamic_tire_load(&self, t: f64, y: &[f64; STATES]) -> f64 {
         self.vehicle.tire_stiffness * ((self.road)(t) - y[2])
+    }
+}
+
+impl<R: Fn(f64) -> f64> Signals<STATES> for StrutCar<R> {
+    fn signals(&self, t: f64, y: &[f64; STATES], mode: SliderMode) -> [f64; 5] {
+        let body = self.accelerations(t, y, mode).0;
+        [body, self.dynamic_tire_load(t, y), y[0] - y[2], self.inertance(y, mode), self.flywheel_speed(y)]
     }
 }
 

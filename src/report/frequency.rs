@@ -28,8 +28,28 @@ fn quantity(o: &StudyOutput, name: &str) -> Result<Quantity, ReportError> {
     metric(name).ok_or_else(|| data_err(o, format!("unknown quantity `{name}`")))
 }
 
-fn labels(o: &StudyOutput) -> Vec<String> {
-    o.series.iter().map(|s| s.label.clone()).collect()
+/// A value at its quantity's printed unit and precision ("-" where it does not apply).
+fn printed(q: &Quantity, v: Option<f64>) -> String {
+    v.map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals))
+}
+
+/// A row per run: its label, then `cells` of each column at that row.
+fn run_rows(
+    o: &StudyOutput,
+    columns: &[(Quantity, Vec<Option<f64>>)],
+    cells: impl Fn(&Quantity, &[Option<f64>], usize) -> Vec<String>,
+) -> Vec<Vec<String>> {
+    o.series
+        .iter()
+        .enumerate()
+        .map(|(r, s)| {
+            let mut row = vec![s.label.clone()];
+            for (q, values) in columns {
+                row.extend(cells(q, values, r));
+            }
+            row
+        })
+        .collect()
 }
 
 fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
@@ -106,23 +126,7 @@ fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
             columns.push((q, summary_numbers(o, &name)?));
         }
     }
-    let rows = labels(o)
-        .into_iter()
-        .enumerate()
-        .map(|(r, label)| {
-            let mut cells = vec![label];
-            for (q, values) in &columns {
-                cells.push(
-                    values
-                        .get(r)
-                        .copied()
-                        .flatten()
-                        .map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)),
-                );
-            }
-            cells
-        })
-        .collect();
+    let rows = run_rows(o, &columns, |q, values, r| vec![printed(q, values.get(r).copied().flatten())]);
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut t = table(
         &format!("{}-modes", slug(&o.name)),
@@ -147,24 +151,15 @@ fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
         header.push(format!("{} change (%)", name.trim_start_matches("h2.")));
         columns.push((q, summary_numbers(o, name)?));
     }
-    let rows = labels(o)
-        .into_iter()
-        .enumerate()
-        .map(|(r, label)| {
-            let mut cells = vec![label];
-            for (q, values) in &columns {
-                let v = values.get(r).copied().flatten();
-                let first = values.first().copied().flatten();
-                cells.push(v.map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
-                cells.push(match (v, first) {
-                    (_, _) if r == 0 => "Reference".into(),
-                    (Some(v), Some(f)) if f != 0.0 => signed(100.0 * (v - f) / f, 2),
-                    _ => "-".into(),
-                });
-            }
-            cells
-        })
-        .collect();
+    let rows = run_rows(o, &columns, |q, values, r| {
+        let v = values.get(r).copied().flatten();
+        let change = match (v, values.first().copied().flatten()) {
+            (_, _) if r == 0 => "Reference".into(),
+            (Some(v), Some(f)) if f != 0.0 => signed(100.0 * (v - f) / f, 2),
+            _ => "-".into(),
+        };
+        vec![printed(q, v), change]
+    });
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let kappa = o.inputs.get("kappa").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
     let speed = o.inputs.get("speed").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);

@@ -136,6 +136,16 @@ pub(crate) fn unit_and_rule(strut: &Strut, path: &str) -> (&'static str, Rule) {
     }
 }
 
+/// Adds the strut's vary paths (`strut.<position or name>`) to `known`, each once.
+pub(crate) fn add_paths(known: &mut Vec<String>, strut: &Strut) {
+    for path in strut.paths() {
+        let path = format!("strut.{path}");
+        if !known.contains(&path) {
+            known.push(path);
+        }
+    }
+}
+
 /// A strut written inline (`--strut '{parallel: [..]}'`); `source` names it in messages.
 pub fn parse_text(source: &str, text: &str, presets: &Presets) -> Result<Strut, SpecError> {
     let doc = Doc::parse(source, text)?;

@@ -285,12 +285,7 @@ fn vary_axes(
     known.push("inerter.passive.inertance".into());
     for b in base {
         if let Suspension::Strut(s) = &b.suspension {
-            for path in s.paths() {
-                let path = format!("strut.{path}");
-                if !known.contains(&path) {
-                    known.push(path);
-                }
-            }
+            crate::spec::strut::add_paths(&mut known, s);
         }
     }
     let mut axes = Vec::new();

@@ -365,11 +365,8 @@ fn vary_axes(
     }
     let mut known = crate::inputs::simulation_paths();
     for c in configurations {
-        for path in c.strut.iter().flat_map(|s| s.paths()) {
-            let path = format!("strut.{path}");
-            if !known.contains(&path) {
-                known.push(path);
-            }
+        if let Some(s) = &c.strut {
+            crate::spec::strut::add_paths(&mut known, s);
         }
     }
     let mut axes = Vec::new();
