@@ -17,7 +17,7 @@
 
 use super::flywheel::{FlywheelDesign, GeometryWarning};
 use super::ode::{self, HybridSystem, SolverError, SolverStats, Tolerances};
-use super::road::Road;
+use super::road::{Road, Track};
 use std::f64::consts::PI;
 
 /// Quarter-vehicle parameters (Table 3), SI units.
@@ -142,7 +142,7 @@ impl Simulation {
             vehicle: Vehicle::TABLE3,
             inerter,
             strut: None,
-            road: Road::Step { height: 0.1 },
+            road: Road::step(0.1),
             duration: DEFAULT_DURATION,
             sample_rate: DEFAULT_SAMPLE_RATE,
             tolerances: Tolerances::default(),
@@ -192,7 +192,7 @@ pub enum SliderMode {
 /// The quarter car as an ODE system (crate-visible so tests and benches can drive it).
 pub struct QuarterCar {
     vehicle: Vehicle,
-    road: Road,
+    road: Track,
     inerter: InerterModel,
 }
 
@@ -245,7 +245,7 @@ impl FlywheelInerter {
 }
 
 impl QuarterCar {
-    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Road) -> QuarterCar {
+    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Track) -> QuarterCar {
         let inerter = match inerter {
             Inerter::None => InerterModel::Constant(0.0),
             Inerter::Passive { inertance } => InerterModel::Constant(inertance),
@@ -309,6 +309,10 @@ impl HybridSystem<4> for QuarterCar {
             InerterModel::Flywheel(ref f) => self.flywheel_speed(y) - f.stop_speed,
         }
     }
+
+    fn next_kink(&self, t: f64) -> f64 {
+        self.road.next_kink(t)
+    }
 }
 
 /// How many simulations this process has started: every one belongs to a planned task, so a
@@ -323,7 +327,6 @@ pub fn simulations_started() -> u64 {
 pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
     SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     sim.vehicle.check().map_err(SimulationError::Invalid)?;
-    sim.road.check().map_err(SimulationError::Invalid)?;
     if !(sim.duration.is_finite() && sim.duration > 0.0 && sim.duration <= 1e4) {
         return Err(SimulationError::Invalid(format!(
             "duration must be in (0, 10000] s, got {}",
@@ -350,26 +353,15 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
             flywheel.check().map_err(|e| SimulationError::Invalid(e.to_string()))?
         }
     };
+    let track = sim.road.track(sim.duration).map_err(|e| SimulationError::Invalid(e.to_string()))?;
     let n = sim.sample_count();
     let times: Vec<f64> = (0..n).map(|i| i as f64 / sim.sample_rate).collect();
     if let Some(strut) = &sim.strut {
-        return simulate_strut(sim, strut, times, warnings);
+        let car = super::strut_car::StrutCar::new(sim.vehicle, strut, track)
+            .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
+        return record(&car, times, &sim.tolerances, warnings);
     }
-    let car = QuarterCar::new(sim.vehicle, sim.inerter, sim.road);
-    record(&car, times, &sim.tolerances, warnings)
-}
-
-/// [`simulate`] with a strut between the masses (model::strut_car).
-fn simulate_strut(
-    sim: &Simulation,
-    strut: &super::strut::Strut,
-    times: Vec<f64>,
-    warnings: Vec<GeometryWarning>,
-) -> Result<Response, SimulationError> {
-    use super::strut_car::StrutCar;
-    let road = sim.road;
-    let car = StrutCar::new(sim.vehicle, strut, move |t| road.displacement(t))
-        .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
+    let car = QuarterCar::new(sim.vehicle, sim.inerter, track);
     record(&car, times, &sim.tolerances, warnings)
 }
 

@@ -16,6 +16,7 @@
 use super::linear::{LinearError, StrutRealisation};
 use super::ode::HybridSystem;
 use super::quarter_car::{FlywheelInerter, Signals, SliderMode, Vehicle};
+use super::road::Track;
 use super::strut::{Element, Strut, StrutError};
 
 /// The solver's state size for struts: 4 for the masses, the rest for the strut.
@@ -35,8 +36,32 @@ enum Variable {
     },
 }
 
-/// The quarter car with a strut, driven by `road` (z_g(t) [m]).
-pub struct StrutCar<R: Fn(f64) -> f64> {
+/// What drives the tyre: z_g(t) [m] and where it has kinks (a road's `Track`, or any function
+/// of time, which has none).
+pub trait Ground {
+    fn displacement(&self, t: f64) -> f64;
+    fn next_kink(&self, _t: f64) -> f64 {
+        f64::INFINITY
+    }
+}
+
+impl Ground for Track {
+    fn displacement(&self, t: f64) -> f64 {
+        Track::displacement(self, t)
+    }
+    fn next_kink(&self, t: f64) -> f64 {
+        Track::next_kink(self, t)
+    }
+}
+
+impl<F: Fn(f64) -> f64> Ground for F {
+    fn displacement(&self, t: f64) -> f64 {
+        self(t)
+    }
+}
+
+/// The quarter car with a strut, driven by `road`.
+pub struct StrutCar<R: Ground> {
     vehicle: Vehicle,
     road: R,
     /// Row-major A, b, c of the linear part, and its d, e.
@@ -103,7 +128,7 @@ pub fn supported(strut: &Strut) -> Result<(), LinearError> {
     StrutCar::new(Vehicle::TABLE3, strut, |_| 0.0).map(|_| ())
 }
 
-impl<R: Fn(f64) -> f64> StrutCar<R> {
+impl<R: Ground> StrutCar<R> {
     /// The car with `strut`; the vehicle's spring and damper are not used.
     pub fn new(vehicle: Vehicle, strut: &Strut, road: R) -> Result<StrutCar<R>, LinearError> {
         vehicle.check().map_err(LinearError::Vehicle)?;
@@ -183,18 +208,18 @@ impl<R: Fn(f64) -> f64> StrutCar<R> {
     }
 
     pub fn dynamic_tire_load(&self, t: f64, y: &[f64; STATES]) -> f64 {
-        self.vehicle.tire_stiffness * ((self.road)(t) - y[2])
+        self.vehicle.tire_stiffness * (self.road.displacement(t) - y[2])
     }
 }
 
-impl<R: Fn(f64) -> f64> Signals<STATES> for StrutCar<R> {
+impl<R: Ground> Signals<STATES> for StrutCar<R> {
     fn signals(&self, t: f64, y: &[f64; STATES], mode: SliderMode) -> [f64; 5] {
         let body = self.accelerations(t, y, mode).0;
         [body, self.dynamic_tire_load(t, y), y[0] - y[2], self.inertance(y, mode), self.flywheel_speed(y)]
     }
 }
 
-impl<R: Fn(f64) -> f64> HybridSystem<STATES> for StrutCar<R> {
+impl<R: Ground> HybridSystem<STATES> for StrutCar<R> {
     type Mode = SliderMode;
 
     fn mode(&self, _t: f64, y: &[f64; STATES]) -> SliderMode {
@@ -225,6 +250,10 @@ impl<R: Fn(f64) -> f64> HybridSystem<STATES> for StrutCar<R> {
             dy[state] = damping * (v - y[state]) / self.inertance(y, mode);
         }
         dy
+    }
+
+    fn next_kink(&self, t: f64) -> f64 {
+        self.road.next_kink(t)
     }
 
     fn switching(&self, _t: f64, y: &[f64; STATES], _mode: SliderMode) -> f64 {

@@ -18,6 +18,7 @@ pub mod format;
 mod frequency;
 pub mod glossary;
 pub mod render;
+mod roads;
 
 use crate::results::StudyOutput;
 use std::collections::BTreeMap;
