@@ -386,11 +386,46 @@ impl LinearQuarterCar {
         travel[QS] = 1.0;
         travel[QU] = -1.0;
         // The tyre force row k_t (z_g - z_u) is the dynamic tyre load itself.
-        Ok(LinearQuarterCar { a, b, outputs: [body, tire, travel] })
+        Ok(LinearQuarterCar { a, b, outputs: [body, tire, travel] }.without_rest_mode())
     }
 
     pub fn states(&self) -> usize {
         self.b.len()
+    }
+
+    /// The strut's spring states integrate the same relative velocity as q_u - q_s, so one
+    /// combination g.X of them is constant (zero from rest): a mode at rest that the road never
+    /// excites, where g is A's left null vector. Eliminating the state with the largest |g_j|
+    /// (X = P X_r on g.X = 0) leaves every response unchanged and every mode decaying.
+    fn without_rest_mode(self) -> LinearQuarterCar {
+        let n = self.states();
+        let svd = self.a.transpose().svd(false, true);
+        let Some(v_t) = svd.v_t else { return self };
+        let (k, smallest) =
+            svd.singular_values
+                .iter()
+                .enumerate()
+                .fold((0, f64::INFINITY), |m, (i, &x)| if x < m.1 { (i, x) } else { m });
+        let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
+        if !(smallest <= 1e-10 * largest) {
+            return self;
+        }
+        let g: Vec<f64> = v_t.row(k).iter().copied().collect();
+        let j = (0..n).fold(0, |best, i| if g[i].abs() > g[best].abs() { i } else { best });
+        // P: the identity without column j, row j = -g_i / g_j; L: the identity without row j.
+        let keep: Vec<usize> = (0..n).filter(|&i| i != j).collect();
+        let p = DMatrix::from_fn(n, n - 1, |r, c| {
+            if r == j {
+                -g[keep[c]] / g[j]
+            } else {
+                f64::from(u8::from(r == keep[c]))
+            }
+        });
+        let l = DMatrix::from_fn(n - 1, n, |r, c| f64::from(u8::from(c == keep[r])));
+        let a = &l * &self.a * &p;
+        let b = &l * &self.b;
+        let outputs = self.outputs.clone().map(|c| p.transpose() * c);
+        LinearQuarterCar { a, b, outputs }
     }
 
     /// Eigenvalues of A.

@@ -100,6 +100,7 @@ pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<super::d
             markers: false,
         }],
         layered: true,
+        log_axes: false,
     };
     let what =
         if in_space { format!("over its first {} m", input(SHOWN_DISTANCE)) } else { "over the run".into() };
@@ -163,6 +164,7 @@ fn psd_figure(
             markers: false,
         }],
         layered: false,
+        log_axes: false,
     };
     let mut fig = figure(
         report,
