@@ -125,6 +125,16 @@ pub fn cost(task: &Task) -> Cost {
             };
             Cost { peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE, held, steps, rows: n }
         }
+        // A few complex solves a frequency: no solver steps, a row of seven numbers each.
+        TaskInput::Frequency(sweep) => {
+            let n = sweep.frequency.len() as u64;
+            Cost {
+                peak: TASK_OVERHEAD_BYTES + n * SWEEP_BYTES_PER_VALUE,
+                held: n * HELD_BYTES_PER_VALUE,
+                steps: 0.0,
+                rows: n,
+            }
+        }
     }
 }
 

@@ -168,14 +168,20 @@ fn task_key(meta: &serde_json::Value) -> Result<String, String> {
         TaskKind::InertanceSweep
         | TaskKind::Simulation
         | TaskKind::SuspensionPoint
-        | TaskKind::Evaluation => k,
+        | TaskKind::Evaluation
+        | TaskKind::FrequencyResponse => k,
     };
-    let kind =
-        [TaskKind::InertanceSweep, TaskKind::Simulation, TaskKind::SuspensionPoint, TaskKind::Evaluation]
-            .into_iter()
-            .map(kind_of)
-            .find(|k| k.as_str() == kind)
-            .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
+    let kind = [
+        TaskKind::InertanceSweep,
+        TaskKind::Simulation,
+        TaskKind::SuspensionPoint,
+        TaskKind::Evaluation,
+        TaskKind::FrequencyResponse,
+    ]
+    .into_iter()
+    .map(kind_of)
+    .find(|k| k.as_str() == kind)
+    .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
     let version = meta.get("model_version").and_then(|v| v.as_u64());
     if version != Some(u64::from(crate::model::MODEL_VERSION)) {
         return Err(format!(

@@ -8,6 +8,7 @@
 //! them changed.
 
 use crate::model::flywheel::FlywheelDesign;
+use crate::model::linear::FrequencySweep;
 use crate::model::quarter_car::Simulation;
 use crate::model::MODEL_VERSION;
 use crate::quantity::format_value;
@@ -27,6 +28,8 @@ pub enum TaskKind {
     /// One candidate of an optimisation: a simulation reduced to a row of every summary metric
     /// (`quantity::metric_names`, default metric thresholds).
     Evaluation,
+    /// Gains and phases of the linear quarter car, a row per frequency (`FREQUENCY_COLUMNS`).
+    FrequencyResponse,
 }
 
 impl TaskKind {
@@ -36,6 +39,7 @@ impl TaskKind {
             TaskKind::Simulation => "simulation",
             TaskKind::SuspensionPoint => "suspension-point",
             TaskKind::Evaluation => "evaluation",
+            TaskKind::FrequencyResponse => "frequency-response",
         }
     }
 }
@@ -45,6 +49,7 @@ impl TaskKind {
 pub enum TaskInput {
     Sweep { design: FlywheelDesign, omega: Vec<f64> },
     Simulation(Simulation),
+    Frequency(FrequencySweep),
 }
 
 /// One resolved input value.
@@ -127,8 +132,20 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
         ],
         TaskKind::SuspensionPoint => &POINT_COLUMNS,
         TaskKind::Evaluation => crate::quantity::metric_names_static(),
+        TaskKind::FrequencyResponse => &FREQUENCY_COLUMNS,
     }
 }
+
+/// Gains per unit road displacement and their phases [degrees], `model::linear::OUTPUTS` order.
+pub const FREQUENCY_COLUMNS: [&str; 7] = [
+    "frequency",
+    "body_acceleration",
+    "body_acceleration_phase",
+    "dynamic_tire_load",
+    "dynamic_tire_load_phase",
+    "suspension_travel",
+    "suspension_travel_phase",
+];
 
 pub const POINT_COLUMNS: [&str; 5] = [
     "rms_body_acceleration",
@@ -269,6 +286,7 @@ pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: Ta
     let fields = match &input {
         TaskInput::Sweep { design, omega } => fields_of(&SweepInputs { flywheel: design, omega }),
         TaskInput::Simulation(sim) => simulation_fields(sim),
+        TaskInput::Frequency(sweep) => fields_of(sweep),
     };
     let key = key_of(kind, &fields);
     Task { study: study.to_string(), label, series, kind, input, fields, key }

@@ -7,6 +7,7 @@
 //! now or long ago, so the two cases cannot differ by a bit.
 
 use crate::cache::{Cache, CacheError, Lookup};
+use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
 use crate::plan::{self, frame_columns, frame_of, Change, Task, TaskInput, TaskKind};
@@ -15,6 +16,7 @@ use crate::shard::Shard;
 use crate::spec::{self, SpecError};
 use crate::study::{self, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::Complex;
 use polars::prelude::DataFrame;
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::IsTerminal as _;
@@ -158,6 +160,7 @@ fn expected_rows(task: &Task) -> usize {
         (TaskInput::Sweep { omega, .. }, _) => omega.len(),
         (TaskInput::Simulation(_), TaskKind::SuspensionPoint | TaskKind::Evaluation) => 1,
         (TaskInput::Simulation(sim), _) => sim.sample_count(),
+        (TaskInput::Frequency(sweep), _) => sweep.frequency.len(),
     }
 }
 
@@ -213,6 +216,17 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
                 (names[4], r.inertance),
                 (names[5], r.flywheel_speed),
             ])
+        }
+        (TaskInput::Frequency(sweep), _) => {
+            let points = sweep.compute().map_err(|e| e.to_string())?;
+            let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
+            let signals: [fn(&FrequencyPoint) -> Complex<f64>; 3] =
+                [|p| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
+            for (i, signal) in signals.iter().enumerate() {
+                columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
+                columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
+            }
+            frame_of(columns)
         }
     }
 }

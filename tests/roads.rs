@@ -16,6 +16,7 @@ fn car(road: Road, duration: f64, sample_rate: f64) -> Simulation {
     Simulation {
         vehicle: Vehicle::TABLE3,
         inerter: Inerter::Passive { inertance: B },
+        strut: None,
         road,
         duration,
         sample_rate,

@@ -2,11 +2,14 @@
 
 pub mod comfort;
 pub mod flywheel;
+pub mod linear;
 pub mod metrics;
 pub mod ode;
 pub mod quarter_car;
 pub mod road;
 pub mod spectral;
+pub mod strut;
+pub mod strut_car;
 
 /// Bumped whenever a formula, the solver or a metric definition changes, so cached results
 /// computed by an older model are never reused (it is part of every cache key).

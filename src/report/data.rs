@@ -544,6 +544,9 @@ fn compact(v: &Value) -> String {
 }
 
 fn inerter_summary(c: &Value) -> String {
+    if let Some(strut) = c.get("strut").and_then(Value::as_str) {
+        return format!("strut {strut} (replaces the vehicle's spring and damper)");
+    }
     match c.get("inerter").and_then(Value::as_str) {
         Some("none") => "no inerter".into(),
         Some("passive") => format!(
@@ -641,6 +644,7 @@ fn inertance_sweep(
         id: id.clone(),
         x_label: "Rotational speed ω (rad/s)".into(),
         layered: false,
+        log_axes: false,
         panels: vec![Panel {
             title: String::new(),
             y_label: "Inertance b (kg)".into(),
@@ -778,7 +782,7 @@ fn view_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErr
 
 /// Metrics `ys` against the input `x`, one panel per metric, one curve per configuration and
 /// value of the other varied inputs (rows grouped first seen first).
-fn against_figure(
+pub(crate) fn against_figure(
     o: &StudyOutput,
     report: &str,
     configs: &[String],
@@ -828,7 +832,7 @@ fn against_figure(
         labels.push(q.label.clone());
     }
     let id = format!("{}-{}", slug(&o.name), slug(&format!("{}-{x}", ys.join("-"))));
-    let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false };
+    let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false, log_axes: false };
     let axis = input_axis(x);
     let lower = axis.chars().next().map_or(String::new(), |c| c.to_lowercase().collect())
         + &axis[axis.chars().next().map_or(0, char::len_utf8)..];
@@ -961,7 +965,8 @@ fn time_figures(
         } else {
             panels[0].title.clear();
         }
-        let chart = Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true };
+        let chart =
+            Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true, log_axes: false };
         let mut fig = figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?;
         fig.notes.extend(extremes_note.clone());
         figures.push(fig);
@@ -1122,6 +1127,7 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
             id: id.clone(),
             x_label: param_axis(&s.label),
             layered: false,
+            log_axes: false,
             panels: vec![
                 Panel {
                     title: String::new(),
@@ -1219,6 +1225,7 @@ pub fn study_section(
         "quarter-car" => quarter_car(o, report, paper_numbering),
         "suspension-study" => suspension_study(o, report),
         "optimisation" => super::optimisation::section(o, report),
+        "frequency-response" => super::frequency::frequency_response(o, report),
         other => Err(data_err(o, format!("unknown study kind `{other}`"))),
     }
 }

@@ -11,6 +11,7 @@ pub mod guard;
 pub mod locate;
 mod road;
 pub mod schema;
+pub mod strut;
 
 use crate::model::flywheel::{DesignError, FlywheelDesign};
 use crate::model::ode::Tolerances;
@@ -92,6 +93,7 @@ impl SimSettings {
         Simulation {
             vehicle: self.vehicle,
             inerter,
+            strut: None,
             road: self.road.clone(),
             duration: self.duration,
             sample_rate: self.sample_rate,

@@ -4,12 +4,14 @@
 //! Adding a kind is a new file beside these and a line in each of `StudyKind`, [`KINDS`] and
 //! the dispatch below.
 
+pub mod frequency_response;
 pub mod inertance_sweep;
 pub mod optimisation;
 pub mod paper;
 pub mod quarter_car;
 pub mod suspension_study;
 
+pub use frequency_response::FrequencyResponseStudy;
 pub use inertance_sweep::InertanceSweep;
 pub use optimisation::OptimisationStudy;
 pub use quarter_car::{Configuration, FigureChoice, QuarterCarStudy, Run};
@@ -49,10 +51,12 @@ pub enum StudyKind {
     QuarterCar(QuarterCarStudy),
     SuspensionStudy(SuspensionStudy),
     Optimisation(Box<OptimisationStudy>),
+    FrequencyResponse(FrequencyResponseStudy),
 }
 
 /// Every kind's `study:` value, in the order the reference lists them.
-pub const KINDS: [&str; 4] = ["inertance-sweep", "quarter-car", "suspension-study", "optimisation"];
+pub const KINDS: [&str; 5] =
+    ["inertance-sweep", "quarter-car", "suspension-study", "optimisation", "frequency-response"];
 
 /// The spec keys of kind `name` (its own rows of the reference).
 pub fn kind_keys(name: &str) -> &'static [Key] {
@@ -61,6 +65,7 @@ pub fn kind_keys(name: &str) -> &'static [Key] {
         "quarter-car" => quarter_car::KEYS,
         "suspension-study" => suspension_study::KEYS,
         "optimisation" => optimisation::KEYS,
+        "frequency-response" => frequency_response::KEYS,
         _ => &[],
     }
 }
@@ -71,6 +76,7 @@ pub fn all_keys() -> Vec<Key> {
     for name in KINDS {
         out.extend_from_slice(kind_keys(name));
     }
+    out.extend_from_slice(crate::spec::strut::KEYS);
     out
 }
 
@@ -87,6 +93,7 @@ impl StudyKind {
             StudyKind::QuarterCar(_) => "quarter-car",
             StudyKind::SuspensionStudy(_) => "suspension-study",
             StudyKind::Optimisation(_) => "optimisation",
+            StudyKind::FrequencyResponse(_) => "frequency-response",
         }
     }
 }
@@ -99,6 +106,7 @@ impl StudyKind {
             StudyKind::QuarterCar(s) => s.tasks(),
             StudyKind::SuspensionStudy(s) => s.tasks(),
             StudyKind::Optimisation(s) => s.tasks(),
+            StudyKind::FrequencyResponse(s) => s.tasks(),
         }
     }
 
@@ -113,6 +121,7 @@ impl StudyKind {
             StudyKind::InertanceSweep(s) => s.assemble(name, tasks, frame),
             StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame),
             StudyKind::SuspensionStudy(s) => s.assemble(name, tasks, frame),
+            StudyKind::FrequencyResponse(s) => s.assemble(name, tasks, frame),
             StudyKind::Optimisation(s) => s.assemble(name, tasks, frame),
         }
     }
@@ -242,6 +251,9 @@ pub(crate) fn parse(
         "inertance-sweep" => StudyKind::InertanceSweep(inertance_sweep::parse(doc, fields, presets)?),
         "quarter-car" => StudyKind::QuarterCar(quarter_car::parse(doc, fields, presets)?),
         "optimisation" => StudyKind::Optimisation(Box::new(optimisation::parse(doc, fields, presets)?)),
+        "frequency-response" => {
+            StudyKind::FrequencyResponse(frequency_response::parse(doc, fields, presets)?)
+        }
         _ => StudyKind::SuspensionStudy(suspension_study::parse(doc, fields, presets)?),
     })
 }

@@ -5,6 +5,7 @@
 use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::metrics::{MetricSettings, RideMetrics, SignalMetrics};
 use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::results::{Series, View};
 use crate::spec::schema::{k, Key, NUM, REQ};
@@ -30,7 +31,8 @@ pub const KEYS: &[Key] = &[
     k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
     k("figure", "x", "input path", "-", REQ),
     k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
-    k("configuration", "inerter", "`none` or inerter map", "-", REQ),
+    k("configuration", "inerter", "`none` or inerter map", "-", "one of inerter, strut"),
+    k("configuration", "strut", "strut map", "-", "one of inerter, strut"),
     k("inerter", "passive", "passive map", "-", "one of passive, variable"),
     k("inerter", "variable", "variable map", "-", "one of passive, variable"),
     k("passive", "inertance", NUM, "kg", REQ),
@@ -76,7 +78,10 @@ pub struct Run {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Configuration {
     pub label: String,
+    /// `Inerter::None` when the configuration gives a strut.
     pub inerter: Inerter,
+    /// The whole suspension as a network (`strut:`), replacing the vehicle's spring and damper.
+    pub strut: Option<Strut>,
     pub flywheel_preset: Option<String>,
     pub warnings: Vec<String>,
 }
@@ -205,7 +210,13 @@ pub(crate) fn parse(
     let mut configurations = Vec::new();
     for (label, v) in entries {
         let lpath = join(&cpath, &label);
-        configurations.push(configuration(doc, presets, label, v, &lpath)?);
+        let c = configuration(doc, presets, label, v, &lpath)?;
+        if let Some(strut) = &c.strut {
+            // Where the time model can place a variable inerter is narrower than the spec's.
+            crate::model::strut_car::supported(strut)
+                .map_err(|e| doc.error(&join(&lpath, "strut"), false, e.to_string()))?;
+        }
+        configurations.push(c);
     }
     let zip = match f.get("zip") {
         None => false,
@@ -250,7 +261,8 @@ pub(crate) fn parse(
     Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, companions: Vec::new() })
 }
 
-/// One configuration map (`{ inerter: ... }`) at `lpath`, labelled `label`.
+/// One entry of `configurations:`: `inerter:` (none, passive or variable, beside the vehicle's
+/// spring and damper) or `strut:` (the whole suspension as a network, `spec::strut`).
 pub(crate) fn configuration(
     doc: &Doc,
     presets: &Presets,
@@ -259,10 +271,28 @@ pub(crate) fn configuration(
     lpath: &[String],
 ) -> Result<Configuration, SpecError> {
     let cf = doc.strict_in(v, lpath, "configuration", &group(KEYS, "configuration"))?;
+    if let Some(sv) = cf.get("strut") {
+        if cf.contains_key("inerter") {
+            return Err(doc.error(
+                lpath,
+                false,
+                "give `inerter` or `strut`, not both (a strut is the whole suspension)",
+            ));
+        }
+        let strut = crate::spec::strut::parse(doc, sv, &join(lpath, "strut"), presets)?;
+        let warnings = strut.check().unwrap_or_default();
+        return Ok(Configuration {
+            label,
+            inerter: Inerter::None,
+            strut: Some(strut),
+            flywheel_preset: None,
+            warnings,
+        });
+    }
     let ipath = join(lpath, "inerter");
     let iv = cf
         .get("inerter")
-        .ok_or_else(|| doc.error(lpath, false, "missing `inerter` (none, passive or variable)"))?;
+        .ok_or_else(|| doc.error(lpath, false, "missing `inerter` (none, passive or variable) or `strut`"))?;
     let (inerter, flywheel_preset, warnings) = match iv {
         Value::String(s) if s == "none" => (Inerter::None, None, Vec::new()),
         Value::String(s) => {
@@ -292,7 +322,7 @@ pub(crate) fn configuration(
             }
         }
     };
-    Ok(Configuration { label, inerter, flywheel_preset, warnings })
+    Ok(Configuration { label, inerter, strut: None, flywheel_preset, warnings })
 }
 
 /// `figures:`: a list of `{ x: <varied path>, y: [<metric>, ...] }`.
@@ -363,7 +393,12 @@ fn vary_axes(
     if entries.is_empty() {
         return Err(doc.error(&vpath, false, "nothing to vary: give at least one input path"));
     }
-    let known = crate::inputs::simulation_paths();
+    let mut known = crate::inputs::simulation_paths();
+    for c in configurations {
+        if let Some(s) = &c.strut {
+            crate::spec::strut::add_paths(&mut known, s);
+        }
+    }
     let mut axes = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
@@ -376,17 +411,28 @@ fn vary_axes(
         }
         let applies: Vec<bool> = configurations
             .iter()
-            .map(|c| crate::inputs::get(&sim.simulation(c.inerter), &path).is_some())
+            .map(|c| crate::inputs::get(&simulation_of(sim, c), &path).is_some())
             .collect();
         if !applies.contains(&true) {
-            let what = if path.starts_with("inerter.passive.") { "passive" } else { "variable" };
+            let what = match path.split('.').next() {
+                Some("strut") => "strut with that element",
+                _ if path.starts_with("inerter.passive.") => "passive inerter",
+                _ if path.starts_with("inerter.") => "variable inerter",
+                // A strut replaces the vehicle's spring and damper.
+                _ => "spring and damper of the vehicle's own (every one has a strut)",
+            };
             return Err(doc.error(
                 &epath,
                 true,
                 format!("`{path}` applies to no configuration: none has a {what} inerter"),
             ));
         }
-        let (rule, unit) = vary_rule(&path);
+        let strut_rule = path.strip_prefix("strut.").and_then(|rest| {
+            let s = configurations.iter().filter_map(|c| c.strut.as_ref()).find(|s| s.get(rest).is_some())?;
+            let (unit, rule) = crate::spec::strut::unit_and_rule(s, rest);
+            Some((rule, unit))
+        });
+        let (rule, unit) = strut_rule.unwrap_or_else(|| vary_rule(&path));
         let points = doc.points(values, &epath, unit)?;
         for pt in &points {
             doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
@@ -441,7 +487,7 @@ fn runs(
             if !seen.insert(point.clone()) {
                 continue;
             }
-            let mut simulation = sim.simulation(c.inerter);
+            let mut simulation = simulation_of(sim, c);
             let mut inputs = BTreeMap::new();
             let mut parts = Vec::new();
             for (&a, &i) in applying.iter().zip(&point) {
@@ -478,7 +524,7 @@ fn runs(
                             .unwrap_or_else(|| fallback.clone())
                     })?
                 }
-                _ => Vec::new(),
+                _ => c.warnings.clone(),
             };
             let label =
                 if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
@@ -495,6 +541,11 @@ fn runs(
         }
     }
     Ok(runs)
+}
+
+/// The simulation of a configuration with the study's settings (its strut, when it has one).
+fn simulation_of(sim: &SimSettings, c: &Configuration) -> Simulation {
+    Simulation { strut: c.strut.clone(), ..sim.simulation(c.inerter) }
 }
 
 /// The resolved inputs of a study's simulations, as `results.rs` documents them.
@@ -590,7 +641,10 @@ impl QuarterCarStudy {
         let configurations: serde_json::Map<String, serde_json::Value> = self
             .configurations
             .iter()
-            .map(|c| (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)))
+            .map(|c| match &c.strut {
+                Some(s) => (c.label.clone(), serde_json::json!({ "strut": s.to_string() })),
+                None => (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)),
+            })
             .collect();
         inputs["metrics"] = serde_json::json!(self.metrics);
         inputs["configurations"] = configurations.into();

@@ -1,0 +1,184 @@
+//! The section of a frequency-response study: gains against frequency (log-log, a panel per
+//! signal, a curve per run), J1/J3/J5 against each varied input, the modes table and the H2
+//! table with each run's change from the first.
+
+use super::data::{
+    against_figure, column, data_err, figure, inputs_table, section, summary_numbers, table, Figure,
+    StudySection, Table,
+};
+use super::figures::{Chart, Curve, Panel};
+use super::format::{fixed, input, signed, slug};
+use super::ReportError;
+use crate::quantity::{metric, Quantity};
+use crate::results::StudyOutput;
+
+/// The gain panels: frame column, axis label, scale to the printed unit.
+const GAINS: [(&str, &str); 3] = [
+    ("body_acceleration", "Body acceleration per road displacement (m/s² per m)"),
+    ("dynamic_tire_load", "Dynamic tire load per road displacement (N per m)"),
+    ("suspension_travel", "Suspension travel per road displacement (m per m)"),
+];
+
+const H2: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
+
+/// Most curves in one gain figure; more runs get a figure per configuration.
+const MAX_CURVES: usize = 7;
+
+fn quantity(o: &StudyOutput, name: &str) -> Result<Quantity, ReportError> {
+    metric(name).ok_or_else(|| data_err(o, format!("unknown quantity `{name}`")))
+}
+
+/// A value at its quantity's printed unit and precision ("-" where it does not apply).
+fn printed(q: &Quantity, v: Option<f64>) -> String {
+    v.map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals))
+}
+
+/// A row per run: its label, then `cells` of each column at that row.
+fn run_rows(
+    o: &StudyOutput,
+    columns: &[(Quantity, Vec<Option<f64>>)],
+    cells: impl Fn(&Quantity, &[Option<f64>], usize) -> Vec<String>,
+) -> Vec<Vec<String>> {
+    o.series
+        .iter()
+        .enumerate()
+        .map(|(r, s)| {
+            let mut row = vec![s.label.clone()];
+            for (q, values) in columns {
+                row.extend(cells(q, values, r));
+            }
+            row
+        })
+        .collect()
+}
+
+fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
+    let base = slug(&o.name);
+    // Runs grouped into figures: all together, or by configuration when there are many.
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    if o.series.len() <= MAX_CURVES {
+        groups.push((String::new(), (0..o.series.len()).collect()));
+    } else {
+        for (i, s) in o.series.iter().enumerate() {
+            match groups.iter_mut().find(|(c, _)| *c == s.configuration) {
+                Some((_, runs)) => runs.push(i),
+                None => groups.push((s.configuration.clone(), vec![i])),
+            }
+        }
+    }
+    let mut figures = Vec::new();
+    for (configuration, runs) in groups {
+        let mut panels = Vec::new();
+        for (signal, axis) in GAINS {
+            let mut curves = Vec::new();
+            for &i in &runs {
+                let s = &o.series[i];
+                let f = column(o, s, "frequency")?;
+                let g = column(o, s, signal)?;
+                curves.push(Curve {
+                    label: s.label.clone(),
+                    points: f.into_iter().zip(g).collect(),
+                    reference: false,
+                });
+            }
+            panels.push(Panel { title: String::new(), y_label: axis.into(), curves, markers: false });
+        }
+        let id = if configuration.is_empty() {
+            format!("{base}-gains")
+        } else {
+            format!("{base}-gains-{}", slug(&configuration))
+        };
+        let chart = Chart {
+            id: id.clone(),
+            x_label: "Frequency f (Hz)".into(),
+            panels,
+            layered: false,
+            log_axes: true,
+        };
+        let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
+        let caption = format!(
+            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log)"
+        );
+        figures.push(figure(report, &id, "", caption, chart)?);
+    }
+    Ok(figures)
+}
+
+/// J1, J3, J5 against each varied input, a curve per configuration and value of the others.
+fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
+    let configs: Vec<String> = o.series.iter().map(|s| s.configuration.clone()).collect();
+    let inputs: Vec<(&String, Vec<Option<f64>>)> =
+        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+    let y: Vec<String> = H2.iter().map(|s| s.to_string()).collect();
+    o.varied.iter().map(|x| against_figure(o, report, &configs, &inputs, x, &y)).collect()
+}
+
+fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
+    let names: Vec<String> = o.summary.get_column_names().iter().map(|c| c.to_string()).collect();
+    let count = (1..).take_while(|i| names.contains(&format!("mode{i}.frequency"))).count();
+    let mut header = vec!["Run".to_string()];
+    let mut columns = Vec::new();
+    for i in 1..=count {
+        for measure in ["frequency", "damping_ratio"] {
+            let name = format!("mode{i}.{measure}");
+            let q = quantity(o, &name)?;
+            header.push(q.axis());
+            columns.push((q, summary_numbers(o, &name)?));
+        }
+    }
+    let rows = run_rows(o, &columns, |q, values, r| vec![printed(q, values.get(r).copied().flatten())]);
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = table(
+        &format!("{}-modes", slug(&o.name)),
+        "",
+        "Modes: natural frequency and damping ratio of each eigenvalue pair",
+        &header,
+        rows,
+    );
+    t.notes.push(
+        "Oscillating modes by rising frequency, then any real eigenvalue (damping ratio 1, frequency |λ|/2π), from the eigenvalues of the coupled system."
+            .into(),
+    );
+    Ok(t)
+}
+
+fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
+    let mut header = vec!["Run".to_string()];
+    let mut columns = Vec::new();
+    for name in H2 {
+        let q = quantity(o, name)?;
+        header.push(q.axis());
+        header.push(format!("{} change (%)", name.trim_start_matches("h2.")));
+        columns.push((q, summary_numbers(o, name)?));
+    }
+    let rows = run_rows(o, &columns, |q, values, r| {
+        let v = values.get(r).copied().flatten();
+        let change = match (v, values.first().copied().flatten()) {
+            (_, _) if r == 0 => "Reference".into(),
+            (Some(v), Some(f)) if f != 0.0 => signed(100.0 * (v - f) / f, 2),
+            _ => "-".into(),
+        };
+        vec![printed(q, v), change]
+    });
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let kappa = o.inputs.get("kappa").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let speed = o.inputs.get("speed").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+    let caption = format!(
+        "H2 measures after Smith & Wang (2004), road velocity white noise of spectral density 2π κ V (κ = {} m³/cycle, V = {} m/s); change from the first run",
+        input(kappa),
+        input(speed)
+    );
+    let mut t = table(&format!("{}-h2", slug(&o.name)), "", caption, &header, rows);
+    t.notes.push(format!(
+        "J = 2π √(κV) ‖T‖₂ from road velocity to the signal, exact from a Lyapunov equation. Unrounded: `inerterlab results {}`; the gains: `inerterlab results {} --frequencies`.",
+        o.name, o.name
+    ));
+    Ok(t)
+}
+
+pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+    let mut figures = gain_figures(o, report)?;
+    figures.extend(h2_figures(o, report)?);
+    let tables = vec![h2_table(o)?, modes_table(o)?];
+    Ok(section(o, inputs_table(o), figures, tables))
+}
