@@ -41,8 +41,12 @@ fn check_bytes_counts_the_tasks_a_run_computes() {
     for file in spec::default_spec_files(&root.join("experiments")).unwrap() {
         total += study::check_bytes("x.yaml", &std::fs::read(&file).unwrap(), &presets).unwrap();
     }
-    // The tasks `plan` lists for the same specs (a task shared by two studies counts twice).
-    let planned = inerterlab::run::plan(&inerterlab::run::Paths::at(root), &[]).unwrap();
+    // The tasks `plan` lists for the same specs (a task shared by two studies counts twice),
+    // against an empty cache: a cached optimisation would list its later generations too.
+    let empty = tempfile::tempdir().unwrap();
+    let paths =
+        inerterlab::run::Paths { cache: empty.path().join("cache"), ..inerterlab::run::Paths::at(root) };
+    let planned = inerterlab::run::plan(&paths, &[]).unwrap();
     assert_eq!(total, planned.len());
     assert!(total > 50);
     let err = study::check_bytes("bad.yaml", b"name: x\nstudy: \xff\n", &presets).unwrap_err();
