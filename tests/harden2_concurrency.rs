@@ -7,7 +7,7 @@ mod support;
 use std::collections::BTreeMap;
 use std::fs;
 use std::time::Duration;
-use support::{finish_within, tree, Project, CAR, SWEEP};
+use support::{finish_within, tree, Project, CAR, LONG, SWEEP};
 
 const LIMIT: Duration = Duration::from_secs(120);
 
@@ -137,16 +137,6 @@ fn gc_of_a_spec_file_keeps_what_the_rest_of_experiments_references() {
     assert_eq!(code, 0, "{out}{err}");
     assert_eq!(out.lines().last(), Some("removed 3 entries"), "{out}");
 }
-
-/// Enough suspension-study points that a run lasts seconds, so a signal lands mid-run.
-const LONG: &str = "name: long
-study: suspension-study
-duration: 20
-sample_rate: 100
-flywheel: table4
-parameters:
-  density: { from: 1000, to: 7000, step: 2 }
-";
 
 #[test]
 fn sigterm_and_sighup_stop_a_run_as_ctrl_c_does() {

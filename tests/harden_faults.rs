@@ -7,7 +7,7 @@ mod support;
 use std::fs;
 use std::path::Path;
 use std::time::{Duration, Instant};
-use support::{assert_no_non_finite_text, differences, tree, Project};
+use support::{assert_no_non_finite_text, differences, tree, Project, LONG, LONG_TASKS};
 
 /// The repo's own experiments (every study of the paper; ~1 s cold in debug) in a temp project.
 fn real_project() -> Project {
@@ -122,17 +122,6 @@ fn runs_killed_at_random_moments_leave_nothing_a_later_run_trusts_wrongly() {
 fn count(last: &str) -> usize {
     last.trim_start_matches("computed ").split(',').next().unwrap().parse().unwrap()
 }
-
-/// Enough suspension-study points that a run lasts seconds, so an interrupt lands mid-run.
-const LONG: &str = "name: long
-study: suspension-study
-duration: 20
-sample_rate: 100
-flywheel: table4
-parameters:
-  density: { from: 1000, to: 7000, step: 2 }
-";
-const LONG_TASKS: usize = 3001;
 
 #[test]
 fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {

@@ -41,6 +41,17 @@ parameters:
   pitch: { from: 0.04, to: 0.06, step: 0.01 }
 ";
 
+/// Enough suspension-study points that a run lasts seconds, so a signal lands mid-run.
+pub const LONG: &str = "name: long
+study: suspension-study
+duration: 20
+sample_rate: 100
+flywheel: table4
+parameters:
+  density: { from: 1000, to: 7000, step: 2 }
+";
+pub const LONG_TASKS: usize = 3001;
+
 pub const SPECS: [(&str, &str); 3] = [("sweep.yaml", SWEEP), ("car.yaml", CAR), ("study.yaml", STUDY)];
 
 pub struct Project {
