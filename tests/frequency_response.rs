@@ -82,7 +82,7 @@ fn results_rows_carry_h2_and_modes_equal_to_the_model() {
     );
     assert_eq!(lines.len(), 1 + 4 * 5);
     let last: Vec<&str> = lines[20].split(',').collect();
-    assert_eq!(last[2], "200.0");
+    assert_eq!(last[2], "200");
     assert_eq!(last[3].parse::<f64>().unwrap(), 20.0);
     let car = LinearQuarterCar::with_strut(&v, &series(200.0)).unwrap();
     let want = car.response(20.0).body_acceleration.norm();
@@ -95,15 +95,15 @@ fn results_rows_carry_h2_and_modes_equal_to_the_model() {
 #[test]
 fn bad_networks_are_located_errors() {
     let cases = [
-        ("configurations:\n  X: { strut: { parallel: [ { damper: 1500 }, { inerter: 3 } ] } }\n", "6:8", "no static stiffness"),
-        ("configurations:\n  X: { strut: { series: [ { spring: 1000 }, { damper: 0 } ] } }\n", "6:8", "decouples the masses"),
-        ("configurations:\n  X: { strut: { parallel: [ { spring: 1000, damper: 3 } ] } }\n", "6:27", "exactly one of"),
-        ("configurations:\n  X: { strut: { parallel: [ { sprin: 1000 } ] } }\n", "6:29", "did you mean `spring`"),
-        ("configurations:\n  X: { strut: { parallel: [ { spring: -5 } ] } }\n", "6:37", "must be >= 0 N/m"),
-        ("configurations:\n  X: { strut: { parallel: [] } }\n", "6:23", "empty"),
+        ("configurations:\n  X: { strut: { parallel: [ { damper: 1500 }, { inerter: 3 } ] } }\n", "6:15", "no static stiffness"),
+        ("configurations:\n  X: { strut: { series: [ { spring: 1000 }, { damper: 0 } ] } }\n", "6:15", "decouples the masses"),
+        ("configurations:\n  X: { strut: { parallel: [ { spring: 1000, damper: 3 } ] } }\n", "6:29", "exactly one of"),
+        ("configurations:\n  X: { strut: { parallel: [ { sprin: 1000 } ] } }\n", "6:31", "did you mean `spring`"),
+        ("configurations:\n  X: { strut: { parallel: [ { spring: -5 } ] } }\n", "6:39", "must be >= 0 N/m"),
+        ("configurations:\n  X: { strut: { parallel: [] } }\n", "6:27", "empty"),
         (
             "configurations:\n  X: { strut: { parallel: [ { spring: 1, name: k }, { damper: 1, name: k } ] } }\n",
-            "6:65",
+            "6:72",
             "already used",
         ),
         ("configurations:\n  X: { inerter: none }\nvary:\n  strut.b: [1]\n", "8:3", "unknown input path"),
@@ -114,13 +114,16 @@ fn bad_networks_are_located_errors() {
             "non-linear",
         ),
     ];
+    let mut wrong = Vec::new();
     for (body, at, message) in cases {
         let text = format!("name: e\nstudy: frequency-response\nvehicle: table3\nkappa: 5e-7\n{body}");
         let p = Project::with(&[("e.yaml", &text)]);
         let (code, out, err) = p.cli(&["plan"]);
-        assert_eq!(code, 2, "{body}: {out}{err}");
-        assert!(err.contains(&format!("e.yaml:{at}:")) && err.contains(message), "{body}: {err}");
+        if code != 2 || !(err.contains(&format!("e.yaml:{at}:")) && err.contains(message)) {
+            wrong.push(format!("{body}: want {at} {message}, got {code}: {out}{err}"));
+        }
     }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
 #[test]
@@ -189,7 +192,7 @@ fn response_json_has_the_contract_fields() {
 
     for (args, message) in [
         (vec!["response", "--strut", "{parallel: [{damper: 1}]}"], "no static stiffness"),
-        (vec!["response", "--strut", "{parallel: [{sprng: 1}]}"], "--strut:1:13: parallel.0.sprng"),
+        (vec!["response", "--strut", "{parallel: [{sprng: 1}]}"], "--strut:1:14: parallel.0.sprng"),
         (vec!["response", "--inerter", "none", "--strut", "{spring: 1}"], "not both"),
         (vec!["response", "--frequency", "0:1:3"], "0 < from < to"),
         (vec!["response", "--kappa", "-1"], "--kappa"),

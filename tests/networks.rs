@@ -404,7 +404,6 @@ fn the_parallel_layout_as_a_strut_is_the_quarter_car_of_eqs_9_10() {
 
 #[test]
 fn a_variable_inerter_in_series_with_a_damper_is_the_constant_one_when_its_sliders_cannot_move() {
-    let v = Vehicle::TABLE3;
     // A spring this stiff holds the sliders at rest: b(omega) = b(0) to about 1e-9.
     let flywheel = FlywheelDesign { spring_constant: 1e12, ..FlywheelDesign::TABLE2 };
     let b0 = flywheel.inertance(0.0);

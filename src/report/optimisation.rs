@@ -233,6 +233,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
             markers: gens.len() <= 30,
         }],
         layered: false,
+        log_axes: false,
     };
     let mut fig = plain_figure(
         report,
@@ -272,6 +273,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
                     markers: false,
                 }],
                 layered: true,
+                log_axes: false,
             };
             let caption = format!("Step responses of the front's extremes and knee (dashed: the paper's Table 4 design and passive optimum): {}", y_label);
             figures.push(plain_figure(report, &id, caption, chart.to_svg()?, Vec::new()));
@@ -428,7 +430,8 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
         });
     }
     let id = format!("{base}-optima");
-    let chart = Chart { id: id.clone(), x_label: data::input_axis(&swept), panels, layered: false };
+    let chart =
+        Chart { id: id.clone(), x_label: data::input_axis(&swept), panels, layered: false, log_axes: false };
     let caption = format!(
         "Optimum of {} at each {}, and the optimal design",
         y_axis.to_lowercase(),

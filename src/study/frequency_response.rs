@@ -193,7 +193,10 @@ pub(crate) fn parse(
     }
     let configurations = entries
         .into_iter()
-        .map(|(label, v)| configuration(doc, &cpath, label, v, presets))
+        .map(|(label, v)| {
+            let lpath = join(&cpath, &label);
+            configuration(doc, presets, label, v, &lpath)
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let base: Vec<FrequencySweep> = configurations
         .iter()
