@@ -8,11 +8,13 @@ note: >
   the conventional spring and damper, an inerter in parallel with them (the paper's layout),
   a damper in series with an inerter beside the spring, and the same with a spring across the
   inerter. The inertance b of the three inerter layouts is swept; the conventional car is the
-  reference of the H2 table.
+  reference of the H2 table. The RMS responses on an ISO 8608 class C road at 25 m/s are
+  predicted from its spectrum, ISO 2631-1 weighted comfort included.
 vehicle: table3
 frequency: { from: 0.1, to: 30, points: 300, scale: log }
 kappa: 5e-7
 speed: 25
+road: { speed: 25, iso8608: { class: C, seed: 1 } }
 configurations:
   Conventional:
     inerter: none

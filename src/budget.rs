@@ -125,6 +125,24 @@ pub fn cost(task: &Task) -> Cost {
             };
             Cost { peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE, held, steps, rows: n }
         }
+        // A simulation a frequency, kept one at a time; a row of seven numbers each.
+        TaskInput::Describing(sweep) => {
+            let n = sweep.frequency.len() as u64;
+            // An unstable frozen car is refused when the task runs; cost it as a minute a point.
+            let durations = sweep.durations().unwrap_or_else(|_| vec![60.0; sweep.frequency.len()]);
+            let longest = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f).fold(0.0, f64::max);
+            let samples = (longest * crate::model::describing::SAMPLES_PER_PERIOD as f64) as u64;
+            Cost {
+                peak: TASK_OVERHEAD_BYTES + samples * SIMULATION_BYTES_PER_SAMPLE,
+                held: n * HELD_BYTES_PER_VALUE,
+                steps: durations.iter().sum::<f64>() * STEPS_PER_SECOND,
+                rows: n,
+            }
+        }
+        // Eigenvalues, a Lyapunov solve and a quadrature of a few thousand gains: one row.
+        TaskInput::Linear(_) => {
+            Cost { peak: TASK_OVERHEAD_BYTES, held: HELD_BYTES_PER_VALUE, steps: 0.0, rows: 4096 }
+        }
         // A few complex solves a frequency: no solver steps, a row of seven numbers each.
         TaskInput::Frequency(sweep) => {
             let n = sweep.frequency.len() as u64;

@@ -163,25 +163,10 @@ pub fn first_non_finite(frame: &DataFrame) -> Option<String> {
 fn task_key(meta: &serde_json::Value) -> Result<String, String> {
     use crate::plan::{key_of, Field, Fields, TaskKind};
     let kind = meta.get("kind").and_then(|k| k.as_str()).ok_or("its sidecar names no task kind")?;
-    // Exhaustive, so a new kind does not compile until it is listed here.
-    let kind_of = |k: TaskKind| match k {
-        TaskKind::InertanceSweep
-        | TaskKind::Simulation
-        | TaskKind::SuspensionPoint
-        | TaskKind::Evaluation
-        | TaskKind::FrequencyResponse => k,
-    };
-    let kind = [
-        TaskKind::InertanceSweep,
-        TaskKind::Simulation,
-        TaskKind::SuspensionPoint,
-        TaskKind::Evaluation,
-        TaskKind::FrequencyResponse,
-    ]
-    .into_iter()
-    .map(kind_of)
-    .find(|k| k.as_str() == kind)
-    .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
+    let kind = TaskKind::ALL
+        .into_iter()
+        .find(|k| k.as_str() == kind)
+        .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
     let version = meta.get("model_version").and_then(|v| v.as_u64());
     if version != Some(u64::from(crate::model::MODEL_VERSION)) {
         return Err(format!(

@@ -91,12 +91,14 @@ enum Command {
         #[arg(long, value_name = "SIZE")]
         memory: Option<String>,
     },
-    /// Frequency response, modes and H2 measures (J1, J3, J5) of the linear quarter car.
+    /// Frequency response, modes and H2 measures (J1, J3, J5) of the linear quarter car; with
+    /// a variable inerter, its describing function (simulated) at `--amplitude`.
     Response {
         /// A preset (table3) or a YAML file of vehicle parameters.
         #[arg(long, default_value = "table3")]
         vehicle: String,
-        /// none | passive:<b kg> (beside the vehicle's spring and damper).
+        /// none | passive:<b kg> | variable:<flywheel preset or file> (beside the vehicle's
+        /// spring and damper).
         #[arg(long)]
         inerter: Option<String>,
         /// The whole suspension as a network, e.g. '{parallel: [{spring: 22000}, {damper: 1500}]}'.
@@ -111,6 +113,9 @@ enum Command {
         /// Vehicle speed of the H2 measures [m/s].
         #[arg(long, default_value_t = crate::model::linear::DEFAULT_SPEED, allow_negative_numbers = true)]
         speed: f64,
+        /// Sine road amplitude of a variable inerter's describing function [m].
+        #[arg(long, default_value_t = crate::study::frequency_response::DEFAULT_AMPLITUDE, allow_negative_numbers = true)]
+        amplitude: f64,
         #[arg(long, value_enum, default_value = "json")]
         format: Format,
     },
@@ -821,8 +826,9 @@ fn run(command: Command) -> Result<String, UsageError> {
                 }
             })
         }
-        Command::Response { vehicle, inerter, strut, frequency, kappa, speed, format } => {
-            response(&vehicle, inerter.as_deref(), strut.as_deref(), &frequency, kappa, speed, format)
+        Command::Response { vehicle, inerter, strut, frequency, kappa, speed, amplitude, format } => {
+            let (kappa_speed, how) = ((kappa, speed), (amplitude, format));
+            response(&vehicle, inerter.as_deref(), strut.as_deref(), &frequency, kappa_speed, how)
         }
         Command::Plan { .. }
         | Command::Run { .. }
@@ -843,9 +849,8 @@ fn response(
     inerter: Option<&str>,
     strut: Option<&str>,
     frequency: &str,
-    kappa: f64,
-    speed: f64,
-    format: Format,
+    (kappa, speed): (f64, f64),
+    (amplitude, format): (f64, Format),
 ) -> Result<String, UsageError> {
     use crate::model::linear::LinearQuarterCar;
     use crate::model::strut::Suspension;
@@ -865,6 +870,25 @@ fn response(
         }
     }
     let frequencies = parse_frequencies(frequency)?;
+    if crate::model::describing::is_nonlinear(&suspension) {
+        if !(amplitude.is_finite() && amplitude > 0.0 && amplitude <= 1.0) {
+            return Err(UsageError(format!("--amplitude: must be in (0, 1] m, got {amplitude}")));
+        }
+        if let Suspension::Strut(s) = &suspension {
+            crate::model::strut_car::supported(s).map_err(|e| UsageError(e.to_string()))?;
+        }
+        let sweep = crate::model::describing::DescribingSweep {
+            vehicle,
+            suspension,
+            amplitude,
+            frequency: frequencies,
+            tolerances: Default::default(),
+        };
+        let points = sweep.compute().map_err(|e| UsageError(e.to_string()))?;
+        // No modes or H2 for a non-linear car: the contract's keys stay, empty.
+        let extra = serde_json::json!({ "modes": [], "h2": null, "amplitude": amplitude });
+        return Ok(response_text(&points, extra, format));
+    }
     let car = LinearQuarterCar::new(&vehicle, &suspension).map_err(|e| UsageError(e.to_string()))?;
     let points: Vec<_> = frequencies.iter().map(|&f| car.response(f)).collect();
     if let Some(bad) = points.iter().find(|p| !p.body_acceleration.norm().is_finite()) {
@@ -873,9 +897,18 @@ fn response(
             bad.frequency
         )));
     }
-    Ok(match format {
+    let h2 = car.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
+    Ok(response_text(&points, serde_json::json!({ "modes": car.modes(), "h2": h2 }), format))
+}
+
+/// The gain rows as JSON (`{"rows": [..]}` plus `extra`'s keys) or CSV.
+fn response_text(
+    points: &[crate::model::linear::FrequencyPoint],
+    extra: serde_json::Value,
+    format: Format,
+) -> String {
+    match format {
         Format::Json => {
-            let h2 = car.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
             let rows: Vec<_> = points
                 .iter()
                 .map(|p| {
@@ -887,19 +920,22 @@ fn response(
                     })
                 })
                 .collect();
-            let json = serde_json::json!({ "rows": rows, "modes": car.modes(), "h2": h2 });
-            serde_json::to_string_pretty(&json).unwrap() + "\n"
+            let mut json = serde_json::json!({ "rows": rows });
+            if let (Some(map), serde_json::Value::Object(more)) = (json.as_object_mut(), extra) {
+                map.extend(more);
+            }
+            serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"
         }
         Format::Csv => {
             let mut s = String::from("frequency,body_acceleration,suspension_travel,dynamic_tire_load\n");
-            for p in &points {
+            for p in points {
                 let (a, t, l) =
                     (p.body_acceleration.norm(), p.suspension_travel.norm(), p.dynamic_tire_load.norm());
                 let _ = writeln!(s, "{},{a},{t},{l}", p.frequency);
             }
             s
         }
-    })
+    }
 }
 
 /// `f1,f2,...` (rising, > 0) or `from:to:points`, log-spaced with both ends.

@@ -7,8 +7,9 @@
 //! fingerprints). The fields are kept beside the cache entry so a later plan can say which of
 //! them changed.
 
+use crate::model::describing::DescribingSweep;
 use crate::model::flywheel::FlywheelDesign;
-use crate::model::linear::FrequencySweep;
+use crate::model::linear::{FrequencySweep, LinearMeasures};
 use crate::model::quarter_car::Simulation;
 use crate::model::MODEL_VERSION;
 use crate::quantity::format_value;
@@ -30,9 +31,27 @@ pub enum TaskKind {
     Evaluation,
     /// Gains and phases of the linear quarter car, a row per frequency (`FREQUENCY_COLUMNS`).
     FrequencyResponse,
+    /// The same columns for the non-linear car at one road amplitude, by simulation
+    /// (`model::describing`).
+    DescribingFunction,
+    /// One candidate of an optimisation on the linear model, without a time simulation: a row
+    /// of `LINEAR_COLUMNS` (the `random.*` ones only when its road is given).
+    LinearEvaluation,
 }
 
 impl TaskKind {
+    /// Every kind, so a sidecar's kind name reads back (`as_str` is exhaustive: a new kind
+    /// does not compile until it has a name, and belongs here too).
+    pub const ALL: [TaskKind; 7] = [
+        TaskKind::InertanceSweep,
+        TaskKind::Simulation,
+        TaskKind::SuspensionPoint,
+        TaskKind::Evaluation,
+        TaskKind::FrequencyResponse,
+        TaskKind::DescribingFunction,
+        TaskKind::LinearEvaluation,
+    ];
+
     pub fn as_str(self) -> &'static str {
         match self {
             TaskKind::InertanceSweep => "inertance-sweep",
@@ -40,6 +59,8 @@ impl TaskKind {
             TaskKind::SuspensionPoint => "suspension-point",
             TaskKind::Evaluation => "evaluation",
             TaskKind::FrequencyResponse => "frequency-response",
+            TaskKind::DescribingFunction => "describing-function",
+            TaskKind::LinearEvaluation => "linear-evaluation",
         }
     }
 }
@@ -50,6 +71,8 @@ pub enum TaskInput {
     Sweep { design: FlywheelDesign, omega: Vec<f64> },
     Simulation(Simulation),
     Frequency(FrequencySweep),
+    Describing(DescribingSweep),
+    Linear(LinearMeasures),
 }
 
 /// One resolved input value.
@@ -132,9 +155,30 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
         ],
         TaskKind::SuspensionPoint => &POINT_COLUMNS,
         TaskKind::Evaluation => crate::quantity::metric_names_static(),
-        TaskKind::FrequencyResponse => &FREQUENCY_COLUMNS,
+        TaskKind::FrequencyResponse | TaskKind::DescribingFunction => &FREQUENCY_COLUMNS,
+        TaskKind::LinearEvaluation => &LINEAR_COLUMNS,
     }
 }
+
+/// The columns of this task's frame: its kind's, but a linear evaluation without a road has
+/// only the H2 measures.
+pub fn task_columns(task: &Task) -> &'static [&'static str] {
+    match &task.input {
+        TaskInput::Linear(m) if m.road.is_none() => &LINEAR_COLUMNS[..3],
+        _ => frame_columns(task.kind),
+    }
+}
+
+/// The H2 measures, then the RMS responses predicted on a random road (`model::linear`).
+pub const LINEAR_COLUMNS: [&str; 7] = [
+    "h2.J1",
+    "h2.J3",
+    "h2.J5",
+    "random.body_acceleration.rms",
+    "random.body_acceleration.weighted_rms",
+    "random.dynamic_tire_load.rms",
+    "random.suspension_travel.rms",
+];
 
 /// Gains per unit road displacement and their phases [degrees], `model::linear::OUTPUTS` order.
 pub const FREQUENCY_COLUMNS: [&str; 7] = [
@@ -287,6 +331,8 @@ pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: Ta
         TaskInput::Sweep { design, omega } => fields_of(&SweepInputs { flywheel: design, omega }),
         TaskInput::Simulation(sim) => simulation_fields(sim),
         TaskInput::Frequency(sweep) => fields_of(sweep),
+        TaskInput::Describing(sweep) => fields_of(sweep),
+        TaskInput::Linear(m) => fields_of(m),
     };
     let key = key_of(kind, &fields);
     Task { study: study.to_string(), label, series, kind, input, fields, key }

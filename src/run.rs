@@ -10,7 +10,7 @@ use crate::cache::{Cache, CacheError, Lookup};
 use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
-use crate::plan::{self, frame_columns, frame_of, Change, Task, TaskInput, TaskKind};
+use crate::plan::{self, frame_of, task_columns, Change, Task, TaskInput, TaskKind};
 use crate::results::StudyOutput;
 use crate::shard::Shard;
 use crate::spec::{self, SpecError};
@@ -161,19 +161,21 @@ fn expected_rows(task: &Task) -> usize {
         (TaskInput::Simulation(_), TaskKind::SuspensionPoint | TaskKind::Evaluation) => 1,
         (TaskInput::Simulation(sim), _) => sim.sample_count(),
         (TaskInput::Frequency(sweep), _) => sweep.frequency.len(),
+        (TaskInput::Describing(sweep), _) => sweep.frequency.len(),
+        (TaskInput::Linear(_), _) => 1,
     }
 }
 
 /// Whether a frame from the cache has the shape its task produces.
 fn fits(task: &Task, frame: &DataFrame) -> bool {
     let names: Vec<&str> = frame.get_column_names().iter().map(|c| c.as_str()).collect();
-    names == frame_columns(task.kind) && frame.height() == expected_rows(task)
+    names == task_columns(task) && frame.height() == expected_rows(task)
 }
 
 /// Computes one task's frame with the model (no cache involved).
 pub fn compute(task: &Task) -> Result<DataFrame, String> {
     let simulate = |sim| quarter_car::simulate(sim).map_err(|e: SimulationError| e.to_string());
-    let names = frame_columns(task.kind);
+    let names = task_columns(task);
     match (&task.input, task.kind) {
         (TaskInput::Sweep { design, omega }, _) => {
             let states: Vec<_> = omega.iter().map(|&w| design.state_at(w)).collect();
@@ -218,17 +220,28 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
             ])
         }
         (TaskInput::Frequency(sweep), _) => {
-            let points = sweep.compute().map_err(|e| e.to_string())?;
-            let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
-            let signals: [fn(&FrequencyPoint) -> Complex<f64>; 3] =
-                [|p| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
-            for (i, signal) in signals.iter().enumerate() {
-                columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
-                columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
-            }
-            frame_of(columns)
+            frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)
+        }
+        (TaskInput::Describing(sweep), _) => {
+            frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)
+        }
+        (TaskInput::Linear(m), _) => {
+            let row = m.compute().map_err(|e| e.to_string())?;
+            frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
         }
     }
+}
+
+/// A frame of `FREQUENCY_COLUMNS`: each signal's gain and phase at each frequency.
+fn frequency_frame(names: &[&str], points: Vec<FrequencyPoint>) -> Result<DataFrame, String> {
+    let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
+    let signals: [fn(&FrequencyPoint) -> Complex<f64>; 3] =
+        [|p| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
+    for (i, signal) in signals.iter().enumerate() {
+        columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
+        columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
+    }
+    frame_of(columns)
 }
 
 /// What `run` did.
@@ -622,7 +635,7 @@ fn compute_error(task: &Task, message: String) -> RunError {
 
 /// A cache read that also checks the frame has its task's columns and row count.
 fn lookup(cache: &Cache, task: &Task) -> Lookup {
-    let shape = crate::cache::Shape { rows: expected_rows(task), columns: frame_columns(task.kind) };
+    let shape = crate::cache::Shape { rows: expected_rows(task), columns: task_columns(task) };
     match cache.get_expecting(&task.key, Some(shape)) {
         Lookup::Hit(frame) if !fits(task, &frame) => Lookup::Corrupt(format!(
             "a frame of {} rows and columns {:?} does not fit a {} task",

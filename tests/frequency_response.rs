@@ -108,11 +108,6 @@ fn bad_networks_are_located_errors() {
         ),
         ("configurations:\n  X: { inerter: none }\nvary:\n  strut.b: [1]\n", "8:3", "unknown input path"),
         ("configurations:\n  X: { inerter: none }\nfrequency: { from: 5, to: 1, points: 3 }\n", "7:27", "must exceed"),
-        (
-            "configurations:\n  X: { inerter: { variable: { flywheel: table4 } } }\n",
-            "6:6",
-            "non-linear",
-        ),
     ];
     let mut wrong = Vec::new();
     for (body, at, message) in cases {

@@ -237,3 +237,68 @@ configurations:
     eprintln!("passive (b, c) front: NSGA-II {} designs HV {hf:.4}, 12x12 grid front {} designs HV {hg:.4}, ratio {:.4}", f.len(), g.len(), hf / hg);
     assert!(hf / hg > 0.97, "NSGA-II front {hf} against the grid's {hg}");
 }
+
+/// Smith & Wang's optimal J1 against static stiffness, on the linear model (no simulation):
+/// each optimum's J1 is the linear model's at the optimal damping, and no damping on a fine
+/// scan of the same strut beats it by more than the search's tolerance.
+#[test]
+fn optimal_j1_of_a_strut_on_the_linear_model() {
+    use inerterlab::model::linear::LinearQuarterCar;
+    use inerterlab::model::quarter_car::Vehicle;
+    use inerterlab::model::strut::{Element, Strut};
+    let spec = "name: j1
+study: optimisation
+vehicle: table3
+configuration:
+  strut: { parallel: [ { spring: 20000, name: k }, { damper: 1500, name: c } ] }
+variables:
+  strut.c: [100, 20000]
+objectives: [ minimise h2.J1 ]
+for_each:
+  strut.k: [15000, 60000]
+algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }
+";
+    let p = Project::with(&[("j1.yaml", spec)]);
+    p.run_ok();
+    let out = csv(&p, &["results", "j1"]);
+    assert_eq!(out.lines().next().unwrap(), "study,configuration,strut.k,strut.c,h2.J1");
+    let j1 = |k: f64, c: f64| {
+        let strut = Strut::new(Element::Parallel(vec![
+            Strut::new(Element::Spring(k)),
+            Strut::new(Element::Damper(c)),
+        ]));
+        LinearQuarterCar::with_strut(&Vehicle::TABLE3, &strut).unwrap().h2(5e-7, 25.0).unwrap().j1
+    };
+    let rows: Vec<Vec<f64>> =
+        out.lines().skip(1).map(|l| l.split(',').skip(2).map(|c| c.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        let (k, c, best) = (row[0], row[1], row[2]);
+        assert!((j1(k, c) - best).abs() <= 1e-12 * best, "{row:?}");
+        let scanned = (0..=400).map(|i| j1(k, 100.0 + 49.75 * i as f64)).fold(f64::INFINITY, f64::min);
+        assert!(best <= scanned * (1.0 + 1e-6), "k {k}: optimum {best} at c {c}, scan finds {scanned}");
+    }
+
+    for (body, message) in [
+        ("objectives: [ minimise h2.J1, minimise suspension_travel.peak ]", "one or the other"),
+        ("objectives: [ minimise random.body_acceleration.rms ]", "ISO 8608 road"),
+    ] {
+        let text = spec.replace("objectives: [ minimise h2.J1 ]", body).replace(
+            "algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }\n",
+            if body.contains(',') {
+                ""
+            } else {
+                "algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }\n"
+            },
+        );
+        let text = if body.contains(',') {
+            text.replace("for_each:\n  strut.k: [15000, 60000]\n", "")
+        } else {
+            text
+        };
+        let p = Project::with(&[("j1.yaml", &text)]);
+        let (code, _, err) = p.cli(&["plan"]);
+        assert_eq!(code, 2, "{body}: {err}");
+        assert!(err.contains("experiments/j1.yaml:") && err.contains(message), "{body}: {err}");
+    }
+}

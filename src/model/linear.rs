@@ -29,7 +29,9 @@
 //! J = 2 pi sqrt(kappa V) ||T_{w -> y}||_2 for y = body acceleration (J1), dynamic tyre load (J3),
 //! suspension travel (J5).
 
+use super::comfort::wk_gain;
 use super::quarter_car::{Inerter, Vehicle};
+use super::road::iso8608::{displacement_psd, RandomRoad};
 use super::strut::{Element, Strut, StrutError, Suspension};
 use nalgebra::{Complex, DMatrix, DVector};
 use std::f64::consts::PI;
@@ -56,6 +58,8 @@ pub enum LinearError {
     NotStable { frequency: f64, damping_ratio: f64, why: &'static str },
     #[error("vehicle: {0}")]
     Vehicle(String),
+    #[error("the response to the random road: {0}")]
+    Random(String),
 }
 
 /// A subnetwork as an LTI map from in to out: out = e in' + d in + c.x, x' = a x + b in.
@@ -513,6 +517,180 @@ impl LinearQuarterCar {
     }
 }
 
+/// RMS responses to a stationary random road (`LinearQuarterCar::random_response`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RandomResponse {
+    /// [m/s^2]
+    pub body_acceleration: f64,
+    /// ISO 2631-1 Wk-weighted [m/s^2]
+    pub weighted_body_acceleration: f64,
+    /// [N]
+    pub dynamic_tire_load: f64,
+    /// [m]
+    pub suspension_travel: f64,
+}
+
+/// Gauss-Legendre 5-point nodes on [-1, 1] and their weights (exact for degree-9 polynomials).
+const GAUSS_NODES: [f64; 5] =
+    [-0.906_179_845_938_664, -0.538_469_310_105_683_1, 0.0, 0.538_469_310_105_683_1, 0.906_179_845_938_664];
+const GAUSS_WEIGHTS: [f64; 5] = [
+    0.236_926_885_056_189_1,
+    0.478_628_670_499_366_5,
+    0.568_888_888_888_888_9,
+    0.478_628_670_499_366_5,
+    0.236_926_885_056_189_1,
+];
+
+/// The quadrature's relative tolerance on each output's mean square.
+const RANDOM_TOLERANCE: f64 = 1e-9;
+/// Panel splits allowed; a response that needs more is refused rather than printed wrong.
+const MAX_SPLITS: usize = 100_000;
+/// Breakpoints around each mode, in half-power bandwidths (zeta f) from its frequency: a
+/// lightly damped resonance narrower than the base panels is never stepped over.
+const MODE_OFFSETS: [f64; 9] = [-30.0, -10.0, -3.0, -1.0, 0.0, 1.0, 3.0, 10.0, 30.0];
+/// Base panels, even in ln n, before the modes' breakpoints are added.
+const BASE_PANELS: usize = 64;
+
+/// Mean squares of [acceleration, weighted acceleration, tyre load, travel] on one panel.
+type Squares = [f64; 4];
+
+/// One panel of the adaptive quadrature: its estimate (two half-panel rules) and the error
+/// estimate (their difference from the whole-panel rule), `key` the error relative to scale.
+struct Panel {
+    a: f64,
+    b: f64,
+    halves: [Squares; 2],
+    error: Squares,
+    key: f64,
+}
+
+impl PartialEq for Panel {
+    fn eq(&self, other: &Self) -> bool {
+        self.key.total_cmp(&other.key).is_eq()
+    }
+}
+impl Eq for Panel {}
+impl PartialOrd for Panel {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Panel {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.key.total_cmp(&other.key)
+    }
+}
+
+fn add(a: Squares, b: Squares) -> Squares {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+}
+
+impl LinearQuarterCar {
+    /// The RMS of each output driven by a stationary road of one-sided displacement PSD Gd(n)
+    /// (ISO 8608, `iso8608::displacement_psd`) over `road.band` [cycles/m] at `speed` [m/s]:
+    ///
+    /// ```text
+    /// sigma_y^2 = integral_{n_min}^{n_max} |H_y(j 2 pi V n)|^2 Gd(n) dn
+    /// ```
+    ///
+    /// (the road seen in time has PSD Gd(f / V) / V at f = V n). Body acceleration is also
+    /// weighted by |Wk(V n)|^2 (ISO 2631-1, `comfort::wk_gain`). This is the ensemble mean over
+    /// seeds and the limit of a long road: a generated road of length L has the mean square
+    /// sum_i |H_y(n_i)|^2 Gd(n_i) dn at n_i = i / L, which tends to the integral as L grows.
+    ///
+    /// No crate integrates a vector of complex-rational integrands this way, and the rule is
+    /// short: globally adaptive 5-point Gauss-Legendre in ln n (the PSD is a power law and
+    /// resonances are narrow in relative frequency), as QUADPACK's QAG does it: panels broken at
+    /// each mode's frequency and a few bandwidths around it, then the panel of largest error
+    /// bisected until every output's summed error is below 1e-9 of its mean square.
+    pub fn random_response(&self, road: &RandomRoad, speed: f64) -> Result<RandomResponse, LinearError> {
+        let [n_min, n_max] = road.band;
+        if !(speed.is_finite() && speed > 0.0 && n_min > 0.0 && n_max > n_min && n_max.is_finite()) {
+            return Err(LinearError::Random(format!(
+                "it needs speed > 0 and 0 < n_min < n_max, got speed {speed}, band [{n_min}, {n_max}]"
+            )));
+        }
+        let (u0, u1) = (n_min.ln(), n_max.ln());
+        let mut breaks: Vec<f64> =
+            (0..=BASE_PANELS).map(|i| u0 + (u1 - u0) * i as f64 / BASE_PANELS as f64).collect();
+        for m in self.modes() {
+            for k in MODE_OFFSETS {
+                let f = m.frequency * (1.0 + k * m.damping_ratio.min(0.5));
+                let u = (f / speed).ln();
+                if f > 0.0 && u > u0 && u < u1 {
+                    breaks.push(u);
+                }
+            }
+        }
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * (u1 - u0));
+        let rule = |a: f64, b: f64| -> Squares {
+            let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+            let mut sum = [0.0; 4];
+            for (x, w) in GAUSS_NODES.iter().zip(GAUSS_WEIGHTS) {
+                let n = (mid + half * x).exp();
+                let f = speed * n;
+                let g = self.response(f);
+                // dn = n du over a panel of half-width `half`.
+                let weight = w * half * n * displacement_psd(road.roughness, road.waviness, n);
+                let a2 = g.body_acceleration.norm_sqr();
+                sum[0] += weight * a2;
+                sum[1] += weight * a2 * wk_gain(f).powi(2);
+                sum[2] += weight * g.dynamic_tire_load.norm_sqr();
+                sum[3] += weight * g.suspension_travel.norm_sqr();
+            }
+            sum
+        };
+        let first: Vec<Squares> = breaks.windows(2).map(|w| rule(w[0], w[1])).collect();
+        // Each output's error is judged against its first estimate (fixed, so keys stay valid).
+        let scale = first.iter().fold([0.0; 4], |t, p| add(t, *p)).map(|v| v.abs().max(f64::MIN_POSITIVE));
+        let panel = |a: f64, b: f64, whole: Squares| -> Panel {
+            let m = 0.5 * (a + b);
+            let halves = [rule(a, m), rule(m, b)];
+            let sum = add(halves[0], halves[1]);
+            let error: Squares = std::array::from_fn(|k| (sum[k] - whole[k]).abs());
+            let key = (0..4).map(|k| error[k] / scale[k]).fold(0.0, f64::max);
+            Panel { a, b, halves, error, key }
+        };
+        let mut heap: std::collections::BinaryHeap<Panel> =
+            breaks.windows(2).zip(&first).map(|(w, &whole)| panel(w[0], w[1], whole)).collect();
+        let settled = |heap: &std::collections::BinaryHeap<Panel>| {
+            let error = heap.iter().fold([0.0; 4], |t, p| add(t, p.error));
+            let total = heap.iter().fold([0.0; 4], |t, p| add(t, add(p.halves[0], p.halves[1])));
+            ((0..4).all(|k| error[k] <= RANDOM_TOLERANCE * total[k].abs()), total)
+        };
+        let mut splits = 0;
+        let total = loop {
+            // The exact sums cost a pass over the panels: taken every 64 splits.
+            if splits % 64 == 0 {
+                let (done, total) = settled(&heap);
+                if done {
+                    break total;
+                }
+            }
+            let Some(worst) = heap.pop() else { break [0.0; 4] };
+            let m = 0.5 * (worst.a + worst.b);
+            if splits >= MAX_SPLITS || !(m > worst.a && m < worst.b) {
+                let why = "the integral over the band does not settle (a resonance too sharp to resolve)";
+                return Err(LinearError::Random(why.into()));
+            }
+            heap.push(panel(worst.a, m, worst.halves[0]));
+            heap.push(panel(m, worst.b, worst.halves[1]));
+            splits += 1;
+        };
+        if total.iter().any(|v| !v.is_finite()) {
+            return Err(LinearError::Random("it is not finite".into()));
+        }
+        let rms = total.map(|v| v.max(0.0).sqrt());
+        Ok(RandomResponse {
+            body_acceleration: rms[0],
+            weighted_body_acceleration: rms[1],
+            dynamic_tire_load: rms[2],
+            suspension_travel: rms[3],
+        })
+    }
+}
+
 /// One frequency-response computation: its serde form is its cache key
 /// (`vehicle.*`, `inerter.*` or `strut.*`, `frequency`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -545,4 +723,43 @@ impl FrequencySweep {
 /// Phase of a gain [degrees], in (-180, 180].
 pub fn phase_degrees(g: Complex<f64>) -> f64 {
     g.arg().to_degrees()
+}
+
+/// An ISO 8608 road at a speed [m/s], as the `random.*` measures see it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RandomRoadAt {
+    pub speed: f64,
+    pub iso8608: RandomRoad,
+}
+
+/// The linear measures of one design (an optimisation's candidate): H2 at `kappa` and
+/// `speed`, and with `road` the RMS responses predicted on it. Its serde form is its cache key.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LinearMeasures {
+    pub vehicle: Vehicle,
+    #[serde(flatten)]
+    pub suspension: Suspension,
+    pub kappa: f64,
+    pub speed: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub road: Option<RandomRoadAt>,
+}
+
+impl LinearMeasures {
+    /// J1, J3, J5, then (with a road) the four `random.*` RMS values, in that order.
+    pub fn compute(&self) -> Result<Vec<f64>, LinearError> {
+        let car = LinearQuarterCar::new(&self.vehicle, &self.suspension)?;
+        let h2 = car.h2(self.kappa, self.speed)?;
+        let mut out = vec![h2.j1, h2.j3, h2.j5];
+        if let Some(r) = &self.road {
+            let rms = car.random_response(&r.iso8608, r.speed)?;
+            out.extend([
+                rms.body_acceleration,
+                rms.weighted_body_acceleration,
+                rms.dynamic_tire_load,
+                rms.suspension_travel,
+            ]);
+        }
+        Ok(out)
+    }
 }

@@ -1,6 +1,7 @@
 //! The physics: pure functions of SI quantities, no I/O.
 
 pub mod comfort;
+pub mod describing;
 pub mod flywheel;
 pub mod linear;
 pub mod metrics;

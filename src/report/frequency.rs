@@ -19,7 +19,7 @@ const GAINS: [(&str, &str); 3] = [
     ("suspension_travel", "Suspension travel per road displacement (m per m)"),
 ];
 
-const H2: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
+use crate::study::frequency_response::{H2_COLUMNS as H2, RANDOM_COLUMNS as RANDOM};
 
 /// Most curves in one gain figure; more runs get a figure per configuration.
 const MAX_CURVES: usize = 7;
@@ -50,6 +50,11 @@ fn run_rows(
             row
         })
         .collect()
+}
+
+/// Whether run `i` is a describing function (it has an `amplitude`).
+fn is_describing(o: &StudyOutput, i: usize) -> bool {
+    summary_numbers(o, "amplitude").is_ok_and(|a| a.get(i).copied().flatten().is_some())
 }
 
 fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
@@ -96,8 +101,13 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
             log_axes: true,
         };
         let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
+        let describing = if runs.iter().any(|&i| is_describing(o, i)) {
+            "; runs labelled A = … m have a variable inerter: their gain is its describing function, the steady-state fundamental on a sine road of that amplitude, by simulation"
+        } else {
+            ""
+        };
         let caption = format!(
-            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log)"
+            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log{describing})"
         );
         figures.push(figure(report, &id, "", caption, chart)?);
     }
@@ -142,13 +152,14 @@ fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
     Ok(t)
 }
 
-fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
+/// A row per run: each of `names` at its printed precision, and its change from the first run.
+fn change_table(o: &StudyOutput, names: &[&str], id: &str, caption: String) -> Result<Table, ReportError> {
     let mut header = vec!["Run".to_string()];
     let mut columns = Vec::new();
-    for name in H2 {
+    for &name in names {
         let q = quantity(o, name)?;
         header.push(q.axis());
-        header.push(format!("{} change (%)", name.trim_start_matches("h2.")));
+        header.push("Change (%)".into());
         columns.push((q, summary_numbers(o, name)?));
     }
     let rows = run_rows(o, &columns, |q, values, r| {
@@ -161,6 +172,10 @@ fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
         vec![printed(q, v), change]
     });
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    Ok(table(&format!("{}-{id}", slug(&o.name)), "", caption, &header, rows))
+}
+
+fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
     let kappa = o.inputs.get("kappa").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
     let speed = o.inputs.get("speed").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
     let caption = format!(
@@ -168,7 +183,7 @@ fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
         input(kappa),
         input(speed)
     );
-    let mut t = table(&format!("{}-h2", slug(&o.name)), "", caption, &header, rows);
+    let mut t = change_table(o, &H2, "h2", caption)?;
     t.notes.push(format!(
         "J = 2π √(κV) ‖T‖₂ from road velocity to the signal, exact from a Lyapunov equation. Unrounded: `inerterlab results {}`; the gains: `inerterlab results {} --frequencies`.",
         o.name, o.name
@@ -176,9 +191,36 @@ fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
     Ok(t)
 }
 
+/// The RMS responses predicted on the study's ISO 8608 road, when it gives one.
+fn random_table(o: &StudyOutput) -> Result<Option<Table>, ReportError> {
+    let Some(road) = o.inputs.get("road") else { return Ok(None) };
+    let iso = &road["iso8608"];
+    let number = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let roughness = number(&iso["roughness"]);
+    let waviness = number(&iso["waviness"]);
+    let class = crate::model::road::iso8608::class_of(roughness, waviness)
+        .map_or_else(String::new, |c| format!("class {c}, "));
+    let caption = format!(
+        "RMS responses predicted on an ISO 8608 road ({class}Gd(n₀) = {} m³, w = {}, {} to {} cycles/m) at {} m/s; change from the first run",
+        input(roughness * 1e6) + "×10⁻⁶",
+        input(waviness),
+        input(number(&iso["band"][0])),
+        input(number(&iso["band"][1])),
+        input(number(&road["speed"])),
+    );
+    let mut t = change_table(o, &RANDOM, "random", caption)?;
+    t.notes.push(
+        "σ² = ∫ |H(j2πVn)|² Gd(n) dn over the road's band, from the linear model's gains (Wk-weighted for the weighted RMS, ISO 2631-1): the mean over seeds of a long road, without a time simulation."
+            .into(),
+    );
+    Ok(Some(t))
+}
+
 pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
     let mut figures = gain_figures(o, report)?;
     figures.extend(h2_figures(o, report)?);
-    let tables = vec![h2_table(o)?, modes_table(o)?];
+    let mut tables = vec![h2_table(o)?];
+    tables.extend(random_table(o)?);
+    tables.push(modes_table(o)?);
     Ok(section(o, inputs_table(o), figures, tables))
 }

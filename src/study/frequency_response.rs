@@ -7,8 +7,12 @@
 
 use super::quarter_car::{configuration, Configuration};
 use super::{column, group, Assembled, Planned, Tidy};
+use crate::model::describing::{self, DescribingSweep};
 use crate::model::linear::{FrequencySweep, LinearQuarterCar, DEFAULT_KAPPA, DEFAULT_SPEED};
+use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{Inerter, Vehicle};
+use crate::model::road::iso8608::RandomRoad;
+use crate::model::road::Profile;
 use crate::model::strut::Suspension;
 use crate::plan::{Task, TaskInput, TaskKind, FREQUENCY_COLUMNS};
 use crate::results::{Series, StudyOutput};
@@ -34,7 +38,21 @@ pub const KEYS: &[Key] = &[
     ),
     k("frequency-response", "kappa", NUM, "m^3/cycle", "5e-7"),
     k("frequency-response", "speed", NUM, "m/s", "25"),
+    k(
+        "frequency-response",
+        "road",
+        "road map with an `iso8608` profile and its `speed`",
+        "-",
+        "none (no `random.*` predictions)",
+    ),
     k("frequency-response", "vary", "map: input path to values", "-", "none (one run per configuration)"),
+    k(
+        "frequency-response",
+        "amplitudes",
+        "list of numbers",
+        "m",
+        "[0.01] (configurations with a variable inerter only)",
+    ),
     k("frequency", "from", NUM, "Hz", REQ),
     k("frequency", "to", NUM, "Hz", REQ),
     k("frequency", "points", "whole number", "-", REQ),
@@ -54,6 +72,9 @@ pub struct FrequencyResponseStudy {
     /// Road roughness [m^3/cycle] and speed [m/s] of the H2 measures.
     pub kappa: f64,
     pub speed: f64,
+    /// An ISO 8608 road and its speed [m/s]: each run's RMS responses to it are predicted
+    /// from its PSD (`random.*`).
+    pub road: Option<(RandomRoad, f64)>,
     pub configurations: Vec<Configuration>,
     /// Each `vary:` input path with its values, in file order.
     pub vary: Vec<(String, Vec<f64>)>,
@@ -67,7 +88,13 @@ pub struct FrequencyRun {
     pub configuration: usize,
     pub inputs: BTreeMap<String, f64>,
     pub sweep: FrequencySweep,
+    /// The sine road's amplitude [m] of a non-linear run's describing function; `None` for a
+    /// linear run (its gains do not depend on amplitude).
+    pub amplitude: Option<f64>,
 }
+
+/// The road amplitude of a describing function when `amplitudes:` is not given [m].
+pub const DEFAULT_AMPLITUDE: f64 = 0.01;
 
 fn suspension(c: &Configuration) -> Suspension {
     match &c.strut {
@@ -185,6 +212,11 @@ pub(crate) fn parse(
     };
     let kappa = positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?;
     let speed = positive("speed", DEFAULT_SPEED, "m/s")?;
+    let road = f.get("road").map(|v| random_road(doc, v, presets)).transpose()?;
+    let amplitudes = match f.get("amplitudes") {
+        None => vec![DEFAULT_AMPLITUDE],
+        Some(v) => amplitudes(doc, v)?,
+    };
     let cpath = p(&["configurations"]);
     let entries =
         doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
@@ -248,15 +280,41 @@ pub(crate) fn parse(
                 Some((&a, &j)) => axes[a].1[j].path.clone(),
                 None => join(&cpath, &c.label),
             };
-            let car = LinearQuarterCar::new(&sweep.vehicle, &sweep.suspension)
-                .map_err(|e| doc.error(&at_run(), false, format!("{label}: {e}")))?;
-            car.h2(kappa, speed).map_err(|e| doc.error(&at_run(), false, format!("{label}: {e}")))?;
-            if !labels.insert(label.clone()) {
-                let message =
-                    format!("two runs would both be labelled \"{label}\"; give the values distinct labels");
-                return Err(doc.error(&p(&["vary"]), false, message));
+            let located = |e: String| doc.error(&at_run(), false, e);
+            let mut push = |label: String, amplitude: Option<f64>| {
+                if !labels.insert(label.clone()) {
+                    let message = format!(
+                        "two runs would both be labelled \"{label}\"; give the values distinct labels"
+                    );
+                    return Err(doc.error(&p(&["vary"]), false, message));
+                }
+                runs.push(FrequencyRun {
+                    label,
+                    configuration: ci,
+                    inputs: inputs.clone(),
+                    sweep: sweep.clone(),
+                    amplitude,
+                });
+                Ok(())
+            };
+            if describing::is_nonlinear(&sweep.suspension) {
+                // A describing function per amplitude, simulated where the time model can.
+                if let Suspension::Strut(s) = &sweep.suspension {
+                    crate::model::strut_car::supported(s).map_err(|e| located(format!("{label}: {e}")))?;
+                }
+                for &amplitude in &amplitudes {
+                    let d = describing_sweep(&sweep, amplitude);
+                    d.settling_time().map_err(|e| located(format!("{label}: {e}")))?;
+                    push(format!("{label}, A = {} m", format_value(amplitude)), Some(amplitude))?;
+                }
+                continue;
             }
-            runs.push(FrequencyRun { label, configuration: ci, inputs, sweep });
+            let car = LinearQuarterCar::new(&sweep.vehicle, &sweep.suspension)
+                .map_err(|e| located(format!("{label}: {e}")))?;
+            // The random-road quadrature is left to `assemble` (it costs thousands of gains, and
+            // the stable car checked here is all it needs).
+            car.h2(kappa, speed).map_err(|e| located(format!("{label}: {e}")))?;
+            push(label, None)?;
         }
     }
     let vary = axes.into_iter().map(|(path, pts)| (path, pts.iter().map(|pt| pt.value).collect())).collect();
@@ -266,10 +324,72 @@ pub(crate) fn parse(
         frequency,
         kappa,
         speed,
+        road,
         configurations,
         vary,
         runs,
     })
+}
+
+/// `amplitudes:`: road amplitudes [m] of the describing functions, each positive, at most 1 m.
+fn amplitudes(doc: &Doc, v: &Value) -> Result<Vec<f64>, SpecError> {
+    let apath = p(&["amplitudes"]);
+    let Value::Sequence(items) = v else {
+        return Err(doc.error(
+            &apath,
+            false,
+            format!("expected a list of amplitudes (m), got {}", describe(v)),
+        ));
+    };
+    if items.is_empty() {
+        return Err(doc.error(&apath, false, "an empty list: give at least one amplitude (m)"));
+    }
+    let mut out: Vec<f64> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let ipath = join(&apath, &i.to_string());
+        let a = doc.quantity(item, &ipath, Rule::Positive, "m")?;
+        if a > 1.0 {
+            return Err(doc.error(&ipath, false, format!("must be at most 1 m, got {}", format_value(a))));
+        }
+        if out.contains(&a) {
+            return Err(doc.error(&ipath, false, format!("{} m is listed twice", format_value(a))));
+        }
+        out.push(a);
+    }
+    Ok(out)
+}
+
+/// The describing-function task of a non-linear run (default solver tolerances).
+fn describing_sweep(sweep: &FrequencySweep, amplitude: f64) -> DescribingSweep {
+    DescribingSweep {
+        vehicle: sweep.vehicle,
+        suspension: sweep.suspension.clone(),
+        amplitude,
+        frequency: sweep.frequency.clone(),
+        tolerances: Tolerances::default(),
+    }
+}
+
+/// `road:`: an ISO 8608 road with its speed, the only kind whose responses are predicted from
+/// a spectrum (a deterministic road is a time simulation: a quarter-car study).
+fn random_road(doc: &Doc, v: &Value, presets: &Presets) -> Result<(RandomRoad, f64), SpecError> {
+    let rpath = p(&["road"]);
+    let road = doc.road_map(v, &rpath, &presets.root, crate::model::quarter_car::DEFAULT_DURATION)?;
+    let Profile::Iso8608(random) = road.profile else {
+        let message = format!(
+            "a frequency-response study predicts responses to an `iso8608` road only, got `{}` (simulate other roads in a quarter-car study)",
+            road.kind()
+        );
+        return Err(doc.error(&rpath, false, message));
+    };
+    let Some(speed) = road.speed else {
+        return Err(doc.error(
+            &rpath,
+            false,
+            "missing `speed` (m/s): the road's spectrum in time depends on it",
+        ));
+    };
+    Ok((random, speed))
 }
 
 /// The `vary:` entries: each path with its values, checked against the first configuration
@@ -337,17 +457,28 @@ fn configuration_json(c: &Configuration) -> serde_json::Value {
 /// The results columns of the H2 measures, in order.
 pub const H2_COLUMNS: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
 
+/// The results columns of the RMS responses predicted on the study's ISO 8608 road, in order.
+pub const RANDOM_COLUMNS: [&str; 4] = [
+    "random.body_acceleration.rms",
+    "random.body_acceleration.weighted_rms",
+    "random.dynamic_tire_load.rms",
+    "random.suspension_travel.rms",
+];
+
 impl FrequencyResponseStudy {
     /// One frequency sweep per run.
     pub fn tasks(&self) -> Vec<Planned> {
         self.runs
             .iter()
             .enumerate()
-            .map(|(i, r)| Planned {
-                label: r.label.clone(),
-                series: i,
-                kind: TaskKind::FrequencyResponse,
-                input: TaskInput::Frequency(r.sweep.clone()),
+            .map(|(i, r)| {
+                let (kind, input) = match r.amplitude {
+                    None => (TaskKind::FrequencyResponse, TaskInput::Frequency(r.sweep.clone())),
+                    Some(a) => {
+                        (TaskKind::DescribingFunction, TaskInput::Describing(describing_sweep(&r.sweep, a)))
+                    }
+                };
+                Planned { label: r.label.clone(), series: i, kind, input }
             })
             .collect()
     }
@@ -370,6 +501,9 @@ impl FrequencyResponseStudy {
             "speed": self.speed,
             "configurations": configurations,
         });
+        if let Some((road, speed)) = &self.road {
+            inputs["road"] = serde_json::json!({ "speed": speed, "iso8608": road });
+        }
         if !self.vary.is_empty() {
             let vary: serde_json::Map<String, serde_json::Value> =
                 self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
@@ -379,25 +513,30 @@ impl FrequencyResponseStudy {
         for (path, _) in &self.vary {
             tidy.declare(path);
         }
+        if self.runs.iter().any(|r| r.amplitude.is_some()) {
+            tidy.declare("amplitude");
+        }
         for c in H2_COLUMNS {
             tidy.declare(c);
+        }
+        if self.road.is_some() {
+            for c in RANDOM_COLUMNS {
+                tidy.declare(c);
+            }
         }
         let mut series = Vec::new();
         for (r, t) in self.runs.iter().zip(tasks) {
             let c = &self.configurations[r.configuration];
-            let car = LinearQuarterCar::new(&r.sweep.vehicle, &r.sweep.suspension)
-                .map_err(|e| format!("{}: {e}", r.label))?;
-            let h2 = car.h2(self.kappa, self.speed).map_err(|e| format!("{}: {e}", r.label))?;
             let row = tidy.row(&c.label);
             for (path, _) in &self.vary {
                 tidy.set(row, path, r.inputs.get(path).copied());
             }
-            for (column, value) in H2_COLUMNS.iter().zip([h2.j1, h2.j3, h2.j5]) {
-                tidy.set(row, column, Some(value));
-            }
-            for (i, m) in car.modes().iter().enumerate() {
-                tidy.set(row, &format!("mode{}.frequency", i + 1), Some(m.frequency));
-                tidy.set(row, &format!("mode{}.damping_ratio", i + 1), Some(m.damping_ratio));
+            if let Some(amplitude) = r.amplitude {
+                // Non-linear: its gains are the describing function; H2, modes and random-road
+                // predictions are the linear model's and do not apply.
+                tidy.set(row, "amplitude", Some(amplitude));
+            } else {
+                self.linear_measures(&mut tidy, row, r)?;
             }
             series.push(Series {
                 label: r.label.clone(),
@@ -416,6 +555,35 @@ impl FrequencyResponseStudy {
             views: Vec::new(),
             companions: Vec::new(),
         })
+    }
+}
+
+impl FrequencyResponseStudy {
+    /// A linear run's H2 measures, modes and (with a road) random-road predictions.
+    fn linear_measures(&self, tidy: &mut Tidy, row: usize, r: &FrequencyRun) -> Result<(), String> {
+        let car = LinearQuarterCar::new(&r.sweep.vehicle, &r.sweep.suspension)
+            .map_err(|e| format!("{}: {e}", r.label))?;
+        let h2 = car.h2(self.kappa, self.speed).map_err(|e| format!("{}: {e}", r.label))?;
+        for (column, value) in H2_COLUMNS.iter().zip([h2.j1, h2.j3, h2.j5]) {
+            tidy.set(row, column, Some(value));
+        }
+        if let Some((road, speed)) = &self.road {
+            let rms = car.random_response(road, *speed).map_err(|e| format!("{}: {e}", r.label))?;
+            let values = [
+                rms.body_acceleration,
+                rms.weighted_body_acceleration,
+                rms.dynamic_tire_load,
+                rms.suspension_travel,
+            ];
+            for (column, value) in RANDOM_COLUMNS.iter().zip(values) {
+                tidy.set(row, column, Some(value));
+            }
+        }
+        for (i, m) in car.modes().iter().enumerate() {
+            tidy.set(row, &format!("mode{}.frequency", i + 1), Some(m.frequency));
+            tidy.set(row, &format!("mode{}.damping_ratio", i + 1), Some(m.damping_ratio));
+        }
+        Ok(())
     }
 }
 

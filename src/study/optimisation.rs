@@ -13,14 +13,21 @@
 //! draws the same candidates, and a cached result is the computed one to the bit, so the whole
 //! run replays identically.
 //!
+//! Objectives and constraints on the linear model's measures (`h2.J1`, `h2.J3`, `h2.J5` and,
+//! on an ISO 8608 road, `random.*`) make each candidate a `TaskKind::LinearEvaluation` instead:
+//! no time simulation. One study uses one kind or the other.
+//!
 //! [`drive`]: OptimisationStudy::drive
 
 use super::quarter_car::{self, Configuration};
 use super::{group, Assembled, Planned, Tidy};
 use crate::model::flywheel::{FlywheelDesign, GeometryWarning};
+use crate::model::linear::{LinearMeasures, RandomRoadAt, DEFAULT_KAPPA, DEFAULT_SPEED};
 use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::road::Profile;
+use crate::model::strut::Suspension;
 use crate::optimise::{bounded, hypervolume::hypervolume, nsga2, Evaluation, Variable};
-use crate::plan::{Task, TaskInput, TaskKind};
+use crate::plan::{Task, TaskInput, TaskKind, LINEAR_COLUMNS};
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{describe, format_value, join, p, unknown, Doc, Presets, SimSettings, SpecError};
@@ -46,6 +53,8 @@ pub const KEYS: &[Key] = &[
         "none",
     ),
     k("optimisation", "algorithm", "algorithm map", "-", "nsga2 (pattern_search with for_each)"),
+    k("optimisation", "kappa", NUM, "m^3/cycle", "5e-7"),
+    k("optimisation", "speed", NUM, "m/s", "25"),
     k("optimisation", "for_each", "map: one input path to values", "-", "none (one optimisation)"),
     k("algorithm", "nsga2", "nsga2 map", "-", "one of nsga2, pattern_search"),
     k("algorithm", "pattern_search", "pattern_search map", "-", "one of nsga2, pattern_search"),
@@ -111,6 +120,14 @@ pub enum Algorithm {
     PatternSearch(bounded::Settings),
 }
 
+/// The linear model's settings of an optimisation on h2.* / random.* measures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearSettings {
+    pub kappa: f64,
+    pub speed: f64,
+    pub road: Option<RandomRoadAt>,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimisationStudy {
     pub sim: SimSettings,
@@ -121,6 +138,9 @@ pub struct OptimisationStudy {
     pub algorithm: Algorithm,
     /// `for_each:`: the swept input and its values (per-point optima).
     pub for_each: Option<(String, Vec<f64>)>,
+    /// Candidates evaluated on the linear model (objectives h2.*, random.*); `None`: by time
+    /// simulation.
+    pub linear: Option<LinearSettings>,
     /// What driving the study found; `None` until [`OptimisationStudy::drive`].
     pub outcome: Option<Outcome>,
 }
@@ -182,12 +202,18 @@ fn list<'v>(doc: &Doc, v: &'v Value, path: &[String], what: &str) -> Result<&'v 
 }
 
 fn metric_name(doc: &Doc, name: &str, path: &[String]) -> Result<String, SpecError> {
-    let metrics = crate::quantity::metric_names();
+    let mut metrics = crate::quantity::metric_names();
+    metrics.extend(LINEAR_COLUMNS.map(String::from));
     if metrics.iter().any(|m| m == name) {
         Ok(name.to_string())
     } else {
         Err(doc.error(path, false, unknown("metric", name, metrics.iter().map(String::as_str))))
     }
+}
+
+/// Whether `metric` is one of the linear model's measures (no time simulation).
+fn is_linear(metric: &str) -> bool {
+    LINEAR_COLUMNS.contains(&metric)
 }
 
 pub(crate) fn parse(
@@ -200,8 +226,12 @@ pub(crate) fn parse(
     let label = String::from("Optimised");
     let configuration =
         quarter_car::configuration(doc, presets, label, doc.required(f, "configuration")?, &cpath)?;
-    let base = sim.simulation(configuration.inerter);
-    let known = crate::inputs::simulation_paths();
+    let mut base = sim.simulation(configuration.inerter);
+    base.strut = configuration.strut.clone();
+    let mut known = crate::inputs::simulation_paths();
+    if let Some(s) = &configuration.strut {
+        crate::spec::strut::add_paths(&mut known, s);
+    }
     let applies = |doc: &Doc, path: &str, at: &[String]| -> Result<(), SpecError> {
         if !known.iter().any(|k| k == path) {
             return Err(doc.error(at, true, unknown("input path", path, known.iter().map(String::as_str))));
@@ -232,7 +262,7 @@ pub(crate) fn parse(
                 ))
             }
         };
-        let (rule, unit) = quarter_car::vary_rule(&path);
+        let (rule, unit) = quarter_car::input_rule(&path, configuration.strut.as_ref());
         let lower = doc.quantity(&bounds[0], &join(&at, "0"), rule, unit)?;
         let upper = doc.quantity(&bounds[1], &join(&at, "1"), rule, unit)?;
         if lower >= upper {
@@ -311,6 +341,7 @@ pub(crate) fn parse(
             constraints.push(constraint);
         }
     }
+    let linear = linear_settings(doc, f, &sim, &configuration, &objectives, &constraints)?;
     let for_each = match f.get("for_each") {
         None => None,
         Some(v) => {
@@ -324,7 +355,7 @@ pub(crate) fn parse(
             if variables.iter().any(|v| &v.path == path) {
                 return Err(doc.error(&at, true, format!("`{path}` is also a variable")));
             }
-            let (rule, unit) = quarter_car::vary_rule(path);
+            let (rule, unit) = quarter_car::input_rule(path, configuration.strut.as_ref());
             let points = doc.points(values, &at, unit)?;
             for pt in &points {
                 doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
@@ -419,8 +450,78 @@ pub(crate) fn parse(
         constraints,
         algorithm,
         for_each,
+        linear,
         outcome: None,
     })
+}
+
+/// How the candidates are evaluated on the linear model, when every objective and bound is a
+/// linear measure: H2 at `kappa`, `speed`, and the `random.*` ones on the study's ISO road.
+fn linear_settings(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    sim: &SimSettings,
+    configuration: &Configuration,
+    objectives: &[Objective],
+    constraints: &[Constraint],
+) -> Result<Option<LinearSettings>, SpecError> {
+    let mut named: Vec<(&str, Vec<String>)> = objectives
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o.metric.as_str(), p(&["objectives", &i.to_string()])))
+        .collect();
+    for (i, c) in constraints.iter().enumerate() {
+        if let Constraint::Bound { metric, .. } = c {
+            named.push((metric.as_str(), p(&["constraints", &i.to_string()])));
+        }
+    }
+    let linear: Vec<&(&str, Vec<String>)> = named.iter().filter(|(m, _)| is_linear(m)).collect();
+    let Some((first, at)) = linear.first().map(|x| (x.0, x.1.clone())) else {
+        for key in ["kappa", "speed"] {
+            if f.contains_key(key) {
+                return Err(doc.error(
+                    &p(&[key]),
+                    true,
+                    format!(
+                        "`{key}` applies to the h2.* measures only, and no objective or constraint names one"
+                    ),
+                ));
+            }
+        }
+        return Ok(None);
+    };
+    if let Some((time, at)) = named.iter().find(|(m, _)| !is_linear(m)) {
+        let message = format!("`{time}` needs a time simulation and `{first}` the linear model: one optimisation uses one or the other (the linear model's measures are h2.* and random.*)");
+        return Err(doc.error(at, false, message));
+    }
+    if constraints.contains(&Constraint::FlywheelBuildable)
+        || matches!(configuration.inerter, Inerter::Variable { .. })
+        || configuration.strut.as_ref().is_some_and(|s| s.has_variable_inerter())
+    {
+        return Err(doc.error(
+            &at,
+            false,
+            format!("`{first}` is a measure of the linear model, and the variable inerter is not linear"),
+        ));
+    }
+    let positive = |key: &str, default: f64, unit: &str| match f.get(key) {
+        None => Ok(default),
+        Some(v) => doc.quantity(v, &p(&[key]), crate::spec::Rule::Positive, unit),
+    };
+    let kappa = positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?;
+    let speed = positive("speed", DEFAULT_SPEED, "m/s")?;
+    let road = if linear.iter().any(|(m, _)| m.starts_with("random.")) {
+        match (&sim.road.profile, sim.road.speed) {
+            (Profile::Iso8608(r), Some(v)) => Some(RandomRoadAt { speed: v, iso8608: r.clone() }),
+            _ => {
+                let message = format!("`{first}`: the random.* measures need `road: {{ speed: .., iso8608: {{ .. }} }}`, an ISO 8608 road and its speed");
+                return Err(doc.error(&at, false, message));
+            }
+        }
+    } else {
+        None
+    };
+    Ok(Some(LinearSettings { kappa, speed, road }))
 }
 
 /// How far a flywheel is from buildable: each geometry warning's excess relative to its limit
@@ -469,6 +570,7 @@ impl OptimisationStudy {
     /// an error for a design no equation can use.
     pub fn simulation(&self, x: &[f64], point: usize) -> Result<(Simulation, Vec<GeometryWarning>), String> {
         let mut sim = self.sim.simulation(self.configuration.inerter);
+        sim.strut = self.configuration.strut.clone();
         if let Some((path, values)) = &self.for_each {
             crate::inputs::set(&mut sim, path, values[point])?;
         }
@@ -492,8 +594,39 @@ impl OptimisationStudy {
         }
     }
 
+    /// The measures of each evaluation, in its task's frame order.
+    fn measure_names(&self) -> &'static [&'static str] {
+        match &self.linear {
+            Some(l) if l.road.is_none() => &LINEAR_COLUMNS[..3],
+            Some(_) => &LINEAR_COLUMNS,
+            None => crate::quantity::metric_names_static(),
+        }
+    }
+
+    /// The task of one candidate: a simulation reduced to its metrics, or the linear measures.
+    fn candidate_task(&self, study: &str, label: String, sim: Simulation) -> Task {
+        let (kind, input) = match &self.linear {
+            None => (TaskKind::Evaluation, TaskInput::Simulation(sim)),
+            Some(l) => {
+                let suspension = match sim.strut {
+                    Some(s) => Suspension::Strut(s),
+                    None => Suspension::Inerter(sim.inerter),
+                };
+                let measures = LinearMeasures {
+                    vehicle: sim.vehicle,
+                    suspension,
+                    kappa: l.kappa,
+                    speed: l.speed,
+                    road: l.road.clone(),
+                };
+                (TaskKind::LinearEvaluation, TaskInput::Linear(measures))
+            }
+        };
+        crate::plan::task(study, label, 0, kind, input)
+    }
+
     fn evaluation(&self, metrics: &[f64], warnings: &[GeometryWarning]) -> Evaluation {
-        let names = crate::quantity::metric_names_static();
+        let names = self.measure_names();
         let at = |m: &str| names.iter().position(|n| *n == m).map_or(f64::NAN, |i| metrics[i]);
         let objectives =
             self.objectives.iter().map(|o| if o.maximise { -at(&o.metric) } else { at(&o.metric) }).collect();
@@ -527,13 +660,7 @@ impl OptimisationStudy {
             let label = self.label(generation, *point, i);
             match self.simulation(x, *point) {
                 Ok((sim, warnings)) => {
-                    let task = crate::plan::task(
-                        study,
-                        label.clone(),
-                        0,
-                        TaskKind::Evaluation,
-                        TaskInput::Simulation(sim),
-                    );
+                    let task = self.candidate_task(study, label.clone(), sim);
                     prepared.push((label, Some(task.key.clone()), warnings));
                     tasks.push(task);
                 }
@@ -546,7 +673,7 @@ impl OptimisationStudy {
             Err(e) => return Err(Stop::Failed(e)),
         };
         let mut frames = frames.into_iter();
-        let names = crate::quantity::metric_names_static();
+        let names = self.measure_names();
         let mut evaluations = Vec::with_capacity(points.len());
         for ((point, x), (label, key, warnings)) in points.iter().zip(prepared) {
             let (metrics, evaluation) = match &key {
@@ -765,13 +892,7 @@ impl OptimisationStudy {
             .filter(|e| e.key.is_some())
             .filter_map(|e| {
                 let (sim, _) = self.simulation(&e.x, e.point).ok()?;
-                Some(crate::plan::task(
-                    study,
-                    e.label.clone(),
-                    0,
-                    TaskKind::Evaluation,
-                    TaskInput::Simulation(sim),
-                ))
+                Some(self.candidate_task(study, e.label.clone(), sim))
             })
             .collect();
         out.extend(o.pending.iter().cloned());
@@ -822,7 +943,7 @@ impl OptimisationStudy {
         if let Some(i) = self.variables.iter().position(|v| v.path == column) {
             return Some(e.x[i]);
         }
-        let names = crate::quantity::metric_names_static();
+        let names = self.measure_names();
         names.iter().position(|n| *n == column).map(|i| e.metrics[i]).filter(|v| v.is_finite())
     }
 
@@ -867,7 +988,14 @@ impl OptimisationStudy {
             .filter(|o| o.finished)
             .ok_or("the optimisation has not been run to its end (`inerterlab run`)")?;
         let mut inputs = quarter_car::settings_json(&self.sim);
-        inputs["configuration"] = serde_json::json!({ "inerter": self.configuration.inerter });
+        inputs["configuration"] = match &self.configuration.strut {
+            Some(s) => serde_json::json!({ "strut": s.to_string() }),
+            None => serde_json::json!({ "inerter": self.configuration.inerter }),
+        };
+        if let Some(l) = &self.linear {
+            inputs["kappa"] = l.kappa.into();
+            inputs["speed"] = l.speed.into();
+        }
         inputs["variables"] = self
             .variables
             .iter()

@@ -103,7 +103,21 @@ struct VaryAxis {
 }
 
 /// The sign rule and unit of a `vary:` input path of a quarter-car study.
-pub(crate) fn vary_rule(path: &str) -> (Rule, &'static str) {
+/// The sign rule and unit of an input path, a strut's element (in the first of `struts` that
+/// has it) or any other input.
+pub(crate) fn input_rule<'s>(
+    path: &str,
+    struts: impl IntoIterator<Item = &'s crate::model::strut::Strut>,
+) -> (Rule, &'static str) {
+    let of_strut = path.strip_prefix("strut.").and_then(|rest| {
+        let s = struts.into_iter().find(|s| s.get(rest).is_some())?;
+        let (unit, rule) = crate::spec::strut::unit_and_rule(s, rest);
+        Some((rule, unit))
+    });
+    of_strut.unwrap_or_else(|| vary_rule(path))
+}
+
+fn vary_rule(path: &str) -> (Rule, &'static str) {
     let leaf = crate::inputs::leaf(path);
     match path.split('.').next().unwrap_or("") {
         "vehicle" if leaf == "suspension_damping" => (Rule::NonNegative, schema::unit("vehicle", leaf)),
@@ -427,12 +441,7 @@ fn vary_axes(
                 format!("`{path}` applies to no configuration: none has a {what} inerter"),
             ));
         }
-        let strut_rule = path.strip_prefix("strut.").and_then(|rest| {
-            let s = configurations.iter().filter_map(|c| c.strut.as_ref()).find(|s| s.get(rest).is_some())?;
-            let (unit, rule) = crate::spec::strut::unit_and_rule(s, rest);
-            Some((rule, unit))
-        });
-        let (rule, unit) = strut_rule.unwrap_or_else(|| vary_rule(&path));
+        let (rule, unit) = input_rule(&path, configurations.iter().filter_map(|c| c.strut.as_ref()));
         let points = doc.points(values, &epath, unit)?;
         for pt in &points {
             doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
