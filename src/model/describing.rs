@@ -111,7 +111,7 @@ impl DescribingSweep {
             let car = LinearQuarterCar::new(&self.vehicle, &s)
                 .map_err(|e| DescribingError::Frozen { inertance, why: e.to_string() })?;
             for l in car.eigenvalues() {
-                if !(l.re < 0.0) {
+                if l.re.is_nan() || l.re >= 0.0 {
                     let why = "a mode does not decay, so no steady state is reached".to_string();
                     return Err(DescribingError::Frozen { inertance, why });
                 }

@@ -411,7 +411,7 @@ impl LinearQuarterCar {
                 .enumerate()
                 .fold((0, f64::INFINITY), |m, (i, &x)| if x < m.1 { (i, x) } else { m });
         let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
-        if !(smallest <= 1e-10 * largest) {
+        if smallest.is_nan() || smallest > 1e-10 * largest {
             return self;
         }
         let g: Vec<f64> = v_t.row(k).iter().copied().collect();
@@ -484,7 +484,7 @@ impl LinearQuarterCar {
         let n = self.states();
         for l in self.eigenvalues() {
             let r = l.norm();
-            if !(l.re < -1e-9 * r.max(1.0)) {
+            if l.re.is_nan() || l.re >= -1e-9 * r.max(1.0) {
                 let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
                 let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";
                 return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });

@@ -73,11 +73,12 @@ pub struct StrutCar<R: Ground> {
     variable: Variable,
 }
 
+/// The variable inerter of a strut and where it sits.
+type PlacedInerter = (FlywheelInerterPlace, FlywheelInerter);
+
 /// Splits a strut into its linear part and at most one variable inerter (placed as the module
 /// says).
-fn split(
-    strut: &Strut,
-) -> Result<(Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>), LinearError> {
+fn split(strut: &Strut) -> Result<(Option<Strut>, Option<PlacedInerter>), LinearError> {
     let branches: Vec<&Strut> = match &strut.element {
         Element::Parallel(c) => c.iter().collect(),
         _ => vec![strut],
