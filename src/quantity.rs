@@ -98,10 +98,10 @@ pub fn metric_names_static() -> &'static [&'static str] {
 /// The printing of a summary metric, or `None` for a name that is not one.
 pub fn metric(name: &str) -> Option<Quantity> {
     // RMS responses predicted on a random road (frequency-response studies): the time metric's
-    // unit and precision, so the two compare at a glance.
+    // label, unit and precision, so the two compare at a glance (captions say "predicted").
     if let Some(time_metric) = name.strip_prefix("random.") {
         let q = metric(time_metric)?;
-        return Some(Quantity { name: name.to_string(), label: format!("{}, predicted", q.label), ..q });
+        return Some(Quantity { name: name.to_string(), ..q });
     }
     let (signal, measure) = name.split_once('.')?;
     let q = |label: String, unit, scale, decimals| Quantity {

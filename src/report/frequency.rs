@@ -33,7 +33,8 @@ fn printed(q: &Quantity, v: Option<f64>) -> String {
     v.map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals))
 }
 
-/// A row per run: its label, then `cells` of each column at that row.
+/// A row per linear run (a describing function has none of the linear model's measures): its
+/// label, then `cells` of each column at that row.
 fn run_rows(
     o: &StudyOutput,
     columns: &[(Quantity, Vec<Option<f64>>)],
@@ -42,6 +43,7 @@ fn run_rows(
     o.series
         .iter()
         .enumerate()
+        .filter(|&(r, _)| !is_describing(o, r))
         .map(|(r, s)| {
             let mut row = vec![s.label.clone()];
             for (q, values) in columns {
@@ -71,19 +73,24 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
             }
         }
     }
+    // A lone first run (the reference, as in the tables) is drawn dashed in every other
+    // configuration's figure rather than alone in its own.
+    let lone_first = matches!(&groups[..], [(c, first), _, ..] if !c.is_empty() && first.len() == 1);
+    let reference = lone_first.then(|| groups.remove(0).1[0]);
+    let dashed = reference.map_or_else(String::new, |r| format!("; dashed: {}", o.series[r].label));
     let mut figures = Vec::new();
     for (configuration, runs) in groups {
         let mut panels = Vec::new();
         for (signal, axis) in GAINS {
             let mut curves = Vec::new();
-            for &i in &runs {
+            for (i, is_reference) in runs.iter().map(|&i| (i, false)).chain(reference.map(|r| (r, true))) {
                 let s = &o.series[i];
                 let f = column(o, s, "frequency")?;
                 let g = column(o, s, signal)?;
                 curves.push(Curve {
                     label: s.label.clone(),
                     points: f.into_iter().zip(g).collect(),
-                    reference: false,
+                    reference: is_reference,
                 });
             }
             panels.push(Panel { title: String::new(), y_label: axis.into(), curves, markers: false });
@@ -107,7 +114,7 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
             ""
         };
         let caption = format!(
-            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log{describing})"
+            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log{dashed}{describing})"
         );
         figures.push(figure(report, &id, "", caption, chart)?);
     }
@@ -149,6 +156,7 @@ fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
         "Oscillating modes by rising frequency, then any real eigenvalue (damping ratio 1, frequency |λ|/2π), from the eigenvalues of the coupled system."
             .into(),
     );
+    t.notes.extend(describing_note(o));
     Ok(t)
 }
 
@@ -172,7 +180,16 @@ fn change_table(o: &StudyOutput, names: &[&str], id: &str, caption: String) -> R
         vec![printed(q, v), change]
     });
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    Ok(table(&format!("{}-{id}", slug(&o.name)), "", caption, &header, rows))
+    let mut t = table(&format!("{}-{id}", slug(&o.name)), "", caption, &header, rows);
+    t.notes.extend(describing_note(o));
+    Ok(t)
+}
+
+/// Why the variable inerter's runs are missing from a table of linear measures.
+fn describing_note(o: &StudyOutput) -> Option<String> {
+    (0..o.series.len()).any(|r| is_describing(o, r)).then(|| {
+        "The variable inerter's runs are not listed: H2 measures, modes and random-road predictions are the linear model's; its describing functions are in the figure.".to_string()
+    })
 }
 
 fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
