@@ -502,26 +502,6 @@ pub fn run_shard(
     })
 }
 
-/// Computes one task and stores it; the frame as read back from the cache. Counts what reached
-/// the cache in `stored`; refuses to start once a stop was requested.
-fn compute_and_store(
-    cache: &Cache,
-    task: &Task,
-    stored: &AtomicUsize,
-) -> Result<(String, DataFrame), RunError> {
-    if stop_requested() {
-        return Err(RunError::Interrupted { computed: 0 });
-    }
-    let frame = compute(task).map_err(|message| compute_error(task, message))?;
-    // A NaN or infinity is this task's error, never a stored result.
-    if let Some(bad) = crate::cache::first_non_finite(&frame) {
-        return Err(compute_error(task, format!("non-finite result: {bad}")));
-    }
-    let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
-    stored.fetch_add(1, Ordering::SeqCst);
-    Ok((task.key.clone(), frame))
-}
-
 /// One batch of an iterative study (an optimisation's generation): each task read from the
 /// cache, or computed in parallel and stored when `compute` (nothing else of `run` applies:
 /// no reports, no index). The frames in task order, the same task listed twice computed once;
@@ -552,14 +532,37 @@ pub fn evaluate_batch(
     if !missing.is_empty() && !compute {
         return Ok(None);
     }
+    // Stored as `evaluate_within` stores them: summary-sized results a pack per batch (one
+    // generation's evaluations: two files, not two per candidate), the rest loose.
     let stored = AtomicUsize::new(0);
-    match parallel_map(&missing, |task| compute_and_store(cache, task, &stored)) {
-        Err(RunError::Interrupted { .. }) => {
-            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) })
+    let packer = Packer::new(cache);
+    let computed = parallel_map(&missing, |task| {
+        if stop_requested() {
+            return Err(RunError::Interrupted { computed: 0 });
         }
-        Err(e) => return Err(e),
-        Ok(done) => {
-            let keys: HashMap<String, DataFrame> = done.into_iter().collect();
+        let frame = self::compute(task).map_err(|message| compute_error(task, message))?;
+        // A NaN or infinity is this task's error, never a stored result.
+        if let Some(bad) = crate::cache::first_non_finite(&frame) {
+            return Err(compute_error(task, format!("non-finite result: {bad}")));
+        }
+        if crate::cache::packable(&frame) {
+            packer.push(task, frame)?;
+            return Ok(None);
+        }
+        let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
+        stored.fetch_add(1, Ordering::SeqCst);
+        Ok(Some((task.key.clone(), frame)))
+    });
+    // What was computed is kept whatever stopped the batch.
+    let flushed = packer.flush_all();
+    match (computed, flushed) {
+        (Err(RunError::Interrupted { .. }), flushed) => {
+            let packed = flushed.map_or(0, |f| f.len());
+            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed });
+        }
+        (Err(e), _) | (_, Err(e)) => return Err(e),
+        (Ok(loose), Ok(packed)) => {
+            let keys: HashMap<String, DataFrame> = loose.into_iter().flatten().chain(packed).collect();
             for task in &missing {
                 if let Some(frame) = keys.get(&task.key) {
                     frames.insert(task.key.as_str(), frame.clone());

@@ -79,21 +79,27 @@ fn plan_before_a_run_lists_the_first_generation_and_results_refuse() {
 
 #[test]
 fn an_interrupted_optimisation_resumes_where_it_stopped() {
-    // Interrupt by taking the cache away part way: delete the entries of generations 2 and 3
-    // after a whole run, so the cache holds what an interrupted run would have kept.
+    // Interrupt by taking the cache away part way: delete the packs of generations 2 and 3
+    // (each generation's evaluations are stored as one pack when it ends) after a whole run,
+    // so the cache holds what an interrupted run would have kept.
     let whole = Project::with(&[("pareto.yaml", PASSIVE)]);
     whole.run_ok();
     let want = csv(&whole, &["results", "pareto", "--all"]);
     let p = Project::with(&[("pareto.yaml", PASSIVE)]);
     p.run_ok();
-    let keys = support::keys_by_label(&p.path("cache"));
+    let packs = support::packs_with_labels(&p.path("cache"));
+    assert!(packs.len() >= 4, "a pack per generation: {packs:?}");
+    let loose = support::keys_by_label(&p.path("cache"));
+    assert!(!loose.keys().any(|l| l.starts_with("generation ")), "evaluations stored loose: {loose:?}");
     let mut dropped = 0;
-    for (label, key) in &keys {
-        if label.starts_with("generation 2,") || label.starts_with("generation 3,") {
+    for (pack, labels) in &packs {
+        let later = |l: &String| l.starts_with("generation 2,") || l.starts_with("generation 3,");
+        if labels.iter().any(later) {
+            assert!(labels.iter().all(later), "a pack mixes generations: {labels:?}");
             for ext in ["parquet", "json"] {
-                let _ = std::fs::remove_file(p.path(&format!("cache/{key}.{ext}")));
+                std::fs::remove_file(p.path(&format!("cache/{pack}.{ext}"))).unwrap();
             }
-            dropped += 1;
+            dropped += labels.len();
         }
     }
     assert!(dropped >= 8, "{dropped}");

@@ -211,6 +211,27 @@ pub fn finish_within(mut child: Child, limit: std::time::Duration, what: &str) -
 }
 
 /// Sidecars of the cache by their `meta.label`: label -> key.
+/// Each pack of a cache (`pack-<id>`, without extension) with the labels of its entries.
+pub fn packs_with_labels(cache: &Path) -> BTreeMap<String, Vec<String>> {
+    let mut out = BTreeMap::new();
+    for entry in fs::read_dir(cache).unwrap() {
+        let path = entry.unwrap().path();
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+        if stem.starts_with("pack-") && path.extension().is_some_and(|e| e == "json") {
+            let v: serde_json::Value = serde_json::from_slice(&fs::read(&path).unwrap()).unwrap();
+            let common = v["common"]["label"].as_str().map(str::to_string);
+            let labels = v["entries"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|e| e["meta"]["label"].as_str().map(str::to_string).or(common.clone()).unwrap_or_default())
+                .collect();
+            out.insert(stem, labels);
+        }
+    }
+    out
+}
+
 pub fn keys_by_label(cache: &Path) -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();
     for entry in fs::read_dir(cache).unwrap() {

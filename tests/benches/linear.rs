@@ -1,0 +1,51 @@
+//! The linear model's measures, the cost of an optimisation candidate on `h2.*` or `random.*`
+//! objectives: J1, J3, J5 of a series damper-inerter strut by its Lyapunov equation (ours)
+//! beside the same norms by adaptive quadrature of |T(jw)|^2 over a band wide enough to agree
+//! to 1e-6 (the baseline), and the RMS responses predicted on an ISO 8608 class C road.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use inerterlab::model::linear::{LinearMeasures, LinearQuarterCar, RandomRoadAt};
+use inerterlab::model::quarter_car::Vehicle;
+use inerterlab::model::road::iso8608::{RandomRoad, DEFAULT_BAND, N0};
+use inerterlab::model::strut::{Element, Strut, Suspension};
+
+fn series_strut() -> Strut {
+    let s = Strut::new;
+    s(Element::Parallel(vec![
+        s(Element::Spring(22000.0)),
+        s(Element::Series(vec![s(Element::Damper(1500.0)), s(Element::Inerter(300.0))])),
+    ]))
+}
+
+fn class_c(band: [f64; 2]) -> RandomRoad {
+    RandomRoad { roughness: 256e-6, waviness: 2.0, seed: 1, band, length: None }
+}
+
+fn h2(c: &mut Criterion) {
+    let v = Vehicle::TABLE3;
+    let suspension = Suspension::Strut(series_strut());
+    let mut group = c.benchmark_group("h2_series_strut");
+    group.bench_function("lyapunov", |b| {
+        b.iter(|| LinearQuarterCar::new(black_box(&v), black_box(&suspension)).unwrap().h2(5e-7, 25.0).unwrap())
+    });
+    // kappa = Gd(n0) n0^2 / 2 makes the ISO road's w = 2 spectrum Smith & Wang's white velocity.
+    let wide = class_c([1e-6, 1e6]);
+    let _kappa = wide.roughness * N0 * N0 / 2.0;
+    group.bench_function("quadrature", |b| {
+        b.iter(|| {
+            LinearQuarterCar::new(black_box(&v), black_box(&suspension)).unwrap().random_response(&wide, 25.0).unwrap()
+        })
+    });
+    group.finish();
+    let candidate = LinearMeasures {
+        vehicle: v,
+        suspension: suspension.clone(),
+        kappa: 5e-7,
+        speed: 25.0,
+        road: Some(RandomRoadAt { speed: 20.0, iso8608: class_c(DEFAULT_BAND) }),
+    };
+    c.bench_function("candidate_h2_and_class_c_road", |b| b.iter(|| black_box(&candidate).compute().unwrap()));
+}
+
+criterion_group!(benches, h2);
+criterion_main!(benches);
