@@ -1051,7 +1051,7 @@ fn parse_inerter(text: &str, set: &[String]) -> Result<Inerter, UsageError> {
         "variable" => {
             let design = load_flywheel(if arg.is_empty() { "table4" } else { arg }, set)?;
             design.check().map_err(|e| UsageError(format!("--inerter {text}: {e}")))?;
-            Inerter::Variable { flywheel: design }
+            Inerter::variable(design)
         }
         _ => {
             return Err(UsageError(format!(

@@ -1,5 +1,6 @@
 //! The inputs of a simulation as dotted paths: `vehicle.suspension_damping`,
 //! `road.step.height`, `inerter.passive.inertance`, `inerter.variable.flywheel.pitch`,
+//! `inerter.variable.slider_damping` (sliders with their own dynamics),
 //! `duration`, `sample_rate`, `solver.rtol`, and a strut's element values `strut.<position or
 //! name>` (model::strut). The same path names an input in a spec's `vary:`,
 //! a column of `inerterlab results` and a figure's axis, so one list here serves all three.
@@ -12,6 +13,7 @@ use crate::model::quarter_car::{Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
 
 const FLYWHEEL: &str = "inerter.variable.flywheel.";
+const SLIDER_DAMPING: &str = "inerter.variable.slider_damping";
 
 /// Every path a quarter-car study may vary, in the order a reader meets them.
 pub fn simulation_paths() -> Vec<String> {
@@ -19,6 +21,7 @@ pub fn simulation_paths() -> Vec<String> {
     out.extend(Road::paths().into_iter().map(|p| format!("road.{p}")));
     out.push("inerter.passive.inertance".into());
     out.extend(FlywheelDesign::PARAMETERS.iter().map(|p| format!("{FLYWHEEL}{p}")));
+    out.push(SLIDER_DAMPING.into());
     out.extend(
         ["duration", "sample_rate", "solver.rtol", "solver.atol", "solver.max_step"].map(String::from),
     );
@@ -38,8 +41,11 @@ pub fn get(sim: &Simulation, path: &str) -> Option<f64> {
         return sim.vehicle.get(p);
     }
     if let Some(p) = path.strip_prefix(FLYWHEEL) {
+        return sim.inerter.flywheel()?.get(p);
+    }
+    if path == SLIDER_DAMPING {
         return match &sim.inerter {
-            Inerter::Variable { flywheel } => flywheel.get(p),
+            Inerter::Variable(v) => v.get(crate::model::variable_inerter::SLIDER_DAMPING),
             _ => None,
         };
     }
@@ -71,8 +77,14 @@ pub fn set(sim: &mut Simulation, path: &str, value: f64) -> Result<bool, String>
         return Ok(true);
     }
     if let Some(p) = path.strip_prefix(FLYWHEEL) {
-        if let Inerter::Variable { flywheel } = &mut sim.inerter {
-            flywheel.set(p, value).map_err(|e| e.to_string())?;
+        if let Inerter::Variable(v) = &mut sim.inerter {
+            v.flywheel.set(p, value).map_err(|e| e.to_string())?;
+        }
+        return Ok(true);
+    }
+    if path == SLIDER_DAMPING {
+        if let Inerter::Variable(v) = &mut sim.inerter {
+            v.set(crate::model::variable_inerter::SLIDER_DAMPING, value)?;
         }
         return Ok(true);
     }
@@ -105,7 +117,13 @@ mod tests {
     #[test]
     fn every_path_reads_back_what_it_set() {
         let flywheel = FlywheelDesign::TABLE2;
-        for inerter in [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::Variable { flywheel }] {
+        let sliders = crate::model::quarter_car::VariableInerter {
+            model: crate::model::quarter_car::VariableModel::SliderDynamics,
+            ..crate::model::quarter_car::VariableInerter::paper(flywheel)
+        };
+        for inerter in
+            [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::variable(flywheel), Inerter::Variable(sliders)]
+        {
             for path in simulation_paths() {
                 let mut sim = Simulation::paper(inerter);
                 let applies = get(&sim, &path).is_some();

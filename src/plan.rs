@@ -394,7 +394,14 @@ mod tests {
     fn key_fields_are_named_by_the_vary_paths() {
         use crate::model::quarter_car::Inerter;
         let flywheel = FlywheelDesign::TABLE4;
-        for inerter in [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::Variable { flywheel }] {
+        let sliders = crate::model::quarter_car::VariableInerter {
+            model: crate::model::quarter_car::VariableModel::SliderDynamics,
+            slider_damping: 0.3,
+            flywheel,
+        };
+        let inerters =
+            [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::variable(flywheel), Inerter::Variable(sliders)];
+        for inerter in inerters {
             let sim = Simulation::paper(inerter);
             let fields = simulation_fields(&sim);
             for path in crate::inputs::simulation_paths() {

@@ -79,6 +79,9 @@ pub enum View {
     Against { x: String, y: Vec<String> },
     /// Every row of the table: its configuration, each varied input, then these metrics.
     Summary { metrics: Vec<String> },
+    /// These metrics of every row beside each one's difference in percent from the row of the
+    /// first configuration at the same varied inputs (the reference).
+    Differences { metrics: Vec<String> },
     /// Time plots of the series (every series when few, else each configuration's extremes).
     TimePlots,
     /// The road each run met (and an ISO 8608 road's spectrum against its class).

@@ -9,7 +9,7 @@
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::linear::{LinearError, LinearQuarterCar, StrutRealisation};
 use inerterlab::model::ode::{self, Tolerances};
-use inerterlab::model::quarter_car::{simulate, Inerter, Response, Simulation, Vehicle};
+use inerterlab::model::quarter_car::{simulate, Inerter, Response, Simulation, VariableInerter, Vehicle};
 use inerterlab::model::strut::{Element, Strut, StrutError};
 use inerterlab::model::strut_car::{StrutCar, STATES};
 use nalgebra::Complex;
@@ -393,10 +393,10 @@ fn the_parallel_layout_as_a_strut_is_the_quarter_car_of_eqs_9_10() {
     let strut = parallel(vec![
         spring(v.suspension_stiffness),
         damper(v.suspension_damping),
-        Strut::new(Element::VariableInerter(flywheel)),
+        Strut::new(Element::VariableInerter(VariableInerter::paper(flywheel))),
     ]);
     let a = step_run(Some(strut), Inerter::None);
-    let b = step_run(None, Inerter::Variable { flywheel });
+    let b = step_run(None, Inerter::variable(flywheel));
     assert_close(&a, &b, 1e-6, "variable, Table 4");
     let b_max = b.inertance.iter().copied().fold(0.0, f64::max);
     assert!((a.inertance.iter().copied().fold(0.0, f64::max) - b_max).abs() < 1e-6 * b_max);
@@ -409,7 +409,7 @@ fn a_variable_inerter_in_series_with_a_damper_is_the_constant_one_when_its_slide
     let b0 = flywheel.inertance(0.0);
     let variable = parallel(vec![
         spring(22000.0),
-        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(flywheel))]),
+        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(VariableInerter::paper(flywheel)))]),
     ]);
     let constant = parallel(vec![spring(22000.0), series(vec![damper(1500.0), inerter(b0)])]);
     let a = step_run(Some(variable), Inerter::None);
@@ -418,7 +418,7 @@ fn a_variable_inerter_in_series_with_a_damper_is_the_constant_one_when_its_slide
     // ... and with the Table 2 springs the sliders move, so it differs (the check can fail).
     let moving = parallel(vec![
         spring(22000.0),
-        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(FlywheelDesign::TABLE2))]),
+        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(VariableInerter::paper(FlywheelDesign::TABLE2)))]),
     ]);
     let c = step_run(Some(moving), Inerter::None);
     let scale = b.body_acceleration.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -430,7 +430,7 @@ fn a_variable_inerter_in_series_with_a_damper_is_the_constant_one_when_its_slide
 
 #[test]
 fn unsupported_places_of_the_variable_inerter_are_refused() {
-    let fw = || Strut::new(Element::VariableInerter(FlywheelDesign::TABLE4));
+    let fw = || Strut::new(Element::VariableInerter(VariableInerter::paper(FlywheelDesign::TABLE4)));
     let odd = parallel(vec![spring(22000.0), series(vec![spring(5000.0), fw()])]);
     let v = Vehicle::TABLE3;
     assert!(StrutCar::new(v, &odd, |_| 0.0).is_err());

@@ -392,7 +392,7 @@ fn passive_results_converge_with_tolerance() {
 /// reference geometrically, with the same switches found at every tolerance.
 #[test]
 fn variable_results_converge_with_tolerance() {
-    let table4 = Inerter::Variable { flywheel: FlywheelDesign::TABLE4 };
+    let table4 = Inerter::variable(FlywheelDesign::TABLE4);
     let reference = paper_run(table4, 1e-13);
     // The flywheel passes its stop speed (163 rad/s) twice in the first 0.1 s: in and out twice.
     assert_eq!(reference.stats.switches, 4, "Table 4 enters and leaves its stop twice");
@@ -420,7 +420,7 @@ fn variable_inerter_at_its_stop_is_a_passive_inerter() {
     no_travel.slot_length = no_travel.thickness / 2.0;
     for d in [soft, no_travel] {
         let b_max = d.inertance_range().1;
-        let variable = paper_run(Inerter::Variable { flywheel: d }, 1e-11);
+        let variable = paper_run(Inerter::variable(d), 1e-11);
         let passive = paper_run(Inerter::Passive { inertance: b_max }, 1e-11);
         // At t = 0 the flywheel is at rest, so the soft design's sliders sit at e = 0 and its
         // b is the minimum there; the body acceleration of that one sample differs. Compare

@@ -178,6 +178,45 @@ impl FlywheelDesign {
         centrifugal / denominator * self.slider_rest_radius()
     }
 
+    /// de/domega of Eq 7 without the clamp: with m = rho pi t^3 / 6, e = m w^2 r_0 / (k - m w^2),
+    /// so de/dw = 2 m k r_0 w / (k - m w^2)^2. Odd in omega, zero at rest; infinite from the
+    /// critical speed on, like `free_slider_position`.
+    pub fn free_slider_position_rate(&self, omega: f64) -> f64 {
+        let m = self.slider_mass();
+        let denominator = self.spring_constant - m * omega * omega;
+        if denominator <= 0.0 {
+            return f64::INFINITY;
+        }
+        2.0 * m * self.spring_constant * self.slider_rest_radius() * omega / (denominator * denominator)
+    }
+
+    /// de/domega of Eq 8: Eq 7's rate below the stop speed, zero at and past it (the slider
+    /// rests on its stop), so b(omega) has a corner there.
+    pub fn slider_position_rate(&self, omega: f64) -> f64 {
+        if omega.abs() >= self.stop_speed() {
+            return 0.0;
+        }
+        self.free_slider_position_rate(omega)
+    }
+
+    /// dJ_slider/de of Eq 6 for one slider: 2 m (d_i/2 + a + e + t/2) (its spin term t^2/10
+    /// does not move with e).
+    pub fn slider_inertia_rate(&self, slider_position: f64) -> f64 {
+        2.0 * self.slider_mass() * (self.slider_rest_radius() + slider_position)
+    }
+
+    /// db/domega of Eqs 2, 3, 6 and 8: (2 pi / p)^2 n dJ_slider/de de/domega. Zero at rest and
+    /// at and past the stop speed; omega db/domega >= 0 at every speed, since e grows with |omega|.
+    pub fn inertance_rate(&self, omega: f64) -> f64 {
+        self.inertance_rate_with(self.slider_position(omega), self.slider_position_rate(omega))
+    }
+
+    /// db/domega = (2 pi / p)^2 n dJ_slider/de de/domega with the sliders at `slider_position`
+    /// moving at `position_rate` = de/domega (the chain rule through Eqs 2, 3, 6).
+    pub fn inertance_rate_with(&self, slider_position: f64, position_rate: f64) -> f64 {
+        self.ball_screw_gain() * self.slot_count as f64 * self.slider_inertia_rate(slider_position) * position_rate
+    }
+
     /// e(omega), Eq 8: Eq 7 held to [0, L - t/2].
     ///
     /// Eq 8's first case (e = 0 while F_c < F_k) never applies as printed: the spring has no

@@ -10,6 +10,7 @@ pub mod road;
 pub mod spectral;
 pub mod strut;
 pub mod strut_car;
+pub mod variable_inerter;
 
 /// Bumped whenever a formula, the solver or a metric definition changes, so cached results
 /// computed by an older model are never reused (it is part of every cache key).

@@ -6,7 +6,8 @@
 //! the sample times, and *hybrid modes*: the variable inerter's inertance has a kink where the
 //! sliders reach their stop, and integrating across a kink silently drops the method to first
 //! order. Here each mode's right-hand side is smooth, a switching function's sign change is
-//! located on the dense output, the step is cut there, and integration restarts in the new mode.
+//! located on the dense output, the step is cut there, and integration restarts in the new mode
+//! (after the system's `reset`, which may make the state jump, as a slider's impact does).
 //!
 //! Coefficients: Dormand & Prince (1980); dense output: Hairer, Norsett & Wanner, *Solving ODEs I*,
 //! 2nd ed., the `contd5` interpolant of DOPRI5.
@@ -25,6 +26,11 @@ pub trait HybridSystem<const N: usize> {
     /// for none. The right-hand side must stay continuous there (a kink, not a jump).
     fn next_kink(&self, _t: f64) -> f64 {
         f64::INFINITY
+    }
+    /// The state just after a located switch out of `mode`, before the new mode is read: a jump
+    /// such as an impact's loss of velocity. The state itself by default (no jump).
+    fn reset(&self, _t: f64, y: &[f64; N], _mode: Self::Mode) -> [f64; N] {
+        *y
     }
 }
 
@@ -252,7 +258,7 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
             stats.switches += 1;
             let hs = t_switch - t;
             t = t_switch;
-            y = ys;
+            y = system.reset(t, &ys, mode);
             let new_mode = system.mode(t, &y);
             mode = if new_mode == mode { flip_hint(system, t, &y, mode, &dense) } else { new_mode };
             k1 = system.derivative(t, &y, mode);

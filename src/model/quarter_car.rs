@@ -11,14 +11,15 @@
 //! For the variable inerter b is the flywheel's inertance at the ball-screw speed
 //! omega = (2 pi / p) |z_u' - z_s'| at that instant (quasi-static sliders, Eq 7). The sliders'
 //! stop makes b(omega) kink; the solver treats "free" and "at stop" as two smooth modes and
-//! locates the switch between them. The state is a fixed-size array sized by the model, so
-//! sliders with their own dynamics (two more states) or a series inerter (one more) are new
-//! `HybridSystem`s, not changes to the solver.
+//! locates the switch between them. That is the paper's model; model::variable_inerter has two
+//! more (the momentum-consistent force, which changes the mass matrix's b, and sliders with their
+//! own dynamics, which add a force and the states `[e, e']`, so `QuarterCar<6>`). The state is a
+//! fixed-size array sized by the model, so the paper's car keeps its four states.
 
 use super::flywheel::{FlywheelDesign, GeometryWarning};
 use super::ode::{self, HybridSystem, SolverError, SolverStats, Tolerances};
 use super::road::{Road, Track};
-use std::f64::consts::PI;
+pub use super::variable_inerter::{FlywheelInerter, VariableInerter, VariableModel};
 
 /// Quarter-vehicle parameters (Table 3), SI units.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -105,10 +106,24 @@ pub enum Inerter {
     Passive {
         inertance: f64,
     },
-    /// b(omega) from a flywheel (Eqs 2-8) driven by its ball-screw.
-    Variable {
-        flywheel: FlywheelDesign,
-    },
+    /// b(omega) from a flywheel (Eqs 2-8) driven by its ball-screw, in one of the models of
+    /// model::variable_inerter (the paper's by default).
+    Variable(VariableInerter),
+}
+
+impl Inerter {
+    /// The paper's variable inerter (quasi-static sliders) with `flywheel`.
+    pub fn variable(flywheel: FlywheelDesign) -> Inerter {
+        Inerter::Variable(VariableInerter::paper(flywheel))
+    }
+
+    /// The flywheel of a variable inerter.
+    pub fn flywheel(&self) -> Option<&FlywheelDesign> {
+        match self {
+            Inerter::Variable(v) => Some(&v.flywheel),
+            _ => None,
+        }
+    }
 }
 
 /// Everything one simulation needs. Its serde form, flattened to dotted paths, is the
@@ -189,129 +204,126 @@ pub enum SliderMode {
     AtStop,
 }
 
-/// The quarter car as an ODE system (crate-visible so tests and benches can drive it).
-pub struct QuarterCar {
+/// The quarter car as an ODE system (crate-visible so tests and benches can drive it). State
+/// `[z_s, z_s', z_u, z_u']`, and with sliders that have their own dynamics (N = 6) their
+/// `[e, e']` after it.
+pub struct QuarterCar<const N: usize = 4> {
     vehicle: Vehicle,
     road: Track,
-    inerter: InerterModel,
+    inerter: Across,
 }
 
-enum InerterModel {
+/// The inerter across the masses.
+enum Across {
     Constant(f64),
     Flywheel(FlywheelInerter),
 }
 
-/// The variable inerter's b(omega) as the solver sees it: Eq 7 in the `Free` mode (continued
-/// smoothly past the stop, capped far beyond it), the stop's b in `AtStop`, with the parts that
-/// do not depend on omega computed once. Shared by every model that holds a flywheel.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FlywheelInerter {
-    design: FlywheelDesign,
-    /// 2 pi / p [rad/m]
-    screw: f64,
-    pub stop_speed: f64,
-    fixed_inertia: f64,
-    max_inertance: f64,
-    travel: f64,
+/// Eqs 9-10 solved for (z_s'', z_u''): the masses joined by a force `suspension` on the sprung
+/// mass (minus it on the unsprung one) plus an inertance b on their relative acceleration, the
+/// tyre pushing the unsprung mass with `tire`. The mass matrix [[m_s + b, -b], [-b, m_u + b]]
+/// has determinant m_s m_u + b (m_s + m_u).
+pub(crate) fn two_masses(vehicle: &Vehicle, b: f64, suspension: f64, tire: f64) -> (f64, f64) {
+    let det = vehicle.sprung_mass * vehicle.unsprung_mass + b * (vehicle.sprung_mass + vehicle.unsprung_mass);
+    let body = (vehicle.unsprung_mass * suspension + b * tire) / det;
+    let wheel = (vehicle.sprung_mass * (tire - suspension) + b * tire) / det;
+    (body, wheel)
 }
 
-impl FlywheelInerter {
-    pub fn new(flywheel: FlywheelDesign) -> FlywheelInerter {
-        FlywheelInerter {
-            screw: 2.0 * PI / flywheel.pitch,
-            stop_speed: flywheel.stop_speed(),
-            fixed_inertia: flywheel.fixed_inertia(),
-            max_inertance: flywheel.inertance_range().1,
-            travel: flywheel.slider_travel(),
-            design: flywheel,
-        }
-    }
-
-    /// omega = (2 pi / p) |v| for a relative velocity v across the ball-screw.
-    pub fn speed(&self, relative_velocity: f64) -> f64 {
-        self.screw * relative_velocity.abs()
-    }
-
-    /// b at flywheel speed `omega` in `mode`.
-    pub fn inertance(&self, omega: f64, mode: SliderMode) -> f64 {
-        match mode {
-            SliderMode::AtStop => self.max_inertance,
-            SliderMode::Free => {
-                let e = self.design.free_slider_position(omega).min(4.0 * self.travel);
-                self.design.inertance_with_fixed_part(self.fixed_inertia, e)
-            }
-        }
-    }
-}
-
-impl QuarterCar {
-    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Track) -> QuarterCar {
+impl<const N: usize> QuarterCar<N> {
+    /// The car with `inerter`. Sliders with their own dynamics need the two states of N = 6.
+    pub fn new(vehicle: Vehicle, inerter: Inerter, road: Track) -> QuarterCar<N> {
         let inerter = match inerter {
-            Inerter::None => InerterModel::Constant(0.0),
-            Inerter::Passive { inertance } => InerterModel::Constant(inertance),
-            Inerter::Variable { flywheel } => InerterModel::Flywheel(FlywheelInerter::new(flywheel)),
+            Inerter::None => Across::Constant(0.0),
+            Inerter::Passive { inertance } => Across::Constant(inertance),
+            Inerter::Variable(v) => {
+                assert!(
+                    4 + v.model.slider_states() <= N,
+                    "the {} model needs {} states, the car has {N}",
+                    v.model.name(),
+                    4 + v.model.slider_states()
+                );
+                Across::Flywheel(FlywheelInerter::new(v))
+            }
         };
         QuarterCar { vehicle, road, inerter }
     }
 
+    /// [e, e'] of the sliders (zeros without slider states).
+    fn slider(y: &[f64; N]) -> [f64; 2] {
+        [y.get(4).copied().unwrap_or(0.0), y.get(5).copied().unwrap_or(0.0)]
+    }
+
     /// Flywheel speed omega = (2 pi / p) |z_u' - z_s'| driven by the ball-screw.
-    pub fn flywheel_speed(&self, y: &[f64; 4]) -> f64 {
+    pub fn flywheel_speed(&self, y: &[f64; N]) -> f64 {
         match self.inerter {
-            InerterModel::Constant(_) => 0.0,
-            InerterModel::Flywheel(ref f) => f.speed(y[3] - y[1]),
+            Across::Constant(_) => 0.0,
+            Across::Flywheel(ref f) => f.speed(y[3] - y[1]),
         }
     }
 
-    /// b in a given mode. In `Free` mode past the stop, Eq 7 is continued smoothly (capped far
-    /// beyond the stop) so the solver's stages see a smooth function up to the located switch.
-    pub fn inertance(&self, y: &[f64; 4], mode: SliderMode) -> f64 {
+    /// b in a given mode: (2 pi / p)^2 J of the flywheel (`FlywheelInerter::inertance_of`).
+    pub fn inertance(&self, y: &[f64; N], mode: SliderMode) -> f64 {
         match self.inerter {
-            InerterModel::Constant(b) => b,
-            InerterModel::Flywheel(ref f) => f.inertance(self.flywheel_speed(y), mode),
+            Across::Constant(b) => b,
+            Across::Flywheel(ref f) => f.inertance_of(y[3] - y[1], Self::slider(y), mode),
         }
     }
 
-    /// Eqs 9-10 solved for (z_s'', z_u'').
-    pub fn accelerations(&self, t: f64, y: &[f64; 4], mode: SliderMode) -> (f64, f64) {
+    /// Eqs 9-10 solved for (z_s'', z_u''), the inerter's force in its model.
+    pub fn accelerations(&self, t: f64, y: &[f64; N], mode: SliderMode) -> (f64, f64) {
         let v = &self.vehicle;
-        let b = self.inertance(y, mode);
-        let suspension = v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]);
-        let tire = v.tire_stiffness * (self.road.displacement(t) - y[2]);
-        let det = v.sprung_mass * v.unsprung_mass + b * (v.sprung_mass + v.unsprung_mass);
-        let body = (v.unsprung_mass * suspension + b * tire) / det;
-        let wheel = (v.sprung_mass * (tire - suspension) + b * tire) / det;
-        (body, wheel)
+        let (b, rest) = match self.inerter {
+            Across::Constant(b) => (b, 0.0),
+            Across::Flywheel(ref f) => f.force_terms(y[3] - y[1], Self::slider(y), mode),
+        };
+        let suspension =
+            v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]) + rest;
+        two_masses(v, b, suspension, self.dynamic_tire_load(t, y))
     }
 
-    pub fn dynamic_tire_load(&self, t: f64, y: &[f64; 4]) -> f64 {
+    pub fn dynamic_tire_load(&self, t: f64, y: &[f64; N]) -> f64 {
         self.vehicle.tire_stiffness * (self.road.displacement(t) - y[2])
     }
 }
 
-impl HybridSystem<4> for QuarterCar {
+impl<const N: usize> HybridSystem<N> for QuarterCar<N> {
     type Mode = SliderMode;
 
-    fn mode(&self, _t: f64, y: &[f64; 4]) -> SliderMode {
+    fn mode(&self, _t: f64, y: &[f64; N]) -> SliderMode {
         match self.inerter {
-            InerterModel::Flywheel(ref f) if self.flywheel_speed(y) >= f.stop_speed => SliderMode::AtStop,
-            _ => SliderMode::Free,
+            Across::Flywheel(ref f) => f.mode(y[3] - y[1], Self::slider(y)),
+            Across::Constant(_) => SliderMode::Free,
         }
     }
 
-    fn derivative(&self, t: f64, y: &[f64; 4], mode: SliderMode) -> [f64; 4] {
+    fn derivative(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; N] {
         let (body, wheel) = self.accelerations(t, y, mode);
-        [y[1], body, y[3], wheel]
+        let mut dy = [0.0; N];
+        dy[..4].copy_from_slice(&[y[1], body, y[3], wheel]);
+        if let (Across::Flywheel(ref f), Some(rates)) = (&self.inerter, dy.get_mut(4..6)) {
+            rates.copy_from_slice(&f.slider_rates(y[3] - y[1], Self::slider(y), mode));
+        }
+        dy
     }
 
-    fn switching(&self, _t: f64, y: &[f64; 4], _mode: SliderMode) -> f64 {
+    fn switching(&self, _t: f64, y: &[f64; N], mode: SliderMode) -> f64 {
         match self.inerter {
-            InerterModel::Constant(_) => 1.0,
-            InerterModel::Flywheel(ref f) => self.flywheel_speed(y) - f.stop_speed,
+            Across::Constant(_) => 1.0,
+            Across::Flywheel(ref f) => f.switching(y[3] - y[1], Self::slider(y), mode),
         }
     }
 
     fn next_kink(&self, t: f64) -> f64 {
         self.road.next_kink(t)
+    }
+
+    fn reset(&self, _t: f64, y: &[f64; N], mode: SliderMode) -> [f64; N] {
+        let mut out = *y;
+        if let (Across::Flywheel(ref f), Some(slider)) = (&self.inerter, out.get_mut(4..6)) {
+            slider.copy_from_slice(&f.impact(Self::slider(y), mode));
+        }
+        out
     }
 }
 
@@ -349,9 +361,7 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
             }
             Vec::new()
         }
-        Inerter::Variable { flywheel } => {
-            flywheel.check().map_err(|e| SimulationError::Invalid(e.to_string()))?
-        }
+        Inerter::Variable(v) => v.check().map_err(SimulationError::Invalid)?,
     };
     let track = sim.road.track(sim.duration).map_err(|e| SimulationError::Invalid(e.to_string()))?;
     let n = sim.sample_count();
@@ -361,8 +371,12 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
             .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
         return record(&car, times, &sim.tolerances, warnings);
     }
-    let car = QuarterCar::new(sim.vehicle, sim.inerter, track);
-    record(&car, times, &sim.tolerances, warnings)
+    match sim.inerter {
+        Inerter::Variable(v) if v.model.slider_states() > 0 => {
+            record(&QuarterCar::<6>::new(sim.vehicle, sim.inerter, track), times, &sim.tolerances, warnings)
+        }
+        _ => record(&QuarterCar::<4>::new(sim.vehicle, sim.inerter, track), times, &sim.tolerances, warnings),
+    }
 }
 
 /// What a quarter-car model reads off its state at a sample, in [`Response`]'s order: body
@@ -372,8 +386,8 @@ pub trait Signals<const N: usize>: HybridSystem<N, Mode = SliderMode> {
     fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5];
 }
 
-impl Signals<4> for QuarterCar {
-    fn signals(&self, t: f64, y: &[f64; 4], mode: SliderMode) -> [f64; 5] {
+impl<const N: usize> Signals<N> for QuarterCar<N> {
+    fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5] {
         let body = self.accelerations(t, y, mode).0;
         [body, self.dynamic_tire_load(t, y), y[0] - y[2], self.inertance(y, mode), self.flywheel_speed(y)]
     }

@@ -10,6 +10,7 @@
 //! names are labels, not inputs, and never enter a key.
 
 use super::flywheel::FlywheelDesign;
+use super::variable_inerter::{VariableInerter, VariableModel, SLIDER_DAMPING};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 /// One node of a strut network, with its optional name.
@@ -28,8 +29,9 @@ pub enum Element {
     Damper(f64),
     /// Constant inertance b [kg].
     Inerter(f64),
-    /// The paper's flywheel on its ball-screw: b(omega) with quasi-static sliders (Eqs 2-8).
-    VariableInerter(FlywheelDesign),
+    /// The paper's flywheel on its ball-screw: b(omega) (Eqs 2-8), in one of the models of
+    /// model::variable_inerter (quasi-static sliders by default).
+    VariableInerter(VariableInerter),
     Parallel(Vec<Strut>),
     Series(Vec<Strut>),
 }
@@ -70,19 +72,11 @@ impl Serialize for Strut {
                 m.end()
             }
         }
-        struct Flywheel<'a>(&'a FlywheelDesign);
-        impl Serialize for Flywheel<'_> {
-            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                let mut m = s.serialize_map(Some(1))?;
-                m.serialize_entry(FLYWHEEL, self.0)?;
-                m.end()
-            }
-        }
         let mut m = s.serialize_map(Some(1))?;
         let key = self.element.keyword();
         match &self.element {
             Element::Spring(x) | Element::Damper(x) | Element::Inerter(x) => m.serialize_entry(key, x)?,
-            Element::VariableInerter(f) => m.serialize_entry(key, &Flywheel(f))?,
+            Element::VariableInerter(v) => m.serialize_entry(key, v)?,
             Element::Parallel(c) | Element::Series(c) => m.serialize_entry(key, &Children(c))?,
         }
         m.end()
@@ -178,8 +172,8 @@ impl Strut {
                     return Err(StrutError::Invalid(format!("strut.{}: must be >= 0, got {x}", here(key))));
                 }
             }
-            Element::VariableInerter(f) => {
-                let found = f
+            Element::VariableInerter(v) => {
+                let found = v
                     .check()
                     .map_err(|e| StrutError::Invalid(format!("strut.{}: {e}", here(VARIABLE_INERTER))))?;
                 warnings.extend(found.iter().map(|w| w.to_string()));
@@ -206,11 +200,18 @@ impl Strut {
         self.walk(&mut Vec::new(), &mut |at, node| {
             let positional = position_text(self, at);
             match &node.element {
-                Element::VariableInerter(_) => {
+                Element::VariableInerter(v) => {
                     let p = FlywheelDesign::PARAMETERS.iter();
                     out.extend(p.clone().map(|p| format!("{positional}.{VARIABLE_INERTER}.{FLYWHEEL}.{p}")));
+                    let damping = v.model == VariableModel::SliderDynamics;
+                    if damping {
+                        out.push(format!("{positional}.{VARIABLE_INERTER}.{SLIDER_DAMPING}"));
+                    }
                     if let Some(name) = &node.name {
                         named.extend(p.map(|p| format!("{name}.{p}")));
+                        if damping {
+                            named.push(format!("{name}.{SLIDER_DAMPING}"));
+                        }
                     }
                 }
                 e => {
@@ -273,6 +274,9 @@ impl Strut {
                 Element::VariableInerter(_) if seg == VARIABLE_INERTER => {
                     let f = segments.next()?;
                     let p: Vec<&str> = segments.collect();
+                    if f == SLIDER_DAMPING && p.is_empty() {
+                        return Some((at, f.to_string()));
+                    }
                     return (f == FLYWHEEL && p.len() == 1).then(|| (at, p[0].to_string()));
                 }
                 e if seg == e.keyword() && segments.peek().is_none() => return Some((at, String::new())),
@@ -327,9 +331,7 @@ impl Strut {
                 *x = value;
                 Ok(true)
             }
-            (Element::VariableInerter(f), p) if f.get(p).is_some() => {
-                f.set(p, value).map(|()| true).map_err(|e| e.to_string())
-            }
+            (Element::VariableInerter(v), p) if v.get(p).is_some() => v.set(p, value).map(|()| true),
             _ => Ok(false),
         }
     }
@@ -356,7 +358,8 @@ impl std::fmt::Display for Strut {
             Element::Spring(k) => write!(f, "spring {} N/m", q(*k))?,
             Element::Damper(c) => write!(f, "damper {} N s/m", q(*c))?,
             Element::Inerter(b) => write!(f, "inerter {} kg", q(*b))?,
-            Element::VariableInerter(_) => write!(f, "variable inerter")?,
+            Element::VariableInerter(v) if v.model.is_quasi_static() => write!(f, "variable inerter")?,
+            Element::VariableInerter(v) => write!(f, "variable inerter ({})", v.model.name())?,
             Element::Parallel(c) | Element::Series(c) => {
                 write!(f, "{}(", self.element.keyword())?;
                 for (i, child) in c.iter().enumerate() {
@@ -392,10 +395,9 @@ impl Suspension {
             {
                 Some(*inertance)
             }
-            (
-                Suspension::Inerter(super::quarter_car::Inerter::Variable { flywheel }),
-                Some(("inerter", rest)),
-            ) => flywheel.get(rest.strip_prefix("variable.flywheel.")?),
+            (Suspension::Inerter(super::quarter_car::Inerter::Variable(v)), Some(("inerter", rest))) => {
+                v.flywheel.get(rest.strip_prefix("variable.flywheel.")?)
+            }
             _ => None,
         }
     }
@@ -412,9 +414,9 @@ impl Suspension {
                 *inertance = value;
                 Ok(true)
             }
-            Suspension::Inerter(Inerter::Variable { flywheel }) => {
+            Suspension::Inerter(Inerter::Variable(v)) => {
                 let name = crate::inputs::leaf(path);
-                flywheel.set(name, value).map(|()| true).map_err(|e| e.to_string())
+                v.flywheel.set(name, value).map(|()| true).map_err(|e| e.to_string())
             }
             Suspension::Inerter(Inerter::None) => Ok(false),
         }

@@ -7,15 +7,17 @@
 //! - straight across the masses, in parallel with the rest: its b(omega) adds to the mass
 //!   matrix, omega from the relative velocity of the masses, as in Eqs 9-10; or
 //! - in series with a damper c, that branch in parallel with the rest: the node between them
-//!   carries the inerter's relative velocity u as a state, u' = c (v - u) / b(omega(u)), and the
-//!   branch's force is c (v - u) (the paper's quasi-static F = b(omega) u').
+//!   carries the inerter's relative velocity u as a state, u' = (c (v - u) - rest) / b, and the
+//!   branch's force is c (v - u), with the inerter's force b u' + rest in its model
+//!   (model::variable_inerter; the paper's quasi-static F = b(omega) u' has no rest).
 //!
 //! Elsewhere in a network it is refused, with the reason. State:
-//! `[z_s, z_s', z_u, z_u', x.., u]`, padded with zeros to the solver's fixed size.
+//! `[z_s, z_s', z_u, z_u', x.., u, e, e']` (u in series only, the sliders' e and e' only when they
+//! have their own dynamics), padded with zeros to the solver's fixed size.
 
 use super::linear::{LinearError, StrutRealisation};
 use super::ode::HybridSystem;
-use super::quarter_car::{FlywheelInerter, Signals, SliderMode, Vehicle};
+use super::quarter_car::{two_masses, FlywheelInerter, Signals, SliderMode, Vehicle};
 use super::road::Track;
 use super::strut::{Element, Strut, StrutError};
 
@@ -71,6 +73,8 @@ pub struct StrutCar<R: Ground> {
     d: f64,
     e: f64,
     variable: Variable,
+    /// The state index of the sliders' e (e' after it), when they have their own dynamics.
+    sliders: usize,
 }
 
 /// Splits a strut into its linear part and at most one variable inerter (placed as the module
@@ -100,13 +104,13 @@ fn split(
             return Err(refuse());
         }
         variable = Some(match &branch.element {
-            Element::VariableInerter(f) => (FlywheelInerterPlace::Parallel, FlywheelInerter::new(*f)),
+            Element::VariableInerter(v) => (FlywheelInerterPlace::Parallel, FlywheelInerter::new(*v)),
             Element::Series(pair) if pair.len() == 2 => match (&pair[0].element, &pair[1].element) {
-                (Element::Damper(c), Element::VariableInerter(f))
-                | (Element::VariableInerter(f), Element::Damper(c))
+                (Element::Damper(c), Element::VariableInerter(v))
+                | (Element::VariableInerter(v), Element::Damper(c))
                     if *c > 0.0 =>
                 {
-                    (FlywheelInerterPlace::Series(*c), FlywheelInerter::new(*f))
+                    (FlywheelInerterPlace::Series(*c), FlywheelInerter::new(*v))
                 }
                 _ => return Err(refuse()),
             },
@@ -115,6 +119,15 @@ fn split(
     }
     let linear = (!linear.is_empty()).then(|| Strut::new(Element::Parallel(linear)));
     Ok((linear, variable))
+}
+
+impl Variable {
+    fn flywheel(&self) -> Option<&FlywheelInerter> {
+        match self {
+            Variable::None => None,
+            Variable::Parallel(f) | Variable::Series { inerter: f, .. } => Some(f),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,32 +166,53 @@ impl<R: Ground> StrutCar<R> {
                 Variable::Series { inerter: f, damping, state: 4 + m }
             }
         };
-        let used = 4 + m + usize::from(matches!(variable, Variable::Series { .. }));
+        let sliders = 4 + m + usize::from(matches!(variable, Variable::Series { .. }));
+        let used = sliders + variable.flywheel().map_or(0, |f| f.model().slider_states());
         if used > STATES {
             return Err(LinearError::TooLarge(used - 4));
         }
-        Ok(StrutCar { vehicle, road, a, b, c, d, e, variable })
+        Ok(StrutCar { vehicle, road, a, b, c, d, e, variable, sliders })
     }
 
     fn states(&self) -> usize {
         self.b.len()
     }
 
-    /// The variable inerter's flywheel speed omega [rad/s] (0 without one).
-    pub fn flywheel_speed(&self, y: &[f64; STATES]) -> f64 {
+    /// The relative velocity across the variable inerter (0 without one).
+    fn inerter_velocity(&self, y: &[f64; STATES]) -> f64 {
         match self.variable {
             Variable::None => 0.0,
-            Variable::Parallel(f) => f.speed(y[3] - y[1]),
-            Variable::Series { inerter, state, .. } => inerter.speed(y[state]),
+            Variable::Parallel(_) => y[3] - y[1],
+            Variable::Series { state, .. } => y[state],
         }
+    }
+
+    /// [e, e'] of the variable inerter's sliders (zeros unless they have their own dynamics).
+    fn slider(&self, y: &[f64; STATES]) -> [f64; 2] {
+        match self.variable.flywheel() {
+            Some(f) if f.model().slider_states() > 0 => [y[self.sliders], y[self.sliders + 1]],
+            _ => [0.0, 0.0],
+        }
+    }
+
+    /// The variable inerter's flywheel speed omega [rad/s] (0 without one).
+    pub fn flywheel_speed(&self, y: &[f64; STATES]) -> f64 {
+        self.variable.flywheel().map_or(0.0, |f| f.speed(self.inerter_velocity(y)))
     }
 
     /// The variable inerter's b in `mode`, or the inertance straight across the masses.
     pub fn inertance(&self, y: &[f64; STATES], mode: SliderMode) -> f64 {
-        match self.variable {
-            Variable::None => self.e,
-            Variable::Parallel(f) => f.inertance(self.flywheel_speed(y), mode),
-            Variable::Series { inerter, .. } => inerter.inertance(self.flywheel_speed(y), mode),
+        match self.variable.flywheel() {
+            None => self.e,
+            Some(f) => f.inertance_of(self.inerter_velocity(y), self.slider(y), mode),
+        }
+    }
+
+    /// The variable inerter's force as (coefficient of its relative acceleration, the rest).
+    fn inerter_force_terms(&self, y: &[f64; STATES], mode: SliderMode) -> (f64, f64) {
+        match self.variable.flywheel() {
+            None => (0.0, 0.0),
+            Some(f) => f.force_terms(self.inerter_velocity(y), self.slider(y), mode),
         }
     }
 
@@ -194,17 +228,14 @@ impl<R: Ground> StrutCar<R> {
 
     /// (z_s'', z_u'') from the mass matrix [[m_s + e, -e], [-e, m_u + e]] (Eqs 9-10's form).
     pub fn accelerations(&self, t: f64, y: &[f64; STATES], mode: SliderMode) -> (f64, f64) {
-        let v = &self.vehicle;
-        let e = match self.variable {
-            Variable::Parallel(_) => self.e + self.inertance(y, mode),
-            _ => self.e,
+        let (e, suspension) = match self.variable {
+            Variable::Parallel(_) => {
+                let (b, rest) = self.inerter_force_terms(y, mode);
+                (self.e + b, self.force(y) + rest)
+            }
+            _ => (self.e, self.force(y)),
         };
-        let suspension = self.force(y);
-        let tire = self.dynamic_tire_load(t, y);
-        let det = v.sprung_mass * v.unsprung_mass + e * (v.sprung_mass + v.unsprung_mass);
-        let body = (v.unsprung_mass * suspension + e * tire) / det;
-        let wheel = (v.sprung_mass * (tire - suspension) + e * tire) / det;
-        (body, wheel)
+        two_masses(&self.vehicle, e, suspension, self.dynamic_tire_load(t, y))
     }
 
     pub fn dynamic_tire_load(&self, t: f64, y: &[f64; STATES]) -> f64 {
@@ -223,13 +254,9 @@ impl<R: Ground> HybridSystem<STATES> for StrutCar<R> {
     type Mode = SliderMode;
 
     fn mode(&self, _t: f64, y: &[f64; STATES]) -> SliderMode {
-        match self.variable {
-            Variable::Parallel(f) | Variable::Series { inerter: f, .. }
-                if self.flywheel_speed(y) >= f.stop_speed =>
-            {
-                SliderMode::AtStop
-            }
-            _ => SliderMode::Free,
+        match self.variable.flywheel() {
+            Some(f) => f.mode(self.inerter_velocity(y), self.slider(y)),
+            None => SliderMode::Free,
         }
     }
 
@@ -247,7 +274,12 @@ impl<R: Ground> HybridSystem<STATES> for StrutCar<R> {
             dy[4 + i] = self.b[i] * v + (0..m).map(|j| row[j] * y[4 + j]).sum::<f64>();
         }
         if let Variable::Series { damping, state, .. } = self.variable {
-            dy[state] = damping * (v - y[state]) / self.inertance(y, mode);
+            let (b, rest) = self.inerter_force_terms(y, mode);
+            dy[state] = (damping * (v - y[state]) - rest) / b;
+        }
+        if let Some(f) = self.variable.flywheel().filter(|f| f.model().slider_states() > 0) {
+            let rates = f.slider_rates(self.inerter_velocity(y), self.slider(y), mode);
+            dy[self.sliders..self.sliders + 2].copy_from_slice(&rates);
         }
         dy
     }
@@ -256,12 +288,19 @@ impl<R: Ground> HybridSystem<STATES> for StrutCar<R> {
         self.road.next_kink(t)
     }
 
-    fn switching(&self, _t: f64, y: &[f64; STATES], _mode: SliderMode) -> f64 {
-        match self.variable {
-            Variable::None => 1.0,
-            Variable::Parallel(f) | Variable::Series { inerter: f, .. } => {
-                self.flywheel_speed(y) - f.stop_speed
-            }
+    fn switching(&self, _t: f64, y: &[f64; STATES], mode: SliderMode) -> f64 {
+        match self.variable.flywheel() {
+            None => 1.0,
+            Some(f) => f.switching(self.inerter_velocity(y), self.slider(y), mode),
         }
+    }
+
+    fn reset(&self, _t: f64, y: &[f64; STATES], mode: SliderMode) -> [f64; STATES] {
+        let mut out = *y;
+        if let Some(f) = self.variable.flywheel().filter(|f| f.model().slider_states() > 0) {
+            let after = f.impact(self.slider(y), mode);
+            out[self.sliders..self.sliders + 2].copy_from_slice(&after);
+        }
+        out
     }
 }

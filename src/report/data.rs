@@ -553,10 +553,21 @@ fn inerter_summary(c: &Value) -> String {
             "passive inerter, b = {} kg",
             number(c.get("inertance")).map_or_else(|| "?".into(), input)
         ),
-        Some("variable") => match c.get("flywheel_preset").and_then(Value::as_str) {
-            Some(preset) => format!("variable inerter, flywheel {}", preset_title(preset)),
-            None => "variable inerter, inline flywheel".into(),
-        },
+        Some("variable") => {
+            let flywheel = match c.get("flywheel_preset").and_then(Value::as_str) {
+                Some(preset) => format!("variable inerter, flywheel {}", preset_title(preset)),
+                None => "variable inerter, inline flywheel".into(),
+            };
+            let model = match c.get("model").and_then(Value::as_str) {
+                Some("momentum") => ", momentum-consistent force".to_string(),
+                Some(_) => format!(
+                    ", sliders with their own dynamics (slider damping {} N s/m)",
+                    number(c.get("slider_damping")).map_or_else(|| "?".into(), input)
+                ),
+                None => String::new(),
+            };
+            flywheel + &model
+        }
         _ => compact(c),
     }
 }
@@ -772,6 +783,7 @@ fn view_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErr
         match view {
             View::Against { x, y } => figures.push(against_figure(o, report, &configs, &inputs, x, y)?),
             View::Summary { metrics } => tables.push(summary_table(o, &configs, &inputs, metrics)?),
+            View::Differences { metrics } => tables.push(differences_table(o, &configs, &inputs, metrics)?),
             View::TimePlots => figures.extend(time_figures(o, report, None)?),
             View::Road => figures.extend(super::roads::road_figures(o, report)?),
             View::RideComfort => tables.extend(super::roads::ride_table(o)?),
@@ -880,6 +892,72 @@ fn summary_table(
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let caption = format!("Every simulation ({} in all): summary metrics", configs.len());
     let mut t = table(&format!("{}-summary", slug(&o.name)), "", caption, &header, rows);
+    t.notes.push(format!(
+        "The same numbers, unrounded: `inerterlab results {}` (CSV, JSON or Parquet).",
+        o.name
+    ));
+    Ok(t)
+}
+
+/// `metrics` of every row, each beside its difference in percent from the reference row: the
+/// first configuration's row at the same varied inputs.
+fn differences_table(
+    o: &StudyOutput,
+    configs: &[String],
+    inputs: &[(&String, Vec<Option<f64>>)],
+    metrics: &[String],
+) -> Result<Table, ReportError> {
+    let quantities: Vec<crate::quantity::Quantity> = metrics
+        .iter()
+        .map(|name| {
+            crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
+        })
+        .collect::<Result<_, _>>()?;
+    let metric_values: Vec<Vec<Option<f64>>> =
+        metrics.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
+    let reference_config = configs.first().cloned().unwrap_or_default();
+    let at = |row: usize| -> Vec<Option<u64>> {
+        inputs.iter().map(|(_, values)| values[row].map(f64::to_bits)).collect()
+    };
+    let reference_of = |row: usize| {
+        (0..configs.len()).find(|&r| configs[r] == reference_config && at(r) == at(row))
+    };
+    let rows = configs
+        .iter()
+        .enumerate()
+        .map(|(row, config)| {
+            let mut cells = vec![config.clone()];
+            for (path, values) in inputs {
+                cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(path, v)));
+            }
+            let reference = reference_of(row);
+            for (q, values) in quantities.iter().zip(&metric_values) {
+                cells.push(values[row].map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
+                cells.push(match (reference, values[row]) {
+                    (Some(r), _) if r == row => "Reference".into(),
+                    (Some(r), Some(v)) => match values[r] {
+                        Some(base) if base != 0.0 => format!("{:+.2}", 100.0 * (v - base) / base.abs()),
+                        _ => "-".into(),
+                    },
+                    _ => "-".into(),
+                });
+            }
+            cells
+        })
+        .collect();
+    let mut header: Vec<String> = vec!["Configuration".into()];
+    header.extend(inputs.iter().map(|(p, _)| input_axis(p)));
+    for q in &quantities {
+        header.push(q.axis());
+        header.push("Difference (%)".into());
+    }
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let caption = format!("Each configuration against \"{reference_config}\": summary metrics and differences");
+    let mut t = table(&format!("{}-differences", slug(&o.name)), "", caption, &header, rows);
+    t.notes.push(format!(
+        "Difference (%) = 100 (x - x_ref) / |x_ref|, x_ref the value of \"{reference_config}\"{}.",
+        if inputs.is_empty() { "" } else { " at the same varied inputs" }
+    ));
     t.notes.push(format!(
         "The same numbers, unrounded: `inerterlab results {}` (CSV, JSON or Parquet).",
         o.name

@@ -17,6 +17,7 @@ use crate::model::flywheel::{DesignError, FlywheelDesign};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
+use crate::model::variable_inerter::{VariableInerter, VariableModel, SLIDER_DAMPING};
 pub use crate::quantity::format_value;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -553,6 +554,46 @@ impl<'a> Doc<'a> {
         d.check()
             .map(|w| w.iter().map(|w| w.to_string()).collect())
             .map_err(|e| self.design_error(e, field_path))
+    }
+
+    /// A variable inerter's map (`inerter.variable`, a strut's `variable_inerter`), its keys
+    /// `keys` of the group `group`: its flywheel, `model` and `slider_damping`, each error at
+    /// its own key. Returns the inerter, its flywheel's preset and its geometry warnings.
+    pub(crate) fn variable_inerter<'p>(
+        &self,
+        v: &Value,
+        path: &[String],
+        (group, keys): (&str, &[&schema::Key]),
+        presets: &'p Presets,
+    ) -> Result<(VariableInerter, Option<&'p str>, Vec<String>), SpecError> {
+        let vf = self.strict_in(v, path, group, keys)?;
+        let fpath = join(path, "flywheel");
+        let fv = vf.get("flywheel").ok_or_else(|| self.error(path, false, "missing `flywheel`"))?;
+        let fw = self.flywheel(fv, &fpath, presets)?;
+        let warnings = self.check_design(&fw.design, |field| join(&fpath, field))?;
+        let mut inerter = VariableInerter::paper(fw.design);
+        if let Some(m) = vf.get("model") {
+            let mpath = join(path, "model");
+            let name = self.string(m, &mpath)?;
+            let names = VariableModel::ALL.map(VariableModel::name);
+            inerter.model = VariableModel::from_name(&name)
+                .ok_or_else(|| self.error(&mpath, false, unknown("model", &name, names)))?;
+        }
+        if let Some(c) = vf.get(SLIDER_DAMPING) {
+            let cpath = join(path, SLIDER_DAMPING);
+            if inerter.model != VariableModel::SliderDynamics {
+                return Err(self.error(
+                    &cpath,
+                    true,
+                    format!(
+                        "acts only on sliders with their own dynamics: give `model: slider-dynamics` (the model here is {})",
+                        inerter.model.name()
+                    ),
+                ));
+            }
+            inerter.slider_damping = self.quantity(c, &cpath, Rule::NonNegative, "N s/m")?;
+        }
+        Ok((inerter, fw.preset, warnings))
     }
 
     /// A flywheel given by preset name or inline map.

@@ -17,6 +17,8 @@ pub const KEYS: &[Key] = &[
     k("strut", "series", "list of strut maps", "-", "one of the six"),
     k("strut", "name", "name ([a-z][a-z0-9_]*)", "-", "none"),
     k("variable_inerter", "flywheel", "preset name or flywheel map", "-", "required"),
+    k("variable_inerter", "model", "`quasi-static`, `momentum` or `slider-dynamics`", "-", "quasi-static"),
+    k("variable_inerter", "slider_damping", NUM, "N s/m", "0"),
 ];
 
 /// Parses a strut at `path`; names must be unique and not a keyword.
@@ -85,12 +87,7 @@ fn node(
         strut::INERTER => Element::Inerter(value_of("kg")?),
         strut::VARIABLE_INERTER => {
             let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "variable_inerter").collect();
-            let vf = doc.strict_in(value, &vpath, "variable_inerter", &keys)?;
-            let fpath = join(&vpath, "flywheel");
-            let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
-            let fw = doc.flywheel(fv, &fpath, presets)?;
-            doc.check_design(&fw.design, |field| join(&fpath, field))?;
-            Element::VariableInerter(fw.design)
+            Element::VariableInerter(doc.variable_inerter(value, &vpath, ("variable_inerter", &keys), presets)?.0)
         }
         combinator => {
             let Value::Sequence(items) = value else {
@@ -129,6 +126,9 @@ pub(crate) fn unit_and_rule(strut: &Strut, path: &str) -> (&'static str, Rule) {
         Some((Element::Spring(_), _)) => ("N/m", Rule::NonNegative),
         Some((Element::Damper(_), _)) => ("N s/m", Rule::NonNegative),
         Some((Element::Inerter(_), _)) => ("kg", Rule::NonNegative),
+        Some((Element::VariableInerter(_), p)) if p == crate::model::variable_inerter::SLIDER_DAMPING => {
+            ("N s/m", Rule::NonNegative)
+        }
         Some((Element::VariableInerter(_), p)) => {
             (super::schema::unit("flywheel", &p), super::flywheel_rule(&p))
         }

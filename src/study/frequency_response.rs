@@ -324,13 +324,7 @@ fn vary_axes(
 fn configuration_json(c: &Configuration) -> serde_json::Value {
     match (&c.strut, c.inerter) {
         (Some(s), _) => serde_json::json!({ "strut": s.to_string() }),
-        (None, Inerter::None) => serde_json::json!({ "inerter": "none" }),
-        (None, Inerter::Passive { inertance }) => {
-            serde_json::json!({ "inerter": "passive", "inertance": inertance })
-        }
-        (None, Inerter::Variable { flywheel }) => {
-            serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": c.flywheel_preset })
-        }
+        (None, inerter) => super::quarter_car::inerter_json(&inerter, &c.flywheel_preset),
     }
 }
 

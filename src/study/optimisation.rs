@@ -476,7 +476,7 @@ impl OptimisationStudy {
             crate::inputs::set(&mut sim, &v.path, value)?;
         }
         let warnings = match &sim.inerter {
-            Inerter::Variable { flywheel } => flywheel.check().map_err(|e| e.to_string())?,
+            Inerter::Variable(v) => v.check()?,
             _ => Vec::new(),
         };
         Ok((sim, warnings))
@@ -732,7 +732,7 @@ impl OptimisationStudy {
         }
         out.push((
             "Table 4 design".into(),
-            self.sim.simulation(Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
+            self.sim.simulation(Inerter::variable(FlywheelDesign::TABLE4)),
         ));
         out.push((
             format!("Passive {} kg", format_value(PASSIVE_OPTIMUM)),

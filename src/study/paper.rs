@@ -17,10 +17,7 @@ pub fn companion_inertances(paper: &serde_json::Value, q: &QuarterCarStudy) -> V
     if paper.get("table6").is_none() {
         return Vec::new();
     }
-    let Some(flywheel) = q.configurations.iter().find_map(|c| match c.inerter {
-        Inerter::Variable { flywheel } => Some(flywheel),
-        _ => None,
-    }) else {
+    let Some(flywheel) = q.configurations.iter().find_map(|c| c.inerter.flywheel().copied()) else {
         return Vec::new();
     };
     let (at_rest, at_stop) = flywheel.inertance_range();

@@ -4,7 +4,7 @@
 
 use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::metrics::{MetricSettings, RideMetrics, SignalMetrics};
-use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
 use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::results::{Series, View};
@@ -29,6 +29,7 @@ pub const KEYS: &[Key] = &[
     k("quarter-car", "vary", "map: input path to values", "-", "none (one run per configuration)"),
     k("quarter-car", "zip", "true or false", "-", "false (full grid)"),
     k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
+    k("quarter-car", "compare", "list of metric names", "-", "none"),
     k("figure", "x", "input path", "-", REQ),
     k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
     k("configuration", "inerter", "`none` or inerter map", "-", "one of inerter, strut"),
@@ -37,6 +38,8 @@ pub const KEYS: &[Key] = &[
     k("inerter", "variable", "variable map", "-", "one of passive, variable"),
     k("passive", "inertance", NUM, "kg", REQ),
     k("variable", "flywheel", "preset name or flywheel map", "-", REQ),
+    k("variable", "model", "`quasi-static`, `momentum` or `slider-dynamics`", "-", "quasi-static"),
+    k("variable", "slider_damping", NUM, "N s/m", "0"),
 ];
 
 /// Time responses of named inerter configurations (paper Fig 8, Tables 5-6), optionally over
@@ -55,6 +58,8 @@ pub struct QuarterCarStudy {
     pub runs: Vec<Run>,
     /// `figures:`, the metric-against-input figures the spec chose (empty: the report's defaults).
     pub figures: Vec<FigureChoice>,
+    /// `compare:`, metrics tabled with each run's difference from the first configuration's.
+    pub compare: Vec<String>,
     /// Constant inertances [kg] simulated for the paper add-on besides the runs
     /// (`study::paper`); empty for a study without a `paper.table6`.
     pub companions: Vec<f64>,
@@ -117,6 +122,7 @@ pub(crate) fn vary_rule(path: &str) -> (Rule, &'static str) {
             _ => (Rule::Any, "m"),
         },
         "inerter" if path.starts_with("inerter.passive.") => (Rule::NonNegative, "kg"),
+        "inerter" if leaf == crate::model::variable_inerter::SLIDER_DAMPING => (Rule::NonNegative, "N s/m"),
         "inerter" => (flywheel_rule(leaf), schema::unit("flywheel", leaf)),
         "solver" if leaf == "max_step" => (Rule::NonNegative, "s"),
         "solver" => (Rule::Positive, schema::unit("solver", leaf)),
@@ -258,7 +264,11 @@ pub(crate) fn parse(
         Some(v) => figure_choices(doc, v, &vary)?,
         None => Vec::new(),
     };
-    Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, companions: Vec::new() })
+    let compare = match f.get("compare") {
+        Some(v) => metric_list(doc, v, &p(&["compare"]))?,
+        None => Vec::new(),
+    };
+    Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, compare, companions: Vec::new() })
 }
 
 /// One entry of `configurations:`: `inerter:` (none, passive or variable, beside the vehicle's
@@ -313,12 +323,8 @@ pub(crate) fn configuration(
             } else {
                 let vpath = join(&ipath, "variable");
                 let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
-                let vf = doc.strict_in(variable, &vpath, "variable", &group(KEYS, "variable"))?;
-                let fpath = join(&vpath, "flywheel");
-                let fv = vf.get("flywheel").ok_or_else(|| doc.error(&vpath, false, "missing `flywheel`"))?;
-                let fw = doc.flywheel(fv, &fpath, presets)?;
-                let warnings = doc.check_design(&fw.design, |field| join(&fpath, field))?;
-                (Inerter::Variable { flywheel: fw.design }, fw.preset.map(str::to_string), warnings)
+                let (v, preset, warnings) = doc.variable_inerter(variable, &vpath, ("variable", &group(KEYS, "variable")), presets)?;
+                (Inerter::Variable(v), preset.map(str::to_string), warnings)
             }
         }
     };
@@ -332,7 +338,6 @@ fn figure_choices(doc: &Doc, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<V
         return Err(doc.error(&fpath, false, format!("expected a list of figure maps, got {}", describe(v))));
     };
     let varied: Vec<&str> = vary.iter().map(|(path, _)| path.as_str()).collect();
-    let metrics = crate::quantity::metric_names();
     let mut out = Vec::new();
     for (i, item) in items.iter().enumerate() {
         let ipath = join(&fpath, &i.to_string());
@@ -350,34 +355,32 @@ fn figure_choices(doc: &Doc, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<V
         }
         let y = match ff.get("y") {
             None => vec!["body_acceleration.rms".to_string(), "dynamic_tire_load.rms".to_string()],
-            Some(Value::Sequence(names)) if !names.is_empty() => names
-                .iter()
-                .enumerate()
-                .map(|(j, n)| {
-                    let npath = join(&join(&ipath, "y"), &j.to_string());
-                    let name = doc.string(n, &npath)?;
-                    if metrics.contains(&name) {
-                        Ok(name)
-                    } else {
-                        Err(doc.error(
-                            &npath,
-                            false,
-                            unknown("metric", &name, metrics.iter().map(String::as_str)),
-                        ))
-                    }
-                })
-                .collect::<Result<_, SpecError>>()?,
-            Some(other) => {
-                return Err(doc.error(
-                    &join(&ipath, "y"),
-                    false,
-                    format!("expected a list of metric names, got {}", describe(other)),
-                ))
-            }
+            Some(v) => metric_list(doc, v, &join(&ipath, "y"))?,
         };
         out.push(FigureChoice { x, y });
     }
     Ok(out)
+}
+
+/// A non-empty list of metric names (`quantity::metric_names`), each error at its entry.
+fn metric_list(doc: &Doc, v: &Value, path: &[String]) -> Result<Vec<String>, SpecError> {
+    let metrics = crate::quantity::metric_names();
+    match v {
+        Value::Sequence(names) if !names.is_empty() => names
+            .iter()
+            .enumerate()
+            .map(|(j, n)| {
+                let npath = join(path, &j.to_string());
+                let name = doc.string(n, &npath)?;
+                if metrics.contains(&name) {
+                    Ok(name)
+                } else {
+                    Err(doc.error(&npath, false, unknown("metric", &name, metrics.iter().map(String::as_str))))
+                }
+            })
+            .collect(),
+        other => Err(doc.error(path, false, format!("expected a list of metric names, got {}", describe(other)))),
+    }
 }
 
 /// The entries of a quarter-car `vary:` map: (input path, whether it applies to each
@@ -516,7 +519,8 @@ fn runs(
                 return Err(doc.error(&path, false, message));
             }
             let warnings = match &simulation.inerter {
-                Inerter::Variable { flywheel } => {
+                Inerter::Variable(v) => {
+                    let flywheel = &v.flywheel;
                     let fallback =
                         at_path("inerter.variable.").unwrap_or_else(|| p(&["configurations", &c.label]));
                     doc.check_design(flywheel, |field| {
@@ -560,12 +564,22 @@ pub(crate) fn settings_json(s: &SimSettings) -> serde_json::Value {
     })
 }
 
-fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value {
+/// A configuration's inerter as the report's inputs show it; a variable inerter's model and
+/// slider damping only when it is not the paper's.
+pub(crate) fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value {
     match inerter {
         Inerter::None => serde_json::json!({ "inerter": "none" }),
         Inerter::Passive { inertance } => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
-        Inerter::Variable { flywheel } => {
-            serde_json::json!({ "inerter": "variable", "flywheel": flywheel, "flywheel_preset": preset })
+        Inerter::Variable(v) => {
+            let mut out =
+                serde_json::json!({ "inerter": "variable", "flywheel": v.flywheel, "flywheel_preset": preset });
+            if !v.model.is_quasi_static() {
+                out["model"] = v.model.name().into();
+            }
+            if v.model == VariableModel::SliderDynamics {
+                out["slider_damping"] = v.slider_damping.into();
+            }
+            out
         }
     }
 }
@@ -593,10 +607,15 @@ const SUMMARY_METRICS: [&str; 6] = [
 impl QuarterCarStudy {
     /// With `vary:`, the metrics against each varied input (or the spec's `figures:`), the
     /// table of every run, and the time plots. Without, none: the report lays out the paper's
-    /// Figs 8-9 and Tables 5-6 for named configurations.
+    /// Figs 8-9 and Tables 5-6 for named configurations; unless `compare:` asks for a table of
+    /// differences, then shown beside the time plots and the road.
     fn views(&self) -> Vec<View> {
+        let differences = (!self.compare.is_empty()).then(|| View::Differences { metrics: self.compare.clone() });
         if self.vary.is_empty() {
-            return Vec::new();
+            return match differences {
+                Some(d) => vec![View::TimePlots, View::Road, d, View::RideComfort],
+                None => Vec::new(),
+            };
         }
         let default_y = || DEFAULT_AGAINST.map(String::from).to_vec();
         let mut views: Vec<View> = if self.figures.is_empty() {
@@ -605,6 +624,7 @@ impl QuarterCarStudy {
             self.figures.iter().map(|f| View::Against { x: f.x.clone(), y: f.y.clone() }).collect()
         };
         views.push(View::Summary { metrics: SUMMARY_METRICS.map(String::from).to_vec() });
+        views.extend(differences);
         views.extend([View::TimePlots, View::Road, View::RideComfort]);
         views
     }

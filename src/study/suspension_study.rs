@@ -114,7 +114,7 @@ impl SuspensionStudy {
         let mut out = Vec::new();
         for (i, sweep) in self.parameters.iter().enumerate() {
             for pt in &sweep.points {
-                let inerter = Inerter::Variable { flywheel: pt.design };
+                let inerter = Inerter::variable(pt.design);
                 out.push(Planned {
                     label: pt.label.clone(),
                     series: i,

@@ -12,7 +12,7 @@ use inerterlab::model::road::{iso8608, Profile, RandomRoad, Road};
 
 fn step_simulation(c: &mut Criterion) {
     for (name, inerter) in [
-        ("step_5s_variable_table4", Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
+        ("step_5s_variable_table4", Inerter::variable(FlywheelDesign::TABLE4)),
         ("step_5s_passive_6kg", Inerter::Passive { inertance: 6.0 }),
         ("step_5s_without_inerter", Inerter::None),
     ] {
@@ -38,7 +38,7 @@ fn iso_road_simulation(c: &mut Criterion) {
     for rtol in [1e-7, 1e-9] {
         for (name, inerter) in [
             ("passive_6kg", Inerter::Passive { inertance: 6.0 }),
-            ("variable_table4", Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
+            ("variable_table4", Inerter::variable(FlywheelDesign::TABLE4)),
         ] {
             for (road_name, road) in [("step", Road::step(0.1)), ("iso_c_20mps", iso.clone())] {
                 let mut sim = Simulation::paper(inerter);
