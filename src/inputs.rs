@@ -121,9 +121,12 @@ mod tests {
             model: crate::model::quarter_car::VariableModel::SliderDynamics,
             ..crate::model::quarter_car::VariableInerter::paper(flywheel)
         };
-        for inerter in
-            [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::variable(flywheel), Inerter::Variable(sliders)]
-        {
+        for inerter in [
+            Inerter::None,
+            Inerter::Passive { inertance: 6.0 },
+            Inerter::variable(flywheel),
+            Inerter::Variable(sliders),
+        ] {
             for path in simulation_paths() {
                 let mut sim = Simulation::paper(inerter);
                 let applies = get(&sim, &path).is_some();

@@ -399,8 +399,12 @@ mod tests {
             slider_damping: 0.3,
             flywheel,
         };
-        let inerters =
-            [Inerter::None, Inerter::Passive { inertance: 6.0 }, Inerter::variable(flywheel), Inerter::Variable(sliders)];
+        let inerters = [
+            Inerter::None,
+            Inerter::Passive { inertance: 6.0 },
+            Inerter::variable(flywheel),
+            Inerter::Variable(sliders),
+        ];
         for inerter in inerters {
             let sim = Simulation::paper(inerter);
             let fields = simulation_fields(&sim);

@@ -418,7 +418,10 @@ fn a_variable_inerter_in_series_with_a_damper_is_the_constant_one_when_its_slide
     // ... and with the Table 2 springs the sliders move, so it differs (the check can fail).
     let moving = parallel(vec![
         spring(22000.0),
-        series(vec![damper(1500.0), Strut::new(Element::VariableInerter(VariableInerter::paper(FlywheelDesign::TABLE2)))]),
+        series(vec![
+            damper(1500.0),
+            Strut::new(Element::VariableInerter(VariableInerter::paper(FlywheelDesign::TABLE2))),
+        ]),
     ]);
     let c = step_run(Some(moving), Inerter::None);
     let scale = b.body_acceleration.iter().fold(0.0f64, |m, x| m.max(x.abs()));

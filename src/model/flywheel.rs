@@ -214,7 +214,10 @@ impl FlywheelDesign {
     /// db/domega = (2 pi / p)^2 n dJ_slider/de de/domega with the sliders at `slider_position`
     /// moving at `position_rate` = de/domega (the chain rule through Eqs 2, 3, 6).
     pub fn inertance_rate_with(&self, slider_position: f64, position_rate: f64) -> f64 {
-        self.ball_screw_gain() * self.slot_count as f64 * self.slider_inertia_rate(slider_position) * position_rate
+        self.ball_screw_gain()
+            * self.slot_count as f64
+            * self.slider_inertia_rate(slider_position)
+            * position_rate
     }
 
     /// e(omega), Eq 8: Eq 7 held to [0, L - t/2].

@@ -277,8 +277,7 @@ impl<const N: usize> QuarterCar<N> {
             Across::Constant(b) => (b, 0.0),
             Across::Flywheel(ref f) => f.force_terms(y[3] - y[1], Self::slider(y), mode),
         };
-        let suspension =
-            v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]) + rest;
+        let suspension = v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]) + rest;
         two_masses(v, b, suspension, self.dynamic_tire_load(t, y))
     }
 

@@ -919,9 +919,8 @@ fn differences_table(
     let at = |row: usize| -> Vec<Option<u64>> {
         inputs.iter().map(|(_, values)| values[row].map(f64::to_bits)).collect()
     };
-    let reference_of = |row: usize| {
-        (0..configs.len()).find(|&r| configs[r] == reference_config && at(r) == at(row))
-    };
+    let reference_of =
+        |row: usize| (0..configs.len()).find(|&r| configs[r] == reference_config && at(r) == at(row));
     let rows = configs
         .iter()
         .enumerate()
@@ -952,7 +951,8 @@ fn differences_table(
         header.push("Difference (%)".into());
     }
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let caption = format!("Each configuration against \"{reference_config}\": summary metrics and differences");
+    let caption =
+        format!("Each configuration against \"{reference_config}\": summary metrics and differences");
     let mut t = table(&format!("{}-differences", slug(&o.name)), "", caption, &header, rows);
     t.notes.push(format!(
         "Difference (%) = 100 (x - x_ref) / |x_ref|, x_ref the value of \"{reference_config}\"{}.",

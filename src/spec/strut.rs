@@ -87,7 +87,9 @@ fn node(
         strut::INERTER => Element::Inerter(value_of("kg")?),
         strut::VARIABLE_INERTER => {
             let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "variable_inerter").collect();
-            Element::VariableInerter(doc.variable_inerter(value, &vpath, ("variable_inerter", &keys), presets)?.0)
+            Element::VariableInerter(
+                doc.variable_inerter(value, &vpath, ("variable_inerter", &keys), presets)?.0,
+            )
         }
         combinator => {
             let Value::Sequence(items) = value else {

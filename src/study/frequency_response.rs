@@ -8,7 +8,7 @@
 use super::quarter_car::{configuration, Configuration};
 use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::linear::{FrequencySweep, LinearQuarterCar, DEFAULT_KAPPA, DEFAULT_SPEED};
-use crate::model::quarter_car::{Inerter, Vehicle};
+use crate::model::quarter_car::Vehicle;
 use crate::model::strut::Suspension;
 use crate::plan::{Task, TaskInput, TaskKind, FREQUENCY_COLUMNS};
 use crate::results::{Series, StudyOutput};

@@ -730,10 +730,7 @@ impl OptimisationStudy {
                 out.push(("Front: knee".to_string(), s));
             }
         }
-        out.push((
-            "Table 4 design".into(),
-            self.sim.simulation(Inerter::variable(FlywheelDesign::TABLE4)),
-        ));
+        out.push(("Table 4 design".into(), self.sim.simulation(Inerter::variable(FlywheelDesign::TABLE4))));
         out.push((
             format!("Passive {} kg", format_value(PASSIVE_OPTIMUM)),
             self.sim.simulation(Inerter::Passive { inertance: PASSIVE_OPTIMUM }),

@@ -268,7 +268,17 @@ pub(crate) fn parse(
         Some(v) => metric_list(doc, v, &p(&["compare"]))?,
         None => Vec::new(),
     };
-    Ok(QuarterCarStudy { sim, metrics, configurations, vary, zip, runs, figures, compare, companions: Vec::new() })
+    Ok(QuarterCarStudy {
+        sim,
+        metrics,
+        configurations,
+        vary,
+        zip,
+        runs,
+        figures,
+        compare,
+        companions: Vec::new(),
+    })
 }
 
 /// One entry of `configurations:`: `inerter:` (none, passive or variable, beside the vehicle's
@@ -375,11 +385,17 @@ fn metric_list(doc: &Doc, v: &Value, path: &[String]) -> Result<Vec<String>, Spe
                 if metrics.contains(&name) {
                     Ok(name)
                 } else {
-                    Err(doc.error(&npath, false, unknown("metric", &name, metrics.iter().map(String::as_str))))
+                    Err(doc.error(
+                        &npath,
+                        false,
+                        unknown("metric", &name, metrics.iter().map(String::as_str)),
+                    ))
                 }
             })
             .collect(),
-        other => Err(doc.error(path, false, format!("expected a list of metric names, got {}", describe(other)))),
+        other => {
+            Err(doc.error(path, false, format!("expected a list of metric names, got {}", describe(other))))
+        }
     }
 }
 
@@ -571,8 +587,7 @@ pub(crate) fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_
         Inerter::None => serde_json::json!({ "inerter": "none" }),
         Inerter::Passive { inertance } => serde_json::json!({ "inerter": "passive", "inertance": inertance }),
         Inerter::Variable(v) => {
-            let mut out =
-                serde_json::json!({ "inerter": "variable", "flywheel": v.flywheel, "flywheel_preset": preset });
+            let mut out = serde_json::json!({ "inerter": "variable", "flywheel": v.flywheel, "flywheel_preset": preset });
             if !v.model.is_quasi_static() {
                 out["model"] = v.model.name().into();
             }
@@ -610,7 +625,8 @@ impl QuarterCarStudy {
     /// Figs 8-9 and Tables 5-6 for named configurations; unless `compare:` asks for a table of
     /// differences, then shown beside the time plots and the road.
     fn views(&self) -> Vec<View> {
-        let differences = (!self.compare.is_empty()).then(|| View::Differences { metrics: self.compare.clone() });
+        let differences =
+            (!self.compare.is_empty()).then(|| View::Differences { metrics: self.compare.clone() });
         if self.vary.is_empty() {
             return match differences {
                 Some(d) => vec![View::TimePlots, View::Road, d, View::RideComfort],
