@@ -3,7 +3,14 @@ title: Three models of the variable inerter on an ISO 8608 class C road at 20 m/
 report: inerter-models
 study: quarter-car
 note: >-
-  To be written from the results.
+  The same four runs on a class C road at 20 m/s (40 s, metrics over 10-40 s). On a random road
+  the flywheel turns slowly: its inertance stays between 2.8 and 3.3 kg and never reaches the
+  stop, and the relative velocity changes over tens of milliseconds, slowly for sliders of 38.6 Hz.
+  So the models agree: RMS and weighted RMS body acceleration within 0.03 %, RMS tyre load within
+  0.07 %, suspension travel alike; the time histories differ by under 1 % of their RMS. Only the
+  extremes move: undamped sliders overshoot their balance, so the highest inertance is 5.5 %
+  above the paper's (2 % with damping) and the peak body acceleration 1 % above. Where the
+  sliders' own dynamics matter is a fast spin-up (a step, a pothole edge), not ride on a road.
 vehicle: table3
 road: { speed: 20, iso8608: { class: C, seed: 1 } }
 duration: 40.0                     # s
