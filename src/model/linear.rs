@@ -407,7 +407,8 @@ impl LinearQuarterCar {
                 .enumerate()
                 .fold((0, f64::INFINITY), |m, (i, &x)| if x < m.1 { (i, x) } else { m });
         let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
-        if !(smallest <= 1e-10 * largest) {
+        // Not "greater than": a NaN singular value also leaves the realisation as it is.
+        if smallest.partial_cmp(&(1e-10 * largest)).is_none_or(|o| o.is_gt()) {
             return self;
         }
         let g: Vec<f64> = v_t.row(k).iter().copied().collect();
@@ -480,7 +481,8 @@ impl LinearQuarterCar {
         let n = self.states();
         for l in self.eigenvalues() {
             let r = l.norm();
-            if !(l.re < -1e-9 * r.max(1.0)) {
+            // A NaN eigenvalue counts as not decaying.
+            if l.re.partial_cmp(&(-1e-9 * r.max(1.0))).is_none_or(|o| o.is_ge()) {
                 let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
                 let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";
                 return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });

@@ -79,9 +79,10 @@ pub struct StrutCar<R: Ground> {
 
 /// Splits a strut into its linear part and at most one variable inerter (placed as the module
 /// says).
-fn split(
-    strut: &Strut,
-) -> Result<(Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>), LinearError> {
+/// A strut's linear part and its variable inerter (where it sits), if any.
+type Split = (Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>);
+
+fn split(strut: &Strut) -> Result<Split, LinearError> {
     let branches: Vec<&Strut> = match &strut.element {
         Element::Parallel(c) => c.iter().collect(),
         _ => vec![strut],
