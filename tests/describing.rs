@@ -16,6 +16,7 @@ use inerterlab::model::quarter_car::{simulate, Inerter, Simulation, Vehicle};
 use inerterlab::model::road::iso8608::{RandomRoad, DEFAULT_BAND, N0};
 use inerterlab::model::road::{Profile, Road};
 use inerterlab::model::strut::{Element, Strut, Suspension};
+use inerterlab::model::variable_inerter::VariableInerter;
 use serde_json::Value;
 use support::Project;
 
@@ -135,8 +136,8 @@ fn the_describing_function_of_a_flywheel_whose_sliders_cannot_move_is_the_linear
     };
     let series = LinearQuarterCar::with_strut(&v, &strut(Element::Inerter(b0))).unwrap();
     for (suspension, want) in [
-        (Suspension::Inerter(Inerter::Variable { flywheel }), &linear),
-        (Suspension::Strut(strut(Element::VariableInerter(flywheel))), &series),
+        (Suspension::Inerter(Inerter::variable(flywheel)), &linear),
+        (Suspension::Strut(strut(Element::VariableInerter(VariableInerter::paper(flywheel)))), &series),
     ] {
         let got = describing(suspension, 0.01, frequencies.clone()).compute().unwrap();
         for g in got {
@@ -162,7 +163,7 @@ fn the_variable_inerter_is_linear_at_small_amplitudes_and_not_at_large_ones() {
     let v = Vehicle::TABLE3;
     let (b_rest, b_stop) = flywheel.inertance_range();
     let at_rest = LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: b_rest }).unwrap();
-    let suspension = Suspension::Inerter(Inerter::Variable { flywheel });
+    let suspension = Suspension::Inerter(Inerter::variable(flywheel));
     // At 10 Hz a 5 cm road spins the flywheel well past the sliders' critical speed.
     let f = 10.0;
     let small = describing(suspension.clone(), 1e-5, vec![f]).compute().unwrap()[0];
@@ -189,7 +190,7 @@ fn the_variable_inerter_is_linear_at_small_amplitudes_and_not_at_large_ones() {
         Strut::new(Element::Spring(22000.0)),
         Strut::new(Element::Series(vec![
             Strut::new(Element::Damper(1500.0)),
-            Strut::new(Element::VariableInerter(flywheel)),
+            Strut::new(Element::VariableInerter(VariableInerter::paper(flywheel))),
         ])),
     ]));
     let e = describing(Suspension::Strut(undamped), 0.01, vec![f]).compute().unwrap_err();
@@ -254,13 +255,9 @@ fn response_gives_a_variable_inerters_describing_function() {
     let (code, out, err) = p.oneshot_within(&args, std::time::Duration::from_secs(120));
     assert_eq!(code, 0, "{err}");
     let json: Value = serde_json::from_str(&out).unwrap();
-    let want = describing(
-        Suspension::Inerter(Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
-        0.05,
-        vec![1.2],
-    )
-    .compute()
-    .unwrap()[0];
+    let want = describing(Suspension::Inerter(Inerter::variable(FlywheelDesign::TABLE4)), 0.05, vec![1.2])
+        .compute()
+        .unwrap()[0];
     let got = json["rows"][0]["body_acceleration"].as_f64().unwrap();
     assert!(close(got, want.body_acceleration.norm(), 1e-12), "{got}");
     assert_eq!(json["amplitude"].as_f64(), Some(0.05));

@@ -442,6 +442,8 @@ fn the_experiments_folder_is_valid() {
             "fig5-thickness",
             "fig6-pitch",
             "fig7-spring",
+            "inerter-models-road",
+            "inerter-models-step",
             "networks",
             "optimal-j1-conventional",
             "optimal-j1-parallel",
@@ -464,9 +466,13 @@ fn the_experiments_folder_is_valid() {
     // Table 6 explanation), then the damping sweep (15 x 3), the passive-inertance grid (11 x 3)
     // the roads: a bump at 5 speeds, ISO classes A-E at 3 speeds, a sine sweep (x 3 each), and
     // the networks' frequency responses (the conventional car, then 3 layouts x 6 inertances),
-    // and the variable inerter's (3 linear runs, its describing function at 3 amplitudes).
+    // and the variable inerter's (3 linear runs, its describing function at 3 amplitudes), and
+    // the variable inerter's models (4 runs on the step, 4 on the ISO road).
     // Optimisations plan their evaluations only as they are driven: none here.
-    assert_eq!(tasks.len(), 1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33 + 15 + 45 + 3 + 19 + 6);
+    assert_eq!(
+        tasks.len(),
+        1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33 + 15 + 45 + 3 + 19 + 6 + 8
+    );
     // Table 2 itself appears in Figs 2-7; its sweep is one task.
     let table2 = &tasks.iter().find(|t| t.study == "fig2-inertance").unwrap().key;
     assert_eq!(tasks.iter().filter(|t| &t.key == table2).count(), 6);

@@ -70,7 +70,7 @@ pub enum DescribingError {
 pub fn frozen(suspension: &Suspension, pick: fn(&FlywheelDesign) -> f64) -> Suspension {
     fn strut(s: &Strut, pick: fn(&FlywheelDesign) -> f64) -> Strut {
         let element = match &s.element {
-            Element::VariableInerter(f) => Element::Inerter(pick(f)),
+            Element::VariableInerter(v) => Element::Inerter(pick(&v.flywheel)),
             Element::Parallel(nodes) => Element::Parallel(nodes.iter().map(|n| strut(n, pick)).collect()),
             Element::Series(nodes) => Element::Series(nodes.iter().map(|n| strut(n, pick)).collect()),
             other => other.clone(),
@@ -78,8 +78,8 @@ pub fn frozen(suspension: &Suspension, pick: fn(&FlywheelDesign) -> f64) -> Susp
         Strut { element, name: s.name.clone() }
     }
     match suspension {
-        Suspension::Inerter(Inerter::Variable { flywheel }) => {
-            Suspension::Inerter(Inerter::Passive { inertance: pick(flywheel) })
+        Suspension::Inerter(Inerter::Variable(v)) => {
+            Suspension::Inerter(Inerter::Passive { inertance: pick(&v.flywheel) })
         }
         Suspension::Inerter(i) => Suspension::Inerter(*i),
         Suspension::Strut(s) => Suspension::Strut(strut(s, pick)),
@@ -89,7 +89,7 @@ pub fn frozen(suspension: &Suspension, pick: fn(&FlywheelDesign) -> f64) -> Susp
 /// Whether the suspension holds a variable inerter (and so needs a describing function).
 pub fn is_nonlinear(suspension: &Suspension) -> bool {
     match suspension {
-        Suspension::Inerter(i) => matches!(i, Inerter::Variable { .. }),
+        Suspension::Inerter(i) => matches!(i, Inerter::Variable(_)),
         Suspension::Strut(s) => s.has_variable_inerter(),
     }
 }

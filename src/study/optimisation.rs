@@ -578,7 +578,7 @@ impl OptimisationStudy {
             crate::inputs::set(&mut sim, &v.path, value)?;
         }
         let warnings = match &sim.inerter {
-            Inerter::Variable { flywheel } => flywheel.check().map_err(|e| e.to_string())?,
+            Inerter::Variable(v) => v.check()?,
             _ => Vec::new(),
         };
         Ok((sim, warnings))
@@ -857,10 +857,7 @@ impl OptimisationStudy {
                 out.push(("Front: knee".to_string(), s));
             }
         }
-        out.push((
-            "Table 4 design".into(),
-            self.sim.simulation(Inerter::Variable { flywheel: FlywheelDesign::TABLE4 }),
-        ));
+        out.push(("Table 4 design".into(), self.sim.simulation(Inerter::variable(FlywheelDesign::TABLE4))));
         out.push((
             format!("Passive {} kg", format_value(PASSIVE_OPTIMUM)),
             self.sim.simulation(Inerter::Passive { inertance: PASSIVE_OPTIMUM }),

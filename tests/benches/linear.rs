@@ -26,14 +26,19 @@ fn h2(c: &mut Criterion) {
     let suspension = Suspension::Strut(series_strut());
     let mut group = c.benchmark_group("h2_series_strut");
     group.bench_function("lyapunov", |b| {
-        b.iter(|| LinearQuarterCar::new(black_box(&v), black_box(&suspension)).unwrap().h2(5e-7, 25.0).unwrap())
+        b.iter(|| {
+            LinearQuarterCar::new(black_box(&v), black_box(&suspension)).unwrap().h2(5e-7, 25.0).unwrap()
+        })
     });
     // kappa = Gd(n0) n0^2 / 2 makes the ISO road's w = 2 spectrum Smith & Wang's white velocity.
     let wide = class_c([1e-6, 1e6]);
     let _kappa = wide.roughness * N0 * N0 / 2.0;
     group.bench_function("quadrature", |b| {
         b.iter(|| {
-            LinearQuarterCar::new(black_box(&v), black_box(&suspension)).unwrap().random_response(&wide, 25.0).unwrap()
+            LinearQuarterCar::new(black_box(&v), black_box(&suspension))
+                .unwrap()
+                .random_response(&wide, 25.0)
+                .unwrap()
         })
     });
     group.finish();
@@ -44,7 +49,9 @@ fn h2(c: &mut Criterion) {
         speed: 25.0,
         road: Some(RandomRoadAt { speed: 20.0, iso8608: class_c(DEFAULT_BAND) }),
     };
-    c.bench_function("candidate_h2_and_class_c_road", |b| b.iter(|| black_box(&candidate).compute().unwrap()));
+    c.bench_function("candidate_h2_and_class_c_road", |b| {
+        b.iter(|| black_box(&candidate).compute().unwrap())
+    });
 }
 
 criterion_group!(benches, h2);

@@ -224,7 +224,9 @@ pub fn packs_with_labels(cache: &Path) -> BTreeMap<String, Vec<String>> {
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|e| e["meta"]["label"].as_str().map(str::to_string).or(common.clone()).unwrap_or_default())
+                .map(|e| {
+                    e["meta"]["label"].as_str().map(str::to_string).or(common.clone()).unwrap_or_default()
+                })
                 .collect();
             out.insert(stem, labels);
         }
