@@ -1,12 +1,19 @@
 name: optimal-j1-conventional
 title: "Optimal J1 against static stiffness: conventional spring and damper"
-report: optimal-j1
+report: optimal-h2
 study: optimisation
 note: >
-  After Smith & Wang (2004): at each static stiffness k, the damping (and, in the next studies,
-  the inertance) that minimises J1, the RMS body acceleration under a road velocity white noise
-  (kappa = 5e-7 m^3/cycle at 25 m/s), on the Table 3 car. Evaluated on the linear model (an H2
-  norm from a Lyapunov equation), without time simulation.
+  After Smith & Wang (2004): at each static stiffness k, the damping (and, for the inerter
+  layouts, the inertance) that minimises one H2 measure under a road velocity white noise
+  (kappa = 5e-7 m^3/cycle at 25 m/s) on the Table 3 car: J1 (RMS body acceleration), J3 (RMS
+  dynamic tyre load) or J5 (RMS suspension travel), each optimised on its own, for the
+  conventional spring and damper, an inerter in parallel with them, and a damper in series
+  with an inerter. Evaluated on the linear model (H2 norms from a Lyapunov equation), without
+  time simulation. Two optima sit on their bounds: J5 of the conventional and parallel layouts
+  depends on neither k nor b (a known invariant of the quarter car) and falls with damping up
+  to c = 20 kN s/m, the top of its range; the series layout's J5 wants b at its 1000 kg top.
+  The inerter layouts' b starts at 0.1 kg, so at low stiffness their J3 can sit a hair above
+  the conventional one instead of equal to it.
 vehicle: table3
 configuration:
   strut: { parallel: [ { spring: 20000, name: k }, { damper: 1500, name: c } ] }

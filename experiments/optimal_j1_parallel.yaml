@@ -1,6 +1,6 @@
 name: optimal-j1-parallel
 title: "Optimal J1 against static stiffness: inerter in parallel with the spring and damper"
-report: optimal-j1
+report: optimal-h2
 study: optimisation
 vehicle: table3
 configuration:

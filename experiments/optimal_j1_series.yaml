@@ -1,6 +1,6 @@
 name: optimal-j1-series
 title: "Optimal J1 against static stiffness: damper in series with an inerter"
-report: optimal-j1
+report: optimal-h2
 study: optimisation
 vehicle: table3
 configuration:
