@@ -187,7 +187,12 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
         .iter()
         .filter(|s| !s.label.starts_with("Front"))
         .map(|s| Ok((s.label.clone(), objectives_of(o, s, &metric_names)?)))
-        .collect::<Result<_, ReportError>>()?;
+        .collect::<Result<Vec<_>, ReportError>>()?
+        .into_iter()
+        // A reference is placed by its simulation's metrics: none for the linear model's
+        // objectives (h2.*, random.*), which a time response does not give.
+        .filter(|(_, v)| v.iter().all(|x| x.is_finite()))
+        .collect();
     let front_values: Vec<Vec<f64>> =
         metric_names.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;
     let all_values: Vec<Vec<f64>> = metric_names.iter().map(|m| col(o, all, m)).collect::<Result<_, _>>()?;
@@ -275,7 +280,9 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
                 layered: true,
                 log_axes: false,
             };
-            let caption = format!("Step responses of the front's extremes and knee (dashed: the paper's Table 4 design and passive optimum): {}", y_label);
+            let on_step = o.inputs.get("road").is_some_and(|r| r.get("step").is_some());
+            let what = if on_step { "Step responses" } else { "Responses on the study's road" };
+            let caption = format!("{what} of the front's extremes and knee (dashed: the paper's Table 4 design and passive optimum): {}", y_label);
             figures.push(plain_figure(report, &id, caption, chart.to_svg()?, Vec::new()));
         }
     }

@@ -1,0 +1,14 @@
+name: optimisation-road-passive
+title: "Pareto front on an ISO 8608 class C road at 20 m/s: a parallel inerter and damper (b, c)"
+report: optimisation-road
+study: optimisation
+vehicle: table3
+road: { speed: 20, iso8608: { class: C, seed: 1 } }
+configuration:
+  strut: { parallel: [ { spring: 22000 }, { damper: 1500, name: c }, { inerter: 6, name: b } ] }
+variables:
+  strut.b: [0, 50]             # kg
+  strut.c: [200, 8000]         # N s/m
+objectives: [ minimise random.body_acceleration.weighted_rms, minimise random.dynamic_tire_load.rms ]
+constraints: [ random.suspension_travel.rms <= 0.02 ]   # m
+algorithm: { nsga2: { population: 24, generations: 20, seed: 1 } }

@@ -1,0 +1,19 @@
+name: optimisation-series
+title: "Pareto front: a damper in series with an inerter (b, c) beside the spring, on the paper's step"
+report: optimisation
+study: optimisation
+vehicle: table3
+road: { step: { height: 0.1 } }       # m
+duration: 3.0                          # s
+sample_rate: 500                       # Hz
+configuration:
+  strut:
+    parallel:
+      - { spring: 22000 }                                        # N/m, Table 3's
+      - series: [ { damper: 1500, name: c }, { inerter: 100, name: b } ]
+variables:
+  strut.b: [5, 1000]           # kg
+  strut.c: [500, 8000]         # N s/m
+objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
+constraints: [ suspension_travel.peak <= 0.12 ]  # m
+algorithm: { nsga2: { population: 24, generations: 12, seed: 1 } }
