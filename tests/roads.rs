@@ -242,4 +242,6 @@ fn a_seed_is_one_road_everywhere_and_the_road_starts_at_zero() {
     assert!((pinned - PINNED_SEED1_AT_42_5_M).abs() < 1e-12, "seed 1 at 42.5 m: {pinned:e}");
 }
 
-const PINNED_SEED1_AT_42_5_M: f64 = 7.822424894708478e-4;
+// 42.5 m lies between knots: the cubic spline's value since MODEL_VERSION 3 (straight lines
+// gave 7.822424894708478e-4, 1.8 um off the sum of cosines).
+const PINNED_SEED1_AT_42_5_M: f64 = 7.804599176823237e-4;

@@ -13,4 +13,5 @@ pub mod strut_car;
 
 /// Bumped whenever a formula, the solver or a metric definition changes, so cached results
 /// computed by an older model are never reused (it is part of every cache key).
-pub const MODEL_VERSION: u32 = 2;
+/// 3: an ISO 8608 road is the cubic spline through its knots, no longer straight lines.
+pub const MODEL_VERSION: u32 = 3;

@@ -955,7 +955,10 @@ fn time_figures(
         let duration = curves.iter().flat_map(|c| c.points.last()).map(|p| p.0).fold(0.0, f64::max);
         let mut panels =
             vec![Panel { title: "Whole run".into(), y_label: y_label.to_string(), curves, markers: false }];
-        if duration > 2.0 * ZOOM_SECONDS {
+        // Only the step's transient sits in the first instants; another road's (a bump at 0.5 s,
+        // a random road fading in) would show a flat line there.
+        let step_road = o.inputs.get("road").is_none_or(|r| r.get("step").is_some());
+        if step_road && duration > 2.0 * ZOOM_SECONDS {
             panels.push(Panel {
                 title: format!("First {} s", input(ZOOM_SECONDS)),
                 y_label: y_label.to_string(),

@@ -146,8 +146,8 @@ impl Chart {
                 .max_light_lines(4)
                 .x_labels(10)
                 .y_labels(8)
-                .x_label_formatter(&|v| if self.log_axes { log_tick(*v) } else { tick(*v, x_decimals) })
-                .y_label_formatter(&|v| if self.log_axes { log_tick(*v) } else { tick(*v, y_decimals) })
+                .x_label_formatter(&|v| if self.log_axes { log_tick(*v, &xr) } else { tick(*v, x_decimals) })
+                .y_label_formatter(&|v| if self.log_axes { log_tick(*v, &yr) } else { tick(*v, y_decimals) })
                 .draw()
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
@@ -221,11 +221,31 @@ fn log10_panel(panel: &Panel) -> Panel {
     Panel { curves, ..panel.clone() }
 }
 
-/// The label of a log axis tick at log10 value `v`: 10^v to three significant figures.
-fn log_tick(v: f64) -> String {
+/// The label of a log axis tick at log10 value `v` on an axis spanning `range` (log10). An axis
+/// over a decade or more labels the decades only (0.1, 1, 10, ..., 10⁴ and beyond as powers),
+/// as log paper does: plotters' ticks fall at 10^0.5 steps too, and "3.16" reads as data.
+/// A narrower axis labels every tick with three significant figures.
+fn log_tick(v: f64, range: &std::ops::Range<f64>) -> String {
+    if range.end - range.start >= 1.0 {
+        let k = v.round();
+        if (v - k).abs() > 1e-6 {
+            return String::new();
+        }
+        return decade(k as i32);
+    }
     let x = 10f64.powf(v);
     let decimals = (2.0 - x.log10().floor()).clamp(0.0, 12.0) as usize;
     tick(x, decimals)
+}
+
+/// 10^k as printed on an axis: plain from 0.001 to 1000, else 10 with a superscript power.
+fn decade(k: i32) -> String {
+    if (-3..=3).contains(&k) {
+        return tick(10f64.powi(k), (-k).max(0) as usize);
+    }
+    const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let power: String = k.unsigned_abs().to_string().chars().map(|d| SUPERSCRIPT[d as usize - '0' as usize]).collect();
+    format!("10{}{power}", if k < 0 { "⁻" } else { "" })
 }
 
 fn reference_style() -> ShapeStyle {

@@ -127,7 +127,7 @@ fn psd_figure(
     let mut curves = Vec::new();
     let mut seen = Vec::new();
     let mut band = iso8608::DEFAULT_BAND;
-    for (label, road) in roads {
+    for (_, road) in roads {
         let Profile::Iso8608(r) = &road.profile else { continue };
         if seen.contains(&r.roughness) {
             continue;
@@ -135,48 +135,44 @@ fn psd_figure(
         seen.push(r.roughness);
         band = r.band;
         let generated = r.generate(r.length_for(road.speed.unwrap_or(1.0), duration));
-        // Thinned to a few hundred log-spaced harmonics: every one lies on the line.
+        // About 60 harmonics, evenly spaced on the log axis (every one lies on its line, and
+        // thousands of dots would hide it).
         let all = generated.periodogram(r.band);
-        let step = (all.len() / 300).max(1);
-        let points = all.iter().step_by(step).map(|&(n, g)| (n.log10(), g.log10())).collect();
-        curves.push(Curve { label: format!("generated, {label}"), points, reference: false });
+        let points = log_spaced(&all, 60);
+        let class = iso8608::class_of(r.roughness, r.waviness).map(String::from);
+        let label = class.map_or_else(|| format!("Gd(n0) = {:e} m³", r.roughness), |c| format!("class {c}"));
+        curves.push(Curve { label: format!("{label}: generated"), points, reference: false });
     }
     if curves.is_empty() {
         return Ok(None);
     }
     let line = |g0: f64| -> Vec<(f64, f64)> {
-        [band[0], band[1]]
-            .iter()
-            .map(|&n| (n.log10(), iso8608::displacement_psd(g0, 2.0, n).log10()))
-            .collect()
+        [band[0], band[1]].iter().map(|&n| (n, iso8608::displacement_psd(g0, 2.0, n))).collect()
     };
+    // The class boundaries, dashed: a class's band lies between its lower bound and the next's.
     for class in iso8608::CLASSES.iter().take(6) {
         let (lo, _) = iso8608::class_bounds(*class).unwrap_or((1.0, 1.0));
-        curves.push(Curve { label: format!("class {class} lower bound"), points: line(lo), reference: true });
-    }
-    for &g in &seen {
-        let class = iso8608::class_of(g, 2.0).map(String::from).unwrap_or_else(|| "road".into());
-        curves.push(Curve { label: format!("class {class} mean"), points: line(g), reference: false });
+        curves.push(Curve { label: "class boundaries (A to F, lower)".into(), points: line(lo), reference: true });
     }
     let id = format!("{}-psd", slug(&o.name));
     let chart = Chart {
         id: id.clone(),
-        x_label: "log10 of spatial frequency n (cycles/m)".into(),
+        x_label: "Spatial frequency n (cycles/m)".into(),
         panels: vec![Panel {
             title: String::new(),
-            y_label: "log10 of displacement PSD Gd(n) (m³)".into(),
+            y_label: "Displacement PSD Gd(n) (m³)".into(),
             curves,
-            markers: false,
+            markers: true,
         }],
         layered: false,
-        log_axes: false,
+        log_axes: true,
     };
     let mut fig = figure(
         report,
         &id,
         "",
         format!(
-            "Periodogram of each generated road against its ISO 8608 class mean and the class boundaries (dashed, lower bound of A to F): {}",
+            "Periodogram of each generated road (dots, a harmonic each, on the line of its class mean) between the ISO 8608 class boundaries (dashed), log-log: {}",
             o.title
         ),
         chart,
@@ -185,6 +181,19 @@ fn psd_figure(
         "Each harmonic's amplitude is sqrt(2 Gd(n) dn), so every point of the generated road's periodogram lies on its class line; the phases are what the seed picks.".into(),
     );
     Ok(Some(fig))
+}
+
+/// At most about `count` of `points` (x > 0, increasing), evenly spaced in log x, the last kept.
+fn log_spaced(points: &[(f64, f64)], count: usize) -> Vec<(f64, f64)> {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else { return Vec::new() };
+    let step = (last.0 / first.0).ln() / count.max(1) as f64;
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for &p in points {
+        if out.last().is_none_or(|q| (p.0 / q.0).ln() >= step) || p == *last {
+            out.push(p);
+        }
+    }
+    out
 }
 
 /// Ride comfort and road holding of every run (ISO 2631-1 weighted RMS with its Annex C band,

@@ -16,8 +16,10 @@
 //! keeps the other phases) of SplitMix64 seeded with `seed` ([`SplitMix64`]): the same seed
 //! gives the same road on every machine and release. The sum is evaluated exactly at M knots
 //! x_j = j L / M by one inverse FFT (M a power of two with at least 16 knots per shortest
-//! wavelength), and the road between knots is the straight line through them. It repeats with
-//! period L. The profile starts at height 0: it is multiplied by (1 - cos(pi x / x_f)) / 2 over
+//! wavelength), and the road between knots is the periodic cubic spline through them
+//! ([`Table::periodic`]: smooth, so the solver is not made to stop at every knot, and within
+//! 6e-5 of the sum of cosines at the band's top where straight lines are off by 2 %). It
+//! repeats with period L. The profile starts at height 0: it is multiplied by (1 - cos(pi x / x_f)) / 2 over
 //! its first x_f = min(10 m, L / 10) ([`fade_length`]).
 
 use super::{positive, RoadError, RoadProfile, Table, Track};
