@@ -255,23 +255,64 @@ fn the_init_example_sweeps_once_its_vary_lines_are_uncommented() {
     assert_eq!((q.runs.len(), q.figures.len()), (2 * 8, 1));
 }
 
-/// The example sweeps' reported numbers are pinned like the paper's: the committed
-/// `reports/<name>.numbers.json` (written by `inerterlab snapshot`) pass `check` against what
-/// the real pipeline prints now.
-#[test]
-fn the_example_sweeps_numbers_pass_check_against_their_committed_snapshots() {
-    let read = |f: &str| std::fs::read_to_string(repo().join("experiments").join(f)).unwrap();
-    let p = Project::with(&[
-        ("damping_sweep.yaml", &read("damping_sweep.yaml")),
-        ("passive_inertance_sweep.yaml", &read("passive_inertance_sweep.yaml")),
-    ]);
+/// Runs the example specs `specs` in a project of their own, puts the committed snapshot of
+/// each report of `expected` (name, count) beside them and asserts that `check` finds every
+/// number as committed.
+fn numbers_match_committed_snapshots(specs: &[&str], expected: &[(&str, usize)]) {
+    let texts: Vec<(String, String)> = specs
+        .iter()
+        .map(|f| (f.to_string(), std::fs::read_to_string(repo().join("experiments").join(f)).unwrap()))
+        .collect();
+    let refs: Vec<(&str, &str)> = texts.iter().map(|(f, t)| (f.as_str(), t.as_str())).collect();
+    let p = Project::with(&refs);
     p.run_ok();
-    for name in ["damping-sweep", "passive-inertance-sweep"] {
+    for (name, _) in expected {
         let file = format!("reports/{name}.numbers.json");
         std::fs::copy(repo().join(&file), p.path(&file)).unwrap();
     }
     let (code, out, err) = p.cli(&["check"]);
     assert_eq!(code, 0, "{out}{err}");
-    assert!(out.contains("damping-sweep: 288 numbers match"), "{out}");
-    assert!(out.contains("passive-inertance-sweep: 216 numbers match"), "{out}");
+    for (name, count) in expected {
+        assert!(out.contains(&format!("{name}: {count} numbers match")), "{out}");
+    }
+}
+
+/// The example sweeps' reported numbers are pinned like the paper's: the committed
+/// `reports/<name>.numbers.json` (written by `inerterlab snapshot`) pass `check` against what
+/// the real pipeline prints now.
+#[test]
+fn the_example_sweeps_numbers_pass_check_against_their_committed_snapshots() {
+    numbers_match_committed_snapshots(
+        &["damping_sweep.yaml", "passive_inertance_sweep.yaml"],
+        &[("damping-sweep", 288), ("passive-inertance-sweep", 216)],
+    );
+}
+
+/// The roads report (ISO roads, bump, sweep) as committed by `inerterlab snapshot roads`.
+#[test]
+fn the_roads_numbers_pass_check_against_their_committed_snapshot() {
+    numbers_match_committed_snapshots(
+        &["roads_iso.yaml", "roads_bump.yaml", "roads_sweep.yaml"],
+        &[("roads", 704)],
+    );
+}
+
+/// The optimisation report (three NSGA-II fronts, the per-stiffness optima).
+#[test]
+fn the_optimisation_numbers_pass_check_against_their_committed_snapshot() {
+    numbers_match_committed_snapshots(
+        &[
+            "optimisation_damping.yaml",
+            "optimisation_passive.yaml",
+            "optimisation_variable.yaml",
+            "optimisation_stiffness.yaml",
+        ],
+        &[("optimisation", 336)],
+    );
+}
+
+/// The networks report (H2 and modes tables of four struts over a sweep of inertance).
+#[test]
+fn the_networks_numbers_pass_check_against_their_committed_snapshot() {
+    numbers_match_committed_snapshots(&["networks.yaml"], &[("networks", 232)]);
 }

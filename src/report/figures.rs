@@ -244,7 +244,8 @@ fn decade(k: i32) -> String {
         return tick(10f64.powi(k), (-k).max(0) as usize);
     }
     const SUPERSCRIPT: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    let power: String = k.unsigned_abs().to_string().chars().map(|d| SUPERSCRIPT[d as usize - '0' as usize]).collect();
+    let power: String =
+        k.unsigned_abs().to_string().chars().map(|d| SUPERSCRIPT[d as usize - '0' as usize]).collect();
     format!("10{}{power}", if k < 0 { "⁻" } else { "" })
 }
 

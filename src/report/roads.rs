@@ -152,7 +152,11 @@ fn psd_figure(
     // The class boundaries, dashed: a class's band lies between its lower bound and the next's.
     for class in iso8608::CLASSES.iter().take(6) {
         let (lo, _) = iso8608::class_bounds(*class).unwrap_or((1.0, 1.0));
-        curves.push(Curve { label: "class boundaries (A to F, lower)".into(), points: line(lo), reference: true });
+        curves.push(Curve {
+            label: "class boundaries (A to F, lower)".into(),
+            points: line(lo),
+            reference: true,
+        });
     }
     let id = format!("{}-psd", slug(&o.name));
     let chart = Chart {
