@@ -337,7 +337,7 @@ fn series_networks_settle_to_their_frequency_response_on_a_sine_road() {
             let tol = Tolerances { rtol: 1e-10, atol: 1e-13, max_step: 0.0 };
             let (mut t, mut body, mut tire, mut travel) = (vec![], vec![], vec![], vec![]);
             ode::integrate(&car, 0.0, [0.0; STATES], &times, &tol, |ti, y, mode| {
-                if ti >= 10.0 - 1e-12 && ti < 12.0 - 1e-9 {
+                if (10.0 - 1e-12..12.0 - 1e-9).contains(&ti) {
                     t.push(ti);
                     body.push(car.accelerations(ti, y, mode).0);
                     tire.push(car.dynamic_tire_load(ti, y));

@@ -407,6 +407,7 @@ impl LinearQuarterCar {
                 .enumerate()
                 .fold((0, f64::INFINITY), |m, (i, &x)| if x < m.1 { (i, x) } else { m });
         let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN must take this branch too
         if !(smallest <= 1e-10 * largest) {
             return self;
         }
@@ -480,6 +481,7 @@ impl LinearQuarterCar {
         let n = self.states();
         for l in self.eigenvalues() {
             let r = l.norm();
+            #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN must take this branch too
             if !(l.re < -1e-9 * r.max(1.0)) {
                 let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
                 let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";

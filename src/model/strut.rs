@@ -137,7 +137,7 @@ impl Strut {
             Element::Parallel(c) => c.iter().map(Strut::static_stiffness).sum(),
             Element::Series(c) => {
                 let ks: Vec<f64> = c.iter().map(Strut::static_stiffness).collect();
-                if ks.is_empty() || ks.iter().any(|&k| k == 0.0) {
+                if ks.is_empty() || ks.contains(&0.0) {
                     0.0
                 } else {
                     1.0 / ks.iter().map(|k| 1.0 / k).sum::<f64>()

@@ -73,11 +73,12 @@ pub struct StrutCar<R: Ground> {
     variable: Variable,
 }
 
+/// A strut's linear part and its variable inerter, if any, with where it sits.
+type Split = (Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>);
+
 /// Splits a strut into its linear part and at most one variable inerter (placed as the module
 /// says).
-fn split(
-    strut: &Strut,
-) -> Result<(Option<Strut>, Option<(FlywheelInerterPlace, FlywheelInerter)>), LinearError> {
+fn split(strut: &Strut) -> Result<Split, LinearError> {
     let branches: Vec<&Strut> = match &strut.element {
         Element::Parallel(c) => c.iter().collect(),
         _ => vec![strut],
