@@ -95,12 +95,12 @@ fn random_road_predictions_match_a_long_simulation_on_a_generated_road() {
     let predicted =
         [p.body_acceleration, p.weighted_body_acceleration, p.dynamic_tire_load, p.suspension_travel];
     // One 2 km road is one sample of the random process: its harmonics 1/L apart, its phases
-    // from one seed, 90 s of it measured: within 1.3 % here (seed 7), 3 % allowed.
+    // from one seed, 90 s of it measured: within 1.3 % here (seed 7); issue 10 asks 2 %.
     for (name, (s, q)) in
         ["acceleration", "weighted", "tyre load", "travel"].iter().zip(simulated.iter().zip(predicted))
     {
         eprintln!("{name}: simulated {s}, predicted {q}, {:+.2} %", 100.0 * (s - q) / q);
-        assert!(close(*s, q, 0.03), "{name}: simulated {s}, predicted {q}");
+        assert!(close(*s, q, 0.02), "{name}: simulated {s}, predicted {q}");
     }
 }
 
