@@ -88,7 +88,7 @@ fn results_rows_carry_h2_and_modes_equal_to_the_model() {
     let want = car.response(20.0).body_acceleration.norm();
     assert!((last[4].parse::<f64>().unwrap() - want).abs() <= 1e-12 * want);
 
-    let (code, _, err) = p.cli(&["results", "nets", "--frequencies", "--series", "Series, strut.b = 50"]);
+    let (code, _, err) = p.cli(&["results", "nets", "--frequencies", "--series", "Series, b = 50 kg"]);
     assert_eq!(code, 2, "{err}");
 }
 

@@ -496,7 +496,8 @@ pub(crate) fn inputs_table(o: &StudyOutput) -> Table {
     for (key, v) in map {
         match (key.as_str(), v) {
             ("flywheel" | "vehicle", _) => rows.extend(design_rows(Some(v), &format!("{key}: "))),
-            (_, Value::Null) => {}
+            // The units of strut paths are for the axes; the vary rows already show the values.
+            (_, Value::Null) | ("units", _) => {}
             ("omega", _) => rows.push(vec!["Speeds ω (rad/s)".into(), values_summary(v)]),
             ("vary" | "parameters", Value::Object(params)) => {
                 for (name, values) in params {
@@ -741,8 +742,14 @@ pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<
     Ok(values.iter().collect())
 }
 
-/// The axis label of a varied input path: its parameter's reading name and display unit.
-pub(crate) fn input_axis(path: &str) -> String {
+/// The axis label of a varied input path: its parameter's reading name and display unit, or
+/// for a strut's element (whose unit its path does not say) its name and the unit the study
+/// recorded under `inputs.units`.
+pub(crate) fn input_axis(o: &StudyOutput, path: &str) -> String {
+    if let Some(unit) = o.inputs.get("units").and_then(|u| u.get(path)).and_then(|u| u.as_str()) {
+        let name = path.strip_prefix("strut.").unwrap_or(path);
+        return if unit.is_empty() { name.to_string() } else { format!("{name} ({unit})") };
+    }
     param_axis(crate::inputs::leaf(path))
 }
 
@@ -844,8 +851,8 @@ pub(crate) fn against_figure(
         labels.push(q.label.clone());
     }
     let id = format!("{}-{}", slug(&o.name), slug(&format!("{}-{x}", ys.join("-"))));
-    let chart = Chart { id: id.clone(), x_label: input_axis(x), panels, layered: false, log_axes: false };
-    let axis = input_axis(x);
+    let chart = Chart { id: id.clone(), x_label: input_axis(o, x), panels, layered: false, log_axes: false };
+    let axis = input_axis(o, x);
     let lower = axis.chars().next().map_or(String::new(), |c| c.to_lowercase().collect())
         + &axis[axis.chars().next().map_or(0, char::len_utf8)..];
     let caption = match labels.split_last() {
@@ -887,7 +894,7 @@ fn summary_table(
         })
         .collect();
     let mut header: Vec<String> = vec!["Configuration".into()];
-    header.extend(inputs.iter().map(|(p, _)| input_axis(p)));
+    header.extend(inputs.iter().map(|(p, _)| input_axis(o, p)));
     header.extend(quantities.iter().map(|q| q.axis()));
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let caption = format!("Every simulation ({} in all): summary metrics", configs.len());
@@ -945,7 +952,7 @@ fn differences_table(
         })
         .collect();
     let mut header: Vec<String> = vec!["Configuration".into()];
-    header.extend(inputs.iter().map(|(p, _)| input_axis(p)));
+    header.extend(inputs.iter().map(|(p, _)| input_axis(o, p)));
     for q in &quantities {
         header.push(q.axis());
         header.push("Difference (%)".into());

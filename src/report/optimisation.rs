@@ -288,7 +288,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
     }
     // The table of the front.
     let vars = variables(o);
-    let mut header: Vec<String> = vars.iter().map(|v| data::input_axis(v)).collect();
+    let mut header: Vec<String> = vars.iter().map(|v| data::input_axis(o, v)).collect();
     let mut extra: Vec<String> = Vec::new();
     for name in front.frame.get_column_names() {
         let name = name.as_str();
@@ -427,7 +427,7 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
         let vp = data::param_info(crate::inputs::leaf(v));
         panels.push(Panel {
             title: String::new(),
-            y_label: data::input_axis(v),
+            y_label: data::input_axis(o, v),
             curves: vec![Curve {
                 label: String::new(),
                 points: x.iter().copied().zip(c.iter().map(|v| v * vp.display_scale)).collect(),
@@ -437,16 +437,21 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
         });
     }
     let id = format!("{base}-optima");
-    let chart =
-        Chart { id: id.clone(), x_label: data::input_axis(&swept), panels, layered: false, log_axes: false };
+    let chart = Chart {
+        id: id.clone(),
+        x_label: data::input_axis(o, &swept),
+        panels,
+        layered: false,
+        log_axes: false,
+    };
     let caption = format!(
         "Optimum of {} at each {}, and the optimal design",
         y_axis.to_lowercase(),
-        data::input_axis(&swept)
+        data::input_axis(o, &swept)
     );
     let figures = vec![plain_figure(report, &id, caption, chart.to_svg()?, Vec::new())];
-    let mut header = vec![data::input_axis(&swept)];
-    header.extend(vars.iter().map(|v| data::input_axis(v)));
+    let mut header = vec![data::input_axis(o, &swept)];
+    header.extend(vars.iter().map(|v| data::input_axis(o, v)));
     header.push(y_axis.clone());
     let rows: Vec<Vec<String>> = (0..x.len())
         .map(|i| {

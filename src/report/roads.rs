@@ -233,7 +233,7 @@ pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<super::data::Table>, Rep
         })
         .collect();
     let mut header: Vec<String> = vec!["Configuration".into()];
-    header.extend(inputs.iter().map(|(p, _)| input_axis(p)));
+    header.extend(inputs.iter().map(|(p, _)| input_axis(o, p)));
     for (i, q) in quantities.iter().enumerate() {
         header.push(q.axis());
         if i == 0 {

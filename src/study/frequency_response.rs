@@ -271,8 +271,12 @@ pub(crate) fn parse(
                 let (path, pt) = (&axes[a].0, &axes[a].1[j]);
                 set_input(&mut sweep, path, pt.value).map_err(|e| doc.error(&pt.path, false, e))?;
                 inputs.insert(path.clone(), pt.value);
-                parts
-                    .push(pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))));
+                let strut = c.strut.as_ref();
+                parts.push(
+                    pt.label
+                        .clone()
+                        .unwrap_or_else(|| super::quarter_car::value_label(path, pt.value, strut)),
+                );
             }
             let label =
                 if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
@@ -502,6 +506,10 @@ impl FrequencyResponseStudy {
             let vary: serde_json::Map<String, serde_json::Value> =
                 self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
             inputs["vary"] = vary.into();
+            let struts = self.configurations.iter().filter_map(|c| c.strut.as_ref());
+            if let Some(units) = super::quarter_car::strut_units(self.vary.iter().map(|(p, _)| p), struts) {
+                inputs["units"] = units;
+            }
         }
         let mut tidy = Tidy::default();
         for (path, _) in &self.vary {

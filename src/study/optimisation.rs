@@ -1030,6 +1030,11 @@ impl OptimisationStudy {
             swept.insert(path.clone(), serde_json::json!(values));
             inputs["for_each"] = swept.into();
         }
+        let paths: Vec<&String> =
+            self.variables.iter().map(|v| &v.path).chain(self.for_each.as_ref().map(|(p, _)| p)).collect();
+        if let Some(units) = quarter_car::strut_units(paths, self.configuration.strut.as_ref()) {
+            inputs["units"] = units;
+        }
         inputs["evaluations"] = o.evaluated.len().into();
         let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
         let summary = self.table(name, &best, false)?;

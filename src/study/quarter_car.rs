@@ -108,6 +108,37 @@ struct VaryAxis {
 }
 
 /// The sign rule and unit of a `vary:` input path of a quarter-car study.
+/// The SI units of the strut paths among `paths` (`{"strut.b": "kg"}`), for the report's axes:
+/// a strut element's path does not name its kind when the element has a name. `None` when no
+/// path is a strut's.
+pub(crate) fn strut_units<'p, 's>(
+    paths: impl IntoIterator<Item = &'p String>,
+    struts: impl IntoIterator<Item = &'s crate::model::strut::Strut> + Clone,
+) -> Option<serde_json::Value> {
+    let units: serde_json::Map<String, serde_json::Value> = paths
+        .into_iter()
+        .filter(|p| p.starts_with("strut."))
+        .map(|p| (p.clone(), input_rule(p, struts.clone()).1.into()))
+        .collect();
+    (!units.is_empty()).then(|| units.into())
+}
+
+/// How a run's label names a varied value: `b = 300 kg` for a strut's element (its name or
+/// position and its unit, which its path alone does not say), `<path> = <value>` otherwise.
+pub(crate) fn value_label<'s>(
+    path: &str,
+    value: f64,
+    struts: impl IntoIterator<Item = &'s crate::model::strut::Strut>,
+) -> String {
+    match path.strip_prefix("strut.") {
+        Some(element) => {
+            let (_, unit) = input_rule(path, struts);
+            format!("{element} = {} {unit}", format_value(value)).trim_end().to_string()
+        }
+        None => format!("{path} = {}", format_value(value)),
+    }
+}
+
 /// The sign rule and unit of an input path, a strut's element (in the first of `struts` that
 /// has it) or any other input.
 pub(crate) fn input_rule<'s>(
@@ -523,8 +554,7 @@ fn runs(
                 crate::inputs::set(&mut simulation, path, pt.value)
                     .map_err(|e| doc.error(&pt.path, false, e))?;
                 inputs.insert(path.clone(), pt.value);
-                parts
-                    .push(pt.label.clone().unwrap_or_else(|| format!("{path} = {}", format_value(pt.value))));
+                parts.push(pt.label.clone().unwrap_or_else(|| value_label(path, pt.value, c.strut.as_ref())));
             }
             let at_path = |prefix: &str| {
                 applying
@@ -699,6 +729,10 @@ impl QuarterCarStudy {
             inputs["vary"] = vary.into();
             if self.zip {
                 inputs["zip"] = true.into();
+            }
+            let struts = self.configurations.iter().filter_map(|c| c.strut.as_ref());
+            if let Some(units) = strut_units(self.vary.iter().map(|(p, _)| p), struts) {
+                inputs["units"] = units;
             }
         }
         let (run_tasks, companion_tasks) = tasks.split_at(self.runs.len().min(tasks.len()));
