@@ -330,21 +330,41 @@ pub fn evaluate_within(
     let estimate = crate::budget::check(unique.iter().copied(), &missing, budgets)?;
     let gate = crate::budget::Gate::new(estimate.held);
     let bar = Ticker::new(missing.len(), progress);
+    let computed = compute_and_store(cache, &missing, Some(&gate), Some(&bar));
+    bar.finish();
+    let computed = computed?;
+    let computed_count = computed.len();
+    frames.extend(computed);
+    Ok(Evaluated { frames, computed: computed_count, reused, corrupt })
+}
+
+/// Computes `missing` in parallel and stores each result: summary-sized ones through a
+/// [`Packer`], the rest as loose entries; every (key, frame) as read back. What was computed is
+/// kept whatever stopped the batch, and an interruption counts what reached the cache. `gate`
+/// holds each task to the memory budget, `bar` ticks as each finishes.
+fn compute_and_store(
+    cache: &Cache,
+    missing: &[&Task],
+    gate: Option<&crate::budget::Gate>,
+    bar: Option<&Ticker>,
+) -> Result<Vec<(String, DataFrame)>, RunError> {
     let stored = AtomicUsize::new(0);
     let packer = Packer::new(cache);
-    let computed: Result<Vec<Option<(String, DataFrame)>>, RunError> = parallel_map(&missing, |task| {
+    let computed = parallel_map(missing, |task| {
         if stop_requested() {
             return Err(RunError::Interrupted { computed: 0 });
         }
-        let _memory = gate.enter(task);
+        let _memory = gate.map(|g| g.enter(task));
         let frame = compute(task).map_err(|message| compute_error(task, message))?;
         // A NaN or infinity is this task's error, never a stored result.
         if let Some(bad) = crate::cache::first_non_finite(&frame) {
             return Err(compute_error(task, format!("non-finite result: {bad}")));
         }
-        bar.tick();
+        if let Some(bar) = bar {
+            bar.tick();
+        }
         if crate::cache::packable(&frame) {
-            // Counted when the run ends (`flush_all` returns every packed result).
+            // Counted when the batch ends (`flush_all` returns every packed result).
             packer.push(task, frame)?;
             return Ok(None);
         }
@@ -352,21 +372,16 @@ pub fn evaluate_within(
         stored.fetch_add(1, Ordering::SeqCst);
         Ok(Some((task.key.clone(), frame)))
     });
-    // What was computed is kept whatever stopped the run.
     let flushed = packer.flush_all();
-    bar.finish();
-    let computed = match (computed, flushed) {
+    match (computed, flushed) {
         // Whichever error came first; the count is what reached the cache.
         (Err(RunError::Interrupted { .. }), flushed) => {
             let packed = flushed.map_or(0, |f| f.len());
-            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed });
+            Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed })
         }
-        (Err(e), _) | (_, Err(e)) => return Err(e),
-        (Ok(loose), Ok(packed)) => loose.into_iter().flatten().chain(packed).collect::<Vec<_>>(),
-    };
-    let computed_count = computed.len();
-    frames.extend(computed);
-    Ok(Evaluated { frames, computed: computed_count, reused, corrupt })
+        (Err(e), _) | (_, Err(e)) => Err(e),
+        (Ok(loose), Ok(packed)) => Ok(loose.into_iter().flatten().chain(packed).collect()),
+    }
 }
 
 /// Gathers summary-sized results and stores them a pack at a time: every [`PACK_BATCH`]
@@ -532,42 +547,13 @@ pub fn evaluate_batch(
     if !missing.is_empty() && !compute {
         return Ok(None);
     }
-    // Stored as `evaluate_within` stores them: summary-sized results a pack per batch (one
-    // generation's evaluations: two files, not two per candidate), the rest loose.
-    let stored = AtomicUsize::new(0);
-    let packer = Packer::new(cache);
-    let computed = parallel_map(&missing, |task| {
-        if stop_requested() {
-            return Err(RunError::Interrupted { computed: 0 });
-        }
-        let frame = self::compute(task).map_err(|message| compute_error(task, message))?;
-        // A NaN or infinity is this task's error, never a stored result.
-        if let Some(bad) = crate::cache::first_non_finite(&frame) {
-            return Err(compute_error(task, format!("non-finite result: {bad}")));
-        }
-        if crate::cache::packable(&frame) {
-            packer.push(task, frame)?;
-            return Ok(None);
-        }
-        let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
-        stored.fetch_add(1, Ordering::SeqCst);
-        Ok(Some((task.key.clone(), frame)))
-    });
-    // What was computed is kept whatever stopped the batch.
-    let flushed = packer.flush_all();
-    match (computed, flushed) {
-        (Err(RunError::Interrupted { .. }), flushed) => {
-            let packed = flushed.map_or(0, |f| f.len());
-            return Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed });
-        }
-        (Err(e), _) | (_, Err(e)) => return Err(e),
-        (Ok(loose), Ok(packed)) => {
-            let keys: HashMap<String, DataFrame> = loose.into_iter().flatten().chain(packed).collect();
-            for task in &missing {
-                if let Some(frame) = keys.get(&task.key) {
-                    frames.insert(task.key.as_str(), frame.clone());
-                }
-            }
+    // Stored as `run` stores them: summary-sized results a pack per batch (one generation's
+    // evaluations: two files, not two per candidate), the rest loose.
+    let computed: HashMap<String, DataFrame> =
+        compute_and_store(cache, &missing, None, None)?.into_iter().collect();
+    for task in &missing {
+        if let Some(frame) = computed.get(&task.key) {
+            frames.insert(task.key.as_str(), frame.clone());
         }
     }
     Ok(Some(tasks.iter().filter_map(|t| frames.get(t.key.as_str()).cloned()).collect()))

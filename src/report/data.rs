@@ -863,6 +863,20 @@ pub(crate) fn against_figure(
     figure(report, &id, "", caption, chart)
 }
 
+/// Each of `metrics` with its printing and its column of the tidy table.
+type MetricColumns = (Vec<crate::quantity::Quantity>, Vec<Vec<Option<f64>>>);
+
+fn metric_columns(o: &StudyOutput, metrics: &[String]) -> Result<MetricColumns, ReportError> {
+    let quantities = metrics
+        .iter()
+        .map(|name| {
+            crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
+        })
+        .collect::<Result<_, _>>()?;
+    let values = metrics.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
+    Ok((quantities, values))
+}
+
 /// Every row of the tidy table: configuration, varied inputs, then `metrics` at their printed
 /// precision.
 fn summary_table(
@@ -871,14 +885,7 @@ fn summary_table(
     inputs: &[(&String, Vec<Option<f64>>)],
     metrics: &[String],
 ) -> Result<Table, ReportError> {
-    let quantities: Vec<crate::quantity::Quantity> = metrics
-        .iter()
-        .map(|name| {
-            crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
-        })
-        .collect::<Result<_, _>>()?;
-    let metric_values: Vec<Vec<Option<f64>>> =
-        metrics.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
+    let (quantities, metric_values) = metric_columns(o, metrics)?;
     let rows = configs
         .iter()
         .enumerate()
@@ -914,14 +921,7 @@ fn differences_table(
     inputs: &[(&String, Vec<Option<f64>>)],
     metrics: &[String],
 ) -> Result<Table, ReportError> {
-    let quantities: Vec<crate::quantity::Quantity> = metrics
-        .iter()
-        .map(|name| {
-            crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
-        })
-        .collect::<Result<_, _>>()?;
-    let metric_values: Vec<Vec<Option<f64>>> =
-        metrics.iter().map(|name| summary_numbers(o, name)).collect::<Result<_, _>>()?;
+    let (quantities, metric_values) = metric_columns(o, metrics)?;
     let reference_config = configs.first().cloned().unwrap_or_default();
     let at = |row: usize| -> Vec<Option<u64>> {
         inputs.iter().map(|(_, values)| values[row].map(f64::to_bits)).collect()

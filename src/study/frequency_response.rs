@@ -206,12 +206,7 @@ pub(crate) fn parse(
 ) -> Result<FrequencyResponseStudy, SpecError> {
     let settings = doc.sim_settings(f, presets)?;
     let frequency = frequencies(doc, f.get("frequency"))?;
-    let positive = |key: &str, default: f64, unit: &str| match f.get(key) {
-        None => Ok(default),
-        Some(v) => doc.quantity(v, &p(&[key]), Rule::Positive, unit),
-    };
-    let kappa = positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?;
-    let speed = positive("speed", DEFAULT_SPEED, "m/s")?;
+    let (kappa, speed) = h2_road(doc, f)?;
     let road = f.get("road").map(|v| random_road(doc, v, presets)).transpose()?;
     let amplitudes = match f.get("amplitudes") {
         None => vec![DEFAULT_AMPLITUDE],
@@ -333,6 +328,16 @@ pub(crate) fn parse(
         vary,
         runs,
     })
+}
+
+/// `kappa:` [m^3/cycle] and `speed:` [m/s] of the H2 measures, each > 0, Smith & Wang's
+/// 5e-7 and 25 when not given (frequency-response and optimisation specs alike).
+pub(crate) fn h2_road(doc: &Doc, f: &BTreeMap<String, &Value>) -> Result<(f64, f64), SpecError> {
+    let positive = |key: &str, default: f64, unit: &str| match f.get(key) {
+        None => Ok(default),
+        Some(v) => doc.quantity(v, &p(&[key]), Rule::Positive, unit),
+    };
+    Ok((positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?, positive("speed", DEFAULT_SPEED, "m/s")?))
 }
 
 /// `amplitudes:`: road amplitudes [m] of the describing functions, each positive, at most 1 m.

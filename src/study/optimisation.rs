@@ -22,7 +22,7 @@
 use super::quarter_car::{self, Configuration};
 use super::{group, Assembled, Planned, Tidy};
 use crate::model::flywheel::{FlywheelDesign, GeometryWarning};
-use crate::model::linear::{LinearMeasures, RandomRoadAt, DEFAULT_KAPPA, DEFAULT_SPEED};
+use crate::model::linear::{LinearMeasures, RandomRoadAt};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::model::road::Profile;
 use crate::model::strut::Suspension;
@@ -504,12 +504,7 @@ fn linear_settings(
             format!("`{first}` is a measure of the linear model, and the variable inerter is not linear"),
         ));
     }
-    let positive = |key: &str, default: f64, unit: &str| match f.get(key) {
-        None => Ok(default),
-        Some(v) => doc.quantity(v, &p(&[key]), crate::spec::Rule::Positive, unit),
-    };
-    let kappa = positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?;
-    let speed = positive("speed", DEFAULT_SPEED, "m/s")?;
+    let (kappa, speed) = super::frequency_response::h2_road(doc, f)?;
     let road = if linear.iter().any(|(m, _)| m.starts_with("random.")) {
         match (&sim.road.profile, sim.road.speed) {
             (Profile::Iso8608(r), Some(v)) => Some(RandomRoadAt { speed: v, iso8608: r.clone() }),
