@@ -32,6 +32,19 @@ pub const SWEEP_BYTES_PER_VALUE: u64 = 480;
 pub const HELD_BYTES_PER_VALUE: u64 = 4 * 8 + 16 + 2 * 16;
 /// Fixed cost of any task (solver state, small frames, sidecar).
 pub const TASK_OVERHEAD_BYTES: u64 = 64 * 1024;
+/// Bytes a streamed simulation costs at its peak, whatever its length: the chunk of samples
+/// being filled, its frame, the Parquet row group being encoded, and on reading back a chunk
+/// decoded and its columns (a few copies of one 3 MiB chunk, rounded up).
+pub const STREAMED_PEAK_BYTES: u64 = 12 * CHUNK_BYTES;
+/// Bytes of one chunk of a simulation's six f64 columns.
+const CHUNK_BYTES: u64 = (crate::model::quarter_car::CHUNK_ROWS * 6 * 8) as u64;
+/// Bytes a long series keeps for the reports: its plot subsample (`results::plot_rows`), at
+/// most the head rows, the lowest and highest row of five columns a bucket, and the last.
+pub const PLOT_BYTES: u64 =
+    ((crate::results::PLOT_HEAD_ROWS + 10 * crate::results::PLOT_BUCKETS + 1) * 6 * 8 * 2) as u64;
+/// Bytes a stored sample of a series takes on disk: six uncompressed f64 values (the Parquet
+/// pages' headers and the footer add well under 1 %).
+pub const DISK_BYTES_PER_SAMPLE: u64 = 6 * 8;
 /// Nanoseconds one solver step and one output sample cost (release build, one core).
 const NS_PER_STEP: f64 = 150.0;
 const NS_PER_SAMPLE: f64 = 60.0;
@@ -91,6 +104,8 @@ pub struct Cost {
     /// Solver steps (0 for an inertance sweep) and output rows.
     pub steps: f64,
     pub rows: u64,
+    /// Bytes its result takes in the cache.
+    pub disk: u64,
 }
 
 impl Cost {
@@ -110,6 +125,7 @@ pub fn cost(task: &Task) -> Cost {
                 held: n * HELD_BYTES_PER_VALUE,
                 steps: 0.0,
                 rows: n,
+                disk: n * 4 * 8,
             }
         }
         TaskInput::Simulation(sim) => {
@@ -117,13 +133,29 @@ pub fn cost(task: &Task) -> Cost {
             let max_step = sim.tolerances.max_step;
             let steps = if max_step > 0.0 { sim.duration / max_step } else { 0.0 };
             let steps = steps.max(sim.duration * STEPS_PER_SECOND);
-            // A suspension point keeps one row of metrics, but computes the whole response.
-            let held = if matches!(task.kind, TaskKind::SuspensionPoint | TaskKind::Evaluation) {
-                0
-            } else {
-                n * HELD_BYTES_PER_SAMPLE
-            };
-            Cost { peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE, held, steps, rows: n }
+            let streamed = TASK_OVERHEAD_BYTES + STREAMED_PEAK_BYTES;
+            match task.kind {
+                // A row of metrics from the samples streamed in chunks: a suspension point in
+                // one pass; an evaluation keeps a short run's chunks for its second pass and
+                // simulates a long one twice (`run::streamed_summary`).
+                TaskKind::SuspensionPoint => Cost { peak: streamed, held: 0, steps, rows: n, disk: 0 },
+                TaskKind::Evaluation => {
+                    let (kept, passes) = if n <= REPLAY_ROWS { (n, 1.0) } else { (0, 2.0) };
+                    let peak = streamed + kept * DISK_BYTES_PER_SAMPLE;
+                    Cost { peak, held: 0, steps: steps * passes, rows: n, disk: 0 }
+                }
+                // A long series is streamed to the cache and read back a chunk at a time.
+                _ if n >= crate::results::LONG_SERIES_ROWS as u64 => {
+                    Cost { peak: streamed, held: PLOT_BYTES, steps, rows: n, disk: n * DISK_BYTES_PER_SAMPLE }
+                }
+                _ => Cost {
+                    peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
+                    held: n * HELD_BYTES_PER_SAMPLE,
+                    steps,
+                    rows: n,
+                    disk: n * DISK_BYTES_PER_SAMPLE,
+                },
+            }
         }
         // A simulation a frequency, kept one at a time; a row of seven numbers each.
         TaskInput::Describing(sweep) => {
@@ -137,12 +169,17 @@ pub fn cost(task: &Task) -> Cost {
                 held: n * HELD_BYTES_PER_VALUE,
                 steps: durations.iter().sum::<f64>() * STEPS_PER_SECOND,
                 rows: n,
+                disk: n * 7 * 8,
             }
         }
         // Eigenvalues, a Lyapunov solve and a quadrature of a few thousand gains: one row.
-        TaskInput::Linear(_) => {
-            Cost { peak: TASK_OVERHEAD_BYTES, held: HELD_BYTES_PER_VALUE, steps: 0.0, rows: 4096 }
-        }
+        TaskInput::Linear(_) => Cost {
+            peak: TASK_OVERHEAD_BYTES,
+            held: HELD_BYTES_PER_VALUE,
+            steps: 0.0,
+            rows: 4096,
+            disk: 7 * 8,
+        },
         // A few complex solves a frequency: no solver steps, a row of seven numbers each.
         TaskInput::Frequency(sweep) => {
             let n = sweep.frequency.len() as u64;
@@ -151,10 +188,14 @@ pub fn cost(task: &Task) -> Cost {
                 held: n * HELD_BYTES_PER_VALUE,
                 steps: 0.0,
                 rows: n,
+                disk: n * 7 * 8,
             }
         }
     }
 }
+
+/// Rows an evaluation keeps for its second pass (`run::streamed_summary`).
+pub const REPLAY_ROWS: u64 = 16 * crate::model::quarter_car::CHUNK_ROWS as u64;
 
 /// The estimate of a run: every task's result kept, plus the largest tasks in flight at once.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -209,6 +250,38 @@ pub enum BudgetError {
         duration(*.seconds), duration(*.limit)
     )]
     Time { study: String, label: String, tasks: usize, steps: f64, seconds: f64, limit: f64, threads: usize },
+    #[error(
+        "{study} / {label}: this run would write about {} to the cache, more than the {} free there \
+         (less a tenth kept free); shorten or thin it, or free the disk",
+        bytes(*.needed), bytes(*.free)
+    )]
+    Disk { study: String, label: String, needed: u64, free: u64 },
+}
+
+/// Bytes free for an unprivileged user on the file system holding `dir`, if it can be read.
+pub fn free_disk(dir: &std::path::Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt as _;
+    let path = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    let mut stat: libc::statvfs = unsafe { std::mem::zeroed() };
+    // SAFETY: `path` is a NUL-terminated string and `stat` a valid out-parameter.
+    if unsafe { libc::statvfs(path.as_ptr(), &mut stat) } != 0 {
+        return None;
+    }
+    Some((stat.f_bavail as u64).saturating_mul(stat.f_frsize as u64))
+}
+
+/// Refuses a run whose results would not fit on the cache's disk (a long series is written
+/// to it a chunk at a time, so the disk, not memory, bounds its length): the estimated bytes
+/// of the tasks to compute against nine tenths of what is free. Names the largest task.
+pub fn check_disk(missing: &[&Task], free: Option<u64>) -> Result<(), BudgetError> {
+    let Some(free) = free else { return Ok(()) };
+    let needed: u64 = missing.iter().map(|t| cost(t).disk).sum();
+    if needed <= free / 10 * 9 {
+        return Ok(());
+    }
+    let big = missing.iter().max_by_key(|t| cost(t).disk);
+    let (study, label) = big.map_or((String::new(), String::new()), |t| (t.study.clone(), t.label.clone()));
+    Err(BudgetError::Disk { study, label, needed, free })
 }
 
 /// Refuses a run over the limits in force; names its costliest task. A study named in

@@ -1,7 +1,11 @@
 //! A content-addressed store of result frames: `cache/<key>.parquet` plus a sidecar
-//! `cache/<key>.json` holding the frame's shape, a blake3 checksum of its content and the
-//! caller's metadata (the plan keeps the task's canonical fields there, so "why did this
+//! `cache/<key>.json` holding the frame's shape, a blake3 checksum of the Parquet file's bytes
+//! and the caller's metadata (the plan keeps the task's canonical fields there, so "why did this
 //! rerun" can be answered later). Knows nothing of physics.
+//!
+//! A long series is written a chunk at a time, each a Parquet row group, hashed as its bytes
+//! go out ([`Cache::put_series`]), and read back a row group at a time after the whole file
+//! hashed to its checksum ([`Cache::series`]): its memory is a chunk's, whatever its length.
 //!
 //! Writes go to a temp file unique to the process and thread, then are renamed into place:
 //! a reader sees a whole old file or a whole new one, never a part. Two processes writing one
@@ -26,8 +30,12 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, SystemTime};
 
-/// Version of the sidecar layout.
-const SIDECAR_FORMAT: u64 = 1;
+/// Rows from which `verify` reads an entry a row group at a time (a long series' chunk).
+const STREAMED_ROWS: usize = crate::model::quarter_car::CHUNK_ROWS;
+
+/// Version of the sidecar layout (2: the checksum is of the file's bytes, so a series can be
+/// hashed as it is streamed out and in).
+const SIDECAR_FORMAT: u64 = 2;
 const TEMP_PREFIX: &str = ".tmp-";
 
 /// Sidecars and index documents are small (a 20-million-speed sweep's fields are about
@@ -222,6 +230,129 @@ fn footer_fits(
     Ok(())
 }
 
+/// blake3 of a file's bytes, read from its start in blocks (never held whole); the file is
+/// left at its start.
+fn file_checksum(file: &mut std::fs::File) -> std::io::Result<String> {
+    use std::io::{Seek as _, SeekFrom};
+    file.seek(SeekFrom::Start(0))?;
+    let mut hasher = blake3::Hasher::new();
+    std::io::copy(&mut std::io::BufReader::with_capacity(1 << 20, &mut *file), &mut hasher)?;
+    file.seek(SeekFrom::Start(0))?;
+    Ok(hasher.finalize().to_hex().to_string())
+}
+
+/// A loose entry's Parquet file checked before any value is decoded: its footer against the
+/// sidecar, then its bytes against the checksum. The reader, and a handle on the same file.
+fn checked_file(
+    file: std::fs::File,
+    entry: &Entry,
+) -> Result<(ParquetReader<std::fs::File>, std::fs::File), String> {
+    let file_len = file.metadata().map_or(0, |m| m.len());
+    let mut again = file.try_clone().map_err(|e| e.to_string())?;
+    let mut reader = ParquetReader::new(file);
+    footer_fits(&mut reader, entry, file_len)?;
+    if file_checksum(&mut again).map_err(|e| e.to_string())? != entry.checksum {
+        return Err("content does not match its checksum".into());
+    }
+    Ok((reader, again))
+}
+
+/// The file a series is written to, hashing its bytes on their way out.
+struct HashingFile {
+    file: std::io::BufWriter<std::fs::File>,
+    hasher: blake3::Hasher,
+}
+
+impl std::io::Write for HashingFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.hasher.update(&buf[..n]);
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// Takes a series' chunks for [`Cache::put_series`], each a row group.
+pub struct SeriesWriter<'a> {
+    batched: polars::io::parquet::write::BatchedWriter<&'a mut HashingFile>,
+    columns: &'a [&'a str],
+    rows: usize,
+    failed: Option<String>,
+}
+
+impl SeriesWriter<'_> {
+    /// Writes the next rows: one slice per column, in the entry's column order, of one length.
+    /// A non-finite value is refused (results must be finite), and so is every later chunk.
+    pub fn write(&mut self, columns: &[&[f64]]) -> Result<(), String> {
+        if let Some(reason) = &self.failed {
+            return Err(reason.clone());
+        }
+        let result = self.write_chunk(columns);
+        if let Err(reason) = &result {
+            self.failed = Some(reason.clone());
+        }
+        result
+    }
+
+    fn write_chunk(&mut self, columns: &[&[f64]]) -> Result<(), String> {
+        let len = columns.first().map_or(0, |c| c.len());
+        if columns.len() != self.columns.len() || columns.iter().any(|c| c.len() != len) {
+            return Err(format!("a chunk of {} columns where {} belong", columns.len(), self.columns.len()));
+        }
+        let frame_columns: Vec<Column> = self
+            .columns
+            .iter()
+            .zip(columns)
+            .map(|(name, values)| Column::new((*name).into(), *values))
+            .collect();
+        let frame = DataFrame::new(len, frame_columns).map_err(|e| e.to_string())?;
+        if let Some(bad) = first_non_finite(&frame) {
+            return Err(format!("non-finite result: {bad} of the chunk from row {}", self.rows));
+        }
+        self.batched.write_batch(&frame).map_err(|e| e.to_string())?;
+        self.rows += len;
+        Ok(())
+    }
+}
+
+/// A series entry checked whole and read a chunk at a time.
+pub struct StoredSeries {
+    file: std::fs::File,
+    metadata: polars::io::parquet::metadata::FileMetadataRef,
+    pub rows: usize,
+    pub columns: Vec<String>,
+}
+
+impl StoredSeries {
+    /// Its rows in order, `chunk` at a time (the last shorter), each decoded from the row
+    /// groups it spans alone (the file is mapped for one chunk at a time, so what is resident
+    /// stays a chunk's). Each chunk's values are checked finite.
+    pub fn chunks(&self, chunk: usize) -> impl Iterator<Item = Result<DataFrame, String>> + '_ {
+        let chunk = chunk.max(1);
+        (0..self.rows.div_ceil(chunk)).map(move |i| {
+            use std::io::{Seek as _, SeekFrom};
+            let offset = i * chunk;
+            let mut file = self.file.try_clone().map_err(|e| e.to_string())?;
+            // Polars maps the file from its current position.
+            file.seek(SeekFrom::Start(0)).map_err(|e| e.to_string())?;
+            let mut reader = ParquetReader::new(file);
+            reader.set_metadata(self.metadata.clone());
+            let frame = reader
+                .with_slice(Some((offset, chunk.min(self.rows - offset))))
+                .read_parallel(ParallelStrategy::None)
+                .finish()
+                .map_err(|e| format!("unreadable Parquet: {e}"))?;
+            if let Some(bad) = first_non_finite(&frame) {
+                return Err(format!("it holds a non-finite value: {bad} of rows from {offset}"));
+            }
+            Ok(frame)
+        })
+    }
+}
+
 fn short(key: &str) -> &str {
     key.get(..12).unwrap_or(key)
 }
@@ -303,11 +434,10 @@ impl Cache {
             }
             Err(e) => return Lookup::Corrupt(e.to_string()),
         };
-        let file_len = file.metadata().map_or(0, |m| m.len());
-        let mut reader = ParquetReader::new(file);
-        if let Err(reason) = footer_fits(&mut reader, &entry, file_len) {
-            return Lookup::Corrupt(reason);
-        }
+        let reader = match checked_file(file, &entry) {
+            Ok((reader, _)) => reader,
+            Err(reason) => return Lookup::Corrupt(reason),
+        };
         // Single-threaded decode: the run already reads many entries in parallel.
         let frame = match reader.read_parallel(ParallelStrategy::None).finish() {
             Ok(f) => f,
@@ -323,14 +453,148 @@ impl Cache {
                 entry.columns
             ));
         }
-        match content_checksum(&frame) {
-            Ok(sum) if sum != entry.checksum => Lookup::Corrupt("content does not match its checksum".into()),
-            Ok(_) => match first_non_finite(&frame) {
-                Some(bad) => Lookup::Corrupt(format!("it holds a non-finite value: {bad}")),
-                None => Lookup::Hit(frame),
-            },
-            Err(reason) => Lookup::Corrupt(reason),
+        match first_non_finite(&frame) {
+            Some(bad) => Lookup::Corrupt(format!("it holds a non-finite value: {bad}")),
+            None => Lookup::Hit(frame),
         }
+    }
+
+    /// The sidecar of a loose entry, proven to be `key`'s and of `shape`.
+    fn proven_entry(&self, key: &str, shape: Shape<'_>) -> Result<Option<Entry>, String> {
+        if !valid_key(key) {
+            return Ok(None);
+        }
+        let Some(entry) = self.loose_entry(key)? else {
+            if fs::symlink_metadata(self.frame_path(key)).is_ok() {
+                return Err("its sidecar is missing".into());
+            }
+            return Ok(None);
+        };
+        self.prove(key, &entry)?;
+        if entry.rows != shape.rows || entry.columns != shape.columns {
+            return Err(format!(
+                "its sidecar records {} rows of {:?} where {} rows of {:?} belong",
+                entry.rows, entry.columns, shape.rows, shape.columns
+            ));
+        }
+        Ok(Some(entry))
+    }
+
+    /// Checks an entry whole: `Ok(true)` when it is sound, `Ok(false)` when there is none,
+    /// the reason when it is corrupt. An entry of [`STREAMED_ROWS`] rows or more is read a
+    /// row group at a time ([`Cache::series`]), never held.
+    pub fn verify(&self, key: &str) -> Result<bool, String> {
+        if let Ok(Some(entry)) = self.loose_entry(key) {
+            if entry.rows >= STREAMED_ROWS {
+                let columns: Vec<&str> = entry.columns.iter().map(String::as_str).collect();
+                let shape = Shape { rows: entry.rows, columns: &columns };
+                let Some(stored) = self.series(key, shape)? else { return Ok(false) };
+                for chunk in stored.chunks(STREAMED_ROWS) {
+                    chunk?;
+                }
+                return Ok(true);
+            }
+        }
+        match self.get(key) {
+            Lookup::Hit(_) => Ok(true),
+            Lookup::Missing => Ok(false),
+            Lookup::Corrupt(reason) => Err(reason),
+        }
+    }
+
+    /// A long series entry of `shape`, checked whole (sidecar, proof, footer, the file's
+    /// checksum) but not decoded: its chunks are read one row group at a time
+    /// ([`StoredSeries::chunks`]). `Ok(None)` when there is no loose entry for `key`.
+    pub fn series(&self, key: &str, shape: Shape<'_>) -> Result<Option<StoredSeries>, String> {
+        let Some(entry) = self.proven_entry(key, shape)? else { return Ok(None) };
+        let file = match safe_fs::open_regular(&self.frame_path(key), Links::Refuse) {
+            Ok(f) => f,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                return Err("its Parquet file is missing".into())
+            }
+            Err(e) => return Err(e.to_string()),
+        };
+        let (mut reader, file) = checked_file(file, &entry)?;
+        let metadata = reader.get_metadata().map_err(|e| e.to_string())?.clone();
+        Ok(Some(StoredSeries { file, metadata, rows: entry.rows, columns: entry.columns }))
+    }
+
+    /// Stores a series of `shape` under `key` as `fill` produces it: every chunk `fill` hands
+    /// to its [`SeriesWriter`] becomes a row group of the temp file, hashed as written; the
+    /// file is renamed into place and its sidecar written only when `fill` succeeds with
+    /// exactly `shape.rows` rows. Nothing is read back (a reader checks it whole, [`Cache::series`]).
+    pub fn put_series<E>(
+        &self,
+        key: &str,
+        shape: Shape<'_>,
+        meta: serde_json::Value,
+        fill: impl FnOnce(&mut SeriesWriter<'_>) -> Result<(), E>,
+    ) -> Result<Result<(), E>, CacheError> {
+        let unstorable = |reason: String| CacheError::Unstorable { key: key.to_string(), reason };
+        if !valid_key(key) {
+            return Err(unstorable("a key must be lowercase hex".into()));
+        }
+        let path = self.frame_path(key);
+        let tmp = self.dir.join(format!("{TEMP_PREFIX}{}-{key}.parquet", safe_fs::unique()));
+        let written = (|| {
+            let file = safe_fs::create_new_empty(&tmp).map_err(io(&tmp))?;
+            let mut out = HashingFile { file: std::io::BufWriter::new(file), hasher: blake3::Hasher::new() };
+            let schema: Schema =
+                shape.columns.iter().map(|c| Field::new((*c).into(), DataType::Float64)).collect();
+            let batched = ParquetWriter::new(&mut out)
+                .with_compression(ParquetCompression::Uncompressed)
+                .batched(&schema)
+                .map_err(|e| unstorable(e.to_string()))?;
+            let mut writer = SeriesWriter { batched, columns: shape.columns, rows: 0, failed: None };
+            let filled = fill(&mut writer);
+            if filled.is_err() {
+                return Ok(filled);
+            }
+            // A chunk refused that `fill` did not pass on is still a failed write.
+            if let Some(reason) = writer.failed.take() {
+                return Err(unstorable(reason));
+            }
+            if writer.rows != shape.rows {
+                return Err(unstorable(format!(
+                    "{} rows were written where {} belong",
+                    writer.rows, shape.rows
+                )));
+            }
+            writer.batched.finish().map_err(|e| unstorable(e.to_string()))?;
+            drop(writer);
+            std::io::Write::flush(&mut out.file).map_err(io(&tmp))?;
+            let checksum = out.hasher.finalize().to_hex().to_string();
+            fs::rename(&tmp, &path).map_err(io(&path))?;
+            let columns: Vec<&str> = shape.columns.to_vec();
+            self.write_sidecar(key, shape.rows, &columns, &checksum, meta)?;
+            Ok(Ok(()))
+        })();
+        if !matches!(written, Ok(Ok(()))) {
+            let _ = fs::remove_file(&tmp);
+        }
+        written
+    }
+
+    /// Writes an entry's sidecar, after its frame is in place.
+    fn write_sidecar(
+        &self,
+        key: &str,
+        rows: usize,
+        columns: &[&str],
+        checksum: &str,
+        meta: serde_json::Value,
+    ) -> Result<(), CacheError> {
+        let sidecar = serde_json::json!({
+            "format": SIDECAR_FORMAT,
+            "key": key,
+            "rows": rows,
+            "columns": columns,
+            "checksum": checksum,
+            "meta": meta,
+        });
+        let text = serde_json::to_string_pretty(&sidecar)
+            .map_err(|e| CacheError::Unstorable { key: key.to_string(), reason: e.to_string() })?;
+        self.write_atomic(&self.sidecar_path(key), text.as_bytes())
     }
 
     /// Whether a sidecar is the one written for `key` (see [`Proof`]).
@@ -402,25 +666,18 @@ impl Cache {
         if let Some(bad) = first_non_finite(frame) {
             return Err(unstorable(format!("a result must be finite: {bad}")));
         }
-        let checksum = content_checksum(frame).map_err(unstorable)?;
+        // Only f64 columns without nulls are stored (every result frame is).
+        content_checksum(frame).map_err(unstorable)?;
         let mut bytes = Vec::new();
         ParquetWriter::new(&mut bytes)
             .with_compression(ParquetCompression::Uncompressed)
             .finish(&mut frame.clone())
             .map_err(|e| unstorable(e.to_string()))?;
-        let columns: Vec<String> = frame.get_column_names().iter().map(|c| c.to_string()).collect();
-        let sidecar = serde_json::json!({
-            "format": SIDECAR_FORMAT,
-            "key": key,
-            "rows": frame.height(),
-            "columns": columns,
-            "checksum": checksum,
-            "meta": meta,
-        });
-        let text = serde_json::to_string_pretty(&sidecar).map_err(|e| unstorable(e.to_string()))?;
+        let checksum = blake3::hash(&bytes).to_hex().to_string();
+        let columns: Vec<&str> = frame.get_column_names().iter().map(|c| c.as_str()).collect();
         // Frame first: a reader that finds a new sidecar finds the frame it describes.
         self.write_atomic(&self.frame_path(key), &bytes)?;
-        self.write_atomic(&self.sidecar_path(key), text.as_bytes())?;
+        self.write_sidecar(key, frame.height(), &columns, &checksum, meta)?;
         match self.get(key) {
             Lookup::Hit(f) => Ok(f),
             Lookup::Missing => Err(unstorable("the entry vanished right after it was written".into())),

@@ -513,6 +513,7 @@ fn results(
         None if frequencies => crate::study::frequency_response::gain_rows(&out).map_err(RunError::Usage)?,
         None => out.summary,
         Some(label) => match out.series.into_iter().find(|s| s.label == label) {
+            Some(s) if s.source.is_some() => return stream_series(&s, format, output),
             Some(s) => s.frame,
             None => {
                 return Err(RunError::Usage(format!(
@@ -540,6 +541,71 @@ fn results(
             Ok(Outcome::Done(format!("wrote {} ({} rows)\n", path.display(), frame.height())))
         }
     }
+}
+
+/// `results --series` of a long series: its rows read from the cache and written out a chunk
+/// at a time (to stdout or `output`), never all in memory.
+fn stream_series(
+    s: &crate::results::Series,
+    format: TableFormat,
+    output: Option<&Path>,
+) -> Result<Outcome, RunError> {
+    use crate::results::tidy;
+    use std::io::Write as _;
+    let Some(source) = &s.source else {
+        return Err(RunError::Usage(format!("series `{}` is not stored", s.label)));
+    };
+    let shown = output.map_or_else(|| "stdout".to_string(), |p| p.display().to_string());
+    let failed = |e: &dyn std::fmt::Display| RunError::Usage(format!("writing {shown}: {e}"));
+    let mut out: Box<dyn std::io::Write> = match output {
+        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+        Some(path) => Box::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| failed(&e))?)),
+    };
+    let mut rows = 0;
+    match format {
+        TableFormat::Parquet => {
+            let schema: polars::prelude::Schema = source
+                .columns
+                .iter()
+                .map(|c| polars::prelude::Field::new((*c).into(), polars::prelude::DataType::Float64))
+                .collect();
+            let mut writer =
+                polars::prelude::ParquetWriter::new(&mut out).batched(&schema).map_err(|e| failed(&e))?;
+            source
+                .for_each(&mut |chunk| {
+                    rows += chunk.height();
+                    writer.write_batch(chunk).map_err(|e| e.to_string())
+                })
+                .map_err(|e| failed(&e))?;
+            writer.finish().map_err(|e| failed(&e))?;
+        }
+        TableFormat::Csv | TableFormat::Json => {
+            let json = format == TableFormat::Json;
+            source
+                .for_each(&mut |chunk| {
+                    let text = if json {
+                        let objects = tidy::json_objects(chunk).join(",\n");
+                        format!("{}{objects}", if rows == 0 { "[\n" } else { ",\n" })
+                    } else if rows == 0 {
+                        tidy::csv_header(chunk) + &tidy::csv_rows(chunk)
+                    } else {
+                        tidy::csv_rows(chunk)
+                    };
+                    rows += chunk.height();
+                    out.write_all(text.as_bytes()).map_err(|e| e.to_string())
+                })
+                .map_err(|e| failed(&e))?;
+            if json {
+                out.write_all(if rows == 0 { b"[]\n" } else { b"\n]\n" }).map_err(|e| failed(&e))?;
+            }
+        }
+    }
+    out.flush().map_err(|e| failed(&e))?;
+    drop(out);
+    Ok(Outcome::Done(match output {
+        None => String::new(),
+        Some(path) => format!("wrote {} ({rows} rows)\n", path.display()),
+    }))
 }
 
 fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunError> {

@@ -77,16 +77,92 @@ pub fn summary(
     static_load: f64,
     settings: &crate::model::metrics::MetricSettings,
 ) -> Vec<f64> {
-    let mut out = Vec::with_capacity(21);
-    for x in signals {
-        let m = crate::model::metrics::SignalMetrics::of(time, x, settings);
-        out.extend([m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot]);
+    let rows = || (0..time.len()).map(|i| (time[i], signals.map(|x| x[i]), inertance[i]));
+    let mut first = SummaryStream::new(static_load, settings);
+    rows().for_each(|(t, x, b)| first.push(t, x, b));
+    let mut second = first.second_pass();
+    rows().for_each(|(t, x, _)| second.push(t, x));
+    second.finish()
+}
+
+/// [`summary`] over samples fed in order, without holding them: every sample once
+/// ([`SummaryStream::push`]), then again for the transient measures that are relative to the
+/// peak and the final value ([`SummaryStream::second_pass`]).
+#[derive(Debug, Clone)]
+pub struct SummaryStream {
+    signals: [crate::model::metrics::SignalStream; 3],
+    ride: crate::model::metrics::RideStream,
+    inertance: (f64, f64),
+}
+
+/// The second pass of a [`SummaryStream`].
+#[derive(Debug, Clone)]
+pub struct SummarySecondPass {
+    signals: [crate::model::metrics::SignalSecondPass; 3],
+    ride: crate::model::metrics::RideMetrics,
+    inertance: (f64, f64),
+}
+
+impl SummaryStream {
+    pub fn new(static_load: f64, settings: &crate::model::metrics::MetricSettings) -> SummaryStream {
+        SummaryStream {
+            signals: std::array::from_fn(|_| crate::model::metrics::SignalStream::new(settings)),
+            ride: crate::model::metrics::RideStream::new(static_load, settings),
+            inertance: (f64::INFINITY, f64::NEG_INFINITY),
+        }
     }
-    let ride = crate::model::metrics::RideMetrics::of(time, signals[0], signals[1], static_load, settings);
-    out.extend([ride.weighted_rms, ride.vdv, ride.crest_factor, ride.rms_ratio]);
-    out.push(inertance.iter().copied().fold(f64::INFINITY, f64::min));
-    out.push(inertance.iter().copied().fold(f64::NEG_INFINITY, f64::max));
-    out
+
+    /// The next sample: time, the [`SIGNALS`] in order, the inertance.
+    pub fn push(&mut self, t: f64, signals: [f64; 3], inertance: f64) {
+        for (stream, x) in self.signals.iter_mut().zip(signals) {
+            stream.push(t, x);
+        }
+        self.ride.push(t, signals[0], signals[1]);
+        self.inertance = (self.inertance.0.min(inertance), self.inertance.1.max(inertance));
+    }
+
+    /// Every sample of a chunk of a simulation.
+    pub fn push_samples(&mut self, s: &crate::model::quarter_car::Samples) {
+        for i in 0..s.len() {
+            let x = [s.body_acceleration[i], s.dynamic_tire_load[i], s.suspension_travel[i]];
+            self.push(s.time[i], x, s.inertance[i]);
+        }
+    }
+
+    pub fn second_pass(self) -> SummarySecondPass {
+        SummarySecondPass {
+            signals: self.signals.map(|s| s.second_pass()),
+            ride: self.ride.finish(),
+            inertance: self.inertance,
+        }
+    }
+}
+
+impl SummarySecondPass {
+    pub fn push(&mut self, t: f64, signals: [f64; 3]) {
+        for (stream, x) in self.signals.iter_mut().zip(signals) {
+            stream.push(t, x);
+        }
+    }
+
+    pub fn push_samples(&mut self, s: &crate::model::quarter_car::Samples) {
+        for i in 0..s.len() {
+            self.push(s.time[i], [s.body_acceleration[i], s.dynamic_tire_load[i], s.suspension_travel[i]]);
+        }
+    }
+
+    /// The metrics in [`metric_names`] order.
+    pub fn finish(self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(21);
+        for s in self.signals {
+            let m = s.finish();
+            out.extend([m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot]);
+        }
+        let ride = self.ride;
+        out.extend([ride.weighted_rms, ride.vdv, ride.crest_factor, ride.rms_ratio]);
+        out.extend([self.inertance.0, self.inertance.1]);
+        out
+    }
 }
 
 /// [`metric_names`] for the lifetime of the program (a task kind's frame columns).

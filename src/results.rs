@@ -103,7 +103,168 @@ pub struct Series {
     pub keys: Vec<String>,
     /// Geometry warnings of the designs behind the series, as sentences.
     pub warnings: Vec<String>,
+    /// Its rows; for a long time series ([`LONG_SERIES_ROWS`] or more) only a subsample for
+    /// plots ([`plot_rows`]), its every sample being read from `source` when needed.
     pub frame: DataFrame,
+    /// Where a long time series' samples are read from, a chunk at a time; `None` when
+    /// `frame` holds them all.
+    pub source: Option<SeriesSource>,
+}
+
+/// Time series of more than a chunk are never held whole: stored and read back a chunk at a
+/// time, a plot subsample kept for the reports (shorter ones are held as they are).
+pub const LONG_SERIES_ROWS: usize = crate::model::quarter_car::CHUNK_ROWS + 1;
+
+/// The cache entry of a long time series, read a chunk at a time (each read checks the
+/// whole file against its checksum first, as every cache read does).
+#[derive(Debug, Clone)]
+pub struct SeriesSource {
+    pub cache: crate::cache::Cache,
+    pub key: String,
+    pub rows: usize,
+    pub columns: &'static [&'static str],
+}
+
+impl SeriesSource {
+    /// Hands each chunk of rows to `f`, in order.
+    pub fn for_each(&self, f: &mut dyn FnMut(&DataFrame) -> Result<(), String>) -> Result<(), String> {
+        let shape = crate::cache::Shape { rows: self.rows, columns: self.columns };
+        let stored = self.cache.series(&self.key, shape)?.ok_or("its cache entry is gone")?;
+        each_chunk(&stored, f)
+    }
+
+    /// Each chunk as a simulation's samples (the columns of `plan`'s simulation frames).
+    pub fn for_each_samples(
+        &self,
+        f: &mut dyn FnMut(&crate::model::quarter_car::Samples),
+    ) -> Result<(), String> {
+        self.for_each(&mut |chunk| {
+            let columns =
+                self.columns.iter().map(|c| crate::study::column(chunk, c)).collect::<Result<Vec<_>, _>>()?;
+            let columns: [Vec<f64>; 6] =
+                columns.try_into().map_err(|_| "a simulation frame has six columns".to_string())?;
+            f(&crate::model::quarter_car::Samples::from_columns(columns));
+            Ok(())
+        })
+    }
+}
+
+/// Buckets of a long series' plot subsample, and the rows kept whole at its start.
+pub const PLOT_BUCKETS: usize = 2048;
+pub const PLOT_HEAD_ROWS: usize = 8192;
+
+/// The rows of a long series to plot it by, read a chunk at a time: its first
+/// [`PLOT_HEAD_ROWS`] rows whole (the step's transient, drawn close up), then in each of
+/// [`PLOT_BUCKETS`] runs of rows the rows where each column but the first (time) is lowest
+/// and highest, in order: every spike is drawn at full height, whatever the series' length.
+pub fn plot_rows(stored: &crate::cache::StoredSeries) -> Result<DataFrame, String> {
+    type Row = (usize, [f64; 6]);
+    let names: Vec<&str> = stored.columns.iter().map(String::as_str).collect();
+    if names.len() != 6 {
+        return Err(format!("a simulation frame has six columns, not {}", names.len()));
+    }
+    let bucket = stored.rows.saturating_sub(PLOT_HEAD_ROWS).div_ceil(PLOT_BUCKETS).max(1);
+    let mut kept: Vec<Row> = Vec::new();
+    // Per column: the rows where it is lowest and highest in the current bucket.
+    let mut extremes: [Option<[Row; 2]>; 6] = [None; 6];
+    let mut last: Option<Row> = None;
+    let (mut current, mut row) = (0, 0);
+    let flush = |extremes: &mut [Option<[Row; 2]>; 6], kept: &mut Vec<Row>| {
+        extremes.iter_mut().filter_map(Option::take).for_each(|pair| kept.extend(pair));
+    };
+    each_chunk(stored, &mut |chunk| {
+        let columns = names.iter().map(|c| crate::study::column(chunk, c)).collect::<Result<Vec<_>, _>>()?;
+        for i in 0..chunk.height() {
+            let values: [f64; 6] = std::array::from_fn(|c| columns[c][i]);
+            last = Some((row, values));
+            if row < PLOT_HEAD_ROWS {
+                kept.push((row, values));
+                row += 1;
+                continue;
+            }
+            let b = (row - PLOT_HEAD_ROWS) / bucket;
+            if b != current {
+                flush(&mut extremes, &mut kept);
+                current = b;
+            }
+            for (c, slot) in extremes.iter_mut().enumerate().skip(1) {
+                match slot {
+                    None => *slot = Some([(row, values); 2]),
+                    Some([lo, hi]) => {
+                        if values[c] < lo.1[c] {
+                            *lo = (row, values);
+                        }
+                        if values[c] > hi.1[c] {
+                            *hi = (row, values);
+                        }
+                    }
+                }
+            }
+            row += 1;
+        }
+        Ok(())
+    })?;
+    flush(&mut extremes, &mut kept);
+    // The last row too, so a plot ends where the run does.
+    kept.extend(last);
+    kept.sort_by_key(|(r, _)| *r);
+    kept.dedup_by_key(|(r, _)| *r);
+    let columns = names
+        .iter()
+        .enumerate()
+        .map(|(c, name)| (*name, kept.iter().map(|(_, v)| v[c]).collect::<Vec<f64>>()))
+        .collect();
+    crate::plan::frame_of(columns)
+}
+
+/// Hands each chunk of a stored series to `f`, in order.
+fn each_chunk(
+    stored: &crate::cache::StoredSeries,
+    f: &mut dyn FnMut(&DataFrame) -> Result<(), String>,
+) -> Result<(), String> {
+    for chunk in stored.chunks(crate::model::quarter_car::CHUNK_ROWS) {
+        f(&chunk?)?;
+    }
+    Ok(())
+}
+
+impl Series {
+    /// A column of every row, read from the source of a long series (then held whole: for
+    /// the few report paragraphs that need a whole column; plots use `frame`).
+    pub fn whole_column(&self, name: &str) -> Result<Vec<f64>, String> {
+        let Some(source) = &self.source else { return crate::study::column(&self.frame, name) };
+        let mut out = Vec::with_capacity(source.rows);
+        source.for_each(&mut |chunk| {
+            out.extend(crate::study::column(chunk, name)?);
+            Ok(())
+        })?;
+        Ok(out)
+    }
+
+    /// Every summary metric of a simulation's series (`quantity::summary`), streamed from
+    /// the source of a long one.
+    pub fn summary(
+        &self,
+        static_load: f64,
+        settings: &crate::model::metrics::MetricSettings,
+    ) -> Result<Vec<f64>, String> {
+        let Some(source) = &self.source else {
+            let c = |name| crate::study::column(&self.frame, name);
+            let [a, t, x] = [c("body_acceleration")?, c("dynamic_tire_load")?, c("suspension_travel")?];
+            return Ok(crate::quantity::summary(
+                &c("time")?,
+                [&a, &t, &x],
+                &c("inertance")?,
+                static_load,
+                settings,
+            ));
+        };
+        let mut first = crate::quantity::SummaryStream::new(static_load, settings);
+        source.for_each_samples(&mut |chunk| first.push_samples(chunk))?;
+        let mut second = first.second_pass();
+        source.for_each_samples(&mut |chunk| second.push_samples(chunk))?;
+        Ok(second.finish())
+    }
 }
 
 /// Tidy tables as text: CSV (RFC 4180 quoting, numbers in shortest round-trip form, nulls
@@ -139,23 +300,28 @@ pub mod tidy {
 
     /// An array of objects, keys in column order (serde_json's map would sort them).
     pub fn to_json(frame: &DataFrame) -> String {
-        let names: Vec<String> = frame
-            .get_column_names()
-            .iter()
-            .map(|n| serde_json::Value::String(n.to_string()).to_string())
-            .collect();
-        let objects: Vec<String> = rows(frame)
-            .iter()
-            .map(|row| {
-                let fields: Vec<String> = names.iter().zip(row).map(|(k, v)| format!("{k}: {v}")).collect();
-                format!("  {{{}}}", fields.join(", "))
-            })
-            .collect();
+        let objects = json_objects(frame);
         if objects.is_empty() {
             "[]\n".into()
         } else {
             format!("[\n{}\n]\n", objects.join(",\n"))
         }
+    }
+
+    /// Each row of `frame` as the text of one JSON object (what [`to_json`] lists).
+    pub fn json_objects(frame: &DataFrame) -> Vec<String> {
+        let names: Vec<String> = frame
+            .get_column_names()
+            .iter()
+            .map(|n| serde_json::Value::String(n.to_string()).to_string())
+            .collect();
+        rows(frame)
+            .iter()
+            .map(|row| {
+                let fields: Vec<String> = names.iter().zip(row).map(|(k, v)| format!("{k}: {v}")).collect();
+                format!("  {{{}}}", fields.join(", "))
+            })
+            .collect()
     }
 
     fn quote(text: &str) -> String {
@@ -167,8 +333,19 @@ pub mod tidy {
     }
 
     pub fn to_csv(frame: &DataFrame) -> String {
-        let mut out: Vec<String> =
-            vec![frame.get_column_names().iter().map(|n| quote(n)).collect::<Vec<_>>().join(",")];
+        csv_header(frame) + &csv_rows(frame)
+    }
+
+    /// The CSV header line of `frame`'s columns.
+    pub fn csv_header(frame: &DataFrame) -> String {
+        let mut line = frame.get_column_names().iter().map(|n| quote(n)).collect::<Vec<_>>().join(",");
+        line.push('\n');
+        line
+    }
+
+    /// The CSV lines of `frame`'s rows (no header), each ended by a newline.
+    pub fn csv_rows(frame: &DataFrame) -> String {
+        let mut out: Vec<String> = Vec::new();
         for row in rows(frame) {
             let cells: Vec<String> = row
                 .iter()
@@ -181,10 +358,8 @@ pub mod tidy {
                     other => quote(&other.to_string()),
                 })
                 .collect();
-            out.push(cells.join(","));
+            out.push(cells.join(",") + "\n");
         }
-        let mut text = out.join("\n");
-        text.push('\n');
-        text
+        out.concat()
     }
 }

@@ -11,7 +11,7 @@ use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
 use crate::plan::{self, frame_of, task_columns, Change, Task, TaskInput, TaskKind};
-use crate::results::StudyOutput;
+use crate::results::{SeriesSource, StudyOutput};
 use crate::shard::Shard;
 use crate::spec::{self, SpecError};
 use crate::study::{self, Study};
@@ -166,15 +166,71 @@ fn expected_rows(task: &Task) -> usize {
     }
 }
 
-/// Whether a frame from the cache has the shape its task produces.
+/// Whether a frame from the cache has the shape its task produces (a long series' plot
+/// subsample its columns: its rows were checked against the footer).
 fn fits(task: &Task, frame: &DataFrame) -> bool {
     let names: Vec<&str> = frame.get_column_names().iter().map(|c| c.as_str()).collect();
-    names == task_columns(task) && frame.height() == expected_rows(task)
+    names == task_columns(task) && (long_series(task) || frame.height() == expected_rows(task))
 }
 
-/// Computes one task's frame with the model (no cache involved).
+/// Whether a task's result is a long time series: stored, checked and read back a chunk at a
+/// time, only a plot subsample held ([`crate::results::LONG_SERIES_ROWS`]).
+fn long_series(task: &Task) -> bool {
+    series_simulation(task).is_some_and(|s| s.sample_count() >= crate::results::LONG_SERIES_ROWS)
+}
+
+/// Where a long series task's samples are read from.
+fn source_of(cache: &Cache, task: &Task) -> Option<SeriesSource> {
+    long_series(task).then(|| SeriesSource {
+        cache: cache.clone(),
+        key: task.key.clone(),
+        rows: expected_rows(task),
+        columns: task_columns(task),
+    })
+}
+
+/// The whole time series of a series task (`TaskKind::Simulation`): what is streamed to the
+/// cache a chunk at a time.
+fn series_simulation(task: &Task) -> Option<&quarter_car::Simulation> {
+    match (&task.input, task.kind) {
+        (TaskInput::Simulation(sim), TaskKind::Simulation) => Some(sim),
+        _ => None,
+    }
+}
+
+/// Every summary metric of a simulation (`quantity::summary`), from its samples streamed in
+/// chunks: a first pass as it is simulated, the second over the chunks kept (a short run) or a
+/// second simulation (a long one).
+fn streamed_summary(sim: &quarter_car::Simulation) -> Result<Vec<f64>, String> {
+    let v = &sim.vehicle;
+    let static_load = (v.sprung_mass + v.unsprung_mass) * metrics::GRAVITY;
+    let mut first = crate::quantity::SummaryStream::new(static_load, &Default::default());
+    // A longer run is simulated again instead (the same bits: the solver is deterministic).
+    let replay = sim.sample_count() as u64 <= crate::budget::REPLAY_ROWS;
+    let mut kept = Vec::new();
+    quarter_car::simulate_chunks(sim, &mut |chunk| {
+        first.push_samples(chunk);
+        if replay {
+            kept.push(chunk.clone());
+        }
+        Ok(())
+    })
+    .map_err(|e| e.to_string())?;
+    let mut second = first.second_pass();
+    if replay {
+        kept.iter().for_each(|chunk| second.push_samples(chunk));
+    } else {
+        quarter_car::simulate_chunks(sim, &mut |chunk| {
+            second.push_samples(chunk);
+            Ok(())
+        })
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(second.finish())
+}
+
+/// Computes one task's frame with the model (no cache involved): a series task's whole.
 pub fn compute(task: &Task) -> Result<DataFrame, String> {
-    let simulate = |sim| quarter_car::simulate(sim).map_err(|e: SimulationError| e.to_string());
     let names = task_columns(task);
     match (&task.input, task.kind) {
         (TaskInput::Sweep { design, omega }, _) => {
@@ -188,28 +244,33 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
             ])
         }
         (TaskInput::Simulation(sim), TaskKind::SuspensionPoint) => {
-            let r = simulate(sim)?;
-            let min_b = r.inertance.iter().copied().fold(f64::INFINITY, f64::min);
-            let max_b = r.inertance.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            // RMS of body acceleration and tyre load, peak travel, the inertance's range: one pass.
+            let (mut body, mut tire, mut travel) =
+                (metrics::Rms::default(), metrics::Rms::default(), 0.0_f64);
+            let (mut min_b, mut max_b) = (f64::INFINITY, f64::NEG_INFINITY);
+            quarter_car::simulate_chunks(sim, &mut |c| {
+                c.body_acceleration.iter().for_each(|&x| body.push(x));
+                c.dynamic_tire_load.iter().for_each(|&x| tire.push(x));
+                travel = c.suspension_travel.iter().fold(travel, |m, x| m.max(x.abs()));
+                min_b = c.inertance.iter().copied().fold(min_b, f64::min);
+                max_b = c.inertance.iter().copied().fold(max_b, f64::max);
+                Ok(())
+            })
+            .map_err(|e| e.to_string())?;
             frame_of(vec![
-                (names[0], vec![metrics::rms(&r.body_acceleration)]),
-                (names[1], vec![metrics::rms(&r.dynamic_tire_load)]),
-                (names[2], vec![metrics::peak(&r.suspension_travel)]),
+                (names[0], vec![body.value()]),
+                (names[1], vec![tire.value()]),
+                (names[2], vec![travel]),
                 (names[3], vec![min_b]),
                 (names[4], vec![max_b]),
             ])
         }
         (TaskInput::Simulation(sim), TaskKind::Evaluation) => {
-            let r = simulate(sim)?;
-            let signals: [&[f64]; 3] = [&r.body_acceleration, &r.dynamic_tire_load, &r.suspension_travel];
-            let v = &sim.vehicle;
-            let static_load = (v.sprung_mass + v.unsprung_mass) * metrics::GRAVITY;
-            let row =
-                crate::quantity::summary(&r.time, signals, &r.inertance, static_load, &Default::default());
+            let row = streamed_summary(sim)?;
             frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
         }
         (TaskInput::Simulation(sim), _) => {
-            let r = simulate(sim)?;
+            let r = quarter_car::simulate(sim).map_err(|e: SimulationError| e.to_string())?.samples;
             frame_of(vec![
                 (names[0], r.time),
                 (names[1], r.body_acceleration),
@@ -230,6 +291,16 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
             frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
         }
     }
+}
+
+/// Simulates a series task straight into its cache entry, a chunk (a row group) at a time:
+/// its samples are never all in memory. A non-finite sample is the task's error.
+fn store_series(cache: &Cache, task: &Task, sim: &quarter_car::Simulation) -> Result<(), RunError> {
+    let shape = crate::cache::Shape { rows: sim.sample_count(), columns: task_columns(task) };
+    let simulated = cache.put_series(&task.key, shape, plan::entry_meta(task), |writer| {
+        quarter_car::simulate_chunks(sim, &mut |chunk| writer.write(&chunk.columns())).map(drop)
+    })?;
+    simulated.map(drop).map_err(|e| compute_error(task, e.to_string()))
 }
 
 /// A frame of `FREQUENCY_COLUMNS`: each signal's gain and phase at each frequency.
@@ -328,6 +399,7 @@ pub fn evaluate_within(
     // Refused whole before anything is computed when over budget; then tasks start only
     // while their estimated memory fits beside those in flight.
     let estimate = crate::budget::check(unique.iter().copied(), &missing, budgets)?;
+    crate::budget::check_disk(&missing, crate::budget::free_disk(cache.dir()))?;
     let gate = crate::budget::Gate::new(estimate.held);
     let bar = Ticker::new(missing.len(), progress);
     let computed = compute_and_store(cache, &missing, Some(&gate), Some(&bar));
@@ -355,6 +427,22 @@ fn compute_and_store(
             return Err(RunError::Interrupted { computed: 0 });
         }
         let _memory = gate.map(|g| g.enter(task));
+        if let Some(sim) = series_simulation(task) {
+            store_series(cache, task, sim)?;
+            if let Some(bar) = bar {
+                bar.tick();
+            }
+            stored.fetch_add(1, Ordering::SeqCst);
+            return match lookup(cache, task) {
+                Lookup::Hit(frame) => Ok(Some((task.key.clone(), frame))),
+                Lookup::Missing => {
+                    Err(compute_error(task, "the entry vanished right after it was written".into()))
+                }
+                Lookup::Corrupt(reason) => {
+                    Err(compute_error(task, format!("the entry just written reads back corrupt: {reason}")))
+                }
+            };
+        }
         let frame = compute(task).map_err(|message| compute_error(task, message))?;
         // A NaN or infinity is this task's error, never a stored result.
         if let Some(bad) = crate::cache::first_non_finite(&frame) {
@@ -456,7 +544,7 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     let outputs = studies
         .iter()
         .zip(&plans)
-        .map(|(study, tasks)| assemble(study, tasks, &frames))
+        .map(|(study, tasks)| assemble(study, tasks, &frames, Some(&cache)))
         .collect::<Result<Vec<_>, _>>()?;
     for (study, tasks) in studies.iter().zip(&plans) {
         write_index(&cache, study, tasks)?;
@@ -598,7 +686,7 @@ fn report_companions(
             })
             .collect();
         if tasks.iter().all(|t| frames.contains_key(&t.key)) {
-            outputs.push(assemble(&other, &tasks, &frames)?);
+            outputs.push(assemble(&other, &tasks, &frames, Some(cache))?);
         } else {
             missing.entry(other.report.clone()).or_default().push(other.name.clone());
         }
@@ -625,6 +713,16 @@ fn compute_error(task: &Task, message: String) -> RunError {
 /// A cache read that also checks the frame has its task's columns and row count.
 fn lookup(cache: &Cache, task: &Task) -> Lookup {
     let shape = crate::cache::Shape { rows: expected_rows(task), columns: task_columns(task) };
+    if long_series(task) {
+        return match cache.series(&task.key, shape) {
+            Ok(None) => Lookup::Missing,
+            Ok(Some(stored)) => match crate::results::plot_rows(&stored) {
+                Ok(frame) => Lookup::Hit(frame),
+                Err(reason) => Lookup::Corrupt(reason),
+            },
+            Err(reason) => Lookup::Corrupt(reason),
+        };
+    }
     match cache.get_expecting(&task.key, Some(shape)) {
         Lookup::Hit(frame) if !fits(task, &frame) => Lookup::Corrupt(format!(
             "a frame of {} rows and columns {:?} does not fit a {} task",
@@ -742,7 +840,7 @@ pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError>
     }
     let frames: HashMap<String, DataFrame> =
         tasks.iter().zip(found).filter_map(|(t, f)| Some((t.key.clone(), f?))).collect();
-    assemble(study, &tasks, &frames)
+    assemble(study, &tasks, &frames, cache.as_ref())
 }
 
 /// One study's output from its tasks' frames (shapes and inputs as `results.rs` documents);
@@ -751,12 +849,12 @@ fn assemble(
     study: &Study,
     tasks: &[Task],
     frames: &HashMap<String, DataFrame>,
+    cache: Option<&Cache>,
 ) -> Result<StudyOutput, RunError> {
     let frame = |t: &Task| frames.get(&t.key).cloned().ok_or_else(|| format!("{}: no result", t.label));
-    let a = study.kind.assemble(&study.name, tasks, &frame).map_err(|message| RunError::Compute {
-        study: study.name.clone(),
-        label: "assembling its results".into(),
-        message,
+    let source = |t: &Task| cache.and_then(|c| source_of(c, t));
+    let a = study.kind.assemble(&study.name, tasks, &frame, &source).map_err(|message| {
+        RunError::Compute { study: study.name.clone(), label: "assembling its results".into(), message }
     })?;
     Ok(StudyOutput {
         name: study.name.clone(),
@@ -869,10 +967,10 @@ pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
 pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), RunError> {
     let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok((0, Vec::new())) };
     let keys = cache.keys()?;
-    let bad = parallel_each(&keys, |k| match cache.get(k) {
-        Lookup::Hit(_) => None,
-        Lookup::Missing => Some((k.clone(), "missing".to_string())),
-        Lookup::Corrupt(reason) => Some((k.clone(), reason)),
+    let bad = parallel_each(&keys, |k| match cache.verify(k) {
+        Ok(true) => None,
+        Ok(false) => Some((k.clone(), "missing".to_string())),
+        Err(reason) => Some((k.clone(), reason)),
     })
     .into_iter()
     .flatten()

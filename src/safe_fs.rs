@@ -112,6 +112,11 @@ pub fn create_new_unsynced(path: &Path, bytes: &[u8]) -> io::Result<()> {
     create_new_file(path, bytes).map(drop)
 }
 
+/// An empty file created as [`create_new`] creates one, open for writing, unsynced.
+pub fn create_new_empty(path: &Path) -> io::Result<File> {
+    create_new_file(path, &[])
+}
+
 fn create_new_file(path: &Path, bytes: &[u8]) -> io::Result<File> {
     let mut file = OpenOptions::new()
         .write(true)

@@ -8,22 +8,16 @@ use support::Project;
 
 const LIMIT: Duration = Duration::from_secs(60);
 
-/// Six lines the validator accepts that peaked at 5.6 GB: 3e7 samples.
-const LONG_RECORD: &str = "name: record
-study: quarter-car
-duration: 3000
-sample_rate: 10000
-configurations:
-  Passive: { inerter: { passive: { inertance: 6 } } }
-";
-
+/// `record(3000)`: six lines the validator accepts that peaked at 5.6 GB, 3e7 samples.
+/// Streamed now (its estimate is a chunk's, tests/harden3_stream.rs), so a budget below that
+/// refuses it.
 #[test]
 fn a_run_over_the_memory_budget_is_refused_before_computing() {
-    let p = Project::with(&[("record.yaml", LONG_RECORD)]);
-    let (code, out, err) = p.cli_within(&["run", "--memory", "1G"], LIMIT);
+    let p = Project::with(&[("record.yaml", &support::record(3000))]);
+    let (code, out, err) = p.cli_within(&["run", "--memory", "16M"], LIMIT);
     assert_eq!(code, 2, "{out}{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    for part in ["error: record / Passive", "30000001 rows", "budget of 1.0 GiB", "--memory"] {
+    for part in ["error: record / Passive", "30000001 rows", "budget of 16.0 MiB", "--memory"] {
         assert!(err.contains(part), "`{part}` missing from {err}");
     }
     assert!(!p.path("reports").exists());

@@ -241,6 +241,7 @@ fn hostile_output() -> StudyOutput {
             keys: vec![],
             warnings: vec![HOSTILE.into()],
             frame,
+            source: None,
         }],
     }
 }

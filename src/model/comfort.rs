@@ -73,26 +73,46 @@ fn upper_poles() -> [C; 4] {
     })
 }
 
+/// The residue of Wk at each upper pole: r_i = N(p_i) / prod_{j != i} (p_i - p_j).
+fn residues() -> [C; 4] {
+    let upper = upper_poles();
+    let all: Vec<C> = upper.iter().flat_map(|&p| [p, p.conj()]).collect();
+    upper.map(|p| {
+        let others = all.iter().filter(|&&q| q != p).fold(C::new(1.0, 0.0), |acc, &q| acc * (p - q));
+        numerator(p) / others
+    })
+}
+
 /// Wk discretised exactly (first-order hold) for samples `dt` [s] apart.
 #[derive(Debug, Clone)]
 pub struct WkFilter {
-    /// Per mode: (e^{p h}, G0, G1, residue).
-    modes: [(C, C, C, C); 4],
+    /// Per mode: (e^{p h}, G0, G1).
+    steps: [(C, C, C); 4],
+    residues: [C; 4],
+}
+
+/// The real output of the modes' states: each conjugate pair contributes 2 Re(r x).
+fn output(x: &[C; 4], residues: &[C; 4]) -> f64 {
+    x.iter().zip(residues).map(|(xi, r)| 2.0 * (*r * *xi).re).sum()
 }
 
 impl WkFilter {
     pub fn new(dt: f64) -> WkFilter {
-        let upper = upper_poles();
-        let all: Vec<C> = upper.iter().flat_map(|&p| [p, p.conj()]).collect();
-        let modes = upper.map(|p| {
-            let others = all.iter().filter(|&&q| q != p).fold(C::new(1.0, 0.0), |acc, &q| acc * (p - q));
-            let residue = numerator(p) / others;
+        let steps = upper_poles().map(|p| {
             let e = (p * dt).exp();
             let g0 = (e - 1.0) / p;
             let g1 = (e - 1.0 - p * dt) / (p * p * dt);
-            (e, g0, g1, residue)
+            (e, g0, g1)
         });
-        WkFilter { modes }
+        WkFilter { steps, residues: residues() }
+    }
+
+    /// The modes' states advanced over one interval, the input going linearly from `u` to `next`.
+    fn advance(&self, x: &mut [C; 4], u: f64, next: f64) {
+        let du = next - u;
+        for (xi, &(e, g0, g1)) in x.iter_mut().zip(&self.steps) {
+            *xi = e * *xi + g0 * u + g1 * du;
+        }
     }
 
     /// The Wk-weighted series of `u` sampled every `dt` (the filter at rest before u[0]).
@@ -100,16 +120,49 @@ impl WkFilter {
         let mut x = [C::new(0.0, 0.0); 4];
         let mut out = Vec::with_capacity(u.len());
         for k in 0..u.len() {
-            // Real output: each conjugate pair contributes 2 Re(r x).
-            out.push(x.iter().zip(&self.modes).map(|(xi, m)| 2.0 * (m.3 * *xi).re).sum());
+            out.push(output(&x, &self.residues));
             if let Some(&next) = u.get(k + 1) {
-                let du = next - u[k];
-                for (xi, &(e, g0, g1, _)) in x.iter_mut().zip(&self.modes) {
-                    *xi = e * *xi + g0 * u[k] + g1 * du;
-                }
+                self.advance(&mut x, u[k], next);
             }
         }
         out
+    }
+}
+
+/// Wk applied to samples fed one at a time, the interval read off the first two sample times
+/// (as [`crate::model::metrics::RideMetrics`] reads it): each weighted value as its sample
+/// arrives, the same numbers as [`WkFilter::apply`] over the whole series.
+#[derive(Debug, Clone)]
+pub struct WkStream {
+    filter: Option<WkFilter>,
+    residues: [C; 4],
+    x: [C; 4],
+    /// The previous sample (time, input), and the interval once two samples came.
+    previous: Option<(f64, f64)>,
+    dt: Option<f64>,
+}
+
+impl Default for WkStream {
+    fn default() -> WkStream {
+        WkStream { filter: None, residues: residues(), x: [C::new(0.0, 0.0); 4], previous: None, dt: None }
+    }
+}
+
+impl WkStream {
+    /// The weighted value at the next sample (time [s], acceleration).
+    pub fn push(&mut self, t: f64, u: f64) -> f64 {
+        if let Some((t0, previous)) = self.previous {
+            let dt = *self.dt.get_or_insert(t - t0);
+            let filter = self.filter.get_or_insert_with(|| WkFilter::new(dt));
+            filter.advance(&mut self.x, previous, u);
+        }
+        self.previous = Some((t, u));
+        output(&self.x, &self.residues)
+    }
+
+    /// The sample interval: that of the first two samples, 1 s with fewer.
+    pub fn dt(&self) -> f64 {
+        self.dt.unwrap_or(1.0)
     }
 }
 
@@ -118,23 +171,57 @@ pub fn weighted(acceleration: &[f64], dt: f64) -> Vec<f64> {
     WkFilter::new(dt).apply(acceleration)
 }
 
+/// The trapezoidal sum of a_w^4 of [`vibration_dose_value`], fed a sample at a time.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct DoseSum {
+    count: usize,
+    first: f64,
+    /// The interior samples' sum, and the latest sample (interior once another follows).
+    inner: f64,
+    last: f64,
+}
+
+impl DoseSum {
+    pub fn push(&mut self, v: f64) {
+        if self.count == 0 {
+            self.first = v;
+        } else if self.count > 1 {
+            self.inner += fourth(self.last);
+        }
+        self.last = v;
+        self.count += 1;
+    }
+
+    /// (integral of a_w^4 dt)^(1/4); 0 for fewer than two samples.
+    pub fn value(&self, dt: f64) -> f64 {
+        if self.count < 2 {
+            return 0.0;
+        }
+        (dt * (self.inner + 0.5 * (fourth(self.first) + fourth(self.last)))).powf(0.25)
+    }
+}
+
+fn fourth(v: f64) -> f64 {
+    v * v * v * v
+}
+
 /// Vibration dose value (ISO 2631-1 Eq 9) [m/s^1.75]: (integral of a_w^4 dt)^(1/4), the integral
 /// by the trapezoidal rule over the samples.
 pub fn vibration_dose_value(weighted: &[f64], dt: f64) -> f64 {
-    let n = weighted.len();
-    if n < 2 {
-        return 0.0;
-    }
-    let fourth = |v: f64| v * v * v * v;
-    let inner: f64 = weighted[1..n - 1].iter().map(|&v| fourth(v)).sum();
-    (dt * (inner + 0.5 * (fourth(weighted[0]) + fourth(weighted[n - 1])))).powf(0.25)
+    let mut sum = DoseSum::default();
+    weighted.iter().for_each(|&v| sum.push(v));
+    sum.value(dt)
 }
 
 /// Crest factor (ISO 2631-1 6.2.1): peak |a_w| over the RMS of a_w; 0 for a zero signal.
 pub fn crest_factor(weighted: &[f64]) -> f64 {
-    let rms = super::metrics::rms(weighted);
+    crest_of(super::metrics::peak(weighted), super::metrics::rms(weighted))
+}
+
+/// The crest factor from a weighted signal's peak and RMS.
+pub fn crest_of(peak: f64, rms: f64) -> f64 {
     if rms > 0.0 {
-        super::metrics::peak(weighted) / rms
+        peak / rms
     } else {
         0.0
     }

@@ -60,22 +60,191 @@ pub struct SignalMetrics {
 
 impl SignalMetrics {
     pub fn of(time: &[f64], x: &[f64], settings: &MetricSettings) -> SignalMetrics {
-        let range = window_range(time, settings.window);
-        let (time, x) = (&time[range.clone()], &x[range]);
-        let from_rest;
-        let transient = if settings.step_after_first_sample && !x.is_empty() {
-            from_rest = std::iter::once(0.0).chain(x[1..].iter().copied()).collect::<Vec<f64>>();
-            &from_rest[..]
-        } else {
-            x
-        };
-        SignalMetrics {
-            rms: rms(x),
-            peak: peak(x),
-            rise_time: rise_time(time, transient, settings.rise_low, settings.rise_high),
-            settling_time: settling_time(time, transient, settings.settling_band),
-            overshoot: overshoot(transient),
+        let mut first = SignalStream::new(settings);
+        time.iter().zip(x).for_each(|(&t, &v)| first.push(t, v));
+        let mut second = first.second_pass();
+        time.iter().zip(x).for_each(|(&t, &v)| second.push(t, v));
+        second.finish()
+    }
+}
+
+/// The measures of one signal over its samples fed in order, without holding them: a first
+/// pass ([`SignalStream::push`] every sample) finds the RMS, the peak, the overshoot and the
+/// final value; rise and settling times are relative to those, so a second pass over the same
+/// samples ([`SignalStream::second_pass`]) finds them. The numbers are those of
+/// [`rise_time`], [`settling_time`] and [`overshoot`] over the whole series, bit for bit (the
+/// same operations in the same order): those are this computed over one slice.
+#[derive(Debug, Clone)]
+pub struct SignalStream {
+    window: Option<[f64; 2]>,
+    step_after_first_sample: bool,
+    rise: [f64; 2],
+    settling_band: f64,
+    /// Samples in the window so far.
+    count: usize,
+    rms: Rms,
+    peak: f64,
+    first_time: Option<f64>,
+    /// Of the transient (the samples, the first one taken as 0 if `step_after_first_sample`):
+    /// the first largest |x|, its index, the largest -x and x since it, its peak and last value.
+    best: Option<(usize, f64)>,
+    best_abs: f64,
+    since_best: [f64; 2],
+    transient_peak: f64,
+    last: f64,
+}
+
+/// The second pass of a [`SignalStream`]: rise and settling times.
+#[derive(Debug, Clone)]
+pub struct SignalSecondPass {
+    first: SignalStream,
+    count: usize,
+    /// Rise: (level, crossing time once found) for the low and high levels; the previous
+    /// transient sample (time, sign x).
+    levels: [(f64, Option<f64>); 2],
+    previous: Option<(f64, f64)>,
+    until_time: Option<f64>,
+    /// Settling: the last sample outside the band (time, |x - x_final|) and the one after it.
+    outside: Option<((f64, f64), Option<(f64, f64)>)>,
+}
+
+impl SignalStream {
+    pub fn new(settings: &MetricSettings) -> SignalStream {
+        SignalStream {
+            window: settings.window,
+            step_after_first_sample: settings.step_after_first_sample,
+            rise: [settings.rise_low, settings.rise_high],
+            settling_band: settings.settling_band,
+            count: 0,
+            rms: Rms::default(),
+            peak: 0.0,
+            first_time: None,
+            best: None,
+            best_abs: -1.0,
+            since_best: [0.0; 2],
+            transient_peak: 0.0,
+            last: 0.0,
         }
+    }
+
+    /// The sample as the measures see it: `None` outside the window; else its transient value.
+    fn transient(&self, t: f64, x: f64, count: usize) -> Option<f64> {
+        if !in_window(t, self.window) {
+            return None;
+        }
+        Some(if self.step_after_first_sample && count == 0 { 0.0 } else { x })
+    }
+
+    /// The next sample (time [s], value), in order.
+    pub fn push(&mut self, t: f64, x: f64) {
+        let Some(v) = self.transient(t, x, self.count) else { return };
+        self.rms.push(x);
+        self.peak = self.peak.max(x.abs());
+        self.first_time.get_or_insert(t);
+        if v.abs() > self.best_abs {
+            self.best_abs = v.abs();
+            self.best = Some((self.count, v));
+            self.since_best = [0.0; 2];
+        }
+        // Overshoot: the largest excursion opposite to the peak's sign from the peak on.
+        self.since_best = [self.since_best[0].max(-v * 1.0), self.since_best[1].max(-v * -1.0)];
+        self.transient_peak = self.transient_peak.max(v.abs());
+        self.last = v;
+        self.count += 1;
+    }
+
+    /// Ready for the second pass, over the same samples.
+    pub fn second_pass(self) -> SignalSecondPass {
+        let pk = self.best.map_or(0.0, |(_, v)| v.abs());
+        let levels = self.rise.map(|f| (f * pk, None));
+        SignalSecondPass { first: self, count: 0, levels, previous: None, until_time: None, outside: None }
+    }
+}
+
+impl SignalSecondPass {
+    /// The next sample, as given to the first pass.
+    pub fn push(&mut self, t: f64, x: f64) {
+        let Some(v) = self.first.transient(t, x, self.count) else { return };
+        let i = self.count;
+        self.count += 1;
+        if let Some((p, peak_value)) = self.first.best {
+            if i <= p {
+                // First crossings of each level (sign of the peak), linear between samples.
+                let sv = peak_value.signum() * v;
+                for (level, crossing) in &mut self.levels {
+                    if crossing.is_none() && sv >= *level {
+                        *crossing = Some(match self.previous {
+                            None => t,
+                            Some((tp, u)) => tp + (*level - u) / (sv - u) * (t - tp),
+                        });
+                    }
+                }
+                self.previous = Some((t, sv));
+                if i == p {
+                    self.until_time = Some(t);
+                }
+            }
+        }
+        let tol = self.first.settling_band * self.first.transient_peak;
+        let d = (v - self.first.last).abs();
+        if let Some((_, next @ None)) = &mut self.outside {
+            *next = Some((t, d));
+        }
+        if d > tol {
+            self.outside = Some(((t, d), None));
+        }
+    }
+
+    pub fn finish(self) -> SignalMetrics {
+        let first = &self.first;
+        let rise_time = match first.best {
+            Some((_, v)) if v.abs() != 0.0 => {
+                let until = self.until_time.unwrap_or(0.0);
+                let [low, high] = self.levels.map(|(_, c)| c.unwrap_or(until));
+                high - low
+            }
+            _ => 0.0,
+        };
+        let t0 = first.first_time.unwrap_or(0.0);
+        let settling_time = match self.outside {
+            None => 0.0,
+            Some(((ti, _), None)) => ti - t0,
+            Some(((ti, d), Some((tn, dn)))) => {
+                let tol = first.settling_band * first.transient_peak;
+                let frac = if d == dn { 0.0 } else { (d - tol) / (d - dn) };
+                ti + frac * (tn - ti) - t0
+            }
+        };
+        let overshoot = match first.best {
+            Some((_, pk)) if pk != 0.0 => {
+                let opposite = if pk.signum() > 0.0 { first.since_best[0] } else { first.since_best[1] };
+                100.0 * opposite / pk.abs()
+            }
+            _ => 0.0,
+        };
+        SignalMetrics { rms: first.rms.value(), peak: first.peak, rise_time, settling_time, overshoot }
+    }
+}
+
+/// RMS accumulated a sample at a time: sqrt(mean of x_i^2), summed in sample order.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Rms {
+    sum: f64,
+    count: usize,
+}
+
+impl Rms {
+    pub fn push(&mut self, x: f64) {
+        self.sum += x * x;
+        self.count += 1;
+    }
+
+    /// 0 for no samples.
+    pub fn value(&self) -> f64 {
+        if self.count == 0 {
+            return 0.0;
+        }
+        (self.sum / self.count as f64).sqrt()
     }
 }
 
@@ -90,6 +259,11 @@ pub fn window_range(time: &[f64], window: Option<[f64; 2]>) -> std::ops::Range<u
             start..end
         }
     }
+}
+
+/// Whether a sample at `t` lies in `window` (as [`window_range`] selects it from sorted times).
+pub fn in_window(t: f64, window: Option<[f64; 2]>) -> bool {
+    window.is_none_or(|[from, to]| t >= from && t <= to)
 }
 
 /// Why a metrics window cannot be used for a run of `duration` [s], if it cannot.
@@ -133,25 +307,68 @@ impl RideMetrics {
         static_load: f64,
         settings: &MetricSettings,
     ) -> RideMetrics {
-        let dt = if time.len() > 1 { time[1] - time[0] } else { 1.0 };
-        let weighted = super::comfort::weighted(body_acceleration, dt);
-        let range = window_range(time, settings.window);
-        let aw = &weighted[range.clone()];
+        let mut stream = RideStream::new(static_load, settings);
+        for ((&t, &a), &f) in time.iter().zip(body_acceleration).zip(dynamic_tire_load) {
+            stream.push(t, a, f);
+        }
+        stream.finish()
+    }
+}
+
+/// [`RideMetrics`] over samples fed in order, in one pass and without holding them.
+#[derive(Debug, Clone)]
+pub struct RideStream {
+    static_load: f64,
+    window: Option<[f64; 2]>,
+    wk: super::comfort::WkStream,
+    weighted_rms: Rms,
+    weighted_peak: f64,
+    dose: super::comfort::DoseSum,
+    tire_rms: Rms,
+}
+
+impl RideStream {
+    pub fn new(static_load: f64, settings: &MetricSettings) -> RideStream {
+        RideStream {
+            static_load,
+            window: settings.window,
+            wk: Default::default(),
+            weighted_rms: Rms::default(),
+            weighted_peak: 0.0,
+            dose: Default::default(),
+            tire_rms: Rms::default(),
+        }
+    }
+
+    /// The next sample: time [s], body acceleration [m/s^2], dynamic tyre load [N].
+    pub fn push(&mut self, t: f64, body_acceleration: f64, dynamic_tire_load: f64) {
+        // The filter sees every sample from t = 0; the window only what is measured.
+        let aw = self.wk.push(t, body_acceleration);
+        if !in_window(t, self.window) {
+            return;
+        }
+        self.weighted_rms.push(aw);
+        self.weighted_peak = self.weighted_peak.max(aw.abs());
+        self.dose.push(aw);
+        self.tire_rms.push(dynamic_tire_load);
+    }
+
+    pub fn finish(&self) -> RideMetrics {
+        let weighted_rms = self.weighted_rms.value();
         RideMetrics {
-            weighted_rms: rms(aw),
-            vdv: super::comfort::vibration_dose_value(aw, dt),
-            crest_factor: super::comfort::crest_factor(aw),
-            rms_ratio: rms(&dynamic_tire_load[range]) / static_load,
+            weighted_rms,
+            vdv: self.dose.value(self.wk.dt()),
+            crest_factor: super::comfort::crest_of(self.weighted_peak, weighted_rms),
+            rms_ratio: self.tire_rms.value() / self.static_load,
         }
     }
 }
 
 /// RMS: sqrt(mean of x_i^2) over the samples, as a logged signal's RMS is computed.
 pub fn rms(x: &[f64]) -> f64 {
-    if x.is_empty() {
-        return 0.0;
-    }
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+    let mut r = Rms::default();
+    x.iter().for_each(|&v| r.push(v));
+    r.value()
 }
 
 /// Peak: the largest |x_i|.
@@ -159,75 +376,30 @@ pub fn peak(x: &[f64]) -> f64 {
     x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
 }
 
-/// Index of the sample with the largest |x|.
-fn peak_index(x: &[f64]) -> Option<usize> {
-    let mut best = None;
-    let mut best_abs = -1.0;
-    for (i, v) in x.iter().enumerate() {
-        if v.abs() > best_abs {
-            best_abs = v.abs();
-            best = Some(i);
-        }
-    }
-    best
-}
-
-/// First time at which x (taken with the sign of its peak) reaches `level`, interpolating
-/// linearly between samples; searched up to the peak.
-fn first_crossing(time: &[f64], x: &[f64], sign: f64, level: f64, until: usize) -> f64 {
-    for i in 0..=until {
-        let v = sign * x[i];
-        if v >= level {
-            if i == 0 {
-                return time[0];
-            }
-            let u = sign * x[i - 1];
-            return time[i - 1] + (level - u) / (v - u) * (time[i] - time[i - 1]);
-        }
-    }
-    time[until]
+/// The measures of samples `x` at `time`, whole run, the transient as sampled.
+fn measures(time: &[f64], x: &[f64], rise_low: f64, rise_high: f64, settling_band: f64) -> SignalMetrics {
+    let settings = MetricSettings { rise_low, rise_high, settling_band, ..MetricSettings::default() };
+    SignalMetrics::of(time, x, &settings)
 }
 
 /// Rise time: from the first time |x| reaches `low` x peak to the first time it reaches
-/// `high` x peak (sign of the peak, linear interpolation between samples). Zero for an empty or
-/// all-zero signal.
+/// `high` x peak (sign of the peak, linear interpolation between samples), searched up to the
+/// first sample of largest |x|. Zero for an empty or all-zero signal.
 pub fn rise_time(time: &[f64], x: &[f64], low: f64, high: f64) -> f64 {
-    let Some(p) = peak_index(x) else { return 0.0 };
-    let sign = x[p].signum();
-    let pk = x[p].abs();
-    if pk == 0.0 {
-        return 0.0;
-    }
-    first_crossing(time, x, sign, high * pk, p) - first_crossing(time, x, sign, low * pk, p)
+    measures(time, x, low, high, MetricSettings::default().settling_band).rise_time
 }
 
 /// Settling time: the last time |x - x_final| exceeds `band` x peak |x|, measured from the first
 /// sample (interpolated to the band crossing); x_final is the last sample.
 pub fn settling_time(time: &[f64], x: &[f64], band: f64) -> f64 {
-    let (Some(&last), Some(&t0)) = (x.last(), time.first()) else { return 0.0 };
-    let tol = band * peak(x);
-    for i in (0..x.len()).rev() {
-        let d = (x[i] - last).abs();
-        if d > tol {
-            if i + 1 >= x.len() {
-                return time[i] - t0;
-            }
-            let dn = (x[i + 1] - last).abs();
-            let frac = if d == dn { 0.0 } else { (d - tol) / (d - dn) };
-            return time[i] + frac * (time[i + 1] - time[i]) - t0;
-        }
-    }
-    0.0
+    let d = MetricSettings::default();
+    measures(time, x, d.rise_low, d.rise_high, band).settling_time
 }
 
 /// Overshoot [%]: how far the signal swings past zero after its peak, as a percentage of the
 /// peak: 100 x (largest excursion of opposite sign after the peak) / |peak|.
 pub fn overshoot(x: &[f64]) -> f64 {
-    let Some(p) = peak_index(x) else { return 0.0 };
-    let pk = x[p];
-    if pk == 0.0 {
-        return 0.0;
-    }
-    let opposite = x[p..].iter().fold(0.0_f64, |m, v| m.max(-v * pk.signum()));
-    100.0 * opposite / pk.abs()
+    let time: Vec<f64> = (0..x.len()).map(|i| i as f64).collect();
+    let d = MetricSettings::default();
+    measures(&time, x, d.rise_low, d.rise_high, d.settling_band).overshoot
 }

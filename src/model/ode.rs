@@ -148,13 +148,66 @@ impl<const N: usize> Dense<N> {
     }
 }
 
+/// Increasing sample times, given by index: a slice, or [`Uniform`] times computed as they
+/// are asked for (a long record's times are never all held).
+pub trait SampleTimes {
+    fn len(&self) -> usize;
+    fn at(&self, i: usize) -> f64;
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl SampleTimes for [f64] {
+    fn len(&self) -> usize {
+        <[f64]>::len(self)
+    }
+    fn at(&self, i: usize) -> f64 {
+        self[i]
+    }
+}
+
+impl<const M: usize> SampleTimes for [f64; M] {
+    fn len(&self) -> usize {
+        M
+    }
+    fn at(&self, i: usize) -> f64 {
+        self[i]
+    }
+}
+
+impl SampleTimes for Vec<f64> {
+    fn len(&self) -> usize {
+        Vec::len(self)
+    }
+    fn at(&self, i: usize) -> f64 {
+        self[i]
+    }
+}
+
+/// `count` samples at `rate` [Hz] from 0: t_i = i / rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Uniform {
+    pub count: usize,
+    pub rate: f64,
+}
+
+impl SampleTimes for Uniform {
+    fn len(&self) -> usize {
+        self.count
+    }
+    fn at(&self, i: usize) -> f64 {
+        i as f64 / self.rate
+    }
+}
+
 /// Integrates `system` from `y0` at `t_start`, calling `sample(t, &y, mode)` at each of the
 /// increasing `sample_times` (all within [t_start, t_end] with t_end = last sample time).
-pub fn integrate<const N: usize, S: HybridSystem<N>>(
+pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
     system: &S,
     t_start: f64,
     y0: [f64; N],
-    sample_times: &[f64],
+    sample_times: &T,
     tol: &Tolerances,
     mut sample: impl FnMut(f64, &[f64; N], S::Mode),
 ) -> Result<SolverStats, SolverError> {
@@ -162,13 +215,16 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
         return Err(SolverError::BadTolerances { rtol: tol.rtol, atol: tol.atol });
     }
     let mut stats = SolverStats::default();
-    let Some(&t_end) = sample_times.last() else { return Ok(stats) };
+    if sample_times.is_empty() {
+        return Ok(stats);
+    }
+    let t_end = sample_times.at(sample_times.len() - 1);
     let mut next_sample = 0;
     let mut t = t_start;
     let mut y = y0;
     let mut mode = system.mode(t, &y);
-    while next_sample < sample_times.len() && sample_times[next_sample] <= t {
-        sample(sample_times[next_sample], &y, mode);
+    while next_sample < sample_times.len() && sample_times.at(next_sample) <= t {
+        sample(sample_times.at(next_sample), &y, mode);
         next_sample += 1;
     }
     let span = t_end - t_start;
@@ -249,8 +305,8 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
             // local error away, possibly still on the old side).
             let t_switch = locate_switch(system, &dense, mode, t, t_new, g0);
             let ys = if t_switch >= t_new { y_new } else { dense.at(t_switch) };
-            while next_sample < sample_times.len() && sample_times[next_sample] <= t_switch {
-                let ts = sample_times[next_sample];
+            while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_switch {
+                let ts = sample_times.at(next_sample);
                 sample(ts, &if ts >= t_switch { ys } else { dense.at(ts) }, mode);
                 next_sample += 1;
             }
@@ -267,8 +323,8 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
             last_rejected = false;
             continue;
         }
-        while next_sample < sample_times.len() && sample_times[next_sample] <= t_new {
-            let ts = sample_times[next_sample];
+        while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_new {
+            let ts = sample_times.at(next_sample);
             let ys = if ts >= t_new { y_new } else { dense.at(ts) };
             sample(ts, &ys, mode);
             next_sample += 1;
@@ -297,7 +353,7 @@ pub fn integrate<const N: usize, S: HybridSystem<N>>(
     }
     // Any samples at exactly t_end not yet emitted (rounding) get the final state.
     while next_sample < sample_times.len() {
-        sample(sample_times[next_sample], &y, mode);
+        sample(sample_times.at(next_sample), &y, mode);
         next_sample += 1;
     }
     Ok(stats)

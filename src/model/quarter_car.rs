@@ -170,9 +170,30 @@ impl Simulation {
     }
 }
 
-/// Sampled outputs of one simulation.
+/// Sampled outputs of one simulation: its samples whole (read as `r.time`, `r.inertance`
+/// through [`Samples`]), the solver's counters and the design's warnings.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Response {
+    pub samples: Samples,
+    pub stats: SolverStats,
+    pub warnings: Vec<GeometryWarning>,
+}
+
+impl std::ops::Deref for Response {
+    type Target = Samples;
+
+    fn deref(&self) -> &Samples {
+        &self.samples
+    }
+}
+
+/// Rows a long record is produced, stored and read in: a chunk of six f64 columns is 3 MiB,
+/// so a task's memory does not grow with its duration.
+pub const CHUNK_ROWS: usize = 65_536;
+
+/// Consecutive samples of one simulation (at most [`CHUNK_ROWS`] from `simulate_chunks`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Samples {
     /// t [s]
     pub time: Vec<f64>,
     /// z_s'' [m/s^2]
@@ -185,6 +206,68 @@ pub struct Response {
     pub inertance: Vec<f64>,
     /// omega(t) [rad/s], the flywheel's speed
     pub flywheel_speed: Vec<f64>,
+}
+
+impl Samples {
+    fn with_capacity(n: usize) -> Samples {
+        let v = || Vec::with_capacity(n);
+        Samples {
+            time: v(),
+            body_acceleration: v(),
+            dynamic_tire_load: v(),
+            suspension_travel: v(),
+            inertance: v(),
+            flywheel_speed: v(),
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.time.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.time.is_empty()
+    }
+
+    /// The columns in [`Response`]'s order (`plan`'s simulation columns).
+    pub fn columns(&self) -> [&[f64]; 6] {
+        [
+            &self.time,
+            &self.body_acceleration,
+            &self.dynamic_tire_load,
+            &self.suspension_travel,
+            &self.inertance,
+            &self.flywheel_speed,
+        ]
+    }
+
+    /// From six columns of equal length in that order.
+    pub fn from_columns(
+        [time, body_acceleration, dynamic_tire_load, suspension_travel, inertance, flywheel_speed]: [Vec<f64>;
+            6],
+    ) -> Samples {
+        Samples { time, body_acceleration, dynamic_tire_load, suspension_travel, inertance, flywheel_speed }
+    }
+
+    fn columns_mut(&mut self) -> [&mut Vec<f64>; 6] {
+        [
+            &mut self.time,
+            &mut self.body_acceleration,
+            &mut self.dynamic_tire_load,
+            &mut self.suspension_travel,
+            &mut self.inertance,
+            &mut self.flywheel_speed,
+        ]
+    }
+
+    fn clear(&mut self) {
+        self.columns_mut().into_iter().for_each(Vec::clear);
+    }
+}
+
+/// What a simulation reports besides its samples.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Outcome {
     pub stats: SolverStats,
     pub warnings: Vec<GeometryWarning>,
 }
@@ -195,6 +278,9 @@ pub enum SimulationError {
     Invalid(String),
     #[error("solver failed: {0}")]
     Solver(#[from] SolverError),
+    /// Where the samples went failed (a cache file could not be written).
+    #[error("{0}")]
+    Output(String),
 }
 
 /// Whether the sliders are free on their springs or held at the end of the slot.
@@ -334,8 +420,32 @@ pub fn simulations_started() -> u64 {
     SIMULATIONS.load(std::sync::atomic::Ordering::Relaxed)
 }
 
-/// Runs one simulation from rest (all states zero, the road stepping up at t = 0).
+/// Runs one simulation from rest (all states zero, the road stepping up at t = 0), its samples
+/// held whole: [`simulate_chunks`] into columns.
 pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
+    let mut out = Response::default();
+    let outcome = simulate_chunks(sim, &mut |chunk: &Samples| {
+        for (column, values) in out.samples.columns_mut().into_iter().zip(chunk.columns()) {
+            // Sized once, at the first chunk (after the inputs were checked).
+            if column.capacity() == 0 {
+                column.reserve_exact(sim.sample_count());
+            }
+            column.extend_from_slice(values);
+        }
+        Ok(())
+    })?;
+    out.stats = outcome.stats;
+    out.warnings = outcome.warnings;
+    Ok(out)
+}
+
+/// Runs one simulation from rest, handing its samples to `sink` in order, [`CHUNK_ROWS`] at a
+/// time (the last chunk shorter): the one path of every simulation, whose memory does not
+/// grow with its length. A sink's error ends the run with [`SimulationError::Output`].
+pub fn simulate_chunks(
+    sim: &Simulation,
+    sink: &mut dyn FnMut(&Samples) -> Result<(), String>,
+) -> Result<Outcome, SimulationError> {
     SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     sim.vehicle.check().map_err(SimulationError::Invalid)?;
     if !(sim.duration.is_finite() && sim.duration > 0.0 && sim.duration <= 1e4) {
@@ -363,18 +473,27 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
         Inerter::Variable(v) => v.check().map_err(SimulationError::Invalid)?,
     };
     let track = sim.road.track(sim.duration).map_err(|e| SimulationError::Invalid(e.to_string()))?;
-    let n = sim.sample_count();
-    let times: Vec<f64> = (0..n).map(|i| i as f64 / sim.sample_rate).collect();
+    let times = ode::Uniform { count: sim.sample_count(), rate: sim.sample_rate };
     if let Some(strut) = &sim.strut {
         let car = super::strut_car::StrutCar::new(sim.vehicle, strut, track)
             .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
-        return record(&car, times, &sim.tolerances, warnings);
+        return record(&car, times, &sim.tolerances, warnings, sink);
     }
     match sim.inerter {
-        Inerter::Variable(v) if v.model.slider_states() > 0 => {
-            record(&QuarterCar::<6>::new(sim.vehicle, sim.inerter, track), times, &sim.tolerances, warnings)
-        }
-        _ => record(&QuarterCar::<4>::new(sim.vehicle, sim.inerter, track), times, &sim.tolerances, warnings),
+        Inerter::Variable(v) if v.model.slider_states() > 0 => record(
+            &QuarterCar::<6>::new(sim.vehicle, sim.inerter, track),
+            times,
+            &sim.tolerances,
+            warnings,
+            sink,
+        ),
+        _ => record(
+            &QuarterCar::<4>::new(sim.vehicle, sim.inerter, track),
+            times,
+            &sim.tolerances,
+            warnings,
+            sink,
+        ),
     }
 }
 
@@ -392,33 +511,36 @@ impl<const N: usize> Signals<N> for QuarterCar<N> {
     }
 }
 
-/// Integrates `car` from rest, keeping its signals at each sample time.
+/// Integrates `car` from rest, handing its signals at each sample time to `sink` a chunk at a
+/// time. After a sink error the solver runs on to its end (the sample callback cannot stop it)
+/// but nothing more is handed over.
 fn record<const N: usize, S: Signals<N>>(
     car: &S,
-    times: Vec<f64>,
+    times: ode::Uniform,
     tolerances: &Tolerances,
     warnings: Vec<GeometryWarning>,
-) -> Result<Response, SimulationError> {
-    let n = times.len();
-    let mut out = Response {
-        time: Vec::with_capacity(n),
-        body_acceleration: Vec::with_capacity(n),
-        dynamic_tire_load: Vec::with_capacity(n),
-        suspension_travel: Vec::with_capacity(n),
-        inertance: Vec::with_capacity(n),
-        flywheel_speed: Vec::with_capacity(n),
-        stats: SolverStats::default(),
-        warnings,
-    };
+    sink: &mut dyn FnMut(&Samples) -> Result<(), String>,
+) -> Result<Outcome, SimulationError> {
+    let mut chunk = Samples::with_capacity(times.count.min(CHUNK_ROWS));
+    let mut failed: Option<String> = None;
     let stats = ode::integrate(car, 0.0, [0.0; N], &times, tolerances, |t, y, mode| {
+        if failed.is_some() {
+            return;
+        }
         let [body, tire, travel, b, omega] = car.signals(t, y, mode);
-        out.time.push(t);
-        out.body_acceleration.push(body);
-        out.dynamic_tire_load.push(tire);
-        out.suspension_travel.push(travel);
-        out.inertance.push(b);
-        out.flywheel_speed.push(omega);
+        for (column, v) in chunk.columns_mut().into_iter().zip([t, body, tire, travel, b, omega]) {
+            column.push(v);
+        }
+        if chunk.len() == CHUNK_ROWS {
+            failed = sink(&chunk).err();
+            chunk.clear();
+        }
     })?;
-    out.stats = stats;
-    Ok(out)
+    if failed.is_none() && !chunk.is_empty() {
+        failed = sink(&chunk).err();
+    }
+    match failed {
+        Some(why) => Err(SimulationError::Output(why)),
+        None => Ok(Outcome { stats, warnings }),
+    }
 }

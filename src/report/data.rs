@@ -243,8 +243,17 @@ pub(crate) fn data_err(o: &StudyOutput, reason: impl Into<String>) -> ReportErro
     ReportError::Data { study: o.name.clone(), reason: reason.into() }
 }
 
-/// A frame column as f64 values (nulls as NaN).
+/// A column of every row of a series as f64 values (nulls as NaN): a long time series' read
+/// from its cache entry (`Series::whole_column`), for the paragraphs that compute from samples.
 pub(crate) fn column(o: &StudyOutput, s: &Series, name: &str) -> Result<Vec<f64>, ReportError> {
+    if s.source.is_some() {
+        return s.whole_column(name).map_err(|e| data_err(o, format!("series `{}`: {e}", s.label)));
+    }
+    plot_column(o, s, name)
+}
+
+/// A column of a series' frame (a long series' plot subsample), nulls as NaN: what plots draw.
+fn plot_column(o: &StudyOutput, s: &Series, name: &str) -> Result<Vec<f64>, ReportError> {
     let col = s
         .frame
         .column(name)
@@ -261,8 +270,8 @@ fn points(
     x_scale: f64,
     y_scale: f64,
 ) -> Result<Vec<(f64, f64)>, ReportError> {
-    let xs = column(o, s, x)?;
-    let ys = column(o, s, y)?;
+    let xs = plot_column(o, s, x)?;
+    let ys = plot_column(o, s, y)?;
     Ok(xs.into_iter().zip(ys).map(|(x, y)| (x * x_scale, y * y_scale)).collect())
 }
 

@@ -158,13 +158,12 @@ fn plain_figure(report: &str, id: &str, caption: String, svg: String, notes: Vec
 /// The objectives of one designed simulation, from its time series (the same summary the
 /// evaluations computed: `quantity::summary`).
 fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<f64>, ReportError> {
-    let time = col(o, s, "time")?;
-    let [a, t, x, b] =
-        ["body_acceleration", "dynamic_tire_load", "suspension_travel", "inertance"].map(|c| col(o, s, c));
     let v = o.inputs.get("vehicle");
     let mass = |k: &str| v.and_then(|v| v.get(k)).and_then(|m| m.as_f64()).unwrap_or(f64::NAN);
     let static_load = (mass("sprung_mass") + mass("unsprung_mass")) * crate::model::metrics::GRAVITY;
-    let row = crate::quantity::summary(&time, [&a?, &t?, &x?], &b?, static_load, &Default::default());
+    let row = s
+        .summary(static_load, &Default::default())
+        .map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;
     let names = crate::quantity::metric_names();
     Ok(metrics.iter().map(|m| names.iter().position(|n| n == m).map_or(f64::NAN, |i| row[i])).collect())
 }

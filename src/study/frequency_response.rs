@@ -552,6 +552,7 @@ impl FrequencyResponseStudy {
                 keys: vec![t.key.clone()],
                 warnings: c.warnings.clone(),
                 frame: frame(t)?,
+                source: None,
             });
         }
         Ok(Assembled {

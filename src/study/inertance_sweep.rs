@@ -199,6 +199,7 @@ impl InertanceSweep {
                     keys: vec![t.key.clone()],
                     warnings: d.warnings.clone(),
                     frame: frame(t)?,
+                    source: None,
                 })
             })
             .collect::<Result<Vec<_>, String>>()?;

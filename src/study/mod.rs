@@ -110,19 +110,21 @@ impl StudyKind {
         }
     }
 
-    /// The study's results from its tasks' frames (`frame` gives a task's, read back from the cache).
+    /// The study's results from its tasks' frames (`frame` gives a task's, read back from the
+    /// cache; for a long time series only its plot subsample, `source` where all of it is).
     pub fn assemble(
         &self,
         name: &str,
         tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         match self {
             StudyKind::InertanceSweep(s) => s.assemble(name, tasks, frame),
-            StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame),
+            StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame, source),
             StudyKind::SuspensionStudy(s) => s.assemble(name, tasks, frame),
             StudyKind::FrequencyResponse(s) => s.assemble(name, tasks, frame),
-            StudyKind::Optimisation(s) => s.assemble(name, tasks, frame),
+            StudyKind::Optimisation(s) => s.assemble(name, tasks, frame, source),
         }
     }
 

@@ -973,6 +973,7 @@ impl OptimisationStudy {
         name: &str,
         tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let o = self
             .outcome
@@ -1041,6 +1042,7 @@ impl OptimisationStudy {
             keys: Vec::new(),
             warnings: Vec::new(),
             frame,
+            source: None,
         };
         let generations: Vec<f64> = (0..o.hypervolume.len()).map(|g| g as f64).collect();
         let mut series = vec![
@@ -1062,6 +1064,7 @@ impl OptimisationStudy {
                 keys: vec![t.key.clone()],
                 warnings: Vec::new(),
                 frame: frame(t)?,
+                source: source(t),
             });
         }
         Ok(Assembled {

@@ -2,8 +2,8 @@
 //! configurations (paper Fig 8, Tables 5-6), each at every point of a grid of varied inputs
 //! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run.
 
-use super::{column, group, Assembled, Planned, Tidy};
-use crate::model::metrics::{MetricSettings, RideMetrics, SignalMetrics};
+use super::{group, Assembled, Planned, Tidy};
+use crate::model::metrics::MetricSettings;
 use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
 use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
@@ -711,6 +711,7 @@ impl QuarterCarStudy {
         name: &str,
         tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let mut inputs = settings_json(&self.sim);
         let configurations: serde_json::Map<String, serde_json::Value> = self
@@ -748,6 +749,7 @@ impl QuarterCarStudy {
                     keys: vec![t.key.clone()],
                     warnings: Vec::new(),
                     frame: frame(t)?,
+                    source: source(t),
                 })
             })
             .collect::<Result<Vec<_>, String>>()?;
@@ -763,6 +765,7 @@ impl QuarterCarStudy {
                     keys: vec![t.key.clone()],
                     warnings: r.warnings.clone(),
                     frame: frame(t)?,
+                    source: source(t),
                 })
             })
             .collect::<Result<Vec<_>, String>>()?;
@@ -775,30 +778,13 @@ impl QuarterCarStudy {
             for (path, _) in &self.vary {
                 tidy.set(row, path, s.parameters.get(path).copied());
             }
-            let time = column(&s.frame, "time")?;
-            for (signal, _, _) in crate::quantity::SIGNALS {
-                let m = SignalMetrics::of(&time, &column(&s.frame, signal)?, &self.metrics);
-                let values = [m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot];
-                for (measure, value) in crate::quantity::METRICS.iter().zip(values) {
-                    tidy.set(row, &format!("{signal}.{measure}"), Some(value));
-                }
-            }
             let v = &run.simulation.vehicle;
             let static_load = (v.sprung_mass + v.unsprung_mass) * crate::model::metrics::GRAVITY;
-            let ride = RideMetrics::of(
-                &time,
-                &column(&s.frame, "body_acceleration")?,
-                &column(&s.frame, "dynamic_tire_load")?,
-                static_load,
-                &self.metrics,
-            );
-            let values = [ride.weighted_rms, ride.vdv, ride.crest_factor, ride.rms_ratio];
-            for (name, value) in crate::quantity::RIDE_METRICS.iter().zip(values) {
+            // Every metric, streamed from the cache for a long series.
+            let values = s.summary(static_load, &self.metrics).map_err(|e| format!("{}: {e}", s.label))?;
+            for (name, value) in crate::quantity::metric_names().iter().zip(values) {
                 tidy.set(row, name, Some(value));
             }
-            let b = column(&s.frame, "inertance")?;
-            tidy.set(row, "inertance.min", Some(b.iter().copied().fold(f64::INFINITY, f64::min)));
-            tidy.set(row, "inertance.max", Some(b.iter().copied().fold(f64::NEG_INFINITY, f64::max)));
         }
         Ok(Assembled {
             inputs,

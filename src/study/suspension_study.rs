@@ -167,6 +167,7 @@ impl SuspensionStudy {
                 keys: point_tasks.iter().map(|t| t.key.clone()).collect(),
                 warnings,
                 frame: frame_of(columns).map_err(|e| format!("{}: {e}", sweep.parameter))?,
+                source: None,
             });
         }
         // The frames' column names, and the summary metrics they are.

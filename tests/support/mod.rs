@@ -52,6 +52,20 @@ parameters:
 ";
 pub const LONG_TASKS: usize = 3001;
 
+/// A passive quarter car stepped over `duration` s at 10 kHz: cheap to solve, long to record
+/// (1e4 samples a second).
+pub fn record(duration: u32) -> String {
+    format!(
+        "name: record
+study: quarter-car
+duration: {duration}
+sample_rate: 10000
+configurations:
+  Passive: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}
+"
+    )
+}
+
 pub const SPECS: [(&str, &str); 3] = [("sweep.yaml", SWEEP), ("car.yaml", CAR), ("study.yaml", STUDY)];
 
 pub struct Project {
