@@ -305,3 +305,40 @@ fn the_estimate_of_a_long_series_is_a_chunks_and_its_disk_is_checked() {
     assert!(err.starts_with("record / Passive: this run would write about 1.3 GiB"), "{err}");
     assert!(err.contains("1.0 GiB free"), "{err}");
 }
+
+#[test]
+fn a_streamed_entry_is_written_whole_or_not_at_all() {
+    use inerterlab::cache::{Cache, Proof, Shape};
+    let dir = tempfile::tempdir().unwrap();
+    let cache = Cache::open(dir.path()).unwrap().proving(Proof::SidecarKey);
+    let key = "cd".repeat(32);
+    let columns = ["t", "x"];
+    let shape = Shape { rows: 3, columns: &columns };
+    let meta = serde_json::Value::Null;
+    let leftovers = || std::fs::read_dir(dir.path()).unwrap().count();
+    // A fill that fails half way, one that writes too few rows, one with a NaN: nothing stays.
+    let failed = cache.put_series(&key, shape, meta.clone(), |w| {
+        w.write(&[&[0.0, 1.0], &[2.0, 3.0]])?;
+        Err::<(), String>("the solver failed".into())
+    });
+    assert_eq!(failed.unwrap(), Err("the solver failed".to_string()));
+    let short = cache.put_series(&key, shape, meta.clone(), |w| w.write(&[&[0.0], &[2.0]]));
+    assert!(short.unwrap_err().to_string().contains("1 rows were written where 3 belong"));
+    let nan =
+        cache.put_series(&key, shape, meta.clone(), |w| w.write(&[&[0.0, 1.0, 2.0], &[2.0, f64::NAN, 1.0]]));
+    assert!(nan.unwrap().unwrap_err().contains("non-finite result: column `x` is NaN at row 1"));
+    assert_eq!(leftovers(), 0, "a failed write left files behind");
+    // Written in two chunks, read back in row groups of any size: the same rows.
+    cache
+        .put_series(&key, shape, meta, |w| {
+            w.write(&[&[0.0, 1.0], &[2.0, 3.0]])?;
+            w.write(&[&[2.0], &[-0.0]])
+        })
+        .unwrap()
+        .unwrap();
+    let stored = cache.series(&key, shape).unwrap().unwrap();
+    let read: Vec<Vec<f64>> =
+        stored.chunks(2).map(|c| inerterlab::study::column(&c.unwrap(), "x").unwrap()).collect();
+    assert_eq!(read, [vec![2.0, 3.0], vec![-0.0]]);
+    assert_eq!(leftovers(), 2, "an entry is its Parquet file and its sidecar");
+}

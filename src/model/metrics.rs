@@ -383,8 +383,8 @@ fn measures(time: &[f64], x: &[f64], rise_low: f64, rise_high: f64, settling_ban
 }
 
 /// Rise time: from the first time |x| reaches `low` x peak to the first time it reaches
-/// `high` x peak (sign of the peak, linear interpolation between samples), searched up to the
-/// first sample of largest |x|. Zero for an empty or all-zero signal.
+/// `high` x peak (sign of the peak, linear interpolation between samples). Zero for an empty or
+/// all-zero signal.
 pub fn rise_time(time: &[f64], x: &[f64], low: f64, high: f64) -> f64 {
     measures(time, x, low, high, MetricSettings::default().settling_band).rise_time
 }
