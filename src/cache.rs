@@ -261,18 +261,8 @@ impl Cache {
             return Lookup::Missing;
         }
         let frame_path = self.frame_path(key);
-        let packed_reason = match self.packed(key) {
-            pack::Found::Hit(entry, frame) => {
-                return match shape {
-                    Some(want) if entry.rows != want.rows || entry.columns != want.columns => {
-                        Lookup::Corrupt(format!(
-                            "its pack records {} rows of {:?} where {} rows of {:?} belong",
-                            entry.rows, entry.columns, want.rows, want.columns
-                        ))
-                    }
-                    _ => Lookup::Hit(frame),
-                }
-            }
+        let packed_reason = match self.packed(key, shape.as_ref()) {
+            pack::Found::Hit(frame) => return Lookup::Hit(frame),
             pack::Found::Corrupt(reason) => Some(reason),
             pack::Found::NotPacked => None,
         };

@@ -427,6 +427,9 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
         );
     }
     let _ = writeln!(out, "{} tasks: {} cached, {uncached} to compute", items.len(), items.len() - uncached);
+    // The process ends once this is printed: freeing 100,000 tasks one allocation at a time
+    // would cost more than planning them did.
+    std::mem::forget(items);
     Ok(Outcome::Done(out))
 }
 

@@ -800,14 +800,16 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
     let mut studies = load(paths, specs)?;
     let cache = Cache::open_existing(&paths.cache)?;
     drive(&mut studies, cache.as_ref(), false)?;
-    let tasks: Vec<Task> = studies.iter().flat_map(study::tasks_and_evaluations).collect();
     // Each study's index read once, not once a task.
-    let indexes: HashMap<&str, Option<serde_json::Map<String, serde_json::Value>>> = match &cache {
+    let indexes: HashMap<String, Option<serde_json::Map<String, serde_json::Value>>> = match &cache {
         None => HashMap::new(),
-        Some(cache) => studies.iter().map(|s| (s.name.as_str(), cache.index(&s.name))).collect(),
+        Some(cache) => studies.iter().map(|s| (s.name.clone(), cache.index(&s.name))).collect(),
     };
-    let statuses: Vec<Status> = parallel_each(&tasks, |task| match &cache {
+    let tasks: Vec<(Task, bool)> = studies.into_iter().flat_map(study::tasks_and_driven).collect();
+    let statuses: Vec<Status> = parallel_each(&tasks, |(task, driven)| match &cache {
         None => Status::New,
+        // Read whole (a hit) while its optimisation was driven above.
+        Some(_) if *driven => Status::Cached,
         Some(cache) => match lookup(cache, task) {
             Lookup::Hit(_) => Status::Cached,
             Lookup::Corrupt(reason) => Status::Corrupt(reason),
@@ -819,7 +821,7 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
             }
         },
     });
-    Ok(tasks.into_iter().zip(statuses).map(|(task, status)| PlanItem { task, status }).collect())
+    Ok(tasks.into_iter().zip(statuses).map(|((task, _), status)| PlanItem { task, status }).collect())
 }
 
 /// What changed since the last run of this task's study computed its label, if that run's
@@ -901,6 +903,6 @@ pub fn cache_gc_report(
     let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Default::default()) };
     drive(&mut studies, Some(&cache), false)?;
     let keep: HashSet<String> =
-        studies.iter().flat_map(study::tasks_and_evaluations).map(|t| t.key).collect();
+        studies.into_iter().flat_map(study::tasks_and_evaluations).map(|t| t.key).collect();
     Ok(cache.gc(&keep)?)
 }

@@ -18,7 +18,7 @@ use polars::prelude::*;
 use std::collections::{BTreeMap, HashMap};
 use std::fs;
 use std::path::Path;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, OnceLock, PoisonError, RwLock};
 
 /// Whether a result is summary-sized, so packed: one row (a point's metrics, an evaluation's
 /// objectives) of at most 64 columns. Anything longer is a series and stays a loose entry.
@@ -35,8 +35,14 @@ struct Slot {
     rows: usize,
     offset: usize,
     checksum: String,
-    /// The entry's own metadata: what it does not share with the pack's `common`.
-    meta: serde_json::Value,
+}
+
+/// The entries' metadata: what they share, and each entry's own part. Read from the index only
+/// when asked for (`cache ls`, why a task reruns), since reading a result never needs it.
+#[derive(Debug)]
+struct Metas {
+    common: serde_json::Value,
+    own: Vec<serde_json::Value>,
 }
 
 /// A pack's index, and its columns once read and checked.
@@ -45,9 +51,49 @@ pub(super) struct Pack {
     id: String,
     columns: Vec<String>,
     rows: usize,
-    common: serde_json::Value,
     slots: Vec<Slot>,
-    values: OnceLock<Result<Vec<Vec<f64>>, String>>,
+    metas: OnceLock<Metas>,
+    values: OnceLock<Result<Loaded, String>>,
+}
+
+/// A pack's columns once decoded and checked, with each entry's own verdict (its rows hash to
+/// its checksum and are finite), found once per pack rather than at every read.
+#[derive(Debug)]
+struct Loaded {
+    columns: Vec<Vec<f64>>,
+    slot_errors: Vec<Option<String>>,
+}
+
+/// A pack index as stored (see the module's doc) without the metadata, which serde skips over
+/// unparsed: a thousand indexes read in a fraction of the time.
+#[derive(serde::Deserialize)]
+struct IndexFile {
+    format: u64,
+    id: String,
+    columns: Vec<String>,
+    checksum: String,
+    entries: Vec<IndexEntry>,
+}
+
+#[derive(serde::Deserialize)]
+struct IndexEntry {
+    key: String,
+    rows: u64,
+    checksum: String,
+}
+
+/// The metadata part of a pack index.
+#[derive(serde::Deserialize)]
+struct IndexMetas {
+    #[serde(default)]
+    common: serde_json::Value,
+    entries: Vec<EntryMeta>,
+}
+
+#[derive(serde::Deserialize)]
+struct EntryMeta {
+    #[serde(default)]
+    meta: serde_json::Value,
 }
 
 /// Each key's copies in the packs: (pack, slot).
@@ -57,7 +103,7 @@ type ByKey = HashMap<String, Vec<(Arc<Pack>, usize)>>;
 /// processes are not seen: their keys read as missing, and computing one again is harmless).
 #[derive(Debug, Default)]
 pub(super) struct Packs {
-    by_key: OnceLock<Mutex<ByKey>>,
+    by_key: OnceLock<RwLock<ByKey>>,
 }
 
 /// The checksum binding a pack's values to its keys: blake3 over the values' checksum and
@@ -140,52 +186,36 @@ impl Pack {
 
     /// Reads a pack's index; `None` for a file that is not a readable pack index.
     fn read_index(dir: &Path, id: &str) -> Option<Pack> {
-        let bytes = safe_fs::read_capped(
-            &dir.join(format!("{PACK_PREFIX}{id}.json")),
-            Links::Refuse,
-            super::SIDECAR_CAP,
-        )
-        .ok()?;
-        let v: serde_json::Value = serde_json::from_slice(&bytes).ok()?;
-        if v.get("format")?.as_u64()? != PACK_FORMAT || v.get("id")?.as_str()? != id {
+        let index: IndexFile = serde_json::from_slice(&index_bytes(dir, id)?).ok()?;
+        if index.format != PACK_FORMAT || index.id != id {
             return None;
         }
-        let columns: Vec<String> = v
-            .get("columns")?
-            .as_array()?
-            .iter()
-            .map(|c| c.as_str().map(str::to_string))
-            .collect::<Option<_>>()?;
         let mut offset = 0;
-        let mut slots = Vec::new();
-        for e in v.get("entries")?.as_array()? {
-            let rows = e.get("rows")?.as_u64()? as usize;
-            let key = e.get("key")?.as_str()?.to_string();
-            if !valid_key(&key) {
+        let mut slots = Vec::with_capacity(index.entries.len());
+        for e in index.entries {
+            if !valid_key(&e.key) {
                 return None;
             }
-            let checksum = e.get("checksum")?.as_str()?.to_string();
-            let meta = e.get("meta").cloned().unwrap_or(serde_json::Value::Null);
-            slots.push(Slot { key, rows, offset, checksum, meta });
+            let rows = e.rows as usize;
+            slots.push(Slot { key: e.key, rows, offset, checksum: e.checksum });
             offset += rows;
         }
-        let values = v.get("checksum")?.as_str()?;
         // The index's own keys and checksums must hash to the name it is stored under.
-        if !pack_checksum(values, &slots).starts_with(id) {
+        if !pack_checksum(&index.checksum, &slots).starts_with(id) {
             return None;
         }
         Some(Pack {
             id: id.to_string(),
-            columns,
+            columns: index.columns,
             rows: offset,
-            common: v.get("common").cloned().unwrap_or(serde_json::Value::Null),
             slots,
+            metas: OnceLock::new(),
             values: OnceLock::new(),
         })
     }
 
     /// The pack's columns, decoded and checked against the index once.
-    fn values(&self, dir: &Path) -> Result<&[Vec<f64>], String> {
+    fn values(&self, dir: &Path) -> Result<&Loaded, String> {
         let loaded = self.values.get_or_init(|| {
             let path = self.parquet_path(dir);
             let file = safe_fs::open_regular(&path, Links::Refuse).map_err(|e| format!("its pack: {e}"))?;
@@ -219,61 +249,112 @@ impl Pack {
             if !pack_checksum(&values, &self.slots).starts_with(&self.id) {
                 return Err("its pack does not match its checksum".into());
             }
-            Ok(columns)
+            let slot_errors = self.slots.iter().map(|s| slot_error(&self.columns, &columns, s)).collect();
+            Ok(Loaded { columns, slot_errors })
         });
-        loaded.as_ref().map(Vec::as_slice).map_err(Clone::clone)
+        loaded.as_ref().map_err(Clone::clone)
     }
 
-    /// One entry's frame, checked against its own checksum.
+    /// One entry's frame, its rows checked against its own checksum.
     fn frame(&self, dir: &Path, slot: usize) -> Result<DataFrame, String> {
-        let values = self.values(dir)?;
-        let s = &self.slots[slot];
-        let parts: Vec<&[f64]> = values.iter().map(|c| &c[s.offset..s.offset + s.rows]).collect();
-        if content_checksum_of(&self.columns, &parts) != s.checksum {
-            return Err("its packed rows do not match its checksum".into());
+        let loaded = self.values(dir)?;
+        if let Some(reason) = &loaded.slot_errors[slot] {
+            return Err(reason.clone());
         }
+        let s = &self.slots[slot];
         let columns = self
             .columns
             .iter()
-            .zip(&parts)
-            .map(|(n, v)| Column::new(n.as_str().into(), v.to_vec()))
+            .zip(&loaded.columns)
+            .map(|(n, v)| Column::new(n.as_str().into(), v[s.offset..s.offset + s.rows].to_vec()))
             .collect();
-        let frame = DataFrame::new(s.rows, columns).map_err(|e| e.to_string())?;
-        match first_non_finite(&frame) {
-            Some(bad) => Err(format!("it holds a non-finite value: {bad}")),
-            None => Ok(frame),
-        }
+        DataFrame::new(s.rows, columns).map_err(|e| e.to_string())
     }
 
-    fn entry(&self, slot: usize) -> Entry {
+    /// Whether the entry in `slot` has `shape`'s rows and columns; the reason when not.
+    fn misfit(&self, slot: usize, shape: &super::Shape<'_>) -> Option<String> {
+        let rows = self.slots[slot].rows;
+        (rows != shape.rows || self.columns != shape.columns).then(|| {
+            format!(
+                "its pack records {rows} rows of {:?} where {} rows of {:?} belong",
+                self.columns, shape.rows, shape.columns
+            )
+        })
+    }
+
+    /// The entries' metadata, read from the index at first use (null where it cannot be).
+    fn metas(&self, dir: &Path) -> &Metas {
+        self.metas.get_or_init(|| {
+            let read = index_bytes(dir, &self.id).and_then(|b| serde_json::from_slice::<IndexMetas>(&b).ok());
+            match read.filter(|m| m.entries.len() == self.slots.len()) {
+                Some(m) => Metas { common: m.common, own: m.entries.into_iter().map(|e| e.meta).collect() },
+                None => Metas {
+                    common: serde_json::Value::Null,
+                    own: vec![serde_json::Value::Null; self.slots.len()],
+                },
+            }
+        })
+    }
+
+    fn entry(&self, dir: &Path, slot: usize) -> Entry {
         let s = &self.slots[slot];
+        let metas = self.metas(dir);
+        let own = &metas.own[slot];
         Entry {
             key: s.key.clone(),
             rows: s.rows,
             columns: self.columns.clone(),
             checksum: s.checksum.clone(),
-            meta: if s.meta.is_null() { self.common.clone() } else { merge(&self.common, &s.meta) },
+            meta: if own.is_null() { metas.common.clone() } else { merge(&metas.common, own) },
         }
     }
 }
 
+/// Why an entry's rows cannot be trusted: they do not hash to its checksum, or one is not
+/// finite. `None` when they can.
+fn slot_error(names: &[String], columns: &[Vec<f64>], s: &Slot) -> Option<String> {
+    let parts: Vec<&[f64]> = columns.iter().map(|c| &c[s.offset..s.offset + s.rows]).collect();
+    if content_checksum_of(names, &parts) != s.checksum {
+        return Some("its packed rows do not match its checksum".into());
+    }
+    let bad = names
+        .iter()
+        .zip(&parts)
+        .find_map(|(n, v)| v.iter().enumerate().find(|(_, x)| !x.is_finite()).map(|(row, x)| (n, row, x)));
+    bad.map(|(n, row, x)| format!("it holds a non-finite value: column `{n}` is {x} at row {row}"))
+}
+
 impl Packs {
-    fn map(&self, dir: &Path) -> &Mutex<ByKey> {
+    fn map(&self, dir: &Path) -> &RwLock<ByKey> {
         self.by_key.get_or_init(|| {
+            // A thousand indexes of an optimisation's generations: read on every core.
+            let ids = pack_ids(dir);
+            let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(ids.len().max(1));
+            let packs: Vec<Pack> = std::thread::scope(|scope| {
+                let chunks = ids.chunks(ids.len().div_ceil(threads).max(1));
+                let readers: Vec<_> = chunks
+                    .map(|chunk| {
+                        scope.spawn(move || {
+                            chunk.iter().filter_map(|id| Pack::read_index(dir, id)).collect::<Vec<_>>()
+                        })
+                    })
+                    .collect();
+                readers.into_iter().flat_map(|r| r.join().unwrap_or_default()).collect()
+            });
             let mut map = ByKey::new();
-            for pack in pack_ids(dir).iter().filter_map(|id| Pack::read_index(dir, id)) {
+            for pack in packs {
                 add(&mut map, Arc::new(pack));
             }
-            Mutex::new(map)
+            RwLock::new(map)
         })
     }
 
     fn slots(&self, dir: &Path, key: &str) -> Vec<(Arc<Pack>, usize)> {
-        self.map(dir).lock().unwrap_or_else(|p| p.into_inner()).get(key).cloned().unwrap_or_default()
+        self.map(dir).read().unwrap_or_else(PoisonError::into_inner).get(key).cloned().unwrap_or_default()
     }
 
     pub(super) fn keys(&self, dir: &Path) -> Vec<String> {
-        self.map(dir).lock().unwrap_or_else(|p| p.into_inner()).keys().cloned().collect()
+        self.map(dir).read().unwrap_or_else(PoisonError::into_inner).keys().cloned().collect()
     }
 }
 
@@ -281,6 +362,12 @@ fn add(map: &mut ByKey, pack: Arc<Pack>) {
     for (i, s) in pack.slots.iter().enumerate() {
         map.entry(s.key.clone()).or_default().push((pack.clone(), i));
     }
+}
+
+/// The bytes of pack `id`'s index.
+fn index_bytes(dir: &Path, id: &str) -> Option<Vec<u8>> {
+    let path = dir.join(format!("{PACK_PREFIX}{id}.json"));
+    safe_fs::read_capped(&path, Links::Refuse, super::SIDECAR_CAP).ok()
 }
 
 /// The ids of the pack indexes in `dir`, sorted.
@@ -303,17 +390,22 @@ fn pack_ids(dir: &Path) -> Vec<String> {
 /// What a packed key reads as.
 pub(super) enum Found {
     NotPacked,
-    Hit(Entry, DataFrame),
+    Hit(DataFrame),
     Corrupt(String),
 }
 
 impl Cache {
-    /// A packed entry of `key`: the first of its copies that reads whole.
-    pub(super) fn packed(&self, key: &str) -> Found {
+    /// A packed entry of `key`: the first of its copies that reads whole and, when `shape` is
+    /// given, has that shape.
+    pub(super) fn packed(&self, key: &str, shape: Option<&super::Shape<'_>>) -> Found {
         let mut reason = None;
         for (pack, slot) in self.packs.slots(&self.dir, key) {
+            if let Some(misfit) = shape.and_then(|shape| pack.misfit(slot, shape)) {
+                reason = Some(misfit);
+                continue;
+            }
             match pack.frame(&self.dir, slot) {
-                Ok(frame) => return Found::Hit(pack.entry(slot), frame),
+                Ok(frame) => return Found::Hit(frame),
                 Err(r) => reason = Some(r),
             }
         }
@@ -322,7 +414,7 @@ impl Cache {
 
     /// The metadata of a packed entry, without reading its values.
     pub(super) fn packed_entry(&self, key: &str) -> Option<Entry> {
-        self.packs.slots(&self.dir, key).first().map(|(pack, slot)| pack.entry(*slot))
+        self.packs.slots(&self.dir, key).first().map(|(pack, slot)| pack.entry(&self.dir, *slot))
     }
 
     /// Stores many results, packing the [`packable`] ones (one pack
@@ -388,22 +480,19 @@ impl Cache {
                 rows: frame.height(),
                 offset,
                 checksum: content_checksum_of(columns, &slices),
-                meta: serde_json::Value::Null,
             });
             metas.push(meta);
         }
         let (common, own) = split_common(&metas);
-        for (slot, meta) in slots.iter_mut().zip(own) {
-            slot.meta = meta;
-        }
         let slices: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
         let values_sum = content_checksum_of(columns, &slices);
         let id = pack_checksum(&values_sum, &slots)[..32].to_string();
         let rows = slots.iter().map(|s| s.rows).sum();
         let entries: Vec<serde_json::Value> = slots
             .iter()
+            .zip(&own)
             .map(
-                |s| serde_json::json!({"key": s.key, "rows": s.rows, "checksum": s.checksum, "meta": s.meta}),
+                |(s, meta)| serde_json::json!({"key": s.key, "rows": s.rows, "checksum": s.checksum, "meta": meta}),
             )
             .collect();
         let index = serde_json::json!({
@@ -427,14 +516,14 @@ impl Cache {
             id: id.clone(),
             columns: columns.to_vec(),
             rows,
-            common,
             slots,
+            metas: OnceLock::from(Metas { common, own }),
             values: OnceLock::new(),
         });
         // Parquet first: an index that is there has its values there.
         self.write_atomic(&pack.parquet_path(&self.dir), &bytes)?;
         self.write_atomic(&self.dir.join(format!("{PACK_PREFIX}{id}.json")), text.as_bytes())?;
-        add(&mut self.packs.map(&self.dir).lock().unwrap_or_else(|p| p.into_inner()), pack.clone());
+        add(&mut self.packs.map(&self.dir).write().unwrap_or_else(PoisonError::into_inner), pack.clone());
         Ok(pack)
     }
 
@@ -465,7 +554,11 @@ impl Cache {
             let kept: Vec<(String, DataFrame, serde_json::Value)> = (0..pack.slots.len())
                 .filter(|&i| keep.contains(&pack.slots[i].key))
                 .filter_map(|i| {
-                    Some((pack.slots[i].key.clone(), pack.frame(&self.dir, i).ok()?, pack.entry(i).meta))
+                    Some((
+                        pack.slots[i].key.clone(),
+                        pack.frame(&self.dir, i).ok()?,
+                        pack.entry(&self.dir, i).meta,
+                    ))
                 })
                 .collect();
             if !kept.is_empty() {

@@ -181,10 +181,18 @@ pub fn tasks(study: &Study) -> Vec<Task> {
 
 /// [`tasks`], and the evaluations an iterative kind has seen (and the first batch it still
 /// needs): what `plan` lists and `cache gc` keeps.
-pub fn tasks_and_evaluations(study: &Study) -> Vec<Task> {
-    let mut out = tasks(study);
-    if let StudyKind::Optimisation(s) = &study.kind {
-        out.extend(s.evaluation_tasks(&study.name));
+pub fn tasks_and_evaluations(study: Study) -> Vec<Task> {
+    tasks_and_driven(study).into_iter().map(|(task, _)| task).collect()
+}
+
+/// [`tasks_and_evaluations`], each marked `true` when an iterative kind has already read it
+/// from the cache (or computed it) while it was driven, so it needs no second look.
+pub fn tasks_and_driven(study: Study) -> Vec<(Task, bool)> {
+    let mut out: Vec<(Task, bool)> = tasks(&study).into_iter().map(|t| (t, false)).collect();
+    if let StudyKind::Optimisation(s) = study.kind {
+        let (driven, pending) = s.into_evaluation_tasks();
+        out.extend(driven.into_iter().map(|t| (t, true)));
+        out.extend(pending.into_iter().map(|t| (t, false)));
     }
     out
 }
@@ -270,7 +278,7 @@ pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize,
     if let Err(never) = nothing_cached {
         match never {}
     }
-    let tasks = tasks_and_evaluations(&study);
+    let tasks = tasks_and_evaluations(study);
     // Keys are 64 hex digits of blake3; anything else would break the cache's file names.
     debug_assert!(tasks.iter().all(|t| t.key.len() == 64 && t.key.bytes().all(|b| b.is_ascii_hexdigit())));
     Ok(tasks.len())

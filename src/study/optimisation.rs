@@ -153,8 +153,9 @@ pub struct Evaluated {
     /// Index into `for_each` values (0 without).
     pub point: usize,
     pub x: Vec<f64>,
-    /// The task's key; `None` for a design no equation can use (not simulated, infeasible).
-    pub key: Option<String>,
+    /// The candidate's task (kept, so `plan` and `gc` need not key it again); `None` for a
+    /// design no equation can use (not simulated, infeasible).
+    pub task: Option<Task>,
     pub label: String,
     /// Every summary metric in `quantity::metric_names` order (NaN when not simulated).
     pub metrics: Vec<f64>,
@@ -656,10 +657,10 @@ impl OptimisationStudy {
             match self.simulation(x, *point) {
                 Ok((sim, warnings)) => {
                     let task = self.candidate_task(study, label.clone(), sim);
-                    prepared.push((label, Some(task.key.clone()), warnings));
+                    prepared.push((label, true, warnings));
                     tasks.push(task);
                 }
-                Err(_) => prepared.push((label, None, Vec::new())),
+                Err(_) => prepared.push((label, false, Vec::new())),
             }
         }
         let frames = match batch(&tasks) {
@@ -668,10 +669,12 @@ impl OptimisationStudy {
             Err(e) => return Err(Stop::Failed(e)),
         };
         let mut frames = frames.into_iter();
+        let mut tasks = tasks.into_iter();
         let names = self.measure_names();
         let mut evaluations = Vec::with_capacity(points.len());
-        for ((point, x), (label, key, warnings)) in points.iter().zip(prepared) {
-            let (metrics, evaluation) = match &key {
+        for ((point, x), (label, simulated, warnings)) in points.iter().zip(prepared) {
+            let task = if simulated { tasks.next() } else { None };
+            let (metrics, evaluation) = match &task {
                 Some(_) => {
                     let frame = frames.next();
                     let metrics: Vec<f64> = names
@@ -701,7 +704,7 @@ impl OptimisationStudy {
                 generation,
                 point: *point,
                 x: x.clone(),
-                key,
+                task,
                 label,
                 metrics,
                 warnings: warnings.len(),
@@ -875,20 +878,11 @@ impl OptimisationStudy {
         }
     }
 
-    /// The evaluation tasks seen so far and the first batch not cached.
-    pub fn evaluation_tasks(&self, study: &str) -> Vec<Task> {
-        let Some(o) = &self.outcome else { return Vec::new() };
-        let mut out: Vec<Task> = o
-            .evaluated
-            .iter()
-            .filter(|e| e.key.is_some())
-            .filter_map(|e| {
-                let (sim, _) = self.simulation(&e.x, e.point).ok()?;
-                Some(self.candidate_task(study, e.label.clone(), sim))
-            })
-            .collect();
-        out.extend(o.pending.iter().cloned());
-        out
+    /// The evaluation tasks seen so far (each read from the cache, or computed, as the study
+    /// was driven) and the first batch not cached.
+    pub fn into_evaluation_tasks(self) -> (Vec<Task>, Vec<Task>) {
+        let Some(o) = self.outcome else { return Default::default() };
+        (o.evaluated.into_iter().filter_map(|e| e.task).collect(), o.pending)
     }
 
     /// The full simulations of the report's designs (none until the study is driven).
@@ -926,7 +920,7 @@ impl OptimisationStudy {
 
     fn value(&self, e: &Evaluated, column: &str) -> Option<f64> {
         if column == "flywheel.buildable" {
-            return e.key.as_ref().map(|_| if e.warnings == 0 { 1.0 } else { 0.0 });
+            return e.task.as_ref().map(|_| if e.warnings == 0 { 1.0 } else { 0.0 });
         }
         if let Some((path, values)) = self.for_each.as_ref().filter(|(p, _)| p == column) {
             let _ = path;
