@@ -157,6 +157,7 @@ pub const PLOT_HEAD_ROWS: usize = 8192;
 /// [`PLOT_HEAD_ROWS`] rows whole (the step's transient, drawn close up), then in each of
 /// [`PLOT_BUCKETS`] runs of rows the rows where each column but the first (time) is lowest
 /// and highest, in order: every spike is drawn at full height, whatever the series' length.
+#[allow(clippy::needless_range_loop)] // row i is read across the six columns
 pub fn plot_rows(stored: &crate::cache::StoredSeries) -> Result<DataFrame, String> {
     type Row = (usize, [f64; 6]);
     let names: Vec<&str> = stored.columns.iter().map(String::as_str).collect();

@@ -712,10 +712,17 @@ fn compute_error(task: &Task, message: String) -> RunError {
 
 /// A cache read that also checks the frame has its task's columns and row count.
 fn lookup(cache: &Cache, task: &Task) -> Lookup {
+    lookup_as(cache, task, true)
+}
+
+/// [`lookup`]; without `plot`, a long series is only checked whole (footer, checksum), not
+/// decoded, and its hit holds no rows: for `plan`, which asks only whether it is sound.
+fn lookup_as(cache: &Cache, task: &Task, plot: bool) -> Lookup {
     let shape = crate::cache::Shape { rows: expected_rows(task), columns: task_columns(task) };
     if long_series(task) {
         return match cache.series(&task.key, shape) {
             Ok(None) => Lookup::Missing,
+            Ok(Some(_)) if !plot => Lookup::Hit(DataFrame::empty()),
             Ok(Some(stored)) => match crate::results::plot_rows(&stored) {
                 Ok(frame) => Lookup::Hit(frame),
                 Err(reason) => Lookup::Corrupt(reason),
@@ -908,7 +915,7 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
         None => Status::New,
         // Read whole (a hit) while its optimisation was driven above.
         Some(_) if *driven => Status::Cached,
-        Some(cache) => match lookup(cache, task) {
+        Some(cache) => match lookup_as(cache, task, false) {
             Lookup::Hit(_) => Status::Cached,
             Lookup::Corrupt(reason) => Status::Corrupt(reason),
             Lookup::Missing => {

@@ -10,6 +10,8 @@ use support::{record, Project};
 fn peak_of_run(p: &Project) -> u64 {
     let out = std::fs::File::create(p.path("run.out")).unwrap();
     let err = std::fs::File::create(p.path("run.err")).unwrap();
+    // Reaped by `wait4` below, which reports the child's peak memory as `wait` does not.
+    #[allow(clippy::zombie_processes)]
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_inerterlab"))
         .args(["run", "--root"])
         .arg(p.root())

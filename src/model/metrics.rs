@@ -94,6 +94,9 @@ pub struct SignalStream {
     last: f64,
 }
 
+/// A sample's time and its distance from the final value.
+type TimedDistance = (f64, f64);
+
 /// The second pass of a [`SignalStream`]: rise and settling times.
 #[derive(Debug, Clone)]
 pub struct SignalSecondPass {
@@ -105,7 +108,7 @@ pub struct SignalSecondPass {
     previous: Option<(f64, f64)>,
     until_time: Option<f64>,
     /// Settling: the last sample outside the band (time, |x - x_final|) and the one after it.
-    outside: Option<((f64, f64), Option<(f64, f64)>)>,
+    outside: Option<(TimedDistance, Option<TimedDistance>)>,
 }
 
 impl SignalStream {

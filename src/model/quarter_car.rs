@@ -528,9 +528,12 @@ fn record<const N: usize, S: Signals<N>>(
             return;
         }
         let [body, tire, travel, b, omega] = car.signals(t, y, mode);
-        for (column, v) in chunk.columns_mut().into_iter().zip([t, body, tire, travel, b, omega]) {
-            column.push(v);
-        }
+        chunk.time.push(t);
+        chunk.body_acceleration.push(body);
+        chunk.dynamic_tire_load.push(tire);
+        chunk.suspension_travel.push(travel);
+        chunk.inertance.push(b);
+        chunk.flywheel_speed.push(omega);
         if chunk.len() == CHUNK_ROWS {
             failed = sink(&chunk).err();
             chunk.clear();
