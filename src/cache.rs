@@ -318,35 +318,55 @@ impl SeriesWriter<'_> {
     }
 }
 
-/// A series entry checked whole and read a chunk at a time.
+/// A series entry checked whole and read a row group at a time.
 pub struct StoredSeries {
     file: std::fs::File,
-    metadata: polars::io::parquet::metadata::FileMetadataRef,
+    /// The file's metadata without its row groups, and the row groups: each read is given a
+    /// copy naming only its own group, so the reader touches (and keeps resident) that
+    /// group's pages alone (given the whole file's, a read of a slice late in a long file
+    /// touched every earlier group's page headers: 1 GB resident for a 1e8-row series).
+    layout: FileMetadata,
+    whole: polars::io::parquet::metadata::FileMetadataRef,
     pub rows: usize,
     pub columns: Vec<String>,
 }
 
+type FileMetadata = polars::io::parquet::read::FileMetadata;
+
 impl StoredSeries {
-    /// Its rows in order, `chunk` at a time (the last shorter), each decoded from the row
-    /// groups it spans alone (the file is mapped for one chunk at a time, so what is resident
-    /// stays a chunk's). Each chunk's values are checked finite.
-    pub fn chunks(&self, chunk: usize) -> impl Iterator<Item = Result<DataFrame, String>> + '_ {
-        let chunk = chunk.max(1);
-        (0..self.rows.div_ceil(chunk)).map(move |i| {
+    fn new(
+        file: std::fs::File,
+        whole: polars::io::parquet::metadata::FileMetadataRef,
+        entry: Entry,
+    ) -> StoredSeries {
+        let layout = FileMetadata { row_groups: Vec::new(), ..(*whole).clone() };
+        StoredSeries { file, layout, whole, rows: entry.rows, columns: entry.columns }
+    }
+
+    /// Its rows in order, a row group (a chunk as written by [`Cache::put_series`]) at a
+    /// time, each checked finite.
+    pub fn chunks(&self) -> impl Iterator<Item = Result<DataFrame, String>> + '_ {
+        let mut offset = 0;
+        self.whole.row_groups.iter().map(move |group| {
             use std::io::{Seek as _, SeekFrom};
-            let offset = i * chunk;
+            let from = offset;
+            offset += group.num_rows();
             let mut file = self.file.try_clone().map_err(|e| e.to_string())?;
             // Polars maps the file from its current position.
             file.seek(SeekFrom::Start(0)).map_err(|e| e.to_string())?;
             let mut reader = ParquetReader::new(file);
-            reader.set_metadata(self.metadata.clone());
+            let only = FileMetadata {
+                num_rows: group.num_rows(),
+                row_groups: vec![group.clone()],
+                ..self.layout.clone()
+            };
+            reader.set_metadata(std::sync::Arc::new(only));
             let frame = reader
-                .with_slice(Some((offset, chunk.min(self.rows - offset))))
                 .read_parallel(ParallelStrategy::None)
                 .finish()
                 .map_err(|e| format!("unreadable Parquet: {e}"))?;
             if let Some(bad) = first_non_finite(&frame) {
-                return Err(format!("it holds a non-finite value: {bad} of rows from {offset}"));
+                return Err(format!("it holds a non-finite value: {bad} of rows from {from}"));
             }
             Ok(frame)
         })
@@ -479,7 +499,7 @@ impl Cache {
                 let columns: Vec<&str> = entry.columns.iter().map(String::as_str).collect();
                 let shape = Shape { rows: entry.rows, columns: &columns };
                 let Some(stored) = self.series(key, shape)? else { return Ok(false) };
-                for chunk in stored.chunks(STREAMED_ROWS) {
+                for chunk in stored.chunks() {
                     chunk?;
                 }
                 return Ok(true);
@@ -506,7 +526,7 @@ impl Cache {
         };
         let (mut reader, file) = checked_file(file, &entry)?;
         let metadata = reader.get_metadata().map_err(|e| e.to_string())?.clone();
-        Ok(Some(StoredSeries { file, metadata, rows: entry.rows, columns: entry.columns }))
+        Ok(Some(StoredSeries::new(file, metadata, entry)))
     }
 
     /// Stores a series of `shape` under `key` as `fill` produces it: every chunk `fill` hands

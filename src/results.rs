@@ -223,7 +223,7 @@ fn each_chunk(
     stored: &crate::cache::StoredSeries,
     f: &mut dyn FnMut(&DataFrame) -> Result<(), String>,
 ) -> Result<(), String> {
-    for chunk in stored.chunks(crate::model::quarter_car::CHUNK_ROWS) {
+    for chunk in stored.chunks() {
         f(&chunk?)?;
     }
     Ok(())

@@ -328,7 +328,7 @@ fn a_streamed_entry_is_written_whole_or_not_at_all() {
         cache.put_series(&key, shape, meta.clone(), |w| w.write(&[&[0.0, 1.0, 2.0], &[2.0, f64::NAN, 1.0]]));
     assert!(nan.unwrap().unwrap_err().contains("non-finite result: column `x` is NaN at row 1"));
     assert_eq!(leftovers(), 0, "a failed write left files behind");
-    // Written in two chunks, read back in row groups of any size: the same rows.
+    // Written in two chunks, read back a row group (a chunk) at a time: the same rows.
     cache
         .put_series(&key, shape, meta, |w| {
             w.write(&[&[0.0, 1.0], &[2.0, 3.0]])?;
@@ -338,7 +338,7 @@ fn a_streamed_entry_is_written_whole_or_not_at_all() {
         .unwrap();
     let stored = cache.series(&key, shape).unwrap().unwrap();
     let read: Vec<Vec<f64>> =
-        stored.chunks(2).map(|c| inerterlab::study::column(&c.unwrap(), "x").unwrap()).collect();
+        stored.chunks().map(|c| inerterlab::study::column(&c.unwrap(), "x").unwrap()).collect();
     assert_eq!(read, [vec![2.0, 3.0], vec![-0.0]]);
     assert_eq!(leftovers(), 2, "an entry is its Parquet file and its sidecar");
 }
