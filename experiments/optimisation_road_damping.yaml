@@ -6,8 +6,9 @@ note: >
   The same comparison on a random road: RMS body acceleration (ISO 2631-1 weighted) against
   RMS dynamic tyre load on an ISO 8608 class C road at 20 m/s, both predicted exactly from the
   road's spectrum on the linear model (random.*), so each candidate costs milliseconds and no
-  time simulation. The variable inerter is not linear and has no such prediction; its road
-  performance is simulated in the inerter-models report.
+  time simulation. The variable inerter is not linear and has no such prediction; it is
+  simulated on this road in the time-domain studies further down (and in the inerter-models
+  report).
 vehicle: table3
 road: { speed: 20, iso8608: { class: C, seed: 1 } }
 configuration:

@@ -205,10 +205,20 @@ pub enum BudgetError {
     Memory { study: String, label: String, what: String, needed: u64, budget: u64 },
     #[error(
         "{study} / {label}: this run would take about {} on {threads} cores ({tasks} tasks, {steps:.3e} solver steps), \
-         over the limit of {}; pass --yes, or give the study a `budget:` in seconds, to run it anyway",
+         over {}; {advice}",
         duration(*.seconds), duration(*.limit)
     )]
-    Time { study: String, label: String, tasks: usize, steps: f64, seconds: f64, limit: f64, threads: usize },
+    Time {
+        study: String,
+        label: String,
+        tasks: usize,
+        steps: f64,
+        seconds: f64,
+        limit: f64,
+        threads: usize,
+        /// What to do: raise the study's own `budget:`, or give it one.
+        advice: &'static str,
+    },
 }
 
 /// Refuses a run over the limits in force; names its costliest task. A study named in
@@ -238,6 +248,7 @@ pub fn check<'a>(
                     seconds: e.seconds,
                     limit: budget,
                     threads: e.threads,
+                    advice: "its spec's `budget:` (seconds); raise that, or pass --yes, to run it anyway",
                 });
             }
         }
@@ -277,6 +288,7 @@ pub fn check<'a>(
             seconds: timed.seconds,
             limit: limits.seconds,
             threads: timed.threads,
+            advice: "the run's limit; pass --yes, or give the study a `budget:` in seconds, to run it anyway",
         });
     }
     Ok(estimate)

@@ -65,7 +65,7 @@ fn a_run_over_the_time_limit_needs_yes_and_plan_shows_the_estimate() {
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
     assert_eq!(code, 2, "{out}{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    for part in ["error: slow / ", "over the limit of 60 min", "--yes", "2000 tasks"] {
+    for part in ["error: slow / ", "over 60 min, the run's limit", "--yes", "2000 tasks"] {
         assert!(err.contains(part), "`{part}` missing from {err}");
     }
     assert!(!p.path("reports").exists());
@@ -85,14 +85,16 @@ fn a_spec_budget_replaces_the_run_limit_for_its_study() {
     let missing: Vec<_> = tasks.iter().collect();
     let none = BTreeMap::new();
     let err = budget::check(&tasks, &missing, &none).unwrap_err().to_string();
-    assert!(err.contains("over the limit of 60 min"), "{err}");
+    assert!(err.contains("over 60 min, the run's limit"), "{err}");
     let own = BTreeMap::from([("slow".to_string(), 1e9)]);
     let estimate = budget::check(&tasks, &missing, &own).unwrap();
     assert!(estimate.seconds > 3600.0, "{estimate:?}");
     let tight = BTreeMap::from([("slow".to_string(), 60.0)]);
     let err = budget::check(&tasks, &missing, &tight).unwrap_err().to_string();
     assert!(err.starts_with("slow / "), "{err}");
-    assert!(err.contains("over the limit of 60 s"), "{err}");
+    // Held to its own budget, the advice is to raise that, not to add one.
+    assert!(err.contains("over 60 s, its spec's `budget:` (seconds); raise that"), "{err}");
+    assert!(!err.contains("give the study a `budget:`"), "{err}");
 
     let spec = "name: x\nstudy: quarter-car\nbudget: -1\nconfigurations:\n  A: { inerter: none }\n";
     let e = study::parse_study("x.yaml", spec, &presets).unwrap_err();

@@ -308,11 +308,12 @@ fn the_optimisation_numbers_pass_check_against_their_committed_snapshot() {
             "optimisation_variable.yaml",
             "optimisation_stiffness.yaml",
         ],
-        &[("optimisation", 436)],
+        &[("optimisation", 464)],
     );
 }
 
-/// The road fronts, on the linear model's predictions (no time simulation per candidate).
+/// The road fronts: on the linear model's predictions (no time simulation per candidate), and
+/// simulated in time with the variable inerter beside the passive designs.
 #[test]
 fn the_road_optimisation_numbers_pass_check_against_their_committed_snapshot() {
     numbers_match_committed_snapshots(
@@ -320,8 +321,11 @@ fn the_road_optimisation_numbers_pass_check_against_their_committed_snapshot() {
             "optimisation_road_damping.yaml",
             "optimisation_road_passive.yaml",
             "optimisation_road_series.yaml",
+            "optimisation_road_time_damping.yaml",
+            "optimisation_road_time_passive.yaml",
+            "optimisation_road_time_variable.yaml",
         ],
-        &[("optimisation-road", 296)],
+        &[("optimisation-road", 677)],
     );
 }
 

@@ -1387,7 +1387,8 @@ fn provenance(group: &[&StudyOutput]) -> Provenance {
 
 /// The report of a group that is not the paper: one generic section per study.
 pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
-    let studies = group.iter().map(|o| study_section(o, name, false)).collect::<Result<Vec<_>, _>>()?;
+    let mut studies = group.iter().map(|o| study_section(o, name, false)).collect::<Result<Vec<_>, _>>()?;
+    studies.extend(super::optimisation::comparisons(group, name)?);
     let title = match group {
         [only] => only.title.clone(),
         _ => name.to_string(),

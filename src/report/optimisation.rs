@@ -470,3 +470,215 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
     );
     Ok(data::section(o, data::inputs_table(o), figures, vec![t]))
 }
+
+/// The fronts of a report's NSGA-II studies that share their objectives, vehicle, road and
+/// record, set side by side: one figure of every front, and a table of each front's reach, its
+/// hypervolume on one common scale, and its first objective where all fronts reach the same
+/// second objective (interpolated linearly between neighbouring front designs). The first study
+/// of a group (in report order) is the baseline the others are measured against.
+pub fn comparisons(group: &[&StudyOutput], report: &str) -> Result<Vec<StudySection>, ReportError> {
+    let mut groups: Vec<(String, Vec<&StudyOutput>)> = Vec::new();
+    for o in group.iter().copied() {
+        let fronted = o.series.iter().any(|s| s.label == PARETO_SET);
+        if !fronted || objectives(o).len() != 2 {
+            continue;
+        }
+        let what = ["objectives", "vehicle", "road", "duration", "metrics"]
+            .map(|k| o.inputs.get(k).map_or_else(String::new, |v| v.to_string()));
+        let key = what.join("|");
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, members)) => members.push(o),
+            None => groups.push((key, vec![o])),
+        }
+    }
+    let mut out = Vec::new();
+    for (i, (_, members)) in groups.iter().filter(|(_, m)| m.len() >= 2).enumerate() {
+        out.push(comparison(members, report, i + 1)?);
+    }
+    Ok(out)
+}
+
+/// One front as (first objective, second objective), minimised both (a maximised objective is
+/// negated), sorted by the second.
+fn front_points(o: &StudyOutput) -> Result<Vec<(f64, f64)>, ReportError> {
+    let objs = objectives(o);
+    let front = series(o, PARETO_SET)?;
+    let sign = |k: usize| if objs[k].1 { -1.0 } else { 1.0 };
+    let (a, b) = (col(o, front, &objs[0].0)?, col(o, front, &objs[1].0)?);
+    let mut points: Vec<(f64, f64)> = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (sign(0) * x, sign(1) * y))
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .collect();
+    points.sort_by(|p, q| p.1.total_cmp(&q.1));
+    Ok(points)
+}
+
+/// The first objective of a front (sorted by the second) where the second is `y`, linear
+/// between neighbouring designs; `None` outside the front's reach.
+fn first_at(front: &[(f64, f64)], y: f64) -> Option<f64> {
+    let (first, last) = (front.first()?, front.last()?);
+    if y < first.1 || y > last.1 {
+        return None;
+    }
+    let i = front.partition_point(|p| p.1 < y);
+    if i == 0 || front[i].1 == y {
+        return Some(front[i].0);
+    }
+    let (p, q) = (front[i - 1], front[i]);
+    Some(p.0 + (q.0 - p.0) * (y - p.1) / (q.1 - p.1))
+}
+
+fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<StudySection, ReportError> {
+    let objs = objectives(members[0]);
+    let (a0, s0, d0) = metric_axis(&objs[0].0);
+    let (a1, s1, d1) = metric_axis(&objs[1].0);
+    let unit = |k: usize| crate::quantity::metric(&objs[k].0).map_or("", |q| q.unit);
+    // Plain names for sentences and column heads that print the unit beside the value.
+    let name = |k: usize| crate::quantity::metric(&objs[k].0).map_or_else(|| objs[k].0.clone(), |q| q.label);
+    let (n0, n1) = (name(0), name(1));
+    let fronts: Vec<Vec<(f64, f64)>> = members.iter().map(|o| front_points(o)).collect::<Result<_, _>>()?;
+    // Printed in the objectives' own sense again.
+    let shown = |k: usize, v: f64| {
+        let (scale, decimals) = if k == 0 { (s0, d0) } else { (s1, d1) };
+        fixed(if objs[k].1 { -v } else { v } * scale, decimals)
+    };
+    // One scale for every front: each objective over the union of the fronts, reference 1.1.
+    let all: Vec<(f64, f64)> = fronts.iter().flatten().copied().collect();
+    let span = |f: fn(&(f64, f64)) -> f64| {
+        all.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+    };
+    let (lo0, hi0) = span(|p| p.0);
+    let (lo1, hi1) = span(|p| p.1);
+    let unit_scale = |v: f64, lo: f64, hi: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 };
+    let hypervolumes: Vec<f64> = fronts
+        .iter()
+        .map(|f| {
+            let scaled: Vec<Vec<f64>> =
+                f.iter().map(|p| vec![unit_scale(p.0, lo0, hi0), unit_scale(p.1, lo1, hi1)]).collect();
+            crate::optimise::hypervolume::hypervolume(&scaled, &[1.1, 1.1])
+        })
+        .collect();
+    // Where every front reaches the same second objective: its quartiles and middle.
+    let reach_lo = fronts.iter().filter_map(|f| f.first().map(|p| p.1)).fold(f64::NEG_INFINITY, f64::max);
+    let reach_hi = fronts.iter().filter_map(|f| f.last().map(|p| p.1)).fold(f64::INFINITY, f64::min);
+    let levels: Vec<f64> = if reach_lo < reach_hi {
+        [0.25, 0.5, 0.75].iter().map(|t| reach_lo + t * (reach_hi - reach_lo)).collect()
+    } else {
+        Vec::new()
+    };
+    let baseline = &fronts[0];
+    let change = |v: f64, base: f64| format!("{:+.1} %", 100.0 * (v - base) / base.abs());
+    let mut header = vec!["Study".to_string(), "Designs on the front".into()];
+    header.push(format!("Best {a0}"));
+    header.push(format!("Best {a1}"));
+    for share in ["25 %", "50 %", "75 %"].iter().take(levels.len()) {
+        header.push(format!("{a0} at {share} of the common {n1} range"));
+    }
+    header.push("Hypervolume (common scale)".into());
+    let mut rows = Vec::new();
+    for ((o, f), hv) in members.iter().zip(&fronts).zip(&hypervolumes) {
+        let best0 = f.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let best1 = f.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        let mut row = vec![o.name.clone(), f.len().to_string(), shown(0, best0), shown(1, best1)];
+        for y in &levels {
+            row.push(match (first_at(f, *y), first_at(baseline, *y)) {
+                (Some(v), Some(base)) if !std::ptr::eq(f, baseline) => {
+                    format!("{} ({})", shown(0, v), change(v, base))
+                }
+                (Some(v), _) => shown(0, v),
+                (None, _) => "-".into(),
+            });
+        }
+        row.push(format!("{hv:.4}"));
+        rows.push(row);
+    }
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let id = format!("comparison-{number}");
+    let mut table = data::table(&id, "", "The fronts side by side", &header_refs, rows);
+    if let [low, middle, high] = levels[..] {
+        table.notes.push(format!(
+            "The {n1} that every front reaches runs from {} to {} {}: 25 %, 50 % and 75 % of it are {}, {} and {} {}.",
+            shown(1, reach_lo), shown(1, reach_hi), unit(1), shown(1, low), shown(1, middle), shown(1, high), unit(1)
+        ));
+    }
+    table.notes.push(format!(
+        "Hypervolume: each objective scaled to [0, 1] over all {} fronts together, reference point 1.1 in each, so the numbers compare across studies (a larger one dominates more). The middle columns interpolate each front linearly between its neighbouring designs; changes are against {}, the first study of the group.",
+        members.len(),
+        members[0].name
+    ));
+    // The words: what the table says, computed.
+    let mut words = Vec::new();
+    if let Some(&y) = levels.get(1) {
+        let base = first_at(baseline, y);
+        let mut parts = Vec::new();
+        for (o, f) in members.iter().zip(&fronts).skip(1) {
+            if let (Some(v), Some(b)) = (first_at(f, y), base) {
+                parts.push(format!("{} {} {} ({})", o.name, shown(0, v), unit(0), change(v, b)));
+            }
+        }
+        if let Some(b) = base {
+            words.push(format!(
+                "At the same {n1} of {} {} (the middle of the range every front reaches), {} reaches {n0} {} {}; {}.",
+                shown(1, y),
+                unit(1),
+                members[0].name,
+                shown(0, b),
+                unit(0),
+                parts.join(", ")
+            ));
+        }
+    } else {
+        words.push(format!("The fronts reach no common {n1}, so they are compared by hypervolume only."));
+    }
+    let best = (0..members.len()).max_by(|&i, &j| hypervolumes[i].total_cmp(&hypervolumes[j])).unwrap_or(0);
+    words.push(format!(
+        "By hypervolume on the common scale {} dominates the most ({:.4}, against {:.4} for {}).",
+        members[best].name, hypervolumes[best], hypervolumes[0], members[0].name
+    ));
+    let chart = Chart {
+        id: id.clone(),
+        x_label: a0.clone(),
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: a1.clone(),
+            curves: members
+                .iter()
+                .zip(&fronts)
+                .map(|(o, f)| {
+                    let mut points: Vec<(f64, f64)> = f
+                        .iter()
+                        .map(|p| {
+                            let x = if objs[0].1 { -p.0 } else { p.0 };
+                            let y = if objs[1].1 { -p.1 } else { p.1 };
+                            (x * s0, y * s1)
+                        })
+                        .collect();
+                    points.sort_by(|p, q| p.0.total_cmp(&q.0));
+                    Curve { label: o.name.clone(), points, reference: false }
+                })
+                .collect(),
+            markers: true,
+        }],
+        layered: false,
+        log_axes: false,
+    };
+    let caption =
+        format!("The Pareto fronts of {} studies on one set of axes: {a1} against {a0}", members.len());
+    let figure = plain_figure(report, &id, caption, chart.to_svg()?, Vec::new());
+    let names: Vec<&str> = members.iter().map(|o| o.name.as_str()).collect();
+    Ok(StudySection {
+        id: id.clone(),
+        name: id,
+        title: format!("Comparing the fronts: {}", names.join(", ")),
+        kind: "comparison".into(),
+        spec_file: String::new(),
+        note: Some(words.join(" ")),
+        warnings: Vec::new(),
+        warnings_open: true,
+        inputs: data::table("", "", "", &[], Vec::new()),
+        figures: vec![figure],
+        tables: vec![table],
+    })
+}
