@@ -805,7 +805,11 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
         None => HashMap::new(),
         Some(cache) => studies.iter().map(|s| (s.name.clone(), cache.index(&s.name))).collect(),
     };
-    let tasks: Vec<(Task, bool)> = studies.into_iter().flat_map(study::tasks_and_driven).collect();
+    let mut tasks: Vec<(Task, bool)> = Vec::new();
+    for s in studies {
+        // Moved in whole, not grown a task at a time: 100,000 tasks are a lot of bytes to copy.
+        tasks.append(&mut study::tasks_and_driven(s));
+    }
     let statuses: Vec<Status> = parallel_each(&tasks, |(task, driven)| match &cache {
         None => Status::New,
         // Read whole (a hit) while its optimisation was driven above.
