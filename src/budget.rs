@@ -205,7 +205,7 @@ pub enum BudgetError {
     Memory { study: String, label: String, what: String, needed: u64, budget: u64 },
     #[error(
         "{study} / {label}: this run would take about {} on {threads} cores ({tasks} tasks, {steps:.3e} solver steps), \
-         over {}; {advice}",
+         over {}, {advice}",
         duration(*.seconds), duration(*.limit)
     )]
     Time {

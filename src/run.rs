@@ -247,7 +247,8 @@ fn frequency_frame(names: &[&str], points: Vec<FrequencyPoint>) -> Result<DataFr
 /// What `run` did.
 #[derive(Debug, Clone)]
 pub struct RunSummary {
-    /// Distinct tasks computed now (including corrupt entries recomputed) and reused.
+    /// Distinct tasks computed now (including corrupt entries recomputed) and reused, an
+    /// optimisation's evaluations included.
     pub computed: usize,
     pub reused: usize,
     /// Keys whose entries were corrupt, and why.
@@ -444,7 +445,7 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
     let _lease = cache.lease()?;
     // Iterative studies (optimisations) compute their rounds first, so their tasks are known.
-    drive(&mut studies, Some(&cache), true)?;
+    let driven = drive(&mut studies, Some(&cache), true)?;
     let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
     let all: Vec<&Task> = plans.iter().flatten().collect();
     let Evaluated { frames, computed: computed_count, reused, corrupt } = evaluate_within(
@@ -470,7 +471,14 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
     let reports =
         render_reports(&rendered, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
-    Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports, skipped_reports })
+    Ok(RunSummary {
+        computed: computed_count + driven.computed,
+        reused: reused + driven.reused,
+        corrupt,
+        outputs,
+        reports,
+        skipped_reports,
+    })
 }
 
 /// What one shard of a run did.
@@ -525,6 +533,7 @@ pub fn evaluate_batch(
     cache: Option<&Cache>,
     tasks: &[Task],
     compute: bool,
+    tally: &mut Tally,
 ) -> Result<Option<Vec<DataFrame>>, RunError> {
     let Some(cache) = cache else { return Ok(None) };
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
@@ -547,10 +556,12 @@ pub fn evaluate_batch(
     if !missing.is_empty() && !compute {
         return Ok(None);
     }
+    tally.reused += frames.len();
     // Stored as `run` stores them: summary-sized results a pack per batch (one generation's
     // evaluations: two files, not two per candidate), the rest loose.
     let computed: HashMap<String, DataFrame> =
         compute_and_store(cache, &missing, None, None)?.into_iter().collect();
+    tally.computed += computed.len();
     for task in &missing {
         if let Some(frame) = computed.get(&task.key) {
             frames.insert(task.key.as_str(), frame.clone());
@@ -562,12 +573,20 @@ pub fn evaluate_batch(
 /// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that
 /// their tasks are known: computing what is missing when `compute`, else as far as the cache
 /// goes (what `plan`, `results` and `cache gc` see).
-fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<(), RunError> {
+fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<Tally, RunError> {
+    let mut tally = Tally::default();
     for s in studies {
         let name = s.name.clone();
-        s.kind.drive(&name, &mut |tasks| evaluate_batch(cache, tasks, compute))?;
+        s.kind.drive(&name, &mut |tasks| evaluate_batch(cache, tasks, compute, &mut tally))?;
     }
-    Ok(())
+    Ok(tally)
+}
+
+/// Distinct evaluations the batches of a drive computed and read back from the cache.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Tally {
+    pub computed: usize,
+    pub reused: usize,
 }
 
 /// The other studies of `experiments/` in the reports `studies` belong to, read back from the

@@ -36,7 +36,13 @@ fn same_seed_gives_byte_identical_results_and_a_rerun_computes_nothing() {
     let a = Project::with(&[("pareto.yaml", PASSIVE)]);
     let b = Project::with(&[("pareto.yaml", PASSIVE)]);
     let first = a.run_ok();
-    assert!(first.contains("computed"), "{first}");
+    // The count includes the evaluations (8 x 4 candidates, some repeated) beside the 5 full
+    // simulations of the report's designs.
+    let computed: usize = first
+        .lines()
+        .find_map(|l| l.strip_prefix("computed ")?.split(',').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("{first}"));
+    assert!((5 + 16..=5 + 32).contains(&computed), "{first}");
     b.run_ok();
     for args in [&["results", "pareto"][..], &["results", "pareto", "--all", "--format", "json"]] {
         assert_eq!(csv(&a, args), csv(&b, args), "{args:?}");
