@@ -9,7 +9,7 @@ use super::figures::{Chart, Curve, Panel};
 use super::format::{fixed, slug};
 use super::ReportError;
 use crate::results::{Series, StudyOutput};
-use crate::study::optimisation::{ALL_EVALUATIONS, HYPERVOLUME, OPTIMA, PARETO_SET};
+use crate::study::optimisation::{ALL_EVALUATIONS, HYPERVOLUME, LINEAR_REFERENCE, OPTIMA, PARETO_SET};
 use plotters::prelude::*;
 
 /// A column of a study series' frame, nulls as NaN.
@@ -190,8 +190,15 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
         .collect::<Result<Vec<_>, ReportError>>()?
         .into_iter()
         // A reference is placed by its simulation's metrics: none for the linear model's
-        // objectives (h2.*, random.*), which a time response does not give.
+        // objectives (h2.*, random.*), which a time response does not give; those come from
+        // the reference's own linear evaluation, where it is linear.
         .filter(|(_, v)| v.iter().all(|x| x.is_finite()))
+        .chain(o.series.iter().filter_map(|s| {
+            let label = s.label.strip_suffix(LINEAR_REFERENCE)?;
+            let values: Option<Vec<f64>> =
+                metric_names.iter().map(|m| col(o, s, m).ok()?.first().copied()).collect();
+            Some((label.to_string(), values?))
+        }))
         .collect();
     let front_values: Vec<Vec<f64>> =
         metric_names.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;

@@ -544,6 +544,10 @@ enum Stop<E> {
 
 /// A batch evaluator: the frames of the tasks in order, or `None` when they are not all
 /// available (`run::evaluate_batch`).
+/// The label suffix of a reference design evaluated on the linear model (beside its time
+/// response, which keeps the plain label).
+pub const LINEAR_REFERENCE: &str = " (linear model)";
+
 pub type Batch<'a, E> = dyn FnMut(&[Task]) -> Result<Option<Vec<DataFrame>>, E> + 'a;
 
 impl OptimisationStudy {
@@ -896,6 +900,30 @@ impl OptimisationStudy {
                 series: i,
                 kind: TaskKind::Simulation,
                 input: TaskInput::Simulation(sim.clone()),
+            })
+            .chain(self.linear_references(&o.companions))
+            .collect()
+    }
+
+    /// On the linear model's measures (h2.*, random.*) a time response does not place a
+    /// reference design on the front: the references that are linear (the passive optimum, not
+    /// the variable Table 4 design) are evaluated on the linear model as candidates are.
+    fn linear_references(&self, companions: &[(String, Simulation)]) -> Vec<Planned> {
+        if self.linear.is_none() {
+            return Vec::new();
+        }
+        companions
+            .iter()
+            .filter(|(label, sim)| !label.starts_with("Front") && sim.inerter.flywheel().is_none())
+            .enumerate()
+            .map(|(i, (label, sim))| {
+                let task = self.candidate_task("", format!("{label}{LINEAR_REFERENCE}"), sim.clone());
+                Planned {
+                    label: task.label,
+                    series: companions.len() + i,
+                    kind: task.kind,
+                    input: task.input,
+                }
             })
             .collect()
     }
