@@ -319,7 +319,13 @@ pub fn main() -> i32 {
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
         },
     };
-    print!("{out}");
+    let code = match print_out(&out) {
+        Ok(()) => code,
+        Err(e) => {
+            eprintln!("error: writing the standard output: {e}");
+            code.max(1)
+        }
+    };
     // Labels and file names reach messages: no terminal escapes from them.
     match error.map(|m| safe(&m)) {
         // An interrupt is not a failure of the run's input or machinery: say what was kept.
@@ -482,7 +488,9 @@ fn slurm(
     if !submit {
         return (out, None, 0);
     }
-    print!("{out}");
+    if let Err(e) = print_out(&out) {
+        eprintln!("error: writing the standard output: {e}");
+    }
     out.clear();
     install_sigint_handler();
     match crate::slurm::submit_and_wait(&scripts) {
@@ -1131,4 +1139,15 @@ fn parse_road(text: &str, duration: f64) -> Result<Road, UsageError> {
     }
     crate::spec::road_from_text("--road", text, std::path::Path::new("."), duration)
         .map_err(|e| UsageError(e.to_string()))
+}
+
+/// Writes a command's output to stdout. A reader that went away (`inerterlab plan | head`)
+/// ends the output quietly, as ripgrep does, instead of a panic; any other failure is returned.
+fn print_out(text: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
+    }
 }

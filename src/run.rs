@@ -824,15 +824,10 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
         None => HashMap::new(),
         Some(cache) => studies.iter().map(|s| (s.name.clone(), cache.index(&s.name))).collect(),
     };
-    let mut tasks: Vec<(Task, bool)> = Vec::new();
-    for s in studies {
-        // Moved in whole, not grown a task at a time: 100,000 tasks are a lot of bytes to copy.
-        tasks.append(&mut study::tasks_and_driven(s));
-    }
-    let statuses: Vec<Status> = parallel_each(&tasks, |(task, driven)| match &cache {
+    let parts: Vec<study::StudyTasks> = studies.into_iter().map(study::study_tasks).collect();
+    let looked_up: Vec<&Task> = parts.iter().flat_map(|p| p.own.iter().chain(&p.pending)).collect();
+    let mut statuses = parallel_each(&looked_up, |task| match &cache {
         None => Status::New,
-        // Read whole (a hit) while its optimisation was driven above.
-        Some(_) if *driven => Status::Cached,
         Some(cache) => match lookup(cache, task) {
             Lookup::Hit(_) => Status::Cached,
             Lookup::Corrupt(reason) => Status::Corrupt(reason),
@@ -843,8 +838,20 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
                 }
             }
         },
-    });
-    Ok(tasks.into_iter().zip(statuses).map(|((task, _), status)| PlanItem { task, status }).collect())
+    })
+    .into_iter();
+    drop(looked_up);
+    // Moved once into the list, in plan order; the driven evaluations were read whole (hits)
+    // while their optimisation was driven above. 100,000 tasks are a lot of bytes to copy.
+    let mut items =
+        Vec::with_capacity(parts.iter().map(|p| p.own.len() + p.driven.len() + p.pending.len()).sum());
+    for part in parts {
+        let mut looked = |task| PlanItem { task, status: statuses.next().unwrap_or(Status::New) };
+        items.extend(part.own.into_iter().map(&mut looked));
+        items.extend(part.driven.into_iter().map(|task| PlanItem { task, status: Status::Cached }));
+        items.extend(part.pending.into_iter().map(&mut looked));
+    }
+    Ok(items)
 }
 
 /// What changed since the last run of this task's study computed its label, if that run's

@@ -251,3 +251,24 @@ fn a_bad_road_spec_exits_2_and_writes_nothing() {
         assert_eq!(entries, 0, "{dir} written");
     }
 }
+
+/// `inerterlab ... | head`: the reader stops early; the command ends quietly, exit 0, no panic.
+#[test]
+fn a_reader_that_stops_early_ends_the_output_without_a_panic() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    // About 4 MB of CSV, far more than a pipe holds.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_inerterlab"))
+        .args(["inertance", "--flywheel", "table2", "--omega", "0:150:0.002", "--format", "csv"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary runs");
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().expect("piped")).read_line(&mut first).expect("a line");
+    assert!(first.starts_with("omega"), "{first}");
+    let out = child.wait_with_output().expect("it ends");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+}

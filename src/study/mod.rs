@@ -182,19 +182,30 @@ pub fn tasks(study: &Study) -> Vec<Task> {
 /// [`tasks`], and the evaluations an iterative kind has seen (and the first batch it still
 /// needs): what `plan` lists and `cache gc` keeps.
 pub fn tasks_and_evaluations(study: Study) -> Vec<Task> {
-    tasks_and_driven(study).into_iter().map(|(task, _)| task).collect()
+    let StudyTasks { mut own, driven, pending } = study_tasks(study);
+    own.extend(driven);
+    own.extend(pending);
+    own
 }
 
-/// [`tasks_and_evaluations`], each marked `true` when an iterative kind has already read it
-/// from the cache (or computed it) while it was driven, so it needs no second look.
-pub fn tasks_and_driven(study: Study) -> Vec<(Task, bool)> {
-    let mut out: Vec<(Task, bool)> = tasks(&study).into_iter().map(|t| (t, false)).collect();
-    if let StudyKind::Optimisation(s) = study.kind {
-        let (driven, pending) = s.into_evaluation_tasks();
-        out.extend(driven.into_iter().map(|t| (t, true)));
-        out.extend(pending.into_iter().map(|t| (t, false)));
-    }
-    out
+/// A study's tasks in the order `plan` lists them.
+pub struct StudyTasks {
+    /// [`tasks`]: what the kind plans from its spec.
+    pub own: Vec<Task>,
+    /// The evaluations an iterative kind read from the cache (or computed) while it was driven:
+    /// known good, they need no second look.
+    pub driven: Vec<Task>,
+    /// The first batch an iterative kind still needs.
+    pub pending: Vec<Task>,
+}
+
+pub fn study_tasks(study: Study) -> StudyTasks {
+    let own = tasks(&study);
+    let (driven, pending) = match study.kind {
+        StudyKind::Optimisation(s) => s.into_evaluation_tasks(),
+        _ => Default::default(),
+    };
+    StudyTasks { own, driven, pending }
 }
 
 /// A tidy table built row by row: `study`, `configuration`, then number columns in the order
