@@ -318,7 +318,8 @@ fn frequency_frame(names: &[&str], points: Vec<FrequencyPoint>) -> Result<DataFr
 /// What `run` did.
 #[derive(Debug, Clone)]
 pub struct RunSummary {
-    /// Distinct tasks computed now (including corrupt entries recomputed) and reused.
+    /// Distinct tasks computed now (including corrupt entries recomputed) and reused, an
+    /// optimisation's evaluations included.
     pub computed: usize,
     pub reused: usize,
     /// Keys whose entries were corrupt, and why.
@@ -532,7 +533,7 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
     let _lease = cache.lease()?;
     // Iterative studies (optimisations) compute their rounds first, so their tasks are known.
-    drive(&mut studies, Some(&cache), true)?;
+    let driven = drive(&mut studies, Some(&cache), true)?;
     let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
     let all: Vec<&Task> = plans.iter().flatten().collect();
     let Evaluated { frames, computed: computed_count, reused, corrupt } = evaluate_within(
@@ -558,7 +559,14 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
     let reports =
         render_reports(&rendered, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
-    Ok(RunSummary { computed: computed_count, reused, corrupt, outputs, reports, skipped_reports })
+    Ok(RunSummary {
+        computed: computed_count + driven.computed,
+        reused: reused + driven.reused,
+        corrupt,
+        outputs,
+        reports,
+        skipped_reports,
+    })
 }
 
 /// What one shard of a run did.
@@ -613,6 +621,7 @@ pub fn evaluate_batch(
     cache: Option<&Cache>,
     tasks: &[Task],
     compute: bool,
+    tally: &mut Tally,
 ) -> Result<Option<Vec<DataFrame>>, RunError> {
     let Some(cache) = cache else { return Ok(None) };
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
@@ -635,10 +644,12 @@ pub fn evaluate_batch(
     if !missing.is_empty() && !compute {
         return Ok(None);
     }
+    tally.reused += frames.len();
     // Stored as `run` stores them: summary-sized results a pack per batch (one generation's
     // evaluations: two files, not two per candidate), the rest loose.
     let computed: HashMap<String, DataFrame> =
         compute_and_store(cache, &missing, None, None)?.into_iter().collect();
+    tally.computed += computed.len();
     for task in &missing {
         if let Some(frame) = computed.get(&task.key) {
             frames.insert(task.key.as_str(), frame.clone());
@@ -650,12 +661,20 @@ pub fn evaluate_batch(
 /// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that
 /// their tasks are known: computing what is missing when `compute`, else as far as the cache
 /// goes (what `plan`, `results` and `cache gc` see).
-fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<(), RunError> {
+fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<Tally, RunError> {
+    let mut tally = Tally::default();
     for s in studies {
         let name = s.name.clone();
-        s.kind.drive(&name, &mut |tasks| evaluate_batch(cache, tasks, compute))?;
+        s.kind.drive(&name, &mut |tasks| evaluate_batch(cache, tasks, compute, &mut tally))?;
     }
-    Ok(())
+    Ok(tally)
+}
+
+/// Distinct evaluations the batches of a drive computed and read back from the cache.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Tally {
+    pub computed: usize,
+    pub reused: usize,
 }
 
 /// The other studies of `experiments/` in the reports `studies` belong to, read back from the
@@ -910,11 +929,10 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
         None => HashMap::new(),
         Some(cache) => studies.iter().map(|s| (s.name.clone(), cache.index(&s.name))).collect(),
     };
-    let tasks: Vec<(Task, bool)> = studies.into_iter().flat_map(study::tasks_and_driven).collect();
-    let statuses: Vec<Status> = parallel_each(&tasks, |(task, driven)| match &cache {
+    let parts: Vec<study::StudyTasks> = studies.into_iter().map(study::study_tasks).collect();
+    let looked_up: Vec<&Task> = parts.iter().flat_map(|p| p.own.iter().chain(&p.pending)).collect();
+    let mut statuses = parallel_each(&looked_up, |task| match &cache {
         None => Status::New,
-        // Read whole (a hit) while its optimisation was driven above.
-        Some(_) if *driven => Status::Cached,
         Some(cache) => match lookup_as(cache, task, false) {
             Lookup::Hit(_) => Status::Cached,
             Lookup::Corrupt(reason) => Status::Corrupt(reason),
@@ -925,8 +943,20 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
                 }
             }
         },
-    });
-    Ok(tasks.into_iter().zip(statuses).map(|((task, _), status)| PlanItem { task, status }).collect())
+    })
+    .into_iter();
+    drop(looked_up);
+    // Moved once into the list, in plan order; the driven evaluations were read whole (hits)
+    // while their optimisation was driven above. 100,000 tasks are a lot of bytes to copy.
+    let mut items =
+        Vec::with_capacity(parts.iter().map(|p| p.own.len() + p.driven.len() + p.pending.len()).sum());
+    for part in parts {
+        let mut looked = |task| PlanItem { task, status: statuses.next().unwrap_or(Status::New) };
+        items.extend(part.own.into_iter().map(&mut looked));
+        items.extend(part.driven.into_iter().map(|task| PlanItem { task, status: Status::Cached }));
+        items.extend(part.pending.into_iter().map(&mut looked));
+    }
+    Ok(items)
 }
 
 /// What changed since the last run of this task's study computed its label, if that run's
