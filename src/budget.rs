@@ -34,8 +34,9 @@ pub const HELD_BYTES_PER_VALUE: u64 = 4 * 8 + 16 + 2 * 16;
 pub const TASK_OVERHEAD_BYTES: u64 = 64 * 1024;
 /// Bytes a streamed simulation costs at its peak, whatever its length: the chunk of samples
 /// being filled, its frame, the Parquet row group being encoded, and on reading back a chunk
-/// decoded and its columns (a few copies of one 3 MiB chunk, rounded up).
-pub const STREAMED_PEAK_BYTES: u64 = 12 * CHUNK_BYTES;
+/// decoded and its columns, plus its share of the process (a run of two 1e8-sample
+/// configurations peaked at 99.7 MiB, `/usr/bin/time -v`, release; rounded up to 60 MiB each).
+pub const STREAMED_PEAK_BYTES: u64 = 20 * CHUNK_BYTES;
 /// Bytes of one chunk of a simulation's six f64 columns.
 const CHUNK_BYTES: u64 = (crate::model::quarter_car::CHUNK_ROWS * 6 * 8) as u64;
 /// Bytes a long series keeps for the reports: its plot subsample (`results::plot_rows`), at
