@@ -11,6 +11,52 @@
 use std::f64::consts::PI;
 use std::fmt;
 
+/// What Eq 7's balance and Eqs 2, 3, 6's inertance need that depends on neither the speed nor
+/// the sliders' position, computed once (`FlywheelDesign::speed_independent`): the solver
+/// evaluates b(omega) at every stage of every step, and recomputing (2 pi / p)^2, rho pi t^3 / 6
+/// and t^2 / 10 there costs three divisions each time. The one home of Eq 7 and of b(e); each
+/// factor is the design's own value, so the results are the same to the last bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedIndependent {
+    /// rho pi t^3 = 6 m
+    centrifugal: f64,
+    /// 6 k
+    six_spring: f64,
+    /// r_0 = d_i/2 + a + t/2
+    rest_radius: f64,
+    /// (2 pi / p)^2
+    gain: f64,
+    /// n
+    slots: f64,
+    /// m = rho pi t^3 / 6
+    slider_mass: f64,
+    /// t^2 / 10, a slider's spin term of Eq 6
+    spin: f64,
+    /// J_flywheel - n J_hollow_slot
+    fixed_inertia: f64,
+}
+
+impl SpeedIndependent {
+    /// Eq 7: e = m w^2 r_0 / (k - m w^2), written with 6 m = rho pi t^3; infinite from the
+    /// critical speed on.
+    #[inline]
+    pub fn free_slider_position(&self, omega: f64) -> f64 {
+        let centrifugal = self.centrifugal * omega * omega;
+        let denominator = self.six_spring - centrifugal;
+        if denominator <= 0.0 {
+            return f64::INFINITY;
+        }
+        centrifugal / denominator * self.rest_radius
+    }
+
+    /// b = (2 pi / p)^2 (J_fixed + n m [t^2/10 + (r_0 + e)^2]) (Eqs 2, 3, 6).
+    #[inline]
+    pub fn inertance_at_position(&self, slider_position: f64) -> f64 {
+        let slider = self.slider_mass * (self.spin + (self.rest_radius + slider_position).powi(2));
+        self.gain * (self.fixed_inertia + self.slots * slider)
+    }
+}
+
 /// The design parameters of Table 1/Table 2, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -170,12 +216,23 @@ impl FlywheelDesign {
     /// Eq 7 without the clamp of Eq 8: the quasi-static balance m w^2 (r_0 + e) = k e solved
     /// for e. Infinite at and past the critical speed sqrt(k/m), where no balance exists.
     pub fn free_slider_position(&self, omega: f64) -> f64 {
-        let centrifugal = self.density * PI * self.thickness.powi(3) * omega * omega;
-        let denominator = 6.0 * self.spring_constant - centrifugal;
-        if denominator <= 0.0 {
-            return f64::INFINITY;
+        self.speed_independent(0.0).free_slider_position(omega)
+    }
+
+    /// The parts of Eqs 2, 3, 6 and 7 that depend on neither the speed nor the sliders'
+    /// position, with `fixed_inertia` (`fixed_inertia()`, which the caller may have at hand).
+    pub fn speed_independent(&self, fixed_inertia: f64) -> SpeedIndependent {
+        let t = self.thickness;
+        SpeedIndependent {
+            centrifugal: self.density * PI * t.powi(3),
+            six_spring: 6.0 * self.spring_constant,
+            rest_radius: self.slider_rest_radius(),
+            gain: self.ball_screw_gain(),
+            slots: self.slot_count as f64,
+            slider_mass: self.slider_mass(),
+            spin: t * t / 10.0,
+            fixed_inertia,
         }
-        centrifugal / denominator * self.slider_rest_radius()
     }
 
     /// de/domega of Eq 7 without the clamp: with m = rho pi t^3 / 6, e = m w^2 r_0 / (k - m w^2),
@@ -287,8 +344,7 @@ impl FlywheelDesign {
     /// b = (2 pi / p)^2 (fixed + n J_slider(e)) (Eqs 2-3), given `fixed_inertia()` computed once,
     /// so the solver's inner loop does not re-evaluate Eqs 4-5 at every step stage.
     pub fn inertance_with_fixed_part(&self, fixed_inertia: f64, slider_position: f64) -> f64 {
-        let n = self.slot_count as f64;
-        self.ball_screw_gain() * (fixed_inertia + n * self.slider_inertia(slider_position))
+        self.speed_independent(fixed_inertia).inertance_at_position(slider_position)
     }
 
     /// Checks a design. Errors for values no equation can use; warnings for designs that the

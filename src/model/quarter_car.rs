@@ -272,13 +272,22 @@ impl<const N: usize> QuarterCar<N> {
 
     /// Eqs 9-10 solved for (z_s'', z_u''), the inerter's force in its model.
     pub fn accelerations(&self, t: f64, y: &[f64; N], mode: SliderMode) -> (f64, f64) {
+        let (body, wheel, _, _) = self.accelerations_and_loads(t, y, mode);
+        (body, wheel)
+    }
+
+    /// (z_s'', z_u'') with the inerter's coefficient b of the relative acceleration and the
+    /// dynamic tyre load they come from, so a sample reads them without evaluating them again.
+    fn accelerations_and_loads(&self, t: f64, y: &[f64; N], mode: SliderMode) -> (f64, f64, f64, f64) {
         let v = &self.vehicle;
         let (b, rest) = match self.inerter {
             Across::Constant(b) => (b, 0.0),
             Across::Flywheel(ref f) => f.force_terms(y[3] - y[1], Self::slider(y), mode),
         };
         let suspension = v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]) + rest;
-        two_masses(v, b, suspension, self.dynamic_tire_load(t, y))
+        let tire = self.dynamic_tire_load(t, y);
+        let (body, wheel) = two_masses(v, b, suspension, tire);
+        (body, wheel, b, tire)
     }
 
     pub fn dynamic_tire_load(&self, t: f64, y: &[f64; N]) -> f64 {
@@ -387,8 +396,13 @@ pub trait Signals<const N: usize>: HybridSystem<N, Mode = SliderMode> {
 
 impl<const N: usize> Signals<N> for QuarterCar<N> {
     fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5] {
-        let body = self.accelerations(t, y, mode).0;
-        [body, self.dynamic_tire_load(t, y), y[0] - y[2], self.inertance(y, mode), self.flywheel_speed(y)]
+        let (body, _, coefficient, tire) = self.accelerations_and_loads(t, y, mode);
+        // The force's coefficient is the flywheel's b except in the momentum model.
+        let b = match self.inerter {
+            Across::Flywheel(ref f) if f.model() != VariableModel::QuasiStatic => self.inertance(y, mode),
+            _ => coefficient,
+        };
+        [body, tire, y[0] - y[2], b, self.flywheel_speed(y)]
     }
 }
 

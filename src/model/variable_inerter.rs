@@ -28,7 +28,7 @@
 //! picture. An impact keeps e and omega, so the angular momentum and the force on the car have no
 //! jump of impulse; only the sliders' radial kinetic energy n m e'^2 / 2 is lost.
 
-use super::flywheel::{FlywheelDesign, GeometryWarning};
+use super::flywheel::{FlywheelDesign, GeometryWarning, SpeedIndependent};
 use super::quarter_car::SliderMode;
 use std::f64::consts::PI;
 
@@ -159,7 +159,8 @@ pub struct FlywheelInerter {
     /// 2 pi / p [rad/m]
     screw: f64,
     pub stop_speed: f64,
-    fixed_inertia: f64,
+    /// Eq 7's and b(e)'s constants.
+    constants: SpeedIndependent,
     max_inertance: f64,
     travel: f64,
 }
@@ -170,7 +171,7 @@ impl FlywheelInerter {
         FlywheelInerter {
             screw: 2.0 * PI / flywheel.pitch,
             stop_speed: flywheel.stop_speed(),
-            fixed_inertia: flywheel.fixed_inertia(),
+            constants: flywheel.speed_independent(flywheel.fixed_inertia()),
             max_inertance: flywheel.inertance_range().1,
             travel: flywheel.slider_travel(),
             design: flywheel,
@@ -193,8 +194,8 @@ impl FlywheelInerter {
         match mode {
             SliderMode::AtStop => self.max_inertance,
             SliderMode::Free => {
-                let e = self.design.free_slider_position(omega).min(self.cap());
-                self.design.inertance_with_fixed_part(self.fixed_inertia, e)
+                let e = self.constants.free_slider_position(omega).min(self.cap());
+                self.constants.inertance_at_position(e)
             }
         }
     }
@@ -210,21 +211,20 @@ impl FlywheelInerter {
         match mode {
             SliderMode::AtStop => self.max_inertance,
             SliderMode::Free => {
-                let free = self.design.free_slider_position(omega);
+                let free = self.constants.free_slider_position(omega);
                 let (e, rate) = if free < self.cap() {
                     (free, self.design.free_slider_position_rate(omega))
                 } else {
                     (self.cap(), 0.0)
                 };
-                self.design.inertance_with_fixed_part(self.fixed_inertia, e)
-                    + omega * self.design.inertance_rate_with(e, rate)
+                self.constants.inertance_at_position(e) + omega * self.design.inertance_rate_with(e, rate)
             }
         }
     }
 
     /// b = (2 pi / p)^2 J(e) with the sliders at `e` (Eqs 2, 3, 6).
     fn inertance_at_position(&self, e: f64) -> f64 {
-        self.design.inertance_with_fixed_part(self.fixed_inertia, e)
+        self.constants.inertance_at_position(e)
     }
 
     /// The force across the inerter as (coefficient of the relative acceleration, the rest):

@@ -3,7 +3,7 @@
 //! nothing, so a copied template can change the look but never the numbers.
 
 use super::explain;
-use super::figures::{Chart, Curve, Panel};
+use super::figures::{first_seen, Chart, Curve, Key, Panel, PALETTE_COLOURS};
 use super::format::{fixed, input, signed, slug};
 use super::glossary;
 use super::ReportError;
@@ -621,7 +621,7 @@ fn inertance_sweep(
         for (w, _) in &curve {
             omega_span = (omega_span.0.min(*w), omega_span.1.max(*w));
         }
-        curves.push(Curve { label: label.clone(), points: curve, reference: false });
+        curves.push(Curve { label: label.clone(), points: curve, reference: false, key: None });
         let b = column(o, s, "inertance")?;
         let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
         let b_max = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -646,6 +646,7 @@ fn inertance_sweep(
             ),
             points: vec![(omega_span.0, lo), (w1, lo), (w2, hi), (omega_span.1, hi)],
             reference: true,
+            key: None,
         });
     }
     let (id, number) = match (paper_numbering, o.figure) {
@@ -729,6 +730,10 @@ fn paper_cell(v: Option<&Value>, scale: f64, decimals: usize) -> String {
 
 /// Length of the close-up panel of the time plots [s].
 const ZOOM_SECONDS: f64 = 0.3;
+/// The close-up of a bump: from this long before the tyre meets it [s] ...
+const BUMP_LEAD: f64 = 0.1;
+/// ... to this long after [s] (the bump's transient, not the body's slow settling).
+const BUMP_ZOOM_SECONDS: f64 = 1.0;
 
 /// Above this many simulations a quarter-car study's time plots show only the extremes of each
 /// configuration's grid (its first and last point): more curves than this cannot be told apart.
@@ -819,7 +824,8 @@ pub(crate) fn against_figure(
             &own[..]
         }
     };
-    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    // (label, key, rows) of each curve.
+    let mut groups: Vec<(String, Key, Vec<usize>)> = Vec::new();
     for (row, config) in configs.iter().enumerate() {
         if xs.get(row).copied().flatten().is_none() {
             continue;
@@ -827,11 +833,20 @@ pub(crate) fn against_figure(
         let others: Vec<(&String, Option<f64>)> =
             o.varied.iter().filter(|p| *p != x).map(|p| (p, input(p).get(row).copied().flatten())).collect();
         let label = curve_label(config, &others);
-        match groups.iter_mut().find(|(l, _)| *l == label) {
-            Some((_, rows)) => rows.push(row),
-            None => groups.push((label, vec![row])),
+        match groups.iter_mut().find(|(l, _, _)| *l == label) {
+            Some((_, _, rows)) => rows.push(row),
+            None => {
+                let variant = curve_label("", &others).trim_start_matches(", ").to_string();
+                groups.push((label, Key { group: config.clone(), variant }, vec![row]))
+            }
         }
     }
+    // More curves than colours (3 configurations on 5 roads): a colour per configuration and a
+    // dash and marker per value of the other inputs, or colours would repeat.
+    let distinct = |f: fn(&Key) -> &str| first_seen(groups.iter().map(|(_, k, _)| f(k))).len();
+    let keyed = groups.len() > PALETTE_COLOURS
+        && distinct(|k| k.group.as_str()) > 1
+        && distinct(|k| k.variant.as_str()) > 1;
     let x_scale = param_info(crate::inputs::leaf(x)).display_scale;
     let mut panels = Vec::new();
     let mut labels = Vec::new();
@@ -840,11 +855,11 @@ pub(crate) fn against_figure(
         let values = summary_numbers(o, y)?;
         let curves = groups
             .iter()
-            .map(|(label, rows)| {
+            .map(|(label, key, rows)| {
                 let mut points: Vec<(f64, f64)> =
                     rows.iter().filter_map(|&r| Some((xs[r]? * x_scale, values[r]? * q.scale))).collect();
                 points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                Curve { label: label.clone(), points, reference: false }
+                Curve { label: label.clone(), points, reference: false, key: keyed.then(|| key.clone()) }
             })
             .collect();
         panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
@@ -1021,6 +1036,7 @@ fn time_figures(
                     label: s.label.clone(),
                     points: points(o, s, "time", col, 1.0, 1.0)?,
                     reference: false,
+                    key: None,
                 })
             })
             .collect::<Result<Vec<_>, ReportError>>()?;
@@ -1028,30 +1044,43 @@ fn time_figures(
             Some(n) if i < 2 => (format!("fig{}", n + i as u32), format!("Fig. {}", n + i as u32)),
             _ => (format!("{base}-{}", slug(col)), String::new()),
         };
-        // The step's transient is over in a fraction of a second: a second panel shows it close up.
-        let zoom: Vec<Curve> = curves
-            .iter()
-            .map(|c| Curve {
-                label: c.label.clone(),
-                points: c.points.iter().copied().filter(|(t, _)| *t <= ZOOM_SECONDS).collect(),
-                reference: false,
-            })
-            .collect();
         let duration = curves.iter().flat_map(|c| c.points.last()).map(|p| p.0).fold(0.0, f64::max);
+        // The step's transient is over in a fraction of a second, a bump's within about a second
+        // of the tyre meeting it: a second panel shows it close up. A random road has none.
+        let road = o.inputs.get("road");
+        let step_road = road.is_none_or(|r| r.get("step").is_some());
+        let bump_start =
+            road.and_then(|r| r.get("bump")).and_then(|b| b.get("start")).and_then(Value::as_f64);
+        let zoom = match bump_start {
+            Some(start) => Some(((start - BUMP_LEAD).max(0.0), start + BUMP_ZOOM_SECONDS)),
+            None => step_road.then_some((0.0, ZOOM_SECONDS)),
+        }
+        .filter(|(from, to)| duration > 2.0 * (to - from));
+        let zoomed: Option<Vec<Curve>> = zoom.map(|(from, to)| {
+            curves
+                .iter()
+                .map(|c| Curve {
+                    label: c.label.clone(),
+                    points: c.points.iter().copied().filter(|(t, _)| *t >= from && *t <= to).collect(),
+                    reference: false,
+                    key: None,
+                })
+                .collect()
+        });
         let mut panels =
             vec![Panel { title: "Whole run".into(), y_label: y_label.to_string(), curves, markers: false }];
-        // Only the step's transient sits in the first instants; another road's (a bump at 0.5 s,
-        // a random road fading in) would show a flat line there.
-        let step_road = o.inputs.get("road").is_none_or(|r| r.get("step").is_some());
-        if step_road && duration > 2.0 * ZOOM_SECONDS {
-            panels.push(Panel {
-                title: format!("First {} s", input(ZOOM_SECONDS)),
+        match (zoom, zoomed) {
+            (Some((from, to)), Some(curves)) => panels.push(Panel {
+                title: if from == 0.0 {
+                    format!("First {} s", input(to))
+                } else {
+                    format!("From {} s to {} s, the bump", input(from), input(to))
+                },
                 y_label: y_label.to_string(),
-                curves: zoom,
+                curves,
                 markers: false,
-            });
-        } else {
-            panels[0].title.clear();
+            }),
+            _ => panels[0].title.clear(),
         }
         let chart =
             Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true, log_axes: false };
@@ -1209,6 +1238,7 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
             label: String::new(),
             points: x.iter().copied().zip(cols[c].iter().copied()).collect(),
             reference: false,
+            key: None,
         };
         let id = format!("{base}-{}", slug(&s.label));
         let chart = Chart {

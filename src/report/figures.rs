@@ -15,6 +15,17 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
     /// Drawn dashed in black: a reference (the paper's values), not a result.
     pub reference: bool,
+    /// A colour per group and a dash and marker per variant, for more curves than colours.
+    pub key: Option<Key>,
+}
+
+/// Tells curves apart when one colour each would repeat (15 curves, 7 colours): a colour per
+/// `group` (a configuration), a dash pattern and marker shape per `variant` (a value of another
+/// varied input). The legend then lists the groups and the variants, not every combination.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Key {
+    pub group: String,
+    pub variant: String,
 }
 
 /// One panel: a y axis and its curves (panels share the x axis label).
@@ -60,22 +71,40 @@ const PALETTE: [RGBColor; 7] = [
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
 ];
+/// How many curves get a colour each before colours would repeat.
+pub const PALETTE_COLOURS: usize = PALETTE.len();
+/// (dash, gap) in CSS pixels of a keyed curve's variant; the first is solid.
+const DASHES: [(u32, u32); 5] = [(0, 0), (14, 6), (5, 5), (2, 4), (24, 5)];
+/// Marker shapes, one per variant (the first the plain dot of unkeyed curves).
+const MARKERS: usize = 5;
+
+/// How one curve, or one legend entry, is drawn.
+#[derive(Debug, Clone, Copy)]
+struct Look {
+    colour: RGBColor,
+    width: u32,
+    /// Index into DASHES.
+    dash: usize,
+    /// Marker shape index.
+    marker: usize,
+    reference: bool,
+}
+
+/// One legend entry: its text, how it is drawn, and whether it shows a marker.
+struct Entry {
+    label: String,
+    look: Look,
+    marker: bool,
+}
+
 /// Above this many points a curve is thinned (per-bucket min and max kept, so peaks survive).
 const MAX_POINTS: usize = 2400;
 
 impl Chart {
     /// Draws the chart and returns the SVG document.
     pub fn to_svg(&self) -> Result<String, ReportError> {
-        let labels: Vec<&str> = self
-            .panels
-            .iter()
-            .flat_map(|p| p.curves.iter().map(|c| c.label.as_str()))
-            .fold(Vec::new(), |mut seen, l| {
-                if !seen.contains(&l) {
-                    seen.push(l);
-                }
-                seen
-            });
+        let entries = self.legend();
+        let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
         let legend_rows = legend_layout(&labels).last().map_or(0, |(row, _)| row + 1);
         let legend_height = if labels.len() > 1 || labels.iter().any(|l| !l.is_empty()) {
             (12 + 24 * legend_rows as u32) * S
@@ -84,7 +113,7 @@ impl Chart {
         };
         let height = PANEL_HEIGHT * self.panels.len().max(1) as u32 + legend_height;
         let mut svg = String::new();
-        self.draw(&mut svg, height, legend_height, &labels)
+        self.draw(&mut svg, height, legend_height, &entries)
             .map_err(|reason| ReportError::Plot { figure: self.id.clone(), reason })?;
         // Drawn at S units per pixel: the root element gets the size in CSS pixels, the viewBox
         // keeps the drawing units, so viewers that honour width/height show it at report width.
@@ -98,15 +127,80 @@ impl Chart {
         }
     }
 
-    fn draw(&self, svg: &mut String, height: u32, legend_height: u32, labels: &[&str]) -> Result<(), String> {
+    /// The distinct labels of unkeyed curves, and the groups and variants of keyed ones, each in
+    /// order of first appearance.
+    fn names(&self) -> Names<'_> {
+        let curves = || self.panels.iter().flat_map(|p| &p.curves);
+        let keys = || curves().filter_map(|c| c.key.as_ref());
+        Names {
+            labels: first_seen(curves().filter(|c| c.key.is_none()).map(|c| c.label.as_str())),
+            groups: first_seen(keys().map(|k| k.group.as_str())),
+            variants: first_seen(keys().map(|k| k.variant.as_str())),
+        }
+    }
+
+    /// How `curve` is drawn: its label's colour, or its group's colour and its variant's dash
+    /// and marker.
+    fn look(&self, curve: &Curve, names: &Names) -> Look {
+        let at = |list: &[&str], s: &str| list.iter().position(|l| *l == s).unwrap_or(0);
+        let (colour, variant, count) = match &curve.key {
+            Some(k) => (at(&names.groups, &k.group), at(&names.variants, &k.variant), names.groups.len()),
+            None => (at(&names.labels, &curve.label), 0, names.labels.len()),
+        };
+        Look {
+            colour: PALETTE[colour % PALETTE.len()],
+            width: stroke(colour, count, self.layered),
+            dash: variant % DASHES.len(),
+            marker: variant % MARKERS,
+            reference: curve.reference,
+        }
+    }
+
+    /// The legend: each unkeyed label with its curve's look, then each group in its colour and
+    /// each variant in black with its dash (and marker, when the panels mark points).
+    fn legend(&self) -> Vec<Entry> {
+        let names = self.names();
+        let marked = self.panels.iter().any(|p| p.markers);
+        let curves = || self.panels.iter().flat_map(|p| &p.curves);
+        let mut entries = Vec::new();
+        for label in &names.labels {
+            if let Some(c) = curves().find(|c| c.key.is_none() && c.label == *label) {
+                entries.push(Entry { label: label.to_string(), look: self.look(c, &names), marker: false });
+            }
+        }
+        for (g, group) in names.groups.iter().enumerate() {
+            let look = Look {
+                colour: PALETTE[g % PALETTE.len()],
+                width: stroke(g, names.groups.len(), self.layered),
+                dash: 0,
+                marker: 0,
+                reference: false,
+            };
+            entries.push(Entry { label: group.to_string(), look, marker: false });
+        }
+        for (v, variant) in names.variants.iter().enumerate() {
+            let look = Look {
+                colour: BLACK,
+                width: 2 * S,
+                dash: v % DASHES.len(),
+                marker: v % MARKERS,
+                reference: false,
+            };
+            entries.push(Entry { label: variant.to_string(), look, marker: marked });
+        }
+        entries
+    }
+
+    fn draw(
+        &self,
+        svg: &mut String,
+        height: u32,
+        legend_height: u32,
+        entries: &[Entry],
+    ) -> Result<(), String> {
         let err = |e: &dyn std::fmt::Display| e.to_string();
-        let references: Vec<&str> = self
-            .panels
-            .iter()
-            .flat_map(|p| &p.curves)
-            .filter(|c| c.reference)
-            .map(|c| c.label.as_str())
-            .collect();
+        let names = self.names();
+        let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
         // Log axes: the panels are drawn in log10 coordinates, ticks labelled with 10^v.
         let logged: Vec<Panel>;
         let panels = if self.log_axes {
@@ -151,7 +245,6 @@ impl Chart {
                 .draw()
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
-                let index = labels.iter().position(|l| *l == curve.label).unwrap_or(0);
                 if curve.reference {
                     let dash = DashedLineSeries::new(
                         visible(&curve.points, &xr, &yr),
@@ -162,36 +255,49 @@ impl Chart {
                     chart.draw_series(dash).map_err(|e| err(&e))?;
                     continue;
                 }
-                let style =
-                    PALETTE[index % PALETTE.len()].stroke_width(stroke(index, labels.len(), self.layered));
+                let look = self.look(curve, &names);
+                let style = look.colour.stroke_width(look.width);
                 let points = visible(&curve.points, &xr, &yr);
-                chart.draw_series(LineSeries::new(thin(&points), style)).map_err(|e| err(&e))?;
+                match DASHES[look.dash] {
+                    (0, _) => chart.draw_series(LineSeries::new(thin(&points), style)).map(|_| ()),
+                    (dash, gap) => chart
+                        .draw_series(DashedLineSeries::new(thin(&points), dash * S, gap * S, style))
+                        .map(|_| ()),
+                }
+                .map_err(|e| err(&e))?;
                 if panel.markers {
-                    let color = PALETTE[index % PALETTE.len()];
-                    chart
-                        .draw_series(points.iter().map(|&p| Circle::new(p, 4 * S, color.filled())))
-                        .map_err(|e| err(&e))?;
+                    for &p in &points {
+                        draw_marker(chart.plotting_area(), p, &look)?;
+                    }
                 }
             }
         }
         if legend_height > 0 {
-            for (i, (row, x)) in legend_layout(labels).into_iter().enumerate() {
+            for (entry, (row, x)) in entries.iter().zip(legend_layout(&labels)) {
                 let y = (14 + 24 * row as i32) * SI;
-                if references.contains(&labels[i]) {
-                    for (x0, x1) in [(x, x + 10 * SI), (x + 16 * SI, x + 26 * SI)] {
-                        let dash = PathElement::new(vec![(x0, y), (x1, y)], reference_style());
-                        legend.draw(&dash).map_err(|e| err(&e))?;
-                    }
+                let segments: Vec<(i32, i32)> = match (entry.look.reference, DASHES[entry.look.dash]) {
+                    (true, _) => vec![(x, x + 10 * SI), (x + 16 * SI, x + 26 * SI)],
+                    (false, (0, _)) => vec![(x, x + 28 * SI)],
+                    (false, (dash, gap)) => (0..)
+                        .map(|k| x + k * (dash + gap) as i32 * SI)
+                        .take_while(|x0| *x0 < x + 28 * SI)
+                        .map(|x0| (x0, (x0 + dash as i32 * SI).min(x + 28 * SI)))
+                        .collect(),
+                };
+                let style = if entry.look.reference {
+                    reference_style()
                 } else {
-                    let style =
-                        PALETTE[i % PALETTE.len()].stroke_width(stroke(i, labels.len(), self.layered) + S);
-                    legend
-                        .draw(&PathElement::new(vec![(x, y), (x + 28 * SI, y)], style))
-                        .map_err(|e| err(&e))?;
+                    entry.look.colour.stroke_width(entry.look.width + S)
+                };
+                for (x0, x1) in segments {
+                    legend.draw(&PathElement::new(vec![(x0, y), (x1, y)], style)).map_err(|e| err(&e))?;
+                }
+                if entry.marker {
+                    draw_marker(&legend, (x + 14 * SI, y), &entry.look)?;
                 }
                 legend
                     .draw(&Text::new(
-                        labels[i].to_string(),
+                        entry.label.clone(),
                         (x + 36 * SI, y),
                         (FONT, 16 * S).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center)),
                     ))
@@ -201,6 +307,41 @@ impl Chart {
         root.present().map_err(|e| err(&e))?;
         Ok(())
     }
+}
+
+/// The distinct names a chart's curves are told apart by (`Chart::names`).
+struct Names<'a> {
+    labels: Vec<&'a str>,
+    groups: Vec<&'a str>,
+    variants: Vec<&'a str>,
+}
+
+/// The distinct items in order of first appearance.
+pub(crate) fn first_seen<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    items.fold(Vec::new(), |mut seen, l| {
+        if !seen.contains(&l) {
+            seen.push(l);
+        }
+        seen
+    })
+}
+
+/// Marks one point in `look`'s colour and shape: dot, triangle, square, cross, ring.
+fn draw_marker<DB: DrawingBackend, CT: CoordTranslate>(
+    area: &DrawingArea<DB, CT>,
+    at: CT::From,
+    look: &Look,
+) -> Result<(), String> {
+    let (filled, line) = (look.colour.filled(), look.colour.stroke_width(S));
+    let r = 4 * SI;
+    match look.marker {
+        0 => area.draw(&Circle::new(at, 4 * S, filled)),
+        1 => area.draw(&TriangleMarker::new(at, 5 * SI, filled)),
+        2 => area.draw(&(EmptyElement::at(at) + Rectangle::new([(-r, -r), (r, r)], filled))),
+        3 => area.draw(&Cross::new(at, r, line)),
+        _ => area.draw(&Circle::new(at, 4 * S, line)),
+    }
+    .map_err(|e| e.to_string())
 }
 
 /// A panel in log10 coordinates (points with x or y <= 0 have no place on it).
@@ -412,6 +553,7 @@ mod tests {
                     label: "<script>".into(),
                     points: vec![(0.0, 1.0), (1.0, 2.0)],
                     reference: false,
+                    key: None,
                 }],
                 markers: true,
             }],
@@ -468,6 +610,7 @@ mod tests {
                             label: String::new(),
                             points: xs.iter().zip(ys.iter()).map(|(&x, &y)| (x, y)).collect(),
                             reference: false,
+                            key: None,
                         }],
                     }],
                 })

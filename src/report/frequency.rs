@@ -91,6 +91,7 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
                     label: s.label.clone(),
                     points: f.into_iter().zip(g).collect(),
                     reference: is_reference,
+                    key: None,
                 });
             }
             panels.push(Panel { title: String::new(), y_label: axis.into(), curves, markers: false });

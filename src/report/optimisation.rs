@@ -234,6 +234,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
                 label: String::new(),
                 points: gens.iter().copied().zip(hvs.iter().copied()).collect(),
                 reference: false,
+                key: None,
             }],
             markers: gens.len() <= 30,
         }],
@@ -264,6 +265,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
                         label: s.label.clone(),
                         points: t.into_iter().zip(y).filter(|(t, _)| *t <= 1.5).collect(),
                         reference: !s.label.starts_with("Front"),
+                        key: None,
                     })
                 })
                 .collect::<Result<Vec<_>, ReportError>>()?;
@@ -419,6 +421,7 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
             label: String::new(),
             points: x.iter().copied().zip(y.iter().map(|v| v * scale)).collect(),
             reference: false,
+            key: None,
         }],
         markers: true,
     }];
@@ -432,6 +435,7 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
                 label: String::new(),
                 points: x.iter().copied().zip(c.iter().map(|v| v * vp.display_scale)).collect(),
                 reference: false,
+                key: None,
             }],
             markers: true,
         });

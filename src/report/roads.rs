@@ -76,12 +76,22 @@ pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<super::d
     let in_space = roads
         .iter()
         .all(|(_, r)| r.speed.is_some() && !matches!(r.profile, Profile::Sine(_) | Profile::Sweep(_)));
+    // A bump is a metre or so of a long run: the figure ends at twice the farthest bump's end
+    // (at most SHOWN_DISTANCE), so it is drawn wide enough to see its shape.
+    let bump_end = |road: &Road| match &road.profile {
+        Profile::Bump(b) => Some(b.start * road.speed.unwrap_or(1.0) + b.length),
+        _ => None,
+    };
+    let shown = match roads.iter().map(|(_, r)| bump_end(r)).collect::<Option<Vec<f64>>>() {
+        Some(ends) if in_space => (2.0 * ends.iter().copied().fold(0.0, f64::max)).min(SHOWN_DISTANCE),
+        _ => SHOWN_DISTANCE,
+    };
     let curves = roads
         .iter()
         .map(|(label, road)| {
             let track = road.track(duration).map_err(|e| data_err(o, e.to_string()))?;
             let speed = road.speed.unwrap_or(1.0);
-            let end = if in_space { duration.min(SHOWN_DISTANCE / speed) } else { duration };
+            let end = if in_space { duration.min(shown / speed) } else { duration };
             let n = 4000;
             let points = (0..=n)
                 .map(|i| {
@@ -90,7 +100,7 @@ pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<super::d
                     (x, 1e3 * track.displacement(t))
                 })
                 .collect();
-            Ok(Curve { label: label.clone(), points, reference: false })
+            Ok(Curve { label: label.clone(), points, reference: false, key: None })
         })
         .collect::<Result<Vec<_>, ReportError>>()?;
     let x_label = if in_space { "Distance along the road x (m)" } else { "Time t (s)" };
@@ -107,8 +117,7 @@ pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<super::d
         layered: true,
         log_axes: false,
     };
-    let what =
-        if in_space { format!("over its first {} m", input(SHOWN_DISTANCE)) } else { "over the run".into() };
+    let what = if in_space { format!("over its first {} m", input(shown)) } else { "over the run".into() };
     figures.push(figure(report, &id, "", format!("The road under the tyre {what}: {}", o.title), chart)?);
     if let Some(psd) = psd_figure(o, report, &roads, duration)? {
         figures.push(psd);
@@ -141,7 +150,7 @@ fn psd_figure(
         let points = log_spaced(&all, 60);
         let class = iso8608::class_of(r.roughness, r.waviness).map(String::from);
         let label = class.map_or_else(|| format!("Gd(n0) = {:e} m³", r.roughness), |c| format!("class {c}"));
-        curves.push(Curve { label: format!("{label}: generated"), points, reference: false });
+        curves.push(Curve { label: format!("{label}: generated"), points, reference: false, key: None });
     }
     if curves.is_empty() {
         return Ok(None);
@@ -156,6 +165,7 @@ fn psd_figure(
             label: "class boundaries (A to F, lower)".into(),
             points: line(lo),
             reference: true,
+            key: None,
         });
     }
     let id = format!("{}-psd", slug(&o.name));
