@@ -660,7 +660,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
                         })
                         .collect();
                     points.sort_by(|p, q| p.0.total_cmp(&q.0));
-                    Curve { label: o.name.clone(), points, reference: false }
+                    Curve { label: o.name.clone(), points, reference: false, key: None }
                 })
                 .collect(),
             markers: true,
