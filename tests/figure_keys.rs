@@ -1,0 +1,58 @@
+//! Figures with more curves than colours (issue 10's roads report: 3 configurations x 5 ISO
+//! classes): a colour per configuration, a dash and marker per class, and a legend that names
+//! the configurations and the classes once each instead of 15 combinations in 7 colours.
+
+use inerterlab::report::figures::{Chart, Curve, Key, Panel};
+
+fn chart(keyed: bool) -> Chart {
+    let mut curves = Vec::new();
+    for config in ["Without inerter", "Passive inerter", "Variable inerter"] {
+        for (c, class) in ["A", "B", "C", "D", "E"].iter().enumerate() {
+            let points = (0..3).map(|i| (10.0 * (i + 1) as f64, (c + i) as f64)).collect();
+            curves.push(Curve {
+                label: format!("{config}, class {class}"),
+                points,
+                reference: false,
+                key: keyed.then(|| Key { group: config.into(), variant: format!("class {class}") }),
+            });
+        }
+    }
+    Chart {
+        id: "keys".into(),
+        x_label: "v (m/s)".into(),
+        panels: vec![Panel { title: String::new(), y_label: "y".into(), curves, markers: true }],
+        layered: false,
+        log_axes: false,
+    }
+}
+
+fn texts(svg: &str, text: &str) -> usize {
+    // plotters writes a text's content on a line of its own.
+    svg.matches(&format!(">\n{text}\n</text>")).count()
+}
+
+#[test]
+fn keyed_curves_get_a_factored_legend() {
+    let svg = chart(true).to_svg().unwrap();
+    for name in ["Without inerter", "Passive inerter", "Variable inerter", "class A", "class E"] {
+        assert_eq!(texts(&svg, name), 1, "{name} once in the legend");
+    }
+    assert_eq!(texts(&svg, "Passive inerter, class C"), 0);
+    // Unkeyed, every combination is its own legend entry.
+    let plain = chart(false).to_svg().unwrap();
+    assert_eq!(texts(&plain, "Passive inerter, class C"), 1);
+    assert_eq!(texts(&plain, "class A"), 0);
+}
+
+#[test]
+fn keyed_curves_share_their_configuration_colour_and_differ_by_dash() {
+    let svg = chart(true).to_svg().unwrap();
+    // Okabe-Ito's first three colours, one per configuration; no fourth one for a curve.
+    for colour in ["#0072B2", "#D55E00", "#009E73"] {
+        assert!(svg.contains(colour), "{colour}");
+    }
+    assert!(!svg.contains("#CC79A7"), "a fourth colour appeared");
+    // Dashed variants are drawn as many short segments: far more lines than the unkeyed chart.
+    let lines = |s: &str| s.matches("<polyline").count() + s.matches("<line").count();
+    assert!(lines(&svg) > lines(&chart(false).to_svg().unwrap()));
+}
