@@ -240,6 +240,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
                 label: String::new(),
                 points: gens.iter().copied().zip(hvs.iter().copied()).collect(),
                 reference: false,
+                key: None,
             }],
             markers: gens.len() <= 30,
         }],
@@ -270,6 +271,7 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
                         label: s.label.clone(),
                         points: t.into_iter().zip(y).filter(|(t, _)| *t <= 1.5).collect(),
                         reference: !s.label.starts_with("Front"),
+                        key: None,
                     })
                 })
                 .collect::<Result<Vec<_>, ReportError>>()?;
@@ -425,6 +427,7 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
             label: String::new(),
             points: x.iter().copied().zip(y.iter().map(|v| v * scale)).collect(),
             reference: false,
+            key: None,
         }],
         markers: true,
     }];
@@ -438,6 +441,7 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
                 label: String::new(),
                 points: x.iter().copied().zip(c.iter().map(|v| v * vp.display_scale)).collect(),
                 reference: false,
+                key: None,
             }],
             markers: true,
         });
@@ -662,7 +666,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
                         })
                         .collect();
                     points.sort_by(|p, q| p.0.total_cmp(&q.0));
-                    Curve { label: o.name.clone(), points, reference: false }
+                    Curve { label: o.name.clone(), points, reference: false, key: None }
                 })
                 .collect(),
             markers: true,
