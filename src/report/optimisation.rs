@@ -508,17 +508,24 @@ pub fn comparisons(group: &[&StudyOutput], report: &str) -> Result<Vec<StudySect
     Ok(out)
 }
 
-/// One front as (first objective, second objective), minimised both (a maximised objective is
-/// negated), sorted by the second.
+/// An objective's value as minimised (a maximised one negated); its own inverse.
+fn minimised(maximise: bool, v: f64) -> f64 {
+    if maximise {
+        -v
+    } else {
+        v
+    }
+}
+
+/// One front as (first objective, second objective), both [`minimised`], sorted by the second.
 fn front_points(o: &StudyOutput) -> Result<Vec<(f64, f64)>, ReportError> {
     let objs = objectives(o);
     let front = series(o, PARETO_SET)?;
-    let sign = |k: usize| if objs[k].1 { -1.0 } else { 1.0 };
     let (a, b) = (col(o, front, &objs[0].0)?, col(o, front, &objs[1].0)?);
     let mut points: Vec<(f64, f64)> = a
         .iter()
         .zip(&b)
-        .map(|(x, y)| (sign(0) * x, sign(1) * y))
+        .map(|(x, y)| (minimised(objs[0].1, *x), minimised(objs[1].1, *y)))
         .filter(|(x, y)| x.is_finite() && y.is_finite())
         .collect();
     points.sort_by(|p, q| p.1.total_cmp(&q.1));
@@ -552,7 +559,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     // Printed in the objectives' own sense again.
     let shown = |k: usize, v: f64| {
         let (scale, decimals) = if k == 0 { (s0, d0) } else { (s1, d1) };
-        fixed(if objs[k].1 { -v } else { v } * scale, decimals)
+        fixed(minimised(objs[k].1, v) * scale, decimals)
     };
     // One scale for every front: each objective over the union of the fronts, reference 1.1.
     let all: Vec<(f64, f64)> = fronts.iter().flatten().copied().collect();
@@ -659,11 +666,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
                 .map(|(o, f)| {
                     let mut points: Vec<(f64, f64)> = f
                         .iter()
-                        .map(|p| {
-                            let x = if objs[0].1 { -p.0 } else { p.0 };
-                            let y = if objs[1].1 { -p.1 } else { p.1 };
-                            (x * s0, y * s1)
-                        })
+                        .map(|p| (minimised(objs[0].1, p.0) * s0, minimised(objs[1].1, p.1) * s1))
                         .collect();
                     points.sort_by(|p, q| p.0.total_cmp(&q.0));
                     Curve { label: o.name.clone(), points, reference: false, key: None }
