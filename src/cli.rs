@@ -851,8 +851,7 @@ fn run(command: Command) -> Result<String, UsageError> {
                 Format::Json => {
                     let m = MetricSettings { window, ..MetricSettings::default() };
                     let metric = |x: &[f64]| serde_json::json!(SignalMetrics::of(&r.time, x, &m));
-                    let v = &sim.vehicle;
-                    let static_load = (v.sprung_mass + v.unsprung_mass) * crate::model::metrics::GRAVITY;
+                    let static_load = sim.vehicle.static_tire_load();
                     let ride = crate::model::metrics::RideMetrics::of(
                         &r.time,
                         &r.body_acceleration,

@@ -202,8 +202,7 @@ fn series_simulation(task: &Task) -> Option<&quarter_car::Simulation> {
 /// chunks: a first pass as it is simulated, the second over the chunks kept (a short run) or a
 /// second simulation (a long one).
 fn streamed_summary(sim: &quarter_car::Simulation) -> Result<Vec<f64>, String> {
-    let v = &sim.vehicle;
-    let static_load = (v.sprung_mass + v.unsprung_mass) * metrics::GRAVITY;
+    let static_load = sim.vehicle.static_tire_load();
     let mut first = crate::quantity::SummaryStream::new(static_load, &Default::default());
     // A longer run is simulated again instead (the same bits: the solver is deterministic).
     let replay = sim.sample_count() as u64 <= crate::budget::REPLAY_ROWS;

@@ -79,6 +79,11 @@ impl Vehicle {
         Ok(())
     }
 
+    /// The static tyre load (m_s + m_u) g [N], which `dynamic_tire_load.rms_ratio` divides by.
+    pub fn static_tire_load(&self) -> f64 {
+        (self.sprung_mass + self.unsprung_mass) * super::metrics::GRAVITY
+    }
+
     /// Masses and stiffnesses must be positive; damping may be zero.
     pub fn check(&self) -> Result<(), String> {
         for name in Self::PARAMETERS {

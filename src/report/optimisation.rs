@@ -158,9 +158,9 @@ fn plain_figure(report: &str, id: &str, caption: String, svg: String, notes: Vec
 /// The objectives of one designed simulation, from its time series (the same summary the
 /// evaluations computed: `quantity::summary`).
 fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<f64>, ReportError> {
-    let v = o.inputs.get("vehicle");
-    let mass = |k: &str| v.and_then(|v| v.get(k)).and_then(|m| m.as_f64()).unwrap_or(f64::NAN);
-    let static_load = (mass("sprung_mass") + mass("unsprung_mass")) * crate::model::metrics::GRAVITY;
+    let vehicle =
+        o.inputs.get("vehicle").cloned().map(serde_json::from_value::<crate::model::quarter_car::Vehicle>);
+    let static_load = vehicle.and_then(Result::ok).map_or(f64::NAN, |v| v.static_tire_load());
     let row = s
         .summary(static_load, &Default::default())
         .map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;

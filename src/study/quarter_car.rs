@@ -778,8 +778,7 @@ impl QuarterCarStudy {
             for (path, _) in &self.vary {
                 tidy.set(row, path, s.parameters.get(path).copied());
             }
-            let v = &run.simulation.vehicle;
-            let static_load = (v.sprung_mass + v.unsprung_mass) * crate::model::metrics::GRAVITY;
+            let static_load = run.simulation.vehicle.static_tire_load();
             // Every metric, streamed from the cache for a long series.
             let values = s.summary(static_load, &self.metrics).map_err(|e| format!("{}: {e}", s.label))?;
             for (name, value) in crate::quantity::metric_names().iter().zip(values) {
