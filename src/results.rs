@@ -88,6 +88,18 @@ pub enum View {
     Road,
     /// Ride comfort (ISO 2631-1) and road holding of every run, on roads that call for them.
     RideComfort,
+    /// Inertance against rotational speed, a curve per flywheel design, and its range.
+    InertanceCurves,
+    /// Time plots of named configurations, their transient measures and RMS values (the form
+    /// of the paper's Figs 8-9 and Tables 5-6).
+    StepResponse,
+    /// Summary metrics against each flywheel parameter's value, a figure per parameter.
+    ParameterCurves,
+    /// An optimisation's result: its Pareto front (or per-point optima), convergence and
+    /// the responses of its designs.
+    Front,
+    /// Gains against frequency and the H2 measures of each configuration.
+    FrequencyResponse,
 }
 
 /// One curve / configuration / parameter of a study.
@@ -139,8 +151,7 @@ impl SeriesSource {
         f: &mut dyn FnMut(&crate::model::quarter_car::Samples),
     ) -> Result<(), String> {
         self.for_each(&mut |chunk| {
-            let columns =
-                self.columns.iter().map(|c| crate::study::column(chunk, c)).collect::<Result<Vec<_>, _>>()?;
+            let columns = self.columns.iter().map(|c| column(chunk, c)).collect::<Result<Vec<_>, _>>()?;
             let columns: [Vec<f64>; 6] =
                 columns.try_into().map_err(|_| "a simulation frame has six columns".to_string())?;
             f(&crate::model::quarter_car::Samples::from_columns(columns));
@@ -174,7 +185,7 @@ pub fn plot_rows(stored: &crate::cache::StoredSeries) -> Result<DataFrame, Strin
         extremes.iter_mut().filter_map(Option::take).for_each(|pair| kept.extend(pair));
     };
     each_chunk(stored, &mut |chunk| {
-        let columns = names.iter().map(|c| crate::study::column(chunk, c)).collect::<Result<Vec<_>, _>>()?;
+        let columns = names.iter().map(|c| column(chunk, c)).collect::<Result<Vec<_>, _>>()?;
         for i in 0..chunk.height() {
             let values: [f64; 6] = std::array::from_fn(|c| columns[c][i]);
             last = Some((row, values));
@@ -233,10 +244,10 @@ impl Series {
     /// A column of every row, read from the source of a long series (then held whole: for
     /// the few report paragraphs that need a whole column; plots use `frame`).
     pub fn whole_column(&self, name: &str) -> Result<Vec<f64>, String> {
-        let Some(source) = &self.source else { return crate::study::column(&self.frame, name) };
+        let Some(source) = &self.source else { return column(&self.frame, name) };
         let mut out = Vec::with_capacity(source.rows);
         source.for_each(&mut |chunk| {
-            out.extend(crate::study::column(chunk, name)?);
+            out.extend(column(chunk, name)?);
             Ok(())
         })?;
         Ok(out)
@@ -250,7 +261,7 @@ impl Series {
         settings: &crate::model::metrics::MetricSettings,
     ) -> Result<Vec<f64>, String> {
         let Some(source) = &self.source else {
-            let c = |name| crate::study::column(&self.frame, name);
+            let c = |name| column(&self.frame, name);
             let [a, t, x] = [c("body_acceleration")?, c("dynamic_tire_load")?, c("suspension_travel")?];
             return Ok(crate::quantity::summary(
                 &c("time")?,
@@ -363,4 +374,36 @@ pub mod tidy {
         }
         out.concat()
     }
+}
+
+// The names the views read: series labels and table columns a kind writes and the report
+// looks up. They live here, in the hand-off, so the report needs nothing of the kinds.
+
+/// The label of an optimisation's series holding every evaluation (`results --all`).
+pub const ALL_EVALUATIONS: &str = "all evaluations";
+/// The label of an optimisation's final Pareto set.
+pub const PARETO_SET: &str = "Pareto set";
+/// The label of a per-point optimisation's optima.
+pub const OPTIMA: &str = "optima";
+/// The label of an optimisation's hypervolume per generation.
+pub const HYPERVOLUME: &str = "hypervolume";
+/// The label suffix of a reference design evaluated on the linear model (beside its time
+/// response, which keeps the plain label).
+pub const LINEAR_REFERENCE: &str = " (linear model)";
+
+/// The results columns of the H2 measures, in order.
+pub const H2_COLUMNS: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
+
+/// The results columns of the RMS responses predicted on an ISO 8608 road, in order.
+pub const RANDOM_COLUMNS: [&str; 4] = [
+    "random.body_acceleration.rms",
+    "random.body_acceleration.weighted_rms",
+    "random.dynamic_tire_load.rms",
+    "random.suspension_travel.rms",
+];
+
+/// A frame column as f64 values (nulls as NaN).
+pub fn column(frame: &DataFrame, name: &str) -> Result<Vec<f64>, String> {
+    let col = frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| e.to_string())?;
+    Ok(col.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
 }

@@ -664,7 +664,16 @@ fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<
     let mut tally = Tally::default();
     for s in studies {
         let name = s.name.clone();
-        s.kind.drive(&name, &mut |tasks| evaluate_batch(cache, tasks, compute, &mut tally))?;
+        let mut failed = None;
+        s.kind.drive(&name, &mut |tasks| {
+            evaluate_batch(cache, tasks, compute, &mut tally).unwrap_or_else(|e| {
+                failed = Some(e);
+                None
+            })
+        });
+        if let Some(e) = failed {
+            return Err(e);
+        }
     }
     Ok(tally)
 }
@@ -884,7 +893,7 @@ fn assemble(
     Ok(StudyOutput {
         name: study.name.clone(),
         title: study.title.clone(),
-        kind: study.kind.name().to_string(),
+        kind: study.kind_name.to_string(),
         report: study.report.clone(),
         figure: study.figure,
         note: study.note.clone(),

@@ -4,7 +4,7 @@
 //! against known minima. Population, generations and the hypervolume reached are stated in
 //! each test.
 
-use inerterlab::optimise::hypervolume::hypervolume;
+use inerterlab::optimise::hypervolume::{common_scale, first_at, hypervolume};
 use inerterlab::optimise::nsga2::{self, crowding_distance, fronts, History, Settings};
 use inerterlab::optimise::{bounded, Evaluation, Variable};
 use std::convert::Infallible;
@@ -231,4 +231,39 @@ fn pattern_search_keeps_whole_numbers_whole() {
     .unwrap();
     assert_eq!(out[0].x[0], 17.0);
     assert!(out[0].x[1] < 1e-3);
+}
+
+/// The fronts comparison's two numbers on fronts whose answers are known by hand. A: the
+/// segment from (1, 0) to (0, 1), two designs; B: one design at (0.5, 0.5). The union spans
+/// [0, 1] in both objectives, so the common scale is the identity: A dominates two 0.1-wide
+/// strips of the 1.1 box, 2 (0.1 x 1.1) - 0.01 = 0.21; B the square 0.6 x 0.6 = 0.36.
+#[test]
+fn fronts_compare_on_one_scale_and_interpolate_between_designs() {
+    let a = vec![(1.0, 0.0), (0.0, 1.0)];
+    let b = vec![(0.5, 0.5)];
+    let hv = common_scale(&[a.clone(), b.clone()]);
+    assert!((hv[0] - 0.21).abs() < 1e-12 && (hv[1] - 0.36).abs() < 1e-12, "{hv:?}");
+    // The scale is the union's: the same fronts in other units (x 1000 + 5, x 0.01) give the same.
+    let moved = |f: &[(f64, f64)]| f.iter().map(|p| (1000.0 * p.0 + 5.0, 0.01 * p.1)).collect::<Vec<_>>();
+    let hv_moved = common_scale(&[moved(&a), moved(&b)]);
+    assert!(hv.iter().zip(&hv_moved).all(|(x, y)| (x - y).abs() < 1e-12), "{hv_moved:?}");
+    // A third front at (3, 3) widens the scale to [0, 3]: A's designs sit at 1/3, B's at 1/6,
+    // the far one at the corner (1, 1). Hypervolume depends on the scale (here A overtakes B),
+    // which is why the comparison puts every front on the same one.
+    let hv3 = common_scale(&[a.clone(), b.clone(), vec![(3.0, 3.0)]]);
+    let side = 1.1 - 1.0 / 3.0;
+    let expected = [2.0 * side * 1.1 - side * side, (1.1 - 1.0 / 6.0) * (1.1 - 1.0 / 6.0), 0.1 * 0.1];
+    assert!(hv3.iter().zip(expected).all(|(x, e)| (x - e).abs() < 1e-12), "{hv3:?} against {expected:?}");
+    // Along A the first objective is 1 - y; at a design exactly, that design; outside, none.
+    assert_eq!(first_at(&a, 0.25), Some(0.75));
+    assert_eq!(first_at(&a, 1.0), Some(0.0));
+    assert_eq!(first_at(&a, 0.0), Some(1.0));
+    assert_eq!(first_at(&a, 1.5), None);
+    assert_eq!(first_at(&a, -0.1), None);
+    assert_eq!(first_at(&b, 0.5), Some(0.5));
+    assert_eq!(first_at(&b, 0.6), None);
+    assert_eq!(first_at(&[], 0.0), None);
+    // Three designs: between the second and third.
+    let c = vec![(4.0, 1.0), (2.0, 2.0), (1.0, 4.0)];
+    assert_eq!(first_at(&c, 3.0), Some(1.5));
 }

@@ -53,7 +53,7 @@ fn outputs() -> &'static [StudyOutput] {
 
 fn paper_data() -> data::ReportData {
     let groups = report::group_by_report(outputs());
-    data::build_paper("paper", &groups["paper"]).expect("paper report data")
+    report::paper::build_paper("paper", &groups["paper"]).expect("paper report data")
 }
 
 /// The report data without the SVG documents: every number the report prints, as printed.
@@ -232,7 +232,7 @@ fn hostile_output() -> StudyOutput {
         paper: Value::Null,
         summary: DataFrame::default(),
         varied: Vec::new(),
-        views: Vec::new(),
+        views: vec![inerterlab::results::View::InertanceCurves],
         companions: Vec::new(),
         series: vec![Series {
             configuration: HOSTILE.into(),

@@ -65,7 +65,7 @@ fn the_road_key_fields_name_speed_seed_and_file_hash() {
     .unwrap();
     let files = inerterlab::spec::default_spec_files(&r.join("experiments")).unwrap();
     let studies = study::load_studies(&r.join("experiments"), &files, r).unwrap();
-    let study::StudyKind::QuarterCar(q) = &studies[0].kind else { panic!("a quarter car") };
+    let q = studies[0].kind_as::<study::QuarterCarStudy>().expect("a quarter car");
     let fields = plan::simulation_fields(&q.runs[0].simulation);
     let names: Vec<&String> = fields.keys().filter(|k| k.starts_with("road.")).collect();
     assert_eq!(names, ["road.profile.blake3", "road.profile.file", "road.speed"]);

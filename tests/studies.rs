@@ -5,7 +5,7 @@
 mod support;
 
 use inerterlab::spec::{self, Presets};
-use inerterlab::study::{self, StudyKind};
+use inerterlab::study::{self, QuarterCarStudy};
 use serde_json::Value;
 use std::path::Path;
 use support::Project;
@@ -40,8 +40,11 @@ configurations:
 
 fn runs(vary: &str) -> Vec<(String, Vec<(String, f64)>)> {
     let study = parse(&format!("{BASE}{vary}")).unwrap();
-    let StudyKind::QuarterCar(q) = study.kind else { panic!("not a quarter car") };
-    q.runs.into_iter().map(|r| (r.label, r.inputs.into_iter().collect())).collect()
+    let q = study.kind_as::<QuarterCarStudy>().expect("a quarter car");
+    q.runs
+        .iter()
+        .map(|r| (r.label.clone(), r.inputs.iter().map(|(p, v)| (p.clone(), *v)).collect()))
+        .collect()
 }
 
 #[test]
@@ -80,7 +83,7 @@ fn zip_pairs_values_and_labelled_maps_name_them() {
 #[test]
 fn varied_values_reach_the_simulation_and_its_key() {
     let study = parse(&format!("{BASE}vary:\n  inerter.passive.inertance: [0, 20]\n")).unwrap();
-    let StudyKind::QuarterCar(q) = &study.kind else { panic!() };
+    let q = study.kind_as::<QuarterCarStudy>().expect("a quarter car");
     let passive: Vec<_> = q.runs.iter().filter(|r| r.configuration == 1).collect();
     assert_eq!(inerterlab::inputs::get(&passive[1].simulation, "inerter.passive.inertance"), Some(20.0));
     let tasks = study::tasks(&study);
@@ -251,7 +254,7 @@ fn the_init_example_sweeps_once_its_vary_lines_are_uncommented() {
         .collect::<Vec<_>>()
         .join("\n");
     let study = parse(&uncommented).unwrap();
-    let StudyKind::QuarterCar(q) = &study.kind else { panic!() };
+    let q = study.kind_as::<QuarterCarStudy>().expect("a quarter car");
     assert_eq!((q.runs.len(), q.figures.len()), (2 * 8, 1));
 }
 

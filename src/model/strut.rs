@@ -350,31 +350,6 @@ fn position_text(root: &Strut, at: &[usize]) -> String {
     out.join(".")
 }
 
-/// `parallel(spring 22000 N/m, series(damper 1500 N s/m, inerter 300 kg))`: the network in one line.
-impl std::fmt::Display for Strut {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let q = crate::quantity::format_value;
-        match &self.element {
-            Element::Spring(k) => write!(f, "spring {} N/m", q(*k))?,
-            Element::Damper(c) => write!(f, "damper {} N s/m", q(*c))?,
-            Element::Inerter(b) => write!(f, "inerter {} kg", q(*b))?,
-            Element::VariableInerter(v) if v.model.is_quasi_static() => write!(f, "variable inerter")?,
-            Element::VariableInerter(v) => write!(f, "variable inerter ({})", v.model.name())?,
-            Element::Parallel(c) | Element::Series(c) => {
-                write!(f, "{}(", self.element.keyword())?;
-                for (i, child) in c.iter().enumerate() {
-                    write!(f, "{}{child}", if i > 0 { ", " } else { "" })?;
-                }
-                write!(f, ")")?;
-            }
-        }
-        match &self.name {
-            Some(name) => write!(f, " [{name}]"),
-            None => Ok(()),
-        }
-    }
-}
-
 /// What sits between the masses: the paper's parallel inerter beside the vehicle's spring and
 /// damper, or a whole strut (the vehicle's suspension_stiffness and suspension_damping unused).
 /// Serialised as `{"inerter": ..}` or `{"strut": ..}`, so its inputs are `inerter.*` / `strut.*`.
@@ -415,7 +390,8 @@ impl Suspension {
                 Ok(true)
             }
             Suspension::Inerter(Inerter::Variable(v)) => {
-                let name = crate::inputs::leaf(path);
+                // The parameter is the path's last segment (`inputs::leaf`; the model keeps below inputs).
+                let name = path.rsplit('.').next().unwrap_or(path);
                 v.flywheel.set(name, value).map(|()| true).map_err(|e| e.to_string())
             }
             Suspension::Inerter(Inerter::None) => Ok(false),

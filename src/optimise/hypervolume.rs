@@ -52,3 +52,38 @@ fn slice(points: &[&[f64]], reference: &[f64]) -> f64 {
     }
     volume
 }
+
+/// Hypervolumes of several two-objective fronts on one common scale, so that they compare:
+/// each objective mapped to [0, 1] over the union of every front's points, reference point
+/// (1.1, 1.1). A front's hypervolume on its own scale says nothing about another front's.
+pub fn common_scale(fronts: &[Vec<(f64, f64)>]) -> Vec<f64> {
+    let all = || fronts.iter().flatten();
+    let span = |f: fn(&(f64, f64)) -> f64| {
+        all().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+    };
+    let ((lo0, hi0), (lo1, hi1)) = (span(|p| p.0), span(|p| p.1));
+    let unit = |v: f64, lo: f64, hi: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 };
+    fronts
+        .iter()
+        .map(|f| {
+            let scaled: Vec<Vec<f64>> =
+                f.iter().map(|p| vec![unit(p.0, lo0, hi0), unit(p.1, lo1, hi1)]).collect();
+            hypervolume(&scaled, &[1.1, 1.1])
+        })
+        .collect()
+}
+
+/// The first objective of a two-objective front (points sorted by the second) where the
+/// second is `y`, linear between neighbouring points; `None` outside the front's reach.
+pub fn first_at(front: &[(f64, f64)], y: f64) -> Option<f64> {
+    let (first, last) = (front.first()?, front.last()?);
+    if y < first.1 || y > last.1 {
+        return None;
+    }
+    let i = front.partition_point(|p| p.1 < y);
+    if i == 0 || front[i].1 == y {
+        return Some(front[i].0);
+    }
+    let (p, q) = (front[i - 1], front[i]);
+    Some(p.0 + (q.0 - p.0) * (y - p.1) / (q.1 - p.1))
+}

@@ -2,9 +2,8 @@
 //! every number already a string at its printed precision. Templates lay this out and compute
 //! nothing, so a copied template can change the look but never the numbers.
 
-use super::explain;
 use super::figures::{first_seen, Chart, Curve, Key, Panel, PALETTE_COLOURS};
-use super::format::{fixed, input, signed, slug};
+use super::format::{fixed, input, slug};
 use super::glossary;
 use super::ReportError;
 use crate::model::flywheel::FlywheelDesign;
@@ -23,28 +22,11 @@ pub struct ReportData {
     pub template: String,
     pub title: String,
     /// The paper's own sections; only in the `paper` report.
-    pub paper: Option<PaperSections>,
+    pub paper: Option<super::paper::PaperSections>,
     /// One section per study (in the paper report: the studies the paper sections do not cover).
     pub studies: Vec<StudySection>,
     pub provenance: Provenance,
     pub glossary: Vec<glossary::Entry>,
-}
-
-/// The reproduction of the paper, section by section.
-#[derive(Debug, Clone, Serialize)]
-pub struct PaperSections {
-    pub paper_title: String,
-    /// Tables 2, 3 and 4 (and any other design the specs use), from the resolved inputs.
-    pub inputs: Vec<Table>,
-    /// Figs 2-7: inertance against speed.
-    pub flywheel: Vec<StudySection>,
-    /// The effect of each design parameter on suspension performance.
-    pub suspension: Option<StudySection>,
-    /// Figs 8-9 and Tables 5-6.
-    pub step_response: Option<StudySection>,
-    /// Every number the paper states, ours, and the deviation.
-    pub comparison: Vec<ComparisonRow>,
-    pub explanations: Vec<Explanation>,
 }
 
 /// A table of preformatted cells.
@@ -90,31 +72,6 @@ pub struct StudySection {
     pub inputs: Table,
     pub figures: Vec<Figure>,
     pub tables: Vec<Table>,
-}
-
-/// One number the paper states, set beside ours.
-#[derive(Debug, Clone, Serialize)]
-pub struct ComparisonRow {
-    pub quantity: String,
-    /// Where the paper states it ("Fig 2 text", "Table 6").
-    pub source: String,
-    pub unit: String,
-    pub paper: String,
-    pub computed: String,
-    pub deviation: String,
-    /// True when |deviation| exceeds 1 %.
-    pub exceeds: bool,
-    /// Id of the explanation (`E1` ...), when one applies.
-    pub explanation: Option<String>,
-}
-
-/// Why a computed value differs from the paper's, worked out from the model.
-#[derive(Debug, Clone, Serialize)]
-pub struct Explanation {
-    pub id: String,
-    pub anchor: String,
-    pub title: String,
-    pub paragraphs: Vec<String>,
 }
 
 /// How the report was made.
@@ -443,6 +400,9 @@ fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str>, &'a str)
     }
 }
 
+/// What a view shows: its figures and its tables, in order.
+pub(crate) type Shown = (Vec<Figure>, Vec<Table>);
+
 pub(crate) fn section(
     o: &StudyOutput,
     inputs: Table,
@@ -467,7 +427,7 @@ pub(crate) fn section(
 }
 
 /// Rows "name (symbol) | value unit" of a design map.
-fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>> {
+pub(crate) fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>> {
     let Some(Value::Object(map)) = map else { return Vec::new() };
     // The paper's order (Table 1), not the JSON map's alphabetical one; unknown names last.
     let mut entries: Vec<(&String, &Value)> = map.iter().collect();
@@ -609,11 +569,7 @@ fn paper_for(o: &StudyOutput, key: &str, label: &str) -> Option<f64> {
     }
 }
 
-fn inertance_sweep(
-    o: &StudyOutput,
-    report: &str,
-    paper_numbering: bool,
-) -> Result<StudySection, ReportError> {
+fn inertance_curves(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<Shown, ReportError> {
     let mut curves = Vec::new();
     let mut rows = Vec::new();
     // Paper columns only for the quantities the paper states for this figure.
@@ -686,7 +642,7 @@ fn inertance_sweep(
          (Eqs 7-8 with e = L - t/2)."
             .into(),
     );
-    Ok(section(o, inputs_table(o), vec![fig], vec![summary]))
+    Ok((vec![fig], vec![summary]))
 }
 
 // ---------------------------------------------------------------- quarter car
@@ -787,28 +743,49 @@ fn curve_label(configuration: &str, others: &[(&String, Option<f64>)]) -> String
 
 /// The section of a study that offers views (`results::View`): each interpreted over its tidy
 /// table and series, whatever the study's kind.
-fn view_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
-    let configs: Vec<String> = o
-        .summary
-        .column("configuration")
-        .and_then(|c| c.str().cloned())
-        .map_err(|e| data_err(o, format!("summary: configuration: {e}")))?
+fn view_section(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<StudySection, ReportError> {
+    // The views of the tidy table read its configurations and varied inputs; the others their
+    // series.
+    let tabular = o
+        .views
         .iter()
-        .map(|v| v.unwrap_or("").to_string())
-        .collect();
+        .any(|v| matches!(v, View::Against { .. } | View::Summary { .. } | View::Differences { .. }));
+    let configs: Vec<String> = if tabular {
+        o.summary
+            .column("configuration")
+            .and_then(|c| c.str().cloned())
+            .map_err(|e| data_err(o, format!("summary: configuration: {e}")))?
+            .iter()
+            .map(|v| v.unwrap_or("").to_string())
+            .collect()
+    } else {
+        Vec::new()
+    };
     // Each varied input's column, in `vary:` order.
-    let inputs: Vec<(&String, Vec<Option<f64>>)> =
-        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+    let inputs: Vec<(&String, Vec<Option<f64>>)> = if tabular {
+        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?
+    } else {
+        Vec::new()
+    };
     let (mut figures, mut tables) = (Vec::new(), Vec::new());
     for view in &o.views {
-        match view {
-            View::Against { x, y } => figures.push(against_figure(o, report, &configs, &inputs, x, y)?),
-            View::Summary { metrics } => tables.push(summary_table(o, &configs, &inputs, metrics)?),
-            View::Differences { metrics } => tables.push(differences_table(o, &configs, &inputs, metrics)?),
-            View::TimePlots => figures.extend(time_figures(o, report, None)?),
-            View::Road => figures.extend(super::roads::road_figures(o, report)?),
-            View::RideComfort => tables.extend(super::roads::ride_table(o)?),
-        }
+        let (f, t): Shown = match view {
+            View::Against { x, y } => (vec![against_figure(o, report, &configs, &inputs, x, y)?], vec![]),
+            View::Summary { metrics } => (vec![], vec![summary_table(o, &configs, &inputs, metrics)?]),
+            View::Differences { metrics } => {
+                (vec![], vec![differences_table(o, &configs, &inputs, metrics)?])
+            }
+            View::TimePlots => (time_figures(o, report, None)?, vec![]),
+            View::Road => (super::roads::road_figures(o, report)?, vec![]),
+            View::RideComfort => (vec![], super::roads::ride_table(o)?.into_iter().collect()),
+            View::InertanceCurves => inertance_curves(o, report, paper_numbering)?,
+            View::StepResponse => step_response(o, report, paper_numbering)?,
+            View::ParameterCurves => parameter_curves(o, report)?,
+            View::Front => super::optimisation::front(o, report)?,
+            View::FrequencyResponse => super::frequency::frequency_response(o, report)?,
+        };
+        figures.extend(f);
+        tables.extend(t);
     }
     Ok(section(o, inputs_table(o), figures, tables))
 }
@@ -996,10 +973,11 @@ fn differences_table(
     Ok(t)
 }
 
-fn quarter_car(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<StudySection, ReportError> {
+/// Named configurations' time plots and road, then their transient and RMS tables.
+fn step_response(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<Shown, ReportError> {
     let mut figures = time_figures(o, report, o.figure.filter(|_| paper_numbering))?;
     figures.extend(super::roads::road_figures(o, report)?);
-    transient_and_rms_tables(o, paper_numbering, figures)
+    Ok((figures, transient_and_rms_tables(o, paper_numbering)?))
 }
 
 /// Time plots of body acceleration, tyre load and inertance: every series when they are few,
@@ -1102,11 +1080,7 @@ fn time_figures(
 
 /// Table 5 (transient measures) and Table 6 (RMS and improvements) of named configurations,
 /// with the paper's columns when the spec's `paper:` block has them.
-fn transient_and_rms_tables(
-    o: &StudyOutput,
-    paper_numbering: bool,
-    figures: Vec<Figure>,
-) -> Result<StudySection, ReportError> {
+fn transient_and_rms_tables(o: &StudyOutput, paper_numbering: bool) -> Result<Vec<Table>, ReportError> {
     let base = slug(&o.name);
     let metrics = quarter_car_metrics(o)?;
     let settings = metric_settings(o)?;
@@ -1219,12 +1193,12 @@ fn transient_and_rms_tables(
     }
     let mut tables = vec![table5, table6];
     tables.extend(super::roads::ride_table(o)?);
-    Ok(section(o, inputs_table(o), figures, tables))
+    Ok(tables)
 }
 
 // ---------------------------------------------------------------- suspension study
 
-fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+fn parameter_curves(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let base = slug(&o.name);
     let mut figures = Vec::new();
     let mut tables = Vec::new();
@@ -1335,31 +1309,22 @@ fn suspension_study(o: &StudyOutput, report: &str) -> Result<StudySection, Repor
         summary,
     );
     tables.insert(0, summary);
-    Ok(section(o, inputs_table(o), figures, tables))
+    Ok((figures, tables))
 }
 
-/// The section of any study, by kind.
+/// The section of any study: its views, in the order its kind offers them. `paper_numbering`:
+/// the paper add-on places it, so its figures and tables take the paper's numbers.
 pub fn study_section(
     o: &StudyOutput,
     report: &str,
     paper_numbering: bool,
 ) -> Result<StudySection, ReportError> {
-    if !o.views.is_empty() {
-        return view_section(o, report);
-    }
-    match o.kind.as_str() {
-        "inertance-sweep" => inertance_sweep(o, report, paper_numbering),
-        "quarter-car" => quarter_car(o, report, paper_numbering),
-        "suspension-study" => suspension_study(o, report),
-        "optimisation" => super::optimisation::section(o, report),
-        "frequency-response" => super::frequency::frequency_response(o, report),
-        other => Err(data_err(o, format!("unknown study kind `{other}`"))),
-    }
+    view_section(o, report, paper_numbering)
 }
 
 // ---------------------------------------------------------------- reports
 
-fn provenance(group: &[&StudyOutput]) -> Provenance {
+pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
     let specs =
         group.iter().map(|o| vec![o.spec_file.clone(), o.name.clone(), o.spec_hash.clone()]).collect();
     let specs =
@@ -1441,118 +1406,4 @@ pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportDa
         provenance: provenance(group),
         glossary: glossary::entries(),
     })
-}
-
-pub const PAPER_TITLE: &str =
-    "Design and Characterization of a Non-Linear Variable Inerter in Vehicle Suspension System";
-
-/// The designs (flywheels, vehicles) the paper's studies use, one table each, keyed by preset.
-fn input_tables(group: &[&StudyOutput]) -> Vec<Table> {
-    // (preset or inline, kind) -> (resolved values, spec files using it)
-    let mut designs: BTreeMap<(String, &str), (Value, Vec<String>)> = BTreeMap::new();
-    let mut add = |preset: Option<&Value>, value: Option<&Value>, kind: &'static str, file: &str| {
-        let Some(value) = value.filter(|v| v.is_object()) else { return };
-        let key =
-            preset.and_then(Value::as_str).map_or_else(|| format!("inline {kind}: {value}"), str::to_string);
-        let entry = designs.entry((key, kind)).or_insert_with(|| (value.clone(), Vec::new()));
-        if !entry.1.iter().any(|f| f == file) {
-            entry.1.push(file.to_string());
-        }
-    };
-    for o in group {
-        let i = &o.inputs;
-        add(i.get("flywheel_preset"), i.get("flywheel"), "flywheel", &o.spec_file);
-        add(i.get("vehicle_preset"), i.get("vehicle"), "vehicle", &o.spec_file);
-        if let Some(Value::Object(configs)) = i.get("configurations") {
-            for c in configs.values() {
-                add(c.get("flywheel_preset"), c.get("flywheel"), "flywheel", &o.spec_file);
-            }
-        }
-    }
-    let mut tables: Vec<(String, Table)> = designs
-        .into_iter()
-        .map(|((preset, kind), (value, files))| {
-            let named = !preset.starts_with("inline ");
-            let number = if named { preset_title(&preset) } else { String::new() };
-            let number = if number.starts_with("Table ") { number } else { String::new() };
-            let what = match (kind, preset.as_str()) {
-                ("flywheel", "table2") => "Reference design parameters of the variable inertia flywheel".to_string(),
-                ("flywheel", "table4") => "Flywheel design parameters for the quarter car".to_string(),
-                ("vehicle", "table3") => "Quarter vehicle parameters of a passenger car".to_string(),
-                (k, p) if named => format!("{} {k}", preset_title(p)),
-                (k, _) => format!("Inline {k}"),
-            };
-            let rows = design_rows(Some(&value), "");
-            let mut t = table(&format!("input-{}", slug(&preset)), &number, what, &["Parameter", "Value"], rows);
-            t.notes.push(format!("Used by {}.", files.join(", ")));
-            if kind == "flywheel" {
-                if let Ok(design) = serde_json::from_value::<FlywheelDesign>(value.clone()) {
-                    let (lo, hi) = design.inertance_range();
-                    t.notes.push(format!(
-                        "Eqs 2-8 give b = {} kg at rest and {} kg with the sliders at their stop, reached at ω = {} rad/s.",
-                        fixed(lo, 2),
-                        fixed(hi, 2),
-                        fixed(design.stop_speed(), 2)
-                    ));
-                    if let Ok(ws) = design.check() {
-                        t.notes.extend(ws.iter().map(|w| format!("Geometry warning: {w}.")));
-                    }
-                }
-            }
-            (number, t)
-        })
-        .collect();
-    // Paper tables in their numbering, then anything else.
-    tables.sort_by(|a, b| (a.0.is_empty(), a.0.len(), &a.0).cmp(&(b.0.is_empty(), b.0.len(), &b.0)));
-    tables.into_iter().map(|(_, t)| t).collect()
-}
-
-/// The paper report: Tables 2-4, Figs 2-9, Tables 5-6, the comparison with the paper.
-pub fn build_paper(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
-    let mut flywheel = Vec::new();
-    let mut suspension = None;
-    let mut step_response = None;
-    let mut studies = Vec::new();
-    let mut sweeps = Vec::new();
-    let mut step = None;
-    for o in group {
-        match o.kind.as_str() {
-            "inertance-sweep" if o.figure.is_some() => {
-                flywheel.push(study_section(o, name, true)?);
-                sweeps.push(*o);
-            }
-            "suspension-study" if suspension.is_none() => suspension = Some(study_section(o, name, true)?),
-            "quarter-car" if step_response.is_none() && o.paper.get("table6").is_some() => {
-                step_response = Some(study_section(o, name, true)?);
-                step = Some(*o);
-            }
-            _ => studies.push(study_section(o, name, false)?),
-        }
-    }
-    let (comparison, explanations) = explain::compare(&sweeps, step)?;
-    Ok(ReportData {
-        name: name.to_string(),
-        template: "paper".into(),
-        title: format!("Reproduction: {PAPER_TITLE}"),
-        paper: Some(PaperSections {
-            paper_title: PAPER_TITLE.to_string(),
-            inputs: input_tables(group),
-            flywheel,
-            suspension,
-            step_response,
-            comparison,
-            explanations,
-        }),
-        studies,
-        provenance: provenance(group),
-        glossary: glossary::entries(),
-    })
-}
-
-/// Signed deviation text "+1.23 %", or "-" when the paper value is zero.
-pub(crate) fn deviation_text(ours: f64, paper: f64) -> (String, bool) {
-    match super::format::deviation_percent(ours, paper) {
-        Some(d) => (format!("{} %", signed(d, 2)), d.abs() > super::format::EXPLAIN_ABOVE_PERCENT),
-        None => ("-".into(), ours != paper),
-    }
 }

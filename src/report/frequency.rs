@@ -2,10 +2,7 @@
 //! signal, a curve per run), J1/J3/J5 against each varied input, the modes table and the H2
 //! table with each run's change from the first.
 
-use super::data::{
-    against_figure, column, data_err, figure, inputs_table, section, summary_numbers, table, Figure,
-    StudySection, Table,
-};
+use super::data::{against_figure, column, data_err, figure, summary_numbers, table, Figure, Shown, Table};
 use super::figures::{Chart, Curve, Panel};
 use super::format::{fixed, input, signed, slug};
 use super::ReportError;
@@ -19,7 +16,7 @@ const GAINS: [(&str, &str); 3] = [
     ("suspension_travel", "Suspension travel per road displacement (m per m)"),
 ];
 
-use crate::study::frequency_response::{H2_COLUMNS as H2, RANDOM_COLUMNS as RANDOM};
+use crate::results::{H2_COLUMNS as H2, RANDOM_COLUMNS as RANDOM};
 
 /// Most curves in one gain figure; more runs get a figure per configuration.
 const MAX_CURVES: usize = 7;
@@ -234,11 +231,12 @@ fn random_table(o: &StudyOutput) -> Result<Option<Table>, ReportError> {
     Ok(Some(t))
 }
 
-pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+/// `View::FrequencyResponse`: gains, H2 measures, random-road measures and modes.
+pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let mut figures = gain_figures(o, report)?;
     figures.extend(h2_figures(o, report)?);
     let mut tables = vec![h2_table(o)?];
     tables.extend(random_table(o)?);
     tables.push(modes_table(o)?);
-    Ok(section(o, inputs_table(o), figures, tables))
+    Ok((figures, tables))
 }

@@ -12,12 +12,12 @@
 //! groups, fixed number formatting).
 
 pub mod data;
-mod explain;
 pub mod figures;
 pub mod format;
 mod frequency;
 pub mod glossary;
 mod optimisation;
+pub mod paper;
 pub mod render;
 mod roads;
 
@@ -107,7 +107,7 @@ pub fn build_reports(outputs: &[StudyOutput]) -> Result<Vec<data::ReportData>, R
             // The name becomes file names: keep it to a slug.
             let stem = format::slug(&name);
             if name == PAPER_REPORT {
-                data::build_paper(&stem, &group)
+                paper::build_paper(&stem, &group)
             } else {
                 data::build_study_report(&stem, &group)
             }

@@ -4,12 +4,13 @@
 //! design and its passive optimum, and a paragraph saying what the front shows. With
 //! `for_each:`, the optimum against the swept input instead. Plain data in, as `data.rs`.
 
-use super::data::{self, Figure, StudySection};
+use super::data::{self, Figure, Shown, StudySection};
 use super::figures::{Chart, Curve, Panel};
 use super::format::{fixed, slug};
 use super::ReportError;
+use crate::optimise::hypervolume::{common_scale, first_at};
 use crate::results::{Series, StudyOutput};
-use crate::study::optimisation::{ALL_EVALUATIONS, HYPERVOLUME, LINEAR_REFERENCE, OPTIMA, PARETO_SET};
+use crate::results::{ALL_EVALUATIONS, HYPERVOLUME, LINEAR_REFERENCE, OPTIMA, PARETO_SET};
 use plotters::prelude::*;
 
 /// A column of a study series' frame, nulls as NaN.
@@ -168,10 +169,10 @@ fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<
     Ok(metrics.iter().map(|m| names.iter().position(|n| n == m).map_or(f64::NAN, |i| row[i])).collect())
 }
 
-/// The section of a `study: optimisation`.
-pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+/// An optimisation's result (`View::Front`): the Pareto front, or the per-point optima.
+pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     if o.series.iter().any(|s| s.label == OPTIMA) {
-        return optima_section(o, report);
+        return optima(o, report);
     }
     let base = slug(&o.name);
     let objs = objectives(o);
@@ -400,11 +401,11 @@ pub fn section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportErro
         t.notes.extend(words);
         tables.push(t);
     }
-    Ok(data::section(o, data::inputs_table(o), figures, tables))
+    Ok((figures, tables))
 }
 
 /// Per-point optima: the optimum and the optimal variables against the swept input.
-fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportError> {
+fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let base = slug(&o.name);
     let optima = series(o, OPTIMA)?;
     let swept = o
@@ -478,7 +479,7 @@ fn optima_section(o: &StudyOutput, report: &str) -> Result<StudySection, ReportE
         "Each value's optimum by compass search from the best of a 3-level grid over the box; deterministic."
             .into(),
     );
-    Ok(data::section(o, data::inputs_table(o), figures, vec![t]))
+    Ok((figures, vec![t]))
 }
 
 /// The fronts of a report's NSGA-II studies that share their objectives, vehicle, road and
@@ -532,21 +533,6 @@ fn front_points(o: &StudyOutput) -> Result<Vec<(f64, f64)>, ReportError> {
     Ok(points)
 }
 
-/// The first objective of a front (sorted by the second) where the second is `y`, linear
-/// between neighbouring designs; `None` outside the front's reach.
-fn first_at(front: &[(f64, f64)], y: f64) -> Option<f64> {
-    let (first, last) = (front.first()?, front.last()?);
-    if y < first.1 || y > last.1 {
-        return None;
-    }
-    let i = front.partition_point(|p| p.1 < y);
-    if i == 0 || front[i].1 == y {
-        return Some(front[i].0);
-    }
-    let (p, q) = (front[i - 1], front[i]);
-    Some(p.0 + (q.0 - p.0) * (y - p.1) / (q.1 - p.1))
-}
-
 fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<StudySection, ReportError> {
     let objs = objectives(members[0]);
     let (a0, s0, d0) = metric_axis(&objs[0].0);
@@ -561,22 +547,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
         let (scale, decimals) = if k == 0 { (s0, d0) } else { (s1, d1) };
         fixed(minimised(objs[k].1, v) * scale, decimals)
     };
-    // One scale for every front: each objective over the union of the fronts, reference 1.1.
-    let all: Vec<(f64, f64)> = fronts.iter().flatten().copied().collect();
-    let span = |f: fn(&(f64, f64)) -> f64| {
-        all.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
-    };
-    let (lo0, hi0) = span(|p| p.0);
-    let (lo1, hi1) = span(|p| p.1);
-    let unit_scale = |v: f64, lo: f64, hi: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 };
-    let hypervolumes: Vec<f64> = fronts
-        .iter()
-        .map(|f| {
-            let scaled: Vec<Vec<f64>> =
-                f.iter().map(|p| vec![unit_scale(p.0, lo0, hi0), unit_scale(p.1, lo1, hi1)]).collect();
-            crate::optimise::hypervolume::hypervolume(&scaled, &[1.1, 1.1])
-        })
-        .collect();
+    let hypervolumes = common_scale(&fronts);
     // Where every front reaches the same second objective: its quartiles and middle.
     let reach_lo = fronts.iter().filter_map(|f| f.first().map(|p| p.1)).fold(f64::NEG_INFINITY, f64::max);
     let reach_hi = fronts.iter().filter_map(|f| f.last().map(|p| p.1)).fold(f64::INFINITY, f64::min);

@@ -349,7 +349,7 @@ pub(crate) fn too_many(what: &str, n: usize, max: usize) -> String {
 }
 
 /// One parsed document and its text, to locate errors in.
-pub(crate) struct Doc<'a> {
+pub struct Doc<'a> {
     file: &'a str,
     src: &'a str,
     pub(crate) root: Value,

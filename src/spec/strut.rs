@@ -153,3 +153,30 @@ pub fn parse_text(source: &str, text: &str, presets: &Presets) -> Result<Strut, 
     let doc = Doc::parse(source, text)?;
     parse(&doc, &doc.root, &[], presets)
 }
+
+/// `parallel(spring 22000 N/m, series(damper 1500 N s/m, inerter 300 kg))`: the network in one line.
+// Here, not in `model::strut`: it prints numbers as a spec writes them (`quantity`), which
+// the model does not depend on.
+impl std::fmt::Display for Strut {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let q = crate::quantity::format_value;
+        match &self.element {
+            Element::Spring(k) => write!(f, "spring {} N/m", q(*k))?,
+            Element::Damper(c) => write!(f, "damper {} N s/m", q(*c))?,
+            Element::Inerter(b) => write!(f, "inerter {} kg", q(*b))?,
+            Element::VariableInerter(v) if v.model.is_quasi_static() => write!(f, "variable inerter")?,
+            Element::VariableInerter(v) => write!(f, "variable inerter ({})", v.model.name())?,
+            Element::Parallel(c) | Element::Series(c) => {
+                write!(f, "{}(", self.element.keyword())?;
+                for (i, child) in c.iter().enumerate() {
+                    write!(f, "{}{child}", if i > 0 { ", " } else { "" })?;
+                }
+                write!(f, ")")?;
+            }
+        }
+        match &self.name {
+            Some(name) => write!(f, " [{name}]"),
+            None => Ok(()),
+        }
+    }
+}

@@ -59,6 +59,13 @@ pub const KEYS: &[Key] = &[
     k("frequency", "scale", "`log` or `linear`", "-", "log"),
 ];
 
+/// The `frequency-response` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "frequency-response",
+    keys: KEYS,
+    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+};
+
 /// The most frequencies one run computes.
 const MAX_FREQUENCIES: usize = 100_000;
 
@@ -457,20 +464,11 @@ fn configuration_json(c: &Configuration) -> serde_json::Value {
     }
 }
 
-/// The results columns of the H2 measures, in order.
-pub const H2_COLUMNS: [&str; 3] = ["h2.J1", "h2.J3", "h2.J5"];
+pub use crate::results::{H2_COLUMNS, RANDOM_COLUMNS};
 
-/// The results columns of the RMS responses predicted on the study's ISO 8608 road, in order.
-pub const RANDOM_COLUMNS: [&str; 4] = [
-    "random.body_acceleration.rms",
-    "random.body_acceleration.weighted_rms",
-    "random.dynamic_tire_load.rms",
-    "random.suspension_travel.rms",
-];
-
-impl FrequencyResponseStudy {
+impl super::StudyKind for FrequencyResponseStudy {
     /// One frequency sweep per run.
-    pub fn tasks(&self) -> Vec<Planned> {
+    fn tasks(&self) -> Vec<Planned> {
         self.runs
             .iter()
             .enumerate()
@@ -488,11 +486,12 @@ impl FrequencyResponseStudy {
 
     /// A series per run (its gains); the tidy table has a row per run: its varied inputs, J1,
     /// J3, J5 and each mode's frequency and damping ratio.
-    pub fn assemble(
+    fn assemble(
         &self,
         name: &str,
         tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        _source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let configurations: serde_json::Map<String, serde_json::Value> =
             self.configurations.iter().map(|c| (c.label.clone(), configuration_json(c))).collect();
@@ -560,7 +559,7 @@ impl FrequencyResponseStudy {
             series,
             summary: tidy.finish(name)?,
             varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
-            views: Vec::new(),
+            views: vec![crate::results::View::FrequencyResponse],
             companions: Vec::new(),
         })
     }

@@ -21,6 +21,13 @@ pub const KEYS: &[Key] = &[
     k("inertance-sweep", "omega", "range map or list of numbers", "rad/s", REQ),
 ];
 
+/// The `inertance-sweep` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "inertance-sweep",
+    keys: KEYS,
+    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+};
+
 /// Inertance b(omega) of one or more flywheel designs (paper Figs 2-7).
 #[derive(Debug, Clone, PartialEq)]
 pub struct InertanceSweep {
@@ -160,9 +167,9 @@ pub(crate) fn parse(
     })
 }
 
-impl InertanceSweep {
+impl super::StudyKind for InertanceSweep {
     /// One task per design: its whole omega sweep.
-    pub fn tasks(&self) -> Vec<Planned> {
+    fn tasks(&self) -> Vec<Planned> {
         let planned = |(i, d): (usize, &Design)| Planned {
             label: d.label.clone(),
             series: i,
@@ -173,11 +180,12 @@ impl InertanceSweep {
     }
 
     /// A series per design; the tidy table has a row per design and speed.
-    pub fn assemble(
+    fn assemble(
         &self,
         name: &str,
         tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        _source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let vary: serde_json::Map<String, serde_json::Value> =
             self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
@@ -227,7 +235,7 @@ impl InertanceSweep {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            views: Vec::new(),
+            views: vec![crate::results::View::InertanceCurves],
             companions: Vec::new(),
         })
     }

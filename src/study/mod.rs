@@ -1,8 +1,9 @@
-//! Study kinds, the unit of extension: each kind is one module here that owns its spec keys'
-//! parsing, its task planning and the assembly of its results, and one variant of
-//! [`StudyKind`] (the registry the compiler checks: a kind left out of a `match` does not build).
-//! Adding a kind is a new file beside these and a line in each of `StudyKind`, [`KINDS`] and
-//! the dispatch below.
+//! Study kinds, the unit of extension: each kind is one module here that owns its spec keys,
+//! their parsing, its task planning, the assembly of its results and the views it offers the
+//! report. A module gives the registry a [`Kind`] (name, keys, parser) and its parsed study
+//! implements [`StudyKind`]; adding a kind is a new file beside these and one line in
+//! [`KINDS`] (ripgrep's `Flag` trait and `FLAGS` list are the model). Nothing outside this
+//! module names a kind.
 
 pub mod frequency_response;
 pub mod inertance_sweep;
@@ -27,7 +28,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// One fully resolved study of one spec file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct Study {
     pub name: String,
     pub title: String,
@@ -41,40 +42,112 @@ pub struct Study {
     pub spec_file: String,
     /// blake3 of the spec file's bytes (hex).
     pub spec_hash: String,
-    pub kind: StudyKind,
+    /// The `study:` value: the name of one of [`KINDS`].
+    pub kind_name: &'static str,
+    /// What that kind parsed.
+    pub kind: Box<dyn StudyKind>,
 }
 
-/// A parsed study of one kind.
-#[derive(Debug, Clone, PartialEq)]
-pub enum StudyKind {
-    InertanceSweep(InertanceSweep),
-    QuarterCar(QuarterCarStudy),
-    SuspensionStudy(SuspensionStudy),
-    Optimisation(Box<OptimisationStudy>),
-    FrequencyResponse(FrequencyResponseStudy),
-}
-
-/// Every kind's `study:` value, in the order the reference lists them.
-pub const KINDS: [&str; 5] =
-    ["inertance-sweep", "quarter-car", "suspension-study", "optimisation", "frequency-response"];
-
-/// The spec keys of kind `name` (its own rows of the reference).
-pub fn kind_keys(name: &str) -> &'static [Key] {
-    match name {
-        "inertance-sweep" => inertance_sweep::KEYS,
-        "quarter-car" => quarter_car::KEYS,
-        "suspension-study" => suspension_study::KEYS,
-        "optimisation" => optimisation::KEYS,
-        "frequency-response" => frequency_response::KEYS,
-        _ => &[],
+impl Study {
+    /// The parsed study as its kind's own type, if it is of that kind (for tests and tools
+    /// that know the kind they asked for).
+    pub fn kind_as<T: 'static>(&self) -> Option<&T> {
+        // Through the trait object, not the box (which is `Any` itself).
+        (*self.kind).as_any().downcast_ref()
     }
+}
+
+/// A kind of study as the registry lists it: the `study:` value a spec names, its keys (its
+/// rows of the reference) and its parser. Adding a kind is a module beside these with a
+/// `KIND` of this type and a study type implementing [`StudyKind`], and one line in [`KINDS`].
+pub struct Kind {
+    /// The `study:` value.
+    pub name: &'static str,
+    /// The spec keys of the kind, grouped under its name.
+    pub keys: &'static [Key],
+    /// Parses the kind's keys (the shared ones are parsed already). The last argument is the
+    /// spec's `paper:` block, for a kind that plans simulations for the paper add-on.
+    pub parse: ParseFn,
+}
+
+/// A kind's parser: the document, its top-level fields, the presets, the `paper:` block.
+pub type ParseFn = fn(
+    &Doc,
+    &BTreeMap<String, &Value>,
+    &Presets,
+    &serde_json::Value,
+) -> Result<Box<dyn StudyKind>, SpecError>;
+
+/// The registry: every kind, in the order the reference lists them.
+pub const KINDS: &[Kind] = &[
+    inertance_sweep::KIND,
+    quarter_car::KIND,
+    suspension_study::KIND,
+    optimisation::KIND,
+    frequency_response::KIND,
+];
+
+/// A study as its kind parsed it: what it computes, and how its results assemble.
+pub trait StudyKind: AsAny + std::fmt::Debug + Send + Sync {
+    /// What the kind computes, task by task, in series order ([`tasks`] keys them).
+    fn tasks(&self) -> Vec<Planned>;
+
+    /// The study's results from its tasks' frames (`frame` gives a task's, read back from the
+    /// cache; for a long time series only its plot subsample, `source` where all of it is).
+    fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
+    ) -> Result<Assembled, String>;
+
+    /// Runs an iterative kind (an optimisation) through `batch`, one generation a call, so its
+    /// tasks become known; the other kinds' tasks are known from the spec alone.
+    fn drive(&mut self, _name: &str, _batch: &mut Batch<'_>) {}
+
+    /// `Some((missing, total))` evaluations of an iterative kind not yet driven to its end.
+    fn pending(&self) -> Option<(usize, usize)> {
+        None
+    }
+
+    /// An iterative kind's evaluations seen while it was driven, and the first batch it still
+    /// needs: `(driven, pending)` of [`StudyTasks`].
+    fn into_evaluation_tasks(self: Box<Self>) -> (Vec<Task>, Vec<Task>) {
+        Default::default()
+    }
+}
+
+/// For [`Study::kind_as`]: any study type as `Any`, without a line in each kind.
+pub trait AsAny {
+    fn as_any(&self) -> &dyn std::any::Any;
+}
+
+impl<T: std::any::Any> AsAny for T {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+/// What an iterative kind asks of its caller: the frames of a batch of tasks, in order, or
+/// `None` to stop there (nothing more is cached, or the caller failed and keeps its error).
+pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<DataFrame>> + 'a;
+
+/// The kind named `name`, if the registry has one.
+pub fn kind(name: &str) -> Option<&'static Kind> {
+    KINDS.iter().find(|k| k.name == name)
+}
+
+/// The names of every kind, in registry order.
+pub fn kind_names() -> Vec<&'static str> {
+    KINDS.iter().map(|k| k.name).collect()
 }
 
 /// Every key a spec or preset may hold: the shared schema's, then each kind's.
 pub fn all_keys() -> Vec<Key> {
     let mut out = schema::KEYS.to_vec();
-    for name in KINDS {
-        out.extend_from_slice(kind_keys(name));
+    for kind in KINDS {
+        out.extend_from_slice(kind.keys);
     }
     out.extend_from_slice(crate::spec::strut::KEYS);
     out
@@ -83,67 +156,6 @@ pub fn all_keys() -> Vec<Key> {
 /// The rows of one map (`group`) among a kind's keys.
 pub(crate) fn group<'k>(keys: &'k [Key], group: &str) -> Vec<&'k Key> {
     keys.iter().filter(|k| k.group == group).collect()
-}
-
-impl StudyKind {
-    /// The `study:` value.
-    pub fn name(&self) -> &'static str {
-        match self {
-            StudyKind::InertanceSweep(_) => "inertance-sweep",
-            StudyKind::QuarterCar(_) => "quarter-car",
-            StudyKind::SuspensionStudy(_) => "suspension-study",
-            StudyKind::Optimisation(_) => "optimisation",
-            StudyKind::FrequencyResponse(_) => "frequency-response",
-        }
-    }
-}
-
-impl StudyKind {
-    /// What the kind computes, task by task, in series order.
-    pub fn planned(&self) -> Vec<Planned> {
-        match self {
-            StudyKind::InertanceSweep(s) => s.tasks(),
-            StudyKind::QuarterCar(s) => s.tasks(),
-            StudyKind::SuspensionStudy(s) => s.tasks(),
-            StudyKind::Optimisation(s) => s.tasks(),
-            StudyKind::FrequencyResponse(s) => s.tasks(),
-        }
-    }
-
-    /// The study's results from its tasks' frames (`frame` gives a task's, read back from the
-    /// cache; for a long time series only its plot subsample, `source` where all of it is).
-    pub fn assemble(
-        &self,
-        name: &str,
-        tasks: &[Task],
-        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
-        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
-    ) -> Result<Assembled, String> {
-        match self {
-            StudyKind::InertanceSweep(s) => s.assemble(name, tasks, frame),
-            StudyKind::QuarterCar(s) => s.assemble(name, tasks, frame, source),
-            StudyKind::SuspensionStudy(s) => s.assemble(name, tasks, frame),
-            StudyKind::FrequencyResponse(s) => s.assemble(name, tasks, frame),
-            StudyKind::Optimisation(s) => s.assemble(name, tasks, frame, source),
-        }
-    }
-
-    /// Runs an iterative kind (an optimisation) through `batch`, one generation a call, so its
-    /// tasks become known; the other kinds' tasks are known from the spec alone.
-    pub fn drive<E>(&mut self, name: &str, batch: &mut optimisation::Batch<'_, E>) -> Result<(), E> {
-        match self {
-            StudyKind::Optimisation(s) => s.drive(name, batch),
-            _ => Ok(()),
-        }
-    }
-
-    /// `Some((missing, total))` evaluations of an iterative kind not yet driven to its end.
-    pub fn pending(&self) -> Option<(usize, usize)> {
-        match self {
-            StudyKind::Optimisation(s) => s.pending(),
-            _ => None,
-        }
-    }
 }
 
 /// One task as a kind plans it: the label of the series or point it feeds, the series' index,
@@ -175,7 +187,7 @@ pub struct Assembled {
 pub fn tasks(study: &Study) -> Vec<Task> {
     study
         .kind
-        .planned()
+        .tasks()
         .into_iter()
         .map(|t| plan::task(&study.name, t.label, t.series, t.kind, t.input))
         .collect()
@@ -203,10 +215,7 @@ pub struct StudyTasks {
 
 pub fn study_tasks(study: Study) -> StudyTasks {
     let own = tasks(&study);
-    let (driven, pending) = match study.kind {
-        StudyKind::Optimisation(s) => s.into_evaluation_tasks(),
-        _ => Default::default(),
-    };
+    let (driven, pending) = study.kind.into_evaluation_tasks();
     StudyTasks { own, driven, pending }
 }
 
@@ -255,29 +264,7 @@ impl Tidy {
     }
 }
 
-/// A frame column as f64 values (nulls as NaN).
-pub fn column(frame: &DataFrame, name: &str) -> Result<Vec<f64>, String> {
-    let col = frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| e.to_string())?;
-    Ok(col.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
-}
-
-/// Parses the keys of a study of kind `name` (one of [`KINDS`]; the caller has checked it).
-pub(crate) fn parse(
-    name: &str,
-    doc: &Doc,
-    fields: &BTreeMap<String, &Value>,
-    presets: &Presets,
-) -> Result<StudyKind, SpecError> {
-    Ok(match name {
-        "inertance-sweep" => StudyKind::InertanceSweep(inertance_sweep::parse(doc, fields, presets)?),
-        "quarter-car" => StudyKind::QuarterCar(quarter_car::parse(doc, fields, presets)?),
-        "optimisation" => StudyKind::Optimisation(Box::new(optimisation::parse(doc, fields, presets)?)),
-        "frequency-response" => {
-            StudyKind::FrequencyResponse(frequency_response::parse(doc, fields, presets)?)
-        }
-        _ => StudyKind::SuspensionStudy(suspension_study::parse(doc, fields, presets)?),
-    })
-}
+pub use crate::results::column;
 
 /// Everything `run` does to one spec file before computing: decode, parse, validate, expand
 /// to tasks and key them. Returns the task count. No physics runs, so the fuzz target
@@ -287,10 +274,7 @@ pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize,
     let mut study = parse_study(file, &src, presets)?;
     // Without a cache an iterative kind knows its first batch only, as `plan` lists it.
     let name = study.name.clone();
-    let nothing_cached = study.kind.drive(&name, &mut |_| Ok::<_, std::convert::Infallible>(None));
-    if let Err(never) = nothing_cached {
-        match never {}
-    }
+    study.kind.drive(&name, &mut |_| None);
     let tasks = tasks_and_evaluations(study);
     // Keys are 64 hex digits of blake3; anything else would break the cache's file names.
     debug_assert!(tasks.iter().all(|t| t.key.len() == 64 && t.key.bytes().all(|b| b.is_ascii_hexdigit())));
@@ -327,12 +311,11 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         Some(v) => doc.string(v, &p(&["study"]))?,
         None => return Err(doc.error(&[], false, "missing required key `study`")),
     };
-    let kinds = KINDS;
-    if !kinds.contains(&kind_name.as_str()) {
-        return Err(doc.error(&p(&["study"]), false, unknown("study kind", &kind_name, kinds)));
-    }
+    let Some(kind) = kind(&kind_name) else {
+        return Err(doc.error(&p(&["study"]), false, unknown("study kind", &kind_name, kind_names())));
+    };
     let mut keys: Vec<&Key> = schema::keys_of("study").collect();
-    keys.extend(group(kind_keys(&kind_name), &kind_name));
+    keys.extend(group(kind.keys, kind.name));
     let fields = doc.strict_in(&doc.root, &[], "study", &keys)?;
     let required = |key: &str| -> Result<&Value, SpecError> {
         fields.get(key).copied().ok_or_else(|| doc.error(&[], false, format!("missing required key `{key}`")))
@@ -379,10 +362,7 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
             .map_err(|e| doc.error(&p(&["paper"]), false, format!("cannot be read as data: {e}")))?,
         None => serde_json::Value::Null,
     };
-    let mut kind = parse(&kind_name, &doc, &fields, presets)?;
-    if let StudyKind::QuarterCar(q) = &mut kind {
-        q.companions = paper::companion_inertances(&paper, q);
-    }
+    let parsed = (kind.parse)(&doc, &fields, presets, &paper)?;
     Ok(Study {
         name,
         title,
@@ -393,7 +373,8 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         paper,
         spec_file: file.to_string(),
         spec_hash: blake3::hash(src.as_bytes()).to_hex().to_string(),
-        kind,
+        kind_name: kind.name,
+        kind: parsed,
     })
 }
 
@@ -411,8 +392,8 @@ mod tests {
 
     #[test]
     fn every_kind_lists_its_own_keys() {
-        for name in KINDS {
-            assert!(!group(kind_keys(name), name).is_empty(), "{name}");
+        for kind in KINDS {
+            assert!(!group(kind.keys, kind.name).is_empty(), "{}", kind.name);
         }
     }
 }

@@ -66,17 +66,167 @@ pub const KEYS: &[Key] = &[
     k("pattern_search", "max_iterations", "whole number", "-", "200"),
 ];
 
+/// The `optimisation` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "optimisation",
+    keys: KEYS,
+    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+};
+
+impl super::StudyKind for OptimisationStudy {
+    /// The full simulations of the report's designs (none until the study is driven).
+    fn tasks(&self) -> Vec<Planned> {
+        let Some(o) = self.outcome.as_ref().filter(|o| o.finished) else { return Vec::new() };
+        o.companions
+            .iter()
+            .enumerate()
+            .map(|(i, (label, sim))| Planned {
+                label: label.clone(),
+                series: i,
+                kind: TaskKind::Simulation,
+                input: TaskInput::Simulation(sim.clone()),
+            })
+            .chain(self.linear_references(&o.companions))
+            .collect()
+    }
+
+    /// `results`: the final Pareto set (or each value's optimum), one row per design; the
+    /// series: that table, every evaluation (`results --all`), the hypervolume per generation
+    /// and the full simulations of the report's designs.
+    fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
+    ) -> Result<Assembled, String> {
+        let o = self
+            .outcome
+            .as_ref()
+            .filter(|o| o.finished)
+            .ok_or("the optimisation has not been run to its end (`inerterlab run`)")?;
+        let mut inputs = quarter_car::settings_json(&self.sim);
+        inputs["configuration"] = match &self.configuration.strut {
+            Some(s) => serde_json::json!({ "strut": s.to_string() }),
+            None => serde_json::json!({ "inerter": self.configuration.inerter }),
+        };
+        if let Some(l) = &self.linear {
+            inputs["kappa"] = l.kappa.into();
+            inputs["speed"] = l.speed.into();
+        }
+        inputs["variables"] = self
+            .variables
+            .iter()
+            .map(|v| (v.path.clone(), serde_json::json!([v.lower, v.upper])))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+        inputs["objectives"] = self
+            .objectives
+            .iter()
+            .map(|o| format!("{} {}", if o.maximise { "maximise" } else { "minimise" }, o.metric))
+            .collect::<Vec<_>>()
+            .into();
+        inputs["constraints"] = self
+            .constraints
+            .iter()
+            .map(|c| match c {
+                Constraint::Bound { metric, at_most, value } => {
+                    format!("{metric} {} {}", if *at_most { "<=" } else { ">=" }, format_value(*value))
+                }
+                Constraint::FlywheelBuildable => "flywheel buildable".into(),
+            })
+            .collect::<Vec<_>>()
+            .into();
+        inputs["algorithm"] = match &self.algorithm {
+            Algorithm::Nsga2(s) => serde_json::json!({ "nsga2": {
+                "population": s.population, "generations": s.generations, "seed": s.seed,
+                "crossover_probability": s.crossover_probability, "crossover_eta": s.crossover_eta,
+                "mutation_probability": s.mutation_probability.unwrap_or(1.0 / self.variables.len() as f64),
+                "mutation_eta": s.mutation_eta } }),
+            Algorithm::PatternSearch(s) => serde_json::json!({ "pattern_search": {
+                "initial_step": s.initial_step, "tolerance": s.tolerance, "max_iterations": s.max_iterations } }),
+        };
+        if let Some((path, values)) = &self.for_each {
+            let mut swept = serde_json::Map::new();
+            swept.insert(path.clone(), serde_json::json!(values));
+            inputs["for_each"] = swept.into();
+        }
+        let paths: Vec<&String> =
+            self.variables.iter().map(|v| &v.path).chain(self.for_each.as_ref().map(|(p, _)| p)).collect();
+        if let Some(units) = quarter_car::strut_units(paths, self.configuration.strut.as_ref()) {
+            inputs["units"] = units;
+        }
+        inputs["evaluations"] = o.evaluated.len().into();
+        let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
+        let summary = self.table(name, &best, false)?;
+        let all: Vec<&Evaluated> = o.evaluated.iter().collect();
+        let plain = |label: &str, frame: DataFrame| Series {
+            label: label.to_string(),
+            configuration: label.to_string(),
+            parameters: BTreeMap::new(),
+            keys: Vec::new(),
+            warnings: Vec::new(),
+            frame,
+            source: None,
+        };
+        let generations: Vec<f64> = (0..o.hypervolume.len()).map(|g| g as f64).collect();
+        let mut series = vec![
+            plain(if self.for_each.is_some() { OPTIMA } else { PARETO_SET }, summary.clone()),
+            plain(ALL_EVALUATIONS, self.table(name, &all, true)?),
+            plain(
+                HYPERVOLUME,
+                crate::plan::frame_of(vec![
+                    ("generation", generations),
+                    ("hypervolume", o.hypervolume.clone()),
+                ])?,
+            ),
+        ];
+        for t in tasks {
+            series.push(Series {
+                label: t.label.clone(),
+                configuration: t.label.clone(),
+                parameters: BTreeMap::new(),
+                keys: vec![t.key.clone()],
+                warnings: Vec::new(),
+                frame: frame(t)?,
+                source: source(t),
+            });
+        }
+        Ok(Assembled {
+            inputs,
+            series,
+            summary,
+            varied: Vec::new(),
+            views: vec![crate::results::View::Front],
+            companions: Vec::new(),
+        })
+    }
+
+    fn drive(&mut self, name: &str, batch: &mut super::Batch<'_>) {
+        let stopped = OptimisationStudy::drive(self, name, &mut |tasks: &[Task]| {
+            Ok::<_, std::convert::Infallible>(batch(tasks))
+        });
+        if let Err(never) = stopped {
+            match never {}
+        }
+    }
+
+    fn pending(&self) -> Option<(usize, usize)> {
+        OptimisationStudy::pending(self)
+    }
+
+    fn into_evaluation_tasks(self: Box<Self>) -> (Vec<Task>, Vec<Task>) {
+        OptimisationStudy::into_evaluation_tasks(*self)
+    }
+}
+
 /// At most this many evaluations in one study (population x (generations + 1)).
 pub const MAX_EVALUATIONS: usize = 1_000_000;
 
 /// The paper's passive optimum (Table 6: 6 kg at c = 1500 N s/m), the reference beside a front.
 pub const PASSIVE_OPTIMUM: f64 = 6.0;
 
-/// The label of the series holding every evaluation (`results --all`).
-pub const ALL_EVALUATIONS: &str = "all evaluations";
-pub const PARETO_SET: &str = "Pareto set";
-pub const OPTIMA: &str = "optima";
-pub const HYPERVOLUME: &str = "hypervolume";
+pub use crate::results::{ALL_EVALUATIONS, HYPERVOLUME, LINEAR_REFERENCE, OPTIMA, PARETO_SET};
 
 /// One decision variable: an input path and its bounds (SI).
 #[derive(Debug, Clone, PartialEq)]
@@ -543,11 +693,7 @@ enum Stop<E> {
 }
 
 /// A batch evaluator: the frames of the tasks in order, or `None` when they are not all
-/// available (`run::evaluate_batch`).
-/// The label suffix of a reference design evaluated on the linear model (beside its time
-/// response, which keeps the plain label).
-pub const LINEAR_REFERENCE: &str = " (linear model)";
-
+/// available.
 pub type Batch<'a, E> = dyn FnMut(&[Task]) -> Result<Option<Vec<DataFrame>>, E> + 'a;
 
 impl OptimisationStudy {
@@ -889,22 +1035,6 @@ impl OptimisationStudy {
         (o.evaluated.into_iter().filter_map(|e| e.task).collect(), o.pending)
     }
 
-    /// The full simulations of the report's designs (none until the study is driven).
-    pub fn tasks(&self) -> Vec<Planned> {
-        let Some(o) = self.outcome.as_ref().filter(|o| o.finished) else { return Vec::new() };
-        o.companions
-            .iter()
-            .enumerate()
-            .map(|(i, (label, sim))| Planned {
-                label: label.clone(),
-                series: i,
-                kind: TaskKind::Simulation,
-                input: TaskInput::Simulation(sim.clone()),
-            })
-            .chain(self.linear_references(&o.companions))
-            .collect()
-    }
-
     /// On the linear model's measures (h2.*, random.*) a time response does not place a
     /// reference design on the front: the references that are linear (the passive optimum, not
     /// the variable Table 4 design) are evaluated on the linear model as candidates are.
@@ -985,117 +1115,5 @@ impl OptimisationStudy {
             }
         }
         tidy.finish(name)
-    }
-
-    /// `results`: the final Pareto set (or each value's optimum), one row per design; the
-    /// series: that table, every evaluation (`results --all`), the hypervolume per generation
-    /// and the full simulations of the report's designs.
-    pub fn assemble(
-        &self,
-        name: &str,
-        tasks: &[Task],
-        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
-        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
-    ) -> Result<Assembled, String> {
-        let o = self
-            .outcome
-            .as_ref()
-            .filter(|o| o.finished)
-            .ok_or("the optimisation has not been run to its end (`inerterlab run`)")?;
-        let mut inputs = quarter_car::settings_json(&self.sim);
-        inputs["configuration"] = match &self.configuration.strut {
-            Some(s) => serde_json::json!({ "strut": s.to_string() }),
-            None => serde_json::json!({ "inerter": self.configuration.inerter }),
-        };
-        if let Some(l) = &self.linear {
-            inputs["kappa"] = l.kappa.into();
-            inputs["speed"] = l.speed.into();
-        }
-        inputs["variables"] = self
-            .variables
-            .iter()
-            .map(|v| (v.path.clone(), serde_json::json!([v.lower, v.upper])))
-            .collect::<serde_json::Map<_, _>>()
-            .into();
-        inputs["objectives"] = self
-            .objectives
-            .iter()
-            .map(|o| format!("{} {}", if o.maximise { "maximise" } else { "minimise" }, o.metric))
-            .collect::<Vec<_>>()
-            .into();
-        inputs["constraints"] = self
-            .constraints
-            .iter()
-            .map(|c| match c {
-                Constraint::Bound { metric, at_most, value } => {
-                    format!("{metric} {} {}", if *at_most { "<=" } else { ">=" }, format_value(*value))
-                }
-                Constraint::FlywheelBuildable => "flywheel buildable".into(),
-            })
-            .collect::<Vec<_>>()
-            .into();
-        inputs["algorithm"] = match &self.algorithm {
-            Algorithm::Nsga2(s) => serde_json::json!({ "nsga2": {
-                "population": s.population, "generations": s.generations, "seed": s.seed,
-                "crossover_probability": s.crossover_probability, "crossover_eta": s.crossover_eta,
-                "mutation_probability": s.mutation_probability.unwrap_or(1.0 / self.variables.len() as f64),
-                "mutation_eta": s.mutation_eta } }),
-            Algorithm::PatternSearch(s) => serde_json::json!({ "pattern_search": {
-                "initial_step": s.initial_step, "tolerance": s.tolerance, "max_iterations": s.max_iterations } }),
-        };
-        if let Some((path, values)) = &self.for_each {
-            let mut swept = serde_json::Map::new();
-            swept.insert(path.clone(), serde_json::json!(values));
-            inputs["for_each"] = swept.into();
-        }
-        let paths: Vec<&String> =
-            self.variables.iter().map(|v| &v.path).chain(self.for_each.as_ref().map(|(p, _)| p)).collect();
-        if let Some(units) = quarter_car::strut_units(paths, self.configuration.strut.as_ref()) {
-            inputs["units"] = units;
-        }
-        inputs["evaluations"] = o.evaluated.len().into();
-        let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
-        let summary = self.table(name, &best, false)?;
-        let all: Vec<&Evaluated> = o.evaluated.iter().collect();
-        let plain = |label: &str, frame: DataFrame| Series {
-            label: label.to_string(),
-            configuration: label.to_string(),
-            parameters: BTreeMap::new(),
-            keys: Vec::new(),
-            warnings: Vec::new(),
-            frame,
-            source: None,
-        };
-        let generations: Vec<f64> = (0..o.hypervolume.len()).map(|g| g as f64).collect();
-        let mut series = vec![
-            plain(if self.for_each.is_some() { OPTIMA } else { PARETO_SET }, summary.clone()),
-            plain(ALL_EVALUATIONS, self.table(name, &all, true)?),
-            plain(
-                HYPERVOLUME,
-                crate::plan::frame_of(vec![
-                    ("generation", generations),
-                    ("hypervolume", o.hypervolume.clone()),
-                ])?,
-            ),
-        ];
-        for t in tasks {
-            series.push(Series {
-                label: t.label.clone(),
-                configuration: t.label.clone(),
-                parameters: BTreeMap::new(),
-                keys: vec![t.key.clone()],
-                warnings: Vec::new(),
-                frame: frame(t)?,
-                source: source(t),
-            });
-        }
-        Ok(Assembled {
-            inputs,
-            series,
-            summary,
-            varied: Vec::new(),
-            views: Vec::new(),
-            companions: Vec::new(),
-        })
     }
 }

@@ -42,6 +42,17 @@ pub const KEYS: &[Key] = &[
     k("variable", "slider_damping", NUM, "N s/m", "0"),
 ];
 
+/// The `quarter-car` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "quarter-car",
+    keys: KEYS,
+    parse: |doc, fields, presets, paper| {
+        let mut study = parse(doc, fields, presets)?;
+        study.companions = super::paper::companion_inertances(paper, &study);
+        Ok(Box::new(study))
+    },
+};
+
 /// Time responses of named inerter configurations (paper Fig 8, Tables 5-6), optionally over
 /// a grid of varied inputs (`vary:`).
 #[derive(Debug, Clone, PartialEq)]
@@ -660,7 +671,7 @@ const SUMMARY_METRICS: [&str; 6] = [
 
 impl QuarterCarStudy {
     /// With `vary:`, the metrics against each varied input (or the spec's `figures:`), the
-    /// table of every run, and the time plots. Without, none: the report lays out the paper's
+    /// table of every run, and the time plots. Without, the step-response layout of the paper's
     /// Figs 8-9 and Tables 5-6 for named configurations; unless `compare:` asks for a table of
     /// differences, then shown beside the time plots and the road.
     fn views(&self) -> Vec<View> {
@@ -669,7 +680,7 @@ impl QuarterCarStudy {
         if self.vary.is_empty() {
             return match differences {
                 Some(d) => vec![View::TimePlots, View::Road, d, View::RideComfort],
-                None => Vec::new(),
+                None => vec![View::StepResponse],
             };
         }
         let default_y = || DEFAULT_AGAINST.map(String::from).to_vec();
@@ -683,9 +694,11 @@ impl QuarterCarStudy {
         views.extend([View::TimePlots, View::Road, View::RideComfort]);
         views
     }
+}
 
+impl super::StudyKind for QuarterCarStudy {
     /// One simulation per run.
-    pub fn tasks(&self) -> Vec<Planned> {
+    fn tasks(&self) -> Vec<Planned> {
         let planned = |(i, r): (usize, &Run)| Planned {
             label: r.label.clone(),
             series: i,
@@ -706,7 +719,7 @@ impl QuarterCarStudy {
 
     /// A series per run; the tidy table has a row per run: its varied inputs, then every
     /// summary metric (`quantity::metric_names`) of its time series.
-    pub fn assemble(
+    fn assemble(
         &self,
         name: &str,
         tasks: &[Task],

@@ -26,6 +26,13 @@ pub const KEYS: &[Key] = &[
     k("suspension-study", "parameters", "map: flywheel parameter to values", "-", REQ),
 ];
 
+/// The `suspension-study` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "suspension-study",
+    keys: KEYS,
+    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+};
+
 /// Suspension metrics against each flywheel parameter, varied one at a time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuspensionStudy {
@@ -108,9 +115,9 @@ pub(crate) fn parse(
     })
 }
 
-impl SuspensionStudy {
+impl super::StudyKind for SuspensionStudy {
     /// One simulation per point, reduced to a row of metrics.
-    pub fn tasks(&self) -> Vec<Planned> {
+    fn tasks(&self) -> Vec<Planned> {
         let mut out = Vec::new();
         for (i, sweep) in self.parameters.iter().enumerate() {
             for pt in &sweep.points {
@@ -127,11 +134,12 @@ impl SuspensionStudy {
     }
 
     /// A series per parameter, a row per value; the tidy table has a row per point.
-    pub fn assemble(
+    fn assemble(
         &self,
         name: &str,
         tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        _source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let mut inputs = settings_json(&self.sim);
         let parameters: serde_json::Map<String, serde_json::Value> =
@@ -201,7 +209,7 @@ impl SuspensionStudy {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            views: Vec::new(),
+            views: vec![crate::results::View::ParameterCurves],
             companions: Vec::new(),
         })
     }

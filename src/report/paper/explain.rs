@@ -3,14 +3,15 @@
 //! term by term, and what would be needed to give the paper's value. Nothing here tunes the
 //! model; it only evaluates it.
 
-use super::data::{
-    column, data_err, deviation_text, flywheel, metric_settings, number, quarter_car_metrics, series_design,
-    ComparisonRow, Explanation, RISE_DECIMALS, SIGNALS,
-};
-use super::format::{fixed, input};
-use super::ReportError;
+use super::{deviation_text, ComparisonRow, Explanation};
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::{self, SignalMetrics};
+use crate::report::data::{
+    column, data_err, flywheel, metric_settings, number, quarter_car_metrics, series_design, RISE_DECIMALS,
+    SIGNALS,
+};
+use crate::report::format::{fixed, input};
+use crate::report::ReportError;
 use crate::results::StudyOutput;
 use serde_json::Value;
 
@@ -262,7 +263,7 @@ fn rest_paragraphs(d: &FlywheelDesign, paper: f64) -> Vec<String> {
 
 /// "+6.2 % from the paper" style text: deviation of `x` from `paper`.
 fn signed_pct(x: f64, paper: f64) -> String {
-    format!("{} % from the paper", super::format::signed(100.0 * (x - paper) / paper, 1))
+    format!("{} % from the paper", crate::report::format::signed(100.0 * (x - paper) / paper, 1))
 }
 
 fn stop_paragraphs(d: &FlywheelDesign, paper: f64, paper_rest: Option<f64>) -> Vec<String> {
@@ -495,8 +496,8 @@ fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
             input(*pv),
             fixed(reference[*si].rms, 5),
             fixed(ours, 5),
-            super::format::signed(100.0 * (ours - pc) / pc, 2) + " %",
-            super::format::signed(100.0 * (reference[*si].rms - pr) / pr, 3) + " %",
+            crate::report::format::signed(100.0 * (ours - pc) / pc, 2) + " %",
+            crate::report::format::signed(100.0 * (reference[*si].rms - pr) / pr, 3) + " %",
         ));
     }
     if let Some((label, design)) = variable_flywheel(o) {
