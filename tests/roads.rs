@@ -6,6 +6,7 @@
 use inerterlab::model::metrics::{rms, window_range};
 use inerterlab::model::ode::Tolerances;
 use inerterlab::model::quarter_car::{simulate, Inerter, Simulation, Vehicle};
+use inerterlab::model::road::iso8608::SplitMix64;
 use inerterlab::model::road::{Bump, BumpShape, Profile, RandomRoad, Road, Sine};
 use inerterlab::model::spectral::Complex;
 use std::f64::consts::PI;
@@ -242,6 +243,63 @@ fn a_seed_is_one_road_everywhere_and_the_road_starts_at_zero() {
     assert!((pinned - PINNED_SEED1_AT_42_5_M).abs() < 1e-12, "seed 1 at 42.5 m: {pinned:e}");
 }
 
-// 42.5 m lies between knots: the cubic spline's value since MODEL_VERSION 3 (straight lines
-// gave 7.822424894708478e-4, 1.8 um off the sum of cosines).
-const PINNED_SEED1_AT_42_5_M: f64 = 7.804599176823237e-4;
+// 42.5 m lies between knots: the quintic B-spline's value since MODEL_VERSION 4 (the cubic
+// spline of version 3 gave 7.804599176823237e-4, straight lines 7.822424894708478e-4).
+const PINNED_SEED1_AT_42_5_M: f64 = 7.804577795600691e-4;
+
+#[test]
+fn the_road_between_knots_follows_the_summed_cosines() {
+    // The module's definition written out: a_i cos(2 pi n_i x + phi_i) at n_i = i / L inside the
+    // band, a_i = sqrt(2 Gd(n_i) / L), phi_i = 2 pi u_i with u_i the i-th SplitMix64 draw.
+    let (length, seed, roughness) = (200.0, 5, 256e-6);
+    let iso = RandomRoad { roughness, waviness: 2.0, seed, band: [0.011, 2.83], length: Some(length) };
+    let mut stream = SplitMix64::new(seed);
+    let cosines: Vec<(f64, f64, f64)> = (1..=566)
+        .map(|i| (i as f64 / length, 2.0 * PI * stream.next_f64()))
+        .filter(|&(n, _)| n >= 0.011)
+        .map(|(n, phase)| (n, (2.0 * roughness * (n / 0.1).powi(-2) / length).sqrt(), phase))
+        .collect();
+    let summed =
+        |x: f64| cosines.iter().map(|&(n, a, phase)| a * (2.0 * PI * n * x + phase).cos()).sum::<f64>();
+    // At 1 m/s time is distance; the second period is past the fade-in.
+    let track = Road { speed: Some(1.0), profile: Profile::Iso8608(iso) }.track(2.0 * length).unwrap();
+    let mut draws = SplitMix64::new(99);
+    let (mut worst, mut square) = (0.0f64, 0.0);
+    let points = 1000;
+    for _ in 0..points {
+        let x = length * (1.0 + draws.next_f64());
+        let exact = summed(x);
+        worst = worst.max((track.displacement(x) - exact).abs());
+        square += exact * exact;
+    }
+    let rms = (square / points as f64).sqrt();
+    // The quintic spline's error on a unit cosine is 2.5e-7 at 16 knots per wavelength, and this
+    // road has 14.5 at the band's top, where its amplitudes are smallest: measured 3.5e-8 rms.
+    assert!(worst < 1e-7 * rms, "interpolant off the sum of cosines by {worst:e} m (rms {rms:e} m)");
+}
+
+#[test]
+fn welch_finds_a_sine_and_the_level_of_white_noise() {
+    use inerterlab::model::spectral::Welch;
+    // 40 s at 1 kHz of A sin(2 pi f0 t) plus uniform noise of variance 1/12, whose one-sided
+    // PSD is 2 (1/12) / fs.
+    let (amplitude, f0, rate) = (0.3, 12.5, 1000.0);
+    let mut noise = SplitMix64::new(4);
+    let mut welch = Welch::new(4096, rate);
+    for j in 0..40_000 {
+        let t = j as f64 / rate;
+        welch.push(amplitude * (2.0 * PI * f0 * t).sin() + noise.next_f64() - 0.5);
+    }
+    let psd = welch.psd();
+    let df = rate / 4096.0;
+    let variance: f64 = psd.iter().map(|(_, g)| g * df).sum();
+    let want = amplitude * amplitude / 2.0 + 1.0 / 12.0;
+    assert!((variance / want - 1.0).abs() < 0.02, "variance {variance} vs {want}");
+    let peak = psd.iter().copied().fold((0.0, 0.0), |a, p| if p.1 > a.1 { p } else { a });
+    assert!((peak.0 - f0).abs() <= df, "peak at {} Hz", peak.0);
+    let mut floor: Vec<f64> = psd.iter().filter(|(f, _)| (f - f0).abs() > 5.0).map(|p| p.1).collect();
+    floor.sort_by(f64::total_cmp);
+    let median = floor[floor.len() / 2];
+    let level = 2.0 / 12.0 / rate;
+    assert!((median / level - 1.0).abs() < 0.2, "noise floor {median:e} vs {level:e}");
+}

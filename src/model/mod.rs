@@ -16,4 +16,5 @@ pub mod variable_inerter;
 /// Bumped whenever a formula, the solver or a metric definition changes, so cached results
 /// computed by an older model are never reused (it is part of every cache key).
 /// 3: an ISO 8608 road is the cubic spline through its knots, no longer straight lines.
-pub const MODEL_VERSION: u32 = 3;
+/// 4: ... the quintic B-spline through them, at 8 knots per shortest wavelength (not 16).
+pub const MODEL_VERSION: u32 = 4;

@@ -168,3 +168,62 @@ pub fn fft(data: &mut [Complex], inverse: bool) {
         len *= 2;
     }
 }
+
+/// Welch's averaged periodogram (P. D. Welch, IEEE Trans. Audio Electroacoust. 15, 1967): the
+/// one-sided PSD of a stream of samples, from half-overlapping Hann-windowed segments of
+/// `segment` samples (a power of two), each with its mean removed, whose periodograms
+/// 2 |X_k|^2 / (fs sum w_j^2) are averaged. Fed a sample at a time, so a long record is never
+/// held whole; sum_k G(f_k) df is the record's variance (Parseval, up to the window's leakage).
+#[derive(Debug, Clone)]
+pub struct Welch {
+    window: Vec<f64>,
+    pending: Vec<f64>,
+    sum: Vec<f64>,
+    segments: usize,
+    rate: f64,
+}
+
+impl Welch {
+    /// Segments of `segment` samples (a power of two, at least 4) at `rate` [Hz].
+    pub fn new(segment: usize, rate: f64) -> Welch {
+        assert!(
+            segment.is_power_of_two() && segment >= 4,
+            "Welch segment {segment} is not a power of two >= 4"
+        );
+        let window = (0..segment)
+            .map(|j| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * j as f64 / segment as f64).cos()))
+            .collect();
+        Welch { window, pending: Vec::with_capacity(segment), sum: vec![0.0; segment / 2], segments: 0, rate }
+    }
+
+    pub fn push(&mut self, x: f64) {
+        self.pending.push(x);
+        let n = self.window.len();
+        if self.pending.len() == n {
+            let mean = self.pending.iter().sum::<f64>() / n as f64;
+            let mut buf: Vec<Complex> = self
+                .pending
+                .iter()
+                .zip(&self.window)
+                .map(|(x, w)| Complex::new((x - mean) * w, 0.0))
+                .collect();
+            fft(&mut buf, false);
+            let power: f64 = self.window.iter().map(|w| w * w).sum();
+            for (k, s) in self.sum.iter_mut().enumerate().skip(1) {
+                *s += 2.0 * buf[k].norm_sqr() / (self.rate * power);
+            }
+            self.segments += 1;
+            self.pending.drain(..n / 2);
+        }
+    }
+
+    /// (f_k [Hz], G(f_k) [unit^2 / Hz]) for 0 < k < segment / 2, or nothing before the first
+    /// whole segment.
+    pub fn psd(&self) -> Vec<(f64, f64)> {
+        if self.segments == 0 {
+            return Vec::new();
+        }
+        let df = self.rate / self.window.len() as f64;
+        self.sum.iter().enumerate().skip(1).map(|(k, s)| (k as f64 * df, s / self.segments as f64)).collect()
+    }
+}

@@ -15,13 +15,16 @@
 //! i-th draw (i = 1, 2, ..., one per harmonic whether in the band or not, so changing the band
 //! keeps the other phases) of SplitMix64 seeded with `seed` ([`SplitMix64`]): the same seed
 //! gives the same road on every machine and release. The sum is evaluated exactly at M knots
-//! x_j = j L / M by one inverse FFT (M a power of two with at least 16 knots per shortest
-//! wavelength), and the road between knots is the periodic cubic spline through them
-//! ([`Table::periodic`]: smooth, so the solver is not made to stop at every knot, and within
-//! 6e-5 of the sum of cosines at the band's top where straight lines are off by 2 %). It
-//! repeats with period L. The profile starts at height 0: it is multiplied by (1 - cos(pi x / x_f)) / 2 over
-//! its first x_f = min(10 m, L / 10) ([`fade_length`]).
+//! x_j = j L / M by one inverse FFT (M a power of two with at least 8 knots per shortest
+//! wavelength), and the road between knots is the periodic quintic B-spline through them
+//! ([`Table::periodic`], its coefficients from the same spectrum divided by the spline's symbol,
+//! also one inverse FFT): four times differentiable, so the solver is not made to stop at knots,
+//! and within 2e-5 of a unit cosine at 8 knots per wavelength (the cubic spline it replaced was
+//! within 6e-5 at 16; tests/roads.rs bounds the road against the directly summed cosines). It
+//! repeats with period L. The profile starts at height 0: it is multiplied by
+//! (1 - cos(pi x / x_f)) / 2 over its first x_f = min(10 m, L / 10) ([`fade_length`]).
 
+use super::table::quintic_symbol;
 use super::{positive, RoadError, RoadProfile, Table, Track};
 use crate::model::spectral::{fft, Complex};
 use std::f64::consts::PI;
@@ -34,8 +37,9 @@ pub const DEFAULT_BAND: [f64; 2] = [0.011, 2.83];
 pub const CLASS_WAVINESS: f64 = 2.0;
 /// The class letters, A (very good) to H (very poor).
 pub const CLASSES: [char; 8] = ['A', 'B', 'C', 'D', 'E', 'F', 'G', 'H'];
-/// Knots per shortest wavelength of the band, at least.
-const KNOTS_PER_WAVELENGTH: f64 = 16.0;
+/// Knots per shortest wavelength of the band, at least (the quintic spline's error there is
+/// below 2e-5 of the amplitude, and the top of the band carries the least of it).
+const KNOTS_PER_WAVELENGTH: f64 = 8.0;
 /// The most knots a road may have (2^24: 128 MiB of f64, twice that while generated).
 pub const MAX_KNOTS: usize = 1 << 24;
 
@@ -154,8 +158,9 @@ impl RandomRoad {
         (lo, hi, m)
     }
 
-    /// The road over one period of length L [m] (see the module's documentation).
-    pub fn generate(&self, length: f64) -> GeneratedRoad {
+    /// The spectrum of one period of length L [m]: a_i e^{i phi_i} at each harmonic i of the
+    /// band, zero elsewhere, in M bins (see the module's documentation).
+    fn spectrum(&self, length: f64) -> Vec<Complex> {
         let (lo, hi, m) = self.layout(length);
         let dn = 1.0 / length;
         let mut rng = SplitMix64::new(self.seed);
@@ -167,10 +172,31 @@ impl RandomRoad {
                 *slot = Complex::from_polar(a, phase);
             }
         }
+        buf
+    }
+
+    /// The road over one period of length L [m], its values at the knots.
+    pub fn generate(&self, length: f64) -> GeneratedRoad {
+        let mut buf = self.spectrum(length);
+        let m = buf.len();
         fft(&mut buf, true);
         let mut z: Vec<f64> = buf.iter().map(|c| c.re).collect();
         z.push(z[0]);
         GeneratedRoad { dx: length / m as f64, z, length }
+    }
+
+    /// The coefficients of the periodic quintic B-spline through the road's knots over one
+    /// period of length L [m], and the knot spacing [m].
+    pub fn spline_coefficients(&self, length: f64) -> (Vec<f64>, f64) {
+        let mut buf = self.spectrum(length);
+        let m = buf.len();
+        for (i, slot) in buf.iter_mut().enumerate() {
+            if slot.re != 0.0 || slot.im != 0.0 {
+                *slot = *slot / quintic_symbol(2.0 * PI * i as f64 / m as f64);
+            }
+        }
+        fft(&mut buf, true);
+        (buf.iter().map(|c| c.re).collect(), length / m as f64)
     }
 }
 
@@ -225,8 +251,8 @@ impl RoadProfile for RandomRoad {
 
     fn track(&self, speed: f64, duration: f64) -> Track {
         let length = self.length_for(speed, duration);
-        let road = self.generate(length);
-        Track::Table(Table::periodic(road.dx / speed, road.z, fade_length(length) / speed))
+        let (coefficients, dx) = self.spline_coefficients(length);
+        Track::Table(Table::periodic(dx / speed, &coefficients, fade_length(length) / speed))
     }
 
     fn get(&self, name: &str) -> Option<f64> {

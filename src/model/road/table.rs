@@ -1,20 +1,27 @@
 //! A road sampled at knots in time. A measured profile is linear between its rows: the track
 //! *is* that interpolant (exact, not an approximation the solver smooths over), and its knots
 //! are its kinks, which [`Table::next_kink`] hands to the solver so that no step straddles one.
-//! A generated random road (uniform, periodic knots) is the periodic cubic spline through its
-//! knots instead: twice continuously differentiable, so it has no kinks and the solver's steps
-//! are bounded by accuracy rather than by the knot spacing, and it follows the band-limited sum
-//! of cosines the knots sample far more closely than straight lines do (at 16 knots per
-//! wavelength it is within 6e-5 of a unit cosine, straight lines within 2e-2).
+//! A generated random road (uniform, periodic knots) is the periodic quintic B-spline that
+//! interpolates the band-limited sum of cosines at its knots instead: four times continuously
+//! differentiable, so it has no kinks, and within 2e-5 of a unit cosine at 8 knots per
+//! wavelength, 2.5e-7 at 16 ([`quintic_symbol`]; tests/roads.rs bounds it against the sum of
+//! cosines).
+//!
+//! Why quintic: on an ISO road the solver's steps are set by the road's own content, not by the
+//! interpolant (25 s of class C at 20 m/s, rtol 1e-9: 32,393 accepted steps on the directly
+//! summed cosines, 32,396 on this spline, 33,008 on the cubic spline it replaced; README
+//! "Roads"), so the interpolant's job is accuracy and a cheap set-up: its coefficients come from
+//! the road's spectrum by one inverse FFT (no linear system), and its error is O(dt^6) where the
+//! cubic spline's was O(dt^4), so half the knots still do better.
 
 use std::f64::consts::PI;
 
 #[derive(Debug, Clone, PartialEq)]
 enum Knots {
-    /// Knots at j dt, repeating with period `z.len() - 1` knots (z[period] == z[0]), the cubic
-    /// spline through them with `curvature` c_j = z''(j dt) dt^2 / 6 (index units), c[period]
-    /// == c[0].
-    Spline { dt: f64, curvature: Vec<f64> },
+    /// The periodic quintic B-spline s(t) = sum_j c_j B5(t / dt - j), B5 the centred cardinal
+    /// B-spline of degree 5, with `period` coefficients stored as c_{-2}, ..., c_{period + 2}
+    /// (two before and three after one period, so an evaluation never wraps an index).
+    Quintic { dt: f64, period: usize },
     /// Knots at increasing times, linear between them, the last value held after the last knot.
     At(Vec<f64>),
 }
@@ -22,17 +29,28 @@ enum Knots {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
     knots: Knots,
+    /// The values at the knots (`At`) or the padded B-spline coefficients (`Quintic`).
     z: Vec<f64>,
     /// [s]: z is multiplied by (1 - cos(pi t / fade_in)) / 2 before this time (0: no fade).
     fade_in: f64,
 }
 
+/// The quintic B-spline's values at the knots, B5(0) = 66/120, B5(+-1) = 26/120, B5(+-2) =
+/// 1/120, as a discrete Fourier symbol: (66 + 52 cos theta + 2 cos 2 theta) / 120 at theta = 2 pi
+/// k / M. The spline through the values of a periodic signal with DFT Z_k has coefficients with
+/// DFT Z_k / symbol(theta_k) (the symbol is at least 16/120, so the division is well
+/// conditioned): the one home of that step.
+pub fn quintic_symbol(theta: f64) -> f64 {
+    (66.0 + 52.0 * theta.cos() + 2.0 * (2.0 * theta).cos()) / 120.0
+}
+
 impl Table {
-    /// The periodic cubic spline through `z` (one period, z[0] repeated at its end) with knots
-    /// every `dt`.
-    pub fn periodic(dt: f64, z: Vec<f64>, fade_in: f64) -> Table {
-        let curvature = periodic_spline_curvature(&z[..z.len() - 1]);
-        Table { knots: Knots::Spline { dt, curvature }, z, fade_in }
+    /// The periodic quintic B-spline with knots every `dt` and the `coefficients` of one period
+    /// (from [`quintic_symbol`]), faded in over `fade_in` [s].
+    pub fn periodic(dt: f64, coefficients: &[f64], fade_in: f64) -> Table {
+        let period = coefficients.len();
+        let z = (0..period + 5).map(|j| coefficients[(j + 2 * period - 2) % period]).collect();
+        Table { knots: Knots::Quintic { dt, period }, z, fade_in }
     }
 
     /// Knots at increasing `times` (at least two) with values `z`, linear between them.
@@ -40,30 +58,36 @@ impl Table {
         Table { knots: Knots::At(times), z, fade_in: 0.0 }
     }
 
-    /// The knot times and values of one period (or of the whole table).
-    pub fn knots(&self) -> (Vec<f64>, &[f64]) {
-        let t = match &self.knots {
-            Knots::Spline { dt, .. } => (0..self.z.len()).map(|j| j as f64 * dt).collect(),
-            Knots::At(t) => t.clone(),
-        };
-        (t, &self.z)
-    }
-
     #[inline]
     pub fn displacement(&self, t: f64) -> f64 {
         let z = match &self.knots {
-            Knots::Spline { dt, curvature: c } => {
+            Knots::Quintic { dt, period } => {
                 // s >= 0, so truncation is the floor (without a libm call on baseline x86-64),
                 // and a run shorter than one period never needs the division of `%`.
                 let s = (t / dt).max(0.0);
                 let mut i = s as usize;
                 let u = s - i as f64;
-                let period = c.len() - 1;
-                if i >= period {
+                if i >= *period {
                     i %= period;
                 }
+                // The six uniform quintic B-spline weights of c_{i-2}, ..., c_{i+3} at u in
+                // [0, 1), by their symmetric form in u and w = 1 - u (each a polynomial of
+                // degree 5; they sum to 1 and equal (1, 26, 66, 26, 1, 0) / 120 at u = 0).
                 let w = 1.0 - u;
-                w * self.z[i] + u * self.z[i + 1] + w * (w * w - 1.0) * c[i] + u * (u * u - 1.0) * c[i + 1]
+                let outer = |u: f64| 1.0 + u * (5.0 + u * (10.0 + u * (10.0 + u * (5.0 - 5.0 * u))));
+                let inner = |u: f64| {
+                    let u2 = u * u;
+                    66.0 + u2 * (-60.0 + u2 * (30.0 - 10.0 * u))
+                };
+                let c = &self.z[i..i + 6];
+                let (w2, u2) = (w * w, u * u);
+                (w2 * w2 * w * c[0]
+                    + outer(w) * c[1]
+                    + inner(u) * c[2]
+                    + inner(w) * c[3]
+                    + outer(u) * c[4]
+                    + u2 * u2 * u * c[5])
+                    / 120.0
             }
             Knots::At(times) => {
                 let k = times.partition_point(|&x| x <= t);
@@ -90,7 +114,7 @@ impl Table {
     #[inline]
     pub fn next_kink(&self, t: f64) -> f64 {
         match &self.knots {
-            Knots::Spline { .. } => f64::INFINITY,
+            Knots::Quintic { .. } => f64::INFINITY,
             Knots::At(times) => {
                 let k = times.partition_point(|&x| x <= t);
                 let Some(&next) = times.get(k) else { return f64::INFINITY };
@@ -103,49 +127,4 @@ impl Table {
             }
         }
     }
-}
-
-/// The curvatures c_j = z''_j / 6 (unit knot spacing) of the periodic cubic spline through the
-/// `period` values z_j, with c_period == c_0 appended: the cyclic system c_{j-1} + 4 c_j + c_{j+1}
-/// = z_{j-1} - 2 z_j + z_{j+1} (continuity of the slope at every knot), solved by the Thomas
-/// algorithm with the Sherman-Morrison correction for its two corner entries.
-fn periodic_spline_curvature(z: &[f64]) -> Vec<f64> {
-    let n = z.len();
-    if n < 3 {
-        // Too few knots to bend: straight lines (a generated road has thousands).
-        return vec![0.0; n.max(1) + 1];
-    }
-    let d: Vec<f64> = (0..n).map(|j| z[(j + n - 1) % n] - 2.0 * z[j] + z[(j + 1) % n]).collect();
-    // A = T + u v^T with T tridiagonal (1, 4, 1) but T[0][0] = 4 - gamma and T[n-1][n-1] =
-    // 4 - 1 / gamma, u = (gamma, 0, ..., 0, 1), v = (1, 0, ..., 0, 1 / gamma).
-    let gamma = -4.0;
-    let solve = |rhs: &[f64]| -> Vec<f64> {
-        let diag = |j: usize| match j {
-            0 => 4.0 - gamma,
-            j if j == n - 1 => 4.0 - 1.0 / gamma,
-            _ => 4.0,
-        };
-        let mut upper = vec![0.0; n];
-        let mut x = vec![0.0; n];
-        let mut pivot = diag(0);
-        x[0] = rhs[0] / pivot;
-        for j in 1..n {
-            upper[j] = 1.0 / pivot;
-            pivot = diag(j) - upper[j];
-            x[j] = (rhs[j] - x[j - 1]) / pivot;
-        }
-        for j in (0..n - 1).rev() {
-            x[j] -= upper[j + 1] * x[j + 1];
-        }
-        x
-    };
-    let y = solve(&d);
-    let mut u = vec![0.0; n];
-    u[0] = gamma;
-    u[n - 1] = 1.0;
-    let q = solve(&u);
-    let factor = (y[0] + y[n - 1] / gamma) / (1.0 + q[0] + q[n - 1] / gamma);
-    let mut c: Vec<f64> = y.iter().zip(&q).map(|(y, q)| y - factor * q).collect();
-    c.push(c[0]);
-    c
 }
