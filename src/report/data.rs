@@ -1009,6 +1009,9 @@ fn time_figures(
     report: &str,
     first_figure: Option<u32>,
 ) -> Result<Vec<Figure>, ReportError> {
+    if let Some(figures) = super::roads::random_road_response_figures(o, report)? {
+        return Ok(figures);
+    }
     let base = slug(&o.name);
     let mut figures = Vec::new();
     let shown: Vec<&Series> = if o.series.len() <= MAX_TIME_SERIES {

@@ -9,18 +9,33 @@ use super::figures::{Chart, Curve, Panel};
 use super::format::{input, slug};
 use super::ReportError;
 use crate::model::road::{iso8608, MeasuredProfile, Profile, Road};
-use crate::results::StudyOutput;
+use crate::model::spectral::Welch;
+use crate::results::{Series, StudyOutput};
 
 /// Most roads drawn in one figure.
 const MAX_ROADS: usize = 6;
 /// Distance shown of a long profile [m].
 const SHOWN_DISTANCE: f64 = 100.0;
 
-/// The study's distinct roads (with a label of their varied inputs), at most `MAX_ROADS`.
-fn roads(o: &StudyOutput) -> Result<Vec<(String, Road)>, ReportError> {
+/// The study's road with a series' varied `road.*` inputs applied, and those inputs as
+/// "road.speed = 20" parts of a label.
+fn series_road(o: &StudyOutput, base: &Road, s: &Series) -> Result<(Road, Vec<String>), ReportError> {
+    let mut road = base.clone();
+    let mut parts = Vec::new();
+    for (path, &value) in &s.parameters {
+        if let Some(p) = path.strip_prefix("road.") {
+            road.set(p, value).map_err(|e| data_err(o, e))?;
+            parts.push(format!("{path} = {}", crate::quantity::format_value(value)));
+        }
+    }
+    Ok((road, parts))
+}
+
+/// The study's resolved road, a measured profile's points read again.
+fn base_road(o: &StudyOutput) -> Result<Road, ReportError> {
     let base: Road = serde_json::from_value(o.inputs["road"].clone())
         .map_err(|e| data_err(o, format!("inputs: road: {e}")))?;
-    let base = match base.profile {
+    Ok(match base.profile {
         // The points are not in the inputs: read the file again (it matched its hash when run).
         Profile::Profile(p) => {
             let again = MeasuredProfile::load(std::path::Path::new("."), &p.file)
@@ -28,39 +43,41 @@ fn roads(o: &StudyOutput) -> Result<Vec<(String, Road)>, ReportError> {
             Road { profile: Profile::Profile(again), ..base }
         }
         _ => base,
-    };
+    })
+}
+
+/// The study's distinct roads (with a label of their varied inputs), at most `MAX_ROADS`.
+fn roads(o: &StudyOutput) -> Result<Vec<(String, Road)>, ReportError> {
+    let base = base_road(o)?;
     let mut out: Vec<(String, Road)> = Vec::new();
     for s in &o.series {
-        let mut road = base.clone();
-        let mut parts = Vec::new();
-        for (path, &value) in &s.parameters {
-            if let Some(p) = path.strip_prefix("road.") {
-                road.set(p, value).map_err(|e| data_err(o, e))?;
-                parts.push(format!("{path} = {}", crate::quantity::format_value(value)));
-            }
-        }
+        let (road, parts) = series_road(o, &base, s)?;
         // An ISO road per roughness is enough to see (its other speeds only stretch it).
         let same = |r: &Road| match (&r.profile, &road.profile) {
             (Profile::Iso8608(a), Profile::Iso8608(b)) => a.roughness == b.roughness,
             _ => *r == road,
         };
         if !out.iter().any(|(_, r)| same(r)) {
-            let label = match road.profile {
-                Profile::Iso8608(ref r) if r.class().is_some() => {
-                    let class = r.class().map(String::from).unwrap_or_default();
-                    let speed = road.speed.map(|v| format!(", {} m/s", input(v))).unwrap_or_default();
-                    format!("class {class}{speed}")
-                }
-                _ if parts.is_empty() => "road".to_string(),
-                _ => parts.join(", "),
-            };
-            out.push((label, road));
+            out.push((road_label(&road, &parts), road));
         }
         if out.len() == MAX_ROADS {
             break;
         }
     }
     Ok(out)
+}
+
+/// "class C, 20 m/s" for a class's ISO road, else the varied road inputs (`parts`).
+fn road_label(road: &Road, parts: &[String]) -> String {
+    match road.profile {
+        Profile::Iso8608(ref r) if r.class().is_some() => {
+            let class = r.class().map(String::from).unwrap_or_default();
+            let speed = road.speed.map(|v| format!(", {} m/s", input(v))).unwrap_or_default();
+            format!("class {class}{speed}")
+        }
+        _ if parts.is_empty() => "road".to_string(),
+        _ => parts.join(", "),
+    }
 }
 
 /// The road figures of a quarter-car study on any road but the paper's step (none for it).
@@ -280,4 +297,185 @@ fn summary_strings(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportErr
         .iter()
         .map(|v| v.unwrap_or("").to_string())
         .collect())
+}
+
+/// Of a random road's response, the time plots show this many seconds [s].
+const WINDOW_SECONDS: f64 = 2.0;
+/// Welch segment of the response PSDs [samples]: 4.1 s at 1 kHz, 0.24 Hz apart.
+const PSD_SEGMENT: usize = 4096;
+/// The response PSDs are drawn over this band [Hz]: below the body mode to past the wheel hop
+/// and the top of the road band at the usual speeds.
+const PSD_BAND: [f64; 2] = [0.3, 100.0];
+/// Roads (grid points) shown side by side: the first, the middle and the last.
+const GRID_PANELS: usize = 3;
+
+/// The response plots of a study on a random road (ISO 8608 or a measured profile), instead of
+/// the whole-run time plots: a random response drawn over tens of seconds, several on one axis,
+/// is a band of ink. A vehicle-dynamics reader judges it by its PSD (where the body mode and
+/// the wheel hop are, and what each suspension does to them) and looks at a few seconds of the
+/// signal for its character; both are drawn one panel per road, the configurations compared
+/// within a panel. `None` for any other road.
+pub(crate) fn random_road_response_figures(
+    o: &StudyOutput,
+    report: &str,
+) -> Result<Option<Vec<super::data::Figure>>, ReportError> {
+    let random =
+        o.inputs.get("road").is_some_and(|r| r.get("iso8608").is_some() || r.get("profile").is_some());
+    if !random {
+        return Ok(None);
+    }
+    let base = base_road(o)?;
+    // Distinct grid points (a series per configuration each), in the order first seen.
+    let mut grid: Vec<(String, Vec<&Series>)> = Vec::new();
+    for s in &o.series {
+        let (road, parts) = series_road(o, &base, s)?;
+        let label = road_label(&road, &parts);
+        match grid.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, members)) => members.push(s),
+            None => grid.push((label, vec![s])),
+        }
+    }
+    let picked: Vec<&(String, Vec<&Series>)> = match grid.len() {
+        n if n <= GRID_PANELS => grid.iter().collect(),
+        n => [0, n / 2, n - 1].iter().map(|&i| &grid[i]).collect(),
+    };
+    let duration = o.inputs["duration"].as_f64().unwrap_or(1.0);
+    let rate = o.inputs["sample_rate"].as_f64().unwrap_or(1000.0);
+    let window = o.inputs["metrics"]["window"]
+        .as_array()
+        .and_then(|w| Some([w.first()?.as_f64()?, w.get(1)?.as_f64()?]));
+    let [from, to] = window.unwrap_or([0.0, duration]);
+    let shown = [from, (from + WINDOW_SECONDS).min(to)];
+    let which = if grid.len() > picked.len() {
+        format!(" (the first, middle and last of {} roads)", grid.len())
+    } else {
+        String::new()
+    };
+    let base_id = slug(&o.name);
+    let mut figures = Vec::new();
+    let signals = [
+        ("body_acceleration", "Body acceleration z̈_s (m/s²)", "Body acceleration", "(m/s²)²/Hz"),
+        ("dynamic_tire_load", "Dynamic tire load k_t (z_g - z_u) (N)", "Dynamic tire load", "N²/Hz"),
+        ("inertance", "Inertance b (kg)", "Inertance of the inerter", ""),
+    ];
+    for (column, y_label, name, psd_unit) in signals {
+        let mut time_panels = Vec::new();
+        let mut psd_panels = Vec::new();
+        for (label, members) in &picked {
+            let mut time_curves = Vec::new();
+            let mut psd_curves = Vec::new();
+            for s in members {
+                let mut points = Vec::new();
+                let mut welch = Welch::new(PSD_SEGMENT, rate);
+                each_sample(o, s, column, &mut |t, y| {
+                    if t >= shown[0] && t <= shown[1] {
+                        points.push((t, y));
+                    }
+                    if t >= from && t <= to {
+                        welch.push(y);
+                    }
+                })?;
+                let curve =
+                    |points| Curve { label: s.configuration.clone(), points, reference: false, key: None };
+                time_curves.push(curve(points));
+                let psd: Vec<(f64, f64)> = welch
+                    .psd()
+                    .into_iter()
+                    .filter(|&(f, g)| f >= PSD_BAND[0] && f <= PSD_BAND[1] && g > 0.0)
+                    .collect();
+                if !psd.is_empty() {
+                    psd_curves.push(curve(psd));
+                }
+            }
+            time_panels.push(Panel {
+                title: label.clone(),
+                y_label: y_label.into(),
+                curves: time_curves,
+                markers: false,
+            });
+            if !psd_unit.is_empty() {
+                let y = format!("PSD of {} ({psd_unit})", name.to_lowercase());
+                psd_panels.push(Panel {
+                    title: label.clone(),
+                    y_label: y,
+                    curves: psd_curves,
+                    markers: false,
+                });
+            }
+        }
+        let id = format!("{base_id}-{}", slug(column));
+        let chart = Chart {
+            id: id.clone(),
+            x_label: "Time t (s)".into(),
+            panels: time_panels,
+            layered: true,
+            log_axes: false,
+        };
+        let caption = format!(
+            "{name} against time over {} s from t = {} s{which}: {}",
+            input(shown[1] - shown[0]),
+            input(shown[0]),
+            o.title
+        );
+        let mut fig = figure(report, &id, "", caption, chart)?;
+        fig.notes.push(format!(
+            "A few seconds of a random response, to see its character; the whole record from t = {} to {} s is what the metrics{} measure.",
+            input(from),
+            input(to),
+            if psd_unit.is_empty() { "" } else { " and the PSD below" }
+        ));
+        figures.push(fig);
+        if psd_panels.iter().any(|p| !p.curves.is_empty()) {
+            let id = format!("{base_id}-{}-psd", slug(column));
+            let chart = Chart {
+                id: id.clone(),
+                x_label: "Frequency f (Hz)".into(),
+                panels: psd_panels,
+                layered: true,
+                log_axes: true,
+            };
+            let caption = format!(
+                "Power spectral density of the {} from t = {} to {} s{which}, log-log: {}",
+                name.to_lowercase(),
+                input(from),
+                input(to),
+                o.title
+            );
+            let mut fig = figure(report, &id, "", caption, chart)?;
+            fig.notes.push(format!(
+                "Welch's estimate: Hann-windowed segments of {PSD_SEGMENT} samples ({} s, {} Hz apart), half overlapping, averaged. Its integral over frequency is the signal's variance, so where the curves part is where a suspension changes the RMS; the body mode is near 1 Hz, the wheel hop near 10 Hz.",
+                input(PSD_SEGMENT as f64 / rate),
+                input(rate / PSD_SEGMENT as f64)
+            ));
+            figures.push(fig);
+        }
+    }
+    Ok(Some(figures))
+}
+
+/// Calls `f(t, value)` for every sample of a series' `column`, in order: from its frame, or a
+/// chunk at a time from the cache for a long record (whose frame is only a plot subsample).
+fn each_sample(
+    o: &StudyOutput,
+    s: &Series,
+    column: &str,
+    f: &mut dyn FnMut(f64, f64),
+) -> Result<(), ReportError> {
+    let mut read = |frame: &polars::prelude::DataFrame| -> Result<(), String> {
+        let values = |name: &str| -> Result<polars::prelude::Float64Chunked, String> {
+            frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| format!("column `{name}`: {e}"))
+        };
+        let (times, ys) = (values("time")?, values(column)?);
+        for (t, y) in times.iter().zip(ys.iter()) {
+            if let (Some(t), Some(y)) = (t, y) {
+                f(t, y);
+            }
+        }
+        Ok(())
+    };
+    match &s.source {
+        Some(source) => source.for_each(&mut read),
+        None => read(&s.frame),
+    }
+    .map_err(|e| data_err(o, format!("series `{}`: {e}", s.label)))
 }
