@@ -381,7 +381,7 @@ pub(crate) fn random_road_response_figures(
                 let psd: Vec<(f64, f64)> = welch
                     .psd()
                     .into_iter()
-                    .filter(|&(f, g)| f >= PSD_BAND[0] && f <= PSD_BAND[1] && g > 0.0)
+                    .filter(|&(f, g)| (PSD_BAND[0]..=PSD_BAND[1]).contains(&f) && g > 0.0)
                     .collect();
                 if !psd.is_empty() {
                     psd_curves.push(curve(psd));
