@@ -301,6 +301,9 @@ fn summary_strings(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportErr
 
 /// Of a random road's response, the time plots show this many seconds [s].
 const WINDOW_SECONDS: f64 = 2.0;
+/// The lowest response PSD drawn, relative to its panel's peak: six decades.
+const PSD_FLOOR: f64 = 1e-6;
+
 /// Welch segment of the response PSDs [samples]: 4.1 s at 1 kHz, 0.24 Hz apart.
 const PSD_SEGMENT: usize = 4096;
 /// The response PSDs are drawn over this band [Hz]: below the body mode to past the wheel hop
@@ -393,6 +396,12 @@ pub(crate) fn random_road_response_figures(
                 curves: time_curves,
                 markers: false,
             });
+            // Above the road's band the responses fall by ten decades or more: drawn whole, they
+            // squeeze the band where the suspensions differ into the top of the panel.
+            let peak = psd_curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).fold(0.0, f64::max);
+            for c in &mut psd_curves {
+                c.points.retain(|p| p.1 >= peak * PSD_FLOOR);
+            }
             if !psd_unit.is_empty() {
                 let y = format!("PSD of {} ({psd_unit})", name.to_lowercase());
                 psd_panels.push(Panel {
@@ -443,7 +452,7 @@ pub(crate) fn random_road_response_figures(
             );
             let mut fig = figure(report, &id, "", caption, chart)?;
             fig.notes.push(format!(
-                "Welch's estimate: Hann-windowed segments of {PSD_SEGMENT} samples ({} s, {} Hz apart), half overlapping, averaged. Its integral over frequency is the signal's variance, so where the curves part is where a suspension changes the RMS; the body mode is near 1 Hz, the wheel hop near 10 Hz.",
+                "Welch's estimate: Hann-windowed segments of {PSD_SEGMENT} samples ({} s, {} Hz apart), half overlapping, averaged, drawn down to six decades below each panel's peak. Its integral over frequency is the signal's variance, so where the curves part is where a suspension changes the RMS; the body mode is near 1 Hz, the wheel hop near 10 Hz.",
                 input(PSD_SEGMENT as f64 / rate),
                 input(rate / PSD_SEGMENT as f64)
             ));
