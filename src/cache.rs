@@ -69,10 +69,10 @@ pub struct Shape<'a> {
     pub columns: &'a [&'a str],
 }
 
-/// The outcome of reading one key.
+/// The outcome of reading one key: its frame, or a one-row entry's values ([`Cache::get_row`]).
 #[derive(Debug, Clone)]
-pub enum Lookup {
-    Hit(DataFrame),
+pub enum Lookup<T = DataFrame> {
+    Hit(T),
     Missing,
     /// Present but unusable: truncated, unreadable, wrong shape or checksum, a symlink, or
     /// an entry that cannot prove it is the one asked for.
@@ -149,6 +149,21 @@ pub(crate) fn content_checksum_of(names: &[String], columns: &[&[f64]]) -> Strin
         h.update(&bytes);
     }
     h.finalize().to_hex().to_string()
+}
+
+/// The values of a one-row frame, in `columns` order.
+pub fn row_of(frame: &DataFrame, columns: &[&str]) -> Result<Vec<f64>, String> {
+    if frame.height() != 1 {
+        return Err(format!("a frame of {} rows where one belongs", frame.height()));
+    }
+    columns
+        .iter()
+        .map(|name| {
+            let column = frame.column(name).map_err(|e| e.to_string())?;
+            let values = column.f64().map_err(|e| e.to_string())?;
+            values.get(0).ok_or_else(|| format!("column `{name}` is null"))
+        })
+        .collect()
 }
 
 /// The first NaN or infinity of a frame, named by column and row: results must be finite
@@ -466,6 +481,27 @@ impl Cache {
         match first_non_finite(&frame) {
             Some(bad) => Lookup::Corrupt(format!("it holds a non-finite value: {bad}")),
             None => Lookup::Hit(frame),
+        }
+    }
+
+    /// A one-row entry of `shape` (a summary: an evaluation's metrics), its values in `shape`'s
+    /// column order, checked as [`Cache::get_expecting`] checks; a packed one is read without a
+    /// frame (an optimisation's replay reads 100,000 of them).
+    pub fn get_row(&self, key: &str, shape: Shape<'_>) -> Lookup<Vec<f64>> {
+        if shape.rows != 1 {
+            return Lookup::Corrupt(format!("{} rows asked for as one row", shape.rows));
+        }
+        if !valid_key(key) {
+            return Lookup::Missing;
+        }
+        if let pack::Found::Hit(row) = self.packed_row(key, &shape) {
+            return Lookup::Hit(row);
+        }
+        // A loose entry, or none, or a packed one that is corrupt: read as a frame says which.
+        match self.get_expecting(key, Some(shape)) {
+            Lookup::Hit(frame) => row_of(&frame, shape.columns).map_or_else(Lookup::Corrupt, Lookup::Hit),
+            Lookup::Missing => Lookup::Missing,
+            Lookup::Corrupt(reason) => Lookup::Corrupt(reason),
         }
     }
 

@@ -9,6 +9,7 @@ pub mod inputs;
 pub mod lock;
 pub mod model;
 pub mod optimise;
+pub mod parallel;
 pub mod plan;
 pub mod project;
 pub mod quantity;

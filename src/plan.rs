@@ -17,6 +17,8 @@ use polars::prelude::{Column, DataFrame};
 use std::collections::BTreeMap;
 use std::fmt;
 
+mod fields;
+
 /// What a task computes, and so the shape of its frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum TaskKind {
@@ -276,7 +278,17 @@ pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
 /// nest paths (`vehicle.sprung_mass`), a unit variant is text at its path (`inerter: none`),
 /// integers stay whole (`slot_count`), lists of numbers are one field (`omega`). So a new road
 /// or inerter kind never touches the key code: its serde form is its key.
+///
+/// Written straight from the serializer (`fields.rs`), the same fields as [`fields_of_json`],
+/// which defines them, and which keys whatever the direct form does not mirror.
 pub fn fields_of(inputs: &impl serde::Serialize) -> Fields {
+    fields::direct(inputs).unwrap_or_else(|_| fields_of_json(inputs))
+}
+
+/// [`fields_of`] by way of the `serde_json::Value` of the inputs, walked: the definition of
+/// a task's fields (every key in the cache was made so), kept as the reference the direct
+/// form is held to and as its fallback.
+pub fn fields_of_json(inputs: &impl serde::Serialize) -> Fields {
     fn walk(out: &mut Fields, path: &str, v: &serde_json::Value) {
         let at = |key: &str| if path.is_empty() { key.to_string() } else { format!("{path}.{key}") };
         match v {

@@ -10,6 +10,7 @@ use crate::cache::{Cache, CacheError, Lookup};
 use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
+use crate::parallel::{parallel_each, parallel_map};
 use crate::plan::{self, frame_of, task_columns, Change, Task, TaskInput, TaskKind};
 use crate::results::{SeriesSource, StudyOutput};
 use crate::shard::Shard;
@@ -96,56 +97,6 @@ impl RunError {
             RunError::Interrupted { .. } => 130,
             _ => 1,
         }
-    }
-}
-
-/// `f` over `items` on one plain thread a core, results in order; the first error stops
-/// every thread from taking another item. Not rayon: polars runs its own rayon pool, and a
-/// rayon worker blocked on it steals our next task onto the same stack, nesting one task per
-/// frame chain until a study of a few hundred tasks overflows the stack.
-fn parallel_map<T: Sync, R: Send, E: Send>(
-    items: &[T],
-    f: impl Fn(&T) -> Result<R, E> + Sync,
-) -> Result<Vec<R>, E> {
-    let next = AtomicUsize::new(0);
-    let failed = AtomicBool::new(false);
-    let first_error: Mutex<Option<E>> = Mutex::new(None);
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len()).max(1);
-    let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut out = Vec::new();
-                    while !failed.load(Ordering::SeqCst) {
-                        let i = next.fetch_add(1, Ordering::SeqCst);
-                        let Some(item) = items.get(i) else { break };
-                        match f(item) {
-                            Ok(r) => out.push((i, r)),
-                            Err(e) => {
-                                failed.store(true, Ordering::SeqCst);
-                                first_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-                            }
-                        }
-                    }
-                    out
-                })
-            })
-            .collect();
-        // A worker that panicked has a bug to show: pass its panic on.
-        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
-    });
-    if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        return Err(e);
-    }
-    done.sort_by_key(|(i, _)| *i);
-    Ok(done.into_iter().map(|(_, r)| r).collect())
-}
-
-/// [`parallel_map`] of work that cannot fail.
-fn parallel_each<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    match parallel_map(items, |t| Ok::<R, std::convert::Infallible>(f(t))) {
-        Ok(v) => v,
-        Err(never) => match never {},
     }
 }
 
@@ -614,36 +565,42 @@ pub fn run_shard(
 
 /// One batch of an iterative study (an optimisation's generation): each task read from the
 /// cache, or computed in parallel and stored when `compute` (nothing else of `run` applies:
-/// no reports, no index). The frames in task order, the same task listed twice computed once;
-/// `None` when `compute` is false and any is not cached (or there is no cache).
+/// no reports, no index). Each task's one row of values ([`task_columns`] order), in task order,
+/// the same task listed twice computed once; `None` when `compute` is false and any is not
+/// cached (or there is no cache). Every task must be summary-sized (one row).
 pub fn evaluate_batch(
     cache: Option<&Cache>,
     tasks: &[Task],
     compute: bool,
     tally: &mut Tally,
-) -> Result<Option<Vec<DataFrame>>, RunError> {
+) -> Result<Option<Vec<Vec<f64>>>, RunError> {
     let Some(cache) = cache else { return Ok(None) };
+    if let Some(t) = tasks.iter().find(|t| expected_rows(t) != 1) {
+        return Err(compute_error(t, "a batch of an iterative study takes one-row tasks only".into()));
+    }
     let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
     for task in tasks {
         unique.entry(task.key.as_str()).or_insert(task);
     }
     let unique: Vec<&Task> = unique.into_values().collect();
-    let found: Vec<Option<DataFrame>> = parallel_each(&unique, |t| match lookup(cache, t) {
-        Lookup::Hit(frame) => Some(frame),
+    let shape = |t: &Task| crate::cache::Shape { rows: 1, columns: task_columns(t) };
+    // Read without a frame each: a replay through the cache reads 100,000 of them.
+    let found: Vec<Option<Vec<f64>>> = parallel_each(&unique, |t| match cache.get_row(&t.key, shape(t)) {
+        Lookup::Hit(row) => Some(row),
         _ => None,
     });
-    let mut frames: HashMap<&str, DataFrame> = HashMap::new();
+    let mut rows: HashMap<&str, Vec<f64>> = HashMap::with_capacity(unique.len());
     let mut missing = Vec::new();
-    for (task, frame) in unique.iter().zip(found) {
-        match frame {
-            Some(frame) => drop(frames.insert(task.key.as_str(), frame)),
+    for (task, row) in unique.iter().zip(found) {
+        match row {
+            Some(row) => drop(rows.insert(task.key.as_str(), row)),
             None => missing.push(*task),
         }
     }
     if !missing.is_empty() && !compute {
         return Ok(None);
     }
-    tally.reused += frames.len();
+    tally.reused += rows.len();
     // Stored as `run` stores them: summary-sized results a pack per batch (one generation's
     // evaluations: two files, not two per candidate), the rest loose.
     let computed: HashMap<String, DataFrame> =
@@ -651,10 +608,11 @@ pub fn evaluate_batch(
     tally.computed += computed.len();
     for task in &missing {
         if let Some(frame) = computed.get(&task.key) {
-            frames.insert(task.key.as_str(), frame.clone());
+            let row = crate::cache::row_of(frame, task_columns(task)).map_err(|m| compute_error(task, m))?;
+            rows.insert(task.key.as_str(), row);
         }
     }
-    Ok(Some(tasks.iter().filter_map(|t| frames.get(t.key.as_str()).cloned()).collect()))
+    Ok(Some(tasks.iter().filter_map(|t| rows.get(t.key.as_str()).cloned()).collect()))
 }
 
 /// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that

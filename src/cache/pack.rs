@@ -271,6 +271,20 @@ impl Pack {
         DataFrame::new(s.rows, columns).map_err(|e| e.to_string())
     }
 
+    /// A one-row entry's values in column order, checked as [`Pack::frame`] checks, without a
+    /// frame: an optimisation's replay reads 100,000 of them.
+    fn row(&self, dir: &Path, slot: usize) -> Result<Vec<f64>, String> {
+        let loaded = self.values(dir)?;
+        if let Some(reason) = &loaded.slot_errors[slot] {
+            return Err(reason.clone());
+        }
+        let s = &self.slots[slot];
+        if s.rows != 1 {
+            return Err(format!("its pack records {} rows where one belongs", s.rows));
+        }
+        Ok(loaded.columns.iter().map(|c| c[s.offset]).collect())
+    }
+
     /// Whether the entry in `slot` has `shape`'s rows and columns; the reason when not.
     fn misfit(&self, slot: usize, shape: &super::Shape<'_>) -> Option<String> {
         let rows = self.slots[slot].rows;
@@ -387,10 +401,10 @@ fn pack_ids(dir: &Path) -> Vec<String> {
     ids
 }
 
-/// What a packed key reads as.
-pub(super) enum Found {
+/// What a packed key reads as: a frame, or a one-row entry's values.
+pub(super) enum Found<T = DataFrame> {
     NotPacked,
-    Hit(DataFrame),
+    Hit(T),
     Corrupt(String),
 }
 
@@ -398,14 +412,28 @@ impl Cache {
     /// A packed entry of `key`: the first of its copies that reads whole and, when `shape` is
     /// given, has that shape.
     pub(super) fn packed(&self, key: &str, shape: Option<&super::Shape<'_>>) -> Found {
+        self.packed_as(key, shape, |pack, slot| pack.frame(&self.dir, slot))
+    }
+
+    /// [`Cache::packed`] of a one-row entry of `shape`: its values, in `shape`'s column order.
+    pub(super) fn packed_row(&self, key: &str, shape: &super::Shape<'_>) -> Found<Vec<f64>> {
+        self.packed_as(key, Some(shape), |pack, slot| pack.row(&self.dir, slot))
+    }
+
+    fn packed_as<T>(
+        &self,
+        key: &str,
+        shape: Option<&super::Shape<'_>>,
+        read: impl Fn(&Pack, usize) -> Result<T, String>,
+    ) -> Found<T> {
         let mut reason = None;
         for (pack, slot) in self.packs.slots(&self.dir, key) {
             if let Some(misfit) = shape.and_then(|shape| pack.misfit(slot, shape)) {
                 reason = Some(misfit);
                 continue;
             }
-            match pack.frame(&self.dir, slot) {
-                Ok(frame) => return Found::Hit(frame),
+            match read(&pack, slot) {
+                Ok(found) => return Found::Hit(found),
                 Err(r) => reason = Some(r),
             }
         }

@@ -542,13 +542,13 @@ enum Stop<E> {
     Failed(E),
 }
 
-/// A batch evaluator: the frames of the tasks in order, or `None` when they are not all
-/// available (`run::evaluate_batch`).
 /// The label suffix of a reference design evaluated on the linear model (beside its time
 /// response, which keeps the plain label).
 pub const LINEAR_REFERENCE: &str = " (linear model)";
 
-pub type Batch<'a, E> = dyn FnMut(&[Task]) -> Result<Option<Vec<DataFrame>>, E> + 'a;
+/// A batch evaluator: each task's one row of values (`plan::task_columns` order), in task
+/// order, or `None` when they are not all available (`run::evaluate_batch`).
+pub type Batch<'a, E> = dyn FnMut(&[Task]) -> Result<Option<Vec<Vec<f64>>>, E> + 'a;
 
 impl OptimisationStudy {
     fn optimise_variables(&self) -> Vec<Variable> {
@@ -654,43 +654,46 @@ impl OptimisationStudy {
         batch: &mut Batch<'_, E>,
         out: &mut Vec<Evaluated>,
     ) -> Result<Vec<Evaluation>, Stop<E>> {
-        let mut tasks = Vec::new();
-        let mut prepared = Vec::new();
-        for (i, (point, x)) in points.iter().enumerate() {
+        // Keyed on every core: the keys of a generation are most of a replay's work.
+        let indexed: Vec<(usize, &(usize, Vec<f64>))> = points.iter().enumerate().collect();
+        let keyed = crate::parallel::parallel_each(&indexed, |&(i, (point, x))| {
             let label = self.label(generation, *point, i);
             match self.simulation(x, *point) {
                 Ok((sim, warnings)) => {
                     let task = self.candidate_task(study, label.clone(), sim);
-                    prepared.push((label, true, warnings));
-                    tasks.push(task);
+                    (label, Some(task), warnings)
                 }
-                Err(_) => prepared.push((label, false, Vec::new())),
+                Err(_) => (label, None, Vec::new()),
             }
+        });
+        let mut tasks = Vec::with_capacity(keyed.len());
+        let mut prepared = Vec::with_capacity(keyed.len());
+        for (label, task, warnings) in keyed {
+            prepared.push((label, task.is_some(), warnings));
+            tasks.extend(task);
         }
-        let frames = match batch(&tasks) {
-            Ok(Some(frames)) => frames,
+        let rows = match batch(&tasks) {
+            Ok(Some(rows)) => rows,
             Ok(None) => return Err(Stop::Pending(tasks)),
             Err(e) => return Err(Stop::Failed(e)),
         };
-        let mut frames = frames.into_iter();
+        let mut rows = rows.into_iter();
         let mut tasks = tasks.into_iter();
         let names = self.measure_names();
         let mut evaluations = Vec::with_capacity(points.len());
         for ((point, x), (label, simulated, warnings)) in points.iter().zip(prepared) {
             let task = if simulated { tasks.next() } else { None };
             let (metrics, evaluation) = match &task {
-                Some(_) => {
-                    let frame = frames.next();
-                    let metrics: Vec<f64> = names
-                        .iter()
-                        .map(|n| {
-                            frame
-                                .as_ref()
-                                .and_then(|f| f.column(n).ok())
-                                .and_then(|c| c.f64().ok().and_then(|c| c.get(0)))
-                                .unwrap_or(f64::NAN)
-                        })
-                        .collect();
+                Some(t) => {
+                    let row = rows.next().unwrap_or_default();
+                    let columns = crate::plan::task_columns(t);
+                    // The task's columns are the measures, in order; by name should they part.
+                    let metrics: Vec<f64> = if columns == names && row.len() == names.len() {
+                        row
+                    } else {
+                        let at = |n: &&str| columns.iter().position(|c| c == n).and_then(|i| row.get(i));
+                        names.iter().map(|n| at(n).copied().unwrap_or(f64::NAN)).collect()
+                    };
                     let e = self.evaluation(&metrics, &warnings);
                     (metrics, e)
                 }

@@ -1,7 +1,9 @@
 //! The linear model's measures, the cost of an optimisation candidate on `h2.*` or `random.*`
 //! objectives: J1, J3, J5 of a series damper-inerter strut by its Lyapunov equation (ours)
 //! beside the same norms by adaptive quadrature of |T(jw)|^2 over a band wide enough to agree
-//! to 1e-6 (the baseline), and the RMS responses predicted on an ISO 8608 class C road.
+//! to 1e-6 (the baseline), and the RMS responses predicted on an ISO 8608 class C road. And
+//! the key of such a candidate, its fields written straight from its serializer (ours) beside
+//! the walk of its `serde_json::Value` (the baseline, the definition the keys are held to).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use inerterlab::model::linear::{LinearMeasures, LinearQuarterCar, RandomRoadAt};
@@ -54,5 +56,22 @@ fn h2(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, h2);
+fn key(c: &mut Criterion) {
+    use inerterlab::plan::{fields_of, fields_of_json, key_of, TaskKind};
+    let candidate = LinearMeasures {
+        vehicle: Vehicle::TABLE3,
+        suspension: Suspension::Strut(series_strut()),
+        kappa: 5e-7,
+        speed: 25.0,
+        road: None,
+    };
+    let kind = TaskKind::LinearEvaluation;
+    assert_eq!(key_of(kind, &fields_of(&candidate)), key_of(kind, &fields_of_json(&candidate)));
+    let mut group = c.benchmark_group("candidate_key");
+    group.bench_function("direct", |b| b.iter(|| key_of(kind, &fields_of(black_box(&candidate)))));
+    group.bench_function("json_value", |b| b.iter(|| key_of(kind, &fields_of_json(black_box(&candidate)))));
+    group.finish();
+}
+
+criterion_group!(benches, h2, key);
 criterion_main!(benches);

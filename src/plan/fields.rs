@@ -1,0 +1,470 @@
+//! A task's fields straight from its serde form: a `serde::Serializer` that writes each leaf
+//! as a (dotted path, value) field, exactly as walking the `serde_json::Value` of
+//! [`super::fields_of_json`] would (the definition), without building that tree. An
+//! optimisation keys 100,000 candidates; the tree and its walk were a third of a `plan`.
+//!
+//! Whatever it does not mirror exactly (a map key that is not text or holds a dot, a key met
+//! twice in one map, a list of non-numbers, 128-bit integers, bytes) it refuses, and the caller
+//! keys that value through the JSON form instead: never a different key.
+
+use super::{Field, Fields};
+use serde::ser::{self, Impossible, Serialize};
+use std::fmt;
+
+/// Something the direct form does not mirror: key it the JSON way.
+#[derive(Debug)]
+pub(super) struct Unmirrored;
+
+impl fmt::Display for Unmirrored {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("not mirrored by the direct field serializer")
+    }
+}
+
+impl std::error::Error for Unmirrored {}
+
+impl ser::Error for Unmirrored {
+    fn custom<T: fmt::Display>(_: T) -> Self {
+        Unmirrored
+    }
+}
+
+type Result<T> = std::result::Result<T, Unmirrored>;
+
+/// The fields of `value`, or `Unmirrored`.
+pub(super) fn direct(value: &(impl Serialize + ?Sized)) -> Result<Fields> {
+    let mut out = Fields::new();
+    value.serialize(Leaf { out: &mut out, path: String::new() })?;
+    Ok(out)
+}
+
+/// `path.key`, or `key` at the top (the JSON walk's `at`).
+fn child(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        let mut p = String::with_capacity(path.len() + 1 + key.len());
+        p.push_str(path);
+        p.push('.');
+        p.push_str(key);
+        p
+    }
+}
+
+/// A JSON number's field: a non-negative integer stays whole, the rest are floats.
+fn signed(v: i64) -> Field {
+    match u64::try_from(v) {
+        Ok(u) => Field::Int(u),
+        Err(_) => Field::Num(v as f64),
+    }
+}
+
+/// serde_json writes a non-finite float as null, which the walk reads as NaN.
+fn float(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        f64::NAN
+    }
+}
+
+/// The serializer of one value at `path`.
+struct Leaf<'a> {
+    out: &'a mut Fields,
+    path: String,
+}
+
+impl<'a> Leaf<'a> {
+    fn put(self, field: Field) -> Result<()> {
+        self.out.insert(self.path, field);
+        Ok(())
+    }
+
+    /// `{variant: ...}`: the variant one level down.
+    fn under(self, variant: &str) -> Leaf<'a> {
+        let path = child(&self.path, variant);
+        Leaf { out: self.out, path }
+    }
+
+    fn object(self) -> Object<'a> {
+        Object { out: self.out, path: self.path, seen: Vec::new(), key: None }
+    }
+}
+
+impl<'a> ser::Serializer for Leaf<'a> {
+    type Ok = ();
+    type Error = Unmirrored;
+    type SerializeSeq = Numbers<'a>;
+    type SerializeTuple = Numbers<'a>;
+    type SerializeTupleStruct = Numbers<'a>;
+    type SerializeTupleVariant = Numbers<'a>;
+    type SerializeMap = Object<'a>;
+    type SerializeStruct = Object<'a>;
+    type SerializeStructVariant = Object<'a>;
+
+    fn serialize_bool(self, v: bool) -> Result<()> {
+        self.put(Field::Text(v.to_string()))
+    }
+    fn serialize_i8(self, v: i8) -> Result<()> {
+        self.put(signed(v.into()))
+    }
+    fn serialize_i16(self, v: i16) -> Result<()> {
+        self.put(signed(v.into()))
+    }
+    fn serialize_i32(self, v: i32) -> Result<()> {
+        self.put(signed(v.into()))
+    }
+    fn serialize_i64(self, v: i64) -> Result<()> {
+        self.put(signed(v))
+    }
+    fn serialize_u8(self, v: u8) -> Result<()> {
+        self.put(Field::Int(v.into()))
+    }
+    fn serialize_u16(self, v: u16) -> Result<()> {
+        self.put(Field::Int(v.into()))
+    }
+    fn serialize_u32(self, v: u32) -> Result<()> {
+        self.put(Field::Int(v.into()))
+    }
+    fn serialize_u64(self, v: u64) -> Result<()> {
+        self.put(Field::Int(v))
+    }
+    fn serialize_f32(self, v: f32) -> Result<()> {
+        self.put(Field::Num(float(v.into())))
+    }
+    fn serialize_f64(self, v: f64) -> Result<()> {
+        self.put(Field::Num(float(v)))
+    }
+    fn serialize_char(self, v: char) -> Result<()> {
+        self.put(Field::Text(v.to_string()))
+    }
+    fn serialize_str(self, v: &str) -> Result<()> {
+        self.put(Field::Text(v.to_string()))
+    }
+    fn serialize_bytes(self, _: &[u8]) -> Result<()> {
+        Err(Unmirrored)
+    }
+    fn serialize_none(self) -> Result<()> {
+        self.put(Field::Num(f64::NAN))
+    }
+    fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<()> {
+        value.serialize(self)
+    }
+    fn serialize_unit(self) -> Result<()> {
+        self.put(Field::Num(f64::NAN))
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<()> {
+        self.put(Field::Num(f64::NAN))
+    }
+    fn serialize_unit_variant(self, _: &'static str, _: u32, variant: &'static str) -> Result<()> {
+        self.put(Field::Text(variant.to_string()))
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(self, _: &'static str, value: &T) -> Result<()> {
+        value.serialize(self)
+    }
+    fn serialize_newtype_variant<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        value: &T,
+    ) -> Result<()> {
+        value.serialize(self.under(variant))
+    }
+    fn serialize_seq(self, len: Option<usize>) -> Result<Numbers<'a>> {
+        Ok(Numbers { out: self.out, path: self.path, values: Vec::with_capacity(len.unwrap_or(0)) })
+    }
+    fn serialize_tuple(self, len: usize) -> Result<Numbers<'a>> {
+        self.serialize_seq(Some(len))
+    }
+    fn serialize_tuple_struct(self, _: &'static str, len: usize) -> Result<Numbers<'a>> {
+        self.serialize_seq(Some(len))
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        len: usize,
+    ) -> Result<Numbers<'a>> {
+        self.under(variant).serialize_seq(Some(len))
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Object<'a>> {
+        Ok(self.object())
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Object<'a>> {
+        Ok(self.object())
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        _: usize,
+    ) -> Result<Object<'a>> {
+        Ok(self.under(variant).object())
+    }
+}
+
+/// A list: one field of numbers (anything else in it is NaN, as `Value::as_f64` reads it).
+struct Numbers<'a> {
+    out: &'a mut Fields,
+    path: String,
+    values: Vec<f64>,
+}
+
+impl Numbers<'_> {
+    fn push<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<()> {
+        self.values.push(value.serialize(Number)?);
+        Ok(())
+    }
+
+    fn finish(self) -> Result<()> {
+        self.out.insert(self.path, Field::Nums(self.values));
+        Ok(())
+    }
+}
+
+/// The four list forms of serde, each one [`Numbers`] field.
+macro_rules! numbers_as {
+    ($($form:ident $method:ident),*) => {
+        $(impl ser::$form for Numbers<'_> {
+            type Ok = ();
+            type Error = Unmirrored;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<()> {
+                self.push(value)
+            }
+            fn end(self) -> Result<()> {
+                self.finish()
+            }
+        })*
+    };
+}
+
+numbers_as!(
+    SerializeSeq serialize_element,
+    SerializeTuple serialize_element,
+    SerializeTupleStruct serialize_field,
+    SerializeTupleVariant serialize_field
+);
+
+/// A map or struct: each entry one level down. A key repeated (serde_json keeps the last
+/// value, dropping the first's whole subtree) or holding a dot (its path could meet a nested
+/// one's) is not mirrored.
+struct Object<'a> {
+    out: &'a mut Fields,
+    path: String,
+    seen: Vec<String>,
+    key: Option<String>,
+}
+
+impl Object<'_> {
+    fn entry<T: Serialize + ?Sized>(&mut self, key: &str, value: &T) -> Result<()> {
+        if key.contains('.') || self.seen.iter().any(|k| k == key) {
+            return Err(Unmirrored);
+        }
+        self.seen.push(key.to_string());
+        value.serialize(Leaf { out: self.out, path: child(&self.path, key) })
+    }
+}
+
+impl ser::SerializeMap for Object<'_> {
+    type Ok = ();
+    type Error = Unmirrored;
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<()> {
+        self.key = Some(key.serialize(Key)?);
+        Ok(())
+    }
+    fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<()> {
+        let key = self.key.take().ok_or(Unmirrored)?;
+        self.entry(&key, value)
+    }
+    fn end(self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// A struct and a struct variant: named fields, entries as a map's.
+macro_rules! fields_as_entries {
+    ($($form:ident),*) => {
+        $(impl ser::$form for Object<'_> {
+            type Ok = ();
+            type Error = Unmirrored;
+            fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<()> {
+                self.entry(key, value)
+            }
+            fn end(self) -> Result<()> {
+                Ok(())
+            }
+        })*
+    };
+}
+
+fields_as_entries!(SerializeStruct, SerializeStructVariant);
+
+/// The compound forms a leaf serializer (a map key, a list element) has no use for.
+macro_rules! impossible_compounds {
+    ($ok:ty) => {
+        type SerializeSeq = Impossible<$ok, Unmirrored>;
+        type SerializeTuple = Impossible<$ok, Unmirrored>;
+        type SerializeTupleStruct = Impossible<$ok, Unmirrored>;
+        type SerializeTupleVariant = Impossible<$ok, Unmirrored>;
+        type SerializeMap = Impossible<$ok, Unmirrored>;
+        type SerializeStruct = Impossible<$ok, Unmirrored>;
+        type SerializeStructVariant = Impossible<$ok, Unmirrored>;
+    };
+}
+
+/// Refuses every compound form (see [`impossible_compounds`]) and a newtype variant (a map).
+macro_rules! refuse_compounds {
+    () => {
+        fn serialize_newtype_variant<T: Serialize + ?Sized>(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: &T,
+        ) -> Result<Self::Ok> {
+            Err(Unmirrored)
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq> {
+            Err(Unmirrored)
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple> {
+            Err(Unmirrored)
+        }
+        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct> {
+            Err(Unmirrored)
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleVariant> {
+            Err(Unmirrored)
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap> {
+            Err(Unmirrored)
+        }
+        fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct> {
+            Err(Unmirrored)
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeStructVariant> {
+            Err(Unmirrored)
+        }
+    };
+}
+
+/// Refuses the named scalar forms.
+macro_rules! refuse_scalars {
+    ($ok:ty: $($name:ident $t:ty),* $(,)?) => {
+        $(fn $name(self, _: $t) -> Result<$ok> {
+            Err(Unmirrored)
+        })*
+    };
+}
+
+/// Integers as `Value::as_f64` reads them (`as`: exact up to 2^53, rounded beyond).
+macro_rules! as_numbers {
+    ($($name:ident $t:ty),* $(,)?) => {
+        $(fn $name(self, v: $t) -> Result<f64> {
+            Ok(v as f64)
+        })*
+    };
+}
+
+/// A map key: text only (serde_json also writes numbers and booleans as keys; not mirrored).
+struct Key;
+
+impl ser::Serializer for Key {
+    type Ok = String;
+    type Error = Unmirrored;
+    impossible_compounds!(String);
+
+    fn serialize_str(self, v: &str) -> Result<String> {
+        Ok(v.to_string())
+    }
+    refuse_scalars!(String: serialize_bool bool, serialize_i8 i8, serialize_i16 i16,
+        serialize_i32 i32, serialize_i64 i64, serialize_u8 u8, serialize_u16 u16, serialize_u32 u32,
+        serialize_u64 u64, serialize_f32 f32, serialize_f64 f64, serialize_char char);
+    fn serialize_bytes(self, _: &[u8]) -> Result<String> {
+        Err(Unmirrored)
+    }
+    fn serialize_none(self) -> Result<String> {
+        Err(Unmirrored)
+    }
+    fn serialize_some<T: Serialize + ?Sized>(self, _: &T) -> Result<String> {
+        Err(Unmirrored)
+    }
+    fn serialize_unit(self) -> Result<String> {
+        Err(Unmirrored)
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<String> {
+        Err(Unmirrored)
+    }
+    fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<String> {
+        Err(Unmirrored)
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(self, _: &'static str, _: &T) -> Result<String> {
+        Err(Unmirrored)
+    }
+    refuse_compounds!();
+}
+
+/// One element of a list, as `Value::as_f64` reads it: a number, or NaN for null, text and
+/// booleans. A nested list or map is not mirrored.
+struct Number;
+
+impl ser::Serializer for Number {
+    type Ok = f64;
+    type Error = Unmirrored;
+    impossible_compounds!(f64);
+
+    fn serialize_bool(self, _: bool) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    as_numbers!(serialize_i8 i8, serialize_i16 i16, serialize_i32 i32, serialize_i64 i64,
+        serialize_u8 u8, serialize_u16 u16, serialize_u32 u32, serialize_u64 u64);
+    fn serialize_f32(self, v: f32) -> Result<f64> {
+        Ok(float(v.into()))
+    }
+    fn serialize_f64(self, v: f64) -> Result<f64> {
+        Ok(float(v))
+    }
+    fn serialize_char(self, _: char) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    fn serialize_str(self, _: &str) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    fn serialize_bytes(self, _: &[u8]) -> Result<f64> {
+        Err(Unmirrored)
+    }
+    fn serialize_none(self) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<f64> {
+        value.serialize(self)
+    }
+    fn serialize_unit(self) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<f64> {
+        Ok(f64::NAN)
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(self, _: &'static str, value: &T) -> Result<f64> {
+        value.serialize(self)
+    }
+    refuse_compounds!();
+}
