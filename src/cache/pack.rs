@@ -367,6 +367,13 @@ impl Packs {
         self.map(dir).read().unwrap_or_else(PoisonError::into_inner).get(key).cloned().unwrap_or_default()
     }
 
+    /// The first of `key`'s copies for which `read` gives an answer (`Some`), looked at in place:
+    /// a replay looks 100,000 keys up, most with one copy.
+    fn find<T>(&self, dir: &Path, key: &str, mut read: impl FnMut(&Pack, usize) -> Option<T>) -> Option<T> {
+        let map = self.map(dir).read().unwrap_or_else(PoisonError::into_inner);
+        map.get(key)?.iter().find_map(|(pack, slot)| read(pack, *slot))
+    }
+
     pub(super) fn keys(&self, dir: &Path) -> Vec<String> {
         self.map(dir).read().unwrap_or_else(PoisonError::into_inner).keys().cloned().collect()
     }
@@ -427,17 +434,18 @@ impl Cache {
         read: impl Fn(&Pack, usize) -> Result<T, String>,
     ) -> Found<T> {
         let mut reason = None;
-        for (pack, slot) in self.packs.slots(&self.dir, key) {
+        let hit = self.packs.find(&self.dir, key, |pack, slot| {
             if let Some(misfit) = shape.and_then(|shape| pack.misfit(slot, shape)) {
                 reason = Some(misfit);
-                continue;
+                return None;
             }
-            match read(&pack, slot) {
-                Ok(found) => return Found::Hit(found),
-                Err(r) => reason = Some(r),
-            }
+            read(pack, slot).map_err(|r| reason = Some(r)).ok()
+        });
+        match (hit, reason) {
+            (Some(found), _) => Found::Hit(found),
+            (None, Some(reason)) => Found::Corrupt(reason),
+            (None, None) => Found::NotPacked,
         }
-        reason.map_or(Found::NotPacked, Found::Corrupt)
     }
 
     /// The metadata of a packed entry, without reading its values.

@@ -9,6 +9,7 @@
 
 use super::{Field, Fields};
 use serde::ser::{self, Impossible, Serialize};
+use std::borrow::Cow;
 use std::fmt;
 
 /// Something the direct form does not mirror: key it the JSON way.
@@ -254,17 +255,19 @@ numbers_as!(
 struct Object<'a> {
     out: &'a mut Fields,
     path: String,
-    seen: Vec<String>,
+    /// The keys so far (a struct's are static: nothing copied).
+    seen: Vec<Cow<'static, str>>,
     key: Option<String>,
 }
 
 impl Object<'_> {
-    fn entry<T: Serialize + ?Sized>(&mut self, key: &str, value: &T) -> Result<()> {
-        if key.contains('.') || self.seen.iter().any(|k| k == key) {
+    fn entry<T: Serialize + ?Sized>(&mut self, key: Cow<'static, str>, value: &T) -> Result<()> {
+        if key.contains('.') || self.seen.contains(&key) {
             return Err(Unmirrored);
         }
-        self.seen.push(key.to_string());
-        value.serialize(Leaf { out: self.out, path: child(&self.path, key) })
+        let path = child(&self.path, &key);
+        self.seen.push(key);
+        value.serialize(Leaf { out: self.out, path })
     }
 }
 
@@ -277,7 +280,7 @@ impl ser::SerializeMap for Object<'_> {
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<()> {
         let key = self.key.take().ok_or(Unmirrored)?;
-        self.entry(&key, value)
+        self.entry(Cow::Owned(key), value)
     }
     fn end(self) -> Result<()> {
         Ok(())
@@ -291,7 +294,7 @@ macro_rules! fields_as_entries {
             type Ok = ();
             type Error = Unmirrored;
             fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<()> {
-                self.entry(key, value)
+                self.entry(Cow::Borrowed(key), value)
             }
             fn end(self) -> Result<()> {
                 Ok(())
