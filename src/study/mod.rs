@@ -129,9 +129,10 @@ impl<T: std::any::Any> AsAny for T {
     }
 }
 
-/// What an iterative kind asks of its caller: the frames of a batch of tasks, in order, or
-/// `None` to stop there (nothing more is cached, or the caller failed and keeps its error).
-pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<DataFrame>> + 'a;
+/// What an iterative kind asks of its caller: each task's one row of values
+/// (`plan::task_columns` order) for a batch of tasks, in order, or `None` to stop there
+/// (nothing more is cached, or the caller failed and keeps its error).
+pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<Vec<f64>>> + 'a;
 
 /// The kind named `name`, if the registry has one.
 pub fn kind(name: &str) -> Option<&'static Kind> {
