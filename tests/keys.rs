@@ -171,7 +171,8 @@ algorithm: { nsga2: { population: 100, generations: 999, seed: 1 } }
 ";
 
 /// Keys read from the cache a run made before the direct form existed (commit 20f3bcd, the
-/// study above): the same inputs must find them.
+/// study above), as MODEL_VERSION 4 (the quintic road, 959126b) renamed them: the same inputs
+/// must find them.
 #[test]
 fn keys_of_existing_caches_do_not_move() {
     let sim = |inerter| {
@@ -180,11 +181,11 @@ fn keys_of_existing_caches_do_not_move() {
     };
     assert_eq!(
         sim(Inerter::variable(FlywheelDesign::TABLE4)),
-        "4ebfc69e6ec565bbd44262eccb83b93ac55c00d94b6e550bc32bafa086eba0f4"
+        "7df49de8e942da8b752e9c6300cc26b2747619bca414aba3a9eb2dc3e5c37506"
     );
     assert_eq!(
         sim(Inerter::Passive { inertance: 6.0 }),
-        "c933cc857af613008eae9e3c3b7716c3128983753adbc2fa59efb28ef5a356cd"
+        "98d5e322b71d294265eeba921d6c5528ab1125a456ecb7ae6eeccebf51bcf912"
     );
     let dir = tempfile::tempdir().unwrap();
     let experiments = dir.path().join("experiments");
@@ -199,5 +200,5 @@ fn keys_of_existing_caches_do_not_move() {
     let first = study::tasks_and_evaluations(studies.remove(0));
     let first = first.iter().find(|t| t.label == "generation 0, candidate 0").unwrap();
     assert_eq!(first.kind, TaskKind::LinearEvaluation);
-    assert_eq!(first.key, "f66665bde0d0dc544064fa72abc6e2d36549a31ca67f0ab85e8a69f6fc6b47d7");
+    assert_eq!(first.key, "e116eea97fa3ba6acc14c52f84743fb2bd8171e1197047e8509824f47805b8eb");
 }
