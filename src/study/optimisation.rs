@@ -110,7 +110,15 @@ impl super::StudyKind for OptimisationStudy {
             Some(s) => serde_json::json!({ "strut": s.to_string() }),
             None => serde_json::json!({ "inerter": self.configuration.inerter }),
         };
-        if let Some(l) = &self.linear {
+        // The white-noise road of the H2 measures, only where one of them is asked for: the
+        // random.* measures use the study's own road.
+        let bounded = self.constraints.iter().filter_map(|c| match c {
+            Constraint::Bound { metric, .. } => Some(metric.as_str()),
+            Constraint::FlywheelBuildable => None,
+        });
+        let h2 =
+            self.objectives.iter().map(|o| o.metric.as_str()).chain(bounded).any(|m| m.starts_with("h2."));
+        if let Some(l) = self.linear.as_ref().filter(|_| h2) {
             inputs["kappa"] = l.kappa.into();
             inputs["speed"] = l.speed.into();
         }
