@@ -177,6 +177,8 @@ pub fn fft(data: &mut [Complex], inverse: bool) {
 #[derive(Debug, Clone)]
 pub struct Welch {
     window: Vec<f64>,
+    /// sum w_j^2, the periodogram's normalisation.
+    power: f64,
     pending: Vec<f64>,
     sum: Vec<f64>,
     segments: usize,
@@ -190,10 +192,18 @@ impl Welch {
             segment.is_power_of_two() && segment >= 4,
             "Welch segment {segment} is not a power of two >= 4"
         );
-        let window = (0..segment)
+        let window: Vec<f64> = (0..segment)
             .map(|j| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * j as f64 / segment as f64).cos()))
             .collect();
-        Welch { window, pending: Vec::with_capacity(segment), sum: vec![0.0; segment / 2], segments: 0, rate }
+        let power = window.iter().map(|w| w * w).sum();
+        Welch {
+            window,
+            power,
+            pending: Vec::with_capacity(segment),
+            sum: vec![0.0; segment / 2],
+            segments: 0,
+            rate,
+        }
     }
 
     pub fn push(&mut self, x: f64) {
@@ -208,9 +218,8 @@ impl Welch {
                 .map(|(x, w)| Complex::new((x - mean) * w, 0.0))
                 .collect();
             fft(&mut buf, false);
-            let power: f64 = self.window.iter().map(|w| w * w).sum();
             for (k, s) in self.sum.iter_mut().enumerate().skip(1) {
-                *s += 2.0 * buf[k].norm_sqr() / (self.rate * power);
+                *s += 2.0 * buf[k].norm_sqr() / (self.rate * self.power);
             }
             self.segments += 1;
             self.pending.drain(..n / 2);

@@ -369,20 +369,22 @@ pub(crate) fn random_road_response_figures(
             let mut psd_curves = Vec::new();
             for s in members {
                 let mut points = Vec::new();
-                let mut welch = Welch::new(PSD_SEGMENT, rate);
+                // The inertance has a time plot only: no spectrum to estimate.
+                let mut welch = (!psd_unit.is_empty()).then(|| Welch::new(PSD_SEGMENT, rate));
                 each_sample(o, s, column, &mut |t, y| {
                     if t >= shown[0] && t <= shown[1] {
                         points.push((t, y));
                     }
-                    if t >= from && t <= to {
-                        welch.push(y);
+                    if let Some(w) = welch.as_mut().filter(|_| t >= from && t <= to) {
+                        w.push(y);
                     }
                 })?;
                 let curve =
                     |points| Curve { label: s.configuration.clone(), points, reference: false, key: None };
                 time_curves.push(curve(points));
                 let psd: Vec<(f64, f64)> = welch
-                    .psd()
+                    .map(|w| w.psd())
+                    .unwrap_or_default()
                     .into_iter()
                     .filter(|&(f, g)| (PSD_BAND[0]..=PSD_BAND[1]).contains(&f) && g > 0.0)
                     .collect();
