@@ -179,6 +179,13 @@ pub fn metric(name: &str) -> Option<Quantity> {
         let q = metric(time_metric)?;
         return Some(Quantity { name: name.to_string(), ..q });
     }
+    // A metric's elasticity (sensitivity studies): relative change per relative change of an
+    // input, without a unit.
+    if let Some(of) = name.strip_suffix(".elasticity") {
+        let q = metric(of)?;
+        let label = format!("Elasticity of {}", q.label);
+        return Some(Quantity { name: name.to_string(), label, unit: "", scale: 1.0, decimals: 3 });
+    }
     let (signal, measure) = name.split_once('.')?;
     let q = |label: String, unit, scale, decimals| Quantity {
         name: name.to_string(),

@@ -100,6 +100,9 @@ pub enum View {
     Front,
     /// Gains against frequency and the H2 measures of each configuration.
     FrequencyResponse,
+    /// Each row's `<output>.elasticity` for each of `outputs`, beside the row's `input`, its
+    /// base `value` and the outputs' base values (a local sensitivity study's table).
+    Elasticities { outputs: Vec<String> },
 }
 
 /// One curve / configuration / parameter of a study.

@@ -366,3 +366,9 @@ fn the_variable_inerter_response_numbers_pass_check_against_their_committed_snap
 fn the_networks_numbers_pass_check_against_their_committed_snapshot() {
     numbers_match_committed_snapshots(&["networks.yaml"], &[("networks", 295)]);
 }
+
+/// The sensitivity study (`study: sensitivity`), as committed by `inerterlab snapshot sensitivity`.
+#[test]
+fn the_sensitivity_numbers_pass_check_against_their_committed_snapshot() {
+    numbers_match_committed_snapshots(&["sensitivity.yaml"], &[("sensitivity", 85)]);
+}

@@ -783,6 +783,7 @@ fn view_section(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<
             View::ParameterCurves => parameter_curves(o, report)?,
             View::Front => super::optimisation::front(o, report)?,
             View::FrequencyResponse => super::frequency::frequency_response(o, report)?,
+            View::Elasticities { outputs } => super::sensitivity::elasticities(o, outputs)?,
         };
         figures.extend(f);
         tables.extend(t);

@@ -20,6 +20,7 @@ mod optimisation;
 pub mod paper;
 pub mod render;
 mod roads;
+mod sensitivity;
 
 use crate::results::StudyOutput;
 use std::collections::BTreeMap;

@@ -35,13 +35,7 @@ pub const KEYS: &[Key] = &[
     // Keys of every study.
     k("study", "name", "slug ([a-z0-9_-]+)", "-", REQ),
     k("study", "title", "string", "-", "the name"),
-    k(
-        "study",
-        "study",
-        "`inertance-sweep`, `quarter-car`, `suspension-study`, `optimisation` or `frequency-response`",
-        "-",
-        REQ,
-    ),
+    k("study", "study", "a study kind: a `##` group below (`quarter-car`, ...)", "-", REQ),
     k("study", "report", "slug ([a-z0-9_-]+)", "-", "the name"),
     k("study", "figure", "whole number", "-", "none"),
     k("study", "note", "string", "-", "none"),

@@ -10,6 +10,7 @@ pub mod inertance_sweep;
 pub mod optimisation;
 pub mod paper;
 pub mod quarter_car;
+pub mod sensitivity;
 pub mod suspension_study;
 
 pub use frequency_response::FrequencyResponseStudy;
@@ -85,6 +86,7 @@ pub const KINDS: &[Kind] = &[
     suspension_study::KIND,
     optimisation::KIND,
     frequency_response::KIND,
+    sensitivity::KIND,
 ];
 
 /// A study as its kind parsed it: what it computes, and how its results assemble.

@@ -263,23 +263,7 @@ pub(crate) fn parse(
             ));
         }
     }
-    let cpath = p(&["configurations"]);
-    let entries =
-        doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
-    if entries.is_empty() {
-        return Err(doc.error(&cpath, false, "no configurations: give at least one"));
-    }
-    let mut configurations = Vec::new();
-    for (label, v) in entries {
-        let lpath = join(&cpath, &label);
-        let c = configuration(doc, presets, label, v, &lpath)?;
-        if let Some(strut) = &c.strut {
-            // Where the time model can place a variable inerter is narrower than the spec's.
-            crate::model::strut_car::supported(strut)
-                .map_err(|e| doc.error(&join(&lpath, "strut"), false, e.to_string()))?;
-        }
-        configurations.push(c);
-    }
+    let configurations = configurations(doc, f, presets)?;
     let zip = match f.get("zip") {
         None => false,
         Some(Value::Bool(b)) => *b,
@@ -335,6 +319,32 @@ pub(crate) fn parse(
         compare,
         companions: Vec::new(),
     })
+}
+
+/// `configurations:`, a map of labelled [`configuration`]s for a time simulation.
+pub(crate) fn configurations(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<Vec<Configuration>, SpecError> {
+    let cpath = p(&["configurations"]);
+    let entries =
+        doc.entries(doc.required(f, "configurations")?, &cpath, "a map of labelled configurations")?;
+    if entries.is_empty() {
+        return Err(doc.error(&cpath, false, "no configurations: give at least one"));
+    }
+    let mut configurations = Vec::new();
+    for (label, v) in entries {
+        let lpath = join(&cpath, &label);
+        let c = configuration(doc, presets, label, v, &lpath)?;
+        if let Some(strut) = &c.strut {
+            // Where the time model can place a variable inerter is narrower than the spec's.
+            crate::model::strut_car::supported(strut)
+                .map_err(|e| doc.error(&join(&lpath, "strut"), false, e.to_string()))?;
+        }
+        configurations.push(c);
+    }
+    Ok(configurations)
 }
 
 /// One entry of `configurations:`: `inerter:` (none, passive or variable, beside the vehicle's
@@ -429,7 +439,7 @@ fn figure_choices(doc: &Doc, v: &Value, vary: &[(String, Vec<f64>)]) -> Result<V
 }
 
 /// A non-empty list of metric names (`quantity::metric_names`), each error at its entry.
-fn metric_list(doc: &Doc, v: &Value, path: &[String]) -> Result<Vec<String>, SpecError> {
+pub(crate) fn metric_list(doc: &Doc, v: &Value, path: &[String]) -> Result<Vec<String>, SpecError> {
     let metrics = crate::quantity::metric_names();
     match v {
         Value::Sequence(names) if !names.is_empty() => names
@@ -630,6 +640,18 @@ pub(crate) fn settings_json(s: &SimSettings) -> serde_json::Value {
     })
 }
 
+/// The configurations as the report's inputs show them, by label.
+pub(crate) fn configurations_json(configurations: &[Configuration]) -> serde_json::Value {
+    let map: serde_json::Map<String, serde_json::Value> = configurations
+        .iter()
+        .map(|c| match &c.strut {
+            Some(s) => (c.label.clone(), serde_json::json!({ "strut": s.to_string() })),
+            None => (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)),
+        })
+        .collect();
+    map.into()
+}
+
 /// A configuration's inerter as the report's inputs show it; a variable inerter's model and
 /// slider damping only when it is not the paper's.
 pub(crate) fn inerter_json(inerter: &Inerter, preset: &Option<String>) -> serde_json::Value {
@@ -727,16 +749,8 @@ impl super::StudyKind for QuarterCarStudy {
         source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let mut inputs = settings_json(&self.sim);
-        let configurations: serde_json::Map<String, serde_json::Value> = self
-            .configurations
-            .iter()
-            .map(|c| match &c.strut {
-                Some(s) => (c.label.clone(), serde_json::json!({ "strut": s.to_string() })),
-                None => (c.label.clone(), inerter_json(&c.inerter, &c.flywheel_preset)),
-            })
-            .collect();
         inputs["metrics"] = serde_json::json!(self.metrics);
-        inputs["configurations"] = configurations.into();
+        inputs["configurations"] = configurations_json(&self.configurations);
         if !self.vary.is_empty() {
             let vary: serde_json::Map<String, serde_json::Value> =
                 self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();

@@ -1,0 +1,107 @@
+//! `View::Elasticities`: a sensitivity study's tables, the outputs of each configuration's
+//! base design and each input's elasticity on them, with the inputs that matter most said in
+//! words. Read from the tidy table's columns only (`configuration`, `input`, `value`, each
+//! output and `<output>.elasticity`), whatever kind made it.
+
+use super::data::{data_err, input_axis, input_display, summary_numbers, table, Shown};
+use super::format::{fixed, signed, slug};
+use super::ReportError;
+use crate::results::StudyOutput;
+
+/// The text column `name` of the tidy table.
+fn texts(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportError> {
+    let col =
+        o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
+    let values = col.str().map_err(|e| data_err(o, format!("summary: column `{name}`: {e}")))?;
+    Ok(values.iter().map(|v| v.unwrap_or("").to_string()).collect())
+}
+
+pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown, ReportError> {
+    let quantities = outputs
+        .iter()
+        .map(|name| {
+            crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let configs = texts(o, "configuration")?;
+    let inputs = texts(o, "input")?;
+    let values = summary_numbers(o, "value")?;
+    let base: Vec<Vec<Option<f64>>> =
+        outputs.iter().map(|n| summary_numbers(o, n)).collect::<Result<_, _>>()?;
+    let e: Vec<Vec<Option<f64>>> =
+        outputs.iter().map(|n| summary_numbers(o, &format!("{n}.elasticity"))).collect::<Result<_, _>>()?;
+    let step = summary_numbers(o, "step")?.into_iter().flatten().next().unwrap_or(f64::NAN);
+
+    // The base design's outputs, a row per configuration (its first row of the table).
+    let mut seen: Vec<(&String, usize)> = Vec::new();
+    for (row, c) in configs.iter().enumerate() {
+        if !seen.iter().any(|(s, _)| *s == c) {
+            seen.push((c, row));
+        }
+    }
+    let mut header: Vec<String> = vec!["Configuration".into()];
+    header.extend(quantities.iter().map(|q| q.axis()));
+    let rows = seen
+        .iter()
+        .map(|(c, row)| {
+            let mut cells = vec![c.to_string()];
+            for (q, column) in quantities.iter().zip(&base) {
+                cells.push(column[*row].map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));
+            }
+            cells
+        })
+        .collect();
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let base_table =
+        table(&format!("{}-base", slug(&o.name)), "", "The base design's outputs", &header_refs, rows);
+
+    let mut header: Vec<String> = vec!["Configuration".into(), "Input".into(), "Base value".into()];
+    header.extend(quantities.iter().map(|q| format!("E, {}", q.label)));
+    let rows = (0..configs.len())
+        .map(|row| {
+            let mut cells = vec![
+                configs[row].clone(),
+                input_axis(o, &inputs[row]),
+                values[row].map_or_else(|| "-".into(), |v| input_display(&inputs[row], v)),
+            ];
+            cells.extend(e.iter().map(|column| column[row].map_or_else(|| "-".into(), |v| signed(v, 3))));
+            cells
+        })
+        .collect();
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let caption = "Elasticity of each output with respect to each input, E = (x / y) ∂y/∂x";
+    let mut t = table(&format!("{}-elasticities", slug(&o.name)), "", caption, &header_refs, rows);
+    t.notes.push(format!(
+        "A 1 % rise in the input moves the output by about E %. Central differences at x (1 ± {}): \
+         E = (y(x (1 + h)) - y(x (1 - h))) / (2 h y(x)), each a simulation of its own. \
+         \"-\": the output is zero at the base, where a relative change is not defined.",
+        crate::quantity::format_value(step)
+    ));
+    // The input each output responds to most, per configuration.
+    for (c, _) in &seen {
+        let strongest: Vec<String> = quantities
+            .iter()
+            .zip(&e)
+            .filter_map(|(q, column)| {
+                let (row, value) = (0..configs.len())
+                    .filter(|&r| configs[r] == **c)
+                    .filter_map(|r| Some((r, column[r]?)))
+                    .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+                let input = input_axis(o, &inputs[row]);
+                let name = input.split(" (").next().unwrap_or(&input);
+                let mut chars = name.chars();
+                let name: String =
+                    chars.next().map(|f| f.to_lowercase().chain(chars).collect()).unwrap_or_default();
+                Some(format!("{} to {name} ({})", q.label, signed(value, 2)))
+            })
+            .collect();
+        if !strongest.is_empty() {
+            t.notes.push(format!("\"{c}\" responds most: {}.", strongest.join("; ")));
+        }
+    }
+    t.notes.push(format!(
+        "The same numbers, unrounded: `inerterlab results {}` (CSV, JSON or Parquet).",
+        o.name
+    ));
+    Ok((vec![], vec![base_table, t]))
+}

@@ -1,0 +1,320 @@
+//! `study: sensitivity`: how strongly each output of a design responds to each of its inputs,
+//! as the elasticity E = (x / y) dy/dx at the base design (a 1 % rise in the input x moves the
+//! output y by about E %). Elasticities have no unit, so inputs as unlike as a mass and a
+//! screw pitch rank on one scale, which is what a researcher asks first of a new design: which
+//! parameters matter, and which way.
+//!
+//! Central differences at x (1 - h) and x (1 + h): E = (y+ - y-) / (2 h y0), with an error
+//! of order h^2 (the test checks it against a scaling law the car obeys exactly). Each
+//! configuration costs 1 + 2n simulations for its n inputs, each a task of its own
+//! (`TaskKind::Evaluation`: a simulation reduced to every summary metric), so the base run
+//! and its probes are cached and reused like any other.
+
+use super::quarter_car::{configurations, configurations_json, metric_list, settings_json, strut_units};
+use super::{Assembled, Planned};
+use crate::model::quarter_car::{Inerter, Simulation};
+use crate::plan::{Task, TaskInput, TaskKind};
+use crate::results::{Series, View};
+use crate::spec::schema::{k, Key, NUM, REQ};
+use crate::spec::{describe, format_value, join, p, sampling_error, too_many, unknown, Doc, Presets};
+use crate::spec::{SimSettings, SpecError, MAX_TASKS};
+use polars::prelude::{Column, DataFrame};
+use serde_yaml::Value;
+use std::collections::BTreeMap;
+
+/// The keys of this kind's specs (REFERENCE.md lists them). Configurations are the
+/// quarter-car kind's maps.
+pub const KEYS: &[Key] = &[
+    k("sensitivity", "vehicle", "preset name or vehicle map", "-", "table3"),
+    k("sensitivity", "road", "road map", "-", "step of 0.1 m"),
+    k("sensitivity", "duration", NUM, "s", "5"),
+    k("sensitivity", "sample_rate", NUM, "Hz", "1000"),
+    k("sensitivity", "solver", "solver map", "-", "solver defaults"),
+    k("sensitivity", "configurations", "map: label to configuration map", "-", REQ),
+    k("sensitivity", "inputs", "list of input paths", "-", REQ),
+    k(
+        "sensitivity",
+        "outputs",
+        "list of metric names",
+        "-",
+        "RMS body acceleration and tire load, peak travel",
+    ),
+    k("sensitivity", "step", "number in (0, 0.5]", "-", "0.01 (each input times 0.99 and 1.01)"),
+];
+
+/// The `sensitivity` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "sensitivity",
+    keys: KEYS,
+    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+};
+
+/// The outputs when the spec names none: comfort, road holding and rattle space.
+const DEFAULT_OUTPUTS: [&str; 3] =
+    ["body_acceleration.rms", "dynamic_tire_load.rms", "suspension_travel.peak"];
+
+/// Elasticities of `outputs` with respect to `inputs`, for each configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivityStudy {
+    pub sim: SimSettings,
+    pub configurations: Vec<super::Configuration>,
+    pub inputs: Vec<String>,
+    pub outputs: Vec<String>,
+    /// The relative change h of each input.
+    pub step: f64,
+    /// Every simulation: each configuration's base run, then its probes, input by input
+    /// (the lower one first).
+    pub runs: Vec<SensitivityRun>,
+}
+
+/// One simulation of a sensitivity study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivityRun {
+    pub label: String,
+    pub configuration: usize,
+    /// The perturbed input, its base value and the factor applied (1 - h or 1 + h); `None`
+    /// for the base run.
+    pub probe: Option<(String, f64, f64)>,
+    pub simulation: Simulation,
+    pub warnings: Vec<String>,
+}
+
+pub(crate) fn parse(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<SensitivityStudy, SpecError> {
+    let sim = doc.sim_settings(f, presets)?;
+    let configurations = configurations(doc, f, presets)?;
+    let step = match f.get("step") {
+        None => 0.01,
+        Some(v) => {
+            let h = doc.number(v, &p(&["step"]))?;
+            if !(h > 0.0 && h <= 0.5) {
+                return Err(doc.error(
+                    &p(&["step"]),
+                    false,
+                    format!("must be a relative change in (0, 0.5], got {}", format_value(h)),
+                ));
+            }
+            h
+        }
+    };
+    let outputs = match f.get("outputs") {
+        Some(v) => metric_list(doc, v, &p(&["outputs"]))?,
+        None => DEFAULT_OUTPUTS.map(String::from).to_vec(),
+    };
+    let ipath = p(&["inputs"]);
+    let items = match doc.required(f, "inputs")? {
+        Value::Sequence(items) if !items.is_empty() => items,
+        other => {
+            return Err(doc.error(
+                &ipath,
+                false,
+                format!("expected a list of input paths, got {}", describe(other)),
+            ))
+        }
+    };
+    let mut known = crate::inputs::simulation_paths();
+    for c in &configurations {
+        if let Some(s) = &c.strut {
+            crate::spec::strut::add_paths(&mut known, s);
+        }
+    }
+    let base_of =
+        |c: &super::Configuration| Simulation { strut: c.strut.clone(), ..sim.simulation(c.inerter) };
+    let mut inputs: Vec<(String, Vec<String>)> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let at = join(&ipath, &i.to_string());
+        let path = doc.string(item, &at)?;
+        if !known.contains(&path) {
+            return Err(doc.error(
+                &at,
+                false,
+                unknown("input path", &path, known.iter().map(String::as_str)),
+            ));
+        }
+        if inputs.iter().any(|(q, _)| *q == path) {
+            return Err(doc.error(&at, false, format!("`{path}` is listed twice")));
+        }
+        // Whole numbers and seeds have no derivative.
+        if path.ends_with("slot_count") || path.ends_with("seed") {
+            return Err(doc.error(
+                &at,
+                false,
+                format!("`{path}` takes whole values only: it has no elasticity"),
+            ));
+        }
+        if !configurations.iter().any(|c| crate::inputs::get(&base_of(c), &path).is_some()) {
+            return Err(doc.error(&at, false, format!("`{path}` applies to no configuration")));
+        }
+        inputs.push((path, at));
+    }
+    let count = configurations.iter().fold(0usize, |n, c| {
+        let applying =
+            inputs.iter().filter(|(path, _)| crate::inputs::get(&base_of(c), path).is_some()).count();
+        n.saturating_add(1 + 2 * applying)
+    });
+    if count > MAX_TASKS {
+        return Err(doc.error(&ipath, false, too_many("simulations", count, MAX_TASKS)));
+    }
+    let mut runs = Vec::new();
+    for (ci, c) in configurations.iter().enumerate() {
+        let base = base_of(c);
+        runs.push(SensitivityRun {
+            label: c.label.clone(),
+            configuration: ci,
+            probe: None,
+            simulation: base.clone(),
+            warnings: c.warnings.clone(),
+        });
+        for (path, at) in &inputs {
+            let Some(x0) = crate::inputs::get(&base, path) else { continue };
+            if x0 == 0.0 {
+                let message = format!(
+                    "`{path}` is 0 in \"{}\": a relative change cannot move it (leave it out, or give it a value)",
+                    c.label
+                );
+                return Err(doc.error(at, false, message));
+            }
+            let (rule, unit) = super::quarter_car::input_rule(path, c.strut.as_ref());
+            for factor in [1.0 - step, 1.0 + step] {
+                let x = x0 * factor;
+                doc.quantity(&Value::from(x), at, rule, unit)?;
+                let mut simulation = base.clone();
+                crate::inputs::set(&mut simulation, path, x).map_err(|e| doc.error(at, false, e))?;
+                if let Err(e) = simulation.road.check(simulation.duration) {
+                    return Err(doc.error(at, false, e.to_string()));
+                }
+                if let Some((_, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
+                    return Err(doc.error(at, false, message));
+                }
+                // Only what the probe changes: the base run states the design's own warnings.
+                let warnings = match &simulation.inerter {
+                    Inerter::Variable(v) => doc.check_design(&v.flywheel, |_| at.clone())?,
+                    _ => Vec::new(),
+                };
+                let warnings = warnings.into_iter().filter(|w| !c.warnings.contains(w)).collect();
+                runs.push(SensitivityRun {
+                    label: format!("{}, {path} × {}", c.label, format_value(factor)),
+                    configuration: ci,
+                    probe: Some((path.clone(), x0, factor)),
+                    simulation,
+                    warnings,
+                });
+            }
+        }
+    }
+    Ok(SensitivityStudy {
+        sim,
+        configurations,
+        inputs: inputs.into_iter().map(|(path, _)| path).collect(),
+        outputs,
+        step,
+        runs,
+    })
+}
+
+/// The elasticity from the base output `y0` and the outputs at x (1 - h) and x (1 + h):
+/// `None` when the output is zero at the base (no relative change) or a value is not finite.
+pub fn elasticity(y0: f64, lower: f64, upper: f64, step: f64) -> Option<f64> {
+    let e = (upper - lower) / (2.0 * step * y0);
+    (y0 != 0.0 && e.is_finite()).then_some(e)
+}
+
+impl super::StudyKind for SensitivityStudy {
+    /// One evaluation (a simulation reduced to its metrics) per run.
+    fn tasks(&self) -> Vec<Planned> {
+        self.runs
+            .iter()
+            .enumerate()
+            .map(|(i, r)| Planned {
+                label: r.label.clone(),
+                series: i,
+                kind: TaskKind::Evaluation,
+                input: TaskInput::Simulation(r.simulation.clone()),
+            })
+            .collect()
+    }
+
+    /// A series per run (its one row of metrics). The tidy table has a row per configuration
+    /// and input: `input`, its base `value` [SI], `step`, then each output's base value and
+    /// `<output>.elasticity`.
+    fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        _source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
+    ) -> Result<Assembled, String> {
+        let mut inputs = settings_json(&self.sim);
+        inputs["configurations"] = configurations_json(&self.configurations);
+        inputs["inputs"] = serde_json::json!(self.inputs);
+        inputs["step"] = self.step.into();
+        let struts = self.configurations.iter().filter_map(|c| c.strut.as_ref());
+        if let Some(units) = strut_units(&self.inputs, struts) {
+            inputs["units"] = units;
+        }
+        let mut series = Vec::with_capacity(self.runs.len());
+        let mut outputs: Vec<Vec<f64>> = Vec::with_capacity(self.runs.len());
+        for (r, t) in self.runs.iter().zip(tasks) {
+            let row = frame(t)?;
+            let value = |m: &String| {
+                row.column(m).ok().and_then(|c| c.f64().ok()).and_then(|c| c.get(0)).unwrap_or(f64::NAN)
+            };
+            outputs.push(self.outputs.iter().map(value).collect());
+            series.push(Series {
+                label: r.label.clone(),
+                configuration: self.configurations[r.configuration].label.clone(),
+                parameters: r.probe.iter().map(|(path, x0, factor)| (path.clone(), x0 * factor)).collect(),
+                keys: vec![t.key.clone()],
+                warnings: r.warnings.clone(),
+                frame: row,
+                source: None,
+            });
+        }
+        // A row per (configuration, input): the base run, then its two probes.
+        let (mut configuration, mut input, mut value) = (Vec::new(), Vec::new(), Vec::new());
+        let mut base: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
+        let mut elasticities: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
+        let mut base_row = 0;
+        let mut i = 0;
+        while i < self.runs.len() {
+            let Some((path, x0, _)) = &self.runs[i].probe else {
+                base_row = i;
+                i += 1;
+                continue;
+            };
+            configuration.push(self.configurations[self.runs[i].configuration].label.clone());
+            input.push(path.clone());
+            value.push(*x0);
+            for (o, (b, e)) in base.iter_mut().zip(&mut elasticities).enumerate() {
+                let y0 = outputs[base_row][o];
+                b.push(Some(y0).filter(|y| y.is_finite()));
+                e.push(elasticity(y0, outputs[i][o], outputs[i + 1][o], self.step));
+            }
+            i += 2;
+        }
+        let height = configuration.len();
+        let mut columns = vec![
+            Column::new("study".into(), vec![name.to_string(); height]),
+            Column::new("configuration".into(), configuration),
+            Column::new("input".into(), input),
+            Column::new("value".into(), value),
+            Column::new("step".into(), vec![self.step; height]),
+        ];
+        for ((o, b), e) in self.outputs.iter().zip(base).zip(elasticities) {
+            columns.push(Column::new(o.as_str().into(), b));
+            columns.push(Column::new(format!("{o}.elasticity").into(), e));
+        }
+        let summary = DataFrame::new(height, columns).map_err(|e| e.to_string())?;
+        Ok(Assembled {
+            inputs,
+            series,
+            summary,
+            varied: Vec::new(),
+            views: vec![View::Elasticities { outputs: self.outputs.clone() }],
+            companions: Vec::new(),
+        })
+    }
+}
