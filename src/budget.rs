@@ -116,6 +116,37 @@ impl Cost {
     }
 }
 
+/// The estimate of a task that simulates `sim` and makes a `kind` frame of it.
+fn simulation_cost(sim: &crate::model::quarter_car::Simulation, kind: TaskKind) -> Cost {
+    let n = sim.sample_count() as u64;
+    let max_step = sim.tolerances.max_step;
+    let steps = if max_step > 0.0 { sim.duration / max_step } else { 0.0 };
+    let steps = steps.max(sim.duration * STEPS_PER_SECOND);
+    let streamed = TASK_OVERHEAD_BYTES + STREAMED_PEAK_BYTES;
+    match kind {
+        // A row of metrics from the samples streamed in chunks: a suspension point in
+        // one pass; an evaluation holds a short run whole for its second pass and
+        // simulates a long one twice (`run::streamed_summary`).
+        TaskKind::SuspensionPoint => Cost { peak: streamed, held: 0, steps, rows: n, disk: 0 },
+        TaskKind::Evaluation => {
+            let (kept, passes) = if n <= REPLAY_ROWS { (n, 1.0) } else { (0, 2.0) };
+            let peak = streamed + kept * DISK_BYTES_PER_SAMPLE;
+            Cost { peak, held: 0, steps: steps * passes, rows: n, disk: 0 }
+        }
+        // A long series is streamed to the cache and read back a chunk at a time.
+        _ if n >= crate::results::LONG_SERIES_ROWS as u64 => {
+            Cost { peak: streamed, held: PLOT_BYTES, steps, rows: n, disk: n * DISK_BYTES_PER_SAMPLE }
+        }
+        _ => Cost {
+            peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
+            held: n * HELD_BYTES_PER_SAMPLE,
+            steps,
+            rows: n,
+            disk: n * DISK_BYTES_PER_SAMPLE,
+        },
+    }
+}
+
 /// The estimate of one task, from its inputs alone.
 pub fn cost(task: &Task) -> Cost {
     match &task.input {
@@ -129,35 +160,9 @@ pub fn cost(task: &Task) -> Cost {
                 disk: n * 4 * 8,
             }
         }
-        TaskInput::Simulation(sim) => {
-            let n = sim.sample_count() as u64;
-            let max_step = sim.tolerances.max_step;
-            let steps = if max_step > 0.0 { sim.duration / max_step } else { 0.0 };
-            let steps = steps.max(sim.duration * STEPS_PER_SECOND);
-            let streamed = TASK_OVERHEAD_BYTES + STREAMED_PEAK_BYTES;
-            match task.kind {
-                // A row of metrics from the samples streamed in chunks: a suspension point in
-                // one pass; an evaluation keeps a short run's chunks for its second pass and
-                // simulates a long one twice (`run::streamed_summary`).
-                TaskKind::SuspensionPoint => Cost { peak: streamed, held: 0, steps, rows: n, disk: 0 },
-                TaskKind::Evaluation => {
-                    let (kept, passes) = if n <= REPLAY_ROWS { (n, 1.0) } else { (0, 2.0) };
-                    let peak = streamed + kept * DISK_BYTES_PER_SAMPLE;
-                    Cost { peak, held: 0, steps: steps * passes, rows: n, disk: 0 }
-                }
-                // A long series is streamed to the cache and read back a chunk at a time.
-                _ if n >= crate::results::LONG_SERIES_ROWS as u64 => {
-                    Cost { peak: streamed, held: PLOT_BYTES, steps, rows: n, disk: n * DISK_BYTES_PER_SAMPLE }
-                }
-                _ => Cost {
-                    peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
-                    held: n * HELD_BYTES_PER_SAMPLE,
-                    steps,
-                    rows: n,
-                    disk: n * DISK_BYTES_PER_SAMPLE,
-                },
-            }
-        }
+        TaskInput::Simulation(sim) => simulation_cost(sim, task.kind),
+        // A row of metrics, as an evaluation makes it.
+        TaskInput::Summary { simulation, .. } => simulation_cost(simulation, TaskKind::Evaluation),
         // A simulation a frequency, kept one at a time; a row of seven numbers each.
         TaskInput::Describing(sweep) => {
             let n = sweep.frequency.len() as u64;

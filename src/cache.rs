@@ -587,10 +587,7 @@ impl Cache {
             let mut out = HashingFile { file: std::io::BufWriter::new(file), hasher: blake3::Hasher::new() };
             let schema: Schema =
                 shape.columns.iter().map(|c| Field::new((*c).into(), DataType::Float64)).collect();
-            let batched = ParquetWriter::new(&mut out)
-                .with_compression(ParquetCompression::Uncompressed)
-                .batched(&schema)
-                .map_err(|e| unstorable(e.to_string()))?;
+            let batched = parquet_writer(&mut out).batched(&schema).map_err(|e| unstorable(e.to_string()))?;
             let mut writer = SeriesWriter { batched, columns: shape.columns, rows: 0, failed: None };
             let filled = fill(&mut writer);
             if filled.is_err() {
@@ -715,10 +712,7 @@ impl Cache {
         // Only f64 columns without nulls are stored (every result frame is).
         content_checksum(frame).map_err(unstorable)?;
         let mut bytes = Vec::new();
-        ParquetWriter::new(&mut bytes)
-            .with_compression(ParquetCompression::Uncompressed)
-            .finish(&mut frame.clone())
-            .map_err(|e| unstorable(e.to_string()))?;
+        parquet_writer(&mut bytes).finish(&mut frame.clone()).map_err(|e| unstorable(e.to_string()))?;
         let checksum = blake3::hash(&bytes).to_hex().to_string();
         let columns: Vec<&str> = frame.get_column_names().iter().map(|c| c.as_str()).collect();
         // Frame first: a reader that finds a new sidecar finds the frame it describes.
@@ -909,6 +903,15 @@ pub struct GcReport {
     pub live_runs: usize,
 }
 
+/// A Parquet writer of cache entries: uncompressed (the numbers do not compress, and reads are
+/// on the hot path), and without column statistics: every read takes whole columns, so min,
+/// max and a distinct count per column (a tenth of writing a time series) would serve no query.
+pub(crate) fn parquet_writer<W: std::io::Write>(out: W) -> ParquetWriter<W> {
+    ParquetWriter::new(out)
+        .with_compression(ParquetCompression::Uncompressed)
+        .with_statistics(polars::prelude::StatisticsOptions::empty())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -952,10 +955,7 @@ mod tests {
         let mut other = frame();
         other.replace("b", Column::new("b".into(), vec![1e300, 3.0, 5e-2, 8.0])).unwrap();
         let mut file = File::create(cache.frame_path(&key())).unwrap();
-        ParquetWriter::new(&mut file)
-            .with_compression(ParquetCompression::Uncompressed)
-            .finish(&mut other)
-            .unwrap();
+        parquet_writer(&mut file).finish(&mut other).unwrap();
         assert!(matches!(cache.get(&key()), Lookup::Corrupt(r) if r.contains("checksum")));
     }
 

@@ -525,6 +525,12 @@ fn results(
         None => out.summary,
         Some(label) => match out.series.into_iter().find(|s| s.label == label) {
             Some(s) if s.source.is_some() => return stream_series(&s, format, output),
+            Some(s) if s.frame.width() == 0 => {
+                return Err(RunError::Usage(format!(
+                    "the time series of `{label}` is not stored: a study of more than {} runs keeps the samples of those its report draws, and its metrics for the rest (`results {study}`); `time_series: all` in its spec keeps every run's",
+                    crate::results::MAX_TIME_SERIES
+                )))
+            }
             Some(s) => s.frame,
             None => {
                 return Err(RunError::Usage(format!(

@@ -10,6 +10,7 @@
 use crate::model::describing::DescribingSweep;
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::linear::{FrequencySweep, LinearMeasures};
+use crate::model::metrics::MetricSettings;
 use crate::model::quarter_car::Simulation;
 use crate::model::MODEL_VERSION;
 use crate::quantity::format_value;
@@ -39,12 +40,16 @@ pub enum TaskKind {
     /// One candidate of an optimisation on the linear model, without a time simulation: a row
     /// of `LINEAR_COLUMNS` (the `random.*` ones only when its road is given).
     LinearEvaluation,
+    /// One run of a quarter-car study whose time series no view draws, reduced to every summary
+    /// metric under the study's metric settings (`TaskInput::Summary`): packed, not a file of
+    /// samples.
+    RunSummary,
 }
 
 impl TaskKind {
     /// Every kind, so a sidecar's kind name reads back (`as_str` is exhaustive: a new kind
     /// does not compile until it has a name, and belongs here too).
-    pub const ALL: [TaskKind; 7] = [
+    pub const ALL: [TaskKind; 8] = [
         TaskKind::InertanceSweep,
         TaskKind::Simulation,
         TaskKind::SuspensionPoint,
@@ -52,6 +57,7 @@ impl TaskKind {
         TaskKind::FrequencyResponse,
         TaskKind::DescribingFunction,
         TaskKind::LinearEvaluation,
+        TaskKind::RunSummary,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -63,6 +69,7 @@ impl TaskKind {
             TaskKind::FrequencyResponse => "frequency-response",
             TaskKind::DescribingFunction => "describing-function",
             TaskKind::LinearEvaluation => "linear-evaluation",
+            TaskKind::RunSummary => "run-summary",
         }
     }
 }
@@ -70,11 +77,19 @@ impl TaskKind {
 /// The inputs a task computes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TaskInput {
-    Sweep { design: FlywheelDesign, omega: Vec<f64> },
+    Sweep {
+        design: FlywheelDesign,
+        omega: Vec<f64>,
+    },
     Simulation(Simulation),
     Frequency(FrequencySweep),
     Describing(DescribingSweep),
     Linear(LinearMeasures),
+    /// A simulation and the thresholds and window its metrics are taken with.
+    Summary {
+        simulation: Simulation,
+        metrics: MetricSettings,
+    },
 }
 
 /// One resolved input value.
@@ -156,7 +171,7 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
             "flywheel_speed",
         ],
         TaskKind::SuspensionPoint => &POINT_COLUMNS,
-        TaskKind::Evaluation => crate::quantity::metric_names_static(),
+        TaskKind::Evaluation | TaskKind::RunSummary => crate::quantity::metric_names_static(),
         TaskKind::FrequencyResponse | TaskKind::DescribingFunction => &FREQUENCY_COLUMNS,
         TaskKind::LinearEvaluation => &LINEAR_COLUMNS,
     }
@@ -337,6 +352,14 @@ struct SweepInputs<'a> {
     omega: &'a [f64],
 }
 
+/// The inputs of a run summary: the simulation's fields, and `metrics.*` beside them.
+#[derive(serde::Serialize)]
+struct SummaryInputs<'a> {
+    #[serde(flatten)]
+    simulation: &'a Simulation,
+    metrics: &'a MetricSettings,
+}
+
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     let fields = match &input {
@@ -345,6 +368,7 @@ pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: Ta
         TaskInput::Frequency(sweep) => fields_of(sweep),
         TaskInput::Describing(sweep) => fields_of(sweep),
         TaskInput::Linear(m) => fields_of(m),
+        TaskInput::Summary { simulation, metrics } => fields_of(&SummaryInputs { simulation, metrics }),
     };
     let key = key_of(kind, &fields);
     Task { study: study.to_string(), label, series, kind, input, fields, key }

@@ -77,12 +77,9 @@ pub fn summary(
     static_load: f64,
     settings: &crate::model::metrics::MetricSettings,
 ) -> Vec<f64> {
-    let rows = || (0..time.len()).map(|i| (time[i], signals.map(|x| x[i]), inertance[i]));
     let mut first = SummaryStream::new(static_load, settings);
-    rows().for_each(|(t, x, b)| first.push(t, x, b));
-    let mut second = first.second_pass();
-    rows().for_each(|(t, x, _)| second.push(t, x));
-    second.finish()
+    first.push_columns(time, signals, inertance);
+    first.second_pass().finish_over(time, signals)
 }
 
 /// [`summary`] over samples fed in order, without holding them: every sample once
@@ -121,12 +118,25 @@ impl SummaryStream {
         self.inertance = (self.inertance.0.min(inertance), self.inertance.1.max(inertance));
     }
 
+    /// The next samples, as columns: the same as [`SummaryStream::push`] a sample at a time
+    /// (each measure sees its samples in the same order), a measure at a time, which keeps each
+    /// one's state in registers.
+    pub fn push_columns(&mut self, time: &[f64], signals: [&[f64]; 3], inertance: &[f64]) {
+        for (stream, x) in self.signals.iter_mut().zip(signals) {
+            time.iter().zip(x).for_each(|(&t, &v)| stream.push(t, v));
+        }
+        let ride = &mut self.ride;
+        time.iter().zip(signals[0]).zip(signals[1]).for_each(|((&t, &a), &f)| ride.push(t, a, f));
+        self.inertance = inertance.iter().fold(self.inertance, |(lo, hi), &b| (lo.min(b), hi.max(b)));
+    }
+
     /// Every sample of a chunk of a simulation.
     pub fn push_samples(&mut self, s: &crate::model::quarter_car::Samples) {
-        for i in 0..s.len() {
-            let x = [s.body_acceleration[i], s.dynamic_tire_load[i], s.suspension_travel[i]];
-            self.push(s.time[i], x, s.inertance[i]);
-        }
+        self.push_columns(
+            &s.time,
+            [&s.body_acceleration, &s.dynamic_tire_load, &s.suspension_travel],
+            &s.inertance,
+        );
     }
 
     pub fn second_pass(self) -> SummarySecondPass {
@@ -145,17 +155,35 @@ impl SummarySecondPass {
         }
     }
 
-    pub fn push_samples(&mut self, s: &crate::model::quarter_car::Samples) {
-        for i in 0..s.len() {
-            self.push(s.time[i], [s.body_acceleration[i], s.dynamic_tire_load[i], s.suspension_travel[i]]);
+    /// [`SummaryStream::push_columns`] of the second pass.
+    pub fn push_columns(&mut self, time: &[f64], signals: [&[f64]; 3]) {
+        for (stream, x) in self.signals.iter_mut().zip(signals) {
+            time.iter().zip(x).for_each(|(&t, &v)| stream.push(t, v));
         }
+    }
+
+    pub fn push_samples(&mut self, s: &crate::model::quarter_car::Samples) {
+        self.push_columns(&s.time, [&s.body_acceleration, &s.dynamic_tire_load, &s.suspension_travel]);
     }
 
     /// The metrics in [`metric_names`] order.
     pub fn finish(self) -> Vec<f64> {
+        self.finish_with(|_, s| s.finish())
+    }
+
+    /// [`SummarySecondPass::finish`] after every sample of the run given whole
+    /// (`SignalSecondPass::over`), instead of pushed.
+    pub fn finish_over(self, time: &[f64], signals: [&[f64]; 3]) -> Vec<f64> {
+        self.finish_with(|i, s| s.over(time, signals[i]))
+    }
+
+    fn finish_with(
+        self,
+        measure: impl Fn(usize, crate::model::metrics::SignalSecondPass) -> crate::model::metrics::SignalMetrics,
+    ) -> Vec<f64> {
         let mut out = Vec::with_capacity(21);
-        for s in self.signals {
-            let m = s.finish();
+        for (i, s) in self.signals.into_iter().enumerate() {
+            let m = measure(i, s);
             out.extend([m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot]);
         }
         let ride = self.ride;

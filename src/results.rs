@@ -126,6 +126,72 @@ pub struct Series {
     pub source: Option<SeriesSource>,
 }
 
+impl Series {
+    /// Whether the series holds a time series (or where to read one): a quarter-car run the
+    /// report does not draw keeps only its row of metrics ([`drawn_runs`]).
+    pub fn has_time_series(&self) -> bool {
+        self.source.is_some() || self.frame.column("time").is_ok()
+    }
+}
+
+/// Up to this many runs, a study's time plots draw every one; beyond, each configuration's
+/// first and last run only (more curves than this cannot be told apart).
+pub const MAX_TIME_SERIES: usize = 6;
+/// On a random road the report draws this many of the distinct roads side by side: the first,
+/// the middle and the last.
+pub const ROAD_PANELS: usize = 3;
+
+/// The runs the time plots draw, in the order drawn, given each run's configuration: all of
+/// at most [`MAX_TIME_SERIES`], else each configuration's first and last (configurations in the
+/// order first seen).
+pub fn time_plot_runs<C: PartialEq>(configurations: &[C]) -> Vec<usize> {
+    if configurations.len() <= MAX_TIME_SERIES {
+        return (0..configurations.len()).collect();
+    }
+    let mut picked: Vec<usize> = Vec::new();
+    for c in configurations {
+        let same: Vec<usize> = (0..configurations.len()).filter(|&i| configurations[i] == *c).collect();
+        for extreme in [same.first(), same.last()].into_iter().flatten() {
+            if !picked.contains(extreme) {
+                picked.push(*extreme);
+            }
+        }
+    }
+    picked
+}
+
+/// Which of `n` distinct roads (in the order first seen) a random road's panels draw.
+pub fn road_panels(n: usize) -> Vec<usize> {
+    match n {
+        n if n <= ROAD_PANELS => (0..n).collect(),
+        n => vec![0, n / 2, n - 1],
+    }
+}
+
+/// Which runs a report draws as time series, so that a kind stores the samples of those only:
+/// the [`time_plot_runs`], and on a random road (`random_road`) every run on one of the
+/// [`road_panels`] of its distinct roads. `runs` gives each run's configuration and road.
+pub fn drawn_runs<C: PartialEq, R: PartialEq>(runs: &[(C, R)], random_road: bool) -> Vec<bool> {
+    let configurations: Vec<&C> = runs.iter().map(|(c, _)| c).collect();
+    let mut drawn = vec![false; runs.len()];
+    for i in time_plot_runs(&configurations) {
+        drawn[i] = true;
+    }
+    if random_road {
+        let mut roads: Vec<&R> = Vec::new();
+        for (_, r) in runs {
+            if !roads.contains(&r) {
+                roads.push(r);
+            }
+        }
+        let panels: Vec<&R> = road_panels(roads.len()).into_iter().map(|i| roads[i]).collect();
+        for (d, (_, r)) in drawn.iter_mut().zip(runs) {
+            *d |= panels.contains(&r);
+        }
+    }
+    drawn
+}
+
 /// Time series of more than a chunk are never held whole: stored and read back a chunk at a
 /// time, a plot subsample kept for the reports (shorter ones are held as they are).
 pub const LONG_SERIES_ROWS: usize = crate::model::quarter_car::CHUNK_ROWS + 1;

@@ -114,6 +114,7 @@ fn expected_rows(task: &Task) -> usize {
         (TaskInput::Frequency(sweep), _) => sweep.frequency.len(),
         (TaskInput::Describing(sweep), _) => sweep.frequency.len(),
         (TaskInput::Linear(_), _) => 1,
+        (TaskInput::Summary { .. }, _) => 1,
     }
 }
 
@@ -149,33 +150,34 @@ fn series_simulation(task: &Task) -> Option<&quarter_car::Simulation> {
     }
 }
 
-/// Every summary metric of a simulation (`quantity::summary`), from its samples streamed in
-/// chunks: a first pass as it is simulated, the second over the chunks kept (a short run) or a
+/// Every summary metric of a simulation (`quantity::summary`): over its samples held whole (a
+/// short run), or streamed in chunks, a first pass as it is simulated and the second over a
 /// second simulation (a long one).
-fn streamed_summary(sim: &quarter_car::Simulation) -> Result<Vec<f64>, String> {
+fn streamed_summary(
+    sim: &quarter_car::Simulation,
+    settings: &crate::model::metrics::MetricSettings,
+) -> Result<Vec<f64>, String> {
     let static_load = sim.vehicle.static_tire_load();
-    let mut first = crate::quantity::SummaryStream::new(static_load, &Default::default());
-    // A longer run is simulated again instead (the same bits: the solver is deterministic).
-    let replay = sim.sample_count() as u64 <= crate::budget::REPLAY_ROWS;
-    let mut kept = Vec::new();
+    // A short run is held whole and measured over its columns: no chunk is copied.
+    if sim.sample_count() as u64 <= crate::budget::REPLAY_ROWS {
+        let r = quarter_car::simulate(sim).map_err(|e| e.to_string())?.samples;
+        let signals = [&r.body_acceleration[..], &r.dynamic_tire_load[..], &r.suspension_travel[..]];
+        return Ok(crate::quantity::summary(&r.time, signals, &r.inertance, static_load, settings));
+    }
+    // A longer one is simulated again for the second pass (the same bits: the solver is
+    // deterministic), never held.
+    let mut first = crate::quantity::SummaryStream::new(static_load, settings);
     quarter_car::simulate_chunks(sim, &mut |chunk| {
         first.push_samples(chunk);
-        if replay {
-            kept.push(chunk.clone());
-        }
         Ok(())
     })
     .map_err(|e| e.to_string())?;
     let mut second = first.second_pass();
-    if replay {
-        kept.iter().for_each(|chunk| second.push_samples(chunk));
-    } else {
-        quarter_car::simulate_chunks(sim, &mut |chunk| {
-            second.push_samples(chunk);
-            Ok(())
-        })
-        .map_err(|e| e.to_string())?;
-    }
+    quarter_car::simulate_chunks(sim, &mut |chunk| {
+        second.push_samples(chunk);
+        Ok(())
+    })
+    .map_err(|e| e.to_string())?;
     Ok(second.finish())
 }
 
@@ -216,7 +218,11 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
             ])
         }
         (TaskInput::Simulation(sim), TaskKind::Evaluation) => {
-            let row = streamed_summary(sim)?;
+            let row = streamed_summary(sim, &Default::default())?;
+            frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
+        }
+        (TaskInput::Summary { simulation, metrics }, _) => {
+            let row = streamed_summary(simulation, metrics)?;
             frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
         }
         (TaskInput::Simulation(sim), _) => {

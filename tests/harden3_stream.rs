@@ -342,3 +342,49 @@ fn a_streamed_entry_is_written_whole_or_not_at_all() {
     assert_eq!(read, [vec![2.0, 3.0], vec![-0.0]]);
     assert_eq!(leftovers(), 2, "an entry is its Parquet file and its sidecar");
 }
+
+/// The whole-series path (`quantity::summary`: the second pass searches rise from the start and
+/// settling from the end, reading only what they depend on) against the reference, bit for
+/// bit: the car's responses and signals made to be awkward (noise that never settles, a zero
+/// signal, a negative peak, a step), with and without a window and the step after the first
+/// sample.
+#[test]
+fn whole_series_metrics_equal_the_reference_bit_for_bit() {
+    let r = simulate(&long(3.0)).unwrap();
+    let n = r.time.len();
+    let mut seed = 12345u64;
+    let mut noise = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let noisy: Vec<f64> = (0..n).map(|_| noise()).collect();
+    let zero = vec![0.0; n];
+    let negative: Vec<f64> = r.suspension_travel.iter().map(|x| -x * (1.0 + 0.1 * noise())).collect();
+    let step: Vec<f64> =
+        r.time.iter().map(|&t| if t < 0.5 { 0.0 } else { 1.0 - (-(t - 0.5) * 9.0).exp() }).collect();
+    let sets: [[&[f64]; 3]; 3] = [
+        [&r.body_acceleration, &r.dynamic_tire_load, &r.suspension_travel],
+        [&noisy, &zero, &negative],
+        [&step, &noisy, &r.body_acceleration],
+    ];
+    let settings = [
+        MetricSettings::default(),
+        MetricSettings {
+            window: Some([0.25, 2.5]),
+            step_after_first_sample: true,
+            settling_band: 0.002,
+            ..Default::default()
+        },
+        MetricSettings { window: Some([1.0, 3.0]), rise_low: 0.3, rise_high: 0.6, ..Default::default() },
+        MetricSettings { step_after_first_sample: true, ..Default::default() },
+    ];
+    for (i, signals) in sets.iter().enumerate() {
+        for s in &settings {
+            let want = summary_before(&r.time, *signals, &r.inertance, 3559.0, s);
+            let got = inerterlab::quantity::summary(&r.time, *signals, &r.inertance, 3559.0, s);
+            for ((name, g), w) in inerterlab::quantity::metric_names().iter().zip(&got).zip(&want) {
+                assert_eq!(g.to_bits(), w.to_bits(), "set {i}, {name}: {g} against {w} ({s:?})");
+            }
+        }
+    }
+}

@@ -21,8 +21,16 @@ fn json_fields(input: &TaskInput) -> Fields {
         flywheel: &'a FlywheelDesign,
         omega: &'a [f64],
     }
+    /// A run summary's: the simulation's fields and `metrics.*` beside them.
+    #[derive(serde::Serialize)]
+    struct SummaryInputs<'a> {
+        #[serde(flatten)]
+        simulation: &'a Simulation,
+        metrics: &'a inerterlab::model::metrics::MetricSettings,
+    }
     match input {
         TaskInput::Sweep { design, omega } => fields_of_json(&SweepInputs { flywheel: design, omega }),
+        TaskInput::Summary { simulation, metrics } => fields_of_json(&SummaryInputs { simulation, metrics }),
         TaskInput::Simulation(sim) => fields_of_json(sim),
         TaskInput::Frequency(sweep) => fields_of_json(sweep),
         TaskInput::Describing(sweep) => fields_of_json(sweep),

@@ -469,6 +469,7 @@ fn the_experiments_folder_is_valid() {
             "roads-bump",
             "roads-iso",
             "roads-sweep",
+            "sensitivity",
             "step-response",
             "suspension-study",
             "variable-inerter-response"
@@ -480,11 +481,12 @@ fn the_experiments_folder_is_valid() {
     // the roads: a bump at 5 speeds, ISO classes A-E at 3 speeds, a sine sweep (x 3 each), and
     // the networks' frequency responses (the conventional car, then 3 layouts x 6 inertances),
     // and the variable inerter's (3 linear runs, its describing function at 3 amplitudes), and
-    // the variable inerter's models (4 runs on the step, 4 on the ISO road).
-    // Optimisations plan their evaluations only as they are driven: none here.
+    // the variable inerter's models (4 runs on the step, 4 on the ISO road), and the
+    // sensitivity study (the passive car and 5 + 1 inputs, the variable one and 5 + 5, each
+    // input moved both ways). Optimisations plan their evaluations only as they are driven.
     assert_eq!(
         tasks.len(),
-        1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33 + 15 + 45 + 3 + 19 + 6 + 8
+        1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33 + 15 + 45 + 3 + 19 + 6 + 8 + (13 + 21)
     );
     // Table 2 itself appears in Figs 2-7; its sweep is one task.
     let table2 = &tasks.iter().find(|t| t.study == "fig2-inertance").unwrap().key;

@@ -372,3 +372,46 @@ fn the_networks_numbers_pass_check_against_their_committed_snapshot() {
 fn the_sensitivity_numbers_pass_check_against_their_committed_snapshot() {
     numbers_match_committed_snapshots(&["sensitivity.yaml"], &[("sensitivity", 85)]);
 }
+
+/// A sweep of more than six runs keeps the time series of the runs its report draws (each
+/// configuration's first and last) and only the metrics of the others, the same numbers to
+/// the bit as from the whole series (`time_series: all`).
+#[test]
+fn a_large_sweep_keeps_the_drawn_series_and_the_same_metrics() {
+    let spec = |extra: &str| {
+        format!(
+            "name: big\nstudy: quarter-car\nduration: 0.5\nsample_rate: 200\nvary:\n  vehicle.suspension_damping: {{ from: 1000, to: 8000, step: 1000 }}\nconfigurations:\n  Passive 6 kg: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}\n{extra}"
+        )
+    };
+    let drawn = Project::with(&[("big.yaml", &spec(""))]);
+    drawn.run_ok();
+    let all = Project::with(&[("big.yaml", &spec("time_series: all\n"))]);
+    all.run_ok();
+    let (_, kept, _) = all.cli(&["results", "big", "--format", "json"]);
+    let (_, summarised, _) = drawn.cli(&["results", "big", "--format", "json"]);
+    assert_eq!(kept, summarised);
+    assert_eq!(serde_json::from_str::<Vec<Value>>(&kept).unwrap().len(), 8);
+
+    let (code, series, err) =
+        drawn.cli(&["results", "big", "--series", "Passive 6 kg, vehicle.suspension_damping = 8000"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(series.lines().count(), 1 + 101);
+    let (code, _, err) =
+        drawn.cli(&["results", "big", "--series", "Passive 6 kg, vehicle.suspension_damping = 4000"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("is not stored") && err.contains("time_series: all"), "{err}");
+    let (code, _, err) =
+        all.cli(&["results", "big", "--series", "Passive 6 kg, vehicle.suspension_damping = 4000"]);
+    assert_eq!(code, 0, "{err}");
+
+    // The reports are the same: they draw the kept runs only.
+    let report = |p: &Project| std::fs::read_to_string(p.path("reports/big.md")).unwrap();
+    let strip = |s: String| {
+        s.lines().filter(|l| !l.contains("blake3") && !l.contains(".yaml")).collect::<Vec<_>>().join("\n")
+    };
+    assert_eq!(strip(report(&drawn)), strip(report(&all)));
+    let bad = Project::with(&[("big.yaml", &spec("time_series: some\n"))]);
+    let (code, _, err) = bad.cli(&["run"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("big.yaml:9:14: time_series: expected `drawn` or `all`"), "{err}");
+}

@@ -543,10 +543,7 @@ impl Cache {
         )
         .map_err(|e| unstorable(e.to_string()))?;
         let mut bytes = Vec::new();
-        ParquetWriter::new(&mut bytes)
-            .with_compression(ParquetCompression::Uncompressed)
-            .finish(&mut frame)
-            .map_err(|e| unstorable(e.to_string()))?;
+        super::parquet_writer(&mut bytes).finish(&mut frame).map_err(|e| unstorable(e.to_string()))?;
         let text = serde_json::to_string(&index).map_err(|e| unstorable(e.to_string()))?;
         let pack = Arc::new(Pack {
             id: id.clone(),

@@ -62,9 +62,7 @@ impl SignalMetrics {
     pub fn of(time: &[f64], x: &[f64], settings: &MetricSettings) -> SignalMetrics {
         let mut first = SignalStream::new(settings);
         time.iter().zip(x).for_each(|(&t, &v)| first.push(t, v));
-        let mut second = first.second_pass();
-        time.iter().zip(x).for_each(|(&t, &v)| second.push(t, v));
-        second.finish()
+        first.second_pass().over(time, x)
     }
 }
 
@@ -196,6 +194,43 @@ impl SignalSecondPass {
         if d > tol {
             self.outside = Some(((t, d), None));
         }
+    }
+
+    /// The measures after every sample of the run (`time`, `x` whole, the first pass having
+    /// seen them all), the same to the bit as [`SignalSecondPass::push`] of each in turn: the
+    /// rise crossings are searched from the start up to the peak, the settling from the end
+    /// backwards, so only the samples they depend on are read.
+    pub fn over(mut self, time: &[f64], x: &[f64]) -> SignalMetrics {
+        let window = self.first.window;
+        let start = time.iter().position(|&t| in_window(t, window)).unwrap_or(time.len());
+        let end = time.iter().rposition(|&t| in_window(t, window)).map_or(start, |k| k + 1);
+        let first = &self.first;
+        let v = |k: usize| if first.step_after_first_sample && k == start { 0.0 } else { x[k] };
+        if let Some((p, peak_value)) = first.best {
+            for (k, &t) in time.iter().enumerate().take(start + p + 1).skip(start) {
+                let sv = peak_value.signum() * v(k);
+                for (level, crossing) in &mut self.levels {
+                    if crossing.is_none() && sv >= *level {
+                        *crossing = Some(match self.previous {
+                            None => t,
+                            Some((tp, u)) => tp + (*level - u) / (sv - u) * (t - tp),
+                        });
+                    }
+                }
+                self.previous = Some((t, sv));
+                if self.levels.iter().all(|(_, c)| c.is_some()) {
+                    break;
+                }
+            }
+            self.until_time = Some(time[start + p]);
+        }
+        let tol = first.settling_band * first.transient_peak;
+        let d = |k: usize| (v(k) - first.last).abs();
+        self.outside = (start..end).rev().find(|&k| d(k) > tol).map(|k| {
+            let next = (k + 1 < end).then(|| (time[k + 1], d(k + 1)));
+            ((time[k], d(k)), next)
+        });
+        self.finish()
     }
 
     pub fn finish(self) -> SignalMetrics {

@@ -700,10 +700,6 @@ const BUMP_LEAD: f64 = 0.1;
 /// ... to this long after [s] (the bump's transient, not the body's slow settling).
 const BUMP_ZOOM_SECONDS: f64 = 1.0;
 
-/// Above this many simulations a quarter-car study's time plots show only the extremes of each
-/// configuration's grid (its first and last point): more curves than this cannot be told apart.
-const MAX_TIME_SERIES: usize = 6;
-
 /// A summary column as f64 values (nulls, where an input does not apply, as None).
 pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
     let col =
@@ -993,20 +989,12 @@ fn time_figures(
     }
     let base = slug(&o.name);
     let mut figures = Vec::new();
-    let shown: Vec<&Series> = if o.series.len() <= MAX_TIME_SERIES {
-        o.series.iter().collect()
-    } else {
-        let mut picked: Vec<&Series> = Vec::new();
-        for s in &o.series {
-            let same: Vec<&Series> = o.series.iter().filter(|x| x.configuration == s.configuration).collect();
-            for extreme in [same.first(), same.last()].into_iter().flatten() {
-                if !picked.iter().any(|p| std::ptr::eq(*p, *extreme)) {
-                    picked.push(extreme);
-                }
-            }
-        }
-        picked
-    };
+    let configurations: Vec<&String> = o.series.iter().map(|s| &s.configuration).collect();
+    let shown: Vec<&Series> =
+        crate::results::time_plot_runs(&configurations).into_iter().map(|i| &o.series[i]).collect();
+    if let Some(s) = shown.iter().find(|s| !s.has_time_series()) {
+        return Err(data_err(o, format!("series `{}` is drawn but has no time series", s.label)));
+    }
     let extremes_note = (shown.len() < o.series.len()).then(|| {
         format!(
             "{} of the {} simulations: the first and last grid point of each configuration.",

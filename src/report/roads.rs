@@ -309,8 +309,6 @@ const PSD_SEGMENT: usize = 4096;
 /// The response PSDs are drawn over this band [Hz]: below the body mode to past the wheel hop
 /// and the top of the road band at the usual speeds.
 const PSD_BAND: [f64; 2] = [0.3, 100.0];
-/// Roads (grid points) shown side by side: the first, the middle and the last.
-const GRID_PANELS: usize = 3;
 
 /// The response plots of a study on a random road (ISO 8608 or a measured profile), instead of
 /// the whole-run time plots: a random response drawn over tens of seconds, several on one axis,
@@ -338,10 +336,11 @@ pub(crate) fn random_road_response_figures(
             None => grid.push((label, vec![s])),
         }
     }
-    let picked: Vec<&(String, Vec<&Series>)> = match grid.len() {
-        n if n <= GRID_PANELS => grid.iter().collect(),
-        n => [0, n / 2, n - 1].iter().map(|&i| &grid[i]).collect(),
-    };
+    let picked: Vec<&(String, Vec<&Series>)> =
+        crate::results::road_panels(grid.len()).into_iter().map(|i| &grid[i]).collect();
+    if let Some(s) = picked.iter().flat_map(|(_, members)| members).find(|s| !s.has_time_series()) {
+        return Err(data_err(o, format!("series `{}` is drawn but has no time series", s.label)));
+    }
     let duration = o.inputs["duration"].as_f64().unwrap_or(1.0);
     let rate = o.inputs["sample_rate"].as_f64().unwrap_or(1000.0);
     let window = o.inputs["metrics"]["window"]

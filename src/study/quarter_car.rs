@@ -1,6 +1,7 @@
 //! `study: quarter-car`: time responses of the quarter car (Eqs 9-10) with named inerter
 //! configurations (paper Fig 8, Tables 5-6), each at every point of a grid of varied inputs
-//! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run.
+//! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run: its time series
+//! when the report draws it (or `time_series: all`), else its row of summary metrics.
 
 use super::{group, Assembled, Planned, Tidy};
 use crate::model::metrics::MetricSettings;
@@ -30,6 +31,7 @@ pub const KEYS: &[Key] = &[
     k("quarter-car", "zip", "true or false", "-", "false (full grid)"),
     k("quarter-car", "figures", "list of figure maps", "-", "one per varied input"),
     k("quarter-car", "compare", "list of metric names", "-", "none"),
+    k("quarter-car", "time_series", "`drawn` or `all`", "-", "drawn"),
     k("figure", "x", "input path", "-", REQ),
     k("figure", "y", "list of metric names", "-", "RMS body acceleration and dynamic tire load"),
     k("configuration", "inerter", "`none` or inerter map", "-", "one of inerter, strut"),
@@ -89,6 +91,9 @@ pub struct Run {
     pub simulation: Simulation,
     /// Geometry warnings of the run's flywheel, as sentences.
     pub warnings: Vec<String>,
+    /// Whether its whole time series is stored (a run the report draws, or `time_series:
+    /// all`); otherwise only its row of summary metrics is (`TaskKind::RunSummary`).
+    pub time_series: bool,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -297,7 +302,30 @@ pub(crate) fn parse(
             ));
         }
     }
-    let runs = runs(doc, &sim, &configurations, &axes, zip)?;
+    let mut runs = runs(doc, &sim, &configurations, &axes, zip)?;
+    let every_series = match f.get("time_series") {
+        None => false,
+        Some(Value::String(s)) if s == "drawn" => false,
+        Some(Value::String(s)) if s == "all" => true,
+        Some(other) => {
+            let message = format!("expected `drawn` or `all`, got {}", describe(other));
+            return Err(doc.error(&p(&["time_series"]), false, message));
+        }
+    };
+    if !every_series {
+        // A grid of a thousand runs is read by its metrics: their samples, 0.24 MB a run at
+        // 1 kHz for 5 s, would cost more to write than to compute.
+        let keys: Vec<(usize, &crate::model::road::Road)> =
+            runs.iter().map(|r| (r.configuration, &r.simulation.road)).collect();
+        let random = runs.iter().any(|r| {
+            use crate::model::road::Profile;
+            matches!(r.simulation.road.profile, Profile::Iso8608(_) | Profile::Profile(_))
+        });
+        let drawn = crate::results::drawn_runs(&keys, random);
+        for (r, d) in runs.iter_mut().zip(drawn) {
+            r.time_series = d;
+        }
+    }
     let vary: Vec<(String, Vec<f64>)> =
         axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
     let figures = match f.get("figures") {
@@ -617,7 +645,7 @@ fn runs(
                     ),
                 ));
             }
-            runs.push(Run { label, configuration: ci, inputs, simulation, warnings });
+            runs.push(Run { label, configuration: ci, inputs, simulation, warnings, time_series: true });
         }
     }
     Ok(runs)
@@ -719,13 +747,16 @@ impl QuarterCarStudy {
 }
 
 impl super::StudyKind for QuarterCarStudy {
-    /// One simulation per run.
+    /// One simulation per run: its time series, or its row of metrics for a run no view draws.
     fn tasks(&self) -> Vec<Planned> {
-        let planned = |(i, r): (usize, &Run)| Planned {
-            label: r.label.clone(),
-            series: i,
-            kind: TaskKind::Simulation,
-            input: TaskInput::Simulation(r.simulation.clone()),
+        let planned = |(i, r): (usize, &Run)| {
+            let (kind, input) = if r.time_series {
+                (TaskKind::Simulation, TaskInput::Simulation(r.simulation.clone()))
+            } else {
+                let summary = TaskInput::Summary { simulation: r.simulation.clone(), metrics: self.metrics };
+                (TaskKind::RunSummary, summary)
+            };
+            Planned { label: r.label.clone(), series: i, kind, input }
         };
         let mut out: Vec<Planned> = self.runs.iter().enumerate().map(planned).collect();
         for (i, &b) in self.companions.iter().enumerate() {
@@ -780,19 +811,28 @@ impl super::StudyKind for QuarterCarStudy {
                 })
             })
             .collect::<Result<Vec<_>, String>>()?;
+        // A run without its time series has its metrics' row instead, taken aside here.
+        let mut rows: Vec<Option<DataFrame>> = Vec::with_capacity(self.runs.len());
         let series = self
             .runs
             .iter()
             .zip(run_tasks)
             .map(|(r, t)| {
+                let (frame, source) = if r.time_series {
+                    rows.push(None);
+                    (frame(t)?, source(t))
+                } else {
+                    rows.push(Some(frame(t)?));
+                    (DataFrame::empty(), None)
+                };
                 Ok(Series {
                     label: r.label.clone(),
                     configuration: self.configurations[r.configuration].label.clone(),
                     parameters: r.inputs.clone(),
                     keys: vec![t.key.clone()],
                     warnings: r.warnings.clone(),
-                    frame: frame(t)?,
-                    source: source(t),
+                    frame,
+                    source,
                 })
             })
             .collect::<Result<Vec<_>, String>>()?;
@@ -800,14 +840,20 @@ impl super::StudyKind for QuarterCarStudy {
         for (path, _) in &self.vary {
             tidy.declare(path);
         }
-        for (s, run) in series.iter().zip(&self.runs) {
+        for ((s, run), metrics) in series.iter().zip(&self.runs).zip(&rows) {
             let row = tidy.row(&s.configuration);
             for (path, _) in &self.vary {
                 tidy.set(row, path, s.parameters.get(path).copied());
             }
             let static_load = run.simulation.vehicle.static_tire_load();
-            // Every metric, streamed from the cache for a long series.
-            let values = s.summary(static_load, &self.metrics).map_err(|e| format!("{}: {e}", s.label))?;
+            // Every metric: computed with the run, or streamed from the cache for a long series.
+            let values = match metrics {
+                Some(m) => crate::quantity::metric_names()
+                    .iter()
+                    .map(|n| super::column(m, n).map(|c| c.first().copied().unwrap_or(f64::NAN)))
+                    .collect::<Result<Vec<f64>, String>>()?,
+                None => s.summary(static_load, &self.metrics).map_err(|e| format!("{}: {e}", s.label))?,
+            };
             for (name, value) in crate::quantity::metric_names().iter().zip(values) {
                 tidy.set(row, name, Some(value));
             }

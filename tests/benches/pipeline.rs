@@ -28,8 +28,9 @@ fn warm_run(c: &mut Criterion) {
     let root = tempfile::tempdir().unwrap();
     copy_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments"), &root.path().join("experiments"));
     let paths = Paths::at(root.path());
+    // Cold: every task computed once (some are shared between studies, reused within the run).
     let cold = run::run(&paths, &[], false).unwrap();
-    assert_eq!(cold.reused, 0);
+    assert!(cold.computed > 0);
     let mut group = c.benchmark_group("pipeline");
     group.sample_size(20);
     group.bench_function("warm run of experiments/", |b| {
@@ -100,7 +101,8 @@ impl ValueFormatter for CpuFormatter {
 
 /// Cost per task, side by side in CPU time: a cold run of a 1,000-simulation quarter-car sweep
 /// (specs, keys, compute, Parquet entries written and read back, tidy table, report) against the
-/// same 1,000 simulations solved bare. Issue 8's target is the first within 1.3x of the second.
+/// same 1,000 simulations solved bare, and solved with their metrics computed in memory. Issue
+/// 8's target is the first within 1.3x of the second.
 fn cold_sweep(c: &mut Criterion<CpuTime>) {
     const N: usize = 1000;
     let root = tempfile::tempdir().unwrap();
@@ -119,7 +121,38 @@ fn cold_sweep(c: &mut Criterion<CpuTime>) {
     let mut group = c.benchmark_group("cost per simulation");
     group.sample_size(10);
     group.bench_function("1000 bare solves", |b| {
-        b.iter(|| sims.iter().map(|s| simulate(s).unwrap().body_acceleration.len()).sum::<usize>())
+        b.iter(|| sims.iter().map(|s| simulate(s).unwrap().samples.body_acceleration.len()).sum::<usize>())
+    });
+    // The same solves and the summary metrics of each (two passes over the samples, the Wk
+    // filter), in memory: what the sweep computes, without keys, cache or report.
+    group.bench_function("1000 solves and their metrics", |b| {
+        b.iter(|| {
+            let settings = Default::default();
+            sims.iter()
+                .map(|s| {
+                    let r = simulate(s).unwrap().samples;
+                    let signals =
+                        [&r.body_acceleration[..], &r.dynamic_tire_load[..], &r.suspension_travel[..]];
+                    let static_load = s.vehicle.static_tire_load();
+                    inerterlab::quantity::summary(&r.time, signals, &r.inertance, static_load, &settings)[0]
+                })
+                .sum::<f64>()
+        })
+    });
+    // The metrics alone, over samples solved beforehand (ten runs, each measured 100 times).
+    let solved: Vec<_> = sims.iter().step_by(N / 10).map(|s| simulate(s).unwrap().samples).collect();
+    group.bench_function("their metrics alone", |b| {
+        b.iter(|| {
+            let settings = Default::default();
+            (0..N)
+                .map(|i| {
+                    let r = &solved[i % solved.len()];
+                    let signals =
+                        [&r.body_acceleration[..], &r.dynamic_tire_load[..], &r.suspension_travel[..]];
+                    inerterlab::quantity::summary(&r.time, signals, &r.inertance, 3559.0, &settings)[0]
+                })
+                .sum::<f64>()
+        })
     });
     group.bench_function("cold run of a 1000-simulation sweep", |b| {
         b.iter_batched(
