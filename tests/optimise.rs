@@ -267,3 +267,57 @@ fn fronts_compare_on_one_scale_and_interpolate_between_designs() {
     let c = vec![(4.0, 1.0), (2.0, 2.0), (1.0, 4.0)];
     assert_eq!(first_at(&c, 3.0), Some(1.5));
 }
+
+/// The one-pass pairwise test the non-dominated sort uses answers as constraint domination
+/// does both ways round, on candidates with ties, infeasible ones of equal and unequal
+/// violation, and NaN.
+#[test]
+fn one_pass_domination_agrees_with_constraint_domination_both_ways() {
+    use inerterlab::optimise::{constrained_dominates, domination};
+    let values = [0.0, 1.0, 2.0, f64::NAN];
+    let mut all = Vec::new();
+    for a in values {
+        for b in values {
+            for violation in [0.0, 0.5, 1.0] {
+                all.push(Evaluation { objectives: vec![a, b], violation });
+            }
+        }
+    }
+    for x in &all {
+        for y in &all {
+            let want = match (constrained_dominates(x, y), constrained_dominates(y, x)) {
+                (true, false) => Some(true),
+                (false, true) => Some(false),
+                (false, false) => None,
+                (true, true) => panic!("both dominate: {x:?} {y:?}"),
+            };
+            assert_eq!(domination(x, y), want, "{x:?} against {y:?}");
+        }
+    }
+}
+
+/// The fronts by efficient non-dominated sorting equal those of the counting sort (every pair
+/// compared, Deb 2002), on random populations of two and three objectives with ties, signed
+/// zeros, infinities and infeasible candidates of equal and unequal violation.
+#[test]
+fn efficient_non_dominated_sort_gives_the_counting_sorts_fronts() {
+    use inerterlab::optimise::nsga2::fronts_by_counting;
+    let mut seed = 7u64;
+    let mut next = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 33) as usize
+    };
+    let values = [0.0, -0.0, 1.0, 2.0, 2.5, 3.0, f64::INFINITY];
+    for round in 0..300 {
+        let m = 2 + round % 2;
+        let n = 1 + next() % 60;
+        let population: Vec<Evaluation> = (0..n)
+            .map(|_| Evaluation {
+                objectives: (0..m).map(|_| values[next() % values.len()]).collect(),
+                violation: [0.0, 0.0, 0.0, 0.5, 1.0][next() % 5],
+            })
+            .collect();
+        let refs: Vec<&Evaluation> = population.iter().collect();
+        assert_eq!(fronts(&refs), fronts_by_counting(&refs), "round {round}: {population:?}");
+    }
+}

@@ -85,6 +85,31 @@ pub fn constrained_dominates(a: &Evaluation, b: &Evaluation) -> bool {
     }
 }
 
+/// Which of two candidates constraint-dominates the other, if either: `Some(true)` for `a`,
+/// `Some(false)` for `b`. The same answers as [`constrained_dominates`] both ways round, in one
+/// pass over the objectives (the non-dominated sort asks it of every pair).
+pub fn domination(a: &Evaluation, b: &Evaluation) -> Option<bool> {
+    match (a.feasible(), b.feasible()) {
+        (true, false) => Some(true),
+        (false, true) => Some(false),
+        (false, false) if a.violation < b.violation => Some(true),
+        (false, false) if b.violation < a.violation => Some(false),
+        (false, false) => None,
+        (true, true) => {
+            let (mut a_better, mut b_better) = (false, false);
+            for (x, y) in a.objectives.iter().zip(&b.objectives) {
+                a_better |= x < y;
+                b_better |= x > y;
+            }
+            match (a_better, b_better) {
+                (true, false) => Some(true),
+                (false, true) => Some(false),
+                _ => None,
+            }
+        }
+    }
+}
+
 /// The indices of the candidates no other candidate constraint-dominates, in input order.
 pub fn non_dominated(evaluations: &[Evaluation]) -> Vec<usize> {
     (0..evaluations.len())

@@ -203,20 +203,66 @@ fn tournament(
     }
 }
 
-/// Fast non-dominated sort (Deb 2002, Sec. III-A): the fronts, best first, as indices into
-/// `evaluations` in ascending order within a front.
+/// The non-dominated fronts, best first, as indices into `evaluations` in ascending order
+/// within a front: those of the fast non-dominated sort ([`fronts_by_counting`], Deb 2002),
+/// found by efficient non-dominated sorting with sequential search (ENS-SS, Zhang et al. 2015,
+/// IEEE TEVC 19(2)). The candidates are taken in an order in which none can be dominated by a
+/// later one (feasible first, by objectives lexicographically; then infeasible by violation), and
+/// each joins the first front none of whose members dominates it: a front is compared with only
+/// until a dominating member is found, instead of every pair (the sort was a ninth of `plan`
+/// on a 100,000-evaluation study). Lexicographic order is consistent with dominance only
+/// without NaN, so an objective that is NaN takes the counting sort.
 pub fn fronts(evaluations: &[&Evaluation]) -> Vec<Vec<usize>> {
+    if evaluations.iter().any(|e| e.objectives.iter().any(|x| x.is_nan()) || e.violation.is_nan()) {
+        return fronts_by_counting(evaluations);
+    }
+    let mut order: Vec<usize> = (0..evaluations.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (x, y) = (evaluations[a], evaluations[b]);
+        let by_violation = match (x.feasible(), y.feasible()) {
+            (true, true) => std::cmp::Ordering::Equal,
+            _ => (!x.feasible()).cmp(&!y.feasible()).then(x.violation.total_cmp(&y.violation)),
+        };
+        let by_objectives = || // As dominance compares: -0 and 0 alike (no NaN here).
+            x.objectives.iter().zip(&y.objectives).filter_map(|(p, q)| p.partial_cmp(q)).find(|o| o.is_ne());
+        by_violation.then_with(|| by_objectives().unwrap_or(std::cmp::Ordering::Equal)).then(a.cmp(&b))
+    });
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for s in order {
+        let dominated = |front: &Vec<usize>| {
+            // The latest members first: the likeliest to dominate the next in that order.
+            front.iter().rev().any(|&m| super::domination(evaluations[m], evaluations[s]) == Some(true))
+        };
+        match out.iter().position(|front| !dominated(front)) {
+            Some(k) => out[k].push(s),
+            None => out.push(vec![s]),
+        }
+    }
+    for front in &mut out {
+        front.sort_unstable();
+    }
+    out
+}
+
+/// Fast non-dominated sort (Deb 2002, Sec. III-A): the fronts, best first, as indices into
+/// `evaluations` in ascending order within a front. Every pair is compared; [`fronts`] gives
+/// the same fronts with fewer comparisons, and this where it cannot (a NaN objective).
+pub fn fronts_by_counting(evaluations: &[&Evaluation]) -> Vec<Vec<usize>> {
     let n = evaluations.len();
     let mut dominated_by: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut count = vec![0usize; n];
     for p in 0..n {
         for q in p + 1..n {
-            if constrained_dominates(evaluations[p], evaluations[q]) {
-                dominated_by[p].push(q);
-                count[q] += 1;
-            } else if constrained_dominates(evaluations[q], evaluations[p]) {
-                dominated_by[q].push(p);
-                count[p] += 1;
+            match super::domination(evaluations[p], evaluations[q]) {
+                Some(true) => {
+                    dominated_by[p].push(q);
+                    count[q] += 1;
+                }
+                Some(false) => {
+                    dominated_by[q].push(p);
+                    count[p] += 1;
+                }
+                None => {}
             }
         }
     }
