@@ -303,3 +303,43 @@ fn welch_finds_a_sine_and_the_level_of_white_noise() {
     let level = 2.0 / 12.0 / rate;
     assert!((median / level - 1.0).abs() < 0.2, "noise floor {median:e} vs {level:e}");
 }
+
+/// The road studies' tolerance (rtol 1e-7, atol 1e-10, `experiments/roads_iso.yaml`) is
+/// converged for what they report: on 20 s of an ISO class C road at 20 m/s, passive and
+/// variable inerters, every summary metric over the window [5, 20] s agrees with rtol 1e-10
+/// (atol 1e-13) to 2e-6 relative, far below the 4-5 significant digits the reports print;
+/// the one exception is the variable inerter's highest inertance, whose b(omega) is steep
+/// near the stop (within 5e-3 there, printed to 0.01 kg).
+#[test]
+fn the_road_studies_tolerance_is_converged_for_their_metrics() {
+    let iso = RandomRoad { roughness: 256e-6, waviness: 2.0, seed: 1, band: [0.011, 2.83], length: None };
+    let road = Road { speed: Some(20.0), profile: Profile::Iso8608(iso) };
+    let settings =
+        inerterlab::model::metrics::MetricSettings { window: Some([5.0, 20.0]), ..Default::default() };
+    let variable = Inerter::variable(inerterlab::model::flywheel::FlywheelDesign::TABLE4);
+    for inerter in [Inerter::Passive { inertance: B }, variable] {
+        let metrics = |rtol: f64, atol: f64| {
+            let mut sim = car(road.clone(), 20.0, 1000.0);
+            sim.inerter = inerter;
+            sim.tolerances = Tolerances { rtol, atol, max_step: 0.0 };
+            let r = simulate(&sim).unwrap();
+            let signals = [&r.body_acceleration[..], &r.dynamic_tire_load[..], &r.suspension_travel[..]];
+            inerterlab::quantity::summary(
+                &r.time,
+                signals,
+                &r.inertance,
+                sim.vehicle.static_tire_load(),
+                &settings,
+            )
+        };
+        let (studies, fine) = (metrics(1e-7, 1e-10), metrics(1e-10, 1e-13));
+        for ((name, a), b) in inerterlab::quantity::metric_names().iter().zip(&studies).zip(&fine) {
+            let bound = if name == "inertance.max" { 5e-3 } else { 2e-6 };
+            let relative = (a - b).abs() / b.abs().max(1e-300);
+            assert!(
+                relative <= bound,
+                "{inerter:?}: {name}: {a} at 1e-7 against {b} at 1e-10 ({relative:.1e})"
+            );
+        }
+    }
+}
