@@ -215,6 +215,33 @@ pub(crate) fn parse(
     })
 }
 
+/// Where one input's probes of one configuration are among the runs.
+struct Probes {
+    base: usize,
+    lower: usize,
+    upper: usize,
+}
+
+impl SensitivityStudy {
+    /// Each (configuration, input) pair's base run and its lower and upper probe, by index into
+    /// `runs` (which `parse` lays out as each configuration's base run, then a probe pair per
+    /// input that applies to it).
+    fn probes(&self) -> Vec<Probes> {
+        let mut out = Vec::new();
+        let mut base = 0;
+        for (i, r) in self.runs.iter().enumerate() {
+            match &r.probe {
+                None => base = i,
+                Some((_, _, factor)) if *factor < 1.0 && i + 1 < self.runs.len() => {
+                    out.push(Probes { base, lower: i, upper: i + 1 })
+                }
+                Some(_) => {}
+            }
+        }
+        out
+    }
+}
+
 /// The elasticity from the base output `y0` and the outputs at x (1 - h) and x (1 + h):
 /// `None` when the output is zero at the base (no relative change) or a value is not finite.
 pub fn elasticity(y0: f64, lower: f64, upper: f64, step: f64) -> Option<f64> {
@@ -273,27 +300,24 @@ impl super::StudyKind for SensitivityStudy {
                 source: None,
             });
         }
-        // A row per (configuration, input): the base run, then its two probes.
+        if outputs.len() != self.runs.len() {
+            return Err(format!("{} results for {} simulations", outputs.len(), self.runs.len()));
+        }
+        // A row per (configuration, input): its base run, then its two probes.
         let (mut configuration, mut input, mut value) = (Vec::new(), Vec::new(), Vec::new());
         let mut base: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
         let mut elasticities: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
-        let mut base_row = 0;
-        let mut i = 0;
-        while i < self.runs.len() {
-            let Some((path, x0, _)) = &self.runs[i].probe else {
-                base_row = i;
-                i += 1;
-                continue;
-            };
-            configuration.push(self.configurations[self.runs[i].configuration].label.clone());
+        for p in self.probes() {
+            let run = &self.runs[p.lower];
+            let Some((path, x0, _)) = &run.probe else { continue };
+            configuration.push(self.configurations[run.configuration].label.clone());
             input.push(path.clone());
             value.push(*x0);
             for (o, (b, e)) in base.iter_mut().zip(&mut elasticities).enumerate() {
-                let y0 = outputs[base_row][o];
+                let y0 = outputs[p.base][o];
                 b.push(Some(y0).filter(|y| y.is_finite()));
-                e.push(elasticity(y0, outputs[i][o], outputs[i + 1][o], self.step));
+                e.push(elasticity(y0, outputs[p.lower][o], outputs[p.upper][o], self.step));
             }
-            i += 2;
         }
         let height = configuration.len();
         let mut columns = vec![
