@@ -360,33 +360,51 @@ pub(crate) fn random_road_response_figures(
         ("dynamic_tire_load", "Dynamic tire load k_t (z_g - z_u) (N)", "Dynamic tire load", "N²/Hz"),
         ("inertance", "Inertance b (kg)", "Inertance of the inerter", ""),
     ];
-    for (column, y_label, name, psd_unit) in signals {
-        let mut time_panels = Vec::new();
-        let mut psd_panels = Vec::new();
-        for (label, members) in &picked {
-            let mut time_curves = Vec::new();
-            let mut psd_curves = Vec::new();
-            for s in members {
-                let mut points = Vec::new();
-                // The inertance has a time plot only: no spectrum to estimate.
-                let mut welch = (!psd_unit.is_empty()).then(|| Welch::new(PSD_SEGMENT, rate));
-                each_sample(o, s, column, &mut |t, y| {
+    // Each drawn run read once (a long record is streamed from the cache), every signal's
+    // shown seconds and spectrum taken in that one pass: per panel, per run, per signal.
+    let columns: Vec<&str> = signals.iter().map(|s| s.0).collect();
+    let mut traces: Vec<Vec<Vec<Trace>>> = Vec::new();
+    for (_, members) in &picked {
+        let mut panel = Vec::new();
+        for s in members {
+            let mut points = vec![Vec::new(); signals.len()];
+            // The inertance has a time plot only: no spectrum to estimate.
+            let mut welch: Vec<Option<Welch>> = signals
+                .iter()
+                .map(|sig| (!sig.3.is_empty()).then(|| Welch::new(PSD_SEGMENT, rate)))
+                .collect();
+            each_row(o, s, &columns, &mut |t, ys| {
+                for ((y, points), welch) in ys.iter().zip(&mut points).zip(&mut welch) {
                     if t >= shown[0] && t <= shown[1] {
-                        points.push((t, y));
+                        points.push((t, *y));
                     }
                     if let Some(w) = welch.as_mut().filter(|_| t >= from && t <= to) {
-                        w.push(y);
+                        w.push(*y);
                     }
-                })?;
-                let curve =
-                    |points| Curve { label: s.configuration.clone(), points, reference: false, key: None };
-                time_curves.push(curve(points));
-                let psd: Vec<(f64, f64)> = welch
-                    .map(|w| w.psd())
+                }
+            })?;
+            let psd = welch.into_iter().map(|w| {
+                w.map(|w| w.psd())
                     .unwrap_or_default()
                     .into_iter()
                     .filter(|&(f, g)| (PSD_BAND[0]..=PSD_BAND[1]).contains(&f) && g > 0.0)
-                    .collect();
+                    .collect::<Vec<_>>()
+            });
+            panel.push(points.into_iter().zip(psd).collect());
+        }
+        traces.push(panel);
+    }
+    for (k, (column, y_label, name, psd_unit)) in signals.into_iter().enumerate() {
+        let mut time_panels = Vec::new();
+        let mut psd_panels = Vec::new();
+        for ((label, members), panel) in picked.iter().zip(&mut traces) {
+            let mut time_curves = Vec::new();
+            let mut psd_curves = Vec::new();
+            for (s, run) in members.iter().zip(panel.iter_mut()) {
+                let (points, psd) = std::mem::take(&mut run[k]);
+                let curve =
+                    |points| Curve { label: s.configuration.clone(), points, reference: false, key: None };
+                time_curves.push(curve(points));
                 if !psd.is_empty() {
                     psd_curves.push(curve(psd));
                 }
@@ -463,23 +481,31 @@ pub(crate) fn random_road_response_figures(
     Ok(Some(figures))
 }
 
-/// Calls `f(t, value)` for every sample of a series' `column`, in order: from its frame, or a
-/// chunk at a time from the cache for a long record (whose frame is only a plot subsample).
-fn each_sample(
+/// One signal of one drawn run: its points over the shown seconds, and its PSD (empty for the
+/// inertance).
+type Trace = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+
+/// Calls `f(t, values)` for every sample of a series, the values of `columns` in order: from
+/// its frame, or a chunk at a time from the cache for a long record (whose frame is only a plot
+/// subsample).
+fn each_row(
     o: &StudyOutput,
     s: &Series,
-    column: &str,
-    f: &mut dyn FnMut(f64, f64),
+    columns: &[&str],
+    f: &mut dyn FnMut(f64, &[f64]),
 ) -> Result<(), ReportError> {
     let mut read = |frame: &polars::prelude::DataFrame| -> Result<(), String> {
-        let values = |name: &str| -> Result<polars::prelude::Float64Chunked, String> {
-            frame.column(name).and_then(|c| c.f64().cloned()).map_err(|e| format!("column `{name}`: {e}"))
+        let values = |name: &str| -> Result<Vec<f64>, String> {
+            crate::results::column(frame, name).map_err(|e| format!("column `{name}`: {e}"))
         };
-        let (times, ys) = (values("time")?, values(column)?);
-        for (t, y) in times.iter().zip(ys.iter()) {
-            if let (Some(t), Some(y)) = (t, y) {
-                f(t, y);
+        let times = values("time")?;
+        let ys: Vec<Vec<f64>> = columns.iter().map(|c| values(c)).collect::<Result<_, _>>()?;
+        let mut row = vec![0.0; columns.len()];
+        for (i, &t) in times.iter().enumerate() {
+            for (slot, y) in row.iter_mut().zip(&ys) {
+                *slot = y[i];
             }
+            f(t, &row);
         }
         Ok(())
     };
