@@ -211,12 +211,7 @@ impl super::StudyKind for OptimisationStudy {
     }
 
     fn drive(&mut self, name: &str, batch: &mut super::Batch<'_>) {
-        let stopped = OptimisationStudy::drive(self, name, &mut |tasks: &[Task]| {
-            Ok::<_, std::convert::Infallible>(batch(tasks))
-        });
-        if let Err(never) = stopped {
-            match never {}
-        }
+        OptimisationStudy::drive(self, name, batch)
     }
 
     fn pending(&self) -> Option<(usize, usize)> {
@@ -694,15 +689,9 @@ fn geometry_violation(warnings: &[GeometryWarning]) -> f64 {
         .sum()
 }
 
-/// What a batch evaluation ended with when the cache ran out (read-only drives) or failed.
-enum Stop<E> {
-    Pending(Vec<Task>),
-    Failed(E),
-}
-
-/// A batch evaluator: each task's one row of values (`plan::task_columns` order), in task
-/// order, or `None` when they are not all available.
-pub type Batch<'a, E> = dyn FnMut(&[Task]) -> Result<Option<Vec<Vec<f64>>>, E> + 'a;
+/// Where a drive stops when its batch has no answer (a read-only drive met what is not
+/// cached): the first batch still needed. The algorithms are generic over why they stop.
+struct Pending(Vec<Task>);
 
 impl OptimisationStudy {
     fn optimise_variables(&self) -> Vec<Variable> {
@@ -800,14 +789,14 @@ impl OptimisationStudy {
 
     /// Evaluates one batch of (point, x): the tasks of the designs that can be simulated go to
     /// `batch` together; the rest are infeasible without a task.
-    fn evaluate<E>(
+    fn evaluate(
         &self,
         study: &str,
         generation: usize,
         points: &[(usize, Vec<f64>)],
-        batch: &mut Batch<'_, E>,
+        batch: &mut super::Batch<'_>,
         out: &mut Vec<Evaluated>,
-    ) -> Result<Vec<Evaluation>, Stop<E>> {
+    ) -> Result<Vec<Evaluation>, Pending> {
         // Keyed on every core: the keys of a generation are most of a replay's work.
         let indexed: Vec<(usize, &(usize, Vec<f64>))> = points.iter().enumerate().collect();
         let keyed = crate::parallel::parallel_each(&indexed, |&(i, (point, x))| {
@@ -826,11 +815,7 @@ impl OptimisationStudy {
             prepared.push((label, task.is_some(), warnings));
             tasks.extend(task);
         }
-        let rows = match batch(&tasks) {
-            Ok(Some(rows)) => rows,
-            Ok(None) => return Err(Stop::Pending(tasks)),
-            Err(e) => return Err(Stop::Failed(e)),
-        };
+        let Some(rows) = batch(&tasks) else { return Err(Pending(tasks)) };
         let mut rows = rows.into_iter();
         let mut tasks = tasks.into_iter();
         let names = self.measure_names();
@@ -877,7 +862,7 @@ impl OptimisationStudy {
 
     /// Runs the algorithm, each generation (or round of polls) one call of `batch`. Stops early,
     /// keeping what it saw, when `batch` has no answer for a generation (read-only drives).
-    pub fn drive<E>(&mut self, study: &str, batch: &mut Batch<'_, E>) -> Result<(), E> {
+    pub fn drive(&mut self, study: &str, batch: &mut super::Batch<'_>) {
         let variables = self.optimise_variables();
         let mut evaluated = Vec::new();
         let this = &*self;
@@ -896,8 +881,7 @@ impl OptimisationStudy {
             }
         };
         let outcome = match found {
-            Err(Stop::Failed(e)) => return Err(e),
-            Err(Stop::Pending(pending)) => Outcome {
+            Err(Pending(pending)) => Outcome {
                 evaluated,
                 finished: false,
                 pending,
@@ -925,7 +909,6 @@ impl OptimisationStudy {
             }
         };
         self.outcome = Some(outcome);
-        Ok(())
     }
 
     /// The final front as indices into the evaluations laid end to end (each wrapped as a
