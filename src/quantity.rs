@@ -83,7 +83,7 @@ pub fn summary(
 }
 
 /// [`summary`] over samples fed in order, without holding them: every sample once
-/// ([`SummaryStream::push`]), then again for the transient measures that are relative to the
+/// ([`SummaryStream::push_columns`]), then again for the transient measures that are relative to the
 /// peak and the final value ([`SummaryStream::second_pass`]).
 #[derive(Debug, Clone)]
 pub struct SummaryStream {
@@ -109,18 +109,9 @@ impl SummaryStream {
         }
     }
 
-    /// The next sample: time, the [`SIGNALS`] in order, the inertance.
-    pub fn push(&mut self, t: f64, signals: [f64; 3], inertance: f64) {
-        for (stream, x) in self.signals.iter_mut().zip(signals) {
-            stream.push(t, x);
-        }
-        self.ride.push(t, signals[0], signals[1]);
-        self.inertance = (self.inertance.0.min(inertance), self.inertance.1.max(inertance));
-    }
-
-    /// The next samples, as columns: the same as [`SummaryStream::push`] a sample at a time
-    /// (each measure sees its samples in the same order), a measure at a time, which keeps each
-    /// one's state in registers.
+    /// The next samples, as columns: time, the [`SIGNALS`] in order, the inertance. Taken a
+    /// measure at a time, which keeps each one's state in registers; each measure still sees
+    /// its samples in order, so chunks fed one after another give the numbers of the whole.
     pub fn push_columns(&mut self, time: &[f64], signals: [&[f64]; 3], inertance: &[f64]) {
         for (stream, x) in self.signals.iter_mut().zip(signals) {
             time.iter().zip(x).for_each(|(&t, &v)| stream.push(t, v));
@@ -149,12 +140,6 @@ impl SummaryStream {
 }
 
 impl SummarySecondPass {
-    pub fn push(&mut self, t: f64, signals: [f64; 3]) {
-        for (stream, x) in self.signals.iter_mut().zip(signals) {
-            stream.push(t, x);
-        }
-    }
-
     /// [`SummaryStream::push_columns`] of the second pass.
     pub fn push_columns(&mut self, time: &[f64], signals: [&[f64]; 3]) {
         for (stream, x) in self.signals.iter_mut().zip(signals) {

@@ -148,13 +148,20 @@ pub fn time_plot_runs<C: PartialEq>(configurations: &[C]) -> Vec<usize> {
     if configurations.len() <= MAX_TIME_SERIES {
         return (0..configurations.len()).collect();
     }
-    let mut picked: Vec<usize> = Vec::new();
-    for c in configurations {
-        let same: Vec<usize> = (0..configurations.len()).filter(|&i| configurations[i] == *c).collect();
-        for extreme in [same.first(), same.last()].into_iter().flatten() {
-            if !picked.contains(extreme) {
-                picked.push(*extreme);
-            }
+    // (configuration, its first run, its last run), first seen first: one pass over the runs
+    // (a grid may hold 100,000 of them), a look through the few configurations each.
+    let mut extremes: Vec<(&C, usize, usize)> = Vec::new();
+    for (i, c) in configurations.iter().enumerate() {
+        match extremes.iter_mut().find(|(k, _, _)| *k == c) {
+            Some(e) => e.2 = i,
+            None => extremes.push((c, i, i)),
+        }
+    }
+    let mut picked = Vec::with_capacity(2 * extremes.len());
+    for (_, first, last) in extremes {
+        picked.push(first);
+        if last != first {
+            picked.push(last);
         }
     }
     picked

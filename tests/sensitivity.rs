@@ -64,13 +64,20 @@ inputs:
             let s = sum(&rows, config, output);
             assert!((s - expected).abs() < 1e-4, "{config}: {output}: sum {s}, expected {expected}");
         }
-        // Not a trivial zero: the terms are large and of both signs.
-        let sprung = rows
-            .iter()
-            .find(|r| r["configuration"] == config && r["input"] == "vehicle.sprung_mass")
-            .unwrap();
-        let e = sprung["body_acceleration.rms.elasticity"].as_f64().unwrap();
-        assert!((-0.9..-0.8).contains(&e), "{config}: {e}");
+        // Not a trivial sum: the terms are large and of both signs, so they cancel.
+        for output in OUTPUTS {
+            let terms: Vec<f64> = rows
+                .iter()
+                .filter(|r| r["configuration"] == config)
+                .map(|r| r[&format!("{output}.elasticity")].as_f64().unwrap())
+                .collect();
+            let size: f64 = terms.iter().map(|e| e.abs()).sum();
+            assert!(size > 0.5, "{config}: {output}: {terms:?}");
+            assert!(
+                terms.iter().any(|&e| e > 0.01) && terms.iter().any(|&e| e < -0.01),
+                "{config}: {output}: {terms:?}"
+            );
+        }
     }
 }
 

@@ -415,3 +415,20 @@ fn a_large_sweep_keeps_the_drawn_series_and_the_same_metrics() {
     assert_eq!(code, 2);
     assert!(err.contains("big.yaml:9:14: time_series: expected `drawn` or `all`"), "{err}");
 }
+
+/// Which runs a report draws, and so which keep their samples: each configuration's first and
+/// last run in the order configurations are first seen, in one pass over a large grid; on a
+/// random road also every run on the first, middle and last distinct road.
+#[test]
+fn the_drawn_runs_are_each_configurations_extremes_and_the_road_panels() {
+    use inerterlab::results::{drawn_runs, time_plot_runs};
+    assert_eq!(time_plot_runs(&["a", "b", "a", "b", "a", "c", "c"]), vec![0, 4, 1, 3, 5, 6]);
+    assert_eq!(time_plot_runs(&["a"; 5]), vec![0, 1, 2, 3, 4]);
+    let big: Vec<usize> = (0..100_000).map(|i| i % 3).collect();
+    assert_eq!(time_plot_runs(&big), vec![0, 99_999, 1, 99_997, 2, 99_998]);
+    // Configuration 0 on seven roads, configuration 1 on the first of them.
+    let runs: Vec<(usize, char)> = "abcdefg".chars().map(|r| (0, r)).chain([(1, 'a')]).collect();
+    let drawn = |random| -> Vec<usize> { (0..8).filter(|&i| drawn_runs(&runs, random)[i]).collect() };
+    assert_eq!(drawn(false), vec![0, 6, 7]);
+    assert_eq!(drawn(true), vec![0, 3, 6, 7]);
+}

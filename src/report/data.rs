@@ -708,6 +708,14 @@ pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<
     Ok(values.iter().collect())
 }
 
+/// A text column of the tidy table (`configuration`, a sensitivity study's `input`).
+pub(crate) fn summary_strings(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportError> {
+    let col =
+        o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
+    let values = col.str().map_err(|e| data_err(o, format!("summary: column `{name}`: {e}")))?;
+    Ok(values.iter().map(|v| v.unwrap_or("").to_string()).collect())
+}
+
 /// The axis label of a varied input path: its parameter's reading name and display unit, or
 /// for a strut's element (whose unit its path does not say) its name and the unit the study
 /// recorded under `inputs.units`.
@@ -746,17 +754,7 @@ fn view_section(o: &StudyOutput, report: &str, paper_numbering: bool) -> Result<
         .views
         .iter()
         .any(|v| matches!(v, View::Against { .. } | View::Summary { .. } | View::Differences { .. }));
-    let configs: Vec<String> = if tabular {
-        o.summary
-            .column("configuration")
-            .and_then(|c| c.str().cloned())
-            .map_err(|e| data_err(o, format!("summary: configuration: {e}")))?
-            .iter()
-            .map(|v| v.unwrap_or("").to_string())
-            .collect()
-    } else {
-        Vec::new()
-    };
+    let configs: Vec<String> = if tabular { summary_strings(o, "configuration")? } else { Vec::new() };
     // Each varied input's column, in `vary:` order.
     let inputs: Vec<(&String, Vec<Option<f64>>)> = if tabular {
         o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?

@@ -230,7 +230,7 @@ fn log_spaced(points: &[(f64, f64)], count: usize) -> Vec<(f64, f64)> {
 /// Ride comfort and road holding of every run (ISO 2631-1 weighted RMS with its Annex C band,
 /// VDV, crest factor, tyre-load ratio), for studies on any road but the paper's step.
 pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<super::data::Table>, ReportError> {
-    use super::data::{input_axis, input_display, summary_numbers, table};
+    use super::data::{input_axis, input_display, summary_numbers, summary_strings, table};
     use super::format::fixed;
     if o.inputs.get("road").is_none_or(|r| r.get("step").is_some()) {
         return Ok(Vec::new());
@@ -287,16 +287,6 @@ pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<super::data::Table>, Rep
             .into(),
     );
     Ok(vec![t])
-}
-
-fn summary_strings(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportError> {
-    Ok(o.summary
-        .column(name)
-        .and_then(|c| c.str().cloned())
-        .map_err(|e| data_err(o, format!("summary: {name}: {e}")))?
-        .iter()
-        .map(|v| v.unwrap_or("").to_string())
-        .collect())
 }
 
 /// Of a random road's response, the time plots show this many seconds [s].

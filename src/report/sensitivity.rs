@@ -3,18 +3,10 @@
 //! words. Read from the tidy table's columns only (`configuration`, `input`, `value`, each
 //! output and `<output>.elasticity`), whatever kind made it.
 
-use super::data::{data_err, input_axis, input_display, summary_numbers, table, Shown};
+use super::data::{data_err, input_axis, input_display, summary_numbers, summary_strings, table, Shown};
 use super::format::{fixed, signed, slug};
 use super::ReportError;
 use crate::results::StudyOutput;
-
-/// The text column `name` of the tidy table.
-fn texts(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportError> {
-    let col =
-        o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
-    let values = col.str().map_err(|e| data_err(o, format!("summary: column `{name}`: {e}")))?;
-    Ok(values.iter().map(|v| v.unwrap_or("").to_string()).collect())
-}
 
 pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown, ReportError> {
     let quantities = outputs
@@ -23,8 +15,8 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
             crate::quantity::metric(name).ok_or_else(|| data_err(o, format!("unknown metric `{name}`")))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let configs = texts(o, "configuration")?;
-    let inputs = texts(o, "input")?;
+    let configs = summary_strings(o, "configuration")?;
+    let inputs = summary_strings(o, "input")?;
     let values = summary_numbers(o, "value")?;
     let base: Vec<Vec<Option<f64>>> =
         outputs.iter().map(|n| summary_numbers(o, n)).collect::<Result<_, _>>()?;

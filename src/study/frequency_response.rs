@@ -455,15 +455,6 @@ fn vary_axes(
     Ok(axes)
 }
 
-/// The configuration as `results.rs` documents it: `{"inerter": ..}` as a quarter car's, or
-/// `{"strut": "<the network in one line>"}`.
-fn configuration_json(c: &Configuration) -> serde_json::Value {
-    match (&c.strut, c.inerter) {
-        (Some(s), _) => serde_json::json!({ "strut": s.to_string() }),
-        (None, inerter) => super::quarter_car::inerter_json(&inerter, &c.flywheel_preset),
-    }
-}
-
 pub use crate::results::{H2_COLUMNS, RANDOM_COLUMNS};
 
 impl super::StudyKind for FrequencyResponseStudy {
@@ -493,8 +484,7 @@ impl super::StudyKind for FrequencyResponseStudy {
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
         _source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
-        let configurations: serde_json::Map<String, serde_json::Value> =
-            self.configurations.iter().map(|c| (c.label.clone(), configuration_json(c))).collect();
+        let configurations = super::quarter_car::configurations_json(&self.configurations);
         let mut inputs = serde_json::json!({
             "vehicle": self.vehicle,
             "vehicle_preset": self.vehicle_preset,

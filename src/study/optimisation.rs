@@ -380,8 +380,7 @@ pub(crate) fn parse(
     let label = String::from("Optimised");
     let configuration =
         quarter_car::configuration(doc, presets, label, doc.required(f, "configuration")?, &cpath)?;
-    let mut base = sim.simulation(configuration.inerter);
-    base.strut = configuration.strut.clone();
+    let base = quarter_car::simulation_of(&sim, &configuration);
     let mut known = crate::inputs::simulation_paths();
     if let Some(s) = &configuration.strut {
         crate::spec::strut::add_paths(&mut known, s);
@@ -712,8 +711,7 @@ impl OptimisationStudy {
     /// The simulation of candidate `x` at `for_each` value `point`, and its geometry warnings;
     /// an error for a design no equation can use.
     pub fn simulation(&self, x: &[f64], point: usize) -> Result<(Simulation, Vec<GeometryWarning>), String> {
-        let mut sim = self.sim.simulation(self.configuration.inerter);
-        sim.strut = self.configuration.strut.clone();
+        let mut sim = quarter_car::simulation_of(&self.sim, &self.configuration);
         if let Some((path, values)) = &self.for_each {
             crate::inputs::set(&mut sim, path, values[point])?;
         }

@@ -652,7 +652,7 @@ fn runs(
 }
 
 /// The simulation of a configuration with the study's settings (its strut, when it has one).
-fn simulation_of(sim: &SimSettings, c: &Configuration) -> Simulation {
+pub(crate) fn simulation_of(sim: &SimSettings, c: &Configuration) -> Simulation {
     Simulation { strut: c.strut.clone(), ..sim.simulation(c.inerter) }
 }
 
@@ -668,7 +668,8 @@ pub(crate) fn settings_json(s: &SimSettings) -> serde_json::Value {
     })
 }
 
-/// The configurations as the report's inputs show them, by label.
+/// The configurations as `results.rs` documents them, by label: each `{"inerter": ..}` (a
+/// variable inerter with its flywheel) or `{"strut": "<the network in one line>"}`.
 pub(crate) fn configurations_json(configurations: &[Configuration]) -> serde_json::Value {
     let map: serde_json::Map<String, serde_json::Value> = configurations
         .iter()
@@ -847,14 +848,15 @@ impl super::StudyKind for QuarterCarStudy {
             }
             let static_load = run.simulation.vehicle.static_tire_load();
             // Every metric: computed with the run, or streamed from the cache for a long series.
+            let names = crate::quantity::metric_names_static();
             let values = match metrics {
-                Some(m) => crate::quantity::metric_names()
+                Some(m) => names
                     .iter()
                     .map(|n| super::column(m, n).map(|c| c.first().copied().unwrap_or(f64::NAN)))
                     .collect::<Result<Vec<f64>, String>>()?,
                 None => s.summary(static_load, &self.metrics).map_err(|e| format!("{}: {e}", s.label))?,
             };
-            for (name, value) in crate::quantity::metric_names().iter().zip(values) {
+            for (name, value) in names.iter().zip(values) {
                 tidy.set(row, name, Some(value));
             }
         }

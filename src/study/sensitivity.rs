@@ -10,7 +10,9 @@
 //! (`TaskKind::Evaluation`: a simulation reduced to every summary metric), so the base run
 //! and its probes are cached and reused like any other.
 
-use super::quarter_car::{configurations, configurations_json, metric_list, settings_json, strut_units};
+use super::quarter_car::{
+    configurations, configurations_json, metric_list, settings_json, simulation_of, strut_units,
+};
 use super::{Assembled, Planned};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::plan::{Task, TaskInput, TaskKind};
@@ -121,8 +123,9 @@ pub(crate) fn parse(
             crate::spec::strut::add_paths(&mut known, s);
         }
     }
-    let base_of =
-        |c: &super::Configuration| Simulation { strut: c.strut.clone(), ..sim.simulation(c.inerter) };
+    // Each configuration's base simulation, which every probe of it starts from.
+    let bases: Vec<Simulation> = configurations.iter().map(|c| simulation_of(&sim, c)).collect();
+    let applies = |path: &str, base: &Simulation| crate::inputs::get(base, path).is_some();
     let mut inputs: Vec<(String, Vec<String>)> = Vec::new();
     for (i, item) in items.iter().enumerate() {
         let at = join(&ipath, &i.to_string());
@@ -145,22 +148,19 @@ pub(crate) fn parse(
                 format!("`{path}` takes whole values only: it has no elasticity"),
             ));
         }
-        if !configurations.iter().any(|c| crate::inputs::get(&base_of(c), &path).is_some()) {
+        if !bases.iter().any(|b| applies(&path, b)) {
             return Err(doc.error(&at, false, format!("`{path}` applies to no configuration")));
         }
         inputs.push((path, at));
     }
-    let count = configurations.iter().fold(0usize, |n, c| {
-        let applying =
-            inputs.iter().filter(|(path, _)| crate::inputs::get(&base_of(c), path).is_some()).count();
-        n.saturating_add(1 + 2 * applying)
+    let count = bases.iter().fold(0usize, |n, b| {
+        n.saturating_add(1 + 2 * inputs.iter().filter(|(path, _)| applies(path, b)).count())
     });
     if count > MAX_TASKS {
         return Err(doc.error(&ipath, false, too_many("simulations", count, MAX_TASKS)));
     }
     let mut runs = Vec::new();
-    for (ci, c) in configurations.iter().enumerate() {
-        let base = base_of(c);
+    for (ci, (c, base)) in configurations.iter().zip(&bases).enumerate() {
         runs.push(SensitivityRun {
             label: c.label.clone(),
             configuration: ci,
@@ -169,7 +169,7 @@ pub(crate) fn parse(
             warnings: c.warnings.clone(),
         });
         for (path, at) in &inputs {
-            let Some(x0) = crate::inputs::get(&base, path) else { continue };
+            let Some(x0) = crate::inputs::get(base, path) else { continue };
             if x0 == 0.0 {
                 let message = format!(
                     "`{path}` is 0 in \"{}\": a relative change cannot move it (leave it out, or give it a value)",
