@@ -495,7 +495,6 @@ mod tests {
             series: 0,
             kind: TaskKind::Simulation,
             input: TaskInput::Simulation(sim),
-            fields: Default::default(),
             key: String::new(),
         };
         let peak = cost(&task).peak;

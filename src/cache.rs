@@ -494,8 +494,11 @@ impl Cache {
         if !valid_key(key) {
             return Lookup::Missing;
         }
-        if let pack::Found::Hit(row) = self.packed_row(key, &shape) {
-            return Lookup::Hit(row);
+        match self.packed_row(key, &shape) {
+            pack::Found::Hit(row) => return Lookup::Hit(row),
+            // Neither packed nor loose: missing, without looking for its files.
+            pack::Found::NotPacked if !self.had_loose_file(key) => return Lookup::Missing,
+            _ => {}
         }
         // A loose entry, or none, or a packed one that is corrupt: read as a frame says which.
         match self.get_expecting(key, Some(shape)) {

@@ -22,28 +22,31 @@ pub fn parallel_map<T: Sync, R: Send, E: Send>(
     let failed = AtomicBool::new(false);
     let first_error: Mutex<Option<E>> = Mutex::new(None);
     let threads = cores().min(items.len()).max(1);
+    let work = || {
+        let mut out = Vec::new();
+        while !failed.load(Ordering::SeqCst) {
+            let i = next.fetch_add(1, Ordering::SeqCst);
+            let Some(item) = items.get(i) else { break };
+            match f(item) {
+                Ok(r) => out.push((i, r)),
+                Err(e) => {
+                    failed.store(true, Ordering::SeqCst);
+                    first_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
+                }
+            }
+        }
+        out
+    };
+    // The calling thread is one of the workers: a replay's thousand small batches spawn one
+    // thread fewer each (none on one core).
     let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut out = Vec::new();
-                    while !failed.load(Ordering::SeqCst) {
-                        let i = next.fetch_add(1, Ordering::SeqCst);
-                        let Some(item) = items.get(i) else { break };
-                        match f(item) {
-                            Ok(r) => out.push((i, r)),
-                            Err(e) => {
-                                failed.store(true, Ordering::SeqCst);
-                                first_error.lock().unwrap_or_else(|p| p.into_inner()).get_or_insert(e);
-                            }
-                        }
-                    }
-                    out
-                })
-            })
-            .collect();
+        let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(work)).collect();
+        let mut done = work();
         // A worker that panicked has a bug to show: pass its panic on.
-        workers.into_iter().flat_map(|w| w.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+        for h in helpers {
+            done.extend(h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+        }
+        done
     });
     if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);

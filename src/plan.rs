@@ -236,22 +236,31 @@ pub struct Task {
     pub series: usize,
     pub kind: TaskKind,
     pub input: TaskInput,
-    pub fields: Fields,
+    /// [`key_of`] the task's [`Task::fields`].
     pub key: String,
 }
 
 /// The bytes the key hashes: a tag, the kind, MODEL_VERSION, then each field as
 /// (path, type tag, value) with lengths before variable-size parts so no two inputs collide.
 pub fn canonical_bytes(kind: TaskKind, fields: &Fields) -> Vec<u8> {
+    canonical_bytes_of(kind, fields.iter().map(|(p, f)| (p.as_str(), f)), fields.len())
+}
+
+/// [`canonical_bytes`] of `len` fields given sorted by path.
+fn canonical_bytes_of<'a>(
+    kind: TaskKind,
+    fields: impl Iterator<Item = (&'a str, &'a Field)>,
+    len: usize,
+) -> Vec<u8> {
     fn text(out: &mut Vec<u8>, s: &str) {
         out.extend((s.len() as u64).to_le_bytes());
         out.extend(s.as_bytes());
     }
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(64 + 48 * len);
     text(&mut out, "inerterlab-task");
     text(&mut out, kind.as_str());
     out.extend(MODEL_VERSION.to_le_bytes());
-    out.extend((fields.len() as u64).to_le_bytes());
+    out.extend((len as u64).to_le_bytes());
     for (path, field) in fields {
         text(&mut out, path);
         match field {
@@ -289,6 +298,15 @@ pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
     blake3::hash(&canonical_bytes(kind, fields)).to_hex().to_string()
 }
 
+/// The key of `inputs`: [`key_of`] their [`fields_of`], without building the map.
+pub fn key_of_inputs(kind: TaskKind, inputs: &impl serde::Serialize) -> String {
+    let bytes = match fields::direct(inputs) {
+        Ok(sink) => canonical_bytes_of(kind, sink.sorted(), sink.len()),
+        Err(_) => canonical_bytes(kind, &fields_of_json(inputs)),
+    };
+    blake3::hash(&bytes).to_hex().to_string()
+}
+
 /// The resolved inputs of a task as (dotted path, value) fields, from their serde form: maps
 /// nest paths (`vehicle.sprung_mass`), a unit variant is text at its path (`inerter: none`),
 /// integers stay whole (`slot_count`), lists of numbers are one field (`omega`). So a new road
@@ -297,7 +315,10 @@ pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
 /// Written straight from the serializer (`fields.rs`), the same fields as [`fields_of_json`],
 /// which defines them, and which keys whatever the direct form does not mirror.
 pub fn fields_of(inputs: &impl serde::Serialize) -> Fields {
-    fields::direct(inputs).unwrap_or_else(|_| fields_of_json(inputs))
+    match fields::direct(inputs) {
+        Ok(sink) => sink.sorted().map(|(path, field)| (path.to_string(), field.clone())).collect(),
+        Err(_) => fields_of_json(inputs),
+    }
 }
 
 /// [`fields_of`] by way of the `serde_json::Value` of the inputs, walked: the definition of
@@ -360,18 +381,33 @@ struct SummaryInputs<'a> {
     metrics: &'a MetricSettings,
 }
 
+/// A task's inputs as its key sees them: each input's own serde form, so `fields_of` and
+/// `key_of_inputs` take any task.
+impl serde::Serialize for TaskInput {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            TaskInput::Sweep { design, omega } => SweepInputs { flywheel: design, omega }.serialize(s),
+            TaskInput::Simulation(sim) => sim.serialize(s),
+            TaskInput::Frequency(sweep) => sweep.serialize(s),
+            TaskInput::Describing(sweep) => sweep.serialize(s),
+            TaskInput::Linear(m) => m.serialize(s),
+            TaskInput::Summary { simulation, metrics } => SummaryInputs { simulation, metrics }.serialize(s),
+        }
+    }
+}
+
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
-    let fields = match &input {
-        TaskInput::Sweep { design, omega } => fields_of(&SweepInputs { flywheel: design, omega }),
-        TaskInput::Simulation(sim) => simulation_fields(sim),
-        TaskInput::Frequency(sweep) => fields_of(sweep),
-        TaskInput::Describing(sweep) => fields_of(sweep),
-        TaskInput::Linear(m) => fields_of(m),
-        TaskInput::Summary { simulation, metrics } => fields_of(&SummaryInputs { simulation, metrics }),
-    };
-    let key = key_of(kind, &fields);
-    Task { study: study.to_string(), label, series, kind, input, fields, key }
+    let key = key_of_inputs(kind, &input);
+    Task { study: study.to_string(), label, series, kind, input, key }
+}
+
+impl Task {
+    /// The resolved inputs the key was made of, found again from the inputs (wanted only to
+    /// store an entry's metadata or to say why it reruns, so not kept with every task).
+    pub fn fields(&self) -> Fields {
+        fields_of(&self.input)
+    }
 }
 
 /// One input that differs from an earlier computation of the same study and label.
@@ -409,7 +445,7 @@ pub fn changes(before: &Fields, after: &Fields) -> Vec<Change> {
 /// The sidecar metadata of a task's entry: who wrote it and from what.
 pub fn entry_meta(task: &Task) -> serde_json::Value {
     let fields: serde_json::Map<String, serde_json::Value> =
-        task.fields.iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
+        task.fields().iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
     serde_json::json!({
         "kind": task.kind.as_str(),
         "model_version": MODEL_VERSION,
@@ -429,7 +465,7 @@ pub fn changes_since(meta: &serde_json::Value, task: &Task) -> Option<Vec<Change
         .iter()
         .map(|(k, v)| Field::from_json(v).map(|f| (k.clone(), f)))
         .collect::<Option<Fields>>()?;
-    let mut out = changes(&fields, &task.fields);
+    let mut out = changes(&fields, &task.fields());
     let version = meta.get("model_version").and_then(|v| v.as_u64());
     if version != Some(u64::from(MODEL_VERSION)) {
         out.push(Change {

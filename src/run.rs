@@ -452,9 +452,11 @@ impl<'c> Packer<'c> {
 
     /// Queues one result; stores the queue when it is due.
     fn push(&self, task: &Task, frame: DataFrame) -> Result<(), RunError> {
+        // Outside the lock: every worker builds its own results' metadata at once.
+        let meta = plan::entry_meta(task);
         let batch = {
             let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
-            pending.0.push((task.key.clone(), frame, plan::entry_meta(task)));
+            pending.0.push((task.key.clone(), frame, meta));
             if pending.0.len() < PACK_BATCH && pending.1.elapsed() < PACK_EVERY {
                 return Ok(());
             }
@@ -688,7 +690,7 @@ fn report_companions(
 /// A task that could not be computed, named by study, label and every canonical input, so
 /// the failing point of a sweep can be found and rerun alone.
 fn compute_error(task: &Task, message: String) -> RunError {
-    let inputs: Vec<String> = task.fields.iter().map(|(path, value)| format!("{path}={value}")).collect();
+    let inputs: Vec<String> = task.fields().iter().map(|(path, value)| format!("{path}={value}")).collect();
     RunError::Compute {
         study: task.study.clone(),
         label: task.label.clone(),

@@ -402,7 +402,8 @@ fn spec_key(config: &str) -> (String, plan::Fields) {
     );
     let s = study::parse_study("models.yaml", &text, &presets).unwrap();
     let task = study::tasks(&s).remove(0);
-    (task.key, task.fields)
+    let fields = task.fields();
+    (task.key, fields)
 }
 
 #[test]

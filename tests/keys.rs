@@ -52,12 +52,12 @@ fn every_task_of_the_projects_specs_keys_as_its_json_form() {
         for t in study::tasks_and_evaluations(s) {
             let json = json_fields(&t.input);
             assert_eq!(
-                canonical_bytes(t.kind, &t.fields),
+                canonical_bytes(t.kind, &t.fields()),
                 canonical_bytes(t.kind, &json),
                 "{} / {}: {:?} against {json:?}",
                 t.study,
                 t.label,
-                t.fields
+                t.fields()
             );
             assert_eq!(t.key, plan::key_of(t.kind, &json));
             *kinds.entry(t.kind.as_str()).or_insert(0) += 1;

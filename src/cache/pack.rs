@@ -96,14 +96,73 @@ struct EntryMeta {
     meta: serde_json::Value,
 }
 
-/// Each key's copies in the packs: (pack, slot).
-type ByKey = HashMap<String, Vec<(Arc<Pack>, usize)>>;
+/// Each key's copies in the packs, as (pack, slot), filed under a 64-bit digest of the key
+/// so that a replay's 100,000 keys cost no allocation each; a lookup checks the whole key
+/// against the slot's. Most keys have one copy, kept inline.
+#[derive(Debug, Default)]
+struct ByKey {
+    first: HashMap<u64, (Arc<Pack>, usize)>,
+    /// Copies after the first of a digest: the same key packed again, or another key with the
+    /// same digest.
+    more: HashMap<u64, Vec<(Arc<Pack>, usize)>>,
+}
+
+/// The digest a key is filed under: its first 16 hex digits (keys are blake3, so uniform),
+/// or for a key that is not so long, the std hash of it.
+fn digest(key: &str) -> u64 {
+    match key.get(..16).and_then(|h| u64::from_str_radix(h, 16).ok()) {
+        Some(d) => d,
+        None => {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            key.hash(&mut h);
+            h.finish()
+        }
+    }
+}
+
+impl ByKey {
+    fn add(&mut self, pack: Arc<Pack>) {
+        for (i, s) in pack.slots.iter().enumerate() {
+            let d = digest(&s.key);
+            match self.first.entry(d) {
+                std::collections::hash_map::Entry::Vacant(v) => {
+                    v.insert((pack.clone(), i));
+                }
+                std::collections::hash_map::Entry::Occupied(_) => {
+                    self.more.entry(d).or_default().push((pack.clone(), i));
+                }
+            }
+        }
+    }
+
+    /// `key`'s copies, in the order they were added.
+    fn copies<'m>(&'m self, key: &'m str) -> impl Iterator<Item = &'m (Arc<Pack>, usize)> + 'm {
+        let d = digest(key);
+        self.first
+            .get(&d)
+            .into_iter()
+            .chain(self.more.get(&d).into_iter().flatten())
+            .filter(move |(pack, slot)| pack.slots[*slot].key == key)
+    }
+
+    /// Every key, each once.
+    fn keys(&self) -> Vec<String> {
+        let all = self.first.values().chain(self.more.values().flatten());
+        let keys: std::collections::BTreeSet<&str> =
+            all.map(|(p, slot)| p.slots[*slot].key.as_str()).collect();
+        keys.into_iter().map(str::to_string).collect()
+    }
+}
 
 /// Every pack of a cache directory by key, read at first use (packs written later by other
 /// processes are not seen: their keys read as missing, and computing one again is harmless).
 #[derive(Debug, Default)]
 pub(super) struct Packs {
     by_key: OnceLock<RwLock<ByKey>>,
+    /// The keys with a file of their own (a sidecar or a frame) when first asked, so a cold
+    /// optimisation's 100,000 keys that are nowhere cost no file lookups each.
+    loose: OnceLock<std::collections::HashSet<String>>,
 }
 
 /// The checksum binding a pack's values to its keys: blake3 over the values' checksum and
@@ -355,33 +414,50 @@ impl Packs {
                     .collect();
                 readers.into_iter().flat_map(|r| r.join().unwrap_or_default()).collect()
             });
-            let mut map = ByKey::new();
+            let mut map = ByKey::default();
             for pack in packs {
-                add(&mut map, Arc::new(pack));
+                map.add(Arc::new(pack));
             }
             RwLock::new(map)
         })
     }
 
     fn slots(&self, dir: &Path, key: &str) -> Vec<(Arc<Pack>, usize)> {
-        self.map(dir).read().unwrap_or_else(PoisonError::into_inner).get(key).cloned().unwrap_or_default()
+        self.map(dir).read().unwrap_or_else(PoisonError::into_inner).copies(key).cloned().collect()
     }
 
     /// The first of `key`'s copies for which `read` gives an answer (`Some`), looked at in place:
     /// a replay looks 100,000 keys up, most with one copy.
     fn find<T>(&self, dir: &Path, key: &str, mut read: impl FnMut(&Pack, usize) -> Option<T>) -> Option<T> {
         let map = self.map(dir).read().unwrap_or_else(PoisonError::into_inner);
-        map.get(key)?.iter().find_map(|(pack, slot)| read(pack, *slot))
+        let found = map.copies(key).find_map(|(pack, slot)| read(pack, *slot));
+        found
     }
 
     pub(super) fn keys(&self, dir: &Path) -> Vec<String> {
-        self.map(dir).read().unwrap_or_else(PoisonError::into_inner).keys().cloned().collect()
+        self.map(dir).read().unwrap_or_else(PoisonError::into_inner).keys()
     }
-}
 
-fn add(map: &mut ByKey, pack: Arc<Pack>) {
-    for (i, s) in pack.slots.iter().enumerate() {
-        map.entry(s.key.clone()).or_default().push((pack.clone(), i));
+    /// Whether `key` had a file of its own when the directory was first listed. Entries
+    /// written loose since by this process are series, never looked up as one row; by
+    /// others, not seen (as their packs are not), and computing one again is harmless.
+    pub(super) fn had_loose_file(&self, dir: &Path, key: &str) -> bool {
+        self.loose
+            .get_or_init(|| {
+                fs::read_dir(dir)
+                    .map(|d| {
+                        d.flatten()
+                            .filter_map(|e| {
+                                let name = e.file_name().to_string_lossy().into_owned();
+                                let stem =
+                                    name.strip_suffix(".json").or_else(|| name.strip_suffix(".parquet"))?;
+                                valid_key(stem).then(|| stem.to_string())
+                            })
+                            .collect()
+                    })
+                    .unwrap_or_default()
+            })
+            .contains(key)
     }
 }
 
@@ -425,6 +501,11 @@ impl Cache {
     /// [`Cache::packed`] of a one-row entry of `shape`: its values, in `shape`'s column order.
     pub(super) fn packed_row(&self, key: &str, shape: &super::Shape<'_>) -> Found<Vec<f64>> {
         self.packed_as(key, Some(shape), |pack, slot| pack.row(&self.dir, slot))
+    }
+
+    /// Whether `key` had a loose file when the cache directory was first listed.
+    pub(super) fn had_loose_file(&self, key: &str) -> bool {
+        self.packs.had_loose_file(&self.dir, key)
     }
 
     fn packed_as<T>(
@@ -556,7 +637,7 @@ impl Cache {
         // Parquet first: an index that is there has its values there.
         self.write_atomic(&pack.parquet_path(&self.dir), &bytes)?;
         self.write_atomic(&self.dir.join(format!("{PACK_PREFIX}{id}.json")), text.as_bytes())?;
-        add(&mut self.packs.map(&self.dir).write().unwrap_or_else(PoisonError::into_inner), pack.clone());
+        self.packs.map(&self.dir).write().unwrap_or_else(PoisonError::into_inner).add(pack.clone());
         Ok(pack)
     }
 

@@ -7,7 +7,7 @@
 //! twice in one map, a list of non-numbers, 128-bit integers, bytes) it refuses, and the caller
 //! keys that value through the JSON form instead: never a different key.
 
-use super::{Field, Fields};
+use super::Field;
 use serde::ser::{self, Impossible, Serialize};
 use std::borrow::Cow;
 use std::fmt;
@@ -32,24 +32,55 @@ impl ser::Error for Unmirrored {
 
 type Result<T> = std::result::Result<T, Unmirrored>;
 
-/// The fields of `value`, or `Unmirrored`.
-pub(super) fn direct(value: &(impl Serialize + ?Sized)) -> Result<Fields> {
-    let mut out = Fields::new();
-    value.serialize(Leaf { out: &mut out, path: String::new() })?;
-    Ok(out)
+/// The fields as the serializer meets them, without a `String` per leaf: the path of the
+/// value being written grows and shrinks in `path` as the walk goes down and up, and each
+/// leaf's path is copied to the end of `paths`. Each path comes once (a map's keys are
+/// distinct and hold no dot).
+#[derive(Default)]
+pub(super) struct Sink {
+    path: String,
+    paths: String,
+    leaves: Vec<(std::ops::Range<usize>, Field)>,
 }
 
-/// `path.key`, or `key` at the top (the JSON walk's `at`).
-fn child(path: &str, key: &str) -> String {
-    if path.is_empty() {
-        key.to_string()
-    } else {
-        let mut p = String::with_capacity(path.len() + 1 + key.len());
-        p.push_str(path);
-        p.push('.');
-        p.push_str(key);
-        p
+impl Sink {
+    /// `path.key`, or `key` at the top (the JSON walk's `at`); the length to go back to.
+    fn down(&mut self, key: &str) -> usize {
+        let mark = self.path.len();
+        if mark > 0 {
+            self.path.push('.');
+        }
+        self.path.push_str(key);
+        mark
     }
+
+    fn put(&mut self, field: Field) {
+        let start = self.paths.len();
+        self.paths.push_str(&self.path);
+        self.leaves.push((start..self.paths.len(), field));
+    }
+
+    /// The fields, sorted by path.
+    pub(super) fn sorted(&self) -> impl Iterator<Item = (&str, &Field)> {
+        self.leaves.iter().map(|(range, field)| (&self.paths[range.clone()], field))
+    }
+
+    pub(super) fn len(&self) -> usize {
+        self.leaves.len()
+    }
+}
+
+/// The fields of `value` sorted by path, or `Unmirrored`. A list sorted once, rather than a
+/// map grown a node at a time: an optimisation keys 100,000 candidates.
+pub(super) fn direct(value: &(impl Serialize + ?Sized)) -> Result<Sink> {
+    let mut sink = Sink { leaves: Vec::with_capacity(32), ..Sink::default() };
+    value.serialize(Leaf { sink: &mut sink })?;
+    let Sink { paths, leaves, .. } = &mut sink;
+    leaves.sort_unstable_by(|a, b| paths[a.0.clone()].cmp(&paths[b.0.clone()]));
+    if leaves.windows(2).any(|w| paths[w[0].0.clone()] == paths[w[1].0.clone()]) {
+        return Err(Unmirrored);
+    }
+    Ok(sink)
 }
 
 /// A JSON number's field: a non-negative integer stays whole, the rest are floats.
@@ -69,26 +100,35 @@ fn float(v: f64) -> f64 {
     }
 }
 
-/// The serializer of one value at `path`.
+/// The serializer of one value, at the sink's current path.
 struct Leaf<'a> {
-    out: &'a mut Fields,
-    path: String,
+    sink: &'a mut Sink,
 }
 
 impl<'a> Leaf<'a> {
     fn put(self, field: Field) -> Result<()> {
-        self.out.insert(self.path, field);
+        self.sink.put(field);
         Ok(())
     }
 
-    /// `{variant: ...}`: the variant one level down.
-    fn under(self, variant: &str) -> Leaf<'a> {
-        let path = child(&self.path, variant);
-        Leaf { out: self.out, path }
+    /// `{variant: value}`: the value one level down.
+    fn under<T: Serialize + ?Sized>(self, variant: &str, value: &T) -> Result<()> {
+        let mark = self.sink.down(variant);
+        let done = value.serialize(Leaf { sink: &mut *self.sink });
+        self.sink.path.truncate(mark);
+        done
+    }
+
+    /// A compound value one level down (a struct or tuple variant); its parent's entry
+    /// restores the path, or nothing needs it restored at the top.
+    fn enter(self, variant: &str) -> Leaf<'a> {
+        self.sink.down(variant);
+        self
     }
 
     fn object(self) -> Object<'a> {
-        Object { out: self.out, path: self.path, seen: Vec::new(), key: None }
+        let base = self.sink.path.len();
+        Object { sink: self.sink, base, seen: Vec::new(), key: None }
     }
 }
 
@@ -170,10 +210,10 @@ impl<'a> ser::Serializer for Leaf<'a> {
         variant: &'static str,
         value: &T,
     ) -> Result<()> {
-        value.serialize(self.under(variant))
+        self.under(variant, value)
     }
     fn serialize_seq(self, len: Option<usize>) -> Result<Numbers<'a>> {
-        Ok(Numbers { out: self.out, path: self.path, values: Vec::with_capacity(len.unwrap_or(0)) })
+        Ok(Numbers { sink: self.sink, values: Vec::with_capacity(len.unwrap_or(0)) })
     }
     fn serialize_tuple(self, len: usize) -> Result<Numbers<'a>> {
         self.serialize_seq(Some(len))
@@ -188,7 +228,7 @@ impl<'a> ser::Serializer for Leaf<'a> {
         variant: &'static str,
         len: usize,
     ) -> Result<Numbers<'a>> {
-        self.under(variant).serialize_seq(Some(len))
+        self.enter(variant).serialize_seq(Some(len))
     }
     fn serialize_map(self, _: Option<usize>) -> Result<Object<'a>> {
         Ok(self.object())
@@ -203,14 +243,13 @@ impl<'a> ser::Serializer for Leaf<'a> {
         variant: &'static str,
         _: usize,
     ) -> Result<Object<'a>> {
-        Ok(self.under(variant).object())
+        Ok(self.enter(variant).object())
     }
 }
 
 /// A list: one field of numbers (anything else in it is NaN, as `Value::as_f64` reads it).
 struct Numbers<'a> {
-    out: &'a mut Fields,
-    path: String,
+    sink: &'a mut Sink,
     values: Vec<f64>,
 }
 
@@ -221,7 +260,7 @@ impl Numbers<'_> {
     }
 
     fn finish(self) -> Result<()> {
-        self.out.insert(self.path, Field::Nums(self.values));
+        self.sink.put(Field::Nums(self.values));
         Ok(())
     }
 }
@@ -253,8 +292,9 @@ numbers_as!(
 /// value, dropping the first's whole subtree) or holding a dot (its path could meet a nested
 /// one's) is not mirrored.
 struct Object<'a> {
-    out: &'a mut Fields,
-    path: String,
+    sink: &'a mut Sink,
+    /// The length of the object's own path in the sink's.
+    base: usize,
     /// The keys so far (a struct's are static: nothing copied).
     seen: Vec<Cow<'static, str>>,
     key: Option<String>,
@@ -265,9 +305,12 @@ impl Object<'_> {
         if key.contains('.') || self.seen.contains(&key) {
             return Err(Unmirrored);
         }
-        let path = child(&self.path, &key);
+        self.sink.path.truncate(self.base);
+        self.sink.down(&key);
         self.seen.push(key);
-        value.serialize(Leaf { out: self.out, path })
+        let done = value.serialize(Leaf { sink: &mut *self.sink });
+        self.sink.path.truncate(self.base);
+        done
     }
 }
 
