@@ -455,6 +455,69 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
     })
 }
 
+/// The sidecar metadata of tasks packed together, as what they share and what each has of
+/// its own: `merge(common, own[i])` (`cache::pack`) is `entry_meta(tasks[i])`. Split field
+/// by field (a field is shared when every task has it with the same bits), so a pack of one
+/// generation writes its candidates' common inputs once, and only the variables for each.
+pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json::Value>) {
+    let fields: Vec<Fields> = tasks.iter().map(|t| t.fields()).collect();
+    let same = |a: &Field, b: &Field| match (a, b) {
+        (Field::Num(x), Field::Num(y)) => x.to_bits() == y.to_bits(),
+        (Field::Nums(x), Field::Nums(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(a, b)| a.to_bits() == b.to_bits())
+        }
+        _ => a == b,
+    };
+    let shared: Vec<&String> = match fields.split_first() {
+        Some((first, rest)) => first
+            .iter()
+            .filter(|(path, f)| rest.iter().all(|o| o.get(*path).is_some_and(|g| same(f, g))))
+            .map(|(path, _)| path)
+            .collect(),
+        None => Vec::new(),
+    };
+    let json =
+        |pairs: &mut dyn Iterator<Item = (&String, &Field)>| -> serde_json::Map<String, serde_json::Value> {
+            pairs.map(|(k, v)| (k.clone(), v.to_json())).collect()
+        };
+    let common_fields = match fields.first() {
+        Some(first) => json(&mut shared.iter().map(|p| (*p, &first[*p]))),
+        None => serde_json::Map::new(),
+    };
+    let text = |s: &str| serde_json::Value::String(s.to_string());
+    let (kind, study) = match tasks.first() {
+        Some(t) => (text(t.kind.as_str()), text(&t.study)),
+        None => (serde_json::Value::Null, serde_json::Value::Null),
+    };
+    let mut common = serde_json::json!({ "model_version": MODEL_VERSION, "fields": common_fields });
+    // A kind or study the tasks do not all share goes with each task, as the label does.
+    let shares = |of: fn(&Task) -> &str| tasks.iter().all(|t| of(t) == of(tasks[0]));
+    let kind_shared = !tasks.is_empty() && shares(|t| t.kind.as_str());
+    let study_shared = !tasks.is_empty() && shares(|t| t.study.as_str());
+    if kind_shared {
+        common["kind"] = kind;
+    }
+    if study_shared {
+        common["study"] = study;
+    }
+    let own = tasks
+        .iter()
+        .zip(&fields)
+        .map(|(t, f)| {
+            let mine = json(&mut f.iter().filter(|(path, _)| shared.binary_search(path).is_err()));
+            let mut o = serde_json::json!({ "label": t.label, "fields": mine });
+            if !kind_shared {
+                o["kind"] = text(t.kind.as_str());
+            }
+            if !study_shared {
+                o["study"] = text(&t.study);
+            }
+            o
+        })
+        .collect();
+    (common, own)
+}
+
 /// Why a task whose last computation (for its study and label) had `meta` as sidecar
 /// metadata now has another key: the inputs that differ, and the model version if it moved.
 /// `None` when the metadata is unreadable.

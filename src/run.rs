@@ -432,31 +432,29 @@ fn compute_and_store(
 /// Gathers summary-sized results and stores them a pack at a time: every [`PACK_BATCH`]
 /// results or [`PACK_EVERY`], so a killed run loses at most that much. The frames come back
 /// read from the packs, as every frame a study sees.
-struct Packer<'c> {
+struct Packer<'c, 't> {
     cache: &'c Cache,
     /// Results not stored yet, and when the last pack was stored.
-    pending: Mutex<(Vec<Pending>, Instant)>,
+    pending: Mutex<(Vec<Pending<'t>>, Instant)>,
     done: Mutex<Vec<(String, DataFrame)>>,
 }
 
-/// A result waiting for its pack: key, frame, sidecar metadata.
-type Pending = (String, DataFrame, serde_json::Value);
+/// A result waiting for its pack, and its task (whose inputs are the entry's metadata).
+type Pending<'t> = (&'t Task, DataFrame);
 
 const PACK_BATCH: usize = 4096;
 const PACK_EVERY: Duration = Duration::from_secs(2);
 
-impl<'c> Packer<'c> {
-    fn new(cache: &'c Cache) -> Packer<'c> {
+impl<'c, 't> Packer<'c, 't> {
+    fn new(cache: &'c Cache) -> Packer<'c, 't> {
         Packer { cache, pending: Mutex::new((Vec::new(), Instant::now())), done: Mutex::new(Vec::new()) }
     }
 
     /// Queues one result; stores the queue when it is due.
-    fn push(&self, task: &Task, frame: DataFrame) -> Result<(), RunError> {
-        // Outside the lock: every worker builds its own results' metadata at once.
-        let meta = plan::entry_meta(task);
+    fn push(&self, task: &'t Task, frame: DataFrame) -> Result<(), RunError> {
         let batch = {
             let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
-            pending.0.push((task.key.clone(), frame, meta));
+            pending.0.push((task, frame));
             if pending.0.len() < PACK_BATCH && pending.1.elapsed() < PACK_EVERY {
                 return Ok(());
             }
@@ -466,13 +464,21 @@ impl<'c> Packer<'c> {
         self.store(batch)
     }
 
-    fn store(&self, batch: Vec<Pending>) -> Result<(), RunError> {
-        if batch.is_empty() {
-            return Ok(());
+    /// A pack per set of columns, the metadata split at the inputs (`plan::entry_metas_split`).
+    fn store(&self, batch: Vec<Pending<'t>>) -> Result<(), RunError> {
+        let mut groups: BTreeMap<Vec<&str>, Vec<Pending<'t>>> = BTreeMap::new();
+        for (task, frame) in batch {
+            groups.entry(task_columns(task).to_vec()).or_default().push((task, frame));
         }
-        let frames = self.cache.put_many(&batch)?;
-        let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
-        done.extend(batch.into_iter().map(|(key, _, _)| key).zip(frames));
+        for group in groups.into_values() {
+            let tasks: Vec<&Task> = group.iter().map(|(t, _)| *t).collect();
+            let (common, own) = plan::entry_metas_split(&tasks);
+            let items: Vec<(String, DataFrame)> =
+                group.into_iter().map(|(t, f)| (t.key.clone(), f)).collect();
+            let frames = self.cache.put_pack(&items, common, own)?;
+            let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
+            done.extend(items.into_iter().map(|(key, _)| key).zip(frames));
+        }
         Ok(())
     }
 

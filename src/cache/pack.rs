@@ -551,28 +551,75 @@ impl Cache {
             }
         }
         for (columns, members) in groups {
-            let pack = self.write_pack(&columns, members.iter().map(|&i| &items[i]))?;
-            for (slot, &i) in members.iter().enumerate() {
-                let frame = pack.frame(&self.dir, slot).map_err(|reason| CacheError::Unstorable {
-                    key: items[i].0.clone(),
-                    reason: format!("the pack just written reads back corrupt: {reason}"),
-                })?;
+            let metas: Vec<&serde_json::Value> = members.iter().map(|&i| &items[i].2).collect();
+            let (common, own) = split_common(&metas);
+            let frames = members.iter().map(|&i| (&items[i].0, &items[i].1));
+            for (&i, frame) in members.iter().zip(self.write_and_read_back(&columns, frames, common, own)?) {
                 out[i] = Some(frame);
             }
         }
         Ok(out.into_iter().flatten().collect())
     }
 
-    /// Writes one pack of frames that share `columns`, and makes it known to this cache.
+    /// Stores one-row results that share their columns as one pack, their metadata given
+    /// already split into what they share and each one's own part (see [`merge`]); returns
+    /// each as read back.
+    pub fn put_pack(
+        &self,
+        items: &[(String, DataFrame)],
+        common: serde_json::Value,
+        own: Vec<serde_json::Value>,
+    ) -> Result<Vec<DataFrame>, CacheError> {
+        let Some((first_key, first)) = items.first() else { return Ok(Vec::new()) };
+        let columns: Vec<String> = first.get_column_names().iter().map(|c| c.to_string()).collect();
+        for (key, frame) in items {
+            let names = frame.get_column_names();
+            if !packable(frame)
+                || names.len() != columns.len()
+                || names.iter().zip(&columns).any(|(a, b)| a.as_str() != b)
+            {
+                let reason = format!("packed with {first_key}, whose columns differ, or not summary-sized");
+                return Err(CacheError::Unstorable { key: key.clone(), reason });
+            }
+        }
+        if own.len() != items.len() {
+            let reason = format!("{} metadata parts for {} results", own.len(), items.len());
+            return Err(CacheError::Unstorable { key: first_key.clone(), reason });
+        }
+        self.write_and_read_back(&columns, items.iter().map(|(k, f)| (k, f)), common, own)
+    }
+
+    /// [`Cache::write_pack`], then every entry read back from the pack.
+    fn write_and_read_back<'a>(
+        &self,
+        columns: &[String],
+        items: impl Iterator<Item = (&'a String, &'a DataFrame)>,
+        common: serde_json::Value,
+        own: Vec<serde_json::Value>,
+    ) -> Result<Vec<DataFrame>, CacheError> {
+        let pack = self.write_pack(columns, items, common, own)?;
+        (0..pack.slots.len())
+            .map(|slot| {
+                pack.frame(&self.dir, slot).map_err(|reason| CacheError::Unstorable {
+                    key: pack.slots[slot].key.clone(),
+                    reason: format!("the pack just written reads back corrupt: {reason}"),
+                })
+            })
+            .collect()
+    }
+
+    /// Writes one pack of frames that share `columns`, with their metadata split as
+    /// [`split_common`] splits it, and makes it known to this cache.
     fn write_pack<'a>(
         &self,
         columns: &[String],
-        items: impl Iterator<Item = &'a (String, DataFrame, serde_json::Value)>,
+        items: impl Iterator<Item = (&'a String, &'a DataFrame)>,
+        common: serde_json::Value,
+        own: Vec<serde_json::Value>,
     ) -> Result<Arc<Pack>, CacheError> {
         let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
         let mut slots = Vec::new();
-        let mut metas = Vec::new();
-        for (key, frame, meta) in items {
+        for (key, frame) in items {
             let unstorable = |reason: String| CacheError::Unstorable { key: key.clone(), reason };
             if !valid_key(key) {
                 return Err(unstorable("a key must be lowercase hex".into()));
@@ -598,9 +645,7 @@ impl Cache {
                 offset,
                 checksum: content_checksum_of(columns, &slices),
             });
-            metas.push(meta);
         }
-        let (common, own) = split_common(&metas);
         let slices: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
         let values_sum = content_checksum_of(columns, &slices);
         let id = pack_checksum(&values_sum, &slots)[..32].to_string();
@@ -676,7 +721,9 @@ impl Cache {
                 })
                 .collect();
             if !kept.is_empty() {
-                self.write_pack(&pack.columns, kept.iter())?;
+                let metas: Vec<&serde_json::Value> = kept.iter().map(|k| &k.2).collect();
+                let (common, own) = split_common(&metas);
+                self.write_pack(&pack.columns, kept.iter().map(|k| (&k.0, &k.1)), common, own)?;
             }
             for path in [&index, &parquet] {
                 match fs::remove_file(path) {
@@ -712,5 +759,41 @@ mod tests {
         let (one, own) = split_common(&refs[..1]);
         assert!(one.is_null());
         assert_eq!(own[0], metas[0]);
+    }
+
+    #[test]
+    fn tasks_metadata_split_at_their_inputs_merges_back_to_each_ones() {
+        use crate::model::quarter_car::{Inerter, Simulation};
+        use crate::plan::{entry_meta, entry_metas_split, task, TaskInput, TaskKind};
+        let sim = |damping: f64, inertance: f64| {
+            let mut s = Simulation::paper(Inerter::Passive { inertance });
+            s.vehicle.suspension_damping = damping;
+            TaskInput::Simulation(s)
+        };
+        let tasks = [
+            task("a", "one".into(), 0, TaskKind::Evaluation, sim(1500.0, 6.0)),
+            task("a", "two".into(), 0, TaskKind::Evaluation, sim(1500.0, 2.0)),
+            task("a", "three".into(), 0, TaskKind::Evaluation, sim(900.0, 6.0)),
+            // -0 and 0 key alike but are written differently: never shared.
+            task("a", "four".into(), 0, TaskKind::Evaluation, sim(1500.0, -0.0)),
+            task("b", "five".into(), 1, TaskKind::Simulation, sim(1500.0, 0.0)),
+        ];
+        for n in 1..=tasks.len() {
+            let refs: Vec<&crate::plan::Task> = tasks[..n].iter().collect();
+            let (common, own) = entry_metas_split(&refs);
+            assert_eq!(own.len(), n);
+            for (t, o) in refs.iter().zip(&own) {
+                assert_eq!(merge(&common, o), entry_meta(t), "{n} tasks: {}", t.label);
+            }
+            if n == 3 {
+                // What the three share is written once: not the two inputs that differ.
+                let shared = common["fields"].as_object().unwrap();
+                assert!(shared.contains_key("vehicle.sprung_mass"), "{common}");
+                assert!(!shared.contains_key("vehicle.suspension_damping"), "{common}");
+                assert!(!shared.contains_key("inerter.passive.inertance"), "{common}");
+                assert_eq!(own[0]["fields"].as_object().unwrap().len(), 2, "{}", own[0]);
+            }
+        }
+        assert_eq!(entry_metas_split(&[]).1.len(), 0);
     }
 }
