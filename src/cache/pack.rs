@@ -82,6 +82,27 @@ struct IndexEntry {
     checksum: String,
 }
 
+/// A pack index as written: [`IndexFile`] with the metadata, written straight from the
+/// parts (a `json!` tree would copy every entry's metadata once more). Keys in sorted order,
+/// as a JSON map writes them.
+#[derive(serde::Serialize)]
+struct IndexOut<'a> {
+    checksum: &'a str,
+    columns: &'a [String],
+    common: &'a serde_json::Value,
+    entries: Vec<IndexEntryOut<'a>>,
+    format: u64,
+    id: &'a str,
+}
+
+#[derive(serde::Serialize)]
+struct IndexEntryOut<'a> {
+    checksum: &'a str,
+    key: &'a str,
+    meta: &'a serde_json::Value,
+    rows: usize,
+}
+
 /// The metadata part of a pack index.
 #[derive(serde::Deserialize)]
 struct IndexMetas {
@@ -638,7 +659,7 @@ impl Cache {
                 parts.push(part);
             }
             let slices: Vec<&[f64]> = parts.iter().map(Vec::as_slice).collect();
-            let offset = slots.iter().map(|s: &Slot| s.rows).sum();
+            let offset = slots.last().map_or(0, |s: &Slot| s.offset + s.rows);
             slots.push(Slot {
                 key: key.clone(),
                 rows: frame.height(),
@@ -650,17 +671,19 @@ impl Cache {
         let values_sum = content_checksum_of(columns, &slices);
         let id = pack_checksum(&values_sum, &slots)[..32].to_string();
         let rows = slots.iter().map(|s| s.rows).sum();
-        let entries: Vec<serde_json::Value> = slots
+        let entries = slots
             .iter()
             .zip(&own)
-            .map(
-                |(s, meta)| serde_json::json!({"key": s.key, "rows": s.rows, "checksum": s.checksum, "meta": meta}),
-            )
+            .map(|(s, meta)| IndexEntryOut { checksum: &s.checksum, key: &s.key, meta, rows: s.rows })
             .collect();
-        let index = serde_json::json!({
-            "format": PACK_FORMAT, "id": id, "columns": columns, "checksum": values_sum,
-            "common": common, "entries": entries,
-        });
+        let index = IndexOut {
+            checksum: &values_sum,
+            columns,
+            common: &common,
+            entries,
+            format: PACK_FORMAT,
+            id: &id,
+        };
         let unstorable =
             |reason: String| CacheError::Unstorable { key: format!("{PACK_PREFIX}{id}"), reason };
         let mut frame = DataFrame::new(
