@@ -2,8 +2,9 @@
 //! objectives: J1, J3, J5 of a series damper-inerter strut by its Lyapunov equation (ours)
 //! beside the same norms by adaptive quadrature of |T(jw)|^2 over a band wide enough to agree
 //! to 1e-6 (the baseline), and the RMS responses predicted on an ISO 8608 class C road. And
-//! the key of such a candidate, its fields written straight from its serializer (ours) beside
-//! the walk of its `serde_json::Value` (the baseline, the definition the keys are held to).
+//! the key of such a candidate, its sorted leaves hashed as its serializer writes them (ours),
+//! beside the same fields gathered in a map first, and the walk of its `serde_json::Value`
+//! (the baseline, the definition the keys are held to).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use inerterlab::model::linear::{LinearMeasures, LinearQuarterCar, RandomRoadAt};
@@ -57,7 +58,7 @@ fn h2(c: &mut Criterion) {
 }
 
 fn key(c: &mut Criterion) {
-    use inerterlab::plan::{fields_of, fields_of_json, key_of, TaskKind};
+    use inerterlab::plan::{fields_of, fields_of_json, key_of, key_of_inputs, TaskKind};
     let candidate = LinearMeasures {
         vehicle: Vehicle::TABLE3,
         suspension: Suspension::Strut(series_strut()),
@@ -67,7 +68,10 @@ fn key(c: &mut Criterion) {
     };
     let kind = TaskKind::LinearEvaluation;
     assert_eq!(key_of(kind, &fields_of(&candidate)), key_of(kind, &fields_of_json(&candidate)));
+    assert_eq!(key_of_inputs(kind, &candidate), key_of(kind, &fields_of_json(&candidate)));
     let mut group = c.benchmark_group("candidate_key");
+    // What a task is keyed with: the sorted leaves hashed, no map built.
+    group.bench_function("leaves", |b| b.iter(|| key_of_inputs(kind, black_box(&candidate))));
     group.bench_function("direct", |b| b.iter(|| key_of(kind, &fields_of(black_box(&candidate)))));
     group.bench_function("json_value", |b| b.iter(|| key_of(kind, &fields_of_json(black_box(&candidate)))));
     group.finish();
