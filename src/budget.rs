@@ -149,7 +149,7 @@ fn simulation_cost(sim: &crate::model::quarter_car::Simulation, kind: TaskKind) 
 
 /// The estimate of one task, from its inputs alone.
 pub fn cost(task: &Task) -> Cost {
-    match &task.input {
+    match &*task.input {
         TaskInput::Sweep { omega, .. } => {
             let n = omega.len() as u64;
             Cost {
@@ -494,7 +494,7 @@ mod tests {
             label: "l".into(),
             series: 0,
             kind: TaskKind::Simulation,
-            input: TaskInput::Simulation(sim),
+            input: Box::new(TaskInput::Simulation(sim)),
             key: String::new(),
         };
         let peak = cost(&task).peak;

@@ -180,7 +180,7 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
 /// The columns of this task's frame: its kind's, but a linear evaluation without a road has
 /// only the H2 measures.
 pub fn task_columns(task: &Task) -> &'static [&'static str] {
-    match &task.input {
+    match &*task.input {
         TaskInput::Linear(m) if m.road.is_none() => &LINEAR_COLUMNS[..3],
         _ => frame_columns(task.kind),
     }
@@ -235,7 +235,9 @@ pub struct Task {
     /// Which series of the study the task feeds (its index).
     pub series: usize,
     pub kind: TaskKind,
-    pub input: TaskInput,
+    /// Boxed: 100,000 tasks of an optimisation are moved from list to list, and the inputs
+    /// are most of a task's bytes.
+    pub input: Box<TaskInput>,
     /// [`key_of`] the task's [`Task::fields`].
     pub key: String,
 }
@@ -399,14 +401,14 @@ impl serde::Serialize for TaskInput {
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     let key = key_of_inputs(kind, &input);
-    Task { study: study.to_string(), label, series, kind, input, key }
+    Task { study: study.to_string(), label, series, kind, input: Box::new(input), key }
 }
 
 impl Task {
     /// The resolved inputs the key was made of, found again from the inputs (wanted only to
     /// store an entry's metadata or to say why it reruns, so not kept with every task).
     pub fn fields(&self) -> Fields {
-        fields_of(&self.input)
+        fields_of(&*self.input)
     }
 }
 

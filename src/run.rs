@@ -107,7 +107,7 @@ pub fn load(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<Study>, SpecError> {
 }
 
 fn expected_rows(task: &Task) -> usize {
-    match (&task.input, task.kind) {
+    match (&*task.input, task.kind) {
         (TaskInput::Sweep { omega, .. }, _) => omega.len(),
         (TaskInput::Simulation(_), TaskKind::SuspensionPoint | TaskKind::Evaluation) => 1,
         (TaskInput::Simulation(sim), _) => sim.sample_count(),
@@ -144,7 +144,7 @@ fn source_of(cache: &Cache, task: &Task) -> Option<SeriesSource> {
 /// The whole time series of a series task (`TaskKind::Simulation`): what is streamed to the
 /// cache a chunk at a time.
 fn series_simulation(task: &Task) -> Option<&quarter_car::Simulation> {
-    match (&task.input, task.kind) {
+    match (&*task.input, task.kind) {
         (TaskInput::Simulation(sim), TaskKind::Simulation) => Some(sim),
         _ => None,
     }
@@ -184,7 +184,7 @@ fn streamed_summary(
 /// Computes one task's frame with the model (no cache involved): a series task's whole.
 pub fn compute(task: &Task) -> Result<DataFrame, String> {
     let names = task_columns(task);
-    match (&task.input, task.kind) {
+    match (&*task.input, task.kind) {
         (TaskInput::Sweep { design, omega }, _) => {
             let states: Vec<_> = omega.iter().map(|&w| design.state_at(w)).collect();
             let col = |f: fn(&crate::model::flywheel::FlywheelState) -> f64| states.iter().map(f).collect();

@@ -1044,7 +1044,7 @@ impl OptimisationStudy {
                     label: task.label,
                     series: companions.len() + i,
                     kind: task.kind,
-                    input: task.input,
+                    input: *task.input,
                 }
             })
             .collect()
