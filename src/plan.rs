@@ -462,7 +462,10 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 /// by field (a field is shared when every task has it with the same bits), so a pack of one
 /// generation writes its candidates' common inputs once, and only the variables for each.
 pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json::Value>) {
+    use serde_json::{Map, Value};
+    let Some(first) = tasks.first() else { return (Value::Null, Vec::new()) };
     let fields: Vec<Fields> = tasks.iter().map(|t| t.fields()).collect();
+    // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
     let same = |a: &Field, b: &Field| match (a, b) {
         (Field::Num(x), Field::Num(y)) => x.to_bits() == y.to_bits(),
         (Field::Nums(x), Field::Nums(y)) => {
@@ -470,54 +473,46 @@ pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json:
         }
         _ => a == b,
     };
-    let shared: Vec<&String> = match fields.split_first() {
-        Some((first, rest)) => first
-            .iter()
-            .filter(|(path, f)| rest.iter().all(|o| o.get(*path).is_some_and(|g| same(f, g))))
-            .map(|(path, _)| path)
-            .collect(),
-        None => Vec::new(),
+    // Sorted, as the first task's fields are.
+    let shared: Vec<&String> = fields[0]
+        .iter()
+        .filter(|(path, f)| fields[1..].iter().all(|o| o.get(*path).is_some_and(|g| same(f, g))))
+        .map(|(path, _)| path)
+        .collect();
+    let to_json = |pairs: &mut dyn Iterator<Item = (&String, &Field)>| -> Map<String, Value> {
+        pairs.map(|(k, v)| (k.clone(), v.to_json())).collect()
     };
-    let json =
-        |pairs: &mut dyn Iterator<Item = (&String, &Field)>| -> serde_json::Map<String, serde_json::Value> {
-            pairs.map(|(k, v)| (k.clone(), v.to_json())).collect()
-        };
-    let common_fields = match fields.first() {
-        Some(first) => json(&mut shared.iter().map(|p| (*p, &first[*p]))),
-        None => serde_json::Map::new(),
-    };
-    let text = |s: &str| serde_json::Value::String(s.to_string());
-    let (kind, study) = match tasks.first() {
-        Some(t) => (text(t.kind.as_str()), text(&t.study)),
-        None => (serde_json::Value::Null, serde_json::Value::Null),
-    };
-    let mut common = serde_json::json!({ "model_version": MODEL_VERSION, "fields": common_fields });
+    let common_fields = to_json(&mut shared.iter().map(|p| (*p, &fields[0][*p])));
+    let mut common = Map::new();
+    common.insert("model_version".into(), MODEL_VERSION.into());
+    common.insert("fields".into(), Value::Object(common_fields));
     // A kind or study the tasks do not all share goes with each task, as the label does.
-    let shares = |of: fn(&Task) -> &str| tasks.iter().all(|t| of(t) == of(tasks[0]));
-    let kind_shared = !tasks.is_empty() && shares(|t| t.kind.as_str());
-    let study_shared = !tasks.is_empty() && shares(|t| t.study.as_str());
+    let kind_shared = tasks.iter().all(|t| t.kind == first.kind);
+    let study_shared = tasks.iter().all(|t| t.study == first.study);
     if kind_shared {
-        common["kind"] = kind;
+        common.insert("kind".into(), first.kind.as_str().into());
     }
     if study_shared {
-        common["study"] = study;
+        common.insert("study".into(), first.study.as_str().into());
     }
     let own = tasks
         .iter()
         .zip(&fields)
         .map(|(t, f)| {
-            let mine = json(&mut f.iter().filter(|(path, _)| shared.binary_search(path).is_err()));
-            let mut o = serde_json::json!({ "label": t.label, "fields": mine });
+            let mut own = Map::new();
+            own.insert("label".into(), t.label.as_str().into());
+            let mine = to_json(&mut f.iter().filter(|(path, _)| shared.binary_search(path).is_err()));
+            own.insert("fields".into(), Value::Object(mine));
             if !kind_shared {
-                o["kind"] = text(t.kind.as_str());
+                own.insert("kind".into(), t.kind.as_str().into());
             }
             if !study_shared {
-                o["study"] = text(&t.study);
+                own.insert("study".into(), t.study.as_str().into());
             }
-            o
+            Value::Object(own)
         })
         .collect();
-    (common, own)
+    (Value::Object(common), own)
 }
 
 /// Why a task whose last computation (for its study and label) had `meta` as sidecar
