@@ -466,9 +466,9 @@ impl<'c, 't> Packer<'c, 't> {
 
     /// A pack per set of columns, the metadata split at the inputs (`plan::entry_metas_split`).
     fn store(&self, batch: Vec<Pending<'t>>) -> Result<(), RunError> {
-        let mut groups: BTreeMap<Vec<&str>, Vec<Pending<'t>>> = BTreeMap::new();
+        let mut groups: BTreeMap<&[&str], Vec<Pending<'t>>> = BTreeMap::new();
         for (task, frame) in batch {
-            groups.entry(task_columns(task).to_vec()).or_default().push((task, frame));
+            groups.entry(task_columns(task)).or_default().push((task, frame));
         }
         for group in groups.into_values() {
             let tasks: Vec<&Task> = group.iter().map(|(t, _)| *t).collect();

@@ -15,7 +15,7 @@
 use super::{content_checksum_of, first_non_finite, footer_fits, io, valid_key, Cache, CacheError, Entry};
 use crate::safe_fs::{self, Links};
 use polars::prelude::*;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::HashMap;
 use std::fs;
 use std::path::Path;
 use std::sync::{Arc, OnceLock, PoisonError, RwLock};
@@ -555,33 +555,6 @@ impl Cache {
         self.packs.slots(&self.dir, key).first().map(|(pack, slot)| pack.entry(&self.dir, *slot))
     }
 
-    /// Stores many results, packing the [`packable`] ones (one pack
-    /// per set of columns) and putting the rest as loose entries; returns each as read back.
-    pub fn put_many(
-        &self,
-        items: &[(String, DataFrame, serde_json::Value)],
-    ) -> Result<Vec<DataFrame>, CacheError> {
-        let mut out: Vec<Option<DataFrame>> = vec![None; items.len()];
-        let mut groups: BTreeMap<Vec<String>, Vec<usize>> = BTreeMap::new();
-        for (i, (key, frame, meta)) in items.iter().enumerate() {
-            if !packable(frame) {
-                out[i] = Some(self.put(key, frame, meta.clone())?);
-            } else {
-                let columns = frame.get_column_names().iter().map(|c| c.to_string()).collect();
-                groups.entry(columns).or_default().push(i);
-            }
-        }
-        for (columns, members) in groups {
-            let metas: Vec<&serde_json::Value> = members.iter().map(|&i| &items[i].2).collect();
-            let (common, own) = split_common(&metas);
-            let frames = members.iter().map(|&i| (&items[i].0, &items[i].1));
-            for (&i, frame) in members.iter().zip(self.write_and_read_back(&columns, frames, common, own)?) {
-                out[i] = Some(frame);
-            }
-        }
-        Ok(out.into_iter().flatten().collect())
-    }
-
     /// Stores one-row results that share their columns as one pack, their metadata given
     /// already split into what they share and each one's own part (see [`merge`]); returns
     /// each as read back.
@@ -591,34 +564,13 @@ impl Cache {
         common: serde_json::Value,
         own: Vec<serde_json::Value>,
     ) -> Result<Vec<DataFrame>, CacheError> {
-        let Some((first_key, first)) = items.first() else { return Ok(Vec::new()) };
+        let Some((_, first)) = items.first() else { return Ok(Vec::new()) };
+        if let Some((key, _)) = items.iter().find(|(_, frame)| !packable(frame)) {
+            let reason = "not summary-sized: one row of at most 64 columns is packed".to_string();
+            return Err(CacheError::Unstorable { key: key.clone(), reason });
+        }
         let columns: Vec<String> = first.get_column_names().iter().map(|c| c.to_string()).collect();
-        for (key, frame) in items {
-            let names = frame.get_column_names();
-            if !packable(frame)
-                || names.len() != columns.len()
-                || names.iter().zip(&columns).any(|(a, b)| a.as_str() != b)
-            {
-                let reason = format!("packed with {first_key}, whose columns differ, or not summary-sized");
-                return Err(CacheError::Unstorable { key: key.clone(), reason });
-            }
-        }
-        if own.len() != items.len() {
-            let reason = format!("{} metadata parts for {} results", own.len(), items.len());
-            return Err(CacheError::Unstorable { key: first_key.clone(), reason });
-        }
-        self.write_and_read_back(&columns, items.iter().map(|(k, f)| (k, f)), common, own)
-    }
-
-    /// [`Cache::write_pack`], then every entry read back from the pack.
-    fn write_and_read_back<'a>(
-        &self,
-        columns: &[String],
-        items: impl Iterator<Item = (&'a String, &'a DataFrame)>,
-        common: serde_json::Value,
-        own: Vec<serde_json::Value>,
-    ) -> Result<Vec<DataFrame>, CacheError> {
-        let pack = self.write_pack(columns, items, common, own)?;
+        let pack = self.write_pack(&columns, items.iter().map(|(k, f)| (k, f)), common, own)?;
         (0..pack.slots.len())
             .map(|slot| {
                 pack.frame(&self.dir, slot).map_err(|reason| CacheError::Unstorable {
@@ -645,6 +597,10 @@ impl Cache {
             if !valid_key(key) {
                 return Err(unstorable("a key must be lowercase hex".into()));
             }
+            let names = frame.get_column_names();
+            if names.len() != columns.len() || names.iter().zip(columns).any(|(a, b)| a.as_str() != b) {
+                return Err(unstorable(format!("its columns {names:?} are not the pack's {columns:?}")));
+            }
             if let Some(bad) = first_non_finite(frame) {
                 return Err(unstorable(format!("a result must be finite: {bad}")));
             }
@@ -666,6 +622,11 @@ impl Cache {
                 offset,
                 checksum: content_checksum_of(columns, &slices),
             });
+        }
+        if own.len() != slots.len() {
+            let reason = format!("{} metadata parts for {} results", own.len(), slots.len());
+            let key = slots.first().map_or_else(String::new, |s: &Slot| s.key.clone());
+            return Err(CacheError::Unstorable { key, reason });
         }
         let slices: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
         let values_sum = content_checksum_of(columns, &slices);

@@ -162,6 +162,20 @@ impl SignalStream {
     }
 }
 
+/// One sample `sv` (the transient in the peak's sign) at time `t`, up to the peak: the first
+/// crossing of each rise level, linear between samples, and the sample kept as the previous.
+fn rise_sample(levels: &mut [(f64, Option<f64>); 2], previous: &mut Option<(f64, f64)>, t: f64, sv: f64) {
+    for (level, crossing) in levels.iter_mut() {
+        if crossing.is_none() && sv >= *level {
+            *crossing = Some(match *previous {
+                None => t,
+                Some((tp, u)) => tp + (*level - u) / (sv - u) * (t - tp),
+            });
+        }
+    }
+    *previous = Some((t, sv));
+}
+
 impl SignalSecondPass {
     /// The next sample, as given to the first pass.
     pub fn push(&mut self, t: f64, x: f64) {
@@ -170,17 +184,7 @@ impl SignalSecondPass {
         self.count += 1;
         if let Some((p, peak_value)) = self.first.best {
             if i <= p {
-                // First crossings of each level (sign of the peak), linear between samples.
-                let sv = peak_value.signum() * v;
-                for (level, crossing) in &mut self.levels {
-                    if crossing.is_none() && sv >= *level {
-                        *crossing = Some(match self.previous {
-                            None => t,
-                            Some((tp, u)) => tp + (*level - u) / (sv - u) * (t - tp),
-                        });
-                    }
-                }
-                self.previous = Some((t, sv));
+                rise_sample(&mut self.levels, &mut self.previous, t, peak_value.signum() * v);
                 if i == p {
                     self.until_time = Some(t);
                 }
@@ -208,16 +212,7 @@ impl SignalSecondPass {
         let v = |k: usize| if first.step_after_first_sample && k == start { 0.0 } else { x[k] };
         if let Some((p, peak_value)) = first.best {
             for (k, &t) in time.iter().enumerate().take(start + p + 1).skip(start) {
-                let sv = peak_value.signum() * v(k);
-                for (level, crossing) in &mut self.levels {
-                    if crossing.is_none() && sv >= *level {
-                        *crossing = Some(match self.previous {
-                            None => t,
-                            Some((tp, u)) => tp + (*level - u) / (sv - u) * (t - tp),
-                        });
-                    }
-                }
-                self.previous = Some((t, sv));
+                rise_sample(&mut self.levels, &mut self.previous, t, peak_value.signum() * v(k));
                 if self.levels.iter().all(|(_, c)| c.is_some()) {
                     break;
                 }
