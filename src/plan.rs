@@ -464,7 +464,9 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json::Value>) {
     use serde_json::{Map, Value};
     let Some(first) = tasks.first() else { return (Value::Null, Vec::new()) };
-    let fields: Vec<Fields> = tasks.iter().map(|t| t.fields()).collect();
+    // Each task's fields as one sorted list, not a map: a pack of a generation splits 100 of them.
+    let sorted: Vec<SortedFields> = tasks.iter().map(|t| SortedFields::of(&*t.input)).collect();
+    let lists: Vec<Vec<(&str, &Field)>> = sorted.iter().map(SortedFields::list).collect();
     // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
     let same = |a: &Field, b: &Field| match (a, b) {
         (Field::Num(x), Field::Num(y)) => x.to_bits() == y.to_bits(),
@@ -473,19 +475,26 @@ pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json:
         }
         _ => a == b,
     };
+    // `path` in a sorted list, looked for at `at` first: tasks of one study list the same paths.
+    fn find<'a>(list: &[(&str, &'a Field)], at: usize, path: &str) -> Option<&'a Field> {
+        match list.get(at) {
+            Some(&(p, f)) if p == path => Some(f),
+            _ => list.binary_search_by(|(p, _)| (*p).cmp(path)).ok().map(|i| list[i].1),
+        }
+    }
     // Sorted, as the first task's fields are.
-    let shared: Vec<&String> = fields[0]
+    let shared: Vec<(&str, &Field)> = lists[0]
         .iter()
-        .filter(|(path, f)| fields[1..].iter().all(|o| o.get(*path).is_some_and(|g| same(f, g))))
-        .map(|(path, _)| path)
+        .enumerate()
+        .filter(|&(at, &(path, f))| lists[1..].iter().all(|o| find(o, at, path).is_some_and(|g| same(f, g))))
+        .map(|(_, &pair)| pair)
         .collect();
-    let to_json = |pairs: &mut dyn Iterator<Item = (&String, &Field)>| -> Map<String, Value> {
-        pairs.map(|(k, v)| (k.clone(), v.to_json())).collect()
+    let to_json = |pairs: &mut dyn Iterator<Item = &(&str, &Field)>| -> Map<String, Value> {
+        pairs.map(|(k, v)| (k.to_string(), v.to_json())).collect()
     };
-    let common_fields = to_json(&mut shared.iter().map(|p| (*p, &fields[0][*p])));
     let mut common = Map::new();
     common.insert("model_version".into(), MODEL_VERSION.into());
-    common.insert("fields".into(), Value::Object(common_fields));
+    common.insert("fields".into(), Value::Object(to_json(&mut shared.iter())));
     // A kind or study the tasks do not all share goes with each task, as the label does.
     let kind_shared = tasks.iter().all(|t| t.kind == first.kind);
     let study_shared = tasks.iter().all(|t| t.study == first.study);
@@ -495,13 +504,14 @@ pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json:
     if study_shared {
         common.insert("study".into(), first.study.as_str().into());
     }
+    let is_shared = |path: &str| shared.binary_search_by(|(p, _)| (*p).cmp(path)).is_ok();
     let own = tasks
         .iter()
-        .zip(&fields)
-        .map(|(t, f)| {
+        .zip(&lists)
+        .map(|(t, list)| {
             let mut own = Map::new();
             own.insert("label".into(), t.label.as_str().into());
-            let mine = to_json(&mut f.iter().filter(|(path, _)| shared.binary_search(path).is_err()));
+            let mine = to_json(&mut list.iter().filter(|(path, _)| !is_shared(path)));
             own.insert("fields".into(), Value::Object(mine));
             if !kind_shared {
                 own.insert("kind".into(), t.kind.as_str().into());
@@ -513,6 +523,29 @@ pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json:
         })
         .collect();
     (Value::Object(common), own)
+}
+
+/// A task's fields as one list sorted by path: the direct form's, or the JSON walk's where
+/// that form does not mirror the inputs ([`fields_of`] as a list, without a map).
+enum SortedFields {
+    Direct(fields::Sink),
+    Walked(Fields),
+}
+
+impl SortedFields {
+    fn of(inputs: &impl serde::Serialize) -> SortedFields {
+        match fields::direct(inputs) {
+            Ok(sink) => SortedFields::Direct(sink),
+            Err(_) => SortedFields::Walked(fields_of_json(inputs)),
+        }
+    }
+
+    fn list(&self) -> Vec<(&str, &Field)> {
+        match self {
+            SortedFields::Direct(sink) => sink.sorted().collect(),
+            SortedFields::Walked(map) => map.iter().map(|(k, v)| (k.as_str(), v)).collect(),
+        }
+    }
 }
 
 /// Why a task whose last computation (for its study and label) had `meta` as sidecar

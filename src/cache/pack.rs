@@ -761,6 +761,14 @@ mod tests {
             // -0 and 0 key alike but are written differently: never shared.
             task("a", "four".into(), 0, TaskKind::Evaluation, sim(1500.0, -0.0)),
             task("b", "five".into(), 1, TaskKind::Simulation, sim(1500.0, 0.0)),
+            // Other paths (no inertance): the lists no longer line up field for field.
+            task(
+                "a",
+                "six".into(),
+                0,
+                TaskKind::Evaluation,
+                TaskInput::Simulation(Simulation::paper(Inerter::None)),
+            ),
         ];
         for n in 1..=tasks.len() {
             let refs: Vec<&crate::plan::Task> = tasks[..n].iter().collect();
