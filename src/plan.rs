@@ -462,10 +462,21 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 /// by field (a field is shared when every task has it with the same bits), so a pack of one
 /// generation writes its candidates' common inputs once, and only the variables for each.
 pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json::Value>) {
+    let sorted: Vec<SortedFields> = tasks.iter().map(|t| SortedFields::of(t)).collect();
+    entry_metas_split_sorted(tasks, &sorted)
+}
+
+/// [`entry_metas_split`] of tasks whose fields were listed beforehand (`sorted[i]` of
+/// `tasks[i]`): a run lists each on the core that computed it, and splits a pack's worth at
+/// once.
+pub fn entry_metas_split_sorted(
+    tasks: &[&Task],
+    sorted: &[SortedFields],
+) -> (serde_json::Value, Vec<serde_json::Value>) {
     use serde_json::{Map, Value};
     let Some(first) = tasks.first() else { return (Value::Null, Vec::new()) };
+    assert_eq!(tasks.len(), sorted.len(), "a field list per task");
     // Each task's fields as one sorted list, not a map: a pack of a generation splits 100 of them.
-    let sorted: Vec<SortedFields> = tasks.iter().map(|t| SortedFields::of(&*t.input)).collect();
     let lists: Vec<Vec<(&str, &Field)>> = sorted.iter().map(SortedFields::list).collect();
     // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
     let same = |a: &Field, b: &Field| match (a, b) {
@@ -526,24 +537,27 @@ pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json:
 }
 
 /// A task's fields as one list sorted by path: the direct form's, or the JSON walk's where
-/// that form does not mirror the inputs ([`fields_of`] as a list, without a map).
-enum SortedFields {
+/// that form does not mirror the inputs ([`Task::fields`] as a list, without a map).
+pub struct SortedFields(Sorted);
+
+enum Sorted {
     Direct(fields::Sink),
     Walked(Fields),
 }
 
 impl SortedFields {
-    fn of(inputs: &impl serde::Serialize) -> SortedFields {
-        match fields::direct(inputs) {
-            Ok(sink) => SortedFields::Direct(sink),
-            Err(_) => SortedFields::Walked(fields_of_json(inputs)),
-        }
+    pub fn of(task: &Task) -> SortedFields {
+        let inputs = &*task.input;
+        SortedFields(match fields::direct(inputs) {
+            Ok(sink) => Sorted::Direct(sink),
+            Err(_) => Sorted::Walked(fields_of_json(inputs)),
+        })
     }
 
     fn list(&self) -> Vec<(&str, &Field)> {
-        match self {
-            SortedFields::Direct(sink) => sink.sorted().collect(),
-            SortedFields::Walked(map) => map.iter().map(|(k, v)| (k.as_str(), v)).collect(),
+        match &self.0 {
+            Sorted::Direct(sink) => sink.sorted().collect(),
+            Sorted::Walked(map) => map.iter().map(|(k, v)| (k.as_str(), v)).collect(),
         }
     }
 }

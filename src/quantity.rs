@@ -114,10 +114,9 @@ impl SummaryStream {
     /// its samples in order, so chunks fed one after another give the numbers of the whole.
     pub fn push_columns(&mut self, time: &[f64], signals: [&[f64]; 3], inertance: &[f64]) {
         for (stream, x) in self.signals.iter_mut().zip(signals) {
-            time.iter().zip(x).for_each(|(&t, &v)| stream.push(t, v));
+            stream.push_slice(time, x);
         }
-        let ride = &mut self.ride;
-        time.iter().zip(signals[0]).zip(signals[1]).for_each(|((&t, &a), &f)| ride.push(t, a, f));
+        self.ride.push_columns(time, signals[0], signals[1]);
         self.inertance = inertance.iter().fold(self.inertance, |(lo, hi), &b| (lo.min(b), hi.max(b)));
     }
 

@@ -439,8 +439,9 @@ struct Packer<'c, 't> {
     done: Mutex<Vec<(String, DataFrame)>>,
 }
 
-/// A result waiting for its pack, and its task (whose inputs are the entry's metadata).
-type Pending<'t> = (&'t Task, DataFrame);
+/// A result waiting for its pack, its task and the task's fields (the entry's metadata),
+/// listed on the core that computed it.
+type Pending<'t> = (&'t Task, DataFrame, plan::SortedFields);
 
 const PACK_BATCH: usize = 4096;
 const PACK_EVERY: Duration = Duration::from_secs(2);
@@ -452,9 +453,10 @@ impl<'c, 't> Packer<'c, 't> {
 
     /// Queues one result; stores the queue when it is due.
     fn push(&self, task: &'t Task, frame: DataFrame) -> Result<(), RunError> {
+        let fields = plan::SortedFields::of(task);
         let batch = {
             let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
-            pending.0.push((task, frame));
+            pending.0.push((task, frame, fields));
             if pending.0.len() < PACK_BATCH && pending.1.elapsed() < PACK_EVERY {
                 return Ok(());
             }
@@ -467,14 +469,14 @@ impl<'c, 't> Packer<'c, 't> {
     /// A pack per set of columns, the metadata split at the inputs (`plan::entry_metas_split`).
     fn store(&self, batch: Vec<Pending<'t>>) -> Result<(), RunError> {
         let mut groups: BTreeMap<&[&str], Vec<Pending<'t>>> = BTreeMap::new();
-        for (task, frame) in batch {
-            groups.entry(task_columns(task)).or_default().push((task, frame));
+        for pending in batch {
+            groups.entry(task_columns(pending.0)).or_default().push(pending);
         }
         for group in groups.into_values() {
-            let tasks: Vec<&Task> = group.iter().map(|(t, _)| *t).collect();
-            let (common, own) = plan::entry_metas_split(&tasks);
-            let items: Vec<(String, DataFrame)> =
-                group.into_iter().map(|(t, f)| (t.key.clone(), f)).collect();
+            let (tasks, (frames, fields)): (Vec<&Task>, (Vec<DataFrame>, Vec<plan::SortedFields>)) =
+                group.into_iter().map(|(t, f, s)| (t, (f, s))).unzip();
+            let (common, own) = plan::entry_metas_split_sorted(&tasks, &fields);
+            let items: Vec<(String, DataFrame)> = tasks.iter().map(|t| t.key.clone()).zip(frames).collect();
             let frames = self.cache.put_pack(&items, common, own)?;
             let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
             done.extend(items.into_iter().map(|(key, _)| key).zip(frames));

@@ -160,6 +160,30 @@ impl WkStream {
         output(&self.x, &self.residues)
     }
 
+    /// [`WkStream::push`] of each sample in turn, the weighted values appended to `out`: the
+    /// same numbers, with the modes' states held in registers for the run of samples.
+    pub fn push_slice(&mut self, time: &[f64], u: &[f64], out: &mut Vec<f64>) {
+        let n = time.len().min(u.len());
+        let mut k = 0;
+        // The first two samples set the interval and the filter.
+        while k < n && self.filter.is_none() {
+            out.push(self.push(time[k], u[k]));
+            k += 1;
+        }
+        let (Some(filter), Some((_, mut previous))) = (&self.filter, self.previous) else { return };
+        if k == n {
+            return;
+        }
+        let mut x = self.x;
+        for &next in &u[k..n] {
+            filter.advance(&mut x, previous, next);
+            previous = next;
+            out.push(output(&x, &self.residues));
+        }
+        self.x = x;
+        self.previous = Some((time[n - 1], previous));
+    }
+
     /// The sample interval: that of the first two samples, 1 s with fewer.
     pub fn dt(&self) -> f64 {
         self.dt.unwrap_or(1.0)

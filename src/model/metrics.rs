@@ -154,6 +154,47 @@ impl SignalStream {
         self.count += 1;
     }
 
+    /// [`SignalStream::push`] of each sample in turn (the same numbers, to the bit): the
+    /// window cut once, the first sample (which may stand for the rest value) pushed alone,
+    /// then a loop whose state stays in registers. A largest |x| is kept with `>` rather than
+    /// `f64::max`: the same for values that are never -0, and a NaN is never kept by either.
+    pub fn push_slice(&mut self, time: &[f64], x: &[f64]) {
+        let n = time.len().min(x.len());
+        let measured = window_range(&time[..n], self.window);
+        let t0 = time.get(measured.start).copied();
+        let x = &x[measured];
+        let (Some((&x0, rest)), Some(t0)) = (x.split_first(), t0) else { return };
+        let rest = if self.count == 0 {
+            self.push(t0, x0);
+            rest
+        } else {
+            x
+        };
+        let Some(&last) = rest.last() else { return };
+        let (mut rms, mut peak, mut best_abs, mut best, mut since_best, mut transient_peak) =
+            (self.rms, self.peak, self.best_abs, self.best, self.since_best, self.transient_peak);
+        for (i, &v) in (self.count..).zip(rest) {
+            rms.push(v);
+            let size = v.abs();
+            if size > peak {
+                peak = size;
+            }
+            if size > best_abs {
+                best_abs = size;
+                best = Some((i, v));
+                since_best = [0.0; 2];
+            }
+            since_best = [since_best[0].max(-v * 1.0), since_best[1].max(-v * -1.0)];
+            if size > transient_peak {
+                transient_peak = size;
+            }
+        }
+        (self.rms, self.peak, self.best_abs, self.best, self.since_best, self.transient_peak) =
+            (rms, peak, best_abs, best, since_best, transient_peak);
+        self.last = last;
+        self.count += rest.len();
+    }
+
     /// Ready for the second pass, over the same samples.
     pub fn second_pass(self) -> SignalSecondPass {
         let pk = self.best.map_or(0.0, |(_, v)| v.abs());
@@ -384,6 +425,30 @@ impl RideStream {
         self.weighted_peak = self.weighted_peak.max(aw.abs());
         self.dose.push(aw);
         self.tire_rms.push(dynamic_tire_load);
+    }
+
+    /// [`RideStream::push`] of each sample in turn: the filter over the run of samples first,
+    /// then each measure over the weighted values (each still summed in sample order, so the
+    /// numbers are the same to the bit), its state in registers rather than behind a call.
+    pub fn push_columns(&mut self, time: &[f64], body_acceleration: &[f64], dynamic_tire_load: &[f64]) {
+        const CHUNK: usize = 1024;
+        let n = time.len().min(body_acceleration.len()).min(dynamic_tire_load.len());
+        let mut weighted = Vec::with_capacity(CHUNK.min(n));
+        for start in (0..n).step_by(CHUNK) {
+            let end = (start + CHUNK).min(n);
+            weighted.clear();
+            self.wk.push_slice(&time[start..end], &body_acceleration[start..end], &mut weighted);
+            let measured = window_range(&time[start..end], self.window);
+            let (mut rms, mut peak, mut dose, mut tire) =
+                (self.weighted_rms, self.weighted_peak, self.dose, self.tire_rms);
+            for (&aw, &f) in weighted[measured.clone()].iter().zip(&dynamic_tire_load[start..end][measured]) {
+                rms.push(aw);
+                peak = peak.max(aw.abs());
+                dose.push(aw);
+                tire.push(f);
+            }
+            (self.weighted_rms, self.weighted_peak, self.dose, self.tire_rms) = (rms, peak, dose, tire);
+        }
     }
 
     pub fn finish(&self) -> RideMetrics {
