@@ -441,3 +441,36 @@ fn unsupported_places_of_the_variable_inerter_are_refused() {
     let e = StrutCar::new(v, &two, |_| 0.0).err().unwrap();
     assert!(e.to_string().contains("more than one"), "{e}");
 }
+
+/// The H2 norms are refused exactly when the eigenvalues say a mode does not decay
+/// (Re l >= -1e-9 max(|l|, 1)): Lyapunov's test, which decides most cars without the
+/// eigenvalues, must never give another verdict, near the margin or far from it.
+#[test]
+fn h2_is_refused_exactly_where_the_eigenvalues_say_a_mode_does_not_decay() {
+    let v = Vehicle::TABLE3;
+    let decays = |car: &LinearQuarterCar| {
+        car.eigenvalues().iter().all(|l| !l.re.is_nan() && l.re < -1e-9 * l.norm().max(1.0))
+    };
+    let mut verdicts = [0, 0];
+    let mut check = |car: &LinearQuarterCar, what: &str| {
+        let expected = decays(car);
+        assert_eq!(car.h2(5e-7, 25.0).is_ok(), expected, "{what}: eigenvalues {:?}", car.eigenvalues());
+        verdicts[usize::from(expected)] += 1;
+    };
+    // Damping near zero: the body mode's damping ratio crosses the 1e-9 margin.
+    for k in 0..=60 {
+        let c = 10f64.powf(-9.0 + 7.0 * f64::from(k) / 60.0);
+        let strut = parallel(vec![spring(22000.0), series(vec![damper(c), inerter(300.0)]), damper(c)]);
+        check(&LinearQuarterCar::with_strut(&v, &strut).unwrap(), &format!("damping {c}"));
+    }
+    // Every eigenvalue moved by -s (A - s I): stable, unstable and between.
+    let base = LinearQuarterCar::with_strut(&v, &parallel(vec![spring(22000.0), damper(1500.0)])).unwrap();
+    let n = base.states();
+    for k in 0..=200 {
+        let s = -60.0 + 65.0 * f64::from(k) / 200.0;
+        let mut car = base.clone();
+        car.a -= nalgebra::DMatrix::<f64>::identity(n, n) * s;
+        check(&car, &format!("shift {s}"));
+    }
+    assert!(verdicts[0] > 10 && verdicts[1] > 10, "both verdicts met: {verdicts:?}");
+}
