@@ -479,51 +479,9 @@ impl LinearQuarterCar {
         }
     }
 
-    /// The controllability Gramian P: A P + P A^T + B B^T = 0 (Kronecker form, LU), for an A
-    /// whose every mode decays ([`LinearQuarterCar::check_decaying`]).
+    /// The controllability Gramian P: A P + P A^T + B B^T = 0 (Kronecker form, LU).
     fn gramian(&self) -> Result<DMatrix<f64>, LinearError> {
         let n = self.states();
-        let id = DMatrix::<f64>::identity(n, n);
-        let k = id.kronecker(&self.a) + self.a.kronecker(&id);
-        let lu = k.lu();
-        let singular = LinearError::NotStable {
-            frequency: f64::NAN,
-            damping_ratio: f64::NAN,
-            why: "the Lyapunov equation is singular",
-        };
-        // A P + P A^T + I = 0 first, on the same factors: it proves the modes decay, mostly
-        // without their eigenvalues.
-        let rhs = DVector::from_iterator(n * n, id.iter().map(|v| -v));
-        let decay = lu.solve(&rhs).map(|p| DMatrix::from_column_slice(n, n, p.as_slice()));
-        self.check_decaying(decay.as_ref())?;
-        let q = &self.b * self.b.transpose();
-        let rhs = DVector::from_iterator(n * n, q.iter().map(|v| -v));
-        let p = lu.solve(&rhs).ok_or(singular)?;
-        Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
-    }
-
-    /// An error unless every eigenvalue l of A has Re l < -1e-9 max(|l|, 1): a mode that does
-    /// not decay has an infinite H2 norm.
-    ///
-    /// Lyapunov's test decides most cases without the eigenvalues: if `p` solves
-    /// A P + P A^T + I = 0 and is positive definite, then for each eigenvalue (left
-    /// eigenvector w) 2 Re(l) w*Pw = -|w|^2, so -Re l >= 1 / (2 lambda_max(P)) >= 1 / (2 tr P),
-    /// and |l| <= ||A||_F. With a tenfold margin for rounding, and the equation's residual
-    /// small, that proves the condition; anything else (an unsolved or indefinite P, a mode
-    /// near the margin) goes to the eigenvalues, whose verdict is the definition.
-    fn check_decaying(&self, p: Option<&DMatrix<f64>>) -> Result<(), LinearError> {
-        if let Some(p) = p {
-            let trace = p.trace();
-            let scale = self.a.norm().max(1.0);
-            let residual = &self.a * p + p * self.a.transpose() + DMatrix::identity(p.nrows(), p.ncols());
-            let proven = trace.is_finite()
-                && 2.0 * trace * 1e-8 * scale < 1.0
-                && residual.norm() < 1e-6
-                && p.clone().symmetric_part().cholesky().is_some();
-            if proven {
-                return Ok(());
-            }
-        }
         for l in self.eigenvalues() {
             let r = l.norm();
             if l.re.is_nan() || l.re >= -1e-9 * r.max(1.0) {
@@ -532,7 +490,16 @@ impl LinearQuarterCar {
                 return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });
             }
         }
-        Ok(())
+        let id = DMatrix::<f64>::identity(n, n);
+        let k = id.kronecker(&self.a) + self.a.kronecker(&id);
+        let q = &self.b * self.b.transpose();
+        let rhs = DVector::from_iterator(n * n, q.iter().map(|v| -v));
+        let p = k.lu().solve(&rhs).ok_or(LinearError::NotStable {
+            frequency: f64::NAN,
+            damping_ratio: f64::NAN,
+            why: "the Lyapunov equation is singular",
+        })?;
+        Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
     }
 
     /// ||T_{w -> y}||_2 of each output (road velocity to body acceleration, dynamic tyre load,

@@ -49,6 +49,22 @@ fn metric_axis(name: &str) -> (String, f64, usize) {
     crate::quantity::metric(name).map_or((name.to_string(), 1.0, 4), |q| (q.axis(), q.scale, q.decimals))
 }
 
+/// The points in drawing order, without those that fall in the cell of an earlier one on a
+/// grid of two pixels of a `size` image spanning `xr` x `yr`: a dot of radius 5 hides any such
+/// point. A 100,000-evaluation optimisation drew 100,000 dots, a 9.5 MB figure.
+fn one_per_cell<'a>(
+    points: impl Iterator<Item = &'a (f64, f64)>,
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+    size: (u32, u32),
+) -> Vec<(f64, f64)> {
+    let cell = |v: f64, r: &std::ops::Range<f64>, pixels: u32| {
+        ((v - r.start) / (r.end - r.start) * f64::from(pixels) / 2.0).floor() as i64
+    };
+    let mut seen = std::collections::HashSet::new();
+    points.filter(|p| seen.insert((cell(p.0, xr, size.0), cell(p.1, yr, size.1)))).copied().collect()
+}
+
 /// Scatter of two objectives: every feasible evaluation faded, the infeasible ones fainter
 /// still, the front drawn as joined points, and labelled reference designs as black marks.
 #[allow(clippy::too_many_arguments)]
@@ -78,9 +94,12 @@ fn front_svg(
     let xr = span(framed.iter().map(|p| p.0).collect());
     let yr = span(framed.iter().map(|p| p.1).collect());
     let inside = |p: &&(f64, f64)| finite(p) && xr.contains(&p.0) && yr.contains(&p.1);
+    const SIZE: (u32, u32) = (1720, 1000);
+    let cloud = one_per_cell(cloud.iter().filter(inside), &xr, &yr, SIZE);
+    let infeasible = one_per_cell(infeasible.iter().filter(inside), &xr, &yr, SIZE);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (1720, 1000)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let mut chart = ChartBuilder::on(&root)
             .margin(24)
@@ -101,15 +120,13 @@ fn front_svg(
             .map_err(|e| err(&e))?;
         let faint = RGBColor(200, 200, 200);
         chart
-            .draw_series(infeasible.iter().filter(inside).map(|&p| Cross::new(p, 5, faint.stroke_width(2))))
+            .draw_series(infeasible.iter().map(|&p| Cross::new(p, 5, faint.stroke_width(2))))
             .map_err(|e| err(&e))?
             .label("Infeasible (a constraint fails)")
             .legend(move |(x, y)| Cross::new((x + 14, y), 6, faint.stroke_width(2)));
         let cloud_colour = RGBColor(150, 170, 190);
         chart
-            .draw_series(
-                cloud.iter().filter(inside).map(|&p| Circle::new(p, 5, cloud_colour.mix(0.45).filled())),
-            )
+            .draw_series(cloud.iter().map(|&p| Circle::new(p, 5, cloud_colour.mix(0.45).filled())))
             .map_err(|e| err(&e))?
             .label("Feasible, dominated")
             .legend(move |(x, y)| Circle::new((x + 14, y), 7, cloud_colour.mix(0.45).filled()));
@@ -219,7 +236,7 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             let svg = front_svg(&id, &xa, &yb, &cloud, &infeasible, &pts, &refs)?;
             let caption = format!("Pareto front: {} against {}", yb, xa);
             let notes = vec![format!(
-                "{} evaluations: {} feasible, {} infeasible (not all inside the axes); {} designs on the front.",
+                "{} evaluations: {} feasible, {} infeasible (not all inside the axes; one dot is drawn for all that fall within two pixels); {} designs on the front.",
                 feasible.len(),
                 cloud.len(),
                 infeasible.len(),
@@ -665,4 +682,17 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
         figures: vec![figure],
         tables: vec![table],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::one_per_cell;
+
+    #[test]
+    fn a_dot_stands_for_the_points_within_two_pixels_and_the_rest_are_kept_in_order() {
+        // A 100 x 10 pixel image over [0, 1] x [0, 1]: cells are 0.02 wide and 0.2 high.
+        let points = [(0.001, 0.5), (0.019, 0.55), (0.021, 0.5), (0.001, 0.61), (0.001, 0.79), (0.5, 0.5)];
+        let kept = one_per_cell(points.iter(), &(0.0..1.0), &(0.0..1.0), (100, 10));
+        assert_eq!(kept, vec![(0.001, 0.5), (0.021, 0.5), (0.001, 0.61), (0.5, 0.5)]);
+    }
 }
