@@ -443,8 +443,8 @@ fn unsupported_places_of_the_variable_inerter_are_refused() {
 }
 
 /// The H2 norms are refused exactly when the eigenvalues say a mode does not decay
-/// (Re l >= -1e-9 max(|l|, 1)): Lyapunov's test, which decides most cars without the
-/// eigenvalues, must never give another verdict, near the margin or far from it.
+/// (Re l >= -1e-9 max(|l|, 1)), near the margin and far from it: a cheaper check in
+/// `gramian` (Lyapunov's test on its own LU factors was tried) must give the same verdict.
 #[test]
 fn h2_is_refused_exactly_where_the_eigenvalues_say_a_mode_does_not_decay() {
     let v = Vehicle::TABLE3;

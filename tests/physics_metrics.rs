@@ -100,3 +100,88 @@ fn table5_tyre_load_rise_time_is_the_first_sample_interval() {
         assert!((m.rise_time - paper).abs() < 0.01 * paper, "{inerter:?}: {} vs paper {paper}", m.rise_time);
     }
 }
+
+/// The measures over runs of samples (`push_slice`, `push_columns`) are those of `push` on
+/// every sample in turn, to the bit, however the samples are cut: a first run of one sample
+/// (the Wk filter learns its interval from two), empty runs, a window that opens in a later
+/// run, the first sample taken as the rest value, exact zeros and -0 among the samples.
+#[test]
+fn measures_over_runs_of_samples_equal_those_sample_by_sample_to_the_bit() {
+    use inerterlab::model::comfort::WkStream;
+    use inerterlab::model::metrics::{RideStream, SignalStream};
+    let n = 3001;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
+    let signal = |phase: f64, zeros: bool| -> Vec<f64> {
+        time.iter()
+            .enumerate()
+            .map(|(i, &t)| match i % 97 {
+                13 if zeros => 0.0,
+                14 if zeros => -0.0,
+                _ => (-1.3 * t).exp() * (2.0 * PI * 1.7 * t + phase).sin() + 0.01 * ((i * 7919) % 13) as f64,
+            })
+            .collect()
+    };
+    let (a, f) = (signal(0.3, true), signal(2.1, false));
+    let mut state = 7u64;
+    let mut random_cuts = Vec::new();
+    let mut at = 0;
+    while at < n {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let len = ((state >> 33) % 400) as usize;
+        random_cuts.push(len.min(n - at));
+        at += len;
+    }
+    let cuttings = [vec![n], vec![1, 0, 1, 3, 0, 700, n - 705], random_cuts, vec![1; n]];
+    let windows = [None, Some([0.0, 3.0]), Some([0.25, 0.9]), Some([1.2345, 2.5])];
+    for window in windows {
+        for step_after_first_sample in [false, true] {
+            let settings = MetricSettings { window, step_after_first_sample, ..MetricSettings::default() };
+            let mut one = [SignalStream::new(&settings), SignalStream::new(&settings)];
+            let mut ride_one = RideStream::new(3559.0, &settings);
+            let mut wk_one = WkStream::default();
+            let mut weighted_one = Vec::new();
+            for i in 0..n {
+                one[0].push(time[i], a[i]);
+                one[1].push(time[i], f[i]);
+                ride_one.push(time[i], a[i], f[i]);
+                weighted_one.push(wk_one.push(time[i], a[i]));
+            }
+            let signals = [&a, &f];
+            let expected: Vec<SignalMetrics> =
+                one.into_iter().zip(signals).map(|(s, x)| s.second_pass().over(&time, x)).collect();
+            for cuts in &cuttings {
+                let what = format!(
+                    "window {window:?}, step {step_after_first_sample}, cuts {:?}",
+                    &cuts[..cuts.len().min(8)]
+                );
+                let mut runs = [SignalStream::new(&settings), SignalStream::new(&settings)];
+                let mut ride = RideStream::new(3559.0, &settings);
+                let mut wk = WkStream::default();
+                let mut weighted = Vec::new();
+                let mut start = 0;
+                for &len in cuts {
+                    let r = start..start + len;
+                    runs[0].push_slice(&time[r.clone()], &a[r.clone()]);
+                    runs[1].push_slice(&time[r.clone()], &f[r.clone()]);
+                    ride.push_columns(&time[r.clone()], &a[r.clone()], &f[r.clone()]);
+                    wk.push_slice(&time[r.clone()], &a[r.clone()], &mut weighted);
+                    start += len;
+                }
+                assert_eq!(start, n);
+                let bits = |m: &SignalMetrics| {
+                    [m.rms, m.peak, m.rise_time, m.settling_time, m.overshoot].map(f64::to_bits)
+                };
+                for ((run, x), e) in runs.into_iter().zip(signals).zip(&expected) {
+                    assert_eq!(bits(&run.second_pass().over(&time, x)), bits(e), "{what}");
+                }
+                let ride_bits = |m: inerterlab::model::metrics::RideMetrics| {
+                    [m.weighted_rms, m.vdv, m.crest_factor, m.rms_ratio].map(f64::to_bits)
+                };
+                assert_eq!(ride_bits(ride.finish()), ride_bits(ride_one.finish()), "{what}");
+                let w: Vec<u64> = weighted.iter().map(|v| v.to_bits()).collect();
+                let w_one: Vec<u64> = weighted_one.iter().map(|v| v.to_bits()).collect();
+                assert_eq!(w, w_one, "{what}");
+            }
+        }
+    }
+}

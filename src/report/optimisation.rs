@@ -50,7 +50,8 @@ fn metric_axis(name: &str) -> (String, f64, usize) {
 }
 
 /// The points in drawing order, without those that fall in the cell of an earlier one on a
-/// grid of two pixels of a `size` image spanning `xr` x `yr`: a dot of radius 5 hides any such
+/// grid of two pixels of a `size` image spanning `xr` x `yr` (the plot area is a little
+/// smaller, so a cell is under two of its pixels): a dot of radius 5 all but hides such a
 /// point. A 100,000-evaluation optimisation drew 100,000 dots, a 9.5 MB figure.
 fn one_per_cell<'a>(
     points: impl Iterator<Item = &'a (f64, f64)>,
