@@ -302,11 +302,9 @@ pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
 
 /// The key of `inputs`: [`key_of`] their [`fields_of`], without building the map.
 pub fn key_of_inputs(kind: TaskKind, inputs: &impl serde::Serialize) -> String {
-    let bytes = match fields::direct(inputs) {
-        Ok(sink) => canonical_bytes_of(kind, sink.sorted(), sink.len()),
-        Err(_) => canonical_bytes(kind, &fields_of_json(inputs)),
-    };
-    blake3::hash(&bytes).to_hex().to_string()
+    let fields = SortedFields::of_inputs(inputs);
+    let list = fields.list();
+    blake3::hash(&canonical_bytes_of(kind, list.iter().copied(), list.len())).to_hex().to_string()
 }
 
 /// The resolved inputs of a task as (dotted path, value) fields, from their serde form: maps
@@ -317,9 +315,11 @@ pub fn key_of_inputs(kind: TaskKind, inputs: &impl serde::Serialize) -> String {
 /// Written straight from the serializer (`fields.rs`), the same fields as [`fields_of_json`],
 /// which defines them, and which keys whatever the direct form does not mirror.
 pub fn fields_of(inputs: &impl serde::Serialize) -> Fields {
-    match fields::direct(inputs) {
-        Ok(sink) => sink.sorted().map(|(path, field)| (path.to_string(), field.clone())).collect(),
-        Err(_) => fields_of_json(inputs),
+    match SortedFields::of_inputs(inputs).0 {
+        Sorted::Direct(sink) => {
+            sink.sorted().map(|(path, field)| (path.to_string(), field.clone())).collect()
+        }
+        Sorted::Walked(map) => map,
     }
 }
 
@@ -458,26 +458,17 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 }
 
 /// The sidecar metadata of tasks packed together, as what they share and what each has of
-/// its own: `merge(common, own[i])` (`cache::pack`) is `entry_meta(tasks[i])`. Split field
-/// by field (a field is shared when every task has it with the same bits), so a pack of one
-/// generation writes its candidates' common inputs once, and only the variables for each.
-pub fn entry_metas_split(tasks: &[&Task]) -> (serde_json::Value, Vec<serde_json::Value>) {
-    let sorted: Vec<SortedFields> = tasks.iter().map(|t| SortedFields::of(t)).collect();
-    entry_metas_split_sorted(tasks, &sorted)
-}
-
-/// [`entry_metas_split`] of tasks whose fields were listed beforehand (`sorted[i]` of
-/// `tasks[i]`): a run lists each on the core that computed it, and splits a pack's worth at
-/// once.
-pub fn entry_metas_split_sorted(
-    tasks: &[&Task],
-    sorted: &[SortedFields],
-) -> (serde_json::Value, Vec<serde_json::Value>) {
+/// its own: `merge(common, own[i])` (`cache::pack`) is `entry_meta` of the i-th task. Split
+/// field by field (a field is shared when every task has it with the same bits), so a pack of
+/// one generation writes its candidates' common inputs once, and only the variables for each.
+/// Each task comes with its fields listed beforehand ([`SortedFields::of`]): a run lists them
+/// on the core that computed each result.
+pub fn entry_metas_split(pack: &[(&Task, &SortedFields)]) -> (serde_json::Value, Vec<serde_json::Value>) {
     use serde_json::{Map, Value};
-    let Some(first) = tasks.first() else { return (Value::Null, Vec::new()) };
-    assert_eq!(tasks.len(), sorted.len(), "a field list per task");
+    let Some(&(first, _)) = pack.first() else { return (Value::Null, Vec::new()) };
+    let tasks: Vec<&Task> = pack.iter().map(|(t, _)| *t).collect();
     // Each task's fields as one sorted list, not a map: a pack of a generation splits 100 of them.
-    let lists: Vec<Vec<(&str, &Field)>> = sorted.iter().map(SortedFields::list).collect();
+    let lists: Vec<Vec<(&str, &Field)>> = pack.iter().map(|(_, s)| s.list()).collect();
     // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
     let same = |a: &Field, b: &Field| match (a, b) {
         (Field::Num(x), Field::Num(y)) => x.to_bits() == y.to_bits(),
@@ -547,7 +538,11 @@ enum Sorted {
 
 impl SortedFields {
     pub fn of(task: &Task) -> SortedFields {
-        let inputs = &*task.input;
+        SortedFields::of_inputs(&*task.input)
+    }
+
+    /// The one place the direct form is chosen, and the JSON walk where it does not mirror.
+    fn of_inputs(inputs: &impl serde::Serialize) -> SortedFields {
         SortedFields(match fields::direct(inputs) {
             Ok(sink) => Sorted::Direct(sink),
             Err(_) => Sorted::Walked(fields_of_json(inputs)),

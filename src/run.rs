@@ -473,10 +473,10 @@ impl<'c, 't> Packer<'c, 't> {
             groups.entry(task_columns(pending.0)).or_default().push(pending);
         }
         for group in groups.into_values() {
-            let (tasks, (frames, fields)): (Vec<&Task>, (Vec<DataFrame>, Vec<plan::SortedFields>)) =
-                group.into_iter().map(|(t, f, s)| (t, (f, s))).unzip();
-            let (common, own) = plan::entry_metas_split_sorted(&tasks, &fields);
-            let items: Vec<(String, DataFrame)> = tasks.iter().map(|t| t.key.clone()).zip(frames).collect();
+            let fields: Vec<(&Task, &plan::SortedFields)> = group.iter().map(|(t, _, s)| (*t, s)).collect();
+            let (common, own) = plan::entry_metas_split(&fields);
+            let items: Vec<(String, DataFrame)> =
+                group.into_iter().map(|(t, f, _)| (t.key.clone(), f)).collect();
             let frames = self.cache.put_pack(&items, common, own)?;
             let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
             done.extend(items.into_iter().map(|(key, _)| key).zip(frames));

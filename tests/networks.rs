@@ -463,14 +463,20 @@ fn h2_is_refused_exactly_where_the_eigenvalues_say_a_mode_does_not_decay() {
         let strut = parallel(vec![spring(22000.0), series(vec![damper(c), inerter(300.0)]), damper(c)]);
         check(&LinearQuarterCar::with_strut(&v, &strut).unwrap(), &format!("damping {c}"));
     }
-    // Every eigenvalue moved by -s (A - s I): stable, unstable and between.
+    // Every eigenvalue moved by -s (A - s I): the shifted car decays exactly when s exceeds
+    // the base car's largest real part, known without the shifted car's own eigenvalues.
     let base = LinearQuarterCar::with_strut(&v, &parallel(vec![spring(22000.0), damper(1500.0)])).unwrap();
+    let abscissa = base.eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
+    assert!(abscissa < -0.1, "the base car decays: {abscissa}");
     let n = base.states();
     for k in 0..=200 {
         let s = -60.0 + 65.0 * f64::from(k) / 200.0;
         let mut car = base.clone();
         car.a -= nalgebra::DMatrix::<f64>::identity(n, n) * s;
         check(&car, &format!("shift {s}"));
+        if (s - abscissa).abs() > 1e-6 {
+            assert_eq!(car.h2(5e-7, 25.0).is_ok(), s > abscissa, "shift {s}, base abscissa {abscissa}");
+        }
     }
     assert!(verdicts[0] > 10 && verdicts[1] > 10, "both verdicts met: {verdicts:?}");
 }

@@ -55,11 +55,21 @@ fn summary_results_share_packs_and_keep_the_cache_guarantees() {
     // gc: the study halved drops the other half's packed entries.
     p.write("points.yaml", &POINTS.replace("to: 6900", "to: 3900"));
     std::thread::sleep(std::time::Duration::from_millis(1100));
+    let (_, before, _) = p.cli(&["cache", "ls"]);
     let (code, gc, err) = p.cli(&["cache", "gc"]);
     assert_eq!(code, 0, "{err}");
     assert!(gc.ends_with("removed 30 entries\n"), "{gc}");
     let (_, listed, _) = p.cli(&["cache", "ls"]);
     assert_eq!(listed.lines().count(), 30, "{listed}");
+    // A pack rewritten with the entries kept keeps each one's metadata (kind, study, label)
+    // as it was; only its share of the bytes moves.
+    let metadata = |l: &str| {
+        let (head, study_label) = l.split_once(" B  ").unwrap();
+        let mut words = head.split_whitespace();
+        (words.next().unwrap().to_string(), words.next().unwrap().to_string(), study_label.to_string())
+    };
+    let before: std::collections::HashSet<_> = before.lines().map(metadata).collect();
+    assert!(listed.lines().all(|l| before.contains(&metadata(l))), "{listed}\nbefore:\n{before:?}");
     let out = p.run_ok();
     assert!(out.ends_with("computed 0, reused 30\n"), "{out}");
 }

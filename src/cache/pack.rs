@@ -200,48 +200,8 @@ fn pack_checksum(values: &str, slots: &[Slot]) -> String {
     h.finalize().to_hex().to_string()
 }
 
-/// Splits metadata documents into what all share and what each has of its own (objects are
-/// split key by key, recursively), so a pack of one study's points stores its common inputs
-/// once. [`merge`] puts them back together exactly.
-fn split_common(metas: &[&serde_json::Value]) -> (serde_json::Value, Vec<serde_json::Value>) {
-    use serde_json::{Map, Value};
-    let objects: Option<Vec<&Map<String, Value>>> = metas.iter().map(|m| m.as_object()).collect();
-    let Some(objects) = objects.filter(|o| o.len() > 1) else {
-        return (Value::Null, metas.iter().map(|m| (*m).clone()).collect());
-    };
-    let mut common = Map::new();
-    let mut own: Vec<Map<String, Value>> = vec![Map::new(); objects.len()];
-    let mut names: Vec<&String> = objects.iter().flat_map(|o| o.keys()).collect();
-    names.sort();
-    names.dedup();
-    for name in names {
-        let values: Option<Vec<&Value>> = objects.iter().map(|o| o.get(name)).collect();
-        match values {
-            Some(v) if v.iter().all(|x| *x == v[0]) => {
-                common.insert(name.clone(), v[0].clone());
-            }
-            Some(v) if v.iter().all(|x| x.is_object()) => {
-                let (c, parts) = split_common(&v);
-                common.insert(name.clone(), c);
-                for (o, p) in own.iter_mut().zip(parts) {
-                    if p.as_object().is_some_and(|p| !p.is_empty()) {
-                        o.insert(name.clone(), p);
-                    }
-                }
-            }
-            _ => {
-                for (o, m) in own.iter_mut().zip(&objects) {
-                    if let Some(v) = m.get(name) {
-                        o.insert(name.clone(), v.clone());
-                    }
-                }
-            }
-        }
-    }
-    (Value::Object(common), own.into_iter().map(Value::Object).collect())
-}
-
-/// `common` with `own` laid over it (the inverse of [`split_common`]).
+/// `common` with `own` laid over it: an entry's metadata from the parts its pack stores
+/// (`plan::entry_metas_split` splits them so).
 fn merge(common: &serde_json::Value, own: &serde_json::Value) -> serde_json::Value {
     match (common, own) {
         (serde_json::Value::Object(c), serde_json::Value::Object(o)) => {
@@ -581,8 +541,8 @@ impl Cache {
             .collect()
     }
 
-    /// Writes one pack of frames that share `columns`, with their metadata split as
-    /// [`split_common`] splits it, and makes it known to this cache.
+    /// Writes one pack of frames that share `columns`, with their metadata split into what
+    /// they share and each one's own part (see [`merge`]), and makes it known to this cache.
     fn write_pack<'a>(
         &self,
         columns: &[String],
@@ -694,20 +654,18 @@ impl Cache {
                 young.extend(dropped);
                 continue;
             }
+            // The kept entries keep their metadata parts: what all of the pack shared, the
+            // kept ones share too.
+            let metas = pack.metas(&self.dir);
             let kept: Vec<(String, DataFrame, serde_json::Value)> = (0..pack.slots.len())
                 .filter(|&i| keep.contains(&pack.slots[i].key))
                 .filter_map(|i| {
-                    Some((
-                        pack.slots[i].key.clone(),
-                        pack.frame(&self.dir, i).ok()?,
-                        pack.entry(&self.dir, i).meta,
-                    ))
+                    Some((pack.slots[i].key.clone(), pack.frame(&self.dir, i).ok()?, metas.own[i].clone()))
                 })
                 .collect();
             if !kept.is_empty() {
-                let metas: Vec<&serde_json::Value> = kept.iter().map(|k| &k.2).collect();
-                let (common, own) = split_common(&metas);
-                self.write_pack(&pack.columns, kept.iter().map(|k| (&k.0, &k.1)), common, own)?;
+                let own = kept.iter().map(|k| k.2.clone()).collect();
+                self.write_pack(&pack.columns, kept.iter().map(|k| (&k.0, &k.1)), metas.common.clone(), own)?;
             }
             for path in [&index, &parquet] {
                 match fs::remove_file(path) {
@@ -726,29 +684,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shared_metadata_is_stored_once_and_comes_back_whole() {
-        let metas = [
-            serde_json::json!({"kind": "p", "fields": {"a": 1, "b": 2, "c": {"d": 3}}, "label": "x"}),
-            serde_json::json!({"kind": "p", "fields": {"a": 1, "b": 5, "c": {"d": 3}}, "label": "y"}),
-            serde_json::json!({"kind": "p", "fields": {"a": 1, "c": {"d": 4}}, "label": "z", "extra": true}),
-        ];
-        let refs: Vec<&serde_json::Value> = metas.iter().collect();
-        let (common, own) = split_common(&refs);
-        assert_eq!(common["kind"], "p");
-        assert_eq!(common["fields"]["a"], 1);
-        assert!(own[0].get("kind").is_none() && own[0]["fields"].get("a").is_none());
-        for (m, o) in metas.iter().zip(&own) {
-            assert_eq!(&merge(&common, o), m);
-        }
-        let (one, own) = split_common(&refs[..1]);
-        assert!(one.is_null());
-        assert_eq!(own[0], metas[0]);
-    }
-
-    #[test]
     fn tasks_metadata_split_at_their_inputs_merges_back_to_each_ones() {
         use crate::model::quarter_car::{Inerter, Simulation};
-        use crate::plan::{entry_meta, entry_metas_split, task, TaskInput, TaskKind};
+        use crate::plan::{entry_meta, entry_metas_split, task, SortedFields, TaskInput, TaskKind};
         let sim = |damping: f64, inertance: f64| {
             let mut s = Simulation::paper(Inerter::Passive { inertance });
             s.vehicle.suspension_damping = damping;
@@ -770,11 +708,12 @@ mod tests {
                 TaskInput::Simulation(Simulation::paper(Inerter::None)),
             ),
         ];
+        let fields: Vec<SortedFields> = tasks.iter().map(SortedFields::of).collect();
         for n in 1..=tasks.len() {
-            let refs: Vec<&crate::plan::Task> = tasks[..n].iter().collect();
-            let (common, own) = entry_metas_split(&refs);
+            let pack: Vec<(&crate::plan::Task, &SortedFields)> = tasks[..n].iter().zip(&fields).collect();
+            let (common, own) = entry_metas_split(&pack);
             assert_eq!(own.len(), n);
-            for (t, o) in refs.iter().zip(&own) {
+            for ((t, _), o) in pack.iter().zip(&own) {
                 assert_eq!(merge(&common, o), entry_meta(t), "{n} tasks: {}", t.label);
             }
             if n == 3 {

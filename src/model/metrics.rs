@@ -78,11 +78,18 @@ pub struct SignalStream {
     step_after_first_sample: bool,
     rise: [f64; 2],
     settling_band: f64,
+    first_time: Option<f64>,
+    running: Running,
+}
+
+/// What the first pass keeps of the samples in the window so far, a sample at a time
+/// ([`Running::take`]).
+#[derive(Debug, Clone, Copy)]
+struct Running {
     /// Samples in the window so far.
     count: usize,
     rms: Rms,
     peak: f64,
-    first_time: Option<f64>,
     /// Of the transient (the samples, the first one taken as 0 if `step_after_first_sample`):
     /// the first largest |x|, its index, the largest -x and x since it, its peak and last value.
     best: Option<(usize, f64)>,
@@ -90,6 +97,32 @@ pub struct SignalStream {
     since_best: [f64; 2],
     transient_peak: f64,
     last: f64,
+}
+
+impl Running {
+    /// One sample in the window, as sampled (`x`) and as the transient sees it (`v`). A
+    /// largest |x| is kept with `>` rather than `f64::max`: the same for values that are never
+    /// -0, and a NaN is never kept by either.
+    #[inline]
+    fn take(&mut self, x: f64, v: f64) {
+        self.rms.push(x);
+        if x.abs() > self.peak {
+            self.peak = x.abs();
+        }
+        let size = v.abs();
+        if size > self.best_abs {
+            self.best_abs = size;
+            self.best = Some((self.count, v));
+            self.since_best = [0.0; 2];
+        }
+        // Overshoot: the largest excursion opposite to the peak's sign from the peak on.
+        self.since_best = [self.since_best[0].max(-v * 1.0), self.since_best[1].max(-v * -1.0)];
+        if size > self.transient_peak {
+            self.transient_peak = size;
+        }
+        self.last = v;
+        self.count += 1;
+    }
 }
 
 /// A sample's time and its distance from the final value.
@@ -116,15 +149,17 @@ impl SignalStream {
             step_after_first_sample: settings.step_after_first_sample,
             rise: [settings.rise_low, settings.rise_high],
             settling_band: settings.settling_band,
-            count: 0,
-            rms: Rms::default(),
-            peak: 0.0,
             first_time: None,
-            best: None,
-            best_abs: -1.0,
-            since_best: [0.0; 2],
-            transient_peak: 0.0,
-            last: 0.0,
+            running: Running {
+                count: 0,
+                rms: Rms::default(),
+                peak: 0.0,
+                best: None,
+                best_abs: -1.0,
+                since_best: [0.0; 2],
+                transient_peak: 0.0,
+                last: 0.0,
+            },
         }
     }
 
@@ -138,66 +173,35 @@ impl SignalStream {
 
     /// The next sample (time [s], value), in order.
     pub fn push(&mut self, t: f64, x: f64) {
-        let Some(v) = self.transient(t, x, self.count) else { return };
-        self.rms.push(x);
-        self.peak = self.peak.max(x.abs());
+        let Some(v) = self.transient(t, x, self.running.count) else { return };
         self.first_time.get_or_insert(t);
-        if v.abs() > self.best_abs {
-            self.best_abs = v.abs();
-            self.best = Some((self.count, v));
-            self.since_best = [0.0; 2];
-        }
-        // Overshoot: the largest excursion opposite to the peak's sign from the peak on.
-        self.since_best = [self.since_best[0].max(-v * 1.0), self.since_best[1].max(-v * -1.0)];
-        self.transient_peak = self.transient_peak.max(v.abs());
-        self.last = v;
-        self.count += 1;
+        self.running.take(x, v);
     }
 
     /// [`SignalStream::push`] of each sample in turn (the same numbers, to the bit): the
     /// window cut once, the first sample (which may stand for the rest value) pushed alone,
-    /// then a loop whose state stays in registers. A largest |x| is kept with `>` rather than
-    /// `f64::max`: the same for values that are never -0, and a NaN is never kept by either.
+    /// then the rest taken by a copy of the running state the loop owns, so it stays in
+    /// registers.
     pub fn push_slice(&mut self, time: &[f64], x: &[f64]) {
         let n = time.len().min(x.len());
         let measured = window_range(&time[..n], self.window);
         let t0 = time.get(measured.start).copied();
         let x = &x[measured];
         let (Some((&x0, rest)), Some(t0)) = (x.split_first(), t0) else { return };
-        let rest = if self.count == 0 {
+        let rest = if self.running.count == 0 {
             self.push(t0, x0);
             rest
         } else {
             x
         };
-        let Some(&last) = rest.last() else { return };
-        let (mut rms, mut peak, mut best_abs, mut best, mut since_best, mut transient_peak) =
-            (self.rms, self.peak, self.best_abs, self.best, self.since_best, self.transient_peak);
-        for (i, &v) in (self.count..).zip(rest) {
-            rms.push(v);
-            let size = v.abs();
-            if size > peak {
-                peak = size;
-            }
-            if size > best_abs {
-                best_abs = size;
-                best = Some((i, v));
-                since_best = [0.0; 2];
-            }
-            since_best = [since_best[0].max(-v * 1.0), since_best[1].max(-v * -1.0)];
-            if size > transient_peak {
-                transient_peak = size;
-            }
-        }
-        (self.rms, self.peak, self.best_abs, self.best, self.since_best, self.transient_peak) =
-            (rms, peak, best_abs, best, since_best, transient_peak);
-        self.last = last;
-        self.count += rest.len();
+        let mut running = self.running;
+        rest.iter().for_each(|&v| running.take(v, v));
+        self.running = running;
     }
 
     /// Ready for the second pass, over the same samples.
     pub fn second_pass(self) -> SignalSecondPass {
-        let pk = self.best.map_or(0.0, |(_, v)| v.abs());
+        let pk = self.running.best.map_or(0.0, |(_, v)| v.abs());
         let levels = self.rise.map(|f| (f * pk, None));
         SignalSecondPass { first: self, count: 0, levels, previous: None, until_time: None, outside: None }
     }
@@ -223,7 +227,7 @@ impl SignalSecondPass {
         let Some(v) = self.first.transient(t, x, self.count) else { return };
         let i = self.count;
         self.count += 1;
-        if let Some((p, peak_value)) = self.first.best {
+        if let Some((p, peak_value)) = self.first.running.best {
             if i <= p {
                 rise_sample(&mut self.levels, &mut self.previous, t, peak_value.signum() * v);
                 if i == p {
@@ -231,8 +235,8 @@ impl SignalSecondPass {
                 }
             }
         }
-        let tol = self.first.settling_band * self.first.transient_peak;
-        let d = (v - self.first.last).abs();
+        let tol = self.first.settling_band * self.first.running.transient_peak;
+        let d = (v - self.first.running.last).abs();
         if let Some((_, next @ None)) = &mut self.outside {
             *next = Some((t, d));
         }
@@ -251,7 +255,7 @@ impl SignalSecondPass {
         let end = time.iter().rposition(|&t| in_window(t, window)).map_or(start, |k| k + 1);
         let first = &self.first;
         let v = |k: usize| if first.step_after_first_sample && k == start { 0.0 } else { x[k] };
-        if let Some((p, peak_value)) = first.best {
+        if let Some((p, peak_value)) = first.running.best {
             for (k, &t) in time.iter().enumerate().take(start + p + 1).skip(start) {
                 rise_sample(&mut self.levels, &mut self.previous, t, peak_value.signum() * v(k));
                 if self.levels.iter().all(|(_, c)| c.is_some()) {
@@ -260,8 +264,8 @@ impl SignalSecondPass {
             }
             self.until_time = Some(time[start + p]);
         }
-        let tol = first.settling_band * first.transient_peak;
-        let d = |k: usize| (v(k) - first.last).abs();
+        let tol = first.settling_band * first.running.transient_peak;
+        let d = |k: usize| (v(k) - first.running.last).abs();
         self.outside = (start..end).rev().find(|&k| d(k) > tol).map(|k| {
             let next = (k + 1 < end).then(|| (time[k + 1], d(k + 1)));
             ((time[k], d(k)), next)
@@ -271,7 +275,7 @@ impl SignalSecondPass {
 
     pub fn finish(self) -> SignalMetrics {
         let first = &self.first;
-        let rise_time = match first.best {
+        let rise_time = match first.running.best {
             Some((_, v)) if v.abs() != 0.0 => {
                 let until = self.until_time.unwrap_or(0.0);
                 let [low, high] = self.levels.map(|(_, c)| c.unwrap_or(until));
@@ -284,19 +288,26 @@ impl SignalSecondPass {
             None => 0.0,
             Some(((ti, _), None)) => ti - t0,
             Some(((ti, d), Some((tn, dn)))) => {
-                let tol = first.settling_band * first.transient_peak;
+                let tol = first.settling_band * first.running.transient_peak;
                 let frac = if d == dn { 0.0 } else { (d - tol) / (d - dn) };
                 ti + frac * (tn - ti) - t0
             }
         };
-        let overshoot = match first.best {
+        let overshoot = match first.running.best {
             Some((_, pk)) if pk != 0.0 => {
-                let opposite = if pk.signum() > 0.0 { first.since_best[0] } else { first.since_best[1] };
+                let opposite =
+                    if pk.signum() > 0.0 { first.running.since_best[0] } else { first.running.since_best[1] };
                 100.0 * opposite / pk.abs()
             }
             _ => 0.0,
         };
-        SignalMetrics { rms: first.rms.value(), peak: first.peak, rise_time, settling_time, overshoot }
+        SignalMetrics {
+            rms: first.running.rms.value(),
+            peak: first.running.peak,
+            rise_time,
+            settling_time,
+            overshoot,
+        }
     }
 }
 
@@ -395,23 +406,32 @@ pub struct RideStream {
     static_load: f64,
     window: Option<[f64; 2]>,
     wk: super::comfort::WkStream,
+    sums: RideSums,
+}
+
+/// The ride measures' running sums over the weighted samples in the window.
+#[derive(Debug, Clone, Copy, Default)]
+struct RideSums {
     weighted_rms: Rms,
     weighted_peak: f64,
     dose: super::comfort::DoseSum,
     tire_rms: Rms,
 }
 
+impl RideSums {
+    /// One measured sample: weighted body acceleration, dynamic tyre load.
+    #[inline]
+    fn take(&mut self, weighted: f64, dynamic_tire_load: f64) {
+        self.weighted_rms.push(weighted);
+        self.weighted_peak = self.weighted_peak.max(weighted.abs());
+        self.dose.push(weighted);
+        self.tire_rms.push(dynamic_tire_load);
+    }
+}
+
 impl RideStream {
     pub fn new(static_load: f64, settings: &MetricSettings) -> RideStream {
-        RideStream {
-            static_load,
-            window: settings.window,
-            wk: Default::default(),
-            weighted_rms: Rms::default(),
-            weighted_peak: 0.0,
-            dose: Default::default(),
-            tire_rms: Rms::default(),
-        }
+        RideStream { static_load, window: settings.window, wk: Default::default(), sums: RideSums::default() }
     }
 
     /// The next sample: time [s], body acceleration [m/s^2], dynamic tyre load [N].
@@ -421,10 +441,7 @@ impl RideStream {
         if !in_window(t, self.window) {
             return;
         }
-        self.weighted_rms.push(aw);
-        self.weighted_peak = self.weighted_peak.max(aw.abs());
-        self.dose.push(aw);
-        self.tire_rms.push(dynamic_tire_load);
+        self.sums.take(aw, dynamic_tire_load);
     }
 
     /// [`RideStream::push`] of each sample in turn: the filter over the run of samples first,
@@ -439,25 +456,22 @@ impl RideStream {
             weighted.clear();
             self.wk.push_slice(&time[start..end], &body_acceleration[start..end], &mut weighted);
             let measured = window_range(&time[start..end], self.window);
-            let (mut rms, mut peak, mut dose, mut tire) =
-                (self.weighted_rms, self.weighted_peak, self.dose, self.tire_rms);
+            let mut sums = self.sums;
             for (&aw, &f) in weighted[measured.clone()].iter().zip(&dynamic_tire_load[start..end][measured]) {
-                rms.push(aw);
-                peak = peak.max(aw.abs());
-                dose.push(aw);
-                tire.push(f);
+                sums.take(aw, f);
             }
-            (self.weighted_rms, self.weighted_peak, self.dose, self.tire_rms) = (rms, peak, dose, tire);
+            self.sums = sums;
         }
     }
 
     pub fn finish(&self) -> RideMetrics {
-        let weighted_rms = self.weighted_rms.value();
+        let sums = &self.sums;
+        let weighted_rms = sums.weighted_rms.value();
         RideMetrics {
             weighted_rms,
-            vdv: self.dose.value(self.wk.dt()),
-            crest_factor: super::comfort::crest_of(self.weighted_peak, weighted_rms),
-            rms_ratio: self.tire_rms.value() / self.static_load,
+            vdv: sums.dose.value(self.wk.dt()),
+            crest_factor: super::comfort::crest_of(sums.weighted_peak, weighted_rms),
+            rms_ratio: sums.tire_rms.value() / self.static_load,
         }
     }
 }

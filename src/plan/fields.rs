@@ -64,10 +64,6 @@ impl Sink {
     pub(super) fn sorted(&self) -> impl Iterator<Item = (&str, &Field)> {
         self.leaves.iter().map(|(range, field)| (&self.paths[range.clone()], field))
     }
-
-    pub(super) fn len(&self) -> usize {
-        self.leaves.len()
-    }
 }
 
 /// The fields of `value` sorted by path, or `Unmirrored`. A list sorted once, rather than a
