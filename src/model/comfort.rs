@@ -83,17 +83,40 @@ fn residues() -> [C; 4] {
     })
 }
 
+/// The four modes' complex values, one lane per mode, real and imaginary parts apart: the
+/// same arithmetic on each lane, which the compiler turns into vector instructions (the scalar
+/// `Complex` layout it did not), with each lane's operations, and so its bits, unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Lanes {
+    re: [f64; 4],
+    im: [f64; 4],
+}
+
+impl Lanes {
+    const ZERO: Lanes = Lanes { re: [0.0; 4], im: [0.0; 4] };
+
+    fn of(values: [C; 4]) -> Lanes {
+        Lanes { re: values.map(|v| v.re), im: values.map(|v| v.im) }
+    }
+}
+
 /// Wk discretised exactly (first-order hold) for samples `dt` [s] apart.
 #[derive(Debug, Clone)]
 pub struct WkFilter {
-    /// Per mode: (e^{p h}, G0, G1).
-    steps: [(C, C, C); 4],
-    residues: [C; 4],
+    /// Per mode: e^{p h}, G0, G1.
+    decay: Lanes,
+    hold: Lanes,
+    ramp: Lanes,
+    residues: Lanes,
 }
 
-/// The real output of the modes' states: each conjugate pair contributes 2 Re(r x).
-fn output(x: &[C; 4], residues: &[C; 4]) -> f64 {
-    x.iter().zip(residues).map(|(xi, r)| 2.0 * (*r * *xi).re).sum()
+/// The real output of the modes' states: each conjugate pair contributes 2 Re(r x), summed
+/// mode by mode.
+#[inline(always)]
+fn output(x: &Lanes, residues: &Lanes) -> f64 {
+    let parts: [f64; 4] =
+        std::array::from_fn(|j| 2.0 * (residues.re[j] * x.re[j] - residues.im[j] * x.im[j]));
+    parts.iter().sum()
 }
 
 impl WkFilter {
@@ -104,20 +127,30 @@ impl WkFilter {
             let g1 = (e - 1.0 - p * dt) / (p * p * dt);
             (e, g0, g1)
         });
-        WkFilter { steps, residues: residues() }
+        WkFilter {
+            decay: Lanes::of(steps.map(|s| s.0)),
+            hold: Lanes::of(steps.map(|s| s.1)),
+            ramp: Lanes::of(steps.map(|s| s.2)),
+            residues: Lanes::of(residues()),
+        }
     }
 
-    /// The modes' states advanced over one interval, the input going linearly from `u` to `next`.
-    fn advance(&self, x: &mut [C; 4], u: f64, next: f64) {
+    /// The modes' states advanced over one interval, the input going linearly from `u` to
+    /// `next`: x <- e^{p h} x + G0 u + G1 (next - u), as complex arithmetic would do it.
+    #[inline(always)]
+    fn advance(&self, x: &mut Lanes, u: f64, next: f64) {
         let du = next - u;
-        for (xi, &(e, g0, g1)) in x.iter_mut().zip(&self.steps) {
-            *xi = e * *xi + g0 * u + g1 * du;
-        }
+        let (e, g0, g1) = (&self.decay, &self.hold, &self.ramp);
+        let re: [f64; 4] =
+            std::array::from_fn(|j| ((e.re[j] * x.re[j] - e.im[j] * x.im[j]) + g0.re[j] * u) + g1.re[j] * du);
+        let im: [f64; 4] =
+            std::array::from_fn(|j| ((e.re[j] * x.im[j] + e.im[j] * x.re[j]) + g0.im[j] * u) + g1.im[j] * du);
+        *x = Lanes { re, im };
     }
 
     /// The Wk-weighted series of `u` sampled every `dt` (the filter at rest before u[0]).
     pub fn apply(&self, u: &[f64]) -> Vec<f64> {
-        let mut x = [C::new(0.0, 0.0); 4];
+        let mut x = Lanes::ZERO;
         let mut out = Vec::with_capacity(u.len());
         for k in 0..u.len() {
             out.push(output(&x, &self.residues));
@@ -135,8 +168,8 @@ impl WkFilter {
 #[derive(Debug, Clone)]
 pub struct WkStream {
     filter: Option<WkFilter>,
-    residues: [C; 4],
-    x: [C; 4],
+    residues: Lanes,
+    x: Lanes,
     /// The previous sample (time, input), and the interval once two samples came.
     previous: Option<(f64, f64)>,
     dt: Option<f64>,
@@ -144,7 +177,7 @@ pub struct WkStream {
 
 impl Default for WkStream {
     fn default() -> WkStream {
-        WkStream { filter: None, residues: residues(), x: [C::new(0.0, 0.0); 4], previous: None, dt: None }
+        WkStream { filter: None, residues: Lanes::of(residues()), x: Lanes::ZERO, previous: None, dt: None }
     }
 }
 
@@ -170,24 +203,64 @@ impl WkStream {
             out.push(self.push(time[k], u[k]));
             k += 1;
         }
-        let (Some(filter), Some((_, mut previous))) = (&self.filter, self.previous) else { return };
+        let (Some(filter), Some((_, previous))) = (&self.filter, self.previous) else { return };
         if k == n {
             return;
         }
-        let mut x = self.x;
-        for &next in &u[k..n] {
-            filter.advance(&mut x, previous, next);
-            previous = next;
-            out.push(output(&x, &self.residues));
-        }
-        self.x = x;
-        self.previous = Some((time[n - 1], previous));
+        let mut state = (self.x, previous);
+        weigh_run(filter, &self.residues, &mut state, &u[k..n], out);
+        self.x = state.0;
+        self.previous = Some((time[n - 1], state.1));
     }
 
     /// The sample interval: that of the first two samples, 1 s with fewer.
     pub fn dt(&self) -> f64 {
         self.dt.unwrap_or(1.0)
     }
+}
+
+/// The filter over a run of samples `u`, from the modes' state and the input before `u`
+/// (`state`, left as after the last sample), the weighted values appended to `out`. On a CPU
+/// with AVX2 the four lanes of each step are one vector operation (two with the baseline's
+/// SSE2); the operations, and so the bits, are the same either way (Rust never fuses a
+/// multiply and an add).
+fn weigh_run(filter: &WkFilter, residues: &Lanes, state: &mut (Lanes, f64), u: &[f64], out: &mut Vec<f64>) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { weigh_run_avx2(filter, residues, state, u, out) };
+    }
+    weigh_run_portable(filter, residues, state, u, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn weigh_run_avx2(
+    filter: &WkFilter,
+    residues: &Lanes,
+    state: &mut (Lanes, f64),
+    u: &[f64],
+    out: &mut Vec<f64>,
+) {
+    weigh_run_portable(filter, residues, state, u, out)
+}
+
+#[inline(always)]
+fn weigh_run_portable(
+    filter: &WkFilter,
+    residues: &Lanes,
+    state: &mut (Lanes, f64),
+    u: &[f64],
+    out: &mut Vec<f64>,
+) {
+    let (mut x, mut previous) = *state;
+    out.reserve(u.len());
+    for &next in u {
+        filter.advance(&mut x, previous, next);
+        previous = next;
+        out.push(output(&x, residues));
+    }
+    *state = (x, previous);
 }
 
 /// The Wk-weighted series of an acceleration sampled uniformly every `dt` [s].

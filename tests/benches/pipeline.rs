@@ -28,12 +28,13 @@ fn warm_run(c: &mut Criterion) {
     let root = tempfile::tempdir().unwrap();
     copy_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments"), &root.path().join("experiments"));
     let paths = Paths::at(root.path());
-    // Cold: every task computed once (some are shared between studies, reused within the run).
-    let cold = run::run(&paths, &[], false).unwrap();
-    assert!(cold.computed > 0);
+    let cold = std::sync::Once::new();
     let mut group = c.benchmark_group("pipeline");
     group.sample_size(20);
     group.bench_function("warm run of experiments/", |b| {
+        // Cold first: every task computed once (some are shared between studies, reused
+        // within the run). Here, so that a filter naming another benchmark skips it.
+        cold.call_once(|| assert!(run::run(&paths, &[], false).unwrap().computed > 0));
         b.iter(|| {
             let s = run::run(&paths, &[], false).unwrap();
             assert_eq!(s.computed, 0);
