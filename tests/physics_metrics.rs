@@ -121,6 +121,17 @@ fn measures_over_runs_of_samples_equal_those_sample_by_sample_to_the_bit() {
             })
             .collect()
     };
+    // A third that never swings below zero, with exact zeros of either sign: its overshoot's
+    // largest opposite excursion is a zero, whose sign depends on the order it is taken in.
+    let rectified: Vec<f64> = signal(1.1, false)
+        .iter()
+        .enumerate()
+        .map(|(i, v)| match i % 89 {
+            5 | 40 => 0.0,
+            6 | 41 | 42 => -0.0,
+            _ => v.abs(),
+        })
+        .collect();
     let (a, f) = (signal(0.3, true), signal(2.1, false));
     let mut state = 7u64;
     let mut random_cuts = Vec::new();
@@ -136,17 +147,19 @@ fn measures_over_runs_of_samples_equal_those_sample_by_sample_to_the_bit() {
     for window in windows {
         for step_after_first_sample in [false, true] {
             let settings = MetricSettings { window, step_after_first_sample, ..MetricSettings::default() };
-            let mut one = [SignalStream::new(&settings), SignalStream::new(&settings)];
+            let mut one =
+                [SignalStream::new(&settings), SignalStream::new(&settings), SignalStream::new(&settings)];
             let mut ride_one = RideStream::new(3559.0, &settings);
             let mut wk_one = WkStream::default();
             let mut weighted_one = Vec::new();
             for i in 0..n {
                 one[0].push(time[i], a[i]);
                 one[1].push(time[i], f[i]);
+                one[2].push(time[i], rectified[i]);
                 ride_one.push(time[i], a[i], f[i]);
                 weighted_one.push(wk_one.push(time[i], a[i]));
             }
-            let signals = [&a, &f];
+            let signals = [&a, &f, &rectified];
             let expected: Vec<SignalMetrics> =
                 one.into_iter().zip(signals).map(|(s, x)| s.second_pass().over(&time, x)).collect();
             for cuts in &cuttings {
@@ -154,7 +167,11 @@ fn measures_over_runs_of_samples_equal_those_sample_by_sample_to_the_bit() {
                     "window {window:?}, step {step_after_first_sample}, cuts {:?}",
                     &cuts[..cuts.len().min(8)]
                 );
-                let mut runs = [SignalStream::new(&settings), SignalStream::new(&settings)];
+                let mut runs = [
+                    SignalStream::new(&settings),
+                    SignalStream::new(&settings),
+                    SignalStream::new(&settings),
+                ];
                 let mut ride = RideStream::new(3559.0, &settings);
                 let mut wk = WkStream::default();
                 let mut weighted = Vec::new();
@@ -163,6 +180,7 @@ fn measures_over_runs_of_samples_equal_those_sample_by_sample_to_the_bit() {
                     let r = start..start + len;
                     runs[0].push_slice(&time[r.clone()], &a[r.clone()]);
                     runs[1].push_slice(&time[r.clone()], &f[r.clone()]);
+                    runs[2].push_slice(&time[r.clone()], &rectified[r.clone()]);
                     ride.push_columns(&time[r.clone()], &a[r.clone()], &f[r.clone()]);
                     wk.push_slice(&time[r.clone()], &a[r.clone()], &mut weighted);
                     start += len;

@@ -123,6 +123,64 @@ impl Running {
         self.last = v;
         self.count += 1;
     }
+
+    /// [`Running::take`] of each sample of `x` in turn, each taken as sampled (`v` = `x`), to
+    /// the same bits, in passes that need not wait on one another sample by sample: the sum
+    /// of squares in order (its bits depend on the order); the largest |x| in any order (a
+    /// magnitude is never -0 and a NaN is never kept, so the largest is one value whatever the
+    /// order), its first place the best; the largest excursions since the best likewise,
+    /// except when that largest is a zero, whose sign may depend on the order: then in order.
+    fn take_run(&mut self, x: &[f64]) {
+        let Some(&last) = x.last() else { return };
+        let mut rms = self.rms;
+        x.iter().for_each(|&v| rms.push(v));
+        self.rms = rms;
+        let largest = order_free_max(f64::NEG_INFINITY, x, f64::abs);
+        if largest > self.peak {
+            self.peak = largest;
+        }
+        if largest > self.transient_peak {
+            self.transient_peak = largest;
+        }
+        let mut since_best = x;
+        if largest > self.best_abs {
+            let k = x.iter().position(|v| v.abs() == largest).unwrap_or(0);
+            self.best_abs = largest;
+            self.best = Some((self.count + k, x[k]));
+            self.since_best = [0.0; 2];
+            since_best = &x[k..];
+        }
+        let [below, above] = self.since_best;
+        let in_order = |from: f64, f: fn(f64) -> f64| since_best.iter().fold(from, |m, &v| m.max(f(v)));
+        let excursion = |from: f64, f: fn(f64) -> f64| {
+            let m = order_free_max(from, since_best, f);
+            if m == 0.0 {
+                in_order(from, f)
+            } else {
+                m
+            }
+        };
+        self.since_best = [excursion(below, |v| -v * 1.0), excursion(above, |v| -v * -1.0)];
+        self.last = last;
+        self.count += x.len();
+    }
+}
+
+/// The largest of `from` and `f` of each of `x` by `f64::max`, in four lanes (which the
+/// compiler makes vector instructions), so not in sample order: the same value as the fold in
+/// order except in the sign of a zero.
+#[inline]
+fn order_free_max(from: f64, x: &[f64], f: fn(f64) -> f64) -> f64 {
+    let mut lanes = [from; 4];
+    let chunks = x.chunks_exact(4);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (lane, &v) in lanes.iter_mut().zip(chunk) {
+            *lane = lane.max(f(v));
+        }
+    }
+    let lanes_max = lanes.iter().fold(from, |m, &l| m.max(l));
+    rest.iter().fold(lanes_max, |m, &v| m.max(f(v)))
 }
 
 /// A sample's time and its distance from the final value.
@@ -180,8 +238,7 @@ impl SignalStream {
 
     /// [`SignalStream::push`] of each sample in turn (the same numbers, to the bit): the
     /// window cut once, the first sample (which may stand for the rest value) pushed alone,
-    /// then the rest taken by a copy of the running state the loop owns, so it stays in
-    /// registers.
+    /// then the rest taken as a run ([`Running::take_run`]).
     pub fn push_slice(&mut self, time: &[f64], x: &[f64]) {
         let n = time.len().min(x.len());
         let measured = window_range(&time[..n], self.window);
@@ -194,9 +251,7 @@ impl SignalStream {
         } else {
             x
         };
-        let mut running = self.running;
-        rest.iter().for_each(|&v| running.take(v, v));
-        self.running = running;
+        self.running.take_run(rest);
     }
 
     /// Ready for the second pass, over the same samples.
