@@ -321,7 +321,19 @@ impl SignalSecondPass {
         }
         let tol = first.settling_band * first.running.transient_peak;
         let d = |k: usize| (v(k) - first.running.last).abs();
-        self.outside = (start..end).rev().find(|&k| d(k) > tol).map(|k| {
+        // Whole blocks of eight inside the band are passed over first (a test the compiler
+        // makes vector compares); the first sample, which may stand for the rest value, is
+        // never in a block.
+        const BLOCK: usize = 8;
+        let mut searched_to = end;
+        while searched_to >= start + 1 + BLOCK {
+            let block = &x[searched_to - BLOCK..searched_to];
+            if block.iter().fold(false, |out, &u| out | ((u - first.running.last).abs() > tol)) {
+                break;
+            }
+            searched_to -= BLOCK;
+        }
+        self.outside = (start..searched_to).rev().find(|&k| d(k) > tol).map(|k| {
             let next = (k + 1 < end).then(|| (time[k + 1], d(k + 1)));
             ((time[k], d(k)), next)
         });
