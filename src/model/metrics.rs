@@ -166,13 +166,14 @@ impl Running {
     }
 }
 
-/// The largest of `from` and `f` of each of `x` by `f64::max`, in four lanes (which the
-/// compiler makes vector instructions), so not in sample order: the same value as the fold in
-/// order except in the sign of a zero.
+/// The largest of `from` and `f` of each of `x` by `f64::max`, in eight lanes (which the
+/// compiler makes vector instructions, and enough that no lane waits on its previous maximum),
+/// so not in sample order: the same value as the fold in order except in the sign of a zero.
 #[inline]
 fn order_free_max(from: f64, x: &[f64], f: fn(f64) -> f64) -> f64 {
-    let mut lanes = [from; 4];
-    let chunks = x.chunks_exact(4);
+    const LANES: usize = 8;
+    let mut lanes = [from; LANES];
+    let chunks = x.chunks_exact(LANES);
     let rest = chunks.remainder();
     for chunk in chunks {
         for (lane, &v) in lanes.iter_mut().zip(chunk) {
