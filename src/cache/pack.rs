@@ -657,15 +657,15 @@ impl Cache {
             // The kept entries keep their metadata parts: what all of the pack shared, the
             // kept ones share too.
             let metas = pack.metas(&self.dir);
-            let kept: Vec<(String, DataFrame, serde_json::Value)> = (0..pack.slots.len())
+            let (kept, own): (Vec<(String, DataFrame)>, Vec<serde_json::Value>) = (0..pack.slots.len())
                 .filter(|&i| keep.contains(&pack.slots[i].key))
                 .filter_map(|i| {
-                    Some((pack.slots[i].key.clone(), pack.frame(&self.dir, i).ok()?, metas.own[i].clone()))
+                    let frame = pack.frame(&self.dir, i).ok()?;
+                    Some(((pack.slots[i].key.clone(), frame), metas.own[i].clone()))
                 })
-                .collect();
+                .unzip();
             if !kept.is_empty() {
-                let own = kept.iter().map(|k| k.2.clone()).collect();
-                self.write_pack(&pack.columns, kept.iter().map(|k| (&k.0, &k.1)), metas.common.clone(), own)?;
+                self.write_pack(&pack.columns, kept.iter().map(|(k, f)| (k, f)), metas.common.clone(), own)?;
             }
             for path in [&index, &parquet] {
                 match fs::remove_file(path) {

@@ -115,8 +115,8 @@ impl Running {
             self.best = Some((self.count, v));
             self.since_best = [0.0; 2];
         }
-        // Overshoot: the largest excursion opposite to the peak's sign from the peak on.
-        self.since_best = [self.since_best[0].max(-v * 1.0), self.since_best[1].max(-v * -1.0)];
+        let [below, above] = EXCURSIONS;
+        self.since_best = [self.since_best[0].max(below(v)), self.since_best[1].max(above(v))];
         if size > self.transient_peak {
             self.transient_peak = size;
         }
@@ -150,21 +150,24 @@ impl Running {
             self.since_best = [0.0; 2];
             since_best = &x[k..];
         }
-        let [below, above] = self.since_best;
-        let in_order = |from: f64, f: fn(f64) -> f64| since_best.iter().fold(from, |m, &v| m.max(f(v)));
         let excursion = |from: f64, f: fn(f64) -> f64| {
             let m = order_free_max(from, since_best, f);
             if m == 0.0 {
-                in_order(from, f)
+                since_best.iter().fold(from, |m, &v| m.max(f(v)))
             } else {
                 m
             }
         };
-        self.since_best = [excursion(below, |v| -v * 1.0), excursion(above, |v| -v * -1.0)];
+        let [below, above] = EXCURSIONS;
+        self.since_best = [excursion(self.since_best[0], below), excursion(self.since_best[1], above)];
         self.last = last;
         self.count += x.len();
     }
 }
+
+/// Overshoot: the excursions opposite to a positive and to a negative peak, whose largest from
+/// the peak on (`Running::since_best`) each sign of peak reads.
+const EXCURSIONS: [fn(f64) -> f64; 2] = [|v| -v * 1.0, |v| -v * -1.0];
 
 /// The largest of `from` and `f` of each of `x` by `f64::max`, in eight lanes (which the
 /// compiler makes vector instructions, and enough that no lane waits on its previous maximum),
@@ -321,7 +324,8 @@ impl SignalSecondPass {
             self.until_time = Some(time[start + p]);
         }
         let tol = first.settling_band * first.running.transient_peak;
-        let d = |k: usize| (v(k) - first.running.last).abs();
+        let distance = |u: f64| (u - first.running.last).abs();
+        let d = |k: usize| distance(v(k));
         // Whole blocks of eight inside the band are passed over first (a test the compiler
         // makes vector compares); the first sample, which may stand for the rest value, is
         // never in a block.
@@ -329,7 +333,7 @@ impl SignalSecondPass {
         let mut searched_to = end;
         while searched_to >= start + 1 + BLOCK {
             let block = &x[searched_to - BLOCK..searched_to];
-            if block.iter().fold(false, |out, &u| out | ((u - first.running.last).abs() > tol)) {
+            if block.iter().fold(false, |out, &u| out | (distance(u) > tol)) {
                 break;
             }
             searched_to -= BLOCK;
