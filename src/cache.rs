@@ -21,7 +21,7 @@
 
 mod pack;
 
-pub use pack::{packable, PACK_PREFIX};
+pub use pack::{packable, MAX_PACKED_COLUMNS, PACK_PREFIX};
 
 use crate::safe_fs::{self, Links};
 use polars::prelude::*;
@@ -164,6 +164,12 @@ pub fn row_of(frame: &DataFrame, columns: &[&str]) -> Result<Vec<f64>, String> {
             values.get(0).ok_or_else(|| format!("column `{name}` is null"))
         })
         .collect()
+}
+
+/// [`first_non_finite`] of a one-row result given as its values in `names` order.
+pub fn first_non_finite_row<S: AsRef<str>>(names: &[S], row: &[f64]) -> Option<String> {
+    let (name, v) = names.iter().zip(row).find(|(_, v)| !v.is_finite())?;
+    Some(format!("column `{}` is {v} at row 0", name.as_ref()))
 }
 
 /// The first NaN or infinity of a frame, named by column and row: results must be finite

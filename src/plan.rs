@@ -463,10 +463,16 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 /// one generation writes its candidates' common inputs once, and only the variables for each.
 /// Each task comes with its fields listed beforehand ([`SortedFields::of`]): a run lists them
 /// on the core that computed each result.
-pub fn entry_metas_split(pack: &[(&Task, &SortedFields)]) -> (serde_json::Value, Vec<serde_json::Value>) {
-    use serde_json::{Map, Value};
-    let Some(&(first, _)) = pack.first() else { return (Value::Null, Vec::new()) };
-    let tasks: Vec<&Task> = pack.iter().map(|(t, _)| *t).collect();
+pub fn entry_metas_split<'a>(pack: &[(&'a Task, &'a SortedFields)]) -> MetaSplit<'a> {
+    let Some(&(first, _)) = pack.first() else {
+        let common = CommonMeta {
+            fields: FieldMap(Vec::new()),
+            kind: None,
+            model_version: MODEL_VERSION,
+            study: None,
+        };
+        return MetaSplit { common, own: Vec::new() };
+    };
     // Each task's fields as one sorted list, not a map: a pack of a generation splits 100 of them.
     let lists: Vec<Vec<(&str, &Field)>> = pack.iter().map(|(_, s)| s.list()).collect();
     // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
@@ -491,40 +497,93 @@ pub fn entry_metas_split(pack: &[(&Task, &SortedFields)]) -> (serde_json::Value,
         .filter(|&(at, &(path, f))| lists[1..].iter().all(|o| find(o, at, path).is_some_and(|g| same(f, g))))
         .map(|(_, &pair)| pair)
         .collect();
-    let to_json = |pairs: &mut dyn Iterator<Item = &(&str, &Field)>| -> Map<String, Value> {
-        pairs.map(|(k, v)| (k.to_string(), v.to_json())).collect()
-    };
-    let mut common = Map::new();
-    common.insert("model_version".into(), MODEL_VERSION.into());
-    common.insert("fields".into(), Value::Object(to_json(&mut shared.iter())));
     // A kind or study the tasks do not all share goes with each task, as the label does.
-    let kind_shared = tasks.iter().all(|t| t.kind == first.kind);
-    let study_shared = tasks.iter().all(|t| t.study == first.study);
-    if kind_shared {
-        common.insert("kind".into(), first.kind.as_str().into());
-    }
-    if study_shared {
-        common.insert("study".into(), first.study.as_str().into());
-    }
+    let kind_shared = pack.iter().all(|(t, _)| t.kind == first.kind);
+    let study_shared = pack.iter().all(|(t, _)| t.study == first.study);
     let is_shared = |path: &str| shared.binary_search_by(|(p, _)| (*p).cmp(path)).is_ok();
-    let own = tasks
+    let own = pack
         .iter()
-        .zip(&lists)
-        .map(|(t, list)| {
-            let mut own = Map::new();
-            own.insert("label".into(), t.label.as_str().into());
-            let mine = to_json(&mut list.iter().filter(|(path, _)| !is_shared(path)));
-            own.insert("fields".into(), Value::Object(mine));
-            if !kind_shared {
-                own.insert("kind".into(), t.kind.as_str().into());
-            }
-            if !study_shared {
-                own.insert("study".into(), t.study.as_str().into());
-            }
-            Value::Object(own)
+        .zip(lists)
+        .map(|(&(t, _), list)| OwnMeta {
+            fields: FieldMap(list.into_iter().filter(|(path, _)| !is_shared(path)).collect()),
+            kind: (!kind_shared).then(|| t.kind.as_str()),
+            label: &t.label,
+            study: (!study_shared).then_some(t.study.as_str()),
         })
         .collect();
-    (Value::Object(common), own)
+    let common = CommonMeta {
+        fields: FieldMap(shared),
+        kind: kind_shared.then(|| first.kind.as_str()),
+        model_version: MODEL_VERSION,
+        study: study_shared.then_some(first.study.as_str()),
+    };
+    MetaSplit { common, own }
+}
+
+/// [`entry_metas_split`]'s answer, serialized straight from the tasks' field lists: a large
+/// optimisation writes a thousand packs of a hundred entries, and building a
+/// `serde_json::Value` tree of each entry first was most of the cost of storing them. The
+/// text is the same as that tree's (the pack module's test holds it so), members in the sorted order
+/// a JSON map keeps.
+pub struct MetaSplit<'a> {
+    pub common: CommonMeta<'a>,
+    pub own: Vec<OwnMeta<'a>>,
+}
+
+/// What the packed entries' metadata share (see [`entry_meta`] for the whole of one).
+#[derive(serde::Serialize)]
+pub struct CommonMeta<'a> {
+    fields: FieldMap<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kind: Option<&'a str>,
+    model_version: u32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    study: Option<&'a str>,
+}
+
+/// One packed entry's own part of its metadata.
+#[derive(serde::Serialize)]
+pub struct OwnMeta<'a> {
+    fields: FieldMap<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kind: Option<&'a str>,
+    label: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    study: Option<&'a str>,
+}
+
+/// Fields sorted by path, written as the map of [`Field::to_json`] values.
+struct FieldMap<'a>(Vec<(&'a str, &'a Field)>);
+
+impl serde::Serialize for FieldMap<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (path, field) in &self.0 {
+            map.serialize_entry(path, &FieldJson(field))?;
+        }
+        map.end()
+    }
+}
+
+/// [`Field::to_json`] written without building it.
+struct FieldJson<'a>(&'a Field);
+
+impl serde::Serialize for FieldJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(1))?;
+        match self.0 {
+            Field::Num(x) => map.serialize_entry("f64", &format_value(*x))?,
+            Field::Int(n) => map.serialize_entry("u64", n)?,
+            Field::Text(s) => map.serialize_entry("text", s)?,
+            Field::Nums(xs) => {
+                let texts: Vec<String> = xs.iter().map(|x| format_value(*x)).collect();
+                map.serialize_entry("f64s", &texts)?
+            }
+        }
+        map.end()
+    }
 }
 
 /// A task's fields as one list sorted by path: the direct form's, or the JSON walk's where

@@ -181,19 +181,63 @@ fn streamed_summary(
     Ok(second.finish())
 }
 
+/// A task's result: a one-row result as its values in the task's column order (how
+/// summary-sized results are stored, in packs, and read back), or a frame.
+#[derive(Debug, Clone)]
+enum Computed {
+    Row(Vec<f64>),
+    Frame(DataFrame),
+}
+
+impl Computed {
+    fn into_frame(self, names: &[&str]) -> Result<DataFrame, String> {
+        match self {
+            Computed::Row(row) => {
+                frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
+            }
+            Computed::Frame(frame) => Ok(frame),
+        }
+    }
+
+    fn into_row(self, names: &[&str]) -> Result<Vec<f64>, String> {
+        match self {
+            Computed::Row(row) => Ok(row),
+            Computed::Frame(frame) => crate::cache::row_of(&frame, names),
+        }
+    }
+
+    /// As stored: a row when summary-sized (`cache::packable`), else a frame.
+    fn into_stored(self, names: &[&str]) -> Result<Computed, String> {
+        match self {
+            Computed::Row(row) if row.len() > crate::cache::MAX_PACKED_COLUMNS => {
+                Computed::Row(row).into_frame(names).map(Computed::Frame)
+            }
+            Computed::Frame(frame) if crate::cache::packable(&frame) => {
+                crate::cache::row_of(&frame, names).map(Computed::Row)
+            }
+            other => Ok(other),
+        }
+    }
+}
+
 /// Computes one task's frame with the model (no cache involved): a series task's whole.
 pub fn compute(task: &Task) -> Result<DataFrame, String> {
+    compute_result(task)?.into_frame(task_columns(task))
+}
+
+fn compute_result(task: &Task) -> Result<Computed, String> {
     let names = task_columns(task);
-    match (&*task.input, task.kind) {
+    let row = Computed::Row;
+    Ok(match (&*task.input, task.kind) {
         (TaskInput::Sweep { design, omega }, _) => {
             let states: Vec<_> = omega.iter().map(|&w| design.state_at(w)).collect();
             let col = |f: fn(&crate::model::flywheel::FlywheelState) -> f64| states.iter().map(f).collect();
-            frame_of(vec![
+            Computed::Frame(frame_of(vec![
                 (names[0], col(|s| s.omega)),
                 (names[1], col(|s| s.slider_position)),
                 (names[2], col(|s| s.moment_of_inertia)),
                 (names[3], col(|s| s.inertance)),
-            ])
+            ])?)
         }
         (TaskInput::Simulation(sim), TaskKind::SuspensionPoint) => {
             // RMS of body acceleration and tyre load, peak travel, the inertance's range: one pass.
@@ -209,44 +253,32 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
                 Ok(())
             })
             .map_err(|e| e.to_string())?;
-            frame_of(vec![
-                (names[0], vec![body.value()]),
-                (names[1], vec![tire.value()]),
-                (names[2], vec![travel]),
-                (names[3], vec![min_b]),
-                (names[4], vec![max_b]),
-            ])
+            // In `names` order: the two RMS values, peak travel, the inertance's range.
+            row(vec![body.value(), tire.value(), travel, min_b, max_b])
         }
         (TaskInput::Simulation(sim), TaskKind::Evaluation) => {
-            let row = streamed_summary(sim, &Default::default())?;
-            frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
+            row(streamed_summary(sim, &Default::default())?)
         }
-        (TaskInput::Summary { simulation, metrics }, _) => {
-            let row = streamed_summary(simulation, metrics)?;
-            frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
-        }
+        (TaskInput::Summary { simulation, metrics }, _) => row(streamed_summary(simulation, metrics)?),
         (TaskInput::Simulation(sim), _) => {
             let r = quarter_car::simulate(sim).map_err(|e: SimulationError| e.to_string())?.samples;
-            frame_of(vec![
+            Computed::Frame(frame_of(vec![
                 (names[0], r.time),
                 (names[1], r.body_acceleration),
                 (names[2], r.dynamic_tire_load),
                 (names[3], r.suspension_travel),
                 (names[4], r.inertance),
                 (names[5], r.flywheel_speed),
-            ])
+            ])?)
         }
         (TaskInput::Frequency(sweep), _) => {
-            frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)
+            Computed::Frame(frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)?)
         }
         (TaskInput::Describing(sweep), _) => {
-            frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)
+            Computed::Frame(frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)?)
         }
-        (TaskInput::Linear(m), _) => {
-            let row = m.compute().map_err(|e| e.to_string())?;
-            frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
-        }
-    }
+        (TaskInput::Linear(m), _) => row(m.compute().map_err(|e| e.to_string())?),
+    })
 }
 
 /// Simulates a series task straight into its cache entry, a chunk (a row group) at a time:
@@ -363,23 +395,27 @@ pub fn evaluate_within(
     bar.finish();
     let computed = computed?;
     let computed_count = computed.len();
-    frames.extend(computed);
+    for (task, result) in computed {
+        let frame = result.into_frame(task_columns(task)).map_err(|m| compute_error(task, m))?;
+        frames.insert(task.key.clone(), frame);
+    }
     Ok(Evaluated { frames, computed: computed_count, reused, corrupt })
 }
 
 /// Computes `missing` in parallel and stores each result: summary-sized ones through a
-/// [`Packer`], the rest as loose entries; every (key, frame) as read back. What was computed is
-/// kept whatever stopped the batch, and an interruption counts what reached the cache. `gate`
-/// holds each task to the memory budget, `bar` ticks as each finishes.
-fn compute_and_store(
+/// [`Packer`], the rest as loose entries; every task with its result as read back (a row or a
+/// frame). What was computed is kept whatever stopped the batch, and an interruption counts
+/// what reached the cache. `gate` holds each task to the memory budget, `bar` ticks as each
+/// finishes.
+fn compute_and_store<'t>(
     cache: &Cache,
-    missing: &[&Task],
+    missing: &[&'t Task],
     gate: Option<&crate::budget::Gate>,
     bar: Option<&Ticker>,
-) -> Result<Vec<(String, DataFrame)>, RunError> {
+) -> Result<Vec<(&'t Task, Computed)>, RunError> {
     let stored = AtomicUsize::new(0);
     let packer = Packer::new(cache);
-    let computed = parallel_map(missing, |task| {
+    let computed = parallel_map(missing, |&task| {
         if stop_requested() {
             return Err(RunError::Interrupted { computed: 0 });
         }
@@ -391,7 +427,7 @@ fn compute_and_store(
             }
             stored.fetch_add(1, Ordering::SeqCst);
             return match lookup(cache, task) {
-                Lookup::Hit(frame) => Ok(Some((task.key.clone(), frame))),
+                Lookup::Hit(frame) => Ok(Some((task, Computed::Frame(frame)))),
                 Lookup::Missing => {
                     Err(compute_error(task, "the entry vanished right after it was written".into()))
                 }
@@ -400,22 +436,32 @@ fn compute_and_store(
                 }
             };
         }
-        let frame = compute(task).map_err(|message| compute_error(task, message))?;
+        let names = task_columns(task);
+        let result = compute_result(task).and_then(|r| r.into_stored(names));
+        let result = result.map_err(|message| compute_error(task, message))?;
         // A NaN or infinity is this task's error, never a stored result.
-        if let Some(bad) = crate::cache::first_non_finite(&frame) {
+        let non_finite = match &result {
+            Computed::Row(row) => crate::cache::first_non_finite_row(names, row),
+            Computed::Frame(frame) => crate::cache::first_non_finite(frame),
+        };
+        if let Some(bad) = non_finite {
             return Err(compute_error(task, format!("non-finite result: {bad}")));
         }
         if let Some(bar) = bar {
             bar.tick();
         }
-        if crate::cache::packable(&frame) {
-            // Counted when the batch ends (`flush_all` returns every packed result).
-            packer.push(task, frame)?;
-            return Ok(None);
+        match result {
+            Computed::Row(row) => {
+                // Counted when the batch ends (`flush_all` returns every packed result).
+                packer.push(task, row)?;
+                Ok(None)
+            }
+            Computed::Frame(frame) => {
+                let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
+                stored.fetch_add(1, Ordering::SeqCst);
+                Ok(Some((task, Computed::Frame(frame))))
+            }
         }
-        let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
-        stored.fetch_add(1, Ordering::SeqCst);
-        Ok(Some((task.key.clone(), frame)))
     });
     let flushed = packer.flush_all();
     match (computed, flushed) {
@@ -425,23 +471,26 @@ fn compute_and_store(
             Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed })
         }
         (Err(e), _) | (_, Err(e)) => Err(e),
-        (Ok(loose), Ok(packed)) => Ok(loose.into_iter().flatten().chain(packed).collect()),
+        (Ok(loose), Ok(packed)) => {
+            let packed = packed.into_iter().map(|(task, row)| (task, Computed::Row(row)));
+            Ok(loose.into_iter().flatten().chain(packed).collect())
+        }
     }
 }
 
 /// Gathers summary-sized results and stores them a pack at a time: every [`PACK_BATCH`]
-/// results or [`PACK_EVERY`], so a killed run loses at most that much. The frames come back
-/// read from the packs, as every frame a study sees.
+/// results or [`PACK_EVERY`], so a killed run loses at most that much. The rows come back
+/// read from the packs, as every result a study sees.
 struct Packer<'c, 't> {
     cache: &'c Cache,
     /// Results not stored yet, and when the last pack was stored.
     pending: Mutex<(Vec<Pending<'t>>, Instant)>,
-    done: Mutex<Vec<(String, DataFrame)>>,
+    done: Mutex<Vec<(&'t Task, Vec<f64>)>>,
 }
 
-/// A result waiting for its pack, its task and the task's fields (the entry's metadata),
-/// listed on the core that computed it.
-type Pending<'t> = (&'t Task, DataFrame, plan::SortedFields);
+/// A result waiting for its pack: its task, its row and the task's fields (the entry's
+/// metadata), listed on the core that computed it.
+type Pending<'t> = (&'t Task, Vec<f64>, plan::SortedFields);
 
 const PACK_BATCH: usize = 4096;
 const PACK_EVERY: Duration = Duration::from_secs(2);
@@ -452,11 +501,11 @@ impl<'c, 't> Packer<'c, 't> {
     }
 
     /// Queues one result; stores the queue when it is due.
-    fn push(&self, task: &'t Task, frame: DataFrame) -> Result<(), RunError> {
+    fn push(&self, task: &'t Task, row: Vec<f64>) -> Result<(), RunError> {
         let fields = plan::SortedFields::of(task);
         let batch = {
             let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
-            pending.0.push((task, frame, fields));
+            pending.0.push((task, row, fields));
             if pending.0.len() < PACK_BATCH && pending.1.elapsed() < PACK_EVERY {
                 return Ok(());
             }
@@ -472,20 +521,20 @@ impl<'c, 't> Packer<'c, 't> {
         for pending in batch {
             groups.entry(task_columns(pending.0)).or_default().push(pending);
         }
-        for group in groups.into_values() {
+        for (columns, group) in groups {
             let fields: Vec<(&Task, &plan::SortedFields)> = group.iter().map(|(t, _, s)| (*t, s)).collect();
-            let (common, own) = plan::entry_metas_split(&fields);
-            let items: Vec<(String, DataFrame)> =
-                group.into_iter().map(|(t, f, _)| (t.key.clone(), f)).collect();
-            let frames = self.cache.put_pack(&items, common, own)?;
+            let metas = plan::entry_metas_split(&fields);
+            let items: Vec<(&String, &[f64])> =
+                group.iter().map(|(t, r, _)| (&t.key, r.as_slice())).collect();
+            let rows = self.cache.put_pack(columns, &items, &metas.common, &metas.own)?;
             let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
-            done.extend(items.into_iter().map(|(key, _)| key).zip(frames));
+            done.extend(group.iter().map(|(t, _, _)| *t).zip(rows));
         }
         Ok(())
     }
 
     /// Stores what is queued; every result stored by this packer, as read back.
-    fn flush_all(self) -> Result<Vec<(String, DataFrame)>, RunError> {
+    fn flush_all(self) -> Result<Vec<(&'t Task, Vec<f64>)>, RunError> {
         let batch = std::mem::take(&mut self.pending.lock().unwrap_or_else(|p| p.into_inner()).0);
         self.store(batch)?;
         Ok(self.done.into_inner().unwrap_or_else(|p| p.into_inner()))
@@ -619,14 +668,11 @@ pub fn evaluate_batch(
     tally.reused += rows.len();
     // Stored as `run` stores them: summary-sized results a pack per batch (one generation's
     // evaluations: two files, not two per candidate), the rest loose.
-    let computed: HashMap<String, DataFrame> =
-        compute_and_store(cache, &missing, None, None)?.into_iter().collect();
+    let computed = compute_and_store(cache, &missing, None, None)?;
     tally.computed += computed.len();
-    for task in &missing {
-        if let Some(frame) = computed.get(&task.key) {
-            let row = crate::cache::row_of(frame, task_columns(task)).map_err(|m| compute_error(task, m))?;
-            rows.insert(task.key.as_str(), row);
-        }
+    for (task, result) in computed {
+        let row = result.into_row(task_columns(task)).map_err(|m| compute_error(task, m))?;
+        rows.insert(task.key.as_str(), row);
     }
     Ok(Some(tasks.iter().filter_map(|t| rows.get(t.key.as_str()).cloned()).collect()))
 }

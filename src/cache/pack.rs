@@ -12,7 +12,7 @@
 //! agrees with its index (footer, shape, pack checksum) and the entry's own rows hash to its
 //! checksum; a pack that fails is corrupt for every entry in it (they are recomputed).
 
-use super::{content_checksum_of, first_non_finite, footer_fits, io, valid_key, Cache, CacheError, Entry};
+use super::{content_checksum_of, footer_fits, io, valid_key, Cache, CacheError, Entry};
 use crate::safe_fs::{self, Links};
 use polars::prelude::*;
 use std::collections::HashMap;
@@ -23,8 +23,9 @@ use std::sync::{Arc, OnceLock, PoisonError, RwLock};
 /// Whether a result is summary-sized, so packed: one row (a point's metrics, an evaluation's
 /// objectives) of at most 64 columns. Anything longer is a series and stays a loose entry.
 pub fn packable(frame: &DataFrame) -> bool {
-    frame.height() == 1 && frame.width() <= 64
+    frame.height() == 1 && frame.width() <= MAX_PACKED_COLUMNS
 }
+pub const MAX_PACKED_COLUMNS: usize = 64;
 pub const PACK_PREFIX: &str = "pack-";
 const PACK_FORMAT: u64 = 1;
 
@@ -86,20 +87,20 @@ struct IndexEntry {
 /// parts (a `json!` tree would copy every entry's metadata once more). Keys in sorted order,
 /// as a JSON map writes them.
 #[derive(serde::Serialize)]
-struct IndexOut<'a> {
+struct IndexOut<'a, C, O> {
     checksum: &'a str,
     columns: &'a [String],
-    common: &'a serde_json::Value,
-    entries: Vec<IndexEntryOut<'a>>,
+    common: &'a C,
+    entries: Vec<IndexEntryOut<'a, O>>,
     format: u64,
     id: &'a str,
 }
 
 #[derive(serde::Serialize)]
-struct IndexEntryOut<'a> {
+struct IndexEntryOut<'a, O> {
     checksum: &'a str,
     key: &'a str,
-    meta: &'a serde_json::Value,
+    meta: &'a O,
     rows: usize,
 }
 
@@ -515,25 +516,29 @@ impl Cache {
         self.packs.slots(&self.dir, key).first().map(|(pack, slot)| pack.entry(&self.dir, *slot))
     }
 
-    /// Stores one-row results that share their columns as one pack, their metadata given
-    /// already split into what they share and each one's own part (see [`merge`]); returns
-    /// each as read back.
+    /// Stores one-row results that share their `columns` as one pack (each a row of values in
+    /// that order), their metadata given already split into what they share and each one's own
+    /// part (see [`merge`]); returns each row as read back.
     pub fn put_pack(
         &self,
-        items: &[(String, DataFrame)],
-        common: serde_json::Value,
-        own: Vec<serde_json::Value>,
-    ) -> Result<Vec<DataFrame>, CacheError> {
-        let Some((_, first)) = items.first() else { return Ok(Vec::new()) };
-        if let Some((key, _)) = items.iter().find(|(_, frame)| !packable(frame)) {
-            let reason = "not summary-sized: one row of at most 64 columns is packed".to_string();
-            return Err(CacheError::Unstorable { key: key.clone(), reason });
+        columns: &[&str],
+        items: &[(&String, &[f64])],
+        common: &impl serde::Serialize,
+        own: &[impl serde::Serialize],
+    ) -> Result<Vec<Vec<f64>>, CacheError> {
+        if items.is_empty() {
+            return Ok(Vec::new());
         }
-        let columns: Vec<String> = first.get_column_names().iter().map(|c| c.to_string()).collect();
-        let pack = self.write_pack(&columns, items.iter().map(|(k, f)| (k, f)), common, own)?;
+        if columns.len() > MAX_PACKED_COLUMNS {
+            let reason =
+                format!("not summary-sized: one row of at most {MAX_PACKED_COLUMNS} columns is packed");
+            return Err(CacheError::Unstorable { key: items[0].0.clone(), reason });
+        }
+        let columns: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
+        let pack = self.write_pack(&columns, items.iter().copied(), common, own)?;
         (0..pack.slots.len())
             .map(|slot| {
-                pack.frame(&self.dir, slot).map_err(|reason| CacheError::Unstorable {
+                pack.row(&self.dir, slot).map_err(|reason| CacheError::Unstorable {
                     key: pack.slots[slot].key.clone(),
                     reason: format!("the pack just written reads back corrupt: {reason}"),
                 })
@@ -541,52 +546,39 @@ impl Cache {
             .collect()
     }
 
-    /// Writes one pack of frames that share `columns`, with their metadata split into what
-    /// they share and each one's own part (see [`merge`]), and makes it known to this cache.
+    /// Writes one pack of rows of `columns`, with their metadata split into what they share
+    /// and each one's own part (see [`merge`]), and makes it known to this cache. The metadata
+    /// is not kept: it is read from the index when asked for, as any pack's.
     fn write_pack<'a>(
         &self,
         columns: &[String],
-        items: impl Iterator<Item = (&'a String, &'a DataFrame)>,
-        common: serde_json::Value,
-        own: Vec<serde_json::Value>,
+        items: impl Iterator<Item = (&'a String, &'a [f64])>,
+        common: &impl serde::Serialize,
+        own: &[impl serde::Serialize],
     ) -> Result<Arc<Pack>, CacheError> {
         let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
         let mut slots = Vec::new();
-        for (key, frame) in items {
+        for (key, row) in items {
             let unstorable = |reason: String| CacheError::Unstorable { key: key.clone(), reason };
             if !valid_key(key) {
                 return Err(unstorable("a key must be lowercase hex".into()));
             }
-            let names = frame.get_column_names();
-            if names.len() != columns.len() || names.iter().zip(columns).any(|(a, b)| a.as_str() != b) {
-                return Err(unstorable(format!("its columns {names:?} are not the pack's {columns:?}")));
+            if row.len() != columns.len() {
+                return Err(unstorable(format!("{} values for the pack's columns {columns:?}", row.len())));
             }
-            if let Some(bad) = first_non_finite(frame) {
+            if let Some(bad) = super::first_non_finite_row(columns, row) {
                 return Err(unstorable(format!("a result must be finite: {bad}")));
             }
-            let mut parts = Vec::new();
-            for (name, into) in columns.iter().zip(values.iter_mut()) {
-                let c = frame
-                    .column(name)
-                    .and_then(|c| c.f64().cloned())
-                    .map_err(|e| unstorable(e.to_string()))?;
-                let part: Vec<f64> = c.into_no_null_iter().collect();
-                into.extend_from_slice(&part);
-                parts.push(part);
+            for (into, v) in values.iter_mut().zip(row) {
+                into.push(*v);
             }
-            let slices: Vec<&[f64]> = parts.iter().map(Vec::as_slice).collect();
-            let offset = slots.last().map_or(0, |s: &Slot| s.offset + s.rows);
+            let parts: Vec<&[f64]> = row.iter().map(std::slice::from_ref).collect();
             slots.push(Slot {
                 key: key.clone(),
-                rows: frame.height(),
-                offset,
-                checksum: content_checksum_of(columns, &slices),
+                rows: 1,
+                offset: slots.len(),
+                checksum: content_checksum_of(columns, &parts),
             });
-        }
-        if own.len() != slots.len() {
-            let reason = format!("{} metadata parts for {} results", own.len(), slots.len());
-            let key = slots.first().map_or_else(String::new, |s: &Slot| s.key.clone());
-            return Err(CacheError::Unstorable { key, reason });
         }
         let slices: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
         let values_sum = content_checksum_of(columns, &slices);
@@ -594,17 +586,11 @@ impl Cache {
         let rows = slots.iter().map(|s| s.rows).sum();
         let entries = slots
             .iter()
-            .zip(&own)
+            .zip(own)
             .map(|(s, meta)| IndexEntryOut { checksum: &s.checksum, key: &s.key, meta, rows: s.rows })
             .collect();
-        let index = IndexOut {
-            checksum: &values_sum,
-            columns,
-            common: &common,
-            entries,
-            format: PACK_FORMAT,
-            id: &id,
-        };
+        let index =
+            IndexOut { checksum: &values_sum, columns, common, entries, format: PACK_FORMAT, id: &id };
         let unstorable =
             |reason: String| CacheError::Unstorable { key: format!("{PACK_PREFIX}{id}"), reason };
         let mut frame = DataFrame::new(
@@ -620,7 +606,7 @@ impl Cache {
             columns: columns.to_vec(),
             rows,
             slots,
-            metas: OnceLock::from(Metas { common, own }),
+            metas: OnceLock::new(),
             values: OnceLock::new(),
         });
         // Parquet first: an index that is there has its values there.
@@ -657,15 +643,16 @@ impl Cache {
             // The kept entries keep their metadata parts: what all of the pack shared, the
             // kept ones share too.
             let metas = pack.metas(&self.dir);
-            let (kept, own): (Vec<(String, DataFrame)>, Vec<serde_json::Value>) = (0..pack.slots.len())
+            let (kept, own): (Vec<(String, Vec<f64>)>, Vec<serde_json::Value>) = (0..pack.slots.len())
                 .filter(|&i| keep.contains(&pack.slots[i].key))
                 .filter_map(|i| {
-                    let frame = pack.frame(&self.dir, i).ok()?;
-                    Some(((pack.slots[i].key.clone(), frame), metas.own[i].clone()))
+                    let row = pack.row(&self.dir, i).ok()?;
+                    Some(((pack.slots[i].key.clone(), row), metas.own[i].clone()))
                 })
                 .unzip();
             if !kept.is_empty() {
-                self.write_pack(&pack.columns, kept.iter().map(|(k, f)| (k, f)), metas.common.clone(), own)?;
+                let rows = kept.iter().map(|(k, r)| (k, r.as_slice()));
+                self.write_pack(&pack.columns, rows, &metas.common, &own)?;
             }
             for path in [&index, &parquet] {
                 match fs::remove_file(path) {
@@ -711,7 +698,15 @@ mod tests {
         let fields: Vec<SortedFields> = tasks.iter().map(SortedFields::of).collect();
         for n in 1..=tasks.len() {
             let pack: Vec<(&crate::plan::Task, &SortedFields)> = tasks[..n].iter().zip(&fields).collect();
-            let (common, own) = entry_metas_split(&pack);
+            let split = entry_metas_split(&pack);
+            // Written straight from the field lists, the text is the `Value` tree's.
+            let common = serde_json::to_value(&split.common).unwrap();
+            let own: Vec<serde_json::Value> =
+                split.own.iter().map(|o| serde_json::to_value(o).unwrap()).collect();
+            assert_eq!(serde_json::to_string(&split.common).unwrap(), common.to_string());
+            for (direct, tree) in split.own.iter().zip(&own) {
+                assert_eq!(serde_json::to_string(direct).unwrap(), tree.to_string());
+            }
             assert_eq!(own.len(), n);
             for ((t, _), o) in pack.iter().zip(&own) {
                 assert_eq!(merge(&common, o), entry_meta(t), "{n} tasks: {}", t.label);
@@ -725,6 +720,6 @@ mod tests {
                 assert_eq!(own[0]["fields"].as_object().unwrap().len(), 2, "{}", own[0]);
             }
         }
-        assert_eq!(entry_metas_split(&[]).1.len(), 0);
+        assert_eq!(entry_metas_split(&[]).own.len(), 0);
     }
 }
