@@ -461,10 +461,10 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 /// its own: `merge(common, own[i])` (`cache::pack`) is `entry_meta` of the i-th task. Split
 /// field by field (a field is shared when every task has it with the same bits), so a pack of
 /// one generation writes its candidates' common inputs once, and only the variables for each.
-/// Each task comes with its fields listed beforehand ([`SortedFields::of`]): a run lists them
-/// on the core that computed each result.
-pub fn entry_metas_split<'a>(pack: &[(&'a Task, &'a SortedFields)]) -> MetaSplit<'a> {
-    let Some(&(first, _)) = pack.first() else {
+/// Each task comes in its parts ([`EntryParts::of`]), listed on the core that computed its
+/// result.
+pub fn entry_metas_split<'a>(pack: &[&'a EntryParts]) -> MetaSplit<'a> {
+    let Some(&first) = pack.first() else {
         let common = CommonMeta {
             fields: FieldMap(Vec::new()),
             kind: None,
@@ -474,7 +474,7 @@ pub fn entry_metas_split<'a>(pack: &[(&'a Task, &'a SortedFields)]) -> MetaSplit
         return MetaSplit { common, own: Vec::new() };
     };
     // Each task's fields as one sorted list, not a map: a pack of a generation splits 100 of them.
-    let lists: Vec<Vec<(&str, &Field)>> = pack.iter().map(|(_, s)| s.list()).collect();
+    let lists: Vec<Vec<(&str, &Field)>> = pack.iter().map(|p| p.fields.list()).collect();
     // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
     let same = |a: &Field, b: &Field| match (a, b) {
         (Field::Num(x), Field::Num(y)) => x.to_bits() == y.to_bits(),
@@ -498,13 +498,13 @@ pub fn entry_metas_split<'a>(pack: &[(&'a Task, &'a SortedFields)]) -> MetaSplit
         .map(|(_, &pair)| pair)
         .collect();
     // A kind or study the tasks do not all share goes with each task, as the label does.
-    let kind_shared = pack.iter().all(|(t, _)| t.kind == first.kind);
-    let study_shared = pack.iter().all(|(t, _)| t.study == first.study);
+    let kind_shared = pack.iter().all(|t| t.kind == first.kind);
+    let study_shared = pack.iter().all(|t| t.study == first.study);
     let is_shared = |path: &str| shared.binary_search_by(|(p, _)| (*p).cmp(path)).is_ok();
     let own = pack
         .iter()
         .zip(lists)
-        .map(|(&(t, _), list)| OwnMeta {
+        .map(|(&t, list)| OwnMeta {
             fields: FieldMap(list.into_iter().filter(|(path, _)| !is_shared(path)).collect()),
             kind: (!kind_shared).then(|| t.kind.as_str()),
             label: &t.label,
@@ -518,6 +518,26 @@ pub fn entry_metas_split<'a>(pack: &[(&'a Task, &'a SortedFields)]) -> MetaSplit
         study: study_shared.then_some(first.study.as_str()),
     };
     MetaSplit { common, own }
+}
+
+/// A task's sidecar metadata ([`entry_meta`]) in the parts a pack splits: its kind, study,
+/// label and fields (sorted by path, from the task's inputs).
+pub struct EntryParts {
+    kind: TaskKind,
+    study: String,
+    label: String,
+    fields: SortedFields,
+}
+
+impl EntryParts {
+    pub fn of(task: &Task) -> EntryParts {
+        EntryParts {
+            kind: task.kind,
+            study: task.study.clone(),
+            label: task.label.clone(),
+            fields: SortedFields::of(task),
+        }
+    }
 }
 
 /// [`entry_metas_split`]'s answer, serialized straight from the tasks' field lists: a large

@@ -391,9 +391,10 @@ pub fn evaluate_within(
     crate::budget::check_disk(&missing, crate::budget::free_disk(cache.dir()))?;
     let gate = crate::budget::Gate::new(estimate.held);
     let bar = Ticker::new(missing.len(), progress);
-    let computed = compute_and_store(cache, &missing, Some(&gate), Some(&bar));
+    let packer = Packer::new(cache);
+    let computed = compute_and_store(cache, &missing, Some(&gate), Some(&bar), &packer);
     bar.finish();
-    let computed = computed?;
+    let computed = read_back(packer, computed)?;
     let computed_count = computed.len();
     for (task, result) in computed {
         let frame = result.into_frame(task_columns(task)).map_err(|m| compute_error(task, m))?;
@@ -402,19 +403,19 @@ pub fn evaluate_within(
     Ok(Evaluated { frames, computed: computed_count, reused, corrupt })
 }
 
-/// Computes `missing` in parallel and stores each result: summary-sized ones through a
-/// [`Packer`], the rest as loose entries; every task with its result as read back (a row or a
-/// frame). What was computed is kept whatever stopped the batch, and an interruption counts
-/// what reached the cache. `gate` holds each task to the memory budget, `bar` ticks as each
-/// finishes.
+/// Computes `missing` in parallel and stores each result: summary-sized ones through
+/// `packer` (which stores them a pack at a time), the rest as loose entries; every task with
+/// its result (a row or a frame; loose ones as read back). What was computed is kept whatever
+/// stopped the batch; an interruption counts the loose entries stored, to which the packer
+/// adds its own. `gate` holds each task to the memory budget, `bar` ticks as each finishes.
 fn compute_and_store<'t>(
     cache: &Cache,
     missing: &[&'t Task],
     gate: Option<&crate::budget::Gate>,
     bar: Option<&Ticker>,
+    packer: &Packer<'_>,
 ) -> Result<Vec<(&'t Task, Computed)>, RunError> {
     let stored = AtomicUsize::new(0);
-    let packer = Packer::new(cache);
     let computed = parallel_map(missing, |&task| {
         if stop_requested() {
             return Err(RunError::Interrupted { computed: 0 });
@@ -427,7 +428,7 @@ fn compute_and_store<'t>(
             }
             stored.fetch_add(1, Ordering::SeqCst);
             return match lookup(cache, task) {
-                Lookup::Hit(frame) => Ok(Some((task, Computed::Frame(frame)))),
+                Lookup::Hit(frame) => Ok((task, Computed::Frame(frame))),
                 Lookup::Missing => {
                     Err(compute_error(task, "the entry vanished right after it was written".into()))
                 }
@@ -452,89 +453,119 @@ fn compute_and_store<'t>(
         }
         match result {
             Computed::Row(row) => {
-                // Counted when the batch ends (`flush_all` returns every packed result).
-                packer.push(task, row)?;
-                Ok(None)
+                packer.push(task, &row)?;
+                Ok((task, Computed::Row(row)))
             }
             Computed::Frame(frame) => {
                 let frame = cache.put(&task.key, &frame, plan::entry_meta(task))?;
                 stored.fetch_add(1, Ordering::SeqCst);
-                Ok(Some((task, Computed::Frame(frame))))
+                Ok((task, Computed::Frame(frame)))
             }
         }
     });
-    let flushed = packer.flush_all();
-    match (computed, flushed) {
-        // Whichever error came first; the count is what reached the cache.
-        (Err(RunError::Interrupted { .. }), flushed) => {
-            let packed = flushed.map_or(0, |f| f.len());
-            Err(RunError::Interrupted { computed: stored.load(Ordering::SeqCst) + packed })
+    computed.map_err(|e| match e {
+        RunError::Interrupted { .. } => RunError::Interrupted { computed: stored.load(Ordering::SeqCst) },
+        e => e,
+    })
+}
+
+/// Stores what `packer` still holds once `computed` is done, and gives each packed result
+/// as read back from its pack; an interruption counts every result that reached the cache.
+fn read_back<'t>(
+    packer: Packer<'_>,
+    computed: Result<Vec<(&'t Task, Computed)>, RunError>,
+) -> Result<Vec<(&'t Task, Computed)>, RunError> {
+    let stored = packer.flush_all();
+    let results = match (computed, stored) {
+        (Err(RunError::Interrupted { computed }), stored) => {
+            let packed = stored.map_or(0, |s| s.len());
+            return Err(RunError::Interrupted { computed: computed + packed });
         }
-        (Err(e), _) | (_, Err(e)) => Err(e),
-        (Ok(loose), Ok(packed)) => {
-            let packed = packed.into_iter().map(|(task, row)| (task, Computed::Row(row)));
-            Ok(loose.into_iter().flatten().chain(packed).collect())
-        }
-    }
+        (Err(e), _) | (_, Err(e)) => return Err(e),
+        (Ok(results), Ok(stored)) => (results, stored),
+    };
+    let (results, stored) = results;
+    let mut rows: HashMap<String, Vec<f64>> = stored.into_iter().collect();
+    results
+        .into_iter()
+        .map(|(task, result)| match result {
+            Computed::Row(_) => match rows.remove(&task.key) {
+                Some(row) => Ok((task, Computed::Row(row))),
+                None => Err(compute_error(task, "its pack was not stored".into())),
+            },
+            frame => Ok((task, frame)),
+        })
+        .collect()
 }
 
 /// Gathers summary-sized results and stores them a pack at a time: every [`PACK_BATCH`]
-/// results or [`PACK_EVERY`], so a killed run loses at most that much. The rows come back
-/// read from the packs, as every result a study sees.
-struct Packer<'c, 't> {
+/// results or [`PACK_EVERY`], and whatever is left when its owner flushes it (a run's batch
+/// of tasks, or an optimisation's whole search), so a killed run loses at most that much.
+/// Every row stored comes back as read from its pack.
+struct Packer<'c> {
     cache: &'c Cache,
     /// Results not stored yet, and when the last pack was stored.
-    pending: Mutex<(Vec<Pending<'t>>, Instant)>,
-    done: Mutex<Vec<(&'t Task, Vec<f64>)>>,
+    pending: Mutex<(Vec<Pending>, Instant)>,
+    /// Each stored result's key and row, as read back.
+    done: Mutex<Vec<(String, Vec<f64>)>>,
 }
 
-/// A result waiting for its pack: its task, its row and the task's fields (the entry's
-/// metadata), listed on the core that computed it.
-type Pending<'t> = (&'t Task, Vec<f64>, plan::SortedFields);
+/// A result waiting for its pack: its key, columns and row, and its task's metadata in the
+/// parts a pack splits, listed on the core that computed it.
+struct Pending {
+    key: String,
+    columns: &'static [&'static str],
+    row: Vec<f64>,
+    meta: plan::EntryParts,
+}
 
 const PACK_BATCH: usize = 4096;
 const PACK_EVERY: Duration = Duration::from_secs(2);
 
-impl<'c, 't> Packer<'c, 't> {
-    fn new(cache: &'c Cache) -> Packer<'c, 't> {
+impl<'c> Packer<'c> {
+    fn new(cache: &'c Cache) -> Packer<'c> {
         Packer { cache, pending: Mutex::new((Vec::new(), Instant::now())), done: Mutex::new(Vec::new()) }
     }
 
     /// Queues one result; stores the queue when it is due.
-    fn push(&self, task: &'t Task, row: Vec<f64>) -> Result<(), RunError> {
-        let fields = plan::SortedFields::of(task);
+    fn push(&self, task: &Task, row: &[f64]) -> Result<(), RunError> {
+        let pending = Pending {
+            key: task.key.clone(),
+            columns: task_columns(task),
+            row: row.to_vec(),
+            meta: plan::EntryParts::of(task),
+        };
         let batch = {
-            let mut pending = self.pending.lock().unwrap_or_else(|p| p.into_inner());
-            pending.0.push((task, row, fields));
-            if pending.0.len() < PACK_BATCH && pending.1.elapsed() < PACK_EVERY {
+            let mut queue = self.pending.lock().unwrap_or_else(|p| p.into_inner());
+            queue.0.push(pending);
+            if queue.0.len() < PACK_BATCH && queue.1.elapsed() < PACK_EVERY {
                 return Ok(());
             }
-            pending.1 = Instant::now();
-            std::mem::take(&mut pending.0)
+            queue.1 = Instant::now();
+            std::mem::take(&mut queue.0)
         };
         self.store(batch)
     }
 
     /// A pack per set of columns, the metadata split at the inputs (`plan::entry_metas_split`).
-    fn store(&self, batch: Vec<Pending<'t>>) -> Result<(), RunError> {
-        let mut groups: BTreeMap<&[&str], Vec<Pending<'t>>> = BTreeMap::new();
-        for pending in batch {
-            groups.entry(task_columns(pending.0)).or_default().push(pending);
+    fn store(&self, batch: Vec<Pending>) -> Result<(), RunError> {
+        let mut groups: BTreeMap<&[&str], Vec<&Pending>> = BTreeMap::new();
+        for pending in &batch {
+            groups.entry(pending.columns).or_default().push(pending);
         }
         for (columns, group) in groups {
-            let fields: Vec<(&Task, &plan::SortedFields)> = group.iter().map(|(t, _, s)| (*t, s)).collect();
-            let metas = plan::entry_metas_split(&fields);
-            let items: Vec<(&String, &[f64])> =
-                group.iter().map(|(t, r, _)| (&t.key, r.as_slice())).collect();
+            let parts: Vec<&plan::EntryParts> = group.iter().map(|p| &p.meta).collect();
+            let metas = plan::entry_metas_split(&parts);
+            let items: Vec<(&String, &[f64])> = group.iter().map(|p| (&p.key, p.row.as_slice())).collect();
             let rows = self.cache.put_pack(columns, &items, &metas.common, &metas.own)?;
             let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
-            done.extend(group.iter().map(|(t, _, _)| *t).zip(rows));
+            done.extend(group.iter().map(|p| p.key.clone()).zip(rows));
         }
         Ok(())
     }
 
     /// Stores what is queued; every result stored by this packer, as read back.
-    fn flush_all(self) -> Result<Vec<(&'t Task, Vec<f64>)>, RunError> {
+    fn flush_all(self) -> Result<Vec<(String, Vec<f64>)>, RunError> {
         let batch = std::mem::take(&mut self.pending.lock().unwrap_or_else(|p| p.into_inner()).0);
         self.store(batch)?;
         Ok(self.done.into_inner().unwrap_or_else(|p| p.into_inner()))
@@ -574,6 +605,8 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
     let reports =
         render_reports(&rendered, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
+    drop((rendered, companions));
+    free_behind((studies, plans, frames));
     Ok(RunSummary {
         computed: computed_count + driven.computed,
         reused: reused + driven.reused,
@@ -582,6 +615,13 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
         reports,
         skipped_reports,
     })
+}
+
+/// Frees `value` on a thread of its own: the tasks and evaluations of a 100,000-evaluation
+/// optimisation take a tenth of a second to free, which neither the caller nor a process
+/// about to exit needs to wait for.
+fn free_behind<T: Send + 'static>(value: T) {
+    std::thread::spawn(move || drop(value));
 }
 
 /// What one shard of a run did.
@@ -628,18 +668,29 @@ pub fn run_shard(
     })
 }
 
+/// What one study's drive keeps from batch to batch: the packer its evaluations wait in
+/// until a pack is due (a pack of a few thousand evaluations, not one of each generation's
+/// hundred: each pack costs two files, a Parquet encoding and a read back), and the rows it
+/// computed, since a candidate seen again may be in a pack not yet written.
+struct Drive<'c> {
+    packer: Packer<'c>,
+    computed: HashMap<String, Vec<f64>>,
+}
+
 /// One batch of an iterative study (an optimisation's generation): each task read from the
-/// cache, or computed in parallel and stored when `compute` (nothing else of `run` applies:
-/// no reports, no index). Each task's one row of values ([`task_columns`] order), in task order,
-/// the same task listed twice computed once; `None` when `compute` is false and any is not
-/// cached (or there is no cache). Every task must be summary-sized (one row).
-pub fn evaluate_batch(
-    cache: Option<&Cache>,
+/// cache (or this drive's own results), or computed in parallel and stored when `compute`
+/// (nothing else of `run` applies: no reports, no index). Each task's one row of values
+/// ([`task_columns`] order), in task order, the same task listed twice computed once; `None`
+/// when `compute` is false and any is not cached (or there is no cache). Every task must be
+/// summary-sized (one row).
+fn evaluate_batch(
+    drive: Option<&mut Drive<'_>>,
     tasks: &[Task],
     compute: bool,
     tally: &mut Tally,
 ) -> Result<Option<Vec<Vec<f64>>>, RunError> {
-    let Some(cache) = cache else { return Ok(None) };
+    let Some(drive) = drive else { return Ok(None) };
+    let cache = drive.packer.cache;
     if let Some(t) = tasks.iter().find(|t| expected_rows(t) != 1) {
         return Err(compute_error(t, "a batch of an iterative study takes one-row tasks only".into()));
     }
@@ -650,9 +701,13 @@ pub fn evaluate_batch(
     let unique: Vec<&Task> = unique.into_values().collect();
     let shape = |t: &Task| crate::cache::Shape { rows: 1, columns: task_columns(t) };
     // Read without a frame each: a replay through the cache reads 100,000 of them.
-    let found: Vec<Option<Vec<f64>>> = parallel_each(&unique, |t| match cache.get_row(&t.key, shape(t)) {
-        Lookup::Hit(row) => Some(row),
-        _ => None,
+    let known = &drive.computed;
+    let found: Vec<Option<Vec<f64>>> = parallel_each(&unique, |t| match known.get(&t.key) {
+        Some(row) => Some(row.clone()),
+        None => match cache.get_row(&t.key, shape(t)) {
+            Lookup::Hit(row) => Some(row),
+            _ => None,
+        },
     });
     let mut rows: HashMap<&str, Vec<f64>> = HashMap::with_capacity(unique.len());
     let mut missing = Vec::new();
@@ -666,12 +721,12 @@ pub fn evaluate_batch(
         return Ok(None);
     }
     tally.reused += rows.len();
-    // Stored as `run` stores them: summary-sized results a pack per batch (one generation's
-    // evaluations: two files, not two per candidate), the rest loose.
-    let computed = compute_and_store(cache, &missing, None, None)?;
+    // Stored as `run` stores them, summary-sized results in packs, the rest loose.
+    let computed = compute_and_store(cache, &missing, None, None, &drive.packer)?;
     tally.computed += computed.len();
     for (task, result) in computed {
         let row = result.into_row(task_columns(task)).map_err(|m| compute_error(task, m))?;
+        drive.computed.insert(task.key.clone(), row.clone());
         rows.insert(task.key.as_str(), row);
     }
     Ok(Some(tasks.iter().filter_map(|t| rows.get(t.key.as_str()).cloned()).collect()))
@@ -679,20 +734,28 @@ pub fn evaluate_batch(
 
 /// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that
 /// their tasks are known: computing what is missing when `compute`, else as far as the cache
-/// goes (what `plan`, `results` and `cache gc` see).
+/// goes (what `plan`, `results` and `cache gc` see). Whatever stops a study's search, what it
+/// computed is stored before this returns.
 fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<Tally, RunError> {
     let mut tally = Tally::default();
     for s in studies {
         let name = s.name.clone();
         let mut failed = None;
+        let mut drive = cache.map(|c| Drive { packer: Packer::new(c), computed: HashMap::new() });
         s.kind.drive(&name, &mut |tasks| {
-            evaluate_batch(cache, tasks, compute, &mut tally).unwrap_or_else(|e| {
+            evaluate_batch(drive.as_mut(), tasks, compute, &mut tally).unwrap_or_else(|e| {
                 failed = Some(e);
                 None
             })
         });
-        if let Some(e) = failed {
-            return Err(e);
+        let stored = drive.map(|d| d.packer.flush_all()).transpose();
+        match (failed, stored) {
+            (Some(RunError::Interrupted { computed }), stored) => {
+                let packed = stored.map_or(0, |s| s.map_or(0, |s| s.len()));
+                return Err(RunError::Interrupted { computed: computed + packed });
+            }
+            (Some(e), _) | (None, Err(e)) => return Err(e),
+            (None, Ok(_)) => {}
         }
     }
     Ok(tally)

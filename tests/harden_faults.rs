@@ -166,6 +166,65 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     assert!(out.ends_with(&format!("computed {}, reused {kept}\n", LONG_TASKS - kept)), "{out}");
 }
 
+/// An NSGA-II search on the linear model (100 candidates over 1,000 generations): minutes in
+/// a debug build, so Ctrl-C always finds it running.
+const H2_SEARCH: &str = "name: h2search
+study: optimisation
+vehicle: table3
+configuration:
+  strut:
+    parallel:
+      - { spring: 20000, name: k }
+      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
+variables:
+  strut.c: [100, 20000]
+  strut.b: [0.1, 1000]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: { nsga2: { population: 100, generations: 999, seed: 1 } }
+";
+
+/// The evaluations packed in `cache`, each pack's entries counted (none before it exists).
+fn packed_entries(cache: &Path) -> usize {
+    if !cache.is_dir() {
+        return 0;
+    }
+    support::packs_with_labels(cache).values().map(Vec::len).sum()
+}
+
+#[test]
+fn ctrl_c_stores_every_evaluation_an_optimisation_computed() {
+    // A search's evaluations wait in memory until a pack is due (thousands of them, or 2 s):
+    // Ctrl-C must store those waiting, and count what reached the cache.
+    let p = Project::with(&[("h2search.yaml", H2_SEARCH)]);
+    let mut child = p.spawn_run();
+    let cache = p.path("cache");
+    let waited = Instant::now();
+    while packed_entries(&cache) == 0 {
+        assert!(child.try_wait().unwrap().is_none(), "the search ended before its first pack");
+        assert!(waited.elapsed() < Duration::from_secs(60), "no pack in a minute");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let first_pack = packed_entries(&cache);
+    std::thread::sleep(Duration::from_millis(300));
+    let pid = libc::pid_t::try_from(child.id()).unwrap();
+    // SAFETY: signalling our own child by its pid.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    let kept: usize = stderr
+        .trim_end()
+        .strip_prefix("interrupted: computed ")
+        .and_then(|r| r.strip_suffix(" tasks, kept in cache"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{stderr}"));
+    assert_eq!(packed_entries(&cache), kept, "every evaluation counted is in a pack");
+    assert!(kept > first_pack, "those waiting at Ctrl-C were stored: {kept} against {first_pack}");
+    let (code, verify, err) = p.cli(&["cache", "verify"]);
+    assert_eq!(code, 0, "{verify}{err}");
+    assert!(verify.ends_with(" 0 corrupt\n"), "{verify}");
+}
+
 #[test]
 fn a_solver_failure_names_the_task_and_its_inputs_and_writes_no_report() {
     let p = Project::with(&[(

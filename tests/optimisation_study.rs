@@ -85,35 +85,32 @@ fn plan_before_a_run_lists_the_first_generation_and_results_refuse() {
 
 #[test]
 fn an_interrupted_optimisation_resumes_where_it_stopped() {
-    // Interrupt by taking the cache away part way: delete the packs of generations 2 and 3
-    // (each generation's evaluations are stored as one pack when it ends) after a whole run,
-    // so the cache holds what an interrupted run would have kept.
+    // What a search stopped after generation 1 keeps: the same seed's first two generations
+    // (a candidate's key is its inputs, so the shorter search caches exactly those).
     let whole = Project::with(&[("pareto.yaml", PASSIVE)]);
     whole.run_ok();
     let want = csv(&whole, &["results", "pareto", "--all"]);
-    let p = Project::with(&[("pareto.yaml", PASSIVE)]);
+    let stopped = PASSIVE.replace("generations: 3", "generations: 1");
+    let p = Project::with(&[("pareto.yaml", &stopped)]);
     p.run_ok();
-    let packs = support::packs_with_labels(&p.path("cache"));
-    assert!(packs.len() >= 4, "a pack per generation: {packs:?}");
     let loose = support::keys_by_label(&p.path("cache"));
     assert!(!loose.keys().any(|l| l.starts_with("generation ")), "evaluations stored loose: {loose:?}");
-    let mut dropped = 0;
-    for (pack, labels) in &packs {
-        let later = |l: &String| l.starts_with("generation 2,") || l.starts_with("generation 3,");
-        if labels.iter().any(later) {
-            assert!(labels.iter().all(later), "a pack mixes generations: {labels:?}");
-            for ext in ["parquet", "json"] {
-                std::fs::remove_file(p.path(&format!("cache/{pack}.{ext}"))).unwrap();
-            }
-            dropped += labels.len();
-        }
-    }
-    assert!(dropped >= 8, "{dropped}");
+    let packed: usize = support::packs_with_labels(&p.path("cache")).values().map(Vec::len).sum();
+    assert!(packed >= 8, "the two generations' evaluations are packed: {packed}");
+    std::fs::write(p.path("experiments/pareto.yaml"), PASSIVE).unwrap();
     let (_, plan, _) = p.cli(&["plan"]);
     assert!(plan.contains("generation 2, candidate 0 [evaluation]: new"), "{plan}");
+    assert!(!plan.contains("generation 1, candidate 0 [evaluation]: new"), "{plan}");
     assert!(!plan.contains("generation 3"), "generation 3 cannot be known before 2: {plan}");
     let out = p.run_ok();
-    assert!(out.contains(&format!("computed {dropped},")) || out.contains("computed "), "{out}");
+    let computed: usize = out
+        .split("computed ")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no count in {out}"));
+    // At most generations 2 and 3 (8 candidates each) and the report's five designs.
+    assert!(computed > 0 && computed <= 16 + 5, "only generations 2 and 3 are new: {out}");
     assert_eq!(csv(&p, &["results", "pareto", "--all"]), want);
 }
 

@@ -673,7 +673,7 @@ mod tests {
     #[test]
     fn tasks_metadata_split_at_their_inputs_merges_back_to_each_ones() {
         use crate::model::quarter_car::{Inerter, Simulation};
-        use crate::plan::{entry_meta, entry_metas_split, task, SortedFields, TaskInput, TaskKind};
+        use crate::plan::{entry_meta, entry_metas_split, task, EntryParts, TaskInput, TaskKind};
         let sim = |damping: f64, inertance: f64| {
             let mut s = Simulation::paper(Inerter::Passive { inertance });
             s.vehicle.suspension_damping = damping;
@@ -695,9 +695,9 @@ mod tests {
                 TaskInput::Simulation(Simulation::paper(Inerter::None)),
             ),
         ];
-        let fields: Vec<SortedFields> = tasks.iter().map(SortedFields::of).collect();
+        let parts: Vec<EntryParts> = tasks.iter().map(EntryParts::of).collect();
         for n in 1..=tasks.len() {
-            let pack: Vec<(&crate::plan::Task, &SortedFields)> = tasks[..n].iter().zip(&fields).collect();
+            let pack: Vec<&EntryParts> = parts[..n].iter().collect();
             let split = entry_metas_split(&pack);
             // Written straight from the field lists, the text is the `Value` tree's.
             let common = serde_json::to_value(&split.common).unwrap();
@@ -708,7 +708,7 @@ mod tests {
                 assert_eq!(serde_json::to_string(direct).unwrap(), tree.to_string());
             }
             assert_eq!(own.len(), n);
-            for ((t, _), o) in pack.iter().zip(&own) {
+            for (t, o) in tasks.iter().zip(&own) {
                 assert_eq!(merge(&common, o), entry_meta(t), "{n} tasks: {}", t.label);
             }
             if n == 3 {
