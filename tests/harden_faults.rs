@@ -7,7 +7,9 @@ mod support;
 use std::fs;
 use std::path::Path;
 use std::time::{Duration, Instant};
-use support::{assert_no_non_finite_text, differences, tree, Project, LONG, LONG_TASKS};
+use support::{
+    assert_no_non_finite_text, differences, interrupted_count, tree, Project, H2_SEARCH, LONG, LONG_TASKS,
+};
 
 /// The repo's own experiments (every study of the paper; ~1 s cold in debug) in a temp project.
 fn real_project() -> Project {
@@ -150,12 +152,7 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     assert_eq!(status.code(), Some(130), "{stderr}");
     // Summary-sized results are packed many to a file, so the count is the run's own; the
     // rerun below proves that many were kept.
-    let kept: usize = stderr
-        .trim_end()
-        .strip_prefix("interrupted: computed ")
-        .and_then(|r| r.strip_suffix(" tasks, kept in cache"))
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("{stderr}"));
+    let kept = interrupted_count(&stderr);
     assert!((1..LONG_TASKS).contains(&kept), "{kept} of {LONG_TASKS} kept");
     assert!(!stderr.contains("panicked"));
     let leftovers: Vec<String> = tree(&cache).into_keys().filter(|n| n.contains(".tmp")).collect();
@@ -165,23 +162,6 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     let out = p.run_ok();
     assert!(out.ends_with(&format!("computed {}, reused {kept}\n", LONG_TASKS - kept)), "{out}");
 }
-
-/// An NSGA-II search on the linear model (100 candidates over 1,000 generations): minutes in
-/// a debug build, so Ctrl-C always finds it running.
-const H2_SEARCH: &str = "name: h2search
-study: optimisation
-vehicle: table3
-configuration:
-  strut:
-    parallel:
-      - { spring: 20000, name: k }
-      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
-variables:
-  strut.c: [100, 20000]
-  strut.b: [0.1, 1000]
-objectives: [ minimise h2.J1, minimise h2.J3 ]
-algorithm: { nsga2: { population: 100, generations: 999, seed: 1 } }
-";
 
 /// The evaluations packed in `cache`, each pack's entries counted (none before it exists).
 fn packed_entries(cache: &Path) -> usize {
@@ -195,7 +175,7 @@ fn packed_entries(cache: &Path) -> usize {
 fn ctrl_c_stores_every_evaluation_an_optimisation_computed() {
     // A search's evaluations wait in memory until a pack is due (thousands of them, or 2 s):
     // Ctrl-C must store those waiting, and count what reached the cache.
-    let p = Project::with(&[("h2search.yaml", H2_SEARCH)]);
+    let p = Project::with(&[("h2big.yaml", H2_SEARCH)]);
     let mut child = p.spawn_run();
     let cache = p.path("cache");
     let waited = Instant::now();
@@ -212,12 +192,7 @@ fn ctrl_c_stores_every_evaluation_an_optimisation_computed() {
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(130), "{stderr}");
-    let kept: usize = stderr
-        .trim_end()
-        .strip_prefix("interrupted: computed ")
-        .and_then(|r| r.strip_suffix(" tasks, kept in cache"))
-        .and_then(|n| n.parse().ok())
-        .unwrap_or_else(|| panic!("{stderr}"));
+    let kept = interrupted_count(&stderr);
     assert_eq!(packed_entries(&cache), kept, "every evaluation counted is in a pack");
     assert!(kept > first_pack, "those waiting at Ctrl-C were stored: {kept} against {first_pack}");
     let (code, verify, err) = p.cli(&["cache", "verify"]);

@@ -4,6 +4,8 @@
 //! the project's own specs plan, and for the odd serde shapes no model type has yet; and keys
 //! taken from a cache written before the direct form existed must not move.
 
+mod support;
+
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::quarter_car::{Inerter, Simulation};
 use inerterlab::plan::{self, canonical_bytes, fields_of, fields_of_json, Fields, TaskInput, TaskKind};
@@ -162,22 +164,6 @@ fn odd_serde_shapes_key_as_their_json_form() {
     assert_eq!(fields_of(&Odd(1)), Fields::from([("a".to_string(), plan::Field::Num(2.0))]));
 }
 
-/// The H2 study of the README's scale figures (NSGA-II on a series damper-inerter strut).
-const H2: &str = "name: h2big
-study: optimisation
-vehicle: table3
-configuration:
-  strut:
-    parallel:
-      - { spring: 20000, name: k }
-      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
-variables:
-  strut.c: [100, 20000]
-  strut.b: [0.1, 1000]
-objectives: [ minimise h2.J1, minimise h2.J3 ]
-algorithm: { nsga2: { population: 100, generations: 999, seed: 1 } }
-";
-
 /// Keys read from the cache a run made before the direct form existed (commit 20f3bcd, the
 /// study above), as MODEL_VERSION 4 (the quintic road, 959126b) renamed them: the same inputs
 /// must find them.
@@ -202,7 +188,7 @@ fn keys_of_existing_caches_do_not_move() {
     for name in ["vehicles.yaml", "flywheels.yaml"] {
         std::fs::copy(presets.join(name), experiments.join("presets").join(name)).unwrap();
     }
-    std::fs::write(experiments.join("h2big.yaml"), H2).unwrap();
+    std::fs::write(experiments.join("h2big.yaml"), support::H2_SEARCH).unwrap();
     let mut studies = load(&Paths::at(dir.path()), &[]).unwrap();
     studies[0].kind.drive("h2big", &mut |_| None);
     let first = study::tasks_and_evaluations(studies.remove(0));

@@ -41,6 +41,33 @@ parameters:
   pitch: { from: 0.04, to: 0.06, step: 0.01 }
 ";
 
+/// The H2 study of the README's scale figures: NSGA-II on a series damper-inerter strut on
+/// the linear model, 100 candidates over 1,000 generations (minutes in a debug build).
+pub const H2_SEARCH: &str = "name: h2big
+study: optimisation
+vehicle: table3
+configuration:
+  strut:
+    parallel:
+      - { spring: 20000, name: k }
+      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
+variables:
+  strut.c: [100, 20000]
+  strut.b: [0.1, 1000]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: { nsga2: { population: 100, generations: 999, seed: 1 } }
+";
+
+/// The count of an interrupted run's last line (`interrupted: computed N tasks, kept in cache`).
+pub fn interrupted_count(stderr: &str) -> usize {
+    stderr
+        .trim_end()
+        .strip_prefix("interrupted: computed ")
+        .and_then(|r| r.strip_suffix(" tasks, kept in cache"))
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{stderr}"))
+}
+
 /// Enough suspension-study points that a run lasts seconds, so a signal lands mid-run.
 pub const LONG: &str = "name: long
 study: suspension-study
