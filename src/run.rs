@@ -726,10 +726,10 @@ fn evaluate_batch(
     tally.computed += computed.len();
     for (task, result) in computed {
         let row = result.into_row(task_columns(task)).map_err(|m| compute_error(task, m))?;
-        drive.computed.insert(task.key.clone(), row.clone());
-        rows.insert(task.key.as_str(), row);
+        drive.computed.insert(task.key.clone(), row);
     }
-    Ok(Some(tasks.iter().filter_map(|t| rows.get(t.key.as_str()).cloned()).collect()))
+    let row = |t: &Task| rows.get(t.key.as_str()).or_else(|| drive.computed.get(&t.key)).cloned();
+    Ok(Some(tasks.iter().filter_map(row).collect()))
 }
 
 /// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that

@@ -69,7 +69,13 @@ impl Sink {
 /// The fields of `value` sorted by path, or `Unmirrored`. A list sorted once, rather than a
 /// map grown a node at a time: an optimisation keys 100,000 candidates.
 pub(super) fn direct(value: &(impl Serialize + ?Sized)) -> Result<Sink> {
-    let mut sink = Sink { leaves: Vec::with_capacity(32), ..Sink::default() };
+    // Room for a candidate's fields in allocations under glibc's 1 KiB small-request bound:
+    // a larger first request made malloc consolidate its free lists at every task.
+    let mut sink = Sink {
+        path: String::with_capacity(64),
+        paths: String::with_capacity(512),
+        leaves: Vec::with_capacity(16),
+    };
     value.serialize(Leaf { sink: &mut sink })?;
     let Sink { paths, leaves, .. } = &mut sink;
     leaves.sort_unstable_by(|a, b| paths[a.0.clone()].cmp(&paths[b.0.clone()]));
