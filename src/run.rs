@@ -700,15 +700,19 @@ fn evaluate_batch(
     }
     let unique: Vec<&Task> = unique.into_values().collect();
     let shape = |t: &Task| crate::cache::Shape { rows: 1, columns: task_columns(t) };
-    // Read without a frame each: a replay through the cache reads 100,000 of them.
+    // Read without a frame each (a replay through the cache reads 100,000 of them), on this
+    // thread: a generation's hundred lookups cost less than starting one to share them.
     let known = &drive.computed;
-    let found: Vec<Option<Vec<f64>>> = parallel_each(&unique, |t| match known.get(&t.key) {
-        Some(row) => Some(row.clone()),
-        None => match cache.get_row(&t.key, shape(t)) {
-            Lookup::Hit(row) => Some(row),
-            _ => None,
-        },
-    });
+    let found: Vec<Option<Vec<f64>>> = unique
+        .iter()
+        .map(|t| match known.get(&t.key) {
+            Some(row) => Some(row.clone()),
+            None => match cache.get_row(&t.key, shape(t)) {
+                Lookup::Hit(row) => Some(row),
+                _ => None,
+            },
+        })
+        .collect();
     let mut rows: HashMap<&str, Vec<f64>> = HashMap::with_capacity(unique.len());
     let mut missing = Vec::new();
     for (task, row) in unique.iter().zip(found) {
