@@ -460,7 +460,7 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 /// The sidecar metadata of tasks packed together, as what they share and what each has of
 /// its own: `merge(common, own[i])` (`cache::pack`) is `entry_meta` of the i-th task. Split
 /// field by field (a field is shared when every task has it with the same bits), so a pack of
-/// one generation writes its candidates' common inputs once, and only the variables for each.
+/// an optimisation's candidates writes their common inputs once, and only the variables for each.
 /// Each task comes in its parts ([`EntryParts::of`]), listed on the core that computed its
 /// result.
 pub fn entry_metas_split<'a>(pack: &[&'a EntryParts]) -> MetaSplit<'a> {
@@ -473,7 +473,7 @@ pub fn entry_metas_split<'a>(pack: &[&'a EntryParts]) -> MetaSplit<'a> {
         };
         return MetaSplit { common, own: Vec::new() };
     };
-    // Each task's fields as one sorted list, not a map: a pack of a generation splits 100 of them.
+    // Each task's fields as one sorted list, not a map: a pack splits thousands of them.
     let lists: Vec<Vec<(&str, &Field)>> = pack.iter().map(|p| p.fields.list()).collect();
     // The same bits, as the JSON text is the same (`-0` is not `0` there, though it keys alike).
     let same = |a: &Field, b: &Field| match (a, b) {
@@ -541,10 +541,9 @@ impl EntryParts {
 }
 
 /// [`entry_metas_split`]'s answer, serialized straight from the tasks' field lists: a large
-/// optimisation writes a thousand packs of a hundred entries, and building a
-/// `serde_json::Value` tree of each entry first was most of the cost of storing them. The
-/// text is the same as that tree's (the pack module's test holds it so), members in the sorted order
-/// a JSON map keeps.
+/// optimisation stores 100,000 entries' metadata, and building a `serde_json::Value` tree of
+/// each first was most of the cost of storing them. The text is the same as that tree's (the
+/// pack module's test holds it so), members in the sorted order a JSON map keeps.
 pub struct MetaSplit<'a> {
     pub common: CommonMeta<'a>,
     pub own: Vec<OwnMeta<'a>>,
