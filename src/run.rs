@@ -477,11 +477,12 @@ fn read_back<'t>(
 ) -> Result<Vec<(&'t Task, Computed)>, RunError> {
     let stored = packer.flush_all();
     let results = match (computed, stored) {
-        (Err(RunError::Interrupted { computed }), stored) => {
-            let packed = stored.map_or(0, |s| s.len());
-            return Err(RunError::Interrupted { computed: computed + packed });
+        // An interruption whose last pack could not be stored lost results: that error, not
+        // a count of what was kept.
+        (Err(RunError::Interrupted { computed }), Ok(stored)) => {
+            return Err(RunError::Interrupted { computed: computed + stored.len() });
         }
-        (Err(e), _) | (_, Err(e)) => return Err(e),
+        (Err(RunError::Interrupted { .. }), Err(e)) | (Err(e), _) | (Ok(_), Err(e)) => return Err(e),
         (Ok(results), Ok(stored)) => (results, stored),
     };
     let (results, stored) = results;
@@ -621,7 +622,9 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
 /// optimisation take a tenth of a second to free, which neither the caller nor a process
 /// about to exit needs to wait for.
 fn free_behind<T: Send + 'static>(value: T) {
-    std::thread::spawn(move || drop(value));
+    // Where no thread can be started (a process or thread limit), `spawn` drops the closure,
+    // and `value` with it, here: no panic.
+    let _ = std::thread::Builder::new().spawn(move || drop(value));
 }
 
 /// What one shard of a run did.
@@ -754,11 +757,12 @@ fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<
         });
         let stored = drive.map(|d| d.packer.flush_all()).transpose();
         match (failed, stored) {
-            (Some(RunError::Interrupted { computed }), stored) => {
-                let packed = stored.map_or(0, |s| s.map_or(0, |s| s.len()));
+            // As in `read_back`: a last pack that could not be stored is the error.
+            (Some(RunError::Interrupted { computed }), Ok(stored)) => {
+                let packed = stored.map_or(0, |s| s.len());
                 return Err(RunError::Interrupted { computed: computed + packed });
             }
-            (Some(e), _) | (None, Err(e)) => return Err(e),
+            (Some(RunError::Interrupted { .. }), Err(e)) | (Some(e), _) | (None, Err(e)) => return Err(e),
             (None, Ok(_)) => {}
         }
     }

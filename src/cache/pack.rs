@@ -580,6 +580,11 @@ impl Cache {
                 checksum: content_checksum_of(columns, &parts),
             });
         }
+        if own.len() != slots.len() {
+            let reason = format!("{} metadata parts for {} results", own.len(), slots.len());
+            let key = slots.first().map_or_else(String::new, |s: &Slot| s.key.clone());
+            return Err(CacheError::Unstorable { key, reason });
+        }
         let slices: Vec<&[f64]> = values.iter().map(Vec::as_slice).collect();
         let values_sum = content_checksum_of(columns, &slices);
         let id = pack_checksum(&values_sum, &slots)[..32].to_string();
@@ -638,6 +643,11 @@ impl Cache {
                 .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
             if is_young {
                 young.extend(dropped);
+                continue;
+            }
+            // Packs hold one-row entries; one that holds others (not written by this version)
+            // is left whole rather than rewritten without them.
+            if pack.slots.iter().any(|s| s.rows != 1) {
                 continue;
             }
             // The kept entries keep their metadata parts: what all of the pack shared, the
