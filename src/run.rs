@@ -476,7 +476,7 @@ fn read_back<'t>(
     computed: Result<Vec<(&'t Task, Computed)>, RunError>,
 ) -> Result<Vec<(&'t Task, Computed)>, RunError> {
     let stored = packer.flush_all();
-    let results = match (computed, stored) {
+    let (results, stored) = match (computed, stored) {
         // An interruption whose last pack could not be stored lost results: that error, not
         // a count of what was kept.
         (Err(RunError::Interrupted { computed }), Ok(stored)) => {
@@ -485,7 +485,6 @@ fn read_back<'t>(
         (Err(RunError::Interrupted { .. }), Err(e)) | (Err(e), _) | (Ok(_), Err(e)) => return Err(e),
         (Ok(results), Ok(stored)) => (results, stored),
     };
-    let (results, stored) = results;
     let mut rows: HashMap<String, Vec<f64>> = stored.into_iter().collect();
     results
         .into_iter()

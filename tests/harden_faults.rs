@@ -120,6 +120,16 @@ fn runs_killed_at_random_moments_leave_nothing_a_later_run_trusts_wrongly() {
     eprintln!("kills survived: {kills} ({finished} runs finished before their kill)");
 }
 
+/// Waits, polling, until `reached` holds while `child` is still running; `what` names it.
+fn wait_while_running(child: &mut std::process::Child, what: &str, reached: impl Fn() -> bool) {
+    let waited = Instant::now();
+    while !reached() {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before {what}");
+        assert!(waited.elapsed() < Duration::from_secs(60), "not {what} in a minute");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
 /// The `computed N` of a run's last line.
 fn count(last: &str) -> usize {
     last.trim_start_matches("computed ").split(',').next().unwrap().parse().unwrap()
@@ -130,12 +140,7 @@ fn ctrl_c_stops_promptly_keeps_finished_tasks_and_the_rerun_reuses_them() {
     let p = Project::with(&[("long.yaml", LONG)]);
     let mut child = p.spawn_run();
     let cache = p.path("cache");
-    let waited = Instant::now();
-    while entry_keys(&cache).is_empty() {
-        assert!(child.try_wait().unwrap().is_none(), "the run ended before any task was stored");
-        assert!(waited.elapsed() < Duration::from_secs(60), "no task finished in a minute");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_while_running(&mut child, "any task was stored", || !entry_keys(&cache).is_empty());
     let pid = libc::pid_t::try_from(child.id()).unwrap();
     // SAFETY: signalling our own child by its pid.
     assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0);
@@ -178,12 +183,7 @@ fn ctrl_c_stores_every_evaluation_an_optimisation_computed() {
     let p = Project::with(&[("h2big.yaml", H2_SEARCH)]);
     let mut child = p.spawn_run();
     let cache = p.path("cache");
-    let waited = Instant::now();
-    while packed_entries(&cache) == 0 {
-        assert!(child.try_wait().unwrap().is_none(), "the search ended before its first pack");
-        assert!(waited.elapsed() < Duration::from_secs(60), "no pack in a minute");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_while_running(&mut child, "its first pack", || packed_entries(&cache) > 0);
     let first_pack = packed_entries(&cache);
     std::thread::sleep(Duration::from_millis(300));
     let pid = libc::pid_t::try_from(child.id()).unwrap();
