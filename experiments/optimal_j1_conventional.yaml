@@ -11,7 +11,9 @@ note: >
   with an inerter. Evaluated on the linear model (H2 norms from a Lyapunov equation), without
   time simulation. Two optima sit on their bounds: J5 of the conventional and parallel layouts
   depends on neither k nor b (a known invariant of the quarter car) and falls with damping up
-  to c = 20 kN s/m, the top of its range; the series layout's J5 wants b at its 1000 kg top.
+  to c = 20 kN s/m, the top of its range (so the parallel layout's b at the J5 optimum is
+  arbitrary: the search stops wherever rounding leads it, and only c and J5 mean anything);
+  the series layout's J5 wants b at its 1000 kg top.
   The inerter layouts' b starts at 0.1 kg, so at low stiffness their J3 can sit a hair above
   the conventional one instead of equal to it.
 vehicle: table3

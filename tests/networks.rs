@@ -210,12 +210,44 @@ fn brute_force_h2(car: &LinearQuarterCar) -> [f64; 3] {
 #[test]
 fn h2_norms_equal_the_integral_of_the_squared_gain() {
     let v = Vehicle::TABLE3;
-    for (name, strut, _) in networks().into_iter().take(3) {
+    for (name, strut, _) in networks() {
         let car = LinearQuarterCar::with_strut(&v, &strut).unwrap();
         let exact = car.h2_norms().unwrap();
         let brute = brute_force_h2(&car);
         for (e, b) in exact.iter().zip(brute) {
             assert!((e - b).abs() <= 1e-5 * e, "{name}: Lyapunov {e} vs integral {b}");
+        }
+    }
+}
+
+/// The Gramian by the Kronecker form (I (x) A + A (x) I) vec P = -vec(B B^T), solved by LU
+/// here: a route to the norms independent of the model's Schur form and back substitution.
+fn kronecker_h2(car: &LinearQuarterCar) -> [f64; 3] {
+    use nalgebra::{DMatrix, DVector};
+    let n = car.states();
+    let id = DMatrix::<f64>::identity(n, n);
+    let k = id.kronecker(&car.a) + car.a.kronecker(&id);
+    let q = &car.b * car.b.transpose();
+    let p = k.lu().solve(&DVector::from_iterator(n * n, q.iter().map(|v| -v))).unwrap();
+    let p = DMatrix::from_column_slice(n, n, p.as_slice());
+    car.outputs.clone().map(|c| (c.transpose() * &p * &c)[(0, 0)].sqrt())
+}
+
+#[test]
+fn h2_norms_equal_the_kronecker_form_of_the_lyapunov_equation() {
+    let v = Vehicle::TABLE3;
+    let mut cars: Vec<(String, LinearQuarterCar)> = networks()
+        .into_iter()
+        .map(|(name, strut, _)| (name.to_string(), LinearQuarterCar::with_strut(&v, &strut).unwrap()))
+        .collect();
+    for b in [0.0, 6.0, 300.0] {
+        let car = LinearQuarterCar::with_inerter(&v, &Inerter::Passive { inertance: b }).unwrap();
+        cars.push((format!("parallel layout, b = {b}"), car));
+    }
+    for (name, car) in cars {
+        let ours = car.h2_norms().unwrap();
+        for (o, k) in ours.iter().zip(kronecker_h2(&car)) {
+            assert!((o - k).abs() <= 1e-10 * k, "{name}: Schur {o} vs Kronecker {k}");
         }
     }
 }

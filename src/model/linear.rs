@@ -24,7 +24,7 @@
 //! H2 norm from road velocity is finite.
 //!
 //! **H2.** ||T||_2^2 = (1/2 pi) integral |T(j w)|^2 dw = tr(C P C^T) with A P + P A^T + B B^T = 0
-//! (the controllability Gramian), solved exactly as a Kronecker-form linear system (n <= 20).
+//! (the controllability Gramian), solved on A's real Schur form (Bartels & Stewart 1972).
 //! Smith & Wang's road: velocity white noise of two-sided spectral density 2 pi kappa V, and
 //! J = 2 pi sqrt(kappa V) ||T_{w -> y}||_2 for y = body acceleration (J1), dynamic tyre load (J3),
 //! suspension travel (J5).
@@ -33,7 +33,7 @@ use super::comfort::wk_gain;
 use super::quarter_car::{Inerter, Vehicle};
 use super::road::iso8608::{displacement_psd, RandomRoad};
 use super::strut::{Element, Strut, StrutError, Suspension};
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix, DVector, Dyn, Schur};
 use std::f64::consts::PI;
 
 /// Smith & Wang's road roughness default [m^3/cycle].
@@ -287,6 +287,27 @@ impl StrutRealisation {
     pub fn states(&self) -> usize {
         self.b.len()
     }
+
+    /// h with h^T a = 0, when a is singular (smallest singular value at most 1e-10 of the
+    /// largest): the combination h.x of the states that only the relative velocity moves. A
+    /// strut with static stiffness has one (its spring deflections, Y(s) ~ k/s at rest).
+    fn constant_combination(&self) -> Option<DVector<f64>> {
+        if self.states() == 0 {
+            return None;
+        }
+        let svd = self.a.transpose().svd(false, true);
+        let v_t = svd.v_t?;
+        let (k, smallest) =
+            svd.singular_values
+                .iter()
+                .enumerate()
+                .fold((0, f64::INFINITY), |m, (i, &x)| if x < m.1 { (i, x) } else { m });
+        let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
+        if smallest.is_nan() || smallest > 1e-10 * largest {
+            return None;
+        }
+        Some(v_t.row(k).transpose())
+    }
 }
 
 /// One mode of the coupled system: an eigenvalue pair (or a real eigenvalue).
@@ -390,51 +411,58 @@ impl LinearQuarterCar {
         travel[QS] = 1.0;
         travel[QU] = -1.0;
         // The tyre force row k_t (z_g - z_u) is the dynamic tyre load itself.
-        Ok(LinearQuarterCar { a, b, outputs: [body, tire, travel] }.without_rest_mode())
+        let car = LinearQuarterCar { a, b, outputs: [body, tire, travel] };
+        // The strut's constant combination h.x (h^T a_s = 0) moves with q_u - q_s: since
+        // x' = a_s x + b_s (v_u - v_s), g.X = (h.b_s)(q_s - q_u) + h.x is constant.
+        Ok(match s.constant_combination() {
+            Some(h) => {
+                let hb = h.dot(&s.b);
+                let mut g = vec![0.0; n];
+                g[QS] = hb;
+                g[QU] = -hb;
+                g[4..].copy_from_slice(h.as_slice());
+                car.without_rest_mode(&g)
+            }
+            None => car,
+        })
     }
 
     pub fn states(&self) -> usize {
         self.b.len()
     }
 
-    /// The strut's spring states integrate the same relative velocity as q_u - q_s, so one
-    /// combination g.X of them is constant (zero from rest): a mode at rest that the road never
-    /// excites, where g is A's left null vector. Eliminating the state with the largest |g_j|
-    /// (X = P X_r on g.X = 0) leaves every response unchanged and every mode decaying.
-    fn without_rest_mode(self) -> LinearQuarterCar {
+    /// A combination g.X of the states that stays constant (g^T A = 0, g.B = 0: zero from
+    /// rest) is a mode at rest that the road never excites. Eliminating the state with the
+    /// largest |g_j| (X = P X_r on g.X = 0) leaves every response unchanged and every mode
+    /// decaying: A_r = L A P, B_r = L B, C_r = C P, with L the identity without row j and P
+    /// the identity without column j whose row j is -g_i / g_j.
+    fn without_rest_mode(self, g: &[f64]) -> LinearQuarterCar {
         let n = self.states();
-        let svd = self.a.transpose().svd(false, true);
-        let Some(v_t) = svd.v_t else { return self };
-        let (k, smallest) =
-            svd.singular_values
-                .iter()
-                .enumerate()
-                .fold((0, f64::INFINITY), |m, (i, &x)| if x < m.1 { (i, x) } else { m });
-        let largest = svd.singular_values.iter().copied().fold(0.0, f64::max);
-        if smallest.is_nan() || smallest > 1e-10 * largest {
-            return self;
-        }
-        let g: Vec<f64> = v_t.row(k).iter().copied().collect();
         let j = (0..n).fold(0, |best, i| if g[i].abs() > g[best].abs() { i } else { best });
-        // P: the identity without column j, row j = -g_i / g_j; L: the identity without row j.
         let keep: Vec<usize> = (0..n).filter(|&i| i != j).collect();
-        let p = DMatrix::from_fn(n, n - 1, |r, c| {
-            if r == j {
-                -g[keep[c]] / g[j]
-            } else {
-                f64::from(u8::from(r == keep[c]))
-            }
+        let ratio: Vec<f64> = keep.iter().map(|&i| -g[i] / g[j]).collect();
+        let a = DMatrix::from_fn(n - 1, n - 1, |r, c| {
+            self.a[(keep[r], keep[c])] + self.a[(keep[r], j)] * ratio[c]
         });
-        let l = DMatrix::from_fn(n - 1, n, |r, c| f64::from(u8::from(c == keep[r])));
-        let a = &l * &self.a * &p;
-        let b = &l * &self.b;
-        let outputs = self.outputs.clone().map(|c| p.transpose() * c);
+        let b = DVector::from_fn(n - 1, |r, _| self.b[keep[r]]);
+        let outputs =
+            self.outputs.map(|out| DVector::from_fn(n - 1, |c, _| out[keep[c]] + out[j] * ratio[c]));
         LinearQuarterCar { a, b, outputs }
     }
 
-    /// Eigenvalues of A.
+    /// The real Schur form A = Q T Q^T (T quasi-upper-triangular: a 1x1 block per real
+    /// eigenvalue, a 2x2 block per complex pair), shared by the modes and the Lyapunov solve;
+    /// `None` when the QR iteration does not settle (an error, never a hang).
+    fn schur(&self) -> Option<Schur<f64, Dyn>> {
+        Schur::try_new(self.a.clone(), f64::EPSILON, SCHUR_SWEEPS_PER_STATE * self.states().max(1))
+    }
+
+    /// Eigenvalues of A (NaN when its Schur form cannot be found).
     pub fn eigenvalues(&self) -> Vec<Complex<f64>> {
-        self.a.clone().complex_eigenvalues().iter().copied().collect()
+        match self.schur() {
+            Some(schur) => schur.complex_eigenvalues().iter().copied().collect(),
+            None => vec![Complex::new(f64::NAN, f64::NAN); self.states()],
+        }
     }
 
     /// The modes: oscillating ones (eigenvalue pairs) by rising frequency, then real eigenvalues
@@ -479,10 +507,18 @@ impl LinearQuarterCar {
         }
     }
 
-    /// The controllability Gramian P: A P + P A^T + B B^T = 0 (Kronecker form, LU).
-    fn gramian(&self) -> Result<DMatrix<f64>, LinearError> {
-        let n = self.states();
-        for l in self.eigenvalues() {
+    /// ||T_{w -> y}||_2 of each output (road velocity to body acceleration, dynamic tyre load,
+    /// suspension travel): sqrt(C P C^T), P the controllability Gramian,
+    /// A P + P A^T + B B^T = 0. With A = Q T Q^T and Y = Q^T P Q the equation is
+    /// T Y + Y T^T = -(Q^T B)(Q^T B)^T, solved by back substitution (Bartels & Stewart 1972):
+    /// O(n^3), where the Kronecker form's LU is O(n^6), and on the Schur form the stability
+    /// check needs anyway. Then C P C^T = (Q^T C)^T Y (Q^T C).
+    pub fn h2_norms(&self) -> Result<[f64; 3], LinearError> {
+        let Some(schur) = self.schur() else {
+            let why = "the QR iteration for its eigenvalues did not settle";
+            return Err(LinearError::NotStable { frequency: f64::NAN, damping_ratio: f64::NAN, why });
+        };
+        for &l in schur.complex_eigenvalues().iter() {
             let r = l.norm();
             if l.re.is_nan() || l.re >= -1e-9 * r.max(1.0) {
                 let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
@@ -490,23 +526,17 @@ impl LinearQuarterCar {
                 return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });
             }
         }
-        let id = DMatrix::<f64>::identity(n, n);
-        let k = id.kronecker(&self.a) + self.a.kronecker(&id);
-        let q = &self.b * self.b.transpose();
-        let rhs = DVector::from_iterator(n * n, q.iter().map(|v| -v));
-        let p = k.lu().solve(&rhs).ok_or(LinearError::NotStable {
+        let (q, t) = schur.unpack();
+        let qb = q.tr_mul(&self.b);
+        let y = lyapunov_quasi_triangular(&t, &(-&qb * qb.transpose())).ok_or(LinearError::NotStable {
             frequency: f64::NAN,
             damping_ratio: f64::NAN,
             why: "the Lyapunov equation is singular",
         })?;
-        Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
-    }
-
-    /// ||T_{w -> y}||_2 of each output (road velocity to body acceleration, dynamic tyre load,
-    /// suspension travel): sqrt(C P C^T).
-    pub fn h2_norms(&self) -> Result<[f64; 3], LinearError> {
-        let p = self.gramian()?;
-        Ok(self.outputs.clone().map(|c| (c.transpose() * &p * &c)[(0, 0)].max(0.0).sqrt()))
+        Ok(self.outputs.clone().map(|c| {
+            let u = q.tr_mul(&c);
+            u.dot(&(&y * &u)).max(0.0).sqrt()
+        }))
     }
 
     /// J1, J3, J5 for roughness `kappa` [m^3/cycle] at `speed` [m/s].
@@ -515,6 +545,104 @@ impl LinearQuarterCar {
         let scale = 2.0 * PI * (kappa * speed).sqrt();
         Ok(H2 { j1: scale * a, j3: scale * t, j5: scale * s })
     }
+}
+
+/// QR sweeps allowed per state for the Schur form (LAPACK allows 30 per eigenvalue).
+const SCHUR_SWEEPS_PER_STATE: usize = 100;
+
+/// The diagonal blocks of a quasi-upper-triangular T: (first row, size 1 or 2).
+fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
+    let n = t.nrows();
+    let mut blocks = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        let size = if i + 1 < n && t[(i + 1, i)] != 0.0 { 2 } else { 1 };
+        blocks.push((i, size));
+        i += size;
+    }
+    blocks
+}
+
+/// Y with T Y + Y T^T = F, T quasi-upper-triangular, F symmetric (Bartels & Stewart 1972).
+/// Block (i, j), i >= j, needs only blocks below it in its column and right of it in its
+/// row, so the blocks are solved from the bottom right, each a Sylvester equation
+/// T_ii X + X T_jj^T = R of at most 4 unknowns; Y is symmetric, so (j, i) is X^T. `None`
+/// when a block is singular (eigenvalues with l_i + l_j = 0: no decaying system has them).
+fn lyapunov_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = t.nrows();
+    let blocks = diagonal_blocks(t);
+    let mut y = DMatrix::zeros(n, n);
+    for (bi, &(r0, p)) in blocks.iter().enumerate().rev() {
+        for &(c0, q) in blocks[..=bi].iter().rev() {
+            // R = F_ij - sum_{k past block i} T_ik Y_kj - sum_{l past block j} Y_il T_jl^T.
+            let mut rhs = [0.0; 4];
+            for a in 0..p {
+                for b in 0..q {
+                    let (r, c) = (r0 + a, c0 + b);
+                    let mut v = f[(r, c)];
+                    for k in r0 + p..n {
+                        v -= t[(r, k)] * y[(k, c)];
+                    }
+                    for l in c0 + q..n {
+                        v -= y[(r, l)] * t[(c, l)];
+                    }
+                    rhs[a + p * b] = v;
+                }
+            }
+            // (I_q (x) T_ii + T_jj (x) I_p) vec(X) = vec(R), column-major vec.
+            let mut m = [[0.0; 4]; 4];
+            for a in 0..p {
+                for b in 0..q {
+                    let row = a + p * b;
+                    for a2 in 0..p {
+                        m[row][a2 + p * b] += t[(r0 + a, r0 + a2)];
+                    }
+                    for b2 in 0..q {
+                        m[row][a + p * b2] += t[(c0 + b, c0 + b2)];
+                    }
+                }
+            }
+            let x = solve_small(&mut m, &mut rhs, p * q)?;
+            for a in 0..p {
+                for b in 0..q {
+                    y[(r0 + a, c0 + b)] = x[a + p * b];
+                    y[(c0 + b, r0 + a)] = x[a + p * b];
+                }
+            }
+            if r0 == c0 && p == 2 {
+                // The diagonal block is symmetric: its two solved off-diagonal entries averaged.
+                let s = 0.5 * (x[1] + x[2]);
+                y[(r0 + 1, r0)] = s;
+                y[(r0, r0 + 1)] = s;
+            }
+        }
+    }
+    Some(y)
+}
+
+/// Gaussian elimination with partial pivoting on the leading `n` x `n` of `m` (n <= 4).
+fn solve_small(m: &mut [[f64; 4]; 4], rhs: &mut [f64; 4], n: usize) -> Option<[f64; 4]> {
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
+        if m[pivot][col] == 0.0 || !m[pivot][col].is_finite() {
+            return None;
+        }
+        m.swap(col, pivot);
+        rhs.swap(col, pivot);
+        for row in col + 1..n {
+            let factor = m[row][col] / m[col][col];
+            for k in col..n {
+                m[row][k] -= factor * m[col][k];
+            }
+            rhs[row] -= factor * rhs[col];
+        }
+    }
+    let mut x = [0.0; 4];
+    for row in (0..n).rev() {
+        let tail: f64 = (row + 1..n).map(|k| m[row][k] * x[k]).sum();
+        x[row] = (rhs[row] - tail) / m[row][row];
+    }
+    Some(x)
 }
 
 /// RMS responses to a stationary random road (`LinearQuarterCar::random_response`).

@@ -17,4 +17,7 @@ pub mod variable_inerter;
 /// computed by an older model are never reused (it is part of every cache key).
 /// 3: an ISO 8608 road is the cubic spline through its knots, no longer straight lines.
 /// 4: ... the quintic B-spline through them, at 8 knots per shortest wavelength (not 16).
-pub const MODEL_VERSION: u32 = 4;
+/// 5: the linear car's H2 norms by Bartels-Stewart on its Schur form (not the Kronecker
+///    form's LU), its rest mode found from the strut's matrix alone: the same norms and modes
+///    to about 1e-15, not to the bit.
+pub const MODEL_VERSION: u32 = 5;

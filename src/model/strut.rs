@@ -153,7 +153,7 @@ impl Strut {
     /// strut joins the masses with a static stiffness path. Returns the flywheels' warnings.
     pub fn check(&self) -> Result<Vec<String>, StrutError> {
         let mut warnings = Vec::new();
-        self.check_values("", &mut warnings)?;
+        self.check_values(&mut Vec::new(), &mut warnings)?;
         if !self.transmits() {
             return Err(StrutError::Decoupled);
         }
@@ -163,28 +163,44 @@ impl Strut {
         Ok(warnings)
     }
 
-    fn check_values(&self, at: &str, warnings: &mut Vec<String>) -> Result<(), StrutError> {
-        let here = |key: &str| if at.is_empty() { key.to_string() } else { format!("{at}.{key}") };
+    /// `at`: the combinators above, as (keyword, child index); the path is spelled out only
+    /// for an error (an optimisation checks a strut per candidate).
+    fn check_values(
+        &self,
+        at: &mut Vec<(&'static str, usize)>,
+        warnings: &mut Vec<String>,
+    ) -> Result<(), StrutError> {
+        let here = |at: &[(&str, usize)], key: &str| {
+            let mut path: String = at.iter().map(|(k, i)| format!("{k}.{i}.")).collect();
+            path.push_str(key);
+            path
+        };
         match &self.element {
             Element::Spring(x) | Element::Damper(x) | Element::Inerter(x) => {
                 if !(x.is_finite() && *x >= 0.0) {
                     let key = self.element.keyword();
-                    return Err(StrutError::Invalid(format!("strut.{}: must be >= 0, got {x}", here(key))));
+                    return Err(StrutError::Invalid(format!(
+                        "strut.{}: must be >= 0, got {x}",
+                        here(at, key)
+                    )));
                 }
             }
             Element::VariableInerter(v) => {
                 let found = v
                     .check()
-                    .map_err(|e| StrutError::Invalid(format!("strut.{}: {e}", here(VARIABLE_INERTER))))?;
+                    .map_err(|e| StrutError::Invalid(format!("strut.{}: {e}", here(at, VARIABLE_INERTER))))?;
                 warnings.extend(found.iter().map(|w| w.to_string()));
             }
             Element::Parallel(c) | Element::Series(c) => {
                 let key = self.element.keyword();
                 if c.is_empty() {
-                    return Err(StrutError::Invalid(format!("strut.{}: is empty", here(key))));
+                    return Err(StrutError::Invalid(format!("strut.{}: is empty", here(at, key))));
                 }
                 for (i, child) in c.iter().enumerate() {
-                    child.check_values(&here(&format!("{key}.{i}")), warnings)?;
+                    at.push((key, i));
+                    let checked = child.check_values(at, warnings);
+                    at.pop();
+                    checked?;
                 }
             }
         }
