@@ -165,8 +165,8 @@ fn odd_serde_shapes_key_as_their_json_form() {
 }
 
 /// Keys read from the cache a run made before the direct form existed (commit 20f3bcd, the
-/// study above), as MODEL_VERSION 4 (the quintic road, 959126b) renamed them: the same inputs
-/// must find them.
+/// study above), as MODEL_VERSION 4 (the quintic road, 959126b) and then 5 (the H2 norms by
+/// Bartels-Stewart) renamed them: the same inputs must find them.
 #[test]
 fn keys_of_existing_caches_do_not_move() {
     let sim = |inerter| {
@@ -175,11 +175,11 @@ fn keys_of_existing_caches_do_not_move() {
     };
     assert_eq!(
         sim(Inerter::variable(FlywheelDesign::TABLE4)),
-        "7df49de8e942da8b752e9c6300cc26b2747619bca414aba3a9eb2dc3e5c37506"
+        "020ba66350878a4330c2bb3bac9e780abd2e3cdcf5222b832db03ee8c79a457b"
     );
     assert_eq!(
         sim(Inerter::Passive { inertance: 6.0 }),
-        "98d5e322b71d294265eeba921d6c5528ab1125a456ecb7ae6eeccebf51bcf912"
+        "f94857e6042b9ca1925c7e16737936892e9b7c34cf11e0a9040db90d33128037"
     );
     let dir = tempfile::tempdir().unwrap();
     let experiments = dir.path().join("experiments");
@@ -194,5 +194,5 @@ fn keys_of_existing_caches_do_not_move() {
     let first = study::tasks_and_evaluations(studies.remove(0));
     let first = first.iter().find(|t| t.label == "generation 0, candidate 0").unwrap();
     assert_eq!(first.kind, TaskKind::LinearEvaluation);
-    assert_eq!(first.key, "e116eea97fa3ba6acc14c52f84743fb2bd8171e1197047e8509824f47805b8eb");
+    assert_eq!(first.key, "0a751785fe791862c20dc88032fac219b25fbd863dbf47af2f154ef2aaa47629");
 }
