@@ -501,13 +501,25 @@ fn read_back<'t>(
 /// Gathers summary-sized results and stores them a pack at a time: every [`PACK_BATCH`]
 /// results or [`PACK_EVERY`], and whatever is left when its owner flushes it (a run's batch
 /// of tasks, or an optimisation's whole search), so a killed run loses at most that much.
-/// Every row stored comes back as read from its pack.
+/// Packs are written on a thread of their own, beside the computing: an optimisation's
+/// serial steps (selection, bookkeeping) leave a core free for it. Every row stored comes back
+/// as read from its pack.
 struct Packer<'c> {
     cache: &'c Cache,
     /// Results not stored yet, and when the last pack was stored.
     pending: Mutex<(Vec<Pending>, Instant)>,
-    /// Each stored result's key and row, as read back.
+    /// The thread storing packs, `None` where none could be started (they are stored inline).
+    writer: Option<Writer>,
+    /// The first error in storing a pack, for the next `push` (or `flush_all`) to report.
+    failure: std::sync::Arc<Mutex<Option<RunError>>>,
+    /// Each stored result's key and row, as read back (inline storing).
     done: Mutex<Vec<(String, Vec<f64>)>>,
+}
+
+/// The pack-writing thread: batches in, each stored result's key and row (as read back) out.
+struct Writer {
+    batches: std::sync::mpsc::Sender<Vec<Pending>>,
+    thread: std::thread::JoinHandle<Vec<(String, Vec<f64>)>>,
 }
 
 /// A result waiting for its pack: its key, columns and row, and its task's metadata in the
@@ -524,10 +536,33 @@ const PACK_EVERY: Duration = Duration::from_secs(2);
 
 impl<'c> Packer<'c> {
     fn new(cache: &'c Cache) -> Packer<'c> {
-        Packer { cache, pending: Mutex::new((Vec::new(), Instant::now())), done: Mutex::new(Vec::new()) }
+        let failure = std::sync::Arc::new(Mutex::new(None));
+        let (batches, queue) = std::sync::mpsc::channel::<Vec<Pending>>();
+        let (writer_cache, writer_failure) = (cache.clone(), failure.clone());
+        let thread = std::thread::Builder::new().name("pack writer".into()).spawn(move || {
+            let mut done = Vec::new();
+            for batch in queue {
+                let mut failed = writer_failure.lock().unwrap_or_else(|p| p.into_inner());
+                // After a failure nothing more is stored; the error waits to be reported.
+                if failed.is_none() {
+                    if let Err(e) = store_packs(&writer_cache, batch, &mut done) {
+                        *failed = Some(e);
+                    }
+                }
+            }
+            done
+        });
+        Packer {
+            cache,
+            pending: Mutex::new((Vec::new(), Instant::now())),
+            writer: thread.ok().map(|thread| Writer { batches, thread }),
+            failure,
+            done: Mutex::new(Vec::new()),
+        }
     }
 
-    /// Queues one result; stores the queue when it is due.
+    /// Queues one result; hands the queue on to be stored when it is due. Reports a pack that
+    /// could not be stored since the last call.
     fn push(&self, task: &Task, row: &[f64]) -> Result<(), RunError> {
         let pending = Pending {
             key: task.key.clone(),
@@ -544,32 +579,63 @@ impl<'c> Packer<'c> {
             queue.1 = Instant::now();
             std::mem::take(&mut queue.0)
         };
-        self.store(batch)
+        self.store(batch)?;
+        match self.failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
     }
 
-    /// A pack per set of columns, the metadata split at the inputs (`plan::entry_metas_split`).
+    /// Stores `batch` on the writer thread, or here where there is none.
     fn store(&self, batch: Vec<Pending>) -> Result<(), RunError> {
-        let mut groups: BTreeMap<&[&str], Vec<&Pending>> = BTreeMap::new();
-        for pending in &batch {
-            groups.entry(pending.columns).or_default().push(pending);
-        }
-        for (columns, group) in groups {
-            let parts: Vec<&plan::EntryParts> = group.iter().map(|p| &p.meta).collect();
-            let metas = plan::entry_metas_split(&parts);
-            let items: Vec<(&String, &[f64])> = group.iter().map(|p| (&p.key, p.row.as_slice())).collect();
-            let rows = self.cache.put_pack(columns, &items, &metas.common, &metas.own)?;
-            let mut done = self.done.lock().unwrap_or_else(|p| p.into_inner());
-            done.extend(group.iter().map(|p| p.key.clone()).zip(rows));
-        }
-        Ok(())
+        let batch = match &self.writer {
+            Some(writer) => match writer.batches.send(batch) {
+                Ok(()) => return Ok(()),
+                // The writer is gone (it panicked): stored here instead.
+                Err(std::sync::mpsc::SendError(batch)) => batch,
+            },
+            None => batch,
+        };
+        store_packs(self.cache, batch, &mut self.done.lock().unwrap_or_else(|p| p.into_inner()))
     }
 
-    /// Stores what is queued; every result stored by this packer, as read back.
+    /// Stores what is queued and waits for the writer; every result stored by this packer,
+    /// as read back, or the error that stopped a pack being stored.
     fn flush_all(self) -> Result<Vec<(String, Vec<f64>)>, RunError> {
         let batch = std::mem::take(&mut self.pending.lock().unwrap_or_else(|p| p.into_inner()).0);
         self.store(batch)?;
-        Ok(self.done.into_inner().unwrap_or_else(|p| p.into_inner()))
+        let mut done = self.done.into_inner().unwrap_or_else(|p| p.into_inner());
+        if let Some(Writer { batches, thread }) = self.writer {
+            drop(batches);
+            // A writer that panicked has a bug to show: pass its panic on.
+            done.extend(thread.join().unwrap_or_else(|p| std::panic::resume_unwind(p)));
+        }
+        match self.failure.lock().unwrap_or_else(|p| p.into_inner()).take() {
+            Some(e) => Err(e),
+            None => Ok(done),
+        }
     }
+}
+
+/// A pack per set of columns, the metadata split at the inputs (`plan::entry_metas_split`);
+/// each stored result's key and row, as read back, added to `done`.
+fn store_packs(
+    cache: &Cache,
+    batch: Vec<Pending>,
+    done: &mut Vec<(String, Vec<f64>)>,
+) -> Result<(), RunError> {
+    let mut groups: BTreeMap<&[&str], Vec<&Pending>> = BTreeMap::new();
+    for pending in &batch {
+        groups.entry(pending.columns).or_default().push(pending);
+    }
+    for (columns, group) in groups {
+        let parts: Vec<&plan::EntryParts> = group.iter().map(|p| &p.meta).collect();
+        let metas = plan::entry_metas_split(&parts);
+        let items: Vec<(&String, &[f64])> = group.iter().map(|p| (&p.key, p.row.as_slice())).collect();
+        let rows = cache.put_pack(columns, &items, &metas.common, &metas.own)?;
+        done.extend(group.iter().map(|p| p.key.clone()).zip(rows));
+    }
+    Ok(())
 }
 
 /// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
