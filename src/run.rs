@@ -19,6 +19,7 @@ use crate::study::{self, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nalgebra::Complex;
 use polars::prelude::DataFrame;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
@@ -742,7 +743,7 @@ pub fn run_shard(
 /// computed, since a candidate seen again may be in a pack not yet written.
 struct Drive<'c> {
     packer: Packer<'c>,
-    computed: HashMap<String, Vec<f64>>,
+    computed: FxHashMap<String, Vec<f64>>,
 }
 
 /// One batch of an iterative study (an optimisation's generation): each task read from the
@@ -762,31 +763,27 @@ fn evaluate_batch(
     if let Some(t) = tasks.iter().find(|t| expected_rows(t) != 1) {
         return Err(compute_error(t, "a batch of an iterative study takes one-row tasks only".into()));
     }
-    let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
-    for task in tasks {
-        unique.entry(task.key.as_str()).or_insert(task);
-    }
-    let unique: Vec<&Task> = unique.into_values().collect();
+    // Keys are blake3 digests, so a cheap hash spreads them as well as SipHash would: a
+    // search looks each of its 100,000 up several times.
+    let mut seen: FxHashSet<&str> = FxHashSet::default();
+    let unique: Vec<&Task> = tasks.iter().filter(|t| seen.insert(t.key.as_str())).collect();
     let shape = |t: &Task| crate::cache::Shape { rows: 1, columns: task_columns(t) };
     // Read without a frame each (a replay through the cache reads 100,000 of them), on this
     // thread: a generation's hundred lookups cost less than starting one to share them.
     let known = &drive.computed;
-    let found: Vec<Option<Vec<f64>>> = unique
-        .iter()
-        .map(|t| match known.get(&t.key) {
+    let mut rows: FxHashMap<&str, Vec<f64>> = FxHashMap::default();
+    let mut missing = Vec::new();
+    for task in unique {
+        let found = match known.get(&task.key) {
             Some(row) => Some(row.clone()),
-            None => match cache.get_row(&t.key, shape(t)) {
+            None => match cache.get_row(&task.key, shape(task)) {
                 Lookup::Hit(row) => Some(row),
                 _ => None,
             },
-        })
-        .collect();
-    let mut rows: HashMap<&str, Vec<f64>> = HashMap::with_capacity(unique.len());
-    let mut missing = Vec::new();
-    for (task, row) in unique.iter().zip(found) {
-        match row {
+        };
+        match found {
             Some(row) => drop(rows.insert(task.key.as_str(), row)),
-            None => missing.push(*task),
+            None => missing.push(task),
         }
     }
     if !missing.is_empty() && !compute {
@@ -813,7 +810,7 @@ fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<
     for s in studies {
         let name = s.name.clone();
         let mut failed = None;
-        let mut drive = cache.map(|c| Drive { packer: Packer::new(c), computed: HashMap::new() });
+        let mut drive = cache.map(|c| Drive { packer: Packer::new(c), computed: FxHashMap::default() });
         s.kind.drive(&name, &mut |tasks| {
             evaluate_batch(drive.as_mut(), tasks, compute, &mut tally).unwrap_or_else(|e| {
                 failed = Some(e);
