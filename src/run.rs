@@ -541,6 +541,10 @@ impl<'c> Packer<'c> {
         let (batches, queue) = std::sync::mpsc::channel::<Vec<Pending>>();
         let (writer_cache, writer_failure) = (cache.clone(), failure.clone());
         let thread = std::thread::Builder::new().name("pack writer".into()).spawn(move || {
+            // Lowest priority: packs are written with the cores the computing leaves idle,
+            // never in its way (on Linux a thread's nice value is its own). Best effort.
+            // SAFETY: setpriority only reads its arguments.
+            let _ = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, 10) };
             let mut done = Vec::new();
             for batch in queue {
                 let mut failed = writer_failure.lock().unwrap_or_else(|p| p.into_inner());

@@ -629,10 +629,11 @@ fn solve_small(m: &mut [[f64; 4]; 4], rhs: &mut [f64; 4], n: usize) -> Option<[f
         }
         m.swap(col, pivot);
         rhs.swap(col, pivot);
+        let pivot_row = m[col];
         for row in col + 1..n {
-            let factor = m[row][col] / m[col][col];
-            for k in col..n {
-                m[row][k] -= factor * m[col][k];
+            let factor = m[row][col] / pivot_row[col];
+            for (v, p) in m[row][col..n].iter_mut().zip(&pivot_row[col..n]) {
+                *v -= factor * p;
             }
             rhs[row] -= factor * rhs[col];
         }

@@ -227,11 +227,19 @@ pub fn fronts(evaluations: &[&Evaluation]) -> Vec<Vec<usize>> {
             x.objectives.iter().zip(&y.objectives).filter_map(|(p, q)| p.partial_cmp(q)).find(|o| o.is_ne());
         by_violation.then_with(|| by_objectives().unwrap_or(std::cmp::Ordering::Equal)).then(a.cmp(&b))
     });
+    // With two objectives the latest member alone decides: along a front (all feasible, or
+    // all of one violation) the first objective rises and the second falls, ties aside, so a
+    // member that dominates the next one in lexicographic order would dominate the latest too.
+    let two = evaluations.iter().all(|e| e.objectives.len() == 2);
     let mut out: Vec<Vec<usize>> = Vec::new();
     for s in order {
         let dominated = |front: &Vec<usize>| {
-            // The latest members first: the likeliest to dominate the next in that order.
-            front.iter().rev().any(|&m| super::domination(evaluations[m], evaluations[s]) == Some(true))
+            let by = |&m: &usize| super::domination(evaluations[m], evaluations[s]) == Some(true);
+            match front.last() {
+                Some(latest) if two => by(latest),
+                // The latest members first: the likeliest to dominate the next in that order.
+                _ => front.iter().rev().any(by),
+            }
         };
         match out.iter().position(|front| !dominated(front)) {
             Some(k) => out[k].push(s),
