@@ -496,6 +496,7 @@ mod tests {
             kind: TaskKind::Simulation,
             input: Box::new(TaskInput::Simulation(sim)),
             key: String::new(),
+            listed: Default::default(),
         };
         let peak = cost(&task).peak;
         // Room for one task and a half: the second waits for the first.

@@ -240,6 +240,26 @@ pub struct Task {
     pub input: Box<TaskInput>,
     /// [`key_of`] the task's [`Task::fields`].
     pub key: String,
+    /// The fields the key was made of, kept from keying until the result is stored, where a
+    /// task is keyed and stored within one batch (an optimisation's candidate): one walk of
+    /// the inputs instead of two. Not an input: tasks compare equal whether kept or not.
+    pub listed: Listed,
+}
+
+/// [`Task::listed`]: its metadata parts when kept.
+#[derive(Clone, Default)]
+pub struct Listed(Option<Box<EntryParts>>);
+
+impl PartialEq for Listed {
+    fn eq(&self, _: &Listed) -> bool {
+        true
+    }
+}
+
+impl fmt::Debug for Listed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.0.is_some() { "Listed(kept)" } else { "Listed(none)" })
+    }
 }
 
 /// The bytes the key hashes: a tag, the kind, MODEL_VERSION, then each field as
@@ -302,7 +322,10 @@ pub fn key_of(kind: TaskKind, fields: &Fields) -> String {
 
 /// The key of `inputs`: [`key_of`] their [`fields_of`], without building the map.
 pub fn key_of_inputs(kind: TaskKind, inputs: &impl serde::Serialize) -> String {
-    let fields = SortedFields::of_inputs(inputs);
+    key_of_sorted(kind, &SortedFields::of_inputs(inputs))
+}
+
+fn key_of_sorted(kind: TaskKind, fields: &SortedFields) -> String {
     let list = fields.list();
     blake3::hash(&canonical_bytes_of(kind, list.iter().copied(), list.len())).to_hex().to_string()
 }
@@ -401,10 +424,31 @@ impl serde::Serialize for TaskInput {
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     let key = key_of_inputs(kind, &input);
-    Task { study: study.to_string(), label, series, kind, input: Box::new(input), key }
+    Task { study: study.to_string(), label, series, kind, input: Box::new(input), key, listed: Listed(None) }
+}
+
+/// [`task`], its fields kept ([`Task::listed`]) until [`Task::forget_listed`].
+pub fn task_listed(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
+    let fields = SortedFields::of_inputs(&input);
+    let key = key_of_sorted(kind, &fields);
+    let parts = EntryParts { kind, study: study.to_string(), label: label.clone(), fields };
+    Task {
+        study: study.to_string(),
+        label,
+        series,
+        kind,
+        input: Box::new(input),
+        key,
+        listed: Listed(Some(Box::new(parts))),
+    }
 }
 
 impl Task {
+    /// Drops the kept fields (a search keeps its 100,000 tasks, not their fields).
+    pub fn forget_listed(&mut self) {
+        self.listed = Listed(None);
+    }
+
     /// The resolved inputs the key was made of, found again from the inputs (wanted only to
     /// store an entry's metadata or to say why it reruns, so not kept with every task).
     pub fn fields(&self) -> Fields {
@@ -522,6 +566,7 @@ pub fn entry_metas_split<'a>(pack: &[&'a EntryParts]) -> MetaSplit<'a> {
 
 /// A task's sidecar metadata ([`entry_meta`]) in the parts a pack splits: its kind, study,
 /// label and fields (sorted by path, from the task's inputs).
+#[derive(Clone)]
 pub struct EntryParts {
     kind: TaskKind,
     study: String,
@@ -531,6 +576,9 @@ pub struct EntryParts {
 
 impl EntryParts {
     pub fn of(task: &Task) -> EntryParts {
+        if let Some(kept) = &task.listed.0 {
+            return (**kept).clone();
+        }
         EntryParts {
             kind: task.kind,
             study: task.study.clone(),
@@ -607,8 +655,10 @@ impl serde::Serialize for FieldJson<'_> {
 
 /// A task's fields as one list sorted by path: the direct form's, or the JSON walk's where
 /// that form does not mirror the inputs ([`Task::fields`] as a list, without a map).
+#[derive(Clone)]
 pub struct SortedFields(Sorted);
 
+#[derive(Clone)]
 enum Sorted {
     Direct(fields::Sink),
     Walked(Fields),

@@ -36,7 +36,7 @@ type Result<T> = std::result::Result<T, Unmirrored>;
 /// value being written grows and shrinks in `path` as the walk goes down and up, and each
 /// leaf's path is copied to the end of `paths`. Each path comes once (a map's keys are
 /// distinct and hold no dot).
-#[derive(Default)]
+#[derive(Default, Clone)]
 pub(super) struct Sink {
     path: String,
     paths: String,

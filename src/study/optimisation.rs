@@ -763,7 +763,8 @@ impl OptimisationStudy {
                 (TaskKind::LinearEvaluation, TaskInput::Linear(measures))
             }
         };
-        crate::plan::task(study, label, 0, kind, input)
+        // Keyed and stored within one batch: its fields are listed once for both.
+        crate::plan::task_listed(study, label, 0, kind, input)
     }
 
     fn evaluation(&self, metrics: &[f64], warnings: &[GeometryWarning]) -> Evaluation {
@@ -819,7 +820,10 @@ impl OptimisationStudy {
         let names = self.measure_names();
         let mut evaluations = Vec::with_capacity(points.len());
         for ((point, x), (label, simulated, warnings)) in points.iter().zip(prepared) {
-            let task = if simulated { tasks.next() } else { None };
+            let task = if simulated { tasks.next() } else { None }.map(|mut t| {
+                t.forget_listed();
+                t
+            });
             let (metrics, evaluation) = match &task {
                 Some(t) => {
                     let row = rows.next().unwrap_or_default();
