@@ -246,9 +246,27 @@ pub struct Task {
     pub listed: Listed,
 }
 
-/// [`Task::listed`]: its metadata parts when kept.
-#[derive(Clone, Default)]
-pub struct Listed(Option<Box<EntryParts>>);
+/// [`Task::listed`]: its metadata parts when kept, taken by the first [`EntryParts::of`] (the
+/// one that stores the result), so they are neither copied nor freed on the computing thread.
+#[derive(Default)]
+pub struct Listed(std::sync::Mutex<Option<Box<EntryParts>>>);
+
+impl Listed {
+    fn kept(parts: EntryParts) -> Listed {
+        Listed(std::sync::Mutex::new(Some(Box::new(parts))))
+    }
+
+    fn take(&self) -> Option<Box<EntryParts>> {
+        self.0.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take()
+    }
+}
+
+/// A copy keeps nothing: the parts go with the one task that stores its result.
+impl Clone for Listed {
+    fn clone(&self) -> Listed {
+        Listed::default()
+    }
+}
 
 impl PartialEq for Listed {
     fn eq(&self, _: &Listed) -> bool {
@@ -258,7 +276,7 @@ impl PartialEq for Listed {
 
 impl fmt::Debug for Listed {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(if self.0.is_some() { "Listed(kept)" } else { "Listed(none)" })
+        f.write_str("Listed")
     }
 }
 
@@ -424,7 +442,15 @@ impl serde::Serialize for TaskInput {
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     let key = key_of_inputs(kind, &input);
-    Task { study: study.to_string(), label, series, kind, input: Box::new(input), key, listed: Listed(None) }
+    Task {
+        study: study.to_string(),
+        label,
+        series,
+        kind,
+        input: Box::new(input),
+        key,
+        listed: Listed::default(),
+    }
 }
 
 /// [`task`], its fields kept ([`Task::listed`]) until [`Task::forget_listed`].
@@ -439,14 +465,14 @@ pub fn task_listed(study: &str, label: String, series: usize, kind: TaskKind, in
         kind,
         input: Box::new(input),
         key,
-        listed: Listed(Some(Box::new(parts))),
+        listed: Listed::kept(parts),
     }
 }
 
 impl Task {
     /// Drops the kept fields (a search keeps its 100,000 tasks, not their fields).
     pub fn forget_listed(&mut self) {
-        self.listed = Listed(None);
+        self.listed = Listed::default();
     }
 
     /// The resolved inputs the key was made of, found again from the inputs (wanted only to
@@ -576,8 +602,8 @@ pub struct EntryParts {
 
 impl EntryParts {
     pub fn of(task: &Task) -> EntryParts {
-        if let Some(kept) = &task.listed.0 {
-            return (**kept).clone();
+        if let Some(kept) = task.listed.take() {
+            return *kept;
         }
         EntryParts {
             kind: task.kind,
@@ -640,8 +666,15 @@ impl serde::Serialize for FieldJson<'_> {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
         let mut map = serializer.serialize_map(Some(1))?;
+        /// A value's text written straight into the JSON (`collect_str`), no `String` first.
+        struct Text(f64);
+        impl serde::Serialize for Text {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                serializer.collect_str(&crate::quantity::ValueText(self.0))
+            }
+        }
         match self.0 {
-            Field::Num(x) => map.serialize_entry("f64", &format_value(*x))?,
+            Field::Num(x) => map.serialize_entry("f64", &Text(*x))?,
             Field::Int(n) => map.serialize_entry("u64", n)?,
             Field::Text(s) => map.serialize_entry("text", s)?,
             Field::Nums(xs) => {

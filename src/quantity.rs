@@ -5,11 +5,21 @@
 /// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
 /// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
 pub fn format_value(v: f64) -> String {
-    let magnitude = v.abs();
-    if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
+    ValueText(v).to_string()
+}
+
+/// [`format_value`] as a `Display`, to write a value where it goes without a `String` first
+/// (a pack's index writes 100,000 of them).
+pub struct ValueText(pub f64);
+
+impl std::fmt::Display for ValueText {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (v, magnitude) = (self.0, self.0.abs());
+        if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
     }
 }
 

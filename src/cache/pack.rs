@@ -589,6 +589,7 @@ impl Cache {
         let values_sum = content_checksum_of(columns, &slices);
         let id = pack_checksum(&values_sum, &slots)[..32].to_string();
         let rows = slots.iter().map(|s| s.rows).sum();
+        let slots_len = slots.len();
         let entries = slots
             .iter()
             .zip(own)
@@ -605,7 +606,9 @@ impl Cache {
         .map_err(|e| unstorable(e.to_string()))?;
         let mut bytes = Vec::new();
         super::parquet_writer(&mut bytes).finish(&mut frame).map_err(|e| unstorable(e.to_string()))?;
-        let text = serde_json::to_string(&index).map_err(|e| unstorable(e.to_string()))?;
+        // Sized for the entries up front (about 350 bytes each), not grown by doubling.
+        let mut text = Vec::with_capacity(512 + 400 * slots_len);
+        serde_json::to_writer(&mut text, &index).map_err(|e| unstorable(e.to_string()))?;
         let pack = Arc::new(Pack {
             id: id.clone(),
             columns: columns.to_vec(),
@@ -616,7 +619,7 @@ impl Cache {
         });
         // Parquet first: an index that is there has its values there.
         self.write_atomic(&pack.parquet_path(&self.dir), &bytes)?;
-        self.write_atomic(&self.dir.join(format!("{PACK_PREFIX}{id}.json")), text.as_bytes())?;
+        self.write_atomic(&self.dir.join(format!("{PACK_PREFIX}{id}.json")), &text)?;
         self.packs.map(&self.dir).write().unwrap_or_else(PoisonError::into_inner).add(pack.clone());
         Ok(pack)
     }
