@@ -866,7 +866,8 @@ impl OptimisationStudy {
     /// keeping what it saw, when `batch` has no answer for a generation (read-only drives).
     pub fn drive(&mut self, study: &str, batch: &mut super::Batch<'_>) {
         let variables = self.optimise_variables();
-        let mut evaluated = Vec::new();
+        // Room for every evaluation a search plans: 100,000 are not moved as the list grows.
+        let mut evaluated = Vec::with_capacity(self.planned_evaluations().unwrap_or(0));
         let this = &*self;
         let found = match &this.algorithm {
             Algorithm::Nsga2(settings) => nsga2::run(&variables, settings, |g, xs| {
