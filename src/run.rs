@@ -546,13 +546,15 @@ impl<'c> Packer<'c> {
             // SAFETY: setpriority only reads its arguments.
             let _ = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, 10) };
             let mut done = Vec::new();
+            let failure = || writer_failure.lock().unwrap_or_else(|p| p.into_inner());
             for batch in queue {
-                let mut failed = writer_failure.lock().unwrap_or_else(|p| p.into_inner());
-                // After a failure nothing more is stored; the error waits to be reported.
-                if failed.is_none() {
-                    if let Err(e) = store_packs(&writer_cache, batch, &mut done) {
-                        *failed = Some(e);
-                    }
+                // While a failure waits to be reported, nothing more is stored. (Not locked
+                // while storing: `push` looks at it after handing on each batch.)
+                if failure().is_some() {
+                    continue;
+                }
+                if let Err(e) = store_packs(&writer_cache, batch, &mut done) {
+                    failure().get_or_insert(e);
                 }
             }
             done
