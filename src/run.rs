@@ -541,8 +541,9 @@ impl<'c> Packer<'c> {
         let (batches, queue) = std::sync::mpsc::channel::<Vec<Pending>>();
         let (writer_cache, writer_failure) = (cache.clone(), failure.clone());
         let thread = std::thread::Builder::new().name("pack writer".into()).spawn(move || {
-            // Lowest priority: packs are written with the cores the computing leaves idle,
-            // never in its way (on Linux a thread's nice value is its own). Best effort.
+            // A low priority (on Linux a thread's nice value is its own; best effort): packs
+            // are written mostly with the cores the computing leaves idle, yet keep up under
+            // full load, where at nice 19 they waited for the computing to end.
             // SAFETY: setpriority only reads its arguments.
             let _ = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, 10) };
             let mut done = Vec::new();
