@@ -542,8 +542,8 @@ impl<'c> Packer<'c> {
         let (writer_cache, writer_failure) = (cache.clone(), failure.clone());
         let thread = std::thread::Builder::new().name("pack writer".into()).spawn(move || {
             // A low priority (on Linux a thread's nice value is its own; best effort): packs
-            // are written mostly with the cores the computing leaves idle, yet keep up under
-            // full load, where at nice 19 they waited for the computing to end.
+            // are written mostly with the cores the computing leaves idle, yet still get a
+            // share while every core computes (at nice 19, about 1.5 % of one).
             // SAFETY: setpriority only reads its arguments.
             let _ = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, 10) };
             let mut done = Vec::new();
