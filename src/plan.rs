@@ -441,32 +441,23 @@ impl serde::Serialize for TaskInput {
 
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
-    let key = key_of_inputs(kind, &input);
-    Task {
-        study: study.to_string(),
-        label,
-        series,
-        kind,
-        input: Box::new(input),
-        key,
-        listed: Listed::default(),
-    }
+    keyed(study, label, series, kind, input, false)
 }
 
 /// [`task`], its fields kept ([`Task::listed`]) until [`Task::forget_listed`].
 pub fn task_listed(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
+    keyed(study, label, series, kind, input, true)
+}
+
+fn keyed(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput, keep: bool) -> Task {
     let fields = SortedFields::of_inputs(&input);
     let key = key_of_sorted(kind, &fields);
-    let parts = EntryParts { kind, study: study.to_string(), label: label.clone(), fields };
-    Task {
-        study: study.to_string(),
-        label,
-        series,
-        kind,
-        input: Box::new(input),
-        key,
-        listed: Listed::kept(parts),
-    }
+    let listed = if keep {
+        Listed::kept(EntryParts { kind, study: study.to_string(), label: label.clone(), fields })
+    } else {
+        Listed::default()
+    };
+    Task { study: study.to_string(), label, series, kind, input: Box::new(input), key, listed }
 }
 
 impl Task {
