@@ -33,7 +33,7 @@ use super::comfort::wk_gain;
 use super::quarter_car::{Inerter, Vehicle};
 use super::road::iso8608::{displacement_psd, RandomRoad};
 use super::strut::{Element, Strut, StrutError, Suspension};
-use nalgebra::{Complex, DMatrix, DVector, Dyn, Schur};
+use nalgebra::{Complex, DMatrix, DVector, Dyn, Matrix4, Schur, Vector4};
 use std::f64::consts::PI;
 
 /// Smith & Wang's road roughness default [m^3/cycle].
@@ -589,20 +589,23 @@ fn lyapunov_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Option<DMatr
                     rhs[a + p * b] = v;
                 }
             }
-            // (I_q (x) T_ii + T_jj (x) I_p) vec(X) = vec(R), column-major vec.
-            let mut m = [[0.0; 4]; 4];
+            // (I_q (x) T_ii + T_jj (x) I_p) vec(X) = vec(R), column-major vec; the rows and
+            // columns past p q are the identity's (their unknowns 0), so one fixed-size LU
+            // (no allocation) serves every block size.
+            let mut m = Matrix4::identity();
             for a in 0..p {
                 for b in 0..q {
                     let row = a + p * b;
+                    m[(row, row)] = 0.0;
                     for a2 in 0..p {
-                        m[row][a2 + p * b] += t[(r0 + a, r0 + a2)];
+                        m[(row, a2 + p * b)] += t[(r0 + a, r0 + a2)];
                     }
                     for b2 in 0..q {
-                        m[row][a + p * b2] += t[(c0 + b, c0 + b2)];
+                        m[(row, a + p * b2)] += t[(c0 + b, c0 + b2)];
                     }
                 }
             }
-            let x = solve_small(&mut m, &mut rhs, p * q)?;
+            let x = m.lu().solve(&Vector4::from(rhs)).filter(|x| x.iter().all(|v| v.is_finite()))?;
             for a in 0..p {
                 for b in 0..q {
                     y[(r0 + a, c0 + b)] = x[a + p * b];
@@ -618,32 +621,6 @@ fn lyapunov_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Option<DMatr
         }
     }
     Some(y)
-}
-
-/// Gaussian elimination with partial pivoting on the leading `n` x `n` of `m` (n <= 4).
-fn solve_small(m: &mut [[f64; 4]; 4], rhs: &mut [f64; 4], n: usize) -> Option<[f64; 4]> {
-    for col in 0..n {
-        let pivot = (col..n).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if m[pivot][col] == 0.0 || !m[pivot][col].is_finite() {
-            return None;
-        }
-        m.swap(col, pivot);
-        rhs.swap(col, pivot);
-        let pivot_row = m[col];
-        for row in col + 1..n {
-            let factor = m[row][col] / pivot_row[col];
-            for (v, p) in m[row][col..n].iter_mut().zip(&pivot_row[col..n]) {
-                *v -= factor * p;
-            }
-            rhs[row] -= factor * rhs[col];
-        }
-    }
-    let mut x = [0.0; 4];
-    for row in (0..n).rev() {
-        let tail: f64 = (row + 1..n).map(|k| m[row][k] * x[k]).sum();
-        x[row] = (rhs[row] - tail) / m[row][row];
-    }
-    Some(x)
 }
 
 /// RMS responses to a stationary random road (`LinearQuarterCar::random_response`).
