@@ -750,24 +750,7 @@ pub fn run_shard(
 /// computed, since a candidate seen again may be in a pack not yet written.
 struct Drive<'c> {
     packer: Packer<'c>,
-    computed: FxHashMap<Digest, Vec<f64>>,
-}
-
-/// A key's 32 bytes, for the drive's map of its own rows: no string per entry to copy, and
-/// half the bytes to hash. (A key that is not 64 hex digits is left out of the map.)
-type Digest = [u8; 32];
-
-fn digest(key: &str) -> Option<Digest> {
-    let hex = key.as_bytes();
-    if hex.len() != 64 {
-        return None;
-    }
-    let nibble = |c: u8| (c as char).to_digit(16).map(|d| d as u8);
-    let mut out = [0u8; 32];
-    for (byte, pair) in out.iter_mut().zip(hex.chunks_exact(2)) {
-        *byte = nibble(pair[0])? << 4 | nibble(pair[1])?;
-    }
-    Some(out)
+    computed: FxHashMap<String, Vec<f64>>,
 }
 
 /// One batch of an iterative study (an optimisation's generation): each task read from the
@@ -798,7 +781,7 @@ fn evaluate_batch(
     let mut rows: FxHashMap<&str, Vec<f64>> = FxHashMap::default();
     let mut missing = Vec::new();
     for task in unique {
-        let found = match digest(&task.key).and_then(|d| known.get(&d)) {
+        let found = match known.get(&task.key) {
             Some(row) => Some(row.clone()),
             None => match cache.get_row(&task.key, shape(task)) {
                 Lookup::Hit(row) => Some(row),
@@ -819,14 +802,9 @@ fn evaluate_batch(
     tally.computed += computed.len();
     for (task, result) in computed {
         let row = result.into_row(task_columns(task)).map_err(|m| compute_error(task, m))?;
-        match digest(&task.key) {
-            Some(d) => drop(drive.computed.insert(d, row)),
-            None => drop(rows.insert(task.key.as_str(), row)),
-        }
+        drive.computed.insert(task.key.clone(), row);
     }
-    let row = |t: &Task| {
-        rows.get(t.key.as_str()).or_else(|| digest(&t.key).and_then(|d| drive.computed.get(&d))).cloned()
-    };
+    let row = |t: &Task| rows.get(t.key.as_str()).or_else(|| drive.computed.get(&t.key)).cloned();
     Ok(Some(tasks.iter().filter_map(row).collect()))
 }
 
