@@ -589,7 +589,6 @@ impl Cache {
         let values_sum = content_checksum_of(columns, &slices);
         let id = pack_checksum(&values_sum, &slots)[..32].to_string();
         let rows = slots.iter().map(|s| s.rows).sum();
-        let slots_len = slots.len();
         let entries = slots
             .iter()
             .zip(own)
@@ -607,7 +606,7 @@ impl Cache {
         let mut bytes = Vec::new();
         super::parquet_writer(&mut bytes).finish(&mut frame).map_err(|e| unstorable(e.to_string()))?;
         // Sized for the entries up front (about 350 bytes each), not grown by doubling.
-        let mut text = Vec::with_capacity(512 + 400 * slots_len);
+        let mut text = Vec::with_capacity(512 + 400 * slots.len());
         serde_json::to_writer(&mut text, &index).map_err(|e| unstorable(e.to_string()))?;
         let pack = Arc::new(Pack {
             id: id.clone(),
