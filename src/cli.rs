@@ -441,7 +441,7 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
 
 fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
     install_sigint_handler();
-    let summary = pipeline::run(paths, specs, true)?;
+    let summary = pipeline::run_leaving_fresh_reports(paths, specs, true)?;
     for (key, reason) in &summary.corrupt {
         eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
     }
@@ -468,8 +468,8 @@ fn run_shard(paths: &pipeline::Paths, specs: &[PathBuf], shard: &str) -> Result<
         eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
     }
     Ok(Outcome::Done(format!(
-        "shard {}: {} of {} tasks are this shard's: computed {}, reused {} (reports: a plain `inerterlab run` after the last shard)\n",
-        s.shard, s.owned, s.tasks, s.computed, s.reused
+        "shard {}: {} of {} tasks and {} of {} searches are this shard's: computed {}, reused {} (reports: a plain `inerterlab run` after the last shard)\n",
+        s.shard, s.owned, s.tasks, s.searches.0, s.searches.1, s.computed, s.reused
     )))
 }
 

@@ -4,6 +4,7 @@
 pub mod budget;
 pub mod cache;
 pub mod cli;
+pub mod freshness;
 pub mod grid;
 pub mod inputs;
 pub mod lock;

@@ -7,6 +7,7 @@
 //! now or long ago, so the two cases cannot differ by a bit.
 
 use crate::cache::{Cache, CacheError, Lookup};
+use crate::freshness;
 use crate::model::linear::{phase_degrees, FrequencyPoint};
 use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
@@ -647,13 +648,52 @@ fn store_packs(
 }
 
 /// Runs studies: validate all, reuse what is cached, compute the rest, render the reports.
+/// Every study's output is in the summary (what `check` and `snapshot` compare).
 pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummary, RunError> {
+    run_with(paths, specs, progress, false)
+}
+
+/// As [`run`], except that a whole-project run leaves alone each report that is still fresh
+/// (`freshness`): its studies are neither driven, nor planned, nor read back, and their outputs
+/// are not in the summary. What `inerterlab run` does.
+pub fn run_leaving_fresh_reports(
+    paths: &Paths,
+    specs: &[PathBuf],
+    progress: bool,
+) -> Result<RunSummary, RunError> {
+    run_with(paths, specs, progress, true)
+}
+
+fn run_with(
+    paths: &Paths,
+    specs: &[PathBuf],
+    progress: bool,
+    skip_fresh: bool,
+) -> Result<RunSummary, RunError> {
     let mut studies = load(paths, specs)?;
     let cache = Cache::open(&paths.cache)?;
     // Held until the run returns: `cache gc` keeps whatever this run writes meanwhile.
     let _lease = cache.lease()?;
+    // A whole-project run leaves alone each report whose inputs have not changed since it was
+    // rendered (`freshness`): its studies are neither driven, nor planned, nor read back.
+    let templates_dir = paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR);
+    let record = if specs.is_empty() { freshness::Record::read(&paths.cache) } else { Default::default() };
+    let record =
+        if skip_fresh { record } else { freshness::Record { reports: Default::default(), ..record } };
+    let report_keys =
+        freshness::KeyInputs::new(&templates_dir, &paths.experiments.join("presets")).report_keys(&studies);
+    let fresh = record.fresh(&report_keys, &paths.cache, &paths.reports);
+    let fresh_tasks: usize = fresh.iter().filter_map(|r| record.reports.get(r)).map(|r| r.tasks).sum();
+    studies.retain(|s| !fresh.contains(&s.report));
     // Iterative studies (optimisations) compute their rounds first, so their tasks are known.
-    let driven = drive(&mut studies, Some(&cache), true)?;
+    let mut driven = Tally::default();
+    let mut driven_each = Vec::with_capacity(studies.len());
+    for study in &mut studies {
+        let t = drive(std::slice::from_mut(study), Some(&cache), true)?;
+        driven.computed += t.computed;
+        driven.reused += t.reused;
+        driven_each.push(t.computed + t.reused);
+    }
     let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
     let all: Vec<&Task> = plans.iter().flatten().collect();
     let Evaluated { frames, computed: computed_count, reused, corrupt } = evaluate_within(
@@ -677,18 +717,66 @@ pub fn run(paths: &Paths, specs: &[PathBuf], progress: bool) -> Result<RunSummar
     let skipped: HashSet<&str> = skipped_reports.iter().map(|(r, _)| r.as_str()).collect();
     let rendered: Vec<StudyOutput> =
         outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
-    let reports =
-        render_reports(&rendered, &paths.reports, &paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR))?;
+    let reports = render_reports(&rendered, &paths.reports, &templates_dir)?;
+    if specs.is_empty() {
+        record_reports(paths, record, &fresh, &report_keys, &studies, &plans, &driven_each, &reports);
+    }
     drop((rendered, companions));
     free_behind((studies, plans, frames));
     Ok(RunSummary {
         computed: computed_count + driven.computed,
-        reused: reused + driven.reused,
+        reused: reused + driven.reused + fresh_tasks,
         corrupt,
         outputs,
         reports,
         skipped_reports,
     })
+}
+
+/// Records the reports a whole-project run rendered (and keeps the record of those it left
+/// alone), so the next run can tell which are still fresh. A record that cannot be written
+/// costs the next run its shortcut, nothing else: it is not an error.
+#[allow(clippy::too_many_arguments)]
+fn record_reports(
+    paths: &Paths,
+    old: freshness::Record,
+    fresh: &std::collections::BTreeSet<String>,
+    keys: &BTreeMap<String, String>,
+    studies: &[Study],
+    plans: &[Vec<Task>],
+    driven: &[usize],
+    written: &[PathBuf],
+) {
+    let mut record = freshness::Record {
+        reports: old.reports.into_iter().filter(|(r, _)| fresh.contains(r)).collect(),
+        ..Default::default()
+    };
+    // Each report's tasks: its studies' planned tasks and their searches' evaluations.
+    let mut tasks: BTreeMap<&str, usize> = BTreeMap::new();
+    for ((study, plan), evaluations) in studies.iter().zip(plans).zip(driven) {
+        *tasks.entry(study.report.as_str()).or_default() += plan.len() + evaluations;
+    }
+    for (report, count) in tasks {
+        let Some(key) = keys.get(report) else { continue };
+        let stem = crate::report::format::slug(report);
+        let own: Vec<PathBuf> = written
+            .iter()
+            .filter(|f| {
+                let rel = f.strip_prefix(&paths.reports).unwrap_or(f);
+                let first = rel.components().next().map(|c| c.as_os_str().to_string_lossy().into_owned());
+                first.is_some_and(|n| n == stem || n == format!("{stem}.html") || n == format!("{stem}.md"))
+            })
+            .cloned()
+            .collect();
+        if own.is_empty() {
+            continue;
+        }
+        let files = freshness::stamps(&paths.reports, &own);
+        record
+            .reports
+            .insert(report.to_string(), freshness::Rendered { key: key.clone(), files, tasks: count });
+    }
+    let _ = record.write(&paths.cache);
 }
 
 /// Frees `value` on a thread of its own: the tasks and evaluations of a 100,000-evaluation
@@ -707,7 +795,9 @@ pub struct ShardSummary {
     /// Distinct tasks of the specs, and how many of them are this shard's.
     pub tasks: usize,
     pub owned: usize,
-    /// Of this shard's: computed now (including corrupt entries recomputed) and found cached.
+    /// Searches (iterative studies) this shard drove whole, of all the specs' searches.
+    pub searches: (usize, usize),
+    /// Of this shard's (a search's evaluations included): computed now (including corrupt entries recomputed) and found cached.
     pub computed: usize,
     pub reused: usize,
     pub corrupt: Vec<(String, String)>,
@@ -723,25 +813,58 @@ pub fn run_shard(
     shard: Shard,
     progress: bool,
 ) -> Result<ShardSummary, RunError> {
-    let studies = load(paths, specs)?;
-    let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
-    let mut unique: BTreeMap<&str, &Task> = BTreeMap::new();
-    for task in plans.iter().flatten() {
-        unique.entry(task.key.as_str()).or_insert(task);
-    }
-    let owned: Vec<&Task> = unique.values().copied().filter(|t| shard.owns(&t.key)).collect();
+    let mut studies = load(paths, specs)?;
     let cache = Cache::open(&paths.cache)?;
     let _lease = cache.lease()?;
+    // A search (an iterative study) is one unit: each generation is bred from the last, so the
+    // shard that owns the study's key drives it whole and computes its report's designs too;
+    // the other shards leave it alone. Everything else is sliced task by task.
+    let is_search: Vec<bool> = studies.iter().map(|s| s.kind.pending().is_some()).collect();
+    let owns_search = |s: &Study| shard.owns(&search_key(s));
+    let mut driven = Tally::default();
+    let mut searches = (0, 0);
+    for (study, &search) in studies.iter_mut().zip(&is_search) {
+        if search {
+            searches.1 += 1;
+            if owns_search(study) {
+                searches.0 += 1;
+                let t = drive(std::slice::from_mut(study), Some(&cache), true)?;
+                driven.computed += t.computed;
+                driven.reused += t.reused;
+            }
+        }
+    }
+    let plans: Vec<Vec<Task>> = studies.iter().map(study::tasks).collect();
+    let mut unique: BTreeMap<&str, (&Task, bool)> = BTreeMap::new();
+    for ((study, plan), &search) in studies.iter().zip(&plans).zip(&is_search) {
+        for task in plan {
+            let mine = if search { owns_search(study) } else { shard.owns(&task.key) };
+            let entry = unique.entry(task.key.as_str()).or_insert((task, false));
+            entry.1 |= mine;
+        }
+    }
+    let owned: Vec<&Task> = unique.values().filter(|(_, mine)| *mine).map(|(t, _)| *t).collect();
     let progress = if progress { Progress::Lines(format!("shard {shard}: ")) } else { Progress::Quiet };
     let done = evaluate_within(&cache, &owned, progress, &budgets(&studies))?;
     Ok(ShardSummary {
         shard,
         tasks: unique.len(),
         owned: owned.len(),
-        computed: done.computed,
-        reused: done.reused,
+        searches,
+        computed: done.computed + driven.computed,
+        reused: done.reused + driven.reused,
         corrupt: done.corrupt,
     })
+}
+
+/// The key a search is assigned to a shard by: its name and its spec's bytes (every shard
+/// reads the same specs, so all agree on the owner).
+fn search_key(study: &Study) -> String {
+    let mut h = blake3::Hasher::new();
+    h.update(study.name.as_bytes());
+    h.update(b"\0");
+    h.update(study.spec_hash.as_bytes());
+    h.finalize().to_hex().to_string()
 }
 
 /// What one study's drive keeps from batch to batch: the packer its evaluations wait in

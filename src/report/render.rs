@@ -202,20 +202,28 @@ pub fn write_report(
     if files.len() > 2 || std::fs::symlink_metadata(&figures_dir).is_ok() {
         safe_fs::real_dir(&figures_dir).map_err(write_err(&figures_dir))?;
     }
-    let mut temps: Vec<PathBuf> = Vec::with_capacity(files.len());
+    // A file whose bytes are already these is left alone (its time too: a run with nothing new
+    // rewrites nothing). The others are staged unsynced: a report is derived, and a torn one
+    // after a crash is rendered again by the next run (the rename keeps readers whole).
+    let mut temps: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
     let staged = files.iter().try_for_each(|(path, text)| -> Result<(), ReportError> {
+        let same = safe_fs::read_capped(path, safe_fs::Links::Refuse, text.len() as u64 + 1)
+            .is_ok_and(|old| old == text.as_bytes());
+        if same {
+            return Ok(());
+        }
         let dir = path.parent().unwrap_or(reports_dir);
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let tmp = safe_fs::temp_name(dir, &name);
-        safe_fs::create_new(&tmp, text.as_bytes()).map_err(write_err(&tmp))?;
-        temps.push(tmp);
+        safe_fs::create_new_unsynced(&tmp, text.as_bytes()).map_err(write_err(&tmp))?;
+        temps.push((tmp, path));
         Ok(())
     });
     let swapped = staged.and_then(|()| {
         let _lock = FileLock::directory(reports_dir).map_err(write_err(reports_dir))?;
         safe_fs::remove_orphan_temps(reports_dir);
         safe_fs::remove_orphan_temps(&figures_dir);
-        for (tmp, (path, _)) in temps.iter().zip(&files) {
+        for (tmp, path) in &temps {
             // rename(2) replaces whatever is at `path`, a symlink included, without following it.
             std::fs::rename(tmp, path).map_err(write_err(path))?;
         }
@@ -224,7 +232,7 @@ pub fn write_report(
         Ok(written)
     });
     if swapped.is_err() {
-        for tmp in &temps {
+        for (tmp, _) in &temps {
             let _ = std::fs::remove_file(tmp);
         }
     }

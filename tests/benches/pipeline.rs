@@ -1,8 +1,7 @@
 //! A warm `run` of the whole experiments/ folder: every task cached, every spec parsed and
 //! validated, every entry read back and checked, the outputs assembled and the reports
-//! rendered. Target: under 100 ms in release. Measured: 53 ms (44-66 ms, criterion, 20 samples)
-//! with the report layer rendering every report; 10 ms of it is the pipeline proper (specs,
-//! keys, cache reads and checks), measured before the report layer was merged.
+//! rendered; beside it the no-op `inerterlab run`, which finds every report fresh
+//! (`freshness`) and reads nothing back. Figures: tests/benches/README.md.
 
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -31,13 +30,25 @@ fn warm_run(c: &mut Criterion) {
     let cold = std::sync::Once::new();
     let mut group = c.benchmark_group("pipeline");
     group.sample_size(20);
-    group.bench_function("warm run of experiments/", |b| {
-        // Cold first: every task computed once (some are shared between studies, reused
-        // within the run). Here, so that a filter naming another benchmark skips it.
-        cold.call_once(|| assert!(run::run(&paths, &[], false).unwrap().computed > 0));
+    // Cold first: every task computed once (some are shared between studies, reused within
+    // the run). In each benchmark, so that a filter naming another one skips it.
+    let cold_run = || cold.call_once(|| assert!(run::run(&paths, &[], false).unwrap().computed > 0));
+    // Every report assembled and rendered again (what `check` and `snapshot` do), against the
+    // no-op `inerterlab run`, which finds every report fresh and leaves it alone.
+    group.bench_function("warm run of experiments/, every report rendered", |b| {
+        cold_run();
         b.iter(|| {
             let s = run::run(&paths, &[], false).unwrap();
             assert_eq!(s.computed, 0);
+            s
+        })
+    });
+    group.bench_function("no-op run of experiments/ (inerterlab run)", |b| {
+        cold_run();
+        b.iter(|| {
+            let s = run::run_leaving_fresh_reports(&paths, &[], false).unwrap();
+            assert_eq!(s.computed, 0);
+            assert!(s.reports.is_empty(), "a report was rendered again");
             s
         })
     });

@@ -5,7 +5,8 @@
 #   1. a study of 240 tasks through `inerterlab slurm --jobs 4 --submit`, one array task of it
 #      killed mid-run: the command names the failed index, its log and the rerun line;
 #   2. the printed rerun (only the failed index, then the report job) completes the study;
-#   3. its reports equal a local `inerterlab run`'s byte for byte, and `plan` has nothing left.
+#   3. its reports equal a local `inerterlab run`'s byte for byte, `plan` has nothing left, and
+#      the report job computed nothing (a search beside the sweep was driven whole by one shard).
 # Stops every daemon it started, however it exits. Accounting is disabled (no slurmdbd), so
 # `inerterlab slurm` reads states from scontrol; its fallback is what this exercises.
 set -euo pipefail
@@ -112,10 +113,28 @@ vary:
 configurations:
   Variable: { inerter: { variable: { flywheel: table4 } } }
 '
+# A search beside it: one study driven whole by the shard that owns it, so that after all
+# shards the report job computes nothing.
+SEARCH='name: cluster-search
+title: A small H2 search on a cluster
+study: optimisation
+vehicle: table3
+configuration:
+  strut:
+    parallel:
+      - { spring: 20000, name: k }
+      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
+variables:
+  strut.c: [100, 20000]
+  strut.b: [0.1, 1000]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: { nsga2: { population: 12, generations: 10, seed: 1 } }
+'
 for p in local cluster; do
     mkdir -p "$W/$p/experiments"
     cp -r "$REPO/experiments/presets" "$W/$p/experiments/"
     printf '%s' "$STUDY" > "$W/$p/experiments/sweep.yaml"
+    printf '%s' "$SEARCH" > "$W/$p/experiments/search.yaml"
 done
 t0=$(date +%s)
 "$BIN" run --root "$W/local" > /dev/null
@@ -166,6 +185,10 @@ for _ in $(seq 1200); do
     sleep 0.25
 done
 [ "$state" = COMPLETED ] || { echo "report job $report: $state" >&2; exit 1; }
+# The shards computed everything, the search included: the report job only renders.
+rlog=$(ls "$W"/cluster/cache/slurm/*/logs/report-"$report".out)
+grep -q "^computed 0, reused [0-9]*$" "$rlog" || { echo "the report job computed: $(tail -n 1 "$rlog")" >&2; exit 1; }
+say "report job: $(tail -n 1 "$rlog")"
 "$BIN" plan | tail -n 1 | grep -q " 0 to compute"
 diff -r "$W/local/reports" "$W/cluster/reports"
 say "reports of the 4-shard Slurm run equal the local run's; $(ls "$W/cluster/reports" | wc -l) files"

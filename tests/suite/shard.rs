@@ -2,7 +2,7 @@
 //! shards are disjoint and cover every task whatever the spec order, four shards then a plain
 //! run give the reports of one local run byte for byte, and the job scripts say what they run.
 
-mod support;
+use crate::support;
 
 use inerterlab::run::{self, Paths};
 use inerterlab::shard::Shard;

@@ -4,7 +4,7 @@
 //! Also: hostile names cannot steer output outside `reports/` and `cache/`, and hostile
 //! titles and labels come out escaped in the HTML and Markdown of a real run.
 
-mod support;
+use crate::support;
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -4,7 +4,7 @@
 //! functions the elasticities over those inputs sum to 0, 0 and 1), linearity in the road (a
 //! linear car's outputs are proportional to the step height: elasticity 1), and `simulate`.
 
-mod support;
+use crate::support;
 
 use inerterlab::spec::{self, Presets};
 use inerterlab::study;

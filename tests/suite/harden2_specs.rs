@@ -2,7 +2,7 @@
 //! enough to make the YAML parser quadratic: each one `error:` line naming the file (and the
 //! line and column), exit code 2, promptly.
 
-mod support;
+use crate::support;
 
 use std::fs;
 use std::os::unix::fs::symlink;

@@ -2,7 +2,7 @@
 //! through the real binary. The loops use tiny specs so that they stay a few seconds each
 //! (50 iterations of two and of three runs: 100 took 20-30 s on two busy cores).
 
-mod support;
+use crate::support;
 
 use std::collections::BTreeMap;
 use std::fs;

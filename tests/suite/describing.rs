@@ -4,7 +4,7 @@
 //! Lyapunov equation, a long time simulation on a generated road, and the linear frequency
 //! response where the flywheel's sliders cannot move.
 
-mod support;
+use crate::support;
 
 use inerterlab::model::comfort;
 use inerterlab::model::describing::DescribingSweep;

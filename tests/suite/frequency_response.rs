@@ -2,7 +2,7 @@
 //! optimisation uses (h2.J1, h2.J3, h2.J5, mode<i>.frequency, mode<i>.damping_ratio), the
 //! gain rows, the JSON contract, and located errors.
 
-mod support;
+use crate::support;
 
 use inerterlab::model::linear::LinearQuarterCar;
 use inerterlab::model::quarter_car::{Inerter, Vehicle};

@@ -1,7 +1,7 @@
 //! The declarative pipeline end to end, in temp projects with small specs: what is computed,
 //! what is reused, what a bad spec or a damaged cache does.
 
-mod support;
+use crate::support;
 
 use inerterlab::cache::Cache;
 use inerterlab::plan;
@@ -585,4 +585,67 @@ fn the_cache_commands_list_verify_and_collect() {
     p.edit("car.yaml", "  Without inerter: { inerter: none }\n", "");
     let (code, out, _) = cli(&p, &["cache", "gc"]);
     assert_eq!((code, out.lines().last()), (0, Some("removed 1 entries")));
+}
+
+/// Every file under `dir` (relative path -> modification time).
+fn modification_times(dir: &Path) -> std::collections::BTreeMap<String, std::time::SystemTime> {
+    support::tree(dir)
+        .into_keys()
+        .map(|rel| {
+            let time = fs::symlink_metadata(dir.join(&rel)).unwrap().modified().unwrap();
+            (rel, time)
+        })
+        .collect()
+}
+
+/// A small search beside the three studies, so the shortcut is seen to skip a search's replay.
+fn small_search() -> String {
+    let spec = support::H2_SEARCH.replace("name: h2big", "name: search");
+    spec.replace("population: 100, generations: 999", "population: 8, generations: 4")
+}
+
+#[test]
+fn a_run_with_nothing_to_do_rewrites_no_file_and_a_changed_spec_renders_its_report_alone() {
+    let search = small_search();
+    let mut specs = support::SPECS.to_vec();
+    specs.push(("search.yaml", &search));
+    let p = Project::with(&specs);
+    let first = p.run_ok();
+    let total: usize = {
+        let last = first.lines().last().unwrap();
+        let (computed, reused) = last.strip_prefix("computed ").unwrap().split_once(", reused ").unwrap();
+        computed.parse::<usize>().unwrap() + reused.parse::<usize>().unwrap()
+    };
+    let before = (modification_times(&p.path("reports")), modification_times(&p.path("cache")));
+    // Coarse file-system clocks: a rewrite a moment later must show in the times.
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    let second = p.run_ok();
+    assert_eq!(second, format!("computed 0, reused {total}\n"), "{second}");
+    let after = (modification_times(&p.path("reports")), modification_times(&p.path("cache")));
+    assert_eq!(before, after, "a run with nothing to do rewrote files");
+
+    // A changed spec: its report alone is rendered again; the others are left as they were.
+    p.edit("car.yaml", "duration: 0.5", "duration: 0.6");
+    let third = p.run_ok();
+    let wrote: Vec<&str> = third.lines().filter_map(|l| l.strip_prefix("wrote ")).collect();
+    assert!(!wrote.is_empty() && wrote.iter().all(|f| f.contains("/car")), "{third}");
+    assert!(third.ends_with(&format!("computed 3, reused {}\n", total - 3)), "{third}");
+    let sweep_report = p.path("reports/sweep.html");
+    assert_eq!(
+        modification_times(&p.path("reports"))["sweep.html"],
+        before.0["sweep.html"],
+        "{sweep_report:?}"
+    );
+
+    // A cache entry removed behind the tool's back: no report is taken as fresh, and the entry
+    // is computed again.
+    let entry = fs::read_dir(p.path("cache"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|f| f.extension().is_some_and(|e| e == "parquet") && !f.to_string_lossy().contains("pack-"))
+        .unwrap();
+    fs::remove_file(&entry).unwrap();
+    let fourth = p.run_ok();
+    assert!(fourth.contains("computed 1,"), "{fourth}");
 }

@@ -2,7 +2,7 @@
 //! templates may not pull in files from elsewhere nor loop for ever; plotted ranges stay sane
 //! for extreme values. Through the real binary on a temp project.
 
-mod support;
+use crate::support;
 
 use std::fs;
 use std::os::unix::fs::symlink;

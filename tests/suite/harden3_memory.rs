@@ -1,7 +1,7 @@
 //! Peak memory of a long run, measured on the real binary: it no longer grows with the
 //! series' length (the samples are streamed to the cache and read back a chunk at a time).
 
-mod support;
+use crate::support;
 
 use support::{record, Project};
 

@@ -2,7 +2,7 @@
 //! full grid or `zip`), and `inerterlab results` gives its tidy table, whose numbers equal a
 //! `simulate` of the same inputs.
 
-mod support;
+use crate::support;
 
 use inerterlab::spec::{self, Presets};
 use inerterlab::study::{self, QuarterCarStudy};

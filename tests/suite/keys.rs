@@ -4,7 +4,7 @@
 //! the project's own specs plan, and for the odd serde shapes no model type has yet; and keys
 //! taken from a cache written before the direct form existed must not move.
 
-mod support;
+use crate::support;
 
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::quarter_car::{Inerter, Simulation};

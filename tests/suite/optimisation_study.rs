@@ -3,7 +3,7 @@
 //! per-point optima by the pattern search, and a 2-variable passive front checked against the
 //! front of a dense grid of the same evaluations (brute force).
 
-mod support;
+use crate::support;
 
 use inerterlab::optimise::hypervolume::hypervolume;
 use inerterlab::optimise::{non_dominated, Evaluation};

@@ -2,7 +2,7 @@
 //! files), and keep every guarantee of loose entries: read back bit for bit, listed, verified,
 //! a damaged pack recomputed rather than trusted, and gc dropping what no spec references.
 
-mod support;
+use crate::support;
 
 use std::fs;
 use support::Project;

@@ -2,7 +2,7 @@
 //! forged Parquet footer, non-finite results, and a file where cache/ should be: through the
 //! real binary on a temp project.
 
-mod support;
+use crate::support;
 
 use std::fs;
 use std::os::unix::fs::symlink;

@@ -1,7 +1,7 @@
 //! Memory and time bombs the validator accepts are refused before anything is computed, with
 //! the budget named and the way to change it; `plan` shows the estimate.
 
-mod support;
+use crate::support;
 
 use std::time::Duration;
 use support::Project;

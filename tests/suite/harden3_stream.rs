@@ -4,7 +4,7 @@
 //! whole series (checked here against the slice formulas as they were before streaming), and
 //! a long run's peak memory no longer grows with its length.
 
-mod support;
+use crate::support;
 
 use inerterlab::model::metrics::MetricSettings;
 use inerterlab::model::ode::{self, Tolerances};

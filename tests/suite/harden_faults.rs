@@ -2,7 +2,7 @@
 //! and two runs that must render byte-identical reports. Each run is a separate process on a
 //! temp project, as a user's night sweep would be.
 
-mod support;
+use crate::support;
 
 use std::fs;
 use std::path::Path;
