@@ -76,6 +76,9 @@ pub struct Record {
     /// The cache directory's files when the record was written (name -> stamp).
     pub cache: BTreeMap<String, Stamp>,
     pub reports: BTreeMap<String, Rendered>,
+    /// The distinct tasks of the run that wrote the record (what a run that finds every report
+    /// fresh prints as reused: tasks shared between reports are counted once).
+    pub tasks: usize,
 }
 
 impl Record {

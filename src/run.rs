@@ -683,7 +683,13 @@ fn run_with(
     let report_keys =
         freshness::KeyInputs::new(&templates_dir, &paths.experiments.join("presets")).report_keys(&studies);
     let fresh = record.fresh(&report_keys, &paths.cache, &paths.reports);
-    let fresh_tasks: usize = fresh.iter().filter_map(|r| record.reports.get(r)).map(|r| r.tasks).sum();
+    // What the fresh reports' tasks count for: the last run's own total when every report is
+    // fresh, else each fresh report's distinct tasks (one shared with another is counted twice).
+    let fresh_tasks: usize = if !report_keys.is_empty() && fresh.len() == report_keys.len() {
+        record.tasks
+    } else {
+        fresh.iter().filter_map(|r| record.reports.get(r)).map(|r| r.tasks).sum()
+    };
     studies.retain(|s| !fresh.contains(&s.report));
     // Iterative studies (optimisations) compute their rounds first, so their tasks are known.
     let mut driven = Tally::default();
@@ -718,8 +724,10 @@ fn run_with(
     let rendered: Vec<StudyOutput> =
         outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
     let reports = render_reports(&rendered, &paths.reports, &templates_dir)?;
+    let total = computed_count + driven.computed + reused + driven.reused + fresh_tasks;
     if specs.is_empty() {
-        record_reports(paths, record, &fresh, &report_keys, &studies, &plans, &driven_each, &reports);
+        let kept = Kept { fresh: &fresh, keys: &report_keys, driven: &driven_each, total };
+        record_reports(paths, record, kept, &studies, &plans, &reports);
     }
     drop((rendered, companions));
     free_behind((studies, plans, frames));
@@ -733,29 +741,40 @@ fn run_with(
     })
 }
 
+/// What [`record_reports`] keeps of a run besides its studies: the reports found fresh, every
+/// report's key, each study's driven evaluations, and the run's distinct tasks.
+struct Kept<'a> {
+    fresh: &'a std::collections::BTreeSet<String>,
+    keys: &'a BTreeMap<String, String>,
+    driven: &'a [usize],
+    total: usize,
+}
+
 /// Records the reports a whole-project run rendered (and keeps the record of those it left
 /// alone), so the next run can tell which are still fresh. A record that cannot be written
 /// costs the next run its shortcut, nothing else: it is not an error.
-#[allow(clippy::too_many_arguments)]
 fn record_reports(
     paths: &Paths,
     old: freshness::Record,
-    fresh: &std::collections::BTreeSet<String>,
-    keys: &BTreeMap<String, String>,
+    kept: Kept<'_>,
     studies: &[Study],
     plans: &[Vec<Task>],
-    driven: &[usize],
     written: &[PathBuf],
 ) {
+    let Kept { fresh, keys, driven, total } = kept;
     let mut record = freshness::Record {
         reports: old.reports.into_iter().filter(|(r, _)| fresh.contains(r)).collect(),
+        tasks: total,
         ..Default::default()
     };
-    // Each report's tasks: its studies' planned tasks and their searches' evaluations.
-    let mut tasks: BTreeMap<&str, usize> = BTreeMap::new();
-    for ((study, plan), evaluations) in studies.iter().zip(plans).zip(driven) {
-        *tasks.entry(study.report.as_str()).or_default() += plan.len() + evaluations;
+    // Each report's distinct tasks: its studies' planned tasks and their searches' evaluations.
+    let mut keys_of: BTreeMap<&str, HashSet<&str>> = BTreeMap::new();
+    let mut evaluations: BTreeMap<&str, usize> = BTreeMap::new();
+    for ((study, plan), driven) in studies.iter().zip(plans).zip(driven) {
+        keys_of.entry(study.report.as_str()).or_default().extend(plan.iter().map(|t| t.key.as_str()));
+        *evaluations.entry(study.report.as_str()).or_default() += driven;
     }
+    let tasks = keys_of.into_iter().map(|(r, k)| (r, k.len() + evaluations.get(r).copied().unwrap_or(0)));
     for (report, count) in tasks {
         let Some(key) = keys.get(report) else { continue };
         let stem = crate::report::format::slug(report);
