@@ -14,4 +14,3 @@ variables:
 objectives: [ minimise h2.J3 ]
 for_each:
   strut.k: [10000, 20000, 40000, 60000, 80000, 100000, 120000]   # N/m
-algorithm: { pattern_search: { tolerance: 0.001, max_iterations: 200 } }

@@ -14,4 +14,3 @@ objectives: [ minimise body_acceleration.rms ]
 constraints: [ suspension_travel.peak <= 0.12 ]  # m
 for_each:
   vehicle.suspension_stiffness: [10000, 30000, 50000, 70000, 90000, 120000]   # N/m
-algorithm: { pattern_search: { tolerance: 0.01, max_iterations: 20 } }

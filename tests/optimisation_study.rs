@@ -134,7 +134,8 @@ algorithm: { pattern_search: { tolerance: 0.01, max_iterations: 30 } }
     let rows: Vec<Vec<&str>> = out.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(
         out.lines().next().unwrap(),
-        "study,configuration,vehicle.suspension_stiffness,vehicle.suspension_damping,body_acceleration.rms"
+        "study,configuration,vehicle.suspension_stiffness,vehicle.suspension_damping,body_acceleration.rms,\
+         converged,starts,starts_agreed,vehicle.suspension_damping.on_bound"
     );
     assert_eq!(rows.len(), 2);
     // Each optimum is no worse than every evaluation at its stiffness.
@@ -270,7 +271,10 @@ algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }
     let p = Project::with(&[("j1.yaml", spec)]);
     p.run_ok();
     let out = csv(&p, &["results", "j1"]);
-    assert_eq!(out.lines().next().unwrap(), "study,configuration,strut.k,strut.c,h2.J1");
+    assert_eq!(
+        out.lines().next().unwrap(),
+        "study,configuration,strut.k,strut.c,h2.J1,converged,starts,starts_agreed,strut.c.on_bound"
+    );
     let j1 = |k: f64, c: f64| {
         let strut = Strut::new(Element::Parallel(vec![
             Strut::new(Element::Spring(k)),
@@ -309,5 +313,115 @@ algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }
         let (code, _, err) = p.cli(&["plan"]);
         assert_eq!(code, 2, "{body}: {err}");
         assert!(err.contains("experiments/j1.yaml:") && err.contains(message), "{body}: {err}");
+    }
+}
+
+/// Smith & Wang's car (250 / 35 kg, k_t 150 kN/m) as an inline vehicle map.
+const SMITH_WANG: &str = "{ sprung_mass: 250, unsprung_mass: 35, suspension_stiffness: 10000, suspension_damping: 1000, tire_stiffness: 150000 }";
+
+/// The rows of `results` as maps of column to value.
+fn rows_by_name(csv: &str) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut lines = csv.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+    lines.map(|l| header.iter().cloned().zip(l.split(',').map(str::to_string)).collect()).collect()
+}
+
+/// The issue's layout k || (c series (b || k1)) through the real pipeline with the default
+/// search: J1 at 10 and 20 kN/m within 1e-3 of the optima an independent scipy differential
+/// evolution (log-scaled c, b, k1, polished) found, each the linear model's J1 at the reported
+/// design, converged, with the search's verdict columns; and the conventional layout's optima
+/// against the closed form J1 = 2 pi sqrt(kappa V) sqrt(k sqrt((m_s + m_u) k_t)) / m_s.
+#[test]
+#[ignore = "needs unstable candidates to be infeasible (branch opt-front): a candidate whose b || k1 \
+            anti-resonance meets the wheel hop has an undamped mode and aborts the run without it"]
+fn the_default_search_finds_the_global_j1_optima_of_the_series_inerter_strut() {
+    use inerterlab::model::linear::LinearQuarterCar;
+    use inerterlab::model::quarter_car::Vehicle;
+    use inerterlab::model::strut::{Element, Strut};
+    let series = format!(
+        "name: sw
+study: optimisation
+vehicle: {SMITH_WANG}
+configuration:
+  strut:
+    parallel:
+      - {{ spring: 10000, name: k }}
+      - series:
+          - {{ damper: 1000, name: c }}
+          - parallel: [ {{ inerter: 10, name: b }}, {{ spring: 50000, name: k1 }} ]
+variables:
+  strut.c: [100, 20000]
+  strut.b: {{ bounds: [0.1, 1000], scale: log }}
+  strut.k1: [100, 1000000]
+objectives: [ minimise h2.J1 ]
+for_each:
+  strut.k: [10000, 20000]
+"
+    );
+    let conventional = format!(
+        "name: conv
+study: optimisation
+vehicle: {SMITH_WANG}
+configuration:
+  strut: {{ parallel: [ {{ spring: 10000, name: k }}, {{ damper: 1000, name: c }} ] }}
+variables:
+  strut.c: [100, 20000]
+objectives: [ minimise h2.J1 ]
+for_each:
+  strut.k: [10000, 20000]
+"
+    );
+    let p = Project::with(&[("sw.yaml", &series), ("conv.yaml", &conventional)]);
+    p.run_ok();
+    let car = Vehicle {
+        sprung_mass: 250.0,
+        unsprung_mass: 35.0,
+        suspension_stiffness: 10000.0,
+        suspension_damping: 1000.0,
+        tire_stiffness: 150000.0,
+    };
+    let s = Strut::new;
+    let j1 = |strut: Strut| LinearQuarterCar::with_strut(&car, &strut).unwrap().h2(5e-7, 25.0).unwrap().j1;
+    let num = |row: &std::collections::BTreeMap<String, String>, c: &str| -> f64 {
+        row.get(c).unwrap_or_else(|| panic!("no {c} in {row:?}")).parse().unwrap()
+    };
+    let rows = rows_by_name(&csv(&p, &["results", "sw"]));
+    assert_eq!(rows.len(), 2);
+    for (row, want) in rows.iter().zip([0.56368, 0.90822]) {
+        let (k, c, b, k1, got) = (
+            num(row, "strut.k"),
+            num(row, "strut.c"),
+            num(row, "strut.b"),
+            num(row, "strut.k1"),
+            num(row, "h2.J1"),
+        );
+        assert!((got - want).abs() <= 1e-3 * want, "k {k}: J1 {got}, want {want}: {row:?}");
+        let model = j1(s(Element::Parallel(vec![
+            s(Element::Spring(k)),
+            s(Element::Series(vec![
+                s(Element::Damper(c)),
+                s(Element::Parallel(vec![s(Element::Inerter(b)), s(Element::Spring(k1))])),
+            ])),
+        ])));
+        assert!((model - got).abs() <= 1e-12 * got, "{row:?}: the model gives {model}");
+        assert_eq!(num(row, "converged"), 1.0, "{row:?}");
+        assert!(
+            num(row, "starts_agreed") >= 1.0 && num(row, "starts_agreed") <= num(row, "starts"),
+            "{row:?}"
+        );
+        for v in ["strut.c", "strut.b", "strut.k1"] {
+            assert_eq!(num(row, &format!("{v}.on_bound")), 0.0, "{v} on its bound: {row:?}");
+        }
+    }
+    let rows = rows_by_name(&csv(&p, &["results", "conv"]));
+    for (row, printed) in rows.iter().zip([0.7185, 1.0161]) {
+        let k = num(row, "strut.k");
+        let closed =
+            2.0 * std::f64::consts::PI * (5e-7f64 * 25.0).sqrt() * (k * (285.0f64 * 150000.0).sqrt()).sqrt()
+                / 250.0;
+        assert!((closed - printed).abs() < 5e-5, "closed form {closed} vs Smith & Wang's {printed}");
+        let got = num(row, "h2.J1");
+        assert!((got - closed).abs() <= 1e-6 * closed, "k {k}: J1 {got}, closed form {closed}");
+        assert!((num(row, "strut.c") - k * (285.0f64 / 150000.0).sqrt()).abs() <= 1e-2 * num(row, "strut.c"));
     }
 }

@@ -4,7 +4,9 @@
 //!
 //! - [`nsga2`]: NSGA-II exactly as Deb, Pratap, Agarwal & Meyarivan (2002) define it.
 //! - [`hypervolume`]: the dominated hypervolume of a front (its convergence measure).
-//! - [`bounded`]: a deterministic bounded pattern search for one objective (per-point optima).
+//! - [`global`]: the default per-point search for one objective: Sobol sample, differential
+//!   evolution, Nelder-Mead polish from several starts (per-point optima).
+//! - [`bounded`]: a deterministic bounded pattern search for one objective (`pattern_search`).
 //!
 //! Written here rather than taken from a crate: the crates with NSGA-II (`nsga` 0.1, unkept
 //! since 2019; `optirustic`, `moors`, `metalforge`, `scirs2-optimize`) call the objective one
@@ -17,6 +19,7 @@
 //! the spec's `seed` alone, so the same seed gives the same candidates, bit for bit.
 
 pub mod bounded;
+pub mod global;
 pub mod hypervolume;
 pub mod nsga2;
 

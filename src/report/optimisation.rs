@@ -479,24 +479,69 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         data::input_axis(o, &swept)
     );
     let figures = vec![plain_figure(report, &id, caption, chart.to_svg()?, Vec::new())];
+    // What backs each optimum (the search's own columns; absent from older results).
+    let backing = |name: &str| col(o, optima, name).ok();
+    let on_bound: Vec<Option<Vec<f64>>> = vars.iter().map(|v| backing(&format!("{v}.on_bound"))).collect();
+    let (starts, agreed, converged) = (backing("starts"), backing("starts_agreed"), backing("converged"));
     let mut header = vec![data::input_axis(o, &swept)];
     header.extend(vars.iter().map(|v| data::input_axis(o, v)));
     header.push(y_axis.clone());
+    if agreed.is_some() {
+        header.push("Starts agreed".into());
+    }
+    if converged.is_some() {
+        header.push("Converged".into());
+    }
     let rows: Vec<Vec<String>> = (0..x.len())
         .map(|i| {
             let mut row = vec![fixed(x[i], p.display_decimals)];
-            row.extend(vars.iter().zip(&var_cols).map(|(v, c)| data::input_display(v, c[i])));
+            row.extend(vars.iter().zip(&var_cols).zip(&on_bound).map(|((v, c), b)| {
+                let shown = data::input_display(v, c[i]);
+                if b.as_ref().is_some_and(|b| b[i] == 1.0) {
+                    format!("{shown} (on its bound)")
+                } else {
+                    shown
+                }
+            }));
             row.push(if y[i].is_finite() { fixed(y[i] * scale, decimals) } else { "-".into() });
+            if let (Some(a), Some(s)) = (&agreed, &starts) {
+                row.push(format!("{} of {}", a[i], s[i]));
+            }
+            if let Some(c) = &converged {
+                row.push(if c[i] == 1.0 { "yes" } else { "no" }.into());
+            }
             row
         })
         .collect();
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    let global = o.inputs.get("algorithm").and_then(|a| a.get("global_search"));
+    let how = if global.is_some() { "global search" } else { "pattern search" };
     let mut t =
-        data::table(&format!("{base}-optima"), "", "The optimum at each value (pattern search)", &h, rows);
-    t.notes.push(
-        "Each value's optimum by compass search from the best of a 3-level grid over the box; deterministic."
+        data::table(&format!("{base}-optima"), "", &format!("The optimum at each value ({how})"), &h, rows);
+    t.notes.push(match global {
+        Some(g) => format!(
+            "Each value's optimum by a global search over the box: a Sobol sample of {} designs (a variable \
+             whose bounds span more than a decade sampled on a log scale), differential evolution from it, \
+             then a Nelder-Mead polish from {} starts (the evolution's best and the best distinct sample \
+             points), each stopped when its objective settles to a relative {}. Starts agreed: the polished \
+             starts that reached the best value within 1e-4; on its bound: the box, not the design, limits \
+             that value.",
+            g["population"], g["starts"], g["tolerance"]
+        ),
+        None => "Each value's optimum by compass search from the best of a 3-level grid over the box; deterministic."
             .into(),
-    );
+    });
+    if let Some(c) = &converged {
+        let unconverged: Vec<String> =
+            (0..x.len()).filter(|&i| c[i] != 1.0).map(|i| fixed(x[i], p.display_decimals)).collect();
+        if !unconverged.is_empty() {
+            t.notes.push(format!(
+                "Not converged (stopped by the iteration cap; the value is the best found, not an optimum) at {}: {}.",
+                data::input_axis(o, &swept),
+                unconverged.join(", ")
+            ));
+        }
+    }
     Ok((figures, vec![t]))
 }
 

@@ -1,8 +1,9 @@
 //! `study: optimisation`: the best designs over a box of inputs. Multi-objective, by NSGA-II
 //! (`crate::optimise::nsga2`): the Pareto set of the objectives under the constraints. Or, with
-//! `for_each:` an input swept outside, one objective minimised at each of its values by the
-//! deterministic pattern search (`crate::optimise::bounded`): Smith & Wang's optimal-J against
-//! static stiffness curves.
+//! `for_each:` an input swept outside, one objective minimised at each of its values by a
+//! global search (`crate::optimise::global`; the pattern search of `crate::optimise::bounded`
+//! on request), each optimum with what backs it (converged, starts agreed, on a bound):
+//! Smith & Wang's optimal-J against static stiffness curves.
 //!
 //! Every candidate is a task of its own (`TaskKind::Evaluation`: a simulation reduced to every
 //! summary metric), keyed by its inputs like any simulation, so a rerun, an interrupted run or
@@ -26,6 +27,7 @@ use crate::model::linear::{LinearMeasures, RandomRoadAt};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::model::road::Profile;
 use crate::model::strut::Suspension;
+use crate::optimise::global::{self, Scale};
 use crate::optimise::{bounded, hypervolume::hypervolume, nsga2, Evaluation, Variable};
 use crate::plan::{Task, TaskInput, TaskKind, LINEAR_COLUMNS};
 use crate::results::Series;
@@ -43,7 +45,7 @@ pub const KEYS: &[Key] = &[
     k("optimisation", "sample_rate", NUM, "Hz", "1000"),
     k("optimisation", "solver", "solver map", "-", "solver defaults"),
     k("optimisation", "configuration", "configuration map", "-", REQ),
-    k("optimisation", "variables", "map: input path to [lower, upper]", "-", REQ),
+    k("optimisation", "variables", "map: input path to [lower, upper] or design_variable map", "-", REQ),
     k("optimisation", "objectives", "list of `minimise <metric>` or `maximise <metric>`", "-", REQ),
     k(
         "optimisation",
@@ -52,19 +54,29 @@ pub const KEYS: &[Key] = &[
         "-",
         "none",
     ),
-    k("optimisation", "algorithm", "algorithm map", "-", "nsga2 (pattern_search with for_each)"),
+    k("optimisation", "algorithm", "algorithm map", "-", "nsga2 (global_search with for_each)"),
     k("optimisation", "kappa", NUM, "m^3/cycle", "5e-7"),
     k("optimisation", "speed", NUM, "m/s", "25"),
     k("optimisation", "for_each", "map: one input path to values", "-", "none (one optimisation)"),
-    k("algorithm", "nsga2", "nsga2 map", "-", "one of nsga2, pattern_search"),
-    k("algorithm", "pattern_search", "pattern_search map", "-", "one of nsga2, pattern_search"),
+    k("algorithm", "nsga2", "nsga2 map", "-", ONE_ALGORITHM),
+    k("algorithm", "global_search", "global_search map", "-", ONE_ALGORITHM),
+    k("algorithm", "pattern_search", "pattern_search map", "-", ONE_ALGORITHM),
     k("nsga2", "population", "whole number >= 4", "-", "100"),
     k("nsga2", "generations", "whole number", "-", "100"),
     k("nsga2", "seed", "whole number", "-", "1"),
+    k("design_variable", "bounds", "[lower, upper]", "-", REQ),
+    k("design_variable", "scale", "`log` or `linear`", "-", "log past a decade"),
+    k("global_search", "population", "whole number >= 5", "-", "15 per variable, at least 20"),
+    k("global_search", "max_generations", "whole number", "-", "1000"),
+    k("global_search", "tolerance", NUM, "relative", "1e-6"),
+    k("global_search", "starts", "whole number >= 1", "-", "4"),
+    k("global_search", "seed", "whole number", "-", "1"),
     k("pattern_search", "initial_step", NUM, "fraction of range", "0.25"),
     k("pattern_search", "tolerance", NUM, "fraction of range", "0.001"),
     k("pattern_search", "max_iterations", "whole number", "-", "200"),
 ];
+
+const ONE_ALGORITHM: &str = "one of nsga2, global_search, pattern_search";
 
 /// The `optimisation` kind in the registry ([`super::KINDS`]).
 pub const KIND: super::Kind = super::Kind {
@@ -151,6 +163,11 @@ impl super::StudyKind for OptimisationStudy {
                 "crossover_probability": s.crossover_probability, "crossover_eta": s.crossover_eta,
                 "mutation_probability": s.mutation_probability.unwrap_or(1.0 / self.variables.len() as f64),
                 "mutation_eta": s.mutation_eta } }),
+            Algorithm::GlobalSearch(s) => serde_json::json!({ "global_search": {
+                "population": s.population_for(self.variables.len()), "max_generations": s.max_generations,
+                "tolerance": s.tolerance, "starts": s.starts, "seed": s.seed,
+                "scales": self.variables.iter().map(|v| (v.path.clone(), v.scale.name().into()))
+                    .collect::<serde_json::Map<_, _>>() } }),
             Algorithm::PatternSearch(s) => serde_json::json!({ "pattern_search": {
                 "initial_step": s.initial_step, "tolerance": s.tolerance, "max_iterations": s.max_iterations } }),
         };
@@ -166,7 +183,9 @@ impl super::StudyKind for OptimisationStudy {
         }
         inputs["evaluations"] = o.evaluated.len().into();
         let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
-        let summary = self.table(name, &best, false)?;
+        let one_objective = !matches!(self.algorithm, Algorithm::Nsga2(_));
+        let summary =
+            self.table(name, &best, false, Some(&o.searched).filter(|_| one_objective).map(|s| &s[..]))?;
         let all: Vec<&Evaluated> = o.evaluated.iter().collect();
         let plain = |label: &str, frame: DataFrame| Series {
             label: label.to_string(),
@@ -180,7 +199,7 @@ impl super::StudyKind for OptimisationStudy {
         let generations: Vec<f64> = (0..o.hypervolume.len()).map(|g| g as f64).collect();
         let mut series = vec![
             plain(if self.for_each.is_some() { OPTIMA } else { PARETO_SET }, summary.clone()),
-            plain(ALL_EVALUATIONS, self.table(name, &all, true)?),
+            plain(ALL_EVALUATIONS, self.table(name, &all, true, None)?),
             plain(
                 HYPERVOLUME,
                 crate::plan::frame_of(vec![
@@ -239,6 +258,8 @@ pub struct DesignVariable {
     pub upper: f64,
     /// Whole numbers only (`slot_count`).
     pub integer: bool,
+    /// How the global search samples it (`scale:`, else logarithmic past a decade).
+    pub scale: Scale,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -270,6 +291,8 @@ impl Constraint {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Algorithm {
     Nsga2(nsga2::Settings),
+    /// The default with `for_each`: Sobol sample, differential evolution, polish.
+    GlobalSearch(global::Settings),
     PatternSearch(bounded::Settings),
 }
 
@@ -301,7 +324,7 @@ pub struct OptimisationStudy {
 /// One evaluated candidate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluated {
-    /// NSGA-II generation (0: the initial population) or pattern-search round.
+    /// NSGA-II generation (0: the initial population) or one-objective search round.
     pub generation: usize,
     /// Index into `for_each` values (0 without).
     pub point: usize,
@@ -326,13 +349,26 @@ pub struct Outcome {
     pub finished: bool,
     pub pending: Vec<Task>,
     /// Indices into `evaluated`: the final Pareto set (NSGA-II, sorted by the first objective)
-    /// or each `for_each` value's optimum (pattern search), in value order.
+    /// or each `for_each` value's optimum (one-objective searches), in value order.
     pub best: Vec<usize>,
     /// Per generation: hypervolume of the population's feasible front, objectives normalised
     /// to [0, 1] over every feasible evaluation, reference point 1.1 in each.
     pub hypervolume: Vec<f64>,
     /// Designs simulated in full for the report: (label, simulation).
     pub companions: Vec<(String, Simulation)>,
+    /// Per `for_each` value (one-objective searches only): what backs its optimum.
+    pub searched: Vec<Searched>,
+}
+
+/// What backs one per-point optimum: the `converged`, `starts`, `starts_agreed` and
+/// `<variable>.on_bound` columns of `results`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Searched {
+    pub converged: bool,
+    pub starts: usize,
+    pub starts_agreed: usize,
+    /// Per variable.
+    pub on_bound: Vec<bool>,
 }
 
 fn whole(doc: &Doc, v: &Value, path: &[String], min: f64) -> Result<u64, SpecError> {
@@ -405,19 +441,45 @@ pub(crate) fn parse(
     {
         let at = join(&vpath, &path);
         applies(doc, &path, &at)?;
-        let bounds = match v {
+        // `[lower, upper]`, or `{ bounds: [lower, upper], scale: log | linear }`.
+        let (bounds, bounds_at, scale) = match v {
+            Value::Mapping(_) => {
+                let vf = doc.strict_in(v, &at, "design variable", &group(KEYS, "design_variable"))?;
+                let scale = match vf.get("scale") {
+                    None => None,
+                    Some(x) => match doc.string(x, &join(&at, "scale"))?.as_str() {
+                        "log" => Some((Scale::Log, join(&at, "scale"))),
+                        "linear" => Some((Scale::Linear, join(&at, "scale"))),
+                        other => {
+                            return Err(doc.error(
+                                &join(&at, "scale"),
+                                false,
+                                format!("expected `log` or `linear`, got \"{other}\""),
+                            ))
+                        }
+                    },
+                };
+                let bounds = vf
+                    .get("bounds")
+                    .copied()
+                    .ok_or_else(|| doc.error(&at, false, "missing required key `bounds`"))?;
+                (bounds, join(&at, "bounds"), scale)
+            }
+            other => (other, at.clone(), None),
+        };
+        let bounds = match bounds {
             Value::Sequence(b) if b.len() == 2 => b,
             other => {
                 return Err(doc.error(
-                    &at,
+                    &bounds_at,
                     false,
                     format!("expected [lower, upper], got {}", describe(other)),
                 ))
             }
         };
         let (rule, unit) = quarter_car::input_rule(&path, configuration.strut.as_ref());
-        let lower = doc.quantity(&bounds[0], &join(&at, "0"), rule, unit)?;
-        let upper = doc.quantity(&bounds[1], &join(&at, "1"), rule, unit)?;
+        let lower = doc.quantity(&bounds[0], &join(&bounds_at, "0"), rule, unit)?;
+        let upper = doc.quantity(&bounds[1], &join(&bounds_at, "1"), rule, unit)?;
         if lower >= upper {
             return Err(doc.error(
                 &at,
@@ -433,7 +495,18 @@ pub(crate) fn parse(
         if integer && lower.ceil() > upper.floor() {
             return Err(doc.error(&at, false, "no whole number between the bounds"));
         }
-        variables.push(DesignVariable { path, lower, upper, integer });
+        let scale = match scale {
+            Some((Scale::Log, at)) if lower <= 0.0 => {
+                return Err(doc.error(
+                    &at,
+                    false,
+                    format!("a log scale needs a positive lower bound, got {}", format_value(lower)),
+                ))
+            }
+            Some((scale, _)) => scale,
+            None => Scale::default_for(lower, upper),
+        };
+        variables.push(DesignVariable { path, lower, upper, integer, scale });
     }
     if variables.is_empty() {
         return Err(doc.error(&vpath, false, "no variables: give at least one input path"));
@@ -518,12 +591,16 @@ pub(crate) fn parse(
     };
     let apath = p(&["algorithm"]);
     let algorithm = match f.get("algorithm") {
-        None if for_each.is_some() => Algorithm::PatternSearch(bounded::Settings::default()),
+        None if for_each.is_some() => Algorithm::GlobalSearch(global::Settings::default()),
         None => Algorithm::Nsga2(nsga2::Settings::new(100, 100, 1)),
         Some(v) => {
             let af = doc.strict_in(v, &apath, "algorithm", &group(KEYS, "algorithm"))?;
             if af.len() != 1 {
-                return Err(doc.error(&apath, false, "give exactly one of `nsga2`, `pattern_search`"));
+                return Err(doc.error(
+                    &apath,
+                    false,
+                    "give exactly one of `nsga2`, `global_search`, `pattern_search`",
+                ));
             }
             if let Some(nv) = af.get("nsga2") {
                 let npath = join(&apath, "nsga2");
@@ -549,10 +626,52 @@ pub(crate) fn parse(
                     return Err(doc.error(
                         &npath,
                         true,
-                        "`for_each` optimises one objective per value: use `pattern_search`",
+                        "`for_each` optimises one objective per value: use `global_search` (the default) or `pattern_search`",
                     ));
                 }
                 Algorithm::Nsga2(settings)
+            } else if let Some(gv) = af.get("global_search") {
+                let gpath = join(&apath, "global_search");
+                let gf = doc.strict_in(gv, &gpath, "global_search", &group(KEYS, "global_search"))?;
+                let get = |key: &str, min: f64| {
+                    gf.get(key).map(|x| whole(doc, x, &join(&gpath, key), min)).transpose()
+                };
+                let mut settings = global::Settings::default();
+                settings.population = get("population", 5.0)?.map(|n| n as usize);
+                settings.max_generations =
+                    get("max_generations", 0.0)?.map_or(settings.max_generations, |n| n as usize);
+                settings.starts = get("starts", 1.0)?.map_or(settings.starts, |n| n as usize);
+                settings.seed = get("seed", 0.0)?.map_or(settings.seed, |n| n);
+                if let Some(x) = gf.get("tolerance") {
+                    let tpath = join(&gpath, "tolerance");
+                    let x = doc.number(x, &tpath)?;
+                    if !(x > 0.0 && x < 1.0) {
+                        return Err(doc.error(
+                            &tpath,
+                            false,
+                            format!("must be in (0, 1), got {}", format_value(x)),
+                        ));
+                    }
+                    settings.tolerance = x;
+                }
+                let problems = for_each.as_ref().map_or(1, |(_, v)| v.len());
+                let size = settings.population_for(variables.len()).max(5);
+                let total = problems.saturating_mul(size).saturating_mul(settings.max_generations + 1);
+                if total > MAX_EVALUATIONS {
+                    return Err(doc.error(
+                        &gpath,
+                        false,
+                        crate::spec::too_many("evaluations", total, MAX_EVALUATIONS),
+                    ));
+                }
+                if objectives.len() != 1 {
+                    return Err(doc.error(
+                        &gpath,
+                        true,
+                        "the global search minimises one objective: give exactly one",
+                    ));
+                }
+                Algorithm::GlobalSearch(settings)
             } else {
                 let spath = join(&apath, "pattern_search");
                 let sv = af.get("pattern_search").copied().unwrap_or(&Value::Null);
@@ -700,11 +819,12 @@ impl OptimisationStudy {
             .collect()
     }
 
-    /// Evaluations the algorithm plans in all (pattern search: unknown in advance; the rounds run).
+    /// Evaluations the algorithm plans in all (one-objective searches: unknown in advance; the
+    /// rounds run).
     pub fn planned_evaluations(&self) -> Option<usize> {
         match &self.algorithm {
             Algorithm::Nsga2(s) => Some(s.population * (s.generations + 1)),
-            Algorithm::PatternSearch(_) => None,
+            Algorithm::GlobalSearch(_) | Algorithm::PatternSearch(_) => None,
         }
     }
 
@@ -731,7 +851,9 @@ impl OptimisationStudy {
                 format!("{path} = {}, round {generation}, point {index}", format_value(values[point]))
             }
             (None, Algorithm::Nsga2(_)) => format!("generation {generation}, candidate {index}"),
-            (None, Algorithm::PatternSearch(_)) => format!("round {generation}, point {index}"),
+            (None, Algorithm::GlobalSearch(_) | Algorithm::PatternSearch(_)) => {
+                format!("round {generation}, point {index}")
+            }
         }
     }
 
@@ -869,18 +991,49 @@ impl OptimisationStudy {
         // Room for every evaluation a search plans: 100,000 are not moved as the list grows.
         let mut evaluated = Vec::with_capacity(self.planned_evaluations().unwrap_or(0));
         let this = &*self;
+        let problems = this.for_each.as_ref().map_or(1, |(_, v)| v.len());
+        let mut searched = Vec::new();
         let found = match &this.algorithm {
             Algorithm::Nsga2(settings) => nsga2::run(&variables, settings, |g, xs| {
                 let points: Vec<(usize, Vec<f64>)> = xs.iter().map(|x| (0, x.clone())).collect();
                 this.evaluate(study, g, &points, &mut *batch, &mut evaluated)
             })
             .map(|h| this.front_of(&h)),
+            Algorithm::GlobalSearch(settings) => {
+                let scales: Vec<Scale> = this.variables.iter().map(|v| v.scale).collect();
+                global::minimise(problems, &variables, &scales, settings, |round, points| {
+                    this.evaluate(study, round, points, &mut *batch, &mut evaluated)
+                })
+                .map(|found| {
+                    searched = found
+                        .iter()
+                        .map(|o| Searched {
+                            converged: o.converged,
+                            starts: o.starts,
+                            starts_agreed: o.starts_agreed,
+                            on_bound: o.on_bound.clone(),
+                        })
+                        .collect();
+                    (found.into_iter().map(|o| o.x).collect(), Vec::new())
+                })
+            }
             Algorithm::PatternSearch(settings) => {
-                let problems = this.for_each.as_ref().map_or(1, |(_, v)| v.len());
                 bounded::minimise(problems, &variables, settings, |round, points| {
                     this.evaluate(study, round, points, &mut *batch, &mut evaluated)
                 })
-                .map(|found| (found.into_iter().map(|o| o.x).collect(), Vec::new()))
+                .map(|found| {
+                    let linear = vec![Scale::Linear; variables.len()];
+                    searched = found
+                        .iter()
+                        .map(|o| Searched {
+                            converged: o.converged,
+                            starts: 1,
+                            starts_agreed: 1,
+                            on_bound: global::on_bound(&variables, &linear, &o.x),
+                        })
+                        .collect();
+                    (found.into_iter().map(|o| o.x).collect(), Vec::new())
+                })
             }
         };
         let outcome = match found {
@@ -891,12 +1044,13 @@ impl OptimisationStudy {
                 best: Vec::new(),
                 hypervolume: Vec::new(),
                 companions: Vec::new(),
+                searched: Vec::new(),
             },
             Ok((best, hypervolume)) => {
                 let best: Vec<usize> = match &this.algorithm {
                     Algorithm::Nsga2(_) => best.iter().map(|x| x[0] as usize).collect(),
                     // Each search's optimum, found among its own evaluations.
-                    Algorithm::PatternSearch(_) => best
+                    Algorithm::GlobalSearch(_) | Algorithm::PatternSearch(_) => best
                         .iter()
                         .enumerate()
                         .filter_map(|(p, x)| evaluated.iter().position(|e| e.point == p && &e.x == x))
@@ -908,7 +1062,15 @@ impl OptimisationStudy {
                     best.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.cmp(b)));
                 }
                 let companions = this.companions(&evaluated, &best);
-                Outcome { evaluated, finished: true, pending: Vec::new(), best, hypervolume, companions }
+                Outcome {
+                    evaluated,
+                    finished: true,
+                    pending: Vec::new(),
+                    best,
+                    hypervolume,
+                    companions,
+                    searched,
+                }
             }
         };
         self.outcome = Some(outcome);
@@ -1088,7 +1250,14 @@ impl OptimisationStudy {
         names.iter().position(|n| *n == column).map(|i| e.metrics[i]).filter(|v| v.is_finite())
     }
 
-    fn table(&self, name: &str, rows: &[&Evaluated], all: bool) -> Result<DataFrame, String> {
+    /// `searched`: what backs each point's optimum (the optima table of a one-objective search).
+    fn table(
+        &self,
+        name: &str,
+        rows: &[&Evaluated],
+        all: bool,
+        searched: Option<&[Searched]>,
+    ) -> Result<DataFrame, String> {
         let mut tidy = Tidy::default();
         let columns = self.columns();
         if all {
@@ -1104,6 +1273,15 @@ impl OptimisationStudy {
             }
             for c in &columns {
                 tidy.set(r, c, self.value(e, c));
+            }
+            if let Some(v) = searched.filter(|_| !all).and_then(|s| s.get(e.point)) {
+                let flag = |b: bool| Some(if b { 1.0 } else { 0.0 });
+                tidy.set(r, "converged", flag(v.converged));
+                tidy.set(r, "starts", Some(v.starts as f64));
+                tidy.set(r, "starts_agreed", Some(v.starts_agreed as f64));
+                for (d, on) in self.variables.iter().zip(&v.on_bound) {
+                    tidy.set(r, &format!("{}.on_bound", d.path), flag(*on));
+                }
             }
             if all {
                 let v = e.evaluation.violation;
