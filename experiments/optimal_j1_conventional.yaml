@@ -9,13 +9,17 @@ note: >
   dynamic tyre load) or J5 (RMS suspension travel), each optimised on its own, for the
   conventional spring and damper, an inerter in parallel with them, and a damper in series
   with an inerter. Evaluated on the linear model (H2 norms from a Lyapunov equation), without
-  time simulation. Two optima sit on their bounds: J5 of the conventional and parallel layouts
-  depends on neither k nor b (a known invariant of the quarter car) and falls with damping up
-  to c = 20 kN s/m, the top of its range (so the parallel layout's b at the J5 optimum is
-  arbitrary: the search stops wherever rounding leads it, and only c and J5 mean anything);
-  the series layout's J5 wants b at its 1000 kg top.
-  The inerter layouts' b starts at 0.1 kg, so at low stiffness their J3 can sit a hair above
-  the conventional one instead of equal to it.
+  time simulation, each optimum by the default global search (REFERENCE.md, `global_search`):
+  the tables say how many of its four polished starts reached the optimum and mark each value
+  the box decides "on its bound". At 10 kN/m the parallel inerter lowers the optimal J1 from
+  0.6392 to 0.6170 m/s² (3.47 %), the series damper-inerter to 0.6288 (1.63 %).
+  The bounds decide several optima: J5 of the conventional and parallel layouts depends on
+  neither k nor b (a known invariant of the quarter car) and falls with damping up to
+  c = 20 kN s/m, the top of its range, so the parallel layout's b at the J5 optimum is
+  arbitrary (the search stops wherever it lands, and only c and J5 mean anything); the series
+  layout wants b at its 1000 kg top for J5 at every stiffness and for J3 at 10 and 20 kN/m.
+  The parallel layout's J3 wants no inerter up to 80 kN/m: b sits at its 0.1 kg floor, so
+  there its J3 is a hair above the conventional one instead of equal to it.
 vehicle: table3
 configuration:
   strut: { parallel: [ { spring: 20000, name: k }, { damper: 1500, name: c } ] }
