@@ -910,6 +910,9 @@ pub struct GcReport {
     pub kept_young: Vec<String>,
     /// Runs holding a lease on the cache while gc ran.
     pub live_runs: usize,
+    /// Set by the caller: the searches (by study) that could not be replayed through the
+    /// cache to their end, for which every intact entry was kept.
+    pub unproven: Vec<String>,
 }
 
 /// A Parquet writer of cache entries: uncompressed (the numbers do not compress, and reads are

@@ -546,15 +546,18 @@ fn results(
         TableFormat::Json => crate::results::tidy::to_json(&frame),
         TableFormat::Parquet => {
             let path = output.unwrap_or(Path::new("-"));
-            let file = std::fs::File::create(path).map_err(|e| write_err(path, &e))?;
-            polars::prelude::ParquetWriter::new(file).finish(&mut frame).map_err(|e| write_err(path, &e))?;
+            let mut staged = crate::safe_fs::Staged::new(path).map_err(|e| write_err(path, &e))?;
+            polars::prelude::ParquetWriter::new(staged.file())
+                .finish(&mut frame)
+                .map_err(|e| write_err(path, &e))?;
+            staged.commit().map_err(|e| write_err(path, &e))?;
             return Ok(Outcome::Done(format!("wrote {} ({} rows)\n", path.display(), frame.height())));
         }
     };
     match output {
         None => Ok(Outcome::Done(text)),
         Some(path) => {
-            std::fs::write(path, text).map_err(|e| write_err(path, &e))?;
+            crate::safe_fs::replace(path, text.as_bytes()).map_err(|e| write_err(path, &e))?;
             Ok(Outcome::Done(format!("wrote {} ({} rows)\n", path.display(), frame.height())))
         }
     }
@@ -574,9 +577,10 @@ fn stream_series(
     };
     let shown = output.map_or_else(|| "stdout".to_string(), |p| p.display().to_string());
     let failed = |e: &dyn std::fmt::Display| RunError::Usage(format!("writing {shown}: {e}"));
-    let mut out: Box<dyn std::io::Write> = match output {
+    let mut staged = output.map(crate::safe_fs::Staged::new).transpose().map_err(|e| failed(&e))?;
+    let mut out: Box<dyn std::io::Write + '_> = match &mut staged {
         None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
-        Some(path) => Box::new(std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| failed(&e))?)),
+        Some(s) => Box::new(std::io::BufWriter::new(s.file())),
     };
     let mut rows = 0;
     match format {
@@ -619,6 +623,9 @@ fn stream_series(
     }
     out.flush().map_err(|e| failed(&e))?;
     drop(out);
+    if let Some(s) = staged {
+        s.commit().map_err(|e| failed(&e))?;
+    }
     Ok(Outcome::Done(match output {
         None => String::new(),
         Some(path) => format!("wrote {} ({rows} rows)\n", path.display()),
@@ -666,6 +673,13 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
                     "kept {} unreferenced entries a live run may be using ({} runs live); run gc again later",
                     gc.kept_young.len(),
                     gc.live_runs
+                );
+            }
+            if !gc.unproven.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "kept every intact entry: the search of {} stops at an entry the cache does not hold (missing or corrupt), so what it evaluates after is unknown; `inerterlab run` recomputes it, then gc again",
+                    gc.unproven.join(", ")
                 );
             }
             let _ = writeln!(out, "removed {} entries", gc.removed.len());

@@ -11,6 +11,7 @@
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::quarter_car::{Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
+use crate::model::strut::Strut;
 
 const FLYWHEEL: &str = "inerter.variable.flywheel.";
 const SLIDER_DAMPING: &str = "inerter.variable.slider_damping";
@@ -102,6 +103,29 @@ pub fn set(sim: &mut Simulation, path: &str, value: f64) -> Result<bool, String>
     };
     *slot = value;
     Ok(true)
+}
+
+/// The one spelling of the input `path` names where `strut` is the suspension: a strut
+/// element by name (`strut.k`) is its position (`strut.parallel.0.spring`); any other path is
+/// its own (design.md: every input has one dotted path).
+pub fn canonical(strut: Option<&Strut>, path: &str) -> String {
+    match (strut, path.strip_prefix("strut.")) {
+        (Some(s), Some(rest)) => s.canonical(rest).map_or_else(|| path.to_string(), |c| format!("strut.{c}")),
+        _ => path.to_string(),
+    }
+}
+
+/// The path among `earlier` that names the same input as `path` in any of `struts` (each
+/// configuration's, `None` for one without): the same text, or two spellings of one strut
+/// element. A list of inputs (`vary:`, `variables:`, `for_each:`, `inputs:`) holds each once.
+pub fn same_input<'a>(
+    struts: &[Option<&Strut>],
+    earlier: impl IntoIterator<Item = &'a str>,
+    path: &str,
+) -> Option<&'a str> {
+    let one =
+        |a: &str| a == path || struts.iter().any(|s| s.is_some() && canonical(*s, a) == canonical(*s, path));
+    earlier.into_iter().find(|a| one(a))
 }
 
 /// The last segment of a path: the parameter's own name (`suspension_damping`), which the

@@ -818,12 +818,18 @@ fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<
         let name = s.name.clone();
         let mut failed = None;
         let mut drive = cache.map(|c| Drive { packer: Packer::new(c), computed: FxHashMap::default() });
+        let mut short = false;
         s.kind.drive(&name, &mut |tasks| {
-            evaluate_batch(drive.as_mut(), tasks, compute, &mut tally).unwrap_or_else(|e| {
+            let rows = evaluate_batch(drive.as_mut(), tasks, compute, &mut tally).unwrap_or_else(|e| {
                 failed = Some(e);
                 None
-            })
+            });
+            short |= rows.is_none();
+            rows
         });
+        if short && failed.is_none() {
+            tally.short.push(name.clone());
+        }
         let stored = drive.map(|d| d.packer.flush_all()).transpose();
         match (failed, stored) {
             // As in `read_back`: a last pack that could not be stored is the error.
@@ -838,11 +844,14 @@ fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<
     Ok(tally)
 }
 
-/// Distinct evaluations the batches of a drive computed and read back from the cache.
-#[derive(Debug, Default, Clone, Copy)]
+/// Distinct evaluations the batches of a drive computed and read back from the cache, and
+/// the studies whose search stopped at a batch the cache did not hold whole (without
+/// `compute`): what they would evaluate next is unknown.
+#[derive(Debug, Default, Clone)]
 pub struct Tally {
     pub computed: usize,
     pub reused: usize,
+    pub short: Vec<String>,
 }
 
 /// The other studies of `experiments/` in the reports `studies` belong to, read back from the
@@ -1204,8 +1213,18 @@ pub fn cache_gc_report(
         studies.extend(load(paths, &[])?);
     }
     let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Default::default()) };
-    drive(&mut studies, Some(&cache), false)?;
-    let keep: HashSet<String> =
+    let replayed = drive(&mut studies, Some(&cache), false)?;
+    let mut keep: HashSet<String> =
         studies.into_iter().flat_map(study::tasks_and_evaluations).map(|t| t.key).collect();
-    Ok(cache.gc(&keep)?)
+    if !replayed.short.is_empty() {
+        // A search replayed only as far as the cache reads (an entry missing or corrupt) would
+        // go on to candidates no one can name without computing them: nothing is proven
+        // unreferenced, so every entry is kept but the corrupt ones (a run recomputes them).
+        let keys = cache.keys()?;
+        let intact = parallel_each(&keys, |k| cache.verify(k).is_ok().then(|| k.clone()));
+        keep.extend(intact.into_iter().flatten());
+    }
+    let mut report = cache.gc(&keep)?;
+    report.unproven = replayed.short;
+    Ok(report)
 }

@@ -128,6 +128,60 @@ fn create_new_file(path: &Path, bytes: &[u8]) -> io::Result<File> {
     Ok(file)
 }
 
+/// A file written under a temp name of its own beside `path` ([`temp_name`], created as
+/// [`create_new`] creates one), renamed over `path` by [`Staged::commit`] and removed if dropped
+/// before: a reader sees the old file or the whole new one, and neither a link planted at the
+/// temp name (it is new, `O_EXCL | O_NOFOLLOW`) nor one at `path` (rename(2) replaces a link,
+/// never follows it) is written through. Every write of the tool outside the cache goes this
+/// way (reports, snapshots, `results --output`, the Slurm scripts).
+pub struct Staged {
+    tmp: PathBuf,
+    path: PathBuf,
+    file: File,
+    committed: bool,
+}
+
+impl Staged {
+    pub fn new(path: &Path) -> io::Result<Staged> {
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let name = path.file_name().map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
+        let tmp = temp_name(dir, &name);
+        let file = create_new_empty(&tmp)?;
+        Ok(Staged { tmp, path: path.to_path_buf(), file, committed: false })
+    }
+
+    /// The temp file, open for writing.
+    pub fn file(&mut self) -> &mut File {
+        &mut self.file
+    }
+
+    /// Syncs the temp file and renames it over the target (on failure the temp is removed).
+    pub fn commit(mut self) -> io::Result<()> {
+        self.file.sync_all()?;
+        fs::rename(&self.tmp, &self.path)?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// `bytes` written to `path` as [`Staged`] writes: whole or not at all, never through a link.
+pub fn replace(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut staged = Staged::new(path)?;
+    staged.file().write_all(bytes)?;
+    staged.commit()
+}
+
 /// A directory that must be a real directory: created when missing; a symlink in its place
 /// is replaced by a directory (removing a link deletes nothing it points to), so nothing is
 /// ever written or deleted through it.

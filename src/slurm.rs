@@ -66,7 +66,9 @@ pub struct Scripts {
     pub cache: PathBuf,
 }
 
-/// `text` as one shell word: as it is when plain, else single-quoted.
+/// `text` as one shell word: as it is when plain, else single-quoted (inside single quotes
+/// bash takes every byte as it is, a newline, `$(...)` and `%` included; a `'` is closed,
+/// escaped and reopened).
 fn quote(text: &str) -> String {
     let plain = |c: char| c.is_ascii_alphanumeric() || "_./:=@%+-".contains(c);
     if !text.is_empty() && text.chars().all(plain) {
@@ -94,6 +96,24 @@ fn sbatch_value(flag: &str, value: &str) -> Result<String, SlurmError> {
     Ok(value.to_string())
 }
 
+/// A path for an `#SBATCH` filename pattern (`--output=<dir>/%A_%a.out`): sbatch reads the
+/// line as words of its own (no shell quoting survives it, and a newline would end the line,
+/// the rest run as a command when the script runs) and expands `%` patterns. So each `%` is
+/// written `%%` (a literal `%` to Slurm), and a path with anything but letters, digits and
+/// `/ . _ - + , : @ = ~ %` is refused.
+fn sbatch_path(path: &Path) -> Result<String, SlurmError> {
+    let text = path.to_str().unwrap_or("");
+    let plain = |c: char| c.is_ascii_alphanumeric() || "/._-+,:@=~%".contains(c);
+    if text.is_empty() || !text.chars().all(plain) {
+        return Err(SlurmError::Usage(format!(
+            "the log folder {:?} cannot be written into an #SBATCH line safely (only letters, digits and / . _ - + , : @ = ~ %): \
+             give --cache-dir a plain path",
+            path.display().to_string()
+        )));
+    }
+    Ok(text.replace('%', "%%"))
+}
+
 /// Validates the specs (a bad one is exit 2, nothing written), then writes the array script and
 /// the report script into `cache/slurm/<id>/`.
 pub fn write_scripts(paths: &Paths, specs: &[PathBuf], options: &Options) -> Result<Scripts, SlurmError> {
@@ -119,6 +139,9 @@ pub fn write_scripts(paths: &Paths, specs: &[PathBuf], options: &Options) -> Res
         }
         header.push(format!("#SBATCH --cpus-per-task={c}"));
     }
+    // The logs lie under the cache: a path that cannot be written is refused before the cache
+    // is made (and again below, as resolved once it exists).
+    sbatch_path(&absolute(&paths.cache)?)?;
     std::fs::create_dir_all(&paths.cache)
         .map_err(|source| SlurmError::Io { path: paths.cache.clone(), source })?;
     let exe =
@@ -142,10 +165,11 @@ pub fn write_scripts(paths: &Paths, specs: &[PathBuf], options: &Options) -> Res
     let id = blake3::hash(format!("{exe_text} {args_text} {header:?} {}", options.jobs).as_bytes()).to_hex();
     let dir = absolute(&paths.cache)?.join("slurm").join(&id.as_str()[..12]);
     let logs = dir.join("logs");
+    // Refused before anything is written.
+    let logs_text = sbatch_path(&logs)?;
     std::fs::create_dir_all(&logs).map_err(|source| SlurmError::Io { path: logs.clone(), source })?;
     let header = header.iter().map(|h| format!("{h}\n")).collect::<String>();
     let jobs = options.jobs;
-    let logs_text = logs.display();
     // The shard count is written out, not read from SLURM_ARRAY_TASK_COUNT: a resubmission of
     // some indices (`sbatch --array=3`) is an array of its own, with its own count.
     let array = format!(
@@ -159,13 +183,15 @@ pub fn write_scripts(paths: &Paths, specs: &[PathBuf], options: &Options) -> Res
          set -eu\nexec {exe_text} run {args_text}\n"
     );
     let write = |name: &str, text: &str| -> Result<PathBuf, SlurmError> {
+        use std::io::Write as _;
         use std::os::unix::fs::PermissionsExt as _;
         let path = dir.join(name);
         let io = |source| SlurmError::Io { path: path.clone(), source };
-        let tmp = crate::safe_fs::temp_name(&dir, name);
-        crate::safe_fs::create_new(&tmp, text.as_bytes()).map_err(io)?;
-        std::fs::set_permissions(&tmp, std::fs::Permissions::from_mode(0o755)).map_err(io)?;
-        std::fs::rename(&tmp, &path).map_err(io)?;
+        let mut staged = crate::safe_fs::Staged::new(&path).map_err(io)?;
+        staged.file().write_all(text.as_bytes()).map_err(io)?;
+        // On the open file (fchmod), not by name: nothing at the name is followed.
+        staged.file().set_permissions(std::fs::Permissions::from_mode(0o755)).map_err(io)?;
+        staged.commit().map_err(io)?;
         Ok(path)
     };
     let array = write("array.sh", &array)?;

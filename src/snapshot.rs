@@ -271,9 +271,25 @@ fn split_numbers(cell: &str) -> (String, Vec<f64>) {
     (skeleton, values)
 }
 
+/// Whether a cell's text holds a number that is no number: one that overflows to infinity
+/// (`1e999`) or a word a float prints as (`NaN`, `inf`). A report never prints one, so a
+/// snapshot or a report holding one is a difference under any tolerance (|x - inf| <= rtol inf
+/// would pass it).
+fn non_finite(cell: &str) -> bool {
+    let (skeleton, values) = split_numbers(cell);
+    values.iter().any(|v| !v.is_finite())
+        || skeleton
+            .split(|c: char| !c.is_ascii_alphabetic())
+            .any(|w| ["nan", "inf", "infinity"].contains(&w.to_ascii_lowercase().as_str()))
+}
+
 /// Whether two printed cells are equal within `tol`, and the largest relative change of their
-/// numbers (None when the text around the numbers differs, or a number moved from 0).
+/// numbers (None when the text around the numbers differs, or a number moved from 0). A
+/// non-finite number on either side is never equal, not even to itself.
 fn cell_change(before: &str, after: &str, tol: &Tolerance) -> (bool, Option<f64>) {
+    if non_finite(before) || non_finite(after) {
+        return (false, None);
+    }
     if before == after {
         return (true, Some(0.0));
     }
@@ -359,10 +375,8 @@ pub fn write(path: &Path, numbers: &Numbers) -> Result<(), SnapshotError> {
     }
     let mut text = serde_json::to_string_pretty(numbers).unwrap_or_default();
     text.push('\n');
-    // Temp file and rename: a snapshot is never left half-written.
-    let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    // As the reports are written: never half-written, never through a link.
+    crate::safe_fs::replace(path, text.as_bytes()).map_err(io)
 }
 
 /// The numbers of each report of a run, by report name; only `only` when given.
@@ -471,14 +485,20 @@ fn snapshot_names(dir: &Path) -> Result<Vec<String>, SnapshotError> {
 struct Scratch(PathBuf);
 
 impl Scratch {
+    /// A new directory of its own: mkdir(2) never follows a link planted at the name, and a
+    /// name someone else holds is passed over (never removed), so nothing but this directory
+    /// is written or, when dropped, deleted.
     fn new() -> Result<Scratch, SnapshotError> {
-        // Unique per process and call: two checks may run at once (tests, two terminals).
-        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-        let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-        let dir = std::env::temp_dir().join(format!("inerterlab-check-{}-{n}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).map_err(|source| SnapshotError::Io { path: dir.clone(), source })?;
-        Ok(Scratch(dir))
+        let mut tries = 0;
+        loop {
+            // Unique per process and call: two checks may run at once (tests, two terminals).
+            let dir = std::env::temp_dir().join(format!("inerterlab-check-{}", crate::safe_fs::unique()));
+            match std::fs::create_dir(&dir) {
+                Ok(()) => return Ok(Scratch(dir)),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && tries < 100 => tries += 1,
+                Err(source) => return Err(SnapshotError::Io { path: dir, source }),
+            }
+        }
     }
 }
 

@@ -302,6 +302,23 @@ impl Strut {
         None
     }
 
+    /// The one positional spelling of the value a path (within the strut) names: a named
+    /// element's path (`b1`, `fw.pitch`) as its position (`parallel.2.inerter`,
+    /// `parallel.3.variable_inerter.flywheel.pitch`). Two paths are one input exactly when
+    /// their canonical paths are equal. `None` when no element has the path.
+    pub fn canonical(&self, path: &str) -> Option<String> {
+        self.get(path)?;
+        let (at, rest) = self.locate(path)?;
+        let (element, _) = self.element_at(path)?;
+        let position = position_text(self, &at);
+        let leaf = match element {
+            Element::VariableInerter(_) if rest == SLIDER_DAMPING => format!("{VARIABLE_INERTER}.{rest}"),
+            Element::VariableInerter(_) => format!("{VARIABLE_INERTER}.{FLYWHEEL}.{rest}"),
+            e => e.keyword().to_string(),
+        };
+        Some(if position.is_empty() { leaf } else { format!("{position}.{leaf}") })
+    }
+
     fn node_mut(&mut self, at: &[usize]) -> Option<&mut Strut> {
         let mut node = self;
         for &i in at {

@@ -22,6 +22,11 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
         outputs.iter().map(|n| summary_numbers(o, n)).collect::<Result<_, _>>()?;
     let e: Vec<Vec<Option<f64>>> =
         outputs.iter().map(|n| summary_numbers(o, &format!("{n}.elasticity"))).collect::<Result<_, _>>()?;
+    // The one-sided elasticities, for the cells where they disagree (no central value).
+    let sided = |side: &str| -> Result<Vec<Vec<Option<f64>>>, ReportError> {
+        outputs.iter().map(|n| summary_numbers(o, &format!("{n}.elasticity_{side}"))).collect()
+    };
+    let (below, above) = (sided("below")?, sided("above")?);
     let step = summary_numbers(o, "step")?.into_iter().flatten().next().unwrap_or(f64::NAN);
 
     // The base design's outputs, a row per configuration (its first row of the table).
@@ -49,6 +54,7 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
 
     let mut header: Vec<String> = vec!["Configuration".into(), "Input".into(), "Base value".into()];
     header.extend(quantities.iter().map(|q| format!("E, {}", q.label)));
+    let mut disagree = false;
     let rows = (0..configs.len())
         .map(|row| {
             let mut cells = vec![
@@ -56,7 +62,16 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
                 input_axis(o, &inputs[row]),
                 values[row].map_or_else(|| "-".into(), |v| input_display(&inputs[row], v)),
             ];
-            cells.extend(e.iter().map(|column| column[row].map_or_else(|| "-".into(), |v| signed(v, 3))));
+            for (o, column) in e.iter().enumerate() {
+                cells.push(match (column[row], below[o][row], above[o][row]) {
+                    (Some(v), ..) => signed(v, 3),
+                    (None, Some(lo), Some(hi)) => {
+                        disagree = true;
+                        format!("disagree: {} below, {} above", signed(lo, 3), signed(hi, 3))
+                    }
+                    _ => "-".into(),
+                });
+            }
             cells
         })
         .collect();
@@ -69,6 +84,16 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
          \"-\": the output is zero at the base, where a relative change is not defined.",
         crate::quantity::format_value(step)
     ));
+    if disagree {
+        t.notes.push(format!(
+            "\"disagree\": the one-sided elasticities, (y(x) - y(x (1 - h))) / (h y(x)) below and \
+             (y(x (1 + h)) - y(x)) / (h y(x)) above, differ by more than {} % of the larger (plus {}): \
+             solver noise, a kink at the base design or a step too large for the output's curvature, \
+             so their mean is no derivative and none is given.",
+            crate::quantity::format_value(crate::study::sensitivity::ONE_SIDED_RTOL * 100.0),
+            crate::quantity::format_value(crate::study::sensitivity::ONE_SIDED_ATOL)
+        ));
+    }
     // The input each output responds to most, per configuration.
     for (c, _) in &seen {
         let strongest: Vec<String> = quantities

@@ -344,6 +344,17 @@ pub const MAX_TASKS: usize = 100_000;
 /// MB of frames.
 pub const MAX_SWEEP_VALUES: usize = 20_000_000;
 
+/// Why an input list refuses `path`: `earlier` names the same input (`inputs::same_input`).
+pub(crate) fn same_input_twice(path: &str, earlier: &str) -> String {
+    if path == earlier {
+        format!("`{path}` is listed twice")
+    } else {
+        format!(
+            "`{path}` is `{earlier}` again (one strut element by name and by position): list each input once"
+        )
+    }
+}
+
 pub(crate) fn too_many(what: &str, n: usize, max: usize) -> String {
     format!("{n} {what} is too many (at most {max})")
 }

@@ -427,9 +427,19 @@ fn vary_axes(
             crate::spec::strut::add_paths(&mut known, s);
         }
     }
-    let mut axes = Vec::new();
+    let struts: Vec<_> = base
+        .iter()
+        .map(|b| match &b.suspension {
+            Suspension::Strut(s) => Some(s),
+            Suspension::Inerter(_) => None,
+        })
+        .collect();
+    let mut axes: Vec<(String, Vec<crate::spec::Point>)> = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
+        if let Some(earlier) = crate::inputs::same_input(&struts, axes.iter().map(|a| a.0.as_str()), &path) {
+            return Err(doc.error(&epath, true, crate::spec::same_input_twice(&path, earlier)));
+        }
         let Some(first) = base.iter().find(|b| input(b, &path).is_some()) else {
             let message = if known.contains(&path) {
                 format!("`{path}` applies to no configuration")

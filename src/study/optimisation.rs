@@ -398,13 +398,18 @@ pub(crate) fn parse(
         }
         Ok(())
     };
+    let struts = [configuration.strut.as_ref()];
     let vpath = p(&["variables"]);
-    let mut variables = Vec::new();
+    let mut variables: Vec<DesignVariable> = Vec::new();
     for (path, v) in
         doc.entries(doc.required(f, "variables")?, &vpath, "a map of input paths to [lower, upper]")?
     {
         let at = join(&vpath, &path);
         applies(doc, &path, &at)?;
+        let earlier = crate::inputs::same_input(&struts, variables.iter().map(|v| v.path.as_str()), &path);
+        if let Some(earlier) = earlier {
+            return Err(doc.error(&at, true, crate::spec::same_input_twice(&path, earlier)));
+        }
         let bounds = match v {
             Value::Sequence(b) if b.len() == 2 => b,
             other => {
@@ -505,8 +510,10 @@ pub(crate) fn parse(
             };
             let at = join(&fpath, path);
             applies(doc, path, &at)?;
-            if variables.iter().any(|v| &v.path == path) {
-                return Err(doc.error(&at, true, format!("`{path}` is also a variable")));
+            if let Some(earlier) =
+                crate::inputs::same_input(&struts, variables.iter().map(|v| v.path.as_str()), path)
+            {
+                return Err(doc.error(&at, true, format!("`{path}` is also a variable (`{earlier}`)")));
             }
             let (rule, unit) = quarter_car::input_rule(path, configuration.strut.as_ref());
             let points = doc.points(values, &at, unit)?;

@@ -302,7 +302,7 @@ pub(crate) fn parse(
             ));
         }
     }
-    let mut runs = runs(doc, &sim, &configurations, &axes, zip)?;
+    let mut runs = runs(doc, &sim, &configurations, &axes, zip, metrics.window)?;
     let every_series = match f.get("time_series") {
         None => false,
         Some(Value::String(s)) if s == "drawn" => false,
@@ -512,7 +512,8 @@ fn vary_axes(
             crate::spec::strut::add_paths(&mut known, s);
         }
     }
-    let mut axes = Vec::new();
+    let struts: Vec<_> = configurations.iter().map(|c| c.strut.as_ref()).collect();
+    let mut axes: Vec<VaryAxis> = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
         if !known.contains(&path) {
@@ -521,6 +522,10 @@ fn vary_axes(
                 true,
                 unknown("input path", &path, known.iter().map(String::as_str)),
             ));
+        }
+        if let Some(earlier) = crate::inputs::same_input(&struts, axes.iter().map(|a| a.path.as_str()), &path)
+        {
+            return Err(doc.error(&epath, true, crate::spec::same_input_twice(&path, earlier)));
         }
         let applies: Vec<bool> = configurations
             .iter()
@@ -552,12 +557,16 @@ fn vary_axes(
 
 /// Every run of a quarter-car study: each configuration at each point of the grid (or the
 /// zipped list) of the `vary` entries that apply to it, in configuration then grid order.
+/// Every rule that ties inputs together (the road and the metrics window against the
+/// duration, the sample count, the flywheel's geometry, the strut's static stiffness) is
+/// checked at each point, as for the spec's own values, and blamed on a varied input.
 fn runs(
     doc: &Doc,
     sim: &SimSettings,
     configurations: &[Configuration],
     axes: &[VaryAxis],
     zip: bool,
+    window: Option<[f64; 2]>,
 ) -> Result<Vec<Run>, SpecError> {
     // Grid points as one value index per axis: the full product, or the zipped list.
     let count = if zip {
@@ -621,6 +630,16 @@ fn runs(
             if let Some((field, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
                 let path = at_path(field).or_else(|| at_path("duration")).unwrap_or_else(|| p(&[field]));
                 return Err(doc.error(&path, false, message));
+            }
+            let window_error =
+                window.and_then(|w| crate::model::metrics::window_error(w, simulation.duration));
+            if let Some(message) = window_error {
+                let path = at_path("duration").unwrap_or_else(|| p(&["metrics", "window"]));
+                return Err(doc.error(&path, false, format!("the metrics window {message}")));
+            }
+            if let Some(Err(e)) = simulation.strut.as_ref().map(crate::model::strut::Strut::check) {
+                let path = at_path("strut.").unwrap_or_else(|| p(&["configurations", &c.label]));
+                return Err(doc.error(&path, false, format!("{}: {e}", c.label)));
             }
             let warnings = match &simulation.inerter {
                 Inerter::Variable(v) => {

@@ -5,7 +5,9 @@
 //! parameters matter, and which way.
 //!
 //! Central differences at x (1 - h) and x (1 + h): E = (y+ - y-) / (2 h y0), with an error
-//! of order h^2 (the test checks it against a scaling law the car obeys exactly). Each
+//! of order h^2 (the test checks it against a scaling law the car obeys exactly), given only
+//! where the one-sided differences agree (they part where solver noise, a kink or a step too
+//! large for the output's curvature make the central value no derivative). Each
 //! configuration costs 1 + 2n simulations for its n inputs, each a task of its own
 //! (`TaskKind::Evaluation`: a simulation reduced to every summary metric), so the base run
 //! and its probes are cached and reused like any other.
@@ -102,6 +104,21 @@ pub(crate) fn parse(
             h
         }
     };
+    let resolved = RESOLVED_PER_RTOL * sim.solver.rtol;
+    if step < resolved {
+        return Err(doc.error(
+            &p(&["step"]),
+            false,
+            format!(
+                "{} is below what the solver resolves: at solver.rtol = {} the step must be at least {} \
+                 ({} × rtol), or the solver's own error is the difference measured",
+                format_value(step),
+                format_value(sim.solver.rtol),
+                format_value(resolved),
+                format_value(RESOLVED_PER_RTOL)
+            ),
+        ));
+    }
     let outputs = match f.get("outputs") {
         Some(v) => metric_list(doc, v, &p(&["outputs"]))?,
         None => DEFAULT_OUTPUTS.map(String::from).to_vec(),
@@ -137,8 +154,11 @@ pub(crate) fn parse(
                 unknown("input path", &path, known.iter().map(String::as_str)),
             ));
         }
-        if inputs.iter().any(|(q, _)| *q == path) {
-            return Err(doc.error(&at, false, format!("`{path}` is listed twice")));
+        let struts: Vec<_> = configurations.iter().map(|c| c.strut.as_ref()).collect();
+        if let Some(earlier) =
+            crate::inputs::same_input(&struts, inputs.iter().map(|(q, _)| q.as_str()), &path)
+        {
+            return Err(doc.error(&at, false, crate::spec::same_input_twice(&path, earlier)));
         }
         // Whole numbers and seeds have no derivative.
         if path.ends_with("slot_count") || path.ends_with("seed") {
@@ -180,6 +200,15 @@ pub(crate) fn parse(
             let (rule, unit) = super::quarter_car::input_rule(path, c.strut.as_ref());
             for factor in [1.0 - step, 1.0 + step] {
                 let x = x0 * factor;
+                if x == x0 {
+                    let message = format!(
+                        "`{path}` = {} in \"{}\" does not move by a relative {}: the step is below its floating-point resolution",
+                        format_value(x0),
+                        c.label,
+                        format_value(step)
+                    );
+                    return Err(doc.error(&p(&["step"]), false, message));
+                }
                 doc.quantity(&Value::from(x), at, rule, unit)?;
                 let mut simulation = base.clone();
                 crate::inputs::set(&mut simulation, path, x).map_err(|e| doc.error(at, false, e))?;
@@ -242,11 +271,36 @@ impl SensitivityStudy {
     }
 }
 
-/// The elasticity from the base output `y0` and the outputs at x (1 - h) and x (1 + h):
-/// `None` when the output is zero at the base (no relative change) or a value is not finite.
+/// The smallest step h per unit of the solver's `rtol`: an output carries a relative error of
+/// order rtol (a few times it over a run), and the difference a probe measures is h E y, so at
+/// h >= 10^4 rtol the solver's error is at most about 1e-4 of the step's own change (the
+/// default rtol 1e-9 allows h down to 1e-5). Below, the elasticity would be solver noise.
+pub const RESOLVED_PER_RTOL: f64 = 1e4;
+
+/// How far the one-sided elasticities may differ and still agree: by 10 % of the larger, plus
+/// 0.001 (an output that barely moves). For a smooth output they differ by h x^2 y'' / y, a
+/// few percent at h = 0.01; solver noise, a kink at the base or a step too large for the
+/// output's curvature show as more, and the central value is then no derivative.
+pub const ONE_SIDED_RTOL: f64 = 0.1;
+pub const ONE_SIDED_ATOL: f64 = 1e-3;
+
+/// The one-sided elasticities from the base output `y0` and the outputs at x (1 - h) and
+/// x (1 + h): (y0 - y-) / (h y0) and (y+ - y0) / (h y0). `None` when the output is zero at
+/// the base (no relative change) or a value is not finite.
+pub fn one_sided(y0: f64, lower: f64, upper: f64, step: f64) -> Option<(f64, f64)> {
+    let below = (y0 - lower) / (step * y0);
+    let above = (upper - y0) / (step * y0);
+    (y0 != 0.0 && below.is_finite() && above.is_finite()).then_some((below, above))
+}
+
+/// The elasticity (the central difference, the mean of the one-sided ones) from the base output
+/// `y0` and the outputs at x (1 - h) and x (1 + h): `None` where [`one_sided`] is, or where the
+/// one-sided elasticities disagree (beyond [`ONE_SIDED_RTOL`] and [`ONE_SIDED_ATOL`]).
 pub fn elasticity(y0: f64, lower: f64, upper: f64, step: f64) -> Option<f64> {
+    let (below, above) = one_sided(y0, lower, upper, step)?;
+    let agree = (above - below).abs() <= ONE_SIDED_RTOL * above.abs().max(below.abs()) + ONE_SIDED_ATOL;
     let e = (upper - lower) / (2.0 * step * y0);
-    (y0 != 0.0 && e.is_finite()).then_some(e)
+    (agree && e.is_finite()).then_some(e)
 }
 
 impl super::StudyKind for SensitivityStudy {
@@ -307,16 +361,21 @@ impl super::StudyKind for SensitivityStudy {
         let (mut configuration, mut input, mut value) = (Vec::new(), Vec::new(), Vec::new());
         let mut base: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
         let mut elasticities: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
+        let mut below: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
+        let mut above: Vec<Vec<Option<f64>>> = vec![Vec::new(); self.outputs.len()];
         for p in self.probes() {
             let run = &self.runs[p.lower];
             let Some((path, x0, _)) = &run.probe else { continue };
             configuration.push(self.configurations[run.configuration].label.clone());
             input.push(path.clone());
             value.push(*x0);
-            for (o, (b, e)) in base.iter_mut().zip(&mut elasticities).enumerate() {
-                let y0 = outputs[p.base][o];
-                b.push(Some(y0).filter(|y| y.is_finite()));
-                e.push(elasticity(y0, outputs[p.lower][o], outputs[p.upper][o], self.step));
+            for o in 0..self.outputs.len() {
+                let (y0, lower, upper) = (outputs[p.base][o], outputs[p.lower][o], outputs[p.upper][o]);
+                base[o].push(Some(y0).filter(|y| y.is_finite()));
+                elasticities[o].push(elasticity(y0, lower, upper, self.step));
+                let sided = one_sided(y0, lower, upper, self.step);
+                below[o].push(sided.map(|s| s.0));
+                above[o].push(sided.map(|s| s.1));
             }
         }
         let height = configuration.len();
@@ -327,9 +386,13 @@ impl super::StudyKind for SensitivityStudy {
             Column::new("value".into(), value),
             Column::new("step".into(), vec![self.step; height]),
         ];
-        for ((o, b), e) in self.outputs.iter().zip(base).zip(elasticities) {
+        for (o, (((b, e), lo), hi)) in
+            self.outputs.iter().zip(base.into_iter().zip(elasticities).zip(below).zip(above))
+        {
             columns.push(Column::new(o.as_str().into(), b));
             columns.push(Column::new(format!("{o}.elasticity").into(), e));
+            columns.push(Column::new(format!("{o}.elasticity_below").into(), lo));
+            columns.push(Column::new(format!("{o}.elasticity_above").into(), hi));
         }
         let summary = DataFrame::new(height, columns).map_err(|e| e.to_string())?;
         Ok(Assembled {
