@@ -46,10 +46,11 @@ fn one_sided_differences_that_disagree_are_flagged_not_printed_as_an_elasticity(
         assert!((v - 1.0).abs() < 1e-6, "{column} = {v}");
     }
 
-    // Curved: the one-sided values are given and part by far more than 10 %; no elasticity.
+    // Curved: the one-sided values are given and part by far more than 10 % (+ 0.01); no
+    // elasticity.
     let mass = row("vehicle.sprung_mass");
     let (lo, hi) = (mass[below].as_f64().unwrap(), mass[above].as_f64().unwrap());
-    assert!((hi - lo).abs() > 0.1 * hi.abs().max(lo.abs()), "below {lo}, above {hi}");
+    assert!((hi - lo).abs() > 0.1 * hi.abs().max(lo.abs()) + 0.01, "below {lo}, above {hi}");
     assert!(mass[e].is_null(), "an elasticity printed where the one-sided ones disagree: {mass:?}");
 
     // The report says so in the cell, with both values, and explains it.

@@ -278,11 +278,13 @@ impl SensitivityStudy {
 pub const RESOLVED_PER_RTOL: f64 = 1e4;
 
 /// How far the one-sided elasticities may differ and still agree: by 10 % of the larger, plus
-/// 0.001 (an output that barely moves). For a smooth output they differ by h x^2 y'' / y, a
-/// few percent at h = 0.01; solver noise, a kink at the base or a step too large for the
-/// output's curvature show as more, and the central value is then no derivative.
+/// 0.01. For a smooth output they differ by h x^2 y'' / y, about 0.01 at the default h = 0.01
+/// for a curvature x^2 y'' / y of 1 (the central value's own error is of order h^2); solver
+/// noise (which grows as 1/h), a kink at the base (the variable inerter's sliders reaching a
+/// stop) or a step too large for the output's curvature show as more, and their mean is then
+/// no derivative.
 pub const ONE_SIDED_RTOL: f64 = 0.1;
-pub const ONE_SIDED_ATOL: f64 = 1e-3;
+pub const ONE_SIDED_ATOL: f64 = 0.01;
 
 /// The one-sided elasticities from the base output `y0` and the outputs at x (1 - h) and
 /// x (1 + h): (y0 - y-) / (h y0) and (y+ - y0) / (h y0). `None` when the output is zero at
