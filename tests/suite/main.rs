@@ -3,7 +3,6 @@
 //! crate they link once. `cargo test --test suite MODULE::` runs one module's tests.
 
 mod support;
-
 mod cli;
 mod comfort;
 mod describing;
@@ -17,6 +16,8 @@ mod harden2_specs;
 mod harden2_writes;
 mod harden3_memory;
 mod harden3_stream;
+mod harden4a_files;
+mod harden4a_numbers;
 mod harden_faults;
 mod harden_specs;
 mod inerter_models;
@@ -24,6 +25,7 @@ mod keys;
 mod networks;
 mod optimisation_study;
 mod optimise;
+mod optimise_global;
 mod pack;
 mod parallel;
 mod physics;
