@@ -30,6 +30,11 @@ pub const HELD_BYTES_PER_SAMPLE: u64 = 6 * 8 * 2;
 pub const SWEEP_BYTES_PER_VALUE: u64 = 480;
 /// Bytes one speed costs while held: the frame, the task's copy of the grid, its curves.
 pub const HELD_BYTES_PER_VALUE: u64 = 4 * 8 + 16 + 2 * 16;
+/// Bytes one frequency of a frequency response costs while held: its seven columns read back,
+/// and the gain and H2 figures' curves drawn from them. Measured: 188 B a frequency (20 and
+/// 39 runs of 1e5 frequencies peaked at 453 and 811 MB, `/usr/bin/time -v`, release; with
+/// [`HELD_BYTES_PER_VALUE`] the estimate was 1.9 times low); rounded up.
+pub const FREQUENCY_HELD_BYTES_PER_VALUE: u64 = 224;
 /// Fixed cost of any task (solver state, small frames, sidecar).
 pub const TASK_OVERHEAD_BYTES: u64 = 64 * 1024;
 /// Bytes a streamed simulation costs at its peak, whatever its length: the chunk of samples
@@ -168,13 +173,20 @@ pub fn cost(task: &Task) -> Cost {
             let n = sweep.frequency.len() as u64;
             // An unstable frozen car is refused when the task runs; cost it as a minute a point.
             let durations = sweep.durations().unwrap_or_else(|_| vec![60.0; sweep.frequency.len()]);
+            let per_period = crate::model::describing::SAMPLES_PER_PERIOD as f64;
             let longest = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f).fold(0.0, f64::max);
-            let samples = (longest * crate::model::describing::SAMPLES_PER_PERIOD as f64) as u64;
+            let samples = (longest * per_period) as u64;
+            // Each point is simulated at SAMPLES_PER_PERIOD samples a period, the solver
+            // stepping to each sample: the work is every point's samples, not one row each
+            // (counted by rows, it was 13 times low: 92 s against "about 7 s").
+            let simulated: f64 =
+                sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f * per_period).sum();
+            let steps = simulated.max(durations.iter().sum::<f64>() * STEPS_PER_SECOND);
             Cost {
                 peak: TASK_OVERHEAD_BYTES + samples * SIMULATION_BYTES_PER_SAMPLE,
                 held: n * HELD_BYTES_PER_VALUE,
-                steps: durations.iter().sum::<f64>() * STEPS_PER_SECOND,
-                rows: n,
+                steps,
+                rows: simulated as u64,
                 disk: n * 7 * 8,
             }
         }
@@ -191,7 +203,7 @@ pub fn cost(task: &Task) -> Cost {
             let n = sweep.frequency.len() as u64;
             Cost {
                 peak: TASK_OVERHEAD_BYTES + n * SWEEP_BYTES_PER_VALUE,
-                held: n * HELD_BYTES_PER_VALUE,
+                held: n * FREQUENCY_HELD_BYTES_PER_VALUE,
                 steps: 0.0,
                 rows: n,
                 disk: n * 7 * 8,
@@ -413,6 +425,93 @@ impl Drop for Permit<'_> {
     fn drop(&mut self) {
         *self.gate.free.lock().unwrap_or_else(|p| p.into_inner()) += self.bytes;
         self.gate.changed.notify_all();
+    }
+}
+
+/// Bytes each evaluation of a search holds until its study is assembled: its row in the
+/// drive's map, its task (a simulation's inputs), its record in the search. Measured with
+/// `/usr/bin/time -v` (release) between 2e4 and 1e5 evaluations of an H2 NSGA-II (2.1 KB
+/// each) and 1e4 and 3e4 of a time-domain one (3.0 KB each); rounded up.
+pub const SEARCH_BYTES_PER_EVALUATION: u64 = 4 << 10;
+/// Bytes each evaluation takes in the cache's packs (measured 350 and 470 B; rounded up).
+pub const SEARCH_DISK_PER_EVALUATION: u64 = 512;
+
+/// An iterative study's search (an optimisation), sized before it runs: at most `evaluations`
+/// in all, of which `missing` are not cached, each costing about what `like` does.
+#[derive(Debug, Clone)]
+pub struct Search {
+    pub study: String,
+    pub evaluations: usize,
+    pub missing: usize,
+    pub like: Task,
+    /// Its spec's `budget:` (seconds), held to instead of the run's time limit.
+    pub budget: Option<f64>,
+}
+
+/// Refuses, before any search runs, searches over the memory budget (every evaluation is
+/// held, cached or not, so all of them count) and, when they will compute (`compute`), over
+/// the time limit, their specs' `budget:`s, or the cache's free disk (only the missing ones
+/// count). The searches are costed as [`check`] costs tasks: `missing` tasks like `like`.
+pub fn check_searches(searches: &[Search], compute: bool, free_disk: Option<u64>) -> Result<(), BudgetError> {
+    let limits = limits();
+    let threads = threads();
+    let label = |s: &Search| format!("its search (at most {} evaluations)", s.evaluations);
+    let held: u64 = searches.iter().map(|s| s.evaluations as u64 * SEARCH_BYTES_PER_EVALUATION).sum();
+    let in_flight = searches.iter().map(|s| cost(&s.like).peak * threads as u64).max().unwrap_or(0);
+    if held + in_flight > limits.memory {
+        let big = searches.iter().max_by_key(|s| s.evaluations);
+        return Err(BudgetError::Memory {
+            study: big.map_or_else(String::new, |s| s.study.clone()),
+            label: big.map_or_else(String::new, label),
+            what: format!("{} a held evaluation", bytes(SEARCH_BYTES_PER_EVALUATION)),
+            needed: held + in_flight,
+            budget: limits.memory,
+        });
+    }
+    if !compute {
+        return Ok(());
+    }
+    // (tasks, solver steps, seconds on `threads` cores) of a search's missing evaluations.
+    let work = |s: &Search| {
+        let c = cost(&s.like);
+        let n = s.missing as f64;
+        (s.missing, n * c.steps, n * c.seconds() / threads as f64)
+    };
+    let time_error = |s: &Search, (tasks, steps, seconds), limit, advice| BudgetError::Time {
+        study: s.study.clone(),
+        label: label(s),
+        tasks,
+        steps,
+        seconds,
+        limit,
+        threads,
+        advice,
+    };
+    if !limits.accept_long {
+        for s in searches {
+            if let Some(budget) = s.budget.filter(|&b| work(s).2 > b) {
+                let advice = "its spec's `budget:` (seconds); raise that, or pass --yes, to run it anyway";
+                return Err(time_error(s, work(s), budget, advice));
+            }
+        }
+        let unbudgeted: Vec<&Search> = searches.iter().filter(|s| s.budget.is_none()).collect();
+        let total =
+            unbudgeted.iter().map(|s| work(s)).fold((0, 0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2));
+        if let Some(longest) = unbudgeted.iter().max_by(|a, b| work(a).2.total_cmp(&work(b).2)) {
+            if total.2 > limits.seconds {
+                let advice =
+                    "the run's limit; pass --yes, or give the study a `budget:` in seconds, to run it anyway";
+                return Err(time_error(longest, total, limits.seconds, advice));
+            }
+        }
+    }
+    let Some(free) = free_disk else { return Ok(()) };
+    let needed: u64 = searches.iter().map(|s| s.missing as u64 * SEARCH_DISK_PER_EVALUATION).sum();
+    match searches.iter().max_by_key(|s| s.missing) {
+        Some(big) if needed > free / 10 * 9 => {
+            Err(BudgetError::Disk { study: big.study.clone(), label: label(big), needed, free })
+        }
+        _ => Ok(()),
     }
 }
 

@@ -946,11 +946,8 @@ fn response(
         (_, Some(text)) => Suspension::Strut(parse_strut(text)?),
         (inerter, None) => Suspension::Inerter(parse_inerter(inerter.unwrap_or("none"), &[])?),
     };
-    for (name, v) in [("--kappa", kappa), ("--speed", speed)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(UsageError(format!("{name}: must be > 0, got {v}")));
-        }
-    }
+    crate::model::linear::check_h2_road(kappa, speed)
+        .map_err(|(key, message)| UsageError(format!("--{key}: {message}")))?;
     let frequencies = parse_frequencies(frequency)?;
     if crate::model::describing::is_nonlinear(&suspension) {
         if !(amplitude.is_finite() && amplitude > 0.0 && amplitude <= 1.0) {
@@ -1045,6 +1042,10 @@ fn parse_frequencies(text: &str) -> Result<Vec<f64>, UsageError> {
     };
     if let Some(bad) = out.iter().find(|f| **f <= 0.0) {
         return Err(UsageError(format!("--frequency: frequencies must be > 0 Hz, got {bad}")));
+    }
+    // As a spec's `frequency:` list: rising, each once (the rows and their figure follow it).
+    if let Some(w) = out.windows(2).find(|w| w[1] <= w[0]) {
+        return Err(UsageError(format!("--frequency: frequencies must rise, got {} after {}", w[1], w[0])));
     }
     if out.len() > 100_000 {
         return Err(UsageError("--frequency: at most 100000 frequencies".into()));

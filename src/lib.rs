@@ -1,6 +1,16 @@
 //! inerterlab: the variable-inertia inerter of "Design and Characterization of a Non-Linear
 //! Variable Inerter in Vehicle Suspension System", from YAML specs to cached results and reports.
 
+/// `eprintln!` that never panics: with stderr closed or its reader gone, the line is lost,
+/// not the exit code (std's panics, exit 101, turning a clear refusal into a crash). Defined
+/// before the modules, so it is the one every module's `eprintln!` names.
+macro_rules! eprintln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod budget;
 pub mod cache;
 pub mod cli;

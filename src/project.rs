@@ -38,6 +38,9 @@ pub enum InitError {
     Exists { paths: Vec<PathBuf> },
     #[error("`{}` is not a directory", path.display())]
     NotADirectory { path: PathBuf },
+    /// A file, or a link, where init would make a folder of its files; none was written.
+    #[error("`{}` is in the way: init puts a directory there and never replaces a file or follows a link; nothing was written", path.display())]
+    InTheWay { path: PathBuf },
     #[error("writing `{}`: {source}", path.display())]
     Write { path: PathBuf, source: std::io::Error },
 }
@@ -46,7 +49,7 @@ impl InitError {
     /// 2 when the user must choose another folder, 1 when the file system failed.
     pub fn exit_code(&self) -> i32 {
         match self {
-            InitError::Exists { .. } | InitError::NotADirectory { .. } => 2,
+            InitError::Exists { .. } | InitError::NotADirectory { .. } | InitError::InTheWay { .. } => 2,
             InitError::Write { .. } => 1,
         }
     }
@@ -84,10 +87,29 @@ pub fn init(dir: &Path) -> Result<Vec<PathBuf>, InitError> {
     if !existing.is_empty() {
         return Err(InitError::Exists { paths: existing });
     }
+    // Every folder the files go in must be a real directory or not yet exist: a file there
+    // would stop the writing part-way, a link would send it elsewhere.
+    for (rel, _) in &files {
+        let mut folder = PathBuf::new();
+        for part in Path::new(rel).parent().into_iter().flat_map(Path::components) {
+            folder.push(part);
+            let at = dir.join(&folder);
+            match at.symlink_metadata() {
+                Ok(m) if !m.is_dir() => return Err(InitError::InTheWay { path: at }),
+                _ => {}
+            }
+        }
+    }
     let mut written = Vec::with_capacity(files.len());
     for (rel, text) in files {
         let path = dir.join(rel);
-        write_new(&path, text).map_err(|source| InitError::Write { path: path.clone(), source })?;
+        if let Err(source) = write_new(&path, text) {
+            // What failed after the checks (a full disk): take back what was written.
+            for done in &written {
+                let _ = std::fs::remove_file(done);
+            }
+            return Err(InitError::Write { path, source });
+        }
         written.push(path);
     }
     Ok(written)

@@ -175,9 +175,29 @@ pub fn road_panels(n: usize) -> Vec<usize> {
     }
 }
 
+/// The road panel each run is drawn in on a random road, given each run's road: the distinct
+/// roads in the order first seen, of which [`road_panels`] picks; `None` for a run on a road
+/// not drawn. The one rule for which runs a random road's report draws: the report groups its
+/// panels by it and the kinds keep the samples of the runs it picks ([`drawn_runs`]).
+pub fn road_panel_of<R: PartialEq>(roads: &[R]) -> Vec<Option<usize>> {
+    let mut distinct: Vec<&R> = Vec::new();
+    let of: Vec<usize> = roads
+        .iter()
+        .map(|r| match distinct.iter().position(|d| *d == r) {
+            Some(i) => i,
+            None => {
+                distinct.push(r);
+                distinct.len() - 1
+            }
+        })
+        .collect();
+    let panels = road_panels(distinct.len());
+    of.into_iter().map(|i| panels.iter().position(|&p| p == i)).collect()
+}
+
 /// Which runs a report draws as time series, so that a kind stores the samples of those only:
-/// the [`time_plot_runs`], and on a random road (`random_road`) every run on one of the
-/// [`road_panels`] of its distinct roads. `runs` gives each run's configuration and road.
+/// the [`time_plot_runs`], and on a random road (`random_road`) every run in one of the
+/// [`road_panel_of`] panels. `runs` gives each run's configuration and road.
 pub fn drawn_runs<C: PartialEq, R: PartialEq>(runs: &[(C, R)], random_road: bool) -> Vec<bool> {
     let configurations: Vec<&C> = runs.iter().map(|(c, _)| c).collect();
     let mut drawn = vec![false; runs.len()];
@@ -185,15 +205,9 @@ pub fn drawn_runs<C: PartialEq, R: PartialEq>(runs: &[(C, R)], random_road: bool
         drawn[i] = true;
     }
     if random_road {
-        let mut roads: Vec<&R> = Vec::new();
-        for (_, r) in runs {
-            if !roads.contains(&r) {
-                roads.push(r);
-            }
-        }
-        let panels: Vec<&R> = road_panels(roads.len()).into_iter().map(|i| roads[i]).collect();
-        for (d, (_, r)) in drawn.iter_mut().zip(runs) {
-            *d |= panels.contains(&r);
+        let roads: Vec<&R> = runs.iter().map(|(_, r)| r).collect();
+        for (d, panel) in drawn.iter_mut().zip(road_panel_of(&roads)) {
+            *d |= panel.is_some();
         }
     }
     drawn

@@ -813,6 +813,47 @@ fn evaluate_batch(
 /// goes (what `plan`, `results` and `cache gc` see). Whatever stops a study's search, what it
 /// computed is stored before this returns.
 fn drive(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<Tally, RunError> {
+    check_searches(studies, cache, compute)?;
+    drive_unchecked(studies, cache, compute)
+}
+
+/// Refuses searches over the budgets before any of them runs (`budget::check_searches`):
+/// sized whole first; when that is over the time limit or the disk and the cache may hold
+/// part of them, sized again less what it holds (a read-only drive, what `plan` sees).
+fn check_searches(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<(), RunError> {
+    use crate::budget::{BudgetError, Search};
+    // `cached`: less what a read-only drive found (a search's evaluations seen so far are
+    // its `total` less its `missing`, for either algorithm; `None`, driven to its end).
+    let sized = |studies: &[Study], cached: bool| -> Vec<Search> {
+        let searches = studies.iter().filter_map(|s| Some((s, s.kind.search_size(&s.name)?)));
+        searches
+            .map(|(s, (evaluations, like))| {
+                let missing = match (cached, s.kind.pending()) {
+                    (false, _) => evaluations,
+                    (true, None) => 0,
+                    (true, Some((missing, total))) => evaluations.saturating_sub(total - missing),
+                };
+                Search { study: s.name.clone(), evaluations, missing, like, budget: s.budget }
+            })
+            .collect()
+    };
+    let whole = sized(studies, false);
+    if whole.is_empty() {
+        return Ok(());
+    }
+    let free = cache.and_then(|c| crate::budget::free_disk(c.dir()));
+    match crate::budget::check_searches(&whole, compute, free) {
+        Ok(()) => return Ok(()),
+        Err(e @ BudgetError::Memory { .. }) => return Err(e.into()),
+        Err(e) if cache.is_none() => return Err(e.into()),
+        Err(_) => {}
+    }
+    drive_unchecked(studies, cache, false)?;
+    Ok(crate::budget::check_searches(&sized(studies, true), compute, free)?)
+}
+
+/// [`drive`] without its budget check.
+fn drive_unchecked(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -> Result<Tally, RunError> {
     let mut tally = Tally::default();
     for s in studies {
         let name = s.name.clone();

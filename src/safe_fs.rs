@@ -62,6 +62,26 @@ pub fn read_capped(path: &Path, links: Links, cap: u64) -> io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// A file a spec names by a path relative to the project `root` (a measured road profile),
+/// read as [`read_capped`] reads (a regular file, never blocking, at most `cap` bytes) and only
+/// from inside the project: the path is relative without `..`, and once its links are
+/// resolved it is still under `root`, so a spec cannot pull in a file from elsewhere.
+pub fn read_inside(root: &Path, relative: &str, cap: u64) -> io::Result<Vec<u8>> {
+    let refuse = |why: String| io::Error::new(io::ErrorKind::InvalidInput, why);
+    let rel = Path::new(relative);
+    if relative.is_empty() || !rel.components().all(|c| matches!(c, std::path::Component::Normal(_))) {
+        return Err(refuse(format!(
+            "`{relative}` must be a path inside the project, relative to its root, without `..`"
+        )));
+    }
+    // Resolving the links only stats: it never opens the file, so a FIFO cannot block it.
+    let target = fs::canonicalize(root.join(rel))?;
+    if !target.starts_with(fs::canonicalize(root)?) {
+        return Err(refuse(format!("`{relative}` is a link to {}, outside the project", target.display())));
+    }
+    read_capped(&target, Links::Follow, cap)
+}
+
 /// `<pid>-<n>`: text no other process or thread of this one gets at the same time.
 pub fn unique() -> String {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
@@ -176,6 +196,24 @@ mod tests {
         assert!(open_regular(Path::new("/dev/zero"), Links::Follow).is_err());
         assert!(read_capped(&target, Links::Follow, 0).is_err());
         assert_eq!(read_capped(&target, Links::Follow, 1).unwrap(), b"x");
+    }
+
+    #[test]
+    fn read_inside_stays_inside_the_root() {
+        let outer = tempfile::tempdir().unwrap();
+        let root = outer.path().join("project");
+        fs::create_dir_all(root.join("roads")).unwrap();
+        fs::write(root.join("roads/a.csv"), "x").unwrap();
+        fs::write(outer.path().join("secret"), "s").unwrap();
+        std::os::unix::fs::symlink(root.join("roads/a.csv"), root.join("roads/in.csv")).unwrap();
+        std::os::unix::fs::symlink(outer.path().join("secret"), root.join("roads/out.csv")).unwrap();
+        assert_eq!(read_inside(&root, "roads/a.csv", 10).unwrap(), b"x");
+        assert_eq!(read_inside(&root, "roads/in.csv", 10).unwrap(), b"x");
+        for bad in ["roads/out.csv", "../secret", "roads/../../secret", "", "/etc/hostname"] {
+            let e = read_inside(&root, bad, 10).unwrap_err();
+            assert_eq!(e.kind(), io::ErrorKind::InvalidInput, "{bad}: {e}");
+        }
+        assert!(read_inside(&root, "roads/a.csv", 0).is_err());
     }
 
     #[test]

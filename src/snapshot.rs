@@ -336,12 +336,23 @@ pub fn path_of(reports_dir: &Path, report: &str) -> PathBuf {
     reports_dir.join(format!("{report}{SUFFIX}"))
 }
 
-/// Reads a snapshot file: one JSON object of id -> printed text.
+/// Far above any real snapshot (the largest shipped is under 0.1 MB).
+pub const MAX_SNAPSHOT_BYTES: u64 = 64 << 20;
+
+/// Reads a snapshot file: one JSON object of id -> printed text. Read as the reports' files
+/// are (a regular file, no link followed, never blocking on a FIFO), at most
+/// [`MAX_SNAPSHOT_BYTES`] of it.
 pub fn read(path: &Path) -> Result<Numbers, SnapshotError> {
-    let bytes = match std::fs::read(path) {
+    let bytes = match crate::safe_fs::read_capped(path, crate::safe_fs::Links::Refuse, MAX_SNAPSHOT_BYTES) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
             return Err(SnapshotError::NoSnapshot { path: path.to_path_buf() })
+        }
+        // Not a regular file, or over the cap: the user's to fix, as a malformed one is.
+        Err(e) if matches!(e.kind(), std::io::ErrorKind::InvalidInput | std::io::ErrorKind::InvalidData) => {
+            let text = e.to_string();
+            let reason = text.strip_prefix(&format!("{} ", path.display())).unwrap_or(&text).to_string();
+            return Err(SnapshotError::Malformed { path: path.to_path_buf(), reason });
         }
         Err(source) => return Err(SnapshotError::Io { path: path.to_path_buf(), source }),
     };

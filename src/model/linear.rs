@@ -41,6 +41,24 @@ pub const DEFAULT_KAPPA: f64 = 5e-7;
 /// Smith & Wang's speed default [m/s].
 pub const DEFAULT_SPEED: f64 = 25.0;
 
+/// The largest road roughness of the H2 measures [m^3/cycle]: far above ISO 8608's class H
+/// (kappa = Gd(n0) n0^2 = 1.6e-4 for a road velocity of white spectrum).
+pub const MAX_KAPPA: f64 = 1e-3;
+
+/// The H2 measures' `kappa` and `speed`, as the spec and the CLI check them: positive, the
+/// roughness at most [`MAX_KAPPA`] and the speed a road's (`road::MAX_SPEED`); beyond, J is
+/// no road's, or overflows. Errors: (the key, why).
+pub fn check_h2_road(kappa: f64, speed: f64) -> Result<(), (&'static str, String)> {
+    let max_speed = crate::model::road::MAX_SPEED;
+    if !(kappa.is_finite() && kappa > 0.0 && kappa <= MAX_KAPPA) {
+        return Err(("kappa", format!("must be > 0 and at most {MAX_KAPPA} m^3/cycle, got {kappa}")));
+    }
+    if !(speed.is_finite() && speed > 0.0 && speed <= max_speed) {
+        return Err(("speed", format!("must be > 0 and at most {max_speed} m/s, got {speed}")));
+    }
+    Ok(())
+}
+
 /// The largest strut realisation accepted (internal states).
 pub const MAX_STRUT_STATES: usize = 16;
 
@@ -56,6 +74,8 @@ pub enum LinearError {
     Improper,
     #[error("the coupled system is not asymptotically stable (a mode at {frequency} Hz has damping ratio {damping_ratio}): {why}")]
     NotStable { frequency: f64, damping_ratio: f64, why: &'static str },
+    #[error("the linear model's numbers are past floating point (eigenvalues lost in rounding, or H2 measures not finite): an input is beyond what it can compute with")]
+    NotFinite,
     #[error("vehicle: {0}")]
     Vehicle(String),
     #[error("the response to the random road: {0}")]
@@ -163,6 +183,39 @@ fn null_space_of_row(row: &DVector<f64>) -> DMatrix<f64> {
     h.columns(1, n - 1).into_owned()
 }
 
+/// What a [`Form`] will be, counted without its matrices: states, and whether `e` and `d`
+/// are nonzero (they decide how [`Form::invert`] changes the count).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Shape {
+    states: usize,
+    e: bool,
+    d: bool,
+}
+
+impl Shape {
+    fn sum(shapes: impl Iterator<Item = Shape>) -> Shape {
+        shapes.fold(Shape { states: 0, e: false, d: false }, |a, b| Shape {
+            states: a.states + b.states,
+            e: a.e || b.e,
+            d: a.d || b.d,
+        })
+    }
+
+    /// As [`Form::invert`]: `in` becomes a state when e != 0; the count is kept when d != 0;
+    /// else one state is taken up by the constraint c.x = out (and e becomes 1/(c.b)). The
+    /// last case's `d` is not known from the shape, but it is never read: a form whose e is
+    /// nonzero, or any sum it enters, inverts by the first case.
+    fn inverted(self) -> Shape {
+        if self.e {
+            Shape { states: self.states + 1, e: false, d: false }
+        } else if self.d {
+            Shape { states: self.states, e: false, d: true }
+        } else {
+            Shape { states: self.states.saturating_sub(1), e: true, d: true }
+        }
+    }
+}
+
 /// A linear network reduced for realisation: zero elements open, same kinds merged, nested
 /// combinators of one kind flattened.
 #[derive(Debug, Clone, PartialEq)]
@@ -235,6 +288,30 @@ impl Net {
         }
     }
 
+    /// The shape of [`Net::admittance`]'s form without building it: its states, and whether
+    /// its feed-throughs `e` and `d` are nonzero. Every element of a passive network is
+    /// positive, so a sum's `e` (`d`) is nonzero exactly when one of its terms' is.
+    fn admittance_shape(&self) -> Shape {
+        match self {
+            Net::Spring(_) => Shape { states: 1, e: false, d: false },
+            Net::Damper(_) => Shape { states: 0, e: false, d: true },
+            Net::Inerter(_) => Shape { states: 0, e: true, d: false },
+            Net::Parallel(children) => Shape::sum(children.iter().map(Net::admittance_shape)),
+            Net::Series(_) => self.impedance_shape().inverted(),
+        }
+    }
+
+    /// The shape of [`Net::impedance`]'s form, as [`Net::admittance_shape`].
+    fn impedance_shape(&self) -> Shape {
+        match self {
+            Net::Spring(_) => Shape { states: 0, e: true, d: false },
+            Net::Damper(_) => Shape { states: 0, e: false, d: true },
+            Net::Inerter(_) => Shape { states: 1, e: false, d: false },
+            Net::Series(children) => Shape::sum(children.iter().map(Net::impedance_shape)),
+            Net::Parallel(_) => self.admittance_shape().inverted(),
+        }
+    }
+
     /// Force from relative velocity: spring k/s, damper c, inerter b s.
     fn admittance(&self) -> Result<Form, LinearError> {
         match self {
@@ -277,10 +354,14 @@ impl StrutRealisation {
     pub fn of(strut: &Strut) -> Result<StrutRealisation, LinearError> {
         strut.check()?;
         let net = Net::of(strut)?.ok_or(StrutError::Decoupled)?;
-        let f = net.admittance()?;
-        if f.states() > MAX_STRUT_STATES {
-            return Err(LinearError::TooLarge(f.states()));
+        // Counted before any matrix is built: n states cost n² numbers at once (21,000
+        // branches asked for 3.5 GB).
+        let states = net.admittance_shape().states;
+        if states > MAX_STRUT_STATES {
+            return Err(LinearError::TooLarge(states));
         }
+        let f = net.admittance()?;
+        debug_assert_eq!(f.states(), states);
         Ok(StrutRealisation { a: f.a, b: f.b, c: f.c, d: f.d, e: f.e })
     }
 
@@ -518,9 +599,16 @@ impl LinearQuarterCar {
             let why = "the QR iteration for its eigenvalues did not settle";
             return Err(LinearError::NotStable { frequency: f64::NAN, damping_ratio: f64::NAN, why });
         };
+        // Eigenvalues are found to within about EPSILON ||A||: one no larger than that is
+        // rounding, not a mode (a 1e300 spring beside the car's 1e4 s^-2).
+        let resolution = 1e3 * f64::EPSILON * self.a.norm();
         for &l in schur.complex_eigenvalues().iter() {
             let r = l.norm();
-            if l.re.is_nan() || l.re >= -1e-9 * r.max(1.0) {
+            if !(l.re.is_finite() && l.im.is_finite() && resolution.is_finite()) || r <= resolution {
+                // Not a mode that fails to decay: numbers past floating point.
+                return Err(LinearError::NotFinite);
+            }
+            if l.re >= -1e-9 * r.max(1.0) {
                 let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
                 let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";
                 return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });
@@ -543,7 +631,12 @@ impl LinearQuarterCar {
     pub fn h2(&self, kappa: f64, speed: f64) -> Result<H2, LinearError> {
         let [a, t, s] = self.h2_norms()?;
         let scale = 2.0 * PI * (kappa * speed).sqrt();
-        Ok(H2 { j1: scale * a, j3: scale * t, j5: scale * s })
+        let h2 = H2 { j1: scale * a, j3: scale * t, j5: scale * s };
+        // Never a null or an infinity in place of a measure.
+        if ![h2.j1, h2.j3, h2.j5].iter().all(|j| j.is_finite()) {
+            return Err(LinearError::NotFinite);
+        }
+        Ok(h2)
     }
 }
 

@@ -119,13 +119,28 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
     Ok(figures)
 }
 
-/// J1, J3, J5 against each varied input, a curve per configuration and value of the others.
+/// J1, J3, J5 against each varied input, a curve per configuration and value of the others:
+/// of the linear runs only, as the tables (a describing function has no H2 measures), and no
+/// figure when there are none.
 fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
+    let linear: Vec<bool> = (0..o.series.len()).map(|r| !is_describing(o, r)).collect();
     let configs: Vec<String> = o.series.iter().map(|s| s.configuration.clone()).collect();
-    let inputs: Vec<(&String, Vec<Option<f64>>)> =
-        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+    // A describing run's inputs are left out, so no curve is made of its rows.
+    let inputs: Vec<(&String, Vec<Option<f64>>)> = o
+        .varied
+        .iter()
+        .map(|p| {
+            let values = summary_numbers(o, p)?;
+            Ok((p, values.into_iter().zip(&linear).map(|(v, &l)| v.filter(|_| l)).collect()))
+        })
+        .collect::<Result<_, ReportError>>()?;
     let y: Vec<String> = H2.iter().map(|s| s.to_string()).collect();
-    o.varied.iter().map(|x| against_figure(o, report, &configs, &inputs, x, &y)).collect()
+    // Against an input only describing runs have (a variable inerter's flywheel): no figure.
+    inputs
+        .iter()
+        .filter(|(_, values)| values.iter().any(Option::is_some))
+        .map(|(x, _)| against_figure(o, report, &configs, &inputs, x, &y))
+        .collect()
 }
 
 fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {

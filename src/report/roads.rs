@@ -73,7 +73,18 @@ fn road_label(road: &Road, parts: &[String]) -> String {
         Profile::Iso8608(ref r) if r.class().is_some() => {
             let class = r.class().map(String::from).unwrap_or_default();
             let speed = road.speed.map(|v| format!(", {} m/s", input(v))).unwrap_or_default();
-            format!("class {class}{speed}")
+            // The class and speed say the roughness and speed; any other varied input (a
+            // seed, the length) is said as it is, so two roads are never labelled alike.
+            let others: String = parts
+                .iter()
+                .filter(|p| {
+                    !["road.speed ", "road.iso8608.roughness ", "road.iso8608.waviness "]
+                        .iter()
+                        .any(|k| p.starts_with(k))
+                })
+                .map(|p| format!(", {p}"))
+                .collect();
+            format!("class {class}{speed}{others}")
         }
         _ if parts.is_empty() => "road".to_string(),
         _ => parts.join(", "),
@@ -316,18 +327,27 @@ pub(crate) fn random_road_response_figures(
         return Ok(None);
     }
     let base = base_road(o)?;
-    // Distinct grid points (a series per configuration each), in the order first seen.
-    let mut grid: Vec<(String, Vec<&Series>)> = Vec::new();
-    for s in &o.series {
-        let (road, parts) = series_road(o, &base, s)?;
-        let label = road_label(&road, &parts);
-        match grid.iter_mut().find(|(l, _)| *l == label) {
-            Some((_, members)) => members.push(s),
-            None => grid.push((label, vec![s])),
+    // The panels by the rule the run kept the samples by (`results::road_panel_of`): distinct
+    // roads, not distinct labels, each labelled by its first run.
+    let roads: Vec<(Road, Vec<String>)> =
+        o.series.iter().map(|s| series_road(o, &base, s)).collect::<Result<_, _>>()?;
+    let just_roads: Vec<&Road> = roads.iter().map(|(r, _)| r).collect();
+    let mut distinct: Vec<&Road> = Vec::new();
+    let mut picked: Vec<(String, Vec<&Series>)> = Vec::new();
+    for ((s, (road, parts)), panel) in
+        o.series.iter().zip(&roads).zip(crate::results::road_panel_of(&just_roads))
+    {
+        if !distinct.contains(&road) {
+            distinct.push(road);
         }
+        let Some(panel) = panel else { continue };
+        // Panels are numbered in the order their roads are first seen.
+        if picked.len() == panel {
+            picked.push((road_label(road, parts), Vec::new()));
+        }
+        picked[panel].1.push(s);
     }
-    let picked: Vec<&(String, Vec<&Series>)> =
-        crate::results::road_panels(grid.len()).into_iter().map(|i| &grid[i]).collect();
+    let distinct = distinct.len();
     if let Some(s) = picked.iter().flat_map(|(_, members)| members).find(|s| !s.has_time_series()) {
         return Err(data_err(o, format!("series `{}` is drawn but has no time series", s.label)));
     }
@@ -338,8 +358,8 @@ pub(crate) fn random_road_response_figures(
         .and_then(|w| Some([w.first()?.as_f64()?, w.get(1)?.as_f64()?]));
     let [from, to] = window.unwrap_or([0.0, duration]);
     let shown = [from, (from + WINDOW_SECONDS).min(to)];
-    let which = if grid.len() > picked.len() {
-        format!(" (the first, middle and last of {} roads)", grid.len())
+    let which = if distinct > picked.len() {
+        format!(" (the first, middle and last of {distinct} roads)")
     } else {
         String::new()
     };

@@ -344,7 +344,11 @@ pub(crate) fn h2_road(doc: &Doc, f: &BTreeMap<String, &Value>) -> Result<(f64, f
         None => Ok(default),
         Some(v) => doc.quantity(v, &p(&[key]), Rule::Positive, unit),
     };
-    Ok((positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?, positive("speed", DEFAULT_SPEED, "m/s")?))
+    let (kappa, speed) =
+        (positive("kappa", DEFAULT_KAPPA, "m^3/cycle")?, positive("speed", DEFAULT_SPEED, "m/s")?);
+    crate::model::linear::check_h2_road(kappa, speed)
+        .map_err(|(key, message)| doc.error(&p(&[key]), false, message))?;
+    Ok((kappa, speed))
 }
 
 /// `amplitudes:`: road amplitudes [m] of the describing functions, each positive, at most 1 m.

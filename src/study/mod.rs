@@ -108,6 +108,12 @@ pub trait StudyKind: AsAny + std::fmt::Debug + Send + Sync {
     /// tasks become known; the other kinds' tasks are known from the spec alone.
     fn drive(&mut self, _name: &str, _batch: &mut Batch<'_>) {}
 
+    /// An iterative kind's search sized before it runs, for the budgets: at most how many
+    /// evaluations it makes, and its costliest candidate's task (`budget::check_searches`).
+    fn search_size(&self, _name: &str) -> Option<(usize, Task)> {
+        None
+    }
+
     /// `Some((missing, total))` evaluations of an iterative kind not yet driven to its end.
     fn pending(&self) -> Option<(usize, usize)> {
         None

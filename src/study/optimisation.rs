@@ -214,6 +214,10 @@ impl super::StudyKind for OptimisationStudy {
         OptimisationStudy::drive(self, name, batch)
     }
 
+    fn search_size(&self, name: &str) -> Option<(usize, Task)> {
+        OptimisationStudy::search_size(self, name)
+    }
+
     fn pending(&self) -> Option<(usize, usize)> {
         OptimisationStudy::pending(self)
     }
@@ -429,6 +433,13 @@ pub(crate) fn parse(
                 ),
             ));
         }
+        if path.ends_with(".seed") {
+            return Err(doc.error(
+                &at,
+                true,
+                "a road's seed picks one random road, not a design: an optimum over seeds is the luckiest road. Sweep seeds with `for_each` instead",
+            ));
+        }
         let integer = path.ends_with("slot_count");
         if integer && lower.ceil() > upper.floor() {
             return Err(doc.error(&at, false, "no whole number between the bounds"));
@@ -595,6 +606,7 @@ pub(crate) fn parse(
             "`for_each` minimises one objective at each value: give exactly one",
         ));
     }
+    check_reachable(doc, f, &base, &variables)?;
     Ok(OptimisationStudy {
         sim,
         configuration,
@@ -706,6 +718,39 @@ impl OptimisationStudy {
             Algorithm::Nsga2(s) => Some(s.population * (s.generations + 1)),
             Algorithm::PatternSearch(_) => None,
         }
+    }
+
+    /// At most how many evaluations the search makes, and the costliest candidate task of the
+    /// box's centre at each `for_each` value, for the budgets before it runs. NSGA-II makes its
+    /// population at each generation up to its cap; each pattern search its starting grid
+    /// (at most 81 points) and at most `max_iterations` polls of 2n² points (n variables: ±
+    /// each, and the four diagonals of each pair).
+    pub fn search_size(&self, study: &str) -> Option<(usize, Task)> {
+        let n = self.variables.len();
+        let points = self.for_each.as_ref().map_or(1, |(_, values)| values.len());
+        let evaluations = match &self.algorithm {
+            Algorithm::Nsga2(s) => s.population.saturating_mul(s.generations + 1),
+            Algorithm::PatternSearch(s) => {
+                let grid = 3usize.checked_pow(n as u32).filter(|&g| g <= 81).unwrap_or(1);
+                points.saturating_mul(grid + s.max_iterations.saturating_mul(2 * n * n))
+            }
+        };
+        let centre: Vec<f64> = self.variables.iter().map(|v| 0.5 * (v.lower + v.upper)).collect();
+        // The centre's simulation whether or not its design is buildable: the cost is the
+        // run's length and sampling, not the design.
+        let like = (0..points)
+            .map(|point| {
+                let mut sim = quarter_car::simulation_of(&self.sim, &self.configuration);
+                let values = self.for_each.iter().map(|(path, values)| (path, values[point]));
+                for (path, value) in
+                    values.chain(self.variables.iter().map(|v| &v.path).zip(centre.iter().copied()))
+                {
+                    let _ = crate::inputs::set(&mut sim, path, value);
+                }
+                self.candidate_task(study, "a candidate".into(), sim)
+            })
+            .max_by(|a, b| crate::budget::cost(a).seconds().total_cmp(&crate::budget::cost(b).seconds()))?;
+        Some((evaluations, like))
     }
 
     /// The simulation of candidate `x` at `for_each` value `point`, and its geometry warnings;
@@ -1113,4 +1158,81 @@ impl OptimisationStudy {
         }
         tidy.finish(name)
     }
+}
+
+/// The inputs a search can reach are checked as a quarter-car study checks each grid point,
+/// before anything runs: each `for_each` value, and at each one every variable at each of its
+/// bounds alone and all at once, must apply to the simulation (a fractional seed does not),
+/// and its road and sampling must hold for its duration (a bump the run never reaches does
+/// not). Otherwise every candidate would fail, or win on a flat road, only once it ran. The
+/// design itself is not checked: an unbuildable corner is the search's to find infeasible.
+fn check_reachable(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    base: &Simulation,
+    variables: &[DesignVariable],
+) -> Result<(), SpecError> {
+    let point = |settings: &[(&str, f64)]| -> Result<(), String> {
+        let mut sim = base.clone();
+        for &(path, value) in settings {
+            crate::inputs::set(&mut sim, path, value)?;
+        }
+        sim.road.check(sim.duration).map_err(|e| format!("road.{}: {}", e.field, e.message))?;
+        match crate::spec::sampling_error(sim.duration, sim.sample_rate) {
+            Some((field, message)) => Err(format!("{field}: {message}")),
+            None => Ok(()),
+        }
+    };
+    // (path of the value in the spec, input path, value) of each `for_each` value, or none.
+    let mut sweep: Vec<Option<(Vec<String>, String, f64)>> = vec![None];
+    if let Some(v) = f.get("for_each") {
+        let fpath = p(&["for_each"]);
+        if let [(path, values)] = &doc.entries(v, &fpath, "a map of one input path to values")?[..] {
+            let unit = quarter_car::input_rule(path, base.strut.as_ref()).1;
+            let points = doc.points(values, &join(&fpath, path), unit)?;
+            sweep = points.into_iter().map(|pt| Some((pt.path, path.clone(), pt.value))).collect();
+        }
+    }
+    let bound = |v: &DesignVariable, upper: bool| match (upper, v.integer) {
+        (false, false) => v.lower,
+        (false, true) => v.lower.ceil(),
+        (true, false) => v.upper,
+        (true, true) => v.upper.floor(),
+    };
+    for at in &sweep {
+        let fixed: Vec<(&str, f64)> = at.iter().map(|(_, path, value)| (path.as_str(), *value)).collect();
+        if let (Err(e), Some((where_, _, _))) = (point(&fixed), at) {
+            return Err(doc.error(where_, false, e));
+        }
+        let of = at.as_ref().map_or_else(String::new, |(_, path, value)| {
+            format!(" (at `for_each` {path} = {})", format_value(*value))
+        });
+        for (i, v) in variables.iter().enumerate() {
+            for upper in [false, true] {
+                let mut settings = fixed.clone();
+                settings.push((v.path.as_str(), bound(v, upper)));
+                if let Err(e) = point(&settings) {
+                    let side = if upper { "upper" } else { "lower" };
+                    let at = join(&join(&p(&["variables"]), &v.path), if upper { "1" } else { "0" });
+                    let message = format!(
+                        "at its {side} bound {}{of}, {e}",
+                        format_value(settings[settings.len() - 1].1)
+                    );
+                    return Err(doc.error(&at, false, message));
+                }
+                // All at one side at once: variables that only fail together (a bump's start
+                // and the run's duration).
+                if i + 1 == variables.len() {
+                    let mut all = fixed.clone();
+                    all.extend(variables.iter().map(|v| (v.path.as_str(), bound(v, upper))));
+                    if let Err(e) = point(&all) {
+                        let side = if upper { "upper" } else { "lower" };
+                        let message = format!("with every variable at its {side} bound{of}, {e}");
+                        return Err(doc.error(&p(&["variables"]), false, message));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }

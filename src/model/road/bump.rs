@@ -67,11 +67,22 @@ impl RoadProfile for Bump {
         true
     }
 
-    fn check(&self, _speed: Option<f64>, _duration: f64) -> Result<(), RoadError> {
+    fn check(&self, _speed: Option<f64>, duration: f64) -> Result<(), RoadError> {
         bounded("height", self.height, 1.0, "m")?;
         positive("length", self.length, 1e3, "m")?;
         if !(self.start.is_finite() && self.start >= 0.0) {
             return Err(RoadError::new("start", format!("must be >= 0 s, got {}", self.start)));
+        }
+        // A bump the run never reaches leaves a flat road: every metric 0, as if the
+        // suspension were perfect.
+        if self.start >= duration {
+            return Err(RoadError::new(
+                "start",
+                format!(
+                    "the tyre reaches the bump at {} s, when the run of {duration} s is over: start it before the run ends",
+                    self.start
+                ),
+            ));
         }
         Ok(())
     }

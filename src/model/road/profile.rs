@@ -10,6 +10,9 @@ use super::{RoadError, RoadProfile, Table, Track};
 use std::path::Path;
 use std::sync::Arc;
 
+/// Far above any measured road: a million `distance,height` rows are about 30 MB.
+pub const MAX_PROFILE_BYTES: u64 = 64 << 20;
+
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeasuredProfile {
     /// The file as the spec names it (relative to the project root).
@@ -31,10 +34,12 @@ pub struct ProfileFileError {
 }
 
 impl MeasuredProfile {
-    /// Reads and checks `root/file`.
+    /// Reads and checks `root/file`: a regular file inside the project, at most
+    /// [`MAX_PROFILE_BYTES`] (`safe_fs::read_inside`, as a spec file is guarded).
     pub fn load(root: &Path, file: &str) -> Result<MeasuredProfile, ProfileFileError> {
         let error = |line, message: String| ProfileFileError { file: file.to_string(), line, message };
-        let bytes = std::fs::read(root.join(file)).map_err(|e| error(None, format!("cannot read: {e}")))?;
+        let bytes = crate::safe_fs::read_inside(root, file, MAX_PROFILE_BYTES)
+            .map_err(|e| error(None, format!("cannot read: {e}")))?;
         let text = std::str::from_utf8(&bytes).map_err(|e| error(None, format!("not UTF-8 text: {e}")))?;
         let mut points: Vec<(f64, f64)> = Vec::new();
         let mut first = true;
