@@ -6,7 +6,6 @@
 
 mod support;
 
-use std::os::unix::process::CommandExt as _;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 use support::Project;
@@ -15,17 +14,19 @@ const LIMIT: Duration = Duration::from_secs(60);
 
 #[test]
 fn a_closed_stderr_keeps_the_exit_code_of_a_refusal() {
+    use std::os::fd::{FromRawFd as _, OwnedFd};
     let p = Project::with(&[("bad.yaml", "name: bad\nstudy: no-such-kind\n")]);
     for args in [&["run", "--root"][..], &["plan", "--root"]] {
+        // Stderr a pipe whose reader is gone: each write fails with EPIPE (std's `eprintln!`
+        // panicked on it, exit 101).
+        let mut fds = [0; 2];
+        // SAFETY: `fds` has room for the two descriptors pipe writes.
+        assert_eq!(unsafe { libc::pipe(fds.as_mut_ptr()) }, 0);
+        // SAFETY: both descriptors were just opened by pipe and are owned here alone.
+        let (reader, writer) = unsafe { (OwnedFd::from_raw_fd(fds[0]), OwnedFd::from_raw_fd(fds[1])) };
+        drop(reader);
         let mut cmd = Command::new(env!("CARGO_BIN_EXE_inerterlab"));
-        cmd.args(args).arg(p.root()).stdout(Stdio::null());
-        // SAFETY: close is async-signal-safe; it closes the child's stderr alone.
-        unsafe {
-            cmd.pre_exec(|| {
-                libc::close(2);
-                Ok(())
-            });
-        }
+        cmd.args(args).arg(p.root()).stdout(Stdio::null()).stderr(Stdio::from(writer));
         let status = cmd.status().unwrap();
         assert_eq!(status.code(), Some(2), "{args:?}: {status:?}");
     }
