@@ -9,7 +9,7 @@
 //! The specs refused before any work (a bump after the run ends, a seed as a design variable
 //! or fractional in `for_each`) are in the malformed corpus, `tests/specs/invalid/`.
 
-mod support;
+use crate::support;
 
 use std::time::Duration;
 use support::Project;

@@ -3,7 +3,7 @@
 //! long, and a profile inside the project. A FIFO, a device, a huge file or a link out of the
 //! project is refused at once with exit 2, by every command that reads it.
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 use std::time::Duration;

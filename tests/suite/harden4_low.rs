@@ -4,7 +4,7 @@
 //!   road's (1e308 m/s printed a null H2 with exit 0), its frequencies rise;
 //! - numbers past floating point are said to be that, not "is the damping zero?".
 
-mod support;
+use crate::support;
 
 use std::process::{Command, Stdio};
 use std::time::Duration;

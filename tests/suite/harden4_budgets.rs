@@ -3,7 +3,7 @@
 //! grid of tasks is, sized from its population times its generation cap (or its pattern
 //! searches' poll cap), and what the cache already holds of it does not count against time.
 
-mod support;
+use crate::support;
 
 use std::time::Duration;
 use support::Project;
