@@ -425,3 +425,43 @@ for_each:
         assert!((num(row, "strut.c") - k * (285.0f64 / 150000.0).sqrt()).abs() <= 1e-2 * num(row, "strut.c"));
     }
 }
+
+/// A variable as `{ bounds, scale }` is accepted; a log scale
+/// on a bound that is not positive, an unknown scale, a missing `bounds` and bad global-search
+/// settings are errors naming the file, line and field (exit 2).
+#[test]
+fn a_design_variable_map_sets_its_scale_and_bad_ones_name_the_field() {
+    let log = PASSIVE.replace("[500, 4000]", "{ bounds: [500, 4000], scale: linear }");
+    let p = Project::with(&[("pareto.yaml", &log)]);
+    let (code, out, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let one = "objectives: [ minimise body_acceleration.rms ]";
+    let cases = [
+        ("[0, 20]", "{ bounds: [0, 20], scale: log }", "a log scale needs a positive lower bound, got 0"),
+        ("[500, 4000]", "{ bounds: [500, 4000], scale: cubic }", "expected `log` or `linear`"),
+        ("[500, 4000]", "{ scale: log }", "missing required key `bounds`"),
+        ("[500, 4000]", "{ bounds: [500, 4000], scael: log }", "unknown key `scael`"),
+        (
+            "nsga2: { population: 8, generations: 3, seed: 1 }",
+            "global_search: { population: 2 }",
+            "whole number >= 5",
+        ),
+        ("nsga2: { population: 8, generations: 3, seed: 1 }", "global_search: {}", "minimises one objective"),
+    ];
+    for (from, to, message) in cases {
+        let p = Project::with(&[("pareto.yaml", &PASSIVE.replacen(from, to, 1))]);
+        let (code, _, err) = p.cli(&["plan"]);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert!(err.contains("experiments/pareto.yaml:") && err.contains(message), "{to}: {err}");
+    }
+    // One objective: the global search without `for_each` is one optimisation.
+    let single = PASSIVE
+        .replace("objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]", one)
+        .replace(
+            "nsga2: { population: 8, generations: 3, seed: 1 }",
+            "global_search: { population: 8, max_generations: 2, starts: 1 }",
+        );
+    let p = Project::with(&[("pareto.yaml", &single)]);
+    let (code, out, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{out}{err}");
+}

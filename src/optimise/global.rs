@@ -168,9 +168,10 @@ struct Simplex {
     done: bool,
     converged: bool,
     /// The points asked for this iteration: reflection, expansion, outside and inside
-    /// contraction (evaluated together, one round), or the shrunk vertices.
+    /// contraction (evaluated together, one round), or the new vertices after the first.
     asked: Vec<Vec<f64>>,
-    shrinking: bool,
+    /// `asked` holds the vertices after the first (the initial simplex's, or a shrink's).
+    new_vertices: bool,
 }
 
 fn clamp_unit(u: Vec<f64>) -> Vec<f64> {
@@ -240,18 +241,17 @@ impl Simplex {
         };
         // Reflection (1), expansion (2), outside (0.5) and inside (-0.5) contraction.
         self.asked = vec![along(1.0), along(2.0), along(0.5), along(-0.5)];
-        self.shrinking = false;
+        self.new_vertices = false;
         self.asked.clone()
     }
 
     /// The step of Nelder-Mead given the evaluations of what [`Simplex::ask`] asked.
     fn tell(&mut self, evaluated: Vec<Evaluation>) {
         let n = self.vertices.len() - 1;
-        if self.shrinking {
-            for (v, e) in self.vertices[1..].iter_mut().zip(evaluated) {
-                v.1 = e;
-            }
-            self.shrinking = false;
+        if self.new_vertices {
+            self.vertices.truncate(1);
+            self.vertices.extend(std::mem::take(&mut self.asked).into_iter().zip(evaluated));
+            self.new_vertices = false;
             return;
         }
         let asked = std::mem::take(&mut self.asked);
@@ -282,10 +282,7 @@ impl Simplex {
                     .iter()
                     .map(|(v, _)| v.iter().zip(&b).map(|(x, y)| y + 0.5 * (x - y)).collect())
                     .collect();
-                for (v, u) in self.vertices[1..].iter_mut().zip(&self.asked) {
-                    v.0 = u.clone();
-                }
-                self.shrinking = true;
+                self.new_vertices = true;
             }
         }
     }
@@ -382,7 +379,7 @@ pub fn minimise<E>(
             }
             let evaluations: Vec<Evaluation> =
                 points.iter().map(|u| s.seen[&bits(&cube.to_box(u))].clone()).collect();
-            s.tell(points, evaluations, settings);
+            s.tell(points, evaluations);
         }
         round += 1;
     }
@@ -418,7 +415,7 @@ impl Search {
                 Phase::Polish => {
                     let mut out = Vec::new();
                     for s in self.simplices.iter_mut().filter(|s| !s.done) {
-                        if s.shrinking {
+                        if s.new_vertices {
                             out.extend(s.asked.iter().cloned());
                         } else {
                             out.extend(s.ask(settings.tolerance, max_polish));
@@ -435,7 +432,7 @@ impl Search {
         }
     }
 
-    fn tell(&mut self, points: Vec<Vec<f64>>, evaluations: Vec<Evaluation>, _settings: &Settings) {
+    fn tell(&mut self, points: Vec<Vec<f64>>, evaluations: Vec<Evaluation>) {
         match self.phase {
             Phase::Sample => {
                 self.population = points.into_iter().zip(evaluations).collect();
@@ -453,17 +450,8 @@ impl Search {
             Phase::Polish => {
                 let mut evaluations = evaluations.into_iter();
                 for s in self.simplices.iter_mut().filter(|s| !s.done) {
-                    let k = if s.shrinking { s.asked.len() } else { 4 };
-                    let mine: Vec<Evaluation> = evaluations.by_ref().take(k).collect();
-                    if s.vertices.iter().any(|v| v.1.objectives.is_empty()) {
-                        // The initial simplex's vertices, evaluated.
-                        for (v, e) in s.vertices.iter_mut().zip(mine) {
-                            v.1 = e;
-                        }
-                        s.shrinking = false;
-                    } else {
-                        s.tell(mine);
-                    }
+                    let k = s.asked.len();
+                    s.tell(evaluations.by_ref().take(k).collect());
                 }
             }
             Phase::Done => {}
@@ -559,16 +547,10 @@ impl Search {
         self.simplices = starts
             .into_iter()
             .map(|(u, e)| {
-                let initial = Simplex::initial(&u);
-                let mut vertices: Vec<(Vec<f64>, Evaluation)> = initial
-                    .iter()
-                    .map(|v| (v.clone(), Evaluation { objectives: Vec::new(), violation: 0.0 }))
-                    .collect();
-                vertices[0].1 = e;
-                // The other vertices are evaluated in the first polish round (`shrinking`
-                // stands for "vertices asked").
-                let asked: Vec<Vec<f64>> = initial;
-                Simplex { vertices, iterations: 0, done: false, converged: false, asked, shrinking: true }
+                // The start is evaluated; the other vertices are, in the first polish round.
+                let asked = Simplex::initial(&u).split_off(1);
+                let vertices = vec![(u, e)];
+                Simplex { vertices, iterations: 0, done: false, converged: false, asked, new_vertices: true }
             })
             .collect();
         self.phase = Phase::Polish;
