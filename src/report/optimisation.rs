@@ -517,7 +517,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let global = o.inputs.get("algorithm").and_then(|a| a.get("global_search"));
     let how = if global.is_some() { "global search" } else { "pattern search" };
     let mut t =
-        data::table(&format!("{base}-optima"), "", &format!("The optimum at each value ({how})"), &h, rows);
+        data::table(&format!("{base}-optima"), "", format!("The optimum at each value ({how})"), &h, rows);
     t.notes.push(match global {
         Some(g) => format!(
             "Each value's optimum by a global search over the box: a Sobol sample of {} designs (a variable \
