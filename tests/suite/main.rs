@@ -24,6 +24,7 @@ mod keys;
 mod networks;
 mod optimisation_study;
 mod optimise;
+mod optimise_global;
 mod pack;
 mod parallel;
 mod physics;
