@@ -861,6 +861,16 @@ impl OptimisationStudy {
                 let grid = 3usize.checked_pow(n as u32).filter(|&g| g <= 81).unwrap_or(1);
                 points.saturating_mul(grid + s.max_iterations.saturating_mul(2 * n * n))
             }
+            // Not the cap (a thousand generations, which no shipped search comes near) but a
+            // generous typical size: the sample, 20 generations a variable, and each polish
+            // at 50 simplex steps a variable of n + 2 points. For the three-variable
+            // strut that is 5,745 a point, against the 3,100 it takes.
+            Algorithm::GlobalSearch(s) => {
+                let population = s.population_for(n);
+                let evolution = population.saturating_mul(1 + 20 * n.max(1));
+                let polish = s.starts.saturating_mul(50 * n.max(1) * (n + 2));
+                points.saturating_mul(evolution + polish)
+            }
         };
         let centre: Vec<f64> = self.variables.iter().map(|v| 0.5 * (v.lower + v.upper)).collect();
         // The centre's simulation whether or not its design is buildable: the cost is the
