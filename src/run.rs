@@ -15,7 +15,7 @@ use crate::plan::{self, frame_of, task_columns, Change, Task, TaskInput, TaskKin
 use crate::results::{SeriesSource, StudyOutput};
 use crate::shard::Shard;
 use crate::spec::{self, SpecError};
-use crate::study::{self, Study};
+use crate::study::{self, Failure, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nalgebra::Complex;
 use polars::prelude::DataFrame;
@@ -454,7 +454,7 @@ fn compute_and_store<'t>(
         }
         match result {
             Computed::Row(row) => {
-                packer.push(task, &row)?;
+                packer.push(task, task_columns(task), &row)?;
                 Ok((task, Computed::Row(row)))
             }
             Computed::Frame(frame) => {
@@ -571,13 +571,9 @@ impl<'c> Packer<'c> {
 
     /// Queues one result; hands the queue on to be stored when it is due. Reports a pack that
     /// could not be stored since the last call.
-    fn push(&self, task: &Task, row: &[f64]) -> Result<(), RunError> {
-        let pending = Pending {
-            key: task.key.clone(),
-            columns: task_columns(task),
-            row: row.to_vec(),
-            meta: plan::EntryParts::of(task),
-        };
+    fn push(&self, task: &Task, columns: &'static [&'static str], row: &[f64]) -> Result<(), RunError> {
+        let pending =
+            Pending { key: task.key.clone(), columns, row: row.to_vec(), meta: plan::EntryParts::of(task) };
         let batch = {
             let mut queue = self.pending.lock().unwrap_or_else(|p| p.into_inner());
             queue.0.push(pending);
@@ -750,21 +746,21 @@ pub fn run_shard(
 /// computed, since a candidate seen again may be in a pack not yet written.
 struct Drive<'c> {
     packer: Packer<'c>,
-    computed: FxHashMap<String, Vec<f64>>,
+    computed: FxHashMap<String, Result<Vec<f64>, Failure>>,
 }
 
 /// One batch of an iterative study (an optimisation's generation): each task read from the
 /// cache (or this drive's own results), or computed in parallel and stored when `compute`
 /// (nothing else of `run` applies: no reports, no index). Each task's one row of values
-/// ([`task_columns`] order), in task order, the same task listed twice computed once; `None`
-/// when `compute` is false and any is not cached (or there is no cache). Every task must be
-/// summary-sized (one row).
+/// ([`task_columns`] order), or its [`Failure`], in task order, the same task listed twice
+/// computed once; `None` when `compute` is false and any is not cached (or there is no
+/// cache). Every task must be summary-sized (one row).
 fn evaluate_batch(
     drive: Option<&mut Drive<'_>>,
     tasks: &[Task],
     compute: bool,
     tally: &mut Tally,
-) -> Result<Option<Vec<Vec<f64>>>, RunError> {
+) -> Result<Option<Vec<Result<Vec<f64>, Failure>>>, RunError> {
     let Some(drive) = drive else { return Ok(None) };
     let cache = drive.packer.cache;
     if let Some(t) = tasks.iter().find(|t| expected_rows(t) != 1) {
@@ -778,14 +774,19 @@ fn evaluate_batch(
     // Read without a frame each (a replay through the cache reads 100,000 of them), on this
     // thread: a generation's hundred lookups cost less than starting one to share them.
     let known = &drive.computed;
-    let mut rows: FxHashMap<&str, Vec<f64>> = FxHashMap::default();
+    let failure_shape = crate::cache::Shape { rows: 1, columns: &Failure::COLUMNS };
+    let mut rows: FxHashMap<&str, Result<Vec<f64>, Failure>> = FxHashMap::default();
     let mut missing = Vec::new();
     for task in unique {
         let found = match known.get(&task.key) {
             Some(row) => Some(row.clone()),
             None => match cache.get_row(&task.key, shape(task)) {
-                Lookup::Hit(row) => Some(row),
-                _ => None,
+                Lookup::Hit(row) => Some(Ok(row)),
+                // Not a result: perhaps the failure this candidate met before.
+                _ => match cache.get_row(&task.key, failure_shape) {
+                    Lookup::Hit(row) => row.first().copied().and_then(Failure::from_code).map(Err),
+                    _ => None,
+                },
             },
         };
         match found {
@@ -797,15 +798,45 @@ fn evaluate_batch(
         return Ok(None);
     }
     tally.reused += rows.len();
-    // Stored as `run` stores them, summary-sized results in packs, the rest loose.
-    let computed = compute_and_store(cache, &missing, None, None, &drive.packer)?;
+    let computed = compute_candidates(&missing, &drive.packer)?;
     tally.computed += computed.len();
-    for (task, result) in computed {
-        let row = result.into_row(task_columns(task)).map_err(|m| compute_error(task, m))?;
-        drive.computed.insert(task.key.clone(), row);
+    for (task, outcome) in computed {
+        drive.computed.insert(task.key.clone(), outcome);
     }
     let row = |t: &Task| rows.get(t.key.as_str()).or_else(|| drive.computed.get(&t.key)).cloned();
     Ok(Some(tasks.iter().filter_map(row).collect()))
+}
+
+/// Computes the candidates of an iterative batch not cached, each stored in a pack: its row,
+/// or, where its model fails (an unstable network, a solver that gives up, a non-finite
+/// metric), that [`Failure`] as a one-value entry. A failed candidate is the search's
+/// infeasible design, not the run's error.
+fn compute_candidates<'t>(
+    missing: &[&'t Task],
+    packer: &Packer<'_>,
+) -> Result<Vec<(&'t Task, Result<Vec<f64>, Failure>)>, RunError> {
+    parallel_map(missing, |&task| {
+        if stop_requested() {
+            return Err(RunError::Interrupted { computed: 0 });
+        }
+        let names = task_columns(task);
+        let outcome = match &*task.input {
+            TaskInput::Linear(m) => m.compute().map_err(|e| match e {
+                crate::model::linear::LinearError::NotStable { .. } => Failure::Unstable,
+                _ => Failure::Solver,
+            }),
+            _ => compute_result(task).and_then(|r| r.into_row(names)).map_err(|_| Failure::Solver),
+        };
+        let outcome = match outcome {
+            Ok(row) if crate::cache::first_non_finite_row(names, &row).is_some() => Err(Failure::NonFinite),
+            other => other,
+        };
+        match &outcome {
+            Ok(row) => packer.push(task, names, row)?,
+            Err(failure) => packer.push(task, &Failure::COLUMNS, &[failure.code()])?,
+        }
+        Ok((task, outcome))
+    })
 }
 
 /// Runs the iterative studies (optimisations) of `studies` through [`evaluate_batch`], so that

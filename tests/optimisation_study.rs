@@ -134,7 +134,7 @@ algorithm: { pattern_search: { tolerance: 0.01, max_iterations: 30 } }
     let rows: Vec<Vec<&str>> = out.lines().skip(1).map(|l| l.split(',').collect()).collect();
     assert_eq!(
         out.lines().next().unwrap(),
-        "study,configuration,vehicle.suspension_stiffness,vehicle.suspension_damping,body_acceleration.rms"
+        "study,configuration,vehicle.suspension_stiffness,vehicle.suspension_damping,body_acceleration.rms,violation,feasible"
     );
     assert_eq!(rows.len(), 2);
     // Each optimum is no worse than every evaluation at its stiffness.
@@ -270,7 +270,7 @@ algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }
     let p = Project::with(&[("j1.yaml", spec)]);
     p.run_ok();
     let out = csv(&p, &["results", "j1"]);
-    assert_eq!(out.lines().next().unwrap(), "study,configuration,strut.k,strut.c,h2.J1");
+    assert_eq!(out.lines().next().unwrap(), "study,configuration,strut.k,strut.c,h2.J1,violation,feasible");
     let j1 = |k: f64, c: f64| {
         let strut = Strut::new(Element::Parallel(vec![
             Strut::new(Element::Spring(k)),
@@ -310,4 +310,101 @@ algorithm: { pattern_search: { tolerance: 0.0001, max_iterations: 100 } }
         assert_eq!(code, 2, "{body}: {err}");
         assert!(err.contains("experiments/j1.yaml:") && err.contains(message), "{body}: {err}");
     }
+}
+
+/// A series layout whose inertance may be 0 (`strut.b: [0, 1000]`): with b = 0 the branch
+/// carries no force and the body's mode does not decay (an infinite H2 norm). The search starts
+/// from its configuration, b = 0, so at least that candidate is unstable: it is infeasible, the
+/// study completes, says how many were unstable, and a rerun (from the cache) says the same.
+const UNSTABLE: &str = "name: unstable
+study: optimisation
+vehicle: table3
+configuration:
+  strut:
+    parallel:
+      - { spring: 22000 }
+      - series: [ { damper: 1500, name: c }, { inerter: 0, name: b } ]
+variables:
+  strut.b: [0, 1000]
+  strut.c: [500, 8000]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: { nsga2: { population: 20, generations: 10, seed: 1 } }
+";
+
+#[test]
+fn unstable_candidates_are_infeasible_counted_and_the_study_completes() {
+    let p = Project::with(&[("unstable.yaml", UNSTABLE)]);
+    p.run_ok();
+    let all = csv(&p, &["results", "unstable", "--all"]);
+    let header: Vec<&str> = all.lines().next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = all.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let unstable = rows.iter().filter(|r| r[at("strut.b")] == "0").count();
+    assert!(unstable >= 1, "the configuration (b = 0) is among the candidates: {all}");
+    // Every b = 0 candidate is infeasible with no measure; every other one has its J1.
+    for r in &rows {
+        let zero = r[at("strut.b")] == "0";
+        assert_eq!(r[at("feasible")] == "0", zero, "{r:?}");
+        assert_eq!(r[at("h2.J1")].is_empty(), zero, "{r:?}");
+    }
+    let (_, json, _) = p.cli(&["results", "unstable", "--format", "json"]);
+    let distinct: std::collections::BTreeSet<&str> =
+        rows.iter().filter(|r| r[at("strut.b")] == "0").map(|r| r[at("strut.c")]).collect();
+    assert!(!distinct.is_empty(), "{json}");
+    let html = std::fs::read_to_string(p.path("reports/unstable.html")).unwrap();
+    let said = format!("of {} candidates unstable", rows.len());
+    assert!(html.contains(&said), "the report counts the unstable candidates ({said})");
+    // From the cache the same failures replay: nothing is computed again, the same rows.
+    let again = p.run_ok();
+    assert!(again.contains("computed 0,"), "{again}");
+    assert_eq!(csv(&p, &["results", "unstable", "--all"]), all);
+}
+
+#[test]
+fn a_study_whose_every_candidate_fails_is_an_error_naming_why() {
+    // No damper at all (a spring beside an inerter, on an undamped tyre): no mode decays,
+    // whatever k and b are.
+    let spec = "name: undamped
+study: optimisation
+vehicle: table3
+configuration:
+  strut: { parallel: [ { spring: 22000, name: k }, { inerter: 10, name: b } ] }
+variables:
+  strut.k: [10000, 50000]
+  strut.b: [1, 100]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: { nsga2: { population: 8, generations: 2, seed: 1 } }
+";
+    let p = Project::with(&[("undamped.yaml", spec)]);
+    let (code, out, err) = p.cli(&["run"]);
+    assert_ne!(code, 0, "{out}{err}");
+    assert!(err.contains("every one of the 24 candidates failed: 24 unstable"), "{err}");
+}
+
+/// A search cut short by its generation cap while its front still grows says so: `results`
+/// carries `converged` 0 on every row of its front, and the report a "Not converged" warning.
+#[test]
+fn a_front_stopped_at_its_cap_is_marked_not_converged() {
+    let p = Project::with(&[("pareto.yaml", PASSIVE)]);
+    p.run_ok();
+    let front = csv(&p, &["results", "pareto"]);
+    let header: Vec<&str> = front.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "converged").expect("a converged column");
+    assert!(front.lines().skip(1).all(|l| l.split(',').nth(at) == Some("0")), "{front}");
+    let html = std::fs::read_to_string(p.path("reports/pareto.html")).unwrap();
+    assert!(html.contains("Not converged: the search reached its cap of 3 generations"), "no warning");
+    // The configuration (generation 0, candidate 0: the search starts from it) is matched or
+    // dominated by a member of the front.
+    let all = csv(&p, &["results", "pareto", "--all"]);
+    let numbers = |line: &str, skip: usize| -> Vec<f64> {
+        line.split(',').skip(skip).take(5).map(|c| c.parse().unwrap()).collect()
+    };
+    let config = numbers(all.lines().nth(1).unwrap(), 3);
+    assert_eq!(config[..2], [6.0, 1500.0], "{all}");
+    assert!(config[4] <= 0.12, "the configuration is feasible: {all}");
+    let members: Vec<Vec<f64>> = front.lines().skip(1).map(|l| numbers(l, 2)).collect();
+    assert!(
+        members.iter().any(|m| m[2] <= config[2] && m[3] <= config[3]),
+        "the configuration {config:?} is beaten by nothing on the front {members:?}"
+    );
 }

@@ -321,3 +321,65 @@ fn efficient_non_dominated_sort_gives_the_counting_sorts_fronts() {
         assert_eq!(fronts(&refs), fronts_by_counting(&refs), "round {round}: {population:?}");
     }
 }
+
+/// ZDT1 (30 variables) stopped by its generation cap long before its front settles: the run
+/// says it did not converge. The same problem on 2 variables settles well inside 250
+/// generations: the run stops on its own, before the cap, and says it converged.
+#[test]
+fn a_front_stopped_by_its_cap_while_growing_is_not_converged() {
+    let stop = Some(nsga2::Stagnation { tolerance: 1e-3, window: 10 });
+    let vars = vec![Variable::real(0.0, 1.0); 30];
+    let capped = Settings { stagnation: stop, ..Settings::new(40, 15, 1) };
+    let h = solve(&vars, &capped, |x| zdt(x, true));
+    assert_eq!(h.batches.len(), 16, "ran to its cap");
+    let gain = *h.gains.last().unwrap();
+    eprintln!("ZDT1 capped at 15 generations: last 10-generation gain {gain:.4}");
+    assert!(gain > 1e-3, "still growing: {gain}");
+    assert_eq!(h.converged, Some(false));
+    // Without a stop rule a run makes no claim.
+    assert_eq!(solve(&vars, &Settings::new(40, 15, 1), |x| zdt(x, true)).converged, None);
+
+    let small = vec![Variable::real(0.0, 1.0); 2];
+    let settled = Settings { stagnation: stop, ..Settings::new(40, 250, 1) };
+    let h = solve(&small, &settled, |x| zdt(x, true));
+    let generations = h.batches.len() - 1;
+    eprintln!(
+        "ZDT1 on 2 variables: stopped at generation {generations}, gain {:.2e}",
+        h.gains.last().unwrap()
+    );
+    assert!(generations < 250, "stopped before its cap: {generations}");
+    assert_eq!(h.converged, Some(true));
+    assert!(*h.gains.last().unwrap() < 1e-3);
+    // And its front is near the true one (hypervolume 2/3 at (1, 1)).
+    let hv = hypervolume(&front_objectives(&h), &[1.0, 1.0]);
+    assert!(hv > 0.64, "{hv}");
+}
+
+/// Seeded designs on ZDT1's true front (g = 1), with a search too short to reach that front
+/// from random starts: each seed is matched or dominated by a member of the final front, so
+/// the front is never worse than a design it started from. Without the seeds the short
+/// search's front is dominated by them (checked too: the test can fail).
+#[test]
+fn every_seeded_design_is_matched_or_dominated_by_the_front() {
+    let vars = vec![Variable::real(0.0, 1.0); 30];
+    let on_front = |f1: f64| {
+        let mut x = vec![0.0; 30];
+        x[0] = f1;
+        x
+    };
+    let seeds: Vec<Vec<f64>> = [0.05, 0.3, 0.8].iter().map(|&f| on_front(f)).collect();
+    let seeded = Settings { seeds: seeds.clone(), ..Settings::new(20, 5, 3) };
+    let h = solve(&vars, &seeded, |x| zdt(x, true));
+    assert_eq!(h.seeded, 3);
+    let front = front_objectives(&h);
+    let weakly = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x <= y);
+    for s in &seeds {
+        let target = zdt(s, true).objectives;
+        assert!(front.iter().any(|m| weakly(m, &target)), "seed {target:?} beaten by nothing in {front:?}");
+    }
+    let unseeded = front_objectives(&solve(&vars, &Settings::new(20, 5, 3), |x| zdt(x, true)));
+    assert!(
+        seeds.iter().all(|s| !unseeded.iter().any(|m| weakly(m, &zdt(s, true).objectives))),
+        "the short search reaches the true front by itself: the test shows nothing"
+    );
+}

@@ -87,3 +87,34 @@ pub fn first_at(front: &[(f64, f64)], y: f64) -> Option<f64> {
     let (p, q) = (front[i - 1], front[i]);
     Some(p.0 + (q.0 - p.0) * (y - p.1) / (q.1 - p.1))
 }
+
+/// How much front `new` gained on front `old` (points minimised in every coordinate), relative:
+/// (HV(new) - HV(old)) / HV(new), both on their common scale (each objective mapped to [0, 1]
+/// over the points of both, reference point 1.1 in each), so neither the objectives' units
+/// nor a later front's reach change it. 0 for the same front, 1 from nothing; infinite when
+/// `new` is empty (no feasible design yet: the search has not converged).
+pub fn relative_gain(old: &[Vec<f64>], new: &[Vec<f64>]) -> f64 {
+    let Some(m) = new.first().map(Vec::len) else { return f64::INFINITY };
+    let both = || old.iter().chain(new);
+    let span: Vec<(f64, f64)> = (0..m)
+        .map(|k| both().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[k]), hi.max(p[k]))))
+        .collect();
+    let scaled = |points: &[Vec<f64>]| -> Vec<Vec<f64>> {
+        points
+            .iter()
+            .map(|p| {
+                p.iter()
+                    .zip(&span)
+                    .map(|(v, &(lo, hi))| if hi > lo { (v - lo) / (hi - lo) } else { 0.0 })
+                    .collect()
+            })
+            .collect()
+    };
+    let reference = vec![1.1; m];
+    let (before, after) = (hypervolume(&scaled(old), &reference), hypervolume(&scaled(new), &reference));
+    if after > 0.0 {
+        (after - before) / after
+    } else {
+        f64::INFINITY
+    }
+}

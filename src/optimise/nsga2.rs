@@ -12,6 +12,13 @@
 //! - elitist survival: parents and offspring together (2N), filled front by front, the last
 //!   front cut by crowding distance.
 //!
+//! Two additions to Deb's algorithm, both off in [`Settings::new`]: the initial population
+//! may start from given designs ([`Settings::seeds`], the rest drawn at random), and the run
+//! may stop once its front has stopped growing ([`Stagnation`]): the hypervolume of the
+//! population's feasible first front, set against the front `window` generations before on
+//! their common scale, rose by less than `tolerance` (relative). Where the run reaches
+//! `generations` first, [`History::converged`] says whether it was still rising.
+//!
 //! Whole-number variables are varied as reals and rounded to the nearest whole number inside
 //! their bounds before evaluation (the candidate that is evaluated is the one that is kept).
 //! Each generation's offspring are evaluated as one batch by the caller.
@@ -31,9 +38,41 @@ pub struct Settings {
     /// Per variable; `None` is 1 / (number of variables).
     pub mutation_probability: Option<f64>,
     pub mutation_eta: f64,
+    /// Designs the initial population starts from (repaired into the bounds, each once, at
+    /// most `population`); the rest is drawn at random.
+    pub seeds: Vec<Vec<f64>>,
+    /// When to stop before `generations`; `None`: run them all.
+    pub stagnation: Option<Stagnation>,
+}
+
+/// The generation cap of [`Settings::sized`].
+pub const DEFAULT_GENERATIONS: usize = 200;
+/// The relative hypervolume gain below which [`Settings::sized`] stops.
+pub const DEFAULT_TOLERANCE: f64 = 1e-3;
+/// The generations [`Settings::sized`] measures that gain over.
+pub const DEFAULT_WINDOW: usize = 10;
+
+/// The stop on a front that no longer grows: the relative hypervolume gain over `window`
+/// generations ([`super::hypervolume::relative_gain`]) below `tolerance`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stagnation {
+    pub tolerance: f64,
+    pub window: usize,
 }
 
 impl Settings {
+    /// Sized from the number of variables `n` where the spec does not say: a population of
+    /// 10 n rounded up to a multiple of 4, at least 20 (Deb's tournaments take four at a time);
+    /// at most [`DEFAULT_GENERATIONS`] generations, stopping once the front's hypervolume
+    /// gained less than [`DEFAULT_TOLERANCE`] over [`DEFAULT_WINDOW`] generations.
+    pub fn sized(n: usize, seed: u64) -> Settings {
+        let population = (10 * n).max(20).div_ceil(4) * 4;
+        Settings {
+            stagnation: Some(Stagnation { tolerance: DEFAULT_TOLERANCE, window: DEFAULT_WINDOW }),
+            ..Settings::new(population, DEFAULT_GENERATIONS, seed)
+        }
+    }
+
     pub fn new(population: usize, generations: usize, seed: u64) -> Settings {
         Settings {
             population,
@@ -43,6 +82,8 @@ impl Settings {
             crossover_eta: 20.0,
             mutation_probability: None,
             mutation_eta: 20.0,
+            seeds: Vec::new(),
+            stagnation: None,
         }
     }
 }
@@ -61,6 +102,14 @@ pub struct History {
     pub batches: Vec<Vec<Candidate>>,
     /// The population after survival in generation g, as (batch, index) into `batches`.
     pub populations: Vec<Vec<(usize, usize)>>,
+    /// Per generation: the relative hypervolume gain of its feasible front over the front
+    /// `window` generations before (NaN for the first `window`; without [`Stagnation`], empty).
+    pub gains: Vec<f64>,
+    /// With [`Stagnation`]: whether the last gain is below its tolerance (the front stopped
+    /// growing); false for a run that reached `generations` while its front still grew.
+    pub converged: Option<bool>,
+    /// The first `seeded` candidates of batch 0 are [`Settings::seeds`].
+    pub seeded: usize,
 }
 
 impl History {
@@ -69,9 +118,13 @@ impl History {
     }
 
     /// The final population's first front (constraint domination), each design once, in
-    /// population order: the Pareto set the run found.
+    /// population order: the Pareto set the run found. The seeded designs are set beside the
+    /// population, so a seed that crowding dropped still stands on the front unless a member
+    /// dominates it: no front is worse than a design it started from.
     pub fn front(&self) -> Vec<(usize, usize)> {
-        let Some(last) = self.populations.last() else { return Vec::new() };
+        let Some(population) = self.populations.last() else { return Vec::new() };
+        let mut last = population.clone();
+        last.extend((0..self.seeded).map(|i| (0, i)).filter(|at| !population.contains(at)));
         let evaluations: Vec<Evaluation> =
             last.iter().map(|&at| self.candidate(at).evaluation.clone()).collect();
         let mut out: Vec<(usize, usize)> = Vec::new();
@@ -114,16 +167,31 @@ pub fn run<E>(
     let n = settings.population;
     let mut rng = Random::new(settings.seed);
     let pm = settings.mutation_probability.unwrap_or(1.0 / variables.len() as f64);
-    let initial: Vec<Vec<f64>> =
-        (0..n).map(|_| variables.iter().map(|v| v.repair(rng.between(v.lower, v.upper))).collect()).collect();
-    let mut history = History { batches: Vec::new(), populations: Vec::new() };
+    let mut initial: Vec<Vec<f64>> = Vec::with_capacity(n);
+    for seed in &settings.seeds {
+        let x: Vec<f64> = variables.iter().zip(seed).map(|(v, &x)| v.repair(x)).collect();
+        if x.len() == variables.len() && initial.len() < n && !initial.contains(&x) {
+            initial.push(x);
+        }
+    }
+    let seeded = initial.len();
+    while initial.len() < n {
+        initial.push(variables.iter().map(|v| v.repair(rng.between(v.lower, v.upper))).collect());
+    }
+    let mut history =
+        History { batches: Vec::new(), populations: Vec::new(), gains: Vec::new(), converged: None, seeded };
     let evaluated = evaluate(0, &initial)?;
     history.batches.push(zip_batch(initial, evaluated));
     // The initial population is ranked for the first tournament (Deb 2002, Sec. III-C).
     let mut population: Vec<(usize, usize)> = (0..n).map(|i| (0, i)).collect();
     let mut crowding = crowding_of(&history, &population);
     history.populations.push(population.clone());
+    let mut gains = Gains::new(settings.stagnation);
+    gains.push(&history, &population);
     for generation in 1..=settings.generations {
+        if gains.stagnated() {
+            break;
+        }
         let mut offspring: Vec<Vec<f64>> = Vec::with_capacity(n + 3);
         for _ in 0..2 {
             let order = permutation(&mut rng, n);
@@ -157,8 +225,48 @@ pub fn run<E>(
         population = survivors(&history, &union, n);
         crowding = crowding_of(&history, &population);
         history.populations.push(population.clone());
+        gains.push(&history, &population);
     }
+    history.converged = settings.stagnation.map(|_| gains.stagnated());
+    history.gains = gains.gains;
     Ok(history)
+}
+
+/// The front of each generation so far and its relative hypervolume gain over the front
+/// `window` generations before.
+struct Gains {
+    stagnation: Option<Stagnation>,
+    fronts: Vec<Vec<Vec<f64>>>,
+    gains: Vec<f64>,
+}
+
+impl Gains {
+    fn new(stagnation: Option<Stagnation>) -> Gains {
+        Gains { stagnation, fronts: Vec::new(), gains: Vec::new() }
+    }
+
+    fn push(&mut self, history: &History, population: &[(usize, usize)]) {
+        let Some(Stagnation { window, .. }) = self.stagnation else { return };
+        let feasible: Vec<&Evaluation> =
+            population.iter().map(|&at| &history.candidate(at).evaluation).filter(|e| e.feasible()).collect();
+        let front: Vec<Vec<f64>> = fronts(&feasible)
+            .first()
+            .map_or_else(Vec::new, |f| f.iter().map(|&i| feasible[i].objectives.clone()).collect());
+        let gain = match self.fronts.len().checked_sub(window) {
+            Some(then) if window > 0 => super::hypervolume::relative_gain(&self.fronts[then], &front),
+            _ => f64::NAN,
+        };
+        self.fronts.push(front);
+        self.gains.push(gain);
+    }
+
+    /// The last gain is known and below the tolerance.
+    fn stagnated(&self) -> bool {
+        match (self.stagnation, self.gains.last()) {
+            (Some(s), Some(&g)) => g < s.tolerance,
+            _ => false,
+        }
+    }
 }
 
 fn zip_batch(xs: Vec<Vec<f64>>, evaluations: Vec<Evaluation>) -> Vec<Candidate> {

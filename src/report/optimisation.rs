@@ -37,6 +37,19 @@ fn objectives(o: &StudyOutput) -> Vec<(String, bool)> {
         .collect()
 }
 
+/// The designs an NSGA-II search started from (`inputs.convergence.seeded`).
+fn seeded(o: &StudyOutput) -> Vec<String> {
+    let list =
+        o.inputs.pointer("/convergence/seeded").and_then(|v| v.as_array()).cloned().unwrap_or_default();
+    list.iter().filter_map(|v| v.as_str().map(String::from)).collect()
+}
+
+/// Whether an NSGA-II front stopped growing before its generation cap; a study that does not
+/// say (run before the stop existed) counts as not converged.
+fn converged(o: &StudyOutput) -> bool {
+    o.inputs.pointer("/convergence/converged").and_then(|v| v.as_bool()).unwrap_or(false)
+}
+
 fn variables(o: &StudyOutput) -> Vec<String> {
     o.inputs
         .get("variables")
@@ -199,6 +212,10 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let all = series(o, ALL_EVALUATIONS)?;
     let hv = series(o, HYPERVOLUME)?;
     let feasible = col(o, all, "feasible")?;
+    // Feasibility is a column only where a design fails it; convergence is said above the section.
+    let front_feasible = col(o, front, "feasible").unwrap_or_default();
+    let none_feasible = !front_feasible.is_empty() && front_feasible.iter().all(|&f| f != 1.0);
+    let some_infeasible = front_feasible.iter().any(|&f| f != 1.0);
     let mut figures = Vec::new();
     let designs: Vec<&Series> = o.series.iter().filter(|s| s.frame.column("time").is_ok()).collect();
     let reference_objectives: Vec<(String, Vec<f64>)> = designs
@@ -235,7 +252,11 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
                 reference_objectives.iter().map(|(l, v)| (l.clone(), (v[a] * sa, v[b] * sb))).collect();
             let id = format!("{base}-front-{}", a * metric_names.len() + b);
             let svg = front_svg(&id, &xa, &yb, &cloud, &infeasible, &pts, &refs)?;
-            let caption = format!("Pareto front: {} against {}", yb, xa);
+            let caption = if none_feasible {
+                format!("Infeasible: no design meets the constraints; the least violating designs, {} against {} (not a Pareto front)", yb, xa)
+            } else {
+                format!("Pareto front: {} against {}", yb, xa)
+            };
             let notes = vec![format!(
                 "{} evaluations: {} feasible, {} infeasible (not all inside the axes; one dot is drawn for all that fall within two pixels); {} designs on the front.",
                 feasible.len(),
@@ -273,7 +294,20 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         chart.to_svg()?,
         Vec::new(),
     );
-    fig.notes.push("Each objective scaled to [0, 1] over every feasible evaluation of the run (0 the best seen); reference point 1.1 in each. It levels off as the front converges.".into());
+    fig.notes.push("Each objective scaled to [0, 1] over every feasible evaluation of the run (0 the best seen); reference point 1.1 in each.".into());
+    if let Some(c) = o.inputs.get("convergence") {
+        let run = c.get("generations").and_then(|v| v.as_u64()).unwrap_or(0);
+        let cap = c.get("generation_cap").and_then(|v| v.as_u64()).unwrap_or(0);
+        let gain = c.get("hypervolume_gain").and_then(|v| v.as_f64());
+        let window = o.inputs.pointer("/algorithm/nsga2/window").and_then(|v| v.as_u64()).unwrap_or(0);
+        let gained = gain
+            .map_or_else(|| "no feasible front to measure".to_string(), |g| format!("{:.3} %", 100.0 * g));
+        fig.notes.push(if converged(o) {
+            format!("Converged: the search stopped at generation {run} of at most {cap}, its front's hypervolume having gained {gained} over the last {window} generations (each pair of fronts on their own common scale).")
+        } else {
+            format!("Not converged: the search reached its cap of {cap} generations with its front's hypervolume still gaining ({gained} over the last {window} generations).")
+        });
+    }
     figures.push(fig);
     // Step responses of the extremes and the knee, beside the paper's designs.
     if !designs.is_empty() {
@@ -319,16 +353,17 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let mut extra: Vec<String> = Vec::new();
     for name in front.frame.get_column_names() {
         let name = name.as_str();
-        if name != "study" && name != "configuration" && !vars.iter().any(|v| v == name) {
+        let bookkeeping =
+            name == "converged" || (!some_infeasible && (name == "feasible" || name == "violation"));
+        if name != "study" && name != "configuration" && !vars.iter().any(|v| v == name) && !bookkeeping {
             extra.push(name.to_string());
         }
     }
-    header.extend(extra.iter().map(|m| {
-        if m == "flywheel.buildable" {
-            "Buildable".to_string()
-        } else {
-            metric_axis(m).0
-        }
+    header.extend(extra.iter().map(|m| match m.as_str() {
+        "flywheel.buildable" => "Buildable".to_string(),
+        "feasible" => "Meets the constraints".to_string(),
+        "violation" => "Constraint violation".to_string(),
+        _ => metric_axis(m).0,
     }));
     let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, front, v)).collect::<Result<_, _>>()?;
     let extra_cols: Vec<Vec<f64>> = extra.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;
@@ -337,8 +372,14 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             let mut row: Vec<String> =
                 vars.iter().zip(&var_cols).map(|(v, c)| data::input_display(v, c[i])).collect();
             for (m, c) in extra.iter().zip(&extra_cols) {
-                row.push(if m == "flywheel.buildable" {
+                row.push(if m == "flywheel.buildable" || m == "feasible" {
                     (if c[i] == 1.0 { "yes" } else { "no" }).to_string()
+                } else if m == "violation" {
+                    if c[i].is_finite() {
+                        format!("{:.4}", c[i])
+                    } else {
+                        "-".into()
+                    }
                 } else {
                     let (_, scale, decimals) = metric_axis(m);
                     if c[i].is_finite() {
@@ -355,7 +396,11 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let front_table = data::table(
         &format!("{base}-front"),
         "",
-        format!("The Pareto set: {} designs, sorted by the first objective", rows.len()),
+        if none_feasible {
+            format!("Infeasible: no design meets the constraints; the {} least violating, sorted by the first objective (not a Pareto set)", rows.len())
+        } else {
+            format!("The Pareto set: {} designs, sorted by the first objective", rows.len())
+        },
         &header_refs,
         rows,
     );
@@ -397,12 +442,35 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
                     })
                 })
                 .count();
-            words.push(format!(
-                "{beating} of the {n} front designs are at least as good as the {label} ({} {}, {} {}) in every objective{}.",
-                fixed(v[0] * s0, d0), crate::quantity::metric(m0).map_or("", |q| q.unit),
-                fixed(v[1] * s1, d1), crate::quantity::metric(m1).map_or("", |q| q.unit),
-                if beating == 0 { ": none improves on it in both, so within these bounds and constraints it lies on or beyond the front" } else { "" }
-            ));
+            // Front designs the reference dominates (no worse in every objective, better in one).
+            let as_minimised = |k: usize, x: f64| minimised(objs[k].1, x);
+            let dominated = (0..n)
+                .filter(|&i| {
+                    let mine: Vec<f64> =
+                        (0..metric_names.len()).map(|k| as_minimised(k, front_values[k][i])).collect();
+                    let theirs: Vec<f64> = (0..metric_names.len()).map(|k| as_minimised(k, v[k])).collect();
+                    crate::optimise::dominates(&theirs, &mine)
+                })
+                .count();
+            let seeded = seeded(o).iter().any(|s| s == label);
+            let at = format!(
+                "({} {}, {} {})",
+                fixed(v[0] * s0, d0),
+                crate::quantity::metric(m0).map_or("", |q| q.unit),
+                fixed(v[1] * s1, d1),
+                crate::quantity::metric(m1).map_or("", |q| q.unit),
+            );
+            if dominated > 0 {
+                words.push(format!(
+                    "Search failure: the {label} {at} dominates {dominated} of the {n} front designs{}. A design that another beats in every objective is not Pareto-optimal, so these {dominated} show where the search fell short, not what the model can do.",
+                    if seeded { ", though the search started from it" } else { " (it is not a point of this study's variables, so the box may also exclude it)" }
+                ));
+            } else {
+                words.push(format!(
+                    "{beating} of the {n} front designs are at least as good as the {label} {at} in every objective{}.",
+                    if beating == 0 { ": none improves on it in both, and none is dominated by it" } else { "" }
+                ));
+            }
         }
     }
     if !ref_rows.is_empty() {
@@ -576,6 +644,45 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     };
     let baseline = &fronts[0];
     let change = |v: f64, base: f64| format!("{:+.1} %", 100.0 * (v - base) / base.abs());
+    // Verdicts only between fronts that converged: a front still growing at its cap says
+    // nothing about its model yet.
+    let done: Vec<bool> = members.iter().map(|o| converged(o)).collect();
+    let mut warnings = Vec::new();
+    let unfinished: Vec<&str> =
+        members.iter().zip(&done).filter(|(_, d)| !**d).map(|(o, _)| o.name.as_str()).collect();
+    if !unfinished.is_empty() {
+        warnings.push(format!(
+            "Not converged: {}. A front still growing at its generation cap is drawn and tabled, but no verdict is printed for or against it.",
+            unfinished.join(", ")
+        ));
+    }
+    // Every feasible design each study evaluated, as minimised objectives.
+    let evaluated: Vec<Vec<Vec<f64>>> = members
+        .iter()
+        .map(|o| {
+            let all = series(o, ALL_EVALUATIONS)?;
+            let feasible = col(o, all, "feasible")?;
+            let (a, b) = (col(o, all, &objs[0].0)?, col(o, all, &objs[1].0)?);
+            Ok((0..feasible.len())
+                .filter(|&i| feasible[i] == 1.0 && a[i].is_finite() && b[i].is_finite())
+                .map(|i| vec![minimised(objs[0].1, a[i]), minimised(objs[1].1, b[i])])
+                .collect())
+        })
+        .collect::<Result<_, ReportError>>()?;
+    for (j, (o, f)) in members.iter().zip(&fronts).enumerate() {
+        for (i, other) in members.iter().enumerate().filter(|&(i, _)| i != j) {
+            let beaten = f
+                .iter()
+                .filter(|p| evaluated[i].iter().any(|q| crate::optimise::dominates(q, &[p.0, p.1])))
+                .count();
+            if beaten > 0 {
+                warnings.push(format!(
+                    "Search failure: {beaten} of the {} designs on the front of {} are dominated by designs that the search of {} evaluated. A front member another design beats in every objective is not Pareto-optimal: unless the box of {} excludes those designs, its search fell short there, and the comparison below understates it.",
+                    f.len(), o.name, other.name, o.name
+                ));
+            }
+        }
+    }
     let mut header = vec!["Study".to_string(), "Designs on the front".into()];
     header.push(format!("Best {a0}"));
     header.push(format!("Best {a1}"));
@@ -584,13 +691,14 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     }
     header.push("Hypervolume (common scale)".into());
     let mut rows = Vec::new();
-    for ((o, f), hv) in members.iter().zip(&fronts).zip(&hypervolumes) {
+    for (((o, f), hv), &finished) in members.iter().zip(&fronts).zip(&hypervolumes).zip(&done) {
         let best0 = f.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         let best1 = f.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-        let mut row = vec![o.name.clone(), f.len().to_string(), shown(0, best0), shown(1, best1)];
+        let label = if finished { o.name.clone() } else { format!("{} (not converged)", o.name) };
+        let mut row = vec![label, f.len().to_string(), shown(0, best0), shown(1, best1)];
         for y in &levels {
             row.push(match (first_at(f, *y), first_at(baseline, *y)) {
-                (Some(v), Some(base)) if !std::ptr::eq(f, baseline) => {
+                (Some(v), Some(base)) if !std::ptr::eq(f, baseline) && finished && done[0] => {
                     format!("{} ({})", shown(0, v), change(v, base))
                 }
                 (Some(v), _) => shown(0, v),
@@ -619,12 +727,19 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     if let Some(&y) = levels.get(1) {
         let base = first_at(baseline, y);
         let mut parts = Vec::new();
-        for (o, f) in members.iter().zip(&fronts).skip(1) {
+        for ((o, f), _) in members.iter().zip(&fronts).zip(&done).skip(1).filter(|(_, d)| **d) {
             if let (Some(v), Some(b)) = (first_at(f, y), base) {
                 parts.push(format!("{} {} {} ({})", o.name, shown(0, v), unit(0), change(v, b)));
             }
         }
-        if let Some(b) = base {
+        if !done[0] {
+            words.push(format!(
+                "{} did not converge, and the others are measured against it, so no change is printed.",
+                members[0].name
+            ));
+        } else if parts.is_empty() {
+            words.push("No other front converged, so none is measured against the first.".to_string());
+        } else if let Some(b) = base {
             words.push(format!(
                 "At the same {n1} of {} {} (the middle of the range every front reaches), {} reaches {n0} {} {}; {}.",
                 shown(1, y),
@@ -638,11 +753,16 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     } else {
         words.push(format!("The fronts reach no common {n1}, so they are compared by hypervolume only."));
     }
-    let best = (0..members.len()).max_by(|&i, &j| hypervolumes[i].total_cmp(&hypervolumes[j])).unwrap_or(0);
-    words.push(format!(
-        "By hypervolume on the common scale {} dominates the most ({:.4}, against {:.4} for {}).",
-        members[best].name, hypervolumes[best], hypervolumes[0], members[0].name
-    ));
+    let finished: Vec<usize> = (0..members.len()).filter(|&i| done[i]).collect();
+    if let (Some(&best), true) =
+        (finished.iter().max_by(|&&i, &&j| hypervolumes[i].total_cmp(&hypervolumes[j])), finished.len() >= 2)
+    {
+        let other = finished.iter().copied().find(|&i| i != best).unwrap_or(best);
+        words.push(format!(
+            "Among the converged fronts, by hypervolume on the common scale {} dominates the most ({:.4}, against {:.4} for {}).",
+            members[best].name, hypervolumes[best], hypervolumes[other], members[other].name
+        ));
+    }
     let chart = Chart {
         id: id.clone(),
         x_label: a0.clone(),
@@ -677,8 +797,8 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
         kind: "comparison".into(),
         spec_file: String::new(),
         note: Some(words.join(" ")),
-        warnings: Vec::new(),
-        warnings_open: true,
+        warnings_open: warnings.len() <= 3,
+        warnings,
         inputs: data::table("", "", "", &[], Vec::new()),
         figures: vec![figure],
         tables: vec![table],

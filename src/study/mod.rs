@@ -132,9 +132,58 @@ impl<T: std::any::Any> AsAny for T {
 }
 
 /// What an iterative kind asks of its caller: each task's one row of values
-/// (`plan::task_columns` order) for a batch of tasks, in order, or `None` to stop there
-/// (nothing more is cached, or the caller failed and keeps its error).
-pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<Vec<f64>>> + 'a;
+/// (`plan::task_columns` order), or why its model gave none, for a batch of tasks, in order;
+/// or `None` to stop there (nothing more is cached, or the caller failed and keeps its error).
+pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<Result<Vec<f64>, Failure>>> + 'a;
+
+/// Why a candidate's model gave no result. A search takes it as an infeasible candidate
+/// (Deb's rules), not as its own error; the cache keeps it as a one-value entry
+/// ([`Failure::COLUMNS`]), so a rerun or a read-only replay meets the same failure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Failure {
+    /// A mode of the car that does not decay: the H2 norm is infinite.
+    Unstable,
+    /// The model or its solver gave up (an ODE step that would not converge, a singular system).
+    Solver,
+    /// A metric came out NaN or infinite.
+    NonFinite,
+}
+
+impl Failure {
+    /// The columns of a failure's cache entry: its code.
+    pub const COLUMNS: [&'static str; 1] = ["failure"];
+    pub const ALL: [Failure; 3] = [Failure::Unstable, Failure::Solver, Failure::NonFinite];
+
+    pub fn code(self) -> f64 {
+        match self {
+            Failure::Unstable => 1.0,
+            Failure::Solver => 2.0,
+            Failure::NonFinite => 3.0,
+        }
+    }
+
+    pub fn from_code(code: f64) -> Option<Failure> {
+        Failure::ALL.into_iter().find(|f| f.code() == code)
+    }
+
+    /// The word a count of failures takes ("12 of 4,800 candidates unstable").
+    pub fn word(self) -> &'static str {
+        match self {
+            Failure::Unstable => "unstable",
+            Failure::Solver => "failed in the solver",
+            Failure::NonFinite => "with a non-finite metric",
+        }
+    }
+
+    /// What it means, for an error naming the reason.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Failure::Unstable => "a mode of the car does not decay, so its H2 norm is infinite",
+            Failure::Solver => "the model or its solver gave no result",
+            Failure::NonFinite => "a metric came out NaN or infinite",
+        }
+    }
+}
 
 /// The kind named `name`, if the registry has one.
 pub fn kind(name: &str) -> Option<&'static Kind> {

@@ -20,7 +20,7 @@
 //! [`drive`]: OptimisationStudy::drive
 
 use super::quarter_car::{self, Configuration};
-use super::{group, Assembled, Planned, Tidy};
+use super::{group, Assembled, Failure, Planned, Tidy};
 use crate::model::flywheel::{FlywheelDesign, GeometryWarning};
 use crate::model::linear::{LinearMeasures, RandomRoadAt};
 use crate::model::quarter_car::{Inerter, Simulation};
@@ -58,9 +58,11 @@ pub const KEYS: &[Key] = &[
     k("optimisation", "for_each", "map: one input path to values", "-", "none (one optimisation)"),
     k("algorithm", "nsga2", "nsga2 map", "-", "one of nsga2, pattern_search"),
     k("algorithm", "pattern_search", "pattern_search map", "-", "one of nsga2, pattern_search"),
-    k("nsga2", "population", "whole number >= 4", "-", "100"),
-    k("nsga2", "generations", "whole number", "-", "100"),
+    k("nsga2", "population", "whole number >= 4", "-", "10 per variable, >= 20, a multiple of 4"),
+    k("nsga2", "generations", "whole number (the cap)", "-", "200"),
     k("nsga2", "seed", "whole number", "-", "1"),
+    k("nsga2", "hypervolume_tolerance", "number > 0", "-", "0.001"),
+    k("nsga2", "window", "whole number >= 1", "generations", "10"),
     k("pattern_search", "initial_step", NUM, "fraction of range", "0.25"),
     k("pattern_search", "tolerance", NUM, "fraction of range", "0.001"),
     k("pattern_search", "max_iterations", "whole number", "-", "200"),
@@ -148,6 +150,8 @@ impl super::StudyKind for OptimisationStudy {
         inputs["algorithm"] = match &self.algorithm {
             Algorithm::Nsga2(s) => serde_json::json!({ "nsga2": {
                 "population": s.population, "generations": s.generations, "seed": s.seed,
+                "hypervolume_tolerance": s.stagnation.map(|t| t.tolerance),
+                "window": s.stagnation.map(|t| t.window),
                 "crossover_probability": s.crossover_probability, "crossover_eta": s.crossover_eta,
                 "mutation_probability": s.mutation_probability.unwrap_or(1.0 / self.variables.len() as f64),
                 "mutation_eta": s.mutation_eta } }),
@@ -165,7 +169,68 @@ impl super::StudyKind for OptimisationStudy {
             inputs["units"] = units;
         }
         inputs["evaluations"] = o.evaluated.len().into();
+        let failed = failure_counts(&o.evaluated);
+        if !o.evaluated.is_empty() && o.evaluated.iter().all(|e| e.task.is_none() || e.failure.is_some()) {
+            return Err(self.every_candidate_failed(o));
+        }
+        inputs["failed"] = failed
+            .iter()
+            .map(|(f, n)| (f.word().to_string(), (*n).into()))
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+        let mut notices: Vec<String> = failed
+            .iter()
+            .map(|(f, n)| {
+                format!(
+                    "{} of {} candidates {} ({}): each is taken as infeasible and the search went on.",
+                    thousands(*n),
+                    thousands(o.evaluated.len()),
+                    f.word(),
+                    f.meaning()
+                )
+            })
+            .collect();
+        if let (Algorithm::Nsga2(s), Some(converged)) = (&self.algorithm, o.converged) {
+            let run = o.hypervolume.len().saturating_sub(1);
+            let gain = o.gains.last().copied().filter(|g| g.is_finite());
+            inputs["convergence"] = serde_json::json!({
+                "converged": converged,
+                "generations": run,
+                "generation_cap": s.generations,
+                "hypervolume_gain": gain,
+                "seeded": self.seeds().into_iter().map(|(n, _)| n).collect::<Vec<_>>(),
+            });
+            if !converged {
+                let window = s.stagnation.map_or(0, |t| t.window);
+                let tolerance = s.stagnation.map_or(0.0, |t| t.tolerance);
+                let by = match gain {
+                    Some(g) => format!("by {:.2} % over its last {window} generations", 100.0 * g),
+                    None => "with no feasible front to measure yet".to_string(),
+                };
+                notices.push(format!(
+                    "Not converged: the search reached its cap of {} generations while the front's hypervolume still rose ({by}; the stop asks for less than {} %). The front is not the Pareto set of this box: raise `generations`.",
+                    s.generations,
+                    format_value(100.0 * tolerance)
+                ));
+            }
+        }
+        notices.extend(self.buildable_decides(o));
         let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
+        if !best.is_empty() && best.iter().all(|e| !e.evaluation.feasible()) {
+            let least = best.iter().map(|e| e.evaluation.violation).fold(f64::INFINITY, f64::min);
+            let what = if self.for_each.is_some() { "optima" } else { "Pareto set" };
+            notices.push(format!(
+                "Infeasible: no design the search evaluated meets the constraints; the designs listed are the least violating (total violation {} at best), not the {what}.",
+                if least < f64::MAX { format_value(least) } else { "unmeasured".into() }
+            ));
+        } else if let Some(n) =
+            Some(best.iter().filter(|e| !e.evaluation.feasible()).count()).filter(|&n| n > 0)
+        {
+            notices.push(format!(
+                "Infeasible: {n} of the {} values have no design that meets the constraints; their rows are the least violating designs, marked `feasible` 0 with their violation.",
+                best.len()
+            ));
+        }
         let summary = self.table(name, &best, false)?;
         let all: Vec<&Evaluated> = o.evaluated.iter().collect();
         let plain = |label: &str, frame: DataFrame| Series {
@@ -179,7 +244,10 @@ impl super::StudyKind for OptimisationStudy {
         };
         let generations: Vec<f64> = (0..o.hypervolume.len()).map(|g| g as f64).collect();
         let mut series = vec![
-            plain(if self.for_each.is_some() { OPTIMA } else { PARETO_SET }, summary.clone()),
+            Series {
+                warnings: notices,
+                ..plain(if self.for_each.is_some() { OPTIMA } else { PARETO_SET }, summary.clone())
+            },
             plain(ALL_EVALUATIONS, self.table(name, &all, true)?),
             plain(
                 HYPERVOLUME,
@@ -314,6 +382,8 @@ pub struct Evaluated {
     pub metrics: Vec<f64>,
     /// Geometry warnings of the candidate's flywheel.
     pub warnings: usize,
+    /// Why its model gave no result, if it gave none (the candidate is then infeasible).
+    pub failure: Option<super::Failure>,
     pub evaluation: Evaluation,
 }
 
@@ -333,6 +403,11 @@ pub struct Outcome {
     pub hypervolume: Vec<f64>,
     /// Designs simulated in full for the report: (label, simulation).
     pub companions: Vec<(String, Simulation)>,
+    /// NSGA-II: whether the front stopped growing before the generation cap
+    /// (`nsga2::History::converged`); `None` for the pattern search.
+    pub converged: Option<bool>,
+    /// NSGA-II, per generation: the relative hypervolume gain over the window before.
+    pub gains: Vec<f64>,
 }
 
 fn whole(doc: &Doc, v: &Value, path: &[String], min: f64) -> Result<u64, SpecError> {
@@ -519,7 +594,7 @@ pub(crate) fn parse(
     let apath = p(&["algorithm"]);
     let algorithm = match f.get("algorithm") {
         None if for_each.is_some() => Algorithm::PatternSearch(bounded::Settings::default()),
-        None => Algorithm::Nsga2(nsga2::Settings::new(100, 100, 1)),
+        None => Algorithm::Nsga2(nsga2::Settings::sized(variables.len(), 1)),
         Some(v) => {
             let af = doc.strict_in(v, &apath, "algorithm", &group(KEYS, "algorithm"))?;
             if af.len() != 1 {
@@ -532,11 +607,29 @@ pub(crate) fn parse(
                     Some(x) => whole(doc, x, &join(&npath, key), min),
                     None => Ok(default),
                 };
-                let settings = nsga2::Settings::new(
-                    get("population", 100, 4.0)? as usize,
-                    get("generations", 100, 0.0)? as usize,
-                    get("seed", 1, 0.0)?,
-                );
+                let sized = nsga2::Settings::sized(variables.len(), get("seed", 1, 0.0)?);
+                let window = get("window", nsga2::DEFAULT_WINDOW as u64, 1.0)? as usize;
+                let tolerance = match nf.get("hypervolume_tolerance") {
+                    None => nsga2::DEFAULT_TOLERANCE,
+                    Some(x) => {
+                        let at = join(&npath, "hypervolume_tolerance");
+                        let x = doc.number(x, &at)?;
+                        if !(x > 0.0 && x < 1.0) {
+                            return Err(doc.error(
+                                &at,
+                                false,
+                                format!("must be a relative gain in (0, 1), got {}", format_value(x)),
+                            ));
+                        }
+                        x
+                    }
+                };
+                let settings = nsga2::Settings {
+                    population: get("population", sized.population as u64, 4.0)? as usize,
+                    generations: get("generations", sized.generations as u64, 0.0)? as usize,
+                    stagnation: Some(nsga2::Stagnation { tolerance, window }),
+                    ..sized
+                };
                 let total = settings.population.saturating_mul(settings.generations + 1);
                 if total > MAX_EVALUATIONS {
                     return Err(doc.error(
@@ -595,7 +688,7 @@ pub(crate) fn parse(
             "`for_each` minimises one objective at each value: give exactly one",
         ));
     }
-    Ok(OptimisationStudy {
+    let mut study = OptimisationStudy {
         sim,
         configuration,
         variables,
@@ -605,7 +698,12 @@ pub(crate) fn parse(
         for_each,
         linear,
         outcome: None,
-    })
+    };
+    let seeds: Vec<Vec<f64>> = study.seeds().into_iter().map(|(_, x)| x).collect();
+    if let Algorithm::Nsga2(settings) = &mut study.algorithm {
+        settings.seeds = seeds;
+    }
+    Ok(study)
 }
 
 /// How the candidates are evaluated on the linear model, when every objective and bound is a
@@ -686,6 +784,34 @@ fn geometry_violation(warnings: &[GeometryWarning]) -> f64 {
             ((over - limit) / limit.abs().max(1e-12)).max(1e-9)
         })
         .sum()
+}
+
+/// How many candidates failed, by reason (only the reasons met), in [`Failure::ALL`] order.
+fn failure_counts(evaluated: &[Evaluated]) -> Vec<(Failure, usize)> {
+    Failure::ALL
+        .into_iter()
+        .map(|f| (f, evaluated.iter().filter(|e| e.failure == Some(f)).count()))
+        .filter(|(_, n)| *n > 0)
+        .collect()
+}
+
+/// A count as a reader reads it: 4,800.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The evaluation of a candidate without a result (no equation can use the design, or its
+/// model failed): infeasible, and worse than every design with a result.
+fn failed_evaluation(objectives: usize) -> Evaluation {
+    Evaluation { objectives: vec![f64::INFINITY; objectives], violation: f64::MAX }
 }
 
 /// Where a drive stops when its batch has no answer (a read-only drive met what is not
@@ -824,9 +950,17 @@ impl OptimisationStudy {
                 t.forget_listed();
                 t
             });
+            let mut failure = None;
             let (metrics, evaluation) = match &task {
                 Some(t) => {
-                    let row = rows.next().unwrap_or_default();
+                    let row = match rows.next() {
+                        Some(Ok(row)) => row,
+                        Some(Err(f)) => {
+                            failure = Some(f);
+                            Vec::new()
+                        }
+                        None => Vec::new(),
+                    };
                     let columns = crate::plan::task_columns(t);
                     // The task's columns are the measures, in order; by name should they part.
                     let metrics: Vec<f64> = if columns == names && row.len() == names.len() {
@@ -835,17 +969,16 @@ impl OptimisationStudy {
                         let at = |n: &&str| columns.iter().position(|c| c == n).and_then(|i| row.get(i));
                         names.iter().map(|n| at(n).copied().unwrap_or(f64::NAN)).collect()
                     };
-                    let e = self.evaluation(&metrics, &warnings);
+                    let e = match failure {
+                        // No result: worse than any design with one (Deb's rules take it as
+                        // infeasible, and it never joins a front).
+                        Some(_) => failed_evaluation(self.objectives.len()),
+                        None => self.evaluation(&metrics, &warnings),
+                    };
                     (metrics, e)
                 }
                 // A design no equation can use: worse than any that can be simulated.
-                None => (
-                    vec![f64::NAN; names.len()],
-                    Evaluation {
-                        objectives: vec![f64::INFINITY; self.objectives.len()],
-                        violation: f64::MAX,
-                    },
-                ),
+                None => (vec![f64::NAN; names.len()], failed_evaluation(self.objectives.len())),
             };
             evaluations.push(evaluation.clone());
             out.push(Evaluated {
@@ -856,6 +989,7 @@ impl OptimisationStudy {
                 label,
                 metrics,
                 warnings: warnings.len(),
+                failure,
                 evaluation,
             });
         }
@@ -874,13 +1008,16 @@ impl OptimisationStudy {
                 let points: Vec<(usize, Vec<f64>)> = xs.iter().map(|x| (0, x.clone())).collect();
                 this.evaluate(study, g, &points, &mut *batch, &mut evaluated)
             })
-            .map(|h| this.front_of(&h)),
+            .map(|h| {
+                let (front, hv) = this.front_of(&h);
+                (front, hv, h.converged, h.gains)
+            }),
             Algorithm::PatternSearch(settings) => {
                 let problems = this.for_each.as_ref().map_or(1, |(_, v)| v.len());
                 bounded::minimise(problems, &variables, settings, |round, points| {
                     this.evaluate(study, round, points, &mut *batch, &mut evaluated)
                 })
-                .map(|found| (found.into_iter().map(|o| o.x).collect(), Vec::new()))
+                .map(|found| (found.into_iter().map(|o| o.x).collect(), Vec::new(), None, Vec::new()))
             }
         };
         let outcome = match found {
@@ -891,8 +1028,10 @@ impl OptimisationStudy {
                 best: Vec::new(),
                 hypervolume: Vec::new(),
                 companions: Vec::new(),
+                converged: None,
+                gains: Vec::new(),
             },
-            Ok((best, hypervolume)) => {
+            Ok((best, hypervolume, converged, gains)) => {
                 let best: Vec<usize> = match &this.algorithm {
                     Algorithm::Nsga2(_) => best.iter().map(|x| x[0] as usize).collect(),
                     // Each search's optimum, found among its own evaluations.
@@ -908,7 +1047,16 @@ impl OptimisationStudy {
                     best.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.cmp(b)));
                 }
                 let companions = this.companions(&evaluated, &best);
-                Outcome { evaluated, finished: true, pending: Vec::new(), best, hypervolume, companions }
+                Outcome {
+                    evaluated,
+                    finished: true,
+                    pending: Vec::new(),
+                    best,
+                    hypervolume,
+                    companions,
+                    converged,
+                    gains,
+                }
             }
         };
         self.outcome = Some(outcome);
@@ -1002,12 +1150,86 @@ impl OptimisationStudy {
                 out.push(("Front: knee".to_string(), s));
             }
         }
-        out.push(("Table 4 design".into(), self.sim.simulation(Inerter::variable(FlywheelDesign::TABLE4))));
-        out.push((
-            format!("Passive {} kg", format_value(PASSIVE_OPTIMUM)),
-            self.sim.simulation(Inerter::Passive { inertance: PASSIVE_OPTIMUM }),
-        ));
+        out.extend(self.references());
         out
+    }
+
+    /// Where `flywheel buildable` alone decides the study: slotted designs were evaluated and
+    /// none of them is buildable (at the paper's stop, Eq 8, a slider's outer half is past its
+    /// slot's end), so every design that passes is a plain disc, a constant inertance.
+    fn buildable_decides(&self, o: &Outcome) -> Option<String> {
+        if !self.constraints.contains(&Constraint::FlywheelBuildable) {
+            return None;
+        }
+        let slots = self.variables.iter().position(|v| v.path.ends_with("slot_count"))?;
+        let slotted: Vec<&Evaluated> =
+            o.evaluated.iter().filter(|e| e.task.is_some() && e.x[slots] > 0.0).collect();
+        let buildable = slotted.iter().filter(|e| e.warnings == 0).count();
+        (!slotted.is_empty() && buildable == 0).then(|| {
+            format!(
+                "`flywheel buildable` decides this study: none of the {} slotted designs evaluated is buildable (at the paper's slider stop, Eq 8, a slider's outer half lies past its slot's end), so every design that passes is a plain disc, whose inertance is constant. The front is that of a passive inerter made as a flywheel, not of a variable inerter.",
+                thousands(slotted.len())
+            )
+        })
+    }
+
+    /// The error of a study none of whose candidates has a result, naming why.
+    fn every_candidate_failed(&self, o: &Outcome) -> String {
+        let n = o.evaluated.len();
+        let mut reasons: Vec<String> = failure_counts(&o.evaluated)
+            .iter()
+            .map(|(f, k)| format!("{} {} ({})", thousands(*k), f.word(), f.meaning()))
+            .collect();
+        let unusable = o.evaluated.iter().filter(|e| e.task.is_none()).count();
+        if unusable > 0 {
+            let why = o
+                .evaluated
+                .iter()
+                .find(|e| e.task.is_none())
+                .and_then(|e| self.simulation(&e.x, e.point).err())
+                .unwrap_or_default();
+            reasons.push(format!("{} no equation can use ({why})", thousands(unusable)));
+        }
+        format!(
+            "every one of the {} candidates failed: {}; nothing in these bounds gives a result, so there is no optimum to report (narrow the bounds)",
+            thousands(n),
+            reasons.join(", ")
+        )
+    }
+
+    /// The designs a front is compared with: the paper's Table 4 design and its passive
+    /// optimum (6 kg at the vehicle's damping).
+    fn references(&self) -> Vec<(String, Simulation)> {
+        vec![
+            ("Table 4 design".into(), self.sim.simulation(Inerter::variable(FlywheelDesign::TABLE4))),
+            (
+                format!("Passive {} kg", format_value(PASSIVE_OPTIMUM)),
+                self.sim.simulation(Inerter::Passive { inertance: PASSIVE_OPTIMUM }),
+            ),
+        ]
+    }
+
+    /// The designs NSGA-II's first population starts from, so that no front ends worse than
+    /// them: the study's own configuration and each reference design, where every variable
+    /// reads a value of that design inside its bounds (a design outside the box, or one the
+    /// variables do not describe, is not in the search space). Named, in that order.
+    pub fn seeds(&self) -> Vec<(String, Vec<f64>)> {
+        let own =
+            ("the configuration".to_string(), quarter_car::simulation_of(&self.sim, &self.configuration));
+        std::iter::once(own)
+            .chain(self.references())
+            .filter_map(|(name, sim)| {
+                let x: Option<Vec<f64>> = self
+                    .variables
+                    .iter()
+                    .map(|v| crate::inputs::get(&sim, &v.path).filter(|x| (v.lower..=v.upper).contains(x)))
+                    .collect();
+                // Whole-number variables take whole values only: a design between them is not in the box.
+                let x =
+                    x.filter(|x| self.variables.iter().zip(x).all(|(v, x)| !v.integer || x.fract() == 0.0));
+                x.map(|x| (name, x))
+            })
+            .collect()
     }
 
     /// `Some((missing, total))` evaluations while the study is not driven to its end.
@@ -1105,10 +1327,14 @@ impl OptimisationStudy {
             for c in &columns {
                 tidy.set(r, c, self.value(e, c));
             }
-            if all {
-                let v = e.evaluation.violation;
-                tidy.set(r, "violation", (v < f64::MAX).then_some(v));
-                tidy.set(r, "feasible", Some(if e.evaluation.feasible() { 1.0 } else { 0.0 }));
+            // Every view says whether a design meets the constraints, and by how much not
+            // (none where there is no result to measure).
+            // `+ 0.0`: an empty sum of violations is -0, printed as 0.
+            let v = e.evaluation.violation + 0.0;
+            tidy.set(r, "violation", (v < f64::MAX).then_some(v));
+            tidy.set(r, "feasible", Some(if e.evaluation.feasible() { 1.0 } else { 0.0 }));
+            if let (false, Some(converged)) = (all, self.outcome.as_ref().and_then(|o| o.converged)) {
+                tidy.set(r, "converged", Some(if converged { 1.0 } else { 0.0 }));
             }
         }
         tidy.finish(name)
