@@ -11,4 +11,4 @@ variables:
   vehicle.suspension_damping: [500, 4000]      # N s/m
 objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
 constraints: [ suspension_travel.peak <= 0.12 ]  # m
-algorithm: { nsga2: { population: 12, generations: 6, seed: 1 } }
+algorithm: { nsga2: { seed: 1 } }   # population and generations sized from the variables; stops when the front stops growing

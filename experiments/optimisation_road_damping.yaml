@@ -17,4 +17,4 @@ variables:
   strut.c: [200, 8000]         # N s/m
 objectives: [ minimise random.body_acceleration.weighted_rms, minimise random.dynamic_tire_load.rms ]
 constraints: [ random.suspension_travel.rms <= 0.02 ]   # m
-algorithm: { nsga2: { population: 24, generations: 20, seed: 1 } }
+algorithm: { nsga2: { seed: 1 } }   # population and generations sized from the variables; stops when the front stops growing

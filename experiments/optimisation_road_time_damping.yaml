@@ -17,4 +17,4 @@ variables:
   vehicle.suspension_damping: [200, 8000]   # N s/m
 objectives: [ minimise body_acceleration.weighted_rms, minimise dynamic_tire_load.rms ]
 constraints: [ suspension_travel.rms <= 0.02 ]   # m
-algorithm: { nsga2: { population: 20, generations: 15, seed: 1 } }
+algorithm: { nsga2: { seed: 1 } }   # population and generations sized from the variables; stops when the front stops growing

@@ -16,4 +16,4 @@ variables:
   strut.c: [500, 8000]         # N s/m
 objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
 constraints: [ suspension_travel.peak <= 0.12 ]  # m
-algorithm: { nsga2: { population: 24, generations: 12, seed: 1 } }
+algorithm: { nsga2: { seed: 1 } }   # population and generations sized from the variables; stops when the front stops growing

@@ -18,4 +18,4 @@ objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]
 # at the paper's stop (Eq 8, e = L - t/2) a slider's outer half is past its slot's end, so only
 # a plain disc (slot_count 0, a constant inertance) is buildable.
 constraints: [ suspension_travel.peak <= 0.12, flywheel buildable ]
-algorithm: { nsga2: { population: 24, generations: 12, seed: 1 } }
+algorithm: { nsga2: { seed: 1 } }   # population and generations sized from the variables; stops when the front stops growing

@@ -14,9 +14,9 @@
 //!
 //! Two additions to Deb's algorithm, both off in [`Settings::new`]: the initial population
 //! may start from given designs ([`Settings::seeds`], the rest drawn at random), and the run
-//! may stop once its front has stopped growing ([`Stagnation`]): the hypervolume of the
-//! population's feasible first front, set against the front `window` generations before on
-//! their common scale, rose by less than `tolerance` (relative). Where the run reaches
+//! may stop once its front has stopped growing ([`Stagnation`]): the hypervolume of the best
+//! front seen so far (the feasible designs no evaluation dominates), set against the one
+//! `window` generations before on their common scale, rose by less than `tolerance` (relative). Where the run reaches
 //! `generations` first, [`History::converged`] says whether it was still rising.
 //!
 //! Whole-number variables are varied as reals and rounded to the nearest whole number inside
@@ -62,11 +62,11 @@ pub struct Stagnation {
 
 impl Settings {
     /// Sized from the number of variables `n` where the spec does not say: a population of
-    /// 10 n rounded up to a multiple of 4, at least 20 (Deb's tournaments take four at a time);
+    /// 10 n, at least 40, rounded up to a multiple of 4 (Deb's tournaments take four at a time);
     /// at most [`DEFAULT_GENERATIONS`] generations, stopping once the front's hypervolume
     /// gained less than [`DEFAULT_TOLERANCE`] over [`DEFAULT_WINDOW`] generations.
     pub fn sized(n: usize, seed: u64) -> Settings {
-        let population = (10 * n).max(20).div_ceil(4) * 4;
+        let population = (10 * n).max(40).div_ceil(4) * 4;
         Settings {
             stagnation: Some(Stagnation { tolerance: DEFAULT_TOLERANCE, window: DEFAULT_WINDOW }),
             ..Settings::new(population, DEFAULT_GENERATIONS, seed)
@@ -187,7 +187,7 @@ pub fn run<E>(
     let mut crowding = crowding_of(&history, &population);
     history.populations.push(population.clone());
     let mut gains = Gains::new(settings.stagnation);
-    gains.push(&history, &population);
+    gains.push(&history);
     for generation in 1..=settings.generations {
         if gains.stagnated() {
             break;
@@ -225,15 +225,16 @@ pub fn run<E>(
         population = survivors(&history, &union, n);
         crowding = crowding_of(&history, &population);
         history.populations.push(population.clone());
-        gains.push(&history, &population);
+        gains.push(&history);
     }
     history.converged = settings.stagnation.map(|_| gains.stagnated());
     history.gains = gains.gains;
     Ok(history)
 }
 
-/// The front of each generation so far and its relative hypervolume gain over the front
-/// `window` generations before.
+/// The best front seen by each generation (the feasible designs no evaluation so far
+/// dominates: an archive, so it never loses ground, where the population's front can lose a
+/// point to crowding) and its relative hypervolume gain over the one `window` generations before.
 struct Gains {
     stagnation: Option<Stagnation>,
     fronts: Vec<Vec<Vec<f64>>>,
@@ -245,13 +246,31 @@ impl Gains {
         Gains { stagnation, fronts: Vec::new(), gains: Vec::new() }
     }
 
-    fn push(&mut self, history: &History, population: &[(usize, usize)]) {
+    /// Takes in the latest batch of `history`.
+    fn push(&mut self, history: &History) {
         let Some(Stagnation { window, .. }) = self.stagnation else { return };
-        let feasible: Vec<&Evaluation> =
-            population.iter().map(|&at| &history.candidate(at).evaluation).filter(|e| e.feasible()).collect();
-        let front: Vec<Vec<f64>> = fronts(&feasible)
+        let latest = history.batches.last().map_or(&[][..], Vec::as_slice);
+        let seen: Vec<Evaluation> = self
+            .fronts
+            .last()
+            .into_iter()
+            .flatten()
+            .map(|o| Evaluation { objectives: o.clone(), violation: 0.0 })
+            .chain(latest.iter().map(|c| c.evaluation.clone()).filter(Evaluation::feasible))
+            .collect();
+        let seen: Vec<&Evaluation> = seen.iter().collect();
+        let mut front: Vec<Vec<f64>> = fronts(&seen)
             .first()
-            .map_or_else(Vec::new, |f| f.iter().map(|&i| feasible[i].objectives.clone()).collect());
+            .map_or_else(Vec::new, |f| f.iter().map(|&i| seen[i].objectives.clone()).collect());
+        // Each point once: a design evaluated again must not grow the archive.
+        front.sort_by(|a, b| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| x.total_cmp(y))
+                .find(|o| o.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        front.dedup();
         let gain = match self.fronts.len().checked_sub(window) {
             Some(then) if window > 0 => super::hypervolume::relative_gain(&self.fronts[then], &front),
             _ => f64::NAN,

@@ -670,18 +670,40 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
         })
         .collect::<Result<_, ReportError>>()?;
     for (j, (o, f)) in members.iter().zip(&fronts).enumerate() {
+        let mut parts = Vec::new();
         for (i, other) in members.iter().enumerate().filter(|&(i, _)| i != j) {
-            let beaten = f
+            // Each dominated member's largest relative shortfall in one objective.
+            let shortfalls: Vec<f64> = f
                 .iter()
-                .filter(|p| evaluated[i].iter().any(|q| crate::optimise::dominates(q, &[p.0, p.1])))
-                .count();
-            if beaten > 0 {
-                warnings.push(format!(
-                    "Search failure: {beaten} of the {} designs on the front of {} are dominated by designs that the search of {} evaluated. A front member another design beats in every objective is not Pareto-optimal: unless the box of {} excludes those designs, its search fell short there, and the comparison below understates it.",
-                    f.len(), o.name, other.name, o.name
+                .filter_map(|p| {
+                    let p = [p.0, p.1];
+                    evaluated[i]
+                        .iter()
+                        .filter(|q| crate::optimise::dominates(q, &p))
+                        .map(|q| (0..2).map(|k| (p[k] - q[k]) / p[k].abs()).fold(0.0, f64::max))
+                        .reduce(f64::max)
+                })
+                .collect();
+            if let Some(most) = shortfalls.iter().copied().reduce(f64::max) {
+                parts.push(format!(
+                    "{} are dominated by designs the search of {} evaluated (by up to {:.2} % in one objective)",
+                    shortfalls.len(),
+                    other.name,
+                    100.0 * most
                 ));
             }
         }
+        if !parts.is_empty() {
+            warnings.push(format!(
+                "Of the {} designs on the front of {}, {}.",
+                f.len(),
+                o.name,
+                parts.join("; ")
+            ));
+        }
+    }
+    if warnings.iter().any(|w| w.starts_with("Of the ")) {
+        warnings.push("A front member that a design inside its own box beats in every objective is not Pareto-optimal. Where a front's box holds the dominating designs (its model contains the other's, as a passive inerter from 0 kg contains damping alone), the domination is a search failure, not a finding, and the comparison understates that front; where it does not, the other model is better there.".to_string());
     }
     let mut header = vec!["Study".to_string(), "Designs on the front".into()];
     header.push(format!("Best {a0}"));

@@ -58,7 +58,7 @@ pub const KEYS: &[Key] = &[
     k("optimisation", "for_each", "map: one input path to values", "-", "none (one optimisation)"),
     k("algorithm", "nsga2", "nsga2 map", "-", "one of nsga2, pattern_search"),
     k("algorithm", "pattern_search", "pattern_search map", "-", "one of nsga2, pattern_search"),
-    k("nsga2", "population", "whole number >= 4", "-", "10 per variable, >= 20, a multiple of 4"),
+    k("nsga2", "population", "whole number >= 4", "-", "10 per variable, >= 40, a multiple of 4"),
     k("nsga2", "generations", "whole number (the cap)", "-", "200"),
     k("nsga2", "seed", "whole number", "-", "1"),
     k("nsga2", "hypervolume_tolerance", "number > 0", "-", "0.001"),
