@@ -2,6 +2,11 @@ name: optimisation-passive
 title: "Pareto front: a passive parallel inerter and damper (b, c) on the paper's step"
 report: optimisation
 study: optimisation
+note: >
+  A parallel inerter helps little on this step: at the same tyre load the front matches damping
+  alone to within a few tenths of a per cent, and the inertance along it falls towards 0. Its box
+  holds damping alone (b = 0), so where the damping-only study's designs dominate members of this
+  front, the report says so as a search shortfall, not as a finding.
 vehicle: table3
 road: { step: { height: 0.1 } }       # m
 duration: 3.0                          # s: the step's transient is over by then

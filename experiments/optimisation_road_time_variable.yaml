@@ -8,6 +8,9 @@ note: >
   here: at the paper's slider stop (Eq 8) only a plain disc is buildable (see the optimisation
   report), and a plain disc is a passive inerter, which the study before already covers. So
   this front is what the paper's equations allow, slotted designs included.
+  On this record it does about as well as the passive inerter: at the middle of the common
+  tyre-load range both are about 2 % below damping alone, and each front has members the
+  other study's designs dominate (the report lists them).
 vehicle: table3
 road: { speed: 20, iso8608: { class: C, seed: 1 } }
 duration: 10.0                        # s

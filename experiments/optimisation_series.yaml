@@ -2,6 +2,10 @@ name: optimisation-series
 title: "Pareto front: a damper in series with an inerter (b, c) beside the spring, on the paper's step"
 report: optimisation
 study: optimisation
+note: >
+  A damper in series with an inerter beside the spring is the one layout here that clearly
+  improves on damping alone: at the middle of the common tyre-load range its front has about 3 %
+  less RMS body acceleration, and it dominates most of the other fronts' designs.
 vehicle: table3
 road: { step: { height: 0.1 } }       # m
 duration: 3.0                          # s

@@ -1,7 +1,16 @@
 name: optimisation-variable
-title: "Pareto front: the variable inerter, buildable flywheels only, and the damping"
+title: "Pareto front: buildable flywheels only (plain discs at the paper's stop) and the damping"
 report: optimisation
 study: optimisation
+note: >
+  With `flywheel buildable` this study is decided by the constraint (the report says so above
+  the front): at the paper's slider stop (Eq 8) no slotted disc is buildable, so every design on
+  the front is a plain disc, a constant inertance, i.e. a passive inerter built as a flywheel. The
+  search then drives density to its lower bound (about 1000 kg/m^3) and pitch to its upper
+  (0.1 m/rev): the smallest inertance this box allows. That floor, not the flywheel, is why the
+  front lies about 1 % above damping alone at the same tyre load; no variable inerter is tested
+  here. Its front with slotted designs, as the paper's equations allow them, is in the
+  optimisation-road report.
 vehicle: table3
 road: { step: { height: 0.1 } }       # m
 duration: 3.0                          # s

@@ -408,3 +408,48 @@ fn a_front_stopped_at_its_cap_is_marked_not_converged() {
         "the configuration {config:?} is beaten by nothing on the front {members:?}"
     );
 }
+
+/// Constraints no design meets: `results` and the report label the least violating designs
+/// infeasible, with their violation, and never call them the Pareto set or the optimum.
+#[test]
+fn when_nothing_is_feasible_every_view_says_infeasible() {
+    let spec = PASSIVE.replace("suspension_travel.peak <= 0.12", "suspension_travel.peak <= 0.001");
+    let p = Project::with(&[("pareto.yaml", &spec)]);
+    p.run_ok();
+    let front = csv(&p, &["results", "pareto"]);
+    let header: Vec<&str> = front.lines().next().unwrap().split(',').collect();
+    let (f, v) = (
+        header.iter().position(|h| *h == "feasible").unwrap(),
+        header.iter().position(|h| *h == "violation").unwrap(),
+    );
+    for line in front.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells[f], "0", "{line}");
+        assert!(cells[v].parse::<f64>().unwrap() > 1.0, "travel far above 1 mm: {line}");
+    }
+    let html = std::fs::read_to_string(p.path("reports/pareto.html")).unwrap();
+    assert!(html.contains("Infeasible: no design meets the constraints"), "no infeasible caption");
+    assert!(html.contains("not the Pareto set"), "no warning");
+    assert!(!html.contains("The Pareto set:"), "the least violating designs called the Pareto set");
+
+    // Per point: each value's least violating design is labelled so in the table.
+    let per_point = "name: optima
+study: optimisation
+vehicle: table3
+configuration:
+  strut: { parallel: [ { spring: 20000, name: k }, { damper: 1500, name: c } ] }
+variables:
+  strut.c: [100, 20000]
+objectives: [ minimise h2.J1 ]
+constraints: [ h2.J3 <= 1 ]
+for_each:
+  strut.k: [15000, 60000]
+";
+    let p = Project::with(&[("optima.yaml", per_point)]);
+    p.run_ok();
+    let rows = csv(&p, &["results", "optima"]);
+    assert!(rows.lines().skip(1).all(|l| l.ends_with(",0")), "{rows}");
+    let html = std::fs::read_to_string(p.path("reports/optima.html")).unwrap();
+    assert!(html.contains("(infeasible: violation"), "no infeasible label in the optima table");
+    assert!(html.contains("not the optima"), "no warning");
+}

@@ -519,6 +519,8 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         markers: true,
     }];
     let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, optima, v)).collect::<Result<_, _>>()?;
+    let feasible = col(o, optima, "feasible").unwrap_or_default();
+    let violation = col(o, optima, "violation").unwrap_or_default();
     for (v, c) in vars.iter().zip(&var_cols) {
         let vp = data::param_info(crate::inputs::leaf(v));
         panels.push(Panel {
@@ -554,7 +556,15 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         .map(|i| {
             let mut row = vec![fixed(x[i], p.display_decimals)];
             row.extend(vars.iter().zip(&var_cols).map(|(v, c)| data::input_display(v, c[i])));
-            row.push(if y[i].is_finite() { fixed(y[i] * scale, decimals) } else { "-".into() });
+            let value = if y[i].is_finite() { fixed(y[i] * scale, decimals) } else { "-".into() };
+            // A value with no design that meets the constraints: its least violating one, said so.
+            row.push(match (feasible.get(i), violation.get(i)) {
+                (Some(&f), Some(&v)) if f != 1.0 && v.is_finite() => {
+                    format!("{value} (infeasible: violation {v:.4})")
+                }
+                (Some(&f), _) if f != 1.0 => format!("{value} (infeasible)"),
+                _ => value,
+            });
             row
         })
         .collect();
