@@ -760,7 +760,7 @@ fn evaluate_batch(
     tasks: &[Task],
     compute: bool,
     tally: &mut Tally,
-) -> Result<Option<Vec<Result<Vec<f64>, Failure>>>, RunError> {
+) -> Result<Option<Vec<study::TaskOutcome>>, RunError> {
     let Some(drive) = drive else { return Ok(None) };
     let cache = drive.packer.cache;
     if let Some(t) = tasks.iter().find(|t| expected_rows(t) != 1) {
@@ -814,7 +814,7 @@ fn evaluate_batch(
 fn compute_candidates<'t>(
     missing: &[&'t Task],
     packer: &Packer<'_>,
-) -> Result<Vec<(&'t Task, Result<Vec<f64>, Failure>)>, RunError> {
+) -> Result<Vec<(&'t Task, study::TaskOutcome)>, RunError> {
     parallel_map(missing, |&task| {
         if stop_requested() {
             return Err(RunError::Interrupted { computed: 0 });

@@ -311,7 +311,7 @@ fn the_optimisation_numbers_pass_check_against_their_committed_snapshot() {
             "optimisation_variable.yaml",
             "optimisation_stiffness.yaml",
         ],
-        &[("optimisation", 464)],
+        &[("optimisation", 642)],
     );
 }
 
@@ -328,7 +328,7 @@ fn the_road_optimisation_numbers_pass_check_against_their_committed_snapshot() {
             "optimisation_road_time_passive.yaml",
             "optimisation_road_time_variable.yaml",
         ],
-        &[("optimisation-road", 677)],
+        &[("optimisation-road", 1016)],
     );
 }
 

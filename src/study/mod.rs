@@ -134,7 +134,10 @@ impl<T: std::any::Any> AsAny for T {
 /// What an iterative kind asks of its caller: each task's one row of values
 /// (`plan::task_columns` order), or why its model gave none, for a batch of tasks, in order;
 /// or `None` to stop there (nothing more is cached, or the caller failed and keeps its error).
-pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<Result<Vec<f64>, Failure>>> + 'a;
+pub type Batch<'a> = dyn FnMut(&[Task]) -> Option<Vec<TaskOutcome>> + 'a;
+
+/// One task's answer in a [`Batch`]: its row, or why its model gave none.
+pub type TaskOutcome = Result<Vec<f64>, Failure>;
 
 /// Why a candidate's model gave no result. A search takes it as an infeasible candidate
 /// (Deb's rules), not as its own error; the cache keeps it as a one-value entry
