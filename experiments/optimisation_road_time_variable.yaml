@@ -8,6 +8,9 @@ note: >
   here: at the paper's slider stop (Eq 8) only a plain disc is buildable (see the optimisation
   report), and a plain disc is a passive inerter, which the study before already covers. So
   this front is what the paper's equations allow, slotted designs included.
+  On this record it does about as well as the passive inerter: at the middle of the common
+  tyre-load range both are about 2 % below damping alone, and each front has members the
+  other study's designs dominate (the report lists them).
 vehicle: table3
 road: { speed: 20, iso8608: { class: C, seed: 1 } }
 duration: 10.0                        # s
@@ -21,4 +24,4 @@ variables:
   vehicle.suspension_damping: [200, 8000]                  # N s/m
 objectives: [ minimise body_acceleration.weighted_rms, minimise dynamic_tire_load.rms ]
 constraints: [ suspension_travel.rms <= 0.02 ]   # m
-algorithm: { nsga2: { population: 20, generations: 15, seed: 1 } }
+algorithm: { nsga2: { seed: 1 } }   # population and generations sized from the variables; stops when the front stops growing
