@@ -1,6 +1,7 @@
 name: inerter-models-road
 title: Three models of the variable inerter on an ISO 8608 class C road at 20 m/s
 report: inerter-models
+report_title: Three models of the variable inerter, on the paper's step and on a random road
 study: quarter-car
 note: >-
   The same four runs on a class C road at 20 m/s (40 s, metrics over 10-40 s). On a random road

@@ -1,6 +1,7 @@
 name: optimal-j1-conventional
 title: "Optimal J1 against static stiffness: conventional spring and damper"
 report: optimal-h2
+report_title: "H2-optimal suspensions against static stiffness: J1, J3 and J5 for three layouts (after Smith & Wang 2004)"
 study: optimisation
 note: >
   After Smith & Wang (2004): at each static stiffness k, the damping (and, for the inerter

@@ -1,6 +1,7 @@
 name: optimisation-damping
 title: "Pareto front: damping only, no inerter"
 report: optimisation
+report_title: "Optimal suspensions on the paper's step: Pareto fronts of comfort against tyre load, and the best comfort against stiffness"
 study: optimisation
 vehicle: table3
 road: { step: { height: 0.1 } }       # m

@@ -1,6 +1,7 @@
 name: optimisation-road-damping
 title: "Pareto front on an ISO 8608 class C road at 20 m/s (predicted from its spectrum): damping only"
 report: optimisation-road
+report_title: "Pareto fronts on an ISO 8608 class C road at 20 m/s: from its spectrum and simulated"
 study: optimisation
 note: >
   The same comparison on a random road: RMS body acceleration (ISO 2631-1 weighted) against

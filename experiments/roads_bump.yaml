@@ -1,6 +1,7 @@
 name: roads-bump
 title: The paper's three configurations over a 50 mm cosine bump at 5 to 25 m/s
 report: roads
+report_title: "The paper's three configurations on other roads: a bump, random roads and a sine sweep"
 study: quarter-car
 note: >-
   The tyre reaches the 1 m long bump at 0.5 s; 5 s covers the body's settling. What it shows:

@@ -2,7 +2,7 @@
 
 /// mimalloc, not glibc's malloc: an optimisation's 100,000 candidates each allocate and free
 /// dozens of small blocks across threads, where glibc's free lists cost a fifth of a run
-/// (README, "Optimisation studies", "Why mimalloc").
+/// (tests/benches/README.md, "Why mimalloc").
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

@@ -40,6 +40,8 @@ pub struct StudyOutput {
     pub kind: String,
     /// Which report the study belongs to (`report:` in the spec; defaults to `name`).
     pub report: String,
+    /// `report_title:` in the spec, if any: the report's title when several studies share it.
+    pub report_title: Option<String>,
     /// `figure:` in the spec, if any (the paper's figure number).
     pub figure: Option<u32>,
     /// `note:` in the spec, if any.

@@ -1055,6 +1055,7 @@ fn assemble(
         title: study.title.clone(),
         kind: study.kind_name.to_string(),
         report: study.report.clone(),
+        report_title: study.report_title.clone(),
         figure: study.figure,
         note: study.note.clone(),
         spec_file: study.spec_file.clone(),

@@ -224,6 +224,7 @@ fn hostile_output() -> StudyOutput {
         title: HOSTILE.into(),
         kind: "inertance-sweep".into(),
         report: "mine".into(),
+        report_title: None,
         figure: None,
         note: Some(HOSTILE.into()),
         spec_file: "experiments/mine.yaml".into(),

@@ -6,7 +6,7 @@
 //! relative to a final value (MATLAB `stepinfo`: levels of |y_final - y_0|), are taken relative
 //! to the signal's *peak* instead (as `stepinfo` does for settling with its "peak error"
 //! reference, which for a signal ending at zero is the peak). Thresholds are parameters
-//! (`MetricSettings`); README "Table 5 metric definitions" records which choice comes closest to
+//! (`MetricSettings`); src/model/README.md, "Table 5 metric definitions", records which choice comes closest to
 //! the paper: 10-90 % rise with the step just after the first sample gives the paper's ~0.79 ms
 //! dynamic-tyre-load rise (0.800 ms); a 0.2 % settling band gives its 2.43 s settling of the body
 //! acceleration without inerter; no standard overshoot definition gives its ~0.7 %.

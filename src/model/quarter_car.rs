@@ -151,7 +151,7 @@ pub struct Simulation {
     pub tolerances: Tolerances,
 }
 
-/// The paper's Table 6 is reproduced with 5 s sampled at 1 kHz (see README, "Reproducing Table 6").
+/// The paper's Table 6 is reproduced with 5 s sampled at 1 kHz (src/model/README.md, "Reproducing Table 6").
 pub const DEFAULT_DURATION: f64 = 5.0;
 pub const DEFAULT_SAMPLE_RATE: f64 = 1000.0;
 

@@ -42,6 +42,11 @@ pub struct Table {
     pub numeric: Vec<bool>,
     pub rows: Vec<Vec<String>>,
     pub notes: Vec<String>,
+    /// A long table's whole rows, when `rows` shows a summary of them ([`super::layout`]);
+    /// empty otherwise.
+    pub all_rows: Vec<Vec<String>>,
+    /// What the summary shows, when there is one ("12 of its 200 rows, ..."); empty otherwise.
+    pub summary: String,
 }
 
 /// A figure: the SVG inline (HTML) and as a file beside the Markdown.
@@ -191,6 +196,38 @@ fn param_axis(name: &str) -> String {
     }
 }
 
+/// A curve's label as a reader wants it: each `<input path> = <value>` part (as `vary:` names
+/// runs: "vehicle.suspension_damping = 500") becomes the quantity's symbol, value and unit
+/// ("c = 500 N s/m"); parts that are not a known input path stay as they are.
+pub(crate) fn readable_label(label: &str) -> String {
+    let readable = |part: &str| -> Option<String> {
+        let (path, value) = part.split_once(" = ")?;
+        let (_, name) = path.rsplit_once('.')?;
+        let x: f64 = value.trim().parse().ok()?;
+        let p = param_info(name);
+        if p.label.is_empty() {
+            return None;
+        }
+        let symbol = if p.symbol.is_empty() { p.label } else { p.symbol };
+        // A display unit with a factor in it ("1e-6 m³") reads worse than SI.
+        let (scale, unit) = match p.display_unit.chars().next() {
+            Some(c) if c.is_ascii_digit() => (1.0, p.unit),
+            _ => (p.display_scale, p.display_unit),
+        };
+        let shown = tidy_point(&input(x * scale));
+        Some(if unit.is_empty() {
+            format!("{symbol} = {shown}")
+        } else {
+            format!("{symbol} = {shown} {unit}")
+        })
+    };
+    label
+        .split(", ")
+        .map(|part| readable(part).unwrap_or_else(|| part.to_string()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn param_display(name: &str, si: f64) -> String {
     let p = param_info(name);
     fixed(si * p.display_scale, p.display_decimals)
@@ -283,17 +320,7 @@ pub(crate) fn table(
     header: &[&str],
     rows: Vec<Vec<String>>,
 ) -> Table {
-    let numeric = (0..header.len())
-        .map(|c| {
-            let cells = || rows.iter().filter_map(|r| r.get(c));
-            // A number, optionally followed by its unit ("317.5 kg", "1500 N s/m", "+0.31 %").
-            let is_number = |cell: &&String| {
-                cell.split_whitespace().next().unwrap_or("").trim_start_matches('+').parse::<f64>().is_ok()
-            };
-            let placeholder = |cell: &&String| matches!(cell.as_str(), "-" | "n/a" | "Reference" | "none");
-            cells().any(|c| is_number(&c)) && cells().all(|c| is_number(&c) || placeholder(&c))
-        })
-        .collect();
+    let numeric = (0..header.len()).map(|c| is_numeric_column(&rows, c)).collect();
     Table {
         id: id.to_string(),
         number: number.to_string(),
@@ -302,7 +329,21 @@ pub(crate) fn table(
         numeric,
         rows,
         notes: Vec::new(),
+        all_rows: Vec::new(),
+        summary: String::new(),
     }
+}
+
+/// True when every cell of column `c` is a number (optionally followed by its unit: "317.5
+/// kg", "1500 N s/m", "+0.31 %") or a placeholder, and one at least is a number: the column
+/// is right-aligned.
+pub(crate) fn is_numeric_column(rows: &[Vec<String>], c: usize) -> bool {
+    let cells = || rows.iter().filter_map(|r| r.get(c));
+    let is_number = |cell: &String| {
+        cell.split_whitespace().next().unwrap_or("").trim_start_matches('+').parse::<f64>().is_ok()
+    };
+    let placeholder = |cell: &String| matches!(cell.as_str(), "-" | "n/a" | "Reference" | "none");
+    cells().any(is_number) && cells().all(|c| is_number(c) || placeholder(c))
 }
 
 /// The study's geometry warnings, each sentence once, followed by the series (and points) it
@@ -509,9 +550,20 @@ fn param_axis_si(name: &str) -> String {
 fn compact(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
+        // A long list (a frequency grid, a study's inputs) as its ends and count, or its words:
+        // as JSON it is one word thousands of characters long.
+        Value::Array(items) if items.len() > LONG_LIST => {
+            match items.iter().map(Value::as_str).collect::<Option<Vec<&str>>>() {
+                Some(words) => words.join(", "),
+                None => values_summary(v),
+            }
+        }
         other => other.to_string(),
     }
 }
+
+/// Lists longer than this are printed in short (shorter ones as JSON, as the spec has them).
+const LONG_LIST: usize = 12;
 
 fn inerter_summary(c: &Value) -> String {
     if let Some(strut) = c.get("strut").and_then(Value::as_str) {
@@ -1383,10 +1435,12 @@ pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
 pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
     let mut studies = group.iter().map(|o| study_section(o, name, false)).collect::<Result<Vec<_>, _>>()?;
     studies.extend(super::optimisation::comparisons(group, name)?);
-    let title = match group {
-        [only] => only.title.clone(),
-        _ => name.to_string(),
-    };
+    // Never the slug: the spec's own words (`report_title`, else the first study's title).
+    let title = group
+        .iter()
+        .find_map(|o| o.report_title.clone())
+        .or_else(|| group.first().map(|o| o.title.clone()))
+        .unwrap_or_else(|| name.to_string());
     Ok(ReportData {
         name: name.to_string(),
         template: "study".into(),

@@ -4,6 +4,7 @@
 //! to the browser; plotters only estimates text extents to size the label areas. The legend is
 //! drawn in a strip below the plot so it can never hide a curve.
 
+use super::data::readable_label;
 use super::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -75,6 +76,8 @@ const PALETTE: [RGBColor; 7] = [
 pub const PALETTE_COLOURS: usize = PALETTE.len();
 /// (dash, gap) in CSS pixels of a keyed curve's variant; the first is solid.
 const DASHES: [(u32, u32); 5] = [(0, 0), (14, 6), (5, 5), (2, 4), (24, 5)];
+/// (dash, gap) in CSS pixels of the n-th reference curve of a figure (all black).
+const REFERENCE_DASHES: [(i32, i32); 4] = [(8, 6), (2, 4), (16, 4), (8, 3)];
 /// Marker shapes, one per variant (the first the plain dot of unkeyed curves).
 const MARKERS: usize = 5;
 
@@ -134,6 +137,7 @@ impl Chart {
         let keys = || curves().filter_map(|c| c.key.as_ref());
         Names {
             labels: first_seen(curves().filter(|c| c.key.is_none()).map(|c| c.label.as_str())),
+            references: first_seen(curves().filter(|c| c.reference).map(|c| c.label.as_str())),
             groups: first_seen(keys().map(|k| k.group.as_str())),
             variants: first_seen(keys().map(|k| k.variant.as_str())),
         }
@@ -145,6 +149,8 @@ impl Chart {
         let at = |list: &[&str], s: &str| list.iter().position(|l| *l == s).unwrap_or(0);
         let (colour, variant, count) = match &curve.key {
             Some(k) => (at(&names.groups, &k.group), at(&names.variants, &k.variant), names.groups.len()),
+            // References are black; each its own dash, so two are told apart.
+            None if curve.reference => (0, at(&names.references, &curve.label), 1),
             None => (at(&names.labels, &curve.label), 0, names.labels.len()),
         };
         Look {
@@ -165,7 +171,11 @@ impl Chart {
         let mut entries = Vec::new();
         for label in &names.labels {
             if let Some(c) = curves().find(|c| c.key.is_none() && c.label == *label) {
-                entries.push(Entry { label: label.to_string(), look: self.look(c, &names), marker: false });
+                entries.push(Entry {
+                    label: readable_label(label),
+                    look: self.look(c, &names),
+                    marker: false,
+                });
             }
         }
         for (g, group) in names.groups.iter().enumerate() {
@@ -176,7 +186,7 @@ impl Chart {
                 marker: 0,
                 reference: false,
             };
-            entries.push(Entry { label: group.to_string(), look, marker: false });
+            entries.push(Entry { label: readable_label(group), look, marker: false });
         }
         for (v, variant) in names.variants.iter().enumerate() {
             let look = Look {
@@ -186,7 +196,7 @@ impl Chart {
                 marker: v % MARKERS,
                 reference: false,
             };
-            entries.push(Entry { label: variant.to_string(), look, marker: marked });
+            entries.push(Entry { label: readable_label(variant), look, marker: marked });
         }
         entries
     }
@@ -245,17 +255,18 @@ impl Chart {
                 .draw()
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
+                let look = self.look(curve, &names);
                 if curve.reference {
+                    let (dash, gap) = REFERENCE_DASHES[look.dash % REFERENCE_DASHES.len()];
                     let dash = DashedLineSeries::new(
                         visible(&curve.points, &xr, &yr),
-                        8 * SI,
-                        6 * SI,
+                        dash * SI,
+                        gap * SI,
                         reference_style(),
                     );
                     chart.draw_series(dash).map_err(|e| err(&e))?;
                     continue;
                 }
-                let look = self.look(curve, &names);
                 let style = look.colour.stroke_width(look.width);
                 let points = visible(&curve.points, &xr, &yr);
                 match DASHES[look.dash] {
@@ -275,10 +286,15 @@ impl Chart {
         if legend_height > 0 {
             for (entry, (row, x)) in entries.iter().zip(legend_layout(&labels)) {
                 let y = (14 + 24 * row as i32) * SI;
-                let segments: Vec<(i32, i32)> = match (entry.look.reference, DASHES[entry.look.dash]) {
-                    (true, _) => vec![(x, x + 10 * SI), (x + 16 * SI, x + 26 * SI)],
-                    (false, (0, _)) => vec![(x, x + 28 * SI)],
-                    (false, (dash, gap)) => (0..)
+                let pattern = if entry.look.reference {
+                    let (dash, gap) = REFERENCE_DASHES[entry.look.dash % REFERENCE_DASHES.len()];
+                    (dash as u32, gap as u32)
+                } else {
+                    DASHES[entry.look.dash]
+                };
+                let segments: Vec<(i32, i32)> = match pattern {
+                    (0, _) => vec![(x, x + 28 * SI)],
+                    (dash, gap) => (0..)
                         .map(|k| x + k * (dash + gap) as i32 * SI)
                         .take_while(|x0| *x0 < x + 28 * SI)
                         .map(|x0| (x0, (x0 + dash as i32 * SI).min(x + 28 * SI)))
@@ -312,6 +328,8 @@ impl Chart {
 /// The distinct names a chart's curves are told apart by (`Chart::names`).
 struct Names<'a> {
     labels: Vec<&'a str>,
+    /// The labels of reference curves (also in `labels`): each gets its own dash.
+    references: Vec<&'a str>,
     groups: Vec<&'a str>,
     variants: Vec<&'a str>,
 }

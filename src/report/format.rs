@@ -214,26 +214,37 @@ mod tests {
 /// quoted from doc comments (the glossary) reads the same in HTML as in Markdown. An unpaired
 /// backtick stays a backtick.
 pub fn html_code_spans(text: &str) -> String {
-    let escaped = text
-        .replace('&', "&amp;")
+    with_code_spans(text, html_escape, |code| format!("<code>{}</code>", html_escape(code)))
+}
+
+/// [`markdown_escape`]s `text` but keeps its paired `code` spans as code spans, so they render
+/// as code rather than as literal backticks. An unpaired backtick is escaped.
+pub fn markdown_code_spans(text: &str) -> String {
+    // A span's text is never interpreted by Markdown; it holds no backtick (split on them).
+    with_code_spans(text, markdown_escape, |code| format!("`{code}`"))
+}
+
+fn html_escape(text: &str) -> String {
+    text.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-        .replace('\'', "&#x27;");
-    let parts: Vec<&str> = escaped.split('`').collect();
-    let mut out = String::with_capacity(escaped.len() + 16);
+        .replace('\'', "&#x27;")
+}
+
+/// `text` with its prose through `escape` and its paired backtick spans through `code`; an
+/// unpaired backtick and what follows it are prose.
+fn with_code_spans(text: &str, escape: impl Fn(&str) -> String, code: impl Fn(&str) -> String) -> String {
+    let parts: Vec<&str> = text.split('`').collect();
+    let mut out = String::with_capacity(text.len() + 16);
     for (i, part) in parts.iter().enumerate() {
         let inside = i % 2 == 1;
-        let unpaired = inside && i == parts.len() - 1;
-        if unpaired {
-            out.push('`');
-            out.push_str(part);
+        if inside && i == parts.len() - 1 {
+            out.push_str(&escape(&format!("`{part}")));
         } else if inside {
-            out.push_str("<code>");
-            out.push_str(part);
-            out.push_str("</code>");
+            out.push_str(&code(part));
         } else {
-            out.push_str(part);
+            out.push_str(&escape(part));
         }
     }
     out
@@ -241,12 +252,18 @@ pub fn html_code_spans(text: &str) -> String {
 
 #[cfg(test)]
 mod code_span_tests {
-    use super::html_code_spans;
+    use super::{html_code_spans, markdown_code_spans};
 
     #[test]
     fn code_spans_are_escaped_and_wrapped() {
         assert_eq!(html_code_spans("a `low` b"), "a <code>low</code> b");
         assert_eq!(html_code_spans("`<script>` & `x"), "<code>&lt;script&gt;</code> &amp; `x");
         assert_eq!(html_code_spans("no spans"), "no spans");
+    }
+
+    #[test]
+    fn markdown_code_spans_stay_code() {
+        assert_eq!(markdown_code_spans("set `road.speed` *here*"), r"set `road.speed` \*here\*");
+        assert_eq!(markdown_code_spans("`a_b` and `c"), r"`a_b` and \`c");
     }
 }

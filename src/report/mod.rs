@@ -16,6 +16,7 @@ pub mod figures;
 pub mod format;
 mod frequency;
 pub mod glossary;
+pub mod layout;
 mod optimisation;
 pub mod paper;
 pub mod render;

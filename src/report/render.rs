@@ -4,10 +4,11 @@
 //! a user can copy one and change the layout without rebuilding. Escaping is automatic in both
 //! formats: `.html.j2` templates get HTML escaping, `.md.j2` templates a Markdown escape
 //! (`format::markdown_escape`); `|safe` opts out (the inline SVG), `|cell` makes a value safe
-//! for a Markdown table cell (no line breaks).
+//! for a Markdown table cell (no line breaks), `|code_spans` keeps prose's `code` spans as code.
 
 use super::data::ReportData;
-use super::format::{html_code_spans, markdown_cell, markdown_escape};
+use super::format::{html_code_spans, markdown_cell, markdown_code_spans, markdown_escape};
+use super::layout;
 use super::ReportError;
 use crate::lock::FileLock;
 use crate::safe_fs::{self, Links};
@@ -119,8 +120,11 @@ fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, Re
         }
         minijinja::escape_formatter(out, state, value)
     });
-    env.add_filter("code_spans", |value: Value| -> Value {
-        Value::from_safe_string(html_code_spans(&value.to_string()))
+    // Prose with `code` spans: <code> in HTML, kept as code spans (the rest escaped) in Markdown.
+    env.add_filter("code_spans", |state: &minijinja::State, value: Value| -> Value {
+        let markdown = matches!(state.auto_escape(), AutoEscape::Custom(name) if name == MARKDOWN);
+        let text = value.to_string();
+        Value::from_safe_string(if markdown { markdown_code_spans(&text) } else { html_code_spans(&text) })
     });
     env.add_filter("cell", |value: Value| -> Value {
         if value.is_safe() {
@@ -138,8 +142,12 @@ fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, Re
 }
 
 /// Renders the report with `<report name>.<ext>.j2` when the directory has one (a user's copy
-/// made for this report), else with `<template>.<ext>.j2` (`paper` or `study`).
+/// made for this report), else with `<template>.<ext>.j2` (`paper` or `study`). Its tables are
+/// first fitted to the page ([`layout::fit_report`]); the data `snapshot` reads is not.
 pub fn render(env: &Environment<'_>, report: &ReportData, ext: &str) -> Result<String, ReportError> {
+    let mut fitted = report.clone();
+    layout::fit_report(&mut fitted);
+    let report = &fitted;
     let own = format!("{}.{ext}.j2", report.name);
     let name = if env.get_template(&own).is_ok() { own } else { format!("{}.{ext}.j2", report.template) };
     let template =

@@ -37,6 +37,7 @@ pub const KEYS: &[Key] = &[
     k("study", "title", "string", "-", "the name"),
     k("study", "study", "a study kind: a `##` group below (`quarter-car`, ...)", "-", REQ),
     k("study", "report", "slug ([a-z0-9_-]+)", "-", "the name"),
+    k("study", "report_title", "string", "-", "the first study's title"),
     k("study", "figure", "whole number", "-", "none"),
     k("study", "note", "string", "-", "none"),
     k("study", "budget", NUM, "s", "none: the run's limit (1 h, or `--yes`)"),

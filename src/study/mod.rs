@@ -34,6 +34,8 @@ pub struct Study {
     pub name: String,
     pub title: String,
     pub report: String,
+    /// `report_title:`: the title of the report when several studies share it.
+    pub report_title: Option<String>,
     pub figure: Option<u32>,
     pub note: Option<String>,
     /// `budget:`: seconds of estimated work this study may take, above the run's limit.
@@ -300,6 +302,17 @@ pub fn load_studies(experiments_dir: &Path, files: &[PathBuf], root: &Path) -> R
                 format!("study `{}` is already defined in {}", study.name, first.spec_file),
             ));
         }
+        let titled = |s: &&Study| s.report == study.report && s.report_title.is_some();
+        if let (Some(first), Some(title)) = (studies.iter().find(titled), &study.report_title) {
+            if first.report_title.as_ref() != Some(title) {
+                let doc = Doc::parse(&study.spec_file, &src)?;
+                return Err(doc.error(
+                    &["report_title".into()],
+                    false,
+                    format!("report `{}` is already titled differently in {}", study.report, first.spec_file),
+                ));
+            }
+        }
         studies.push(study);
     }
     Ok(studies)
@@ -332,6 +345,8 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         Some(v) => doc.string(v, &p(&["title"]))?,
         None => name.clone(),
     };
+    let report_title =
+        fields.get("report_title").map(|v| doc.string(v, &p(&["report_title"]))).transpose()?;
     let figure = match fields.get("figure") {
         Some(v) => {
             let f = doc.number(v, &p(&["figure"]))?;
@@ -370,6 +385,7 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         name,
         title,
         report,
+        report_title,
         figure,
         note,
         budget,

@@ -41,7 +41,7 @@ parameters:
   pitch: { from: 0.04, to: 0.06, step: 0.01 }
 ";
 
-/// The H2 study of the README's scale figures: NSGA-II on a series damper-inerter strut on
+/// The H2 study of tests/benches/README.md's scale figures: NSGA-II on a series damper-inerter strut on
 /// the linear model, 100 candidates over 1,000 generations (minutes in a debug build).
 pub const H2_SEARCH: &str = "name: h2big
 study: optimisation

@@ -9,8 +9,8 @@
 //!
 //! Why quintic: on an ISO road the solver's steps are set by the road's own content, not by the
 //! interpolant (25 s of class C at 20 m/s, rtol 1e-9: 32,393 accepted steps on the directly
-//! summed cosines, 32,396 on this spline, 33,008 on the cubic spline it replaced; README
-//! "Roads"), so the interpolant's job is accuracy and a cheap set-up: its coefficients come from
+//! summed cosines, 32,396 on this spline, 33,008 on the cubic spline it replaced; tests/benches/README.md
+//! "Random roads"), so the interpolant's job is accuracy and a cheap set-up: its coefficients come from
 //! the road's spectrum by one inverse FFT (no linear system), and its error is O(dt^6) where the
 //! cubic spline's was O(dt^4), so half the knots still do better.
 
