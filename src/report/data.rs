@@ -43,9 +43,11 @@ pub struct Table {
     pub rows: Vec<Vec<String>>,
     pub notes: Vec<String>,
     /// A long table's whole rows, when `rows` shows a summary of them ([`super::layout`]);
-    /// empty otherwise.
+    /// empty otherwise (and then not serialized, so the data `snapshot` reads keeps its form).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub all_rows: Vec<Vec<String>>,
     /// What the summary shows, when there is one ("12 of its 200 rows, ..."); empty otherwise.
+    #[serde(skip_serializing_if = "String::is_empty")]
     pub summary: String,
 }
 

@@ -57,7 +57,10 @@ fn fit_section(section: &mut StudySection) {
 
 /// One table as the page shows it: itself, transposed, or split into parts; each summarised
 /// when long.
-pub fn fit(table: Table) -> Vec<Table> {
+pub fn fit(mut table: Table) -> Vec<Table> {
+    for row in &mut table.rows {
+        row.iter_mut().for_each(soften);
+    }
     let parts = if width_px(&table) <= PAGE_PX {
         vec![table]
     } else {
@@ -93,7 +96,27 @@ fn column_px(table: &Table, c: usize) -> f64 {
 }
 
 fn longest_word(text: &str) -> usize {
-    text.split_whitespace().map(|w| w.chars().count()).max().unwrap_or(0)
+    text.split(|c: char| c.is_whitespace() || c == BREAK).map(|w| w.chars().count()).max().unwrap_or(0)
+}
+
+/// A zero-width space: where a browser may break a line that has no space.
+const BREAK: char = '\u{200b}';
+/// Words longer than this (a JSON list, a long input path) get break opportunities.
+const LONG_WORD: usize = 40;
+
+/// Lets a cell's overlong words break after their separators (`,` `.` `/` `_` `]`), so that
+/// one such word does not widen its table past the page; the text reads the same.
+fn soften(cell: &mut String) {
+    if longest_word(cell) <= LONG_WORD {
+        return;
+    }
+    *cell = cell
+        .chars()
+        .flat_map(|c| {
+            let after = matches!(c, ',' | '.' | '/' | '_' | ']');
+            std::iter::once(c).chain(after.then_some(BREAK))
+        })
+        .collect();
 }
 
 /// Rows become columns: the header's first cell stays, the other header cells become the first
@@ -150,6 +173,16 @@ fn split(table: Table) -> Vec<Table> {
     if groups.len() <= 1 {
         // One column too wide even alone: its text wraps, nothing to split.
         return vec![table];
+    }
+    // As many parts, with the columns shared out evenly, when those fit too (no part of one
+    // column beside parts of eight).
+    let columns: Vec<usize> = (labels..width).collect();
+    let even: Vec<Vec<usize>> =
+        columns.chunks(columns.len().div_ceil(groups.len())).map(<[usize]>::to_vec).collect();
+    let fits =
+        |group: &Vec<usize>| label_px + group.iter().map(|&c| column_px(&table, c)).sum::<f64>() <= PAGE_PX;
+    if even.len() == groups.len() && even.iter().all(fits) {
+        groups = even;
     }
     let parts = groups.len();
     groups
