@@ -39,6 +39,7 @@ mod pipeline_invalid;
 mod pipeline_reference;
 mod project;
 mod report;
+mod report_layout;
 mod report_simulates_nothing;
 mod roads;
 mod roads_spec;
