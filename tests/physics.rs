@@ -6,7 +6,7 @@
 
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::metrics::rms;
-use inerterlab::model::ode::{self, HybridSystem, SolverStats, Tolerances};
+use inerterlab::model::ode::{self, HybridSystem, Method, SolverStats, Tolerances};
 use inerterlab::model::quarter_car::{simulate, Inerter, QuarterCar, Response, Simulation, Vehicle};
 use inerterlab::model::road::Road;
 use proptest::prelude::*;
@@ -499,29 +499,78 @@ fn oscillator() -> Smooth<impl Fn(f64, &[f64; 2]) -> [f64; 2]> {
     Smooth(|_, y: &[f64; 2]| [y[1], -y[0]])
 }
 
-/// Solves y'' = -y, y(0) = 1, y'(0) = 0 at `times`; the worst error against cos t, and stats.
-fn oscillator_error(times: &[f64], tol: &Tolerances) -> (f64, SolverStats) {
+/// Solves y'' = -y, y(0) = 1, y'(0) = 0 at `times` with `method`; the worst error against
+/// cos t, and stats.
+fn oscillator_error_with(method: Method, times: &[f64], tol: &Tolerances) -> (f64, SolverStats) {
     let mut worst: f64 = 0.0;
-    let stats = ode::integrate(&oscillator(), 0.0, [1.0, 0.0], times, tol, |t, y, _| {
+    let stats = ode::integrate_with(method, &oscillator(), 0.0, [1.0, 0.0], times, tol, |t, y, _| {
         worst = worst.max((y[0] - t.cos()).abs()).max((y[1] + t.sin()).abs());
     })
     .unwrap();
     (worst, stats)
 }
 
-/// Error follows the tolerance; step counts grow as tol^(-1/5) (a fifth-order method).
+fn oscillator_error(times: &[f64], tol: &Tolerances) -> (f64, SolverStats) {
+    oscillator_error_with(Method::DormandPrince54, times, tol)
+}
+
+/// Error follows the tolerance; step counts grow as tol^(-1/5) for the fifth-order pair and
+/// as tol^(-1/8) for DOP853.
 #[test]
 fn harmonic_oscillator_error_follows_tolerance() {
     let times = [0.0, 20.0 * PI];
-    let mut steps = Vec::new();
-    for rtol in [1e-5, 1e-7, 1e-9, 1e-11] {
-        let (err, stats) = oscillator_error(&times, &tolerances(rtol));
-        assert!(err < 100.0 * rtol && err > 1e-3 * rtol, "rtol {rtol:e}: error {err:e}");
-        steps.push(stats.accepted as f64);
+    // Tolerance 1e6 tighter -> 10^(6/5) = 15.8 times the steps (5th order), 10^(6/8) = 5.6 (8th).
+    for (method, range) in [(Method::DormandPrince54, 10.0..25.0), (Method::DormandPrince853, 3.5..9.0)] {
+        let mut steps = Vec::new();
+        for rtol in [1e-5, 1e-7, 1e-9, 1e-11] {
+            let (err, stats) = oscillator_error_with(method, &times, &tolerances(rtol));
+            assert!(err < 100.0 * rtol && err > 1e-4 * rtol, "{method:?}, rtol {rtol:e}: error {err:e}");
+            steps.push(stats.accepted as f64);
+        }
+        let ratio = steps[3] / steps[0];
+        assert!(range.contains(&ratio), "{method:?}: step ratio {ratio} ({steps:?})");
     }
-    // Tolerance 1e6 tighter -> 10^(6/5) = 15.8 times the steps.
-    let ratio = steps[3] / steps[0];
-    assert!((10.0..25.0).contains(&ratio), "step ratio {ratio} ({steps:?})");
+}
+
+/// At rtol 1e-9 DOP853 needs far fewer evaluations than Dormand-Prince 5(4) on the oscillator,
+/// and `integrate` picks it there (and the fifth-order pair at loose tolerances).
+#[test]
+fn dop853_is_chosen_at_tight_tolerances_and_needs_fewer_evaluations() {
+    let times: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.02 * PI).collect();
+    let (e5, s5) = oscillator_error_with(Method::DormandPrince54, &times, &tolerances(1e-9));
+    let (e8, s8) = oscillator_error_with(Method::DormandPrince853, &times, &tolerances(1e-9));
+    assert!(e5 < 1e-7 && e8 < 1e-7, "errors {e5:e}, {e8:e}");
+    assert!(
+        2 * s8.evaluations < s5.evaluations,
+        "evaluations: DOP853 {}, DOPRI5 {}",
+        s8.evaluations,
+        s5.evaluations
+    );
+    assert_eq!(Method::for_tolerance(1e-9), Method::DormandPrince853);
+    assert_eq!(Method::for_tolerance(1e-5), Method::DormandPrince54);
+    let (_, chosen) = oscillator_error_with(Method::for_tolerance(1e-9), &times, &tolerances(1e-9));
+    let auto =
+        ode::integrate(&oscillator(), 0.0, [1.0, 0.0], &times, &tolerances(1e-9), |_, _, _| {}).unwrap();
+    assert_eq!(auto, chosen);
+}
+
+/// DOP853 with steps forced to a fixed size: halving h divides the error by ~2^8 at step ends,
+/// and its dense output (7th order) follows between them.
+#[test]
+fn dop853_fixed_step_error_shows_eighth_order() {
+    let loose = |h: f64| Tolerances { rtol: 1e3, atol: 1e3, max_step: h };
+    let between: Vec<f64> = (0..400).map(|i| (i as f64 * 0.0249 * 2f64.sqrt()).min(14.0)).collect();
+    let mut previous: Option<(f64, f64)> = None;
+    for h in [0.4f64, 0.2, 0.1] {
+        let ends: Vec<f64> = (0..=(14.0 / h).round() as usize).map(|i| i as f64 * h).collect();
+        let (at_ends, _) = oscillator_error_with(Method::DormandPrince853, &ends, &loose(h));
+        let (dense, _) = oscillator_error_with(Method::DormandPrince853, &between, &loose(h));
+        if let Some((e0, d0)) = previous {
+            assert!((150.0..400.0).contains(&(e0 / at_ends)), "h {h}: step-end ratio {}", e0 / at_ends);
+            assert!(d0 / dense > 64.0, "h {h}: dense ratio {}", d0 / dense);
+        }
+        previous = Some((at_ends, dense));
+    }
 }
 
 /// With steps forced to a fixed size (loose tolerance, `max_step`), halving h divides the

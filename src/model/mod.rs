@@ -2,6 +2,7 @@
 
 pub mod comfort;
 pub mod describing;
+pub mod exact;
 pub mod flywheel;
 pub mod linear;
 pub mod metrics;
@@ -20,4 +21,7 @@ pub mod variable_inerter;
 /// 5: the linear car's H2 norms by Bartels-Stewart on its Schur form (not the Kronecker
 ///    form's LU), its rest mode found from the strut's matrix alone: the same norms and modes
 ///    to about 1e-15, not to the bit.
-pub const MODEL_VERSION: u32 = 5;
+/// 6: linear cars (no variable inerter) by their exact discretisation (model::exact), the
+///    variable inerter by DOP853 below rtol 5e-7: the same responses to about the solver's
+///    tolerance, not to the bit.
+pub const MODEL_VERSION: u32 = 6;

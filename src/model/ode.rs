@@ -1,4 +1,5 @@
-//! Adaptive Dormand-Prince 5(4) with dense output and located mode switches.
+//! Adaptive Dormand-Prince 5(4) or 8(5,3) (DOP853, at tight tolerances) with dense output and
+//! located mode switches.
 //!
 //! Written by hand rather than taken from a crate because the quarter car needs three things
 //! together that the Rust ODE crates we measured do not combine: a fixed-size state on the stack
@@ -9,8 +10,12 @@
 //! located on the dense output, the step is cut there, and integration restarts in the new mode
 //! (after the system's `reset`, which may make the state jump, as a slider's impact does).
 //!
-//! Coefficients: Dormand & Prince (1980); dense output: Hairer, Norsett & Wanner, *Solving ODEs I*,
-//! 2nd ed., the `contd5` interpolant of DOPRI5.
+//! Coefficients: Dormand & Prince (1980), "A family of embedded Runge-Kutta formulae", J. Comput.
+//! Appl. Math. 6; Prince & Dormand (1981), "High order embedded Runge-Kutta formulae", J. Comput.
+//! Appl. Math. 7 (the 8th-order pair). Dense output, error estimate and step control: Hairer,
+//! Norsett & Wanner, *Solving ODEs I*, 2nd ed., Section II.10, the `contd5` interpolant of DOPRI5
+//! and the `contd8` one of DOP853 (Hairer's `dop853.f`). Which pair runs is chosen by the
+//! tolerance ([`Method::for_tolerance`]): at rtol 1e-9 DOP853 needs far fewer evaluations.
 
 /// A system of N first-order ODEs whose right-hand side is smooth within each mode.
 pub trait HybridSystem<const N: usize> {
@@ -113,6 +118,401 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
+// DOP853's tableau (Hairer's dop853.f): nodes, stages (rows 13-15 for the dense output
+// only), weights, the 5th- and 3rd-order error estimators and the dense output's last four rows.
+const DOP853_C: [f64; 16] = [
+    0.0,
+    0.05260015195876773,
+    0.0789002279381516,
+    0.1183503419072274,
+    0.2816496580927726,
+    0.3333333333333333,
+    0.25,
+    0.3076923076923077,
+    0.6512820512820513,
+    0.6,
+    0.8571428571428571,
+    1.0,
+    1.0,
+    0.1,
+    0.2,
+    0.7777777777777778,
+];
+const DOP853_A: [[f64; 16]; 16] = [
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.05260015195876773, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        0.0197250569845379,
+        0.0591751709536137,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.02958758547680685,
+        0.0,
+        0.08876275643042054,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.2413651341592667,
+        0.0,
+        -0.8845494793282861,
+        0.924834003261792,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.037037037037037035,
+        0.0,
+        0.0,
+        0.17082860872947386,
+        0.12546768756682242,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.037109375,
+        0.0,
+        0.0,
+        0.17025221101954405,
+        0.06021653898045596,
+        -0.017578125,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.03709200011850479,
+        0.0,
+        0.0,
+        0.17038392571223998,
+        0.10726203044637328,
+        -0.015319437748624402,
+        0.008273789163814023,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.6241109587160757,
+        0.0,
+        0.0,
+        -3.3608926294469414,
+        -0.868219346841726,
+        27.59209969944671,
+        20.154067550477894,
+        -43.48988418106996,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.47766253643826434,
+        0.0,
+        0.0,
+        -2.4881146199716677,
+        -0.590290826836843,
+        21.230051448181193,
+        15.279233632882423,
+        -33.28821096898486,
+        -0.020331201708508627,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        -0.9371424300859873,
+        0.0,
+        0.0,
+        5.186372428844064,
+        1.0914373489967295,
+        -8.149787010746927,
+        -18.52006565999696,
+        22.739487099350505,
+        2.4936055526796523,
+        -3.0467644718982196,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        2.273310147516538,
+        0.0,
+        0.0,
+        -10.53449546673725,
+        -2.0008720582248625,
+        -17.9589318631188,
+        27.94888452941996,
+        -2.8589982771350235,
+        -8.87285693353063,
+        12.360567175794303,
+        0.6433927460157636,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.054293734116568765,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        4.450312892752409,
+        1.8915178993145003,
+        -5.801203960010585,
+        0.3111643669578199,
+        -0.1521609496625161,
+        0.20136540080403034,
+        0.04471061572777259,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.056167502283047954,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.25350021021662483,
+        -0.2462390374708025,
+        -0.12419142326381637,
+        0.15329179827876568,
+        0.00820105229563469,
+        0.007567897660545699,
+        -0.008298,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [
+        0.03183464816350214,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.028300909672366776,
+        0.053541988307438566,
+        -0.05492374857139099,
+        0.0,
+        0.0,
+        -0.00010834732869724932,
+        0.0003825710908356584,
+        -0.00034046500868740456,
+        0.1413124436746325,
+        0.0,
+        0.0,
+    ],
+    [
+        -0.42889630158379194,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -4.697621415361164,
+        7.683421196062599,
+        4.06898981839711,
+        0.3567271874552811,
+        0.0,
+        0.0,
+        0.0,
+        -0.0013990241651590145,
+        2.9475147891527724,
+        -9.15095847217987,
+        0.0,
+    ],
+];
+const DOP853_B: [f64; 12] = [
+    0.054293734116568765,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.450312892752409,
+    1.8915178993145003,
+    -5.801203960010585,
+    0.3111643669578199,
+    -0.1521609496625161,
+    0.20136540080403034,
+    0.04471061572777259,
+];
+const DOP853_E3: [f64; 13] = [
+    -0.18980075407240762,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.450312892752409,
+    1.8915178993145003,
+    -5.801203960010585,
+    -0.4226823213237919,
+    -0.1521609496625161,
+    0.20136540080403034,
+    0.02265179219836082,
+    0.0,
+];
+const DOP853_E5: [f64; 13] = [
+    0.01312004499419488,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    -1.2251564463762044,
+    -0.4957589496572502,
+    1.6643771824549864,
+    -0.35032884874997366,
+    0.3341791187130175,
+    0.08192320648511571,
+    -0.022355307863886294,
+    0.0,
+];
+const DOP853_D: [[f64; 16]; 4] = [
+    [
+        -8.428938276109013,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.5667149535193777,
+        -3.0689499459498917,
+        2.38466765651207,
+        2.117034582445028,
+        -0.871391583777973,
+        2.2404374302607883,
+        0.6315787787694688,
+        -0.08899033645133331,
+        18.148505520854727,
+        -9.194632392478356,
+        -4.436036387594894,
+    ],
+    [
+        10.427508642579134,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        242.28349177525817,
+        165.20045171727028,
+        -374.5467547226902,
+        -22.113666853125306,
+        7.733432668472264,
+        -30.674084731089398,
+        -9.332130526430229,
+        15.697238121770845,
+        -31.139403219565178,
+        -9.35292435884448,
+        35.81684148639408,
+    ],
+    [
+        19.985053242002433,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -387.0373087493518,
+        -189.17813819516758,
+        527.8081592054236,
+        -11.57390253995963,
+        6.8812326946963,
+        -1.0006050966910838,
+        0.7777137798053443,
+        -2.778205752353508,
+        -60.19669523126412,
+        84.32040550667716,
+        11.99229113618279,
+    ],
+    [
+        -25.69393346270375,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -154.18974869023643,
+        -231.5293791760455,
+        357.6391179106141,
+        93.40532418362432,
+        -37.45832313645163,
+        104.0996495089623,
+        29.8402934266605,
+        -43.53345659001114,
+        96.32455395918828,
+        -39.17726167561544,
+        -149.72683625798564,
+    ],
+];
+
 const MAX_STEPS: usize = 10_000_000;
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
@@ -127,22 +527,29 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
     out
 }
 
-/// The dense-output polynomial of one accepted step.
+/// The dense-output polynomial of one accepted step, in Hairer's nested form
+/// y0 + x (f_0 + (1 - x) (f_1 + x (f_2 + (1 - x) (...)))), x = (t - t0) / h: DOPRI5's `contd5`
+/// (4 terms) and DOP853's `contd8` (7 terms).
 #[derive(Clone, Copy)]
 struct Dense<const N: usize> {
     t0: f64,
     h: f64,
-    r: [[f64; N]; 5],
+    y0: [f64; N],
+    f: [[f64; N]; 7],
+    terms: usize,
 }
 
 impl<const N: usize> Dense<N> {
     fn at(&self, t: f64) -> [f64; N] {
-        let s = (t - self.t0) / self.h;
-        let s1 = 1.0 - s;
+        let x = (t - self.t0) / self.h;
+        let x1 = 1.0 - x;
         let mut y = [0.0; N];
         for (i, yi) in y.iter_mut().enumerate() {
-            let r = &self.r;
-            *yi = r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])));
+            let mut acc = 0.0;
+            for k in (0..self.terms).rev() {
+                acc = (acc + self.f[k][i]) * if k % 2 == 0 { x } else { x1 };
+            }
+            *yi = self.y0[i] + acc;
         }
         y
     }
@@ -201,9 +608,114 @@ impl SampleTimes for Uniform {
     }
 }
 
+/// The embedded Runge-Kutta pair of an integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Dormand & Prince 5(4), 7 stages (6 evaluations a step, first same as last).
+    DormandPrince54,
+    /// Dormand & Prince 8(5,3), DOP853: 12 stages (12 evaluations a step), and 3 more for the
+    /// dense output of a step that holds a sample or a switch.
+    DormandPrince853,
+}
+
+/// Below this rtol DOP853 takes the integration: measured on the variable inerter's 5 s step at
+/// 1 kHz (tests/benches/physics.rs, `method_by_tolerance`; tests/benches/README.md, "Solver"):
+/// DOP853 is faster from rtol 1e-7 down, Dormand-Prince 5(4) at 1e-6 and looser.
+pub const DOP853_BELOW_RTOL: f64 = 5e-7;
+
+impl Method {
+    /// The faster pair at `rtol` (see [`DOP853_BELOW_RTOL`]).
+    pub fn for_tolerance(rtol: f64) -> Method {
+        if rtol < DOP853_BELOW_RTOL {
+            Method::DormandPrince853
+        } else {
+            Method::DormandPrince54
+        }
+    }
+}
+
 /// Integrates `system` from `y0` at `t_start`, calling `sample(t, &y, mode)` at each of the
-/// increasing `sample_times` (all within [t_start, t_end] with t_end = last sample time).
+/// increasing `sample_times` (all within [t_start, t_end] with t_end = last sample time), with
+/// the pair [`Method::for_tolerance`] chooses.
 pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
+    system: &S,
+    t_start: f64,
+    y0: [f64; N],
+    sample_times: &T,
+    tol: &Tolerances,
+    sample: impl FnMut(f64, &[f64; N], S::Mode),
+) -> Result<SolverStats, SolverError> {
+    integrate_with(Method::for_tolerance(tol.rtol), system, t_start, y0, sample_times, tol, sample)
+}
+
+/// [`integrate`] with the pair given.
+pub fn integrate_with<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
+    method: Method,
+    system: &S,
+    t_start: f64,
+    y0: [f64; N],
+    sample_times: &T,
+    tol: &Tolerances,
+    sample: impl FnMut(f64, &[f64; N], S::Mode),
+) -> Result<SolverStats, SolverError> {
+    match method {
+        Method::DormandPrince54 => run::<N, S, T, Dopri5>(system, t_start, y0, sample_times, tol, sample),
+        Method::DormandPrince853 => run::<N, S, T, Dop853>(system, t_start, y0, sample_times, tol, sample),
+    }
+}
+
+/// One trial step of a pair: the new state, the derivative there (the next step's first
+/// stage), the scaled error norm, and what the dense output needs.
+struct Trial<const N: usize, K> {
+    y_new: [f64; N],
+    f_new: [f64; N],
+    error: f64,
+    stages: K,
+}
+
+/// An embedded pair: its step, its error norm and its dense output.
+trait Pair<const N: usize> {
+    /// The stages a step keeps for its dense output.
+    type Stages;
+    /// The order that sets the step-size exponent -1/ORDER (Hairer: 5 for DOPRI5, 8 for DOP853).
+    const ORDER: f64;
+    /// The PI controller's beta (0: a plain controller) and the bounds of h_new / h.
+    const BETA: f64;
+    const MIN_FACTOR: f64;
+    const MAX_FACTOR: f64;
+    /// Evaluations a step costs (first same as last not counted).
+    const EVALUATIONS: usize;
+    fn step<S: HybridSystem<N>>(
+        system: &S,
+        t: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+        mode: S::Mode,
+        tol: &Tolerances,
+    ) -> Trial<N, Self::Stages>;
+    /// The dense output of an accepted step, and the evaluations it cost.
+    fn dense<S: HybridSystem<N>>(
+        system: &S,
+        t: f64,
+        h: f64,
+        y: &[f64; N],
+        trial: &Trial<N, Self::Stages>,
+        mode: S::Mode,
+    ) -> (Dense<N>, usize);
+}
+
+/// Hairer's scaled RMS norm of `err` (sc_i = atol + rtol max(|y_i|, |y_new_i|)), squared.
+fn scaled_sq<const N: usize>(tol: &Tolerances, y: &[f64; N], y_new: &[f64; N], err: &[f64; N]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let sc = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+        s += (err[i] / sc).powi(2);
+    }
+    s
+}
+
+fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
     system: &S,
     t_start: f64,
     y0: [f64; N],
@@ -232,18 +744,11 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
         return Ok(stats);
     }
     let max_step = if tol.max_step > 0.0 { tol.max_step } else { span };
-    let err_norm = |y: &[f64; N], y_new: &[f64; N], err: &[f64; N]| -> f64 {
-        let mut s = 0.0;
-        for i in 0..N {
-            let sc = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
-            s += (err[i] / sc).powi(2);
-        }
-        (s / N as f64).sqrt()
-    };
+    let exponent = -1.0 / P::ORDER;
 
     let mut k1 = system.derivative(t, &y, mode);
     stats.evaluations += 1;
-    let mut h = initial_step(system, t, &y, &k1, mode, tol, max_step, &mut stats);
+    let mut h = initial_step(system, t, &y, &k1, mode, tol, max_step, P::ORDER, &mut stats);
     let mut err_prev: f64 = 1e-4;
     let mut last_rejected = false;
     while t < t_end {
@@ -275,9 +780,9 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
         if h < 1e-14 * t.abs().max(1.0) {
             return Err(SolverError::StepSizeUnderflow { t, h });
         }
-        let (y_new, k7, err, ks) = step(system, t, &y, &k1, h, mode);
-        stats.evaluations += 6;
-        let e = err_norm(&y, &y_new, &err);
+        let trial = P::step(system, t, &y, &k1, h, mode, tol);
+        stats.evaluations += P::EVALUATIONS;
+        let e = trial.error;
         if !e.is_finite() {
             if h < 1e-12 {
                 return Err(SolverError::NonFinite { t });
@@ -288,14 +793,25 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
             continue;
         }
         if e > 1.0 {
-            let fac = (0.9 * e.powf(-0.2)).max(0.2);
+            let fac = (0.9 * e.powf(exponent)).max(P::MIN_FACTOR);
             h *= fac;
             stats.rejected += 1;
             last_rejected = true;
             continue;
         }
-        // Accepted. Build dense output, then look for a switch inside the step.
-        let dense = dense_output(t, h, &y, &y_new, &ks, &k7);
+        let y_new = trial.y_new;
+        // Accepted. The dense output is built only when a sample or a switch needs it (DOP853
+        // pays three evaluations for it).
+        let mut dense: Option<Dense<N>> = None;
+        let dense_at = |dense: &mut Option<Dense<N>>, stats: &mut SolverStats, at: f64| {
+            dense
+                .get_or_insert_with(|| {
+                    let (d, evaluations) = P::dense(system, t, h, &y, &trial, mode);
+                    stats.evaluations += evaluations;
+                    d
+                })
+                .at(at)
+        };
         let g0 = system.switching(t, &y, mode);
         let g1 = system.switching(t_new, &y_new, mode);
         if g0 != 0.0 && g1.signum() != g0.signum() && g1 != 0.0 {
@@ -303,11 +819,14 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
             // end on the new mode's side, so the restart state really lies in the new mode and
             // the next step's g0 has the new sign (re-integrating to the switch would land a
             // local error away, possibly still on the old side).
-            let t_switch = locate_switch(system, &dense, mode, t, t_new, g0);
-            let ys = if t_switch >= t_new { y_new } else { dense.at(t_switch) };
+            let (d, evaluations) = P::dense(system, t, h, &y, &trial, mode);
+            stats.evaluations += evaluations;
+            dense = Some(d);
+            let t_switch = locate_switch(system, &d, mode, t, t_new, g0);
+            let ys = if t_switch >= t_new { y_new } else { d.at(t_switch) };
             while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_switch {
                 let ts = sample_times.at(next_sample);
-                sample(ts, &if ts >= t_switch { ys } else { dense.at(ts) }, mode);
+                sample(ts, &if ts >= t_switch { ys } else { dense_at(&mut dense, &mut stats, ts) }, mode);
                 next_sample += 1;
             }
             stats.accepted += 1;
@@ -316,7 +835,7 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
             t = t_switch;
             y = system.reset(t, &ys, mode);
             let new_mode = system.mode(t, &y);
-            mode = if new_mode == mode { flip_hint(system, t, &y, mode, &dense) } else { new_mode };
+            mode = if new_mode == mode { flip_hint(system, t, &y, mode) } else { new_mode };
             k1 = system.derivative(t, &y, mode);
             stats.evaluations += 1;
             h = hs.max(h * 0.5);
@@ -325,7 +844,7 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
         }
         while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_new {
             let ts = sample_times.at(next_sample);
-            let ys = if ts >= t_new { y_new } else { dense.at(ts) };
+            let ys = if ts >= t_new { y_new } else { dense_at(&mut dense, &mut stats, ts) };
             sample(ts, &ys, mode);
             next_sample += 1;
         }
@@ -337,10 +856,10 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
         }
         t = t_new;
         y = y_new;
-        k1 = k7;
-        // PI step-size controller (Hairer & Wanner, beta = 0.04).
-        let mut fac = 0.9 * e.max(1e-10).powf(-0.2 + 0.75 * 0.04) * err_prev.powf(0.04);
-        fac = fac.clamp(0.2, 10.0);
+        k1 = trial.f_new;
+        // PI step-size controller (Hairer & Wanner; DOP853 uses beta = 0, a plain controller).
+        let mut fac = 0.9 * e.max(1e-10).powf(exponent + 0.75 * P::BETA) * err_prev.powf(P::BETA);
+        fac = fac.clamp(P::MIN_FACTOR, P::MAX_FACTOR);
         if last_rejected {
             fac = fac.min(1.0);
         }
@@ -361,13 +880,7 @@ pub fn integrate<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized>(
 
 /// After a located switch, `mode()` may still report the old mode because the state sits on
 /// the boundary to rounding. Decide from the switching function just past the switch.
-fn flip_hint<const N: usize, S: HybridSystem<N>>(
-    system: &S,
-    t: f64,
-    y: &[f64; N],
-    mode: S::Mode,
-    _dense: &Dense<N>,
-) -> S::Mode {
+fn flip_hint<const N: usize, S: HybridSystem<N>>(system: &S, t: f64, y: &[f64; N], mode: S::Mode) -> S::Mode {
     // Probe a short Euler step ahead in the current mode and ask for the mode there.
     let f = system.derivative(t, y, mode);
     let dt = 1e-9;
@@ -378,54 +891,163 @@ fn flip_hint<const N: usize, S: HybridSystem<N>>(
     system.mode(t + dt, &probe)
 }
 
-#[allow(clippy::type_complexity)]
-fn step<const N: usize, S: HybridSystem<N>>(
-    system: &S,
-    t: f64,
-    y: &[f64; N],
-    k1: &[f64; N],
-    h: f64,
-    mode: S::Mode,
-) -> ([f64; N], [f64; N], [f64; N], [[f64; N]; 6]) {
-    let k2 = system.derivative(t + C2 * h, &axpy(y, h, &[(A21, k1)]), mode);
-    let k3 = system.derivative(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]), mode);
-    let k4 = system.derivative(t + C4 * h, &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), mode);
-    let k5 =
-        system.derivative(t + C5 * h, &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]), mode);
-    let k6 = system.derivative(
-        t + h,
-        &axpy(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        mode,
-    );
-    let y_new = axpy(y, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
-    let k7 = system.derivative(t + h, &y_new, mode);
-    let mut err = [0.0; N];
-    for i in 0..N {
-        err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+/// Dormand & Prince 5(4) (1980) with DOPRI5's dense output.
+struct Dopri5;
+
+impl<const N: usize> Pair<N> for Dopri5 {
+    type Stages = [[f64; N]; 6];
+    const ORDER: f64 = 5.0;
+    const BETA: f64 = 0.04;
+    const MIN_FACTOR: f64 = 0.2;
+    const MAX_FACTOR: f64 = 10.0;
+    const EVALUATIONS: usize = 6;
+
+    fn step<S: HybridSystem<N>>(
+        system: &S,
+        t: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+        mode: S::Mode,
+        tol: &Tolerances,
+    ) -> Trial<N, Self::Stages> {
+        let k2 = system.derivative(t + C2 * h, &axpy(y, h, &[(A21, k1)]), mode);
+        let k3 = system.derivative(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]), mode);
+        let k4 = system.derivative(t + C4 * h, &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), mode);
+        let k5 = system.derivative(
+            t + C5 * h,
+            &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            mode,
+        );
+        let k6 = system.derivative(
+            t + h,
+            &axpy(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+            mode,
+        );
+        let y_new = axpy(y, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+        let k7 = system.derivative(t + h, &y_new, mode);
+        let mut err = [0.0; N];
+        for i in 0..N {
+            err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        }
+        let error = (scaled_sq(tol, y, &y_new, &err) / N as f64).sqrt();
+        Trial { y_new, f_new: k7, error, stages: [*k1, k2, k3, k4, k5, k6] }
     }
-    (y_new, k7, err, [*k1, k2, k3, k4, k5, k6])
+
+    fn dense<S: HybridSystem<N>>(
+        _system: &S,
+        t: f64,
+        h: f64,
+        y: &[f64; N],
+        trial: &Trial<N, Self::Stages>,
+        _mode: S::Mode,
+    ) -> (Dense<N>, usize) {
+        let [k1, _k2, k3, k4, k5, k6] = &trial.stages;
+        let (y_new, k7) = (&trial.y_new, &trial.f_new);
+        let mut f = [[0.0; N]; 7];
+        for i in 0..N {
+            let dy = y_new[i] - y[i];
+            let bspl = h * k1[i] - dy;
+            f[0][i] = dy;
+            f[1][i] = bspl;
+            f[2][i] = dy - h * k7[i] - bspl;
+            f[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
+        (Dense { t0: t, h, y0: *y, f, terms: 4 }, 0)
+    }
 }
 
-fn dense_output<const N: usize>(
-    t: f64,
-    h: f64,
-    y: &[f64; N],
-    y_new: &[f64; N],
-    ks: &[[f64; N]; 6],
-    k7: &[f64; N],
-) -> Dense<N> {
-    let [k1, _k2, k3, k4, k5, k6] = ks;
-    let mut r = [[0.0; N]; 5];
+/// DOP853: Dormand & Prince's 8(5,3) pair with its 7th-order dense output, as in Hairer's
+/// `dop853.f` (Hairer, Norsett & Wanner, *Solving ODEs I*, 2nd ed., Section II.10). The
+/// coefficients are Hairer's, to the digits of `dop853.f` (the same digits as scipy's
+/// `dop853_coefficients.py`), rounded to f64.
+struct Dop853;
+
+/// y + h sum_j a_j k_j over the first `stages` of `k`.
+fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [f64; N] {
+    let mut out = *y;
     for i in 0..N {
-        let dy = y_new[i] - y[i];
-        let bspl = h * k1[i] - dy;
-        r[0][i] = y[i];
-        r[1][i] = dy;
-        r[2][i] = bspl;
-        r[3][i] = dy - h * k7[i] - bspl;
-        r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        let mut s = 0.0;
+        for (aj, kj) in a.iter().zip(k) {
+            s += aj * kj[i];
+        }
+        out[i] += h * s;
     }
-    Dense { t0: t, h, r }
+    out
+}
+
+impl<const N: usize> Pair<N> for Dop853 {
+    /// The 12 stages and the derivative at the new point (Hairer's k1..k12 and k4 reused).
+    type Stages = [[f64; N]; 13];
+    const ORDER: f64 = 8.0;
+    const BETA: f64 = 0.0;
+    const MIN_FACTOR: f64 = 0.333;
+    const MAX_FACTOR: f64 = 6.0;
+    const EVALUATIONS: usize = 12;
+
+    fn step<S: HybridSystem<N>>(
+        system: &S,
+        t: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+        mode: S::Mode,
+        tol: &Tolerances,
+    ) -> Trial<N, Self::Stages> {
+        let mut k = [[0.0; N]; 13];
+        k[0] = *k1;
+        for s in 1..12 {
+            let ys = combine(y, h, &DOP853_A[s][..s], &k[..s]);
+            k[s] = system.derivative(t + DOP853_C[s] * h, &ys, mode);
+        }
+        let y_new = combine(y, h, &DOP853_B, &k[..12]);
+        k[12] = system.derivative(t + h, &y_new, mode);
+        // Hairer's error estimate: the 5th-order estimate, scaled by the 3rd-order one.
+        let mut err5 = [0.0; N];
+        let mut err3 = [0.0; N];
+        for i in 0..N {
+            for (j, kj) in k.iter().enumerate() {
+                err5[i] += DOP853_E5[j] * kj[i];
+                err3[i] += DOP853_E3[j] * kj[i];
+            }
+        }
+        let e5 = scaled_sq(tol, y, &y_new, &err5);
+        let e3 = scaled_sq(tol, y, &y_new, &err3);
+        let error =
+            if e5 == 0.0 && e3 == 0.0 { 0.0 } else { h.abs() * e5 / (N as f64 * (e5 + 0.01 * e3)).sqrt() };
+        Trial { y_new, f_new: k[12], error, stages: k }
+    }
+
+    fn dense<S: HybridSystem<N>>(
+        system: &S,
+        t: f64,
+        h: f64,
+        y: &[f64; N],
+        trial: &Trial<N, Self::Stages>,
+        mode: S::Mode,
+    ) -> (Dense<N>, usize) {
+        let mut k = [[0.0; N]; 16];
+        k[..13].copy_from_slice(&trial.stages);
+        for s in 13..16 {
+            let ys = combine(y, h, &DOP853_A[s][..s], &k[..s]);
+            k[s] = system.derivative(t + DOP853_C[s] * h, &ys, mode);
+        }
+        let mut f = [[0.0; N]; 7];
+        for i in 0..N {
+            let dy = trial.y_new[i] - y[i];
+            f[0][i] = dy;
+            f[1][i] = h * k[0][i] - dy;
+            f[2][i] = 2.0 * dy - h * (trial.f_new[i] + k[0][i]);
+            for (r, row) in DOP853_D.iter().enumerate() {
+                let mut s = 0.0;
+                for (dj, kj) in row.iter().zip(&k) {
+                    s += dj * kj[i];
+                }
+                f[3 + r][i] = h * s;
+            }
+        }
+        (Dense { t0: t, h, y0: *y, f, terms: 7 }, 3)
+    }
 }
 
 #[allow(clippy::too_many_arguments)] // the solver state, passed rather than bundled for one call
@@ -437,9 +1059,10 @@ fn initial_step<const N: usize, S: HybridSystem<N>>(
     mode: S::Mode,
     tol: &Tolerances,
     max_step: f64,
+    order: f64,
     stats: &mut SolverStats,
 ) -> f64 {
-    // Hairer-Wanner's starting-step heuristic.
+    // Hairer-Wanner's starting-step heuristic (`hinit` of DOPRI5 and DOP853).
     let mut d0 = 0.0;
     let mut d1 = 0.0;
     for i in 0..N {
@@ -459,7 +1082,7 @@ fn initial_step<const N: usize, S: HybridSystem<N>>(
         d2 += ((f1[i] - f0[i]) / sc).powi(2);
     }
     let d2 = (d2 / N as f64).sqrt() / h0;
-    let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(0.2) };
+    let h1 = if d1.max(d2) <= 1e-15 { (h0 * 1e-3).max(1e-6) } else { (0.01 / d1.max(d2)).powf(1.0 / order) };
     (100.0 * h0).min(h1).min(max_step)
 }
 

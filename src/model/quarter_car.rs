@@ -16,6 +16,7 @@
 //! own dynamics, which add a force and the states `[e, e']`, so `QuarterCar<6>`). The state is a
 //! fixed-size array sized by the model, so the paper's car keeps its four states.
 
+use super::exact::{Discretisation, LinearSystem};
 use super::flywheel::{FlywheelDesign, GeometryWarning};
 use super::ode::{self, HybridSystem, SolverError, SolverStats, Tolerances};
 use super::road::{Road, Track};
@@ -437,8 +438,26 @@ pub fn simulations_started() -> u64 {
 /// Runs one simulation from rest (all states zero, the road stepping up at t = 0), its samples
 /// held whole: [`simulate_chunks`] into columns.
 pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
+    simulate_with(sim, Solver::Auto)
+}
+
+/// Which solver runs a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// The exact discretisation where it covers the car and the road ([`supports_exact`]),
+    /// the adaptive solver elsewhere.
+    Auto,
+    /// The adaptive solver (model::ode) always, at the simulation's tolerances, with the pair
+    /// the tolerance chooses: for comparison.
+    Adaptive,
+    /// The adaptive solver with this pair.
+    Pair(ode::Method),
+}
+
+/// [`simulate`] with the solver chosen.
+pub fn simulate_with(sim: &Simulation, solver: Solver) -> Result<Response, SimulationError> {
     let mut out = Response::default();
-    let outcome = simulate_chunks(sim, &mut |chunk: &Samples| {
+    let outcome = simulate_chunks_with(sim, solver, &mut |chunk: &Samples| {
         for (column, values) in out.samples.columns_mut().into_iter().zip(chunk.columns()) {
             // Sized once, at the first chunk (after the inputs were checked).
             if column.capacity() == 0 {
@@ -458,6 +477,15 @@ pub fn simulate(sim: &Simulation) -> Result<Response, SimulationError> {
 /// grow with its length. A sink's error ends the run with [`SimulationError::Output`].
 pub fn simulate_chunks(
     sim: &Simulation,
+    sink: &mut dyn FnMut(&Samples) -> Result<(), String>,
+) -> Result<Outcome, SimulationError> {
+    simulate_chunks_with(sim, Solver::Auto, sink)
+}
+
+/// [`simulate_chunks`] with the solver chosen.
+pub fn simulate_chunks_with(
+    sim: &Simulation,
+    solver: Solver,
     sink: &mut dyn FnMut(&Samples) -> Result<(), String>,
 ) -> Result<Outcome, SimulationError> {
     SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -488,27 +516,51 @@ pub fn simulate_chunks(
     };
     let track = sim.road.track(sim.duration).map_err(|e| SimulationError::Invalid(e.to_string()))?;
     let times = ode::Uniform { count: sim.sample_count(), rate: sim.sample_rate };
+    // A linear car (no variable inerter) on a road model::exact covers is solved exactly; its
+    // A and B are read off the same car on level roads at 0 m and 1 m.
+    let exact = solver == Solver::Auto && supports_exact(sim, &track);
     if let Some(strut) = &sim.strut {
-        let car = super::strut_car::StrutCar::new(sim.vehicle, strut, track)
-            .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))?;
-        return record(&car, times, &sim.tolerances, warnings, sink);
+        let car = |road| {
+            super::strut_car::StrutCar::new(sim.vehicle, strut, road)
+                .map_err(|e| SimulationError::Invalid(format!("strut: {e}")))
+        };
+        let system = if exact {
+            Some(LinearSystem::probe(&car(Track::Level(0.0))?, &car(Track::Level(1.0))?))
+        } else {
+            None
+        };
+        let car = car(track)?;
+        let exact = system.as_ref().and_then(|s| Discretisation::new(s, car.road(), times.rate));
+        return record(&car, exact, solver, times, &sim.tolerances, warnings, sink);
     }
     match sim.inerter {
         Inerter::Variable(v) if v.model.slider_states() > 0 => record(
             &QuarterCar::<6>::new(sim.vehicle, sim.inerter, track),
+            None,
+            solver,
             times,
             &sim.tolerances,
             warnings,
             sink,
         ),
-        _ => record(
-            &QuarterCar::<4>::new(sim.vehicle, sim.inerter, track),
-            times,
-            &sim.tolerances,
-            warnings,
-            sink,
-        ),
+        _ => {
+            let car = |road| QuarterCar::<4>::new(sim.vehicle, sim.inerter, road);
+            let system = exact.then(|| LinearSystem::probe(&car(Track::Level(0.0)), &car(Track::Level(1.0))));
+            let car = car(track);
+            let exact = system.as_ref().and_then(|s| Discretisation::new(s, &car.road, times.rate));
+            record(&car, exact, solver, times, &sim.tolerances, warnings, sink)
+        }
     }
+}
+
+/// Whether `sim` is solved by its exact discretisation (model::exact): a car without the
+/// variable inerter, on any road but a sweep. Otherwise the adaptive solver (model::ode).
+pub fn supports_exact(sim: &Simulation, track: &Track) -> bool {
+    let linear = match &sim.strut {
+        Some(strut) => !strut.has_variable_inerter(),
+        None => !matches!(sim.inerter, Inerter::Variable(_)),
+    };
+    linear && super::exact::supports(track)
 }
 
 /// What a quarter-car model reads off its state at a sample, in [`Response`]'s order: body
@@ -533,8 +585,11 @@ impl<const N: usize> Signals<N> for QuarterCar<N> {
 /// Integrates `car` from rest, handing its signals at each sample time to `sink` a chunk at a
 /// time. After a sink error the solver runs on to its end (the sample callback cannot stop it)
 /// but nothing more is handed over.
+#[allow(clippy::too_many_arguments)] // one call per state size, each with its car
 fn record<const N: usize, S: Signals<N>>(
     car: &S,
+    exact: Option<Discretisation<'_, N>>,
+    solver: Solver,
     times: ode::Uniform,
     tolerances: &Tolerances,
     warnings: Vec<GeometryWarning>,
@@ -542,7 +597,7 @@ fn record<const N: usize, S: Signals<N>>(
 ) -> Result<Outcome, SimulationError> {
     let mut chunk = Samples::with_capacity(times.count.min(CHUNK_ROWS));
     let mut failed: Option<String> = None;
-    let stats = ode::integrate(car, 0.0, [0.0; N], &times, tolerances, |t, y, mode| {
+    let mut on_sample = |t: f64, y: &[f64; N], mode: SliderMode| {
         if failed.is_some() {
             return;
         }
@@ -557,7 +612,17 @@ fn record<const N: usize, S: Signals<N>>(
             failed = sink(&chunk).err();
             chunk.clear();
         }
-    })?;
+    };
+    let stats = match exact {
+        Some(exact) => exact.integrate([0.0; N], &times, |t, y| on_sample(t, y, SliderMode::Free))?,
+        None => {
+            let method = match solver {
+                Solver::Pair(method) => method,
+                _ => ode::Method::for_tolerance(tolerances.rtol),
+            };
+            ode::integrate_with(method, car, 0.0, [0.0; N], &times, tolerances, &mut on_sample)?
+        }
+    };
     if failed.is_none() && !chunk.is_empty() {
         failed = sink(&chunk).err();
     }

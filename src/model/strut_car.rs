@@ -179,6 +179,11 @@ impl<R: Ground> StrutCar<R> {
         self.b.len()
     }
 
+    /// What drives the tyre.
+    pub fn road(&self) -> &R {
+        &self.road
+    }
+
     /// The relative velocity across the variable inerter (0 without one).
     fn inerter_velocity(&self, y: &[f64; STATES]) -> f64 {
         match self.variable {

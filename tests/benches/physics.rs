@@ -3,11 +3,17 @@
 //! inertance sweep of the Table 2 flywheel; and 200 s on an ISO 8608 class C road at 20 m/s
 //! (1 kHz output, the profile generated inside the timed run) with the passive and the variable
 //! inerter, beside the same 200 s on the paper's step as the baseline.
+//!
+//! The solver (issue 32): `method_by_tolerance` runs the variable inerter's 5 s step with each
+//! adaptive pair at rtol 1e-5 ... 1e-11 (where DOP853 starts to pay: `ode::DOP853_BELOW_RTOL`),
+//! and `road_200s` the linear cars by their exact discretisation beside the adaptive solver
+//! (`adaptive_...`), the change measured against the last in the same run.
+//! tests/benches/scipy_baseline.py times the same problems in scipy (README.md here).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use inerterlab::model::flywheel::FlywheelDesign;
-use inerterlab::model::ode::Tolerances;
-use inerterlab::model::quarter_car::{simulate, Inerter, Simulation};
+use inerterlab::model::ode::{Method, Tolerances};
+use inerterlab::model::quarter_car::{simulate, simulate_with, Inerter, Simulation, Solver};
 use inerterlab::model::road::{iso8608, Profile, RandomRoad, Road};
 
 fn step_simulation(c: &mut Criterion) {
@@ -20,6 +26,20 @@ fn step_simulation(c: &mut Criterion) {
         sim.tolerances = Tolerances { rtol: 1e-9, ..Tolerances::default() };
         c.bench_function(name, |b| b.iter(|| simulate(black_box(&sim)).unwrap()));
     }
+}
+
+fn method_by_tolerance(c: &mut Criterion) {
+    let mut group = c.benchmark_group("method_by_tolerance");
+    for rtol in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11] {
+        let mut sim = Simulation::paper(Inerter::variable(FlywheelDesign::TABLE4));
+        sim.tolerances = Tolerances { rtol, atol: rtol * 1e-3, max_step: 0.0 };
+        for (name, method) in [("dopri5", Method::DormandPrince54), ("dop853", Method::DormandPrince853)] {
+            group.bench_function(format!("variable_step_5s_{name}_rtol{rtol:e}"), |b| {
+                b.iter(|| simulate_with(black_box(&sim), Solver::Pair(method)).unwrap())
+            });
+        }
+    }
+    group.finish();
 }
 
 fn iso_road_simulation(c: &mut Criterion) {
@@ -37,6 +57,7 @@ fn iso_road_simulation(c: &mut Criterion) {
     group.sample_size(10);
     for rtol in [1e-7, 1e-9] {
         for (name, inerter) in [
+            ("without_inerter", Inerter::None),
             ("passive_6kg", Inerter::Passive { inertance: 6.0 }),
             ("variable_table4", Inerter::variable(FlywheelDesign::TABLE4)),
         ] {
@@ -48,6 +69,12 @@ fn iso_road_simulation(c: &mut Criterion) {
                 group.bench_function(format!("{road_name}_{name}_rtol{rtol:e}"), |b| {
                     b.iter(|| simulate(black_box(&sim)).unwrap())
                 });
+                // The linear cars' last solver, beside their exact discretisation.
+                if !matches!(inerter, Inerter::Variable(_)) {
+                    group.bench_function(format!("adaptive_{road_name}_{name}_rtol{rtol:e}"), |b| {
+                        b.iter(|| simulate_with(black_box(&sim), Solver::Adaptive).unwrap())
+                    });
+                }
             }
         }
     }
@@ -65,5 +92,5 @@ fn inertance_sweep(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, step_simulation, inertance_sweep, iso_road_simulation);
+criterion_group!(benches, step_simulation, inertance_sweep, method_by_tolerance, iso_road_simulation);
 criterion_main!(benches);

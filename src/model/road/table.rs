@@ -108,6 +108,47 @@ impl Table {
         }
     }
 
+    /// The spline's knot spacing [s], its period (in knots) and fade-in [s], for the exact
+    /// discretisation (model::exact); `None` for a measured profile.
+    pub(crate) fn quintic(&self) -> Option<(f64, usize, f64)> {
+        match self.knots {
+            Knots::Quintic { dt, period } => Some((dt, period, self.fade_in)),
+            Knots::At(_) => None,
+        }
+    }
+
+    /// A measured profile's knot times and values; `None` for a spline.
+    pub(crate) fn linear_knots(&self) -> Option<(&[f64], &[f64])> {
+        match &self.knots {
+            Knots::At(times) => Some((times, &self.z)),
+            Knots::Quintic { .. } => None,
+        }
+    }
+
+    /// The spline on its knot interval `i` (any i >= 0; the period wraps) as a polynomial in
+    /// u in [0, 1): its power coefficients a_0..a_5 of s = sum a_j u^j, from the same six
+    /// coefficients and weights as [`Table::displacement`] (the weights' expansion in u, times
+    /// 120: the uniform quintic B-spline's basis matrix). Unfaded. Spline tables only.
+    pub(crate) fn quintic_segment(&self, i: usize) -> [f64; 6] {
+        const BASIS: [[f64; 6]; 6] = [
+            [1.0, -5.0, 10.0, -10.0, 5.0, -1.0],
+            [26.0, -50.0, 20.0, 20.0, -20.0, 5.0],
+            [66.0, 0.0, -60.0, 0.0, 30.0, -10.0],
+            [26.0, 50.0, 20.0, -20.0, -20.0, 10.0],
+            [1.0, 5.0, 10.0, 10.0, 5.0, -5.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+        ];
+        let Knots::Quintic { period, .. } = self.knots else { return [0.0; 6] };
+        let c = &self.z[i % period..i % period + 6];
+        let mut a = [0.0; 6];
+        for (r, row) in BASIS.iter().enumerate() {
+            for (j, w) in row.iter().enumerate() {
+                a[j] += w * c[r];
+            }
+        }
+        a.map(|v| v / 120.0)
+    }
+
     /// The first kink after `t`: a measured profile's next knot, skipping one within a
     /// billionth of a knot interval (the knot the solver has just stopped at, up to rounding).
     /// A spline has none.
