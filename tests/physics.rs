@@ -7,7 +7,9 @@
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::metrics::rms;
 use inerterlab::model::ode::{self, HybridSystem, Method, SolverStats, Tolerances};
-use inerterlab::model::quarter_car::{simulate, Inerter, QuarterCar, Response, Simulation, Vehicle};
+use inerterlab::model::quarter_car::{
+    simulate, simulate_with, Inerter, QuarterCar, Response, Simulation, Solver, Vehicle,
+};
 use inerterlab::model::road::Road;
 use proptest::prelude::*;
 use std::f64::consts::{LN_2, PI};
@@ -358,6 +360,13 @@ fn paper_run(inerter: Inerter, rtol: f64) -> Response {
     simulate(&sim).expect("simulation runs")
 }
 
+/// The adaptive solver's run, also for a linear car (which `simulate` solves exactly).
+fn adaptive_paper_run(inerter: Inerter, rtol: f64) -> Response {
+    let mut sim = Simulation::paper(inerter);
+    sim.tolerances = tolerances(rtol);
+    simulate_with(&sim, Solver::Adaptive).expect("simulation runs")
+}
+
 #[test]
 fn passive_quarter_car_matches_matrix_exponential() {
     for (inerter, b) in [
@@ -380,11 +389,26 @@ fn passive_results_converge_with_tolerance() {
     let exact = exact_step_response(&Vehicle::TABLE3, 6.0, 0.1, 1000.0, 5001);
     let mut previous = f64::INFINITY;
     for rtol in [1e-5, 1e-7, 1e-9, 1e-11] {
-        let r = paper_run(Inerter::Passive { inertance: 6.0 }, rtol);
+        let r = adaptive_paper_run(Inerter::Passive { inertance: 6.0 }, rtol);
         let gap = worst_relative_gap(signals(&r), [&exact[0], &exact[1], &exact[2]]);
         assert!(gap < 100.0 * rtol, "rtol {rtol:e}: gap {gap:e}");
         assert!(gap < previous / 10.0, "rtol {rtol:e}: gap {gap:e} after {previous:e}");
         previous = gap;
+    }
+}
+
+/// The exact discretisation (model::exact, which `simulate` runs for a linear car) is the
+/// closed form above to rounding, whatever the tolerance asks.
+#[test]
+fn exact_discretisation_is_the_closed_form_step_response() {
+    for b in [0.0, 6.0, 50.0] {
+        let exact = exact_step_response(&Vehicle::TABLE3, b, 0.1, 1000.0, 5001);
+        for rtol in [1e-5, 1e-9] {
+            let r = paper_run(Inerter::Passive { inertance: b }, rtol);
+            assert_eq!(r.stats.evaluations, 0, "b = {b}: the adaptive solver ran");
+            let gap = worst_relative_gap(signals(&r), [&exact[0], &exact[1], &exact[2]]);
+            assert!(gap < 1e-12, "b = {b}, rtol {rtol:e}: gap {gap:e}");
+        }
     }
 }
 
@@ -561,7 +585,7 @@ fn dop853_fixed_step_error_shows_eighth_order() {
     let loose = |h: f64| Tolerances { rtol: 1e3, atol: 1e3, max_step: h };
     let between: Vec<f64> = (0..400).map(|i| (i as f64 * 0.0249 * 2f64.sqrt()).min(14.0)).collect();
     let mut previous: Option<(f64, f64)> = None;
-    for h in [0.4f64, 0.2, 0.1] {
+    for h in [1.6f64, 0.8, 0.4] {
         let ends: Vec<f64> = (0..=(14.0 / h).round() as usize).map(|i| i as f64 * h).collect();
         let (at_ends, _) = oscillator_error_with(Method::DormandPrince853, &ends, &loose(h));
         let (dense, _) = oscillator_error_with(Method::DormandPrince853, &between, &loose(h));
