@@ -9,7 +9,8 @@ mod support;
 use inerterlab::model::metrics::MetricSettings;
 use inerterlab::model::ode::{self, Tolerances};
 use inerterlab::model::quarter_car::{
-    simulate, simulate_chunks, Inerter, QuarterCar, Signals, Simulation, Vehicle, CHUNK_ROWS,
+    simulate, simulate_chunks, simulate_chunks_with, simulate_with, Inerter, QuarterCar, Signals, Simulation,
+    Solver, Vehicle, CHUNK_ROWS,
 };
 use inerterlab::quantity::SummaryStream;
 use std::time::Duration;
@@ -149,7 +150,8 @@ fn the_solver_hands_over_bit_identical_samples_in_chunks() {
     let sim = long(7.0);
     let n = sim.sample_count();
     let mut chunks = Vec::new();
-    simulate_chunks(&sim, &mut |c| {
+    // The adaptive solver's samples (a linear car is otherwise solved exactly, model::exact).
+    simulate_chunks_with(&sim, Solver::Adaptive, &mut |c| {
         chunks.push(c.len());
         Ok(())
     })
@@ -163,7 +165,7 @@ fn the_solver_hands_over_bit_identical_samples_in_chunks() {
         whole.push((t, car.signals(t, y, mode)));
     })
     .unwrap();
-    let r = simulate(&sim).unwrap();
+    let r = simulate_with(&sim, Solver::Adaptive).unwrap();
     assert_eq!(r.time.len(), n);
     for (i, (t, [a, f, x, b, w])) in whole.into_iter().enumerate() {
         let got = [

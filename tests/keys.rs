@@ -165,8 +165,9 @@ fn odd_serde_shapes_key_as_their_json_form() {
 }
 
 /// Keys read from the cache a run made before the direct form existed (commit 20f3bcd, the
-/// study above), as MODEL_VERSION 4 (the quintic road, 959126b) and then 5 (the H2 norms by
-/// Bartels-Stewart) renamed them: the same inputs must find them.
+/// study above), as MODEL_VERSION 4 (the quintic road, 959126b), 5 (the H2 norms by
+/// Bartels-Stewart) and then 6 (linear cars solved exactly, DOP853) renamed them: the same
+/// inputs must find them.
 #[test]
 fn keys_of_existing_caches_do_not_move() {
     let sim = |inerter| {
@@ -175,11 +176,11 @@ fn keys_of_existing_caches_do_not_move() {
     };
     assert_eq!(
         sim(Inerter::variable(FlywheelDesign::TABLE4)),
-        "020ba66350878a4330c2bb3bac9e780abd2e3cdcf5222b832db03ee8c79a457b"
+        "384a079892dd595e7f30622f4204a48ac1979ccd43f3e173951b3fbd68defe5e"
     );
     assert_eq!(
         sim(Inerter::Passive { inertance: 6.0 }),
-        "f94857e6042b9ca1925c7e16737936892e9b7c34cf11e0a9040db90d33128037"
+        "ab79a29fa01d002dba73b35c255b6564701ad8b776fd3f0f83dae1328e965d08"
     );
     let dir = tempfile::tempdir().unwrap();
     let experiments = dir.path().join("experiments");
@@ -194,5 +195,5 @@ fn keys_of_existing_caches_do_not_move() {
     let first = study::tasks_and_evaluations(studies.remove(0));
     let first = first.iter().find(|t| t.label == "generation 0, candidate 0").unwrap();
     assert_eq!(first.kind, TaskKind::LinearEvaluation);
-    assert_eq!(first.key, "0a751785fe791862c20dc88032fac219b25fbd863dbf47af2f154ef2aaa47629");
+    assert_eq!(first.key, "c7f18844153332cca674b6efbf1cc694edf70748943a09fb66c5c4beba0d7240");
 }
