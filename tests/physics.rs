@@ -578,6 +578,26 @@ fn dop853_is_chosen_at_tight_tolerances_and_needs_fewer_evaluations() {
     assert_eq!(auto, chosen);
 }
 
+/// DOP853's long steps must not pass a short excursion past the stop speed: with the Table 4
+/// flywheel at 7,500 kg/m^3 the step meets the stop 8 times; DOP853 at rtol 1e-9 found 6 (RMS
+/// body acceleration 0.3 % off) before it read the switching function inside its steps.
+#[test]
+fn dop853_finds_every_switch_of_a_long_step() {
+    let mut flywheel = FlywheelDesign::TABLE4;
+    flywheel.density = 7500.0;
+    let run = |method, rtol: f64| {
+        let mut sim = Simulation::paper(Inerter::variable(flywheel));
+        sim.tolerances = Tolerances { rtol, atol: rtol * 1e-3, max_step: 0.0 };
+        simulate_with(&sim, Solver::Pair(method)).unwrap()
+    };
+    let reference = run(Method::DormandPrince54, 1e-13);
+    let fast = run(Method::DormandPrince853, 1e-9);
+    assert_eq!(reference.stats.switches, 8);
+    assert_eq!(fast.stats.switches, reference.stats.switches);
+    let gap = rel(rms(&fast.body_acceleration), rms(&reference.body_acceleration));
+    assert!(gap < 1e-8, "RMS body acceleration {gap:e} off the reference");
+}
+
 /// DOP853 with steps forced to a fixed size: halving h divides the error by ~2^8 at step ends,
 /// and its dense output (7th order) follows between them.
 #[test]

@@ -685,6 +685,9 @@ trait Pair<const N: usize> {
     const MAX_FACTOR: f64;
     /// Evaluations a step costs (first same as last not counted).
     const EVALUATIONS: usize;
+    /// Interior points (of SCAN_POINTS - 1) where the switching function is also read; 0: the
+    /// step's ends only.
+    const SCAN_POINTS: usize;
     fn step<S: HybridSystem<N>>(
         system: &S,
         t: f64,
@@ -814,15 +817,36 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
         };
         let g0 = system.switching(t, &y, mode);
         let g1 = system.switching(t_new, &y_new, mode);
-        if g0 != 0.0 && g1.signum() != g0.signum() && g1 != 0.0 {
+        let mut bracket = (g0 != 0.0 && g1.signum() != g0.signum() && g1 != 0.0).then_some((t, t_new, g0));
+        if bracket.is_none() && g0 != 0.0 && P::SCAN_POINTS > 0 {
+            // A long step can pass a short excursion into another mode (both ends on the same
+            // side): look for one at interior points of the dense output.
+            let (mut a, mut ga) = (t, g0);
+            for k in 1..P::SCAN_POINTS {
+                let tk = t + h * k as f64 / P::SCAN_POINTS as f64;
+                let gk = system.switching(tk, &dense_at(&mut dense, &mut stats, tk), mode);
+                if gk != 0.0 && gk.signum() != ga.signum() {
+                    bracket = Some((a, tk, ga));
+                    break;
+                }
+                (a, ga) = (tk, gk);
+            }
+        }
+        if let Some((from, to, g_from)) = bracket {
             // Restart from the dense output at the located switch: `locate_switch` returns the
             // end on the new mode's side, so the restart state really lies in the new mode and
             // the next step's g0 has the new sign (re-integrating to the switch would land a
             // local error away, possibly still on the old side).
-            let (d, evaluations) = P::dense(system, t, h, &y, &trial, mode);
-            stats.evaluations += evaluations;
+            let d = match dense {
+                Some(d) => d,
+                None => {
+                    let (d, evaluations) = P::dense(system, t, h, &y, &trial, mode);
+                    stats.evaluations += evaluations;
+                    d
+                }
+            };
             dense = Some(d);
-            let t_switch = locate_switch(system, &d, mode, t, t_new, g0);
+            let t_switch = locate_switch(system, &d, mode, from, to, g_from);
             let ys = if t_switch >= t_new { y_new } else { d.at(t_switch) };
             while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_switch {
                 let ts = sample_times.at(next_sample);
@@ -901,6 +925,7 @@ impl<const N: usize> Pair<N> for Dopri5 {
     const MIN_FACTOR: f64 = 0.2;
     const MAX_FACTOR: f64 = 10.0;
     const EVALUATIONS: usize = 6;
+    const SCAN_POINTS: usize = 0;
 
     fn step<S: HybridSystem<N>>(
         system: &S,
@@ -984,6 +1009,10 @@ impl<const N: usize> Pair<N> for Dop853 {
     const MIN_FACTOR: f64 = 0.333;
     const MAX_FACTOR: f64 = 6.0;
     const EVALUATIONS: usize = 12;
+    /// DOP853's steps are long enough to pass a short excursion past the stop speed (2 of 8
+    /// switches missed at rtol 1e-9 with the Table 4 flywheel at 7,500 kg/m^3): read g at 7
+    /// interior points of each step.
+    const SCAN_POINTS: usize = 8;
 
     fn step<S: HybridSystem<N>>(
         system: &S,
