@@ -6,6 +6,7 @@ mod support;
 mod cli;
 mod comfort;
 mod describing;
+mod exact_discretisation;
 mod figure_keys;
 mod frequency_response;
 mod fuzz_replay;
