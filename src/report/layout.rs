@@ -52,7 +52,9 @@ pub fn fit_report(report: &mut ReportData) {
 
 fn fit_section(section: &mut StudySection) {
     section.tables = std::mem::take(&mut section.tables).into_iter().flat_map(fit).collect();
-    section.inputs = summarise(section.inputs.clone());
+    let mut inputs = section.inputs.clone();
+    inputs.rows.iter_mut().flatten().for_each(soften);
+    section.inputs = summarise(inputs);
 }
 
 /// One table as the page shows it: itself, transposed, or split into parts; each summarised
