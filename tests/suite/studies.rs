@@ -328,7 +328,7 @@ fn the_road_optimisation_numbers_pass_check_against_their_committed_snapshot() {
             "optimisation_road_time_passive.yaml",
             "optimisation_road_time_variable.yaml",
         ],
-        &[("optimisation-road", 1016)],
+        &[("optimisation-road", 1071)],
     );
 }
 
