@@ -2,7 +2,6 @@
 //! them linked the whole library (polars included) into a binary of its own. As modules of one
 //! crate they link once. `cargo test --test suite MODULE::` runs one module's tests.
 
-mod support;
 mod cli;
 mod comfort;
 mod describing;
@@ -47,3 +46,4 @@ mod roads_spec;
 mod sensitivity;
 mod shard;
 mod studies;
+mod support;
