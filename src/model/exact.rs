@@ -473,10 +473,7 @@ impl<'a, const N: usize> Discretisation<'a, N> {
                 let terms = self.input.taylor(piece, t, self.h, q);
                 let mut next = [0.0; N];
                 for i in 0..N {
-                    let mut s = 0.0;
-                    for j in 0..N {
-                        s += self.phi[i][j] * y[j];
-                    }
+                    let mut s = self.phi[i].iter().zip(&y).fold(0.0, |s, (p, yj)| s + p * yj);
                     for (g, qk) in self.gamma[..terms].iter().zip(q.iter()) {
                         s += g[i] * qk;
                     }
