@@ -180,7 +180,10 @@ fn packed_entries(cache: &Path) -> usize {
 fn ctrl_c_stores_every_evaluation_an_optimisation_computed() {
     // A search's evaluations wait in memory until a pack is due (thousands of them, or 2 s):
     // Ctrl-C must store those waiting, and count what reached the cache.
-    let p = Project::with(&[("h2big.yaml", H2_SEARCH)]);
+    // A window longer than the cap: the search runs every generation (it would stop on its
+    // own once its front stopped growing, before the Ctrl-C).
+    let long = H2_SEARCH.replace("seed: 1 }", "seed: 1, window: 1000 }");
+    let p = Project::with(&[("h2big.yaml", &long)]);
     let mut child = p.spawn_run();
     let cache = p.path("cache");
     wait_while_running(&mut child, "its first pack", || packed_entries(&cache) > 0);
@@ -212,7 +215,7 @@ duration: 0.5
 sample_rate: 100
 solver: { rtol: 1.0e-300, atol: 1.0e-300 }
 configurations:
-  Impossible tolerance: { inerter: { passive: { inertance: 6 } } }
+  Impossible tolerance: { inerter: { variable: { flywheel: table4 } } }
 ",
     )]);
     let (code, out, err) = p.cli(&["run"]);
@@ -221,7 +224,7 @@ configurations:
     assert!(!err.contains("panicked"), "{err}");
     for part in [
         "stiff / Impossible tolerance: solver failed: step size underflow",
-        "inerter.passive.inertance=6",
+        "inerter.variable.flywheel.density=",
         "solver.rtol=1e-300",
         "vehicle.sprung_mass=317.5",
     ] {

@@ -193,7 +193,14 @@ fn keys_of_existing_caches_do_not_move() {
     let mut studies = load(&Paths::at(dir.path()), &[]).unwrap();
     studies[0].kind.drive("h2big", &mut |_| None);
     let first = study::tasks_and_evaluations(studies.remove(0));
+    // Since the first population is seeded, its candidate 0 is the study's own configuration
+    // (c 1500 N s/m, b 10 kg), no longer a random draw: a different design, so a different key
+    // from the one MODEL_VERSION 6 first pinned here (c7f18844...), not a moved one.
     let first = first.iter().find(|t| t.label == "generation 0, candidate 0").unwrap();
     assert_eq!(first.kind, TaskKind::LinearEvaluation);
-    assert_eq!(first.key, "c7f18844153332cca674b6efbf1cc694edf70748943a09fb66c5c4beba0d7240");
+    let fields = first.fields();
+    let value = |suffix: &str| fields.iter().find(|(p, _)| p.ends_with(suffix)).map(|(_, v)| v.to_string());
+    assert_eq!(value("damper"), Some("1500".into()), "{fields:?}");
+    assert_eq!(value("inerter"), Some("10".into()), "{fields:?}");
+    assert_eq!(first.key, "8f50311b5056a2b36e6834cb046dca689d5b7e5319f27c8cfca0049eb2abee0a");
 }
