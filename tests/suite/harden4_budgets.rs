@@ -46,23 +46,13 @@ fn a_search_over_the_time_limit_is_refused_before_it_starts() {
 
 /// 1,000,000 H2 evaluations (the most a spec may ask for): each is cheap, but all of them are
 /// held while the search runs.
-const BIG_SEARCH: &str = "name: big-search
-study: optimisation
-configuration:
-  strut:
-    parallel:
-      - { spring: 20000, name: k }
-      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
-variables:
-  strut.c: [100, 20000]
-  strut.b: [0.1, 1000]
-objectives: [ minimise h2.J1, minimise h2.J3 ]
-algorithm: { nsga2: { population: 1000, generations: 999, seed: 1 } }
-";
+fn big_search() -> String {
+    support::h2_search("big-search", 1000, 999)
+}
 
 #[test]
 fn a_search_over_the_memory_budget_is_refused_before_it_starts() {
-    let p = Project::with(&[("big.yaml", BIG_SEARCH)]);
+    let p = Project::with(&[("big.yaml", &big_search())]);
     let (code, out, err) = p.cli_within(&["run", "--memory", "300M"], LIMIT);
     assert_eq!(code, 2, "{out}{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
@@ -76,7 +66,7 @@ fn a_search_over_the_memory_budget_is_refused_before_it_starts() {
 /// cache holds all of it, so the rerun computes nothing and is not refused.
 #[test]
 fn what_the_cache_holds_of_a_search_does_not_count_against_its_time() {
-    let small = BIG_SEARCH.replace("population: 1000, generations: 999", "population: 20, generations: 9");
+    let small = support::h2_search("big-search", 20, 9);
     let p = Project::with(&[("small.yaml", &small)]);
     p.run_ok();
     // 200 evaluations at a quarter millisecond each are well over a microsecond.

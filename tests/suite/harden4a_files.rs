@@ -15,20 +15,9 @@ use support::{packs_with_labels, Project, CAR};
 
 /// A small NSGA-II search on the linear model (H2 measures: no time simulation), a pack of
 /// evaluations per generation or so.
-const SEARCH: &str = "name: search
-study: optimisation
-vehicle: table3
-configuration:
-  strut:
-    parallel:
-      - { spring: 20000, name: k }
-      - series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ]
-variables:
-  strut.c: [100, 20000]
-  strut.b: [0.1, 1000]
-objectives: [ minimise h2.J1, minimise h2.J3 ]
-algorithm: { nsga2: { population: 8, generations: 5, seed: 1 } }
-";
+fn search() -> String {
+    support::h2_search("search", 8, 5)
+}
 
 fn pack_keys(cache: &Path) -> BTreeMap<String, Vec<String>> {
     let mut out = BTreeMap::new();
@@ -43,7 +32,7 @@ fn pack_keys(cache: &Path) -> BTreeMap<String, Vec<String>> {
 
 #[test]
 fn gc_after_a_flipped_byte_in_a_searchs_first_pack_removes_that_packs_entries_alone() {
-    let p = Project::with(&[("search.yaml", SEARCH)]);
+    let p = Project::with(&[("search.yaml", &search())]);
     p.run_ok();
     let cache = p.path("cache");
     let packs = pack_keys(&cache);

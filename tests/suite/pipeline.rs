@@ -598,15 +598,10 @@ fn modification_times(dir: &Path) -> std::collections::BTreeMap<String, std::tim
         .collect()
 }
 
-/// A small search beside the three studies, so the shortcut is seen to skip a search's replay.
-fn small_search() -> String {
-    let spec = support::H2_SEARCH.replace("name: h2big", "name: search");
-    spec.replace("population: 100, generations: 999", "population: 8, generations: 4")
-}
-
 #[test]
 fn a_run_with_nothing_to_do_rewrites_no_file_and_a_changed_spec_renders_its_report_alone() {
-    let search = small_search();
+    // A small search beside the three studies, so the shortcut is seen to skip a search's replay.
+    let search = support::h2_search("search", 8, 4);
     let mut specs = support::SPECS.to_vec();
     specs.push(("search.yaml", &search));
     let p = Project::with(&specs);

@@ -58,6 +58,15 @@ objectives: [ minimise h2.J1, minimise h2.J3 ]
 algorithm: { nsga2: { population: 100, generations: 999, seed: 1 } }
 ";
 
+/// [`H2_SEARCH`] renamed `name`, with `population` candidates over `generations` generations
+/// (the small searches of the tests that need one beside their own studies).
+pub fn h2_search(name: &str, population: usize, generations: usize) -> String {
+    H2_SEARCH.replace("name: h2big", &format!("name: {name}")).replace(
+        "population: 100, generations: 999",
+        &format!("population: {population}, generations: {generations}"),
+    )
+}
+
 /// The count of an interrupted run's last line (`interrupted: computed N tasks, kept in cache`).
 pub fn interrupted_count(stderr: &str) -> usize {
     stderr
