@@ -448,6 +448,16 @@ pub struct Search {
     pub budget: Option<f64>,
 }
 
+impl Search {
+    /// (tasks, solver steps, seconds on `threads` cores) of its missing evaluations, each
+    /// costed as `like`.
+    pub fn work(&self, threads: usize) -> (usize, f64, f64) {
+        let c = cost(&self.like);
+        let n = self.missing as f64;
+        (self.missing, n * c.steps, n * c.seconds() / threads.max(1) as f64)
+    }
+}
+
 /// Refuses, before any search runs, searches over the memory budget (every evaluation is
 /// held, cached or not, so all of them count) and, when they will compute (`compute`), over
 /// the time limit, their specs' `budget:`s, or the cache's free disk (only the missing ones
@@ -471,12 +481,7 @@ pub fn check_searches(searches: &[Search], compute: bool, free_disk: Option<u64>
     if !compute {
         return Ok(());
     }
-    // (tasks, solver steps, seconds on `threads` cores) of a search's missing evaluations.
-    let work = |s: &Search| {
-        let c = cost(&s.like);
-        let n = s.missing as f64;
-        (s.missing, n * c.steps, n * c.seconds() / threads as f64)
-    };
+    let work = |s: &Search| s.work(threads);
     let time_error = |s: &Search, (tasks, steps, seconds), limit, advice| BudgetError::Time {
         study: s.study.clone(),
         label: label(s),
@@ -570,7 +575,12 @@ pub fn bytes(n: u64) -> String {
 
 /// `45 s`, `12 min`, `31.0 h`.
 pub fn duration(seconds: f64) -> String {
-    if seconds < 120.0 {
+    // Two significant figures under 10 s: a plan of 0.04 s is not "0 s".
+    if seconds < 1.0 {
+        format!("{seconds:.2} s")
+    } else if seconds < 10.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 120.0 {
         format!("{seconds:.0} s")
     } else if seconds < 7200.0 {
         format!("{:.0} min", seconds / 60.0)

@@ -401,7 +401,8 @@ fn pipeline_command(r: Result<Outcome, RunError>) -> (String, Option<String>, i3
 }
 
 fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
-    let items = pipeline::plan(paths, specs)?;
+    use crate::quantity::thousands as n;
+    let pipeline::Plan { items, searches } = pipeline::plan_with_searches(paths, specs)?;
     let mut out = String::new();
     let mut uncached = 0;
     for item in &items {
@@ -415,24 +416,62 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
             }
             Status::Corrupt(reason) => format!("corrupt entry, recompute: {reason}"),
         };
-        uncached += usize::from(item.status != Status::Cached);
+        uncached += usize::from(item.status != Status::Cached && !item.evaluation);
         let _ = writeln!(out, "{} / {} [{}]: {status}", safe(&t.study), safe(&t.label), t.kind.as_str());
     }
+    // A search's evaluations are costed with the search (all it may still make), not as the
+    // first batch listed above, which is all a read-only drive can name.
     let missing: Vec<&crate::plan::Task> =
-        items.iter().filter(|i| i.status != Status::Cached).map(|i| &i.task).collect();
+        items.iter().filter(|i| i.status != Status::Cached && !i.evaluation).map(|i| &i.task).collect();
     let e = crate::budget::estimate(items.iter().map(|i| &i.task), &missing);
-    if !missing.is_empty() {
+    for s in &searches {
+        let size = if s.capped { "up to" } else { "about" };
+        let line = if s.finished {
+            format!("finished from the cache ({} evaluations)", n(s.cached))
+        } else {
+            let designs = match s.designs {
+                0 => String::new(),
+                d => format!(" and {d} simulations of the report's designs"),
+            };
+            format!(
+                "{size} {} evaluations{designs}, {} cached, about {} for the rest",
+                n(s.evaluations),
+                n(s.cached),
+                crate::budget::duration(s.seconds)
+            )
+        };
+        let _ = writeln!(out, "{} [search]: {line}", safe(&s.study));
+    }
+    let search_steps: f64 = searches.iter().map(|s| s.steps).sum();
+    let search_seconds: f64 = searches.iter().map(|s| s.seconds).sum();
+    let to_compute = uncached + searches.iter().map(|s| s.to_compute()).sum::<usize>();
+    if to_compute > 0 {
+        let held: u64 = searches.iter().map(|s| s.evaluations as u64).sum::<u64>()
+            * crate::budget::SEARCH_BYTES_PER_EVALUATION;
         let _ = writeln!(
             out,
-            "estimate: {} solver steps, about {} on {} cores, peak memory about {} (budget {})",
-            crate::quantity::format_value(e.steps.round()),
-            crate::budget::duration(e.seconds),
-            e.threads,
-            crate::budget::bytes(e.memory),
+            "estimate: {} solver steps, about {} on {} cores{}, peak memory about {} (budget {})",
+            crate::quantity::format_value((e.steps + search_steps).round()),
+            crate::budget::duration(e.seconds + search_seconds),
+            crate::budget::threads(),
+            if searches.iter().all(|s| s.finished) {
+                String::new()
+            } else {
+                format!(
+                    " (the searches about {} of it, counted to their caps: most stop sooner, converged)",
+                    crate::budget::duration(search_seconds)
+                )
+            },
+            crate::budget::bytes(e.memory + held),
             crate::budget::bytes(crate::budget::limits().memory)
         );
     }
-    let _ = writeln!(out, "{} tasks: {} cached, {uncached} to compute", items.len(), items.len() - uncached);
+    // Tasks: the independent ones, and each search's evaluations (at most, when not finished).
+    let own = items.iter().filter(|i| !i.evaluation).count();
+    let evaluations: usize = searches.iter().map(|s| s.cached + s.to_compute()).sum();
+    let total = own + evaluations;
+    let at_most = if searches.iter().all(|s| s.finished) { "" } else { " at most" };
+    let _ = writeln!(out, "{total} tasks{at_most}: {} cached, {to_compute} to compute", total - to_compute);
     // The process ends once this is printed: freeing 100,000 tasks one allocation at a time
     // would cost more than planning them did.
     std::mem::forget(items);

@@ -2,6 +2,19 @@
 //! what `inerterlab results` calls its columns, what a spec's `figures:` names, and how the
 //! report prints each (unit, scale from SI, decimals). One list, so the three agree.
 
+/// A count as a reader reads it: 4,800.
+pub fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
 /// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
 pub fn format_value(v: f64) -> String {

@@ -1000,7 +1000,7 @@ fn check_searches(studies: &mut [Study], cache: Option<&Cache>, compute: bool) -
     let sized = |studies: &[Study], cached: bool| -> Vec<Search> {
         let searches = studies.iter().filter_map(|s| Some((s, s.kind.search_size(&s.name)?)));
         searches
-            .map(|(s, (evaluations, like))| {
+            .map(|(s, study::SearchSize { evaluations, like, .. })| {
                 let missing = match (cached, s.kind.pending()) {
                     (false, _) => evaluations,
                     (true, None) => 0,
@@ -1309,13 +1309,76 @@ pub enum Status {
 pub struct PlanItem {
     pub task: Task,
     pub status: Status,
+    /// An evaluation of a search (the first batch it still needs, or one the cache gave it):
+    /// costed with its search ([`PlannedSearch`]), not as a task of its own.
+    pub evaluation: bool,
+}
+
+/// An iterative study (an optimisation) before it runs: how big its search is, and how far
+/// the cache already takes it (a read-only drive, as `run` would replay it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedSearch {
+    pub study: String,
+    /// Evaluations in all: the search's cap when `capped`, else a generous typical size.
+    pub evaluations: usize,
+    pub capped: bool,
+    /// Evaluations the cache holds that the search reaches.
+    pub cached: usize,
+    /// The search runs to its end from the cache alone.
+    pub finished: bool,
+    /// The first batch it still needs (listed as tasks): it computes at least these.
+    pub next: usize,
+    /// The report's designs simulated once the search ends, at most (`SearchSize::designs`).
+    pub designs: usize,
+    /// Of the evaluations at most still to compute: solver steps, and seconds on the run's cores.
+    pub steps: f64,
+    pub seconds: f64,
+}
+
+impl PlannedSearch {
+    /// Evaluations at most still to compute.
+    pub fn missing(&self) -> usize {
+        if self.finished {
+            0
+        } else {
+            self.evaluations.saturating_sub(self.cached).max(self.next)
+        }
+    }
+
+    /// Tasks at most still to compute: the evaluations, then the report's designs (which a
+    /// finished search lists as tasks of its own).
+    pub fn to_compute(&self) -> usize {
+        if self.finished {
+            0
+        } else {
+            self.missing() + self.designs
+        }
+    }
+}
+
+/// What `plan` prints: every task, and every search sized.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub items: Vec<PlanItem>,
+    pub searches: Vec<PlannedSearch>,
 }
 
 /// Each task of the specs, cached or not, and for each uncached one why. Reads only.
 pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError> {
+    Ok(plan_with_searches(paths, specs)?.items)
+}
+
+/// [`plan`], and each search sized and costed with the budget's model (`budget::Search`).
+pub fn plan_with_searches(paths: &Paths, specs: &[PathBuf]) -> Result<Plan, RunError> {
     let mut studies = load(paths, specs)?;
     let cache = Cache::open_existing(&paths.cache)?;
     drive(&mut studies, cache.as_ref(), false)?;
+    // Sized while the studies still hold their searches; `cached` is filled in below.
+    let threads = crate::budget::threads();
+    let mut sizes: Vec<Option<(String, study::SearchSize, bool)>> = studies
+        .iter()
+        .map(|s| Some((s.name.clone(), s.kind.search_size(&s.name)?, s.kind.pending().is_none())))
+        .collect();
     // Each study's index read once, not once a task.
     let indexes: HashMap<String, Option<serde_json::Map<String, serde_json::Value>>> = match &cache {
         None => HashMap::new(),
@@ -1342,13 +1405,43 @@ pub fn plan(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<PlanItem>, RunError>
     // while their optimisation was driven above. 100,000 tasks are a lot of bytes to copy.
     let mut items =
         Vec::with_capacity(parts.iter().map(|p| p.own.len() + p.driven.len() + p.pending.len()).sum());
-    for part in parts {
-        let mut looked = |task| PlanItem { task, status: statuses.next().unwrap_or(Status::New) };
-        items.extend(part.own.into_iter().map(&mut looked));
-        items.extend(part.driven.into_iter().map(|task| PlanItem { task, status: Status::Cached }));
-        items.extend(part.pending.into_iter().map(&mut looked));
+    let mut searches = Vec::new();
+    for (part, size) in parts.into_iter().zip(sizes.iter_mut()) {
+        if let Some((study, size, finished)) = size.take() {
+            let mut planned = PlannedSearch {
+                study,
+                evaluations: size.evaluations,
+                capped: size.capped,
+                cached: part.driven.len(),
+                finished,
+                next: part.pending.len(),
+                designs: size.designs,
+                steps: 0.0,
+                seconds: 0.0,
+            };
+            let search = crate::budget::Search {
+                study: planned.study.clone(),
+                evaluations: size.evaluations,
+                // The report's designs costed like its candidates (full simulations both,
+                // unless the objectives are the linear model's, where they cost more).
+                missing: planned.to_compute(),
+                like: size.like,
+                budget: None,
+            };
+            (_, planned.steps, planned.seconds) = search.work(threads);
+            searches.push(planned);
+        }
+        let mut looked =
+            |task, evaluation| PlanItem { task, status: statuses.next().unwrap_or(Status::New), evaluation };
+        items.extend(part.own.into_iter().map(|t| looked(t, false)));
+        items.extend(part.driven.into_iter().map(|task| PlanItem {
+            task,
+            status: Status::Cached,
+            evaluation: true,
+        }));
+        items.extend(part.pending.into_iter().map(|t| looked(t, true)));
     }
-    Ok(items)
+    Ok(Plan { items, searches })
 }
 
 /// What changed since the last run of this task's study computed its label, if that run's

@@ -93,10 +93,22 @@ fn front_svg(
 ) -> Result<String, ReportError> {
     let err = |e: &dyn std::fmt::Display| ReportError::Plot { figure: id.to_string(), reason: e.to_string() };
     let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-    // The axes frame the feasible designs and the references (an infeasible outlier would
-    // squash the front into a corner).
+    // The axes frame the front and the references, and the feasible designs near them (within
+    // the front's own extent on every side): a far design, feasible or not, would squash the
+    // front into a corner (a flywheel front at 2.5 m/s² drawn on axes to 20 m/s²).
+    let core: Vec<(f64, f64)> =
+        front.iter().chain(references.iter().map(|r| &r.1)).filter(finite).copied().collect();
+    let (lo, hi) = core
+        .iter()
+        .fold(((f64::INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::NEG_INFINITY)), |(lo, hi), q| {
+            ((lo.0.min(q.0), lo.1.min(q.1)), (hi.0.max(q.0), hi.1.max(q.1)))
+        });
+    let (w, h) = (hi.0 - lo.0, hi.1 - lo.1);
+    let near = |p: &&(f64, f64)| {
+        core.is_empty() || (p.0 >= lo.0 - w && p.0 <= hi.0 + w && p.1 >= lo.1 - h && p.1 <= hi.1 + h)
+    };
     let framed: Vec<(f64, f64)> =
-        cloud.iter().chain(front).chain(references.iter().map(|r| &r.1)).filter(finite).copied().collect();
+        core.iter().chain(cloud.iter().filter(finite).filter(near)).copied().collect();
     if framed.is_empty() {
         return Err(err(&"no feasible design to draw"));
     }

@@ -110,9 +110,9 @@ pub trait StudyKind: AsAny + std::fmt::Debug + Send + Sync {
     /// tasks become known; the other kinds' tasks are known from the spec alone.
     fn drive(&mut self, _name: &str, _batch: &mut Batch<'_>) {}
 
-    /// An iterative kind's search sized before it runs, for the budgets: at most how many
-    /// evaluations it makes, and its costliest candidate's task (`budget::check_searches`).
-    fn search_size(&self, _name: &str) -> Option<(usize, Task)> {
+    /// An iterative kind's search sized before it runs, for the budgets
+    /// (`budget::check_searches`) and `plan`.
+    fn search_size(&self, _name: &str) -> Option<SearchSize> {
         None
     }
 
@@ -126,6 +126,20 @@ pub trait StudyKind: AsAny + std::fmt::Debug + Send + Sync {
     fn into_evaluation_tasks(self: Box<Self>) -> (Vec<Task>, Vec<Task>) {
         Default::default()
     }
+}
+
+/// How big a search is before it runs: how many evaluations it makes, and the task of its
+/// costliest candidate (what each evaluation is costed as).
+#[derive(Debug, Clone)]
+pub struct SearchSize {
+    pub evaluations: usize,
+    /// `evaluations` is the search's cap (NSGA-II's population times its generations, a
+    /// pattern search's polls); otherwise a generous typical size, the cap being far larger.
+    pub capped: bool,
+    /// At most how many full simulations of the report's designs follow the search (a
+    /// front's extremes and knee, the references).
+    pub designs: usize,
+    pub like: Task,
 }
 
 /// For [`Study::kind_as`]: any study type as `Any`, without a line in each kind.

@@ -30,6 +30,7 @@ use crate::model::strut::Suspension;
 use crate::optimise::global::{self, Scale};
 use crate::optimise::{bounded, hypervolume::hypervolume, nsga2, Evaluation, Variable};
 use crate::plan::{Task, TaskInput, TaskKind, LINEAR_COLUMNS};
+use crate::quantity::thousands;
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{describe, format_value, join, p, unknown, Doc, Presets, SimSettings, SpecError};
@@ -301,7 +302,7 @@ impl super::StudyKind for OptimisationStudy {
         OptimisationStudy::drive(self, name, batch)
     }
 
-    fn search_size(&self, name: &str) -> Option<(usize, Task)> {
+    fn search_size(&self, name: &str) -> Option<super::SearchSize> {
         OptimisationStudy::search_size(self, name)
     }
 
@@ -933,19 +934,6 @@ fn failure_counts(evaluated: &[Evaluated]) -> Vec<(Failure, usize)> {
         .collect()
 }
 
-/// A count as a reader reads it: 4,800.
-fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
 /// The evaluation of a candidate without a result (no equation can use the design, or its
 /// model failed): infeasible, and worse than every design with a result.
 fn failed_evaluation(objectives: usize) -> Evaluation {
@@ -978,7 +966,7 @@ impl OptimisationStudy {
     /// population at each generation up to its cap; each pattern search its starting grid
     /// (at most 81 points) and at most `max_iterations` polls of 2n² points (n variables: ±
     /// each, and the four diagonals of each pair).
-    pub fn search_size(&self, study: &str) -> Option<(usize, Task)> {
+    pub fn search_size(&self, study: &str) -> Option<super::SearchSize> {
         let n = self.variables.len();
         let points = self.for_each.as_ref().map_or(1, |(_, values)| values.len());
         let evaluations = match &self.algorithm {
@@ -1013,7 +1001,18 @@ impl OptimisationStudy {
                 self.candidate_task(study, "a candidate".into(), sim)
             })
             .max_by(|a, b| crate::budget::cost(a).seconds().total_cmp(&crate::budget::cost(b).seconds()))?;
-        Some((evaluations, like))
+        let capped = !matches!(self.algorithm, Algorithm::GlobalSearch(_));
+        // Once a front is found the report simulates its designs (`companions`): its extremes
+        // and knee, and the references, those beside a linear model once more on it.
+        let designs = match self.algorithm {
+            Algorithm::Nsga2(_) => {
+                let references = self.references();
+                let linear = self.linear_references(&references).len();
+                self.objectives.len() + 1 + references.len() + linear
+            }
+            Algorithm::GlobalSearch(_) | Algorithm::PatternSearch(_) => 0,
+        };
+        Some(super::SearchSize { evaluations, capped, designs, like })
     }
 
     /// The simulation of candidate `x` at `for_each` value `point`, and its geometry warnings;

@@ -83,6 +83,52 @@ fn plan_before_a_run_lists_the_first_generation_and_results_refuse() {
     assert!(err.contains("of the 32 tasks of `pareto` are not cached"), "{err}");
 }
 
+/// The `N tasks: C cached, U to compute` line of `plan`.
+fn plan_counts(plan: &str) -> (usize, usize, usize) {
+    let last = plan.lines().last().unwrap_or_default();
+    let numbers: Vec<usize> =
+        last.split(|c: char| !c.is_ascii_digit()).filter_map(|n| n.parse().ok()).collect();
+    assert_eq!(numbers.len(), 3, "{plan}");
+    (numbers[0], numbers[1], numbers[2])
+}
+
+/// `plan` counts a search as what it is: up to its cap of evaluations (8 x 4 here), costed with
+/// the budget's model, beside the study's own tasks, and the run computes no more than that;
+/// once run, the search is finished from the cache and nothing is left to compute.
+#[test]
+fn plan_counts_a_search_whole_and_the_run_stays_within_it() {
+    let p = Project::with(&[("pareto.yaml", PASSIVE)]);
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        plan.contains("\npareto [search]: up to 32 evaluations and 5 simulations of the report's designs, 0 cached, about "),
+        "{plan}"
+    );
+    // The report's designs (the front's extremes, the references) are known only once the
+    // search has run: before it, the study's tasks are its evaluations.
+    let own = plan.lines().filter(|l| l.starts_with("pareto / ") && !l.contains("[evaluation]")).count();
+    let (total, cached, to_compute) = plan_counts(&plan);
+    assert_eq!((total, cached, to_compute), (own + 37, 0, own + 37), "{plan}");
+    let estimate = plan.lines().find(|l| l.starts_with("estimate: ")).unwrap_or_else(|| panic!("{plan}"));
+    assert!(
+        estimate.contains("(the searches about ")
+            && plan.ends_with(" tasks at most: 0 cached, 37 to compute\n"),
+        "{plan}"
+    );
+    let out = p.run_ok();
+    let computed: usize = out
+        .lines()
+        .find_map(|l| l.strip_prefix("computed ")?.split(',').next()?.parse().ok())
+        .unwrap_or_else(|| panic!("{out}"));
+    assert!(computed <= to_compute, "the run computed {computed}, over the plan's {to_compute}");
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(plan.contains("\npareto [search]: finished from the cache ("), "{plan}");
+    let (total, cached, to_compute) = plan_counts(&plan);
+    assert_eq!((cached, to_compute), (total, 0), "{plan}");
+    assert!(!plan.contains("estimate: "), "nothing to estimate: {plan}");
+}
+
 #[test]
 fn an_interrupted_optimisation_resumes_where_it_stopped() {
     // What a search stopped after generation 1 keeps: the same seed's first two generations
@@ -100,6 +146,7 @@ fn an_interrupted_optimisation_resumes_where_it_stopped() {
     std::fs::write(p.path("experiments/pareto.yaml"), PASSIVE).unwrap();
     let (_, plan, _) = p.cli(&["plan"]);
     assert!(plan.contains("generation 2, candidate 0 [evaluation]: new"), "{plan}");
+    assert!(plan.contains("pareto [search]: up to 32 evaluations and 5 simulations of the report's designs, 16 cached, about "), "{plan}");
     assert!(!plan.contains("generation 1, candidate 0 [evaluation]: new"), "{plan}");
     assert!(!plan.contains("generation 3"), "generation 3 cannot be known before 2: {plan}");
     let out = p.run_ok();
