@@ -8,7 +8,8 @@
 //! - the templates (every file of the project's `templates/`, or the built-in copies, which are
 //!   part of the binary);
 //! - the presets (every file of `experiments/presets/`, which specs may name);
-//! - each of its studies: name, spec file and the blake3 of the spec's bytes.
+//! - each of its studies: name, spec file and the blake3 of the spec's bytes and of every file
+//!   the spec reads (a road profile: `spec::Doc::inputs_hash`).
 //!
 //! Results are a deterministic function of these (the cache's keys are derived from the specs),
 //! provided the cache still holds them. So the record also keeps the cache directory's listing

@@ -46,7 +46,8 @@ pub struct StudyOutput {
     pub figure: Option<u32>,
     /// `note:` in the spec, if any.
     pub note: Option<String>,
-    /// Path of the spec file relative to the project, and blake3 of its bytes.
+    /// Path of the spec file relative to the project, and blake3 of its bytes and of the
+    /// files it reads (`Doc::inputs_hash`).
     pub spec_file: String,
     pub spec_hash: String,
     /// Resolved inputs: e.g. `{"flywheel": {...}, "vehicle": {...}, "duration": 5.0, ...}`.

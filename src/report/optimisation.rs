@@ -212,6 +212,53 @@ fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<
     Ok(metrics.iter().map(|m| names.iter().position(|n| n == m).map_or(f64::NAN, |i| row[i])).collect())
 }
 
+/// A front's convergence: the hypervolume of its feasible front per generation, and whether
+/// the search stopped converged or at its cap.
+fn hypervolume_figure(o: &StudyOutput, report: &str, base: &str, hv: &Series) -> Result<Figure, ReportError> {
+    let gens = col(o, hv, "generation")?;
+    let hvs = col(o, hv, "hypervolume")?;
+    let hv_id = format!("{base}-hypervolume");
+    let chart = Chart {
+        id: hv_id.clone(),
+        x_label: "Generation".into(),
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: "Hypervolume (normalised)".into(),
+            curves: vec![Curve {
+                label: String::new(),
+                points: gens.iter().copied().zip(hvs.iter().copied()).collect(),
+                reference: false,
+                key: None,
+            }],
+            markers: gens.len() <= 30,
+        }],
+        layered: false,
+        log_axes: false,
+    };
+    let mut fig = plain_figure(
+        report,
+        &hv_id,
+        "Convergence: hypervolume of the feasible front per generation".into(),
+        chart.to_svg()?,
+        Vec::new(),
+    );
+    fig.notes.push("Each objective scaled to [0, 1] over every feasible evaluation of the run (0 the best seen); reference point 1.1 in each.".into());
+    if let Some(c) = o.inputs.get("convergence") {
+        let run = c.get("generations").and_then(|v| v.as_u64()).unwrap_or(0);
+        let cap = c.get("generation_cap").and_then(|v| v.as_u64()).unwrap_or(0);
+        let gain = c.get("hypervolume_gain").and_then(|v| v.as_f64());
+        let window = o.inputs.pointer("/algorithm/nsga2/window").and_then(|v| v.as_u64()).unwrap_or(0);
+        let gained = gain
+            .map_or_else(|| "no feasible front to measure".to_string(), |g| format!("{:.3} %", 100.0 * g));
+        fig.notes.push(if converged(o) {
+            format!("Converged: the search stopped at generation {run} of at most {cap}, its front's hypervolume having gained {gained} over the last {window} generations (each pair of fronts on their own common scale).")
+        } else {
+            format!("Not converged: the search reached its cap of {cap} generations with its front's hypervolume still gaining ({gained} over the last {window} generations).")
+        });
+    }
+    Ok(fig)
+}
+
 /// An optimisation's result (`View::Front`): the Pareto front, or the per-point optima.
 pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     if o.series.iter().any(|s| s.label == OPTIMA) {
@@ -279,48 +326,12 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             figures.push(plain_figure(report, &id, caption, svg, notes));
         }
     }
-    let gens = col(o, hv, "generation")?;
-    let hvs = col(o, hv, "hypervolume")?;
-    let hv_id = format!("{base}-hypervolume");
-    let chart = Chart {
-        id: hv_id.clone(),
-        x_label: "Generation".into(),
-        panels: vec![Panel {
-            title: String::new(),
-            y_label: "Hypervolume (normalised)".into(),
-            curves: vec![Curve {
-                label: String::new(),
-                points: gens.iter().copied().zip(hvs.iter().copied()).collect(),
-                reference: false,
-                key: None,
-            }],
-            markers: gens.len() <= 30,
-        }],
-        layered: false,
-        log_axes: false,
-    };
-    let mut fig = plain_figure(
-        report,
-        &hv_id,
-        "Convergence: hypervolume of the feasible front per generation".into(),
-        chart.to_svg()?,
-        Vec::new(),
-    );
-    fig.notes.push("Each objective scaled to [0, 1] over every feasible evaluation of the run (0 the best seen); reference point 1.1 in each.".into());
-    if let Some(c) = o.inputs.get("convergence") {
-        let run = c.get("generations").and_then(|v| v.as_u64()).unwrap_or(0);
-        let cap = c.get("generation_cap").and_then(|v| v.as_u64()).unwrap_or(0);
-        let gain = c.get("hypervolume_gain").and_then(|v| v.as_f64());
-        let window = o.inputs.pointer("/algorithm/nsga2/window").and_then(|v| v.as_u64()).unwrap_or(0);
-        let gained = gain
-            .map_or_else(|| "no feasible front to measure".to_string(), |g| format!("{:.3} %", 100.0 * g));
-        fig.notes.push(if converged(o) {
-            format!("Converged: the search stopped at generation {run} of at most {cap}, its front's hypervolume having gained {gained} over the last {window} generations (each pair of fronts on their own common scale).")
-        } else {
-            format!("Not converged: the search reached its cap of {cap} generations with its front's hypervolume still gaining ({gained} over the last {window} generations).")
-        });
+    // One objective (a global or pattern search without `for_each`): its answer is one design,
+    // so there is no front, nor a hypervolume to converge.
+    let one_objective = metric_names.len() < 2;
+    if !one_objective {
+        figures.push(hypervolume_figure(o, report, &base, hv)?);
     }
-    figures.push(fig);
     // Step responses of the extremes and the knee, beside the paper's designs.
     if !designs.is_empty() {
         for (signal, y_label) in [
@@ -365,8 +376,12 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let mut extra: Vec<String> = Vec::new();
     for name in front.frame.get_column_names() {
         let name = name.as_str();
-        let bookkeeping =
-            name == "converged" || (!some_infeasible && (name == "feasible" || name == "violation"));
+        // A one-objective search's own columns (its starts, and whether each value sits on
+        // its bound) are said in words beside the values below, as for per-point optima.
+        let search_columns = name == "starts" || name == "starts_agreed" || name.ends_with(".on_bound");
+        let bookkeeping = name == "converged"
+            || search_columns
+            || (!some_infeasible && (name == "feasible" || name == "violation"));
         if name != "study" && name != "configuration" && !vars.iter().any(|v| v == name) && !bookkeeping {
             extra.push(name.to_string());
         }
@@ -379,10 +394,32 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     }));
     let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, front, v)).collect::<Result<_, _>>()?;
     let extra_cols: Vec<Vec<f64>> = extra.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;
+    let backing = |name: &str| col(o, front, name).ok();
+    let on_bound: Vec<Option<Vec<f64>>> = vars.iter().map(|v| backing(&format!("{v}.on_bound"))).collect();
+    let (starts, agreed, converged) = (backing("starts"), backing("starts_agreed"), backing("converged"));
+    if one_objective {
+        if agreed.is_some() {
+            header.push("Starts agreed".into());
+        }
+        if converged.is_some() {
+            header.push("Converged".into());
+        }
+    }
     let rows: Vec<Vec<String>> = (0..front.frame.height())
         .map(|i| {
-            let mut row: Vec<String> =
-                vars.iter().zip(&var_cols).map(|(v, c)| data::input_display(v, c[i])).collect();
+            let mut row: Vec<String> = vars
+                .iter()
+                .zip(&var_cols)
+                .zip(&on_bound)
+                .map(|((v, c), b)| {
+                    let shown = data::input_display(v, c[i]);
+                    if b.as_ref().is_some_and(|b| b[i] == 1.0) {
+                        format!("{shown} (on its bound)")
+                    } else {
+                        shown
+                    }
+                })
+                .collect();
             for (m, c) in extra.iter().zip(&extra_cols) {
                 row.push(if m == "flywheel.buildable" || m == "feasible" {
                     (if c[i] == 1.0 { "yes" } else { "no" }).to_string()
@@ -401,6 +438,14 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
                     }
                 });
             }
+            if one_objective {
+                if let (Some(agreed), Some(starts)) = (&agreed, &starts) {
+                    row.push(format!("{:.0} of {:.0}", agreed[i], starts[i]));
+                }
+                if let Some(c) = &converged {
+                    row.push((if c[i] == 1.0 { "yes" } else { "no" }).to_string());
+                }
+            }
             row
         })
         .collect();
@@ -408,10 +453,15 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let front_table = data::table(
         &format!("{base}-front"),
         "",
-        if none_feasible {
-            format!("Infeasible: no design meets the constraints; the {} least violating, sorted by the first objective (not a Pareto set)", rows.len())
-        } else {
-            format!("The Pareto set: {} designs, sorted by the first objective", rows.len())
+        match (none_feasible, one_objective) {
+            (true, false) => format!("Infeasible: no design meets the constraints; the {} least violating, sorted by the first objective (not a Pareto set)", rows.len()),
+            (false, false) => format!("The Pareto set: {} designs, sorted by the first objective", rows.len()),
+            (true, true) => "Infeasible: no design meets the constraints; the least violating design the search found (not an optimum)".to_string(),
+            (false, true) if converged.as_ref().is_some_and(|c| c.iter().any(|&c| c != 1.0)) => {
+                "Not converged: the best design the search found before its cap, not shown to be an optimum"
+                    .to_string()
+            }
+            (false, true) => "The optimum: the best design the search found, converged".to_string(),
         },
         &header_refs,
         rows,

@@ -364,6 +364,9 @@ pub struct Doc<'a> {
     file: &'a str,
     src: &'a str,
     pub(crate) root: Value,
+    /// The files the spec reads besides itself (a road profile), each with the blake3 of its
+    /// bytes: with the spec's own bytes they are what the study is made from.
+    read: std::cell::RefCell<Vec<(String, String)>>,
 }
 
 /// A value of a `vary`/`parameters` entry with its label (labelled maps) and its path.
@@ -376,7 +379,23 @@ pub(crate) struct Point {
 impl<'a> Doc<'a> {
     pub(crate) fn parse(file: &'a str, src: &'a str) -> Result<Doc<'a>, SpecError> {
         let root: Value = serde_yaml::from_str(src).map_err(|e| syntax_error(file, src, &e))?;
-        Ok(Doc { file, src, root })
+        Ok(Doc { file, src, root, read: Default::default() })
+    }
+
+    /// Notes that parsing read `file`, whose bytes have blake3 `digest`.
+    pub(crate) fn read_file(&self, file: &str, digest: &str) {
+        self.read.borrow_mut().push((file.to_string(), digest.to_string()));
+    }
+
+    /// The blake3 of the spec's bytes and of every file it read while parsing (in the order
+    /// read): an edited road profile is an edited study, as an edited spec is.
+    pub fn inputs_hash(&self) -> String {
+        let mut h = blake3::Hasher::new();
+        h.update(self.src.as_bytes());
+        for (file, digest) in self.read.borrow().iter() {
+            h.update(format!("\0read {file:?} {digest}").as_bytes());
+        }
+        h.finalize().to_hex().to_string()
     }
 
     /// An error at `path` (at its key when `at_key`), located at the deepest part of the path

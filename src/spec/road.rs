@@ -79,6 +79,7 @@ impl Doc<'_> {
                 )?;
                 let profile = MeasuredProfile::load(root, &file)
                     .map_err(|e| self.error(&fpath, false, e.to_string()))?;
+                self.read_file(&file, &profile.blake3);
                 Profile::Profile(profile)
             }
         };

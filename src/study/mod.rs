@@ -43,7 +43,8 @@ pub struct Study {
     /// The `paper:` block, verbatim (JSON null when absent).
     pub paper: serde_json::Value,
     pub spec_file: String,
-    /// blake3 of the spec file's bytes (hex).
+    /// blake3 of the spec file's bytes and of the files it reads (a road profile;
+    /// `Doc::inputs_hash`), hex.
     pub spec_hash: String,
     /// The `study:` value: the name of one of [`KINDS`].
     pub kind_name: &'static str,
@@ -463,7 +464,7 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         budget,
         paper,
         spec_file: file.to_string(),
-        spec_hash: blake3::hash(src.as_bytes()).to_hex().to_string(),
+        spec_hash: doc.inputs_hash(),
         kind_name: kind.name,
         kind: parsed,
     })

@@ -653,3 +653,32 @@ for_each:
     assert!(html.contains("(infeasible: violation"), "no infeasible label in the optima table");
     assert!(html.contains("not the optima"), "no warning");
 }
+
+/// One objective without `for_each` (a pattern or global search over the box): the answer is
+/// one design, shown as the optimum with its starts and whether it converged; no front and no
+/// hypervolume figure, which had no finite points and failed the report after the work was done.
+#[test]
+fn a_one_objective_search_without_for_each_renders_its_optimum() {
+    let one = PASSIVE.replace(
+        "objectives: [ minimise body_acceleration.rms, minimise dynamic_tire_load.rms ]",
+        "objectives: [ minimise body_acceleration.rms ]",
+    );
+    for (algorithm, heading) in [
+        (
+            "pattern_search: { max_iterations: 2 }",
+            "Not converged: the best design the search found before its cap",
+        ),
+        (
+            "global_search: { population: 5, starts: 2 }",
+            "The optimum: the best design the search found, converged",
+        ),
+    ] {
+        let spec = one.replace("nsga2: { population: 8, generations: 3, seed: 1 }", algorithm);
+        let p = Project::with(&[("pareto.yaml", &spec)]);
+        p.run_ok();
+        let md = std::fs::read_to_string(p.path("reports/pareto.md")).unwrap();
+        assert!(md.contains(heading), "{algorithm}: {md}");
+        assert!(md.contains("| Starts agreed | Converged |"), "{algorithm}: {md}");
+        assert!(!md.contains("hypervolume") && !md.contains("Pareto"), "{algorithm}: {md}");
+    }
+}

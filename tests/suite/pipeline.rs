@@ -644,3 +644,49 @@ fn a_run_with_nothing_to_do_rewrites_no_file_and_a_changed_spec_renders_its_repo
     let fourth = p.run_ok();
     assert!(fourth.contains("computed 1,"), "{fourth}");
 }
+
+/// A study is made from its spec and the files the spec reads: an edited road profile makes
+/// its report stale, so `run` computes the new road and renders it (it used to find the report
+/// fresh, print `computed 0` and leave the old road's numbers in place while `plan` listed the
+/// task as new). The other report is left alone.
+#[test]
+fn an_edited_road_profile_is_computed_and_rendered_by_the_next_run() {
+    let road = "name: measured
+study: quarter-car
+road: { speed: 10, profile: { file: kerb.csv } }
+duration: 1
+sample_rate: 100
+configurations:
+  A: { inerter: none }
+";
+    let p = Project::with(&[("measured.yaml", road), support::SPECS[1]]);
+    let kerb = |height: f64| {
+        let mut s = String::from("distance,height\n");
+        for i in 0..=200 {
+            let x = f64::from(i) * 0.05;
+            s.push_str(&format!("{x},{}\n", if (2.0..3.0).contains(&x) { height } else { 0.0 }));
+        }
+        s
+    };
+    fs::write(p.path("kerb.csv"), kerb(0.01)).unwrap();
+    p.run_ok();
+    let rms = |p: &Project| {
+        let (code, out, err) = cli(p, &["results", "measured"]);
+        assert_eq!(code, 0, "{err}");
+        out
+    };
+    let (low, report_low) = (rms(&p), fs::read_to_string(p.path("reports/measured.md")).unwrap());
+    let car_report = modification_times(&p.path("reports"))["car.html"];
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    fs::write(p.path("kerb.csv"), kerb(0.03)).unwrap();
+    let again = p.run_ok();
+    assert!(again.contains("computed 1,"), "{again}");
+    let (high, report_high) = (rms(&p), fs::read_to_string(p.path("reports/measured.md")).unwrap());
+    assert_ne!(low, high);
+    assert_ne!(report_low, report_high, "the report still shows the old road");
+    assert_eq!(
+        modification_times(&p.path("reports"))["car.html"],
+        car_report,
+        "the other report was rendered again"
+    );
+}
