@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every shipped report as a reader sees it: headless Chromium at 1280 px.
 # Installs Debian's chromium when absent (needs root), renders every report of experiments/
-# with `inerterlab run` (the release binary, as `cargo run --release -- run` makes it; the
+# with `inerterlab run` (the release binary, as `cargo run --release -- run` makes it, or
+# INERTERLAB_BIN: CI passes the one `cargo test` built; the
 # project's cache/ is used, so a warm run takes seconds; the reports go to a temp dir, the
 # working tree's reports/ are left alone), then loads each HTML report with check.js injected
 # and fails a report when:
