@@ -130,7 +130,7 @@ impl<'a> Leaf<'a> {
 
     fn object(self) -> Object<'a> {
         let base = self.sink.path.len();
-        Object { sink: self.sink, base, seen: Vec::new(), key: None }
+        Object { sink: self.sink, base, seen: Seen::Few(Vec::new()), key: None }
     }
 }
 
@@ -298,18 +298,50 @@ struct Object<'a> {
     /// The length of the object's own path in the sink's.
     base: usize,
     /// The keys so far (a struct's are static: nothing copied).
-    seen: Vec<Cow<'static, str>>,
+    seen: Seen,
     key: Option<String>,
+}
+
+/// An object's keys so far: a list while it is short (most are a struct's few fields), a set
+/// past [`Seen::FEW`] keys, so a long map (a strut's 20,000 children, keyed by position) is
+/// not checked key against key.
+enum Seen {
+    Few(Vec<Cow<'static, str>>),
+    Many(std::collections::HashSet<Cow<'static, str>>),
+}
+
+impl Seen {
+    const FEW: usize = 32;
+
+    /// Adds `key`; false when it was there already.
+    fn insert(&mut self, key: Cow<'static, str>) -> bool {
+        match self {
+            Seen::Few(keys) if keys.contains(&key) => false,
+            Seen::Few(keys) if keys.len() < Seen::FEW => {
+                keys.push(key);
+                true
+            }
+            Seen::Few(keys) => {
+                let mut set: std::collections::HashSet<_> = keys.drain(..).collect();
+                set.insert(key);
+                *self = Seen::Many(set);
+                true
+            }
+            Seen::Many(set) => set.insert(key),
+        }
+    }
 }
 
 impl Object<'_> {
     fn entry<T: Serialize + ?Sized>(&mut self, key: Cow<'static, str>, value: &T) -> Result<()> {
-        if key.contains('.') || self.seen.contains(&key) {
+        if key.contains('.') {
             return Err(Unmirrored);
         }
         self.sink.path.truncate(self.base);
         self.sink.down(&key);
-        self.seen.push(key);
+        if !self.seen.insert(key) {
+            return Err(Unmirrored);
+        }
         let done = value.serialize(Leaf { sink: &mut *self.sink });
         self.sink.path.truncate(self.base);
         done

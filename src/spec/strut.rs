@@ -23,7 +23,9 @@ pub const KEYS: &[Key] = &[
 
 /// Parses a strut at `path`; names must be unique and not a keyword.
 pub(crate) fn parse(doc: &Doc, v: &Value, path: &[String], presets: &Presets) -> Result<Strut, SpecError> {
-    let mut names = Vec::new();
+    // A set, not a list: a strut of 20,000 named elements checked each against the others
+    // made `plan` quadratic.
+    let mut names = std::collections::HashSet::new();
     let strut = node(doc, v, path, presets, &mut names)?;
     strut.check().map_err(|e| doc.error(path, false, e.to_string()))?;
     Ok(strut)
@@ -34,7 +36,7 @@ fn node(
     v: &Value,
     path: &[String],
     presets: &Presets,
-    names: &mut Vec<String>,
+    names: &mut std::collections::HashSet<String>,
 ) -> Result<Strut, SpecError> {
     let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "strut").collect();
     let fields = doc.strict_in(v, path, "strut", &keys)?;
@@ -76,7 +78,7 @@ fn node(
                     "only an element (not parallel or series) can have a name",
                 ));
             }
-            names.push(name.clone());
+            names.insert(name.clone());
             Some(name)
         }
     };
@@ -138,11 +140,13 @@ pub(crate) fn unit_and_rule(strut: &Strut, path: &str) -> (&'static str, Rule) {
     }
 }
 
-/// Adds the strut's vary paths (`strut.<position or name>`) to `known`, each once.
+/// Adds the strut's vary paths (`strut.<position or name>`) to `known`, each once (looked up
+/// in a set: a strut has as many paths as elements, and `known` grows by each).
 pub(crate) fn add_paths(known: &mut Vec<String>, strut: &Strut) {
+    let mut seen: std::collections::HashSet<String> = known.iter().cloned().collect();
     for path in strut.paths() {
         let path = format!("strut.{path}");
-        if !known.contains(&path) {
+        if seen.insert(path.clone()) {
             known.push(path);
         }
     }
