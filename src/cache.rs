@@ -21,7 +21,7 @@
 
 mod pack;
 
-pub use pack::{packable, MAX_PACKED_COLUMNS, PACK_PREFIX};
+pub use pack::{packable, BrokenPack, MAX_PACKED_COLUMNS, PACK_PREFIX};
 
 use crate::safe_fs::{self, Links};
 use polars::prelude::*;

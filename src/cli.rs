@@ -650,12 +650,17 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
             }
         }
         CacheAction::Verify => {
-            let (count, bad) = pipeline::cache_verify(paths)?;
-            for (key, reason) in &bad {
+            let verified = pipeline::cache_verify(paths)?;
+            for (key, reason) in &verified.corrupt {
                 let _ = writeln!(out, "corrupt {key}: {reason}");
             }
-            let _ = writeln!(out, "{count} entries, {} corrupt", bad.len());
-            if !bad.is_empty() {
+            let _ = write!(out, "{} entries, {} corrupt", verified.entries, verified.corrupt_count);
+            let _ = match verified.broken_packs {
+                0 => writeln!(out),
+                1 => writeln!(out, ", 1 pack with a broken index"),
+                n => writeln!(out, ", {n} packs with a broken index"),
+            };
+            if !verified.corrupt.is_empty() {
                 return Ok(Outcome::Failed(out, 1));
             }
         }

@@ -1394,11 +1394,27 @@ pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
     Ok(out)
 }
 
-/// Every entry checked; the corrupt ones with their reasons.
-pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), RunError> {
-    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok((0, Vec::new())) };
+/// What `cache verify` found.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Verified {
+    /// Entries checked: every key listed, and those only a broken pack index names.
+    pub entries: usize,
+    /// The corrupt entries and the broken packs (`pack-<id>`), each with its reason.
+    pub corrupt: Vec<(String, String)>,
+    /// How many entries are corrupt, a broken pack whose index names no entry readably
+    /// counted as one.
+    pub corrupt_count: usize,
+    /// Packs whose index is broken (each also among `corrupt`).
+    pub broken_packs: usize,
+}
+
+/// Every entry checked, and every pack whose index cannot be read (its entries cannot be
+/// either: as far as the index still names them, they are counted corrupt; when it names none
+/// readably, the pack is).
+pub fn cache_verify(paths: &Paths) -> Result<Verified, RunError> {
+    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Verified::default()) };
     let keys = cache.keys()?;
-    let bad = parallel_each(&keys, |k| match cache.verify(k) {
+    let mut corrupt: Vec<(String, String)> = parallel_each(&keys, |k| match cache.verify(k) {
         Ok(true) => None,
         Ok(false) => Some((k.clone(), "missing".to_string())),
         Err(reason) => Some((k.clone(), reason)),
@@ -1406,7 +1422,33 @@ pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), Run
     .into_iter()
     .flatten()
     .collect();
-    Ok((keys.len(), bad))
+    let listed: HashSet<&String> = keys.iter().collect();
+    let mut entries = keys.len();
+    let mut corrupt_count = corrupt.len();
+    let broken = cache.broken_packs();
+    for pack in &broken {
+        let name = &pack.name;
+        let recover = "its entries read as missing: `inerterlab run` recomputes them, then `inerterlab cache gc` removes the pack";
+        match &pack.keys {
+            Some(named) => {
+                let only_here: Vec<&String> = named.iter().filter(|k| !listed.contains(k)).collect();
+                entries += only_here.len();
+                corrupt_count += only_here.len();
+                for key in only_here {
+                    corrupt.push((key.clone(), format!("its pack {name} has a broken index")));
+                }
+                corrupt.push((name.clone(), format!("{}; {recover}", pack.reason)));
+            }
+            None => {
+                corrupt_count += 1;
+                corrupt.push((
+                    name.clone(),
+                    format!("{}; its entries cannot be listed; {recover}", pack.reason),
+                ));
+            }
+        }
+    }
+    Ok(Verified { entries, corrupt, corrupt_count, broken_packs: broken.len() })
 }
 
 /// Drops the entries no current spec references: those of `experiments/` and of `specs`

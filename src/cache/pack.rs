@@ -225,17 +225,22 @@ impl Pack {
         dir.join(format!("{PACK_PREFIX}{}.parquet", self.id))
     }
 
-    /// Reads a pack's index; `None` for a file that is not a readable pack index.
-    fn read_index(dir: &Path, id: &str) -> Option<Pack> {
-        let index: IndexFile = serde_json::from_slice(&index_bytes(dir, id)?).ok()?;
-        if index.format != PACK_FORMAT || index.id != id {
-            return None;
+    /// Reads a pack's index; why not, for a file that is not a readable pack index.
+    fn read_index(dir: &Path, id: &str) -> Result<Pack, String> {
+        let bytes = index_bytes(dir, id)?;
+        let index: IndexFile =
+            serde_json::from_slice(&bytes).map_err(|e| format!("its index is not a pack index: {e}"))?;
+        if index.format != PACK_FORMAT {
+            return Err(format!("its index is of format {}, not {PACK_FORMAT}", index.format));
+        }
+        if index.id != id {
+            return Err(format!("its index names pack {}", super::short(&index.id)));
         }
         let mut offset = 0;
         let mut slots = Vec::with_capacity(index.entries.len());
         for e in index.entries {
             if !valid_key(&e.key) {
-                return None;
+                return Err("its index holds a key that is not lowercase hex".into());
             }
             let rows = e.rows as usize;
             slots.push(Slot { key: e.key, rows, offset, checksum: e.checksum });
@@ -243,9 +248,9 @@ impl Pack {
         }
         // The index's own keys and checksums must hash to the name it is stored under.
         if !pack_checksum(&index.checksum, &slots).starts_with(id) {
-            return None;
+            return Err("its index's keys and checksums do not hash to its name".into());
         }
-        Some(Pack {
+        Ok(Pack {
             id: id.to_string(),
             columns: index.columns,
             rows: offset,
@@ -340,7 +345,8 @@ impl Pack {
     /// The entries' metadata, read from the index at first use (null where it cannot be).
     fn metas(&self, dir: &Path) -> &Metas {
         self.metas.get_or_init(|| {
-            let read = index_bytes(dir, &self.id).and_then(|b| serde_json::from_slice::<IndexMetas>(&b).ok());
+            let read =
+                index_bytes(dir, &self.id).ok().and_then(|b| serde_json::from_slice::<IndexMetas>(&b).ok());
             match read.filter(|m| m.entries.len() == self.slots.len()) {
                 Some(m) => Metas { common: m.common, own: m.entries.into_iter().map(|e| e.meta).collect() },
                 None => Metas {
@@ -390,7 +396,7 @@ impl Packs {
                 let readers: Vec<_> = chunks
                     .map(|chunk| {
                         scope.spawn(move || {
-                            chunk.iter().filter_map(|id| Pack::read_index(dir, id)).collect::<Vec<_>>()
+                            chunk.iter().filter_map(|id| Pack::read_index(dir, id).ok()).collect::<Vec<_>>()
                         })
                     })
                     .collect();
@@ -444,9 +450,27 @@ impl Packs {
 }
 
 /// The bytes of pack `id`'s index.
-fn index_bytes(dir: &Path, id: &str) -> Option<Vec<u8>> {
+fn index_bytes(dir: &Path, id: &str) -> Result<Vec<u8>, String> {
     let path = dir.join(format!("{PACK_PREFIX}{id}.json"));
-    safe_fs::read_capped(&path, Links::Refuse, super::SIDECAR_CAP).ok()
+    safe_fs::read_capped(&path, Links::Refuse, super::SIDECAR_CAP).map_err(|e| format!("its index: {e}"))
+}
+
+/// Whether pack `id`'s index reads as JSON naming a format other than this version's.
+fn of_another_format(dir: &Path, id: &str) -> bool {
+    let doc = index_bytes(dir, id).ok().and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok());
+    doc.and_then(|d| d.get("format")?.as_u64()).is_some_and(|f| f != PACK_FORMAT)
+}
+
+/// A pack whose index cannot be read (so none of its entries can), found by
+/// [`Cache::broken_packs`] for `cache verify`, which never passes over what it cannot read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrokenPack {
+    /// `pack-<id>`, the stem of its two files.
+    pub name: String,
+    pub reason: String,
+    /// The keys its index still names, read as loosely as JSON allows (so as far as they are
+    /// knowable: a damaged key is listed as it now reads); `None` when it is not JSON at all.
+    pub keys: Option<Vec<String>>,
 }
 
 /// The ids of the pack indexes in `dir`, sorted.
@@ -509,6 +533,23 @@ impl Cache {
             (None, Some(reason)) => Found::Corrupt(reason),
             (None, None) => Found::NotPacked,
         }
+    }
+
+    /// Every pack whose index cannot be read, with the keys it still names (see [`BrokenPack`]).
+    pub fn broken_packs(&self) -> Vec<BrokenPack> {
+        let keys_named = |id: &str| {
+            let doc: serde_json::Value = serde_json::from_slice(&index_bytes(&self.dir, id).ok()?).ok()?;
+            let entries = doc.get("entries")?.as_array()?;
+            let keys = entries.iter().filter_map(|e| e.get("key")?.as_str().filter(|k| valid_key(k)));
+            Some(keys.map(str::to_string).collect())
+        };
+        pack_ids(&self.dir)
+            .into_iter()
+            .filter_map(|id| {
+                let reason = Pack::read_index(&self.dir, &id).err()?;
+                Some(BrokenPack { name: format!("{PACK_PREFIX}{id}"), reason, keys: keys_named(&id) })
+            })
+            .collect()
     }
 
     /// The metadata of a packed entry, without reading its values.
@@ -634,15 +675,34 @@ impl Cache {
         for id in pack_ids(&self.dir) {
             let index = self.dir.join(format!("{PACK_PREFIX}{id}.json"));
             let parquet = self.dir.join(format!("{PACK_PREFIX}{id}.parquet"));
-            let Some(pack) = Pack::read_index(&self.dir, &id) else { continue };
+            let is_young = [&index, &parquet]
+                .iter()
+                .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
+            let pack = match Pack::read_index(&self.dir, &id) {
+                Ok(pack) => pack,
+                // An index no version can read: none of its entries can be read (a run
+                // recomputes them), so the pack is removed alone, its files only (an index
+                // of another format may be a newer version's, and is left).
+                Err(_) if !is_young && !of_another_format(&self.dir, &id) => {
+                    for path in [&index, &parquet] {
+                        let file = fs::symlink_metadata(path).is_ok_and(|m| !m.is_dir());
+                        match fs::remove_file(path) {
+                            Err(e) if file && e.kind() != std::io::ErrorKind::NotFound => {
+                                return Err(io(path)(e))
+                            }
+                            _ => {}
+                        }
+                    }
+                    removed.push(format!("{PACK_PREFIX}{id}"));
+                    continue;
+                }
+                Err(_) => continue,
+            };
             let dropped: Vec<String> =
                 pack.slots.iter().filter(|s| !keep.contains(&s.key)).map(|s| s.key.clone()).collect();
             if dropped.is_empty() {
                 continue;
             }
-            let is_young = [&index, &parquet]
-                .iter()
-                .any(|p| fs::symlink_metadata(p).and_then(|m| m.modified()).is_ok_and(|t| t >= cutoff));
             if is_young {
                 young.extend(dropped);
                 continue;

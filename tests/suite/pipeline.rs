@@ -160,7 +160,10 @@ fn a_truncated_entry_is_recomputed_and_equals_the_original() {
     want.sort();
     assert_eq!(corrupt, want);
     assert_eq!(series_bits(&second.outputs), series_bits(&first.outputs));
-    assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
+    assert_eq!(
+        run::cache_verify(&p.paths()).unwrap(),
+        run::Verified { entries: TASKS, ..Default::default() }
+    );
 }
 
 #[test]
@@ -389,7 +392,10 @@ fn two_processes_running_the_same_specs_both_succeed_and_leave_a_valid_cache() {
         let last = stdout.lines().last().unwrap_or_default().to_string();
         assert!(last.starts_with("computed ") && last.contains(", reused "), "{last}");
     }
-    assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
+    assert_eq!(
+        run::cache_verify(&p.paths()).unwrap(),
+        run::Verified { entries: TASKS, ..Default::default() }
+    );
     assert_eq!(p.counts(), (0, TASKS));
     let leftovers: Vec<_> = fs::read_dir(&p.paths().cache)
         .unwrap()
@@ -423,7 +429,10 @@ fn gc_drops_only_unreferenced_entries() {
     assert_eq!(p.counts(), (1, TASKS - 1));
     let removed = run::cache_gc(&p.paths(), &[]).unwrap();
     assert_eq!(removed.len(), 1);
-    assert_eq!(run::cache_verify(&p.paths()).unwrap(), (TASKS, vec![]));
+    assert_eq!(
+        run::cache_verify(&p.paths()).unwrap(),
+        run::Verified { entries: TASKS, ..Default::default() }
+    );
     assert_eq!(p.counts(), (0, TASKS));
 }
 
