@@ -278,6 +278,37 @@ fn checked_file(
     Ok((reader, again))
 }
 
+/// Renames a written temp file to its entry's `path`. A rename replaces a file or a link
+/// there, not a directory: one at an entry's name (which every read reports as corrupt) is
+/// moved out of the way, alone, and the rename tried again ([`set_aside`]).
+fn rename_into_place(tmp: &Path, path: &Path) -> Result<(), CacheError> {
+    match fs::rename(tmp, path) {
+        Err(_) if fs::symlink_metadata(path).is_ok_and(|m| m.is_dir()) => {
+            set_aside(path).map_err(io(path))?;
+            fs::rename(tmp, path).map_err(io(path))
+        }
+        done => done.map_err(io(path)),
+    }
+}
+
+/// Moves what sits at `path` aside: removed if it is an empty directory (nothing is lost),
+/// else renamed to `<name>.set-aside-<unique>` beside it, a name no entry, temp file or pack
+/// has (so neither a read nor gc touches it), and said on stderr so it can be looked at.
+fn set_aside(path: &Path) -> std::io::Result<()> {
+    if fs::remove_dir(path).is_ok() {
+        return Ok(());
+    }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let aside = path.with_file_name(format!("{name}.set-aside-{}", safe_fs::unique()));
+    fs::rename(path, &aside)?;
+    eprintln!(
+        "warning: {} was not a file but is where a cache entry belongs: set aside as {}",
+        path.display(),
+        aside.display()
+    );
+    Ok(())
+}
+
 /// The file a series is written to, hashing its bytes on their way out.
 struct HashingFile {
     file: std::io::BufWriter<std::fs::File>,
@@ -616,7 +647,7 @@ impl Cache {
             drop(writer);
             std::io::Write::flush(&mut out.file).map_err(io(&tmp))?;
             let checksum = out.hasher.finalize().to_hex().to_string();
-            fs::rename(&tmp, &path).map_err(io(&path))?;
+            rename_into_place(&tmp, &path)?;
             let columns: Vec<&str> = shape.columns.to_vec();
             self.write_sidecar(key, shape.rows, &columns, &checksum, meta)?;
             Ok(Ok(()))
@@ -749,7 +780,7 @@ impl Cache {
         // fsync a file (two a task) cost more wall time than the task's solve.
         let written = safe_fs::create_new_unsynced(&tmp, bytes)
             .map_err(io(&tmp))
-            .and_then(|()| fs::rename(&tmp, path).map_err(io(path)));
+            .and_then(|()| rename_into_place(&tmp, path));
         if written.is_err() {
             let _ = fs::remove_file(&tmp);
         }
@@ -832,10 +863,14 @@ impl Cache {
         Ok(keys)
     }
 
-    /// Removes an entry's files (a missing file is fine).
+    /// Removes an entry's files (a missing file is fine; a directory at its name is set
+    /// aside, [`set_aside`]).
     pub fn remove(&self, key: &str) -> Result<(), CacheError> {
         for path in [self.frame_path(key), self.sidecar_path(key)] {
             match fs::remove_file(&path) {
+                Err(_) if fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir()) => {
+                    set_aside(&path).map_err(io(&path))?
+                }
                 Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(io(&path)(e)),
                 _ => {}
             }
