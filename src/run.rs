@@ -82,12 +82,42 @@ pub enum RunError {
     Usage(String),
     #[error("{missing} of the {total} tasks of `{study}` are not cached: run `inerterlab run` first")]
     NotCached { study: String, missing: usize, total: usize },
+    /// Entries a read needs are there but corrupt (`run` recomputes them): each as (label,
+    /// key, reason); `missing` more are not cached at all.
+    #[error("{}", corrupt_message(study, corrupt, *missing, *total))]
+    Corrupt { study: String, corrupt: Vec<(String, String, String)>, missing: usize, total: usize },
     /// Over the memory budget or the time limit, found before anything was computed.
     #[error(transparent)]
     Budget(#[from] crate::budget::BudgetError),
     /// Stopped by [`request_stop`]; every task finished before it is in the cache.
     #[error("interrupted: computed {computed} tasks, kept in cache")]
     Interrupted { computed: usize },
+}
+
+/// "1 of the 3 entries of `car` is corrupt: Passive inerter (key 8854db47058b: ...); run ..."
+/// naming the first few.
+fn corrupt_message(
+    study: &str,
+    corrupt: &[(String, String, String)],
+    missing: usize,
+    total: usize,
+) -> String {
+    const NAMED: usize = 3;
+    let verb = if corrupt.len() == 1 { "is" } else { "are" };
+    let named: Vec<String> = corrupt
+        .iter()
+        .take(NAMED)
+        .map(|(label, key, reason)| format!("{label} (key {}: {reason})", key.get(..12).unwrap_or(key)))
+        .collect();
+    let more = corrupt.len().saturating_sub(NAMED);
+    let more = if more > 0 { format!(" and {more} more") } else { String::new() };
+    let them = if corrupt.len() == 1 && missing == 0 { "it" } else { "them" };
+    let missing = if missing > 0 { format!("; {missing} more are not cached") } else { String::new() };
+    format!(
+        "{} of the {total} entries of `{study}` {verb} corrupt: {}{more}{missing}; `inerterlab run` recomputes {them}",
+        corrupt.len(),
+        named.join(", ")
+    )
 }
 
 impl RunError {
@@ -1246,17 +1276,32 @@ pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError>
         return Err(RunError::NotCached { study: name.to_string(), missing, total });
     }
     let tasks = study::tasks(study);
-    let found: Vec<Option<DataFrame>> =
-        parallel_each(&tasks, |t| match cache.as_ref().map(|c| lookup(c, t)) {
-            Some(Lookup::Hit(frame)) => Some(frame),
+    let found: Vec<Lookup> =
+        parallel_each(&tasks, |t| cache.as_ref().map_or(Lookup::Missing, |c| lookup(c, t)));
+    let missing = found.iter().filter(|f| matches!(f, Lookup::Missing)).count();
+    let corrupt: Vec<(String, String, String)> = tasks
+        .iter()
+        .zip(&found)
+        .filter_map(|(t, f)| match f {
+            Lookup::Corrupt(reason) => Some((t.label.clone(), t.key.clone(), reason.clone())),
             _ => None,
-        });
-    let missing = found.iter().filter(|f| f.is_none()).count();
-    if missing > 0 {
-        return Err(RunError::NotCached { study: name.to_string(), missing, total: tasks.len() });
+        })
+        .collect();
+    let total = tasks.len();
+    if !corrupt.is_empty() {
+        return Err(RunError::Corrupt { study: name.to_string(), corrupt, missing, total });
     }
-    let frames: HashMap<String, DataFrame> =
-        tasks.iter().zip(found).filter_map(|(t, f)| Some((t.key.clone(), f?))).collect();
+    if missing > 0 {
+        return Err(RunError::NotCached { study: name.to_string(), missing, total });
+    }
+    let frames: HashMap<String, DataFrame> = tasks
+        .iter()
+        .zip(found)
+        .filter_map(|(t, f)| match f {
+            Lookup::Hit(frame) => Some((t.key.clone(), frame)),
+            _ => None,
+        })
+        .collect();
     assemble(study, &tasks, &frames, cache.as_ref())
 }
 
