@@ -680,11 +680,24 @@ pub(crate) fn settings_json(s: &SimSettings) -> serde_json::Value {
     serde_json::json!({
         "vehicle": s.vehicle,
         "vehicle_preset": s.vehicle_preset,
-        "road": s.road,
+        "road": road_json(&s.road),
         "duration": s.duration,
         "sample_rate": s.sample_rate,
         "solver": s.solver,
     })
+}
+
+/// A road's serde form (what keys it) with a measured profile's file named beside its
+/// digest, as the inputs table shows it.
+fn road_json(road: &crate::model::road::Road) -> serde_json::Value {
+    use crate::model::road::Profile;
+    let mut json = serde_json::to_value(road).unwrap_or_default();
+    if let (Profile::Profile(measured), Some(profile)) =
+        (&road.profile, json.get_mut("profile").and_then(|p| p.as_object_mut()))
+    {
+        profile.insert("file".into(), measured.file.clone().into());
+    }
+    json
 }
 
 /// The configurations as `results.rs` documents them, by label: each `{"inerter": ..}` (a

@@ -53,7 +53,7 @@ fn editing_a_profile_file_changes_exactly_its_tasks_keys() {
 }
 
 #[test]
-fn the_road_key_fields_name_speed_seed_and_file_hash() {
+fn the_road_key_fields_name_speed_seed_and_file_hash_not_path() {
     let root = tempfile::tempdir().unwrap();
     let r = root.path();
     std::fs::create_dir_all(r.join("experiments")).unwrap();
@@ -68,5 +68,6 @@ fn the_road_key_fields_name_speed_seed_and_file_hash() {
     let q = studies[0].kind_as::<study::QuarterCarStudy>().expect("a quarter car");
     let fields = plan::simulation_fields(&q.runs[0].simulation);
     let names: Vec<&String> = fields.keys().filter(|k| k.starts_with("road.")).collect();
-    assert_eq!(names, ["road.profile.blake3", "road.profile.file", "road.speed"]);
+    // The file's contents, not its path (moving it reruns nothing: harden5_low).
+    assert_eq!(names, ["road.profile.blake3", "road.speed"]);
 }

@@ -3,8 +3,8 @@
 //! increasing. The tyre is at the first distance at t = 0 and meets distance x at
 //! (x - x_0) / speed; heights are taken relative to the first one, so the car starts at rest on
 //! the road, and the road between rows is the straight line through them (each row a kink).
-//! The file's blake3 is part of the road's serde form, so editing the file reruns exactly the
-//! tasks that use it.
+//! The file's blake3, not its path, is the profile's serde form (so its cache key): editing
+//! the file reruns exactly the tasks that use it, moving or renaming it reruns none.
 
 use super::{RoadError, RoadProfile, Table, Track};
 use std::path::Path;
@@ -15,7 +15,10 @@ pub const MAX_PROFILE_BYTES: u64 = 64 << 20;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeasuredProfile {
-    /// The file as the spec names it (relative to the project root).
+    /// The file as the spec names it (relative to the project root): where the profile was
+    /// read, not what it is, so not serialised (keyed); the inputs JSON names it for people
+    /// (`study::quarter_car::settings_json`).
+    #[serde(skip_serializing, default)]
     pub file: String,
     /// blake3 of the file's bytes, hex.
     pub blake3: String,
