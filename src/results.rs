@@ -67,6 +67,9 @@ pub struct StudyOutput {
     /// How the report shows the study, as its kind offers (or the spec's `figures:` chose);
     /// empty for the kinds whose sections the report still lays out itself.
     pub views: Vec<View>,
+    /// The measured road profiles the study's simulations ran on, points and all (each once):
+    /// the report draws these rather than reading a file again.
+    pub measured_profiles: Vec<crate::model::road::MeasuredProfile>,
     /// Simulations the paper add-on asked for (constant inertances beside a variable inerter,
     /// `study::paper`), read back from the cache like the series; not drawn as the study's own.
     pub companions: Vec<Series>,

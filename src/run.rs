@@ -1335,7 +1335,26 @@ fn assemble(
         varied: a.varied,
         views: a.views,
         companions: a.companions,
+        measured_profiles: measured_profiles(tasks),
     })
+}
+
+/// The measured road profiles `tasks` simulate on, each once (by digest): what the report
+/// draws, the points the simulations ran on, with no file read again.
+fn measured_profiles(tasks: &[Task]) -> Vec<crate::model::road::MeasuredProfile> {
+    use crate::model::road::Profile;
+    let mut out: Vec<crate::model::road::MeasuredProfile> = Vec::new();
+    for task in tasks {
+        let (TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. }) = &*task.input else {
+            continue;
+        };
+        if let Profile::Profile(p) = &sim.road.profile {
+            if !out.iter().any(|q| q.blake3 == p.blake3) {
+                out.push(p.clone());
+            }
+        }
+    }
+    out
 }
 
 /// Where a planned task stands.

@@ -8,7 +8,7 @@ use super::data::{data_err, figure};
 use super::figures::{Chart, Curve, Panel};
 use super::format::{input, slug};
 use super::ReportError;
-use crate::model::road::{iso8608, MeasuredProfile, Profile, Road};
+use crate::model::road::{iso8608, Profile, Road};
 use crate::model::spectral::Welch;
 use crate::results::{Series, StudyOutput};
 
@@ -31,16 +31,21 @@ fn series_road(o: &StudyOutput, base: &Road, s: &Series) -> Result<(Road, Vec<St
     Ok((road, parts))
 }
 
-/// The study's resolved road, a measured profile's points read again.
+/// The study's resolved road, a measured profile's points those its simulations ran on.
 fn base_road(o: &StudyOutput) -> Result<Road, ReportError> {
     let base: Road = serde_json::from_value(o.inputs["road"].clone())
         .map_err(|e| data_err(o, format!("inputs: road: {e}")))?;
     Ok(match base.profile {
-        // The points are not in the inputs: read the file again (it matched its hash when run).
+        // The points are not in the inputs: the profile by its digest, as simulated (a file
+        // read again could be another, or not be found from this working directory).
         Profile::Profile(p) => {
-            let again = MeasuredProfile::load(std::path::Path::new("."), &p.file)
-                .map_err(|e| data_err(o, e.to_string()))?;
-            Road { profile: Profile::Profile(again), ..base }
+            let ran = o.measured_profiles.iter().find(|q| q.blake3 == p.blake3).ok_or_else(|| {
+                data_err(
+                    o,
+                    format!("the measured road profile {} is not among its simulations' roads", p.file),
+                )
+            })?;
+            Road { profile: Profile::Profile(ran.clone()), ..base }
         }
         _ => base,
     })

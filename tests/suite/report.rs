@@ -235,6 +235,7 @@ fn hostile_output() -> StudyOutput {
         varied: Vec::new(),
         views: vec![inerterlab::results::View::InertanceCurves],
         companions: Vec::new(),
+        measured_profiles: Vec::new(),
         series: vec![Series {
             configuration: HOSTILE.into(),
             label: HOSTILE.into(),
