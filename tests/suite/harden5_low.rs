@@ -1,0 +1,257 @@
+//! More low-severity defects of issue 27 (item 21), each mended as a class, through the real
+//! binary:
+//! - `cache verify` counts what it cannot read: a pack whose index is broken is reported, its
+//!   entries (as far as the index still names them) counted corrupt, never skipped;
+//! - something not a regular file (a directory) at an entry's name is a corrupt entry: set
+//!   aside alone, the entry recomputed, the run succeeds;
+//! - `results` on a corrupt entry says so, naming it and how to recover, not "not cached";
+//! - `plan` is linear in a strut's named elements (it was quadratic: names and paths checked
+//!   against lists);
+//! - a measured road's file enters the cache key by its contents only (moving it reruns
+//!   nothing), and the report reads the profile the simulation ran on, from any working
+//!   directory.
+
+use crate::support;
+
+use std::fs;
+use std::path::Path;
+use std::process::Command;
+use std::time::Duration;
+use support::Project;
+
+const LIMIT: Duration = Duration::from_secs(60);
+
+/// Twelve summary-sized points: one pack.
+const POINTS: &str = "name: points
+study: suspension-study
+duration: 0.2
+sample_rate: 100
+flywheel: table4
+parameters:
+  density: { from: 1000, to: 2100, step: 100 }
+";
+
+fn cache_files(p: &Project, suffix: &str) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(p.path("cache"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(suffix))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn cache_verify_counts_the_entries_of_a_pack_whose_index_is_broken() {
+    let p = Project::with(&[("points.yaml", POINTS)]);
+    p.run_ok();
+    let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
+    assert_eq!((code, out.as_str()), (0, "12 entries, 0 corrupt\n"));
+    let index = cache_files(&p, ".json").into_iter().find(|n| n.starts_with("pack-")).unwrap();
+    let path = p.path("cache").join(&index);
+    let text = fs::read_to_string(&path).unwrap();
+    // One digit of one key changed (the index still parses, but no longer hashes to its name).
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let key = doc["entries"][0]["key"].as_str().unwrap().to_string();
+    let flipped = format!("{}{}", if key.starts_with('0') { '1' } else { '0' }, &key[1..]);
+    fs::write(&path, text.replace(&key, &flipped)).unwrap();
+    let (code, out, err) = p.cli_within(&["cache", "verify"], LIMIT);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains(&format!("corrupt {}", index.trim_end_matches(".json"))), "{out}");
+    assert!(out.ends_with("12 entries, 12 corrupt, 1 pack with a broken index\n"), "{out}");
+    assert!(out.contains(&format!("corrupt {flipped}: ")), "{out}");
+    // Cut short: not even JSON, its entries unknown, the pack itself still counted.
+    fs::write(&path, &text[..text.len() / 2]).unwrap();
+    let (code, out, err) = p.cli_within(&["cache", "verify"], LIMIT);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("its entries cannot be listed"), "{out}");
+    assert!(out.ends_with("0 entries, 1 corrupt, 1 pack with a broken index\n"), "{out}");
+    // A run recomputes the entries; gc then removes the broken pack, and only it.
+    let (code, out, err) = p.cli_within(&["run"], LIMIT);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.ends_with("computed 12, reused 0\n"), "{out}");
+    std::thread::sleep(Duration::from_millis(1100));
+    let (code, out, err) = p.cli_within(&["cache", "gc"], LIMIT);
+    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(out.lines().next(), Some(&*format!("removed {}", index.trim_end_matches(".json"))), "{out}");
+    let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
+    assert_eq!((code, out.as_str()), (0, "12 entries, 0 corrupt\n"));
+    let (_, out, _) = p.cli_within(&["run"], LIMIT);
+    assert!(out.ends_with("computed 0, reused 12\n"), "{out}");
+}
+
+/// A loose (series) entry of `support::CAR` by its label.
+fn loose_key(p: &Project, label: &str) -> String {
+    support::keys_by_label(&p.path("cache")).remove(label).unwrap()
+}
+
+#[test]
+fn a_directory_at_an_entrys_name_is_a_corrupt_entry_set_aside_alone() {
+    let p = Project::with(&[("car.yaml", support::CAR)]);
+    p.run_ok();
+    let key = loose_key(&p, "Passive inerter");
+    let reports = support::tree(&p.path("reports"));
+    let cache = p.path("cache");
+    for name in [format!("{key}.parquet"), format!("{key}.json")] {
+        let at = cache.join(&name);
+        fs::remove_file(&at).unwrap();
+        fs::create_dir(&at).unwrap();
+        fs::write(at.join("keep.txt"), "not the cache's").unwrap();
+        let (code, out, err) = p.cli_within(&["cache", "verify"], LIMIT);
+        assert_eq!(code, 1, "{out}{err}");
+        assert!(out.contains(&format!("corrupt {key}: ")) && out.contains("not a regular file"), "{out}");
+        let (code, out, err) = p.cli_within(&["run"], LIMIT);
+        assert_eq!(code, 0, "{name}: {out}{err}");
+        assert!(err.contains(&format!("cache entry {key} was corrupt")), "{err}");
+        assert!(out.ends_with("computed 1, reused 2\n"), "{out}");
+        assert_eq!(support::tree(&p.path("reports")), reports, "{name}");
+        // Its contents kept, beside the entry, under a name that is no entry's.
+        let aside: Vec<String> = cache_files(&p, "")
+            .into_iter()
+            .filter(|n| n.starts_with(&name) && n.contains("set-aside"))
+            .collect();
+        assert_eq!(aside.len(), 1, "{aside:?}");
+        assert_eq!(fs::read_to_string(cache.join(&aside[0]).join("keep.txt")).unwrap(), "not the cache's");
+        fs::remove_dir_all(cache.join(&aside[0])).unwrap();
+        let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
+        assert_eq!((code, out.as_str()), (0, "3 entries, 0 corrupt\n"));
+    }
+    // One at the name of an entry no spec references: gc sets it aside, the rest kept.
+    let stray = cache.join(format!("{}.parquet", "ab".repeat(32)));
+    fs::create_dir(&stray).unwrap();
+    fs::write(stray.join("keep.txt"), "not the cache's").unwrap();
+    std::thread::sleep(Duration::from_millis(1100));
+    let (code, out, err) = p.cli_within(&["cache", "gc"], LIMIT);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!stray.exists() && out.contains(&format!("removed {}", "ab".repeat(32))), "{out}");
+    let aside = cache_files(&p, "").into_iter().find(|n| n.contains("set-aside")).unwrap();
+    assert_eq!(fs::read_to_string(cache.join(aside).join("keep.txt")).unwrap(), "not the cache's");
+    let (_, out, _) = p.cli_within(&["run"], LIMIT);
+    assert!(out.ends_with("computed 0, reused 3\n"), "{out}");
+}
+
+#[test]
+fn results_on_a_corrupt_entry_names_it_and_how_to_recover() {
+    let p = Project::with(&[("car.yaml", support::CAR), ("points.yaml", POINTS)]);
+    p.run_ok();
+    let key = loose_key(&p, "Passive inerter");
+    let frame = p.path("cache").join(format!("{key}.parquet"));
+    let bytes = fs::read(&frame).unwrap();
+    fs::write(&frame, &bytes[..bytes.len() / 2]).unwrap();
+    let (code, out, err) = p.cli_within(&["results", "car"], LIMIT);
+    assert_ne!(code, 0, "{out}{err}");
+    assert!(!err.contains("not cached"), "{err}");
+    assert!(err.contains("corrupt") && err.contains("Passive inerter") && err.contains(&key[..12]), "{err}");
+    assert!(err.contains("inerterlab run"), "{err}");
+    // A packed entry too: the pack cut short.
+    let pack = cache_files(&p, ".parquet").into_iter().find(|n| n.starts_with("pack-")).unwrap();
+    let path = p.path("cache").join(pack);
+    let bytes = fs::read(&path).unwrap();
+    fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let (code, out, err) = p.cli_within(&["results", "points"], LIMIT);
+    assert_ne!(code, 0, "{out}{err}");
+    assert!(
+        !err.contains("not cached") && err.contains("12 of the 12 entries of `points` are corrupt"),
+        "{err}"
+    );
+    // `run` recomputes them, and `results` reads them again.
+    p.run_ok();
+    for study in ["car", "points"] {
+        let (code, out, err) = p.cli_within(&["results", study], LIMIT);
+        assert_eq!(code, 0, "{study}: {out}{err}");
+    }
+}
+
+#[test]
+fn plan_is_not_quadratic_in_a_struts_named_elements() {
+    // 30,000 named dampers beside the spring: no states of their own. `plan` took 14 s for
+    // 32,000 in a debug build (names and paths each checked against a list of the others,
+    // and every node's list position against its siblings'), well past LIMIT here.
+    let n = 30_000;
+    let mut strut = String::from("{ spring: 22000 }, { damper: 1500 }");
+    for i in 0..n {
+        strut.push_str(&format!(", {{ damper: 0.001, name: d{i} }}"));
+    }
+    let spec = format!(
+        "name: wide\nstudy: frequency-response\nvehicle: table3\nfrequency: {{ from: 1, to: 2, points: 2 }}\n\
+         configurations:\n  X:\n    strut: {{ parallel: [ {strut} ] }}\n"
+    );
+    let p = Project::with(&[("wide.yaml", &spec)]);
+    let (code, out, err) = p.cli_within(&["plan"], Duration::from_secs(8));
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.ends_with("1 tasks: 0 cached, 1 to compute\n"), "{out}");
+    // A name used twice is still refused, at the second use.
+    let twice = spec.replace("name: d29999 }", "name: d7 }");
+    p.write("wide.yaml", &twice);
+    let (code, _, err) = p.cli_within(&["plan"], Duration::from_secs(8));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("the name `d7` is already used in this strut"), "{err}");
+}
+
+fn measured(file: &str) -> String {
+    format!(
+        "name: measured
+study: quarter-car
+road: {{ speed: 10, profile: {{ file: {file} }} }}
+duration: 1.0
+sample_rate: 100
+configurations:
+  Without inerter: {{ inerter: none }}
+  Passive inerter: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}
+"
+    )
+}
+
+const PROFILE: &str = "distance,height\n0,0\n5,0.01\n10,-0.01\n20,0\n";
+
+/// The binary with `--root` of `p`, run in `cwd`: (exit code, stdout, stderr).
+fn cli_in(p: &Project, cwd: &Path, args: &[&str]) -> (i32, String, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_inerterlab"));
+    cmd.args(args).arg("--root").arg(p.root()).current_dir(cwd);
+    let out = cmd.output().unwrap();
+    let text = |b: Vec<u8>| String::from_utf8_lossy(&b).into_owned();
+    (out.status.code().unwrap_or(-1), text(out.stdout), text(out.stderr))
+}
+
+#[test]
+fn a_road_profile_is_keyed_by_its_contents_not_its_path() {
+    let p = Project::with(&[("measured.yaml", &measured("roads/a.csv"))]);
+    fs::create_dir_all(p.path("roads")).unwrap();
+    fs::write(p.path("roads/a.csv"), PROFILE).unwrap();
+    let (code, out, err) = cli_in(&p, p.root(), &["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.ends_with("computed 2, reused 0\n"), "{out}");
+    // Moved and renamed: the same road, nothing to recompute.
+    fs::create_dir_all(p.path("roads/measured")).unwrap();
+    fs::rename(p.path("roads/a.csv"), p.path("roads/measured/b.csv")).unwrap();
+    p.write("measured.yaml", &measured("roads/measured/b.csv"));
+    let (code, out, err) = cli_in(&p, p.root(), &["plan"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.ends_with("2 tasks: 2 cached, 0 to compute\n"), "{out}");
+    // Its contents changed: every task on it reruns.
+    fs::write(p.path("roads/measured/b.csv"), PROFILE.replace("0.01", "0.02")).unwrap();
+    let (code, out, err) = cli_in(&p, p.root(), &["plan"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.ends_with("2 tasks: 0 cached, 2 to compute\n"), "{out}");
+}
+
+#[test]
+fn the_report_draws_the_profile_the_simulation_ran_on_from_any_working_directory() {
+    let p = Project::with(&[("measured.yaml", &measured("roads/a.csv"))]);
+    fs::create_dir_all(p.path("roads")).unwrap();
+    fs::write(p.path("roads/a.csv"), PROFILE).unwrap();
+    let (code, out, err) = cli_in(&p, p.root(), &["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let reports = support::tree(&p.path("reports"));
+    // Elsewhere, with no roads/ at all, and with another roads/a.csv: the same report.
+    let elsewhere = tempfile::tempdir().unwrap();
+    let (code, out, err) = cli_in(&p, elsewhere.path(), &["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(support::differences(&support::tree(&p.path("reports")), &reports), Vec::<String>::new());
+    fs::create_dir_all(elsewhere.path().join("roads")).unwrap();
+    fs::write(elsewhere.path().join("roads/a.csv"), PROFILE.replace("0.01", "0.5")).unwrap();
+    fs::remove_dir_all(p.path("reports")).unwrap();
+    let (code, out, err) = cli_in(&p, elsewhere.path(), &["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert_eq!(support::differences(&support::tree(&p.path("reports")), &reports), Vec::<String>::new());
+}
