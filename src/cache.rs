@@ -300,7 +300,11 @@ fn set_aside(path: &Path) -> std::io::Result<()> {
     }
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let aside = path.with_file_name(format!("{name}.set-aside-{}", safe_fs::unique()));
-    fs::rename(path, &aside)?;
+    match fs::rename(path, &aside) {
+        // Another writer set it aside first.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        done => done?,
+    }
     eprintln!(
         "warning: {} was not a file but is where a cache entry belongs: set aside as {}",
         path.display(),

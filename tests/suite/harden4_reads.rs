@@ -18,19 +18,6 @@ fn mkfifo(path: &Path) {
     assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
 }
 
-fn profile_spec(file: &str) -> String {
-    format!(
-        "name: measured
-study: quarter-car
-road: {{ speed: 10, profile: {{ file: {file} }} }}
-duration: 1.0
-sample_rate: 100
-configurations:
-  Without inerter: {{ inerter: none }}
-"
-    )
-}
-
 #[test]
 fn a_road_profile_that_is_not_a_small_regular_file_inside_the_project_is_refused_by_every_command() {
     let outside = tempfile::tempdir().unwrap();
@@ -53,7 +40,7 @@ fn a_road_profile_that_is_not_a_small_regular_file_inside_the_project_is_refused
     ];
     let mut failures = Vec::new();
     for (file, why) in cases {
-        p.write("measured.yaml", &profile_spec(file));
+        p.write("measured.yaml", &support::measured_road(file));
         for command in [&["plan"][..], &["run"], &["results", "measured"], &["cache", "gc"]] {
             let (code, out, err) = p.cli_within(command, LIMIT);
             if code != 2 || !err.contains(why) || !err.contains("measured.yaml") {
@@ -65,7 +52,7 @@ fn a_road_profile_that_is_not_a_small_regular_file_inside_the_project_is_refused
     // A link inside the project to a file inside it is still read.
     std::fs::write(roads.join("real.csv"), "0,0\n1,0.01\n2,0\n20,0\n").unwrap();
     std::os::unix::fs::symlink(roads.join("real.csv"), roads.join("in.csv")).unwrap();
-    p.write("measured.yaml", &profile_spec("roads/in.csv"));
+    p.write("measured.yaml", &support::measured_road("roads/in.csv"));
     let (code, out, err) = p.cli_within(&["plan"], LIMIT);
     assert_eq!(code, 0, "{out}{err}");
 }

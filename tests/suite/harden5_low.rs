@@ -21,16 +21,6 @@ use support::Project;
 
 const LIMIT: Duration = Duration::from_secs(60);
 
-/// Twelve summary-sized points: one pack.
-const POINTS: &str = "name: points
-study: suspension-study
-duration: 0.2
-sample_rate: 100
-flywheel: table4
-parameters:
-  density: { from: 1000, to: 2100, step: 100 }
-";
-
 fn cache_files(p: &Project, suffix: &str) -> Vec<String> {
     let mut names: Vec<String> = fs::read_dir(p.path("cache"))
         .unwrap()
@@ -43,7 +33,7 @@ fn cache_files(p: &Project, suffix: &str) -> Vec<String> {
 
 #[test]
 fn cache_verify_counts_the_entries_of_a_pack_whose_index_is_broken() {
-    let p = Project::with(&[("points.yaml", POINTS)]);
+    let p = Project::with(&[("points.yaml", &support::points(2100))]);
     p.run_ok();
     let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
     assert_eq!((code, out.as_str()), (0, "12 entries, 0 corrupt\n"));
@@ -132,7 +122,7 @@ fn a_directory_at_an_entrys_name_is_a_corrupt_entry_set_aside_alone() {
 
 #[test]
 fn results_on_a_corrupt_entry_names_it_and_how_to_recover() {
-    let p = Project::with(&[("car.yaml", support::CAR), ("points.yaml", POINTS)]);
+    let p = Project::with(&[("car.yaml", support::CAR), ("points.yaml", &support::points(2100))]);
     p.run_ok();
     let key = loose_key(&p, "Passive inerter");
     let frame = p.path("cache").join(format!("{key}.parquet"));
@@ -164,9 +154,9 @@ fn results_on_a_corrupt_entry_names_it_and_how_to_recover() {
 
 #[test]
 fn plan_is_not_quadratic_in_a_struts_named_elements() {
-    // 30,000 named dampers beside the spring: no states of their own. `plan` took 14 s for
-    // 32,000 in a debug build (names and paths each checked against a list of the others,
-    // and every node's list position against its siblings'), well past LIMIT here.
+    // 30,000 named dampers beside the spring: no states of their own. `plan` took about 12 s
+    // for them in a debug build (names and paths each checked against a list of the others,
+    // and every node's list position against its siblings'), 0.5 s now: 6 s is far from both.
     let n = 30_000;
     let mut strut = String::from("{ spring: 22000 }, { damper: 1500 }");
     for i in 0..n {
@@ -177,29 +167,19 @@ fn plan_is_not_quadratic_in_a_struts_named_elements() {
          configurations:\n  X:\n    strut: {{ parallel: [ {strut} ] }}\n"
     );
     let p = Project::with(&[("wide.yaml", &spec)]);
-    let (code, out, err) = p.cli_within(&["plan"], Duration::from_secs(8));
+    let (code, out, err) = p.cli_within(&["plan"], Duration::from_secs(6));
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.ends_with("1 tasks: 0 cached, 1 to compute\n"), "{out}");
     // A name used twice is still refused, at the second use.
-    let twice = spec.replace("name: d29999 }", "name: d7 }");
-    p.write("wide.yaml", &twice);
-    let (code, _, err) = p.cli_within(&["plan"], Duration::from_secs(8));
+    let twice =
+        "{ spring: 22000 }, { damper: 1500, name: c }, { damper: 1, name: d }, { damper: 2, name: c }";
+    p.write("wide.yaml", &spec.replace(&strut, twice));
+    let (code, _, err) = p.cli_within(&["plan"], LIMIT);
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("the name `d7` is already used in this strut"), "{err}");
-}
-
-fn measured(file: &str) -> String {
-    format!(
-        "name: measured
-study: quarter-car
-road: {{ speed: 10, profile: {{ file: {file} }} }}
-duration: 1.0
-sample_rate: 100
-configurations:
-  Without inerter: {{ inerter: none }}
-  Passive inerter: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}
-"
-    )
+    assert!(
+        err.contains("wide.yaml:7:") && err.contains("the name `c` is already used in this strut"),
+        "{err}"
+    );
 }
 
 const PROFILE: &str = "distance,height\n0,0\n5,0.01\n10,-0.01\n20,0\n";
@@ -213,18 +193,24 @@ fn cli_in(p: &Project, cwd: &Path, args: &[&str]) -> (i32, String, String) {
     (out.status.code().unwrap_or(-1), text(out.stdout), text(out.stderr))
 }
 
-#[test]
-fn a_road_profile_is_keyed_by_its_contents_not_its_path() {
-    let p = Project::with(&[("measured.yaml", &measured("roads/a.csv"))]);
+/// A project of `support::measured_road` on roads/a.csv, run from its root.
+fn measured_and_run() -> Project {
+    let p = Project::with(&[("measured.yaml", &support::measured_road("roads/a.csv"))]);
     fs::create_dir_all(p.path("roads")).unwrap();
     fs::write(p.path("roads/a.csv"), PROFILE).unwrap();
     let (code, out, err) = cli_in(&p, p.root(), &["run"]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.ends_with("computed 2, reused 0\n"), "{out}");
+    p
+}
+
+#[test]
+fn a_road_profile_is_keyed_by_its_contents_not_its_path() {
+    let p = measured_and_run();
     // Moved and renamed: the same road, nothing to recompute.
     fs::create_dir_all(p.path("roads/measured")).unwrap();
     fs::rename(p.path("roads/a.csv"), p.path("roads/measured/b.csv")).unwrap();
-    p.write("measured.yaml", &measured("roads/measured/b.csv"));
+    p.write("measured.yaml", &support::measured_road("roads/measured/b.csv"));
     let (code, out, err) = cli_in(&p, p.root(), &["plan"]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.ends_with("2 tasks: 2 cached, 0 to compute\n"), "{out}");
@@ -237,11 +223,7 @@ fn a_road_profile_is_keyed_by_its_contents_not_its_path() {
 
 #[test]
 fn the_report_draws_the_profile_the_simulation_ran_on_from_any_working_directory() {
-    let p = Project::with(&[("measured.yaml", &measured("roads/a.csv"))]);
-    fs::create_dir_all(p.path("roads")).unwrap();
-    fs::write(p.path("roads/a.csv"), PROFILE).unwrap();
-    let (code, out, err) = cli_in(&p, p.root(), &["run"]);
-    assert_eq!(code, 0, "{out}{err}");
+    let p = measured_and_run();
     let reports = support::tree(&p.path("reports"));
     // Elsewhere, with no roads/ at all, and with another roads/a.csv: the same report.
     let elsewhere = tempfile::tempdir().unwrap();

@@ -7,15 +7,6 @@ use crate::support;
 use std::fs;
 use support::Project;
 
-const POINTS: &str = "name: points
-study: suspension-study
-duration: 0.2
-sample_rate: 100
-flywheel: table4
-parameters:
-  density: { from: 1000, to: 6900, step: 100 }
-";
-
 fn files(p: &Project) -> Vec<String> {
     let mut names: Vec<String> = fs::read_dir(p.path("cache"))
         .unwrap()
@@ -28,7 +19,7 @@ fn files(p: &Project) -> Vec<String> {
 
 #[test]
 fn summary_results_share_packs_and_keep_the_cache_guarantees() {
-    let p = Project::with(&[("points.yaml", POINTS)]);
+    let p = Project::with(&[("points.yaml", &support::points(6900))]);
     let first = p.run_ok();
     assert!(first.ends_with("computed 60, reused 0\n"), "{first}");
     let names = files(&p);
@@ -53,7 +44,7 @@ fn summary_results_share_packs_and_keep_the_cache_guarantees() {
     assert!(err.contains("was corrupt") && !out.ends_with("computed 0, reused 60\n"), "{out}{err}");
     assert_eq!(support::tree(&p.path("reports")), reports);
     // gc: the study halved drops the other half's packed entries.
-    p.write("points.yaml", &POINTS.replace("to: 6900", "to: 3900"));
+    p.write("points.yaml", &support::points(3900));
     std::thread::sleep(std::time::Duration::from_millis(1100));
     let (_, before, _) = p.cli(&["cache", "ls"]);
     let (code, gc, err) = p.cli(&["cache", "gc"]);

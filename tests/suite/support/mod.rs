@@ -102,6 +102,36 @@ configurations:
     )
 }
 
+/// A suspension study of densities 1000 to `to` kg/m^3 in steps of 100: summary-sized
+/// points, stored in packs.
+pub fn points(to: u32) -> String {
+    format!(
+        "name: points
+study: suspension-study
+duration: 0.2
+sample_rate: 100
+flywheel: table4
+parameters:
+  density: {{ from: 1000, to: {to}, step: 100 }}
+"
+    )
+}
+
+/// A quarter car on the measured road profile `file` (relative to the project root).
+pub fn measured_road(file: &str) -> String {
+    format!(
+        "name: measured
+study: quarter-car
+road: {{ speed: 10, profile: {{ file: {file} }} }}
+duration: 1.0
+sample_rate: 100
+configurations:
+  Without inerter: {{ inerter: none }}
+  Passive inerter: {{ inerter: {{ passive: {{ inertance: 6 }} }} }}
+"
+    )
+}
+
 pub const SPECS: [(&str, &str); 3] = [("sweep.yaml", SWEEP), ("car.yaml", CAR), ("study.yaml", STUDY)];
 
 pub struct Project {
