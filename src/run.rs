@@ -82,12 +82,42 @@ pub enum RunError {
     Usage(String),
     #[error("{missing} of the {total} tasks of `{study}` are not cached: run `inerterlab run` first")]
     NotCached { study: String, missing: usize, total: usize },
+    /// Entries a read needs are there but corrupt (`run` recomputes them): each as (label,
+    /// key, reason); `missing` more are not cached at all.
+    #[error("{}", corrupt_message(study, corrupt, *missing, *total))]
+    Corrupt { study: String, corrupt: Vec<(String, String, String)>, missing: usize, total: usize },
     /// Over the memory budget or the time limit, found before anything was computed.
     #[error(transparent)]
     Budget(#[from] crate::budget::BudgetError),
     /// Stopped by [`request_stop`]; every task finished before it is in the cache.
     #[error("interrupted: computed {computed} tasks, kept in cache")]
     Interrupted { computed: usize },
+}
+
+/// "1 of the 3 entries of `car` is corrupt: Passive inerter (key 8854db47058b: ...); run ..."
+/// naming the first few.
+fn corrupt_message(
+    study: &str,
+    corrupt: &[(String, String, String)],
+    missing: usize,
+    total: usize,
+) -> String {
+    const NAMED: usize = 3;
+    let verb = if corrupt.len() == 1 { "is" } else { "are" };
+    let named: Vec<String> = corrupt
+        .iter()
+        .take(NAMED)
+        .map(|(label, key, reason)| format!("{label} (key {}: {reason})", key.get(..12).unwrap_or(key)))
+        .collect();
+    let more = corrupt.len().saturating_sub(NAMED);
+    let more = if more > 0 { format!(" and {more} more") } else { String::new() };
+    let them = if corrupt.len() == 1 && missing == 0 { "it" } else { "them" };
+    let missing = if missing > 0 { format!("; {missing} more are not cached") } else { String::new() };
+    format!(
+        "{} of the {total} entries of `{study}` {verb} corrupt: {}{more}{missing}; `inerterlab run` recomputes {them}",
+        corrupt.len(),
+        named.join(", ")
+    )
 }
 
 impl RunError {
@@ -1246,17 +1276,32 @@ pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError>
         return Err(RunError::NotCached { study: name.to_string(), missing, total });
     }
     let tasks = study::tasks(study);
-    let found: Vec<Option<DataFrame>> =
-        parallel_each(&tasks, |t| match cache.as_ref().map(|c| lookup(c, t)) {
-            Some(Lookup::Hit(frame)) => Some(frame),
+    let found: Vec<Lookup> =
+        parallel_each(&tasks, |t| cache.as_ref().map_or(Lookup::Missing, |c| lookup(c, t)));
+    let missing = found.iter().filter(|f| matches!(f, Lookup::Missing)).count();
+    let corrupt: Vec<(String, String, String)> = tasks
+        .iter()
+        .zip(&found)
+        .filter_map(|(t, f)| match f {
+            Lookup::Corrupt(reason) => Some((t.label.clone(), t.key.clone(), reason.clone())),
             _ => None,
-        });
-    let missing = found.iter().filter(|f| f.is_none()).count();
-    if missing > 0 {
-        return Err(RunError::NotCached { study: name.to_string(), missing, total: tasks.len() });
+        })
+        .collect();
+    let total = tasks.len();
+    if !corrupt.is_empty() {
+        return Err(RunError::Corrupt { study: name.to_string(), corrupt, missing, total });
     }
-    let frames: HashMap<String, DataFrame> =
-        tasks.iter().zip(found).filter_map(|(t, f)| Some((t.key.clone(), f?))).collect();
+    if missing > 0 {
+        return Err(RunError::NotCached { study: name.to_string(), missing, total });
+    }
+    let frames: HashMap<String, DataFrame> = tasks
+        .iter()
+        .zip(found)
+        .filter_map(|(t, f)| match f {
+            Lookup::Hit(frame) => Some((t.key.clone(), frame)),
+            _ => None,
+        })
+        .collect();
     assemble(study, &tasks, &frames, cache.as_ref())
 }
 
@@ -1290,7 +1335,26 @@ fn assemble(
         varied: a.varied,
         views: a.views,
         companions: a.companions,
+        measured_profiles: measured_profiles(tasks),
     })
+}
+
+/// The measured road profiles `tasks` simulate on, each once (by digest): what the report
+/// draws, the points the simulations ran on, with no file read again.
+fn measured_profiles(tasks: &[Task]) -> Vec<crate::model::road::MeasuredProfile> {
+    use crate::model::road::Profile;
+    let mut out: Vec<crate::model::road::MeasuredProfile> = Vec::new();
+    for task in tasks {
+        let (TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. }) = &*task.input else {
+            continue;
+        };
+        if let Profile::Profile(p) = &sim.road.profile {
+            if !out.iter().any(|q| q.blake3 == p.blake3) {
+                out.push(p.clone());
+            }
+        }
+    }
+    out
 }
 
 /// Where a planned task stands.
@@ -1487,11 +1551,27 @@ pub fn cache_ls(paths: &Paths) -> Result<Vec<Listed>, RunError> {
     Ok(out)
 }
 
-/// Every entry checked; the corrupt ones with their reasons.
-pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), RunError> {
-    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok((0, Vec::new())) };
+/// What `cache verify` found.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Verified {
+    /// Entries checked: every key listed, and those only a broken pack index names.
+    pub entries: usize,
+    /// The corrupt entries and the broken packs (`pack-<id>`), each with its reason.
+    pub corrupt: Vec<(String, String)>,
+    /// How many entries are corrupt, a broken pack whose index names no entry readably
+    /// counted as one.
+    pub corrupt_count: usize,
+    /// Packs whose index is broken (each also among `corrupt`).
+    pub broken_packs: usize,
+}
+
+/// Every entry checked, and every pack whose index cannot be read (its entries cannot be
+/// either: as far as the index still names them, they are counted corrupt; when it names none
+/// readably, the pack is).
+pub fn cache_verify(paths: &Paths) -> Result<Verified, RunError> {
+    let Some(cache) = Cache::open_existing(&paths.cache)? else { return Ok(Verified::default()) };
     let keys = cache.keys()?;
-    let bad = parallel_each(&keys, |k| match cache.verify(k) {
+    let mut corrupt: Vec<(String, String)> = parallel_each(&keys, |k| match cache.verify(k) {
         Ok(true) => None,
         Ok(false) => Some((k.clone(), "missing".to_string())),
         Err(reason) => Some((k.clone(), reason)),
@@ -1499,7 +1579,33 @@ pub fn cache_verify(paths: &Paths) -> Result<(usize, Vec<(String, String)>), Run
     .into_iter()
     .flatten()
     .collect();
-    Ok((keys.len(), bad))
+    let listed: HashSet<&String> = keys.iter().collect();
+    let mut entries = keys.len();
+    let mut corrupt_count = corrupt.len();
+    let broken = cache.broken_packs();
+    for pack in &broken {
+        let name = &pack.name;
+        let recover = "its entries read as missing: `inerterlab run` recomputes them, then `inerterlab cache gc` removes the pack";
+        match &pack.keys {
+            Some(named) => {
+                let only_here: Vec<&String> = named.iter().filter(|k| !listed.contains(k)).collect();
+                entries += only_here.len();
+                corrupt_count += only_here.len();
+                for key in only_here {
+                    corrupt.push((key.clone(), format!("its pack {name} has a broken index")));
+                }
+                corrupt.push((name.clone(), format!("{}; {recover}", pack.reason)));
+            }
+            None => {
+                corrupt_count += 1;
+                corrupt.push((
+                    name.clone(),
+                    format!("{}; its entries cannot be listed; {recover}", pack.reason),
+                ));
+            }
+        }
+    }
+    Ok(Verified { entries, corrupt, corrupt_count, broken_packs: broken.len() })
 }
 
 /// Drops the entries no current spec references: those of `experiments/` and of `specs`
