@@ -5,6 +5,10 @@
 //! sliders outwards until centrifugal force balances the spring (Eq 7), up to the end of the slot
 //! (Eq 8). The ball-screw turns the flywheel's moment of inertia into an inertance (Eq 2).
 //!
+//! The paper's stop puts a slider's centre at the slot's end, its outer half past it; a stop
+//! inside the slot (`SliderStop::SlotEnd`) is the buildable variant, offered beside the paper's
+//! model as an option of the design and never in its place.
+//!
 //! Everything here follows the equations *as printed*; where they disagree with the paper's own
 //! numbers the report says so instead of this module bending to match.
 
@@ -57,7 +61,67 @@ impl SpeedIndependent {
     }
 }
 
-/// The design parameters of Table 1/Table 2, in SI units.
+/// Where a slider's travel ends: e_max of Eq 8, the one choice every stop-dependent quantity
+/// (travel, stop speed, b at the stop, the geometry check) reads through `slider_travel()`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SliderStop {
+    /// The paper's, e_max = L - t/2 (Eq 8, third case): the slider's centre reaches the slot's
+    /// end, so its outer half lies past it; no drawn slot holds it (`SliderPastSlotEnd`).
+    #[default]
+    Paper,
+    /// A stop inside the slot, e_max = L - t: the slider's outer edge at the slot's end, the
+    /// buildable variant of the paper's geometry (not the paper's model).
+    SlotEnd,
+}
+
+impl SliderStop {
+    pub const ALL: [SliderStop; 2] = [SliderStop::Paper, SliderStop::SlotEnd];
+
+    /// The spec's word for the stop.
+    pub fn name(self) -> &'static str {
+        match self {
+            SliderStop::Paper => "paper",
+            SliderStop::SlotEnd => "slot_end",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<SliderStop> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The paper's stop is left out of a design's serde form, so every cache key made before
+    /// the option existed is unchanged.
+    pub fn is_paper(&self) -> bool {
+        *self == SliderStop::Paper
+    }
+
+    /// e_max as a formula in L and t, for messages and reports.
+    pub fn formula(self) -> &'static str {
+        match self {
+            SliderStop::Paper => "L - t/2",
+            SliderStop::SlotEnd => "L - t",
+        }
+    }
+
+    /// Where the stop comes from, for messages: the paper's equation or this variant.
+    pub fn source(self) -> &'static str {
+        match self {
+            SliderStop::Paper => "Eq 8",
+            SliderStop::SlotEnd => "the stop inside the slot, `slider_stop: slot_end`",
+        }
+    }
+
+    /// The part of a slider's diameter t that its travel gives up: e_max = L - fraction t.
+    fn diameter_fraction(self) -> f64 {
+        match self {
+            SliderStop::Paper => 0.5,
+            SliderStop::SlotEnd => 1.0,
+        }
+    }
+}
+
+/// The design parameters of Table 1/Table 2, in SI units, and the slider's stop.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FlywheelDesign {
@@ -79,6 +143,9 @@ pub struct FlywheelDesign {
     pub spring_constant: f64,
     /// n, slots (and sliders). Zero gives a plain annular disc.
     pub slot_count: u32,
+    /// Where the sliders' travel ends; the paper's unless a spec asks for `slot_end`.
+    #[serde(default, skip_serializing_if = "SliderStop::is_paper")]
+    pub slider_stop: SliderStop,
 }
 
 impl FlywheelDesign {
@@ -93,6 +160,7 @@ impl FlywheelDesign {
         pitch: 0.025,
         spring_constant: 1030.0,
         slot_count: 4,
+        slider_stop: SliderStop::Paper,
     };
 
     /// Table 4: the PLA flywheel the paper puts in the quarter car. Its slots run past the rim.
@@ -106,6 +174,7 @@ impl FlywheelDesign {
         pitch: 0.05,
         spring_constant: 1030.0,
         slot_count: 4,
+        slider_stop: SliderStop::Paper,
     };
 
     /// The names of the real-valued parameters, in declaration order (`slot_count` last).
@@ -185,9 +254,10 @@ impl FlywheelDesign {
         self.slot_inner_radius() + self.thickness / 2.0
     }
 
-    /// e_max = L - t/2: the slider's travel to its stop (Eq 8, third case).
+    /// e_max: the slider's travel to its stop, L - t/2 at the paper's (Eq 8, third case), L - t
+    /// at a stop inside the slot (`SliderStop`). The one home of e_max.
     pub fn slider_travel(&self) -> f64 {
-        self.slot_length - self.thickness / 2.0
+        self.slot_length - self.slider_stop.diameter_fraction() * self.thickness
     }
 
     /// (2 pi / p)^2: turns moment of inertia into inertance (Eq 2).
@@ -277,11 +347,11 @@ impl FlywheelDesign {
             * position_rate
     }
 
-    /// e(omega), Eq 8: Eq 7 held to [0, L - t/2].
+    /// e(omega), Eq 8: Eq 7 held to [0, e_max] (`slider_travel()`).
     ///
     /// Eq 8's first case (e = 0 while F_c < F_k) never applies as printed: the spring has no
     /// preload, so any speed above zero moves the slider a little.
-    /// From `stop_speed()` on, e is exactly L - t/2 (Eq 7 there is L - t/2 only to rounding),
+    /// From `stop_speed()` on, e is exactly e_max (Eq 7 there is e_max only to rounding),
     /// so b(omega) agrees with the quarter car's "at stop" mode, which starts at the same speed.
     pub fn slider_position(&self, omega: f64) -> f64 {
         let travel = self.slider_travel().max(0.0);
@@ -388,9 +458,11 @@ impl FlywheelDesign {
             return Err(DesignError::Invalid {
                 field: "slot_length",
                 reason: format!(
-                    "a slot of {} m cannot hold a slider of diameter {} m: the travel L - t/2 of Eq 8 is {:.4} m",
+                    "a slot of {} m cannot hold a slider of diameter {} m: the travel {} of {} is {:.4} m",
                     self.slot_length,
                     self.thickness,
+                    self.slider_stop.formula(),
+                    self.slider_stop.source(),
                     self.slider_travel()
                 ),
             });
@@ -426,7 +498,11 @@ impl FlywheelDesign {
         }
         let slider_edge = self.slider_rest_radius() + self.slider_travel() + self.thickness / 2.0;
         if slider_edge > slot_end.min(rim) + 1e-12 {
-            warnings.push(GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end: slot_end.min(rim) });
+            warnings.push(GeometryWarning::SliderPastSlotEnd {
+                slider_edge,
+                slot_end: slot_end.min(rim),
+                stop: self.slider_stop,
+            });
         }
         if self.slot_count >= 2 {
             // Square slots of width t meet near the hub when t/2 > L_o tan(pi/n).
@@ -472,9 +548,21 @@ pub enum DesignError {
 /// A design the equations accept but that could not be built as drawn in Fig 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GeometryWarning {
-    SlotPastRim { slot_end: f64, rim: f64 },
-    SliderPastSlotEnd { slider_edge: f64, slot_end: f64 },
-    SlotsOverlap { half_width: f64, clearance: f64 },
+    SlotPastRim {
+        slot_end: f64,
+        rim: f64,
+    },
+    /// At its stop a slider's outer edge is past the slot's end (or the rim, where the slot
+    /// runs past it); with the paper's stop always, with `slot_end` only past the rim.
+    SliderPastSlotEnd {
+        slider_edge: f64,
+        slot_end: f64,
+        stop: SliderStop,
+    },
+    SlotsOverlap {
+        half_width: f64,
+        clearance: f64,
+    },
 }
 
 impl fmt::Display for GeometryWarning {
@@ -486,9 +574,11 @@ impl fmt::Display for GeometryWarning {
                 slot_end * 1e3,
                 rim * 1e3
             ),
-            GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end } => write!(
+            GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end, stop } => write!(
                 f,
-                "at its stop (e = L - t/2, Eq 8) a slider's outer edge is at r = {:.1} mm, past the slot's end at {:.1} mm",
+                "at its stop (e = {}, {}) a slider's outer edge is at r = {:.1} mm, past the slot's end at {:.1} mm",
+                stop.formula(),
+                stop.source(),
                 slider_edge * 1e3,
                 slot_end * 1e3
             ),

@@ -17,11 +17,11 @@
 //!   with its sliders has angular momentum J(e) omega, so F = (2 pi / p)^2 (J(e) dv/dt + v dJ/de e').
 //!   The n sliders are identical and start together at rest, so one state pair stands for all.
 //!
-//! The slot's inner end (e = 0) and the stop (e = L - t/2, Eq 8) are contacts, handled as located
-//! events of the solver with a perfectly plastic impact: the slider's radial velocity is set to
-//! zero. At the stop it stays while pressed against it (the contact force
-//! m (r_0 + e_max) omega^2 - k e_max >= 0, i.e. omega at or above the stop speed, as in the
-//! quasi-static model) and leaves when that force would have to pull. Events rather than a stiff
+//! The slot's inner end (e = 0) and the stop (e = e_max, Eq 8's L - t/2 or a stop inside the
+//! slot, `FlywheelDesign::slider_travel`) are contacts, handled as located events of the solver
+//! with a perfectly plastic impact: the slider's radial velocity is set to zero. At the stop it
+//! stays while pressed against it (the contact force m (r_0 + e_max) omega^2 - k e_max >= 0,
+//! i.e. omega at or above the stop speed, as in the quasi-static model) and leaves when that force would have to pull. Events rather than a stiff
 //! contact spring: they are exact, cost a few switches, and need no contact stiffness, which the
 //! paper does not give and which would hold the explicit solver to steps of its contact period.
 //! Restitution zero: the paper gives none, and "held at the stop" is the quasi-static model's own

@@ -13,7 +13,7 @@ mod road;
 pub mod schema;
 pub mod strut;
 
-use crate::model::flywheel::{DesignError, FlywheelDesign};
+use crate::model::flywheel::{DesignError, FlywheelDesign, SliderStop};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
@@ -316,6 +316,9 @@ pub(crate) enum Rule {
 }
 
 /// The sign rule of each flywheel parameter (`slot_count`'s wholeness is the model's rule).
+/// The flywheel key of the sliders' stop (`SliderStop`), beside its numeric parameters.
+pub(crate) const SLIDER_STOP: &str = "slider_stop";
+
 pub(crate) fn flywheel_rule(name: &str) -> Rule {
     match name {
         "slot_offset" | "slot_count" => Rule::NonNegative,
@@ -545,6 +548,13 @@ impl<'a> Doc<'a> {
                 }
                 None => {}
             }
+        }
+        if let Some(sv) = fields.get(SLIDER_STOP) {
+            let spath = join(path, SLIDER_STOP);
+            let name = self.string(sv, &spath)?;
+            let names = SliderStop::ALL.map(SliderStop::name);
+            design.slider_stop = SliderStop::from_name(&name)
+                .ok_or_else(|| self.error(&spath, false, unknown("slider stop", &name, names)))?;
         }
         Ok(design)
     }

@@ -53,6 +53,7 @@ pub const KEYS: &[Key] = &[
     k("flywheel", "pitch", NUM, "m/rev", FROM_PRESET),
     k("flywheel", "spring_constant", NUM, "N/m", FROM_PRESET),
     k("flywheel", "slot_count", "whole number", "slots", FROM_PRESET),
+    k("flywheel", "slider_stop", "`paper` or `slot_end`", "-", "from `preset`, else `paper`"),
     // A vehicle: presets/vehicles.yaml entries and inline maps.
     k("vehicle", "preset", "preset name", "-", "none"),
     k("vehicle", "sprung_mass", NUM, "kg", FROM_PRESET),

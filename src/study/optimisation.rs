@@ -916,7 +916,7 @@ fn geometry_violation(warnings: &[GeometryWarning]) -> f64 {
         .map(|w| {
             let (over, limit) = match *w {
                 GeometryWarning::SlotPastRim { slot_end, rim } => (slot_end, rim),
-                GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end } => (slider_edge, slot_end),
+                GeometryWarning::SliderPastSlotEnd { slider_edge, slot_end, .. } => (slider_edge, slot_end),
                 GeometryWarning::SlotsOverlap { half_width, clearance } => (half_width, clearance),
             };
             ((over - limit) / limit.abs().max(1e-12)).max(1e-9)

@@ -219,6 +219,7 @@ fn design_strategy() -> impl Strategy<Value = FlywheelDesign> {
             pitch,
             spring_constant: k,
             slot_count: n,
+            ..FlywheelDesign::TABLE2
         })
 }
 
