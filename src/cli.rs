@@ -1,7 +1,7 @@
 //! Command-line interface. Thin: parse, call the library, print. Bad input exits 2 with one
 //! line on stderr that names what is wrong and where.
 
-use crate::model::flywheel::FlywheelDesign;
+use crate::model::flywheel::{FlywheelDesign, SliderStop};
 use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
@@ -40,7 +40,7 @@ enum Command {
         /// A preset (table2, table4) or a YAML file of flywheel parameters.
         #[arg(long)]
         flywheel: String,
-        /// Override a parameter, e.g. --set density=8000 (repeatable).
+        /// Override a parameter, e.g. --set density=8000 or --set slider_stop=slot_end (repeatable).
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
         /// Speeds [rad/s]: `v1,v2,...` or `from:to:step`.
@@ -1151,6 +1151,14 @@ fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageErro
     for s in set {
         let (k, v) =
             s.split_once('=').ok_or_else(|| UsageError(format!("--set `{s}`: expected NAME=VALUE")))?;
+        // The slider stop is a word, not a number (`SliderStop`).
+        if k.trim() == "slider_stop" {
+            design.slider_stop = SliderStop::from_name(v.trim()).ok_or_else(|| {
+                let names = SliderStop::ALL.map(SliderStop::name).join(", ");
+                UsageError(format!("--set {s}: unknown slider stop `{}`; known: {names}", v.trim()))
+            })?;
+            continue;
+        }
         let value = parse_number(v, &format!("--set {k}"))?;
         design.set(k.trim(), value).map_err(|e| UsageError(format!("--set {s}: {e}")))?;
     }

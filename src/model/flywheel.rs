@@ -108,7 +108,7 @@ impl SliderStop {
     pub fn source(self) -> &'static str {
         match self {
             SliderStop::Paper => "Eq 8",
-            SliderStop::SlotEnd => "the stop inside the slot, `slider_stop: slot_end`",
+            SliderStop::SlotEnd => "`slider_stop: slot_end`",
         }
     }
 

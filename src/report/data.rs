@@ -145,6 +145,7 @@ const PARAMS: &[Param] = &[
     param("pitch", "Ball-screw pitch", "p", "m", ("mm", 1e3, 1)),
     param("spring_constant", "Spring constant", "k", "N/m", ("N/m", 1.0, 0)),
     param("slot_count", "Number of slots", "n", "", ("", 1.0, 0)),
+    param("slider_stop", "Slider stop", "e_max", "", ("", 1.0, 0)),
     param("sprung_mass", "Sprung mass", "m_s", "kg", ("kg", 1.0, 1)),
     param("unsprung_mass", "Unsprung mass", "m_u", "kg", ("kg", 1.0, 1)),
     param("suspension_stiffness", "Suspension stiffness", "k", "N/m", ("N/m", 1.0, 0)),
@@ -481,7 +482,10 @@ pub(crate) fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>>
         .map(|(name, v)| {
             let p = param_info(name);
             let label = if p.label.is_empty() { name.clone() } else { format!("{}, {}", p.label, p.symbol) };
-            let value = v.as_f64().map_or_else(|| v.to_string(), input);
+            let value = match v.as_str() {
+                Some(word) => word.to_string(),
+                None => v.as_f64().map_or_else(|| v.to_string(), input),
+            };
             let value = if p.unit.is_empty() { value } else { format!("{value} {}", p.unit) };
             vec![format!("{prefix}{label}"), value]
         })
@@ -630,6 +634,8 @@ fn inertance_curves(o: &StudyOutput, report: &str, paper_numbering: bool) -> Res
     let paper_keys: Vec<&str> =
         ["min_inertance", "max_inertance"].into_iter().filter(|k| o.paper.get(k).is_some()).collect();
     let mut omega_span = (f64::INFINITY, f64::NEG_INFINITY);
+    // e_max of each series' slider stop (`SliderStop`), for the table's note.
+    let mut stops = std::collections::BTreeSet::new();
     for s in &o.series {
         // A series varying nothing is the base design, which the pipeline labels by its preset's
         // key (or `flywheel`): named here by the preset's table instead.
@@ -645,6 +651,7 @@ fn inertance_curves(o: &StudyOutput, report: &str, paper_numbering: bool) -> Res
         let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
         let b_max = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let design = series_design(o, s)?;
+        stops.insert(design.slider_stop.formula());
         let mut row = vec![label, fixed(b_min, 2), fixed(b_max, 2), fixed(design.stop_speed(), 2)];
         for k in &paper_keys {
             row.push(paper_for(o, k, &s.label).map_or_else(|| "-".into(), |v| fixed(v, 0)));
@@ -691,11 +698,12 @@ fn inertance_curves(o: &StudyOutput, report: &str, paper_numbering: bool) -> Res
     }
     let mut summary =
         table(&format!("{id}-summary"), "", format!("{}: inertance range", o.title), &header, rows);
-    summary.notes.push(
+    let stops: Vec<&str> = stops.into_iter().collect();
+    summary.notes.push(format!(
         "Lowest and highest b are taken over the sweep; the stop speed solves m ω² (r₀ + e_max) = k e_max \
-         (Eqs 7-8 with e = L - t/2)."
-            .into(),
-    );
+         (Eqs 7-8 with e = {}).",
+        stops.join(" or ")
+    ));
     Ok((vec![fig], vec![summary]))
 }
 

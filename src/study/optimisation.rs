@@ -1373,7 +1373,8 @@ impl OptimisationStudy {
 
     /// Where `flywheel buildable` alone decides the study: slotted designs were evaluated and
     /// none of them is buildable (at the paper's stop, Eq 8, a slider's outer half is past its
-    /// slot's end), so every design that passes is a plain disc, a constant inertance.
+    /// slot's end), so every design that passes is a plain disc, a constant inertance; and the
+    /// buildable variant, `slider_stop: slot_end`, named where the paper's stop is the cause.
     fn buildable_decides(&self, o: &Outcome) -> Option<String> {
         if !self.constraints.contains(&Constraint::FlywheelBuildable) {
             return None;
@@ -1382,9 +1383,18 @@ impl OptimisationStudy {
         let slotted: Vec<&Evaluated> =
             o.evaluated.iter().filter(|e| e.task.is_some() && e.x[slots] > 0.0).collect();
         let buildable = slotted.iter().filter(|e| e.warnings == 0).count();
+        let paper_stop = self.configuration.inerter.flywheel().is_none_or(|f| f.slider_stop.is_paper());
+        let (why, variant) = if paper_stop {
+            (
+                "at the paper's slider stop, Eq 8, a slider's outer half lies past its slot's end",
+                " The buildable variant the geometry allows is a stop inside the slot, `slider_stop: slot_end` on the flywheel (e_max = L - t, the slider's outer edge at the slot's end): an option beside the paper's model, not the paper's.",
+            )
+        } else {
+            ("even with the stop inside the slot, their slots run past the rim or overlap", "")
+        };
         (!slotted.is_empty() && buildable == 0).then(|| {
             format!(
-                "`flywheel buildable` decides this study: none of the {} slotted designs evaluated is buildable (at the paper's slider stop, Eq 8, a slider's outer half lies past its slot's end), so every design that passes is a plain disc, whose inertance is constant. The front is that of a passive inerter made as a flywheel, not of a variable inerter.",
+                "`flywheel buildable` decides this study: none of the {} slotted designs evaluated is buildable ({why}), so every design that passes is a plain disc, whose inertance is constant. The front is that of a passive inerter made as a flywheel, not of a variable inerter.{variant}",
                 thousands(slotted.len())
             )
         })

@@ -45,5 +45,6 @@ mod roads;
 mod roads_spec;
 mod sensitivity;
 mod shard;
+mod slider_stop;
 mod studies;
 mod support;

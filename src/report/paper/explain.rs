@@ -270,8 +270,10 @@ fn stop_paragraphs(d: &FlywheelDesign, paper: f64, paper_rest: Option<f64>) -> V
     let p = Parts::of(d);
     let travel = d.slider_travel().max(0.0);
     let mut out = vec![format!(
-        "At the stop (e = L - t/2 = {} mm, Eq 8) the {} sliders of Eq 6 add {} instead of {} at rest, so b rises by {} to {}.",
+        "At the stop (e = {} = {} mm, {}) the {} sliders of Eq 6 add {} instead of {} at rest, so b rises by {} to {}.",
+        d.slider_stop.formula(),
         fixed(travel * 1e3, 1),
+        d.slider_stop.source(),
         d.slot_count,
         kg(p.sliders_stop),
         kg(p.sliders_rest),
@@ -287,13 +289,14 @@ fn stop_paragraphs(d: &FlywheelDesign, paper: f64, paper_rest: Option<f64>) -> V
         let e_needed = inside.sqrt() - r0;
         out.push(format!(
             "The paper's rise is {} ({} to {}), {} of ours. With Eq 6 as printed that rise needs a slider travel of {} mm, not the \
-             {} mm that Eq 8 allows for L = {} m.",
+             {} mm that {} allows for L = {} m.",
             kg(rise),
             kg(rest),
             kg(paper),
             pct(100.0 * rise / (p.sliders_stop - p.sliders_rest)),
             fixed(e_needed * 1e3, 1),
             fixed(travel * 1e3, 1),
+            d.slider_stop.source(),
             input(d.slot_length),
         ));
     }
