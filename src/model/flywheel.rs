@@ -548,21 +548,13 @@ pub enum DesignError {
 /// A design the equations accept but that could not be built as drawn in Fig 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GeometryWarning {
-    SlotPastRim {
-        slot_end: f64,
-        rim: f64,
-    },
+    /// A slot's outer end is past the rim (Eq 5 still removes its whole volume).
+    SlotPastRim { slot_end: f64, rim: f64 },
     /// At its stop a slider's outer edge is past the slot's end (or the rim, where the slot
     /// runs past it); with the paper's stop always, with `slot_end` only past the rim.
-    SliderPastSlotEnd {
-        slider_edge: f64,
-        slot_end: f64,
-        stop: SliderStop,
-    },
-    SlotsOverlap {
-        half_width: f64,
-        clearance: f64,
-    },
+    SliderPastSlotEnd { slider_edge: f64, slot_end: f64, stop: SliderStop },
+    /// Neighbouring square slots meet near the hub (Eqs 3, 5 count the shared volume twice).
+    SlotsOverlap { half_width: f64, clearance: f64 },
 }
 
 impl fmt::Display for GeometryWarning {

@@ -21,9 +21,10 @@
 //! slot, `FlywheelDesign::slider_travel`) are contacts, handled as located events of the solver
 //! with a perfectly plastic impact: the slider's radial velocity is set to zero. At the stop it
 //! stays while pressed against it (the contact force m (r_0 + e_max) omega^2 - k e_max >= 0,
-//! i.e. omega at or above the stop speed, as in the quasi-static model) and leaves when that force would have to pull. Events rather than a stiff
-//! contact spring: they are exact, cost a few switches, and need no contact stiffness, which the
-//! paper does not give and which would hold the explicit solver to steps of its contact period.
+//! i.e. omega at or above the stop speed, as in the quasi-static model) and leaves when that
+//! force would have to pull. Events rather than a stiff contact spring: they are exact, cost a
+//! few switches, and need no contact stiffness, which the paper does not give and which would
+//! hold the explicit solver to steps of its contact period.
 //! Restitution zero: the paper gives none, and "held at the stop" is the quasi-static model's own
 //! picture. An impact keeps e and omega, so the angular momentum and the force on the car have no
 //! jump of impulse; only the sliders' radial kinetic energy n m e'^2 / 2 is lost.

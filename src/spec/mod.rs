@@ -315,10 +315,10 @@ pub(crate) enum Rule {
     Any,
 }
 
-/// The sign rule of each flywheel parameter (`slot_count`'s wholeness is the model's rule).
 /// The flywheel key of the sliders' stop (`SliderStop`), beside its numeric parameters.
 pub(crate) const SLIDER_STOP: &str = "slider_stop";
 
+/// The sign rule of each flywheel parameter (`slot_count`'s wholeness is the model's rule).
 pub(crate) fn flywheel_rule(name: &str) -> Rule {
     match name {
         "slot_offset" | "slot_count" => Rule::NonNegative,
