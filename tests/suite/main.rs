@@ -46,5 +46,6 @@ mod roads;
 mod roads_spec;
 mod sensitivity;
 mod shard;
+mod slider_stop;
 mod studies;
 mod support;
