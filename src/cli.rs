@@ -552,6 +552,21 @@ fn results(
     if format == TableFormat::Parquet && output.is_none() {
         return Err(RunError::Usage("parquet is binary: give --output FILE".into()));
     }
+    // The table is written beside its target and renamed over it: whatever is there goes. A
+    // FIFO, a device or a directory is not a file to replace (`--output /dev/full` replaced
+    // the device node), so only a new name, a regular file or a link (itself replaced, never
+    // followed) is taken.
+    if let Some(path) = output {
+        if let Ok(m) = std::fs::symlink_metadata(path) {
+            let kind = m.file_type();
+            if !kind.is_file() && !kind.is_symlink() {
+                return Err(RunError::Usage(format!(
+                    "--output {}: not a regular file (a directory, FIFO or device); give a file's path",
+                    path.display()
+                )));
+            }
+        }
+    }
     let out = pipeline::cached_output(paths, study)?;
     if frequencies && out.kind != "frequency-response" {
         return Err(RunError::Usage(format!(
@@ -1139,6 +1154,10 @@ fn parse_omega(text: &str) -> Result<Vec<f64>, UsageError> {
         let v: Vec<f64> = text.split(',').map(|p| parse_number(p, "--omega")).collect::<Result<_, _>>()?;
         if let Some(bad) = v.iter().find(|w| **w < 0.0) {
             return Err(UsageError(format!("--omega: speeds must be >= 0 rad/s, got {bad}")));
+        }
+        // As a spec's `omega:` list: rising, each once.
+        if let Some(w) = v.windows(2).find(|w| w[1] <= w[0]) {
+            return Err(UsageError(format!("--omega: speeds must rise, got {} after {}", w[1], w[0])));
         }
         Ok(v)
     }

@@ -114,11 +114,20 @@ fn sbatch_path(path: &Path) -> Result<String, SlurmError> {
     Ok(text.replace('%', "%%"))
 }
 
+/// The most shards `--jobs` takes: Slurm's largest `MaxArraySize` less one (array indices run
+/// from 0 to MaxArraySize - 1; ours from 1).
+pub const MAX_JOBS: u64 = 4_000_000;
+
 /// Validates the specs (a bad one is exit 2, nothing written), then writes the array script and
 /// the report script into `cache/slurm/<id>/`.
 pub fn write_scripts(paths: &Paths, specs: &[PathBuf], options: &Options) -> Result<Scripts, SlurmError> {
     if options.jobs == 0 {
         return Err(SlurmError::Usage("--jobs must be at least 1".into()));
+    }
+    // Slurm's own ceiling on an array (MaxArraySize is at most 4,000,001); more shards than
+    // that cannot be submitted, and a shard with nothing to do is a wasted job anyway.
+    if options.jobs > MAX_JOBS {
+        return Err(SlurmError::Usage(format!("--jobs must be at most {MAX_JOBS}, got {}", options.jobs)));
     }
     let items = run::plan(paths, specs)?;
     let mut keys: BTreeMap<&str, bool> = BTreeMap::new();

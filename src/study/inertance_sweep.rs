@@ -80,6 +80,14 @@ pub(crate) fn parse(
     if omega.is_empty() {
         return Err(doc.error(&opath, false, "no speeds: give at least one"));
     }
+    // Rising, each once: the table's rows and the figure's curve follow the list's order.
+    if let Some(i) = omega.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(doc.error(
+            &join(&opath, &(i + 1).to_string()),
+            false,
+            format!("speeds must rise, got {} after {}", format_value(omega[i + 1]), format_value(omega[i])),
+        ));
+    }
     // The grid of every vary value, built up one parameter at a time.
     let mut vary = Vec::new();
     let mut grid: Vec<(Vec<String>, GridPoint)> = vec![(Vec::new(), BTreeMap::new())];

@@ -98,6 +98,9 @@ fn bad_input_exits_2_with_one_line() {
         &["inertance", "--flywheel", "table2", "--omega", "10:0:1"],
         &["inertance", "--flywheel", "table2", "--omega", "0:10:0"],
         &["inertance", "--flywheel", "table2", "--omega", "a,b"],
+        // Speeds out of order or repeated (the rows follow the list).
+        &["inertance", "--flywheel", "table2", "--omega", "3,2,1"],
+        &["inertance", "--flywheel", "table2", "--omega", "1,1,1"],
         &["inertance", "--flywheel", "table2", "--set", "density=-1", "--omega", "0"],
         &["inertance", "--flywheel", "table2", "--set", "densty=1", "--omega", "0"],
         &["inertance", "--flywheel", "table2", "--set", "slot_length=0.01", "--omega", "0"],

@@ -9,11 +9,16 @@
 //!   against lists);
 //! - a measured road's file enters the cache key by its contents only (moving it reruns
 //!   nothing), and the report reads the profile the simulation ran on, from any working
-//!   directory.
+//!   directory;
+//! - `results --output` replaces only a regular file or a link (a FIFO became a file, and
+//!   `/dev/full` a regular file, as root);
+//! - `slurm --jobs` takes at most what Slurm can submit as one array (it wrote
+//!   `--array=1-18446744073709551615`).
 
 use crate::support;
 
 use std::fs;
+use std::os::unix::fs::FileTypeExt as _;
 use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
@@ -56,7 +61,11 @@ fn cache_verify_counts_the_entries_of_a_pack_whose_index_is_broken() {
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("its entries cannot be listed"), "{out}");
     assert!(out.ends_with("0 entries, 1 corrupt, 1 pack with a broken index\n"), "{out}");
-    // A run recomputes the entries; gc then removes the broken pack, and only it.
+    // A run recomputes the entries; gc then removes the broken pack, and only it. (gc keeps
+    // whatever is younger than a live run less a second of slack, so the broken pack is made
+    // older than that first: under a loaded machine's process churn a finished run's lease
+    // can look live for a moment.)
+    std::thread::sleep(Duration::from_millis(1100));
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.ends_with("computed 12, reused 0\n"), "{out}");
@@ -236,4 +245,39 @@ fn the_report_draws_the_profile_the_simulation_ran_on_from_any_working_directory
     let (code, out, err) = cli_in(&p, elsewhere.path(), &["run"]);
     assert_eq!(code, 0, "{out}{err}");
     assert_eq!(support::differences(&support::tree(&p.path("reports")), &reports), Vec::<String>::new());
+}
+
+#[test]
+fn slurm_jobs_are_at_most_what_one_array_can_hold() {
+    let p = Project::with(&support::SPECS);
+    for jobs in ["4000001", "4294967296", "18446744073709551615"] {
+        let (code, _, err) = p.cli_within(&["slurm", "--jobs", jobs], LIMIT);
+        assert_eq!(code, 2, "--jobs {jobs}: {err}");
+        assert!(err.contains("--jobs must be at most 4000000"), "--jobs {jobs}: {err}");
+    }
+    assert!(!p.path("cache/slurm").exists(), "a refused --jobs wrote scripts");
+    let (code, _, err) = p.cli_within(&["slurm", "--jobs", "4000000"], LIMIT);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn results_output_replaces_only_a_file_never_a_fifo_or_a_directory() {
+    let p = Project::with(&support::SPECS);
+    p.run_ok();
+    let fifo = p.path("out.fifo");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    fs::create_dir(p.path("out.dir")).unwrap();
+    for target in ["out.fifo", "out.dir"] {
+        let path = p.path(target);
+        let (code, _, err) = p.cli_within(&["results", "car", "--output", path.to_str().unwrap()], LIMIT);
+        assert_eq!(code, 2, "{target}: {err}");
+        assert!(err.contains("not a regular file"), "{target}: {err}");
+    }
+    assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO was replaced");
+    assert!(p.path("out.dir").is_dir());
+    let file = p.path("out.csv");
+    fs::write(&file, "old").unwrap();
+    let (code, _, err) = p.cli_within(&["results", "car", "--output", file.to_str().unwrap()], LIMIT);
+    assert_eq!(code, 0, "{err}");
+    assert!(fs::read_to_string(&file).unwrap().starts_with("study,"));
 }
