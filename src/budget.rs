@@ -522,6 +522,9 @@ pub fn check_searches(searches: &[Search], compute: bool, free_disk: Option<u64>
 
 /// Bytes a row of `simulate` costs: its six samples, and their CSV text.
 pub const SIMULATE_BYTES_PER_ROW: u64 = 6 * 8 + 160;
+/// Bytes a row of `results --frequencies` costs: its tidy row and its text (measured 706 B a
+/// row, 2.26 GB resident for 3.2 million rows; rounded up).
+pub const GAIN_BYTES_PER_ROW: u64 = 800;
 /// Bytes a row of `inertance` costs: its state, the JSON value and its pretty text.
 pub const INERTANCE_BYTES_PER_ROW: u64 = 4 * 8 + 600;
 

@@ -184,6 +184,9 @@ enum Command {
         /// A frequency-response study's gains, a row per run and frequency, instead of the summary.
         #[arg(long, conflicts_with = "series")]
         frequencies: bool,
+        /// Memory budget, e.g. 8G [default: half the machine's memory].
+        #[arg(long, value_name = "SIZE")]
+        memory: Option<String>,
         #[command(flatten)]
         dirs: Dirs,
     },
@@ -306,10 +309,25 @@ pub fn main() -> i32 {
             slurm(&dirs.paths(), &specs, &options, submit)
         }
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, all, frequencies, dirs } => {
-            let series =
-                if all { Some(crate::study::optimisation::ALL_EVALUATIONS) } else { series.as_deref() };
-            pipeline_command(results(&dirs.paths(), &study, format, output.as_deref(), series, frequencies))
+        Command::Results { study, format, output, series, all, frequencies, memory, dirs } => {
+            match set_limits(memory.as_deref(), false) {
+                Ok(()) => {
+                    let series = if all {
+                        Some(crate::study::optimisation::ALL_EVALUATIONS)
+                    } else {
+                        series.as_deref()
+                    };
+                    pipeline_command(results(
+                        &dirs.paths(),
+                        &study,
+                        format,
+                        output.as_deref(),
+                        series,
+                        frequencies,
+                    ))
+                }
+                Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+            }
         }
         Command::Init { dir } => init(&dir),
         Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
@@ -575,7 +593,14 @@ fn results(
         )));
     }
     let mut frame = match series {
-        None if frequencies => crate::study::frequency_response::gain_rows(&out).map_err(RunError::Usage)?,
+        None if frequencies => {
+            // A row per run and frequency, built whole before it is written: held to the budget
+            // first (3.2 million rows took 2.3 GB).
+            let rows: usize = out.series.iter().map(|s| s.frame.height()).sum();
+            crate::budget::check_rows(rows, crate::budget::GAIN_BYTES_PER_ROW)
+                .map_err(|e| RunError::Usage(format!("--frequencies: {e}")))?;
+            crate::study::frequency_response::gain_rows(&out).map_err(RunError::Usage)?
+        }
         None => out.summary,
         Some(label) => match out.series.into_iter().find(|s| s.label == label) {
             Some(s) if s.source.is_some() => return stream_series(&s, format, output),

@@ -90,6 +90,14 @@ fn results_rows_carry_h2_and_modes_equal_to_the_model() {
 
     let (code, _, err) = p.cli(&["results", "nets", "--frequencies", "--series", "Series, b = 50 kg"]);
     assert_eq!(code, 2, "{err}");
+    // The gain rows are built whole, so they are held to the memory budget (issue 27: 3.2
+    // million rows took 2.3 GB under any budget).
+    let (code, _, err) = p.cli(&["results", "nets", "--frequencies", "--memory", "1K"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--frequencies: 20 rows need about") && err.contains("over the memory budget"),
+        "{err}"
+    );
 }
 
 #[test]
