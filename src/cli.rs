@@ -884,7 +884,6 @@ fn run(command: Command) -> Result<String, UsageError> {
             let inerter = parse_inerter(&inerter, &set)?;
             let strut = strut.as_deref().map(parse_strut).transpose()?;
             let road = parse_road(&road, duration)?;
-            let window = window.as_deref().map(|w| parse_window(w, duration)).transpose()?;
             let sim = Simulation {
                 vehicle: vehicle_params,
                 inerter,
@@ -894,6 +893,16 @@ fn run(command: Command) -> Result<String, UsageError> {
                 sample_rate,
                 tolerances: Tolerances { rtol, atol, max_step: 0.0 },
             };
+            if let Some((field, message)) = sim.settings_error() {
+                let flag = match field {
+                    "solver.rtol" => "rtol",
+                    "solver.atol" => "atol",
+                    "sample_rate" => "sample-rate",
+                    other => other,
+                };
+                return Err(UsageError(format!("--{flag} ({field}) {message}")));
+            }
+            let window = window.as_deref().map(|w| parse_window(w, duration, sample_rate)).transpose()?;
             // The model allocates every sample up front: the size is checked first.
             crate::budget::check_rows(sim.sample_count(), crate::budget::SIMULATE_BYTES_PER_ROW)
                 .map_err(|e| UsageError(format!("--duration {duration} --sample-rate {sample_rate}: {e}")))?;
@@ -1238,12 +1247,12 @@ fn parse_inerter(text: &str, set: &[String]) -> Result<Inerter, UsageError> {
 }
 
 /// `FROM:TO` [s], a metrics window inside the run.
-fn parse_window(text: &str, duration: f64) -> Result<[f64; 2], UsageError> {
+fn parse_window(text: &str, duration: f64, sample_rate: f64) -> Result<[f64; 2], UsageError> {
     let Some((a, b)) = text.split_once(':') else {
         return Err(UsageError(format!("--window: `{text}` must be FROM:TO in seconds")));
     };
     let w = [parse_number(a, "--window FROM")?, parse_number(b, "--window TO")?];
-    match crate::model::metrics::window_error(w, duration) {
+    match crate::model::metrics::window_error(w, duration, sample_rate) {
         Some(message) => Err(UsageError(format!("--window {message}"))),
         None => Ok(w),
     }

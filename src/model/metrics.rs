@@ -423,8 +423,45 @@ pub fn in_window(t: f64, window: Option<[f64; 2]>) -> bool {
     window.is_none_or(|[from, to]| t >= from && t <= to)
 }
 
-/// Why a metrics window cannot be used for a run of `duration` [s], if it cannot.
-pub fn window_error([from, to]: [f64; 2], duration: f64) -> Option<String> {
+/// How many of the samples of a run of `duration` [s] at `sample_rate` [Hz] (at i /
+/// sample_rate, i = 0 ..= round(duration x sample_rate)) lie in `[from, to]`, counted as
+/// [`window_range`] selects them.
+pub fn samples_in_window([from, to]: [f64; 2], duration: f64, sample_rate: f64) -> usize {
+    let last = (duration * sample_rate).round();
+    if !(last.is_finite() && from <= to) {
+        return 0;
+    }
+    let t = |i: f64| i / sample_rate;
+    // First index at or after `from`, last at or before `to`, each settled on the times
+    // themselves (the products round).
+    let mut first = (from * sample_rate).ceil().max(0.0);
+    while first > 0.0 && t(first - 1.0) >= from {
+        first -= 1.0;
+    }
+    while t(first) < from {
+        first += 1.0;
+    }
+    let mut end = (to * sample_rate).floor().min(last);
+    while end < last && t(end + 1.0) <= to {
+        end += 1.0;
+    }
+    while end >= 0.0 && t(end) > to {
+        end -= 1.0;
+    }
+    if end < first {
+        0
+    } else {
+        (end - first) as usize + 1
+    }
+}
+
+/// The fewest samples a metrics window holds: an RMS, a peak-to-peak, a settling time are
+/// taken over at least two (of one, a window holds no signal; of none, every metric was 0).
+pub const MIN_WINDOW_SAMPLES: usize = 2;
+
+/// Why a metrics window cannot be used for a run of `duration` [s] sampled at `sample_rate`
+/// [Hz], if it cannot.
+pub fn window_error([from, to]: [f64; 2], duration: f64, sample_rate: f64) -> Option<String> {
     if !(from.is_finite() && to.is_finite() && from >= 0.0) {
         return Some(format!("must be [from, to] with 0 <= from, got [{from}, {to}]"));
     }
@@ -433,6 +470,18 @@ pub fn window_error([from, to]: [f64; 2], duration: f64) -> Option<String> {
     }
     if to > duration {
         return Some(format!("ends at {to} s, after the run's {duration} s"));
+    }
+    // A rate the settings refuse is theirs to name.
+    if sample_rate.is_finite() && sample_rate > 0.0 {
+        let n = samples_in_window([from, to], duration, sample_rate);
+        if n < MIN_WINDOW_SAMPLES {
+            return Some(format!(
+                "[{from}, {to}] s holds {n} sample(s) at {} Hz (one every {} s); it must hold at least \
+                 {MIN_WINDOW_SAMPLES}: widen it or raise sample_rate",
+                crate::quantity::format_value(sample_rate),
+                crate::quantity::format_value(1.0 / sample_rate)
+            ));
+        }
     }
     None
 }

@@ -174,7 +174,82 @@ impl Simulation {
     pub fn sample_count(&self) -> usize {
         (self.duration * self.sample_rate).round() as usize + 1
     }
+
+    /// Why the run's settings (duration, sampling, solver tolerances) cannot give a result
+    /// that is right, and the input at fault (its dotted path, as `inputs` names it); `None`
+    /// when they can. The one home of these rules: a spec's own values, each point of `vary`,
+    /// `for_each` and `variables`, and `simulate`'s flags all come here.
+    pub fn settings_error(&self) -> Option<(&'static str, String)> {
+        let (d, r) = (self.duration, self.sample_rate);
+        let (ds, rs) = (crate::quantity::format_value(d), crate::quantity::format_value(r));
+        if !(d.is_finite() && d > 0.0) {
+            return Some(("duration", format!("must be a positive number of seconds, got {ds}")));
+        }
+        if !(r.is_finite() && r > 0.0) {
+            return Some(("sample_rate", format!("must be a positive number of Hz, got {rs}")));
+        }
+        // The sample count first: with a huge rate it is the rate that is wrong.
+        if d * r > MAX_SAMPLE_INTERVALS {
+            return Some(("sample_rate", format!("{ds} s at {rs} Hz is more than 1e8 samples")));
+        }
+        if d > MAX_DURATION {
+            return Some(("duration", format!("must be at most 10000 s, got {ds}")));
+        }
+        if d * r < MIN_SAMPLE_INTERVALS {
+            return Some((
+                "sample_rate",
+                format!(
+                    "must be at least 1/duration = {} Hz, got {rs} Hz over {ds} s: sample_rate x duration \
+                     must give at least 2 samples (every metric needs two, and the second must lie inside the run)",
+                    crate::quantity::format_value(1.0 / d)
+                ),
+            ));
+        }
+        let t = &self.tolerances;
+        if !(t.rtol > 0.0 && t.rtol <= MAX_RTOL) {
+            return Some((
+                "solver.rtol",
+                format!(
+                    "must be in (0, 1e-3], got {}: a run's error is a few times rtol, so a looser \
+                     tolerance leaves no printed digit right",
+                    crate::quantity::format_value(t.rtol)
+                ),
+            ));
+        }
+        if !(t.atol > 0.0 && t.atol <= MAX_ATOL) {
+            return Some((
+                "solver.atol",
+                format!(
+                    "must be in (0, 1e-6], got {}: the states are metres and metres per second, and \
+                     a looser atol passes any error below it on a road of millimetres",
+                    crate::quantity::format_value(t.atol)
+                ),
+            ));
+        }
+        if !(t.max_step.is_finite() && t.max_step >= 0.0) {
+            return Some((
+                "solver.max_step",
+                format!("must be >= 0 s (0: no limit), got {}", crate::quantity::format_value(t.max_step)),
+            ));
+        }
+        None
+    }
 }
+
+/// The longest run [s].
+pub const MAX_DURATION: f64 = 1e4;
+/// The most sample intervals (duration x sample_rate) of a run: 1e8 rows are 4.8 GB.
+pub const MAX_SAMPLE_INTERVALS: f64 = 1e8;
+/// The fewest sample intervals (duration x sample_rate): two samples, at 0 and 1/sample_rate
+/// inside the run. Fewer and the second sample falls past the run's end (the count rounds
+/// up), and no metric (RMS, peak, settling) has two samples to be taken over.
+pub const MIN_SAMPLE_INTERVALS: f64 = 1.0;
+/// The loosest relative tolerance of the solver: a run's error is a few times rtol, and the
+/// reports print three or four significant digits.
+pub const MAX_RTOL: f64 = 1e-3;
+/// The loosest absolute tolerance [m, m/s]: a micrometre is 1e-5 of the paper's 0.1 m step
+/// and 1e-3 of a millimetre road; past it the error test passes whatever the solver does.
+pub const MAX_ATOL: f64 = 1e-6;
 
 /// Sampled outputs of one simulation: its samples whole (read as `r.time`, `r.inertance`
 /// through [`Samples`]), the solver's counters and the design's warnings.
@@ -490,17 +565,8 @@ pub fn simulate_chunks_with(
 ) -> Result<Outcome, SimulationError> {
     SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     sim.vehicle.check().map_err(SimulationError::Invalid)?;
-    if !(sim.duration.is_finite() && sim.duration > 0.0 && sim.duration <= 1e4) {
-        return Err(SimulationError::Invalid(format!(
-            "duration must be in (0, 10000] s, got {}",
-            sim.duration
-        )));
-    }
-    if !(sim.sample_rate.is_finite() && sim.sample_rate > 0.0) || sim.duration * sim.sample_rate > 1e8 {
-        return Err(SimulationError::Invalid(format!(
-            "sample_rate must be positive and give at most 1e8 samples, got {} Hz",
-            sim.sample_rate
-        )));
+    if let Some((field, message)) = sim.settings_error() {
+        return Err(SimulationError::Invalid(format!("{field} {message}")));
     }
     let warnings = match sim.inerter {
         Inerter::None => Vec::new(),

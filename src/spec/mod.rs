@@ -323,17 +323,11 @@ pub(crate) fn flywheel_rule(name: &str) -> Rule {
     }
 }
 
-/// Whether a run of `duration` s at `sample_rate` Hz is too long to store: the field at fault
-/// and why. The sample count first: with a huge rate it is the rate that is wrong.
-pub(crate) fn sampling_error(duration: f64, sample_rate: f64) -> Option<(&'static str, String)> {
-    let (d, r) = (format_value(duration), format_value(sample_rate));
-    if duration * sample_rate > 1e8 {
-        return Some(("sample_rate", format!("{d} s at {r} Hz is more than 1e8 samples")));
-    }
-    if duration > 1e4 {
-        return Some(("duration", format!("must be at most 10000 s, got {d}")));
-    }
-    None
+/// Why the settings of `sim` (duration, sampling, solver) cannot be used: the field at fault
+/// as a path (`solver.rtol` is `["solver", "rtol"]`) and why
+/// (`Simulation::settings_error`, the rules' one home).
+pub(crate) fn settings_error(sim: &Simulation) -> Option<(Vec<String>, String)> {
+    sim.settings_error().map(|(field, message)| (field.split('.').map(String::from).collect(), message))
 }
 
 /// The most tasks one study may plan (designs of a sweep, points of a suspension study): far
@@ -806,13 +800,6 @@ impl<'a> Doc<'a> {
             None => quarter_car::DEFAULT_SAMPLE_RATE,
             Some(v) => self.quantity(v, &p(&["sample_rate"]), Rule::Positive, "Hz")?,
         };
-        if let Some((field, message)) = sampling_error(duration, sample_rate) {
-            return Err(self.error(&p(&[field]), false, message));
-        }
-        let road = match f.get("road") {
-            None => Road::step(0.1),
-            Some(v) => self.road_map(v, &p(&["road"]), &presets.root, duration)?,
-        };
         let mut solver = Tolerances::default();
         if let Some(v) = f.get("solver") {
             let spath = p(&["solver"]);
@@ -827,6 +814,15 @@ impl<'a> Doc<'a> {
                 }
             }
         }
-        Ok(SimSettings { vehicle, vehicle_preset, road, duration, sample_rate, solver })
+        // Before the road, which is built over the duration.
+        let mut settings =
+            SimSettings { vehicle, vehicle_preset, road: Road::step(0.1), duration, sample_rate, solver };
+        if let Some((field, message)) = settings_error(&settings.simulation(Inerter::None)) {
+            return Err(self.error(&field, false, message));
+        }
+        if let Some(v) = f.get("road") {
+            settings.road = self.road_map(v, &p(&["road"]), &presets.root, duration)?;
+        }
+        Ok(settings)
     }
 }

@@ -232,6 +232,16 @@ impl super::StudyKind for OptimisationStudy {
                 ));
             }
         }
+        let unusable = o.evaluated.iter().filter(|e| e.task.is_none()).count();
+        if let Some(why) =
+            o.evaluated.iter().find(|e| e.task.is_none()).and_then(|e| self.simulation(&e.x, e.point).err())
+        {
+            notices.push(format!(
+                "{} of {} candidates cannot be simulated (the first: {why}): each is taken as infeasible and the search went on.",
+                thousands(unusable),
+                thousands(o.evaluated.len()),
+            ));
+        }
         notices.extend(self.buildable_decides(o));
         let best: Vec<&Evaluated> = o.best.iter().map(|&i| &o.evaluated[i]).collect();
         if !best.is_empty() && best.iter().all(|e| !e.evaluation.feasible()) {
@@ -1025,10 +1035,7 @@ impl OptimisationStudy {
         for (v, &value) in self.variables.iter().zip(x) {
             crate::inputs::set(&mut sim, &v.path, value)?;
         }
-        let warnings = match &sim.inerter {
-            Inerter::Variable(v) => v.check()?,
-            _ => Vec::new(),
-        };
+        let warnings = unusable(&sim)?;
         Ok((sim, warnings))
     }
 
@@ -1573,28 +1580,57 @@ impl OptimisationStudy {
     }
 }
 
+/// Why no equation can use `sim`, naming the input at fault: its road against its duration,
+/// its settings (`Simulation::settings_error`), its flywheel's geometry, its strut; else the
+/// flywheel's geometry warnings. What a quarter-car study checks at each grid point, here for
+/// each `for_each` value and each candidate a search proposes.
+fn unusable(sim: &Simulation) -> Result<Vec<GeometryWarning>, String> {
+    sim.road.check(sim.duration).map_err(|e| format!("road.{}: {}", e.field, e.message))?;
+    if let Some((field, message)) = sim.settings_error() {
+        return Err(format!("{field} {message}"));
+    }
+    if let Some(Err(e)) = sim.strut.as_ref().map(crate::model::strut::Strut::check) {
+        return Err(format!("strut: {e}"));
+    }
+    match &sim.inerter {
+        Inerter::Variable(v) => v.check(),
+        _ => Ok(Vec::new()),
+    }
+}
+
 /// The inputs a search can reach are checked as a quarter-car study checks each grid point,
 /// before anything runs: each `for_each` value, and at each one every variable at each of its
 /// bounds alone and all at once, must apply to the simulation (a fractional seed does not),
 /// and its road and sampling must hold for its duration (a bump the run never reaches does
-/// not). Otherwise every candidate would fail, or win on a flat road, only once it ran. The
-/// design itself is not checked: an unbuildable corner is the search's to find infeasible.
+/// not). Otherwise every candidate would fail, or win on a flat road, only once it ran. A
+/// design no equation can use (a flywheel's inner diameter past its outer) at one corner is the
+/// search's to find infeasible, with its reason counted; one unusable at every point visited
+/// (each variable at each bound alone and all at once) leaves nothing to search, and is
+/// refused at that `for_each` value (as a `vary` value is) or at `variables`.
 fn check_reachable(
     doc: &Doc,
     f: &BTreeMap<String, &Value>,
     base: &Simulation,
     variables: &[DesignVariable],
 ) -> Result<(), SpecError> {
+    // The first reason a point visited cannot be used by the equations, until one can.
+    let design_error = std::cell::RefCell::new(Some(None::<String>));
     let point = |settings: &[(&str, f64)]| -> Result<(), String> {
         let mut sim = base.clone();
         for &(path, value) in settings {
             crate::inputs::set(&mut sim, path, value)?;
         }
         sim.road.check(sim.duration).map_err(|e| format!("road.{}: {}", e.field, e.message))?;
-        match crate::spec::sampling_error(sim.duration, sim.sample_rate) {
-            Some((field, message)) => Err(format!("{field}: {message}")),
-            None => Ok(()),
+        if let Some((field, message)) = sim.settings_error() {
+            return Err(format!("{field}: {message}"));
         }
+        let mut first = design_error.borrow_mut();
+        match (unusable(&sim), first.as_mut()) {
+            (Ok(_), _) => *first = None,
+            (Err(e), Some(none @ None)) => *none = Some(e),
+            (Err(_), _) => {}
+        }
+        Ok(())
     };
     // (path of the value in the spec, input path, value) of each `for_each` value, or none.
     let mut sweep: Vec<Option<(Vec<String>, String, f64)>> = vec![None];
@@ -1617,6 +1653,8 @@ fn check_reachable(
         if let (Err(e), Some((where_, _, _))) = (point(&fixed), at) {
             return Err(doc.error(where_, false, e));
         }
+        // The configuration's own values of the variables are no candidate: only the bounds count.
+        *design_error.borrow_mut() = Some(None);
         let of = at.as_ref().map_or_else(String::new, |(_, path, value)| {
             format!(" (at `for_each` {path} = {})", format_value(*value))
         });
@@ -1645,6 +1683,17 @@ fn check_reachable(
                     }
                 }
             }
+        }
+        if let Some(Some(why)) = design_error.borrow().clone() {
+            let (at, what) = match at {
+                Some((where_, _, _)) => (where_.clone(), "at this value".to_string()),
+                None => (p(&["variables"]), "in this box".to_string()),
+            };
+            let message = format!(
+                "no candidate {what} can be simulated: at each bound of every variable (alone and all \
+                 at once), {why}"
+            );
+            return Err(doc.error(&at, false, message));
         }
     }
     Ok(())

@@ -13,7 +13,7 @@ use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{
     describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
 };
-use crate::spec::{sampling_error, Point, Rule, SimSettings, MAX_TASKS};
+use crate::spec::{Point, Rule, SimSettings, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -251,7 +251,9 @@ pub(crate) fn parse(
             };
             let from = doc.quantity(a, &join(&wpath, "0"), Rule::NonNegative, "s")?;
             let to = doc.quantity(b, &join(&wpath, "1"), Rule::NonNegative, "s")?;
-            if let Some(message) = crate::model::metrics::window_error([from, to], sim.duration) {
+            if let Some(message) =
+                crate::model::metrics::window_error([from, to], sim.duration, sim.sample_rate)
+            {
                 return Err(doc.error(&wpath, false, message));
             }
             metrics.window = Some([from, to]);
@@ -627,14 +629,20 @@ fn runs(
                     None => doc.road_error(&p(&["road"]), &e),
                 });
             }
-            if let Some((field, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
-                let path = at_path(field).or_else(|| at_path("duration")).unwrap_or_else(|| p(&[field]));
+            if let Some((field, message)) = simulation.settings_error() {
+                let path = at_path(field)
+                    .or_else(|| at_path("duration"))
+                    .or_else(|| at_path("sample_rate"))
+                    .unwrap_or_else(|| field.split('.').map(String::from).collect());
                 return Err(doc.error(&path, false, message));
             }
-            let window_error =
-                window.and_then(|w| crate::model::metrics::window_error(w, simulation.duration));
+            let window_error = window.and_then(|w| {
+                crate::model::metrics::window_error(w, simulation.duration, simulation.sample_rate)
+            });
             if let Some(message) = window_error {
-                let path = at_path("duration").unwrap_or_else(|| p(&["metrics", "window"]));
+                let path = at_path("duration")
+                    .or_else(|| at_path("sample_rate"))
+                    .unwrap_or_else(|| p(&["metrics", "window"]));
                 return Err(doc.error(&path, false, format!("the metrics window {message}")));
             }
             if let Some(Err(e)) = simulation.strut.as_ref().map(crate::model::strut::Strut::check) {

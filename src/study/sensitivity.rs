@@ -20,7 +20,7 @@ use crate::model::quarter_car::{Inerter, Simulation};
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::results::{Series, View};
 use crate::spec::schema::{k, Key, NUM, REQ};
-use crate::spec::{describe, format_value, join, p, sampling_error, too_many, unknown, Doc, Presets};
+use crate::spec::{describe, format_value, join, p, too_many, unknown, Doc, Presets};
 use crate::spec::{SimSettings, SpecError, MAX_TASKS};
 use polars::prelude::{Column, DataFrame};
 use serde_yaml::Value;
@@ -215,7 +215,7 @@ pub(crate) fn parse(
                 if let Err(e) = simulation.road.check(simulation.duration) {
                     return Err(doc.error(at, false, e.to_string()));
                 }
-                if let Some((_, message)) = sampling_error(simulation.duration, simulation.sample_rate) {
+                if let Some((_, message)) = simulation.settings_error() {
                     return Err(doc.error(at, false, message));
                 }
                 // Only what the probe changes: the base run states the design's own warnings.
