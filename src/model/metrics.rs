@@ -384,16 +384,38 @@ impl SignalSecondPass {
 }
 
 /// RMS accumulated a sample at a time: sqrt(mean of x_i^2), summed in sample order.
+///
+/// Squares below 1e-308 underflow to 0 and above 1e308 overflow, so a signal of 1e-300 m had
+/// RMS 0 beside a nonzero peak. Beside the plain sum, the sum is also kept scaled by the
+/// largest |x_i| so far (LAPACK's dnrm2 update: Blue 1978, ACM TOMS 4(1)), and taken when
+/// the plain sum is out of the range where it is exact to rounding: the plain one elsewhere,
+/// so every RMS of a signal of ordinary size is bit for bit what it was.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rms {
     sum: f64,
     count: usize,
+    /// The largest |x_i| so far, and the sum of (x_i / scale)^2.
+    scale: f64,
+    scaled: f64,
 }
+
+/// Below this the plain sum of squares may have lost terms to underflow (each square under
+/// 2.2e-308 is subnormal or 0), so the scaled sum is taken.
+const PLAIN_SUM_FLOOR: f64 = 1e-290;
 
 impl Rms {
     pub fn push(&mut self, x: f64) {
         self.sum += x * x;
         self.count += 1;
+        let a = x.abs();
+        if a > self.scale {
+            self.scaled = 1.0 + self.scaled * (self.scale / a) * (self.scale / a);
+            self.scale = a;
+        } else if a > 0.0 {
+            self.scaled += (a / self.scale) * (a / self.scale);
+        } else if a.is_nan() {
+            self.scaled = f64::NAN;
+        }
     }
 
     /// 0 for no samples.
@@ -401,7 +423,11 @@ impl Rms {
         if self.count == 0 {
             return 0.0;
         }
-        (self.sum / self.count as f64).sqrt()
+        let n = self.count as f64;
+        if self.sum.is_finite() && (self.sum >= PLAIN_SUM_FLOOR || self.scale == 0.0) || self.sum.is_nan() {
+            return (self.sum / n).sqrt();
+        }
+        self.scale * (self.scaled / n).sqrt()
     }
 }
 

@@ -112,3 +112,32 @@ algorithm: { nsga2: { population: 8, generations: 2, seed: 1 } }
         md.lines().find(|l| l.contains("candidates cannot be simulated")).unwrap_or_else(|| panic!("{md}"));
     assert!(notice.contains("road.bump.start: the tyre reaches the bump at"), "{notice}");
 }
+
+/// RMS without underflow or overflow of the squares: of a signal of size 1e-300 it is that
+/// size (it was 0 beside a nonzero peak), of 1e200 it is finite; of an ordinary signal it is
+/// bit for bit sqrt(sum x^2 / n) summed in order.
+#[test]
+fn rms_of_tiny_and_huge_signals_is_their_size_and_of_ordinary_ones_unchanged() {
+    use inerterlab::model::metrics::rms;
+    let close = |a: f64, b: f64| ((a - b) / b).abs() < 1e-12;
+    let tiny = [3e-304, -3e-304, 3e-304, -3e-304];
+    assert!(close(rms(&tiny), 3e-304), "{}", rms(&tiny));
+    let mixed = [1e-300, 0.0, -2e-300, 2e-300];
+    assert!(close(rms(&mixed), (9.0f64 / 4.0).sqrt() * 1e-300), "{}", rms(&mixed));
+    assert!(close(rms(&[1e200, -1e200]), 1e200), "{}", rms(&[1e200, -1e200]));
+    let ordinary: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.37).sin() * 1.3).collect();
+    let plain = (ordinary.iter().fold(0.0, |s, x| s + x * x) / 1000.0).sqrt();
+    assert_eq!(rms(&ordinary).to_bits(), plain.to_bits());
+    assert_eq!(rms(&[0.0, 0.0]), 0.0);
+}
+
+/// Through the binary: a 1e-300 m step gives a body RMS of the peak's size, not 0.
+#[test]
+fn a_tiny_road_gives_an_rms_of_its_size_not_zero() {
+    let (code, out, err) = simulate(&["--road", "step:1e-300", "--duration", "1", "--sample-rate", "100"]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let body = &json["metrics"]["body_acceleration"];
+    let (rms, peak) = (body["rms"].as_f64().unwrap(), body["peak"].as_f64().unwrap());
+    assert!(peak > 0.0 && rms > 0.01 * peak && rms <= peak, "rms {rms}, peak {peak}: {out}");
+}
