@@ -48,8 +48,8 @@ fn simulate_refuses_settings_that_cannot_give_a_right_number() {
 /// ends included) filtered by hand.
 #[test]
 fn samples_in_a_window_are_counted_as_the_model_samples() {
-    for (duration, rate) in [(1.0, 100.0), (5.0, 1000.0), (0.7, 30.0), (2.0, 3.0), (1.0, 1.0)] {
-        let count = (duration * rate as f64).round() as usize + 1;
+    for (duration, rate) in [(1.0f64, 100.0f64), (5.0, 1000.0), (0.7, 30.0), (2.0, 3.0), (1.0, 1.0)] {
+        let count = (duration * rate).round() as usize + 1;
         let times: Vec<f64> = (0..count).map(|i| i as f64 / rate).collect();
         for w in [[0.0, duration], [0.501, 0.509], [0.5, 0.51], [0.3, 0.3], [0.1, 0.35], [0.0, 0.0]] {
             let by_hand = times.iter().filter(|&&t| t >= w[0] && t <= w[1]).count();
