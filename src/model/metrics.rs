@@ -384,16 +384,38 @@ impl SignalSecondPass {
 }
 
 /// RMS accumulated a sample at a time: sqrt(mean of x_i^2), summed in sample order.
+///
+/// Squares below 1e-308 underflow to 0 and above 1e308 overflow, so a signal of 1e-300 m had
+/// RMS 0 beside a nonzero peak. Beside the plain sum, the sum is also kept scaled by the
+/// largest |x_i| so far (LAPACK's dnrm2 update: Blue 1978, ACM TOMS 4(1)), and taken when
+/// the plain sum is out of the range where it is exact to rounding: the plain one elsewhere,
+/// so every RMS of a signal of ordinary size is bit for bit what it was.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rms {
     sum: f64,
     count: usize,
+    /// The largest |x_i| so far, and the sum of (x_i / scale)^2.
+    scale: f64,
+    scaled: f64,
 }
+
+/// Below this the plain sum of squares may have lost terms to underflow (each square under
+/// 2.2e-308 is subnormal or 0), so the scaled sum is taken.
+const PLAIN_SUM_FLOOR: f64 = 1e-290;
 
 impl Rms {
     pub fn push(&mut self, x: f64) {
         self.sum += x * x;
         self.count += 1;
+        let a = x.abs();
+        if a > self.scale {
+            self.scaled = 1.0 + self.scaled * (self.scale / a) * (self.scale / a);
+            self.scale = a;
+        } else if a > 0.0 {
+            self.scaled += (a / self.scale) * (a / self.scale);
+        } else if a.is_nan() {
+            self.scaled = f64::NAN;
+        }
     }
 
     /// 0 for no samples.
@@ -401,7 +423,11 @@ impl Rms {
         if self.count == 0 {
             return 0.0;
         }
-        (self.sum / self.count as f64).sqrt()
+        let n = self.count as f64;
+        if self.sum.is_finite() && (self.sum >= PLAIN_SUM_FLOOR || self.scale == 0.0) || self.sum.is_nan() {
+            return (self.sum / n).sqrt();
+        }
+        self.scale * (self.scaled / n).sqrt()
     }
 }
 
@@ -423,8 +449,45 @@ pub fn in_window(t: f64, window: Option<[f64; 2]>) -> bool {
     window.is_none_or(|[from, to]| t >= from && t <= to)
 }
 
-/// Why a metrics window cannot be used for a run of `duration` [s], if it cannot.
-pub fn window_error([from, to]: [f64; 2], duration: f64) -> Option<String> {
+/// How many of the samples of a run of `duration` [s] at `sample_rate` [Hz] (at i /
+/// sample_rate, i = 0 ..= round(duration x sample_rate)) lie in `[from, to]`, counted as
+/// [`window_range`] selects them.
+pub fn samples_in_window([from, to]: [f64; 2], duration: f64, sample_rate: f64) -> usize {
+    let last = (duration * sample_rate).round();
+    if !(last.is_finite() && from <= to) {
+        return 0;
+    }
+    let t = |i: f64| i / sample_rate;
+    // First index at or after `from`, last at or before `to`, each settled on the times
+    // themselves (the products round).
+    let mut first = (from * sample_rate).ceil().max(0.0);
+    while first > 0.0 && t(first - 1.0) >= from {
+        first -= 1.0;
+    }
+    while t(first) < from {
+        first += 1.0;
+    }
+    let mut end = (to * sample_rate).floor().min(last);
+    while end < last && t(end + 1.0) <= to {
+        end += 1.0;
+    }
+    while end >= 0.0 && t(end) > to {
+        end -= 1.0;
+    }
+    if end < first {
+        0
+    } else {
+        (end - first) as usize + 1
+    }
+}
+
+/// The fewest samples a metrics window holds: an RMS, a peak-to-peak, a settling time are
+/// taken over at least two (of one, a window holds no signal; of none, every metric was 0).
+pub const MIN_WINDOW_SAMPLES: usize = 2;
+
+/// Why a metrics window cannot be used for a run of `duration` [s] sampled at `sample_rate`
+/// [Hz], if it cannot.
+pub fn window_error([from, to]: [f64; 2], duration: f64, sample_rate: f64) -> Option<String> {
     if !(from.is_finite() && to.is_finite() && from >= 0.0) {
         return Some(format!("must be [from, to] with 0 <= from, got [{from}, {to}]"));
     }
@@ -433,6 +496,18 @@ pub fn window_error([from, to]: [f64; 2], duration: f64) -> Option<String> {
     }
     if to > duration {
         return Some(format!("ends at {to} s, after the run's {duration} s"));
+    }
+    // A rate the settings refuse is theirs to name.
+    if sample_rate.is_finite() && sample_rate > 0.0 {
+        let n = samples_in_window([from, to], duration, sample_rate);
+        if n < MIN_WINDOW_SAMPLES {
+            return Some(format!(
+                "[{from}, {to}] s holds {n} sample(s) at {} Hz (one every {} s); it must hold at least \
+                 {MIN_WINDOW_SAMPLES}: widen it or raise sample_rate",
+                crate::quantity::format_value(sample_rate),
+                crate::quantity::format_value(1.0 / sample_rate)
+            ));
+        }
     }
     None
 }
