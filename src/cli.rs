@@ -785,6 +785,16 @@ fn check(
             continue;
         }
         failed = true;
+        if c.unsnapshotted {
+            let _ = writeln!(
+                out,
+                "{}: no snapshot ({} does not exist): its {} numbers are unchecked (write it with `inerterlab snapshot`)",
+                c.report,
+                c.path.display(),
+                c.count
+            );
+            continue;
+        }
         let _ = writeln!(
             out,
             "{}: {} changed, {} new, {} removed (of {} numbers in {})",

@@ -673,6 +673,12 @@ fn run_with(
     // A whole-project run leaves alone each report whose inputs have not changed since it was
     // rendered (`freshness`): its studies are neither driven, nor planned, nor read back.
     let templates_dir = paths.root.join(crate::report::DEFAULT_TEMPLATES_DIR);
+    // The templates are the user's input as the specs are: one that does not parse is said
+    // before anything is computed, as a spec's error is (exit 2).
+    if templates_dir.is_dir() {
+        crate::report::render::environment(&templates_dir)
+            .map_err(|e| RunError::Usage(format!("reports: {e}")))?;
+    }
     let record = if specs.is_empty() { freshness::Record::read(&paths.cache) } else { Default::default() };
     let record =
         if skip_fresh { record } else { freshness::Record { reports: Default::default(), ..record } };
@@ -963,9 +969,18 @@ fn compute_candidates<'t>(
         }
         let names = task_columns(task);
         let outcome = match &*task.input {
-            TaskInput::Linear(m) => m.compute().map_err(|e| match e {
-                crate::model::linear::LinearError::NotStable { .. } => Failure::Unstable,
-                _ => Failure::Solver,
+            TaskInput::Linear(m) => m.compute().map_err(|e| {
+                use crate::model::{linear::LinearError, strut::StrutError};
+                match e {
+                    // A strut without a static path (no spring) or joining nothing leaves the
+                    // body a mode at zero frequency that never decays: unstable, not a failure
+                    // of the solver.
+                    LinearError::NotStable { .. }
+                    | LinearError::Strut(StrutError::NoStaticStiffness | StrutError::Decoupled) => {
+                        Failure::Unstable
+                    }
+                    _ => Failure::Solver,
+                }
             }),
             _ => compute_result(task).and_then(|r| r.into_row(names)).map_err(|_| Failure::Solver),
         };

@@ -372,10 +372,39 @@ pub fn read(path: &Path) -> Result<Numbers, SnapshotError> {
         }
         Err(source) => return Err(SnapshotError::Io { path: path.to_path_buf(), source }),
     };
-    serde_json::from_slice(&bytes).map_err(|e| SnapshotError::Malformed {
+    serde_json::from_slice::<Unique>(&bytes).map(|u| u.0).map_err(|e| SnapshotError::Malformed {
         path: path.to_path_buf(),
-        reason: format!("{e} (expected one JSON object of id -> printed number)"),
+        reason: format!("{e} (expected one JSON object of id -> printed number, each id once)"),
     })
+}
+
+/// A snapshot's object read refusing a repeated id: a plain map keeps the last of two, so an
+/// edited first copy would be checked against nothing (serde_json has no option for this).
+struct Unique(Numbers);
+
+impl<'de> serde::Deserialize<'de> for Unique {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Unique, D::Error> {
+        struct Ids;
+        impl<'de> serde::de::Visitor<'de> for Ids {
+            type Value = Unique;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a JSON object of id -> printed number")
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(self, mut map: M) -> Result<Unique, M::Error> {
+                let mut out = Numbers::new();
+                while let Some((id, text)) = map.next_entry::<String, String>()? {
+                    if out.contains_key(&id) {
+                        return Err(serde::de::Error::custom(format!(
+                            "the id `{id}` appears more than once"
+                        )));
+                    }
+                    out.insert(id, text);
+                }
+                Ok(Unique(out))
+            }
+        }
+        d.deserialize_map(Ids)
+    }
 }
 
 /// Writes a snapshot file: sorted, one id a line, so that its diff in review is readable.
@@ -432,6 +461,8 @@ pub struct Checked {
     pub report: String,
     /// The snapshot file compared with.
     pub path: PathBuf,
+    /// The run made this report but `path` does not exist: every number is unchecked (new).
+    pub unsnapshotted: bool,
     /// Numbers in the snapshot or now, whichever has more.
     pub count: usize,
     pub differences: Vec<Difference>,
@@ -467,14 +498,32 @@ pub fn check(
     let summary = run::run(&scratch_paths, &[], progress)?;
     // A report the specs no longer make has every id removed, rather than an error.
     let current = current(&summary.outputs, None)?;
-    Ok(before
+    let checked: Vec<String> = before.iter().map(|(name, _, _)| name.clone()).collect();
+    let mut out: Vec<Checked> = before
         .into_iter()
         .map(|(report, path, before)| {
             let after = current.get(&report).cloned().unwrap_or_default();
             let differences = compare(&before, &after, tol);
-            Checked { report, path, count: before.len().max(after.len()), differences }
+            Checked { report, path, unsnapshotted: false, count: before.len().max(after.len()), differences }
         })
-        .collect())
+        .collect();
+    // Checking every snapshot checks every report: one the run makes without a snapshot is a
+    // difference, never passed over in silence.
+    if only.is_none() {
+        for (report, after) in current.iter().filter(|(name, _)| !checked.contains(name)) {
+            let path = path_of(&paths.reports, report);
+            let differences = compare(&Numbers::new(), after, tol);
+            out.push(Checked {
+                report: report.clone(),
+                path,
+                unsnapshotted: true,
+                count: after.len(),
+                differences,
+            });
+        }
+        out.sort_by(|a, b| a.report.cmp(&b.report));
+    }
+    Ok(out)
 }
 
 /// Report names of the `*.numbers.json` files in `dir`, sorted.

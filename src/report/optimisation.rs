@@ -502,6 +502,31 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     Ok((figures, tables))
 }
 
+/// Legend of the designs that meet the constraints, when some values have none that does.
+const OPTIMUM_LABEL: &str = "optimum (meets the constraints)";
+/// Legend of a value's least violating design, drawn apart from the optima.
+const INFEASIBLE_LABEL: &str = "infeasible: least violating design (violation in the table)";
+
+/// What a per-point row is: an optimum, the least violating design of a value where none meets
+/// the constraints, or nothing (every candidate at that value failed, so no violation either).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Standing {
+    Meets,
+    Violates(f64),
+    NoResult,
+}
+
+impl Standing {
+    /// From the row's `feasible` and `violation` cells (a study without them meets them).
+    fn of(feasible: Option<&f64>, violation: Option<&f64>) -> Standing {
+        match (feasible, violation) {
+            (Some(&f), Some(&v)) if f != 1.0 && v.is_finite() => Standing::Violates(v),
+            (Some(&f), _) if f != 1.0 => Standing::NoResult,
+            _ => Standing::Meets,
+        }
+    }
+}
+
 /// Per-point optima: the optimum and the optimal variables against the swept input.
 fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let base = slug(&o.name);
@@ -519,31 +544,59 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let (y_axis, scale, decimals) = metric_axis(&objective);
     let y = col(o, optima, &objective)?;
     let vars = variables(o);
-    let mut panels = vec![Panel {
-        title: String::new(),
-        y_label: format!("Optimal {}", y_axis.to_lowercase()),
-        curves: vec![Curve {
-            label: String::new(),
-            points: x.iter().copied().zip(y.iter().map(|v| v * scale)).collect(),
-            reference: false,
-            key: None,
-        }],
-        markers: true,
-    }];
     let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, optima, v)).collect::<Result<_, _>>()?;
     let feasible = col(o, optima, "feasible").unwrap_or_default();
     let violation = col(o, optima, "violation").unwrap_or_default();
+    let standing: Vec<Standing> =
+        (0..x.len()).map(|i| Standing::of(feasible.get(i), violation.get(i))).collect();
+    let at = |which: fn(&Standing) -> bool| -> Vec<String> {
+        (0..x.len()).filter(|&i| which(&standing[i])).map(|i| fixed(x[i], p.display_decimals)).collect()
+    };
+    let (violating, no_result) =
+        (at(|s| matches!(s, Standing::Violates(_))), at(|s| *s == Standing::NoResult));
+    let all_violate = !x.is_empty() && violating.len() == x.len();
+    // Every panel draws the designs that meet the constraints apart from the least violating
+    // ones (labelled so); a value with no result at all is not drawn.
+    let split = |values: Vec<f64>| -> Vec<Curve> {
+        let pick = |keep: fn(&Standing) -> bool| -> Vec<(f64, f64)> {
+            (0..x.len()).filter(|&i| keep(&standing[i])).map(|i| (x[i], values[i])).collect()
+        };
+        if violating.is_empty() {
+            return vec![Curve {
+                label: String::new(),
+                points: pick(|s| *s == Standing::Meets),
+                reference: false,
+                key: None,
+            }];
+        }
+        [
+            (OPTIMUM_LABEL, pick(|s| *s == Standing::Meets)),
+            (INFEASIBLE_LABEL, pick(|s| matches!(s, Standing::Violates(_)))),
+        ]
+        .into_iter()
+        .filter(|(_, points)| !points.is_empty())
+        .map(|(label, points)| Curve { label: label.into(), points, reference: false, key: None })
+        .collect()
+    };
+    let what = if all_violate {
+        "Least violating"
+    } else if violating.is_empty() {
+        "Optimal"
+    } else {
+        "Best found"
+    };
+    let mut panels = vec![Panel {
+        title: String::new(),
+        y_label: format!("{what} {}", y_axis.to_lowercase()),
+        curves: split(y.iter().map(|v| v * scale).collect()),
+        markers: true,
+    }];
     for (v, c) in vars.iter().zip(&var_cols) {
         let vp = data::param_info(crate::inputs::leaf(v));
         panels.push(Panel {
             title: String::new(),
             y_label: data::input_axis(o, v),
-            curves: vec![Curve {
-                label: String::new(),
-                points: x.iter().copied().zip(c.iter().map(|v| v * vp.display_scale)).collect(),
-                reference: false,
-                key: None,
-            }],
+            curves: split(c.iter().map(|v| v * vp.display_scale).collect()),
             markers: true,
         });
     }
@@ -555,11 +608,28 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         layered: false,
         log_axes: false,
     };
-    let caption = format!(
-        "Optimum of {} at each {}, and the optimal design",
-        y_axis.to_lowercase(),
-        data::input_axis(o, &swept)
-    );
+    let axis = data::input_axis(o, &swept);
+    let mut caption = if all_violate {
+        format!(
+            "Infeasible: no design meets the constraints at any {axis}; the least violating design found at each, \
+             and its {} (not optima)",
+            y_axis.to_lowercase()
+        )
+    } else {
+        format!("Optimum of {} at each {axis}, and the optimal design", y_axis.to_lowercase())
+    };
+    if !violating.is_empty() && !all_violate {
+        caption.push_str(&format!(
+            "; infeasible at {axis} = {}: no design there meets the constraints, and the point drawn apart is the least violating design found, not an optimum",
+            violating.join(", ")
+        ));
+    }
+    if !no_result.is_empty() {
+        caption.push_str(&format!(
+            "; no result at {axis} = {}: no candidate there gave a finite value (see the warnings), so nothing is drawn",
+            no_result.join(", ")
+        ));
+    }
     let figures = vec![plain_figure(report, &id, caption, chart.to_svg()?, Vec::new())];
     // What backs each optimum (the search's own columns; absent from older results).
     let backing = |name: &str| col(o, optima, name).ok();
@@ -579,7 +649,10 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             let mut row = vec![fixed(x[i], p.display_decimals)];
             row.extend(vars.iter().zip(&var_cols).zip(&on_bound).map(|((v, c), b)| {
                 let shown = data::input_display(v, c[i]);
-                if b.as_ref().is_some_and(|b| b[i] == 1.0) {
+                if standing[i] == Standing::NoResult {
+                    // No candidate at this value gave a result: none of them is its design.
+                    "-".into()
+                } else if b.as_ref().is_some_and(|b| b[i] == 1.0) {
                     format!("{shown} (on its bound)")
                 } else {
                     shown
@@ -587,12 +660,10 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             }));
             let value = if y[i].is_finite() { fixed(y[i] * scale, decimals) } else { "-".into() };
             // A value with no design that meets the constraints: its least violating one, said so.
-            row.push(match (feasible.get(i), violation.get(i)) {
-                (Some(&f), Some(&v)) if f != 1.0 && v.is_finite() => {
-                    format!("{value} (infeasible: violation {v:.4})")
-                }
-                (Some(&f), _) if f != 1.0 => format!("{value} (infeasible)"),
-                _ => value,
+            row.push(match standing[i] {
+                Standing::Violates(v) => format!("{value} (infeasible: violation {v:.4})"),
+                Standing::NoResult => "- (no result: every candidate failed)".into(),
+                Standing::Meets => value,
             });
             if let (Some(a), Some(s)) = (&agreed, &starts) {
                 row.push(format!("{} of {}", a[i], s[i]));
@@ -606,8 +677,17 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
     let global = o.inputs.get("algorithm").and_then(|a| a.get("global_search"));
     let how = if global.is_some() { "global search" } else { "pattern search" };
-    let mut t =
-        data::table(&format!("{base}-optima"), "", format!("The optimum at each value ({how})"), &h, rows);
+    let title = if all_violate {
+        format!("The least violating design at each value ({how}): none meets the constraints (infeasible, not optima)")
+    } else if violating.is_empty() {
+        format!("The optimum at each value ({how})")
+    } else {
+        format!(
+            "The optimum at each value ({how}); infeasible at {axis} = {}: the least violating design found, not an optimum",
+            violating.join(", ")
+        )
+    };
+    let mut t = data::table(&format!("{base}-optima"), "", title, &h, rows);
     t.notes.push(match global {
         Some(g) => format!(
             "Each value's optimum by a global search over the box: a Sobol sample of {} designs (a variable \

@@ -8,6 +8,11 @@ use super::format::{fixed, signed, slug};
 use super::ReportError;
 use crate::results::StudyOutput;
 
+/// An elasticity smaller than this in size is not called a response: a 1 % change of the
+/// input moves the output less than 0.01 %, which the sentence (two decimals) would print as
+/// 0.00, and which solver noise can reach.
+pub const RESPONSE_RESOLUTION: f64 = 0.01;
+
 pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown, ReportError> {
     let quantities = outputs
         .iter()
@@ -94,31 +99,79 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
             crate::quantity::format_value(crate::study::sensitivity::ONE_SIDED_ATOL)
         ));
     }
-    // The input each output responds to most, per configuration.
-    for (c, _) in &seen {
-        let strongest: Vec<String> = quantities
-            .iter()
-            .zip(&e)
-            .filter_map(|(q, column)| {
-                let (row, value) = (0..configs.len())
-                    .filter(|&r| configs[r] == **c)
-                    .filter_map(|r| Some((r, column[r]?)))
-                    .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
-                let input = input_axis(o, &inputs[row]);
-                let name = input.split(" (").next().unwrap_or(&input);
-                let mut chars = name.chars();
-                let name: String =
-                    chars.next().map(|f| f.to_lowercase().chain(chars).collect()).unwrap_or_default();
-                Some(format!("{} to {name} ({})", q.label, signed(value, 2)))
-            })
-            .collect();
-        if !strongest.is_empty() {
-            t.notes.push(format!("\"{c}\" responds most: {}.", strongest.join("; ")));
-        }
-    }
+    t.notes.extend(responds_most(o, &seen, &configs, &inputs, &quantities, &e, &below, &above));
     t.notes.push(format!(
         "The same numbers, unrounded: `inerterlab results {}` (CSV, JSON or Parquet).",
         o.name
     ));
     Ok((vec![], vec![base_table, t]))
+}
+
+/// The notes saying which input each output responds to most, per configuration: only from an
+/// elasticity of at least [`RESPONSE_RESOLUTION`], and saying how many inputs were left out
+/// and why (their one-sided differences disagree, or the output is zero at the base).
+#[allow(clippy::too_many_arguments)]
+fn responds_most(
+    o: &StudyOutput,
+    seen: &[(&String, usize)],
+    configs: &[String],
+    inputs: &[String],
+    quantities: &[crate::quantity::Quantity],
+    e: &[Vec<Option<f64>>],
+    below: &[Vec<Option<f64>>],
+    above: &[Vec<Option<f64>>],
+) -> Vec<String> {
+    let mut notes = Vec::new();
+    for (c, _) in seen {
+        let rows: Vec<usize> = (0..configs.len()).filter(|&r| configs[r] == **c).collect();
+        let (mut strongest, mut flat, mut none) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, (q, column)) in quantities.iter().zip(e).enumerate() {
+            let defined: Vec<(usize, f64)> = rows.iter().filter_map(|&r| Some((r, column[r]?))).collect();
+            let disagree = rows
+                .iter()
+                .filter(|&&r| column[r].is_none() && below[k][r].is_some() && above[k][r].is_some())
+                .count();
+            let undefined = rows.len() - defined.len() - disagree;
+            let mut why = Vec::new();
+            if disagree > 0 {
+                why.push(format!("{disagree} whose one-sided differences disagree"));
+            }
+            if undefined > 0 {
+                why.push(format!("{undefined} without one (\"-\")"));
+            }
+            let left =
+                format!("{} of {} inputs left out: {}", disagree + undefined, rows.len(), why.join(", "));
+            let left = if why.is_empty() { String::new() } else { left };
+            let paren = if left.is_empty() { String::new() } else { format!(" ({left})") };
+            match defined.iter().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())) {
+                None => none.push(format!("{} ({})", q.label, why.join(", "))),
+                Some(&(_, v)) if v.abs() < RESPONSE_RESOLUTION => flat.push(format!("{}{paren}", q.label)),
+                Some(&(row, v)) => {
+                    let input = input_axis(o, &inputs[row]);
+                    let name = input.split(" (").next().unwrap_or(&input);
+                    let mut chars = name.chars();
+                    let name: String =
+                        chars.next().map(|f| f.to_lowercase().chain(chars).collect()).unwrap_or_default();
+                    let left = if left.is_empty() { left } else { format!("; {left}") };
+                    strongest.push(format!("{} to {name} ({}{left})", q.label, signed(v, 2)));
+                }
+            }
+        }
+        if !strongest.is_empty() {
+            notes.push(format!("\"{c}\" responds most: {}.", strongest.join("; ")));
+        }
+        if !flat.is_empty() {
+            notes.push(format!(
+                "\"{c}\": no input moves {} measurably: every elasticity there is under {} in size (a 1 % change \
+                 of the input moving the output less than {} %), which is not called a response.",
+                flat.join("; "),
+                crate::quantity::format_value(RESPONSE_RESOLUTION),
+                crate::quantity::format_value(RESPONSE_RESOLUTION)
+            ));
+        }
+        if !none.is_empty() {
+            notes.push(format!("\"{c}\": no input has an elasticity of {}.", none.join("; ")));
+        }
+    }
+    notes
 }

@@ -375,6 +375,9 @@ pub(crate) struct Point {
 
 impl<'a> Doc<'a> {
     pub(crate) fn parse(file: &'a str, src: &'a str) -> Result<Doc<'a>, SpecError> {
+        // A UTF-8 byte-order mark (some Windows editors write one) is not text: serde_yaml
+        // would read it as a second document.
+        let src = src.strip_prefix('\u{feff}').unwrap_or(src);
         let root: Value = serde_yaml::from_str(src).map_err(|e| syntax_error(file, src, &e))?;
         Ok(Doc { file, src, root })
     }

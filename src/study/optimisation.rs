@@ -221,15 +221,7 @@ impl super::StudyKind for OptimisationStudy {
             if !converged {
                 let window = s.stagnation.map_or(0, |t| t.window);
                 let tolerance = s.stagnation.map_or(0.0, |t| t.tolerance);
-                let by = match gain {
-                    Some(g) => format!("by {:.2} % over its last {window} generations", 100.0 * g),
-                    None => "with no feasible front to measure yet".to_string(),
-                };
-                notices.push(format!(
-                    "Not converged: the search reached its cap of {} generations while the front's hypervolume still rose ({by}; the stop asks for less than {} %). The front is not the Pareto set of this box: raise `generations`.",
-                    s.generations,
-                    format_value(100.0 * tolerance)
-                ));
+                notices.push(self.not_converged(o, run, window, tolerance, gain));
             }
         }
         notices.extend(self.buildable_decides(o));
@@ -241,13 +233,19 @@ impl super::StudyKind for OptimisationStudy {
                 "Infeasible: no design the search evaluated meets the constraints; the designs listed are the least violating (total violation {} at best), not the {what}.",
                 if least < f64::MAX { format_value(least) } else { "unmeasured".into() }
             ));
-        } else if let Some(n) =
-            Some(best.iter().filter(|e| !e.evaluation.feasible()).count()).filter(|&n| n > 0)
-        {
-            notices.push(format!(
-                "Infeasible: {n} of the {} values have no design that meets the constraints; their rows are the least violating designs, marked `feasible` 0 with their violation.",
-                best.len()
-            ));
+        } else {
+            // A value whose best has no result had no candidate with one: it has no design to
+            // show, least violating or not (and without constraints, nothing to violate).
+            let no_result: Vec<&Evaluated> =
+                best.iter().copied().filter(|e| e.evaluation.violation == f64::MAX).collect();
+            let violating = best.iter().filter(|e| !e.evaluation.feasible()).count() - no_result.len();
+            if violating > 0 {
+                notices.push(format!(
+                    "Infeasible: {violating} of the {} values have no design that meets the constraints; their rows are the least violating designs, marked `feasible` 0 with their violation.",
+                    best.len()
+                ));
+            }
+            notices.extend(no_result.iter().map(|e| self.no_result_at(o, e.point)));
         }
         let one_objective = !matches!(self.algorithm, Algorithm::Nsga2(_));
         let summary =
@@ -1387,6 +1385,71 @@ impl OptimisationStudy {
                 thousands(slotted.len())
             )
         })
+    }
+
+    /// Why an NSGA-II search that ran `run` generations did not converge, as far as it is
+    /// known: the gain over the last `window` generations (the stop's measure) when there is
+    /// one, else what kept it from being measured.
+    fn not_converged(
+        &self,
+        o: &Outcome,
+        run: usize,
+        window: usize,
+        tolerance: f64,
+        gain: Option<f64>,
+    ) -> String {
+        let cap = match &self.algorithm {
+            Algorithm::Nsga2(s) => s.generations,
+            _ => run,
+        };
+        let stop = format!("the stop asks for a gain under {} %", format_value(100.0 * tolerance));
+        let feasible_by = |g: usize| o.evaluated.iter().any(|e| e.generation <= g && e.evaluation.feasible());
+        match gain {
+            Some(g) => format!(
+                "Not converged: the search reached its cap of {cap} generations while the front's hypervolume still rose (by {:.2} % over its last {window} generations; {stop}). The front is not the Pareto set of this box: raise `generations`.",
+                100.0 * g
+            ),
+            None if run < window => format!(
+                "Not converged: the cap of {cap} generations came before a full window of {window} generations could be measured (the stop compares the front with the one {window} generations before; {stop}), so whether the front still grows is not known. The front is not shown to be the Pareto set of this box: raise `generations` above {window}, or lower `window`."
+            ),
+            None if !feasible_by(run) => format!(
+                "Not converged: the search reached its cap of {cap} generations with no feasible design, so no front to measure ({stop}). Raise `generations`, or widen what the constraints allow."
+            ),
+            None => format!(
+                "Not converged: the search reached its cap of {cap} generations, and no design of generations 0 to {} was feasible, so there is no front {window} generations back to measure the gain against ({stop}). The front is not shown to be the Pareto set of this box: raise `generations`.",
+                run - window
+            ),
+        }
+    }
+
+    /// The notice of a `for_each` value none of whose candidates has a result: how many, and why.
+    fn no_result_at(&self, o: &Outcome, point: usize) -> String {
+        let here: Vec<Evaluated> = o.evaluated.iter().filter(|e| e.point == point).cloned().collect();
+        let mut reasons: Vec<String> = failure_counts(&here)
+            .iter()
+            .map(|(f, k)| format!("{} {} ({})", thousands(*k), f.word(), f.meaning()))
+            .collect();
+        let unusable = here.iter().filter(|e| e.task.is_none()).count();
+        if unusable > 0 {
+            reasons.push(format!("{} no equation can use", thousands(unusable)));
+        }
+        let (path, value) = match &self.for_each {
+            Some((path, values)) => (path.as_str(), values.get(point).copied().unwrap_or(f64::NAN)),
+            None => ("the study", f64::NAN),
+        };
+        let objectives: Vec<&str> = self.objectives.iter().map(|o| o.metric.as_str()).collect();
+        let counts = failure_counts(&here);
+        let all = match counts.as_slice() {
+            [(f, k)] if *k == here.len() => {
+                format!("all {} candidates {} ({})", thousands(*k), f.word(), f.meaning())
+            }
+            _ => format!("all {} candidates failed: {}", thousands(here.len()), reasons.join(", ")),
+        };
+        format!(
+            "No result at {path} = {}: no design at this value has a finite {}; {all}. Its row has no design and no optimum.",
+            format_value(value),
+            objectives.join(", "),
+        )
     }
 
     /// The error of a study none of whose candidates has a result, naming why.

@@ -533,17 +533,22 @@ fn vary_axes(
             .collect();
         if !applies.contains(&true) {
             let what = match path.split('.').next() {
-                Some("strut") => "strut with that element",
-                _ if path.starts_with("inerter.passive.") => "passive inerter",
-                _ if path.starts_with("inerter.") => "variable inerter",
+                Some("strut") => Some("a strut with that element"),
+                _ if path.starts_with("inerter.passive.") => Some("a passive inerter"),
+                _ if path.starts_with("inerter.") => Some("a variable inerter"),
                 // A strut replaces the vehicle's spring and damper.
-                _ => "spring and damper of the vehicle's own (every one has a strut)",
+                Some("vehicle") => Some("a spring and damper of the vehicle's own (every one has a strut)"),
+                _ => None,
             };
-            return Err(doc.error(
-                &epath,
-                true,
-                format!("`{path}` applies to no configuration: none has a {what} inerter"),
-            ));
+            let message = match (what, path.rsplit_once('.')) {
+                (Some(what), _) => format!("`{path}` applies to no configuration: none has {what}"),
+                // Not a configuration's: a value the study leaves unset (a road's derived length).
+                (None, Some((parent, leaf))) => format!(
+                    "`{path}` is not set in this study, so there is no value to vary: give `{leaf}` under `{parent}` first"
+                ),
+                (None, None) => format!("`{path}` is not set in this study, so there is no value to vary"),
+            };
+            return Err(doc.error(&epath, true, message));
         }
         let (rule, unit) = input_rule(&path, configurations.iter().filter_map(|c| c.strut.as_ref()));
         let points = doc.points(values, &epath, unit)?;

@@ -22,6 +22,7 @@ mod harden4_low;
 mod harden4_reads;
 mod harden4a_files;
 mod harden4a_numbers;
+mod harden5_labels;
 mod harden_faults;
 mod harden_specs;
 mod inerter_models;
