@@ -316,8 +316,13 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             .map_or_else(|| "no feasible front to measure".to_string(), |g| format!("{:.3} %", 100.0 * g));
         fig.notes.push(if converged(o) {
             format!("Converged: the search stopped at generation {run} of at most {cap}, its front's hypervolume having gained {gained} over the last {window} generations (each pair of fronts on their own common scale).")
-        } else {
+        } else if gain.is_some() {
             format!("Not converged: the search reached its cap of {cap} generations with its front's hypervolume still gaining ({gained} over the last {window} generations).")
+        } else if run < window {
+            // The stop's measure needs a front `window` generations back: none was made yet.
+            format!("Not converged: the cap of {cap} generations came before a full window of {window} generations could be measured, so whether the front still grows is not known.")
+        } else {
+            format!("Not converged: the search reached its cap of {cap} generations with no feasible front {window} generations back to measure its gain against.")
         });
     }
     figures.push(fig);

@@ -162,8 +162,8 @@ fn responds_most(
         }
         if !flat.is_empty() {
             notes.push(format!(
-                "\"{c}\": no input moves {} measurably: every elasticity there is under {} in size (a 1 % change \
-                 of the input moving the output less than {} %), which is not called a response.",
+                "\"{c}\": no input moves these measurably: {}. Every elasticity defined for them is under {} in \
+                 size (a 1 % change of the input moving the output less than {} %), which is not called a response.",
                 flat.join("; "),
                 crate::quantity::format_value(RESPONSE_RESOLUTION),
                 crate::quantity::format_value(RESPONSE_RESOLUTION)

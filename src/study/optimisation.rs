@@ -1402,21 +1402,22 @@ impl OptimisationStudy {
             Algorithm::Nsga2(s) => s.generations,
             _ => run,
         };
-        let stop = format!("the stop asks for a gain under {} %", format_value(100.0 * tolerance));
+        let percent = format_value(100.0 * tolerance);
+        let stop = format!("a gain under {percent} %");
         let feasible_by = |g: usize| o.evaluated.iter().any(|e| e.generation <= g && e.evaluation.feasible());
         match gain {
             Some(g) => format!(
-                "Not converged: the search reached its cap of {cap} generations while the front's hypervolume still rose (by {:.2} % over its last {window} generations; {stop}). The front is not the Pareto set of this box: raise `generations`.",
+                "Not converged: the search reached its cap of {cap} generations while the front's hypervolume still rose (by {:.2} % over its last {window} generations; the stop asks for less than {percent} %). The front is not the Pareto set of this box: raise `generations`.",
                 100.0 * g
             ),
             None if run < window => format!(
-                "Not converged: the cap of {cap} generations came before a full window of {window} generations could be measured (the stop compares the front with the one {window} generations before; {stop}), so whether the front still grows is not known. The front is not shown to be the Pareto set of this box: raise `generations` above {window}, or lower `window`."
+                "Not converged: the cap of {cap} generations came before a full window of {window} generations could be measured (the stop compares the front with the one {window} generations before and asks for {stop}), so whether the front still grows is not known. The front is not shown to be the Pareto set of this box: raise `generations` above {window}, or lower `window`."
             ),
             None if !feasible_by(run) => format!(
-                "Not converged: the search reached its cap of {cap} generations with no feasible design, so no front to measure ({stop}). Raise `generations`, or widen what the constraints allow."
+                "Not converged: the search reached its cap of {cap} generations with no feasible design, so no front to measure (the stop asks for {stop}). Raise `generations`, or widen what the constraints allow."
             ),
             None => format!(
-                "Not converged: the search reached its cap of {cap} generations, and no design of generations 0 to {} was feasible, so there is no front {window} generations back to measure the gain against ({stop}). The front is not shown to be the Pareto set of this box: raise `generations`.",
+                "Not converged: the search reached its cap of {cap} generations, and no design of generations 0 to {} was feasible, so there is no front {window} generations back to measure the gain against (the stop asks for {stop}). The front is not shown to be the Pareto set of this box: raise `generations`.",
                 run - window
             ),
         }

@@ -580,7 +580,7 @@ algorithm: { nsga2: { population: 8, generations: 2, seed: 1 } }
     assert!(err.contains("every one of the 24 candidates failed: 24 unstable"), "{err}");
 }
 
-/// A search cut short by its generation cap while its front still grows says so: `results`
+/// A search cut short by its generation cap before it could tell whether its front still grows says so: `results`
 /// carries `converged` 0 on every row of its front, and the report a "Not converged" warning.
 #[test]
 fn a_front_stopped_at_its_cap_is_marked_not_converged() {
@@ -591,7 +591,8 @@ fn a_front_stopped_at_its_cap_is_marked_not_converged() {
     let at = header.iter().position(|h| *h == "converged").expect("a converged column");
     assert!(front.lines().skip(1).all(|l| l.split(',').nth(at) == Some("0")), "{front}");
     let html = std::fs::read_to_string(p.path("reports/pareto.html")).unwrap();
-    assert!(html.contains("Not converged: the search reached its cap of 3 generations"), "no warning");
+    // Three generations never fill the stop's window of ten: the gain was never measured.
+    assert!(html.contains("Not converged: the cap of 3 generations came before a full window"), "no warning");
     // The configuration (generation 0, candidate 0: the search starts from it) is matched or
     // dominated by a member of the front.
     let all = csv(&p, &["results", "pareto", "--all"]);
