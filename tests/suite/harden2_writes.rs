@@ -66,9 +66,11 @@ fn a_template_linked_to_a_file_outside_templates_is_refused() {
     let secret = outside.path().join("secret.j2");
     fs::write(&secret, "SECRET {{ report.title }}").unwrap();
     symlink(&secret, dir.join("sweep.md.j2")).unwrap();
+    // Refused as bad input (exit 2) when the templates are read, before anything runs.
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
-    assert_eq!(code, 1, "{out}{err}");
+    assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("outside the templates directory"), "{err}");
+    assert!(!p.path("cache").exists() || tree(&p.path("cache")).is_empty(), "computed before refusing");
     assert!(!tree(&p.path("reports")).values().any(|b| String::from_utf8_lossy(b).contains("SECRET")));
     // A link within templates/ is fine.
     fs::remove_file(dir.join("sweep.md.j2")).unwrap();

@@ -85,22 +85,18 @@ objectives: [ minimise h2.J5 ]
 algorithm: { global_search: { population: 5, max_generations: 5, starts: 2 } }
 ";
 
+/// A `for_each` value at which no candidate can be simulated at any bound is refused before
+/// anything runs, naming the value and why (it used to run, call every candidate "failed in the
+/// solver" and print a "least violating design" with no constraints); unstable candidates
+/// inside a usable box are counted as unstable (`optimisation_study::unstable_candidates_*`).
 #[test]
 fn unstable_candidates_are_counted_as_unstable_and_show_no_design() {
     let p = Project::with(&[("uns.yaml", UNSTABLE)]);
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
-    assert_eq!(code, 0, "{out}{err}");
-    let md = fs::read_to_string(p.path("reports/uns.md")).unwrap();
-    assert!(!md.contains("failed in the solver"), "{md}");
-    assert!(md.contains("candidates unstable"), "{md}");
-    assert!(
-        md.contains("No result at strut.k = 0: no design at this value has a finite h2.J5; all "),
-        "{md}"
-    );
-    // No constraints, so nothing is "least violating"; the k = 0 row shows no design.
-    assert!(!md.contains("least violating") && !md.contains("meets the constraints"), "{md}");
-    let row = md.lines().find(|l| l.starts_with("| 0.0000 |")).expect("the k = 0 row");
-    assert!(row.starts_with("| 0.0000 | \\- | \\- (no result"), "{row}");
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("experiments/uns.yaml:7:") && err.contains("for_each.strut.k.0:"), "{err}");
+    assert!(err.contains("no candidate at this value can be simulated"), "{err}");
+    assert!(!err.contains("failed in the solver") && !p.path("reports/uns.md").exists(), "{err}");
 }
 
 #[test]

@@ -77,16 +77,17 @@ pub fn interrupted_count(stderr: &str) -> usize {
         .unwrap_or_else(|| panic!("{stderr}"))
 }
 
-/// Enough suspension-study points that a run lasts seconds, so a signal lands mid-run.
+/// Enough suspension-study points that a run lasts seconds (about 7 s in the test build), so a
+/// signal lands mid-run: after the first pack of results is stored (2 s in), well before the end.
 pub const LONG: &str = "name: long
 study: suspension-study
-duration: 20
+duration: 40
 sample_rate: 100
 flywheel: table4
 parameters:
-  density: { from: 1000, to: 7000, step: 2 }
+  density: { from: 1000, to: 7000, step: 1 }
 ";
-pub const LONG_TASKS: usize = 3001;
+pub const LONG_TASKS: usize = 6001;
 
 /// A passive quarter car stepped over `duration` s at 10 kHz: cheap to solve, long to record
 /// (1e4 samples a second).
