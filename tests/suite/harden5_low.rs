@@ -61,18 +61,26 @@ fn cache_verify_counts_the_entries_of_a_pack_whose_index_is_broken() {
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("its entries cannot be listed"), "{out}");
     assert!(out.ends_with("0 entries, 1 corrupt, 1 pack with a broken index\n"), "{out}");
-    // A run recomputes the entries; gc then removes the broken pack, and only it. (gc keeps
-    // whatever is younger than a live run less a second of slack, so the broken pack is made
-    // older than that first: under a loaded machine's process churn a finished run's lease
-    // can look live for a moment.)
+    // A run recomputes the entries. A pack is named by its contents, so when the 12 come back
+    // in the same order the new pack is the old one rewritten whole (repaired); otherwise it is
+    // another pack and gc removes the broken one, and only it (gc keeps what is younger than
+    // a second before it began, hence the waits).
     std::thread::sleep(Duration::from_millis(1100));
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.ends_with("computed 12, reused 0\n"), "{out}");
+    let (code, before_gc, _) = p.cli_within(&["cache", "verify"], LIMIT);
+    let repaired = code == 0;
+    assert!(repaired || before_gc.ends_with("1 pack with a broken index\n"), "{before_gc}");
     std::thread::sleep(Duration::from_millis(1100));
     let (code, out, err) = p.cli_within(&["cache", "gc"], LIMIT);
     assert_eq!(code, 0, "{out}{err}");
-    assert_eq!(out.lines().next(), Some(&*format!("removed {}", index.trim_end_matches(".json"))), "{out}");
+    if repaired {
+        assert_eq!(out.lines().last(), Some("removed 0 entries"), "{out}");
+    } else {
+        let removed = format!("removed {}", index.trim_end_matches(".json"));
+        assert_eq!(out.lines().next(), Some(&*removed), "{out}");
+    }
     let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
     assert_eq!((code, out.as_str()), (0, "12 entries, 0 corrupt\n"));
     let (_, out, _) = p.cli_within(&["run"], LIMIT);
