@@ -1160,6 +1160,9 @@ fn parse_frequencies(text: &str) -> Result<Vec<f64>, UsageError> {
     if let Some(bad) = out.iter().find(|f| **f <= 0.0) {
         return Err(UsageError(format!("--frequency: frequencies must be > 0 Hz, got {bad}")));
     }
+    if let Some(message) = out.iter().find_map(|&f| crate::study::frequency_response::frequency_error(f)) {
+        return Err(UsageError(format!("--frequency: {message}")));
+    }
     // As a spec's `frequency:` list: rising, each once (the rows and their figure follow it).
     if let Some(w) = out.windows(2).find(|w| w[1] <= w[0]) {
         return Err(UsageError(format!("--frequency: frequencies must rise, got {} after {}", w[1], w[0])));

@@ -134,6 +134,24 @@ fn set_input(sweep: &mut FrequencySweep, path: &str, value: f64) -> Result<bool,
     }
 }
 
+/// The frequencies a response is taken at, Hz: far around the quarter car's modes (1-15 Hz)
+/// and the ISO 8608 band, and inside what double precision resolves (at 1e308 Hz the solves
+/// overflow; at 1e-300 Hz the gains are subnormal noise).
+pub const FREQUENCY_RANGE: (f64, f64) = (1e-4, 1e5);
+
+/// Why `f` Hz is outside [`FREQUENCY_RANGE`], if it is.
+pub fn frequency_error(f: f64) -> Option<String> {
+    let (lo, hi) = FREQUENCY_RANGE;
+    (!(lo..=hi).contains(&f)).then(|| {
+        format!(
+            "must be from {} to {} Hz (around the car's modes, where the gains are resolved), got {}",
+            format_value(lo),
+            format_value(hi),
+            format_value(f)
+        )
+    })
+}
+
 /// `frequency:`: a list, or `{ from, to, points, scale }`.
 fn frequencies(doc: &Doc, v: Option<&&Value>) -> Result<Vec<f64>, SpecError> {
     let fpath = p(&["frequency"]);
@@ -144,6 +162,9 @@ fn frequencies(doc: &Doc, v: Option<&&Value>) -> Result<Vec<f64>, SpecError> {
             for (i, item) in items.iter().enumerate() {
                 let ipath = join(&fpath, &i.to_string());
                 let f = doc.quantity(item, &ipath, Rule::Positive, "Hz")?;
+                if let Some(message) = frequency_error(f) {
+                    return Err(doc.error(&ipath, false, message));
+                }
                 if out.last().is_some_and(|&last| f <= last) {
                     return Err(doc.error(&ipath, false, "frequencies must rise"));
                 }
@@ -162,6 +183,11 @@ fn frequencies(doc: &Doc, v: Option<&&Value>) -> Result<Vec<f64>, SpecError> {
             };
             let from = doc.quantity(need("from")?, &join(&fpath, "from"), Rule::Positive, "Hz")?;
             let to = doc.quantity(need("to")?, &join(&fpath, "to"), Rule::Positive, "Hz")?;
+            for (key, f) in [("from", from), ("to", to)] {
+                if let Some(message) = frequency_error(f) {
+                    return Err(doc.error(&join(&fpath, key), false, message));
+                }
+            }
             let ppath = join(&fpath, "points");
             let n = doc.number(need("points")?, &ppath)?;
             if !(n.fract() == 0.0 && (2.0..=MAX_FREQUENCIES as f64).contains(&n)) {

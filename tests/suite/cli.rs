@@ -118,6 +118,8 @@ fn bad_input_exits_2_with_one_line() {
         &["simulate", "--road", "{ speed: 20, iso8608: { class: C, seed: 1, length: 0 } }"],
         &["simulate", "--road", "{ speed: 20, profile: { file: no/such.csv } }"],
         &["simulate", "--road", "{ bump: { height: 0.05, length: 1 } }"],
+        &["response", "--frequency", "1,1e308"],
+        &["response", "--frequency", "1e-300:1e-299:5"],
         &["simulate", "--window", "3:1"],
         &["simulate", "--window", "1:9"],
     ];
