@@ -513,7 +513,9 @@ const DOP853_D: [[f64; 16]; 4] = [
     ],
 ];
 
-const MAX_STEPS: usize = 10_000_000;
+/// A run's cap on steps (accepted and rejected): past it the solver stops with
+/// `TooManySteps` rather than run away.
+pub const MAX_STEPS: usize = 10_000_000;
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
     let mut out = *y;

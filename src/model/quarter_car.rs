@@ -232,6 +232,21 @@ impl Simulation {
                 format!("must be >= 0 s (0: no limit), got {}", crate::quantity::format_value(t.max_step)),
             ));
         }
+        // duration / max_step steps at the least: past the solver's cap the run can only fail,
+        // after it has spent the time (a 2 s run at 1e-7 s failed after 10 s of CPU).
+        let cap = crate::model::ode::MAX_STEPS as f64;
+        if t.max_step > 0.0 && d / t.max_step > cap {
+            return Some((
+                "solver.max_step",
+                format!(
+                    "{} s over {ds} s makes at least {} steps, over the {} a run may take: raise it to at least {} s or shorten the run",
+                    crate::quantity::format_value(t.max_step),
+                    crate::quantity::format_value((d / t.max_step).round()),
+                    crate::quantity::thousands(crate::model::ode::MAX_STEPS),
+                    crate::quantity::format_value(d / cap)
+                ),
+            ));
+        }
         None
     }
 }

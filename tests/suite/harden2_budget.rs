@@ -40,13 +40,14 @@ fn one_shot_commands_refuse_outputs_over_the_memory_budget() {
 }
 
 /// As `max_step: 5.1e-7` with 100 000 densities (about 31 h), in fewer tasks so the test
-/// stays quick: 2 000 densities at `max_step: 1e-8`, 1e12 solver steps.
+/// stays quick: 10 000 densities, 1e11 solver steps (each run under the solver's 1e7 cap,
+/// which a smaller `max_step` would pass and be refused as a spec error).
 const SLOW: &str = "name: slow
 study: suspension-study
 flywheel: table4
-solver: { max_step: 1.0e-8 }
+solver: { max_step: 5.1e-7 }
 parameters:
-  density: { from: 1000, to: 2999, step: 1 }
+  density: { from: 1000, to: 10999, step: 1 }
 ";
 
 #[test]
@@ -59,7 +60,7 @@ fn a_run_over_the_time_limit_needs_yes_and_plan_shows_the_estimate() {
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
     assert_eq!(code, 2, "{out}{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    for part in ["error: slow / ", "over 60 min, the run's limit", "--yes", "2000 tasks"] {
+    for part in ["error: slow / ", "over 60 min, the run's limit", "--yes", "10000 tasks"] {
         assert!(err.contains(part), "`{part}` missing from {err}");
     }
     assert!(!p.path("reports").exists());
