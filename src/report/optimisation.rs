@@ -212,6 +212,60 @@ fn objectives_of(o: &StudyOutput, s: &Series, metrics: &[String]) -> Result<Vec<
     Ok(metrics.iter().map(|m| names.iter().position(|n| n == m).map_or(f64::NAN, |i| row[i])).collect())
 }
 
+/// What backs a one-objective search's answer, from its own columns (absent from older
+/// results): whether each variable sits on its bound, how many polished starts agreed, and
+/// whether it converged. One reading for the per-point optima and the single optimum.
+struct SearchBacking {
+    on_bound: Vec<Option<Vec<f64>>>,
+    starts: Option<Vec<f64>>,
+    agreed: Option<Vec<f64>>,
+    converged: Option<Vec<f64>>,
+}
+
+impl SearchBacking {
+    fn of(o: &StudyOutput, s: &Series, vars: &[String]) -> SearchBacking {
+        let backing = |name: &str| col(o, s, name).ok();
+        SearchBacking {
+            on_bound: vars.iter().map(|v| backing(&format!("{v}.on_bound"))).collect(),
+            starts: backing("starts"),
+            agreed: backing("starts_agreed"),
+            converged: backing("converged"),
+        }
+    }
+
+    /// Variable `k`'s value `shown` in row `i`, "(on its bound)" where the box decides it.
+    fn variable(&self, k: usize, shown: String, i: usize) -> String {
+        if self.on_bound[k].as_ref().is_some_and(|b| b[i] == 1.0) {
+            format!("{shown} (on its bound)")
+        } else {
+            shown
+        }
+    }
+
+    fn headers(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.agreed.is_some() && self.starts.is_some() {
+            out.push("Starts agreed".into());
+        }
+        if self.converged.is_some() {
+            out.push("Converged".into());
+        }
+        out
+    }
+
+    /// Row `i`'s cells under [`Self::headers`]: "3 of 4", "yes".
+    fn cells(&self, i: usize) -> Vec<String> {
+        let mut out = Vec::new();
+        if let (Some(a), Some(s)) = (&self.agreed, &self.starts) {
+            out.push(format!("{:.0} of {:.0}", a[i], s[i]));
+        }
+        if let Some(c) = &self.converged {
+            out.push(if c[i] == 1.0 { "yes" } else { "no" }.into());
+        }
+        out
+    }
+}
+
 /// A front's convergence: the hypervolume of its feasible front per generation, and whether
 /// the search stopped converged or at its cap.
 fn hypervolume_figure(o: &StudyOutput, report: &str, base: &str, hv: &Series) -> Result<Figure, ReportError> {
@@ -399,31 +453,17 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     }));
     let var_cols: Vec<Vec<f64>> = vars.iter().map(|v| col(o, front, v)).collect::<Result<_, _>>()?;
     let extra_cols: Vec<Vec<f64>> = extra.iter().map(|m| col(o, front, m)).collect::<Result<_, _>>()?;
-    let backing = |name: &str| col(o, front, name).ok();
-    let on_bound: Vec<Option<Vec<f64>>> = vars.iter().map(|v| backing(&format!("{v}.on_bound"))).collect();
-    let (starts, agreed, converged) = (backing("starts"), backing("starts_agreed"), backing("converged"));
+    let backing = SearchBacking::of(o, front, &vars);
     if one_objective {
-        if agreed.is_some() {
-            header.push("Starts agreed".into());
-        }
-        if converged.is_some() {
-            header.push("Converged".into());
-        }
+        header.extend(backing.headers());
     }
     let rows: Vec<Vec<String>> = (0..front.frame.height())
         .map(|i| {
             let mut row: Vec<String> = vars
                 .iter()
                 .zip(&var_cols)
-                .zip(&on_bound)
-                .map(|((v, c), b)| {
-                    let shown = data::input_display(v, c[i]);
-                    if b.as_ref().is_some_and(|b| b[i] == 1.0) {
-                        format!("{shown} (on its bound)")
-                    } else {
-                        shown
-                    }
-                })
+                .enumerate()
+                .map(|(k, (v, c))| backing.variable(k, data::input_display(v, c[i]), i))
                 .collect();
             for (m, c) in extra.iter().zip(&extra_cols) {
                 row.push(if m == "flywheel.buildable" || m == "feasible" {
@@ -444,12 +484,7 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
                 });
             }
             if one_objective {
-                if let (Some(agreed), Some(starts)) = (&agreed, &starts) {
-                    row.push(format!("{:.0} of {:.0}", agreed[i], starts[i]));
-                }
-                if let Some(c) = &converged {
-                    row.push((if c[i] == 1.0 { "yes" } else { "no" }).to_string());
-                }
+                row.extend(backing.cells(i));
             }
             row
         })
@@ -462,7 +497,7 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             (true, false) => format!("Infeasible: no design meets the constraints; the {} least violating, sorted by the first objective (not a Pareto set)", rows.len()),
             (false, false) => format!("The Pareto set: {} designs, sorted by the first objective", rows.len()),
             (true, true) => "Infeasible: no design meets the constraints; the least violating design the search found (not an optimum)".to_string(),
-            (false, true) if converged.as_ref().is_some_and(|c| c.iter().any(|&c| c != 1.0)) => {
+            (false, true) if backing.converged.as_ref().is_some_and(|c| c.iter().any(|&c| c != 1.0)) => {
                 "Not converged: the best design the search found before its cap, not shown to be an optimum"
                     .to_string()
             }
@@ -687,30 +722,20 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     }
     let figures = vec![plain_figure(report, &id, caption, chart.to_svg()?, Vec::new())];
     // What backs each optimum (the search's own columns; absent from older results).
-    let backing = |name: &str| col(o, optima, name).ok();
-    let on_bound: Vec<Option<Vec<f64>>> = vars.iter().map(|v| backing(&format!("{v}.on_bound"))).collect();
-    let (starts, agreed, converged) = (backing("starts"), backing("starts_agreed"), backing("converged"));
+    let backing = SearchBacking::of(o, optima, &vars);
     let mut header = vec![data::input_axis(o, &swept)];
     header.extend(vars.iter().map(|v| data::input_axis(o, v)));
     header.push(y_axis.clone());
-    if agreed.is_some() {
-        header.push("Starts agreed".into());
-    }
-    if converged.is_some() {
-        header.push("Converged".into());
-    }
+    header.extend(backing.headers());
     let rows: Vec<Vec<String>> = (0..x.len())
         .map(|i| {
             let mut row = vec![fixed(x[i], p.display_decimals)];
-            row.extend(vars.iter().zip(&var_cols).zip(&on_bound).map(|((v, c), b)| {
-                let shown = data::input_display(v, c[i]);
+            row.extend(vars.iter().zip(&var_cols).enumerate().map(|(k, (v, c))| {
                 if standing[i] == Standing::NoResult {
                     // No candidate at this value gave a result: none of them is its design.
                     "-".into()
-                } else if b.as_ref().is_some_and(|b| b[i] == 1.0) {
-                    format!("{shown} (on its bound)")
                 } else {
-                    shown
+                    backing.variable(k, data::input_display(v, c[i]), i)
                 }
             }));
             let value = if y[i].is_finite() { fixed(y[i] * scale, decimals) } else { "-".into() };
@@ -720,12 +745,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
                 Standing::NoResult => "- (no result: every candidate failed)".into(),
                 Standing::Meets => value,
             });
-            if let (Some(a), Some(s)) = (&agreed, &starts) {
-                row.push(format!("{} of {}", a[i], s[i]));
-            }
-            if let Some(c) = &converged {
-                row.push(if c[i] == 1.0 { "yes" } else { "no" }.into());
-            }
+            row.extend(backing.cells(i));
             row
         })
         .collect();
@@ -756,7 +776,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         None => "Each value's optimum by compass search from the best of a 3-level grid over the box; deterministic."
             .into(),
     });
-    if let Some(c) = &converged {
+    if let Some(c) = &backing.converged {
         let unconverged: Vec<String> =
             (0..x.len()).filter(|&i| c[i] != 1.0).map(|i| fixed(x[i], p.display_decimals)).collect();
         if !unconverged.is_empty() {
