@@ -112,12 +112,15 @@ pub struct Cost {
     pub rows: u64,
     /// Bytes its result takes in the cache.
     pub disk: u64,
+    /// Nanoseconds an output row costs beside the steps ([`NS_PER_SAMPLE`] but where a kind
+    /// measured its own).
+    pub ns_per_row: f64,
 }
 
 impl Cost {
     /// Estimated seconds on one core.
     pub fn seconds(&self) -> f64 {
-        (self.steps * NS_PER_STEP + self.rows as f64 * NS_PER_SAMPLE) * 1e-9
+        (self.steps * NS_PER_STEP + self.rows as f64 * self.ns_per_row) * 1e-9
     }
 }
 
@@ -132,22 +135,30 @@ fn simulation_cost(sim: &crate::model::quarter_car::Simulation, kind: TaskKind) 
         // A row of metrics from the samples streamed in chunks: a suspension point in
         // one pass; an evaluation holds a short run whole for its second pass and
         // simulates a long one twice (`run::streamed_summary`).
-        TaskKind::SuspensionPoint => Cost { peak: streamed, held: 0, steps, rows: n, disk: 0 },
+        TaskKind::SuspensionPoint => {
+            Cost { peak: streamed, held: 0, steps, rows: n, disk: 0, ns_per_row: NS_PER_SAMPLE }
+        }
         TaskKind::Evaluation => {
             let (kept, passes) = if n <= REPLAY_ROWS { (n, 1.0) } else { (0, 2.0) };
             let peak = streamed + kept * DISK_BYTES_PER_SAMPLE;
-            Cost { peak, held: 0, steps: steps * passes, rows: n, disk: 0 }
+            Cost { peak, held: 0, steps: steps * passes, rows: n, disk: 0, ns_per_row: NS_PER_SAMPLE }
         }
         // A long series is streamed to the cache and read back a chunk at a time.
-        _ if n >= crate::results::LONG_SERIES_ROWS as u64 => {
-            Cost { peak: streamed, held: PLOT_BYTES, steps, rows: n, disk: n * DISK_BYTES_PER_SAMPLE }
-        }
+        _ if n >= crate::results::LONG_SERIES_ROWS as u64 => Cost {
+            peak: streamed,
+            held: PLOT_BYTES,
+            steps,
+            rows: n,
+            disk: n * DISK_BYTES_PER_SAMPLE,
+            ns_per_row: NS_PER_SAMPLE,
+        },
         _ => Cost {
             peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
             held: n * HELD_BYTES_PER_SAMPLE,
             steps,
             rows: n,
             disk: n * DISK_BYTES_PER_SAMPLE,
+            ns_per_row: NS_PER_SAMPLE,
         },
     }
 }
@@ -163,33 +174,14 @@ pub fn cost(task: &Task) -> Cost {
                 steps: 0.0,
                 rows: n,
                 disk: n * 4 * 8,
+                ns_per_row: NS_PER_SAMPLE,
             }
         }
         TaskInput::Simulation(sim) => simulation_cost(sim, task.kind),
         // A row of metrics, as an evaluation makes it.
         TaskInput::Summary { simulation, .. } => simulation_cost(simulation, TaskKind::Evaluation),
         // A simulation a frequency, kept one at a time; a row of seven numbers each.
-        TaskInput::Describing(sweep) => {
-            let n = sweep.frequency.len() as u64;
-            // An unstable frozen car is refused when the task runs; cost it as a minute a point.
-            let durations = sweep.durations().unwrap_or_else(|_| vec![60.0; sweep.frequency.len()]);
-            let per_period = crate::model::describing::SAMPLES_PER_PERIOD as f64;
-            let longest = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f).fold(0.0, f64::max);
-            let samples = (longest * per_period) as u64;
-            // Each point is simulated at SAMPLES_PER_PERIOD samples a period, the solver
-            // stepping to each sample: the work is every point's samples, not one row each
-            // (counted by rows, it was 13 times low: 92 s against "about 7 s").
-            let simulated: f64 =
-                sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f * per_period).sum();
-            let steps = simulated.max(durations.iter().sum::<f64>() * STEPS_PER_SECOND);
-            Cost {
-                peak: TASK_OVERHEAD_BYTES + samples * SIMULATION_BYTES_PER_SAMPLE,
-                held: n * HELD_BYTES_PER_VALUE,
-                steps,
-                rows: simulated as u64,
-                disk: n * 7 * 8,
-            }
-        }
+        TaskInput::Describing(sweep) => describing_cost(sweep),
         // Eigenvalues, a Lyapunov solve and a quadrature of a few thousand gains: one row.
         TaskInput::Linear(_) => Cost {
             peak: TASK_OVERHEAD_BYTES,
@@ -197,6 +189,7 @@ pub fn cost(task: &Task) -> Cost {
             steps: 0.0,
             rows: 4096,
             disk: 7 * 8,
+            ns_per_row: NS_PER_SAMPLE,
         },
         // A few complex solves a frequency: no solver steps, a row of seven numbers each.
         TaskInput::Frequency(sweep) => {
@@ -207,10 +200,45 @@ pub fn cost(task: &Task) -> Cost {
                 steps: 0.0,
                 rows: n,
                 disk: n * 7 * 8,
+                ns_per_row: NS_PER_SAMPLE,
             }
         }
     }
 }
+
+/// The estimate of a describing-function sweep: a simulation a frequency, kept one at a time,
+/// and a row of seven numbers each (the `response` command's budget too).
+pub fn describing_cost(sweep: &crate::model::describing::DescribingSweep) -> Cost {
+    let n = sweep.frequency.len() as u64;
+    // An unstable frozen car is refused when the task runs; cost it as a minute a point.
+    let durations = sweep.durations().unwrap_or_else(|_| vec![60.0; sweep.frequency.len()]);
+    let per_period = crate::model::describing::SAMPLES_PER_PERIOD as f64;
+    let longest = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f).fold(0.0, f64::max);
+    let samples = (longest * per_period) as u64;
+    // Every point's samples are the work, not one row each (counted by rows, it was 13 times
+    // low). The solver takes 0.2 to 0.7 steps a sample here (its dense output reads the
+    // samples between steps; the describing test checks the count against its counters),
+    // and a sample costs about 1.5 us, steps included.
+    let simulated: f64 = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f * per_period).sum();
+    Cost {
+        peak: TASK_OVERHEAD_BYTES + samples * SIMULATION_BYTES_PER_SAMPLE,
+        held: n * HELD_BYTES_PER_VALUE,
+        steps: simulated * DESCRIBING_STEPS_PER_SAMPLE,
+        rows: simulated as u64,
+        disk: n * 7 * 8,
+        ns_per_row: NS_PER_DESCRIBING_SAMPLE - DESCRIBING_STEPS_PER_SAMPLE * NS_PER_STEP,
+    }
+}
+
+/// Solver steps a describing function's simulation takes a sample: 0.22 on a strut holding
+/// the variable inerter, 0.64 on the variable inerter beside the spring and damper (at 1 and
+/// 10 mm, 0.1 to 20 Hz, the default tolerances).
+const DESCRIBING_STEPS_PER_SAMPLE: f64 = 0.4;
+/// Nanoseconds a describing function's sample costs, its share of the steps included: 1.0 us
+/// (the variable inerter) to 1.46 us (a strut holding it) measured on the release build, one
+/// core, 200 frequencies from 0.05 to 30 Hz at 1 and 10 mm; rounded up (plan had said 1 s for
+/// 13.5 s of work when a sample was costed as a quarter car's).
+const NS_PER_DESCRIBING_SAMPLE: f64 = 1500.0;
 
 /// Rows an evaluation keeps for its second pass (`run::streamed_summary`).
 pub const REPLAY_ROWS: u64 = 16 * crate::model::quarter_car::CHUNK_ROWS as u64;
@@ -537,6 +565,29 @@ pub fn check_rows(rows: usize, per_row: u64) -> Result<(), String> {
             "{rows} rows need about {}, over the memory budget of {} (--memory to change it)",
             bytes(needed),
             bytes(budget)
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a one-shot command's computation (one task, on one core) over the limits in force:
+/// its peak over the memory budget, or its time over the time limit unless `--yes`.
+pub fn check_command(cost: &Cost) -> Result<(), String> {
+    let limits = limits();
+    if cost.peak > limits.memory {
+        return Err(format!(
+            "this needs about {} of memory, over the budget of {} (--memory to change it)",
+            bytes(cost.peak),
+            bytes(limits.memory)
+        ));
+    }
+    if cost.seconds() > limits.seconds && !limits.accept_long {
+        return Err(format!(
+            "this would take about {} on one core ({:.3e} solver steps), over {}; fewer or higher \
+             frequencies shorten it, or pass --yes to run it anyway",
+            duration(cost.seconds()),
+            cost.steps,
+            duration(limits.seconds)
         ));
     }
     Ok(())

@@ -913,11 +913,13 @@ impl Cache {
                 report.removed.push(key);
             }
         }
-        let (removed, young) = self.gc_packs(keep, cutoff)?;
-        report.removed.extend(removed);
-        report.kept_young.extend(young);
+        let packs = self.gc_packs(keep, cutoff)?;
+        report.removed.extend(packs.removed);
+        report.kept_young.extend(packs.young);
+        report.corrupt = packs.corrupt;
+        report.broken_packs = packs.broken;
         // A key may have had copies in several packs.
-        for keys in [&mut report.removed, &mut report.kept_young] {
+        for keys in [&mut report.removed, &mut report.kept_young, &mut report.corrupt] {
             keys.sort();
             keys.dedup();
         }
@@ -947,6 +949,11 @@ pub struct GcReport {
     pub removed: Vec<String>,
     /// Unreferenced entries kept because a live run (or one starting) may be using them.
     pub kept_young: Vec<String>,
+    /// Referenced entries removed because they no longer read (a run recomputes them).
+    pub corrupt: Vec<String>,
+    /// Packs removed whole because their index cannot be read: `pack-<id>` and the entries
+    /// its index still names (`None`: not even JSON, so they cannot be counted).
+    pub broken_packs: Vec<(String, Option<usize>)>,
     /// Runs holding a lease on the cache while gc ran.
     pub live_runs: usize,
     /// Set by the caller: the searches (by study) that could not be replayed through the

@@ -118,6 +118,12 @@ enum Command {
         amplitude: f64,
         #[arg(long, value_enum, default_value = "json")]
         format: Format,
+        /// Memory budget, e.g. 8G [default: half the machine's memory].
+        #[arg(long, value_name = "SIZE")]
+        memory: Option<String>,
+        /// Simulate even if the describing function's estimated time exceeds an hour.
+        #[arg(long)]
+        yes: bool,
     },
     /// Each task of the specs, cached or not, and why an uncached one must be computed.
     Plan {
@@ -592,6 +598,15 @@ fn results(
             out.kind
         )));
     }
+    // `--all` reads an optimisation's every evaluation; another kind's summary already holds
+    // all its rows, so "no series `all evaluations`" would send the user looking for one.
+    if series == Some(crate::results::ALL_EVALUATIONS) && out.kind != crate::study::optimisation::KIND.name {
+        return Err(RunError::Usage(format!(
+            "--all: study `{study}` is a {} study; only an optimisation keeps every evaluation \
+             (this study's summary, `results {study}`, already has a row per run)",
+            out.kind
+        )));
+    }
     let mut frame = match series {
         None if frequencies => {
             // A row per run and frequency, built whole before it is written: held to the budget
@@ -748,6 +763,17 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
             for key in &gc.removed {
                 let _ = writeln!(out, "removed {key}");
             }
+            for key in &gc.corrupt {
+                let _ = writeln!(out, "removed {key}: corrupt (a run recomputes it)");
+            }
+            for (pack, entries) in &gc.broken_packs {
+                let _ = match entries {
+                    Some(n) => writeln!(out, "removed {pack}: its index is broken; it named {n} entries"),
+                    None => {
+                        writeln!(out, "removed {pack}: its index is broken; its entries cannot be listed")
+                    }
+                };
+            }
             for key in &gc.kept_young {
                 let _ = writeln!(out, "kept {key}: written since the oldest live run began");
             }
@@ -766,7 +792,15 @@ fn cache(action: CacheAction, paths: &pipeline::Paths) -> Result<Outcome, RunErr
                     gc.unproven.join(", ")
                 );
             }
-            let _ = writeln!(out, "removed {} entries", gc.removed.len());
+            // Every entry gone is counted: unreferenced, corrupt, and those a broken pack held.
+            let listed: usize = gc.broken_packs.iter().filter_map(|(_, n)| *n).sum();
+            let unlisted = gc.broken_packs.iter().filter(|(_, n)| n.is_none()).count();
+            let _ = write!(out, "removed {} entries", gc.removed.len() + gc.corrupt.len() + listed);
+            let _ = match unlisted {
+                0 => writeln!(out),
+                1 => writeln!(out, ", and 1 pack whose entries cannot be listed"),
+                n => writeln!(out, ", and {n} packs whose entries cannot be listed"),
+            };
         }
     }
     Ok(Outcome::Done(out))
@@ -986,7 +1020,8 @@ fn run(command: Command) -> Result<String, UsageError> {
                     body["weighted_rms"] = ride.weighted_rms.into();
                     body["comfort"] = crate::model::comfort::comfort_band(ride.weighted_rms).into();
                     body["vdv"] = ride.vdv.into();
-                    body["crest_factor"] = ride.crest_factor.into();
+                    body["crest_factor"] =
+                        crate::quantity::defined("body_acceleration.crest_factor", ride.crest_factor).into();
                     let mut tire = metric(&r.dynamic_tire_load);
                     tire["rms_ratio"] = ride.rms_ratio.into();
                     let mut out = serde_json::json!({
@@ -1025,7 +1060,19 @@ fn run(command: Command) -> Result<String, UsageError> {
                 }
             })
         }
-        Command::Response { vehicle, inerter, strut, frequency, kappa, speed, amplitude, format } => {
+        Command::Response {
+            vehicle,
+            inerter,
+            strut,
+            frequency,
+            kappa,
+            speed,
+            amplitude,
+            format,
+            memory,
+            yes,
+        } => {
+            set_limits(memory.as_deref(), yes)?;
             let (kappa_speed, how) = ((kappa, speed), (amplitude, format));
             response(&vehicle, inerter.as_deref(), strut.as_deref(), &frequency, kappa_speed, how)
         }
@@ -1080,6 +1127,11 @@ fn response(
             frequency: frequencies,
             tolerances: Default::default(),
         };
+        // Simulated a frequency after another, before anything prints: held to the budgets
+        // first, as `run` holds a study.
+        let cost = crate::budget::describing_cost(&sweep);
+        crate::budget::check_command(&cost)
+            .map_err(|e| UsageError(format!("--frequency {frequency} at --amplitude {amplitude}: {e}")))?;
         let points = sweep.compute().map_err(|e| UsageError(e.to_string()))?;
         // No modes or H2 for a non-linear car: the contract's keys stay, empty.
         let extra = serde_json::json!({ "modes": [], "h2": null, "amplitude": amplitude });

@@ -54,6 +54,15 @@ pub const RIDE_METRICS: [&str; 4] = [
     "dynamic_tire_load.rms_ratio",
 ];
 
+/// A metric's value as a result, or `None` where the stored number stands for a measure that
+/// is not defined. The cache holds only finite numbers, so the crest factor of a signal that
+/// is zero throughout (peak / RMS = 0 / 0) is stored as 0, which no defined crest factor is
+/// (peak >= RMS, so it is at least 1); it is shown as missing, never as 0.
+pub fn defined(name: &str, value: f64) -> Option<f64> {
+    let undefined = name == "body_acceleration.crest_factor" && value == 0.0;
+    (!undefined).then_some(value)
+}
+
 /// How a summary metric is printed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quantity {

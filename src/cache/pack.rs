@@ -670,8 +670,10 @@ impl Cache {
         &self,
         keep: &std::collections::HashSet<String>,
         cutoff: std::time::SystemTime,
-    ) -> Result<(Vec<String>, Vec<String>), CacheError> {
-        let (mut removed, mut young) = (Vec::new(), Vec::new());
+    ) -> Result<PacksCollected, CacheError> {
+        let mut out = PacksCollected::default();
+        // Kept entries whose pack is left or rewritten with them.
+        let mut left = std::collections::HashSet::new();
         for id in pack_ids(&self.dir) {
             let index = self.dir.join(format!("{PACK_PREFIX}{id}.json"));
             let parquet = self.dir.join(format!("{PACK_PREFIX}{id}.parquet"));
@@ -684,6 +686,9 @@ impl Cache {
                 // recomputes them), so the pack is removed alone, its files only (an index
                 // of another format may be a newer version's, and is left).
                 Err(_) if !is_young && !of_another_format(&self.dir, &id) => {
+                    // What it held, as far as its index still names it (for the count gc prints).
+                    let named = self.broken_packs().into_iter().find(|b| b.name.ends_with(&id));
+                    let entries = named.and_then(|b| b.keys).map(|k| k.len());
                     for path in [&index, &parquet] {
                         let file = fs::symlink_metadata(path).is_ok_and(|m| !m.is_dir());
                         match fs::remove_file(path) {
@@ -693,18 +698,24 @@ impl Cache {
                             _ => {}
                         }
                     }
-                    removed.push(format!("{PACK_PREFIX}{id}"));
+                    out.broken.push((format!("{PACK_PREFIX}{id}"), entries));
                     continue;
                 }
                 Err(_) => continue,
             };
             let dropped: Vec<String> =
                 pack.slots.iter().filter(|s| !keep.contains(&s.key)).map(|s| s.key.clone()).collect();
+            let left_whole = dropped.is_empty() || is_young || pack.slots.iter().any(|s| s.rows != 1);
+            if left_whole {
+                // Its kept entries stay as they are (another pack's unreadable copy of one is
+                // then no loss).
+                left.extend(pack.slots.iter().filter(|s| keep.contains(&s.key)).map(|s| s.key.clone()));
+            }
             if dropped.is_empty() {
                 continue;
             }
             if is_young {
-                young.extend(dropped);
+                out.young.extend(dropped);
                 continue;
             }
             // Packs hold one-row entries; one that holds others (not written by this version)
@@ -715,13 +726,20 @@ impl Cache {
             // The kept entries keep their metadata parts: what all of the pack shared, the
             // kept ones share too.
             let metas = pack.metas(&self.dir);
-            let (kept, own): (Vec<(String, Vec<f64>)>, Vec<serde_json::Value>) = (0..pack.slots.len())
-                .filter(|&i| keep.contains(&pack.slots[i].key))
-                .filter_map(|i| {
-                    let row = pack.row(&self.dir, i).ok()?;
-                    Some(((pack.slots[i].key.clone(), row), metas.own[i].clone()))
-                })
-                .unzip();
+            let (mut kept, mut own): (Vec<(String, Vec<f64>)>, Vec<serde_json::Value>) =
+                (Vec::new(), Vec::new());
+            for i in (0..pack.slots.len()).filter(|&i| keep.contains(&pack.slots[i].key)) {
+                match pack.row(&self.dir, i) {
+                    Ok(row) => {
+                        left.insert(pack.slots[i].key.clone());
+                        kept.push((pack.slots[i].key.clone(), row));
+                        own.push(metas.own[i].clone());
+                    }
+                    // A kept entry that no longer reads is not carried into the new pack: it is
+                    // removed (a run recomputes it), and said so.
+                    Err(_) => out.corrupt.push(pack.slots[i].key.clone()),
+                }
+            }
             if !kept.is_empty() {
                 let rows = kept.iter().map(|(k, r)| (k, r.as_slice()));
                 self.write_pack(&pack.columns, rows, &metas.common, &own)?;
@@ -732,10 +750,26 @@ impl Cache {
                     _ => {}
                 }
             }
-            removed.extend(dropped);
+            out.removed.extend(dropped);
         }
-        Ok((removed, young))
+        // A corrupt copy of an entry that another pack still holds is not an entry removed.
+        out.corrupt.retain(|k| !left.contains(k));
+        Ok(out)
     }
+}
+
+/// What [`Cache::gc_packs`] did.
+#[derive(Debug, Default)]
+pub(super) struct PacksCollected {
+    /// Unreferenced entries removed.
+    pub removed: Vec<String>,
+    /// Unreferenced entries kept: their pack was written since the oldest live run began.
+    pub young: Vec<String>,
+    /// Referenced entries removed because their rows no longer read.
+    pub corrupt: Vec<String>,
+    /// Packs removed whole because their index cannot be read: `pack-<id>`, and how many
+    /// entries the index still names (`None`: not even JSON).
+    pub broken: Vec<(String, Option<usize>)>,
 }
 
 #[cfg(test)]

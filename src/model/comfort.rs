@@ -310,7 +310,8 @@ pub fn vibration_dose_value(weighted: &[f64], dt: f64) -> f64 {
     sum.value(dt)
 }
 
-/// Crest factor (ISO 2631-1 6.2.1): peak |a_w| over the RMS of a_w; 0 for a zero signal.
+/// Crest factor (ISO 2631-1 6.2.1): peak |a_w| over the RMS of a_w; 0 for a zero signal, where
+/// it is not defined (results show it as missing: `quantity::defined`).
 pub fn crest_factor(weighted: &[f64]) -> f64 {
     crest_of(super::metrics::peak(weighted), super::metrics::rms(weighted))
 }

@@ -149,13 +149,20 @@ impl DescribingSweep {
         Ok(self.frequency.iter().map(|&f| Self::periods(f, settle) as f64 / f).collect())
     }
 
-    fn point(&self, frequency: f64, settle: f64) -> Result<FrequencyPoint, DescribingError> {
+    /// The simulation read at each frequency: the settling periods and the measured ones, on
+    /// a sine road of the sweep's amplitude, at [`SAMPLES_PER_PERIOD`] samples a period.
+    pub fn simulations(&self) -> Result<Vec<Simulation>, DescribingError> {
+        let settle = self.settling_time()?;
+        Ok(self.frequency.iter().map(|&f| self.simulation(f, settle)).collect())
+    }
+
+    fn simulation(&self, frequency: f64, settle: f64) -> Simulation {
         let periods = Self::periods(frequency, settle);
         let (inerter, strut) = match &self.suspension {
             Suspension::Inerter(i) => (*i, None),
             Suspension::Strut(s) => (Inerter::None, Some(s.clone())),
         };
-        let sim = Simulation {
+        Simulation {
             vehicle: self.vehicle,
             inerter,
             strut,
@@ -163,7 +170,11 @@ impl DescribingSweep {
             duration: periods as f64 / frequency,
             sample_rate: SAMPLES_PER_PERIOD as f64 * frequency,
             tolerances: self.tolerances,
-        };
+        }
+    }
+
+    fn point(&self, frequency: f64, settle: f64) -> Result<FrequencyPoint, DescribingError> {
+        let sim = self.simulation(frequency, settle);
         let r = simulate(&sim).map_err(|e| DescribingError::Simulation { frequency, why: e.to_string() })?;
         let n = SAMPLES_PER_PERIOD * MEASURED_PERIODS;
         // The last n samples before the final one (which repeats the first of the next period).

@@ -302,6 +302,14 @@ pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<super::data::Table>, Rep
         "Weighted RMS: the body acceleration through ISO 2631-1's Wk weighting (exact discretisation of Annex A's filter). Comfort: Annex C's likely reactions, below 0.315 m/s² not uncomfortable, 0.315-0.63 a little, 0.5-1 fairly, 0.8-1.6 uncomfortable, 1.25-2.5 very, above 2 extremely uncomfortable (the bands overlap). Tyre-load ratio: RMS dynamic tyre load over the static load (m_s + m_u) g."
             .into(),
     );
+    // A missing crest factor is the 0/0 of a signal that never moves (`quantity::defined`).
+    let crest = crate::quantity::RIDE_METRICS.iter().position(|n| *n == "body_acceleration.crest_factor");
+    if crest.is_some_and(|i| values[i].iter().any(Option::is_none)) {
+        t.notes.push(
+            "Crest factor \"-\": the weighted body acceleration is zero throughout, so its peak over its RMS is not defined."
+                .into(),
+        );
+    }
     Ok(vec![t])
 }
 

@@ -320,7 +320,10 @@ impl Tidy {
         self.configuration.len() - 1
     }
 
+    /// Sets a cell; a metric's value that stands for "undefined" ([`crate::quantity::defined`])
+    /// is set null, so every view of the table (report, `results`) shows it as missing.
     pub fn set(&mut self, row: usize, name: &str, value: Option<f64>) {
+        let value = value.and_then(|v| crate::quantity::defined(name, v));
         self.declare(name);
         if let Some((_, column)) = self.numbers.iter_mut().find(|(n, _)| n == name) {
             column.resize(row, None);

@@ -268,4 +268,50 @@ fn response_gives_a_variable_inerters_describing_function() {
     );
     assert_eq!(code, 2);
     assert!(err.contains("--amplitude"), "{err}");
+    // Held to the budgets before it simulates (it had none): hours of simulation (each of
+    // these frequencies settles over 10^5 periods and more) are refused at once, as is a
+    // memory budget it cannot meet.
+    let days =
+        ["response", "--inerter", "variable:table4", "--frequency", "20000:100000:200", "--memory", "64G"];
+    let (code, _, err) = p.oneshot_within(&days, std::time::Duration::from_secs(60));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("over 60 min") && err.contains("--yes"), "{err}");
+    let small = ["response", "--inerter", "variable:table4", "--frequency", "1.2", "--memory", "1K"];
+    let (code, _, err) = p.oneshot_within(&small, std::time::Duration::from_secs(60));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("over the budget of 1.0 KiB"), "{err}");
+}
+
+#[test]
+fn the_budget_counts_a_describing_sweeps_solver_steps() {
+    // plan estimated a describing-function sweep from one solver step a sample: about 1 s for
+    // 13.5 s of work on small amplitudes. Its steps are now counted from what the solver
+    // takes, and checked here against the solver's own counters, on the variable inerter and
+    // on a strut holding one, at a small and a large amplitude.
+    let flywheel = FlywheelDesign::TABLE4;
+    let variable = Suspension::Inerter(Inerter::variable(flywheel));
+    let strut = Strut::new(Element::Parallel(vec![
+        Strut::new(Element::Spring(22000.0)),
+        Strut::new(Element::Damper(300.0)),
+        Strut::new(Element::VariableInerter(VariableInerter::paper(flywheel))),
+    ]));
+    for suspension in [variable, Suspension::Strut(strut)] {
+        for amplitude in [0.001, 0.01] {
+            let sweep = describing(suspension.clone(), amplitude, vec![0.1, 1.0, 5.0, 20.0]);
+            let taken: usize = sweep
+                .simulations()
+                .unwrap()
+                .iter()
+                .map(|sim| {
+                    let stats = simulate(sim).unwrap().stats;
+                    stats.accepted + stats.rejected
+                })
+                .sum();
+            let estimated = inerterlab::budget::describing_cost(&sweep).steps;
+            let ratio = estimated / taken as f64;
+            // One rate for every car: within a factor of three of what each takes.
+            let within = (1.0 / 3.0..=3.0).contains(&ratio);
+            assert!(within, "{suspension:?} at {amplitude} m: {taken} steps taken, {estimated} estimated");
+        }
+    }
 }

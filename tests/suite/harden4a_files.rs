@@ -58,7 +58,12 @@ fn gc_after_a_flipped_byte_in_a_searchs_first_pack_removes_that_packs_entries_al
             assert!(kept.contains(key), "gc deleted {key} of the intact {stem}:\n{out}");
         }
     }
-    let removed: Vec<&str> = out.lines().filter_map(|l| l.strip_prefix("removed ")).collect();
+    // `removed KEY` or `removed KEY: corrupt (...)`, then the count.
+    let removed: Vec<&str> = out
+        .lines()
+        .filter_map(|l| l.strip_prefix("removed "))
+        .map(|l| l.split(':').next().unwrap())
+        .collect();
     for key in removed.iter().filter(|l| !l.ends_with("entries")) {
         assert!(packs[&first].iter().any(|k| k == key), "removed {key}, not of the corrupt pack:\n{out}");
     }

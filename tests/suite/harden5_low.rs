@@ -13,7 +13,13 @@
 //! - `results --output` replaces only a regular file or a link (a FIFO became a file, and
 //!   `/dev/full` a regular file, as root);
 //! - `slurm --jobs` takes at most what Slurm can submit as one array (it wrote
-//!   `--array=1-18446744073709551615`).
+//!   `--array=1-18446744073709551615`);
+//! - `cache gc` counts every entry it removes: those a broken pack held (it said "removed 1
+//!   entries" for a pack of 12) and kept ones that no longer read;
+//! - the crest factor of a signal that is zero throughout (0/0) is shown as missing in
+//!   `simulate`, `results` and the report, not as 0 (no defined crest factor is below 1);
+//! - `results --all` of a study that is not an optimisation says what `--all` is for (it said
+//!   the study "has no series `all evaluations`").
 
 use crate::support;
 
@@ -36,20 +42,27 @@ fn cache_files(p: &Project, suffix: &str) -> Vec<String> {
     names
 }
 
+/// Changes one digit of one key in the first pack's index: it still parses, but no longer
+/// hashes to its name. Returns the index's file name, its text before, and the changed key.
+fn break_a_pack_index(p: &Project) -> (String, String, String) {
+    let index = cache_files(p, ".json").into_iter().find(|n| n.starts_with("pack-")).unwrap();
+    let path = p.path("cache").join(&index);
+    let text = fs::read_to_string(&path).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let key = doc["entries"][0]["key"].as_str().unwrap().to_string();
+    let flipped = format!("{}{}", if key.starts_with('0') { '1' } else { '0' }, &key[1..]);
+    fs::write(&path, text.replace(&key, &flipped)).unwrap();
+    (index, text, flipped)
+}
+
 #[test]
 fn cache_verify_counts_the_entries_of_a_pack_whose_index_is_broken() {
     let p = Project::with(&[("points.yaml", &support::points(2100))]);
     p.run_ok();
     let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
     assert_eq!((code, out.as_str()), (0, "12 entries, 0 corrupt\n"));
-    let index = cache_files(&p, ".json").into_iter().find(|n| n.starts_with("pack-")).unwrap();
+    let (index, text, flipped) = break_a_pack_index(&p);
     let path = p.path("cache").join(&index);
-    let text = fs::read_to_string(&path).unwrap();
-    // One digit of one key changed (the index still parses, but no longer hashes to its name).
-    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let key = doc["entries"][0]["key"].as_str().unwrap().to_string();
-    let flipped = format!("{}{}", if key.starts_with('0') { '1' } else { '0' }, &key[1..]);
-    fs::write(&path, text.replace(&key, &flipped)).unwrap();
     let (code, out, err) = p.cli_within(&["cache", "verify"], LIMIT);
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains(&format!("corrupt {}", index.trim_end_matches(".json"))), "{out}");
@@ -78,13 +91,85 @@ fn cache_verify_counts_the_entries_of_a_pack_whose_index_is_broken() {
     if repaired {
         assert_eq!(out.lines().last(), Some("removed 0 entries"), "{out}");
     } else {
-        let removed = format!("removed {}", index.trim_end_matches(".json"));
+        let removed = format!(
+            "removed {}: its index is broken; its entries cannot be listed",
+            index.trim_end_matches(".json")
+        );
         assert_eq!(out.lines().next(), Some(&*removed), "{out}");
+        assert_eq!(
+            out.lines().last(),
+            Some("removed 0 entries, and 1 pack whose entries cannot be listed"),
+            "{out}"
+        );
     }
     let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
     assert_eq!((code, out.as_str()), (0, "12 entries, 0 corrupt\n"));
     let (_, out, _) = p.cli_within(&["run"], LIMIT);
     assert!(out.ends_with("computed 0, reused 12\n"), "{out}");
+}
+
+#[test]
+fn gc_counts_every_entry_a_broken_pack_held() {
+    // A pack's index whose key no longer hashes to its name: its 12 entries are corrupt, and
+    // gc removes the pack whole. It said "removed 1 entries" (the pack), not the 12.
+    let p = Project::with(&[("points.yaml", &support::points(2100))]);
+    p.run_ok();
+    let (index, _, _) = break_a_pack_index(&p);
+    std::thread::sleep(Duration::from_millis(1100));
+    let (code, out, err) = p.cli_within(&["cache", "gc"], LIMIT);
+    assert_eq!(code, 0, "{out}{err}");
+    let pack = index.trim_end_matches(".json");
+    assert!(out.contains(&format!("removed {pack}: its index is broken; it named 12 entries\n")), "{out}");
+    assert_eq!(out.lines().last(), Some("removed 12 entries"), "{out}");
+    let (code, out, _) = p.cli_within(&["cache", "verify"], LIMIT);
+    assert_eq!((code, out.as_str()), (0, "0 entries, 0 corrupt\n"));
+}
+
+#[test]
+fn results_all_of_a_study_that_is_not_an_optimisation_says_what_all_is_for() {
+    let p = Project::with(&[("car.yaml", support::CAR)]);
+    p.run_ok();
+    let (code, out, err) = p.cli_within(&["results", "car", "--all"], LIMIT);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains(
+            "--all: study `car` is a quarter-car study; only an optimisation keeps every evaluation"
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn the_crest_factor_of_a_signal_that_never_moves_is_missing_not_zero() {
+    // Measured over the second before the tyre reaches the bump: the body does not move.
+    let road = "{ speed: 10, bump: { height: 0.05, length: 2, start: 2 } }";
+    let p = Project::with(&[(
+        "still.yaml",
+        &format!(
+            "name: still\nstudy: quarter-car\nvehicle: table3\nroad: {road}\nduration: 3\nsample_rate: 200\n\
+             metrics: {{ window: [0, 1] }}\nconfigurations:\n  Without inerter: {{ inerter: none }}\n"
+        ),
+    )]);
+    let (code, out, err) =
+        p.oneshot_within(&["simulate", "--road", road, "--duration", "3", "--window", "0:1"], LIMIT);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let body = &json["metrics"]["body_acceleration"];
+    assert_eq!(body["weighted_rms"].as_f64(), Some(0.0), "{out}");
+    assert!(body["crest_factor"].is_null(), "{out}");
+    p.run_ok();
+    let (code, out, err) = p.cli_within(&["results", "still", "--format", "json"], LIMIT);
+    assert_eq!(code, 0, "{err}");
+    let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(rows[0]["body_acceleration.crest_factor"].is_null(), "{out}");
+    assert_eq!(rows[0]["body_acceleration.vdv"].as_f64(), Some(0.0), "{out}");
+    let report = fs::read_to_string(p.path("reports").join("still.md")).unwrap();
+    assert!(report.contains("so its peak over its RMS is not defined"), "{report}");
+    // And with a window over the bump, a number (at least 1) again.
+    let (_, out, _) =
+        p.oneshot_within(&["simulate", "--road", road, "--duration", "3", "--window", "1:3"], LIMIT);
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(json["metrics"]["body_acceleration"]["crest_factor"].as_f64().unwrap() >= 1.0, "{out}");
 }
 
 /// A loose (series) entry of `support::CAR` by its label.
