@@ -16,6 +16,7 @@ pub mod cache;
 pub mod cli;
 pub mod freshness;
 pub mod grid;
+pub mod identify;
 pub mod inputs;
 pub mod lock;
 pub mod model;

@@ -27,6 +27,7 @@ mod harden5_low;
 mod harden5_numbers;
 mod harden_faults;
 mod harden_specs;
+mod identification;
 mod inerter_models;
 mod keys;
 mod networks;
