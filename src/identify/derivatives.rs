@@ -43,12 +43,20 @@ pub fn velocity_and_acceleration(x: &[f64], h: f64, m: Option<usize>) -> (Vec<f6
     };
     let n = x.len();
     let (mut v, mut a) = (vec![0.0; n], vec![0.0; n]);
+    // At a window's centre (u = 0) the derivatives are c1 and 2 c2: two rows of the
+    // pseudo-inverse, applied as a convolution.
+    let (first, second) = (pseudo.row(1) / scale, pseudo.row(2) * (2.0 / (scale * scale)));
     for i in 0..n {
         // The window's first sample: centred, or held at either end.
         let start = i.saturating_sub(m).min(n - window);
-        let c = &pseudo * DVector::from_column_slice(&x[start..start + window]);
-        let u = (i as f64 - (start + m) as f64) / m as f64;
-        (v[i], a[i]) = at(&c, u);
+        let samples = &x[start..start + window];
+        if start + m == i {
+            v[i] = first.iter().zip(samples).map(|(w, x)| w * x).sum();
+            a[i] = second.iter().zip(samples).map(|(w, x)| w * x).sum();
+        } else {
+            let c = &pseudo * DVector::from_column_slice(samples);
+            (v[i], a[i]) = at(&c, (i as f64 - (start + m) as f64) / m as f64);
+        }
     }
     (v, a)
 }
