@@ -217,7 +217,7 @@ impl<'a> Input<'a> {
     /// The Taylor coefficients in s = (t' - t) / h of `piece`'s formula at `t` (continued past
     /// its end where a break needs it), into `q` (degree q.len() - 1); returns how many lead
     /// (the rest are zero).
-    fn taylor(&self, piece: Piece, t: f64, h: f64, q: &mut [f64]) -> usize {
+    fn taylor(&self, piece: Piece, t: f64, h: f64, q: &mut [f64], segments: &mut Segments) -> usize {
         q.fill(0.0);
         match *self {
             Input::Level(height) => {
@@ -260,18 +260,15 @@ impl<'a> Input<'a> {
             Input::Spline { table, dt, fade_in } => {
                 // The segment's polynomial in u = t / dt - i, shifted to u0 (repeated synthetic
                 // division) and scaled to s (u = u0 + s h / dt).
-                let mut b = table.quintic_segment(piece.index);
+                let mut b = segments.coefficients(table, piece.index);
                 let u0 = t / dt - piece.index as f64;
                 for i in 0..5 {
                     for j in (i..5).rev() {
                         b[j] += u0 * b[j + 1];
                     }
                 }
-                let ratio = h / dt;
-                let mut scale = 1.0;
-                for v in &mut b {
+                for (v, scale) in b.iter_mut().zip(segments.scale(h / dt)) {
                     *v *= scale;
-                    scale *= ratio;
                 }
                 if piece.fade {
                     // (1 - cos(pi t / fade_in)) / 2 times the spline, truncated at q's degree.
@@ -296,20 +293,86 @@ impl<'a> Input<'a> {
 
     /// The jump d of the Taylor coefficients (in s from the break, per step of `h`) where the
     /// road passes from `left` to `right` at `t`.
-    fn jump(&self, left: Piece, right: Piece, t: f64, h: f64, d: &mut [f64], scratch: &mut [f64]) {
+    #[allow(clippy::too_many_arguments)] // the step's scratch space, passed to stay off the heap
+    fn jump(
+        &self,
+        left: Piece,
+        right: Piece,
+        t: f64,
+        h: f64,
+        d: &mut [f64],
+        scratch: &mut [f64],
+        segments: &mut Segments,
+    ) {
         if let Input::Spline { table, dt, .. } = *self {
             if !left.fade && !right.fade && right.index == left.index + 1 {
                 // The spline is C^4: adjacent segments differ by a multiple of (t - knot)^5 alone.
                 d.fill(0.0);
-                let a5 = |i| table.quintic_segment(i)[5];
-                d[5] = (a5(right.index) - a5(left.index)) * (h / dt).powi(5);
+                let a5 = segments.coefficients(table, right.index)[5]
+                    - segments.coefficients(table, left.index)[5];
+                d[5] = a5 * segments.fifth_power(h / dt);
                 return;
             }
         }
-        self.taylor(right, t, h, d);
-        self.taylor(left, t, h, scratch);
+        self.taylor(right, t, h, d, segments);
+        self.taylor(left, t, h, scratch, segments);
         for (di, si) in d.iter_mut().zip(scratch.iter()) {
             *di -= si;
+        }
+    }
+}
+
+/// The spline's segments as a run reads them: each knot interval's power coefficients
+/// ([`Table::quintic_segment`]) computed once, though a step's Taylor terms and the jump at the
+/// knot it crosses both ask for them (the last two held: the step's and the next), and the
+/// powers (h / dt)^j that scale u to s, the same for every step.
+struct Segments {
+    held: [(usize, [f64; 6]); 2],
+    /// The ratio the powers are of, (h / dt)^j, j = 0..=5, by repeated multiplication (as the
+    /// Taylor terms scale), and (h / dt)^5 by `powi` (as the jump scales).
+    ratio: f64,
+    powers: [f64; 6],
+    fifth: f64,
+}
+
+impl Segments {
+    fn new() -> Segments {
+        Segments { held: [(usize::MAX, [0.0; 6]); 2], ratio: f64::NAN, powers: [0.0; 6], fifth: 0.0 }
+    }
+
+    #[inline]
+    fn coefficients(&mut self, table: &Table, index: usize) -> [f64; 6] {
+        if let Some((_, a)) = self.held.iter().find(|(i, _)| *i == index) {
+            return *a;
+        }
+        let a = table.quintic_segment(index);
+        self.held = [self.held[1], (index, a)];
+        a
+    }
+
+    /// 1, r, r^2, ..., r^5 for r = h / dt.
+    #[inline]
+    fn scale(&mut self, ratio: f64) -> [f64; 6] {
+        self.set_ratio(ratio);
+        self.powers
+    }
+
+    /// r^5 for r = h / dt.
+    #[inline]
+    fn fifth_power(&mut self, ratio: f64) -> f64 {
+        self.set_ratio(ratio);
+        self.fifth
+    }
+
+    fn set_ratio(&mut self, ratio: f64) {
+        if ratio.to_bits() != self.ratio.to_bits() {
+            let mut power = 1.0;
+            for p in &mut self.powers {
+                *p = power;
+                power *= ratio;
+            }
+            self.fifth = ratio.powi(5);
+            self.ratio = ratio;
         }
     }
 }
@@ -326,7 +389,8 @@ pub struct Discretisation<'a, const N: usize> {
     /// Steps per sample interval.
     substeps: usize,
     h: f64,
-    phi: [[f64; N]; N],
+    /// Phi = e^{A h} by columns: `phi_columns[j][i]` is Phi_ij.
+    phi_columns: [[f64; N]; N],
     /// Gamma_j, j = 0..=D.
     gamma: Vec<[f64; N]>,
     /// The terms (A h)^m B h p! / (m+p+1)! of G_p, for each p = 0..=D.
@@ -376,7 +440,7 @@ impl<'a, const N: usize> Discretisation<'a, N> {
         if e.iter().any(|v| !v.is_finite()) {
             return None;
         }
-        let phi = std::array::from_fn(|i| std::array::from_fn(|j| e[(i, j)]));
+        let phi_columns = std::array::from_fn(|j| std::array::from_fn(|i| e[(i, j)]));
         let mut factorial = 1.0;
         let gamma: Vec<[f64; N]> = (0..=degree)
             .map(|k| {
@@ -418,7 +482,7 @@ impl<'a, const N: usize> Discretisation<'a, N> {
             }
             jumps.push(terms);
         }
-        Some(Discretisation { input, substeps, h, phi, gamma, jumps })
+        Some(Discretisation { input, substeps, h, phi_columns, gamma, jumps })
     }
 
     /// Steps per sample interval (1 unless the car or the road needs more).
@@ -462,6 +526,7 @@ impl<'a, const N: usize> Discretisation<'a, N> {
         let mut scratch_store = [0.0; MAX_DEGREE + 1];
         let (q, d, scratch) =
             (&mut q_store[..=degree], &mut d_store[..=degree], &mut scratch_store[..=degree]);
+        let mut segments = Segments::new();
         let mut y = y0;
         sample(times.at(0), &y);
         for n in 1..times.len() {
@@ -470,21 +535,26 @@ impl<'a, const N: usize> Discretisation<'a, N> {
                 let t = t_prev + k as f64 * self.h;
                 let t_end = if k + 1 == self.substeps { times.at(n) } else { t + self.h };
                 let piece = self.input.piece(t);
-                let terms = self.input.taylor(piece, t, self.h, q);
+                let terms = self.input.taylor(piece, t, self.h, q, &mut segments);
+                // Phi x + sum_j Gamma_j q_j, column by column so that the N rows run in vector
+                // lanes; each row sums its terms in the order j = 0, 1, ... as a dot product would.
                 let mut next = [0.0; N];
-                for i in 0..N {
-                    let mut s = self.phi[i].iter().zip(&y).fold(0.0, |s, (p, yj)| s + p * yj);
-                    for (g, qk) in self.gamma[..terms].iter().zip(q.iter()) {
-                        s += g[i] * qk;
+                for (column, yj) in self.phi_columns.iter().zip(&y) {
+                    for (s, p) in next.iter_mut().zip(column) {
+                        *s += p * yj;
                     }
-                    next[i] = s;
+                }
+                for (g, qk) in self.gamma[..terms].iter().zip(q.iter()) {
+                    for (s, gi) in next.iter_mut().zip(g) {
+                        *s += gi * qk;
+                    }
                 }
                 let mut left = piece;
                 while let Some((at, right)) = self.input.next_break(left) {
                     if at >= t_end {
                         break;
                     }
-                    self.input.jump(left, right, at, self.h, d, scratch);
+                    self.input.jump(left, right, at, self.h, d, scratch, &mut segments);
                     self.jump_response(d, (t_end - at) / self.h, &mut next);
                     left = right;
                 }

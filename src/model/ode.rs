@@ -531,29 +531,43 @@ fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
 
 /// The dense-output polynomial of one accepted step, in Hairer's nested form
 /// y0 + x (f_0 + (1 - x) (f_1 + x (f_2 + (1 - x) (...)))), x = (t - t0) / h: DOPRI5's `contd5`
-/// (4 terms) and DOP853's `contd8` (7 terms).
+/// (T = 4 terms) and DOP853's `contd8` (T = 7). The number of terms is a constant of the type
+/// so that [`Dense::at`], called at every sample, is unrolled and runs across the N states in
+/// vector lanes (the same operations in the same order as a loop over a runtime count, so the
+/// same bits: tests/suite/speed_paths.rs).
 #[derive(Clone, Copy)]
-struct Dense<const N: usize> {
+struct Dense<const N: usize, const T: usize> {
     t0: f64,
     h: f64,
     y0: [f64; N],
-    f: [[f64; N]; 7],
-    terms: usize,
+    f: [[f64; N]; T],
 }
 
-impl<const N: usize> Dense<N> {
+impl<const N: usize, const T: usize> Dense<N, T> {
+    #[inline]
     fn at(&self, t: f64) -> [f64; N] {
         let x = (t - self.t0) / self.h;
         let x1 = 1.0 - x;
-        let mut y = [0.0; N];
-        for (i, yi) in y.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for k in (0..self.terms).rev() {
-                acc = (acc + self.f[k][i]) * if k % 2 == 0 { x } else { x1 };
+        let mut acc = [0.0; N];
+        for k in (0..T).rev() {
+            let factor = if k % 2 == 0 { x } else { x1 };
+            for (a, fk) in acc.iter_mut().zip(&self.f[k]) {
+                *a = (*a + fk) * factor;
             }
-            *yi = self.y0[i] + acc;
         }
-        y
+        std::array::from_fn(|i| self.y0[i] + acc[i])
+    }
+}
+
+/// A pair's dense output, as the integration loop reads it.
+trait Interpolant<const N: usize>: Copy {
+    fn at(&self, t: f64) -> [f64; N];
+}
+
+impl<const N: usize, const T: usize> Interpolant<N> for Dense<N, T> {
+    #[inline]
+    fn at(&self, t: f64) -> [f64; N] {
+        Dense::at(self, t)
     }
 }
 
@@ -679,6 +693,8 @@ struct Trial<const N: usize, K> {
 trait Pair<const N: usize> {
     /// The stages a step keeps for its dense output.
     type Stages;
+    /// Its dense output.
+    type Dense: Interpolant<N>;
     /// The order that sets the step-size exponent -1/ORDER (Hairer: 5 for DOPRI5, 8 for DOP853).
     const ORDER: f64;
     /// The PI controller's beta (0: a plain controller) and the bounds of h_new / h.
@@ -707,7 +723,7 @@ trait Pair<const N: usize> {
         y: &[f64; N],
         trial: &Trial<N, Self::Stages>,
         mode: S::Mode,
-    ) -> (Dense<N>, usize);
+    ) -> (Self::Dense, usize);
 }
 
 /// Hairer's scaled RMS norm of `err` (sc_i = atol + rtol max(|y_i|, |y_new_i|)), squared.
@@ -807,8 +823,8 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
         let y_new = trial.y_new;
         // Accepted. The dense output is built only when a sample or a switch needs it (DOP853
         // pays three evaluations for it).
-        let mut dense: Option<Dense<N>> = None;
-        let dense_at = |dense: &mut Option<Dense<N>>, stats: &mut SolverStats, at: f64| {
+        let mut dense: Option<P::Dense> = None;
+        let dense_at = |dense: &mut Option<P::Dense>, stats: &mut SolverStats, at: f64| {
             dense
                 .get_or_insert_with(|| {
                     let (d, evaluations) = P::dense(system, t, h, &y, &trial, mode);
@@ -922,6 +938,7 @@ struct Dopri5;
 
 impl<const N: usize> Pair<N> for Dopri5 {
     type Stages = [[f64; N]; 6];
+    type Dense = Dense<N, 4>;
     const ORDER: f64 = 5.0;
     const BETA: f64 = 0.04;
     const MIN_FACTOR: f64 = 0.2;
@@ -968,10 +985,10 @@ impl<const N: usize> Pair<N> for Dopri5 {
         y: &[f64; N],
         trial: &Trial<N, Self::Stages>,
         _mode: S::Mode,
-    ) -> (Dense<N>, usize) {
+    ) -> (Dense<N, 4>, usize) {
         let [k1, _k2, k3, k4, k5, k6] = &trial.stages;
         let (y_new, k7) = (&trial.y_new, &trial.f_new);
-        let mut f = [[0.0; N]; 7];
+        let mut f = [[0.0; N]; 4];
         for i in 0..N {
             let dy = y_new[i] - y[i];
             let bspl = h * k1[i] - dy;
@@ -980,7 +997,7 @@ impl<const N: usize> Pair<N> for Dopri5 {
             f[2][i] = dy - h * k7[i] - bspl;
             f[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
-        (Dense { t0: t, h, y0: *y, f, terms: 4 }, 0)
+        (Dense { t0: t, h, y0: *y, f }, 0)
     }
 }
 
@@ -1006,6 +1023,7 @@ fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [
 impl<const N: usize> Pair<N> for Dop853 {
     /// The 12 stages and the derivative at the new point (Hairer's k1..k12 and k4 reused).
     type Stages = [[f64; N]; 13];
+    type Dense = Dense<N, 7>;
     const ORDER: f64 = 8.0;
     const BETA: f64 = 0.0;
     const MIN_FACTOR: f64 = 0.333;
@@ -1056,7 +1074,7 @@ impl<const N: usize> Pair<N> for Dop853 {
         y: &[f64; N],
         trial: &Trial<N, Self::Stages>,
         mode: S::Mode,
-    ) -> (Dense<N>, usize) {
+    ) -> (Dense<N, 7>, usize) {
         let mut k = [[0.0; N]; 16];
         k[..13].copy_from_slice(&trial.stages);
         for s in 13..16 {
@@ -1077,7 +1095,7 @@ impl<const N: usize> Pair<N> for Dop853 {
                 f[3 + r][i] = h * s;
             }
         }
-        (Dense { t0: t, h, y0: *y, f, terms: 7 }, 3)
+        (Dense { t0: t, h, y0: *y, f }, 3)
     }
 }
 
@@ -1118,9 +1136,9 @@ fn initial_step<const N: usize, S: HybridSystem<N>>(
 }
 
 /// Finds the switching time on the dense output by the Illinois variant of regula falsi.
-fn locate_switch<const N: usize, S: HybridSystem<N>>(
+fn locate_switch<const N: usize, S: HybridSystem<N>, D: Interpolant<N>>(
     system: &S,
-    dense: &Dense<N>,
+    dense: &D,
     mode: S::Mode,
     mut a: f64,
     mut b: f64,

@@ -405,6 +405,7 @@ enum Across {
 /// mass (minus it on the unsprung one) plus an inertance b on their relative acceleration, the
 /// tyre pushing the unsprung mass with `tire`. The mass matrix [[m_s + b, -b], [-b, m_u + b]]
 /// has determinant m_s m_u + b (m_s + m_u).
+#[inline]
 pub(crate) fn two_masses(vehicle: &Vehicle, b: f64, suspension: f64, tire: f64) -> (f64, f64) {
     let det = vehicle.sprung_mass * vehicle.unsprung_mass + b * (vehicle.sprung_mass + vehicle.unsprung_mass);
     let body = (vehicle.unsprung_mass * suspension + b * tire) / det;
@@ -547,13 +548,15 @@ pub enum Solver {
 /// [`simulate`] with the solver chosen.
 pub fn simulate_with(sim: &Simulation, solver: Solver) -> Result<Response, SimulationError> {
     let mut out = Response::default();
-    let outcome = simulate_chunks_with(sim, solver, &mut |chunk: &Samples| {
-        for (column, values) in out.samples.columns_mut().into_iter().zip(chunk.columns()) {
-            // Sized once, at the first chunk (after the inputs were checked).
-            if column.capacity() == 0 {
-                column.reserve_exact(sim.sample_count());
+    // The whole run is one chunk, recorded straight into the columns returned (no copy).
+    let rows = sim.sample_count();
+    let outcome = simulate_in_chunks(sim, solver, rows, &mut |chunk: &mut Samples| {
+        if out.samples.is_empty() {
+            std::mem::swap(&mut out.samples, chunk);
+        } else {
+            for (column, values) in out.samples.columns_mut().into_iter().zip(chunk.columns()) {
+                column.extend_from_slice(values);
             }
-            column.extend_from_slice(values);
         }
         Ok(())
     })?;
@@ -577,6 +580,17 @@ pub fn simulate_chunks_with(
     sim: &Simulation,
     solver: Solver,
     sink: &mut dyn FnMut(&Samples) -> Result<(), String>,
+) -> Result<Outcome, SimulationError> {
+    simulate_in_chunks(sim, solver, CHUNK_ROWS, &mut |chunk: &mut Samples| sink(chunk))
+}
+
+/// [`simulate_chunks_with`] in chunks of `rows`, the sink free to take a chunk's columns
+/// (the recorder clears what it is handed back and fills it again).
+fn simulate_in_chunks(
+    sim: &Simulation,
+    solver: Solver,
+    rows: usize,
+    sink: &mut dyn FnMut(&mut Samples) -> Result<(), String>,
 ) -> Result<Outcome, SimulationError> {
     SIMULATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     sim.vehicle.check().map_err(SimulationError::Invalid)?;
@@ -612,7 +626,7 @@ pub fn simulate_chunks_with(
         };
         let car = car(track)?;
         let exact = system.as_ref().and_then(|s| Discretisation::new(s, car.road(), times.rate));
-        return record(&car, exact, solver, times, &sim.tolerances, warnings, sink);
+        return record(&car, exact, solver, times, &sim.tolerances, warnings, rows, sink);
     }
     match sim.inerter {
         Inerter::Variable(v) if v.model.slider_states() > 0 => record(
@@ -622,6 +636,7 @@ pub fn simulate_chunks_with(
             times,
             &sim.tolerances,
             warnings,
+            rows,
             sink,
         ),
         _ => {
@@ -629,7 +644,7 @@ pub fn simulate_chunks_with(
             let system = exact.then(|| LinearSystem::probe(&car(Track::Level(0.0)), &car(Track::Level(1.0))));
             let car = car(track);
             let exact = system.as_ref().and_then(|s| Discretisation::new(s, &car.road, times.rate));
-            record(&car, exact, solver, times, &sim.tolerances, warnings, sink)
+            record(&car, exact, solver, times, &sim.tolerances, warnings, rows, sink)
         }
     }
 }
@@ -663,7 +678,7 @@ impl<const N: usize> Signals<N> for QuarterCar<N> {
     }
 }
 
-/// Integrates `car` from rest, handing its signals at each sample time to `sink` a chunk at a
+/// Integrates `car` from rest, handing its signals at each sample time to `sink` `rows` at a
 /// time. After a sink error the solver runs on to its end (the sample callback cannot stop it)
 /// but nothing more is handed over.
 #[allow(clippy::too_many_arguments)] // one call per state size, each with its car
@@ -674,9 +689,10 @@ fn record<const N: usize, S: Signals<N>>(
     times: ode::Uniform,
     tolerances: &Tolerances,
     warnings: Vec<GeometryWarning>,
-    sink: &mut dyn FnMut(&Samples) -> Result<(), String>,
+    rows: usize,
+    sink: &mut dyn FnMut(&mut Samples) -> Result<(), String>,
 ) -> Result<Outcome, SimulationError> {
-    let mut chunk = Samples::with_capacity(times.count.min(CHUNK_ROWS));
+    let mut chunk = Samples::with_capacity(times.count.min(rows));
     let mut failed: Option<String> = None;
     let mut on_sample = |t: f64, y: &[f64; N], mode: SliderMode| {
         if failed.is_some() {
@@ -689,8 +705,8 @@ fn record<const N: usize, S: Signals<N>>(
         chunk.suspension_travel.push(travel);
         chunk.inertance.push(b);
         chunk.flywheel_speed.push(omega);
-        if chunk.len() == CHUNK_ROWS {
-            failed = sink(&chunk).err();
+        if chunk.len() == rows {
+            failed = sink(&mut chunk).err();
             chunk.clear();
         }
     };
@@ -705,7 +721,7 @@ fn record<const N: usize, S: Signals<N>>(
         }
     };
     if failed.is_none() && !chunk.is_empty() {
-        failed = sink(&chunk).err();
+        failed = sink(&mut chunk).err();
     }
     match failed {
         Some(why) => Err(SimulationError::Output(why)),

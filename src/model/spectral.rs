@@ -149,18 +149,23 @@ pub fn fft(data: &mut [Complex], inverse: bool) {
         }
     }
     let sign = if inverse { 1.0 } else { -1.0 };
+    // Twiddles from the angle directly (not by repeated multiplication), so rounding does not
+    // accumulate over long transforms; computed once for the last stage, whose k-th is the
+    // (k n / len)-th of any stage's: the angle 2 pi k / len is 2 pi (k n / len) / n to the
+    // bit (the scalings by n / len are powers of two), so the table costs n / 2 sin-cos pairs
+    // where one per stage cost n - 1.
+    let twiddles: Vec<Complex> = (0..n / 2)
+        .map(|k| Complex::from_polar(1.0, sign * 2.0 * std::f64::consts::PI * k as f64 / n as f64))
+        .collect();
     let mut len = 2;
     while len <= n {
-        // Twiddles from the angle directly (not by repeated multiplication), so rounding does
-        // not accumulate over long transforms.
         let half = len / 2;
-        let twiddles: Vec<Complex> = (0..half)
-            .map(|k| Complex::from_polar(1.0, sign * 2.0 * std::f64::consts::PI * k as f64 / len as f64))
-            .collect();
+        let stride = n / len;
         for start in (0..n).step_by(len) {
-            for (k, w) in twiddles.iter().enumerate() {
+            for k in 0..half {
+                let w = twiddles[k * stride];
                 let a = data[start + k];
-                let b = data[start + k + half] * *w;
+                let b = data[start + k + half] * w;
                 data[start + k] = a + b;
                 data[start + k + half] = a - b;
             }

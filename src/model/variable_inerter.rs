@@ -181,16 +181,19 @@ impl FlywheelInerter {
         }
     }
 
+    #[inline]
     pub fn model(&self) -> VariableModel {
         self.model
     }
 
     /// omega = (2 pi / p) |v| for a relative velocity v across the ball-screw.
+    #[inline]
     pub fn speed(&self, relative_velocity: f64) -> f64 {
         self.screw * relative_velocity.abs()
     }
 
     /// Quasi-static b at flywheel speed `omega` in `mode`.
+    #[inline]
     pub fn inertance(&self, omega: f64, mode: SliderMode) -> f64 {
         match mode {
             SliderMode::AtStop => self.max_inertance,
@@ -202,6 +205,7 @@ impl FlywheelInerter {
     }
 
     /// Where `Free` stops following Eq 7 past the stop (far beyond any located switch).
+    #[inline]
     fn cap(&self) -> f64 {
         4.0 * self.travel
     }
@@ -224,6 +228,7 @@ impl FlywheelInerter {
     }
 
     /// b = (2 pi / p)^2 J(e) with the sliders at `e` (Eqs 2, 3, 6).
+    #[inline]
     fn inertance_at_position(&self, e: f64) -> f64 {
         self.constants.inertance_at_position(e)
     }
@@ -231,6 +236,7 @@ impl FlywheelInerter {
     /// The force across the inerter as (coefficient of the relative acceleration, the rest):
     /// F = coefficient dv/dt + rest. The coefficient is the inerter's entry in the mass matrix.
     /// `slider` is [e, e'] (zeros in the models without slider states).
+    #[inline]
     pub fn force_terms(&self, relative_velocity: f64, slider: [f64; 2], mode: SliderMode) -> (f64, f64) {
         let omega = self.speed(relative_velocity);
         match self.model {
@@ -253,6 +259,7 @@ impl FlywheelInerter {
 
     /// (2 pi / p)^2 J at the state: the flywheel's inertance, in every model what a response
     /// records as b(t) (in the momentum model the force's coefficient is larger).
+    #[inline]
     pub fn inertance_of(&self, relative_velocity: f64, slider: [f64; 2], mode: SliderMode) -> f64 {
         match self.model {
             VariableModel::SliderDynamics => self.inertance_at_position(slider[0]),
@@ -262,6 +269,7 @@ impl FlywheelInerter {
 
     /// The mode of a state: at the stop from the stop speed on (quasi-static), or when the
     /// slider is on its stop and pressed against it (slider dynamics).
+    #[inline]
     pub fn mode(&self, relative_velocity: f64, slider: [f64; 2]) -> SliderMode {
         let pressed = self.speed(relative_velocity) >= self.stop_speed;
         let on_stop = self.model != VariableModel::SliderDynamics || slider[0] >= self.travel;
@@ -274,6 +282,7 @@ impl FlywheelInerter {
 
     /// Changes sign where the state leaves `mode`: a free slider reaching either end of its
     /// slot, or the speed crossing the stop speed.
+    #[inline]
     pub fn switching(&self, relative_velocity: f64, slider: [f64; 2], mode: SliderMode) -> f64 {
         match (self.model, mode) {
             (VariableModel::SliderDynamics, SliderMode::Free) => slider[0] * (self.travel - slider[0]),
@@ -282,6 +291,7 @@ impl FlywheelInerter {
     }
 
     /// d[e, e']/dt: the slider's equation of motion while free, at rest on the stop.
+    #[inline]
     pub fn slider_rates(&self, relative_velocity: f64, slider: [f64; 2], mode: SliderMode) -> [f64; 2] {
         if self.model != VariableModel::SliderDynamics || mode == SliderMode::AtStop {
             return [0.0, 0.0];

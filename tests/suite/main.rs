@@ -49,5 +49,6 @@ mod roads_spec;
 mod sensitivity;
 mod shard;
 mod slider_stop;
+mod speed_paths;
 mod studies;
 mod support;
