@@ -517,16 +517,17 @@ const DOP853_D: [[f64; 16]; 4] = [
 /// `TooManySteps` rather than run away.
 pub const MAX_STEPS: usize = 10_000_000;
 
+/// y + h sum_j c_j k_j. The sum runs over the terms in order for each state, the states in
+/// vector lanes (term by term over all N), which is the same sum per state as state by state.
+#[inline]
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    let mut out = *y;
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut s = 0.0;
-        for (c, k) in terms {
-            s += c * k[i];
+    let mut s = [0.0; N];
+    for (c, k) in terms {
+        for (si, ki) in s.iter_mut().zip(k.iter()) {
+            *si += c * ki;
         }
-        *o += h * s;
     }
-    out
+    std::array::from_fn(|i| y[i] + h * s[i])
 }
 
 /// The dense-output polynomial of one accepted step, in Hairer's nested form
@@ -1007,17 +1008,29 @@ impl<const N: usize> Pair<N> for Dopri5 {
 /// `dop853_coefficients.py`), rounded to f64.
 struct Dop853;
 
-/// y + h sum_j a_j k_j over the first `stages` of `k`.
-fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [f64; N] {
-    let mut out = *y;
-    for i in 0..N {
-        let mut s = 0.0;
-        for (aj, kj) in a.iter().zip(k) {
-            s += aj * kj[i];
+/// sum_j a_j k_j over the stages of `k` that `a` reaches, the states in vector lanes (as in
+/// [`axpy`]). A zero a_j is passed over: adding its term (+-0) leaves every finite sum as it
+/// was, a sum that starts at +0 never being -0, so the sums are the same to the bit; the
+/// tableau is a third zeros.
+#[inline]
+fn weighted<const N: usize>(a: &[f64], k: &[[f64; N]]) -> [f64; N] {
+    let mut s = [0.0; N];
+    for (aj, kj) in a.iter().zip(k) {
+        if *aj == 0.0 {
+            continue;
         }
-        out[i] += h * s;
+        for (si, ki) in s.iter_mut().zip(kj.iter()) {
+            *si += aj * ki;
+        }
     }
-    out
+    s
+}
+
+/// y + h sum_j a_j k_j over the first `stages` of `k`.
+#[inline]
+fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [f64; N] {
+    let s = weighted(a, k);
+    std::array::from_fn(|i| y[i] + h * s[i])
 }
 
 impl<const N: usize> Pair<N> for Dop853 {
@@ -1052,14 +1065,8 @@ impl<const N: usize> Pair<N> for Dop853 {
         let y_new = combine(y, h, &DOP853_B, &k[..12]);
         k[12] = system.derivative(t + h, &y_new, mode);
         // Hairer's error estimate: the 5th-order estimate, scaled by the 3rd-order one.
-        let mut err5 = [0.0; N];
-        let mut err3 = [0.0; N];
-        for i in 0..N {
-            for (j, kj) in k.iter().enumerate() {
-                err5[i] += DOP853_E5[j] * kj[i];
-                err3[i] += DOP853_E3[j] * kj[i];
-            }
-        }
+        let err5 = weighted(&DOP853_E5, &k);
+        let err3 = weighted(&DOP853_E3, &k);
         let e5 = scaled_sq(tol, y, &y_new, &err5);
         let e3 = scaled_sq(tol, y, &y_new, &err3);
         let error =
@@ -1087,13 +1094,10 @@ impl<const N: usize> Pair<N> for Dop853 {
             f[0][i] = dy;
             f[1][i] = h * k[0][i] - dy;
             f[2][i] = 2.0 * dy - h * (trial.f_new[i] + k[0][i]);
-            for (r, row) in DOP853_D.iter().enumerate() {
-                let mut s = 0.0;
-                for (dj, kj) in row.iter().zip(&k) {
-                    s += dj * kj[i];
-                }
-                f[3 + r][i] = h * s;
-            }
+        }
+        for (r, row) in DOP853_D.iter().enumerate() {
+            let s = weighted(row, &k);
+            f[3 + r] = s.map(|v| h * v);
         }
         (Dense { t0: t, h, y0: *y, f }, 3)
     }

@@ -8,9 +8,19 @@
 //! adaptive pair at rtol 1e-5 ... 1e-11 (where DOP853 starts to pay: `ode::DOP853_BELOW_RTOL`),
 //! and `road_200s` the linear cars by their exact discretisation beside the adaptive solver
 //! (`adaptive_...`), the change measured against the last in the same run.
-//! tests/benches/scipy_baseline.py times the same problems in scipy (README.md here).
+//! tests/benches/scipy_baseline.py times the same problems in scipy (README.md here); the
+//! `cpu` group measures ours in CPU time, as that script measures scipy's, so that the ratio
+//! does not move with the machine's load. The allocator is the one the binary ships
+//! (mimalloc, src/main.rs), so a run's fresh columns cost here what they cost in a `run`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+
+#[path = "cpu_time.rs"]
+mod cpu_time;
+use cpu_time::CpuTime;
+
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::ode::{Method, Tolerances};
 use inerterlab::model::quarter_car::{simulate, simulate_with, Inerter, Simulation, Solver};
@@ -42,8 +52,9 @@ fn method_by_tolerance(c: &mut Criterion) {
     group.finish();
 }
 
-fn iso_road_simulation(c: &mut Criterion) {
-    let iso = Road {
+/// The ISO 8608 class C road at 20 m/s of `road_200s` and `cpu`.
+fn iso_class_c() -> Road {
+    Road {
         speed: Some(20.0),
         profile: Profile::Iso8608(RandomRoad {
             roughness: iso8608::class_roughness('C').unwrap(),
@@ -52,7 +63,11 @@ fn iso_road_simulation(c: &mut Criterion) {
             band: iso8608::DEFAULT_BAND,
             length: None,
         }),
-    };
+    }
+}
+
+fn iso_road_simulation(c: &mut Criterion) {
+    let iso = iso_class_c();
     let mut group = c.benchmark_group("road_200s");
     group.sample_size(10);
     for rtol in [1e-7, 1e-9] {
@@ -92,5 +107,35 @@ fn inertance_sweep(c: &mut Criterion) {
     });
 }
 
+/// In CPU time (the figures of tests/benches/README.md beside scipy's): the variable inerter's
+/// 5 s step at rtol 1e-9 (DOP853, what the pipeline picks) and the 200 s ISO road at rtol 1e-9
+/// for each car (the linear ones by their exact discretisation).
+fn cpu(c: &mut Criterion<CpuTime>) {
+    let mut group = c.benchmark_group("cpu");
+    let mut step = Simulation::paper(Inerter::variable(FlywheelDesign::TABLE4));
+    step.tolerances = Tolerances { rtol: 1e-9, atol: 1e-12, max_step: 0.0 };
+    group.bench_function("variable_step_5s_rtol1e-9", |b| b.iter(|| simulate(black_box(&step)).unwrap()));
+    for (name, inerter) in [
+        ("without_inerter", Inerter::None),
+        ("passive_6kg", Inerter::Passive { inertance: 6.0 }),
+        ("variable_table4", Inerter::variable(FlywheelDesign::TABLE4)),
+    ] {
+        let mut sim = Simulation::paper(inerter);
+        sim.road = iso_class_c();
+        sim.duration = 200.0;
+        sim.tolerances = Tolerances { rtol: 1e-9, atol: 1e-12, max_step: 0.0 };
+        group.sample_size(10);
+        group.bench_function(format!("iso_c_20mps_200s_{name}_rtol1e-9"), |b| {
+            b.iter(|| simulate(black_box(&sim)).unwrap())
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(benches, step_simulation, inertance_sweep, method_by_tolerance, iso_road_simulation);
-criterion_main!(benches);
+criterion_group! {
+    name = cpu_benches;
+    config = Criterion::default().with_measurement(CpuTime);
+    targets = cpu
+}
+criterion_main!(benches, cpu_benches);
