@@ -901,7 +901,9 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
         y = y_new;
         k1 = trial.f_new;
         // PI step-size controller (Hairer & Wanner; DOP853 uses beta = 0, a plain controller).
-        let mut fac = 0.9 * e.max(1e-10).powf(exponent + 0.75 * P::BETA) * err_prev.powf(P::BETA);
+        // x^0 is 1 for every x (IEEE 754 pow), so a plain controller skips that pow.
+        let memory = if P::BETA == 0.0 { 1.0 } else { err_prev.powf(P::BETA) };
+        let mut fac = 0.9 * e.max(1e-10).powf(exponent + 0.75 * P::BETA) * memory;
         fac = fac.clamp(P::MIN_FACTOR, P::MAX_FACTOR);
         if last_rejected {
             fac = fac.min(1.0);
