@@ -513,6 +513,9 @@ const DOP853_D: [[f64; 16]; 4] = [
     ],
 ];
 
+/// Samples of one step evaluated together before they are handed over (see `run`).
+const SAMPLE_BATCH: usize = 16;
+
 /// A run's cap on steps (accepted and rejected): past it the solver stops with
 /// `TooManySteps` rather than run away.
 pub const MAX_STEPS: usize = 10_000_000;
@@ -885,11 +888,24 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
             last_rejected = false;
             continue;
         }
+        // The step's samples a batch at a time: their states first (independent evaluations of
+        // one polynomial), then handed over in order, so that the samples' own evaluations (a
+        // chain of divisions each, independent of one another) follow with nothing between.
+        let mut batch = [(0.0, [0.0; N]); SAMPLE_BATCH];
         while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_new {
-            let ts = sample_times.at(next_sample);
-            let ys = if ts >= t_new { y_new } else { dense_at(&mut dense, &mut stats, ts) };
-            sample(ts, &ys, mode);
-            next_sample += 1;
+            let mut held = 0;
+            while held < SAMPLE_BATCH
+                && next_sample < sample_times.len()
+                && sample_times.at(next_sample) <= t_new
+            {
+                let ts = sample_times.at(next_sample);
+                batch[held] = (ts, if ts >= t_new { y_new } else { dense_at(&mut dense, &mut stats, ts) });
+                held += 1;
+                next_sample += 1;
+            }
+            for (ts, ys) in &batch[..held] {
+                sample(*ts, ys, mode);
+            }
         }
         stats.accepted += 1;
         for v in &y_new {
