@@ -513,47 +513,65 @@ const DOP853_D: [[f64; 16]; 4] = [
     ],
 ];
 
+/// Samples of one step evaluated together before they are handed over (see `run`).
+const SAMPLE_BATCH: usize = 16;
+
 /// A run's cap on steps (accepted and rejected): past it the solver stops with
 /// `TooManySteps` rather than run away.
 pub const MAX_STEPS: usize = 10_000_000;
 
+/// y + h sum_j c_j k_j. The sum runs over the terms in order for each state, the states in
+/// vector lanes (term by term over all N), which is the same sum per state as state by state.
+#[inline]
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    let mut out = *y;
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut s = 0.0;
-        for (c, k) in terms {
-            s += c * k[i];
+    let mut s = [0.0; N];
+    for (c, k) in terms {
+        for (si, ki) in s.iter_mut().zip(k.iter()) {
+            *si += c * ki;
         }
-        *o += h * s;
     }
-    out
+    std::array::from_fn(|i| y[i] + h * s[i])
 }
 
 /// The dense-output polynomial of one accepted step, in Hairer's nested form
 /// y0 + x (f_0 + (1 - x) (f_1 + x (f_2 + (1 - x) (...)))), x = (t - t0) / h: DOPRI5's `contd5`
-/// (4 terms) and DOP853's `contd8` (7 terms).
+/// (T = 4 terms) and DOP853's `contd8` (T = 7). The number of terms is a constant of the type
+/// so that [`Dense::at`], called at every sample, is unrolled and runs across the N states in
+/// vector lanes (the same operations in the same order as a loop over a runtime count, so the
+/// same bits: tests/suite/speed_paths.rs).
 #[derive(Clone, Copy)]
-struct Dense<const N: usize> {
+struct Dense<const N: usize, const T: usize> {
     t0: f64,
     h: f64,
     y0: [f64; N],
-    f: [[f64; N]; 7],
-    terms: usize,
+    f: [[f64; N]; T],
 }
 
-impl<const N: usize> Dense<N> {
+impl<const N: usize, const T: usize> Dense<N, T> {
+    #[inline]
     fn at(&self, t: f64) -> [f64; N] {
         let x = (t - self.t0) / self.h;
         let x1 = 1.0 - x;
-        let mut y = [0.0; N];
-        for (i, yi) in y.iter_mut().enumerate() {
-            let mut acc = 0.0;
-            for k in (0..self.terms).rev() {
-                acc = (acc + self.f[k][i]) * if k % 2 == 0 { x } else { x1 };
+        let mut acc = [0.0; N];
+        for k in (0..T).rev() {
+            let factor = if k % 2 == 0 { x } else { x1 };
+            for (a, fk) in acc.iter_mut().zip(&self.f[k]) {
+                *a = (*a + fk) * factor;
             }
-            *yi = self.y0[i] + acc;
         }
-        y
+        std::array::from_fn(|i| self.y0[i] + acc[i])
+    }
+}
+
+/// A pair's dense output, as the integration loop reads it.
+trait Interpolant<const N: usize>: Copy {
+    fn at(&self, t: f64) -> [f64; N];
+}
+
+impl<const N: usize, const T: usize> Interpolant<N> for Dense<N, T> {
+    #[inline]
+    fn at(&self, t: f64) -> [f64; N] {
+        Dense::at(self, t)
     }
 }
 
@@ -679,6 +697,8 @@ struct Trial<const N: usize, K> {
 trait Pair<const N: usize> {
     /// The stages a step keeps for its dense output.
     type Stages;
+    /// Its dense output.
+    type Dense: Interpolant<N>;
     /// The order that sets the step-size exponent -1/ORDER (Hairer: 5 for DOPRI5, 8 for DOP853).
     const ORDER: f64;
     /// The PI controller's beta (0: a plain controller) and the bounds of h_new / h.
@@ -707,7 +727,7 @@ trait Pair<const N: usize> {
         y: &[f64; N],
         trial: &Trial<N, Self::Stages>,
         mode: S::Mode,
-    ) -> (Dense<N>, usize);
+    ) -> (Self::Dense, usize);
 }
 
 /// Hairer's scaled RMS norm of `err` (sc_i = atol + rtol max(|y_i|, |y_new_i|)), squared.
@@ -807,8 +827,8 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
         let y_new = trial.y_new;
         // Accepted. The dense output is built only when a sample or a switch needs it (DOP853
         // pays three evaluations for it).
-        let mut dense: Option<Dense<N>> = None;
-        let dense_at = |dense: &mut Option<Dense<N>>, stats: &mut SolverStats, at: f64| {
+        let mut dense: Option<P::Dense> = None;
+        let dense_at = |dense: &mut Option<P::Dense>, stats: &mut SolverStats, at: f64| {
             dense
                 .get_or_insert_with(|| {
                     let (d, evaluations) = P::dense(system, t, h, &y, &trial, mode);
@@ -868,11 +888,24 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
             last_rejected = false;
             continue;
         }
+        // The step's samples a batch at a time: their states first (independent evaluations of
+        // one polynomial), then handed over in order, so that the samples' own evaluations (a
+        // chain of divisions each, independent of one another) follow with nothing between.
+        let mut batch = [(0.0, [0.0; N]); SAMPLE_BATCH];
         while next_sample < sample_times.len() && sample_times.at(next_sample) <= t_new {
-            let ts = sample_times.at(next_sample);
-            let ys = if ts >= t_new { y_new } else { dense_at(&mut dense, &mut stats, ts) };
-            sample(ts, &ys, mode);
-            next_sample += 1;
+            let mut held = 0;
+            while held < SAMPLE_BATCH
+                && next_sample < sample_times.len()
+                && sample_times.at(next_sample) <= t_new
+            {
+                let ts = sample_times.at(next_sample);
+                batch[held] = (ts, if ts >= t_new { y_new } else { dense_at(&mut dense, &mut stats, ts) });
+                held += 1;
+                next_sample += 1;
+            }
+            for (ts, ys) in &batch[..held] {
+                sample(*ts, ys, mode);
+            }
         }
         stats.accepted += 1;
         for v in &y_new {
@@ -884,7 +917,9 @@ fn run<const N: usize, S: HybridSystem<N>, T: SampleTimes + ?Sized, P: Pair<N>>(
         y = y_new;
         k1 = trial.f_new;
         // PI step-size controller (Hairer & Wanner; DOP853 uses beta = 0, a plain controller).
-        let mut fac = 0.9 * e.max(1e-10).powf(exponent + 0.75 * P::BETA) * err_prev.powf(P::BETA);
+        // x^0 is 1 for every x (IEEE 754 pow), so a plain controller skips that pow.
+        let memory = if P::BETA == 0.0 { 1.0 } else { err_prev.powf(P::BETA) };
+        let mut fac = 0.9 * e.max(1e-10).powf(exponent + 0.75 * P::BETA) * memory;
         fac = fac.clamp(P::MIN_FACTOR, P::MAX_FACTOR);
         if last_rejected {
             fac = fac.min(1.0);
@@ -922,6 +957,7 @@ struct Dopri5;
 
 impl<const N: usize> Pair<N> for Dopri5 {
     type Stages = [[f64; N]; 6];
+    type Dense = Dense<N, 4>;
     const ORDER: f64 = 5.0;
     const BETA: f64 = 0.04;
     const MIN_FACTOR: f64 = 0.2;
@@ -968,10 +1004,10 @@ impl<const N: usize> Pair<N> for Dopri5 {
         y: &[f64; N],
         trial: &Trial<N, Self::Stages>,
         _mode: S::Mode,
-    ) -> (Dense<N>, usize) {
+    ) -> (Dense<N, 4>, usize) {
         let [k1, _k2, k3, k4, k5, k6] = &trial.stages;
         let (y_new, k7) = (&trial.y_new, &trial.f_new);
-        let mut f = [[0.0; N]; 7];
+        let mut f = [[0.0; N]; 4];
         for i in 0..N {
             let dy = y_new[i] - y[i];
             let bspl = h * k1[i] - dy;
@@ -980,7 +1016,7 @@ impl<const N: usize> Pair<N> for Dopri5 {
             f[2][i] = dy - h * k7[i] - bspl;
             f[3][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
         }
-        (Dense { t0: t, h, y0: *y, f, terms: 4 }, 0)
+        (Dense { t0: t, h, y0: *y, f }, 0)
     }
 }
 
@@ -990,22 +1026,35 @@ impl<const N: usize> Pair<N> for Dopri5 {
 /// `dop853_coefficients.py`), rounded to f64.
 struct Dop853;
 
-/// y + h sum_j a_j k_j over the first `stages` of `k`.
-fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [f64; N] {
-    let mut out = *y;
-    for i in 0..N {
-        let mut s = 0.0;
-        for (aj, kj) in a.iter().zip(k) {
-            s += aj * kj[i];
+/// sum_j a_j k_j over the stages of `k` that `a` reaches, the states in vector lanes (as in
+/// [`axpy`]). A zero a_j is passed over: adding its term (+-0) leaves every finite sum as it
+/// was, a sum that starts at +0 never being -0, so the sums are the same to the bit; the
+/// tableau is a third zeros.
+#[inline]
+fn weighted<const N: usize>(a: &[f64], k: &[[f64; N]]) -> [f64; N] {
+    let mut s = [0.0; N];
+    for (aj, kj) in a.iter().zip(k) {
+        if *aj == 0.0 {
+            continue;
         }
-        out[i] += h * s;
+        for (si, ki) in s.iter_mut().zip(kj.iter()) {
+            *si += aj * ki;
+        }
     }
-    out
+    s
+}
+
+/// y + h sum_j a_j k_j over the first `stages` of `k`.
+#[inline]
+fn combine<const N: usize>(y: &[f64; N], h: f64, a: &[f64], k: &[[f64; N]]) -> [f64; N] {
+    let s = weighted(a, k);
+    std::array::from_fn(|i| y[i] + h * s[i])
 }
 
 impl<const N: usize> Pair<N> for Dop853 {
     /// The 12 stages and the derivative at the new point (Hairer's k1..k12 and k4 reused).
     type Stages = [[f64; N]; 13];
+    type Dense = Dense<N, 7>;
     const ORDER: f64 = 8.0;
     const BETA: f64 = 0.0;
     const MIN_FACTOR: f64 = 0.333;
@@ -1034,14 +1083,8 @@ impl<const N: usize> Pair<N> for Dop853 {
         let y_new = combine(y, h, &DOP853_B, &k[..12]);
         k[12] = system.derivative(t + h, &y_new, mode);
         // Hairer's error estimate: the 5th-order estimate, scaled by the 3rd-order one.
-        let mut err5 = [0.0; N];
-        let mut err3 = [0.0; N];
-        for i in 0..N {
-            for (j, kj) in k.iter().enumerate() {
-                err5[i] += DOP853_E5[j] * kj[i];
-                err3[i] += DOP853_E3[j] * kj[i];
-            }
-        }
+        let err5 = weighted(&DOP853_E5, &k);
+        let err3 = weighted(&DOP853_E3, &k);
         let e5 = scaled_sq(tol, y, &y_new, &err5);
         let e3 = scaled_sq(tol, y, &y_new, &err3);
         let error =
@@ -1056,7 +1099,7 @@ impl<const N: usize> Pair<N> for Dop853 {
         y: &[f64; N],
         trial: &Trial<N, Self::Stages>,
         mode: S::Mode,
-    ) -> (Dense<N>, usize) {
+    ) -> (Dense<N, 7>, usize) {
         let mut k = [[0.0; N]; 16];
         k[..13].copy_from_slice(&trial.stages);
         for s in 13..16 {
@@ -1069,15 +1112,12 @@ impl<const N: usize> Pair<N> for Dop853 {
             f[0][i] = dy;
             f[1][i] = h * k[0][i] - dy;
             f[2][i] = 2.0 * dy - h * (trial.f_new[i] + k[0][i]);
-            for (r, row) in DOP853_D.iter().enumerate() {
-                let mut s = 0.0;
-                for (dj, kj) in row.iter().zip(&k) {
-                    s += dj * kj[i];
-                }
-                f[3 + r][i] = h * s;
-            }
         }
-        (Dense { t0: t, h, y0: *y, f, terms: 7 }, 3)
+        for (r, row) in DOP853_D.iter().enumerate() {
+            let s = weighted(row, &k);
+            f[3 + r] = s.map(|v| h * v);
+        }
+        (Dense { t0: t, h, y0: *y, f }, 3)
     }
 }
 
@@ -1118,9 +1158,9 @@ fn initial_step<const N: usize, S: HybridSystem<N>>(
 }
 
 /// Finds the switching time on the dense output by the Illinois variant of regula falsi.
-fn locate_switch<const N: usize, S: HybridSystem<N>>(
+fn locate_switch<const N: usize, S: HybridSystem<N>, D: Interpolant<N>>(
     system: &S,
-    dense: &Dense<N>,
+    dense: &D,
     mode: S::Mode,
     mut a: f64,
     mut b: f64,

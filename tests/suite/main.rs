@@ -50,5 +50,6 @@ mod roads_spec;
 mod sensitivity;
 mod shard;
 mod slider_stop;
+mod speed_paths;
 mod studies;
 mod support;
