@@ -125,6 +125,34 @@ enum Command {
         #[arg(long)]
         yes: bool,
     },
+    /// A virtual test rig: sine records of a device (noise on the force, seeded), one CSV a
+    /// frequency, as `study: identification` reads them.
+    Rig {
+        /// The device: one element or `parallel:` of `inerter`, `damper`, `spring`, `coulomb`,
+        /// e.g. '{parallel: [{inerter: 300}, {damper: 150}, {coulomb: 20}]}'.
+        #[arg(long)]
+        device: String,
+        /// Drive frequencies [Hz], `f1,f2,...`.
+        #[arg(long)]
+        frequency: String,
+        /// Drive amplitude [m].
+        #[arg(long, default_value_t = 0.005, allow_negative_numbers = true)]
+        amplitude: f64,
+        /// Each record's length [s].
+        #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+        duration: f64,
+        /// [Hz]
+        #[arg(long, default_value_t = 2000.0, allow_negative_numbers = true)]
+        sample_rate: f64,
+        /// Standard deviation of the force noise [N].
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        noise: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// The directory the records are written to (created when missing).
+        #[arg(long)]
+        output: PathBuf,
+    },
     /// Each task of the specs, cached or not, and why an uncached one must be computed.
     Plan {
         /// Spec files (default: every experiments/*.yaml).
@@ -1076,6 +1104,10 @@ fn run(command: Command) -> Result<String, UsageError> {
             let (kappa_speed, how) = ((kappa, speed), (amplitude, format));
             response(&vehicle, inerter.as_deref(), strut.as_deref(), &frequency, kappa_speed, how)
         }
+        Command::Rig { device, frequency, amplitude, duration, sample_rate, noise, seed, output } => {
+            let test = crate::identify::rig::Test { frequency: 0.0, amplitude, duration, sample_rate, noise };
+            rig(&device, &frequency, test, seed, &output)
+        }
         Command::Plan { .. }
         | Command::Run { .. }
         | Command::Slurm { .. }
@@ -1087,6 +1119,61 @@ fn run(command: Command) -> Result<String, UsageError> {
             Err(UsageError("internal: pipeline commands are dispatched in main".into()))
         }
     }
+}
+
+/// `inerterlab rig`: one record a frequency, written to `output`.
+fn rig(
+    device: &str,
+    frequency: &str,
+    test: crate::identify::rig::Test,
+    seed: u64,
+    output: &Path,
+) -> Result<String, UsageError> {
+    use crate::identify::{records, rig};
+    let terms = rig::parse_device(device).map_err(|e| UsageError(format!("--device: {e}")))?;
+    let frequencies =
+        frequency.split(',').map(|f| parse_number(f, "--frequency")).collect::<Result<Vec<f64>, _>>()?;
+    if !(test.amplitude > 0.0 && test.amplitude <= records::MAX_DISPLACEMENT) {
+        return Err(UsageError(format!("--amplitude: must be in (0, 1] m, got {}", test.amplitude)));
+    }
+    if !(test.noise >= 0.0 && test.noise.is_finite()) {
+        return Err(UsageError(format!("--noise: must be >= 0 N, got {}", test.noise)));
+    }
+    let samples = test.duration * test.sample_rate;
+    if !(test.sample_rate > 0.0 && samples >= records::MIN_SAMPLES as f64 && samples <= 1e7) {
+        return Err(UsageError(format!(
+            "--duration {} --sample-rate {}: a record needs {} to 10,000,000 samples",
+            test.duration,
+            test.sample_rate,
+            records::MIN_SAMPLES
+        )));
+    }
+    for &f in &frequencies {
+        // Eight samples a period at least: the derivatives' local polynomial needs them.
+        if !(f > 0.0 && 8.0 * f <= test.sample_rate && f * test.duration >= 1.0) {
+            return Err(UsageError(format!(
+                "--frequency {f}: needs 0 < f <= sample rate / 8 ({} Hz) and at least one period in the {} s record",
+                test.sample_rate / 8.0,
+                test.duration
+            )));
+        }
+    }
+    crate::safe_fs::real_dir(output)
+        .map_err(|e| UsageError(format!("--output {}: {e}", output.display())))?;
+    let mut random = crate::optimise::Random::new(seed);
+    let mut out = String::new();
+    for &f in &frequencies {
+        let record = rig::record(&terms, &rig::Test { frequency: f, ..test }, &mut random);
+        let about = format!(
+            "virtual rig (inerterlab rig): device {device}\nx = {} sin(2 pi {f} t) m, {} Hz, force noise {} N (seed {seed})",
+            test.amplitude, test.sample_rate, test.noise
+        );
+        let path = output.join(format!("rig-{f}hz.csv"));
+        crate::safe_fs::replace(&path, rig::to_csv(&record, &about).as_bytes())
+            .map_err(|e| UsageError(format!("writing {}: {e}", path.display())))?;
+        let _ = writeln!(out, "wrote {} ({} samples)", path.display(), record.time.len());
+    }
+    Ok(out)
 }
 
 /// `inerterlab response`: gains per unit road displacement, modes and H2 of one suspension.

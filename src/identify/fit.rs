@@ -33,7 +33,8 @@ pub enum Term {
 }
 
 impl Term {
-    fn regressor(&self, x: f64, v: f64, a: f64) -> f64 {
+    /// The term's force for a parameter of 1 at displacement x, velocity v, acceleration a.
+    pub fn regressor(&self, x: f64, v: f64, a: f64) -> f64 {
         match *self {
             Term::Inertance => a,
             Term::Damping => v,

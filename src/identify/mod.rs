@@ -18,6 +18,7 @@ pub mod apparent;
 pub mod derivatives;
 pub mod fit;
 pub mod records;
+pub mod rig;
 
 pub use fit::{fit, Fit, Parameter, Term};
 pub use records::{read_record, Record, RecordError};

@@ -205,3 +205,58 @@ fn bad_records_are_located_errors() {
         (student_t_975(10.0) - 2.228_138_85).abs() < 2e-3 && (student_t_975(1e6) - 1.959_966).abs() < 1e-5
     );
 }
+
+#[test]
+fn rig_records_read_back_and_fit_to_the_device_that_made_them() {
+    let p = crate::support::Project::with(&[]);
+    let written = "{parallel: [{inerter: 300}, {damper: 150}, {spring: 2000}, {coulomb: {force: 20, smoothing: 0.001}}]}";
+    let args = [
+        "rig",
+        "--device",
+        written,
+        "--frequency",
+        "1,3,6",
+        "--amplitude",
+        "0.005",
+        "--duration",
+        "3",
+        "--sample-rate",
+        "2000",
+        "--noise",
+        "2",
+        "--seed",
+        "1",
+        "--output",
+        "records",
+    ];
+    let (code, out, err) = p.oneshot_within(&args, std::time::Duration::from_secs(60));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 3, "{out}");
+    let records: Vec<Record> = ["1", "3", "6"]
+        .iter()
+        .map(|f| {
+            inerterlab::identify::read_record(&p.path("records").join(format!("rig-{f}hz.csv"))).unwrap()
+        })
+        .collect();
+    assert!(records.iter().all(|r| r.time.len() == 6001 && r.velocity.is_none()));
+    let fitted = fit(&records, &device()).unwrap();
+    // Within four standard errors: the round trip is what this checks (a 95 % interval misses
+    // one time in twenty; their coverage is the coverage test's).
+    for (e, truth) in fitted.estimates.iter().zip([B, C, K, FC]) {
+        let z = (e.estimate - truth) / e.std_error.unwrap();
+        assert!(z.abs() < 4.0, "{}: {} is {z:.1} standard errors from {truth}", e.name, e.estimate);
+    }
+    // The same seed, the same records; a device with internal states is refused, named.
+    let (_, again, _) = p.oneshot_within(&args, std::time::Duration::from_secs(60));
+    assert_eq!(again, out);
+    let mut series = args;
+    series[2] = "{series: [{spring: 1e5}, {inerter: 300}]}";
+    let (code, _, err) = p.oneshot_within(&series, std::time::Duration::from_secs(60));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--device: series: a device with internal states"), "{err}");
+    let mut nyquist = args;
+    nyquist[4] = "1,300";
+    let (code, _, err) = p.oneshot_within(&nyquist, std::time::Duration::from_secs(60));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--frequency 300: needs 0 < f <= sample rate / 8"), "{err}");
+}
