@@ -76,40 +76,8 @@ pub struct StudyOutput {
     pub companions: Vec<Series>,
 }
 
-/// One way of showing a study's tidy table: plain data the report interprets without knowing
-/// the study's kind (quantities by name, `quantity::metric` gives their units and precision).
-#[derive(Debug, Clone, PartialEq)]
-pub enum View {
-    /// Summary metrics `y` against the input column `x`: a panel per metric, a curve per
-    /// configuration and value of the other varied inputs.
-    Against { x: String, y: Vec<String> },
-    /// Every row of the table: its configuration, each varied input, then these metrics.
-    Summary { metrics: Vec<String> },
-    /// These metrics of every row beside each one's difference in percent from the row of the
-    /// first configuration at the same varied inputs (the reference).
-    Differences { metrics: Vec<String> },
-    /// Time plots of the series (every series when few, else each configuration's extremes).
-    TimePlots,
-    /// The road each run met (and an ISO 8608 road's spectrum against its class).
-    Road,
-    /// Ride comfort (ISO 2631-1) and road holding of every run, on roads that call for them.
-    RideComfort,
-    /// Inertance against rotational speed, a curve per flywheel design, and its range.
-    InertanceCurves,
-    /// Time plots of named configurations, their transient measures and RMS values (the form
-    /// of the paper's Figs 8-9 and Tables 5-6).
-    StepResponse,
-    /// Summary metrics against each flywheel parameter's value, a figure per parameter.
-    ParameterCurves,
-    /// An optimisation's result: its Pareto front (or per-point optima), convergence and
-    /// the responses of its designs.
-    Front,
-    /// Gains against frequency and the H2 measures of each configuration.
-    FrequencyResponse,
-    /// Each row's `<output>.elasticity` for each of `outputs`, beside the row's `input`, its
-    /// base `value` and the outputs' base values (a local sensitivity study's table).
-    Elasticities { outputs: Vec<String> },
-}
+/// The views a kind offers are the report's (`report::views`, one file per view type).
+pub use crate::report::views::View;
 
 /// One curve / configuration / parameter of a study.
 #[derive(Debug, Clone)]

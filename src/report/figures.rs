@@ -104,6 +104,85 @@ struct Entry {
 const MAX_POINTS: usize = 2400;
 
 impl Chart {
+    /// Whether the x axis and each panel's y axis are logarithmic: when the chart asks for log
+    /// axes, or where its positive data span more than [`LOG_DECADES`] (a linear axis would
+    /// press all but the largest values onto its floor).
+    fn log_scales(&self) -> (bool, Vec<bool>) {
+        let points = || self.panels.iter().flat_map(|p| p.curves.iter().flat_map(|c| &c.points));
+        let log_x = self.log_axes || spans_decades(points().map(|p| p.0));
+        let log_y = self
+            .panels
+            .iter()
+            .map(|p| {
+                self.log_axes || spans_decades(p.curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)))
+            })
+            .collect();
+        (log_x, log_y)
+    }
+
+    /// The caption's word on curves drawn over each other: in each panel, the curves whose
+    /// values at the same x differ by less than [`COINCIDE_PX`] of a pixel of its height nowhere
+    /// can be told apart by no reader, so a sentence names them and their largest difference
+    /// (in the panel's unit), which the figure cannot show.
+    pub fn coincidences(&self) -> Vec<String> {
+        let (_, log_y) = self.log_scales();
+        let mut sentences = Vec::new();
+        for (panel, &log_y) in self.panels.iter().zip(&log_y) {
+            // On a log axis, a pixel is a ratio: curves compared in log10 of their values.
+            let on_axis = |c: &Curve| Curve {
+                points: c.points.iter().map(|&(x, y)| (x, if log_y { y.log10() } else { y })).collect(),
+                ..c.clone()
+            };
+            let curves: Vec<Curve> =
+                panel.curves.iter().filter(|c| !c.reference && !c.points.is_empty()).map(on_axis).collect();
+            let ys = || curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|y| y.is_finite());
+            let span = ys().fold(f64::NEG_INFINITY, f64::max) - ys().fold(f64::INFINITY, f64::min);
+            if !(span > 0.0) {
+                continue;
+            }
+            let pixel = span / (PANEL_HEIGHT / S) as f64;
+            // Groups of coinciding curves: (members, largest difference from the first).
+            let mut groups: Vec<(Vec<&Curve>, f64)> = Vec::new();
+            for c in &curves {
+                let within = |(g, _): &(Vec<&Curve>, f64)| {
+                    largest_difference(g[0], c).filter(|&diff| diff < COINCIDE_PX * pixel)
+                };
+                match groups.iter().position(|g| within(g).is_some()) {
+                    Some(i) => {
+                        let diff = within(&groups[i]).unwrap_or(0.0);
+                        groups[i].0.push(c);
+                        groups[i].1 = groups[i].1.max(diff);
+                    }
+                    None => groups.push((vec![c], 0.0)),
+                }
+            }
+            let unit = panel.y_label.rsplit_once('(').map_or("", |(_, u)| u.trim_end_matches(')'));
+            for (members, diff) in groups.into_iter().filter(|(g, _)| g.len() > 1) {
+                let names: Vec<String> = members.iter().map(|c| readable_label(&c.label)).collect();
+                let (last, rest) = names.split_last().expect("two at least");
+                let panel_name =
+                    if panel.title.is_empty() { String::new() } else { format!("{}: ", panel.title) };
+                let y = super::format::lower_first(panel.y_label.split(" (").next().unwrap_or(""));
+                let difference = if log_y {
+                    format!("{} %", super::format::significant(100.0 * (10f64.powf(diff) - 1.0), 2))
+                } else {
+                    format!("{} {unit}", super::format::significant(diff, 2)).trim_end().to_string()
+                };
+                // Differences at rounding level are no difference: the curves are the same.
+                let how = if diff <= 1e-9 * span {
+                    "are the same".to_string()
+                } else {
+                    format!("coincide to within a pixel (largest difference {difference})")
+                };
+                sentences.push(format!(
+                    "{panel_name}the {y} of {} and {last} {how}, so one curve hides the others.",
+                    rest.join(", "),
+                ));
+            }
+        }
+        sentences
+    }
+
     /// Draws the chart and returns the SVG document.
     pub fn to_svg(&self) -> Result<String, ReportError> {
         let entries = self.legend();
@@ -211,19 +290,16 @@ impl Chart {
         let err = |e: &dyn std::fmt::Display| e.to_string();
         let names = self.names();
         let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
-        // Log axes: the panels are drawn in log10 coordinates, ticks labelled with 10^v.
-        let logged: Vec<Panel>;
-        let panels = if self.log_axes {
-            logged = self.panels.iter().map(log10_panel).collect();
-            &logged
-        } else {
-            &self.panels
-        };
+        // Log axes (asked for, or over more than LOG_DECADES of positive data): the panels are
+        // drawn in log10 coordinates, ticks labelled with 10^v.
+        let (log_x, log_y) = self.log_scales();
+        let panels: Vec<Panel> =
+            self.panels.iter().zip(&log_y).map(|(p, &log_y)| log10_panel(p, log_x, log_y)).collect();
         let root = SVGBackend::with_string(svg, (WIDTH, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let (plots, legend) = root.split_vertically(height - legend_height);
         let areas = plots.split_evenly((self.panels.len().max(1), 1));
-        for (area, panel) in areas.iter().zip(panels) {
+        for ((area, panel), &log_y) in areas.iter().zip(&panels).zip(&log_y) {
             let (x_range, y_range) = ranges(panel)?;
             let (xr, yr) = (x_range.clone(), y_range.clone());
             let (x_decimals, y_decimals) = (tick_decimals(&x_range), tick_decimals(&y_range));
@@ -250,8 +326,8 @@ impl Chart {
                 .max_light_lines(4)
                 .x_labels(10)
                 .y_labels(8)
-                .x_label_formatter(&|v| if self.log_axes { log_tick(*v, &xr) } else { tick(*v, x_decimals) })
-                .y_label_formatter(&|v| if self.log_axes { log_tick(*v, &yr) } else { tick(*v, y_decimals) })
+                .x_label_formatter(&|v| if log_x { log_tick(*v, &xr) } else { tick(*v, x_decimals) })
+                .y_label_formatter(&|v| if log_y { log_tick(*v, &yr) } else { tick(*v, y_decimals) })
                 .draw()
                 .map_err(|e| err(&e))?;
             for curve in &panel.curves {
@@ -362,18 +438,47 @@ fn draw_marker<DB: DrawingBackend, CT: CoordTranslate>(
     .map_err(|e| e.to_string())
 }
 
-/// A panel in log10 coordinates (points with x or y <= 0 have no place on it).
-fn log10_panel(panel: &Panel) -> Panel {
+/// Curves closer than this fraction of a pixel everywhere are said to coincide.
+const COINCIDE_PX: f64 = 1.0;
+
+/// The largest |a - b| of two curves over the same x values; `None` when their x values differ.
+fn largest_difference(a: &Curve, b: &Curve) -> Option<f64> {
+    if a.points.len() != b.points.len() || a.points.iter().zip(&b.points).any(|(p, q)| p.0 != q.0) {
+        return None;
+    }
+    Some(
+        a.points
+            .iter()
+            .zip(&b.points)
+            .map(|(p, q)| (p.1 - q.1).abs())
+            .filter(|d| d.is_finite())
+            .fold(0.0, f64::max),
+    )
+}
+
+/// Positive data spanning more than this many decades get a log axis.
+const LOG_DECADES: f64 = 2.0;
+
+/// Whether finite `values` are all positive and span more than [`LOG_DECADES`].
+pub(crate) fn spans_decades(values: impl Iterator<Item = f64>) -> bool {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for v in values.filter(|v| v.is_finite()) {
+        if v <= 0.0 {
+            return false;
+        }
+        (lo, hi) = (lo.min(v), hi.max(v));
+    }
+    hi > 0.0 && (hi / lo).log10() > LOG_DECADES
+}
+
+/// A panel with its log axes in log10 coordinates (points <= 0 on one have no place on it).
+fn log10_panel(panel: &Panel, log_x: bool, log_y: bool) -> Panel {
+    let on = |v: f64, log: bool| if log { (v > 0.0).then(|| v.log10()) } else { Some(v) };
     let curves = panel
         .curves
         .iter()
         .map(|c| Curve {
-            points: c
-                .points
-                .iter()
-                .filter(|(x, y)| *x > 0.0 && *y > 0.0)
-                .map(|(x, y)| (x.log10(), y.log10()))
-                .collect(),
+            points: c.points.iter().filter_map(|&(x, y)| Some((on(x, log_x)?, on(y, log_y)?))).collect(),
             ..c.clone()
         })
         .collect();
@@ -545,6 +650,78 @@ fn thin(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn curves_within_a_pixel_are_said_to_coincide() {
+        let curve = |label: &str, ys: &[f64]| Curve {
+            label: label.into(),
+            points: ys.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect(),
+            reference: false,
+            key: None,
+        };
+        let chart = |curves: Vec<Curve>| Chart {
+            id: "t".into(),
+            x_label: String::new(),
+            panels: vec![Panel {
+                title: String::new(),
+                y_label: "Body acceleration (m/s²)".into(),
+                curves,
+                markers: false,
+            }],
+            layered: true,
+            log_axes: false,
+        };
+        // A span of 4 over 400 px: a pixel is 0.01; A and B differ by 0.004 at most, C by 1.
+        let c = chart(vec![
+            curve("A", &[0.0, 4.0, 1.0]),
+            curve("B", &[0.0, 4.004, 1.0]),
+            curve("C", &[1.0, 3.0, 0.0]),
+        ]);
+        assert_eq!(
+            c.coincidences(),
+            ["the body acceleration of A and B coincide to within a pixel (largest difference 0.0040 m/s²), so one curve hides the others."]
+        );
+        // A curve joins the group it coincides with, not merely the first it can be compared to.
+        let c = chart(vec![curve("A", &[0.0, 4.0]), curve("B", &[1.0, 3.0]), curve("C", &[1.0, 3.001])]);
+        assert_eq!(c.coincidences().len(), 1);
+        assert!(c.coincidences()[0].contains("of B and C coincide"), "{:?}", c.coincidences());
+        // Equal curves are said to be the same, not to differ by a rounding error.
+        let same = chart(vec![curve("A", &[0.0, 4.0]), curve("B", &[0.0, 4.0 + 1e-12])]);
+        assert!(same.coincidences()[0].contains("of A and B are the same"), "{:?}", same.coincidences());
+        // Curves at other x values are not compared; apart, nothing is said.
+        let apart = chart(vec![curve("A", &[0.0, 4.0]), curve("C", &[1.0, 3.0])]);
+        assert!(apart.coincidences().is_empty());
+    }
+
+    #[test]
+    fn positive_data_over_more_than_two_decades_get_a_log_axis() {
+        assert!(spans_decades([0.5, 3.0, 80.0].into_iter()));
+        assert!(!spans_decades([0.5, 3.0, 40.0].into_iter()));
+        // A zero or a negative value has no place on a log axis.
+        assert!(!spans_decades([0.0, 1.0, 1e6].into_iter()));
+        assert!(!spans_decades([-1.0, 1e6].into_iter()));
+        assert!(!spans_decades(std::iter::empty()));
+        let chart = |ys: Vec<f64>| Chart {
+            id: "t".into(),
+            x_label: String::new(),
+            panels: vec![Panel {
+                title: String::new(),
+                y_label: String::new(),
+                curves: vec![Curve {
+                    label: String::new(),
+                    points: ys.into_iter().enumerate().map(|(i, y)| (i as f64, y)).collect(),
+                    reference: false,
+                    key: None,
+                }],
+                markers: false,
+            }],
+            layered: false,
+            log_axes: false,
+        };
+        assert_eq!(chart(vec![1.0, 10.0, 1000.0]).log_scales(), (false, vec![true]));
+        assert_eq!(chart(vec![1.0, 10.0, 50.0]).log_scales(), (false, vec![false]));
+        assert!(chart(vec![1.0, 10.0, 1000.0]).to_svg().is_ok());
+    }
 
     #[test]
     fn thinning_keeps_spikes_and_ends() {

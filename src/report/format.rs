@@ -33,6 +33,16 @@ fn huge(x: f64) -> String {
     }
 }
 
+/// `x` to `digits` significant digits ("0.0012", "3.5", "1200"), for a value with no
+/// quantity to give its precision (a gain, a difference the figure cannot show).
+pub fn significant(x: f64, digits: i32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return fixed(x, 0);
+    }
+    let decimals = (digits - 1 - x.abs().log10().floor() as i32).max(0) as usize;
+    fixed(x, decimals)
+}
+
 /// Text safe to print on a terminal: control characters (ESC starts a terminal command) and
 /// the bidirectional overrides and isolates (which make text read other than it is) become
 /// visible `\u{..}` escapes; everything else is kept.
@@ -128,6 +138,21 @@ pub fn markdown_cell(text: &str) -> String {
     markdown_escape(&one_line)
 }
 
+/// `text` to follow other words in a sentence: its first letter lowercased, unless its first
+/// word is a symbol or an acronym ("J1", "RMS", "Gd(n0)", "ω"), which keep their case:
+/// "Optimum of J1", "Optimum of RMS body acceleration", "against vehicle speed v".
+pub fn lower_first(text: &str) -> String {
+    let word = text.split_whitespace().next().unwrap_or("");
+    let letters = word.chars().filter(|c| c.is_alphabetic()).count();
+    let symbol =
+        letters < 2 || word.chars().skip(1).any(|c| c.is_uppercase() || c.is_ascii_digit() || c == '(');
+    let mut chars = text.chars();
+    match chars.next() {
+        Some(first) if !symbol => first.to_lowercase().chain(chars).collect(),
+        _ => text.to_string(),
+    }
+}
+
 /// A file-name-safe slug: lowercase ASCII letters and digits, other runs become one '-'.
 pub fn slug(text: &str) -> String {
     let mut out = String::new();
@@ -150,6 +175,24 @@ pub fn slug(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(0.0012345, 2), "0.0012");
+        assert_eq!(significant(3.46, 2), "3.5");
+        assert_eq!(significant(1234.0, 2), "1234");
+        assert_eq!(significant(0.0, 2), "0");
+    }
+
+    #[test]
+    fn symbols_and_acronyms_keep_their_case_inside_a_sentence() {
+        assert_eq!(lower_first("J1 (m/s²)"), "J1 (m/s²)");
+        assert_eq!(lower_first("RMS body acceleration (m/s²)"), "RMS body acceleration (m/s²)");
+        assert_eq!(lower_first("Vehicle speed v (m/s)"), "vehicle speed v (m/s)");
+        assert_eq!(lower_first("Gd(n0) (m³)"), "Gd(n0) (m³)");
+        assert_eq!(lower_first("k (N/m)"), "k (N/m)");
+        assert_eq!(lower_first(""), "");
+    }
 
     #[test]
     fn terminal_safe_shows_escapes_and_bidi_overrides() {

@@ -14,14 +14,11 @@
 pub mod data;
 pub mod figures;
 pub mod format;
-mod frequency;
 pub mod glossary;
 pub mod layout;
-mod optimisation;
 pub mod paper;
 pub mod render;
-mod roads;
-mod sensitivity;
+pub mod views;
 
 use crate::results::StudyOutput;
 use std::collections::BTreeMap;

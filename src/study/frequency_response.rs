@@ -589,7 +589,7 @@ impl super::StudyKind for FrequencyResponseStudy {
             series,
             summary: tidy.finish(name)?,
             varied: self.vary.iter().map(|(path, _)| path.clone()).collect(),
-            views: vec![crate::results::View::FrequencyResponse],
+            views: vec![crate::report::views::frequency_response::FrequencyResponse.into()],
             companions: Vec::new(),
         })
     }

@@ -243,7 +243,7 @@ impl super::StudyKind for InertanceSweep {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            views: vec![crate::results::View::InertanceCurves],
+            views: vec![crate::report::views::inertance_curves::InertanceCurves.into()],
             companions: Vec::new(),
         })
     }

@@ -301,7 +301,7 @@ impl super::StudyKind for OptimisationStudy {
             series,
             summary,
             varied: Vec::new(),
-            views: vec![crate::results::View::Front],
+            views: vec![crate::report::views::front::Front.into()],
             companions: Vec::new(),
         })
     }

@@ -8,6 +8,10 @@ use crate::model::metrics::MetricSettings;
 use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
 use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
+use crate::report::views::{
+    against::Against, differences::Differences, ride_comfort::RideComfort, road::RoadFigures,
+    step_response::StepResponse, summary::Summary, time_plots::TimePlots,
+};
 use crate::results::{Series, View};
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{
@@ -772,22 +776,24 @@ impl QuarterCarStudy {
     /// differences, then shown beside the time plots and the road.
     fn views(&self) -> Vec<View> {
         let differences =
-            (!self.compare.is_empty()).then(|| View::Differences { metrics: self.compare.clone() });
+            (!self.compare.is_empty()).then(|| Differences { metrics: self.compare.clone() }.into());
+        let plots_and_road = || [TimePlots.into(), RoadFigures.into()];
         if self.vary.is_empty() {
             return match differences {
-                Some(d) => vec![View::TimePlots, View::Road, d, View::RideComfort],
-                None => vec![View::StepResponse],
+                Some(d) => [plots_and_road().to_vec(), vec![d, RideComfort.into()]].concat(),
+                None => vec![StepResponse.into()],
             };
         }
         let default_y = || DEFAULT_AGAINST.map(String::from).to_vec();
         let mut views: Vec<View> = if self.figures.is_empty() {
-            self.vary.iter().map(|(x, _)| View::Against { x: x.clone(), y: default_y() }).collect()
+            self.vary.iter().map(|(x, _)| Against { x: x.clone(), y: default_y() }.into()).collect()
         } else {
-            self.figures.iter().map(|f| View::Against { x: f.x.clone(), y: f.y.clone() }).collect()
+            self.figures.iter().map(|f| Against { x: f.x.clone(), y: f.y.clone() }.into()).collect()
         };
-        views.push(View::Summary { metrics: SUMMARY_METRICS.map(String::from).to_vec() });
+        views.push(Summary { metrics: SUMMARY_METRICS.map(String::from).to_vec() }.into());
         views.extend(differences);
-        views.extend([View::TimePlots, View::Road, View::RideComfort]);
+        views.extend(plots_and_road());
+        views.push(RideComfort.into());
         views
     }
 }

@@ -18,7 +18,8 @@ use super::quarter_car::{
 use super::{Assembled, Planned};
 use crate::model::quarter_car::{Inerter, Simulation};
 use crate::plan::{Task, TaskInput, TaskKind};
-use crate::results::{Series, View};
+use crate::report::views::elasticities::Elasticities;
+use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{describe, format_value, join, p, too_many, unknown, Doc, Presets};
 use crate::spec::{SimSettings, SpecError, MAX_TASKS};
@@ -402,7 +403,7 @@ impl super::StudyKind for SensitivityStudy {
             series,
             summary,
             varied: Vec::new(),
-            views: vec![View::Elasticities { outputs: self.outputs.clone() }],
+            views: vec![Elasticities { outputs: self.outputs.clone() }.into()],
             companions: Vec::new(),
         })
     }

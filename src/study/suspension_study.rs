@@ -209,7 +209,7 @@ impl super::StudyKind for SuspensionStudy {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            views: vec![crate::results::View::ParameterCurves],
+            views: vec![crate::report::views::parameter_curves::ParameterCurves.into()],
             companions: Vec::new(),
         })
     }

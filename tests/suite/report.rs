@@ -233,7 +233,7 @@ fn hostile_output() -> StudyOutput {
         paper: Value::Null,
         summary: DataFrame::default(),
         varied: Vec::new(),
-        views: vec![inerterlab::results::View::InertanceCurves],
+        views: vec![inerterlab::report::views::inertance_curves::InertanceCurves.into()],
         companions: Vec::new(),
         measured_profiles: Vec::new(),
         series: vec![Series {

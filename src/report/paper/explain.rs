@@ -6,11 +6,9 @@
 use super::{deviation_text, ComparisonRow, Explanation};
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::{self, SignalMetrics};
-use crate::report::data::{
-    column, data_err, flywheel, metric_settings, number, quarter_car_metrics, series_design, RISE_DECIMALS,
-    SIGNALS,
-};
+use crate::report::data::{column, data_err, flywheel, metric_settings, number, series_design};
 use crate::report::format::{fixed, input};
+use crate::report::views::step_response::{quarter_car_metrics, RISE_DECIMALS, SIGNALS};
 use crate::report::ReportError;
 use crate::results::StudyOutput;
 use serde_json::Value;

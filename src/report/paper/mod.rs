@@ -135,19 +135,20 @@ pub fn build_paper(name: &str, group: &[&StudyOutput]) -> Result<ReportData, Rep
     let mut step = None;
     // Each study goes where the paper has its kind of figure: by the view it offers, never by
     // its kind's name.
-    let offers = |o: &StudyOutput, view: View| o.views.first() == Some(&view);
     for o in group {
-        if offers(o, View::InertanceCurves) && o.figure.is_some() {
-            flywheel.push(study_section(o, name, true)?);
+        if matches!(o.views.first(), Some(View::InertanceCurves(_))) && o.figure.is_some() {
+            flywheel.push(study_section(o, group, name, true)?);
             sweeps.push(*o);
-        } else if offers(o, View::ParameterCurves) && suspension.is_none() {
-            suspension = Some(study_section(o, name, true)?);
-        } else if offers(o, View::StepResponse) && step_response.is_none() && o.paper.get("table6").is_some()
+        } else if matches!(o.views.first(), Some(View::ParameterCurves(_))) && suspension.is_none() {
+            suspension = Some(study_section(o, group, name, true)?);
+        } else if matches!(o.views.first(), Some(View::StepResponse(_)))
+            && step_response.is_none()
+            && o.paper.get("table6").is_some()
         {
-            step_response = Some(study_section(o, name, true)?);
+            step_response = Some(study_section(o, group, name, true)?);
             step = Some(*o);
         } else {
-            studies.push(study_section(o, name, false)?);
+            studies.push(study_section(o, group, name, false)?);
         }
     }
     let (comparison, explanations) = explain::compare(&sweeps, step)?;

@@ -3,10 +3,25 @@
 //! words. Read from the tidy table's columns only (`configuration`, `input`, `value`, each
 //! output and `<output>.elasticity`), whatever kind made it.
 
-use super::data::{data_err, input_axis, input_display, summary_numbers, summary_strings, table, Shown};
-use super::format::{fixed, signed, slug};
-use super::ReportError;
+use crate::report::data::{data_err, input_axis, input_display, summary_numbers, summary_strings, table};
+use crate::report::format::{fixed, signed, slug};
+use crate::report::ReportError;
 use crate::results::StudyOutput;
+use super::{Context, Shown, ViewType};
+
+/// Each row's `<output>.elasticity` for each of `outputs`, beside the row's `input`, its base
+/// `value` and the outputs' base values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Elasticities {
+    pub outputs: Vec<String>,
+}
+
+impl ViewType for Elasticities {
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        elasticities(cx.output, &self.outputs)
+    }
+}
+
 
 /// An elasticity smaller than this in size is not called a response: a 1 % change of the
 /// input moves the output less than 0.01 %, which the sentence (two decimals) would print as

@@ -4,14 +4,27 @@
 //! design and its passive optimum, and a paragraph saying what the front shows. With
 //! `for_each:`, the optimum against the swept input instead. Plain data in, as `data.rs`.
 
-use super::data::{self, Figure, Shown, StudySection};
-use super::figures::{Chart, Curve, Panel};
-use super::format::{fixed, slug};
-use super::ReportError;
+use crate::report::data::{self, Figure, StudySection};
+use crate::report::figures::{Chart, Curve, Panel};
+use crate::report::format::{fixed, lower_first, slug};
+use crate::report::ReportError;
 use crate::optimise::hypervolume::{common_scale, first_at};
 use crate::results::{Series, StudyOutput};
 use crate::results::{ALL_EVALUATIONS, HYPERVOLUME, LINEAR_REFERENCE, OPTIMA, PARETO_SET};
 use plotters::prelude::*;
+use super::{Context, Shown, ViewType};
+
+/// A search's result: its Pareto front (or per-point optima), convergence and the responses
+/// of its designs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Front;
+
+impl ViewType for Front {
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        front(cx.output, cx.report)
+    }
+}
+
 
 /// A column of a study series' frame, nulls as NaN.
 fn col(o: &StudyOutput, s: &Series, name: &str) -> Result<Vec<f64>, ReportError> {
@@ -640,7 +653,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let standing: Vec<Standing> =
         (0..x.len()).map(|i| Standing::of(feasible.get(i), violation.get(i))).collect();
     let at = |which: fn(&Standing) -> bool| -> Vec<String> {
-        (0..x.len()).filter(|&i| which(&standing[i])).map(|i| fixed(x[i], p.display_decimals)).collect()
+        (0..x.len()).filter(|&i| which(&standing[i])).map(|i| p.show_input(x[i])).collect()
     };
     let (violating, no_result) =
         (at(|s| matches!(s, Standing::Violates(_))), at(|s| *s == Standing::NoResult));
@@ -677,7 +690,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     };
     let mut panels = vec![Panel {
         title: String::new(),
-        y_label: format!("{what} {}", y_axis.to_lowercase()),
+        y_label: format!("{what} {}", lower_first(&y_axis)),
         curves: split(y.iter().map(|v| v * scale).collect()),
         markers: true,
     }];
@@ -703,10 +716,10 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         format!(
             "Infeasible: no design meets the constraints at any {axis}; the least violating design found at each, \
              and its {} (not optima)",
-            y_axis.to_lowercase()
+            lower_first(&y_axis)
         )
     } else {
-        format!("Optimum of {} at each {axis}, and the optimal design", y_axis.to_lowercase())
+        format!("Optimum of {} at each {axis}, and the optimal design", lower_first(&y_axis))
     };
     if !violating.is_empty() && !all_violate {
         caption.push_str(&format!(
@@ -729,7 +742,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     header.extend(backing.headers());
     let rows: Vec<Vec<String>> = (0..x.len())
         .map(|i| {
-            let mut row = vec![fixed(x[i], p.display_decimals)];
+            let mut row = vec![p.show_input(x[i])];
             row.extend(vars.iter().zip(&var_cols).enumerate().map(|(k, (v, c))| {
                 if standing[i] == Standing::NoResult {
                     // No candidate at this value gave a result: none of them is its design.
@@ -778,7 +791,7 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     });
     if let Some(c) = &backing.converged {
         let unconverged: Vec<String> =
-            (0..x.len()).filter(|&i| c[i] != 1.0).map(|i| fixed(x[i], p.display_decimals)).collect();
+            (0..x.len()).filter(|&i| c[i] != 1.0).map(|i| p.show_input(x[i])).collect();
         if !unconverged.is_empty() {
             t.notes.push(format!(
                 "Not converged (stopped by the iteration cap; the value is the best found, not an optimum) at {}: {}.",

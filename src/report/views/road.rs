@@ -4,13 +4,25 @@
 //! user checks the generator. Each run's road is rebuilt from the study's resolved `road` with
 //! the run's varied `road.*` inputs applied; nothing is simulated.
 
-use super::data::{data_err, figure};
-use super::figures::{Chart, Curve, Panel};
-use super::format::{input, slug};
-use super::ReportError;
+use crate::report::data::{data_err, figure};
+use crate::report::figures::{Chart, Curve, Panel};
+use crate::report::format::{input, slug};
+use crate::report::ReportError;
 use crate::model::road::{iso8608, Profile, Road};
 use crate::model::spectral::Welch;
 use crate::results::{Series, StudyOutput};
+use super::{Context, Shown, ViewType};
+
+/// The road each run met (and an ISO 8608 road's spectrum against its class).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoadFigures;
+
+impl ViewType for RoadFigures {
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        Ok((road_figures(cx.output, cx.report)?, vec![]))
+    }
+}
+
 
 /// Most roads drawn in one figure.
 const MAX_ROADS: usize = 6;
@@ -97,7 +109,7 @@ fn road_label(road: &Road, parts: &[String]) -> String {
 }
 
 /// The road figures of a quarter-car study on any road but the paper's step (none for it).
-pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<super::data::Figure>, ReportError> {
+pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<crate::report::data::Figure>, ReportError> {
     let Some(road) = o.inputs.get("road") else { return Ok(Vec::new()) };
     if road.get("step").is_some() {
         return Ok(Vec::new());
@@ -165,7 +177,7 @@ fn psd_figure(
     report: &str,
     roads: &[(String, Road)],
     duration: f64,
-) -> Result<Option<super::data::Figure>, ReportError> {
+) -> Result<Option<crate::report::data::Figure>, ReportError> {
     let mut curves = Vec::new();
     let mut seen = Vec::new();
     let mut band = iso8608::DEFAULT_BAND;
@@ -243,67 +255,6 @@ fn log_spaced(points: &[(f64, f64)], count: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// Ride comfort and road holding of every run (ISO 2631-1 weighted RMS with its Annex C band,
-/// VDV, crest factor, tyre-load ratio), for studies on any road but the paper's step.
-pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<super::data::Table>, ReportError> {
-    use super::data::{input_axis, input_display, summary_numbers, summary_strings, table};
-    use super::format::fixed;
-    if o.inputs.get("road").is_none_or(|r| r.get("step").is_some()) {
-        return Ok(Vec::new());
-    }
-    let configs = summary_strings(o, "configuration")?;
-    let inputs: Vec<(&String, Vec<Option<f64>>)> =
-        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
-    let quantities: Vec<crate::quantity::Quantity> =
-        crate::quantity::RIDE_METRICS.iter().filter_map(|n| crate::quantity::metric(n)).collect();
-    let values: Vec<Vec<Option<f64>>> =
-        crate::quantity::RIDE_METRICS.iter().map(|n| summary_numbers(o, n)).collect::<Result<_, _>>()?;
-    let rows = configs
-        .iter()
-        .enumerate()
-        .map(|(row, config)| {
-            let mut cells = vec![config.clone()];
-            for (path, v) in &inputs {
-                cells.push(v[row].map_or_else(|| "-".into(), |x| input_display(path, x)));
-            }
-            for (i, (q, v)) in quantities.iter().zip(&values).enumerate() {
-                cells.push(v[row].map_or_else(|| "-".into(), |x| fixed(x * q.scale, q.decimals)));
-                if i == 0 {
-                    cells.push(v[row].map_or_else(|| "-".into(), crate::model::comfort::comfort_band));
-                }
-            }
-            cells
-        })
-        .collect();
-    let mut header: Vec<String> = vec!["Configuration".into()];
-    header.extend(inputs.iter().map(|(p, _)| input_axis(o, p)));
-    for (i, q) in quantities.iter().enumerate() {
-        header.push(q.axis());
-        if i == 0 {
-            header.push("ISO 2631-1 comfort (Annex C)".into());
-        }
-    }
-    let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let window = o.inputs["metrics"]["window"]
-        .as_array()
-        .map(|w| {
-            let at = |i: usize| w.get(i).and_then(|v| v.as_f64()).map_or("?".into(), input);
-            format!(" over t = {} to {} s", at(0), at(1))
-        })
-        .unwrap_or_default();
-    let mut t = table(
-        &format!("{}-ride", slug(&o.name)),
-        "",
-        format!("Ride comfort and road holding{window}"),
-        &header,
-        rows,
-    );
-    t.notes.push(
-        "Weighted RMS: the body acceleration through ISO 2631-1's Wk weighting (exact discretisation of Annex A's filter). Comfort: Annex C's likely reactions, below 0.315 m/s² not uncomfortable, 0.315-0.63 a little, 0.5-1 fairly, 0.8-1.6 uncomfortable, 1.25-2.5 very, above 2 extremely uncomfortable (the bands overlap). Tyre-load ratio: RMS dynamic tyre load over the static load (m_s + m_u) g."
-            .into(),
-    );
-    Ok(vec![t])
-}
 
 /// Of a random road's response, the time plots show this many seconds [s].
 const WINDOW_SECONDS: f64 = 2.0;
@@ -325,9 +276,12 @@ const PSD_BAND: [f64; 2] = [0.3, 100.0];
 pub(crate) fn random_road_response_figures(
     o: &StudyOutput,
     report: &str,
-) -> Result<Option<Vec<super::data::Figure>>, ReportError> {
-    let random =
-        o.inputs.get("road").is_some_and(|r| r.get("iso8608").is_some() || r.get("profile").is_some());
+) -> Result<Option<Vec<crate::report::data::Figure>>, ReportError> {
+    // A sine sweep too: over its whole run it is as much a band of ink, and its response PSD
+    // reads as the gains it sweeps through.
+    let random = o.inputs.get("road").is_some_and(|r| {
+        r.get("iso8608").is_some() || r.get("profile").is_some() || r.get("sweep").is_some()
+    });
     if !random {
         return Ok(None);
     }

@@ -2,10 +2,11 @@
 //! signal, a curve per run), J1/J3/J5 against each varied input, the modes table and the H2
 //! table with each run's change from the first.
 
-use super::data::{against_figure, column, data_err, figure, summary_numbers, table, Figure, Shown, Table};
-use super::figures::{Chart, Curve, Panel};
-use super::format::{fixed, input, signed, slug};
-use super::ReportError;
+use super::against::against_figure;
+use crate::report::data::{column, data_err, figure, summary_numbers, table, Figure, Table};
+use crate::report::figures::{Chart, Curve, Panel};
+use crate::report::format::{fixed, input, signed, significant, slug};
+use crate::report::ReportError;
 use crate::quantity::{metric, Quantity};
 use crate::results::StudyOutput;
 
@@ -17,6 +18,18 @@ const GAINS: [(&str, &str); 3] = [
 ];
 
 use crate::results::{H2_COLUMNS as H2, RANDOM_COLUMNS as RANDOM};
+use super::{Context, Shown, ViewType};
+
+/// Gains against frequency and the H2 measures of each configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrequencyResponse;
+
+impl ViewType for FrequencyResponse {
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        frequency_response(cx.output, cx.report)
+    }
+}
+
 
 /// Most curves in one gain figure; more runs get a figure per configuration.
 const MAX_CURVES: usize = 7;
@@ -117,6 +130,39 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
         figures.push(figure(report, &id, "", caption, chart)?);
     }
     Ok(figures)
+}
+
+/// Each run's peak gain of each signal and the frequency it peaks at: of every run, the
+/// describing functions too, so the table measures what a non-linear inerter does with the
+/// road's amplitude (which the linear measures cannot).
+fn peak_table(o: &StudyOutput) -> Result<Table, ReportError> {
+    let mut rows = Vec::new();
+    for s in &o.series {
+        let f = column(o, s, "frequency")?;
+        let mut row = vec![s.label.clone()];
+        for (signal, _) in GAINS {
+            let g = column(o, s, signal)?;
+            let peak = g.iter().zip(&f).filter(|(g, _)| g.is_finite()).max_by(|a, b| a.0.total_cmp(b.0));
+            match peak {
+                Some((g, f)) => row.extend([significant(*g, 4), significant(*f, 3)]),
+                None => row.extend(["-".to_string(), "-".to_string()]),
+            }
+        }
+        rows.push(row);
+    }
+    let mut header = vec!["Run".to_string()];
+    for (_, axis) in GAINS {
+        let (name, unit) = axis.split_once(" (").unwrap_or((axis, ""));
+        let name = name.split(" per ").next().unwrap_or(name);
+        header.push(format!("{name}: peak gain ({unit}"));
+        header.push(format!("{name}: peak at f (Hz)"));
+    }
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = table(&format!("{}-peaks", slug(&o.name)), "", "Peak gain of every run and where it peaks", &header, rows);
+    t.notes.push(
+        "On the study's frequency grid. A run labelled A = … m is the variable inerter's describing function at that road amplitude: how its peaks move with A is the non-linear effect.".into(),
+    );
+    Ok(t)
 }
 
 /// J1, J3, J5 against each varied input, a curve per configuration and value of the others:
@@ -250,7 +296,7 @@ fn random_table(o: &StudyOutput) -> Result<Option<Table>, ReportError> {
 pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let mut figures = gain_figures(o, report)?;
     figures.extend(h2_figures(o, report)?);
-    let mut tables = vec![h2_table(o)?];
+    let mut tables = vec![h2_table(o)?, peak_table(o)?];
     tables.extend(random_table(o)?);
     tables.push(modes_table(o)?);
     Ok((figures, tables))

@@ -1,0 +1,110 @@
+//! Metrics against an input (`vary:`'s path or any column of the tidy table): a panel per
+//! metric, a curve per configuration and value of the other varied inputs.
+
+use crate::report::data::{Figure, data_err, figure, input_axis, input_display, param_info, summary_numbers};
+use crate::report::figures::{first_seen, Chart, Curve, Key, Panel, PALETTE_COLOURS};
+use crate::report::format::slug;
+use crate::report::ReportError;
+use crate::results::StudyOutput;
+use super::{Context, Shown, ViewType};
+
+/// Metrics `y` against the input column `x`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Against {
+    pub x: String,
+    pub y: Vec<String>,
+}
+
+impl ViewType for Against {
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        let t = cx.tabular()?;
+        Ok((vec![against_figure(cx.output, cx.report, &t.configs, &t.inputs, &self.x, &self.y)?], vec![]))
+    }
+}
+
+/// "Passive 6 kg, c = 1500 N s/m": a configuration with the values of the varied inputs
+/// other than the figure's x.
+pub(crate) fn curve_label(configuration: &str, others: &[(&String, Option<f64>)]) -> String {
+    let mut label = configuration.to_string();
+    for (path, value) in others {
+        if let Some(v) = value {
+            let p = param_info(crate::inputs::leaf(path));
+            let symbol = if p.symbol.is_empty() { crate::inputs::leaf(path) } else { p.symbol };
+            label.push_str(&format!(", {symbol} = {} {}", input_display(path, *v), p.display_unit));
+        }
+    }
+    label.trim_end().to_string()
+}
+
+/// Metrics `ys` against the input `x`, one panel per metric, one curve per configuration and
+/// value of the other varied inputs (rows grouped first seen first).
+pub(crate) fn against_figure(
+    o: &StudyOutput,
+    report: &str,
+    configs: &[String],
+    inputs: &[(&String, Vec<Option<f64>>)],
+    x: &String,
+    ys: &[String],
+) -> Result<Figure, ReportError> {
+    let input = |path: &String| inputs.iter().find(|(p, _)| *p == path).map_or(&[][..], |(_, v)| &v[..]);
+    // A varied input, or any other column of the table.
+    let own;
+    let xs = match inputs.iter().find(|(p, _)| *p == x) {
+        Some((_, v)) => &v[..],
+        None => {
+            own = summary_numbers(o, x)?;
+            &own[..]
+        }
+    };
+    // (label, key, rows) of each curve.
+    let mut groups: Vec<(String, Key, Vec<usize>)> = Vec::new();
+    for (row, config) in configs.iter().enumerate() {
+        if xs.get(row).copied().flatten().is_none() {
+            continue;
+        }
+        let others: Vec<(&String, Option<f64>)> =
+            o.varied.iter().filter(|p| *p != x).map(|p| (p, input(p).get(row).copied().flatten())).collect();
+        let label = curve_label(config, &others);
+        match groups.iter_mut().find(|(l, _, _)| *l == label) {
+            Some((_, _, rows)) => rows.push(row),
+            None => {
+                let variant = curve_label("", &others).trim_start_matches(", ").to_string();
+                groups.push((label, Key { group: config.clone(), variant }, vec![row]))
+            }
+        }
+    }
+    // More curves than colours (3 configurations on 5 roads): a colour per configuration and a
+    // dash and marker per value of the other inputs, or colours would repeat.
+    let distinct = |f: fn(&Key) -> &str| first_seen(groups.iter().map(|(_, k, _)| f(k))).len();
+    let keyed = groups.len() > PALETTE_COLOURS
+        && distinct(|k| k.group.as_str()) > 1
+        && distinct(|k| k.variant.as_str()) > 1;
+    let x_scale = param_info(crate::inputs::leaf(x)).display_scale;
+    let mut panels = Vec::new();
+    let mut labels = Vec::new();
+    for y in ys {
+        let q = crate::quantity::metric(y).ok_or_else(|| data_err(o, format!("unknown metric `{y}`")))?;
+        let values = summary_numbers(o, y)?;
+        let curves = groups
+            .iter()
+            .map(|(label, key, rows)| {
+                let mut points: Vec<(f64, f64)> =
+                    rows.iter().filter_map(|&r| Some((xs[r]? * x_scale, values[r]? * q.scale))).collect();
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Curve { label: label.clone(), points, reference: false, key: keyed.then(|| key.clone()) }
+            })
+            .collect();
+        panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });
+        labels.push(q.label.clone());
+    }
+    let id = format!("{}-{}", slug(&o.name), slug(&format!("{}-{x}", ys.join("-"))));
+    let chart = Chart { id: id.clone(), x_label: input_axis(o, x), panels, layered: false, log_axes: false };
+    let axis = input_axis(o, x);
+    let lower = crate::report::format::lower_first(&axis);
+    let caption = match labels.split_last() {
+        Some((last, [])) => format!("{last} against {lower}"),
+        Some((last, rest)) => format!("{} and {last} against {lower}", rest.join(", ")),
+        None => String::new(),
+    };
+    figure(report, &id, "", caption, chart)
+}

@@ -1,0 +1,146 @@
+//! The view layer: every way a report can show a study, one file per view type, all behind
+//! the one list in [`views!`] below.
+//!
+//! A study kind offers views ([`View`], typed data: which metrics against which input, which
+//! table); the report interprets each through its type's [`ViewType::show`] with one shared
+//! [`Context`] (the study's output, the other studies of its report, the report's name), as
+//! mdBook hands every renderer one `RenderContext`. No view names a study kind: a view reads
+//! the tidy table and series the kind wrote (`results.rs` documents their shapes), so any kind
+//! that writes those may offer it.
+//!
+//! Adding a view type is one new file here with a type implementing [`ViewType`], and one line
+//! in the list. The kind that offers it names it in its `views` (`study::Assembled::views`).
+
+use super::data::{data_err, summary_numbers, summary_strings, Figure, Table};
+use super::ReportError;
+use crate::results::StudyOutput;
+use std::cell::OnceCell;
+
+/// What a view shows: its figures and its tables, in order.
+pub(crate) type Shown = (Vec<Figure>, Vec<Table>);
+
+/// One view type: typed data that shows itself from the shared context.
+pub trait ViewType {
+    /// The view's figures and tables of the study `cx.output`.
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError>;
+}
+
+/// The list: each line a view type, its variant in [`View`] and the file (module) it lives in.
+/// Generates the modules, the [`View`] enum, `From` each type, and the dispatch to
+/// [`ViewType::show`].
+macro_rules! views {
+    ($($(#[$doc:meta])* $variant:ident($module:ident),)*) => {
+        $(pub mod $module;)*
+
+        /// One way of showing a study, as its kind offers it: plain data the report interprets
+        /// without knowing the study's kind (quantities by name, `quantity::metric` gives their
+        /// units and precision).
+        #[derive(Debug, Clone, PartialEq)]
+        pub enum View {
+            $($(#[$doc])* $variant($module::$variant),)*
+        }
+
+        $(impl From<$module::$variant> for View {
+            fn from(view: $module::$variant) -> View {
+                View::$variant(view)
+            }
+        })*
+
+        impl View {
+            /// The view's type, to show it.
+            pub fn view_type(&self) -> &dyn ViewType {
+                match self {
+                    $(View::$variant(view) => view,)*
+                }
+            }
+        }
+    };
+}
+
+views! {
+    /// Metrics against an input: a panel per metric, a curve per configuration.
+    Against(against),
+    /// Every row of the tidy table and these metrics.
+    Summary(summary),
+    /// Metrics beside each row's difference from the reference configuration.
+    Differences(differences),
+    /// Time plots of the series.
+    TimePlots(time_plots),
+    /// The road each run met.
+    RoadFigures(road),
+    /// Ride comfort (ISO 2631-1) and road holding.
+    RideComfort(ride_comfort),
+    /// Inertance against rotational speed, a curve per flywheel design.
+    InertanceCurves(inertance_curves),
+    /// Time plots of named configurations, their transient and RMS measures.
+    StepResponse(step_response),
+    /// Summary metrics against each parameter's value, a figure per parameter.
+    ParameterCurves(parameter_curves),
+    /// A search's result: its front or per-point optima, its convergence, its designs.
+    Front(front),
+    /// Gains against frequency and the H2 measures.
+    FrequencyResponse(frequency_response),
+    /// Each input's elasticity on each output.
+    Elasticities(elasticities),
+}
+
+/// What every view is shown with: the study, the report it is in, and (read once, when a view
+/// asks) the tidy table's configurations and varied inputs.
+pub struct Context<'a> {
+    /// The study shown.
+    pub output: &'a StudyOutput,
+    /// Every study of the report, in report order (`output` among them), for views that set
+    /// studies side by side.
+    pub group: &'a [&'a StudyOutput],
+    /// The report's name: figure files go to `<report>/<id>.svg`.
+    pub report: &'a str,
+    /// The paper add-on places this study, so its figures and tables take the paper's numbers.
+    pub paper_numbering: bool,
+    tabular: OnceCell<Tabular<'a>>,
+}
+
+/// The tidy table's configuration of each row and each varied input's column, in `vary:` order.
+pub struct Tabular<'a> {
+    pub configs: Vec<String>,
+    pub inputs: Vec<(&'a String, Vec<Option<f64>>)>,
+}
+
+impl<'a> Context<'a> {
+    pub fn new(
+        output: &'a StudyOutput,
+        group: &'a [&'a StudyOutput],
+        report: &'a str,
+        paper_numbering: bool,
+    ) -> Context<'a> {
+        Context { output, group, report, paper_numbering, tabular: OnceCell::new() }
+    }
+
+    /// The tidy table's configurations and varied inputs, read on first use (only the views of
+    /// a tidy table need them, and only a quarter-car-like table has them).
+    pub fn tabular(&self) -> Result<&Tabular<'a>, ReportError> {
+        if let Some(t) = self.tabular.get() {
+            return Ok(t);
+        }
+        let o = self.output;
+        let configs = summary_strings(o, "configuration")?;
+        let inputs =
+            o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+        Ok(self.tabular.get_or_init(|| Tabular { configs, inputs }))
+    }
+
+    /// An error about the shown study's data.
+    pub fn error(&self, reason: impl Into<String>) -> ReportError {
+        data_err(self.output, reason)
+    }
+}
+
+/// The figures and tables of every view the study offers, in its order.
+pub fn show_all(cx: &Context<'_>) -> Result<Shown, ReportError> {
+    let (mut figures, mut tables) = (Vec::new(), Vec::new());
+    for view in &cx.output.views {
+        let (f, t) = view.view_type().show(cx)?;
+        figures.extend(f);
+        tables.extend(t);
+    }
+    Ok((figures, tables))
+}
