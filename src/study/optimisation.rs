@@ -301,7 +301,10 @@ impl super::StudyKind for OptimisationStudy {
             series,
             summary,
             varied: Vec::new(),
-            views: vec![crate::report::views::front::Front.into()],
+            views: vec![
+                crate::report::views::front::Front.into(),
+                crate::report::views::optima_compared::OptimaCompared.into(),
+            ],
             companions: Vec::new(),
         })
     }

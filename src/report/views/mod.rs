@@ -78,6 +78,8 @@ views! {
     ParameterCurves(parameter_curves),
     /// A search's result: its front or per-point optima, its convergence, its designs.
     Front(front),
+    /// The per-point optima of the report's searches that share a swept input and objective.
+    OptimaCompared(optima_compared),
     /// Gains against frequency and the H2 measures.
     FrequencyResponse(frequency_response),
     /// Each input's elasticity on each output.
