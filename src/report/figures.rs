@@ -80,6 +80,8 @@ const DASHES: [(u32, u32); 5] = [(0, 0), (14, 6), (5, 5), (2, 4), (24, 5)];
 const REFERENCE_DASHES: [(i32, i32); 4] = [(8, 6), (2, 4), (16, 4), (8, 3)];
 /// Marker shapes, one per variant (the first the plain dot of unkeyed curves).
 const MARKERS: usize = 5;
+/// How many variants of a keyed chart its dashes and markers tell apart.
+pub const VARIANT_LOOKS: usize = if DASHES.len() < MARKERS { DASHES.len() } else { MARKERS };
 
 /// How one curve, or one legend entry, is drawn.
 #[derive(Debug, Clone, Copy)]
@@ -137,7 +139,7 @@ impl Chart {
                 panel.curves.iter().filter(|c| !c.reference && !c.points.is_empty()).map(on_axis).collect();
             let ys = || curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|y| y.is_finite());
             let span = ys().fold(f64::NEG_INFINITY, f64::max) - ys().fold(f64::INFINITY, f64::min);
-            if !(span > 0.0) {
+            if !span.is_finite() || span <= 0.0 {
                 continue;
             }
             let pixel = span / (PANEL_HEIGHT / S) as f64;
@@ -160,8 +162,6 @@ impl Chart {
             for (members, diff) in groups.into_iter().filter(|(g, _)| g.len() > 1) {
                 let names: Vec<String> = members.iter().map(|c| readable_label(&c.label)).collect();
                 let (last, rest) = names.split_last().expect("two at least");
-                let panel_name =
-                    if panel.title.is_empty() { String::new() } else { format!("{}: ", panel.title) };
                 let y = super::format::lower_first(panel.y_label.split(" (").next().unwrap_or(""));
                 let difference = if log_y {
                     format!("{} %", super::format::significant(100.0 * (10f64.powf(diff) - 1.0), 2))
@@ -174,10 +174,14 @@ impl Chart {
                 } else {
                     format!("coincide to within a pixel (largest difference {difference})")
                 };
-                sentences.push(format!(
-                    "{panel_name}the {y} of {} and {last} {how}, so one curve hides the others.",
-                    rest.join(", "),
-                ));
+                let sentence = format!(
+                    "the {y} of {} and {last} {how}, so one curve hides the others.",
+                    rest.join(", ")
+                );
+                sentences.push(match panel.title.is_empty() {
+                    true => sentence[..1].to_uppercase() + &sentence[1..],
+                    false => format!("{}: {sentence}", panel.title),
+                });
             }
         }
         sentences
@@ -679,7 +683,7 @@ mod tests {
         ]);
         assert_eq!(
             c.coincidences(),
-            ["the body acceleration of A and B coincide to within a pixel (largest difference 0.0040 m/s²), so one curve hides the others."]
+            ["The body acceleration of A and B coincide to within a pixel (largest difference 0.0040 m/s²), so one curve hides the others."]
         );
         // A curve joins the group it coincides with, not merely the first it can be compared to.
         let c = chart(vec![curve("A", &[0.0, 4.0]), curve("B", &[1.0, 3.0]), curve("C", &[1.0, 3.001])]);

@@ -73,12 +73,15 @@ pub(crate) fn against_figure(
             }
         }
     }
-    // More curves than colours (3 configurations on 5 roads): a colour per configuration and a
-    // dash and marker per value of the other inputs, or colours would repeat.
+    // Several configurations at several values of the other inputs: a colour per configuration
+    // and a dash and marker per value, so a colour means one configuration in every figure of
+    // the study (as in its time plots and tables), not whichever curve came n-th; also when
+    // there are more curves than colours (3 configurations on 5 roads), or colours would repeat.
     let distinct = |f: fn(&Key) -> &str| first_seen(groups.iter().map(|(_, k, _)| f(k))).len();
-    let keyed = groups.len() > PALETTE_COLOURS
-        && distinct(|k| k.group.as_str()) > 1
-        && distinct(|k| k.variant.as_str()) > 1;
+    let (configurations, values) = (distinct(|k| k.group.as_str()), distinct(|k| k.variant.as_str()));
+    let keyed = configurations > 1
+        && values > 1
+        && (groups.len() > PALETTE_COLOURS || values <= crate::report::figures::VARIANT_LOOKS);
     let x_scale = param_info(crate::inputs::leaf(x)).display_scale;
     let mut panels = Vec::new();
     let mut labels = Vec::new();

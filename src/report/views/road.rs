@@ -363,6 +363,8 @@ pub(crate) fn random_road_response_figures(
         }
         traces.push(panel);
     }
+    // One road needs no panel title (its label would only say "road").
+    let titled = |label: &String| if picked.len() > 1 { label.clone() } else { String::new() };
     for (k, (column, y_label, name, psd_unit)) in signals.into_iter().enumerate() {
         let mut time_panels = Vec::new();
         let mut psd_panels = Vec::new();
@@ -379,7 +381,7 @@ pub(crate) fn random_road_response_figures(
                 }
             }
             time_panels.push(Panel {
-                title: label.clone(),
+                title: titled(label),
                 y_label: y_label.into(),
                 curves: time_curves,
                 markers: false,
@@ -393,7 +395,7 @@ pub(crate) fn random_road_response_figures(
             if !psd_unit.is_empty() {
                 let y = format!("PSD of {} ({psd_unit})", name.to_lowercase());
                 psd_panels.push(Panel {
-                    title: label.clone(),
+                    title: titled(label),
                     y_label: y,
                     curves: psd_curves,
                     markers: false,
@@ -416,7 +418,7 @@ pub(crate) fn random_road_response_figures(
         );
         let mut fig = figure(report, &id, "", caption, chart)?;
         fig.notes.push(format!(
-            "A few seconds of a random response, to see its character; the whole record from t = {} to {} s is what the metrics{} measure.",
+            "A few seconds of the response, to see its character; the whole record from t = {} to {} s is what the metrics{} measure.",
             input(from),
             input(to),
             if psd_unit.is_empty() { "" } else { " and the PSD below" }
