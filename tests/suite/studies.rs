@@ -296,7 +296,7 @@ fn the_example_sweeps_numbers_pass_check_against_their_committed_snapshots() {
 fn the_roads_numbers_pass_check_against_their_committed_snapshot() {
     numbers_match_committed_snapshots(
         &["roads_iso.yaml", "roads_bump.yaml", "roads_sweep.yaml"],
-        &[("roads", 704)],
+        &[("roads", 686)],
     );
 }
 
@@ -340,7 +340,7 @@ fn the_optimal_h2_numbers_pass_check_against_their_committed_snapshot() {
         .flat_map(|j| ["conventional", "parallel", "series"].map(|l| format!("optimal_{j}_{l}.yaml")))
         .collect();
     let specs: Vec<&str> = specs.iter().map(String::as_str).collect();
-    numbers_match_committed_snapshots(&specs, &[("optimal-h2", 453)]);
+    numbers_match_committed_snapshots(&specs, &[("optimal-h2", 558)]);
 }
 
 /// The three models of the variable inerter on the step and on a class C road.
@@ -357,14 +357,14 @@ fn the_inerter_models_numbers_pass_check_against_their_committed_snapshot() {
 fn the_variable_inerter_response_numbers_pass_check_against_their_committed_snapshot() {
     numbers_match_committed_snapshots(
         &["variable_inerter_response.yaml"],
-        &[("variable-inerter-response", 54)],
+        &[("variable-inerter-response", 90)],
     );
 }
 
 /// The networks report (H2 and modes tables of four struts over a sweep of inertance).
 #[test]
 fn the_networks_numbers_pass_check_against_their_committed_snapshot() {
-    numbers_match_committed_snapshots(&["networks.yaml"], &[("networks", 295)]);
+    numbers_match_committed_snapshots(&["networks.yaml"], &[("networks", 409)]);
 }
 
 /// The sensitivity study (`study: sensitivity`), as committed by `inerterlab snapshot sensitivity`.
