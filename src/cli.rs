@@ -187,6 +187,9 @@ enum Command {
         /// Memory budget, e.g. 8G [default: half the machine's memory].
         #[arg(long, value_name = "SIZE")]
         memory: Option<String>,
+        /// Spec files to find the study in (default: experiments/*.yaml, then the spec the
+        /// cache last ran the study from).
+        specs: Vec<PathBuf>,
         #[command(flatten)]
         dirs: Dirs,
     },
@@ -206,16 +209,20 @@ enum Command {
     /// Run every spec, then write reports/<report>.numbers.json: every number the report
     /// prints, as printed, by a stable id. Meant to be committed.
     Snapshot {
-        /// Only this report (default: every report).
-        report: Option<String>,
+        /// Only this report (default: every report), and/or spec files to run instead of
+        /// experiments/*.yaml (their reports only).
+        #[arg(value_name = "REPORT|SPEC")]
+        targets: Vec<String>,
         #[command(flatten)]
         dirs: Dirs,
     },
     /// Recompute the numbers (computing what is not cached; no report is written) and compare
     /// them with reports/<report>.numbers.json: exit 0 when equal, 1 with the differences.
     Check {
-        /// Only this report (default: every reports/*.numbers.json).
-        report: Option<String>,
+        /// Only this report (default: every reports/*.numbers.json), and/or spec files to run
+        /// instead of experiments/*.yaml (their reports only).
+        #[arg(value_name = "REPORT|SPEC")]
+        targets: Vec<String>,
         /// Relative tolerance on each printed number: |after - before| <= atol + rtol |before|.
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         rtol: f64,
@@ -309,7 +316,7 @@ pub fn main() -> i32 {
             slurm(&dirs.paths(), &specs, &options, submit)
         }
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, all, frequencies, memory, dirs } => {
+        Command::Results { study, format, output, series, all, frequencies, memory, specs, dirs } => {
             match set_limits(memory.as_deref(), false) {
                 Ok(()) => {
                     let series = if all {
@@ -319,7 +326,7 @@ pub fn main() -> i32 {
                     };
                     pipeline_command(results(
                         &dirs.paths(),
-                        &study,
+                        (&study, &specs),
                         format,
                         output.as_deref(),
                         series,
@@ -330,8 +337,14 @@ pub fn main() -> i32 {
             }
         }
         Command::Init { dir } => init(&dir),
-        Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
-        Command::Check { report, rtol, atol, dirs } => check(&dirs.paths(), report.as_deref(), rtol, atol),
+        Command::Snapshot { targets, dirs } => match report_and_specs(&targets) {
+            Ok((report, specs)) => snapshot(&dirs.paths(), report.as_deref(), &specs),
+            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+        },
+        Command::Check { targets, rtol, atol, dirs } => match report_and_specs(&targets) {
+            Ok((report, specs)) => check(&dirs.paths(), (report.as_deref(), &specs), rtol, atol),
+            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+        },
         command => match run(command) {
             Ok(out) => (out, None, 0),
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
@@ -503,9 +516,9 @@ fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunE
         eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
     }
     let mut out = String::new();
-    for (report, studies) in &summary.skipped_reports {
+    for (report, studies) in &summary.partial_reports {
         eprintln!(
-            "warning: reports/{report} left as it was: its studies {} are not computed (run them, or `inerterlab run`, to render it whole)",
+            "warning: reports/{report} rendered without its studies {}: they are not computed (run them, or `inerterlab run`, to render it whole)",
             studies.join(", ")
         );
     }
@@ -559,9 +572,23 @@ fn slurm(
     }
 }
 
+/// `snapshot`/`check`'s arguments: spec files (a `.yaml`/`.yml` name or an existing file) and
+/// at most one report name.
+fn report_and_specs(targets: &[String]) -> Result<(Option<String>, Vec<PathBuf>), UsageError> {
+    let (specs, reports): (Vec<&String>, Vec<&String>) =
+        targets.iter().partition(|t| is_yaml_path(t) || Path::new(t.as_str()).is_file());
+    if reports.len() > 1 {
+        return Err(UsageError(format!(
+            "give at most one report name, got {} (a spec file's name ends in .yaml)",
+            reports.iter().map(|r| format!("`{r}`")).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    Ok((reports.first().map(|r| r.to_string()), specs.into_iter().map(PathBuf::from).collect()))
+}
+
 fn results(
     paths: &pipeline::Paths,
-    study: &str,
+    (study, specs): (&str, &[PathBuf]),
     format: TableFormat,
     output: Option<&Path>,
     series: Option<&str>,
@@ -585,7 +612,7 @@ fn results(
             }
         }
     }
-    let out = pipeline::cached_output(paths, study)?;
+    let out = pipeline::cached_output(paths, study, specs)?;
     if frequencies && out.kind != "frequency-response" {
         return Err(RunError::Usage(format!(
             "--frequencies: study `{study}` is a {} study; only frequency-response studies have gain rows",
@@ -791,9 +818,13 @@ fn init(dir: &Path) -> (String, Option<String>, i32) {
     }
 }
 
-fn snapshot(paths: &pipeline::Paths, report: Option<&str>) -> (String, Option<String>, i32) {
+fn snapshot(
+    paths: &pipeline::Paths,
+    report: Option<&str>,
+    specs: &[PathBuf],
+) -> (String, Option<String>, i32) {
     install_sigint_handler();
-    match crate::snapshot::snapshot(paths, report, true) {
+    match crate::snapshot::snapshot(paths, report, specs, true) {
         Ok(written) => {
             let mut out = String::new();
             for (path, count) in &written {
@@ -808,14 +839,14 @@ fn snapshot(paths: &pipeline::Paths, report: Option<&str>) -> (String, Option<St
 /// Exit 0 when every report's numbers equal its snapshot (within the tolerances), 1 otherwise.
 fn check(
     paths: &pipeline::Paths,
-    report: Option<&str>,
+    (report, specs): (Option<&str>, &[PathBuf]),
     rtol: f64,
     atol: f64,
 ) -> (String, Option<String>, i32) {
     use crate::snapshot::{self, Difference};
     let checked = snapshot::Tolerance::new(rtol, atol).and_then(|tol| {
         install_sigint_handler();
-        snapshot::check(paths, report, &tol, true)
+        snapshot::check(paths, (report, specs), &tol, true)
     });
     let checked = match checked {
         Ok(c) => c,

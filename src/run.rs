@@ -345,10 +345,13 @@ pub struct RunSummary {
     /// Keys whose entries were corrupt, and why.
     pub corrupt: Vec<(String, String)>,
     pub outputs: Vec<StudyOutput>,
+    /// The other studies of `experiments/` in the reports of the specs run, read back from
+    /// the cache to render those reports whole (empty for a whole-project run).
+    pub companions: Vec<StudyOutput>,
     pub reports: Vec<PathBuf>,
-    /// Reports left as they were because a study of theirs outside the specs run is not cached
-    /// (rendering them would drop its sections): (report, studies missing).
-    pub skipped_reports: Vec<(String, Vec<String>)>,
+    /// Reports rendered without some of their studies, which are not cached (or whose search
+    /// has not run to its end): (report, studies missing).
+    pub partial_reports: Vec<(String, Vec<String>)>,
 }
 
 /// What [`evaluate`] found and did: every task's frame, read back through the cache.
@@ -749,27 +752,39 @@ fn run_with(
         write_index(&cache, study, tasks)?;
     }
     // A report is rendered from all its studies: those of experiments/ that share it are read
-    // back from the cache when only some specs were run, or the report is left alone.
-    let (companions, skipped_reports) =
+    // back from the cache when only some specs were run; those not cached are left out, and
+    // the report says which (its first section's note) as the run does (`partial_reports`).
+    let (companions, partial_reports) =
         if specs.is_empty() { (Vec::new(), Vec::new()) } else { report_companions(paths, &cache, &studies)? };
-    let skipped: HashSet<&str> = skipped_reports.iter().map(|(r, _)| r.as_str()).collect();
-    let rendered: Vec<StudyOutput> =
-        outputs.iter().chain(&companions).filter(|o| !skipped.contains(o.report.as_str())).cloned().collect();
+    let mut rendered: Vec<StudyOutput> = outputs.iter().chain(&companions).cloned().collect();
+    for (report, missing) in &partial_reports {
+        if let Some(first) = rendered.iter_mut().find(|o| &o.report == report) {
+            let said = format!(
+                "This report is partial: its studies {} are not computed yet (`inerterlab run` renders it whole).",
+                missing.join(", ")
+            );
+            first.note = Some(match first.note.take() {
+                Some(note) => format!("{said}\n\n{}", note.trim()),
+                None => said,
+            });
+        }
+    }
     let reports = render_reports(&rendered, &paths.reports, &templates_dir)?;
     let total = computed_count + driven.computed + reused + driven.reused + fresh_tasks;
     if specs.is_empty() {
         let kept = Kept { fresh: &fresh, keys: &report_keys, driven: &driven_each, total };
         record_reports(paths, record, kept, &studies, &plans, &reports);
     }
-    drop((rendered, companions));
+    drop(rendered);
     free_behind((studies, plans, frames));
     Ok(RunSummary {
         computed: computed_count + driven.computed,
         reused: reused + driven.reused + fresh_tasks,
         corrupt,
         outputs,
+        companions,
         reports,
-        skipped_reports,
+        partial_reports,
     })
 }
 
@@ -1114,7 +1129,8 @@ pub struct Tally {
 }
 
 /// The other studies of `experiments/` in the reports `studies` belong to, read back from the
-/// cache; and the reports with a study not cached, which are then not rendered.
+/// cache; and the reports with a study not cached (or a search not run to its end), each with
+/// those studies, which the report is then rendered without.
 #[allow(clippy::type_complexity)]
 fn report_companions(
     paths: &Paths,
@@ -1140,7 +1156,10 @@ fn report_companions(
                 _ => None,
             })
             .collect();
-        if tasks.iter().all(|t| frames.contains_key(&t.key)) {
+        // A search's tasks are known only as far as the cache takes it: one not run to its
+        // end has no result to show, however many of its tasks are cached.
+        let finished = other.kind.pending().is_none();
+        if finished && tasks.iter().all(|t| frames.contains_key(&t.key)) {
             outputs.push(assemble(&other, &tasks, &frames, Some(cache))?);
         } else {
             missing.entry(other.report.clone()).or_default().push(other.name.clone());
@@ -1266,15 +1285,45 @@ fn write_index(cache: &Cache, study: &Study, tasks: &[Task]) -> Result<(), RunEr
     for t in tasks {
         doc[t.kind.as_str()][&t.label] = t.key.clone().into();
     }
+    // Where the spec is, so `results NAME` finds a study run from outside `experiments/`.
+    if let Ok(spec) = std::path::absolute(&study.spec_path) {
+        doc[INDEX_SPEC] = spec.display().to_string().into();
+    }
     cache.put_index(&study.name, &doc)?;
     Ok(())
 }
 
+/// The key of a study's index that holds its spec file's path (the others are task kinds).
+const INDEX_SPEC: &str = "spec";
+
+/// The studies among which `results NAME` looks: the specs given, else those of
+/// `experiments/`, and when `name` is in neither, the spec the cache's index recorded for it
+/// (a study last run from a spec outside the project), if that file is still there.
+fn find_study(paths: &Paths, name: &str, specs: &[PathBuf]) -> Result<Vec<Study>, RunError> {
+    let studies =
+        if specs.is_empty() && !paths.experiments.is_dir() { Vec::new() } else { load(paths, specs)? };
+    if !specs.is_empty() || studies.iter().any(|s| s.name == name) {
+        return Ok(studies);
+    }
+    let recorded = Cache::open_existing(&paths.cache)?
+        .and_then(|c| c.index(name))
+        .and_then(|index| index.get(INDEX_SPEC)?.as_str().map(PathBuf::from))
+        .filter(|spec| spec.is_file());
+    match recorded {
+        Some(spec) => {
+            let found = load(paths, std::slice::from_ref(&spec))?;
+            Ok(if found.iter().any(|s| s.name == name) { found } else { studies })
+        }
+        None => Ok(studies),
+    }
+}
+
 /// One study's output read back from the cache, computing nothing: the numbers `results`
-/// prints are the ones the report shows. The study is looked up by name among the specs of
-/// `experiments/`; every task must already be cached (`run` first).
-pub fn cached_output(paths: &Paths, name: &str) -> Result<StudyOutput, RunError> {
-    let mut studies = load(paths, &[])?;
+/// prints are the ones the report shows. The study is looked up by name among `specs` (else
+/// `experiments/`'s, else the spec the cache's index recorded for it); every task must
+/// already be cached (`run` first).
+pub fn cached_output(paths: &Paths, name: &str, specs: &[PathBuf]) -> Result<StudyOutput, RunError> {
+    let mut studies = find_study(paths, name, specs)?;
     let Some(study) = studies.iter_mut().find(|s| s.name == name) else {
         let known: Vec<&str> = studies.iter().map(|s| s.name.as_str()).collect();
         let hint = crate::spec::schema::did_you_mean(name, known.iter().copied())

@@ -419,6 +419,16 @@ pub fn write(path: &Path, numbers: &Numbers) -> Result<(), SnapshotError> {
     crate::safe_fs::replace(path, text.as_bytes()).map_err(io)
 }
 
+/// What a run's reports are made of: every study's output, and for a run of some specs the
+/// other studies of their reports (from `experiments/`, read back from the cache) too, so a
+/// shared report is compared whole. Only the reports of the specs run count then.
+fn run_outputs(summary: &run::RunSummary, specs: &[PathBuf]) -> Vec<crate::results::StudyOutput> {
+    if specs.is_empty() {
+        return summary.outputs.clone();
+    }
+    summary.outputs.iter().chain(&summary.companions).cloned().collect()
+}
+
 /// The numbers of each report of a run, by report name; only `only` when given.
 fn current(
     outputs: &[crate::results::StudyOutput],
@@ -443,11 +453,12 @@ fn current(
 pub fn snapshot(
     paths: &Paths,
     only: Option<&str>,
+    specs: &[PathBuf],
     progress: bool,
 ) -> Result<Vec<(PathBuf, usize)>, SnapshotError> {
-    let summary = run::run(paths, &[], progress)?;
+    let summary = run::run(paths, specs, progress)?;
     let mut written = Vec::new();
-    for (name, numbers) in current(&summary.outputs, only)? {
+    for (name, numbers) in current(&run_outputs(&summary, specs), only)? {
         let path = path_of(&paths.reports, &name);
         write(&path, &numbers)?;
         written.push((path, numbers.len()));
@@ -473,12 +484,20 @@ pub struct Checked {
 /// checked, and there must be at least one. Writes no report.
 pub fn check(
     paths: &Paths,
-    only: Option<&str>,
+    (only, specs): (Option<&str>, &[PathBuf]),
     tol: &Tolerance,
     progress: bool,
 ) -> Result<Vec<Checked>, SnapshotError> {
     let names: Vec<String> = match only {
         Some(name) => vec![name.to_string()],
+        // The reports of the specs given, each checked against its snapshot.
+        None if !specs.is_empty() => {
+            let mut names: Vec<String> =
+                run::load(paths, specs).map_err(RunError::from)?.into_iter().map(|s| s.report).collect();
+            names.sort();
+            names.dedup();
+            names
+        }
         None => snapshot_names(&paths.reports)?,
     };
     if names.is_empty() {
@@ -495,9 +514,9 @@ pub fn check(
     let scratch = Scratch::new()?;
     let mut scratch_paths = paths.clone();
     scratch_paths.reports = scratch.0.clone();
-    let summary = run::run(&scratch_paths, &[], progress)?;
+    let summary = run::run(&scratch_paths, specs, progress)?;
     // A report the specs no longer make has every id removed, rather than an error.
-    let current = current(&summary.outputs, None)?;
+    let current = current(&run_outputs(&summary, specs), None)?;
     let checked: Vec<String> = before.iter().map(|(name, _, _)| name.clone()).collect();
     let mut out: Vec<Checked> = before
         .into_iter()
@@ -509,7 +528,7 @@ pub fn check(
         .collect();
     // Checking every snapshot checks every report: one the run makes without a snapshot is a
     // difference, never passed over in silence.
-    if only.is_none() {
+    if only.is_none() && specs.is_empty() {
         for (report, after) in current.iter().filter(|(name, _)| !checked.contains(name)) {
             let path = path_of(&paths.reports, report);
             let differences = compare(&Numbers::new(), after, tol);

@@ -131,6 +131,14 @@ pub fn default_spec_files(experiments_dir: &Path) -> Result<Vec<PathBuf>, SpecEr
     Ok(files)
 }
 
+/// Whether two paths name one folder (compared canonically when both exist).
+pub fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
 /// How a file is named in messages: relative to `root` when inside it.
 pub fn display_path(file: &Path, root: &Path) -> String {
     file.strip_prefix(root).unwrap_or(file).display().to_string()
@@ -231,6 +239,28 @@ fn second_key_line(src: &str, at: (usize, usize), key: &str) -> Option<(usize, u
 }
 
 impl Presets {
+    /// The presets a spec in `spec_dir` names: those of `spec_dir/presets/` first, then those
+    /// of each of `fallbacks/presets/` in turn (a name found earlier wins). A spec written
+    /// outside the project (`run ../specs/x.yaml`) thus finds the presets beside it and the
+    /// project's `experiments/presets`.
+    pub fn load_chain(spec_dir: &Path, fallbacks: &[&Path], root: &Path) -> Result<Presets, SpecError> {
+        let mut dirs: Vec<PathBuf> = Vec::new();
+        for dir in std::iter::once(spec_dir).chain(fallbacks.iter().copied()) {
+            // The same folder named two ways (`experiments` and `./experiments/`) is read once.
+            let same = |d: &PathBuf| same_dir(d, dir);
+            if !dirs.iter().any(same) {
+                dirs.push(dir.to_path_buf());
+            }
+        }
+        let mut presets = Presets { root: root.to_path_buf(), ..Presets::default() };
+        for dir in dirs.iter().rev() {
+            let more = Presets::load(dir, root)?;
+            presets.flywheels.extend(more.flywheels);
+            presets.vehicles.extend(more.vehicles);
+        }
+        Ok(presets)
+    }
+
     /// Loads `experiments_dir/presets/{flywheels,vehicles}.yaml`; a missing file is no presets.
     pub fn load(experiments_dir: &Path, root: &Path) -> Result<Presets, SpecError> {
         let mut presets = Presets { root: root.to_path_buf(), ..Presets::default() };

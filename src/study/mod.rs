@@ -43,6 +43,9 @@ pub struct Study {
     /// The `paper:` block, verbatim (JSON null when absent).
     pub paper: serde_json::Value,
     pub spec_file: String,
+    /// The spec file as it was given (relative to the working folder, or absolute): where
+    /// `results` finds the spec again from the cache's index.
+    pub spec_path: PathBuf,
     /// blake3 of the spec file's bytes and of the files it reads (a road profile;
     /// `Doc::inputs_hash`), hex.
     pub spec_hash: String,
@@ -362,11 +365,27 @@ pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize,
 /// Loads the presets of `experiments_dir` and every spec of `files`, validating all of them
 /// before anything is computed. Study names must be unique (they name cache rows and reports).
 pub fn load_studies(experiments_dir: &Path, files: &[PathBuf], root: &Path) -> Result<Vec<Study>, SpecError> {
-    let presets = Presets::load(experiments_dir, root)?;
+    // A spec's presets: those beside it, then the experiments folder's, then the project's
+    // (`root/experiments/presets`), each folder read once.
+    let project = root.join("experiments");
+    let mut presets_of: Vec<(PathBuf, Presets)> = Vec::new();
     let mut studies: Vec<Study> = Vec::new();
     for file in files {
+        let dir = match file.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let at = match presets_of.iter().position(|(d, _)| *d == dir) {
+            Some(i) => i,
+            None => {
+                let chain = Presets::load_chain(&dir, &[experiments_dir, &project], root)?;
+                presets_of.push((dir, chain));
+                presets_of.len() - 1
+            }
+        };
         let src = read(file, root)?;
-        let study = parse_study(&display_path(file, root), &src, &presets)?;
+        let mut study = parse_study(&display_path(file, root), &src, &presets_of[at].1)?;
+        study.spec_path = file.clone();
         if let Some(first) = studies.iter().find(|s| s.name == study.name) {
             let doc = Doc::parse(&study.spec_file, &src)?;
             return Err(doc.error(
@@ -464,6 +483,7 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
         budget,
         paper,
         spec_file: file.to_string(),
+        spec_path: PathBuf::from(file),
         spec_hash: doc.inputs_hash(),
         kind_name: kind.name,
         kind: parsed,

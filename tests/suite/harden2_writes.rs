@@ -169,26 +169,3 @@ fn temps_a_killed_run_left_in_reports_are_removed_and_a_live_one_kept() {
     assert!(!orphan.exists(), "an orphaned temp survived a run");
     assert!(live.exists(), "a live process's temp was removed");
 }
-
-#[test]
-fn running_one_spec_keeps_its_report_whole_or_leaves_it_alone() {
-    let shared = |text: &str| text.replacen("\nstudy:", "\nreport: shared\nstudy:", 1);
-    let (sweep, car) = (shared(SWEEP), shared(CAR));
-    let p = Project::with(&[("sweep.yaml", sweep.as_str()), ("car.yaml", car.as_str())]);
-    let one = p.path("experiments/sweep.yaml");
-    let (code, _, err) = p.cli(&["run", one.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    assert!(err.contains("reports/shared left as it was: its studies car are not computed"), "{err}");
-    assert!(!p.path("reports/shared.md").exists(), "a report without its car section was written");
-
-    p.run_ok();
-    let whole = fs::read_to_string(p.path("reports/shared.md")).unwrap();
-    assert!(whole.contains("Two materials") && whole.contains("Without inerter"), "{whole}");
-    let (code, _, err) = p.cli(&["run", one.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    assert_eq!(
-        fs::read_to_string(p.path("reports/shared.md")).unwrap(),
-        whole,
-        "one spec's run changed the report"
-    );
-}

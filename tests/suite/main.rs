@@ -29,6 +29,7 @@ mod harden_faults;
 mod harden_specs;
 mod inerter_models;
 mod keys;
+mod language;
 mod networks;
 mod optimisation_study;
 mod optimise;

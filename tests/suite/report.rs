@@ -107,7 +107,8 @@ fn the_committed_paper_numbers_pass_check() {
     let committed = root().join("reports/paper.numbers.json");
     let (dir, _) = pipeline();
     std::fs::copy(&committed, snapshot::path_of(&dir.join("reports"), "paper")).unwrap();
-    let checked = snapshot::check(&Paths::at(dir), Some("paper"), &Tolerance::default(), false).unwrap();
+    let checked =
+        snapshot::check(&Paths::at(dir), (Some("paper"), &[]), &Tolerance::default(), false).unwrap();
     assert_eq!(checked.len(), 1);
     let lines: Vec<String> = checked[0].differences.iter().map(|d| d.to_string()).collect();
     assert!(

@@ -1,0 +1,144 @@
+//! The study language for everyday research (issue 30): specs anywhere, a single spec of a
+//! shared report rendering what it has, keys holding only what a computation uses, inputs
+//! varied by name, comparisons in one spec.
+
+use crate::support::{h2_search, Project, CAR, SWEEP};
+use std::fs;
+use std::path::Path;
+
+/// A frequency-response study on a vehicle preset that only the folder beside it defines.
+const OUTSIDE: &str = "name: outside
+title: A heavier corner, written outside the project
+study: frequency-response
+vehicle: heavy
+configurations:
+  Conventional: { strut: { parallel: [ { spring: 22000 }, { damper: 1500 } ] } }
+  Parallel inerter: { strut: { parallel: [ { spring: 22000 }, { damper: 1500 }, { inerter: { preset: small } } ] } }
+frequency: { from: 0.5, to: 20, points: 5 }
+";
+
+const HEAVY: &str = "heavy:
+  sprung_mass: 400
+  unsprung_mass: 45.4
+  suspension_stiffness: 22000
+  suspension_damping: 1500
+  tire_stiffness: 192000
+";
+
+/// A folder outside the project holding `spec` as `name` and a `presets/vehicles.yaml`.
+fn outside(name: &str, spec: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    fs::create_dir_all(dir.path().join("presets")).unwrap();
+    fs::write(dir.path().join("presets/vehicles.yaml"), HEAVY).unwrap();
+    fs::write(dir.path().join(name), spec).unwrap();
+    dir
+}
+
+fn arg(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn a_spec_outside_the_project_runs_then_results_and_check_find_it() {
+    // The vehicle `heavy` comes from the presets beside the spec.
+    let spec = OUTSIDE.replace("{ inerter: { preset: small } }", "{ inerter: 150 }");
+    let elsewhere = outside("outside.yaml", &spec);
+    let file = elsewhere.path().join("outside.yaml");
+    let p = Project::with(&[("car.yaml", CAR)]);
+    let (code, out, err) = p.cli(&["run", arg(&file)]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(p.path("reports/outside.md").exists(), "{out}");
+    let report = fs::read_to_string(p.path("reports/outside.md")).unwrap();
+    assert!(report.contains("400 kg"), "the preset beside the spec was not used:\n{report}");
+
+    // `results` by name: not among experiments/'s specs, found through the cache's index.
+    let (code, csv, err) = p.cli(&["results", "outside"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.contains("outside,Conventional,") && csv.contains("outside,Parallel inerter,"), "{csv}");
+    // And among the specs given, the same table.
+    let (code, given, err) = p.cli(&["results", "outside", arg(&file)]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(given, csv);
+    // The project's own studies are still found as before.
+    p.run_ok();
+    let (code, _, err) = p.cli(&["results", "car"]);
+    assert_eq!(code, 0, "{err}");
+
+    // snapshot and check on the spec: its report alone.
+    let (code, out, err) = p.cli(&["snapshot", arg(&file)]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("outside.numbers.json"), "{out}");
+    assert!(!out.contains("car.numbers.json"), "a spec's snapshot wrote the project's: {out}");
+    let (code, out, err) = p.cli(&["check", arg(&file)]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.starts_with("outside: ") && out.contains("numbers match"), "{out}");
+    // A changed number is found.
+    fs::write(&file, spec.replace("sprung_mass", "x").replace("vehicle: heavy", "vehicle: table3")).unwrap();
+    let (code, out, err) = p.cli(&["check", arg(&file)]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("changed"), "{out}");
+}
+
+#[test]
+fn an_unknown_preset_beside_a_spec_is_named_with_file_and_line() {
+    let elsewhere = outside("outside.yaml", &OUTSIDE.replace("vehicle: heavy", "vehicle: heavvy"));
+    let file = elsewhere.path().join("outside.yaml");
+    let p = Project::with(&[]);
+    let (code, out, err) = p.cli(&["run", arg(&file)]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("outside.yaml:4:"), "{err}");
+    assert!(err.contains("vehicle") && err.contains("heavy"), "{err}");
+    assert!(!p.path("cache/index").exists(), "a bad spec wrote to the cache");
+}
+
+#[test]
+fn another_experiments_dir_keeps_the_projects_presets() {
+    let elsewhere =
+        outside("outside.yaml", &OUTSIDE.replace("{ inerter: { preset: small } }", "{ inerter: 150 }"));
+    let car = CAR.replace("name: car", "name: car-elsewhere");
+    fs::write(elsewhere.path().join("car.yaml"), car).unwrap();
+    let p = Project::with(&[]);
+    // `car` names the project's vehicle `table3` and flywheel `table4`, `outside` the vehicle
+    // beside it: before, the experiments folder's presets were the only ones (none here).
+    let (code, out, err) = p.cli(&["plan", "--experiments-dir", arg(elsewhere.path())]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("car-elsewhere / Variable inerter") && out.contains("outside / Conventional"),
+        "{out}"
+    );
+}
+
+#[test]
+fn one_spec_of_a_shared_report_renders_what_is_cached_and_names_what_is_missing() {
+    let shared = |text: &str| text.replacen("\nstudy:", "\nreport: shared\nstudy:", 1);
+    // A search beside them: not run, it has no result (it failed the run with exit 1).
+    let search = shared(&h2_search("search", 8, 3));
+    let (sweep, car) = (shared(SWEEP), shared(CAR));
+    let p = Project::with(&[("sweep.yaml", &sweep), ("car.yaml", &car), ("search.yaml", &search)]);
+    let one = p.path("experiments/sweep.yaml");
+    let (code, _, err) = p.cli(&["run", arg(&one)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("reports/shared rendered without its studies car, search"), "{err}");
+    let partial = fs::read_to_string(p.path("reports/shared.md")).unwrap();
+    assert!(partial.contains("Two materials"), "{partial}");
+    assert!(
+        partial.contains("This report is partial: its studies car, search are not computed yet"),
+        "{partial}"
+    );
+    assert!(!partial.contains("Without inerter"), "{partial}");
+
+    // Once everything is computed, one spec's run renders the report whole and says nothing.
+    p.run_ok();
+    let whole = fs::read_to_string(p.path("reports/shared.md")).unwrap();
+    assert!(whole.contains("Two materials") && whole.contains("Without inerter"), "{whole}");
+    assert!(!whole.contains("partial"), "{whole}");
+    let (code, _, err) = p.cli(&["run", arg(&one)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("rendered without"), "{err}");
+    assert_eq!(
+        fs::read_to_string(p.path("reports/shared.md")).unwrap(),
+        whole,
+        "one spec's run changed the report"
+    );
+}
