@@ -448,7 +448,13 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
             Status::Corrupt(reason) => format!("corrupt entry, recompute: {reason}"),
         };
         uncached += usize::from(item.status != Status::Cached && !item.evaluation);
-        let _ = writeln!(out, "{} / {} [{}]: {status}", safe(&t.study), safe(&t.label), t.kind.as_str());
+        // An unused input's change is said, and that it computes nothing.
+        let unused = match item.unused.as_slice() {
+            [] => String::new(),
+            changes => format!("; changed, computing nothing: {}", changes.join(", ")),
+        };
+        let _ =
+            writeln!(out, "{} / {} [{}]: {status}{unused}", safe(&t.study), safe(&t.label), t.kind.as_str());
     }
     // A search's evaluations are costed with the search (all it may still make), not as the
     // first batch listed above, which is all a read-only drive can name.

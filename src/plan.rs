@@ -19,6 +19,7 @@ use std::collections::BTreeMap;
 use std::fmt;
 
 mod fields;
+pub mod used;
 
 /// What a task computes, and so the shape of its frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -404,9 +405,9 @@ pub fn fields_of_json(inputs: &impl serde::Serialize) -> Fields {
     out
 }
 
-/// Every input of one simulation.
+/// Every input of one simulation that it uses (as its task's key holds them).
 pub fn simulation_fields(sim: &Simulation) -> Fields {
-    fields_of(sim)
+    fields_of(&TaskInput::Simulation(sim.clone()))
 }
 
 /// The inputs of one design's b(omega) sweep.
@@ -416,25 +417,53 @@ struct SweepInputs<'a> {
     omega: &'a [f64],
 }
 
-/// The inputs of a run summary: the simulation's fields, and `metrics.*` beside them.
-#[derive(serde::Serialize)]
-struct SummaryInputs<'a> {
-    #[serde(flatten)]
-    simulation: &'a Simulation,
-    metrics: &'a MetricSettings,
-}
-
-/// A task's inputs as its key sees them: each input's own serde form, so `fields_of` and
-/// `key_of_inputs` take any task.
+/// A task's inputs as its key sees them: each input's own serde form without the inputs its
+/// computation does not use (`used`), so `fields_of` and `key_of_inputs` take any task.
 impl serde::Serialize for TaskInput {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
             TaskInput::Sweep { design, omega } => SweepInputs { flywheel: design, omega }.serialize(s),
-            TaskInput::Simulation(sim) => sim.serialize(s),
-            TaskInput::Frequency(sweep) => sweep.serialize(s),
-            TaskInput::Describing(sweep) => sweep.serialize(s),
-            TaskInput::Linear(m) => m.serialize(s),
-            TaskInput::Summary { simulation, metrics } => SummaryInputs { simulation, metrics }.serialize(s),
+            TaskInput::Simulation(sim) => used::simulation(sim, s),
+            TaskInput::Frequency(sweep) => used::frequency(sweep, s),
+            TaskInput::Describing(sweep) => used::describing(sweep, s),
+            TaskInput::Linear(m) => used::linear(m, s),
+            TaskInput::Summary { simulation, metrics } => used::summary(simulation, metrics, s),
+        }
+    }
+}
+
+impl TaskInput {
+    /// The inputs of the task's car that its computation does not use, and why: not in its
+    /// key nor its fields.
+    pub fn unused(&self) -> &'static [used::Unused] {
+        use crate::model::strut::Suspension;
+        let strut = match self {
+            TaskInput::Sweep { .. } => false,
+            TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim.strut.is_some(),
+            TaskInput::Frequency(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
+            TaskInput::Describing(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
+            TaskInput::Linear(m) => matches!(m.suspension, Suspension::Strut(_)),
+        };
+        used::unused(strut)
+    }
+
+    /// The car's vehicle, for a task that has one.
+    pub fn vehicle(&self) -> Option<&crate::model::quarter_car::Vehicle> {
+        match self {
+            TaskInput::Sweep { .. } => None,
+            TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => Some(&sim.vehicle),
+            TaskInput::Frequency(sweep) => Some(&sweep.vehicle),
+            TaskInput::Describing(sweep) => Some(&sweep.vehicle),
+            TaskInput::Linear(m) => Some(&m.vehicle),
+        }
+    }
+
+    /// Each unused input with its value here (what the study's index keeps, so `plan` can say
+    /// that a change to one computes nothing).
+    pub fn unused_values(&self) -> Vec<(&'static str, f64)> {
+        match self.vehicle() {
+            Some(v) => self.unused().iter().map(|u| (u.path, (u.value)(v))).collect(),
+            None => Vec::new(),
         }
     }
 }

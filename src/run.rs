@@ -13,6 +13,7 @@ use crate::model::metrics;
 use crate::model::quarter_car::{self, SimulationError};
 use crate::parallel::{parallel_each, parallel_map};
 use crate::plan::{self, frame_of, task_columns, Change, Task, TaskInput, TaskKind};
+use crate::quantity::format_value;
 use crate::results::{SeriesSource, StudyOutput};
 use crate::shard::Shard;
 use crate::spec::{self, SpecError};
@@ -1285,6 +1286,13 @@ fn write_index(cache: &Cache, study: &Study, tasks: &[Task]) -> Result<(), RunEr
     for t in tasks {
         doc[t.kind.as_str()][&t.label] = t.key.clone().into();
     }
+    // The inputs each label's computation does not use, as they were (`plan` says when one
+    // changes, and that the change computes nothing).
+    for t in tasks {
+        for (path, value) in t.input.unused_values() {
+            doc[INDEX_UNUSED][&t.label][path] = value.into();
+        }
+    }
     // Where the spec is, so `results NAME` finds a study run from outside `experiments/`.
     if let Ok(spec) = std::path::absolute(&study.spec_path) {
         doc[INDEX_SPEC] = spec.display().to_string().into();
@@ -1293,8 +1301,29 @@ fn write_index(cache: &Cache, study: &Study, tasks: &[Task]) -> Result<(), RunEr
     Ok(())
 }
 
-/// The key of a study's index that holds its spec file's path (the others are task kinds).
+/// The key of a study's index that holds its spec file's path (the others are task kinds,
+/// and [`INDEX_UNUSED`]).
 const INDEX_SPEC: &str = "spec";
+
+/// The key of a study's index that holds, per label, the inputs its computation does not use.
+const INDEX_UNUSED: &str = "unused";
+
+/// The inputs of `task` that its computation does not use and that changed since the run its
+/// study's index recorded: each as "path before -> after (unused: because)".
+fn unused_changes(index: Option<&serde_json::Map<String, serde_json::Value>>, task: &Task) -> Vec<String> {
+    let Some(before) = index.and_then(|i| i.get(INDEX_UNUSED)?.get(&task.label)) else { return Vec::new() };
+    let unused = task.input.unused();
+    task.input
+        .unused_values()
+        .into_iter()
+        .filter_map(|(path, now)| {
+            let was = before.get(path)?.as_f64()?;
+            let because = unused.iter().find(|u| u.path == path)?.because;
+            (was.to_bits() != now.to_bits())
+                .then(|| format!("{path} {} -> {} (unused: {because})", format_value(was), format_value(now)))
+        })
+        .collect()
+}
 
 /// The studies among which `results NAME` looks: the specs given, else those of
 /// `experiments/`, and when `name` is in neither, the spec the cache's index recorded for it
@@ -1437,6 +1466,9 @@ pub enum Status {
 pub struct PlanItem {
     pub task: Task,
     pub status: Status,
+    /// Inputs the task does not use that changed since the last run (`unused_changes`):
+    /// said by `plan`, they change neither the key nor anything computed.
+    pub unused: Vec<String>,
     /// An evaluation of a search (the first batch it still needs, or one the cache gave it):
     /// costed with its search ([`PlannedSearch`]), not as a task of its own.
     pub evaluation: bool,
@@ -1559,12 +1591,18 @@ pub fn plan_with_searches(paths: &Paths, specs: &[PathBuf]) -> Result<Plan, RunE
             (_, planned.steps, planned.seconds) = search.work(threads);
             searches.push(planned);
         }
-        let mut looked =
-            |task, evaluation| PlanItem { task, status: statuses.next().unwrap_or(Status::New), evaluation };
+        let index = |task: &Task| indexes.get(task.study.as_str()).and_then(Option::as_ref);
+        let mut looked = |task: Task, evaluation| PlanItem {
+            unused: if evaluation { Vec::new() } else { unused_changes(index(&task), &task) },
+            task,
+            status: statuses.next().unwrap_or(Status::New),
+            evaluation,
+        };
         items.extend(part.own.into_iter().map(|t| looked(t, false)));
         items.extend(part.driven.into_iter().map(|task| PlanItem {
             task,
             status: Status::Cached,
+            unused: Vec::new(),
             evaluation: true,
         }));
         items.extend(part.pending.into_iter().map(|t| looked(t, true)));

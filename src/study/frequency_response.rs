@@ -536,6 +536,10 @@ impl super::StudyKind for FrequencyResponseStudy {
         if let Some((road, speed)) = &self.road {
             inputs["road"] = serde_json::json!({ "speed": speed, "iso8608": road });
         }
+        let struts = !self.configurations.is_empty() && self.configurations.iter().all(|c| c.strut.is_some());
+        if let Some(unused) = super::unused_inputs(struts, &[]) {
+            inputs["unused"] = unused;
+        }
         if !self.vary.is_empty() {
             let vary: serde_json::Map<String, serde_json::Value> =
                 self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();

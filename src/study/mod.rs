@@ -28,6 +28,16 @@ use serde_yaml::Value;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+/// The inputs of a study its computations do not use, as its `inputs` list them for the
+/// report (`unused: <path> | <why>`): the vehicle's spring and damper when every configuration
+/// is a strut (`plan::used`), and `more` besides. `None` when there are none.
+pub(crate) fn unused_inputs(every_one_a_strut: bool, more: &[(&str, &str)]) -> Option<serde_json::Value> {
+    let vehicle = crate::plan::used::unused(every_one_a_strut).iter().map(|u| (u.path, u.because));
+    let map: serde_json::Map<String, serde_json::Value> =
+        vehicle.chain(more.iter().copied()).map(|(path, why)| (path.to_string(), why.into())).collect();
+    (!map.is_empty()).then(|| map.into())
+}
+
 /// One fully resolved study of one spec file.
 #[derive(Debug)]
 pub struct Study {

@@ -125,14 +125,30 @@ impl super::StudyKind for OptimisationStudy {
             Some(s) => serde_json::json!({ "strut": s.to_string() }),
             None => serde_json::json!({ "inerter": self.configuration.inerter }),
         };
+        // On the linear model with no design simulated in time (a one-objective search keeps
+        // none), the time settings are unused, and the road too unless a random.* measure
+        // reads it: listed as unused, not as inputs.
+        let mut unused: Vec<(&str, &str)> = Vec::new();
+        if self.linear.is_some() && o.companions.is_empty() {
+            for key in ["duration", "sample_rate", "solver"] {
+                inputs.as_object_mut().map(|m| m.remove(key));
+            }
+            let why = "the linear model's measures need no time simulation";
+            unused.extend([("duration", why), ("sample_rate", why), ("solver", why)]);
+            if !self.metrics_used().any(|m| m.starts_with("random.")) {
+                inputs.as_object_mut().map(|m| m.remove("road"));
+                unused.push((
+                    "road",
+                    "the H2 measures take white-noise road velocity (kappa, speed), not the road",
+                ));
+            }
+        }
+        if let Some(unused) = super::unused_inputs(self.configuration.strut.is_some(), &unused) {
+            inputs["unused"] = unused;
+        }
         // The white-noise road of the H2 measures, only where one of them is asked for: the
         // random.* measures use the study's own road.
-        let bounded = self.constraints.iter().filter_map(|c| match c {
-            Constraint::Bound { metric, .. } => Some(metric.as_str()),
-            Constraint::FlywheelBuildable => None,
-        });
-        let h2 =
-            self.objectives.iter().map(|o| o.metric.as_str()).chain(bounded).any(|m| m.starts_with("h2."));
+        let h2 = self.metrics_used().any(|m| m.starts_with("h2."));
         if let Some(l) = self.linear.as_ref().filter(|_| h2) {
             inputs["kappa"] = l.kappa.into();
             inputs["speed"] = l.speed.into();
@@ -1329,6 +1345,15 @@ impl OptimisationStudy {
     /// The designs the report simulates in full: the front's extremes (best in each
     /// objective) and its knee (closest to the ideal point, each objective scaled to [0, 1]
     /// over the front), beside the paper's Table 4 design and its passive optimum (6 kg).
+    /// The metrics the objectives and bounds read.
+    fn metrics_used(&self) -> impl Iterator<Item = &str> {
+        let bounded = self.constraints.iter().filter_map(|c| match c {
+            Constraint::Bound { metric, .. } => Some(metric.as_str()),
+            Constraint::FlywheelBuildable => None,
+        });
+        self.objectives.iter().map(|o| o.metric.as_str()).chain(bounded)
+    }
+
     fn companions(&self, evaluated: &[Evaluated], best: &[usize]) -> Vec<(String, Simulation)> {
         let Algorithm::Nsga2(_) = self.algorithm else { return Vec::new() };
         let front: Vec<&Evaluated> =

@@ -828,6 +828,10 @@ impl super::StudyKind for QuarterCarStudy {
         let mut inputs = settings_json(&self.sim);
         inputs["metrics"] = serde_json::json!(self.metrics);
         inputs["configurations"] = configurations_json(&self.configurations);
+        let struts = !self.configurations.is_empty() && self.configurations.iter().all(|c| c.strut.is_some());
+        if let Some(unused) = super::unused_inputs(struts, &[]) {
+            inputs["unused"] = unused;
+        }
         if !self.vary.is_empty() {
             let vary: serde_json::Map<String, serde_json::Value> =
                 self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();

@@ -30,14 +30,19 @@ fn json_fields(input: &TaskInput) -> Fields {
         simulation: &'a Simulation,
         metrics: &'a inerterlab::model::metrics::MetricSettings,
     }
-    match input {
+    let mut fields = match input {
         TaskInput::Sweep { design, omega } => fields_of_json(&SweepInputs { flywheel: design, omega }),
         TaskInput::Summary { simulation, metrics } => fields_of_json(&SummaryInputs { simulation, metrics }),
         TaskInput::Simulation(sim) => fields_of_json(sim),
         TaskInput::Frequency(sweep) => fields_of_json(sweep),
         TaskInput::Describing(sweep) => fields_of_json(sweep),
         TaskInput::Linear(m) => fields_of_json(m),
+    };
+    // The key holds what the computation uses: the model type's every field but these.
+    for unused in input.unused() {
+        assert!(fields.remove(unused.path).is_some(), "{} is not an input", unused.path);
     }
+    fields
 }
 
 #[test]
@@ -202,5 +207,8 @@ fn keys_of_existing_caches_do_not_move() {
     let value = |suffix: &str| fields.iter().find(|(p, _)| p.ends_with(suffix)).map(|(_, v)| v.to_string());
     assert_eq!(value("damper"), Some("1500".into()), "{fields:?}");
     assert_eq!(value("inerter"), Some("10".into()), "{fields:?}");
-    assert_eq!(first.key, "8f50311b5056a2b36e6834cb046dca689d5b7e5319f27c8cfca0049eb2abee0a");
+    // Under a strut the vehicle's spring and damper are unused (issue 30) and left out of
+    // the key: re-keyed on purpose from 8f50311b5056..., which held them.
+    assert!(fields.keys().all(|p| !p.starts_with("vehicle.suspension_")), "{fields:?}");
+    assert_eq!(first.key, "dafa0bde73783a53080c64b2ae75fc5fe5e3374c741f753319ebac0bf0329247");
 }

@@ -142,3 +142,85 @@ fn one_spec_of_a_shared_report_renders_what_is_cached_and_names_what_is_missing(
         "one spec's run changed the report"
     );
 }
+
+/// A strut study on the frequency response and in time: the vehicle's spring and damper unused.
+const STRUTS: &str = "name: struts
+study: frequency-response
+vehicle: { preset: table3 }
+configurations:
+  Series damper-inerter: { strut: { parallel: [ { spring: 22000 }, { series: [ { damper: 1500 }, { inerter: 200 } ] } ] } }
+frequency: { from: 0.5, to: 20, points: 5 }
+";
+
+const STRUT_CAR: &str = "name: strut-car
+study: quarter-car
+vehicle: { preset: table3 }
+road: { step: { height: 0.05 } }
+duration: 0.5
+sample_rate: 200
+configurations:
+  Parallel inerter: { strut: { parallel: [ { spring: 22000 }, { damper: 1500 }, { inerter: 100 } ] } }
+";
+
+#[test]
+fn changing_an_input_a_computation_does_not_use_computes_nothing_and_plan_says_so() {
+    let p = Project::with(&[("struts.yaml", STRUTS), ("car.yaml", STRUT_CAR)]);
+    let (code, out, err) = p.cli(&["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("computed 2, reused 0"), "{out}");
+    let before = fs::read_to_string(p.path("reports/struts.md")).unwrap();
+    let results_before = p.cli(&["results", "struts"]).1;
+    // The reports say why the vehicle's spring and damper are not among the inputs used.
+    for report in ["reports/struts.md", "reports/strut-car.md"] {
+        let text = fs::read_to_string(p.path(report)).unwrap();
+        assert!(
+            text.contains("| unused: vehicle.suspension\\_stiffness | the strut replaces")
+                && text.contains("the strut replaces the vehicle's spring and damper"),
+            "{report}:\n{text}"
+        );
+    }
+    // Its entries' inputs hold no spring or damper of the vehicle.
+    for sidecar in fs::read_dir(p.path("cache")).unwrap().filter_map(|e| e.ok()) {
+        let name = sidecar.file_name().into_string().unwrap();
+        if name.ends_with(".json") {
+            let text = fs::read_to_string(sidecar.path()).unwrap();
+            assert!(!text.contains("suspension_stiffness"), "{name}: {text}");
+        }
+    }
+
+    let stiffer = |text: &str| {
+        text.replace(
+            "{ preset: table3 }",
+            "{ preset: table3, suspension_stiffness: 30000, suspension_damping: 900 }",
+        )
+    };
+    p.write("struts.yaml", &stiffer(STRUTS));
+    p.write("car.yaml", &stiffer(STRUT_CAR));
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(plan.contains("2 tasks: 2 cached, 0 to compute"), "{plan}");
+    for line in plan.lines().take(2) {
+        assert!(
+            line.contains(": cached ")
+                && line.contains("changed, computing nothing: vehicle.suspension_stiffness 22000 -> 30000 (unused: the strut replaces the vehicle's spring and damper)")
+                && line.contains("vehicle.suspension_damping 1500 -> 900"),
+            "{plan}"
+        );
+    }
+    let (code, out, err) = p.cli(&["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("computed 0, reused 2"), "{out}");
+    assert_eq!(p.cli(&["results", "struts"]).1, results_before);
+    let after = fs::read_to_string(p.path("reports/struts.md")).unwrap();
+    assert_eq!(after.matches("unused: vehicle").count(), before.matches("unused: vehicle").count());
+    // A used input still computes.
+    p.write(
+        "struts.yaml",
+        &STRUTS
+            .replace("sprung_mass", "x")
+            .replace("{ preset: table3 }", "{ preset: table3, sprung_mass: 400 }"),
+    );
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(plan.contains("changed: vehicle.sprung_mass 317.5 -> 400"), "{plan}");
+}
