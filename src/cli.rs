@@ -54,7 +54,8 @@ enum Command {
     },
     /// One quarter-car simulation (Eqs 9-10).
     Simulate {
-        /// A preset (table3) or a YAML file of vehicle parameters.
+        /// A preset (table3), a map such as '{ preset: table3, sprung_mass: 400 }' or a YAML file
+        /// of one (the spring and damper may be left out with --strut).
         #[arg(long, default_value = "table3")]
         vehicle: String,
         /// none | passive:<b kg> | variable:<preset or file.yaml>
@@ -94,7 +95,8 @@ enum Command {
     /// Frequency response, modes and H2 measures (J1, J3, J5) of the linear quarter car; with
     /// a variable inerter, its describing function (simulated) at `--amplitude`.
     Response {
-        /// A preset (table3) or a YAML file of vehicle parameters.
+        /// A preset (table3), a map such as '{ preset: table3, sprung_mass: 400 }' or a YAML file
+        /// of one (the spring and damper may be left out with --strut).
         #[arg(long, default_value = "table3")]
         vehicle: String,
         /// none | passive:<b kg> | variable:<flywheel preset or file> (beside the vehicle's
@@ -967,7 +969,7 @@ fn run(command: Command) -> Result<String, UsageError> {
             memory,
         } => {
             set_limits(memory.as_deref(), false)?;
-            let vehicle_params = load_vehicle(&vehicle)?;
+            let vehicle_params = load_vehicle(&vehicle, strut.is_some())?;
             if strut.is_some() && (inerter != "none" || !set.is_empty()) {
                 return Err(UsageError(
                     "give --inerter (and --set) or --strut, not both: a strut is the whole suspension".into(),
@@ -1090,7 +1092,7 @@ fn response(
 ) -> Result<String, UsageError> {
     use crate::model::linear::LinearQuarterCar;
     use crate::model::strut::Suspension;
-    let vehicle = load_vehicle(vehicle)?;
+    let vehicle = load_vehicle(vehicle, strut.is_some())?;
     let suspension = match (inerter, strut) {
         (Some(_), Some(_)) => {
             return Err(UsageError(
@@ -1312,14 +1314,25 @@ fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageErro
     Ok(design)
 }
 
-fn load_vehicle(name: &str) -> Result<Vehicle, UsageError> {
-    if is_yaml_path(name) {
-        return load_yaml_map(name, "--vehicle");
-    }
+/// `--vehicle`: a preset's name, an inline map (`{ preset: table3, sprung_mass: 400 }`) or a
+/// YAML file of one, as a spec's `vehicle:`. With a strut the spring and damper may be left
+/// out (the strut replaces them).
+fn load_vehicle(name: &str, strut: bool) -> Result<Vehicle, UsageError> {
     let presets = presets()?;
+    let located = |e: crate::spec::SpecError| UsageError(e.to_string());
+    if is_yaml_path(name) {
+        let bytes = crate::spec::guard::read_spec(Path::new(name))
+            .map_err(|e| UsageError(format!("--vehicle {name}: {e}")))?;
+        let text =
+            String::from_utf8(bytes).map_err(|_| UsageError(format!("--vehicle {name}: not UTF-8 text")))?;
+        return crate::spec::vehicle_from_text(name, &text, &presets, strut).map_err(located);
+    }
+    if name.trim_start().starts_with('{') {
+        return crate::spec::vehicle_from_text("--vehicle", name, &presets, strut).map_err(located);
+    }
     presets.vehicles.get(name).copied().ok_or_else(|| {
         UsageError(format!(
-            "--vehicle: unknown preset `{name}` (presets: {}; or give a .yaml file)",
+            "--vehicle: unknown preset `{name}` (presets: {}; or give a map such as `{{ preset: table3, sprung_mass: 400 }}` or a .yaml file)",
             known(presets.vehicles.keys().cloned())
         ))
     })

@@ -110,6 +110,38 @@ pub fn road_from_text(what: &str, text: &str, root: &Path, duration: f64) -> Res
     doc.road_map(&doc.root, &[], root, duration)
 }
 
+/// A vehicle written as a spec's `vehicle:` is (a preset's name, or a map with or without
+/// `preset:`), for the one-shot commands' `--vehicle`; `what` names it in errors (the option
+/// or the file). With `strut`, the spring and damper may be left out: the strut replaces them.
+pub fn vehicle_from_text(
+    what: &str,
+    text: &str,
+    presets: &Presets,
+    strut: bool,
+) -> Result<Vehicle, SpecError> {
+    let doc = Doc::parse(what, text)?;
+    let v = match &doc.root {
+        Value::String(name) => {
+            let mut map = serde_yaml::Mapping::new();
+            map.insert("preset".into(), name.as_str().into());
+            Value::Mapping(map)
+        }
+        Value::Mapping(map) if strut && !map.contains_key("preset") => {
+            // Unused under a strut (never read): any valid value stands in for a missing one.
+            let mut map = map.clone();
+            for (name, value) in [
+                ("suspension_stiffness", Vehicle::TABLE3.suspension_stiffness),
+                ("suspension_damping", Vehicle::TABLE3.suspension_damping),
+            ] {
+                map.entry(name.into()).or_insert(value.into());
+            }
+            Value::Mapping(map)
+        }
+        other => other.clone(),
+    };
+    doc.vehicle_map(&v, &[], Some(presets))
+}
+
 /// The study files of `experiments_dir`: its `*.yaml` files, sorted, not recursing (so
 /// `presets/` is not taken for a study).
 pub fn default_spec_files(experiments_dir: &Path) -> Result<Vec<PathBuf>, SpecError> {

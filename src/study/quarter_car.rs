@@ -518,6 +518,31 @@ fn vary_axes(
     let mut axes: Vec<VaryAxis> = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
+        // An ISO 8608 class varies by its letters: each is its class's roughness, labelled.
+        if path == CLASS_PATH {
+            let points = class_points(doc, values, &epath)?;
+            let path = ROUGHNESS_PATH.to_string();
+            let applies = configurations
+                .iter()
+                .map(|c| crate::inputs::get(&simulation_of(sim, c), &path).is_some())
+                .collect::<Vec<bool>>();
+            if !applies.contains(&true) {
+                return Err(doc.error(
+                    &epath,
+                    true,
+                    format!("`{CLASS_PATH}` needs an ISO 8608 `road:` (`iso8608: {{ class: C, seed: 1 }}`)"),
+                ));
+            }
+            if axes.iter().any(|a| a.path == path) {
+                return Err(doc.error(
+                    &epath,
+                    true,
+                    crate::spec::same_input_twice(CLASS_PATH, ROUGHNESS_PATH),
+                ));
+            }
+            axes.push(VaryAxis { path, applies, points });
+            continue;
+        }
         if !known.contains(&path) {
             return Err(doc.error(
                 &epath,
@@ -560,6 +585,50 @@ fn vary_axes(
         axes.push(VaryAxis { path, applies, points });
     }
     Ok(axes)
+}
+
+/// `vary: { road.iso8608.class: [B, C, D] }`: the classes by name.
+const CLASS_PATH: &str = "road.iso8608.class";
+/// ... each varying this input, by its class's mean roughness (`iso8608::class_roughness`).
+const ROUGHNESS_PATH: &str = "road.iso8608.roughness";
+
+/// The points of a class list: each letter its class's Gd(n0), labelled with the letter, so
+/// the runs and `results` keep the A-H names. Any other value is an error at its line.
+fn class_points(doc: &Doc, values: &Value, path: &[String]) -> Result<Vec<crate::spec::Point>, SpecError> {
+    use crate::model::road::iso8608::{class_roughness, CLASSES};
+    let Value::Sequence(items) = values else {
+        return Err(doc.error(
+            path,
+            false,
+            format!("expected a list of ISO 8608 classes such as [B, C, D], got {}", describe(values)),
+        ));
+    };
+    if items.is_empty() {
+        return Err(doc.error(path, false, "no values: give at least one"));
+    }
+    let names: String = CLASSES.iter().map(char::to_string).collect::<Vec<_>>().join(", ");
+    let mut points: Vec<crate::spec::Point> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let ipath = join(path, &i.to_string());
+        let letter = item.as_str().filter(|t| t.len() == 1).and_then(|t| t.chars().next());
+        let Some(value) = letter.and_then(class_roughness) else {
+            return Err(doc.error(
+                &ipath,
+                false,
+                format!("expected an ISO 8608 class ({names}), got {}", describe(item)),
+            ));
+        };
+        let label = letter.map(|c| c.to_ascii_uppercase().to_string());
+        if points.iter().any(|p| p.label == label) {
+            return Err(doc.error(
+                &ipath,
+                false,
+                format!("class {} appears twice", label.unwrap_or_default()),
+            ));
+        }
+        points.push(crate::spec::Point { label, value, path: ipath });
+    }
+    Ok(points)
 }
 
 /// Every run of a quarter-car study: each configuration at each point of the grid (or the

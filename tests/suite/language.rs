@@ -224,3 +224,92 @@ fn changing_an_input_a_computation_does_not_use_computes_nothing_and_plan_says_s
     assert_eq!(code, 0, "{err}");
     assert!(plan.contains("changed: vehicle.sprung_mass 317.5 -> 400"), "{plan}");
 }
+
+const CLASSES: &str = "name: classes
+study: quarter-car
+vehicle: table3
+road: { speed: 20, iso8608: { class: C, seed: 1 } }
+duration: 1
+sample_rate: 100
+configurations:
+  Without inerter: { inerter: none }
+vary:
+  road.iso8608.class: [B, C, D]
+";
+
+#[test]
+fn an_iso_class_varies_by_its_letters() {
+    let p = Project::with(&[("classes.yaml", CLASSES)]);
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    for class in ["B", "C", "D"] {
+        assert!(plan.contains(&format!("classes / Without inerter, {class} [")), "{plan}");
+    }
+    p.run_ok();
+    let (code, csv, err) = p.cli(&["results", "classes"]);
+    assert_eq!(code, 0, "{err}");
+    // Each class at its ISO 8608 mean roughness Gd(n0) = 16e-6 x 4^k (A: k = 0).
+    let column = csv.lines().next().unwrap().split(',').position(|c| c == "road.iso8608.roughness").unwrap();
+    let roughness: Vec<f64> =
+        csv.lines().skip(1).map(|l| l.split(',').nth(column).unwrap().parse().unwrap()).collect();
+    assert_eq!(roughness, [64e-6, 256e-6, 1024e-6], "{csv}");
+    // The C run is the spec's own road: the same numbers as the study without `vary`.
+    let plain = CLASSES
+        .replace("name: classes", "name: plain")
+        .replace("vary:\n  road.iso8608.class: [B, C, D]\n", "");
+    p.write("plain.yaml", &plain);
+    p.run_ok();
+    let (_, one, _) = p.cli(&["results", "plain"]);
+    let c_row = csv.lines().nth(2).unwrap().split(',').skip(column + 1).collect::<Vec<_>>().join(",");
+    let plain_row = one.lines().nth(1).unwrap().split(',').skip(2).collect::<Vec<_>>().join(",");
+    assert_eq!(c_row, plain_row, "{csv}\n{one}");
+
+    p.write("classes.yaml", &CLASSES.replace("[B, C, D]", "[B, X]"));
+    let (code, _, err) = p.cli(&["plan"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("classes.yaml:10:")
+            && err.contains("vary.road.iso8608.class.1")
+            && err.contains("expected an ISO 8608 class (A, B, C"),
+        "{err}"
+    );
+}
+
+#[test]
+fn vehicle_takes_an_inline_map_and_a_preset_and_no_spring_under_a_strut() {
+    let p = Project::with(&[]);
+    let run = |args: &[&str]| {
+        let mut all = vec!["response", "--frequency", "1,2"];
+        all.extend_from_slice(args);
+        let (code, out, err) = p.oneshot_within(&all, std::time::Duration::from_secs(60));
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+        json["h2"]["J1"].as_f64().unwrap()
+    };
+    let strut = "{ parallel: [ { spring: 22000 }, { damper: 1500 } ] }";
+    let table3 = run(&["--vehicle", "table3"]);
+    assert_eq!(run(&["--vehicle", "{ preset: table3 }"]), table3);
+    assert_eq!(run(&["--vehicle", "{ preset: table3 }", "--strut", strut]), table3);
+    // Without the spring and damper a strut needs none: the same car.
+    let bare = "{ sprung_mass: 317.5, unsprung_mass: 45.4, tire_stiffness: 192000 }";
+    assert_eq!(run(&["--vehicle", bare, "--strut", strut]), table3);
+    let heavier = run(&["--vehicle", "{ preset: table3, sprung_mass: 400 }"]);
+    assert!(heavier != table3);
+    fs::write(p.path("car.yaml"), "preset: table3\nsprung_mass: 400\n").unwrap();
+    assert_eq!(run(&["--vehicle", "car.yaml"]), heavier);
+    // Bad input: named, with its line and column, exit 2.
+    let (code, _, err) =
+        p.oneshot_within(&["response", "--vehicle", bare], std::time::Duration::from_secs(60));
+    assert_eq!(code, 2);
+    assert!(err.contains("--vehicle:1:1: missing `suspension_stiffness`"), "{err}");
+    let (code, _, err) = p.oneshot_within(
+        &["response", "--vehicle", "{ preset: table3, spring_mass: 3 }"],
+        std::time::Duration::from_secs(60),
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--vehicle:1:19: spring_mass: unknown key")
+            && err.contains("did you mean `sprung_mass`"),
+        "{err}"
+    );
+}
