@@ -455,8 +455,14 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
             [] => String::new(),
             changes => format!("; changed, computing nothing: {}", changes.join(", ")),
         };
-        let _ =
-            writeln!(out, "{} / {} [{}]: {status}{unused}", safe(&t.study), safe(&t.label), t.kind.as_str());
+        let derived = derived_defaults(&t.input, &item.status);
+        let _ = writeln!(
+            out,
+            "{} / {} [{}]: {status}{unused}{derived}",
+            safe(&t.study),
+            safe(&t.label),
+            t.kind.as_str()
+        );
     }
     // A search's evaluations are costed with the search (all it may still make), not as the
     // first batch listed above, which is all a read-only drive can name.
@@ -515,6 +521,43 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
     // would cost more than planning them did.
     std::mem::forget(items);
     Ok(Outcome::Done(out))
+}
+
+/// The inputs of a task that default from others, as `plan` says them: a random road's length
+/// is speed x duration unless given, so a change of either is a new road, said beside it.
+fn derived_defaults(input: &crate::plan::TaskInput, status: &Status) -> String {
+    use crate::model::road::Profile;
+    use crate::plan::TaskInput;
+    let sim = match input {
+        TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim,
+        _ => return String::new(),
+    };
+    let (Profile::Iso8608(road), Some(speed)) = (&sim.road.profile, sim.road.speed) else {
+        return String::new();
+    };
+    if road.length.is_some() {
+        return String::new();
+    }
+    let fmt = crate::quantity::format_value;
+    let length = speed * sim.duration;
+    let moved = match status {
+        Status::Changed(changes) => {
+            let before = |path: &str, now: f64| {
+                changes.iter().find(|c| c.path == path).map_or(Some(now), |c| match &c.before {
+                    Some(crate::plan::Field::Num(x)) => Some(*x),
+                    _ => None,
+                })
+            };
+            match (before("road.speed", speed), before("duration", sim.duration)) {
+                (Some(v), Some(d)) if (v * d).to_bits() != length.to_bits() => {
+                    format!(", was {} m: a new random road", fmt(v * d))
+                }
+                _ => String::new(),
+            }
+        }
+        _ => String::new(),
+    };
+    format!("; road length {} m (speed x duration{moved})", fmt(length))
 }
 
 fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {

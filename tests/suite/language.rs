@@ -313,3 +313,32 @@ fn vehicle_takes_an_inline_map_and_a_preset_and_no_spring_under_a_strut() {
         "{err}"
     );
 }
+
+#[test]
+fn plan_says_a_random_roads_derived_length_and_why_it_moved() {
+    let p = Project::with(&[(
+        "classes.yaml",
+        CLASSES.replace("vary:\n  road.iso8608.class: [B, C, D]\n", "").as_str(),
+    )]);
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        plan.contains("classes / Without inerter [simulation]: new; road length 20 m (speed x duration)"),
+        "{plan}"
+    );
+    p.run_ok();
+    p.write(
+        "classes.yaml",
+        &CLASSES
+            .replace("vary:\n  road.iso8608.class: [B, C, D]\n", "")
+            .replace("duration: 1\n", "duration: 2\n"),
+    );
+    let (code, plan, err) = p.cli(&["plan"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        plan.contains(
+            "changed: duration 1 -> 2; road length 40 m (speed x duration, was 20 m: a new random road)"
+        ),
+        "{plan}"
+    );
+}
