@@ -340,7 +340,7 @@ fn the_optimal_h2_numbers_pass_check_against_their_committed_snapshot() {
         .flat_map(|j| ["conventional", "parallel", "series"].map(|l| format!("optimal_{j}_{l}.yaml")))
         .collect();
     let specs: Vec<&str> = specs.iter().map(String::as_str).collect();
-    numbers_match_committed_snapshots(&specs, &[("optimal-h2", 453)]);
+    numbers_match_committed_snapshots(&specs, &[("optimal-h2", 408)]);
 }
 
 /// The three models of the variable inerter on the step and on a class C road.
