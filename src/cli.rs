@@ -54,7 +54,8 @@ enum Command {
     },
     /// One quarter-car simulation (Eqs 9-10).
     Simulate {
-        /// A preset (table3) or a YAML file of vehicle parameters.
+        /// A preset (table3), a map such as '{ preset: table3, sprung_mass: 400 }' or a YAML file
+        /// of one (the spring and damper may be left out with --strut).
         #[arg(long, default_value = "table3")]
         vehicle: String,
         /// none | passive:<b kg> | variable:<preset or file.yaml>
@@ -94,7 +95,8 @@ enum Command {
     /// Frequency response, modes and H2 measures (J1, J3, J5) of the linear quarter car; with
     /// a variable inerter, its describing function (simulated) at `--amplitude`.
     Response {
-        /// A preset (table3) or a YAML file of vehicle parameters.
+        /// A preset (table3), a map such as '{ preset: table3, sprung_mass: 400 }' or a YAML file
+        /// of one (the spring and damper may be left out with --strut).
         #[arg(long, default_value = "table3")]
         vehicle: String,
         /// none | passive:<b kg> | variable:<flywheel preset or file> (beside the vehicle's
@@ -221,6 +223,9 @@ enum Command {
         /// Memory budget, e.g. 8G [default: half the machine's memory].
         #[arg(long, value_name = "SIZE")]
         memory: Option<String>,
+        /// Spec files to find the study in (default: experiments/*.yaml, then the spec the
+        /// cache last ran the study from).
+        specs: Vec<PathBuf>,
         #[command(flatten)]
         dirs: Dirs,
     },
@@ -240,16 +245,20 @@ enum Command {
     /// Run every spec, then write reports/<report>.numbers.json: every number the report
     /// prints, as printed, by a stable id. Meant to be committed.
     Snapshot {
-        /// Only this report (default: every report).
-        report: Option<String>,
+        /// Only this report (default: every report), and/or spec files to run instead of
+        /// experiments/*.yaml (their reports only).
+        #[arg(value_name = "REPORT|SPEC")]
+        targets: Vec<String>,
         #[command(flatten)]
         dirs: Dirs,
     },
     /// Recompute the numbers (computing what is not cached; no report is written) and compare
     /// them with reports/<report>.numbers.json: exit 0 when equal, 1 with the differences.
     Check {
-        /// Only this report (default: every reports/*.numbers.json).
-        report: Option<String>,
+        /// Only this report (default: every reports/*.numbers.json), and/or spec files to run
+        /// instead of experiments/*.yaml (their reports only).
+        #[arg(value_name = "REPORT|SPEC")]
+        targets: Vec<String>,
         /// Relative tolerance on each printed number: |after - before| <= atol + rtol |before|.
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         rtol: f64,
@@ -343,7 +352,7 @@ pub fn main() -> i32 {
             slurm(&dirs.paths(), &specs, &options, submit)
         }
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, all, frequencies, memory, dirs } => {
+        Command::Results { study, format, output, series, all, frequencies, memory, specs, dirs } => {
             match set_limits(memory.as_deref(), false) {
                 Ok(()) => {
                     let series = if all {
@@ -353,7 +362,7 @@ pub fn main() -> i32 {
                     };
                     pipeline_command(results(
                         &dirs.paths(),
-                        &study,
+                        (&study, &specs),
                         format,
                         output.as_deref(),
                         series,
@@ -364,8 +373,14 @@ pub fn main() -> i32 {
             }
         }
         Command::Init { dir } => init(&dir),
-        Command::Snapshot { report, dirs } => snapshot(&dirs.paths(), report.as_deref()),
-        Command::Check { report, rtol, atol, dirs } => check(&dirs.paths(), report.as_deref(), rtol, atol),
+        Command::Snapshot { targets, dirs } => match report_and_specs(&targets) {
+            Ok((report, specs)) => snapshot(&dirs.paths(), report.as_deref(), &specs),
+            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+        },
+        Command::Check { targets, rtol, atol, dirs } => match report_and_specs(&targets) {
+            Ok((report, specs)) => check(&dirs.paths(), (report.as_deref(), &specs), rtol, atol),
+            Err(UsageError(msg)) => (String::new(), Some(msg), 2),
+        },
         command => match run(command) {
             Ok(out) => (out, None, 0),
             Err(UsageError(msg)) => (String::new(), Some(msg), 2),
@@ -469,7 +484,19 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
             Status::Corrupt(reason) => format!("corrupt entry, recompute: {reason}"),
         };
         uncached += usize::from(item.status != Status::Cached && !item.evaluation);
-        let _ = writeln!(out, "{} / {} [{}]: {status}", safe(&t.study), safe(&t.label), t.kind.as_str());
+        // An unused input's change is said, and that it computes nothing.
+        let unused = match item.unused.as_slice() {
+            [] => String::new(),
+            changes => format!("; changed, computing nothing: {}", changes.join(", ")),
+        };
+        let derived = derived_defaults(&t.input, &item.status);
+        let _ = writeln!(
+            out,
+            "{} / {} [{}]: {status}{unused}{derived}",
+            safe(&t.study),
+            safe(&t.label),
+            t.kind.as_str()
+        );
     }
     // A search's evaluations are costed with the search (all it may still make), not as the
     // first batch listed above, which is all a read-only drive can name.
@@ -530,6 +557,43 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
     Ok(Outcome::Done(out))
 }
 
+/// The inputs of a task that default from others, as `plan` says them: a random road's length
+/// is speed x duration unless given, so a change of either is a new road, said beside it.
+fn derived_defaults(input: &crate::plan::TaskInput, status: &Status) -> String {
+    use crate::model::road::Profile;
+    use crate::plan::TaskInput;
+    let sim = match input {
+        TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim,
+        _ => return String::new(),
+    };
+    let (Profile::Iso8608(road), Some(speed)) = (&sim.road.profile, sim.road.speed) else {
+        return String::new();
+    };
+    if road.length.is_some() {
+        return String::new();
+    }
+    let fmt = crate::quantity::format_value;
+    let length = speed * sim.duration;
+    let moved = match status {
+        Status::Changed(changes) => {
+            let before = |path: &str, now: f64| {
+                changes.iter().find(|c| c.path == path).map_or(Some(now), |c| match &c.before {
+                    Some(crate::plan::Field::Num(x)) => Some(*x),
+                    _ => None,
+                })
+            };
+            match (before("road.speed", speed), before("duration", sim.duration)) {
+                (Some(v), Some(d)) if (v * d).to_bits() != length.to_bits() => {
+                    format!(", was {} m: a new random road", fmt(v * d))
+                }
+                _ => String::new(),
+            }
+        }
+        _ => String::new(),
+    };
+    format!("; road length {} m (speed x duration{moved})", fmt(length))
+}
+
 fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
     install_sigint_handler();
     let summary = pipeline::run_leaving_fresh_reports(paths, specs, true)?;
@@ -537,9 +601,9 @@ fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunE
         eprintln!("warning: cache entry {key} was corrupt ({reason}); recomputed");
     }
     let mut out = String::new();
-    for (report, studies) in &summary.skipped_reports {
+    for (report, studies) in &summary.partial_reports {
         eprintln!(
-            "warning: reports/{report} left as it was: its studies {} are not computed (run them, or `inerterlab run`, to render it whole)",
+            "warning: reports/{report} rendered without its studies {}: they are not computed (run them, or `inerterlab run`, to render it whole)",
             studies.join(", ")
         );
     }
@@ -593,9 +657,23 @@ fn slurm(
     }
 }
 
+/// `snapshot`/`check`'s arguments: spec files (a `.yaml`/`.yml` name or an existing file) and
+/// at most one report name.
+fn report_and_specs(targets: &[String]) -> Result<(Option<String>, Vec<PathBuf>), UsageError> {
+    let (specs, reports): (Vec<&String>, Vec<&String>) =
+        targets.iter().partition(|t| is_yaml_path(t) || Path::new(t.as_str()).is_file());
+    if reports.len() > 1 {
+        return Err(UsageError(format!(
+            "give at most one report name, got {} (a spec file's name ends in .yaml)",
+            reports.iter().map(|r| format!("`{r}`")).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    Ok((reports.first().map(|r| r.to_string()), specs.into_iter().map(PathBuf::from).collect()))
+}
+
 fn results(
     paths: &pipeline::Paths,
-    study: &str,
+    (study, specs): (&str, &[PathBuf]),
     format: TableFormat,
     output: Option<&Path>,
     series: Option<&str>,
@@ -619,7 +697,7 @@ fn results(
             }
         }
     }
-    let out = pipeline::cached_output(paths, study)?;
+    let out = pipeline::cached_output(paths, study, specs)?;
     if frequencies && out.kind != "frequency-response" {
         return Err(RunError::Usage(format!(
             "--frequencies: study `{study}` is a {} study; only frequency-response studies have gain rows",
@@ -853,9 +931,13 @@ fn init(dir: &Path) -> (String, Option<String>, i32) {
     }
 }
 
-fn snapshot(paths: &pipeline::Paths, report: Option<&str>) -> (String, Option<String>, i32) {
+fn snapshot(
+    paths: &pipeline::Paths,
+    report: Option<&str>,
+    specs: &[PathBuf],
+) -> (String, Option<String>, i32) {
     install_sigint_handler();
-    match crate::snapshot::snapshot(paths, report, true) {
+    match crate::snapshot::snapshot(paths, report, specs, true) {
         Ok(written) => {
             let mut out = String::new();
             for (path, count) in &written {
@@ -870,14 +952,14 @@ fn snapshot(paths: &pipeline::Paths, report: Option<&str>) -> (String, Option<St
 /// Exit 0 when every report's numbers equal its snapshot (within the tolerances), 1 otherwise.
 fn check(
     paths: &pipeline::Paths,
-    report: Option<&str>,
+    (report, specs): (Option<&str>, &[PathBuf]),
     rtol: f64,
     atol: f64,
 ) -> (String, Option<String>, i32) {
     use crate::snapshot::{self, Difference};
     let checked = snapshot::Tolerance::new(rtol, atol).and_then(|tol| {
         install_sigint_handler();
-        snapshot::check(paths, report, &tol, true)
+        snapshot::check(paths, (report, specs), &tol, true)
     });
     let checked = match checked {
         Ok(c) => c,
@@ -992,7 +1074,7 @@ fn run(command: Command) -> Result<String, UsageError> {
             memory,
         } => {
             set_limits(memory.as_deref(), false)?;
-            let vehicle_params = load_vehicle(&vehicle)?;
+            let vehicle_params = load_vehicle(&vehicle, strut.is_some())?;
             if strut.is_some() && (inerter != "none" || !set.is_empty()) {
                 return Err(UsageError(
                     "give --inerter (and --set) or --strut, not both: a strut is the whole suspension".into(),
@@ -1187,7 +1269,7 @@ fn response(
 ) -> Result<String, UsageError> {
     use crate::model::linear::LinearQuarterCar;
     use crate::model::strut::Suspension;
-    let vehicle = load_vehicle(vehicle)?;
+    let vehicle = load_vehicle(vehicle, strut.is_some())?;
     let suspension = match (inerter, strut) {
         (Some(_), Some(_)) => {
             return Err(UsageError(
@@ -1414,14 +1496,25 @@ fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageErro
     Ok(design)
 }
 
-fn load_vehicle(name: &str) -> Result<Vehicle, UsageError> {
-    if is_yaml_path(name) {
-        return load_yaml_map(name, "--vehicle");
-    }
+/// `--vehicle`: a preset's name, an inline map (`{ preset: table3, sprung_mass: 400 }`) or a
+/// YAML file of one, as a spec's `vehicle:`. With a strut the spring and damper may be left
+/// out (the strut replaces them).
+fn load_vehicle(name: &str, strut: bool) -> Result<Vehicle, UsageError> {
     let presets = presets()?;
+    let located = |e: crate::spec::SpecError| UsageError(e.to_string());
+    if is_yaml_path(name) {
+        let bytes = crate::spec::guard::read_spec(Path::new(name))
+            .map_err(|e| UsageError(format!("--vehicle {name}: {e}")))?;
+        let text =
+            String::from_utf8(bytes).map_err(|_| UsageError(format!("--vehicle {name}: not UTF-8 text")))?;
+        return crate::spec::vehicle_from_text(name, &text, &presets, strut).map_err(located);
+    }
+    if name.trim_start().starts_with('{') {
+        return crate::spec::vehicle_from_text("--vehicle", name, &presets, strut).map_err(located);
+    }
     presets.vehicles.get(name).copied().ok_or_else(|| {
         UsageError(format!(
-            "--vehicle: unknown preset `{name}` (presets: {}; or give a .yaml file)",
+            "--vehicle: unknown preset `{name}` (presets: {}; or give a map such as `{{ preset: table3, sprung_mass: 400 }}` or a .yaml file)",
             known(presets.vehicles.keys().cloned())
         ))
     })

@@ -110,6 +110,38 @@ pub fn road_from_text(what: &str, text: &str, root: &Path, duration: f64) -> Res
     doc.road_map(&doc.root, &[], root, duration)
 }
 
+/// A vehicle written as a spec's `vehicle:` is (a preset's name, or a map with or without
+/// `preset:`), for the one-shot commands' `--vehicle`; `what` names it in errors (the option
+/// or the file). With `strut`, the spring and damper may be left out: the strut replaces them.
+pub fn vehicle_from_text(
+    what: &str,
+    text: &str,
+    presets: &Presets,
+    strut: bool,
+) -> Result<Vehicle, SpecError> {
+    let doc = Doc::parse(what, text)?;
+    let v = match &doc.root {
+        Value::String(name) => {
+            let mut map = serde_yaml::Mapping::new();
+            map.insert("preset".into(), name.as_str().into());
+            Value::Mapping(map)
+        }
+        Value::Mapping(map) if strut && !map.contains_key("preset") => {
+            // Unused under a strut (never read): any valid value stands in for a missing one.
+            let mut map = map.clone();
+            for (name, value) in [
+                ("suspension_stiffness", Vehicle::TABLE3.suspension_stiffness),
+                ("suspension_damping", Vehicle::TABLE3.suspension_damping),
+            ] {
+                map.entry(name.into()).or_insert(value.into());
+            }
+            Value::Mapping(map)
+        }
+        other => other.clone(),
+    };
+    doc.vehicle_map(&v, &[], Some(presets))
+}
+
 /// The study files of `experiments_dir`: its `*.yaml` files, sorted, not recursing (so
 /// `presets/` is not taken for a study).
 pub fn default_spec_files(experiments_dir: &Path) -> Result<Vec<PathBuf>, SpecError> {
@@ -129,6 +161,14 @@ pub fn default_spec_files(experiments_dir: &Path) -> Result<Vec<PathBuf>, SpecEr
     }
     files.sort();
     Ok(files)
+}
+
+/// Whether two paths name one folder (compared canonically when both exist).
+pub fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
 }
 
 /// How a file is named in messages: relative to `root` when inside it.
@@ -231,6 +271,28 @@ fn second_key_line(src: &str, at: (usize, usize), key: &str) -> Option<(usize, u
 }
 
 impl Presets {
+    /// The presets a spec in `spec_dir` names: those of `spec_dir/presets/` first, then those
+    /// of each of `fallbacks/presets/` in turn (a name found earlier wins). A spec written
+    /// outside the project (`run ../specs/x.yaml`) thus finds the presets beside it and the
+    /// project's `experiments/presets`.
+    pub fn load_chain(spec_dir: &Path, fallbacks: &[&Path], root: &Path) -> Result<Presets, SpecError> {
+        let mut dirs: Vec<PathBuf> = Vec::new();
+        for dir in std::iter::once(spec_dir).chain(fallbacks.iter().copied()) {
+            // The same folder named two ways (`experiments` and `./experiments/`) is read once.
+            let same = |d: &PathBuf| same_dir(d, dir);
+            if !dirs.iter().any(same) {
+                dirs.push(dir.to_path_buf());
+            }
+        }
+        let mut presets = Presets { root: root.to_path_buf(), ..Presets::default() };
+        for dir in dirs.iter().rev() {
+            let more = Presets::load(dir, root)?;
+            presets.flywheels.extend(more.flywheels);
+            presets.vehicles.extend(more.vehicles);
+        }
+        Ok(presets)
+    }
+
     /// Loads `experiments_dir/presets/{flywheels,vehicles}.yaml`; a missing file is no presets.
     pub fn load(experiments_dir: &Path, root: &Path) -> Result<Presets, SpecError> {
         let mut presets = Presets { root: root.to_path_buf(), ..Presets::default() };

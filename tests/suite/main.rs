@@ -30,6 +30,7 @@ mod harden_specs;
 mod identification;
 mod inerter_models;
 mod keys;
+mod language;
 mod networks;
 mod optimisation_study;
 mod optimise;
