@@ -38,6 +38,8 @@ use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::BTreeMap;
 
+pub mod comparison;
+
 /// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
 pub const KEYS: &[Key] = &[
     k("optimisation", "vehicle", "preset name or vehicle map", "-", "table3"),
@@ -45,7 +47,9 @@ pub const KEYS: &[Key] = &[
     k("optimisation", "duration", NUM, "s", "5"),
     k("optimisation", "sample_rate", NUM, "Hz", "1000"),
     k("optimisation", "solver", "solver map", "-", "solver defaults"),
-    k("optimisation", "configuration", "configuration map", "-", REQ),
+    k("optimisation", "configuration", "configuration map", "-", "required (or `configurations`)"),
+    k("optimisation", "configurations", "map: label to configuration map", "-", "none (one `configuration`)"),
+    k("optimisation", "compare_to", "a label of `configurations`", "-", "none"),
     k("optimisation", "variables", "map: input path to [lower, upper] or design_variable map", "-", REQ),
     k("optimisation", "objectives", "list of `minimise <metric>` or `maximise <metric>`", "-", REQ),
     k(
@@ -85,7 +89,7 @@ const ONE_ALGORITHM: &str = "one of nsga2, global_search, pattern_search";
 pub const KIND: super::Kind = super::Kind {
     name: "optimisation",
     keys: KEYS,
-    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+    parse: |doc, fields, presets, _paper| parse(doc, fields, presets),
 };
 
 impl super::StudyKind for OptimisationStudy {
@@ -317,10 +321,7 @@ impl super::StudyKind for OptimisationStudy {
             series,
             summary,
             varied: Vec::new(),
-            views: vec![
-                crate::report::views::front::Front.into(),
-                crate::report::views::optima_compared::OptimaCompared.into(),
-            ],
+            views: vec![crate::report::views::front::Front.into()],
             companions: Vec::new(),
         })
     }
@@ -513,16 +514,47 @@ fn is_linear(metric: &str) -> bool {
     LINEAR_COLUMNS.contains(&metric)
 }
 
-pub(crate) fn parse(
+/// One optimisation of one `configuration`, or (`configurations:`, or several objectives with
+/// `for_each`) a comparison of one per configuration and objective ([`comparison`]).
+fn parse(
     doc: &Doc,
     f: &BTreeMap<String, &Value>,
     presets: &Presets,
+) -> Result<Box<dyn super::StudyKind>, SpecError> {
+    let several_objectives =
+        f.get("objectives").is_some_and(|v| matches!(v, Value::Sequence(o) if o.len() > 1));
+    if f.contains_key("configurations") || (f.contains_key("for_each") && several_objectives) {
+        return Ok(Box::new(comparison::parse(doc, f, presets)?));
+    }
+    if f.contains_key("compare_to") {
+        return Err(doc.error(
+            &p(&["compare_to"]),
+            true,
+            "`compare_to` names one of several `configurations`, and this study has one `configuration`",
+        ));
+    }
+    let cpath = p(&["configuration"]);
+    let configuration = quarter_car::configuration(
+        doc,
+        presets,
+        String::from("Optimised"),
+        doc.required(f, "configuration")?,
+        &cpath,
+    )?;
+    Ok(Box::new(parse_one(doc, f, presets, configuration, None)?))
+}
+
+/// The optimisation of `configuration`. `objective`: in a comparison, the one objective of the
+/// spec's this part minimises, and the variables that do not apply to the configuration are
+/// left out (another configuration has them) instead of refused.
+pub(crate) fn parse_one(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+    configuration: Configuration,
+    objective: Option<usize>,
 ) -> Result<OptimisationStudy, SpecError> {
     let sim = doc.sim_settings(f, presets)?;
-    let cpath = p(&["configuration"]);
-    let label = String::from("Optimised");
-    let configuration =
-        quarter_car::configuration(doc, presets, label, doc.required(f, "configuration")?, &cpath)?;
     let base = quarter_car::simulation_of(&sim, &configuration);
     let mut known = crate::inputs::simulation_paths();
     if let Some(s) = &configuration.strut {
@@ -548,6 +580,9 @@ pub(crate) fn parse(
         doc.entries(doc.required(f, "variables")?, &vpath, "a map of input paths to [lower, upper]")?
     {
         let at = join(&vpath, &path);
+        if objective.is_some() && applies(doc, &path, &at).is_err() {
+            continue;
+        }
         applies(doc, &path, &at)?;
         let earlier = crate::inputs::same_input(&struts, variables.iter().map(|v| v.path.as_str()), &path);
         if let Some(earlier) = earlier {
@@ -627,6 +662,10 @@ pub(crate) fn parse(
         };
         variables.push(DesignVariable { path, lower, upper, integer, scale });
     }
+    if variables.is_empty() && objective.is_some() {
+        let message = format!("no variable applies to configuration `{}`", configuration.label);
+        return Err(doc.error(&vpath, false, message));
+    }
     if variables.is_empty() {
         return Err(doc.error(&vpath, false, "no variables: give at least one input path"));
     }
@@ -652,6 +691,10 @@ pub(crate) fn parse(
             return Err(doc.error(&at, false, format!("`{metric}` is already an objective")));
         }
         objectives.push(Objective { metric, maximise });
+    }
+    // A comparison's part minimises one of them (each checked above, for every part alike).
+    if let Some(i) = objective {
+        objectives = vec![objectives.swap_remove(i)];
     }
     let mut constraints = Vec::new();
     if let Some(v) = f.get("constraints") {

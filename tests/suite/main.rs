@@ -4,6 +4,7 @@
 
 mod cli;
 mod comfort;
+mod comparisons;
 mod describing;
 mod exact_discretisation;
 mod figure_keys;

@@ -332,15 +332,11 @@ fn the_road_optimisation_numbers_pass_check_against_their_committed_snapshot() {
     );
 }
 
-/// Smith & Wang's optimal J1, J3, J5 against static stiffness, three layouts each.
+/// Smith & Wang's optimal J1, J3, J5 against static stiffness, four layouts each, from one
+/// spec (`configurations:`, three objectives, `compare_to:`).
 #[test]
 fn the_optimal_h2_numbers_pass_check_against_their_committed_snapshot() {
-    let specs: Vec<String> = ["j1", "j3", "j5"]
-        .iter()
-        .flat_map(|j| ["conventional", "parallel", "series"].map(|l| format!("optimal_{j}_{l}.yaml")))
-        .collect();
-    let specs: Vec<&str> = specs.iter().map(String::as_str).collect();
-    numbers_match_committed_snapshots(&specs, &[("optimal-h2", 513)]);
+    numbers_match_committed_snapshots(&["optimal_h2.yaml"], &[("optimal-h2", 524)]);
 }
 
 /// The three models of the variable inerter on the step and on a class C road.

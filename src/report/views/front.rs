@@ -631,7 +631,7 @@ impl Standing {
 }
 
 /// Per-point optima: the optimum and the optimal variables against the swept input.
-fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
+pub(crate) fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let base = slug(&o.name);
     let optima = series(o, OPTIMA)?;
     let swept = o
