@@ -249,6 +249,9 @@ pub fn metric(name: &str) -> Option<Quantity> {
         (m, "damping_ratio") if mode_number(m).is_some() => {
             return Some(q(format!("Mode {} damping ratio", mode_number(m)?), "", 1.0, 3))
         }
+        (p, "time_constant") if pole_number(p).is_some() => {
+            return Some(q(format!("Real pole {} time constant", pole_number(p)?), "ms", 1e3, 2))
+        }
         _ => {}
     }
     if signal == "inertance" {
@@ -292,6 +295,11 @@ pub fn metric(name: &str) -> Option<Quantity> {
 /// `mode3` -> 3.
 fn mode_number(signal: &str) -> Option<usize> {
     signal.strip_prefix("mode")?.parse().ok().filter(|n| *n > 0)
+}
+
+/// `pole3` -> 3 (a real eigenvalue's column, `pole3.time_constant`).
+fn pole_number(signal: &str) -> Option<usize> {
+    signal.strip_prefix("pole")?.parse().ok().filter(|n| *n > 0)
 }
 
 #[cfg(test)]

@@ -391,6 +391,14 @@ impl StrutRealisation {
     }
 }
 
+/// A real eigenvalue lambda of the coupled system: a motion that decays as e^(lambda t)
+/// without oscillating (a series damper's, for instance), said by its time constant.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RealPole {
+    /// -1 / lambda [s]: the time in which it decays by 1/e (negative: it grows).
+    pub time_constant: f64,
+}
+
 /// One mode of the coupled system: an eigenvalue pair (or a real eigenvalue).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Mode {
@@ -546,8 +554,29 @@ impl LinearQuarterCar {
         }
     }
 
+    /// The oscillating modes (eigenvalue pairs) by rising frequency, without the real poles.
+    pub fn pairs(&self) -> Vec<Mode> {
+        // `modes` lists the real eigenvalues last, by the same test of what is real.
+        let real = self.real_poles().len();
+        let mut modes = self.modes();
+        modes.truncate(modes.len().saturating_sub(real));
+        modes
+    }
+
+    /// The real eigenvalues by rising |lambda| (falling time constant).
+    pub fn real_poles(&self) -> Vec<RealPole> {
+        let eig = self.eigenvalues();
+        let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let tiny = 1e-9 * scale.max(1.0);
+        let mut real: Vec<f64> = eig.iter().filter(|l| l.im.abs() <= tiny).map(|l| l.re).collect();
+        real.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+        real.into_iter().map(|re| RealPole { time_constant: -1.0 / re }).collect()
+    }
+
     /// The modes: oscillating ones (eigenvalue pairs) by rising frequency, then real eigenvalues
-    /// by rising |lambda|.
+    /// by rising |lambda| (as modes of damping ratio 1, -1 if unstable, and frequency |lambda| / 2 pi:
+    /// where the random-road quadrature breaks its panels). [`Self::pairs`] and
+    /// [`Self::real_poles`] say them apart.
     pub fn modes(&self) -> Vec<Mode> {
         let mode = |l: Complex<f64>| {
             let r = l.norm();

@@ -620,9 +620,13 @@ impl FrequencyResponseStudy {
                 tidy.set(row, column, Some(value));
             }
         }
-        for (i, m) in car.modes().iter().enumerate() {
+        for (i, m) in car.pairs().iter().enumerate() {
             tidy.set(row, &format!("mode{}.frequency", i + 1), Some(m.frequency));
             tidy.set(row, &format!("mode{}.damping_ratio", i + 1), Some(m.damping_ratio));
+        }
+        // A real eigenvalue does not oscillate: its own column, its time constant.
+        for (i, pole) in car.real_poles().iter().enumerate() {
+            tidy.set(row, &format!("pole{}.time_constant", i + 1), Some(pole.time_constant));
         }
         Ok(())
     }

@@ -70,8 +70,31 @@ fn results_rows_carry_h2_and_modes_equal_to_the_model() {
     assert_eq!(rows[3]["strut.b"].as_f64(), Some(200.0));
     assert!(rows[0]["strut.b"].is_null());
     check(&rows[3], LinearQuarterCar::with_strut(&v, &series(200.0)).unwrap());
-    // A series network has a real eigenvalue as well: a third mode, overdamped.
-    assert_eq!(rows[3]["mode3.damping_ratio"].as_f64(), Some(1.0));
+    // A series network has a real eigenvalue as well: a real pole, said by its time constant
+    // -1/lambda, not a third mode of damping ratio 1.
+    assert!(
+        rows[3]["mode3.frequency"].is_null() && rows[3]["mode3.damping_ratio"].is_null(),
+        "{:?}",
+        rows[3]
+    );
+    let car = LinearQuarterCar::with_strut(&v, &series(200.0)).unwrap();
+    let real: Vec<f64> = car.eigenvalues().iter().filter(|l| l.im == 0.0).map(|l| l.re).collect();
+    assert_eq!(real.len(), 1, "{:?}", car.eigenvalues());
+    assert_eq!(rows[3]["pole1.time_constant"].as_f64(), Some(-1.0 / real[0]));
+    assert!(rows[0]["pole1.time_constant"].is_null());
+    // The report lists it under real poles, in ms, and no mode of damping ratio 1.
+    let md = std::fs::read_to_string(p.path("reports/nets.md")).unwrap();
+    let poles = md
+        .split("Real poles: the time constant of each real eigenvalue")
+        .nth(1)
+        .expect("a table of real poles");
+    assert!(
+        poles.contains("Real pole 1 time constant (ms)") && poles.contains(&format!("{:.2}", -1e3 / real[0])),
+        "{poles}"
+    );
+    let modes =
+        md.split("Modes: natural frequency and damping ratio of each eigenvalue pair").nth(1).unwrap();
+    assert!(!modes.split("Real poles").next().unwrap().contains("Mode 3"), "{modes}");
 
     let (code, out, err) = p.cli(&["results", "nets", "--frequencies"]);
     assert_eq!(code, 0, "{err}");

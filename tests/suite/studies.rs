@@ -360,7 +360,7 @@ fn the_variable_inerter_response_numbers_pass_check_against_their_committed_snap
 /// The networks report (H2 and modes tables of four struts over a sweep of inertance).
 #[test]
 fn the_networks_numbers_pass_check_against_their_committed_snapshot() {
-    numbers_match_committed_snapshots(&["networks.yaml"], &[("networks", 409)]);
+    numbers_match_committed_snapshots(&["networks.yaml"], &[("networks", 395)]);
 }
 
 /// The sensitivity study (`study: sensitivity`), as committed by `inerterlab snapshot sensitivity`.

@@ -189,34 +189,56 @@ fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError>
         .collect()
 }
 
-fn modes_table(o: &StudyOutput) -> Result<Table, ReportError> {
+/// The modes table (eigenvalue pairs: natural frequency and damping ratio) and, where a run
+/// has real eigenvalues, a table of those real poles by their time constants: a real pole does
+/// not oscillate, so it has no frequency or damping ratio of its own.
+fn modes_tables(o: &StudyOutput) -> Result<Vec<Table>, ReportError> {
     let names: Vec<String> = o.summary.get_column_names().iter().map(|c| c.to_string()).collect();
-    let count = (1..).take_while(|i| names.contains(&format!("mode{i}.frequency"))).count();
-    let mut header = vec!["Run".to_string()];
-    let mut columns = Vec::new();
-    for i in 1..=count {
-        for measure in ["frequency", "damping_ratio"] {
-            let name = format!("mode{i}.{measure}");
-            let q = quantity(o, &name)?;
-            header.push(q.axis());
-            columns.push((q, summary_numbers(o, &name)?));
+    let table_of = |measures: &[&str], prefix: &str| -> Result<(Vec<String>, Vec<Vec<String>>), ReportError> {
+        let count = (1..).take_while(|i| names.contains(&format!("{prefix}{i}.{}", measures[0]))).count();
+        let mut header = vec!["Run".to_string()];
+        let mut columns = Vec::new();
+        for i in 1..=count {
+            for measure in measures {
+                let name = format!("{prefix}{i}.{measure}");
+                let q = quantity(o, &name)?;
+                header.push(q.axis());
+                columns.push((q, summary_numbers(o, &name)?));
+            }
         }
-    }
-    let rows = run_rows(o, &columns, |q, values, r| vec![printed(q, values.get(r).copied().flatten())]);
+        let rows = run_rows(o, &columns, |q, values, r| vec![printed(q, values.get(r).copied().flatten())]);
+        Ok((header, if count == 0 { Vec::new() } else { rows }))
+    };
+    let (header, rows) = table_of(&["frequency", "damping_ratio"], "mode")?;
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let mut t = table(
+    let mut modes = table(
         &format!("{}-modes", slug(&o.name)),
         "",
         "Modes: natural frequency and damping ratio of each eigenvalue pair",
         &header,
         rows,
     );
-    t.notes.push(
-        "Oscillating modes by rising frequency, then any real eigenvalue (damping ratio 1, frequency |λ|/2π), from the eigenvalues of the coupled system."
-            .into(),
+    modes.notes.push(
+        "Oscillating modes (complex eigenvalue pairs λ, λ̄ of the coupled system) by rising frequency |λ|/2π, damping ratio -Re λ/|λ|; real eigenvalues are in the table of real poles.".into(),
     );
-    t.notes.extend(describing_note(o));
-    Ok(t)
+    modes.notes.extend(describing_note(o));
+    let mut out = vec![modes];
+    let (header, rows) = table_of(&["time_constant"], "pole")?;
+    if !rows.is_empty() {
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        let mut poles = table(
+            &format!("{}-real-poles", slug(&o.name)),
+            "",
+            "Real poles: the time constant of each real eigenvalue",
+            &header,
+            rows,
+        );
+        poles.notes.push(
+            "A real eigenvalue λ (a series damper's, for instance) does not oscillate: its motion decays as e^(λt), in the time constant τ = -1/λ, listed by falling τ (rising |λ|). A run without one shows -.".into(),
+        );
+        out.push(poles);
+    }
+    Ok(out)
 }
 
 /// A row per run: each of `names` at its printed precision, and its change from the first run.
@@ -298,6 +320,6 @@ pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<Shown,
     figures.extend(h2_figures(o, report)?);
     let mut tables = vec![h2_table(o)?, peak_table(o)?];
     tables.extend(random_table(o)?);
-    tables.push(modes_table(o)?);
+    tables.extend(modes_tables(o)?);
     Ok((figures, tables))
 }
