@@ -78,7 +78,7 @@ views! {
     ParameterCurves(parameter_curves),
     /// A search's result: its front or per-point optima, its convergence, its designs.
     Front(front),
-    /// The per-point optima of the report's searches that share a swept input and objective.
+    /// A comparison's per-point optima: every configuration against the swept input, per objective.
     OptimaCompared(optima_compared),
     /// Gains against frequency and the H2 measures.
     FrequencyResponse(frequency_response),
