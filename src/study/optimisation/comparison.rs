@@ -130,6 +130,24 @@ impl Comparison {
         self.parts.iter().find(|s| s.configuration.label == label && s.objectives[0].metric == metric)
     }
 
+    /// The columns a table of the comparison starts with: the swept input, every variable (of
+    /// any configuration), each objective and its improvement.
+    fn leading_columns(&self) -> Vec<String> {
+        let mut out: Vec<String> = self.parts[0].for_each.iter().map(|(path, _)| path.clone()).collect();
+        for part in &self.parts {
+            for v in &part.variables {
+                if !out.contains(&v.path) {
+                    out.push(v.path.clone());
+                }
+            }
+        }
+        for o in self.objectives() {
+            out.push(o.metric.clone());
+            out.push(improvement_column(&o.metric));
+        }
+        out
+    }
+
     /// The objectives, each once, in spec order.
     fn objectives(&self) -> impl Iterator<Item = &super::Objective> {
         self.parts.iter().step_by(self.labels.len()).map(|s| &s.objectives[0])
@@ -216,7 +234,7 @@ impl StudyKind for Comparison {
             let own = series_of(a, OPTIMA)?;
             warnings.extend(own.warnings.iter().map(|w| format!("{label}, {metric}: {w}")));
         }
-        let summary = stacked(name, &optima)?;
+        let summary = stacked(name, &self.leading_columns(), &optima)?;
         let plain = |label: &str, frame: DataFrame, warnings: Vec<String>| Series {
             label: label.to_string(),
             configuration: label.to_string(),
@@ -228,7 +246,7 @@ impl StudyKind for Comparison {
         };
         let series = vec![
             plain(OPTIMA, summary.clone(), warnings),
-            plain(ALL_EVALUATIONS, stacked(name, &evaluations)?, Vec::new()),
+            plain(ALL_EVALUATIONS, stacked(name, &self.leading_columns(), &evaluations)?, Vec::new()),
             plain(HYPERVOLUME, series_of(&assembled[0], HYPERVOLUME)?.frame, Vec::new()),
         ];
         Ok(Assembled {
@@ -377,14 +395,15 @@ impl Comparison {
 }
 
 /// The rows of `tables` one after another, each table's with its objective and its extra
-/// columns: `study`, `configuration`, `objective`, then every number column in the order first
-/// met, null where a table has none.
+/// columns: `study`, `configuration`, `objective`, the columns of `lead`, then every other
+/// number column in the order first met; null where a table has none.
 #[allow(clippy::type_complexity)]
 fn stacked(
     name: &str,
+    lead: &[String],
     tables: &[(DataFrame, &str, Vec<(String, Vec<Option<f64>>)>)],
 ) -> Result<DataFrame, String> {
-    let mut names: Vec<String> = Vec::new();
+    let mut names: Vec<String> = lead.to_vec();
     for (frame, _, extra) in tables {
         let own = frame.get_column_names().into_iter().map(|n| n.to_string());
         for n in own.chain(extra.iter().map(|(n, _)| n.clone())) {
@@ -393,6 +412,10 @@ fn stacked(
             }
         }
     }
+    // A leading column no table has is left out.
+    names.retain(|n| {
+        tables.iter().any(|(f, _, extra)| f.column(n).is_ok() || extra.iter().any(|(e, _)| e == n))
+    });
     let height: usize = tables.iter().map(|(f, _, _)| f.height()).sum();
     let mut configuration = Vec::with_capacity(height);
     let mut objective = Vec::with_capacity(height);
