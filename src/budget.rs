@@ -191,6 +191,18 @@ pub fn cost(task: &Task) -> Cost {
             disk: 7 * 8,
             ns_per_row: NS_PER_SAMPLE,
         },
+        // A least-squares fit over every sample of the records, and its samples kept.
+        TaskInput::Identification(fit) => {
+            let n = fit.records.iter().map(|r| r.record.time.len() as u64).sum::<u64>();
+            Cost {
+                peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
+                held: n * HELD_BYTES_PER_SAMPLE,
+                steps: 0.0,
+                rows: n,
+                disk: n * 7 * 8,
+                ns_per_row: NS_PER_SAMPLE,
+            }
+        }
         // A few complex solves a frequency: no solver steps, a row of seven numbers each.
         TaskInput::Frequency(sweep) => {
             let n = sweep.frequency.len() as u64;

@@ -220,6 +220,9 @@ enum Command {
         /// A frequency-response study's gains, a row per run and frequency, instead of the summary.
         #[arg(long, conflicts_with = "series")]
         frequencies: bool,
+        /// An identification's fits, a row per record and model, instead of its parameters.
+        #[arg(long, conflicts_with_all = ["series", "frequencies"])]
+        fits: bool,
         /// Memory budget, e.g. 8G [default: half the machine's memory].
         #[arg(long, value_name = "SIZE")]
         memory: Option<String>,
@@ -352,7 +355,7 @@ pub fn main() -> i32 {
             slurm(&dirs.paths(), &specs, &options, submit)
         }
         Command::Cache { action, dirs } => pipeline_command(cache(action, &dirs.paths())),
-        Command::Results { study, format, output, series, all, frequencies, memory, specs, dirs } => {
+        Command::Results { study, format, output, series, all, frequencies, fits, memory, specs, dirs } => {
             match set_limits(memory.as_deref(), false) {
                 Ok(()) => {
                     let series = if all {
@@ -366,7 +369,7 @@ pub fn main() -> i32 {
                         format,
                         output.as_deref(),
                         series,
-                        frequencies,
+                        (frequencies, fits),
                     ))
                 }
                 Err(UsageError(msg)) => (String::new(), Some(msg), 2),
@@ -677,7 +680,7 @@ fn results(
     format: TableFormat,
     output: Option<&Path>,
     series: Option<&str>,
-    frequencies: bool,
+    (frequencies, fits): (bool, bool),
 ) -> Result<Outcome, RunError> {
     if format == TableFormat::Parquet && output.is_none() {
         return Err(RunError::Usage("parquet is binary: give --output FILE".into()));
@@ -713,7 +716,15 @@ fn results(
             out.kind
         )));
     }
+    let identification = crate::study::identification::KIND.name;
+    if fits && out.kind != identification {
+        return Err(RunError::Usage(format!(
+            "--fits: study `{study}` is a {} study; only an identification has fits",
+            out.kind
+        )));
+    }
     let mut frame = match series {
+        None if fits => crate::study::identification::fit_rows(&out).map_err(RunError::Usage)?,
         None if frequencies => {
             // A row per run and frequency, built whole before it is written: held to the budget
             // first (3.2 million rows took 2.3 GB).

@@ -45,12 +45,17 @@ pub enum TaskKind {
     /// metric under the study's metric settings (`TaskInput::Summary`): packed, not a file of
     /// samples.
     RunSummary,
+    /// A device's parameters fitted to test-rig records: the fit's statistics in long form
+    /// (`identify::task::STATISTICS_COLUMNS`).
+    Identification,
+    /// The same fit's samples and fitted force (`identify::task::SERIES_COLUMNS`).
+    IdentificationSeries,
 }
 
 impl TaskKind {
     /// Every kind, so a sidecar's kind name reads back (`as_str` is exhaustive: a new kind
     /// does not compile until it has a name, and belongs here too).
-    pub const ALL: [TaskKind; 8] = [
+    pub const ALL: [TaskKind; 10] = [
         TaskKind::InertanceSweep,
         TaskKind::Simulation,
         TaskKind::SuspensionPoint,
@@ -59,6 +64,8 @@ impl TaskKind {
         TaskKind::DescribingFunction,
         TaskKind::LinearEvaluation,
         TaskKind::RunSummary,
+        TaskKind::Identification,
+        TaskKind::IdentificationSeries,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -71,6 +78,8 @@ impl TaskKind {
             TaskKind::DescribingFunction => "describing-function",
             TaskKind::LinearEvaluation => "linear-evaluation",
             TaskKind::RunSummary => "run-summary",
+            TaskKind::Identification => "identification",
+            TaskKind::IdentificationSeries => "identification-series",
         }
     }
 }
@@ -91,6 +100,8 @@ pub enum TaskInput {
         simulation: Simulation,
         metrics: MetricSettings,
     },
+    /// Test-rig records and a device to fit to them.
+    Identification(crate::identify::task::Identification),
 }
 
 /// One resolved input value.
@@ -175,6 +186,8 @@ pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
         TaskKind::Evaluation | TaskKind::RunSummary => crate::quantity::metric_names_static(),
         TaskKind::FrequencyResponse | TaskKind::DescribingFunction => &FREQUENCY_COLUMNS,
         TaskKind::LinearEvaluation => &LINEAR_COLUMNS,
+        TaskKind::Identification => &crate::identify::task::STATISTICS_COLUMNS,
+        TaskKind::IdentificationSeries => &crate::identify::task::SERIES_COLUMNS,
     }
 }
 
@@ -428,6 +441,7 @@ impl serde::Serialize for TaskInput {
             TaskInput::Describing(sweep) => used::describing(sweep, s),
             TaskInput::Linear(m) => used::linear(m, s),
             TaskInput::Summary { simulation, metrics } => used::summary(simulation, metrics, s),
+            TaskInput::Identification(fit) => fit.serialize(s),
         }
     }
 }
@@ -438,7 +452,7 @@ impl TaskInput {
     pub fn unused(&self) -> &'static [used::Unused] {
         use crate::model::strut::Suspension;
         let strut = match self {
-            TaskInput::Sweep { .. } => false,
+            TaskInput::Sweep { .. } | TaskInput::Identification(_) => false,
             TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim.strut.is_some(),
             TaskInput::Frequency(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
             TaskInput::Describing(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
@@ -450,7 +464,7 @@ impl TaskInput {
     /// The car's vehicle, for a task that has one.
     pub fn vehicle(&self) -> Option<&crate::model::quarter_car::Vehicle> {
         match self {
-            TaskInput::Sweep { .. } => None,
+            TaskInput::Sweep { .. } | TaskInput::Identification(_) => None,
             TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => Some(&sim.vehicle),
             TaskInput::Frequency(sweep) => Some(&sweep.vehicle),
             TaskInput::Describing(sweep) => Some(&sweep.vehicle),

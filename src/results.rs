@@ -354,6 +354,7 @@ pub mod tidy {
             AnyValue::Null => serde_json::Value::Null,
             AnyValue::String(s) => serde_json::Value::String(s.to_string()),
             AnyValue::StringOwned(s) => serde_json::Value::String(s.to_string()),
+            AnyValue::Boolean(b) => serde_json::Value::Bool(*b),
             other => other
                 .extract::<f64>()
                 .and_then(|x| serde_json::Number::from_f64(x).map(serde_json::Value::Number))

@@ -148,6 +148,8 @@ fn expected_rows(task: &Task) -> usize {
         (TaskInput::Describing(sweep), _) => sweep.frequency.len(),
         (TaskInput::Linear(_), _) => 1,
         (TaskInput::Summary { .. }, _) => 1,
+        (TaskInput::Identification(fit), TaskKind::IdentificationSeries) => fit.series_rows(),
+        (TaskInput::Identification(fit), _) => fit.statistics_rows(),
     }
 }
 
@@ -311,6 +313,12 @@ fn compute_result(task: &Task) -> Result<Computed, String> {
             Computed::Frame(frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)?)
         }
         (TaskInput::Linear(m), _) => row(m.compute().map_err(|e| e.to_string())?),
+        (TaskInput::Identification(fit), TaskKind::IdentificationSeries) => {
+            Computed::Frame(frame_of(crate::identify::task::series(fit)?)?)
+        }
+        (TaskInput::Identification(fit), _) => {
+            Computed::Frame(frame_of(crate::identify::task::statistics(fit)?)?)
+        }
     })
 }
 

@@ -43,6 +43,16 @@ impl Term {
         }
     }
 
+    /// The term's name, as the cache key and the report give it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Term::Inertance => "inertance",
+            Term::Damping => "damping",
+            Term::Stiffness => "stiffness",
+            Term::Coulomb { .. } => "coulomb",
+        }
+    }
+
     /// The SI unit of the term's parameter.
     pub fn unit(&self) -> &'static str {
         match self {
@@ -237,10 +247,14 @@ fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
     let scaled = DMatrix::from_fn(n, p, |i, j| if norms[j] > 0.0 { x[(i, j)] / norms[j] } else { 0.0 });
     let svd = scaled.svd(true, true);
     let (u, vt, s) = (svd.u.expect("asked for U"), svd.v_t.expect("asked for V^T"), svd.singular_values);
-    let top = s.iter().fold(0.0f64, |m, &v| m.max(v));
-    // Directions below rounding are left out of the solve (their parameters are flagged by
-    // their inflation, which stays huge).
-    let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] > 1e-14 * top).collect();
+    // With unit columns, a parameter's inflation factor is Σ_k V_jk² / s_k² over the
+    // singular directions. A direction with s_k below 1/√MAX_VIF makes every parameter loaded
+    // on it not identifiable; it is left out of the solve (a pseudo-inverse), so that the
+    // records' tiny departures from exact dependence (a derived acceleration's error against
+    // −ω² x in a sine test) are not fitted with huge, cancelling coefficients that leak into
+    // the identifiable parameters' estimates.
+    let threshold = MAX_VIF.powf(-0.5);
+    let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] >= threshold).collect();
     let uty = u.transpose() * &y;
     let mut scaled_theta = DVector::zeros(p);
     let mut scaled_cov = DMatrix::zeros(p, p);
@@ -251,12 +265,22 @@ fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
     }
     let inflation: Vec<f64> = (0..p)
         .map(|j| {
-            let dropped = (0..s.len()).any(|k| !kept.contains(&k) && vt[(k, j)].abs() > 1e-8);
-            if dropped || norms[j] == 0.0 {
-                f64::INFINITY
-            } else {
-                scaled_cov[(j, j)]
+            // Loaded on a dropped direction by more than 1e-3 (its share of the estimate is
+            // then not resolved by the records): not identifiable, whatever the sum.
+            let loaded = (0..s.len()).any(|k| !kept.contains(&k) && vt[(k, j)].abs() > 1e-3);
+            if norms[j] == 0.0 || loaded {
+                return f64::INFINITY;
             }
+            (0..s.len())
+                .map(|k| {
+                    let v2 = vt[(k, j)] * vt[(k, j)];
+                    if v2 == 0.0 {
+                        0.0
+                    } else {
+                        v2 / (s[k] * s[k])
+                    }
+                })
+                .sum()
         })
         .collect();
     let theta = DVector::from_fn(p, |j, _| if norms[j] > 0.0 { scaled_theta[j] / norms[j] } else { 0.0 });

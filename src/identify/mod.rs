@@ -19,6 +19,7 @@ pub mod derivatives;
 pub mod fit;
 pub mod records;
 pub mod rig;
+pub mod task;
 
 pub use fit::{fit, Fit, Parameter, Term};
 pub use records::{read_record, Record, RecordError};

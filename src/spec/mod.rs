@@ -444,6 +444,11 @@ impl<'a> Doc<'a> {
         Ok(Doc { file, src, root, read: Default::default() })
     }
 
+    /// The spec file's name as messages give it (relative to the project root when inside it).
+    pub(crate) fn file(&self) -> &str {
+        self.file
+    }
+
     /// Notes that parsing read `file`, whose bytes have blake3 `digest`.
     pub(crate) fn read_file(&self, file: &str, digest: &str) {
         self.read.borrow_mut().push((file.to_string(), digest.to_string()));

@@ -6,6 +6,7 @@
 //! module names a kind.
 
 pub mod frequency_response;
+pub mod identification;
 pub mod inertance_sweep;
 pub mod optimisation;
 pub mod paper;
@@ -103,6 +104,7 @@ pub const KINDS: &[Kind] = &[
     optimisation::KIND,
     frequency_response::KIND,
     sensitivity::KIND,
+    identification::KIND,
 ];
 
 /// A study as its kind parsed it: what it computes, and how its results assemble.

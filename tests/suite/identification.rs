@@ -10,31 +10,31 @@ use std::f64::consts::PI;
 
 /// The device of the recovery tests: an inerter with parasitic damping, stiffness and
 /// Coulomb friction.
-const B: f64 = 300.0;
-const C: f64 = 150.0;
-const K: f64 = 2000.0;
-const FC: f64 = 20.0;
-const SMOOTHING: f64 = 1e-3;
+pub const B: f64 = 300.0;
+pub const C: f64 = 150.0;
+pub const K: f64 = 2000.0;
+pub const FC: f64 = 20.0;
+pub const SMOOTHING: f64 = 1e-3;
 
 /// A deterministic normal generator (splitmix64, then Box-Muller): the test's own, so its
 /// noise does not depend on the tool.
-struct Noise(u64);
+pub struct Noise(pub u64);
 impl Noise {
-    fn uniform(&mut self) -> f64 {
+    pub fn uniform(&mut self) -> f64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
-    fn normal(&mut self) -> f64 {
+    pub fn normal(&mut self) -> f64 {
         let (u1, u2) = (self.uniform().max(1e-300), self.uniform());
         (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
     }
 }
 
 /// A sine record of the device: x = A sin(wt), 2 kHz, `noise` N of force noise.
-fn record(frequency: f64, seconds: f64, noise: f64, rng: &mut Noise, with_derivatives: bool) -> Record {
+pub fn record(frequency: f64, seconds: f64, noise: f64, rng: &mut Noise, with_derivatives: bool) -> Record {
     let (amplitude, rate) = (0.005, 2000.0);
     let w = 2.0 * PI * frequency;
     let n = (seconds * rate) as usize;

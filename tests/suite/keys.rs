@@ -37,6 +37,7 @@ fn json_fields(input: &TaskInput) -> Fields {
         TaskInput::Frequency(sweep) => fields_of_json(sweep),
         TaskInput::Describing(sweep) => fields_of_json(sweep),
         TaskInput::Linear(m) => fields_of_json(m),
+        TaskInput::Identification(fit) => fields_of_json(fit),
     };
     // The key holds what the computation uses: the model type's every field but these.
     for unused in input.unused() {

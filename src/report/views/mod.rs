@@ -84,6 +84,8 @@ views! {
     FrequencyResponse(frequency_response),
     /// Each input's elasticity on each output.
     Elasticities(elasticities),
+    /// A device fitted to test-rig records: forces, loops, apparent b and c, parameters, models.
+    IdentificationViews(identification),
 }
 
 /// What every view is shown with: the study, the report it is in, and (read once, when a view

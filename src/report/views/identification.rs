@@ -1,0 +1,395 @@
+//! `View::IdentificationViews`: a device fitted to test-rig records. Per record, the measured
+//! and fitted force over time with the residuals, and the force-displacement and
+//! force-velocity loops; the apparent inertance and damping of each record's fundamental
+//! against frequency, measured and fitted; the parameter table with intervals; the
+//! correlations; the model comparison (AIC, BIC).
+//!
+//! Read from what an identification writes (`identify::task`): per model a statistics series
+//! (long form, `Statistic` codes) and a samples series (`record`, `time`, `displacement`,
+//! `velocity`, `acceleration`, `force`, `fitted_force`), the tidy table's parameter rows, and
+//! `inputs.data` (the records in order), `inputs.units` (`<model>/<parameter>` to its unit).
+
+use super::{Context, Shown, ViewType};
+use crate::identify::task::{Statistic, Statistics};
+use crate::report::data::{data_err, figure, plot_column, summary_numbers, summary_strings, table, Figure, Table};
+use crate::report::figures::{Chart, Curve, Panel};
+use crate::report::format::{fixed, significant, slug};
+use crate::report::ReportError;
+use crate::results::{Series, StudyOutput};
+
+/// The figures and tables of an identification: `models` by label, `records` by file, in the
+/// order the study numbers them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentificationViews {
+    pub models: Vec<String>,
+    pub records: Vec<String>,
+}
+
+impl ViewType for IdentificationViews {
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        let o = cx.output;
+        let fits = self
+            .models
+            .iter()
+            .map(|m| ModelFit::read(o, m))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut figures = Vec::new();
+        for (r, record) in self.records.iter().enumerate() {
+            figures.push(force_figure(cx, &fits, r, record)?);
+            figures.extend(loop_figures(cx, &fits, r, record)?);
+        }
+        figures.push(apparent_figure(cx, &fits, &self.records)?);
+        let mut tables = vec![parameter_table(o)?];
+        tables.extend(correlation_tables(o, &fits));
+        tables.push(comparison_table(o, &fits, &self.records)?);
+        Ok((figures, tables))
+    }
+}
+
+/// One model's series, read.
+struct ModelFit<'a> {
+    label: &'a str,
+    stats: Statistics,
+    samples: &'a Series,
+}
+
+impl<'a> ModelFit<'a> {
+    fn read(o: &'a StudyOutput, model: &'a str) -> Result<ModelFit<'a>, ReportError> {
+        let find = |label: &str| {
+            o.series.iter().find(|s| s.label == label).ok_or_else(|| data_err(o, format!("no series `{label}`")))
+        };
+        let s = find(model)?;
+        let c = |name: &str| plot_column(o, s, name);
+        let stats = Statistics::new(&c("statistic")?, &c("row")?, &c("column")?, &c("value")?);
+        Ok(ModelFit { label: model, stats, samples: find(&format!("{model}: samples"))? })
+    }
+
+    fn record(&self, s: Statistic, r: usize) -> f64 {
+        self.stats.get(s, r, 0).unwrap_or(f64::NAN)
+    }
+
+    /// Columns `names` of record `r`'s samples.
+    fn columns(&self, o: &StudyOutput, r: usize, names: &[&str]) -> Result<Vec<Vec<f64>>, ReportError> {
+        let record = plot_column(o, self.samples, "record")?;
+        names
+            .iter()
+            .map(|n| {
+                let all = plot_column(o, self.samples, n)?;
+                Ok(all.into_iter().zip(&record).filter(|(_, &k)| k == r as f64).map(|(v, _)| v).collect())
+            })
+            .collect()
+    }
+}
+
+/// The samples of the first `periods` periods of the drive from the record's first fitted sample.
+fn window(time: &[f64], frequency: f64, periods: f64) -> usize {
+    let end = time.first().copied().unwrap_or(0.0) + periods / frequency;
+    time.iter().take_while(|&&t| t <= end).count()
+}
+
+fn force_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str) -> Result<Figure, ReportError> {
+    let o = cx.output;
+    let frequency = fits[0].record(Statistic::Frequency, r);
+    let cols = fits[0].columns(o, r, &["time", "force"])?;
+    let n = window(&cols[0], frequency, 2.0);
+    let mut force = vec![Curve {
+        label: "Measured".into(),
+        points: cols[0].iter().zip(&cols[1]).take(n).map(|(&t, &f)| (t, f)).collect(),
+        reference: false,
+        key: None,
+    }];
+    let mut residuals = Vec::new();
+    for fit in fits {
+        let c = fit.columns(o, r, &["time", "force", "fitted_force"])?;
+        force.push(Curve {
+            label: format!("Fitted: {}", fit.label),
+            points: c[0].iter().zip(&c[2]).take(n).map(|(&t, &f)| (t, f)).collect(),
+            reference: false,
+            key: None,
+        });
+        residuals.push(Curve {
+            label: format!("Fitted: {}", fit.label),
+            points: (0..c[0].len().min(n)).map(|i| (c[0][i], c[1][i] - c[2][i])).collect(),
+            reference: false,
+            key: None,
+        });
+    }
+    let id = format!("{}-force-{}", slug(&o.name), r + 1);
+    let chart = Chart {
+        id: id.clone(),
+        x_label: "Time t (s)".into(),
+        layered: true,
+        log_axes: false,
+        panels: vec![
+            Panel { title: String::new(), y_label: "Force F (N)".into(), curves: force, markers: false },
+            Panel {
+                title: "Residuals".into(),
+                y_label: "Measured − fitted force (N)".into(),
+                curves: residuals,
+                markers: false,
+            },
+        ],
+    };
+    let caption = format!(
+        "{record} (drive {} Hz): measured and fitted force over the first two periods fitted, and the residuals",
+        significant(frequency, 4)
+    );
+    let mut f = figure(cx.report, &id, "", caption, chart)?;
+    f.notes.push(
+        "The fitted force is the model's under the measured motion (velocity and acceleration from the record, \
+         or derived from its displacement by the local polynomial); the record's first and last window of samples, \
+         where a derived derivative is one-sided, are not fitted and not drawn."
+            .into(),
+    );
+    Ok(f)
+}
+
+fn loop_figures(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str) -> Result<Vec<Figure>, ReportError> {
+    let o = cx.output;
+    let frequency = fits[0].record(Statistic::Frequency, r);
+    let cols = fits[0].columns(o, r, &["time", "displacement", "velocity", "force"])?;
+    // One whole period, the last the record fits: past any start-up.
+    let per = window(&cols[0], frequency, 1.0);
+    let from = cols[0].len().saturating_sub(per);
+    let measured = |x: usize, scale: f64| Curve {
+        label: "Measured".into(),
+        points: (from..cols[0].len()).map(|i| (cols[x][i] * scale, cols[3][i])).collect(),
+        reference: false,
+        key: None,
+    };
+    let (mut by_x, mut by_v) = (vec![measured(1, 1e3)], vec![measured(2, 1.0)]);
+    for fit in fits {
+        let c = fit.columns(o, r, &["displacement", "velocity", "fitted_force"])?;
+        let curve = |x: usize, scale: f64| Curve {
+            label: format!("Fitted: {}", fit.label),
+            points: (from..c[0].len()).map(|i| (c[x][i] * scale, c[2][i])).collect(),
+            reference: false,
+            key: None,
+        };
+        by_x.push(curve(0, 1e3));
+        by_v.push(curve(1, 1.0));
+    }
+    let mut out = Vec::new();
+    for (what, x_label, curves) in [
+        ("displacement", "Displacement x (mm)", by_x),
+        ("velocity", "Velocity v (m/s)", by_v),
+    ] {
+        let id = format!("{}-{what}-loop-{}", slug(&o.name), r + 1);
+        let chart = Chart {
+            id: id.clone(),
+            x_label: x_label.into(),
+            layered: true,
+            log_axes: false,
+            panels: vec![Panel { title: String::new(), y_label: "Force F (N)".into(), curves, markers: false }],
+        };
+        let caption =
+            format!("{record}: force against {what} over the last period fitted, measured (samples joined) and fitted");
+        out.push(figure(cx.report, &id, "", caption, chart)?);
+    }
+    Ok(out)
+}
+
+fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) -> Result<Figure, ReportError> {
+    let o = cx.output;
+    let mut order: Vec<usize> = (0..records.len()).collect();
+    let f = |r: usize| fits[0].record(Statistic::Frequency, r);
+    order.sort_by(|&a, &b| f(a).total_cmp(&f(b)));
+    let curve = |label: String, fit: &ModelFit<'_>, s: Statistic| Curve {
+        label,
+        points: order.iter().map(|&r| (f(r), fit.record(s, r))).collect(),
+        reference: false,
+        key: None,
+    };
+    let mut b = vec![curve("Measured".into(), &fits[0], Statistic::MeasuredInertance)];
+    let mut c = vec![curve("Measured".into(), &fits[0], Statistic::MeasuredDamping)];
+    for fit in fits {
+        b.push(curve(format!("Fitted: {}", fit.label), fit, Statistic::FittedInertance));
+        c.push(curve(format!("Fitted: {}", fit.label), fit, Statistic::FittedDamping));
+    }
+    let id = format!("{}-apparent", slug(&o.name));
+    let chart = Chart {
+        id: id.clone(),
+        x_label: "Drive frequency f (Hz)".into(),
+        layered: true,
+        log_axes: false,
+        panels: vec![
+            Panel { title: String::new(), y_label: "Apparent inertance b_app (kg)".into(), curves: b, markers: true },
+            Panel { title: String::new(), y_label: "Apparent damping c_app (N s/m)".into(), curves: c, markers: true },
+        ],
+    };
+    let caption = "Apparent inertance and damping of each record's fundamental, measured and fitted".to_string();
+    let mut fig = figure(cx.report, &id, "", caption, chart)?;
+    fig.notes.push(
+        "With x(t) = Re(X e^{jωt}) and F(t) = Re(F e^{jωt}) the force the device transmits, b_app = −Re(F/X)/ω² and \
+         c_app = Im(F/X)/ω, the fundamentals X and F fitted by least squares (cos, sin and a constant) over the \
+         whole periods of each record's fitted samples, at its drive frequency (from the crossings of its mean, \
+         refined to the frequency of the largest fundamental). For a parallel inerter b, damper c and spring k, \
+         F/X = k − bω² + jcω: a spring lowers b_app by k/ω², Coulomb friction Fc adds 4Fc/(πωX) to c_app. \
+         The fitted points are the same reading of the fitted force under the measured motion."
+            .into(),
+    );
+    Ok(fig)
+}
+
+/// Decimals that give `se` two significant digits (an estimate is printed to its standard
+/// error's second digit).
+fn decimals_of(se: f64) -> usize {
+    if se > 0.0 && se.is_finite() {
+        (1 - se.log10().floor() as i32).max(0) as usize
+    } else {
+        4
+    }
+}
+
+fn parameter_table(o: &StudyOutput) -> Result<Table, ReportError> {
+    let models = summary_strings(o, "model")?;
+    let names = summary_strings(o, "parameter")?;
+    let estimate = summary_numbers(o, "estimate")?;
+    let se = summary_numbers(o, "std_error")?;
+    let lo = summary_numbers(o, "ci95_low")?;
+    let hi = summary_numbers(o, "ci95_high")?;
+    let units = o.inputs.get("units");
+    let bounds = o.inputs.get("bounds");
+    let mut unidentified = false;
+    let mut outside = Vec::new();
+    let rows = (0..models.len())
+        .map(|i| {
+            let id = format!("{}/{}", models[i], names[i]);
+            let unit = units.and_then(|u| u.get(&id)).and_then(|u| u.as_str()).unwrap_or("");
+            let x = estimate[i].unwrap_or(f64::NAN);
+            let (se_text, ci) = match (se[i], lo[i], hi[i]) {
+                (Some(s), Some(l), Some(h)) => {
+                    let d = decimals_of(s);
+                    (fixed(s, d), format!("[{}, {}]", fixed(l, d), fixed(h, d)))
+                }
+                _ => {
+                    unidentified = true;
+                    ("-".into(), "not identifiable".into())
+                }
+            };
+            let d = se[i].map_or(4, decimals_of);
+            let shown = if se[i].is_some() { fixed(x, d) } else { significant(x, 4) };
+            if let Some([l, h]) = bounds.and_then(|b| b.get(&id)).and_then(|b| serde_json::from_value::<[f64; 2]>(b.clone()).ok()) {
+                if x < l || x > h {
+                    outside.push(format!("{id} = {shown} {unit} is outside its bounds [{l}, {h}]"));
+                }
+            }
+            vec![models[i].clone(), names[i].clone(), unit.to_string(), shown, se_text, ci]
+        })
+        .collect();
+    let mut t = table(
+        &format!("{}-parameters", slug(&o.name)),
+        "",
+        "Fitted parameters: estimates, standard errors and 95 % intervals (SI units)",
+        &["Model", "Parameter", "Unit", "Estimate", "Standard error", "95 % interval"],
+        rows,
+    );
+    t.notes.push(
+        "Weighted least squares on force over every sample of every record, each record weighted by the inverse of \
+         its residual variance from an ordinary fit first (feasible generalised least squares). Standard errors from \
+         (Xᵀ W X)⁻¹ scaled by the weighted residual variance (Seber & Wild 2.1), intervals from Student's t on n − p \
+         degrees of freedom; each estimate printed to its standard error's second significant digit."
+            .into(),
+    );
+    if unidentified {
+        t.notes.push(format!(
+            "\"not identifiable\": the other parameters' columns reproduce this one's (variance inflation factor over {}), \
+             so these records cannot tell it apart from them and no interval is given; its estimate is one of many that \
+             fit equally well. Records at other frequencies or amplitudes separate them.",
+            significant(crate::identify::fit::MAX_VIF, 1)
+        ));
+    }
+    t.notes.extend(outside);
+    t.notes.push(format!(
+        "The same numbers, unrounded: `inerterlab results {}` (a row per parameter) and `--fits` (a row per record and model).",
+        o.name
+    ));
+    Ok(t)
+}
+
+fn correlation_tables(o: &StudyOutput, fits: &[ModelFit<'_>]) -> Vec<Table> {
+    let Ok(models) = summary_strings(o, "model") else { return Vec::new() };
+    let Ok(names) = summary_strings(o, "parameter") else { return Vec::new() };
+    fits.iter()
+        .enumerate()
+        .filter_map(|(m, fit)| {
+            let own: Vec<&String> =
+                models.iter().zip(&names).filter(|(model, _)| model.as_str() == fit.label).map(|(_, n)| n).collect();
+            if own.len() < 2 {
+                return None;
+            }
+            let mut header = vec!["Parameter".to_string()];
+            header.extend(own.iter().map(|n| n.to_string()));
+            let rows = own
+                .iter()
+                .enumerate()
+                .map(|(i, n)| {
+                    let mut row = vec![n.to_string()];
+                    for j in 0..own.len() {
+                        let identified = |k: usize| fit.stats.get(Statistic::Identifiable, k, 0) == Some(1.0);
+                        row.push(match fit.stats.get(Statistic::Correlation, i, j) {
+                            Some(r) if identified(i) && identified(j) => fixed(r, 3),
+                            _ => "-".into(),
+                        });
+                    }
+                    row
+                })
+                .collect();
+            let refs: Vec<&str> = header.iter().map(String::as_str).collect();
+            let mut t = table(
+                &format!("{}-correlation-{}", slug(&o.name), m + 1),
+                "",
+                format!("{}: correlations of the estimates", fit.label),
+                &refs,
+                rows,
+            );
+            t.notes.push(
+                "The covariance of the estimates scaled by their standard errors; near ±1, two parameters trade against \
+                 each other in these records. \"-\": a parameter the records do not identify."
+                    .into(),
+            );
+            Some(t)
+        })
+        .collect()
+}
+
+fn comparison_table(o: &StudyOutput, fits: &[ModelFit<'_>], records: &[String]) -> Result<Table, ReportError> {
+    // Summed over records (each record's criterion is its own likelihood's): the lowest wins.
+    let totals: Vec<(f64, f64)> = fits
+        .iter()
+        .map(|f| {
+            (0..records.len()).fold((0.0, 0.0), |(a, b), r| (a + f.record(Statistic::Aic, r), b + f.record(Statistic::Bic, r)))
+        })
+        .collect();
+    let best_aic = totals.iter().map(|t| t.0).fold(f64::INFINITY, f64::min);
+    let best_bic = totals.iter().map(|t| t.1).fold(f64::INFINITY, f64::min);
+    let mut header = vec!["Model".to_string()];
+    for r in records {
+        header.push(format!("Residual RMS, {r} (N)"));
+        header.push(format!("NRMSE, {r} (%)"));
+    }
+    header.extend(["AIC".into(), "ΔAIC".into(), "BIC".into(), "ΔBIC".into()]);
+    let rows = fits
+        .iter()
+        .zip(&totals)
+        .map(|(f, (aic, bic))| {
+            let mut row = vec![f.label.to_string()];
+            for r in 0..records.len() {
+                row.push(significant(f.record(Statistic::ResidualRms, r), 4));
+                row.push(fixed(100.0 * f.record(Statistic::Nrmse, r), 3));
+            }
+            row.extend([fixed(*aic, 1), fixed(aic - best_aic, 1), fixed(*bic, 1), fixed(bic - best_bic, 1)]);
+            row
+        })
+        .collect();
+    let refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = table(&format!("{}-comparison", slug(&o.name)), "", "Model comparison", &refs, rows);
+    t.notes.push(
+        "Per record n ln(RSS/n) + 2p (AIC) and + p ln n (BIC), n its samples fitted and p the parameters fitted, summed \
+         over the records; lower is better, and a difference (Δ, from the lowest) of 10 or more is strong evidence \
+         against the higher (Burnham & Anderson 2002). NRMSE: the residual RMS over the measured force's range."
+            .into(),
+    );
+    let _ = o;
+    Ok(t)
+}

@@ -1,0 +1,615 @@
+//! `study: identification`: what a built device is, from test-rig records. Each candidate
+//! model (`device:`, or several under `models:`) is a device in the strut language whose
+//! values are held or written `fit`; its fitted parameters are estimated from every record at
+//! once by weighted least squares (`identify::fit`), with standard errors, 95 % intervals,
+//! correlations and identifiability, each record's residual RMS, NRMSE, AIC and BIC, and the
+//! apparent inertance and damping of each record's fundamental, measured and fitted.
+//!
+//! The records (`data:`, CSV files relative to the spec's folder) are read and checked when
+//! the spec is, every defect located in its file; their bytes' blake3 keys the fit, so an
+//! edited record recomputes and an untouched one does not. Each model is two tasks: its
+//! statistics and its fitted samples (`identify::task`).
+//!
+//! The devices fitted so far have no internal state (a parallel of inerter, damper, spring and
+//! regularised Coulomb friction: the force is linear in the parameters). A `series:` or a
+//! `variable_inerter` has internal states and is refused by name until the fit simulates the
+//! device under the measured displacement.
+
+use super::{Assembled, Planned};
+use crate::identify::fit::{Parameter, Term};
+use crate::identify::records::read_record;
+use crate::identify::rig::DEFAULT_SMOOTHING;
+use crate::identify::task::{Guess, Identification, KeyedRecord, Statistic, Statistics};
+use crate::plan::{Task, TaskInput, TaskKind};
+use crate::report::views::identification::IdentificationViews;
+use crate::results::{Series, StudyOutput};
+use crate::spec::schema::{k, Key, REQ};
+use crate::spec::{describe, format_value, join, p, unknown, Doc, Presets, Rule, SpecError};
+use polars::prelude::{Column, DataFrame};
+use serde_yaml::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// The keys of this kind's specs and of its device nodes (REFERENCE.md lists them).
+pub const KEYS: &[Key] = &[
+    k("identification", "data", "list of CSV file paths", "-", REQ),
+    k("identification", "device", "device map", "-", "one of `device` and `models`"),
+    k("identification", "models", "map: label to device map", "-", "one of `device` and `models`"),
+    k("device", "inerter", "number, `fit` or fit map", "kg", "one of the five"),
+    k("device", "damper", "number, `fit` or fit map", "N s/m", "one of the five"),
+    k("device", "spring", "number, `fit` or fit map", "N/m", "one of the five"),
+    k("device", "coulomb", "number, `fit`, fit map or coulomb map", "N", "one of the five"),
+    k("device", "parallel", "list of device maps", "-", "one of the five"),
+    k("device", "name", "name ([a-z][a-z0-9_]*)", "-", "the element's key"),
+    k("coulomb", "force", "number, `fit` or fit map", "N", REQ),
+    k("coulomb", "smoothing", "number", "m/s", "0.0001"),
+    k("fit", "initial", "number", "SI", "none"),
+    k("fit", "bounds", "[low, high]", "SI", "none"),
+];
+
+/// The `identification` kind in the registry ([`super::KINDS`]).
+pub const KIND: super::Kind = super::Kind {
+    name: "identification",
+    keys: KEYS,
+    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+};
+
+/// The label of the one model a spec gives as `device:`.
+pub const DEVICE_LABEL: &str = "device";
+
+/// The elements a device may hold, with their terms' units.
+const ELEMENTS: [&str; 4] = ["inerter", "damper", "spring", "coulomb"];
+
+/// Elements of the strut language (and of the issue) the fit does not take yet: they have
+/// internal states.
+const WITH_STATES: [&str; 6] = ["series", "variable_inerter", "dahl", "bouc_wen", "backlash", "lugre"];
+
+/// One candidate model: its label, the device in one line, its parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub label: String,
+    pub description: String,
+    pub parameters: Vec<Guess>,
+}
+
+/// A parsed identification study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentificationStudy {
+    /// Each record's file as the spec names it (relative to the spec's folder).
+    pub files: Vec<String>,
+    pub records: Arc<Vec<KeyedRecord>>,
+    pub models: Vec<Model>,
+}
+
+pub(crate) fn parse(
+    doc: &Doc,
+    f: &BTreeMap<String, &Value>,
+    presets: &Presets,
+) -> Result<IdentificationStudy, SpecError> {
+    let (files, records) = data(doc, doc.required(f, "data")?, &presets.root)?;
+    let models = match (f.get("device"), f.get("models")) {
+        (Some(v), None) => vec![model(doc, DEVICE_LABEL, v, &p(&["device"]))?],
+        (None, Some(v)) => {
+            let mpath = p(&["models"]);
+            let entries = doc.entries(v, &mpath, "a map of model labels to devices")?;
+            if entries.is_empty() {
+                return Err(doc.error(&mpath, false, "no models: give at least one"));
+            }
+            entries
+                .iter()
+                .map(|(label, v)| model(doc, label, v, &join(&mpath, label)))
+                .collect::<Result<Vec<_>, _>>()?
+        }
+        (Some(_), Some(_)) => {
+            return Err(doc.error(&p(&["models"]), true, "give `device` or `models`, not both"))
+        }
+        (None, None) => {
+            return Err(doc.error(&[], false, "missing the model: give `device` (one) or `models` (several)"))
+        }
+    };
+    Ok(IdentificationStudy { files, records: Arc::new(records), models })
+}
+
+/// The folder a spec's relative paths start from: the spec file's own.
+fn spec_folder(doc: &Doc, root: &Path) -> PathBuf {
+    let file = Path::new(doc.file());
+    let dir = file.parent().unwrap_or(Path::new(""));
+    let under_root = root.join(dir);
+    if file.is_absolute() || under_root.is_dir() {
+        under_root
+    } else {
+        dir.to_path_buf()
+    }
+}
+
+/// `data:`: every record read and checked, with its blake3 and drive frequency.
+fn data(doc: &Doc, v: &Value, root: &Path) -> Result<(Vec<String>, Vec<KeyedRecord>), SpecError> {
+    let dpath = p(&["data"]);
+    let items = match v {
+        Value::Sequence(items) if !items.is_empty() => items,
+        other => {
+            return Err(doc.error(
+                &dpath,
+                false,
+                format!("expected a list of record files (CSV), got {}", describe(other)),
+            ))
+        }
+    };
+    let folder = spec_folder(doc, root);
+    let (mut files, mut records) = (Vec::new(), Vec::new());
+    for (i, item) in items.iter().enumerate() {
+        let at = join(&dpath, &i.to_string());
+        let file = doc.string(item, &at)?;
+        if files.contains(&file) {
+            return Err(doc.error(&at, false, format!("`{file}` is listed twice")));
+        }
+        let path = folder.join(&file);
+        let record = read_record(&path).map_err(|e| {
+            let line = if e.line > 0 { format!(":{}", e.line) } else { String::new() };
+            doc.error(&at, false, format!("record {file}{line}: {}", e.message))
+        })?;
+        let bytes = std::fs::read(&path).map_err(|e| doc.error(&at, false, format!("record {file}: {e}")))?;
+        let blake3 = blake3::hash(&bytes).to_hex().to_string();
+        doc.read_file(&file, &blake3);
+        let Some(frequency) = crate::identify::apparent::drive_frequency(&record.time, &record.displacement)
+        else {
+            return Err(doc.error(
+                &at,
+                false,
+                format!(
+                    "record {file}: its displacement crosses its mean fewer than three times: less than one period of a drive, too short to fit or to read a fundamental from"
+                ),
+            ));
+        };
+        files.push(file);
+        records.push(KeyedRecord { record, blake3, frequency });
+    }
+    Ok((files, records))
+}
+
+/// One candidate device at `path`.
+fn model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Model, SpecError> {
+    let mut parameters = Vec::new();
+    let mut parts = Vec::new();
+    let elements: Vec<(Value, Vec<String>)> = match v {
+        Value::Mapping(m) if m.contains_key("parallel") => {
+            if m.len() != 1 {
+                return Err(doc.error(path, false, "a `parallel` node has no other keys"));
+            }
+            let ppath = join(path, "parallel");
+            match v.get("parallel").unwrap_or(&Value::Null) {
+                Value::Sequence(items) if !items.is_empty() => items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, item)| (item.clone(), join(&ppath, &i.to_string())))
+                    .collect(),
+                other => {
+                    return Err(doc.error(
+                        &ppath,
+                        false,
+                        format!("expected a non-empty list of device maps, got {}", describe(other)),
+                    ))
+                }
+            }
+        }
+        other => vec![(other.clone(), path.to_vec())],
+    };
+    for (element, at) in &elements {
+        let (guess, text) = element_of(doc, element, at)?;
+        if parameters.iter().any(|g: &Guess| g.parameter.name == guess.parameter.name) {
+            let message = format!(
+                "a second parameter named `{}`: give each element its own `name:`",
+                guess.parameter.name
+            );
+            return Err(doc.error(at, false, message));
+        }
+        parameters.push(guess);
+        parts.push(text);
+    }
+    if parameters.iter().all(|g| g.parameter.value.is_some()) {
+        return Err(doc.error(path, false, "nothing to fit: write `fit` for at least one value"));
+    }
+    let description =
+        if parts.len() == 1 { parts.remove(0) } else { format!("parallel({})", parts.join(", ")) };
+    Ok(Model { label: label.to_string(), description, parameters })
+}
+
+/// One element: its parameter and its text ("inerter b = fit in [0, 500] kg").
+fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), SpecError> {
+    if let Value::Mapping(m) = v {
+        if let Some(key) = WITH_STATES.iter().find(|k| m.contains_key(**k)) {
+            return Err(doc.error(
+                &join(path, key),
+                true,
+                format!(
+                    "`{key}` has internal states: fitting it needs the device simulated under the measured displacement, which the identification does not do yet; it fits a parallel of {}",
+                    ELEMENTS.join(", ")
+                ),
+            ));
+        }
+    }
+    let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "device" && k.key != "parallel").collect();
+    let fields = doc.strict_in(v, path, "device element", &keys)?;
+    let kinds: Vec<(&String, &&Value)> = fields.iter().filter(|(k, _)| k.as_str() != "name").collect();
+    let [(keyword, value)] = kinds[..] else {
+        return Err(doc.error(
+            path,
+            false,
+            format!(
+                "a device element is exactly one of {} (a `parallel` only at the top)",
+                ELEMENTS.join(", ")
+            ),
+        ));
+    };
+    let vpath = join(path, keyword);
+    let name = match fields.get("name") {
+        None => keyword.clone(),
+        Some(n) => {
+            let npath = join(path, "name");
+            let name = doc.string(n, &npath)?;
+            let ok = name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
+                && name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+            if !ok {
+                return Err(doc.error(
+                    &npath,
+                    false,
+                    format!("must be a name of a-z, 0-9 and `_` starting with a letter, got \"{name}\""),
+                ));
+            }
+            name
+        }
+    };
+    let (term, value_at, value) = match keyword.as_str() {
+        "inerter" => (Term::Inertance, vpath.clone(), *value),
+        "damper" => (Term::Damping, vpath.clone(), *value),
+        "spring" => (Term::Stiffness, vpath.clone(), *value),
+        _ => coulomb(doc, value, &vpath)?,
+    };
+    let unit = term.unit();
+    let rule = if term == Term::Stiffness { Rule::Any } else { Rule::NonNegative };
+    let (held, initial, bounds) = fit_value(doc, value, &value_at, rule, unit)?;
+    let shown = match (held, bounds) {
+        (Some(x), _) => format!("{} {unit}", format_value(x)),
+        (None, Some((lo, hi))) => format!("fit in [{}, {}] {unit}", format_value(lo), format_value(hi)),
+        (None, None) => format!("fit ({unit})"),
+    };
+    let smoothing = match term {
+        Term::Coulomb { smoothing } => format!(", tanh(v / {} m/s)", format_value(smoothing)),
+        _ => String::new(),
+    };
+    let text = format!("{keyword} {name} = {shown}{smoothing}");
+    Ok((Guess { parameter: Parameter { name, term, value: held }, initial, bounds }, text))
+}
+
+/// A `coulomb` element's term and where its force value is.
+fn coulomb<'v>(
+    doc: &Doc,
+    v: &'v Value,
+    path: &[String],
+) -> Result<(Term, Vec<String>, &'v Value), SpecError> {
+    let is_fit_map = matches!(v, Value::Mapping(m) if m.contains_key("fit"));
+    if !matches!(v, Value::Mapping(_)) || is_fit_map {
+        return Ok((Term::Coulomb { smoothing: DEFAULT_SMOOTHING }, path.to_vec(), v));
+    }
+    let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "coulomb").collect();
+    let fields = doc.strict_in(v, path, "coulomb", &keys)?;
+    let force = fields.get("force").copied().ok_or_else(|| doc.error(path, false, "missing `force`"))?;
+    let smoothing = match fields.get("smoothing") {
+        Some(s) => doc.quantity(s, &join(path, "smoothing"), Rule::Positive, "m/s")?,
+        None => DEFAULT_SMOOTHING,
+    };
+    Ok((Term::Coulomb { smoothing }, join(path, "force"), force))
+}
+
+/// A value: held (a number), or fitted (`fit`, or `{ fit: { initial, bounds } }`).
+#[allow(clippy::type_complexity)]
+fn fit_value(
+    doc: &Doc,
+    v: &Value,
+    path: &[String],
+    rule: Rule,
+    unit: &str,
+) -> Result<(Option<f64>, Option<f64>, Option<(f64, f64)>), SpecError> {
+    match v {
+        Value::String(s) if s == "fit" => Ok((None, None, None)),
+        Value::String(s) => Err(doc.error(path, false, format!("expected a number or `fit`, got \"{s}\""))),
+        Value::Mapping(_) => {
+            let entries = doc.entries(v, path, "a fit map")?;
+            let [(key, inner)] = &entries[..] else {
+                return Err(doc.error(path, false, "expected `{ fit: { initial: x, bounds: [lo, hi] } }`"));
+            };
+            if key != "fit" {
+                return Err(doc.error(&join(path, key), true, unknown("key", key, ["fit"])));
+            }
+            let fpath = join(path, "fit");
+            if inner.is_null() || matches!(inner, Value::String(s) if s == "fit") {
+                return Ok((None, None, None));
+            }
+            let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "fit").collect();
+            let fields = doc.strict_in(inner, &fpath, "fit", &keys)?;
+            let initial =
+                fields.get("initial").map(|x| doc.number(x, &join(&fpath, "initial"))).transpose()?;
+            let bounds = match fields.get("bounds") {
+                None => None,
+                Some(b) => {
+                    let bpath = join(&fpath, "bounds");
+                    let pair = match b {
+                        Value::Sequence(xs) if xs.len() == 2 => {
+                            (doc.number(&xs[0], &join(&bpath, "0"))?, doc.number(&xs[1], &join(&bpath, "1"))?)
+                        }
+                        other => {
+                            return Err(doc.error(
+                                &bpath,
+                                false,
+                                format!("expected [low, high], got {}", describe(other)),
+                            ))
+                        }
+                    };
+                    if pair.0 >= pair.1 {
+                        return Err(doc.error(
+                            &bpath,
+                            false,
+                            format!(
+                                "low {} must be below high {}",
+                                format_value(pair.0),
+                                format_value(pair.1)
+                            ),
+                        ));
+                    }
+                    Some(pair)
+                }
+            };
+            if let (Some(x), Some((lo, hi))) = (initial, bounds) {
+                if x < lo || x > hi {
+                    return Err(doc.error(
+                        &join(&fpath, "initial"),
+                        false,
+                        format!(
+                            "{} is outside the bounds [{}, {}]",
+                            format_value(x),
+                            format_value(lo),
+                            format_value(hi)
+                        ),
+                    ));
+                }
+            }
+            Ok((None, initial, bounds))
+        }
+        number => Ok((Some(doc.quantity(number, path, rule, unit)?), None, None)),
+    }
+}
+
+impl IdentificationStudy {
+    fn input(&self, model: &Model) -> Identification {
+        Identification { records: Arc::clone(&self.records), parameters: model.parameters.clone() }
+    }
+
+    /// The record names: their files as the spec gives them.
+    fn record_names(&self) -> &[String] {
+        &self.files
+    }
+}
+
+/// The label of a model's samples series.
+pub fn samples_label(model: &str) -> String {
+    format!("{model}: samples")
+}
+
+impl super::StudyKind for IdentificationStudy {
+    /// Per model, its statistics, then its fitted samples.
+    fn tasks(&self) -> Vec<Planned> {
+        let mut out = Vec::new();
+        for (m, model) in self.models.iter().enumerate() {
+            out.push(Planned {
+                label: model.label.clone(),
+                series: 2 * m,
+                kind: TaskKind::Identification,
+                input: TaskInput::Identification(self.input(model)),
+            });
+            out.push(Planned {
+                label: samples_label(&model.label),
+                series: 2 * m + 1,
+                kind: TaskKind::IdentificationSeries,
+                input: TaskInput::Identification(self.input(model)),
+            });
+        }
+        out
+    }
+
+    /// A series per task (statistics, then samples, per model). The tidy table has a row per
+    /// model and fitted parameter: `study`, `model`, `parameter`, `estimate`, `std_error`,
+    /// `ci95_low`, `ci95_high` (SI; the interval null where the records cannot identify the
+    /// parameter) and `identifiable`.
+    fn assemble(
+        &self,
+        name: &str,
+        tasks: &[Task],
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        _source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
+    ) -> Result<Assembled, String> {
+        let mut series = Vec::with_capacity(tasks.len());
+        for t in tasks {
+            let configuration = self.models[t.series / 2].label.clone();
+            series.push(Series {
+                label: t.label.clone(),
+                configuration,
+                parameters: BTreeMap::new(),
+                keys: vec![t.key.clone()],
+                warnings: Vec::new(),
+                frame: frame(t)?,
+                source: None,
+            });
+        }
+        let mut records = serde_json::Map::new();
+        for (file, r) in self.files.iter().zip(self.records.iter()) {
+            records.insert(
+                file.clone(),
+                format!(
+                    "{} samples at {} Hz, drive {} Hz, blake3 {}",
+                    r.record.time.len(),
+                    format_value((1.0 / r.record.interval() * 1e6).round() / 1e6),
+                    crate::report::format::significant(r.frequency, 6),
+                    &r.blake3[..16]
+                )
+                .into(),
+            );
+        }
+        let models: serde_json::Map<String, serde_json::Value> =
+            self.models.iter().map(|m| (m.label.clone(), m.description.clone().into())).collect();
+        let (mut bounds, mut units) = (serde_json::Map::new(), serde_json::Map::new());
+        for m in &self.models {
+            for g in m.parameters.iter().filter(|g| g.parameter.value.is_none()) {
+                let id = format!("{}/{}", m.label, g.parameter.name);
+                if let Some((lo, hi)) = g.bounds {
+                    bounds.insert(id.clone(), serde_json::json!([lo, hi]));
+                }
+                units.insert(id, g.parameter.term.unit().into());
+            }
+        }
+        let mut inputs = serde_json::json!({ "data": self.files, "records": records, "models": models });
+        if !bounds.is_empty() {
+            inputs["bounds"] = bounds.into();
+        }
+        inputs["units"] = units.into();
+        let summary = parameter_rows(name, &self.models, &series)?;
+        Ok(Assembled {
+            inputs,
+            summary,
+            views: vec![IdentificationViews {
+                models: self.models.iter().map(|m| m.label.clone()).collect(),
+                records: self.record_names().to_vec(),
+            }
+            .into()],
+            series,
+            varied: Vec::new(),
+            companions: Vec::new(),
+        })
+    }
+}
+
+/// A model's statistics, read back from its series' frame.
+pub fn statistics_of(s: &Series) -> Result<Statistics, String> {
+    let c = |name: &str| super::column(&s.frame, name);
+    Ok(Statistics::new(&c("statistic")?, &c("row")?, &c("column")?, &c("value")?))
+}
+
+/// One fitted parameter as the tidy table and the report give it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FittedParameter {
+    pub name: String,
+    pub unit: &'static str,
+    pub estimate: f64,
+    /// (standard error, interval) where identifiable.
+    pub interval: Option<(f64, (f64, f64))>,
+    pub inflation: f64,
+    pub bounds: Option<(f64, f64)>,
+}
+
+/// The fitted parameters of `model`, in its order, from its statistics.
+pub fn fitted_parameters(model: &Model, stats: &Statistics) -> Result<Vec<FittedParameter>, String> {
+    let free = model.parameters.iter().filter(|g| g.parameter.value.is_none());
+    free.enumerate()
+        .map(|(j, g)| {
+            let get = |s: Statistic| {
+                stats.get(s, j, 0).ok_or_else(|| format!("no {s:?} for `{}`", g.parameter.name))
+            };
+            let identifiable = get(Statistic::Identifiable)? == 1.0;
+            let interval = identifiable
+                .then(|| {
+                    Ok::<_, String>((
+                        get(Statistic::StdError)?,
+                        (get(Statistic::Ci95Low)?, get(Statistic::Ci95High)?),
+                    ))
+                })
+                .transpose()?;
+            Ok(FittedParameter {
+                name: g.parameter.name.clone(),
+                unit: g.parameter.term.unit(),
+                estimate: get(Statistic::Estimate)?,
+                interval,
+                inflation: get(Statistic::Inflation)?,
+                bounds: g.bounds,
+            })
+        })
+        .collect()
+}
+
+fn parameter_rows(study: &str, models: &[Model], series: &[Series]) -> Result<DataFrame, String> {
+    let (mut model, mut parameter, mut estimate, mut se, mut lo, mut hi, mut ok) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (m, s) in models.iter().zip(series.iter().step_by(2)) {
+        for f in fitted_parameters(m, &statistics_of(s)?)? {
+            model.push(m.label.clone());
+            parameter.push(f.name);
+            estimate.push(f.estimate);
+            se.push(f.interval.map(|i| i.0));
+            lo.push(f.interval.map(|i| i.1 .0));
+            hi.push(f.interval.map(|i| i.1 .1));
+            ok.push(f.interval.is_some());
+        }
+    }
+    let height = model.len();
+    DataFrame::new(
+        height,
+        vec![
+            Column::new("study".into(), vec![study.to_string(); height]),
+            Column::new("model".into(), model),
+            Column::new("parameter".into(), parameter),
+            Column::new("estimate".into(), estimate),
+            Column::new("std_error".into(), se),
+            Column::new("ci95_low".into(), lo),
+            Column::new("ci95_high".into(), hi),
+            Column::new("identifiable".into(), ok),
+        ],
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// `results STUDY --fits`: a row per record and model: `study`, `model`, `record` (its file),
+/// `residual_rms` [N], `nrmse`, `aic`, `bic`.
+pub fn fit_rows(out: &StudyOutput) -> Result<DataFrame, String> {
+    let records: Vec<String> = out
+        .inputs
+        .get("records")
+        .and_then(|r| r.as_object())
+        .map(|m| m.keys().cloned().collect())
+        .unwrap_or_default();
+    // The spec's order, as the statistics number them (the map above is sorted).
+    let files = record_order(out).unwrap_or(records);
+    let (mut model, mut record, mut rms, mut nrmse, mut aic, mut bic) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for s in out.series.iter().step_by(2) {
+        let stats = statistics_of(s)?;
+        for (r, file) in files.iter().enumerate() {
+            let get =
+                |st: Statistic| stats.get(st, r, 0).ok_or_else(|| format!("no {st:?} for record {file}"));
+            model.push(s.label.clone());
+            record.push(file.clone());
+            rms.push(get(Statistic::ResidualRms)?);
+            nrmse.push(get(Statistic::Nrmse)?);
+            aic.push(get(Statistic::Aic)?);
+            bic.push(get(Statistic::Bic)?);
+        }
+    }
+    let height = model.len();
+    DataFrame::new(
+        height,
+        vec![
+            Column::new("study".into(), vec![out.name.clone(); height]),
+            Column::new("model".into(), model),
+            Column::new("record".into(), record),
+            Column::new("residual_rms".into(), rms),
+            Column::new("nrmse".into(), nrmse),
+            Column::new("aic".into(), aic),
+            Column::new("bic".into(), bic),
+        ],
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// The record files in the spec's order (`inputs.data`).
+pub fn record_order(out: &StudyOutput) -> Option<Vec<String>> {
+    let list = out.inputs.get("data")?.as_array()?;
+    list.iter().map(|v| v.as_str().map(str::to_string)).collect()
+}
