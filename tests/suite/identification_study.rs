@@ -249,3 +249,36 @@ fn bad_records_and_specs_are_located_errors_with_exit_code_2() {
         assert!(err.contains("experiments/fit.yaml:") && err.contains(wanted), "wanted {wanted}: {err}");
     }
 }
+
+/// The shipped rig study (`experiments/identification_rig.yaml`, its records in
+/// `experiments/rig/`), as committed by `inerterlab snapshot rig-identification`; its fit
+/// recovers the device the rig was given.
+#[test]
+fn the_shipped_rig_study_passes_check_against_its_committed_snapshot() {
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let spec = std::fs::read_to_string(repo.join("experiments/identification_rig.yaml")).unwrap();
+    let p = Project::with(&[("identification_rig.yaml", &spec)]);
+    std::fs::create_dir_all(p.path("experiments/rig")).unwrap();
+    for f in [1, 3, 6] {
+        let name = format!("rig/rig-{f}hz.csv");
+        std::fs::copy(repo.join("experiments").join(&name), p.path("experiments").join(&name)).unwrap();
+    }
+    p.run_ok();
+    let file = "reports/rig-identification.numbers.json";
+    std::fs::copy(repo.join(file), p.path(file)).unwrap();
+    let (code, out, err) = p.cli(&["check"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("rig-identification: 85 numbers match"), "{out}");
+    // The rig's device (the spec's comment): b 300 kg, c 150 N s/m, k 2000 N/m, Fc 20 N.
+    let rows = json(&p, &["results", "rig-identification", "--format", "json"], &PARAMETER_KEYS);
+    for (name, truth) in [("b", 300.0), ("c", 150.0), ("k", 2000.0), ("fc", 20.0)] {
+        let row = rows
+            .iter()
+            .find(|r| r["model"] == "Inerter, damper, spring and friction" && r["parameter"] == name);
+        let row = row.unwrap();
+        let (lo, hi) = (row["ci95_low"].as_f64().unwrap(), row["ci95_high"].as_f64().unwrap());
+        assert!(lo <= truth && truth <= hi, "{name}: {row:?}");
+    }
+    let html = std::fs::read_to_string(p.path("reports/rig-identification.html")).unwrap();
+    assert!(html.contains("virtual-rig records") && html.contains("inerterlab rig --device"));
+}

@@ -223,7 +223,7 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
         "With x(t) = Re(X e^{jωt}) and F(t) = Re(F e^{jωt}) the force the device transmits, b_app = −Re(F/X)/ω² and \
          c_app = Im(F/X)/ω, the fundamentals X and F fitted by least squares (cos, sin and a constant) over the \
          whole periods of each record's fitted samples, at its drive frequency (from the crossings of its mean, \
-         refined to the frequency of the largest fundamental). For a parallel inerter b, damper c and spring k, \
+         refined to the frequency of the sine that fits the displacement best). For a parallel inerter b, damper c and spring k, \
          F/X = k − bω² + jcω: a spring lowers b_app by k/ω², Coulomb friction Fc adds 4Fc/(πωX) to c_app. \
          The fitted points are the same reading of the fitted force under the measured motion."
             .into(),
