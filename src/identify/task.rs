@@ -301,7 +301,7 @@ pub fn series(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>, St
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); SERIES_COLUMNS.len()];
     for (r, ((p, fitted), record)) in task.fitted(&fit).into_iter().zip(task.records.iter()).enumerate() {
         let rec = &record.record;
-        for i in p.from..p.to {
+        for (i, &fitted) in fitted.iter().enumerate().take(p.to).skip(p.from) {
             let row = [
                 r as f64,
                 rec.time[i],
@@ -309,7 +309,7 @@ pub fn series(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>, St
                 p.velocity[i],
                 p.acceleration[i],
                 rec.force[i],
-                fitted[i],
+                fitted,
             ];
             for (column, v) in columns.iter_mut().zip(row) {
                 column.push(v);
