@@ -231,13 +231,13 @@ fn residual(row: &(usize, Vec<f64>, f64), theta: &DVector<f64>) -> f64 {
 }
 
 /// A weighted solve: the estimates, (Xᵀ W X)⁻¹, and each column's inflation factor.
-struct Solved {
-    theta: DVector<f64>,
-    covariance: DMatrix<f64>,
-    inflation: Vec<f64>,
+pub(crate) struct Solved {
+    pub(crate) theta: DVector<f64>,
+    pub(crate) covariance: DMatrix<f64>,
+    pub(crate) inflation: Vec<f64>,
 }
 
-fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
+pub(crate) fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
     let n = rows.len();
     let x = DMatrix::from_fn(n, p, |i, j| weights[rows[i].0].sqrt() * rows[i].1[j]);
     let y = DVector::from_fn(n, |i, _| weights[rows[i].0].sqrt() * rows[i].2);

@@ -19,6 +19,7 @@ pub mod derivatives;
 pub mod fit;
 pub mod records;
 pub mod rig;
+pub mod series;
 pub mod task;
 
 pub use fit::{fit, Fit, Parameter, Term};

@@ -363,7 +363,8 @@ impl Tidy {
 pub use crate::results::column;
 
 /// Everything `run` does to one spec file before computing: decode, parse, validate, expand
-/// to tasks and key them. Returns the task count. No physics runs, so the fuzz target
+/// to tasks and key them (`file` names the spec in messages, and an identification's records
+/// are read relative to its folder, under the presets' root). Returns the task count. No physics runs, so the fuzz target
 /// (`tests/fuzz/`) and its replay test can call it on arbitrary bytes.
 pub fn check_bytes(file: &str, bytes: &[u8], presets: &Presets) -> Result<usize, SpecError> {
     let src = decode(file, bytes.to_vec())?;

@@ -39,7 +39,9 @@ fn check_bytes_counts_the_tasks_a_run_computes() {
     let presets = presets(root);
     let mut total = 0;
     for file in spec::default_spec_files(&root.join("experiments")).unwrap() {
-        total += study::check_bytes("x.yaml", &std::fs::read(&file).unwrap(), &presets).unwrap();
+        // Named as `run` names it: an identification's records are found beside its spec.
+        let name = spec::display_path(&file, root);
+        total += study::check_bytes(&name, &std::fs::read(&file).unwrap(), &presets).unwrap();
     }
     // The tasks `plan` lists for the same specs (a task shared by two studies counts twice),
     // against an empty cache: a cached optimisation would list its later generations too.

@@ -451,6 +451,7 @@ fn the_experiments_folder_is_valid() {
             "fig5-thickness",
             "fig6-pitch",
             "fig7-spring",
+            "rig-identification",
             "inerter-models-road",
             "inerter-models-step",
             "networks",
@@ -492,10 +493,23 @@ fn the_experiments_folder_is_valid() {
     // and the variable inerter's (3 linear runs, its describing function at 3 amplitudes), and
     // the variable inerter's models (4 runs on the step, 4 on the ISO road), and the
     // sensitivity study (the passive car and 5 + 1 inputs, the variable one and 5 + 5, each
-    // input moved both ways). Optimisations plan their evaluations only as they are driven.
+    // input moved both ways), and the rig identification (3 models, statistics and samples
+    // each). Optimisations plan their evaluations only as they are driven.
     assert_eq!(
         tasks.len(),
-        1 + 3 * 5 + (3 + 83) + (15 + 13 + 9 + 17 + 15) + 45 + 33 + 15 + 45 + 3 + 19 + 6 + 8 + (13 + 21)
+        1 + 3 * 5
+            + (3 + 83)
+            + (15 + 13 + 9 + 17 + 15)
+            + 45
+            + 33
+            + 15
+            + 45
+            + 3
+            + 19
+            + 6
+            + 8
+            + (13 + 21)
+            + 3 * 2
     );
     // Table 2 itself appears in Figs 2-7; its sweep is one task.
     let table2 = &tasks.iter().find(|t| t.study == "fig2-inertance").unwrap().key;
