@@ -99,6 +99,24 @@ pub struct RecordFit {
     pub bic: f64,
 }
 
+impl RecordFit {
+    /// The fit of a record of `samples` samples fitted with residual sum of squares `rss`, its
+    /// measured `force`, by `parameters` fitted parameters.
+    pub fn of(rss: f64, samples: usize, force: &[f64], parameters: f64) -> RecordFit {
+        let range = force.iter().fold(f64::NEG_INFINITY, |m, &f| m.max(f))
+            - force.iter().fold(f64::INFINITY, |m, &f| m.min(f));
+        let residual_rms = (rss / samples as f64).sqrt();
+        let log_likelihood_term = samples as f64 * (rss / samples as f64).ln();
+        RecordFit {
+            samples,
+            residual_rms,
+            nrmse: residual_rms / range,
+            aic: log_likelihood_term + 2.0 * parameters,
+            bic: log_likelihood_term + parameters * (samples as f64).ln(),
+        }
+    }
+}
+
 /// A fit: the fitted parameters in the order given, their correlations, each record's fit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fit {
@@ -207,20 +225,8 @@ pub fn fit(records: &[Record], parameters: &[Parameter]) -> Result<Fit, FitError
         .map(|r| {
             let residuals: Vec<f64> =
                 rows.iter().filter(|row| row.0 == r).map(|row| residual(row, &weighted.theta)).collect();
-            let samples = residuals.len();
             let rss: f64 = residuals.iter().map(|e| e * e).sum();
-            let force = &records[r].force;
-            let range = force.iter().fold(f64::NEG_INFINITY, |m, &f| m.max(f))
-                - force.iter().fold(f64::INFINITY, |m, &f| m.min(f));
-            let residual_rms = (rss / samples as f64).sqrt();
-            let log_likelihood_term = samples as f64 * (rss / samples as f64).ln();
-            RecordFit {
-                samples,
-                residual_rms,
-                nrmse: residual_rms / range,
-                aic: log_likelihood_term + 2.0 * p as f64,
-                bic: log_likelihood_term + p as f64 * (samples as f64).ln(),
-            }
+            RecordFit::of(rss, residuals.len(), &records[r].force, p as f64)
         })
         .collect();
     Ok(Fit { estimates, correlation, records: record_fits })

@@ -72,6 +72,8 @@ pub struct NonlinearEstimate {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeriesFit {
     pub estimates: Vec<NonlinearEstimate>,
+    /// Correlation of the estimates, in their order.
+    pub correlation: DMatrix<f64>,
     pub termination: String,
     pub converged: bool,
     pub evaluations: usize,
@@ -276,5 +278,14 @@ pub fn fit_series(records: &[Record], frequencies: &[f64]) -> Result<SeriesFit, 
             (rss / n as f64).sqrt()
         })
         .collect();
-    Ok(SeriesFit { estimates, termination: format!("{termination:?}"), converged, evaluations, residual_rms })
+    let c = &linear.covariance;
+    let correlation = DMatrix::from_fn(p, p, |i, j| c[(i, j)] / (c[(i, i)] * c[(j, j)]).sqrt());
+    Ok(SeriesFit {
+        estimates,
+        correlation,
+        termination: format!("{termination:?}"),
+        converged,
+        evaluations,
+        residual_rms,
+    })
 }

@@ -43,6 +43,9 @@ pub struct Guess {
 pub struct Identification {
     pub records: Arc<Vec<KeyedRecord>>,
     pub parameters: Vec<Guess>,
+    /// The parameters are a spring and an inerter in series ([`super::series`]), not in
+    /// parallel: fitted by non-linear least squares, each record's initial node state too.
+    pub series: bool,
 }
 
 /// The key sees the records by their digests and the device by its terms: `records.<i>` the
@@ -84,7 +87,8 @@ impl serde::Serialize for Identification {
                 (format!("p{i}"), m)
             })
             .collect();
-        let mut map = s.serialize_map(Some(2))?;
+        let mut map = s.serialize_map(Some(3))?;
+        map.serialize_entry("form", if self.series { "series" } else { "parallel" })?;
         map.serialize_entry("parameters", &parameters)?;
         map.serialize_entry("records", &records)?;
         map.end()
@@ -183,15 +187,89 @@ fn prepare(record: &Record) -> Prepared {
     }
 }
 
+/// One fitted parameter, however fitted.
+struct Fitted {
+    estimate: f64,
+    inflation: f64,
+    std_error: Option<f64>,
+    ci95: Option<(f64, f64)>,
+}
+
+/// A fit's outcome, linear or not: the fitted parameters (the spec's free ones in its order,
+/// then any nuisance ones such as a record's initial state), their correlations, each
+/// record's fit and its fitted force at every sample.
+struct Outcome {
+    estimates: Vec<Fitted>,
+    correlation: nalgebra::DMatrix<f64>,
+    records: Vec<super::fit::RecordFit>,
+    fitted: Vec<(Prepared, Vec<f64>)>,
+}
+
 impl Identification {
-    /// The fit ([`fit::fit`](super::fit::fit)).
+    /// The linear fit ([`fit::fit`](super::fit::fit)).
     pub fn fit(&self) -> Result<Fit, FitError> {
         let records: Vec<Record> = self.records.iter().map(|r| r.record.clone()).collect();
         let parameters: Vec<Parameter> = self.parameters.iter().map(|g| g.parameter.clone()).collect();
         fit(&records, &parameters)
     }
 
-    /// The fitted force at each sample of each record, with the fitted estimates.
+    fn outcome(&self) -> Result<Outcome, String> {
+        if self.series {
+            return self.series_outcome();
+        }
+        let fit = self.fit().map_err(|e| e.to_string())?;
+        let fitted = self.fitted(&fit);
+        let estimates = fit
+            .estimates
+            .iter()
+            .map(|e| Fitted {
+                estimate: e.estimate,
+                inflation: e.inflation,
+                std_error: e.std_error,
+                ci95: e.ci95,
+            })
+            .collect();
+        Ok(Outcome { estimates, correlation: fit.correlation, records: fit.records, fitted })
+    }
+
+    /// The series spring-inerter: k and b in the spec's order, then each record's initial
+    /// node displacement and velocity.
+    fn series_outcome(&self) -> Result<Outcome, String> {
+        let records: Vec<Record> = self.records.iter().map(|r| r.record.clone()).collect();
+        let frequencies: Vec<f64> = self.records.iter().map(|r| r.frequency).collect();
+        let fit = super::series::fit_series(&records, &frequencies).map_err(|e| e.to_string())?;
+        let of = |e: &super::series::NonlinearEstimate| Fitted {
+            estimate: e.estimate,
+            inflation: e.inflation,
+            std_error: e.std_error,
+            ci95: e.ci95,
+        };
+        // The fit's order is k, b, then the records' states; the spec's may be b, k.
+        let spring_first =
+            self.parameters.first().is_some_and(|g| g.parameter.term == super::fit::Term::Stiffness);
+        let mut order: Vec<usize> = if spring_first { vec![0, 1] } else { vec![1, 0] };
+        order.extend(2..fit.estimates.len());
+        let estimates = order.iter().map(|&i| of(&fit.estimates[i])).collect();
+        let p = order.len();
+        let correlation = nalgebra::DMatrix::from_fn(p, p, |i, j| {
+            let c = &fit.correlation;
+            c[(order[i], order[j])]
+        });
+        let (k, b) = (fit.estimates[0].estimate, fit.estimates[1].estimate);
+        let mut record_fits = Vec::new();
+        let mut fitted = Vec::new();
+        for (r, record) in records.iter().enumerate() {
+            let (y0, u0) = (fit.estimates[2 + 2 * r].estimate, fit.estimates[3 + 2 * r].estimate);
+            let force = super::series::simulate(record, k, b, y0, u0);
+            let rss: f64 = record.force.iter().zip(&force).map(|(m, f)| (m - f).powi(2)).sum();
+            // The record's own parameters: the two shared ones and its initial state.
+            record_fits.push(super::fit::RecordFit::of(rss, force.len(), &record.force, 4.0));
+            fitted.push((prepare(record), force));
+        }
+        Ok(Outcome { estimates, correlation, records: record_fits, fitted })
+    }
+
+    /// The fitted force at each sample of each record, with the linear fit's estimates.
     fn fitted(&self, fit: &Fit) -> Vec<(Prepared, Vec<f64>)> {
         let mut estimates = fit.estimates.iter();
         let values: Vec<(super::fit::Term, f64)> = self
@@ -217,9 +295,16 @@ impl Identification {
             .collect()
     }
 
+    /// How many parameters are fitted: the spec's free ones, and a series device's initial
+    /// states (two a record).
+    fn fitted_count(&self) -> usize {
+        let free = self.parameters.iter().filter(|g| g.parameter.value.is_none()).count();
+        free + if self.series { 2 * self.records.len() } else { 0 }
+    }
+
     /// The rows of [`statistics`], as the number of rows the task's frame has.
     pub fn statistics_rows(&self) -> usize {
-        let p = self.parameters.iter().filter(|g| g.parameter.value.is_none()).count();
+        let p = self.fitted_count();
         p * Statistic::PER_PARAMETER.len() + p * p + self.records.len() * Statistic::PER_RECORD.len()
     }
 
@@ -237,7 +322,7 @@ impl Identification {
 
 /// The fit's statistics in long form ([`STATISTICS_COLUMNS`]).
 pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>, String> {
-    let fit = task.fit().map_err(|e| e.to_string())?;
+    let fit = task.outcome()?;
     let mut rows: Vec<[f64; 4]> = Vec::new();
     let finite = |x: f64| {
         if x.is_finite() {
@@ -265,7 +350,7 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
         }
     }
     for (r, ((prepared, fitted), (record, stats))) in
-        task.fitted(&fit).into_iter().zip(task.records.iter().zip(&fit.records)).enumerate()
+        fit.fitted.iter().zip(task.records.iter().zip(&fit.records)).enumerate()
     {
         let range = prepared.from..prepared.to;
         let (t, x) = (&record.record.time[range.clone()], &record.record.displacement[range.clone()]);
@@ -297,9 +382,9 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
 
 /// The samples fitted and the fitted force ([`SERIES_COLUMNS`]).
 pub fn series(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>, String> {
-    let fit = task.fit().map_err(|e| e.to_string())?;
+    let fit = task.outcome()?;
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); SERIES_COLUMNS.len()];
-    for (r, ((p, fitted), record)) in task.fitted(&fit).into_iter().zip(task.records.iter()).enumerate() {
+    for (r, ((p, fitted), record)) in fit.fitted.iter().zip(task.records.iter()).enumerate() {
         let rec = &record.record;
         for (i, &fitted) in fitted.iter().enumerate().take(p.to).skip(p.from) {
             let row = [

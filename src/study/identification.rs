@@ -10,10 +10,12 @@
 //! edited record recomputes and an untouched one does not. Each model is two tasks: its
 //! statistics and its fitted samples (`identify::task`).
 //!
-//! The devices fitted so far have no internal state (a parallel of inerter, damper, spring and
-//! regularised Coulomb friction: the force is linear in the parameters). A `series:` or a
-//! `variable_inerter` has internal states and is refused by name until the fit simulates the
-//! device under the measured displacement.
+//! Two forms are fitted so far: a parallel of inerter, damper, spring and regularised Coulomb
+//! friction (no internal state: the force is linear in the parameters), and a top-level
+//! `series` of a spring and an inerter (an inerter with a series parasitic spring: its node is
+//! an internal state, simulated under the measured displacement and fitted by
+//! Levenberg-Marquardt, `identify::series`). Other networks with internal states, the
+//! `variable_inerter` and hysteretic elements are refused by name.
 
 use super::{Assembled, Planned};
 use crate::identify::fit::{Parameter, Term};
@@ -36,11 +38,12 @@ pub const KEYS: &[Key] = &[
     k("identification", "data", "list of CSV file paths", "-", REQ),
     k("identification", "device", "device map", "-", "one of `device` and `models`"),
     k("identification", "models", "map: label to device map", "-", "one of `device` and `models`"),
-    k("device", "inerter", "number, `fit` or fit map", "kg", "one of the five"),
-    k("device", "damper", "number, `fit` or fit map", "N s/m", "one of the five"),
-    k("device", "spring", "number, `fit` or fit map", "N/m", "one of the five"),
-    k("device", "coulomb", "number, `fit`, fit map or coulomb map", "N", "one of the five"),
-    k("device", "parallel", "list of device maps", "-", "one of the five"),
+    k("device", "inerter", "number, `fit` or fit map", "kg", "one of the six"),
+    k("device", "damper", "number, `fit` or fit map", "N s/m", "one of the six"),
+    k("device", "spring", "number, `fit` or fit map", "N/m", "one of the six"),
+    k("device", "coulomb", "number, `fit`, fit map or coulomb map", "N", "one of the six"),
+    k("device", "parallel", "list of device maps", "-", "one of the six"),
+    k("device", "series", "list of a spring and an inerter", "-", "one of the six"),
     k("device", "name", "name ([a-z][a-z0-9_]*)", "-", "the element's key"),
     k("coulomb", "force", "number, `fit` or fit map", "N", REQ),
     k("coulomb", "smoothing", "number", "m/s", "0.0001"),
@@ -64,6 +67,7 @@ const ELEMENTS: [&str; 4] = ["inerter", "damper", "spring", "coulomb"];
 /// Elements of the strut language (and of the issue) the fit does not take yet: they have
 /// internal states.
 const WITH_STATES: [&str; 6] = ["series", "variable_inerter", "dahl", "bouc_wen", "backlash", "lugre"];
+// (A top-level `series` of a spring and an inerter is fitted: `series_model`.)
 
 /// One candidate model: its label, the device in one line, its parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +75,8 @@ pub struct Model {
     pub label: String,
     pub description: String,
     pub parameters: Vec<Guess>,
+    /// A spring and an inerter in series (`identify::series`), not a parallel.
+    pub series: bool,
 }
 
 /// A parsed identification study.
@@ -108,6 +114,18 @@ pub(crate) fn parse(
             return Err(doc.error(&[], false, "missing the model: give `device` (one) or `models` (several)"))
         }
     };
+    if let Some(m) = models.iter().find(|m| m.series) {
+        let frequencies: Vec<f64> = records.iter().map(|r| r.frequency).collect();
+        let distinct = frequencies.iter().any(|f| (f / frequencies[0] - 1.0).abs() > 0.01);
+        if !distinct {
+            let at = if f.contains_key("models") { p(&["models", &m.label]) } else { p(&["device"]) };
+            return Err(doc.error(
+                &at,
+                false,
+                "a series spring and inerter needs records at two drive frequencies at least: its start is the line 1/b_app = 1/b − ω²/k through them",
+            ));
+        }
+    }
     Ok(IdentificationStudy { files, records: Arc::new(records), models })
 }
 
@@ -170,6 +188,11 @@ fn data(doc: &Doc, v: &Value, root: &Path) -> Result<(Vec<String>, Vec<KeyedReco
 
 /// One candidate device at `path`.
 fn model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Model, SpecError> {
+    if let Value::Mapping(m) = v {
+        if m.contains_key("series") {
+            return series_model(doc, label, v, path);
+        }
+    }
     let mut parameters = Vec::new();
     let mut parts = Vec::new();
     let elements: Vec<(Value, Vec<String>)> = match v {
@@ -212,7 +235,61 @@ fn model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Model, Sp
     }
     let description =
         if parts.len() == 1 { parts.remove(0) } else { format!("parallel({})", parts.join(", ")) };
-    Ok(Model { label: label.to_string(), description, parameters })
+    Ok(Model { label: label.to_string(), description, parameters, series: false })
+}
+
+/// A series model: a spring and an inerter, both fitted (an inerter with a series parasitic
+/// spring, `identify::series`).
+fn series_model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Model, SpecError> {
+    let spath = join(path, "series");
+    let refuse = |message: &str| {
+        Err(doc.error(
+            &spath,
+            false,
+            format!("{message}: a series model is one spring and one inerter, both `fit` (an inerter with a series parasitic spring); other series networks are not fitted yet"),
+        ))
+    };
+    if v.as_mapping().is_some_and(|m| m.len() != 1) {
+        return Err(doc.error(path, false, "a `series` node has no other keys"));
+    }
+    let items = match v.get("series") {
+        Some(Value::Sequence(items)) if items.len() == 2 => items,
+        _ => return refuse("expected a list of two elements"),
+    };
+    let mut parameters = Vec::new();
+    let mut parts = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let at = join(&spath, &i.to_string());
+        let (guess, text) = element_of(doc, item, &at)?;
+        if !matches!(guess.parameter.term, Term::Stiffness | Term::Inertance) {
+            let message = format!(
+                "`{}` in a series: only a spring and an inerter are fitted in series",
+                guess.parameter.term.name()
+            );
+            return Err(doc.error(&at, false, message));
+        }
+        if guess.parameter.value.is_some() {
+            return Err(doc.error(
+                &at,
+                false,
+                "both values of a series spring and inerter are fitted: write `fit`",
+            ));
+        }
+        parameters.push(guess);
+        parts.push(text);
+    }
+    if parameters[0].parameter.term == parameters[1].parameter.term {
+        return refuse("two elements of one kind");
+    }
+    if parameters[0].parameter.name == parameters[1].parameter.name {
+        let message = format!(
+            "a second parameter named `{}`: give each element its own `name:`",
+            parameters[0].parameter.name
+        );
+        return Err(doc.error(&spath, false, message));
+    }
+    let description = format!("series({})", parts.join(", "));
+    Ok(Model { label: label.to_string(), description, parameters, series: true })
 }
 
 /// One element: its parameter and its text ("inerter b = fit in [0, 500] kg").
@@ -223,13 +300,14 @@ fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), 
                 &join(path, key),
                 true,
                 format!(
-                    "`{key}` has internal states: fitting it needs the device simulated under the measured displacement, which the identification does not do yet; it fits a parallel of {}",
+                    "`{key}` has internal states: fitting it needs the device simulated under the measured displacement, which the identification does for one model only so far, a top-level `series` of a spring and an inerter; otherwise it fits a parallel of {}",
                     ELEMENTS.join(", ")
                 ),
             ));
         }
     }
-    let keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == "device" && k.key != "parallel").collect();
+    let keys: Vec<&Key> =
+        KEYS.iter().filter(|k| k.group == "device" && !matches!(k.key, "parallel" | "series")).collect();
     let fields = doc.strict_in(v, path, "device element", &keys)?;
     let kinds: Vec<(&String, &&Value)> = fields.iter().filter(|(k, _)| k.as_str() != "name").collect();
     let [(keyword, value)] = kinds[..] else {
@@ -382,7 +460,11 @@ fn fit_value(
 
 impl IdentificationStudy {
     fn input(&self, model: &Model) -> Identification {
-        Identification { records: Arc::clone(&self.records), parameters: model.parameters.clone() }
+        Identification {
+            records: Arc::clone(&self.records),
+            parameters: model.parameters.clone(),
+            series: model.series,
+        }
     }
 
     /// The record names: their files as the spec gives them.

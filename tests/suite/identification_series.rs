@@ -58,3 +58,62 @@ fn an_inerter_with_a_series_spring_is_recovered_within_its_intervals() {
         assert!((rms / 2.0 - 1.0).abs() < 0.1, "residual RMS {rms} against the 2 N noise");
     }
 }
+
+/// `study: identification` with a `series` model, beside a parallel one, on records of the
+/// series device: the series model recovers k and b within their intervals and wins on BIC.
+#[test]
+fn a_series_model_in_an_identification_study_is_fitted_and_preferred() {
+    let spec = "name: series-fit
+study: identification
+data: [r1.csv, r3.csv, r6.csv]
+models:
+  Series spring and inerter:
+    series: [ { spring: fit, name: k }, { inerter: { fit: { initial: 100 } }, name: b } ]
+  Parallel spring and inerter:
+    parallel: [ { spring: fit, name: k }, { inerter: fit, name: b } ]
+";
+    let p = crate::support::Project::with(&[("series.yaml", spec)]);
+    let mut rng = Noise(9);
+    for f in [1.0, 3.0, 6.0] {
+        let (r, _) = steady(f, 2.0, &mut rng);
+        let mut text = String::from("time,displacement,force\n");
+        for i in 0..r.time.len() {
+            text.push_str(&format!("{},{},{}\n", r.time[i], r.displacement[i], r.force[i]));
+        }
+        p.write(&format!("r{f}.csv"), &text);
+    }
+    p.run_ok();
+    let (code, out, err) = p.cli(&["results", "series-fit", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let rows = rows.as_array().unwrap();
+    // The spec's free parameters only (the initial states are the fit's, not rows).
+    assert_eq!(rows.len(), 4, "{out}");
+    for (name, truth) in [("k", K), ("b", B)] {
+        let row = rows
+            .iter()
+            .find(|r| r["model"] == "Series spring and inerter" && r["parameter"] == name)
+            .unwrap();
+        let (lo, hi) = (row["ci95_low"].as_f64().unwrap(), row["ci95_high"].as_f64().unwrap());
+        assert!(lo <= truth && truth <= hi, "{name}: {row}");
+    }
+    let (code, out, err) = p.cli(&["results", "series-fit", "--fits", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let fits: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let bic = |model: &str| -> f64 {
+        fits.as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| r["model"] == model)
+            .map(|r| r["bic"].as_f64().unwrap())
+            .sum()
+    };
+    assert!(bic("Series spring and inerter") < bic("Parallel spring and inerter") - 10.0, "{out}");
+    let html = std::fs::read_to_string(p.path("reports/series-fit.html")).unwrap();
+    assert!(html.contains("series(spring k = fit"), "the inputs name the series model");
+    // One record cannot start the fit: refused at the spec.
+    p.write("series.yaml", &spec.replace("[r1.csv, r3.csv, r6.csv]", "[r3.csv]"));
+    let (code, _, err) = p.cli(&["run"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("needs records at two drive frequencies"), "{err}");
+}
