@@ -123,6 +123,9 @@ pub enum Statistic {
     /// The same of the fitted force, over the same samples.
     FittedInertance,
     FittedDamping,
+    /// How many residual evaluations an iterative fit made (row 0; 0 for the linear fit,
+    /// solved at once). An iterative fit that did not converge is an error, not a result.
+    Evaluations,
 }
 
 impl Statistic {
@@ -149,7 +152,11 @@ impl Statistic {
 
     /// Its code in the `statistic` column.
     pub fn code(self) -> f64 {
-        let all = Self::PER_PARAMETER.iter().chain(&[Statistic::Correlation]).chain(&Self::PER_RECORD);
+        let all = Self::PER_PARAMETER
+            .iter()
+            .chain(&[Statistic::Correlation])
+            .chain(&Self::PER_RECORD)
+            .chain(&[Statistic::Evaluations]);
         all.into_iter().position(|&s| s == self).map_or(-1.0, |i| i as f64)
     }
 }
@@ -199,6 +206,8 @@ struct Fitted {
 /// then any nuisance ones such as a record's initial state), their correlations, each
 /// record's fit and its fitted force at every sample.
 struct Outcome {
+    /// Residual evaluations of an iterative fit (0: linear).
+    evaluations: usize,
     estimates: Vec<Fitted>,
     correlation: nalgebra::DMatrix<f64>,
     records: Vec<super::fit::RecordFit>,
@@ -229,7 +238,7 @@ impl Identification {
                 ci95: e.ci95,
             })
             .collect();
-        Ok(Outcome { estimates, correlation: fit.correlation, records: fit.records, fitted })
+        Ok(Outcome { evaluations: 0, estimates, correlation: fit.correlation, records: fit.records, fitted })
     }
 
     /// The series spring-inerter: k and b in the spec's order, then each record's initial
@@ -266,7 +275,7 @@ impl Identification {
             record_fits.push(super::fit::RecordFit::of(rss, force.len(), &record.force, 4.0));
             fitted.push((prepare(record), force));
         }
-        Ok(Outcome { estimates, correlation, records: record_fits, fitted })
+        Ok(Outcome { evaluations: fit.evaluations, estimates, correlation, records: record_fits, fitted })
     }
 
     /// The fitted force at each sample of each record, with the linear fit's estimates.
@@ -305,7 +314,7 @@ impl Identification {
     /// The rows of [`statistics`], as the number of rows the task's frame has.
     pub fn statistics_rows(&self) -> usize {
         let p = self.fitted_count();
-        p * Statistic::PER_PARAMETER.len() + p * p + self.records.len() * Statistic::PER_RECORD.len()
+        p * Statistic::PER_PARAMETER.len() + p * p + self.records.len() * Statistic::PER_RECORD.len() + 1
     }
 
     /// The rows of [`series`].
@@ -373,6 +382,7 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
             rows.push([s.code(), r as f64, 0.0, v]);
         }
     }
+    rows.push([Statistic::Evaluations.code(), 0.0, 0.0, fit.evaluations as f64]);
     Ok(STATISTICS_COLUMNS
         .iter()
         .enumerate()

@@ -111,6 +111,10 @@ models:
     assert!(bic("Series spring and inerter") < bic("Parallel spring and inerter") - 10.0, "{out}");
     let html = std::fs::read_to_string(p.path("reports/series-fit.html")).unwrap();
     assert!(html.contains("series(spring k = fit"), "the inputs name the series model");
+    assert!(
+        html.contains("fitted by Levenberg-Marquardt") && html.contains("converged after"),
+        "how it converged"
+    );
     // One record cannot start the fit: refused at the spec.
     p.write("series.yaml", &spec.replace("[r1.csv, r3.csv, r6.csv]", "[r3.csv]"));
     let (code, _, err) = p.cli(&["run"]);

@@ -39,7 +39,7 @@ impl ViewType for IdentificationViews {
             figures.extend(loop_figures(cx, &fits, r, record)?);
         }
         figures.push(apparent_figure(cx, &fits, &self.records)?);
-        let mut tables = vec![parameter_table(o)?];
+        let mut tables = vec![parameter_table(o, &fits)?];
         tables.extend(correlation_tables(o, &fits));
         tables.push(comparison_table(o, &fits, &self.records)?);
         Ok((figures, tables))
@@ -241,7 +241,7 @@ fn decimals_of(se: f64) -> usize {
     }
 }
 
-fn parameter_table(o: &StudyOutput) -> Result<Table, ReportError> {
+fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>]) -> Result<Table, ReportError> {
     let models = summary_strings(o, "model")?;
     let names = summary_strings(o, "parameter")?;
     let estimate = summary_numbers(o, "estimate")?;
@@ -298,6 +298,18 @@ fn parameter_table(o: &StudyOutput) -> Result<Table, ReportError> {
              fit equally well. Records at other frequencies or amplitudes separate them.",
             significant(crate::identify::fit::MAX_VIF, 1)
         ));
+    }
+    for fit in fits {
+        let evaluations = fit.stats.get(Statistic::Evaluations, 0, 0).unwrap_or(0.0);
+        if evaluations > 0.0 {
+            t.notes.push(format!(
+                "{}: a device with an internal state, simulated under the measured displacement and fitted by \
+                 Levenberg-Marquardt (MINPACK's), which converged after {} residual evaluations (an unweighted pass, \
+                 then each record weighted by its residual variance); each record's initial state was fitted too. \
+                 Standard errors from the Jacobian at the optimum.",
+                fit.label, evaluations
+            ));
+        }
     }
     t.notes.extend(outside);
     t.notes.push(format!(
