@@ -43,6 +43,16 @@ impl Term {
         }
     }
 
+    /// The term's name, as the cache key and the report give it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Term::Inertance => "inertance",
+            Term::Damping => "damping",
+            Term::Stiffness => "stiffness",
+            Term::Coulomb { .. } => "coulomb",
+        }
+    }
+
     /// The SI unit of the term's parameter.
     pub fn unit(&self) -> &'static str {
         match self {
@@ -87,6 +97,24 @@ pub struct RecordFit {
     /// 2p or p ln n, p the parameters fitted (lower is better; compare models on one record).
     pub aic: f64,
     pub bic: f64,
+}
+
+impl RecordFit {
+    /// The fit of a record of `samples` samples fitted with residual sum of squares `rss`, its
+    /// measured `force`, by `parameters` fitted parameters.
+    pub fn of(rss: f64, samples: usize, force: &[f64], parameters: f64) -> RecordFit {
+        let range = force.iter().fold(f64::NEG_INFINITY, |m, &f| m.max(f))
+            - force.iter().fold(f64::INFINITY, |m, &f| m.min(f));
+        let residual_rms = (rss / samples as f64).sqrt();
+        let log_likelihood_term = samples as f64 * (rss / samples as f64).ln();
+        RecordFit {
+            samples,
+            residual_rms,
+            nrmse: residual_rms / range,
+            aic: log_likelihood_term + 2.0 * parameters,
+            bic: log_likelihood_term + parameters * (samples as f64).ln(),
+        }
+    }
 }
 
 /// A fit: the fitted parameters in the order given, their correlations, each record's fit.
@@ -197,20 +225,8 @@ pub fn fit(records: &[Record], parameters: &[Parameter]) -> Result<Fit, FitError
         .map(|r| {
             let residuals: Vec<f64> =
                 rows.iter().filter(|row| row.0 == r).map(|row| residual(row, &weighted.theta)).collect();
-            let samples = residuals.len();
             let rss: f64 = residuals.iter().map(|e| e * e).sum();
-            let force = &records[r].force;
-            let range = force.iter().fold(f64::NEG_INFINITY, |m, &f| m.max(f))
-                - force.iter().fold(f64::INFINITY, |m, &f| m.min(f));
-            let residual_rms = (rss / samples as f64).sqrt();
-            let log_likelihood_term = samples as f64 * (rss / samples as f64).ln();
-            RecordFit {
-                samples,
-                residual_rms,
-                nrmse: residual_rms / range,
-                aic: log_likelihood_term + 2.0 * p as f64,
-                bic: log_likelihood_term + p as f64 * (samples as f64).ln(),
-            }
+            RecordFit::of(rss, residuals.len(), &records[r].force, p as f64)
         })
         .collect();
     Ok(Fit { estimates, correlation, records: record_fits })
@@ -221,13 +237,13 @@ fn residual(row: &(usize, Vec<f64>, f64), theta: &DVector<f64>) -> f64 {
 }
 
 /// A weighted solve: the estimates, (Xᵀ W X)⁻¹, and each column's inflation factor.
-struct Solved {
-    theta: DVector<f64>,
-    covariance: DMatrix<f64>,
-    inflation: Vec<f64>,
+pub(crate) struct Solved {
+    pub(crate) theta: DVector<f64>,
+    pub(crate) covariance: DMatrix<f64>,
+    pub(crate) inflation: Vec<f64>,
 }
 
-fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
+pub(crate) fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
     let n = rows.len();
     let x = DMatrix::from_fn(n, p, |i, j| weights[rows[i].0].sqrt() * rows[i].1[j]);
     let y = DVector::from_fn(n, |i, _| weights[rows[i].0].sqrt() * rows[i].2);
@@ -237,10 +253,14 @@ fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
     let scaled = DMatrix::from_fn(n, p, |i, j| if norms[j] > 0.0 { x[(i, j)] / norms[j] } else { 0.0 });
     let svd = scaled.svd(true, true);
     let (u, vt, s) = (svd.u.expect("asked for U"), svd.v_t.expect("asked for V^T"), svd.singular_values);
-    let top = s.iter().fold(0.0f64, |m, &v| m.max(v));
-    // Directions below rounding are left out of the solve (their parameters are flagged by
-    // their inflation, which stays huge).
-    let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] > 1e-14 * top).collect();
+    // With unit columns, a parameter's inflation factor is Σ_k V_jk² / s_k² over the
+    // singular directions. A direction with s_k below 1/√MAX_VIF makes every parameter loaded
+    // on it not identifiable; it is left out of the solve (a pseudo-inverse), so that the
+    // records' tiny departures from exact dependence (a derived acceleration's error against
+    // −ω² x in a sine test) are not fitted with huge, cancelling coefficients that leak into
+    // the identifiable parameters' estimates.
+    let threshold = MAX_VIF.powf(-0.5);
+    let kept: Vec<usize> = (0..s.len()).filter(|&k| s[k] >= threshold).collect();
     let uty = u.transpose() * &y;
     let mut scaled_theta = DVector::zeros(p);
     let mut scaled_cov = DMatrix::zeros(p, p);
@@ -251,12 +271,22 @@ fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) -> Solved {
     }
     let inflation: Vec<f64> = (0..p)
         .map(|j| {
-            let dropped = (0..s.len()).any(|k| !kept.contains(&k) && vt[(k, j)].abs() > 1e-8);
-            if dropped || norms[j] == 0.0 {
-                f64::INFINITY
-            } else {
-                scaled_cov[(j, j)]
+            // Loaded on a dropped direction by more than 1e-3 (its share of the estimate is
+            // then not resolved by the records): not identifiable, whatever the sum.
+            let loaded = (0..s.len()).any(|k| !kept.contains(&k) && vt[(k, j)].abs() > 1e-3);
+            if norms[j] == 0.0 || loaded {
+                return f64::INFINITY;
             }
+            (0..s.len())
+                .map(|k| {
+                    let v2 = vt[(k, j)] * vt[(k, j)];
+                    if v2 == 0.0 {
+                        0.0
+                    } else {
+                        v2 / (s[k] * s[k])
+                    }
+                })
+                .sum()
         })
         .collect();
     let theta = DVector::from_fn(p, |j, _| if norms[j] > 0.0 { scaled_theta[j] / norms[j] } else { 0.0 });
