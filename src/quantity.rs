@@ -282,8 +282,9 @@ pub fn metric(name: &str) -> Option<Quantity> {
     match measure {
         "rms" => Some(q(format!("RMS {lower}"), unit, scale, decimals)),
         "peak" => Some(q(format!("Peak {lower}"), unit, scale, decimals)),
-        "rise_time" => Some(q(format!("Rise time of {lower}"), "ms", 1e3, 3)),
-        "settling_time" => Some(q(format!("Settling time of {lower}"), "s", 1.0, 3)),
+        // A tyre load rises in a few ms: a tenth of a µs more (the precision the paper prints).
+        "rise_time" => Some(q(format!("Rise time of {lower}"), "ms", 1e3, if unit == "N" { 4 } else { 3 })),
+        "settling_time" => Some(q(format!("Settling time of {lower}"), "s", 1.0, 2)),
         "overshoot" => Some(q(format!("Overshoot of {lower}"), "%", 1.0, 3)),
         _ => None,
     }
@@ -292,6 +293,154 @@ pub fn metric(name: &str) -> Option<Quantity> {
 /// `mode3` -> 3.
 fn mode_number(signal: &str) -> Option<usize> {
     signal.strip_prefix("mode")?.parse().ok().filter(|n| *n > 0)
+}
+
+// ---------------------------------------------------------------- inputs
+
+/// How an input is printed: a design parameter, a road's, the solver's (the `vary:` paths'
+/// leaves, the paper's table rows).
+pub struct Param {
+    pub name: &'static str,
+    pub label: &'static str,
+    pub symbol: &'static str,
+    /// SI unit, as the specs and the paper's tables give it.
+    pub unit: &'static str,
+    /// Unit on plot axes and in study tables, and the factor from SI.
+    pub display_unit: &'static str,
+    pub display_scale: f64,
+    pub display_decimals: usize,
+}
+
+const fn param(
+    name: &'static str,
+    label: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    display: (&'static str, f64, usize),
+) -> Param {
+    Param {
+        name,
+        label,
+        symbol,
+        unit,
+        display_unit: display.0,
+        display_scale: display.1,
+        display_decimals: display.2,
+    }
+}
+
+pub const INPUTS: &[Param] = &[
+    param("density", "Density", "ρ", "kg/m³", ("kg/m³", 1.0, 0)),
+    param("outer_diameter", "Outer diameter", "d_o", "m", ("mm", 1e3, 1)),
+    param("inner_diameter", "Inner diameter", "d_i", "m", ("mm", 1e3, 1)),
+    param("slot_offset", "Distance between centre hole and slots", "a", "m", ("mm", 1e3, 1)),
+    param("slot_length", "Length of slots", "L", "m", ("mm", 1e3, 1)),
+    param("thickness", "Thickness", "t", "m", ("mm", 1e3, 1)),
+    param("pitch", "Ball-screw pitch", "p", "m", ("mm", 1e3, 1)),
+    param("spring_constant", "Spring constant", "k", "N/m", ("N/m", 1.0, 0)),
+    param("slot_count", "Number of slots", "n", "", ("", 1.0, 0)),
+    param("slider_stop", "Slider stop", "e_max", "", ("", 1.0, 0)),
+    param("sprung_mass", "Sprung mass", "m_s", "kg", ("kg", 1.0, 1)),
+    param("unsprung_mass", "Unsprung mass", "m_u", "kg", ("kg", 1.0, 1)),
+    param("suspension_stiffness", "Suspension stiffness", "k", "N/m", ("N/m", 1.0, 0)),
+    param("suspension_damping", "Suspension damping", "c", "N s/m", ("N s/m", 1.0, 0)),
+    param("tire_stiffness", "Tire stiffness", "k_t", "N/m", ("N/m", 1.0, 0)),
+    // Inputs a quarter-car study may vary besides the designs'.
+    param("inertance", "Passive inertance", "b", "kg", ("kg", 1.0, 2)),
+    param("height", "Road step height", "h", "m", ("mm", 1e3, 1)),
+    param("duration", "Duration", "T", "s", ("s", 1.0, 3)),
+    param("sample_rate", "Sample rate", "f_s", "Hz", ("Hz", 1.0, 0)),
+    param("rtol", "Solver rtol", "", "", ("", 1.0, 12)),
+    param("atol", "Solver atol", "", "", ("", 1.0, 15)),
+    param("max_step", "Largest solver step", "", "s", ("s", 1.0, 6)),
+    // Roads (`road.<kind>.<parameter>`, `road.speed`).
+    param("speed", "Vehicle speed", "v", "m/s", ("m/s", 1.0, 1)),
+    param("roughness", "Road roughness", "Gd(n0)", "m³", ("1e-6 m³", 1e6, 0)),
+    param("waviness", "Road waviness", "w", "", ("", 1.0, 2)),
+    param("seed", "Road seed", "", "", ("", 1.0, 0)),
+    param("amplitude", "Road amplitude", "A", "m", ("mm", 1e3, 1)),
+    param("frequency", "Road frequency", "f", "Hz", ("Hz", 1.0, 2)),
+    param("length", "Road length", "L", "m", ("m", 1.0, 2)),
+    param("start", "Bump start", "", "s", ("s", 1.0, 3)),
+];
+
+impl Param {
+    /// An SI value at the input's printed precision, in display units ("96.6" for a pitch of
+    /// 0.0966 m).
+    pub fn display(&self, si: f64) -> String {
+        crate::report::format::fixed(si * self.display_scale, self.display_decimals)
+    }
+
+    /// An input value the spec wrote (a `for_each` value), already in display units: at the
+    /// parameter's printed precision, or an unknown parameter's (a strut element's) as written
+    /// ("10000", "0.05"), not at a guessed precision ("10000.0000").
+    pub fn show_input(&self, shown: f64) -> String {
+        if self.label.is_empty() {
+            crate::report::format::input(shown)
+        } else {
+            crate::report::format::fixed(shown, self.display_decimals)
+        }
+    }
+}
+
+/// Metadata for a parameter name; unknown names are shown as they are, in SI.
+pub fn param_info(name: &str) -> Param {
+    INPUTS.iter().find(|p| p.name == name).map_or(
+        Param {
+            name: "",
+            label: "",
+            symbol: "",
+            unit: "",
+            display_unit: "",
+            display_scale: 1.0,
+            display_decimals: 4,
+        },
+        |p| param(p.name, p.label, p.symbol, p.unit, (p.display_unit, p.display_scale, p.display_decimals)),
+    )
+}
+
+/// "Density ρ (kg/m³)" in display units, for axes and column headers.
+pub fn param_axis(name: &str) -> String {
+    let p = param_info(name);
+    if p.label.is_empty() {
+        return name.to_string();
+    }
+    if p.display_unit.is_empty() {
+        format!("{} {}", p.label, p.symbol)
+    } else {
+        format!("{} {} ({})", p.label, p.symbol, p.display_unit)
+    }
+}
+
+pub fn param_display(name: &str, si: f64) -> String {
+    let p = param_info(name);
+    p.display(si)
+}
+
+/// A strut element's value is printed as the vehicle's input of its unit is: an inerter's
+/// inertance as `inertance`, a spring's stiffness as `suspension_stiffness`, a damper's
+/// coefficient as `suspension_damping` ("435 N s/m", not "434.8104").
+const ELEMENT_AS: [(&str, &str); 3] =
+    [("kg", "inertance"), ("N/m", "suspension_stiffness"), ("N s/m", "suspension_damping")];
+
+/// The printing of the input at `path`, whose unit the study recorded as `unit` when the path
+/// does not say it (a strut's element, `strut.c`): a known parameter of that unit as itself
+/// (a variable inerter's `strut.vi.pitch`), an element by [`ELEMENT_AS`], anything else as
+/// written. A for_each value keeps being shown as written (`Param::show_input`).
+pub fn input_param(path: &str, unit: Option<&str>) -> Param {
+    let p = param_info(crate::inputs::leaf(path));
+    let Some(unit) = unit else { return p };
+    if !p.label.is_empty() && p.unit == unit {
+        return p;
+    }
+    let unknown = param_info("");
+    match ELEMENT_AS.iter().find(|(u, _)| *u == unit) {
+        Some(&(unit, name)) => {
+            let as_input = param_info(name);
+            Param { unit, display_unit: unit, display_decimals: as_input.display_decimals, ..unknown }
+        }
+        None => unknown,
+    }
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 //! nothing, so a copied template can change the look but never the numbers.
 
 use super::figures::Chart;
-use super::format::{fixed, input, slug};
+use super::format::{input, slug};
 use super::glossary;
 use super::ReportError;
 use crate::model::flywheel::FlywheelDesign;
@@ -73,6 +73,8 @@ pub struct StudySection {
     pub spec_file: String,
     pub note: Option<String>,
     pub warnings: Vec<String>,
+    /// What the warnings are, above them.
+    pub warnings_heading: String,
     /// False when the warnings are many enough to be shown folded.
     pub warnings_open: bool,
     pub inputs: Table,
@@ -103,113 +105,8 @@ impl ReportData {
     }
 }
 
-/// Display metadata of a design parameter.
-pub(crate) struct Param {
-    pub name: &'static str,
-    pub label: &'static str,
-    pub symbol: &'static str,
-    /// SI unit, as the specs and the paper's tables give it.
-    pub unit: &'static str,
-    /// Unit on plot axes and in study tables, and the factor from SI.
-    pub display_unit: &'static str,
-    pub display_scale: f64,
-    pub display_decimals: usize,
-}
-
-pub(crate) const fn param(
-    name: &'static str,
-    label: &'static str,
-    symbol: &'static str,
-    unit: &'static str,
-    display: (&'static str, f64, usize),
-) -> Param {
-    Param {
-        name,
-        label,
-        symbol,
-        unit,
-        display_unit: display.0,
-        display_scale: display.1,
-        display_decimals: display.2,
-    }
-}
-
-pub(crate) const PARAMS: &[Param] = &[
-    param("density", "Density", "ρ", "kg/m³", ("kg/m³", 1.0, 0)),
-    param("outer_diameter", "Outer diameter", "d_o", "m", ("mm", 1e3, 1)),
-    param("inner_diameter", "Inner diameter", "d_i", "m", ("mm", 1e3, 1)),
-    param("slot_offset", "Distance between centre hole and slots", "a", "m", ("mm", 1e3, 1)),
-    param("slot_length", "Length of slots", "L", "m", ("mm", 1e3, 1)),
-    param("thickness", "Thickness", "t", "m", ("mm", 1e3, 1)),
-    param("pitch", "Ball-screw pitch", "p", "m", ("mm", 1e3, 1)),
-    param("spring_constant", "Spring constant", "k", "N/m", ("N/m", 1.0, 0)),
-    param("slot_count", "Number of slots", "n", "", ("", 1.0, 0)),
-    param("slider_stop", "Slider stop", "e_max", "", ("", 1.0, 0)),
-    param("sprung_mass", "Sprung mass", "m_s", "kg", ("kg", 1.0, 1)),
-    param("unsprung_mass", "Unsprung mass", "m_u", "kg", ("kg", 1.0, 1)),
-    param("suspension_stiffness", "Suspension stiffness", "k", "N/m", ("N/m", 1.0, 0)),
-    param("suspension_damping", "Suspension damping", "c", "N s/m", ("N s/m", 1.0, 0)),
-    param("tire_stiffness", "Tire stiffness", "k_t", "N/m", ("N/m", 1.0, 0)),
-    // Inputs a quarter-car study may vary besides the designs'.
-    param("inertance", "Passive inertance", "b", "kg", ("kg", 1.0, 2)),
-    param("height", "Road step height", "h", "m", ("mm", 1e3, 1)),
-    param("duration", "Duration", "T", "s", ("s", 1.0, 3)),
-    param("sample_rate", "Sample rate", "f_s", "Hz", ("Hz", 1.0, 0)),
-    param("rtol", "Solver rtol", "", "", ("", 1.0, 12)),
-    param("atol", "Solver atol", "", "", ("", 1.0, 15)),
-    param("max_step", "Largest solver step", "", "s", ("s", 1.0, 6)),
-    // Roads (`road.<kind>.<parameter>`, `road.speed`).
-    param("speed", "Vehicle speed", "v", "m/s", ("m/s", 1.0, 1)),
-    param("roughness", "Road roughness", "Gd(n0)", "m³", ("1e-6 m³", 1e6, 0)),
-    param("waviness", "Road waviness", "w", "", ("", 1.0, 2)),
-    param("seed", "Road seed", "", "", ("", 1.0, 0)),
-    param("amplitude", "Road amplitude", "A", "m", ("mm", 1e3, 1)),
-    param("frequency", "Road frequency", "f", "Hz", ("Hz", 1.0, 2)),
-    param("length", "Road length", "L", "m", ("m", 1.0, 2)),
-    param("start", "Bump start", "", "s", ("s", 1.0, 3)),
-];
-
-impl Param {
-    /// An input value the spec wrote (a `for_each` value), already in display units: at the
-    /// parameter's printed precision, or an unknown parameter's (a strut element's) as written
-    /// ("10000", "0.05"), not at a guessed precision ("10000.0000").
-    pub fn show_input(&self, shown: f64) -> String {
-        if self.label.is_empty() {
-            input(shown)
-        } else {
-            fixed(shown, self.display_decimals)
-        }
-    }
-}
-
-/// Metadata for a parameter name; unknown names are shown as they are, in SI.
-pub(crate) fn param_info(name: &str) -> Param {
-    PARAMS.iter().find(|p| p.name == name).map_or(
-        Param {
-            name: "",
-            label: "",
-            symbol: "",
-            unit: "",
-            display_unit: "",
-            display_scale: 1.0,
-            display_decimals: 4,
-        },
-        |p| param(p.name, p.label, p.symbol, p.unit, (p.display_unit, p.display_scale, p.display_decimals)),
-    )
-}
-
-/// "Density ρ (kg/m³)" in display units, for axes and column headers.
-pub(crate) fn param_axis(name: &str) -> String {
-    let p = param_info(name);
-    if p.label.is_empty() {
-        return name.to_string();
-    }
-    if p.display_unit.is_empty() {
-        format!("{} {}", p.label, p.symbol)
-    } else {
-        format!("{} {} ({})", p.label, p.symbol, p.display_unit)
-    }
-}
+// Each input's printing (label, symbol, units, precision) has one home: `quantity::INPUTS`.
+pub(crate) use crate::quantity::{input_param, param_axis, param_display, param_info, INPUTS as PARAMS};
 
 /// A curve's label as a reader wants it: each `<input path> = <value>` part (as `vary:` names
 /// runs: "vehicle.suspension_damping = 500") becomes the quantity's symbol, value and unit
@@ -241,11 +138,6 @@ pub(crate) fn readable_label(label: &str) -> String {
         .map(|part| readable(part).unwrap_or_else(|| part.to_string()))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-pub(crate) fn param_display(name: &str, si: f64) -> String {
-    let p = param_info(name);
-    fixed(si * p.display_scale, p.display_decimals)
 }
 
 pub(crate) fn data_err(o: &StudyOutput, reason: impl Into<String>) -> ReportError {
@@ -365,7 +257,7 @@ pub(crate) fn is_numeric_column(rows: &[Vec<String>], c: usize) -> bool {
 /// The study's geometry warnings, each sentence once, followed by the series (and points) it
 /// applies to unless it applies to all of them.
 ///
-/// A series of several points (a suspension study's parameter) carries each point's warnings
+/// A series of several points (a parameter's values) carries each point's warnings
 /// as `<label> = <value>: <sentence>`; the point is split off here so that a sentence shared by
 /// many points is said once with the list of its points, rather than once per point.
 pub(crate) fn warnings(o: &StudyOutput) -> Vec<String> {
@@ -457,6 +349,10 @@ pub(crate) fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str
     }
 }
 
+/// The heading of a study's warnings: its designs' (a flywheel that cannot be built as
+/// specified) and its search's (what an unconverged or failed search does not show).
+pub(crate) const WARNINGS: &str = "Warnings: what these results do not support";
+
 pub(crate) fn section(
     o: &StudyOutput,
     inputs: Table,
@@ -474,6 +370,7 @@ pub(crate) fn section(
         note: o.note.as_deref().map(|n| n.trim().to_string()),
         warnings_open: warnings.len() <= 3,
         warnings,
+        warnings_heading: WARNINGS.into(),
         inputs,
         figures,
         tables,
@@ -483,7 +380,8 @@ pub(crate) fn section(
 /// Rows "name (symbol) | value unit" of a design map.
 pub(crate) fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>> {
     let Some(Value::Object(map)) = map else { return Vec::new() };
-    // The paper's order (Table 1), not the JSON map's alphabetical one; unknown names last.
+    // The inputs list's order (a design's parameters as a designer reads them), not the JSON
+    // map's alphabetical one; unknown names last.
     let mut entries: Vec<(&String, &Value)> = map.iter().collect();
     entries
         .sort_by_key(|(name, _)| PARAMS.iter().position(|p| p.name == name.as_str()).unwrap_or(PARAMS.len()));
@@ -610,13 +508,7 @@ pub(crate) fn inerter_summary(c: &Value) -> String {
     }
 }
 
-/// "table4" -> "Table 4"; any other preset name as it is.
-pub(crate) fn preset_title(preset: &str) -> String {
-    match preset.strip_prefix("table") {
-        Some(n) if !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) => format!("Table {n}"),
-        _ => format!("preset `{preset}`"),
-    }
-}
+pub(crate) use crate::spec::preset_title;
 
 /// A summary column as f64 values (nulls, where an input does not apply, as None).
 pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
@@ -626,7 +518,7 @@ pub(crate) fn summary_numbers(o: &StudyOutput, name: &str) -> Result<Vec<Option<
     Ok(values.iter().collect())
 }
 
-/// A text column of the tidy table (`configuration`, a sensitivity study's `input`).
+/// A text column of the tidy table (`configuration`, an elasticity's `input`).
 pub(crate) fn summary_strings(o: &StudyOutput, name: &str) -> Result<Vec<String>, ReportError> {
     let col =
         o.summary.column(name).map_err(|e| data_err(o, format!("summary: missing column `{name}`: {e}")))?;
@@ -645,21 +537,21 @@ pub(crate) fn input_axis(o: &StudyOutput, path: &str) -> String {
     param_axis(crate::inputs::leaf(path))
 }
 
-pub(crate) fn input_display(path: &str, si: f64) -> String {
-    param_display(crate::inputs::leaf(path), si)
+/// An input's SI value at its printed precision ([`input_param`]: a strut element's by its
+/// recorded unit).
+pub(crate) fn input_display(o: &StudyOutput, path: &str, si: f64) -> String {
+    let unit = o.inputs.get("units").and_then(|u| u.get(path)).and_then(|u| u.as_str());
+    input_param(path, unit).display(si)
 }
 
 /// The section of any study: its views, in the order its kind offers them, each shown with
-/// the one shared context (`views::Context`). `paper_numbering`: the paper add-on places it,
-/// so its figures and tables take the paper's numbers.
+/// the one shared context (`views::Context`).
 pub fn study_section(
     o: &StudyOutput,
     group: &[&StudyOutput],
     report: &str,
-    paper_numbering: bool,
 ) -> Result<StudySection, ReportError> {
-    let (figures, tables) =
-        super::views::show_all(&super::views::Context::new(o, group, report, paper_numbering))?;
+    let (figures, tables) = super::views::show_all(&super::views::Context::new(o, group, report))?;
     Ok(section(o, inputs_table(o), figures, tables))
 }
 
@@ -732,15 +624,22 @@ pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
 
 /// The report of a group that is not the paper: one generic section per study.
 pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
-    let mut studies =
-        group.iter().map(|o| study_section(o, group, name, false)).collect::<Result<Vec<_>, _>>()?;
-    studies.extend(super::views::front::comparisons(group, name)?);
+    let mut studies = group.iter().map(|o| study_section(o, group, name)).collect::<Result<Vec<_>, _>>()?;
+    studies.extend(super::views::sections_all(group, name)?);
     // Never the slug: the spec's own words (`report_title`, else the first study's title).
     let title = group
         .iter()
         .find_map(|o| o.report_title.clone())
         .or_else(|| group.first().map(|o| o.title.clone()))
         .unwrap_or_else(|| name.to_string());
+    // The glossary of the terms the report's headers, captions and notes use.
+    let words: String = studies
+        .iter()
+        .flat_map(|s| {
+            let tables = s.tables.iter().flat_map(|t| t.header.iter().chain([&t.caption]).chain(&t.notes));
+            tables.chain(s.figures.iter().flat_map(|f| [&f.caption].into_iter().chain(&f.notes)))
+        })
+        .fold(String::new(), |all, w| all + w + "\n");
     Ok(ReportData {
         name: name.to_string(),
         template: "study".into(),
@@ -748,6 +647,6 @@ pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportDa
         paper: None,
         studies,
         provenance: provenance(group),
-        glossary: glossary::entries(),
+        glossary: glossary::used_in(&words),
     })
 }

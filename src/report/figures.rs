@@ -14,7 +14,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 pub struct Curve {
     pub label: String,
     pub points: Vec<(f64, f64)>,
-    /// Drawn dashed in black: a reference (the paper's values), not a result.
+    /// Drawn dashed in black: a reference (stated values to read ours against), not a result.
     pub reference: bool,
     /// A colour per group and a dash and marker per variant, for more curves than colours.
     pub key: Option<Key>,
@@ -51,6 +51,9 @@ pub struct Chart {
     pub layered: bool,
     /// Both axes logarithmic (gains against frequency): points with a coordinate <= 0 are left out.
     pub log_axes: bool,
+    /// Labels of the x values 0, 1, 2, ... (a labelled input drawn against its labels, in
+    /// order of value: ISO 8608 classes); empty for a numeric x axis.
+    pub x_ticks: Vec<String>,
 }
 
 /// Drawing units per CSS pixel. plotters' SVG backend rounds coordinates to whole units, so
@@ -111,7 +114,7 @@ impl Chart {
     /// press all but the largest values onto its floor).
     fn log_scales(&self) -> (bool, Vec<bool>) {
         let points = || self.panels.iter().flat_map(|p| p.curves.iter().flat_map(|c| &c.points));
-        let log_x = self.log_axes || spans_decades(points().map(|p| p.0));
+        let log_x = self.x_ticks.is_empty() && (self.log_axes || spans_decades(points().map(|p| p.0)));
         let log_y = self
             .panels
             .iter()
@@ -304,7 +307,11 @@ impl Chart {
         let (plots, legend) = root.split_vertically(height - legend_height);
         let areas = plots.split_evenly((self.panels.len().max(1), 1));
         for ((area, panel), &log_y) in areas.iter().zip(&panels).zip(&log_y) {
-            let (x_range, y_range) = ranges(panel)?;
+            let (mut x_range, y_range) = ranges(panel)?;
+            if !self.x_ticks.is_empty() {
+                // Room each side for the first and last label.
+                x_range = -0.25..(self.x_ticks.len() as f64 - 0.75);
+            }
             let (xr, yr) = (x_range.clone(), y_range.clone());
             let (x_decimals, y_decimals) = (tick_decimals(&x_range), tick_decimals(&y_range));
             let mut builder = ChartBuilder::on(area);
@@ -330,7 +337,15 @@ impl Chart {
                 .max_light_lines(4)
                 .x_labels(10)
                 .y_labels(8)
-                .x_label_formatter(&|v| if log_x { log_tick(*v, &xr) } else { tick(*v, x_decimals) })
+                .x_label_formatter(&|v| match self.x_ticks.is_empty() {
+                    // A labelled axis names its values at 0, 1, 2, ... and nothing between.
+                    false if (v - v.round()).abs() < 1e-9 && *v >= 0.0 => {
+                        self.x_ticks.get(v.round() as usize).cloned().unwrap_or_default()
+                    }
+                    false => String::new(),
+                    true if log_x => log_tick(*v, &xr),
+                    true => tick(*v, x_decimals),
+                })
                 .y_label_formatter(&|v| if log_y { log_tick(*v, &yr) } else { tick(*v, y_decimals) })
                 .draw()
                 .map_err(|e| err(&e))?;
@@ -522,7 +537,7 @@ fn reference_style() -> ShapeStyle {
 }
 
 /// Line width of curve `index` of `count`. In a layered chart later curves are drawn thinner,
-/// on top, so curves that coincide (Fig 8's three configurations near t = 1 s) stay visible.
+/// on top, so curves that coincide (three step responses near t = 1 s) stay visible.
 fn stroke(index: usize, count: usize, layered: bool) -> u32 {
     S * if layered && count > 1 { (4 - index.min(2)) as u32 } else { 2 }
 }
@@ -674,6 +689,7 @@ mod tests {
             }],
             layered: true,
             log_axes: false,
+            x_ticks: Vec::new(),
         };
         // A span of 4 over 400 px: a pixel is 0.01; A and B differ by 0.004 at most, C by 1.
         let c = chart(vec![
@@ -721,6 +737,7 @@ mod tests {
             }],
             layered: false,
             log_axes: false,
+            x_ticks: Vec::new(),
         };
         assert_eq!(chart(vec![1.0, 10.0, 1000.0]).log_scales(), (false, vec![true]));
         assert_eq!(chart(vec![1.0, 10.0, 50.0]).log_scales(), (false, vec![false]));
@@ -745,6 +762,7 @@ mod tests {
             x_label: "x <m>".into(),
             layered: false,
             log_axes: false,
+            x_ticks: Vec::new(),
             panels: vec![Panel {
                 title: String::new(),
                 y_label: "y".into(),
@@ -801,6 +819,7 @@ mod tests {
                     x_label: "x".into(),
                     layered: false,
                     log_axes: false,
+                    x_ticks: Vec::new(),
                     panels: vec![Panel {
                         title: String::new(),
                         y_label: "y".into(),
@@ -842,6 +861,7 @@ mod tests {
             x_label: "x".into(),
             layered: false,
             log_axes: false,
+            x_ticks: Vec::new(),
             panels: vec![Panel { title: String::new(), y_label: "y".into(), curves: vec![], markers: false }],
         };
         assert!(matches!(chart.to_svg(), Err(ReportError::Plot { .. })));

@@ -78,17 +78,6 @@ pub fn input(x: f64) -> String {
     }
 }
 
-/// Relative deviation of `ours` from `paper`, in percent of |paper|. None when paper is zero.
-pub fn deviation_percent(ours: f64, paper: f64) -> Option<f64> {
-    if paper == 0.0 || !paper.is_finite() || !ours.is_finite() {
-        return None;
-    }
-    Some(100.0 * (ours - paper) / paper.abs())
-}
-
-/// Deviations above this (in percent) get an explanation in the report.
-pub const EXPLAIN_ABOVE_PERCENT: f64 = 1.0;
-
 /// Escapes text for Markdown (CommonMark / GitHub): characters that start emphasis, code,
 /// links, raw HTML, table cells, strikethrough, math or an entity are backslash-escaped
 /// everywhere; those that only start a block (headings, lists, quotes) where a line begins.
@@ -221,13 +210,6 @@ mod tests {
         assert_eq!(input(1e-9), "1e-9");
         assert_eq!(input(0.025), "0.025");
         assert_eq!(input(2700.0), "2700");
-    }
-
-    #[test]
-    fn deviation_is_relative_to_the_paper() {
-        assert_eq!(deviation_percent(110.0, 100.0), Some(10.0));
-        assert_eq!(deviation_percent(-90.0, -100.0), Some(10.0));
-        assert_eq!(deviation_percent(1.0, 0.0), None);
     }
 
     #[test]

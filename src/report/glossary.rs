@@ -1,6 +1,7 @@
-//! The glossary every report ends with: the metric definitions, quoted word for word from the
+//! The glossary a report ends with: the metric definitions, quoted word for word from the
 //! doc comments of `model::metrics` (kept here as text, in one place, so the report says exactly
-//! what was computed; a test fails when the two drift apart), and the report's own terms.
+//! what was computed; a test fails when the two drift apart), and the report's own terms. A
+//! report lists the entries whose terms it uses ([`used_in`]).
 
 use serde::Serialize;
 
@@ -52,14 +53,14 @@ const ENTRIES: [(&str, &str, Option<&str>); 11] = [
     (
         "low, high, band",
         "the spec's `metrics: { rise_low, rise_high, settling_band }`, fractions of the peak; the values \
-         used are given under Table 5 and in \"How this report was made\". Samples run from t = 0 to \
-         the end of the run, both included.",
+         used are given under the table of rise times and in \"How this report was made\". Samples run \
+         from t = 0 to the end of the run, both included.",
         None,
     ),
     (
         "Improvement (%)",
-        "100 x (RMS without inerter - RMS of the configuration) / RMS without inerter; positive is \
-         better (Table 6).",
+        "100 x (RMS of the reference - RMS of the configuration) / RMS of the reference (the first \
+         configuration, without inerter); positive is better.",
         None,
     ),
     (
@@ -70,11 +71,11 @@ const ENTRIES: [(&str, &str, Option<&str>); 11] = [
     ),
     (
         "Inertance b",
-        "the ball-screw inerter's force per unit relative acceleration, b = (2 pi / p)^2 J (Eq 2), with \
-         J the flywheel's moment of inertia (Eq 3).",
+        "the ball-screw inerter's force per unit relative acceleration, b = (2 pi / p)^2 J, with J the \
+         flywheel's moment of inertia and p the screw's pitch.",
         None,
     ),
-    ("Dynamic tire load", "k_t (z_g - z_u), the tyre force beyond the static load (Eq 10).", None),
+    ("Dynamic tire load", "k_t (z_g - z_u), the tyre force beyond the static load.", None),
 ];
 
 /// The glossary, in a fixed order.
@@ -87,4 +88,41 @@ pub fn entries() -> Vec<Entry> {
             source: source.map(str::to_string),
         })
         .collect()
+}
+
+/// What a report's text must say (any of, lowercase) for each entry to be listed, in
+/// [`ENTRIES`] order: the metric's name, or the term the entry explains.
+const USED_BY: [&[&str]; 11] = [
+    &["rms"],
+    &["peak body", "peak dynamic", "peak suspension"],
+    &["rise time"],
+    &["settling"],
+    &["overshoot"],
+    &["rise time"],
+    &["rise time"],
+    &["improvement"],
+    &["paper against computed"],
+    &["inertance"],
+    &["dynamic tire load"],
+];
+
+/// The entries whose terms `text` (a report's headers, captions and notes) uses.
+pub fn used_in(text: &str) -> Vec<Entry> {
+    let text = text.to_lowercase();
+    let used = |keys: &[&str]| keys.iter().any(|k| text.contains(k));
+    entries().into_iter().zip(USED_BY).filter(|(_, keys)| used(keys)).map(|(e, _)| e).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::used_in;
+
+    #[test]
+    fn a_report_lists_only_the_terms_it_uses() {
+        let terms = |text: &str| used_in(text).into_iter().map(|e| e.term).collect::<Vec<_>>();
+        assert_eq!(terms("RMS body acceleration (m/s²)\nPeak gain of the inertance"), ["RMS", "Inertance b"]);
+        assert_eq!(terms("Rise time (ms)"), ["Rise time", "Why relative to the peak", "low, high, band"]);
+        // The paper's own terms only where the paper add-on's section is.
+        assert!(terms("Deviation from a fit").is_empty());
+    }
 }

@@ -58,6 +58,15 @@ pub struct Presets {
     pub root: PathBuf,
 }
 
+/// A preset as a reader names it: the presets named after the paper's tables ("table4")
+/// as those ("Table 4"); any other preset name as it is.
+pub fn preset_title(preset: &str) -> String {
+    match preset.strip_prefix("table") {
+        Some(n) if !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()) => format!("Table {n}"),
+        _ => format!("preset `{preset}`"),
+    }
+}
+
 /// A flywheel after presets and overrides, with the preset it started from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NamedFlywheel<'p> {

@@ -243,7 +243,13 @@ impl super::StudyKind for InertanceSweep {
             series,
             summary: tidy.finish(name)?,
             varied: Vec::new(),
-            views: vec![crate::report::views::inertance_curves::InertanceCurves.into()],
+            views: vec![crate::report::views::inertance_curves::InertanceCurves {
+                base: match &self.flywheel_preset {
+                    Some(p) => format!("{} flywheel", crate::spec::preset_title(p)),
+                    None => "Flywheel".into(),
+                },
+            }
+            .into()],
             companions: Vec::new(),
         })
     }

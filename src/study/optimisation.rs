@@ -31,6 +31,9 @@ use crate::optimise::global::{self, Scale};
 use crate::optimise::{bounded, hypervolume::hypervolume, nsga2, Evaluation, Variable};
 use crate::plan::{Task, TaskInput, TaskKind, LINEAR_COLUMNS};
 use crate::quantity::thousands;
+use crate::report::views::{
+    front::Front, fronts_compared::FrontsCompared, optima::Optima, optima_compared::OptimaCompared,
+};
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{describe, format_value, join, p, unknown, Doc, Presets, SimSettings, SpecError};
@@ -317,10 +320,10 @@ impl super::StudyKind for OptimisationStudy {
             series,
             summary,
             varied: Vec::new(),
-            views: vec![
-                crate::report::views::front::Front.into(),
-                crate::report::views::optima_compared::OptimaCompared.into(),
-            ],
+            views: match self.for_each {
+                Some(_) => vec![Optima.into(), OptimaCompared.into()],
+                None => vec![Front.into(), FrontsCompared.into()],
+            },
             companions: Vec::new(),
         })
     }

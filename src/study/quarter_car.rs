@@ -68,6 +68,9 @@ pub struct QuarterCarStudy {
     pub configurations: Vec<Configuration>,
     /// Each `vary:` input path with its values, in file order (empty when nothing varies).
     pub vary: Vec<(String, Vec<f64>)>,
+    /// The `vary:` inputs whose every value the spec labels (`{ A: 1.6e-5, B: 6.4e-5 }`, or
+    /// the ISO 8608 classes by letter): each value and its label, for the report's axes.
+    pub vary_labels: crate::report::views::against::Labels,
     /// `zip: true`: the i-th values of every path go together instead of forming a grid.
     pub zip: bool,
     /// Every simulation, configuration by configuration, each at every point of the grid of
@@ -332,6 +335,14 @@ pub(crate) fn parse(
             r.time_series = d;
         }
     }
+    let vary_labels = axes
+        .iter()
+        .filter_map(|a| {
+            let labelled: Option<Vec<(f64, String)>> =
+                a.points.iter().map(|pt| Some((pt.value, value_name(&a.path, pt.label.as_ref()?)))).collect();
+            Some((a.path.clone(), labelled?))
+        })
+        .collect();
     let vary: Vec<(String, Vec<f64>)> =
         axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
     let figures = match f.get("figures") {
@@ -347,6 +358,7 @@ pub(crate) fn parse(
         metrics,
         configurations,
         vary,
+        vary_labels,
         zip,
         runs,
         figures,
@@ -595,6 +607,16 @@ fn vary_axes(
 const CLASS_PATH: &str = "road.iso8608.class";
 /// ... each varying this input, by its class's mean roughness (`iso8608::class_roughness`).
 const ROUGHNESS_PATH: &str = "road.iso8608.roughness";
+
+/// How a labelled value is named on the report's axes and legends: an ISO 8608 roughness as
+/// its class ("class C"), any other as the spec labels it.
+fn value_name(path: &str, label: &str) -> String {
+    if path == ROUGHNESS_PATH {
+        format!("class {label}")
+    } else {
+        label.to_string()
+    }
+}
 
 /// The points of a class list: each letter its class's Gd(n0), labelled with the letter, so
 /// the runs and `results` keep the A-H names. Any other value is an error at its line.
@@ -854,10 +876,12 @@ impl QuarterCarStudy {
             };
         }
         let default_y = || DEFAULT_AGAINST.map(String::from).to_vec();
+        let against =
+            |x: &String, y: Vec<String>| Against { x: x.clone(), y, labels: self.vary_labels.clone() }.into();
         let mut views: Vec<View> = if self.figures.is_empty() {
-            self.vary.iter().map(|(x, _)| Against { x: x.clone(), y: default_y() }.into()).collect()
+            self.vary.iter().map(|(x, _)| against(x, default_y())).collect()
         } else {
-            self.figures.iter().map(|f| Against { x: f.x.clone(), y: f.y.clone() }.into()).collect()
+            self.figures.iter().map(|f| against(&f.x, f.y.clone())).collect()
         };
         views.push(Summary { metrics: SUMMARY_METRICS.map(String::from).to_vec() }.into());
         views.extend(differences);

@@ -403,7 +403,11 @@ impl super::StudyKind for SensitivityStudy {
             series,
             summary,
             varied: Vec::new(),
-            views: vec![Elasticities { outputs: self.outputs.clone() }.into()],
+            views: vec![Elasticities {
+                outputs: self.outputs.clone(),
+                one_sided: (ONE_SIDED_RTOL, ONE_SIDED_ATOL),
+            }
+            .into()],
             companions: Vec::new(),
         })
     }

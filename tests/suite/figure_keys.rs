@@ -23,6 +23,7 @@ fn chart(keyed: bool) -> Chart {
         panels: vec![Panel { title: String::new(), y_label: "y".into(), curves, markers: true }],
         layered: false,
         log_axes: false,
+        x_ticks: Vec::new(),
     }
 }
 
@@ -55,4 +56,32 @@ fn keyed_curves_share_their_configuration_colour_and_differ_by_dash() {
     // Dashed variants are drawn as many short segments: far more lines than the unkeyed chart.
     let lines = |s: &str| s.matches("<polyline").count() + s.matches("<line").count();
     assert!(lines(&svg) > lines(&chart(false).to_svg().unwrap()));
+}
+
+#[test]
+fn a_labelled_axis_ticks_its_labels_and_no_numbers() {
+    // Five ISO classes at x = 0..4, as the quarter-car kind offers a labelled `vary:` input.
+    let labels: Vec<String> = ["A", "B", "C", "D", "E"].iter().map(|c| format!("class {c}")).collect();
+    let curve = Curve {
+        label: "Passive inerter".into(),
+        points: (0..5).map(|i| (i as f64, 100.0 * (1.0 + i as f64))).collect(),
+        reference: false,
+        key: None,
+    };
+    let chart = Chart {
+        id: "labelled".into(),
+        x_label: "Road roughness Gd(n0)".into(),
+        panels: vec![Panel { title: String::new(), y_label: "y".into(), curves: vec![curve], markers: true }],
+        layered: false,
+        log_axes: false,
+        x_ticks: labels.clone(),
+    };
+    let svg = chart.to_svg().unwrap();
+    for label in &labels {
+        assert_eq!(texts(&svg, label), 1, "{label} ticked once");
+    }
+    // No numeric tick between or beside the labels (0.5, 1, ...), none of a log axis.
+    for number in ["0", "0.5", "1", "2", "3", "4", "10⁻⁵"] {
+        assert_eq!(texts(&svg, number), 0, "tick {number}");
+    }
 }

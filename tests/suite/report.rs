@@ -234,7 +234,9 @@ fn hostile_output() -> StudyOutput {
         paper: Value::Null,
         summary: DataFrame::default(),
         varied: Vec::new(),
-        views: vec![inerterlab::report::views::inertance_curves::InertanceCurves.into()],
+        views: vec![
+            inerterlab::report::views::inertance_curves::InertanceCurves { base: "Flywheel".into() }.into()
+        ],
         companions: Vec::new(),
         measured_profiles: Vec::new(),
         series: vec![Series {

@@ -8,7 +8,7 @@ use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::{self, SignalMetrics};
 use crate::report::data::{column, data_err, flywheel, metric_settings, number, series_design};
 use crate::report::format::{fixed, input};
-use crate::report::views::step_response::{quarter_car_metrics, RISE_DECIMALS, SIGNALS};
+use crate::report::views::step_response::{signal_metrics, SIGNALS};
 use crate::report::ReportError;
 use crate::results::StudyOutput;
 use serde_json::Value;
@@ -431,7 +431,7 @@ fn variable_flywheel(o: &StudyOutput) -> Option<(String, FlywheelDesign)> {
 
 fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
     let Some(t6) = o.paper.get("table6") else { return Ok(()) };
-    let metrics = quarter_car_metrics(o)?;
+    let metrics = signal_metrics(o)?;
     let Some((ref_label, reference)) = metrics.first().cloned() else { return Ok(()) };
     let mut improvement_rows = Vec::new();
     let mut rms_rows = Vec::new();
@@ -554,14 +554,14 @@ fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
 
 fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
     let Some(t5) = o.paper.get("table5") else { return Ok(()) };
-    let metrics = quarter_car_metrics(o)?;
+    let metrics = signal_metrics(o)?;
     let settings = metric_settings(o)?;
     // rows per (signal, measure)
     let mut rows: [[Vec<usize>; 3]; 2] = Default::default();
     for (si, (signal, name, _)) in SIGNALS.iter().enumerate() {
         for (label, m) in &metrics {
             let Some(p) = t5.get(signal).and_then(|t| t.get(label)) else { continue };
-            let rise = RISE_DECIMALS[si];
+            let rise = super::rise_decimals(si);
             let measures = [
                 ("rise_time", "Rise time", "ms", 1e3, m[si].rise_time, (rise, rise)),
                 ("overshoot", "Overshoot", "%", 1.0, m[si].overshoot, (3, 3)),

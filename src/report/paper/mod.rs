@@ -9,9 +9,13 @@
 mod explain;
 
 use super::data::{
-    design_rows, preset_title, provenance, study_section, table, ReportData, StudySection, Table,
+    design_rows, inputs_table, is_numeric_column, preset_title, provenance, section, study_section, table,
+    Figure, ReportData, StudySection, Table,
 };
-use super::format::{fixed, signed, slug};
+use super::figures::Curve;
+use super::format::{fixed, input, signed, slug};
+use super::views::inertance_curves::inertance_curves;
+use super::views::step_response::SIGNALS;
 use super::{glossary, ReportError};
 use crate::model::flywheel::FlywheelDesign;
 use crate::results::{StudyOutput, View};
@@ -60,6 +64,10 @@ pub struct Explanation {
     pub title: String,
     pub paragraphs: Vec<String>,
 }
+
+/// The heading of the paper's studies' warnings.
+const GEOMETRY_WARNINGS: &str =
+    "Geometry warnings: designs that the printed equations accept but that could not be built as drawn in Fig 1";
 
 pub const PAPER_TITLE: &str =
     "Design and Characterization of a Non-Linear Variable Inerter in Vehicle Suspension System";
@@ -136,21 +144,25 @@ pub fn build_paper(name: &str, group: &[&StudyOutput]) -> Result<ReportData, Rep
     // Each study goes where the paper has its kind of figure: by the view it offers, never by
     // its kind's name.
     for o in group {
-        if matches!(o.views.first(), Some(View::InertanceCurves(_))) && o.figure.is_some() {
-            flywheel.push(study_section(o, group, name, true)?);
-            sweeps.push(*o);
-        } else if matches!(o.views.first(), Some(View::ParameterCurves(_))) && suspension.is_none() {
-            suspension = Some(study_section(o, group, name, true)?);
-        } else if matches!(o.views.first(), Some(View::StepResponse(_)))
-            && step_response.is_none()
-            && o.paper.get("table6").is_some()
-        {
-            step_response = Some(study_section(o, group, name, true)?);
-            step = Some(*o);
-        } else {
-            studies.push(study_section(o, group, name, false)?);
+        match o.views.first() {
+            Some(View::InertanceCurves(v)) if o.figure.is_some() => {
+                flywheel.push(flywheel_section(o, name, &v.base)?);
+                sweeps.push(*o);
+            }
+            Some(View::ParameterCurves(_)) if suspension.is_none() => {
+                suspension = Some(study_section(o, group, name)?);
+            }
+            Some(View::StepResponse(_)) if step_response.is_none() && o.paper.get("table6").is_some() => {
+                step_response = Some(step_section(o, group, name)?);
+                step = Some(*o);
+            }
+            _ => studies.push(study_section(o, group, name)?),
         }
     }
+    // The paper's designs are flywheels: their warnings say what Fig 1's drawing cannot build.
+    let placed = flywheel.iter_mut().chain(&mut suspension).chain(&mut step_response).chain(&mut studies);
+    placed.for_each(|s| s.warnings_heading = GEOMETRY_WARNINGS.into());
+    studies.extend(crate::report::views::sections_all(group, name)?);
     let (comparison, explanations) = explain::compare(&sweeps, step)?;
     Ok(ReportData {
         name: name.to_string(),
@@ -171,10 +183,167 @@ pub fn build_paper(name: &str, group: &[&StudyOutput]) -> Result<ReportData, Rep
     })
 }
 
+/// A figure under the paper's number: `fig<n>`, "Fig. n".
+fn number_figure(figure: &mut Figure, report: &str, n: u32) {
+    figure.id = format!("fig{n}");
+    figure.number = format!("Fig. {n}");
+    figure.file = format!("{report}/fig{n}.svg");
+}
+
+/// A "Paper" column after each of the table's columns `after` (ascending), its cells from
+/// `cell(row, column)`.
+fn paper_columns(t: &mut Table, after: &[usize], cell: impl Fn(usize, usize) -> String) {
+    for &c in after.iter().rev() {
+        t.header.insert(c + 1, "Paper".into());
+        for (r, row) in t.rows.iter_mut().enumerate() {
+            row.insert(c + 1, cell(r, c));
+        }
+    }
+    t.numeric = (0..t.header.len()).map(|c| is_numeric_column(&t.rows, c)).collect();
+}
+
+/// A value the paper states, at `decimals` after `scale` ("-" where it states none).
+fn paper_cell(v: Option<&Value>, scale: f64, decimals: usize) -> String {
+    v.and_then(Value::as_f64).map_or_else(|| "-".into(), |x| fixed(x * scale, decimals))
+}
+
+/// Decimals of a signal's rise time in ms, as Table 5 prints them (the quantity's).
+pub(crate) fn rise_decimals(si: usize) -> usize {
+    crate::quantity::metric(&format!("{}.rise_time", SIGNALS[si].0)).map_or(3, |q| q.decimals)
+}
+
+/// Figs 2-7: a flywheel's inertance against speed as Fig. n, with the curve the paper's text
+/// describes (flat, a rise between two speeds, flat) and the ranges it states beside ours.
+fn flywheel_section(o: &StudyOutput, report: &str, base: &str) -> Result<StudySection, ReportError> {
+    let stated = ["min_inertance", "rise_start_speed", "rise_end_speed", "max_inertance"]
+        .map(|k| o.paper.get(k).and_then(Value::as_f64).filter(|_| o.series.len() == 1));
+    let reference = |(from, to): (f64, f64)| match stated {
+        [Some(lo), Some(w1), Some(w2), Some(hi)] => vec![Curve {
+            label: format!(
+                "Paper, as its text describes it: {} kg below {} rad/s, {} kg above {} rad/s",
+                input(lo),
+                input(w1),
+                input(hi),
+                input(w2)
+            ),
+            points: vec![(from, lo), (w1, lo), (w2, hi), (to, hi)],
+            reference: true,
+            key: None,
+        }],
+        _ => Vec::new(),
+    };
+    let (mut figures, mut tables) = inertance_curves(o, report, base, reference)?;
+    let n = o.figure.unwrap_or_default();
+    figures.iter_mut().for_each(|f| number_figure(f, report, n));
+    for t in &mut tables {
+        t.id = format!("fig{n}-summary");
+        // The paper's columns only for the quantities it states for this figure: a number
+        // (when the figure has one design) or a map by design.
+        for (key, head) in
+            [("min_inertance", "Paper: b lowest (kg)"), ("max_inertance", "Paper: b highest (kg)")]
+        {
+            let Some(stated) = o.paper.get(key) else { continue };
+            t.header.push(head.into());
+            for (row, s) in t.rows.iter_mut().zip(&o.series) {
+                let v = match stated {
+                    Value::Object(map) => map.get(&s.label).and_then(Value::as_f64),
+                    v if o.series.len() == 1 => v.as_f64(),
+                    _ => None,
+                };
+                row.push(v.map_or_else(|| "-".into(), |v| fixed(v, 0)));
+            }
+        }
+        t.numeric = (0..t.header.len()).map(|c| is_numeric_column(&t.rows, c)).collect();
+        t.notes.iter_mut().for_each(|n| *n = n.replace("(the slider's", "(Eqs 7-8: the slider's"));
+    }
+    Ok(section(o, inputs_table(o), figures, tables))
+}
+
+/// Figs 8-9 and Tables 5-6: the step responses under the paper's numbers, the values its
+/// `table5` and `table6` state beside ours.
+fn step_section(o: &StudyOutput, group: &[&StudyOutput], report: &str) -> Result<StudySection, ReportError> {
+    let mut s = study_section(o, group, report)?;
+    let base = slug(&o.name);
+    for f in &mut s.figures {
+        match (f.id.strip_prefix(&format!("{base}-")), o.figure) {
+            (Some("body-acceleration"), Some(n)) => number_figure(f, report, n),
+            (Some("dynamic-tire-load"), Some(n)) => number_figure(f, report, n + 1),
+            (Some("inertance"), _) => {
+                f.caption = f.caption.replacen(" against time", " against time (not in the paper)", 1)
+            }
+            _ => {}
+        }
+    }
+    let (t5, t6) = (o.paper.get("table5"), o.paper.get("table6"));
+    let signal = |name: &str| SIGNALS.iter().position(|(_, n, _)| *n == name).unwrap_or(0);
+    for t in &mut s.tables {
+        if t.id == format!("{base}-transient") {
+            let Some(t5) = t5 else { continue };
+            t.number = "Table 5".into();
+            let rows = t.rows.clone();
+            // Columns: signal, configuration, rise time, overshoot, settling time.
+            paper_columns(t, &[2, 3, 4], |r, c| {
+                let si = signal(&rows[r][0]);
+                let stated = t5.get(SIGNALS[si].0).and_then(|t| t.get(&rows[r][1]));
+                let (key, scale, decimals) = match c {
+                    2 => ("rise_time", 1e3, rise_decimals(si)),
+                    3 => ("overshoot", 1.0, 3),
+                    _ => ("settling_time", 1.0, 2),
+                };
+                paper_cell(stated.and_then(|p| p.get(key)), scale, decimals)
+            });
+        } else if t.id == format!("{base}-rms") {
+            if t5.is_some() {
+                t.number = "Table 6".into();
+            }
+            let Some(t6) = t6 else { continue };
+            let rows = t.rows.clone();
+            // Columns: configuration, RMS BA, improvement in BA, RMS DTL, improvement in DTL.
+            paper_columns(t, &[1, 2, 3, 4], |r, c| {
+                let stated = t6.get(&rows[r][0]);
+                let (key, decimals) = match c {
+                    1 => ("rms_body_acceleration", 4),
+                    2 => ("improvement_body_acceleration", 1),
+                    3 => ("rms_dynamic_tire_load", 2),
+                    _ => ("improvement_dynamic_tire_load", 1),
+                };
+                if r == 0 && key.starts_with("improvement") {
+                    return "Reference".into();
+                }
+                paper_cell(stated.and_then(|p| p.get(key)), 1.0, decimals)
+            });
+        }
+    }
+    Ok(s)
+}
+
+/// Relative deviation of `ours` from `paper`, in percent of |paper|. None when paper is zero.
+pub fn deviation_percent(ours: f64, paper: f64) -> Option<f64> {
+    if paper == 0.0 || !paper.is_finite() || !ours.is_finite() {
+        return None;
+    }
+    Some(100.0 * (ours - paper) / paper.abs())
+}
+
+/// Deviations above this (in percent) get an explanation in the report.
+pub const EXPLAIN_ABOVE_PERCENT: f64 = 1.0;
+
 /// Signed deviation text "+1.23 %", or "-" when the paper value is zero.
 pub(crate) fn deviation_text(ours: f64, paper: f64) -> (String, bool) {
-    match super::format::deviation_percent(ours, paper) {
-        Some(d) => (format!("{} %", signed(d, 2)), d.abs() > super::format::EXPLAIN_ABOVE_PERCENT),
+    match deviation_percent(ours, paper) {
+        Some(d) => (format!("{} %", signed(d, 2)), d.abs() > EXPLAIN_ABOVE_PERCENT),
         None => ("-".into(), ours != paper),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::deviation_percent;
+
+    #[test]
+    fn deviation_is_relative_to_the_paper() {
+        assert_eq!(deviation_percent(110.0, 100.0), Some(10.0));
+        assert_eq!(deviation_percent(-90.0, -100.0), Some(10.0));
+        assert_eq!(deviation_percent(1.0, 0.0), None);
     }
 }

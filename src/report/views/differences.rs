@@ -42,7 +42,7 @@ pub(crate) fn differences_table(
         .map(|(row, config)| {
             let mut cells = vec![config.clone()];
             for (path, values) in inputs {
-                cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(path, v)));
+                cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(o, path, v)));
             }
             let reference = reference_of(row);
             for (q, values) in quantities.iter().zip(&metric_values) {

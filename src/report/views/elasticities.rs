@@ -1,4 +1,4 @@
-//! `View::Elasticities`: a sensitivity study's tables, the outputs of each configuration's
+//! `View::Elasticities`: each input's elasticity on each output: the outputs of each configuration's
 //! base design and each input's elasticity on them, with the inputs that matter most said in
 //! words. Read from the tidy table's columns only (`configuration`, `input`, `value`, each
 //! output and `<output>.elasticity`), whatever kind made it.
@@ -14,11 +14,14 @@ use super::{Context, Shown, ViewType};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Elasticities {
     pub outputs: Vec<String>,
+    /// How far apart the one-sided elasticities may be, relative to the larger and absolutely,
+    /// for their mean to be given (the study's test of them, said in the table's note).
+    pub one_sided: (f64, f64),
 }
 
 impl ViewType for Elasticities {
     fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
-        elasticities(cx.output, &self.outputs)
+        elasticities(cx.output, &self.outputs, self.one_sided)
     }
 }
 
@@ -28,7 +31,10 @@ impl ViewType for Elasticities {
 /// 0.00, and which solver noise can reach.
 pub const RESPONSE_RESOLUTION: f64 = 0.01;
 
-pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown, ReportError> {
+/// Decimals of an elasticity, in the table and in the sentences that quote it.
+const ELASTICITY_DECIMALS: usize = 3;
+
+pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String], one_sided: (f64, f64)) -> Result<Shown, ReportError> {
     let quantities = outputs
         .iter()
         .map(|name| {
@@ -80,14 +86,14 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
             let mut cells = vec![
                 configs[row].clone(),
                 input_axis(o, &inputs[row]),
-                values[row].map_or_else(|| "-".into(), |v| input_display(&inputs[row], v)),
+                values[row].map_or_else(|| "-".into(), |v| input_display(o, &inputs[row], v)),
             ];
             for (o, column) in e.iter().enumerate() {
                 cells.push(match (column[row], below[o][row], above[o][row]) {
-                    (Some(v), ..) => signed(v, 3),
+                    (Some(v), ..) => signed(v, ELASTICITY_DECIMALS),
                     (None, Some(lo), Some(hi)) => {
                         disagree = true;
-                        format!("disagree: {} below, {} above", signed(lo, 3), signed(hi, 3))
+                        format!("disagree: {} below, {} above", signed(lo, ELASTICITY_DECIMALS), signed(hi, ELASTICITY_DECIMALS))
                     }
                     _ => "-".into(),
                 });
@@ -110,8 +116,8 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String]) -> Result<Shown,
              (y(x (1 + h)) - y(x)) / (h y(x)) above, differ by more than {} % of the larger (plus {}): \
              solver noise, a kink at the base design or a step too large for the output's curvature, \
              so their mean is no derivative and none is given.",
-            crate::quantity::format_value(crate::study::sensitivity::ONE_SIDED_RTOL * 100.0),
-            crate::quantity::format_value(crate::study::sensitivity::ONE_SIDED_ATOL)
+            crate::quantity::format_value(one_sided.0 * 100.0),
+            crate::quantity::format_value(one_sided.1)
         ));
     }
     t.notes.extend(responds_most(o, &seen, &configs, &inputs, &quantities, &e, &below, &above));
@@ -168,7 +174,7 @@ fn responds_most(
                     let name: String =
                         chars.next().map(|f| f.to_lowercase().chain(chars).collect()).unwrap_or_default();
                     let left = if left.is_empty() { left } else { format!("; {left}") };
-                    strongest.push(format!("{} to {name} ({}{left})", q.label, signed(v, 2)));
+                    strongest.push(format!("{} to {name} ({}{left})", q.label, signed(v, ELASTICITY_DECIMALS)));
                 }
             }
         }

@@ -117,6 +117,7 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
             panels,
             layered: false,
             log_axes: true,
+            x_ticks: Vec::new(),
         };
         let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
         let describing = if runs.iter().any(|&i| is_describing(o, i)) {
@@ -185,7 +186,7 @@ fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError>
     inputs
         .iter()
         .filter(|(_, values)| values.iter().any(Option::is_some))
-        .map(|(x, _)| against_figure(o, report, &configs, &inputs, x, &y))
+        .map(|(x, _)| against_figure(o, report, &configs, &inputs, x, &y, &Vec::new()))
         .collect()
 }
 

@@ -11,10 +11,12 @@
 //! Adding a view type is one new file here with a type implementing [`ViewType`], and one line
 //! in the list. The kind that offers it names it in its `views` (`study::Assembled::views`).
 
-use super::data::{data_err, summary_numbers, summary_strings, Figure, Table};
+use super::data::{data_err, summary_numbers, summary_strings, Figure, StudySection, Table};
 use super::ReportError;
 use crate::results::StudyOutput;
 use std::cell::OnceCell;
+
+mod search;
 
 /// What a view shows: its figures and its tables, in order.
 pub(crate) type Shown = (Vec<Figure>, Vec<Table>);
@@ -23,6 +25,12 @@ pub(crate) type Shown = (Vec<Figure>, Vec<Table>);
 pub trait ViewType {
     /// The view's figures and tables of the study `cx.output`.
     fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError>;
+
+    /// Sections of their own, after the studies' (a view that sets several studies side by
+    /// side); none by default.
+    fn sections(&self, _cx: &Context<'_>) -> Result<Vec<StudySection>, ReportError> {
+        Ok(Vec::new())
+    }
 }
 
 /// The list: each line a view type, its variant in [`View`] and the file (module) it lives in.
@@ -76,8 +84,12 @@ views! {
     StepResponse(step_response),
     /// Summary metrics against each parameter's value, a figure per parameter.
     ParameterCurves(parameter_curves),
-    /// A search's result: its front or per-point optima, its convergence, its designs.
+    /// A search's result: its front (or one optimum), its convergence, its designs.
     Front(front),
+    /// A search's per-point optima against its swept input.
+    Optima(optima),
+    /// The fronts of a report's searches that share objectives, vehicle and road.
+    FrontsCompared(fronts_compared),
     /// The per-point optima of the report's searches that share a swept input and objective.
     OptimaCompared(optima_compared),
     /// Gains against frequency and the H2 measures.
@@ -96,8 +108,6 @@ pub struct Context<'a> {
     pub group: &'a [&'a StudyOutput],
     /// The report's name: figure files go to `<report>/<id>.svg`.
     pub report: &'a str,
-    /// The paper add-on places this study, so its figures and tables take the paper's numbers.
-    pub paper_numbering: bool,
     tabular: OnceCell<Tabular<'a>>,
 }
 
@@ -108,17 +118,12 @@ pub struct Tabular<'a> {
 }
 
 impl<'a> Context<'a> {
-    pub fn new(
-        output: &'a StudyOutput,
-        group: &'a [&'a StudyOutput],
-        report: &'a str,
-        paper_numbering: bool,
-    ) -> Context<'a> {
-        Context { output, group, report, paper_numbering, tabular: OnceCell::new() }
+    pub fn new(output: &'a StudyOutput, group: &'a [&'a StudyOutput], report: &'a str) -> Context<'a> {
+        Context { output, group, report, tabular: OnceCell::new() }
     }
 
     /// The tidy table's configurations and varied inputs, read on first use (only the views of
-    /// a tidy table need them, and only a quarter-car-like table has them).
+    /// a tidy table of runs need them, and only such a table has them).
     pub fn tabular(&self) -> Result<&Tabular<'a>, ReportError> {
         if let Some(t) = self.tabular.get() {
             return Ok(t);
@@ -145,4 +150,35 @@ pub fn show_all(cx: &Context<'_>) -> Result<Shown, ReportError> {
         tables.extend(t);
     }
     Ok((figures, tables))
+}
+
+/// The sections the views of a report's studies add after the studies' own, in report order.
+pub fn sections_all(group: &[&StudyOutput], report: &str) -> Result<Vec<StudySection>, ReportError> {
+    let mut out = Vec::new();
+    for o in group {
+        let cx = Context::new(o, group, report);
+        for view in &o.views {
+            out.extend(view.view_type().sections(&cx)?);
+        }
+    }
+    Ok(out)
+}
+
+/// The numbers with a decimal point in `sentence` that no cell of `tables` prints (a cell's
+/// number, or a number in it: "1.2345", "0.6170 (-3.48 %)"): the rule that a sentence quoting
+/// a table takes each value from it, not from a formatting of its own. Counts (integers) are
+/// the sentence's own.
+pub fn numbers_not_quoted(sentence: &str, tables: &[&Table]) -> Vec<String> {
+    let numbers = |text: &str| -> Vec<String> {
+        text.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+'))
+            .map(|w| w.trim_matches(|c| c == '.' || c == '+').trim_start_matches('-').to_string())
+            .filter(|w| w.contains('.') && w.parse::<f64>().is_ok())
+            .collect()
+    };
+    let printed: std::collections::HashSet<String> = tables
+        .iter()
+        .flat_map(|t| t.rows.iter().chain(&t.all_rows).flatten())
+        .flat_map(|cell| numbers(cell))
+        .collect();
+    numbers(sentence).into_iter().filter(|n| !printed.contains(n)).collect()
 }

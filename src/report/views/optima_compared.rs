@@ -82,6 +82,7 @@ impl ViewType for OptimaCompared {
             panels: vec![Panel { title: String::new(), y_label: format!("Optimal {}", q.axis()), curves, markers: true }],
             layered: false,
             log_axes: false,
+            x_ticks: Vec::new(),
         };
         let caption = format!("Optimal {} against {axis}: the {} studies compared", q.label, members.len());
         let fig = figure(cx.report, &id, "", caption, chart)?;

@@ -19,8 +19,6 @@ impl ViewType for ParameterCurves {
     }
 }
 
-// ---------------------------------------------------------------- suspension study
-
 pub(crate) fn parameter_curves(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let base = slug(&o.name);
     let mut figures = Vec::new();
@@ -52,6 +50,7 @@ pub(crate) fn parameter_curves(o: &StudyOutput, report: &str) -> Result<Shown, R
             x_label: param_axis(&s.label),
             layered: false,
             log_axes: false,
+            x_ticks: Vec::new(),
             panels: vec![
                 Panel {
                     title: String::new(),

@@ -16,7 +16,7 @@ impl ViewType for RideComfort {
 }
 
 /// Ride comfort and road holding of every run (ISO 2631-1 weighted RMS with its Annex C band,
-/// VDV, crest factor, tyre-load ratio), for studies on any road but the paper's step.
+/// VDV, crest factor, tyre-load ratio), for studies on any road but a step.
 pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<crate::report::data::Table>, ReportError> {
     use crate::report::data::{input_axis, input_display, summary_numbers, summary_strings, table};
     use crate::report::format::fixed;
@@ -36,7 +36,7 @@ pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<crate::report::data::Tab
         .map(|(row, config)| {
             let mut cells = vec![config.clone()];
             for (path, v) in &inputs {
-                cells.push(v[row].map_or_else(|| "-".into(), |x| input_display(path, x)));
+                cells.push(v[row].map_or_else(|| "-".into(), |x| input_display(o, path, x)));
             }
             for (i, (q, v)) in quantities.iter().zip(&values).enumerate() {
                 cells.push(v[row].map_or_else(|| "-".into(), |x| fixed(x * q.scale, q.decimals)));

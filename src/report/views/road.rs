@@ -108,7 +108,7 @@ fn road_label(road: &Road, parts: &[String]) -> String {
     }
 }
 
-/// The road figures of a quarter-car study on any road but the paper's step (none for it).
+/// The road figures of a study on any road but a step (none for it: its profile is one edge).
 pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<crate::report::data::Figure>, ReportError> {
     let Some(road) = o.inputs.get("road") else { return Ok(Vec::new()) };
     if road.get("step").is_some() {
@@ -161,6 +161,7 @@ pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<crate::r
         }],
         layered: true,
         log_axes: false,
+        x_ticks: Vec::new(),
     };
     let what = if in_space { format!("over its first {} m", input(shown)) } else { "over the run".into() };
     figures.push(figure(report, &id, "", format!("The road under the tyre {what}: {}", o.title), chart)?);
@@ -225,6 +226,7 @@ fn psd_figure(
         }],
         layered: false,
         log_axes: true,
+        x_ticks: Vec::new(),
     };
     let mut fig = figure(
         report,
@@ -409,6 +411,7 @@ pub(crate) fn random_road_response_figures(
             panels: time_panels,
             layered: true,
             log_axes: false,
+            x_ticks: Vec::new(),
         };
         let caption = format!(
             "{name} against time over {} s from t = {} s{which}: {}",
@@ -432,6 +435,7 @@ pub(crate) fn random_road_response_figures(
                 panels: psd_panels,
                 layered: true,
                 log_axes: true,
+                x_ticks: Vec::new(),
             };
             let caption = format!(
                 "Power spectral density of the {} from t = {} to {} s{which}, log-log: {}",

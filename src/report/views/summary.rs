@@ -48,7 +48,7 @@ pub(crate) fn summary_table(
         .map(|(row, config)| {
             let mut cells = vec![config.clone()];
             for (path, values) in inputs {
-                cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(path, v)));
+                cells.push(values[row].map_or_else(|| "-".into(), |v| input_display(o, path, v)));
             }
             for (q, values) in quantities.iter().zip(&metric_values) {
                 cells.push(values[row].map_or_else(|| "-".into(), |v| fixed(v * q.scale, q.decimals)));

@@ -16,7 +16,7 @@ pub struct TimePlots;
 
 impl ViewType for TimePlots {
     fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
-        Ok((time_figures(cx.output, cx.report, None)?, vec![]))
+        Ok((time_figures(cx.output, cx.report)?, vec![]))
     }
 }
 
@@ -29,11 +29,7 @@ const BUMP_ZOOM_SECONDS: f64 = 1.0;
 
 /// Time plots of body acceleration, tyre load and inertance: every series when they are few,
 /// else each configuration's first and last run.
-pub(crate) fn time_figures(
-    o: &StudyOutput,
-    report: &str,
-    first_figure: Option<u32>,
-) -> Result<Vec<Figure>, ReportError> {
+pub(crate) fn time_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError> {
     if let Some(figures) = super::road::random_road_response_figures(o, report)? {
         return Ok(figures);
     }
@@ -55,9 +51,9 @@ pub(crate) fn time_figures(
     let plots = [
         ("body_acceleration", "Body acceleration z̈_s (m/s²)", "Vertical body acceleration against time"),
         ("dynamic_tire_load", "Dynamic tire load k_t (z_g - z_u) (N)", "Dynamic tire load against time"),
-        ("inertance", "Inertance b (kg)", "Inertance of the inerter against time (not in the paper)"),
+        ("inertance", "Inertance b (kg)", "Inertance of the inerter against time"),
     ];
-    for (i, (col, y_label, caption)) in plots.iter().enumerate() {
+    for (col, y_label, caption) in plots {
         let curves = shown
             .iter()
             .map(|s| {
@@ -69,10 +65,7 @@ pub(crate) fn time_figures(
                 })
             })
             .collect::<Result<Vec<_>, ReportError>>()?;
-        let (id, number) = match first_figure {
-            Some(n) if i < 2 => (format!("fig{}", n + i as u32), format!("Fig. {}", n + i as u32)),
-            _ => (format!("{base}-{}", slug(col)), String::new()),
-        };
+        let id = format!("{base}-{}", slug(col));
         let duration = curves.iter().flat_map(|c| c.points.last()).map(|p| p.0).fold(0.0, f64::max);
         // The step's transient is over in a fraction of a second, a bump's within about a second
         // of the tyre meeting it: a second panel shows it close up. A random road has none.
@@ -112,8 +105,15 @@ pub(crate) fn time_figures(
             _ => panels[0].title.clear(),
         }
         let chart =
-            Chart { id: id.clone(), x_label: "Time t (s)".into(), panels, layered: true, log_axes: false };
-        let mut fig = figure(report, &id, &number, format!("{caption}: {}", o.title), chart)?;
+            Chart {
+                id: id.clone(),
+                x_label: "Time t (s)".into(),
+                panels,
+                layered: true,
+                log_axes: false,
+                x_ticks: Vec::new(),
+            };
+        let mut fig = figure(report, &id, "", format!("{caption}: {}", o.title), chart)?;
         fig.notes.extend(extremes_note.clone());
         figures.push(fig);
     }
