@@ -8,8 +8,8 @@ note: >-
   What it shows: on a real road the variable inerter is mostly a small passive one. Its
   flywheel turns slowly on good roads, so its inertance stays near its lowest, 2.8 kg (up to
   3 kg on A-B roads), and reaches its 5.2 kg stop only on D and E roads. Against no inerter it
-  lowers the weighted body acceleration by about 1.1 % (the 6 kg passive one by 1.3 %) and
-  raises the tyre-load ratio by 2.5-3.5 % (the passive one by 6 %), on every class and speed:
+  lowers the weighted body acceleration by 1.1-1.3 % (the 6 kg passive one by 1.3-1.4 %) and
+  raises the tyre-load ratio by 2.6-3.6 % (the passive one by 5.6-6.1 %), on every class and speed:
   a small comfort gain bought with road holding, as on the paper's step. Comfort falls about one
   ISO 2631-1 band per class (4x the roughness, 2x the RMS: the car is nearly linear). With
   waviness 2 the road seen in time has a PSD proportional to v / f^2, so every RMS grows as

@@ -6,7 +6,6 @@ use super::figures::Chart;
 use super::format::{input, slug};
 use super::glossary;
 use super::ReportError;
-use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::MetricSettings;
 use crate::results::{Series, StudyOutput};
 use serde::Serialize;
@@ -176,21 +175,6 @@ pub(crate) fn points(
     Ok(xs.into_iter().zip(ys).map(|(x, y)| (x * x_scale, y * y_scale)).collect())
 }
 
-/// A resolved flywheel from the inputs JSON.
-pub(crate) fn flywheel(o: &StudyOutput, value: Option<&Value>) -> Result<FlywheelDesign, ReportError> {
-    let value = value.ok_or_else(|| data_err(o, "inputs have no `flywheel`"))?;
-    serde_json::from_value(value.clone()).map_err(|e| data_err(o, format!("inputs.flywheel: {e}")))
-}
-
-/// The base flywheel of a sweep with one series' parameters applied.
-pub(crate) fn series_design(o: &StudyOutput, s: &Series) -> Result<FlywheelDesign, ReportError> {
-    let mut design = flywheel(o, o.inputs.get("flywheel"))?;
-    for (name, value) in &s.parameters {
-        design.set(name, *value).map_err(|e| data_err(o, format!("series `{}`: {e}", s.label)))?;
-    }
-    Ok(design)
-}
-
 pub(crate) fn metric_settings(o: &StudyOutput) -> Result<MetricSettings, ReportError> {
     match o.inputs.get("metrics") {
         None | Some(Value::Null) => Ok(MetricSettings::default()),
@@ -349,9 +333,9 @@ pub(crate) fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str
     }
 }
 
-/// The heading of a study's warnings: its designs' (a flywheel that cannot be built as
-/// specified) and its search's (what an unconverged or failed search does not show).
-pub(crate) const WARNINGS: &str = "Warnings: what these results do not support";
+/// The heading of a study's warnings, which say what they are about: its designs' (a flywheel
+/// that cannot be built as specified) or its search's (what an unconverged search does not show).
+pub(crate) const WARNINGS: &str = "Warnings";
 
 pub(crate) fn section(
     o: &StudyOutput,

@@ -38,7 +38,7 @@ fn a_value_without_a_feasible_design_is_called_infeasible_in_every_view() {
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
     assert_eq!(code, 0, "{out}{err}");
     let md = fs::read_to_string(p.path("reports/inf.md")).unwrap();
-    let svg = fs::read_to_string(p.path("reports/inf/inf-optima.svg")).unwrap();
+    let svg = fs::read_to_string(p.path("reports/inf/inf-optima-figure.svg")).unwrap();
     // Neither the caption nor the table's heading calls a least violating design an optimum.
     let caption = md.lines().find(|l| l.starts_with("![")).expect("a figure");
     assert!(caption.contains("Infeasible") && caption.contains("least violating"), "{caption}");
@@ -61,7 +61,7 @@ fn some_values_infeasible_are_drawn_apart_from_the_optima() {
     let (code, out, err) = p.cli_within(&["run"], LIMIT);
     assert_eq!(code, 0, "{out}{err}");
     let md = fs::read_to_string(p.path("reports/inf.md")).unwrap();
-    let svg = fs::read_to_string(p.path("reports/inf/inf-optima.svg")).unwrap();
+    let svg = fs::read_to_string(p.path("reports/inf/inf-optima-figure.svg")).unwrap();
     let rows: Vec<&str> =
         md.lines().filter(|l| l.starts_with("| 100 |") || l.starts_with("| 4000 |")).collect();
     assert_eq!(rows.len(), 2, "{md}");

@@ -6,8 +6,9 @@
 use super::{deviation_text, ComparisonRow, Explanation};
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::metrics::{self, SignalMetrics};
-use crate::report::data::{column, data_err, flywheel, metric_settings, number, series_design};
+use crate::report::data::{column, data_err, metric_settings, number};
 use crate::report::format::{fixed, input};
+use crate::report::views::inertance_curves::{flywheel, series_design};
 use crate::report::views::step_response::{signal_metrics, SIGNALS};
 use crate::report::ReportError;
 use crate::results::StudyOutput;

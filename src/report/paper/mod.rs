@@ -254,7 +254,9 @@ fn flywheel_section(o: &StudyOutput, report: &str, base: &str) -> Result<StudySe
             }
         }
         t.numeric = (0..t.header.len()).map(|c| is_numeric_column(&t.rows, c)).collect();
-        t.notes.iter_mut().for_each(|n| *n = n.replace("(the slider's", "(Eqs 7-8: the slider's"));
+        // The paper's own words for the stop speed: its equations.
+        let generic = "(the slider's centrifugal force against its spring at the stop, e = ";
+        t.notes.iter_mut().for_each(|n| *n = n.replace(generic, "(Eqs 7-8 with e = "));
     }
     Ok(section(o, inputs_table(o), figures, tables))
 }

@@ -186,7 +186,8 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     }
     let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
     let id = format!("comparison-{number}");
-    let mut table = data::table(&id, "", "The fronts side by side", &header_refs, rows);
+    // The section, its figure and its table each have an anchor of their own.
+    let mut table = data::table(&format!("{id}-table"), "", "The fronts side by side", &header_refs, rows);
     if let [low, middle, high] = levels[..] {
         table.notes.push(format!(
             "The {n1} that every front reaches runs from {} to {} {}: 25 %, 50 % and 75 % of it are {}, {} and {} {}.",
@@ -265,7 +266,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     };
     let caption =
         format!("The Pareto fronts of {} studies on one set of axes: {a1} against {a0}", members.len());
-    let figure = data::figure(report, &id, "", caption, chart)?;
+    let figure = data::figure(report, &format!("{id}-fronts"), "", caption, chart)?;
     let names: Vec<&str> = members.iter().map(|o| o.name.as_str()).collect();
     Ok(StudySection {
         id: id.clone(),

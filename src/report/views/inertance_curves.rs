@@ -2,11 +2,13 @@
 //! with any reference curves beside them (dashed, black), as an add-on gives them.
 
 use super::{Context, Shown, ViewType};
-use crate::report::data::{column, figure, points, series_design, table};
+use crate::model::flywheel::FlywheelDesign;
+use crate::report::data::{column, data_err, figure, points, table};
 use crate::report::figures::{Chart, Curve, Panel};
 use crate::report::format::{fixed, slug};
 use crate::report::ReportError;
-use crate::results::StudyOutput;
+use crate::results::{Series, StudyOutput};
+use serde_json::Value;
 
 /// Inertance against rotational speed, a curve per flywheel design.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,7 +39,7 @@ pub(crate) fn inertance_curves(
     for s in &o.series {
         // A series varying nothing is the base design, which the pipeline labels by its preset's
         // key (or `flywheel`).
-        let preset = o.inputs.get("flywheel_preset").and_then(serde_json::Value::as_str);
+        let preset = o.inputs.get("flywheel_preset").and_then(Value::as_str);
         let is_base = s.parameters.is_empty() && (Some(s.label.as_str()) == preset || s.label == "flywheel");
         let label = if s.label.is_empty() || is_base { base.to_string() } else { s.label.clone() };
         let curve = points(o, s, "omega", "inertance", 1.0, 1.0)?;
@@ -72,4 +74,19 @@ pub(crate) fn inertance_curves(
         stops.join(" or ")
     ));
     Ok((vec![fig], vec![summary]))
+}
+
+/// A resolved flywheel from the inputs JSON.
+pub(crate) fn flywheel(o: &StudyOutput, value: Option<&Value>) -> Result<FlywheelDesign, ReportError> {
+    let value = value.ok_or_else(|| data_err(o, "inputs have no `flywheel`"))?;
+    serde_json::from_value(value.clone()).map_err(|e| data_err(o, format!("inputs.flywheel: {e}")))
+}
+
+/// The base flywheel of a sweep with one series' parameters applied.
+pub(crate) fn series_design(o: &StudyOutput, s: &Series) -> Result<FlywheelDesign, ReportError> {
+    let mut design = flywheel(o, o.inputs.get("flywheel"))?;
+    for (name, value) in &s.parameters {
+        design.set(name, *value).map_err(|e| data_err(o, format!("series `{}`: {e}", s.label)))?;
+    }
+    Ok(design)
 }

@@ -117,7 +117,8 @@ fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
             markers: true,
         });
     }
-    let id = format!("{base}-optima");
+    // Not `<study>-optima`: that is the table's anchor.
+    let id = format!("{base}-optima-figure");
     let chart = Chart {
         id: id.clone(),
         x_label: data::input_axis(o, &swept),

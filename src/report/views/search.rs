@@ -8,11 +8,7 @@ use crate::report::ReportError;
 use crate::results::{Series, StudyOutput};
 
 /// A column of a study series' frame, nulls as NaN.
-pub(super) fn col(o: &StudyOutput, s: &Series, name: &str) -> Result<Vec<f64>, ReportError> {
-    let c = s.frame.column(name).map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;
-    let c = c.f64().map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;
-    Ok(c.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
-}
+pub(super) use crate::report::data::plot_column as col;
 
 pub(super) fn series<'o>(o: &'o StudyOutput, label: &str) -> Result<&'o Series, ReportError> {
     o.series
