@@ -5,7 +5,7 @@ use super::search::{col, converged, metric_axis, minimised, objectives, series};
 use super::{Context, Shown, ViewType};
 use crate::report::data::{self, StudySection};
 use crate::report::figures::{Chart, Curve, Panel};
-use crate::report::format::fixed;
+use crate::report::format::{fixed, lower_first};
 use crate::report::ReportError;
 use crate::optimise::hypervolume::{common_scale, first_at};
 use crate::results::StudyOutput;
@@ -81,6 +81,8 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     // Plain names for sentences and column heads that print the unit beside the value.
     let name = |k: usize| crate::quantity::metric(&objs[k].0).map_or_else(|| objs[k].0.clone(), |q| q.label);
     let (n0, n1) = (name(0), name(1));
+    // The same names inside a sentence ("reaches weighted RMS body acceleration 1.0399").
+    let (w0, w1) = (lower_first(&n0), lower_first(&n1));
     let fronts: Vec<Vec<(f64, f64)>> = members.iter().map(|o| front_points(o)).collect::<Result<_, _>>()?;
     // Printed in the objectives' own sense again.
     let shown = |k: usize, v: f64| {
@@ -190,7 +192,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
     let mut table = data::table(&format!("{id}-table"), "", "The fronts side by side", &header_refs, rows);
     if let [low, middle, high] = levels[..] {
         table.notes.push(format!(
-            "The {n1} that every front reaches runs from {} to {} {}: 25 %, 50 % and 75 % of it are {}, {} and {} {}.",
+            "The {w1} that every front reaches runs from {} to {} {}: 25 %, 50 % and 75 % of it are {}, {} and {} {}.",
             shown(1, reach_lo), shown(1, reach_hi), unit(1), shown(1, low), shown(1, middle), shown(1, high), unit(1)
         ));
     }
@@ -218,7 +220,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
             words.push("No other front converged, so none is measured against the first.".to_string());
         } else if let Some(b) = base {
             words.push(format!(
-                "At the same {n1} of {} {} (the middle of the range every front reaches), {} reaches {n0} {} {}; {}.",
+                "At the same {w1} of {} {} (the middle of the range every front reaches), {} reaches {w0} {} {}; {}.",
                 shown(1, y),
                 unit(1),
                 members[0].name,
@@ -228,7 +230,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
             ));
         }
     } else {
-        words.push(format!("The fronts reach no common {n1}, so they are compared by hypervolume only."));
+        words.push(format!("The fronts reach no common {w1}, so they are compared by hypervolume only."));
     }
     let finished: Vec<usize> = (0..members.len()).filter(|&i| done[i]).collect();
     if let (Some(&best), true) =
