@@ -120,6 +120,7 @@ fn force_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
         x_label: "Time t (s)".into(),
         layered: true,
         log_axes: false,
+        x_ticks: Vec::new(),
         panels: vec![
             Panel { title: String::new(), y_label: "Force F (N)".into(), curves: force, markers: false },
             Panel {
@@ -180,6 +181,7 @@ fn loop_figures(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
             x_label: x_label.into(),
             layered: true,
             log_axes: false,
+            x_ticks: Vec::new(),
             panels: vec![Panel { title: String::new(), y_label: "Force F (N)".into(), curves, markers: false }],
         };
         let caption =
@@ -212,6 +214,7 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
         x_label: "Drive frequency f (Hz)".into(),
         layered: true,
         log_axes: false,
+        x_ticks: Vec::new(),
         panels: vec![
             Panel { title: String::new(), y_label: "Apparent inertance b_app (kg)".into(), curves: b, markers: true },
             Panel { title: String::new(), y_label: "Apparent damping c_app (N s/m)".into(), curves: c, markers: true },

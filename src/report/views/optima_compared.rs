@@ -3,7 +3,7 @@
 //! objective, one figure of every configuration's optimum against the swept input and, with
 //! `compare_to`, each one's improvement over the reference (as Smith & Wang 2004 draw J1 and J3
 //! against static stiffness for their layouts), and a table of them; then each configuration's
-//! own optima, as a study of it alone shows them ([`super::front::optima`]). Read from the
+//! own optima, as a study of it alone shows them ([`super::optima::optima`]). Read from the
 //! study's own tidy table: its `configuration`, `objective` and `<objective>.improvement`
 //! columns.
 
@@ -111,7 +111,7 @@ impl ViewType for OptimaCompared {
                     markers: true,
                 });
             }
-            let chart = Chart { id: id.clone(), x_label: axis.clone(), panels, layered: false, log_axes: false };
+            let chart = Chart { id: id.clone(), x_label: axis.clone(), panels, layered: false, log_axes: false, x_ticks: Vec::new() };
             let caption = match reference {
                 Some(r) => format!(
                     "Optimal {} of each configuration against {axis}, and each one's improvement over {r}'s optimum",
@@ -148,7 +148,7 @@ impl ViewType for OptimaCompared {
             // Each configuration's optima and optimal design, as a study of it alone shows them.
             for label in &order {
                 let own = part_output(o, configurations, label, metric, part(label));
-                let (f, t) = super::front::optima(&own, cx.report)?;
+                let (f, t) = super::optima::optima(&own, cx.report)?;
                 figures.extend(f.into_iter().map(|mut f| {
                     f.caption = format!("{label}: {}", f.caption);
                     f
