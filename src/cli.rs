@@ -1280,6 +1280,14 @@ fn response(
 ) -> Result<String, UsageError> {
     use crate::model::linear::LinearQuarterCar;
     use crate::model::strut::Suspension;
+    if let Some(car) = load_half_car(vehicle)? {
+        if inerter.is_some() || strut.is_some() {
+            return Err(UsageError(format!(
+                "--vehicle {vehicle} is a half car: its struts are its axles' (`front.strut`, `rear.strut`), not --inerter or --strut"
+            )));
+        }
+        return half_car_response(&car, frequency, (kappa, speed), format);
+    }
     let vehicle = load_vehicle(vehicle, strut.is_some())?;
     let suspension = match (inerter, strut) {
         (Some(_), Some(_)) => {
@@ -1327,6 +1335,64 @@ fn response(
     }
     let h2 = car.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
     Ok(response_text(&points, serde_json::json!({ "modes": car.modes(), "h2": h2 }), format))
+}
+
+/// A half car's gains per unit road displacement at the front wheel (`HALF_CAR_OUTPUTS`, as
+/// positive magnitudes), its modes and its H2 measures at `speed`, the rear wheel's road
+/// delayed by wheelbase / speed.
+fn half_car_response(
+    car: &crate::model::half_car::HalfCar,
+    frequency: &str,
+    (kappa, speed): (f64, f64),
+    format: Format,
+) -> Result<String, UsageError> {
+    use crate::model::half_car::{LinearHalfCar, HALF_CAR_OUTPUTS};
+    crate::model::linear::check_h2_road(kappa, speed)
+        .map_err(|(key, message)| UsageError(format!("--{key}: {message}")))?;
+    let frequencies = parse_frequencies(frequency)?;
+    let linear = LinearHalfCar::new(car, speed).map_err(|e| UsageError(e.to_string()))?;
+    let points: Vec<_> = frequencies.iter().map(|&f| linear.response(f)).collect();
+    if let Some(bad) = points.iter().find(|p| p.gains.iter().any(|g| !g.norm().is_finite())) {
+        return Err(UsageError(format!(
+            "the response is not finite at {} Hz (an undamped resonance?)",
+            bad.frequency
+        )));
+    }
+    let h2 = linear.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
+    let columns = std::iter::once("frequency").chain(HALF_CAR_OUTPUTS);
+    Ok(match format {
+        Format::Json => {
+            let rows: Vec<serde_json::Value> = points
+                .iter()
+                .map(|p| {
+                    let mut row = serde_json::Map::new();
+                    row.insert("frequency".into(), p.frequency.into());
+                    for (key, g) in HALF_CAR_OUTPUTS.iter().zip(p.gains) {
+                        row.insert((*key).into(), g.norm().into());
+                    }
+                    serde_json::Value::Object(row)
+                })
+                .collect();
+            let h2: serde_json::Map<String, serde_json::Value> =
+                HALF_CAR_OUTPUTS.iter().zip(h2).map(|(k, v)| ((*k).to_string(), v.into())).collect();
+            let json = serde_json::json!({
+                "rows": rows,
+                "modes": linear.pairs(),
+                "real_poles": linear.real_poles(),
+                "h2": h2,
+                "delay": linear.delay,
+            });
+            serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"
+        }
+        Format::Csv => {
+            let mut s = columns.collect::<Vec<_>>().join(",") + "\n";
+            for p in &points {
+                let gains: Vec<String> = p.gains.iter().map(|g| g.norm().to_string()).collect();
+                let _ = writeln!(s, "{},{}", p.frequency, gains.join(","));
+            }
+            s
+        }
+    })
 }
 
 /// The gain rows as JSON (`{"rows": [..]}` plus `extra`'s keys) or CSV.
@@ -1507,21 +1573,33 @@ fn load_flywheel(name: &str, set: &[String]) -> Result<FlywheelDesign, UsageErro
     Ok(design)
 }
 
-/// `--vehicle`: a preset's name, an inline map (`{ preset: table3, sprung_mass: 400 }`) or a
-/// YAML file of one, as a spec's `vehicle:`. With a strut the spring and damper may be left
-/// out (the strut replaces them).
-fn load_vehicle(name: &str, strut: bool) -> Result<Vehicle, UsageError> {
-    let presets = presets()?;
-    let located = |e: crate::spec::SpecError| UsageError(e.to_string());
+/// `--vehicle`'s text with the name messages give it: a YAML file's contents, or the inline
+/// map itself; `None` for a preset's name.
+fn vehicle_text(name: &str) -> Result<Option<(String, String)>, UsageError> {
     if is_yaml_path(name) {
         let bytes = crate::spec::guard::read_spec(Path::new(name))
             .map_err(|e| UsageError(format!("--vehicle {name}: {e}")))?;
         let text =
             String::from_utf8(bytes).map_err(|_| UsageError(format!("--vehicle {name}: not UTF-8 text")))?;
-        return crate::spec::vehicle_from_text(name, &text, &presets, strut).map_err(located);
+        return Ok(Some((name.to_string(), text)));
     }
-    if name.trim_start().starts_with('{') {
-        return crate::spec::vehicle_from_text("--vehicle", name, &presets, strut).map_err(located);
+    Ok(name.trim_start().starts_with('{').then(|| ("--vehicle".to_string(), name.to_string())))
+}
+
+/// `--vehicle`'s half car, when the file or inline map holds `half_car:`.
+fn load_half_car(name: &str) -> Result<Option<crate::model::half_car::HalfCar>, UsageError> {
+    let Some((what, text)) = vehicle_text(name)? else { return Ok(None) };
+    crate::spec::half_car::from_text(&what, &text, &presets()?).map_err(|e| UsageError(e.to_string()))
+}
+
+/// `--vehicle`: a preset's name, an inline map (`{ preset: table3, sprung_mass: 400 }`) or a
+/// YAML file of one, as a spec's `vehicle:`. With a strut the spring and damper may be left
+/// out (the strut replaces them).
+fn load_vehicle(name: &str, strut: bool) -> Result<Vehicle, UsageError> {
+    let presets = presets()?;
+    if let Some((what, text)) = vehicle_text(name)? {
+        return crate::spec::vehicle_from_text(&what, &text, &presets, strut)
+            .map_err(|e| UsageError(e.to_string()));
     }
     presets.vehicles.get(name).copied().ok_or_else(|| {
         UsageError(format!(

@@ -372,7 +372,7 @@ impl StrutRealisation {
     /// h with h^T a = 0, when a is singular (smallest singular value at most 1e-10 of the
     /// largest): the combination h.x of the states that only the relative velocity moves. A
     /// strut with static stiffness has one (its spring deflections, Y(s) ~ k/s at rest).
-    fn constant_combination(&self) -> Option<DVector<f64>> {
+    pub(crate) fn constant_combination(&self) -> Option<DVector<f64>> {
         if self.states() == 0 {
             return None;
         }
@@ -526,24 +526,19 @@ impl LinearQuarterCar {
     /// decaying: A_r = L A P, B_r = L B, C_r = C P, with L the identity without row j and P
     /// the identity without column j whose row j is -g_i / g_j.
     fn without_rest_mode(self, g: &[f64]) -> LinearQuarterCar {
-        let n = self.states();
-        let j = (0..n).fold(0, |best, i| if g[i].abs() > g[best].abs() { i } else { best });
-        let keep: Vec<usize> = (0..n).filter(|&i| i != j).collect();
-        let ratio: Vec<f64> = keep.iter().map(|&i| -g[i] / g[j]).collect();
-        let a = DMatrix::from_fn(n - 1, n - 1, |r, c| {
-            self.a[(keep[r], keep[c])] + self.a[(keep[r], j)] * ratio[c]
-        });
-        let b = DVector::from_fn(n - 1, |r, _| self.b[keep[r]]);
-        let outputs =
-            self.outputs.map(|out| DVector::from_fn(n - 1, |c, _| out[keep[c]] + out[j] * ratio[c]));
-        LinearQuarterCar { a, b, outputs }
+        let reduce = RestModeElimination::of(g);
+        LinearQuarterCar {
+            a: reduce.matrix(&self.a),
+            b: reduce.column(&self.b),
+            outputs: self.outputs.map(|out| reduce.row(&out)),
+        }
     }
 
     /// The real Schur form A = Q T Q^T (T quasi-upper-triangular: a 1x1 block per real
     /// eigenvalue, a 2x2 block per complex pair), shared by the modes and the Lyapunov solve;
     /// `None` when the QR iteration does not settle (an error, never a hang).
     fn schur(&self) -> Option<Schur<f64, Dyn>> {
-        Schur::try_new(self.a.clone(), f64::EPSILON, SCHUR_SWEEPS_PER_STATE * self.states().max(1))
+        schur_of(&self.a)
     }
 
     /// Eigenvalues of A (NaN when its Schur form cannot be found).
@@ -565,12 +560,7 @@ impl LinearQuarterCar {
 
     /// The real eigenvalues by rising |lambda| (falling time constant).
     pub fn real_poles(&self) -> Vec<RealPole> {
-        let eig = self.eigenvalues();
-        let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
-        let tiny = 1e-9 * scale.max(1.0);
-        let mut real: Vec<f64> = eig.iter().filter(|l| l.im.abs() <= tiny).map(|l| l.re).collect();
-        real.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
-        real.into_iter().map(|re| RealPole { time_constant: -1.0 / re }).collect()
+        real_poles_of(&self.eigenvalues())
     }
 
     /// The modes: oscillating ones (eigenvalue pairs) by rising frequency, then real eigenvalues
@@ -578,23 +568,7 @@ impl LinearQuarterCar {
     /// where the random-road quadrature breaks its panels). [`Self::pairs`] and
     /// [`Self::real_poles`] say them apart.
     pub fn modes(&self) -> Vec<Mode> {
-        let mode = |l: Complex<f64>| {
-            let r = l.norm();
-            Mode { frequency: r / (2.0 * PI), damping_ratio: if r > 0.0 { -l.re / r } else { 0.0 } }
-        };
-        let eig = self.eigenvalues();
-        let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
-        let tiny = 1e-9 * scale.max(1.0);
-        let mut oscillating: Vec<Mode> = eig.iter().filter(|l| l.im > tiny).map(|&l| mode(l)).collect();
-        let mut real: Vec<Mode> = eig
-            .iter()
-            .filter(|l| l.im.abs() <= tiny)
-            .map(|&l| Mode { damping_ratio: if l.re < 0.0 { 1.0 } else { -1.0 }, ..mode(l) })
-            .collect();
-        oscillating.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
-        real.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
-        oscillating.extend(real);
-        oscillating
+        modes_of(&self.eigenvalues())
     }
 
     /// Gains per unit road displacement at `frequency` [Hz]: j w C (j w I - A)^-1 B.
@@ -624,32 +598,10 @@ impl LinearQuarterCar {
     /// O(n^3), where the Kronecker form's LU is O(n^6), and on the Schur form the stability
     /// check needs anyway. Then C P C^T = (Q^T C)^T Y (Q^T C).
     pub fn h2_norms(&self) -> Result<[f64; 3], LinearError> {
-        let Some(schur) = self.schur() else {
-            let why = "the QR iteration for its eigenvalues did not settle";
-            return Err(LinearError::NotStable { frequency: f64::NAN, damping_ratio: f64::NAN, why });
-        };
-        // Eigenvalues are found to within about EPSILON ||A||: one no larger than that is
-        // rounding, not a mode (a 1e300 spring beside the car's 1e4 s^-2).
-        let resolution = 1e3 * f64::EPSILON * self.a.norm();
-        for &l in schur.complex_eigenvalues().iter() {
-            let r = l.norm();
-            if !(l.re.is_finite() && l.im.is_finite() && resolution.is_finite()) || r <= resolution {
-                // Not a mode that fails to decay: numbers past floating point.
-                return Err(LinearError::NotFinite);
-            }
-            if l.re >= -1e-9 * r.max(1.0) {
-                let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
-                let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";
-                return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });
-            }
-        }
+        let schur = decaying_schur(&self.a)?;
         let (q, t) = schur.unpack();
         let qb = q.tr_mul(&self.b);
-        let y = lyapunov_quasi_triangular(&t, &(-&qb * qb.transpose())).ok_or(LinearError::NotStable {
-            frequency: f64::NAN,
-            damping_ratio: f64::NAN,
-            why: "the Lyapunov equation is singular",
-        })?;
+        let y = lyapunov_quasi_triangular(&t, &(-&qb * qb.transpose()), true).ok_or(SINGULAR_LYAPUNOV)?;
         Ok(self.outputs.clone().map(|c| {
             let u = q.tr_mul(&c);
             u.dot(&(&y * &u)).max(0.0).sqrt()
@@ -669,8 +621,108 @@ impl LinearQuarterCar {
     }
 }
 
+/// The real eigenvalues of `eig` by rising |lambda| (see [`LinearQuarterCar::real_poles`]).
+pub(crate) fn real_poles_of(eig: &[Complex<f64>]) -> Vec<RealPole> {
+    let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    let tiny = 1e-9 * scale.max(1.0);
+    let mut real: Vec<f64> = eig.iter().filter(|l| l.im.abs() <= tiny).map(|l| l.re).collect();
+    real.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+    real.into_iter().map(|re| RealPole { time_constant: -1.0 / re }).collect()
+}
+
+/// The modes of eigenvalues `eig` (see [`LinearQuarterCar::modes`]).
+pub(crate) fn modes_of(eig: &[Complex<f64>]) -> Vec<Mode> {
+    let mode = |l: Complex<f64>| {
+        let r = l.norm();
+        Mode { frequency: r / (2.0 * PI), damping_ratio: if r > 0.0 { -l.re / r } else { 0.0 } }
+    };
+    let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
+    let tiny = 1e-9 * scale.max(1.0);
+    let mut oscillating: Vec<Mode> = eig.iter().filter(|l| l.im > tiny).map(|&l| mode(l)).collect();
+    let mut real: Vec<Mode> = eig
+        .iter()
+        .filter(|l| l.im.abs() <= tiny)
+        .map(|&l| Mode { damping_ratio: if l.re < 0.0 { 1.0 } else { -1.0 }, ..mode(l) })
+        .collect();
+    oscillating.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+    real.sort_by(|a, b| a.frequency.total_cmp(&b.frequency));
+    oscillating.extend(real);
+    oscillating
+}
+
+/// The elimination of one state on a constant combination g.X = 0 (see
+/// [`LinearQuarterCar::without_rest_mode`]): X = P X_r, P the identity without column j whose
+/// row j is -g_i / g_j, j the state of largest |g_j|.
+pub(crate) struct RestModeElimination {
+    j: usize,
+    keep: Vec<usize>,
+    ratio: Vec<f64>,
+}
+
+impl RestModeElimination {
+    pub(crate) fn of(g: &[f64]) -> RestModeElimination {
+        let n = g.len();
+        let j = (0..n).fold(0, |best, i| if g[i].abs() > g[best].abs() { i } else { best });
+        let keep: Vec<usize> = (0..n).filter(|&i| i != j).collect();
+        let ratio: Vec<f64> = keep.iter().map(|&i| -g[i] / g[j]).collect();
+        RestModeElimination { j, keep, ratio }
+    }
+
+    /// L A P.
+    pub(crate) fn matrix(&self, a: &DMatrix<f64>) -> DMatrix<f64> {
+        let (keep, j, ratio) = (&self.keep, self.j, &self.ratio);
+        DMatrix::from_fn(keep.len(), keep.len(), |r, c| a[(keep[r], keep[c])] + a[(keep[r], j)] * ratio[c])
+    }
+
+    /// L B: an input column.
+    pub(crate) fn column(&self, b: &DVector<f64>) -> DVector<f64> {
+        DVector::from_fn(self.keep.len(), |r, _| b[self.keep[r]])
+    }
+
+    /// C P: an output row (or another constant combination, to be eliminated next).
+    pub(crate) fn row(&self, out: &DVector<f64>) -> DVector<f64> {
+        DVector::from_fn(self.keep.len(), |c, _| out[self.keep[c]] + out[self.j] * self.ratio[c])
+    }
+}
+
 /// QR sweeps allowed per state for the Schur form (LAPACK allows 30 per eigenvalue).
 const SCHUR_SWEEPS_PER_STATE: usize = 100;
+
+/// The real Schur form A = Q T Q^T; `None` when the QR iteration does not settle.
+pub(crate) fn schur_of(a: &DMatrix<f64>) -> Option<Schur<f64, Dyn>> {
+    Schur::try_new(a.clone(), f64::EPSILON, SCHUR_SWEEPS_PER_STATE * a.nrows().max(1))
+}
+
+/// The error of a Lyapunov or Sylvester equation with a singular block.
+pub(crate) const SINGULAR_LYAPUNOV: LinearError = LinearError::NotStable {
+    frequency: f64::NAN,
+    damping_ratio: f64::NAN,
+    why: "the Lyapunov equation is singular",
+};
+
+/// A's Schur form when every mode decays (an H2 norm is finite), else why not.
+pub(crate) fn decaying_schur(a: &DMatrix<f64>) -> Result<Schur<f64, Dyn>, LinearError> {
+    let Some(schur) = schur_of(a) else {
+        let why = "the QR iteration for its eigenvalues did not settle";
+        return Err(LinearError::NotStable { frequency: f64::NAN, damping_ratio: f64::NAN, why });
+    };
+    // Eigenvalues are found to within about EPSILON ||A||: one no larger than that is
+    // rounding, not a mode (a 1e300 spring beside the car's 1e4 s^-2).
+    let resolution = 1e3 * f64::EPSILON * a.norm();
+    for &l in schur.complex_eigenvalues().iter() {
+        let r = l.norm();
+        if !(l.re.is_finite() && l.im.is_finite() && resolution.is_finite()) || r <= resolution {
+            // Not a mode that fails to decay: numbers past floating point.
+            return Err(LinearError::NotFinite);
+        }
+        if l.re >= -1e-9 * r.max(1.0) {
+            let damping_ratio = if r > 0.0 { -l.re / r } else { 0.0 };
+            let why = "a mode that does not decay has an infinite H2 norm (is the damping zero?)";
+            return Err(LinearError::NotStable { frequency: r / (2.0 * PI), damping_ratio, why });
+        }
+    }
+    Ok(schur)
+}
 
 /// The diagonal blocks of a quasi-upper-triangular T: (first row, size 1 or 2).
 fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
@@ -685,17 +737,22 @@ fn diagonal_blocks(t: &DMatrix<f64>) -> Vec<(usize, usize)> {
     blocks
 }
 
-/// Y with T Y + Y T^T = F, T quasi-upper-triangular, F symmetric (Bartels & Stewart 1972).
-/// Block (i, j), i >= j, needs only blocks below it in its column and right of it in its
-/// row, so the blocks are solved from the bottom right, each a Sylvester equation
-/// T_ii X + X T_jj^T = R of at most 4 unknowns; Y is symmetric, so (j, i) is X^T. `None`
-/// when a block is singular (eigenvalues with l_i + l_j = 0: no decaying system has them).
-fn lyapunov_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+/// Y with T Y + Y T^T = F, T quasi-upper-triangular (Bartels & Stewart 1972). Block (i, j)
+/// needs only blocks below it in its column and right of it in its row, so the blocks are
+/// solved from the bottom right, each a Sylvester equation T_ii X + X T_jj^T = R of at most 4
+/// unknowns. With F `symmetric` so is Y: only blocks i >= j are solved and (j, i) is X^T.
+/// `None` when a block is singular (eigenvalues with l_i + l_j = 0: no decaying system has them).
+pub(crate) fn lyapunov_quasi_triangular(
+    t: &DMatrix<f64>,
+    f: &DMatrix<f64>,
+    symmetric: bool,
+) -> Option<DMatrix<f64>> {
     let n = t.nrows();
     let blocks = diagonal_blocks(t);
     let mut y = DMatrix::zeros(n, n);
     for (bi, &(r0, p)) in blocks.iter().enumerate().rev() {
-        for &(c0, q) in blocks[..=bi].iter().rev() {
+        let columns = if symmetric { &blocks[..=bi] } else { &blocks[..] };
+        for &(c0, q) in columns.iter().rev() {
             // R = F_ij - sum_{k past block i} T_ik Y_kj - sum_{l past block j} Y_il T_jl^T.
             let mut rhs = [0.0; 4];
             for a in 0..p {
@@ -731,10 +788,12 @@ fn lyapunov_quasi_triangular(t: &DMatrix<f64>, f: &DMatrix<f64>) -> Option<DMatr
             for a in 0..p {
                 for b in 0..q {
                     y[(r0 + a, c0 + b)] = x[a + p * b];
-                    y[(c0 + b, r0 + a)] = x[a + p * b];
+                    if symmetric {
+                        y[(c0 + b, r0 + a)] = x[a + p * b];
+                    }
                 }
             }
-            if r0 == c0 && p == 2 {
+            if symmetric && r0 == c0 && p == 2 {
                 // The diagonal block is symmetric: its two solved off-diagonal entries averaged.
                 let s = 0.5 * (x[1] + x[2]);
                 y[(r0 + 1, r0)] = s;

@@ -4,6 +4,7 @@ pub mod comfort;
 pub mod describing;
 pub mod exact;
 pub mod flywheel;
+pub mod half_car;
 pub mod linear;
 pub mod metrics;
 pub mod ode;

@@ -8,6 +8,7 @@
 //! `check()` so the rules live in one place.
 
 pub mod guard;
+pub mod half_car;
 pub mod locate;
 mod road;
 pub mod schema;

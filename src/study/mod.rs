@@ -243,6 +243,7 @@ pub fn all_keys() -> Vec<Key> {
         out.extend_from_slice(kind.keys);
     }
     out.extend_from_slice(crate::spec::strut::KEYS);
+    out.extend_from_slice(crate::spec::half_car::KEYS);
     out
 }
 

@@ -10,6 +10,7 @@ mod exact_discretisation;
 mod figure_keys;
 mod frequency_response;
 mod fuzz_replay;
+mod half_car;
 mod harden2_budget;
 mod harden2_cache;
 mod harden2_concurrency;

@@ -17,24 +17,24 @@ use std::f64::consts::PI;
 
 type C = Complex<f64>;
 
-fn spring(k: f64) -> Strut {
+pub(crate) fn spring(k: f64) -> Strut {
     Strut::new(Element::Spring(k))
 }
-fn damper(c: f64) -> Strut {
+pub(crate) fn damper(c: f64) -> Strut {
     Strut::new(Element::Damper(c))
 }
-fn inerter(b: f64) -> Strut {
+pub(crate) fn inerter(b: f64) -> Strut {
     Strut::new(Element::Inerter(b))
 }
-fn parallel(c: Vec<Strut>) -> Strut {
+pub(crate) fn parallel(c: Vec<Strut>) -> Strut {
     Strut::new(Element::Parallel(c))
 }
-fn series(c: Vec<Strut>) -> Strut {
+pub(crate) fn series(c: Vec<Strut>) -> Strut {
     Strut::new(Element::Series(c))
 }
 
 /// The admittance Y(s) (force per relative velocity) by the textbook rules, for comparison.
-fn admittance(strut: &Strut, s: C) -> C {
+pub(crate) fn admittance(strut: &Strut, s: C) -> C {
     match &strut.element {
         Element::Spring(k) => C::new(*k, 0.0) / s,
         Element::Damper(c) => C::new(*c, 0.0),
