@@ -297,11 +297,18 @@ pub fn estimate<'a>(all: impl IntoIterator<Item = &'a Task>, missing: &[&Task]) 
 #[derive(Debug, thiserror::Error)]
 pub enum BudgetError {
     #[error(
-        "{study} / {label}: this run needs about {} of memory ({what}), over the budget of {}; \
+        "{who}: this run needs about {} of memory ({what}), over the budget of {}; \
          shorten or thin it, or raise the budget with --memory",
         bytes(*.needed), bytes(*.budget)
     )]
-    Memory { study: String, label: String, what: String, needed: u64, budget: u64 },
+    Memory {
+        /// `study / label` of the largest task or search, or what holds the memory when
+        /// nothing is left to compute.
+        who: String,
+        what: String,
+        needed: u64,
+        budget: u64,
+    },
     #[error(
         "{study} / {label}: this run would take about {} on {threads} cores ({tasks} tasks, {steps:.3e} solver steps), \
          over {}, {advice}",
@@ -394,18 +401,16 @@ pub fn check<'a>(
         |t: Option<&Task>| t.map_or((String::new(), String::new()), |t| (t.study.clone(), t.label.clone()));
     if estimate.memory > limits.memory {
         let big = costliest(|c| c.peak as f64);
-        let (study, label) = name(big);
-        let what = big.map_or_else(String::new, |t| {
-            let c = cost(t);
-            format!("its largest task {} rows at about {} at its peak", c.rows, bytes(c.peak))
-        });
-        return Err(BudgetError::Memory {
-            study,
-            label,
-            what,
-            needed: estimate.memory,
-            budget: limits.memory,
-        });
+        let (who, what) = match big {
+            Some(t) => {
+                let c = cost(t);
+                let what = format!("its largest task {} rows at about {} at its peak", c.rows, bytes(c.peak));
+                (format!("{} / {}", t.study, t.label), what)
+            }
+            // Nothing to compute: the cached results the run reads back are what it holds.
+            None => ("the run".to_string(), "the cached results it reads back".to_string()),
+        };
+        return Err(BudgetError::Memory { who, what, needed: estimate.memory, budget: limits.memory });
     }
     if timed.seconds > limits.seconds && !limits.accept_long {
         let longest =
@@ -511,8 +516,7 @@ pub fn check_searches(searches: &[Search], compute: bool, free_disk: Option<u64>
     if held + in_flight > limits.memory {
         let big = searches.iter().max_by_key(|s| s.evaluations);
         return Err(BudgetError::Memory {
-            study: big.map_or_else(String::new, |s| s.study.clone()),
-            label: big.map_or_else(String::new, label),
+            who: big.map_or_else(|| "the searches".to_string(), |s| format!("{} / {}", s.study, label(s))),
             what: format!("{} a held evaluation", bytes(SEARCH_BYTES_PER_EVALUATION)),
             needed: held + in_flight,
             budget: limits.memory,

@@ -977,7 +977,8 @@ fn check(
         Err(e) => return (String::new(), Some(e.to_string()), e.exit_code()),
     };
     let mut out = String::new();
-    let mut failed = false;
+    // Failed: a report moved or has no snapshot; moved: one whose snapshot disagrees.
+    let (mut failed, mut moved) = (false, false);
     for c in &checked {
         let count = |f: fn(&Difference) -> bool| c.differences.iter().filter(|d| f(d)).count();
         if c.differences.is_empty() {
@@ -995,6 +996,7 @@ fn check(
             );
             continue;
         }
+        moved = true;
         let _ = writeln!(
             out,
             "{}: {} changed, {} new, {} removed (of {} numbers in {})",
@@ -1009,7 +1011,7 @@ fn check(
             let _ = writeln!(out, "  {d}");
         }
     }
-    if failed {
+    if moved {
         let _ = writeln!(out, "numbers moved: rerun `inerterlab snapshot` to accept them");
     }
     (out, None, if failed { 1 } else { 0 })

@@ -374,3 +374,21 @@ fn results_output_replaces_only_a_file_never_a_fifo_or_a_directory() {
     assert_eq!(code, 0, "{err}");
     assert!(fs::read_to_string(&file).unwrap().starts_with("study,"));
 }
+
+/// A newcomer's read of the README (stop 37): `check` on a report that has no snapshot yet says
+/// so, not "numbers moved"; a memory refusal with nothing left to compute names what holds the
+/// memory, not an empty "  / :".
+#[test]
+fn check_without_a_snapshot_and_a_memory_refusal_with_nothing_to_compute_say_what_they_mean() {
+    let p = Project::new();
+    let (code, out, err) = p.cli(&["snapshot"]);
+    assert_eq!(code, 0, "{out}{err}");
+    p.write("mine.yaml", &support::CAR.replace("name: car", "name: mine"));
+    let (code, out, err) = p.cli(&["check"]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(out.contains("no snapshot"), "{out}");
+    assert!(!out.contains("numbers moved"), "{out}");
+    let (code, out, err) = p.cli(&["run", "--memory", "1K"]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("the run: this run needs about") && !err.contains(" / :"), "{err}");
+}
