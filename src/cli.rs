@@ -1314,7 +1314,7 @@ fn response(
             .map_err(|e| UsageError(format!("--frequency {frequency} at --amplitude {amplitude}: {e}")))?;
         let points = sweep.compute().map_err(|e| UsageError(e.to_string()))?;
         // No modes or H2 for a non-linear car: the contract's keys stay, empty.
-        let extra = serde_json::json!({ "modes": [], "h2": null, "amplitude": amplitude });
+        let extra = serde_json::json!({ "modes": [], "real_poles": [], "h2": null, "amplitude": amplitude });
         return Ok(response_text(&points, extra, format));
     }
     let car = LinearQuarterCar::new(&vehicle, &suspension).map_err(|e| UsageError(e.to_string()))?;
@@ -1326,7 +1326,9 @@ fn response(
         )));
     }
     let h2 = car.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
-    Ok(response_text(&points, serde_json::json!({ "modes": car.modes(), "h2": h2 }), format))
+    // The oscillating modes (eigenvalue pairs) apart from the real poles, which do not oscillate.
+    let modes = serde_json::json!({ "modes": car.pairs(), "real_poles": car.real_poles(), "h2": h2 });
+    Ok(response_text(&points, modes, format))
 }
 
 /// The gain rows as JSON (`{"rows": [..]}` plus `extra`'s keys) or CSV.

@@ -395,6 +395,8 @@ impl StrutRealisation {
 /// without oscillating (a series damper's, for instance), said by its time constant.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RealPole {
+    /// lambda [1/s].
+    pub eigenvalue: f64,
     /// -1 / lambda [s]: the time in which it decays by 1/e (negative: it grows).
     pub time_constant: f64,
 }
@@ -570,7 +572,7 @@ impl LinearQuarterCar {
         let tiny = 1e-9 * scale.max(1.0);
         let mut real: Vec<f64> = eig.iter().filter(|l| l.im.abs() <= tiny).map(|l| l.re).collect();
         real.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
-        real.into_iter().map(|re| RealPole { time_constant: -1.0 / re }).collect()
+        real.into_iter().map(|re| RealPole { eigenvalue: re, time_constant: -1.0 / re }).collect()
     }
 
     /// The modes: oscillating ones (eigenvalue pairs) by rising frequency, then real eigenvalues

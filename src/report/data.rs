@@ -387,7 +387,8 @@ pub(crate) fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>>
 /// A list or grid of values, shortened: "0, 0.25, ... 150 (601 values)".
 pub(crate) fn values_summary(v: &Value) -> String {
     let Some(values) = v.as_array() else { return v.to_string() };
-    let nums: Vec<String> = values.iter().map(|x| x.as_f64().map_or_else(|| x.to_string(), input)).collect();
+    let word = |x: &Value| x.as_str().map_or_else(|| x.to_string(), str::to_string);
+    let nums: Vec<String> = values.iter().map(|x| x.as_f64().map_or_else(|| word(x), input)).collect();
     if nums.len() <= 6 {
         nums.join(", ")
     } else {
@@ -521,9 +522,19 @@ pub(crate) fn input_axis(o: &StudyOutput, path: &str) -> String {
     param_axis(crate::inputs::leaf(path))
 }
 
+/// The names a study varies an input by (`vary: { vehicle.preset: [a, b] }`), in the spec's
+/// order: its `inputs.vary` list when that holds names rather than numbers.
+pub(crate) fn varied_names(o: &StudyOutput, path: &str) -> Option<Vec<String>> {
+    let listed = o.inputs.get("vary")?.get(path)?.as_array()?;
+    listed.iter().map(|v| v.as_str().map(str::to_string)).collect()
+}
+
 /// An input's SI value at its printed precision ([`input_param`]: a strut element's by its
 /// recorded unit).
 pub(crate) fn input_display(o: &StudyOutput, path: &str, si: f64) -> String {
+    if let Some(names) = varied_names(o, path) {
+        return names.get(si as usize).cloned().unwrap_or_else(|| "-".into());
+    }
     let unit = o.inputs.get("units").and_then(|u| u.get(path)).and_then(|u| u.as_str());
     input_param(path, unit).display(si)
 }

@@ -437,6 +437,9 @@ pub struct Doc<'a> {
     read: std::cell::RefCell<Vec<(String, String)>>,
 }
 
+/// `vary: { vehicle.preset: [...] }`: the vehicle presets by name (`Doc::vehicle_presets`).
+pub const VEHICLE_PRESET: &str = "vehicle.preset";
+
 /// A value of a `vary`/`parameters` entry with its label (labelled maps) and its path.
 pub(crate) struct Point {
     pub(crate) label: Option<String>,
@@ -784,6 +787,55 @@ impl<'a> Doc<'a> {
         Ok(vehicle)
     }
 
+    /// `vary: { vehicle.preset: [a, b] }`: each named preset's vehicle with the keys the spec's
+    /// own `vehicle:` writes over it (as `vehicle: { preset: a, ... }` has them), each point
+    /// labelled by its name and valued by its place in the list. An unknown or repeated name
+    /// is an error at its entry.
+    pub(crate) fn vehicle_presets(
+        &self,
+        f: &BTreeMap<String, &Value>,
+        values: &Value,
+        path: &[String],
+        presets: &Presets,
+    ) -> Result<Vec<(Point, Vehicle)>, SpecError> {
+        let Value::Sequence(items) = values else {
+            return Err(self.error(
+                path,
+                false,
+                format!(
+                    "expected a list of vehicle preset names such as [table3, heavy], got {}",
+                    describe(values)
+                ),
+            ));
+        };
+        if items.is_empty() {
+            return Err(self.error(path, false, "no values: give at least one"));
+        }
+        // The spec's own keys, without the preset the list replaces.
+        let mut written = match f.get("vehicle") {
+            Some(Value::Mapping(map)) => map.clone(),
+            _ => serde_yaml::Mapping::new(),
+        };
+        written.remove("preset");
+        let mut out: Vec<(Point, Vehicle)> = Vec::new();
+        for (i, item) in items.iter().enumerate() {
+            let ipath = join(path, &i.to_string());
+            let name = self.string(item, &ipath)?;
+            if !presets.vehicles.contains_key(&name) {
+                let known = presets.vehicles.keys().map(|k| k.as_str());
+                return Err(self.error(&ipath, false, unknown("vehicle preset", &name, known)));
+            }
+            if out.iter().any(|(p, _)| p.label.as_deref() == Some(name.as_str())) {
+                return Err(self.error(&ipath, false, format!("preset `{name}` appears twice")));
+            }
+            let mut map = written.clone();
+            map.insert("preset".into(), name.as_str().into());
+            let vehicle = self.vehicle_map(&Value::Mapping(map), &p(&["vehicle"]), Some(presets))?;
+            out.push((Point { label: Some(name), value: i as f64, path: ipath }, vehicle));
+        }
+        Ok(out)
+    }
+
     /// Values of one `vary`/`parameters` entry: a list, a labelled map, or a from/to/step range.
     pub(crate) fn points(&self, v: &Value, path: &[String], unit: &str) -> Result<Vec<Point>, SpecError> {
         let points: Vec<Point> = match v {
@@ -883,6 +935,15 @@ impl<'a> Doc<'a> {
         f: &BTreeMap<String, &Value>,
         presets: &Presets,
     ) -> Result<SimSettings, SpecError> {
+        // A spec that varies the preset (`vary: { vehicle.preset: [...] }`) starts from the
+        // first: its `vehicle:` may then write only the keys it holds fixed.
+        let varied = f.get("vary").and_then(|v| v.get(VEHICLE_PRESET));
+        if let Some(values) = varied {
+            let vpath = p(&["vary", VEHICLE_PRESET]);
+            if let Some((_, vehicle)) = self.vehicle_presets(f, values, &vpath, presets)?.into_iter().next() {
+                return self.settings_after_vehicle(f, presets, vehicle, None);
+            }
+        }
         let (vehicle, vehicle_preset) = match f.get("vehicle") {
             None => (
                 presets.vehicles.get("table3").copied().unwrap_or(Vehicle::TABLE3),
@@ -900,6 +961,17 @@ impl<'a> Doc<'a> {
                 (vehicle, v.get("preset").and_then(Value::as_str).map(str::to_string))
             }
         };
+        self.settings_after_vehicle(f, presets, vehicle, vehicle_preset)
+    }
+
+    /// The settings other than the vehicle, which is resolved.
+    fn settings_after_vehicle(
+        &self,
+        f: &BTreeMap<String, &Value>,
+        presets: &Presets,
+        vehicle: Vehicle,
+        vehicle_preset: Option<String>,
+    ) -> Result<SimSettings, SpecError> {
         let duration = match f.get("duration") {
             None => quarter_car::DEFAULT_DURATION,
             Some(v) => self.quantity(v, &p(&["duration"]), Rule::Positive, "s")?,

@@ -312,20 +312,34 @@ pub fn study_tasks(study: Study) -> StudyTasks {
     StudyTasks { own, driven, pending }
 }
 
-/// A tidy table built row by row: `study`, `configuration`, then number columns in the order
-/// they were first declared or set; a column a row does not set is null there (an input that
-/// does not apply to that simulation).
+/// A tidy table built row by row: `study`, `configuration`, then number columns (and text
+/// columns, a categorical input such as `vehicle.preset`) in the order they were first
+/// declared or set; a column a row does not set is null there (an input that does not apply
+/// to that simulation).
 #[derive(Default)]
 pub struct Tidy {
     configuration: Vec<String>,
-    numbers: Vec<(String, Vec<Option<f64>>)>,
+    columns: Vec<(String, Cells)>,
+}
+
+/// One column of a [`Tidy`] table.
+enum Cells {
+    Numbers(Vec<Option<f64>>),
+    Texts(Vec<Option<String>>),
 }
 
 impl Tidy {
     /// Fixes a column's place before any row sets it.
     pub fn declare(&mut self, name: &str) {
-        if !self.numbers.iter().any(|(n, _)| n == name) {
-            self.numbers.push((name.to_string(), Vec::new()));
+        if !self.columns.iter().any(|(n, _)| n == name) {
+            self.columns.push((name.to_string(), Cells::Numbers(Vec::new())));
+        }
+    }
+
+    /// Fixes a text column's place before any row sets it.
+    pub fn declare_text(&mut self, name: &str) {
+        if !self.columns.iter().any(|(n, _)| n == name) {
+            self.columns.push((name.to_string(), Cells::Texts(Vec::new())));
         }
     }
 
@@ -340,9 +354,18 @@ impl Tidy {
     pub fn set(&mut self, row: usize, name: &str, value: Option<f64>) {
         let value = value.and_then(|v| crate::quantity::defined(name, v));
         self.declare(name);
-        if let Some((_, column)) = self.numbers.iter_mut().find(|(n, _)| n == name) {
+        if let Some((_, Cells::Numbers(column))) = self.columns.iter_mut().find(|(n, _)| n == name) {
             column.resize(row, None);
             column.push(value);
+        }
+    }
+
+    /// Sets a cell of a text column (declared by [`Tidy::declare_text`] or here).
+    pub fn set_text(&mut self, row: usize, name: &str, value: Option<&str>) {
+        self.declare_text(name);
+        if let Some((_, Cells::Texts(column))) = self.columns.iter_mut().find(|(n, _)| n == name) {
+            column.resize(row, None);
+            column.push(value.map(str::to_string));
         }
     }
 
@@ -352,9 +375,17 @@ impl Tidy {
             Column::new("study".into(), vec![study.to_string(); height]),
             Column::new("configuration".into(), self.configuration),
         ];
-        for (name, mut values) in self.numbers {
-            values.resize(height, None);
-            columns.push(Column::new(name.into(), values));
+        for (name, cells) in self.columns {
+            columns.push(match cells {
+                Cells::Numbers(mut values) => {
+                    values.resize(height, None);
+                    Column::new(name.into(), values)
+                }
+                Cells::Texts(mut values) => {
+                    values.resize(height, None);
+                    Column::new(name.into(), values)
+                }
+            });
         }
         DataFrame::new(height, columns).map_err(|e| e.to_string())
     }

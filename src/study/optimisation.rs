@@ -545,19 +545,32 @@ fn parse(
         doc.required(f, "configuration")?,
         &cpath,
     )?;
-    Ok(Box::new(parse_one(doc, f, presets, configuration, None)?))
+    Ok(Box::new(parse_one(doc, f, presets, configuration, Part::Alone)?))
 }
 
-/// The optimisation of `configuration`. `objective`: in a comparison, the one objective of the
-/// spec's this part minimises, and the variables that do not apply to the configuration are
-/// left out (another configuration has them) instead of refused.
+/// What of a spec one optimisation is: the whole study, or a part of a comparison.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Part {
+    /// A study of one `configuration`.
+    Alone,
+    /// A `for_each` comparison's part: one configuration minimising the spec's objective at
+    /// this index.
+    Objective(usize),
+    /// A Pareto comparison's part: one configuration's front of every objective.
+    Front,
+}
+
+/// The optimisation of `configuration` as `part` of the spec. In a comparison, the variables
+/// that do not apply to the configuration are left out (another configuration has them)
+/// instead of refused.
 pub(crate) fn parse_one(
     doc: &Doc,
     f: &BTreeMap<String, &Value>,
     presets: &Presets,
     configuration: Configuration,
-    objective: Option<usize>,
+    part: Part,
 ) -> Result<OptimisationStudy, SpecError> {
+    let compared = part != Part::Alone;
     let sim = doc.sim_settings(f, presets)?;
     let base = quarter_car::simulation_of(&sim, &configuration);
     let mut known = crate::inputs::simulation_paths();
@@ -584,7 +597,7 @@ pub(crate) fn parse_one(
         doc.entries(doc.required(f, "variables")?, &vpath, "a map of input paths to [lower, upper]")?
     {
         let at = join(&vpath, &path);
-        if objective.is_some() && applies(doc, &path, &at).is_err() {
+        if compared && applies(doc, &path, &at).is_err() {
             continue;
         }
         applies(doc, &path, &at)?;
@@ -666,7 +679,7 @@ pub(crate) fn parse_one(
         };
         variables.push(DesignVariable { path, lower, upper, integer, scale });
     }
-    if variables.is_empty() && objective.is_some() {
+    if variables.is_empty() && compared {
         let message = format!("no variable applies to configuration `{}`", configuration.label);
         return Err(doc.error(&vpath, false, message));
     }
@@ -697,7 +710,7 @@ pub(crate) fn parse_one(
         objectives.push(Objective { metric, maximise });
     }
     // A comparison's part minimises one of them (each checked above, for every part alike).
-    if let Some(i) = objective {
+    if let Part::Objective(i) = part {
         objectives = vec![objectives.swap_remove(i)];
     }
     let mut constraints = Vec::new();

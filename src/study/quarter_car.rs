@@ -5,6 +5,7 @@
 
 use super::{group, Assembled, Planned, Tidy};
 use crate::model::metrics::MetricSettings;
+use crate::model::quarter_car::Vehicle;
 use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
 use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
@@ -17,7 +18,7 @@ use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{
     describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
 };
-use crate::spec::{Point, Rule, SimSettings, MAX_TASKS};
+use crate::spec::{Point, Rule, SimSettings, MAX_TASKS, VEHICLE_PRESET};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -71,6 +72,9 @@ pub struct QuarterCarStudy {
     /// The `vary:` inputs whose every value the spec labels (`{ A: 1.6e-5, B: 6.4e-5 }`, or
     /// the ISO 8608 classes by letter): each value and its label, for the report's axes.
     pub vary_labels: crate::report::views::against::Labels,
+    /// The `vary:` inputs given by name alone (`vehicle.preset`): each one's names in the
+    /// spec's order, a point's value being its place here. Their results columns hold names.
+    pub vary_names: BTreeMap<String, Vec<String>>,
     /// `zip: true`: the i-th values of every path go together instead of forming a grid.
     pub zip: bool,
     /// Every simulation, configuration by configuration, each at every point of the grid of
@@ -122,12 +126,28 @@ pub struct FigureChoice {
     pub y: Vec<String>,
 }
 
-/// One entry of a quarter-car `vary:`: the input path, whether it applies to each
-/// configuration, and its values.
+/// One entry of a quarter-car `vary:`: its results column, whether it applies to each
+/// configuration, its values, and the inputs each value sets. A number sets its own path; a
+/// name sets every input it stands for (an ISO 8608 class its roughness, a vehicle preset
+/// each of the vehicle's parameters), so a named point is the same simulation, with the same
+/// key, as its values written out.
 struct VaryAxis {
     path: String,
     applies: Vec<bool>,
     points: Vec<Point>,
+    /// For each point, the (input path, value) pairs it sets.
+    sets: Vec<Vec<(String, f64)>>,
+    /// Whether the results column holds the points' names (a categorical input such as
+    /// `vehicle.preset`) rather than their values.
+    named: bool,
+}
+
+impl VaryAxis {
+    /// An axis of numbers, each setting its own input `path`.
+    fn numbers(path: String, applies: Vec<bool>, points: Vec<Point>) -> VaryAxis {
+        let sets = points.iter().map(|pt| vec![(path.clone(), pt.value)]).collect();
+        VaryAxis { path, applies, points, sets, named: false }
+    }
 }
 
 /// The sign rule and unit of a `vary:` input path of a quarter-car study.
@@ -290,7 +310,7 @@ pub(crate) fn parse(
         }
     };
     let axes = match f.get("vary") {
-        Some(v) => vary_axes(doc, v, &configurations, &sim)?,
+        Some(v) => vary_axes(doc, (f, v), &configurations, (&sim, presets))?,
         None if zip => {
             return Err(doc.error(&p(&["zip"]), true, "`zip` pairs the values of `vary`, which is missing"))
         }
@@ -343,6 +363,11 @@ pub(crate) fn parse(
             Some((a.path.clone(), labelled?))
         })
         .collect();
+    let vary_names = axes
+        .iter()
+        .filter(|a| a.named)
+        .map(|a| (a.path.clone(), a.points.iter().filter_map(|pt| pt.label.clone()).collect()))
+        .collect();
     let vary: Vec<(String, Vec<f64>)> =
         axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
     let figures = match f.get("figures") {
@@ -359,6 +384,7 @@ pub(crate) fn parse(
         configurations,
         vary,
         vary_labels,
+        vary_names,
         zip,
         runs,
         figures,
@@ -515,9 +541,9 @@ pub(crate) fn metric_list(doc: &Doc, v: &Value, path: &[String]) -> Result<Vec<S
 /// configuration, its values). Every value is checked against its input's sign rule here.
 fn vary_axes(
     doc: &Doc,
-    v: &Value,
+    (f, v): (&BTreeMap<String, &Value>, &Value),
     configurations: &[Configuration],
-    sim: &SimSettings,
+    (sim, presets): (&SimSettings, &Presets),
 ) -> Result<Vec<VaryAxis>, SpecError> {
     let vpath = p(&["vary"]);
     let entries = doc.entries(v, &vpath, "a map of input paths to values")?;
@@ -556,7 +582,22 @@ fn vary_axes(
                     crate::spec::same_input_twice(CLASS_PATH, ROUGHNESS_PATH),
                 ));
             }
-            axes.push(VaryAxis { path, applies, points });
+            axes.push(VaryAxis::numbers(path, applies, points));
+            continue;
+        }
+        // A vehicle preset varies by its name: each sets every parameter of the vehicle.
+        if path == VEHICLE_PRESET {
+            let named = doc.vehicle_presets(f, values, &epath, presets)?;
+            let sets = named
+                .iter()
+                .map(|(_, v)| {
+                    let value = |p: &str| v.get(p).unwrap_or(f64::NAN);
+                    Vehicle::PARAMETERS.iter().map(|p| (format!("vehicle.{p}"), value(p))).collect()
+                })
+                .collect();
+            let points = named.into_iter().map(|(pt, _)| pt).collect();
+            let applies = vec![true; configurations.len()];
+            axes.push(VaryAxis { path, applies, points, sets, named: true });
             continue;
         }
         if !known.contains(&path) {
@@ -598,7 +639,7 @@ fn vary_axes(
         for pt in &points {
             doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
         }
-        axes.push(VaryAxis { path, applies, points });
+        axes.push(VaryAxis::numbers(path, applies, points));
     }
     Ok(axes)
 }
@@ -709,18 +750,29 @@ fn runs(
             let mut simulation = simulation_of(sim, c);
             let mut inputs = BTreeMap::new();
             let mut parts = Vec::new();
+            // Named points first, so that a varied number overrides the input a name set
+            // (`vehicle.preset` with `vehicle.sprung_mass`), as the spec's own keys do.
+            let mut order: Vec<(usize, usize)> =
+                applying.iter().copied().zip(point.iter().copied()).collect();
+            order.sort_by_key(|&(a, _)| axes[a].sets[0].len() == 1);
+            for (a, i) in order {
+                let (path, pt) = (&axes[a].path, &axes[a].points[i]);
+                for (input, value) in &axes[a].sets[i] {
+                    crate::inputs::set(&mut simulation, input, *value)
+                        .map_err(|e| doc.error(&pt.path, false, e))?;
+                }
+                inputs.insert(path.clone(), pt.value);
+            }
             for (&a, &i) in applying.iter().zip(&point) {
                 let (path, pt) = (&axes[a].path, &axes[a].points[i]);
-                crate::inputs::set(&mut simulation, path, pt.value)
-                    .map_err(|e| doc.error(&pt.path, false, e))?;
-                inputs.insert(path.clone(), pt.value);
                 parts.push(pt.label.clone().unwrap_or_else(|| value_label(path, pt.value, c.strut.as_ref())));
             }
             let at_path = |prefix: &str| {
+                let sets = |a: usize| axes[a].sets[0].iter().any(|(input, _)| input.starts_with(prefix));
                 applying
                     .iter()
                     .zip(&point)
-                    .find(|(&a, _)| axes[a].path.starts_with(prefix))
+                    .find(|(&a, _)| axes[a].path.starts_with(prefix) || sets(a))
                     .map(|(&a, &i)| axes[a].points[i].path.clone())
             };
             if let Err(e) = simulation.road.check(simulation.duration) {
@@ -925,6 +977,18 @@ impl super::StudyKind for QuarterCarStudy {
         source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         let mut inputs = settings_json(&self.sim);
+        if self.vary_names.contains_key(VEHICLE_PRESET) {
+            // The presets vary the vehicle: listed are the parameters every run shares.
+            let shared: serde_json::Map<String, serde_json::Value> = Vehicle::PARAMETERS
+                .iter()
+                .filter_map(|name| {
+                    let mut values = self.runs.iter().map(|r| r.simulation.vehicle.get(name));
+                    let first = values.next()??;
+                    values.all(|v| v == Some(first)).then(|| (name.to_string(), first.into()))
+                })
+                .collect();
+            inputs["vehicle"] = shared.into();
+        }
         inputs["metrics"] = serde_json::json!(self.metrics);
         inputs["configurations"] = configurations_json(&self.configurations);
         let struts = !self.configurations.is_empty() && self.configurations.iter().all(|c| c.strut.is_some());
@@ -932,8 +996,12 @@ impl super::StudyKind for QuarterCarStudy {
             inputs["unused"] = unused;
         }
         if !self.vary.is_empty() {
+            let values = |k: &String, v: &Vec<f64>| match self.vary_names.get(k) {
+                Some(names) => serde_json::json!(names),
+                None => serde_json::json!(v),
+            };
             let vary: serde_json::Map<String, serde_json::Value> =
-                self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
+                self.vary.iter().map(|(k, v)| (k.clone(), values(k, v))).collect();
             inputs["vary"] = vary.into();
             if self.zip {
                 inputs["zip"] = true.into();
@@ -987,12 +1055,22 @@ impl super::StudyKind for QuarterCarStudy {
             .collect::<Result<Vec<_>, String>>()?;
         let mut tidy = Tidy::default();
         for (path, _) in &self.vary {
-            tidy.declare(path);
+            match self.vary_names.contains_key(path) {
+                true => tidy.declare_text(path),
+                false => tidy.declare(path),
+            }
         }
         for ((s, run), metrics) in series.iter().zip(&self.runs).zip(&rows) {
             let row = tidy.row(&s.configuration);
             for (path, _) in &self.vary {
-                tidy.set(row, path, s.parameters.get(path).copied());
+                let value = s.parameters.get(path).copied();
+                match self.vary_names.get(path) {
+                    Some(names) => {
+                        let name = value.and_then(|i| names.get(i as usize)).map(String::as_str);
+                        tidy.set_text(row, path, name)
+                    }
+                    None => tidy.set(row, path, value),
+                }
             }
             let static_load = run.simulation.vehicle.static_tire_load();
             // Every metric: computed with the run, or streamed from the cache for a long series.

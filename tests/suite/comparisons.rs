@@ -9,6 +9,7 @@ use crate::support::Project;
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 use std::f64::consts::PI;
+use std::fs;
 
 /// Smith & Wang's car: sprung and unsprung mass (kg), tyre stiffness (N/m).
 const MS: f64 = 250.0;
@@ -378,6 +379,108 @@ compare_to: conventional
     }
 }
 
+/// A Pareto search of one configuration (`name`, `strut`), the spec of a study of it alone.
+fn front_of_one(name: &str, strut: &str, generations: usize) -> String {
+    format!(
+        "name: {name}
+study: optimisation
+vehicle: table3
+configuration:
+  strut: {strut}
+variables:
+  strut.c: [100, 20000]
+  strut.b: [0.1, 1000]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: {{ nsga2: {{ population: 12, generations: {generations}, seed: 1, window: 5, hypervolume_tolerance: 0.01 }} }}
+"
+    )
+}
+
+const CONVENTIONAL: &str = "{ parallel: [ { spring: 20000, name: k }, { damper: 1500, name: c } ] }";
+const SERIES: &str =
+    "{ parallel: [ { spring: 20000, name: k }, { series: [ { damper: 1500, name: c }, { inerter: 10, name: b } ] } ] }";
+
+/// Two configurations' Pareto fronts from one spec: each searched as the study of it alone
+/// searches it (every evaluation reused from the cache, the same front to the bit), the
+/// results' rows carrying each one's configuration, and the report comparing the fronts on
+/// one figure, with a verdict only between fronts that converged.
+#[test]
+fn a_pareto_front_per_configuration_from_one_spec() {
+    let p = Project::with(&[
+        ("conv.yaml", &front_of_one("conv", CONVENTIONAL, 40).replace("  strut.b: [0.1, 1000]\n", "")),
+        ("ser.yaml", &front_of_one("ser", SERIES, 40)),
+    ]);
+    p.run_ok();
+    let json = |args: &[&str]| -> Vec<Value> {
+        let (code, out, err) = p.cli(args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let alone =
+        [json(&["results", "conv", "--format", "json"]), json(&["results", "ser", "--format", "json"])];
+    let converged = ["conv", "ser"].map(|n| {
+        let report = fs::read_to_string(p.path(&format!("reports/{n}.md"))).unwrap();
+        !report.contains("Not converged:")
+    });
+    let both = format!(
+        "name: both
+study: optimisation
+vehicle: table3
+configurations:
+  conventional: {{ strut: {CONVENTIONAL} }}
+  series: {{ strut: {SERIES} }}
+variables:
+  strut.c: [100, 20000]
+  strut.b: [0.1, 1000]
+objectives: [ minimise h2.J1, minimise h2.J3 ]
+algorithm: {{ nsga2: {{ population: 12, generations: 40, seed: 1, window: 5, hypervolume_tolerance: 0.01 }} }}
+"
+    );
+    fs::create_dir_all(p.path("elsewhere")).unwrap();
+    let spec = p.path("elsewhere/both.yaml");
+    fs::write(&spec, &both).unwrap();
+    let (code, out, err) = p.cli(&["run", spec.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(
+        out.contains("computed 0,") || err.contains("computed 0,"),
+        "every evaluation is cached: {out}{err}"
+    );
+    let rows = json(&["results", "both", "--format", "json"]);
+    for (label, own) in ["conventional", "series"].iter().zip(&alone) {
+        let mine: Vec<&Value> = rows.iter().filter(|r| r["configuration"] == *label).collect();
+        assert_eq!(mine.len(), own.len(), "{label}");
+        for (m, a) in mine.iter().zip(own) {
+            for column in ["strut.c", "h2.J1", "h2.J3"] {
+                assert_eq!(m[column], a[column], "{label}: {column}");
+            }
+        }
+    }
+    assert_eq!(rows.len(), alone[0].len() + alone[1].len());
+    let report = fs::read_to_string(p.path("reports/both.md")).unwrap();
+    assert!(report.contains("Comparing the fronts: conventional, series"), "{report}");
+    assert!(report.contains("The Pareto fronts of 2 studies on one set of axes"), "{report}");
+    let unfinished: Vec<&str> =
+        ["conventional", "series"].into_iter().zip(converged).filter(|(_, c)| !c).map(|(l, _)| l).collect();
+    if unfinished.is_empty() {
+        assert!(!report.contains("Not converged: "), "{report}");
+        assert!(report.contains("Among the converged fronts"), "{report}");
+    } else {
+        assert!(report.contains(&format!("Not converged: {}.", unfinished.join(", "))), "{report}");
+    }
+    // Capped at 3 generations, below the stop's window of 5, neither front converged: both
+    // are drawn and tabled as not converged, and no verdict is drawn from them.
+    fs::write(&spec, both.replace("generations: 40", "generations: 3")).unwrap();
+    let (code, out, err) = p.cli(&["run", spec.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    let report = fs::read_to_string(p.path("reports/both.md")).unwrap();
+    assert!(report.contains("Not converged: conventional, series."), "{report}");
+    assert!(
+        report.contains("conventional (not converged)") && report.contains("series (not converged)"),
+        "{report}"
+    );
+    assert!(!report.contains("Among the converged fronts") && !report.contains("At the same"), "{report}");
+}
+
 /// Mistakes in a comparison name the file, line and field, and exit 2.
 #[test]
 fn a_bad_comparison_names_its_field() {
@@ -408,7 +511,11 @@ compare_to: conventional
             "  strut.b: [0.1, 1000]\n  strut.bb: [0.1, 1000]\n",
             "variables.strut.bb: `strut.bb` applies to none of the configurations",
         ),
-        ("for_each:\n  strut.k: [10000, 60000]\n", "", "give `for_each`"),
+        (
+            "objectives: [ minimise h2.J1, minimise h2.J3 ]\nfor_each:\n  strut.k: [10000, 60000]\n",
+            "objectives: [ minimise h2.J1 ]\n",
+            "compared by their Pareto fronts of two objectives (NSGA-II), or by their optima at each value of `for_each`",
+        ),
         (
             "configurations:",
             "configuration:\n  strut: { parallel: [ { spring: 1, name: k } ] }\nconfigurations:",

@@ -262,6 +262,7 @@ fn response_gives_a_variable_inerters_describing_function() {
     assert!(close(got, want.body_acceleration.norm(), 1e-12), "{got}");
     assert_eq!(json["amplitude"].as_f64(), Some(0.05));
     assert!(json["h2"].is_null() && json["modes"].as_array().is_some_and(|m| m.is_empty()));
+    assert!(json["real_poles"].as_array().is_some_and(|m| m.is_empty()));
     let (code, _, err) = p.oneshot_within(
         &["response", "--inerter", "variable:table4", "--amplitude", "0"],
         std::time::Duration::from_secs(60),

@@ -181,6 +181,8 @@ fn response_json_has_the_contract_fields() {
     let modes = v["modes"].as_array().unwrap();
     assert_eq!(modes.len(), 2);
     assert!(modes[0]["frequency"].is_f64() && modes[0]["damping_ratio"].is_f64());
+    // A passive inerter beside the spring and damper adds no state: no real pole.
+    assert_eq!(v["real_poles"].as_array().map(Vec::len), Some(0));
     let h2 = car.h2(5e-7, 25.0).unwrap();
     assert_eq!(v["h2"]["J1"].as_f64(), Some(h2.j1));
     assert_eq!(v["h2"]["J5"].as_f64(), Some(h2.j5));
@@ -206,7 +208,32 @@ fn response_json_has_the_contract_fields() {
     let v = json(&out);
     assert_eq!(v["rows"].as_array().unwrap().len(), 200);
     assert_eq!(v["rows"][199]["frequency"].as_f64(), Some(30.0));
-    assert_eq!(v["modes"].as_array().unwrap().len(), 3);
+    // Five states (two masses, the inerter's rate in series with the damper): two eigenvalue
+    // pairs under `modes`, the one real eigenvalue apart, under `real_poles`.
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 2, "{modes:?}");
+    assert!(modes.iter().all(|m| m.as_object().unwrap().keys().eq(["damping_ratio", "frequency"])));
+    assert!(modes.iter().all(|m| m["damping_ratio"].as_f64().unwrap() < 1.0), "{modes:?}");
+    let poles = v["real_poles"].as_array().unwrap();
+    assert_eq!(poles.len(), 1, "{poles:?}");
+    let (lambda, tau) =
+        (poles[0]["eigenvalue"].as_f64().unwrap(), poles[0]["time_constant"].as_f64().unwrap());
+    assert_eq!(tau, -1.0 / lambda);
+    // The eigenvalues sum to the trace of A, written by hand: with F = c (v_s - v_u - x) and
+    // b dx/dt = F, the diagonal is -c/m_s, -c/m_u and -c/b. A pair sums to 2 Re = -2 zeta w_n.
+    let (ms, mu, c, b) = (317.5, 45.4, 1500.0, 300.0);
+    let trace = -c * (1.0 / ms + 1.0 / mu + 1.0 / b);
+    let pairs: f64 = modes
+        .iter()
+        .map(|m| {
+            -2.0 * m["damping_ratio"].as_f64().unwrap()
+                * 2.0
+                * std::f64::consts::PI
+                * m["frequency"].as_f64().unwrap()
+        })
+        .sum();
+    assert!(((pairs + lambda) - trace).abs() < 1e-9 * trace.abs(), "{pairs} + {lambda} != {trace}");
+    assert!(lambda < 0.0 && tau > 0.0);
     let h2 = LinearQuarterCar::with_strut(&Vehicle::TABLE3, &series(300.0)).unwrap().h2(5e-7, 25.0).unwrap();
     assert_eq!(v["h2"]["J3"].as_f64(), Some(h2.j3));
 

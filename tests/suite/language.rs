@@ -342,3 +342,105 @@ fn plan_says_a_random_roads_derived_length_and_why_it_moved() {
         "{plan}"
     );
 }
+
+/// Two vehicle presets by name, the spec's own `vehicle:` key over each, crossed with a
+/// varied damping: `time_series: all`, so that every run is one task kind whatever is drawn.
+const PRESETS: &str = "name: vehicles
+study: quarter-car
+vehicle: { tire_stiffness: 200000 }
+duration: 1
+sample_rate: 100
+time_series: all
+configurations:
+  Without inerter: { inerter: none }
+  Passive 6 kg: { inerter: { passive: { inertance: 6 } } }
+vary:
+  vehicle.preset: [table3, heavy]
+  vehicle.suspension_damping: [1000, 2000]
+";
+
+/// The study of one preset's values written out.
+fn written_out(name: &str, sprung_mass: f64) -> String {
+    PRESETS.replace("name: vehicles", &format!("name: {name}")).replace("  vehicle.preset: [table3, heavy]\n", "").replace(
+        "vehicle: { tire_stiffness: 200000 }",
+        &format!(
+            "vehicle: {{ sprung_mass: {sprung_mass}, unsprung_mass: 45.4, suspension_stiffness: 22000, suspension_damping: 1500, tire_stiffness: 200000 }}"
+        ),
+    )
+}
+
+#[test]
+fn a_vehicle_preset_varies_by_its_name() {
+    let p = Project::with(&[
+        ("light.yaml", &written_out("light", 317.5)),
+        ("heavy.yaml", &written_out("heavy", 400.0)),
+    ]);
+    let presets = p.path("experiments/presets/vehicles.yaml");
+    let mut text = fs::read_to_string(&presets).unwrap();
+    text.push_str(HEAVY);
+    fs::write(&presets, text).unwrap();
+    let out = p.run_ok();
+    assert!(out.contains("computed 8"), "{out}");
+    // Each named point is the simulation of its values written out: the same keys.
+    p.write("vehicles.yaml", PRESETS);
+    let (code, out, err) = p.cli(&["run", arg(&p.path("experiments/vehicles.yaml"))]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("computed 0, reused 8"), "{out}");
+    // The results name each row's preset; the numbers are the written-out studies'.
+    let (code, csv, err) = p.cli(&["results", "vehicles"]);
+    assert_eq!(code, 0, "{err}");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..5],
+        ["study", "configuration", "vehicle.preset", "vehicle.suspension_damping", header[4]]
+    );
+    let presets: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').nth(2).unwrap()).collect();
+    assert_eq!(
+        presets,
+        ["table3", "table3", "heavy", "heavy", "table3", "table3", "heavy", "heavy"],
+        "{csv}"
+    );
+    let tail = |line: &str, skip: usize| line.split(',').skip(skip).collect::<Vec<_>>().join(",");
+    for (name, rows) in [("light", [1, 2, 5, 6]), ("heavy", [3, 4, 7, 8])] {
+        let (_, own, _) = p.cli(&["results", name]);
+        let own: Vec<&str> = own.lines().skip(1).collect();
+        for (line, row) in own.iter().zip(rows) {
+            assert_eq!(tail(line, 2), tail(csv.lines().nth(row).unwrap(), 3), "{name}\n{csv}");
+        }
+    }
+    // The report names the presets: in its table, and as the figure's labelled axis.
+    let report = fs::read_to_string(p.path("reports/vehicles.md")).unwrap();
+    assert!(report.contains("| preset | table3 | table3 | heavy | heavy | table3 |"), "{report}");
+    // The inputs list the vehicle's parameters every run shares, not the first preset's.
+    assert!(report.contains("| vary: vehicle.preset | table3, heavy |"), "{report}");
+    assert!(report.contains("| vehicle: Tire stiffness, k\\_t | 200000 N/m |"), "{report}");
+    assert!(!report.contains("vehicle: Sprung mass"), "{report}");
+    assert!(report.contains("against preset"), "{report}");
+    let svg: String = fs::read_dir(p.path("reports"))
+        .unwrap()
+        .flat_map(|e| walk(&e.unwrap().path()))
+        .filter(|f| f.extension().is_some_and(|x| x == "svg") && f.to_string_lossy().contains("preset"))
+        .map(|f| fs::read_to_string(f).unwrap().split_whitespace().collect::<String>())
+        .collect();
+    assert!(svg.contains(">table3<") && svg.contains(">heavy<"), "no preset ticks");
+
+    // An unknown name: its file, line and entry, exit 2.
+    p.write("vehicles.yaml", &PRESETS.replace("[table3, heavy]", "[table3, hevy]"));
+    let (code, _, err) = p.cli(&["plan"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("vehicles.yaml:11:")
+            && err.contains("vary.vehicle.preset.1")
+            && err.contains("unknown vehicle preset `hevy`; did you mean `heavy`?"),
+        "{err}"
+    );
+}
+
+/// Every file under `path` (itself, when a file).
+fn walk(path: &Path) -> Vec<std::path::PathBuf> {
+    if path.is_dir() {
+        fs::read_dir(path).unwrap().flat_map(|e| walk(&e.unwrap().path())).collect()
+    } else {
+        vec![path.to_path_buf()]
+    }
+}

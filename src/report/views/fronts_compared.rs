@@ -1,5 +1,7 @@
 //! The fronts of a report's NSGA-II searches that share their objectives, vehicle, road and
-//! record, set side by side in a section of their own.
+//! record, set side by side in a section of their own; and the fronts of one optimisation's
+//! `configurations:` (`study::optimisation::comparison`), each configuration's read from the
+//! study's stacked tables as a study of it alone.
 
 use super::search::{col, converged, metric_axis, minimised, objectives, series};
 use super::{Context, Shown, ViewType};
@@ -9,7 +11,8 @@ use crate::report::format::{fixed, lower_first};
 use crate::report::ReportError;
 use crate::optimise::hypervolume::{common_scale, first_at};
 use crate::results::StudyOutput;
-use crate::results::{ALL_EVALUATIONS, PARETO_SET};
+use crate::results::{ALL_EVALUATIONS, HYPERVOLUME, PARETO_SET};
+use polars::prelude::{BooleanChunked, NewChunkedArray};
 
 /// The fronts of a report's NSGA-II studies that share their objectives, vehicle, road and
 /// record, set side by side: one figure of every front, and a table of each front's reach, its
@@ -28,13 +31,72 @@ impl ViewType for FrontsCompared {
 
     fn sections(&self, cx: &Context<'_>) -> Result<Vec<StudySection>, ReportError> {
         let mut out = Vec::new();
-        for (i, members) in groups(cx.group).iter().filter(|m| m.len() >= 2).enumerate() {
+        let shared = groups(cx.group).into_iter().filter(|m| m.len() >= 2).collect::<Vec<_>>();
+        for (i, members) in shared.iter().enumerate() {
             if std::ptr::eq(members[0], cx.output) {
                 out.push(comparison(members, cx.report, i + 1)?);
             }
         }
+        // A study comparing its own configurations' fronts: numbered after the shared ones.
+        let own = cx.group.iter().filter(|o| compares_configurations(o));
+        if let Some(i) = own.clone().position(|o| std::ptr::eq(*o, cx.output)) {
+            let members = configuration_fronts(cx.output)?;
+            if members.len() >= 2 {
+                let members: Vec<&StudyOutput> = members.iter().collect();
+                out.push(comparison(&members, cx.report, shared.len() + i + 1)?);
+            }
+        }
         Ok(out)
     }
+}
+
+/// Whether `o` is an optimisation comparing the Pareto fronts of its `configurations:`: its
+/// front has a row per design of each, under their labels.
+fn compares_configurations(o: &StudyOutput) -> bool {
+    o.inputs.get("configurations").is_some_and(|c| c.is_object())
+        && o.series.iter().any(|s| s.label == PARETO_SET)
+        && o.views.contains(&super::View::FrontsCompared(FrontsCompared))
+        && objectives(o).len() == 2
+}
+
+/// Each configuration's front as a study of it alone: its rows of the stacked front,
+/// evaluations and hypervolume history, its own convergence, named by its label; in the
+/// study's order (the first is the baseline; `compare_to` puts the reference first).
+fn configuration_fronts(o: &StudyOutput) -> Result<Vec<StudyOutput>, ReportError> {
+    let front = series(o, PARETO_SET)?;
+    let labels = front.frame.column("configuration").and_then(|c| c.str().cloned()).map_err(|e| data::data_err(o, e.to_string()))?;
+    let mut order: Vec<String> = Vec::new();
+    for l in labels.iter().flatten() {
+        if !order.iter().any(|o| o == l) {
+            order.push(l.to_string());
+        }
+    }
+    if let Some(reference) = o.inputs.get("compare_to").and_then(|r| r.as_str()) {
+        if let Some(i) = order.iter().position(|l| l == reference) {
+            let first = order.remove(i);
+            order.insert(0, first);
+        }
+    }
+    order
+        .iter()
+        .map(|label| {
+            let rows = |s: &crate::results::Series| -> Result<crate::results::Series, ReportError> {
+                let own = s.frame.column("configuration").and_then(|c| c.str().cloned());
+                let own = own.map_err(|e| data::data_err(o, format!("{}: {e}", s.label)))?;
+                let keep: Vec<bool> = own.iter().map(|l| l == Some(label.as_str())).collect();
+                let frame = s.frame.filter(&BooleanChunked::from_slice("keep".into(), &keep));
+                let frame = frame.map_err(|e| data::data_err(o, e.to_string()))?;
+                Ok(crate::results::Series { frame, ..s.clone() })
+            };
+            let mut one = StudyOutput { name: label.clone(), series: Vec::new(), ..o.clone() };
+            for name in [PARETO_SET, ALL_EVALUATIONS, HYPERVOLUME] {
+                one.series.push(rows(series(o, name)?)?);
+            }
+            let convergence = o.inputs.pointer(&format!("/convergence/{}", label.replace('~', "~0").replace('/', "~1")));
+            one.inputs["convergence"] = convergence.cloned().unwrap_or_default();
+            Ok(one)
+        })
+        .collect()
 }
 
 /// The report's fronted two-objective studies that offer this view, grouped by what they
@@ -44,7 +106,7 @@ fn groups<'a>(group: &[&'a StudyOutput]) -> Vec<Vec<&'a StudyOutput>> {
     for o in group.iter().copied() {
         let fronted = o.series.iter().any(|s| s.label == PARETO_SET);
         let offered = o.views.contains(&super::View::FrontsCompared(FrontsCompared));
-        if !fronted || !offered || objectives(o).len() != 2 {
+        if !fronted || !offered || objectives(o).len() != 2 || compares_configurations(o) {
             continue;
         }
         let what = ["objectives", "vehicle", "road", "duration", "metrics"]

@@ -133,7 +133,7 @@ impl<'a> Context<'a> {
         let o = self.output;
         let configs = summary_strings(o, "configuration")?;
         let inputs =
-            o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+            o.varied.iter().map(|p| Ok((p, varied_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
         Ok(self.tabular.get_or_init(|| Tabular { configs, inputs }))
     }
 
@@ -141,6 +141,14 @@ impl<'a> Context<'a> {
     pub fn error(&self, reason: impl Into<String>) -> ReportError {
         data_err(self.output, reason)
     }
+}
+
+/// A varied input's column as numbers; a named input's (`vehicle.preset`, a text column) as
+/// each name's place among the study's `inputs.vary` names, the values its labels are keyed by.
+fn varied_numbers(o: &StudyOutput, path: &str) -> Result<Vec<Option<f64>>, ReportError> {
+    let Some(names) = crate::report::data::varied_names(o, path) else { return summary_numbers(o, path) };
+    let cells = crate::report::data::summary_strings(o, path)?;
+    Ok(cells.iter().map(|c| names.iter().position(|n| n == c).map(|i| i as f64)).collect())
 }
 
 /// The figures and tables of every view the study offers, in its order.

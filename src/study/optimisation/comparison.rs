@@ -11,10 +11,17 @@
 //! inputs, not its study or labels). What the comparison adds is data: one table of every
 //! part's optima with the columns `configuration`, `objective` and `<objective>.improvement`
 //! (in %, positive: better than the reference), which the `optima_compared` view draws.
+//!
+//! Without `for_each`, each configuration's Pareto front of the (two) objectives is a part,
+//! searched as a study of that configuration alone would search it; the results stack the
+//! fronts (and every evaluation, and each hypervolume history) with each row's
+//! `configuration`, and the `fronts_compared` view sets the fronts side by side, drawing a
+//! conclusion only between those that converged.
 
-use super::{parse_one, OptimisationStudy, ALL_EVALUATIONS, HYPERVOLUME, OPTIMA};
+use super::{parse_one, OptimisationStudy, Part, ALL_EVALUATIONS, HYPERVOLUME, OPTIMA};
 use crate::plan::Task;
 use crate::results::Series;
+use crate::results::PARETO_SET;
 use crate::spec::{join, p, unknown, Doc, Presets, SpecError};
 use crate::study::{quarter_car, Assembled, Planned, SearchSize, StudyKind};
 use polars::prelude::{Column, DataFrame, DataType};
@@ -72,13 +79,6 @@ pub(crate) fn parse(
         }
         (None, None) => return Err(doc.error(&[], false, "missing required key `configuration`")),
     };
-    if !f.contains_key("for_each") {
-        return Err(doc.error(
-            &cpath,
-            true,
-            "`configurations` are compared by their optima at each value of `for_each`: give `for_each` (a Pareto front per configuration is a study each)",
-        ));
-    }
     let labels: Vec<String> = configurations.iter().map(|c| c.label.clone()).collect();
     let objectives = match f.get("objectives") {
         Some(Value::Sequence(items)) if !items.is_empty() => items.len(),
@@ -86,9 +86,23 @@ pub(crate) fn parse(
         _ => 1,
     };
     let mut parts = Vec::with_capacity(objectives * configurations.len());
-    for objective in 0..objectives {
+    if f.contains_key("for_each") {
+        for objective in 0..objectives {
+            for c in &configurations {
+                parts.push(parse_one(doc, f, presets, c.clone(), Part::Objective(objective))?);
+            }
+        }
+    } else {
+        // Without `for_each`, the configurations are compared by their Pareto fronts.
         for c in &configurations {
-            parts.push(parse_one(doc, f, presets, c.clone(), Some(objective))?);
+            parts.push(parse_one(doc, f, presets, c.clone(), Part::Front)?);
+        }
+        if objectives != 2 || !matches!(parts[0].algorithm, super::Algorithm::Nsga2(_)) {
+            return Err(doc.error(
+                &cpath,
+                true,
+                "`configurations` are compared by their Pareto fronts of two objectives (NSGA-II), or by their optima at each value of `for_each`: give two `objectives`, or `for_each`",
+            ));
         }
     }
     // A variable no configuration has is a mistake, as in a study of one.
@@ -125,6 +139,11 @@ pub(crate) fn parse(
 }
 
 impl Comparison {
+    /// Whether the parts are Pareto fronts (no `for_each`), one per configuration.
+    pub fn fronts(&self) -> bool {
+        self.parts[0].for_each.is_none()
+    }
+
     /// The part of configuration `label` that minimises objective `metric`.
     fn part(&self, label: &str, metric: &str) -> Option<&OptimisationStudy> {
         self.parts.iter().find(|s| s.configuration.label == label && s.objectives[0].metric == metric)
@@ -143,14 +162,19 @@ impl Comparison {
         }
         for o in self.objectives() {
             out.push(o.metric.clone());
-            out.push(improvement_column(&o.metric));
+            if !self.fronts() {
+                out.push(improvement_column(&o.metric));
+            }
         }
         out
     }
 
     /// The objectives, each once, in spec order.
-    fn objectives(&self) -> impl Iterator<Item = &super::Objective> {
-        self.parts.iter().step_by(self.labels.len()).map(|s| &s.objectives[0])
+    fn objectives(&self) -> Vec<&super::Objective> {
+        match self.fronts() {
+            true => self.parts[0].objectives.iter().collect(),
+            false => self.parts.iter().step_by(self.labels.len()).map(|s| &s.objectives[0]).collect(),
+        }
     }
 
     /// Each optimum's improvement over the reference's at the same swept value, in % (positive:
@@ -205,6 +229,9 @@ impl StudyKind for Comparison {
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
         source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
+        if self.fronts() {
+            return self.assemble_fronts(name, frame, source);
+        }
         let assembled: Vec<Assembled> = self
             .parts
             .iter()
@@ -229,8 +256,8 @@ impl StudyKind for Comparison {
                 extra
                     .push((improvement_column(metric), self.improvement(part, &a.summary, &theirs.summary)?));
             }
-            optima.push((a.summary.clone(), metric.as_str(), extra));
-            evaluations.push((series_of(a, ALL_EVALUATIONS)?.frame, metric.as_str(), Vec::new()));
+            optima.push((a.summary.clone(), Some(metric.as_str()), extra));
+            evaluations.push((series_of(a, ALL_EVALUATIONS)?.frame, Some(metric.as_str()), Vec::new()));
             let own = series_of(a, OPTIMA)?;
             warnings.extend(own.warnings.iter().map(|w| format!("{label}, {metric}: {w}")));
         }
@@ -302,6 +329,65 @@ impl StudyKind for Comparison {
 }
 
 impl Comparison {
+    /// A comparison of fronts: every part's Pareto set stacked (the summary), every part's
+    /// evaluations and hypervolume history stacked, each row with its `configuration`. The
+    /// parts simulate no design for the report (a study of one does, for its own figures).
+    fn assemble_fronts(
+        &self,
+        name: &str,
+        frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
+        source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
+    ) -> Result<Assembled, String> {
+        let assembled: Vec<Assembled> = self
+            .parts
+            .iter()
+            .map(|part| {
+                part.assemble(name, &[], frame, source)
+                    .map_err(|e| format!("{}: {e}", part.configuration.label))
+            })
+            .collect::<Result<_, _>>()?;
+        let series_of = |a: &Assembled, label: &str| -> Result<Series, String> {
+            a.series.iter().find(|s| s.label == label).cloned().ok_or_else(|| format!("no `{label}` series"))
+        };
+        let (mut fronts, mut evaluations, mut histories) = (Vec::new(), Vec::new(), Vec::new());
+        let mut warnings = Vec::new();
+        for (part, a) in self.parts.iter().zip(&assembled) {
+            let label = &part.configuration.label;
+            let own = series_of(a, PARETO_SET)?;
+            warnings.extend(own.warnings.iter().map(|w| format!("{label}: {w}")));
+            fronts.push((own.frame, None, Vec::new()));
+            evaluations.push((series_of(a, ALL_EVALUATIONS)?.frame, None, Vec::new()));
+            let mut history = series_of(a, HYPERVOLUME)?.frame;
+            let labels = Column::new("configuration".into(), vec![label.clone(); history.height()]);
+            history.with_column(labels).map_err(|e| e.to_string())?;
+            histories.push((history, None, Vec::new()));
+        }
+        let lead = self.leading_columns();
+        let summary = stacked(name, &lead, &fronts)?;
+        let plain = |label: &str, frame: DataFrame, warnings: Vec<String>| Series {
+            label: label.to_string(),
+            configuration: label.to_string(),
+            parameters: BTreeMap::new(),
+            keys: Vec::new(),
+            warnings,
+            frame,
+            source: None,
+        };
+        let series = vec![
+            plain(PARETO_SET, summary.clone(), warnings),
+            plain(ALL_EVALUATIONS, stacked(name, &lead, &evaluations)?, Vec::new()),
+            plain(HYPERVOLUME, stacked(name, &["generation".to_string()], &histories)?, Vec::new()),
+        ];
+        Ok(Assembled {
+            inputs: self.inputs(&assembled),
+            series,
+            summary,
+            varied: Vec::new(),
+            views: vec![crate::report::views::fronts_compared::FrontsCompared.into()],
+            companions: Vec::new(),
+        })
+    }
+
     /// The resolved inputs: the first part's (the inputs every part shares) with the
     /// configurations, objectives, variables, evaluations and failures of all.
     fn inputs(&self, assembled: &[Assembled]) -> Json {
@@ -313,6 +399,7 @@ impl Comparison {
         let mut units = Map::new();
         let mut evaluations = Map::new();
         let mut failed = Map::new();
+        let mut convergence = Map::new();
         for (part, a) in self.parts.iter().zip(assembled) {
             let label = &part.configuration.label;
             let metric = &part.objectives[0].metric;
@@ -327,10 +414,17 @@ impl Comparison {
             if let Some(u) = a.inputs.get("units").and_then(Json::as_object) {
                 units.extend(u.clone());
             }
+            let fronts = self.fronts();
             let per = |m: &mut Map<String, Json>, v: Json| {
                 let entry = m.entry(label.clone()).or_insert_with(|| json!({}));
-                entry[metric.as_str()] = v;
+                match fronts {
+                    true => *entry = v,
+                    false => entry[metric.as_str()] = v,
+                }
             };
+            if let Some(c) = a.inputs.get("convergence") {
+                convergence.insert(label.clone(), c.clone());
+            }
             per(&mut evaluations, a.inputs["evaluations"].clone());
             if a.inputs["failed"].as_object().is_some_and(|f| !f.is_empty()) {
                 per(&mut failed, a.inputs["failed"].clone());
@@ -376,6 +470,7 @@ impl Comparison {
         map.insert(
             "objectives".into(),
             self.objectives()
+                .into_iter()
                 .map(|o| {
                     Json::from(format!("{} {}", if o.maximise { "maximise" } else { "minimise" }, o.metric))
                 })
@@ -386,6 +481,10 @@ impl Comparison {
             map.insert("units".into(), units.into());
         }
         map.insert("evaluations".into(), evaluations.into());
+        // Each front's own search, by configuration (`fronts_compared` reads each one's).
+        if map.remove("convergence").is_some() {
+            map.insert("convergence".into(), convergence.into());
+        }
         map.insert("failed".into(), failed.into());
         if let Some(reference) = &self.compare_to {
             map.insert("compare_to".into(), reference.clone().into());
@@ -394,14 +493,15 @@ impl Comparison {
     }
 }
 
-/// The rows of `tables` one after another, each table's with its objective and its extra
-/// columns: `study`, `configuration`, `objective`, the columns of `lead`, then every other
-/// number column in the order first met; null where a table has none.
+/// The rows of `tables` one after another, each table's with its objective (when the tables
+/// have one each) and its extra columns: `study`, `configuration`, `objective`, the columns
+/// of `lead`, then every other number column in the order first met; null where a table has
+/// none.
 #[allow(clippy::type_complexity)]
 fn stacked(
     name: &str,
     lead: &[String],
-    tables: &[(DataFrame, &str, Vec<(String, Vec<Option<f64>>)>)],
+    tables: &[(DataFrame, Option<&str>, Vec<(String, Vec<Option<f64>>)>)],
 ) -> Result<DataFrame, String> {
     let mut names: Vec<String> = lead.to_vec();
     for (frame, _, extra) in tables {
@@ -423,13 +523,17 @@ fn stacked(
         let labels = frame.column("configuration").map_err(|e| e.to_string())?;
         let labels = labels.str().map_err(|e| e.to_string())?;
         configuration.extend(labels.iter().map(|l| l.unwrap_or("").to_string()));
-        objective.extend(std::iter::repeat_n(metric.to_string(), frame.height()));
+        if let Some(metric) = metric {
+            objective.extend(std::iter::repeat_n(metric.to_string(), frame.height()));
+        }
     }
     let mut columns = vec![
         Column::new("study".into(), vec![name.to_string(); height]),
         Column::new("configuration".into(), configuration),
-        Column::new(OBJECTIVE.into(), objective),
     ];
+    if tables.iter().all(|(_, metric, _)| metric.is_some()) {
+        columns.push(Column::new(OBJECTIVE.into(), objective));
+    }
     for n in &names {
         let mut values: Vec<Option<f64>> = Vec::with_capacity(height);
         for (frame, _, extra) in tables {
