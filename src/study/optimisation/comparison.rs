@@ -240,9 +240,6 @@ impl StudyKind for Comparison {
                     .map_err(|e| format!("{}, {}: {e}", part.configuration.label, part.objectives[0].metric))
             })
             .collect::<Result<_, _>>()?;
-        let series_of = |a: &Assembled, label: &str| -> Result<Series, String> {
-            a.series.iter().find(|s| s.label == label).cloned().ok_or_else(|| format!("no `{label}` series"))
-        };
         let mut optima = Vec::new();
         let mut evaluations = Vec::new();
         let mut warnings = Vec::new();
@@ -262,15 +259,6 @@ impl StudyKind for Comparison {
             warnings.extend(own.warnings.iter().map(|w| format!("{label}, {metric}: {w}")));
         }
         let summary = stacked(name, &self.leading_columns(), &optima)?;
-        let plain = |label: &str, frame: DataFrame, warnings: Vec<String>| Series {
-            label: label.to_string(),
-            configuration: label.to_string(),
-            parameters: BTreeMap::new(),
-            keys: Vec::new(),
-            warnings,
-            frame,
-            source: None,
-        };
         let series = vec![
             plain(OPTIMA, summary.clone(), warnings),
             plain(ALL_EVALUATIONS, stacked(name, &self.leading_columns(), &evaluations)?, Vec::new()),
@@ -346,9 +334,6 @@ impl Comparison {
                     .map_err(|e| format!("{}: {e}", part.configuration.label))
             })
             .collect::<Result<_, _>>()?;
-        let series_of = |a: &Assembled, label: &str| -> Result<Series, String> {
-            a.series.iter().find(|s| s.label == label).cloned().ok_or_else(|| format!("no `{label}` series"))
-        };
         let (mut fronts, mut evaluations, mut histories) = (Vec::new(), Vec::new(), Vec::new());
         let mut warnings = Vec::new();
         for (part, a) in self.parts.iter().zip(&assembled) {
@@ -364,15 +349,6 @@ impl Comparison {
         }
         let lead = self.leading_columns();
         let summary = stacked(name, &lead, &fronts)?;
-        let plain = |label: &str, frame: DataFrame, warnings: Vec<String>| Series {
-            label: label.to_string(),
-            configuration: label.to_string(),
-            parameters: BTreeMap::new(),
-            keys: Vec::new(),
-            warnings,
-            frame,
-            source: None,
-        };
         let series = vec![
             plain(PARETO_SET, summary.clone(), warnings),
             plain(ALL_EVALUATIONS, stacked(name, &lead, &evaluations)?, Vec::new()),
@@ -490,6 +466,24 @@ impl Comparison {
             map.insert("compare_to".into(), reference.clone().into());
         }
         inputs
+    }
+}
+
+/// A part's series of `label`.
+fn series_of(a: &Assembled, label: &str) -> Result<Series, String> {
+    a.series.iter().find(|s| s.label == label).cloned().ok_or_else(|| format!("no `{label}` series"))
+}
+
+/// A table of the comparison as a series of its own.
+fn plain(label: &str, frame: DataFrame, warnings: Vec<String>) -> Series {
+    Series {
+        label: label.to_string(),
+        configuration: label.to_string(),
+        parameters: BTreeMap::new(),
+        keys: Vec::new(),
+        warnings,
+        frame,
+        source: None,
     }
 }
 
