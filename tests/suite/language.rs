@@ -348,6 +348,7 @@ fn plan_says_a_random_roads_derived_length_and_why_it_moved() {
 const PRESETS: &str = "name: vehicles
 study: quarter-car
 vehicle: { tire_stiffness: 200000 }
+road: { speed: 20, iso8608: { class: C, seed: 1 } }
 duration: 1
 sample_rate: 100
 time_series: all
@@ -429,7 +430,7 @@ fn a_vehicle_preset_varies_by_its_name() {
     let (code, _, err) = p.cli(&["plan"]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("vehicles.yaml:11:")
+        err.contains("vehicles.yaml:12:")
             && err.contains("vary.vehicle.preset.1")
             && err.contains("unknown vehicle preset `hevy`; did you mean `heavy`?"),
         "{err}"

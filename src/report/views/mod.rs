@@ -145,7 +145,7 @@ impl<'a> Context<'a> {
 
 /// A varied input's column as numbers; a named input's (`vehicle.preset`, a text column) as
 /// each name's place among the study's `inputs.vary` names, the values its labels are keyed by.
-fn varied_numbers(o: &StudyOutput, path: &str) -> Result<Vec<Option<f64>>, ReportError> {
+pub(crate) fn varied_numbers(o: &StudyOutput, path: &str) -> Result<Vec<Option<f64>>, ReportError> {
     let Some(names) = crate::report::data::varied_names(o, path) else { return summary_numbers(o, path) };
     let cells = crate::report::data::summary_strings(o, path)?;
     Ok(cells.iter().map(|c| names.iter().position(|n| n == c).map(|i| i as f64)).collect())

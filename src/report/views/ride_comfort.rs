@@ -25,7 +25,7 @@ pub(crate) fn ride_table(o: &StudyOutput) -> Result<Vec<crate::report::data::Tab
     }
     let configs = summary_strings(o, "configuration")?;
     let inputs: Vec<(&String, Vec<Option<f64>>)> =
-        o.varied.iter().map(|p| Ok((p, summary_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
+        o.varied.iter().map(|p| Ok((p, super::varied_numbers(o, p)?))).collect::<Result<_, ReportError>>()?;
     let quantities: Vec<crate::quantity::Quantity> =
         crate::quantity::RIDE_METRICS.iter().filter_map(|n| crate::quantity::metric(n)).collect();
     let values: Vec<Vec<Option<f64>>> =
