@@ -387,6 +387,17 @@ fn a_vehicle_preset_varies_by_its_name() {
     let (code, out, err) = p.cli(&["run", arg(&p.path("experiments/vehicles.yaml"))]);
     assert_eq!(code, 0, "{out}{err}");
     assert!(out.contains("computed 0, reused 8"), "{out}");
+    // A varied parameter overrides its preset's value wherever it is written in `vary`.
+    let swapped = PRESETS.replace("name: vehicles", "name: swapped").replace(
+        "  vehicle.preset: [table3, heavy]\n  vehicle.suspension_damping: [1000, 2000]\n",
+        "  vehicle.suspension_damping: [1000, 2000]\n  vehicle.preset: [table3, heavy]\n",
+    );
+    assert_ne!(swapped, PRESETS.replace("name: vehicles", "name: swapped"));
+    p.write("swapped.yaml", &swapped);
+    let (code, out, err) = p.cli(&["run", arg(&p.path("experiments/swapped.yaml"))]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("computed 0, reused 8"), "{out}");
+    fs::remove_file(p.path("experiments/swapped.yaml")).unwrap();
     // The results name each row's preset; the numbers are the written-out studies'.
     let (code, csv, err) = p.cli(&["results", "vehicles"]);
     assert_eq!(code, 0, "{err}");
