@@ -1256,7 +1256,8 @@ fn rig(
     let mut random = crate::optimise::Random::new(seed);
     let mut out = String::new();
     for &f in &frequencies {
-        let record = rig::record(&terms, &rig::Test { frequency: f, ..test }, &mut random);
+        let record = rig::record(&terms, &rig::Test { frequency: f, ..test }, &mut random)
+            .map_err(|e| UsageError(format!("--device: {e}")))?;
         let about = format!(
             "virtual rig (inerterlab rig): device {device}\nx = {} sin(2 pi {f} t) m, {} Hz, force noise {} N (seed {seed})",
             test.amplitude, test.sample_rate, test.noise

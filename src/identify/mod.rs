@@ -8,15 +8,18 @@
 //! standard errors, intervals, correlations and identifiability ([`fit`]), and reads each
 //! record's apparent inertance and damping from its fundamental ([`apparent`]).
 //!
-//! The devices fitted here have no internal state: F = b a + c v + k x + Fc s(v), any subset
-//! of the four terms (an inerter with parasitic damping, stiffness and Coulomb friction).
-//! Devices with internal states (a series spring, the variable inerter's flywheel) are
-//! simulated under the measured displacement and fitted by a non-linear least-squares
-//! solver: that part is ahead (the study kind and its report too).
+//! A device whose force is linear in its parameters, F = b a + c v + k x + Fc s(v) (any subset
+//! of the four terms), is fitted at once ([`fit`]). Devices with internal states or a force not
+//! linear in their parameters are simulated under the measured motion and fitted by
+//! Levenberg-Marquardt ([`nonlinear`]): an inerter with a series parasitic spring ([`series`]),
+//! and a parallel of the paper's variable inerter, Dahl and Bouc-Wen friction with the linear
+//! terms ([`device`]). [`task`] makes a fit a cached computation, [`rig`] makes records.
 
 pub mod apparent;
 pub mod derivatives;
+pub mod device;
 pub mod fit;
+pub mod nonlinear;
 pub mod records;
 pub mod rig;
 pub mod series;

@@ -2,14 +2,21 @@
 //! testing the fit.
 //!
 //! The drive is x = A sin(2π f t) at each frequency, its velocity and acceleration in closed
-//! form; the force is the device's (its terms of [`Term`]), plus seeded Gaussian noise of the
-//! given standard deviation (the load cell's). The device is written in the strut language's
-//! form: one element, or `parallel:` of elements, each `inerter`, `damper`, `spring` or
-//! `coulomb` (a force [N], or `{ force: Fc, smoothing: v [m/s] }`). A `series:` has internal
-//! states: a rig for it must simulate the device under the drive, which is ahead.
+//! form; the force is the device's ([`Device::force`]: the linear terms, the variable inerter,
+//! Dahl and Bouc-Wen friction, their states in the periodic steady state of the test), plus
+//! seeded Gaussian noise of the given standard deviation (the load cell's). The device is
+//! written in the strut language's form: one element, or `parallel:` of elements, each
+//! `inerter`, `damper`, `spring`, `coulomb` (a force [N], or `{ force: Fc, smoothing: v [m/s] }`),
+//! `variable_inerter` (`{ flywheel: table2 }`, or a flywheel map from `preset: table2` or
+//! `table4` with any of its values, and `model: quasi-static` or `momentum`), `dahl`
+//! (`{ stiffness: σ, force: Fc }`) or `bouc_wen` (`{ stiffness, a, beta, gamma, n }`, a and n
+//! 1 unless given). A `series:` has internal states the rig does not simulate yet.
 
+use super::device::{Device, Motion, Part, Slot};
 use super::fit::Term;
 use super::records::Record;
+use crate::model::flywheel::FlywheelDesign;
+use crate::model::variable_inerter::{VariableInerter, VariableModel};
 use serde_yaml::Value;
 use std::f64::consts::PI;
 
@@ -17,8 +24,8 @@ use std::f64::consts::PI;
 /// the slowest drive velocity of a 1 Hz, 1 mm test.
 pub const DEFAULT_SMOOTHING: f64 = 1e-4;
 
-/// The device's terms and their values, parsed from `text` (YAML); errors name the element.
-pub fn parse_device(text: &str) -> Result<Vec<(Term, f64)>, String> {
+/// The device, every value held, parsed from `text` (YAML); errors name the element.
+pub fn parse_device(text: &str) -> Result<Device, String> {
     let value: Value = serde_yaml::from_str(text).map_err(|e| format!("not YAML: {e}"))?;
     let elements = match &value {
         Value::Mapping(m) if m.len() == 1 && m.contains_key("parallel") => match &m["parallel"] {
@@ -26,23 +33,36 @@ pub fn parse_device(text: &str) -> Result<Vec<(Term, f64)>, String> {
             _ => return Err("parallel: expected a non-empty list of elements".into()),
         },
         Value::Mapping(m) if m.len() == 1 && m.contains_key("series") => {
-            return Err("series: a device with internal states; the rig drives devices without them so far (a parallel of inerter, damper, spring and coulomb)".into())
+            return Err("series: a device with internal states the rig does not simulate yet (it drives a parallel of inerter, damper, spring, coulomb, variable_inerter, dahl and bouc_wen)".into())
         }
         other => vec![other.clone()],
     };
-    elements.iter().enumerate().map(|(i, e)| element(e).map_err(|m| format!("parallel.{i}: {m}"))).collect()
+    let parts = elements
+        .iter()
+        .enumerate()
+        .map(|(i, e)| element(e).map_err(|m| format!("parallel.{i}: {m}")))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Device { parts, free: Vec::new() })
 }
 
-fn element(value: &Value) -> Result<(Term, f64), String> {
+fn number(v: &Value, what: &str) -> Result<f64, String> {
+    v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| format!("{what}: expected a finite number"))
+}
+
+fn element(value: &Value) -> Result<Part, String> {
     let Value::Mapping(m) = value else {
         return Err("expected an element such as `{ inerter: 300 }`".into());
     };
     let [(key, v)] = m.iter().collect::<Vec<_>>()[..] else {
-        return Err("an element is a map of one key (inerter, damper, spring or coulomb)".into());
+        return Err("an element is a map of one key (inerter, damper, spring, coulomb, variable_inerter, dahl or bouc_wen)".into());
     };
     let name = key.as_str().unwrap_or("");
-    let number = |v: &Value, what: &str| {
-        v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| format!("{what}: expected a finite number"))
+    let field = |key: &str, default: Option<f64>| -> Result<Slot, String> {
+        match (v.get(key), default) {
+            (Some(x), _) => number(x, &format!("{name}.{key}")).map(Slot::Held),
+            (None, Some(d)) => Ok(Slot::Held(d)),
+            (None, None) => Err(format!("{name}: no `{key}`")),
+        }
     };
     let (term, x) = match name {
         "inerter" => (Term::Inertance, number(v, "inerter")?),
@@ -60,17 +80,77 @@ fn element(value: &Value) -> Result<(Term, f64), String> {
             }
             v => (Term::Coulomb { smoothing: DEFAULT_SMOOTHING }, number(v, "coulomb")?),
         },
-        "series" => {
-            return Err(
-                "series: a device with internal states; the rig drives devices without them so far".into()
-            )
+        "dahl" => return Ok(Part::Dahl { stiffness: field("stiffness", None)?, force: field("force", None)? }),
+        "bouc_wen" => {
+            return Ok(Part::BoucWen {
+                stiffness: field("stiffness", None)?,
+                a: field("a", Some(1.0))?,
+                beta: field("beta", None)?,
+                gamma: field("gamma", None)?,
+                n: field("n", Some(1.0))?,
+            })
         }
-        other => return Err(format!("unknown element `{other}`; known: inerter, damper, spring, coulomb")),
+        "variable_inerter" => return variable_inerter(v),
+        "series" => {
+            return Err("series: a device with internal states the rig does not simulate yet".into())
+        }
+        other => {
+            return Err(format!(
+                "unknown element `{other}`; known: inerter, damper, spring, coulomb, variable_inerter, dahl, bouc_wen"
+            ))
+        }
     };
     if x < 0.0 && term != Term::Stiffness {
         return Err(format!("{name}: must be >= 0, got {x}"));
     }
-    Ok((term, x))
+    Ok(Part::Term { term, value: Slot::Held(x) })
+}
+
+/// The flywheel presets the rig knows: the paper's Tables 2 and 4.
+fn preset(name: &str) -> Result<FlywheelDesign, String> {
+    match name {
+        "table2" => Ok(FlywheelDesign::TABLE2),
+        "table4" => Ok(FlywheelDesign::TABLE4),
+        other => Err(format!("unknown flywheel preset `{other}`; known: table2, table4")),
+    }
+}
+
+fn variable_inerter(v: &Value) -> Result<Part, String> {
+    let flywheel = v.get("flywheel").ok_or("variable_inerter: no `flywheel`")?;
+    let design = match flywheel {
+        Value::String(name) => preset(name)?,
+        Value::Mapping(m) => {
+            let base = m.get("preset").and_then(Value::as_str).map(preset).transpose()?;
+            let mut design = base.unwrap_or(FlywheelDesign::TABLE2);
+            for name in FlywheelDesign::PARAMETERS {
+                match m.get(name) {
+                    Some(x) => design
+                        .set(name, number(x, &format!("variable_inerter.flywheel.{name}"))?)
+                        .map_err(|e| format!("variable_inerter.flywheel.{name}: {e}"))?,
+                    None if base.is_none() => {
+                        return Err(format!("variable_inerter.flywheel: no `{name}` (give it, or a `preset`)"))
+                    }
+                    None => {}
+                }
+            }
+            design
+        }
+        _ => return Err("variable_inerter.flywheel: a preset name or a flywheel map".into()),
+    };
+    let mut inerter = VariableInerter::paper(design);
+    if let Some(model) = v.get("model") {
+        let name = model.as_str().unwrap_or("");
+        inerter.model = match VariableModel::from_name(name) {
+            Some(VariableModel::SliderDynamics) | None => {
+                return Err(format!(
+                    "variable_inerter.model: `quasi-static` or `momentum` (slider dynamics is not simulated under a drive yet), got `{name}`"
+                ))
+            }
+            Some(m) => m,
+        };
+    }
+    inerter.check().map_err(|e| format!("variable_inerter: {e}"))?;
+    Ok(Part::VariableInerter { inerter, free: Vec::new() })
 }
 
 /// A test's drive and recording.
@@ -89,22 +169,25 @@ pub struct Test {
 }
 
 /// The record of `device` under `test`, its noise drawn from `random`.
-pub fn record(device: &[(Term, f64)], test: &Test, random: &mut crate::optimise::Random) -> Record {
+pub fn record(device: &Device, test: &Test, random: &mut crate::optimise::Random) -> Result<Record, String> {
     let w = 2.0 * PI * test.frequency;
     let n = (test.duration * test.sample_rate).round() as usize + 1;
     let time: Vec<f64> = (0..n).map(|i| i as f64 / test.sample_rate).collect();
     let displacement: Vec<f64> = time.iter().map(|t| test.amplitude * (w * t).sin()).collect();
     let velocity: Vec<f64> = time.iter().map(|t| test.amplitude * w * (w * t).cos()).collect();
-    let force = (0..n)
-        .map(|i| {
-            let (x, v, a) = (displacement[i], velocity[i], -w * w * displacement[i]);
-            let f: f64 = device.iter().map(|(term, value)| value * term.regressor(x, v, a)).sum();
+    let acceleration: Vec<f64> = displacement.iter().map(|x| -w * w * x).collect();
+    let period = (test.sample_rate / test.frequency).round() as usize;
+    let motion = Motion { x: &displacement, v: &velocity, a: &acceleration, period };
+    let clean = device.force(&[], &motion)?;
+    let force = clean
+        .iter()
+        .map(|&f| {
             // Box-Muller: a standard normal from two uniforms.
             let (u1, u2) = (random.uniform().max(f64::MIN_POSITIVE), random.uniform());
             f + test.noise * (-2.0 * u1.ln()).sqrt() * (2.0 * PI * u2).cos()
         })
         .collect();
-    Record { time, displacement, force, velocity: None, acceleration: None }
+    Ok(Record { time, displacement, force, velocity: None, acceleration: None })
 }
 
 /// A record as CSV: `#` lines saying what made it, the header, a line a sample.

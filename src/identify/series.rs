@@ -9,18 +9,13 @@
 //! Undamped, a free oscillation at √(k/b) never dies out, so a record cannot be assumed to start
 //! at rest or in steady state: each record's initial y and ẏ are parameters too.
 //!
-//! The optimiser is MINPACK's Levenberg-Marquardt (Moré 1978) as the `levenberg-marquardt`
-//! crate ports it; the Jacobian by central differences. Started from the closed form of the
-//! apparent inertances (1/b_app = 1/b − ω²/k for this device, a line in ω² through the records'
-//! fundamentals), each record weighted by its residual variance after a first unweighted fit
-//! (as `fit` does), the covariance (Jᵀ W J)⁻¹ σ² at the optimum by the same solve as the linear
-//! fit's, so its identifiability and intervals are read alike.
+//! Fitted by [`least_squares`](super::nonlinear::least_squares) (Levenberg-Marquardt), started
+//! from the closed form of the apparent inertances (1/b_app = 1/b − ω²/k for this device, a line
+//! in ω² through the records' fundamentals).
 
 use super::apparent::{fundamental, inertance_and_damping};
-use super::fit::{solve, student_t_975, MAX_VIF};
+pub use super::nonlinear::{least_squares, NonlinearEstimate, NonlinearFit as SeriesFit, NonlinearError as SeriesError};
 use super::records::Record;
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
-use nalgebra::{storage::Owned, DMatrix, DVector, Dyn};
 
 /// The force of the series spring-inerter under `record`'s displacement, from the node's state
 /// (y0, u0) at the first sample.
@@ -54,99 +49,6 @@ pub fn simulate(record: &Record, k: f64, b: f64, y0: f64, u0: f64) -> Vec<f64> {
         force.push(k * (x[i + 1] - y));
     }
     force
-}
-
-/// A fitted parameter of the series device: its estimate and, where identifiable, its
-/// standard error and 95 % interval.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NonlinearEstimate {
-    pub name: String,
-    pub estimate: f64,
-    pub inflation: f64,
-    pub std_error: Option<f64>,
-    pub ci95: Option<(f64, f64)>,
-}
-
-/// The fit: k [N/m], b [kg], then each record's initial y [m] and ẏ [m/s]; how the optimiser
-/// stopped, how many residual evaluations it made, each record's residual RMS [N].
-#[derive(Debug, Clone, PartialEq)]
-pub struct SeriesFit {
-    pub estimates: Vec<NonlinearEstimate>,
-    /// Correlation of the estimates, in their order.
-    pub correlation: DMatrix<f64>,
-    pub termination: String,
-    pub converged: bool,
-    pub evaluations: usize,
-    pub residual_rms: Vec<f64>,
-}
-
-/// Why a series fit gave nothing.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SeriesError {
-    #[error("the starting values from the apparent inertances are not usable: {0}")]
-    Start(String),
-    #[error("the optimiser stopped without converging: {0}")]
-    NotConverged(String),
-}
-
-/// The least-squares problem: residuals (measured − simulated force) × √weight, record by record.
-struct Problem<'a> {
-    records: &'a [Record],
-    weights: Vec<f64>,
-    theta: DVector<f64>,
-    /// Each parameter's scale, for the difference steps.
-    scale: Vec<f64>,
-}
-
-impl Problem<'_> {
-    fn residuals_at(&self, theta: &DVector<f64>) -> DVector<f64> {
-        let mut out = Vec::new();
-        for (r, record) in self.records.iter().enumerate() {
-            let f = simulate(record, theta[0], theta[1], theta[2 + 2 * r], theta[3 + 2 * r]);
-            let w = self.weights[r].sqrt();
-            out.extend(record.force.iter().zip(&f).map(|(m, s)| w * (m - s)));
-        }
-        DVector::from_vec(out)
-    }
-
-    fn jacobian_at(&self, theta: &DVector<f64>) -> DMatrix<f64> {
-        let m = self.records.iter().map(|r| r.time.len()).sum();
-        let mut j = DMatrix::zeros(m, theta.len());
-        for c in 0..theta.len() {
-            let step = 1e-6 * theta[c].abs().max(self.scale[c]);
-            let (mut up, mut down) = (theta.clone(), theta.clone());
-            up[c] += step;
-            down[c] -= step;
-            // d(residual)/dθ = −d(simulated)/dθ.
-            let d = (self.residuals_at(&up) - self.residuals_at(&down)) / (2.0 * step);
-            j.set_column(c, &d);
-        }
-        j
-    }
-}
-
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-
-    fn set_params(&mut self, x: &DVector<f64>) {
-        self.theta.copy_from(x);
-    }
-
-    fn params(&self) -> DVector<f64> {
-        self.theta.clone()
-    }
-
-    fn residuals(&self) -> Option<DVector<f64>> {
-        let r = self.residuals_at(&self.theta);
-        r.iter().all(|v| v.is_finite()).then_some(r)
-    }
-
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let j = self.jacobian_at(&self.theta);
-        j.iter().all(|v| v.is_finite()).then_some(j)
-    }
 }
 
 /// The start: k and b from the records' apparent inertances at their drive frequencies
@@ -198,94 +100,20 @@ pub fn fit_series(records: &[Record], frequencies: &[f64]) -> Result<SeriesFit, 
         scale.push(amplitude);
         scale.push(amplitude * 2.0 * std::f64::consts::PI * f);
     }
-    let lm = LevenbergMarquardt::new();
-    let mut problem =
-        Problem { records, weights: vec![1.0; records.len()], theta: DVector::from_vec(theta0), scale };
-    let mut evaluations = 0;
-    let mut last = None;
-    // Unweighted, then each record weighted by the inverse of its residual variance.
-    for pass in 0..2 {
-        let (solved, report) = lm.minimize(problem);
-        problem = solved;
-        evaluations += report.number_of_evaluations;
-        if pass == 0 {
-            let residuals = problem.residuals_at(&problem.theta);
-            let mut at = 0;
-            for (r, record) in records.iter().enumerate() {
-                let n = record.time.len();
-                let variance = residuals.rows(at, n).iter().map(|e| e * e).sum::<f64>() / n as f64;
-                problem.weights[r] = if variance > 0.0 { 1.0 / variance } else { 1.0 };
-                at += n;
-            }
-        }
-        last = Some(report.termination);
-    }
-    let termination = last.expect("two passes");
-    let converged = matches!(
-        termination,
-        TerminationReason::Converged { .. }
-            | TerminationReason::Orthogonal
-            | TerminationReason::ResidualsZero
-    );
-    if !converged {
-        return Err(SeriesError::NotConverged(format!("{termination:?}")));
-    }
-    // The covariance at the optimum: the linearised problem's, as the linear fit reads it.
-    let theta = problem.theta.clone();
-    let j = problem.jacobian_at(&theta);
-    let e = problem.residuals_at(&theta);
-    let p = theta.len();
-    let mut record_of = Vec::with_capacity(e.len());
-    for (r, record) in records.iter().enumerate() {
-        record_of.extend(std::iter::repeat_n(r, record.time.len()));
-    }
-    // Rows already weighted (residuals and Jacobian scaled by √w): weight 1 in the solve.
-    let rows: Vec<(usize, Vec<f64>, f64)> =
-        (0..e.len()).map(|i| (record_of[i], j.row(i).iter().map(|v| -v).collect(), e[i])).collect();
-    let linear = solve(&rows, &vec![1.0; records.len()], p);
-    let dof = (e.len() - p) as f64;
-    let sigma2 = e.norm_squared() / dof;
-    let t = student_t_975(dof);
     let mut names = vec!["k".to_string(), "b".to_string()];
     for r in 0..records.len() {
         names.push(format!("y0.{}", r + 1));
         names.push(format!("v0.{}", r + 1));
     }
-    let estimates = names
-        .into_iter()
-        .enumerate()
-        .map(|(c, name)| {
-            let inflation = linear.inflation[c];
-            let std_error = (inflation.is_finite() && inflation <= MAX_VIF)
-                .then(|| (linear.covariance[(c, c)] * sigma2).sqrt());
-            NonlinearEstimate {
-                name,
-                estimate: theta[c],
-                inflation,
-                std_error,
-                ci95: std_error.map(|s| (theta[c] - t * s, theta[c] + t * s)),
-            }
-        })
-        .collect();
-    let mut at = 0;
-    let residual_rms = records
-        .iter()
-        .enumerate()
-        .map(|(r, record)| {
-            let n = record.time.len();
-            let rss = e.rows(at, n).iter().map(|v| v * v).sum::<f64>() / problem.weights[r];
-            at += n;
-            (rss / n as f64).sqrt()
-        })
-        .collect();
-    let c = &linear.covariance;
-    let correlation = DMatrix::from_fn(p, p, |i, j| c[(i, j)] / (c[(i, i)] * c[(j, j)]).sqrt());
-    Ok(SeriesFit {
-        estimates,
-        correlation,
-        termination: format!("{termination:?}"),
-        converged,
-        evaluations,
-        residual_rms,
-    })
+    let measured: Vec<&[f64]> = records.iter().map(|r| r.force.as_slice()).collect();
+    let simulated = |theta: &[f64]| -> Option<Vec<Vec<f64>>> {
+        Some(
+            records
+                .iter()
+                .enumerate()
+                .map(|(r, record)| simulate(record, theta[0], theta[1], theta[2 + 2 * r], theta[3 + 2 * r]))
+                .collect(),
+        )
+    };
+    least_squares(&measured, &simulated, theta0, scale, names)
 }

@@ -16,8 +16,15 @@
 use super::apparent;
 use super::derivatives::{half_width, velocity_and_acceleration};
 use super::fit::{fit, Fit, FitError, Parameter};
+use super::device::{fit_device, Device, Fitted as DeviceRecord, Motion};
 use super::records::Record;
 use std::sync::Arc;
+
+/// A record's motion: its displacement, its velocity and acceleration as `p` has them.
+fn motion<'a>(r: &'a KeyedRecord, p: &'a Prepared) -> Motion<'a> {
+    let period = (1.0 / (r.record.interval() * r.frequency)).round() as usize;
+    Motion { x: &r.record.displacement, v: &p.velocity, a: &p.acceleration, period }
+}
 
 /// One record of a fit: its samples and the blake3 of its file's bytes (what keys it).
 #[derive(Debug, Clone, PartialEq)]
@@ -46,6 +53,9 @@ pub struct Identification {
     /// The parameters are a spring and an inerter in series ([`super::series`]), not in
     /// parallel: fitted by non-linear least squares, each record's initial node state too.
     pub series: bool,
+    /// A device with non-linear or hysteretic elements ([`super::device`]), fitted by
+    /// non-linear least squares; `parameters` is then empty.
+    pub device: Option<super::device::Device>,
 }
 
 /// The key sees the records by their digests and the device by its terms: `records.<i>` the
@@ -87,7 +97,10 @@ impl serde::Serialize for Identification {
                 (format!("p{i}"), m)
             })
             .collect();
-        let mut map = s.serialize_map(Some(3))?;
+        let mut map = s.serialize_map(None)?;
+        if let Some(device) = &self.device {
+            map.serialize_entry("device", device)?;
+        }
         map.serialize_entry("form", if self.series { "series" } else { "parallel" })?;
         map.serialize_entry("parameters", &parameters)?;
         map.serialize_entry("records", &records)?;
@@ -124,8 +137,47 @@ pub enum Statistic {
     FittedInertance,
     FittedDamping,
     /// How many residual evaluations an iterative fit made (row 0; 0 for the linear fit,
-    /// solved at once). An iterative fit that did not converge is an error, not a result.
+    /// solved at once).
     Evaluations,
+    /// 0 when the model was fitted; else why not (row 0, a [`Failure`] code): a failed
+    /// candidate is reported as such beside the others, not the run's error. Its other rows
+    /// are then 0.
+    Failure,
+    /// For a model with a variable inerter, per record: the apparent inertance and damping the
+    /// paper's model (Eqs 2-8) of the flywheel as the spec gives it predicts at the record's
+    /// amplitude and frequency, its describing function (`model::describing::device_describing`).
+    PaperInertance,
+    PaperDamping,
+}
+
+/// Why a candidate model was not fitted (the code of its [`Statistic::Failure`] row).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Failure {
+    /// Its start could not be formed (a series spring and inerter whose line 1/b_app against
+    /// ω² gives no positive b and k; a device not finite at its starting values).
+    Start = 1,
+    /// The optimiser stopped without converging.
+    NotConverged = 2,
+    /// The linear fit is not defined (too few samples, a record it reproduces exactly, a fit
+    /// not finite).
+    Undefined = 3,
+}
+
+impl Failure {
+    pub const ALL: [Failure; 3] = [Failure::Start, Failure::NotConverged, Failure::Undefined];
+
+    pub fn from_code(code: f64) -> Option<Failure> {
+        Self::ALL.into_iter().find(|f| *f as u8 as f64 == code)
+    }
+
+    /// What the report says of it.
+    pub fn reason(self) -> &'static str {
+        match self {
+            Failure::Start => "its starting values could not be formed from the records (for a series spring and inerter: the line 1/b_app = 1/b − ω²/k through the records' fundamentals gives no positive b and k, so the records do not look like one; for another device: its force is not finite at the starting values, give `initial` values)",
+            Failure::NotConverged => "the optimiser (Levenberg-Marquardt) stopped without converging",
+            Failure::Undefined => "the fit is not defined on these records (too few samples, a record reproduced exactly, or a fit that is not finite)",
+        }
+    }
 }
 
 impl Statistic {
@@ -156,7 +208,7 @@ impl Statistic {
             .iter()
             .chain(&[Statistic::Correlation])
             .chain(&Self::PER_RECORD)
-            .chain(&[Statistic::Evaluations]);
+            .chain(&[Statistic::Evaluations, Statistic::Failure, Statistic::PaperInertance, Statistic::PaperDamping]);
         all.into_iter().position(|&s| s == self).map_or(-1.0, |i| i as f64)
     }
 }
@@ -222,11 +274,19 @@ impl Identification {
         fit(&records, &parameters)
     }
 
-    fn outcome(&self) -> Result<Outcome, String> {
-        if self.series {
-            return self.series_outcome();
+    fn outcome(&self) -> Result<Outcome, (Failure, String)> {
+        use super::nonlinear::NonlinearError;
+        let nonlinear = |e: NonlinearError| match e {
+            NonlinearError::Start(m) => (Failure::Start, m),
+            NonlinearError::NotConverged(m) => (Failure::NotConverged, m),
+        };
+        if let Some(device) = &self.device {
+            return self.device_outcome(device).map_err(nonlinear);
         }
-        let fit = self.fit().map_err(|e| e.to_string())?;
+        if self.series {
+            return self.series_outcome().map_err(nonlinear);
+        }
+        let fit = self.fit().map_err(|e| (Failure::Undefined, e.to_string()))?;
         let fitted = self.fitted(&fit);
         let estimates = fit
             .estimates
@@ -241,12 +301,56 @@ impl Identification {
         Ok(Outcome { evaluations: 0, estimates, correlation: fit.correlation, records: fit.records, fitted })
     }
 
+    /// Each record's motion as a device sees it, with its samples fitted.
+    fn motions(&self) -> Vec<Prepared> {
+        self.records.iter().map(|r| prepare(&r.record)).collect()
+    }
+
+    /// A device with non-linear or hysteretic elements ([`super::device`]).
+    fn device_outcome(&self, device: &Device) -> Result<Outcome, super::nonlinear::NonlinearError> {
+        let prepared = self.motions();
+        let fitted: Vec<DeviceRecord<'_>> = self
+            .records
+            .iter()
+            .zip(&prepared)
+            .map(|(r, p)| DeviceRecord {
+                motion: motion(r, p),
+                force: &r.record.force,
+                from: p.from,
+                to: p.to,
+            })
+            .collect();
+        let fit = fit_device(device, &fitted)?;
+        let theta: Vec<f64> = fit.estimates.iter().map(|e| e.estimate).collect();
+        let p = theta.len() as f64;
+        let mut record_fits = Vec::new();
+        let mut forces = Vec::new();
+        for (r, record) in fitted.iter().enumerate() {
+            let force = device.force(&theta, &record.motion).map_err(super::nonlinear::NonlinearError::NotConverged)?;
+            let rss: f64 = (record.from..record.to).map(|i| (record.force[i] - force[i]).powi(2)).sum();
+            record_fits.push(super::fit::RecordFit::of(rss, record.to - record.from, &self.records[r].record.force, p));
+            forces.push(force);
+        }
+        let estimates = fit
+            .estimates
+            .iter()
+            .map(|e| Fitted { estimate: e.estimate, inflation: e.inflation, std_error: e.std_error, ci95: e.ci95 })
+            .collect();
+        Ok(Outcome {
+            evaluations: fit.evaluations,
+            estimates,
+            correlation: fit.correlation,
+            records: record_fits,
+            fitted: prepared.into_iter().zip(forces).collect(),
+        })
+    }
+
     /// The series spring-inerter: k and b in the spec's order, then each record's initial
     /// node displacement and velocity.
-    fn series_outcome(&self) -> Result<Outcome, String> {
+    fn series_outcome(&self) -> Result<Outcome, super::nonlinear::NonlinearError> {
         let records: Vec<Record> = self.records.iter().map(|r| r.record.clone()).collect();
         let frequencies: Vec<f64> = self.records.iter().map(|r| r.frequency).collect();
-        let fit = super::series::fit_series(&records, &frequencies).map_err(|e| e.to_string())?;
+        let fit = super::series::fit_series(&records, &frequencies)?;
         let of = |e: &super::series::NonlinearEstimate| Fitted {
             estimate: e.estimate,
             inflation: e.inflation,
@@ -278,6 +382,31 @@ impl Identification {
         Ok(Outcome { evaluations: fit.evaluations, estimates, correlation, records: record_fits, fitted })
     }
 
+    /// What a candidate that could not be fitted stores: every number 0 (its `Failure` row says
+    /// why), each record's fitted samples with a fitted force of 0.
+    fn failed(&self) -> Outcome {
+        let p = self.fitted_count();
+        let zero = Fitted { estimate: 0.0, inflation: f64::INFINITY, std_error: None, ci95: None };
+        let records = self
+            .records
+            .iter()
+            .map(|_| super::fit::RecordFit { samples: 0, residual_rms: 0.0, nrmse: 0.0, aic: 0.0, bic: 0.0 })
+            .collect();
+        let fitted = self
+            .motions()
+            .into_iter()
+            .zip(self.records.iter())
+            .map(|(p, r)| (p, vec![0.0; r.record.time.len()]))
+            .collect();
+        Outcome {
+            evaluations: 0,
+            estimates: (0..p).map(|_| Fitted { ..zero }).collect(),
+            correlation: nalgebra::DMatrix::zeros(p, p),
+            records,
+            fitted,
+        }
+    }
+
     /// The fitted force at each sample of each record, with the linear fit's estimates.
     fn fitted(&self, fit: &Fit) -> Vec<(Prepared, Vec<f64>)> {
         let mut estimates = fit.estimates.iter();
@@ -307,6 +436,9 @@ impl Identification {
     /// How many parameters are fitted: the spec's free ones, and a series device's initial
     /// states (two a record).
     fn fitted_count(&self) -> usize {
+        if let Some(device) = &self.device {
+            return device.free.len();
+        }
         let free = self.parameters.iter().filter(|g| g.parameter.value.is_none()).count();
         free + if self.series { 2 * self.records.len() } else { 0 }
     }
@@ -314,7 +446,17 @@ impl Identification {
     /// The rows of [`statistics`], as the number of rows the task's frame has.
     pub fn statistics_rows(&self) -> usize {
         let p = self.fitted_count();
-        p * Statistic::PER_PARAMETER.len() + p * p + self.records.len() * Statistic::PER_RECORD.len() + 1
+        let paper = if self.variable_inerter().is_some() { 2 * self.records.len() } else { 0 };
+        p * Statistic::PER_PARAMETER.len() + p * p + self.records.len() * Statistic::PER_RECORD.len() + 2 + paper
+    }
+
+    /// The device's variable inerter as the spec gives it (its fitted parameters at their
+    /// starts), if it has one.
+    pub fn variable_inerter(&self) -> Option<&crate::model::variable_inerter::VariableInerter> {
+        self.device.as_ref()?.parts.iter().find_map(|p| match p {
+            super::device::Part::VariableInerter { inerter, .. } => Some(inerter),
+            _ => None,
+        })
     }
 
     /// The rows of [`series`].
@@ -331,7 +473,10 @@ impl Identification {
 
 /// The fit's statistics in long form ([`STATISTICS_COLUMNS`]).
 pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>, String> {
-    let fit = task.outcome()?;
+    let (fit, failure) = match task.outcome() {
+        Ok(fit) => (fit, 0.0),
+        Err((failure, _)) => (task.failed(), failure as u8 as f64),
+    };
     let mut rows: Vec<[f64; 4]> = Vec::new();
     let finite = |x: f64| {
         if x.is_finite() {
@@ -383,6 +528,17 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
         }
     }
     rows.push([Statistic::Evaluations.code(), 0.0, 0.0, fit.evaluations as f64]);
+    rows.push([Statistic::Failure.code(), 0.0, 0.0, failure]);
+    if let Some(inerter) = task.variable_inerter() {
+        for (r, (prepared, _)) in fit.fitted.iter().enumerate() {
+            let record = &task.records[r];
+            let range = prepared.from..prepared.to;
+            let x = apparent::fundamental(&record.record.time[range.clone()], &record.record.displacement[range], record.frequency);
+            let (b, c) = crate::model::describing::device_describing(inerter, x.norm(), record.frequency).unwrap_or((0.0, 0.0));
+            rows.push([Statistic::PaperInertance.code(), r as f64, 0.0, b]);
+            rows.push([Statistic::PaperDamping.code(), r as f64, 0.0, c]);
+        }
+    }
     Ok(STATISTICS_COLUMNS
         .iter()
         .enumerate()
@@ -392,7 +548,8 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
 
 /// The samples fitted and the fitted force ([`SERIES_COLUMNS`]).
 pub fn series(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>, String> {
-    let fit = task.outcome()?;
+    // A failed candidate's fitted force is 0 (its statistics say it failed; no figure draws it).
+    let fit = task.outcome().unwrap_or_else(|_| task.failed());
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); SERIES_COLUMNS.len()];
     for (r, ((p, fitted), record)) in fit.fitted.iter().zip(task.records.iter()).enumerate() {
         let rec = &record.record;

@@ -213,3 +213,40 @@ impl DescribingSweep {
         })
     }
 }
+
+/// Quadrature points a period of [`device_describing`].
+pub const DEVICE_SAMPLES: usize = 4096;
+
+/// The describing function of a variable inerter alone under a displacement x = X sin(ωt)
+/// across its terminals (a test rig's): the fundamental F₁ of its force over a period, as the
+/// apparent inertance b_app = −Re(F₁/X)/ω² and damping c_app = Im(F₁/X)/ω (the rig's
+/// convention, `identify::apparent`). The quasi-static model (the paper's, Eqs 2-8) and the
+/// momentum model have no state of their own under a given motion: the force is
+/// F = coefficient(v) a (`FlywheelInerter::force_terms`), read at [`DEVICE_SAMPLES`] midpoints a
+/// period (exact for harmonics below that many; the corners of b(|v|) at rest and at the stop
+/// speed leave an error of order N⁻²). `None` for the slider-dynamics model, whose sliders
+/// would have to be simulated to their periodic state.
+pub fn device_describing(
+    inerter: &crate::model::variable_inerter::VariableInerter,
+    amplitude: f64,
+    frequency: f64,
+) -> Option<(f64, f64)> {
+    use crate::model::variable_inerter::{FlywheelInerter, VariableModel};
+    if inerter.model == VariableModel::SliderDynamics || !(amplitude > 0.0 && frequency > 0.0) {
+        return None;
+    }
+    let flywheel = FlywheelInerter::new(*inerter);
+    let w = 2.0 * PI * frequency;
+    let n = DEVICE_SAMPLES;
+    let mut sum = Complex::new(0.0, 0.0);
+    for k in 0..n {
+        let phase = 2.0 * PI * (k as f64 + 0.5) / n as f64;
+        let (v, a) = (amplitude * w * phase.cos(), -amplitude * w * w * phase.sin());
+        let mode = flywheel.mode(v, [0.0, 0.0]);
+        let (coefficient, rest) = flywheel.force_terms(v, [0.0, 0.0], mode);
+        sum += Complex::from_polar(coefficient * a + rest, -phase);
+    }
+    // F(t) = Re(F₁ e^{jωt}), x(t) = Re(−jX e^{jωt}).
+    let ratio = sum * (2.0 / n as f64) / Complex::new(0.0, -amplitude);
+    Some((-ratio.re / (w * w), ratio.im / w))
+}

@@ -16,6 +16,9 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
     /// Drawn dashed in black: a reference (stated values to read ours against), not a result.
     pub reference: bool,
+    /// Drawn as a marker at each point, not joined: samples (measured points beside a fitted
+    /// line), at most [`MAX_MARKED`] of them, evenly spaced.
+    pub points_only: bool,
     /// A colour per group and a dash and marker per variant, for more curves than colours.
     pub key: Option<Key>,
 }
@@ -96,7 +99,11 @@ struct Look {
     /// Marker shape index.
     marker: usize,
     reference: bool,
+    points_only: bool,
 }
+
+/// The most markers a points-only curve draws (evenly taken): beyond it the markers merge.
+pub const MAX_MARKED: usize = 240;
 
 /// One legend entry: its text, how it is drawn, and whether it shows a marker.
 struct Entry {
@@ -245,6 +252,7 @@ impl Chart {
             dash: variant % DASHES.len(),
             marker: variant % MARKERS,
             reference: curve.reference,
+            points_only: curve.points_only,
         }
     }
 
@@ -260,7 +268,7 @@ impl Chart {
                 entries.push(Entry {
                     label: readable_label(label),
                     look: self.look(c, &names),
-                    marker: false,
+                    marker: c.points_only,
                 });
             }
         }
@@ -271,6 +279,7 @@ impl Chart {
                 dash: 0,
                 marker: 0,
                 reference: false,
+                points_only: false,
             };
             entries.push(Entry { label: readable_label(group), look, marker: false });
         }
@@ -281,6 +290,7 @@ impl Chart {
                 dash: v % DASHES.len(),
                 marker: v % MARKERS,
                 reference: false,
+                points_only: false,
             };
             entries.push(Entry { label: readable_label(variant), look, marker: marked });
         }
@@ -364,6 +374,13 @@ impl Chart {
                 }
                 let style = look.colour.stroke_width(look.width);
                 let points = visible(&curve.points, &xr, &yr);
+                if curve.points_only {
+                    let every = points.len().div_ceil(MAX_MARKED).max(1);
+                    for &p in points.iter().step_by(every) {
+                        draw_marker(chart.plotting_area(), p, &look)?;
+                    }
+                    continue;
+                }
                 match DASHES[look.dash] {
                     (0, _) => chart.draw_series(LineSeries::new(thin(&points), style)).map(|_| ()),
                     (dash, gap) => chart
@@ -388,6 +405,7 @@ impl Chart {
                     DASHES[entry.look.dash]
                 };
                 let segments: Vec<(i32, i32)> = match pattern {
+                    _ if entry.look.points_only => Vec::new(),
                     (0, _) => vec![(x, x + 28 * SI)],
                     (dash, gap) => (0..)
                         .map(|k| x + k * (dash + gap) as i32 * SI)
@@ -676,6 +694,7 @@ mod tests {
             label: label.into(),
             points: ys.iter().enumerate().map(|(i, &y)| (i as f64, y)).collect(),
             reference: false,
+            points_only: false,
             key: None,
         };
         let chart = |curves: Vec<Curve>| Chart {
@@ -731,6 +750,7 @@ mod tests {
                     label: String::new(),
                     points: ys.into_iter().enumerate().map(|(i, y)| (i as f64, y)).collect(),
                     reference: false,
+                    points_only: false,
                     key: None,
                 }],
                 markers: false,
@@ -770,6 +790,7 @@ mod tests {
                     label: "<script>".into(),
                     points: vec![(0.0, 1.0), (1.0, 2.0)],
                     reference: false,
+                    points_only: false,
                     key: None,
                 }],
                 markers: true,
@@ -828,6 +849,7 @@ mod tests {
                             label: String::new(),
                             points: xs.iter().zip(ys.iter()).map(|(&x, &y)| (x, y)).collect(),
                             reference: false,
+                            points_only: false,
                             key: None,
                         }],
                     }],

@@ -18,10 +18,11 @@
 //! `variable_inerter` and hysteretic elements are refused by name.
 
 use super::{Assembled, Planned};
+use crate::identify::device::{Device, Free, Part, Slot};
 use crate::identify::fit::{Parameter, Term};
 use crate::identify::records::read_record;
 use crate::identify::rig::DEFAULT_SMOOTHING;
-use crate::identify::task::{Guess, Identification, KeyedRecord, Statistic, Statistics};
+use crate::identify::task::{Failure, Guess, Identification, KeyedRecord, Statistic, Statistics};
 use crate::plan::{Task, TaskInput, TaskKind};
 use crate::report::views::identification::IdentificationViews;
 use crate::results::{Series, StudyOutput};
@@ -38,18 +39,31 @@ pub const KEYS: &[Key] = &[
     k("identification", "data", "list of CSV file paths", "-", REQ),
     k("identification", "device", "device map", "-", "one of `device` and `models`"),
     k("identification", "models", "map: label to device map", "-", "one of `device` and `models`"),
-    k("device", "inerter", "number, `fit` or fit map", "kg", "one of the six"),
-    k("device", "damper", "number, `fit` or fit map", "N s/m", "one of the six"),
-    k("device", "spring", "number, `fit` or fit map", "N/m", "one of the six"),
-    k("device", "coulomb", "number, `fit`, fit map or coulomb map", "N", "one of the six"),
-    k("device", "parallel", "list of device maps", "-", "one of the six"),
-    k("device", "series", "list of a spring and an inerter", "-", "one of the six"),
+    k("device", "inerter", "number, `fit` or fit map", "kg", ONE_OF),
+    k("device", "damper", "number, `fit` or fit map", "N s/m", ONE_OF),
+    k("device", "spring", "number, `fit` or fit map", "N/m", ONE_OF),
+    k("device", "coulomb", "number, `fit`, fit map or coulomb map", "N", ONE_OF),
+    k("device", "variable_inerter", "variable_inerter map, flywheel values may be `fit`", "-", ONE_OF),
+    k("device", "dahl", "dahl map", "-", ONE_OF),
+    k("device", "bouc_wen", "bouc_wen map", "-", ONE_OF),
+    k("device", "parallel", "list of device maps", "-", ONE_OF),
+    k("device", "series", "list of a spring and an inerter", "-", ONE_OF),
     k("device", "name", "name ([a-z][a-z0-9_]*)", "-", "the element's key"),
+    k("dahl", "stiffness", "number, `fit` or fit map", "N/m", REQ),
+    k("dahl", "force", "number, `fit` or fit map", "N", REQ),
+    k("bouc_wen", "stiffness", "number, `fit` or fit map", "N/m", REQ),
+    k("bouc_wen", "a", "number, `fit` or fit map", "-", "1"),
+    k("bouc_wen", "beta", "number, `fit` or fit map", "m^-n", REQ),
+    k("bouc_wen", "gamma", "number, `fit` or fit map", "m^-n", REQ),
+    k("bouc_wen", "n", "number, `fit` or fit map", "-", "1"),
     k("coulomb", "force", "number, `fit` or fit map", "N", REQ),
     k("coulomb", "smoothing", "number", "m/s", "0.0001"),
     k("fit", "initial", "number", "SI", "none"),
     k("fit", "bounds", "[low, high]", "SI", "none"),
 ];
+
+/// A device map holds one of its element keys.
+const ONE_OF: &str = "one of the nine";
 
 /// The `identification` kind in the registry ([`super::KINDS`]).
 pub const KIND: super::Kind = super::Kind {
@@ -66,7 +80,11 @@ const ELEMENTS: [&str; 4] = ["inerter", "damper", "spring", "coulomb"];
 
 /// Elements of the strut language (and of the issue) the fit does not take yet: they have
 /// internal states.
-const WITH_STATES: [&str; 6] = ["series", "variable_inerter", "dahl", "bouc_wen", "backlash", "lugre"];
+const WITH_STATES: [&str; 3] = ["series", "backlash", "lugre"];
+
+/// Elements whose force is not linear in their parameters or that have states: a model with
+/// one is simulated and fitted by Levenberg-Marquardt (`identify::device`).
+const SIMULATED: [&str; 3] = ["variable_inerter", "dahl", "bouc_wen"];
 // (A top-level `series` of a spring and an inerter is fitted: `series_model`.)
 
 /// One candidate model: its label, the device in one line, its parameters.
@@ -77,6 +95,23 @@ pub struct Model {
     pub parameters: Vec<Guess>,
     /// A spring and an inerter in series (`identify::series`), not a parallel.
     pub series: bool,
+    /// A parallel with a simulated element (`identify::device`); `parameters` is then empty.
+    pub device: Option<Device>,
+}
+
+impl Model {
+    /// The fitted parameters in the spec's order: name, unit, bounds.
+    pub fn free(&self) -> Vec<(String, &'static str, Option<(f64, f64)>)> {
+        match &self.device {
+            Some(d) => d.free.iter().map(|f| (f.name.clone(), f.unit, f.bounds)).collect(),
+            None => self
+                .parameters
+                .iter()
+                .filter(|g| g.parameter.value.is_none())
+                .map(|g| (g.parameter.name.clone(), g.parameter.term.unit(), g.bounds))
+                .collect(),
+        }
+    }
 }
 
 /// A parsed identification study.
@@ -95,7 +130,7 @@ pub(crate) fn parse(
 ) -> Result<IdentificationStudy, SpecError> {
     let (files, records) = data(doc, doc.required(f, "data")?, &presets.root)?;
     let models = match (f.get("device"), f.get("models")) {
-        (Some(v), None) => vec![model(doc, DEVICE_LABEL, v, &p(&["device"]))?],
+        (Some(v), None) => vec![model(doc, DEVICE_LABEL, v, &p(&["device"]), presets)?],
         (None, Some(v)) => {
             let mpath = p(&["models"]);
             let entries = doc.entries(v, &mpath, "a map of model labels to devices")?;
@@ -104,7 +139,7 @@ pub(crate) fn parse(
             }
             entries
                 .iter()
-                .map(|(label, v)| model(doc, label, v, &join(&mpath, label)))
+                .map(|(label, v)| model(doc, label, v, &join(&mpath, label), presets))
                 .collect::<Result<Vec<_>, _>>()?
         }
         (Some(_), Some(_)) => {
@@ -187,14 +222,14 @@ fn data(doc: &Doc, v: &Value, root: &Path) -> Result<(Vec<String>, Vec<KeyedReco
 }
 
 /// One candidate device at `path`.
-fn model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Model, SpecError> {
+fn model(doc: &Doc, label: &str, v: &Value, path: &[String], presets: &Presets) -> Result<Model, SpecError> {
     if let Value::Mapping(m) = v {
         if m.contains_key("series") {
             return series_model(doc, label, v, path);
         }
     }
     let mut parameters = Vec::new();
-    let mut parts = Vec::new();
+    let mut texts: Vec<String> = Vec::new();
     let elements: Vec<(Value, Vec<String>)> = match v {
         Value::Mapping(m) if m.contains_key("parallel") => {
             if m.len() != 1 {
@@ -218,24 +253,188 @@ fn model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Model, Sp
         }
         other => vec![(other.clone(), path.to_vec())],
     };
+    // Every element is also kept as a part of a simulated device, which a model with a
+    // simulated element is fitted as.
+    let (mut parts, mut free): (Vec<Part>, Vec<Free>) = (Vec::new(), Vec::new());
     for (element, at) in &elements {
-        let (guess, text) = element_of(doc, element, at)?;
-        if parameters.iter().any(|g: &Guess| g.parameter.name == guess.parameter.name) {
-            let message = format!(
-                "a second parameter named `{}`: give each element its own `name:`",
-                guess.parameter.name
-            );
-            return Err(doc.error(at, false, message));
+        let unique = |name: &str, free: &[Free], parameters: &[Guess]| {
+            if free.iter().any(|f| f.name == name) || parameters.iter().any(|g| g.parameter.name == name) {
+                let message = format!("a second parameter named `{name}`: give each element its own `name:`");
+                return Err(doc.error(at, false, message));
+            }
+            Ok(())
+        };
+        let before = free.len();
+        if let Some((part, text)) = simulated_element(doc, element, at, presets, &mut free)? {
+            for i in before..free.len() {
+                unique(&free[i].name, &free[..i], &parameters)?;
+            }
+            parts.push(part);
+            texts.push(text);
+            continue;
         }
+        let (guess, text) = element_of(doc, element, at)?;
+        unique(&guess.parameter.name, &free, &parameters)?;
+        let value = match guess.parameter.value {
+            Some(x) => Slot::Held(x),
+            None => {
+                free.push(Free {
+                    name: guess.parameter.name.clone(),
+                    unit: guess.parameter.term.unit(),
+                    initial: guess.initial,
+                    bounds: guess.bounds,
+                });
+                Slot::Free(free.len() - 1)
+            }
+        };
+        parts.push(Part::Term { term: guess.parameter.term, value });
         parameters.push(guess);
-        parts.push(text);
+        texts.push(text);
     }
-    if parameters.iter().all(|g| g.parameter.value.is_some()) {
+    if free.is_empty() {
         return Err(doc.error(path, false, "nothing to fit: write `fit` for at least one value"));
     }
     let description =
-        if parts.len() == 1 { parts.remove(0) } else { format!("parallel({})", parts.join(", ")) };
-    Ok(Model { label: label.to_string(), description, parameters, series: false })
+        if texts.len() == 1 { texts.remove(0) } else { format!("parallel({})", texts.join(", ")) };
+    let device = Device { parts, free };
+    if device.is_linear() {
+        return Ok(Model { label: label.to_string(), description, parameters, series: false, device: None });
+    }
+    Ok(Model { label: label.to_string(), description, parameters: Vec::new(), series: false, device: Some(device) })
+}
+
+/// A `variable_inerter`, `dahl` or `bouc_wen` element as a part of a simulated device, its
+/// fitted values appended to `free`; `None` for any other element.
+fn simulated_element(
+    doc: &Doc,
+    v: &Value,
+    path: &[String],
+    presets: &Presets,
+    free: &mut Vec<Free>,
+) -> Result<Option<(Part, String)>, SpecError> {
+    let Value::Mapping(m) = v else { return Ok(None) };
+    let Some(&keyword) = SIMULATED.iter().find(|k| m.contains_key(**k)) else { return Ok(None) };
+    let keys: Vec<&Key> =
+        KEYS.iter().filter(|k| k.group == "device" && (k.key == keyword || k.key == "name")).collect();
+    let fields = doc.strict_in(v, path, "device element", &keys)?;
+    let given = fields.get("name").map(|n| parameter_name(doc, n, &join(path, "name"))).transpose()?;
+    let vpath = join(path, keyword);
+    let value = fields[keyword];
+    // A fitted value: held, or the next fitted parameter, named `<name or element>_<key>`.
+    let mut slot = |doc: &Doc, v: &Value, key: &str, at: &[String], rule: Rule, unit: &'static str| {
+        let (held, initial, bounds) = fit_value(doc, v, at, rule, unit)?;
+        let shown = match held {
+            Some(x) => format!("{key} = {} {unit}", format_value(x)),
+            None => format!("{key} = fit"),
+        };
+        Ok::<_, SpecError>(match held {
+            Some(x) => (Slot::Held(x), shown),
+            None => {
+                let prefix = given.clone().unwrap_or_else(|| keyword.to_string());
+                free.push(Free { name: format!("{prefix}_{key}"), unit, initial, bounds });
+                (Slot::Free(free.len() - 1), shown)
+            }
+        })
+    };
+    let (part, text) = match keyword {
+        "dahl" | "bouc_wen" => {
+            let group_keys: Vec<&Key> = KEYS.iter().filter(|k| k.group == keyword).collect();
+            let f = doc.strict_in(value, &vpath, keyword, &group_keys)?;
+            let mut shown = Vec::new();
+            let mut get = |key: &str, default: Option<f64>| -> Result<Slot, SpecError> {
+                let unit = crate::spec::schema::unit(keyword, key);
+                let at = join(&vpath, key);
+                match (f.get(key), default) {
+                    (Some(x), _) => {
+                        let rule = if key == "stiffness" || key == "force" || key == "n" { Rule::Positive } else { Rule::Any };
+                        let (s, text) = slot(doc, x, key, &at, rule, unit)?;
+                        shown.push(text);
+                        Ok(s)
+                    }
+                    (None, Some(d)) => Ok(Slot::Held(d)),
+                    (None, None) => Err(doc.error(&vpath, false, format!("missing `{key}`"))),
+                }
+            };
+            let part = if keyword == "dahl" {
+                Part::Dahl { stiffness: get("stiffness", None)?, force: get("force", None)? }
+            } else {
+                Part::BoucWen {
+                    stiffness: get("stiffness", None)?,
+                    a: get("a", Some(1.0))?,
+                    beta: get("beta", None)?,
+                    gamma: get("gamma", None)?,
+                    n: get("n", Some(1.0))?,
+                }
+            };
+            (part, format!("{keyword}({})", shown.join(", ")))
+        }
+        _ => variable_inerter(doc, value, &vpath, presets, given.as_deref(), free)?,
+    };
+    Ok(Some((part, text)))
+}
+
+/// A `variable_inerter` element: its map as the strut language's, any of its flywheel's values
+/// written `fit` (started from `initial`, else the flywheel's `preset`), in the quasi-static
+/// (the paper's) or the momentum model.
+fn variable_inerter(
+    doc: &Doc,
+    v: &Value,
+    path: &[String],
+    presets: &Presets,
+    name: Option<&str>,
+    free: &mut Vec<Free>,
+) -> Result<(Part, String), SpecError> {
+    use crate::model::flywheel::FlywheelDesign;
+    use crate::model::variable_inerter::VariableModel;
+    let keys: Vec<&Key> = crate::spec::strut::KEYS.iter().filter(|k| k.group == "variable_inerter").collect();
+    let fields = doc.strict_in(v, path, "variable_inerter", &keys)?;
+    let fpath = join(path, "flywheel");
+    let flywheel = fields.get("flywheel").ok_or_else(|| doc.error(path, false, "missing `flywheel`"))?;
+    let mut given = (*flywheel).clone();
+    let mut fitted = Vec::new();
+    let mut shown = Vec::new();
+    if let Value::Mapping(map) = flywheel {
+        let preset = map.get("preset").and_then(Value::as_str).and_then(|n| presets.flywheels.get(n)).copied();
+        for (key, value) in map {
+            let Some(key) = key.as_str() else { continue };
+            let is_fit = matches!(value, Value::String(s) if s == "fit")
+                || matches!(value, Value::Mapping(m) if m.contains_key("fit"));
+            if !is_fit || !FlywheelDesign::PARAMETERS.contains(&key) {
+                continue;
+            }
+            let at = join(&fpath, key);
+            if key == "slot_count" {
+                return Err(doc.error(&at, false, "a whole number of slots is held, not fitted"));
+            }
+            let unit = crate::spec::schema::unit("flywheel", key);
+            let (_, initial, bounds) = fit_value(doc, value, &at, Rule::Positive, unit)?;
+            let start = initial.or_else(|| preset.and_then(|d| d.get(key))).ok_or_else(|| {
+                doc.error(&at, false, "give `{ fit: { initial: x } }` or the flywheel's `preset` to start from")
+            })?;
+            if let Some(m) = given.as_mapping_mut() {
+                m.insert(Value::String(key.into()), Value::Number(start.into()));
+            }
+            let id = name.map_or(key.to_string(), |n| format!("{n}_{key}"));
+            free.push(Free { name: id, unit, initial: Some(start), bounds });
+            fitted.push((key.to_string(), free.len() - 1));
+            shown.push(format!("{key} = fit"));
+        }
+    }
+    let mut element = v.clone();
+    if let Some(m) = element.as_mapping_mut() {
+        m.insert(Value::String("flywheel".into()), given);
+    }
+    let (inerter, preset, _) = doc.variable_inerter(&element, path, ("variable_inerter", &keys), presets)?;
+    if inerter.model == VariableModel::SliderDynamics {
+        return Err(doc.error(
+            &join(path, "model"),
+            true,
+            "the slider-dynamics model is not fitted (its sliders' states under a measured motion are ahead): use `quasi-static` (the paper's) or `momentum`",
+        ));
+    }
+    let base = preset.map_or("its map".to_string(), |p| p.to_string());
+    let text = format!("variable_inerter({}, flywheel {base}{}{})", inerter.model.name(), if shown.is_empty() { "" } else { ", " }, shown.join(", "));
+    Ok((Part::VariableInerter { inerter, free: fitted }, text))
 }
 
 /// A series model: a spring and an inerter, both fitted (an inerter with a series parasitic
@@ -289,7 +488,7 @@ fn series_model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Mo
         return Err(doc.error(&spath, false, message));
     }
     let description = format!("series({})", parts.join(", "));
-    Ok(Model { label: label.to_string(), description, parameters, series: true })
+    Ok(Model { label: label.to_string(), description, parameters, series: true, device: None })
 }
 
 /// One element: its parameter and its text ("inerter b = fit in [0, 500] kg").
@@ -300,8 +499,9 @@ fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), 
                 &join(path, key),
                 true,
                 format!(
-                    "`{key}` has internal states: fitting it needs the device simulated under the measured displacement, which the identification does for one model only so far, a top-level `series` of a spring and an inerter; otherwise it fits a parallel of {}",
-                    ELEMENTS.join(", ")
+                    "`{key}` is not fitted yet: the identification fits a top-level `series` of a spring and an inerter, or a parallel of {} and {}",
+                    ELEMENTS.join(", "),
+                    SIMULATED.join(", ")
                 ),
             ));
         }
@@ -323,20 +523,7 @@ fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), 
     let vpath = join(path, keyword);
     let name = match fields.get("name") {
         None => keyword.clone(),
-        Some(n) => {
-            let npath = join(path, "name");
-            let name = doc.string(n, &npath)?;
-            let ok = name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
-                && name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
-            if !ok {
-                return Err(doc.error(
-                    &npath,
-                    false,
-                    format!("must be a name of a-z, 0-9 and `_` starting with a letter, got \"{name}\""),
-                ));
-            }
-            name
-        }
+        Some(n) => parameter_name(doc, n, &join(path, "name"))?,
     };
     let (term, value_at, value) = match keyword.as_str() {
         "inerter" => (Term::Inertance, vpath.clone(), *value),
@@ -358,6 +545,21 @@ fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), 
     };
     let text = format!("{keyword} {name} = {shown}{smoothing}");
     Ok((Guess { parameter: Parameter { name, term, value: held }, initial, bounds }, text))
+}
+
+/// A `name:`: a-z, 0-9 and `_`, starting with a letter.
+fn parameter_name(doc: &Doc, n: &Value, npath: &[String]) -> Result<String, SpecError> {
+    let name = doc.string(n, npath)?;
+    let ok = name.chars().next().is_some_and(|c| c.is_ascii_lowercase())
+        && name.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_');
+    if !ok {
+        return Err(doc.error(
+            npath,
+            false,
+            format!("must be a name of a-z, 0-9 and `_` starting with a letter, got \"{name}\""),
+        ));
+    }
+    Ok(name)
 }
 
 /// A `coulomb` element's term and where its force value is.
@@ -464,6 +666,7 @@ impl IdentificationStudy {
             records: Arc::clone(&self.records),
             parameters: model.parameters.clone(),
             series: model.series,
+            device: model.device.clone(),
         }
     }
 
@@ -513,13 +716,26 @@ impl super::StudyKind for IdentificationStudy {
         let mut series = Vec::with_capacity(tasks.len());
         for t in tasks {
             let configuration = self.models[t.series / 2].label.clone();
+            let frame = frame(t)?;
+            let mut warnings = Vec::new();
+            if t.series % 2 == 0 {
+                let s = Statistics::new(
+                    &super::column(&frame, "statistic")?,
+                    &super::column(&frame, "row")?,
+                    &super::column(&frame, "column")?,
+                    &super::column(&frame, "value")?,
+                );
+                if let Some(failure) = failure_of(&s) {
+                    warnings.push(format!("model `{configuration}` was not fitted: {}", failure.reason()));
+                }
+            }
             series.push(Series {
                 label: t.label.clone(),
                 configuration,
                 parameters: BTreeMap::new(),
                 keys: vec![t.key.clone()],
-                warnings: Vec::new(),
-                frame: frame(t)?,
+                warnings,
+                frame,
                 source: None,
             });
         }
@@ -541,12 +757,12 @@ impl super::StudyKind for IdentificationStudy {
             self.models.iter().map(|m| (m.label.clone(), m.description.clone().into())).collect();
         let (mut bounds, mut units) = (serde_json::Map::new(), serde_json::Map::new());
         for m in &self.models {
-            for g in m.parameters.iter().filter(|g| g.parameter.value.is_none()) {
-                let id = format!("{}/{}", m.label, g.parameter.name);
-                if let Some((lo, hi)) = g.bounds {
+            for (name, unit, bound) in m.free() {
+                let id = format!("{}/{name}", m.label);
+                if let Some((lo, hi)) = bound {
                     bounds.insert(id.clone(), serde_json::json!([lo, hi]));
                 }
-                units.insert(id, g.parameter.term.unit().into());
+                units.insert(id, unit.into());
             }
         }
         let mut inputs = serde_json::json!({ "data": self.files, "records": records, "models": models });
@@ -576,6 +792,11 @@ pub fn statistics_of(s: &Series) -> Result<Statistics, String> {
     Ok(Statistics::new(&c("statistic")?, &c("row")?, &c("column")?, &c("value")?))
 }
 
+/// Why a model was not fitted, from its statistics; `None` when it was.
+pub fn failure_of(stats: &Statistics) -> Option<Failure> {
+    stats.get(Statistic::Failure, 0, 0).and_then(Failure::from_code)
+}
+
 /// One fitted parameter as the tidy table and the report give it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FittedParameter {
@@ -590,12 +811,12 @@ pub struct FittedParameter {
 
 /// The fitted parameters of `model`, in its order, from its statistics.
 pub fn fitted_parameters(model: &Model, stats: &Statistics) -> Result<Vec<FittedParameter>, String> {
-    let free = model.parameters.iter().filter(|g| g.parameter.value.is_none());
-    free.enumerate()
-        .map(|(j, g)| {
-            let get = |s: Statistic| {
-                stats.get(s, j, 0).ok_or_else(|| format!("no {s:?} for `{}`", g.parameter.name))
-            };
+    model
+        .free()
+        .into_iter()
+        .enumerate()
+        .map(|(j, (name, unit, bounds))| {
+            let get = |s: Statistic| stats.get(s, j, 0).ok_or_else(|| format!("no {s:?} for `{name}`"));
             let identifiable = get(Statistic::Identifiable)? == 1.0;
             let interval = identifiable
                 .then(|| {
@@ -606,12 +827,12 @@ pub fn fitted_parameters(model: &Model, stats: &Statistics) -> Result<Vec<Fitted
                 })
                 .transpose()?;
             Ok(FittedParameter {
-                name: g.parameter.name.clone(),
-                unit: g.parameter.term.unit(),
                 estimate: get(Statistic::Estimate)?,
                 interval,
                 inflation: get(Statistic::Inflation)?,
-                bounds: g.bounds,
+                name,
+                unit,
+                bounds,
             })
         })
         .collect()
@@ -621,7 +842,12 @@ fn parameter_rows(study: &str, models: &[Model], series: &[Series]) -> Result<Da
     let (mut model, mut parameter, mut estimate, mut se, mut lo, mut hi, mut ok) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for (m, s) in models.iter().zip(series.iter().step_by(2)) {
-        for f in fitted_parameters(m, &statistics_of(s)?)? {
+        let stats = statistics_of(s)?;
+        // A model not fitted has no parameter rows (the report and the run's warnings say why).
+        if failure_of(&stats).is_some() {
+            continue;
+        }
+        for f in fitted_parameters(m, &stats)? {
             model.push(m.label.clone());
             parameter.push(f.name);
             estimate.push(f.estimate);
@@ -663,6 +889,9 @@ pub fn fit_rows(out: &StudyOutput) -> Result<DataFrame, String> {
         (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for s in out.series.iter().step_by(2) {
         let stats = statistics_of(s)?;
+        if failure_of(&stats).is_some() {
+            continue;
+        }
         for (r, file) in files.iter().enumerate() {
             let get =
                 |st: Statistic| stats.get(st, r, 0).ok_or_else(|| format!("no {st:?} for record {file}"));

@@ -13,6 +13,7 @@ fn chart(keyed: bool) -> Chart {
                 label: format!("{config}, class {class}"),
                 points,
                 reference: false,
+                points_only: false,
                 key: keyed.then(|| Key { group: config.into(), variant: format!("class {class}") }),
             });
         }
@@ -66,6 +67,7 @@ fn a_labelled_axis_ticks_its_labels_and_no_numbers() {
         label: "Passive inerter".into(),
         points: (0..5).map(|i| (i as f64, 100.0 * (1.0 + i as f64))).collect(),
         reference: false,
+        points_only: false,
         key: None,
     };
     let chart = Chart {

@@ -16,9 +16,14 @@ const AMPLITUDE: f64 = 0.005;
 /// The steady-state record at `f` Hz, 1 kHz, 2 s, `noise` N on the force; and the node's
 /// state (y, ẏ) at t = 0.
 fn steady(f: f64, noise: f64, rng: &mut Noise) -> (Record, (f64, f64)) {
+    steady_at(f, 1000.0, 2000, noise, rng)
+}
+
+/// The same at `rate` Hz, `samples` intervals long.
+fn steady_at(f: f64, rate: f64, samples: usize, noise: f64, rng: &mut Noise) -> (Record, (f64, f64)) {
     let w = 2.0 * PI * f;
     let h = -K * B * w * w / (K - B * w * w);
-    let time: Vec<f64> = (0..2001).map(|i| i as f64 / 1000.0).collect();
+    let time: Vec<f64> = (0..=samples).map(|i| i as f64 / rate).collect();
     let x: Vec<f64> = time.iter().map(|t| AMPLITUDE * (w * t).sin()).collect();
     let force = x.iter().map(|x| h * x + noise * rng.normal()).collect();
     let node = (0.0, AMPLITUDE * w * (1.0 - h / K));
@@ -120,4 +125,35 @@ models:
     let (code, _, err) = p.cli(&["run"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("needs records at two drive frequencies"), "{err}");
+}
+
+/// Issue 31: the series fit's 95 % intervals of k and b cover the truth about 95 times in 100.
+/// 200 seeds of three short records (1, 3 and 6 Hz, 500 Hz for 1 s, 20 N of noise: the
+/// simulation's error at that step, about 1e-4 of the force, stays under a tenth of a standard
+/// error); each interval covers with probability 0.95, so each count of 200 is binomial (mean
+/// 190, standard deviation 3.1): within 3 deviations, 181 to 199. Also the estimates' spread
+/// over the seeds against their reported standard errors (within 20 %, the spread of 200
+/// normal draws' deviation being 5 %).
+#[test]
+fn the_series_fits_intervals_cover_the_truth_95_times_in_100() {
+    let frequencies = [1.0, 3.0, 6.0];
+    let mut covered = [0usize; 2];
+    let mut z2 = [0.0f64; 2];
+    for seed in 0..200u64 {
+        let mut rng = Noise(1000 + seed);
+        let records: Vec<Record> =
+            frequencies.iter().map(|&f| steady_at(f, 500.0, 500, 20.0, &mut rng).0).collect();
+        let fit = fit_series(&records, &frequencies).unwrap();
+        for (c, truth) in [K, B].into_iter().enumerate() {
+            let e = &fit.estimates[c];
+            let (lo, hi) = e.ci95.unwrap();
+            covered[c] += usize::from(lo <= truth && truth <= hi);
+            z2[c] += ((e.estimate - truth) / e.std_error.unwrap()).powi(2);
+        }
+    }
+    for (c, name) in ["k", "b"].iter().enumerate() {
+        assert!((181..=199).contains(&covered[c]), "{name}: covered {} times of 200", covered[c]);
+        let spread = (z2[c] / 200.0).sqrt();
+        assert!((spread - 1.0).abs() < 0.2, "{name}: the errors spread {spread} standard errors");
+    }
 }

@@ -26,10 +26,10 @@ models:
 ";
 
 /// The keys of `results --format json`, in order, exactly (issue 31), and the flag.
-const PARAMETER_KEYS: [&str; 8] =
+pub const PARAMETER_KEYS: [&str; 8] =
     ["study", "model", "parameter", "estimate", "std_error", "ci95_low", "ci95_high", "identifiable"];
 
-fn csv(r: &Record) -> String {
+pub fn csv(r: &Record) -> String {
     let mut out = String::from("# written by the test\ntime,displacement,force\n");
     for i in 0..r.time.len() {
         out.push_str(&format!("{},{},{}\n", r.time[i], r.displacement[i], r.force[i]));
@@ -50,7 +50,7 @@ fn project(spec: &str) -> Project {
 }
 
 /// The rows `results` prints as JSON, each checked to hold `keys` in that order.
-fn json(p: &Project, args: &[&str], keys: &[&str]) -> Vec<serde_json::Map<String, Value>> {
+pub fn json(p: &Project, args: &[&str], keys: &[&str]) -> Vec<serde_json::Map<String, Value>> {
     let (code, out, err) = p.cli(args);
     assert_eq!(code, 0, "{args:?}: {err}");
     for line in out.lines().filter(|l| l.trim_start().starts_with('{')) {

@@ -29,6 +29,7 @@ mod harden5_numbers;
 mod harden_faults;
 mod harden_specs;
 mod identification;
+mod identification_device;
 mod identification_series;
 mod identification_study;
 mod inerter_models;

@@ -228,6 +228,7 @@ fn flywheel_section(o: &StudyOutput, report: &str, base: &str) -> Result<StudySe
             ),
             points: vec![(from, lo), (w1, lo), (w2, hi), (to, hi)],
             reference: true,
+            points_only: false,
             key: None,
         }],
         _ => Vec::new(),

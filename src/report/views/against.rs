@@ -128,7 +128,7 @@ pub(crate) fn against_figure(
                 let mut points: Vec<(f64, f64)> =
                     rows.iter().filter_map(|&r| Some((at(xs[r]?), values[r]? * q.scale))).collect();
                 points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                Curve { label: label.clone(), points, reference: false, key: keyed.then(|| key.clone()) }
+                Curve { label: label.clone(), points, reference: false, points_only: false, key: keyed.then(|| key.clone()) }
             })
             .collect();
         panels.push(Panel { title: String::new(), y_label: q.axis(), curves, markers: true });

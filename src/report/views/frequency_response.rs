@@ -101,6 +101,7 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
                     label: s.label.clone(),
                     points: f.into_iter().zip(g).collect(),
                     reference: is_reference,
+                    points_only: false,
                     key: None,
                 });
             }

@@ -190,6 +190,7 @@ fn hypervolume_figure(o: &StudyOutput, report: &str, base: &str, hv: &Series) ->
                 label: String::new(),
                 points: gens.iter().copied().zip(hvs.iter().copied()).collect(),
                 reference: false,
+                points_only: false,
                 key: None,
             }],
             markers: gens.len() <= 30,
@@ -307,6 +308,7 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
                         label: s.label.clone(),
                         points: t.into_iter().zip(y).filter(|(t, _)| *t <= 1.5).collect(),
                         reference: !s.label.starts_with("Front"),
+                        points_only: false,
                         key: None,
                     })
                 })

@@ -257,7 +257,7 @@ fn comparison(members: &[&StudyOutput], report: &str, number: usize) -> Result<S
                         .map(|p| (minimised(objs[0].1, p.0) * s0, minimised(objs[1].1, p.1) * s1))
                         .collect();
                     points.sort_by(|p, q| p.0.total_cmp(&q.0));
-                    Curve { label: o.name.clone(), points, reference: false, key: None }
+                    Curve { label: o.name.clone(), points, reference: false, points_only: false, key: None }
                 })
                 .collect(),
             markers: true,

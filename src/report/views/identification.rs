@@ -10,7 +10,7 @@
 //! `inputs.data` (the records in order), `inputs.units` (`<model>/<parameter>` to its unit).
 
 use super::{Context, Shown, ViewType};
-use crate::identify::task::{Statistic, Statistics};
+use crate::identify::task::{Failure, Statistic, Statistics};
 use crate::report::data::{data_err, figure, plot_column, summary_numbers, summary_strings, table, Figure, Table};
 use crate::report::figures::{Chart, Curve, Panel};
 use crate::report::format::{fixed, significant, slug};
@@ -28,20 +28,25 @@ pub struct IdentificationViews {
 impl ViewType for IdentificationViews {
     fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
         let o = cx.output;
-        let fits = self
+        let all = self
             .models
             .iter()
             .map(|m| ModelFit::read(o, m))
             .collect::<Result<Vec<_>, _>>()?;
+        // A candidate that could not be fitted is listed in the tables, not drawn.
+        let (fits, failed): (Vec<ModelFit<'_>>, Vec<ModelFit<'_>>) = all.into_iter().partition(|f| f.failure.is_none());
+        if fits.is_empty() {
+            return Err(data_err(o, "no model could be fitted to these records".to_string()));
+        }
         let mut figures = Vec::new();
         for (r, record) in self.records.iter().enumerate() {
             figures.push(force_figure(cx, &fits, r, record)?);
             figures.extend(loop_figures(cx, &fits, r, record)?);
         }
         figures.push(apparent_figure(cx, &fits, &self.records)?);
-        let mut tables = vec![parameter_table(o, &fits)?];
+        let mut tables = vec![parameter_table(o, &fits, &failed)?];
         tables.extend(correlation_tables(o, &fits));
-        tables.push(comparison_table(o, &fits, &self.records)?);
+        tables.push(comparison_table(o, &fits, &failed, &self.records)?);
         Ok((figures, tables))
     }
 }
@@ -51,6 +56,8 @@ struct ModelFit<'a> {
     label: &'a str,
     stats: Statistics,
     samples: &'a Series,
+    /// Why it was not fitted, if it was not.
+    failure: Option<Failure>,
 }
 
 impl<'a> ModelFit<'a> {
@@ -61,7 +68,8 @@ impl<'a> ModelFit<'a> {
         let s = find(model)?;
         let c = |name: &str| plot_column(o, s, name);
         let stats = Statistics::new(&c("statistic")?, &c("row")?, &c("column")?, &c("value")?);
-        Ok(ModelFit { label: model, stats, samples: find(&format!("{model}: samples"))? })
+        let failure = stats.get(Statistic::Failure, 0, 0).and_then(Failure::from_code);
+        Ok(ModelFit { label: model, stats, samples: find(&format!("{model}: samples"))?, failure })
     }
 
     fn record(&self, s: Statistic, r: usize) -> f64 {
@@ -96,6 +104,7 @@ fn force_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
         label: "Measured".into(),
         points: cols[0].iter().zip(&cols[1]).take(n).map(|(&t, &f)| (t, f)).collect(),
         reference: false,
+        points_only: false,
         key: None,
     }];
     let mut residuals = Vec::new();
@@ -105,12 +114,14 @@ fn force_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
             label: format!("Fitted: {}", fit.label),
             points: c[0].iter().zip(&c[2]).take(n).map(|(&t, &f)| (t, f)).collect(),
             reference: false,
+            points_only: false,
             key: None,
         });
         residuals.push(Curve {
             label: format!("Fitted: {}", fit.label),
             points: (0..c[0].len().min(n)).map(|i| (c[0][i], c[1][i] - c[2][i])).collect(),
             reference: false,
+            points_only: false,
             key: None,
         });
     }
@@ -156,6 +167,7 @@ fn loop_figures(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
         label: "Measured".into(),
         points: (from..cols[0].len()).map(|i| (cols[x][i] * scale, cols[3][i])).collect(),
         reference: false,
+        points_only: true,
         key: None,
     };
     let (mut by_x, mut by_v) = (vec![measured(1, 1e3)], vec![measured(2, 1.0)]);
@@ -165,6 +177,7 @@ fn loop_figures(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
             label: format!("Fitted: {}", fit.label),
             points: (from..c[0].len()).map(|i| (c[x][i] * scale, c[2][i])).collect(),
             reference: false,
+            points_only: false,
             key: None,
         };
         by_x.push(curve(0, 1e3));
@@ -200,6 +213,7 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
         label,
         points: order.iter().map(|&r| (f(r), fit.record(s, r))).collect(),
         reference: false,
+        points_only: false,
         key: None,
     };
     let mut b = vec![curve("Measured".into(), &fits[0], Statistic::MeasuredInertance)];
@@ -207,6 +221,13 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
     for fit in fits {
         b.push(curve(format!("Fitted: {}", fit.label), fit, Statistic::FittedInertance));
         c.push(curve(format!("Fitted: {}", fit.label), fit, Statistic::FittedDamping));
+    }
+    // The paper's prediction for each model with a variable inerter, beside what was fitted.
+    let paper: Vec<&ModelFit<'_>> = fits.iter().filter(|f| f.stats.get(Statistic::PaperInertance, 0, 0).is_some()).collect();
+    for &fit in &paper {
+        let label = format!("Paper's Eqs 2-8, flywheel as given: {}", fit.label);
+        b.push(Curve { reference: true, ..curve(label.clone(), fit, Statistic::PaperInertance) });
+        c.push(Curve { reference: true, ..curve(label, fit, Statistic::PaperDamping) });
     }
     let id = format!("{}-apparent", slug(&o.name));
     let chart = Chart {
@@ -231,6 +252,16 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
          The fitted points are the same reading of the fitted force under the measured motion."
             .into(),
     );
+    if !paper.is_empty() {
+        fig.notes.push(
+            "The paper's prediction (dashed): the describing function of the variable inerter alone, its flywheel as \
+             the spec gives it (each fitted value at its start), under x = X sin(ωt) at each record's amplitude X (its \
+             fundamental's) and drive frequency: F = b(ω_f) a with b from Eqs 2-8 at the flywheel speed \
+             ω_f = 2π|v|/p, its fundamental read at 4,096 points a period. Its c_app is zero: the quasi-static \
+             inertance dissipates nothing."
+                .into(),
+        );
+    }
     Ok(fig)
 }
 
@@ -244,7 +275,7 @@ fn decimals_of(se: f64) -> usize {
     }
 }
 
-fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>]) -> Result<Table, ReportError> {
+fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>], failed: &[ModelFit<'_>]) -> Result<Table, ReportError> {
     let models = summary_strings(o, "model")?;
     let names = summary_strings(o, "parameter")?;
     let estimate = summary_numbers(o, "estimate")?;
@@ -315,6 +346,11 @@ fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>]) -> Result<Table, Repo
         }
     }
     t.notes.extend(outside);
+    for fit in failed {
+        if let Some(failure) = fit.failure {
+            t.notes.push(format!("{}: not fitted: {}. The other models were fitted without it.", fit.label, failure.reason()));
+        }
+    }
     t.notes.push(format!(
         "The same numbers, unrounded: `inerterlab results {}` (a row per parameter) and `--fits` (a row per record and model).",
         o.name
@@ -368,7 +404,12 @@ fn correlation_tables(o: &StudyOutput, fits: &[ModelFit<'_>]) -> Vec<Table> {
         .collect()
 }
 
-fn comparison_table(o: &StudyOutput, fits: &[ModelFit<'_>], records: &[String]) -> Result<Table, ReportError> {
+fn comparison_table(
+    o: &StudyOutput,
+    fits: &[ModelFit<'_>],
+    failed: &[ModelFit<'_>],
+    records: &[String],
+) -> Result<Table, ReportError> {
     // Summed over records (each record's criterion is its own likelihood's): the lowest wins.
     let totals: Vec<(f64, f64)> = fits
         .iter()
@@ -397,6 +438,12 @@ fn comparison_table(o: &StudyOutput, fits: &[ModelFit<'_>], records: &[String]) 
             row
         })
         .collect();
+    let mut rows: Vec<Vec<String>> = rows;
+    for f in failed {
+        let mut row = vec![f.label.to_string()];
+        row.extend(std::iter::repeat_n("not fitted".to_string(), header.len() - 1));
+        rows.push(row);
+    }
     let refs: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut t = table(&format!("{}-comparison", slug(&o.name)), "", "Model comparison", &refs, rows);
     t.notes.push(

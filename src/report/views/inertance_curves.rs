@@ -46,7 +46,7 @@ pub(crate) fn inertance_curves(
         for (w, _) in &curve {
             omega_span = (omega_span.0.min(*w), omega_span.1.max(*w));
         }
-        curves.push(Curve { label: label.clone(), points: curve, reference: false, key: None });
+        curves.push(Curve { label: label.clone(), points: curve, reference: false, points_only: false, key: None });
         let b = column(o, s, "inertance")?;
         let b_min = b.iter().copied().fold(f64::INFINITY, f64::min);
         let b_max = b.iter().copied().fold(f64::NEG_INFINITY, f64::max);

@@ -83,6 +83,7 @@ pub(crate) fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError
                 label: String::new(),
                 points: pick(|s| *s == Standing::Meets),
                 reference: false,
+                points_only: false,
                 key: None,
             }];
         }
@@ -92,7 +93,7 @@ pub(crate) fn optima(o: &StudyOutput, report: &str) -> Result<Shown, ReportError
         ]
         .into_iter()
         .filter(|(_, points)| !points.is_empty())
-        .map(|(label, points)| Curve { label: label.into(), points, reference: false, key: None })
+        .map(|(label, points)| Curve { label: label.into(), points, reference: false, points_only: false, key: None })
         .collect()
     };
     let what = if all_violate {

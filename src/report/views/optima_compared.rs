@@ -95,6 +95,7 @@ impl ViewType for OptimaCompared {
                 label: label.clone(),
                 points: points.clone(),
                 reference: false,
+                points_only: false,
                 key: None,
             };
             let mut panels = vec![Panel {

@@ -42,6 +42,7 @@ pub(crate) fn parameter_curves(o: &StudyOutput, report: &str) -> Result<Shown, R
             label: String::new(),
             points: x.iter().copied().zip(cols[c].iter().copied()).collect(),
             reference: false,
+            points_only: false,
             key: None,
         };
         let id = format!("{base}-{}", slug(&s.label));

@@ -145,7 +145,7 @@ pub(crate) fn road_figures(o: &StudyOutput, report: &str) -> Result<Vec<crate::r
                     (x, 1e3 * track.displacement(t))
                 })
                 .collect();
-            Ok(Curve { label: label.clone(), points, reference: false, key: None })
+            Ok(Curve { label: label.clone(), points, reference: false, points_only: false, key: None })
         })
         .collect::<Result<Vec<_>, ReportError>>()?;
     let x_label = if in_space { "Distance along the road x (m)" } else { "Time t (s)" };
@@ -196,7 +196,7 @@ fn psd_figure(
         let points = log_spaced(&all, 60);
         let class = iso8608::class_of(r.roughness, r.waviness).map(String::from);
         let label = class.map_or_else(|| format!("Gd(n0) = {:e} m³", r.roughness), |c| format!("class {c}"));
-        curves.push(Curve { label: format!("{label}: generated"), points, reference: false, key: None });
+        curves.push(Curve { label: format!("{label}: generated"), points, reference: false, points_only: false, key: None });
     }
     if curves.is_empty() {
         return Ok(None);
@@ -211,6 +211,7 @@ fn psd_figure(
             label: "class boundaries (A to F, lower)".into(),
             points: line(lo),
             reference: true,
+            points_only: false,
             key: None,
         });
     }
@@ -376,7 +377,7 @@ pub(crate) fn random_road_response_figures(
             for (s, run) in members.iter().zip(panel.iter_mut()) {
                 let (points, psd) = std::mem::take(&mut run[k]);
                 let curve =
-                    |points| Curve { label: s.configuration.clone(), points, reference: false, key: None };
+                    |points| Curve { label: s.configuration.clone(), points, reference: false, points_only: false, key: None };
                 time_curves.push(curve(points));
                 if !psd.is_empty() {
                     psd_curves.push(curve(psd));

@@ -61,6 +61,7 @@ pub(crate) fn time_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>,
                     label: s.label.clone(),
                     points: points(o, s, "time", col, 1.0, 1.0)?,
                     reference: false,
+                    points_only: false,
                     key: None,
                 })
             })
@@ -85,6 +86,7 @@ pub(crate) fn time_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>,
                     label: c.label.clone(),
                     points: c.points.iter().copied().filter(|(t, _)| *t >= from && *t <= to).collect(),
                     reference: false,
+                    points_only: false,
                     key: None,
                 })
                 .collect()
