@@ -136,7 +136,9 @@ impl Device {
                 Part::Dahl { stiffness, force: level } => {
                     let (sigma, fc) = (stiffness.at(theta), level.at(theta));
                     if !(fc > 0.0 && sigma >= 0.0) {
-                        return Err(format!("dahl: needs force > 0 N and stiffness >= 0 N/m, got {fc}, {sigma}"));
+                        return Err(format!(
+                            "dahl: needs force > 0 N and stiffness >= 0 N/m, got {fc}, {sigma}"
+                        ));
                     }
                     let step = |state: f64, dx: f64| {
                         let s = dx.signum() * fc;
@@ -149,14 +151,20 @@ impl Device {
                     hysteresis(m, step, 1.0, &mut force);
                 }
                 Part::BoucWen { stiffness, a, beta, gamma, n: exponent } => {
-                    let (k, a, beta, gamma, n) =
-                        (stiffness.at(theta), a.at(theta), beta.at(theta), gamma.at(theta), exponent.at(theta));
+                    let (k, a, beta, gamma, n) = (
+                        stiffness.at(theta),
+                        a.at(theta),
+                        beta.at(theta),
+                        gamma.at(theta),
+                        exponent.at(theta),
+                    );
                     if !(n >= 1.0) {
                         return Err(format!("bouc_wen: needs n >= 1, got {n}"));
                     }
                     let step = |z: f64, dx: f64| {
                         let s = dx.signum();
-                        let rate = |z: f64| a - beta * s * z.abs().powf(n - 1.0) * z - gamma * z.abs().powf(n);
+                        let rate =
+                            |z: f64| a - beta * s * z.abs().powf(n - 1.0) * z - gamma * z.abs().powf(n);
                         let stiffness = (beta.abs() + gamma.abs()) * n * z.abs().max(1e-12).powf(n - 1.0);
                         let substeps = ((stiffness * dx.abs() / BOUC_WEN_STEP).ceil() as usize).clamp(1, 64);
                         let h = dx / substeps as f64;
@@ -214,13 +222,24 @@ pub struct Fitted<'a> {
 
 /// Fits `device`'s free parameters to `records`. Starts: each parameter's `initial`; else, for
 /// a linear term, the linear least-squares fit of the force less the other elements at their
-/// starts; for Dahl and Bouc-Wen a tenth of the largest measured force reached within a
-/// fiftieth of the largest stroke.
+/// starts; for Dahl and Bouc-Wen friction the level F_h of the energy the records dissipate,
+/// ∮F dx = 4 F_h X a cycle of a friction F_h (so F_h = ΣF Δx / Σ|Δx| over the records),
+/// reached within a twentieth of the largest stroke X.
 pub fn fit_device(device: &Device, records: &[Fitted<'_>]) -> Result<NonlinearFit, NonlinearError> {
     let p = device.free.len();
-    let peak_force = records.iter().flat_map(|r| r.force).fold(0.0f64, |m, f| m.max(f.abs()));
     let stroke = records.iter().flat_map(|r| r.motion.x).fold(0.0f64, |m, x| m.max(x.abs())).max(1e-9);
-    let level = 0.1 * peak_force;
+    let (mut work, mut travel) = (0.0, 0.0);
+    for r in records {
+        for i in r.from..r.to.saturating_sub(1) {
+            let dx = r.motion.x[i + 1] - r.motion.x[i];
+            work += 0.5 * (r.force[i] + r.force[i + 1]) * dx;
+            travel += dx.abs();
+        }
+    }
+    let peak_force = records.iter().flat_map(|r| r.force).fold(0.0f64, |m, f| m.max(f.abs()));
+    // A device that dissipates nothing measurable still starts from a small friction.
+    let level = if travel > 0.0 && work > 0.0 { work / travel } else { 1e-3 * peak_force.max(1.0) };
+    let reach = stroke / 20.0;
     let mut theta: Vec<Option<f64>> = device.free.iter().map(|f| f.initial).collect();
     let mut default = |slot: &Slot, value: f64| {
         if let Slot::Free(i) = *slot {
@@ -232,15 +251,15 @@ pub fn fit_device(device: &Device, records: &[Fitted<'_>]) -> Result<NonlinearFi
         match part {
             Part::Dahl { stiffness, force } => {
                 default(force, level);
-                default(stiffness, 50.0 * level / stroke);
+                default(stiffness, level / reach);
             }
             Part::BoucWen { stiffness, a, beta, gamma, n } => {
-                let z = stroke / 50.0;
+                // z reaches (A/(β + γ))^(1/n) = `reach` with A = 1, n = 1.
                 default(a, 1.0);
                 default(n, 1.0);
-                default(stiffness, level / z);
-                default(beta, 0.5 / z);
-                default(gamma, 0.5 / z);
+                default(stiffness, level / reach);
+                default(beta, 0.5 / reach);
+                default(gamma, 0.5 / reach);
             }
             Part::Term { term, value: Slot::Free(i) } => linear.push((*term, *i)),
             _ => {}

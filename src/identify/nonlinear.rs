@@ -157,7 +157,9 @@ pub fn least_squares(
     let termination = last.expect("two passes");
     let converged = matches!(
         termination,
-        TerminationReason::Converged { .. } | TerminationReason::Orthogonal | TerminationReason::ResidualsZero
+        TerminationReason::Converged { .. }
+            | TerminationReason::Orthogonal
+            | TerminationReason::ResidualsZero
     );
     if !converged {
         return Err(NonlinearError::NotConverged(format!("{termination:?}")));

@@ -128,7 +128,9 @@ fn variable_inerter(v: &Value) -> Result<Part, String> {
                         .set(name, number(x, &format!("variable_inerter.flywheel.{name}"))?)
                         .map_err(|e| format!("variable_inerter.flywheel.{name}: {e}"))?,
                     None if base.is_none() => {
-                        return Err(format!("variable_inerter.flywheel: no `{name}` (give it, or a `preset`)"))
+                        return Err(format!(
+                            "variable_inerter.flywheel: no `{name}` (give it, or a `preset`)"
+                        ))
                     }
                     None => {}
                 }

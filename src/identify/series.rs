@@ -14,7 +14,9 @@
 //! in ω² through the records' fundamentals).
 
 use super::apparent::{fundamental, inertance_and_damping};
-pub use super::nonlinear::{least_squares, NonlinearEstimate, NonlinearFit as SeriesFit, NonlinearError as SeriesError};
+pub use super::nonlinear::{
+    least_squares, NonlinearError as SeriesError, NonlinearEstimate, NonlinearFit as SeriesFit,
+};
 use super::records::Record;
 
 /// The force of the series spring-inerter under `record`'s displacement, from the node's state

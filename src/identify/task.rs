@@ -15,8 +15,8 @@
 
 use super::apparent;
 use super::derivatives::{half_width, velocity_and_acceleration};
-use super::fit::{fit, Fit, FitError, Parameter};
 use super::device::{fit_device, Device, Fitted as DeviceRecord, Motion};
+use super::fit::{fit, Fit, FitError, Parameter};
 use super::records::Record;
 use std::sync::Arc;
 
@@ -204,11 +204,13 @@ impl Statistic {
 
     /// Its code in the `statistic` column.
     pub fn code(self) -> f64 {
-        let all = Self::PER_PARAMETER
-            .iter()
-            .chain(&[Statistic::Correlation])
-            .chain(&Self::PER_RECORD)
-            .chain(&[Statistic::Evaluations, Statistic::Failure, Statistic::PaperInertance, Statistic::PaperDamping]);
+        let all =
+            Self::PER_PARAMETER.iter().chain(&[Statistic::Correlation]).chain(&Self::PER_RECORD).chain(&[
+                Statistic::Evaluations,
+                Statistic::Failure,
+                Statistic::PaperInertance,
+                Statistic::PaperDamping,
+            ]);
         all.into_iter().position(|&s| s == self).map_or(-1.0, |i| i as f64)
     }
 }
@@ -326,15 +328,27 @@ impl Identification {
         let mut record_fits = Vec::new();
         let mut forces = Vec::new();
         for (r, record) in fitted.iter().enumerate() {
-            let force = device.force(&theta, &record.motion).map_err(super::nonlinear::NonlinearError::NotConverged)?;
+            let force = device
+                .force(&theta, &record.motion)
+                .map_err(super::nonlinear::NonlinearError::NotConverged)?;
             let rss: f64 = (record.from..record.to).map(|i| (record.force[i] - force[i]).powi(2)).sum();
-            record_fits.push(super::fit::RecordFit::of(rss, record.to - record.from, &self.records[r].record.force, p));
+            record_fits.push(super::fit::RecordFit::of(
+                rss,
+                record.to - record.from,
+                &self.records[r].record.force,
+                p,
+            ));
             forces.push(force);
         }
         let estimates = fit
             .estimates
             .iter()
-            .map(|e| Fitted { estimate: e.estimate, inflation: e.inflation, std_error: e.std_error, ci95: e.ci95 })
+            .map(|e| Fitted {
+                estimate: e.estimate,
+                inflation: e.inflation,
+                std_error: e.std_error,
+                ci95: e.ci95,
+            })
             .collect();
         Ok(Outcome {
             evaluations: fit.evaluations,
@@ -447,7 +461,11 @@ impl Identification {
     pub fn statistics_rows(&self) -> usize {
         let p = self.fitted_count();
         let paper = if self.variable_inerter().is_some() { 2 * self.records.len() } else { 0 };
-        p * Statistic::PER_PARAMETER.len() + p * p + self.records.len() * Statistic::PER_RECORD.len() + 2 + paper
+        p * Statistic::PER_PARAMETER.len()
+            + p * p
+            + self.records.len() * Statistic::PER_RECORD.len()
+            + 2
+            + paper
     }
 
     /// The device's variable inerter as the spec gives it (its fitted parameters at their
@@ -533,8 +551,13 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
         for (r, (prepared, _)) in fit.fitted.iter().enumerate() {
             let record = &task.records[r];
             let range = prepared.from..prepared.to;
-            let x = apparent::fundamental(&record.record.time[range.clone()], &record.record.displacement[range], record.frequency);
-            let (b, c) = crate::model::describing::device_describing(inerter, x.norm(), record.frequency).unwrap_or((0.0, 0.0));
+            let x = apparent::fundamental(
+                &record.record.time[range.clone()],
+                &record.record.displacement[range],
+                record.frequency,
+            );
+            let (b, c) = crate::model::describing::device_describing(inerter, x.norm(), record.frequency)
+                .unwrap_or((0.0, 0.0));
             rows.push([Statistic::PaperInertance.code(), r as f64, 0.0, b]);
             rows.push([Statistic::PaperDamping.code(), r as f64, 0.0, c]);
         }

@@ -10,12 +10,14 @@
 //! edited record recomputes and an untouched one does not. Each model is two tasks: its
 //! statistics and its fitted samples (`identify::task`).
 //!
-//! Two forms are fitted so far: a parallel of inerter, damper, spring and regularised Coulomb
-//! friction (no internal state: the force is linear in the parameters), and a top-level
-//! `series` of a spring and an inerter (an inerter with a series parasitic spring: its node is
-//! an internal state, simulated under the measured displacement and fitted by
-//! Levenberg-Marquardt, `identify::series`). Other networks with internal states, the
-//! `variable_inerter` and hysteretic elements are refused by name.
+//! Three forms are fitted: a parallel of inerter, damper, spring and regularised Coulomb
+//! friction (no internal state: the force is linear in the parameters); a parallel that also
+//! holds the paper's variable inerter (any flywheel value `fit`), Dahl or Bouc-Wen friction
+//! (simulated under the measured motion and fitted by Levenberg-Marquardt,
+//! `identify::device`); and a top-level `series` of a spring and an inerter (its node an
+//! internal state, `identify::series`). Other networks with internal states and `backlash` are
+//! refused by name. A candidate that cannot be fitted (its start not formed, the optimiser not
+//! converged) is reported as not fitted beside the others, not the run's error.
 
 use super::{Assembled, Planned};
 use crate::identify::device::{Device, Free, Part, Slot};
@@ -300,7 +302,13 @@ fn model(doc: &Doc, label: &str, v: &Value, path: &[String], presets: &Presets) 
     if device.is_linear() {
         return Ok(Model { label: label.to_string(), description, parameters, series: false, device: None });
     }
-    Ok(Model { label: label.to_string(), description, parameters: Vec::new(), series: false, device: Some(device) })
+    Ok(Model {
+        label: label.to_string(),
+        description,
+        parameters: Vec::new(),
+        series: false,
+        device: Some(device),
+    })
 }
 
 /// A `variable_inerter`, `dahl` or `bouc_wen` element as a part of a simulated device, its
@@ -346,7 +354,11 @@ fn simulated_element(
                 let at = join(&vpath, key);
                 match (f.get(key), default) {
                     (Some(x), _) => {
-                        let rule = if key == "stiffness" || key == "force" || key == "n" { Rule::Positive } else { Rule::Any };
+                        let rule = if key == "stiffness" || key == "force" || key == "n" {
+                            Rule::Positive
+                        } else {
+                            Rule::Any
+                        };
                         let (s, text) = slot(doc, x, key, &at, rule, unit)?;
                         shown.push(text);
                         Ok(s)
@@ -394,7 +406,8 @@ fn variable_inerter(
     let mut fitted = Vec::new();
     let mut shown = Vec::new();
     if let Value::Mapping(map) = flywheel {
-        let preset = map.get("preset").and_then(Value::as_str).and_then(|n| presets.flywheels.get(n)).copied();
+        let preset =
+            map.get("preset").and_then(Value::as_str).and_then(|n| presets.flywheels.get(n)).copied();
         for (key, value) in map {
             let Some(key) = key.as_str() else { continue };
             let is_fit = matches!(value, Value::String(s) if s == "fit")
@@ -409,7 +422,11 @@ fn variable_inerter(
             let unit = crate::spec::schema::unit("flywheel", key);
             let (_, initial, bounds) = fit_value(doc, value, &at, Rule::Positive, unit)?;
             let start = initial.or_else(|| preset.and_then(|d| d.get(key))).ok_or_else(|| {
-                doc.error(&at, false, "give `{ fit: { initial: x } }` or the flywheel's `preset` to start from")
+                doc.error(
+                    &at,
+                    false,
+                    "give `{ fit: { initial: x } }` or the flywheel's `preset` to start from",
+                )
             })?;
             if let Some(m) = given.as_mapping_mut() {
                 m.insert(Value::String(key.into()), Value::Number(start.into()));
@@ -433,7 +450,12 @@ fn variable_inerter(
         ));
     }
     let base = preset.map_or("its map".to_string(), |p| p.to_string());
-    let text = format!("variable_inerter({}, flywheel {base}{}{})", inerter.model.name(), if shown.is_empty() { "" } else { ", " }, shown.join(", "));
+    let text = format!(
+        "variable_inerter({}, flywheel {base}{}{})",
+        inerter.model.name(),
+        if shown.is_empty() { "" } else { ", " },
+        shown.join(", ")
+    );
     Ok((Part::VariableInerter { inerter, free: fitted }, text))
 }
 
@@ -499,7 +521,7 @@ fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), 
                 &join(path, key),
                 true,
                 format!(
-                    "`{key}` is not fitted yet: the identification fits a top-level `series` of a spring and an inerter, or a parallel of {} and {}",
+                    "`{key}` has internal states and is not fitted yet: the identification fits a top-level `series` of a spring and an inerter, or a parallel of {} and {}",
                     ELEMENTS.join(", "),
                     SIMULATED.join(", ")
                 ),

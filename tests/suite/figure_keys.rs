@@ -87,3 +87,39 @@ fn a_labelled_axis_ticks_its_labels_and_no_numbers() {
         assert_eq!(texts(&svg, number), 0, "tick {number}");
     }
 }
+
+/// A points-only curve (measured samples beside a fitted line, issue 31's loops) is drawn as
+/// markers and not joined; its legend entry is a marker, and a long one is thinned to
+/// `MAX_MARKED` markers.
+#[test]
+fn a_points_only_curve_is_drawn_as_markers_not_a_line() {
+    use inerterlab::report::figures::MAX_MARKED;
+    let chart = |points_only: bool, n: usize| Chart {
+        id: "points".into(),
+        x_label: "x".into(),
+        panels: vec![Panel {
+            title: String::new(),
+            y_label: "y".into(),
+            curves: vec![Curve {
+                label: "Measured".into(),
+                points: (0..n).map(|i| (i as f64, (i as f64 / 7.0).sin())).collect(),
+                reference: false,
+                points_only,
+                key: None,
+            }],
+            markers: false,
+        }],
+        layered: false,
+        log_axes: false,
+        x_ticks: Vec::new(),
+    };
+    let (points, line) = (chart(true, 50).to_svg().unwrap(), chart(false, 50).to_svg().unwrap());
+    let circles = |s: &str| s.matches("<circle").count();
+    let polylines = |s: &str| s.matches("<polyline").count();
+    // 50 markers (and the legend's, if it has one); the line chart none, and its line.
+    assert!((50..=51).contains(&circles(&points)), "{} markers", circles(&points));
+    assert_eq!(circles(&line), 0);
+    assert!(polylines(&line) > polylines(&points));
+    let many = chart(true, 10 * MAX_MARKED).to_svg().unwrap();
+    assert!(circles(&many) <= MAX_MARKED + 1, "{} markers", circles(&many));
+}

@@ -20,7 +20,8 @@ use std::f64::consts::PI;
 /// b(ω) = (2π/p)² [J_disc − n J_slot + n m (t²/10 + (r0 + e)²)], e from Eq 7 held to Eq 8's
 /// stop e_max = L − t/2.
 fn table2_inertance(rho: f64, k: f64, omega: f64) -> f64 {
-    let (d_o, d_i, a, l, t, p, n) = (0.15, 0.02, 0.005, 0.05, 0.04, 0.025, 4.0);
+    let (d_o, d_i, a, l, t, p, n): (f64, f64, f64, f64, f64, f64, f64) =
+        (0.15, 0.02, 0.005, 0.05, 0.04, 0.025, 4.0);
     let m = rho * PI * t * t * t / 6.0;
     let r0 = d_i / 2.0 + a + t / 2.0;
     let e_max = l - t / 2.0;
@@ -49,7 +50,14 @@ fn table2_apparent(rho: f64, k: f64, amplitude: f64, frequency: f64) -> f64 {
 }
 
 /// A sine record at `f` Hz, 2 kHz, `seconds` long, of the force `force(x, v, a)` plus `noise` N.
-fn sine(f: f64, amplitude: f64, seconds: f64, noise: f64, rng: &mut Noise, force: impl Fn(f64, f64, f64) -> f64) -> Record {
+fn sine(
+    f: f64,
+    amplitude: f64,
+    seconds: f64,
+    noise: f64,
+    rng: &mut Noise,
+    force: impl Fn(f64, f64, f64) -> f64,
+) -> Record {
     let w = 2.0 * PI * f;
     let n = (seconds * 2000.0) as usize + 1;
     let time: Vec<f64> = (0..n).map(|i| i as f64 / 2000.0).collect();
@@ -57,7 +65,11 @@ fn sine(f: f64, amplitude: f64, seconds: f64, noise: f64, rng: &mut Noise, force
     let force = time
         .iter()
         .map(|t| {
-            let (x, v, a) = (amplitude * (w * t).sin(), amplitude * w * (w * t).cos(), -amplitude * w * w * (w * t).sin());
+            let (x, v, a) = (
+                amplitude * (w * t).sin(),
+                amplitude * w * (w * t).cos(),
+                -amplitude * w * w * (w * t).sin(),
+            );
             force(x, v, a) + noise * rng.normal()
         })
         .collect();
@@ -98,8 +110,14 @@ fn project(spec: &str, records: &[(f64, Record)]) -> Project {
     p
 }
 
-fn row<'a>(rows: &'a [serde_json::Map<String, serde_json::Value>], model: &str, name: &str) -> &'a serde_json::Map<String, serde_json::Value> {
-    rows.iter().find(|r| r["model"] == model && r["parameter"] == name).unwrap_or_else(|| panic!("no {model}/{name}: {rows:?}"))
+fn row<'a>(
+    rows: &'a [serde_json::Map<String, serde_json::Value>],
+    model: &str,
+    name: &str,
+) -> &'a serde_json::Map<String, serde_json::Value> {
+    rows.iter()
+        .find(|r| r["model"] == model && r["parameter"] == name)
+        .unwrap_or_else(|| panic!("no {model}/{name}: {rows:?}"))
 }
 
 fn within(rows: &[serde_json::Map<String, serde_json::Value>], model: &str, name: &str, truth: f64) {
@@ -115,7 +133,8 @@ fn within(rows: &[serde_json::Map<String, serde_json::Value>], model: &str, name
 #[test]
 fn eqs_2_to_8_by_hand_are_the_flywheels_inertance() {
     for omega in [0.0, 20.0, 50.0, 70.0, 80.0, 200.0] {
-        let (ours, theirs) = (table2_inertance(2700.0, 1030.0, omega), FlywheelDesign::TABLE2.inertance(omega));
+        let (ours, theirs) =
+            (table2_inertance(2700.0, 1030.0, omega), FlywheelDesign::TABLE2.inertance(omega));
         assert!((ours / theirs - 1.0).abs() < 1e-12, "{omega} rad/s: {ours} against {theirs}");
     }
 }
@@ -132,37 +151,47 @@ fn a_variable_inerters_apparent_inertance_is_its_describing_function() {
     let p = Project::with(&[]);
     let out = p.path("rig");
     for (amplitude, f) in [(0.01, 2.0), (0.01, 4.0), (0.004, 4.0)] {
-        let (code, _, err) = p.cli(&[
-            "rig",
-            "--device",
-            "{variable_inerter: {flywheel: table2}}",
-            "--frequency",
-            &f.to_string(),
-            "--amplitude",
-            &amplitude.to_string(),
-            "--duration",
-            "2",
-            "--sample-rate",
-            "2000",
-            "--noise",
-            "0",
-            "--seed",
-            "1",
-            "--output",
-            out.to_str().unwrap(),
-        ]);
+        let (code, _, err) = p.oneshot_within(
+            &[
+                "rig",
+                "--device",
+                "{variable_inerter: {flywheel: table2}}",
+                "--frequency",
+                &f.to_string(),
+                "--amplitude",
+                &amplitude.to_string(),
+                "--duration",
+                "2",
+                "--sample-rate",
+                "2000",
+                "--noise",
+                "0",
+                "--seed",
+                "1",
+                "--output",
+                out.to_str().unwrap(),
+            ],
+            std::time::Duration::from_secs(60),
+        );
         assert_eq!(code, 0, "{err}");
         let record = inerterlab::identify::read_record(&out.join(format!("rig-{f}hz.csv"))).unwrap();
         let (b_app, c_app) = inertance_and_damping(&record.time, &record.displacement, &record.force, f);
-        let (tool, tool_c) = device_describing(&VariableInerter::paper(FlywheelDesign::TABLE2), amplitude, f).unwrap();
+        let (tool, tool_c) =
+            device_describing(&VariableInerter::paper(FlywheelDesign::TABLE2), amplitude, f).unwrap();
         let hand = table2_apparent(2700.0, 1030.0, amplitude, f);
         let (rest, stop) = FlywheelDesign::TABLE2.inertance_range();
         assert!(rest < b_app && b_app < stop, "{b_app} outside [{rest}, {stop}]");
         for (what, expected) in [("by hand", hand), ("the tool's describing function", tool)] {
-            assert!((b_app / expected - 1.0).abs() < 1e-4, "{amplitude} m, {f} Hz: b_app {b_app} against {what} {expected}");
+            assert!(
+                (b_app / expected - 1.0).abs() < 1e-4,
+                "{amplitude} m, {f} Hz: b_app {b_app} against {what} {expected}"
+            );
         }
         // The quasi-static inertance stores and returns energy: no apparent damping.
-        assert!(c_app.abs() < 1e-4 * b_app * 2.0 * PI * f && tool_c.abs() < 1e-9 * tool, "c_app {c_app}, {tool_c}");
+        assert!(
+            c_app.abs() < 1e-4 * b_app * 2.0 * PI * f && tool_c.abs() < 1e-9 * tool,
+            "c_app {c_app}, {tool_c}"
+        );
     }
 }
 
@@ -186,7 +215,8 @@ models:
     let records: Vec<(f64, Record)> = [1.0, 3.0, 6.0]
         .iter()
         .map(|&f| {
-            let force = |_x: f64, v: f64, a: f64| table2_inertance(2700.0, 1500.0, 2.0 * PI * v.abs() / 0.025) * a;
+            let force =
+                |_x: f64, v: f64, a: f64| table2_inertance(2700.0, 1500.0, 2.0 * PI * v.abs() / 0.025) * a;
             (f, sine(f, 0.01, 2.0, 2.0, &mut rng, force))
         })
         .collect();
@@ -196,7 +226,7 @@ models:
     within(&rows, "Variable inerter", "spring_constant", 1500.0);
     within(&rows, "Variable inerter", "density", 2700.0);
     let html = std::fs::read_to_string(p.path("reports/vi-fit.html")).unwrap();
-    assert!(html.contains("Paper&#x27;s Eqs 2-8") || html.contains("Paper's Eqs 2-8"), "no paper prediction drawn");
+    assert!(html.contains("Eqs 2-8 (the paper), flywheel as given"), "no paper prediction drawn");
 }
 
 /// Dahl friction beside an inerter: σ = 2e5 N/m, Fc = 20 N, b = 300 kg, from records of the
@@ -297,19 +327,29 @@ models:
     parallel: [ { spring: fit, name: k }, { inerter: fit, name: b } ]
 ";
     let mut rng = Noise(6);
-    let records: Vec<(f64, Record)> =
-        [1.0, 3.0, 6.0].iter().map(|&f| (f, sine(f, 0.005, 1.0, 2.0, &mut rng, |x, _, a| 300.0 * a - 2000.0 * x))).collect();
+    let records: Vec<(f64, Record)> = [1.0, 3.0, 6.0]
+        .iter()
+        .map(|&f| (f, sine(f, 0.005, 2.0, 2.0, &mut rng, |x, _, a| 300.0 * a - 2000.0 * x)))
+        .collect();
     let p = project(spec, &records);
     let (code, out, err) = p.cli(&["run"]);
     assert_eq!(code, 0, "{out}\n{err}");
-    assert!(format!("{out}{err}").contains("model `Series` was not fitted"), "{out}\n{err}");
     let rows = json(&p, &["results", "failing", "--format", "json"], &PARAMETER_KEYS);
     assert!(rows.iter().all(|r| r["model"] == "Parallel") && rows.len() == 2, "{rows:?}");
-    within(&rows, "Parallel", "b", 300.0);
-    within(&rows, "Parallel", "k", -2000.0);
+    // The purpose here is the failure beside a fit: the fit within 4 standard errors (a miss
+    // one time in 16,000), not its 95 % interval's coverage, which the coverage tests check.
+    for (name, truth) in [("b", 300.0), ("k", -2000.0)] {
+        let r = row(&rows, "Parallel", name);
+        let z = (r["estimate"].as_f64().unwrap() - truth) / r["std_error"].as_f64().unwrap();
+        assert!(z.abs() < 4.0, "{name}: {z} standard errors from {truth}");
+    }
     let keys = ["study", "model", "record", "residual_rms", "nrmse", "aic", "bic"];
     let fits = json(&p, &["results", "failing", "--fits", "--format", "json"], &keys);
     assert!(fits.iter().all(|r| r["model"] == "Parallel") && fits.len() == 3, "{fits:?}");
     let html = std::fs::read_to_string(p.path("reports/failing.html")).unwrap();
-    assert!(html.contains("Series: not fitted: its starting values could not be formed"), "report");
+    assert!(
+        html.contains("Series: not fitted: its starting values could not be formed"),
+        "the parameter table's note"
+    );
+    assert!(html.contains("was not fitted"), "the study's warning");
 }

@@ -225,7 +225,7 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
     // The paper's prediction for each model with a variable inerter, beside what was fitted.
     let paper: Vec<&ModelFit<'_>> = fits.iter().filter(|f| f.stats.get(Statistic::PaperInertance, 0, 0).is_some()).collect();
     for &fit in &paper {
-        let label = format!("Paper's Eqs 2-8, flywheel as given: {}", fit.label);
+        let label = format!("Eqs 2-8 (the paper), flywheel as given: {}", fit.label);
         b.push(Curve { reference: true, ..curve(label.clone(), fit, Statistic::PaperInertance) });
         c.push(Curve { reference: true, ..curve(label, fit, Statistic::PaperDamping) });
     }
