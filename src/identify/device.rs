@@ -158,7 +158,7 @@ impl Device {
                         gamma.at(theta),
                         exponent.at(theta),
                     );
-                    if !(n >= 1.0) {
+                    if n.is_nan() || n < 1.0 {
                         return Err(format!("bouc_wen: needs n >= 1, got {n}"));
                     }
                     let step = |z: f64, dx: f64| {
@@ -205,9 +205,9 @@ fn hysteresis(m: &Motion<'_>, step: impl Fn(f64, f64) -> f64, gain: f64, force: 
         state = step(state, m.x[i] - m.x[i - 1]);
     }
     force[0] += gain * state;
-    for i in 1..n {
+    for (i, f) in force.iter_mut().enumerate().skip(1) {
         state = step(state, m.x[i] - m.x[i - 1]);
-        force[i] += gain * state;
+        *f += gain * state;
     }
 }
 
@@ -276,9 +276,9 @@ pub fn fit_device(device: &Device, records: &[Fitted<'_>]) -> Result<NonlinearFi
         for (r, record) in records.iter().enumerate() {
             let others = device.force(&at, &record.motion).map_err(NonlinearError::Start)?;
             let m = &record.motion;
-            for i in record.from..record.to {
+            for (i, other) in others.iter().enumerate().take(record.to).skip(record.from) {
                 let phi = unset.iter().map(|(t, _)| t.regressor(m.x[i], m.v[i], m.a[i])).collect();
-                rows.push((r, phi, record.force[i] - others[i]));
+                rows.push((r, phi, record.force[i] - other));
             }
         }
         let solved = solve(&rows, &vec![1.0; records.len()], unset.len());

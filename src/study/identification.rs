@@ -102,15 +102,20 @@ pub struct Model {
 }
 
 impl Model {
-    /// The fitted parameters in the spec's order: name, unit, bounds.
-    pub fn free(&self) -> Vec<(String, &'static str, Option<(f64, f64)>)> {
+    /// The fitted parameters in the spec's order.
+    pub fn free(&self) -> Vec<Free> {
         match &self.device {
-            Some(d) => d.free.iter().map(|f| (f.name.clone(), f.unit, f.bounds)).collect(),
+            Some(d) => d.free.clone(),
             None => self
                 .parameters
                 .iter()
                 .filter(|g| g.parameter.value.is_none())
-                .map(|g| (g.parameter.name.clone(), g.parameter.term.unit(), g.bounds))
+                .map(|g| Free {
+                    name: g.parameter.name.clone(),
+                    unit: g.parameter.term.unit(),
+                    initial: g.initial,
+                    bounds: g.bounds,
+                })
                 .collect(),
         }
     }
@@ -779,12 +784,12 @@ impl super::StudyKind for IdentificationStudy {
             self.models.iter().map(|m| (m.label.clone(), m.description.clone().into())).collect();
         let (mut bounds, mut units) = (serde_json::Map::new(), serde_json::Map::new());
         for m in &self.models {
-            for (name, unit, bound) in m.free() {
-                let id = format!("{}/{name}", m.label);
-                if let Some((lo, hi)) = bound {
+            for f in m.free() {
+                let id = format!("{}/{}", m.label, f.name);
+                if let Some((lo, hi)) = f.bounds {
                     bounds.insert(id.clone(), serde_json::json!([lo, hi]));
                 }
-                units.insert(id, unit.into());
+                units.insert(id, f.unit.into());
             }
         }
         let mut inputs = serde_json::json!({ "data": self.files, "records": records, "models": models });
@@ -837,7 +842,7 @@ pub fn fitted_parameters(model: &Model, stats: &Statistics) -> Result<Vec<Fitted
         .free()
         .into_iter()
         .enumerate()
-        .map(|(j, (name, unit, bounds))| {
+        .map(|(j, Free { name, unit, bounds, .. })| {
             let get = |s: Statistic| stats.get(s, j, 0).ok_or_else(|| format!("no {s:?} for `{name}`"));
             let identifiable = get(Statistic::Identifiable)? == 1.0;
             let interval = identifiable
