@@ -336,11 +336,19 @@ fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>], failed: &[ModelFit<'_
     for fit in fits {
         let evaluations = fit.stats.get(Statistic::Evaluations, 0, 0).unwrap_or(0.0);
         if evaluations > 0.0 {
+            // The series device fits each record's initial node state; the others start their
+            // hysteretic states from the record's periodic steady state (`identify::device`).
+            let description = o.inputs.get("models").and_then(|m| m.get(fit.label)).and_then(|d| d.as_str());
+            let states = if description.is_some_and(|d| d.starts_with("series(")) {
+                "each record's initial state was fitted too"
+            } else {
+                "any hysteretic state starts where one period of the record's displacement from rest leaves it \
+                 (the record taken to be in its periodic steady state)"
+            };
             t.notes.push(format!(
-                "{}: a device with an internal state, simulated under the measured displacement and fitted by \
-                 Levenberg-Marquardt (MINPACK's), which converged after {} residual evaluations (an unweighted pass, \
-                 then each record weighted by its residual variance); each record's initial state was fitted too. \
-                 Standard errors from the Jacobian at the optimum.",
+                "{}: simulated under the measured motion and fitted by Levenberg-Marquardt (MINPACK's), which \
+                 converged after {} residual evaluations (an unweighted pass, then each record weighted by its \
+                 residual variance); {states}. Standard errors from the Jacobian at the optimum.",
                 fit.label, evaluations
             ));
         }
