@@ -13,6 +13,7 @@ macro_rules! eprintln {
 
 pub mod budget;
 pub mod cache;
+pub mod chart;
 pub mod cli;
 pub mod freshness;
 pub mod grid;

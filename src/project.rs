@@ -69,7 +69,7 @@ fn list(paths: &[PathBuf]) -> String {
 pub fn files() -> Vec<(String, &'static str)> {
     let mut files: Vec<(String, &'static str)> =
         EXPERIMENTS.iter().map(|(p, s)| (p.to_string(), *s)).collect();
-    files.extend(render::BUILTIN.iter().map(|(name, text)| (format!("templates/{name}"), *text)));
+    files.extend(render::builtin().into_iter().map(|(name, text)| (format!("templates/{name}"), text)));
     files.push((".gitignore".to_string(), GITIGNORE));
     files
 }

@@ -1,7 +1,7 @@
 //! Performance measures of a sampled response. Each definition lives here once; the report's
 //! glossary quotes these doc comments.
 //!
-//! The paper does not define Table 5's metrics. The signals it measures (body acceleration,
+//! The paper does not define Table 5's metrics. The signals measured (body acceleration,
 //! dynamic tyre load) start and end at zero, so the textbook step-response measures, which are
 //! relative to a final value (MATLAB `stepinfo`: levels of |y_final - y_0|), are taken relative
 //! to the signal's *peak* instead (as `stepinfo` does for settling with its "peak error"

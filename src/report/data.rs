@@ -2,10 +2,10 @@
 //! every number already a string at its printed precision. Templates lay this out and compute
 //! nothing, so a copied template can change the look but never the numbers.
 
-use super::figures::Chart;
 use super::format::{input, slug};
 use super::glossary;
 use super::ReportError;
+use crate::chart::Chart;
 use crate::model::metrics::MetricSettings;
 use crate::results::{Series, StudyOutput};
 use serde::Serialize;
@@ -16,15 +16,33 @@ use serde_json::Value;
 pub struct ReportData {
     /// The report's name: its files are `<name>.html`, `<name>.md` and `<name>/*.svg`.
     pub name: String,
-    /// Which template renders it: `paper` or `study` (`<template>.html.j2`, `<template>.md.j2`).
+    /// Which template renders it (`<template>.html.j2`, `<template>.md.j2`): `study`, unless an
+    /// add-on brings its own.
     pub template: String,
     pub title: String,
-    /// The paper's own sections; only in the `paper` report.
-    pub paper: Option<super::paper::PaperSections>,
-    /// One section per study (in the paper report: the studies the paper sections do not cover).
+    /// The parts an add-on arranges before the studies; none in a generic report.
+    pub parts: Vec<Part>,
+    /// One section per study (with an add-on: the studies its parts do not hold).
     pub studies: Vec<StudySection>,
     pub provenance: Provenance,
     pub glossary: Vec<glossary::Entry>,
+}
+
+/// A part of a report as an add-on ([`super::AddOn`]) arranges it: a heading, paragraphs,
+/// tables and study sections the generic layout fits like any other, and any data of the
+/// add-on's own (plain and preformatted) that only its template lays out.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Part {
+    /// HTML anchor.
+    pub id: String,
+    pub title: String,
+    /// The line of the table of contents.
+    pub contents: String,
+    pub paragraphs: Vec<String>,
+    pub tables: Vec<Table>,
+    pub sections: Vec<StudySection>,
+    #[serde(skip_serializing_if = "Value::is_null")]
+    pub extra: Value,
 }
 
 /// A table of preformatted cells.
@@ -32,7 +50,7 @@ pub struct ReportData {
 pub struct Table {
     /// HTML anchor.
     pub id: String,
-    /// "Table 5" for the paper's tables, empty otherwise.
+    /// Its number where a report numbers its tables (an add-on's), empty otherwise.
     pub number: String,
     pub caption: String,
     pub header: Vec<String>,
@@ -53,7 +71,7 @@ pub struct Table {
 #[derive(Debug, Clone, Serialize)]
 pub struct Figure {
     pub id: String,
-    /// "Fig. 2" for the paper's figures, empty otherwise.
+    /// Its number where a report numbers its figures (an add-on's), empty otherwise.
     pub number: String,
     pub caption: String,
     /// Path of the SVG file relative to the report's directory.
@@ -91,16 +109,14 @@ pub struct Provenance {
 }
 
 impl ReportData {
+    /// Every study section, in page order: the parts' then the studies'.
+    pub fn sections(&self) -> impl Iterator<Item = &StudySection> {
+        self.parts.iter().flat_map(|p| &p.sections).chain(&self.studies)
+    }
+
     /// Every figure, in page order (the SVG files written beside the Markdown).
     pub fn figures(&self) -> Vec<&Figure> {
-        let mut sections: Vec<&StudySection> = Vec::new();
-        if let Some(p) = &self.paper {
-            sections.extend(&p.flywheel);
-            sections.extend(&p.suspension);
-            sections.extend(&p.step_response);
-        }
-        sections.extend(&self.studies);
-        sections.iter().flat_map(|s| s.figures.iter()).collect()
+        self.sections().flat_map(|s| s.figures.iter()).collect()
     }
 }
 
@@ -187,20 +203,29 @@ pub(crate) fn number(v: Option<&Value>) -> Option<f64> {
     v.and_then(Value::as_f64)
 }
 
+/// A view's chart as the report's figure `<report>/<id>.svg`: its curves' labels made
+/// readable ([`readable_label`]), drawn, and the curves it cannot tell apart said to coincide.
 pub(crate) fn figure(
     report: &str,
     id: &str,
     number: &str,
     caption: String,
-    chart: Chart,
+    mut chart: Chart,
 ) -> Result<Figure, ReportError> {
+    for curve in chart.panels.iter_mut().flat_map(|p| &mut p.curves) {
+        curve.label = readable_label(&curve.label);
+        if let Some(key) = &mut curve.key {
+            key.group = readable_label(&key.group);
+            key.variant = readable_label(&key.variant);
+        }
+    }
+    let svg = chart.to_svg().map_err(|e| ReportError::Plot { figure: e.figure, reason: e.reason })?;
     Ok(Figure {
         id: id.to_string(),
         number: number.to_string(),
         caption,
         file: format!("{report}/{id}.svg"),
-        svg: chart.to_svg()?,
-        // Rendered: curves the figure cannot tell apart are said to coincide.
+        svg,
         notes: chart.coincidences(),
     })
 }
@@ -414,7 +439,8 @@ pub(crate) fn inputs_table(o: &StudyOutput) -> Table {
             }
             ("configurations", Value::Object(configs)) => {
                 for (label, c) in configs {
-                    rows.push(vec![format!("configuration: {label}"), inerter_summary(c)]);
+                    let words = crate::study::described::configuration(c).unwrap_or_else(|| compact(c));
+                    rows.push(vec![format!("configuration: {label}"), words]);
                 }
             }
             (_, Value::Object(_)) => flatten(key, v, &mut rows),
@@ -462,35 +488,6 @@ pub(crate) fn compact(v: &Value) -> String {
 
 /// Lists longer than this are printed in short (shorter ones as JSON, as the spec has them).
 pub(crate) const LONG_LIST: usize = 12;
-
-pub(crate) fn inerter_summary(c: &Value) -> String {
-    if let Some(strut) = c.get("strut").and_then(Value::as_str) {
-        return format!("strut {strut} (replaces the vehicle's spring and damper)");
-    }
-    match c.get("inerter").and_then(Value::as_str) {
-        Some("none") => "no inerter".into(),
-        Some("passive") => format!(
-            "passive inerter, b = {} kg",
-            number(c.get("inertance")).map_or_else(|| "?".into(), input)
-        ),
-        Some("variable") => {
-            let flywheel = match c.get("flywheel_preset").and_then(Value::as_str) {
-                Some(preset) => format!("variable inerter, flywheel {}", preset_title(preset)),
-                None => "variable inerter, inline flywheel".into(),
-            };
-            let model = match c.get("model").and_then(Value::as_str) {
-                Some("momentum") => ", momentum-consistent force".to_string(),
-                Some(_) => format!(
-                    ", sliders with their own dynamics (slider damping {} N s/m)",
-                    number(c.get("slider_damping")).map_or_else(|| "?".into(), input)
-                ),
-                None => String::new(),
-            };
-            flywheel + &model
-        }
-        _ => compact(c),
-    }
-}
 
 pub(crate) use crate::spec::preset_title;
 
@@ -541,61 +538,19 @@ pub fn study_section(
 
 // ---------------------------------------------------------------- reports
 
+/// The spec files and hashes of the studies, and the solver settings of those that simulate
+/// in time (`study::described`).
 pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
+    use crate::study::described::{solver_row, SOLVER_CAPTION, SOLVER_HEADER, SOLVER_NOTE};
     let specs =
         group.iter().map(|o| vec![o.spec_file.clone(), o.name.clone(), o.spec_hash.clone()]).collect();
     let specs =
         table("provenance-specs", "", "Spec files", &["Spec file", "Study", "blake3 of the file"], specs);
-    let solver_rows: Vec<Vec<String>> = group
-        .iter()
-        .filter_map(|o| {
-            let solver = o.inputs.get("solver")?;
-            let get = |k| number(solver.get(k)).map_or_else(|| "-".into(), input);
-            let max_step = match number(solver.get("max_step")) {
-                Some(0.0) | None => "none".to_string(),
-                Some(h) => input(h),
-            };
-            let metrics = o.inputs.get("metrics").filter(|m| !m.is_null()).map_or_else(
-                || "-".into(),
-                |m| {
-                    let g = |k| number(m.get(k)).map_or_else(|| "?".into(), input);
-                    format!(
-                        "rise {} to {}, settling band {}",
-                        g("rise_low"),
-                        g("rise_high"),
-                        g("settling_band")
-                    )
-                },
-            );
-            let g = |k| number(o.inputs.get(k)).map_or_else(|| "-".into(), input);
-            Some(vec![
-                o.name.clone(),
-                get("rtol"),
-                get("atol"),
-                max_step,
-                g("duration"),
-                g("sample_rate"),
-                metrics,
-            ])
-        })
-        .collect();
+    let solver_rows: Vec<Vec<String>> =
+        group.iter().filter_map(|o| Some([vec![o.name.clone()], solver_row(&o.inputs)?].concat())).collect();
     let solver = (!solver_rows.is_empty()).then(|| {
-        let mut t = table(
-            "provenance-solver",
-            "",
-            "Solver and sampling (Dormand-Prince 5(4), adaptive steps, dense output at the sample times)",
-            &[
-                "Study",
-                "rtol",
-                "atol",
-                "Largest step (s)",
-                "Duration (s)",
-                "Sample rate (Hz)",
-                "Metric thresholds (fraction of peak)",
-            ],
-            solver_rows,
-        );
-        t.notes.push("Samples run from t = 0 to the end of the run, both included.".into());
+        let mut t = table("provenance-solver", "", SOLVER_CAPTION, &SOLVER_HEADER, solver_rows);
+        t.notes.push(SOLVER_NOTE.into());
         t
     });
     Provenance {
@@ -606,7 +561,7 @@ pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
     }
 }
 
-/// The report of a group that is not the paper: one generic section per study.
+/// The generic report of a group: one section per study, its views in its kind's order.
 pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
     let mut studies = group.iter().map(|o| study_section(o, group, name)).collect::<Result<Vec<_>, _>>()?;
     studies.extend(super::views::sections_all(group, name)?);
@@ -628,7 +583,7 @@ pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportDa
         name: name.to_string(),
         template: "study".into(),
         title,
-        paper: None,
+        parts: Vec::new(),
         studies,
         provenance: provenance(group),
         glossary: glossary::used_in(&words),

@@ -16,7 +16,7 @@ pub struct Entry {
 
 /// (term, definition, quoted from). If a definition changes in metrics.rs, MODEL_VERSION
 /// changes and so must this text (`tests/report.rs` checks the quotes).
-const ENTRIES: [(&str, &str, Option<&str>); 11] = [
+const ENTRIES: [(&str, &str, Option<&str>); 10] = [
     (
         "RMS",
         "sqrt(mean of x_i^2) over the samples, as a logged signal's RMS is computed.",
@@ -43,9 +43,8 @@ const ENTRIES: [(&str, &str, Option<&str>); 11] = [
     ),
     (
         "Why relative to the peak",
-        "The paper does not define Table 5's metrics. The signals it measures (body acceleration, \
-         dynamic tyre load) start and end at zero, so the textbook step-response measures, which are \
-         relative to a final value (MATLAB `stepinfo`: levels of |y_final - y_0|), are taken relative \
+        "The signals measured (body acceleration, dynamic tyre load) start and end at zero, so the \
+         textbook step-response measures, which are relative to a final value (MATLAB `stepinfo`: levels of |y_final - y_0|), are taken relative \
          to the signal's peak instead (as `stepinfo` does for settling with its \"peak error\" \
          reference, which for a signal ending at zero is the peak).",
         Some("model::metrics"),
@@ -61,12 +60,6 @@ const ENTRIES: [(&str, &str, Option<&str>); 11] = [
         "Improvement (%)",
         "100 x (RMS of the reference - RMS of the configuration) / RMS of the reference (the first \
          configuration, without inerter); positive is better.",
-        None,
-    ),
-    (
-        "Deviation (%)",
-        "100 x (computed - paper) / |paper|, from the unrounded computed value. Deviations above 1 % \
-         are explained in the section \"Paper against computed\".",
         None,
     ),
     (
@@ -92,7 +85,7 @@ pub fn entries() -> Vec<Entry> {
 
 /// What a report's text must say (any of, lowercase) for each entry to be listed, in
 /// [`ENTRIES`] order: the metric's name, or the term the entry explains.
-const USED_BY: [&[&str]; 11] = [
+const USED_BY: [&[&str]; 10] = [
     &["rms"],
     &["peak body", "peak dynamic", "peak suspension"],
     &["rise time"],
@@ -101,7 +94,6 @@ const USED_BY: [&[&str]; 11] = [
     &["rise time"],
     &["rise time"],
     &["improvement"],
-    &["paper against computed"],
     &["inertance"],
     &["dynamic tire load"],
 ];
@@ -122,7 +114,6 @@ mod tests {
         let terms = |text: &str| used_in(text).into_iter().map(|e| e.term).collect::<Vec<_>>();
         assert_eq!(terms("RMS body acceleration (m/s²)\nPeak gain of the inertance"), ["RMS", "Inertance b"]);
         assert_eq!(terms("Rise time (ms)"), ["Rise time", "Why relative to the peak", "low, high, band"]);
-        // The paper's own terms only where the paper add-on's section is.
         assert!(terms("Deviation from a fit").is_empty());
     }
 }

@@ -33,18 +33,13 @@ pub const MAX_ROWS: usize = 40;
 /// Rows a summarised table shows.
 pub const SUMMARY_ROWS: usize = 12;
 
-/// Every table of the report (study sections, the paper's own sections, provenance), fitted.
+/// Every table of the report (its parts', study sections' and provenance's), fitted.
 pub fn fit_report(report: &mut ReportData) {
-    report.studies.iter_mut().for_each(fit_section);
-    if let Some(paper) = &mut report.paper {
-        paper
-            .flywheel
-            .iter_mut()
-            .chain(&mut paper.suspension)
-            .chain(&mut paper.step_response)
-            .for_each(fit_section);
-        paper.inputs = std::mem::take(&mut paper.inputs).into_iter().flat_map(fit).collect();
+    for part in &mut report.parts {
+        part.sections.iter_mut().for_each(fit_section);
+        part.tables = std::mem::take(&mut part.tables).into_iter().flat_map(fit).collect();
     }
+    report.studies.iter_mut().for_each(fit_section);
     // The spec table's long column is a hash that breaks anywhere: it is only ever long.
     let specs = &mut report.provenance.specs;
     *specs = summarise(specs.clone());

@@ -2,17 +2,17 @@
 //!
 //! Like mdBook, data and rendering are kept apart. [`data`] builds a serializable
 //! [`data::ReportData`] from the outputs (every number already formatted at its printed
-//! precision, figures as SVG strings, the paper's values and our deviations from them);
-//! [`render`] hands it to minijinja templates read at run time from a directory
-//! (`templates/` by default), which only lay it out. Outputs are grouped by
-//! `StudyOutput::report`: the group `paper` gets the paper template, any other group the generic
-//! study template, so a user's own study gets a report without writing Rust.
+//! precision, figures as SVG strings); [`render`] hands it to minijinja templates read at run
+//! time from a directory (`templates/` by default), which only lay it out. Outputs are grouped
+//! by `StudyOutput::report`, each group a report of one section per study, so a user's own
+//! study gets a report without writing Rust. Between the two, as mdBook's preprocessors do,
+//! each [`AddOn`] of [`ADD_ONS`] that takes part in a report receives its generic data and adds
+//! to it (its own parts, numbering, columns beside ours, its template).
 //!
 //! Output is deterministic: the same outputs give byte-identical files (no timestamps, sorted
 //! groups, fixed number formatting).
 
 pub mod data;
-pub mod figures;
 pub mod format;
 pub mod glossary;
 pub mod layout;
@@ -27,8 +27,22 @@ use std::path::{Path, PathBuf};
 /// Where templates are looked for when no directory is given (relative to the working directory).
 pub const DEFAULT_TEMPLATES_DIR: &str = "templates";
 
-/// The group name that selects the paper template.
-pub const PAPER_REPORT: &str = "paper";
+/// An add-on: receives a report as the generic views made it and adds to it or rearranges it,
+/// as an mdBook preprocessor receives the book. It reads the same outputs and never runs a
+/// simulation of its own (what it needs is planned by a kind, and cached, like any task).
+pub trait AddOn: Sync {
+    /// Whether it takes part in the report `name` of `group`.
+    fn applies(&self, name: &str, group: &[&StudyOutput]) -> bool;
+    /// Adds to the generic `report` of `group`.
+    fn run(&self, report: &mut data::ReportData, group: &[&StudyOutput]) -> Result<(), ReportError>;
+    /// Its own templates (file name, text), built in beside the generic ones.
+    fn templates(&self) -> &'static [(&'static str, &'static str)] {
+        &[]
+    }
+}
+
+/// The list: every add-on, run in this order on each report it takes part in.
+pub const ADD_ONS: &[&dyn AddOn] = &[&paper::Paper];
 
 /// Why a report could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -100,18 +114,18 @@ fn render_with_env(
 /// The data of every report of a run, in report-name order: what the templates receive, and
 /// what `snapshot` files the printed numbers of.
 pub fn build_reports(outputs: &[StudyOutput]) -> Result<Vec<data::ReportData>, ReportError> {
-    group_by_report(outputs)
-        .into_iter()
-        .map(|(name, group)| {
-            // The name becomes file names: keep it to a slug.
-            let stem = format::slug(&name);
-            if name == PAPER_REPORT {
-                paper::build_paper(&stem, &group)
-            } else {
-                data::build_study_report(&stem, &group)
-            }
-        })
-        .collect()
+    group_by_report(outputs).into_iter().map(|(name, group)| build_report(&name, &group)).collect()
+}
+
+/// The report `name` of `group`: the generic one, then each add-on that takes part in it.
+pub fn build_report(name: &str, group: &[&StudyOutput]) -> Result<data::ReportData, ReportError> {
+    // The name becomes file names: keep it to a slug.
+    let stem = format::slug(name);
+    let mut report = data::build_study_report(&stem, group)?;
+    for add_on in ADD_ONS.iter().filter(|a| a.applies(&stem, group)) {
+        add_on.run(&mut report, group)?;
+    }
+    Ok(report)
 }
 
 /// Outputs by report name (sorted), each group in figure then name order so that the page does

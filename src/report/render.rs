@@ -23,9 +23,9 @@ const MARKDOWN: &str = "markdown";
 /// few seconds of a runaway loop.
 pub const TEMPLATE_FUEL: u64 = 50_000_000;
 
-/// The templates shipped with inerterlab (the files of `templates/`, compiled in), used when
-/// the working directory has no `templates/` folder.
-pub const BUILTIN: [(&str, &str); 13] = [
+/// The generic templates shipped with inerterlab (files of `templates/`, compiled in), used
+/// with the add-ons' own ([`builtin`]) when the working directory has no `templates/` folder.
+pub const BUILTIN: [(&str, &str); 11] = [
     ("_figure.html.j2", include_str!("../../templates/_figure.html.j2")),
     ("_figure.md.j2", include_str!("../../templates/_figure.md.j2")),
     ("_provenance.html.j2", include_str!("../../templates/_provenance.html.j2")),
@@ -35,8 +35,6 @@ pub const BUILTIN: [(&str, &str); 13] = [
     ("_style.html.j2", include_str!("../../templates/_style.html.j2")),
     ("_table.html.j2", include_str!("../../templates/_table.html.j2")),
     ("_table.md.j2", include_str!("../../templates/_table.md.j2")),
-    ("paper.html.j2", include_str!("../../templates/paper.html.j2")),
-    ("paper.md.j2", include_str!("../../templates/paper.md.j2")),
     ("study.html.j2", include_str!("../../templates/study.html.j2")),
     ("study.md.j2", include_str!("../../templates/study.md.j2")),
 ];
@@ -85,9 +83,17 @@ fn read_template(dir: &Path, path: &Path) -> std::io::Result<String> {
     String::from_utf8(bytes).map_err(|_| refuse(format!("{} is not UTF-8 text", path.display())))
 }
 
+/// Every built-in template: the generic ones, then each add-on's, sorted by file name.
+pub fn builtin() -> Vec<(&'static str, &'static str)> {
+    let add_ons = super::ADD_ONS.iter().flat_map(|a| a.templates().iter().copied());
+    let mut all: Vec<_> = BUILTIN.into_iter().chain(add_ons).collect();
+    all.sort();
+    all
+}
+
 /// An environment holding the built-in templates.
 pub fn builtin_environment() -> Result<Environment<'static>, ReportError> {
-    configured(BUILTIN.iter().map(|(n, s)| (n.to_string(), s.to_string())).collect())
+    configured(builtin().into_iter().map(|(n, s)| (n.to_string(), s.to_string())).collect())
 }
 
 fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, ReportError> {
@@ -142,7 +148,7 @@ fn configured(sources: Vec<(String, String)>) -> Result<Environment<'static>, Re
 }
 
 /// Renders the report with `<report name>.<ext>.j2` when the directory has one (a user's copy
-/// made for this report), else with `<template>.<ext>.j2` (`paper` or `study`). Its tables are
+/// made for this report), else with `<template>.<ext>.j2` (`study`, or an add-on's). Its tables are
 /// first fitted to the page ([`layout::fit_report`]); the data `snapshot` reads is not.
 pub fn render(env: &Environment<'_>, report: &ReportData, ext: &str) -> Result<String, ReportError> {
     let mut fitted = report.clone();

@@ -5,6 +5,7 @@
 //! [`KINDS`] (ripgrep's `Flag` trait and `FLAGS` list are the model). Nothing outside this
 //! module names a kind.
 
+pub mod described;
 pub mod frequency_response;
 pub mod identification;
 pub mod inertance_sweep;

@@ -2,7 +2,7 @@
 //! classes): a colour per configuration, a dash and marker per class, and a legend that names
 //! the configurations and the classes once each instead of 15 combinations in 7 colours.
 
-use inerterlab::report::figures::{Chart, Curve, Key, Panel};
+use inerterlab::chart::{Chart, Curve, Key, Panel};
 
 fn chart(keyed: bool) -> Chart {
     let mut curves = Vec::new();

@@ -53,7 +53,7 @@ fn outputs() -> &'static [StudyOutput] {
 
 fn paper_data() -> data::ReportData {
     let groups = report::group_by_report(outputs());
-    report::paper::build_paper("paper", &groups["paper"]).expect("paper report data")
+    report::build_report("paper", &groups["paper"]).expect("paper report data")
 }
 
 /// The report data without the SVG documents: every number the report prints, as printed.
@@ -127,7 +127,8 @@ fn the_committed_paper_numbers_pass_check() {
 #[test]
 fn shared_geometry_warnings_are_said_once_with_their_points() {
     let data = paper_data();
-    let section = data.paper.as_ref().unwrap().suspension.as_ref().unwrap();
+    let part = data.parts.iter().find(|p| p.id == "suspension").unwrap();
+    let section = &part.sections[0];
     let w = &section.warnings;
     let distinct: std::collections::HashSet<&String> = w.iter().collect();
     assert_eq!(distinct.len(), w.len(), "a warning is listed twice");
@@ -144,21 +145,25 @@ fn shared_geometry_warnings_are_said_once_with_their_points() {
 #[test]
 fn paper_comparison_covers_every_stated_number() {
     let data = paper_data();
-    let paper = data.paper.as_ref().unwrap();
+    // The add-on's own part: its rows and explanations, as its template receives them.
+    let part = data.parts.iter().find(|p| p.id == "comparison").unwrap();
+    let rows = part.extra["comparison"].as_array().unwrap();
+    let explanations = part.extra["explanations"].as_array().unwrap();
     // Fig 2: 349, 383, 75, 80; Fig 3: three maxima; Table 5: 18 cells; Table 6: 6 RMS + 4 improvements.
-    assert_eq!(paper.comparison.len(), 4 + 3 + 18 + 10);
-    for row in &paper.comparison {
-        if row.exceeds {
-            let id =
-                row.explanation.as_ref().unwrap_or_else(|| panic!("{} has no explanation", row.quantity));
-            assert!(paper.explanations.iter().any(|e| &e.id == id), "{id} missing");
+    assert_eq!(rows.len(), 4 + 3 + 18 + 10);
+    for row in rows {
+        if row["exceeds"] == true {
+            let id = row["explanation"]
+                .as_str()
+                .unwrap_or_else(|| panic!("{} has no explanation", row["quantity"]));
+            assert!(explanations.iter().any(|e| e["id"] == id), "{id} missing");
         }
     }
-    let find = |q: &str| paper.comparison.iter().find(|r| r.quantity == q).unwrap();
-    assert_eq!(find("Lowest inertance").computed, "264.64");
-    assert_eq!(find("Highest inertance").computed, "333.22");
-    assert_eq!(find("RMS body acceleration, Without inerter").computed, "2.00443");
-    assert!(!find("RMS body acceleration, Without inerter").exceeds);
+    let find = |q: &str| rows.iter().find(|r| r["quantity"] == q).unwrap();
+    assert_eq!(find("Lowest inertance")["computed"], "264.64");
+    assert_eq!(find("Highest inertance")["computed"], "333.22");
+    assert_eq!(find("RMS body acceleration, Without inerter")["computed"], "2.00443");
+    assert_eq!(find("RMS body acceleration, Without inerter")["exceeds"], false);
 }
 
 #[test]
@@ -410,9 +415,9 @@ fn builtin_templates_are_the_files_of_templates_dir() {
         .filter(|n| n.ends_with(".j2"))
         .collect();
     names.sort();
-    let builtin: Vec<String> = render::BUILTIN.iter().map(|(n, _)| n.to_string()).collect();
-    assert_eq!(names, builtin, "add new templates to render::BUILTIN");
-    for (name, text) in render::BUILTIN {
+    let builtin: Vec<String> = render::builtin().iter().map(|(n, _)| n.to_string()).collect();
+    assert_eq!(names, builtin, "add new templates to render::BUILTIN or an add-on's templates");
+    for (name, text) in render::builtin() {
         assert_eq!(std::fs::read_to_string(templates().join(name)).unwrap(), text);
     }
     let env = render::builtin_environment().unwrap();

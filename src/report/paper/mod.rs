@@ -1,44 +1,26 @@
-//! The paper add-on: what the paper report adds to the generic one for the specs with a
-//! `paper:` block or a paper figure number (mdBook's preprocessors are the model). It places
-//! the studies in the paper's order and numbering (Tables 2-4, Figs 2-9, Tables 5-6), and adds
-//! the section that sets every number the paper states beside ours, with explanations
-//! (`explain`). It reads only the pipeline's outputs: every simulation it needs is a planned,
-//! cached task (`study::paper`), and the studies' own sections come from the generic
-//! interpreter of views (`data::study_section`).
+//! The paper add-on ([`AddOn`], as an mdBook preprocessor): it receives the generic report
+//! `paper` (one section per study, from the generic interpreter of views) and rearranges it
+//! into the paper's order and numbering (Tables 2-4, Figs 2-9, Tables 5-6), sets the values the
+//! specs' `paper:` blocks state beside ours, and adds the part that compares every number the
+//! paper states with ours, with explanations (`explain`). It reads only the pipeline's
+//! outputs: every simulation it needs is a planned, cached task (`study::paper`).
 
 mod explain;
 
 use super::data::{
-    design_rows, inputs_table, is_numeric_column, preset_title, provenance, section, study_section, table,
-    Figure, ReportData, StudySection, Table,
+    design_rows, is_numeric_column, preset_title, table, Figure, Part, ReportData, StudySection, Table,
 };
-use super::figures::Curve;
 use super::format::{fixed, input, signed, slug};
 use super::views::inertance_curves::inertance_curves;
 use super::views::step_response::SIGNALS;
+use super::AddOn;
 use super::{glossary, ReportError};
+use crate::chart::Curve;
 use crate::model::flywheel::FlywheelDesign;
 use crate::results::{StudyOutput, View};
 use serde::Serialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
-
-/// The reproduction of the paper, section by section.
-#[derive(Debug, Clone, Serialize)]
-pub struct PaperSections {
-    pub paper_title: String,
-    /// Tables 2, 3 and 4 (and any other design the specs use), from the resolved inputs.
-    pub inputs: Vec<Table>,
-    /// Figs 2-7: inertance against speed.
-    pub flywheel: Vec<StudySection>,
-    /// The effect of each design parameter on suspension performance.
-    pub suspension: Option<StudySection>,
-    /// Figs 8-9 and Tables 5-6.
-    pub step_response: Option<StudySection>,
-    /// Every number the paper states, ours, and the deviation.
-    pub comparison: Vec<ComparisonRow>,
-    pub explanations: Vec<Explanation>,
-}
 
 /// One number the paper states, set beside ours.
 #[derive(Debug, Clone, Serialize)]
@@ -133,54 +115,128 @@ fn input_tables(group: &[&StudyOutput]) -> Vec<Table> {
     tables.into_iter().map(|(_, t)| t).collect()
 }
 
-/// The paper report: Tables 2-4, Figs 2-9, Tables 5-6, the comparison with the paper.
-pub fn build_paper(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
-    let mut flywheel = Vec::new();
-    let mut suspension = None;
-    let mut step_response = None;
-    let mut studies = Vec::new();
-    let mut sweeps = Vec::new();
-    let mut step = None;
-    // Each study goes where the paper has its kind of figure: by the view it offers, never by
-    // its kind's name.
-    for o in group {
-        match o.views.first() {
-            Some(View::InertanceCurves(v)) if o.figure.is_some() => {
-                flywheel.push(flywheel_section(o, name, &v.base)?);
-                sweeps.push(*o);
-            }
-            Some(View::ParameterCurves(_)) if suspension.is_none() => {
-                suspension = Some(study_section(o, group, name)?);
-            }
-            Some(View::StepResponse(_)) if step_response.is_none() && o.paper.get("table6").is_some() => {
-                step_response = Some(step_section(o, group, name)?);
-                step = Some(*o);
-            }
-            _ => studies.push(study_section(o, group, name)?),
-        }
+/// The add-on: it takes part in the report named `paper`.
+pub struct Paper;
+
+/// The report it takes part in.
+pub const REPORT: &str = "paper";
+
+impl AddOn for Paper {
+    fn applies(&self, name: &str, _group: &[&StudyOutput]) -> bool {
+        name == REPORT
     }
-    // The paper's designs are flywheels: their warnings say what Fig 1's drawing cannot build.
-    let placed = flywheel.iter_mut().chain(&mut suspension).chain(&mut step_response).chain(&mut studies);
-    placed.for_each(|s| s.warnings_heading = GEOMETRY_WARNINGS.into());
-    studies.extend(crate::report::views::sections_all(group, name)?);
-    let (comparison, explanations) = explain::compare(&sweeps, step)?;
-    Ok(ReportData {
-        name: name.to_string(),
-        template: "paper".into(),
-        title: format!("Reproduction: {PAPER_TITLE}"),
-        paper: Some(PaperSections {
-            paper_title: PAPER_TITLE.to_string(),
-            inputs: input_tables(group),
-            flywheel,
-            suspension,
-            step_response,
-            comparison,
-            explanations,
-        }),
-        studies,
-        provenance: provenance(group),
-        glossary: glossary::entries(),
-    })
+
+    /// Tables 2-4, Figs 2-7, the suspension study, Figs 8-9 with Tables 5-6, and the
+    /// comparison with the paper, as parts; the studies the paper has no place for stay after.
+    fn run(&self, report: &mut ReportData, group: &[&StudyOutput]) -> Result<(), ReportError> {
+        let name = report.name.clone();
+        let mut generic = std::mem::take(&mut report.studies);
+        let mut take = |o: &StudyOutput| -> Result<StudySection, ReportError> {
+            let at = generic.iter().position(|s| s.name == o.name && s.kind == o.kind);
+            at.map(|i| generic.remove(i)).ok_or_else(|| super::data::data_err(o, "no section of its own"))
+        };
+        let (mut flywheel, mut suspension, mut step_response) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut sweeps, mut step) = (Vec::new(), None);
+        // Each study goes where the paper has its kind of figure: by the view it offers, never by
+        // its kind's name.
+        for o in group {
+            match o.views.first() {
+                Some(View::InertanceCurves(v)) if o.figure.is_some() => {
+                    flywheel.push(flywheel_section(take(o)?, o, &name, &v.base)?);
+                    sweeps.push(*o);
+                }
+                Some(View::ParameterCurves(_)) if suspension.is_empty() => suspension.push(take(o)?),
+                Some(View::StepResponse(_)) if step.is_none() && o.paper.get("table6").is_some() => {
+                    step_response.push(step_section(take(o)?, o, &name));
+                    step = Some(*o);
+                }
+                _ => {}
+            }
+        }
+        // The paper's designs are flywheels: their warnings say what Fig 1's drawing cannot build.
+        let placed = flywheel.iter_mut().chain(&mut suspension).chain(&mut step_response);
+        placed.chain(generic.iter_mut().filter(|s| group.iter().any(|o| o.name == s.name))).for_each(|s| {
+            s.warnings_heading = GEOMETRY_WARNINGS.into();
+        });
+        let (comparison, explanations) = explain::compare(&sweeps, step)?;
+        let none = |what: &str| vec![format!("No {what} study in this run.")];
+        report.parts = vec![
+            Part {
+                id: "inputs".into(),
+                title: "Inputs".into(),
+                contents: "Inputs: Tables 2, 3 and 4".into(),
+                paragraphs: vec!["The designs below are the paper's Tables 2, 3 and 4, rendered from the \
+                    resolved inputs of the spec files that use them (SI units)."
+                    .into()],
+                tables: input_tables(group),
+                ..Part::default()
+            },
+            Part {
+                id: "flywheel".into(),
+                title: "Inertance against rotational speed".into(),
+                contents: "Inertance against speed: Figs 2-7".into(),
+                paragraphs: vec!["Fig 2 is the Table 2 flywheel; Figs 3-7 vary one design parameter at a \
+                    time around it. The paper gives no values for the ball-screw pitch (Fig 6) and the spring \
+                    constant (Fig 7); the values used here were chosen around Table 2 and each figure's note \
+                    says so."
+                    .into()],
+                sections: flywheel,
+                ..Part::default()
+            },
+            Part {
+                id: "suspension".into(),
+                title: "Design parameters and suspension performance".into(),
+                contents: "Design parameters and suspension performance".into(),
+                paragraphs: if suspension.is_empty() { none("suspension") } else { Vec::new() },
+                sections: suspension,
+                ..Part::default()
+            },
+            Part {
+                id: "step".into(),
+                title: "Step response".into(),
+                contents: "Step response: Figs 8-9, Tables 5-6".into(),
+                paragraphs: if step_response.is_empty() {
+                    none("step-response")
+                } else {
+                    vec!["The Table 3 quarter car over a 0.1 m step, without an inerter, with a passive \
+                        6 kg inerter and with the variable inerter of Table 4."
+                        .into()]
+                },
+                sections: step_response,
+                ..Part::default()
+            },
+            Part {
+                id: "comparison".into(),
+                title: "Paper against computed".into(),
+                contents: "Paper against computed".into(),
+                extra: serde_json::json!({ "comparison": comparison, "explanations": explanations }),
+                ..Part::default()
+            },
+        ];
+        report.studies = generic;
+        report.template = REPORT.into();
+        report.title = format!("Reproduction: {PAPER_TITLE}");
+        // Every term, as the paper's reader meets them all, and the paper's own.
+        report.glossary = glossary::entries();
+        for e in report.glossary.iter_mut().filter(|e| e.term == "Why relative to the peak") {
+            e.definition = format!("The paper does not define Table 5's metrics. {}", e.definition);
+        }
+        report.glossary.push(glossary::Entry {
+            term: "Deviation (%)".into(),
+            definition: "100 x (computed - paper) / |paper|, from the unrounded computed value. Deviations \
+                above 1 % are explained in the section \"Paper against computed\"."
+                .into(),
+            source: None,
+        });
+        Ok(())
+    }
+
+    fn templates(&self) -> &'static [(&'static str, &'static str)] {
+        &[
+            ("paper.html.j2", include_str!("../../../templates/paper.html.j2")),
+            ("paper.md.j2", include_str!("../../../templates/paper.md.j2")),
+        ]
+    }
 }
 
 /// A figure under the paper's number: `fig<n>`, "Fig. n".
@@ -214,7 +270,12 @@ pub(crate) fn rise_decimals(si: usize) -> usize {
 
 /// Figs 2-7: a flywheel's inertance against speed as Fig. n, with the curve the paper's text
 /// describes (flat, a rise between two speeds, flat) and the ranges it states beside ours.
-fn flywheel_section(o: &StudyOutput, report: &str, base: &str) -> Result<StudySection, ReportError> {
+fn flywheel_section(
+    mut section: StudySection,
+    o: &StudyOutput,
+    report: &str,
+    base: &str,
+) -> Result<StudySection, ReportError> {
     let stated = ["min_inertance", "rise_start_speed", "rise_end_speed", "max_inertance"]
         .map(|k| o.paper.get(k).and_then(Value::as_f64).filter(|_| o.series.len() == 1));
     let reference = |(from, to): (f64, f64)| match stated {
@@ -232,10 +293,11 @@ fn flywheel_section(o: &StudyOutput, report: &str, base: &str) -> Result<StudySe
         }],
         _ => Vec::new(),
     };
-    let (mut figures, mut tables) = inertance_curves(o, report, base, reference)?;
+    // The generic figure again, with the paper's curve beside ours.
+    (section.figures, _) = inertance_curves(o, report, base, reference)?;
     let n = o.figure.unwrap_or_default();
-    figures.iter_mut().for_each(|f| number_figure(f, report, n));
-    for t in &mut tables {
+    section.figures.iter_mut().for_each(|f| number_figure(f, report, n));
+    for t in &mut section.tables {
         t.id = format!("fig{n}-summary");
         // The paper's columns only for the quantities it states for this figure: a number
         // (when the figure has one design) or a map by design.
@@ -258,13 +320,12 @@ fn flywheel_section(o: &StudyOutput, report: &str, base: &str) -> Result<StudySe
         let generic = "(the slider's centrifugal force against its spring at the stop, e = ";
         t.notes.iter_mut().for_each(|n| *n = n.replace(generic, "(Eqs 7-8 with e = "));
     }
-    Ok(section(o, inputs_table(o), figures, tables))
+    Ok(section)
 }
 
 /// Figs 8-9 and Tables 5-6: the step responses under the paper's numbers, the values its
 /// `table5` and `table6` state beside ours.
-fn step_section(o: &StudyOutput, group: &[&StudyOutput], report: &str) -> Result<StudySection, ReportError> {
-    let mut s = study_section(o, group, report)?;
+fn step_section(mut s: StudySection, o: &StudyOutput, report: &str) -> StudySection {
     let base = slug(&o.name);
     for f in &mut s.figures {
         match (f.id.strip_prefix(&format!("{base}-")), o.figure) {
@@ -316,7 +377,7 @@ fn step_section(o: &StudyOutput, group: &[&StudyOutput], report: &str) -> Result
             });
         }
     }
-    Ok(s)
+    s
 }
 
 /// Relative deviation of `ours` from `paper`, in percent of |paper|. None when paper is zero.

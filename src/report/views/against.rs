@@ -2,7 +2,7 @@
 //! metric, a curve per configuration and value of the other varied inputs.
 
 use crate::report::data::{data_err, figure, input_axis, input_display, param_info, summary_numbers, Figure};
-use crate::report::figures::{first_seen, Chart, Curve, Key, Panel, PALETTE_COLOURS};
+use crate::chart::{first_seen, Chart, Curve, Key, Panel, PALETTE_COLOURS};
 use crate::report::format::slug;
 use crate::report::ReportError;
 use crate::results::StudyOutput;
@@ -105,7 +105,7 @@ pub(crate) fn against_figure(
     let (configurations, values) = (distinct(|k| k.group.as_str()), distinct(|k| k.variant.as_str()));
     let keyed = configurations > 1
         && values > 1
-        && (groups.len() > PALETTE_COLOURS || values <= crate::report::figures::VARIANT_LOOKS);
+        && (groups.len() > PALETTE_COLOURS || values <= crate::chart::VARIANT_LOOKS);
     // A labelled x is drawn against its labels, evenly spaced in order of value.
     let ticks: Vec<(f64, String)> = labels.iter().find(|(p, _)| p == x).map_or_else(Vec::new, |(_, v)| {
         let mut v = v.clone();

@@ -4,7 +4,7 @@
 
 use super::against::against_figure;
 use crate::report::data::{column, data_err, figure, summary_numbers, table, Figure, Table};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, input, signed, significant, slug};
 use crate::report::ReportError;
 use crate::quantity::{metric, Quantity};

@@ -6,7 +6,7 @@
 use super::search::{col, converged, metric_axis, minimised, objectives, seeded, series, variables, SearchBacking};
 use super::{Context, Shown, ViewType};
 use crate::report::data::{self, Figure, Table};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, slug};
 use crate::report::ReportError;
 use crate::results::{Series, StudyOutput};

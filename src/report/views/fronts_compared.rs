@@ -4,7 +4,7 @@
 use super::search::{col, converged, metric_axis, minimised, objectives, series};
 use super::{Context, Shown, ViewType};
 use crate::report::data::{self, StudySection};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, lower_first};
 use crate::report::ReportError;
 use crate::optimise::hypervolume::{common_scale, first_at};

@@ -12,7 +12,7 @@
 use super::{Context, Shown, ViewType};
 use crate::identify::task::{Statistic, Statistics};
 use crate::report::data::{data_err, figure, plot_column, summary_numbers, summary_strings, table, Figure, Table};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, significant, slug};
 use crate::report::ReportError;
 use crate::results::{Series, StudyOutput};

@@ -4,7 +4,7 @@
 use super::{Context, Shown, ViewType};
 use crate::model::flywheel::FlywheelDesign;
 use crate::report::data::{column, data_err, figure, points, table};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, slug};
 use crate::report::ReportError;
 use crate::results::{Series, StudyOutput};

@@ -4,7 +4,7 @@
 use super::search::{col, metric_axis, objectives, series, variables, SearchBacking};
 use super::{Context, Shown, ViewType};
 use crate::report::data;
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, lower_first, slug};
 use crate::report::ReportError;
 use crate::results::{StudyOutput, OPTIMA};

@@ -9,7 +9,7 @@
 
 use super::{Context, Shown, View, ViewType};
 use crate::report::data::{data_err, figure, input_axis, param_info, summary_strings, table};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, signed, slug};
 use crate::report::ReportError;
 use crate::results::{Series, StudyOutput, OPTIMA};

@@ -2,7 +2,7 @@
 //! and the effect of each in one table.
 
 use crate::report::data::{column, figure, param_axis, param_display, param_info, table};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, slug};
 use crate::report::ReportError;
 use crate::results::StudyOutput;

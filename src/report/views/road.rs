@@ -5,7 +5,7 @@
 //! the run's varied `road.*` inputs applied; nothing is simulated.
 
 use crate::report::data::{data_err, figure};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{input, slug};
 use crate::report::ReportError;
 use crate::model::road::{iso8608, Profile, Road};

@@ -3,7 +3,7 @@
 //! PSDs and a few seconds instead (`road::random_road_response_figures`).
 
 use crate::report::data::{Figure, data_err, figure, points};
-use crate::report::figures::{Chart, Curve, Panel};
+use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{input, slug};
 use crate::report::ReportError;
 use crate::results::{Series, StudyOutput};

@@ -1,13 +1,23 @@
-//! Line charts as SVG strings (plotters' SVG backend).
+//! Line charts as SVG strings (plotters' SVG backend): panels of curves, their legend, log axes
+//! where data span decades, and the sentence on curves drawn over each other. It knows nothing
+//! of reports: a chart is drawn from the labels and points it is given (the report makes the
+//! labels readable, `report::data::figure`, and places the SVG).
 //!
 //! No font feature is needed: the SVG backend writes `<text>` elements and leaves the glyphs
 //! to the browser; plotters only estimates text extents to size the label areas. The legend is
 //! drawn in a strip below the plot so it can never hide a curve.
 
-use super::data::readable_label;
-use super::ReportError;
+use crate::report::format::{lower_first, significant};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// plotters could not draw a chart.
+#[derive(Debug, thiserror::Error)]
+#[error("figure `{figure}`: {reason}")]
+pub struct ChartError {
+    pub figure: String,
+    pub reason: String,
+}
 
 /// One curve.
 #[derive(Debug, Clone)]
@@ -125,73 +135,151 @@ impl Chart {
         (log_x, log_y)
     }
 
-    /// The caption's word on curves drawn over each other: in each panel, the curves whose
-    /// values at the same x differ by less than [`COINCIDE_PX`] of a pixel of its height nowhere
-    /// can be told apart by no reader, so a sentence names them and their largest difference
-    /// (in the panel's unit), which the figure cannot show.
-    pub fn coincidences(&self) -> Vec<String> {
+    /// Where curves are drawn over each other, panel by panel: the curves whose values at the
+    /// same x differ by less than [`COINCIDE_PX`] of a pixel of the panel's height, everywhere
+    /// (a group) or over a run of at least [`PARTIAL_POINTS`] x values (a pair, the first curve
+    /// hidden under the second there).
+    fn overlaps(&self) -> Vec<Overlap<'_>> {
         let (_, log_y) = self.log_scales();
-        let mut sentences = Vec::new();
+        let mut out = Vec::new();
         for (panel, &log_y) in self.panels.iter().zip(&log_y) {
             // On a log axis, a pixel is a ratio: curves compared in log10 of their values.
-            let on_axis = |c: &Curve| Curve {
-                points: c.points.iter().map(|&(x, y)| (x, if log_y { y.log10() } else { y })).collect(),
-                ..c.clone()
+            let on_axis = |c: &Curve| -> Vec<(f64, f64)> {
+                c.points.iter().map(|&(x, y)| (x, if log_y { y.log10() } else { y })).collect()
             };
-            let curves: Vec<Curve> =
-                panel.curves.iter().filter(|c| !c.reference && !c.points.is_empty()).map(on_axis).collect();
-            let ys = || curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).filter(|y| y.is_finite());
+            let curves: Vec<(&Curve, Vec<(f64, f64)>)> = panel
+                .curves
+                .iter()
+                .filter(|c| !c.reference && !c.points.is_empty())
+                .map(|c| (c, on_axis(c)))
+                .collect();
+            let ys = || curves.iter().flat_map(|(_, p)| p.iter().map(|p| p.1)).filter(|y| y.is_finite());
             let span = ys().fold(f64::NEG_INFINITY, f64::max) - ys().fold(f64::INFINITY, f64::min);
             if !span.is_finite() || span <= 0.0 {
                 continue;
             }
-            let pixel = span / (PANEL_HEIGHT / S) as f64;
-            // Groups of coinciding curves: (members, largest difference from the first).
-            let mut groups: Vec<(Vec<&Curve>, f64)> = Vec::new();
-            for c in &curves {
-                let within = |(g, _): &(Vec<&Curve>, f64)| {
-                    largest_difference(g[0], c).filter(|&diff| diff < COINCIDE_PX * pixel)
+            let pixel = COINCIDE_PX * span / (PANEL_HEIGHT / S) as f64;
+            // Groups of curves coinciding everywhere: (members, largest difference from the first).
+            let mut groups: Vec<(Vec<usize>, f64)> = Vec::new();
+            for (i, (_, c)) in curves.iter().enumerate() {
+                let within = |(g, _): &(Vec<usize>, f64)| {
+                    let diffs = differences(&curves[g[0]].1, c)?;
+                    let largest = diffs.iter().copied().filter(|d| d.is_finite()).fold(0.0, f64::max);
+                    (largest < pixel).then_some(largest)
                 };
                 match groups.iter().position(|g| within(g).is_some()) {
-                    Some(i) => {
-                        let diff = within(&groups[i]).unwrap_or(0.0);
-                        groups[i].0.push(c);
-                        groups[i].1 = groups[i].1.max(diff);
+                    Some(g) => {
+                        let diff = within(&groups[g]).unwrap_or(0.0);
+                        groups[g].0.push(i);
+                        groups[g].1 = groups[g].1.max(diff);
                     }
-                    None => groups.push((vec![c], 0.0)),
+                    None => groups.push((vec![i], 0.0)),
                 }
             }
-            let unit = panel.y_label.rsplit_once('(').map_or("", |(_, u)| u.trim_end_matches(')'));
-            for (members, diff) in groups.into_iter().filter(|(g, _)| g.len() > 1) {
-                let names: Vec<String> = members.iter().map(|c| readable_label(&c.label)).collect();
-                let (last, rest) = names.split_last().expect("two at least");
-                let y = super::format::lower_first(panel.y_label.split(" (").next().unwrap_or(""));
-                let difference = if log_y {
-                    format!("{} %", super::format::significant(100.0 * (10f64.powf(diff) - 1.0), 2))
-                } else {
-                    format!("{} {unit}", super::format::significant(diff, 2)).trim_end().to_string()
-                };
-                // Differences at rounding level are no difference: the curves are the same.
-                let how = if diff <= 1e-9 * span {
-                    "are the same".to_string()
-                } else {
-                    format!("coincide to within a pixel (largest difference {difference})")
-                };
-                let sentence = format!(
-                    "the {y} of {} and {last} {how}, so one curve hides the others.",
-                    rest.join(", ")
-                );
-                sentences.push(match panel.title.is_empty() {
-                    true => sentence[..1].to_uppercase() + &sentence[1..],
-                    false => format!("{}: {sentence}", panel.title),
-                });
+            let rounding = 1e-9 * span;
+            for (members, diff) in &groups {
+                if members.len() > 1 {
+                    let members = members.iter().map(|&i| curves[i].0).collect();
+                    out.push(Overlap {
+                        panel,
+                        log_y,
+                        members,
+                        run: None,
+                        diff: *diff,
+                        same: *diff <= rounding,
+                    });
+                }
+            }
+            // Pairs of curves of different groups that coincide over a run of x values only.
+            let leaders: Vec<usize> = groups.iter().map(|(g, _)| g[0]).collect();
+            for (n, &i) in leaders.iter().enumerate() {
+                for &j in &leaders[n + 1..] {
+                    let Some(diffs) = differences(&curves[i].1, &curves[j].1) else { continue };
+                    let Some((from, to)) = longest_run(&diffs, pixel) else { continue };
+                    let diff = diffs[from..=to].iter().copied().filter(|d| d.is_finite()).fold(0.0, f64::max);
+                    let xs = (curves[i].1[from].0, curves[i].1[to].0);
+                    let at_end = (from == 0, to + 1 == diffs.len());
+                    out.push(Overlap {
+                        panel,
+                        log_y,
+                        members: vec![curves[i].0, curves[j].0],
+                        run: Some(Run { xs, at_end }),
+                        diff,
+                        same: diff <= rounding,
+                    });
+                }
             }
         }
-        sentences
+        out
+    }
+
+    /// The caption's word on curves drawn over each other ([`Chart::overlaps`]): which, where,
+    /// and their largest difference (in the panel's unit), which the figure cannot show.
+    pub fn coincidences(&self) -> Vec<String> {
+        self.overlaps()
+            .into_iter()
+            .map(|o| {
+                let panel = o.panel;
+                let unit = panel.y_label.rsplit_once('(').map_or("", |(_, u)| u.trim_end_matches(')'));
+                let names: Vec<&str> = o.members.iter().map(|c| c.label.as_str()).collect();
+                let (last, rest) = names.split_last().expect("two at least");
+                let y = lower_first(panel.y_label.split(" (").next().unwrap_or(""));
+                let difference = if o.log_y {
+                    format!("{} %", significant(100.0 * (10f64.powf(o.diff) - 1.0), 2))
+                } else {
+                    format!("{} {unit}", significant(o.diff, 2)).trim_end().to_string()
+                };
+                let sentence = match &o.run {
+                    // Differences at rounding level are no difference: the curves are the same.
+                    None if o.same => format!("the {y} of {} and {last} are the same", rest.join(", ")),
+                    None => format!(
+                        "the {y} of {} and {last} coincide to within a pixel (largest difference {difference})",
+                        rest.join(", ")
+                    ),
+                    Some(run) => {
+                        let how = if o.same { "are the same".to_string() } else { "coincide".to_string() };
+                        let there = if o.same { String::new() } else { format!(" (largest difference there {difference})") };
+                        format!(
+                            "the {y} of {} and {last} {how} {}{there}; {last} is drawn dashed over it",
+                            rest.join(", "),
+                            self.where_(run)
+                        )
+                    }
+                };
+                let sentence = match o.run {
+                    None => format!("{sentence}, so one curve hides the others."),
+                    Some(_) => format!("{sentence}."),
+                };
+                match panel.title.is_empty() {
+                    true => sentence[..1].to_uppercase() + &sentence[1..],
+                    false => format!("{}: {sentence}", panel.title),
+                }
+            })
+            .collect()
+    }
+
+    /// "from k = 40000 N/m", "up to ...", "from ... to ...": a run of x values in the x axis'
+    /// symbol and unit (its label "<name> (<unit>)"), or its tick labels.
+    fn where_(&self, run: &Run) -> String {
+        let (name, unit) = match self.x_label.rsplit_once(" (") {
+            Some((name, unit)) => (name, format!(" {}", unit.trim_end_matches(')'))),
+            None => (self.x_label.as_str(), String::new()),
+        };
+        let symbol = name.rsplit(' ').next().unwrap_or(name);
+        let at = |x: f64| match self.x_ticks.get(x.round().max(0.0) as usize) {
+            Some(label) if !self.x_ticks.is_empty() => label.clone(),
+            // The x value as the axis' data give it (40000, 0.25), not padded to a precision.
+            _ => format!("{symbol} = {}{unit}", format!("{x:.5e}").parse::<f64>().unwrap_or(x)),
+        };
+        match run.at_end {
+            (false, true) => format!("from {}", at(run.xs.0)),
+            (true, false) => format!("up to {}", at(run.xs.1)),
+            _ => format!("from {} to {}", at(run.xs.0), at(run.xs.1)),
+        }
     }
 
     /// Draws the chart and returns the SVG document.
-    pub fn to_svg(&self) -> Result<String, ReportError> {
+    pub fn to_svg(&self) -> Result<String, ChartError> {
         let entries = self.legend();
         let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
         let legend_rows = legend_layout(&labels).last().map_or(0, |(row, _)| row + 1);
@@ -203,16 +291,14 @@ impl Chart {
         let height = PANEL_HEIGHT * self.panels.len().max(1) as u32 + legend_height;
         let mut svg = String::new();
         self.draw(&mut svg, height, legend_height, &entries)
-            .map_err(|reason| ReportError::Plot { figure: self.id.clone(), reason })?;
+            .map_err(|reason| ChartError { figure: self.id.clone(), reason })?;
         // Drawn at S units per pixel: the root element gets the size in CSS pixels, the viewBox
         // keeps the drawing units, so viewers that honour width/height show it at report width.
         let opening = format!("<svg width=\"{WIDTH}\" height=\"{height}\" ");
         let sized = format!("<svg width=\"{}\" height=\"{}\" ", WIDTH / S, height / S);
         match svg.strip_prefix(&opening) {
             Some(rest) => Ok(sized + rest),
-            None => {
-                Err(ReportError::Plot { figure: self.id.clone(), reason: "unexpected SVG header".into() })
-            }
+            None => Err(ChartError { figure: self.id.clone(), reason: "unexpected SVG header".into() }),
         }
     }
 
@@ -226,6 +312,14 @@ impl Chart {
             references: first_seen(curves().filter(|c| c.reference).map(|c| c.label.as_str())),
             groups: first_seen(keys().map(|k| k.group.as_str())),
             variants: first_seen(keys().map(|k| k.variant.as_str())),
+            // A curve drawn over another over part of the x axis is dashed, so the one under
+            // shows through (a keyed curve's dash is its variant's, and stays).
+            dashed: self
+                .overlaps()
+                .into_iter()
+                .filter(|o| o.run.is_some())
+                .filter_map(|o| o.members.last().filter(|c| c.key.is_none()).map(|c| c.label.as_str()))
+                .collect(),
         }
     }
 
@@ -237,7 +331,10 @@ impl Chart {
             Some(k) => (at(&names.groups, &k.group), at(&names.variants, &k.variant), names.groups.len()),
             // References are black; each its own dash, so two are told apart.
             None if curve.reference => (0, at(&names.references, &curve.label), 1),
-            None => (at(&names.labels, &curve.label), 0, names.labels.len()),
+            None => {
+                let dashed = names.dashed.contains(&curve.label.as_str());
+                (at(&names.labels, &curve.label), usize::from(dashed), names.labels.len())
+            }
         };
         Look {
             colour: PALETTE[colour % PALETTE.len()],
@@ -257,11 +354,7 @@ impl Chart {
         let mut entries = Vec::new();
         for label in &names.labels {
             if let Some(c) = curves().find(|c| c.key.is_none() && c.label == *label) {
-                entries.push(Entry {
-                    label: readable_label(label),
-                    look: self.look(c, &names),
-                    marker: false,
-                });
+                entries.push(Entry { label: label.to_string(), look: self.look(c, &names), marker: false });
             }
         }
         for (g, group) in names.groups.iter().enumerate() {
@@ -272,7 +365,7 @@ impl Chart {
                 marker: 0,
                 reference: false,
             };
-            entries.push(Entry { label: readable_label(group), look, marker: false });
+            entries.push(Entry { label: group.to_string(), look, marker: false });
         }
         for (v, variant) in names.variants.iter().enumerate() {
             let look = Look {
@@ -282,7 +375,7 @@ impl Chart {
                 marker: v % MARKERS,
                 reference: false,
             };
-            entries.push(Entry { label: readable_label(variant), look, marker: marked });
+            entries.push(Entry { label: variant.to_string(), look, marker: marked });
         }
         entries
     }
@@ -427,6 +520,8 @@ struct Names<'a> {
     references: Vec<&'a str>,
     groups: Vec<&'a str>,
     variants: Vec<&'a str>,
+    /// Unkeyed curves drawn dashed: over another curve over part of the x axis.
+    dashed: Vec<&'a str>,
 }
 
 /// The distinct items in order of first appearance.
@@ -460,19 +555,54 @@ fn draw_marker<DB: DrawingBackend, CT: CoordTranslate>(
 /// Curves closer than this fraction of a pixel everywhere are said to coincide.
 const COINCIDE_PX: f64 = 1.0;
 
-/// The largest |a - b| of two curves over the same x values; `None` when their x values differ.
-fn largest_difference(a: &Curve, b: &Curve) -> Option<f64> {
-    if a.points.len() != b.points.len() || a.points.iter().zip(&b.points).any(|(p, q)| p.0 != q.0) {
+/// Curves that coincide over fewer x values than this are not said to (they cross).
+const PARTIAL_POINTS: usize = 3;
+
+/// Curves of a panel drawn over each other (`Chart::overlaps`).
+struct Overlap<'a> {
+    panel: &'a Panel,
+    log_y: bool,
+    /// In drawing order: the last is drawn over the others.
+    members: Vec<&'a Curve>,
+    /// Where they coincide, when not everywhere.
+    run: Option<Run>,
+    /// Their largest difference there, in axis units (log10 on a log axis).
+    diff: f64,
+    /// The difference is rounding: the curves are the same there.
+    same: bool,
+}
+
+/// A run of x values where two curves coincide: its first and last x, and whether it starts at
+/// the first x and ends at the last.
+struct Run {
+    xs: (f64, f64),
+    at_end: (bool, bool),
+}
+
+/// |a - b| at each x of two curves over the same x values; `None` when their x values differ.
+fn differences(a: &[(f64, f64)], b: &[(f64, f64)]) -> Option<Vec<f64>> {
+    if a.len() != b.len() || a.iter().zip(b).any(|(p, q)| p.0 != q.0) {
         return None;
     }
-    Some(
-        a.points
-            .iter()
-            .zip(&b.points)
-            .map(|(p, q)| (p.1 - q.1).abs())
-            .filter(|d| d.is_finite())
-            .fold(0.0, f64::max),
-    )
+    Some(a.iter().zip(b).map(|(p, q)| (p.1 - q.1).abs()).collect())
+}
+
+/// The longest run of consecutive differences below `pixel` (NaN counts as apart), as its
+/// first and last index, when it is at least [`PARTIAL_POINTS`] long and not everything.
+fn longest_run(diffs: &[f64], pixel: f64) -> Option<(usize, usize)> {
+    let mut best: Option<(usize, usize)> = None;
+    let mut start = None;
+    for (i, d) in diffs.iter().enumerate() {
+        if *d < pixel {
+            let from = *start.get_or_insert(i);
+            if best.is_none_or(|(a, b)| i - from > b - a) {
+                best = Some((from, i));
+            }
+        } else {
+            start = None;
+        }
+    }
+    best.filter(|(a, b)| b - a + 1 >= PARTIAL_POINTS && b - a + 1 < diffs.len())
 }
 
 /// Positive data spanning more than this many decades get a log axis.
@@ -553,7 +683,7 @@ fn tick_decimals(range: &std::ops::Range<f64>) -> usize {
 
 /// A tick label: fixed decimals, then trailing zeros dropped ("20", "0.05", "1.965").
 fn tick(v: f64, decimals: usize) -> String {
-    let s = super::format::fixed(v, decimals);
+    let s = crate::report::format::fixed(v, decimals);
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
@@ -714,6 +844,55 @@ mod tests {
     }
 
     #[test]
+    fn curves_coinciding_over_part_of_the_axis_are_said_and_the_upper_dashed() {
+        let curve = |label: &str, ys: &[f64]| Curve {
+            label: label.into(),
+            points: ys.iter().enumerate().map(|(i, &y)| (10.0 * i as f64, y)).collect(),
+            reference: false,
+            key: None,
+        };
+        let chart = |curves: Vec<Curve>| Chart {
+            id: "t".into(),
+            x_label: "Spring stiffness k (N/m)".into(),
+            panels: vec![Panel {
+                title: String::new(),
+                y_label: "Body acceleration (m/s²)".into(),
+                curves,
+                markers: true,
+            }],
+            layered: false,
+            log_axes: false,
+            x_ticks: Vec::new(),
+        };
+        // A span of 4 over 400 px: a pixel is 0.01. B lies on A from x = 20 on (differing by
+        // 0.003 at most there), below it before; C is apart everywhere.
+        let c = chart(vec![
+            curve("A", &[1.0, 2.0, 3.0, 4.0, 5.0]),
+            curve("B", &[1.5, 2.5, 3.003, 4.0, 5.0]),
+            curve("C", &[2.0, 4.0, 1.0, 2.0, 1.0]),
+        ]);
+        assert_eq!(
+            c.coincidences(),
+            ["The body acceleration of A and B coincide from k = 20 N/m (largest difference there 0.0030 m/s²); B is drawn dashed over it."]
+        );
+        let names = c.names();
+        assert_eq!(names.dashed, ["B"]);
+        let look =
+            |label: &str| c.look(c.panels[0].curves.iter().find(|x| x.label == label).unwrap(), &names);
+        assert_eq!((look("A").dash, look("B").dash, look("C").dash), (0, 1, 0));
+        assert_ne!(look("A").marker, look("B").marker);
+        // Up to a value, and between two.
+        let c = chart(vec![curve("A", &[1.0, 2.0, 3.0, 4.0, 5.0]), curve("B", &[1.0, 2.0, 3.0, 4.5, 5.5])]);
+        assert!(c.coincidences()[0].contains("are the same up to k = 20 N/m;"), "{:?}", c.coincidences());
+        let c = chart(vec![curve("A", &[1.0, 2.0, 3.0, 4.0, 5.0]), curve("B", &[0.0, 2.0, 3.0, 4.0, 5.5])]);
+        assert!(c.coincidences()[0].contains("from k = 10 N/m to k = 30 N/m"), "{:?}", c.coincidences());
+        // Crossing at one or two x values is not coinciding.
+        let c = chart(vec![curve("A", &[1.0, 2.0, 3.0, 4.0, 5.0]), curve("B", &[0.0, 2.0, 3.0, 4.5, 5.5])]);
+        assert!(c.coincidences().is_empty(), "{:?}", c.coincidences());
+        assert!(c.names().dashed.is_empty());
+    }
+
+    #[test]
     fn positive_data_over_more_than_two_decades_get_a_log_axis() {
         assert!(spans_decades([0.5, 3.0, 80.0].into_iter()));
         assert!(!spans_decades([0.5, 3.0, 40.0].into_iter()));
@@ -864,6 +1043,6 @@ mod tests {
             x_ticks: Vec::new(),
             panels: vec![Panel { title: String::new(), y_label: "y".into(), curves: vec![], markers: false }],
         };
-        assert!(matches!(chart.to_svg(), Err(ReportError::Plot { .. })));
+        assert!(matches!(chart.to_svg(), Err(ChartError { .. })));
     }
 }
