@@ -7,7 +7,7 @@
 //! to the browser; plotters only estimates text extents to size the label areas. The legend is
 //! drawn in a strip below the plot so it can never hide a curve.
 
-use crate::report::format::{lower_first, significant};
+use crate::format::{lower_first, significant};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -683,7 +683,7 @@ fn tick_decimals(range: &std::ops::Range<f64>) -> usize {
 
 /// A tick label: fixed decimals, then trailing zeros dropped ("20", "0.05", "1.965").
 fn tick(v: f64, decimals: usize) -> String {
-    let s = crate::report::format::fixed(v, decimals);
+    let s = crate::format::fixed(v, decimals);
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {

@@ -1,12 +1,12 @@
 //! Command-line interface. Thin: parse, call the library, print. Bad input exits 2 with one
 //! line on stderr that names what is wrong and where.
 
+use crate::format::terminal_safe as safe;
 use crate::model::flywheel::{FlywheelDesign, SliderStop};
 use crate::model::metrics::{MetricSettings, SignalMetrics};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
-use crate::report::format::terminal_safe as safe;
 use crate::run::{self as pipeline, RunError, Status};
 use crate::spec::Presets;
 use clap::{Parser, Subcommand, ValueEnum};

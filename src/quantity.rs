@@ -376,7 +376,7 @@ impl Param {
     /// An SI value at the input's printed precision, in display units ("96.6" for a pitch of
     /// 0.0966 m).
     pub fn display(&self, si: f64) -> String {
-        crate::report::format::fixed(si * self.display_scale, self.display_decimals)
+        crate::format::fixed(si * self.display_scale, self.display_decimals)
     }
 
     /// An input value the spec wrote (a `for_each` value), already in display units: at the
@@ -384,9 +384,9 @@ impl Param {
     /// ("10000", "0.05"), not at a guessed precision ("10000.0000").
     pub fn show_input(&self, shown: f64) -> String {
         if self.label.is_empty() {
-            crate::report::format::input(shown)
+            crate::format::input(shown)
         } else {
-            crate::report::format::fixed(shown, self.display_decimals)
+            crate::format::fixed(shown, self.display_decimals)
         }
     }
 }
@@ -448,6 +448,49 @@ pub fn input_param(path: &str, unit: Option<&str>) -> Param {
             Param { unit, display_unit: unit, display_decimals: as_input.display_decimals, ..unknown }
         }
         None => unknown,
+    }
+}
+
+/// A curve's label as a reader wants it: each `<input path> = <value>` part (as `vary:` names
+/// runs: "vehicle.suspension_damping = 500") becomes the quantity's symbol, value and unit
+/// ("c = 500 N s/m"); parts that are not a known input path stay as they are.
+pub fn readable_label(label: &str) -> String {
+    let readable = |part: &str| -> Option<String> {
+        let (path, value) = part.split_once(" = ")?;
+        let (_, name) = path.rsplit_once('.')?;
+        let x: f64 = value.trim().parse().ok()?;
+        let p = param_info(name);
+        if p.label.is_empty() {
+            return None;
+        }
+        let symbol = if p.symbol.is_empty() { p.label } else { p.symbol };
+        // A display unit with a factor in it ("1e-6 m³") reads worse than SI.
+        let (scale, unit) = match p.display_unit.chars().next() {
+            Some(c) if c.is_ascii_digit() => (1.0, p.unit),
+            _ => (p.display_scale, p.display_unit),
+        };
+        let shown = tidy_point(&crate::format::input(x * scale));
+        Some(if unit.is_empty() {
+            format!("{symbol} = {shown}")
+        } else {
+            format!("{symbol} = {shown} {unit}")
+        })
+    };
+    label
+        .split(", ")
+        .map(|part| readable(part).unwrap_or_else(|| part.to_string()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A point's value as a reader wants it: grid points carry rounding noise
+/// (`0.037500000000000006`), shown to 12 significant digits (`0.0375`).
+pub fn tidy_point(value: &str) -> String {
+    match value.parse::<f64>() {
+        Ok(x) if x.is_finite() => {
+            format!("{x:.11e}").parse::<f64>().map_or_else(|_| value.to_string(), |x| x.to_string())
+        }
+        _ => value.to_string(),
     }
 }
 

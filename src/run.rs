@@ -833,7 +833,7 @@ fn record_reports(
     let tasks = keys_of.into_iter().map(|(r, k)| (r, k.len() + evaluations.get(r).copied().unwrap_or(0)));
     for (report, count) in tasks {
         let Some(key) = keys.get(report) else { continue };
-        let stem = crate::report::format::slug(report);
+        let stem = crate::format::slug(report);
         let own: Vec<PathBuf> = written
             .iter()
             .filter(|f| {

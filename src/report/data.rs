@@ -41,7 +41,7 @@ pub struct Part {
     pub paragraphs: Vec<String>,
     pub tables: Vec<Table>,
     pub sections: Vec<StudySection>,
-    #[serde(skip_serializing_if = "Value::is_null")]
+    /// Null when it has none.
     pub extra: Value,
 }
 
@@ -121,39 +121,9 @@ impl ReportData {
 }
 
 // Each input's printing (label, symbol, units, precision) has one home: `quantity::INPUTS`.
-pub(crate) use crate::quantity::{input_param, param_axis, param_display, param_info, INPUTS as PARAMS};
-
-/// A curve's label as a reader wants it: each `<input path> = <value>` part (as `vary:` names
-/// runs: "vehicle.suspension_damping = 500") becomes the quantity's symbol, value and unit
-/// ("c = 500 N s/m"); parts that are not a known input path stay as they are.
-pub(crate) fn readable_label(label: &str) -> String {
-    let readable = |part: &str| -> Option<String> {
-        let (path, value) = part.split_once(" = ")?;
-        let (_, name) = path.rsplit_once('.')?;
-        let x: f64 = value.trim().parse().ok()?;
-        let p = param_info(name);
-        if p.label.is_empty() {
-            return None;
-        }
-        let symbol = if p.symbol.is_empty() { p.label } else { p.symbol };
-        // A display unit with a factor in it ("1e-6 m³") reads worse than SI.
-        let (scale, unit) = match p.display_unit.chars().next() {
-            Some(c) if c.is_ascii_digit() => (1.0, p.unit),
-            _ => (p.display_scale, p.display_unit),
-        };
-        let shown = tidy_point(&input(x * scale));
-        Some(if unit.is_empty() {
-            format!("{symbol} = {shown}")
-        } else {
-            format!("{symbol} = {shown} {unit}")
-        })
-    };
-    label
-        .split(", ")
-        .map(|part| readable(part).unwrap_or_else(|| part.to_string()))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
+pub(crate) use crate::quantity::{
+    input_param, param_axis, param_display, param_info, readable_label, tidy_point,
+};
 
 pub(crate) fn data_err(o: &StudyOutput, reason: impl Into<String>) -> ReportError {
     ReportError::Data { study: o.name.clone(), reason: reason.into() }
@@ -333,17 +303,6 @@ pub(crate) fn warnings(o: &StudyOutput) -> Vec<String> {
         .collect()
 }
 
-/// A point's value as a reader wants it: grid points carry rounding noise
-/// (`0.037500000000000006`), shown to 12 significant digits (`0.0375`).
-pub(crate) fn tidy_point(value: &str) -> String {
-    match value.parse::<f64>() {
-        Ok(x) if x.is_finite() => {
-            format!("{x:.11e}").parse::<f64>().map_or_else(|_| value.to_string(), |x| x.to_string())
-        }
-        _ => value.to_string(),
-    }
-}
-
 /// `("1000", "slots run past ...")` from `"density = 1000: slots run past ..."` in series
 /// `density`; `(None, warning)` for a warning that does not name a point of its series.
 pub(crate) fn split_point<'a>(series: &str, warning: &'a str) -> (Option<&'a str>, &'a str) {
@@ -392,8 +351,9 @@ pub(crate) fn design_rows(map: Option<&Value>, prefix: &str) -> Vec<Vec<String>>
     // The inputs list's order (a design's parameters as a designer reads them), not the JSON
     // map's alphabetical one; unknown names last.
     let mut entries: Vec<(&String, &Value)> = map.iter().collect();
-    entries
-        .sort_by_key(|(name, _)| PARAMS.iter().position(|p| p.name == name.as_str()).unwrap_or(PARAMS.len()));
+    entries.sort_by_key(|(name, _)| {
+        crate::quantity::INPUTS.iter().position(|p| p.name == name.as_str()).unwrap_or(usize::MAX)
+    });
     entries
         .into_iter()
         .map(|(name, v)| {

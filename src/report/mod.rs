@@ -67,17 +67,10 @@ pub enum ReportError {
     Write { path: PathBuf, source: std::io::Error },
 }
 
-/// Renders every report of a run with the templates in `templates/` (relative to the working
-/// directory). Returns the files written, in a stable order.
-///
-/// Without a `templates/` directory the built-in copies of the same templates are used, so a
-/// run from any directory still gets its reports.
-pub fn render_reports(outputs: &[StudyOutput], reports_dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
-    render_reports_or_builtin(outputs, reports_dir, Path::new(DEFAULT_TEMPLATES_DIR))
-}
-
-/// As [`render_reports`], with the templates of `templates_dir` when it exists (a project's own
-/// `templates/`, wherever the run was started) and the built-in copies otherwise.
+/// Renders every report of a run with the templates of `templates_dir` when it exists (a
+/// project's own `templates/`, wherever the run was started) and otherwise with the built-in
+/// copies, so a run from any directory still gets its reports. Returns the files written, in
+/// a stable order.
 pub fn render_reports_or_builtin(
     outputs: &[StudyOutput],
     reports_dir: &Path,
@@ -90,7 +83,7 @@ pub fn render_reports_or_builtin(
     }
 }
 
-/// As [`render_reports`], with templates read from `templates_dir`.
+/// As [`render_reports_or_builtin`], with templates read from `templates_dir` only.
 pub fn render_reports_with(
     outputs: &[StudyOutput],
     reports_dir: &Path,

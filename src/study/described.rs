@@ -4,7 +4,7 @@
 //! sensitivity) write them under the input keys read here (`results.rs` documents the shapes);
 //! the report's generic inputs table and provenance ask this module and know no kind.
 
-use crate::report::format::input;
+use crate::format::input;
 use serde_json::Value;
 
 fn number(c: &Value, key: &str) -> String {

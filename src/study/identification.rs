@@ -531,7 +531,7 @@ impl super::StudyKind for IdentificationStudy {
                     "{} samples at {} Hz, drive {} Hz, blake3 {}",
                     r.record.time.len(),
                     format_value((1.0 / r.record.interval() * 1e6).round() / 1e6),
-                    crate::report::format::significant(r.frequency, 6),
+                    crate::format::significant(r.frequency, 6),
                     &r.blake3[..16]
                 )
                 .into(),

@@ -436,3 +436,70 @@ fn a_partial_paper_run_renders_what_it_has() {
     assert!(md.contains("**Fig. 2**"));
     assert!(!md.contains("**Table 5**"));
 }
+
+/// Every sentence that quotes a number takes it from the table it describes
+/// (`views::numbers_not_quoted`): the fronts comparison's words quote its table, and the
+/// paper's explanations the comparison table and the paper's own tables they explain.
+#[test]
+fn sentences_quote_the_tables_they_describe() {
+    use inerterlab::report::views::numbers_not_quoted;
+    let sentences = |text: &str| -> Vec<String> {
+        text.split(". ").map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect()
+    };
+    let groups = report::group_by_report(outputs());
+    let mut compared = 0;
+    for name in ["optimisation", "optimisation-road"] {
+        let data = report::build_report(name, &groups[name]).unwrap();
+        for section in data.studies.iter().filter(|s| s.kind == "comparison") {
+            let tables: Vec<&data::Table> = section.tables.iter().collect();
+            for sentence in sentences(section.note.as_deref().unwrap_or("")) {
+                assert_eq!(
+                    numbers_not_quoted(&sentence, &tables),
+                    Vec::<String>::new(),
+                    "{name}: {sentence}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 4, "{compared} sentences of fronts comparisons checked");
+    // The paper: its comparison rows as a table, beside every table of its parts.
+    let paper = paper_data();
+    let part = paper.parts.iter().find(|p| p.id == "comparison").unwrap();
+    let cell = |r: &Value, k: &str| r[k].as_str().unwrap_or("").to_string();
+    let rows: Vec<Vec<String>> = part.extra["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| vec![cell(r, "quantity"), cell(r, "paper"), cell(r, "computed"), cell(r, "deviation")])
+        .collect();
+    let comparison = data::Table {
+        id: "comparison".into(),
+        number: String::new(),
+        caption: String::new(),
+        header: vec![String::new(); 4],
+        numeric: vec![false; 4],
+        rows,
+        notes: Vec::new(),
+        all_rows: Vec::new(),
+        summary: String::new(),
+    };
+    // The explanations work values out (terms of a sum, what the paper's value would need): a
+    // number of their own is theirs; one the comparison prints is quoted as it prints it.
+    let mut requoted = Vec::new();
+    for e in part.extra["explanations"].as_array().unwrap() {
+        for p in e["paragraphs"].as_array().unwrap() {
+            for sentence in sentences(p.as_str().unwrap()) {
+                let missing = inerterlab::report::views::numbers_requoted(&sentence, &[&comparison]);
+                if !missing.is_empty() {
+                    requoted.push(format!("{}: {missing:?} in {sentence}", e["id"]));
+                }
+            }
+        }
+    }
+    assert!(requoted.is_empty(), "{}", requoted.join("\n"));
+    // The rule itself: a cell's value at other digits is caught, a value of one's own is not.
+    let requoted =
+        inerterlab::report::views::numbers_requoted("b = 264.6 kg, the disc 300.1 kg", &[&comparison]);
+    assert_eq!(requoted, ["264.6"]);
+}

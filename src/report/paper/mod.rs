@@ -343,6 +343,7 @@ fn step_section(mut s: StudySection, o: &StudyOutput, report: &str) -> StudySect
         if t.id == format!("{base}-transient") {
             let Some(t5) = t5 else { continue };
             t.number = "Table 5".into();
+            t.notes.extend(tire_load_rise_note(o, &t.rows));
             let rows = t.rows.clone();
             // Columns: signal, configuration, rise time, overshoot, settling time.
             paper_columns(t, &[2, 3, 4], |r, c| {
@@ -378,6 +379,30 @@ fn step_section(mut s: StudySection, o: &StudyOutput, report: &str) -> StudySect
         }
     }
     s
+}
+
+/// Why Table 5's tyre-load rise times print 0: said when every configuration's does, and its
+/// tyre load is at its peak from the first sample after the step (so both rise thresholds are
+/// crossed there), which the series are checked for.
+fn tire_load_rise_note(o: &StudyOutput, rows: &[Vec<String>]) -> Option<String> {
+    let (_, name, _) = SIGNALS[1];
+    let rises: Vec<&String> = rows.iter().filter(|r| r[0] == name).map(|r| &r[2]).collect();
+    let zero = |cell: &&String| cell.parse::<f64>().is_ok_and(|x| x == 0.0);
+    if rises.is_empty() || !rises.iter().all(zero) {
+        return None;
+    }
+    let at_once = o.series.iter().all(|s| {
+        let load = super::data::column(o, s, SIGNALS[1].0).unwrap_or_default();
+        let peak = load.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+        peak.is_some_and(|(i, _)| i <= 1)
+    });
+    at_once.then(|| {
+        format!(
+            "{name}: a rise time of 0 in every configuration is right for this road. The step lifts the \
+             tyre's contact at t = 0 before the wheel can move, so k_t (z_r - z_u) jumps with it to its \
+             peak at the first sample, where both rise thresholds are crossed."
+        )
+    })
 }
 
 /// Relative deviation of `ours` from `paper`, in percent of |paper|. None when paper is zero.

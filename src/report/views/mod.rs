@@ -167,9 +167,9 @@ pub fn sections_all(group: &[&StudyOutput], report: &str) -> Result<Vec<StudySec
 }
 
 /// The numbers with a decimal point in `sentence` that no cell of `tables` prints (a cell's
-/// number, or a number in it: "1.2345", "0.6170 (-3.48 %)"): the rule that a sentence quoting
-/// a table takes each value from it, not from a formatting of its own. Counts (integers) are
-/// the sentence's own.
+/// number, or a number in it: "1.2345", "0.6170 (-3.48 %)") and no note under them (the levels
+/// a column is read at): the rule that a sentence quoting a table takes each value from it,
+/// not from a formatting of its own. Counts (integers) are the sentence's own.
 pub fn numbers_not_quoted(sentence: &str, tables: &[&Table]) -> Vec<String> {
     let numbers = |text: &str| -> Vec<String> {
         text.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+'))
@@ -179,8 +179,29 @@ pub fn numbers_not_quoted(sentence: &str, tables: &[&Table]) -> Vec<String> {
     };
     let printed: std::collections::HashSet<String> = tables
         .iter()
-        .flat_map(|t| t.rows.iter().chain(&t.all_rows).flatten())
+        .flat_map(|t| t.rows.iter().chain(&t.all_rows).flatten().chain(&t.notes))
         .flat_map(|cell| numbers(cell))
         .collect();
     numbers(sentence).into_iter().filter(|n| !printed.contains(n)).collect()
+}
+
+/// Of [`numbers_not_quoted`], those a cell of `tables` prints at other digits (the sentence's
+/// number is the cell's value rounded otherwise: "264.6" beside a cell "264.64"): a value the
+/// table gives, quoted unlike it. A number of a sentence's own working (a term of a sum, a
+/// value no cell holds) is not one.
+pub fn numbers_requoted(sentence: &str, tables: &[&Table]) -> Vec<String> {
+    let cells: Vec<f64> = tables
+        .iter()
+        .flat_map(|t| t.rows.iter().chain(&t.all_rows).flatten())
+        .flat_map(|cell| cell.split(|c: char| c.is_whitespace() || c == '(' || c == ')'))
+        .filter_map(|w| w.trim_start_matches('+').trim_start_matches('-').parse::<f64>().ok())
+        .collect();
+    numbers_not_quoted(sentence, tables)
+        .into_iter()
+        .filter(|n| {
+            let decimals = n.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+            let half = 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9);
+            n.parse::<f64>().is_ok_and(|x| cells.iter().any(|c| (c - x).abs() <= half))
+        })
+        .collect()
 }
