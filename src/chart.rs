@@ -190,6 +190,11 @@ impl Chart {
                     });
                 }
             }
+            // Pairs of curves of different groups that coincide over a run of x values only (a
+            // layered chart draws every curve in a width of its own, so none hides another).
+            if self.layered {
+                continue;
+            }
             // Pairs of curves of different groups that coincide over a run of x values only.
             let leaders: Vec<usize> = groups.iter().map(|(g, _)| g[0]).collect();
             for (n, &i) in leaders.iter().enumerate() {
@@ -424,7 +429,7 @@ impl Chart {
                 .x_desc(self.x_label.as_str())
                 .y_desc(panel.y_label.as_str())
                 .label_style((FONT, 15 * S))
-                .axis_desc_style((FONT, 17 * S))
+                .axis_desc_style((FONT, axis_title_size(&panel.y_label, !panel.title.is_empty())))
                 .light_line_style(RGBColor(244, 244, 244))
                 .bold_line_style(RGBColor(220, 220, 220))
                 .max_light_lines(4)
@@ -532,6 +537,17 @@ pub(crate) fn first_seen<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'a st
         }
         seen
     })
+}
+
+/// The axis titles' font size of a panel: 17 px, or less for a y title too long for the panel.
+/// The title runs along the plot's height, centred on it, and may reach into the margin above
+/// and as far below; past that it is cut at the panel's top. Glyphs are taken as 0.5 em wide
+/// on average (sans-serif text measures about 0.46 em in Chromium).
+fn axis_title_size(y_label: &str, titled: bool) -> u32 {
+    let room = PANEL_HEIGHT - 52 * S + 12 * S - if titled { 28 * S } else { 0 };
+    let chars = y_label.chars().count().max(1) as f64;
+    let fits = (f64::from(room) / (0.5 * chars)) as u32;
+    fits.clamp(12 * S, 17 * S)
 }
 
 /// Marks one point in `look`'s colour and shape: dot, triangle, square, cross, ring.
@@ -890,6 +906,17 @@ mod tests {
         let c = chart(vec![curve("A", &[1.0, 2.0, 3.0, 4.0, 5.0]), curve("B", &[0.0, 2.0, 3.0, 4.5, 5.5])]);
         assert!(c.coincidences().is_empty(), "{:?}", c.coincidences());
         assert!(c.names().dashed.is_empty());
+    }
+
+    #[test]
+    fn a_long_y_title_gets_a_smaller_font_to_fit_its_panel() {
+        assert_eq!(axis_title_size("Body acceleration (m/s²)", false), 17 * S);
+        let long = "Improvement in J1, body acceleration over conventional (%)";
+        let size = axis_title_size(long, false);
+        assert!(size < 17 * S && size >= 12 * S, "{size}");
+        // Its estimated length fits the plot's height.
+        assert!(0.5 * long.chars().count() as f64 * f64::from(size) <= f64::from(PANEL_HEIGHT - 40 * S));
+        assert!(axis_title_size(long, true) <= size);
     }
 
     #[test]

@@ -467,30 +467,36 @@ fn sentences_quote_the_tables_they_describe() {
     let paper = paper_data();
     let part = paper.parts.iter().find(|p| p.id == "comparison").unwrap();
     let cell = |r: &Value, k: &str| r[k].as_str().unwrap_or("").to_string();
-    let rows: Vec<Vec<String>> = part.extra["comparison"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|r| vec![cell(r, "quantity"), cell(r, "paper"), cell(r, "computed"), cell(r, "deviation")])
-        .collect();
-    let comparison = data::Table {
-        id: "comparison".into(),
-        number: String::new(),
-        caption: String::new(),
-        header: vec![String::new(); 4],
-        numeric: vec![false; 4],
-        rows,
-        notes: Vec::new(),
-        all_rows: Vec::new(),
-        summary: String::new(),
+    // Each explanation describes the rows that point to it.
+    let rows_of = |id: &Value| -> data::Table {
+        let rows = part.extra["comparison"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| id.is_null() || &r["explanation"] == id);
+        let rows = rows
+            .map(|r| vec![cell(r, "quantity"), cell(r, "paper"), cell(r, "computed"), cell(r, "deviation")]);
+        data::Table {
+            id: "comparison".into(),
+            number: String::new(),
+            caption: String::new(),
+            header: vec![String::new(); 4],
+            numeric: vec![false; 4],
+            rows: rows.collect(),
+            notes: Vec::new(),
+            all_rows: Vec::new(),
+            summary: String::new(),
+        }
     };
     // The explanations work values out (terms of a sum, what the paper's value would need): a
     // number of their own is theirs; one the comparison prints is quoted as it prints it.
     let mut requoted = Vec::new();
     for e in part.extra["explanations"].as_array().unwrap() {
+        let described = rows_of(&e["id"]);
+        assert!(!described.rows.is_empty(), "{} explains no row", e["id"]);
         for p in e["paragraphs"].as_array().unwrap() {
             for sentence in sentences(p.as_str().unwrap()) {
-                let missing = inerterlab::report::views::numbers_requoted(&sentence, &[&comparison]);
+                let missing = inerterlab::report::views::numbers_requoted(&sentence, &[&described]);
                 if !missing.is_empty() {
                     requoted.push(format!("{}: {missing:?} in {sentence}", e["id"]));
                 }
@@ -499,7 +505,9 @@ fn sentences_quote_the_tables_they_describe() {
     }
     assert!(requoted.is_empty(), "{}", requoted.join("\n"));
     // The rule itself: a cell's value at other digits is caught, a value of one's own is not.
-    let requoted =
-        inerterlab::report::views::numbers_requoted("b = 264.6 kg, the disc 300.1 kg", &[&comparison]);
+    let requoted = inerterlab::report::views::numbers_requoted(
+        "b = 264.6 kg, the disc 300.1 kg",
+        &[&rows_of(&Value::Null)],
+    );
     assert_eq!(requoted, ["264.6"]);
 }

@@ -117,8 +117,20 @@ impl Parts {
     }
 }
 
+/// An inertance of ours, at the precision the tables print it (the inertance quantity's).
 fn kg(x: f64) -> String {
-    format!("{} kg", fixed(x, 1))
+    format!("{} kg", crate::quantity::param_display("inertance", x))
+}
+
+/// An inertance the paper states, as it states it.
+fn paper_kg(x: f64) -> String {
+    format!("{} kg", input(x))
+}
+
+/// An overshoot of ours, at the precision Table 5 prints it (the metric's).
+fn overshoot(x: f64) -> String {
+    let decimals = crate::quantity::metric("body_acceleration.overshoot").map_or(1, |q| q.decimals);
+    format!("{} %", fixed(x, decimals))
 }
 
 fn pct(x: f64) -> String {
@@ -246,7 +258,7 @@ fn rest_paragraphs(d: &FlywheelDesign, paper: f64) -> Vec<String> {
             "The paper's {} needs J = {}e-3 kg m², {} more than Eqs 3-6 give. No omission of one printed term gives it: the disc \
              alone gives {} ({}), the disc and sliders without the slots {} ({}). Keeping Eqs 4 and 6 as printed, the slots would \
              have to remove {} instead of {} ({} times what Eq 5 gives).",
-            kg(paper),
+            paper_kg(paper),
             fixed(needed_j * 1e3, 4),
             pct(100.0 * (paper - p.rest()) / p.rest()),
             kg(p.disc),
@@ -289,9 +301,9 @@ fn stop_paragraphs(d: &FlywheelDesign, paper: f64, paper_rest: Option<f64>) -> V
         out.push(format!(
             "The paper's rise is {} ({} to {}), {} of ours. With Eq 6 as printed that rise needs a slider travel of {} mm, not the \
              {} mm that {} allows for L = {} m.",
-            kg(rise),
-            kg(rest),
-            kg(paper),
+            paper_kg(rise),
+            paper_kg(rest),
+            paper_kg(paper),
             pct(100.0 * rise / (p.sliders_stop - p.sliders_rest)),
             fixed(e_needed * 1e3, 1),
             fixed(travel * 1e3, 1),
@@ -494,12 +506,12 @@ fn table6_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
             SIGNALS[*si].1,
             input(pr),
             input(pc),
-            fixed(100.0 * (pr - pc) / pr, 2),
+            fixed(100.0 * (pr - pc) / pr, 1),
             input(*pv),
             fixed(reference[*si].rms, 5),
             fixed(ours, 5),
             crate::report::format::signed(100.0 * (ours - pc) / pc, 2) + " %",
-            crate::report::format::signed(100.0 * (reference[*si].rms - pr) / pr, 3) + " %",
+            crate::report::format::signed(100.0 * (reference[*si].rms - pr) / pr, 2) + " %",
         ));
     }
     if let Some((label, design)) = variable_flywheel(o) {
@@ -604,6 +616,8 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
             number(o.inputs.get("sample_rate")).map_or("-".into(), input),
         )];
         let mut delayed = Vec::new();
+        // Each delayed rise time in sample intervals.
+        let mut intervals: Vec<f64> = Vec::new();
         let mut at_zero = Vec::new();
         for (label, m) in &metrics {
             let (t, x) = series_signal(label, signal)?;
@@ -621,20 +635,30 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
             t2.extend(t.iter().map(|v| v + dt));
             let mut x2 = vec![0.0];
             x2.extend(&x);
-            delayed.push(format!(
-                "{label} {} ms",
-                fixed(SignalMetrics::of(&t2, &x2, &settings).rise_time * 1e3, 4)
-            ));
+            let rise = SignalMetrics::of(&t2, &x2, &settings).rise_time;
+            delayed.push(format!("{label} {} ms", fixed(rise * 1e3, 4)));
+            intervals.push(rise / dt);
         }
         paragraphs.push(format!("{}: {}.", name, at_zero.join("; ")));
         if metrics.iter().any(|(_, m)| m[si].rise_time == 0.0) {
             paragraphs.push(format!(
                 "The step is already up in the t = 0 sample, and the tire load jumps to its peak k_t × step there, so both \
                  thresholds are met at t = 0 and our rise time is 0. If the signal were 0 at t = 0 and the road rose just after \
-                 it (the same samples one interval later), the same definition gives {}: 0.8 of a sample interval, close to the \
-                 paper's values (about 0.79 ms). The paper's values look like this effect of its sampling, not a property of the \
+                 it (the same samples one interval later), the same definition gives {}: {} of a sample interval, close to the \
+                 paper's values ({} ms). The paper's values look like this effect of its sampling, not a property of the \
                  suspension.",
                 delayed.join(", "),
+                {
+                    let (lo, hi) = intervals.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+                    if fixed(lo, 2) == fixed(hi, 2) { fixed(lo, 2) } else { format!("{} to {}", fixed(lo, 2), fixed(hi, 2)) }
+                },
+                // As the comparison prints them.
+                metrics
+                    .iter()
+                    .filter_map(|(l, _)| number(t5.get(signal)?.get(l)?.get("rise_time")))
+                    .map(|p| fixed(p * 1e3, super::rise_decimals(si)))
+                    .collect::<Vec<_>>()
+                    .join(", "),
             ));
         } else {
             let order = |vals: Vec<(String, f64)>| {
@@ -707,7 +731,7 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
             .flat_map(|(si, (_, name, _))| {
                 metrics
                     .iter()
-                    .map(move |(l, m)| format!("{} {l} {} %", name.to_lowercase(), fixed(m[si].overshoot, 1)))
+                    .map(move |(l, m)| format!("{} {l} {}", name.to_lowercase(), overshoot(m[si].overshoot)))
             })
             .collect();
         let paper_os: Vec<(usize, String, f64)> = SIGNALS
@@ -726,11 +750,11 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
         let mut paragraphs = vec![
             format!(
                 "The paper does not define overshoot. Its values run from {} to {} %; ours, the largest swing of opposite \
-                 sign after the peak in % of the peak (glossary), are at least {} %: both signals swing well past zero \
+                 sign after the peak in % of the peak (glossary), are at least {}: both signals swing well past zero \
                  after their first peak (Figs 8 and 9).",
                 input(lo),
                 input(hi),
-                fixed(ours_lo, 1)
+                overshoot(ours_lo)
             ),
             format!("Ours: {}.", ours.join(", ")),
         ];
@@ -745,9 +769,7 @@ fn table5_rows(book: &mut Book, o: &StudyOutput) -> Result<(), ReportError> {
         if !same.is_empty() {
             let ours_same: Vec<String> = metrics
                 .iter()
-                .map(|(l, m)| {
-                    format!("{l} {} % and {} %", fixed(m[0].overshoot, 1), fixed(m[1].overshoot, 1))
-                })
+                .map(|(l, m)| format!("{l} {} and {}", overshoot(m[0].overshoot), overshoot(m[1].overshoot)))
                 .collect();
             paragraphs.push(format!(
                 "The paper gives the body acceleration and the tire load the same overshoot for {}, although the two \

@@ -201,7 +201,8 @@ pub fn numbers_requoted(sentence: &str, tables: &[&Table]) -> Vec<String> {
         .filter(|n| {
             let decimals = n.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
             let half = 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9);
-            n.parse::<f64>().is_ok_and(|x| cells.iter().any(|c| (c - x).abs() <= half))
+            // A zero is the same at any digits.
+            n.parse::<f64>().is_ok_and(|x| x != 0.0 && cells.iter().any(|c| (c - x).abs() <= half))
         })
         .collect()
 }
