@@ -137,8 +137,8 @@ impl Chart {
 
     /// Where curves are drawn over each other, panel by panel: the curves whose values at the
     /// same x differ by less than [`COINCIDE_PX`] of a pixel of the panel's height, everywhere
-    /// (a group) or over a run of at least [`PARTIAL_POINTS`] x values (a pair, the first curve
-    /// hidden under the second there).
+    /// (a group) or, in a panel of marked points, over a run of at least [`PARTIAL_POINTS`] of
+    /// them (a pair, the first curve hidden under the second there).
     fn overlaps(&self) -> Vec<Overlap<'_>> {
         let (_, log_y) = self.log_scales();
         let mut out = Vec::new();
@@ -190,9 +190,11 @@ impl Chart {
                     });
                 }
             }
-            // Pairs of curves of different groups that coincide over a run of x values only (a
-            // layered chart draws every curve in a width of its own, so none hides another).
-            if self.layered {
+            // Pairs of curves of different groups that coincide over a run of their marked points
+            // only: a sweep's values, each computed on its own (dense curves that merge where
+            // every response tends to one limit, or a layered chart's curves drawn each in a
+            // width of its own, are not said to).
+            if self.layered || !panel.markers {
                 continue;
             }
             // Pairs of curves of different groups that coincide over a run of x values only.
