@@ -915,7 +915,7 @@ mod tests {
         assert_eq!(axis_title_size("Body acceleration (m/s²)", false), 17 * S);
         let long = "Improvement in J1, body acceleration over conventional (%)";
         let size = axis_title_size(long, false);
-        assert!(size < 17 * S && size >= 12 * S, "{size}");
+        assert!((12 * S..17 * S).contains(&size), "{size}");
         // Its estimated length fits the plot's height.
         assert!(0.5 * long.chars().count() as f64 * f64::from(size) <= f64::from(PANEL_HEIGHT - 40 * S));
         assert!(axis_title_size(long, true) <= size);
