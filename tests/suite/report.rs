@@ -511,3 +511,22 @@ fn sentences_quote_the_tables_they_describe() {
     );
     assert_eq!(requoted, ["264.6"]);
 }
+
+/// A curve hidden under another over part of the axis is said and drawn dashed: optimal-h2's
+/// J1 comparison, where the series layout with k1 (k1 on its floor) is the series layout from
+/// 40 kN/m on.
+#[test]
+fn a_partly_hidden_curve_is_said_and_dashed_in_the_real_report() {
+    let groups = report::group_by_report(outputs());
+    let data = report::build_report("optimal-h2", &groups["optimal-h2"]).unwrap();
+    let figure = data.figures().into_iter().find(|f| f.id == "optimal-h2-h2-j1-compared").unwrap();
+    let said: Vec<&String> =
+        figure.notes.iter().filter(|n| n.contains("series and series with k1")).collect();
+    assert_eq!(said.len(), 2, "{:?}", figure.notes);
+    assert!(said[0].starts_with("The optimal J1, body acceleration of series and series with k1 coincide from k = 40000 N/m (largest difference there "), "{}", said[0]);
+    assert!(said[0].ends_with("series with k1 is drawn dashed over it."), "{}", said[0]);
+    // The curve over it (the fourth colour, #CC79A7) is dashed: drawn as many short strokes,
+    // where the solid one under it (#009E73) is one path a panel and a legend line.
+    let strokes = |colour: &str| figure.svg.matches(&format!("stroke=\"{colour}\"")).count();
+    assert!(strokes("#CC79A7") > 10 * strokes("#009E73"), "{} {}", strokes("#CC79A7"), strokes("#009E73"));
+}
