@@ -289,6 +289,7 @@ fn flywheel_section(
             ),
             points: vec![(from, lo), (w1, lo), (w2, hi), (to, hi)],
             reference: true,
+            points_only: false,
             key: None,
         }],
         _ => Vec::new(),
