@@ -13,7 +13,9 @@ macro_rules! eprintln {
 
 pub mod budget;
 pub mod cache;
+pub mod chart;
 pub mod cli;
+pub mod format;
 pub mod freshness;
 pub mod grid;
 pub mod identify;

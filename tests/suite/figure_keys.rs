@@ -2,7 +2,7 @@
 //! classes): a colour per configuration, a dash and marker per class, and a legend that names
 //! the configurations and the classes once each instead of 15 combinations in 7 colours.
 
-use inerterlab::report::figures::{Chart, Curve, Key, Panel};
+use inerterlab::chart::{Chart, Curve, Key, Panel};
 
 fn chart(keyed: bool) -> Chart {
     let mut curves = Vec::new();
@@ -93,7 +93,7 @@ fn a_labelled_axis_ticks_its_labels_and_no_numbers() {
 /// `MAX_MARKED` markers.
 #[test]
 fn a_points_only_curve_is_drawn_as_markers_not_a_line() {
-    use inerterlab::report::figures::MAX_MARKED;
+    use inerterlab::chart::MAX_MARKED;
     let chart = |points_only: bool, n: usize| Chart {
         id: "points".into(),
         x_label: "x".into(),

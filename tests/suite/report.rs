@@ -53,7 +53,7 @@ fn outputs() -> &'static [StudyOutput] {
 
 fn paper_data() -> data::ReportData {
     let groups = report::group_by_report(outputs());
-    report::paper::build_paper("paper", &groups["paper"]).expect("paper report data")
+    report::build_report("paper", &groups["paper"]).expect("paper report data")
 }
 
 /// The report data without the SVG documents: every number the report prints, as printed.
@@ -127,7 +127,8 @@ fn the_committed_paper_numbers_pass_check() {
 #[test]
 fn shared_geometry_warnings_are_said_once_with_their_points() {
     let data = paper_data();
-    let section = data.paper.as_ref().unwrap().suspension.as_ref().unwrap();
+    let part = data.parts.iter().find(|p| p.id == "suspension").unwrap();
+    let section = &part.sections[0];
     let w = &section.warnings;
     let distinct: std::collections::HashSet<&String> = w.iter().collect();
     assert_eq!(distinct.len(), w.len(), "a warning is listed twice");
@@ -144,21 +145,25 @@ fn shared_geometry_warnings_are_said_once_with_their_points() {
 #[test]
 fn paper_comparison_covers_every_stated_number() {
     let data = paper_data();
-    let paper = data.paper.as_ref().unwrap();
+    // The add-on's own part: its rows and explanations, as its template receives them.
+    let part = data.parts.iter().find(|p| p.id == "comparison").unwrap();
+    let rows = part.extra["comparison"].as_array().unwrap();
+    let explanations = part.extra["explanations"].as_array().unwrap();
     // Fig 2: 349, 383, 75, 80; Fig 3: three maxima; Table 5: 18 cells; Table 6: 6 RMS + 4 improvements.
-    assert_eq!(paper.comparison.len(), 4 + 3 + 18 + 10);
-    for row in &paper.comparison {
-        if row.exceeds {
-            let id =
-                row.explanation.as_ref().unwrap_or_else(|| panic!("{} has no explanation", row.quantity));
-            assert!(paper.explanations.iter().any(|e| &e.id == id), "{id} missing");
+    assert_eq!(rows.len(), 4 + 3 + 18 + 10);
+    for row in rows {
+        if row["exceeds"] == true {
+            let id = row["explanation"]
+                .as_str()
+                .unwrap_or_else(|| panic!("{} has no explanation", row["quantity"]));
+            assert!(explanations.iter().any(|e| e["id"] == id), "{id} missing");
         }
     }
-    let find = |q: &str| paper.comparison.iter().find(|r| r.quantity == q).unwrap();
-    assert_eq!(find("Lowest inertance").computed, "264.64");
-    assert_eq!(find("Highest inertance").computed, "333.22");
-    assert_eq!(find("RMS body acceleration, Without inerter").computed, "2.00443");
-    assert!(!find("RMS body acceleration, Without inerter").exceeds);
+    let find = |q: &str| rows.iter().find(|r| r["quantity"] == q).unwrap();
+    assert_eq!(find("Lowest inertance")["computed"], "264.64");
+    assert_eq!(find("Highest inertance")["computed"], "333.22");
+    assert_eq!(find("RMS body acceleration, Without inerter")["computed"], "2.00443");
+    assert_eq!(find("RMS body acceleration, Without inerter")["exceeds"], false);
 }
 
 #[test]
@@ -410,9 +415,9 @@ fn builtin_templates_are_the_files_of_templates_dir() {
         .filter(|n| n.ends_with(".j2"))
         .collect();
     names.sort();
-    let builtin: Vec<String> = render::BUILTIN.iter().map(|(n, _)| n.to_string()).collect();
-    assert_eq!(names, builtin, "add new templates to render::BUILTIN");
-    for (name, text) in render::BUILTIN {
+    let builtin: Vec<String> = render::builtin().iter().map(|(n, _)| n.to_string()).collect();
+    assert_eq!(names, builtin, "add new templates to render::BUILTIN or an add-on's templates");
+    for (name, text) in render::builtin() {
         assert_eq!(std::fs::read_to_string(templates().join(name)).unwrap(), text);
     }
     let env = render::builtin_environment().unwrap();
@@ -430,4 +435,98 @@ fn a_partial_paper_run_renders_what_it_has() {
     assert!(md.contains("No step-response study in this run."));
     assert!(md.contains("**Fig. 2**"));
     assert!(!md.contains("**Table 5**"));
+}
+
+/// Every sentence that quotes a number takes it from the table it describes
+/// (`views::numbers_not_quoted`): the fronts comparison's words quote its table, and the
+/// paper's explanations the comparison table and the paper's own tables they explain.
+#[test]
+fn sentences_quote_the_tables_they_describe() {
+    use inerterlab::report::views::numbers_not_quoted;
+    let sentences = |text: &str| -> Vec<String> {
+        text.split(". ").map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect()
+    };
+    let groups = report::group_by_report(outputs());
+    let mut compared = 0;
+    for name in ["optimisation", "optimisation-road"] {
+        let data = report::build_report(name, &groups[name]).unwrap();
+        for section in data.studies.iter().filter(|s| s.kind == "comparison") {
+            let tables: Vec<&data::Table> = section.tables.iter().collect();
+            for sentence in sentences(section.note.as_deref().unwrap_or("")) {
+                assert_eq!(
+                    numbers_not_quoted(&sentence, &tables),
+                    Vec::<String>::new(),
+                    "{name}: {sentence}"
+                );
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 4, "{compared} sentences of fronts comparisons checked");
+    // The paper: its comparison rows as a table, beside every table of its parts.
+    let paper = paper_data();
+    let part = paper.parts.iter().find(|p| p.id == "comparison").unwrap();
+    let cell = |r: &Value, k: &str| r[k].as_str().unwrap_or("").to_string();
+    // Each explanation describes the rows that point to it.
+    let rows_of = |id: &Value| -> data::Table {
+        let rows = part.extra["comparison"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| id.is_null() || &r["explanation"] == id);
+        let rows = rows
+            .map(|r| vec![cell(r, "quantity"), cell(r, "paper"), cell(r, "computed"), cell(r, "deviation")]);
+        data::Table {
+            id: "comparison".into(),
+            number: String::new(),
+            caption: String::new(),
+            header: vec![String::new(); 4],
+            numeric: vec![false; 4],
+            rows: rows.collect(),
+            notes: Vec::new(),
+            all_rows: Vec::new(),
+            summary: String::new(),
+        }
+    };
+    // The explanations work values out (terms of a sum, what the paper's value would need): a
+    // number of their own is theirs; one the comparison prints is quoted as it prints it.
+    let mut requoted = Vec::new();
+    for e in part.extra["explanations"].as_array().unwrap() {
+        let described = rows_of(&e["id"]);
+        assert!(!described.rows.is_empty(), "{} explains no row", e["id"]);
+        for p in e["paragraphs"].as_array().unwrap() {
+            for sentence in sentences(p.as_str().unwrap()) {
+                let missing = inerterlab::report::views::numbers_requoted(&sentence, &[&described]);
+                if !missing.is_empty() {
+                    requoted.push(format!("{}: {missing:?} in {sentence}", e["id"]));
+                }
+            }
+        }
+    }
+    assert!(requoted.is_empty(), "{}", requoted.join("\n"));
+    // The rule itself: a cell's value at other digits is caught, a value of one's own is not.
+    let requoted = inerterlab::report::views::numbers_requoted(
+        "b = 264.6 kg, the disc 300.1 kg",
+        &[&rows_of(&Value::Null)],
+    );
+    assert_eq!(requoted, ["264.6"]);
+}
+
+/// A curve hidden under another over part of the axis is said and drawn dashed: optimal-h2's
+/// J1 comparison, where the series layout with k1 (k1 on its floor) is the series layout from
+/// 40 kN/m on.
+#[test]
+fn a_partly_hidden_curve_is_said_and_dashed_in_the_real_report() {
+    let groups = report::group_by_report(outputs());
+    let data = report::build_report("optimal-h2", &groups["optimal-h2"]).unwrap();
+    let figure = data.figures().into_iter().find(|f| f.id == "optimal-h2-h2-j1-compared").unwrap();
+    let said: Vec<&String> =
+        figure.notes.iter().filter(|n| n.contains("series and series with k1")).collect();
+    assert_eq!(said.len(), 2, "{:?}", figure.notes);
+    assert!(said[0].starts_with("The optimal J1, body acceleration of series and series with k1 coincide from k = 40000 N/m (largest difference there "), "{}", said[0]);
+    assert!(said[0].ends_with("series with k1 is drawn dashed over it."), "{}", said[0]);
+    // The curve over it (the fourth colour, #CC79A7) is dashed: drawn as many short strokes,
+    // where the solid one under it (#009E73) is one path a panel and a legend line.
+    let strokes = |colour: &str| figure.svg.matches(&format!("stroke=\"{colour}\"")).count();
+    assert!(strokes("#CC79A7") > 10 * strokes("#009E73"), "{} {}", strokes("#CC79A7"), strokes("#009E73"));
 }
