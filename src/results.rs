@@ -452,6 +452,13 @@ pub const PARETO_SET: &str = "Pareto set";
 pub const OPTIMA: &str = "optima";
 /// The label of an optimisation's hypervolume per generation.
 pub const HYPERVOLUME: &str = "hypervolume";
+/// The column of each row's objective in a comparison's tables.
+pub const OBJECTIVE: &str = "objective";
+
+/// The column of an optimum's improvement over a comparison's reference configuration, in %.
+pub fn improvement_column(metric: &str) -> String {
+    format!("{metric}.improvement")
+}
 /// The label suffix of a reference design evaluated on the linear model (beside its time
 /// response, which keeps the plain label).
 pub const LINEAR_REFERENCE: &str = " (linear model)";

@@ -496,17 +496,6 @@ pub(crate) fn input_display(o: &StudyOutput, path: &str, si: f64) -> String {
     input_param(path, unit).display(si)
 }
 
-/// The section of any study: its views, in the order its kind offers them, each shown with
-/// the one shared context (`views::Context`).
-pub fn study_section(
-    o: &StudyOutput,
-    group: &[&StudyOutput],
-    report: &str,
-) -> Result<StudySection, ReportError> {
-    let (figures, tables) = super::views::show_all(&super::views::Context::new(o, group, report))?;
-    Ok(section(o, inputs_table(o), figures, tables))
-}
-
 // ---------------------------------------------------------------- reports
 
 /// The spec files and hashes of the studies, and the solver settings of those that simulate
@@ -530,33 +519,4 @@ pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
         specs,
         solver,
     }
-}
-
-/// The generic report of a group: one section per study, its views in its kind's order.
-pub fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<ReportData, ReportError> {
-    let mut studies = group.iter().map(|o| study_section(o, group, name)).collect::<Result<Vec<_>, _>>()?;
-    studies.extend(super::views::sections_all(group, name)?);
-    // Never the slug: the spec's own words (`report_title`, else the first study's title).
-    let title = group
-        .iter()
-        .find_map(|o| o.report_title.clone())
-        .or_else(|| group.first().map(|o| o.title.clone()))
-        .unwrap_or_else(|| name.to_string());
-    // The glossary of the terms the report's headers, captions and notes use.
-    let words: String = studies
-        .iter()
-        .flat_map(|s| {
-            let tables = s.tables.iter().flat_map(|t| t.header.iter().chain([&t.caption]).chain(&t.notes));
-            tables.chain(s.figures.iter().flat_map(|f| [&f.caption].into_iter().chain(&f.notes)))
-        })
-        .fold(String::new(), |all, w| all + w + "\n");
-    Ok(ReportData {
-        name: name.to_string(),
-        template: "study".into(),
-        title,
-        parts: Vec::new(),
-        studies,
-        provenance: provenance(group),
-        glossary: glossary::used_in(&words),
-    })
 }

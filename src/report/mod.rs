@@ -114,11 +114,51 @@ pub fn build_reports(outputs: &[StudyOutput]) -> Result<Vec<data::ReportData>, R
 pub fn build_report(name: &str, group: &[&StudyOutput]) -> Result<data::ReportData, ReportError> {
     // The name becomes file names: keep it to a slug.
     let stem = format::slug(name);
-    let mut report = data::build_study_report(&stem, group)?;
+    let mut report = build_study_report(&stem, group)?;
     for add_on in ADD_ONS.iter().filter(|a| a.applies(&stem, group)) {
         add_on.run(&mut report, group)?;
     }
     Ok(report)
+}
+
+/// The generic report of a group: one section per study, its views in its kind's order.
+fn build_study_report(name: &str, group: &[&StudyOutput]) -> Result<data::ReportData, ReportError> {
+    let mut studies = group.iter().map(|o| study_section(o, group, name)).collect::<Result<Vec<_>, _>>()?;
+    studies.extend(views::sections_all(group, name)?);
+    // Never the slug: the spec's own words (`report_title`, else the first study's title).
+    let title = group
+        .iter()
+        .find_map(|o| o.report_title.clone())
+        .or_else(|| group.first().map(|o| o.title.clone()))
+        .unwrap_or_else(|| name.to_string());
+    // The glossary of the terms the report's headers, captions and notes use.
+    let words: String = studies
+        .iter()
+        .flat_map(|s| {
+            let tables = s.tables.iter().flat_map(|t| t.header.iter().chain([&t.caption]).chain(&t.notes));
+            tables.chain(s.figures.iter().flat_map(|f| [&f.caption].into_iter().chain(&f.notes)))
+        })
+        .fold(String::new(), |all, w| all + w + "\n");
+    Ok(data::ReportData {
+        name: name.to_string(),
+        template: "study".into(),
+        title,
+        parts: Vec::new(),
+        studies,
+        provenance: data::provenance(group),
+        glossary: glossary::used_in(&words),
+    })
+}
+
+/// The section of any study: its views, in the order its kind offers them, each shown with
+/// the one shared context (`views::Context`).
+fn study_section(
+    o: &StudyOutput,
+    group: &[&StudyOutput],
+    report: &str,
+) -> Result<data::StudySection, ReportError> {
+    let (figures, tables) = views::show_all(&views::Context::new(o, group, report))?;
+    Ok(data::section(o, data::inputs_table(o), figures, tables))
 }
 
 /// Outputs by report name (sorted), each group in figure then name order so that the page does

@@ -4,8 +4,7 @@
 //! `paper:` block has a `table6`, so they are tasks like any other: listed by `plan`, cached,
 //! and read back by the report, which runs no simulation of its own.
 
-use super::quarter_car::QuarterCarStudy;
-use crate::model::quarter_car::{Inerter, Simulation};
+use crate::model::flywheel::FlywheelDesign;
 
 /// Steps of the constant-inertance scan [kg]: 0 to 20 kg in 0.25 kg.
 const SCAN_STEP: f64 = 0.25;
@@ -13,11 +12,12 @@ const SCAN_STEPS: usize = 80;
 
 /// The constant inertances [kg] the Table 6 explanation needs, for a study with a variable
 /// configuration and a `paper.table6`: its flywheel's b at rest and at the stop, then the scan.
-pub fn companion_inertances(paper: &serde_json::Value, q: &QuarterCarStudy) -> Vec<f64> {
+/// `flywheel` is the study's first variable configuration's.
+pub fn companion_inertances(paper: &serde_json::Value, flywheel: Option<&FlywheelDesign>) -> Vec<f64> {
     if paper.get("table6").is_none() {
         return Vec::new();
     }
-    let Some(flywheel) = q.configurations.iter().find_map(|c| c.inerter.flywheel().copied()) else {
+    let Some(flywheel) = flywheel else {
         return Vec::new();
     };
     let (at_rest, at_stop) = flywheel.inertance_range();
@@ -29,9 +29,4 @@ pub fn companion_inertances(paper: &serde_json::Value, q: &QuarterCarStudy) -> V
 /// The constant-inertance scan [kg], in order.
 pub fn scan() -> impl Iterator<Item = f64> {
     (0..=SCAN_STEPS).map(|i| SCAN_STEP * i as f64)
-}
-
-/// The companion simulation with a constant inertance `b`: the study's settings otherwise.
-pub fn companion(q: &QuarterCarStudy, b: f64) -> Simulation {
-    q.sim.simulation(Inerter::Passive { inertance: b })
 }

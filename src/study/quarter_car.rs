@@ -55,7 +55,8 @@ pub const KIND: super::Kind = super::Kind {
     keys: KEYS,
     parse: |doc, fields, presets, paper| {
         let mut study = parse(doc, fields, presets)?;
-        study.companions = super::paper::companion_inertances(paper, &study);
+        let flywheel = study.configurations.iter().find_map(|c| c.inerter.flywheel());
+        study.companions = super::paper::companion_inertances(paper, flywheel);
         Ok(Box::new(study))
     },
 };
@@ -961,7 +962,8 @@ impl super::StudyKind for QuarterCarStudy {
                 label: companion_label(b),
                 series: self.runs.len() + i,
                 kind: TaskKind::Simulation,
-                input: TaskInput::Simulation(super::paper::companion(self, b)),
+                // A companion: the study's settings with a constant inertance b.
+                input: TaskInput::Simulation(self.sim.simulation(Inerter::Passive { inertance: b })),
             });
         }
         out

@@ -12,8 +12,7 @@ use crate::report::data::{data_err, figure, input_axis, param_info, summary_stri
 use crate::chart::{Chart, Curve, Panel};
 use crate::report::format::{fixed, signed, slug};
 use crate::report::ReportError;
-use crate::results::{Series, StudyOutput, OPTIMA};
-use crate::study::optimisation::comparison::{improvement_column, OBJECTIVE};
+use crate::results::{improvement_column, Series, StudyOutput, OBJECTIVE, OPTIMA};
 use polars::prelude::{BooleanChunked, DataFrame, NewChunkedArray};
 use serde_json::Value;
 

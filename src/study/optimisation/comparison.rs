@@ -22,20 +22,13 @@ use super::{parse_one, OptimisationStudy, Part, ALL_EVALUATIONS, HYPERVOLUME, OP
 use crate::plan::Task;
 use crate::results::Series;
 use crate::results::PARETO_SET;
+use crate::results::{improvement_column, OBJECTIVE};
 use crate::spec::{join, p, unknown, Doc, Presets, SpecError};
 use crate::study::{quarter_car, Assembled, Planned, SearchSize, StudyKind};
 use polars::prelude::{Column, DataFrame, DataType};
 use serde_json::{json, Map, Value as Json};
 use serde_yaml::Value;
 use std::collections::BTreeMap;
-
-/// The column of each row's objective in a comparison's tables.
-pub const OBJECTIVE: &str = "objective";
-
-/// The column of an optimum's improvement over the reference configuration's, in %.
-pub fn improvement_column(metric: &str) -> String {
-    format!("{metric}.improvement")
-}
 
 /// Several configurations or objectives, each optimised alike.
 #[derive(Debug, Clone, PartialEq)]
