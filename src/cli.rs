@@ -700,7 +700,7 @@ fn results(
             }
         }
     }
-    let out = pipeline::cached_output(paths, study, specs)?;
+    let mut out = pipeline::cached_output(paths, study, specs)?;
     if frequencies && out.kind != "frequency-response" {
         return Err(RunError::Usage(format!(
             "--frequencies: study `{study}` is a {} study; only frequency-response studies have gain rows",
@@ -734,7 +734,7 @@ fn results(
             crate::study::frequency_response::gain_rows(&out).map_err(RunError::Usage)?
         }
         None => out.summary,
-        Some(label) => match out.series.into_iter().find(|s| s.label == label) {
+        Some(label) => match out.series.iter().position(|s| s.label == label).map(|i| out.series.swap_remove(i)) {
             Some(s) if s.source.is_some() => return stream_series(&s, format, output),
             Some(s) if s.frame.width() == 0 => {
                 return Err(RunError::Usage(format!(
@@ -744,9 +744,12 @@ fn results(
             }
             Some(s) => s.frame,
             None => {
-                return Err(RunError::Usage(format!(
-                    "study `{study}` has no series `{label}` (`inerterlab plan` lists them)"
-                )))
+                // Its own labels, not `plan`'s: plan also lists tasks that are no series of the
+                // study (an add-on's companion runs, a search's evaluations).
+                let labels: Vec<&str> = out.series.iter().map(|s| s.label.as_str()).collect();
+                let shown = labels.iter().take(8).map(|l| format!("`{l}`")).collect::<Vec<_>>().join(", ");
+                let more = if labels.len() > 8 { format!(", ... ({} in all)", labels.len()) } else { String::new() };
+                return Err(RunError::Usage(format!("study `{study}` has no series `{label}`; its series: {shown}{more}")));
             }
         },
     };

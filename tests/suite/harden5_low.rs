@@ -376,10 +376,11 @@ fn results_output_replaces_only_a_file_never_a_fifo_or_a_directory() {
 }
 
 /// A newcomer's read of the README (stop 37): `check` on a report that has no snapshot yet says
-/// so, not "numbers moved"; a memory refusal with nothing left to compute names what holds the
-/// memory, not an empty "  / :".
+/// so, not "numbers moved"; `results --series` with a label the study has not names the labels
+/// it has (it pointed at `plan`, which lists other tasks too); a memory refusal with nothing left
+/// to compute names what holds the memory, not an empty "  / :".
 #[test]
-fn check_without_a_snapshot_and_a_memory_refusal_with_nothing_to_compute_say_what_they_mean() {
+fn check_series_and_memory_refusals_say_what_they_mean() {
     let p = Project::new();
     let (code, out, err) = p.cli(&["snapshot"]);
     assert_eq!(code, 0, "{out}{err}");
@@ -388,6 +389,10 @@ fn check_without_a_snapshot_and_a_memory_refusal_with_nothing_to_compute_say_wha
     assert_eq!(code, 1, "{out}{err}");
     assert!(out.contains("no snapshot"), "{out}");
     assert!(!out.contains("numbers moved"), "{out}");
+    // A label that is no series of the study is answered with the study's own labels.
+    let (code, _, err) = p.cli(&["results", "car", "--series", "Passive what-if"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("its series: `Without inerter`, `Passive inerter`, `Variable inerter`"), "{err}");
     let (code, out, err) = p.cli(&["run", "--memory", "1K"]);
     assert_eq!(code, 2, "{out}{err}");
     assert!(err.contains("the run: this run needs about") && !err.contains(" / :"), "{err}");
