@@ -1286,15 +1286,20 @@ fn response(
 ) -> Result<String, UsageError> {
     use crate::model::linear::LinearQuarterCar;
     use crate::model::strut::Suspension;
-    if let Some(car) = load_half_car(vehicle)? {
-        if inerter.is_some() || strut.is_some() {
-            return Err(UsageError(format!(
-                "--vehicle {vehicle} is a half car: its struts are its axles' (`front.strut`, `rear.strut`), not --inerter or --strut"
-            )));
+    // The file or map is read once: a half car, or the quarter car's vehicle.
+    let text = vehicle_text(vehicle)?;
+    if let Some((what, text)) = &text {
+        let half_car = crate::spec::half_car::from_text(what, text, &presets()?);
+        if let Some(car) = half_car.map_err(|e| UsageError(e.to_string()))? {
+            if inerter.is_some() || strut.is_some() {
+                return Err(UsageError(format!(
+                    "--vehicle {vehicle} is a half car: its struts are its axles' (`front.strut`, `rear.strut`), not --inerter or --strut"
+                )));
+            }
+            return half_car_response(&car, frequency, (kappa, speed), format);
         }
-        return half_car_response(&car, frequency, (kappa, speed), format);
     }
-    let vehicle = load_vehicle(vehicle, strut.is_some())?;
+    let vehicle = vehicle_of(vehicle, text, strut.is_some())?;
     let suspension = match (inerter, strut) {
         (Some(_), Some(_)) => {
             return Err(UsageError(
@@ -1366,7 +1371,7 @@ fn half_car_response(
             bad.frequency
         )));
     }
-    let h2 = linear.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
+    let h2 = linear.h2(kappa).map_err(|e| UsageError(e.to_string()))?;
     let columns = std::iter::once("frequency").chain(HALF_CAR_OUTPUTS);
     Ok(match format {
         Format::Json => {
@@ -1594,18 +1599,17 @@ fn vehicle_text(name: &str) -> Result<Option<(String, String)>, UsageError> {
     Ok(name.trim_start().starts_with('{').then(|| ("--vehicle".to_string(), name.to_string())))
 }
 
-/// `--vehicle`'s half car, when the file or inline map holds `half_car:`.
-fn load_half_car(name: &str) -> Result<Option<crate::model::half_car::HalfCar>, UsageError> {
-    let Some((what, text)) = vehicle_text(name)? else { return Ok(None) };
-    crate::spec::half_car::from_text(&what, &text, &presets()?).map_err(|e| UsageError(e.to_string()))
-}
-
 /// `--vehicle`: a preset's name, an inline map (`{ preset: table3, sprung_mass: 400 }`) or a
 /// YAML file of one, as a spec's `vehicle:`. With a strut the spring and damper may be left
 /// out (the strut replaces them).
 fn load_vehicle(name: &str, strut: bool) -> Result<Vehicle, UsageError> {
+    vehicle_of(name, vehicle_text(name)?, strut)
+}
+
+/// [`load_vehicle`] of `--vehicle`'s text already read ([`vehicle_text`]).
+fn vehicle_of(name: &str, text: Option<(String, String)>, strut: bool) -> Result<Vehicle, UsageError> {
     let presets = presets()?;
-    if let Some((what, text)) = vehicle_text(name)? {
+    if let Some((what, text)) = text {
         return crate::spec::vehicle_from_text(&what, &text, &presets, strut)
             .map_err(|e| UsageError(e.to_string()));
     }

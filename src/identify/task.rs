@@ -256,6 +256,18 @@ struct Fitted {
     ci95: Option<(f64, f64)>,
 }
 
+impl From<&super::fit::Estimate> for Fitted {
+    fn from(e: &super::fit::Estimate) -> Fitted {
+        Fitted { estimate: e.estimate, inflation: e.inflation, std_error: e.std_error, ci95: e.ci95 }
+    }
+}
+
+impl From<&super::nonlinear::NonlinearEstimate> for Fitted {
+    fn from(e: &super::nonlinear::NonlinearEstimate) -> Fitted {
+        Fitted { estimate: e.estimate, inflation: e.inflation, std_error: e.std_error, ci95: e.ci95 }
+    }
+}
+
 /// A fit's outcome, linear or not: the fitted parameters (the spec's free ones in its order,
 /// then any nuisance ones such as a record's initial state), their correlations, each
 /// record's fit and its fitted force at every sample.
@@ -290,16 +302,7 @@ impl Identification {
         }
         let fit = self.fit().map_err(|e| (Failure::Undefined, e.to_string()))?;
         let fitted = self.fitted(&fit);
-        let estimates = fit
-            .estimates
-            .iter()
-            .map(|e| Fitted {
-                estimate: e.estimate,
-                inflation: e.inflation,
-                std_error: e.std_error,
-                ci95: e.ci95,
-            })
-            .collect();
+        let estimates = fit.estimates.iter().map(Fitted::from).collect();
         Ok(Outcome { evaluations: 0, estimates, correlation: fit.correlation, records: fit.records, fitted })
     }
 
@@ -340,16 +343,7 @@ impl Identification {
             ));
             forces.push(force);
         }
-        let estimates = fit
-            .estimates
-            .iter()
-            .map(|e| Fitted {
-                estimate: e.estimate,
-                inflation: e.inflation,
-                std_error: e.std_error,
-                ci95: e.ci95,
-            })
-            .collect();
+        let estimates = fit.estimates.iter().map(Fitted::from).collect();
         Ok(Outcome {
             evaluations: fit.evaluations,
             estimates,
@@ -365,18 +359,12 @@ impl Identification {
         let records: Vec<Record> = self.records.iter().map(|r| r.record.clone()).collect();
         let frequencies: Vec<f64> = self.records.iter().map(|r| r.frequency).collect();
         let fit = super::series::fit_series(&records, &frequencies)?;
-        let of = |e: &super::series::NonlinearEstimate| Fitted {
-            estimate: e.estimate,
-            inflation: e.inflation,
-            std_error: e.std_error,
-            ci95: e.ci95,
-        };
         // The fit's order is k, b, then the records' states; the spec's may be b, k.
         let spring_first =
             self.parameters.first().is_some_and(|g| g.parameter.term == super::fit::Term::Stiffness);
         let mut order: Vec<usize> = if spring_first { vec![0, 1] } else { vec![1, 0] };
         order.extend(2..fit.estimates.len());
-        let estimates = order.iter().map(|&i| of(&fit.estimates[i])).collect();
+        let estimates = order.iter().map(|&i| Fitted::from(&fit.estimates[i])).collect();
         let p = order.len();
         let correlation = nalgebra::DMatrix::from_fn(p, p, |i, j| {
             let c = &fit.correlation;

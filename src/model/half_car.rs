@@ -36,7 +36,7 @@
 //! (the integral from τ on, with t - τ = u: C e^(Aτ) ∫ e^(Au) B_f B_r^T e^(A^T u) du C^T).
 
 use super::linear::{
-    decaying_schur, lyapunov_quasi_triangular, modes_of, real_poles_of, schur_of, LinearError, Mode,
+    decaying_schur, lyapunov_quasi_triangular, pairs_of, real_poles_of, schur_of, LinearError, Mode,
     RealPole, RestModeElimination, StrutRealisation, SINGULAR_LYAPUNOV,
 };
 use super::strut::Strut;
@@ -142,6 +142,8 @@ pub struct LinearHalfCar {
     pub rear_input: DVector<f64>,
     /// Rows in [`HALF_CAR_OUTPUTS`] order.
     pub outputs: Vec<DVector<f64>>,
+    /// V [m/s], which the rear wheel's delay and the H2 measures' road depend on.
+    pub speed: f64,
     /// τ = L / V [s].
     pub delay: f64,
 }
@@ -244,7 +246,8 @@ impl LinearHalfCar {
             unit(&[(UF, -tire[0])]),
             unit(&[(UR, -tire[1])]),
         ];
-        let mut car_ss = LinearHalfCar { a, front_input, rear_input, outputs, delay: car.delay(speed) };
+        let mut car_ss =
+            LinearHalfCar { a, front_input, rear_input, outputs, speed, delay: car.delay(speed) };
         // Each strut's constant combination h.x (h^T A_s = 0) with (h.b_s)(q_b - q_u): a mode
         // at rest, eliminated one after the other (the second carried into the reduced states).
         let mut rests: Vec<DVector<f64>> = Vec::new();
@@ -286,10 +289,7 @@ impl LinearHalfCar {
 
     /// The oscillating modes by rising frequency (eigenvalue pairs only).
     pub fn pairs(&self) -> Vec<Mode> {
-        let eig = self.eigenvalues();
-        let mut modes = modes_of(&eig);
-        modes.truncate(modes.len().saturating_sub(real_poles_of(&eig).len()));
-        modes
+        pairs_of(&self.eigenvalues())
     }
 
     /// The real eigenvalues as time constants.
@@ -349,8 +349,8 @@ impl LinearHalfCar {
 
     /// Smith & Wang's scaling of [`Self::h2_norms`] for roughness `kappa` [m³/cycle] at the
     /// car's speed: J = 2π sqrt(κ V) ||T||_2.
-    pub fn h2(&self, kappa: f64, speed: f64) -> Result<[f64; 8], LinearError> {
-        let scale = 2.0 * PI * (kappa * speed).sqrt();
+    pub fn h2(&self, kappa: f64) -> Result<[f64; 8], LinearError> {
+        let scale = 2.0 * PI * (kappa * self.speed).sqrt();
         Ok(self.h2_norms()?.map(|v| scale * v))
     }
 }

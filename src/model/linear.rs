@@ -553,11 +553,7 @@ impl LinearQuarterCar {
 
     /// The oscillating modes (eigenvalue pairs) by rising frequency, without the real poles.
     pub fn pairs(&self) -> Vec<Mode> {
-        // `modes` lists the real eigenvalues last, by the same test of what is real.
-        let real = self.real_poles().len();
-        let mut modes = self.modes();
-        modes.truncate(modes.len().saturating_sub(real));
-        modes
+        pairs_of(&self.eigenvalues())
     }
 
     /// The real eigenvalues by rising |lambda| (falling time constant).
@@ -630,6 +626,14 @@ pub(crate) fn real_poles_of(eig: &[Complex<f64>]) -> Vec<RealPole> {
     let mut real: Vec<f64> = eig.iter().filter(|l| l.im.abs() <= tiny).map(|l| l.re).collect();
     real.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
     real.into_iter().map(|re| RealPole { eigenvalue: re, time_constant: -1.0 / re }).collect()
+}
+
+/// The oscillating modes of eigenvalues `eig` (see [`LinearQuarterCar::pairs`]).
+pub(crate) fn pairs_of(eig: &[Complex<f64>]) -> Vec<Mode> {
+    // `modes_of` lists the real eigenvalues last, by the same test of what is real.
+    let mut modes = modes_of(eig);
+    modes.truncate(modes.len().saturating_sub(real_poles_of(eig).len()));
+    modes
 }
 
 /// The modes of eigenvalues `eig` (see [`LinearQuarterCar::modes`]).

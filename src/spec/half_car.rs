@@ -23,10 +23,6 @@ pub const KEYS: &[Key] = &[
     k("axle", "strut", "strut map", "-", "none: the spring and damper"),
 ];
 
-fn keys(group: &str) -> Vec<&'static Key> {
-    KEYS.iter().filter(|k| k.group == group).collect()
-}
-
 fn unit(group: &str, key: &str) -> &'static str {
     KEYS.iter().find(|k| k.group == group && k.key == key).map_or("", |k| k.unit)
 }
@@ -40,7 +36,7 @@ pub fn from_doc(doc: &Doc, presets: &Presets) -> Result<Option<HalfCar>, SpecErr
         return Err(doc.error(&[other.to_string()], true, "a half-car file holds `half_car:` alone"));
     }
     let path = vec!["half_car".to_string()];
-    let fields = doc.strict_in(v, &path, "half_car", &keys("half_car"))?;
+    let fields = doc.strict_in(v, &path, "half_car", &crate::study::group(KEYS, "half_car"))?;
     let number = |key: &str| -> Result<f64, SpecError> {
         let fpath = join(&path, key);
         let fv = fields.get(key).ok_or_else(|| doc.error(&path, false, format!("missing `{key}`")))?;
@@ -62,7 +58,7 @@ pub fn from_doc(doc: &Doc, presets: &Presets) -> Result<Option<HalfCar>, SpecErr
 }
 
 fn axle(doc: &Doc, v: &Value, path: &[String], presets: &Presets) -> Result<Axle, SpecError> {
-    let fields = doc.strict_in(v, path, "axle", &keys("axle"))?;
+    let fields = doc.strict_in(v, path, "axle", &crate::study::group(KEYS, "axle"))?;
     let number = |key: &str, rule: Rule| -> Result<f64, SpecError> {
         let fv = fields.get(key).ok_or_else(|| doc.error(path, false, format!("missing `{key}`")))?;
         doc.quantity(fv, &join(path, key), rule, unit("axle", key))
