@@ -490,8 +490,10 @@ impl<'a, const N: usize> Discretisation<'a, N> {
         self.substeps
     }
 
-    /// The response at rho steps after a break with Taylor jump `d`: sum_p d_p G_p(rho).
-    fn jump_response(&self, d: &[f64], rho: f64, y: &mut [f64; N]) {
+    /// The response at rho steps after a break with Taylor jump `d`, sum_p d_p G_p(rho), as
+    /// its terms d_p rho^(p+1) sum_m (...) rho^m, one vector for each p with d_p != 0, appended
+    /// to `out` in the order of p (the order the state adds them in).
+    fn jump_response(&self, d: &[f64], rho: f64, out: &mut Vec<[f64; N]>) {
         for (p, (&dp, terms)) in d.iter().zip(&self.jumps).enumerate() {
             if dp == 0.0 {
                 continue;
@@ -503,69 +505,288 @@ impl<'a, const N: usize> Discretisation<'a, N> {
                 }
             }
             let factor = dp * rho.powi(p as i32 + 1);
-            for i in 0..N {
-                y[i] += factor * acc[i];
-            }
+            out.push(std::array::from_fn(|i| factor * acc[i]));
         }
     }
 
-    /// Integrates from `y0` at t = 0 over `times`, calling `sample(t, &y)` at each.
+    /// The road's terms of one step from `t` to `t_end`, which do not depend on the state: its
+    /// Taylor coefficients q_j (into `ahead.q`) and the responses to the breaks inside it (into
+    /// `ahead.jumps`), closed by an entry of `ahead.ends`.
+    fn road_terms(&self, t: f64, t_end: f64, scratch: &mut Scratch, ahead: &mut Ahead<N>) {
+        let degree = self.gamma.len() - 1;
+        let Scratch { q, d, other, segments } = scratch;
+        let (q, d, other) = (&mut q[..=degree], &mut d[..=degree], &mut other[..=degree]);
+        let piece = self.input.piece(t);
+        let terms = self.input.taylor(piece, t, self.h, q, segments);
+        ahead.q.extend_from_slice(&q[..terms]);
+        let mut left = piece;
+        while let Some((at, right)) = self.input.next_break(left) {
+            if at >= t_end {
+                break;
+            }
+            self.input.jump(left, right, at, self.h, d, other, segments);
+            self.jump_response(d, (t_end - at) / self.h, &mut ahead.jumps);
+            left = right;
+        }
+        ahead.ends.push((ahead.q.len(), ahead.jumps.len()));
+    }
+
+    /// [`Self::road_terms`] of `LANES` steps at once on a spline past its fade-in, each step
+    /// crossing at most one knot: the same operations on each step's own values, side by side
+    /// in vector lanes (so the same bits); `false`, with nothing written, where a step is not
+    /// of that kind.
+    fn spline_terms(
+        &self,
+        steps: &[(f64, f64); LANES],
+        ahead: &mut Ahead<N>,
+        segments: &mut SegmentRun,
+    ) -> bool {
+        let Input::Spline { table, dt, .. } = self.input else { return false };
+        let h = self.h;
+        let mut index = [0usize; LANES];
+        for (i, &(t, t_end)) in index.iter_mut().zip(steps) {
+            let piece = self.input.piece(t);
+            // Past the fade-in, and the knot after the next one not inside the step.
+            if piece.fade || t_end > (piece.index + 2) as f64 * dt {
+                return false;
+            }
+            *i = piece.index;
+        }
+        segments.cover(table, index[0], index[LANES - 1] + 1);
+        // The segment's polynomial in u shifted to u0 and scaled to s, as `Input::taylor`.
+        let mut b = [[0.0; LANES]; 6];
+        for (l, &i) in index.iter().enumerate() {
+            let a = segments.at(i);
+            for (bj, aj) in b.iter_mut().zip(a) {
+                bj[l] = aj;
+            }
+        }
+        let u0: [f64; LANES] = std::array::from_fn(|l| steps[l].0 / dt - index[l] as f64);
+        for i in 0..5 {
+            for j in (i..5).rev() {
+                let (lo, hi) = b.split_at_mut(j + 1);
+                for ((v, w), u) in lo[j].iter_mut().zip(&hi[0]).zip(&u0) {
+                    *v += u * w;
+                }
+            }
+        }
+        let powers = segments.powers;
+        for (bj, scale) in b.iter_mut().zip(powers) {
+            for v in bj.iter_mut() {
+                *v *= scale;
+            }
+        }
+        // The jump at the knot, d_5 (the spline is C^4), and its response (`Self::jump_response`).
+        let knot: [f64; LANES] = std::array::from_fn(|l| (index[l] + 1) as f64 * dt);
+        let crosses: [bool; LANES] = std::array::from_fn(|l| knot[l] < steps[l].1);
+        let mut factor = [0.0; LANES];
+        let mut jumps = [false; LANES];
+        let mut acc = [[0.0; LANES]; N];
+        if crosses.iter().any(|&c| c) {
+            let rho: [f64; LANES] = std::array::from_fn(|l| (steps[l].1 - knot[l]) / h);
+            for term in self.jumps[5].iter().rev() {
+                for (a, ti) in acc.iter_mut().zip(term) {
+                    for (al, r) in a.iter_mut().zip(&rho) {
+                        *al = *al * r + ti;
+                    }
+                }
+            }
+            for l in 0..LANES {
+                let d5 = (segments.at(index[l] + 1)[5] - segments.at(index[l])[5]) * segments.fifth;
+                // rho^6 as `powi` forms it: rho^2 (rho^2)^2.
+                let r2 = rho[l] * rho[l];
+                factor[l] = d5 * (r2 * (r2 * r2));
+                // No term for a zero d_5, as `Self::jump_response` skips a zero d_p.
+                jumps[l] = crosses[l] && d5 != 0.0;
+            }
+        }
+        for l in 0..LANES {
+            ahead.q.extend(b.iter().map(|bj| bj[l]));
+            if jumps[l] {
+                ahead.jumps.push(std::array::from_fn(|i| factor[l] * acc[i][l]));
+            }
+            ahead.ends.push((ahead.q.len(), ahead.jumps.len()));
+        }
+        true
+    }
+
+    /// Integrates from `y0` at t = 0 over `times`, handing the samples to `sample(times, states)`
+    /// in order, a block at a time.
+    ///
+    /// A block of sample intervals at a time, in two passes: the road's terms of each step
+    /// first (they do not depend on the state, so the steps' chains run side by side, a spline's
+    /// in vector lanes), then x <- Phi x + sum_j Gamma_j q_j + the break responses, the same
+    /// operations in the same order as one step after another.
     pub fn integrate(
         &self,
         y0: [f64; N],
         times: &Uniform,
-        mut sample: impl FnMut(f64, &[f64; N]),
+        mut sample: impl FnMut(&[f64], &[[f64; N]]),
     ) -> Result<SolverStats, SolverError> {
         let mut stats = SolverStats::default();
         if times.is_empty() {
             return Ok(stats);
         }
-        let degree = self.gamma.len() - 1;
-        let mut q_store = [0.0; MAX_DEGREE + 1];
-        let mut d_store = [0.0; MAX_DEGREE + 1];
-        let mut scratch_store = [0.0; MAX_DEGREE + 1];
-        let (q, d, scratch) =
-            (&mut q_store[..=degree], &mut d_store[..=degree], &mut scratch_store[..=degree]);
-        let mut segments = Segments::new();
+        let mut scratch = Scratch {
+            q: [0.0; MAX_DEGREE + 1],
+            d: [0.0; MAX_DEGREE + 1],
+            other: [0.0; MAX_DEGREE + 1],
+            segments: Segments::new(),
+        };
+        let mut run = SegmentRun::new(self.h, &self.input);
+        let mut ahead = Ahead::<N>::default();
+        let mut steps: Vec<(f64, f64)> = Vec::with_capacity(BLOCK * self.substeps);
+        let mut states: Vec<[f64; N]> = Vec::with_capacity(BLOCK);
+        let mut sample_times: Vec<f64> = Vec::with_capacity(BLOCK);
         let mut y = y0;
-        sample(times.at(0), &y);
-        for n in 1..times.len() {
-            let t_prev = times.at(n - 1);
-            for k in 0..self.substeps {
-                let t = t_prev + k as f64 * self.h;
-                let t_end = if k + 1 == self.substeps { times.at(n) } else { t + self.h };
-                let piece = self.input.piece(t);
-                let terms = self.input.taylor(piece, t, self.h, q, &mut segments);
-                // Phi x + sum_j Gamma_j q_j, column by column so that the N rows run in vector
-                // lanes; each row sums its terms in the order j = 0, 1, ... as a dot product would.
-                let mut next = [0.0; N];
-                for (column, yj) in self.phi_columns.iter().zip(&y) {
-                    for (s, p) in next.iter_mut().zip(column) {
-                        *s += p * yj;
-                    }
+        sample(&[times.at(0)], &[y]);
+        let mut first = 1;
+        while first < times.len() {
+            let last = (first + BLOCK).min(times.len());
+            steps.clear();
+            for n in first..last {
+                let t_prev = times.at(n - 1);
+                for k in 0..self.substeps {
+                    let t = t_prev + k as f64 * self.h;
+                    let t_end = if k + 1 == self.substeps { times.at(n) } else { t + self.h };
+                    steps.push((t, t_end));
                 }
-                for (g, qk) in self.gamma[..terms].iter().zip(q.iter()) {
-                    for (s, gi) in next.iter_mut().zip(g) {
-                        *s += gi * qk;
-                    }
-                }
-                let mut left = piece;
-                while let Some((at, right)) = self.input.next_break(left) {
-                    if at >= t_end {
-                        break;
-                    }
-                    self.input.jump(left, right, at, self.h, d, scratch, &mut segments);
-                    self.jump_response(d, (t_end - at) / self.h, &mut next);
-                    left = right;
-                }
-                y = next;
             }
-            stats.accepted += self.substeps;
-            if y.iter().any(|v| !v.is_finite()) {
-                return Err(SolverError::NonFinite { t: times.at(n) });
+            ahead.clear();
+            let mut groups = steps.chunks_exact(LANES);
+            for group in groups.by_ref() {
+                let group: &[(f64, f64); LANES] = group.try_into().expect("a group of LANES steps");
+                if !self.spline_terms(group, &mut ahead, &mut run) {
+                    for &(t, t_end) in group {
+                        self.road_terms(t, t_end, &mut scratch, &mut ahead);
+                    }
+                }
             }
-            sample(times.at(n), &y);
+            for &(t, t_end) in groups.remainder() {
+                self.road_terms(t, t_end, &mut scratch, &mut ahead);
+            }
+            let (mut q_from, mut jumps_from) = (0, 0);
+            let mut ends = ahead.ends.iter();
+            for _ in first..last {
+                for _ in 0..self.substeps {
+                    let &(q_to, jumps_to) = ends.next().expect("an entry for each step");
+                    // Phi x + sum_j Gamma_j q_j, column by column so that the N rows run in
+                    // vector lanes; each row sums its terms in the order j = 0, 1, ... as a dot
+                    // product would; then the breaks' responses.
+                    let mut next = [0.0; N];
+                    for (column, yj) in self.phi_columns.iter().zip(&y) {
+                        for (s, p) in next.iter_mut().zip(column) {
+                            *s += p * yj;
+                        }
+                    }
+                    for (g, qk) in self.gamma.iter().zip(&ahead.q[q_from..q_to]) {
+                        for (s, gi) in next.iter_mut().zip(g) {
+                            *s += gi * qk;
+                        }
+                    }
+                    for jump in &ahead.jumps[jumps_from..jumps_to] {
+                        for (s, j) in next.iter_mut().zip(jump) {
+                            *s += j;
+                        }
+                    }
+                    (q_from, jumps_from) = (q_to, jumps_to);
+                    y = next;
+                }
+                stats.accepted += self.substeps;
+                states.push(y);
+            }
+            // The samples after the block's states, so that their own evaluations (independent
+            // of one another) follow one another with nothing between; those before a state
+            // that is not finite, and then the error.
+            sample_times.clear();
+            sample_times.extend((first..last).map(|n| times.at(n)));
+            let bad = states.iter().position(|y| y.iter().any(|v| !v.is_finite()));
+            let good = bad.unwrap_or(states.len());
+            if good > 0 {
+                sample(&sample_times[..good], &states[..good]);
+            }
+            if bad.is_some() {
+                return Err(SolverError::NonFinite { t: sample_times[good] });
+            }
+            states.clear();
+            first = last;
         }
         Ok(stats)
+    }
+}
+
+/// Sample intervals integrated a block at a time (the road's terms of a block held at once).
+const BLOCK: usize = 256;
+/// Steps whose spline terms are computed side by side.
+const LANES: usize = 4;
+
+/// The scalar pass's scratch space (kept off the heap).
+struct Scratch {
+    q: [f64; MAX_DEGREE + 1],
+    d: [f64; MAX_DEGREE + 1],
+    other: [f64; MAX_DEGREE + 1],
+    segments: Segments,
+}
+
+/// A block's road terms, step after step: `ends[k]` is where step k's entries of `q` and
+/// `jumps` end.
+#[derive(Default)]
+struct Ahead<const N: usize> {
+    q: Vec<f64>,
+    jumps: Vec<[f64; N]>,
+    ends: Vec<(usize, usize)>,
+}
+
+impl<const N: usize> Ahead<N> {
+    fn clear(&mut self) {
+        self.q.clear();
+        self.jumps.clear();
+        self.ends.clear();
+    }
+}
+
+/// The spline's segments over a run of knot intervals ([`Table::quintic_segment`], each
+/// computed once), for the lanes of [`Discretisation::spline_terms`], with the powers
+/// (h / dt)^j of [`Segments`].
+struct SegmentRun {
+    first: usize,
+    held: Vec<[f64; 6]>,
+    powers: [f64; 6],
+    fifth: f64,
+}
+
+impl SegmentRun {
+    fn new(h: f64, input: &Input) -> SegmentRun {
+        let mut segments = Segments::new();
+        let ratio = match *input {
+            Input::Spline { dt, .. } => h / dt,
+            _ => 1.0,
+        };
+        let powers = segments.scale(ratio);
+        SegmentRun { first: 0, held: Vec::new(), powers, fifth: segments.fifth_power(ratio) }
+    }
+
+    /// Holds the segments `from..=to` (those already held and still needed are kept).
+    fn cover(&mut self, table: &Table, from: usize, to: usize) {
+        let held_to = self.first + self.held.len();
+        if from >= self.first && to < held_to {
+            return;
+        }
+        if from >= self.first && from < held_to {
+            self.held.drain(..from - self.first);
+        } else {
+            self.held.clear();
+        }
+        self.first = from;
+        // A block's worth ahead, so that the lanes rarely come back here.
+        let next = self.first + self.held.len();
+        let end = to.max(from + 2 * BLOCK) + 1;
+        self.held.resize(end - self.first, [0.0; 6]);
+        table.quintic_segments(next, &mut self.held[next - self.first..]);
+    }
+
+    #[inline]
+    fn at(&self, index: usize) -> [f64; 6] {
+        self.held[index - self.first]
     }
 }

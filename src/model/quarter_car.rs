@@ -462,19 +462,43 @@ impl<const N: usize> QuarterCar<N> {
     /// (z_s'', z_u'') with the inerter's coefficient b of the relative acceleration and the
     /// dynamic tyre load they come from, so a sample reads them without evaluating them again.
     fn accelerations_and_loads(&self, t: f64, y: &[f64; N], mode: SliderMode) -> (f64, f64, f64, f64) {
+        self.accelerations_and_loads_on(self.road.displacement(t), y, mode)
+    }
+
+    /// [`Self::accelerations_and_loads`] with the road at `road` [m] under the tyre.
+    #[inline]
+    fn accelerations_and_loads_on(&self, road: f64, y: &[f64; N], mode: SliderMode) -> (f64, f64, f64, f64) {
         let v = &self.vehicle;
         let (b, rest) = match self.inerter {
             Across::Constant(b) => (b, 0.0),
             Across::Flywheel(ref f) => f.force_terms(y[3] - y[1], Self::slider(y), mode),
         };
         let suspension = v.suspension_stiffness * (y[2] - y[0]) + v.suspension_damping * (y[3] - y[1]) + rest;
-        let tire = self.dynamic_tire_load(t, y);
+        let tire = self.tire_load_on(road, y);
         let (body, wheel) = two_masses(v, b, suspension, tire);
         (body, wheel, b, tire)
     }
 
     pub fn dynamic_tire_load(&self, t: f64, y: &[f64; N]) -> f64 {
-        self.vehicle.tire_stiffness * (self.road.displacement(t) - y[2])
+        self.tire_load_on(self.road.displacement(t), y)
+    }
+
+    /// The dynamic tyre load with the road at `road` [m] under the tyre.
+    #[inline]
+    fn tire_load_on(&self, road: f64, y: &[f64; N]) -> f64 {
+        self.vehicle.tire_stiffness * (road - y[2])
+    }
+
+    /// [`Signals::signals`] with the road at `road` [m] under the tyre.
+    #[inline]
+    fn signals_on(&self, road: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5] {
+        let (body, _, coefficient, tire) = self.accelerations_and_loads_on(road, y, mode);
+        // The force's coefficient is the flywheel's b except in the momentum model.
+        let b = match self.inerter {
+            Across::Flywheel(ref f) if f.model() != VariableModel::QuasiStatic => self.inertance(y, mode),
+            _ => coefficient,
+        };
+        [body, tire, y[0] - y[2], b, self.flywheel_speed(y)]
     }
 }
 
@@ -664,17 +688,28 @@ pub fn supports_exact(sim: &Simulation, track: &Track) -> bool {
 /// flywheel speed.
 pub trait Signals<const N: usize>: HybridSystem<N, Mode = SliderMode> {
     fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5];
+
+    /// The signals of consecutive samples (times `ts`, states `ys`) into `out`, the same as
+    /// [`Signals::signals`] of each; a model may read them faster together.
+    fn signals_of(&self, ts: &[f64], ys: &[[f64; N]], mode: SliderMode, out: &mut Vec<[f64; 5]>) {
+        out.clear();
+        out.extend(ts.iter().zip(ys).map(|(&t, y)| self.signals(t, y, mode)));
+    }
 }
 
 impl<const N: usize> Signals<N> for QuarterCar<N> {
     fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5] {
-        let (body, _, coefficient, tire) = self.accelerations_and_loads(t, y, mode);
-        // The force's coefficient is the flywheel's b except in the momentum model.
-        let b = match self.inerter {
-            Across::Flywheel(ref f) if f.model() != VariableModel::QuasiStatic => self.inertance(y, mode),
-            _ => coefficient,
-        };
-        [body, tire, y[0] - y[2], b, self.flywheel_speed(y)]
+        self.signals_on(self.road.displacement(t), y, mode)
+    }
+
+    /// The road under the tyre at every sample first (independent evaluations of the track,
+    /// one after another), then each sample's signals.
+    fn signals_of(&self, ts: &[f64], ys: &[[f64; N]], mode: SliderMode, out: &mut Vec<[f64; 5]>) {
+        out.clear();
+        out.extend(ts.iter().map(|&t| [self.road.displacement(t), 0.0, 0.0, 0.0, 0.0]));
+        for (o, y) in out.iter_mut().zip(ys) {
+            *o = self.signals_on(o[0], y, mode);
+        }
     }
 }
 
@@ -694,11 +729,10 @@ fn record<const N: usize, S: Signals<N>>(
 ) -> Result<Outcome, SimulationError> {
     let mut chunk = Samples::with_capacity(times.count.min(rows));
     let mut failed: Option<String> = None;
-    let mut on_sample = |t: f64, y: &[f64; N], mode: SliderMode| {
+    let mut push = |t: f64, [body, tire, travel, b, omega]: [f64; 5]| {
         if failed.is_some() {
             return;
         }
-        let [body, tire, travel, b, omega] = car.signals(t, y, mode);
         chunk.time.push(t);
         chunk.body_acceleration.push(body);
         chunk.dynamic_tire_load.push(tire);
@@ -711,13 +745,22 @@ fn record<const N: usize, S: Signals<N>>(
         }
     };
     let stats = match exact {
-        Some(exact) => exact.integrate([0.0; N], &times, |t, y| on_sample(t, y, SliderMode::Free))?,
+        Some(exact) => {
+            let mut signals = Vec::new();
+            exact.integrate([0.0; N], &times, |ts, ys| {
+                car.signals_of(ts, ys, SliderMode::Free, &mut signals);
+                for (&t, &s) in ts.iter().zip(&signals) {
+                    push(t, s);
+                }
+            })?
+        }
         None => {
             let method = match solver {
                 Solver::Pair(method) => method,
                 _ => ode::Method::for_tolerance(tolerances.rtol),
             };
-            ode::integrate_with(method, car, 0.0, [0.0; N], &times, tolerances, &mut on_sample)?
+            let on_sample = |t: f64, y: &[f64; N], mode: SliderMode| push(t, car.signals(t, y, mode));
+            ode::integrate_with(method, car, 0.0, [0.0; N], &times, tolerances, on_sample)?
         }
     };
     if failed.is_none() && !chunk.is_empty() {

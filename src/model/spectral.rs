@@ -6,7 +6,9 @@
 //! road generator chooses its knot count), which is ~30 lines of radix-2, and the complex
 //! arithmetic the Wk filter needs is a few operators; five crates for that did not pay.
 
+use std::cell::RefCell;
 use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::rc::Rc;
 
 /// A complex number re + i im.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -135,6 +137,12 @@ impl std::iter::Sum for Complex {
 
 /// In-place DFT of a power-of-two length: X_k = sum_j x_j e^{-+ 2 pi i jk / n}, `inverse`
 /// taking the + sign; unnormalised both ways. Iterative radix-2 Cooley-Tukey.
+///
+/// The butterflies are the textbook's, each with the same operands; only their order differs,
+/// within what the data allow (a butterfly runs after the two it reads from), so the result is
+/// the same to the bit (tests/suite/speed_paths.rs): the stages up to [`FFT_BLOCK`] points run
+/// one cache-sized block after another, and the longer stages two at a time, so that a long
+/// transform passes over memory a few times instead of once a stage.
 pub fn fft(data: &mut [Complex], inverse: bool) {
     let n = data.len();
     assert!(n.is_power_of_two(), "fft length {n} is not a power of two");
@@ -148,29 +156,87 @@ pub fn fft(data: &mut [Complex], inverse: bool) {
             data.swap(i, j);
         }
     }
-    let sign = if inverse { 1.0 } else { -1.0 };
-    // Twiddles from the angle directly (not by repeated multiplication), so rounding does not
-    // accumulate over long transforms; computed once for the last stage, whose k-th is the
-    // (k n / len)-th of any stage's: the angle 2 pi k / len is 2 pi (k n / len) / n to the
-    // bit (the scalings by n / len are powers of two), so the table costs n / 2 sin-cos pairs
-    // where one per stage cost n - 1.
-    let twiddles: Vec<Complex> = (0..n / 2)
-        .map(|k| Complex::from_polar(1.0, sign * 2.0 * std::f64::consts::PI * k as f64 / n as f64))
-        .collect();
-    let mut len = 2;
-    while len <= n {
-        let half = len / 2;
-        let stride = n / len;
-        for start in (0..n).step_by(len) {
-            for k in 0..half {
-                let w = twiddles[k * stride];
-                let a = data[start + k];
-                let b = data[start + k + half] * w;
-                data[start + k] = a + b;
-                data[start + k + half] = a - b;
-            }
+    let twiddles = twiddles(n, inverse);
+    let block = n.min(FFT_BLOCK);
+    for chunk in data.chunks_exact_mut(block) {
+        let mut len = 2;
+        while len <= block {
+            butterflies(chunk, len, &twiddles, n / len);
+            len *= 2;
         }
-        len *= 2;
+    }
+    let mut len = 2 * block;
+    while len <= n {
+        if 2 * len <= n {
+            // Stages len and 2 len together: each group of four points meets both in registers.
+            let (half, stride) = (len / 2, n / len);
+            for start in (0..n).step_by(2 * len) {
+                for k in 0..half {
+                    let (w, w_next, w_far) =
+                        (twiddles[k * stride], twiddles[k * stride / 2], twiddles[(k + half) * stride / 2]);
+                    let [i0, i1, i2, i3] =
+                        [start + k, start + k + half, start + len + k, start + len + k + half];
+                    let (a, b) = (data[i0], data[i1] * w);
+                    let (c, d) = (data[i2], data[i3] * w);
+                    let (p0, p1, p2, p3) = (a + b, a - b, c + d, c - d);
+                    let q2 = p2 * w_next;
+                    let q3 = p3 * w_far;
+                    data[i0] = p0 + q2;
+                    data[i2] = p0 - q2;
+                    data[i1] = p1 + q3;
+                    data[i3] = p1 - q3;
+                }
+            }
+            len *= 4;
+        } else {
+            butterflies(data, len, &twiddles, n / len);
+            len *= 2;
+        }
+    }
+}
+
+thread_local! {
+    /// Each direction's last twiddle table, by its transform's length: a sweep's roads are of
+    /// one length, so each of its runs would compute the same n / 2 sin-cos pairs again.
+    static TWIDDLES: RefCell<[(usize, Rc<[Complex]>); 2]> = RefCell::new([(0, Rc::from([])), (0, Rc::from([]))]);
+}
+
+/// The twiddles e^{-+ 2 pi i k / n}, k < n / 2, of a transform of length n.
+///
+/// From the angle directly (not by repeated multiplication), so rounding does not accumulate
+/// over long transforms; one table for the last stage, whose k-th is the (k n / len)-th of any
+/// stage's: the angle 2 pi k / len is 2 pi (k n / len) / n to the bit (the scalings by n / len
+/// are powers of two), so the table costs n / 2 sin-cos pairs where one per stage cost n - 1.
+fn twiddles(n: usize, inverse: bool) -> Rc<[Complex]> {
+    TWIDDLES.with(|held| {
+        let slot = &mut held.borrow_mut()[usize::from(inverse)];
+        if slot.0 != n {
+            let sign = if inverse { 1.0 } else { -1.0 };
+            let table: Rc<[Complex]> = (0..n / 2)
+                .map(|k| Complex::from_polar(1.0, sign * 2.0 * std::f64::consts::PI * k as f64 / n as f64))
+                .collect();
+            *slot = (n, table);
+        }
+        slot.1.clone()
+    })
+}
+
+/// The points of an FFT stage done a block at a time (2^11 points: 32 KiB).
+const FFT_BLOCK: usize = 1 << 11;
+
+/// One radix-2 stage of `len` over `data` (a whole number of `len`-point groups), twiddle k
+/// being `twiddles[k * stride]`.
+#[inline]
+fn butterflies(data: &mut [Complex], len: usize, twiddles: &[Complex], stride: usize) {
+    let half = len / 2;
+    for group in data.chunks_exact_mut(len) {
+        let (lo, hi) = group.split_at_mut(half);
+        for (k, (a, b)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
+            let w = twiddles[k * stride];
+            let (x, y) = (*a, *b * w);
+            *a = x + y;
+            *b = x - y;
+        }
     }
 }
 

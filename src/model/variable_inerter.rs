@@ -236,7 +236,7 @@ impl FlywheelInerter {
     /// The force across the inerter as (coefficient of the relative acceleration, the rest):
     /// F = coefficient dv/dt + rest. The coefficient is the inerter's entry in the mass matrix.
     /// `slider` is [e, e'] (zeros in the models without slider states).
-    #[inline]
+    #[inline(always)]
     pub fn force_terms(&self, relative_velocity: f64, slider: [f64; 2], mode: SliderMode) -> (f64, f64) {
         let omega = self.speed(relative_velocity);
         match self.model {

@@ -224,7 +224,7 @@ pub enum Track {
 
 impl Track {
     /// z_g(t) [m].
-    #[inline]
+    #[inline(always)]
     pub fn displacement(&self, t: f64) -> f64 {
         match self {
             Track::Level(h) => *h,

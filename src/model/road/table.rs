@@ -44,6 +44,17 @@ pub fn quintic_symbol(theta: f64) -> f64 {
     (66.0 + 52.0 * theta.cos() + 2.0 * (2.0 * theta).cos()) / 120.0
 }
 
+/// The uniform quintic B-spline's basis matrix times 120: row r holds the power coefficients in
+/// u of the weight of c_{i-2+r} on knot interval i ([`Table::quintic_segment`]).
+const QUINTIC_BASIS: [[f64; 6]; 6] = [
+    [1.0, -5.0, 10.0, -10.0, 5.0, -1.0],
+    [26.0, -50.0, 20.0, 20.0, -20.0, 5.0],
+    [66.0, 0.0, -60.0, 0.0, 30.0, -10.0],
+    [26.0, 50.0, 20.0, -20.0, -20.0, 10.0],
+    [1.0, 5.0, 10.0, 10.0, 5.0, -5.0],
+    [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+];
+
 impl Table {
     /// The periodic quintic B-spline with knots every `dt` and the `coefficients` of one period
     /// (from [`quintic_symbol`]), faded in over `fade_in` [s].
@@ -130,23 +141,46 @@ impl Table {
     /// coefficients and weights as [`Table::displacement`] (the weights' expansion in u, times
     /// 120: the uniform quintic B-spline's basis matrix). Unfaded. Spline tables only.
     pub(crate) fn quintic_segment(&self, i: usize) -> [f64; 6] {
-        const BASIS: [[f64; 6]; 6] = [
-            [1.0, -5.0, 10.0, -10.0, 5.0, -1.0],
-            [26.0, -50.0, 20.0, 20.0, -20.0, 5.0],
-            [66.0, 0.0, -60.0, 0.0, 30.0, -10.0],
-            [26.0, 50.0, 20.0, -20.0, -20.0, 10.0],
-            [1.0, 5.0, 10.0, 10.0, 5.0, -5.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-        ];
         let Knots::Quintic { period, .. } = self.knots else { return [0.0; 6] };
         let c = &self.z[i % period..i % period + 6];
         let mut a = [0.0; 6];
-        for (r, row) in BASIS.iter().enumerate() {
+        for (r, row) in QUINTIC_BASIS.iter().enumerate() {
             for (j, w) in row.iter().enumerate() {
                 a[j] += w * c[r];
             }
         }
         a.map(|v| v / 120.0)
+    }
+
+    /// [`Table::quintic_segment`] of the intervals `from`, `from + 1`, ..., one for each entry
+    /// of `out`: the same sums, four intervals side by side in vector lanes.
+    pub(crate) fn quintic_segments(&self, from: usize, out: &mut [[f64; 6]]) {
+        let Knots::Quintic { period, .. } = self.knots else {
+            out.fill([0.0; 6]);
+            return;
+        };
+        let mut groups = out.chunks_exact_mut(4);
+        let mut i = from;
+        for group in groups.by_ref() {
+            let starts: [usize; 4] = std::array::from_fn(|l| (i + l) % period);
+            let mut a = [[0.0; 4]; 6];
+            for (r, row) in QUINTIC_BASIS.iter().enumerate() {
+                let c: [f64; 4] = std::array::from_fn(|l| self.z[starts[l] + r]);
+                for (aj, w) in a.iter_mut().zip(row) {
+                    for (v, cl) in aj.iter_mut().zip(&c) {
+                        *v += w * cl;
+                    }
+                }
+            }
+            for (l, segment) in group.iter_mut().enumerate() {
+                *segment = std::array::from_fn(|j| a[j][l] / 120.0);
+            }
+            i += 4;
+        }
+        for segment in groups.into_remainder() {
+            *segment = self.quintic_segment(i);
+            i += 1;
+        }
     }
 
     /// The first kink after `t`: a measured profile's next knot, skipping one within a
