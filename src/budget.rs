@@ -12,51 +12,10 @@
 //! The limits are process-wide (the CLI sets them from its flags before a run, as it does the
 //! Ctrl-C flag), so library callers and tests get the defaults.
 
-use crate::plan::{Task, TaskInput, TaskKind};
+use crate::compute::cost::{Cost, TASK_OVERHEAD_BYTES};
+use crate::plan::Task;
 use std::collections::BTreeMap;
 use std::sync::{Condvar, Mutex};
-
-/// Bytes a simulated sample costs at the peak of its task: six f64 columns held as the
-/// model's vectors, the frame, the Parquet bytes, the page buffers and the frame read back
-/// (about four copies: a whole run of one 2e6-sample configuration peaked at 198 B a
-/// sample, kept frame and report included).
-pub const SIMULATION_BYTES_PER_SAMPLE: u64 = 240;
-/// Bytes a simulated sample costs once its frame is kept for the reports: the read-back
-/// frame, and the curves the figures are drawn from.
-pub const HELD_BYTES_PER_SAMPLE: u64 = 6 * 8 * 2;
-/// Bytes one speed of an inertance sweep costs at its peak: four f64 columns as states,
-/// frame, Parquet and read-back, the plan's copies of the grid, and the speed's text in the
-/// sidecar's JSON (a whole run of one 2e6-speed sweep peaked at 400 B a speed).
-pub const SWEEP_BYTES_PER_VALUE: u64 = 480;
-/// Bytes one speed costs while held: the frame, the task's copy of the grid, its curves.
-pub const HELD_BYTES_PER_VALUE: u64 = 4 * 8 + 16 + 2 * 16;
-/// Bytes one frequency of a frequency response costs while held: its seven columns read back,
-/// and the gain and H2 figures' curves drawn from them. Measured: 188 B a frequency (20 and
-/// 39 runs of 1e5 frequencies peaked at 453 and 811 MB, `/usr/bin/time -v`, release; with
-/// [`HELD_BYTES_PER_VALUE`] the estimate was 1.9 times low); rounded up.
-pub const FREQUENCY_HELD_BYTES_PER_VALUE: u64 = 224;
-/// Fixed cost of any task (solver state, small frames, sidecar).
-pub const TASK_OVERHEAD_BYTES: u64 = 64 * 1024;
-/// Bytes a streamed simulation costs at its peak, whatever its length: the chunk of samples
-/// being filled, its frame, the Parquet row group being encoded, and on reading back a chunk
-/// decoded and its columns, plus its share of the process (a run of two 1e8-sample
-/// configurations peaked at 99.7 MiB, `/usr/bin/time -v`, release; rounded up to 60 MiB each).
-pub const STREAMED_PEAK_BYTES: u64 = 20 * CHUNK_BYTES;
-/// Bytes of one chunk of a simulation's six f64 columns.
-const CHUNK_BYTES: u64 = (crate::model::quarter_car::CHUNK_ROWS * 6 * 8) as u64;
-/// Bytes a long series keeps for the reports: its plot subsample (`results::plot_rows`), at
-/// most the head rows, the lowest and highest row of five columns a bucket, and the last.
-pub const PLOT_BYTES: u64 =
-    ((crate::results::PLOT_HEAD_ROWS + 10 * crate::results::PLOT_BUCKETS + 1) * 6 * 8 * 2) as u64;
-/// Bytes a stored sample of a series takes on disk: six uncompressed f64 values (the Parquet
-/// pages' headers and the footer add well under 1 %).
-pub const DISK_BYTES_PER_SAMPLE: u64 = 6 * 8;
-/// Nanoseconds one solver step and one output sample cost (release build, one core).
-const NS_PER_STEP: f64 = 150.0;
-const NS_PER_SAMPLE: f64 = 60.0;
-/// Solver steps a simulation takes at least per simulated second without a `max_step`
-/// (the adaptive steps of the paper's step response).
-const STEPS_PER_SECOND: f64 = 200.0;
 
 /// How much a run may use.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -100,160 +59,10 @@ pub fn limits() -> Limits {
     LIMITS.lock().unwrap_or_else(|p| p.into_inner()).unwrap_or_default()
 }
 
-/// What one task is estimated to cost.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Cost {
-    /// Bytes at its peak while computed, stored and read back.
-    pub peak: u64,
-    /// Bytes of its result kept until the reports are written.
-    pub held: u64,
-    /// Solver steps (0 for an inertance sweep) and output rows.
-    pub steps: f64,
-    pub rows: u64,
-    /// Bytes its result takes in the cache.
-    pub disk: u64,
-    /// Nanoseconds an output row costs beside the steps ([`NS_PER_SAMPLE`] but where a kind
-    /// measured its own).
-    pub ns_per_row: f64,
-}
-
-impl Cost {
-    /// Estimated seconds on one core.
-    pub fn seconds(&self) -> f64 {
-        (self.steps * NS_PER_STEP + self.rows as f64 * self.ns_per_row) * 1e-9
-    }
-}
-
-/// The estimate of a task that simulates `sim` and makes a `kind` frame of it.
-fn simulation_cost(sim: &crate::model::quarter_car::Simulation, kind: TaskKind) -> Cost {
-    let n = sim.sample_count() as u64;
-    let max_step = sim.tolerances.max_step;
-    let steps = if max_step > 0.0 { sim.duration / max_step } else { 0.0 };
-    let steps = steps.max(sim.duration * STEPS_PER_SECOND);
-    let streamed = TASK_OVERHEAD_BYTES + STREAMED_PEAK_BYTES;
-    match kind {
-        // A row of metrics from the samples streamed in chunks: a suspension point in
-        // one pass; an evaluation holds a short run whole for its second pass and
-        // simulates a long one twice (`run::streamed_summary`).
-        TaskKind::SuspensionPoint => {
-            Cost { peak: streamed, held: 0, steps, rows: n, disk: 0, ns_per_row: NS_PER_SAMPLE }
-        }
-        TaskKind::Evaluation => {
-            let (kept, passes) = if n <= REPLAY_ROWS { (n, 1.0) } else { (0, 2.0) };
-            let peak = streamed + kept * DISK_BYTES_PER_SAMPLE;
-            Cost { peak, held: 0, steps: steps * passes, rows: n, disk: 0, ns_per_row: NS_PER_SAMPLE }
-        }
-        // A long series is streamed to the cache and read back a chunk at a time.
-        _ if n >= crate::results::LONG_SERIES_ROWS as u64 => Cost {
-            peak: streamed,
-            held: PLOT_BYTES,
-            steps,
-            rows: n,
-            disk: n * DISK_BYTES_PER_SAMPLE,
-            ns_per_row: NS_PER_SAMPLE,
-        },
-        _ => Cost {
-            peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
-            held: n * HELD_BYTES_PER_SAMPLE,
-            steps,
-            rows: n,
-            disk: n * DISK_BYTES_PER_SAMPLE,
-            ns_per_row: NS_PER_SAMPLE,
-        },
-    }
-}
-
-/// The estimate of one task, from its inputs alone.
+/// The estimate of one task, from its inputs alone (its computation's cost model).
 pub fn cost(task: &Task) -> Cost {
-    match &*task.input {
-        TaskInput::Sweep { omega, .. } => {
-            let n = omega.len() as u64;
-            Cost {
-                peak: TASK_OVERHEAD_BYTES + n * SWEEP_BYTES_PER_VALUE,
-                held: n * HELD_BYTES_PER_VALUE,
-                steps: 0.0,
-                rows: n,
-                disk: n * 4 * 8,
-                ns_per_row: NS_PER_SAMPLE,
-            }
-        }
-        TaskInput::Simulation(sim) => simulation_cost(sim, task.kind),
-        // A row of metrics, as an evaluation makes it.
-        TaskInput::Summary { simulation, .. } => simulation_cost(simulation, TaskKind::Evaluation),
-        // A simulation a frequency, kept one at a time; a row of seven numbers each.
-        TaskInput::Describing(sweep) => describing_cost(sweep),
-        // Eigenvalues, a Lyapunov solve and a quadrature of a few thousand gains: one row.
-        TaskInput::Linear(_) => Cost {
-            peak: TASK_OVERHEAD_BYTES,
-            held: HELD_BYTES_PER_VALUE,
-            steps: 0.0,
-            rows: 4096,
-            disk: 7 * 8,
-            ns_per_row: NS_PER_SAMPLE,
-        },
-        // A least-squares fit over every sample of the records, and its samples kept.
-        TaskInput::Identification(fit) => {
-            let n = fit.records.iter().map(|r| r.record.time.len() as u64).sum::<u64>();
-            Cost {
-                peak: TASK_OVERHEAD_BYTES + n * SIMULATION_BYTES_PER_SAMPLE,
-                held: n * HELD_BYTES_PER_SAMPLE,
-                steps: 0.0,
-                rows: n,
-                disk: n * 7 * 8,
-                ns_per_row: NS_PER_SAMPLE,
-            }
-        }
-        // A few complex solves a frequency: no solver steps, a row of seven numbers each.
-        TaskInput::Frequency(sweep) => {
-            let n = sweep.frequency.len() as u64;
-            Cost {
-                peak: TASK_OVERHEAD_BYTES + n * SWEEP_BYTES_PER_VALUE,
-                held: n * FREQUENCY_HELD_BYTES_PER_VALUE,
-                steps: 0.0,
-                rows: n,
-                disk: n * 7 * 8,
-                ns_per_row: NS_PER_SAMPLE,
-            }
-        }
-    }
+    task.kind.cost(&task.input)
 }
-
-/// The estimate of a describing-function sweep: a simulation a frequency, kept one at a time,
-/// and a row of seven numbers each (the `response` command's budget too).
-pub fn describing_cost(sweep: &crate::model::describing::DescribingSweep) -> Cost {
-    let n = sweep.frequency.len() as u64;
-    // An unstable frozen car is refused when the task runs; cost it as a minute a point.
-    let durations = sweep.durations().unwrap_or_else(|_| vec![60.0; sweep.frequency.len()]);
-    let per_period = crate::model::describing::SAMPLES_PER_PERIOD as f64;
-    let longest = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f).fold(0.0, f64::max);
-    let samples = (longest * per_period) as u64;
-    // Every point's samples are the work, not one row each (counted by rows, it was 13 times
-    // low). The solver takes 0.2 to 0.7 steps a sample here (its dense output reads the
-    // samples between steps; the describing test checks the count against its counters),
-    // and a sample costs about 1.5 us, steps included.
-    let simulated: f64 = sweep.frequency.iter().zip(&durations).map(|(f, d)| d * f * per_period).sum();
-    Cost {
-        peak: TASK_OVERHEAD_BYTES + samples * SIMULATION_BYTES_PER_SAMPLE,
-        held: n * HELD_BYTES_PER_VALUE,
-        steps: simulated * DESCRIBING_STEPS_PER_SAMPLE,
-        rows: simulated as u64,
-        disk: n * 7 * 8,
-        ns_per_row: NS_PER_DESCRIBING_SAMPLE - DESCRIBING_STEPS_PER_SAMPLE * NS_PER_STEP,
-    }
-}
-
-/// Solver steps a describing function's simulation takes a sample: 0.22 on a strut holding
-/// the variable inerter, 0.64 on the variable inerter beside the spring and damper (at 1 and
-/// 10 mm, 0.1 to 20 Hz, the default tolerances).
-const DESCRIBING_STEPS_PER_SAMPLE: f64 = 0.4;
-/// Nanoseconds a describing function's sample costs, its share of the steps included: 1.0 us
-/// (the variable inerter) to 1.46 us (a strut holding it) measured on the release build, one
-/// core, 200 frequencies from 0.05 to 30 Hz at 1 and 10 mm; rounded up (plan had said 1 s for
-/// 13.5 s of work when a sample was costed as a quarter car's).
-const NS_PER_DESCRIBING_SAMPLE: f64 = 1500.0;
-
-/// Rows an evaluation keeps for its second pass (`run::streamed_summary`).
-pub const REPLAY_ROWS: u64 = 16 * crate::model::quarter_car::CHUNK_ROWS as u64;
 
 /// The estimate of a run: every task's result kept, plus the largest tasks in flight at once.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -672,8 +481,8 @@ mod tests {
             study: "s".into(),
             label: "l".into(),
             series: 0,
-            kind: TaskKind::Simulation,
-            input: Box::new(TaskInput::Simulation(sim)),
+            kind: crate::compute::SIMULATION,
+            input: Box::new(crate::compute::TaskInput::Simulation(sim)),
             key: String::new(),
             listed: Default::default(),
         };

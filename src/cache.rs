@@ -190,18 +190,18 @@ pub fn first_non_finite(frame: &DataFrame) -> Option<String> {
 /// The key a task entry's sidecar metadata hashes to: its kind and canonical fields through
 /// `plan::key_of`, exactly as the plan keyed the task.
 fn task_key(meta: &serde_json::Value) -> Result<String, String> {
-    use crate::plan::{key_of, Field, Fields, TaskKind};
+    use crate::compute::TaskKind;
+    use crate::plan::{key_of, Field, Fields};
     let kind = meta.get("kind").and_then(|k| k.as_str()).ok_or("its sidecar names no task kind")?;
-    let kind = TaskKind::ALL
-        .into_iter()
-        .find(|k| k.as_str() == kind)
-        .ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
+    let kind =
+        TaskKind::named(kind).ok_or_else(|| format!("its sidecar names an unknown task kind `{kind}`"))?;
     let version = meta.get("model_version").and_then(|v| v.as_u64());
-    if version != Some(u64::from(crate::model::MODEL_VERSION)) {
+    if version != Some(u64::from(kind.version())) {
         return Err(format!(
-            "it was written by model version {}, not the current {}",
+            "it was written by version {} of the {} computation, not the current {}",
             version.map_or("?".to_string(), |v| v.to_string()),
-            crate::model::MODEL_VERSION
+            kind.as_str(),
+            kind.version()
         ));
     }
     let fields = meta
@@ -1019,16 +1019,16 @@ mod tests {
 
     /// Task metadata as the plan writes it, and the key its fields hash to.
     fn task_meta(duration: f64) -> (String, serde_json::Value) {
-        use crate::plan::{key_of, Field, Fields, TaskKind};
+        use crate::plan::{key_of, Field, Fields};
         let fields = Fields::from([("duration".to_string(), Field::Num(duration))]);
         let json: serde_json::Map<String, serde_json::Value> =
             fields.iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
         let meta = serde_json::json!({
             "kind": "simulation",
-            "model_version": crate::model::MODEL_VERSION,
+            "model_version": crate::compute::SIMULATION.version(),
             "fields": json,
         });
-        (key_of(TaskKind::Simulation, &fields), meta)
+        (key_of(crate::compute::SIMULATION, &fields), meta)
     }
 
     #[test]

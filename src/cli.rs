@@ -471,7 +471,7 @@ fn pipeline_command(r: Result<Outcome, RunError>) -> (String, Option<String>, i3
 }
 
 fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError> {
-    use crate::quantity::thousands as n;
+    use crate::format::thousands as n;
     let pipeline::Plan { items, searches } = pipeline::plan_with_searches(paths, specs)?;
     let mut out = String::new();
     let mut uncached = 0;
@@ -533,7 +533,7 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
         let _ = writeln!(
             out,
             "estimate: {} solver steps, about {} on {} cores{}, peak memory about {} (budget {})",
-            crate::quantity::format_value((e.steps + search_steps).round()),
+            crate::format::format_value((e.steps + search_steps).round()),
             crate::budget::duration(e.seconds + search_seconds),
             crate::budget::threads(),
             if searches.iter().all(|s| s.finished) {
@@ -562,9 +562,9 @@ fn plan(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunError>
 
 /// The inputs of a task that default from others, as `plan` says them: a random road's length
 /// is speed x duration unless given, so a change of either is a new road, said beside it.
-fn derived_defaults(input: &crate::plan::TaskInput, status: &Status) -> String {
+fn derived_defaults(input: &crate::compute::TaskInput, status: &Status) -> String {
+    use crate::compute::TaskInput;
     use crate::model::road::Profile;
-    use crate::plan::TaskInput;
     let sim = match input {
         TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim,
         _ => return String::new(),
@@ -575,7 +575,7 @@ fn derived_defaults(input: &crate::plan::TaskInput, status: &Status) -> String {
     if road.length.is_some() {
         return String::new();
     }
-    let fmt = crate::quantity::format_value;
+    let fmt = crate::format::format_value;
     let length = speed * sim.duration;
     let moved = match status {
         Status::Changed(changes) => {
@@ -1328,7 +1328,7 @@ fn response(
         };
         // Simulated a frequency after another, before anything prints: held to the budgets
         // first, as `run` holds a study.
-        let cost = crate::budget::describing_cost(&sweep);
+        let cost = crate::compute::cost::describing_cost(&sweep);
         crate::budget::check_command(&cost)
             .map_err(|e| UsageError(format!("--frequency {frequency} at --amplitude {amplitude}: {e}")))?;
         let points = sweep.compute().map_err(|e| UsageError(e.to_string()))?;

@@ -4,6 +4,40 @@
 //! Every number a report prints goes through here, so the snapshot tests of the report data
 //! see exactly the digits a reader sees.
 
+/// A count as a reader reads it: 4,800.
+pub fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
+/// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
+pub fn format_value(v: f64) -> String {
+    ValueText(v).to_string()
+}
+
+/// [`format_value`] as a `Display`, to write a value where it goes without a `String` first
+/// (a pack's index writes 100,000 of them).
+pub struct ValueText(pub f64);
+
+impl std::fmt::Display for ValueText {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (v, magnitude) = (self.0, self.0.abs());
+        if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
+
 /// `x` with `decimals` digits after the point; "n/a" for NaN or infinity. Never prints "-0.0".
 pub fn fixed(x: f64, decimals: usize) -> String {
     if !x.is_finite() {

@@ -16,7 +16,7 @@ pub fn range(from: f64, to: f64, step: f64) -> Result<Vec<f64>, String> {
     if intervals > 1e7 {
         return Err(format!(
             "{} points is too many (at most 10 million)",
-            crate::quantity::format_value(intervals + 1.0)
+            crate::format::format_value(intervals + 1.0)
         ));
     }
     Ok((0..=intervals as usize).map(|i| from + i as f64 * step).collect())

@@ -15,6 +15,7 @@ pub mod budget;
 pub mod cache;
 pub mod chart;
 pub mod cli;
+pub mod compute;
 pub mod format;
 pub mod freshness;
 pub mod grid;

@@ -1,108 +1,19 @@
 //! Studies become tasks, the unit of computing and caching: one flywheel design's whole
 //! omega sweep, one quarter-car configuration's simulation, or one suspension-study point.
 //!
-//! A task's key is blake3 over a canonical encoding of its kind, `MODEL_VERSION` and every
+//! A task's key is blake3 over a canonical encoding of its kind, the kind's version and every
 //! resolved input as (field path, value) pairs sorted by path, floats as their exact bits, so
 //! `0.05` and `5e-2` hash alike while labels, titles and file names never enter (like cargo's
 //! fingerprints). The fields are kept beside the cache entry so a later plan can say which of
 //! them changed.
 
-use crate::model::describing::DescribingSweep;
-use crate::model::flywheel::FlywheelDesign;
-use crate::model::linear::{FrequencySweep, LinearMeasures};
-use crate::model::metrics::MetricSettings;
+use crate::compute::{TaskInput, TaskKind};
+use crate::format::format_value;
 use crate::model::quarter_car::Simulation;
-use crate::model::MODEL_VERSION;
-use crate::quantity::format_value;
-use polars::prelude::{Column, DataFrame};
 use std::collections::BTreeMap;
 use std::fmt;
 
 mod fields;
-pub mod used;
-
-/// What a task computes, and so the shape of its frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum TaskKind {
-    /// b(omega) of one design: `omega, slider_position, moment_of_inertia, inertance`.
-    InertanceSweep,
-    /// One time response: the quarter-car frame of `results.rs`.
-    Simulation,
-    /// One simulation reduced to a row of suspension metrics.
-    SuspensionPoint,
-    /// One candidate of an optimisation: a simulation reduced to a row of every summary metric
-    /// (`quantity::metric_names`, default metric thresholds).
-    Evaluation,
-    /// Gains and phases of the linear quarter car, a row per frequency (`FREQUENCY_COLUMNS`).
-    FrequencyResponse,
-    /// The same columns for the non-linear car at one road amplitude, by simulation
-    /// (`model::describing`).
-    DescribingFunction,
-    /// One candidate of an optimisation on the linear model, without a time simulation: a row
-    /// of `LINEAR_COLUMNS` (the `random.*` ones only when its road is given).
-    LinearEvaluation,
-    /// One run of a quarter-car study whose time series no view draws, reduced to every summary
-    /// metric under the study's metric settings (`TaskInput::Summary`): packed, not a file of
-    /// samples.
-    RunSummary,
-    /// A device's parameters fitted to test-rig records: the fit's statistics in long form
-    /// (`identify::task::STATISTICS_COLUMNS`).
-    Identification,
-    /// The same fit's samples and fitted force (`identify::task::SERIES_COLUMNS`).
-    IdentificationSeries,
-}
-
-impl TaskKind {
-    /// Every kind, so a sidecar's kind name reads back (`as_str` is exhaustive: a new kind
-    /// does not compile until it has a name, and belongs here too).
-    pub const ALL: [TaskKind; 10] = [
-        TaskKind::InertanceSweep,
-        TaskKind::Simulation,
-        TaskKind::SuspensionPoint,
-        TaskKind::Evaluation,
-        TaskKind::FrequencyResponse,
-        TaskKind::DescribingFunction,
-        TaskKind::LinearEvaluation,
-        TaskKind::RunSummary,
-        TaskKind::Identification,
-        TaskKind::IdentificationSeries,
-    ];
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            TaskKind::InertanceSweep => "inertance-sweep",
-            TaskKind::Simulation => "simulation",
-            TaskKind::SuspensionPoint => "suspension-point",
-            TaskKind::Evaluation => "evaluation",
-            TaskKind::FrequencyResponse => "frequency-response",
-            TaskKind::DescribingFunction => "describing-function",
-            TaskKind::LinearEvaluation => "linear-evaluation",
-            TaskKind::RunSummary => "run-summary",
-            TaskKind::Identification => "identification",
-            TaskKind::IdentificationSeries => "identification-series",
-        }
-    }
-}
-
-/// The inputs a task computes from.
-#[derive(Debug, Clone, PartialEq)]
-pub enum TaskInput {
-    Sweep {
-        design: FlywheelDesign,
-        omega: Vec<f64>,
-    },
-    Simulation(Simulation),
-    Frequency(FrequencySweep),
-    Describing(DescribingSweep),
-    Linear(LinearMeasures),
-    /// A simulation and the thresholds and window its metrics are taken with.
-    Summary {
-        simulation: Simulation,
-        metrics: MetricSettings,
-    },
-    /// Test-rig records and a device to fit to them.
-    Identification(crate::identify::task::Identification),
-}
 
 /// One resolved input value.
 #[derive(Debug, Clone, PartialEq)]
@@ -170,72 +81,6 @@ impl fmt::Display for Field {
     }
 }
 
-/// The columns of a task's frame, in order.
-pub fn frame_columns(kind: TaskKind) -> &'static [&'static str] {
-    match kind {
-        TaskKind::InertanceSweep => &["omega", "slider_position", "moment_of_inertia", "inertance"],
-        TaskKind::Simulation => &[
-            "time",
-            "body_acceleration",
-            "dynamic_tire_load",
-            "suspension_travel",
-            "inertance",
-            "flywheel_speed",
-        ],
-        TaskKind::SuspensionPoint => &POINT_COLUMNS,
-        TaskKind::Evaluation | TaskKind::RunSummary => crate::quantity::metric_names_static(),
-        TaskKind::FrequencyResponse | TaskKind::DescribingFunction => &FREQUENCY_COLUMNS,
-        TaskKind::LinearEvaluation => &LINEAR_COLUMNS,
-        TaskKind::Identification => &crate::identify::task::STATISTICS_COLUMNS,
-        TaskKind::IdentificationSeries => &crate::identify::task::SERIES_COLUMNS,
-    }
-}
-
-/// The columns of this task's frame: its kind's, but a linear evaluation without a road has
-/// only the H2 measures.
-pub fn task_columns(task: &Task) -> &'static [&'static str] {
-    match &*task.input {
-        TaskInput::Linear(m) if m.road.is_none() => &LINEAR_COLUMNS[..3],
-        _ => frame_columns(task.kind),
-    }
-}
-
-/// The H2 measures, then the RMS responses predicted on a random road (`model::linear`).
-pub const LINEAR_COLUMNS: [&str; 7] = [
-    "h2.J1",
-    "h2.J3",
-    "h2.J5",
-    "random.body_acceleration.rms",
-    "random.body_acceleration.weighted_rms",
-    "random.dynamic_tire_load.rms",
-    "random.suspension_travel.rms",
-];
-
-/// Gains per unit road displacement and their phases [degrees], `model::linear::OUTPUTS` order.
-pub const FREQUENCY_COLUMNS: [&str; 7] = [
-    "frequency",
-    "body_acceleration",
-    "body_acceleration_phase",
-    "dynamic_tire_load",
-    "dynamic_tire_load_phase",
-    "suspension_travel",
-    "suspension_travel_phase",
-];
-
-pub const POINT_COLUMNS: [&str; 5] = [
-    "rms_body_acceleration",
-    "rms_dynamic_tire_load",
-    "peak_suspension_travel",
-    "min_inertance",
-    "max_inertance",
-];
-
-pub fn frame_of(columns: Vec<(&str, Vec<f64>)>) -> Result<DataFrame, String> {
-    let height = columns.first().map_or(0, |c| c.1.len());
-    let columns = columns.into_iter().map(|(name, v)| Column::new(name.into(), v)).collect();
-    DataFrame::new(height, columns).map_err(|e| e.to_string())
-}
-
 /// The resolved inputs of a task, sorted by path.
 pub type Fields = BTreeMap<String, Field>;
 
@@ -294,7 +139,7 @@ impl fmt::Debug for Listed {
     }
 }
 
-/// The bytes the key hashes: a tag, the kind, MODEL_VERSION, then each field as
+/// The bytes the key hashes: a tag, the kind, its version, then each field as
 /// (path, type tag, value) with lengths before variable-size parts so no two inputs collide.
 pub fn canonical_bytes(kind: TaskKind, fields: &Fields) -> Vec<u8> {
     canonical_bytes_of(kind, fields.iter().map(|(p, f)| (p.as_str(), f)), fields.len())
@@ -313,7 +158,7 @@ fn canonical_bytes_of<'a>(
     let mut out = Vec::with_capacity(64 + 48 * len);
     text(&mut out, "inerterlab-task");
     text(&mut out, kind.as_str());
-    out.extend(MODEL_VERSION.to_le_bytes());
+    out.extend(kind.version().to_le_bytes());
     out.extend((len as u64).to_le_bytes());
     for (path, field) in fields {
         text(&mut out, path);
@@ -423,65 +268,6 @@ pub fn simulation_fields(sim: &Simulation) -> Fields {
     fields_of(&TaskInput::Simulation(sim.clone()))
 }
 
-/// The inputs of one design's b(omega) sweep.
-#[derive(serde::Serialize)]
-struct SweepInputs<'a> {
-    flywheel: &'a FlywheelDesign,
-    omega: &'a [f64],
-}
-
-/// A task's inputs as its key sees them: each input's own serde form without the inputs its
-/// computation does not use (`used`), so `fields_of` and `key_of_inputs` take any task.
-impl serde::Serialize for TaskInput {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self {
-            TaskInput::Sweep { design, omega } => SweepInputs { flywheel: design, omega }.serialize(s),
-            TaskInput::Simulation(sim) => used::simulation(sim, s),
-            TaskInput::Frequency(sweep) => used::frequency(sweep, s),
-            TaskInput::Describing(sweep) => used::describing(sweep, s),
-            TaskInput::Linear(m) => used::linear(m, s),
-            TaskInput::Summary { simulation, metrics } => used::summary(simulation, metrics, s),
-            TaskInput::Identification(fit) => fit.serialize(s),
-        }
-    }
-}
-
-impl TaskInput {
-    /// The inputs of the task's car that its computation does not use, and why: not in its
-    /// key nor its fields.
-    pub fn unused(&self) -> &'static [used::Unused] {
-        use crate::model::strut::Suspension;
-        let strut = match self {
-            TaskInput::Sweep { .. } | TaskInput::Identification(_) => false,
-            TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim.strut.is_some(),
-            TaskInput::Frequency(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
-            TaskInput::Describing(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
-            TaskInput::Linear(m) => matches!(m.suspension, Suspension::Strut(_)),
-        };
-        used::unused(strut)
-    }
-
-    /// The car's vehicle, for a task that has one.
-    pub fn vehicle(&self) -> Option<&crate::model::quarter_car::Vehicle> {
-        match self {
-            TaskInput::Sweep { .. } | TaskInput::Identification(_) => None,
-            TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => Some(&sim.vehicle),
-            TaskInput::Frequency(sweep) => Some(&sweep.vehicle),
-            TaskInput::Describing(sweep) => Some(&sweep.vehicle),
-            TaskInput::Linear(m) => Some(&m.vehicle),
-        }
-    }
-
-    /// Each unused input with its value here (what the study's index keeps, so `plan` can say
-    /// that a change to one computes nothing).
-    pub fn unused_values(&self) -> Vec<(&'static str, f64)> {
-        match self.vehicle() {
-            Some(v) => self.unused().iter().map(|u| (u.path, (u.value)(v))).collect(),
-            None => Vec::new(),
-        }
-    }
-}
-
 /// A task of study `study` with its key, from what the study's kind planned.
 pub fn task(study: &str, label: String, series: usize, kind: TaskKind, input: TaskInput) -> Task {
     keyed(study, label, series, kind, input, false)
@@ -501,6 +287,11 @@ fn keyed(study: &str, label: String, series: usize, kind: TaskKind, input: TaskI
         Listed::default()
     };
     Task { study: study.to_string(), label, series, kind, input: Box::new(input), key, listed }
+}
+
+/// The columns of a task's result, in order.
+pub fn task_columns(task: &Task) -> &'static [&'static str] {
+    task.kind.columns(&task.input)
 }
 
 impl Task {
@@ -554,7 +345,7 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
         task.fields().iter().map(|(k, v)| (k.clone(), v.to_json())).collect();
     serde_json::json!({
         "kind": task.kind.as_str(),
-        "model_version": MODEL_VERSION,
+        "model_version": task.kind.version(),
         "study": task.study,
         "label": task.label,
         "fields": fields,
@@ -569,12 +360,8 @@ pub fn entry_meta(task: &Task) -> serde_json::Value {
 /// result.
 pub fn entry_metas_split<'a>(pack: &[&'a EntryParts]) -> MetaSplit<'a> {
     let Some(&first) = pack.first() else {
-        let common = CommonMeta {
-            fields: FieldMap(Vec::new()),
-            kind: None,
-            model_version: MODEL_VERSION,
-            study: None,
-        };
+        let common =
+            CommonMeta { fields: FieldMap(Vec::new()), kind: None, model_version: None, study: None };
         return MetaSplit { common, own: Vec::new() };
     };
     // Each task's fields as one sorted list, not a map: a pack splits thousands of them.
@@ -612,13 +399,14 @@ pub fn entry_metas_split<'a>(pack: &[&'a EntryParts]) -> MetaSplit<'a> {
             fields: FieldMap(list.into_iter().filter(|(path, _)| !is_shared(path)).collect()),
             kind: (!kind_shared).then(|| t.kind.as_str()),
             label: &t.label,
+            model_version: (!kind_shared).then(|| t.kind.version()),
             study: (!study_shared).then_some(t.study.as_str()),
         })
         .collect();
     let common = CommonMeta {
         fields: FieldMap(shared),
         kind: kind_shared.then(|| first.kind.as_str()),
-        model_version: MODEL_VERSION,
+        model_version: kind_shared.then(|| first.kind.version()),
         study: study_shared.then_some(first.study.as_str()),
     };
     MetaSplit { common, own }
@@ -663,7 +451,9 @@ pub struct CommonMeta<'a> {
     fields: FieldMap<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
     kind: Option<&'a str>,
-    model_version: u32,
+    /// The kind's version, with the kind where the kind is shared.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    model_version: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     study: Option<&'a str>,
 }
@@ -675,6 +465,8 @@ pub struct OwnMeta<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     kind: Option<&'a str>,
     label: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    model_version: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     study: Option<&'a str>,
 }
@@ -704,7 +496,7 @@ impl serde::Serialize for FieldJson<'_> {
         struct Text(f64);
         impl serde::Serialize for Text {
             fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-                serializer.collect_str(&crate::quantity::ValueText(self.0))
+                serializer.collect_str(&crate::format::ValueText(self.0))
             }
         }
         match self.0 {
@@ -764,11 +556,12 @@ pub fn changes_since(meta: &serde_json::Value, task: &Task) -> Option<Vec<Change
         .collect::<Option<Fields>>()?;
     let mut out = changes(&fields, &task.fields());
     let version = meta.get("model_version").and_then(|v| v.as_u64());
-    if version != Some(u64::from(MODEL_VERSION)) {
+    let now = u64::from(task.kind.version());
+    if version != Some(now) {
         out.push(Change {
-            path: "MODEL_VERSION".into(),
+            path: format!("version of the {} computation", task.kind.as_str()),
             before: version.map(Field::Int),
-            after: Some(Field::Int(u64::from(MODEL_VERSION))),
+            after: Some(Field::Int(now)),
         });
     }
     Some(out)
@@ -777,6 +570,7 @@ pub fn changes_since(meta: &serde_json::Value, task: &Task) -> Option<Vec<Change
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::flywheel::FlywheelDesign;
 
     #[test]
     fn sidecar_fields_keep_every_bit() {
@@ -791,17 +585,17 @@ mod tests {
     #[test]
     fn keys_separate_kinds_values_and_paths() {
         let fields = |path: &str, x: f64| Fields::from([(path.to_string(), Field::Num(x))]);
-        let a = key_of(TaskKind::Simulation, &fields("duration", 0.5));
-        assert_eq!(a, key_of(TaskKind::Simulation, &fields("duration", 5e-1)));
-        assert_ne!(a, key_of(TaskKind::SuspensionPoint, &fields("duration", 0.5)));
-        assert_ne!(a, key_of(TaskKind::Simulation, &fields("duration", 0.5000000000000001)));
-        assert_ne!(a, key_of(TaskKind::Simulation, &fields("sample_rate", 0.5)));
-        let zero = key_of(TaskKind::Simulation, &fields("road.step.height", 0.0));
-        assert_eq!(zero, key_of(TaskKind::Simulation, &fields("road.step.height", -0.0)));
+        let a = key_of(crate::compute::SIMULATION, &fields("duration", 0.5));
+        assert_eq!(a, key_of(crate::compute::SIMULATION, &fields("duration", 5e-1)));
+        assert_ne!(a, key_of(crate::compute::SUSPENSION_POINT, &fields("duration", 0.5)));
+        assert_ne!(a, key_of(crate::compute::SIMULATION, &fields("duration", 0.5000000000000001)));
+        assert_ne!(a, key_of(crate::compute::SIMULATION, &fields("sample_rate", 0.5)));
+        let zero = key_of(crate::compute::SIMULATION, &fields("road.step.height", 0.0));
+        assert_eq!(zero, key_of(crate::compute::SIMULATION, &fields("road.step.height", -0.0)));
         let text = |s: &str| Fields::from([("inerter".to_string(), Field::Text(s.into()))]);
         assert_ne!(
-            key_of(TaskKind::Simulation, &text("none")),
-            key_of(TaskKind::Simulation, &text("passive"))
+            key_of(crate::compute::SIMULATION, &text("none")),
+            key_of(crate::compute::SIMULATION, &text("passive"))
         );
     }
 

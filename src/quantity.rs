@@ -2,40 +2,6 @@
 //! what `inerterlab results` calls its columns, what a spec's `figures:` names, and how the
 //! report prints each (unit, scale from SI, decimals). One list, so the three agree.
 
-/// A count as a reader reads it: 4,800.
-pub fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
-/// Shortest round-trip text of a number: `700.0` as `700`, `0.045` as `0.045`, and very
-/// small or large magnitudes in exponent form (`1e-9`, not `0.000000001`).
-pub fn format_value(v: f64) -> String {
-    ValueText(v).to_string()
-}
-
-/// [`format_value`] as a `Display`, to write a value where it goes without a `String` first
-/// (a pack's index writes 100,000 of them).
-pub struct ValueText(pub f64);
-
-impl std::fmt::Display for ValueText {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let (v, magnitude) = (self.0, self.0.abs());
-        if magnitude != 0.0 && magnitude.is_finite() && !(1e-4..1e15).contains(&magnitude) {
-            write!(f, "{v:e}")
-        } else {
-            write!(f, "{v}")
-        }
-    }
-}
-
 /// The sampled signals whose metrics are summarised, with their reading names and SI units.
 pub const SIGNALS: [(&str, &str, &str); 3] = [
     ("body_acceleration", "Body acceleration", "m/s²"),

@@ -188,8 +188,9 @@ pub fn drawn_runs<C: PartialEq, R: PartialEq>(runs: &[(C, R)], random_road: bool
 }
 
 /// Time series of more than a chunk are never held whole: stored and read back a chunk at a
-/// time, a plot subsample kept for the reports (shorter ones are held as they are).
-pub const LONG_SERIES_ROWS: usize = crate::model::quarter_car::CHUNK_ROWS + 1;
+/// time, a plot subsample kept for the reports (shorter ones are held as they are). Defined
+/// with the cost model that budgets them.
+pub use crate::compute::cost::{LONG_SERIES_ROWS, PLOT_BUCKETS, PLOT_HEAD_ROWS};
 
 /// The cache entry of a long time series, read a chunk at a time (each read checks the
 /// whole file against its checksum first, as every cache read does).
@@ -223,10 +224,6 @@ impl SeriesSource {
         })
     }
 }
-
-/// Buckets of a long series' plot subsample, and the rows kept whole at its start.
-pub const PLOT_BUCKETS: usize = 2048;
-pub const PLOT_HEAD_ROWS: usize = 8192;
 
 /// The rows of a long series to plot it by, read a chunk at a time: its first
 /// [`PLOT_HEAD_ROWS`] rows whole (the step's transient, drawn close up), then in each of
@@ -290,7 +287,7 @@ pub fn plot_rows(stored: &crate::cache::StoredSeries) -> Result<DataFrame, Strin
         .enumerate()
         .map(|(c, name)| (*name, kept.iter().map(|(_, v)| v[c]).collect::<Vec<f64>>()))
         .collect();
-    crate::plan::frame_of(columns)
+    crate::compute::frame_of(columns)
 }
 
 /// Hands each chunk of a stored series to `f`, in order.
@@ -430,7 +427,7 @@ pub mod tidy {
                     serde_json::Value::Null => String::new(),
                     serde_json::Value::String(s) => quote(s),
                     serde_json::Value::Number(n) => {
-                        n.as_f64().map_or_else(String::new, crate::quantity::format_value)
+                        n.as_f64().map_or_else(String::new, crate::format::format_value)
                     }
                     other => quote(&other.to_string()),
                 })

@@ -7,19 +7,17 @@
 //! now or long ago, so the two cases cannot differ by a bit.
 
 use crate::cache::{Cache, CacheError, Lookup};
+use crate::compute::{Computed, TaskInput};
+use crate::format::format_value;
 use crate::freshness;
-use crate::model::linear::{phase_degrees, FrequencyPoint};
-use crate::model::metrics;
-use crate::model::quarter_car::{self, SimulationError};
+use crate::model::quarter_car;
 use crate::parallel::{parallel_each, parallel_map};
-use crate::plan::{self, frame_of, task_columns, Change, Task, TaskInput, TaskKind};
-use crate::quantity::format_value;
+use crate::plan::{self, task_columns, Change, Task};
 use crate::results::{SeriesSource, StudyOutput};
 use crate::shard::Shard;
 use crate::spec::{self, SpecError};
 use crate::study::{self, Failure, Study};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use nalgebra::Complex;
 use polars::prelude::DataFrame;
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::{BTreeMap, HashMap, HashSet};
@@ -140,17 +138,7 @@ pub fn load(paths: &Paths, specs: &[PathBuf]) -> Result<Vec<Study>, SpecError> {
 }
 
 fn expected_rows(task: &Task) -> usize {
-    match (&*task.input, task.kind) {
-        (TaskInput::Sweep { omega, .. }, _) => omega.len(),
-        (TaskInput::Simulation(_), TaskKind::SuspensionPoint | TaskKind::Evaluation) => 1,
-        (TaskInput::Simulation(sim), _) => sim.sample_count(),
-        (TaskInput::Frequency(sweep), _) => sweep.frequency.len(),
-        (TaskInput::Describing(sweep), _) => sweep.frequency.len(),
-        (TaskInput::Linear(_), _) => 1,
-        (TaskInput::Summary { .. }, _) => 1,
-        (TaskInput::Identification(fit), TaskKind::IdentificationSeries) => fit.series_rows(),
-        (TaskInput::Identification(fit), _) => fit.statistics_rows(),
-    }
+    task.kind.rows(&task.input)
 }
 
 /// Whether a frame from the cache has the shape its task produces (a long series' plot
@@ -176,82 +164,30 @@ fn source_of(cache: &Cache, task: &Task) -> Option<SeriesSource> {
     })
 }
 
-/// The whole time series of a series task (`TaskKind::Simulation`): what is streamed to the
-/// cache a chunk at a time.
+/// The simulation whose samples are a series task's result: what is streamed to the cache a
+/// chunk at a time.
 fn series_simulation(task: &Task) -> Option<&quarter_car::Simulation> {
-    match (&*task.input, task.kind) {
-        (TaskInput::Simulation(sim), TaskKind::Simulation) => Some(sim),
-        _ => None,
+    task.kind.series(&task.input)
+}
+
+/// A result as its row of values in `names` order.
+fn into_row(computed: Computed, names: &[&str]) -> Result<Vec<f64>, String> {
+    match computed {
+        Computed::Row(row) => Ok(row),
+        Computed::Frame(frame) => crate::cache::row_of(&frame, names),
     }
 }
 
-/// Every summary metric of a simulation (`quantity::summary`): over its samples held whole (a
-/// short run), or streamed in chunks, a first pass as it is simulated and the second over a
-/// second simulation (a long one).
-fn streamed_summary(
-    sim: &quarter_car::Simulation,
-    settings: &crate::model::metrics::MetricSettings,
-) -> Result<Vec<f64>, String> {
-    let static_load = sim.vehicle.static_tire_load();
-    // A short run is held whole and measured over its columns: no chunk is copied.
-    if sim.sample_count() as u64 <= crate::budget::REPLAY_ROWS {
-        let r = quarter_car::simulate(sim).map_err(|e| e.to_string())?.samples;
-        let signals = [&r.body_acceleration[..], &r.dynamic_tire_load[..], &r.suspension_travel[..]];
-        return Ok(crate::quantity::summary(&r.time, signals, &r.inertance, static_load, settings));
-    }
-    // A longer one is simulated again for the second pass (the same bits: the solver is
-    // deterministic), never held.
-    let mut first = crate::quantity::SummaryStream::new(static_load, settings);
-    quarter_car::simulate_chunks(sim, &mut |chunk| {
-        first.push_samples(chunk);
-        Ok(())
-    })
-    .map_err(|e| e.to_string())?;
-    let mut second = first.second_pass();
-    quarter_car::simulate_chunks(sim, &mut |chunk| {
-        second.push_samples(chunk);
-        Ok(())
-    })
-    .map_err(|e| e.to_string())?;
-    Ok(second.finish())
-}
-
-/// A task's result: a one-row result as its values in the task's column order (how
-/// summary-sized results are stored, in packs, and read back), or a frame.
-#[derive(Debug, Clone)]
-enum Computed {
-    Row(Vec<f64>),
-    Frame(DataFrame),
-}
-
-impl Computed {
-    fn into_frame(self, names: &[&str]) -> Result<DataFrame, String> {
-        match self {
-            Computed::Row(row) => {
-                frame_of(names.iter().copied().zip(row.into_iter().map(|v| vec![v])).collect())
-            }
-            Computed::Frame(frame) => Ok(frame),
+/// A result as stored: a row when summary-sized (`cache::packable`), else a frame.
+fn into_stored(computed: Computed, names: &[&str]) -> Result<Computed, String> {
+    match computed {
+        Computed::Row(row) if row.len() > crate::cache::MAX_PACKED_COLUMNS => {
+            Computed::Row(row).into_frame(names).map(Computed::Frame)
         }
-    }
-
-    fn into_row(self, names: &[&str]) -> Result<Vec<f64>, String> {
-        match self {
-            Computed::Row(row) => Ok(row),
-            Computed::Frame(frame) => crate::cache::row_of(&frame, names),
+        Computed::Frame(frame) if crate::cache::packable(&frame) => {
+            crate::cache::row_of(&frame, names).map(Computed::Row)
         }
-    }
-
-    /// As stored: a row when summary-sized (`cache::packable`), else a frame.
-    fn into_stored(self, names: &[&str]) -> Result<Computed, String> {
-        match self {
-            Computed::Row(row) if row.len() > crate::cache::MAX_PACKED_COLUMNS => {
-                Computed::Row(row).into_frame(names).map(Computed::Frame)
-            }
-            Computed::Frame(frame) if crate::cache::packable(&frame) => {
-                crate::cache::row_of(&frame, names).map(Computed::Row)
-            }
-            other => Ok(other),
-        }
+        other => Ok(other),
     }
 }
 
@@ -261,65 +197,7 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
 }
 
 fn compute_result(task: &Task) -> Result<Computed, String> {
-    let names = task_columns(task);
-    let row = Computed::Row;
-    Ok(match (&*task.input, task.kind) {
-        (TaskInput::Sweep { design, omega }, _) => {
-            let states: Vec<_> = omega.iter().map(|&w| design.state_at(w)).collect();
-            let col = |f: fn(&crate::model::flywheel::FlywheelState) -> f64| states.iter().map(f).collect();
-            Computed::Frame(frame_of(vec![
-                (names[0], col(|s| s.omega)),
-                (names[1], col(|s| s.slider_position)),
-                (names[2], col(|s| s.moment_of_inertia)),
-                (names[3], col(|s| s.inertance)),
-            ])?)
-        }
-        (TaskInput::Simulation(sim), TaskKind::SuspensionPoint) => {
-            // RMS of body acceleration and tyre load, peak travel, the inertance's range: one pass.
-            let (mut body, mut tire, mut travel) =
-                (metrics::Rms::default(), metrics::Rms::default(), 0.0_f64);
-            let (mut min_b, mut max_b) = (f64::INFINITY, f64::NEG_INFINITY);
-            quarter_car::simulate_chunks(sim, &mut |c| {
-                c.body_acceleration.iter().for_each(|&x| body.push(x));
-                c.dynamic_tire_load.iter().for_each(|&x| tire.push(x));
-                travel = c.suspension_travel.iter().fold(travel, |m, x| m.max(x.abs()));
-                min_b = c.inertance.iter().copied().fold(min_b, f64::min);
-                max_b = c.inertance.iter().copied().fold(max_b, f64::max);
-                Ok(())
-            })
-            .map_err(|e| e.to_string())?;
-            // In `names` order: the two RMS values, peak travel, the inertance's range.
-            row(vec![body.value(), tire.value(), travel, min_b, max_b])
-        }
-        (TaskInput::Simulation(sim), TaskKind::Evaluation) => {
-            row(streamed_summary(sim, &Default::default())?)
-        }
-        (TaskInput::Summary { simulation, metrics }, _) => row(streamed_summary(simulation, metrics)?),
-        (TaskInput::Simulation(sim), _) => {
-            let r = quarter_car::simulate(sim).map_err(|e: SimulationError| e.to_string())?.samples;
-            Computed::Frame(frame_of(vec![
-                (names[0], r.time),
-                (names[1], r.body_acceleration),
-                (names[2], r.dynamic_tire_load),
-                (names[3], r.suspension_travel),
-                (names[4], r.inertance),
-                (names[5], r.flywheel_speed),
-            ])?)
-        }
-        (TaskInput::Frequency(sweep), _) => {
-            Computed::Frame(frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)?)
-        }
-        (TaskInput::Describing(sweep), _) => {
-            Computed::Frame(frequency_frame(names, sweep.compute().map_err(|e| e.to_string())?)?)
-        }
-        (TaskInput::Linear(m), _) => row(m.compute().map_err(|e| e.to_string())?),
-        (TaskInput::Identification(fit), TaskKind::IdentificationSeries) => {
-            Computed::Frame(frame_of(crate::identify::task::series(fit)?)?)
-        }
-        (TaskInput::Identification(fit), _) => {
-            Computed::Frame(frame_of(crate::identify::task::statistics(fit)?)?)
-        }
-    })
+    task.kind.compute(&task.input)
 }
 
 /// Simulates a series task straight into its cache entry, a chunk (a row group) at a time:
@@ -330,18 +208,6 @@ fn store_series(cache: &Cache, task: &Task, sim: &quarter_car::Simulation) -> Re
         quarter_car::simulate_chunks(sim, &mut |chunk| writer.write(&chunk.columns())).map(drop)
     })?;
     simulated.map(drop).map_err(|e| compute_error(task, e.to_string()))
-}
-
-/// A frame of `FREQUENCY_COLUMNS`: each signal's gain and phase at each frequency.
-fn frequency_frame(names: &[&str], points: Vec<FrequencyPoint>) -> Result<DataFrame, String> {
-    let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
-    let signals: [fn(&FrequencyPoint) -> Complex<f64>; 3] =
-        [|p| p.body_acceleration, |p| p.dynamic_tire_load, |p| p.suspension_travel];
-    for (i, signal) in signals.iter().enumerate() {
-        columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
-        columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
-    }
-    frame_of(columns)
 }
 
 /// What `run` did.
@@ -482,7 +348,7 @@ fn compute_and_store<'t>(
             };
         }
         let names = task_columns(task);
-        let result = compute_result(task).and_then(|r| r.into_stored(names));
+        let result = compute_result(task).and_then(|r| into_stored(r, names));
         let result = result.map_err(|message| compute_error(task, message))?;
         // A NaN or infinity is this task's error, never a stored result.
         let non_finite = match &result {
@@ -1036,7 +902,7 @@ fn compute_candidates<'t>(
                     _ => Failure::Solver,
                 }
             }),
-            _ => compute_result(task).and_then(|r| r.into_row(names)).map_err(|_| Failure::Solver),
+            _ => compute_result(task).and_then(|r| into_row(r, names)).map_err(|_| Failure::Solver),
         };
         let outcome = match outcome {
             Ok(row) if crate::cache::first_non_finite_row(names, &row).is_some() => Err(Failure::NonFinite),

@@ -778,26 +778,27 @@ mod tests {
 
     #[test]
     fn tasks_metadata_split_at_their_inputs_merges_back_to_each_ones() {
+        use crate::compute::TaskInput;
         use crate::model::quarter_car::{Inerter, Simulation};
-        use crate::plan::{entry_meta, entry_metas_split, task, EntryParts, TaskInput, TaskKind};
+        use crate::plan::{entry_meta, entry_metas_split, task, EntryParts};
         let sim = |damping: f64, inertance: f64| {
             let mut s = Simulation::paper(Inerter::Passive { inertance });
             s.vehicle.suspension_damping = damping;
             TaskInput::Simulation(s)
         };
         let tasks = [
-            task("a", "one".into(), 0, TaskKind::Evaluation, sim(1500.0, 6.0)),
-            task("a", "two".into(), 0, TaskKind::Evaluation, sim(1500.0, 2.0)),
-            task("a", "three".into(), 0, TaskKind::Evaluation, sim(900.0, 6.0)),
+            task("a", "one".into(), 0, crate::compute::EVALUATION, sim(1500.0, 6.0)),
+            task("a", "two".into(), 0, crate::compute::EVALUATION, sim(1500.0, 2.0)),
+            task("a", "three".into(), 0, crate::compute::EVALUATION, sim(900.0, 6.0)),
             // -0 and 0 key alike but are written differently: never shared.
-            task("a", "four".into(), 0, TaskKind::Evaluation, sim(1500.0, -0.0)),
-            task("b", "five".into(), 1, TaskKind::Simulation, sim(1500.0, 0.0)),
+            task("a", "four".into(), 0, crate::compute::EVALUATION, sim(1500.0, -0.0)),
+            task("b", "five".into(), 1, crate::compute::SIMULATION, sim(1500.0, 0.0)),
             // Other paths (no inertance): the lists no longer line up field for field.
             task(
                 "a",
                 "six".into(),
                 0,
-                TaskKind::Evaluation,
+                crate::compute::EVALUATION,
                 TaskInput::Simulation(Simulation::paper(Inerter::None)),
             ),
         ];

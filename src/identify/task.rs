@@ -2,7 +2,7 @@
 //! test-rig records, keyed by the records' bytes (their blake3) and the device, never by the
 //! files' names (a renamed record recomputes nothing, an edited one recomputes).
 //!
-//! It gives two tables, each the frame of a task of its own (`plan::TaskKind`):
+//! It gives two tables, each the frame of a task of its own (`compute::IDENTIFICATION`, `compute::IDENTIFICATION_SERIES`):
 //! - [`statistics`]: the fit's numbers in long form, one row per (statistic, row, column,
 //!   value), [`Statistic`] naming each: estimates, standard errors, intervals, inflation
 //!   factors and identifiability per parameter, their correlations, and per record the fit's

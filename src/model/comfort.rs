@@ -310,12 +310,6 @@ pub fn vibration_dose_value(weighted: &[f64], dt: f64) -> f64 {
     sum.value(dt)
 }
 
-/// Crest factor (ISO 2631-1 6.2.1): peak |a_w| over the RMS of a_w; 0 for a zero signal, where
-/// it is not defined (results show it as missing: `quantity::defined`).
-pub fn crest_factor(weighted: &[f64]) -> f64 {
-    crest_of(super::metrics::peak(weighted), super::metrics::rms(weighted))
-}
-
 /// The crest factor from a weighted signal's peak and RMS.
 pub fn crest_of(peak: f64, rms: f64) -> f64 {
     if rms > 0.0 {

@@ -30,9 +30,9 @@
 //! suspension travel (J5).
 
 use super::comfort::wk_gain;
-use super::quarter_car::{Inerter, Vehicle};
 use super::road::iso8608::{displacement_psd, RandomRoad};
 use super::strut::{Element, Strut, StrutError, Suspension};
+use super::vehicle::{Inerter, Vehicle};
 use nalgebra::{Complex, DMatrix, DVector, Dyn, Matrix4, Schur, Vector4};
 use std::f64::consts::PI;
 

@@ -504,8 +504,8 @@ pub fn window_error([from, to]: [f64; 2], duration: f64, sample_rate: f64) -> Op
             return Some(format!(
                 "[{from}, {to}] s holds {n} sample(s) at {} Hz (one every {} s); it must hold at least \
                  {MIN_WINDOW_SAMPLES}: widen it or raise sample_rate",
-                crate::quantity::format_value(sample_rate),
-                crate::quantity::format_value(1.0 / sample_rate)
+                crate::format::format_value(sample_rate),
+                crate::format::format_value(1.0 / sample_rate)
             ));
         }
     }
@@ -633,6 +633,12 @@ pub fn rms(x: &[f64]) -> f64 {
 /// Peak: the largest |x_i|.
 pub fn peak(x: &[f64]) -> f64 {
     x.iter().fold(0.0_f64, |m, v| m.max(v.abs()))
+}
+
+/// Crest factor (ISO 2631-1 6.2.1): peak |a_w| over the RMS of a_w; 0 for a zero signal, where
+/// it is not defined (results show it as missing: `quantity::defined`).
+pub fn crest_factor(weighted: &[f64]) -> f64 {
+    super::comfort::crest_of(peak(weighted), rms(weighted))
 }
 
 /// The measures of samples `x` at `time`, whole run, the transient as sampled.

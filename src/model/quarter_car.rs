@@ -17,120 +17,11 @@
 //! fixed-size array sized by the model, so the paper's car keeps its four states.
 
 use super::exact::{Discretisation, LinearSystem};
-use super::flywheel::{FlywheelDesign, GeometryWarning};
+use super::flywheel::GeometryWarning;
 use super::ode::{self, HybridSystem, SolverError, SolverStats, Tolerances};
 use super::road::{Road, Track};
-pub use super::variable_inerter::{FlywheelInerter, VariableInerter, VariableModel};
-
-/// Quarter-vehicle parameters (Table 3), SI units.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Vehicle {
-    /// m_s [kg]
-    pub sprung_mass: f64,
-    /// m_u [kg]
-    pub unsprung_mass: f64,
-    /// k [N/m]
-    pub suspension_stiffness: f64,
-    /// c [N s/m]
-    pub suspension_damping: f64,
-    /// k_t [N/m]
-    pub tire_stiffness: f64,
-}
-
-impl Vehicle {
-    /// Table 3: a passenger car (after Soong [5]).
-    pub const TABLE3: Vehicle = Vehicle {
-        sprung_mass: 317.5,
-        unsprung_mass: 45.4,
-        suspension_stiffness: 22000.0,
-        suspension_damping: 1500.0,
-        tire_stiffness: 192000.0,
-    };
-
-    pub const PARAMETERS: [&'static str; 5] =
-        ["sprung_mass", "unsprung_mass", "suspension_stiffness", "suspension_damping", "tire_stiffness"];
-
-    pub fn get(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "sprung_mass" => self.sprung_mass,
-            "unsprung_mass" => self.unsprung_mass,
-            "suspension_stiffness" => self.suspension_stiffness,
-            "suspension_damping" => self.suspension_damping,
-            "tire_stiffness" => self.tire_stiffness,
-            _ => return None,
-        })
-    }
-
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
-        let slot = match name {
-            "sprung_mass" => &mut self.sprung_mass,
-            "unsprung_mass" => &mut self.unsprung_mass,
-            "suspension_stiffness" => &mut self.suspension_stiffness,
-            "suspension_damping" => &mut self.suspension_damping,
-            "tire_stiffness" => &mut self.tire_stiffness,
-            _ => {
-                return Err(format!(
-                    "unknown vehicle parameter `{name}`; known: {}",
-                    Self::PARAMETERS.join(", ")
-                ))
-            }
-        };
-        *slot = value;
-        Ok(())
-    }
-
-    /// The static tyre load (m_s + m_u) g [N], which `dynamic_tire_load.rms_ratio` divides by.
-    pub fn static_tire_load(&self) -> f64 {
-        (self.sprung_mass + self.unsprung_mass) * super::metrics::GRAVITY
-    }
-
-    /// Masses and stiffnesses must be positive; damping may be zero.
-    pub fn check(&self) -> Result<(), String> {
-        for name in Self::PARAMETERS {
-            let v = self.get(name).unwrap_or(f64::NAN);
-            if !v.is_finite() {
-                return Err(format!("vehicle `{name}` must be finite, got {v}"));
-            }
-            let ok = if name == "suspension_damping" { v >= 0.0 } else { v > 0.0 };
-            if !ok {
-                return Err(format!("vehicle `{name}` must be positive, got {v}"));
-            }
-        }
-        Ok(())
-    }
-}
-
-/// The inerter in parallel with the suspension spring and damper. Its serde form (`"none"`,
-/// `{"passive": {"inertance": 6}}`, `{"variable": {"flywheel": {...}}}`) is the spec's and
-/// names its inputs in cache keys (`inerter.passive.inertance`).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum Inerter {
-    None,
-    /// Constant inertance b [kg].
-    Passive {
-        inertance: f64,
-    },
-    /// b(omega) from a flywheel (Eqs 2-8) driven by its ball-screw, in one of the models of
-    /// model::variable_inerter (the paper's by default).
-    Variable(VariableInerter),
-}
-
-impl Inerter {
-    /// The paper's variable inerter (quasi-static sliders) with `flywheel`.
-    pub fn variable(flywheel: FlywheelDesign) -> Inerter {
-        Inerter::Variable(VariableInerter::paper(flywheel))
-    }
-
-    /// The flywheel of a variable inerter.
-    pub fn flywheel(&self) -> Option<&FlywheelDesign> {
-        match self {
-            Inerter::Variable(v) => Some(&v.flywheel),
-            _ => None,
-        }
-    }
-}
+pub use super::variable_inerter::{FlywheelInerter, SliderMode, VariableInerter, VariableModel};
+pub use super::vehicle::{two_masses, Inerter, Signals, Vehicle};
 
 /// Everything one simulation needs. Its serde form, flattened to dotted paths, is the
 /// simulation's cache key (`plan::fields_of`).
@@ -181,7 +72,7 @@ impl Simulation {
     /// `for_each` and `variables`, and `simulate`'s flags all come here.
     pub fn settings_error(&self) -> Option<(&'static str, String)> {
         let (d, r) = (self.duration, self.sample_rate);
-        let (ds, rs) = (crate::quantity::format_value(d), crate::quantity::format_value(r));
+        let (ds, rs) = (crate::format::format_value(d), crate::format::format_value(r));
         if !(d.is_finite() && d > 0.0) {
             return Some(("duration", format!("must be a positive number of seconds, got {ds}")));
         }
@@ -201,7 +92,7 @@ impl Simulation {
                 format!(
                     "must be at least 1/duration = {} Hz, got {rs} Hz over {ds} s: sample_rate x duration \
                      must give at least 2 samples (every metric needs two, and the second must lie inside the run)",
-                    crate::quantity::format_value(1.0 / d)
+                    crate::format::format_value(1.0 / d)
                 ),
             ));
         }
@@ -212,7 +103,7 @@ impl Simulation {
                 format!(
                     "must be in (0, 1e-3], got {}: a run's error is a few times rtol, so a looser \
                      tolerance leaves no printed digit right",
-                    crate::quantity::format_value(t.rtol)
+                    crate::format::format_value(t.rtol)
                 ),
             ));
         }
@@ -222,14 +113,14 @@ impl Simulation {
                 format!(
                     "must be in (0, 1e-6], got {}: the states are metres and metres per second, and \
                      a looser atol passes any error below it on a road of millimetres",
-                    crate::quantity::format_value(t.atol)
+                    crate::format::format_value(t.atol)
                 ),
             ));
         }
         if !(t.max_step.is_finite() && t.max_step >= 0.0) {
             return Some((
                 "solver.max_step",
-                format!("must be >= 0 s (0: no limit), got {}", crate::quantity::format_value(t.max_step)),
+                format!("must be >= 0 s (0: no limit), got {}", crate::format::format_value(t.max_step)),
             ));
         }
         // duration / max_step steps at the least: past the solver's cap the run can only fail,
@@ -240,10 +131,10 @@ impl Simulation {
                 "solver.max_step",
                 format!(
                     "{} s over {ds} s makes at least {} steps, over the {} a run may take: raise it to at least {} s or shorten the run",
-                    crate::quantity::format_value(t.max_step),
-                    crate::quantity::format_value((d / t.max_step).round()),
-                    crate::quantity::thousands(crate::model::ode::MAX_STEPS),
-                    crate::quantity::format_value(d / cap)
+                    crate::format::format_value(t.max_step),
+                    crate::format::format_value((d / t.max_step).round()),
+                    crate::format::thousands(crate::model::ode::MAX_STEPS),
+                    crate::format::format_value(d / cap)
                 ),
             ));
         }
@@ -379,13 +270,6 @@ pub enum SimulationError {
     Output(String),
 }
 
-/// Whether the sliders are free on their springs or held at the end of the slot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SliderMode {
-    Free,
-    AtStop,
-}
-
 /// The quarter car as an ODE system (crate-visible so tests and benches can drive it). State
 /// `[z_s, z_s', z_u, z_u']`, and with sliders that have their own dynamics (N = 6) their
 /// `[e, e']` after it.
@@ -399,18 +283,6 @@ pub struct QuarterCar<const N: usize = 4> {
 enum Across {
     Constant(f64),
     Flywheel(FlywheelInerter),
-}
-
-/// Eqs 9-10 solved for (z_s'', z_u''): the masses joined by a force `suspension` on the sprung
-/// mass (minus it on the unsprung one) plus an inertance b on their relative acceleration, the
-/// tyre pushing the unsprung mass with `tire`. The mass matrix [[m_s + b, -b], [-b, m_u + b]]
-/// has determinant m_s m_u + b (m_s + m_u).
-#[inline]
-pub(crate) fn two_masses(vehicle: &Vehicle, b: f64, suspension: f64, tire: f64) -> (f64, f64) {
-    let det = vehicle.sprung_mass * vehicle.unsprung_mass + b * (vehicle.sprung_mass + vehicle.unsprung_mass);
-    let body = (vehicle.unsprung_mass * suspension + b * tire) / det;
-    let wheel = (vehicle.sprung_mass * (tire - suspension) + b * tire) / det;
-    (body, wheel)
 }
 
 impl<const N: usize> QuarterCar<N> {
@@ -657,13 +529,6 @@ pub fn supports_exact(sim: &Simulation, track: &Track) -> bool {
         None => !matches!(sim.inerter, Inerter::Variable(_)),
     };
     linear && super::exact::supports(track)
-}
-
-/// What a quarter-car model reads off its state at a sample, in [`Response`]'s order: body
-/// acceleration, dynamic tyre load, suspension travel (z_s - z_u, states 0 and 2), inertance,
-/// flywheel speed.
-pub trait Signals<const N: usize>: HybridSystem<N, Mode = SliderMode> {
-    fn signals(&self, t: f64, y: &[f64; N], mode: SliderMode) -> [f64; 5];
 }
 
 impl<const N: usize> Signals<N> for QuarterCar<N> {

@@ -389,7 +389,7 @@ fn position_text(root: &Strut, at: &[usize]) -> String {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Suspension {
-    Inerter(super::quarter_car::Inerter),
+    Inerter(super::vehicle::Inerter),
     Strut(Strut),
 }
 
@@ -398,12 +398,12 @@ impl Suspension {
     pub fn get(&self, path: &str) -> Option<f64> {
         match (self, path.split_once('.')) {
             (Suspension::Strut(s), Some(("strut", rest))) => s.get(rest),
-            (Suspension::Inerter(super::quarter_car::Inerter::Passive { inertance }), _)
+            (Suspension::Inerter(super::vehicle::Inerter::Passive { inertance }), _)
                 if path == "inerter.passive.inertance" =>
             {
                 Some(*inertance)
             }
-            (Suspension::Inerter(super::quarter_car::Inerter::Variable(v)), Some(("inerter", rest))) => {
+            (Suspension::Inerter(super::vehicle::Inerter::Variable(v)), Some(("inerter", rest))) => {
                 v.flywheel.get(rest.strip_prefix("variable.flywheel.")?)
             }
             _ => None,
@@ -412,7 +412,7 @@ impl Suspension {
 
     /// Sets the value at `path`; returns whether the suspension has it.
     pub fn set(&mut self, path: &str, value: f64) -> Result<bool, String> {
-        use super::quarter_car::Inerter;
+        use super::vehicle::Inerter;
         if self.get(path).is_none() {
             return Ok(false);
         }

@@ -17,9 +17,10 @@
 
 use super::linear::{LinearError, StrutRealisation};
 use super::ode::HybridSystem;
-use super::quarter_car::{two_masses, FlywheelInerter, Signals, SliderMode, Vehicle};
 use super::road::Track;
 use super::strut::{Element, Strut, StrutError};
+use super::variable_inerter::{FlywheelInerter, SliderMode};
+use super::vehicle::{two_masses, Signals, Vehicle};
 
 /// The solver's state size for struts: 4 for the masses, the rest for the strut.
 pub const STATES: usize = 16;

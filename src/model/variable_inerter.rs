@@ -30,8 +30,14 @@
 //! jump of impulse; only the sliders' radial kinetic energy n m e'^2 / 2 is lost.
 
 use super::flywheel::{FlywheelDesign, GeometryWarning, SpeedIndependent};
-use super::quarter_car::SliderMode;
 use std::f64::consts::PI;
+
+/// Whether the sliders are free on their springs or held at the end of the slot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SliderMode {
+    Free,
+    AtStop,
+}
 
 /// Which model of the variable inerter a simulation uses (the module says what each is).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]

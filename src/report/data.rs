@@ -515,7 +515,7 @@ pub(crate) fn provenance(group: &[&StudyOutput]) -> Provenance {
     });
     Provenance {
         tool: format!("inerterlab {}", env!("CARGO_PKG_VERSION")),
-        model_version: crate::model::MODEL_VERSION.to_string(),
+        model_version: crate::compute::versions(),
         specs,
         solver,
     }

@@ -14,8 +14,8 @@ pub struct Entry {
     pub source: Option<String>,
 }
 
-/// (term, definition, quoted from). If a definition changes in metrics.rs, MODEL_VERSION
-/// changes and so must this text (`tests/report.rs` checks the quotes).
+/// (term, definition, quoted from). If a definition changes in metrics.rs, the versions of
+/// the computations taking it change (`compute`) and so must this text (`tests/report.rs` checks the quotes).
 const ENTRIES: [(&str, &str, Option<&str>); 10] = [
     (
         "RMS",

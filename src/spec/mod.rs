@@ -14,12 +14,12 @@ mod road;
 pub mod schema;
 pub mod strut;
 
+pub use crate::format::format_value;
 use crate::model::flywheel::{DesignError, FlywheelDesign, SliderStop};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::{self, Inerter, Simulation, Vehicle};
 use crate::model::road::Road;
 use crate::model::variable_inerter::{VariableInerter, VariableModel, SLIDER_DAMPING};
-pub use crate::quantity::format_value;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;

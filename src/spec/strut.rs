@@ -163,7 +163,7 @@ pub fn parse_text(source: &str, text: &str, presets: &Presets) -> Result<Strut, 
 // the model does not depend on.
 impl std::fmt::Display for Strut {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let q = crate::quantity::format_value;
+        let q = crate::format::format_value;
         match &self.element {
             Element::Spring(k) => write!(f, "spring {} N/m", q(*k))?,
             Element::Damper(c) => write!(f, "damper {} N s/m", q(*c))?,

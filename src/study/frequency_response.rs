@@ -7,6 +7,7 @@
 
 use super::quarter_car::{configuration, Configuration};
 use super::{column, group, Assembled, Planned, Tidy};
+use crate::compute::{TaskInput, FREQUENCY_COLUMNS};
 use crate::model::describing::{self, DescribingSweep};
 use crate::model::linear::{FrequencySweep, LinearQuarterCar, DEFAULT_KAPPA, DEFAULT_SPEED};
 use crate::model::ode::Tolerances;
@@ -14,7 +15,7 @@ use crate::model::quarter_car::Vehicle;
 use crate::model::road::iso8608::RandomRoad;
 use crate::model::road::Profile;
 use crate::model::strut::Suspension;
-use crate::plan::{Task, TaskInput, TaskKind, FREQUENCY_COLUMNS};
+use crate::plan::Task;
 use crate::results::{Series, StudyOutput};
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::MAX_TASKS;
@@ -505,10 +506,11 @@ impl super::StudyKind for FrequencyResponseStudy {
             .enumerate()
             .map(|(i, r)| {
                 let (kind, input) = match r.amplitude {
-                    None => (TaskKind::FrequencyResponse, TaskInput::Frequency(r.sweep.clone())),
-                    Some(a) => {
-                        (TaskKind::DescribingFunction, TaskInput::Describing(describing_sweep(&r.sweep, a)))
-                    }
+                    None => (crate::compute::FREQUENCY_RESPONSE, TaskInput::Frequency(r.sweep.clone())),
+                    Some(a) => (
+                        crate::compute::DESCRIBING_FUNCTION,
+                        TaskInput::Describing(describing_sweep(&r.sweep, a)),
+                    ),
                 };
                 Planned { label: r.label.clone(), series: i, kind, input }
             })

@@ -20,12 +20,13 @@
 //! converged) is reported as not fitted beside the others, not the run's error.
 
 use super::{Assembled, Planned};
+use crate::compute::TaskInput;
 use crate::identify::device::{Device, Free, Part, Slot};
 use crate::identify::fit::{Parameter, Term};
 use crate::identify::records::read_record;
 use crate::identify::rig::DEFAULT_SMOOTHING;
 use crate::identify::task::{Failure, Guess, Identification, KeyedRecord, Statistic, Statistics};
-use crate::plan::{Task, TaskInput, TaskKind};
+use crate::plan::Task;
 use crate::report::views::identification::IdentificationViews;
 use crate::results::{Series, StudyOutput};
 use crate::spec::schema::{k, Key, REQ};
@@ -716,13 +717,13 @@ impl super::StudyKind for IdentificationStudy {
             out.push(Planned {
                 label: model.label.clone(),
                 series: 2 * m,
-                kind: TaskKind::Identification,
+                kind: crate::compute::IDENTIFICATION,
                 input: TaskInput::Identification(self.input(model)),
             });
             out.push(Planned {
                 label: samples_label(&model.label),
                 series: 2 * m + 1,
-                kind: TaskKind::IdentificationSeries,
+                kind: crate::compute::IDENTIFICATION_SERIES,
                 input: TaskInput::Identification(self.input(model)),
             });
         }

@@ -2,8 +2,9 @@
 //! (paper Figs 2-7). One task per design, its whole omega sweep.
 
 use super::{column, Assembled, Planned, Tidy};
+use crate::compute::TaskInput;
 use crate::model::flywheel::FlywheelDesign;
-use crate::plan::{frame_columns, Task, TaskInput, TaskKind};
+use crate::plan::Task;
 use crate::results::Series;
 use crate::spec::schema::{k, Key, REQ};
 use crate::spec::{
@@ -181,7 +182,7 @@ impl super::StudyKind for InertanceSweep {
         let planned = |(i, d): (usize, &Design)| Planned {
             label: d.label.clone(),
             series: i,
-            kind: TaskKind::InertanceSweep,
+            kind: crate::compute::INERTANCE_SWEEP,
             input: TaskInput::Sweep { design: d.design, omega: self.omega.clone() },
         };
         self.designs.iter().enumerate().map(planned).collect()
@@ -224,7 +225,7 @@ impl super::StudyKind for InertanceSweep {
         for p in &varied {
             tidy.declare(&format!("flywheel.{p}"));
         }
-        let names = frame_columns(TaskKind::InertanceSweep);
+        let names = crate::compute::SWEEP_COLUMNS;
         for s in &series {
             let columns: Vec<Vec<f64>> =
                 names.iter().map(|c| column(&s.frame, c)).collect::<Result<_, _>>()?;

@@ -21,7 +21,8 @@ pub use optimisation::OptimisationStudy;
 pub use quarter_car::{Configuration, FigureChoice, QuarterCarStudy, Run};
 pub use suspension_study::{ParameterSweep, SuspensionStudy};
 
-use crate::plan::{self, Task, TaskInput, TaskKind};
+use crate::compute::{TaskInput, TaskKind};
+use crate::plan::{self, Task};
 use crate::results::{Series, View};
 use crate::spec::schema::{self, Key};
 use crate::spec::{decode, display_path, p, read, unknown, Doc, Presets, SpecError};
@@ -34,7 +35,7 @@ use std::path::{Path, PathBuf};
 /// report (`unused: <path> | <why>`): the vehicle's spring and damper when every configuration
 /// is a strut (`plan::used`), and `more` besides. `None` when there are none.
 pub(crate) fn unused_inputs(every_one_a_strut: bool, more: &[(&str, &str)]) -> Option<serde_json::Value> {
-    let vehicle = crate::plan::used::unused(every_one_a_strut).iter().map(|u| (u.path, u.because));
+    let vehicle = crate::compute::used::unused(every_one_a_strut).iter().map(|u| (u.path, u.because));
     let map: serde_json::Map<String, serde_json::Value> =
         vehicle.chain(more.iter().copied()).map(|(path, why)| (path.to_string(), why.into())).collect();
     (!map.is_empty()).then(|| map.into())
@@ -508,7 +509,7 @@ pub fn parse_study(file: &str, src: &str, presets: &Presets) -> Result<Study, Sp
                     false,
                     format!(
                         "must be a positive number of seconds, got {}",
-                        crate::quantity::format_value(seconds)
+                        crate::format::format_value(seconds)
                     ),
                 ));
             }

@@ -5,7 +5,7 @@
 //! on request), each optimum with what backs it (converged, starts agreed, on a bound):
 //! Smith & Wang's optimal-J against static stiffness curves.
 //!
-//! Every candidate is a task of its own (`TaskKind::Evaluation`: a simulation reduced to every
+//! Every candidate is a task of its own (`crate::compute::EVALUATION`: a simulation reduced to every
 //! summary metric), keyed by its inputs like any simulation, so a rerun, an interrupted run or
 //! another study that meets the same candidate reads it from the cache. The driver ([`drive`])
 //! is iterative (generation g + 1 is bred from g's results), so the study's tasks are known only
@@ -15,13 +15,15 @@
 //! run replays identically.
 //!
 //! Objectives and constraints on the linear model's measures (`h2.J1`, `h2.J3`, `h2.J5` and,
-//! on an ISO 8608 road, `random.*`) make each candidate a `TaskKind::LinearEvaluation` instead:
+//! on an ISO 8608 road, `random.*`) make each candidate a `crate::compute::LINEAR_EVALUATION` instead:
 //! no time simulation. One study uses one kind or the other.
 //!
 //! [`drive`]: OptimisationStudy::drive
 
 use super::quarter_car::{self, Configuration};
 use super::{group, Assembled, Failure, Planned, Tidy};
+use crate::compute::{TaskInput, LINEAR_COLUMNS};
+use crate::format::thousands;
 use crate::model::flywheel::{FlywheelDesign, GeometryWarning};
 use crate::model::linear::{LinearMeasures, RandomRoadAt};
 use crate::model::quarter_car::{Inerter, Simulation};
@@ -29,8 +31,7 @@ use crate::model::road::Profile;
 use crate::model::strut::Suspension;
 use crate::optimise::global::{self, Scale};
 use crate::optimise::{bounded, hypervolume::hypervolume, nsga2, Evaluation, Variable};
-use crate::plan::{Task, TaskInput, TaskKind, LINEAR_COLUMNS};
-use crate::quantity::thousands;
+use crate::plan::Task;
 use crate::report::views::{front::Front, fronts_compared::FrontsCompared, optima::Optima};
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
@@ -103,7 +104,7 @@ impl super::StudyKind for OptimisationStudy {
             .map(|(i, (label, sim))| Planned {
                 label: label.clone(),
                 series: i,
-                kind: TaskKind::Simulation,
+                kind: crate::compute::SIMULATION,
                 input: TaskInput::Simulation(sim.clone()),
             })
             .chain(self.linear_references(&o.companions))
@@ -300,7 +301,7 @@ impl super::StudyKind for OptimisationStudy {
             plain(ALL_EVALUATIONS, self.table(name, &all, true, None)?),
             plain(
                 HYPERVOLUME,
-                crate::plan::frame_of(vec![
+                crate::compute::frame_of(vec![
                     ("generation", generations),
                     ("hypervolume", o.hypervolume.clone()),
                 ])?,
@@ -1140,7 +1141,7 @@ impl OptimisationStudy {
     /// The task of one candidate: a simulation reduced to its metrics, or the linear measures.
     fn candidate_task(&self, study: &str, label: String, sim: Simulation) -> Task {
         let (kind, input) = match &self.linear {
-            None => (TaskKind::Evaluation, TaskInput::Simulation(sim)),
+            None => (crate::compute::EVALUATION, TaskInput::Simulation(sim)),
             Some(l) => {
                 let suspension = match sim.strut {
                     Some(s) => Suspension::Strut(s),
@@ -1153,7 +1154,7 @@ impl OptimisationStudy {
                     speed: l.speed,
                     road: l.road.clone(),
                 };
-                (TaskKind::LinearEvaluation, TaskInput::Linear(measures))
+                (crate::compute::LINEAR_EVALUATION, TaskInput::Linear(measures))
             }
         };
         // Keyed and stored within one batch: its fields are listed once for both.

@@ -4,11 +4,12 @@
 //! when the report draws it (or `time_series: all`), else its row of summary metrics.
 
 use super::{group, Assembled, Planned, Tidy};
+use crate::compute::TaskInput;
 use crate::model::metrics::MetricSettings;
 use crate::model::quarter_car::Vehicle;
 use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
 use crate::model::strut::Strut;
-use crate::plan::{Task, TaskInput, TaskKind};
+use crate::plan::Task;
 use crate::report::views::{
     against::Against, differences::Differences, ride_comfort::RideComfort, road::RoadFigures,
     step_response::StepResponse, summary::Summary, time_plots::TimePlots,
@@ -104,7 +105,7 @@ pub struct Run {
     /// Geometry warnings of the run's flywheel, as sentences.
     pub warnings: Vec<String>,
     /// Whether its whole time series is stored (a run the report draws, or `time_series:
-    /// all`); otherwise only its row of summary metrics is (`TaskKind::RunSummary`).
+    /// all`); otherwise only its row of summary metrics is (`crate::compute::RUN_SUMMARY`).
     pub time_series: bool,
 }
 
@@ -949,10 +950,10 @@ impl super::StudyKind for QuarterCarStudy {
     fn tasks(&self) -> Vec<Planned> {
         let planned = |(i, r): (usize, &Run)| {
             let (kind, input) = if r.time_series {
-                (TaskKind::Simulation, TaskInput::Simulation(r.simulation.clone()))
+                (crate::compute::SIMULATION, TaskInput::Simulation(r.simulation.clone()))
             } else {
                 let summary = TaskInput::Summary { simulation: r.simulation.clone(), metrics: self.metrics };
-                (TaskKind::RunSummary, summary)
+                (crate::compute::RUN_SUMMARY, summary)
             };
             Planned { label: r.label.clone(), series: i, kind, input }
         };
@@ -961,7 +962,7 @@ impl super::StudyKind for QuarterCarStudy {
             out.push(Planned {
                 label: companion_label(b),
                 series: self.runs.len() + i,
-                kind: TaskKind::Simulation,
+                kind: crate::compute::SIMULATION,
                 // A companion: the study's settings with a constant inertance b.
                 input: TaskInput::Simulation(self.sim.simulation(Inerter::Passive { inertance: b })),
             });

@@ -9,15 +9,16 @@
 //! where the one-sided differences agree (they part where solver noise, a kink or a step too
 //! large for the output's curvature make the central value no derivative). Each
 //! configuration costs 1 + 2n simulations for its n inputs, each a task of its own
-//! (`TaskKind::Evaluation`: a simulation reduced to every summary metric), so the base run
+//! (`crate::compute::EVALUATION`: a simulation reduced to every summary metric), so the base run
 //! and its probes are cached and reused like any other.
 
 use super::quarter_car::{
     configurations, configurations_json, metric_list, settings_json, simulation_of, strut_units,
 };
 use super::{Assembled, Planned};
+use crate::compute::TaskInput;
 use crate::model::quarter_car::{Inerter, Simulation};
-use crate::plan::{Task, TaskInput, TaskKind};
+use crate::plan::Task;
 use crate::report::views::elasticities::Elasticities;
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
@@ -315,7 +316,7 @@ impl super::StudyKind for SensitivityStudy {
             .map(|(i, r)| Planned {
                 label: r.label.clone(),
                 series: i,
-                kind: TaskKind::Evaluation,
+                kind: crate::compute::EVALUATION,
                 input: TaskInput::Simulation(r.simulation.clone()),
             })
             .collect()

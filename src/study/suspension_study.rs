@@ -4,9 +4,10 @@
 
 use super::quarter_car::settings_json;
 use super::{column, Assembled, Planned, Tidy};
+use crate::compute::{frame_of, TaskInput, POINT_COLUMNS};
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::quarter_car::Inerter;
-use crate::plan::{frame_of, Task, TaskInput, TaskKind, POINT_COLUMNS};
+use crate::plan::Task;
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError};
@@ -125,7 +126,7 @@ impl super::StudyKind for SuspensionStudy {
                 out.push(Planned {
                     label: pt.label.clone(),
                     series: i,
-                    kind: TaskKind::SuspensionPoint,
+                    kind: crate::compute::SUSPENSION_POINT,
                     input: TaskInput::Simulation(self.sim.simulation(inerter)),
                 });
             }

@@ -58,7 +58,7 @@ fn h2(c: &mut Criterion) {
 }
 
 fn key(c: &mut Criterion) {
-    use inerterlab::plan::{fields_of, fields_of_json, key_of, key_of_inputs, TaskKind};
+    use inerterlab::plan::{fields_of, fields_of_json, key_of, key_of_inputs};
     let candidate = LinearMeasures {
         vehicle: Vehicle::TABLE3,
         suspension: Suspension::Strut(series_strut()),
@@ -66,7 +66,7 @@ fn key(c: &mut Criterion) {
         speed: 25.0,
         road: None,
     };
-    let kind = TaskKind::LinearEvaluation;
+    let kind = inerterlab::compute::LINEAR_EVALUATION;
     assert_eq!(key_of(kind, &fields_of(&candidate)), key_of(kind, &fields_of_json(&candidate)));
     assert_eq!(key_of_inputs(kind, &candidate), key_of(kind, &fields_of_json(&candidate)));
     let mut group = c.benchmark_group("candidate_key");

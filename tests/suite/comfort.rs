@@ -2,8 +2,8 @@
 //! factors, the discretised filter against the gain on sines, VDV and crest factor against
 //! closed forms for a sine, and the comfort bands of Annex C.
 
-use inerterlab::model::comfort::{comfort_band, crest_factor, vibration_dose_value, weighted, wk_gain};
-use inerterlab::model::metrics::rms;
+use inerterlab::model::comfort::{comfort_band, vibration_dose_value, weighted, wk_gain};
+use inerterlab::model::metrics::{crest_factor, rms};
 use std::f64::consts::PI;
 
 /// ISO 2631-1:1997 Table 3, Wk: (nominal one-third-octave frequency [Hz], weighting factor x

@@ -308,7 +308,7 @@ fn the_budget_counts_a_describing_sweeps_solver_steps() {
                     stats.accepted + stats.rejected
                 })
                 .sum();
-            let estimated = inerterlab::budget::describing_cost(&sweep).steps;
+            let estimated = inerterlab::compute::cost::describing_cost(&sweep).steps;
             let ratio = estimated / taken as f64;
             // One rate for every car: within a factor of three of what each takes.
             let within = (1.0 / 3.0..=3.0).contains(&ratio);

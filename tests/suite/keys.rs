@@ -6,9 +6,10 @@
 
 use crate::support;
 
+use inerterlab::compute::TaskInput;
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::quarter_car::{Inerter, Simulation};
-use inerterlab::plan::{self, canonical_bytes, fields_of, fields_of_json, Fields, TaskInput, TaskKind};
+use inerterlab::plan::{self, canonical_bytes, fields_of, fields_of_json, Fields};
 use inerterlab::run::{load, Paths};
 use inerterlab::study;
 use serde::ser::{SerializeMap, SerializeStruct};
@@ -72,7 +73,7 @@ fn every_task_of_the_projects_specs_keys_as_its_json_form() {
         }
     }
     // Every kind of task is among them, so every model type's serde form was compared.
-    assert_eq!(kinds.len(), TaskKind::ALL.len(), "{kinds:?}");
+    assert_eq!(kinds.len(), inerterlab::compute::ALL.len(), "{kinds:?}");
 }
 
 /// Serde shapes beyond the model's: negative and small integers, booleans, chars, non-finite
@@ -156,8 +157,8 @@ fn odd_serde_shapes_key_as_their_json_form() {
     for i in 0..=8 {
         let (direct, json) = (fields_of(&Odd(i)), fields_of_json(&Odd(i)));
         assert_eq!(
-            canonical_bytes(TaskKind::Simulation, &direct),
-            canonical_bytes(TaskKind::Simulation, &json),
+            canonical_bytes(inerterlab::compute::SIMULATION, &direct),
+            canonical_bytes(inerterlab::compute::SIMULATION, &json),
             "shape {i}: {direct:?} against {json:?}"
         );
     }
@@ -178,7 +179,7 @@ fn odd_serde_shapes_key_as_their_json_form() {
 fn keys_of_existing_caches_do_not_move() {
     let sim = |inerter| {
         let input = TaskInput::Simulation(Simulation::paper(inerter));
-        plan::task("s", "l".into(), 0, TaskKind::Simulation, input).key
+        plan::task("s", "l".into(), 0, inerterlab::compute::SIMULATION, input).key
     };
     assert_eq!(
         sim(Inerter::variable(FlywheelDesign::TABLE4)),
@@ -203,7 +204,7 @@ fn keys_of_existing_caches_do_not_move() {
     // (c 1500 N s/m, b 10 kg), no longer a random draw: a different design, so a different key
     // from the one MODEL_VERSION 6 first pinned here (c7f18844...), not a moved one.
     let first = first.iter().find(|t| t.label == "generation 0, candidate 0").unwrap();
-    assert_eq!(first.kind, TaskKind::LinearEvaluation);
+    assert_eq!(first.kind, inerterlab::compute::LINEAR_EVALUATION);
     let fields = first.fields();
     let value = |suffix: &str| fields.iter().find(|(p, _)| p.ends_with(suffix)).map(|(_, v)| v.to_string());
     assert_eq!(value("damper"), Some("1500".into()), "{fields:?}");

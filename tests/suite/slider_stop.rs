@@ -254,7 +254,7 @@ fn the_papers_stop_stays_out_of_the_key_and_the_stop_inside_the_slot_names_itsel
     // The key Simulation::paper of Table 4 had before the option (tests/suite/keys.rs pins it too).
     assert_eq!(
         plan::key_of_inputs(
-            plan::TaskKind::Simulation,
+            inerterlab::compute::SIMULATION,
             &Simulation::paper(Inerter::variable(FlywheelDesign::TABLE4))
         ),
         "384a079892dd595e7f30622f4204a48ac1979ccd43f3e173951b3fbd68defe5e"

@@ -108,7 +108,7 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String], one_sided: (f64,
         "A 1 % rise in the input moves the output by about E %. Central differences at x (1 ± {}): \
          E = (y(x (1 + h)) - y(x (1 - h))) / (2 h y(x)), each a simulation of its own. \
          \"-\": the output is zero at the base, where a relative change is not defined.",
-        crate::quantity::format_value(step)
+        crate::format::format_value(step)
     ));
     if disagree {
         t.notes.push(format!(
@@ -116,8 +116,8 @@ pub(crate) fn elasticities(o: &StudyOutput, outputs: &[String], one_sided: (f64,
              (y(x (1 + h)) - y(x)) / (h y(x)) above, differ by more than {} % of the larger (plus {}): \
              solver noise, a kink at the base design or a step too large for the output's curvature, \
              so their mean is no derivative and none is given.",
-            crate::quantity::format_value(one_sided.0 * 100.0),
-            crate::quantity::format_value(one_sided.1)
+            crate::format::format_value(one_sided.0 * 100.0),
+            crate::format::format_value(one_sided.1)
         ));
     }
     t.notes.extend(responds_most(o, &seen, &configs, &inputs, &quantities, &e, &below, &above));
@@ -186,8 +186,8 @@ fn responds_most(
                 "\"{c}\": no input moves these measurably: {}. Every elasticity defined for them is under {} in \
                  size (a 1 % change of the input moving the output less than {} %), which is not called a response.",
                 flat.join("; "),
-                crate::quantity::format_value(RESPONSE_RESOLUTION),
-                crate::quantity::format_value(RESPONSE_RESOLUTION)
+                crate::format::format_value(RESPONSE_RESOLUTION),
+                crate::format::format_value(RESPONSE_RESOLUTION)
             ));
         }
         if !none.is_empty() {

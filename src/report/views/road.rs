@@ -37,7 +37,7 @@ fn series_road(o: &StudyOutput, base: &Road, s: &Series) -> Result<(Road, Vec<St
     for (path, &value) in &s.parameters {
         if let Some(p) = path.strip_prefix("road.") {
             road.set(p, value).map_err(|e| data_err(o, e))?;
-            parts.push(format!("{path} = {}", crate::quantity::format_value(value)));
+            parts.push(format!("{path} = {}", crate::format::format_value(value)));
         }
     }
     Ok((road, parts))
