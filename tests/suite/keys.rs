@@ -214,3 +214,47 @@ fn keys_of_existing_caches_do_not_move() {
     assert!(fields.keys().all(|p| !p.starts_with("vehicle.suspension_")), "{fields:?}");
     assert_eq!(first.key, "dafa0bde73783a53080c64b2ae75fc5fe5e3374c741f753319ebac0bf0329247");
 }
+
+/// A computation whose formulas changed: the time simulation under a bumped version.
+struct BumpedSimulation;
+
+impl inerterlab::compute::Computation for BumpedSimulation {
+    fn name(&self) -> &'static str {
+        inerterlab::compute::SIMULATION.name()
+    }
+    fn version(&self) -> u32 {
+        inerterlab::compute::SIMULATION.version() + 1
+    }
+    fn columns(&self, input: &TaskInput) -> &'static [&'static str] {
+        inerterlab::compute::SIMULATION.columns(input)
+    }
+    fn rows(&self, input: &TaskInput) -> usize {
+        inerterlab::compute::SIMULATION.rows(input)
+    }
+    fn cost(&self, input: &TaskInput) -> inerterlab::compute::Cost {
+        inerterlab::compute::SIMULATION.cost(input)
+    }
+    fn compute(&self, input: &TaskInput) -> Result<inerterlab::compute::Computed, String> {
+        inerterlab::compute::SIMULATION.compute(input)
+    }
+}
+
+/// A formula change bumps one computation's version: its keys move and `plan` says why (the
+/// other computations' keys are pinned by `keys_of_existing_caches_do_not_move`).
+#[test]
+fn a_bumped_computation_rekeys_only_its_own_tasks_and_says_so() {
+    use inerterlab::compute::{TaskKind, EVALUATION, SIMULATION};
+    let bumped = TaskKind::of(&BumpedSimulation);
+    let input = || TaskInput::Simulation(Simulation::paper(Inerter::Passive { inertance: 6.0 }));
+    let before = plan::task("s", "a".into(), 0, SIMULATION, input());
+    let after = plan::task("s", "a".into(), 0, bumped, input());
+    assert_ne!(before.key, after.key);
+    // Two computations over the same inputs never share a key.
+    assert_ne!(plan::task("s", "a".into(), 0, EVALUATION, input()).key, before.key);
+    // The entry written before the change explains the rerun by the version alone.
+    let changes = plan::changes_since(&plan::entry_meta(&before), &after).unwrap();
+    let said: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
+    assert_eq!(said, ["version of the simulation computation 6 -> 7"]);
+    // Unbumped, the same entry explains nothing.
+    assert!(plan::changes_since(&plan::entry_meta(&before), &before).unwrap().is_empty());
+}
