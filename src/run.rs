@@ -197,7 +197,7 @@ pub fn compute(task: &Task) -> Result<DataFrame, String> {
 }
 
 fn compute_result(task: &Task) -> Result<Computed, String> {
-    task.kind.compute(&task.input)
+    task.kind.compute(&task.input).map_err(|e| e.to_string())
 }
 
 /// Simulates a series task straight into its cache entry, a chunk (a row group) at a time:

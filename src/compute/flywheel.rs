@@ -2,7 +2,7 @@
 //! at each speed of a grid (`model::flywheel`, the paper's Eqs 2-8).
 
 use super::cost::{rows_cost, Cost, HELD_BYTES_PER_VALUE, SWEEP_BYTES_PER_VALUE};
-use super::{frame_of, not_its_input, Computation, Computed, TaskInput, TaskKind};
+use super::{frame, not_its_input, Computation, ComputeError, Computed, TaskInput, TaskKind};
 
 pub const INERTANCE_SWEEP: TaskKind = TaskKind::of(&InertanceSweep);
 
@@ -36,17 +36,17 @@ impl Computation for InertanceSweep {
         rows_cost(self.rows(input) as u64, SWEEP_BYTES_PER_VALUE, HELD_BYTES_PER_VALUE, 4 * 8)
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let TaskInput::Sweep { design, omega } = input else {
             return Err(not_its_input(self.name(), input));
         };
         let states: Vec<_> = omega.iter().map(|&w| design.state_at(w)).collect();
         let col = |f: fn(&crate::model::flywheel::FlywheelState) -> f64| states.iter().map(f).collect();
-        Ok(Computed::Frame(frame_of(vec![
+        frame(vec![
             (SWEEP_COLUMNS[0], col(|s| s.omega)),
             (SWEEP_COLUMNS[1], col(|s| s.slider_position)),
             (SWEEP_COLUMNS[2], col(|s| s.moment_of_inertia)),
             (SWEEP_COLUMNS[3], col(|s| s.inertance)),
-        ])?))
+        ])
     }
 }

@@ -4,7 +4,7 @@
 use super::cost::{
     Cost, HELD_BYTES_PER_SAMPLE, NS_PER_SAMPLE, SIMULATION_BYTES_PER_SAMPLE, TASK_OVERHEAD_BYTES,
 };
-use super::{frame_of, not_its_input, Computation, Computed, TaskInput, TaskKind};
+use super::{frame, not_its_input, Computation, ComputeError, Computed, TaskInput, TaskKind};
 use crate::identify::task::{self, Identification as Fit};
 
 pub const IDENTIFICATION: TaskKind = TaskKind::of(&Identification);
@@ -15,7 +15,7 @@ pub struct Identification;
 /// The fit's samples and fitted force (`identify::task::SERIES_COLUMNS`).
 pub struct IdentificationSeries;
 
-fn fit_of<'a>(kind: &str, input: &'a TaskInput) -> Result<&'a Fit, String> {
+fn fit_of<'a>(kind: &'static str, input: &'a TaskInput) -> Result<&'a Fit, ComputeError> {
     match input {
         TaskInput::Identification(fit) => Ok(fit),
         _ => Err(not_its_input(kind, input)),
@@ -60,8 +60,8 @@ impl Computation for Identification {
         fit_cost(input)
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
-        Ok(Computed::Frame(frame_of(task::statistics(fit_of(self.name(), input)?)?)?))
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
+        frame(task::statistics(fit_of(self.name(), input)?).map_err(ComputeError::Identification)?)
     }
 }
 
@@ -87,7 +87,7 @@ impl Computation for IdentificationSeries {
         fit_cost(input)
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
-        Ok(Computed::Frame(frame_of(task::series(fit_of(self.name(), input)?)?)?))
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
+        frame(task::series(fit_of(self.name(), input)?).map_err(ComputeError::Identification)?)
     }
 }

@@ -6,10 +6,9 @@ use super::cost::{
     describing_cost, rows_cost, Cost, FREQUENCY_HELD_BYTES_PER_VALUE, HELD_BYTES_PER_VALUE, NS_PER_SAMPLE,
     SWEEP_BYTES_PER_VALUE, TASK_OVERHEAD_BYTES,
 };
-use super::{frame_of, not_its_input, Computation, Computed, TaskInput, TaskKind};
+use super::{frame, not_its_input, Computation, ComputeError, Computed, TaskInput, TaskKind};
 use crate::model::linear::{phase_degrees, FrequencyPoint};
 use nalgebra::Complex;
-use polars::prelude::DataFrame;
 
 pub const FREQUENCY_RESPONSE: TaskKind = TaskKind::of(&FrequencyResponse);
 pub const DESCRIBING_FUNCTION: TaskKind = TaskKind::of(&DescribingFunction);
@@ -46,7 +45,7 @@ pub struct DescribingFunction;
 pub struct LinearEvaluation;
 
 /// A frame of `FREQUENCY_COLUMNS`: each signal's gain and phase at each frequency.
-fn frequency_frame(points: Vec<FrequencyPoint>) -> Result<DataFrame, String> {
+fn frequency_frame(points: Vec<FrequencyPoint>) -> Result<Computed, ComputeError> {
     let names = FREQUENCY_COLUMNS;
     let mut columns = vec![(names[0], points.iter().map(|p| p.frequency).collect())];
     let signals: [fn(&FrequencyPoint) -> Complex<f64>; 3] =
@@ -55,7 +54,7 @@ fn frequency_frame(points: Vec<FrequencyPoint>) -> Result<DataFrame, String> {
         columns.push((names[1 + 2 * i], points.iter().map(|p| signal(p).norm()).collect()));
         columns.push((names[2 + 2 * i], points.iter().map(|p| phase_degrees(signal(p))).collect()));
     }
-    frame_of(columns)
+    frame(columns)
 }
 
 impl Computation for FrequencyResponse {
@@ -84,11 +83,11 @@ impl Computation for FrequencyResponse {
         rows_cost(self.rows(input) as u64, SWEEP_BYTES_PER_VALUE, FREQUENCY_HELD_BYTES_PER_VALUE, 7 * 8)
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let TaskInput::Frequency(sweep) = input else {
             return Err(not_its_input(self.name(), input));
         };
-        Ok(Computed::Frame(frequency_frame(sweep.compute().map_err(|e| e.to_string())?)?))
+        frequency_frame(sweep.compute()?)
     }
 }
 
@@ -121,11 +120,11 @@ impl Computation for DescribingFunction {
         }
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let TaskInput::Describing(sweep) = input else {
             return Err(not_its_input(self.name(), input));
         };
-        Ok(Computed::Frame(frequency_frame(sweep.compute().map_err(|e| e.to_string())?)?))
+        frequency_frame(sweep.compute()?)
     }
 }
 
@@ -163,10 +162,10 @@ impl Computation for LinearEvaluation {
         }
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let TaskInput::Linear(m) = input else {
             return Err(not_its_input(self.name(), input));
         };
-        Ok(Computed::Row(m.compute().map_err(|e| e.to_string())?))
+        Ok(Computed::Row(m.compute()?))
     }
 }

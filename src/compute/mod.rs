@@ -37,7 +37,9 @@ pub use simulation::{
     streamed_summary, EVALUATION, POINT_COLUMNS, RUN_SUMMARY, SIMULATION, SUSPENSION_POINT,
 };
 
-use crate::model::quarter_car::Simulation;
+use crate::model::describing::DescribingError;
+use crate::model::linear::LinearError;
+use crate::model::quarter_car::{Simulation, SimulationError};
 use polars::prelude::{Column, DataFrame};
 
 /// One kind of task's computation.
@@ -54,7 +56,7 @@ pub trait Computation: Sync {
     /// What computing it is estimated to cost, from its inputs alone (`budget`).
     fn cost(&self, input: &TaskInput) -> Cost;
     /// Computes its result.
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String>;
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError>;
     /// The simulation whose samples are its result, where they are: the pipeline streams a
     /// long one to the cache a chunk at a time instead of calling [`Computation::compute`].
     fn series<'a>(&self, _input: &'a TaskInput) -> Option<&'a Simulation> {
@@ -148,9 +150,33 @@ pub fn frame_of(columns: Vec<(&str, Vec<f64>)>) -> Result<DataFrame, String> {
     DataFrame::new(height, columns).map_err(|e| e.to_string())
 }
 
-/// Why a computation was handed inputs of another type (a planning error, never the user's).
-fn not_its_input(kind: &str, input: &TaskInput) -> String {
-    format!("the {kind} computation was given another task's inputs ({})", input.type_name())
+/// Why a computation gave no result.
+#[derive(Debug, thiserror::Error)]
+pub enum ComputeError {
+    #[error(transparent)]
+    Simulation(#[from] SimulationError),
+    #[error(transparent)]
+    Linear(#[from] LinearError),
+    #[error(transparent)]
+    Describing(#[from] DescribingError),
+    /// A fit's tables could not be made (`identify::task` says why).
+    #[error("{0}")]
+    Identification(String),
+    /// The result's columns did not make a frame.
+    #[error("{0}")]
+    Frame(String),
+    /// It was handed another computation's inputs: a planning error, never the user's.
+    #[error("the {computation} computation was given another task's inputs ({given})")]
+    NotItsInput { computation: &'static str, given: &'static str },
+}
+
+fn not_its_input(computation: &'static str, input: &TaskInput) -> ComputeError {
+    ComputeError::NotItsInput { computation, given: input.type_name() }
+}
+
+/// [`frame_of`] as a computation's result.
+fn frame(columns: Vec<(&str, Vec<f64>)>) -> Result<Computed, ComputeError> {
+    frame_of(columns).map(Computed::Frame).map_err(ComputeError::Frame)
 }
 
 /// The versions of every computation, as a report's provenance states them: one number when

@@ -3,9 +3,9 @@
 //! (`quantity::summary`).
 
 use super::cost::{simulation_cost, Cost, Reduction, REPLAY_ROWS};
-use super::{frame_of, not_its_input, Computation, Computed, TaskInput, TaskKind};
+use super::{frame, not_its_input, Computation, ComputeError, Computed, TaskInput, TaskKind};
 use crate::model::metrics::{self, MetricSettings};
-use crate::model::quarter_car::{self, Simulation};
+use crate::model::quarter_car::{self, Simulation, SimulationError};
 
 pub const SIMULATION: TaskKind = TaskKind::of(&TimeSimulation);
 pub const SUSPENSION_POINT: TaskKind = TaskKind::of(&SuspensionPoint);
@@ -35,7 +35,7 @@ pub const POINT_COLUMNS: [&str; 5] = [
     "max_inertance",
 ];
 
-fn simulation_of<'a>(kind: &str, input: &'a TaskInput) -> Result<&'a Simulation, String> {
+fn simulation_of<'a>(kind: &'static str, input: &'a TaskInput) -> Result<&'a Simulation, ComputeError> {
     match input {
         TaskInput::Simulation(sim) => Ok(sim),
         _ => Err(not_its_input(kind, input)),
@@ -67,18 +67,18 @@ impl Computation for TimeSimulation {
         }
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let sim = simulation_of(self.name(), input)?;
-        let r = quarter_car::simulate(sim).map_err(|e| e.to_string())?.samples;
+        let r = quarter_car::simulate(sim)?.samples;
         let names = SAMPLE_COLUMNS;
-        Ok(Computed::Frame(frame_of(vec![
+        frame(vec![
             (names[0], r.time),
             (names[1], r.body_acceleration),
             (names[2], r.dynamic_tire_load),
             (names[3], r.suspension_travel),
             (names[4], r.inertance),
             (names[5], r.flywheel_speed),
-        ])?))
+        ])
     }
 
     fn series<'a>(&self, input: &'a TaskInput) -> Option<&'a Simulation> {
@@ -112,7 +112,7 @@ impl Computation for SuspensionPoint {
     }
 
     /// RMS of body acceleration and tyre load, peak travel, the inertance's range: one pass.
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let sim = simulation_of(self.name(), input)?;
         let (mut body, mut tire, mut travel) = (metrics::Rms::default(), metrics::Rms::default(), 0.0_f64);
         let (mut min_b, mut max_b) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -123,8 +123,7 @@ impl Computation for SuspensionPoint {
             min_b = c.inertance.iter().copied().fold(min_b, f64::min);
             max_b = c.inertance.iter().copied().fold(max_b, f64::max);
             Ok(())
-        })
-        .map_err(|e| e.to_string())?;
+        })?;
         // In `POINT_COLUMNS` order.
         Ok(Computed::Row(vec![body.value(), tire.value(), travel, min_b, max_b]))
     }
@@ -155,7 +154,7 @@ impl Computation for Evaluation {
         }
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         Ok(Computed::Row(streamed_summary(simulation_of(self.name(), input)?, &Default::default())?))
     }
 }
@@ -186,7 +185,7 @@ impl Computation for RunSummary {
         }
     }
 
-    fn compute(&self, input: &TaskInput) -> Result<Computed, String> {
+    fn compute(&self, input: &TaskInput) -> Result<Computed, ComputeError> {
         let TaskInput::Summary { simulation, metrics } = input else {
             return Err(not_its_input(self.name(), input));
         };
@@ -197,11 +196,11 @@ impl Computation for RunSummary {
 /// Every summary metric of a simulation (`quantity::summary`): over its samples held whole (a
 /// short run), or streamed in chunks, a first pass as it is simulated and the second over a
 /// second simulation (a long one).
-pub fn streamed_summary(sim: &Simulation, settings: &MetricSettings) -> Result<Vec<f64>, String> {
+pub fn streamed_summary(sim: &Simulation, settings: &MetricSettings) -> Result<Vec<f64>, SimulationError> {
     let static_load = sim.vehicle.static_tire_load();
     // A short run is held whole and measured over its columns: no chunk is copied.
     if sim.sample_count() as u64 <= REPLAY_ROWS {
-        let r = quarter_car::simulate(sim).map_err(|e| e.to_string())?.samples;
+        let r = quarter_car::simulate(sim)?.samples;
         let signals = [&r.body_acceleration[..], &r.dynamic_tire_load[..], &r.suspension_travel[..]];
         return Ok(crate::quantity::summary(&r.time, signals, &r.inertance, static_load, settings));
     }
@@ -211,13 +210,11 @@ pub fn streamed_summary(sim: &Simulation, settings: &MetricSettings) -> Result<V
     quarter_car::simulate_chunks(sim, &mut |chunk| {
         first.push_samples(chunk);
         Ok(())
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     let mut second = first.second_pass();
     quarter_car::simulate_chunks(sim, &mut |chunk| {
         second.push_samples(chunk);
         Ok(())
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     Ok(second.finish())
 }

@@ -234,7 +234,10 @@ impl inerterlab::compute::Computation for BumpedSimulation {
     fn cost(&self, input: &TaskInput) -> inerterlab::compute::Cost {
         inerterlab::compute::SIMULATION.cost(input)
     }
-    fn compute(&self, input: &TaskInput) -> Result<inerterlab::compute::Computed, String> {
+    fn compute(
+        &self,
+        input: &TaskInput,
+    ) -> Result<inerterlab::compute::Computed, inerterlab::compute::ComputeError> {
         inerterlab::compute::SIMULATION.compute(input)
     }
 }
