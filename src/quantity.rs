@@ -21,6 +21,25 @@ pub fn format_value(v: f64) -> String {
     ValueText(v).to_string()
 }
 
+/// A value as a label names it (a run's `slot_length = 0.0375`): [`format_value`] at most 12
+/// significant digits, so a `{ from, to, step }` grid's point from + i step, which carries the
+/// sum's rounding (0.037500000000000006), reads as the decimal the spec meant. A value of 12
+/// digits or fewer prints as [`format_value`] has it. Labels only: the results, the inputs and
+/// the cache keys hold the value itself.
+pub fn label_value(v: f64) -> String {
+    let full = format_value(v);
+    if !v.is_finite() || v == 0.0 {
+        return full;
+    }
+    let rounded: f64 = format!("{v:.11e}").parse().unwrap_or(v);
+    let short = format_value(rounded);
+    if short.len() < full.len() {
+        short
+    } else {
+        full
+    }
+}
+
 /// [`format_value`] as a `Display`, to write a value where it goes without a `String` first
 /// (a pack's index writes 100,000 of them).
 pub struct ValueText(pub f64);

@@ -799,19 +799,8 @@ impl<'a> Doc<'a> {
         path: &[String],
         presets: &Presets,
     ) -> Result<Vec<(Point, Vehicle)>, SpecError> {
-        let Value::Sequence(items) = values else {
-            return Err(self.error(
-                path,
-                false,
-                format!(
-                    "expected a list of vehicle preset names such as [table3, heavy], got {}",
-                    describe(values)
-                ),
-            ));
-        };
-        if items.is_empty() {
-            return Err(self.error(path, false, "no values: give at least one"));
-        }
+        let names =
+            self.preset_names(values, path, presets.vehicles.keys().map(String::as_str), "vehicle")?;
         // The spec's own keys, without the preset the list replaces.
         let mut written = match f.get("vehicle") {
             Some(Value::Mapping(map)) => map.clone(),
@@ -819,20 +808,51 @@ impl<'a> Doc<'a> {
         };
         written.remove("preset");
         let mut out: Vec<(Point, Vehicle)> = Vec::new();
+        for point in names {
+            let mut map = written.clone();
+            map.insert("preset".into(), point.label.clone().unwrap_or_default().into());
+            let vehicle = self.vehicle_map(&Value::Mapping(map), &p(&["vehicle"]), Some(presets))?;
+            out.push((point, vehicle));
+        }
+        Ok(out)
+    }
+
+    /// A list of `what` preset names (`vehicle`, `flywheel`), each known and listed once, as
+    /// points labelled by their name and valued by their place in the list. An unknown or
+    /// repeated name is an error at its entry.
+    pub(crate) fn preset_names<'k>(
+        &self,
+        values: &Value,
+        path: &[String],
+        known: impl IntoIterator<Item = &'k str> + Clone,
+        what: &str,
+    ) -> Result<Vec<Point>, SpecError> {
+        let Value::Sequence(items) = values else {
+            let some: Vec<&str> = known.into_iter().take(2).collect();
+            return Err(self.error(
+                path,
+                false,
+                format!(
+                    "expected a list of {what} preset names such as [{}], got {}",
+                    some.join(", "),
+                    describe(values)
+                ),
+            ));
+        };
+        if items.is_empty() {
+            return Err(self.error(path, false, "no values: give at least one"));
+        }
+        let mut out: Vec<Point> = Vec::new();
         for (i, item) in items.iter().enumerate() {
             let ipath = join(path, &i.to_string());
             let name = self.string(item, &ipath)?;
-            if !presets.vehicles.contains_key(&name) {
-                let known = presets.vehicles.keys().map(|k| k.as_str());
-                return Err(self.error(&ipath, false, unknown("vehicle preset", &name, known)));
+            if !known.clone().into_iter().any(|k| k == name) {
+                return Err(self.error(&ipath, false, unknown(&format!("{what} preset"), &name, known)));
             }
-            if out.iter().any(|(p, _)| p.label.as_deref() == Some(name.as_str())) {
+            if out.iter().any(|p| p.label.as_deref() == Some(name.as_str())) {
                 return Err(self.error(&ipath, false, format!("preset `{name}` appears twice")));
             }
-            let mut map = written.clone();
-            map.insert("preset".into(), name.as_str().into());
-            let vehicle = self.vehicle_map(&Value::Mapping(map), &p(&["vehicle"]), Some(presets))?;
-            out.push((Point { label: Some(name), value: i as f64, path: ipath }, vehicle));
+            out.push(Point { label: Some(name), value: i as f64, path: ipath });
         }
         Ok(out)
     }

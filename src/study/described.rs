@@ -22,6 +22,9 @@ pub fn configuration(c: &Value) -> Option<String> {
         "passive" => format!("passive inerter, b = {} kg", number(c, "inertance")),
         "variable" => {
             let flywheel = match c.get("flywheel_preset").and_then(Value::as_str) {
+                _ if c.get("flywheel_varied").is_some() => {
+                    "variable inerter, its flywheel preset varied".into()
+                }
                 Some(preset) => format!("variable inerter, flywheel {}", crate::spec::preset_title(preset)),
                 None => "variable inerter, inline flywheel".into(),
             };

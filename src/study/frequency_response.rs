@@ -6,8 +6,10 @@
 //! done where the results are assembled.
 
 use super::quarter_car::{configuration, Configuration};
+use super::vary::VaryAxis;
 use super::{column, group, Assembled, Planned, Tidy};
 use crate::model::describing::{self, DescribingSweep};
+use crate::model::flywheel::FlywheelDesign;
 use crate::model::linear::{FrequencySweep, LinearQuarterCar, DEFAULT_KAPPA, DEFAULT_SPEED};
 use crate::model::ode::Tolerances;
 use crate::model::quarter_car::Vehicle;
@@ -17,10 +19,10 @@ use crate::model::strut::Suspension;
 use crate::plan::{Task, TaskInput, TaskKind, FREQUENCY_COLUMNS};
 use crate::results::{Series, StudyOutput};
 use crate::spec::schema::{k, Key, NUM, REQ};
-use crate::spec::MAX_TASKS;
 use crate::spec::{
     describe, format_value, join, p, schema, too_many, unknown, Doc, Presets, Rule, SpecError,
 };
+use crate::spec::{MAX_TASKS, VEHICLE_PRESET};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -83,8 +85,13 @@ pub struct FrequencyResponseStudy {
     /// from its PSD (`random.*`).
     pub road: Option<(RandomRoad, f64)>,
     pub configurations: Vec<Configuration>,
-    /// Each `vary:` input path with its values, in file order.
+    /// Each `vary:` input path with its values, in file order (a named input's by their
+    /// place among its names).
     pub vary: Vec<(String, Vec<f64>)>,
+    /// The `vary:` inputs given by name alone (`vehicle.preset`,
+    /// `inerter.variable.flywheel.preset`): each one's names in the spec's order. Their
+    /// results columns hold names.
+    pub vary_names: BTreeMap<String, Vec<String>>,
     pub runs: Vec<FrequencyRun>,
 }
 
@@ -121,16 +128,6 @@ pub fn input(sweep: &FrequencySweep, path: &str) -> Option<f64> {
         }
         Some(name) => sweep.vehicle.get(name),
         None => sweep.suspension.get(path),
-    }
-}
-
-fn set_input(sweep: &mut FrequencySweep, path: &str, value: f64) -> Result<bool, String> {
-    if input(sweep, path).is_none() {
-        return Ok(false);
-    }
-    match path.strip_prefix("vehicle.") {
-        Some(name) => sweep.vehicle.set(name, value).map(|()| true),
-        None => sweep.suspension.set(path, value),
     }
 }
 
@@ -267,49 +264,33 @@ pub(crate) fn parse(
         })
         .collect();
     let axes = match f.get("vary") {
-        Some(v) => vary_axes(doc, v, &base)?,
+        Some(v) => vary_axes(doc, (f, v), &configurations, &base, presets)?,
         None => Vec::new(),
     };
-    let count = axes.iter().fold(1usize, |n, a| n.saturating_mul(a.1.len()));
+    let count = super::vary::grid_size(&axes, false);
     if count.saturating_mul(configurations.len()) > MAX_TASKS {
         let n = count.saturating_mul(configurations.len());
         return Err(doc.error(&p(&["vary"]), false, too_many("runs", n, MAX_TASKS)));
     }
+    let grid = super::vary::grid(&axes, false);
     let mut runs = Vec::new();
     let mut labels = BTreeSet::new();
     for (ci, c) in configurations.iter().enumerate() {
-        let applying: Vec<usize> =
-            (0..axes.len()).filter(|&a| input(&base[ci], &axes[a].0).is_some()).collect();
-        let mut seen = BTreeSet::new();
-        for mut i in 0..count {
-            // The last axis varies fastest, as in a nested loop written in file order.
-            let mut at = vec![0; axes.len()];
-            for (a, axis) in axes.iter().enumerate().rev() {
-                at[a] = i % axis.1.len();
-                i /= axis.1.len();
-            }
-            let point: Vec<usize> = applying.iter().map(|&a| at[a]).collect();
-            if !seen.insert(point.clone()) {
-                continue;
-            }
+        for point in super::vary::configuration_points(&axes, &grid, ci) {
             let mut sweep = base[ci].clone();
-            let mut inputs = BTreeMap::new();
-            let mut parts = Vec::new();
-            for (&a, &j) in applying.iter().zip(&point) {
-                let (path, pt) = (&axes[a].0, &axes[a].1[j]);
-                set_input(&mut sweep, path, pt.value).map_err(|e| doc.error(&pt.path, false, e))?;
-                inputs.insert(path.clone(), pt.value);
-                let strut = c.strut.as_ref();
-                parts.push(
-                    pt.label
-                        .clone()
-                        .unwrap_or_else(|| super::quarter_car::value_label(path, pt.value, strut)),
-                );
-            }
+            let inputs = super::vary::apply(doc, &mut sweep, &axes, &point, ci)?;
+            let parts: Vec<String> = point
+                .iter()
+                .map(|&(a, j)| {
+                    let (path, pt) = (&axes[a].path, &axes[a].points[j]);
+                    let strut = c.strut.as_ref();
+                    pt.label.clone().unwrap_or_else(|| super::quarter_car::value_label(path, pt.value, strut))
+                })
+                .collect();
             let label =
                 if parts.is_empty() { c.label.clone() } else { format!("{}, {}", c.label, parts.join(", ")) };
-            let at_run = || match applying.last().zip(point.last()) {
-                Some((&a, &j)) => axes[a].1[j].path.clone(),
+            let at_run = || match point.last() {
+                Some(&(a, j)) => axes[a].points[j].path.clone(),
                 None => join(&cpath, &c.label),
             };
             let located = |e: String| doc.error(&at_run(), false, e);
@@ -349,7 +330,8 @@ pub(crate) fn parse(
             push(label, None)?;
         }
     }
-    let vary = axes.into_iter().map(|(path, pts)| (path, pts.iter().map(|pt| pt.value).collect())).collect();
+    let (_, vary_names) = super::vary::labels_and_names(&axes, |_, label| label.to_string());
+    let vary = axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
     Ok(FrequencyResponseStudy {
         vehicle: settings.vehicle,
         vehicle_preset: settings.vehicle_preset,
@@ -359,6 +341,7 @@ pub(crate) fn parse(
         road,
         configurations,
         vary,
+        vary_names,
         runs,
     })
 }
@@ -438,20 +421,26 @@ fn random_road(doc: &Doc, v: &Value, presets: &Presets) -> Result<(RandomRoad, f
     Ok((random, speed))
 }
 
-/// The `vary:` entries: each path with its values, checked against the first configuration
-/// that has the input (its sign rule and unit).
+/// The `vary:` entries: each path with its values (or a preset's names,
+/// `study::vary::named_axis`), each number checked against the first configuration that has
+/// the input (its sign rule and unit).
 fn vary_axes(
     doc: &Doc,
-    v: &Value,
+    (f, v): (&BTreeMap<String, &Value>, &Value),
+    configurations: &[Configuration],
     base: &[FrequencySweep],
-) -> Result<Vec<(String, Vec<crate::spec::Point>)>, SpecError> {
+    presets: &Presets,
+) -> Result<Vec<VaryAxis>, SpecError> {
     let vpath = p(&["vary"]);
     let entries = doc.entries(v, &vpath, "a map of input paths to values")?;
     if entries.is_empty() {
         return Err(doc.error(&vpath, false, "nothing to vary: give at least one input path"));
     }
     let mut known: Vec<String> = Vehicle::PARAMETERS.iter().map(|p| format!("vehicle.{p}")).collect();
+    known.push(VEHICLE_PRESET.into());
     known.push("inerter.passive.inertance".into());
+    known.push(super::vary::FLYWHEEL_PRESET.into());
+    known.extend(FlywheelDesign::PARAMETERS.iter().map(|p| format!("inerter.variable.flywheel.{p}")));
     for b in base {
         if let Suspension::Strut(s) = &b.suspension {
             crate::spec::strut::add_paths(&mut known, s);
@@ -464,10 +453,22 @@ fn vary_axes(
             Suspension::Inerter(_) => None,
         })
         .collect();
-    let mut axes: Vec<(String, Vec<crate::spec::Point>)> = Vec::new();
+    let mut axes: Vec<VaryAxis> = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
-        if let Some(earlier) = crate::inputs::same_input(&struts, axes.iter().map(|a| a.0.as_str()), &path) {
+        if let Some(axis) = super::vary::named_axis(doc, (f, &path, values), &epath, configurations, presets)?
+        {
+            axes.push(axis);
+            continue;
+        }
+        if path.starts_with("road.") {
+            let message = format!(
+                "`{path}` is not an input of a frequency-response run: its `road` only sets where the `random.*` predictions are made; vary the road in a quarter-car study, or write a study per road"
+            );
+            return Err(doc.error(&epath, true, message));
+        }
+        if let Some(earlier) = crate::inputs::same_input(&struts, axes.iter().map(|a| a.path.as_str()), &path)
+        {
             return Err(doc.error(&epath, true, crate::spec::same_input_twice(&path, earlier)));
         }
         let Some(first) = base.iter().find(|b| input(b, &path).is_some()) else {
@@ -480,6 +481,10 @@ fn vary_axes(
         };
         let (unit, rule) = match (&first.suspension, path.strip_prefix("strut.")) {
             (Suspension::Strut(s), Some(rest)) => crate::spec::strut::unit_and_rule(s, rest),
+            _ if path.starts_with("inerter.variable.flywheel.") => {
+                let leaf = crate::inputs::leaf(&path);
+                (schema::unit("flywheel", leaf), crate::spec::flywheel_rule(leaf))
+            }
             _ if path.starts_with("inerter.") => ("kg", Rule::NonNegative),
             _ if path == "vehicle.suspension_damping" => {
                 (schema::unit("vehicle", "suspension_damping"), Rule::NonNegative)
@@ -490,7 +495,8 @@ fn vary_axes(
         for pt in &points {
             doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
         }
-        axes.push((path, points));
+        let applies = base.iter().map(|b| input(b, &path).is_some()).collect();
+        axes.push(VaryAxis::numbers(path, applies, points));
     }
     Ok(axes)
 }
@@ -540,10 +546,22 @@ impl super::StudyKind for FrequencyResponseStudy {
         if let Some(unused) = super::unused_inputs(struts, &[]) {
             inputs["unused"] = unused;
         }
+        if self.vary_names.contains_key(super::vary::FLYWHEEL_PRESET) {
+            let runs = self.runs.iter().map(|r| {
+                let flywheel = match &r.sweep.suspension {
+                    Suspension::Inerter(i) => i.flywheel(),
+                    Suspension::Strut(_) => None,
+                };
+                (self.configurations[r.configuration].label.as_str(), flywheel)
+            });
+            super::vary::shared_flywheels(&mut inputs["configurations"], runs);
+        }
+        if self.vary_names.contains_key(VEHICLE_PRESET) {
+            // The presets vary the vehicle: listed are the parameters every run shares.
+            inputs["vehicle"] = super::vary::shared_vehicle(self.runs.iter().map(|r| &r.sweep.vehicle));
+        }
         if !self.vary.is_empty() {
-            let vary: serde_json::Map<String, serde_json::Value> =
-                self.vary.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect();
-            inputs["vary"] = vary.into();
+            inputs["vary"] = super::vary::vary_json(&self.vary, &self.vary_names);
             let struts = self.configurations.iter().filter_map(|c| c.strut.as_ref());
             if let Some(units) = super::quarter_car::strut_units(self.vary.iter().map(|(p, _)| p), struts) {
                 inputs["units"] = units;
@@ -551,7 +569,7 @@ impl super::StudyKind for FrequencyResponseStudy {
         }
         let mut tidy = Tidy::default();
         for (path, _) in &self.vary {
-            tidy.declare(path);
+            super::vary::declare_cell(&mut tidy, path, &self.vary_names);
         }
         if self.runs.iter().any(|r| r.amplitude.is_some()) {
             tidy.declare("amplitude");
@@ -569,7 +587,7 @@ impl super::StudyKind for FrequencyResponseStudy {
             let c = &self.configurations[r.configuration];
             let row = tidy.row(&c.label);
             for (path, _) in &self.vary {
-                tidy.set(row, path, r.inputs.get(path).copied());
+                super::vary::set_cell(&mut tidy, row, path, r.inputs.get(path).copied(), &self.vary_names);
             }
             if let Some(amplitude) = r.amplitude {
                 // Non-linear: its gains are the describing function; H2, modes and random-road
@@ -635,9 +653,14 @@ impl FrequencyResponseStudy {
 /// `results --frequencies`: a row per run and frequency: `study`, `configuration`, the varied
 /// inputs, then the gains and phases (`plan::FREQUENCY_COLUMNS`).
 pub fn gain_rows(out: &StudyOutput) -> Result<DataFrame, String> {
+    let names: BTreeMap<String, Vec<String>> = out
+        .varied
+        .iter()
+        .filter_map(|p| Some((p.clone(), crate::report::data::varied_names(out, p)?)))
+        .collect();
     let mut tidy = Tidy::default();
     for path in &out.varied {
-        tidy.declare(path);
+        super::vary::declare_cell(&mut tidy, path, &names);
     }
     for s in &out.series {
         let columns: Vec<Vec<f64>> =
@@ -645,7 +668,7 @@ pub fn gain_rows(out: &StudyOutput) -> Result<DataFrame, String> {
         for i in 0..s.frame.height() {
             let row = tidy.row(&s.configuration);
             for path in &out.varied {
-                tidy.set(row, path, s.parameters.get(path).copied());
+                super::vary::set_cell(&mut tidy, row, path, s.parameters.get(path).copied(), &names);
             }
             for (name, values) in FREQUENCY_COLUMNS.iter().zip(&columns) {
                 tidy.set(row, name, Some(values[i]));

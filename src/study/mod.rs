@@ -14,6 +14,7 @@ pub mod paper;
 pub mod quarter_car;
 pub mod sensitivity;
 pub mod suspension_study;
+pub mod vary;
 
 pub use frequency_response::FrequencyResponseStudy;
 pub use inertance_sweep::InertanceSweep;

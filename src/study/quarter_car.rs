@@ -3,9 +3,9 @@
 //! (`vary:`, any input by its dotted path, `crate::inputs`). One task per run: its time series
 //! when the report draws it (or `time_series: all`), else its row of summary metrics.
 
+use super::vary::VaryAxis;
 use super::{group, Assembled, Planned, Tidy};
 use crate::model::metrics::MetricSettings;
-use crate::model::quarter_car::Vehicle;
 use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
 use crate::model::strut::Strut;
 use crate::plan::{Task, TaskInput, TaskKind};
@@ -18,7 +18,7 @@ use crate::spec::schema::{k, Key, NUM, REQ};
 use crate::spec::{
     describe, flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError,
 };
-use crate::spec::{Point, Rule, SimSettings, MAX_TASKS, VEHICLE_PRESET};
+use crate::spec::{Rule, SimSettings, MAX_TASKS, VEHICLE_PRESET};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -127,31 +127,6 @@ pub struct FigureChoice {
     pub y: Vec<String>,
 }
 
-/// One entry of a quarter-car `vary:`: its results column, whether it applies to each
-/// configuration, its values, and the inputs each value sets. A number sets its own path; a
-/// name sets every input it stands for (an ISO 8608 class its roughness, a vehicle preset
-/// each of the vehicle's parameters), so a named point is the same simulation, with the same
-/// key, as its values written out.
-struct VaryAxis {
-    path: String,
-    applies: Vec<bool>,
-    points: Vec<Point>,
-    /// For each point, the (input path, value) pairs it sets.
-    sets: Vec<Vec<(String, f64)>>,
-    /// Whether the results column holds the points' names (a categorical input such as
-    /// `vehicle.preset`) rather than their values.
-    named: bool,
-}
-
-impl VaryAxis {
-    /// An axis of numbers, each setting its own input `path`.
-    fn numbers(path: String, applies: Vec<bool>, points: Vec<Point>) -> VaryAxis {
-        let sets = points.iter().map(|pt| vec![(path.clone(), pt.value)]).collect();
-        VaryAxis { path, applies, points, sets, named: false }
-    }
-}
-
-/// The sign rule and unit of a `vary:` input path of a quarter-car study.
 /// The SI units of the strut paths among `paths` (`{"strut.b": "kg"}`), for the report's axes:
 /// a strut element's path does not name its kind when the element has a name. `None` when no
 /// path is a strut's.
@@ -177,9 +152,9 @@ pub(crate) fn value_label<'s>(
     match path.strip_prefix("strut.") {
         Some(element) => {
             let (_, unit) = input_rule(path, struts);
-            format!("{element} = {} {unit}", format_value(value)).trim_end().to_string()
+            format!("{element} = {} {unit}", crate::quantity::label_value(value)).trim_end().to_string()
         }
-        None => format!("{path} = {}", format_value(value)),
+        None => format!("{path} = {}", crate::quantity::label_value(value)),
     }
 }
 
@@ -356,19 +331,7 @@ pub(crate) fn parse(
             r.time_series = d;
         }
     }
-    let vary_labels = axes
-        .iter()
-        .filter_map(|a| {
-            let labelled: Option<Vec<(f64, String)>> =
-                a.points.iter().map(|pt| Some((pt.value, value_name(&a.path, pt.label.as_ref()?)))).collect();
-            Some((a.path.clone(), labelled?))
-        })
-        .collect();
-    let vary_names = axes
-        .iter()
-        .filter(|a| a.named)
-        .map(|a| (a.path.clone(), a.points.iter().filter_map(|pt| pt.label.clone()).collect()))
-        .collect();
+    let (vary_labels, vary_names) = super::vary::labels_and_names(&axes, value_name);
     let vary: Vec<(String, Vec<f64>)> =
         axes.into_iter().map(|a| (a.path, a.points.iter().map(|pt| pt.value).collect())).collect();
     let figures = match f.get("figures") {
@@ -472,6 +435,9 @@ pub(crate) fn configuration(
             } else {
                 let vpath = join(&ipath, "variable");
                 let variable = inf.get("variable").copied().unwrap_or(&Value::Null);
+                // A spec that varies the flywheel preset starts each flywheel from the first.
+                let started = super::vary::start_flywheel(doc, variable);
+                let variable = started.as_ref().unwrap_or(variable);
                 let (v, preset, warnings) = doc.variable_inerter(variable, &vpath, ("variable", &group(KEYS, "variable")), presets)?;
                 (Inerter::Variable(v), preset.map(str::to_string), warnings)
             }
@@ -586,19 +552,10 @@ fn vary_axes(
             axes.push(VaryAxis::numbers(path, applies, points));
             continue;
         }
-        // A vehicle preset varies by its name: each sets every parameter of the vehicle.
-        if path == VEHICLE_PRESET {
-            let named = doc.vehicle_presets(f, values, &epath, presets)?;
-            let sets = named
-                .iter()
-                .map(|(_, v)| {
-                    let value = |p: &str| v.get(p).unwrap_or(f64::NAN);
-                    Vehicle::PARAMETERS.iter().map(|p| (format!("vehicle.{p}"), value(p))).collect()
-                })
-                .collect();
-            let points = named.into_iter().map(|(pt, _)| pt).collect();
-            let applies = vec![true; configurations.len()];
-            axes.push(VaryAxis { path, applies, points, sets, named: true });
+        // A preset varies by its name: each sets every parameter of the vehicle or flywheel.
+        if let Some(axis) = super::vary::named_axis(doc, (f, &path, values), &epath, configurations, presets)?
+        {
+            axes.push(axis);
             continue;
         }
         if !known.contains(&path) {
@@ -712,69 +669,30 @@ fn runs(
     zip: bool,
     window: Option<[f64; 2]>,
 ) -> Result<Vec<Run>, SpecError> {
-    // Grid points as one value index per axis: the full product, or the zipped list.
-    let count = if zip {
-        axes.first().map_or(1, |a| a.points.len())
-    } else {
-        axes.iter().fold(1usize, |n, a| n.saturating_mul(a.points.len()))
-    };
+    let count = super::vary::grid_size(axes, zip);
     if count.saturating_mul(configurations.len()) > MAX_TASKS {
         let n = count.saturating_mul(configurations.len());
         return Err(doc.error(&p(&["vary"]), false, too_many("simulations", n, MAX_TASKS)));
     }
-    let grid: Vec<Vec<usize>> = (0..count)
-        .map(|mut i| {
-            if zip {
-                return vec![i; axes.len()];
-            }
-            // The last axis varies fastest, as in a nested loop written in file order.
-            let mut at = vec![0; axes.len()];
-            for (a, axis) in axes.iter().enumerate().rev() {
-                at[a] = i % axis.points.len();
-                i /= axis.points.len();
-            }
-            at
-        })
-        .collect();
+    let grid = super::vary::grid(axes, zip);
     let mut runs = Vec::new();
     let mut labels = BTreeSet::new();
     for (ci, c) in configurations.iter().enumerate() {
-        let applying: Vec<usize> = (0..axes.len()).filter(|&a| axes[a].applies[ci]).collect();
-        // A configuration sees only the axes that apply to it: the same projected point
-        // from several grid points is one run.
-        let mut seen = BTreeSet::new();
-        for at in &grid {
-            let point: Vec<usize> = applying.iter().map(|&a| at[a]).collect();
-            if !seen.insert(point.clone()) {
-                continue;
-            }
+        for point in super::vary::configuration_points(axes, &grid, ci) {
             let mut simulation = simulation_of(sim, c);
-            let mut inputs = BTreeMap::new();
-            let mut parts = Vec::new();
-            // Named points first, so that a varied number overrides the input a name set
-            // (`vehicle.preset` with `vehicle.sprung_mass`), as the spec's own keys do.
-            let mut order: Vec<(usize, usize)> =
-                applying.iter().copied().zip(point.iter().copied()).collect();
-            order.sort_by_key(|&(a, _)| axes[a].sets[0].len() == 1);
-            for (a, i) in order {
-                let (path, pt) = (&axes[a].path, &axes[a].points[i]);
-                for (input, value) in &axes[a].sets[i] {
-                    crate::inputs::set(&mut simulation, input, *value)
-                        .map_err(|e| doc.error(&pt.path, false, e))?;
-                }
-                inputs.insert(path.clone(), pt.value);
-            }
-            for (&a, &i) in applying.iter().zip(&point) {
-                let (path, pt) = (&axes[a].path, &axes[a].points[i]);
-                parts.push(pt.label.clone().unwrap_or_else(|| value_label(path, pt.value, c.strut.as_ref())));
-            }
+            let inputs = super::vary::apply(doc, &mut simulation, axes, &point, ci)?;
+            let parts: Vec<String> = point
+                .iter()
+                .map(|&(a, i)| {
+                    let (path, pt) = (&axes[a].path, &axes[a].points[i]);
+                    pt.label.clone().unwrap_or_else(|| value_label(path, pt.value, c.strut.as_ref()))
+                })
+                .collect();
             let at_path = |prefix: &str| {
-                let sets = |a: usize| axes[a].sets[0].iter().any(|(input, _)| input.starts_with(prefix));
-                applying
+                point
                     .iter()
-                    .zip(&point)
-                    .find(|(&a, _)| axes[a].path.starts_with(prefix) || sets(a))
-                    .map(|(&a, &i)| axes[a].points[i].path.clone())
+                    .find(|&&(a, _)| axes[a].sets_under(prefix))
+                    .map(|&(a, i)| axes[a].points[i].path.clone())
             };
             if let Err(e) = simulation.road.check(simulation.duration) {
                 return Err(match at_path("road.").or_else(|| at_path("duration")) {
@@ -981,30 +899,22 @@ impl super::StudyKind for QuarterCarStudy {
         let mut inputs = settings_json(&self.sim);
         if self.vary_names.contains_key(VEHICLE_PRESET) {
             // The presets vary the vehicle: listed are the parameters every run shares.
-            let shared: serde_json::Map<String, serde_json::Value> = Vehicle::PARAMETERS
-                .iter()
-                .filter_map(|name| {
-                    let mut values = self.runs.iter().map(|r| r.simulation.vehicle.get(name));
-                    let first = values.next()??;
-                    values.all(|v| v == Some(first)).then(|| (name.to_string(), first.into()))
-                })
-                .collect();
-            inputs["vehicle"] = shared.into();
+            inputs["vehicle"] = super::vary::shared_vehicle(self.runs.iter().map(|r| &r.simulation.vehicle));
         }
         inputs["metrics"] = serde_json::json!(self.metrics);
         inputs["configurations"] = configurations_json(&self.configurations);
+        if self.vary_names.contains_key(super::vary::FLYWHEEL_PRESET) {
+            let runs = self.runs.iter().map(|r| {
+                (self.configurations[r.configuration].label.as_str(), r.simulation.inerter.flywheel())
+            });
+            super::vary::shared_flywheels(&mut inputs["configurations"], runs);
+        }
         let struts = !self.configurations.is_empty() && self.configurations.iter().all(|c| c.strut.is_some());
         if let Some(unused) = super::unused_inputs(struts, &[]) {
             inputs["unused"] = unused;
         }
         if !self.vary.is_empty() {
-            let values = |k: &String, v: &Vec<f64>| match self.vary_names.get(k) {
-                Some(names) => serde_json::json!(names),
-                None => serde_json::json!(v),
-            };
-            let vary: serde_json::Map<String, serde_json::Value> =
-                self.vary.iter().map(|(k, v)| (k.clone(), values(k, v))).collect();
-            inputs["vary"] = vary.into();
+            inputs["vary"] = super::vary::vary_json(&self.vary, &self.vary_names);
             if self.zip {
                 inputs["zip"] = true.into();
             }
@@ -1057,22 +967,18 @@ impl super::StudyKind for QuarterCarStudy {
             .collect::<Result<Vec<_>, String>>()?;
         let mut tidy = Tidy::default();
         for (path, _) in &self.vary {
-            match self.vary_names.contains_key(path) {
-                true => tidy.declare_text(path),
-                false => tidy.declare(path),
-            }
+            super::vary::declare_cell(&mut tidy, path, &self.vary_names);
         }
         for ((s, run), metrics) in series.iter().zip(&self.runs).zip(&rows) {
             let row = tidy.row(&s.configuration);
             for (path, _) in &self.vary {
-                let value = s.parameters.get(path).copied();
-                match self.vary_names.get(path) {
-                    Some(names) => {
-                        let name = value.and_then(|i| names.get(i as usize)).map(String::as_str);
-                        tidy.set_text(row, path, name)
-                    }
-                    None => tidy.set(row, path, value),
-                }
+                super::vary::set_cell(
+                    &mut tidy,
+                    row,
+                    path,
+                    s.parameters.get(path).copied(),
+                    &self.vary_names,
+                );
             }
             let static_load = run.simulation.vehicle.static_tire_load();
             // Every metric: computed with the run, or streamed from the cache for a long series.

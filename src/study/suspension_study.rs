@@ -9,7 +9,7 @@ use crate::model::quarter_car::Inerter;
 use crate::plan::{frame_of, Task, TaskInput, TaskKind, POINT_COLUMNS};
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
-use crate::spec::{flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError};
+use crate::spec::{flywheel_rule, join, p, schema, too_many, unknown, Doc, Presets, SpecError};
 use crate::spec::{Design, SimSettings, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
@@ -98,7 +98,7 @@ pub(crate) fn parse(
                     },
                 )?;
             points.push(Design {
-                label: format!("{param} = {}", format_value(pt.value)),
+                label: format!("{param} = {}", crate::quantity::label_value(pt.value)),
                 parameters: BTreeMap::from([(param.clone(), pt.value)]),
                 design,
                 warnings,

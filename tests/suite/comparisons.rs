@@ -459,6 +459,18 @@ algorithm: {{ nsga2: {{ population: 12, generations: 40, seed: 1, window: 5, hyp
     let report = fs::read_to_string(p.path("reports/both.md")).unwrap();
     assert!(report.contains("Comparing the fronts: conventional, series"), "{report}");
     assert!(report.contains("The Pareto fronts of 2 studies on one set of axes"), "{report}");
+    // Each configuration's extremes and knee, beside the references, simulated as the study
+    // of it alone simulates them (the same tasks: nothing was computed above) and drawn as
+    // that study draws them, a figure per configuration and signal.
+    for (label, alone) in [("conventional", "conv"), ("series", "ser")] {
+        let own = fs::read_to_string(p.path(&format!("reports/{alone}.md"))).unwrap();
+        let from =
+            own.find("Step responses of the front's extremes and knee").expect("a study's own responses");
+        let caption = own[from..].lines().next().unwrap().split("](").next().unwrap();
+        let caption = caption.replace("the front's", &format!("the {label} front's"));
+        assert!(caption.contains("(dashed: "), "{caption}");
+        assert_eq!(report.matches(&format!("\n{caption}\n")).count(), 1, "{caption}\n{report}");
+    }
     let unfinished: Vec<&str> =
         ["conventional", "series"].into_iter().zip(converged).filter(|(_, c)| !c).map(|(l, _)| l).collect();
     if unfinished.is_empty() {

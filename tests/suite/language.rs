@@ -17,13 +17,22 @@ configurations:
 frequency: { from: 0.5, to: 20, points: 5 }
 ";
 
-const HEAVY: &str = "heavy:
+/// A heavier corner as a vehicle preset.
+pub(crate) const HEAVY: &str = "heavy:
   sprung_mass: 400
   unsprung_mass: 45.4
   suspension_stiffness: 22000
   suspension_damping: 1500
   tire_stiffness: 192000
 ";
+
+/// The project's vehicle presets and [`HEAVY`].
+pub(crate) fn with_heavy(p: &Project) {
+    let presets = p.path("experiments/presets/vehicles.yaml");
+    let mut text = fs::read_to_string(&presets).unwrap();
+    text.push_str(HEAVY);
+    fs::write(&presets, text).unwrap();
+}
 
 /// A folder outside the project holding `spec` as `name` and a `presets/vehicles.yaml`.
 fn outside(name: &str, spec: &str) -> tempfile::TempDir {
@@ -362,7 +371,14 @@ vary:
 
 /// The study of one preset's values written out.
 fn written_out(name: &str, sprung_mass: f64) -> String {
-    PRESETS.replace("name: vehicles", &format!("name: {name}")).replace("  vehicle.preset: [table3, heavy]\n", "").replace(
+    preset_written_out(PRESETS, name, sprung_mass)
+}
+
+/// A study `spec` that varies `vehicle.preset: [table3, heavy]` under `vehicle: {
+/// tire_stiffness: 200000 }`, with one preset's values written out instead, named `name`.
+pub(crate) fn preset_written_out(spec: &str, name: &str, sprung_mass: f64) -> String {
+    let own = spec.lines().next().unwrap_or_default();
+    spec.replacen(own, &format!("name: {name}"), 1).replace("  vehicle.preset: [table3, heavy]\n", "").replace(
         "vehicle: { tire_stiffness: 200000 }",
         &format!(
             "vehicle: {{ sprung_mass: {sprung_mass}, unsprung_mass: 45.4, suspension_stiffness: 22000, suspension_damping: 1500, tire_stiffness: 200000 }}"
@@ -376,10 +392,7 @@ fn a_vehicle_preset_varies_by_its_name() {
         ("light.yaml", &written_out("light", 317.5)),
         ("heavy.yaml", &written_out("heavy", 400.0)),
     ]);
-    let presets = p.path("experiments/presets/vehicles.yaml");
-    let mut text = fs::read_to_string(&presets).unwrap();
-    text.push_str(HEAVY);
-    fs::write(&presets, text).unwrap();
+    with_heavy(&p);
     let out = p.run_ok();
     assert!(out.contains("computed 8"), "{out}");
     // Each named point is the simulation of its values written out: the same keys.

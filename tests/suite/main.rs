@@ -36,6 +36,7 @@ mod identification_study;
 mod inerter_models;
 mod keys;
 mod language;
+mod language_presets;
 mod networks;
 mod optimisation_study;
 mod optimise;

@@ -178,16 +178,25 @@ fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError>
         .varied
         .iter()
         .map(|p| {
-            let values = summary_numbers(o, p)?;
+            let values = super::varied_numbers(o, p)?;
             Ok((p, values.into_iter().zip(&linear).map(|(v, &l)| v.filter(|_| l)).collect()))
         })
         .collect::<Result<_, ReportError>>()?;
     let y: Vec<String> = H2.iter().map(|s| s.to_string()).collect();
+    // An input varied by name (`vehicle.preset`) is drawn against its names, in the spec's order.
+    let labels: super::against::Labels = o
+        .varied
+        .iter()
+        .filter_map(|p| {
+            let names = crate::report::data::varied_names(o, p)?;
+            Some((p.clone(), names.into_iter().enumerate().map(|(i, n)| (i as f64, n)).collect()))
+        })
+        .collect();
     // Against an input only describing runs have (a variable inerter's flywheel): no figure.
     inputs
         .iter()
         .filter(|(_, values)| values.iter().any(Option::is_some))
-        .map(|(x, _)| against_figure(o, report, &configs, &inputs, x, &y, &Vec::new()))
+        .map(|(x, _)| against_figure(o, report, &configs, &inputs, x, &y, &labels))
         .collect()
 }
 

@@ -223,6 +223,68 @@ fn hypervolume_figure(o: &StudyOutput, report: &str, base: &str, hv: &Series) ->
     Ok(fig)
 }
 
+/// The responses of a front's simulated designs (`designs`: its extremes and knee, labelled
+/// `Front: ...`, beside the reference designs, dashed) in the first 1.5 s: a figure each of
+/// the body acceleration and the dynamic tyre load, ids after `base`, captions naming `whose`
+/// front ("the front's"). A design's label is read after any `<configuration>: ` its series
+/// carries in a comparison of configurations. None without designs.
+pub(crate) fn design_responses(
+    o: &StudyOutput,
+    report: &str,
+    base: &str,
+    designs: &[&Series],
+    whose: &str,
+) -> Result<Vec<Figure>, ReportError> {
+    let mut figures = Vec::new();
+    if designs.is_empty() {
+        return Ok(figures);
+    }
+    let own_label = |s: &Series| -> String {
+        match s.label.strip_prefix(&format!("{}: ", s.configuration)) {
+            Some(rest) => rest.to_string(),
+            None => s.label.clone(),
+        }
+    };
+    for (signal, y_label) in [
+        ("body_acceleration", "Body acceleration z̈_s (m/s²)"),
+        ("dynamic_tire_load", "Dynamic tire load (N)"),
+    ] {
+        let curves = designs
+            .iter()
+            .map(|s| {
+                let t = col(o, s, "time")?;
+                let y = col(o, s, signal)?;
+                let label = own_label(s);
+                Ok(Curve {
+                    reference: !label.starts_with("Front"),
+                    label,
+                    points: t.into_iter().zip(y).filter(|(t, _)| *t <= 1.5).collect(),
+                    points_only: false,
+                    key: None,
+                })
+            })
+            .collect::<Result<Vec<_>, ReportError>>()?;
+        let id = format!("{base}-step-{}", slug(signal));
+        let chart = Chart {
+            id: id.clone(),
+            x_label: "Time t (s)".into(),
+            panels: vec![Panel { title: "First 1.5 s".into(), y_label: y_label.into(), curves, markers: false }],
+            layered: true,
+            log_axes: false,
+            x_ticks: Vec::new(),
+        };
+        let on_step = o.inputs.get("road").is_some_and(|r| r.get("step").is_some());
+        let what = if on_step { "Step responses" } else { "Responses on the study's road" };
+        let references: Vec<String> =
+            designs.iter().map(|s| own_label(s)).filter(|l| !l.starts_with("Front")).collect();
+        let dashed =
+            if references.is_empty() { String::new() } else { format!(" (dashed: {})", references.join(", ")) };
+        let caption = format!("{what} of {whose} extremes and knee{dashed}: {y_label}");
+        figures.push(data::figure(report, &id, "", caption, chart)?);
+    }
+    Ok(figures)
+}
+
 /// A search's result (`View::Front`): its Pareto front, or its one optimum.
 pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let base = slug(&o.name);
@@ -294,49 +356,7 @@ pub fn front(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
         figures.push(hypervolume_figure(o, report, &base, hv)?);
     }
     // Step responses of the extremes and the knee, beside the reference designs.
-    if !designs.is_empty() {
-        for (signal, y_label) in [
-            ("body_acceleration", "Body acceleration z̈_s (m/s²)"),
-            ("dynamic_tire_load", "Dynamic tire load (N)"),
-        ] {
-            let curves = designs
-                .iter()
-                .map(|s| {
-                    let t = col(o, s, "time")?;
-                    let y = col(o, s, signal)?;
-                    Ok(Curve {
-                        label: s.label.clone(),
-                        points: t.into_iter().zip(y).filter(|(t, _)| *t <= 1.5).collect(),
-                        reference: !s.label.starts_with("Front"),
-                        points_only: false,
-                        key: None,
-                    })
-                })
-                .collect::<Result<Vec<_>, ReportError>>()?;
-            let id = format!("{base}-step-{}", slug(signal));
-            let chart = Chart {
-                id: id.clone(),
-                x_label: "Time t (s)".into(),
-                panels: vec![Panel {
-                    title: "First 1.5 s".into(),
-                    y_label: y_label.into(),
-                    curves,
-                    markers: false,
-                }],
-                layered: true,
-                log_axes: false,
-                x_ticks: Vec::new(),
-            };
-            let on_step = o.inputs.get("road").is_some_and(|r| r.get("step").is_some());
-            let what = if on_step { "Step responses" } else { "Responses on the study's road" };
-            let references: Vec<&str> =
-                designs.iter().filter(|s| !s.label.starts_with("Front")).map(|s| s.label.as_str()).collect();
-            let dashed =
-                if references.is_empty() { String::new() } else { format!(" (dashed: {})", references.join(", ")) };
-            let caption = format!("{what} of the front's extremes and knee{dashed}: {y_label}");
-            figures.push(data::figure(report, &id, "", caption, chart)?);
-        }
-    }
+    figures.extend(design_responses(o, report, &base, &designs, "the front's")?);
     // The table of the front.
     let vars = variables(o);
     let mut header: Vec<String> = vars.iter().map(|v| data::input_axis(o, v)).collect();

@@ -25,8 +25,33 @@ use polars::prelude::{BooleanChunked, NewChunkedArray};
 pub struct FrontsCompared;
 
 impl ViewType for FrontsCompared {
-    fn show(&self, _cx: &Context<'_>) -> Result<Shown, ReportError> {
-        Ok((Vec::new(), Vec::new()))
+    /// A study comparing its own configurations' fronts shows each configuration's simulated
+    /// designs (its front's extremes and knee, beside the references) as a study of it alone
+    /// does; the fronts themselves are in the section.
+    fn show(&self, cx: &Context<'_>) -> Result<Shown, ReportError> {
+        let o = cx.output;
+        if !compares_configurations(o) {
+            return Ok((Vec::new(), Vec::new()));
+        }
+        let mut figures = Vec::new();
+        let simulated = o.series.iter().filter(|s| s.frame.column("time").is_ok() && s.configuration != s.label);
+        let mut labels: Vec<&String> = Vec::new();
+        for s in simulated {
+            if !labels.contains(&&s.configuration) {
+                labels.push(&s.configuration);
+            }
+        }
+        for label in labels {
+            let designs: Vec<&crate::results::Series> = o
+                .series
+                .iter()
+                .filter(|s| s.configuration == *label && s.frame.column("time").is_ok())
+                .collect();
+            let base = format!("{}-{}", crate::report::format::slug(&o.name), crate::report::format::slug(label));
+            let whose = format!("the {label} front's");
+            figures.extend(super::front::design_responses(o, cx.report, &base, &designs, &whose)?);
+        }
+        Ok((figures, Vec::new()))
     }
 
     fn sections(&self, cx: &Context<'_>) -> Result<Vec<StudySection>, ReportError> {

@@ -204,9 +204,20 @@ impl Comparison {
 
 impl StudyKind for Comparison {
     /// Per-point searches simulate no design for the report (`OptimisationStudy::tasks` is
-    /// empty for them: no front, so no extremes or references), and every part is one.
+    /// empty for them: no front, so no extremes or references). Each configuration's front
+    /// has its designs simulated as a study of it alone has them (its extremes, knee and the
+    /// references), each labelled `<configuration>: <its own label>`.
     fn tasks(&self) -> Vec<Planned> {
-        Vec::new()
+        let mut out: Vec<Planned> = Vec::new();
+        for part in self.parts.iter().filter(|_| self.fronts()) {
+            let start = out.len();
+            out.extend(part.tasks().into_iter().map(|t| Planned {
+                label: format!("{}: {}", part.configuration.label, t.label),
+                series: start + t.series,
+                ..t
+            }));
+        }
+        out
     }
 
     /// One table of every part's optima, objective by objective and within each configuration
@@ -223,7 +234,7 @@ impl StudyKind for Comparison {
         source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
         if self.fronts() {
-            return self.assemble_fronts(name, frame, source);
+            return self.assemble_fronts(name, tasks, frame, source);
         }
         let assembled: Vec<Assembled> = self
             .parts
@@ -311,22 +322,35 @@ impl StudyKind for Comparison {
 
 impl Comparison {
     /// A comparison of fronts: every part's Pareto set stacked (the summary), every part's
-    /// evaluations and hypervolume history stacked, each row with its `configuration`. The
-    /// parts simulate no design for the report (a study of one does, for its own figures).
+    /// evaluations and hypervolume history stacked, each row with its `configuration`; then
+    /// each part's simulated designs (`tasks`, in part order), a series each under its
+    /// configuration.
     fn assemble_fronts(
         &self,
         name: &str,
+        tasks: &[Task],
         frame: &dyn Fn(&Task) -> Result<DataFrame, String>,
         source: &dyn Fn(&Task) -> Option<crate::results::SeriesSource>,
     ) -> Result<Assembled, String> {
+        let mut rest = tasks;
+        let mut designs = Vec::new();
         let assembled: Vec<Assembled> = self
             .parts
             .iter()
             .map(|part| {
-                part.assemble(name, &[], frame, source)
-                    .map_err(|e| format!("{}: {e}", part.configuration.label))
+                let (own, after) = rest.split_at(part.tasks().len().min(rest.len()));
+                rest = after;
+                let a = part
+                    .assemble(name, own, frame, source)
+                    .map_err(|e| format!("{}: {e}", part.configuration.label))?;
+                let simulated = a.series.iter().filter(|s| own.iter().any(|t| t.label == s.label));
+                designs.extend(
+                    simulated
+                        .map(|s| Series { configuration: part.configuration.label.clone(), ..s.clone() }),
+                );
+                Ok(a)
             })
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<_, String>>()?;
         let (mut fronts, mut evaluations, mut histories) = (Vec::new(), Vec::new(), Vec::new());
         let mut warnings = Vec::new();
         for (part, a) in self.parts.iter().zip(&assembled) {
@@ -346,7 +370,10 @@ impl Comparison {
             plain(PARETO_SET, summary.clone(), warnings),
             plain(ALL_EVALUATIONS, stacked(name, &lead, &evaluations)?, Vec::new()),
             plain(HYPERVOLUME, stacked(name, &["generation".to_string()], &histories)?, Vec::new()),
-        ];
+        ]
+        .into_iter()
+        .chain(designs)
+        .collect();
         Ok(Assembled {
             inputs: self.inputs(&assembled),
             series,
