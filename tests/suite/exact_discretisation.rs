@@ -1,7 +1,8 @@
 //! The exact discretisation of linear cars (model::exact) against the adaptive solver at
 //! rtol 1e-12 and against the frequency response written independently (model::linear): for
 //! no inerter, a passive inerter and a series network, on the step, bumps, a sine, an ISO 8608
-//! road and a measured profile.
+//! road (also sampled at 200 Hz, three knots to a sample interval, over many of the solver's
+//! blocks of samples) and a measured profile.
 
 use inerterlab::model::linear::LinearQuarterCar;
 use inerterlab::model::metrics::{MetricSettings, SignalMetrics};
@@ -32,7 +33,7 @@ fn cars() -> Vec<(&'static str, Inerter, Option<Strut>)> {
     ]
 }
 
-fn roads() -> Vec<(&'static str, Road, f64)> {
+fn roads() -> Vec<(&'static str, Road, f64, f64)> {
     let bump = |shape, start| Road {
         speed: Some(10.0),
         profile: Profile::Bump(Bump { height: 0.05, length: 1.3, shape, start }),
@@ -59,13 +60,21 @@ fn roads() -> Vec<(&'static str, Road, f64)> {
             points: Arc::new(points),
         }),
     };
+    // Name, road, duration [s], sample rate [Hz]. At 200 Hz the ISO road's knots (every
+    // 1.53 ms at 20 m/s) fall three to a sample interval.
     vec![
-        ("step", Road::step(0.1), 5.0),
-        ("cosine bump", bump(BumpShape::Cosine, 0.2537), 3.0),
-        ("half-sine bump", bump(BumpShape::HalfSine, 0.50071), 3.0),
-        ("sine", Road { speed: None, profile: Profile::Sine(Sine { amplitude: 0.01, frequency: 3.3 }) }, 4.0),
-        ("iso C", iso, 8.0),
-        ("profile", profile, 3.0),
+        ("step", Road::step(0.1), 5.0, 1000.0),
+        ("cosine bump", bump(BumpShape::Cosine, 0.2537), 3.0, 1000.0),
+        ("half-sine bump", bump(BumpShape::HalfSine, 0.50071), 3.0, 1000.0),
+        (
+            "sine",
+            Road { speed: None, profile: Profile::Sine(Sine { amplitude: 0.01, frequency: 3.3 }) },
+            4.0,
+            1000.0,
+        ),
+        ("iso C", iso.clone(), 8.0, 1000.0),
+        ("iso C at 200 Hz", iso, 20.0, 200.0),
+        ("profile", profile, 3.0, 1000.0),
     ]
 }
 
@@ -96,13 +105,12 @@ fn peak(x: &[f64]) -> f64 {
 fn exact_discretisation_matches_the_adaptive_solver_at_rtol_1e12() {
     let settings = MetricSettings::default();
     for (car, inerter, strut) in cars() {
-        for (road_name, road, duration) in roads() {
+        for (road_name, road, duration, rate) in roads() {
             let case = format!("{car} on the {road_name}");
-            let exact =
-                simulate_with(&simulation(inerter, &strut, &road, duration, 1e-9), Solver::Auto).unwrap();
-            let adaptive =
-                simulate_with(&simulation(inerter, &strut, &road, duration, 1e-12), Solver::Adaptive)
-                    .unwrap();
+            let run =
+                |rtol| Simulation { sample_rate: rate, ..simulation(inerter, &strut, &road, duration, rtol) };
+            let exact = simulate_with(&run(1e-9), Solver::Auto).unwrap();
+            let adaptive = simulate_with(&run(1e-12), Solver::Adaptive).unwrap();
             assert_eq!(exact.stats.evaluations, 0, "{case}: the exact path ran the adaptive solver");
             assert!(adaptive.stats.evaluations > 0, "{case}");
             assert_eq!(exact.time, adaptive.time, "{case}: sample times");

@@ -6,9 +6,10 @@
 
 use crate::support;
 
+use inerterlab::compute::TaskInput;
 use inerterlab::model::flywheel::FlywheelDesign;
 use inerterlab::model::quarter_car::{Inerter, Simulation};
-use inerterlab::plan::{self, canonical_bytes, fields_of, fields_of_json, Fields, TaskInput, TaskKind};
+use inerterlab::plan::{self, canonical_bytes, fields_of, fields_of_json, Fields};
 use inerterlab::run::{load, Paths};
 use inerterlab::study;
 use serde::ser::{SerializeMap, SerializeStruct};
@@ -72,7 +73,7 @@ fn every_task_of_the_projects_specs_keys_as_its_json_form() {
         }
     }
     // Every kind of task is among them, so every model type's serde form was compared.
-    assert_eq!(kinds.len(), TaskKind::ALL.len(), "{kinds:?}");
+    assert_eq!(kinds.len(), inerterlab::compute::ALL.len(), "{kinds:?}");
 }
 
 /// Serde shapes beyond the model's: negative and small integers, booleans, chars, non-finite
@@ -156,8 +157,8 @@ fn odd_serde_shapes_key_as_their_json_form() {
     for i in 0..=8 {
         let (direct, json) = (fields_of(&Odd(i)), fields_of_json(&Odd(i)));
         assert_eq!(
-            canonical_bytes(TaskKind::Simulation, &direct),
-            canonical_bytes(TaskKind::Simulation, &json),
+            canonical_bytes(inerterlab::compute::SIMULATION, &direct),
+            canonical_bytes(inerterlab::compute::SIMULATION, &json),
             "shape {i}: {direct:?} against {json:?}"
         );
     }
@@ -178,7 +179,7 @@ fn odd_serde_shapes_key_as_their_json_form() {
 fn keys_of_existing_caches_do_not_move() {
     let sim = |inerter| {
         let input = TaskInput::Simulation(Simulation::paper(inerter));
-        plan::task("s", "l".into(), 0, TaskKind::Simulation, input).key
+        plan::task("s", "l".into(), 0, inerterlab::compute::SIMULATION, input).key
     };
     assert_eq!(
         sim(Inerter::variable(FlywheelDesign::TABLE4)),
@@ -203,7 +204,7 @@ fn keys_of_existing_caches_do_not_move() {
     // (c 1500 N s/m, b 10 kg), no longer a random draw: a different design, so a different key
     // from the one MODEL_VERSION 6 first pinned here (c7f18844...), not a moved one.
     let first = first.iter().find(|t| t.label == "generation 0, candidate 0").unwrap();
-    assert_eq!(first.kind, TaskKind::LinearEvaluation);
+    assert_eq!(first.kind, inerterlab::compute::LINEAR_EVALUATION);
     let fields = first.fields();
     let value = |suffix: &str| fields.iter().find(|(p, _)| p.ends_with(suffix)).map(|(_, v)| v.to_string());
     assert_eq!(value("damper"), Some("1500".into()), "{fields:?}");
@@ -212,4 +213,51 @@ fn keys_of_existing_caches_do_not_move() {
     // the key: re-keyed on purpose from 8f50311b5056..., which held them.
     assert!(fields.keys().all(|p| !p.starts_with("vehicle.suspension_")), "{fields:?}");
     assert_eq!(first.key, "dafa0bde73783a53080c64b2ae75fc5fe5e3374c741f753319ebac0bf0329247");
+}
+
+/// A computation whose formulas changed: the time simulation under a bumped version.
+struct BumpedSimulation;
+
+impl inerterlab::compute::Computation for BumpedSimulation {
+    fn name(&self) -> &'static str {
+        inerterlab::compute::SIMULATION.name()
+    }
+    fn version(&self) -> u32 {
+        inerterlab::compute::SIMULATION.version() + 1
+    }
+    fn columns(&self, input: &TaskInput) -> &'static [&'static str] {
+        inerterlab::compute::SIMULATION.columns(input)
+    }
+    fn rows(&self, input: &TaskInput) -> usize {
+        inerterlab::compute::SIMULATION.rows(input)
+    }
+    fn cost(&self, input: &TaskInput) -> inerterlab::compute::Cost {
+        inerterlab::compute::SIMULATION.cost(input)
+    }
+    fn compute(
+        &self,
+        input: &TaskInput,
+    ) -> Result<inerterlab::compute::Computed, inerterlab::compute::ComputeError> {
+        inerterlab::compute::SIMULATION.compute(input)
+    }
+}
+
+/// A formula change bumps one computation's version: its keys move and `plan` says why (the
+/// other computations' keys are pinned by `keys_of_existing_caches_do_not_move`).
+#[test]
+fn a_bumped_computation_rekeys_only_its_own_tasks_and_says_so() {
+    use inerterlab::compute::{TaskKind, EVALUATION, SIMULATION};
+    let bumped = TaskKind::of(&BumpedSimulation);
+    let input = || TaskInput::Simulation(Simulation::paper(Inerter::Passive { inertance: 6.0 }));
+    let before = plan::task("s", "a".into(), 0, SIMULATION, input());
+    let after = plan::task("s", "a".into(), 0, bumped, input());
+    assert_ne!(before.key, after.key);
+    // Two computations over the same inputs never share a key.
+    assert_ne!(plan::task("s", "a".into(), 0, EVALUATION, input()).key, before.key);
+    // The entry written before the change explains the rerun by the version alone.
+    let changes = plan::changes_since(&plan::entry_meta(&before), &after).unwrap();
+    let said: Vec<String> = changes.iter().map(|c| c.to_string()).collect();
+    assert_eq!(said, ["version of the simulation computation 6 -> 7"]);
+    // Unbumped, the same entry explains nothing.
+    assert!(plan::changes_since(&plan::entry_meta(&before), &before).unwrap().is_empty());
 }
