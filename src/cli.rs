@@ -1,6 +1,7 @@
 //! Command-line interface. Thin: parse, call the library, print. Bad input exits 2 with one
 //! line on stderr that names what is wrong and where.
 
+use crate::compute::TaskInput;
 use crate::format::terminal_safe as safe;
 use crate::model::flywheel::{FlywheelDesign, SliderStop};
 use crate::model::metrics::{MetricSettings, SignalMetrics};
@@ -10,6 +11,7 @@ use crate::model::road::Road;
 use crate::run::{self as pipeline, RunError, Status};
 use crate::spec::Presets;
 use clap::{Parser, Subcommand, ValueEnum};
+use polars::prelude::DataFrame;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -1328,26 +1330,35 @@ fn response(
         };
         // Simulated a frequency after another, before anything prints: held to the budgets
         // first, as `run` holds a study.
-        let cost = crate::compute::cost::describing_cost(&sweep);
-        crate::budget::check_command(&cost)
-            .map_err(|e| UsageError(format!("--frequency {frequency} at --amplitude {amplitude}: {e}")))?;
-        let points = sweep.compute().map_err(|e| UsageError(e.to_string()))?;
+        let input = TaskInput::Describing(sweep);
+        let at = format!("--frequency {frequency} at --amplitude {amplitude}");
+        let gains = one_shot(crate::compute::DESCRIBING_FUNCTION, &input, &at)?;
         // No modes or H2 for a non-linear car: the contract's keys stay, empty.
         let extra = serde_json::json!({ "modes": [], "real_poles": [], "h2": null, "amplitude": amplitude });
-        return Ok(response_text(&points, extra, format));
+        return response_text(&gains, &QUARTER_CAR_GAINS, extra, format);
     }
     let car = LinearQuarterCar::new(&vehicle, &suspension).map_err(|e| UsageError(e.to_string()))?;
-    let points: Vec<_> = frequencies.iter().map(|&f| car.response(f)).collect();
-    if let Some(bad) = points.iter().find(|p| !p.body_acceleration.norm().is_finite()) {
-        return Err(UsageError(format!(
-            "the response is not finite at {} Hz (an undamped resonance?)",
-            bad.frequency
-        )));
-    }
     let h2 = car.h2(kappa, speed).map_err(|e| UsageError(e.to_string()))?;
+    let input = TaskInput::Frequency(crate::model::linear::FrequencySweep {
+        vehicle,
+        suspension,
+        frequency: frequencies,
+    });
+    let gains = one_shot(crate::compute::FREQUENCY_RESPONSE, &input, &format!("--frequency {frequency}"))?;
     // The oscillating modes (eigenvalue pairs) apart from the real poles, which do not oscillate.
     let modes = serde_json::json!({ "modes": car.pairs(), "real_poles": car.real_poles(), "h2": h2 });
-    Ok(response_text(&points, modes, format))
+    response_text(&gains, &QUARTER_CAR_GAINS, modes, format)
+}
+
+/// The quarter car's gains `response` prints, in its columns' order.
+const QUARTER_CAR_GAINS: [&str; 3] = ["body_acceleration", "suspension_travel", "dynamic_tire_load"];
+
+/// One task of `kind` computed as `run` computes it (`compute::Computation`), after its cost
+/// is held to the budgets; its result as a frame. `at` names the options in an error.
+fn one_shot(kind: crate::compute::TaskKind, input: &TaskInput, at: &str) -> Result<DataFrame, UsageError> {
+    crate::budget::check_command(&kind.cost(input)).map_err(|e| UsageError(format!("{at}: {e}")))?;
+    let computed = kind.compute(input).map_err(|e| UsageError(e.to_string()))?;
+    computed.into_frame(kind.columns(input)).map_err(UsageError)
 }
 
 /// A half car's gains per unit road displacement at the front wheel (`HALF_CAR_OUTPUTS`, as
@@ -1359,72 +1370,53 @@ fn half_car_response(
     (kappa, speed): (f64, f64),
     format: Format,
 ) -> Result<String, UsageError> {
-    use crate::model::half_car::{LinearHalfCar, HALF_CAR_OUTPUTS};
+    use crate::model::half_car::{HalfCarSweep, LinearHalfCar, HALF_CAR_OUTPUTS};
     crate::model::linear::check_h2_road(kappa, speed)
         .map_err(|(key, message)| UsageError(format!("--{key}: {message}")))?;
     let frequencies = parse_frequencies(frequency)?;
     let linear = LinearHalfCar::new(car, speed).map_err(|e| UsageError(e.to_string()))?;
-    let points: Vec<_> = frequencies.iter().map(|&f| linear.response(f)).collect();
-    if let Some(bad) = points.iter().find(|p| p.gains.iter().any(|g| !g.norm().is_finite())) {
-        return Err(UsageError(format!(
-            "the response is not finite at {} Hz (an undamped resonance?)",
-            bad.frequency
-        )));
-    }
     let h2 = linear.h2(kappa).map_err(|e| UsageError(e.to_string()))?;
-    let columns = std::iter::once("frequency").chain(HALF_CAR_OUTPUTS);
-    Ok(match format {
-        Format::Json => {
-            let rows: Vec<serde_json::Value> = points
-                .iter()
-                .map(|p| {
-                    let mut row = serde_json::Map::new();
-                    row.insert("frequency".into(), p.frequency.into());
-                    for (key, g) in HALF_CAR_OUTPUTS.iter().zip(p.gains) {
-                        row.insert((*key).into(), g.norm().into());
-                    }
-                    serde_json::Value::Object(row)
-                })
-                .collect();
-            let h2: serde_json::Map<String, serde_json::Value> =
-                HALF_CAR_OUTPUTS.iter().zip(h2).map(|(k, v)| ((*k).to_string(), v.into())).collect();
-            let json = serde_json::json!({
-                "rows": rows,
-                "modes": linear.pairs(),
-                "real_poles": linear.real_poles(),
-                "h2": h2,
-                "delay": linear.delay,
-            });
-            serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"
-        }
-        Format::Csv => {
-            let mut s = columns.collect::<Vec<_>>().join(",") + "\n";
-            for p in &points {
-                let gains: Vec<String> = p.gains.iter().map(|g| g.norm().to_string()).collect();
-                let _ = writeln!(s, "{},{}", p.frequency, gains.join(","));
-            }
-            s
-        }
-    })
+    let input = TaskInput::HalfCar(HalfCarSweep { car: car.clone(), speed, frequency: frequencies });
+    let gains = one_shot(crate::compute::HALF_CAR_RESPONSE, &input, &format!("--frequency {frequency}"))?;
+    let h2: serde_json::Map<String, serde_json::Value> =
+        HALF_CAR_OUTPUTS.iter().zip(h2).map(|(k, v)| ((*k).to_string(), v.into())).collect();
+    let extra = serde_json::json!({
+        "modes": linear.pairs(),
+        "real_poles": linear.real_poles(),
+        "h2": h2,
+        "delay": linear.delay,
+    });
+    response_text(&gains, &HALF_CAR_OUTPUTS, extra, format)
 }
 
-/// The gain rows as JSON (`{"rows": [..]}` plus `extra`'s keys) or CSV.
+/// The gain rows, `frequency` and `gains` (magnitudes, columns of the computation's frame),
+/// as JSON (`{"rows": [..]}` plus `extra`'s keys) or CSV. A gain that is not finite (an
+/// undamped resonance on the grid) is an error, never a number printed.
 fn response_text(
-    points: &[crate::model::linear::FrequencyPoint],
+    frame: &DataFrame,
+    gains: &[&str],
     extra: serde_json::Value,
     format: Format,
-) -> String {
-    match format {
+) -> Result<String, UsageError> {
+    let names: Vec<&str> = std::iter::once("frequency").chain(gains.iter().copied()).collect();
+    let columns: Vec<Vec<f64>> = names
+        .iter()
+        .map(|c| crate::results::column(frame, c))
+        .collect::<Result<_, _>>()
+        .map_err(UsageError)?;
+    let frequency = &columns[0];
+    if let Some(i) = (0..frequency.len()).find(|&i| columns.iter().any(|c| !c[i].is_finite())) {
+        return Err(UsageError(format!(
+            "the response is not finite at {} Hz (an undamped resonance?)",
+            frequency[i]
+        )));
+    }
+    Ok(match format {
         Format::Json => {
-            let rows: Vec<_> = points
-                .iter()
-                .map(|p| {
-                    serde_json::json!({
-                        "frequency": p.frequency,
-                        "body_acceleration": p.body_acceleration.norm(),
-                        "suspension_travel": p.suspension_travel.norm(),
-                        "dynamic_tire_load": p.dynamic_tire_load.norm(),
-                    })
+            let rows: Vec<serde_json::Value> = (0..frequency.len())
+                .map(|i| {
+                    let row = names.iter().zip(&columns).map(|(n, c)| ((*n).to_string(), c[i].into()));
+                    serde_json::Value::Object(row.collect())
                 })
                 .collect();
             let mut json = serde_json::json!({ "rows": rows });
@@ -1434,15 +1426,14 @@ fn response_text(
             serde_json::to_string_pretty(&json).unwrap_or_default() + "\n"
         }
         Format::Csv => {
-            let mut s = String::from("frequency,body_acceleration,suspension_travel,dynamic_tire_load\n");
-            for p in points {
-                let (a, t, l) =
-                    (p.body_acceleration.norm(), p.suspension_travel.norm(), p.dynamic_tire_load.norm());
-                let _ = writeln!(s, "{},{a},{t},{l}", p.frequency);
+            let mut s = names.join(",") + "\n";
+            for i in 0..frequency.len() {
+                let row: Vec<String> = columns.iter().map(|c| c[i].to_string()).collect();
+                let _ = writeln!(s, "{}", row.join(","));
             }
             s
         }
-    }
+    })
 }
 
 /// `f1,f2,...` (rising, > 0) or `from:to:points`, log-spaced with both ends.

@@ -9,6 +9,28 @@ pub const SIGNALS: [(&str, &str, &str); 3] = [
     ("suspension_travel", "Suspension travel", "m"),
 ];
 
+/// The half car's own signals (`model::half_car::HALF_CAR_OUTPUTS` beside each axle's
+/// [`SIGNALS`]), with their reading names and SI units.
+pub const HALF_CAR_SIGNALS: [(&str, &str, &str); 2] = [
+    ("heave_acceleration", "Heave acceleration", "m/s²"),
+    ("pitch_acceleration", "Pitch acceleration", "rad/s²"),
+];
+
+/// A gain's signal (`body_acceleration`, a half car's `heave_acceleration` or
+/// `front.dynamic_tire_load`) as a reader names it, with its SI unit.
+pub fn gain_signal(signal: &str) -> Option<(String, &'static str)> {
+    let (axle, base) = match signal.split_once('.') {
+        Some((axle @ ("front" | "rear"), base)) => (Some(axle), base),
+        _ => (None, signal),
+    };
+    let &(_, reading, unit) = SIGNALS.iter().chain(&HALF_CAR_SIGNALS).find(|(s, _, _)| *s == base)?;
+    Some(match axle {
+        Some("front") => (format!("Front {}", reading.to_lowercase()), unit),
+        Some(_) => (format!("Rear {}", reading.to_lowercase()), unit),
+        None => (reading.to_string(), unit),
+    })
+}
+
 /// The measures of each signal (`model::metrics::SignalMetrics`' fields).
 pub const METRICS: [&str; 5] = ["rms", "peak", "rise_time", "settling_time", "overshoot"];
 
@@ -209,6 +231,16 @@ pub fn metric(name: &str) -> Option<Quantity> {
         ("h2", "J1") => return Some(q("J1, body acceleration".into(), "m/s²", 1.0, 4)),
         ("h2", "J3") => return Some(q("J3, dynamic tire load".into(), "N", 1.0, 2)),
         ("h2", "J5") => return Some(q("J5, suspension travel".into(), "mm", 1e3, 3)),
+        // A half car's: the RMS of each output on Smith & Wang's road, printed as J1, J3, J5.
+        ("h2", output) if gain_signal(output).is_some() => {
+            let (reading, unit) = gain_signal(output)?;
+            let label = format!("H2 {}", reading.to_lowercase());
+            return Some(match unit {
+                "m" => q(label, "mm", 1e3, 3),
+                "N" => q(label, "N", 1.0, 2),
+                unit => q(label, unit, 1.0, 4),
+            });
+        }
         (m, "frequency") if mode_number(m).is_some() => {
             return Some(q(format!("Mode {} frequency", mode_number(m)?), "Hz", 1.0, 3))
         }

@@ -28,6 +28,9 @@ pub enum TaskInput {
     },
     /// Test-rig records and a device to fit to them.
     Identification(crate::identify::task::Identification),
+    /// A half car's frequency sweep at one speed (every input used: no vehicle spring
+    /// beside a strut to leave out).
+    HalfCar(crate::model::half_car::HalfCarSweep),
 }
 
 /// The inputs of one design's b(omega) sweep.
@@ -49,6 +52,7 @@ impl serde::Serialize for TaskInput {
             TaskInput::Linear(m) => used::linear(m, s),
             TaskInput::Summary { simulation, metrics } => used::summary(simulation, metrics, s),
             TaskInput::Identification(fit) => fit.serialize(s),
+            TaskInput::HalfCar(sweep) => sweep.serialize(s),
         }
     }
 }
@@ -64,6 +68,7 @@ impl TaskInput {
             TaskInput::Linear(_) => "a linear model's measures",
             TaskInput::Summary { .. } => "a simulation's summary",
             TaskInput::Identification(_) => "test-rig records",
+            TaskInput::HalfCar(_) => "a half car's frequency sweep",
         }
     }
 
@@ -72,7 +77,7 @@ impl TaskInput {
     pub fn unused(&self) -> &'static [used::Unused] {
         use crate::model::strut::Suspension;
         let strut = match self {
-            TaskInput::Sweep { .. } | TaskInput::Identification(_) => false,
+            TaskInput::Sweep { .. } | TaskInput::Identification(_) | TaskInput::HalfCar(_) => false,
             TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => sim.strut.is_some(),
             TaskInput::Frequency(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
             TaskInput::Describing(sweep) => matches!(sweep.suspension, Suspension::Strut(_)),
@@ -84,7 +89,7 @@ impl TaskInput {
     /// The car's vehicle, for a task that has one.
     pub fn vehicle(&self) -> Option<&crate::model::quarter_car::Vehicle> {
         match self {
-            TaskInput::Sweep { .. } | TaskInput::Identification(_) => None,
+            TaskInput::Sweep { .. } | TaskInput::Identification(_) | TaskInput::HalfCar(_) => None,
             TaskInput::Simulation(sim) | TaskInput::Summary { simulation: sim, .. } => Some(&sim.vehicle),
             TaskInput::Frequency(sweep) => Some(&sweep.vehicle),
             TaskInput::Describing(sweep) => Some(&sweep.vehicle),

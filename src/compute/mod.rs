@@ -20,6 +20,7 @@
 
 pub mod cost;
 mod flywheel;
+mod half_car;
 mod identification;
 mod input;
 mod linear;
@@ -28,6 +29,7 @@ pub mod used;
 
 pub use cost::Cost;
 pub use flywheel::{INERTANCE_SWEEP, SWEEP_COLUMNS};
+pub use half_car::{HALF_CAR_COLUMNS, HALF_CAR_RESPONSE};
 pub use identification::{IDENTIFICATION, IDENTIFICATION_SERIES};
 pub use input::TaskInput;
 pub use linear::{
@@ -69,7 +71,7 @@ pub trait Computation: Sync {
 pub struct TaskKind(&'static dyn Computation);
 
 /// Every computation, so a sidecar's kind name reads back ([`TaskKind::named`]).
-pub const ALL: [TaskKind; 10] = [
+pub const ALL: [TaskKind; 11] = [
     INERTANCE_SWEEP,
     SIMULATION,
     SUSPENSION_POINT,
@@ -80,6 +82,7 @@ pub const ALL: [TaskKind; 10] = [
     RUN_SUMMARY,
     IDENTIFICATION,
     IDENTIFICATION_SERIES,
+    HALF_CAR_RESPONSE,
 ];
 
 impl TaskKind {

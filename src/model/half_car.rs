@@ -44,7 +44,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 use std::f64::consts::PI;
 
 /// One axle: its wheel, tyre and strut.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Axle {
     /// [kg]
     pub unsprung_mass: f64,
@@ -56,7 +56,7 @@ pub struct Axle {
 }
 
 /// The half car's inputs.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct HalfCar {
     /// m [kg]
     pub sprung_mass: f64,
@@ -114,6 +114,70 @@ impl HalfCar {
         Ok(())
     }
 
+    /// The value of an input by its path (`pitch_inertia`, `front.tire_stiffness`,
+    /// `rear.strut.b`), `None` where the car has no such input.
+    pub fn get(&self, path: &str) -> Option<f64> {
+        match path {
+            "sprung_mass" => Some(self.sprung_mass),
+            "pitch_inertia" => Some(self.pitch_inertia),
+            "front_distance" => Some(self.front_distance),
+            "rear_distance" => Some(self.rear_distance),
+            _ => {
+                let (axle, rest) = self.axle_of(path)?;
+                match rest {
+                    "unsprung_mass" => Some(axle.unsprung_mass),
+                    "tire_stiffness" => Some(axle.tire_stiffness),
+                    _ => axle.strut.get(rest.strip_prefix("strut.")?),
+                }
+            }
+        }
+    }
+
+    /// Sets the input at `path`; returns whether the car has it.
+    pub fn set(&mut self, path: &str, value: f64) -> Result<bool, String> {
+        if self.get(path).is_none() {
+            return Ok(false);
+        }
+        let slot = match path {
+            "sprung_mass" => &mut self.sprung_mass,
+            "pitch_inertia" => &mut self.pitch_inertia,
+            "front_distance" => &mut self.front_distance,
+            "rear_distance" => &mut self.rear_distance,
+            _ => {
+                let (which, rest) = path.split_once('.').unwrap_or((path, ""));
+                let axle = if which == "front" { &mut self.front } else { &mut self.rear };
+                match rest {
+                    "unsprung_mass" => &mut axle.unsprung_mass,
+                    "tire_stiffness" => &mut axle.tire_stiffness,
+                    _ => return axle.strut.set(&rest["strut.".len()..], value),
+                }
+            }
+        };
+        *slot = value;
+        Ok(true)
+    }
+
+    /// Every input path of [`Self::get`], the struts' elements included (`front.strut.b`).
+    pub fn paths(&self) -> Vec<String> {
+        let mut out: Vec<String> =
+            ["sprung_mass", "pitch_inertia", "front_distance", "rear_distance"].map(String::from).to_vec();
+        for (name, axle) in [("front", &self.front), ("rear", &self.rear)] {
+            out.push(format!("{name}.unsprung_mass"));
+            out.push(format!("{name}.tire_stiffness"));
+            out.extend(axle.strut.paths().into_iter().map(|p| format!("{name}.strut.{p}")));
+        }
+        out
+    }
+
+    /// The axle a path starts with (`front.` or `rear.`) and the rest of the path.
+    fn axle_of<'p>(&self, path: &'p str) -> Option<(&Axle, &'p str)> {
+        match path.split_once('.')? {
+            ("front", rest) => Some((&self.front, rest)),
+            ("rear", rest) => Some((&self.rear, rest)),
+            _ => None,
+        }
+    }
+
     /// The body's mass matrix over the axles' displacements (M_b of the module doc).
     fn body_mass_matrix(&self) -> [[f64; 2]; 2] {
         let (m, i, a, b) = (self.sprung_mass, self.pitch_inertia, self.front_distance, self.rear_distance);
@@ -131,6 +195,28 @@ pub struct HalfCarPoint {
     /// [Hz]
     pub frequency: f64,
     pub gains: [Complex<f64>; 8],
+}
+
+/// One half car's gains at `frequency` [Hz] at `speed` [m/s] (which sets the rear wheel's
+/// delay): a frequency-response task's inputs, its serde form its cache key.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct HalfCarSweep {
+    pub car: HalfCar,
+    pub speed: f64,
+    pub frequency: Vec<f64>,
+}
+
+impl HalfCarSweep {
+    /// The gains at every frequency; an error where one is not finite (an undamped resonance
+    /// on the grid), which no result may hold.
+    pub fn compute(&self) -> Result<Vec<HalfCarPoint>, LinearError> {
+        let car = LinearHalfCar::new(&self.car, self.speed)?;
+        let points: Vec<HalfCarPoint> = self.frequency.iter().map(|&f| car.response(f)).collect();
+        if points.iter().any(|p| p.gains.iter().any(|g| !g.norm().is_finite())) {
+            return Err(LinearError::NotFinite);
+        }
+        Ok(points)
+    }
 }
 
 /// The linear half car: x' = A x + B_f w_f + B_r w_r (w the road velocities under the wheels),

@@ -35,7 +35,12 @@ pub fn from_doc(doc: &Doc, presets: &Presets) -> Result<Option<HalfCar>, SpecErr
         let other = root.keys().filter_map(|k| k.as_str()).find(|k| *k != "half_car").unwrap_or("?");
         return Err(doc.error(&[other.to_string()], true, "a half-car file holds `half_car:` alone"));
     }
-    let path = vec!["half_car".to_string()];
+    at(doc, v, &["half_car".to_string()], presets).map(Some)
+}
+
+/// The `half_car:` map `v` at `path` (a file's root key, or a study's `vehicle.half_car`).
+pub fn at(doc: &Doc, v: &Value, path: &[String], presets: &Presets) -> Result<HalfCar, SpecError> {
+    let path = path.to_vec();
     let fields = doc.strict_in(v, &path, "half_car", &crate::study::group(KEYS, "half_car"))?;
     let number = |key: &str| -> Result<f64, SpecError> {
         let fpath = join(&path, key);
@@ -47,14 +52,23 @@ pub fn from_doc(doc: &Doc, presets: &Presets) -> Result<Option<HalfCar>, SpecErr
         let av = fields.get(key).ok_or_else(|| doc.error(&path, false, format!("missing `{key}`")))?;
         axle(doc, av, &apath, presets)
     };
-    Ok(Some(HalfCar {
+    Ok(HalfCar {
         sprung_mass: number("sprung_mass")?,
         pitch_inertia: number("pitch_inertia")?,
         front_distance: number("front_distance")?,
         rear_distance: number("rear_distance")?,
         front: axle("front")?,
         rear: axle("rear")?,
-    }))
+    })
+}
+
+/// The unit of a half car's input path (`pitch_inertia`, `front.tire_stiffness`); a strut's
+/// element's is the strut's (`spec::strut::unit_and_rule`).
+pub fn unit_of(path: &str) -> &'static str {
+    match path.split_once('.') {
+        Some(("front" | "rear", rest)) => unit("axle", rest),
+        _ => unit("half_car", path),
+    }
 }
 
 fn axle(doc: &Doc, v: &Value, path: &[String], presets: &Presets) -> Result<Axle, SpecError> {

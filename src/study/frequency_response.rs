@@ -6,9 +6,9 @@
 //! done where the results are assembled.
 
 use super::quarter_car::{configuration, Configuration};
-use super::vary::VaryAxis;
+use super::vary::{Varied, VaryAxis};
 use super::{column, group, Assembled, Planned, Tidy};
-use crate::compute::{TaskInput, FREQUENCY_COLUMNS};
+use crate::compute::TaskInput;
 use crate::model::describing::{self, DescribingSweep};
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::linear::{FrequencySweep, LinearQuarterCar, DEFAULT_KAPPA, DEFAULT_SPEED};
@@ -30,7 +30,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// The keys of this kind's specs and of the maps only it reads (REFERENCE.md lists them).
 pub const KEYS: &[Key] = &[
-    k("frequency-response", "vehicle", "preset name or vehicle map", "-", "table3"),
+    k("frequency-response", "vehicle", "preset name, vehicle map or `{ half_car: ... }`", "-", "table3"),
     k("frequency-response", "configurations", "map: label to configuration map", "-", REQ),
     k(
         "frequency-response",
@@ -66,7 +66,14 @@ pub const KEYS: &[Key] = &[
 pub const KIND: super::Kind = super::Kind {
     name: "frequency-response",
     keys: KEYS,
-    parse: |doc, fields, presets, _paper| Ok(Box::new(parse(doc, fields, presets)?)),
+    parse: |doc, fields, presets, _paper| {
+        if super::half_car_response::is_half_car(fields) {
+            let frequency = frequencies(doc, fields.get("frequency"))?;
+            let h2_road = h2_road(doc, fields)?;
+            return Ok(Box::new(super::half_car_response::parse(doc, fields, presets, frequency, h2_road)?));
+        }
+        Ok(Box::new(parse(doc, fields, presets)?))
+    },
 };
 
 /// The most frequencies one run computes.
@@ -115,20 +122,6 @@ fn suspension(c: &Configuration) -> Suspension {
     match &c.strut {
         Some(s) => Suspension::Strut(s.clone()),
         None => Suspension::Inerter(c.inerter),
-    }
-}
-
-/// The value of an input path in one run's inputs. A strut replaces the vehicle's spring and
-/// damper, so those two paths do not apply to it.
-pub fn input(sweep: &FrequencySweep, path: &str) -> Option<f64> {
-    match path.strip_prefix("vehicle.") {
-        Some("suspension_stiffness" | "suspension_damping")
-            if matches!(sweep.suspension, Suspension::Strut(_)) =>
-        {
-            None
-        }
-        Some(name) => sweep.vehicle.get(name),
-        None => sweep.suspension.get(path),
     }
 }
 
@@ -472,7 +465,7 @@ fn vary_axes(
         {
             return Err(doc.error(&epath, true, crate::spec::same_input_twice(&path, earlier)));
         }
-        let Some(first) = base.iter().find(|b| input(b, &path).is_some()) else {
+        let Some(first) = base.iter().find(|b| b.input(&path).is_some()) else {
             let message = if known.contains(&path) {
                 format!("`{path}` applies to no configuration")
             } else {
@@ -496,7 +489,7 @@ fn vary_axes(
         for pt in &points {
             doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
         }
-        let applies = base.iter().map(|b| input(b, &path).is_some()).collect();
+        let applies = base.iter().map(|b| b.input(&path).is_some()).collect();
         axes.push(VaryAxis::numbers(path, applies, points));
     }
     Ok(axes)
@@ -640,20 +633,13 @@ impl FrequencyResponseStudy {
                 tidy.set(row, column, Some(value));
             }
         }
-        for (i, m) in car.pairs().iter().enumerate() {
-            tidy.set(row, &format!("mode{}.frequency", i + 1), Some(m.frequency));
-            tidy.set(row, &format!("mode{}.damping_ratio", i + 1), Some(m.damping_ratio));
-        }
-        // A real eigenvalue does not oscillate: its own column, its time constant.
-        for (i, pole) in car.real_poles().iter().enumerate() {
-            tidy.set(row, &format!("pole{}.time_constant", i + 1), Some(pole.time_constant));
-        }
+        tidy.set_modes(row, &car.pairs(), &car.real_poles());
         Ok(())
     }
 }
 
 /// `results --frequencies`: a row per run and frequency: `study`, `configuration`, the varied
-/// inputs, then the gains and phases (`plan::FREQUENCY_COLUMNS`).
+/// inputs, then the gains and phases (the runs' frames' columns).
 pub fn gain_rows(out: &StudyOutput) -> Result<DataFrame, String> {
     let names: BTreeMap<String, Vec<String>> = out
         .varied
@@ -665,14 +651,15 @@ pub fn gain_rows(out: &StudyOutput) -> Result<DataFrame, String> {
         super::vary::declare_cell(&mut tidy, path, &names);
     }
     for s in &out.series {
-        let columns: Vec<Vec<f64>> =
-            FREQUENCY_COLUMNS.iter().map(|c| column(&s.frame, c)).collect::<Result<_, _>>()?;
+        // The frame's own columns: `compute::FREQUENCY_COLUMNS`, or a half car's `HALF_CAR_COLUMNS`.
+        let gains: Vec<String> = s.frame.get_column_names().iter().map(|c| c.to_string()).collect();
+        let columns: Vec<Vec<f64>> = gains.iter().map(|c| column(&s.frame, c)).collect::<Result<_, _>>()?;
         for i in 0..s.frame.height() {
             let row = tidy.row(&s.configuration);
             for path in &out.varied {
                 super::vary::set_cell(&mut tidy, row, path, s.parameters.get(path).copied(), &names);
             }
-            for (name, values) in FREQUENCY_COLUMNS.iter().zip(&columns) {
+            for (name, values) in gains.iter().zip(&columns) {
                 tidy.set(row, name, Some(values[i]));
             }
         }

@@ -123,9 +123,9 @@ pub(crate) fn parse(
                 for pt in &points {
                     let mut labels = labels.clone();
                     labels.push(
-                        pt.label.clone().unwrap_or_else(|| {
-                            format!("{param} = {}", crate::format::label_value(pt.value))
-                        }),
+                        pt.label
+                            .clone()
+                            .unwrap_or_else(|| format!("{param} = {}", crate::format::label_value(pt.value))),
                     );
                     let mut params = params.clone();
                     params.insert(param.clone(), (pt.value, pt.path.clone()));

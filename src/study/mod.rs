@@ -7,6 +7,7 @@
 
 pub mod described;
 pub mod frequency_response;
+pub mod half_car_response;
 pub mod identification;
 pub mod inertance_sweep;
 pub mod optimisation;
@@ -247,6 +248,7 @@ pub fn all_keys() -> Vec<Key> {
     }
     out.extend_from_slice(crate::spec::strut::KEYS);
     out.extend_from_slice(crate::spec::half_car::KEYS);
+    out.extend_from_slice(half_car_response::KEYS);
     out
 }
 
@@ -361,6 +363,24 @@ impl Tidy {
         if let Some((_, Cells::Numbers(column))) = self.columns.iter_mut().find(|(n, _)| n == name) {
             column.resize(row, None);
             column.push(value);
+        }
+    }
+
+    /// A run's modes in its row: each eigenvalue pair's frequency and damping ratio
+    /// (`mode<i>.*`) and, as a real eigenvalue does not oscillate, each real pole's time
+    /// constant in its own column (`pole<i>.time_constant`).
+    pub fn set_modes(
+        &mut self,
+        row: usize,
+        pairs: &[crate::model::linear::Mode],
+        poles: &[crate::model::linear::RealPole],
+    ) {
+        for (i, m) in pairs.iter().enumerate() {
+            self.set(row, &format!("mode{}.frequency", i + 1), Some(m.frequency));
+            self.set(row, &format!("mode{}.damping_ratio", i + 1), Some(m.damping_ratio));
+        }
+        for (i, pole) in poles.iter().enumerate() {
+            self.set(row, &format!("pole{}.time_constant", i + 1), Some(pole.time_constant));
         }
     }
 

@@ -8,7 +8,6 @@ use super::{group, Assembled, Planned, Tidy};
 use crate::compute::TaskInput;
 use crate::model::metrics::MetricSettings;
 use crate::model::quarter_car::{Inerter, Simulation, VariableModel};
-use crate::model::strut::Strut;
 use crate::plan::Task;
 use crate::report::views::{
     against::Against, differences::Differences, ride_comfort::RideComfort, road::RoadFigures,
@@ -109,16 +108,7 @@ pub struct Run {
     pub time_series: bool,
 }
 
-#[derive(Debug, Clone, PartialEq)]
-pub struct Configuration {
-    pub label: String,
-    /// `Inerter::None` when the configuration gives a strut.
-    pub inerter: Inerter,
-    /// The whole suspension as a network (`strut:`), replacing the vehicle's spring and damper.
-    pub strut: Option<Strut>,
-    pub flywheel_preset: Option<String>,
-    pub warnings: Vec<String>,
-}
+pub use super::vary::Configuration;
 
 /// One entry of a quarter-car study's `figures:`: metrics (`quantity::metric_names`) against a
 /// varied input path.

@@ -5,7 +5,6 @@
 //! it. A named point sets exactly what its values written out set, so it is the same task, with
 //! the same cache key.
 
-use super::quarter_car::Configuration;
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::linear::FrequencySweep;
 use crate::model::quarter_car::{Inerter, Simulation, Vehicle};
@@ -17,6 +16,19 @@ use std::collections::{BTreeMap, BTreeSet};
 /// `vary: { inerter.variable.flywheel.preset: [...] }`: a variable inerter's flywheel presets
 /// by name, each the configuration's own flywheel keys written over the named preset.
 pub const FLYWHEEL_PRESET: &str = "inerter.variable.flywheel.preset";
+
+/// One named configuration of a quarter-car or frequency-response study: what the axes
+/// apply to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Configuration {
+    pub label: String,
+    /// `Inerter::None` when the configuration gives a strut.
+    pub inerter: Inerter,
+    /// The whole suspension as a network (`strut:`), replacing the vehicle's spring and damper.
+    pub strut: Option<crate::model::strut::Strut>,
+    pub flywheel_preset: Option<String>,
+    pub warnings: Vec<String>,
+}
 
 /// What one point of an axis sets in a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,8 +102,17 @@ impl Varied for Simulation {
 }
 
 impl Varied for FrequencySweep {
+    /// A strut replaces the vehicle's spring and damper, so those two paths do not apply to it.
     fn input(&self, path: &str) -> Option<f64> {
-        super::frequency_response::input(self, path)
+        match path.strip_prefix("vehicle.") {
+            Some("suspension_stiffness" | "suspension_damping")
+                if matches!(self.suspension, Suspension::Strut(_)) =>
+            {
+                None
+            }
+            Some(name) => self.vehicle.get(name),
+            None => self.suspension.get(path),
+        }
     }
     fn set_input(&mut self, path: &str, value: f64) -> Result<bool, String> {
         if self.input(path).is_none() {

@@ -39,6 +39,7 @@ fn json_fields(input: &TaskInput) -> Fields {
         TaskInput::Describing(sweep) => fields_of_json(sweep),
         TaskInput::Linear(m) => fields_of_json(m),
         TaskInput::Identification(fit) => fields_of_json(fit),
+        TaskInput::HalfCar(sweep) => fields_of_json(sweep),
     };
     // The key holds what the computation uses: the model type's every field but these.
     for unused in input.unused() {

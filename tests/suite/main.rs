@@ -11,6 +11,7 @@ mod figure_keys;
 mod frequency_response;
 mod fuzz_replay;
 mod half_car;
+mod half_car_study;
 mod harden2_budget;
 mod harden2_cache;
 mod harden2_concurrency;

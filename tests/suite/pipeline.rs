@@ -451,6 +451,7 @@ fn the_experiments_folder_is_valid() {
             "fig5-thickness",
             "fig6-pitch",
             "fig7-spring",
+            "half-car",
             "rig-identification",
             "inerter-models-road",
             "inerter-models-step",
@@ -486,7 +487,8 @@ fn the_experiments_folder_is_valid() {
     // the variable inerter's models (4 runs on the step, 4 on the ISO road), and the
     // sensitivity study (the passive car and 5 + 1 inputs, the variable one and 5 + 5, each
     // input moved both ways), and the rig identification (3 models, statistics and samples
-    // each). Optimisations plan their evaluations only as they are driven.
+    // each), and the half car's three configurations at three speeds. Optimisations plan their
+    // evaluations only as they are driven.
     assert_eq!(
         tasks.len(),
         1 + 3 * 5
@@ -502,6 +504,7 @@ fn the_experiments_folder_is_valid() {
             + 8
             + (13 + 21)
             + 3 * 2
+            + 3 * 3
     );
     // Table 2 itself appears in Figs 2-7; its sweep is one task.
     let table2 = &tasks.iter().find(|t| t.study == "fig2-inertance").unwrap().key;

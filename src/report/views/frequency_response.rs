@@ -10,14 +10,47 @@ use crate::report::ReportError;
 use crate::quantity::{metric, Quantity};
 use crate::results::StudyOutput;
 
-/// The gain panels: frame column, axis label, scale to the printed unit.
-const GAINS: [(&str, &str); 3] = [
-    ("body_acceleration", "Body acceleration per road displacement (m/s² per m)"),
-    ("dynamic_tire_load", "Dynamic tire load per road displacement (N per m)"),
-    ("suspension_travel", "Suspension travel per road displacement (m per m)"),
-];
+/// The gains a run's frame holds: every column with a `_phase` beside it, in frame order
+/// (`compute::FREQUENCY_COLUMNS` for the quarter car, `HALF_CAR_COLUMNS` for the half car).
+fn gain_signals(o: &StudyOutput) -> Vec<String> {
+    let Some(first) = o.series.first() else { return Vec::new() };
+    let names: Vec<String> = first.frame.get_column_names().iter().map(|c| c.to_string()).collect();
+    names.iter().filter(|n| names.contains(&format!("{n}_phase"))).cloned().collect()
+}
 
-use crate::results::{H2_COLUMNS as H2, RANDOM_COLUMNS as RANDOM};
+/// Signals grouped as their figures and tables show them: the body's (no prefix), then each
+/// axle's (`front.`, `rear.`), each group with its id suffix and name ("" for the body's).
+fn signal_groups(signals: &[String]) -> Vec<(String, Vec<String>)> {
+    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+    for s in signals {
+        let axle = match s.split_once('.') {
+            Some((axle @ ("front" | "rear"), _)) => axle.to_string(),
+            _ => String::new(),
+        };
+        match groups.iter_mut().find(|(a, _)| *a == axle) {
+            Some((_, members)) => members.push(s.clone()),
+            None => groups.push((axle, vec![s.clone()])),
+        }
+    }
+    groups
+}
+
+/// A gain's axis label: "Body acceleration per road displacement (m/s² per m)".
+fn gain_axis(signal: &str) -> String {
+    let (reading, unit) = crate::quantity::gain_signal(signal).unwrap_or((signal.to_string(), ""));
+    format!("{reading} per road displacement ({unit} per m)")
+}
+
+/// "a, b and c".
+fn and_list(items: &[String]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => one.clone(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+use crate::results::RANDOM_COLUMNS as RANDOM;
 use super::{Context, Shown, ViewType};
 
 /// Gains against frequency and the H2 measures of each configuration.
@@ -88,83 +121,116 @@ fn gain_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportErro
     let lone_first = matches!(&groups[..], [(c, first), _, ..] if !c.is_empty() && first.len() == 1);
     let reference = lone_first.then(|| groups.remove(0).1[0]);
     let dashed = reference.map_or_else(String::new, |r| format!("; dashed: {}", o.series[r].label));
+    let signals = gain_signals(o);
+    let per = o.inputs.get("gains_per").and_then(|v| v.as_str()).unwrap_or("unit road displacement");
     let mut figures = Vec::new();
     for (configuration, runs) in groups {
-        let mut panels = Vec::new();
-        for (signal, axis) in GAINS {
-            let mut curves = Vec::new();
-            for (i, is_reference) in runs.iter().map(|&i| (i, false)).chain(reference.map(|r| (r, true))) {
-                let s = &o.series[i];
-                let f = column(o, s, "frequency")?;
-                let g = column(o, s, signal)?;
-                curves.push(Curve {
-                    label: s.label.clone(),
-                    points: f.into_iter().zip(g).collect(),
-                    reference: is_reference,
-                    points_only: false,
-                    key: None,
-                });
+        for (axle, members) in signal_groups(&signals) {
+            let mut panels = Vec::new();
+            for signal in &members {
+                let mut curves = Vec::new();
+                for (i, is_reference) in runs.iter().map(|&i| (i, false)).chain(reference.map(|r| (r, true))) {
+                    let s = &o.series[i];
+                    let f = column(o, s, "frequency")?;
+                    let g = column(o, s, signal)?;
+                    curves.push(Curve {
+                        label: s.label.clone(),
+                        points: f.into_iter().zip(g).collect(),
+                        reference: is_reference,
+                        points_only: false,
+                        key: None,
+                    });
+                }
+                panels.push(Panel { title: String::new(), y_label: gain_axis(signal), curves, markers: false });
             }
-            panels.push(Panel { title: String::new(), y_label: axis.into(), curves, markers: false });
+            let mut id = if configuration.is_empty() {
+                format!("{base}-gains")
+            } else {
+                format!("{base}-gains-{}", slug(&configuration))
+            };
+            if !axle.is_empty() {
+                id = format!("{id}-{axle}");
+            }
+            let chart = Chart {
+                id: id.clone(),
+                x_label: "Frequency f (Hz)".into(),
+                panels,
+                layered: false,
+                log_axes: true,
+                x_ticks: Vec::new(),
+            };
+            let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
+            let describing = if runs.iter().any(|&i| is_describing(o, i)) {
+                "; runs labelled A = … m have a variable inerter: their gain is its describing function, the steady-state fundamental on a sine road of that amplitude, by simulation"
+            } else {
+                ""
+            };
+            let readings: Vec<String> = members
+                .iter()
+                .map(|m| crate::quantity::gain_signal(m).map_or_else(|| m.clone(), |(r, _)| r.to_lowercase()))
+                .collect();
+            let caption = format!(
+                "Frequency response{whose}: gain per {per} of {} (linear model, log-log{dashed}{describing})",
+                and_list(&readings)
+            );
+            figures.push(figure(report, &id, "", caption, chart)?);
         }
-        let id = if configuration.is_empty() {
-            format!("{base}-gains")
-        } else {
-            format!("{base}-gains-{}", slug(&configuration))
-        };
-        let chart = Chart {
-            id: id.clone(),
-            x_label: "Frequency f (Hz)".into(),
-            panels,
-            layered: false,
-            log_axes: true,
-            x_ticks: Vec::new(),
-        };
-        let whose = if configuration.is_empty() { String::new() } else { format!(" of {configuration}") };
-        let describing = if runs.iter().any(|&i| is_describing(o, i)) {
-            "; runs labelled A = … m have a variable inerter: their gain is its describing function, the steady-state fundamental on a sine road of that amplitude, by simulation"
-        } else {
-            ""
-        };
-        let caption = format!(
-            "Frequency response{whose}: gain per unit road displacement of body acceleration, dynamic tire load and suspension travel (linear model, log-log{dashed}{describing})"
-        );
-        figures.push(figure(report, &id, "", caption, chart)?);
     }
     Ok(figures)
 }
 
 /// Each run's peak gain of each signal and the frequency it peaks at: of every run, the
 /// describing functions too, so the table measures what a non-linear inerter does with the
-/// road's amplitude (which the linear measures cannot).
-fn peak_table(o: &StudyOutput) -> Result<Table, ReportError> {
-    let mut rows = Vec::new();
-    for s in &o.series {
-        let f = column(o, s, "frequency")?;
-        let mut row = vec![s.label.clone()];
-        for (signal, _) in GAINS {
-            let g = column(o, s, signal)?;
-            let peak = g.iter().zip(&f).filter(|(g, _)| g.is_finite()).max_by(|a, b| a.0.total_cmp(b.0));
-            match peak {
-                Some((g, f)) => row.extend([significant(*g, 4), significant(*f, 3)]),
-                None => row.extend(["-".to_string(), "-".to_string()]),
+/// road's amplitude (which the linear measures cannot). A table per group of signals (the
+/// half car's body, front and rear), so none runs off the page.
+fn peak_tables(o: &StudyOutput) -> Result<Vec<Table>, ReportError> {
+    let mut tables = Vec::new();
+    for (axle, members) in signal_groups(&gain_signals(o)) {
+        let mut rows = Vec::new();
+        for s in &o.series {
+            let f = column(o, s, "frequency")?;
+            let mut row = vec![s.label.clone()];
+            for signal in &members {
+                let g = column(o, s, signal)?;
+                let peak = g.iter().zip(&f).filter(|(g, _)| g.is_finite()).max_by(|a, b| a.0.total_cmp(b.0));
+                match peak {
+                    Some((g, f)) => row.extend([significant(*g, 4), significant(*f, 3)]),
+                    None => row.extend(["-".to_string(), "-".to_string()]),
+                }
             }
+            rows.push(row);
         }
-        rows.push(row);
+        let mut header = vec!["Run".to_string()];
+        for signal in &members {
+            let axis = gain_axis(signal);
+            let (name, unit) = axis.split_once(" (").unwrap_or((&axis, ""));
+            let name = name.split(" per ").next().unwrap_or(name);
+            header.push(format!("{name}: peak gain ({unit}"));
+            header.push(format!("{name}: peak at f (Hz)"));
+        }
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        let (id, caption) = match axle.as_str() {
+            "" => (format!("{}-peaks", slug(&o.name)), "Peak gain of every run and where it peaks".to_string()),
+            axle => (
+                format!("{}-peaks-{axle}", slug(&o.name)),
+                format!("Peak gain of every run and where it peaks: {axle} axle"),
+            ),
+        };
+        let mut t = table(&id, "", caption, &header, rows);
+        let describing = (0..o.series.len()).any(|r| is_describing(o, r));
+        t.notes.push(if describing {
+            "On the study's frequency grid. A run labelled A = … m is the variable inerter's describing function at that road amplitude: how its peaks move with A is the non-linear effect.".into()
+        } else {
+            "On the study's frequency grid.".into()
+        });
+        tables.push(t);
     }
-    let mut header = vec!["Run".to_string()];
-    for (_, axis) in GAINS {
-        let (name, unit) = axis.split_once(" (").unwrap_or((axis, ""));
-        let name = name.split(" per ").next().unwrap_or(name);
-        header.push(format!("{name}: peak gain ({unit}"));
-        header.push(format!("{name}: peak at f (Hz)"));
-    }
-    let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    let mut t = table(&format!("{}-peaks", slug(&o.name)), "", "Peak gain of every run and where it peaks", &header, rows);
-    t.notes.push(
-        "On the study's frequency grid. A run labelled A = … m is the variable inerter's describing function at that road amplitude: how its peaks move with A is the non-linear effect.".into(),
-    );
-    Ok(t)
+    Ok(tables)
+}
+
+/// The H2 columns of the tidy table (`h2.J1`, ...; a half car's `h2.heave_acceleration`, ...).
+fn h2_columns(o: &StudyOutput) -> Vec<String> {
+    o.summary.get_column_names().iter().map(|c| c.to_string()).filter(|c| c.starts_with("h2.")).collect()
 }
 
 /// J1, J3, J5 against each varied input, a curve per configuration and value of the others:
@@ -182,7 +248,7 @@ fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError>
             Ok((p, values.into_iter().zip(&linear).map(|(v, &l)| v.filter(|_| l)).collect()))
         })
         .collect::<Result<_, ReportError>>()?;
-    let y: Vec<String> = H2.iter().map(|s| s.to_string()).collect();
+    let y = h2_columns(o);
     // An input varied by name (`vehicle.preset`) is drawn against its names, in the spec's order.
     let labels: super::against::Labels = o
         .varied
@@ -193,11 +259,16 @@ fn h2_figures(o: &StudyOutput, report: &str) -> Result<Vec<Figure>, ReportError>
         })
         .collect();
     // Against an input only describing runs have (a variable inerter's flywheel): no figure.
-    inputs
-        .iter()
-        .filter(|(_, values)| values.iter().any(Option::is_some))
-        .map(|(x, _)| against_figure(o, report, &configs, &inputs, x, &y, &labels))
-        .collect()
+    // A figure per group of measures (the half car's body, front and rear).
+    let signals: Vec<String> = y.iter().map(|c| c["h2.".len()..].to_string()).collect();
+    let mut figures = Vec::new();
+    for (x, _) in inputs.iter().filter(|(_, values)| values.iter().any(Option::is_some)) {
+        for (_, members) in signal_groups(&signals) {
+            let ys: Vec<String> = members.iter().map(|m| format!("h2.{m}")).collect();
+            figures.push(against_figure(o, report, &configs, &inputs, x, &ys, &labels)?);
+        }
+    }
+    Ok(figures)
 }
 
 /// The modes table (eigenvalue pairs: natural frequency and damping ratio) and, where a run
@@ -284,20 +355,32 @@ fn describing_note(o: &StudyOutput) -> Option<String> {
     })
 }
 
-fn h2_table(o: &StudyOutput) -> Result<Table, ReportError> {
+/// The H2 measures, a table per group of signals (the quarter car's J1, J3, J5 in one).
+fn h2_tables(o: &StudyOutput) -> Result<Vec<Table>, ReportError> {
     let kappa = o.inputs.get("kappa").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
     let speed = o.inputs.get("speed").and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
-    let caption = format!(
-        "H2 measures after Smith & Wang (2004), road velocity white noise of spectral density 2π κ V (κ = {} m³/cycle, V = {} m/s); change from the first run",
-        input(kappa),
-        input(speed)
-    );
-    let mut t = change_table(o, &H2, "h2", caption)?;
-    t.notes.push(format!(
-        "J = 2π √(κV) ‖T‖₂ from road velocity to the signal, exact from a Lyapunov equation. Unrounded: `inerterlab results {}`; the gains: `inerterlab results {} --frequencies`.",
-        o.name, o.name
-    ));
-    Ok(t)
+    let speed = if o.varied.iter().any(|p| p == "speed") { "each run's".to_string() } else { format!("{} m/s", input(speed)) };
+    let columns = h2_columns(o);
+    // The half car's measures by the signals' groups; the quarter car's J1, J3, J5 are one.
+    let signals: Vec<String> = columns.iter().map(|c| c["h2.".len()..].to_string()).collect();
+    let mut tables = Vec::new();
+    for (axle, members) in signal_groups(&signals) {
+        let names: Vec<String> = members.iter().map(|m| format!("h2.{m}")).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let whose = if axle.is_empty() { String::new() } else { format!(" ({axle} axle)") };
+        let caption = format!(
+            "H2 measures{whose} after Smith & Wang (2004), road velocity white noise of spectral density 2π κ V (κ = {} m³/cycle, V = {speed}); change from the first run",
+            input(kappa),
+        );
+        let id = if axle.is_empty() { "h2".to_string() } else { format!("h2-{axle}") };
+        let mut t = change_table(o, &names, &id, caption)?;
+        t.notes.push(format!(
+            "J = 2π √(κV) ‖T‖₂ from road velocity to the signal, exact from a Lyapunov equation. Unrounded: `inerterlab results {}`; the gains: `inerterlab results {} --frequencies`.",
+            o.name, o.name
+        ));
+        tables.push(t);
+    }
+    Ok(tables)
 }
 
 /// The RMS responses predicted on the study's ISO 8608 road, when it gives one.
@@ -329,7 +412,8 @@ fn random_table(o: &StudyOutput) -> Result<Option<Table>, ReportError> {
 pub(crate) fn frequency_response(o: &StudyOutput, report: &str) -> Result<Shown, ReportError> {
     let mut figures = gain_figures(o, report)?;
     figures.extend(h2_figures(o, report)?);
-    let mut tables = vec![h2_table(o)?, peak_table(o)?];
+    let mut tables = h2_tables(o)?;
+    tables.extend(peak_tables(o)?);
     tables.extend(random_table(o)?);
     tables.extend(modes_tables(o)?);
     Ok((figures, tables))
