@@ -1031,9 +1031,31 @@ fn run(command: Command) -> Result<String, UsageError> {
             let omegas = parse_omega(&omega)?;
             crate::budget::check_rows(omegas.len(), crate::budget::INERTANCE_BYTES_PER_ROW)
                 .map_err(|e| UsageError(format!("--omega: {e}")))?;
-            let rows: Vec<_> = omegas.iter().map(|&w| design.state_at(w)).collect();
+            // Computed as `run` computes an inertance-sweep task.
+            let input = TaskInput::Sweep { design, omega: omegas };
+            let frame = one_shot(crate::compute::INERTANCE_SWEEP, &input, "--omega")?;
+            let column = |name| crate::results::column(&frame, name).map_err(UsageError);
+            let [omega, slider_position, moment_of_inertia, inertance] =
+                crate::compute::SWEEP_COLUMNS.map(column);
+            let (omega, slider_position, moment_of_inertia, inertance) =
+                (omega?, slider_position?, moment_of_inertia?, inertance?);
+            /// One row of b(omega), as the sweep's frame holds it.
+            struct Row {
+                omega: f64,
+                slider_position: f64,
+                moment_of_inertia: f64,
+                inertance: f64,
+            }
+            let rows: Vec<_> = (0..omega.len())
+                .map(|i| Row {
+                    omega: omega[i],
+                    slider_position: slider_position[i],
+                    moment_of_inertia: moment_of_inertia[i],
+                    inertance: inertance[i],
+                })
+                .collect();
             // JSON would print a NaN or infinity as `null`: a located error instead.
-            let finite = |s: &&crate::model::flywheel::FlywheelState| {
+            let finite = |s: &&Row| {
                 [s.slider_position, s.moment_of_inertia, s.inertance].iter().all(|v| v.is_finite())
             };
             if let Some(bad) = rows.iter().find(|s| !finite(s)) {
