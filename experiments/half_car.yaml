@@ -12,7 +12,7 @@ note: >
   pitch where it is a whole number of periods (f = k V / L). These wheelbase-filter notches move
   up with speed. Gains are per unit road displacement at the front wheel; the H2 measures are
   Smith & Wang's (road velocity white noise, kappa = 5e-7 m^3/cycle) at each run's speed, and
-  each table's changes are from its first run, the conventional car at 10 m/s.
+  each layout's changes are from the conventional car at the same speed.
 vehicle:
   half_car:
     sprung_mass: 690

@@ -127,6 +127,13 @@ fn a_decoupled_half_car_study_reports_two_quarter_cars_and_the_wheelbase_delay()
     let md = std::fs::read_to_string(p.path("reports/hc.md")).unwrap();
     assert!(md.contains("gain per unit road displacement at the front wheel of heave acceleration"), "{md}");
     assert!(md.contains("V = each run's"), "the H2 caption names no single speed: {md}");
+    // Each layout against the conventional car at its own speed, not at the first run's.
+    assert!(md.contains("change from Conventional at the same `speed`"), "{md}");
+    let references = md
+        .lines()
+        .filter(|l| l.starts_with("| Conventional, speed = 25 m/s |") && l.contains("| Reference |"))
+        .count();
+    assert_eq!(references, 3, "the body's, front and rear H2 tables: {md}");
 }
 
 #[test]

@@ -366,7 +366,7 @@ fn the_networks_numbers_pass_check_against_their_committed_snapshot() {
 /// The half car's report (gains, H2 and modes of three struts front and rear over speed).
 #[test]
 fn the_half_car_numbers_pass_check_against_their_committed_snapshot() {
-    numbers_match_committed_snapshots(&["half_car.yaml"], &[("half-car", 340)]);
+    numbers_match_committed_snapshots(&["half_car.yaml"], &[("half-car", 334)]);
 }
 
 /// The sensitivity study (`study: sensitivity`), as committed by `inerterlab snapshot sensitivity`.

@@ -323,8 +323,43 @@ fn modes_tables(o: &StudyOutput) -> Result<Vec<Table>, ReportError> {
     Ok(out)
 }
 
-/// A row per run: each of `names` at its printed precision, and its change from the first run.
+/// Each run's reference: the first configuration's first run that agrees with it on every
+/// varied input that run has (so a run of another layout is compared with the first layout at
+/// the same speed), and whether any run's is not the first run.
+fn references(o: &StudyOutput) -> Result<(Vec<usize>, bool), ReportError> {
+    let first = o.series.first().map(|s| s.configuration.as_str());
+    let inputs: Vec<Vec<Option<f64>>> =
+        o.varied.iter().map(|p| super::varied_numbers(o, p)).collect::<Result<_, _>>()?;
+    let agrees = |candidate: usize, r: usize| {
+        inputs.iter().all(|values| match (values.get(candidate).copied().flatten(), values.get(r).copied().flatten()) {
+            (Some(a), Some(b)) => a == b,
+            (Some(_), None) => false,
+            (None, _) => true,
+        })
+    };
+    let refs: Vec<usize> = (0..o.series.len())
+        .map(|r| {
+            (0..o.series.len())
+                .find(|&c| Some(o.series[c].configuration.as_str()) == first && agrees(c, r))
+                .unwrap_or(0)
+        })
+        .collect();
+    let moved = refs.iter().any(|&c| c != 0);
+    Ok((refs, moved))
+}
+
+/// A row per run: each of `names` at its printed precision, and its change from its reference
+/// ([`references`]), which `caption` is told.
 fn change_table(o: &StudyOutput, names: &[&str], id: &str, caption: String) -> Result<Table, ReportError> {
+    let (refs, moved) = references(o)?;
+    let caption = match (moved, o.series.first()) {
+        (true, Some(s)) => format!(
+            "{caption}; change from {} at the same {}",
+            s.configuration,
+            o.varied.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(", ")
+        ),
+        _ => format!("{caption}; change from the first run"),
+    };
     let mut header = vec!["Run".to_string()];
     let mut columns = Vec::new();
     for &name in names {
@@ -335,8 +370,8 @@ fn change_table(o: &StudyOutput, names: &[&str], id: &str, caption: String) -> R
     }
     let rows = run_rows(o, &columns, |q, values, r| {
         let v = values.get(r).copied().flatten();
-        let change = match (v, values.first().copied().flatten()) {
-            (_, _) if r == 0 => "Reference".into(),
+        let change = match (v, values.get(refs[r]).copied().flatten()) {
+            (_, _) if r == refs[r] => "Reference".into(),
             (Some(v), Some(f)) if f != 0.0 => signed(100.0 * (v - f) / f, 2),
             _ => "-".into(),
         };
@@ -369,7 +404,7 @@ fn h2_tables(o: &StudyOutput) -> Result<Vec<Table>, ReportError> {
         let names: Vec<&str> = names.iter().map(String::as_str).collect();
         let whose = if axle.is_empty() { String::new() } else { format!(" ({axle} axle)") };
         let caption = format!(
-            "H2 measures{whose} after Smith & Wang (2004), road velocity white noise of spectral density 2π κ V (κ = {} m³/cycle, V = {speed}); change from the first run",
+            "H2 measures{whose} after Smith & Wang (2004), road velocity white noise of spectral density 2π κ V (κ = {} m³/cycle, V = {speed})",
             input(kappa),
         );
         let id = if axle.is_empty() { "h2".to_string() } else { format!("h2-{axle}") };
@@ -393,7 +428,7 @@ fn random_table(o: &StudyOutput) -> Result<Option<Table>, ReportError> {
     let class = crate::model::road::iso8608::class_of(roughness, waviness)
         .map_or_else(String::new, |c| format!("class {c}, "));
     let caption = format!(
-        "RMS responses predicted on an ISO 8608 road ({class}Gd(n₀) = {} m³, w = {}, {} to {} cycles/m) at {} m/s; change from the first run",
+        "RMS responses predicted on an ISO 8608 road ({class}Gd(n₀) = {} m³, w = {}, {} to {} cycles/m) at {} m/s",
         input(roughness * 1e6) + "×10⁻⁶",
         input(waviness),
         input(number(&iso["band"][0])),
