@@ -131,7 +131,9 @@ enum Command {
     /// frequency, as `study: identification` reads them.
     Rig {
         /// The device: one element or `parallel:` of `inerter`, `damper`, `spring`, `coulomb`,
-        /// e.g. '{parallel: [{inerter: 300}, {damper: 150}, {coulomb: 20}]}'.
+        /// `variable_inerter`, `dahl`, `bouc_wen` and a backlash in series
+        /// (`{series: [{backlash: {gap: 0.001, stiffness: 2e6, damping: 20}}, {inerter: 100}]}`), e.g.
+        /// '{parallel: [{inerter: 300}, {damper: 150}, {coulomb: 20}]}'.
         #[arg(long)]
         device: String,
         /// Drive frequencies [Hz], `f1,f2,...`.
@@ -610,11 +612,26 @@ fn run_specs(paths: &pipeline::Paths, specs: &[PathBuf]) -> Result<Outcome, RunE
             studies.join(", ")
         );
     }
+    for line in study_warnings(&summary.outputs) {
+        eprintln!("{line}");
+    }
     for report in &summary.reports {
         let _ = writeln!(out, "wrote {}", report.display());
     }
     let _ = writeln!(out, "computed {}, reused {}", summary.computed, summary.reused);
     Ok(Outcome::Done(out))
+}
+
+/// Each run study's warnings as its report says them (`report::data::warnings`), one line
+/// each, `warning: STUDY: sentence`: what a report warns of (a candidate model not fitted, a
+/// flywheel that cannot be built) is said where the run is watched too, not only in the report.
+pub(crate) fn study_warnings(outputs: &[crate::results::StudyOutput]) -> Vec<String> {
+    outputs
+        .iter()
+        .flat_map(|o| {
+            crate::report::data::warnings(o).into_iter().map(move |w| format!("warning: {}: {w}", o.name))
+        })
+        .collect()
 }
 
 fn run_shard(paths: &pipeline::Paths, specs: &[PathBuf], shard: &str) -> Result<Outcome, RunError> {

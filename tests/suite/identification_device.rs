@@ -101,7 +101,7 @@ fn hysteretic(f: f64, amplitude: f64, seconds: f64, rate: impl Fn(f64, f64) -> f
     out
 }
 
-fn project(spec: &str, records: &[(f64, Record)]) -> Project {
+pub fn project(spec: &str, records: &[(f64, Record)]) -> Project {
     let p = Project::with(&[("fit.yaml", spec)]);
     std::fs::create_dir_all(p.path("experiments/records")).unwrap();
     for (f, r) in records {
@@ -110,7 +110,7 @@ fn project(spec: &str, records: &[(f64, Record)]) -> Project {
     p
 }
 
-fn row<'a>(
+pub fn row<'a>(
     rows: &'a [serde_json::Map<String, serde_json::Value>],
     model: &str,
     name: &str,
@@ -120,7 +120,7 @@ fn row<'a>(
         .unwrap_or_else(|| panic!("no {model}/{name}: {rows:?}"))
 }
 
-fn within(rows: &[serde_json::Map<String, serde_json::Value>], model: &str, name: &str, truth: f64) {
+pub fn within(rows: &[serde_json::Map<String, serde_json::Value>], model: &str, name: &str, truth: f64) {
     let r = row(rows, model, name);
     assert_eq!(r["identifiable"], true, "{r:?}");
     let (lo, hi) = (r["ci95_low"].as_f64().unwrap(), r["ci95_high"].as_f64().unwrap());
@@ -334,6 +334,13 @@ models:
     let p = project(spec, &records);
     let (code, out, err) = p.cli(&["run"]);
     assert_eq!(code, 0, "{out}\n{err}");
+    // The report's warning, on the terminal too.
+    assert!(
+        err.contains(
+            "warning: failing: model `Series` was not fitted: its starting values could not be formed"
+        ),
+        "{err}"
+    );
     let rows = json(&p, &["results", "failing", "--format", "json"], &PARAMETER_KEYS);
     assert!(rows.iter().all(|r| r["model"] == "Parallel") && rows.len() == 2, "{rows:?}");
     // The purpose here is the failure beside a fit: the fit within 4 standard errors (a miss

@@ -53,6 +53,7 @@ mod report_layout;
 mod report_simulates_nothing;
 mod roads;
 mod roads_spec;
+mod run_warnings;
 mod sensitivity;
 mod shard;
 mod slider_stop;
