@@ -15,6 +15,9 @@ note: >-
   of stiffness and 20 N of Coulomb friction, 2 N of force noise). Displacement and force only:
   velocity and acceleration are derived from the displacement.
 data: [rig/rig-1hz.csv, rig/rig-3hz.csv, rig/rig-6hz.csv]
+# The device the rig made the records with (as `--device` took it): the report shows its
+# values and its apparent inertance and damping beside the fitted ones, as the rig's truth.
+truth: {parallel: [{inerter: 300}, {damper: 150}, {spring: 2000}, {coulomb: {force: 20, smoothing: 0.001}}]}
 models:
   Inerter, damper, spring and friction:
     parallel:

@@ -300,6 +300,15 @@ pub(crate) fn solve(rows: &[(usize, Vec<f64>, f64)], weights: &[f64], p: usize) 
     Solved { theta, covariance, inflation }
 }
 
+/// The χ² distribution's 95 % quantile on `nu` degrees of freedom, by Wilson and Hilferty's
+/// cube-root normal approximation (1931; Abramowitz & Stegun 26.4.17): within 3 % of it at
+/// one degree of freedom, 0.6 % from three on.
+pub fn chi_square_95(nu: f64) -> f64 {
+    let z: f64 = 1.644_853_626_951_472;
+    let h = 2.0 / (9.0 * nu);
+    nu * (1.0 - h + z * h.sqrt()).powi(3)
+}
+
 /// Student's t quantile at 0.975 on `nu` degrees of freedom, by the Cornish-Fisher expansion
 /// about the normal quantile (Abramowitz & Stegun 26.7.5): within 1e-4 of it from 10 degrees
 /// of freedom on (a fit has thousands).

@@ -16,6 +16,7 @@
 //! terms ([`device`]). [`task`] makes a fit a cached computation, [`rig`] makes records.
 
 pub mod apparent;
+pub mod backlash;
 pub mod derivatives;
 pub mod device;
 pub mod fit;

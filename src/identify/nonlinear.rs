@@ -35,6 +35,9 @@ pub struct NonlinearFit {
     pub converged: bool,
     pub evaluations: usize,
     pub residual_rms: Vec<f64>,
+    /// Of several starts (a backlash's gaps, `super::device::fit_device`): how many were
+    /// made, and how many ended at this optimum; (1, 1) for one start.
+    pub starts: (usize, usize),
 }
 
 /// Why a non-linear fit gave nothing.
@@ -45,6 +48,9 @@ pub enum NonlinearError {
     #[error("the optimiser stopped without converging: {0}")]
     NotConverged(String),
 }
+
+/// Each residual of a trial the device cannot be formed at [N √weight]: far above any cost.
+const REJECTED: f64 = 1e100;
 
 /// Each record's simulated force over its fitted samples at the parameters; `None` where the
 /// device cannot be formed or its force is not finite there.
@@ -100,8 +106,12 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         self.theta.clone()
     }
 
+    /// A trial where the device cannot be formed (a contact stiffness stepped below zero) is a
+    /// step too far, not the fit's end: its residuals are huge, so the optimiser rejects it
+    /// and shortens its step, as for any step that raises the cost.
     fn residuals(&self) -> Option<DVector<f64>> {
-        self.residuals_at(&self.theta)
+        let m = self.measured.iter().map(|r| r.len()).sum();
+        Some(self.residuals_at(&self.theta).unwrap_or_else(|| DVector::from_element(m, REJECTED)))
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
@@ -216,5 +226,6 @@ pub fn least_squares(
         converged,
         evaluations,
         residual_rms,
+        starts: (1, 1),
     })
 }

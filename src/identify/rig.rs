@@ -10,7 +10,9 @@
 //! `variable_inerter` (`{ flywheel: table2 }`, or a flywheel map from `preset: table2` or
 //! `table4` with any of its values, and `model: quasi-static` or `momentum`), `dahl`
 //! (`{ stiffness: σ, force: Fc }`) or `bouc_wen` (`{ stiffness, a, beta, gamma, n }`, a and n
-//! 1 unless given). A `series:` has internal states the rig does not simulate yet.
+//! 1 unless given), or `series: [{ backlash: { gap: g, stiffness: k_c, damping: α } }, { inerter: b }]`
+//! (a dead band in series with an inerter, or a `parallel` of an inerter, a damper and a
+//! spring; [`super::backlash`]), its node in the periodic steady state of the drive.
 
 use super::device::{Device, Motion, Part, Slot};
 use super::fit::Term;
@@ -27,21 +29,22 @@ pub const DEFAULT_SMOOTHING: f64 = 1e-4;
 /// The device, every value held, parsed from `text` (YAML); errors name the element.
 pub fn parse_device(text: &str) -> Result<Device, String> {
     let value: Value = serde_yaml::from_str(text).map_err(|e| format!("not YAML: {e}"))?;
-    let elements = match &value {
+    parse_device_value(&value)
+}
+
+/// The device of a YAML value, as [`parse_device`].
+pub fn parse_device_value(value: &Value) -> Result<Device, String> {
+    let parts = match value {
         Value::Mapping(m) if m.len() == 1 && m.contains_key("parallel") => match &m["parallel"] {
-            Value::Sequence(items) if !items.is_empty() => items.clone(),
+            Value::Sequence(items) if !items.is_empty() => items
+                .iter()
+                .enumerate()
+                .map(|(i, e)| element(e).map_err(|m| format!("parallel.{i}: {m}")))
+                .collect::<Result<Vec<_>, _>>()?,
             _ => return Err("parallel: expected a non-empty list of elements".into()),
         },
-        Value::Mapping(m) if m.len() == 1 && m.contains_key("series") => {
-            return Err("series: a device with internal states the rig does not simulate yet (it drives a parallel of inerter, damper, spring, coulomb, variable_inerter, dahl and bouc_wen)".into())
-        }
-        other => vec![other.clone()],
+        one => vec![element(one)?],
     };
-    let parts = elements
-        .iter()
-        .enumerate()
-        .map(|(i, e)| element(e).map_err(|m| format!("parallel.{i}: {m}")))
-        .collect::<Result<Vec<_>, _>>()?;
     Ok(Device { parts, free: Vec::new() })
 }
 
@@ -91,12 +94,10 @@ fn element(value: &Value) -> Result<Part, String> {
             })
         }
         "variable_inerter" => return variable_inerter(v),
-        "series" => {
-            return Err("series: a device with internal states the rig does not simulate yet".into())
-        }
+        "series" => return backlash(v),
         other => {
             return Err(format!(
-                "unknown element `{other}`; known: inerter, damper, spring, coulomb, variable_inerter, dahl, bouc_wen"
+                "unknown element `{other}`; known: inerter, damper, spring, coulomb, variable_inerter, dahl, bouc_wen, series (a backlash and the device behind it)"
             ))
         }
     };
@@ -104,6 +105,59 @@ fn element(value: &Value) -> Result<Part, String> {
         return Err(format!("{name}: must be >= 0, got {x}"));
     }
     Ok(Part::Term { term, value: Slot::Held(x) })
+}
+
+/// `series: [{ backlash: { gap: g, stiffness: k_c, damping: α } }, device behind]`, the device behind an
+/// `inerter` or a `parallel` of one inerter with a `damper` and a `spring`
+/// ([`super::backlash`]); the only series the rig simulates.
+fn backlash(v: &Value) -> Result<Part, String> {
+    const SHAPE: &str = "series: the rig simulates one series, a backlash and the device behind it: `[{ backlash: { gap: g, stiffness: k_c, damping: α } }, { inerter: b }]` (behind the play an inerter, or a `parallel` of an inerter, a damper and a spring); not a series spring and inerter";
+    let items = v.as_sequence().filter(|i| i.len() == 2).ok_or(SHAPE)?;
+    let play = items[0].get("backlash").ok_or(SHAPE)?;
+    let get = |key: &str| {
+        play.get(key)
+            .ok_or_else(|| format!("backlash: no `{key}`"))
+            .and_then(|x| number(x, &format!("backlash.{key}")))
+    };
+    let (gap, contact, contact_damping) = (get("gap")?, get("stiffness")?, get("damping")?);
+    let behind = match items[1].get("parallel") {
+        Some(Value::Sequence(list)) => list.clone(),
+        _ => vec![items[1].clone()],
+    };
+    let mut node = [None; 3];
+    for e in &behind {
+        let Part::Term { term, value: Slot::Held(x) } = element(e).map_err(|m| format!("series.1: {m}"))?
+        else {
+            return Err(SHAPE.into());
+        };
+        let place = match term {
+            Term::Inertance => 0,
+            Term::Damping => 1,
+            Term::Stiffness => 2,
+            Term::Coulomb { .. } => return Err(SHAPE.into()),
+        };
+        if node[place].replace(x).is_some() {
+            return Err(SHAPE.into());
+        }
+    }
+    let b = node[0].ok_or(SHAPE)?;
+    let values = super::backlash::Backlash {
+        gap,
+        contact,
+        contact_damping,
+        inertance: b,
+        damping: node[1].unwrap_or(0.0),
+        stiffness: node[2].unwrap_or(0.0),
+    };
+    values.check()?;
+    Ok(Part::Backlash {
+        gap: Slot::Held(gap),
+        contact: Slot::Held(contact),
+        contact_damping: Slot::Held(contact_damping),
+        inertance: Slot::Held(b),
+        damping: Slot::Held(values.damping),
+        stiffness: Slot::Held(values.stiffness),
+    })
 }
 
 /// The flywheel presets the rig knows: the paper's Tables 2 and 4.
@@ -179,7 +233,14 @@ pub fn record(device: &Device, test: &Test, random: &mut crate::optimise::Random
     let velocity: Vec<f64> = time.iter().map(|t| test.amplitude * w * (w * t).cos()).collect();
     let acceleration: Vec<f64> = displacement.iter().map(|x| -w * w * x).collect();
     let period = (test.sample_rate / test.frequency).round() as usize;
-    let motion = Motion { x: &displacement, v: &velocity, a: &acceleration, period };
+    let motion = Motion {
+        x: &displacement,
+        v: &velocity,
+        a: &acceleration,
+        period,
+        interval: 1.0 / test.sample_rate,
+        frequency: test.frequency,
+    };
     let clean = device.force(&[], &motion)?;
     let force = clean
         .iter()

@@ -23,7 +23,14 @@ use std::sync::Arc;
 /// A record's motion: its displacement, its velocity and acceleration as `p` has them.
 fn motion<'a>(r: &'a KeyedRecord, p: &'a Prepared) -> Motion<'a> {
     let period = (1.0 / (r.record.interval() * r.frequency)).round() as usize;
-    Motion { x: &r.record.displacement, v: &p.velocity, a: &p.acceleration, period }
+    Motion {
+        x: &r.record.displacement,
+        v: &p.velocity,
+        a: &p.acceleration,
+        period,
+        interval: r.record.interval(),
+        frequency: r.frequency,
+    }
 }
 
 /// One record of a fit: its samples and the blake3 of its file's bytes (what keys it).
@@ -148,6 +155,9 @@ pub enum Statistic {
     /// amplitude and frequency, its describing function (`model::describing::device_describing`).
     PaperInertance,
     PaperDamping,
+    /// For a model with a backlash: how many starts of its gap were fitted (row 0) and how
+    /// many ended at the optimum kept (row 1).
+    Starts,
 }
 
 /// Why a candidate model was not fitted (the code of its [`Statistic::Failure`] row).
@@ -210,6 +220,7 @@ impl Statistic {
                 Statistic::Failure,
                 Statistic::PaperInertance,
                 Statistic::PaperDamping,
+                Statistic::Starts,
             ]);
         all.into_iter().position(|&s| s == self).map_or(-1.0, |i| i as f64)
     }
@@ -274,6 +285,8 @@ impl From<&super::nonlinear::NonlinearEstimate> for Fitted {
 struct Outcome {
     /// Residual evaluations of an iterative fit (0: linear).
     evaluations: usize,
+    /// Starts made and starts that agreed (a backlash's gap, `device::fit_device`).
+    starts: (usize, usize),
     estimates: Vec<Fitted>,
     correlation: nalgebra::DMatrix<f64>,
     records: Vec<super::fit::RecordFit>,
@@ -303,7 +316,14 @@ impl Identification {
         let fit = self.fit().map_err(|e| (Failure::Undefined, e.to_string()))?;
         let fitted = self.fitted(&fit);
         let estimates = fit.estimates.iter().map(Fitted::from).collect();
-        Ok(Outcome { evaluations: 0, estimates, correlation: fit.correlation, records: fit.records, fitted })
+        Ok(Outcome {
+            evaluations: 0,
+            starts: (1, 1),
+            estimates,
+            correlation: fit.correlation,
+            records: fit.records,
+            fitted,
+        })
     }
 
     /// Each record's motion as a device sees it, with its samples fitted.
@@ -346,6 +366,7 @@ impl Identification {
         let estimates = fit.estimates.iter().map(Fitted::from).collect();
         Ok(Outcome {
             evaluations: fit.evaluations,
+            starts: fit.starts,
             estimates,
             correlation: fit.correlation,
             records: record_fits,
@@ -381,7 +402,14 @@ impl Identification {
             record_fits.push(super::fit::RecordFit::of(rss, force.len(), &record.force, 4.0));
             fitted.push((prepare(record), force));
         }
-        Ok(Outcome { evaluations: fit.evaluations, estimates, correlation, records: record_fits, fitted })
+        Ok(Outcome {
+            evaluations: fit.evaluations,
+            starts: fit.starts,
+            estimates,
+            correlation,
+            records: record_fits,
+            fitted,
+        })
     }
 
     /// What a candidate that could not be fitted stores: every number 0 (its `Failure` row says
@@ -402,6 +430,7 @@ impl Identification {
             .collect();
         Outcome {
             evaluations: 0,
+            starts: (0, 0),
             estimates: (0..p).map(|_| Fitted { ..zero }).collect(),
             correlation: nalgebra::DMatrix::zeros(p, p),
             records,
@@ -449,11 +478,20 @@ impl Identification {
     pub fn statistics_rows(&self) -> usize {
         let p = self.fitted_count();
         let paper = if self.variable_inerter().is_some() { 2 * self.records.len() } else { 0 };
+        let starts = if self.has_backlash() { 2 } else { 0 };
         p * Statistic::PER_PARAMETER.len()
             + p * p
             + self.records.len() * Statistic::PER_RECORD.len()
             + 2
             + paper
+            + starts
+    }
+
+    /// Whether the device holds a backlash (its gap fitted from several starts).
+    pub fn has_backlash(&self) -> bool {
+        self.device
+            .as_ref()
+            .is_some_and(|d| d.parts.iter().any(|p| matches!(p, super::device::Part::Backlash { .. })))
     }
 
     /// The device's variable inerter as the spec gives it (its fitted parameters at their
@@ -475,6 +513,22 @@ impl Identification {
             })
             .sum()
     }
+}
+
+/// The apparent inertance and damping [kg, N s/m] of `device`'s force (every value held)
+/// under `record`'s motion, read over the samples a fit reads ([`apparent`]): the same
+/// reading as the measured and the fitted force's.
+pub fn apparent_of(device: &Device, record: &KeyedRecord) -> Result<(f64, f64), String> {
+    let p = prepare(&record.record);
+    let force = device.force(&[], &motion(record, &p))?;
+    let range = p.from..p.to;
+    let r = &record.record;
+    Ok(apparent::inertance_and_damping(
+        &r.time[range.clone()],
+        &r.displacement[range.clone()],
+        &force[range],
+        record.frequency,
+    ))
 }
 
 /// The fit's statistics in long form ([`STATISTICS_COLUMNS`]).
@@ -549,6 +603,10 @@ pub fn statistics(task: &Identification) -> Result<Vec<(&'static str, Vec<f64>)>
             rows.push([Statistic::PaperInertance.code(), r as f64, 0.0, b]);
             rows.push([Statistic::PaperDamping.code(), r as f64, 0.0, c]);
         }
+    }
+    if task.has_backlash() {
+        rows.push([Statistic::Starts.code(), 0.0, 0.0, fit.starts.0 as f64]);
+        rows.push([Statistic::Starts.code(), 1.0, 0.0, fit.starts.1 as f64]);
     }
     Ok(STATISTICS_COLUMNS
         .iter()

@@ -10,14 +10,16 @@
 //! edited record recomputes and an untouched one does not. Each model is two tasks: its
 //! statistics and its fitted samples (`identify::task`).
 //!
-//! Three forms are fitted: a parallel of inerter, damper, spring and regularised Coulomb
+//! Four forms are fitted: a parallel of inerter, damper, spring and regularised Coulomb
 //! friction (no internal state: the force is linear in the parameters); a parallel that also
-//! holds the paper's variable inerter (any flywheel value `fit`), Dahl or Bouc-Wen friction
-//! (simulated under the measured motion and fitted by Levenberg-Marquardt,
-//! `identify::device`); and a top-level `series` of a spring and an inerter (its node an
-//! internal state, `identify::series`). Other networks with internal states and `backlash` are
-//! refused by name. A candidate that cannot be fitted (its start not formed, the optimiser not
-//! converged) is reported as not fitted beside the others, not the run's error.
+//! holds the paper's variable inerter (any flywheel value `fit`), Dahl or Bouc-Wen friction,
+//! or a `series` of a `backlash` and the device behind it (simulated under the measured motion
+//! and fitted by Levenberg-Marquardt, `identify::device`, `identify::backlash`); and a
+//! top-level `series` of a spring and an inerter (its node an internal state,
+//! `identify::series`). Other networks with internal states are refused by name. A candidate
+//! that cannot be fitted (its start not formed, the optimiser not converged) is reported as
+//! not fitted beside the others, not the run's error. `truth:` (the device a virtual rig's
+//! records were made with) is shown beside the fitted values in the report; it keys nothing.
 
 use super::{Assembled, Planned};
 use crate::identify::device::{Device, Free, Part, Slot};
@@ -26,7 +28,7 @@ use crate::identify::records::read_record;
 use crate::identify::rig::DEFAULT_SMOOTHING;
 use crate::identify::task::{Failure, Guess, Identification, KeyedRecord, Statistic, Statistics};
 use crate::plan::{Task, TaskInput, TaskKind};
-use crate::report::views::identification::IdentificationViews;
+use crate::report::views::identification::{IdentificationViews, RigTruth};
 use crate::results::{Series, StudyOutput};
 use crate::spec::schema::{k, Key, REQ};
 use crate::spec::{describe, format_value, join, p, unknown, Doc, Presets, Rule, SpecError};
@@ -41,6 +43,7 @@ pub const KEYS: &[Key] = &[
     k("identification", "data", "list of CSV file paths", "-", REQ),
     k("identification", "device", "device map", "-", "one of `device` and `models`"),
     k("identification", "models", "map: label to device map", "-", "one of `device` and `models`"),
+    k("identification", "truth", "device map, every value a number", "-", "none"),
     k("device", "inerter", "number, `fit` or fit map", "kg", ONE_OF),
     k("device", "damper", "number, `fit` or fit map", "N s/m", ONE_OF),
     k("device", "spring", "number, `fit` or fit map", "N/m", ONE_OF),
@@ -49,7 +52,14 @@ pub const KEYS: &[Key] = &[
     k("device", "dahl", "dahl map", "-", ONE_OF),
     k("device", "bouc_wen", "bouc_wen map", "-", ONE_OF),
     k("device", "parallel", "list of device maps", "-", ONE_OF),
-    k("device", "series", "list of a spring and an inerter", "-", ONE_OF),
+    k(
+        "device",
+        "series",
+        "list of a spring and an inerter, or of a backlash and the device behind it",
+        "-",
+        ONE_OF,
+    ),
+    k("device", "backlash", "backlash map, first in a `series`", "-", ONE_OF),
     k("device", "name", "name ([a-z][a-z0-9_]*)", "-", "the element's key"),
     k("dahl", "stiffness", "number, `fit` or fit map", "N/m", REQ),
     k("dahl", "force", "number, `fit` or fit map", "N", REQ),
@@ -58,6 +68,9 @@ pub const KEYS: &[Key] = &[
     k("bouc_wen", "beta", "number, `fit` or fit map", "m^-n", REQ),
     k("bouc_wen", "gamma", "number, `fit` or fit map", "m^-n", REQ),
     k("bouc_wen", "n", "number, `fit` or fit map", "-", "1"),
+    k("backlash", "gap", "number, `fit` or fit map", "m", REQ),
+    k("backlash", "stiffness", "number, `fit` or fit map", "N/m", REQ),
+    k("backlash", "damping", "number, `fit` or fit map", "s/m", REQ),
     k("coulomb", "force", "number, `fit` or fit map", "N", REQ),
     k("coulomb", "smoothing", "number", "m/s", "0.0001"),
     k("fit", "initial", "number", "SI", "none"),
@@ -65,7 +78,7 @@ pub const KEYS: &[Key] = &[
 ];
 
 /// A device map holds one of its element keys.
-const ONE_OF: &str = "one of the nine";
+const ONE_OF: &str = "one of the ten";
 
 /// The `identification` kind in the registry ([`super::KINDS`]).
 pub const KIND: super::Kind = super::Kind {
@@ -83,6 +96,15 @@ const ELEMENTS: [&str; 4] = ["inerter", "damper", "spring", "coulomb"];
 /// Elements of the strut language (and of the issue) the fit does not take yet: they have
 /// internal states.
 const WITH_STATES: [&str; 3] = ["series", "backlash", "lugre"];
+
+/// Whether a device map is a `series` whose first element is a `backlash`: a dead band in
+/// series with the device behind it (`identify::backlash`), fitted as a simulated part.
+fn is_backlash_series(v: &Value) -> bool {
+    v.get("series")
+        .and_then(Value::as_sequence)
+        .and_then(|items| items.first())
+        .is_some_and(|first| first.get("backlash").is_some())
+}
 
 /// Elements whose force is not linear in their parameters or that have states: a model with
 /// one is simulated and fitted by Levenberg-Marquardt (`identify::device`).
@@ -102,6 +124,35 @@ pub struct Model {
 }
 
 impl Model {
+    /// What each fitted parameter is, in the spec's order (`Part::roles`: `inertance`,
+    /// `dahl.force`, `backlash.gap` ...); a series spring and inerter's `series.<term>`.
+    pub fn roles(&self) -> Vec<String> {
+        match &self.device {
+            Some(d) => {
+                let mut roles = vec![String::new(); d.free.len()];
+                for (role, slot) in d.parts.iter().flat_map(|p| p.roles()) {
+                    if let Slot::Free(i) = slot {
+                        roles[i] = role;
+                    }
+                }
+                roles
+            }
+            None => self
+                .parameters
+                .iter()
+                .filter(|g| g.parameter.value.is_none())
+                .map(|g| {
+                    let term = g.parameter.term.name();
+                    if self.series {
+                        format!("series.{term}")
+                    } else {
+                        term.to_string()
+                    }
+                })
+                .collect(),
+        }
+    }
+
     /// The fitted parameters in the spec's order.
     pub fn free(&self) -> Vec<Free> {
         match &self.device {
@@ -128,6 +179,59 @@ pub struct IdentificationStudy {
     pub files: Vec<String>,
     pub records: Arc<Vec<KeyedRecord>>,
     pub models: Vec<Model>,
+    /// `truth:`, the device the records were made with (a virtual rig's), if known.
+    pub truth: Option<Truth>,
+}
+
+/// The device a rig's records were made with (`truth:`, every value a number, as
+/// `inerterlab rig --device` takes it): the report shows its values and apparent inertance
+/// and damping beside the fitted ones. It keys nothing: the fit does not read it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Truth {
+    /// The device in one line of YAML's flow form, as the spec gives it.
+    pub text: String,
+    pub device: Device,
+}
+
+impl Truth {
+    /// The value of each role (`Part::roles`) the device has once: a linear term's summed over
+    /// its elements (two dampers in parallel are one of their sum), any other given twice
+    /// left out (which one a fitted value is would be a guess).
+    pub fn values(&self) -> BTreeMap<String, f64> {
+        let mut seen: BTreeMap<String, (f64, usize)> = BTreeMap::new();
+        for part in &self.device.parts {
+            let linear = matches!(part, Part::Term { .. });
+            for (role, slot) in part.roles() {
+                let entry = seen.entry(role).or_insert((0.0, 0));
+                entry.0 += slot.at(&[]);
+                entry.1 += if linear { 0 } else { 1 };
+            }
+        }
+        seen.into_iter().filter(|(_, (_, n))| *n <= 1).map(|(role, (v, _))| (role, v)).collect()
+    }
+}
+
+/// A YAML value in one line of flow form (`{parallel: [{inerter: 300}, {damper: 150}]}`).
+fn flow(v: &Value) -> String {
+    match v {
+        Value::Mapping(m) => {
+            let items: Vec<String> = m.iter().map(|(k, v)| format!("{}: {}", flow(k), flow(v))).collect();
+            format!("{{{}}}", items.join(", "))
+        }
+        Value::Sequence(items) => format!("[{}]", items.iter().map(flow).collect::<Vec<_>>().join(", ")),
+        Value::String(s) => s.clone(),
+        Value::Number(n) => n.to_string(),
+        Value::Bool(b) => b.to_string(),
+        Value::Tagged(t) => flow(&t.value),
+        Value::Null => "null".into(),
+    }
+}
+
+/// `truth:`: the device, every value held, parsed as the rig parses `--device`.
+fn truth(doc: &Doc, v: &Value) -> Result<Truth, SpecError> {
+    let device = crate::identify::rig::parse_device_value(v)
+        .map_err(|e| doc.error(&p(&["truth"]), false, format!("the rig's device: {e}")))?;
+    Ok(Truth { text: flow(v), device })
 }
 
 pub(crate) fn parse(
@@ -168,7 +272,8 @@ pub(crate) fn parse(
             ));
         }
     }
-    Ok(IdentificationStudy { files, records: Arc::new(records), models })
+    let truth = f.get("truth").map(|v| truth(doc, v)).transpose()?;
+    Ok(IdentificationStudy { files, records: Arc::new(records), models, truth })
 }
 
 /// The folder a spec's relative paths start from: the spec file's own.
@@ -231,7 +336,7 @@ fn data(doc: &Doc, v: &Value, root: &Path) -> Result<(Vec<String>, Vec<KeyedReco
 /// One candidate device at `path`.
 fn model(doc: &Doc, label: &str, v: &Value, path: &[String], presets: &Presets) -> Result<Model, SpecError> {
     if let Value::Mapping(m) = v {
-        if m.contains_key("series") {
+        if m.contains_key("series") && !is_backlash_series(v) {
             return series_model(doc, label, v, path);
         }
     }
@@ -282,18 +387,7 @@ fn model(doc: &Doc, label: &str, v: &Value, path: &[String], presets: &Presets) 
         }
         let (guess, text) = element_of(doc, element, at)?;
         unique(&guess.parameter.name, &free, &parameters)?;
-        let value = match guess.parameter.value {
-            Some(x) => Slot::Held(x),
-            None => {
-                free.push(Free {
-                    name: guess.parameter.name.clone(),
-                    unit: guess.parameter.term.unit(),
-                    initial: guess.initial,
-                    bounds: guess.bounds,
-                });
-                Slot::Free(free.len() - 1)
-            }
-        };
+        let value = slot_of(&guess, &mut free);
         parts.push(Part::Term { term: guess.parameter.term, value });
         parameters.push(guess);
         texts.push(text);
@@ -326,6 +420,9 @@ fn simulated_element(
     free: &mut Vec<Free>,
 ) -> Result<Option<(Part, String)>, SpecError> {
     let Value::Mapping(m) = v else { return Ok(None) };
+    if is_backlash_series(v) {
+        return backlash_series(doc, v, path, free).map(Some);
+    }
     let Some(&keyword) = SIMULATED.iter().find(|k| m.contains_key(**k)) else { return Ok(None) };
     let keys: Vec<&Key> =
         KEYS.iter().filter(|k| k.group == "device" && (k.key == keyword || k.key == "name")).collect();
@@ -388,6 +485,141 @@ fn simulated_element(
         _ => variable_inerter(doc, value, &vpath, presets, given.as_deref(), free)?,
     };
     Ok(Some((part, text)))
+}
+
+/// A linear element's slot in a simulated device: its held value, or its parameter appended
+/// to `free`.
+fn slot_of(guess: &Guess, free: &mut Vec<Free>) -> Slot {
+    match guess.parameter.value {
+        Some(x) => Slot::Held(x),
+        None => {
+            free.push(Free {
+                name: guess.parameter.name.clone(),
+                unit: guess.parameter.term.unit(),
+                initial: guess.initial,
+                bounds: guess.bounds,
+            });
+            Slot::Free(free.len() - 1)
+        }
+    }
+}
+
+/// A `series` of a `backlash` and the device behind it (an `inerter`, or a `parallel` of one
+/// inerter with a `damper` and a `spring`), its fitted values appended to `free`: the gap and
+/// the contact's stiffness and damping named `<name or backlash>_gap`, `_stiffness`,
+/// `_damping`, the others by their elements.
+fn backlash_series(
+    doc: &Doc,
+    v: &Value,
+    path: &[String],
+    free: &mut Vec<Free>,
+) -> Result<(Part, String), SpecError> {
+    if v.as_mapping().is_some_and(|m| m.len() != 1) {
+        return Err(doc.error(path, false, "a `series` node has no other keys"));
+    }
+    let spath = join(path, "series");
+    let items = match v.get("series") {
+        Some(Value::Sequence(items)) if items.len() == 2 => items,
+        _ => {
+            return Err(doc.error(
+                &spath,
+                false,
+                "a backlash in series is a list of two: the `backlash` and the device behind it (an `inerter`, or a `parallel` of an inerter, a damper and a spring)",
+            ))
+        }
+    };
+    let bpath = join(&spath, "0");
+    let keys: Vec<&Key> =
+        KEYS.iter().filter(|k| k.group == "device" && (k.key == "backlash" || k.key == "name")).collect();
+    let fields = doc.strict_in(&items[0], &bpath, "device element", &keys)?;
+    let prefix = match fields.get("name") {
+        Some(n) => parameter_name(doc, n, &join(&bpath, "name"))?,
+        None => "backlash".to_string(),
+    };
+    let gpath = join(&bpath, "backlash");
+    let group: Vec<&Key> = KEYS.iter().filter(|k| k.group == "backlash").collect();
+    let f = doc.strict_in(fields["backlash"], &gpath, "backlash", &group)?;
+    let mut shown = Vec::new();
+    let mut slot = |key: &str, rule: Rule, at: &[String], v: &Value, name: String, unit: &'static str| {
+        let (held, initial, bounds) = fit_value(doc, v, at, rule, unit)?;
+        Ok::<_, SpecError>(match held {
+            Some(x) => {
+                shown.push(format!("{key} = {} {unit}", format_value(x)));
+                Slot::Held(x)
+            }
+            None => {
+                shown.push(format!("{key} = fit"));
+                free.push(Free { name, unit, initial, bounds });
+                Slot::Free(free.len() - 1)
+            }
+        })
+    };
+    let mut contact = [Slot::Held(0.0); 3];
+    for (i, key) in ["gap", "stiffness", "damping"].into_iter().enumerate() {
+        let value = f.get(key).ok_or_else(|| doc.error(&gpath, false, format!("missing `{key}`")))?;
+        let rule = if key == "stiffness" { Rule::Positive } else { Rule::NonNegative };
+        let unit = crate::spec::schema::unit("backlash", key);
+        contact[i] = slot(key, rule, &join(&gpath, key), value, format!("{prefix}_{key}"), unit)?;
+    }
+    // The device behind the play: its elements, each an inerter, a damper or a spring.
+    let dpath = join(&spath, "1");
+    let behind: Vec<(Value, Vec<String>)> = match items[1].get("parallel") {
+        Some(Value::Sequence(list)) if items[1].as_mapping().is_some_and(|m| m.len() == 1) => list
+            .iter()
+            .enumerate()
+            .map(|(i, e)| (e.clone(), join(&join(&dpath, "parallel"), &i.to_string())))
+            .collect(),
+        _ => vec![(items[1].clone(), dpath.clone())],
+    };
+    let mut node = [None::<Slot>; 3];
+    let mut texts = Vec::new();
+    for (element, at) in &behind {
+        let (guess, text) = element_of(doc, element, at)?;
+        let place = match guess.parameter.term {
+            Term::Inertance => 0,
+            Term::Damping => 1,
+            Term::Stiffness => 2,
+            Term::Coulomb { .. } => {
+                return Err(doc.error(
+                    at,
+                    false,
+                    "behind a backlash: an inerter, a damper and a spring, one each",
+                ))
+            }
+        };
+        if node[place].is_some() {
+            return Err(doc.error(
+                at,
+                false,
+                "behind a backlash: an inerter, a damper and a spring, one each",
+            ));
+        }
+        if free.iter().any(|f| f.name == guess.parameter.name) {
+            let message = format!(
+                "a second parameter named `{}`: give each element its own `name:`",
+                guess.parameter.name
+            );
+            return Err(doc.error(at, false, message));
+        }
+        node[place] = Some(slot_of(&guess, free));
+        texts.push(text);
+    }
+    let Some(inertance) = node[0] else {
+        return Err(doc.error(&dpath, false, "behind a backlash: an inerter is needed (the node's mass)"));
+    };
+    if matches!(inertance, Slot::Held(b) if b <= 0.0) {
+        return Err(doc.error(&dpath, false, "behind a backlash: the inerter must be > 0 kg"));
+    }
+    let part = Part::Backlash {
+        gap: contact[0],
+        contact: contact[1],
+        contact_damping: contact[2],
+        inertance,
+        damping: node[1].unwrap_or(Slot::Held(0.0)),
+        stiffness: node[2].unwrap_or(Slot::Held(0.0)),
+    };
+    let text = format!("series(backlash({}), {})", shown.join(", "), texts.join(", "));
+    Ok((part, text))
 }
 
 /// A `variable_inerter` element: its map as the strut language's, any of its flywheel's values
@@ -521,6 +753,13 @@ fn series_model(doc: &Doc, label: &str, v: &Value, path: &[String]) -> Result<Mo
 /// One element: its parameter and its text ("inerter b = fit in [0, 500] kg").
 fn element_of(doc: &Doc, v: &Value, path: &[String]) -> Result<(Guess, String), SpecError> {
     if let Value::Mapping(m) = v {
+        if m.contains_key("backlash") {
+            return Err(doc.error(
+                &join(path, "backlash"),
+                true,
+                "a `backlash` is fitted first in a `series` with the device behind it: `series: [ { backlash: { gap: fit, stiffness: fit } }, { inerter: fit } ]`",
+            ));
+        }
         if let Some(key) = WITH_STATES.iter().find(|k| m.contains_key(**k)) {
             return Err(doc.error(
                 &join(path, key),
@@ -697,6 +936,30 @@ impl IdentificationStudy {
         }
     }
 
+    /// The rig's truth as the report shows it: its values by `<model>/<parameter>`, and its
+    /// apparent inertance and damping at each record (`task::apparent_of`).
+    fn rig_truth(&self, truth: &Truth) -> Result<RigTruth, String> {
+        let values = truth.values();
+        let mut parameters = BTreeMap::new();
+        for m in &self.models {
+            for (free, role) in m.free().iter().zip(m.roles()) {
+                if let Some(v) = values.get(&role) {
+                    parameters.insert(format!("{}/{}", m.label, free.name), *v);
+                }
+            }
+        }
+        let apparent = self
+            .records
+            .iter()
+            .zip(&self.files)
+            .map(|(r, file)| {
+                crate::identify::task::apparent_of(&truth.device, r)
+                    .map_err(|e| format!("truth: the rig's device under {file}: {e}"))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(RigTruth { device: truth.text.clone(), parameters, apparent })
+    }
+
     /// The record names: their files as the spec gives them.
     fn record_names(&self) -> &[String] {
         &self.files
@@ -793,6 +1056,9 @@ impl super::StudyKind for IdentificationStudy {
             }
         }
         let mut inputs = serde_json::json!({ "data": self.files, "records": records, "models": models });
+        if let Some(truth) = &self.truth {
+            inputs["truth"] = truth.text.clone().into();
+        }
         if !bounds.is_empty() {
             inputs["bounds"] = bounds.into();
         }
@@ -804,6 +1070,7 @@ impl super::StudyKind for IdentificationStudy {
             views: vec![IdentificationViews {
                 models: self.models.iter().map(|m| m.label.clone()).collect(),
                 records: self.record_names().to_vec(),
+                truth: self.truth.as_ref().map(|t| self.rig_truth(t)).transpose()?,
             }
             .into()],
             series,

@@ -4,7 +4,7 @@
 
 use inerterlab::identify::apparent::inertance_and_damping;
 use inerterlab::identify::derivatives::velocity_and_acceleration;
-use inerterlab::identify::fit::{fit, student_t_975, Parameter, Term, MAX_VIF};
+use inerterlab::identify::fit::{chi_square_95, fit, student_t_975, Parameter, Term, MAX_VIF};
 use inerterlab::identify::records::{parse, Record};
 use std::f64::consts::PI;
 
@@ -204,6 +204,11 @@ fn bad_records_are_located_errors() {
     assert!(
         (student_t_975(10.0) - 2.228_138_85).abs() < 2e-3 && (student_t_975(1e6) - 1.959_966).abs() < 1e-5
     );
+    // χ² quantiles at 0.95 as tabled (Abramowitz & Stegun Table 26.8): 3.841459 on 1, 9.487729 on 4.
+    assert!(
+        (chi_square_95(1.0) / 3.841_459 - 1.0).abs() < 0.03
+            && (chi_square_95(4.0) / 9.487_729 - 1.0).abs() < 0.006
+    );
 }
 
 #[test]
@@ -246,14 +251,15 @@ fn rig_records_read_back_and_fit_to_the_device_that_made_them() {
         let z = (e.estimate - truth) / e.std_error.unwrap();
         assert!(z.abs() < 4.0, "{}: {} is {z:.1} standard errors from {truth}", e.name, e.estimate);
     }
-    // The same seed, the same records; a device with internal states is refused, named.
+    // The same seed, the same records; a series the rig does not simulate (a spring and an
+    // inerter) is refused, named.
     let (_, again, _) = p.oneshot_within(&args, std::time::Duration::from_secs(60));
     assert_eq!(again, out);
     let mut series = args;
     series[2] = "{series: [{spring: 1e5}, {inerter: 300}]}";
     let (code, _, err) = p.oneshot_within(&series, std::time::Duration::from_secs(60));
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("--device: series: a device with internal states"), "{err}");
+    assert!(err.contains("--device: series: the rig simulates one series, a backlash"), "{err}");
     let mut nyquist = args;
     nyquist[4] = "1,300";
     let (code, _, err) = p.oneshot_within(&nyquist, std::time::Duration::from_secs(60));

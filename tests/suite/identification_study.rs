@@ -268,7 +268,7 @@ fn the_shipped_rig_study_passes_check_against_its_committed_snapshot() {
     std::fs::copy(repo.join(file), p.path(file)).unwrap();
     let (code, out, err) = p.cli(&["check"]);
     assert_eq!(code, 0, "{out}{err}");
-    assert!(out.contains("rig-identification: 85 numbers match"), "{out}");
+    assert!(out.contains("rig-identification: 109 numbers match"), "{out}");
     // The rig's device (the spec's comment): b 300 kg, c 150 N s/m, k 2000 N/m, Fc 20 N.
     let rows = json(&p, &["results", "rig-identification", "--format", "json"], &PARAMETER_KEYS);
     for (name, truth) in [("b", 300.0), ("c", 150.0), ("k", 2000.0), ("fc", 20.0)] {
@@ -281,4 +281,66 @@ fn the_shipped_rig_study_passes_check_against_its_committed_snapshot() {
     }
     let html = std::fs::read_to_string(p.path("reports/rig-identification.html")).unwrap();
     assert!(html.contains("virtual-rig records") && html.contains("inerterlab rig --device"));
+    // The rig's truth beside the estimates (`truth:` in the spec).
+    assert!(html.contains("s truth"), "the report shows the rig's truth");
+}
+
+/// `truth:` (the device a rig's records were made with) shown beside the fit: the parameter
+/// table's "Rig's truth" column holds its values ("-" where it has no such element), and the
+/// apparent-inertance table its b_app and c_app, here against the closed forms of the
+/// records' device: b − k/ω², and c plus the Coulomb friction's fundamental
+/// (1/(πV)) ∫ Fc tanh(V cos φ / s) cos φ dφ over a period, by the midpoint rule. It keys
+/// nothing: a changed truth refits nothing.
+#[test]
+fn the_rig_truth_is_shown_beside_the_estimates_and_keys_nothing() {
+    let truth = "{parallel: [{inerter: 300}, {damper: 150}, {spring: 2000}, {coulomb: {force: 20, smoothing: 0.001}}]}";
+    let p = project(&format!("{SPEC}truth: {truth}\n"));
+    let (code, out, err) = p.cli(&["snapshot", "rig-fit"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let numbers = |p: &Project| -> serde_json::Map<String, Value> {
+        let text = std::fs::read_to_string(p.path("reports/rig-fit.numbers.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let shown = numbers(&p);
+    let get = |n: &serde_json::Map<String, Value>, id: &str| -> String {
+        n.get(id).and_then(Value::as_str).unwrap_or_else(|| panic!("no {id}: {:?}", n.keys())).to_string()
+    };
+    for (name, unit, value) in [("b", "kg", B), ("c", "N s/m", C), ("k", "N/m", K), ("fc", "N", FC)] {
+        let at = get(&shown, &format!("rig-fit/parameters/Full/{name}/{unit}/Rig's truth"));
+        assert_eq!(at.parse::<f64>().unwrap(), value, "{name}: {at}");
+    }
+    let amplitude = 0.005;
+    for f in [1.0, 3.0, 6.0] {
+        let w = 2.0 * PI * f;
+        let speed = amplitude * w;
+        let n = 20_000;
+        let friction: f64 = (0..n)
+            .map(|i| {
+                let phi = 2.0 * PI * (i as f64 + 0.5) / n as f64;
+                FC * (speed * phi.cos() / 1e-3).tanh() * phi.cos()
+            })
+            .sum::<f64>()
+            * (2.0 * PI / n as f64)
+            / (PI * speed);
+        let id = |what: &str| format!("rig-fit/apparent-truth/records/r{f}.csv/{what}");
+        let b: f64 = get(&shown, &id("b_app, rig's truth (kg)")).parse().unwrap();
+        let c: f64 = get(&shown, &id("c_app, rig's truth (N s/m)")).parse().unwrap();
+        let (b_true, c_true) = (B - K / (w * w), C + friction);
+        // Four significant figures printed, the reading over the fitted samples (not whole periods).
+        assert!((b / b_true - 1.0).abs() < 1e-3, "{f} Hz: b_app {b} against {b_true}");
+        assert!((c / c_true - 1.0).abs() < 2e-3, "{f} Hz: c_app {c} against {c_true}");
+    }
+    let html = std::fs::read_to_string(p.path("reports/rig-fit.html")).unwrap();
+    assert!(html.contains("Rig&#x27;s truth") || html.contains("Rig's truth"), "the column's title");
+    // A truth without the friction: "-" where it has none; the fit not redone.
+    let without = "{parallel: [{inerter: 300}, {damper: 150}, {spring: 2000}]}";
+    p.write("fit.yaml", &format!("{SPEC}truth: {without}\n"));
+    let (code, out, err) = p.cli(&["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("computed 0,"), "{out}");
+    let (code, out, err) = p.cli(&["snapshot", "rig-fit"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let shown = numbers(&p);
+    assert!(!shown.contains_key("rig-fit/parameters/Full/fc/N/Rig's truth"), "a dash is not a number");
+    assert_eq!(get(&shown, "rig-fit/parameters/Full/b/kg/Rig's truth").parse::<f64>().unwrap(), B);
 }

@@ -30,6 +30,7 @@ mod harden5_numbers;
 mod harden_faults;
 mod harden_specs;
 mod identification;
+mod identification_backlash;
 mod identification_device;
 mod identification_series;
 mod identification_study;

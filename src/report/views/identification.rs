@@ -23,6 +23,19 @@ use crate::results::{Series, StudyOutput};
 pub struct IdentificationViews {
     pub models: Vec<String>,
     pub records: Vec<String>,
+    /// The device the records were made with, where the spec gives it (`truth:`).
+    pub truth: Option<RigTruth>,
+}
+
+/// The rig's truth as the report shows it beside the fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigTruth {
+    /// The device, one line of YAML.
+    pub device: String,
+    /// Its values by `<model>/<parameter>`, for the fitted parameters it has.
+    pub parameters: std::collections::BTreeMap<String, f64>,
+    /// Its apparent inertance and damping [kg, N s/m] at each record, in the records' order.
+    pub apparent: Vec<(f64, f64)>,
 }
 
 impl ViewType for IdentificationViews {
@@ -43,8 +56,11 @@ impl ViewType for IdentificationViews {
             figures.push(force_figure(cx, &fits, r, record)?);
             figures.extend(loop_figures(cx, &fits, r, record)?);
         }
-        figures.push(apparent_figure(cx, &fits, &self.records)?);
-        let mut tables = vec![parameter_table(o, &fits, &failed)?];
+        figures.push(apparent_figure(cx, &fits, &self.records, self.truth.as_ref())?);
+        let mut tables = vec![parameter_table(o, &fits, &failed, self.truth.as_ref())?];
+        if let Some(truth) = &self.truth {
+            tables.push(apparent_table(o, &fits[0], &self.records, truth));
+        }
         tables.extend(correlation_tables(o, &fits));
         tables.push(comparison_table(o, &fits, &failed, &self.records)?);
         Ok((figures, tables))
@@ -204,7 +220,12 @@ fn loop_figures(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
     Ok(out)
 }
 
-fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) -> Result<Figure, ReportError> {
+fn apparent_figure(
+    cx: &Context<'_>,
+    fits: &[ModelFit<'_>],
+    records: &[String],
+    truth: Option<&RigTruth>,
+) -> Result<Figure, ReportError> {
     let o = cx.output;
     let mut order: Vec<usize> = (0..records.len()).collect();
     let f = |r: usize| fits[0].record(Statistic::Frequency, r);
@@ -229,6 +250,12 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
         b.push(Curve { reference: true, ..curve(label.clone(), fit, Statistic::PaperInertance) });
         c.push(Curve { reference: true, ..curve(label, fit, Statistic::PaperDamping) });
     }
+    if let Some(truth) = truth {
+        let points = |pick: fn(&(f64, f64)) -> f64| order.iter().map(|&r| (f(r), pick(&truth.apparent[r]))).collect();
+        let curve = |points| Curve { label: RIG_TRUTH.into(), points, reference: true, points_only: false, key: None };
+        b.push(curve(points(|a| a.0)));
+        c.push(curve(points(|a| a.1)));
+    }
     let id = format!("{}-apparent", slug(&o.name));
     let chart = Chart {
         id: id.clone(),
@@ -252,6 +279,13 @@ fn apparent_figure(cx: &Context<'_>, fits: &[ModelFit<'_>], records: &[String]) 
          The fitted points are the same reading of the fitted force under the measured motion."
             .into(),
     );
+    if let Some(truth) = truth {
+        fig.notes.push(format!(
+            "{RIG_TRUTH} (dashed): the same reading of the force of the device the records were made with (`truth:` in \
+             the spec, {}), noise-free, under each record's measured motion.",
+            truth.device
+        ));
+    }
     if !paper.is_empty() {
         fig.notes.push(
             "The paper's prediction (dashed): the describing function of the variable inerter alone, its flywheel as \
@@ -275,7 +309,57 @@ fn decimals_of(se: f64) -> usize {
     }
 }
 
-fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>], failed: &[ModelFit<'_>]) -> Result<Table, ReportError> {
+/// The label of the rig's truth, in figures and tables.
+const RIG_TRUTH: &str = "Rig's truth";
+
+/// Per record its drive frequency, its measured apparent inertance and damping and the rig's
+/// truth's (the numbers of the apparent figure's measured and dashed points).
+fn apparent_table(o: &StudyOutput, fit: &ModelFit<'_>, records: &[String], truth: &RigTruth) -> Table {
+    let rows = records
+        .iter()
+        .enumerate()
+        .map(|(r, file)| {
+            let (b, c) = truth.apparent[r];
+            vec![
+                file.clone(),
+                significant(fit.record(Statistic::Frequency, r), 4),
+                significant(fit.record(Statistic::MeasuredInertance, r), 4),
+                significant(b, 4),
+                significant(fit.record(Statistic::MeasuredDamping, r), 4),
+                significant(c, 4),
+            ]
+        })
+        .collect();
+    let mut t = table(
+        &format!("{}-apparent-truth", slug(&o.name)),
+        "",
+        "Apparent inertance and damping of each record, measured and the rig's truth",
+        &[
+            "Record",
+            "Drive f (Hz)",
+            "b_app, measured (kg)",
+            "b_app, rig's truth (kg)",
+            "c_app, measured (N s/m)",
+            "c_app, rig's truth (N s/m)",
+        ],
+        rows,
+    );
+    t.notes.push(format!(
+        "The rig's truth: the device the records were made with (`truth:`, {}), its noise-free force read as the \
+         measured force is, under the same motion (its velocity and acceleration as the fit has them). Measured and \
+         true differ by the load cell's noise and by what the derived velocity and acceleration miss of the rig's \
+         exact ones.",
+        truth.device
+    ));
+    t
+}
+
+fn parameter_table(
+    o: &StudyOutput,
+    fits: &[ModelFit<'_>],
+    failed: &[ModelFit<'_>],
+    truth: Option<&RigTruth>,
+) -> Result<Table, ReportError> {
     let models = summary_strings(o, "model")?;
     let names = summary_strings(o, "parameter")?;
     let estimate = summary_numbers(o, "estimate")?;
@@ -308,16 +392,37 @@ fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>], failed: &[ModelFit<'_
                     outside.push(format!("{id} = {shown} {unit} is outside its bounds [{l}, {h}]"));
                 }
             }
-            vec![models[i].clone(), names[i].clone(), unit.to_string(), shown, se_text, ci]
+            let mut row = vec![models[i].clone(), names[i].clone(), unit.to_string(), shown, se_text, ci];
+            if let Some(truth) = truth {
+                row.push(truth.parameters.get(&id).map_or("-".into(), |&v| {
+                    if se[i].is_some() {
+                        fixed(v, d)
+                    } else {
+                        significant(v, 4)
+                    }
+                }));
+            }
+            row
         })
         .collect();
+    let mut header = vec!["Model", "Parameter", "Unit", "Estimate", "Standard error", "95 % interval"];
+    if truth.is_some() {
+        header.push(RIG_TRUTH);
+    }
     let mut t = table(
         &format!("{}-parameters", slug(&o.name)),
         "",
         "Fitted parameters: estimates, standard errors and 95 % intervals (SI units)",
-        &["Model", "Parameter", "Unit", "Estimate", "Standard error", "95 % interval"],
+        &header,
         rows,
     );
+    if let Some(truth) = truth {
+        t.notes.push(format!(
+            "{RIG_TRUTH}: the value in the device the records were made with (`truth:` in the spec, {}); \
+             \"-\" where that device has no such element.",
+            truth.device
+        ));
+    }
     t.notes.push(
         "Weighted least squares on force over every sample of every record, each record weighted by the inverse of \
          its residual variance from an ordinary fit first (feasible generalised least squares). Standard errors from \
@@ -339,7 +444,25 @@ fn parameter_table(o: &StudyOutput, fits: &[ModelFit<'_>], failed: &[ModelFit<'_
             // The series device fits each record's initial node state; the others start their
             // hysteretic states from the record's periodic steady state (`identify::device`).
             let description = o.inputs.get("models").and_then(|m| m.get(fit.label)).and_then(|d| d.as_str());
-            let states = if description.is_some_and(|d| d.starts_with("series(")) {
+            let starts = match (fit.stats.get(Statistic::Starts, 0, 0), fit.stats.get(Statistic::Starts, 1, 0)) {
+                (Some(made), Some(agreed)) if made > 1.0 => {
+                    let fractions: Vec<String> =
+                        crate::identify::device::GAP_STARTS.iter().map(|f| f.to_string()).collect();
+                    format!(
+                        "; its gap was started at {made} values ({} of the smallest stroke), the fit of least \
+                         residual kept: {agreed} of the {made} starts ended there",
+                        fractions.join(", ")
+                    )
+                }
+                _ => String::new(),
+            };
+            let backlash = format!(
+                "the node behind the backlash starts each record in its periodic steady state (the fixed point of \
+                 the map over one drive period, by Newton's method: the shooting method){starts}"
+            );
+            let states = if description.is_some_and(|d| d.contains("backlash(")) {
+                backlash.as_str()
+            } else if description.is_some_and(|d| d.starts_with("series(")) {
                 "each record's initial state was fitted too"
             } else {
                 "any hysteretic state starts where one period of the record's displacement from rest leaves it \
