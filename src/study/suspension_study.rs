@@ -4,12 +4,13 @@
 
 use super::quarter_car::settings_json;
 use super::{column, Assembled, Planned, Tidy};
+use crate::compute::{frame_of, TaskInput, POINT_COLUMNS};
 use crate::model::flywheel::FlywheelDesign;
 use crate::model::quarter_car::Inerter;
-use crate::plan::{frame_of, Task, TaskInput, TaskKind, POINT_COLUMNS};
+use crate::plan::Task;
 use crate::results::Series;
 use crate::spec::schema::{k, Key, NUM, REQ};
-use crate::spec::{flywheel_rule, format_value, join, p, schema, too_many, unknown, Doc, Presets, SpecError};
+use crate::spec::{flywheel_rule, join, p, schema, too_many, unknown, Doc, Presets, SpecError};
 use crate::spec::{Design, SimSettings, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
@@ -98,7 +99,7 @@ pub(crate) fn parse(
                     },
                 )?;
             points.push(Design {
-                label: format!("{param} = {}", format_value(pt.value)),
+                label: format!("{param} = {}", crate::format::label_value(pt.value)),
                 parameters: BTreeMap::from([(param.clone(), pt.value)]),
                 design,
                 warnings,
@@ -125,7 +126,7 @@ impl super::StudyKind for SuspensionStudy {
                 out.push(Planned {
                     label: pt.label.clone(),
                     series: i,
-                    kind: TaskKind::SuspensionPoint,
+                    kind: crate::compute::SUSPENSION_POINT,
                     input: TaskInput::Simulation(self.sim.simulation(inerter)),
                 });
             }
