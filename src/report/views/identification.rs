@@ -214,7 +214,7 @@ fn loop_figures(cx: &Context<'_>, fits: &[ModelFit<'_>], r: usize, record: &str)
             panels: vec![Panel { title: String::new(), y_label: "Force F (N)".into(), curves, markers: false }],
         };
         let caption =
-            format!("{record}: force against {what} over the last period fitted, measured (samples joined) and fitted");
+            format!("{record}: force against {what} over the last period fitted, measured (the samples, as points) and fitted (lines)");
         out.push(figure(cx.report, &id, "", caption, chart)?);
     }
     Ok(out)
