@@ -608,6 +608,23 @@ fn value_name(path: &str, label: &str) -> String {
     }
 }
 
+/// The roughness axis of a `vary: { road.iso8608.class: [..] }` as (Gd(n0), letter): every
+/// point labelled with the class whose mean roughness it is, so that `results` keeps the
+/// letters in a `road.iso8608.class` column beside the numbers. `None` for any other axis.
+fn iso_classes(labels: &crate::report::views::against::Labels) -> Option<Vec<(f64, String)>> {
+    use crate::model::road::iso8608::class_roughness;
+    let (_, points) = labels.iter().find(|(path, _)| path == ROUGHNESS_PATH)?;
+    points
+        .iter()
+        .map(|(value, name)| {
+            let letter = name.strip_prefix("class ")?;
+            let mut chars = letter.chars();
+            let class = chars.next().filter(|_| chars.next().is_none())?;
+            (class_roughness(class)?.to_bits() == value.to_bits()).then(|| (*value, letter.to_string()))
+        })
+        .collect()
+}
+
 /// The points of a class list: each letter its class's Gd(n0), labelled with the letter, so
 /// the runs and `results` keep the A-H names. Any other value is an error at its line.
 fn class_points(doc: &Doc, values: &Value, path: &[String]) -> Result<Vec<crate::spec::Point>, SpecError> {
@@ -957,8 +974,12 @@ impl super::StudyKind for QuarterCarStudy {
             })
             .collect::<Result<Vec<_>, String>>()?;
         let mut tidy = Tidy::default();
+        let classes = iso_classes(&self.vary_labels);
         for (path, _) in &self.vary {
             super::vary::declare_cell(&mut tidy, path, &self.vary_names);
+            if path == ROUGHNESS_PATH && classes.is_some() {
+                tidy.declare_text(CLASS_PATH);
+            }
         }
         for ((s, run), metrics) in series.iter().zip(&self.runs).zip(&rows) {
             let row = tidy.row(&s.configuration);
@@ -970,6 +991,10 @@ impl super::StudyKind for QuarterCarStudy {
                     s.parameters.get(path).copied(),
                     &self.vary_names,
                 );
+            }
+            if let (Some(classes), Some(g)) = (&classes, s.parameters.get(ROUGHNESS_PATH)) {
+                let letter = classes.iter().find(|(value, _)| value.to_bits() == g.to_bits());
+                tidy.set_text(row, CLASS_PATH, letter.map(|(_, l)| l.as_str()));
             }
             let static_load = run.simulation.vehicle.static_tire_load();
             // Every metric: computed with the run, or streamed from the cache for a long series.

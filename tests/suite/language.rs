@@ -262,6 +262,11 @@ fn an_iso_class_varies_by_its_letters() {
     let roughness: Vec<f64> =
         csv.lines().skip(1).map(|l| l.split(',').nth(column).unwrap().parse().unwrap()).collect();
     assert_eq!(roughness, [64e-6, 256e-6, 1024e-6], "{csv}");
+    // ... and `results` keeps the letters, a text column beside the roughness.
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.get(column + 1), Some(&"road.iso8608.class"), "{csv}");
+    let letters: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').nth(column + 1).unwrap()).collect();
+    assert_eq!(letters, ["B", "C", "D"], "{csv}");
     // The C run is the spec's own road: the same numbers as the study without `vary`.
     let plain = CLASSES
         .replace("name: classes", "name: plain")
@@ -269,7 +274,7 @@ fn an_iso_class_varies_by_its_letters() {
     p.write("plain.yaml", &plain);
     p.run_ok();
     let (_, one, _) = p.cli(&["results", "plain"]);
-    let c_row = csv.lines().nth(2).unwrap().split(',').skip(column + 1).collect::<Vec<_>>().join(",");
+    let c_row = csv.lines().nth(2).unwrap().split(',').skip(column + 2).collect::<Vec<_>>().join(",");
     let plain_row = one.lines().nth(1).unwrap().split(',').skip(2).collect::<Vec<_>>().join(",");
     assert_eq!(c_row, plain_row, "{csv}\n{one}");
 
