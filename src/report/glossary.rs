@@ -58,8 +58,10 @@ const ENTRIES: [(&str, &str, Option<&str>); 10] = [
     ),
     (
         "Improvement (%)",
-        "100 x (RMS of the reference - RMS of the configuration) / RMS of the reference (the first \
-         configuration, without inerter); positive is better.",
+        "100 x (J_ref - J) / J_ref, J a measure of the configuration and J_ref the same measure of its \
+         reference: in a comparison of configurations the first one's (without inerter), in an \
+         optimisation with compare_to: that configuration's optimum at the same value; positive is \
+         better.",
         None,
     ),
     (

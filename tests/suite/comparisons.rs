@@ -278,6 +278,11 @@ fn smith_and_wangs_improvement_curves_from_one_spec() {
         assert!(md.contains(&format!("Optimal {metric},")), "{md}");
     }
     assert!(md.contains("positive: better than conventional"), "{md}");
+    // The glossary's improvement is this one (the compare_to optimum's), not only a comparison's
+    // against its first configuration.
+    let glossary = md.split("## Glossary").nth(1).unwrap_or_default();
+    let entry = glossary.lines().find(|l| l.contains("**Improvement (%)**")).unwrap_or_default();
+    assert!(entry.contains("compare") && entry.contains("optimum at the same value"), "{glossary}");
 }
 
 /// The hand-written state equations agree with the closed forms where both apply, so a
