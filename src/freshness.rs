@@ -20,7 +20,9 @@
 //!
 //! A report is fresh when its key equals the recorded one and each of its files in `reports/`
 //! is the regular file that was written (same size, inode and times). The record lives in
-//! `cache/index/.rendered.json`, beside the studies' own indexes.
+//! `cache/index/.rendered-<reports dir>.json`, beside the studies' own indexes: one per reports
+//! directory, so that `check` (which renders into a scratch directory) or a run with
+//! `--reports-dir` never takes the place of the project's own reports' record.
 
 use crate::study::Study;
 use serde::{Deserialize, Serialize};
@@ -32,9 +34,19 @@ use std::path::{Path, PathBuf};
 /// Bumped when the record's layout or the key's recipe changes (an old record is then ignored).
 const RECORD_FORMAT: u64 = 1;
 
-/// The record file, under the cache directory. Its name starts with a dot, so it can never be
-/// a study's index (`index/<slug>.json`).
-const RECORD_FILE: &str = "index/.rendered.json";
+/// The record file of the reports rendered into `reports_dir`, under the cache directory: its
+/// name holds the blake3 of the directory's absolute path, and starts with a dot, so it can
+/// never be a study's index (`index/<slug>.json`).
+fn record_path(cache_dir: &Path, reports_dir: &Path) -> PathBuf {
+    let dir = std::path::absolute(reports_dir).unwrap_or_else(|_| reports_dir.to_path_buf());
+    let tag = blake3::hash(dir.as_os_str().as_encoded_bytes()).to_hex();
+    cache_dir.join("index").join(format!(".rendered-{}.json", &tag[..16]))
+}
+
+/// Drops the record of `reports_dir` (a scratch directory deleted after use, as `check`'s).
+pub fn forget(cache_dir: &Path, reports_dir: &Path) {
+    let _ = fs::remove_file(record_path(cache_dir, reports_dir));
+}
 
 /// What a file looked like when it was last written or checked.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -83,9 +95,10 @@ pub struct Record {
 }
 
 impl Record {
-    /// The record under `cache_dir`, or an empty one (none yet, unreadable, another format).
-    pub fn read(cache_dir: &Path) -> Record {
-        let path = cache_dir.join(RECORD_FILE);
+    /// The record of `reports_dir` under `cache_dir`, or an empty one (none yet, unreadable,
+    /// another format).
+    pub fn read(cache_dir: &Path, reports_dir: &Path) -> Record {
+        let path = record_path(cache_dir, reports_dir);
         crate::safe_fs::read_capped(&path, crate::safe_fs::Links::Refuse, 64 << 20)
             .ok()
             .and_then(|bytes| serde_json::from_slice::<Record>(&bytes).ok())
@@ -124,11 +137,11 @@ impl Record {
     }
 
     /// Writes the record (unsynced: losing it costs one full run, never a wrong report).
-    pub fn write(mut self, cache_dir: &Path) -> std::io::Result<()> {
+    pub fn write(mut self, cache_dir: &Path, reports_dir: &Path) -> std::io::Result<()> {
         self.format = RECORD_FORMAT;
         self.cache = cache_listing(cache_dir);
         let text = serde_json::to_vec(&self).map_err(std::io::Error::other)?;
-        let path = cache_dir.join(RECORD_FILE);
+        let path = record_path(cache_dir, reports_dir);
         let dir = path.parent().unwrap_or(cache_dir);
         crate::safe_fs::real_dir(dir)?;
         if crate::safe_fs::read_capped(&path, crate::safe_fs::Links::Refuse, 64 << 20)

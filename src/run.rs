@@ -587,7 +587,11 @@ fn run_with(
         crate::report::render::environment(&templates_dir)
             .map_err(|e| RunError::Usage(format!("reports: {e}")))?;
     }
-    let record = if specs.is_empty() { freshness::Record::read(&paths.cache) } else { Default::default() };
+    let record = if specs.is_empty() {
+        freshness::Record::read(&paths.cache, &paths.reports)
+    } else {
+        Default::default()
+    };
     let record =
         if skip_fresh { record } else { freshness::Record { reports: Default::default(), ..record } };
     let report_keys =
@@ -717,7 +721,7 @@ fn record_reports(
             .reports
             .insert(report.to_string(), freshness::Rendered { key: key.clone(), files, tasks: count });
     }
-    let _ = record.write(&paths.cache);
+    let _ = record.write(&paths.cache, &paths.reports);
 }
 
 /// Frees `value` on a thread of its own: the tasks and evaluations of a 100,000-evaluation

@@ -514,7 +514,10 @@ pub fn check(
     let scratch = Scratch::new()?;
     let mut scratch_paths = paths.clone();
     scratch_paths.reports = scratch.0.clone();
-    let summary = run::run(&scratch_paths, specs, progress)?;
+    let summary = run::run(&scratch_paths, specs, progress);
+    // The scratch reports go with the scratch; the project's own reports stay fresh.
+    crate::freshness::forget(&paths.cache, &scratch_paths.reports);
+    let summary = summary?;
     // A report the specs no longer make has every id removed, rather than an error.
     let current = current(&run_outputs(&summary, specs), None)?;
     let checked: Vec<String> = before.iter().map(|(name, _, _)| name.clone()).collect();

@@ -45,3 +45,27 @@ fn run_prints_a_studys_report_warnings_on_a_terminal() {
     assert_eq!(out.status.code(), Some(0), "{text}");
     assert!(text.contains(RIM), "{text}");
 }
+
+/// `check` renders into a scratch directory and `--reports-dir` into another: neither takes
+/// the project's reports' freshness record, so a plain `run` after them writes nothing (and
+/// says no study's warnings again).
+#[test]
+fn check_and_another_reports_dir_leave_the_projects_reports_fresh() {
+    let p = Project::with(&[("rim.yaml", SWEEP)]);
+    p.run_ok();
+    let (code, _, err) = p.cli(&["snapshot", "rim"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = p.cli(&["check"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let other = p.path("elsewhere");
+    let (code, out, err) = p.cli(&["run", "--reports-dir", other.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(other.join("rim.html").exists(), "{out}");
+    let (code, out, err) = p.cli(&["run"]);
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(!out.contains("wrote"), "a fresh report was rendered again: {out}");
+    assert!(!err.contains("warning:"), "{err}");
+    // And the other directory is fresh in its own right.
+    let (_, out, _) = p.cli(&["run", "--reports-dir", other.to_str().unwrap()]);
+    assert!(!out.contains("wrote"), "{out}");
+}
