@@ -20,9 +20,7 @@ use crate::model::strut::Suspension;
 use crate::plan::Task;
 use crate::results::{Series, StudyOutput};
 use crate::spec::schema::{k, Key, NUM, REQ};
-use crate::spec::{
-    describe, format_value, join, p, schema, too_many, unknown, Doc, Presets, Rule, SpecError,
-};
+use crate::spec::{describe, format_value, join, p, schema, too_many, Doc, Presets, Rule, SpecError};
 use crate::spec::{MAX_TASKS, VEHICLE_PRESET};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
@@ -465,14 +463,7 @@ fn vary_axes(
         {
             return Err(doc.error(&epath, true, crate::spec::same_input_twice(&path, earlier)));
         }
-        let Some(first) = base.iter().find(|b| b.input(&path).is_some()) else {
-            let message = if known.contains(&path) {
-                format!("`{path}` applies to no configuration")
-            } else {
-                unknown("input path", &path, known.iter().map(String::as_str))
-            };
-            return Err(doc.error(&epath, true, message));
-        };
+        let first = super::vary::first_having(doc, base, (&path, &epath), &known)?;
         let (unit, rule) = match (&first.suspension, path.strip_prefix("strut.")) {
             (Suspension::Strut(s), Some(rest)) => crate::spec::strut::unit_and_rule(s, rest),
             _ if path.starts_with("inerter.variable.flywheel.") => {
@@ -485,12 +476,8 @@ fn vary_axes(
             }
             _ => (schema::unit("vehicle", crate::inputs::leaf(&path)), Rule::Positive),
         };
-        let points = doc.points(values, &epath, unit)?;
-        for pt in &points {
-            doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
-        }
         let applies = base.iter().map(|b| b.input(&path).is_some()).collect();
-        axes.push(VaryAxis::numbers(path, applies, points));
+        axes.push(super::vary::number_axis(doc, (path, values, &epath), (unit, rule), applies)?);
     }
     Ok(axes)
 }

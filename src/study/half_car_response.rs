@@ -15,7 +15,7 @@ use crate::model::strut::Strut;
 use crate::plan::Task;
 use crate::results::Series;
 use crate::spec::schema::{k, Key};
-use crate::spec::{join, p, too_many, unknown, Doc, Presets, Rule, SpecError, MAX_TASKS};
+use crate::spec::{join, p, too_many, Doc, Presets, Rule, SpecError, MAX_TASKS};
 use polars::prelude::DataFrame;
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
@@ -253,21 +253,10 @@ fn vary_axes(doc: &Doc, v: &Value, base: &[HalfCarSweep]) -> Result<Vec<VaryAxis
     let mut axes: Vec<VaryAxis> = Vec::new();
     for (path, values) in entries {
         let epath = join(&vpath, &path);
-        let Some(first) = base.iter().find(|b| b.input(&path).is_some()) else {
-            let message = if known.contains(&path) {
-                format!("`{path}` applies to no configuration")
-            } else {
-                unknown("input path", &path, known.iter().map(String::as_str))
-            };
-            return Err(doc.error(&epath, true, message));
-        };
-        let (unit, rule) = unit_and_rule(&first.car, &path);
-        let points = doc.points(values, &epath, unit)?;
-        for pt in &points {
-            doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
-        }
+        let first = super::vary::first_having(doc, base, (&path, &epath), &known)?;
+        let unit_rule = unit_and_rule(&first.car, &path);
         let applies = base.iter().map(|b| b.input(&path).is_some()).collect();
-        axes.push(VaryAxis::numbers(path, applies, points));
+        axes.push(super::vary::number_axis(doc, (path, values, &epath), unit_rule, applies)?);
     }
     Ok(axes)
 }

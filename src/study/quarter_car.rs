@@ -584,11 +584,7 @@ fn vary_axes(
             return Err(doc.error(&epath, true, message));
         }
         let (rule, unit) = input_rule(&path, configurations.iter().filter_map(|c| c.strut.as_ref()));
-        let points = doc.points(values, &epath, unit)?;
-        for pt in &points {
-            doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
-        }
-        axes.push(VaryAxis::numbers(path, applies, points));
+        axes.push(super::vary::number_axis(doc, (path, values, &epath), (unit, rule), applies)?);
     }
     Ok(axes)
 }

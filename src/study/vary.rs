@@ -9,7 +9,7 @@ use crate::model::flywheel::FlywheelDesign;
 use crate::model::linear::FrequencySweep;
 use crate::model::quarter_car::{Inerter, Simulation, Vehicle};
 use crate::model::strut::Suspension;
-use crate::spec::{Doc, Point, Presets, SpecError, VEHICLE_PRESET};
+use crate::spec::{Doc, Point, Presets, Rule, SpecError, VEHICLE_PRESET};
 use serde_yaml::Value;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -129,6 +129,40 @@ impl Varied for FrequencySweep {
             _ => None,
         }
     }
+}
+
+/// The first of `base` (each configuration's run) that has the input `path`, or the located
+/// error: the path applies to no configuration, or is no input at all (then `known` lists
+/// those that are).
+pub(crate) fn first_having<'b, T: Varied>(
+    doc: &Doc,
+    base: &'b [T],
+    (path, epath): (&str, &[String]),
+    known: &[String],
+) -> Result<&'b T, SpecError> {
+    base.iter().find(|b| b.input(path).is_some()).ok_or_else(|| {
+        let message = if known.iter().any(|k| k == path) {
+            format!("`{path}` applies to no configuration")
+        } else {
+            crate::spec::unknown("input path", path, known.iter().map(String::as_str))
+        };
+        doc.error(epath, true, message)
+    })
+}
+
+/// An axis of the numbers a `vary:` entry gives `path` (`values` at `epath`), each in `unit`
+/// and obeying the input's sign `rule`; `applies` says which configurations have the input.
+pub(crate) fn number_axis(
+    doc: &Doc,
+    (path, values, epath): (String, &Value, &[String]),
+    (unit, rule): (&str, Rule),
+    applies: Vec<bool>,
+) -> Result<VaryAxis, SpecError> {
+    let points = doc.points(values, epath, unit)?;
+    for pt in &points {
+        doc.quantity(&Value::from(pt.value), &pt.path, rule, unit)?;
+    }
+    Ok(VaryAxis::numbers(path, applies, points))
 }
 
 /// The axis of a `vary:` entry given by names, `None` for any other path: `vehicle.preset`
